@@ -191,7 +191,9 @@ def _numeric_proportional(a_list, b_list, seed: int = 20251213, npts: int = 7) -
 
 def compare(printed, derived) -> CheckResult:
     """Decide whether two relations agree (residuals proportional by one constant)."""
-    a, b = _residuals(printed), _residuals(derived)
+    # doit(): a derivative of a product of known factors, e.g. (GI Omega)_s, is evaluated.
+    a = [sp.sympify(r).doit() for r in _residuals(printed)]
+    b = [sp.sympify(r).doit() for r in _residuals(derived)]
     if len(a) != len(b):
         return CheckResult(False, "symbolic", f"{len(a)} printed components vs {len(b)} derived")
     if not a:

@@ -164,6 +164,8 @@ DISPLAY = {
     "M_H_zeta": r"M_{H}^{\zeta}", "M_H_xi": r"M_{H}^{\xi}", "M_H_eta": r"M_{H}^{\eta}",
     "Delta_zeta": r"\Delta^{\zeta}", "Delta_xi": r"\Delta^{\xi}", "Delta_eta": r"\Delta^{\eta}",
     "Theta_zeta": r"\Theta^{\zeta}", "Theta_xi": r"\Theta^{\xi}", "Theta_eta": r"\Theta^{\eta}",
+    "zeta_vec": r"\vec{\zeta}", "xi_vec": r"\vec{\xi}", "eta_vec": r"\vec{\eta}",
+    "i_vec": r"\vec{i}", "j_vec": r"\vec{j}", "k_vec": r"\vec{k}",
 }
 
 

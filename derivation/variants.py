@@ -112,6 +112,10 @@ class FirstOrderSystem:
         The coefficient of w_t (dynamic variants only); depends on parameters only.
     sources : tuple of str, length N
         For each row, the seed equation(s) it comes from, e.g. ``"II.103"``.
+    jac_override : sympy.Matrix, shape (N, N), or None
+        The Jacobian when it must be taken before parameters replace functions of
+        the state (the current profile U_c(y) of the strip-theory loads, whose slope
+        enters through the chain rule); ``None``: d rhs / d w.
     """
 
     name: str
@@ -121,6 +125,7 @@ class FirstOrderSystem:
     rhs: sp.Matrix
     A: sp.Matrix | None
     sources: tuple
+    jac_override: sp.Matrix | None = None
 
     @property
     def state_names(self) -> tuple[str, ...]:
@@ -132,6 +137,8 @@ class FirstOrderSystem:
 
     def jacobian(self) -> sp.Matrix:
         """d f / d w, shape (N, N)."""
+        if self.jac_override is not None:
+            return self.jac_override
         return self.rhs.jacobian(sp.Matrix(self.states))
 
     def signature(self) -> str:
@@ -141,6 +148,8 @@ class FirstOrderSystem:
         h.update(repr(self.param_names).encode())
         h.update(sp.srepr(self.rhs).encode())
         h.update(sp.srepr(self.A).encode() if self.A is not None else b"None")
+        if self.jac_override is not None:
+            h.update(sp.srepr(self.jac_override).encode())
         return h.hexdigest()
 
 

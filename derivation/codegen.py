@@ -1,0 +1,886 @@
+"""Code generation: a derived first-order system -> a NumPy module in ``generated/``.
+
+The pipeline is a chain of small pure functions; each stage's input and output:
+
+1. :func:`symbolic_parts`
+   ``FirstOrderSystem`` -> :class:`SymbolicParts`: the N rows of f, the
+   structurally non-zero entries ((i, j), expr) of the Jacobian d f / d w and of
+   A (row-major order), all as SymPy expressions.
+2. :func:`collect_node_factors`
+   :class:`SymbolicParts` -> :class:`SymbolicParts`: in every sum, the terms with
+   the same node-dependent factor (a product of states, s and functions of
+   them) are merged, their parameter coefficients summed, e.g.
+   ``EI_xi*Ox*Oe - EI_eta*Ox*Oe`` -> ``(EI_xi - EI_eta)*Ox*Oe``: distributivity
+   only, so the value is unchanged up to round-off, but the coefficient is then
+   computed once on scalars and the product once on arrays.
+3. :func:`common_subexpressions`
+   :class:`SymbolicParts` -> :class:`ReducedParts`: one ``sympy.cse`` over f,
+   d f / d w and A together (symbols ``_x0, _x1, ...`` from
+   ``numbered_symbols('_x')``, ``optimizations=None``: deterministic and fast),
+   so a subexpression shared by f and its Jacobian is named once.
+4. :func:`local_names`
+   ``FirstOrderSystem`` -> {Symbol: identifier}: the Python local name of every
+   state, parameter and of ``s`` (reserved names get a trailing ``_``).
+5. :func:`function_body`
+   :class:`ReducedParts` + which outputs + names -> :class:`FunctionBody`: the
+   statements one generated function needs (the CSE replacements its outputs
+   depend on, in dependency order; the states and parameters they read), each
+   printed by :class:`RiserNumPyPrinter` (a ``NumPyPrinter`` that prints states
+   and parameters as local names, small integer powers as products, and puts
+   the parameter-only factors of a product first so they combine as scalars).
+6. :func:`render_body`
+   ``FirstOrderSystem`` + bodies -> the module text below the banner, rendered
+   from ``derivation/templates/module.py.j2``.
+7. :func:`add_banner`
+   module text -> the full file text: a fixed banner (generator and version,
+   SymPy version, derivation hash ``FirstOrderSystem.signature()``, content hash
+   sha256 of the text below the banner, "DO NOT EDIT") on top.
+8. :func:`write_variants` / :func:`check_variants`
+   preset names -> files in ``generated/`` (and ``generated/__init__.py``, the
+   registry) / the list of problems of an existing ``generated/``.
+
+:func:`generate_source` runs stages 1-7 for one system.  The output is
+byte-for-byte deterministic: everything is emitted in a sorted or seed order,
+no timestamps, no absolute paths, no dependence on set or dict hashing.
+
+:func:`load_variant` generates a variant that is not a preset on demand into a
+cache directory keyed by its derivation hash and imports it.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import importlib
+import importlib.util
+import keyword
+import os
+import sys
+import tempfile
+import time
+from pathlib import Path
+from typing import Iterable, Sequence
+
+import jinja2
+import sympy as sp
+from sympy.printing.numpy import NumPyPrinter
+from sympy.printing.precedence import PRECEDENCE
+
+from . import symbols as S
+from .variants import PRESETS, Features, FirstOrderSystem, variant_name
+
+GENERATOR_NAME = "derivation.codegen"
+#: Bump when the generated text changes for the same system (forces regeneration).
+GENERATOR_VERSION = "1.0.0"
+
+TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
+
+#: The banner is exactly these leading comment lines, in this order.
+BANNER_KEYS = ("generator", "sympy", "derivation-hash", "content-hash")
+BANNER_DO_NOT_EDIT = "# DO NOT EDIT: regenerate with `riser derive`"
+BANNER_LINES = len(BANNER_KEYS) + 1
+
+#: Names the generated function bodies use for themselves; a state or parameter
+#: with one of these names gets another local name.
+_RESERVED_LOCALS = frozenset({"s", "w", "p", "np", "M", "out", "f", "J",
+                              "_states", "_nodes", "_check_params"})
+
+#: Prefix of the CSE temporaries (see :func:`common_subexpressions`).
+CSE_PREFIX = "_x"
+
+#: Largest |n| for which x**n is printed as a product (cheaper than np.power).
+_MAX_PRODUCT_POWER = 4
+
+
+# --------------------------------------------------------------------------- #
+# 1. symbolic parts                                                           #
+# --------------------------------------------------------------------------- #
+@dataclasses.dataclass(frozen=True)
+class SymbolicParts:
+    """The expressions to generate, before CSE.
+
+    Attributes
+    ----------
+    rhs : tuple of sympy.Expr, length N
+        f(s, w; p), one expression per state.
+    jac : tuple of ((int, int), sympy.Expr)
+        The non-zero entries of d f / d w, row-major.
+    A : tuple of ((int, int), sympy.Expr) or None
+        The non-zero entries of A(s; p), row-major; None for static variants.
+    """
+
+    rhs: tuple
+    jac: tuple
+    A: tuple | None
+
+
+def _nonzero_entries(matrix: sp.Matrix) -> tuple:
+    """((i, j), expr) for every entry of ``matrix`` that is not identically 0, row-major."""
+    rows, cols = matrix.shape
+    return tuple(((i, j), matrix[i, j]) for i in range(rows) for j in range(cols)
+                 if matrix[i, j] != 0)
+
+
+def symbolic_parts(system: FirstOrderSystem) -> SymbolicParts:
+    """f, its Jacobian and A of ``system`` as explicit entry lists.
+
+    Parameters
+    ----------
+    system : FirstOrderSystem
+        N states; ``rhs`` of shape (N, 1); ``A`` of shape (N, N) or None.
+
+    Returns
+    -------
+    SymbolicParts
+    """
+    n = len(system.states)
+    if system.rhs.shape != (n, 1):
+        raise ValueError(f"{system.name}: rhs has shape {system.rhs.shape}, expected ({n}, 1)")
+    if system.A is not None and system.A.shape != (n, n):
+        raise ValueError(f"{system.name}: A has shape {system.A.shape}, expected ({n}, {n})")
+    rhs = tuple(system.rhs[i, 0] for i in range(n))
+    jac = _nonzero_entries(system.jacobian())
+    A = _nonzero_entries(system.A) if system.A is not None else None
+    return SymbolicParts(rhs=rhs, jac=jac, A=A)
+
+
+# --------------------------------------------------------------------------- #
+# 2. collecting terms by their node-dependent factor                          #
+# --------------------------------------------------------------------------- #
+def _split_term(term: sp.Expr, nodal: frozenset) -> tuple[sp.Expr, sp.Expr]:
+    """(parameter-only coefficient, node-dependent factor) of one term of a sum."""
+    factors = term.args if term.is_Mul else (term,)
+    coeff = [f for f in factors if not f.free_symbols & nodal]
+    node = [f for f in factors if f.free_symbols & nodal]
+    return sp.Mul(*coeff), sp.Mul(*node)
+
+
+def _collect(expr: sp.Expr, nodal: frozenset, memo: dict) -> sp.Expr:
+    """``expr`` with every sum's terms merged by node-dependent factor (bottom-up)."""
+    if expr.is_Atom or not expr.free_symbols & nodal:
+        return expr
+    if expr in memo:
+        return memo[expr]
+    args = tuple(_collect(a, nodal, memo) for a in expr.args)
+    out = expr.func(*args) if args != expr.args else expr
+    if out.is_Add:
+        groups: dict[sp.Expr, list] = {}  # insertion order = canonical order of args
+        for term in out.args:
+            coeff, node = _split_term(term, nodal)
+            groups.setdefault(node, []).append(coeff)
+        if any(len(cs) > 1 for cs in groups.values()):
+            out = sp.Add(*(sp.Add(*cs) * node for node, cs in groups.items()))
+    memo[expr] = out
+    return out
+
+
+def collect_node_factors(parts: SymbolicParts, nodal: Iterable[sp.Symbol]) -> SymbolicParts:
+    """Merge the terms of every sum that share a node-dependent factor.
+
+    Parameters
+    ----------
+    parts : SymbolicParts
+    nodal : iterable of sympy.Symbol
+        The symbols that vary from node to node (the states and s).
+
+    Returns
+    -------
+    SymbolicParts
+        Equal expressions (distributivity only), e.g. ``a*x*y + b*x*y + c`` ->
+        ``(a + b)*x*y + c`` with a, b, c parameter-only.
+    """
+    nodal = frozenset(nodal)
+    memo: dict = {}
+    rhs = tuple(_collect(e, nodal, memo) for e in parts.rhs)
+    jac = tuple((ij, _collect(e, nodal, memo)) for ij, e in parts.jac)
+    A = tuple((ij, _collect(e, nodal, memo)) for ij, e in parts.A) if parts.A is not None else None
+    return SymbolicParts(rhs=rhs, jac=jac, A=A)
+
+
+# --------------------------------------------------------------------------- #
+# 3. common subexpressions                                                    #
+# --------------------------------------------------------------------------- #
+@dataclasses.dataclass(frozen=True)
+class ReducedParts:
+    """The expressions after CSE.
+
+    Attributes
+    ----------
+    replacements : tuple of (sympy.Symbol, sympy.Expr)
+        ``_xk = expr`` in dependency order (each uses only earlier ``_x``).
+    rhs, jac, A
+        As in :class:`SymbolicParts`, rewritten in terms of the ``_x`` symbols.
+    """
+
+    replacements: tuple
+    rhs: tuple
+    jac: tuple
+    A: tuple | None
+
+
+def common_subexpressions(parts: SymbolicParts) -> ReducedParts:
+    """One CSE over f, d f / d w and A together.
+
+    ``optimizations=None`` skips SymPy's pre/post-processing passes, which cost
+    much time on the large 3-D Jacobians and gain little here; ``sympy.cse``
+    itself traverses in canonical order, so the result does not depend on hashing.
+
+    Parameters
+    ----------
+    parts : SymbolicParts
+
+    Returns
+    -------
+    ReducedParts
+    """
+    n_rhs, n_jac = len(parts.rhs), len(parts.jac)
+    a_entries = parts.A or ()
+    exprs = list(parts.rhs) + [e for _, e in parts.jac] + [e for _, e in a_entries]
+    replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(CSE_PREFIX),
+                                   optimizations=None, order="canonical", list=True)
+    rhs = tuple(reduced[:n_rhs])
+    jac = tuple((ij, e) for (ij, _), e in zip(parts.jac, reduced[n_rhs:n_rhs + n_jac]))
+    A = None
+    if parts.A is not None:
+        A = tuple((ij, e) for (ij, _), e in zip(parts.A, reduced[n_rhs + n_jac:]))
+    return ReducedParts(replacements=tuple(replacements), rhs=rhs, jac=jac, A=A)
+
+
+# --------------------------------------------------------------------------- #
+# 4. local names                                                              #
+# --------------------------------------------------------------------------- #
+def _safe_identifier(name: str, taken: set[str]) -> str:
+    """``name`` if usable as a local variable, else ``name`` + ``_`` (repeated) until free."""
+    if not name.isidentifier():
+        raise ValueError(f"symbol name {name!r} is not a Python identifier")
+    # The CSE temporaries own the names _x0, _x1, ...
+    out = "v" + name if name.startswith(CSE_PREFIX) else name
+    while out in _RESERVED_LOCALS or keyword.iskeyword(out) or out in taken:
+        out += "_"
+    return out
+
+
+def local_names(system: FirstOrderSystem) -> dict[sp.Symbol, str]:
+    """The local variable name of each state, each parameter and ``s`` in generated code.
+
+    Parameters
+    ----------
+    system : FirstOrderSystem
+
+    Returns
+    -------
+    dict
+        Symbol -> identifier; states first (seed order), then parameters (sorted).
+    """
+    names: dict[sp.Symbol, str] = {}
+    taken: set[str] = set()
+    for sym in tuple(system.states) + tuple(system.params):
+        if sym in names:
+            raise ValueError(f"{system.name}: symbol {sym} is both a state and a parameter")
+        names[sym] = _safe_identifier(sym.name, taken)
+        taken.add(names[sym])
+    return names
+
+
+def _independent_variable(system: FirstOrderSystem) -> set[sp.Symbol]:
+    """The symbols standing for the arc length s (printed as the argument ``s``)."""
+    return {S.s, sp.Symbol("s"), sp.Symbol("s", real=True)} - set(system.states) - set(system.params)
+
+
+# --------------------------------------------------------------------------- #
+# 5. printing and function bodies                                             #
+# --------------------------------------------------------------------------- #
+class RiserNumPyPrinter(NumPyPrinter):
+    """NumPy printer for the generated modules.
+
+    * states, parameters and CSE temporaries print as the local names given;
+    * ``numpy.`` prints as ``np.``;
+    * x**n for a small integer n prints as a product (x*x*x, 1/(x*x)): one
+      multiplication per factor is several times cheaper than ``np.power``;
+    * in a product or a sum, the factors (terms) that do not depend on the nodes
+      (parameters, numbers) are grouped in parentheses in front, so that with
+      scalar parameters they combine as scalars: ``(-EA*c)*x`` costs one array
+      operation, ``-x*EA*c`` three.
+    """
+
+    def __init__(self, names: dict[sp.Symbol, str], node_symbols: frozenset = frozenset()):
+        super().__init__({"fully_qualified_modules": True, "strict": True,
+                          "allow_unknown_functions": False})
+        self._local_names = dict(names)
+        self._node_symbols = frozenset(node_symbols)
+
+    def _module_format(self, fqn, register=True):
+        out = super()._module_format(fqn, register)
+        return "np." + out[len("numpy."):] if out.startswith("numpy.") else out
+
+    def _print_Symbol(self, expr):
+        try:
+            return self._local_names[expr]
+        except KeyError:
+            raise ValueError(f"symbol {expr} is neither a state, a parameter, s nor a CSE "
+                             f"temporary; the generated code could not evaluate it") from None
+
+    def _split_by_nodes(self, args):
+        """(args not depending on the nodes, args depending on them), order kept."""
+        nodal = [a for a in args if a.free_symbols & self._node_symbols]
+        scalar = [a for a in args if not a.free_symbols & self._node_symbols]
+        return scalar, nodal
+
+    def _print_Mul(self, expr):
+        scalar, nodal = self._split_by_nodes(expr.args)
+        if len(scalar) < 2 or not nodal:
+            return super()._print_Mul(expr)
+        factor = self._print(sp.Mul(*scalar))
+        rest = self.parenthesize(sp.Mul(*nodal), PRECEDENCE["Mul"], strict=False)
+        if rest.startswith("1/"):
+            return f"({factor})/{rest[2:]}"
+        return f"({factor})*{rest}"
+
+    def _print_Add(self, expr, order=None):
+        scalar, nodal = self._split_by_nodes(expr.args)
+        if len(scalar) < 2 or not nodal:
+            return super()._print_Add(expr, order=order)
+        constant = self._print(sp.Add(*scalar))
+        rest = self._print(sp.Add(*nodal))
+        # "-x + y" after "c" reads "c - x + y": the same value, (c) + (-x) + y.
+        return f"({constant}) - {rest[1:]}" if rest.startswith("-") else f"({constant}) + {rest}"
+
+    def _print_Pow(self, expr, rational=False):
+        exp = expr.exp
+        if exp.is_Integer and 2 <= abs(int(exp)) <= _MAX_PRODUCT_POWER:
+            base = self.parenthesize(expr.base, PRECEDENCE["Mul"],
+                                     strict=True)
+            product = "*".join([base] * abs(int(exp)))
+            if exp == 2:
+                # x**2 is a NumPy fast path (np.square) and reads better.
+                product = f"{base}**2"
+            return product if exp > 0 else f"1/({product})"
+        if exp == -1:
+            return "1/" + self.parenthesize(expr.base, PRECEDENCE["Pow"],
+                                            strict=True)
+        return super()._print_Pow(expr, rational=rational)
+
+
+@dataclasses.dataclass(frozen=True)
+class FunctionBody:
+    """What one generated function computes, already printed.
+
+    Attributes
+    ----------
+    states : tuple of (str, int)
+        (local name, row index in w) of each state read.
+    params : tuple of (str, str)
+        (local name, key in p) of each parameter read.
+    statements : tuple of (str, str)
+        (``_xk``, code) in dependency order.
+    arrays : tuple of (str, int)
+        (output array name, number of leading N axes) in the order returned:
+        ``("out", 1)`` is an (N, M) array, ``("out", 2)`` an (N, N, M) one.
+    outputs : tuple of (str, str, str)
+        (array name, index text such as ``"3, 4"``, code) of each non-zero entry.
+    """
+
+    states: tuple
+    params: tuple
+    statements: tuple
+    arrays: tuple
+    outputs: tuple
+
+
+def _needed_replacements(replacements: Sequence, outputs: Iterable[sp.Expr]) -> tuple:
+    """The CSE replacements the ``outputs`` depend on, in the original (dependency) order."""
+    temporaries = {sym for sym, _ in replacements}
+    needed: set[sp.Symbol] = set()
+    for e in outputs:
+        needed |= e.free_symbols & temporaries
+    # Replacements are topologically ordered, so one backward pass closes the set.
+    for sym, expr in reversed(replacements):
+        if sym in needed:
+            needed |= expr.free_symbols & temporaries
+    return tuple((sym, expr) for sym, expr in replacements if sym in needed)
+
+
+def function_body(reduced: ReducedParts, outputs: dict[str, Sequence],
+                  system: FirstOrderSystem, names: dict[sp.Symbol, str]) -> FunctionBody:
+    """Print the statements of one generated function.
+
+    Parameters
+    ----------
+    reduced : ReducedParts
+    outputs : dict
+        Output array name -> (number of leading N axes, entries): 1 for an (N, M)
+        array with entries ((i,), expr), 2 for an (N, N, M) array with entries
+        ((i, j), expr); only non-zero entries are listed.  Arrays are returned
+        in the dict's order.
+    system : FirstOrderSystem
+    names : dict
+        From :func:`local_names`.
+
+    Returns
+    -------
+    FunctionBody
+    """
+    entries = [(target, index, expr) for target, (_, items) in outputs.items()
+               for index, expr in items]
+    replacements = _needed_replacements(reduced.replacements, [e for _, _, e in entries])
+    all_names = dict(names)
+    all_names.update({sym: "s" for sym in _independent_variable(system)})
+    all_names.update({sym: sym.name for sym, _ in replacements})
+    # Node-dependent values: states, s, and every temporary computed from them.
+    nodal = set(system.states) | _independent_variable(system)
+    for sym, expr in replacements:
+        if expr.free_symbols & nodal:
+            nodal.add(sym)
+    printer = RiserNumPyPrinter(all_names, frozenset(nodal))
+
+    used: set[sp.Symbol] = set()
+    for _, expr in replacements:
+        used |= expr.free_symbols
+    for _, _, expr in entries:
+        used |= expr.free_symbols
+    states = tuple((names[sym], i) for i, sym in enumerate(system.states) if sym in used)
+    params = tuple((names[sym], sym.name) for sym in system.params if sym in used)
+    statements = tuple((sym.name, printer.doprint(expr)) for sym, expr in replacements)
+    arrays = tuple((target, n_axes) for target, (n_axes, _) in outputs.items())
+    printed = tuple((target, ", ".join(str(k) for k in index), printer.doprint(expr))
+                    for target, index, expr in entries)
+    return FunctionBody(states=states, params=params, statements=statements,
+                        arrays=arrays, outputs=printed)
+
+
+def _check_symbols(system: FirstOrderSystem, parts: SymbolicParts) -> None:
+    """Refuse expressions in symbols the generated code cannot evaluate (e.g. t)."""
+    allowed = set(system.states) | set(system.params) | _independent_variable(system)
+    exprs = list(parts.rhs) + [e for _, e in parts.jac] + [e for _, e in parts.A or ()]
+    free = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
+    unknown = sorted(str(x) for x in free - allowed)
+    if unknown:
+        raise ValueError(f"{system.name}: expressions use symbols that are neither states, "
+                         f"parameters nor s: {unknown}")
+    if parts.A is not None:
+        in_states = sorted(str(x) for _, e in parts.A for x in e.free_symbols & set(system.states))
+        if in_states:
+            raise ValueError(f"{system.name}: A depends on states {sorted(set(in_states))}; "
+                             f"II.112 requires A = A(s) only")
+
+
+# --------------------------------------------------------------------------- #
+# 6. rendering                                                                #
+# --------------------------------------------------------------------------- #
+def _environment() -> jinja2.Environment:
+    env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
+                             undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
+                             trim_blocks=True, lstrip_blocks=True, autoescape=False)
+    env.filters["pyrepr"] = repr
+    return env
+
+
+def _table(rows: Sequence[Sequence[str]], indent: str = "    ") -> list[str]:
+    """Left-aligned text columns (for docstrings); trailing spaces stripped."""
+    if not rows:
+        return []
+    widths = [max(len(r[k]) for r in rows) for k in range(len(rows[0]))]
+    return [(indent + "  ".join(c.ljust(w) for c, w in zip(r, widths))).rstrip() for r in rows]
+
+
+def _doc_text(text: str) -> str:
+    """Text safe inside a raw triple-quoted docstring."""
+    return text.replace('"""', "'''").rstrip("\\")
+
+
+def _param_doc(name: str) -> tuple[str, str]:
+    unit, meaning = S.PARAM_DOC.get(name, ("?", "undocumented parameter"))
+    return unit, meaning
+
+
+def _state_doc(name: str) -> tuple[str, str]:
+    return S.STATE_DOC.get(name, ("?", "undocumented state"))
+
+
+def _template_context(system: FirstOrderSystem, bodies: dict[str, FunctionBody]) -> dict:
+    n = len(system.states)
+    state_names = system.state_names
+    param_names = system.param_names
+    features = sorted(system.features.as_dict().items())
+    state_rows = [(f"w[{i}]", nm, f"[{_state_doc(nm)[0]}]", _doc_text(_state_doc(nm)[1]))
+                  for i, nm in enumerate(state_names)]
+    param_rows = [(nm, f"[{_param_doc(nm)[0]}]", _doc_text(_param_doc(nm)[1]))
+                  for nm in param_names]
+    equation_rows = [(f"row {i}", f"{nm}_s", _doc_text(str(src)))
+                     for i, (nm, src) in enumerate(zip(state_names, system.sources))]
+    return {
+        "name": system.name,
+        "generator": f"{GENERATOR_NAME} {GENERATOR_VERSION}",
+        "dynamic": system.A is not None,
+        "n": n,
+        "states": state_names,
+        "params": param_names,
+        "state_docs": [(nm, _state_doc(nm)) for nm in state_names],
+        "param_docs": [(nm, _param_doc(nm)) for nm in param_names],
+        "features": features,
+        "sources": tuple(str(x) for x in system.sources),
+        "derivation_hash": system.signature(),
+        "state_table": _table(state_rows),
+        "param_table": _table(param_rows),
+        "feature_table": _table([(k, repr(v)) for k, v in features]),
+        "equation_table": _table(equation_rows),
+        "rhs": bodies["rhs"],
+        "jac": bodies["jac"],
+        "rhs_jac": bodies["rhs_jac"],
+        "A": bodies.get("A"),
+    }
+
+
+def render_body(system: FirstOrderSystem, bodies: dict[str, FunctionBody]) -> str:
+    """The module text below the banner.
+
+    Parameters
+    ----------
+    system : FirstOrderSystem
+    bodies : dict
+        ``"rhs"``, ``"jac"``, ``"rhs_jac"`` (and ``"A"`` if dynamic) -> FunctionBody.
+
+    Returns
+    -------
+    str
+    """
+    if len(system.sources) != len(system.states):
+        raise ValueError(f"{system.name}: {len(system.sources)} sources for "
+                         f"{len(system.states)} states")
+    text = _environment().get_template("module.py.j2").render(**_template_context(system, bodies))
+    return _normalise_text(text)
+
+
+def _normalise_text(text: str) -> str:
+    """No trailing whitespace, Unix newlines, exactly one final newline."""
+    lines = [ln.rstrip() for ln in text.replace("\r\n", "\n").split("\n")]
+    return "\n".join(lines).rstrip("\n") + "\n"
+
+
+# --------------------------------------------------------------------------- #
+# 7. banner                                                                   #
+# --------------------------------------------------------------------------- #
+def content_hash(body: str) -> str:
+    """sha256 of the text below the banner (UTF-8)."""
+    return hashlib.sha256(body.encode("utf-8")).hexdigest()
+
+
+def add_banner(body: str, derivation_hash: str) -> str:
+    """Prefix ``body`` with the fixed banner lines.
+
+    Parameters
+    ----------
+    body : str
+        The module text below the banner.
+    derivation_hash : str
+        ``FirstOrderSystem.signature()`` (or the registry hash for ``__init__``).
+
+    Returns
+    -------
+    str
+        Banner + body.
+    """
+    values = {
+        "generator": f"{GENERATOR_NAME} {GENERATOR_VERSION}",
+        "sympy": sp.__version__,
+        "derivation-hash": derivation_hash,
+        "content-hash": content_hash(body),
+    }
+    lines = [f"# {key}: {values[key]}" for key in BANNER_KEYS] + [BANNER_DO_NOT_EDIT]
+    return "\n".join(lines) + "\n" + body
+
+
+def split_banner(text: str) -> tuple[dict[str, str] | None, str]:
+    """(banner fields, body) of a generated file; fields None if the banner is malformed.
+
+    Reads only the fixed leading comment lines with plain string operations.
+    """
+    lines = text.split("\n", BANNER_LINES)
+    if len(lines) <= BANNER_LINES:
+        return None, text
+    fields: dict[str, str] = {}
+    for key, line in zip(BANNER_KEYS, lines):
+        prefix = f"# {key}: "
+        if not line.startswith(prefix):
+            return None, text
+        fields[key] = line[len(prefix):]
+    if lines[len(BANNER_KEYS)] != BANNER_DO_NOT_EDIT:
+        return None, text
+    return fields, lines[BANNER_LINES]
+
+
+# --------------------------------------------------------------------------- #
+# entry point for one system                                                  #
+# --------------------------------------------------------------------------- #
+def function_bodies(system: FirstOrderSystem) -> dict[str, FunctionBody]:
+    """Stages 1-5 for ``system``: name -> FunctionBody of rhs, jac, rhs_jac (and A)."""
+    parts = symbolic_parts(system)
+    _check_symbols(system, parts)
+    parts = collect_node_factors(parts, set(system.states) | _independent_variable(system))
+    reduced = common_subexpressions(parts)
+    names = local_names(system)
+    rhs_out = tuple(((i,), e) for i, e in enumerate(reduced.rhs) if e != 0)
+    jac_out = tuple(reduced.jac)
+    bodies = {
+        "rhs": function_body(reduced, {"out": (1, rhs_out)}, system, names),
+        "jac": function_body(reduced, {"out": (2, jac_out)}, system, names),
+        # One pass over the union: temporaries shared by f and J are computed once.
+        "rhs_jac": function_body(reduced, {"f": (1, rhs_out), "J": (2, jac_out)}, system, names),
+    }
+    if reduced.A is not None:
+        bodies["A"] = function_body(reduced, {"out": (2, tuple(reduced.A))}, system, names)
+    return bodies
+
+
+def generate_source(system: FirstOrderSystem) -> str:
+    """The full text of the generated module for ``system`` (banner included).
+
+    Parameters
+    ----------
+    system : FirstOrderSystem
+
+    Returns
+    -------
+    str
+        Deterministic Python source.
+    """
+    body = render_body(system, function_bodies(system))
+    return add_banner(body, system.signature())
+
+
+# --------------------------------------------------------------------------- #
+# 8. the generated/ tree                                                      #
+# --------------------------------------------------------------------------- #
+def registry_hash(names: Sequence[str]) -> str:
+    """The 'derivation hash' of ``generated/__init__.py``: the sorted variant names."""
+    return hashlib.sha256(repr(sorted(names)).encode("utf-8")).hexdigest()
+
+
+def generate_registry(names: Sequence[str] | None = None) -> str:
+    """The text of ``generated/__init__.py`` listing the preset variants."""
+    names = sorted(PRESETS) if names is None else sorted(names)
+    body = _environment().get_template("registry.py.j2").render(
+        variants=[(nm, PRESETS[nm].normalised().as_dict()["dynamic"]) for nm in names],
+        generator=f"{GENERATOR_NAME} {GENERATOR_VERSION}")
+    return add_banner(_normalise_text(body), registry_hash(names))
+
+
+def _build(features: Features, name: str) -> FirstOrderSystem:
+    """``derivation.first_order.build_system`` (imported late: it is the slow part)."""
+    from .first_order import build_system
+    return build_system(features, name)
+
+
+def _write_text(path: Path, text: str) -> None:
+    """Write atomically (temporary file + rename) with Unix newlines."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
+    try:
+        with os.fdopen(fd, "w", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+        os.replace(tmp, path)
+    except BaseException:
+        if os.path.exists(tmp):
+            os.unlink(tmp)
+        raise
+
+
+def _preset_names(names: Iterable[str] | None) -> list[str]:
+    chosen = list(PRESETS) if names is None else list(names)
+    unknown = sorted(set(chosen) - set(PRESETS))
+    if unknown:
+        raise ValueError(f"unknown variant(s) {unknown}; expected some of {sorted(PRESETS)}")
+    return chosen
+
+
+def write_variants(out_dir: Path = Path("generated"), names: Iterable[str] | None = None,
+                   log=None) -> list[Path]:
+    """Derive and write the preset modules and the registry ``__init__.py``.
+
+    Parameters
+    ----------
+    out_dir : Path
+        Target package directory.
+    names : iterable of str, optional
+        Preset names to (re)generate; all of :data:`PRESETS` by default.  The
+        registry always lists every preset.
+    log : callable, optional
+        Called with one line per file written.
+
+    Returns
+    -------
+    list of Path
+        The files written, in the order written.
+    """
+    out_dir = Path(out_dir)
+    written = []
+    for name in _preset_names(names):
+        system = _build(PRESETS[name], name)
+        path = out_dir / f"{name}.py"
+        _write_text(path, generate_source(system))
+        written.append(path)
+        if log:
+            log(f"wrote {path} (derivation {system.signature()[:12]})")
+    path = out_dir / "__init__.py"
+    _write_text(path, generate_registry())
+    written.append(path)
+    if log:
+        log(f"wrote {path} (registry of {len(PRESETS)} variants)")
+    return written
+
+
+def _file_problems(label: str, path: Path, fresh_text: str, fresh_hash: str) -> list[str]:
+    """The problems of one generated file compared to its fresh text."""
+    if not path.exists():
+        return [f"{label}: missing module {path.name}"]
+    text = path.read_text(encoding="utf-8")
+    fields, body = split_banner(text)
+    if fields is None:
+        return [f"{label}: {path.name} has no valid generated-file banner (hand-written or edited)"]
+    problems = []
+    if fields["content-hash"] != content_hash(body):
+        problems.append(f"{label}: {path.name} was edited by hand (content hash does not match its text)")
+    if fields["derivation-hash"] != fresh_hash:
+        problems.append(f"{label}: {path.name} is stale (derivation hash {fields['derivation-hash'][:12]}, "
+                        f"fresh derivation {fresh_hash[:12]}); regenerate with `riser derive`")
+    if not problems and fields["sympy"] == sp.__version__ and text != fresh_text:
+        problems.append(f"{label}: {path.name} differs from a fresh regeneration with the same "
+                        f"SymPy {sp.__version__}; regenerate with `riser derive`")
+    return problems
+
+
+def check_module(out_dir: Path, name: str) -> list[str]:
+    """The problems of ``out_dir/<name>.py`` (``name`` a preset) against a fresh derivation."""
+    system = _build(PRESETS[name], name)
+    return _file_problems(name, Path(out_dir) / f"{name}.py", generate_source(system),
+                          system.signature())
+
+
+def check_registry(out_dir: Path) -> list[str]:
+    """The problems of ``out_dir/__init__.py`` against a fresh registry."""
+    return _file_problems("__init__", Path(out_dir) / "__init__.py", generate_registry(),
+                          registry_hash(sorted(PRESETS)))
+
+
+def check_variants(out_dir: Path = Path("generated"), names: Iterable[str] | None = None) -> list[str]:
+    """Problems of a ``generated/`` tree; empty if it is what ``riser derive`` would write.
+
+    Reported per module: missing; stale (banner derivation hash differs from a fresh
+    derivation); edited by hand (content hash does not match the text); and, when
+    the installed SymPy is the one named in the banner, any byte difference from a
+    fresh regeneration.
+
+    Parameters
+    ----------
+    out_dir : Path
+    names : iterable of str, optional
+        Presets to check (default all); the registry is always checked.
+
+    Returns
+    -------
+    list of str
+        One message per problem, each starting with the module name.
+    """
+    problems = []
+    for name in _preset_names(names):
+        problems += check_module(out_dir, name)
+    return problems + check_registry(out_dir)
+
+
+def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
+    """``riser derive [--check]``: regenerate (or check) ``generated/``.
+
+    Parameters
+    ----------
+    check : bool
+        Only compare ``out_dir`` with a fresh derivation; write nothing.
+    out_dir : Path
+
+    Returns
+    -------
+    int
+        Exit code: 0 on success, 1 if ``--check`` found a problem.
+    """
+    out_dir = Path(out_dir)
+    start = time.perf_counter()
+    if not check:
+        written = write_variants(out_dir, log=print)
+        print(f"derived {len(written) - 1} variants into {out_dir} in "
+              f"{time.perf_counter() - start:.1f} s")
+        return 0
+    problems: list[str] = []
+    for name in _preset_names(None):
+        found = check_module(out_dir, name)
+        print(f"checked {out_dir / (name + '.py')}: " + ("ok" if not found else "; ".join(found)))
+        problems += found
+    found = check_registry(out_dir)
+    print(f"checked {out_dir / '__init__.py'}: " + ("ok" if not found else "; ".join(found)))
+    problems += found
+    elapsed = time.perf_counter() - start
+    if problems:
+        bad = sorted({msg.split(":", 1)[0] for msg in problems})
+        print(f"check FAILED in {elapsed:.1f} s: {len(problems)} problem(s) in {', '.join(bad)}; "
+              f"regenerate with `riser derive`")
+        return 1
+    print(f"check ok: {len(PRESETS)} variants and the registry are up to date ({elapsed:.1f} s)")
+    return 0
+
+
+# --------------------------------------------------------------------------- #
+# on-demand variants                                                          #
+# --------------------------------------------------------------------------- #
+_LOADED: dict[Features, object] = {}
+
+
+def cache_dir() -> Path:
+    """Where on-demand variants go: ``$RISER_CACHE/variants`` if set, else
+    ``$XDG_CACHE_HOME/riser-workbench/variants`` (default ``~/.cache/...``)."""
+    if os.environ.get("RISER_CACHE"):
+        return Path(os.environ["RISER_CACHE"]) / "variants"
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "riser-workbench" / "variants"
+
+
+def _import_file(module_name: str, path: Path):
+    spec = importlib.util.spec_from_file_location(module_name, path)
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    sys.modules[module_name] = module
+    return module
+
+
+def load_variant(features: Features, directory: Path | None = None):
+    """The generated module for ``features``: a preset from ``generated/``, other
+    feature sets generated on first use into a cache keyed by derivation hash.
+
+    Parameters
+    ----------
+    features : Features
+    directory : Path, optional
+        Cache directory; default :func:`cache_dir`.
+
+    Returns
+    -------
+    module
+        With ``STATES``, ``PARAMS``, ``rhs``, ``jac`` (and ``A``) as in ``generated/``.
+    """
+    key = features.normalised()
+    name = variant_name(key)
+    if name in PRESETS:
+        return importlib.import_module(f"generated.{name}")
+    if directory is None and key in _LOADED:
+        return _LOADED[key]
+    directory = Path(directory) if directory is not None else cache_dir()
+    system = _build(key, name)
+    signature = system.signature()
+    path = directory / f"{name}_{signature[:16]}.py"
+    module_name = f"riser_variant_{signature[:16]}"
+    fields, body = split_banner(path.read_text(encoding="utf-8")) if path.exists() else (None, "")
+    usable = (fields is not None and fields["derivation-hash"] == signature
+              and fields["content-hash"] == content_hash(body)
+              and fields["generator"] == f"{GENERATOR_NAME} {GENERATOR_VERSION}")
+    if not usable:
+        _write_text(path, generate_source(system))
+        sys.modules.pop(module_name, None)
+    module = sys.modules.get(module_name) or _import_file(module_name, path)
+    _LOADED[key] = module
+    return module

@@ -1,0 +1,406 @@
+"""Build the self-contained HTML verification report (``report/build/index.html``).
+
+The report only *reads* result records: each section is registered here as data
+(a :class:`Section`: name, title, a loader that fetches its records from the
+record layer, a pure ``prepare`` that turns records into the template's data
+dict, a Jinja2 template under ``report/templates/``, and the command that
+reproduces it).  The page template loops over the sections; the section
+templates loop over their data and compute nothing.
+
+The page works offline: the CSS is inlined, equations are converted from LaTeX
+to MathML here (``latex2mathml``; browsers render MathML Core natively, so no
+JavaScript or web fonts are needed), and figures are embedded as base64 data
+URIs (:func:`png_data_uri`, :func:`figure_data_uri`).
+
+Adding a section
+----------------
+Write ``report/templates/<name>.html.j2`` reading ``data``, then::
+
+    register_section(Section(name="...", title="...", template="<name>.html.j2",
+                             load=<records from the record layer>,
+                             prepare=<records -> dict>, command="riser ..."))
+"""
+from __future__ import annotations
+
+import base64
+import dataclasses
+import datetime as _dt
+import importlib
+import importlib.metadata
+import io
+import os
+import pkgutil
+import platform
+import subprocess
+from pathlib import Path
+from typing import Any, Callable, Iterable
+
+import jinja2
+from latex2mathml.converter import convert as _latex_to_mathml
+from markupsafe import Markup
+
+PROJECT = "Riser Workbench"
+SUBTITLE = ("Patrikalakis & Chryssostomidis, \u201cA Mathematical Model for Compliant Risers\u201d, "
+            "MIT Sea Grant 85-17, 1985")
+ROOT = Path(__file__).resolve().parents[1]
+TEMPLATES = Path(__file__).resolve().parent / "templates"
+PAGE_TEMPLATE = "page.html.j2"
+STYLESHEET = "report.css"
+
+#: Packages whose versions the header shows (distribution names).
+VERSIONED = ("sympy", "numpy", "scipy", "latex2mathml")
+
+#: What each ledger status means, shown as the legend of the ledger section.
+STATUS_MEANING = {
+    "verified": "printed and derived agree",
+    "corrected": "they differ; the note says why, and the code uses the derived form",
+    "approximation": "printed and derived agree, and the exact relation reduces to them "
+                     "when the quantities the note names vanish",
+    "definition": "the equation defines a symbol; printed and derived agree",
+}
+
+
+# ----------------------------------------------------------------------------
+# sections
+# ----------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class Section:
+    """One section of the report.
+
+    Attributes
+    ----------
+    name : str
+        Registry key and HTML anchor (``id``) of the section.
+    title : str
+        Heading.
+    template : str
+        File name under ``report/templates/``; rendered with ``data`` and ``section``.
+    load : callable
+        ``load() -> records``: fetches the section's result records from the
+        record layer (the only place a section touches the model).
+    prepare : callable
+        ``prepare(records) -> dict``: pure; everything the template shows.  A key
+        ``math_failures`` (int), if present, is added to the page's count of
+        formulas shown as LaTeX source.
+    command : str
+        The command that reproduces the section's table or figure.
+    """
+
+    name: str
+    title: str
+    template: str
+    load: Callable[[], Any]
+    prepare: Callable[[Any], dict]
+    command: str
+
+
+#: The registered sections, in page order.
+SECTIONS: dict[str, Section] = {}
+
+
+def register_section(section: Section) -> Section:
+    """Add ``section`` to :data:`SECTIONS` (replacing one of the same name)."""
+    SECTIONS[section.name] = section
+    return section
+
+
+def select_sections(sections: Iterable[str | Section] | None) -> list[Section]:
+    """The sections to build: all registered ones, or the given names/objects.
+
+    Raises
+    ------
+    KeyError
+        For a name that is not registered.
+    """
+    if sections is None:
+        return list(SECTIONS.values())
+    out = []
+    for s in sections:
+        if isinstance(s, Section):
+            out.append(s)
+        elif s in SECTIONS:
+            out.append(SECTIONS[s])
+        else:
+            raise KeyError(f"no report section {s!r}; sections are: {', '.join(SECTIONS)}")
+    return out
+
+
+# ----------------------------------------------------------------------------
+# equations
+# ----------------------------------------------------------------------------
+@dataclasses.dataclass(frozen=True)
+class Math:
+    """A formula ready for the page.
+
+    Attributes
+    ----------
+    tex : str
+        The LaTeX source.
+    html : markupsafe.Markup
+        Inline MathML, or the escaped source in ``<code class="tex">`` when the
+        conversion failed; empty when ``tex`` is empty.
+    ok : bool
+        False when the conversion failed.
+    """
+
+    tex: str
+    html: Markup
+    ok: bool
+
+
+def render_math(tex: str) -> Math:
+    """Convert LaTeX to inline MathML; degrade to the LaTeX source in ``<code>``.
+
+    A conversion fails when latex2mathml raises, or when a backslash survives in
+    its output (it passes unknown commands such as ``\\foo`` through as text).
+
+    Parameters
+    ----------
+    tex : str
+        LaTeX of one formula (no ``$`` delimiters).
+
+    Returns
+    -------
+    Math
+    """
+    if not tex.strip():
+        return Math(tex, Markup(""), True)
+    try:
+        mathml = _latex_to_mathml(tex)
+    except Exception:  # noqa: BLE001 -- a third-party parser on arbitrary input; the
+        # report must show every other equation, so any failure here degrades to source.
+        mathml = None
+    if mathml is None or "\\" in mathml:
+        return Math(tex, Markup('<code class="tex">{}</code>').format(tex), False)
+    return Math(tex, Markup(mathml), True)
+
+
+# ----------------------------------------------------------------------------
+# the ledger section
+# ----------------------------------------------------------------------------
+def load_ledger() -> list[dict]:
+    """The ledger records from the record layer (:func:`derivation.ledger.records`)."""
+    from derivation import ledger  # lazy: imports SymPy and every ledger module
+
+    return ledger.records()
+
+
+def ledger_row(rec: dict) -> dict:
+    """The template data of one ledger record (formulas rendered)."""
+    return {
+        "eq": rec["eq"],
+        "anchor": f"eq-{rec['eq']}",
+        "section": rec["section"],
+        "title": rec["title"],
+        "status": rec["status"],
+        "printed": render_math(rec.get("printed", "")),
+        "derived": render_math(rec.get("derived", "")),
+        "exact": render_math(rec.get("exact", "")),
+        "note": rec.get("note", ""),
+        "agree": bool(rec.get("agree")),
+        "check": rec.get("check", ""),
+        "check_detail": rec.get("check_detail", ""),
+    }
+
+
+def prepare_ledger(records: list[dict]) -> dict:
+    """Template data of the ledger section.
+
+    Parameters
+    ----------
+    records : list of dict
+        Ledger records (keys eq, section, title, status, printed, derived, exact,
+        note, agree, check, check_detail).
+
+    Returns
+    -------
+    dict
+        ``rows`` (one per record), ``counts`` (list of (status, n, meaning)),
+        ``total``, ``math_failures``.
+    """
+    from derivation.ledger import counts_by_status  # pure function on the records
+
+    rows = [ledger_row(r) for r in records]
+    counts = counts_by_status(records)
+    failures = sum(not row[k].ok for row in rows for k in ("printed", "derived", "exact"))
+    return {
+        "rows": rows,
+        "counts": [(st, n, STATUS_MEANING.get(st, "")) for st, n in counts.items()],
+        "total": len(rows),
+        "math_failures": failures,
+    }
+
+
+register_section(Section(
+    name="ledger",
+    title="Equation ledger: printed beside derived",
+    template="ledger.html.j2",
+    load=load_ledger,
+    prepare=prepare_ledger,
+    command="riser ledger --json",
+))
+
+
+# ----------------------------------------------------------------------------
+# figures (for the sections that follow)
+# ----------------------------------------------------------------------------
+def png_data_uri(png: bytes) -> str:
+    """A ``data:image/png;base64,...`` URI for ``<img src=...>`` (keeps the page one file)."""
+    return "data:image/png;base64," + base64.b64encode(png).decode("ascii")
+
+
+def figure_data_uri(fig, dpi: int = 110) -> str:
+    """A matplotlib figure as a PNG data URI (metadata stripped so builds are reproducible)."""
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi, bbox_inches="tight", metadata={"Software": None})
+    return png_data_uri(buf.getvalue())
+
+
+# ----------------------------------------------------------------------------
+# header: provenance
+# ----------------------------------------------------------------------------
+def _git(*args: str) -> str | None:
+    """Output of ``git args`` in the repository, or None without git or a repository."""
+    try:
+        res = subprocess.run(["git", *args], cwd=ROOT, capture_output=True, text=True,
+                             timeout=10, check=False)
+    except (FileNotFoundError, subprocess.TimeoutExpired):
+        return None
+    return res.stdout.strip() if res.returncode == 0 else None
+
+
+def git_commit() -> str | None:
+    """Short commit of HEAD, with ``-dirty`` when tracked files differ from it; None without git."""
+    head = _git("rev-parse", "--short", "HEAD")
+    if head is None:
+        return None
+    dirty = _git("status", "--porcelain", "--untracked-files=no")
+    return head + ("-dirty" if dirty else "")
+
+
+def derivation_hashes(package: str = "generated") -> list[tuple[str, str]]:
+    """``(module, DERIVATION_HASH)`` of each generated module that has one.
+
+    Missing package, unimportable modules and modules without the attribute are
+    skipped: a report of the ledger alone is still worth building.
+    """
+    try:
+        pkg = importlib.import_module(package)
+    except ImportError:
+        return []
+    out = []
+    for info in sorted(pkgutil.iter_modules(pkg.__path__), key=lambda m: m.name):
+        try:
+            mod = importlib.import_module(f"{package}.{info.name}")
+        except ImportError:
+            continue
+        h = getattr(mod, "DERIVATION_HASH", None)
+        if h:
+            out.append((info.name, str(h)))
+    return out
+
+
+def package_versions(names: Iterable[str] = VERSIONED) -> list[tuple[str, str]]:
+    """``(name, version)`` from the installed metadata (no import of the package)."""
+    out = []
+    for n in names:
+        try:
+            out.append((n, importlib.metadata.version(n)))
+        except importlib.metadata.PackageNotFoundError:
+            out.append((n, "not installed"))
+    return out
+
+
+def build_time() -> str:
+    """UTC build time; ``SOURCE_DATE_EPOCH`` fixes it for reproducible builds."""
+    epoch = os.environ.get("SOURCE_DATE_EPOCH")
+    when = (_dt.datetime.fromtimestamp(int(epoch), _dt.timezone.utc) if epoch
+            else _dt.datetime.now(_dt.timezone.utc))
+    return when.strftime("%Y-%m-%d %H:%M:%S UTC")
+
+
+def header_data() -> dict:
+    """Everything the page header shows."""
+    return {
+        "project": PROJECT,
+        "subtitle": SUBTITLE,
+        "commit": git_commit(),
+        "hashes": derivation_hashes(),
+        "versions": [("python", platform.python_version()), *package_versions()],
+        "machine": f"{platform.platform()} ({platform.machine()})",
+        "built": build_time(),
+    }
+
+
+# ----------------------------------------------------------------------------
+# building
+# ----------------------------------------------------------------------------
+def environment() -> jinja2.Environment:
+    """The Jinja2 environment of ``report/templates`` (autoescaping, strict undefined)."""
+    return jinja2.Environment(
+        loader=jinja2.FileSystemLoader(TEMPLATES),
+        autoescape=True,  # every value is text unless it is Markup (our MathML)
+        undefined=jinja2.StrictUndefined,  # a misspelt key fails the build, not the page
+        trim_blocks=True,
+        lstrip_blocks=True,
+        keep_trailing_newline=True,
+    )
+
+
+def render_section(env: jinja2.Environment, section: Section) -> dict:
+    """Load, prepare and render one section; the page template's entry for it."""
+    data = section.prepare(section.load())
+    html = env.get_template(section.template).render(data=data, section=section)
+    return {
+        "name": section.name,
+        "title": section.title,
+        "command": section.command,
+        "html": Markup(html),
+        "math_failures": int(data.get("math_failures", 0)),
+    }
+
+
+def render_page(sections: Iterable[str | Section] | None = None) -> str:
+    """The whole report as one HTML string."""
+    env = environment()
+    rendered = [render_section(env, s) for s in select_sections(sections)]
+    css = (TEMPLATES / STYLESHEET).read_text(encoding="utf-8")
+    return env.get_template(PAGE_TEMPLATE).render(
+        header=header_data(),
+        css=Markup(css),
+        sections=rendered,
+        math_failures=sum(s["math_failures"] for s in rendered),
+    )
+
+
+def build_report(out_dir: str | Path = ROOT / "report" / "build",
+                 sections: Iterable[str | Section] | None = None) -> Path:
+    """Write the report to ``out_dir/index.html``.
+
+    Parameters
+    ----------
+    out_dir : path
+        Output directory (created).
+    sections : iterable of str or Section, optional
+        Names of registered sections, or Section objects; default all registered.
+
+    Returns
+    -------
+    pathlib.Path
+        The written ``index.html``.
+    """
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    html = render_page(sections)
+    index = out / "index.html"
+    tmp = index.with_suffix(".html.tmp")
+    # Write then rename, so a reader never sees half a page.
+    tmp.write_text(html, encoding="utf-8")
+    tmp.replace(index)
+    return index
+
+
+__all__ = [
+    "Math", "Section", "SECTIONS", "build_report", "figure_data_uri",
+    "png_data_uri", "prepare_ledger", "register_section", "render_math",
+]

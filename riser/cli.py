@@ -1,0 +1,242 @@
+"""The ``riser`` command: derive, list the equation ledger, build the report.
+
+Subcommands
+-----------
+``riser derive [--check] [--out DIR]``
+    Regenerate ``generated/`` from the derivation (``--check``: only compare).
+``riser ledger [--json] [--status STATUS] [--section S]``
+    The equation ledger as an aligned table, or as JSON records.
+``riser report [--out DIR] [--open]``
+    Build the self-contained HTML verification report.
+
+Errors (bad arguments, and the ``ValueError``/``KeyError``/``FileNotFoundError``
+that the library layers raise with a message) are printed as one line to stderr
+and give exit code 2, like argparse; no traceback (set ``RISER_DEBUG=1`` to get one).  Heavy modules (SymPy, the
+ledger, the report) are imported inside the subcommands so that ``riser --help``
+and argument errors stay instant.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import sys
+from pathlib import Path
+from typing import Any, Callable, Sequence, TextIO
+
+PROG = "riser"
+
+#: Exceptions the library layers raise with a message meant for the user.
+KNOWN_ERRORS = (ValueError, KeyError, FileNotFoundError)
+
+#: Widest note shown in the text table (the full note is in ``--json``).
+NOTE_WIDTH = 60
+
+
+class UsageError(Exception):
+    """A bad command line; the message is already formatted ``prog: error: ...``."""
+
+
+class _Parser(argparse.ArgumentParser):
+    """An ArgumentParser whose errors raise :class:`UsageError` instead of exiting.
+
+    argparse would print the usage block and call ``sys.exit(2)``; raising lets
+    :func:`main` print exactly one line and *return* 2, which also keeps the
+    in-process tests free of ``SystemExit`` handling.
+    """
+
+    def error(self, message: str):  # noqa: D102 (argparse API)
+        raise UsageError(f"{self.prog}: error: {message} (see '{self.prog} --help')")
+
+
+# ----------------------------------------------------------------------------
+# formatting (pure)
+# ----------------------------------------------------------------------------
+def one_line(text: str) -> str:
+    """Collapse whitespace, newlines included, so a message fits on one line."""
+    return " ".join(str(text).split())
+
+
+def error_message(exc: BaseException) -> str:
+    """The user-facing text of a library exception.
+
+    ``str(KeyError("x"))`` is ``"'x'"`` (the repr of the key); the message the
+    library passed is ``args[0]``, so use that when there is one.
+    """
+    if isinstance(exc, KeyError) and exc.args:
+        return one_line(exc.args[0])
+    return one_line(str(exc)) or type(exc).__name__
+
+
+def shorten(text: str, width: int) -> str:
+    """``text`` on one line, cut to ``width`` characters with an ellipsis."""
+    flat = one_line(text)
+    return flat if len(flat) <= width else flat[: width - 1] + "\u2026"
+
+
+def filter_records(records: list[dict], status: str | None = None,
+                   section: str | None = None) -> list[dict]:
+    """The records with the given status and in the given section.
+
+    Parameters
+    ----------
+    records : list of dict
+        Ledger records (:func:`derivation.ledger.records`).
+    status : str, optional
+        Keep only this status.
+    section : str, optional
+        Keep records whose section is ``section`` or lies inside it
+        (``"II"`` matches ``"II.8"``; ``"II.8"`` does not match ``"II.80"``).
+
+    Returns
+    -------
+    list of dict
+        The kept records, order unchanged.
+    """
+    out = records
+    if status is not None:
+        out = [r for r in out if r["status"] == status]
+    if section is not None:
+        out = [r for r in out if r["section"] == section or r["section"].startswith(section + ".")]
+    return out
+
+
+def format_table(records: list[dict], counts: dict[str, int]) -> str:
+    """The ledger as an aligned plain-text table, with the counts by status last.
+
+    Parameters
+    ----------
+    records : list of dict
+        Ledger records to show, one row each.
+    counts : dict
+        Status -> number of records (shown after the table).
+
+    Returns
+    -------
+    str
+        The table, newline-terminated.
+    """
+    header = ("eq", "section", "status", "check", "title", "note")
+    rows = [
+        (r["eq"], r["section"], r["status"], r.get("check", ""), one_line(r["title"]),
+         shorten(r.get("note", ""), NOTE_WIDTH))
+        for r in records
+    ]
+    widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
+
+    def line(cells) -> str:
+        return "  ".join(c.ljust(w) for c, w in zip(cells, widths)).rstrip()
+
+    lines = [line(header), line("-" * w for w in widths), *(line(row) for row in rows)]
+    total = sum(counts.values())
+    lines.append("")
+    lines.append(", ".join(f"{st}: {n}" for st, n in counts.items()) + f"; total: {total}")
+    return "\n".join(lines) + "\n"
+
+
+def _json_default(obj: Any) -> Any:
+    """JSON fallback for NumPy scalars (the numeric check returns ``numpy.bool_``)."""
+    if hasattr(obj, "item"):
+        return obj.item()
+    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
+
+
+def format_json(records: list[dict]) -> str:
+    """The records as an indented JSON list, newline-terminated."""
+    return json.dumps(records, indent=2, ensure_ascii=False, default=_json_default) + "\n"
+
+
+# ----------------------------------------------------------------------------
+# subcommands
+# ----------------------------------------------------------------------------
+def cmd_derive(args: argparse.Namespace, out: TextIO) -> int:
+    """``riser derive``: delegate to :func:`derivation.codegen.derive_main`."""
+    from derivation.codegen import derive_main  # lazy: imports SymPy and the whole model
+
+    return int(derive_main(check=args.check, out_dir=args.out))
+
+
+def cmd_ledger(args: argparse.Namespace, out: TextIO) -> int:
+    """``riser ledger``: print the (filtered) ledger as a table or as JSON."""
+    from derivation import ledger  # lazy: imports SymPy and every ledger module
+
+    if args.status is not None and args.status not in ledger.STATUSES:
+        raise ValueError(f"--status: {args.status!r} is not one of {', '.join(ledger.STATUSES)}")
+    recs = ledger.records()
+    shown = filter_records(recs, args.status, args.section)
+    if args.section is not None and not filter_records(recs, section=args.section):
+        # An empty table would look like "nothing to report"; a typo deserves a message.
+        sections = sorted({r["section"] for r in recs})
+        raise ValueError(f"--section: no ledger entry in section {args.section!r}; "
+                         f"sections are: {', '.join(sections)}")
+    if args.json:
+        out.write(format_json(shown))
+    else:
+        out.write(format_table(shown, ledger.counts_by_status(shown)))
+    return 0
+
+
+def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
+    """``riser report``: build the HTML report and print where it is."""
+    from report.build import build_report  # lazy: imports jinja2, latex2mathml, the ledger
+
+    index = build_report(args.out)
+    out.write(f"wrote {index}\n")
+    if args.open:
+        import webbrowser
+
+        webbrowser.open(index.resolve().as_uri())
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of ``riser`` and its subcommands."""
+    parser = _Parser(prog=PROG, description="Riser Workbench: derive, check and report the "
+                                            "compliant-riser equations (MIT Sea Grant 85-17).")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND", required=True)
+
+    p = sub.add_parser("derive", help="regenerate generated/ from the derivation")
+    p.add_argument("--check", action="store_true",
+                   help="do not write; fail if generated/ differs from a fresh derivation")
+    p.add_argument("--out", type=Path, default=Path("generated"), metavar="DIR",
+                   help="directory of the generated modules (default: generated)")
+    p.set_defaults(func=cmd_derive)
+
+    p = sub.add_parser("ledger", help="list the equation ledger (printed vs derived)")
+    p.add_argument("--json", action="store_true", help="print the records as a JSON list")
+    p.add_argument("--status", metavar="STATUS",
+                   help="only this status: verified, corrected, approximation, definition")
+    p.add_argument("--section", metavar="S", help="only this section of the seed, e.g. II.8 or II")
+    p.set_defaults(func=cmd_ledger)
+
+    p = sub.add_parser("report", help="build the HTML verification report")
+    p.add_argument("--out", type=Path, default=Path("report/build"), metavar="DIR",
+                   help="output directory (default: report/build)")
+    p.add_argument("--open", action="store_true", help="open the report in a web browser")
+    p.set_defaults(func=cmd_report)
+    return parser
+
+
+def run(argv: Sequence[str] | None, out: TextIO, err: TextIO) -> int:
+    """Parse ``argv`` and run the subcommand; errors become one line on ``err``, code 2."""
+    try:
+        args = build_parser().parse_args(argv)
+        func: Callable[[argparse.Namespace, TextIO], int] = args.func
+        return func(args, out)
+    except UsageError as exc:
+        err.write(one_line(str(exc)) + "\n")
+        return 2
+    except KNOWN_ERRORS as exc:
+        if os.environ.get("RISER_DEBUG"):
+            raise  # a developer chasing a library error wants the traceback
+        err.write(f"{PROG}: error: {error_message(exc)}\n")
+        return 2
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Entry point of the ``riser`` console script (``riser.cli:main``)."""
+    return run(argv, sys.stdout, sys.stderr)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
