@@ -83,16 +83,20 @@ def _monomial_tex(names: tuple[str, str], powers: tuple[int, int]) -> str:
 
 @functools.lru_cache(maxsize=None)
 def _moment(frame: str, a: int, b: int) -> sp.Symbol:
-    """The moment symbol ``int_S E u^a v^b dS`` (u, v = X, Y for frame "O"; x, y for "C").
+    """The moment symbol ``int_S E u^a v^b dS``.
 
-    The zeroth moment is the same in both frames (translation does not change it).
+    ``frame`` names the coordinates (u, v): ``"O"`` for X, Y (about the origin),
+    ``"C"`` for the centroidal x, y, ``"R"`` for the rotated xi, eta.  The zeroth
+    moment is one symbol in all frames (it does not depend on the axes); moments
+    of even powers are positive (E > 0).
     """
     names = {"O": ("X", "Y"), "C": ("x", "y"), "R": (r"\xi", r"\eta")}[frame]
     mono = _monomial_tex(names, (a, b))
     body = rf"E\, {mono}" if mono else "E"
-    positive = (a % 2 == 0 and b % 2 == 0)
-    return sp.Symbol(rf"\int_{{S}} {body}\, dS", positive=True) if positive else sp.Symbol(
-        rf"\int_{{S}} {body}\, dS", real=True)
+    name = rf"\int_{{S}} {body}\, dS"
+    if a % 2 == 0 and b % 2 == 0:
+        return sp.Symbol(name, positive=True)
+    return sp.Symbol(name, real=True)
 
 
 def _weighted_integral(integrand: sp.Expr, coords: tuple, frame: str) -> sp.Expr:
@@ -247,6 +251,17 @@ def rotation_formulas() -> dict[str, sp.Expr]:
     """
     d = _derivation()
     return {k: d[k] for k in ("EI_xixi", "EI_etaeta", "EI_xieta")}
+
+
+def second_derivative() -> sp.Expr:
+    """``d^2 EI^{xi xi} / dphi^2`` from the derived A.12: the side condition of (A.15).
+
+    Returns
+    -------
+    sympy.Expr
+        ``-2 (EI^xx - EI^yy) cos 2phi + 4 EI^xy sin 2phi``; negative at the maximum.
+    """
+    return _derivation()["d2EI_dphi2"]
 
 
 # ----------------------------------------------------------------------------

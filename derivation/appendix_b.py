@@ -87,7 +87,7 @@ def _eq(lhs, rhs):
     return sp.Eq(lhs, rhs, evaluate=False)
 
 
-def _frame_rate_matrix() -> sp.Matrix:
+def frame_rate_matrix() -> sp.Matrix:
     """Rate matrix Omega^ of the body frame along s (II.10), from elementary rotations.
 
     The frame at s + ds is the frame at s turned by the small angles
@@ -150,7 +150,7 @@ def _derivation() -> dict:
     out["tau_det"] = tau_of_triple.subs(triple, sp.Matrix.vstack(R_s.T, R_ss.T, R_sss.T).det())
 
     # --- body frame: B.11, B.12.
-    Omega_hat = _frame_rate_matrix()
+    Omega_hat = frame_rate_matrix()
     out["Omega_hat"] = Omega_hat
 
     def body_d(c):
@@ -215,17 +215,17 @@ def _derivation() -> dict:
 def _simplify_in_f(expr: sp.Expr) -> sp.Expr:
     """Simplify a rational function of the trigonometric functions of f.
 
-    Cheaper than a general ``simplify``: write everything in c = cos f, sn = sin f,
-    reduce numerator and denominator modulo c^2 + sn^2 - 1 and cancel.
+    Cheaper than a general ``simplify``: write everything in cos f, sin f as symbols,
+    reduce numerator and denominator modulo cos^2 + sin^2 - 1 and cancel.
     """
-    c, sn = sp.symbols("c_f s_f", real=True)
+    cos_f, sin_f = sp.symbols("c_f s_f", real=True)
     in_cs = sp.expand_trig(expr.replace(sp.tan, lambda a: sp.sin(a) / sp.cos(a)))
-    rational = sp.together(in_cs.subs({sp.cos(f): c, sp.sin(f): sn}))
+    rational = sp.together(in_cs.subs({sp.cos(f): cos_f, sp.sin(f): sin_f}))
     num, den = sp.fraction(rational)
-    circle = sn**2 + c**2 - 1
-    num = sp.rem(sp.expand(num), circle, sn)
-    den = sp.rem(sp.expand(den), circle, sn)
-    return sp.factor(sp.cancel(num / den)).subs({c: sp.cos(f), sn: sp.sin(f)})
+    circle = sin_f**2 + cos_f**2 - 1
+    num = sp.rem(sp.expand(num), circle, sin_f)
+    den = sp.rem(sp.expand(den), circle, sin_f)
+    return sp.factor(sp.cancel(num / den)).subs({cos_f: sp.cos(f), sin_f: sp.sin(f)})
 
 
 # ----------------------------------------------------------------------------

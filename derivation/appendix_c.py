@@ -50,8 +50,11 @@ sigma_z = sp.Symbol("sigma_z", real=True)
 eps_r, eps_theta, eps_z = sp.symbols("epsilon_r epsilon_theta epsilon_z", real=True)
 sig_r, sig_theta = sp.symbols("sigma_r sigma_theta", real=True)
 #: Radial and hoop stress and radial displacement as functions of r.
-sigma_r_f = sp.Function("sigma_r", real=True)
-sigma_theta_f = sp.Function("sigma_theta", real=True)
+sigma_r_f = sp.Function(r"\sigma_{r}", real=True)
+sigma_theta_f = sp.Function(r"\sigma_{\theta}", real=True)
+#: The radial stress at the inner and outer face (C.11).
+sigma_r_inner = sp.Symbol(r"\sigma_{r}(r_{i})", real=True)
+sigma_r_outer = sp.Symbol(r"\sigma_{r}(r_{o})", real=True)
 u_f = sp.Function("u", real=True)
 #: Lame constants of u = A r + B / r (C.10-C.13).
 A_lame, B_lame = sp.symbols("A B", real=True)
@@ -85,6 +88,14 @@ def pressures(y) -> dict[sp.Symbol, sp.Expr]:
     """
     y = sp.sympify(y)
     return {p_o: S.rho_w * S.g * (S.h_w - y), p_i: S.p + S.rho_i * S.g * (S.h_i - y)}
+
+
+def _split_linear(expr: sp.Expr, var: sp.Symbol) -> sp.Expr:
+    """Write an expression linear in ``var`` as ``var * a + b`` with ``a``, ``b`` factored."""
+    expr = sp.expand(sp.cancel(expr))
+    coeff = sp.factor(sp.cancel(expr.diff(var)))
+    rest = sp.factor(sp.cancel(expr.subs(var, 0)))
+    return coeff * var + rest
 
 
 def _hooke_strains(s_r, s_theta, s_z):
@@ -132,7 +143,7 @@ def _derivation() -> dict:
     out["sigma_r_AB"], out["sigma_theta_AB"] = sr_AB, st_AB
     consts_sol = sp.solve([sp.Eq(sr_AB.subs(r, r_i), -p_i), sp.Eq(sr_AB.subs(r, r_o), -p_o)],
                           [A_lame, B_lame], dict=True, simplify=False)[0]
-    out["A"] = sp.factor(consts_sol[A_lame])
+    out["A"] = _split_linear(consts_sol[A_lame], sigma_z)
     out["B"] = sp.factor(consts_sol[B_lame])
     out["u"] = out["u_general"].subs(consts_sol)
     out["sigma_r"] = sp.factor(sp.cancel(sr_AB.subs(consts_sol)))
@@ -143,7 +154,7 @@ def _derivation() -> dict:
     out["eps_z_hooke"] = e_z
     out["eps_z"] = sp.expand(e_z.subs(sig_r + sig_theta, out["stress_sum"]).subs(
         {sig_r: out["sigma_r"], sig_theta: out["sigma_theta"]}))
-    out["eps_z"] = sp.collect(sp.factor(sp.cancel(out["eps_z"])), sigma_z)
+    out["eps_z"] = _split_linear(out["eps_z"], sigma_z)
     # --- C.17: uniform axial stress over the wall area.
     out["A_wall"] = sp.integrate(2 * sp.pi * r, (r, r_i, r_o))
     out["sigma_z_of_P"] = sp.solve(sp.Eq(S.P_wall, sigma_z * A_wall), sigma_z)[0]
@@ -158,11 +169,12 @@ def _derivation() -> dict:
     out["T_exact"] = S.P_wall + p_o * S.A_o - (p_i + S.rho_i * S.c**2) * S.A_i
     out["T"] = out["T_exact"].subs(S.c, 0)  # rho_i c^2 << p_i
     # --- C.20: C.18 in C.19.
-    out["T_of_e_exact"] = out["T_exact"].subs(S.P_wall, out["P"])
     T_of_e = sp.expand(out["T"].subs(S.P_wall, out["P"]))
     rest = sp.factor(sp.expand(T_of_e - S.EA * e_f))
     out["T_of_e"] = S.EA * e_f + rest
-    out["T_of_e_exact"] = S.EA * e_f + rest - S.rho_i * S.c**2 * S.A_i
+    # the same with the flow term kept (C.18 in II.91.2), written in the same grouping
+    flow = sp.expand(out["T_exact"].subs(S.P_wall, out["P"]) - T_of_e)
+    out["T_of_e_exact"] = S.EA * e_f + rest + flow
     # --- C.1-C.4: the cable, A_i = 0.
     out["P_cable"] = out["P"].subs(S.A_i, 0)
     out["T_cable_of_P"] = out["T_exact"].subs(S.A_i, 0)
@@ -321,9 +333,9 @@ def _entries() -> tuple[LedgerEntry, ...]:
         "C.7-C.9 in C.6 with sigma_z uniform (assumption 2), times r^2 (1 - nu^2)/E; solved by dsolve "
         "(the unnumbered u = A r + B/r).")
     add("C.11", "boundary conditions and pressures", "definition",
-        (_eq(sigma_r_f(r_i), -p_i), _eq(sigma_r_f(r_o), -p_o),
+        (_eq(sigma_r_inner, -p_i), _eq(sigma_r_outer, -p_o),
          _eq(p_i, S.p + S.rho_i * S.g * (S.h_i - y_f)), _eq(p_o, S.rho_w * S.g * (S.h_w - y_f))),
-        (_eq(sigma_r_f(r_i), -p_i), _eq(sigma_r_f(r_o), -p_o),
+        (_eq(sigma_r_inner, -p_i), _eq(sigma_r_outer, -p_o),
          _eq(p_i, pressures(y_f)[p_i]), _eq(p_o, pressures(y_f)[p_o])),
         "Pressure loads on the faces; p_i = p + p'_i (overpressure plus II.7), p_o from II.6.")
     add("C.12", "Lame constant A", "verified",

@@ -102,8 +102,9 @@ def _element_limit(per_element, h: sp.Symbol):
     The numerator vanishes at h = 0, so the limit is its h-derivative at 0
     (l'Hopital); this turns the element balance into a balance per unit length.
     """
-    at_zero = per_element.subs(h, 0).doit()
-    assert at_zero == sp.zeros(*at_zero.shape) if isinstance(at_zero, sp.MatrixBase) else at_zero == 0
+    at_zero = sp.Matrix([per_element]).subs(h, 0).doit()
+    if at_zero != sp.zeros(*at_zero.shape):
+        raise ArithmeticError(f"element quantity does not vanish with the element: {at_zero}")
     return per_element.diff(h).subs(h, 0).doit()
 
 

@@ -220,9 +220,11 @@ class ReducedParts:
 def common_subexpressions(parts: SymbolicParts) -> ReducedParts:
     """One CSE over f, d f / d w and A together.
 
-    ``optimizations=None`` skips SymPy's pre/post-processing passes, which cost
-    much time on the large 3-D Jacobians and gain little here; ``sympy.cse``
-    itself traverses in canonical order, so the result does not depend on hashing.
+    ``optimizations=None`` skips SymPy's pre/post-processing passes: on the
+    presets 'basic' took 2-6x longer (dynamic3d: 0.48 s against 0.08 s) and gave
+    slightly *more* operations (324 against 322).  ``sympy.cse`` traverses in
+    canonical order, so the result does not depend on hashing (checked by running
+    the generator under different PYTHONHASHSEED values).
 
     Parameters
     ----------

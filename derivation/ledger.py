@@ -201,7 +201,7 @@ def compare(printed, derived) -> CheckResult:
     if all(_symbolic_zero(x - y) for x, y in zip(a, b)) or all(_symbolic_zero(x + y) for x, y in zip(a, b)):
         return CheckResult(True, "symbolic", "difference expands to zero")
     ok, detail = _numeric_proportional(a, b)
-    return CheckResult(ok, "numeric", detail)
+    return CheckResult(bool(ok), "numeric", detail)
 
 
 @functools.lru_cache(maxsize=None)
@@ -345,15 +345,51 @@ def to_record(e: LedgerEntry) -> dict:
         "derived": to_latex(e.derived),
         "exact": to_latex(e.exact) if e.exact is not None else "",
         "note": e.note,
-        "agree": res.agree,
+        "agree": bool(res.agree),
         "check": res.method,
         "check_detail": res.detail,
     }
 
 
-def records() -> list[dict]:
-    """Records of all entries, in the seed's order."""
-    return [to_record(e_) for e_ in all_entries()]
+def derivation_source_hash() -> str:
+    """sha256 over the derivation's source files, the ledger's module list and the SymPy
+    version: the inputs of the ledger."""
+    import hashlib
+    from pathlib import Path
+    h = hashlib.sha256(sp.__version__.encode())
+    h.update(repr(LEDGER_MODULES).encode())
+    for path in sorted(Path(__file__).parent.glob("*.py")):
+        h.update(path.name.encode())
+        h.update(path.read_bytes())
+    return h.hexdigest()
+
+
+def _records_cache_path():
+    import os
+    from pathlib import Path
+    base = os.environ.get("RISER_CACHE") or os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    root = Path(base) / "riser-workbench" / "ledger"
+    return root / f"records-{derivation_source_hash()[:16]}.json"
+
+
+def records(use_cache: bool = True) -> list[dict]:
+    """Records of all entries, in the seed's order.
+
+    Building and checking every entry takes tens of seconds, so the records are
+    kept in a cache keyed by :func:`derivation_source_hash` (any edit of a
+    derivation module, or another SymPy, recomputes them).
+    """
+    import json
+    path = _records_cache_path()
+    if use_cache and path.is_file():
+        return json.loads(path.read_text())
+    recs = [to_record(e_) for e_ in all_entries()]
+    if use_cache:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(json.dumps(recs, indent=1, sort_keys=True))
+        tmp.replace(path)
+    return recs
 
 
 def counts_by_status(recs: list[dict]) -> dict[str, int]:

@@ -144,6 +144,10 @@ def ledger_entries() -> list[LedgerEntry]:
         "II.91.2", "II.12", "effective tension from the wall tension", "verified",
         sp.Eq(Tsym, P + po * S.A_o - (pi_ + S.p + S.rho_i * S.c ** 2) * S.A_i), sp.Eq(Tsym, T91),
         "II.5 substituted in II.91.1."))
+    out.append(LedgerEntry(
+        "II.91", "II.12", "effective tension (both forms)", "definition",
+        (out[0].printed, out[1].printed), (out[0].derived, out[1].derived),
+        "II.91.1 defines T; II.91.2 is II.91.1 with II.5 (verified)."))
     Fv = sp.Matrix(sp.symbols("F_zeta F_xi F_eta", real=True))
     out.append(LedgerEntry(
         "II.92", "II.12", "effective force vector", "definition",

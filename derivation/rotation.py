@@ -235,4 +235,10 @@ def ledger_entries() -> list[LedgerEntry]:
         out.append(LedgerEntry(
             f"II.{first + 2}b", sec, f"psi_{var} from {name} alone", status,
             sp.Eq(dps, printed_b), sp.Eq(dps, rates[2]), note))
+        # The group number (cited as "(II.50)", "(II.53)" in the text): both forms together.
+        out.append(LedgerEntry(
+            f"II.{first + 2}", sec, f"psi_{var}: forms a and b together", status,
+            (sp.Eq(dps, Oz + dph * sin(th)), sp.Eq(dps, printed_b)),
+            (sp.Eq(dps, Oz + dph * sin(th)), sp.Eq(dps, rates[2])),
+            f"II.{first + 2}a verified; II.{first + 2}b {status}" + (": " + note if status == "corrected" else ".")))
     return out

@@ -111,12 +111,11 @@ def test_product_vanishes_at_the_principal_angle(EIxx, EIyy, EIxy):
 
 @functools.lru_cache(maxsize=1)
 def _second_derivative():
-    d = A._derivation()
-    return sp.lambdify((A.EI_xx, A.EI_yy, A.EI_xy, A.varphi), d["d2EI_dphi2"], "numpy")
+    return sp.lambdify((A.EI_xx, A.EI_yy, A.EI_xy, A.varphi), A.second_derivative(), "numpy")
 
 
 @DET
-@given(rigidity, rigidity, product.filter(lambda v: abs(v) > 1e-3))
+@given(rigidity, rigidity, product.filter(lambda v: abs(v) > 1e-3))  # EI^xy = 0: sin 2phi = 0, no rule
 def test_maximum_condition_is_EIxy_sin2phi_negative(EIxx, EIyy, EIxy):
     """The derived branch is a maximum for both signs of EI^xy; the printed sin 2phi < 0 is not."""
     _, EI_min, phi_p = A.principal_rigidities(EIxx, EIyy, EIxy)

@@ -48,7 +48,7 @@ def test_b21_b23_mean_the_normal_component():
 
 
 def test_frame_rate_matrix_is_the_cross_product():
-    hat = B._frame_rate_matrix()
+    hat = B.frame_rate_matrix()
     v = sp.Matrix(sp.symbols("v1:4"))
     assert sp.simplify(hat * v - B.Omega_body.cross(v)) == sp.zeros(3, 1)
 
@@ -85,21 +85,22 @@ def _generic_curve():
     return _frenet_residuals(R, (c1, c2))
 
 
-# residuals are O(1) combinations of derivatives of O(1) quantities; double-precision
-# evaluation of the closed forms leaves ~1e-14, and 1e-10 allows for 1/K, 1/speed ~ 1e2
+# The residuals are differences of O(1) closed forms evaluated in double precision
+# (~1e-14 each). n = t_s/K and tau ~ 1/K^2, so rounding grows like 1/K^2: the tests
+# use FRENET_TOL / K^2, and 1e-10 leaves four digits of margin over the ~1e-14.
 FRENET_TOL = 1e-10
 
 
 @DET
-@given(st.floats(0.0, 6.0), st.floats(0.2, 3.0), st.floats(-3.0, 3.0).filter(lambda v: abs(v) > 0.05))
+@given(st.floats(0.0, 6.0), st.floats(0.2, 3.0), st.floats(0.05, 3.0))
 def test_frenet_relations_on_a_helix(uu, a, h):
-    res_t, res_n, res_b, res_tau, K_, tau_ = _helix()(uu, a, abs(h))
+    res_t, res_n, res_b, res_tau, K_, tau_ = _helix()(uu, a, h)
     for r_ in (res_t, res_n, res_b):
-        assert np.max(np.abs(np.asarray(r_, dtype=float))) < FRENET_TOL
-    assert abs(res_tau) < FRENET_TOL
+        assert np.max(np.abs(np.asarray(r_, dtype=float))) < FRENET_TOL / K_**2
+    assert abs(res_tau) < FRENET_TOL / K_**2
     # closed forms of the helix; tau > 0 for the right-handed helix (sign of B.9, Hildebrand)
-    assert K_ == pytest.approx(a / (a**2 + h**2), rel=1e-12)   # rounding only
-    assert tau_ == pytest.approx(abs(h) / (a**2 + h**2), rel=1e-12)
+    assert K_ == pytest.approx(a / (a**2 + h**2), rel=1e-12)   # rounding of a closed form only
+    assert tau_ == pytest.approx(h / (a**2 + h**2), rel=1e-12)
     assert tau_ > 0
 
 
@@ -125,6 +126,7 @@ def test_generic_curve_has_varying_curvature_and_torsion():
     f_ = _generic_curve()
     K0, tau0 = f_(0.1, 0.3, 0.2)[4:]
     K1, tau1 = f_(0.9, 0.3, 0.2)[4:]
+    # 1e-2: changes far above rounding, so the curve is not a (general) helix
     assert abs(K1 - K0) > 1e-2 and abs(tau1 - tau0) > 1e-2 and abs(tau0 / K0 - tau1 / K1) > 1e-2
 
 

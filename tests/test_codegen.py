@@ -508,3 +508,28 @@ def test_derive_main_check_exit_codes(tmp_path, capsys):
     assert codegen.derive_main(check=True, out_dir=tree) == 1
     out = capsys.readouterr().out
     assert "dynamic2d" in out.splitlines()[-1] and "FAILED" in out
+
+
+def test_preset_generation_does_not_depend_on_hash_seed():
+    # The whole chain (build_system, CSE, printing) under another hash seed gives
+    # the committed bytes of the largest preset.
+    code = ("import sys; from derivation import codegen; "
+            "from derivation.first_order import build_system; "
+            "from derivation.variants import PRESETS; "
+            "sys.stdout.write(codegen.generate_source(build_system(PRESETS['dynamic3d'], 'dynamic3d')))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, check=True,
+                         env={"PYTHONHASHSEED": "987", "PATH": ""}).stdout
+    assert out == (GENERATED / "dynamic3d.py").read_bytes()
+
+
+def test_load_variant_with_the_real_derivation(tmp_path):
+    features = Features(planar=True, dynamic=False, internal_flow=False)
+    module = codegen.load_variant(features, directory=tmp_path)
+    (path,) = tmp_path.glob("variant_*.py")
+    assert module.DERIVATION_HASH in path.read_text(encoding="utf-8")
+    assert "c" not in module.PARAMS  # internal flow switched off symbolically
+    n = len(module.STATES)
+    p = {q: 2.0 for q in module.PARAMS}
+    assert module.rhs(np.zeros(3), np.zeros((n, 3)), p).shape == (n, 3)
+    # A preset comes from generated/, not from the cache.
+    assert codegen.load_variant(PRESETS["static2d"], directory=tmp_path) is preset_module("static2d")

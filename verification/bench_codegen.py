@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import json
 import platform
+import subprocess
 import sys
 import tempfile
 import time
@@ -33,7 +34,7 @@ from derivation import symbols as S
 from derivation.variants import PRESETS
 
 M_NODES = 1000
-REPEATS = 7
+REPEATS = 15
 RESULTS = Path("results") / "bench_codegen.json"
 
 STATES_3D_STATIC = ("T", "Q_xi", "Q_eta", "Omega_zeta", "Omega_xi", "Omega_eta",
@@ -218,13 +219,31 @@ def static3d_inputs(M: int):
     return s, w
 
 
-def best_time(fn, number: int) -> float:
-    """Best of REPEATS of the mean time of ``number`` calls [s]."""
-    return min(timeit.repeat(fn, number=number, repeat=REPEATS)) / number
+def best_times(fns: dict, numbers: dict) -> dict:
+    """Best of REPEATS of the mean time of ``numbers[key]`` calls of each ``fns[key]`` [s].
+
+    The candidates are timed in turn within every repeat (not one after the
+    other), so that a change of machine load affects them alike.
+    """
+    best = {key: float("inf") for key in fns}
+    for _ in range(REPEATS):
+        for key, fn in fns.items():
+            best[key] = min(best[key], timeit.timeit(fn, number=numbers[key]) / numbers[key])
+    return best
 
 
 def time_regeneration() -> dict:
-    """Derive every preset and generate its module into a temporary directory."""
+    """Derive every preset and generate its module into a temporary directory.
+
+    Timed twice: as ``write_variants`` in a fresh interpreter (what ``riser derive``
+    costs, imports included), and stage by stage in this process.
+    """
+    with tempfile.TemporaryDirectory() as tmp:
+        code = f"from derivation import codegen; codegen.write_variants({tmp!r})"
+        t0 = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], check=True)
+        fresh = time.perf_counter() - t0
+    print(f"  write_variants in a fresh interpreter: {fresh:.2f} s")
     build = gen = 0.0
     with tempfile.TemporaryDirectory() as tmp:
         for name, features in PRESETS.items():
@@ -237,7 +256,8 @@ def time_regeneration() -> dict:
             build += t1 - t0
             gen += t2 - t1
             print(f"  {name:10s} derive {t1 - t0:6.2f} s   codegen {t2 - t1:6.2f} s")
-    return {"derive_s": build, "codegen_s": gen, "total_s": build + gen}
+    return {"fresh_interpreter_s": fresh, "derive_s": build, "codegen_s": gen,
+            "total_s": build + gen}
 
 
 def rel_diff(a, b) -> float:
@@ -250,7 +270,7 @@ def rel_diff(a, b) -> float:
 def main() -> int:
     print("(a) full regeneration of all presets")
     regen = time_regeneration()
-    print(f"  total {regen['total_s']:.2f} s (derive {regen['derive_s']:.2f} s, "
+    print(f"  in process: total {regen['total_s']:.2f} s (derive {regen['derive_s']:.2f} s, "
           f"codegen {regen['codegen_s']:.2f} s)")
 
     import generated.static3d as gen
@@ -281,18 +301,18 @@ def main() -> int:
     for key, val in agreement.items():
         print(f"  agreement {key:28s} max rel diff {val:.2e}")
 
-    number = 200
-    times = {
-        "generated_rhs_plus_jac_s": best_time(lambda: (gen.rhs(s, w, p), gen.jac(s, w, p)), number),
-        "generated_rhs_jac_joint_s": best_time(lambda: gen.rhs_jac(s, w, p), number),
-        "hand_rhs_plus_jac_s": best_time(lambda: (hand_rhs(s, w, p_hand), hand_jac(s, w, p_hand)),
-                                         number),
-        "lambdify_rhs_plus_jac_s": best_time(lambda: (lam_rhs(s, w, p), lam_jac(s, w, p)), number // 4),
-        "generated_rhs_s": best_time(lambda: gen.rhs(s, w, p), number),
-        "generated_jac_s": best_time(lambda: gen.jac(s, w, p), number),
-        "hand_rhs_s": best_time(lambda: hand_rhs(s, w, p_hand), number),
-        "hand_jac_s": best_time(lambda: hand_jac(s, w, p_hand), number),
+    fns = {
+        "generated_rhs_plus_jac_s": lambda: (gen.rhs(s, w, p), gen.jac(s, w, p)),
+        "generated_rhs_jac_joint_s": lambda: gen.rhs_jac(s, w, p),
+        "hand_rhs_plus_jac_s": lambda: (hand_rhs(s, w, p_hand), hand_jac(s, w, p_hand)),
+        "lambdify_rhs_plus_jac_s": lambda: (lam_rhs(s, w, p), lam_jac(s, w, p)),
+        "generated_rhs_s": lambda: gen.rhs(s, w, p),
+        "generated_jac_s": lambda: gen.jac(s, w, p),
+        "hand_rhs_s": lambda: hand_rhs(s, w, p_hand),
+        "hand_jac_s": lambda: hand_jac(s, w, p_hand),
     }
+    numbers = {key: (25 if key.startswith("lambdify") else 100) for key in fns}
+    times = best_times(fns, numbers)
     for key, val in times.items():
         print(f"  {key:28s} {val * 1e6:9.1f} us")
     ratios = {
