@@ -294,7 +294,7 @@ def _display_map(exprs: Iterable[sp.Basic]) -> tuple[dict, dict]:
     for i, d in enumerate(sorted(derivs, key=sp.srepr)):
         base = d.expr
         fname = base.func.__name__ if isinstance(base, sp.Function) else str(base)
-        tex = S.DISPLAY.get(fname, fname)
+        tex = S.DISPLAY.get(fname) or sp.latex(sp.Symbol(fname))
         sub = "".join(_SUB_NAMES.get(str(v), str(v)) * int(n) for v, n in d.variable_count)
         sym = sp.Symbol(f"_d{i}")
         repl[d] = sym
@@ -303,7 +303,7 @@ def _display_map(exprs: Iterable[sp.Basic]) -> tuple[dict, dict]:
         fname = f.func.__name__
         sym = sp.Symbol(f"_f{i}")
         repl[f] = sym
-        names[sym] = S.DISPLAY.get(fname, fname)
+        names[sym] = S.DISPLAY.get(fname) or sp.latex(sp.Symbol(fname))
     for name, tex in S.DISPLAY.items():
         names[sp.Symbol(name, real=True)] = tex
         names[sp.Symbol(name, positive=True)] = tex
