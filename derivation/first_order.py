@@ -36,6 +36,9 @@ s, t = S.s, S.t
 PLANAR_ZERO_STATES = ("Q_eta", "Omega_zeta", "Omega_xi", "theta", "psi", "z", "v_eta", "omega_zeta", "omega_xi")
 #: Loads that have no in-plane effect, zero in the planar case.
 PLANAR_ZERO_LOADS = ("F_H_eta", "M_H_zeta", "M_H_xi", "Delta_eta", "Theta_zeta", "Theta_xi")
+#: Unknowns that the cable model (no bending) drops: Q = 0, psi = 0 (gauge), and
+#: Omega fixed algebraically by the normal force balance.
+CABLE_ALGEBRAIC_STATES = ("Q_xi", "Q_eta", "Omega_zeta", "Omega_xi", "Omega_eta", "psi")
 DYNAMIC_ONLY_STATES = ("v_zeta", "v_xi", "v_eta", "omega_zeta", "omega_xi", "omega_eta")
 
 SOURCES_3D = {
@@ -90,6 +93,9 @@ def _loads(features: Features, C, v_body, a_body):
         strip = strip_loads(C, S.y, v_body, a_body)
         F_H = F_H + strip.drag + strip.added_mass
         W = strip.weight
+    if "seabed" in features.loads:
+        from .loads import seabed_force
+        F_H = F_H + seabed_force(C, S.y)
     return F_H, M_H, Delta, Theta, W
 
 
@@ -159,6 +165,8 @@ def kept_states(features: Features) -> tuple[str, ...]:
         names = [n for n in names if n not in PLANAR_ZERO_STATES]
     elif not f.torsion:
         names = [n for n in names if n != "Omega_zeta"]
+    if not f.bending:
+        names = [n for n in names if n not in CABLE_ALGEBRAIC_STATES]
     if not f.dynamic:
         names = [n for n in names if n not in DYNAMIC_ONLY_STATES]
     return tuple(names)
@@ -178,6 +186,8 @@ def reduce_fields(rows: list[RowEquation], features: Features) -> list[RowEquati
         param_zero[S.c] = 0
     if not f.varying_rigidity:
         param_zero.update({S.EI_xi_s: 0, S.EI_eta_s: 0, S.GI_p_s: 0})
+    if not f.bending:
+        rows = _cable_rows(rows)
     out = []
     for row in rows:
         if row.state not in keep:
@@ -188,8 +198,36 @@ def reduce_fields(rows: list[RowEquation], features: Features) -> list[RowEquati
         r = _zero_fields(r, zero_states)
         if param_zero:
             r = r.subs(param_zero)
-        src = SOURCES_2D[row.state] if f.planar else row.source
+        src = SOURCES_2D[row.state] if (f.planar and f.bending) else row.source
         out.append(RowEquation(row.state, r, src))
+    return out
+
+
+def _cable_rows(rows: list[RowEquation]) -> list[RowEquation]:
+    """The cable model: Q = 0 and psi = 0 in every row; Omega^eta and Omega^xi solved
+    from the normal force balance (II.104, II.105 with Q = 0: T Omega^eta = W c_22 - F^xi,
+    T Omega^xi = F^eta - W c_32) and substituted in the Euler-angle rates (II.48, II.49)."""
+    by_state = {r.state: r for r in rows}
+    gauge = {S.Q_xi: 0, S.Q_eta: 0, S.psi: 0}
+
+    def static(expr):
+        return _static_part(expr.subs(gauge).doit())
+
+    curvature = {}
+    for state, omega in (("Q_xi", S.Omega_eta), ("Q_eta", S.Omega_xi)):
+        res = static(by_state[state].residual)
+        coeff = sp.diff(res, omega)
+        if coeff == 0 or sp.diff(coeff, omega) != 0:
+            raise ValueError(f"cable model: the {state} balance is not linear in {omega}")
+        curvature[omega] = -res.subs(omega, 0) / coeff
+    out = []
+    for r in rows:
+        if r.state in ("Q_xi", "Q_eta") or r.state in CABLE_ALGEBRAIC_STATES:
+            continue
+        res = static(r.residual).subs(curvature)
+        src = {"T": "II.103 (Q = 0)", "phi": "II.48 + II.104 (cable)",
+               "theta": "II.49 + II.105 (cable)"}.get(r.state, r.source)
+        out.append(RowEquation(r.state, res, src))
     return out
 
 

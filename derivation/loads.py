@@ -39,7 +39,12 @@ U_cz_fn = sp.Function("U_cz", real=True)
 U_cx, U_cz = sp.symbols("U_cx U_cz", real=True)
 U_cx_y, U_cz_y = sp.symbols("U_cx_y U_cz_y", real=True)
 
+y_seabed = sp.Symbol("y_seabed", real=True)
+k_seabed = sp.Symbol("k_seabed", real=True)
+
 LOAD_PARAM_DOC = {
+    "y_seabed": ("m", "elevation of the flat seabed (contact where y < y_seabed)"),
+    "k_seabed": ("N/m^2", "seabed contact stiffness: vertical force per unit length per metre of penetration"),
     "D_h": ("m", "hydrodynamic diameter for drag and added mass"),
     "C_Dn": ("1", "normal drag coefficient"),
     "C_Dt": ("1", "tangential (skin-friction) drag coefficient on the wetted perimeter pi*D_h"),
@@ -51,7 +56,7 @@ LOAD_PARAM_DOC = {
     "U_cz_y": ("1/s", "dU_cz/dy of the current profile at the node's elevation"),
 }
 S.PARAM_DOC.update(LOAD_PARAM_DOC)
-S.DISPLAY.update({"D_h": r"D_{h}", "C_Dn": r"C_{Dn}", "C_Dt": r"C_{Dt}", "C_a": r"C_{a}",
+S.DISPLAY.update({"y_seabed": r"y_{b}", "k_seabed": r"k_{b}", "D_h": r"D_{h}", "C_Dn": r"C_{Dn}", "C_Dt": r"C_{Dt}", "C_a": r"C_{a}",
                   "u_reg": r"u_{reg}", "U_cx": r"U_{cx}", "U_cz": r"U_{cz}",
                   "U_cx_y": r"U_{cx,y}", "U_cz_y": r"U_{cz,y}"})
 
@@ -95,6 +100,18 @@ def strip_loads(C: sp.Matrix, y, v_body: sp.Matrix, a_body: sp.Matrix) -> StripL
     displaced = sp.Piecewise((S.rho_w * S.g * S.A_o, y <= S.h_w), (0, True))
     weight = S.W_R + S.rho_i * S.g * S.A_i + S.W_b - S.B_b - displaced
     return StripLoads(drag=drag, added_mass=added, weight=weight)
+
+
+def seabed_force(C: sp.Matrix, y) -> sp.Matrix:
+    """Body components of the seabed reaction on a riser at elevation y, shape (3, 1).
+
+    A flat, frictionless, linear-elastic seabed: k_seabed * (y_seabed - y) j per unit
+    length where the riser penetrates it (y < y_seabed), zero elsewhere; j in body
+    components is the second column of C (II.14).  The kink at y = y_seabed makes the
+    load non-smooth there (the Jacobian is taken branch by branch).
+    """
+    penetration = sp.Piecewise((y_seabed - y, y < y_seabed), (0, True))
+    return k_seabed * penetration * C.col(1)
 
 
 def profile_function_map(y_symbol) -> dict:

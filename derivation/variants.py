@@ -15,7 +15,7 @@ from typing import Any
 
 import sympy as sp
 
-LOAD_MODELS = ("general", "strip")
+LOAD_MODELS = ("general", "strip", "seabed")
 TENSION_STRAIN_LAWS = ("C.21", "C.20")
 
 
@@ -44,10 +44,17 @@ class Features:
         ``"general"``: F_H, M_H, Delta, Theta and W as symbolic parameters (II.1, II.2);
         ``"strip"``: the strip-theory load model of :mod:`derivation.loads` (effective
         weight from weights and buoyancy, Morison drag of the current relative to the
-        riser, added mass) in place of the general F_H and W.
+        riser, added mass) in place of the general F_H and W;
+        ``"seabed"``: contact with a flat seabed at y = y_seabed, a vertical force
+        k_seabed * (y_seabed - y) per unit length where y < y_seabed.
     tension_strain : str
         ``"C.21"`` (T = EA e, nu = 1/2, the seed's choice) or ``"C.20"``
         (T = EA e + (1 - 2 nu)(p_o A_o - p_i A_i), general Poisson ratio).
+    bending : bool
+        Keep bending stiffness (the rod).  ``False`` is the cable model (EI = 0,
+        static only): no shear, no moments, Q = 0 and, since a cable has no torsional
+        stiffness, the gauge psi = 0; the normal force balance fixes the curvature
+        (II.104, II.105 with Q = 0), leaving T, phi, theta, x, y, z, s*.
     """
 
     planar: bool = False
@@ -58,6 +65,7 @@ class Features:
     varying_rigidity: bool = True
     loads: tuple[str, ...] = ("general",)
     tension_strain: str = "C.21"
+    bending: bool = True
 
     def __post_init__(self):
         for ld in self.loads:
@@ -66,13 +74,19 @@ class Features:
         if self.tension_strain not in TENSION_STRAIN_LAWS:
             raise ValueError(
                 f"features.tension_strain: {self.tension_strain!r}; expected one of {TENSION_STRAIN_LAWS}")
+        if not self.bending and self.dynamic:
+            raise ValueError("features.bending: the cable model (bending=False) is derived for statics only; "
+                             "expected dynamic=False")
 
     def normalised(self) -> "Features":
         """Drop features that have no effect in this combination (so equal models hash equal)."""
-        torsion = self.torsion and not self.planar
+        torsion = self.torsion and not self.planar and self.bending
         rotary = self.rotary_inertia and self.dynamic
-        return dataclasses.replace(self, torsion=torsion, rotary_inertia=rotary,
-                                   loads=tuple(sorted(set(self.loads))))
+        # Without bending the flow terms (effective rigidities) have nothing to act on.
+        flow = self.internal_flow and self.bending
+        varying = self.varying_rigidity and self.bending
+        return dataclasses.replace(self, torsion=torsion, rotary_inertia=rotary, internal_flow=flow,
+                                   varying_rigidity=varying, loads=tuple(sorted(set(self.loads))))
 
     def as_dict(self) -> dict[str, Any]:
         return dataclasses.asdict(self.normalised())

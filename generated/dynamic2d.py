@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: 620282f76282f577e8af0971e2551d95e6b83739730fbd8124ef80af80a973d7
-# content-hash: 33768c10a9073e981800088a113f45500d4977efdbf8e4c589123e8b20b4fb3c
+# content-hash: 63935d5b893f30f504582ab8ffa39876ccba691f38403e87af15a1ace426be7b
 # DO NOT EDIT: regenerate with `riser derive`
 r"""dynamic2d: the compliant-riser model as a first-order system in s.
 
@@ -23,6 +23,7 @@ scalar), every ``p[name]`` is a scalar or an (M,) array; ``rhs`` returns (N, M),
 
 Features
 --------
+    bending           True
     dynamic           True
     internal_flow     True
     loads             ('general',)
@@ -189,6 +190,7 @@ PARAM_DOCS = {
 
 #: The (normalised) features this variant was derived for.
 FEATURES = {
+    'bending': True,
     'dynamic': True,
     'internal_flow': True,
     'loads': ('general',),

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: fa4ad26cad82c337d6eca7f0fe97f35766c854652a821d7f5af7965021f80ede
-# content-hash: 0330682c2af12b2b975d2aad7f9768ec1ca949c053449bd655dfc84659fe1821
+# content-hash: 0f82eeeec3b1406718c612cbfa34784573bc652785bf1bc4f0cd3a3be7b3a948
 # DO NOT EDIT: regenerate with `riser derive`
 r"""dynamic3d: the compliant-riser model as a first-order system in s.
 
@@ -23,6 +23,7 @@ scalar), every ``p[name]`` is a scalar or an (M,) array; ``rhs`` returns (N, M),
 
 Features
 --------
+    bending           True
     dynamic           True
     internal_flow     True
     loads             ('general',)
@@ -290,6 +291,7 @@ PARAM_DOCS = {
 
 #: The (normalised) features this variant was derived for.
 FEATURES = {
+    'bending': True,
     'dynamic': True,
     'internal_flow': True,
     'loads': ('general',),

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: 7e9e41c44d32b3195fd407980889cb5a25afa122d233e8d5ed493dfbd049738c
-# content-hash: c612e31c19f97deb40201a827d7dcacf31cc6b71a3bfea4a38f4d4cfc057fc0d
+# content-hash: 42f348d97c24df5909b821604b44431a6885494adda12a4e8ec893117dd86d6a
 # DO NOT EDIT: regenerate with `riser derive`
 r"""static2d: the compliant-riser model as a first-order system in s.
 
@@ -23,6 +23,7 @@ scalar), every ``p[name]`` is a scalar or an (M,) array; ``rhs`` returns (N, M),
 
 Features
 --------
+    bending           True
     dynamic           False
     internal_flow     True
     loads             ('general',)
@@ -158,6 +159,7 @@ PARAM_DOCS = {
 
 #: The (normalised) features this variant was derived for.
 FEATURES = {
+    'bending': True,
     'dynamic': False,
     'internal_flow': True,
     'loads': ('general',),

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: a338d9760a127a67a123c97b4be4a5b38f3c9844d1d019adc47949d4a34ebc80
-# content-hash: 23fdeca61a448600e68f62991a3428ffd4f5d6a96168b42c87b6fdf3273f4004
+# content-hash: 22cf95ffecd7a1850397ca45238171b156ba30aa49885fbda85bcd7a2f16c20a
 # DO NOT EDIT: regenerate with `riser derive`
 r"""static3d: the compliant-riser model as a first-order system in s.
 
@@ -23,6 +23,7 @@ scalar), every ``p[name]`` is a scalar or an (M,) array; ``rhs`` returns (N, M),
 
 Features
 --------
+    bending           True
     dynamic           False
     internal_flow     True
     loads             ('general',)
@@ -236,6 +237,7 @@ PARAM_DOCS = {
 
 #: The (normalised) features this variant was derived for.
 FEATURES = {
+    'bending': True,
     'dynamic': False,
     'internal_flow': True,
     'loads': ('general',),

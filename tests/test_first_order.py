@@ -172,3 +172,36 @@ def test_a_non_explicit_row_is_refused():
 def test_kept_states_match_built_systems(name):
     assert kept_states(PRESETS[name]) == preset(name).state_names
     assert np.all([src.startswith("II.") for src in preset(name).sources])
+
+
+def test_cable_model_is_the_extensible_catenary_ode():
+    """EI = 0: T_s = W sin(phi), T phi_s = W cos(phi) (Irvine's cable), x_s, y_s from II.25-II.26."""
+    sys_ = build_system(Features(planar=True, bending=False))
+    assert sys_.state_names == ("T", "phi", "x", "y", "s_star")
+    zero = {p_: 0 for p_ in sys_.params if p_.name.startswith(("F_H", "Delta"))}
+    rhs = dict(zip(sys_.state_names, (r.subs(zero) for r in sys_.rhs)))
+    assert sp.simplify(rhs["T"] - S.W * sp.sin(ph)) == 0
+    assert sp.simplify(rhs["phi"] - S.W * sp.cos(ph) / T) == 0
+
+
+def test_cable_3d_keeps_the_angles_and_drops_moments():
+    sys_ = build_system(Features(bending=False))
+    assert sys_.state_names == ("T", "phi", "theta", "x", "y", "z", "s_star")
+    assert not {"EI_xi", "EI_eta", "GI_p", "c"} & set(sys_.param_names)
+
+
+def test_dynamic_cable_is_refused_with_a_reason():
+    with pytest.raises(ValueError, match="bending"):
+        Features(bending=False, dynamic=True)
+
+
+def test_seabed_contact_pushes_up_only_below_the_seabed():
+    sys_ = build_system(Features(planar=True, bending=False, loads=("seabed",)))
+    yb, kb = sp.Symbol("y_seabed", real=True), sp.Symbol("k_seabed", real=True)
+    iphi = sys_.state_names.index("phi")
+    # A horizontal cable (phi = 0) on the seabed: T phi_s = W - k (y_b - y) below, W above:
+    # the reaction acts as a negative weight.
+    below = sys_.rhs[iphi].subs({ph: 0, W_["y"]: yb - 1, S.W: 0})
+    above = sys_.rhs[iphi].subs({ph: 0, W_["y"]: yb + 1, S.W: 0})
+    assert sp.simplify(below + kb / T) == 0
+    assert above == 0
