@@ -518,6 +518,7 @@ def _template_context(system: FirstOrderSystem, bodies: dict[str, FunctionBody])
         "params": param_names,
         "state_docs": [(nm, _state_doc(nm)) for nm in state_names],
         "param_docs": [(nm, _param_doc(nm)) for nm in param_names],
+        "param_defaults": [(nm, S.PARAM_DEFAULTS[nm]) for nm in param_names if nm in S.PARAM_DEFAULTS],
         "features": features,
         "sources": tuple(str(x) for x in system.sources),
         "derivation_hash": system.signature(),

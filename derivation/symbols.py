@@ -142,6 +142,17 @@ Theta_zeta = _p("Theta_zeta", "N*m/m", "structural damping moment per length, ze
 Theta_xi = _p("Theta_xi", "N*m/m", "structural damping moment per length, xi component")
 Theta_eta = _p("Theta_eta", "N*m/m", "structural damping moment per length, eta component")
 
+#: Parameters that may be omitted from the mapping ``p`` of a generated module, with
+#: the value they then take: the general loads and damping (II.1, II.2), the
+#: s-derivatives of the rigidities (uniform segments), the internal flow speed and
+#: inertia (no flow), and the drag-law regularisation speed.
+PARAM_DEFAULTS: dict[str, float] = {
+    **{f"{kind}_{comp}": 0.0 for kind in ("F_H", "M_H", "Delta", "Theta") for comp in ("zeta", "xi", "eta")},
+    "EI_xi_s": 0.0, "EI_eta_s": 0.0, "GI_p_s": 0.0,
+    "c": 0.0, "Ji_zeta": 0.0, "Ji_xi": 0.0, "Ji_eta": 0.0,
+    "u_reg": 1.0e-6, "U_cx": 0.0, "U_cz": 0.0, "U_cx_y": 0.0, "U_cz_y": 0.0,
+}
+
 #: Seed typography for reports: code name -> LaTeX.
 DISPLAY = {
     "T": "T", "Q_xi": r"Q^{\xi}", "Q_eta": r"Q^{\eta}",

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: 620282f76282f577e8af0971e2551d95e6b83739730fbd8124ef80af80a973d7
-# content-hash: 63935d5b893f30f504582ab8ffa39876ccba691f38403e87af15a1ace426be7b
+# content-hash: 62539bb38d66092792a14d4f0640e80430043a19426fdaefcb81b09903c7eb52
 # DO NOT EDIT: regenerate with `riser derive`
 r"""dynamic2d: the compliant-riser model as a first-order system in s.
 
@@ -120,6 +120,19 @@ PARAMS = (
     'rho_i',
 )
 
+#: Parameters that may be left out of p, and the value they then take.
+PARAM_DEFAULTS = {
+    'Delta_xi': 0.0,
+    'Delta_zeta': 0.0,
+    'EI_eta_s': 0.0,
+    'F_H_xi': 0.0,
+    'F_H_zeta': 0.0,
+    'Ji_eta': 0.0,
+    'M_H_eta': 0.0,
+    'Theta_eta': 0.0,
+    'c': 0.0,
+}
+
 #: State name -> SI unit.
 STATE_UNITS = {
     'T': 'N',
@@ -227,12 +240,16 @@ class MissingParameterError(KeyError):
         return str(self.args[0])
 
 
-def _check_params(p):
-    missing = [name for name in PARAMS if name not in p]
+def _complete_params(p):
+    """p with PARAM_DEFAULTS filled in; every other name of PARAMS is required."""
+    missing = [name for name in PARAMS if name not in p and name not in PARAM_DEFAULTS]
     if missing:
         raise MissingParameterError(
             f"{NAME}: missing parameter(s) {', '.join(missing)}; expected all of: "
-            f"{', '.join(PARAMS)}")
+            f"{', '.join(PARAMS)} (defaults exist for: {', '.join(PARAM_DEFAULTS) or 'none'})")
+    if all(name in p for name in PARAMS):
+        return p
+    return {**PARAM_DEFAULTS, **p}
 
 
 def _states(w):
@@ -259,7 +276,8 @@ def rhs(s, w, p):
     w : array_like, shape (N, M)
         States in the order of STATES.
     p : mapping
-        Every name in PARAMS -> scalar or array of shape (M,).
+        Every name in PARAMS -> scalar or array of shape (M,); names in
+        PARAM_DEFAULTS may be omitted.
 
     Returns
     -------
@@ -268,7 +286,7 @@ def rhs(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Omega_eta = w[2]
@@ -333,7 +351,7 @@ def jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Omega_eta = w[2]
@@ -408,7 +426,7 @@ def rhs_jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Omega_eta = w[2]
@@ -491,7 +509,8 @@ def A(s, p):
     s : array_like, shape (M,)
         Unstretched arc length at the nodes [m].
     p : mapping
-        Every name in PARAMS -> scalar or array of shape (M,).
+        Every name in PARAMS -> scalar or array of shape (M,); names in
+        PARAM_DEFAULTS may be omitted.
 
     Returns
     -------
@@ -501,7 +520,7 @@ def A(s, p):
     if s.ndim != 1:
         raise ValueError(f"{NAME}: s must have shape (M,), got {s.shape}")
     M = s.shape[0]
-    _check_params(p)
+    p = _complete_params(p)
     EA = np.asarray(p['EA'], dtype=float)
     EI_eta = np.asarray(p['EI_eta'], dtype=float)
     J_eta = np.asarray(p['J_eta'], dtype=float)

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: fa4ad26cad82c337d6eca7f0fe97f35766c854652a821d7f5af7965021f80ede
-# content-hash: 0f82eeeec3b1406718c612cbfa34784573bc652785bf1bc4f0cd3a3be7b3a948
+# content-hash: 7268b51888260aa44f437e711b5b28a5d1492ed1554a02f7eda4a59c5421e4b2
 # DO NOT EDIT: regenerate with `riser derive`
 r"""dynamic3d: the compliant-riser model as a first-order system in s.
 
@@ -175,6 +175,29 @@ PARAMS = (
     'rho_i',
 )
 
+#: Parameters that may be left out of p, and the value they then take.
+PARAM_DEFAULTS = {
+    'Delta_eta': 0.0,
+    'Delta_xi': 0.0,
+    'Delta_zeta': 0.0,
+    'EI_eta_s': 0.0,
+    'EI_xi_s': 0.0,
+    'F_H_eta': 0.0,
+    'F_H_xi': 0.0,
+    'F_H_zeta': 0.0,
+    'GI_p_s': 0.0,
+    'Ji_eta': 0.0,
+    'Ji_xi': 0.0,
+    'Ji_zeta': 0.0,
+    'M_H_eta': 0.0,
+    'M_H_xi': 0.0,
+    'M_H_zeta': 0.0,
+    'Theta_eta': 0.0,
+    'Theta_xi': 0.0,
+    'Theta_zeta': 0.0,
+    'c': 0.0,
+}
+
 #: State name -> SI unit.
 STATE_UNITS = {
     'T': 'N',
@@ -337,12 +360,16 @@ class MissingParameterError(KeyError):
         return str(self.args[0])
 
 
-def _check_params(p):
-    missing = [name for name in PARAMS if name not in p]
+def _complete_params(p):
+    """p with PARAM_DEFAULTS filled in; every other name of PARAMS is required."""
+    missing = [name for name in PARAMS if name not in p and name not in PARAM_DEFAULTS]
     if missing:
         raise MissingParameterError(
             f"{NAME}: missing parameter(s) {', '.join(missing)}; expected all of: "
-            f"{', '.join(PARAMS)}")
+            f"{', '.join(PARAMS)} (defaults exist for: {', '.join(PARAM_DEFAULTS) or 'none'})")
+    if all(name in p for name in PARAMS):
+        return p
+    return {**PARAM_DEFAULTS, **p}
 
 
 def _states(w):
@@ -369,7 +396,8 @@ def rhs(s, w, p):
     w : array_like, shape (N, M)
         States in the order of STATES.
     p : mapping
-        Every name in PARAMS -> scalar or array of shape (M,).
+        Every name in PARAMS -> scalar or array of shape (M,); names in
+        PARAM_DEFAULTS may be omitted.
 
     Returns
     -------
@@ -378,7 +406,7 @@ def rhs(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Q_eta = w[2]
@@ -525,7 +553,7 @@ def jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Q_eta = w[2]
@@ -749,7 +777,7 @@ def rhs_jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Q_eta = w[2]
@@ -1000,7 +1028,8 @@ def A(s, p):
     s : array_like, shape (M,)
         Unstretched arc length at the nodes [m].
     p : mapping
-        Every name in PARAMS -> scalar or array of shape (M,).
+        Every name in PARAMS -> scalar or array of shape (M,); names in
+        PARAM_DEFAULTS may be omitted.
 
     Returns
     -------
@@ -1010,7 +1039,7 @@ def A(s, p):
     if s.ndim != 1:
         raise ValueError(f"{NAME}: s must have shape (M,), got {s.shape}")
     M = s.shape[0]
-    _check_params(p)
+    p = _complete_params(p)
     EA = np.asarray(p['EA'], dtype=float)
     EI_eta = np.asarray(p['EI_eta'], dtype=float)
     EI_xi = np.asarray(p['EI_xi'], dtype=float)

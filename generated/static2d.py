@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: 7e9e41c44d32b3195fd407980889cb5a25afa122d233e8d5ed493dfbd049738c
-# content-hash: 42f348d97c24df5909b821604b44431a6885494adda12a4e8ec893117dd86d6a
+# content-hash: b00402f85f0906820a299090b596a0aebc89224489115b1117752d21ccd0291c
 # DO NOT EDIT: regenerate with `riser derive`
 r"""static2d: the compliant-riser model as a first-order system in s.
 
@@ -103,6 +103,19 @@ PARAMS = (
     'c',
 )
 
+#: Parameters that may be left out of p, and the value they then take.
+PARAM_DEFAULTS = {
+    'Delta_xi': 0.0,
+    'Delta_zeta': 0.0,
+    'EI_eta_s': 0.0,
+    'F_H_xi': 0.0,
+    'F_H_zeta': 0.0,
+    'Ji_eta': 0.0,
+    'M_H_eta': 0.0,
+    'Theta_eta': 0.0,
+    'c': 0.0,
+}
+
 #: State name -> SI unit.
 STATE_UNITS = {
     'T': 'N',
@@ -193,12 +206,16 @@ class MissingParameterError(KeyError):
         return str(self.args[0])
 
 
-def _check_params(p):
-    missing = [name for name in PARAMS if name not in p]
+def _complete_params(p):
+    """p with PARAM_DEFAULTS filled in; every other name of PARAMS is required."""
+    missing = [name for name in PARAMS if name not in p and name not in PARAM_DEFAULTS]
     if missing:
         raise MissingParameterError(
             f"{NAME}: missing parameter(s) {', '.join(missing)}; expected all of: "
-            f"{', '.join(PARAMS)}")
+            f"{', '.join(PARAMS)} (defaults exist for: {', '.join(PARAM_DEFAULTS) or 'none'})")
+    if all(name in p for name in PARAMS):
+        return p
+    return {**PARAM_DEFAULTS, **p}
 
 
 def _states(w):
@@ -225,7 +242,8 @@ def rhs(s, w, p):
     w : array_like, shape (N, M)
         States in the order of STATES.
     p : mapping
-        Every name in PARAMS -> scalar or array of shape (M,).
+        Every name in PARAMS -> scalar or array of shape (M,); names in
+        PARAM_DEFAULTS may be omitted.
 
     Returns
     -------
@@ -234,7 +252,7 @@ def rhs(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Omega_eta = w[2]
@@ -286,7 +304,7 @@ def jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Omega_eta = w[2]
@@ -339,7 +357,7 @@ def rhs_jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Omega_eta = w[2]

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.0.0
 # sympy: 1.14.0
 # derivation-hash: a338d9760a127a67a123c97b4be4a5b38f3c9844d1d019adc47949d4a34ebc80
-# content-hash: 22cf95ffecd7a1850397ca45238171b156ba30aa49885fbda85bcd7a2f16c20a
+# content-hash: 5d7cce8a8f00eff595c01ddcd36cdec40a7587eea58c075d92431df77bb491ec
 # DO NOT EDIT: regenerate with `riser derive`
 r"""static3d: the compliant-riser model as a first-order system in s.
 
@@ -145,6 +145,29 @@ PARAMS = (
     'c',
 )
 
+#: Parameters that may be left out of p, and the value they then take.
+PARAM_DEFAULTS = {
+    'Delta_eta': 0.0,
+    'Delta_xi': 0.0,
+    'Delta_zeta': 0.0,
+    'EI_eta_s': 0.0,
+    'EI_xi_s': 0.0,
+    'F_H_eta': 0.0,
+    'F_H_xi': 0.0,
+    'F_H_zeta': 0.0,
+    'GI_p_s': 0.0,
+    'Ji_eta': 0.0,
+    'Ji_xi': 0.0,
+    'Ji_zeta': 0.0,
+    'M_H_eta': 0.0,
+    'M_H_xi': 0.0,
+    'M_H_zeta': 0.0,
+    'Theta_eta': 0.0,
+    'Theta_xi': 0.0,
+    'Theta_zeta': 0.0,
+    'c': 0.0,
+}
+
 #: State name -> SI unit.
 STATE_UNITS = {
     'T': 'N',
@@ -277,12 +300,16 @@ class MissingParameterError(KeyError):
         return str(self.args[0])
 
 
-def _check_params(p):
-    missing = [name for name in PARAMS if name not in p]
+def _complete_params(p):
+    """p with PARAM_DEFAULTS filled in; every other name of PARAMS is required."""
+    missing = [name for name in PARAMS if name not in p and name not in PARAM_DEFAULTS]
     if missing:
         raise MissingParameterError(
             f"{NAME}: missing parameter(s) {', '.join(missing)}; expected all of: "
-            f"{', '.join(PARAMS)}")
+            f"{', '.join(PARAMS)} (defaults exist for: {', '.join(PARAM_DEFAULTS) or 'none'})")
+    if all(name in p for name in PARAMS):
+        return p
+    return {**PARAM_DEFAULTS, **p}
 
 
 def _states(w):
@@ -309,7 +336,8 @@ def rhs(s, w, p):
     w : array_like, shape (N, M)
         States in the order of STATES.
     p : mapping
-        Every name in PARAMS -> scalar or array of shape (M,).
+        Every name in PARAMS -> scalar or array of shape (M,); names in
+        PARAM_DEFAULTS may be omitted.
 
     Returns
     -------
@@ -318,7 +346,7 @@ def rhs(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Q_eta = w[2]
@@ -423,7 +451,7 @@ def jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Q_eta = w[2]
@@ -562,7 +590,7 @@ def rhs_jac(s, w, p):
     w = _states(w)
     M = w.shape[1]
     s = _nodes(s, M)
-    _check_params(p)
+    p = _complete_params(p)
     T = w[0]
     Q_xi = w[1]
     Q_eta = w[2]

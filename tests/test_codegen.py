@@ -459,7 +459,8 @@ def test_missing_parameter_is_named(name):
     system, module = preset_system(name), preset_module(name)
     n = len(system.states)
     p = preset_params(name, np.full(64, 0.5))
-    missing = module.PARAMS[len(module.PARAMS) // 2]
+    required = [k for k in module.PARAMS if k not in module.PARAM_DEFAULTS]
+    missing = required[len(required) // 2]
     del p[missing]
     w = np.zeros((n, 3))
     with pytest.raises(KeyError) as info:
@@ -469,6 +470,20 @@ def test_missing_parameter_is_named(name):
         module.jac(np.zeros(3), w, p)
     with pytest.raises(ValueError, match="shape"):
         module.rhs(np.zeros(3), np.zeros((n + 1, 3)), preset_params(name, np.full(64, 0.5)))
+
+
+@pytest.mark.parametrize("name", sorted(PRESETS))
+def test_defaulted_parameters_may_be_omitted(name):
+    """Leaving out a parameter of PARAM_DEFAULTS is the same as passing its default."""
+    module = preset_module(name)
+    n = len(module.STATES)
+    full = preset_params(name, np.full(8, 0.5))
+    for k in module.PARAM_DEFAULTS:
+        full[k] = module.PARAM_DEFAULTS[k]
+    short = {k: v for k, v in full.items() if k not in module.PARAM_DEFAULTS}
+    w = np.full((n, 8), 0.3)
+    np.testing.assert_array_equal(module.rhs(np.zeros(8), w, short), module.rhs(np.zeros(8), w, full))
+    np.testing.assert_array_equal(module.jac(np.zeros(8), w, short), module.jac(np.zeros(8), w, full))
 
 
 def test_committed_tree_is_fresh_and_hand_edits_are_reported(tmp_path):
