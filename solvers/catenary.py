@@ -239,7 +239,9 @@ class CatenarySolution:
         s = np.asarray(s, dtype=float)
         if np.any(s < 0.0) or np.any(s > self.L * (1.0 + 1e-12)):
             raise ValueError(f"s must lie in [0, L = {self.L} m]; got [{s.min()}, {s.max()}]")
-        grounded = s <= self.grounded_length
+        # Strict: at s = grounded_length both branches agree (V_A = 0 there), and a
+        # fully suspended cable (grounded_length = 0) has no grounded point.
+        grounded = s < self.grounded_length
         s_hang = np.maximum(s - self.grounded_length, 0.0)
         hang = catenary_profile(s_hang, self.H, self.V_A, self.w, self.EA)
         x_ground = s * (1.0 + self.H / self.EA)
@@ -328,14 +330,11 @@ def _initial_guess(L, w, EA, dx, dy):
     chord is (nearly) as long as L."""
     chord = math.hypot(dx, dy)
     if chord < L * (1.0 - 1e-3):
-        stretched = L
+        stretched = L  # >= L > chord throughout, so each inextensible problem is solvable
         for _ in range(4):
             H, V_A = inextensible_solution(stretched, w, dx, dy)
             mean_T = 0.5 * (math.hypot(H, V_A) + math.hypot(H, V_A + w * L))
-            candidate = L * (1.0 + mean_T / EA)
-            if not candidate < chord * (1.0 + 1e-6) / (1.0 - 1e-3):
-                break
-            stretched = candidate
+            stretched = L * (1.0 + mean_T / EA)
         return H, V_A
     # Straight and taut: the tension that stretches L to the chord, along the chord,
     # with the weight shared by the two ends.
@@ -343,15 +342,19 @@ def _initial_guess(L, w, EA, dx, dy):
     return T * dx / chord, T * dy / chord - 0.5 * w * L
 
 
-def _expand_bracket(f, lo, hi, *, lower_limit=-math.inf, grow=2.0, max_steps=2000):
-    """Widen [lo, hi] geometrically until f changes sign (f increasing)."""
+def _expand_bracket(f, lo, hi, *, positive=False, grow=2.0, max_steps=2000):
+    """Widen [lo, hi] until the increasing function f changes sign.
+
+    ``positive``: the variable must stay > 0, so the lower end is divided by
+    ``grow`` instead of moved down by a multiple of the width.
+    """
     f_lo, f_hi = f(lo), f(hi)
     for _ in range(max_steps):
         if f_lo <= 0.0 <= f_hi:
             return lo, hi
         width = hi - lo
         if f_lo > 0.0:
-            lo = max(lo - grow * width, lower_limit) if lower_limit == -math.inf else lo / grow
+            lo = lo / grow if positive else lo - grow * width
             f_lo = f(lo)
         if f_hi < 0.0:
             hi = hi + grow * width
@@ -424,7 +427,7 @@ def solve_suspended(L: float, w: float, EA: float, dx: float, dy: float,
     def span_error(H):
         return float(catenary_x(L, H, vertical_force(H), w, EA)) - dx
 
-    H_lo, H_hi = _expand_bracket(span_error, 0.5 * H0, 2.0 * H0, lower_limit=0.0)
+    H_lo, H_hi = _expand_bracket(span_error, 0.5 * H0, 2.0 * H0, positive=True)
     H = optimize.brentq(span_error, H_lo, H_hi, xtol=1e-15 * w * L, rtol=tiny)
     return CatenarySolution(L=float(L), w=float(w), EA=float(EA), H=float(H),
                             V_A=float(vertical_force(H)))

@@ -31,12 +31,18 @@ class Segment:
         evaluated at the mesh points of the segment (shape (M,) -> (M,)).
     name : str
         For messages and reports (e.g. "buoyancy section").
+    source : callable s (M,) -> (N, M), optional
+        An extra term added to the right-hand side on this segment only (on top
+        of :attr:`StaticProblem.source`).  A source that jumps at a segment join
+        (a manufactured solution whose curvature jumps where EI does) needs it:
+        at the join point itself a single q(s) cannot tell the two sides apart.
     """
 
     s0: float
     s1: float
     params: Mapping[str, ParamValue]
     name: str = ""
+    source: Callable[[np.ndarray], np.ndarray] | None = None
 
     def evaluate(self, s: np.ndarray) -> dict[str, np.ndarray | float]:
         """Parameter values at the points ``s`` (shape (M,))."""

@@ -1,0 +1,1351 @@
+"""Lobatto IIIA collocation for the static riser boundary-value problem (II.15, II.118).
+
+The static problem is w_s = f(s, w; p) (+ q(s)) on the segments of a
+:class:`~solvers.problem.StaticProblem`, with N scalar boundary conditions on
+w(start), w(end).  :func:`solve_static` is the one entry point; it is built, in
+the style of scipy's ``_bvp.py``, from small functions and one class:
+
+1. :func:`lobatto_tableau` (order -> :class:`LobattoTableau`): the K-stage
+   Lobatto IIIA collocation method, K = order/2 + 1, built numerically from the
+   Gauss-Lobatto nodes by integrating their Lagrange polynomials exactly.
+2. :class:`Discretization` (problem, mesh, order): the nonlinear algebraic
+   system on a fixed mesh -- residual, sparse analytic Jacobian (vectorised COO
+   assembly from precomputed index arrays), parameter derivatives, the
+   per-interval error estimate and the piecewise-polynomial solution.  Public:
+   the continuation and bifurcation code (:mod:`solvers.continuation`) is built
+   on exactly this API.
+3. :func:`newton` (discretization, U0 -> :class:`NewtonOutcome`): damped Newton
+   with sparse LU and an Armijo backtracking line search, in scaled variables.
+4. :func:`adapt_mesh` (meshes, interval errors, tol -> new mesh): splits the
+   intervals whose error estimate is above tol, merges pairs far below it.
+5. :func:`solve_static`: guess -> Newton -> error estimate -> adapt, until the
+   estimate is below tol; returns a :class:`StaticResult`.
+
+The scheme
+----------
+On a mesh interval [s_i, s_i + h] with stage nodes s_i + c_j h (c_1 = 0 <
+... < c_K = 1, the Gauss-Lobatto points), the collocation polynomial u of degree
+K satisfies u(s_i) = Y_1 and u'(s_i + c_j h) = f(s_i + c_j h, u(s_i + c_j h)) for
+j = 1..K.  The unknowns are the stage values Y_j = u(s_i + c_j h) (the end values
+Y_1, Y_K shared with the neighbouring intervals of the same segment), and the
+equations are
+
+    Y_j - Y_1 - h sum_l A_jl f(Y_l) = 0,   j = 2..K,   A_jl = int_0^{c_j} L_l,
+
+with L_l the Lagrange polynomials on the nodes c.  The error at the mesh points
+is O(h^(2K-2)) (superconvergence); between mesh points u is accurate to O(h^(K+1))
+(the stage order).
+
+Scaling
+-------
+Tensions are ~1e6 N and curvatures ~1e-3 rad/m in the same vector, so every
+tolerance is relative to a per-state scale (:func:`state_scales`): the largest
+magnitude of that state on the current solution, but at least 1e-6 times the
+largest state of the same SI unit (so that z is measured against x and y, theta
+against phi, ...).  Newton solves the row- and column-equilibrated system.
+
+Units are SI throughout (s in m).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import time
+from typing import Callable, Mapping, NamedTuple, Sequence
+
+import numpy as np
+import scipy.sparse as sparse
+from scipy.sparse.linalg import splu
+
+from .problem import StaticProblem
+
+__all__ = [
+    "LobattoTableau", "lobatto_tableau", "gauss_lobatto_nodes", "lagrange_basis", "lagrange_primitive",
+    "state_scales", "Discretization", "CollocationSolution", "NewtonOutcome", "newton", "adapt_mesh",
+    "Residuals", "StaticResult", "solve_static", "euler_singularity",
+    "EULER_COS_THRESHOLD",
+]
+
+# --------------------------------------------------------------------------- #
+# constants (each says why it is that number)                                 #
+# --------------------------------------------------------------------------- #
+#: |cos theta| below this is treated as the Euler-angle singularity of II.48 and
+#: II.50 (1/cos theta): at 1e-8 the rates phi_s, psi_s are amplified by 1e8 and a
+#: double-precision solution carries no correct digit of them.
+EULER_COS_THRESHOLD = 1e-8
+
+#: A state is measured against at least this fraction of the largest state with
+#: the same SI unit (z against x and y, theta against phi): a state that is zero
+#: by symmetry then does not demand accuracy relative to its own round-off.
+SAME_UNIT_FLOOR = 1e-6
+#: Last-resort floor of a state scale (SI units) when a whole unit group is zero.
+ABSOLUTE_SCALE_FLOOR = 1e-12
+
+#: Armijo constant of the line search: accept a step that reduces the scaled
+#: residual norm by at least this fraction of what the linear model predicts.
+ARMIJO = 1e-4
+#: Smallest damping factor tried before the line search gives up (10 halvings).
+MIN_DAMPING = 2.0 ** -10
+#: Newton step tolerance (scaled) as a fraction of the discretisation tolerance:
+#: the algebraic error is then negligible beside the discretisation error.
+NEWTON_TOL_FRACTION = 1e-2
+#: Bounds on that Newton tolerance: below 1e-12 the scaled step is at round-off
+#: (cond ~ 1e3..1e4 times eps), above 1e-6 quadratic convergence has barely begun.
+NEWTON_TOL_MIN, NEWTON_TOL_MAX = 1e-12, 1e-6
+#: A pivot of the equilibrated LU below this fraction of the largest one: the
+#: Jacobian is singular to working precision (scaled entries are O(1)).
+SINGULAR_PIVOT_RATIO = 1e-14
+
+#: Relative finite-difference step for boundary-condition Jacobians (central
+#: differences: error O(step^2) ~ 1e-12, round-off O(eps/step) ~ 2e-11).
+BC_FD_STEP = 6e-6
+#: Relative step of d_residual_d_param (central differences, same reasoning).
+PARAM_FD_STEP = 1e-6
+
+#: Refinement aims at tol / SAFETY, so that the refined interval passes next time.
+REFINE_SAFETY = 2.0
+#: At most this many pieces per interval and cycle: on an under-resolved mesh the
+#: error estimate is unreliable, so refinement is spread over several cycles.
+MAX_SPLIT = 8
+#: Two neighbours are merged when their predicted merged error is below this
+#: fraction of tol (the merged interval then does not need refinement again).
+COARSEN_FRACTION = 0.1
+#: Adaptation cycles before giving up (each cycle refines at least one interval).
+MAX_ADAPT_CYCLES = 60
+#: Uniform refinements tried when Newton fails on a (too coarse) mesh.
+MAX_NEWTON_RETRIES = 3
+#: Default number of intervals of the initial mesh, distributed over the segments.
+DEFAULT_INITIAL_INTERVALS = 20
+
+
+# --------------------------------------------------------------------------- #
+# 1. the collocation tableau                                                  #
+# --------------------------------------------------------------------------- #
+def gauss_lobatto_nodes(stages: int) -> np.ndarray:
+    """Gauss-Lobatto nodes on [0, 1].
+
+    Parameters
+    ----------
+    stages : int
+        K >= 2, the number of nodes.
+
+    Returns
+    -------
+    ndarray, shape (K,)
+        0 = c_1 < ... < c_K = 1: the end points and the roots of P'_{K-1} (Legendre).
+    """
+    if stages < 2:
+        raise ValueError(f"stages: expected >= 2, got {stages}")
+    legendre = np.polynomial.legendre.Legendre.basis(stages - 1)
+    dp, d2p = legendre.deriv(1), legendre.deriv(2)
+    interior = np.sort(dp.roots().real)
+    for _ in range(3):  # Newton polish of the companion-matrix roots to full precision
+        interior = interior - dp(interior) / d2p(interior)
+    x = np.concatenate(([-1.0], interior, [1.0]))
+    c = 0.5 * (x + 1.0)
+    return 0.5 * (c + (1.0 - c[::-1]))  # exact symmetry c_j + c_{K+1-j} = 1
+
+
+def lagrange_basis(nodes: np.ndarray, t: np.ndarray) -> np.ndarray:
+    """Lagrange polynomials on ``nodes`` evaluated at ``t`` (product form).
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (K,)
+    t : array_like, any shape S
+
+    Returns
+    -------
+    ndarray, shape (K,) + S
+        ``out[l]`` = L_l(t), with L_l(nodes[m]) = delta_lm.
+    """
+    t = np.asarray(t, dtype=float)
+    out = np.ones((len(nodes),) + t.shape)
+    for l, cl in enumerate(nodes):
+        for m, cm in enumerate(nodes):
+            if m != l:
+                out[l] *= (t - cm) / (cl - cm)
+    return out
+
+
+def lagrange_primitive(nodes: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """int_0^tau L_l(sigma) d sigma, exactly (Gauss-Legendre with K points).
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (K,)
+    tau : array_like, any shape S
+
+    Returns
+    -------
+    ndarray, shape (K,) + S
+    """
+    tau = np.asarray(tau, dtype=float)
+    k = len(nodes)
+    # K Gauss points integrate degree 2K-1 exactly; L_l has degree K-1.
+    xg, wg = np.polynomial.legendre.leggauss(k)
+    xg, wg = 0.5 * (xg + 1.0), 0.5 * wg
+    values = lagrange_basis(nodes, tau[..., None] * xg)  # (K,) + S + (K,)
+    return tau * (values @ wg)
+
+
+@dataclasses.dataclass(frozen=True)
+class LobattoTableau:
+    """The K-stage Lobatto IIIA method (a collocation method), order 2K - 2.
+
+    Attributes
+    ----------
+    stages : int
+        K.
+    order : int
+        2K - 2, the order at the mesh points.
+    c : ndarray, shape (K,)
+        Gauss-Lobatto nodes on [0, 1].
+    A : ndarray, shape (K, K)
+        A[j, l] = int_0^{c_j} L_l (first row zero, last row = b).
+    b : ndarray, shape (K,)
+        Lobatto quadrature weights.
+    quad_nodes, quad_weights : ndarray, shape (K + 1,)
+        Gauss-Legendre rule on [0, 1] for the error estimate: exact to degree
+        2K + 1, beyond the degree 2K - 2 that the Lobatto rule misses.
+    quad_primitive : ndarray, shape (K + 1, K)
+        int_0^{quad_nodes[q]} L_l: the collocation polynomial at the quadrature nodes.
+    """
+
+    stages: int
+    order: int
+    c: np.ndarray
+    A: np.ndarray
+    b: np.ndarray
+    quad_nodes: np.ndarray
+    quad_weights: np.ndarray
+    quad_primitive: np.ndarray
+
+    def primitive(self, tau: np.ndarray) -> np.ndarray:
+        """int_0^tau L_l, shape (K,) + tau.shape (the dense-output weights)."""
+        return lagrange_primitive(self.c, tau)
+
+
+@functools.lru_cache(maxsize=None)
+def lobatto_tableau(order: int) -> LobattoTableau:
+    """The Lobatto IIIA tableau of the given (even) order.
+
+    Parameters
+    ----------
+    order : int
+        2, 4, 6, ... (K = order/2 + 1 stages); 4, 6 and 8 are the useful ones.
+
+    Returns
+    -------
+    LobattoTableau
+    """
+    if int(order) != order or order < 2 or order % 2:
+        raise ValueError(f"order: expected an even integer >= 2 (Lobatto IIIA order 2K-2), got {order!r}")
+    k = int(order) // 2 + 1
+    c = gauss_lobatto_nodes(k)
+    A = lagrange_primitive(c, c).T  # A[j, l] = int_0^{c_j} L_l
+    xq, wq = np.polynomial.legendre.leggauss(k + 1)
+    xq, wq = 0.5 * (xq + 1.0), 0.5 * wq
+    for arr in (c, A, xq, wq):
+        arr.setflags(write=False)
+    Iq = lagrange_primitive(c, xq).T
+    Iq.setflags(write=False)
+    return LobattoTableau(stages=k, order=2 * k - 2, c=c, A=A, b=A[-1].copy(), quad_nodes=xq,
+                          quad_weights=wq, quad_primitive=Iq)
+
+
+# --------------------------------------------------------------------------- #
+# scales                                                                      #
+# --------------------------------------------------------------------------- #
+def state_scales(w: np.ndarray, units: Sequence[str] | None = None) -> np.ndarray:
+    """Typical magnitude of each state, the yardstick of every relative tolerance.
+
+    Parameters
+    ----------
+    w : ndarray, shape (N, M)
+        States at the points.
+    units : sequence of str, length N, optional
+        SI unit of each state (``module.STATE_UNITS``); states with the same unit
+        floor each other at :data:`SAME_UNIT_FLOOR` times the largest.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        max_s |w_n|, floored; every entry > 0.
+    """
+    magnitude = np.max(np.abs(w), axis=1) if w.shape[1] else np.zeros(w.shape[0])
+    magnitude = np.where(np.isfinite(magnitude), magnitude, 0.0)
+    scale = magnitude.copy()
+    if units is not None:
+        units = np.asarray(list(units), dtype=object)
+        for unit in set(units):
+            group = units == unit
+            scale[group] = np.maximum(scale[group], SAME_UNIT_FLOOR * magnitude[group].max())
+    return np.maximum(scale, ABSOLUTE_SCALE_FLOOR)
+
+
+# --------------------------------------------------------------------------- #
+# Euler-angle singularity                                                     #
+# --------------------------------------------------------------------------- #
+def euler_singularity(states: Sequence[str], s: np.ndarray, w: np.ndarray,
+                      segment_of_point: np.ndarray | None = None) -> str | None:
+    """A message if theta reaches +-pi/2 (II.48, II.50 divide by cos theta), else None.
+
+    Parameters
+    ----------
+    states : sequence of str, length N
+        State names; nothing to check without ``"theta"`` (planar variants).
+    s : ndarray, shape (M,)
+        Points, increasing within each segment.
+    w : ndarray, shape (N, M)
+        States at the points.
+    segment_of_point : ndarray of int, shape (M,), optional
+        Segment index of every point; a sign change of cos theta between two
+        consecutive points of a segment means theta crossed +-pi/2 between them.
+
+    Returns
+    -------
+    str or None
+    """
+    if "theta" not in states:
+        return None
+    theta = w[list(states).index("theta")]
+    cos = np.cos(theta)
+    if not np.all(np.isfinite(cos)):
+        return None  # a non-finite iterate is a Newton failure, reported as such
+    k = int(np.argmin(np.abs(cos)))
+    if abs(cos[k]) < EULER_COS_THRESHOLD:
+        return (f"Euler-angle singularity: |cos theta| = {abs(cos[k]):.2e} < {EULER_COS_THRESHOLD:g} at "
+                f"s = {s[k]:.6g} m (theta = {theta[k]:.12g} rad); the angles (phi, theta, psi) of II.14 "
+                f"are singular at theta = +-pi/2 (II.48, II.50); rotate the inertial frame so that the "
+                f"riser axis stays away from the j-axis direction of theta = +-pi/2")
+    same = np.ones(len(s) - 1, dtype=bool) if segment_of_point is None else \
+        segment_of_point[1:] == segment_of_point[:-1]
+    crossing = np.flatnonzero(same & (np.sign(cos[1:]) != np.sign(cos[:-1])))
+    if crossing.size:
+        i = int(crossing[0])
+        return (f"Euler-angle singularity: theta crosses +-pi/2 between s = {s[i]:.6g} m and "
+                f"s = {s[i + 1]:.6g} m (theta = {theta[i]:.6g}, {theta[i + 1]:.6g} rad); the angles of "
+                f"II.14 are singular there (II.48, II.50)")
+    return None
+
+
+# --------------------------------------------------------------------------- #
+# mesh helpers                                                                #
+# --------------------------------------------------------------------------- #
+def _split_mesh(mesh: np.ndarray, segments) -> list[np.ndarray]:
+    """The mesh cut at the segment joins: one increasing array (m_k + 1,) per segment.
+
+    Points closer than 1e-12 * length to a join are replaced by the join, so that
+    a join is always a mesh point and never has a sliver interval next to it.
+    """
+    mesh = np.asarray(mesh, dtype=float)
+    if mesh.ndim != 1 or mesh.size < 2:
+        raise ValueError(f"mesh: expected a 1-D array of >= 2 points, got shape {mesh.shape}")
+    if np.any(np.diff(mesh) <= 0):
+        raise ValueError("mesh: points must be strictly increasing")
+    a, b = float(segments[0].s0), float(segments[-1].s1)
+    tiny = 1e-12 * (b - a)
+    if abs(mesh[0] - a) > tiny or abs(mesh[-1] - b) > tiny:
+        raise ValueError(f"mesh: must run from s = {a:g} to {b:g}, got [{mesh[0]:g}, {mesh[-1]:g}]")
+    out = []
+    for seg in segments:
+        s0, s1 = float(seg.s0), float(seg.s1)
+        inside = mesh[(mesh > s0 + tiny) & (mesh < s1 - tiny)]
+        out.append(np.concatenate(([s0], inside, [s1])))
+    return out
+
+
+def _join_meshes(meshes: Sequence[np.ndarray]) -> np.ndarray:
+    """One global mesh (joins once) from per-segment meshes, shape (sum m_k + 1,)."""
+    return np.concatenate([meshes[0]] + [m[1:] for m in meshes[1:]])
+
+
+def _uniform_mesh(segments, n_intervals: int) -> np.ndarray:
+    """About ``n_intervals`` equal intervals, at least two per segment, joins kept."""
+    length = segments[-1].s1 - segments[0].s0
+    parts = [np.linspace(seg.s0, seg.s1, max(2, int(round(n_intervals * (seg.s1 - seg.s0) / length))) + 1)
+             for seg in segments]
+    return _join_meshes(parts)
+
+
+def _split_uniformly(meshes: Sequence[np.ndarray], pieces: int = 2) -> list[np.ndarray]:
+    """Every interval cut into ``pieces`` equal ones."""
+    out = []
+    for x in meshes:
+        t = np.arange(pieces) / pieces
+        fine = (x[:-1, None] + np.diff(x)[:, None] * t).ravel()
+        out.append(np.append(fine, x[-1]))
+    return out
+
+
+def adapt_mesh(meshes: Sequence[np.ndarray], interval_errors: np.ndarray, tol: float,
+               order: int) -> list[np.ndarray]:
+    """Split intervals whose error is above tol, merge pairs far below it.
+
+    The normalised error of an interval scales like h^order, so an interval with
+    error e is cut into n = ceil((SAFETY e / tol)^(1/order)) pieces (2 <= n <=
+    MAX_SPLIT), and two neighbours (2j, 2j+1) of a segment are merged when
+    2^order * max(e_2j, e_2j+1) < COARSEN_FRACTION * tol.  Segment joins stay.
+
+    Parameters
+    ----------
+    meshes : sequence of ndarray, shape (m_k + 1,) each
+        The current mesh of every segment.
+    interval_errors : ndarray, shape (sum m_k,)
+        Normalised error estimate of every interval, segment by segment.
+    tol : float
+    order : int
+        Order of the scheme at the mesh points (2K - 2).
+
+    Returns
+    -------
+    list of ndarray, shape (m_k' + 1,) each
+    """
+    out, start = [], 0
+    for x in meshes:
+        m = len(x) - 1
+        e = interval_errors[start:start + m]
+        start += m
+        pieces = np.ones(m, dtype=int)
+        refine = e > tol
+        with np.errstate(divide="ignore", over="ignore"):
+            wanted = np.ceil((REFINE_SAFETY * e[refine] / tol) ** (1.0 / order))
+        pieces[refine] = np.clip(np.nan_to_num(wanted, nan=MAX_SPLIT, posinf=MAX_SPLIT), 2, MAX_SPLIT)
+        keep = np.ones(m + 1, dtype=bool)  # which old mesh points survive
+        n_pairs = m // 2
+        if n_pairs:
+            pair = e[:2 * n_pairs].reshape(n_pairs, 2)
+            merge = (2.0 ** order) * pair.max(axis=1) < COARSEN_FRACTION * tol
+            keep[1:2 * n_pairs:2] = ~merge
+        # new points inside interval i: x_i + h_i * (1..n_i-1)/n_i
+        counts = pieces - 1
+        owner = np.repeat(np.arange(m), counts)
+        rank = np.arange(counts.sum()) - np.repeat(np.cumsum(counts) - counts, counts) + 1
+        h = np.diff(x)
+        inserted = x[owner] + h[owner] * rank / pieces[owner]
+        out.append(np.union1d(x[keep], inserted))
+    return out
+
+
+# --------------------------------------------------------------------------- #
+# 2. the discretisation                                                       #
+# --------------------------------------------------------------------------- #
+#: Moment component -> the rigidity that multiplies it in the bending/twisting moment.
+MOMENT_RIGIDITY = {"Omega_eta": "EI_eta", "Omega_xi": "EI_xi", "Omega_zeta": "GI_p"}
+
+ParamOverrides = Mapping[str, "float | Sequence[float | None] | np.ndarray"]
+
+
+def _generic_jacobian_pattern(module) -> np.ndarray:
+    """Structural non-zeros of d f / d w, shape (N, N) bool, from two generic points.
+
+    The generated ``jac`` assigns exactly its structurally non-zero entries; at
+    generic states and parameters (none zero, no two equal) no such entry
+    vanishes by accident.  The diagonal is always included (identity blocks).
+    """
+    n = module.N
+    w = np.stack([0.37 + 0.113 * np.arange(n), 0.61 - 0.071 * np.arange(n)], axis=1)
+    p = {name: np.array([1.7 + 0.131 * i, 2.3 + 0.057 * i]) for i, name in enumerate(module.PARAMS)}
+    with np.errstate(all="ignore"):
+        J = module.jac(np.array([0.29, 0.83]), w, p)
+    return (J != 0).any(axis=2) | np.eye(n, dtype=bool)
+
+
+def _segment_values(seg, s: np.ndarray, names: Sequence[str],
+                    defaults: Mapping[str, float]) -> dict[str, np.ndarray | float]:
+    """Segment parameters at ``s`` (M,): scalars stay scalars, arrays are (M,).
+
+    A parameter the segment does not give takes the module's PARAM_DEFAULTS value.
+    """
+    raw = seg.evaluate(s)
+    out = {}
+    for name in names:
+        if name not in raw and name not in defaults:
+            raise KeyError(f"segment {seg.name!r}: no value for parameter {name!r} (and no default)")
+        v = raw[name] if name in raw else defaults[name]
+        if np.ndim(v) == 0:
+            out[name] = float(v)
+        else:
+            arr = np.asarray(v, dtype=float)
+            if arr.shape != s.shape:
+                arr = np.broadcast_to(arr, s.shape)
+            out[name] = arr
+    return out
+
+
+def _concatenate_params(parts: Sequence[dict], sizes: Sequence[int], names) -> dict:
+    """One parameter mapping for points from several segments: scalars when all agree."""
+    out = {}
+    for name in names:
+        values = [p[name] for p in parts]
+        if all(np.ndim(v) == 0 for v in values) and len(set(values)) == 1:
+            out[name] = values[0]
+        else:
+            out[name] = np.concatenate([np.broadcast_to(np.asarray(v, dtype=float), (n,))
+                                        for v, n in zip(values, sizes)])
+    return out
+
+
+class Discretization:
+    """The collocation equations of a :class:`StaticProblem` on a fixed mesh.
+
+    Unknowns
+    --------
+    ``U`` (n,) holds the states at every collocation point, point after point:
+    ``U[g*N + i]`` = state i at point g.  The points (``self.s``, shape (P,)) run
+    segment by segment; inside a segment an interval [s_i, s_i + h] contributes
+    the points s_i + c_j h, j = 1..K-1, and the segment's last mesh point closes
+    it, so neighbouring intervals share their end points.  A segment join appears
+    twice, once as the end of the left segment and once as the start of the right
+    one (Omega may jump there).  n = N * P.
+
+    Equations (rows of the residual, in this order)
+    -----------------------------------------------
+    * ``N`` boundary conditions g_r(w(start), w(end)) (``self.bc_rows``);
+    * ``N (K-1)`` collocation equations per interval (``self.collocation_rows``),
+      interval by interval, stage j = 2..K, state by state:
+      Y_j - Y_1 - h sum_l A_jl (f(Y_l) + q);
+    * ``N`` continuity equations per join (``self.join_rows``): w_left - w_right,
+      or with ``problem.moment_continuity`` (EI_L Omega_L - EI_R Omega_R) / EI_mean
+      for the moment components (EI_eta, EI_xi, GI_p of each side).
+
+    Parameters
+    ----------
+    problem : StaticProblem
+    mesh : array_like, shape (m + 1,)
+        Increasing mesh points from the start to the end of the riser; the
+        segment joins are added if missing.
+    order : int
+        Order at the mesh points, 2K - 2 (4, 6, 8, ...).
+
+    Notes
+    -----
+    Segment parameters (and the sources) are evaluated once here, at the
+    collocation points and at the Gauss points of the error estimate; the
+    residual and Jacobian only read them.  ``param_overrides`` (all methods)
+    replaces parameters without re-evaluating the others: a mapping name ->
+    float (that value on every segment) or a sequence with one entry per segment
+    (float, or None to keep the segment's own values).
+    """
+
+    def __init__(self, problem: StaticProblem, mesh, order: int = 6):
+        self.problem = problem
+        self.module = problem.module
+        self.tableau = lobatto_tableau(order)
+        self.order = self.tableau.order
+        self.states = tuple(self.module.STATES)
+        self.n_states = N = len(self.states)
+        self.units = [getattr(self.module, "STATE_UNITS", {}).get(name, name) for name in self.states]
+        segments = list(problem.segments)
+        self.n_segments = len(segments)
+        self.segment_meshes = _split_mesh(mesh, segments)
+        self.mesh = _join_meshes(self.segment_meshes)
+        self.length = problem.length
+        K, c = self.tableau.stages, self.tableau.c
+
+        # --- points and intervals -------------------------------------------
+        pts, h_all, left_all, ipts, seg_of_int, seg_of_pt = [], [], [], [], [], []
+        self.point_slices, self.interval_slices = [], []
+        offset = interval_offset = 0
+        for k, x in enumerate(self.segment_meshes):
+            h = np.diff(x)
+            m = len(h)
+            s_k = np.append((x[:-1, None] + h[:, None] * c[None, :-1]).ravel(), x[-1])
+            pts.append(s_k)
+            h_all.append(h)
+            left_all.append(x[:-1])
+            ipts.append(offset + np.arange(m)[:, None] * (K - 1) + np.arange(K)[None, :])
+            seg_of_int.append(np.full(m, k))
+            seg_of_pt.append(np.full(len(s_k), k))
+            self.point_slices.append(slice(offset, offset + len(s_k)))
+            self.interval_slices.append(slice(interval_offset, interval_offset + m))
+            offset += len(s_k)
+            interval_offset += m
+        self.s = np.concatenate(pts)
+        self.h = np.concatenate(h_all)
+        self.interval_left = np.concatenate(left_all)
+        self.interval_points = np.concatenate(ipts)          # (m, K) global point indices
+        self.interval_segment = np.concatenate(seg_of_int)   # (m,)
+        self.segment_of_point = np.concatenate(seg_of_pt)    # (P,)
+        self.n_points = P = len(self.s)
+        self.n_intervals = len(self.h)
+        self.n = N * P
+        #: indices of the points that are mesh points (segment joins twice), shape (m + S,)
+        self.mesh_point_indices = np.unique(np.concatenate(
+            [self.interval_points[:, 0], self.interval_points[:, -1]]))
+        self.join_left = np.array([sl.stop - 1 for sl in self.point_slices[:-1]], dtype=int)
+        self.join_right = np.array([sl.start for sl in self.point_slices[1:]], dtype=int)
+
+        n_col = N * self.n_intervals * (K - 1)
+        self.bc_rows = slice(0, N)
+        self.collocation_rows = slice(N, N + n_col)
+        self.join_rows = slice(N + n_col, self.n)
+
+        # --- parameters and sources, once per mesh ---------------------------
+        names = tuple(self.module.PARAMS)
+        self._param_names = names
+        defaults = dict(getattr(self.module, "PARAM_DEFAULTS", {}))
+        self._point_params = _concatenate_params(
+            [_segment_values(seg, self.s[sl], names, defaults) for seg, sl in zip(segments, self.point_slices)],
+            [sl.stop - sl.start for sl in self.point_slices], names)
+        nq = len(self.tableau.quad_nodes)
+        self.quad_s = (self.interval_left[:, None] + self.h[:, None] * self.tableau.quad_nodes[None, :]).ravel()
+        quad_slices = [slice(sl.start * nq, sl.stop * nq) for sl in self.interval_slices]
+        self._quad_slices = quad_slices
+        self._quad_params = _concatenate_params(
+            [_segment_values(seg, self.quad_s[sl], names, defaults) for seg, sl in zip(segments, quad_slices)],
+            [sl.stop - sl.start for sl in quad_slices], names)
+        self._point_source = self._source(segments, self.s, self.point_slices)
+        self._quad_source = self._source(segments, self.quad_s, quad_slices)
+
+        # --- moment continuity at joins --------------------------------------
+        self._moment_rows = [(i, MOMENT_RIGIDITY[name]) for i, name in enumerate(self.states)
+                             if problem.moment_continuity and name in MOMENT_RIGIDITY
+                             and MOMENT_RIGIDITY[name] in names]
+
+        self._pattern = _generic_jacobian_pattern(self.module)
+        self._build_structure()
+
+    # ------------------------------------------------------------------ setup
+    def _source(self, segments, s, slices) -> np.ndarray | None:
+        """q at the points ``s``: problem.source plus each segment's own, shape (N, M) or None."""
+        if self.problem.source is None and all(getattr(seg, "source", None) is None for seg in segments):
+            return None
+        q = np.zeros((self.n_states, len(s)))
+        if self.problem.source is not None:
+            q += np.asarray(self.problem.source(s), dtype=float).reshape(self.n_states, len(s))
+        for seg, sl in zip(segments, slices):
+            if getattr(seg, "source", None) is not None:
+                q[:, sl] += np.asarray(seg.source(s[sl]), dtype=float).reshape(self.n_states, sl.stop - sl.start)
+        return q
+
+    def _build_structure(self):
+        """Row/column indices of every Jacobian entry and their CSC permutation."""
+        N, K = self.n_states, self.tableau.stages
+        m = self.n_intervals
+        self._pat_rows, self._pat_cols = np.nonzero(self._pattern)
+        self._outside_pattern = ~self._pattern
+        E = len(self._pat_rows)
+        is_diag = (self._pat_rows == self._pat_cols).astype(float)
+        # identity part of d(Y_j - Y_1)/d Y_l for j = 2..K: +1 at l = j, -1 at l = 1
+        ident = np.eye(K)[1:] - np.eye(K)[0][None, :]
+        self._identity_values = ident[:, :, None] * is_diag[None, None, :]           # (K-1, K, E)
+        # boundary conditions: N rows x (N at the first point, N at the last point)
+        last = self.n_points - 1
+        bc_r = np.repeat(np.arange(N), 2 * N)
+        bc_c = np.tile(np.concatenate([np.arange(N), last * N + np.arange(N)]), N)
+        # collocation: (interval i, stage j, stage l, pattern entry e)
+        j = np.arange(K - 1)
+        col_r = (N + ((np.arange(m)[:, None] * (K - 1) + j[None, :]) * N)[:, :, None, None]
+                 + self._pat_rows[None, None, None, :])
+        col_r = np.broadcast_to(col_r, (m, K - 1, K, E))
+        col_c = (self.interval_points[:, None, :, None] * N + self._pat_cols[None, None, None, :])
+        col_c = np.broadcast_to(col_c, (m, K - 1, K, E))
+        # joins: (join, state, side)
+        nj = len(self.join_left)
+        join_r = self.join_rows.start + (np.arange(nj)[:, None, None] * N + np.arange(N)[None, :, None])
+        join_r = np.broadcast_to(join_r, (nj, N, 2))
+        join_c = np.stack([self.join_left[:, None] * N + np.arange(N)[None, :],
+                           self.join_right[:, None] * N + np.arange(N)[None, :]], axis=2)
+        rows = np.concatenate([bc_r, col_r.ravel(), join_r.ravel()])
+        cols = np.concatenate([bc_c, col_c.ravel(), join_c.ravel()])
+        order = sparse.coo_matrix((np.arange(1, len(rows) + 1, dtype=float), (rows, cols)),
+                                  shape=(self.n, self.n)).tocsc()
+        order.sort_indices()
+        if order.nnz != len(rows):
+            raise RuntimeError("Jacobian structure has duplicate entries")  # a bug, not a user error
+        self._csc_perm = order.data.astype(np.int64) - 1
+        self._csc_indices = order.indices
+        self._csc_indptr = order.indptr
+
+    # --------------------------------------------------------------- packing
+    def pack(self, w_at_points: np.ndarray) -> np.ndarray:
+        """States at the points (N, P) -> unknown vector U (n,) (point after point)."""
+        w = np.asarray(w_at_points, dtype=float)
+        if w.shape != (self.n_states, self.n_points):
+            raise ValueError(f"pack: expected shape ({self.n_states}, {self.n_points}), got {w.shape}")
+        return np.ascontiguousarray(w.T).ravel()
+
+    def unpack(self, U: np.ndarray) -> np.ndarray:
+        """Unknown vector U (n,) -> states at the points (N, P) (a copy)."""
+        U = np.asarray(U, dtype=float)
+        if U.shape != (self.n,):
+            raise ValueError(f"unpack: expected shape ({self.n},), got {U.shape}")
+        return U.reshape(self.n_points, self.n_states).T.copy()
+
+    # ------------------------------------------------------------ parameters
+    def _resolve(self, overrides: ParamOverrides | None, where: str = "points") -> dict:
+        """Parameter mapping at the points (or quadrature points) with overrides applied."""
+        base = self._point_params if where == "points" else self._quad_params
+        if not overrides:
+            return base
+        slices = self.point_slices if where == "points" else self._quad_slices
+        size = self.n_points if where == "points" else len(self.quad_s)
+        p = dict(base)
+        for name, value in overrides.items():
+            if name not in base:
+                raise KeyError(f"param_overrides: {name!r} is not a parameter of {self.module.NAME}; "
+                               f"expected one of {self._param_names}")
+            if np.ndim(value) == 0:
+                p[name] = float(value)
+                continue
+            value = np.asarray(value, dtype=object if any(v is None for v in value) else float)
+            if value.shape == (size,) and value.dtype != object:
+                p[name] = value.astype(float)  # already a per-point array (d_residual_d_param)
+                continue
+            if len(value) != self.n_segments:
+                raise ValueError(f"param_overrides[{name!r}]: expected a scalar or {self.n_segments} "
+                                 f"per-segment values, got {len(value)}")
+            arr = np.array(np.broadcast_to(base[name], (size,)), dtype=float)
+            for v, sl in zip(value, slices):
+                if v is not None:
+                    arr[sl] = float(v)
+            p[name] = arr
+        return p
+
+    # ----------------------------------------------------- residual / Jacobian
+    def _rhs(self, s, w, p, q):
+        with np.errstate(all="ignore"):  # non-finite values are caught by the callers
+            f = self.module.rhs(s, w, p)
+        return f if q is None else f + q
+
+    def _rhs_jac(self, w, p):
+        with np.errstate(all="ignore"):
+            f, J = self.module.rhs_jac(self.s, w, p)
+        if self._point_source is not None:
+            f = f + self._point_source
+        if np.any(J[self._outside_pattern]):
+            # a structural non-zero the generic probe missed: widen the pattern
+            self._pattern |= (J != 0).any(axis=2)
+            self._build_structure()
+        return f, J
+
+    def _bc_residual(self, w):
+        wa, wb = w[:, 0], w[:, -1]
+        return np.array([float(bc.residual(wa, wb)) for bc in self.problem.bcs])
+
+    def _bc_jacobian(self, w) -> np.ndarray:
+        """(N, 2N): row r = [d g_r / d w_a, d g_r / d w_b]."""
+        N = self.n_states
+        wa, wb = w[:, 0].copy(), w[:, -1].copy()
+        out = np.empty((N, 2 * N))
+        fd_rows = []
+        for r, bc in enumerate(self.problem.bcs):
+            if bc.jacobian is not None:
+                ga, gb = bc.jacobian(wa, wb)
+                out[r, :N], out[r, N:] = ga, gb
+            else:
+                fd_rows.append(r)
+        if fd_rows:
+            step = BC_FD_STEP * np.maximum(np.abs(np.concatenate([wa, wb])),
+                                           np.tile(state_scales(w, self.units), 2))
+            for col in range(2 * N):
+                plus_a, plus_b, minus_a, minus_b = wa.copy(), wb.copy(), wa.copy(), wb.copy()
+                if col < N:
+                    plus_a[col] += step[col]
+                    minus_a[col] -= step[col]
+                else:
+                    plus_b[col - N] += step[col]
+                    minus_b[col - N] -= step[col]
+                for r in fd_rows:
+                    g = self.problem.bcs[r].residual
+                    out[r, col] = (g(plus_a, plus_b) - g(minus_a, minus_b)) / (2 * step[col])
+        return out
+
+    def _join_coefficients(self, p):
+        """(nj, N) coefficients of w_left and of w_right in the join rows."""
+        nj = len(self.join_left)
+        cl = np.ones((nj, self.n_states))
+        cr = np.ones((nj, self.n_states))
+        for i, rigidity in self._moment_rows:
+            value = np.broadcast_to(p[rigidity], (self.n_points,))
+            left, right = value[self.join_left], value[self.join_right]
+            mean = 0.5 * (left + right)
+            cl[:, i], cr[:, i] = left / mean, right / mean
+        return cl, cr
+
+    def _assemble_residual(self, w, f, p):
+        N, K = self.n_states, self.tableau.stages
+        R = np.empty(self.n)
+        R[self.bc_rows] = self._bc_residual(w)
+        Y = w[:, self.interval_points]                      # (N, m, K)
+        F = f[:, self.interval_points]                      # (N, m, K)
+        col = Y[:, :, 1:] - Y[:, :, :1] - self.h[None, :, None] * (F @ self.tableau.A[1:].T)
+        R[self.collocation_rows] = col.transpose(1, 2, 0).ravel()
+        if len(self.join_left):
+            cl, cr = self._join_coefficients(p)
+            R[self.join_rows] = (cl * w[:, self.join_left].T - cr * w[:, self.join_right].T).ravel()
+        return R
+
+    def _assemble_jacobian(self, w, J, p):
+        N, K = self.n_states, self.tableau.stages
+        bc = self._bc_jacobian(w).ravel()
+        Jp = J[self._pat_rows, self._pat_cols][:, self.interval_points]       # (E, m, K)
+        coef = -self.h[:, None, None] * self.tableau.A[1:][None, :, :]        # (m, K-1, K)
+        col = coef[..., None] * Jp.transpose(1, 2, 0)[:, None, :, :] + self._identity_values[None]
+        if len(self.join_left):
+            cl, cr = self._join_coefficients(p)
+            joins = np.stack([cl, -cr], axis=2).ravel()
+        else:
+            joins = np.empty(0)
+        values = np.concatenate([bc, col.ravel(), joins])
+        return sparse.csc_matrix((values[self._csc_perm], self._csc_indices.copy(), self._csc_indptr.copy()),
+                                 shape=(self.n, self.n))
+
+    def residual(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> np.ndarray:
+        """The collocation residual.
+
+        Parameters
+        ----------
+        U : ndarray, shape (n,)
+        param_overrides : mapping, optional
+            See the class notes.
+
+        Returns
+        -------
+        ndarray, shape (n,)
+            Rows as in the class docstring, in the units of the states (BC rows:
+            the units of the conditions).
+        """
+        w = self.unpack(U)
+        p = self._resolve(param_overrides)
+        return self._assemble_residual(w, self._rhs(self.s, w, p, self._point_source), p)
+
+    def jacobian(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> sparse.csc_matrix:
+        """d residual / d U, analytic (generated ``rhs_jac``; BCs analytic or finite differences).
+
+        Returns
+        -------
+        scipy.sparse.csc_matrix, shape (n, n)
+        """
+        return self.residual_and_jacobian(U, param_overrides)[1]
+
+    def residual_and_jacobian(self, U: np.ndarray, param_overrides: ParamOverrides | None = None):
+        """(residual (n,), jacobian csc (n, n)) from one ``rhs_jac`` pass."""
+        w = self.unpack(U)
+        p = self._resolve(param_overrides)
+        f, J = self._rhs_jac(w, p)
+        return self._assemble_residual(w, f, p), self._assemble_jacobian(w, J, p)
+
+    def d_residual_d_param(self, U: np.ndarray, name: str, segment: int | None = None,
+                           param_overrides: ParamOverrides | None = None,
+                           step: float | None = None) -> np.ndarray:
+        """d residual / d p for one parameter, by central differences.
+
+        The perturbation is additive, p(s) + delta, on every segment
+        (``segment=None``) or on one segment only; it acts on the current values
+        (the overrides' if given, so it works for parameters that vary with s).
+
+        Parameters
+        ----------
+        U : ndarray, shape (n,)
+        name : str
+            A name of the module's PARAMS.
+        segment : int, optional
+            Index into problem.segments; None = all segments.
+        param_overrides : mapping, optional
+            The parameter values at which to differentiate.
+        step : float, optional
+            delta; default PARAM_FD_STEP * max(max |p|, 1) (1 in the parameter's
+            SI unit when the parameter is zero).
+
+        Returns
+        -------
+        ndarray, shape (n,)
+        """
+        p = self._resolve(param_overrides)
+        if name not in p:
+            raise KeyError(f"{name!r} is not a parameter of {self.module.NAME}; expected one of {self._param_names}")
+        base = np.array(np.broadcast_to(p[name], (self.n_points,)), dtype=float)
+        mask = np.zeros(self.n_points, dtype=bool)
+        if segment is None:
+            mask[:] = True
+        else:
+            mask[self.point_slices[segment]] = True
+        delta = step if step is not None else PARAM_FD_STEP * max(float(np.max(np.abs(base[mask]))), 1.0)
+        w = self.unpack(U)
+
+        def at(value):
+            pp = dict(p)
+            pp[name] = value
+            return self._assemble_residual(w, self._rhs(self.s, w, pp, self._point_source), pp)
+
+        return (at(base + delta * mask) - at(base - delta * mask)) / (2.0 * delta)
+
+    # -------------------------------------------------------------- analysis
+    def state_scale(self, U: np.ndarray) -> np.ndarray:
+        """Per-state scales (N,) of U, see :func:`state_scales`."""
+        return state_scales(self.unpack(U), self.units)
+
+    def interval_errors(self, U: np.ndarray, param_overrides: ParamOverrides | None = None):
+        """Normalised error estimate per interval.
+
+        The local error of collocation at the end of an interval is (to leading
+        order) the defect integral int (u' - f(u)) ds = h sum_l b_l F_l -
+        int f(u) ds: the Lobatto rule misses degree 2K - 2, so this is
+        O(h^(2K-1)).  It is computed with a (K+1)-point Gauss rule on the
+        collocation polynomial, divided by the state scales, and turned into an
+        error per unit length times the riser length (so that the sum over the
+        intervals, the global error, is below the max when all pass).
+
+        Parameters
+        ----------
+        U : ndarray, shape (n,)
+
+        Returns
+        -------
+        errors : ndarray, shape (m,)
+            max over states of L |le_n| / (h scale_n).
+        local : ndarray, shape (N, m)
+            The local error estimates le in state units.
+        """
+        w = self.unpack(U)
+        tab = self.tableau
+        p = self._resolve(param_overrides)
+        f = self._rhs(self.s, w, p, self._point_source)
+        F = f[:, self.interval_points]                                  # (N, m, K)
+        Y1 = w[:, self.interval_points[:, 0]]                           # (N, m)
+        uq = Y1[:, :, None] + self.h[None, :, None] * (F @ tab.quad_primitive.T)   # (N, m, nq)
+        pq = self._resolve(param_overrides, "quad")
+        gq = self._rhs(self.quad_s, uq.reshape(self.n_states, -1), pq, self._quad_source)
+        gq = gq.reshape(uq.shape)
+        local = self.h[None, :] * (gq @ tab.quad_weights - F @ tab.b)  # (N, m)
+        scale = state_scales(w, self.units)
+        with np.errstate(all="ignore"):
+            errors = np.max(np.abs(local) / scale[:, None], axis=0) * (self.length / self.h)
+        errors = np.where(np.isfinite(errors), errors, np.inf)
+        return errors, local
+
+    def solution(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> "CollocationSolution":
+        """The piecewise collocation polynomial u(s) of U."""
+        w = self.unpack(U)
+        p = self._resolve(param_overrides)
+        f = self._rhs(self.s, w, p, self._point_source)
+        return CollocationSolution(self.tableau, self.interval_left, self.h, w[:, self.interval_points[:, 0]],
+                                   f[:, self.interval_points], self.interval_slices, self.states)
+
+
+# --------------------------------------------------------------------------- #
+# the piecewise polynomial                                                    #
+# --------------------------------------------------------------------------- #
+class CollocationSolution:
+    """u(s) = Y_1 + h sum_l (int_0^tau L_l) F_l on every interval (degree K).
+
+    ``sol(s)`` with s of shape (M,) returns (N, M) (a scalar s gives (N,)).  At a
+    segment join the value of the segment to the right is returned (the left one
+    with :meth:`on_segment`); outside [start, end] the end polynomials extrapolate.
+    """
+
+    def __init__(self, tableau, left, h, Y1, F, interval_slices, states):
+        self.tableau = tableau
+        self.left, self.h, self.Y1, self.F = left, h, Y1, F   # (m,), (m,), (N, m), (N, m, K)
+        self.interval_slices = interval_slices
+        self.states = states
+
+    def _evaluate(self, s, lo, hi):
+        s = np.asarray(s, dtype=float)
+        scalar = s.ndim == 0
+        s = np.atleast_1d(s)
+        i = np.clip(np.searchsorted(self.left[lo:hi], s, side="right") - 1, 0, hi - lo - 1) + lo
+        tau = (s - self.left[i]) / self.h[i]
+        weights = self.tableau.primitive(tau)                                  # (K, M)
+        out = self.Y1[:, i] + self.h[i] * np.einsum("lm,nml->nm", weights, self.F[:, i, :])
+        return out[:, 0] if scalar else out
+
+    def __call__(self, s):
+        """u(s): (M,) -> (N, M)."""
+        return self._evaluate(s, 0, len(self.h))
+
+    def on_segment(self, k: int, s):
+        """u(s) from the polynomials of segment k only: (M,) -> (N, M)."""
+        sl = self.interval_slices[k]
+        return self._evaluate(s, sl.start, sl.stop)
+
+
+# --------------------------------------------------------------------------- #
+# 3. Newton                                                                   #
+# --------------------------------------------------------------------------- #
+class NewtonOutcome(NamedTuple):
+    """What :func:`newton` returns.
+
+    Attributes
+    ----------
+    U : ndarray, shape (n,)
+        Last iterate (the solution when status == 0).
+    status : int
+        0 converged, 1 not converged, 3 singular Jacobian, 4 Euler-angle singularity.
+    message : str
+    niter : int
+        Newton iterations (Jacobian factorisations).
+    scaled_residual : ndarray, shape (n,)
+        Residual of U divided by the row scales (|J| @ state scales at U0).
+    history : list of dict
+        Per iteration: ``iteration``, ``step`` (scaled inf-norm of the full
+        Newton step), ``damping``, ``residual`` (scaled inf-norm after it).
+    """
+
+    U: np.ndarray
+    status: int
+    message: str
+    niter: int
+    scaled_residual: np.ndarray
+    history: list
+
+
+def _scale_csc(J: sparse.csc_matrix, row_scale: np.ndarray, col_scale: np.ndarray) -> sparse.csc_matrix:
+    """diag(row_scale) J diag(col_scale) on the CSC data directly."""
+    cols = np.repeat(np.arange(J.shape[1]), np.diff(J.indptr))
+    out = J.copy()
+    out.data *= row_scale[out.indices] * col_scale[cols]
+    return out
+
+
+def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: int = 30,
+           progress: Callable[[str, dict], None] | None = None,
+           param_overrides: ParamOverrides | None = None) -> NewtonOutcome:
+    """Damped Newton on ``disc.residual(U) = 0`` with the analytic sparse Jacobian.
+
+    In scaled variables z = U / scale (state scales of U0) and scaled rows
+    (row r divided by sum_c |J_rc| scale_c at U0), each step solves the
+    equilibrated system with ``splu`` and is damped by backtracking until the
+    2-norm of the scaled residual falls by the Armijo fraction.  Converged when a
+    full step has scaled inf-norm <= xtol and the scaled residual is <= xtol.
+
+    Parameters
+    ----------
+    disc : Discretization
+    U0 : ndarray, shape (n,)
+    xtol : float
+        Scaled step and residual tolerance.
+    max_iter : int
+    progress : callable (stage, info), optional
+        Called with stage ``"newton"`` after every iteration.
+    param_overrides : mapping, optional
+        Passed to the residual and Jacobian.
+
+    Returns
+    -------
+    NewtonOutcome
+    """
+    report = progress or (lambda stage, info: None)
+    U = np.array(U0, dtype=float)
+    col_scale = np.tile(disc.state_scale(U), disc.n_points)
+    R, J = disc.residual_and_jacobian(U, param_overrides)
+    if not np.all(np.isfinite(R)):
+        return NewtonOutcome(U, 1, "the residual is not finite at the initial guess", 0, R, [])
+    row_norm = abs(J) @ col_scale
+    row_scale = 1.0 / np.where(row_norm > 0, row_norm, 1.0)
+    r = row_scale * R
+    history = []
+    for iteration in range(1, max_iter + 1):
+        try:
+            lu = splu(_scale_csc(J, row_scale, col_scale))
+        except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+            return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: {exc}",
+                                 iteration, r, history)
+        pivots = np.abs(lu.U.diagonal())
+        if pivots.min() <= SINGULAR_PIVOT_RATIO * pivots.max():
+            return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: smallest "
+                                 f"pivot {pivots.min():.2e} x largest (scaled); the boundary conditions "
+                                 f"may not determine the solution", iteration, r, history)
+        dz = -lu.solve(r)
+        if not np.all(np.isfinite(dz)):
+            return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: non-finite step",
+                                 iteration, r, history)
+        step = float(np.max(np.abs(dz)))
+        rnorm = float(np.linalg.norm(r))
+        damping, full_step_singular = 1.0, None
+        while True:
+            U_try = U + damping * col_scale * dz
+            R_try = disc.residual(U_try, param_overrides)
+            r_try = row_scale * R_try
+            finite = bool(np.all(np.isfinite(r_try)))
+            if damping == 1.0:
+                full_step_singular = euler_singularity(disc.states, disc.s, disc.unpack(U_try),
+                                                       disc.segment_of_point)
+            if finite and (step <= xtol or np.linalg.norm(r_try) <= (1.0 - ARMIJO * damping) * rnorm):
+                break
+            damping *= 0.5
+            if damping < MIN_DAMPING:
+                if full_step_singular is not None:
+                    return NewtonOutcome(U, 4, f"Newton is driven onto the Euler-angle singularity and "
+                                         f"cannot proceed: {full_step_singular}", iteration, r, history)
+                return NewtonOutcome(U, 1, f"Newton did not converge: the line search failed at iteration "
+                                     f"{iteration} (scaled residual {np.max(np.abs(r)):.3e}, scaled step "
+                                     f"{step:.3e})", iteration, r, history)
+        U, r = U_try, r_try
+        res = float(np.max(np.abs(r)))
+        info = {"iteration": iteration, "step": step, "damping": damping, "residual": res}
+        history.append(info)
+        report("newton", dict(info))
+        singular = euler_singularity(disc.states, disc.s, disc.unpack(U), disc.segment_of_point)
+        if singular is not None:
+            return NewtonOutcome(U, 4, singular, iteration, r, history)
+        if damping == 1.0 and step <= xtol and res <= xtol:
+            return NewtonOutcome(U, 0, f"Newton converged in {iteration} iterations", iteration, r, history)
+        R, J = disc.residual_and_jacobian(U, param_overrides)
+    return NewtonOutcome(U, 1, f"Newton did not converge in {max_iter} iterations (scaled residual "
+                         f"{np.max(np.abs(r)):.3e}, last scaled step {history[-1]['step']:.3e})",
+                         max_iter, r, history)
+
+
+# --------------------------------------------------------------------------- #
+# 4. the result                                                               #
+# --------------------------------------------------------------------------- #
+class Residuals(NamedTuple):
+    """Largest scaled residuals of a result (dimensionless: each row divided by
+    sum_c |J_rc| scale_c, i.e. relative to the state scales).
+
+    Attributes
+    ----------
+    collocation : float
+        Collocation equations.
+    boundary : float
+        Boundary conditions.
+    joins : float
+        Continuity at segment joins (0 with one segment).
+    """
+
+    collocation: float
+    boundary: float
+    joins: float
+
+
+STATUS_MESSAGES = {
+    0: "converged",
+    1: "Newton did not converge",
+    2: "mesh limit reached before the error estimate met the tolerance",
+    3: "singular Jacobian",
+    4: "Euler-angle singularity (theta = +-pi/2)",
+}
+
+
+@dataclasses.dataclass(repr=False)
+class StaticResult:
+    """The outcome of :func:`solve_static` (scipy-style).
+
+    Attributes
+    ----------
+    status : int
+        0 converged; 1 Newton did not converge; 2 mesh limit reached (max_nodes
+        or adaptation cycles); 3 singular Jacobian; 4 Euler-angle singularity.
+    message : str
+    success : bool
+        status == 0.
+    residual : Residuals
+        Largest scaled collocation, boundary-condition and join residuals.
+    mesh : ndarray, shape (m + 1,)
+        Mesh points (joins included once).
+    sol : CollocationSolution
+        sol(s): (M,) -> (N, M), the collocation polynomials (accurate to order
+        2K - 2 at the mesh points, K + 1 between them).
+    s : ndarray, shape (P,)
+        Collocation points (a join appears twice, left then right segment).
+    w : ndarray, shape (N, P)
+        States at the collocation points.
+    niter : int
+        Newton iterations over all meshes.
+    n_nodes : int
+        Mesh points, len(mesh).
+    wall_time : float
+        Seconds.
+    error_estimate : float
+        Largest normalised interval error (see Discretization.interval_errors);
+        nan when Newton failed before it could be estimated.
+    states : tuple of str
+        State names (rows of w).
+    order : int
+        Order of the scheme at the mesh points.
+    interval_errors : ndarray, shape (m,)
+        The estimate per interval (empty when not estimated).
+    discretization : Discretization
+        The last mesh's discretisation (for continuation from this result).
+    U : ndarray, shape (n,)
+        The unknown vector of that discretisation.
+    """
+
+    status: int
+    message: str
+    residual: Residuals
+    mesh: np.ndarray
+    sol: CollocationSolution
+    s: np.ndarray
+    w: np.ndarray
+    niter: int
+    n_nodes: int
+    wall_time: float
+    error_estimate: float
+    states: tuple
+    order: int
+    interval_errors: np.ndarray
+    discretization: Discretization
+    U: np.ndarray
+
+    @property
+    def success(self) -> bool:
+        return self.status == 0
+
+    def __repr__(self):
+        return (f"StaticResult(status={self.status}, success={self.success}, message={self.message!r}, "
+                f"order={self.order}, n_nodes={self.n_nodes}, niter={self.niter}, "
+                f"error_estimate={self.error_estimate:.3e}, residual={tuple(round(x, 16) for x in self.residual)}, "
+                f"wall_time={self.wall_time:.3f})")
+
+
+def _residual_parts(disc: Discretization, scaled: np.ndarray) -> Residuals:
+    def biggest(sl):
+        part = scaled[sl]
+        return float(np.max(np.abs(part))) if part.size else 0.0
+    return Residuals(biggest(disc.collocation_rows), biggest(disc.bc_rows), biggest(disc.join_rows))
+
+
+def _make_result(disc, U, status, message, niter, scaled_residual, t0, errors=None) -> StaticResult:
+    errors = np.empty(0) if errors is None else errors
+    estimate = float(np.max(errors)) if errors.size else float("nan")
+    return StaticResult(status=status, message=message, residual=_residual_parts(disc, scaled_residual),
+                        mesh=disc.mesh.copy(), sol=disc.solution(U), s=disc.s.copy(), w=disc.unpack(U),
+                        niter=niter, n_nodes=len(disc.mesh), wall_time=time.perf_counter() - t0,
+                        error_estimate=estimate, states=disc.states, order=disc.order,
+                        interval_errors=errors, discretization=disc, U=U)
+
+
+# --------------------------------------------------------------------------- #
+# 5. the driver                                                               #
+# --------------------------------------------------------------------------- #
+def _guess_function(guess, n_states: int):
+    """Any supported guess -> callable (segment index k, s (M,)) -> (N, M)."""
+    if isinstance(guess, StaticResult):
+        guess = guess.sol
+    if isinstance(guess, CollocationSolution):
+        n_seg = len(guess.interval_slices)
+        return lambda k, s: guess.on_segment(k, s) if k < n_seg else guess(s)
+    if callable(guess):
+        return lambda k, s: np.asarray(guess(s), dtype=float)
+    if isinstance(guess, tuple) and len(guess) == 2:
+        s_nodes, w_nodes = (np.asarray(a, dtype=float) for a in guess)
+        if w_nodes.shape != (n_states, len(s_nodes)):
+            raise ValueError(f"guess: w must have shape ({n_states}, {len(s_nodes)}), got {w_nodes.shape}")
+        return lambda k, s: np.array([np.interp(s, s_nodes, row) for row in w_nodes])
+    const = np.asarray(guess, dtype=float)
+    if const.shape != (n_states,):
+        raise ValueError(f"guess: expected a StaticResult, a callable s (M,) -> (N, M), a tuple (s (M,), "
+                         f"w (N, M)) or a constant state (N,) with N = {n_states}, got {type(guess).__name__}")
+    return lambda k, s: np.repeat(const[:, None], len(s), axis=1)
+
+
+def _guess_values(guess_fn, disc: Discretization) -> np.ndarray:
+    w = np.empty((disc.n_states, disc.n_points))
+    for k, sl in enumerate(disc.point_slices):
+        values = guess_fn(k, disc.s[sl])
+        if values.shape != (disc.n_states, sl.stop - sl.start):
+            raise ValueError(f"guess: expected shape ({disc.n_states}, {sl.stop - sl.start}) at the points of "
+                             f"segment {k}, got {values.shape}")
+        w[:, sl] = values
+    return w
+
+
+def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 6, max_nodes: int = 20000,
+                 max_newton: int = 30, progress: Callable[[str, dict], None] | None = None,
+                 initial_mesh=None, adapt: bool = True) -> StaticResult:
+    """Solve the static boundary-value problem to a relative tolerance.
+
+    Parameters
+    ----------
+    problem : StaticProblem
+    guess : StaticResult, callable, tuple or ndarray
+        A previous result (its polynomials, and its mesh unless ``initial_mesh``
+        is given); a callable s (M,) -> (N, M); a tuple (s (M,), w (N, M))
+        interpolated linearly; or one state (N,) used everywhere.
+    tol : float
+        Tolerance of the error estimate: the local errors, relative to the state
+        scales and summed over the riser, should be below tol.
+    order : int
+        Order at the mesh points: 4, 6, 8 (Lobatto IIIA with 3, 4, 5 stages), or
+        any even order >= 2.
+    max_nodes : int
+        Largest number of mesh points; status 2 when the adaptation needs more.
+    max_newton : int
+        Newton iterations per mesh.
+    progress : callable (stage: str, info: dict), optional
+        Called with ``"mesh"`` (cycle, n_nodes, n_unknowns) for every new mesh,
+        ``"newton"`` (iteration, step, damping, residual) for every Newton step,
+        ``"error"`` (cycle, error_estimate, n_refined, n_merged) after every
+        estimate, and ``"done"`` (status, message, wall_time) at the end.
+    initial_mesh : array_like, shape (m + 1,), optional
+        First mesh (segment joins added); default the guess's mesh or about
+        DEFAULT_INITIAL_INTERVALS uniform intervals.
+    adapt : bool
+        False: solve on ``initial_mesh`` only (verification by refinement
+        studies); the error estimate is still computed and reported.
+
+    Returns
+    -------
+    StaticResult
+    """
+    t0 = time.perf_counter()
+    report = progress or (lambda stage, info: None)
+    tableau = lobatto_tableau(order)
+    if not tol > 0:
+        raise ValueError(f"tol: expected > 0, got {tol}")
+    segments = list(problem.segments)
+    N = len(problem.module.STATES)
+    if initial_mesh is None:
+        initial_mesh = guess.mesh if isinstance(guess, StaticResult) else \
+            _uniform_mesh(segments, DEFAULT_INITIAL_INTERVALS)
+    meshes = _split_mesh(np.asarray(initial_mesh, dtype=float), segments)
+    first_guess = _guess_function(guess, N)
+    guess_fn = first_guess
+    xtol = float(np.clip(NEWTON_TOL_FRACTION * tol, NEWTON_TOL_MIN, NEWTON_TOL_MAX))
+    total_newton, retries = 0, 0
+
+    def finish(result: StaticResult) -> StaticResult:
+        result.wall_time = time.perf_counter() - t0
+        report("done", {"status": result.status, "message": result.message, "wall_time": result.wall_time})
+        return result
+
+    for cycle in range(MAX_ADAPT_CYCLES):
+        disc = Discretization(problem, _join_meshes(meshes), order)
+        report("mesh", {"cycle": cycle, "n_nodes": len(disc.mesh), "n_unknowns": disc.n})
+        U0 = disc.pack(_guess_values(guess_fn, disc))
+        singular = euler_singularity(disc.states, disc.s, disc.unpack(U0), disc.segment_of_point)
+        if singular is not None:
+            return finish(_make_result(disc, U0, 4, f"{singular} (in the initial guess)", total_newton,
+                                       np.full(disc.n, np.nan), t0))
+        outcome = newton(disc, U0, xtol, max_newton, report)
+        total_newton += outcome.niter
+        if outcome.status == 1 and cycle == retries and retries < MAX_NEWTON_RETRIES \
+                and 2 * len(disc.mesh) <= max_nodes:
+            # Newton failed on the first mesh tried: it may be too coarse for the
+            # guess (unresolved boundary layers); retry from the guess on a finer one.
+            retries += 1
+            meshes = _split_uniformly(meshes, 2)
+            continue
+        if outcome.status != 0:
+            return finish(_make_result(disc, outcome.U, outcome.status, outcome.message, total_newton,
+                                       outcome.scaled_residual, t0))
+        errors, _ = disc.interval_errors(outcome.U)
+        estimate = float(np.max(errors))
+        if not adapt or estimate <= tol:
+            message = (f"converged: error estimate {estimate:.2e} <= tol {tol:g} on {len(disc.mesh)} nodes"
+                       if estimate <= tol else
+                       f"solved on the given mesh ({len(disc.mesh)} nodes, no adaptation); error estimate "
+                       f"{estimate:.2e}")
+            report("error", {"cycle": cycle, "error_estimate": estimate, "n_refined": 0, "n_merged": 0})
+            return finish(_make_result(disc, outcome.U, 0, message, total_newton, outcome.scaled_residual,
+                                       t0, errors))
+        new_meshes = adapt_mesh(meshes, errors, tol, tableau.order)
+        n_new = sum(len(x) for x in new_meshes) - len(new_meshes) + 1
+        report("error", {"cycle": cycle, "error_estimate": estimate, "n_refined": int(np.sum(errors > tol)),
+                         "n_nodes_next": n_new})
+        if n_new > max_nodes:
+            return finish(_make_result(
+                disc, outcome.U, 2, f"mesh limit: the next mesh needs {n_new} > max_nodes = {max_nodes} nodes; "
+                f"error estimate {estimate:.2e} > tol {tol:g} on {len(disc.mesh)} nodes", total_newton,
+                outcome.scaled_residual, t0, errors))
+        guess_fn = _guess_function(disc.solution(outcome.U), N)
+        meshes = new_meshes
+    return finish(_make_result(disc, outcome.U, 2, f"mesh adaptation did not meet tol {tol:g} in "
+                               f"{MAX_ADAPT_CYCLES} cycles; error estimate {estimate:.2e}", total_newton,
+                               outcome.scaled_residual, t0, errors))

@@ -1,0 +1,238 @@
+"""solvers.continuation on small algebraic systems with known branches.
+
+Each system f(z, lam) is embedded in R^4 by a fixed orthogonal change of variables
+U = R z, F(U, lam) = R f(R^T U, lam) (``_embed``), so that the Jacobian is
+dense, the LU pivots and permutations are non-trivial, and the det sign has to come
+from the factors rather than from a diagonal.  The branches are known in closed form.
+
+Tolerances: Newton is run to tol = 1e-12 (max step in scaled variables); the
+corrected points are then exact to ~1e-14 (quadratic convergence from a 1e-12
+step), so the branch checks use 1e-10, leaving a margin of 100 for the conditioning
+of the 4x4 mixing.  Events are requested to lam_tol = 1e-10 and checked against the
+exact lam with that tolerance (plus 1e-13 of rounding).
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse as sps
+
+from solvers import continuation as C
+
+_R = np.linalg.qr(np.random.default_rng(7).standard_normal((4, 4)))[0]
+_C = np.array([0.0, 0.8, -0.5, 0.3])   # how the passive unknowns z1..z3 follow lam
+
+
+def _embed(f, jf, df):
+    """System on U = R z from f(z, lam) (4,), jf (4, 4), df (4,) = df/dlam."""
+    return C.System(
+        residual=lambda U, lam: _R @ f(_R.T @ U, lam),
+        jacobian=lambda U, lam: sps.csc_matrix(_R @ jf(_R.T @ U, lam) @ _R.T),
+        d_lambda=lambda U, lam: _R @ df(_R.T @ U, lam),
+        observables=lambda U, lam: {"z0": (_R.T @ U)[0]},
+    )
+
+
+def _passive(z, lam):
+    """z_i + 0.1 z_i^2 - c_i lam for i = 1..3: regular, nonlinear, independent of z0."""
+    return z[1:] + 0.1 * z[1:] ** 2 - _C[1:] * lam
+
+
+def _passive_exact(lam):
+    """The root of _passive near 0 (quadratic formula), shape (3,)."""
+    return (-1 + np.sqrt(1 + 0.4 * _C[1:] * lam)) / 0.2
+
+
+def _system(first, d_first_dz0, d_first_dz1, d_first_dlam):
+    """f0 = first(z, lam), f1..3 = _passive."""
+    def f(z, lam):
+        return np.concatenate([[first(z, lam)], _passive(z, lam)])
+
+    def jf(z, lam):
+        J = np.zeros((4, 4))
+        J[0, 0], J[0, 1] = d_first_dz0(z, lam), d_first_dz1(z, lam)
+        J[1:, 1:] = np.diag(1 + 0.2 * z[1:])
+        return J
+
+    def df(z, lam):
+        return np.concatenate([[d_first_dlam(z, lam)], -_C[1:]])
+    return _embed(f, jf, df)
+
+
+def _z(U):
+    return _R.T @ U
+
+
+def _start(z0, lam):
+    return _R @ np.concatenate([[z0], _passive_exact(lam)])
+
+
+# ------------------------------------------------------------------ linear algebra
+
+@pytest.mark.parametrize("seed", range(6))
+def test_lu_det_sign_matches_dense_determinant(seed):
+    """sign(det) from splu's U diagonal and the parities of perm_r, perm_c.  The matrices
+    are sparse with a zero diagonal pattern, so that SuperLU must pivot."""
+    rng = np.random.default_rng(seed)
+    n = 30
+    A = sps.random(n, n, density=0.15, random_state=rng, format="csc")
+    A = A + sps.csc_matrix(np.eye(n)[rng.permutation(n)] * rng.uniform(1, 2, n))  # nonsingular, permuted
+    sign, logdet = C.lu_det_sign(C.spla.splu(A.tocsc()))
+    ref_sign, ref_logdet = np.linalg.slogdet(A.toarray())
+    assert sign == ref_sign
+    assert logdet == pytest.approx(ref_logdet, rel=1e-10, abs=1e-10)   # rounding only
+
+
+def test_permutation_parity():
+    assert C.permutation_parity(np.arange(5)) == 1
+    assert C.permutation_parity(np.array([1, 0, 2, 3])) == -1
+    assert C.permutation_parity(np.array([1, 2, 0])) == 1       # a 3-cycle is even
+    assert C.permutation_parity(np.array([3, 0, 1, 2])) == -1   # a 4-cycle is odd
+
+
+# ------------------------------------------------------------------ fold
+
+def _fold_system():
+    """lam = -(z0^2 + z0^3/2): folds at z0 = 0 (lam = 0, a maximum) and z0 = -4/3
+    (lam = -16/27, a minimum)."""
+    return _system(lambda z, lam: z[0] ** 2 + 0.5 * z[0] ** 3 + lam,
+                   lambda z, lam: 2 * z[0] + 1.5 * z[0] ** 2,
+                   lambda z, lam: 0.0,
+                   lambda z, lam: 1.0)
+
+
+def test_pseudo_arclength_passes_two_folds():
+    sys_ = _fold_system()
+    lam0 = -(1.0 + 0.5)                       # z0 = 1
+    res = C.continue_arclength(sys_, _start(1.0, lam0), lam0, 0.05, direction=+1, lam_bounds=(-3.0, 0.5),
+                               max_steps=400, tol=1e-12, lam_tol=1e-10)
+    assert res.success, res.message
+    folds = res.events_of("fold")
+    assert [round(e.lam, 6) for e in folds] == [0.0, round(-16 / 27, 6)]
+    for e, lam_exact, z0_exact in zip(folds, (0.0, -16 / 27), (0.0, -4 / 3)):
+        assert e.converged and e.lam_tol <= 1e-10
+        assert abs(e.lam - lam_exact) <= 1e-10 + 1e-13
+        # lam is stationary at a fold, so z0 is known only to ~sqrt(lam error / curvature):
+        # the bracket in s is < 1e-5 when the lam bracket is < 1e-10 (curvature ~ 1).
+        assert abs(_z(e.U)[0] - z0_exact) < 1e-4
+    assert not res.events_of("bifurcation")   # det(A) keeps its sign through folds
+    # every point is on the branch lam = -(z0^2 + z0^3/2), passive unknowns on their curve
+    for p in res.points:
+        z = _z(p.U)
+        assert abs(p.lam + z[0] ** 2 + 0.5 * z[0] ** 3) < 1e-10
+        assert np.allclose(z[1:], _passive_exact(p.lam), atol=1e-10)
+    # it went round both folds: z0 ends below -4/3 and lam rose again
+    assert _z(res.points[-1].U)[0] < -4 / 3 and res.lam[-1] > -16 / 27
+
+
+def test_natural_parameter_continuation_stops_at_a_fold():
+    """Natural continuation cannot pass the fold at lam = 0: the corrector fails and
+    the step shrinks to dlam_min (status 2), with the last point just before lam = 0."""
+    sys_ = _fold_system()
+    res = C.continue_natural(sys_, _start(1.0, -1.5), -1.5, 0.1, lam_bounds=(-3.0, 0.5), tol=1e-12,
+                             dlam_min=1e-6, max_steps=500)
+    assert res.status == 2 and not res.success
+    assert -1e-2 < res.lam[-1] < 0.0
+
+
+# ------------------------------------------------------------------ pitchfork
+
+def _pitchfork():
+    """f0 = (lam + z1) z0 - z0^3: trivial branch z0 = 0, bifurcation where
+    lam + z1(lam) = 0, i.e. lam = 0; nontrivial branch z0^2 = lam + z1(lam)."""
+    return _system(lambda z, lam: (lam + z[1]) * z[0] - z[0] ** 3,
+                   lambda z, lam: lam + z[1] - 3 * z[0] ** 2,
+                   lambda z, lam: z[0],
+                   lambda z, lam: z[0])
+
+
+@pytest.mark.parametrize("method", ["arclength", "natural"])
+def test_pitchfork_detected_at_zero(method):
+    sys_ = _pitchfork()
+    lam0 = -1.0
+    if method == "arclength":
+        res = C.continue_arclength(sys_, _start(0.0, lam0), lam0, 0.07, lam_bounds=(-2, 1), tol=1e-12,
+                                   lam_tol=1e-10)
+    else:
+        res = C.continue_natural(sys_, _start(0.0, lam0), lam0, 0.07, lam_bounds=(-2, 1), tol=1e-12,
+                                 lam_tol=1e-10)
+    assert res.success, res.message
+    bif = res.events_of("bifurcation")
+    assert len(bif) == 1 and not res.events_of("fold")
+    assert bif[0].converged and abs(bif[0].lam) <= 1e-10 + 1e-13
+    assert abs(_z(bif[0].U)[0]) < 1e-12          # on the trivial branch
+
+
+def test_pitchfork_branch_switching_both_halves():
+    sys_ = _pitchfork()
+    res = C.continue_arclength(sys_, _start(0.0, -1.0), -1.0, 0.07, lam_bounds=(-2, 1), tol=1e-12, lam_tol=1e-10)
+    ev = res.events_of("bifurcation")[0]
+    signs = []
+    for direction in (+1, -1):
+        U, lam, t = C.switch_branch(sys_, ev, 0.05, direction=direction, tol=1e-12)
+        new = C.continue_arclength(sys_, U, lam, 0.05, tangent0=t, corrected=True, lam_bounds=(-2, 1.0),
+                                   tol=1e-12)
+        assert new.success, new.message
+        z0, lam_ = new.observable("z0"), new.lam
+        assert np.all(np.abs(z0) > 1e-3)                        # off the trivial branch
+        assert len(set(np.sign(z0))) == 1                       # one half of the pitchfork
+        z1 = np.array([_passive_exact(l)[0] for l in lam_])
+        assert np.max(np.abs(z0 ** 2 - (lam_ + z1))) < 1e-10    # the nontrivial branch, exactly
+        assert lam_[-1] > 1.0                                   # followed to the bound (supercritical)
+        signs.append(np.sign(z0[0]))
+    assert signs[0] == -signs[1]                                # the two directions: the two halves
+
+
+# ------------------------------------------------------------------ transcritical
+
+def _transcritical():
+    """f0 = (lam + z1) z0 - z0^2: branches z0 = 0 and z0 = lam + z1(lam), crossing at lam = 0."""
+    return _system(lambda z, lam: (lam + z[1]) * z[0] - z[0] ** 2,
+                   lambda z, lam: lam + z[1] - 2 * z[0],
+                   lambda z, lam: z[0],
+                   lambda z, lam: z[0])
+
+
+def test_transcritical_detected_and_switched():
+    sys_ = _transcritical()
+    res = C.continue_arclength(sys_, _start(0.0, -1.0), -1.0, 0.07, lam_bounds=(-2, 1), tol=1e-12, lam_tol=1e-10)
+    bif = res.events_of("bifurcation")
+    assert len(bif) == 1 and abs(bif[0].lam) <= 1e-10 + 1e-13
+    for direction in (+1, -1):
+        U, lam, t = C.switch_branch(sys_, bif[0], 0.05, direction=direction, tol=1e-12)
+        new = C.continue_arclength(sys_, U, lam, 0.05, tangent0=t, corrected=True, lam_bounds=(-1, 1),
+                                   tol=1e-12)
+        assert new.success
+        z0, lam_ = new.observable("z0"), new.lam
+        z1 = np.array([_passive_exact(l)[0] for l in lam_])
+        assert np.max(np.abs(z0 - (lam_ + z1))) < 1e-10      # on the other branch
+        assert np.min(np.abs(z0)) > 1e-3                     # and not back on z0 = 0
+        # it moves away from the bifurcation: lam keeps the sign of the first step
+        assert np.all(np.sign(lam_[1:]) == np.sign(lam))
+        # crossing the other branch's own bifurcation (the same point) is not possible: no events
+        assert not new.events
+
+
+# ------------------------------------------------------------------ bookkeeping
+
+def test_targets_callback_and_adaptive_step():
+    sys_ = _pitchfork()
+    seen = []
+    res = C.continue_arclength(sys_, _start(0.0, -1.0), -1.0, 0.01, lam_bounds=(-2, 0.5), tol=1e-12,
+                               lam_targets=(-0.25, 0.25), callback=lambda p: seen.append(p.lam))
+    assert seen == list(res.lam)
+    assert [p.lam for p in res.targets] == [-0.25, 0.25]
+    for p in res.targets:
+        assert np.allclose(_z(p.U)[1:], _passive_exact(p.lam), atol=1e-10)
+    steps = np.diff(res.s)
+    assert steps.max() > 4 * steps.min()       # the step grew where Newton converged fast
+    stop = C.continue_arclength(sys_, _start(0.0, -1.0), -1.0, 0.01, callback=lambda p: p.lam > -0.9)
+    assert stop.status == 3 and stop.success and -0.9 < stop.lam[-1] < -0.85
+
+
+def test_bad_start_reports_status_4():
+    """x^2 + lam = 0 has no real solution at lam = 1: Newton fails, status 4."""
+    sys_ = C.System(lambda U, lam: np.array([U[0] ** 2 + lam]),
+                    lambda U, lam: sps.csc_matrix([[2 * U[0]]]), lambda U, lam: np.array([1.0]))
+    res = C.continue_arclength(sys_, np.array([1.0]), 1.0, 0.1, tol=1e-12)
+    assert res.status == 4 and not res.success and not res.points

@@ -1,0 +1,176 @@
+"""Result records of the verification cases, and their JSON Lines files.
+
+A :class:`Record` is one measured number of one case: tidy data, one row per
+(case, variant, metric).  The report only reads records; it never reruns a case.
+
+Each record carries two provenance hashes:
+
+* ``code_hash``: sha256 over the project's source files (``derivation/``,
+  ``generated/``, ``solvers/``, ``verification/``: every ``*.py`` and template,
+  path and bytes), so a record can be matched to the code that produced it;
+* ``derivation_hash``: the ``DERIVATION_HASH`` of the generated module of the
+  record's variant; for a record not tied to one variant, sha256 over all
+  generated modules' ``name:DERIVATION_HASH`` lines (:func:`derivation_hash`).
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import math
+from pathlib import Path
+from typing import Any, Iterable
+
+#: The project root (the folder holding derivation/, generated/, ...).
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Folders whose sources make up the code hash, in data-flow order.
+CODE_FOLDERS = ("derivation", "generated", "solvers", "verification")
+
+#: File patterns counted as source.
+SOURCE_PATTERNS = ("*.py", "*.j2")
+
+
+@dataclasses.dataclass(frozen=True)
+class Record:
+    """One measured number of a verification case.
+
+    Attributes
+    ----------
+    case : str
+        Name of the case (``verification.registry.Case.name``).
+    variant : str
+        Generated variant (e.g. ``"static2d"``) or what the number is about
+        (e.g. ``"reference"``, ``"ledger"``, ``"P/P_cr=1.5"``).
+    metric : str
+        What ``value`` measures, e.g. ``"max_rel_diff[rhs]"``.
+    value : float
+        The measured number, in ``units``.
+    reference : float or None
+        What it is compared with (None when there is nothing to compare).
+    tolerance : float
+        Allowed distance |value - reference| (absolute, or relative to
+        |reference|: see ``details["comparison"]``).
+    passed : bool
+        Whether the value is within tolerance.
+    wall_time : float
+        Seconds the case took to compute (shared by the records of one run).
+    units : str
+        SI units of value and reference ("" for dimensionless).
+    details : dict
+        JSON-ready extra information (lists, not tuples or arrays).
+    code_hash : str
+        sha256 of the source files (:func:`code_hash`).
+    derivation_hash : str
+        DERIVATION_HASH of the variant's generated module (:func:`derivation_hash`).
+    """
+
+    case: str
+    variant: str
+    metric: str
+    value: float
+    reference: float | None
+    tolerance: float
+    passed: bool
+    wall_time: float = 0.0
+    units: str = ""
+    details: dict = dataclasses.field(default_factory=dict)
+    code_hash: str = ""
+    derivation_hash: str = ""
+
+    def to_json(self) -> str:
+        """One line of JSON (keys sorted; NumPy scalars and arrays converted)."""
+        return json.dumps(dataclasses.asdict(self), sort_keys=True, default=_json_default,
+                          allow_nan=True)
+
+    @classmethod
+    def from_json(cls, line: str) -> "Record":
+        """The record written by :meth:`to_json`; unknown keys are an error."""
+        data = json.loads(line)
+        known = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(data) - known)
+        if unknown:
+            raise ValueError(f"record has unknown keys {unknown}")
+        return cls(**data)
+
+
+def _json_default(obj: Any):
+    """NumPy scalars and arrays (and tuples inside them) as plain JSON values."""
+    if hasattr(obj, "tolist"):  # numpy.ndarray and numpy scalars
+        return obj.tolist()
+    if isinstance(obj, (set, frozenset)):
+        return sorted(obj)
+    raise TypeError(f"{type(obj).__name__} is not JSON serialisable")
+
+
+def write_records(path: str | Path, records: Iterable[Record]) -> Path:
+    """Write ``records`` to ``path`` as JSON Lines (one record per line), replacing it.
+
+    Returns the path.  Non-finite values are written as NaN/Infinity (Python's
+    JSON extension), which :func:`read_records` reads back.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    lines = [r.to_json() for r in records]
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text("".join(line + "\n" for line in lines), encoding="utf-8")
+    tmp.replace(path)
+    return path
+
+
+def read_records(path: str | Path) -> list[Record]:
+    """The records of a JSON Lines file written by :func:`write_records` (blank lines skipped)."""
+    text = Path(path).read_text(encoding="utf-8")
+    return [Record.from_json(line) for line in text.splitlines() if line.strip()]
+
+
+# --------------------------------------------------------------------------- #
+# provenance                                                                  #
+# --------------------------------------------------------------------------- #
+def source_files(root: Path = ROOT) -> list[Path]:
+    """The source files of :data:`CODE_FOLDERS` under ``root``, sorted by relative path."""
+    files: set[Path] = set()
+    for folder in CODE_FOLDERS:
+        for pattern in SOURCE_PATTERNS:
+            files.update(p for p in (root / folder).rglob(pattern)
+                         if "__pycache__" not in p.parts and p.is_file())
+    return sorted(files, key=lambda p: p.relative_to(root).as_posix())
+
+
+def code_hash(root: Path = ROOT) -> str:
+    """sha256 (hex) over the relative path and bytes of every :func:`source_files` file."""
+    h = hashlib.sha256()
+    for path in source_files(root):
+        h.update(path.relative_to(root).as_posix().encode())
+        h.update(b"\0")
+        h.update(path.read_bytes())
+        h.update(b"\0")
+    return h.hexdigest()
+
+
+def derivation_hashes() -> dict[str, str]:
+    """Variant name -> DERIVATION_HASH of every generated module (``generated.VARIANTS``)."""
+    import generated
+    return {name: generated.load(name).DERIVATION_HASH for name in sorted(generated.VARIANTS)}
+
+
+def derivation_hash(variant: str | None = None) -> str:
+    """The DERIVATION_HASH of ``variant``'s generated module; for a variant that is not
+    a generated one (or None), sha256 over the sorted ``name:hash`` lines of all of them."""
+    hashes = derivation_hashes()
+    if variant in hashes:
+        return hashes[variant]
+    joined = "".join(f"{name}:{value}\n" for name, value in sorted(hashes.items()))
+    return hashlib.sha256(joined.encode()).hexdigest()
+
+
+def within_tolerance(value: float, reference: float | None, tolerance: float,
+                     relative: bool = False) -> bool:
+    """|value - reference| <= tolerance (times |reference| when ``relative``).
+
+    A NaN value, or a reference of None, never passes.
+    """
+    if reference is None or math.isnan(value) or math.isnan(reference):
+        return False
+    bound = tolerance * abs(reference) if relative else tolerance
+    return abs(value - reference) <= bound
