@@ -8,6 +8,10 @@ Subcommands
     The equation ledger as an aligned table, or as JSON records.
 ``riser report [--out DIR] [--open]``
     Build the self-contained HTML verification report.
+``riser solve SCENE.toml [--explain] [--json] [--out DIR] [--tol T]``
+    Solve the statics of a scene (``scenes/README.md``): the model variant the
+    scene needs, a summary, profiles CSV and a plot in ``results/<scene name>/``.
+    Exit 1 when the solver fails.
 
 Errors (bad arguments, and the ``ValueError``/``KeyError``/``FileNotFoundError``
 that the library layers raise with a message) are printed as one line to stderr
@@ -189,6 +193,95 @@ def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
+class SolveProgress:
+    """Plain progress lines on stderr from the solver's callback (stage, info).
+
+    One line per mesh (with the Newton iterations it took), per refresh of the
+    shape-dependent loads and at the end; nothing per Newton step, so a long
+    solve shows it is moving without flooding the terminal.
+    """
+
+    def __init__(self, err: TextIO):
+        import time
+
+        self.err = err
+        self.clock = time.perf_counter
+        self.t0 = self.clock()
+        self.newton = 0
+        self.mesh = ""
+
+    def line(self, text: str) -> None:
+        self.err.write(f"[{self.clock() - self.t0:7.1f} s] {text}\n")
+        self.err.flush()
+
+    def __call__(self, stage: str, info: dict) -> None:
+        if stage == "setup":
+            self.line(f"variant {info['variant']} ({info['n_states']} states), initial guess: {info['guess']}")
+        elif stage == "mesh":
+            self.newton = 0
+            self.mesh = f"mesh {info['cycle']}: {info['n_nodes']} nodes ({info['n_unknowns']} unknowns)"
+        elif stage == "newton":
+            self.newton = info.get("iteration", self.newton + 1)
+        elif stage == "error":
+            self.line(f"{self.mesh}, {self.newton} Newton iterations, error estimate {info['error_estimate']:.2e}")
+        elif stage == "refresh":
+            changes = ", ".join(f"{k} {v:.2e}" for k, v in info.items() if k != "refresh")
+            self.line(f"refresh {info['refresh']} of the shape-dependent loads: {changes}")
+        elif stage == "done":
+            self.line(f"solver: {info['message']}")
+
+
+def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
+    """``riser solve``: load a scene, choose its model, solve the statics, report and write files.
+
+    Exit 0 when solved, 1 when the solver fails (its status, message and
+    residual are printed), 2 for a bad scene (one line, via :func:`run`).
+    """
+    # lazy: NumPy, SciPy and (for on-demand variants) SymPy
+    from solvers.scene import load_scene
+    from solvers.variant_choice import choose_features, explain, variant_module
+
+    scene = load_scene(args.scene)
+    features, reasons = choose_features(scene)
+    if args.explain:
+        out.write(explain(scene, features, reasons))
+        return 0
+    from solvers import scene_problem as sp_mod
+
+    progress = None if args.json else SolveProgress(sys.stderr)
+    if progress is not None:
+        progress.line(f"scene {scene.name}: building the model (an on-demand variant is derived once, then cached)")
+    module = variant_module(features)
+    setup = sp_mod.build_problem(scene, features, module)
+    setup = dataclasses_replace(setup, reasons=tuple(reasons))
+    solution = sp_mod.solve_scene(scene, tol=args.tol, progress=progress, setup=setup)
+    out_dir = args.out if args.out is not None else Path("results") / scene.name
+    written = sp_mod.write_outputs(solution, out_dir)
+    if args.json:
+        out.write(json.dumps(solution.summary, indent=2, default=_json_default) + "\n")
+    else:
+        out.write(sp_mod.format_summary(solution.summary, setup.shape.label))
+        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
+    return 0 if solution.result.success else 1
+
+
+def dataclasses_replace(obj, **changes):
+    """``dataclasses.replace`` (imported lazily: the CLI's start-up stays light)."""
+    import dataclasses
+
+    return dataclasses.replace(obj, **changes)
+
+
+def _positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}") from None
+    if not value > 0:
+        raise argparse.ArgumentTypeError(f"expected a positive number, got {text!r}")
+    return value
+
+
 def build_parser() -> argparse.ArgumentParser:
     """The argument parser of ``riser`` and its subcommands."""
     parser = _Parser(prog=PROG, description="Riser Workbench: derive, check and report the "
@@ -214,6 +307,17 @@ def build_parser() -> argparse.ArgumentParser:
                    help="output directory (default: report/build)")
     p.add_argument("--open", action="store_true", help="open the report in a web browser")
     p.set_defaults(func=cmd_report)
+
+    p = sub.add_parser("solve", help="solve the statics of a scene file (scenes/README.md)")
+    p.add_argument("scene", type=Path, metavar="SCENE.toml", help="the scene file")
+    p.add_argument("--explain", action="store_true",
+                   help="print which model variant the scene needs and why, then stop")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON only")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="where to write profiles.csv, profiles.png, summary.json (default: results/<scene name>/)")
+    p.add_argument("--tol", type=_positive_float, default=None, metavar="T",
+                   help="collocation tolerance (default: the scene's solver.tol)")
+    p.set_defaults(func=cmd_solve)
     return parser
 
 

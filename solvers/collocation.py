@@ -56,6 +56,7 @@ from typing import Callable, Mapping, NamedTuple, Sequence
 
 import numpy as np
 import scipy.sparse as sparse
+from scipy.linalg import lapack
 from scipy.sparse.linalg import splu
 
 from .problem import StaticProblem
@@ -63,7 +64,7 @@ from .problem import StaticProblem
 __all__ = [
     "LobattoTableau", "lobatto_tableau", "gauss_lobatto_nodes", "lagrange_basis", "lagrange_primitive",
     "state_scales", "Discretization", "CollocationSolution", "NewtonOutcome", "newton", "adapt_mesh",
-    "Residuals", "StaticResult", "solve_static", "euler_singularity",
+    "Residuals", "StaticResult", "solve_static", "euler_singularity", "Linearisation", "CondensedLU",
     "EULER_COS_THRESHOLD",
 ]
 
@@ -190,6 +191,31 @@ def lagrange_primitive(nodes: np.ndarray, tau: np.ndarray) -> np.ndarray:
     return tau * (values @ wg)
 
 
+def lagrange_primitive_coefficients(nodes: np.ndarray) -> np.ndarray:
+    """Coefficients of int_0^tau L_l in powers of (tau - 1/2), from the roots of L_l.
+
+    Centred powers keep the coefficients small (|tau - 1/2| <= 1/2), so the
+    dense output keeps ~1e-15 accuracy up to K = 7.
+
+    Parameters
+    ----------
+    nodes : ndarray, shape (K,)
+
+    Returns
+    -------
+    ndarray, shape (K, K + 1)
+        ``out[l, d]`` = coefficient of (tau - 1/2)^d.
+    """
+    P = np.polynomial.polynomial
+    k = len(nodes)
+    out = np.zeros((k, k + 1))
+    for l in range(k):
+        others = np.delete(nodes, l)
+        coeffs = P.polyfromroots(others - 0.5) / np.prod(nodes[l] - others)
+        out[l] = P.polyint(coeffs, lbnd=-0.5)
+    return out
+
+
 @dataclasses.dataclass(frozen=True)
 class LobattoTableau:
     """The K-stage Lobatto IIIA method (a collocation method), order 2K - 2.
@@ -206,11 +232,24 @@ class LobattoTableau:
         A[j, l] = int_0^{c_j} L_l (first row zero, last row = b).
     b : ndarray, shape (K,)
         Lobatto quadrature weights.
+    primitive_coefficients : ndarray, shape (K, K + 1)
+        Coefficients of int_0^tau L_l in powers of (tau - 1/2) (the dense output).
     quad_nodes, quad_weights : ndarray, shape (K + 1,)
-        Gauss-Legendre rule on [0, 1] for the error estimate: exact to degree
-        2K + 1, beyond the degree 2K - 2 that the Lobatto rule misses.
+        Gauss-Legendre rule on [0, 1] for the error estimate (exact to degree
+        2K + 1, beyond the degree 2K - 2 that the Lobatto rule misses).
     quad_primitive : ndarray, shape (K + 1, K)
-        int_0^{quad_nodes[q]} L_l: the collocation polynomial at the quadrature nodes.
+        int_0^{quad_nodes[q]} L_l: the collocation polynomial at the Gauss nodes.
+    quad_basis : ndarray, shape (K + 1, K)
+        L_l(quad_nodes[q]): its derivative there.
+    quad_A : ndarray, shape (K + 1, K + 1)
+        Gauss collocation matrix int_0^{quad_nodes[q]} l_p (l_p: Lagrange on the
+        Gauss nodes), for the local linearised error problem.
+    quad_eigenvalues : ndarray, complex, shape (K + 1,)
+        Eigenvalues mu of quad_A (distinct: quad_A is diagonalisable).
+    quad_eigenvectors_inv : ndarray, complex, shape (K + 1, K + 1)
+        V^-1 with quad_A = V diag(mu) V^-1.
+    quad_end_weights : ndarray, complex, shape (K + 1,)
+        quad_weights @ V: the end value in the eigenbasis.
     """
 
     stages: int
@@ -218,13 +257,25 @@ class LobattoTableau:
     c: np.ndarray
     A: np.ndarray
     b: np.ndarray
+    primitive_coefficients: np.ndarray
     quad_nodes: np.ndarray
     quad_weights: np.ndarray
     quad_primitive: np.ndarray
+    quad_basis: np.ndarray
+    quad_A: np.ndarray
+    quad_eigenvalues: np.ndarray
+    quad_eigenvectors_inv: np.ndarray
+    quad_end_weights: np.ndarray
 
     def primitive(self, tau: np.ndarray) -> np.ndarray:
-        """int_0^tau L_l, shape (K,) + tau.shape (the dense-output weights)."""
-        return lagrange_primitive(self.c, tau)
+        """int_0^tau L_l, shape (K, M) for tau of shape (M,) (the dense-output weights)."""
+        tau = np.asarray(tau, dtype=float)
+        powers = (tau[None, :] - 0.5) ** np.arange(self.stages + 1)[:, None]   # (K+1, M)
+        return self.primitive_coefficients @ powers
+
+
+#: Largest stage count (order 12): more stages buy nothing in double precision.
+MAX_STAGES = 7
 
 
 @functools.lru_cache(maxsize=None)
@@ -234,25 +285,28 @@ def lobatto_tableau(order: int) -> LobattoTableau:
     Parameters
     ----------
     order : int
-        2, 4, 6, ... (K = order/2 + 1 stages); 4, 6 and 8 are the useful ones.
+        2, 4, ..., 12 (K = order/2 + 1 stages); 4, 6 and 8 are the useful ones.
 
     Returns
     -------
     LobattoTableau
     """
-    if int(order) != order or order < 2 or order % 2:
-        raise ValueError(f"order: expected an even integer >= 2 (Lobatto IIIA order 2K-2), got {order!r}")
+    if int(order) != order or order < 2 or order % 2 or order // 2 + 1 > MAX_STAGES:
+        raise ValueError(f"order: expected an even integer in 2..{2 * MAX_STAGES - 2} "
+                         f"(Lobatto IIIA order 2K-2), got {order!r}")
     k = int(order) // 2 + 1
     c = gauss_lobatto_nodes(k)
     A = lagrange_primitive(c, c).T  # A[j, l] = int_0^{c_j} L_l
     xq, wq = np.polynomial.legendre.leggauss(k + 1)
     xq, wq = 0.5 * (xq + 1.0), 0.5 * wq
-    for arr in (c, A, xq, wq):
+    arrays = dict(c=c, A=A, b=A[-1].copy(), primitive_coefficients=lagrange_primitive_coefficients(c),
+                  quad_nodes=xq, quad_weights=wq, quad_primitive=lagrange_primitive(c, xq).T,
+                  quad_basis=lagrange_basis(c, xq).T, quad_A=lagrange_primitive(xq, xq).T)
+    mu, V = np.linalg.eig(arrays["quad_A"])
+    arrays.update(quad_eigenvalues=mu, quad_eigenvectors_inv=np.linalg.inv(V), quad_end_weights=wq @ V)
+    for arr in arrays.values():
         arr.setflags(write=False)
-    Iq = lagrange_primitive(c, xq).T
-    Iq.setflags(write=False)
-    return LobattoTableau(stages=k, order=2 * k - 2, c=c, A=A, b=A[-1].copy(), quad_nodes=xq,
-                          quad_weights=wq, quad_primitive=Iq)
+    return LobattoTableau(stages=k, order=2 * k - 2, **arrays)
 
 
 # --------------------------------------------------------------------------- #
@@ -380,24 +434,26 @@ def _split_uniformly(meshes: Sequence[np.ndarray], pieces: int = 2) -> list[np.n
     return out
 
 
-def adapt_mesh(meshes: Sequence[np.ndarray], interval_errors: np.ndarray, tol: float,
-               order: int) -> list[np.ndarray]:
-    """Split intervals whose error is above tol, merge pairs far below it.
+def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: float,
+               local_order: int) -> list[np.ndarray]:
+    """Split intervals whose local error is above ``threshold``, merge pairs far below it.
 
-    The normalised error of an interval scales like h^order, so an interval with
-    error e is cut into n = ceil((SAFETY e / tol)^(1/order)) pieces (2 <= n <=
-    MAX_SPLIT), and two neighbours (2j, 2j+1) of a segment are merged when
-    2^order * max(e_2j, e_2j+1) < COARSEN_FRACTION * tol.  Segment joins stay.
+    The local error of an interval scales like h^local_order (2K - 1), so an
+    interval with indicator e > threshold is cut into n = ceil((SAFETY e /
+    threshold)^(1/local_order)) pieces (2 <= n <= MAX_SPLIT), and two neighbours
+    (2j, 2j+1) of a segment are merged when 2^local_order * max(e_2j, e_2j+1) <
+    COARSEN_FRACTION * threshold.  Segment joins stay.
 
     Parameters
     ----------
     meshes : sequence of ndarray, shape (m_k + 1,) each
         The current mesh of every segment.
-    interval_errors : ndarray, shape (sum m_k,)
-        Normalised error estimate of every interval, segment by segment.
-    tol : float
-    order : int
-        Order of the scheme at the mesh points (2K - 2).
+    indicators : ndarray, shape (sum m_k,)
+        Scaled local error of every interval, segment by segment.
+    threshold : float
+        The local error every interval should get below.
+    local_order : int
+        Exponent of h in the local error.
 
     Returns
     -------
@@ -406,18 +462,18 @@ def adapt_mesh(meshes: Sequence[np.ndarray], interval_errors: np.ndarray, tol: f
     out, start = [], 0
     for x in meshes:
         m = len(x) - 1
-        e = interval_errors[start:start + m]
+        e = indicators[start:start + m]
         start += m
         pieces = np.ones(m, dtype=int)
-        refine = e > tol
-        with np.errstate(divide="ignore", over="ignore"):
-            wanted = np.ceil((REFINE_SAFETY * e[refine] / tol) ** (1.0 / order))
+        refine = e > threshold
+        with np.errstate(divide="ignore", over="ignore", invalid="ignore"):
+            wanted = np.ceil((REFINE_SAFETY * e[refine] / threshold) ** (1.0 / local_order))
         pieces[refine] = np.clip(np.nan_to_num(wanted, nan=MAX_SPLIT, posinf=MAX_SPLIT), 2, MAX_SPLIT)
         keep = np.ones(m + 1, dtype=bool)  # which old mesh points survive
         n_pairs = m // 2
         if n_pairs:
             pair = e[:2 * n_pairs].reshape(n_pairs, 2)
-            merge = (2.0 ** order) * pair.max(axis=1) < COARSEN_FRACTION * tol
+            merge = (2.0 ** local_order) * pair.max(axis=1) < COARSEN_FRACTION * threshold
             keep[1:2 * n_pairs:2] = ~merge
         # new points inside interval i: x_i + h_i * (1..n_i-1)/n_i
         counts = pieces - 1
@@ -436,6 +492,18 @@ def adapt_mesh(meshes: Sequence[np.ndarray], interval_errors: np.ndarray, tol: f
 MOMENT_RIGIDITY = {"Omega_eta": "EI_eta", "Omega_xi": "EI_xi", "Omega_zeta": "GI_p"}
 
 ParamOverrides = Mapping[str, "float | Sequence[float | None] | np.ndarray"]
+
+
+@functools.lru_cache(maxsize=64)
+def _cached_pattern(module_name: str, derivation_hash: str, module) -> np.ndarray:
+    pattern = _generic_jacobian_pattern(module)
+    pattern.setflags(write=False)
+    return pattern
+
+
+def _jacobian_pattern(module) -> np.ndarray:
+    """The structural pattern of a module's Jacobian, probed once per module (a copy)."""
+    return _cached_pattern(module.NAME, getattr(module, "DERIVATION_HASH", ""), module).copy()
 
 
 def _generic_jacobian_pattern(module) -> np.ndarray:
@@ -605,7 +673,7 @@ class Discretization:
                              if problem.moment_continuity and name in MOMENT_RIGIDITY
                              and MOMENT_RIGIDITY[name] in names]
 
-        self._pattern = _generic_jacobian_pattern(self.module)
+        self._pattern = _jacobian_pattern(self.module)
         self._build_structure()
 
     # ------------------------------------------------------------------ setup
@@ -649,16 +717,34 @@ class Discretization:
         join_r = np.broadcast_to(join_r, (nj, N, 2))
         join_c = np.stack([self.join_left[:, None] * N + np.arange(N)[None, :],
                            self.join_right[:, None] * N + np.arange(N)[None, :]], axis=2)
-        rows = np.concatenate([bc_r, col_r.ravel(), join_r.ravel()])
-        cols = np.concatenate([bc_c, col_c.ravel(), join_c.ravel()])
-        order = sparse.coo_matrix((np.arange(1, len(rows) + 1, dtype=float), (rows, cols)),
-                                  shape=(self.n, self.n)).tocsc()
-        order.sort_indices()
-        if order.nnz != len(rows):
-            raise RuntimeError("Jacobian structure has duplicate entries")  # a bug, not a user error
-        self._csc_perm = order.data.astype(np.int64) - 1
-        self._csc_indices = order.indices
-        self._csc_indptr = order.indptr
+        #: COO structure of the Jacobian: values come in this order from _residual_and_values
+        self._rows = np.concatenate([bc_r, col_r.ravel(), join_r.ravel()])
+        self._cols = np.concatenate([bc_c, col_c.ravel(), join_c.ravel()])
+        self._n_bc_entries = len(bc_r)
+        self._csc = None  # (perm, indices, indptr), built on the first public jacobian() call
+        # rows in the order of s (collocation of segment k, then join k): banded with the BCs around
+        pieces = []
+        for k, sl in enumerate(self.interval_slices):
+            start = self.collocation_rows.start + N * (K - 1) * sl.start
+            pieces.append(np.arange(start, start + N * (K - 1) * (sl.stop - sl.start)))
+            if k < nj:
+                pieces.append(self.join_rows.start + k * N + np.arange(N))
+        self.rows_in_s_order = np.concatenate(pieces) if pieces else np.empty(0, dtype=int)
+
+    def _csc_structure(self):
+        if self._csc is None:
+            order = sparse.coo_matrix((np.arange(1, len(self._rows) + 1, dtype=float), (self._rows, self._cols)),
+                                      shape=(self.n, self.n)).tocsc()
+            order.sort_indices()
+            if order.nnz != len(self._rows):
+                raise RuntimeError("Jacobian structure has duplicate entries")  # a bug, not a user error
+            self._csc = (order.data.astype(np.int64) - 1, order.indices, order.indptr)
+        return self._csc
+
+    def csc_from_values(self, values: np.ndarray) -> sparse.csc_matrix:
+        """The Jacobian (n, n) as CSC from its COO values (order of the internal structure)."""
+        perm, indices, indptr = self._csc_structure()
+        return sparse.csc_matrix((values[perm], indices.copy(), indptr.copy()), shape=(self.n, self.n))
 
     # --------------------------------------------------------------- packing
     def pack(self, w_at_points: np.ndarray) -> np.ndarray:
@@ -718,7 +804,7 @@ class Discretization:
             f = f + self._point_source
         if np.any(J[self._outside_pattern]):
             # a structural non-zero the generic probe missed: widen the pattern
-            self._pattern |= (J != 0).any(axis=2)
+            self._pattern = self._pattern | (J != 0).any(axis=2)
             self._build_structure()
         return f, J
 
@@ -779,8 +865,8 @@ class Discretization:
             R[self.join_rows] = (cl * w[:, self.join_left].T - cr * w[:, self.join_right].T).ravel()
         return R
 
-    def _assemble_jacobian(self, w, J, p):
-        N, K = self.n_states, self.tableau.stages
+    def _jacobian_values(self, w, J, p) -> np.ndarray:
+        """Jacobian entries in the order of (self._rows, self._cols), shape (nnz,)."""
         bc = self._bc_jacobian(w).ravel()
         Jp = J[self._pat_rows, self._pat_cols][:, self.interval_points]       # (E, m, K)
         coef = -self.h[:, None, None] * self.tableau.A[1:][None, :, :]        # (m, K-1, K)
@@ -790,9 +876,25 @@ class Discretization:
             joins = np.stack([cl, -cr], axis=2).ravel()
         else:
             joins = np.empty(0)
-        values = np.concatenate([bc, col.ravel(), joins])
-        return sparse.csc_matrix((values[self._csc_perm], self._csc_indices.copy(), self._csc_indptr.copy()),
-                                 shape=(self.n, self.n))
+        return np.concatenate([bc, col.ravel(), joins])
+
+    def _linearisation(self, U, param_overrides=None) -> "Linearisation":
+        """Residual and the Jacobian in block form from one rhs_jac pass (Newton's hot path)."""
+        w = self.unpack(U)
+        p = self._resolve(param_overrides)
+        with np.errstate(all="ignore"):
+            f, J = self.module.rhs_jac(self.s, w, p)
+        if self._point_source is not None:
+            f = f + self._point_source
+        cl, cr = self._join_coefficients(p)
+        return Linearisation(self._assemble_residual(w, f, p), w, J, self._bc_jacobian(w), cl, cr)
+
+    def _residual_and_values(self, U, param_overrides=None):
+        """(residual (n,), Jacobian values (nnz,)) from one rhs_jac pass (Newton's hot path)."""
+        w = self.unpack(U)
+        p = self._resolve(param_overrides)
+        f, J = self._rhs_jac(w, p)
+        return self._assemble_residual(w, f, p), self._jacobian_values(w, J, p)
 
     def residual(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> np.ndarray:
         """The collocation residual.
@@ -824,10 +926,8 @@ class Discretization:
 
     def residual_and_jacobian(self, U: np.ndarray, param_overrides: ParamOverrides | None = None):
         """(residual (n,), jacobian csc (n, n)) from one ``rhs_jac`` pass."""
-        w = self.unpack(U)
-        p = self._resolve(param_overrides)
-        f, J = self._rhs_jac(w, p)
-        return self._assemble_residual(w, f, p), self._assemble_jacobian(w, J, p)
+        R, values = self._residual_and_values(U, param_overrides)
+        return R, self.csc_from_values(values)
 
     def d_residual_d_param(self, U: np.ndarray, name: str, segment: int | None = None,
                            param_overrides: ParamOverrides | None = None,
@@ -880,15 +980,17 @@ class Discretization:
         return state_scales(self.unpack(U), self.units)
 
     def interval_errors(self, U: np.ndarray, param_overrides: ParamOverrides | None = None):
-        """Normalised error estimate per interval.
+        """Local error estimate per interval.
 
-        The local error of collocation at the end of an interval is (to leading
-        order) the defect integral int (u' - f(u)) ds = h sum_l b_l F_l -
-        int f(u) ds: the Lobatto rule misses degree 2K - 2, so this is
-        O(h^(2K-1)).  It is computed with a (K+1)-point Gauss rule on the
-        collocation polynomial, divided by the state scales, and turned into an
-        error per unit length times the riser length (so that the sum over the
-        intervals, the global error, is below the max when all pass).
+        On an interval, the collocation polynomial u has the defect
+        r = u' - f(u) - q (zero at the K collocation points).  Its local error
+        le = u(s_i + h) - y(s_i + h), y the exact solution through u(s_i), solves
+        the linearised local problem e' = J(s) e + r, e(s_i) = 0, at s_i + h
+        (Alekseev-Groebner; J = df/dw along u).  That problem is solved by Gauss
+        collocation on the K + 1 Gauss points (end value exact to O(h^(2K+3)),
+        beyond le = O(h^(2K-1))), for all intervals at once.  Unlike the plain defect integral int r ds it
+        keeps the propagation across the interval, which dominates where the
+        interval is not short beside the bending length sqrt(EI/T).
 
         Parameters
         ----------
@@ -896,27 +998,87 @@ class Discretization:
 
         Returns
         -------
-        errors : ndarray, shape (m,)
-            max over states of L |le_n| / (h scale_n).
+        indicators : ndarray, shape (m,)
+            max over states of |le_n| / scale_n (the refinement indicator).
         local : ndarray, shape (N, m)
-            The local error estimates le in state units.
+            The local error estimates le in state units (input of
+            :meth:`global_error`).
         """
         w = self.unpack(U)
         tab = self.tableau
+        N, m = self.n_states, self.n_intervals
+        nq = len(tab.quad_nodes)
         p = self._resolve(param_overrides)
         f = self._rhs(self.s, w, p, self._point_source)
-        F = f[:, self.interval_points]                                  # (N, m, K)
-        Y1 = w[:, self.interval_points[:, 0]]                           # (N, m)
+        F = f[:, self.interval_points]                                         # (N, m, K)
+        Y1 = w[:, self.interval_points[:, 0]]                                  # (N, m)
         uq = Y1[:, :, None] + self.h[None, :, None] * (F @ tab.quad_primitive.T)   # (N, m, nq)
         pq = self._resolve(param_overrides, "quad")
-        gq = self._rhs(self.quad_s, uq.reshape(self.n_states, -1), pq, self._quad_source)
-        gq = gq.reshape(uq.shape)
-        local = self.h[None, :] * (gq @ tab.quad_weights - F @ tab.b)  # (N, m)
+        with np.errstate(all="ignore"):
+            gq, Jq = self.module.rhs_jac(self.quad_s, uq.reshape(N, -1), pq)
+        if self._quad_source is not None:
+            gq = gq + self._quad_source
+        defect = (F @ tab.quad_basis.T) - gq.reshape(N, m, nq)                 # r at the Gauss points
+        # Gauss collocation of e' = J e + r: (I - h Abar (x) J) Z = r for the derivatives
+        # Z of e at the Gauss points, e(h) = h sum_q w_q Z_q.  J is frozen at its
+        # Gauss-weighted mean over the interval (an O(h J') relative change of an
+        # estimate), so that Abar = V diag(mu) V^-1 decouples the K + 1 stages:
+        # (I - h mu_q J) Zt_q = (V^-1 r)_q, solves of size N instead of (K+1) N.
+        Jbar = np.einsum("q,abmq->mab", tab.quad_weights, Jq.reshape(N, N, m, nq))     # (m, N, N)
+        rt = np.einsum("pq,nmq->mpn", tab.quad_eigenvectors_inv, defect)                # (m, nq, N)
+        lhs = (np.eye(N)[None, None] - self.h[:, None, None, None] * tab.quad_eigenvalues[None, :, None, None]
+               * Jbar[:, None, :, :])                                                    # (m, nq, N, N)
+        finite = np.all(np.isfinite(lhs), axis=(1, 2, 3)) & np.all(np.isfinite(rt), axis=(1, 2))
+        Zt = np.full((m, nq, N), np.inf, dtype=complex)
+        if finite.any():
+            with np.errstate(all="ignore"):
+                Zt[finite] = np.linalg.solve(lhs[finite], rt[finite][..., None])[..., 0]
+        local = (self.h[None, :] * np.einsum("q,mqn->nm", tab.quad_end_weights, Zt)).real
         scale = state_scales(w, self.units)
         with np.errstate(all="ignore"):
-            errors = np.max(np.abs(local) / scale[:, None], axis=0) * (self.length / self.h)
-        errors = np.where(np.isfinite(errors), errors, np.inf)
-        return errors, local
+            indicators = np.max(np.abs(local) / scale[:, None], axis=0)
+        indicators = np.where(np.isfinite(indicators), indicators, np.inf)
+        return indicators, local
+
+    def global_error(self, U: np.ndarray, local: np.ndarray, factorization=None,
+                     param_overrides: ParamOverrides | None = None) -> np.ndarray:
+        """The global error at the collocation points, propagated from the local errors.
+
+        The error e = u - y at the mesh points obeys e_{i+1} = Phi_i e_i + le_i
+        with the boundary conditions (and joins) homogeneous: to first order it
+        is the response of the linearised collocation equations to the local
+        errors put in the rows of the last stage of every interval,
+        J e = (0, ..., le_i, ...).  One solve with the Newton factorisation.
+        This accounts for the conditioning of the boundary-value problem --
+        boundary-layer errors decay over sqrt(EI/T), errors in a smooth part add
+        up -- which a per-interval criterion cannot.
+
+        Parameters
+        ----------
+        U : ndarray, shape (n,)
+        local : ndarray, shape (N, m)
+            From :meth:`interval_errors`.
+        factorization : optional
+            The last Newton factorisation (``NewtonOutcome.factorization``); a new
+            one is made when None.
+
+        Returns
+        -------
+        ndarray, shape (N, P)
+            Estimated error of the states at the points (state units).
+        """
+        N, K = self.n_states, self.tableau.stages
+        b = np.zeros(self.n)
+        last_stage_rows = (self.collocation_rows.start
+                           + ((np.arange(self.n_intervals) * (K - 1) + K - 2) * N)[:, None] + np.arange(N))
+        b[last_stage_rows.ravel()] = local.T.ravel()
+        if not np.all(np.isfinite(b)):
+            return np.full((N, self.n_points), np.inf)
+        if factorization is None:
+            factorization = factorize(self, self._linearisation(U, param_overrides), self.state_scale(U))
+        if factorization.singular is not None:
+            return np.full((N, self.n_points), np.inf)
+        return self.unpack(factorization.solve_unscaled(b))
 
     def solution(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> "CollocationSolution":
         """The piecewise collocation polynomial u(s) of U."""
@@ -984,6 +1146,11 @@ class NewtonOutcome(NamedTuple):
     history : list of dict
         Per iteration: ``iteration``, ``step`` (scaled inf-norm of the full
         Newton step), ``damping``, ``residual`` (scaled inf-norm after it).
+    factorization : CondensedLU or None
+        The last LU factorisation (converged runs), for
+        :meth:`Discretization.global_error`.
+    kappa : float or None
+        Observed quadratic-convergence constant (for the next solve).
     """
 
     U: np.ndarray
@@ -992,26 +1159,324 @@ class NewtonOutcome(NamedTuple):
     niter: int
     scaled_residual: np.ndarray
     history: list
+    factorization: object = None
+    kappa: float | None = None
 
 
-def _scale_csc(J: sparse.csc_matrix, row_scale: np.ndarray, col_scale: np.ndarray) -> sparse.csc_matrix:
-    """diag(row_scale) J diag(col_scale) on the CSC data directly."""
-    cols = np.repeat(np.arange(J.shape[1]), np.diff(J.indptr))
-    out = J.copy()
-    out.data *= row_scale[out.indices] * col_scale[cols]
-    return out
+class Linearisation(NamedTuple):
+    """The residual and the Jacobian of a Discretization at U, in block form.
+
+    Attributes
+    ----------
+    R : ndarray, shape (n,)
+        Residual.
+    w : ndarray, shape (N, P)
+        States at the points.
+    J : ndarray, shape (N, N, P)
+        d f / d w at the points.
+    bc_jac : ndarray, shape (N, 2N)
+        [d g / d w(start), d g / d w(end)] of the boundary conditions.
+    join_left, join_right : ndarray, shape (n_joins, N)
+        Coefficients of w_left and w_right in the join rows.
+    """
+
+    R: np.ndarray
+    w: np.ndarray
+    J: np.ndarray
+    bc_jac: np.ndarray
+    join_left: np.ndarray
+    join_right: np.ndarray
+
+
+class CondensedLU:
+    """LU of the collocation Jacobian by condensation of the interior stages.
+
+    Works in scaled variables z = U / scale (state scales, per point) and
+    scaled rows (collocation and join rows divided by the scale of their state,
+    BC rows by sum_c |dg/dw_c| scale_c), where every entry is O(1).  For each
+    interval the (K-1) N stage equations are linear in (x_i, V_i, x_{i+1}) --
+    end values and the (K-2) N interior stage values V_i.  A QR factorisation
+    of the V_i block (batched over the intervals; no pivoting needed, so no
+    breakdown where the interior block alone is singular) splits them into
+    (K-2) N equations that give V_i from the end values and N condensed
+    equations C1_i x_i + C2_i x_{i+1} = c_i (COLNEW's condensation).  The
+    condensed system in the mesh-point values alone, with the boundary
+    conditions on w(start) above and those on w(end) below, is block
+    bidiagonal: banded LAPACK LU (``dgbtrf``) with half-bandwidths < 2N.
+    Conditions that couple both ends fall back to SuperLU on the condensed
+    system.
+
+    Parameters
+    ----------
+    disc : Discretization
+    lin : Linearisation
+        At the current iterate.
+    scale : ndarray, shape (N,)
+        State scales.
+    """
+
+    def __init__(self, disc: "Discretization", lin: Linearisation, scale: np.ndarray):
+        self.disc = disc
+        N, K, m = disc.n_states, disc.tableau.stages, disc.n_intervals
+        nv = (K - 2) * N
+        self.nv = nv
+        self.col_scale = np.tile(scale, disc.n_points)
+        # --- row scales of the full system
+        bc_norm = np.abs(lin.bc_jac) @ np.concatenate([scale, scale])
+        self.bc_row_scale = 1.0 / np.where(bc_norm > 0, bc_norm, 1.0)
+        row_scale = np.tile(1.0 / scale, disc.n_points)       # collocation and joins: 1 / scale of the state
+        row_scale[disc.bc_rows] = self.bc_row_scale
+        self.row_scale = row_scale
+        # --- interval blocks, scaled: (m, (K-1) N, K N)
+        Js = lin.J * (scale[None, :, None] / scale[:, None, None])
+        Jl = Js[:, :, disc.interval_points]                                           # (N, N, m, K)
+        B = -(disc.h[:, None, None, None, None] * disc.tableau.A[1:][None, :, None, :, None]
+              * Jl.transpose(2, 0, 3, 1)[:, None, :, :, :])                          # (m, K-1, N, K, N)
+        a = np.arange(N)
+        for j in range(K - 1):
+            B[:, j, a, j + 1, a] += 1.0
+            B[:, j, a, 0, a] -= 1.0
+        B = B.reshape(m, (K - 1) * N, K * N)
+        # residual norms use fully equilibrated rows (row r / sum_c |J_rc| scale_c): a
+        # row whose terms cancel (shear: h*Omega*T against h*W*cos(phi)) then has its
+        # round-off at ~eps, not at eps times the size of the cancelling terms
+        norm_rows = self.row_scale.copy()
+        norm_rows[disc.collocation_rows] /= np.abs(B).sum(axis=2).ravel()
+        if len(disc.join_left):
+            norm_rows[disc.join_rows] /= (np.abs(lin.join_left) + np.abs(lin.join_right)).ravel()
+        self.norm_row_scale = norm_rows
+        self.singular = None
+        self._factor(lin, scale, B)
+
+    def _factor(self, lin, scale, B):
+        disc = self.disc
+        N, nv = disc.n_states, self.nv
+        M1, MV, MK = B[:, :, :N], B[:, :, N:N + nv], B[:, :, N + nv:]
+        if nv:
+            Q, Rq = np.linalg.qr(MV, mode="complete")
+            R11 = Rq[:, :nv, :]
+            diag = np.abs(np.diagonal(R11, axis1=1, axis2=2))
+            if not np.all(np.isfinite(diag)) or not diag.min() > SINGULAR_PIVOT_RATIO * max(diag.max(), 1e-300):
+                self.singular = "the interior-stage block of an interval is rank deficient"
+                return
+            Wt = np.linalg.solve(R11, Q[:, :, :nv].transpose(0, 2, 1))              # (m, nv, (K-1)N)
+            self.Wt, self.W1, self.WK = Wt, Wt @ M1, Wt @ MK
+            self.QpT = Q[:, :, nv:].transpose(0, 2, 1)                                # (m, N, (K-1)N)
+            C1, C2 = self.QpT @ M1, self.QpT @ MK
+        else:  # K = 2 (trapezoidal rule): no interior stages
+            self.QpT = None
+            C1, C2 = M1, MK
+        self._assemble_condensed(lin, scale, C1, C2)
+
+    def _assemble_condensed(self, lin, scale, C1, C2):
+        disc = self.disc
+        N, m = disc.n_states, disc.n_intervals
+        n_seg = disc.n_segments
+        nr = N * (m + n_seg)
+        self.nr = nr
+        bcs = lin.bc_jac * self.bc_row_scale[:, None] * np.concatenate([scale, scale])[None, :]
+        on_a, on_b = (bcs[:, :N] != 0).any(axis=1), (bcs[:, N:] != 0).any(axis=1)
+        top = np.flatnonzero(on_a & ~on_b)
+        bottom = np.flatnonzero(~(on_a & ~on_b))
+        self.bc_top, self.bc_bottom = top, bottom
+        n_a = len(top)
+        rho_left = np.arange(m) + disc.interval_segment                       # condensed point of x_i
+        rows, cols, vals = [], [], []
+        base = n_a + N * rho_left                                              # first row of interval i
+        r_int = (base[:, None, None] + np.arange(N)[None, :, None]) + np.zeros((1, 1, N), dtype=int)
+        c_left = (N * rho_left[:, None, None] + np.arange(N)[None, None, :]) + np.zeros((1, N, 1), dtype=int)
+        rows += [r_int.ravel(), r_int.ravel()]
+        cols += [c_left.ravel(), (c_left + N).ravel()]
+        vals += [C1.ravel(), C2.ravel()]
+        self.interval_row0 = base
+        if len(disc.join_left):
+            rho_end = np.array([sl.stop for sl in disc.interval_slices[:-1]]) + np.arange(n_seg - 1)
+            jr = (n_a + N * rho_end[:, None] + np.arange(N)[None, :])
+            jc = N * rho_end[:, None] + np.arange(N)[None, :]
+            rows += [jr.ravel(), jr.ravel()]
+            cols += [jc.ravel(), (jc + N).ravel()]
+            vals += [lin.join_left.ravel(), -lin.join_right.ravel()]   # scaled rows x scaled columns: 1
+            self.join_row0 = n_a + N * rho_end
+        else:
+            self.join_row0 = np.empty(0, dtype=int)
+        # boundary conditions: top rows on x(start), bottom rows on both ends' columns
+        rows += [np.repeat(np.arange(n_a), N)]
+        cols += [np.tile(np.arange(N), n_a)]
+        vals += [bcs[top, :N].ravel()]
+        nb = len(bottom)
+        rb = nr - nb + np.arange(nb)
+        for part, offset in ((slice(0, N), 0), (slice(N, 2 * N), nr - N)):
+            block = bcs[bottom, part]
+            keep = block != 0
+            rows.append(np.repeat(rb, N)[keep.ravel()])
+            cols.append(np.tile(offset + np.arange(N), nb)[keep.ravel()])
+            vals.append(block.ravel()[keep.ravel()])
+        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+        kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
+        self.banded = (kl + ku + 1) * 4 <= nr
+        if self.banded:
+            ldab = 2 * kl + ku + 1
+            ab = np.zeros(ldab * nr)
+            ab[cols * ldab + (kl + ku + rows - cols)] = vals
+            self.kl, self.ku = kl, ku
+            self.lub, self.piv, info = lapack.dgbtrf(ab.reshape((ldab, nr), order="F"), kl, ku, overwrite_ab=1)
+            if info > 0:
+                self.singular = f"exactly zero pivot in the LU factorisation (condensed column {info - 1})"
+                return
+            pivots = np.abs(self.lub[kl + ku])
+        else:
+            try:
+                self.lu = splu(sparse.csc_matrix((vals, (rows, cols)), shape=(nr, nr)))
+            except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+                self.singular = str(exc)
+                return
+            pivots = np.abs(self.lu.U.diagonal())
+        if not np.all(np.isfinite(pivots)) or not pivots.min() > SINGULAR_PIVOT_RATIO * pivots.max():
+            self.singular = (f"smallest pivot {pivots.min():.2e} x largest {pivots.max():.2e} (scaled); "
+                             f"the boundary conditions may not determine the solution")
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        """z with (scaled J) z = b, both in the row/column order of the Discretization, shape (n,)."""
+        disc = self.disc
+        N, K, m = disc.n_states, disc.tableau.stages, disc.n_intervals
+        bcol = b[disc.collocation_rows].reshape(m, (K - 1) * N)
+        rhs = np.empty(self.nr)
+        rhs[:len(self.bc_top)] = b[disc.bc_rows][self.bc_top]
+        rhs[self.nr - len(self.bc_bottom):] = b[disc.bc_rows][self.bc_bottom]
+        c = bcol if self.QpT is None else np.einsum("mnr,mr->mn", self.QpT, bcol)
+        rhs[(self.interval_row0[:, None] + np.arange(N)).ravel()] = c.ravel()
+        if len(self.join_row0):
+            rhs[(self.join_row0[:, None] + np.arange(N)).ravel()] = b[disc.join_rows]
+        if self.banded:
+            x, _ = lapack.dgbtrs(self.lub, self.kl, self.ku, rhs, self.piv)
+        else:
+            x = self.lu.solve(rhs)
+        x = x.reshape(-1, N)                                                     # (m + S, N)
+        rho_left = np.arange(m) + disc.interval_segment
+        z = np.empty((disc.n_points, N))
+        z[disc.interval_points[:, 0]] = x[rho_left]
+        z[disc.interval_points[:, -1]] = x[rho_left + 1]
+        if self.nv:
+            V = (np.einsum("mvr,mr->mv", self.Wt, bcol) - np.einsum("mvn,mn->mv", self.W1, x[rho_left])
+                 - np.einsum("mvn,mn->mv", self.WK, x[rho_left + 1]))
+            z[disc.interval_points[:, 1:-1]] = V.reshape(m, K - 2, N)
+        return z.ravel()
+
+    def solve_unscaled(self, b: np.ndarray) -> np.ndarray:
+        """x with J x = b (unscaled), shape (n,)."""
+        return self.col_scale * self.solve(self.row_scale * b)
+
+
+class BandedLU(CondensedLU):
+    """The same scaled system, factorised whole: banded LAPACK LU of all stage unknowns.
+
+    Rows in the order of s (BCs on w(start) first, on w(end) last), unknowns
+    point after point: half-bandwidths ~ (K-1) N and K N.  One ``dgbtrf`` call
+    instead of a batched QR per interval: faster for small N K, where numpy's
+    per-matrix overhead of batched dense algebra dominates.
+    """
+
+    def _factor(self, lin, scale, B):
+        disc = self.disc
+        N, K, m, n = disc.n_states, disc.tableau.stages, disc.n_intervals, disc.n
+        bcs = lin.bc_jac * self.bc_row_scale[:, None] * np.concatenate([scale, scale])[None, :]
+        on_a, on_b = (bcs[:, :N] != 0).any(axis=1), (bcs[:, N:] != 0).any(axis=1)
+        top = np.flatnonzero(on_a & ~on_b)
+        bottom = np.flatnonzero(~(on_a & ~on_b))
+        order = np.concatenate([top, disc.rows_in_s_order, bottom])            # new row -> old row
+        self.row_order = order
+        new_row = np.empty(n, dtype=np.int64)
+        new_row[order] = np.arange(n)
+        # collocation blocks: rows (i, j, a), columns (point of (i, l), b)
+        r_c = new_row[disc.collocation_rows.start + np.arange(m * (K - 1) * N)].reshape(m, (K - 1) * N)
+        c_c = (disc.interval_points[:, :, None] * N + np.arange(N)).reshape(m, K * N)
+        rows = [np.broadcast_to(r_c[:, :, None], B.shape).ravel()]
+        cols = [np.broadcast_to(c_c[:, None, :], B.shape).ravel()]
+        vals = [B.ravel()]
+        if len(disc.join_left):
+            jr = new_row[disc.join_rows.start + np.arange(len(disc.join_left) * N)]
+            jl = (disc.join_left[:, None] * N + np.arange(N)).ravel()
+            jrt = (disc.join_right[:, None] * N + np.arange(N)).ravel()
+            rows += [jr, jr]
+            cols += [jl, jrt]
+            vals += [lin.join_left.ravel(), -lin.join_right.ravel()]
+        last = (disc.n_points - 1) * N
+        for part, offset in ((slice(0, N), 0), (slice(N, 2 * N), last)):
+            block = bcs[:, part]
+            keep = block != 0
+            rows.append(np.repeat(new_row[np.arange(N)], N)[keep.ravel()])
+            cols.append(np.tile(offset + np.arange(N), N)[keep.ravel()])
+            vals.append(block.ravel()[keep.ravel()])
+        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
+        kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
+        self.banded = (kl + ku + 1) * 4 <= n
+        if self.banded:
+            ldab = 2 * kl + ku + 1
+            ab = np.zeros(ldab * n)
+            ab[cols * ldab + (kl + ku + rows - cols)] = vals
+            self.kl, self.ku = kl, ku
+            self.lub, self.piv, info = lapack.dgbtrf(ab.reshape((ldab, n), order="F"), kl, ku, overwrite_ab=1)
+            if info > 0:
+                self.singular = f"exactly zero pivot in the LU factorisation (column {info - 1})"
+                return
+            pivots = np.abs(self.lub[kl + ku])
+        else:
+            try:
+                self.lu = splu(sparse.csc_matrix((vals, (rows, cols)), shape=(n, n)))
+            except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+                self.singular = str(exc)
+                return
+            pivots = np.abs(self.lu.U.diagonal())
+        if not np.all(np.isfinite(pivots)) or not pivots.min() > SINGULAR_PIVOT_RATIO * pivots.max():
+            self.singular = (f"smallest pivot {pivots.min():.2e} x largest {pivots.max():.2e} (scaled); "
+                             f"the boundary conditions may not determine the solution")
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        if self.banded:
+            x, _ = lapack.dgbtrs(self.lub, self.kl, self.ku, b[self.row_order], self.piv)
+            return x
+        return self.lu.solve(b[self.row_order])
+
+
+#: Condensation pays off when the interior-stage blocks are large: batched dense
+#: algebra per interval beats one wide banded LU from (K-1) N >= 36 (3-D at
+#: orders >= 6), measured on the static2d/static3d MMS and catenary cases.
+CONDENSE_FROM = 36
+
+
+def factorize(disc: Discretization, lin: Linearisation, scale: np.ndarray) -> CondensedLU:
+    """The LU Newton uses: :class:`CondensedLU` for large stage blocks, else :class:`BandedLU`."""
+    cls = CondensedLU if (disc.tableau.stages - 1) * disc.n_states >= CONDENSE_FROM else BandedLU
+    return cls(disc, lin, scale)
+
+
+#: Newton stops once the predicted error of the iterate is this factor below xtol.
+PREDICTION_SAFETY = 10.0
+#: Steps below this are at round-off and say nothing about the convergence rate.
+KAPPA_MIN_STEP = 1e-8
+#: The LU is kept for the next step (a chord step) after a full step no larger
+#: than this (scaled): the Jacobian then changes by a fraction of that size and
+#: the chord iteration contracts by about as much.
+REUSE_MAX_STEP = 0.5
+#: A chord step that contracts worse than this gets a fresh Jacobian next.
+REUSE_MAX_CONTRACTION = 0.25
 
 
 def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: int = 30,
            progress: Callable[[str, dict], None] | None = None,
-           param_overrides: ParamOverrides | None = None) -> NewtonOutcome:
-    """Damped Newton on ``disc.residual(U) = 0`` with the analytic sparse Jacobian.
+           param_overrides: ParamOverrides | None = None, kappa: float | None = None,
+           predict: bool = True, reuse_jacobian: bool = True) -> NewtonOutcome:
+    """Damped Newton on ``disc.residual(U) = 0`` with the analytic Jacobian.
 
-    In scaled variables z = U / scale (state scales of U0) and scaled rows
-    (row r divided by sum_c |J_rc| scale_c at U0), each step solves the
-    equilibrated system with ``splu`` and is damped by backtracking until the
-    2-norm of the scaled residual falls by the Armijo fraction.  Converged when a
-    full step has scaled inf-norm <= xtol and the scaled residual is <= xtol.
+    In scaled variables (see :class:`CondensedLU`) each step solves the linear
+    system and is damped by backtracking until the 2-norm of the scaled
+    residual falls by the Armijo fraction.  After a small full step the LU is
+    reused (chord steps) while they contract by REUSE_MAX_CONTRACTION or better.
+    Converged when, after a full step, the scaled residual is <= xtol and the
+    scaled step is <= xtol or (``predict``) the error left after it is below
+    xtol / PREDICTION_SAFETY: kappa * step^2 after a Newton step, with kappa the
+    largest step_k / step_{k-1}^2 seen (here or, through ``kappa``, on earlier
+    meshes), and theta / (1 - theta) * step after a chord step contracting by theta.
 
     Parameters
     ----------
@@ -1024,6 +1489,12 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
         Called with stage ``"newton"`` after every iteration.
     param_overrides : mapping, optional
         Passed to the residual and Jacobian.
+    kappa : float, optional
+        Quadratic-convergence constant from earlier solves.
+    predict : bool
+        Allow the predicted-error stop (False: run until the step itself is <= xtol).
+    reuse_jacobian : bool
+        Allow chord steps (False: a fresh Jacobian every iteration, pure Newton).
 
     Returns
     -------
@@ -1031,26 +1502,32 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
     """
     report = progress or (lambda stage, info: None)
     U = np.array(U0, dtype=float)
-    col_scale = np.tile(disc.state_scale(U), disc.n_points)
-    R, J = disc.residual_and_jacobian(U, param_overrides)
-    if not np.all(np.isfinite(R)):
-        return NewtonOutcome(U, 1, "the residual is not finite at the initial guess", 0, R, [])
-    row_norm = abs(J) @ col_scale
-    row_scale = 1.0 / np.where(row_norm > 0, row_norm, 1.0)
-    r = row_scale * R
-    history = []
+    scale = disc.state_scale(U)
+    lin = disc._linearisation(U, param_overrides)
+    R = lin.R
+    if not (np.all(np.isfinite(R)) and np.all(np.isfinite(lin.J)) and np.all(np.isfinite(lin.bc_jac))):
+        return NewtonOutcome(U, 1, "the residual or Jacobian is not finite at the initial guess", 0, R, [])
+    history, previous = [], None   # previous: (step, damping, fresh)
+    row_scale, lu, fresh = None, None, True
+    singular_full_step = None      # the last full Newton step that landed on theta = +-pi/2
+
+    def failure(message):
+        """Status 1, or 4 when the full steps were landing on the Euler-angle singularity."""
+        if singular_full_step is not None:
+            return NewtonOutcome(U, 4, f"{message}; its full steps land on the Euler-angle singularity: "
+                                 f"{singular_full_step}", iteration, r, history)
+        return NewtonOutcome(U, 1, message, iteration, r, history)
+
     for iteration in range(1, max_iter + 1):
-        try:
-            lu = splu(_scale_csc(J, row_scale, col_scale))
-        except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
-            return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: {exc}",
-                                 iteration, r, history)
-        pivots = np.abs(lu.U.diagonal())
-        if pivots.min() <= SINGULAR_PIVOT_RATIO * pivots.max():
-            return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: smallest "
-                                 f"pivot {pivots.min():.2e} x largest (scaled); the boundary conditions "
-                                 f"may not determine the solution", iteration, r, history)
-        dz = -lu.solve(r)
+        if fresh:
+            lu = factorize(disc, lin, scale)
+            if row_scale is None:
+                row_scale = lu.norm_row_scale  # fixed for the line search: comparable norms
+            if lu.singular is not None:
+                return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: {lu.singular}",
+                                     iteration, row_scale * R, history)
+        r = row_scale * R
+        dz = -lu.solve(lu.row_scale * R)
         if not np.all(np.isfinite(dz)):
             return NewtonOutcome(U, 3, f"singular Jacobian at Newton iteration {iteration}: non-finite step",
                                  iteration, r, history)
@@ -1058,37 +1535,58 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
         rnorm = float(np.linalg.norm(r))
         damping, full_step_singular = 1.0, None
         while True:
-            U_try = U + damping * col_scale * dz
+            U_try = U + damping * lu.col_scale * dz
             R_try = disc.residual(U_try, param_overrides)
-            r_try = row_scale * R_try
-            finite = bool(np.all(np.isfinite(r_try)))
             if damping == 1.0:
                 full_step_singular = euler_singularity(disc.states, disc.s, disc.unpack(U_try),
                                                        disc.segment_of_point)
+                singular_full_step = full_step_singular or singular_full_step
+            r_try = row_scale * R_try
+            finite = bool(np.all(np.isfinite(r_try)))
             if finite and (step <= xtol or np.linalg.norm(r_try) <= (1.0 - ARMIJO * damping) * rnorm):
                 break
             damping *= 0.5
-            if damping < MIN_DAMPING:
-                if full_step_singular is not None:
-                    return NewtonOutcome(U, 4, f"Newton is driven onto the Euler-angle singularity and "
-                                         f"cannot proceed: {full_step_singular}", iteration, r, history)
-                return NewtonOutcome(U, 1, f"Newton did not converge: the line search failed at iteration "
-                                     f"{iteration} (scaled residual {np.max(np.abs(r)):.3e}, scaled step "
-                                     f"{step:.3e})", iteration, r, history)
-        U, r = U_try, r_try
+            if damping < MIN_DAMPING or not fresh:
+                if not fresh:  # a chord step that does not descend: retry with a fresh Jacobian
+                    break
+                return failure(f"Newton did not converge: the line search failed at iteration {iteration} "
+                               f"(scaled residual {np.max(np.abs(r)):.3e}, scaled step {step:.3e})")
+        if not fresh and not (finite and damping == 1.0):
+            fresh = True  # rejected chord step: same iterate, new Jacobian
+            lin = disc._linearisation(U, param_overrides)
+            continue
+        U, R, r = U_try, R_try, r_try
         res = float(np.max(np.abs(r)))
-        info = {"iteration": iteration, "step": step, "damping": damping, "residual": res}
+        theta = None
+        if fresh:
+            if damping == 1.0 and previous is not None and previous[1] == 1.0 and previous[2] \
+                    and step >= KAPPA_MIN_STEP:
+                kappa = max(kappa or 0.0, step / previous[0] ** 2)
+            predicted = kappa * step ** 2 if (predict and kappa is not None) else np.inf
+        else:
+            theta = step / previous[0] if previous is not None and previous[0] > 0 else np.inf
+            predicted = theta / (1.0 - theta) * step if (predict and theta < 1.0) else np.inf
+        info = {"iteration": iteration, "step": step, "damping": damping, "residual": res,
+                "fresh_jacobian": fresh, "predicted_error": predicted}
         history.append(info)
         report("newton", dict(info))
-        singular = euler_singularity(disc.states, disc.s, disc.unpack(U), disc.segment_of_point)
+        previous = (step, damping, fresh)
+        singular = full_step_singular if damping == 1.0 else \
+            euler_singularity(disc.states, disc.s, disc.unpack(U), disc.segment_of_point)
         if singular is not None:
             return NewtonOutcome(U, 4, singular, iteration, r, history)
-        if damping == 1.0 and step <= xtol and res <= xtol:
-            return NewtonOutcome(U, 0, f"Newton converged in {iteration} iterations", iteration, r, history)
-        R, J = disc.residual_and_jacobian(U, param_overrides)
-    return NewtonOutcome(U, 1, f"Newton did not converge in {max_iter} iterations (scaled residual "
-                         f"{np.max(np.abs(r)):.3e}, last scaled step {history[-1]['step']:.3e})",
-                         max_iter, r, history)
+        if damping == 1.0 and res <= xtol and (step <= xtol or PREDICTION_SAFETY * predicted <= xtol):
+            return NewtonOutcome(U, 0, f"Newton converged in {iteration} iterations", iteration, r, history,
+                                 lu, kappa)
+        fresh = not (reuse_jacobian and damping == 1.0 and step <= REUSE_MAX_STEP
+                     and (theta is None or theta <= REUSE_MAX_CONTRACTION))
+        if fresh:
+            lin = disc._linearisation(U, param_overrides)
+            if not (np.all(np.isfinite(lin.J)) and np.all(np.isfinite(lin.bc_jac))):
+                return NewtonOutcome(U, 1, f"the Jacobian is not finite at Newton iteration {iteration}",
+                                     iteration, r, history)
+    return failure(f"Newton did not converge in {max_iter} iterations (scaled residual "
+                   f"{np.max(np.abs(r)):.3e}, last scaled step {history[-1]['step']:.3e})")
 
 
 # --------------------------------------------------------------------------- #
@@ -1152,14 +1650,16 @@ class StaticResult:
     wall_time : float
         Seconds.
     error_estimate : float
-        Largest normalised interval error (see Discretization.interval_errors);
-        nan when Newton failed before it could be estimated.
+        Estimated global error at the collocation points, max over states of
+        |e_n| / scale_n (see Discretization.global_error); nan when Newton
+        failed before it could be estimated.
     states : tuple of str
         State names (rows of w).
     order : int
         Order of the scheme at the mesh points.
     interval_errors : ndarray, shape (m,)
-        The estimate per interval (empty when not estimated).
+        Scaled local error per interval, the refinement indicator (empty when
+        not estimated).
     discretization : Discretization
         The last mesh's discretisation (for continuation from this result).
     U : ndarray, shape (n,)
@@ -1201,9 +1701,9 @@ def _residual_parts(disc: Discretization, scaled: np.ndarray) -> Residuals:
     return Residuals(biggest(disc.collocation_rows), biggest(disc.bc_rows), biggest(disc.join_rows))
 
 
-def _make_result(disc, U, status, message, niter, scaled_residual, t0, errors=None) -> StaticResult:
+def _make_result(disc, U, status, message, niter, scaled_residual, t0, errors=None,
+                 estimate=float("nan")) -> StaticResult:
     errors = np.empty(0) if errors is None else errors
-    estimate = float(np.max(errors)) if errors.size else float("nan")
     return StaticResult(status=status, message=message, residual=_residual_parts(disc, scaled_residual),
                         mesh=disc.mesh.copy(), sol=disc.solution(U), s=disc.s.copy(), w=disc.unpack(U),
                         niter=niter, n_nodes=len(disc.mesh), wall_time=time.perf_counter() - t0,
@@ -1259,8 +1759,9 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         is given); a callable s (M,) -> (N, M); a tuple (s (M,), w (N, M))
         interpolated linearly; or one state (N,) used everywhere.
     tol : float
-        Tolerance of the error estimate: the local errors, relative to the state
-        scales and summed over the riser, should be below tol.
+        Relative tolerance: the estimated global error of every state at the
+        collocation points, divided by that state's scale (its largest
+        magnitude, see :func:`state_scales`), is driven below tol.
     order : int
         Order at the mesh points: 4, 6, 8 (Lobatto IIIA with 3, 4, 5 stages), or
         any even order >= 2.
@@ -1298,7 +1799,7 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
     first_guess = _guess_function(guess, N)
     guess_fn = first_guess
     xtol = float(np.clip(NEWTON_TOL_FRACTION * tol, NEWTON_TOL_MIN, NEWTON_TOL_MAX))
-    total_newton, retries = 0, 0
+    total_newton, retries, kappa = 0, 0, None
 
     def finish(result: StaticResult) -> StaticResult:
         result.wall_time = time.perf_counter() - t0
@@ -1313,8 +1814,9 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         if singular is not None:
             return finish(_make_result(disc, U0, 4, f"{singular} (in the initial guess)", total_newton,
                                        np.full(disc.n, np.nan), t0))
-        outcome = newton(disc, U0, xtol, max_newton, report)
+        outcome = newton(disc, U0, xtol, max_newton, report, kappa=kappa)
         total_newton += outcome.niter
+        kappa = outcome.kappa if outcome.kappa is not None else kappa
         if outcome.status == 1 and cycle == retries and retries < MAX_NEWTON_RETRIES \
                 and 2 * len(disc.mesh) <= max_nodes:
             # Newton failed on the first mesh tried: it may be too coarse for the
@@ -1325,27 +1827,39 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         if outcome.status != 0:
             return finish(_make_result(disc, outcome.U, outcome.status, outcome.message, total_newton,
                                        outcome.scaled_residual, t0))
-        errors, _ = disc.interval_errors(outcome.U)
-        estimate = float(np.max(errors))
+        indicators, local = disc.interval_errors(outcome.U)
+        scale = disc.state_scale(outcome.U)
+        global_error = disc.global_error(outcome.U, local, outcome.factorization)
+        estimate = float(np.max(np.abs(global_error) / scale[:, None]))
+        if not np.isfinite(estimate):
+            estimate = float("inf")
         if not adapt or estimate <= tol:
             message = (f"converged: error estimate {estimate:.2e} <= tol {tol:g} on {len(disc.mesh)} nodes"
                        if estimate <= tol else
                        f"solved on the given mesh ({len(disc.mesh)} nodes, no adaptation); error estimate "
                        f"{estimate:.2e}")
-            report("error", {"cycle": cycle, "error_estimate": estimate, "n_refined": 0, "n_merged": 0})
+            report("error", {"cycle": cycle, "error_estimate": estimate, "n_refined": 0})
             return finish(_make_result(disc, outcome.U, 0, message, total_newton, outcome.scaled_residual,
-                                       t0, errors))
-        new_meshes = adapt_mesh(meshes, errors, tol, tableau.order)
+                                       t0, indicators, estimate))
+        # The global error is linear in the local ones: aim every interval at the
+        # share of the largest local error that would bring the global one to tol.
+        finite = indicators[np.isfinite(indicators)]
+        largest = float(np.max(finite)) if finite.size else 0.0
+        threshold = largest * tol / estimate if np.isfinite(estimate) and largest > 0 else 0.0
+        if threshold > 0:
+            new_meshes = adapt_mesh(meshes, indicators, threshold, tableau.order + 1)
+        else:  # no usable estimate (non-finite somewhere): refine everywhere
+            new_meshes = _split_uniformly(meshes, 2)
         n_new = sum(len(x) for x in new_meshes) - len(new_meshes) + 1
-        report("error", {"cycle": cycle, "error_estimate": estimate, "n_refined": int(np.sum(errors > tol)),
-                         "n_nodes_next": n_new})
+        report("error", {"cycle": cycle, "error_estimate": estimate,
+                         "n_refined": int(np.sum(indicators > threshold)), "n_nodes_next": n_new})
         if n_new > max_nodes:
             return finish(_make_result(
                 disc, outcome.U, 2, f"mesh limit: the next mesh needs {n_new} > max_nodes = {max_nodes} nodes; "
                 f"error estimate {estimate:.2e} > tol {tol:g} on {len(disc.mesh)} nodes", total_newton,
-                outcome.scaled_residual, t0, errors))
+                outcome.scaled_residual, t0, indicators, estimate))
         guess_fn = _guess_function(disc.solution(outcome.U), N)
         meshes = new_meshes
     return finish(_make_result(disc, outcome.U, 2, f"mesh adaptation did not meet tol {tol:g} in "
                                f"{MAX_ADAPT_CYCLES} cycles; error estimate {estimate:.2e}", total_newton,
-                               outcome.scaled_residual, t0, errors))
+                               outcome.scaled_residual, t0, indicators, estimate))

@@ -28,22 +28,38 @@ Along the branch
   det(A) = <W tau_0, nu> where nu spans ker[J, F_lam] (generalised cross product
   of the rows); nu keeps its orientation through a fold but passes through zero
   and flips at a simple bifurcation, while det(J) changes sign at both.
+* **bifurcations, eigenvalue test** (``test="eig"``): when a symmetry makes two
+  eigenvalues of J reach 0 together (a rod symmetric about its axis: the mode and
+  its rotation), det keeps its sign.  The test is then the real part of J's
+  eigenvalue nearest 0 (ARPACK shift-invert), accepted as a zero of J only if the
+  eigenvalue itself, not just its real part, passes through 0 (an eigenvalue pair
+  crossing the imaginary axis at +-i omega leaves J regular): see
+  :data:`EIG_PASS_FRACTION`, :data:`EIG_ZERO_FRACTION`.
 * **folds**: a sign change of dlam/ds, the lam-component of the tangent.
 * **location**: on the segment between two accepted points, points are
-  re-corrected on the hyperplanes <tau_a, X - X_a>_W = sigma, and the smooth test
-  function (det(A)/det(A_a) evaluated from the LU log-determinants, or
-  dlam/ds for a fold) is solved for its root in sigma by the Illinois variant
-  of regula falsi, keeping a bracket.  The tolerance achieved, reported with the
-  event, is the width in lam of the final bracket (for a fold, where lam is
-  stationary, this width is an upper bound on the variation of lam over a bracket
-  that contains the fold; the distance from the fold's lam is of order
-  curvature * bracket_width_in_s**2 smaller still).
+  re-corrected on the hyperplanes <tau_a, X - X_a>_W = sigma (at lam_a + sigma for
+  the natural method), and the smooth test function (det(A)/det(A_a) from the LU
+  log-determinants, Re mu, or dlam/dsigma for a fold) is solved for its root in
+  sigma by the Illinois variant of regula falsi, keeping a bracket.  The
+  tolerance achieved, reported with the event (``lam_tol``), is for a bifurcation
+  the width in lam of the final bracket, which contains the located point; for a
+  fold, where lam is stationary, the distance in lam from the bracket ends to the
+  fold estimated from the quadratic lam(sigma) (see :func:`_locate_on_segment`).
 * **branch switching** (:func:`switch_branch`): at a simple bifurcation the
   kernel of [J, F_lam] is two-dimensional; the null vector of A (inverse
   iteration on its LU factors) is the direction of that kernel orthogonal to the
   known branch.  The predictor steps along it and the corrector works on the
   hyperplane through the predictor orthogonal to it, which the known branch
   meets only far away.
+
+Correctors and steps
+--------------------
+Newton stops when the scaled step is below tol, or has stalled a little above it,
+or when the residual is at round-off (:data:`ROUNDOFF_FACTOR`): near a singular
+point a further step would be round-off amplified along the near-null vector.
+The step ds is multiplied by clip(n_opt / iterations, 1/2, 2) after each accepted
+point, and halved when the corrector fails, lands far from the predictor or turns
+the tangent by more than ``max_angle``.
 
 Metric
 ------
@@ -77,6 +93,7 @@ STATUS = {
     2: "step size fell below ds_min (corrector failed to converge)",
     3: "stopped by the callback",
     4: "the starting point did not converge",
+    5: "located the requested number of bifurcations",
 }
 
 
@@ -150,10 +167,7 @@ def param_system(disc, name: str, observables=None, fixed: Mapping[str, float] |
         return {**fixed, name: float(lam)}
 
     def d_lam(U, lam):
-        try:
-            return np.asarray(disc.d_residual_d_param(U, name, param_overrides=over(lam)), dtype=float)
-        except TypeError:  # an implementation without the overrides argument
-            return np.asarray(disc.d_residual_d_param(U, name), dtype=float)
+        return np.asarray(disc.d_residual_d_param(U, name, param_overrides=over(lam)), dtype=float)
 
     return System(residual=lambda U, lam: disc.residual(U, param_overrides=over(lam)),
                   jacobian=lambda U, lam: disc.jacobian(U, param_overrides=over(lam)),
@@ -164,7 +178,9 @@ def cell_system(disc, cell: ParameterCell, observables=None,
                 param_overrides: Mapping[str, float] | None = None) -> System:
     """Continuation in a boundary-condition value held by ``cell`` (see :class:`ParameterCell`).
 
-    dF/dlam is by central differences (only the boundary rows depend on lam).
+    dF/dlam is by central differences (only the boundary rows depend on lam).  The
+    cell is set before every evaluation, so after a run it holds the last value
+    evaluated, not necessarily the last point's lam.
     """
     po = dict(param_overrides) if param_overrides else None
 
@@ -295,7 +311,7 @@ def null_vector(lu, n: int, iterations: int = 8, seed: int = 0) -> np.ndarray:
 
 
 def nearest_eigenvalue(J, k: int = 4) -> complex:
-    """The eigenvalue of J nearest 0.
+    """The eigenvalue of J nearest 0 (of a conjugate pair, the one with Im >= 0).
 
     Dense ``numpy.linalg.eigvals`` for n <= 60, else ARPACK in shift-invert mode
     (``scipy.sparse.linalg.eigs``, sigma = 0, the k eigenvalues nearest 0; k = 4 so
@@ -309,7 +325,8 @@ def nearest_eigenvalue(J, k: int = 4) -> complex:
         op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
         vals = spla.eigs(sps.csc_matrix(J), k=min(k, n - 2), sigma=0.0, OPinv=op, return_eigenvectors=False,
                          tol=1e-12)
-    return complex(vals[np.argmin(np.abs(vals))])
+    mu = complex(vals[np.argmin(np.abs(vals))])
+    return mu if mu.imag >= 0 else mu.conjugate()   # one member of a conjugate pair, consistently
 
 
 # ----------------------------------------------------------------------------- points, events, result
@@ -324,9 +341,13 @@ class BranchPoint:
     tangent: np.ndarray | None = None       # (n + 1,), unit in the metric
     det_sign: int = 0                        # of A (arclength) or J (natural)
     logdet: float = 0.0
-    eig_real: float = math.nan               # Re of J's eigenvalue nearest 0 (test="eig")
+    eig: complex = complex(math.nan)         # J's eigenvalue nearest 0, Im >= 0 (test="eig")
     iterations: int = 0
     observables: dict = dataclasses.field(default_factory=dict)
+
+    @property
+    def eig_real(self) -> float:
+        return self.eig.real
 
 
 @dataclasses.dataclass
@@ -341,7 +362,9 @@ class Event:
     U : ndarray, shape (n,)
         The state there.
     lam_tol : float
-        Width in lam of the final bracket (see the module docstring).
+        Tolerance achieved: for a bifurcation the width in lam of the final bracket
+        (which contains the located point); for a fold the estimated distance in lam
+        of the bracket ends from the fold (see :func:`_locate_on_segment`).
     s : float
         Arclength along the branch.
     index : int
@@ -379,7 +402,7 @@ class ContinuationResult:
         See :data:`STATUS`.
     message : str
     success : bool
-        status in (0, 1, 3).
+        status in (0, 1, 3, 5).
     """
 
     points: list
@@ -414,7 +437,7 @@ class ContinuationResult:
 
 def _finish(points, events, targets, status, extra=""):
     msg = STATUS[status] + (f": {extra}" if extra else "")
-    return ContinuationResult(points, events, targets, status, msg, status in (0, 1, 3))
+    return ContinuationResult(points, events, targets, status, msg, status in (0, 1, 3, 5))
 
 
 # ----------------------------------------------------------------------------- correctors
@@ -440,19 +463,20 @@ def _converged(step: float, previous: float, tol: float) -> bool:
     return step <= tol or (step <= STALL_FACTOR * tol and step > 0.5 * previous)
 
 
-#: A residual below ROUNDOFF_FACTOR * eps * max_rows(|J| |U|) is at round-off: Newton
-#: stops there without taking the step.  Near a singular J that step would be
-#: round-off divided by the small singular value, a jump along the near-null vector
-#: (onto the other branch near a bifurcation) rather than a correction.  64 eps covers
-#: the few roundings of a residual row; a residual that is not at round-off is
-#: larger by orders of magnitude.
+#: A residual with every row below ROUNDOFF_FACTOR * eps * (|J| max(|U|, scale))_row
+#: is at round-off: Newton stops there without taking the step.  Near a singular J
+#: that step would be round-off divided by the small singular value, a jump along the
+#: near-null vector (onto the other branch near a bifurcation) rather than a
+#: correction.  64 eps covers the few roundings of a residual row; row by row, with
+#: the unknowns' typical sizes as a floor, so that each row is judged on the size of
+#: its own terms (curvature rows beside tension rows; states that are zero).
 ROUNDOFF_FACTOR = 64.0
 
 
-def _at_roundoff(F: np.ndarray, J, U: np.ndarray) -> bool:
-    """max|F| <= ROUNDOFF_FACTOR * eps * max(|J| @ |U|)."""
-    size = float(np.max(abs(J) @ np.abs(U))) if U.size else 0.0
-    return float(np.max(np.abs(F))) <= ROUNDOFF_FACTOR * np.finfo(float).eps * size
+def _at_roundoff(F: np.ndarray, J, U: np.ndarray, scale: np.ndarray) -> bool:
+    """|F_i| <= ROUNDOFF_FACTOR * eps * (|J| @ max(|U|, scale))_i for every row i."""
+    size = abs(J) @ np.maximum(np.abs(U), scale)
+    return bool(np.all(np.abs(F) <= ROUNDOFF_FACTOR * np.finfo(float).eps * size))
 
 
 def newton_fixed(system: System, U0: np.ndarray, lam: float, metric: Metric, tol: float = 1e-10,
@@ -464,6 +488,7 @@ def newton_fixed(system: System, U0: np.ndarray, lam: float, metric: Metric, tol
     U = np.array(U0, dtype=float)
     n = U.size
     inv_scale = np.sqrt(metric.w[:n] * n)
+    scale = 1.0 / inv_scale
     previous = math.inf
     for it in range(1, max_iter + 1):
         F = np.asarray(system.residual(U, lam), dtype=float)
@@ -471,7 +496,7 @@ def newton_fixed(system: System, U0: np.ndarray, lam: float, metric: Metric, tol
             return _Newton(U, lam, it, False)
         J = system.jacobian(U, lam)
         lu = _splu(J)
-        if _at_roundoff(F, J, U):
+        if _at_roundoff(F, J, U, scale):
             return _Newton(U, lam, it - 1, True, lu)
         dU = lu.solve(-F)
         if not np.all(np.isfinite(dU)):
@@ -504,6 +529,7 @@ def newton_arclength(system: System, X0: np.ndarray, c: np.ndarray, rhs: float, 
     X = np.array(Xp, dtype=float)
     n = X.size - 1
     wc = metric.w * c
+    scale = 1.0 / np.sqrt(metric.w[:n] * n)
     previous = math.inf
     for it in range(1, max_iter + 1):
         U, lam = X[:n], X[n]
@@ -513,7 +539,7 @@ def newton_arclength(system: System, X0: np.ndarray, c: np.ndarray, rhs: float, 
         g = metric.dot(c, X - X0) - rhs
         J, Fl = system.jacobian(U, lam), system.f_lambda(U, lam)
         lu = _splu(bordered_matrix(J, Fl, wc))
-        if _at_roundoff(F, J, U) and abs(g) <= ROUNDOFF_FACTOR * np.finfo(float).eps * (
+        if _at_roundoff(F, J, U, scale) and abs(g) <= ROUNDOFF_FACTOR * np.finfo(float).eps * (
                 abs(rhs) + metric.norm(X - X0)):
             return _Newton(U, lam, it - 1, True, lu)
         dX = lu.solve(-np.concatenate([F, [g]]))
@@ -721,15 +747,38 @@ def _check_test(test: str) -> None:
 def _point(system: System, r: _Newton, lu, s: float, tangent_: np.ndarray | None, test: str) -> BranchPoint:
     """A BranchPoint from a converged corrector result, with its test values."""
     sgn, ld = lu_det_sign(lu)
-    eig = nearest_eigenvalue(system.jacobian(r.U, r.lam)).real if test == "eig" else math.nan
+    eig = nearest_eigenvalue(system.jacobian(r.U, r.lam)) if test == "eig" else complex(math.nan)
     return BranchPoint(float(r.lam), r.U, s, tangent_, sgn, ld, eig, r.iterations, system.observe(r.U, r.lam))
+
+
+#: test="eig": a sign change of Re mu is taken for a zero of mu only if the linear
+#: interpolant of mu between the two points passes within EIG_PASS_FRACTION of the
+#: larger |mu| from 0.  A pair mu = a +- ib crossing 0 (a, b both ~ lam - lam_c)
+#: interpolates to ~0; a pair crossing the imaginary axis at +-i omega (J regular) or
+#: a change of which eigenvalue is nearest interpolates to |mu*| ~ |mu|.
+EIG_PASS_FRACTION = 0.25
+#: ... and, once located, only if |mu| there is below EIG_ZERO_FRACTION of the larger
+#: end value (a located simple zero gives |mu| ~ slope * lam_tol, far below).
+EIG_ZERO_FRACTION = 1e-4
 
 
 def _crossed(pa: BranchPoint, pb: BranchPoint, test: str) -> bool:
     """The bifurcation test changed sign from pa to pb."""
     if test == "eig":
-        return pa.eig_real * pb.eig_real < 0
+        if not pa.eig.real * pb.eig.real < 0:
+            return False
+        t = pa.eig.real / (pa.eig.real - pb.eig.real)
+        passing = abs(pa.eig + t * (pb.eig - pa.eig))
+        return passing <= EIG_PASS_FRACTION * max(abs(pa.eig), abs(pb.eig))
     return bool(pa.det_sign and pb.det_sign and pa.det_sign != pb.det_sign)
+
+
+def _genuine(event: Event, system: System, pa: BranchPoint, pb: BranchPoint, test: str) -> bool:
+    """test="eig": J's eigenvalue nearest 0 is (nearly) 0 at the located point."""
+    if test != "eig":
+        return True
+    mu = nearest_eigenvalue(system.jacobian(event.U, event.lam))
+    return abs(mu) <= EIG_ZERO_FRACTION * max(abs(pa.eig), abs(pb.eig))
 
 
 def _in_bounds(lam, bounds):
@@ -756,7 +805,7 @@ def continue_natural(system: System, U0: np.ndarray, lam0: float, dlam: float, *
                      max_steps: int = 100, dlam_min: float | None = None, dlam_max: float | None = None,
                      predictor: str = "secant", tol: float = 1e-10, n_opt: int = 4, scale=None,
                      lam_tol: float | None = None, detect: bool = True, lam_targets: Sequence[float] = (),
-                     test: str = "det",
+                     test: str = "det", max_bifurcations: int | None = None,
                      callback: Callable[[BranchPoint], bool | None] | None = None) -> ContinuationResult:
     """Natural-parameter continuation: lam_{k+1} = lam_k + dlam_k, Newton at fixed lam.
 
@@ -793,6 +842,8 @@ def continue_natural(system: System, U0: np.ndarray, lam0: float, dlam: float, *
         symmetry makes two eigenvalues cross together (a double zero, or a complex
         pair through 0: det(J) then keeps its sign, e.g. a rod symmetric under
         rotation about its axis).
+    max_bifurcations : int, optional
+        Stop (status 5) once this many bifurcations have been located.
     callback : callable BranchPoint -> bool, optional
         Called at every accepted point; a true return stops the run (status 3).
 
@@ -838,11 +889,14 @@ def continue_natural(system: System, U0: np.ndarray, lam0: float, dlam: float, *
             ev = _locate_on_segment(system, metric, pa, pb, "bifurcation", len(pts) - 1, lam - pa.lam,
                                     tol, lam_tol, natural=True, test=test)
             ev.tangent = tangent(system, pa.U, pa.lam, metric, direction=direction)
-            events.append(ev)
+            if _genuine(ev, system, pa, pb, test):
+                events.append(ev)
         targets += _target_points(system, metric, pa, pb, lam_targets, tol, True)
         pts.append(pb)
         if callback and callback(pb):
             return _finish(pts, events, targets, 3)
+        if max_bifurcations is not None and len(events) >= max_bifurcations:
+            return _finish(pts, events, targets, 5)
         if hit_bound:
             return _finish(pts, events, targets, 0)
         step = _adapt(step, r.iterations, n_opt, dlam_min, dlam_max)
@@ -855,7 +909,8 @@ def continue_arclength(system: System, U0: np.ndarray, lam0: float, ds: float, *
                        tol: float = 1e-10, n_opt: int = 4, scale=None, lam_scale: float = 1.0,
                        lam_tol: float | None = None, detect=("bifurcation", "fold"),
                        lam_targets: Sequence[float] = (), corrected: bool = False, max_angle: float = 0.3,
-                       test: str = "det", callback: Callable[[BranchPoint], bool | None] | None = None) -> ContinuationResult:
+                       test: str = "det", max_bifurcations: int | None = None,
+                       callback: Callable[[BranchPoint], bool | None] | None = None) -> ContinuationResult:
     """Pseudo-arclength continuation (Keller) of F(U, lam) = 0.
 
     Parameters
@@ -903,6 +958,8 @@ def continue_arclength(system: System, U0: np.ndarray, lam0: float, ds: float, *
         real part of J's eigenvalue nearest 0 (see :func:`continue_natural`; J is
         also singular at a fold, so with "eig" a segment that contains a fold
         reports the fold only).
+    max_bifurcations : int, optional
+        Stop (status 5) once this many bifurcations have been located.
     callback : callable BranchPoint -> bool, optional
         Called at every accepted point; a true return stops the run.
 
@@ -950,14 +1007,17 @@ def continue_arclength(system: System, U0: np.ndarray, lam0: float, ds: float, *
         idx = len(pts) - 1
         fold = pa.tangent[n] * tb[n] < 0
         if "bifurcation" in detect and _crossed(pa, pb, test) and not (test == "eig" and fold):
-            events.append(_locate_on_segment(system, metric, pa, pb, "bifurcation", idx, step, tol, lam_tol,
-                                             False, test))
+            ev = _locate_on_segment(system, metric, pa, pb, "bifurcation", idx, step, tol, lam_tol, False, test)
+            if _genuine(ev, system, pa, pb, test):
+                events.append(ev)
         if "fold" in detect and fold:
             events.append(_locate_on_segment(system, metric, pa, pb, "fold", idx, step, tol, lam_tol, False))
         targets += _target_points(system, metric, pa, pb, lam_targets, tol, False)
         pts.append(pb)
         if callback and callback(pb):
             return _finish(pts, events, targets, 3)
+        if max_bifurcations is not None and sum(e.kind == "bifurcation" for e in events) >= max_bifurcations:
+            return _finish(pts, events, targets, 5)
         if not _in_bounds(pb.lam, lam_bounds) or pb.s >= s_max:
             return _finish(pts, events, targets, 0)
         step = min(_adapt(step, r.iterations, n_opt, ds_min, ds_max), max(s_max - pb.s, ds_min))

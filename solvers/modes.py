@@ -59,6 +59,25 @@ They are harmless: shift-invert Arnoldi works with θ = 1/(λ − σ) on the ope
 pencil is equilibrated (Ruiz scaling of K) before either solver; that is a
 diagonal equivalence and changes no eigenvalue.
 
+Results, stability, root loci
+-----------------------------
+:func:`solve_modes` returns the k eigenvalues nearest a shift σ (ARPACK
+shift-invert, or every one by dense QZ) with their modes as callables in the
+seed's states and as displacements (δx, δy[, δz]) — the linearised position
+states.  :func:`classify` gives the verdict: *stable*; *divergence* (the most
+unstable eigenvalue is real: it came through λ = 0); *flutter* (a complex pair
+with Re λ > 0).  :func:`trace` computes root loci against a parameter (any
+callable value -> LinearProblem, so the static state may follow the parameter,
+as the effective tension follows c), :func:`threshold` locates a divergence or
+flutter onset to a stated tolerance (brentq on a smooth growth function, or
+bisection on the verdict at a coalescence), :func:`find_thresholds` all of
+them along a trace.
+
+The static state is an input: one callable w0(s) -> (N, M) per segment.  For a
+straight configuration it is known in closed form; a curved riser's comes from
+the static solver (``solvers.collocation.solve_static(...).sol``), mapped to the
+dynamic states by :func:`static_to_dynamic`.
+
 Units: SI (s in m, λ in 1/s).  Frequencies ω = Im λ [rad/s], growth Re λ [1/s].
 """
 from __future__ import annotations
@@ -77,29 +96,35 @@ from .problem import BoundaryCondition, Segment
 
 __all__ = [
     "chebyshev_lobatto", "chebyshev_gauss", "barycentric_weights", "interpolation_matrix",
-    "differentiation_matrix", "LinearBC", "zero", "combination", "kinematic_rows", "support_rows",
-    "linearise", "static_to_dynamic", "LinearProblem", "Discretization", "discretize", "Stability",
-    "classify", "ModesResult", "solve_modes", "TraceResult", "trace", "vary_parameter", "Threshold",
-    "growth_function", "threshold", "find_thresholds", "SUPPORT_KINDS",
+    "differentiation_matrix", "GROWTH_RTOL", "SCALE_FLOOR", "REAL_RTOL", "LinearBC", "zero", "combination",
+    "rotation_matrix_rates", "kinematic_rows", "support_rows", "SUPPORT_KINDS", "linearise", "static_to_dynamic",
+    "LinearProblem", "Discretization", "discretize", "Stability", "classify", "ModesResult", "solve_modes",
+    "TraceResult", "trace", "vary_parameter", "Threshold", "growth_function", "threshold", "find_thresholds",
 ]
 
 # --------------------------------------------------------------------------- #
 # constants (each says why it is that number)                                 #
 # --------------------------------------------------------------------------- #
 #: Finite eigenvalues of the dense QZ solver are those with |β| > this·|α|
-#: (λ = α/β): the infinite eigenvalues of the singular M come back with β at
-#: round-off level, ~1e-16 |α| after equilibration; 1e-12 separates the two by
-#: four orders of magnitude on either side (a finite λ would need |λ| > 1e12 in
-#: scaled units to be dropped).
+#: (λ = α/β): the infinite eigenvalues of the singular M come back with β = 0 (or
+#: at round-off); the largest finite ones are the axial modes, e.g. |λ| ≈ 6e8
+#: (|β|/|α| ≈ 1.6e-9) for the unit pipe with EA = 1e12.  1e-12 lies between with
+#: three orders of magnitude to spare on the finite side.
 FINITE_BETA_RTOL = 1e-12
 
-#: An eigenvalue is unstable when Re λ > GROWTH_RTOL·|λ| + growth_atol.  The
-#: collocation eigenvalues of a conservative problem (a string, a beam, a
-#: gyroscopic pipe below divergence) leave the imaginary axis by the
-#: discretisation error times |λ|: ~1e-13 |λ| at converged resolutions,
-#: up to ~1e-9 |λ| at the coarsest ones used (n = 16 for 6 modes); 1e-8 keeps a
-#: margin of 10 above that and is far below the growth rates that matter.
+#: An eigenvalue is unstable when Re λ > GROWTH_RTOL·max(|λ|, SCALE_FLOOR·max|λ_j|)
+#: + growth_atol.  The collocation eigenvalues of a conservative problem (a string, a
+#: beam, a gyroscopic pipe below divergence, Beck's column below flutter) leave the
+#: imaginary axis by rounding only: measured ≤ 2e-11 |λ| for n = 12..32 (worst: the
+#: clamped–clamped pipe at u = 6, just below divergence); 1e-8 keeps a margin of 500
+#: and is far below the growth rates that matter.
 GROWTH_RTOL = 1e-8
+
+#: Near λ = 0 (at a divergence) an eigenvalue's rounding is set by the spectrum it is
+#: computed with, not by its own small size: the tolerance of each λ is measured on at
+#: least 1e-3 of the largest |λ| of the set.  A real divergence growth α ~ √(p − p_c)
+#: passes that tolerance within ~1e-18 of p_c.
+SCALE_FLOOR = 1e-3
 
 #: |Im λ| <= REAL_RTOL·|λ| counts as a real eigenvalue (divergence rather than
 #: flutter).  Real eigenvalues of the real pencil come back with Im λ at round-off
@@ -251,12 +276,25 @@ def _at(w0_end, module) -> np.ndarray:
     return w
 
 
+def rotation_matrix_rates(module, w0_end: np.ndarray, params: Mapping) -> np.ndarray:
+    """E0: the body components of a small rotation, δϑ = E0·θ1, from Euler-angle perturbations θ1.
+
+    ω = E(θ)·θ_t and Ω = E(θ)·θ_s share the matrix E (II.37–II.39, II.18–II.20);
+    the generated rows II.48–II.50 are θ_s = E(θ)⁻¹·Ω, so E0 is the inverse of the
+    generated ∂θ_s/∂Ω at the static state.  Rows in the order (ζ, ξ, η) of the
+    curvatures; shape (1, 1) in 2-D (E0 = 1, II.133), (3, 3) in 3-D.
+    """
+    names = _KINEMATIC_NAMES[_dimension(module)]
+    st = module.STATES
+    jac = module.jac(0.0, _at(w0_end, module), _scalar_params(module, params))[..., 0]
+    G = jac[np.ix_([st.index(a) for a in names["angles"]], [st.index(c) for c in names["curvatures"]])]
+    return np.linalg.inv(G)
+
+
 def kinematic_rows(module, end: str, w0_end: np.ndarray, params: Mapping) -> list[LinearBC]:
     """The kinematic rows of an end whose position is fixed: v1 = 0 and ω1 = λ E0·θ1.
 
-    E0 is the matrix of ω = E(θ)·θ_t at the static angles, the inverse of
-    ∂θ_s/∂Ω from the generated ``jac`` (II.48–II.50 give θ_s = E(θ)⁻¹·Ω; II.37–II.39
-    use the same E for θ_t).  In 2-D E0 = 1: ω1 = λ φ1 (II.133).
+    E0 from :func:`rotation_matrix_rates`; in 2-D ω1 = λ φ1 (II.133).
 
     Parameters
     ----------
@@ -274,10 +312,7 @@ def kinematic_rows(module, end: str, w0_end: np.ndarray, params: Mapping) -> lis
     """
     _check_end(end)
     names = _KINEMATIC_NAMES[_dimension(module)]
-    st = module.STATES
-    jac = module.jac(0.0, _at(w0_end, module), _scalar_params(module, params))[..., 0]
-    G = jac[np.ix_([st.index(a) for a in names["angles"]], [st.index(c) for c in names["curvatures"]])]
-    E0 = np.linalg.inv(G)
+    E0 = rotation_matrix_rates(module, w0_end, params)
     rows = [zero(module, end, v) for v in names["velocities"]]
     for i, om in enumerate(names["omegas"]):
         m_terms = {(end, a): E0[i, j] for j, a in enumerate(names["angles"]) if E0[i, j] != 0.0}
@@ -288,12 +323,13 @@ def kinematic_rows(module, end: str, w0_end: np.ndarray, params: Mapping) -> lis
 
 #: End kinds of :func:`support_rows` and what each prescribes (linearised).
 SUPPORT_KINDS = {
-    "pinned": "positions fixed, bending moments zero (Omega_xi, Omega_eta), twist psi fixed (3-D)",
+    "pinned": "positions fixed, bending moments zero (Omega_xi, Omega_eta); 3-D: rotation about the "
+              "tangent fixed ((E0 theta1)_zeta = 0 given w0_end, else psi1 = 0, the same at theta0 = 0)",
     "clamped": "positions and Euler angles fixed",
     "free": "effective tension, shear forces and moments zero: the end force follows the tangent "
             "(the exit of a discharging pipe, II.91)",
-    "sliding": "transverse position x fixed, effective tension constant (a tensioner), "
-               "bending moments zero, psi fixed (3-D): for a vertical riser top",
+    "sliding": "transverse position x (and z) fixed, effective tension constant (a tensioner), "
+               "bending moments zero, rotation about the tangent fixed (3-D): a vertical riser top",
 }
 
 
@@ -307,24 +343,35 @@ def support_rows(module, end: str, kind: str, w0_end: np.ndarray | None = None,
     Returns
     -------
     list of LinearBC
+        N_end rows: 3 (2-D) or 6 (3-D), plus 4 (2-D) or 7 (3-D) kinematic ones.
     """
     dim = _dimension(module)
     names = _KINEMATIC_NAMES[dim]
     bending = ("Omega_xi", "Omega_eta") if dim == 3 else ("Omega_eta",)
+    twist = []
+    if dim == 3 and kind in ("pinned", "sliding"):
+        if w0_end is not None and params is not None:
+            E0 = rotation_matrix_rates(module, w0_end, params)
+            twist = [combination(module, {(end, a): E0[0, j] for j, a in enumerate(names["angles"])
+                                          if E0[0, j] != 0.0}, label=f"(E0 theta)_zeta({end}) = 0")]
+        else:
+            twist = [zero(module, end, "psi")]
     if kind == "pinned":
-        states = names["positions"] + bending + (("psi",) if dim == 3 else ())
+        states = names["positions"] + bending
     elif kind == "clamped":
         states = names["positions"] + names["angles"]
     elif kind == "free":
         states = ("T", "Q_xi") + (("Q_eta", "Omega_zeta") if dim == 3 else ()) + bending
     elif kind == "sliding":
-        states = ("x", "T") + (("z",) if dim == 3 else ()) + bending + (("psi",) if dim == 3 else ())
+        states = ("x", "T") + (("z",) if dim == 3 else ()) + bending
     else:
         raise ValueError(f"kind {kind!r}: expected one of {tuple(SUPPORT_KINDS)}")
-    rows = [zero(module, end, s) for s in states]
+    rows = [zero(module, end, s) for s in states] + twist
     if kinematic:
         if kind not in ("pinned", "clamped"):
             raise ValueError("kinematic rows belong to an end with fixed position (pinned or clamped)")
+        if w0_end is None or params is None:
+            raise ValueError("kinematic rows need the static state w0_end and the params at the end")
         rows += kinematic_rows(module, end, w0_end, params) + [zero(module, end, "s_star")]
     return rows
 
@@ -609,7 +656,8 @@ def discretize(problem: LinearProblem, n: int = 32, equilibrate: bool = True) ->
             sc.append(off + nz * (n + 1))
             sv.append(vec[nz])
         row += 1
-    assert row == size, (row, size)
+    if row != size:  # an internal invariant: one row per unknown
+        raise RuntimeError(f"discretize: assembled {row} rows for {size} unknowns")
     K = sparse.csr_matrix((np.concatenate(Kv), (np.concatenate(Kr), np.concatenate(Kc))), shape=(size, size))
     M = sparse.csr_matrix((np.concatenate(Mv) if Mv else np.zeros(0),
                            (np.concatenate(Mr) if Mr else np.zeros(0, int),
@@ -649,7 +697,7 @@ class Stability:
 
 
 def classify(eigenvalues: np.ndarray, growth_atol: float = 0.0) -> Stability:
-    """Stability of the computed eigenvalues (:data:`GROWTH_RTOL`, :data:`REAL_RTOL`).
+    """Stability of the computed eigenvalues (:data:`GROWTH_RTOL`, :data:`SCALE_FLOOR`, :data:`REAL_RTOL`).
 
     Parameters
     ----------
@@ -660,7 +708,8 @@ def classify(eigenvalues: np.ndarray, growth_atol: float = 0.0) -> Stability:
     lam = np.asarray(eigenvalues, dtype=complex)
     i = int(np.argmax(lam.real))
     crit = lam[i]
-    unstable = lam.real > GROWTH_RTOL * np.abs(lam) + growth_atol
+    scale = np.maximum(np.abs(lam), SCALE_FLOOR * np.abs(lam).max())
+    unstable = lam.real > GROWTH_RTOL * scale + growth_atol
     if not unstable.any():
         return Stability("stable", complex(crit), float(crit.real))
     j = int(np.argmax(np.where(unstable, lam.real, -np.inf)))
@@ -722,9 +771,6 @@ class ModesResult:
     def stability(self) -> Stability:
         return classify(self.eigenvalues)
 
-    def _index(self, j: int) -> int:
-        return int(j)
-
     def mode(self, j: int) -> Callable[[np.ndarray], np.ndarray]:
         """Mode j as a callable s (M,) [m] -> w1 (N, M) complex, in the seed's states.
 
@@ -734,7 +780,7 @@ class ModesResult:
         """
         disc = self.discretization
         mod = disc.problem.module
-        x = self.vectors[:, self._index(j)]
+        x = self.vectors[:, int(j)]
         per_seg = disc.states_at_nodes(x)
         names = _KINEMATIC_NAMES[_dimension(mod)]
         pos = [mod.STATES.index(s) for s in names["positions"]]
@@ -777,7 +823,9 @@ class ModesResult:
 
 
 def _sort(lam: np.ndarray, sigma: complex) -> np.ndarray:
-    return np.lexsort((-lam.imag, np.round(np.abs(lam - sigma), 12)))
+    """Order by |λ − σ| (ties, e.g. a conjugate pair about a real σ, to 1e-11 relative), then by −Im λ."""
+    d = np.abs(lam - sigma)
+    return np.lexsort((-lam.imag, np.round(d / max(d.max(), 1e-300), 11)))
 
 
 def _arpack(disc: Discretization, k: int, sigma: complex, ncv: int | None) -> tuple[np.ndarray, np.ndarray]:
@@ -790,7 +838,7 @@ def _arpack(disc: Discretization, k: int, sigma: complex, ncv: int | None) -> tu
                         dtype=dtype)
     # A fixed, seeded start vector: ARPACK's default is random and unseeded.
     v0 = np.random.default_rng(20240611).standard_normal(disc.size).astype(dtype)
-    ncv = ncv or min(disc.size - 1, max(2 * k + 1, 40))
+    ncv = ncv or min(disc.size - 1, max(2 * k + 1, 20))
     theta, vecs = eigs(op, k=k, which="LM", v0=v0, ncv=ncv, tol=0.0)
     lam = sigma + 1.0 / theta
     return lam, vecs
@@ -821,7 +869,7 @@ def solve_modes(problem: LinearProblem | Discretization, n: int = 32, k: int = 1
         ARPACK on (K − σM)⁻¹M (sparse LU), or every finite eigenvalue of the dense
         pencil by QZ (``scipy.linalg.eig``), of which the k nearest σ are kept.
     ncv : int, optional
-        Arnoldi basis size (default max(2k + 1, 40)).
+        Arnoldi basis size (default max(2k + 1, 20)).
 
     Returns
     -------
@@ -897,10 +945,13 @@ def trace(problem_at: Callable[[float], LinearProblem], values: Sequence[float],
     return TraceResult(values=values, eigenvalues=np.array(lams), verdicts=tuple(verdicts))
 
 
-def growth_function(eigenvalues: np.ndarray, kind: str = "any") -> float:
+def growth_function(eigenvalues: np.ndarray, kind: str = "any", near: complex | None = None) -> float:
     """A continuous function of the parameter whose sign change marks the threshold.
 
-    * ``"flutter"``: max Re λ over the complex eigenvalues (|Im λ| > REAL_RTOL |λ|).
+    * ``"flutter"``: max Re λ over the complex eigenvalues (|Im λ| > REAL_RTOL |λ|);
+      with ``near``, Re λ of the eigenvalue nearest ``near`` instead — the growth of
+      one branch, which changes sign where that branch crosses even while another
+      branch is already growing (max Re λ would not).
     * ``"divergence"``: −|λ0|² while the eigenvalue nearest 0, λ0, is (nearer)
       imaginary, and +λ_r·|λ_r| when it is real, λ_r the real eigenvalue of
       largest Re λ near 0.  For the ± pairs of a conservative or gyroscopic
@@ -918,13 +969,15 @@ def growth_function(eigenvalues: np.ndarray, kind: str = "any") -> float:
     if kind == "any":
         return float(lam.real.max())
     if kind == "flutter":
+        if near is not None:
+            return float(lam[int(np.argmin(np.abs(lam - near)))].real)
         return float(lam.real[~real].max()) if (~real).any() else -math.inf
     if kind == "divergence":
         i = int(np.argmin(np.abs(lam)))
         if abs(lam[i].imag) > abs(lam[i].real):
             return -float(abs(lam[i]) ** 2)
-        near = real & (np.abs(lam) <= 2.0 * abs(lam[i]) + 1e-300)
-        lr = float(lam.real[near].max())
+        near_zero = real & (np.abs(lam) <= 2.0 * abs(lam[i]) + 1e-300)
+        lr = float(lam.real[near_zero].max())
         return lr * abs(lr)
     raise ValueError(f"kind {kind!r}: expected 'flutter', 'divergence' or 'any'")
 
@@ -957,7 +1010,8 @@ class Threshold:
 
 
 def threshold(problem_at: Callable[[float], LinearProblem], a: float, b: float, kind: str = "flutter",
-              xtol: float = 1e-10, n: int = 32, k: int = 10, sigma: complex = 0.0) -> Threshold:
+              xtol: float = 1e-10, n: int = 32, k: int = 10, sigma: complex = 0.0,
+              near: complex | None = None) -> Threshold:
     """Locate the stability threshold between parameter values a and b.
 
     The growth function g (:func:`growth_function`) must change sign on [a, b].
@@ -977,22 +1031,29 @@ def threshold(problem_at: Callable[[float], LinearProblem], a: float, b: float, 
         Absolute tolerance on the parameter.
     n, k, sigma
         As for :func:`solve_modes`.
+    near : complex, optional
+        Follow the branch nearest this λ (flutter only, see :func:`growth_function`);
+        the branch must stay the nearest over [a, b] (a narrow bracket).
 
     Returns
     -------
     Threshold
     """
     count = [0]
+    cache = {}
 
     def eig(v):
-        count[0] += 1
-        return solve_modes(problem_at(float(v)), n=n, k=k, sigma=sigma).eigenvalues
+        v = float(v)
+        if v not in cache:  # brentq's last iterate is usually the root: reuse it
+            count[0] += 1
+            cache[v] = solve_modes(problem_at(v), n=n, k=k, sigma=sigma).eigenvalues
+        return cache[v]
 
     def g(v):
-        return growth_function(eig(v), kind)
+        return growth_function(eig(v), kind, near)
 
     la_, lb_ = eig(a), eig(b)
-    ga, gb = growth_function(la_, kind), growth_function(lb_, kind)
+    ga, gb = growth_function(la_, kind, near), growth_function(lb_, kind, near)
     scale_a = GROWTH_RTOL * np.abs(la_).max() * (np.abs(la_).max() if kind == "divergence" else 1.0)
     scale_b = GROWTH_RTOL * np.abs(lb_).max() * (np.abs(lb_).max() if kind == "divergence" else 1.0)
     if ga * gb < 0 and abs(ga) > scale_a and abs(gb) > scale_b:
@@ -1004,6 +1065,9 @@ def threshold(problem_at: Callable[[float], LinearProblem], a: float, b: float, 
         def unstable(lam):
             st = classify(lam)
             return (st.verdict == kind) if kind in ("flutter", "divergence") else not st.stable
+        if near is not None:
+            raise ValueError(f"threshold: the branch near {near} does not change the sign of its growth "
+                             f"between {a} and {b} ({ga:.3g}, {gb:.3g})")
         ua, ub = unstable(la_), unstable(lb_)
         if ua == ub:
             raise ValueError(f"threshold: no change of stability between {a} and {b} (growth {ga:.3g}, {gb:.3g})")
@@ -1019,6 +1083,8 @@ def threshold(problem_at: Callable[[float], LinearProblem], a: float, b: float, 
     lam = eig(root)
     if kind == "divergence":
         crit = lam[int(np.argmin(np.abs(lam)))]
+    elif near is not None:
+        crit = lam[int(np.argmin(np.abs(lam - near)))]
     else:
         cx = np.abs(lam.imag) > REAL_RTOL * np.abs(lam)
         cand = np.where(cx, lam.real, -np.inf)

@@ -813,14 +813,11 @@ def _segment(raw: dict, index: int, s0: float, env: Environment, where: _Where) 
     props = section_properties(parts) if parts else None
     EI_xi, EI_eta, angle = _bending_rigidities(raw, path, props, where)
 
-    def from_section(name: str, value):
-        if props is None:
-            return raw[name]
-        if raw[name] is not None:
-            raise where.error(f"{path}.{name}", "give either this or a section, not both")
-        return value
-
-    EA = from_section("EA", Linear.const(props.EA) if props else None)
+    # EA, GI_p and the mass given explicitly override the section's values: the
+    # section fixes the bending rigidities and principal axes (App. A), while a
+    # composite line (flexible pipe, umbilical) has axial, torsional and bending
+    # moduli that no single E reproduces.
+    EA = raw["EA"] if raw["EA"] is not None else (Linear.const(props.EA) if props else None)
     if EA is None:
         raise where.error(f"{path}.EA", "missing (extensional rigidity, N)")
     # GI_p may override the section's estimate, which is approximate (see section_properties).
@@ -863,11 +860,8 @@ def _mass_per_length(raw: dict, path: str, props, env: Environment, where: _Wher
         raise where.error(f"{path}.weight_per_length", "give mass_per_length or weight_per_length, not both")
     if weight is not None:
         mass = weight.map(lambda w: w / env.gravity)
-    if props is not None and props.mass_per_length > 0:
-        if mass is not None:
-            raise where.error(f"{path}.mass_per_length", "the section's densities give the mass; remove it "
-                                                         "(or the densities)")
-        mass = Linear.const(props.mass_per_length)
+    if mass is None and props is not None and props.mass_per_length > 0:
+        mass = Linear.const(props.mass_per_length)  # an explicit mass overrides the densities
     if mass is None:
         raise where.error(f"{path}.mass_per_length", "missing (mass per length in air, empty, kg/m; or "
                                                      "weight_per_length in N/m)")
@@ -1016,7 +1010,8 @@ def _position_conditions(end: EndSpec, components: str) -> list[ConditionSpec]:
             if end.force_given[i]:
                 out.append(ConditionSpec(end, "conflict", c, f"F_{c} = {end.force[i]:g} on the fixed {c}"))
         else:
-            out.append(ConditionSpec(end, "force", c, f"F_{c} = {end.force[i]:g}"))
+            wall = " (on the wall)" if end.force_on == "wall" else ""
+            out.append(ConditionSpec(end, "force", c, f"F_{c} = {end.force[i]:g}{wall}"))
     return out
 
 
@@ -1035,7 +1030,7 @@ def _orientation_conditions(end: EndSpec, planar: bool) -> list[ConditionSpec]:
             if getattr(end, a) is not None:
                 out.append(ConditionSpec(end, "conflict", a, f"{a}_deg given at a pinned end"))
         for b in (("eta",) if planar else ("xi", "eta")):
-            out.append(ConditionSpec(end, "bending", b, f"M^{b} = applied"))
+            out.append(ConditionSpec(end, "bending", b, f"M^{b} = " + (f"M . {b}" if end.has_moment else "0")))
     return out
 
 
@@ -1056,7 +1051,8 @@ def _torsion_conditions(end: EndSpec, torsion: bool) -> list[ConditionSpec]:
         if end.orientation == "clamped" and end.has_moment and _bending_part_of_moment(end) == 0.0:
             out.append(ConditionSpec(end, "conflict", "moment", "a torque at the end whose torsion is fixed"))
         return out
-    out = [ConditionSpec(end, "torque", "zeta", "M^zeta = applied")] if torsion else []
+    torque = "M . zeta" if end.has_moment else "0"
+    out = [ConditionSpec(end, "torque", "zeta", f"M^zeta = {torque}")] if torsion else []
     if end.psi is not None:
         out.append(ConditionSpec(end, "conflict", "psi", "psi_deg given with torsion = \"free\""))
     return out

@@ -36,7 +36,7 @@ is the profile at y(s) of a *known* shape (the initial guess first, then each
 solution), and the slopes are passed as zero in those frozen solves: the
 Jacobian then matches the frozen right-hand side and Newton stays quadratic.
 :func:`solve_scene` repeats the solve from the last solution with the current
-re-evaluated at its elevations (:func:`refresh_current`) until the current the
+re-evaluated at its elevations (:func:`refresh`) until the current the
 riser sees changes by less than ``CURRENT_RTOL`` of its largest speed -- a
 fixed-point iteration on y that converges fast because drag moves the riser
 mostly sideways.
@@ -70,11 +70,25 @@ TAUT_FRACTION = 1e-3
 #: resolve a touchdown region of a 2 km riser to ~1 m.
 GUESS_POINTS = 2001
 
-#: The current refresh stops when the current seen by the riser changes by less
-#: than this fraction of its largest speed (the drag then changes by ~2x that).
+#: The refresh stops when the current seen by the riser changes by less than
+#: this fraction of its largest speed (the drag then changes by ~2x that).
 CURRENT_RTOL = 1e-4
-#: Refreshes of the current before giving up (each costs a few Newton steps).
-MAX_CURRENT_REFRESHES = 12
+#: Refreshes of the shape-dependent parameters before giving up (each costs a
+#: few Newton steps from the previous solution).
+MAX_REFRESHES = 12
+
+#: A straight riser is beam-like (bending carries the lateral loads) when
+#: max|T| L^2 / EI is below this: the tension-dominated length sqrt(EI/T) is then
+#: more than ~L/3 and the T*Omega term does not dominate the lateral balance.
+BEAM_LIKE = 10.0
+
+#: How far h_w is moved beyond a piece split at the sea surface (m): any value
+#: beyond the riser's reach does; only the switch B* (y <= h_w) reads h_w (C.21).
+SURFACE_FAR = 1.0e6
+#: The sea-surface join is refreshed until it moves by less than this fraction of L.
+SURFACE_STOL = 1e-9
+#: A crossing this close (fraction of L) to a segment end is left there (no sliver segment).
+SURFACE_SNAP = 1e-6
 
 #: Residual of the piecewise catenary's end position accepted, relative to L
 #: (a guess only needs to be close; 1e-6 L is far below what Newton corrects).
@@ -262,7 +276,8 @@ def _as_segment_value(fn: Callable, seg: SegmentSpec):
 
 
 def segment_params(scene: Scene, seg: SegmentSpec, module, shape: ModelShape,
-                   y_of_s: Callable[[np.ndarray], np.ndarray] | None = None) -> dict[str, Any]:
+                   y_of_s: Callable[[np.ndarray], np.ndarray] | None = None,
+                   side: str = "both") -> dict[str, Any]:
     """A value for every name of ``module.PARAMS`` on one segment.
 
     Parameters
@@ -274,6 +289,11 @@ def segment_params(scene: Scene, seg: SegmentSpec, module, shape: ModelShape,
     y_of_s : callable s (M,) -> y (M,) (m), optional
         Elevation of a known shape, where the current is evaluated (module
         docstring); None: the current is evaluated at y = 0.
+    side : str
+        ``"both"``, or for a piece of a segment split at the sea surface
+        ``"below"`` / ``"above"`` it (see :func:`surface_pieces`): h_w is moved
+        far above / below the piece, so that B* = rho_w g A_o (y <= h_w) does
+        not switch inside it, and there is no current above the surface.
 
     Returns
     -------
@@ -289,7 +309,9 @@ def segment_params(scene: Scene, seg: SegmentSpec, module, shape: ModelShape,
     out: dict[str, Any] = {}
     for name in module.PARAMS:
         if name in CURRENT_PARAMS:
-            out[name] = _current_param(scene, name, y_of_s)
+            out[name] = _current_param(scene, name, y_of_s, side)
+        elif name == "h_w" and side != "both":
+            out[name] = scene.environment.h_w + (SURFACE_FAR if side == "below" else -SURFACE_FAR)
         elif name in table:
             out[name] = _as_segment_value(table[name], seg)
         else:
@@ -298,14 +320,21 @@ def segment_params(scene: Scene, seg: SegmentSpec, module, shape: ModelShape,
     return out
 
 
-def _current_param(scene: Scene, name: str, y_of_s):
-    """U_cx / U_cz at the known shape's elevation; their slopes 0 in frozen solves (module docstring)."""
+def _current_param(scene: Scene, name: str, y_of_s, side: str = "both"):
+    """U_cx / U_cz at the known shape's elevation; their slopes 0 in frozen solves (module docstring).
+
+    On a piece above the sea surface (``side == "above"``) there is no water and
+    no current; below it (``"below"``) the profile is read at depth >= 0 even
+    where the known shape pokes a little above the surface.
+    """
     cur = scene.environment.current
-    if cur is None or cur.is_zero or name.endswith("_y"):
+    if cur is None or cur.is_zero or name.endswith("_y") or side == "above":
         return 0.0
     if y_of_s is None:
         return float(current_components(scene, 0.0)[name][0])
-    return lambda s: current_components(scene, y_of_s(np.asarray(s, dtype=float)))[name]
+    h_w = scene.environment.h_w
+    clamp = (lambda y: np.minimum(y, h_w)) if side == "below" else (lambda y: y)
+    return lambda s: current_components(scene, clamp(y_of_s(np.asarray(s, dtype=float))))[name]
 
 
 # ----------------------------------------------------------------------------
@@ -710,6 +739,9 @@ def centreline_estimate(scene: Scene) -> CentrelineEstimate:
     est = None
     if choice == "straight":
         est = _straight(scene, s, "solver.initial_guess = \"straight\"")
+    elif choice == "catenary" and not (both_fixed and chord < scene.length):
+        raise ValueError(f"{scene.path}: solver.initial_guess: \"catenary\" needs both ends fixed and a chord "
+                         f"shorter than L = {scene.length:g} m (chord {chord:.6g} m); use \"auto\" or \"straight\"")
     elif not both_fixed:
         est = _straight(scene, s, "an end position is free")
     elif chord >= (1.0 - TAUT_FRACTION) * scene.length:
@@ -718,6 +750,9 @@ def centreline_estimate(scene: Scene) -> CentrelineEstimate:
         est = _straight(scene, s, "the ends are above one another (no catenary plane)")
     else:
         est = _catenary(scene, s, top)
+        if est is None and choice == "catenary":
+            raise ValueError(f"{scene.path}: solver.initial_guess: no catenary through the ends converged; "
+                             f"use \"auto\" or \"straight\"")
         if est is None:
             est = _straight(scene, s, "no catenary through the ends converged")
     if scene.solver.guess_bow:
@@ -770,11 +805,10 @@ def _psi_guess(scene: Scene, s: np.ndarray) -> np.ndarray:
 
 
 def _problem_params(problem: StaticProblem, scene: Scene, s: np.ndarray) -> dict[str, np.ndarray]:
-    """Every parameter as an (M,) array at the points s (segment by segment)."""
-    k = _segment_index(scene, s)
-    out: dict[str, np.ndarray] = {}
-    for name in problem.module.PARAMS:
-        out[name] = np.empty_like(s)
+    """Every parameter as an (M,) array at the points s, from the problem's segments (the left one at a join)."""
+    ends = np.array([seg.s1 for seg in problem.segments])
+    k = np.minimum(np.searchsorted(ends, s, side="left"), len(problem.segments) - 1)
+    out: dict[str, np.ndarray] = {name: np.empty_like(s) for name in problem.module.PARAMS}
     for i, seg in enumerate(problem.segments):
         mask = k == i
         if not mask.any():
@@ -783,6 +817,118 @@ def _problem_params(problem: StaticProblem, scene: Scene, s: np.ndarray) -> dict
         for name in problem.module.PARAMS:
             out[name][mask] = values[name]
     return out
+
+
+def _body_components(w: np.ndarray, idx: "_Indices", vector: Sequence[float], i: int) -> np.ndarray:
+    """[zeta, xi, eta] components of an inertial vector at point i of w (rows of C, II.14)."""
+    C = rotation_and_partials(*(float(w[idx[n], i]) if idx[n] is not None else 0.0
+                                for n in ("phi", "theta", "psi")))[0]
+    return C @ np.asarray(vector, dtype=float)
+
+
+def _integrate_rows(module, s, w, params, rows: Sequence[str], reference: dict[str, tuple[int, float]]) -> None:
+    """Set each row's state to the integral of its own right-hand side on the fixed shape w.
+
+    ``reference[row] = (i, value)``: the state's value at point i; the integral
+    runs from there.  Used for straight guesses, where curvature is zero and the
+    force and moment balances alone give the magnitudes of Q and Omega.
+    """
+    idx = _Indices(module)
+    f = module.rhs(s, w, params)
+    for row in rows:
+        r = idx[row]
+        if r is None:
+            continue
+        integral = _cumulative(f[r], s)
+        i, value = reference.get(row, (len(s) // 2, 0.0))
+        w[r] = value + integral - integral[i]
+
+
+def _is_beam_like(scene: Scene, T: np.ndarray) -> bool:
+    """Whether bending, not tension, carries the lateral loads: max|T| L^2 / min EI < BEAM_LIKE.
+
+    For a tension-dominated riser the moment balance integrated along a straight
+    line (ignoring the T Omega term that balances the loads) would give
+    curvatures far too large; there a straight line with zero curvature is the
+    better start.
+    """
+    EI = min(min(seg.EI_eta.low, seg.EI_xi.low) for seg in scene.segments)
+    return float(np.max(np.abs(T))) * scene.length ** 2 < BEAM_LIKE * EI
+
+
+def _straight_forces_and_moments(scene: Scene, problem: StaticProblem, s, w, params) -> bool:
+    """T, Q from the force rows and Omega from the moment rows along a straight guess.
+
+    Reference values: at a free end the applied force (top: F(L) = F_applied;
+    bottom: F(0) = -F_applied, in body components) and, at an end whose bending
+    moment or torque is prescribed, Omega = applied moment / rigidity; where no
+    end gives one, the state is zero at mid-length.  Without this, a straight
+    guess of a beam has Q = Omega = 0 and the solver's state scales collapse to
+    their floors.  For a tension-dominated riser (:func:`_is_beam_like` false)
+    only T and the twist Omega^zeta are integrated; Q and the bending curvature
+    stay zero.
+    """
+    module = problem.module
+    idx = _Indices(module)
+    last = len(s) - 1
+    ref: dict[str, tuple[int, float]] = {}
+    force_end = next((e for e in (scene.top, scene.bottom) if any(p is None for p in e.position)), None)
+    if force_end is not None:
+        i = last if force_end.which == "top" else 0
+        body = _body_components(w, idx, force_end.force, i) * (1.0 if force_end.which == "top" else -1.0)
+        if force_end.force_on == "wall":
+            seg, f = _end_values(scene, force_end.which)
+            body[0] += float(pressure_offset(scene, seg, f, w[idx["y"], i]))
+        for row, value in zip(("T", "Q_xi", "Q_eta"), body):
+            ref[row] = (i, float(value))
+    else:
+        ref["T"] = (len(s) // 2, float(np.interp(0.5 * s[-1], s, w[idx["T"]])))
+    beam = _is_beam_like(scene, w[idx["T"]])
+    _integrate_rows(module, s, w, params, ("T", "Q_xi", "Q_eta") if beam else ("T",), ref)
+    mref: dict[str, tuple[int, float]] = {}
+    for end in (scene.top, scene.bottom):
+        i = last if end.which == "top" else 0
+        sign = 1.0 if end.which == "top" else -1.0
+        seg, f = _end_values(scene, end.which)
+        body = sign * _body_components(w, idx, end.moment, i)
+        if end.orientation == "pinned":
+            for row, k, EI in (("Omega_xi", 1, seg.EI_xi), ("Omega_eta", 2, _in_plane_rigidity(seg, problem_shape(scene)))):
+                mref.setdefault(row, (i, float(body[k] / EI.at(f))))
+        if end.torsion == "free":
+            mref.setdefault("Omega_zeta", (i, float(body[0] / seg.GI_p.at(f))))
+    rows = ("Omega_zeta", "Omega_xi", "Omega_eta") if beam else ("Omega_zeta",)
+    _integrate_rows(module, s, w, params, rows, mref)
+    return beam
+
+
+def _straight_kinematics(scene: Scene, problem: StaticProblem, s, w, params, beam: bool) -> None:
+    """Angles from the Euler-rate rows (II.48-II.50) and, with a free top, positions from II.25-II.27.
+
+    Each angle is integrated from an end that prescribes it (a clamped end for
+    phi, theta; a torsion-fixed end for psi), so that a torque's twist shows in
+    psi; the positions only when the top is entirely free (integrating from
+    the bottom would otherwise miss a fixed top).
+    """
+    last = len(s) - 1
+    ref: dict[str, tuple[int, float]] = {}
+    idx = _Indices(problem.module)
+    for end in (scene.bottom, scene.top):
+        i = 0 if end.which == "bottom" else last
+        if end.orientation == "clamped" and beam:
+            for a in ("phi", "theta"):
+                if idx[a] is not None:
+                    ref.setdefault(a, (i, float(w[idx[a], i])))
+        if end.torsion == "fixed" and idx["psi"] is not None:
+            ref.setdefault("psi", (i, float(w[idx["psi"], i])))
+    _integrate_rows(problem.module, s, w, params, tuple(ref), ref)
+    if beam and all(p is None for p in scene.top.position):
+        origin = {c: (0, float(w[idx[c], 0])) for c in "xyz" if idx[c] is not None}
+        _integrate_rows(problem.module, s, w, params, tuple(origin), origin)
+
+
+def problem_shape(scene: Scene) -> ModelShape:
+    """The model shape of the scene (cached by the scene's identity through model_shape's inputs)."""
+    return model_shape(scene)
 
 
 def _shear_from_moment_rows(module, s: np.ndarray, w: np.ndarray, p: Mapping, target: dict) -> None:
@@ -810,9 +956,11 @@ def _shear_from_moment_rows(module, s: np.ndarray, w: np.ndarray, p: Mapping, ta
 def state_guess(scene: Scene, problem: StaticProblem, est: CentrelineEstimate) -> tuple[np.ndarray, np.ndarray]:
     """(s (G,), w (N, G)): every state of the module on the estimate's grid.
 
-    Angles from the tangent, psi between the fixed ends, Omega from the angles'
-    derivatives (II.18-II.20), Q from the module's own moment rows, s* from
-    int (1 + T/EA) (II.116).
+    Angles from the tangent, psi between the fixed ends, s* from int (1 + T/EA)
+    (II.116).  On a curved estimate Omega comes from the angles' derivatives
+    (II.18-II.20) and Q from the module's own moment rows; on a straight line
+    (zero curvature) T and Q come from integrating the force rows and Omega the
+    moment rows from the ends' applied loads (:func:`_straight_forces_and_moments`).
     """
     module = problem.module
     idx = _Indices(module)
@@ -833,10 +981,16 @@ def state_guess(scene: Scene, problem: StaticProblem, est: CentrelineEstimate) -
     for j, name in enumerate(("Omega_zeta", "Omega_xi", "Omega_eta")):
         if idx[name] is not None:
             w[idx[name]] = omega[j]
-    target = {n: np.gradient(w[idx[n]], s) for n in ("Omega_xi", "Omega_eta") if idx[n] is not None}
     params = _problem_params(problem, scene, s)
     with np.errstate(all="ignore"):
-        _shear_from_moment_rows(module, s, w, params, target)
+        if est.method == "straight line":
+            beam = _straight_forces_and_moments(scene, problem, s, w, params)
+            _straight_kinematics(scene, problem, s, w, params, beam)
+            if idx["s_star"] is not None:
+                w[idx["s_star"]] = _cumulative(1.0 + w[idx["T"]] / EA, s)
+        else:
+            target = {n: np.gradient(w[idx[n]], s) for n in ("Omega_xi", "Omega_eta") if idx[n] is not None}
+            _shear_from_moment_rows(module, s, w, params, target)
     w[~np.isfinite(w)] = 0.0
     return s, w
 
@@ -861,6 +1015,11 @@ class SceneProblem:
     estimate : CentrelineEstimate
     current_from_shape : bool
         True when the current depends on y (it must be refreshed from the solution).
+    surface_split : bool
+        True when the sea surface is a jump of the model (strip loads in water):
+        the segment holding the crossing is split there (:func:`surface_pieces`).
+    s_surface : float or None
+        Where the current split is (m), None when the shape does not cross.
     """
 
     scene: Scene
@@ -872,20 +1031,81 @@ class SceneProblem:
     guess: tuple
     estimate: CentrelineEstimate
     current_from_shape: bool
+    surface_split: bool = False
+    s_surface: float | None = None
 
     @property
     def variant(self) -> str:
         return variant_name(self.features)
 
 
-def _segments(scene: Scene, module, shape: ModelShape, y_of_s) -> list[Segment]:
-    return [Segment(seg.s0, seg.s1, segment_params(scene, seg, module, shape, y_of_s), seg.name)
-            for seg in scene.segments]
+def surface_crossing(scene: Scene, s: np.ndarray, y: np.ndarray) -> float | None:
+    """The s (m) where a shape crosses the sea surface y = h_w, if it crosses exactly once; else None.
+
+    Interpolated linearly between the points; None in air or when the shape
+    stays on one side (or crosses several times: then no split is made and the
+    B* switch stays inside the segments).
+    """
+    env = scene.environment
+    if not env.in_water:
+        return None
+    above = y > env.h_w
+    flips = np.nonzero(above[1:] != above[:-1])[0]
+    if len(flips) != 1:
+        return None
+    i = int(flips[0])
+    frac = (env.h_w - y[i]) / (y[i + 1] - y[i])
+    return float(s[i] + frac * (s[i + 1] - s[i]))
+
+
+@dataclasses.dataclass(frozen=True)
+class Piece:
+    """A stretch [s0, s1] of one scene segment, below or above the sea surface or both."""
+
+    spec: SegmentSpec
+    s0: float
+    s1: float
+    side: str  # "both", "below", "above"
+
+
+def surface_pieces(scene: Scene, s_surface: float | None) -> list[Piece]:
+    """The scene's segments, the one holding the sea-surface crossing split there.
+
+    Why: the strip loads switch the displaced weight B* off at y = h_w (II.8) and
+    the current stops there, a jump in the right-hand side; inside a collocation
+    interval that jump keeps the error estimate from converging, at a segment
+    join it is harmless.  The join follows the solution (:func:`refresh`).
+    """
+    if s_surface is None:
+        return [Piece(seg, seg.s0, seg.s1, "both") for seg in scene.segments]
+    snap = SURFACE_SNAP * scene.length
+    out = []
+    for seg in scene.segments:
+        if seg.s0 + snap < s_surface < seg.s1 - snap:
+            out.append(Piece(seg, seg.s0, s_surface, "below"))
+            out.append(Piece(seg, s_surface, seg.s1, "above"))
+        else:
+            out.append(Piece(seg, seg.s0, seg.s1, "below" if seg.s1 <= s_surface + snap else "above"))
+    return out
+
+
+def _segments(scene: Scene, module, shape: ModelShape, y_of_s, s_surface: float | None) -> list[Segment]:
+    out = []
+    for piece in surface_pieces(scene, s_surface):
+        name = piece.spec.name if piece.side == "both" else f"{piece.spec.name} ({piece.side} the surface)"
+        out.append(Segment(piece.s0, piece.s1, segment_params(scene, piece.spec, module, shape, y_of_s, piece.side),
+                           name))
+    return out
 
 
 def _y_interpolant(s_nodes: np.ndarray, y_nodes: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
     s_nodes, y_nodes = np.asarray(s_nodes, dtype=float).copy(), np.asarray(y_nodes, dtype=float).copy()
     return lambda s: np.interp(s, s_nodes, y_nodes)
+
+
+def _splits_at_surface(scene: Scene, features: Features) -> bool:
+    """Whether the sea surface is a discontinuity of this model (strip loads in water, law C.21)."""
+    return scene.environment.in_water and "strip" in features.loads and features.tension_strain == "C.21"
 
 
 def build_problem(scene: Scene, features: Features | None = None, module=None) -> SceneProblem:
@@ -913,40 +1133,63 @@ def build_problem(scene: Scene, features: Features | None = None, module=None) -
         est = settle_on_seabed(scene, est)
     current = scene.environment.current
     from_shape = "strip" in features.loads and current is not None and not current.is_zero
-    y_of_s = _y_interpolant(est.s, est.y) if from_shape else None
+    split = _splits_at_surface(scene, features)
     bcs = boundary_conditions(scene, module, shape)
-    problem = StaticProblem(module=module, segments=_segments(scene, module, shape, y_of_s), bcs=bcs)
+    s_surface = surface_crossing(scene, est.s, est.y) if split else None
+    y_of_s = _y_interpolant(est.s, est.y) if from_shape else None
+    problem = StaticProblem(module=module, segments=_segments(scene, module, shape, y_of_s, s_surface), bcs=bcs)
     guess = state_guess(scene, problem, est)
-    if from_shape:
-        # The guess's own y (with the bow, the estimate's y) is where the current is read.
-        problem = dataclasses.replace(problem, segments=_segments(scene, module, shape,
-                                                                  _y_interpolant(guess[0], guess[1][_Indices(module)["y"]])))
     return SceneProblem(scene=scene, features=features, reasons=tuple(reasons), module=module, shape=shape,
-                        problem=problem, guess=guess, estimate=est, current_from_shape=from_shape)
+                        problem=problem, guess=guess, estimate=est, current_from_shape=from_shape,
+                        surface_split=split, s_surface=s_surface)
 
 
-def refresh_current(sp: SceneProblem, sol) -> SceneProblem:
-    """The same problem with the current evaluated at the elevations of ``sol`` (callable s -> (N, M))."""
-    if not sp.current_from_shape:
+def refresh(sp: SceneProblem, sol) -> SceneProblem:
+    """The same problem with the current and the sea-surface join taken from ``sol`` (s (M,) -> (N, M)).
+
+    Unchanged when neither depends on the shape.
+    """
+    if not (sp.current_from_shape or sp.surface_split):
         return sp
     s = guess_grid(sp.scene)
     y = np.asarray(sol(s))[_Indices(sp.module)["y"]]
-    segments = _segments(sp.scene, sp.module, sp.shape, _y_interpolant(s, y))
-    return dataclasses.replace(sp, problem=dataclasses.replace(sp.problem, segments=segments))
+    y_of_s = _y_interpolant(s, y) if sp.current_from_shape else None
+    s_surface = surface_crossing(sp.scene, s, y) if sp.surface_split else None
+    if not sp.current_from_shape and s_surface is None and sp.s_surface is None:
+        return sp  # stays below (or above) the surface: nothing depends on the shape
+    segments = _segments(sp.scene, sp.module, sp.shape, y_of_s, s_surface)
+    return dataclasses.replace(sp, problem=dataclasses.replace(sp.problem, segments=segments), s_surface=s_surface)
 
 
 def current_seen(sp: SceneProblem, s: np.ndarray) -> np.ndarray:
     """The current speed the problem's parameters hold at s (m/s), for the refresh test."""
     out = np.zeros_like(s)
-    k = _segment_index(sp.scene, s)
-    for i, seg in enumerate(sp.problem.segments):
-        mask = k == i
+    for seg in sp.problem.segments:
+        mask = (s >= seg.s0) & (s <= seg.s1)
         if mask.any():
             vals = seg.evaluate(s[mask])
             ux = np.broadcast_to(np.asarray(vals.get("U_cx", 0.0)), s[mask].shape)
             uz = np.broadcast_to(np.asarray(vals.get("U_cz", 0.0)), s[mask].shape)
             out[mask] = np.hypot(ux, uz)
     return out
+
+
+def refresh_change(before: SceneProblem, after: SceneProblem) -> tuple[bool, dict]:
+    """(settled, what changed) between two refreshes of the shape-dependent parameters."""
+    grid = guess_grid(before.scene)
+    info: dict[str, float] = {}
+    settled = True
+    if before.current_from_shape:
+        u0, u1 = current_seen(before, grid), current_seen(after, grid)
+        peak = max(float(np.max(np.abs(u1))), 1e-12)
+        info["current_change"] = float(np.max(np.abs(u1 - u0))) / peak
+        settled &= info["current_change"] <= CURRENT_RTOL
+    if before.surface_split:
+        a, b = before.s_surface, after.s_surface
+        moved = 0.0 if a == b else (abs(a - b) if a is not None and b is not None else float("inf"))
+        info["surface_join_moved_m"] = moved
+        settled &= moved <= SURFACE_STOL * before.scene.length
+    return bool(settled), info
 
 
 # ----------------------------------------------------------------------------
@@ -958,14 +1201,14 @@ class SceneSolution:
 
     setup: SceneProblem
     result: Any
-    current_refreshes: int
+    refreshes: int
     profiles: dict | None
     summary: dict
 
 
 def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str, dict], None] | None = None,
                 setup: SceneProblem | None = None) -> SceneSolution:
-    """Build and solve a scene (statics), refreshing the current from the solution's y.
+    """Build and solve a scene (statics), refreshing the shape-dependent parameters from the solution.
 
     Parameters
     ----------
@@ -974,7 +1217,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         Collocation tolerance; default ``scene.solver.tol``.
     progress : callable (stage, info), optional
         Passed to :func:`solvers.collocation.solve_static`; also called with
-        ``"setup"`` (variant, guess) and ``"current"`` (refresh, change).
+        ``"setup"`` (variant, guess) and ``"refresh"`` (count and changes).
     setup : SceneProblem, optional
         A prebuilt problem (default :func:`build_problem`).
 
@@ -991,23 +1234,128 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     tol = scene.solver.tol if tol is None else tol
     opts = dict(tol=tol, order=scene.solver.order, max_nodes=scene.solver.max_nodes, progress=progress)
     result = solve_static(sp.problem, sp.guess, **opts)
+    continuation: list[float] = []
+    if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
+        report("continuation", {"reason": result.message})
+        found, continuation = continue_in_stiffness(sp, opts, report)
+        if found is not None:
+            result = found
     refreshes = 0
-    grid = guess_grid(scene)
-    while result.success and sp.current_from_shape and refreshes < MAX_CURRENT_REFRESHES:
-        before = current_seen(sp, grid)
-        sp_new = refresh_current(sp, result.sol)
-        after = current_seen(sp_new, grid)
-        change = float(np.max(np.abs(after - before)))
-        peak = max(float(np.max(np.abs(after))), 1e-12)
-        report("current", {"refresh": refreshes + 1, "change": change, "relative": change / peak})
-        if change <= CURRENT_RTOL * peak:
+    while result.success and refreshes < MAX_REFRESHES:
+        new = refresh(sp, result.sol)
+        if new is sp:
             break
-        sp = sp_new
+        settled, info = refresh_change(sp, new)
+        report("refresh", {"refresh": refreshes + 1, **info})
+        if settled:
+            break
+        same_joins = [seg.s0 for seg in new.problem.segments] == [seg.s0 for seg in sp.problem.segments]
+        # A moved join changes which polynomials belong to which segment: then pass
+        # the solution as a plain function of s (and its mesh), not the result.
+        guess = result if same_joins else (lambda s, sol=result.sol: sol(s))
+        sp = new
         refreshes += 1
-        result = solve_static(sp.problem, result, **opts)
+        result = solve_static(sp.problem, guess, initial_mesh=result.mesh, **opts)
     prof = profiles(sp, result.sol, scene.solver.output.points)
-    return SceneSolution(setup=sp, result=result, current_refreshes=refreshes, profiles=prof,
-                         summary=summary(sp, result, prof, refreshes))
+    out = summary(sp, result, prof, refreshes)
+    out["stiffness_continuation"] = [float(v) for v in continuation]
+    return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out)
+
+
+#: Solver outcomes after which a continuation in bending stiffness is tried:
+#: Newton failed (1), a singular Jacobian (3), the Euler-angle singularity (4).
+#: A mesh limit (2) is a resolution problem that a homotopy would not fix.
+CONTINUATION_STATUSES = (1, 3, 4)
+#: The homotopy starts where the bending length sqrt(lambda EI / T) is this
+#: fraction of L: there the cable-like initial guess is close to the solution
+#: except in thin end layers that Newton resolves.
+CONTINUATION_BENDING_LENGTH = 0.01
+#: Factor on lambda per step (shrunk by sqrt after a failed step), the smallest
+#: factor before giving up, and the smallest lambda tried.
+CONTINUATION_FACTOR = 4.0
+CONTINUATION_MIN_FACTOR = 1.05
+CONTINUATION_MIN_LAMBDA = 1e-10
+#: Intermediate steps are solved to this tolerance (the path only needs to be followed).
+CONTINUATION_TOL = 1e-4
+
+_RIGIDITY_PARAMS = ("EI_xi", "EI_eta", "GI_p", "EI_xi_s", "EI_eta_s", "GI_p_s")
+
+
+def _rigidity_names(module) -> tuple[str, ...]:
+    return tuple(n for n in _RIGIDITY_PARAMS if n in module.PARAMS)
+
+
+def _scaled_value(value, factor: float):
+    if callable(value):
+        return lambda s, v=value: factor * np.asarray(v(s), dtype=float)
+    return factor * float(value)
+
+
+def scaled_rigidity_problem(problem: StaticProblem, lam: float) -> StaticProblem:
+    """The problem with EI_xi, EI_eta, GI_p (and their slopes) multiplied by ``lam``."""
+    names = _rigidity_names(problem.module)
+    segments = [dataclasses.replace(seg, params={**seg.params, **{n: _scaled_value(seg.params[n], lam) for n in names}})
+                for seg in problem.segments]
+    return dataclasses.replace(problem, segments=segments)
+
+
+def _start_lambda(sp: SceneProblem) -> float:
+    """lambda at which the bending length sqrt(lambda EI / |T|) is CONTINUATION_BENDING_LENGTH * L."""
+    s, w = sp.guess
+    T = float(np.max(np.abs(w[_Indices(sp.module)["T"]])))
+    EI = max(max(seg.EI_xi.start, seg.EI_xi.end) for seg in sp.scene.segments)
+    if T <= 0 or EI <= 0:
+        return 1.0
+    return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, CONTINUATION_MIN_LAMBDA, 1.0))
+
+
+def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float]]:
+    """Follow the rigidities from lambda EI (a nearly cable-like riser) up to EI.
+
+    Why: a catenary or straight guess is close to the solution of a riser whose
+    bending length is short; a stiff riser clamped at an angle the guess does
+    not have sends Newton far off (into the Euler-angle singularity).  Natural-
+    parameter continuation in lambda, each step from the last solution, with the
+    step shrunk when Newton fails.
+
+    Returns
+    -------
+    (result or None, lambdas solved)
+        The result at lambda = 1 (None when the path could not be followed).
+    """
+    from .collocation import solve_static
+
+    lam = _start_lambda(sp)
+    if lam >= 1.0:
+        return None, []
+    done: list[float] = []
+    factor = CONTINUATION_FACTOR
+    last = None
+    current = None
+    while True:
+        step_opts = dict(opts, tol=opts["tol"] if lam >= 1.0 else max(opts["tol"], CONTINUATION_TOL))
+        problem = scaled_rigidity_problem(sp.problem, lam)
+        # Until a step has solved, start from the estimate with Q and Omega of *this*
+        # problem: Q = -(lambda EI Omega)_s scales with lambda.
+        start = current if current is not None else state_guess(sp.scene, problem, sp.estimate)
+        result = solve_static(problem, start, **step_opts)
+        report("continuation", {"lambda": lam, "status": result.status})
+        if result.success:
+            done.append(lam)
+            if lam >= 1.0:
+                return result, done
+            last, current = lam, result
+            lam = min(1.0, lam * factor)
+            continue
+        if last is None:  # not even the first step: start closer to the cable
+            lam /= CONTINUATION_FACTOR ** 2
+            if lam < CONTINUATION_MIN_LAMBDA:
+                return None, done
+            continue
+        factor = math.sqrt(factor)
+        if factor < CONTINUATION_MIN_FACTOR:
+            return None, done
+        lam = min(1.0, last * factor)
 
 
 # ----------------------------------------------------------------------------
@@ -1124,7 +1472,7 @@ def summary(sp: SceneProblem, result, prof: Mapping[str, np.ndarray] | None, ref
         "error_estimate": float(result.error_estimate),
         "n_nodes": int(result.n_nodes),
         "newton_iterations": int(result.niter),
-        "current_refreshes": int(refreshes),
+        "refreshes": int(refreshes),
         "wall_time_s": float(result.wall_time),
         "initial_guess": sp.estimate.method,
     }
@@ -1142,3 +1490,123 @@ def summary(sp: SceneProblem, result, prof: Mapping[str, np.ndarray] | None, ref
     out["min_effective_tension"] = _extreme(prof, "T", largest=False)
     out["max_effective_tension"] = _extreme(prof, "T")
     return out
+
+
+# ----------------------------------------------------------------------------
+# 7. output: text summary, CSV, plot
+# ----------------------------------------------------------------------------
+def _kilo(value: float) -> str:
+    return f"{value / 1e3:.2f}"
+
+
+def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
+    """The summary as the text ``riser solve`` prints (newline-terminated)."""
+    d = summary_
+    lines = [f"scene {d['scene']}: variant {d['variant']} ({d['n_states']} states"
+             + (f", {shape_label}" if shape_label else "") + f"), initial guess: {d['initial_guess']}"]
+    if not d["success"]:
+        lines.append(f"FAILED (status {d['status']}): {d['message']}")
+        lines.append(f"  residual {d['residual']:.3e}, mesh {d['n_nodes']} nodes, "
+                     f"{d['newton_iterations']} Newton iterations, wall time {d['wall_time_s']:.2f} s")
+        return "\n".join(lines) + "\n"
+    lines.append(f"solved: {d['message']}")
+    lines.append(f"  mesh {d['n_nodes']} nodes, {d['newton_iterations']} Newton iterations, "
+                 f"{d['refreshes']} refresh(es), residual {d['residual']:.2e}, wall time {d['wall_time_s']:.2f} s")
+    header = f"  {'end':<8}{'T (kN)':>12}{'P wall (kN)':>14}{'phi (deg)':>12}{'theta (deg)':>13}" \
+             f"{'from vertical (deg)':>21}   position (m)"
+    lines.append(header)
+    for which in ("bottom", "top"):
+        e = d["ends"][which]
+        pos = ", ".join(f"{round(v, 3) + 0.0:.3f}" for v in e["position_m"])  # + 0.0: no "-0.000"
+        lines.append(f"  {which:<8}{_kilo(e['T_N']):>12}{_kilo(e['P_N']):>14}{e['phi_deg']:>12.3f}"
+                     f"{e['theta_deg']:>13.3f}{e['from_vertical_deg']:>21.3f}   ({pos})")
+    td = d.get("touchdown")
+    if td:
+        lines.append(f"  touchdown at s = {td['s']:.2f} m, x = {td['x']:.2f} m, z = {td['z']:.2f} m "
+                     f"(T = {_kilo(td['T'])} kN, max penetration {td['max_penetration'] * 1e3:.1f} mm)")
+    else:
+        lines.append("  touchdown: none (no seabed contact)")
+    c, m, t = d["max_curvature"], d["max_bending_moment"], d["min_effective_tension"]
+    lines.append(f"  max curvature {c['value']:.4e} rad/m at s = {c['s']:.2f} m (y = {c['y']:.2f} m)")
+    lines.append(f"  max bending moment {_kilo(m['value'])} kN m at s = {m['s']:.2f} m (y = {m['y']:.2f} m)")
+    lines.append(f"  min effective tension {_kilo(t['value'])} kN at s = {t['s']:.2f} m (y = {t['y']:.2f} m)")
+    return "\n".join(lines) + "\n"
+
+
+def write_profiles_csv(prof: Mapping[str, np.ndarray], path) -> None:
+    """The profiles as CSV: one column per quantity, the unit in the header, e.g. ``T (N)``."""
+    import csv
+
+    names = list(PROFILE_UNITS)
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow([f"{n} ({PROFILE_UNITS[n]})" for n in names])
+        for row in np.column_stack([prof[n] for n in names]):
+            writer.writerow([f"{v:.10g}" for v in row])
+
+
+def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> None:
+    """A PNG of the shape (x-y, and z-y in 3-D), the tensions, curvature and bending moment along s."""
+    import matplotlib
+
+    matplotlib.use("Agg")  # files only, no display
+    import matplotlib.pyplot as plt
+
+    scene = sp.scene
+    fig, ax = plt.subplots(2, 2, figsize=(11, 8), constrained_layout=True)
+    shape = ax[0, 0]
+    shape.plot(prof["x"], prof["y"], label="x-y")
+    if not sp.shape.planar:
+        shape.plot(prof["z"], prof["y"], "--", label="z-y")
+    env = scene.environment
+    if env.in_water:
+        shape.axhline(env.h_w, color="tab:blue", lw=0.8, alpha=0.6, label="sea surface")
+        shape.axhline(env.y_seabed, color="tab:brown", lw=0.8, alpha=0.6, label="seabed")
+    shape.set_xlabel("horizontal position x (or z) (m)")
+    shape.set_ylabel("elevation y (m)")
+    shape.set_title("shape")
+    shape.legend(fontsize="small")
+    tension = ax[0, 1]
+    tension.plot(prof["s"], prof["T"] / 1e3, label="effective tension T")
+    tension.plot(prof["s"], prof["P"] / 1e3, "--", label="wall tension P (II.91.2)")
+    tension.set_xlabel("unstretched arc length s (m)")
+    tension.set_ylabel("tension (kN)")
+    tension.set_title("tension")
+    tension.legend(fontsize="small")
+    curv = ax[1, 0]
+    curv.plot(prof["s"], prof["curvature"])
+    curv.set_xlabel("unstretched arc length s (m)")
+    curv.set_ylabel("curvature (rad/m)")
+    curv.set_title("curvature")
+    moment = ax[1, 1]
+    moment.plot(prof["s"], prof["bending_moment"] / 1e3)
+    moment.set_xlabel("unstretched arc length s (m)")
+    moment.set_ylabel("bending moment (kN m)")
+    moment.set_title("bending moment")
+    for a in ax.flat:
+        a.grid(True, alpha=0.3)
+    fig.suptitle(f"{scene.name} ({sp.variant})")
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def write_outputs(solution: SceneSolution, out_dir) -> list:
+    """profiles.csv, profiles.png (as the scene's [solver.output] asks) and summary.json in out_dir."""
+    import json
+    from pathlib import Path
+
+    out = Path(out_dir)
+    out.mkdir(parents=True, exist_ok=True)
+    written = []
+    opts = solution.setup.scene.solver.output
+    if solution.result.success and solution.profiles is not None:
+        if opts.csv:
+            write_profiles_csv(solution.profiles, out / "profiles.csv")
+            written.append(out / "profiles.csv")
+        if opts.plot:
+            plot_profiles(solution.setup, solution.profiles, out / "profiles.png")
+            written.append(out / "profiles.png")
+    (out / "summary.json").write_text(json.dumps(solution.summary, indent=2, allow_nan=True) + "\n",
+                                      encoding="utf-8")
+    written.append(out / "summary.json")
+    return written

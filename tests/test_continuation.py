@@ -236,3 +236,86 @@ def test_bad_start_reports_status_4():
                     lambda U, lam: sps.csc_matrix([[2 * U[0]]]), lambda U, lam: np.array([1.0]))
     res = C.continue_arclength(sys_, np.array([1.0]), 1.0, 0.1, tol=1e-12)
     assert res.status == 4 and not res.success and not res.points
+
+
+# ------------------------------------------------------------------ the eigenvalue test
+
+_NPASSIVE = 98          # n = 100 > 60: nearest_eigenvalue uses ARPACK shift-invert
+_CP = np.linspace(-0.5, 0.5, _NPASSIVE)
+
+
+def _rotating_system(beta):
+    """Two active unknowns z = (z0, z1) with f = (lam I + beta(lam, r2) Rot) z - r2 z,
+    Rot the quarter turn, r2 = |z|^2; 98 passive unknowns 3 (y + 0.1 y^2) = c lam (their
+    eigenvalues ~3 stay farther from 0 than the pair).  On z = 0, J's active
+    eigenvalues are lam +- i beta(lam, 0): a pair."""
+    rot = np.array([[0.0, -1.0], [1.0, 0.0]])
+
+    def split(U):
+        return U[:2], U[2:]
+
+    def residual(U, lam):
+        z, y = split(U)
+        r2 = z @ z
+        return np.concatenate([(lam * np.eye(2) + beta(lam, r2) * rot) @ z - r2 * z,
+                               3 * (y + 0.1 * y ** 2) - _CP * lam])
+
+    def jacobian(U, lam):
+        z, y = split(U)
+        r2 = z @ z
+        h = 1e-7   # d beta / d r2 by differences: only used off z = 0
+        dbeta = (beta(lam, r2 + h) - beta(lam, r2 - h)) / (2 * h)
+        A = lam * np.eye(2) + beta(lam, r2) * rot - r2 * np.eye(2) \
+            + np.outer(dbeta * (rot @ z) - z, 2 * z)
+        return sps.block_diag([sps.csc_matrix(A), sps.diags(3 * (1 + 0.2 * y))], format="csc")
+
+    def d_lambda(U, lam):
+        z, y = split(U)
+        h = 1e-7
+        dbeta = (beta(lam + h, z @ z) - beta(lam - h, z @ z)) / (2 * h)
+        return np.concatenate([z + dbeta * (rot @ z), -_CP])
+    return C.System(residual, jacobian, d_lambda)
+
+
+def _rotating_start(lam):
+    return np.concatenate([[0.0, 0.0], (-1 + np.sqrt(1 + 0.4 * _CP * lam / 3)) / 0.2])
+
+
+def test_eigenvalue_test_finds_a_pair_through_zero_that_det_misses():
+    """beta = lam - r2: the pair lam (1 +- i) passes through 0 at lam = 0 (and the
+    branch r2 = lam leaves there).  det(J) = 2 lam^2 (passive factor > 0) never changes
+    sign; the real part of the nearest eigenvalue does, and the eigenvalue vanishes."""
+    sys_ = _rotating_system(lambda lam, r2: lam - r2)
+    det_run = C.continue_natural(sys_, _rotating_start(-1.0), -1.0, 0.15, lam_bounds=(-1.0, 1.0), tol=1e-12)
+    assert det_run.success and det_run.lam[-1] == 1.0 and not det_run.events
+    eig_run = C.continue_natural(sys_, _rotating_start(-1.0), -1.0, 0.15, lam_bounds=(-1.0, 1.0), tol=1e-12,
+                                 test="eig", lam_tol=1e-10)
+    assert len(eig_run.events) == 1
+    ev = eig_run.events[0]
+    assert ev.converged and abs(ev.lam) <= 1e-10 + 1e-13
+    mu = C.nearest_eigenvalue(sys_.jacobian(ev.U, ev.lam))
+    assert abs(mu) < 1e-9                              # |mu| = sqrt(2) |lam|: a genuine zero of J
+    stop = C.continue_natural(sys_, _rotating_start(-1.0), -1.0, 0.15, lam_bounds=(-1.0, 1.0), tol=1e-12,
+                              test="eig", max_bifurcations=1)
+    assert stop.status == 5 and stop.success and stop.lam[-1] < 1.0
+
+
+def test_eigenvalue_test_ignores_a_pair_crossing_the_imaginary_axis():
+    """beta = 1: the pair lam +- i crosses the imaginary axis at lam = 0 but J stays
+    regular (|mu| >= 1): no bifurcation may be reported."""
+    sys_ = _rotating_system(lambda lam, r2: 1.0 + 0.0 * r2)
+    res = C.continue_natural(sys_, _rotating_start(-1.0), -1.0, 0.15, lam_bounds=(-1.0, 1.0), tol=1e-12,
+                             test="eig")
+    assert res.success and res.lam[-1] == 1.0
+    signs = np.sign([p.eig_real for p in res.points])
+    assert signs[0] < 0 < signs[-1]                  # the real part did change sign
+    assert not res.events
+
+
+def test_nearest_eigenvalue_dense_and_arpack_agree():
+    rng = np.random.default_rng(2)
+    A = sps.random(80, 80, density=0.1, random_state=rng, format="csc") + sps.diags(rng.uniform(0.5, 2, 80))
+    dense = np.linalg.eigvals(A.toarray())
+    mu = dense[np.argmin(np.abs(dense))]
+    mu = mu if mu.imag >= 0 else mu.conjugate()
+    assert abs(C.nearest_eigenvalue(A) - mu) < 1e-10 * abs(mu)   # ARPACK tol 1e-12

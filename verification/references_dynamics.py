@@ -39,8 +39,8 @@ i^k dropped).  Its determinant is antisymmetric in the order of the roots that
 ``numpy.roots`` happens to return; divided by the Vandermonde product
 ∏_{j<k}(a_k − a_j) it becomes a symmetric, hence single-valued and analytic,
 function F(ω; u, β) (:func:`cantilever_function`), whose zeros are the complex
-frequencies.  **Im ω < 0 is growth** (e^{iωτ}); in terms of λ = s-independent
-growth exponent of e^{λτ}, λ = iω and Re λ = −Im ω.
+frequencies.  **Im ω < 0 is growth** (e^{iωτ}); in terms of the exponent λ of
+e^{λτ}, λ = iω and Re λ = −Im ω.
 
 Units: the pipe functions are non-dimensional (u, β, ω as above); the vibration
 functions are SI (rad/s from m, N, kg/m, N m²).
@@ -307,10 +307,11 @@ def cantilever_frequency(u: float, beta: float, guess: complex, maxiter: int = 6
 
 
 #: Largest relative correction |ω − ω_predicted|/(1 + |ω|) accepted in one continuation
-#: step.  Branches of the clamped–free pipe are ≥ ~15 apart in ω (the beam
-#: frequencies (β_j L)² differ by ≥ 18.5), and stay well apart in the complex plane
-#: for the modes tracked here; 2e-3 (1 + |ω|) < 1 for |ω| < 400 keeps the corrector
-#: on its branch.
+#: step.  Branches of the clamped–free pipe start ≥ 18.5 apart in ω (the beam
+#: frequencies (β_j L)²) and mostly stay several units apart; 2e-3 (1 + |ω|) < 1 for
+#: |ω| < 400 keeps the corrector on its branch, the step being halved otherwise.
+#: Where two branches pass close (they may swap labels between β's), the check in
+#: :func:`cantilever_branches` refuses two trackers ending on one root.
 _TRACK_JUMP = 2e-3
 
 
@@ -482,20 +483,24 @@ def _real_zeros(u: float, w_max: float, dw: float) -> list[float]:
                             xtol=1e-14) for i in idx]
 
 
-def beck_critical_load(tol: float = 1e-10) -> tuple[float, float]:
+@functools.lru_cache(maxsize=None)
+def beck_critical_load(tol: float = 1e-13) -> tuple[float, float]:
     """β = 0: Beck's follower-loaded column, u² = P L²/EI; the flutter load and frequency.
 
-    Without the Coriolis term the two lowest real frequencies approach each other
-    as u grows and coalesce at u_cr (then a complex pair, one growing).  u_cr is
-    where the number of real zeros of F(·; u, 0) below the third beam frequency
-    drops from two to zero; it is bracketed on a grid and bisected to ``tol``,
-    then ω at the coalescence is the double real zero, i.e. the zero of dF/dω.
+    Without the Coriolis term F(·; u, 0) is real on the real ω axis, and the two
+    lowest real frequencies approach each other as u grows and coalesce at u_cr
+    (then a complex pair, one growing).  Between the two zeros F has a stationary
+    point ω*(u) (dF/dω = 0); the coalescence is where the stationary value
+    m(u) = F(ω*(u); u) passes through zero, a smooth function of u.  A grid in u
+    (step 0.5) and bisection on the number of real zeros below the third beam
+    frequency bracket u_cr to 1e-3; then brentq on m(u) (ω* by brentq on a central
+    difference of F) gives u_cr to ``tol``.
 
     Returns
     -------
     (u_cr, omega_cr) : (float, float)
         P_cr L²/EI = u_cr² (≈ 20.05, Beck 1952; Ziegler, *Principles of
-        Structural Stability* (1968) §4.4).
+        Structural Stability* (1968) §4.4) and the frequency of the double root.
     """
     w_max = 0.5 * (clamped_free_roots(2)[1] ** 2 + clamped_free_roots(3)[2] ** 2)  # between modes 2 and 3
 
@@ -506,22 +511,25 @@ def beck_critical_load(tol: float = 1e-10) -> tuple[float, float]:
     counts = [n_real(u) for u in grid]
     i = next(k for k in range(len(grid) - 1) if counts[k] >= 2 and counts[k + 1] == 0)
     a, b = grid[i], grid[i + 1]
-    while b - a > tol:
+    lo, hi = _real_zeros(a, w_max, 0.05)[:2]  # the two zeros at the grid point before: ω* stays between
+    while b - a > 1e-3:
         mid = 0.5 * (a + b)
         if n_real(mid) >= 2:
             a = mid
         else:
             b = mid
-    zeros = _real_zeros(a, w_max, 0.05)
-    w0 = 0.5 * (zeros[0] + zeros[1])
 
-    def dF(x):
-        h = 1e-6 * (1.0 + abs(x))
-        return (cantilever_function(complex(x + h), a, 0.0).real
-                - cantilever_function(complex(x - h), a, 0.0).real) / (2 * h)
+    def F(x, u):
+        return cantilever_function(complex(x), u, 0.0).real
 
-    w_cr = optimize.brentq(dF, zeros[0], zeros[1], xtol=1e-12)
-    return 0.5 * (a + b), w_cr if abs(w_cr - w0) < abs(zeros[1] - zeros[0]) else w0
+    def stationary(u):
+        def dF(x):
+            h = 1e-5 * (1.0 + abs(x))  # central difference: truncation ~1e-10 relative
+            return (F(x + h, u) - F(x - h, u)) / (2 * h)
+        return optimize.brentq(dF, lo, hi, xtol=1e-13)
+
+    u_cr = optimize.brentq(lambda u: F(stationary(u), u), a, b, xtol=tol, rtol=4 * _EPS)
+    return u_cr, stationary(u_cr)
 
 
 def stability_table(betas: Sequence[float], **kwargs) -> list[dict]:
@@ -548,7 +556,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     betas = np.round(np.arange(args.step, 1.0 + 1e-9, args.step), 10)
     for row in stability_table(betas, u_max=args.u_max, n_modes=6):
         cs = "  ".join(f"{'+' if d else '-'}{u:.5f}(w={w:.3f},m{k})" for u, w, k, d in row["crossings"])
-        print(f"beta = {row['beta']:.3f}: u_cr = {row['u_cr']:.6f}   crossings: {cs}")
+        u_cr = "none" if row["u_cr"] is None else f"{row['u_cr']:.6f}"
+        print(f"beta = {row['beta']:.3f}: u_cr = {u_cr}   crossings: {cs}")
     return 0
 
 

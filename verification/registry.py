@@ -585,5 +585,20 @@ def main(argv: Sequence[str] | None = None) -> int:
     return 1 if failed else 0
 
 
+#: Modules whose import registers further cases; imported last because they import
+#: this module (Dedalus-style registration on import).
+CASE_MODULES = ("verification.buckling",)
+
+
+def _load_case_modules() -> None:
+    import importlib
+    for name in CASE_MODULES:
+        importlib.import_module(name)
+
+
+_load_case_modules()
+
 if __name__ == "__main__":
-    sys.exit(main())
+    # Run through the importable module, whose CASES the case modules registered into.
+    from verification import registry as _registry
+    sys.exit(_registry.main())

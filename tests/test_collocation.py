@@ -1,0 +1,417 @@
+"""Tests of the static collocation solver solvers/collocation.py.
+
+Problems used:
+
+* the manufactured cases of :mod:`verification.mms` (exact solutions known,
+  3-D with torsion, two segments with a rigidity jump);
+* the heavy steel catenary of :mod:`verification.bench_statics` (1000 m,
+  EA = 5e9 N, EI = 1e7 N m^2, W = 1000 N/m, pinned at (0, 0) and (800 m, 0)).
+
+All randomness is hypothesis with ``derandomize=True`` or seeded NumPy generators.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+import scipy.sparse.linalg as spla
+from hypothesis import given, settings, strategies as st
+
+import solvers.collocation as C
+from solvers.catenary import solve_suspended
+from solvers.problem import BoundaryCondition, Segment, StaticProblem, fix_state
+from verification import bench_statics as bench
+from verification import mms
+
+DETERMINISTIC = settings(derandomize=True, deadline=None, max_examples=25, database=None)
+
+
+def _perturbed(disc, U, amplitude, seed=0):
+    """U times (1 + amplitude * smooth seeded noise): a nearby non-solution."""
+    rng = np.random.default_rng(seed)
+    phase = rng.uniform(0, 2 * np.pi, disc.n_states)
+    w = disc.unpack(U)
+    wave = np.sin(2.7 * (disc.s[None, :] - disc.s[0]) / (disc.s[-1] - disc.s[0]) * np.pi + phase[:, None])
+    return disc.pack(w * (1.0 + amplitude * wave))
+
+
+@pytest.fixture(scope="module")
+def jump3d():
+    """A converged two-segment 3-D manufactured solution on a fixed 12-interval mesh (order 6)."""
+    case = mms.case("jump3d")
+    problem = case.problem("pinned-pinned")   # finite-difference BC Jacobians
+    result = C.solve_static(problem, case.guess, tol=1e-12, order=6,
+                            initial_mesh=np.linspace(case.a, case.b, 13), adapt=False)
+    assert result.success, result.message
+    return case, problem, result
+
+
+@pytest.fixture(scope="module")
+def catenary():
+    problem, guess = bench.make_problem(), bench.catenary_guess()
+    return problem, guess
+
+
+# --------------------------------------------------------------------------- #
+# the tableau                                                                 #
+# --------------------------------------------------------------------------- #
+@pytest.mark.parametrize("order", [2, 4, 6, 8, 10, 12])
+def test_lobatto_tableau_order_conditions(order):
+    tab = C.lobatto_tableau(order)
+    k = tab.stages
+    assert tab.order == order == 2 * k - 2
+    assert tab.c[0] == 0.0 and tab.c[-1] == 1.0
+    assert np.allclose(tab.c + tab.c[::-1], 1.0, atol=0, rtol=0)  # exactly symmetric
+    # B(2K-2): the Lobatto rule integrates polynomials of degree 2K-3 exactly;
+    # C(K): stage order K.  Round-off of the construction is ~1e-15.
+    for q in range(2 * k - 2):
+        assert tab.b @ tab.c ** q == pytest.approx(1.0 / (q + 1), abs=1e-14)
+    for q in range(k):
+        assert np.allclose(tab.A @ tab.c ** q, tab.c ** (q + 1) / (q + 1), atol=1e-14)
+    assert np.array_equal(tab.A[0], np.zeros(k)) and np.allclose(tab.A[-1], tab.b, atol=0)
+    # the dense-output weights reproduce A at the nodes (same polynomials, other form)
+    assert np.allclose(tab.primitive(tab.c).T, tab.A, atol=1e-14)
+
+
+def test_lobatto_tableau_known_values():
+    # Lobatto IIIA with 3 stages (Simpson): Hairer-Wanner II, Table IV.5.7
+    tab = C.lobatto_tableau(4)
+    assert np.allclose(tab.c, [0, 0.5, 1], atol=1e-16)
+    assert np.allclose(tab.A, np.array([[0, 0, 0], [5, 8, -1], [4, 16, 4]]) / 24, atol=1e-16)
+
+
+@pytest.mark.parametrize("order", [0, 3, 14, 4.5])
+def test_unsupported_order_is_refused(order):
+    with pytest.raises(ValueError, match="order"):
+        C.lobatto_tableau(order)
+
+
+# --------------------------------------------------------------------------- #
+# Discretization: residual, Jacobian, parameters                              #
+# --------------------------------------------------------------------------- #
+def test_pack_unpack_roundtrip(jump3d):
+    _, _, result = jump3d
+    disc = result.discretization
+    w = disc.unpack(result.U)
+    assert w.shape == (disc.n_states, disc.n_points)
+    assert np.array_equal(disc.pack(w), result.U)
+    assert np.array_equal(w, result.w)
+
+
+def test_residual_vanishes_at_the_converged_solution(jump3d):
+    _, _, result = jump3d
+    disc = result.discretization
+    scaled = disc.residual(result.U) / np.tile(disc.state_scale(result.U), disc.n_points)
+    # Newton stopped at a scaled tolerance of 1e-12; BC rows are in their own
+    # units (positions, moments ~ state scales) so the same bound holds there
+    assert np.max(np.abs(scaled)) < 1e-10
+    assert result.residual.collocation < 1e-12 and result.residual.joins < 1e-12
+
+
+def test_analytic_jacobian_matches_finite_differences(jump3d):
+    _, _, result = jump3d
+    disc = result.discretization
+    U = _perturbed(disc, result.U, 0.05)
+    J = disc.jacobian(U).toarray()
+    scale = np.tile(disc.state_scale(U), disc.n_points)
+    step = 1e-6 * scale   # central differences: truncation ~1e-12, round-off ~1e-10 (relative)
+    fd = np.empty_like(J)
+    for k in range(disc.n):
+        e = np.zeros(disc.n)
+        e[k] = step[k]
+        fd[:, k] = (disc.residual(U + e) - disc.residual(U - e)) / (2 * step[k])
+    # compare column-scaled entries (J * scale) relative to the row size
+    Js, fds = J * scale, fd * scale
+    row = np.max(np.abs(Js), axis=1, keepdims=True)
+    assert np.max(np.abs(Js - fds) / row) < 1e-6
+
+
+def test_linear_solvers_agree_with_sparse_lu(jump3d):
+    _, _, result = jump3d
+    disc = result.discretization
+    U = _perturbed(disc, result.U, 0.01)
+    lin = disc._linearisation(U)
+    scale = disc.state_scale(U)
+    b = np.random.default_rng(3).normal(size=disc.n)
+    J = disc.jacobian(U)
+    column_scale = np.tile(scale, disc.n_points)
+    solutions = {"spsolve": spla.spsolve(J, b)}
+    for cls in (C.BandedLU, C.CondensedLU):
+        lu = cls(disc, lin, scale)
+        assert lu.singular is None
+        solutions[cls.__name__] = lu.solve_unscaled(b)
+    backward = {name: np.max(np.abs(J @ x - b) / (abs(J) @ np.abs(x) + np.abs(b))) for name, x in solutions.items()}
+    print("componentwise backward errors:", backward)
+    # |Jx - b| / (|J||x| + |b|): the equilibrated solves are stable to ~1e2..1e3 eps
+    # (pivot growth of partial pivoting within the band); SuperLU on the unscaled
+    # matrix (units from 1e-2 to 1e7) is the reference only to its own ~1e-10
+    assert backward["BandedLU"] < 1e-12 and backward["CondensedLU"] < 1e-12, backward
+    assert backward["spsolve"] < 1e-8, backward
+    # forward: the two solvers of solve_static agree to round-off times the
+    # condition number of the equilibrated system (~1e3), relative to the solution size
+    size = np.max(np.abs(solutions["BandedLU"]) / column_scale)
+    assert np.max(np.abs(solutions["BandedLU"] - solutions["CondensedLU"]) / column_scale) < 1e-11 * size
+
+
+def test_d_residual_d_param_matches_overrides(catenary):
+    problem, guess = catenary
+    result = C.solve_static(problem, guess, tol=1e-6, order=6)
+    disc, U = result.discretization, result.U
+    # W enters linearly: the central difference is exact up to round-off
+    dR = disc.d_residual_d_param(U, "W")
+    manual = (disc.residual(U, {"W": bench.WEIGHT + 1.0}) - disc.residual(U, {"W": bench.WEIGHT - 1.0})) / 2.0
+    assert np.allclose(dR, manual, rtol=1e-6, atol=1e-9 * np.max(np.abs(manual)))
+    assert np.max(np.abs(dR)) > 0
+    with pytest.raises(KeyError, match="not a parameter"):
+        disc.d_residual_d_param(U, "no_such_parameter")
+
+
+def test_d_residual_d_param_per_segment_touches_only_that_segment(jump3d):
+    _, _, result = jump3d
+    disc = result.discretization
+    dR = disc.d_residual_d_param(result.U, "W", segment=0)
+    K, N = disc.tableau.stages, disc.n_states
+    rows_seg1 = (disc.collocation_rows.start
+                 + np.arange(N * (K - 1) * disc.interval_slices[1].start, N * (K - 1) * disc.n_intervals))
+    rows_seg0 = np.arange(disc.collocation_rows.start, rows_seg1[0])
+    assert np.all(dR[rows_seg1] == 0) and np.any(dR[rows_seg0] != 0)
+    # per-segment overrides: a sequence with one entry per segment (None keeps the segment's values)
+    R_both = disc.residual(result.U, {"W": [900.0, 900.0]})
+    assert np.array_equal(R_both, disc.residual(result.U, {"W": 900.0}))
+    R_first = disc.residual(result.U, {"W": [900.0, None]})
+    assert np.array_equal(R_first[rows_seg1], disc.residual(result.U)[rows_seg1])
+    with pytest.raises(ValueError, match="per-segment"):
+        disc.residual(result.U, {"W": [1.0, 2.0, 3.0]})
+
+
+def test_finite_difference_bc_jacobian_matches_analytic(jump3d):
+    case, problem, result = jump3d
+    analytic = StaticProblem(problem.module, problem.segments, mms.boundary_conditions(case, "clamped-loaded"))
+    fd = StaticProblem(problem.module, problem.segments,
+                       [BoundaryCondition(bc.residual, None, bc.label) for bc in analytic.bcs])
+    w = result.w
+    ga = C.Discretization(analytic, result.mesh, 6)._bc_jacobian(w)
+    gf = C.Discretization(fd, result.mesh, 6)._bc_jacobian(w)
+    # linear conditions: central differences exact up to round-off (step 6e-6 x scale)
+    assert np.allclose(ga, gf, atol=1e-9)
+
+
+# --------------------------------------------------------------------------- #
+# the piecewise polynomial                                                    #
+# --------------------------------------------------------------------------- #
+def test_sol_interpolates_the_collocation_values_and_is_vectorised(jump3d):
+    case, _, result = jump3d
+    disc = result.discretization
+    # at the collocation points of segment 0 (and the interior ones of segment 1)
+    for k, sl in enumerate(disc.point_slices):
+        values = result.sol.on_segment(k, result.s[sl])
+        # u(c_j) = Y_j holds to the Newton tolerance of the collocation equations (1e-12 scaled)
+        assert np.max(np.abs(values - result.w[:, sl]) / case.state_scale[:, None]) < 1e-10
+    assert result.sol(np.array([1.0, 2.0, 3.0])).shape == (disc.n_states, 3)
+    assert result.sol(1.0).shape == (disc.n_states,)
+    # between the mesh points the polynomial is accurate to the stage order K + 1 = 5:
+    # with h = 8.3 m on the O(1)-smooth w*, ~1e-6 relative
+    s = np.linspace(case.a, case.b, 301)[1:-1]
+    s = s[np.abs(s - case.pieces[1].s0) > 1e-9]
+    error = np.max(np.abs(result.sol(s) - case.exact(s)) / case.state_scale[:, None])
+    assert error < 1e-5
+
+
+def test_sol_at_a_join_takes_the_right_segment(jump3d):
+    case, _, result = jump3d
+    s_join = np.array([case.pieces[1].s0])
+    i = case.module.STATES.index("Omega_eta")
+    left = result.sol.on_segment(0, s_join)[i, 0]
+    right = result.sol(s_join)[i, 0]
+    assert right == pytest.approx(result.sol.on_segment(1, s_join)[i, 0], rel=1e-14)
+    assert left / right == pytest.approx(2.5, rel=1e-6)   # EI_eta jumps by 2.5 at the join
+
+
+# --------------------------------------------------------------------------- #
+# Newton                                                                      #
+# --------------------------------------------------------------------------- #
+def test_newton_converges_quadratically_near_the_solution():
+    case = mms.case("static3d")
+    problem = case.problem("clamped-loaded")
+    result = C.solve_static(problem, case.guess, tol=1e-12, order=6,
+                            initial_mesh=np.linspace(case.a, case.b, 17), adapt=False)
+    disc = result.discretization
+    U0 = _perturbed(disc, result.U, 1e-3, seed=1)
+    out = C.newton(disc, U0, xtol=1e-13, max_iter=6, predict=False, reuse_jacobian=False)
+    steps = [h["step"] for h in out.history]
+    ratios = [steps[k + 1] / steps[k] ** 2 for k in range(2)]
+    print("scaled Newton steps:", ", ".join(f"{x:.3e}" for x in steps),
+          "; step_{k+1}/step_k^2:", ", ".join(f"{x:.3g}" for x in ratios))
+    assert out.status == 0, out.message
+    # quadratic convergence: step_{k+1} <= kappa step_k^2 with a bounded kappa
+    # (the first steps 1e-3 -> ~5e-5 -> ~1e-11 give kappa ~ 50 and ~0.005);
+    # a linearly converging (wrong-Jacobian) iteration would give ratios ~ 1/step
+    assert max(ratios) < 1e3, ratios
+    assert steps[2] < 1e-9, steps
+
+
+def test_chord_steps_reach_the_same_solution():
+    case = mms.case("static2d")
+    problem = case.problem("loaded-clamped")
+    mesh = np.linspace(case.a, case.b, 17)
+    full = C.solve_static(problem, case.guess, tol=1e-12, order=6, initial_mesh=mesh, adapt=False)
+    disc = full.discretization
+    out = C.newton(disc, _perturbed(disc, full.U, 1e-3), xtol=1e-12, reuse_jacobian=True)
+    assert out.status == 0 and any(not h["fresh_jacobian"] for h in out.history)
+    scale = np.tile(disc.state_scale(full.U), disc.n_points)
+    # both converged to 1e-12 (scaled) on the same discrete equations
+    assert np.max(np.abs(out.U - full.U) / scale) < 1e-10
+
+
+# --------------------------------------------------------------------------- #
+# solve_static: adaptation, statuses                                          #
+# --------------------------------------------------------------------------- #
+def test_adaptive_solve_meets_the_tolerance_on_the_catenary(catenary):
+    problem, guess = catenary
+    stages = []
+    result = C.solve_static(problem, guess, tol=1e-7, order=6, progress=lambda stage, info: stages.append(stage))
+    assert result.success, result.message
+    assert result.error_estimate <= 1e-7
+    assert {"mesh", "newton", "error", "done"} <= set(stages) and stages[-1] == "done"
+    reference = C.solve_static(problem, result, tol=1e-11, order=8)
+    i = problem.module.STATES.index("Omega_eta")
+    idx = result.discretization.mesh_point_indices
+    # reference values at this result's mesh points: re-solve the order-8 scheme on the union mesh
+    fine = C.solve_static(problem, reference, tol=1e-11, order=8, adapt=False,
+                          initial_mesh=np.union1d(reference.mesh, result.mesh))
+    scale = np.max(np.abs(fine.w[i]))
+    error = np.max(np.abs(result.w[i, idx] - fine.sol(result.s[idx])[i])) / scale
+    # the estimate bounds the true curvature error (the global estimate is ~2-4x pessimistic here)
+    assert error <= 1e-7, error
+
+
+def test_catenary_matches_the_elastic_catenary_away_from_the_ends(catenary):
+    problem, guess = catenary
+    result = C.solve_static(problem, guess, tol=1e-8, order=8)
+    assert result.success, result.message
+    cable = solve_suspended(bench.LENGTH, bench.WEIGHT, bench.EA, bench.SPAN, 0.0)
+    s = np.linspace(100.0, 900.0, 9)
+    prof = cable.profile(s)
+    w = result.sol(s)
+    T = w[problem.module.STATES.index("T")]
+    y = w[problem.module.STATES.index("y")]
+    # bending stiffness changes the cable solution by ~ sqrt(EI/T)/L ~ 4e-3 relative
+    # (the boundary-layer length over the span), so agree to 1 %
+    assert T == pytest.approx(prof.T, rel=1e-2)
+    assert y == pytest.approx(prof.y, rel=1e-2, abs=1e-2 * np.max(np.abs(prof.y)))
+
+
+def test_warm_start_from_a_result_needs_few_newton_steps(catenary):
+    problem, guess = catenary
+    first = C.solve_static(problem, guess, tol=1e-6, order=6)
+    again = C.solve_static(problem, first, tol=1e-6, order=6)
+    assert again.success and again.niter <= 2
+    # other guess forms: samples (s, w) and one constant state
+    s = np.linspace(0, bench.LENGTH, 50)
+    from_samples = C.solve_static(problem, (s, guess(s)), tol=1e-6, order=6)
+    assert from_samples.success, from_samples.message
+    with pytest.raises(ValueError, match="guess"):
+        C.solve_static(problem, np.zeros(3), tol=1e-6)
+
+
+def test_mesh_limit_is_reported_with_the_estimate(catenary):
+    problem, guess = catenary
+    result = C.solve_static(problem, guess, tol=1e-10, order=4, max_nodes=60)
+    assert result.status == 2 and not result.success
+    assert "max_nodes = 60" in result.message and np.isfinite(result.error_estimate)
+    assert result.error_estimate > 1e-10
+
+
+def test_impossible_problem_fails_with_message_and_residual(catenary):
+    problem, guess = catenary
+    module = problem.module
+    iy = module.STATES.index("y")
+    impossible = BoundaryCondition(lambda wa, wb: (wa[iy] - 1.0) ** 2 + 1.0,
+                                   lambda wa, wb: (2.0 * (wa[iy] - 1.0) * np.eye(module.N)[iy], np.zeros(module.N)),
+                                   "(y(a) - 1 m)^2 = -1 m^2")
+    bcs = list(problem.bcs)
+    bcs[1] = impossible   # replaces y(a) = 0: no real solution
+    result = C.solve_static(StaticProblem(module, problem.segments, bcs), guess, tol=1e-6)
+    assert not result.success and result.status in (1, 3)
+    assert "Newton" in result.message or "singular" in result.message
+    # the reported BC residual shows the failure: (y-1)^2 + 1 >= 1, scaled by |g'| scale_y
+    assert result.residual.boundary > 1e-6
+
+
+def test_singular_boundary_conditions_give_status_3(catenary):
+    problem, guess = catenary
+    bcs = list(problem.bcs)
+    bcs[1] = fix_state(problem.module, "a", "x", 0.0)   # x(a) twice, y(a) never
+    result = C.solve_static(StaticProblem(problem.module, problem.segments, bcs), guess, tol=1e-6)
+    assert result.status == 3 and "singular" in result.message
+
+
+def test_euler_angle_singularity_in_the_guess():
+    case = mms.case("static3d")
+    problem = case.problem("clamped-loaded")
+    itheta = case.module.STATES.index("theta")
+
+    def guess(s):
+        w = case.guess(s)
+        w[itheta] = np.pi / 2
+        return w
+    result = C.solve_static(problem, guess, tol=1e-6, order=6)
+    assert result.status == 4 and "Euler-angle singularity" in result.message and "theta" in result.message
+
+
+def test_euler_angle_singularity_when_the_bcs_demand_it():
+    case = mms.case("static3d")
+    problem = case.problem("clamped-loaded")
+    bcs = [fix_state(problem.module, "a", "theta", np.pi / 2) if bc.label.startswith("theta(a)") else bc
+           for bc in problem.bcs]
+    result = C.solve_static(StaticProblem(problem.module, problem.segments, bcs, source=problem.source),
+                            case.guess, tol=1e-6, order=6, initial_mesh=np.linspace(case.a, case.b, 17))
+    assert result.status == 4, result.message
+    assert "Euler-angle singularity" in result.message and not result.success
+
+
+def test_euler_singularity_detects_a_crossing_between_points():
+    states = ("theta",)
+    s = np.array([0.0, 1.0, 2.0])
+    assert C.euler_singularity(states, s, np.array([[1.0, 1.5, 1.55]])) is None
+    crossing = C.euler_singularity(states, s, np.array([[1.0, 1.5, 1.7]]))
+    assert crossing is not None and "crosses" in crossing
+    assert C.euler_singularity(("phi",), s, np.array([[1.0, np.pi / 2, 1.7]])) is None  # planar: nothing to check
+
+
+def test_adaptive_two_segment_solve_keeps_joins_in_the_mesh():
+    case = mms.case("jump2d")
+    result = C.solve_static(case.problem("clamped-loaded"), case.guess, tol=1e-8, order=8)
+    assert result.success, result.message
+    assert np.any(result.mesh == case.pieces[1].s0)
+    disc = result.discretization
+    idx = disc.mesh_point_indices
+    error = np.max(np.abs(result.w[:, idx] - case.exact(result.s[idx], disc.segment_of_point[idx]))
+                   / case.state_scale[:, None])
+    # the global estimate (<= tol) bounds the true error within a small factor
+    assert error <= 3e-8, error
+
+
+# --------------------------------------------------------------------------- #
+# helpers                                                                     #
+# --------------------------------------------------------------------------- #
+def test_state_scales_floor_zero_states_by_their_unit_group():
+    w = np.array([[1000.0, -2000.0], [0.0, 0.0], [0.0, 0.0]])
+    scale = C.state_scales(w, ["m", "m", "rad"])
+    assert scale[0] == 2000.0
+    assert scale[1] == pytest.approx(C.SAME_UNIT_FLOOR * 2000.0)
+    assert scale[2] == C.ABSOLUTE_SCALE_FLOOR
+
+
+@DETERMINISTIC
+@given(errors=st.lists(st.floats(0.0, 1e3, allow_nan=False), min_size=6, max_size=6),
+       threshold=st.floats(1e-3, 1e2))
+def test_adapt_mesh_splits_merges_and_keeps_joins(errors, threshold):
+    meshes = [np.array([0.0, 1.0, 2.0, 3.0]), np.array([3.0, 4.0, 6.0, 7.0])]
+    errors = np.array(errors)
+    new = C.adapt_mesh(meshes, errors, threshold, local_order=7)
+    for old, x, e in zip(meshes, new, (errors[:3], errors[3:])):
+        assert x[0] == old[0] and x[-1] == old[-1]          # ends and joins stay
+        assert np.all(np.diff(x) > 0)
+        for i in range(3):                                   # every interval above threshold is split
+            inside = np.sum((x > old[i]) & (x < old[i + 1]))
+            assert (inside >= 1) == (e[i] > threshold)

@@ -1,0 +1,683 @@
+"""Scenes: loading and validation, the variant choice, the scene -> problem mapping, ``riser solve``.
+
+All randomness is hypothesis with ``derandomize=True`` (or a seeded NumPy
+generator).  Tests that need the collocation solver skip, naming the missing
+module, until ``solvers/collocation.py`` exists.
+"""
+from __future__ import annotations
+
+import importlib.util
+import io
+import json
+import math
+import re
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+from derivation.variants import variant_name
+from riser import cli
+from solvers import scene as scene_mod
+from solvers.scene import REQUIRED, SceneError, load_scene, parse_scene
+from solvers.scene_problem import (
+    boundary_conditions,
+    build_problem,
+    current_speed,
+    omega_from_angles,
+    pressure_offset,
+    segment_params,
+)
+from solvers.variant_choice import choose_features, explain, model_shape, variant_module
+
+ROOT = Path(__file__).resolve().parents[1]
+SCENES = ROOT / "scenes"
+EXAMPLES = sorted(SCENES.glob("*.toml"))
+INVALID = sorted((SCENES / "invalid").glob("*.toml"))
+EXAMPLE_IDS = [p.stem for p in EXAMPLES]
+
+HAS_SOLVER = importlib.util.find_spec("solvers.collocation") is not None
+needs_solver = pytest.mark.skipif(not HAS_SOLVER, reason="solvers.collocation (solve_static) is not there yet")
+
+#: The example scenes and what the variant choice must make of them.
+EXPECTED_SHAPES = {
+    "steel_catenary_riser": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
+    "lazy_wave": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
+    "chinese_lantern": dict(planar=False, torsion=True, loads=("strip",)),
+    "top_tensioned_sheared_current": dict(planar=False, torsion=False, loads=("strip",)),
+    "euler_column": dict(planar=True, loads=("general",)),
+    "greenhill_twisted_rod": dict(planar=False, torsion=True, loads=("general",)),
+    "cantilever_pipe_conveying_fluid": dict(planar=True, internal_flow=True, loads=("general",)),
+}
+
+
+# ----------------------------------------------------------------------------
+# helpers
+# ----------------------------------------------------------------------------
+def _one_line(message: str) -> None:
+    assert message and "\n" not in message and "Traceback" not in message, message
+
+
+def _toml_value(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, str):
+        return json.dumps(v)  # a TOML basic string for the characters scenes use
+    if isinstance(v, dict):
+        return "{ " + ", ".join(f"{k} = {_toml_value(x)}" for k, x in v.items()) + " }"
+    return "[" + ", ".join(_toml_value(x) for x in v) + "]"
+
+
+def _is_tables(v) -> bool:
+    return isinstance(v, list) and bool(v) and all(isinstance(x, dict) for x in v)
+
+
+def dump_toml(data: dict) -> str:
+    """A small TOML writer for scene dictionaries (tables, arrays of tables, inline values)."""
+    lines: list[str] = []
+
+    def emit(table: dict, prefix: str) -> None:
+        for k, v in table.items():
+            if not isinstance(v, dict) and not _is_tables(v):
+                lines.append(f"{k} = {_toml_value(v)}")
+        for k, v in table.items():
+            if isinstance(v, dict):
+                lines.append(f"[{prefix}{k}]")
+                emit(v, f"{prefix}{k}.")
+            elif _is_tables(v):
+                for item in v:
+                    lines.append(f"[[{prefix}{k}]]")
+                    emit(item, f"{prefix}{k}.")
+
+    emit(data, "")
+    return "\n".join(lines) + "\n"
+
+
+def _raw(path: Path) -> dict:
+    import tomllib
+
+    return tomllib.loads(path.read_text(encoding="utf-8"))
+
+
+def _key_at(path: tuple) -> scene_mod.Key | None:
+    """The schema Key of a path like ("segments", 0, "EA") (indices skipped); None for an array item."""
+    if isinstance(path[-1], int):
+        return None
+    keys, key = scene_mod.ROOT_KEYS, None
+    for part in path:
+        if isinstance(part, int):
+            continue
+        key = next((k for k in keys if k.name == part), None)
+        if key is None:
+            return None
+        keys = key.keys
+    return key
+
+
+def _walk(data, prefix=()):
+    """Every (path, value) in a parsed scene, tables included (array-of-table items by index)."""
+    if isinstance(data, dict):
+        for k, v in data.items():
+            yield prefix + (k,), v
+            yield from _walk(v, prefix + (k,))
+    elif _is_tables(data):
+        for i, item in enumerate(data):
+            yield prefix + (i,), item
+            yield from _walk(item, prefix + (i,))
+
+
+def _get_parent(data, path):
+    for part in path[:-1]:
+        data = data[part]
+    return data
+
+
+def _solve_cli(argv):
+    out, err = io.StringIO(), io.StringIO()
+    code = cli.run(argv, out, err)
+    return code, out.getvalue(), err.getvalue()
+
+
+# ----------------------------------------------------------------------------
+# the example scenes
+# ----------------------------------------------------------------------------
+def test_there_are_the_seven_example_scenes():
+    assert set(EXPECTED_SHAPES) == set(EXAMPLE_IDS)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=EXAMPLE_IDS)
+def test_example_scene_loads_and_chooses_the_expected_model(path):
+    scene = load_scene(path)
+    features, reasons = choose_features(scene)
+    assert reasons and all(isinstance(r, str) and "\n" not in r for r in reasons)
+    for name, value in EXPECTED_SHAPES[scene.name].items():
+        assert getattr(features, name) == value, (name, features)
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=EXAMPLE_IDS)
+def test_example_scene_maps_to_a_problem_with_n_conditions_and_every_parameter(path):
+    scene = load_scene(path)
+    features, _ = choose_features(scene)
+    module = variant_module(features)
+    setup = build_problem(scene, features, module)
+    problem = setup.problem
+    assert len(problem.bcs) == len(module.STATES) == model_shape(scene).n_states
+    s_guess, w_guess = setup.guess
+    assert w_guess.shape == (len(module.STATES), len(s_guess)) and np.all(np.isfinite(w_guess))
+    for seg in problem.segments:
+        assert set(module.PARAMS) <= set(seg.params)
+        s = np.linspace(seg.s0, seg.s1, 5)
+        values = seg.evaluate(s)
+        for name in module.PARAMS:
+            assert np.all(np.isfinite(np.broadcast_to(values[name], s.shape))), name
+    # The guess satisfies the boundary conditions that fix a state exactly.
+    for bc in problem.bcs:
+        if bc.label.startswith(("x(", "y(", "z(", "s_star(")):
+            assert abs(bc.residual(w_guess[:, 0], w_guess[:, -1])) <= 1e-9 * scene.length, bc.label  # round-off
+
+
+@pytest.mark.parametrize("path", EXAMPLES, ids=EXAMPLE_IDS)
+def test_explain_names_the_variant_and_the_states(path, capsys):
+    scene = load_scene(path)
+    features, _ = choose_features(scene)
+    assert cli.main(["solve", str(path), "--explain"]) == 0
+    text = capsys.readouterr().out
+    assert f"variant: {variant_name(features)}" in text
+    assert "states kept" in text and "switched off" in text and "end conditions" in text
+
+
+def test_chinese_lantern_has_the_seeds_thirteen_conditions():
+    """II.15: phi, theta, psi, x, y, z at both ends and s*(0) = 0."""
+    scene = load_scene(SCENES / "chinese_lantern.toml")
+    shape = model_shape(scene)
+    conds = scene_mod.end_conditions(scene, shape.planar, shape.cable, shape.torsion)
+    kinds = sorted((c.end.which if c.end else "-", c.kind, c.component) for c in conds)
+    expected = sorted([(w, "position", c) for w in ("bottom", "top") for c in "xyz"]
+                      + [(w, "tangent", a) for w in ("bottom", "top") for a in ("phi", "theta")]
+                      + [(w, "twist", "psi") for w in ("bottom", "top")] + [("-", "arc", "s_star")])
+    assert kinds == expected
+
+
+# ----------------------------------------------------------------------------
+# invalid scenes
+# ----------------------------------------------------------------------------
+@pytest.mark.parametrize("path", INVALID, ids=[p.stem for p in INVALID])
+def test_invalid_scene_gives_its_one_line_message(path):
+    expected = path.read_text(encoding="utf-8").splitlines()[1].split("expect: ", 1)[1]
+    with pytest.raises(SceneError) as info:
+        load_scene(path)
+    _one_line(str(info.value))
+    assert expected in str(info.value)
+    assert str(info.value).startswith(str(path))
+
+
+@pytest.mark.parametrize("path", INVALID, ids=[p.stem for p in INVALID])
+def test_invalid_scene_through_the_cli_is_one_line_and_exit_2(path):
+    code, out, err = _solve_cli(["solve", str(path)])
+    assert code == 2 and out == ""
+    _one_line(err.rstrip("\n"))
+    assert err.startswith("riser: error: ")
+
+
+def test_missing_file_is_a_scene_error():
+    with pytest.raises(SceneError, match="no such scene file"):
+        load_scene(SCENES / "does_not_exist.toml")
+
+
+def test_unknown_key_suggests_the_closest():
+    text = (SCENES / "euler_column.toml").read_text().replace("[ends.top]", "[ends.top]\norientaton = \"pinned\"")
+    with pytest.raises(SceneError, match='ends.top.orientaton: unknown key; did you mean "orientation"'):
+        parse_scene(text, "scene.toml")
+
+
+def test_the_brief_example_message():
+    text = (SCENES / "lazy_wave.toml").read_text().replace("EA = 6.0e8", "EA = -3.0", 2)
+    with pytest.raises(SceneError) as info:
+        parse_scene(text, "scene.toml")
+    assert str(info.value) == "scene.toml: segments[0].EA: expected a positive number (N), got -3.0"
+
+
+# ----------------------------------------------------------------------------
+# property tests: corrupted scenes always give a one-line SceneError
+# ----------------------------------------------------------------------------
+BROKEN_SNIPPETS = ("= 1", "[broken", "key = ", 'name = "unterminated', "[[segments]", "x = [1, 2")
+
+
+def _corrupt(data: st.DataObject, path: Path) -> str:
+    """A corrupted version of a valid scene's text (each kind is certain to be invalid)."""
+    kind = data.draw(st.sampled_from(["delete", "unknown", "type", "negate", "syntax"]), label="kind")
+    if kind == "syntax":
+        lines = path.read_text(encoding="utf-8").splitlines()
+        at = data.draw(st.integers(0, len(lines)), label="line")
+        return "\n".join(lines[:at] + [data.draw(st.sampled_from(BROKEN_SNIPPETS))] + lines[at:]) + "\n"
+    raw = _raw(path)
+    entries = list(_walk(raw))
+    if kind == "delete":
+        required = [p for p, _ in entries if (k := _key_at(p)) is not None and k.default is REQUIRED]
+        target = data.draw(st.sampled_from(required), label="delete")
+        del _get_parent(raw, target)[target[-1]]
+    elif kind == "unknown":
+        tables = [()] + [p for p, v in entries if isinstance(v, dict)]
+        target = data.draw(st.sampled_from(tables), label="table")
+        table = raw
+        for part in target:
+            table = table[part]
+        name = data.draw(st.from_regex(r"zz_[a-z_]{1,12}", fullmatch=True), label="name")
+        table[name] = data.draw(st.sampled_from([1.0, "text", True, [1, 2]]), label="value")
+    elif kind == "type":
+        target = data.draw(st.sampled_from([p for p, _ in entries]), label="retype")
+        parent = _get_parent(raw, target)
+        value = parent[target[-1]]
+        if isinstance(value, str):
+            parent[target[-1]] = [1, 2]      # no string key accepts a list
+        elif isinstance(value, dict) or _is_tables(value):
+            parent[target[-1]] = 3           # a table (or array of tables) turned into a number
+        else:
+            parent[target[-1]] = "oops"      # no number, flag or list accepts this string
+    else:  # negate a quantity that must be positive (or >= 0, or a fraction)
+        signed = [p for p, v in entries if isinstance(v, (int, float)) and not isinstance(v, bool) and v > 0
+                  and (k := _key_at(p)) is not None and k.rule in ("positive", "nonnegative", "fraction")]
+        target = data.draw(st.sampled_from(signed), label="negate")
+        parent = _get_parent(raw, target)
+        parent[target[-1]] = -parent[target[-1]]
+    return dump_toml(raw)
+
+
+@settings(derandomize=True, deadline=None, max_examples=150, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_corrupted_scenes_give_a_one_line_scene_error(data):
+    path = data.draw(st.sampled_from(EXAMPLES), label="scene")
+    text = _corrupt(data, path)
+    with pytest.raises(SceneError) as info:
+        parse_scene(text, "corrupt.toml")
+    _one_line(str(info.value))
+    assert str(info.value).startswith("corrupt.toml: ")
+
+
+@settings(derandomize=True, deadline=None, max_examples=40, suppress_health_check=[HealthCheck.too_slow])
+@given(data=st.data())
+def test_corrupted_scenes_through_the_cli_exit_2_with_one_line(data):
+    path = data.draw(st.sampled_from(EXAMPLES), label="scene")
+    text = _corrupt(data, path)
+    with tempfile.TemporaryDirectory() as tmp:
+        file = Path(tmp) / "corrupt.toml"
+        file.write_text(text, encoding="utf-8")
+        code, out, err = _solve_cli(["solve", str(file), "--explain"])
+    assert code == 2 and out == ""
+    _one_line(err.rstrip("\n"))
+    assert err.startswith(f"riser: error: {file}: ")
+
+
+def test_the_round_trip_writer_keeps_valid_scenes_valid():
+    """The corruption tests rely on dump_toml: uncorrupted, it must give the same scene."""
+    for path in EXAMPLES:
+        again = parse_scene(dump_toml(_raw(path)), str(path))
+        assert again == load_scene(path)
+
+
+# ----------------------------------------------------------------------------
+# the format's documentation
+# ----------------------------------------------------------------------------
+def test_readme_documents_every_key():
+    readme = (SCENES / "README.md").read_text(encoding="utf-8")
+    for path in scene_mod.schema_paths():
+        *tables, name = path.split(".")
+        assert f"`{name}`" in readme or re.search(rf"`[^`]*\b{re.escape(name)}\b[^`]*`", readme), path
+        if tables:
+            header = ".".join(tables)
+            assert header in readme, (path, header)
+
+
+# ----------------------------------------------------------------------------
+# section rigidities (App. A), end conditions, variant choice
+# ----------------------------------------------------------------------------
+def _part(**kw):
+    base = dict(shape="annulus", E=207e9, G=80e9, density=7850.0, center=(0.0, 0.0))
+    base.update(kw)
+    return scene_mod.SectionPart(**base)
+
+
+def test_section_of_one_annulus_is_the_closed_form():
+    D, d = 0.273, 0.2318
+    props = scene_mod.section_properties([_part(outer_diameter=D, inner_diameter=d)])
+    I = math.pi * (D ** 4 - d ** 4) / 64
+    assert props.EI_xi == pytest.approx(207e9 * I, rel=1e-12)  # round-off only
+    assert props.EI_eta == pytest.approx(207e9 * I, rel=1e-12)
+    assert props.GI_p == pytest.approx(80e9 * 2 * I, rel=1e-12)
+    assert props.EA == pytest.approx(207e9 * math.pi * (D ** 2 - d ** 2) / 4, rel=1e-12)
+    assert props.mass_per_length == pytest.approx(7850 * math.pi * (D ** 2 - d ** 2) / 4, rel=1e-12)
+
+
+def test_section_principal_axes_of_an_offset_assembly():
+    """Parallel-axis terms about the E-centroid; the principal product vanishes (A.16)."""
+    from derivation.appendix_a import rotate_rigidities
+
+    parts = [_part(outer_diameter=0.2, inner_diameter=0.1),
+             _part(shape="rectangle", width=0.05, height=0.3, center=(0.25, 0.1), E=70e9)]
+    props = scene_mod.section_properties(parts)
+    A1, A2 = math.pi * (0.2 ** 2 - 0.1 ** 2) / 4, 0.05 * 0.3
+    XC = (207e9 * A1 * 0 + 70e9 * A2 * 0.25) / (207e9 * A1 + 70e9 * A2)
+    YC = (70e9 * A2 * 0.1) / (207e9 * A1 + 70e9 * A2)
+    I1 = math.pi * (0.2 ** 4 - 0.1 ** 4) / 64
+    EIxx = 207e9 * (I1 + A1 * YC ** 2) + 70e9 * (0.05 * 0.3 ** 3 / 12 + A2 * (0.1 - YC) ** 2)
+    EIyy = 207e9 * (I1 + A1 * XC ** 2) + 70e9 * (0.3 * 0.05 ** 3 / 12 + A2 * (0.25 - XC) ** 2)
+    EIxy = 207e9 * A1 * XC * YC + 70e9 * A2 * (0.25 - XC) * (0.1 - YC)
+    xi, eta, prod = rotate_rigidities(EIxx, EIyy, EIxy, props.angle)
+    assert float(xi) == pytest.approx(props.EI_xi, rel=1e-12)
+    assert float(eta) == pytest.approx(props.EI_eta, rel=1e-12)
+    assert abs(float(prod)) <= 1e-12 * props.EI_xi  # round-off of the principal angle
+    assert props.EI_xi >= props.EI_eta
+
+
+def _scene_text(**subs) -> str:
+    """The Euler column with substitutions (old -> new text)."""
+    text = (SCENES / "euler_column.toml").read_text(encoding="utf-8")
+    for old, new in subs.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+def test_out_of_plane_end_makes_the_model_3d_with_13_conditions():
+    scene = parse_scene(_scene_text(**{"[ends.top]\nx = 0.0\ny = \"free\"\nz = 0.0":
+                                       "[ends.top]\nx = 0.5\ny = \"free\"\nz = 0.3"}))
+    shape = model_shape(scene)
+    assert not shape.planar
+    assert any("ends.top.z = 0.3 m" in r for r in shape.reasons)
+
+
+def test_over_specified_end_names_the_count_and_the_conflict():
+    text = _scene_text(**{"force = [0.0, -36223.0, 0.0]": "force = [10.0, -36223.0, 0.0]"})
+    with pytest.raises(SceneError) as info:
+        parse_scene(text, "column.toml")
+    msg = str(info.value)
+    _one_line(msg)
+    assert "ends: 8 conditions for the 7 unknowns" in msg and "over-specified: top F_x = 10 on the fixed x" in msg
+
+
+def test_free_at_both_ends_is_rejected_as_undetermined():
+    text = _scene_text(**{"[ends.bottom]\nx = 0.0": "[ends.bottom]\nx = \"free\"",
+                          "[ends.top]\nx = 0.0": "[ends.top]\nx = \"free\""})
+    with pytest.raises(SceneError, match="x is free at both ends"):
+        parse_scene(text)
+
+
+def test_cable_scene_gets_the_cable_model():
+    text = (SCENES / "steel_catenary_riser.toml").read_text().replace("EI = 2.710e7", "EI = 0.0")
+    scene = parse_scene(text)
+    features, reasons = choose_features(scene)
+    assert features.bending is False and features.planar
+    assert model_shape(scene).states == ("T", "phi", "x", "y", "s_star")
+    assert any("cable" in r for r in reasons)
+
+
+def test_clamped_cable_is_rejected():
+    text = (SCENES / "euler_column.toml").read_text().replace("EI = 3.4953e5", "EI = 0.0")
+    text = text.replace('[ends.bottom]\nx = 0.0\ny = 0.0\nz = 0.0\norientation = "pinned"',
+                        '[ends.bottom]\nx = 0.0\ny = 0.0\nz = 0.0\norientation = "clamped"\nphi_deg = 90.0\ntheta_deg = 0.0')
+    with pytest.raises(SceneError, match="cannot be clamped"):
+        parse_scene(text)
+
+
+def test_internal_flow_only_when_c_is_not_zero():
+    moving = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+    still = parse_scene((SCENES / "cantilever_pipe_conveying_fluid.toml").read_text()
+                        .replace("flow_speed = 8.0", "flow_speed = 0.0"))
+    assert choose_features(moving)[0].internal_flow and not choose_features(still)[0].internal_flow
+
+
+def test_taper_switches_varying_rigidity_on_and_gives_the_slope():
+    scene = parse_scene(_scene_text(**{"EI = 3.4953e5": "EI = [3.4953e5, 2.0e5]"}))
+    features, _ = choose_features(scene)
+    assert features.varying_rigidity
+    module = variant_module(features)
+    params = segment_params(scene, scene.segments[0], module, model_shape(scene))
+    s = np.array([0.0, 5.0, 10.0])
+    at = lambda v: np.broadcast_to(v(s) if callable(v) else v, s.shape)  # noqa: E731
+    assert at(params["EI_eta_s"]) == pytest.approx((2.0e5 - 3.4953e5) / 10.0, rel=1e-12)  # round-off
+    assert at(params["EI_eta"]) == pytest.approx([3.4953e5, 2.74765e5, 2.0e5], rel=1e-12)
+
+
+# ----------------------------------------------------------------------------
+# scene -> problem pieces
+# ----------------------------------------------------------------------------
+def test_current_profile_is_linear_in_depth_constant_beyond_and_zero_above_the_surface():
+    scene = load_scene(SCENES / "top_tensioned_sheared_current.toml")
+    h_w = scene.environment.h_w
+    y = h_w - np.array([0.0, 25.0, 125.0, 1199.0, 1200.0, -5.0 + 0.0])
+    y[-1] = h_w + 5.0  # above the surface
+    speed, slope = current_speed(scene, y)
+    assert speed == pytest.approx([1.0, 0.95, 0.75, 0.1 + 0.2 / 700, 0.1, 0.0], rel=1e-12)
+    # dU/dy = -dU/d(depth): between 0 and 50 m the speed drops 0.1 m/s
+    assert slope[1] == pytest.approx(0.1 / 50.0, rel=1e-12)
+    assert slope[-1] == 0.0
+
+
+def test_omega_from_angles_matches_the_derivation():
+    """The numeric Omega of the guess is II.18-II.20 of derivation.rotation (seeded random points)."""
+    import sympy as sp
+
+    from derivation import symbols as S
+    from derivation.rotation import rate_from_rotation
+
+    rng = np.random.default_rng(20240611)
+    values = rng.uniform(-1.2, 1.2, size=(6, 7))
+    ang, rates = sp.symbols("a b c", real=True), sp.symbols("d e f", real=True)
+    rep = {S.phi.diff(S.s): rates[0], S.theta.diff(S.s): rates[1], S.psi.diff(S.s): rates[2]}
+    expr = rate_from_rotation(S.s).xreplace(rep).xreplace({S.phi: ang[0], S.theta: ang[1], S.psi: ang[2]})
+    ref_fn = sp.lambdify((*ang, *rates), expr, "numpy")
+    ref = np.array([np.asarray(ref_fn(*values[:, k]), dtype=float).ravel() for k in range(values.shape[1])]).T
+    assert np.max(np.abs(omega_from_angles(*values) - ref)) <= 1e-14  # round-off of O(1) trig products
+
+
+@pytest.mark.parametrize("name", ["greenhill_twisted_rod", "cantilever_pipe_conveying_fluid",
+                                  "top_tensioned_sheared_current"])
+def test_force_and_moment_conditions_have_the_jacobian_of_their_residual(name):
+    scene = load_scene(SCENES / f"{name}.toml")
+    setup = build_problem(scene)
+    s, w = setup.guess
+    rng = np.random.default_rng(7)
+    wa = w[:, 0] * (1 + 0.1 * rng.standard_normal(w.shape[0])) + 0.01 * rng.standard_normal(w.shape[0])
+    wb = w[:, -1] * (1 + 0.1 * rng.standard_normal(w.shape[0])) + 0.01 * rng.standard_normal(w.shape[0])
+    for bc in setup.problem.bcs:
+        ga, gb = bc.jacobian(wa, wb)
+        for i in range(len(wa)):
+            for side, base, grad in (("a", wa, ga), ("b", wb, gb)):
+                h = 1e-6 * (abs(base[i]) + 1e-3)
+                e = np.zeros_like(base)
+                e[i] = h
+                args_p = (wa + e, wb) if side == "a" else (wa, wb + e)
+                args_m = (wa - e, wb) if side == "a" else (wa, wb - e)
+                fd = (bc.residual(*args_p) - bc.residual(*args_m)) / (2 * h)
+                # central differences: truncation ~h^2, round-off ~eps*|g|/h; 1e-5 relative covers both
+                assert fd == pytest.approx(grad[i], rel=1e-5, abs=1e-5 * (np.max(np.abs(grad)) + 1)), (bc.label, i)
+
+
+def test_wall_tension_offset_is_II_91_2():
+    scene = load_scene(SCENES / "steel_catenary_riser.toml")
+    seg = scene.segments[0]
+    y = 100.0
+    env, con = scene.environment, scene.contents
+    p_o = env.water_density * env.gravity * (env.h_w - y)
+    p_i = con.density * env.gravity * (con.free_surface_elevation - y)
+    A_o, A_i = math.pi * 0.273 ** 2 / 4, math.pi * 0.2318 ** 2 / 4
+    assert float(pressure_offset(scene, seg, 0.5, y)) == pytest.approx(p_o * A_o - p_i * A_i, rel=1e-12)
+
+
+def test_boundary_condition_count_matches_every_example_module():
+    for path in EXAMPLES:
+        scene = load_scene(path)
+        features, _ = choose_features(scene)
+        module = variant_module(features)
+        assert len(boundary_conditions(scene, module, model_shape(scene))) == len(module.STATES)
+
+
+def test_explain_text_lists_the_reasons():
+    scene = load_scene(SCENES / "top_tensioned_sheared_current.toml")
+    text = explain(scene)
+    assert "current flows at 30 deg" in text and "torsion dropped" in text
+
+
+# ----------------------------------------------------------------------------
+# solving (needs solvers.collocation)
+# ----------------------------------------------------------------------------
+@pytest.fixture(scope="module")
+def solved():
+    from solvers.scene_problem import solve_scene
+
+    return {p.stem: solve_scene(load_scene(p)) for p in EXAMPLES}
+
+
+@needs_solver
+@pytest.mark.parametrize("name", EXAMPLE_IDS)
+def test_example_scene_solves(solved, name):
+    solution = solved[name]
+    assert solution.result.success, solution.summary["message"]
+    summary = solution.summary
+    scene = solution.setup.scene
+    for end, spec in (("bottom", scene.bottom), ("top", scene.top)):
+        for i, fixed in enumerate(spec.position):
+            if fixed is not None:
+                # the boundary condition holds to Newton's tolerance, far below 1e-8 of L
+                assert summary["ends"][end]["position_m"][i] == pytest.approx(fixed, abs=1e-8 * scene.length)
+
+
+@needs_solver
+def test_scr_touches_down_and_the_tension_is_least_on_the_seabed(solved):
+    summary = solved["steel_catenary_riser"].summary
+    td = summary["touchdown"]
+    assert td is not None and 0 < td["s"] < 1800.0
+    # frictionless seabed: the grounded part carries the constant H; the minimum is there
+    assert summary["min_effective_tension"]["s"] <= td["s"] + 1.0  # one output spacing (4.5 m) of slack
+    assert summary["max_effective_tension"]["s"] == pytest.approx(1800.0)
+
+
+@needs_solver
+def test_euler_column_deflection_is_the_elastica(solved):
+    """2 k / sqrt(P/EI) with P/P_cr = (2K(k)/pi)^2 at the mean compression P + wL/2 (scene comment)."""
+    from scipy.optimize import brentq
+    from scipy.special import ellipk
+
+    prof = solved["euler_column"].profiles
+    EI, L, w = 3.4953e5, 10.0, 11.71 * 9.80665
+    P = 36223.0 + w * L / 2
+    ratio = P / (math.pi ** 2 * EI / L ** 2)
+    m = brentq(lambda m_: 2 * ellipk(m_) / math.pi - math.sqrt(ratio), 1e-9, 0.99)
+    deflection = 2 * math.sqrt(m) / math.sqrt(P / EI)
+    # The weight varies the compression along the column (the mean load is an
+    # approximation, ~1e-4 here) and the tube stretches (T/EA ~ 1e-4): 2e-3.
+    assert float(np.max(np.abs(prof["x"]))) == pytest.approx(deflection, rel=2e-3)
+
+
+@needs_solver
+def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved):
+    from solvers.scene_problem import solve_scene
+
+    with_flow = solved["cantilever_pipe_conveying_fluid"]
+    still = solve_scene(parse_scene((SCENES / "cantilever_pipe_conveying_fluid.toml").read_text()
+                                    .replace("flow_speed = 8.0", "flow_speed = 0.0")))
+    A_i = math.pi * 0.044 ** 2 / 4
+    head = 1000.0 * 9.80665 * (0.0 - with_flow.profiles["y"][-1])  # p_i' at the sagged outlet (h_i = 0)
+    # P(L) = 0 at the open outlet: T = -(p_i' + rho_i c^2) A_i, to Newton's tolerance: 1e-7
+    assert with_flow.profiles["T"][-1] == pytest.approx(-(head + 1000.0 * 64.0) * A_i, rel=1e-7)
+    change = 1 - with_flow.profiles["y"][-1] / still.profiles["y"][-1]
+    k2 = 1000.0 * 64.0 * math.pi * 0.044 ** 2 / 4 / 2.52e4
+    # linear theory; the slope reaches 0.5 deg and T varies with the weight along
+    # the (sagging) pipe, both ~1e-2 of the change: 5 %
+    assert change == pytest.approx(k2 * 3.0 ** 2 / 18, rel=0.05)
+
+
+@needs_solver
+def test_greenhill_torque_turns_the_deflection_out_of_the_plane(solved):
+    prof = solved["greenhill_twisted_rod"].profiles
+    assert abs(prof["z"][-1]) > 0.1 * abs(prof["x"][-1])  # not a planar bend
+    # the torque is carried as twist: GI_p Omega^zeta = M . zeta at the free end
+    tilt = math.radians(solved["greenhill_twisted_rod"].summary["ends"]["top"]["from_vertical_deg"])
+    # M . zeta with zeta_y = cos(tilt); the end condition holds to Newton's tolerance: 1e-7
+    assert prof["torque"][-1] == pytest.approx(10.0 * math.cos(tilt), rel=1e-7)
+
+
+@needs_solver
+def test_cli_solve_writes_the_files_and_prints_the_summary(tmp_path, capsys):
+    code = cli.main(["solve", str(SCENES / "euler_column.toml"), "--out", str(tmp_path)])
+    out, err = capsys.readouterr()  # progress goes to sys.stderr
+    assert code == 0, err
+    assert "max bending moment" in out and "min effective tension" in out
+    assert (tmp_path / "profiles.csv").read_text().startswith("s (m),s_star (m),x (m)")
+    assert (tmp_path / "profiles.png").stat().st_size > 1000
+    assert "mesh" in err  # progress lines
+
+
+@needs_solver
+def test_cli_solve_json_prints_only_json(tmp_path):
+    code, out, err = _solve_cli(["solve", str(SCENES / "euler_column.toml"), "--json", "--out", str(tmp_path)])
+    assert code == 0, err
+    summary = json.loads(out)
+    assert summary["success"] and summary["variant"].startswith("variant_")
+    assert {"ends", "max_curvature", "max_bending_moment", "min_effective_tension", "n_nodes", "residual",
+            "wall_time_s"} <= set(summary)
+
+
+@needs_solver
+def test_cli_solver_failure_exits_1_with_status_message_and_residual(tmp_path):
+    text = (SCENES / "steel_catenary_riser.toml").read_text().replace("order = 6", "order = 6\nmax_nodes = 25")
+    scene_file = tmp_path / "limited.toml"
+    scene_file.write_text(text)
+    code, out, err = _solve_cli(["solve", str(scene_file), "--out", str(tmp_path / "out")])
+    assert code == 1
+    assert "FAILED (status" in out and "residual" in out
+
+
+# ----------------------------------------------------------------------------
+# property test: random valid scenes solve or fail with a stated reason
+# ----------------------------------------------------------------------------
+def _random_scene(L, chord_fraction, angle_deg, EA, EI, mass, D, bore_fraction) -> str:
+    dx = chord_fraction * L * math.cos(math.radians(angle_deg))
+    dy = chord_fraction * L * math.sin(math.radians(angle_deg))
+    return f"""
+[riser]
+name = "random"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = {EI!r}
+outer_diameter = {D!r}
+inner_diameter = {bore_fraction * D!r}
+mass_per_length = {mass!r}
+[environment]
+water_depth = 10000.0
+[ends.bottom]
+orientation = "pinned"
+[ends.top]
+x = {dx!r}
+y = {dy!r}
+z = 0.0
+orientation = "pinned"
+[solver]
+max_nodes = 4000
+"""
+
+
+@needs_solver
+@settings(derandomize=True, deadline=None, max_examples=12, suppress_health_check=[HealthCheck.too_slow])
+@given(L=st.floats(100.0, 2000.0), chord_fraction=st.floats(0.5, 0.95), angle_deg=st.floats(10.0, 80.0),
+       EA=st.floats(1e8, 1e10), EI=st.floats(1e3, 1e8), mass=st.floats(20.0, 300.0), D=st.floats(0.1, 0.5),
+       bore_fraction=st.floats(0.5, 0.9))
+def test_random_valid_scenes_solve_or_fail_with_a_stated_reason(L, chord_fraction, angle_deg, EA, EI, mass, D,
+                                                                bore_fraction):
+    from solvers.scene_problem import solve_scene
+
+    scene = parse_scene(_random_scene(L, chord_fraction, angle_deg, EA, EI, mass, D, bore_fraction), "random.toml")
+    solution = solve_scene(scene)
+    summary = solution.summary
+    assert summary["status"] in (0, 1, 2, 3, 4) and summary["message"]
+    if summary["success"]:
+        top = summary["ends"]["top"]["position_m"]
+        # boundary conditions hold to Newton's tolerance (far below 1e-8 of L)
+        assert top[0] == pytest.approx(scene.top.position[0], abs=1e-8 * L)
+        assert top[1] == pytest.approx(scene.top.position[1], abs=1e-8 * L)
