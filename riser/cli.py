@@ -224,6 +224,11 @@ class SolveProgress:
             self.newton = info.get("iteration", self.newton + 1)
         elif stage == "error":
             self.line(f"{self.mesh}, {self.newton} Newton iterations, error estimate {info['error_estimate']:.2e}")
+        elif stage == "continuation":
+            if "lambda" in info:
+                self.line(f"stiffness continuation: EI x {info['lambda']:.3g}, solver status {info['status']}")
+            else:
+                self.line("Newton failed from the initial guess: following EI up from a cable-like riser")
         elif stage == "refresh":
             changes = ", ".join(f"{k} {v:.2e}" for k, v in info.items() if k != "refresh")
             self.line(f"refresh {info['refresh']} of the shape-dependent loads: {changes}")

@@ -3,23 +3,29 @@
 The static problem is w_s = f(s, w; p) (+ q(s)) on the segments of a
 :class:`~solvers.problem.StaticProblem`, with N scalar boundary conditions on
 w(start), w(end).  :func:`solve_static` is the one entry point; it is built, in
-the style of scipy's ``_bvp.py``, from small functions and one class:
+the style of scipy's ``_bvp.py``, from small functions and a few classes:
 
 1. :func:`lobatto_tableau` (order -> :class:`LobattoTableau`): the K-stage
    Lobatto IIIA collocation method, K = order/2 + 1, built numerically from the
    Gauss-Lobatto nodes by integrating their Lagrange polynomials exactly.
 2. :class:`Discretization` (problem, mesh, order): the nonlinear algebraic
-   system on a fixed mesh -- residual, sparse analytic Jacobian (vectorised COO
-   assembly from precomputed index arrays), parameter derivatives, the
-   per-interval error estimate and the piecewise-polynomial solution.  Public:
+   system on a fixed mesh -- residual, analytic sparse Jacobian (vectorised COO
+   assembly from precomputed index arrays), parameter derivatives, the local
+   and global error estimates and the piecewise-polynomial solution.  Public:
    the continuation and bifurcation code (:mod:`solvers.continuation`) is built
    on exactly this API.
 3. :func:`newton` (discretization, U0 -> :class:`NewtonOutcome`): damped Newton
-   with sparse LU and an Armijo backtracking line search, in scaled variables.
-4. :func:`adapt_mesh` (meshes, interval errors, tol -> new mesh): splits the
-   intervals whose error estimate is above tol, merges pairs far below it.
-5. :func:`solve_static`: guess -> Newton -> error estimate -> adapt, until the
-   estimate is below tol; returns a :class:`StaticResult`.
+   (Armijo backtracking) in scaled variables, with the LU of :func:`factorize`
+   -- one banded LAPACK LU of the whole system (:class:`BandedLU`) or, for large
+   stage blocks, condensation of the interior stages (:class:`CondensedLU`) --
+   reused for chord steps while they contract fast.
+4. :meth:`Discretization.interval_errors` and :meth:`Discretization.global_error`:
+   the local error of every interval from the linearised defect equation, and
+   the global error they cause, propagated through the collocation equations.
+5. :func:`adapt_mesh` (meshes, local errors, threshold -> new mesh): splits the
+   intervals above the threshold, merges pairs far below it.
+6. :func:`solve_static`: guess -> Newton -> error estimate -> adapt, until the
+   global estimate is below tol; returns a :class:`StaticResult`.
 
 The scheme
 ----------
@@ -50,7 +56,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import math
 import time
 from typing import Callable, Mapping, NamedTuple, Sequence
 
@@ -104,13 +109,17 @@ BC_FD_STEP = 6e-6
 #: Relative step of d_residual_d_param (central differences, same reasoning).
 PARAM_FD_STEP = 1e-6
 
-#: Refinement aims at tol / SAFETY, so that the refined interval passes next time.
+#: The adaptation aims the global error at this fraction of tol: intervals a
+#: little below the proportional share are refined too, which saves the cycles
+#: that would otherwise each refine a handful of intervals just above it.
+TARGET_FRACTION = 0.5
+#: A refined interval aims at threshold / SAFETY, so that it passes next time.
 REFINE_SAFETY = 2.0
 #: At most this many pieces per interval and cycle: on an under-resolved mesh the
 #: error estimate is unreliable, so refinement is spread over several cycles.
 MAX_SPLIT = 8
-#: Two neighbours are merged when their predicted merged error is below this
-#: fraction of tol (the merged interval then does not need refinement again).
+#: Two neighbours are merged when their predicted merged local error is below
+#: this fraction of the threshold (the merged interval then needs no refinement).
 COARSEN_FRACTION = 0.1
 #: Adaptation cycles before giving up (each cycle refines at least one interval).
 MAX_ADAPT_CYCLES = 60
@@ -250,6 +259,10 @@ class LobattoTableau:
         V^-1 with quad_A = V diag(mu) V^-1.
     quad_end_weights : ndarray, complex, shape (K + 1,)
         quad_weights @ V: the end value in the eigenbasis.
+    quad_eigen_keep : ndarray of int
+        The eigenvalues to solve for: the real ones and one of each conjugate pair.
+    quad_eigen_weight : ndarray, shape like quad_eigen_keep
+        2 for a pair (its conjugate contributes the conjugate), 1 for a real one.
     """
 
     stages: int
@@ -266,6 +279,8 @@ class LobattoTableau:
     quad_eigenvalues: np.ndarray
     quad_eigenvectors_inv: np.ndarray
     quad_end_weights: np.ndarray
+    quad_eigen_keep: np.ndarray
+    quad_eigen_weight: np.ndarray
 
     def primitive(self, tau: np.ndarray) -> np.ndarray:
         """int_0^tau L_l, shape (K, M) for tau of shape (M,) (the dense-output weights)."""
@@ -303,7 +318,11 @@ def lobatto_tableau(order: int) -> LobattoTableau:
                   quad_nodes=xq, quad_weights=wq, quad_primitive=lagrange_primitive(c, xq).T,
                   quad_basis=lagrange_basis(c, xq).T, quad_A=lagrange_primitive(xq, xq).T)
     mu, V = np.linalg.eig(arrays["quad_A"])
-    arrays.update(quad_eigenvalues=mu, quad_eigenvectors_inv=np.linalg.inv(V), quad_end_weights=wq @ V)
+    # one eigenvalue of each conjugate pair (imaginary part > 0) and the real ones
+    keep = np.flatnonzero(mu.imag >= -1e-12 * np.abs(mu))
+    weight = np.where(np.abs(mu[keep].imag) > 1e-12 * np.abs(mu[keep]), 2.0, 1.0)
+    arrays.update(quad_eigenvalues=mu, quad_eigenvectors_inv=np.linalg.inv(V), quad_end_weights=wq @ V,
+                  quad_eigen_keep=keep, quad_eigen_weight=weight)
     for arr in arrays.values():
         arr.setflags(write=False)
     return LobattoTableau(stages=k, order=2 * k - 2, **arrays)
@@ -371,9 +390,10 @@ def euler_singularity(states: Sequence[str], s: np.ndarray, w: np.ndarray,
     k = int(np.argmin(np.abs(cos)))
     if abs(cos[k]) < EULER_COS_THRESHOLD:
         return (f"Euler-angle singularity: |cos theta| = {abs(cos[k]):.2e} < {EULER_COS_THRESHOLD:g} at "
-                f"s = {s[k]:.6g} m (theta = {theta[k]:.12g} rad); the angles (phi, theta, psi) of II.14 "
-                f"are singular at theta = +-pi/2 (II.48, II.50); rotate the inertial frame so that the "
-                f"riser axis stays away from the j-axis direction of theta = +-pi/2")
+                f"s = {s[k]:.6g} m (theta = {theta[k]:.12g} rad): the riser tangent is along the z axis "
+                f"(z_s = -(1+e) sin theta, II.27), where the angles (phi, theta, psi) of II.14 are singular "
+                f"(1/cos theta in II.48, II.50); turn the inertial x-z axes so that no part of the riser "
+                f"points along z")
     same = np.ones(len(s) - 1, dtype=bool) if segment_of_point is None else \
         segment_of_point[1:] == segment_of_point[:-1]
     crossing = np.flatnonzero(same & (np.sign(cos[1:]) != np.sign(cos[:-1])))
@@ -588,6 +608,27 @@ class Discretization:
     order : int
         Order at the mesh points, 2K - 2 (4, 6, 8, ...).
 
+    Attributes
+    ----------
+    s : ndarray, shape (P,)
+        The collocation points (joins twice).
+    mesh : ndarray, shape (m + 1,)
+        Mesh points, joins once; ``segment_meshes`` the same per segment.
+    h, interval_left : ndarray, shape (m,)
+        Interval lengths and left ends, segment after segment.
+    interval_points : ndarray of int, shape (m, K)
+        Point indices of the K stages of every interval.
+    interval_segment, segment_of_point : ndarray of int, shapes (m,), (P,)
+    point_slices, interval_slices : list of slice
+        The points and intervals of each segment.
+    mesh_point_indices : ndarray of int
+        The points that are mesh points (interval ends; joins twice).
+    join_left, join_right : ndarray of int, shape (S - 1,)
+        The two points of every join.
+    bc_rows, collocation_rows, join_rows : slice
+        Row blocks of the residual.
+    n, n_points, n_intervals, n_states, n_segments : int
+
     Notes
     -----
     Segment parameters (and the sources) are evaluated once here, at the
@@ -606,6 +647,7 @@ class Discretization:
         self.states = tuple(self.module.STATES)
         self.n_states = N = len(self.states)
         self.units = [getattr(self.module, "STATE_UNITS", {}).get(name, name) for name in self.states]
+        self._unit_group_ids, self._unit_group = np.unique(np.array(self.units, dtype=str), return_inverse=True)
         segments = list(problem.segments)
         self.n_segments = len(segments)
         self.segment_meshes = _split_mesh(mesh, segments)
@@ -674,7 +716,16 @@ class Discretization:
                              and MOMENT_RIGIDITY[name] in names]
 
         self._pattern = _jacobian_pattern(self.module)
-        self._build_structure()
+        self._rows = None            # COO structure of the public Jacobian, built on first use
+        self._lu_structures = {}     # index arrays of the factorisations, per BC layout
+        # rows in the order of s (collocation of segment k, then join k): banded with the BCs around
+        pieces = []
+        for k, sl in enumerate(self.interval_slices):
+            start = self.collocation_rows.start + N * (K - 1) * sl.start
+            pieces.append(np.arange(start, start + N * (K - 1) * (sl.stop - sl.start)))
+            if k < len(self.join_left):
+                pieces.append(self.join_rows.start + k * N + np.arange(N))
+        self.rows_in_s_order = np.concatenate(pieces)
 
     # ------------------------------------------------------------------ setup
     def _source(self, segments, s, slices) -> np.ndarray | None:
@@ -722,16 +773,13 @@ class Discretization:
         self._cols = np.concatenate([bc_c, col_c.ravel(), join_c.ravel()])
         self._n_bc_entries = len(bc_r)
         self._csc = None  # (perm, indices, indptr), built on the first public jacobian() call
-        # rows in the order of s (collocation of segment k, then join k): banded with the BCs around
-        pieces = []
-        for k, sl in enumerate(self.interval_slices):
-            start = self.collocation_rows.start + N * (K - 1) * sl.start
-            pieces.append(np.arange(start, start + N * (K - 1) * (sl.stop - sl.start)))
-            if k < nj:
-                pieces.append(self.join_rows.start + k * N + np.arange(N))
-        self.rows_in_s_order = np.concatenate(pieces) if pieces else np.empty(0, dtype=int)
+
+    def _ensure_structure(self):
+        if self._rows is None:
+            self._build_structure()
 
     def _csc_structure(self):
+        self._ensure_structure()
         if self._csc is None:
             order = sparse.coo_matrix((np.arange(1, len(self._rows) + 1, dtype=float), (self._rows, self._cols)),
                                       shape=(self.n, self.n)).tocsc()
@@ -777,10 +825,7 @@ class Discretization:
             if np.ndim(value) == 0:
                 p[name] = float(value)
                 continue
-            value = np.asarray(value, dtype=object if any(v is None for v in value) else float)
-            if value.shape == (size,) and value.dtype != object:
-                p[name] = value.astype(float)  # already a per-point array (d_residual_d_param)
-                continue
+            value = list(value)
             if len(value) != self.n_segments:
                 raise ValueError(f"param_overrides[{name!r}]: expected a scalar or {self.n_segments} "
                                  f"per-segment values, got {len(value)}")
@@ -793,15 +838,14 @@ class Discretization:
 
     # ----------------------------------------------------- residual / Jacobian
     def _rhs(self, s, w, p, q):
-        with np.errstate(all="ignore"):  # non-finite values are caught by the callers
-            f = self.module.rhs(s, w, p)
+        f = self.module.rhs(s, w, p)
         return f if q is None else f + q
 
     def _rhs_jac(self, w, p):
-        with np.errstate(all="ignore"):
-            f, J = self.module.rhs_jac(self.s, w, p)
+        f, J = self.module.rhs_jac(self.s, w, p)
         if self._point_source is not None:
             f = f + self._point_source
+        self._ensure_structure()
         if np.any(J[self._outside_pattern]):
             # a structural non-zero the generic probe missed: widen the pattern
             self._pattern = self._pattern | (J != 0).any(axis=2)
@@ -825,8 +869,7 @@ class Discretization:
             else:
                 fd_rows.append(r)
         if fd_rows:
-            step = BC_FD_STEP * np.maximum(np.abs(np.concatenate([wa, wb])),
-                                           np.tile(state_scales(w, self.units), 2))
+            step = BC_FD_STEP * np.maximum(np.abs(np.concatenate([wa, wb])), np.tile(self._scales(w), 2))
             for col in range(2 * N):
                 plus_a, plus_b, minus_a, minus_b = wa.copy(), wb.copy(), wa.copy(), wb.copy()
                 if col < N:
@@ -853,7 +896,6 @@ class Discretization:
         return cl, cr
 
     def _assemble_residual(self, w, f, p):
-        N, K = self.n_states, self.tableau.stages
         R = np.empty(self.n)
         R[self.bc_rows] = self._bc_residual(w)
         Y = w[:, self.interval_points]                      # (N, m, K)
@@ -882,8 +924,7 @@ class Discretization:
         """Residual and the Jacobian in block form from one rhs_jac pass (Newton's hot path)."""
         w = self.unpack(U)
         p = self._resolve(param_overrides)
-        with np.errstate(all="ignore"):
-            f, J = self.module.rhs_jac(self.s, w, p)
+        f, J = self.module.rhs_jac(self.s, w, p)
         if self._point_source is not None:
             f = f + self._point_source
         cl, cr = self._join_coefficients(p)
@@ -977,7 +1018,16 @@ class Discretization:
     # -------------------------------------------------------------- analysis
     def state_scale(self, U: np.ndarray) -> np.ndarray:
         """Per-state scales (N,) of U, see :func:`state_scales`."""
-        return state_scales(self.unpack(U), self.units)
+        return self._scales(U.reshape(self.n_points, self.n_states).T)
+
+    def _scales(self, w: np.ndarray) -> np.ndarray:
+        """state_scales(w, self.units) with the unit groups precomputed."""
+        magnitude = np.max(np.abs(w), axis=1)
+        magnitude = np.where(np.isfinite(magnitude), magnitude, 0.0)
+        group_max = np.zeros(len(self._unit_group_ids))
+        np.maximum.at(group_max, self._unit_group, magnitude)
+        return np.maximum(np.maximum(magnitude, SAME_UNIT_FLOOR * group_max[self._unit_group]),
+                          ABSOLUTE_SCALE_FLOOR)
 
     def interval_errors(self, U: np.ndarray, param_overrides: ParamOverrides | None = None):
         """Local error estimate per interval.
@@ -1014,8 +1064,7 @@ class Discretization:
         Y1 = w[:, self.interval_points[:, 0]]                                  # (N, m)
         uq = Y1[:, :, None] + self.h[None, :, None] * (F @ tab.quad_primitive.T)   # (N, m, nq)
         pq = self._resolve(param_overrides, "quad")
-        with np.errstate(all="ignore"):
-            gq, Jq = self.module.rhs_jac(self.quad_s, uq.reshape(N, -1), pq)
+        gq, Jq = self.module.rhs_jac(self.quad_s, uq.reshape(N, -1), pq)
         if self._quad_source is not None:
             gq = gq + self._quad_source
         defect = (F @ tab.quad_basis.T) - gq.reshape(N, m, nq)                 # r at the Gauss points
@@ -1024,19 +1073,20 @@ class Discretization:
         # Gauss-weighted mean over the interval (an O(h J') relative change of an
         # estimate), so that Abar = V diag(mu) V^-1 decouples the K + 1 stages:
         # (I - h mu_q J) Zt_q = (V^-1 r)_q, solves of size N instead of (K+1) N.
+        # The eigenvalues come in conjugate pairs and r is real, so only one of each
+        # pair is solved (its contribution counted twice, real part).
+        keep, weight = tab.quad_eigen_keep, tab.quad_eigen_weight
         Jbar = np.einsum("q,abmq->mab", tab.quad_weights, Jq.reshape(N, N, m, nq))     # (m, N, N)
-        rt = np.einsum("pq,nmq->mpn", tab.quad_eigenvectors_inv, defect)                # (m, nq, N)
-        lhs = (np.eye(N)[None, None] - self.h[:, None, None, None] * tab.quad_eigenvalues[None, :, None, None]
-               * Jbar[:, None, :, :])                                                    # (m, nq, N, N)
+        rt = np.einsum("pq,nmq->mpn", tab.quad_eigenvectors_inv[keep], defect)          # (m, nk, N)
+        lhs = (np.eye(N)[None, None] - self.h[:, None, None, None]
+               * tab.quad_eigenvalues[keep][None, :, None, None] * Jbar[:, None, :, :])  # (m, nk, N, N)
         finite = np.all(np.isfinite(lhs), axis=(1, 2, 3)) & np.all(np.isfinite(rt), axis=(1, 2))
-        Zt = np.full((m, nq, N), np.inf, dtype=complex)
+        Zt = np.full(rt.shape, np.inf, dtype=complex)
         if finite.any():
-            with np.errstate(all="ignore"):
-                Zt[finite] = np.linalg.solve(lhs[finite], rt[finite][..., None])[..., 0]
-        local = (self.h[None, :] * np.einsum("q,mqn->nm", tab.quad_end_weights, Zt)).real
-        scale = state_scales(w, self.units)
-        with np.errstate(all="ignore"):
-            indicators = np.max(np.abs(local) / scale[:, None], axis=0)
+            Zt[finite] = np.linalg.solve(lhs[finite], rt[finite][..., None])[..., 0]
+        local = (self.h[None, :] * np.einsum("q,mqn->nm", weight * tab.quad_end_weights[keep], Zt)).real
+        scale = self._scales(w)
+        indicators = np.max(np.abs(local) / scale[:, None], axis=0)
         indicators = np.where(np.isfinite(indicators), indicators, np.inf)
         return indicators, local
 
@@ -1098,6 +1148,19 @@ class CollocationSolution:
     ``sol(s)`` with s of shape (M,) returns (N, M) (a scalar s gives (N,)).  At a
     segment join the value of the segment to the right is returned (the left one
     with :meth:`on_segment`); outside [start, end] the end polynomials extrapolate.
+
+    Parameters
+    ----------
+    tableau : LobattoTableau
+    left, h : ndarray, shape (m,)
+        Left ends and lengths of the intervals, segment after segment.
+    Y1 : ndarray, shape (N, m)
+        u at the left end of every interval.
+    F : ndarray, shape (N, m, K)
+        f(u) + q at the K stages (u' there).
+    interval_slices : list of slice
+        The intervals of each segment.
+    states : tuple of str
     """
 
     def __init__(self, tableau, left, h, Y1, F, interval_slices, states):
@@ -1140,12 +1203,13 @@ class NewtonOutcome(NamedTuple):
         0 converged, 1 not converged, 3 singular Jacobian, 4 Euler-angle singularity.
     message : str
     niter : int
-        Newton iterations (Jacobian factorisations).
+        Iterations (Newton and chord steps).
     scaled_residual : ndarray, shape (n,)
-        Residual of U divided by the row scales (|J| @ state scales at U0).
+        Residual of U, each row divided by sum_c |J_rc| scale_c at U0.
     history : list of dict
         Per iteration: ``iteration``, ``step`` (scaled inf-norm of the full
-        Newton step), ``damping``, ``residual`` (scaled inf-norm after it).
+        step), ``damping``, ``residual`` (scaled inf-norm after it),
+        ``fresh_jacobian`` (False for a chord step), ``predicted_error``.
     factorization : CondensedLU or None
         The last LU factorisation (converged runs), for
         :meth:`Discretization.global_error`.
@@ -1186,6 +1250,75 @@ class Linearisation(NamedTuple):
     bc_jac: np.ndarray
     join_left: np.ndarray
     join_right: np.ndarray
+
+
+def _bc_layout(bcs: np.ndarray) -> tuple[tuple, tuple]:
+    """(top, mixed) rows of the BC Jacobian (N, 2N): conditions on w(start) only,
+    and conditions on both ends; all other rows (w(end) only) go to the bottom."""
+    N = bcs.shape[0]
+    on_a, on_b = (bcs[:, :N] != 0).any(axis=1), (bcs[:, N:] != 0).any(axis=1)
+    return tuple(np.flatnonzero(on_a & ~on_b)), tuple(np.flatnonzero(on_a & on_b))
+
+
+class _BandStructure:
+    """Fixed positions (rows, cols) of an n x n matrix and where they go in LAPACK band storage."""
+
+    def __init__(self, rows: np.ndarray, cols: np.ndarray, n: int):
+        self.rows, self.cols, self.n = rows, cols, n
+        self.kl, self.ku = int(np.max(rows - cols)), int(np.max(cols - rows))
+        # a band this wide is no cheaper than sparse LU (conditions coupling both ends)
+        self.banded = (self.kl + self.ku + 1) * 4 <= n
+        if self.banded:
+            self.ldab = 2 * self.kl + self.ku + 1
+            self.flat = cols * self.ldab + (self.kl + self.ku + rows - cols)
+
+    def factor(self, values: np.ndarray) -> "_BandLU":
+        return _BandLU(self, values)
+
+
+class _BandLU:
+    """LU of the matrix with the given values: ``dgbtrf`` if banded, else SuperLU."""
+
+    def __init__(self, structure: _BandStructure, values: np.ndarray):
+        self.structure = st = structure
+        self.singular = None
+        if st.banded:
+            ab = np.zeros(st.ldab * st.n)
+            ab[st.flat] = values
+            self.lub, self.piv, info = lapack.dgbtrf(ab.reshape((st.ldab, st.n), order="F"), st.kl, st.ku,
+                                                     overwrite_ab=1)
+            if info > 0:
+                self.singular = f"exactly zero pivot in the LU factorisation (column {info - 1})"
+                return
+            pivots = np.abs(self.lub[st.kl + st.ku])
+        else:
+            try:
+                self.lu = splu(sparse.csc_matrix((values, (st.rows, st.cols)), shape=(st.n, st.n)))
+            except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+                self.singular = str(exc)
+                return
+            pivots = np.abs(self.lu.U.diagonal())
+        if not np.all(np.isfinite(pivots)) or not pivots.min() > SINGULAR_PIVOT_RATIO * pivots.max():
+            self.singular = (f"smallest pivot {pivots.min():.2e} x largest {pivots.max():.2e} (scaled); "
+                             f"the boundary conditions may not determine the solution")
+
+    def solve(self, b: np.ndarray) -> np.ndarray:
+        st = self.structure
+        if st.banded:
+            return lapack.dgbtrs(self.lub, st.kl, st.ku, b, self.piv)[0]
+        return self.lu.solve(b)
+
+
+def _bc_entries(bcs, top, mixed, row_of, col_a, col_b):
+    """Positions and values of the BC rows: top rows on w(start) columns, the
+    others on w(end) columns, mixed rows on both.  row_of: new row of each BC."""
+    N = bcs.shape[0]
+    others = [r for r in range(N) if r not in top]
+    rows = [np.repeat(row_of[list(top)], N), np.repeat(row_of[others], N), np.repeat(row_of[list(mixed)], N)]
+    cols = [np.tile(col_a, len(top)), np.tile(col_b, len(others)), np.tile(col_a, len(mixed))]
+    take = lambda rr, part: bcs[list(rr), part].ravel()  # noqa: E731
+    vals = [take(top, slice(0, N)), take(others, slice(N, 2 * N)), take(mixed, slice(0, N))]
+    return rows, cols, vals
 
 
 class CondensedLU:
@@ -1268,91 +1401,64 @@ class CondensedLU:
             C1, C2 = M1, MK
         self._assemble_condensed(lin, scale, C1, C2)
 
-    def _assemble_condensed(self, lin, scale, C1, C2):
+    def _bc_scaled(self, lin, scale):
+        return lin.bc_jac * self.bc_row_scale[:, None] * np.concatenate([scale, scale])[None, :]
+
+    def _condensed_structure(self, top, mixed):
+        """Positions in the condensed system (mesh-point values only), cached per BC layout."""
         disc = self.disc
-        N, m = disc.n_states, disc.n_intervals
-        n_seg = disc.n_segments
+        key = ("condensed", top, mixed)
+        if key in disc._lu_structures:
+            return disc._lu_structures[key]
+        N, m, n_seg = disc.n_states, disc.n_intervals, disc.n_segments
         nr = N * (m + n_seg)
-        self.nr = nr
-        bcs = lin.bc_jac * self.bc_row_scale[:, None] * np.concatenate([scale, scale])[None, :]
-        on_a, on_b = (bcs[:, :N] != 0).any(axis=1), (bcs[:, N:] != 0).any(axis=1)
-        top = np.flatnonzero(on_a & ~on_b)
-        bottom = np.flatnonzero(~(on_a & ~on_b))
-        self.bc_top, self.bc_bottom = top, bottom
         n_a = len(top)
+        others = [r for r in range(N) if r not in top]
+        row_of = np.empty(N, dtype=np.int64)
+        row_of[list(top)] = np.arange(n_a)
+        row_of[others] = nr - len(others) + np.arange(len(others))
         rho_left = np.arange(m) + disc.interval_segment                       # condensed point of x_i
-        rows, cols, vals = [], [], []
         base = n_a + N * rho_left                                              # first row of interval i
-        r_int = (base[:, None, None] + np.arange(N)[None, :, None]) + np.zeros((1, 1, N), dtype=int)
-        c_left = (N * rho_left[:, None, None] + np.arange(N)[None, None, :]) + np.zeros((1, N, 1), dtype=int)
-        rows += [r_int.ravel(), r_int.ravel()]
-        cols += [c_left.ravel(), (c_left + N).ravel()]
-        vals += [C1.ravel(), C2.ravel()]
-        self.interval_row0 = base
-        if len(disc.join_left):
-            rho_end = np.array([sl.stop for sl in disc.interval_slices[:-1]]) + np.arange(n_seg - 1)
-            jr = (n_a + N * rho_end[:, None] + np.arange(N)[None, :])
-            jc = N * rho_end[:, None] + np.arange(N)[None, :]
-            rows += [jr.ravel(), jr.ravel()]
-            cols += [jc.ravel(), (jc + N).ravel()]
-            vals += [lin.join_left.ravel(), -lin.join_right.ravel()]   # scaled rows x scaled columns: 1
-            self.join_row0 = n_a + N * rho_end
-        else:
-            self.join_row0 = np.empty(0, dtype=int)
-        # boundary conditions: top rows on x(start), bottom rows on both ends' columns
-        rows += [np.repeat(np.arange(n_a), N)]
-        cols += [np.tile(np.arange(N), n_a)]
-        vals += [bcs[top, :N].ravel()]
-        nb = len(bottom)
-        rb = nr - nb + np.arange(nb)
-        for part, offset in ((slice(0, N), 0), (slice(N, 2 * N), nr - N)):
-            block = bcs[bottom, part]
-            keep = block != 0
-            rows.append(np.repeat(rb, N)[keep.ravel()])
-            cols.append(np.tile(offset + np.arange(N), nb)[keep.ravel()])
-            vals.append(block.ravel()[keep.ravel()])
-        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
-        kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
-        self.banded = (kl + ku + 1) * 4 <= nr
-        if self.banded:
-            ldab = 2 * kl + ku + 1
-            ab = np.zeros(ldab * nr)
-            ab[cols * ldab + (kl + ku + rows - cols)] = vals
-            self.kl, self.ku = kl, ku
-            self.lub, self.piv, info = lapack.dgbtrf(ab.reshape((ldab, nr), order="F"), kl, ku, overwrite_ab=1)
-            if info > 0:
-                self.singular = f"exactly zero pivot in the LU factorisation (condensed column {info - 1})"
-                return
-            pivots = np.abs(self.lub[kl + ku])
-        else:
-            try:
-                self.lu = splu(sparse.csc_matrix((vals, (rows, cols)), shape=(nr, nr)))
-            except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
-                self.singular = str(exc)
-                return
-            pivots = np.abs(self.lu.U.diagonal())
-        if not np.all(np.isfinite(pivots)) or not pivots.min() > SINGULAR_PIVOT_RATIO * pivots.max():
-            self.singular = (f"smallest pivot {pivots.min():.2e} x largest {pivots.max():.2e} (scaled); "
-                             f"the boundary conditions may not determine the solution")
+        r_int = np.broadcast_to((base[:, None] + np.arange(N))[:, :, None], (m, N, N)).ravel()
+        c_int = np.broadcast_to((N * rho_left[:, None] + np.arange(N))[:, None, :], (m, N, N)).ravel()
+        rows, cols = [r_int, r_int], [c_int, c_int + N]
+        rho_end = np.array([sl.stop for sl in disc.interval_slices[:-1]], dtype=int) + np.arange(n_seg - 1)
+        jr = (n_a + N * rho_end[:, None] + np.arange(N)).ravel()
+        jc = (N * rho_end[:, None] + np.arange(N)).ravel()
+        rows += [jr, jr]
+        cols += [jc, jc + N]
+        br, bc, _ = _bc_entries(np.zeros((N, 2 * N)), top, mixed, row_of, np.arange(N), nr - N + np.arange(N))
+        structure = {"band": _BandStructure(np.concatenate(rows + br), np.concatenate(cols + bc), nr),
+                     "nr": nr, "rho_left": rho_left, "interval_rows": (base[:, None] + np.arange(N)).ravel(),
+                     "join_rows": jr, "bc_rows_top": row_of[list(top)], "bc_rows_other": row_of[others],
+                     "others": np.array(others, dtype=int), "row_of": row_of}
+        disc._lu_structures[key] = structure
+        return structure
+
+    def _assemble_condensed(self, lin, scale, C1, C2):
+        bcs = self._bc_scaled(lin, scale)
+        self.top, mixed = _bc_layout(bcs)
+        self.cs = cs = self._condensed_structure(self.top, mixed)
+        N = self.disc.n_states
+        _, _, bv = _bc_entries(bcs, self.top, mixed, cs["row_of"], np.arange(N), np.arange(N))
+        values = np.concatenate([C1.ravel(), C2.ravel(), lin.join_left.ravel(), -lin.join_right.ravel()] + bv)
+        self.lu = cs["band"].factor(values)
+        self.singular = self.lu.singular
 
     def solve(self, b: np.ndarray) -> np.ndarray:
         """z with (scaled J) z = b, both in the row/column order of the Discretization, shape (n,)."""
-        disc = self.disc
+        disc, cs = self.disc, self.cs
         N, K, m = disc.n_states, disc.tableau.stages, disc.n_intervals
         bcol = b[disc.collocation_rows].reshape(m, (K - 1) * N)
-        rhs = np.empty(self.nr)
-        rhs[:len(self.bc_top)] = b[disc.bc_rows][self.bc_top]
-        rhs[self.nr - len(self.bc_bottom):] = b[disc.bc_rows][self.bc_bottom]
+        b_bc = b[disc.bc_rows]
+        rhs = np.empty(cs["nr"])
+        rhs[cs["bc_rows_top"]] = b_bc[list(self.top)]
+        rhs[cs["bc_rows_other"]] = b_bc[cs["others"]]
         c = bcol if self.QpT is None else np.einsum("mnr,mr->mn", self.QpT, bcol)
-        rhs[(self.interval_row0[:, None] + np.arange(N)).ravel()] = c.ravel()
-        if len(self.join_row0):
-            rhs[(self.join_row0[:, None] + np.arange(N)).ravel()] = b[disc.join_rows]
-        if self.banded:
-            x, _ = lapack.dgbtrs(self.lub, self.kl, self.ku, rhs, self.piv)
-        else:
-            x = self.lu.solve(rhs)
-        x = x.reshape(-1, N)                                                     # (m + S, N)
-        rho_left = np.arange(m) + disc.interval_segment
+        rhs[cs["interval_rows"]] = c.ravel()
+        rhs[cs["join_rows"]] = b[disc.join_rows]
+        x = self.lu.solve(rhs).reshape(-1, N)                                   # (m + S, N)
+        rho_left = cs["rho_left"]
         z = np.empty((disc.n_points, N))
         z[disc.interval_points[:, 0]] = x[rho_left]
         z[disc.interval_points[:, -1]] = x[rho_left + 1]
@@ -1376,66 +1482,67 @@ class BandedLU(CondensedLU):
     per-matrix overhead of batched dense algebra dominates.
     """
 
-    def _factor(self, lin, scale, B):
+    def _full_structure(self, top, mixed):
+        """Band positions of all entries, rows in the order of s, cached per BC layout.
+
+        Interval i's block sits at rows n_a + i (K-1) N + N seg(i) and columns
+        N (i (K-1) + seg(i)) (each segment adds one point and N join rows), so
+        row - column is the same for every interval: the band positions of all
+        blocks are one (K-1) N x K N template shifted by a column offset.
+        """
         disc = self.disc
+        key = ("full", top, mixed)
+        if key in disc._lu_structures:
+            return disc._lu_structures[key]
         N, K, m, n = disc.n_states, disc.tableau.stages, disc.n_intervals, disc.n
-        bcs = lin.bc_jac * self.bc_row_scale[:, None] * np.concatenate([scale, scale])[None, :]
-        on_a, on_b = (bcs[:, :N] != 0).any(axis=1), (bcs[:, N:] != 0).any(axis=1)
-        top = np.flatnonzero(on_a & ~on_b)
-        bottom = np.flatnonzero(~(on_a & ~on_b))
-        order = np.concatenate([top, disc.rows_in_s_order, bottom])            # new row -> old row
-        self.row_order = order
+        n_a = len(top)
+        others = [r for r in range(N) if r not in top]
+        order = np.concatenate([np.array(top, dtype=int), disc.rows_in_s_order, np.array(others, dtype=int)])
         new_row = np.empty(n, dtype=np.int64)
-        new_row[order] = np.arange(n)
-        # collocation blocks: rows (i, j, a), columns (point of (i, l), b)
-        r_c = new_row[disc.collocation_rows.start + np.arange(m * (K - 1) * N)].reshape(m, (K - 1) * N)
-        c_c = (disc.interval_points[:, :, None] * N + np.arange(N)).reshape(m, K * N)
-        rows = [np.broadcast_to(r_c[:, :, None], B.shape).ravel()]
-        cols = [np.broadcast_to(c_c[:, None, :], B.shape).ravel()]
-        vals = [B.ravel()]
-        if len(disc.join_left):
-            jr = new_row[disc.join_rows.start + np.arange(len(disc.join_left) * N)]
-            jl = (disc.join_left[:, None] * N + np.arange(N)).ravel()
-            jrt = (disc.join_right[:, None] * N + np.arange(N)).ravel()
-            rows += [jr, jr]
-            cols += [jl, jrt]
-            vals += [lin.join_left.ravel(), -lin.join_right.ravel()]
-        last = (disc.n_points - 1) * N
-        for part, offset in ((slice(0, N), 0), (slice(N, 2 * N), last)):
-            block = bcs[:, part]
-            keep = block != 0
-            rows.append(np.repeat(new_row[np.arange(N)], N)[keep.ravel()])
-            cols.append(np.tile(offset + np.arange(N), N)[keep.ravel()])
-            vals.append(block.ravel()[keep.ravel()])
-        rows, cols, vals = np.concatenate(rows), np.concatenate(cols), np.concatenate(vals)
-        kl, ku = int(np.max(rows - cols)), int(np.max(cols - rows))
-        self.banded = (kl + ku + 1) * 4 <= n
-        if self.banded:
-            ldab = 2 * kl + ku + 1
-            ab = np.zeros(ldab * n)
-            ab[cols * ldab + (kl + ku + rows - cols)] = vals
-            self.kl, self.ku = kl, ku
-            self.lub, self.piv, info = lapack.dgbtrf(ab.reshape((ldab, n), order="F"), kl, ku, overwrite_ab=1)
-            if info > 0:
-                self.singular = f"exactly zero pivot in the LU factorisation (column {info - 1})"
-                return
-            pivots = np.abs(self.lub[kl + ku])
-        else:
-            try:
-                self.lu = splu(sparse.csc_matrix((vals, (rows, cols)), shape=(n, n)))
-            except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
-                self.singular = str(exc)
-                return
-            pivots = np.abs(self.lu.U.diagonal())
-        if not np.all(np.isfinite(pivots)) or not pivots.min() > SINGULAR_PIVOT_RATIO * pivots.max():
-            self.singular = (f"smallest pivot {pivots.min():.2e} x largest {pivots.max():.2e} (scaled); "
-                             f"the boundary conditions may not determine the solution")
+        new_row[order] = np.arange(n)                                    # order: new row -> old row
+        # the small entries: joins and boundary conditions, with explicit positions
+        jr = new_row[disc.join_rows.start + np.arange(len(disc.join_left) * N)]
+        rows = [jr, jr]
+        cols = [(disc.join_left[:, None] * N + np.arange(N)).ravel(),
+                (disc.join_right[:, None] * N + np.arange(N)).ravel()]
+        br, bc, _ = _bc_entries(np.zeros((N, 2 * N)), top, mixed, new_row[:N], np.arange(N),
+                                (disc.n_points - 1) * N + np.arange(N))
+        small_r, small_c = np.concatenate(rows + br), np.concatenate(cols + bc)
+        r_loc, c_loc = np.arange((K - 1) * N)[:, None], np.arange(K * N)[None, :]
+        offsets = n_a + r_loc - c_loc                                     # row - column in every block
+        kl = int(max(offsets.max(), np.max(small_r - small_c)))
+        ku = int(max(-offsets.min(), np.max(small_c - small_r)))
+        band = _BandStructure.__new__(_BandStructure)
+        band.n, band.kl, band.ku = n, kl, ku
+        band.banded = (kl + ku + 1) * 4 <= n
+        if band.banded:
+            band.ldab = ldab = 2 * kl + ku + 1
+            first_col = N * (np.arange(m) * (K - 1) + disc.interval_segment)          # (m,)
+            template = c_loc * ldab + (kl + ku + offsets)                              # ((K-1)N, KN)
+            blocks = (first_col[:, None, None] * ldab + template[None]).ravel()
+            band.flat = np.concatenate([blocks, small_c * ldab + (kl + ku + small_r - small_c)])
+        else:  # SuperLU needs the explicit positions
+            r_blk = (n_a + (np.arange(m) * (K - 1) * N + N * disc.interval_segment)[:, None, None]
+                     + r_loc[None] + 0 * c_loc[None])
+            c_blk = (N * (np.arange(m) * (K - 1) + disc.interval_segment))[:, None, None] + c_loc[None] + 0 * r_loc[None]
+            band.rows = np.concatenate([r_blk.ravel(), small_r])
+            band.cols = np.concatenate([c_blk.ravel(), small_c])
+        structure = {"band": band, "order": order}
+        disc._lu_structures[key] = structure
+        return structure
+
+    def _factor(self, lin, scale, B):
+        bcs = self._bc_scaled(lin, scale)
+        top, mixed = _bc_layout(bcs)
+        self.fs = fs = self._full_structure(top, mixed)
+        N = self.disc.n_states
+        _, _, bv = _bc_entries(bcs, top, mixed, np.zeros(N, dtype=int), np.arange(N), np.arange(N))
+        values = np.concatenate([B.ravel(), lin.join_left.ravel(), -lin.join_right.ravel()] + bv)
+        self.lu = fs["band"].factor(values)
+        self.singular = self.lu.singular
 
     def solve(self, b: np.ndarray) -> np.ndarray:
-        if self.banded:
-            x, _ = lapack.dgbtrs(self.lub, self.kl, self.ku, b[self.row_order], self.piv)
-            return x
-        return self.lu.solve(b[self.row_order])
+        return self.lu.solve(b[self.fs["order"]])
 
 
 #: Condensation pays off when the interior-stage blocks are large: batched dense
@@ -1462,6 +1569,18 @@ REUSE_MAX_STEP = 0.5
 REUSE_MAX_CONTRACTION = 0.25
 
 
+def _quiet_floating_point(fn):
+    """Run ``fn`` with floating-point warnings off: the solver checks for non-finite
+    values itself (trial steps onto theta = pi/2, line-search overshoots) and
+    reports them as statuses."""
+    @functools.wraps(fn)
+    def wrapper(*args, **kwargs):
+        with np.errstate(all="ignore"):
+            return fn(*args, **kwargs)
+    return wrapper
+
+
+@_quiet_floating_point
 def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: int = 30,
            progress: Callable[[str, dict], None] | None = None,
            param_overrides: ParamOverrides | None = None, kappa: float | None = None,
@@ -1650,7 +1769,7 @@ class StaticResult:
     wall_time : float
         Seconds.
     error_estimate : float
-        Estimated global error at the collocation points, max over states of
+        Estimated global error at the mesh points, max over states of
         |e_n| / scale_n (see Discretization.global_error); nan when Newton
         failed before it could be estimated.
     states : tuple of str
@@ -1746,6 +1865,7 @@ def _guess_values(guess_fn, disc: Discretization) -> np.ndarray:
     return w
 
 
+@_quiet_floating_point
 def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 6, max_nodes: int = 20000,
                  max_newton: int = 30, progress: Callable[[str, dict], None] | None = None,
                  initial_mesh=None, adapt: bool = True) -> StaticResult:
@@ -1760,19 +1880,20 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         interpolated linearly; or one state (N,) used everywhere.
     tol : float
         Relative tolerance: the estimated global error of every state at the
-        collocation points, divided by that state's scale (its largest
-        magnitude, see :func:`state_scales`), is driven below tol.
+        mesh points, divided by that state's scale (its largest magnitude, see
+        :func:`state_scales`), is driven below tol.
     order : int
         Order at the mesh points: 4, 6, 8 (Lobatto IIIA with 3, 4, 5 stages), or
-        any even order >= 2.
+        any even order from 2 to 12.
     max_nodes : int
         Largest number of mesh points; status 2 when the adaptation needs more.
     max_newton : int
         Newton iterations per mesh.
     progress : callable (stage: str, info: dict), optional
         Called with ``"mesh"`` (cycle, n_nodes, n_unknowns) for every new mesh,
-        ``"newton"`` (iteration, step, damping, residual) for every Newton step,
-        ``"error"`` (cycle, error_estimate, n_refined, n_merged) after every
+        ``"newton"`` (iteration, step, damping, residual, fresh_jacobian,
+        predicted_error) for every Newton or chord step, ``"error"`` (cycle,
+        error_estimate, n_refined, and n_nodes_next when refining) after every
         estimate, and ``"done"`` (status, message, wall_time) at the end.
     initial_mesh : array_like, shape (m + 1,), optional
         First mesh (segment joins added); default the guess's mesh or about
@@ -1796,8 +1917,7 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         initial_mesh = guess.mesh if isinstance(guess, StaticResult) else \
             _uniform_mesh(segments, DEFAULT_INITIAL_INTERVALS)
     meshes = _split_mesh(np.asarray(initial_mesh, dtype=float), segments)
-    first_guess = _guess_function(guess, N)
-    guess_fn = first_guess
+    guess_fn = _guess_function(guess, N)
     xtol = float(np.clip(NEWTON_TOL_FRACTION * tol, NEWTON_TOL_MIN, NEWTON_TOL_MAX))
     total_newton, retries, kappa = 0, 0, None
 
@@ -1830,7 +1950,9 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         indicators, local = disc.interval_errors(outcome.U)
         scale = disc.state_scale(outcome.U)
         global_error = disc.global_error(outcome.U, local, outcome.factorization)
-        estimate = float(np.max(np.abs(global_error) / scale[:, None]))
+        # at the mesh points, where the scheme has its order 2K - 2 (the interior
+        # stages carry lower-order errors of their own, which this does not see)
+        estimate = float(np.max(np.abs(global_error[:, disc.mesh_point_indices]) / scale[:, None]))
         if not np.isfinite(estimate):
             estimate = float("inf")
         if not adapt or estimate <= tol:
@@ -1845,7 +1967,7 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         # share of the largest local error that would bring the global one to tol.
         finite = indicators[np.isfinite(indicators)]
         largest = float(np.max(finite)) if finite.size else 0.0
-        threshold = largest * tol / estimate if np.isfinite(estimate) and largest > 0 else 0.0
+        threshold = largest * TARGET_FRACTION * tol / estimate if np.isfinite(estimate) and largest > 0 else 0.0
         if threshold > 0:
             new_meshes = adapt_mesh(meshes, indicators, threshold, tableau.order + 1)
         else:  # no usable estimate (non-finite somewhere): refine everywhere

@@ -1039,6 +1039,8 @@ def threshold(problem_at: Callable[[float], LinearProblem], a: float, b: float, 
     -------
     Threshold
     """
+    if kind not in ("flutter", "divergence"):
+        raise ValueError(f"kind {kind!r}: expected 'flutter' or 'divergence'")
     count = [0]
     cache = {}
 
@@ -1057,14 +1059,12 @@ def threshold(problem_at: Callable[[float], LinearProblem], a: float, b: float, 
     scale_a = GROWTH_RTOL * np.abs(la_).max() * (np.abs(la_).max() if kind == "divergence" else 1.0)
     scale_b = GROWTH_RTOL * np.abs(lb_).max() * (np.abs(lb_).max() if kind == "divergence" else 1.0)
     if ga * gb < 0 and abs(ga) > scale_a and abs(gb) > scale_b:
-        root, info = optimize.brentq(g, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps, full_output=True)
-        width = xtol
+        root = optimize.brentq(g, a, b, xtol=xtol, rtol=4 * np.finfo(float).eps)
         method = "brentq"
-        lo, hi = root - width, root + width
+        lo, hi = root - xtol, root + xtol
     else:
         def unstable(lam):
-            st = classify(lam)
-            return (st.verdict == kind) if kind in ("flutter", "divergence") else not st.stable
+            return classify(lam).verdict == kind
         if near is not None:
             raise ValueError(f"threshold: the branch near {near} does not change the sign of its growth "
                              f"between {a} and {b} ({ga:.3g}, {gb:.3g})")

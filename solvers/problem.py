@@ -124,7 +124,8 @@ class StaticProblem:
         for seg in self.segments:
             if not seg.s1 > seg.s0:
                 raise ValueError(f"segment {seg.name!r}: s1 = {seg.s1} must exceed s0 = {seg.s0}")
-            missing = [k for k in self.module.PARAMS if k not in seg.params]
+            defaults = getattr(self.module, "PARAM_DEFAULTS", {})
+            missing = [k for k in self.module.PARAMS if k not in seg.params and k not in defaults]
             if missing:
                 raise KeyError(f"segment {seg.name!r}: missing parameters {missing}")
 

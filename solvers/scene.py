@@ -493,12 +493,6 @@ class Scene:
         """EI = 0 on every segment."""
         return all(seg.bending_free for seg in self.segments)
 
-    def segment_at(self, s: float) -> SegmentSpec:
-        for seg in self.segments:
-            if s <= seg.s1:
-                return seg
-        return self.segments[-1]
-
 
 # ----------------------------------------------------------------------------
 # reading raw TOML values against the schema
@@ -1238,9 +1232,3 @@ def load_scene(path: str | Path) -> Scene:
     except UnicodeDecodeError as exc:
         raise SceneError(f"{label}: not UTF-8 text (byte {exc.start})") from None
     return parse_scene(text, label)
-
-
-def scene_summary_dict(scene: Scene) -> Mapping[str, Any]:
-    """A few headline numbers of the scene, for reports and the CLI."""
-    return {"name": scene.name, "length_m": scene.length, "segments": [s.name for s in scene.segments],
-            "medium": scene.environment.medium, "water_depth_m": scene.environment.water_depth}

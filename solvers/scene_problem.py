@@ -21,10 +21,14 @@ Stages (each a small function of the one before):
 4. :func:`build_problem` -- the :class:`SceneProblem` (problem, guess, module,
    features and reasons).
 5. :func:`solve_scene` -- :func:`solvers.collocation.solve_static`, with the
-   current refreshed from the solution's elevations until it stops changing.
+   current and the sea-surface join refreshed from the solution's elevations
+   until they stop changing (below), and a continuation in bending stiffness
+   (:func:`continue_in_stiffness`) when Newton fails from the guess.
 6. :func:`profiles` and :func:`summary` -- wall tension P = T - p_o A_o +
    (p_i' + p + rho_i c^2) A_i beside the effective tension T (II.91.2),
    curvature, bending moment, touchdown point, extremes and where.
+7. :func:`format_summary`, :func:`write_outputs` -- the text ``riser solve``
+   prints, profiles.csv, profiles.png (matplotlib, Agg) and summary.json.
 
 The current and the iterate's elevation
 ---------------------------------------
@@ -40,6 +44,14 @@ re-evaluated at its elevations (:func:`refresh`) until the current the
 riser sees changes by less than ``CURRENT_RTOL`` of its largest speed -- a
 fixed-point iteration on y that converges fast because drag moves the riser
 mostly sideways.
+
+The sea surface
+---------------
+The strip loads switch the displaced weight B* off above y = h_w (II.8) and
+the current stops there: a jump in the right-hand side.  When the shape crosses
+the surface once, the segment holding the crossing is split there
+(:func:`surface_pieces`), with h_w moved far beyond each piece so that nothing
+switches inside it; the join is refreshed with the current.
 
 Units SI; angles in radians inside, degrees in the summary where named ``*_deg``.
 """
@@ -640,12 +652,21 @@ def _piecewise_catenary(scene: Scene, s: np.ndarray, w: np.ndarray, EA: np.ndarr
 
     best = None
     for log_h in (0.0, -2.0, 2.0):  # a few starts: H from 0.1 to 10 times the total weight
-        sol = optimize.least_squares(miss, [log_h, 0.0], method="lm", xtol=1e-14, ftol=1e-14)
+        # V_A of a uniform cable with this H whose chord has the ends' slope: the
+        # vertical force is then symmetric about mid-length (any sign of w).
+        v0 = (-0.5 * W[-1] + math.exp(log_h) * scale * rise / span) / scale
+        try:
+            with np.errstate(all="ignore"):
+                sol = optimize.least_squares(miss, [log_h, v0], method="lm", xtol=1e-14, ftol=1e-14)
+        except ValueError:  # the residual overflowed at this start (a huge H): try the next one
+            continue
+        if not np.isfinite(sol.cost):
+            continue
         if best is None or sol.cost < best.cost:
             best = sol
         if math.sqrt(2.0 * best.cost) < CATENARY_RTOL:
             break
-    if math.sqrt(2.0 * best.cost) > CATENARY_RTOL:
+    if best is None or math.sqrt(2.0 * best.cost) > CATENARY_RTOL:
         return None
     return shape(best.x)
 
@@ -668,7 +689,7 @@ def _catenary(scene: Scene, s: np.ndarray, top: np.ndarray) -> CentrelineEstimat
         solve = catenary.solve_touchdown if (grounded and rise > 0) else catenary.solve_suspended
         try:
             solution = solve(scene.length, weights[0], float(np.mean(EA)), span, rise)
-        except ValueError:
+        except (ValueError, RuntimeError):  # slack, taut or lifting off: the piecewise cable decides
             solution = None
         if solution is not None:
             prof = solution.profile(np.clip(s, 0.0, scene.length))
@@ -892,7 +913,7 @@ def _straight_forces_and_moments(scene: Scene, problem: StaticProblem, s, w, par
         seg, f = _end_values(scene, end.which)
         body = sign * _body_components(w, idx, end.moment, i)
         if end.orientation == "pinned":
-            for row, k, EI in (("Omega_xi", 1, seg.EI_xi), ("Omega_eta", 2, _in_plane_rigidity(seg, problem_shape(scene)))):
+            for row, k, EI in (("Omega_xi", 1, seg.EI_xi), ("Omega_eta", 2, _in_plane_rigidity(seg, model_shape(scene)))):
                 mref.setdefault(row, (i, float(body[k] / EI.at(f))))
         if end.torsion == "free":
             mref.setdefault("Omega_zeta", (i, float(body[0] / seg.GI_p.at(f))))
@@ -924,11 +945,6 @@ def _straight_kinematics(scene: Scene, problem: StaticProblem, s, w, params, bea
     if beam and all(p is None for p in scene.top.position):
         origin = {c: (0, float(w[idx[c], 0])) for c in "xyz" if idx[c] is not None}
         _integrate_rows(problem.module, s, w, params, tuple(origin), origin)
-
-
-def problem_shape(scene: Scene) -> ModelShape:
-    """The model shape of the scene (cached by the scene's identity through model_shape's inputs)."""
-    return model_shape(scene)
 
 
 def _shear_from_moment_rows(module, s: np.ndarray, w: np.ndarray, p: Mapping, target: dict) -> None:
@@ -1011,7 +1027,8 @@ class SceneProblem:
     shape : ModelShape
     problem : StaticProblem
     guess : tuple (s (G,), w (N, G))
-        The initial guess, interpolated linearly by the solver.
+        The initial guess on a fine grid; :meth:`guess_function` is the callable
+        s (M,) -> (N, M) handed to the solver.
     estimate : CentrelineEstimate
     current_from_shape : bool
         True when the current depends on y (it must be refreshed from the solution).
@@ -1037,6 +1054,11 @@ class SceneProblem:
     @property
     def variant(self) -> str:
         return variant_name(self.features)
+
+    def guess_function(self) -> Callable[[np.ndarray], np.ndarray]:
+        """The initial guess as a callable s (M,) -> (N, M), linear between the guess's grid points."""
+        s_nodes, w_nodes = self.guess
+        return lambda s: np.array([np.interp(np.asarray(s, dtype=float), s_nodes, row) for row in w_nodes])
 
 
 def surface_crossing(scene: Scene, s: np.ndarray, y: np.ndarray) -> float | None:
@@ -1228,16 +1250,27 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     """
     from .collocation import solve_static
 
+    import time
+
+    started = time.perf_counter()
     report = progress or (lambda stage, info: None)
     sp = setup or build_problem(scene)
     report("setup", {"variant": sp.variant, "guess": sp.estimate.method, "n_states": len(sp.module.STATES)})
     tol = scene.solver.tol if tol is None else tol
     opts = dict(tol=tol, order=scene.solver.order, max_nodes=scene.solver.max_nodes, progress=progress)
-    result = solve_static(sp.problem, sp.guess, **opts)
+    newton_total = 0
+
+    def counted(result):
+        nonlocal newton_total
+        newton_total += int(result.niter)
+        return result
+
+    result = counted(solve_static(sp.problem, sp.guess_function(), **opts))
     continuation: list[float] = []
     if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
         report("continuation", {"reason": result.message})
-        found, continuation = continue_in_stiffness(sp, opts, report)
+        found, continuation, steps_newton = continue_in_stiffness(sp, opts, report)
+        newton_total += steps_newton
         if found is not None:
             result = found
     refreshes = 0
@@ -1255,10 +1288,13 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         guess = result if same_joins else (lambda s, sol=result.sol: sol(s))
         sp = new
         refreshes += 1
-        result = solve_static(sp.problem, guess, initial_mesh=result.mesh, **opts)
+        result = counted(solve_static(sp.problem, guess, initial_mesh=result.mesh, **opts))
     prof = profiles(sp, result.sol, scene.solver.output.points)
     out = summary(sp, result, prof, refreshes)
     out["stiffness_continuation"] = [float(v) for v in continuation]
+    # Over every solve (refreshes, continuation steps), not only the last one.
+    out["newton_iterations"] = newton_total
+    out["wall_time_s"] = time.perf_counter() - started
     return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out)
 
 
@@ -1309,7 +1345,7 @@ def _start_lambda(sp: SceneProblem) -> float:
     return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, CONTINUATION_MIN_LAMBDA, 1.0))
 
 
-def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float]]:
+def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float], int]:
     """Follow the rigidities from lambda EI (a nearly cable-like riser) up to EI.
 
     Why: a catenary or straight guess is close to the solution of a riser whose
@@ -1320,15 +1356,16 @@ def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, li
 
     Returns
     -------
-    (result or None, lambdas solved)
+    (result or None, lambdas solved, Newton iterations)
         The result at lambda = 1 (None when the path could not be followed).
     """
     from .collocation import solve_static
 
     lam = _start_lambda(sp)
     if lam >= 1.0:
-        return None, []
+        return None, [], 0
     done: list[float] = []
+    newton = 0
     factor = CONTINUATION_FACTOR
     last = None
     current = None
@@ -1339,22 +1376,23 @@ def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, li
         # problem: Q = -(lambda EI Omega)_s scales with lambda.
         start = current if current is not None else state_guess(sp.scene, problem, sp.estimate)
         result = solve_static(problem, start, **step_opts)
+        newton += int(result.niter)
         report("continuation", {"lambda": lam, "status": result.status})
         if result.success:
             done.append(lam)
             if lam >= 1.0:
-                return result, done
+                return result, done, newton
             last, current = lam, result
             lam = min(1.0, lam * factor)
             continue
         if last is None:  # not even the first step: start closer to the cable
             lam /= CONTINUATION_FACTOR ** 2
             if lam < CONTINUATION_MIN_LAMBDA:
-                return None, done
+                return None, done, newton
             continue
         factor = math.sqrt(factor)
         if factor < CONTINUATION_MIN_FACTOR:
-            return None, done
+            return None, done, newton
         lam = min(1.0, last * factor)
 
 
@@ -1461,6 +1499,7 @@ def _end_angles(prof, i: int) -> dict:
 def summary(sp: SceneProblem, result, prof: Mapping[str, np.ndarray] | None, refreshes: int = 0) -> dict:
     """The headline numbers of a solved scene (JSON-ready: floats, strs, dicts)."""
     residual = max(result.residual) if result.residual is not None else float("nan")
+    finite = lambda v: float(v) if math.isfinite(v) else None  # noqa: E731  (JSON has no NaN)
     out = {
         "scene": sp.scene.name,
         "variant": sp.variant,
@@ -1468,8 +1507,8 @@ def summary(sp: SceneProblem, result, prof: Mapping[str, np.ndarray] | None, ref
         "status": int(result.status),
         "message": result.message,
         "success": bool(result.success),
-        "residual": float(residual),
-        "error_estimate": float(result.error_estimate),
+        "residual": finite(residual),
+        "error_estimate": finite(result.error_estimate),
         "n_nodes": int(result.n_nodes),
         "newton_iterations": int(result.niter),
         "refreshes": int(refreshes),
@@ -1495,8 +1534,18 @@ def summary(sp: SceneProblem, result, prof: Mapping[str, np.ndarray] | None, ref
 # ----------------------------------------------------------------------------
 # 7. output: text summary, CSV, plot
 # ----------------------------------------------------------------------------
-def _kilo(value: float) -> str:
-    return f"{value / 1e3:.2f}"
+def _num(value, fmt: str) -> str:
+    """``value`` formatted, or "n/a" when the solver could not compute it (None)."""
+    return "n/a" if value is None else format(value, fmt)
+
+
+def si(value: float, unit: str) -> str:
+    """``value`` with an SI prefix and 4 significant digits: 1288618 N -> "1.289 MN", -97.6 N -> "-97.61 N"."""
+    magnitude = abs(value)
+    for factor, prefix in ((1e9, "G"), (1e6, "M"), (1e3, "k")):
+        if magnitude >= factor:
+            return f"{value / factor:.4g} {prefix}{unit}"
+    return f"{value:.4g} {unit}"
 
 
 def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
@@ -1504,32 +1553,34 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     d = summary_
     lines = [f"scene {d['scene']}: variant {d['variant']} ({d['n_states']} states"
              + (f", {shape_label}" if shape_label else "") + f"), initial guess: {d['initial_guess']}"]
+    stats = (f"mesh {d['n_nodes']} nodes, {d['newton_iterations']} Newton iterations, "
+             f"residual {_num(d['residual'], '.2e')}, wall time {d['wall_time_s']:.2f} s")
     if not d["success"]:
         lines.append(f"FAILED (status {d['status']}): {d['message']}")
-        lines.append(f"  residual {d['residual']:.3e}, mesh {d['n_nodes']} nodes, "
-                     f"{d['newton_iterations']} Newton iterations, wall time {d['wall_time_s']:.2f} s")
+        lines.append(f"  {stats}")
         return "\n".join(lines) + "\n"
     lines.append(f"solved: {d['message']}")
-    lines.append(f"  mesh {d['n_nodes']} nodes, {d['newton_iterations']} Newton iterations, "
-                 f"{d['refreshes']} refresh(es), residual {d['residual']:.2e}, wall time {d['wall_time_s']:.2f} s")
-    header = f"  {'end':<8}{'T (kN)':>12}{'P wall (kN)':>14}{'phi (deg)':>12}{'theta (deg)':>13}" \
-             f"{'from vertical (deg)':>21}   position (m)"
-    lines.append(header)
+    extra = f", {d['refreshes']} refresh(es) of the shape-dependent loads" if d["refreshes"] else ""
+    if d.get("stiffness_continuation"):
+        extra += f", stiffness continuation in {len(d['stiffness_continuation'])} steps"
+    lines.append(f"  {stats}{extra}")
+    lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
+                 f"{'from vertical (deg)':>21}   position (m)")
     for which in ("bottom", "top"):
         e = d["ends"][which]
         pos = ", ".join(f"{round(v, 3) + 0.0:.3f}" for v in e["position_m"])  # + 0.0: no "-0.000"
-        lines.append(f"  {which:<8}{_kilo(e['T_N']):>12}{_kilo(e['P_N']):>14}{e['phi_deg']:>12.3f}"
-                     f"{e['theta_deg']:>13.3f}{e['from_vertical_deg']:>21.3f}   ({pos})")
+        lines.append(f"  {which:<8}{si(e['T_N'], 'N'):>13}{si(e['P_N'], 'N'):>13}{e['phi_deg']:>12.3f}"
+                     f"{e['theta_deg'] + 0.0:>13.3f}{e['from_vertical_deg']:>21.3f}   ({pos})")
     td = d.get("touchdown")
     if td:
-        lines.append(f"  touchdown at s = {td['s']:.2f} m, x = {td['x']:.2f} m, z = {td['z']:.2f} m "
-                     f"(T = {_kilo(td['T'])} kN, max penetration {td['max_penetration'] * 1e3:.1f} mm)")
+        lines.append(f"  touchdown at s = {td['s']:.2f} m, x = {td['x']:.2f} m, z = {td['z'] + 0.0:.2f} m "
+                     f"(T = {si(td['T'], 'N')}, max penetration {td['max_penetration'] * 1e3:.1f} mm)")
     else:
-        lines.append("  touchdown: none (no seabed contact)")
+        lines.append("  touchdown: none")
     c, m, t = d["max_curvature"], d["max_bending_moment"], d["min_effective_tension"]
-    lines.append(f"  max curvature {c['value']:.4e} rad/m at s = {c['s']:.2f} m (y = {c['y']:.2f} m)")
-    lines.append(f"  max bending moment {_kilo(m['value'])} kN m at s = {m['s']:.2f} m (y = {m['y']:.2f} m)")
-    lines.append(f"  min effective tension {_kilo(t['value'])} kN at s = {t['s']:.2f} m (y = {t['y']:.2f} m)")
+    lines.append(f"  max curvature {c['value']:.4g} rad/m at s = {c['s']:.2f} m (y = {c['y'] + 0.0:.2f} m)")
+    lines.append(f"  max bending moment {si(m['value'], 'N m')} at s = {m['s']:.2f} m (y = {m['y'] + 0.0:.2f} m)")
+    lines.append(f"  min effective tension {si(t['value'], 'N')} at s = {t['s']:.2f} m (y = {t['y'] + 0.0:.2f} m)")
     return "\n".join(lines) + "\n"
 
 

@@ -18,7 +18,7 @@ from hypothesis import given, settings, strategies as st
 
 import solvers.collocation as C
 from solvers.catenary import solve_suspended
-from solvers.problem import BoundaryCondition, Segment, StaticProblem, fix_state
+from solvers.problem import BoundaryCondition, StaticProblem, fix_state
 from verification import bench_statics as bench
 from verification import mms
 

@@ -23,6 +23,7 @@ Tolerances (each also next to its assert):
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
@@ -105,17 +106,12 @@ def test_linearise_by_finite_differences_matches_the_analytic_jacobian():
     wa = np.zeros(10)
     wb = np.zeros(10)
     wb[d2.STATES.index("phi")] = 0.4  # linearise about a tilted end
-    fd = md.linearise(dataclass_replace(bc, jacobian=None), d2, wa, wb, states=s2.STATES)
+    fd = md.linearise(dataclasses.replace(bc, jacobian=None), d2, wa, wb, states=s2.STATES)
     an = md.linearise(bc, d2, wa, wb, states=s2.STATES)
     # central differences with h = 6e-6: truncation h^2/6 |f'''| ~ 1e-11, rounding eps/h ~ 4e-11
     np.testing.assert_allclose(fd.k_b, an.k_b, atol=1e-9)
     assert an.k_b[d2.STATES.index("phi")] == pytest.approx(-P * math.cos(0.4))
     assert not fd.k_a.any() and not fd.m_a.any() and "linearised" in fd.label
-
-
-def dataclass_replace(obj, **kw):
-    import dataclasses
-    return dataclasses.replace(obj, **kw)
 
 
 def test_static_to_dynamic_maps_states_by_name():
@@ -138,17 +134,19 @@ def test_taut_string():
     # with the bending and (1 + e0) corrections the model is the beam formula to round-off
     # (measured <= 5e-14; 1e-10 is the frequency tolerance of this file)
     assert max(r.rel_error for r in corrected) < 1e-10
-    # the bare string formula is off by the bending correction EI k^2/(2T) (n = 1..5:
-    # 4.9e-6 .. 1.2e-4), and by no more than 1 % beyond it
+    # the bare string formula is off by the bending correction x/2, x = EI k^2/T (n = 1..5:
+    # 4.9e-6 .. 1.2e-4); the next term of sqrt(1 + x) is x^2/8, i.e. x/4 <= 6e-5 of it, and
+    # the model's e0/2 = T/(2 EA) = 5e-9 is 1.0e-3 of it at n = 1: 2e-3 relative bounds both
     for j, r in enumerate(raw, start=1):
         bend = 1e-2 * (j * math.pi) ** 2 / (2 * 1e4)
-        assert r.rel_error == pytest.approx(bend, rel=1e-2)
+        assert r.rel_error == pytest.approx(bend, rel=2e-3)
 
 
 def test_tensioned_beam_with_the_models_extensibility():
     rows = C.tensioned_beam_case()
     assert max(r.rel_error for r in rows) < 1e-10  # measured 6e-11 for n = 6 at degree 24
-    # without the (1 + e0) = 1 + 5e-5 the frequencies would be off by e0/2 = 2.5e-5
+    # without the (1 + e0) = 1 + 5e-5 the frequencies would be off by e0/2 = 2.5e-5: the
+    # shift is -e0/2 up to 3e0^2/8 (4e-5 of it) and the discretisation (1e-10/2.5e-5 = 4e-6)
     w = np.array([r.computed for r in rows])
     bare = np.sqrt(R.tensioned_beam_frequencies(6, 1.0, 1.0, 50.0, 1.0))
     np.testing.assert_allclose(w / bare - 1, -0.5 * 50.0 / 1e6, rtol=1e-4)
@@ -189,7 +187,9 @@ def test_mode_shapes_of_the_pinned_beam_are_sines():
         np.testing.assert_allclose(dy * sign, exact, atol=1e-9)
         assert np.abs(dx).max() < 1e-9
         phi = res.mode(idx)(s)[d2.STATES.index("phi")]
-        np.testing.assert_allclose(phi * sign, (j + 1) * math.pi * np.cos((j + 1) * math.pi * s), atol=1e-7)
+        # phi1 = y1_s/(1 + e0): the slope, e0 = 1e-11; 1e-9 scaled by the slope amplitude j pi
+        np.testing.assert_allclose(phi * sign, (j + 1) * math.pi * np.cos((j + 1) * math.pi * s),
+                                   atol=1e-9 * (j + 1) * math.pi)
     assert res.periods[0] == pytest.approx(2 * math.pi / abs(res.eigenvalues[0].imag))
 
 
@@ -210,6 +210,7 @@ def test_split_into_segments_changes_nothing():
     p = C.base_params(d2)
     one = md.solve_modes(C.straight_problem(d2, ("clamped", "free"), 0.0, p), n=24, k=8)
     three = md.solve_modes(C.straight_problem(d2, ("clamped", "free"), 0.0, p, n_segments=3), n=16, k=8)
+    # both converged to round-off for the 4 modes (n = 24 on one, 16 on each third)
     np.testing.assert_allclose(three.natural_frequencies(), one.natural_frequencies(), rtol=1e-10)
 
 
@@ -297,9 +298,10 @@ def test_supported_pipe_divergence():
 def test_without_the_centrifugal_term_supported_pipes_do_not_diverge(supports):
     for u in (2.0, 4.0, 7.0, 9.0):  # beyond 2 pi
         res = md.solve_modes(C.pipe_problem(u, 0.3, supports, centrifugal=False), n=24, k=8)
-        # gyroscopic with positive stiffness: neutral, eigenvalues on the imaginary axis
+        # gyroscopic with positive stiffness: neutral, eigenvalues on the imaginary axis to
+        # rounding (GROWTH_RTOL = 1e-8, measured <= 2e-11)
         assert res.stability.stable
-        assert np.abs(res.eigenvalues.real).max() < 1e-8 * np.abs(res.eigenvalues).max()
+        assert np.abs(res.eigenvalues.real).max() < md.GROWTH_RTOL * np.abs(res.eigenvalues).max()
 
 
 def test_trace_and_find_thresholds_for_divergence():
@@ -308,6 +310,7 @@ def test_trace_and_find_thresholds_for_divergence():
     assert tr.verdicts[:3] == ("stable",) * 3 and tr.verdicts[-1] == "divergence"
     assert tr.eigenvalues.shape == (5, 6)
     found = md.find_thresholds(tr, at, kind="divergence", n=20, k=6)
+    # brentq to xtol 1e-10 (default) on a discretisation converged to ~1e-12
     assert len(found) == 1 and found[0].value == pytest.approx(math.pi, rel=1e-9)
     assert found[0].method == "brentq"
     g = tr.growth("divergence")
@@ -318,7 +321,7 @@ def test_vary_parameter():
     prob = C.straight_problem(d2, ("pinned", "pinned"), 0.0, C.base_params(d2))
     tr = md.trace(md.vary_parameter(prob, "EI_eta"), [1.0, 4.0], n=16, k=2)
     w = np.abs(tr.eigenvalues[:, 0].imag)
-    assert w[1] / w[0] == pytest.approx(2.0, rel=1e-10)  # omega ~ sqrt(EI)
+    assert w[1] / w[0] == pytest.approx(2.0, rel=1e-10)  # omega ~ sqrt(EI) exactly (T = 0): round-off
 
 
 # --------------------------------------------------------------------------- #
@@ -342,14 +345,17 @@ def test_s_shape_by_a_trace_of_the_model():
     tr = md.trace(at, np.arange(10.2, 12.45, 0.1), n=C.N_FLUTTER, k=C.K_CASES)
     found = md.find_thresholds(tr, at, kind="flutter", xtol=1e-9, n=C.N_FLUTTER, k=C.K_CASES)
     ref = [c.u for c in C.reference_crossings(0.65, C.FLUTTER_U_MAX[0.65])]
+    # the trace step 0.1 is below the loop width 0.133; the thresholds as in the table (1e-7)
     np.testing.assert_allclose([t.value for t in found], ref, rtol=1e-7)
+    assert [t.method for t in found] == ["brentq"] * 3
 
 
 def test_cantilever_ablations():
     abl = C.cantilever_ablations()
-    # T(L) = 0 (no centrifugal term): Coriolis alone damps every mode
+    # T(L) = 0 (no centrifugal term): Coriolis alone damps every mode (least damped:
+    # Re lambda = -0.74 at u = 10); -0.1 only says "clearly negative"
     assert all(g < -0.1 for g in abl["T(L)=0"].values())
-    # no Coriolis: Beck's follower column, whatever beta
+    # no Coriolis: Beck's follower column, whatever beta (bisection to 1e-9, module docstring)
     u_nc, u_beck = abl["no Coriolis"]
     assert u_nc == pytest.approx(u_beck, rel=1e-8)
     # with every term: u_cr(0.2) = 5.59 > Beck's 4.48 (Coriolis stabilises at beta = 0.2)
@@ -367,5 +373,5 @@ def test_fluid_rotary_inertia_lowers_the_divergence_speed():
     j = 0.01
     u_ji = md.threshold(lambda u: C.pipe_problem(u, 0.2, ("pinned", "pinned"), ji_ratio=j), 2.7, 3.1,
                         kind="divergence", n=24, k=8).value
-    assert u_ji == pytest.approx(R.pinned_pipe_divergence_with_ji(j), rel=1e-9)
+    assert u_ji == pytest.approx(R.pinned_pipe_divergence_with_ji(j), rel=1e-9)  # brentq xtol 1e-10
     assert u_ji < math.pi * (1 - 0.04)  # pi/sqrt(1 + pi^2/100): 4.6 % lower

@@ -173,8 +173,10 @@ def test_string_frequencies_by_chebyshev():
         A[r] = 0.0
         A[r, r] = 1.0
         B[r] = 0.0
-    w2 = np.sort(linalg.eigvals(A, B).real[np.isfinite(linalg.eigvals(A, B))])
+    ev = linalg.eigvals(A, B)
+    w2 = np.sort(ev.real[np.isfinite(ev)])
     w2 = w2[w2 > 0]
+    # second order only (D^2, condition ~n^4): the sines are resolved to round-off, ~1e-13
     np.testing.assert_allclose(np.sqrt(w2[:5]), R.string_frequencies(5, 1.0, 4.0, 2.0), rtol=1e-10)
 
 
@@ -198,7 +200,9 @@ def test_clamped_free_roots_by_shooting():
         shot = optimize.brentq(shooting_determinant, r - 0.3, r + 0.3, xtol=1e-13)
         # shooting's integration tolerance rtol 1e-12 gives the root to ~1e-11
         assert shot == pytest.approx(r, rel=1e-10)
-    np.testing.assert_allclose(R.clamped_free_frequencies(3, 2.0, 8.0, 0.5), roots[:3] ** 2 * math.sqrt(8 / (0.5 * 16)))
+    # the dimensional scaling (beta_j L)^2 sqrt(EI/(m L^4)), to round-off
+    np.testing.assert_allclose(R.clamped_free_frequencies(3, 2.0, 8.0, 0.5), roots[:3] ** 2 * math.sqrt(8 / (0.5 * 16)),
+                               rtol=1e-14)
 
 
 def test_clamped_free_frequencies_by_chebyshev():
@@ -272,6 +276,7 @@ def test_cantilever_function_is_independent_of_the_order_of_the_roots(monkeypatc
     roots = R.cantilever_roots(omega, u, beta)
     for perm in ([1, 0, 2, 3], [3, 2, 1, 0], [2, 0, 3, 1]):
         monkeypatch.setattr(R, "cantilever_roots", lambda *a, p=perm: roots[p])
+        # the same numbers in another order: round-off of a 4x4 determinant, ~1e-15
         assert R.cantilever_function(omega, u, beta) == pytest.approx(f, rel=1e-12)
 
 
@@ -313,7 +318,7 @@ def test_all_crossings_by_chebyshev(beta, u_max):
                             0.995 * c.u, 1.005 * c.u, xtol=1e-12)
         assert u == pytest.approx(c.u, rel=CHEB_RTOL)
         lam = scalar_pipe_eigenvalues(c.u, beta, ("clamped", "free"), n=N_CHEB_HIGH)
-        assert np.min(np.abs(lam - 1j * c.omega)) < 1e-5 * c.omega
+        assert np.min(np.abs(lam - 1j * c.omega)) < CHEB_RTOL * c.omega  # measured <= 1.5e-8
     # alternation per branch: loss, regain, loss ...
     for mode in {c.mode for c in cross}:
         seq = [c.destabilising for c in cross if c.mode == mode]
@@ -333,6 +338,8 @@ def test_beck_column_by_chebyshev():
     assert u == pytest.approx(u_cr, rel=CHEB_RTOL)
     # P_cr L^2/EI = 20.05 (Beck 1952), quoted to 4 significant figures
     assert u_cr ** 2 == pytest.approx(20.05, abs=0.005)
+    # 0.1 % either side: neutral (measured 5e-12; rounding of a near-double eigenvalue can
+    # reach sqrt(1e-9) ~ 3e-5, hence 1e-4) and clearly growing (measured 0.44)
     assert max_growth(scalar_pipe_eigenvalues(0.999 * u_cr, 0.0, ("clamped", "free"))) < 1e-4
     assert max_growth(scalar_pipe_eigenvalues(1.001 * u_cr, 0.0, ("clamped", "free"))) > 0.1
 

@@ -347,10 +347,10 @@ def test_section_of_one_annulus_is_the_closed_form():
     props = scene_mod.section_properties([_part(outer_diameter=D, inner_diameter=d)])
     I = math.pi * (D ** 4 - d ** 4) / 64
     assert props.EI_xi == pytest.approx(207e9 * I, rel=1e-12)  # round-off only
-    assert props.EI_eta == pytest.approx(207e9 * I, rel=1e-12)
-    assert props.GI_p == pytest.approx(80e9 * 2 * I, rel=1e-12)
-    assert props.EA == pytest.approx(207e9 * math.pi * (D ** 2 - d ** 2) / 4, rel=1e-12)
-    assert props.mass_per_length == pytest.approx(7850 * math.pi * (D ** 2 - d ** 2) / 4, rel=1e-12)
+    assert props.EI_eta == pytest.approx(207e9 * I, rel=1e-12)  # the same sums: round-off only
+    assert props.GI_p == pytest.approx(80e9 * 2 * I, rel=1e-12)  # likewise
+    assert props.EA == pytest.approx(207e9 * math.pi * (D ** 2 - d ** 2) / 4, rel=1e-12)  # likewise
+    assert props.mass_per_length == pytest.approx(7850 * math.pi * (D ** 2 - d ** 2) / 4, rel=1e-12)  # likewise
 
 
 def test_section_principal_axes_of_an_offset_assembly():
@@ -368,6 +368,7 @@ def test_section_principal_axes_of_an_offset_assembly():
     EIyy = 207e9 * (I1 + A1 * XC ** 2) + 70e9 * (0.3 * 0.05 ** 3 / 12 + A2 * (0.25 - XC) ** 2)
     EIxy = 207e9 * A1 * XC * YC + 70e9 * A2 * (0.25 - XC) * (0.1 - YC)
     xi, eta, prod = rotate_rigidities(EIxx, EIyy, EIxy, props.angle)
+    # two routes to the same numbers (principal values vs rotation at the angle): round-off
     assert float(xi) == pytest.approx(props.EI_xi, rel=1e-12)
     assert float(eta) == pytest.approx(props.EI_eta, rel=1e-12)
     assert abs(float(prod)) <= 1e-12 * props.EI_xi  # round-off of the principal angle
@@ -440,7 +441,7 @@ def test_taper_switches_varying_rigidity_on_and_gives_the_slope():
     s = np.array([0.0, 5.0, 10.0])
     at = lambda v: np.broadcast_to(v(s) if callable(v) else v, s.shape)  # noqa: E731
     assert at(params["EI_eta_s"]) == pytest.approx((2.0e5 - 3.4953e5) / 10.0, rel=1e-12)  # round-off
-    assert at(params["EI_eta"]) == pytest.approx([3.4953e5, 2.74765e5, 2.0e5], rel=1e-12)
+    assert at(params["EI_eta"]) == pytest.approx([3.4953e5, 2.74765e5, 2.0e5], rel=1e-12)  # linear: round-off
 
 
 # ----------------------------------------------------------------------------
@@ -452,6 +453,7 @@ def test_current_profile_is_linear_in_depth_constant_beyond_and_zero_above_the_s
     y = h_w - np.array([0.0, 25.0, 125.0, 1199.0, 1200.0, -5.0 + 0.0])
     y[-1] = h_w + 5.0  # above the surface
     speed, slope = current_speed(scene, y)
+    # linear interpolation of the profile's points: exact up to round-off
     assert speed == pytest.approx([1.0, 0.95, 0.75, 0.1 + 0.2 / 700, 0.1, 0.0], rel=1e-12)
     # dU/dy = -dU/d(depth): between 0 and 50 m the speed drops 0.1 m/s
     assert slope[1] == pytest.approx(0.1 / 50.0, rel=1e-12)
@@ -506,6 +508,7 @@ def test_wall_tension_offset_is_II_91_2():
     p_o = env.water_density * env.gravity * (env.h_w - y)
     p_i = con.density * env.gravity * (con.free_surface_elevation - y)
     A_o, A_i = math.pi * 0.273 ** 2 / 4, math.pi * 0.2318 ** 2 / 4
+    # the same formula evaluated by hand: round-off
     assert float(pressure_offset(scene, seg, 0.5, y)) == pytest.approx(p_o * A_o - p_i * A_i, rel=1e-12)
 
 
@@ -554,7 +557,8 @@ def test_scr_touches_down_and_the_tension_is_least_on_the_seabed(solved):
     assert td is not None and 0 < td["s"] < 1800.0
     # frictionless seabed: the grounded part carries the constant H; the minimum is there
     assert summary["min_effective_tension"]["s"] <= td["s"] + 1.0  # one output spacing (4.5 m) of slack
-    assert summary["max_effective_tension"]["s"] == pytest.approx(1800.0)
+    # the hang-off carries the whole suspended weight: the maximum is the last output point
+    assert summary["max_effective_tension"]["s"] == pytest.approx(1800.0, rel=1e-12)
 
 
 @needs_solver
@@ -664,7 +668,7 @@ max_nodes = 4000
 
 
 @needs_solver
-@settings(derandomize=True, deadline=None, max_examples=12, suppress_health_check=[HealthCheck.too_slow])
+@settings(derandomize=True, deadline=None, max_examples=20, suppress_health_check=[HealthCheck.too_slow])
 @given(L=st.floats(100.0, 2000.0), chord_fraction=st.floats(0.5, 0.95), angle_deg=st.floats(10.0, 80.0),
        EA=st.floats(1e8, 1e10), EI=st.floats(1e3, 1e8), mass=st.floats(20.0, 300.0), D=st.floats(0.1, 0.5),
        bore_fraction=st.floats(0.5, 0.9))

@@ -23,10 +23,12 @@ reference mesh, so at least as accurate), because the reference's dense output
 is only of stage order between its own mesh points.
 
 Time: best of REPEATS wall-clock runs (runs longer than LONG_RUN are not
-repeated).  Printed: the table, and the speed ratio at 1e-8: the time solve_bvp
-needs for a curvature error <= 1e-8 divided by the time solve_static (best order)
-needs for the same, and the ratio at the requested tol = 1e-8.  Written to
-``results/bench_statics.json``.  Nothing here asserts on time.
+repeated).  Printed: the table, and the speed ratios at 1e-8 -- at equal
+accuracy (the time solve_bvp needs for a curvature error of 1e-8 over the time
+the best solve_static order needs, read off each work-precision curve), and at
+the equal requested tol = 1e-8 (solve_bvp's tol bounds a residual relative to
+1 + |f|, not the curvature error, so the two are different questions).  Written
+to ``results/bench_statics.json``.  Nothing here asserts on time.
 """
 from __future__ import annotations
 
@@ -45,7 +47,12 @@ from solvers.collocation import solve_static
 from solvers.problem import Segment, StaticProblem, fix_state
 
 RESULTS = Path("results") / "bench_statics.json"
-TOLERANCES = (1e-4, 1e-5, 1e-6, 1e-7, 1e-8, 1e-9, 1e-10)
+#: Requested tolerances, 1e-4 ... 1e-10 in half decades (finer than decades, so
+#: that the time to a given accuracy is read off the curve, not off one run).
+TOLERANCES = (1e-4, 3e-5, 1e-5, 3e-6, 1e-6, 3e-7, 1e-7, 3e-8, 1e-8, 3e-9, 1e-9, 3e-10, 1e-10)
+#: solve_bvp's mesh limit: beyond ~2e4 nodes a run takes minutes (at tol 1e-10 it
+#: grows past 3e5 nodes and fails after ~7 minutes); the limit makes it fail fast.
+BVP_MAX_NODES = 20000
 ORDERS = (4, 6, 8)
 REPEATS = 3
 LONG_RUN = 5.0          # s: a run this long is timed once
@@ -109,7 +116,7 @@ def run_solve_bvp(problem, guess, tol):
     x0 = np.linspace(0.0, LENGTH, INITIAL_NODES)
     sol = solve_bvp(lambda x, y: MODULE.rhs(x, y, params), bc, x0, guess(x0),
                     fun_jac=lambda x, y: MODULE.jac(x, y, params), bc_jac=lambda ya, yb: (dA, dB),
-                    tol=tol, max_nodes=10 ** 6)
+                    tol=tol, max_nodes=BVP_MAX_NODES)
     return {"success": bool(sol.success), "message": sol.message, "nodes": len(sol.x),
             "unknowns": int(sol.y.size), "s": sol.x, "omega": sol.y[IDX["Omega_eta"]]}
 
@@ -153,9 +160,21 @@ class Reference:
 
 
 def time_to_reach(rows, target):
-    """Least time among the runs whose error is <= target (inf if none)."""
-    times = [r["time"] for r in rows if r["success"] and r["error"] <= target]
-    return min(times) if times else float("inf")
+    """Time a solver needs for an error <= target, read off its work-precision curve.
+
+    Runs in order of decreasing tol; between the last run with error > target
+    and the first with error <= target, log(time) is interpolated linearly in
+    log(error).  Returns (interpolated, measured): measured is the least time of
+    the runs that reached the target (inf if none did).
+    """
+    ok = [r for r in rows if r["success"] and np.isfinite(r["error"]) and r["error"] > 0]
+    reached = [r["time"] for r in ok if r["error"] <= target]
+    measured = min(reached) if reached else float("inf")
+    for a, b in zip(ok[:-1], ok[1:]):
+        if a["error"] > target >= b["error"]:
+            f = np.log(target / a["error"]) / np.log(b["error"] / a["error"])
+            return float(np.exp(np.log(a["time"]) + f * (np.log(b["time"]) - np.log(a["time"])))), measured
+    return measured, measured
 
 
 def main() -> None:
@@ -186,15 +205,18 @@ def main() -> None:
     by_solver = {name: [r for r in rows if r["solver"] == name] for name, _ in solvers}
     bvp = "scipy solve_bvp"
     reach = {name: time_to_reach(r, TARGET_ERROR) for name, r in by_solver.items()}
-    best = min((n for n in reach if n != bvp), key=lambda n: reach[n])
+    best = min((n for n in reach if n != bvp), key=lambda n: reach[n][0])
+    ratio_interp = reach[bvp][0] / reach[best][0]
+    ratio_measured = reach[bvp][1] / reach[best][1]
     at_tol = {name: next(r["time"] for r in rs if r["tol"] == TARGET_ERROR) for name, rs in by_solver.items()}
-    ratio_reach = reach[bvp] / reach[best]
     ratio_tol = {name: at_tol[bvp] / at_tol[name] for name in by_solver if name != bvp}
-    print(f"time to a curvature error <= {TARGET_ERROR:g}: " +
-          ", ".join(f"{n}: {t:.4f} s" for n, t in reach.items()))
-    print(f"speed ratio at {TARGET_ERROR:g} (equal accuracy): solve_bvp / {best} = {ratio_reach:.1f}x")
-    print(f"speed ratio at requested tol {TARGET_ERROR:g}: " +
-          ", ".join(f"solve_bvp / {n.split()[-1] and n} = {r:.1f}x" for n, r in ratio_tol.items()))
+    print(f"time to a curvature error <= {TARGET_ERROR:g} (interpolated on the curve / fastest run that got there):")
+    for name, (interp, measured) in reach.items():
+        print(f"  {name:22s} {interp:9.4f} s / {measured:9.4f} s")
+    print(f"speed ratio at equal accuracy {TARGET_ERROR:g}: solve_bvp / {best} = {ratio_interp:.1f}x "
+          f"(interpolated), {ratio_measured:.1f}x (fastest runs)")
+    print(f"speed ratio at requested tol = {TARGET_ERROR:g}: " +
+          ", ".join(f"solve_bvp / order {n.split()[-1]} = {r:.1f}x" for n, r in ratio_tol.items()))
 
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
     RESULTS.write_text(json.dumps({
@@ -205,9 +227,9 @@ def main() -> None:
         "error_metric": "max |Omega_eta - ref| at the solver's mesh points / max |Omega_eta_ref|",
         "timing": f"best of {REPEATS} (runs over {LONG_RUN} s once)",
         "runs": rows,
-        "time_to_target_s": reach,
         "target_error": TARGET_ERROR,
-        "speed_ratio_equal_accuracy": {"versus": best, "ratio": ratio_reach},
+        "time_to_target_s": {n: {"interpolated": a, "fastest_run": b} for n, (a, b) in reach.items()},
+        "speed_ratio_equal_accuracy": {"versus": best, "interpolated": ratio_interp, "fastest_runs": ratio_measured},
         "speed_ratio_at_requested_tol": ratio_tol,
         "machine": {"python": platform.python_version(), "numpy": np.__version__, "scipy": scipy.__version__,
                     "processor": platform.processor() or platform.machine()},

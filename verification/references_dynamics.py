@@ -62,7 +62,7 @@ __all__ = [
     "euler_load", "PipeGroups", "pipe_groups", "supported_pipe_divergence", "pinned_pipe_divergence_with_ji",
     "cantilever_roots", "cantilever_function", "cantilever_frequency", "cantilever_branches",
     "FlutterCrossing", "cantilever_flutter", "cantilever_critical_velocity", "beck_critical_load",
-    "stability_table", "main",
+    "SShape", "locate_s_shape", "stability_table", "main",
 ]
 
 _EPS = np.finfo(float).eps
@@ -532,6 +532,74 @@ def beck_critical_load(tol: float = 1e-13) -> tuple[float, float]:
     return u_cr, stationary(u_cr)
 
 
+@dataclasses.dataclass(frozen=True)
+class SShape:
+    """A β-interval where u_cr(β) is multivalued (an S-shaped part of the stability curve)."""
+
+    beta_low: float    #: fold where the upper pair of crossings (regain, loss) appears
+    beta_high: float   #: fold where the lower pair (loss, regain) disappears
+    u_low: float       #: u of the upper pair at beta_low (where it is born)
+    u_high: float      #: u of the lower pair at beta_high (where it dies)
+
+
+def _crossings_below(beta: float, u_cut: float, n_modes: int, du: float) -> list[FlutterCrossing]:
+    return cantilever_flutter(beta, u_max=u_cut, n_modes=n_modes, du=du)
+
+
+def locate_s_shape(beta_a: float, beta_b: float, u_cut: float, n_modes: int = 4, du: float = 0.02,
+                   tol: float = 1e-4) -> SShape | None:
+    """The S-shaped part between β_a and β_b, where u_cr(β) (below u_cut) jumps upward.
+
+    1. Bisection on "u_cr(β) is on the lower part" (u_cr below the mid-jump value)
+       finds β* where the lower part ends; just above β* the curve has one crossing,
+       just below three (loss, regain, loss) if the S is wider than ``tol``.
+    2. Bisection on "three or more crossings below u_cut" between β* and the first
+       β below (above) it without three crossings, stepping outwards from β_a (β_b)
+       by β_b − β_a, finds the two folds to ``tol``.  A loop narrower than ``du``
+       is not seen, so the folds are located to ``tol`` plus the β over which the
+       loop width grows to ``du`` (~ (du/C)², C = d width/d √β: negligible).
+
+    Returns None when no β with three crossings is found (a jump without an S).
+    """
+    lo_cr = _crossings_below(beta_a, u_cut, n_modes, du)[0].u
+    hi_cr = _crossings_below(beta_b, u_cut, n_modes, du)[0].u
+    u_mid = 0.5 * (lo_cr + hi_cr)
+
+    def lower(beta):
+        return _crossings_below(beta, u_cut, n_modes, du)[0].u < u_mid
+
+    a, b = beta_a, beta_b
+    while b - a > tol:
+        m = 0.5 * (a + b)
+        a, b = (m, b) if lower(m) else (a, m)
+    inside = next((x for x in (a, a - tol, a - 2 * tol)
+                   if len(_crossings_below(x, u_cut, n_modes, du)) >= 3), None)
+    if inside is None:
+        return None
+
+    def multivalued(beta):
+        return len(_crossings_below(beta, u_cut, n_modes, du)) >= 3
+
+    def fold(x_out, x_in):
+        while abs(x_in - x_out) > tol:
+            m = 0.5 * (x_out + x_in)
+            x_out, x_in = (x_out, m) if multivalued(m) else (m, x_in)
+        return x_in
+
+    # the S may extend beyond the grid interval that showed the jump: step outwards
+    width = beta_b - beta_a
+    out_low, out_high = beta_a, beta_b
+    while out_low > width and multivalued(out_low):
+        out_low -= width
+    while out_high < 1.0 - width and multivalued(out_high):
+        out_high += width
+    b_low, b_high = fold(out_low, inside), fold(out_high, inside)
+    at_low = _crossings_below(b_low, u_cut, n_modes, du)
+    at_high = _crossings_below(b_high, u_cut, n_modes, du)
+    return SShape(beta_low=b_low, beta_high=b_high, u_low=0.5 * (at_low[1].u + at_low[2].u),
+                  u_high=0.5 * (at_high[0].u + at_high[1].u))
+
+
 def stability_table(betas: Sequence[float], **kwargs) -> list[dict]:
     """Rows {beta, crossings: [(u, omega, mode, destabilising)...], u_cr} for each β."""
     rows = []
@@ -545,19 +613,36 @@ def stability_table(betas: Sequence[float], **kwargs) -> list[dict]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    """Print u_cr(β) across [0, 1] with every crossing (``python -m verification.references_dynamics``)."""
+    """Print u_cr(β) across [0, 1] with every crossing, and the S-shaped parts
+    (``python -m verification.references_dynamics``)."""
     import argparse
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--step", type=float, default=0.02, help="beta step (default 0.02)")
     parser.add_argument("--u-max", type=float, default=24.0)
+    parser.add_argument("--no-s-shapes", action="store_true", help="skip locating the S-shaped parts")
     args = parser.parse_args(argv)
     u_beck, w_beck = beck_critical_load()
     print(f"beta = 0 (Beck): u_cr = {u_beck:.6f} (u^2 = {u_beck ** 2:.5f}), omega = {w_beck:.5f}")
+    print("crossings: +u destabilising, -u restabilising; (w = omega there, m = branch from beam mode m)")
     betas = np.round(np.arange(args.step, 1.0 + 1e-9, args.step), 10)
-    for row in stability_table(betas, u_max=args.u_max, n_modes=6):
+    rows = stability_table(betas, u_max=args.u_max, n_modes=6, du=0.05, h0=0.2)
+    for row in rows:
         cs = "  ".join(f"{'+' if d else '-'}{u:.5f}(w={w:.3f},m{k})" for u, w, k, d in row["crossings"])
         u_cr = "none" if row["u_cr"] is None else f"{row['u_cr']:.6f}"
         print(f"beta = {row['beta']:.3f}: u_cr = {u_cr}   crossings: {cs}")
+    if args.no_s_shapes:
+        return 0
+    print("S-shaped parts (u_cr jumps by > 0.5 between grid points):")
+    for ra, rb in zip(rows[:-1], rows[1:]):
+        if ra["u_cr"] is None or rb["u_cr"] is None or rb["u_cr"] - ra["u_cr"] < 0.5:
+            continue
+        sh = locate_s_shape(ra["beta"], rb["beta"], u_cut=rb["u_cr"] + 0.3)
+        if sh is None:
+            print(f"  jump {ra['u_cr']:.3f} -> {rb['u_cr']:.3f} between beta = {ra['beta']:.3f} and "
+                  f"{rb['beta']:.3f}: no multivalued beta found")
+            continue
+        print(f"  beta in [{sh.beta_low:.4f}, {sh.beta_high:.4f}]: three crossings; upper pair born at "
+              f"u = {sh.u_low:.3f}, lower pair dies at u = {sh.u_high:.3f}")
     return 0
 
 
