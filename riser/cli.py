@@ -12,6 +12,9 @@ Subcommands
     Solve the statics of a scene (``scenes/README.md``): the model variant the
     scene needs, a summary, profiles CSV and a plot in ``results/<scene name>/``.
     Exit 1 when the solver fails.
+``riser bench statics|codegen|hard|modes``
+    Run a benchmark script's ``main()`` (``verification.bench_statics``,
+    ``bench_codegen``, ``hard_cases``, ``bench_modes``) and print its output.
 
 Errors (bad arguments, and the ``ValueError``/``KeyError``/``FileNotFoundError``
 that the library layers raise with a message) are printed as one line to stderr
@@ -270,6 +273,22 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     return 0 if solution.result.success else 1
 
 
+#: ``riser bench NAME`` -> the module whose ``main()`` it runs.
+BENCHES = {"statics": "verification.bench_statics", "codegen": "verification.bench_codegen",
+           "hard": "verification.hard_cases", "modes": "verification.bench_modes"}
+
+
+def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
+    """``riser bench NAME``: run the benchmark's ``main()``; its exit code (None -> 0)."""
+    import contextlib
+    import importlib
+
+    module = importlib.import_module(BENCHES[args.name])  # lazy: NumPy, SciPy, maybe SymPy
+    with contextlib.redirect_stdout(out):
+        code = module.main()
+    return int(code or 0)
+
+
 def dataclasses_replace(obj, **changes):
     """``dataclasses.replace`` (imported lazily: the CLI's start-up stays light)."""
     import dataclasses
@@ -323,6 +342,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--tol", type=_positive_float, default=None, metavar="T",
                    help="collocation tolerance (default: the scene's solver.tol)")
     p.set_defaults(func=cmd_solve)
+
+    p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes) and print it")
+    p.add_argument("name", choices=tuple(BENCHES), metavar="{" + ",".join(BENCHES) + "}",
+                   help="statics: verification.bench_statics; codegen: verification.bench_codegen; "
+                        "hard: verification.hard_cases; modes: verification.bench_modes")
+    p.set_defaults(func=cmd_bench)
     return parser
 
 
