@@ -587,7 +587,7 @@ def main(argv: Sequence[str] | None = None) -> int:
 
 #: Modules whose import registers further cases; imported last because they import
 #: this module (Dedalus-style registration on import).
-CASE_MODULES = ("verification.buckling",)
+CASE_MODULES = ("verification.buckling", "verification.catenary_cases")
 
 
 def _load_case_modules() -> None:
