@@ -380,6 +380,9 @@ def records(use_cache: bool = True) -> list[dict]:
     derivation module, or another SymPy, recomputes them).
     """
     import json
+    # Only the project's own ledger modules are hashed into the cache key; a ledger
+    # assembled from other modules (a test's fake) is never cached.
+    use_cache = use_cache and all(m.startswith("derivation.") for m in LEDGER_MODULES)
     path = _records_cache_path()
     if use_cache and path.is_file():
         return json.loads(path.read_text())

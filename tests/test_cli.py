@@ -35,23 +35,10 @@ def _fake_entries() -> list[LedgerEntry]:
     ]
 
 
-def _clear_ledger_caches() -> None:
-    # The ledger caches entries and checks per process; a fake must not leak into
-    # (or be shadowed by) the real ledger used by other tests.
-    ledger.all_entries.cache_clear()
-    ledger._check_cached.cache_clear()
-
-
 @pytest.fixture
-def fake_ledger(monkeypatch):
-    """Replace the ledger's modules by one fake module of four entries."""
-    mod = types.ModuleType(FAKE_MODULE)
-    mod.ledger_entries = _fake_entries
-    monkeypatch.setitem(sys.modules, FAKE_MODULE, mod)
-    monkeypatch.setattr(ledger, "LEDGER_MODULES", (FAKE_MODULE,))
-    _clear_ledger_caches()
-    yield [e.eq for e in _fake_entries()]
-    _clear_ledger_caches()
+def fake_ledger(install_fake_ledger):
+    """The ledger replaced by the fake entries above."""
+    return install_fake_ledger(_fake_entries, FAKE_MODULE)
 
 
 def _one_error_line(err: str) -> str:

@@ -4,8 +4,6 @@ from __future__ import annotations
 import base64
 import re
 import subprocess
-import sys
-import types
 
 import pytest
 import sympy as sp
@@ -37,22 +35,10 @@ def _fake_entries() -> list[LedgerEntry]:
     ]
 
 
-def _clear_ledger_caches() -> None:
-    # Entries and checks are cached per process; keep the fake out of other tests.
-    ledger.all_entries.cache_clear()
-    ledger._check_cached.cache_clear()
-
-
 @pytest.fixture
-def fake_ledger(monkeypatch):
-    """Replace the ledger's modules by one fake module of three entries."""
-    mod = types.ModuleType(FAKE_MODULE)
-    mod.ledger_entries = _fake_entries
-    monkeypatch.setitem(sys.modules, FAKE_MODULE, mod)
-    monkeypatch.setattr(ledger, "LEDGER_MODULES", (FAKE_MODULE,))
-    _clear_ledger_caches()
-    yield
-    _clear_ledger_caches()
+def fake_ledger(install_fake_ledger):
+    """The ledger replaced by the fake entries above."""
+    install_fake_ledger(_fake_entries, FAKE_MODULE)
 
 
 def _record(eq: str, status: str = "verified", printed: str = "a = b", derived: str = "a = b") -> dict:
