@@ -275,7 +275,8 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
 
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
 BENCHES = {"statics": "verification.bench_statics", "codegen": "verification.bench_codegen",
-           "hard": "verification.hard_cases", "modes": "verification.bench_modes"}
+           "hard": "verification.hard_cases", "modes": "verification.bench_modes",
+           "variants": "verification.bench_variants"}
 
 
 def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
@@ -343,10 +344,11 @@ def build_parser() -> argparse.ArgumentParser:
                    help="collocation tolerance (default: the scene's solver.tol)")
     p.set_defaults(func=cmd_solve)
 
-    p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes) and print it")
+    p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes, variants) and print it")
     p.add_argument("name", choices=tuple(BENCHES), metavar="{" + ",".join(BENCHES) + "}",
                    help="statics: verification.bench_statics; codegen: verification.bench_codegen; "
-                        "hard: verification.hard_cases; modes: verification.bench_modes")
+                        "hard: verification.hard_cases; modes: verification.bench_modes; "
+                        "variants: verification.bench_variants (static3d vs static2d on a planar riser)")
     p.set_defaults(func=cmd_bench)
     return parser
 

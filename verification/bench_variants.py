@@ -1,0 +1,70 @@
+"""Cost of the 3-D variant against the planar one on a planar problem (issue target: <= 3x).
+
+The same pinned-pinned heavy riser (verification.catenary_cases: L, W, EA, span,
+EI = 1e-4 T_A L^2) is solved by ``static2d`` (7 states) and ``static3d`` (13 states,
+theta = psi = z = 0 imposed) from the same catenary guess, at the same tolerance
+and order; the best of several wall times of each is printed with their ratio and
+the agreement of the two solutions.  Prints numbers, asserts nothing about time.
+
+Run: ``python -m verification.bench_variants`` (or ``riser bench variants``).
+"""
+from __future__ import annotations
+
+import json
+import time
+from pathlib import Path
+
+import numpy as np
+
+from generated import static2d, static3d
+from solvers import catenary
+from solvers.collocation import solve_static
+
+from . import catenary_cases as cc
+
+REPEATS = 5
+
+
+def _best_time(solve) -> tuple[float, object]:
+    best, result = np.inf, None
+    for _ in range(REPEATS):
+        t0 = time.perf_counter()
+        result = solve()
+        best = min(best, time.perf_counter() - t0)
+    return best, result
+
+
+def measure(tol: float = 1e-8, order: int = 8) -> dict:
+    """Time both variants, print the table, write results/bench_variants.json; the numbers."""
+    closed = catenary.solve_suspended(cc.L, cc.W, cc.EA, cc.DX, cc.DY)
+    EI = cc._invariance_EI(closed)
+    guess2 = cc._catenary_rod_guess(static2d, closed)
+    problem2, problem3 = cc.rod_problem(EI), cc.rod_problem(EI, static3d)
+    t2, r2 = _best_time(lambda: solve_static(problem2, guess2, tol=tol, order=order))
+    t3, r3 = _best_time(lambda: solve_static(problem3, lambda s: cc._embed_planar_rows(guess2(s)),
+                                             tol=tol, order=order))
+    s = r2.mesh
+    w2, w3 = r2.sol(s), r3.sol(s)
+    diff = max(np.max(np.abs(w3[static3d.STATES.index(n)] - w2[i])) / max(np.max(np.abs(w2[i])), 1e-300)
+               for i, n in enumerate(static2d.STATES))
+    out = {"tol": tol, "order": order, "planar_s": t2, "three_d_s": t3, "ratio": t3 / t2,
+           "planar_nodes": int(r2.n_nodes), "three_d_nodes": int(r3.n_nodes), "max_rel_diff": float(diff),
+           "both_converged": bool(r2.success and r3.success)}
+    print(f"planar riser, L = {cc.L:g} m, EI = {EI:.4g} N m^2, tol {tol:g}, order {order} (best of {REPEATS})")
+    print(f"  static2d  {t2 * 1e3:8.2f} ms  {r2.n_nodes:5d} nodes  {r2.message}")
+    print(f"  static3d  {t3 * 1e3:8.2f} ms  {r3.n_nodes:5d} nodes  {r3.message}")
+    print(f"  ratio static3d / static2d = {t3 / t2:.2f}   max rel. difference of the states = {diff:.2e}")
+    Path("results").mkdir(exist_ok=True)
+    Path("results/bench_variants.json").write_text(json.dumps(out, indent=1, sort_keys=True))
+    print("wrote results/bench_variants.json")
+    return out
+
+
+def main() -> int:
+    """Entry point of ``riser bench variants``: exit code 0 (timings assert nothing)."""
+    measure()
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
