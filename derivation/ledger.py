@@ -352,16 +352,11 @@ def to_record(e: LedgerEntry) -> dict:
 
 
 def derivation_source_hash() -> str:
-    """sha256 over the derivation's source files, the ledger's module list and the SymPy
-    version: the inputs of the ledger."""
+    """The inputs of the ledger: the package's sources (:func:`derivation.source_fingerprint`)
+    and the ledger's module list."""
     import hashlib
-    from pathlib import Path
-    h = hashlib.sha256(sp.__version__.encode())
-    h.update(repr(LEDGER_MODULES).encode())
-    for path in sorted(Path(__file__).parent.glob("*.py")):
-        h.update(path.name.encode())
-        h.update(path.read_bytes())
-    return h.hexdigest()
+    from . import source_fingerprint
+    return hashlib.sha256((source_fingerprint() + repr(LEDGER_MODULES)).encode()).hexdigest()
 
 
 def _records_cache_path():

@@ -309,25 +309,11 @@ VARIANT_INDEX = "scene-variant-index.json"
 
 
 def derivation_fingerprint() -> str:
-    """sha256 of every source file of :mod:`derivation` (and its templates) and the SymPy version.
-
-    A generated variant depends on nothing else, so an unchanged fingerprint
-    means a cached module is still what :func:`derivation.codegen.load_variant`
-    would write.  Hashing the sources takes milliseconds; re-deriving to compare
-    derivation hashes (what ``load_variant`` does) takes 5-60 s.
-    """
-    import hashlib
-    from importlib import metadata
-    from pathlib import Path
-
-    import derivation
-
-    root = Path(derivation.__file__).resolve().parent
-    digest = hashlib.sha256(metadata.version("sympy").encode())
-    for path in sorted(p for p in root.rglob("*") if p.suffix in (".py", ".j2")):
-        digest.update(str(path.relative_to(root)).encode())
-        digest.update(path.read_bytes())
-    return digest.hexdigest()
+    """:func:`derivation.source_fingerprint`: an unchanged value means a cached module is
+    still what :func:`derivation.codegen.load_variant` would write (re-deriving to
+    compare derivation hashes takes 5-60 s)."""
+    from derivation import source_fingerprint
+    return source_fingerprint()
 
 
 def _read_index(path) -> dict:
