@@ -1323,39 +1323,66 @@ class Discretization:
             s* in each interval (m), or nan where no second difference stands
             out by KINK_PEAK_RATIO.
         """
+        intervals = np.asarray(intervals, dtype=int)
+        out = np.full(len(intervals), np.nan)
+        if not intervals.size:
+            return out
         w = self.unpack(U)
         f = self._f_at(U, w)
-        F = f[:, self.interval_points]                                  # (N, m, K)
-        Y1 = w[:, self.interval_points[:, 0]]                           # (N, m)
+        # all intervals at once, segment after segment (one rhs call per zoom level)
+        intervals_sorted = np.argsort(self.interval_segment[intervals], kind="stable")
+        idx = intervals[intervals_sorted]
+        F = f[:, self.interval_points[idx]]                              # (N, I, K)
+        Y1 = w[:, self.interval_points[idx, 0]]                          # (N, I)
+        left, h = self.interval_left[idx], self.h[idx]
+        seg_of = self.interval_segment[idx]
         names = self._param_names
         defaults = dict(getattr(self.module, "PARAM_DEFAULTS", {}))
-        scale = self._scales(w)[:, None]
-        out = np.full(len(intervals), np.nan)
+        scale = self._scales(w)[:, None, None]
         t = np.linspace(0.0, 1.0, KINK_SAMPLES + 1)
-        for k, i in enumerate(np.asarray(intervals, dtype=int)):
-            seg = self.problem.segments[int(self.interval_segment[i])]
-            lo, hi = 0.0, 1.0
-            for _ in range(KINK_ZOOMS):
-                tau = lo + (hi - lo) * t
-                s = self.interval_left[i] + self.h[i] * tau
-                u = Y1[:, i, None] + self.h[i] * (F[:, i, :] @ self.tableau.primitive(tau))   # (N, M)
-                g = np.asarray(self.module.rhs(s, u, _segment_values(seg, s, names, defaults)), dtype=float)
-                d2 = np.abs(g[:, 2:] - 2.0 * g[:, 1:-1] + g[:, :-2]) / scale               # (N, M - 1)
-                if not np.all(np.isfinite(d2)):
-                    break
-                j = np.argmax(d2, axis=1)                                          # (N,)
-                rows, last = np.arange(len(j)), d2.shape[1] - 1
-                left = np.where(j >= 3, d2[rows, np.maximum(j - 3, 0)], np.inf)
-                right = np.where(j + 3 <= last, d2[rows, np.minimum(j + 3, last)], np.inf)
-                side = np.minimum(left, right)     # the smooth level on the quieter side
-                peak = d2[rows, j]
+        lo, hi = np.zeros(len(idx)), np.ones(len(idx))
+        live = np.ones(len(idx), dtype=bool)                             # still zooming
+        M = len(t)
+        for _ in range(KINK_ZOOMS):
+            sel = np.flatnonzero(live)
+            if not sel.size:
+                break
+            tau = lo[sel, None] + (hi[sel] - lo[sel])[:, None] * t[None, :]              # (I', M)
+            s = left[sel, None] + h[sel, None] * tau
+            P = self.tableau.primitive(tau.ravel()).reshape(-1, len(sel), M)              # (K, I', M)
+            u = Y1[:, sel, None] + h[sel][None, :, None] * np.einsum("nik,kim->nim", F[:, sel, :], P)
+            segs = seg_of[sel]
+            parts, sizes = [], []
+            for k in np.unique(segs):
+                mine = segs == k
+                parts.append(_segment_values(self.problem.segments[int(k)], s[mine].ravel(), names, defaults))
+                sizes.append(int(mine.sum()) * M)
+            params = _concatenate_params(parts, sizes, names)
+            g = np.asarray(self.module.rhs(s.ravel(), u.reshape(len(w), -1), params), dtype=float)
+            g = g.reshape(len(w), len(sel), M)
+            d2 = np.abs(g[:, :, 2:] - 2.0 * g[:, :, 1:-1] + g[:, :, :-2]) / scale         # (N, I', M - 1)
+            finite = np.all(np.isfinite(d2), axis=(0, 2))
+            j = np.argmax(d2, axis=2)                                                     # (N, I')
+            last = d2.shape[2] - 1
+            take = lambda jj: np.take_along_axis(d2, jj[:, :, None], axis=2)[:, :, 0]   # noqa: E731
+            left_side = np.where(j >= 3, take(np.maximum(j - 3, 0)), np.inf)
+            right_side = np.where(j + 3 <= last, take(np.minimum(j + 3, last)), np.inf)
+            side = np.minimum(left_side, right_side)     # the smooth level on the quieter side
+            peak = take(j)
+            with np.errstate(divide="ignore", invalid="ignore"):
                 ratio = np.where(peak > 0, peak / np.maximum(side, 1e-300), 0.0)
-                n = int(np.argmax(ratio))
-                if not ratio[n] >= KINK_PEAK_RATIO:
-                    break
-                lo, hi = tau[j[n]], tau[j[n] + 2]                                   # kink in (tau_j, tau_j+2)
-            else:
-                out[k] = self.interval_left[i] + self.h[i] * 0.5 * (lo + hi)
+            n = np.argmax(ratio, axis=0)                                                  # (I',)
+            cols = np.arange(len(sel))
+            found = finite & (ratio[n, cols] >= KINK_PEAK_RATIO)
+            jn = j[n, cols]
+            tau_lo = tau[cols, np.minimum(jn, M - 1)]
+            tau_hi = tau[cols, np.minimum(jn + 2, M - 1)]
+            lo[sel] = np.where(found, tau_lo, lo[sel])                                   # kink in (tau_j, tau_j+2)
+            hi[sel] = np.where(found, tau_hi, hi[sel])
+            live[sel] = found
+        located = np.empty(len(idx))
+        located[:] = np.where(live, left + h * 0.5 * (lo + hi), np.nan)
+        out[intervals_sorted] = located
         return out
 
     def solution(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> "CollocationSolution":
@@ -1506,12 +1533,13 @@ class _BandStructure:
 class _BandLU:
     """LU of the matrix with the given values: ``dgbtrf`` if banded, else SuperLU."""
 
-    def __init__(self, structure: _BandStructure, values: np.ndarray):
+    def __init__(self, structure: _BandStructure, values: np.ndarray | None, ab: np.ndarray | None = None):
         self.structure = st = structure
         self.singular = None
         if st.banded:
-            ab = np.zeros(st.ldab * st.n)
-            ab[st.flat] = values
+            if ab is None:  # else: the band storage, filled by the caller
+                ab = np.zeros(st.ldab * st.n)
+                ab[st.flat] = values
             self.lub, self.piv, info = lapack.dgbtrf(ab.reshape((st.ldab, st.n), order="F"), st.kl, st.ku,
                                                      overwrite_ab=1)
             if info > 0:
@@ -1546,6 +1574,72 @@ def _bc_entries(bcs, top, mixed, row_of, col_a, col_b):
     take = lambda rr, part: bcs[list(rr), part].ravel()  # noqa: E731
     vals = [take(top, slice(0, N)), take(others, slice(N, 2 * N)), take(mixed, slice(0, N))]
     return rows, cols, vals
+
+
+def _stage_blocks(disc: "Discretization", J: np.ndarray, scale: np.ndarray,
+                  out: Sequence[tuple[slice, np.ndarray]] | None = None):
+    """The collocation rows of every interval, scaled and row-equilibrated.
+
+    Row (j, a) of interval i (stage j + 1 = 1..K-1, state a) of the Jacobian of
+    V_j+1 - x_i - h sum_l A_j+1,l f(V_l), in scaled variables z = U / scale and
+    rows divided by 1 / scale_a, is
+
+        B[i, j, a, l, b] = delta_l,j+1 delta_ab - delta_l,0 delta_ab - h A_j+1,l Js_ab(l)
+
+    with Js = D^-1 J D at the interval's stage points.  Each row is then divided
+    by its sum of absolute values (so every row's entries sum to 1): the state
+    scales alone leave rows of size T h Omega / Q_scale ~ 1e7 where a state is
+    zero on the iterate (Q_xi of a straight hanging riser, floored to 1e-6 T),
+    and the pivot test would read that row imbalance as a singular matrix.  The
+    row sums are computed from |h A| and the row sums of |Js| (corrected at the
+    two identity entries) before the blocks are formed, so the blocks are
+    written once: into a new array, or straight into the given views (the
+    band storage of :class:`BandedLU`).
+
+    Parameters
+    ----------
+    disc : Discretization
+    J : ndarray, shape (N, N, P)
+        d f / d w at the points.
+    scale : ndarray, shape (N,)
+    out : sequence of (slice, ndarray), optional
+        (intervals, writable view of shape (len, K-1, N, K, N)) covering all
+        intervals: the blocks are written there and ``B`` is returned as None.
+
+    Returns
+    -------
+    B : ndarray, shape (m, (K-1) N, K N), or None with ``out``
+        Row-equilibrated blocks; columns (stage l, state b) of x_i, V_i, x_i+1.
+    row_sums : ndarray, shape (m, (K-1) N)
+        sum_c |B_rc| of the blocks before equilibration (1 where that is 0).
+    """
+    N, K, m = disc.n_states, disc.tableau.stages, disc.n_intervals
+    Js = J * (scale[None, :, None] / scale[:, None, None])
+    JT = np.ascontiguousarray(Js[:, :, disc.interval_points].transpose(2, 0, 3, 1))   # (m, N, K, N): [i, a, l, b]
+    coef = disc.h[:, None, None] * disc.tableau.A[1:][None, :, :]              # (m, K-1, K)
+    absJ = np.abs(JT).sum(axis=3)                                             # (m, N, K)
+    diag = np.diagonal(JT, axis1=1, axis2=3)                                  # (m, K, N): Js_aa(l)
+    stage = np.arange(1, K)
+    own = coef[:, np.arange(K - 1), stage][:, :, None] * diag[:, stage, :]   # (m, K-1, N): h A_j+1,j+1 Js_aa
+    start = coef[:, :, 0][:, :, None] * diag[:, :1, :]                       # h A_j+1,0 Js_aa(0)
+    rows = np.einsum("mjl,mal->mja", np.abs(coef), absJ)
+    rows += np.abs(1.0 - own) - np.abs(own) + np.abs(1.0 + start) - np.abs(start)
+    rows = np.where(rows > 0, rows, 1.0)
+    inv_rows = 1.0 / rows                                                     # (m, K-1, N)
+    factor = (-coef[:, :, None, :, None]) * inv_rows[:, :, :, None, None]    # (m, K-1, N, K, 1)
+    B = None
+    if out is None:
+        B = np.empty((m, K - 1, N, K, N))
+        out = ((slice(0, m), B),)
+    a = np.arange(N)
+    for intervals, view in out:
+        np.multiply(factor[intervals], JT[intervals, None], out=view)
+        for j in range(K - 1):
+            view[:, j, a, j + 1, a] += inv_rows[intervals, j, :]
+            view[:, j, a, 0, a] -= inv_rows[intervals, j, :]
+    if B is not None:
+        B = B.reshape(m, (K - 1) * N, K * N)
+    return B, rows.reshape(m, (K - 1) * N)
 
 
 class CondensedLU:
@@ -1591,36 +1685,25 @@ class CondensedLU:
         row_scale = np.tile(1.0 / scale, disc.n_points)       # collocation and joins: 1 / scale of the state
         row_scale[disc.bc_rows] = self.bc_row_scale
         self.row_scale = row_scale
-        # --- interval blocks, scaled: (m, (K-1) N, K N)
-        Js = lin.J * (scale[None, :, None] / scale[:, None, None])
-        Jl = Js[:, :, disc.interval_points]                                           # (N, N, m, K)
-        B = -(disc.h[:, None, None, None, None] * disc.tableau.A[1:][None, :, None, :, None]
-              * Jl.transpose(2, 0, 3, 1)[:, None, :, :, :])                          # (m, K-1, N, K, N)
-        a = np.arange(N)
-        for j in range(K - 1):
-            B[:, j, a, j + 1, a] += 1.0
-            B[:, j, a, 0, a] -= 1.0
-        B = B.reshape(m, (K - 1) * N, K * N)
+        # --- interval blocks, scaled and row-equilibrated: (m, (K-1) N, K N)
+        B, row_sums = _stage_blocks(disc, lin.J, scale, self._block_views(lin, scale))
         # residual norms use fully equilibrated rows (row r / sum_c |J_rc| scale_c): a
         # row whose terms cancel (shear: h*Omega*T against h*W*cos(phi)) then has its
         # round-off at ~eps, not at eps times the size of the cancelling terms
         norm_rows = self.row_scale.copy()
-        row_sums = np.abs(B).sum(axis=2)                                               # (m, (K-1) N)
         norm_rows[disc.collocation_rows] /= row_sums.ravel()
         if len(disc.join_left):
             norm_rows[disc.join_rows] /= (np.abs(lin.join_left) + np.abs(lin.join_right)).ravel()
         self.norm_row_scale = norm_rows
-        # The factorised matrix is row-equilibrated too (rows divided by their sums,
-        # every row's entries then sum to 1): the state scales alone leave rows of
-        # size T h Omega / Q_scale ~ 1e7 where a state is zero on the iterate (Q_xi
-        # of a straight hanging riser, floored to 1e-6 T), and the pivot test below
-        # would read that row imbalance as a singular matrix.
-        B = B / np.where(row_sums > 0, row_sums, 1.0)[:, :, None]
         self.row_scale = self.row_scale.copy()
         self.row_scale[disc.collocation_rows] = norm_rows[disc.collocation_rows]
         self.singular = None
         self._lin, self._scale = lin, scale
         self._factor(lin, scale, B)
+
+    def _block_views(self, lin, scale):
+        """Where :func:`_stage_blocks` writes the blocks: None (a new array)."""
+        return None
 
     def _factor(self, lin, scale, B):
         disc = self.disc
@@ -1809,10 +1892,17 @@ class BandedLU(CondensedLU):
         band.banded = (kl + ku + 1) * 4 <= n
         if band.banded:
             band.ldab = ldab = 2 * kl + ku + 1
+            # In Fortran band storage entry (R, C) sits at C ldab + kl + ku + R - C;
+            # for entry (r, c) of interval i's block that is base_i + r + c (ldab - 1),
+            # base_i = first_col_i ldab + kl + ku + n_a, and base_i steps by
+            # (K-1) N ldab from interval to interval inside a segment: each
+            # segment's blocks are one strided view of the band array.
             first_col = N * (np.arange(m) * (K - 1) + disc.interval_segment)          # (m,)
-            template = c_loc * ldab + (kl + ku + offsets)                              # ((K-1)N, KN)
-            blocks = (first_col[:, None, None] * ldab + template[None]).ravel()
-            band.flat = np.concatenate([blocks, small_c * ldab + (kl + ku + small_r - small_c)])
+            base = first_col * ldab + kl + ku + n_a
+            band.block_views = tuple((sl.start, sl.stop, int(base[sl.start]))
+                                     for sl in disc.interval_slices if sl.stop > sl.start)
+            band.block_strides = ((K - 1) * N * ldab, 1, ldab - 1)
+            band.flat = small_c * ldab + (kl + ku + small_r - small_c)
         else:  # SuperLU needs the explicit positions
             r_blk = (n_a + (np.arange(m) * (K - 1) * N + N * disc.interval_segment)[:, None, None]
                      + r_loc[None] + 0 * c_loc[None])
@@ -1823,14 +1913,39 @@ class BandedLU(CondensedLU):
         disc._lu_structures[key] = structure
         return structure
 
-    def _factor(self, lin, scale, B):
+    def _block_views(self, lin, scale):
+        """Views of the band storage where the interval blocks go (banded case), else None."""
         bcs = self._bc_scaled(lin, scale)
         top, mixed = _bc_layout(bcs)
+        self._bcs, self._top, self._mixed = bcs, top, mixed
         self.fs = fs = self._full_structure(top, mixed)
+        band = fs["band"]
+        self._ab = None
+        if not band.banded:
+            return None
+        disc = self.disc
+        N, K = disc.n_states, disc.tableau.stages
+        self._ab = ab = np.zeros(band.ldab * band.n)
+        # entry (r, c) = (j N + a, l N + b) of interval i sits at base_i + r + c (ldab - 1)
+        item = ab.itemsize
+        step, ldab = band.block_strides[0], band.ldab
+        strides = (step * item, N * item, item, N * (ldab - 1) * item, (ldab - 1) * item)
+        return [(slice(start, stop), np.lib.stride_tricks.as_strided(
+                    ab[base:], shape=(stop - start, K - 1, N, K, N), strides=strides))
+                for start, stop, base in band.block_views]
+
+    def _factor(self, lin, scale, B):
+        bcs, top, mixed, fs = self._bcs, self._top, self._mixed, self.fs
         N = self.disc.n_states
         _, _, bv = _bc_entries(bcs, top, mixed, np.zeros(N, dtype=int), np.arange(N), np.arange(N))
-        values = np.concatenate([B.ravel(), lin.join_left.ravel(), -lin.join_right.ravel()] + bv)
-        self.lu = fs["band"].factor(values)
+        small = np.concatenate([lin.join_left.ravel(), -lin.join_right.ravel()] + bv)
+        band = fs["band"]
+        if self._ab is not None:   # the blocks are in the band storage already
+            self._ab[band.flat] = small
+            self.lu = _BandLU(band, None, ab=self._ab)
+            self._ab = None
+        else:
+            self.lu = band.factor(np.concatenate([B.ravel(), small]))
         self.singular = self.lu.singular
 
     def solve(self, b: np.ndarray) -> np.ndarray:
