@@ -575,7 +575,7 @@ def observed_orders(old_meshes: Sequence[np.ndarray], old_indicators: np.ndarray
 
 def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: float,
                local_order: int, orders: np.ndarray | None = None,
-               kinks: np.ndarray | None = None) -> list[np.ndarray]:
+               kinks: np.ndarray | None = None, return_prediction: bool = False):
     """Split intervals whose local error is above ``threshold``, merge pairs far below it.
 
     The local error of an interval scales like h^p (p = local_order = 2K - 1
@@ -605,11 +605,18 @@ def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: 
         least level (<= KINK_LEVELS) at which e (2 KINK_GRADING^L)^p <=
         threshold / REFINE_SAFETY.
 
+    return_prediction : bool
+        Also return the predicted local error of every old interval after the
+        change: e n^-p for an interval cut into n, e (2 KINK_GRADING^L)^p where
+        L levels of graded points surround a kink, 2^local_order max(e_2j,
+        e_2j+1) for both intervals of a merged pair, e elsewhere.
+
     Returns
     -------
     list of ndarray, shape (m_k' + 1,) each
+        And, with ``return_prediction``, the predicted errors, shape (sum m_k,).
     """
-    out, start = [], 0
+    out, predicted, start = [], [], 0
     for x in meshes:
         m = len(x) - 1
         e = indicators[start:start + m]
@@ -628,6 +635,11 @@ def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: 
             merge = ((2.0 ** local_order) * pair.max(axis=1) < COARSEN_FRACTION * threshold) \
                 & (p[:2 * n_pairs].reshape(n_pairs, 2).min(axis=1) >= local_order)
             keep[1:2 * n_pairs:2] = ~merge
+        with np.errstate(over="ignore", invalid="ignore"):
+            pred = np.where(refine, e * pieces.astype(float) ** -p, e)
+        if n_pairs:
+            merged = np.repeat(merge, 2)
+            pred[:2 * n_pairs][merged] = np.repeat((2.0 ** local_order) * pair.max(axis=1), 2)[merged]
         # new points inside interval i: x_i + h_i * (1..n_i-1)/n_i
         counts = pieces - 1
         owner = np.repeat(np.arange(m), counts)
@@ -635,17 +647,25 @@ def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: 
         h = np.diff(x)
         inserted = x[owner] + h[owner] * rank / pieces[owner]
         if kink is not None:
-            inserted = np.concatenate([inserted, _graded_points(x, e, p, kink, refine, threshold)])
+            graded, graded_at, levels = _graded_points(x, e, p, kink, refine, threshold)
+            inserted = np.concatenate([inserted, graded])
+            pred[graded_at] = e[graded_at] * (2.0 * KINK_GRADING ** levels) ** p[graded_at]
         out.append(np.union1d(x[keep], inserted))
+        predicted.append(pred)
+    if return_prediction:
+        return out, (np.concatenate(predicted) if predicted else np.empty(0))
     return out
 
 
 def _graded_points(x: np.ndarray, e: np.ndarray, p: np.ndarray, kink: np.ndarray, refine: np.ndarray,
                    threshold: float) -> np.ndarray:
-    """Points s* +- h KINK_GRADING^k (k = 1..L) around the kinks of the refined intervals of one mesh x."""
+    """Points s* and s* +- h KINK_GRADING^k (k = 1..L) around the kinks of the refined intervals of one mesh x
+    (s* itself, so that the kink sits at an interval end, where the piecewise
+    polynomial can follow the jump of its derivative):
+    (points, the intervals that have them, their L)."""
     sel = np.flatnonzero(refine & np.isfinite(kink))
     if not sel.size:
-        return np.empty(0)
+        return np.empty(0), sel, np.empty(0, dtype=int)
     with np.errstate(divide="ignore", invalid="ignore"):
         width = 0.5 * (threshold / (REFINE_SAFETY * e[sel])) ** (1.0 / p[sel])   # half-width / h needed
         levels = np.ceil(np.log(width) / np.log(KINK_GRADING))
@@ -654,9 +674,9 @@ def _graded_points(x: np.ndarray, e: np.ndarray, p: np.ndarray, kink: np.ndarray
     pts = []
     for i, s_star, hh, L in zip(sel, kink[sel], h, levels):
         d = hh * KINK_GRADING ** np.arange(1, L + 1)
-        cand = np.concatenate([s_star - d, s_star + d])
+        cand = np.concatenate([s_star - d, [s_star], s_star + d])
         pts.append(cand[(cand > x[i]) & (cand < x[i + 1])])
-    return np.concatenate(pts)
+    return np.concatenate(pts), sel, levels
 
 
 # --------------------------------------------------------------------------- #
@@ -2279,6 +2299,66 @@ def _guess_values(guess_fn, disc: Discretization) -> np.ndarray:
     return w
 
 
+#: The next mesh's global error is predicted (:func:`_plan_mesh`) once the
+#: estimate is below this many tol: on coarser meshes the local estimates are
+#: not yet asymptotic (observed orders far from 2K - 1, the touchdown not yet
+#: located) and the prediction would only over-refine.
+PREDICT_BELOW = 1e4
+#: While the prediction exceeds TARGET_FRACTION tol the threshold is multiplied
+#: by PREDICT_STEP, at most PREDICT_ATTEMPTS times (a factor 0.027 in all): the
+#: values that needed the fewest adaptation cycles on the steel-catenary and
+#: lazy-wave scenes at orders 6 and 8, tol 1e-6 ... 1e-8 (measured: the lazy wave
+#: at order 6 from 4-7 to 4 cycles, at order 8 from 5 to 4-5).
+PREDICT_STEP, PREDICT_ATTEMPTS = 0.3, 3
+
+
+def _plan_mesh(disc, outcome, meshes, indicators, local, threshold, orders, estimate, tol, scale):
+    """The next mesh, with the threshold lowered until the predicted global error meets the aim.
+
+    The first threshold assumes the global error scales with the largest local
+    error.  It need not: a boundary layer's local errors are damped within a
+    bending length, while many modest ones in a smooth part add up (measured on
+    the lazy wave at tol 1e-8: after the touchdown and join layers were refined,
+    the unrefined buoyancy section alone left 2e-8).  Since the global error is
+    linear in the local ones, the local errors predicted for the planned mesh
+    (:func:`adapt_mesh`) are propagated with the current factorisation (one
+    solve, :meth:`Discretization.global_error`); while that exceeds
+    TARGET_FRACTION tol, the threshold is lowered by PREDICT_STEP.  Kinked
+    intervals are credited with their graded points' reduction, which holds
+    only as far as the kink stays where it was located (it moves with the
+    solution): a miss there costs one more cycle, never a wrong answer, since
+    every mesh's own estimate decides convergence.
+
+    Returns
+    -------
+    (list of ndarray, float)
+        The meshes and the threshold used.
+    """
+    local_order = disc.tableau.order + 1
+    kinks = None if orders is None else np.full(len(indicators), np.nan)
+    searched = np.zeros(len(indicators), dtype=bool)
+    for attempt in range(PREDICT_ATTEMPTS + 1):
+        if orders is not None:
+            kinked = np.flatnonzero((indicators > threshold) & (orders < local_order - KINK_ORDER_GAP) & ~searched)
+            if kinked.size:
+                kinks[kinked] = disc.kink_locations(outcome.U, kinked)
+                searched[kinked] = True
+        new_meshes, predicted = adapt_mesh(meshes, indicators, threshold, local_order, orders, kinks,
+                                           return_prediction=True)
+        if estimate > PREDICT_BELOW * tol or outcome.factorization is None:
+            return new_meshes, threshold
+        with np.errstate(divide="ignore", invalid="ignore"):
+            ratio = np.where(indicators > 0, predicted / indicators, 1.0)
+        g = disc.global_error(outcome.U, local * ratio[None, :], outcome.factorization)
+        expected = float(np.max(np.abs(g[:, disc.mesh_point_indices]) / scale[:, None]))
+        if not np.isfinite(expected):
+            return new_meshes, threshold
+        if expected <= TARGET_FRACTION * tol or attempt == PREDICT_ATTEMPTS:
+            break
+        threshold *= PREDICT_STEP
+    return new_meshes, threshold
+
+
 @_quiet_floating_point
 def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 6, max_nodes: int = 20000,
                  max_newton: int = 30, progress: Callable[[str, dict], None] | None = None,
@@ -2391,13 +2471,8 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
             if np.isfinite(estimate) and largest > 0 else 0.0
         if threshold > 0:
             orders = None if previous is None else observed_orders(*previous, meshes, indicators, tableau.order + 1)
-            kinks = None
-            if orders is not None:
-                kinked = np.flatnonzero((indicators > threshold) & (orders < tableau.order + 1 - KINK_ORDER_GAP))
-                if kinked.size:
-                    kinks = np.full(len(indicators), np.nan)
-                    kinks[kinked] = disc.kink_locations(outcome.U, kinked)
-            new_meshes = adapt_mesh(meshes, indicators, threshold, tableau.order + 1, orders, kinks)
+            new_meshes, threshold = _plan_mesh(disc, outcome, meshes, indicators, local, threshold, orders,
+                                               estimate, tol, scale)
         else:  # no usable estimate (non-finite somewhere): refine everywhere
             new_meshes = _split_uniformly(meshes, 2)
         n_new = sum(len(x) for x in new_meshes) - len(new_meshes) + 1

@@ -581,13 +581,53 @@ def test_adapt_mesh_grades_points_around_a_located_kink():
     # no kink located: the uniform split only (the second interval is the same in both)
     assert np.array_equal(graded[0][graded[0] >= 1.0], plain[0][plain[0] >= 1.0])
     # half-width needed (thr / (SAFETY e))^(1/p) / 2 = 3.5e-3 of h: 3 levels of 1/8 (1/512 = 2.0e-3)
-    expected = 0.3 + np.outer([-1.0, 1.0], C.KINK_GRADING ** np.arange(1, 4)).ravel()
+    # and the kink itself, so that it sits at an interval end
+    expected = np.r_[0.3, 0.3 + np.outer([-1.0, 1.0], C.KINK_GRADING ** np.arange(1, 4)).ravel()]
     assert np.all(np.isin(expected, graded[0]))
     assert set(graded[0]) - set(plain[0]) == set(expected)
     # the levels are capped, and points outside the interval are dropped
     near_end = C.adapt_mesh(meshes, np.array([1e12, 1e4]), thr, 7, orders, kinks=np.array([0.999, np.nan]))
     extra = set(near_end[0]) - set(plain[0])
-    assert extra == set(0.999 - C.KINK_GRADING ** np.arange(1, C.KINK_LEVELS + 1))
+    assert extra == set(np.r_[0.999, 0.999 - C.KINK_GRADING ** np.arange(1, C.KINK_LEVELS + 1)])
+
+
+def test_adapt_mesh_predicts_the_local_errors_of_the_planned_mesh():
+    """Split n-fold: e n^-p; merged pair: 2^p max(e) for both; untouched: e; graded kink: e (2 g^L)^p."""
+    meshes = [np.linspace(0.0, 6.0, 7)]
+    e = np.array([1e3, 5.0, 1e-9, 2e-9, 0.5, 1e2])
+    orders = np.array([7.0, 7.0, 7.0, 7.0, 7.0, 2.0])
+    kinks = np.array([np.nan] * 5 + [5.5])
+    new, predicted = C.adapt_mesh(meshes, e, 1.0, 7, orders, kinks, return_prediction=True)
+    pieces = np.ceil((C.REFINE_SAFETY * e[:2]) ** (1 / 7))
+    assert np.allclose(predicted[:2], e[:2] * pieces ** -7.0)
+    assert np.allclose(predicted[2:4], 2.0 ** 7 * 2e-9)            # merged: one interval of twice the width
+    assert predicted[4] == 0.5
+    width = 0.5 * (1.0 / (C.REFINE_SAFETY * 1e2)) ** 0.5
+    levels = np.clip(np.ceil(np.log(width) / np.log(C.KINK_GRADING)), 1, C.KINK_LEVELS)
+    assert np.isclose(predicted[5], 1e2 * (2 * C.KINK_GRADING ** levels) ** 2.0)
+    assert np.array_equal(new[0], C.adapt_mesh(meshes, e, 1.0, 7, orders, kinks)[0])
+
+
+def test_predicted_global_error_saves_an_adaptation_cycle(monkeypatch):
+    """The lazy wave at order 8, tol 1e-8 (measured): 5 cycles when the threshold
+    follows the largest local error only -- the unrefined buoyancy section then
+    leaves 2e-8 -- and 4 when the planned mesh's global error is predicted."""
+    from verification import bench_statics as bs
+    setup = bs.scene_setup("lazy_wave")
+
+    def cycles():
+        seen = []
+        out = C.solve_static(setup.problem, setup.guess_function(), tol=1e-8, order=8,
+                             initial_mesh=bs.segment_mesh(setup.problem, bs.initial_t()),
+                             progress=lambda stage, info: seen.append(stage))
+        assert out.success and out.error_estimate <= 1e-8, out.message
+        return seen.count("mesh")
+
+    predicted = cycles()
+    monkeypatch.setattr(C, "PREDICT_ATTEMPTS", 0)
+    monkeypatch.setattr(C, "PREDICT_BELOW", 0.0)
+    plain = cycles()
+    assert predicted < plain, (predicted, plain)
 
 
 def test_kink_grading_saves_refinement_cycles_at_touchdown(scr, monkeypatch):
@@ -629,4 +669,5 @@ def test_adapt_mesh_with_kinks_keeps_joins_and_adds_points_only_inside_refined_i
     for s in extra:                                              # graded points: in refined kinked intervals
         i = int(np.searchsorted(x_all, s, side="right") - 1)
         assert found[i] and errors[i] > 1.0 and x_all[i] < s < x_all[i] + h_all[i]
-        assert np.isclose(abs(s - kinks[i]), h_all[i] * C.KINK_GRADING ** np.arange(1, C.KINK_LEVELS + 1)).any()
+        distances = np.r_[0.0, h_all[i] * C.KINK_GRADING ** np.arange(1, C.KINK_LEVELS + 1)]   # s* itself too
+        assert np.isclose(abs(s - kinks[i]), distances).any()
