@@ -14,7 +14,8 @@ its initial guess.  Neither scene has a current or a sea-surface switch, so
 
 Solvers, driven by the same generated ``rhs`` and analytic ``jac``:
 
-* :func:`solvers.collocation.solve_static` at orders 4, 6, 8 (Lobatto IIIA);
+* :func:`solvers.collocation.solve_static` at orders 4, 6, 8, 10, 12 (Lobatto IIIA;
+  the speed ratio is taken against whichever order is fastest at the target);
 * ``scipy.integrate.solve_bvp`` (4th-order collocation) through
   :class:`StackedBVP`: segment k of [s0_k, s1_k] is mapped to t in [0, 1]
   (s = s0_k + t L_k), the S segment states are stacked into one vector of N S
@@ -91,7 +92,10 @@ BVP_STOP_ERROR = 1e-9
 #: instead of minutes (the SCR at tol 3e-8 grows past 5000 nodes and keeps
 #: doubling); it keeps the whole benchmark under ~4 minutes.
 BVP_MAX_NODES = 10000
-ORDERS = (4, 6, 8)
+#: Every order the solver offers from 4 up: which is fastest depends on the scene
+#: (measured: order 6 on the SCR; 12 on the lazy wave, whose touchdown kink is
+#: graded so that the smooth parts decide).
+ORDERS = (4, 6, 8, 10, 12)
 REPEATS = 3
 LONG_RUN = 3.0          # s: a run this long is timed once
 TARGET_ERROR = 1e-8     # relative curvature error of the speed ratio
