@@ -614,39 +614,31 @@ def test_predicted_global_error_saves_an_adaptation_cycle(monkeypatch):
     leaves 2e-8 -- and 4 when the planned mesh's global error is predicted."""
     from verification import bench_statics as bs
     setup = bs.scene_setup("lazy_wave")
-
-    def cycles():
-        seen = []
-        out = C.solve_static(setup.problem, setup.guess_function(), tol=1e-8, order=8,
-                             initial_mesh=bs.segment_mesh(setup.problem, bs.initial_t()),
-                             progress=lambda stage, info: seen.append(stage))
-        assert out.success and out.error_estimate <= 1e-8, out.message
-        return seen.count("mesh")
-
-    predicted = cycles()
+    predicted = _adaptation_cycles(setup, tol=1e-8, order=8)
     monkeypatch.setattr(C, "PREDICT_ATTEMPTS", 0)
     monkeypatch.setattr(C, "PREDICT_BELOW", 0.0)
-    plain = cycles()
+    plain = _adaptation_cycles(setup, tol=1e-8, order=8)
     assert predicted < plain, (predicted, plain)
+
+
+def _adaptation_cycles(setup, tol: float, order: int) -> int:
+    """Meshes solve_static needs on a scene from the benchmark's initial mesh (asserting it converged)."""
+    from verification import bench_statics as bs
+    seen = []
+    out = C.solve_static(setup.problem, setup.guess_function(), tol=tol, order=order,
+                         initial_mesh=bs.segment_mesh(setup.problem, bs.initial_t()),
+                         progress=lambda stage, info: seen.append(stage))
+    assert out.success and out.error_estimate <= tol, out.message
+    return seen.count("mesh")
 
 
 def test_kink_grading_saves_refinement_cycles_at_touchdown(scr, monkeypatch):
     """The SCR at order 6, tol 1e-7: the touchdown interval was split 8-fold in three
     cycles (h 7 m -> 0.88 -> 0.11); graded points around the located kink resolve it in one."""
     setup = scr[0]
-    from verification import bench_statics as bs
-
-    def cycles():
-        seen = []
-        out = C.solve_static(setup.problem, setup.guess_function(), tol=1e-7, order=6,
-                             initial_mesh=bs.segment_mesh(setup.problem, bs.initial_t()),
-                             progress=lambda stage, info: seen.append(stage))
-        assert out.success and out.error_estimate <= 1e-7, out.message
-        return seen.count("mesh")
-
-    graded = cycles()
+    graded = _adaptation_cycles(setup, tol=1e-7, order=6)
     monkeypatch.setattr(C, "KINK_ORDER_GAP", np.inf)    # no interval counts as kinked
-    uniform = cycles()
+    uniform = _adaptation_cycles(setup, tol=1e-7, order=6)
     assert graded < uniform
 
 
