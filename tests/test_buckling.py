@@ -103,7 +103,7 @@ def test_end_load_conditions_and_their_jacobians():
 
 # ------------------------------------------------------------------ critical loads
 
-@pytest.mark.parametrize("support", ["pinned-pinned", "clamped-free", "clamped-clamped"])
+@pytest.mark.parametrize("support", ["pinned-pinned", "clamped-free", "clamped-clamped", "clamped-pinned"])
 def test_euler_critical_loads(support):
     c = B.euler_critical_load(support)
     assert c.reference == ref.critical_load_factor(support)

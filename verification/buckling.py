@@ -63,6 +63,7 @@ Supports (s = 0 is the base, the first name)
 pinned-pinned   x = y = 0, Omega = 0, s* = 0 at 0; x = 0, Omega = 0, F_y = -P at L
 clamped-free    x = y = 0, phi = pi/2, s* = 0 at 0; Omega = 0, T, Q dead load at L
 clamped-clamped x = y = 0, phi = pi/2, s* = 0 at 0; x = 0, phi = pi/2, F_y = -P at L
+clamped-pinned  x = y = 0, phi = pi/2, s* = 0 at 0; x = 0, Omega = 0, F_y = -P at L
 heavy column    clamped at 0; free at L (Omega = T = Q = 0), weight W per length
 
 Resolution and tolerances
@@ -211,7 +212,7 @@ def vertical_end_force(cell: cont.ParameterCell) -> BoundaryCondition:
     return BoundaryCondition(res, jac, "F_y(b) = -P")
 
 
-SUPPORTS_2D = ("pinned-pinned", "clamped-free", "clamped-clamped", "heavy")
+SUPPORTS_2D = ("pinned-pinned", "clamped-free", "clamped-clamped", "clamped-pinned", "heavy")
 
 
 def column_problem(support: str, cell: cont.ParameterCell, EA: float = EA_STIFF, W: float = 0.0) -> StaticProblem:
@@ -227,6 +228,9 @@ def column_problem(support: str, cell: cont.ParameterCell, EA: float = EA_STIFF,
         bcs = base + [clamp, fix_state(m, "b", "Omega_eta", 0.0), dead_load_tension(cell), dead_load_shear(cell)]
     elif support == "clamped-clamped":
         bcs = base + [clamp, fix_state(m, "b", "x", 0.0), fix_state(m, "b", "phi", math.pi / 2),
+                      vertical_end_force(cell)]
+    elif support == "clamped-pinned":
+        bcs = base + [clamp, fix_state(m, "b", "x", 0.0), fix_state(m, "b", "Omega_eta", 0.0),
                       vertical_end_force(cell)]
     elif support == "heavy":
         bcs = base + [clamp, fix_state(m, "b", "Omega_eta", 0.0), fix_state(m, "b", "T", 0.0),
@@ -653,7 +657,7 @@ def _measure_critical(c: Critical, variant: str, **details):
 
 def _euler_case():
     return [_measure_critical(euler_critical_load(s), s, EA=EA_STIFF) for s in
-            ("pinned-pinned", "clamped-free", "clamped-clamped")]
+            ("pinned-pinned", "clamped-free", "clamped-clamped", "clamped-pinned")]
 
 
 def _ea_case():
@@ -793,7 +797,7 @@ register_cases()
 def main() -> int:
     """Print the measured critical loads and post-buckled errors."""
     print(f"scheme: order {ORDER}, {INTERVALS} intervals; EI = {EI} N m^2, L = {LENGTH} m")
-    for support in ("pinned-pinned", "clamped-free", "clamped-clamped"):
+    for support in ("pinned-pinned", "clamped-free", "clamped-clamped", "clamped-pinned"):
         c = euler_critical_load(support)
         print(f"Euler {support:16s} P_cr L^2/EI = {c.value:.15f}  ref {c.reference:.15f}  "
               f"rel err {c.rel_error:.1e}  bracket {c.lam_tol:.1e}")
