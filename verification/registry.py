@@ -635,7 +635,8 @@ def main(argv: Sequence[str] | None = None) -> int:
 #: look like a case that passed.
 CASE_MODULES = ("verification.buckling", "verification.catenary_cases", "verification.mms",
                 "verification.bench_codegen", "verification.cases_limits", "verification.cases_scenes",
-                "verification.cases_speed_statics", "verification.hard_cases", "verification.cases_dynamics")
+                "verification.cases_speed_statics", "verification.hard_cases", "verification.cases_dynamics",
+                "verification.helix")
 
 
 _case_modules_loaded = False
