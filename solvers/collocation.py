@@ -64,6 +64,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import math
 import time
 from typing import Callable, Mapping, NamedTuple, Sequence
 
@@ -1991,6 +1992,9 @@ def factorize(disc: Discretization, lin: Linearisation, scale: np.ndarray) -> Co
     return cls(disc, lin, scale)
 
 
+#: Newton rescales (state and row scales) at a fresh Jacobian once some state's
+#: scale has changed by more than this factor since the last scaling.
+RESCALE_FACTOR = 10.0
 #: Newton stops once the predicted error of the iterate is this factor below xtol.
 PREDICTION_SAFETY = 10.0
 #: Steps below this are at round-off and say nothing about the convergence rate.
@@ -2073,6 +2077,14 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
 
     for iteration in range(1, max_iter + 1):
         if fresh:
+            if iteration > 1:
+                # a guess with a state at zero (the forces of a weightless rod) floors its
+                # scale; once the iterate has moved the scales by more than RESCALE_FACTOR,
+                # rescale, or the residual norm keeps rows weighted by the guess's floors and
+                # its round-off floor stays above xtol (measured: 2.6e-12 > 1e-12)
+                new_scale = disc.state_scale(U)
+                if np.max(np.abs(np.log(new_scale / scale))) > math.log(RESCALE_FACTOR):
+                    scale, row_scale = new_scale, None
             lu = factorize(disc, lin, scale)
             if row_scale is None:
                 row_scale = lu.norm_row_scale  # fixed for the line search: comparable norms

@@ -57,3 +57,21 @@ def test_the_registered_case_reproduces_the_helix():
         assert m.value <= c.tolerance, (m.variant, m.metric, m.value)
         assert m.details["theta_max_rad"] < 0.5                 # clear of the Euler-angle singularity
         assert min(m.details["angle_ranges_rad"].values()) > 0.5  # every angle active
+
+
+def test_newton_rescales_when_the_guess_has_zero_forces():
+    """A nearly straight helix from a force-free straight guess: the force scales of the guess
+    are floors, and without rescaling Newton stopped with 'the line search failed' at a scaled
+    residual 2.6e-12 > xtol (the round-off of rows weighted by those floors)."""
+    from solvers.collocation import solve_static
+    h = H.Helix(0.7, 1e12, 0.01 * 2 * np.pi * H.TURNS / H.LENGTH)
+    straight = H.straight_guess(h)
+
+    def force_free(s):
+        w = straight(s)
+        for name in H._FORCE + H._RATE:
+            w[H.I[name]] = 0.0
+        return w
+    result = solve_static(H.helix_problem(h), force_free, tol=1e-10, order=H.ORDER)
+    assert result.success, result.message
+    assert H.helix_errors(result, h)["position/L"] <= 1e-8
