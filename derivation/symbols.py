@@ -177,6 +177,9 @@ DISPLAY = {
     "Theta_zeta": r"\Theta^{\zeta}", "Theta_xi": r"\Theta^{\xi}", "Theta_eta": r"\Theta^{\eta}",
     "zeta_vec": r"\vec{\zeta}", "xi_vec": r"\vec{\xi}", "eta_vec": r"\vec{\eta}",
     "i_vec": r"\vec{i}", "j_vec": r"\vec{j}", "k_vec": r"\vec{k}",
+    # ledger-only names of the seed's primed quantities (II.3-II.7)
+    "Upp_1": r"U''_{1}", "Upp_2": r"U''_{2}", "Upp_3": r"U''_{3}",
+    "Fp_x": r"F'_{x}", "Fp_y": r"F'_{y}", "Fp_z": r"F'_{z}", "p_i_prime": r"p_{i}'",
 }
 
 
