@@ -246,8 +246,12 @@ class SolveProgress:
         elif stage == "error":
             self.line(f"{self.mesh}, {self.newton} Newton iterations, error estimate {info['error_estimate']:.2e}")
         elif stage == "continuation":
+            what = info.get("parameter", "EI")
             if "lambda" in info:
-                self.line(f"stiffness continuation: EI x {info['lambda']:.3g}, solver status {info['status']}")
+                self.line(f"{'stiffness' if what == 'EI' else 'seabed-stiffness'} continuation: {what} x "
+                          f"{info['lambda']:.3g}, solver status {info['status']}")
+            elif what == "k_seabed":
+                self.line("Newton failed: following the seabed stiffness up from a soft seabed")
             else:
                 self.line("Newton failed from the initial guess: following EI up from a cable-like riser")
         elif stage == "refresh":

@@ -23,7 +23,8 @@ Stages (each a small function of the one before):
 5. :func:`solve_scene` -- :func:`solvers.collocation.solve_static`, with the
    current and the sea-surface join refreshed from the solution's elevations
    until they stop changing (below), and a continuation in bending stiffness
-   (:func:`continue_in_stiffness`) when Newton fails from the guess.
+   (:func:`continue_in_stiffness`), then in the seabed stiffness
+   (:func:`continue_in_seabed`), when Newton fails from the guess.
 6. :func:`profiles` and :func:`summary` -- wall tension P = T - p_o A_o +
    (p_i' + p + rho_i c^2) A_i beside the effective tension T (II.91.2),
    curvature, bending moment, touchdown point, extremes and where.
@@ -1267,9 +1268,16 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
 
     result = counted(solve_static(sp.problem, sp.guess_function(), **opts))
     continuation: list[float] = []
+    seabed_continuation: list[float] = []
     if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
         report("continuation", {"reason": result.message})
         found, continuation, steps_newton = continue_in_stiffness(sp, opts, report)
+        newton_total += steps_newton
+        if found is not None:
+            result = found
+    if result.status in CONTINUATION_STATUSES and _has_seabed(sp.problem):
+        report("continuation", {"reason": result.message, "parameter": "k_seabed"})
+        found, seabed_continuation, steps_newton = continue_in_seabed(sp, opts, report)
         newton_total += steps_newton
         if found is not None:
             result = found
@@ -1292,6 +1300,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     prof = profiles(sp, result.sol, scene.solver.output.points)
     out = summary(sp, result, prof, refreshes)
     out["stiffness_continuation"] = [float(v) for v in continuation]
+    out["seabed_continuation"] = [float(v) for v in seabed_continuation]
     # Over every solve (refreshes, continuation steps), not only the last one.
     out["newton_iterations"] = newton_total
     out["wall_time_s"] = time.perf_counter() - started
@@ -1327,12 +1336,17 @@ def _scaled_value(value, factor: float):
     return factor * float(value)
 
 
-def scaled_rigidity_problem(problem: StaticProblem, lam: float) -> StaticProblem:
-    """The problem with EI_xi, EI_eta, GI_p (and their slopes) multiplied by ``lam``."""
-    names = _rigidity_names(problem.module)
-    segments = [dataclasses.replace(seg, params={**seg.params, **{n: _scaled_value(seg.params[n], lam) for n in names}})
+def scaled_params_problem(problem: StaticProblem, names: Sequence[str], lam: float) -> StaticProblem:
+    """The problem with the segment parameters ``names`` (present ones) multiplied by ``lam``."""
+    segments = [dataclasses.replace(seg, params={**seg.params, **{n: _scaled_value(seg.params[n], lam)
+                                                                  for n in names if n in seg.params}})
                 for seg in problem.segments]
     return dataclasses.replace(problem, segments=segments)
+
+
+def scaled_rigidity_problem(problem: StaticProblem, lam: float) -> StaticProblem:
+    """The problem with EI_xi, EI_eta, GI_p (and their slopes) multiplied by ``lam``."""
+    return scaled_params_problem(problem, _rigidity_names(problem.module), lam)
 
 
 def _start_lambda(sp: SceneProblem) -> float:
@@ -1345,14 +1359,14 @@ def _start_lambda(sp: SceneProblem) -> float:
     return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, CONTINUATION_MIN_LAMBDA, 1.0))
 
 
-def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float], int]:
-    """Follow the rigidities from lambda EI (a nearly cable-like riser) up to EI.
+def _homotopy(sp: SceneProblem, opts: dict, report, names: Sequence[str], lam: float,
+              label: str) -> tuple[Any, list[float], int]:
+    """Natural-parameter continuation in a factor lambda on the parameters ``names``, up to 1.
 
-    Why: a catenary or straight guess is close to the solution of a riser whose
-    bending length is short; a stiff riser clamped at an angle the guess does
-    not have sends Newton far off (into the Euler-angle singularity).  Natural-
-    parameter continuation in lambda, each step from the last solution, with the
-    step shrunk when Newton fails.
+    Each step starts from the last solution (the first from the scene's estimate
+    with Q and Omega of *that* problem) and is solved to CONTINUATION_TOL; a
+    failed step is retried with the square root of the factor, a failed first
+    step from a lambda CONTINUATION_FACTOR^2 smaller.
 
     Returns
     -------
@@ -1361,7 +1375,6 @@ def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, li
     """
     from .collocation import solve_static
 
-    lam = _start_lambda(sp)
     if lam >= 1.0:
         return None, [], 0
     done: list[float] = []
@@ -1371,13 +1384,11 @@ def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, li
     current = None
     while True:
         step_opts = dict(opts, tol=opts["tol"] if lam >= 1.0 else max(opts["tol"], CONTINUATION_TOL))
-        problem = scaled_rigidity_problem(sp.problem, lam)
-        # Until a step has solved, start from the estimate with Q and Omega of *this*
-        # problem: Q = -(lambda EI Omega)_s scales with lambda.
+        problem = scaled_params_problem(sp.problem, names, lam)
         start = current if current is not None else state_guess(sp.scene, problem, sp.estimate)
         result = solve_static(problem, start, **step_opts)
         newton += int(result.niter)
-        report("continuation", {"lambda": lam, "status": result.status})
+        report("continuation", {"lambda": lam, "status": result.status, "parameter": label})
         if result.success:
             done.append(lam)
             if lam >= 1.0:
@@ -1385,7 +1396,7 @@ def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, li
             last, current = lam, result
             lam = min(1.0, lam * factor)
             continue
-        if last is None:  # not even the first step: start closer to the cable
+        if last is None:  # not even the first step: start further from the target
             lam /= CONTINUATION_FACTOR ** 2
             if lam < CONTINUATION_MIN_LAMBDA:
                 return None, done, newton
@@ -1394,6 +1405,40 @@ def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, li
         if factor < CONTINUATION_MIN_FACTOR:
             return None, done, newton
         lam = min(1.0, last * factor)
+
+
+def continue_in_stiffness(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float], int]:
+    """Follow the rigidities from lambda EI (a nearly cable-like riser) up to EI.
+
+    Why: a catenary or straight guess is close to the solution of a riser whose
+    bending length is short; a stiff riser clamped at an angle the guess does
+    not have sends Newton far off (into the Euler-angle singularity).  See
+    :func:`_homotopy`; it starts where the bending length is
+    CONTINUATION_BENDING_LENGTH of the riser's length.
+    """
+    return _homotopy(sp, opts, report, _rigidity_names(sp.module), _start_lambda(sp), "EI")
+
+
+#: The seabed homotopy starts from this fraction of the contact stiffness.
+SEABED_START = 1e-3
+
+
+def _has_seabed(problem: StaticProblem) -> bool:
+    return "k_seabed" in problem.module.PARAMS and any(
+        np.any(np.asarray(seg.params.get("k_seabed", 0.0) if not callable(seg.params.get("k_seabed"))
+                          else 1.0) != 0) for seg in problem.segments)
+
+
+def continue_in_seabed(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float], int]:
+    """Follow the seabed contact stiffness from SEABED_START k up to k.
+
+    Why: the contact force k (y_b - y) switches on at the touchdown; with a stiff
+    seabed (measured on the steel catenary: k >= 3e7 N/m^2, a penetration below
+    0.1 mm) Newton from the catenary guess jumps the touchdown across the grid
+    and the line search fails, while on a soft seabed the contact zone is wide
+    and Newton converges; each stiffer step then moves the touchdown a little.
+    """
+    return _homotopy(sp, opts, report, ("k_seabed",), SEABED_START, "k_seabed")
 
 
 # ----------------------------------------------------------------------------
@@ -1563,6 +1608,8 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     extra = f", {d['refreshes']} refresh(es) of the shape-dependent loads" if d["refreshes"] else ""
     if d.get("stiffness_continuation"):
         extra += f", stiffness continuation in {len(d['stiffness_continuation'])} steps"
+    if d.get("seabed_continuation"):
+        extra += f", seabed-stiffness continuation in {len(d['seabed_continuation'])} steps"
     lines.append(f"  {stats}{extra}")
     lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
                  f"{'from vertical (deg)':>21}   position (m)")

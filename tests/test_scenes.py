@@ -705,6 +705,29 @@ def test_cli_solver_failure_exits_1_with_status_message_and_residual(tmp_path):
     assert "FAILED (status" in out and "residual" in out
 
 
+@needs_solver
+def test_a_stiff_seabed_is_reached_by_continuation_in_its_stiffness(tmp_path):
+    """The SCR on a seabed 300 times stiffer (k = 3e7 N/m^2, penetration 0.2 mm): Newton from the
+    catenary guess failed ('the line search failed at iteration 6'); following k up from 1e-3 k solves
+    it, and the touchdown agrees with the k = 1e7 solution (which Newton reaches directly) to within
+    the rigid-seabed shift of the contact zone (measured 0.14 m of 540 m)."""
+    from solvers.scene_problem import solve_scene
+    base = (SCENES / "steel_catenary_riser.toml").read_text()
+    assert "stiffness = 1.0e5" in base
+
+    def touchdown(k: str, name: str):
+        path = tmp_path / f"{name}.toml"
+        path.write_text(base.replace("stiffness = 1.0e5", f"stiffness = {k}"))
+        return solve_scene(load_scene(path))
+
+    stiff, softer = touchdown("3.0e7", "stiff"), touchdown("1.0e7", "softer")
+    assert stiff.result.success, stiff.result.message
+    assert stiff.summary["seabed_continuation"] and stiff.summary["seabed_continuation"][-1] == 1.0
+    assert softer.result.success and not softer.summary["seabed_continuation"]
+    s_stiff, s_soft = stiff.summary["touchdown"]["s"], softer.summary["touchdown"]["s"]
+    assert abs(s_stiff - s_soft) < 0.5, (s_stiff, s_soft)
+
+
 # ----------------------------------------------------------------------------
 # property test: random valid scenes solve or fail with a stated reason
 # ----------------------------------------------------------------------------
