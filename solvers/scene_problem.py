@@ -1122,8 +1122,17 @@ def _segments(scene: Scene, module, shape: ModelShape, y_of_s, s_surface: float 
 
 
 def _y_interpolant(s_nodes: np.ndarray, y_nodes: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """y(s) of a known shape for the shape-dependent loads: a C2 cubic spline through the nodes.
+
+    Why not linear interpolation: the current U(y(s)) then has a kink at every
+    node, a load the collocation sees as non-smooth everywhere; its error
+    estimates stall and the mesh grows (measured: the lazy wave in a current,
+    tol 1e-6, 1706 nodes and 1.6 s with np.interp).
+    """
+    from scipy.interpolate import CubicSpline
     s_nodes, y_nodes = np.asarray(s_nodes, dtype=float).copy(), np.asarray(y_nodes, dtype=float).copy()
-    return lambda s: np.interp(s, s_nodes, y_nodes)
+    spline = CubicSpline(s_nodes, y_nodes)
+    return lambda s: spline(np.asarray(s, dtype=float))
 
 
 def _splits_at_surface(scene: Scene, features: Features) -> bool:

@@ -728,6 +728,23 @@ def test_a_stiff_seabed_is_reached_by_continuation_in_its_stiffness(tmp_path):
     assert abs(s_stiff - s_soft) < 0.5, (s_stiff, s_soft)
 
 
+@needs_solver
+def test_a_current_read_at_a_known_shape_is_a_smooth_load(tmp_path):
+    """The lazy wave in a sheared current, tol 1e-6: with y(s) of the known shape interpolated
+    linearly the current had a kink at every node and the mesh grew to 1706 nodes (measured);
+    with the C2 spline it needs 396.  The touchdown agrees with a tol-1e-8 solve."""
+    from solvers.scene_problem import solve_scene
+    base = (SCENES / "lazy_wave.toml").read_text()
+    current = "[environment.current]\ndirection_deg = 0.0\nprofile = [[0.0, 1.0], [500.0, 0.5], [1000.0, 0.2]]\n\n"
+    path = tmp_path / "lazy_wave_current.toml"
+    path.write_text(base.replace("[environment.seabed]", current + "[environment.seabed]"))
+    scene = load_scene(path)
+    loose, tight = solve_scene(scene), solve_scene(scene, tol=1e-8)
+    assert loose.result.success and tight.result.success, (loose.result.message, tight.result.message)
+    assert loose.result.n_nodes < 800, loose.result.n_nodes
+    assert abs(loose.summary["touchdown"]["s"] - tight.summary["touchdown"]["s"]) < 1e-3
+
+
 # ----------------------------------------------------------------------------
 # property test: random valid scenes solve or fail with a stated reason
 # ----------------------------------------------------------------------------
