@@ -23,7 +23,7 @@ def add_parser(sub) -> None:
     """Register ``verify`` on the ``riser`` subparsers."""
     # No import of verification.registry here: it loads every case module, and
     # building the parser must stay light for the other subcommands.
-    from .cli import _positive_int
+    from .cli import _positive_float, _positive_int
 
     p = sub.add_parser("verify", help="run the verification cases and write their records")
     p.add_argument("--quick", action="store_true", help="only the quick cases (what CI runs)")
@@ -34,6 +34,9 @@ def add_parser(sub) -> None:
     p.add_argument("--jobs", "-j", type=_positive_int, default=None, metavar="N",
                    help="worker processes (default: the number of CPUs)")
     p.add_argument("--force", action="store_true", help="recompute even the cases whose inputs are unchanged")
+    p.add_argument("--timeout", type=_positive_float, default=None, metavar="SECONDS",
+                   help="wall-time limit of one case; past it the case is a FAIL record saying so "
+                        "(default: verification.runner.CASE_TIME_LIMIT = 900 s)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="folder of the records (default: results/records)")
     p.add_argument("--list", action="store_true", help="list the selected cases and stop")
@@ -89,7 +92,8 @@ def cmd_verify(args: argparse.Namespace, out: TextIO) -> int:
     try:
         result = runner.run(args.pattern, args.area, quick=args.quick, jobs=args.jobs, force=args.force,
                             out_dir=args.out or runner.RECORDS_DIR, on_case=progress.case,
-                            on_start=progress.start)
+                            on_start=progress.start,
+                            time_limit=args.timeout if args.timeout is not None else runner.CASE_TIME_LIMIT)
     finally:
         progress.close()
     if args.json:

@@ -186,3 +186,28 @@ def test_an_empty_selection_writes_nothing(synthetic, tmp_path):
     res = runner.run(pattern="no_such_case", out_dir=tmp_path)
     assert res.outcomes == [] and res.run_file is None and res.message == "no case matches the selection"
     assert not any(tmp_path.iterdir())
+
+
+def _hang():
+    import time
+    while True:             # a case that never returns (a solver loop without an exit)
+        time.sleep(0.01)
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_case_past_its_time_limit_is_a_fail_record_saying_so(monkeypatch, tmp_path, jobs):
+    cases = [_case("syn.a", (0.0,)), Case(name="syn.hangs", area="hard", variant="synthetic", reference="-",
+                                          metric="m", tolerance=0.0, tolerance_reason="for the test", compute=_hang),
+             _case("syn.b", (0.0,))]
+    monkeypatch.setattr(registry, "CASES", cases)
+    res = runner.run(jobs=jobs, out_dir=tmp_path, time_limit=0.5)
+    outcome = {o.name: o for o in res.outcomes}
+    hung = outcome["syn.hangs"]
+    assert hung.records[0].passed is False and "time limit of 0.5 s" in hung.error
+    assert 0.5 <= hung.wall_time < 5.0
+    assert all(outcome[n].records[0].passed for n in ("syn.a", "syn.b"))
+
+
+def test_riser_verify_rejects_a_non_positive_timeout(synthetic):
+    code, _, err = _cli(["verify", "--timeout", "0"])
+    assert code == 2 and "--timeout" in err

@@ -25,6 +25,7 @@ reused record keeps the time it was made).
 from __future__ import annotations
 
 import concurrent.futures as cf
+import contextlib
 import dataclasses
 import datetime as _dt
 import hashlib
@@ -33,7 +34,9 @@ import json
 import math
 import os
 import platform
+import signal
 import subprocess
+import threading
 import time
 import traceback
 from pathlib import Path
@@ -190,16 +193,47 @@ def _now() -> str:
     return _dt.datetime.now(_dt.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")
 
 
-def run_one(name: str) -> tuple[list[Record], float, str | None]:
+#: Default wall-time limit of one case (s): ~8 times the longest case of a full
+#: run on this 2-core machine (speed.statics.work_precision, ~115 s beside the others).
+CASE_TIME_LIMIT = 900.0
+
+
+class CaseTimeout(Exception):
+    """Raised inside a case that ran past its time limit."""
+
+
+@contextlib.contextmanager
+def _time_limit(seconds: float | None):
+    """Raise CaseTimeout in this (main) thread after ``seconds`` of wall time (SIGALRM; a no-op
+    without it, e.g. on Windows, or for None).  A case stuck inside one long C call is
+    interrupted when that call returns to Python."""
+    if not seconds or not hasattr(signal, "setitimer") or threading.current_thread() is not threading.main_thread():
+        yield
+        return
+
+    def expire(signum, frame):
+        raise CaseTimeout(f"the case ran past its time limit of {seconds:g} s (riser verify --timeout)")
+    previous = signal.signal(signal.SIGALRM, expire)
+    signal.setitimer(signal.ITIMER_REAL, seconds)
+    try:
+        yield
+    finally:
+        signal.setitimer(signal.ITIMER_REAL, 0)
+        signal.signal(signal.SIGALRM, previous)
+
+
+def run_one(name: str, time_limit: float | None = CASE_TIME_LIMIT) -> tuple[list[Record], float, str | None]:
     """Run the registered case ``name`` (in a worker): (records, wall time, error or None).
 
-    An exception becomes one FAIL record carrying its message; nothing escapes.
+    An exception, or running past ``time_limit`` seconds, becomes one FAIL record
+    carrying its message; nothing escapes.
     """
     from . import registry
     (case,) = [c for c in registry.cases() if c.name == name]
     start = time.perf_counter()
     try:
-        records = case.run()
+        with _time_limit(time_limit):
+            records = case.run()
     except Exception as exc:  # noqa: BLE001 -- a failing case is a FAIL record, never the end of the run
         wall = time.perf_counter() - start
         message = f"{type(exc).__name__}: {exc}"
@@ -264,12 +298,12 @@ def _merge_latest(out_dir: Path, records: list[Record], registered: set[str]) ->
     return old + records
 
 
-def _run_pool(todo: list, jobs: int, finish) -> list:
+def _run_pool(todo: list, jobs: int, finish, time_limit: float | None = CASE_TIME_LIMIT) -> list:
     """Run ``todo`` on a process pool, calling ``finish`` per case; the cases left
     unfinished when the pool broke (a worker died), in order."""
     done = set()
     with cf.ProcessPoolExecutor(max_workers=jobs) as pool:
-        futures = {pool.submit(run_one, c.name): c for c in todo}
+        futures = {pool.submit(run_one, c.name, time_limit): c for c in todo}
         for fut in cf.as_completed(futures):
             c = futures[fut]
             try:
@@ -284,7 +318,8 @@ def _run_pool(todo: list, jobs: int, finish) -> list:
 def run(pattern: str | None = None, area: str | None = None, quick: bool = False, jobs: int | None = None,
         force: bool = False, out_dir: str | Path = RECORDS_DIR,
         on_case: Callable[[CaseOutcome, int, int], None] | None = None,
-        on_start: Callable[[int, int], None] | None = None) -> RunResult:
+        on_start: Callable[[int, int], None] | None = None,
+        time_limit: float | None = CASE_TIME_LIMIT) -> RunResult:
     """Run the selected cases and write their records.
 
     Parameters
@@ -305,6 +340,9 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
         Called as each case finishes (the progress line).
     on_start : callable (to_compute, reused), optional
         Called once the reusable cases are known.
+    time_limit : float or None
+        Wall-time limit per case (s); a case past it is a FAIL record saying so.
+        None: no limit.
 
     Returns
     -------
@@ -349,14 +387,14 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
 
     if jobs == 1 or len(todo) <= 1:
         for c in todo:
-            finish(c, *run_one(c.name))
+            finish(c, *run_one(c.name, time_limit))
     else:
-        unfinished = _run_pool(todo, min(jobs, len(todo)), finish)
+        unfinished = _run_pool(todo, min(jobs, len(todo)), finish, time_limit)
         # A worker that died (os._exit, a segfault, the OOM killer) breaks the whole
         # pool: rerun each case it left unfinished in a pool of its own, so that only
         # the case that kills its process gets the FAIL record.
         for c in unfinished:
-            if _run_pool([c], 1, finish):
+            if _run_pool([c], 1, finish, time_limit):
                 error = "the worker process running this case died (BrokenProcessPool)"
                 finish(c, [failure_record(c, error, 0.0, source_hash, derivation_hash(None))], 0.0, error)
 
