@@ -1922,7 +1922,7 @@ class BandedLU(CondensedLU):
             base = first_col * ldab + kl + ku + n_a
             band.block_views = tuple((sl.start, sl.stop, int(base[sl.start]))
                                      for sl in disc.interval_slices if sl.stop > sl.start)
-            band.block_strides = ((K - 1) * N * ldab, 1, ldab - 1)
+            band.block_step = (K - 1) * N * ldab          # between intervals of a segment
             band.flat = small_c * ldab + (kl + ku + small_r - small_c)
         else:  # SuperLU needs the explicit positions
             r_blk = (n_a + (np.arange(m) * (K - 1) * N + N * disc.interval_segment)[:, None, None]
@@ -1949,7 +1949,7 @@ class BandedLU(CondensedLU):
         self._ab = ab = np.zeros(band.ldab * band.n)
         # entry (r, c) = (j N + a, l N + b) of interval i sits at base_i + r + c (ldab - 1)
         item = ab.itemsize
-        step, ldab = band.block_strides[0], band.ldab
+        step, ldab = band.block_step, band.ldab
         strides = (step * item, N * item, item, N * (ldab - 1) * item, (ldab - 1) * item)
         return [(slice(start, stop), np.lib.stride_tricks.as_strided(
                     ab[base:], shape=(stop - start, K - 1, N, K, N), strides=strides))

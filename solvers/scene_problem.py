@@ -1433,9 +1433,11 @@ SEABED_START = 1e-3
 
 
 def _has_seabed(problem: StaticProblem) -> bool:
-    return "k_seabed" in problem.module.PARAMS and any(
-        np.any(np.asarray(seg.params.get("k_seabed", 0.0) if not callable(seg.params.get("k_seabed"))
-                          else 1.0) != 0) for seg in problem.segments)
+    """Whether some segment has seabed contact (a stiffness that is a function of s counts as contact)."""
+    if "k_seabed" not in problem.module.PARAMS:
+        return False
+    stiffness = [seg.params.get("k_seabed", 0.0) for seg in problem.segments]
+    return any(callable(k) or np.any(np.asarray(k) != 0) for k in stiffness)
 
 
 def continue_in_seabed(sp: SceneProblem, opts: dict, report) -> tuple[Any, list[float], int]:

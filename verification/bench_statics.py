@@ -93,8 +93,8 @@ BVP_STOP_ERROR = 1e-9
 #: doubling); it keeps the whole benchmark under ~4 minutes.
 BVP_MAX_NODES = 10000
 #: Every order the solver offers from 4 up: which is fastest depends on the scene
-#: (measured: order 6 on the SCR; 12 on the lazy wave, whose touchdown kink is
-#: graded so that the smooth parts decide).
+#: and, where several are close, on the run (measured in four runs: 4, 6 or 12 on
+#: the SCR, 6 or 12 on the lazy wave).
 ORDERS = (4, 6, 8, 10, 12)
 REPEATS = 3
 LONG_RUN = 3.0          # s: a run this long is timed once
