@@ -393,7 +393,6 @@ def _entries() -> tuple[LedgerEntry, ...]:
     add("B.17", "angle f", "verified",
         _eq(sp.tan(f), -S.Omega_eta / S.Omega_xi), _eq(sp.tan(f), d["tan_f"]),
         "tan f = l_3/(-l_2); OCR 'Omega^2 xi' is Omega^xi.")
-    b_f, n_f = d["b_f"], d["n_f"]
     f_s = f.diff(s)
     add("B.18", "derivative of b in the moving frame", "verified",
         (_eq(b_s_components, l_vec.diff(s) + Omega_body.cross(l_vec)),

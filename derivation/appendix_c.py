@@ -35,7 +35,7 @@ from .ledger import LedgerEntry
 
 SECTION = "App. C"
 
-#: The tension-strain laws :func:`strain_from_tension` knows (as in derivation.variants).
+#: The tension-strain laws :func:`strain_from_tension` knows (as in derivation.features).
 TENSION_STRAIN_LAWS = ("C.21", "C.20")
 
 # ----------------------------------------------------------------------------

@@ -49,14 +49,12 @@ cache directory keyed by its derivation hash and imports it.
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import importlib
 import importlib.util
 import keyword
 import os
 import sys
 import tempfile
-import time
 from pathlib import Path
 from typing import Iterable, Sequence
 
@@ -66,18 +64,17 @@ from sympy.printing.numpy import NumPyPrinter
 from sympy.printing.precedence import PRECEDENCE
 
 from . import symbols as S
-from .variants import PRESETS, Features, FirstOrderSystem, variant_name
+from .banner import banner_text, content_hash, split_banner
+from .cache import cache_folder
+from .features import PRESETS, Features, variant_name
+from .variants import FirstOrderSystem
 
 GENERATOR_NAME = "derivation.codegen"
 #: Bump when the generated text changes for the same system (forces regeneration).
-GENERATOR_VERSION = "1.1.0"
+GENERATOR_VERSION = "1.2.0"
 
 TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
 
-#: The banner is exactly these leading comment lines, in this order.
-BANNER_KEYS = ("generator", "sympy", "derivation-hash", "content-hash")
-BANNER_DO_NOT_EDIT = "# DO NOT EDIT: regenerate with `riser derive`"
-BANNER_LINES = len(BANNER_KEYS) + 1
 
 #: Names the generated function bodies use for themselves; a state or parameter
 #: with one of these names gets another local name.
@@ -483,7 +480,7 @@ def _check_symbols(system: FirstOrderSystem, parts: SymbolicParts) -> None:
 # --------------------------------------------------------------------------- #
 # 6. rendering                                                                #
 # --------------------------------------------------------------------------- #
-def _environment() -> jinja2.Environment:
+def template_environment() -> jinja2.Environment:
     env = jinja2.Environment(loader=jinja2.FileSystemLoader(str(TEMPLATE_DIR)),
                              undefined=jinja2.StrictUndefined, keep_trailing_newline=True,
                              trim_blocks=True, lstrip_blocks=True, autoescape=False)
@@ -491,7 +488,7 @@ def _environment() -> jinja2.Environment:
     return env
 
 
-def _table(rows: Sequence[Sequence[str]], indent: str = "    ") -> list[str]:
+def text_table(rows: Sequence[Sequence[str]], indent: str = "    ") -> list[str]:
     """Left-aligned text columns (for docstrings); trailing spaces stripped."""
     if not rows:
         return []
@@ -537,10 +534,10 @@ def _template_context(system: FirstOrderSystem, bodies: dict[str, FunctionBody])
         "features": features,
         "sources": tuple(str(x) for x in system.sources),
         "derivation_hash": system.signature(),
-        "state_table": _table(state_rows),
-        "param_table": _table(param_rows),
-        "feature_table": _table([(k, repr(v)) for k, v in features]),
-        "equation_table": _table(equation_rows),
+        "state_table": text_table(state_rows),
+        "param_table": text_table(param_rows),
+        "feature_table": text_table([(k, repr(v)) for k, v in features]),
+        "equation_table": text_table(equation_rows),
         "rhs": bodies["rhs"],
         "jac": bodies["jac"],
         "rhs_jac": bodies["rhs_jac"],
@@ -564,11 +561,11 @@ def render_body(system: FirstOrderSystem, bodies: dict[str, FunctionBody]) -> st
     if len(system.sources) != len(system.states):
         raise ValueError(f"{system.name}: {len(system.sources)} sources for "
                          f"{len(system.states)} states")
-    text = _environment().get_template("module.py.j2").render(**_template_context(system, bodies))
-    return _normalise_text(text)
+    text = template_environment().get_template("module.py.j2").render(**_template_context(system, bodies))
+    return normalise_text(text)
 
 
-def _normalise_text(text: str) -> str:
+def normalise_text(text: str) -> str:
     """No trailing whitespace, Unix newlines, exactly one final newline."""
     lines = [ln.rstrip() for ln in text.replace("\r\n", "\n").split("\n")]
     return "\n".join(lines).rstrip("\n") + "\n"
@@ -577,11 +574,6 @@ def _normalise_text(text: str) -> str:
 # --------------------------------------------------------------------------- #
 # 7. banner                                                                   #
 # --------------------------------------------------------------------------- #
-def content_hash(body: str) -> str:
-    """sha256 of the text below the banner (UTF-8)."""
-    return hashlib.sha256(body.encode("utf-8")).hexdigest()
-
-
 def add_banner(body: str, derivation_hash: str) -> str:
     """Prefix ``body`` with the fixed banner lines.
 
@@ -603,27 +595,7 @@ def add_banner(body: str, derivation_hash: str) -> str:
         "derivation-hash": derivation_hash,
         "content-hash": content_hash(body),
     }
-    lines = [f"# {key}: {values[key]}" for key in BANNER_KEYS] + [BANNER_DO_NOT_EDIT]
-    return "\n".join(lines) + "\n" + body
-
-
-def split_banner(text: str) -> tuple[dict[str, str] | None, str]:
-    """(banner fields, body) of a generated file; fields None if the banner is malformed.
-
-    Reads only the fixed leading comment lines with plain string operations.
-    """
-    lines = text.split("\n", BANNER_LINES)
-    if len(lines) <= BANNER_LINES:
-        return None, text
-    fields: dict[str, str] = {}
-    for key, line in zip(BANNER_KEYS, lines):
-        prefix = f"# {key}: "
-        if not line.startswith(prefix):
-            return None, text
-        fields[key] = line[len(prefix):]
-    if lines[len(BANNER_KEYS)] != BANNER_DO_NOT_EDIT:
-        return None, text
-    return fields, lines[BANNER_LINES]
+    return banner_text(values) + body
 
 
 # --------------------------------------------------------------------------- #
@@ -666,29 +638,15 @@ def generate_source(system: FirstOrderSystem) -> str:
 
 
 # --------------------------------------------------------------------------- #
-# 8. the generated/ tree                                                      #
+# deriving and writing one module
 # --------------------------------------------------------------------------- #
-def registry_hash(names: Sequence[str]) -> str:
-    """The 'derivation hash' of ``generated/__init__.py``: the sorted variant names."""
-    return hashlib.sha256(repr(sorted(names)).encode("utf-8")).hexdigest()
-
-
-def generate_registry(names: Sequence[str] | None = None) -> str:
-    """The text of ``generated/__init__.py`` listing the preset variants."""
-    names = sorted(PRESETS) if names is None else sorted(names)
-    body = _environment().get_template("registry.py.j2").render(
-        variants=[(nm, PRESETS[nm].normalised().as_dict()["dynamic"]) for nm in names],
-        generator=f"{GENERATOR_NAME} {GENERATOR_VERSION}")
-    return add_banner(_normalise_text(body), registry_hash(names))
-
-
-def _build(features: Features, name: str) -> FirstOrderSystem:
+def derive_system(features: Features, name: str) -> FirstOrderSystem:
     """``derivation.first_order.build_system`` (imported late: it is the slow part)."""
     from .first_order import build_system
     return build_system(features, name)
 
 
-def _write_text(path: Path, text: str) -> None:
+def write_text(path: Path, text: str) -> None:
     """Write atomically (temporary file + rename) with Unix newlines."""
     path.parent.mkdir(parents=True, exist_ok=True)
     fd, tmp = tempfile.mkstemp(dir=str(path.parent), prefix=f".{path.name}.", suffix=".tmp")
@@ -702,147 +660,6 @@ def _write_text(path: Path, text: str) -> None:
         raise
 
 
-def _preset_names(names: Iterable[str] | None) -> list[str]:
-    chosen = list(PRESETS) if names is None else list(names)
-    unknown = sorted(set(chosen) - set(PRESETS))
-    if unknown:
-        raise ValueError(f"unknown variant(s) {unknown}; expected some of {sorted(PRESETS)}")
-    return chosen
-
-
-def write_variants(out_dir: Path = Path("generated"), names: Iterable[str] | None = None,
-                   log=None) -> list[Path]:
-    """Derive and write the preset modules and the registry ``__init__.py``.
-
-    Parameters
-    ----------
-    out_dir : Path
-        Target package directory.
-    names : iterable of str, optional
-        Preset names to (re)generate; all of :data:`PRESETS` by default.  The
-        registry always lists every preset.
-    log : callable, optional
-        Called with one line per file written.
-
-    Returns
-    -------
-    list of Path
-        The files written, in the order written.
-    """
-    out_dir = Path(out_dir)
-    written = []
-    for name in _preset_names(names):
-        system = _build(PRESETS[name], name)
-        path = out_dir / f"{name}.py"
-        _write_text(path, generate_source(system))
-        written.append(path)
-        if log:
-            log(f"wrote {path} (derivation {system.signature()[:12]})")
-    path = out_dir / "__init__.py"
-    _write_text(path, generate_registry())
-    written.append(path)
-    if log:
-        log(f"wrote {path} (registry of {len(PRESETS)} variants)")
-    return written
-
-
-def _file_problems(label: str, path: Path, fresh_text: str, fresh_hash: str) -> list[str]:
-    """The problems of one generated file compared to its fresh text."""
-    if not path.exists():
-        return [f"{label}: missing module {path.name}"]
-    text = path.read_text(encoding="utf-8")
-    fields, body = split_banner(text)
-    if fields is None:
-        return [f"{label}: {path.name} has no valid generated-file banner (hand-written or edited)"]
-    problems = []
-    if fields["content-hash"] != content_hash(body):
-        problems.append(f"{label}: {path.name} was edited by hand (content hash does not match its text)")
-    if fields["derivation-hash"] != fresh_hash:
-        problems.append(f"{label}: {path.name} is stale (derivation hash {fields['derivation-hash'][:12]}, "
-                        f"fresh derivation {fresh_hash[:12]}); regenerate with `riser derive`")
-    if not problems and fields["sympy"] == sp.__version__ and text != fresh_text:
-        problems.append(f"{label}: {path.name} differs from a fresh regeneration with the same "
-                        f"SymPy {sp.__version__}; regenerate with `riser derive`")
-    return problems
-
-
-def check_module(out_dir: Path, name: str) -> list[str]:
-    """The problems of ``out_dir/<name>.py`` (``name`` a preset) against a fresh derivation."""
-    system = _build(PRESETS[name], name)
-    return _file_problems(name, Path(out_dir) / f"{name}.py", generate_source(system),
-                          system.signature())
-
-
-def check_registry(out_dir: Path) -> list[str]:
-    """The problems of ``out_dir/__init__.py`` against a fresh registry."""
-    return _file_problems("__init__", Path(out_dir) / "__init__.py", generate_registry(),
-                          registry_hash(sorted(PRESETS)))
-
-
-def check_variants(out_dir: Path = Path("generated"), names: Iterable[str] | None = None) -> list[str]:
-    """Problems of a ``generated/`` tree; empty if it is what ``riser derive`` would write.
-
-    Reported per module: missing; stale (banner derivation hash differs from a fresh
-    derivation); edited by hand (content hash does not match the text); and, when
-    the installed SymPy is the one named in the banner, any byte difference from a
-    fresh regeneration.
-
-    Parameters
-    ----------
-    out_dir : Path
-    names : iterable of str, optional
-        Presets to check (default all); the registry is always checked.
-
-    Returns
-    -------
-    list of str
-        One message per problem, each starting with the module name.
-    """
-    problems = []
-    for name in _preset_names(names):
-        problems += check_module(out_dir, name)
-    return problems + check_registry(out_dir)
-
-
-def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
-    """``riser derive [--check]``: regenerate (or check) ``generated/``.
-
-    Parameters
-    ----------
-    check : bool
-        Only compare ``out_dir`` with a fresh derivation; write nothing.
-    out_dir : Path
-
-    Returns
-    -------
-    int
-        Exit code: 0 on success, 1 if ``--check`` found a problem.
-    """
-    out_dir = Path(out_dir)
-    start = time.perf_counter()
-    if not check:
-        written = write_variants(out_dir, log=print)
-        print(f"derived {len(written) - 1} variants into {out_dir} in "
-              f"{time.perf_counter() - start:.1f} s")
-        return 0
-    problems: list[str] = []
-    for name in _preset_names(None):
-        found = check_module(out_dir, name)
-        print(f"checked {out_dir / (name + '.py')}: " + ("ok" if not found else "; ".join(found)))
-        problems += found
-    found = check_registry(out_dir)
-    print(f"checked {out_dir / '__init__.py'}: " + ("ok" if not found else "; ".join(found)))
-    problems += found
-    elapsed = time.perf_counter() - start
-    if problems:
-        bad = sorted({msg.split(":", 1)[0] for msg in problems})
-        print(f"check FAILED in {elapsed:.1f} s: {len(problems)} problem(s) in {', '.join(bad)}; "
-              f"regenerate with `riser derive`")
-        return 1
-    print(f"check ok: {len(PRESETS)} variants and the registry are up to date ({elapsed:.1f} s)")
-    return 0
-
-
 # --------------------------------------------------------------------------- #
 # on-demand variants                                                          #
 # --------------------------------------------------------------------------- #
@@ -850,12 +667,9 @@ _LOADED: dict[Features, object] = {}
 
 
 def cache_dir() -> Path:
-    """Where on-demand variants go: ``$RISER_CACHE/variants`` if set, else
-    ``$XDG_CACHE_HOME/riser-workbench/variants`` (default ``~/.cache/...``)."""
-    if os.environ.get("RISER_CACHE"):
-        return Path(os.environ["RISER_CACHE"]) / "variants"
-    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    return Path(base) / "riser-workbench" / "variants"
+    """Where on-demand variants go: the ``variants`` folder of the cache root
+    (:func:`derivation.cache.cache_root`)."""
+    return cache_folder("variants")
 
 
 def _import_file(module_name: str, path: Path):
@@ -888,7 +702,7 @@ def load_variant(features: Features, directory: Path | None = None):
     if directory is None and key in _LOADED:
         return _LOADED[key]
     directory = Path(directory) if directory is not None else cache_dir()
-    system = _build(key, name)
+    system = derive_system(key, name)
     signature = system.signature()
     path = directory / f"{name}_{signature[:16]}.py"
     module_name = f"riser_variant_{signature[:16]}"
@@ -897,7 +711,7 @@ def load_variant(features: Features, directory: Path | None = None):
               and fields["content-hash"] == content_hash(body)
               and fields["generator"] == f"{GENERATOR_NAME} {GENERATOR_VERSION}")
     if not usable:
-        _write_text(path, generate_source(system))
+        write_text(path, generate_source(system))
         sys.modules.pop(module_name, None)
     module = sys.modules.get(module_name) or _import_file(module_name, path)
     _LOADED[key] = module

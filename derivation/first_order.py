@@ -28,7 +28,8 @@ import sympy as sp
 
 from . import symbols as S
 from .ledger import LedgerEntry
-from .variants import PRESETS, Features, FirstOrderSystem, variant_name
+from .features import PRESETS, Features, variant_name
+from .variants import FirstOrderSystem
 
 s, t = S.s, S.t
 
@@ -305,7 +306,7 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
     Parameters
     ----------
     features : Features
-        What the model contains (see :class:`~derivation.variants.Features`).
+        What the model contains (see :class:`~derivation.features.Features`).
     name : str, optional
         Variant name; default the preset name or ``variant_<hash>``.
 
@@ -338,7 +339,7 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
 
 
 def preset(name: str) -> FirstOrderSystem:
-    """The committed variant ``name`` (one of :data:`~derivation.variants.PRESETS`)."""
+    """The committed variant ``name`` (one of :data:`~derivation.features.PRESETS`)."""
     if name not in PRESETS:
         raise KeyError(f"unknown variant {name!r}; expected one of {sorted(PRESETS)}")
     return build_system(PRESETS[name], name)

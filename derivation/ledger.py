@@ -360,11 +360,8 @@ def derivation_source_hash() -> str:
 
 
 def _records_cache_path():
-    import os
-    from pathlib import Path
-    base = os.environ.get("RISER_CACHE") or os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
-    root = Path(base) / "riser-workbench" / "ledger"
-    return root / f"records-{derivation_source_hash()[:16]}.json"
+    from .cache import cache_folder
+    return cache_folder("ledger") / f"records-{derivation_source_hash()[:16]}.json"
 
 
 def records(use_cache: bool = True) -> list[dict]:

@@ -171,7 +171,6 @@ def ledger_entries() -> list[LedgerEntry]:
         "OCR slip: printed 'F_s - W_j F_H + Delta'; the derivation (II.1 with II.74 and II.91-II.93) gives "
         "F_s - W j + F_H + Delta = m a + 2 c rho_i A_i omega x zeta (a '+' lost, the unit vector j "
         "set as a subscript)."))
-    from .internal_flow import dHC_dt
     dHsym = sp.Matrix(sp.symbols("dHC_zeta dHC_xi dHC_eta", real=True))
     derived96 = moment_residual(dHsym, M_H, Theta).subs({S.GI_p_s: 0, S.EI_xi_s: 0, S.EI_eta_s: 0})
     Msym = sp.Matrix([S.GI_p * S.Omega_zeta, S.EI_xi * S.Omega_xi, S.EI_eta * S.Omega_eta])

@@ -162,8 +162,8 @@ def format_json(records: list[dict]) -> str:
 # subcommands
 # ----------------------------------------------------------------------------
 def cmd_derive(args: argparse.Namespace, out: TextIO) -> int:
-    """``riser derive``: delegate to :func:`derivation.codegen.derive_main`."""
-    from derivation.codegen import derive_main  # lazy: imports SymPy and the whole model
+    """``riser derive``: delegate to :func:`derivation.generated_tree.derive_main`."""
+    from derivation.generated_tree import derive_main  # lazy: imports SymPy and the whole model
 
     return int(derive_main(check=args.check, out_dir=args.out))
 

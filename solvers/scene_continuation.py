@@ -61,7 +61,7 @@ from typing import Any, Callable, Mapping
 
 import numpy as np
 
-from derivation.variants import Features, variant_name
+from derivation.features import Features, variant_name
 
 from . import continuation as cont
 from .scene import (MONITOR_OUTPUTS, KeyPath, Scene, SceneError, resolve_key_path, scene_from_raw)

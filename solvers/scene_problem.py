@@ -65,7 +65,7 @@ from typing import Any, Callable, Mapping, Sequence
 
 import numpy as np
 
-from derivation.variants import Features, variant_name
+from derivation.features import Features, variant_name
 
 from .problem import BoundaryCondition, Segment, StaticProblem, fix_state
 from .scene import ConditionSpec, Scene, SegmentSpec, end_conditions

@@ -1,7 +1,7 @@
 """Model only what the scene needs: a scene -> the feature set of its variant, with reasons.
 
 :func:`choose_features` looks at a validated :class:`~solvers.scene.Scene` and
-switches each feature of :class:`derivation.variants.Features` on only when the
+switches each feature of :class:`derivation.features.Features` on only when the
 scene needs it:
 
 * **planar** when the ends, the loads and the current all lie in the vertical
@@ -28,7 +28,7 @@ import dataclasses
 import math
 from typing import Sequence
 
-from derivation.variants import PRESETS, Features, variant_name
+from derivation.features import PRESETS, Features, variant_name
 
 from .scene import Scene, describe_conditions, end_conditions
 

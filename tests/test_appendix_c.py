@@ -201,5 +201,5 @@ def test_unknown_law_is_refused_by_name():
 
 
 def test_laws_match_the_model_variants():
-    from derivation.variants import TENSION_STRAIN_LAWS
+    from derivation.features import TENSION_STRAIN_LAWS
     assert set(C.TENSION_STRAIN_LAWS) == set(TENSION_STRAIN_LAWS)

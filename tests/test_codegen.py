@@ -25,9 +25,10 @@ import sympy as sp
 from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
-from derivation import codegen
+from derivation import banner, codegen, generated_tree
 from derivation import symbols as S
-from derivation.variants import PRESETS, Features, FirstOrderSystem
+from derivation.features import PRESETS, Features
+from derivation.variants import FirstOrderSystem
 
 ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
@@ -98,7 +99,7 @@ def test_generating_twice_gives_identical_bytes():
     first = codegen.generate_source(toy_system()).encode()
     second = codegen.generate_source(toy_system()).encode()
     assert first == second
-    assert codegen.generate_registry().encode() == codegen.generate_registry().encode()
+    assert generated_tree.generate_registry().encode() == generated_tree.generate_registry().encode()
 
 
 def test_generation_does_not_depend_on_hash_seed():
@@ -115,12 +116,12 @@ def test_generation_does_not_depend_on_hash_seed():
 
 def test_banner_records_versions_and_hashes():
     text = codegen.generate_source(toy_system())
-    fields, body = codegen.split_banner(text)
+    fields, body = banner.split_banner(text)
     assert fields["generator"] == f"{codegen.GENERATOR_NAME} {codegen.GENERATOR_VERSION}"
     assert fields["sympy"] == sp.__version__
     assert fields["derivation-hash"] == toy_system().signature()
-    assert fields["content-hash"] == codegen.content_hash(body)
-    assert text.splitlines()[codegen.BANNER_LINES - 1].startswith("# DO NOT EDIT")
+    assert fields["content-hash"] == banner.content_hash(body)
+    assert text.splitlines()[banner.BANNER_LINES - 1].startswith("# DO NOT EDIT")
     assert str(ROOT) not in text  # no absolute paths
 
 
@@ -211,25 +212,25 @@ def test_toy_file_problems(tmp_path):
     text = codegen.generate_source(system)
     path = tmp_path / "toy.py"
     path.write_text(text, encoding="utf-8")
-    assert codegen._file_problems("toy", path, text, system.signature()) == []
+    assert generated_tree.file_problems("toy", path, text, system.signature()) == []
 
     path.write_text(text.replace("out[3] = Omega_eta", "out[3] = 2*Omega_eta"), encoding="utf-8")
-    (problem,) = codegen._file_problems("toy", path, text, system.signature())
+    (problem,) = generated_tree.file_problems("toy", path, text, system.signature())
     assert problem.startswith("toy:") and "by hand" in problem
 
     changed = toy_system(extra_term=sp.Integer(1))
-    problems = codegen._file_problems("toy", path, codegen.generate_source(changed),
+    problems = generated_tree.file_problems("toy", path, codegen.generate_source(changed),
                                       changed.signature())
     # The edit above is still there, and the derivation moved on: both are named.
     assert [("by hand" in q, "stale" in q) for q in problems] == [(True, False), (False, True)]
 
     path.write_text(text, encoding="utf-8")
-    (problem,) = codegen._file_problems("toy", path, codegen.generate_source(changed),
+    (problem,) = generated_tree.file_problems("toy", path, codegen.generate_source(changed),
                                         changed.signature())
     assert problem.startswith("toy:") and "stale" in problem
 
     path.unlink()
-    (problem,) = codegen._file_problems("toy", path, text, system.signature())
+    (problem,) = generated_tree.file_problems("toy", path, text, system.signature())
     assert "missing" in problem
 
 
@@ -249,7 +250,7 @@ def test_load_variant_generates_once_into_the_cache(tmp_path, monkeypatch):
         import dataclasses
         return dataclasses.replace(toy_system(), name=name, features=features)
 
-    monkeypatch.setattr(codegen, "_build", fake_build)
+    monkeypatch.setattr(codegen, "derive_system", fake_build)
     features = Features(planar=True, dynamic=True, internal_flow=False)
     assert codegen.variant_name(features) not in PRESETS
     module = codegen.load_variant(features, directory=tmp_path)
@@ -489,38 +490,38 @@ def test_defaulted_parameters_may_be_omitted(name):
 def test_committed_tree_is_fresh_and_hand_edits_are_reported(tmp_path):
     tree = tmp_path / "generated"
     shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("__pycache__"))
-    assert codegen.check_variants(tree) == []
+    assert generated_tree.check_variants(tree) == []
 
     # A hand edit below the banner: the content hash no longer matches.
     target = tree / "static2d.py"
     target.write_text(target.read_text(encoding="utf-8").replace("import numpy as np",
                                                                  "import numpy as np  # tweak"),
                       encoding="utf-8")
-    problems = codegen.check_variants(tree, names=["static2d"])
+    problems = generated_tree.check_variants(tree, names=["static2d"])
     assert problems and all(p_.startswith("static2d:") for p_ in problems)
     assert any("by hand" in p_ for p_ in problems)
 
     # A stale derivation hash with a consistent content hash (as an old generator
     # would have written it): reported as stale, naming the module.
     fresh = (GENERATED / "static2d.py").read_text(encoding="utf-8")
-    fields, body = codegen.split_banner(fresh)
+    fields, body = banner.split_banner(fresh)
     old = body.replace(fields["derivation-hash"], "0" * 64)
     target.write_text(codegen.add_banner(old, "0" * 64), encoding="utf-8")
-    (problem,) = codegen.check_variants(tree, names=["static2d"])
+    (problem,) = generated_tree.check_variants(tree, names=["static2d"])
     assert problem.startswith("static2d:") and "stale" in problem
 
     (tree / "static2d.py").unlink()
-    (problem,) = codegen.check_variants(tree, names=["static2d"])
+    (problem,) = generated_tree.check_variants(tree, names=["static2d"])
     assert problem.startswith("static2d:") and "missing" in problem
 
 
 def test_derive_main_check_exit_codes(tmp_path, capsys):
     tree = tmp_path / "generated"
     shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("__pycache__"))
-    assert codegen.derive_main(check=True, out_dir=tree) == 0
+    assert generated_tree.derive_main(check=True, out_dir=tree) == 0
     target = tree / "dynamic2d.py"
     target.write_text(target.read_text(encoding="utf-8") + "\n# edited\n", encoding="utf-8")
-    assert codegen.derive_main(check=True, out_dir=tree) == 1
+    assert generated_tree.derive_main(check=True, out_dir=tree) == 1
     out = capsys.readouterr().out
     assert "dynamic2d" in out.splitlines()[-1] and "FAILED" in out
 
@@ -530,7 +531,7 @@ def test_preset_generation_does_not_depend_on_hash_seed():
     # the committed bytes of the largest preset.
     code = ("import sys; from derivation import codegen; "
             "from derivation.first_order import build_system; "
-            "from derivation.variants import PRESETS; "
+            "from derivation.features import PRESETS; "
             "sys.stdout.write(codegen.generate_source(build_system(PRESETS['dynamic3d'], 'dynamic3d')))")
     out = subprocess.run([sys.executable, "-c", code], cwd=ROOT, capture_output=True, check=True,
                          env={"PYTHONHASHSEED": "987", "PATH": ""}).stdout
@@ -548,3 +549,36 @@ def test_load_variant_with_the_real_derivation(tmp_path):
     assert module.rhs(np.zeros(3), np.zeros((n, 3)), p).shape == (n, 3)
     # A preset comes from generated/, not from the cache.
     assert codegen.load_variant(PRESETS["static2d"], directory=tmp_path) is preset_module("static2d")
+
+
+# ------------------------------------------------------------------ generated/rotation.py
+
+def test_generated_rotation_is_the_derived_matrix_and_its_partials():
+    """generated.rotation evaluates C (II.15) and dC/d(phi, theta, psi) of the derivation,
+    for scalar and array angles; C is orthogonal (a rotation)."""
+    from derivation.rotation_codegen import ANGLES, rotation_parts
+    from generated import rotation
+
+    parts = rotation_parts()
+    matrices = [parts.C] + [m for _, m in parts.partials]
+    exact = [sp.lambdify(ANGLES, m, "numpy") for m in matrices]
+    rng = np.random.default_rng(20261220)
+    angles = rng.uniform(-3.0, 3.0, size=(3, 16))
+    stacked = rotation.rotation_partials(*angles)
+    assert stacked.shape == (4, 3, 3, 16)
+    for k in range(16):
+        a = angles[:, k]
+        scalar = rotation.rotation_partials(*a)
+        assert scalar.shape == (4, 3, 3)
+        for q, fn in enumerate(exact):
+            # the same expressions evaluated the same way: equal to the last bit
+            np.testing.assert_array_equal(scalar[q], np.asarray(fn(*a), dtype=float))
+            np.testing.assert_array_equal(stacked[q, :, :, k], scalar[q])
+        C = rotation.rotation(*a)
+        np.testing.assert_allclose(C @ C.T, np.eye(3), atol=1e-15)
+
+
+def test_state_index_is_the_order_of_states():
+    for name in PRESETS:
+        module = importlib.import_module(f"generated.{name}")
+        assert module.STATE_INDEX == {state: i for i, state in enumerate(module.STATES)}

@@ -10,7 +10,7 @@ from derivation.first_order import (
     PLANAR_ZERO_LOADS, PLANAR_ZERO_STATES, build_system, field_equations, kept_states, preset, to_first_order,
     reduce_fields,
 )
-from derivation.variants import PRESETS, Features
+from derivation.features import PRESETS, Features
 
 W_ = S.STATE_SYMBOLS
 T, Qx, Qe = W_["T"], W_["Q_xi"], W_["Q_eta"]

@@ -233,7 +233,7 @@ def test_scene_tolerance_follows_the_solver_tolerance():
 
 
 def test_full_features_are_3d_with_torsion_for_a_rod():
-    from derivation.variants import Features
+    from derivation.features import Features
     from verification import cases_scenes
     planar = Features(planar=True, dynamic=False, torsion=False, bending=True).normalised()
     full = cases_scenes.full_features(planar)

@@ -254,7 +254,7 @@ def test_a_bad_parameter_in_the_scene_table_names_the_table_key():
 
 
 def test_merged_features_keep_the_terms_either_end_needs():
-    from derivation.variants import Features
+    from derivation.features import Features
 
     a = Features(planar=True, internal_flow=False, rotary_inertia=False, varying_rigidity=False, loads=("general",))
     b = Features(planar=True, internal_flow=True, rotary_inertia=False, varying_rigidity=False,

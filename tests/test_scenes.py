@@ -19,7 +19,7 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
-from derivation.variants import variant_name
+from derivation.features import variant_name
 from riser import cli
 from solvers import scene as scene_mod
 from solvers.scene import REQUIRED, SceneError, load_scene, parse_scene

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from derivation.codegen import load_variant
-from derivation.variants import Features
+from derivation.features import Features
 
 FEATURES = {
     "planar strip + seabed": Features(planar=True, loads=("strip", "seabed")),

@@ -31,7 +31,7 @@ import sympy as sp
 
 from derivation import codegen
 from derivation import symbols as S
-from derivation.variants import PRESETS
+from derivation.features import PRESETS
 
 M_NODES = 1000
 REPEATS = 15
@@ -239,7 +239,7 @@ def time_regeneration() -> dict:
     costs, imports included), and stage by stage in this process.
     """
     with tempfile.TemporaryDirectory() as tmp:
-        code = f"from derivation import codegen; codegen.write_variants({tmp!r})"
+        code = f"from derivation import generated_tree; generated_tree.write_variants({tmp!r})"
         t0 = time.perf_counter()
         subprocess.run([sys.executable, "-c", code], check=True)
         fresh = time.perf_counter() - t0
@@ -248,7 +248,7 @@ def time_regeneration() -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         for name, features in PRESETS.items():
             t0 = time.perf_counter()
-            system = codegen._build(features, name)
+            system = codegen.derive_system(features, name)
             t1 = time.perf_counter()
             text = codegen.generate_source(system)
             (Path(tmp) / f"{name}.py").write_text(text, encoding="utf-8")
@@ -274,7 +274,7 @@ def main() -> int:
           f"codegen {regen['codegen_s']:.2f} s)")
 
     import generated.static3d as gen
-    system = codegen._build(PRESETS["static3d"], "static3d")
+    system = codegen.derive_system(PRESETS["static3d"], "static3d")
     if gen.STATES != STATES_3D_STATIC:
         print(f"  WARNING: generated states {gen.STATES} differ from {STATES_3D_STATIC}")
     unknown = sorted(set(gen.PARAMS) - set(PARAMS_3D_STATIC))
@@ -347,14 +347,14 @@ GENERATED_OVER_HAND_LIMIT = 2.0
 
 
 def regenerate(out_dir: str) -> float:
-    """``codegen.write_variants(out_dir)`` in a fresh interpreter; its wall time [s].
+    """``generated_tree.write_variants(out_dir)`` in a fresh interpreter; its wall time [s].
 
     Raises
     ------
     RuntimeError
         When the interpreter fails (its stderr in the message).
     """
-    code = f"from derivation import codegen; codegen.write_variants({out_dir!r})"
+    code = f"from derivation import generated_tree; generated_tree.write_variants({out_dir!r})"
     t0 = time.perf_counter()
     res = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True)
     wall = time.perf_counter() - t0

@@ -141,7 +141,7 @@ def tolerance_for(scene, current_from_shape: bool) -> tuple[float, str]:
 
 def compare_scene(path: str | Path) -> list[Measurement]:
     """Solve the scene with its chosen model and with the full 3-D model; the difference."""
-    from derivation.variants import variant_name
+    from derivation.features import variant_name
     from solvers.scene import load_scene
     from solvers.scene_problem import build_problem
     from solvers.variant_choice import _switched_off, choose_features, model_shape, variant_module

@@ -55,7 +55,7 @@ import numpy as np
 from scipy import optimize
 
 from derivation.codegen import load_variant
-from derivation.variants import Features
+from derivation.features import Features
 from generated import static2d, static3d
 from solvers import catenary
 from solvers.collocation import solve_static

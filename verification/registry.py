@@ -267,7 +267,7 @@ def _lambdified_system(name: str):
     import sympy as sp
     from derivation import symbols as S
     from derivation.first_order import build_system
-    from derivation.variants import PRESETS
+    from derivation.features import PRESETS
     system = build_system(PRESETS[name], name)
     args = [S.s, *system.states, *system.params]
     # Flat lists of entries: a Matrix would make NumPy stack constant entries with (M,) arrays.
@@ -342,7 +342,7 @@ def _generated_vs_sympy(name: str) -> list[Measurement]:
 
 
 def _register_generated_cases() -> None:
-    from derivation.variants import PRESETS
+    from derivation.features import PRESETS
     for name in sorted(PRESETS):
         register(Case(
             name=f"ledger.generated_vs_sympy.{name}", area="ledger", variant=name,

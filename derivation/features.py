@@ -1,0 +1,114 @@
+"""Model features: what a variant of the model contains, without SymPy.
+
+A :class:`Features` value names what a model contains (3-D or planar, static or
+dynamic, torsion, internal flow, rotary inertia, which loads, the tension-strain
+law); :data:`PRESETS` are the named feature sets committed in ``generated/`` and
+:func:`variant_name` names any feature set.  The derivation of a variant's
+system is :func:`derivation.first_order.build_system`; this module imports
+neither SymPy nor the derivation, so that the scene analysis can choose a
+variant and load its generated module without them.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+from typing import Any
+
+LOAD_MODELS = ("general", "strip", "seabed")
+TENSION_STRAIN_LAWS = ("C.21", "C.20")
+
+
+@dataclasses.dataclass(frozen=True)
+class Features:
+    """What a model contains.
+
+    Attributes
+    ----------
+    planar : bool
+        Motion in the vertical plane Oij without torsion (II.120); else 3-D (II.115).
+    dynamic : bool
+        Keep velocities and angular velocities (II.115, II.120) and A(s); else the
+        statics (II.117, and II.120 without velocities).
+    torsion : bool
+        Keep the twist Omega^zeta and the torsion equation II.106 (3-D only).
+    internal_flow : bool
+        Keep the terms in the flow speed c: Coriolis 2c rho_i A_i omega x zeta, the
+        effective rigidities (II.109-II.111) and the c-terms of II.100-II.102.
+        Contents still count in m and W when this is off.
+    rotary_inertia : bool
+        Keep the rotary inertia J of II.106-II.108 (dynamic only).
+    varying_rigidity : bool
+        Keep the s-derivatives of EI and GI from (EI Omega)_s in II.106-II.108.
+    loads : tuple of str
+        ``"general"``: F_H, M_H, Delta, Theta and W as symbolic parameters (II.1, II.2);
+        ``"strip"``: the strip-theory load model of :mod:`derivation.loads` (effective
+        weight from weights and buoyancy, Morison drag of the current relative to the
+        riser, added mass) in place of the general F_H and W;
+        ``"seabed"``: contact with a flat seabed at y = y_seabed, a vertical force
+        k_seabed * (y_seabed - y) per unit length where y < y_seabed.
+    tension_strain : str
+        ``"C.21"`` (T = EA e, nu = 1/2, the seed's choice) or ``"C.20"``
+        (T = EA e + (1 - 2 nu)(p_o A_o - p_i A_i), general Poisson ratio).
+    bending : bool
+        Keep bending stiffness (the rod).  ``False`` is the cable model (EI = 0,
+        static only): no shear, no moments, Q = 0 and, since a cable has no torsional
+        stiffness, the gauge psi = 0; the normal force balance fixes the curvature
+        (II.104, II.105 with Q = 0), leaving T, phi, theta, x, y, z, s*.
+    """
+
+    planar: bool = False
+    dynamic: bool = False
+    torsion: bool = True
+    internal_flow: bool = True
+    rotary_inertia: bool = True
+    varying_rigidity: bool = True
+    loads: tuple[str, ...] = ("general",)
+    tension_strain: str = "C.21"
+    bending: bool = True
+
+    def __post_init__(self):
+        for ld in self.loads:
+            if ld not in LOAD_MODELS:
+                raise ValueError(f"features.loads: unknown load model {ld!r}; expected one of {LOAD_MODELS}")
+        if self.tension_strain not in TENSION_STRAIN_LAWS:
+            raise ValueError(
+                f"features.tension_strain: {self.tension_strain!r}; expected one of {TENSION_STRAIN_LAWS}")
+        if not self.bending and self.dynamic:
+            raise ValueError("features.bending: the cable model (bending=False) is derived for statics only; "
+                             "expected dynamic=False")
+
+    def normalised(self) -> "Features":
+        """Drop features that have no effect in this combination (so equal models hash equal)."""
+        torsion = self.torsion and not self.planar and self.bending
+        rotary = self.rotary_inertia and self.dynamic
+        # Without bending the flow terms (effective rigidities) have nothing to act on.
+        flow = self.internal_flow and self.bending
+        varying = self.varying_rigidity and self.bending
+        return dataclasses.replace(self, torsion=torsion, rotary_inertia=rotary, internal_flow=flow,
+                                   varying_rigidity=varying, loads=tuple(sorted(set(self.loads))))
+
+    def as_dict(self) -> dict[str, Any]:
+        return dataclasses.asdict(self.normalised())
+
+    def key(self) -> str:
+        """A short stable hash of the normalised features (names on-demand variants)."""
+        txt = repr(sorted(self.as_dict().items()))
+        return hashlib.sha256(txt.encode()).hexdigest()[:12]
+
+
+#: The committed variants of ``generated/``: name -> features.
+PRESETS: dict[str, Features] = {
+    "static2d": Features(planar=True, dynamic=False),
+    "static3d": Features(planar=False, dynamic=False),
+    "dynamic2d": Features(planar=True, dynamic=True),
+    "dynamic3d": Features(planar=False, dynamic=True),
+}
+
+
+def variant_name(features: Features) -> str:
+    """The preset name of ``features`` if it is one, else ``variant_<key>``."""
+    f = features.normalised()
+    for name, pf in PRESETS.items():
+        if pf.normalised() == f:
+            return name
+    return f"variant_{f.key()}"
