@@ -8,15 +8,10 @@ Subcommands
     The equation ledger as an aligned table, or as JSON records.
 ``riser report [--out DIR] [--open]``
     Build the self-contained HTML verification report.
-``riser solve SCENE.toml [--explain] [--json] [--out DIR] [--tol T]``
-    Solve the statics of a scene (``scenes/README.md``): the model variant the
-    scene needs, a summary, profiles CSV and a plot in ``results/<scene name>/``.
-    Exit 1 when the solver fails.
-``riser solve SCENE.toml --continue KEY --to VALUE [--from V] [--steps N] [--method natural|arclength] [--monitor OUTPUT] [--switch-branch]``
-    Continuation in one scene value (or the scene's ``[continuation]`` table):
-    one progress line per step, folds and bifurcations located, the branch in
-    ``results/<scene name>/continuation.{csv,png,json}``.  Exit 1 when a step
-    fails (step, residual, reason printed; what was computed is kept).
+``riser solve SCENE.toml ...``, ``riser modes SCENE.toml ...``, ``riser verify ...``
+    In their own modules (:mod:`riser.cmd_solve`, :mod:`riser.cmd_modes`,
+    :mod:`riser.cmd_verify`), each over the analysis API (:mod:`analysis`) or
+    the verification runner.
 ``riser bench statics|codegen|hard|modes``
     Run a benchmark script's ``main()`` (``verification.bench_statics``,
     ``bench_codegen``, ``hard_cases``, ``bench_modes``) and print its output.
@@ -30,11 +25,10 @@ and argument errors stay instant.
 from __future__ import annotations
 
 import argparse
-import json
 import os
 import sys
 from pathlib import Path
-from typing import Any, Callable, Sequence, TextIO
+from typing import Callable, Sequence, TextIO
 
 PROG = "riser"
 
@@ -146,16 +140,11 @@ def format_table(records: list[dict], counts: dict[str, int]) -> str:
     return "\n".join(lines) + "\n"
 
 
-def _json_default(obj: Any) -> Any:
-    """JSON fallback for NumPy scalars (the numeric check returns ``numpy.bool_``)."""
-    if hasattr(obj, "item"):
-        return obj.item()
-    raise TypeError(f"not JSON serialisable: {type(obj).__name__}")
-
-
 def format_json(records: list[dict]) -> str:
-    """The records as an indented JSON list, newline-terminated."""
-    return json.dumps(records, indent=2, ensure_ascii=False, default=_json_default) + "\n"
+    """The records as an indented JSON list (the project's one encoder, :mod:`analysis.jsonio`), newline-terminated."""
+    from analysis.jsonio import to_json
+
+    return to_json(records, indent=2) + "\n"
 
 
 # ----------------------------------------------------------------------------
@@ -214,142 +203,8 @@ def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
     return 0
 
 
-class SolveProgress:
-    """Plain progress lines on stderr from the solver's callback (stage, info).
-
-    One line per mesh (with the Newton iterations it took), per refresh of the
-    shape-dependent loads and at the end; nothing per Newton step, so a long
-    solve shows it is moving without flooding the terminal.
-    """
-
-    def __init__(self, err: TextIO):
-        import time
-
-        self.err = err
-        self.clock = time.perf_counter
-        self.t0 = self.clock()
-        self.newton = 0
-        self.mesh = ""
-
-    def line(self, text: str) -> None:
-        self.err.write(f"[{self.clock() - self.t0:7.1f} s] {text}\n")
-        self.err.flush()
-
-    def __call__(self, stage: str, info: dict) -> None:
-        if stage == "setup":
-            self.line(f"variant {info['variant']} ({info['n_states']} states), initial guess: {info['guess']}")
-        elif stage == "mesh":
-            self.newton = 0
-            self.mesh = f"mesh {info['cycle']}: {info['n_nodes']} nodes ({info['n_unknowns']} unknowns)"
-        elif stage == "newton":
-            self.newton = info.get("iteration", self.newton + 1)
-        elif stage == "error":
-            self.line(f"{self.mesh}, {self.newton} Newton iterations, error estimate {info['error_estimate']:.2e}")
-        elif stage == "continuation":
-            what = info.get("parameter", "EI")
-            if "lambda" in info:
-                self.line(f"{'stiffness' if what == 'EI' else 'seabed-stiffness'} continuation: {what} x "
-                          f"{info['lambda']:.3g}, solver status {info['status']}")
-            elif what == "k_seabed":
-                self.line("Newton failed: following the seabed stiffness up from a soft seabed")
-            else:
-                self.line("Newton failed from the initial guess: following EI up from a cable-like riser")
-        elif stage == "refresh":
-            changes = ", ".join(f"{k} {v:.2e}" for k, v in info.items() if k != "refresh")
-            self.line(f"refresh {info['refresh']} of the shape-dependent loads: {changes}")
-        elif stage == "done":
-            self.line(f"solver: {info['message']}")
-        elif stage == "solve":                       # the start of a continuation: the solver's own stages
-            self(info["stage"], {k: v for k, v in info.items() if k != "stage"})
-        elif stage == "step":
-            from solvers.scene_continuation import format_step
-
-            self.line(format_step(info["record"], self.parameter, info["monitor"]))
-        elif stage == "event":
-            from solvers.scene_continuation import format_event
-
-            self.line("found " + format_event(info, self.parameter))
-        elif stage == "remesh":
-            self.line(f"remeshed at {self.parameter} = {info['parameter']:.8g}: error estimate "
-                      f"{info['error_estimate']:.1e}, {info['before']} -> {info['after']} nodes")
-        elif stage == "failed":
-            self.line(f"step {info['step']} failed at {self.parameter} = {info['parameter']:.10g}: {info['reason']}, "
-                      f"relative residual {info['residual']:.2e}")
-
-    parameter = "parameter"
-
-
-def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
-    """``riser solve``: load a scene, choose its model, solve the statics, report and write files.
-
-    Exit 0 when solved, 1 when the solver fails (its status, message and
-    residual are printed), 2 for a bad scene (one line, via :func:`run`).
-    """
-    # lazy: NumPy, SciPy and (for on-demand variants) SymPy
-    from solvers.scene import parse_raw, read_scene_text, scene_from_raw
-    from solvers.variant_choice import choose_features, explain, variant_module
-
-    label = str(args.scene)
-    raw = parse_raw(read_scene_text(args.scene), label)
-    scene = scene_from_raw(raw, label)
-    features, reasons = choose_features(scene)
-    if args.explain:
-        out.write(explain(scene, features, reasons))
-        return 0
-    from solvers import scene_continuation as sc_mod
-
-    request = sc_mod.request_for(scene, args.continue_key, args.to, args.start, args.steps, args.method,
-                                 args.monitor, True if args.switch_branch else None)
-    if request is not None:
-        return _solve_continuation(args, out, raw, label, scene, request)
-    from solvers import scene_problem as sp_mod
-
-    progress = None if args.json else SolveProgress(sys.stderr)
-    if progress is not None:
-        progress.line(f"scene {scene.name}: building the model (an on-demand variant is derived once, then cached)")
-    module = variant_module(features)
-    setup = sp_mod.build_problem(scene, features, module)
-    setup = dataclasses_replace(setup, reasons=tuple(reasons))
-    solution = sp_mod.solve_scene(scene, tol=args.tol, progress=progress, setup=setup)
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
-    written = sp_mod.write_outputs(solution, out_dir)
-    if args.json:
-        out.write(json.dumps(solution.summary, indent=2, default=_json_default) + "\n")
-    else:
-        out.write(sp_mod.format_summary(solution.summary, setup.shape.label))
-        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
-    return 0 if solution.result.success else 1
-
-
-def _solve_continuation(args: argparse.Namespace, out: TextIO, raw: dict, label: str, scene, request) -> int:
-    """``riser solve --continue``: follow the branch, print its summary, write continuation.csv/png/json.
-
-    Exit 0 when the end value was reached, 1 when a step failed or the branch
-    stopped short (what was computed is written), 2 for a bad key path or value.
-    """
-    from solvers import scene_continuation as sc_mod
-
-    sc_mod.prepare(raw, label, request)          # a bad key path or value: one line, before any progress
-    progress = None if args.json else SolveProgress(sys.stderr)
-    if progress is not None:
-        progress.parameter = request.parameter
-        progress.line(f"scene {scene.name}: continuation in {request.parameter} to {request.to:g} "
-                      f"({request.method}); building the model")
-    branch = sc_mod.run(raw, label, request, tol=args.tol, progress=progress)
-    if progress is not None:
-        progress.parameter = branch.path.text
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
-    written = sc_mod.write_branch(branch, out_dir)
-    if args.json:
-        out.write(json.dumps(branch.summary(), indent=2, default=_json_default) + "\n")
-    else:
-        out.write(sc_mod.format_branch(branch))
-        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
-    return 0 if branch.success else 1
-
-
 #: Subcommands defined in ``riser/cmd_<name>.py`` (see :func:`build_parser`).
-PLUGIN_COMMANDS: tuple[str, ...] = ("modes", "verify")
+PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "verify")
 
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
 BENCHES = {"statics": "verification.bench_statics", "codegen": "verification.bench_codegen",
@@ -368,14 +223,7 @@ def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
     return int(code or 0)
 
 
-def dataclasses_replace(obj, **changes):
-    """``dataclasses.replace`` (imported lazily: the CLI's start-up stays light)."""
-    import dataclasses
-
-    return dataclasses.replace(obj, **changes)
-
-
-def _positive_float(text: str) -> float:
+def positive_float(text: str) -> float:
     try:
         value = float(text)
     except ValueError:
@@ -385,7 +233,7 @@ def _positive_float(text: str) -> float:
     return value
 
 
-def _positive_int(text: str) -> int:
+def positive_int(text: str) -> int:
     try:
         value = int(text)
     except ValueError:
@@ -425,31 +273,6 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--open", action="store_true", help="open the report in a web browser")
     p.set_defaults(func=cmd_report)
 
-    p = sub.add_parser("solve", help="solve the statics of a scene file (scenes/README.md)")
-    p.add_argument("scene", type=Path, metavar="SCENE.toml", help="the scene file")
-    p.add_argument("--explain", action="store_true",
-                   help="print which model variant the scene needs and why, then stop")
-    p.add_argument("--json", action="store_true", help="print the summary as JSON only")
-    p.add_argument("--out", type=Path, default=None, metavar="DIR",
-                   help="where to write profiles.csv, profiles.png, summary.json (default: results/<scene name>/)")
-    p.add_argument("--tol", type=_positive_float, default=None, metavar="T",
-                   help="collocation tolerance (default: the scene's solver.tol)")
-    c = p.add_argument_group("continuation in a scene value (scenes/README.md, [continuation])")
-    c.add_argument("--continue", dest="continue_key", default=None, metavar="KEY",
-                   help="key path of the value followed, e.g. segments[0].EI, ends.top.force.y, "
-                        "ends.top.vessel_offset.x, contents.flow_speed, environment.current.speed")
-    c.add_argument("--to", type=float, default=None, metavar="VALUE", help="end value (unit of the key)")
-    c.add_argument("--from", dest="start", type=float, default=None, metavar="VALUE",
-                   help="start value (default: the scene's)")
-    c.add_argument("--steps", type=_positive_int, default=None, metavar="N",
-                   help="steps over the range (default 20; arclength: about N, the step adapts)")
-    c.add_argument("--method", choices=("arclength", "natural"), default=None,
-                   help="pseudo-arclength (default; passes folds) or natural-parameter continuation")
-    c.add_argument("--monitor", default=None, metavar="OUTPUT",
-                   help="output shown per step and plotted (default top_T_N), e.g. lateral_deflection_m")
-    c.add_argument("--switch-branch", action="store_true",
-                   help="at the first bifurcation, follow the branch that bifurcates (arclength)")
-    p.set_defaults(func=cmd_solve)
 
     p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes, variants) and print it")
     p.add_argument("name", choices=tuple(BENCHES), metavar="{" + ",".join(BENCHES) + "}",

@@ -23,7 +23,7 @@ def add_parser(sub) -> None:
     """Register ``verify`` on the ``riser`` subparsers."""
     # No import of verification.registry here: it loads every case module, and
     # building the parser must stay light for the other subcommands.
-    from .cli import _positive_float, _positive_int
+    from .cli import positive_float, positive_int
 
     p = sub.add_parser("verify", help="run the verification cases and write their records")
     p.add_argument("--quick", action="store_true", help="only the quick cases (what CI runs)")
@@ -31,10 +31,10 @@ def add_parser(sub) -> None:
     p.add_argument("--area", metavar="AREA", help="only this area (ledger, mms, limits, invariance, hard, "
                                                   "benchmark, dynamics, speed)")
     p.add_argument("--json", action="store_true", help="print the summary as JSON (progress lines go to stderr)")
-    p.add_argument("--jobs", "-j", type=_positive_int, default=None, metavar="N",
+    p.add_argument("--jobs", "-j", type=positive_int, default=None, metavar="N",
                    help="worker processes (default: the number of CPUs)")
     p.add_argument("--force", action="store_true", help="recompute even the cases whose inputs are unchanged")
-    p.add_argument("--timeout", type=_positive_float, default=None, metavar="SECONDS",
+    p.add_argument("--timeout", type=positive_float, default=None, metavar="SECONDS",
                    help="wall-time limit of one case; past it the case is a FAIL record saying so "
                         "(default: verification.runner.CASE_TIME_LIMIT = 900 s)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",

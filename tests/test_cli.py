@@ -158,11 +158,11 @@ def test_python_dash_m_riser_runs():
 # ----------------------------------------------------------------------------
 # riser derive, riser report
 # ----------------------------------------------------------------------------
-def test_derive_delegates_to_codegen(monkeypatch, tmp_path):
+def test_derive_delegates_to_the_generated_tree(monkeypatch, tmp_path):
     calls = []
-    fake = types.ModuleType("derivation.codegen")
+    fake = types.ModuleType("derivation.generated_tree")
     fake.derive_main = lambda check, out_dir: calls.append((check, out_dir)) or 7
-    monkeypatch.setitem(sys.modules, "derivation.codegen", fake)
+    monkeypatch.setitem(sys.modules, "derivation.generated_tree", fake)
     assert cli.main(["derive", "--check", "--out", str(tmp_path)]) == 7
     assert calls == [(True, tmp_path)]
     cli.main(["derive"])

@@ -1,0 +1,862 @@
+r"""Continuation of a scene in one of its values: ``riser solve SCENE --continue KEY --to VALUE``.
+
+What it does
+------------
+A scene value named by its key path (:func:`solvers.scene.resolve_key_path`:
+``segments[0].EI``, ``ends.top.force.y``, ``ends.top.vessel_offset.x``,
+``contents.flow_speed``, ``environment.current.speed`` ...) is the parameter
+lambda of F(U, lambda) = 0, the collocation equations (:class:`solvers.collocation.
+Discretization`) of the scene's static problem (II.117 in 3-D, II.120 planar) on a
+fixed mesh.  For every lambda the scene is rebuilt from its TOML with the value
+set and validated by the loader (:func:`solvers.scene.scene_from_raw`), and the
+problem's parameters and boundary conditions are rebuilt from it
+(:func:`solvers.scene_problem.segment_params`, :func:`~solvers.scene_problem.
+boundary_conditions`); the generated model is chosen once, for the whole range,
+and reused (never re-derived).  The branch is followed by
+:mod:`solvers.continuation`:
+
+* ``natural``: lambda steps of (to - from)/steps at most, tangent predictor
+  U + dlambda dU/dlambda, Newton at fixed lambda (stops at a fold);
+* ``arclength`` (default): pseudo-arclength (Keller), tangent predictor, the
+  bordered Newton system, passes folds.
+
+Each step starts from the previous point; folds (a sign change of dlambda/ds)
+and bifurcations (a sign change of det of the bordered matrix, det J for the
+natural method) are located on the segment where they occur, with the bracket
+width in lambda reported as their tolerance (``lam_tol``).  With
+``switch_branch`` the run follows, from the first bifurcation, the branch that
+bifurcates (:func:`solvers.continuation.switch_branch`).
+
+Between steps
+-------------
+* The current and the sea-surface join, which depend on the shape (module
+  docstring of :mod:`solvers.scene_problem`), are refreshed from the accepted
+  point and the point re-corrected at its lambda until they settle
+  (``CURRENT_RTOL``, ``SURFACE_STOL``), so that every recorded point solves the
+  scene, not a lagged one.
+* The collocation error estimate (the solver's, at the mesh points) is computed
+  at every point; above the scene's tolerance the mesh is adapted by
+  :func:`solvers.collocation.solve_static` from that point, and the branch goes
+  on on the new mesh.
+
+One step is one call of the continuation driver with ``max_steps=1``; the step
+size is adapted here as the driver would (x clip(n_opt / iterations, 1/2, 2)).
+
+A failing step (the corrector did not converge down to the smallest step) stops
+the run; :class:`SceneBranch` then says at which step and parameter, the
+relative residual of the last corrector iterate (max over rows of |F_i| /
+(|J| max(|U|, scale))_i, dimensionless) and the reason, and keeps the points
+computed.
+
+Units: SI, the parameter in the unit of its key (degrees for ``*_deg`` keys).
+Shapes: U (n,) with n = N x P (N states, P collocation points).
+"""
+from __future__ import annotations
+
+import collections
+import dataclasses
+import enum
+import math
+import time
+from typing import Any, Callable, Mapping
+
+import numpy as np
+
+from derivation.features import Features, variant_name
+from solvers import continuation as cont
+from solvers.collocation import Discretization, solve_static
+from solvers.problem import StaticProblem
+
+from .boundary import boundary_conditions
+from .grid import guess_grid
+from .keypaths import KeyPath, resolve_key_path
+from .loads import current_speed
+from .messages import SceneError
+from .profiles import from_vertical_deg, profiles, touchdown
+from .reader import scene_from_raw
+from .scene import Scene
+from .schema import MONITOR_OUTPUTS
+from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, build_problem, elevation_interpolant,
+                    problem_segments, surface_crossing)
+from .shape import StateRows, model_shape
+from .statics import solve_scene
+from .variant_choice import choose_features
+from .variant_modules import variant_module
+
+
+#: Units of the monitored outputs (:data:`analysis.schema.MONITOR_OUTPUTS`).
+OUTPUT_UNITS = {
+    "lateral_deflection_m": "m", "top_T_N": "N", "bottom_T_N": "N", "top_P_N": "N", "bottom_P_N": "N",
+    "max_T_N": "N", "min_T_N": "N", "top_from_vertical_deg": "deg", "bottom_from_vertical_deg": "deg",
+    "top_x_m": "m", "top_y_m": "m", "top_z_m": "m", "max_curvature_per_m": "rad/m",
+    "max_bending_moment_Nm": "N*m", "touchdown_s_m": "m",
+}
+
+#: Newton's tolerance on the scaled step (scales: :func:`continuation_scales`): the
+#: algebraic error left, ~tol^2, is far below the collocation error (>= 1e-10 relative).
+NEWTON_TOL = 1e-9
+
+
+#: Bracket width of a located event, relative to |to - from|: 1e-9 of the range is
+#: below the discretisation error of a critical load at the scenes' tolerances
+#: (1e-6 ... 1e-8) and above the round-off floor (eps cond(J) ~ 1e-12).
+LOCATE_RTOL = 1e-9
+
+
+#: Target corrector iterations of the step adaptation (as in solvers.continuation).
+N_OPT = 4
+
+
+#: Largest turn of the branch tangent over one step (rad), both methods: 0.3 rad, as
+#: solvers.continuation's arclength default, keeps the tangent predictor's error
+#: (~ step x angle / 2) inside Newton's basin; for the natural method it also stops
+#: a step that would land past a fold on another branch (continue_natural, max_angle).
+MAX_ANGLE = 0.3
+
+
+#: Smallest step, relative to the first: below it a step has failed.
+MIN_STEP_FRACTION = 1e-4
+
+
+#: Steps allowed per requested step before giving up (a branch that winds).
+MAX_STEPS_FACTOR = 10
+
+
+#: The mesh is adapted when a point's error estimate exceeds this multiple of the tolerance
+#: (a little slack: the estimate itself is good to a factor of about 2).
+REMESH_FACTOR = 2.0
+
+
+#: ... to this fraction of the tolerance, so that the new mesh holds for several steps
+#: (a touchdown point that moves along the seabed takes its refined zone with it).
+REMESH_MARGIN = 0.1
+
+
+#: Discretisations kept per mesh (residual, Jacobian and dF/dlambda at lambda +- h).
+DISC_CACHE = 8
+
+
+@dataclasses.dataclass(frozen=True)
+class Request:
+    """What to follow: ``parameter`` (a key path) from ``start`` (None: the scene's value) to ``to``."""
+
+    parameter: str
+    to: float
+    start: float | None = None
+    steps: int = 20
+    method: str = "arclength"
+    monitor: str = "top_T_N"
+    switch_branch: bool = False
+
+
+def request_for(scene: Scene, parameter: str | None = None, to: float | None = None, start: float | None = None,
+                steps: int | None = None, method: str | None = None, monitor: str | None = None,
+                switch_branch: bool | None = None) -> Request | None:
+    """The scene's ``[continuation]`` table with the command line's values on top (None: not given).
+
+    Returns None when neither asks for a continuation.
+
+    Raises
+    ------
+    SceneError
+        ``--to`` missing, a monitor that is not an output, switching with the natural method.
+    """
+    spec = scene.continuation
+    if parameter is None and spec is None:
+        given = [f for f, v in (("--to", to), ("--from", start), ("--steps", steps), ("--method", method),
+                                ("--monitor", monitor)) if v is not None]
+        if switch_branch:
+            given.append("--switch-branch")
+        if given:
+            raise SceneError(f"{scene.path}: {given[0]}: only with --continue KEY (or a [continuation] table); "
+                             f"expected --continue KEY --to VALUE")
+        return None
+    base = Request(spec.parameter, spec.to, spec.start, spec.steps, spec.method, spec.monitor,
+                   spec.switch_branch) if spec is not None and parameter in (None, spec.parameter) else None
+    if base is None:
+        if to is None:
+            raise SceneError(f"{scene.path}: --to: missing; expected --continue {parameter} --to VALUE")
+        base = Request(parameter, to)
+    out = dataclasses.replace(base, **{k: v for k, v in (("to", to), ("start", start), ("steps", steps),
+                                                         ("method", method), ("monitor", monitor),
+                                                         ("switch_branch", switch_branch)) if v is not None})
+    if out.monitor not in MONITOR_OUTPUTS:
+        raise SceneError(f"{scene.path}: --monitor: {out.monitor!r}; expected one of {', '.join(MONITOR_OUTPUTS)}")
+    if out.method not in ("arclength", "natural"):
+        raise SceneError(f"{scene.path}: --method: {out.method!r}; expected arclength or natural")
+    if out.switch_branch and out.method != "arclength":
+        raise SceneError(f"{scene.path}: --switch-branch: needs --method arclength")
+    if not (isinstance(out.steps, int) and out.steps > 0):
+        raise SceneError(f"{scene.path}: --steps: expected a positive integer, got {out.steps!r}")
+    return out
+
+
+def _strip_label(message: str, label: str) -> str:
+    return message[len(label) + 2:] if message.startswith(label + ": ") else message
+
+
+def merged_features(a: Features, b: Features) -> Features | None:
+    """One model for both ends of the range, or None when their shapes differ.
+
+    The terms a scene value can switch on (internal flow, varying rigidity, the
+    strip loads, seabed contact) are kept when either end needs them: a term whose
+    coefficient is zero contributes nothing, so the larger model solves the
+    smaller one's problem exactly.  Planar/3-D, torsion and cable/rod change the
+    unknowns themselves, which a continuation cannot carry.
+    """
+    if (a.planar, a.torsion, a.bending) != (b.planar, b.torsion, b.bending):
+        return None
+    loads = set(a.loads) | set(b.loads)
+    if {"strip", "general"} <= loads:
+        loads.discard("general")     # the strip loads contain the general weight terms
+    ordered = tuple(ld for ld in ("general", "strip", "seabed") if ld in loads)
+    return dataclasses.replace(a, internal_flow=a.internal_flow or b.internal_flow,
+                               varying_rigidity=a.varying_rigidity or b.varying_rigidity, loads=ordered).normalised()
+
+
+class SceneFamily:
+    """Scenes and static problems along the parameter, with one model.
+
+    Parameters
+    ----------
+    raw : mapping
+        The scene's TOML, parsed.
+    label : str
+        The file, for messages.
+    path : KeyPath
+    """
+
+    def __init__(self, raw: Mapping[str, Any], label: str, path: KeyPath):
+        self.raw, self.label, self.path = raw, label, path
+        self._scenes: collections.OrderedDict = collections.OrderedDict()
+        self.features = self.module = self.shape = None
+
+    def scene(self, lam: float) -> Scene:
+        """The validated scene with the parameter at ``lam`` (cached); SceneError when invalid."""
+        lam = float(lam)
+        if lam not in self._scenes:
+            self._scenes[lam] = scene_from_raw(self.path.with_value(self.raw, lam), self.label)
+            if len(self._scenes) > 4 * DISC_CACHE:
+                self._scenes.popitem(last=False)
+        return self._scenes[lam]
+
+    def checked_scene(self, lam: float, which: str) -> Scene:
+        """scene(lam) with an invalid value reported as ``<which> <lam>: <the loader's message>``."""
+        try:
+            return self.scene(lam)
+        except SceneError as exc:
+            raise SceneError(f"{self.label}: {which} {lam:g} for {self.path.text}: "
+                             f"{_strip_label(str(exc), self.label)}") from None
+
+    def choose_model(self, start: float, to: float) -> None:
+        """The features and module for the whole range (SceneError when the model's unknowns change)."""
+        fa, _ = choose_features(self.checked_scene(start, "--from"))
+        fb, _ = choose_features(self.checked_scene(to, "--to"))
+        merged = fa if fa == fb else merged_features(fa, fb)
+        if merged is None:
+            sa, sb = model_shape(self.scene(start)), model_shape(self.scene(to))
+            raise SceneError(f"{self.label}: --continue {self.path.text}: the model changes over the range "
+                             f"({sa.label} at {start:g}, {sb.label} at {to:g}); expected a range within one "
+                             f"model (the unknowns cannot change along a branch)")
+        self.features, self.module, self.shape = merged, variant_module(merged), model_shape(self.scene(start))
+
+    def problem(self, lam: float, y_of_s, s_surface):
+        """The StaticProblem at ``lam`` (the current frozen at ``y_of_s``, the surface join at ``s_surface``)."""
+        scene = self.scene(lam)
+        segments = problem_segments(scene, self.module, self.shape, y_of_s, s_surface)
+        return StaticProblem(module=self.module, segments=segments,
+                             bcs=boundary_conditions(scene, self.module, self.shape))
+
+
+def _fractions(disc) -> list[np.ndarray]:
+    """The mesh of every problem segment as fractions of the segment, [0 ... 1]."""
+    out = []
+    for seg, x in zip(disc.problem.segments, disc.segment_meshes):
+        out.append((np.asarray(x, dtype=float) - seg.s0) / (seg.s1 - seg.s0))
+    return out
+
+
+def _mesh(problem, fractions: list[np.ndarray]) -> np.ndarray:
+    """The mesh of ``problem`` with each segment's points at the given fractions (lengths may change)."""
+    parts = [seg.s0 + f * (seg.s1 - seg.s0) for seg, f in zip(problem.segments, fractions)]
+    return np.unique(np.concatenate(parts))
+
+
+class FrozenSystem:
+    """F(U, lambda) on one mesh with the shape-dependent loads frozen: a :class:`solvers.continuation.System`.
+
+    Parameters
+    ----------
+    family : SceneFamily
+    fractions : list of ndarray
+        The mesh per problem segment, as fractions (:func:`_fractions`).
+    order : int
+        Collocation order.
+    y_of_s : callable or None
+        Elevation the current is read at (None: no shape-dependent current).
+    s_surface : float or None
+        The sea-surface join.
+    """
+
+    def __init__(self, family: SceneFamily, fractions, order: int, y_of_s, s_surface):
+        self.family, self.fractions, self.order = family, fractions, order
+        self.y_of_s, self.s_surface = y_of_s, s_surface
+        self._discs: collections.OrderedDict = collections.OrderedDict()
+        self.last_error: str = ""
+
+    def disc(self, lam: float):
+        """The Discretization at ``lam`` (cached), or None when the scene is invalid there."""
+        lam = float(lam)
+        if lam not in self._discs:
+            try:
+                problem = self.family.problem(lam, self.y_of_s, self.s_surface)
+            except SceneError as exc:
+                self.last_error = f"the scene is invalid at {self.family.path.text} = {lam:.10g}: " \
+                                  f"{_strip_label(str(exc), self.family.label)}"
+                return None
+            self._discs[lam] = Discretization(problem, _mesh(problem, self.fractions), self.order)
+            if len(self._discs) > DISC_CACHE:
+                self._discs.popitem(last=False)
+        return self._discs[lam]
+
+    def residual(self, U: np.ndarray, lam: float) -> np.ndarray:
+        d = self.disc(lam)
+        return np.full(U.size, np.nan) if d is None else d.residual(U)
+
+    def jacobian(self, U: np.ndarray, lam: float):
+        d = self.disc(lam)
+        if d is None:
+            raise SceneError(self.last_error)
+        return d.jacobian(U)
+
+    def system(self) -> cont.System:
+        return cont.System(residual=self.residual, jacobian=self.jacobian)
+
+
+def lateral_deflection(prof: Mapping[str, np.ndarray], planar: bool) -> float:
+    """The largest distance (m) of the centreline from the chord joining its ends.
+
+    Planar: signed (positive to the left of the chord from the bottom end to the
+    top end, in the x-y plane), so that the two halves of a pitchfork are told
+    apart; 3-D: the distance, >= 0.
+    """
+    r = np.stack([prof["x"], prof["y"], prof["z"]])            # (3, M)
+    chord = r[:, -1] - r[:, 0]
+    length = float(np.linalg.norm(chord))
+    rel = r - r[:, :1]
+    if length == 0.0:
+        d = np.linalg.norm(rel, axis=0)
+        return float(d.max())
+    t = chord / length
+    if planar:
+        signed = (t[0] * rel[1] - t[1] * rel[0])               # z-component of t x rel
+        return float(signed[np.argmax(np.abs(signed))])
+    perp = rel - t[:, None] * (t @ rel)[None, :]
+    return float(np.linalg.norm(perp, axis=0).max())
+
+
+def step_outputs(sp: SceneProblem, sol, points: int) -> tuple[dict, dict]:
+    """(outputs, profiles) of one solved point: every name of :data:`solvers.scene.MONITOR_OUTPUTS`.
+
+    ``touchdown_s_m`` is NaN when the riser does not touch the seabed.
+    """
+    prof = profiles(sp, sol, points)
+    td = touchdown(sp.scene, prof)
+    out = {
+        "lateral_deflection_m": lateral_deflection(prof, sp.shape.planar),
+        "top_T_N": float(prof["T"][-1]), "bottom_T_N": float(prof["T"][0]),
+        "top_P_N": float(prof["P"][-1]), "bottom_P_N": float(prof["P"][0]),
+        "max_T_N": float(prof["T"].max()), "min_T_N": float(prof["T"].min()),
+        "top_from_vertical_deg": from_vertical_deg(prof, -1), "bottom_from_vertical_deg": from_vertical_deg(prof, 0),
+        "top_x_m": float(prof["x"][-1]), "top_y_m": float(prof["y"][-1]), "top_z_m": float(prof["z"][-1]),
+        "max_curvature_per_m": float(prof["curvature"].max()),
+        "max_bending_moment_Nm": float(prof["bending_moment"].max()),
+        "touchdown_s_m": float(td["s"]) if td else math.nan,
+    }
+    return out, prof
+
+
+def continuation_scales(disc, U: np.ndarray, length: float) -> np.ndarray:
+    """Per-state scales (N,) of the continuation metric.
+
+    The solver's state scales (the largest magnitude of each state, floored by
+    states of the same unit) with physical floors, so that a state that is zero
+    on the starting branch (x of a straight column, Omega) is measured on the
+    scale of the riser and not on 1e-12: lengths L, angles 1 rad, curvatures
+    1/L, forces the largest force state.
+    """
+    scale = np.array(disc.state_scale(U), dtype=float)
+    units = disc.units
+    force = max([scale[i] for i, u in enumerate(units) if u == "N"] or [1.0])
+    floor = {"m": length, "rad": 1.0, "rad/m": 1.0 / length, "N": force, "N*m": force * length}
+    return np.array([max(s, floor.get(u, 0.0)) for s, u in zip(scale, units)])
+
+
+def relative_residual(system: cont.System, U: np.ndarray, lam: float, scale: np.ndarray) -> float:
+    """max_i |F_i| / (|J| max(|U|, scale))_i: the residual relative to the size of each row's terms."""
+    F = np.asarray(system.residual(U, lam), dtype=float)
+    if not np.all(np.isfinite(F)):
+        return math.inf
+    J = system.jacobian(U, lam)
+    size = abs(J) @ np.maximum(np.abs(U), scale)
+    return float(np.max(np.abs(F) / np.maximum(size, np.finfo(float).tiny)))
+
+
+@dataclasses.dataclass
+class StepRecord:
+    """One point of the branch.
+
+    Attributes
+    ----------
+    step : int
+        0 for the start.
+    branch : int
+        0 the starting branch, 1 after a branch switch.
+    parameter : float
+    outputs : dict
+        :data:`solvers.scene.MONITOR_OUTPUTS` -> float.
+    iterations : int
+        Corrector iterations of the step (refreshes and remeshing included).
+    status : str
+        ``"start"``, ``"ok"``, ``"target"`` (the point at exactly ``to``), ``"switched"``.
+    error_estimate : float
+        The collocation error estimate at the point.
+    n_nodes : int
+    """
+
+    step: int
+    branch: int
+    parameter: float
+    outputs: dict
+    iterations: int
+    status: str
+    error_estimate: float
+    n_nodes: int
+
+
+@dataclasses.dataclass
+class SceneBranch:
+    """The result of :func:`run_continuation` (scipy-style: status, message, success).
+
+    Attributes
+    ----------
+    status : BranchStatus
+        REACHED (0) reached ``to``; STEP_FAILED (1) a step failed; TURNED_BACK (2)
+        the branch left the range on the side of ``from`` (it turned back at a
+        fold); STEP_BUDGET (3) the step budget ran out; START_FAILED (4) the start
+        did not solve.
+    message : str
+    success : bool
+        status == 0.
+    points : list of StepRecord
+    events : list of dict
+        ``kind`` (bifurcation, fold), ``parameter``, ``lam_tol``, ``converged``,
+        ``step`` (between points step - 1 and step), ``branch``, ``outputs``.
+    failure : dict or None
+        ``step``, ``parameter``, ``residual`` (relative, :func:`relative_residual`;
+        for a start that did not solve, ``residual_measure = "scaled"``: the
+        collocation solver's scaled residual), ``reason``.
+    """
+
+    scene: Scene
+    path: KeyPath
+    request: Request
+    variant: str
+    status: BranchStatus
+    message: str
+    points: list
+    events: list
+    failure: dict | None
+    wall_time: float
+    shapes: list = dataclasses.field(default_factory=list)
+    planar: bool = True
+
+    @property
+    def success(self) -> bool:
+        return self.status == 0
+
+    def summary(self) -> dict:
+        """JSON-ready summary of the branch (what ``--json`` prints)."""
+        clean = lambda v: None if isinstance(v, float) and not math.isfinite(v) else v  # noqa: E731
+        return {
+            "scene": self.scene.name, "variant": self.variant, "parameter": self.path.text,
+            "unit": self.path.unit, "from": self.points[0].parameter if self.points else self.request.start,
+            "to": self.request.to, "method": self.request.method, "monitor": self.request.monitor,
+            "switch_branch": self.request.switch_branch,
+            "status": self.status, "success": self.success, "message": self.message,
+            "n_points": len(self.points), "wall_time_s": self.wall_time,
+            "events": [{k: clean(v) if not isinstance(v, dict) else {a: clean(b) for a, b in v.items()}
+                        for k, v in e.items()} for e in self.events],
+            "failure": None if self.failure is None else {k: clean(v) for k, v in self.failure.items()},
+            "points": [{"step": p.step, "branch": p.branch, "parameter": p.parameter, "status": p.status,
+                        "iterations": p.iterations, "error_estimate": clean(p.error_estimate),
+                        "n_nodes": p.n_nodes, **{k: clean(v) for k, v in p.outputs.items()}} for p in self.points],
+        }
+
+
+class BranchStatus(enum.IntEnum):
+    """How a scene continuation ended (:attr:`SceneBranch.status`); ``message`` says it in words."""
+
+    REACHED = 0
+    STEP_FAILED = 1
+    TURNED_BACK = 2
+    STEP_BUDGET = 3
+    START_FAILED = 4
+
+    @property
+    def message(self) -> str:
+        return _BRANCH_MESSAGES[self]
+
+
+_BRANCH_MESSAGES = {BranchStatus.REACHED: "reached the end value", BranchStatus.STEP_FAILED: "a step failed",
+                    BranchStatus.TURNED_BACK: "the branch turned back past the start value",
+                    BranchStatus.STEP_BUDGET: "took the maximum number of steps",
+                    BranchStatus.START_FAILED: "the start did not solve"}
+
+
+class _Runner:
+    """The state of a run: the current mesh's system, point, tangent and step size."""
+
+    def __init__(self, family: SceneFamily, request: Request, start: float, tol: float, order: int,
+                 max_nodes: int, progress: Callable[[str, dict], None]):
+        self.family, self.request, self.start, self.tol = family, request, start, tol
+        self.order, self.max_nodes, self.report = order, max_nodes, progress
+        self.range = abs(request.to - start)
+        self.bounds = (min(start, request.to), max(start, request.to))
+        self.direction = math.copysign(1.0, request.to - start)
+        self.points: list[StepRecord] = []
+        self.events: list[dict] = []
+        self.shapes: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
+        self.branch = 0
+        self.newton_extra = 0
+
+    # -- set-up ------------------------------------------------------------
+    def adopt(self, disc, U, lam, sp: SceneProblem, y_of_s, s_surface):
+        """Take ``disc``'s mesh for the following steps."""
+        self.sp = sp
+        self.system_holder = FrozenSystem(self.family, _fractions(disc), self.order, y_of_s, s_surface)
+        self.system_holder._discs[float(lam)] = disc
+        self.system = self.system_holder.system()
+        if not hasattr(self, "state_scale"):
+            self.state_scale = continuation_scales(disc, U, self.family.scene(lam).length)
+        self.scale = np.tile(self.state_scale, disc.n_points)
+        self.metric = cont.Metric.make(disc.n, self.scale, self.range)
+
+    # -- one point's bookkeeping --------------------------------------------
+    def point_sp(self, lam: float) -> tuple[SceneProblem, Any]:
+        disc = self.system_holder.disc(lam)
+        scene = self.family.scene(lam)
+        sp = dataclasses.replace(self.sp, scene=scene, problem=disc.problem)
+        return sp, disc
+
+    def error_estimate(self, disc, U) -> float:
+        indicators, local = disc.interval_errors(U)
+        ge = disc.global_error(U, local)
+        scale = disc.state_scale(U)
+        est = float(np.max(np.abs(ge[:, disc.mesh_point_indices]) / scale[:, None]))
+        return est if math.isfinite(est) else math.inf
+
+    def record(self, U, lam, iterations: int, status: str) -> StepRecord:
+        sp, disc = self.point_sp(lam)
+        sol = disc.solution(U)
+        outputs, prof = step_outputs(sp, sol, sp.scene.solver.output.points)
+        rec = StepRecord(len(self.points), self.branch, float(lam), outputs, int(iterations), status,
+                         self.error_estimate(disc, U), len(disc.mesh))
+        self.points.append(rec)
+        self.shapes.append((float(lam), prof["x"], prof["y"], prof["z"]))
+        self.report("step", {"record": rec, "monitor": self.request.monitor})
+        return rec
+
+    def outputs_at(self, U, lam) -> dict:
+        sp, disc = self.point_sp(lam)
+        return step_outputs(sp, disc.solution(U), sp.scene.solver.output.points)[0]
+
+    # -- between steps: refresh and remesh ----------------------------------
+    def settle(self, U, lam, tangent):
+        """Refresh the shape-dependent loads and adapt the mesh at an accepted point.
+
+        Returns (U, tangent, extra corrector iterations); raises _StepFailed.
+        """
+        extra = 0
+        sp, disc = self.point_sp(lam)
+        for _ in range(MAX_REFRESHES):
+            if not (sp.current_from_shape or sp.surface_split):
+                break
+            grid = guess_grid(sp.scene)
+            y = np.asarray(disc.solution(U)(grid))[StateRows(self.family.module)["y"]]
+            y_new = elevation_interpolant(grid, y) if sp.current_from_shape else None
+            s_new = surface_crossing(sp.scene, grid, y) if sp.surface_split else None
+            old = self.system_holder
+            change = _current_change(old.y_of_s, y_new, sp, grid) if sp.current_from_shape else 0.0
+            moved = _moved(old.s_surface, s_new)
+            if change <= CURRENT_RTOL and moved <= SURFACE_STOL * sp.scene.length:
+                break
+            holder = FrozenSystem(self.family, old.fractions, self.order, y_new, s_new)
+            if moved > 0.0:   # the join moved: a new piece structure, the old mesh interpolated
+                problem = self.family.problem(lam, y_new, s_new)
+                holder.fractions = _fractions_for(problem, disc.mesh)
+            U, its = self._correct_on(holder, disc.solution(U), lam)
+            extra += its
+            sp, disc = self.point_sp(lam)
+        est = self.error_estimate(disc, U)
+        if est > REMESH_FACTOR * self.tol:
+            result = solve_static(disc.problem, disc.solution(U), tol=REMESH_MARGIN * self.tol, order=self.order,
+                                  max_nodes=self.max_nodes, initial_mesh=disc.mesh)
+            extra += int(result.niter)
+            if not result.success:
+                raise _StepFailed(f"remeshing at {self.family.path.text} = {lam:.10g} failed: {result.message}",
+                                  lam, float(max(result.residual)))
+            self.report("remesh", {"parameter": lam, "before": len(disc.mesh), "after": result.n_nodes,
+                                   "error_estimate": est})
+            new = FrozenSystem(self.family, _fractions(result.discretization), self.order,
+                               self.system_holder.y_of_s, self.system_holder.s_surface)
+            new._discs[float(lam)] = result.discretization
+            self._switch_to(new, result.discretization)
+            U = result.U
+        if tangent is not None and tangent.size != U.size + 1:
+            # new unknowns: the tangent afresh, oriented as the old one in lambda
+            tangent = cont.tangent(self.system, U, lam, self.metric, direction=math.copysign(1.0, tangent[-1] or 1))
+        elif tangent is not None:
+            tangent = cont.tangent(self.system, U, lam, self.metric, c=tangent)
+        return U, tangent, extra
+
+    def _switch_to(self, holder: FrozenSystem, disc):
+        self.system_holder = holder
+        self.system = holder.system()
+        self.scale = np.tile(self.state_scale, disc.n_points)
+        self.metric = cont.Metric.make(disc.n, self.scale, self.range)
+
+    def _correct_on(self, holder: FrozenSystem, sol, lam):
+        """Newton at fixed lam on ``holder``'s mesh from the solution ``sol``; the holder is adopted."""
+        disc = holder.disc(lam)
+        w = np.empty((disc.n_states, disc.n_points))
+        for k, sl in enumerate(disc.point_slices):
+            w[:, sl] = np.asarray(sol(disc.s[sl]))
+        U0 = disc.pack(w)
+        self._switch_to(holder, disc)
+        r = cont.newton_fixed(self.system, U0, lam, self.metric, NEWTON_TOL, max_iter=20)
+        if not r.converged:
+            raise _StepFailed(f"the refresh of the shape-dependent loads did not converge at "
+                              f"{self.family.path.text} = {lam:.10g}", lam,
+                              relative_residual(self.system, r.U, lam, self.scale))
+        return r.U, r.iterations
+
+
+class _StepFailed(Exception):
+    def __init__(self, reason: str, lam: float, residual: float):
+        super().__init__(reason)
+        self.reason, self.lam, self.residual = reason, lam, residual
+
+
+def _current_change(y_old, y_new, sp: SceneProblem, grid) -> float:
+    if y_old is None:
+        return math.inf
+    u0, u1 = current_speed(sp.scene, y_old(grid))[0], current_speed(sp.scene, y_new(grid))[0]
+    return float(np.max(np.abs(u1 - u0)) / max(float(np.max(np.abs(u1))), 1e-12))
+
+
+def _moved(a, b) -> float:
+    if a == b:
+        return 0.0
+    return abs(a - b) if a is not None and b is not None else math.inf
+
+
+def _fractions_for(problem, mesh: np.ndarray) -> list[np.ndarray]:
+    """Fractions per segment of ``problem`` of an old mesh (the new joins added)."""
+    out = []
+    for seg in problem.segments:
+        inside = mesh[(mesh > seg.s0) & (mesh < seg.s1)]
+        out.append((np.concatenate([[seg.s0], inside, [seg.s1]]) - seg.s0) / (seg.s1 - seg.s0))
+    return out
+
+
+def prepare_continuation(scene: Scene, request: Request) -> tuple[SceneFamily, float]:
+    """(family, start value) of a request: the key path resolved, the start and end scenes
+    validated, the model chosen for the range -- every SceneError before anything is solved.
+
+    :func:`run_continuation` calls it first; the command line calls it before its first
+    progress line, so that a bad request is one line on stderr and nothing else.
+    """
+    raw, label = scene.raw, scene.path
+    path = resolve_key_path(raw, request.parameter, label)
+    start = request.start if request.start is not None else path.value(raw)
+    if start is None:
+        raise SceneError(f"{label}: --continue {path.text}: the scene gives no value to start from; "
+                         f"expected --from VALUE (or the key in the scene)")
+    if start == request.to:
+        raise SceneError(f"{label}: --to: equal to the start value {start:g} of {path.text}; expected another value")
+    family = SceneFamily(raw, label, path)
+    family.choose_model(start, request.to)
+    return family, float(start)
+
+
+def run_continuation(scene: Scene, request: Request, tol: float | None = None,
+        progress: Callable[[str, dict], None] | None = None) -> SceneBranch:
+    """Follow the scene's solution as ``request.parameter`` goes to ``request.to``.
+
+    Parameters
+    ----------
+    scene : Scene
+        The scene as read (its ``raw`` TOML is what the parameter changes).
+    request : Request
+    tol : float, optional
+        Collocation tolerance (default the scene's ``solver.tol``).
+    progress : callable (stage, info), optional
+        ``"solve"`` (the start's solver progress, forwarded), ``"step"``
+        (``record``: a StepRecord), ``"event"`` (an event dict), ``"remesh"``,
+        ``"failed"`` (the failure dict).
+
+    Returns
+    -------
+    SceneBranch
+
+    Raises
+    ------
+    SceneError
+        A bad key path, a start or end value the scene does not accept, a model
+        that changes over the range (all before anything is solved).
+    """
+    t0 = time.perf_counter()
+    report = progress or (lambda stage, info: None)
+    family, start = prepare_continuation(scene, request)
+    path = family.path
+    scene0 = family.scene(start)
+    tol = scene0.solver.tol if tol is None else tol
+    setup = build_problem(scene0, family.features, family.module)
+    solution = solve_scene(scene0, tol=tol, progress=lambda st, info: report("solve", {"stage": st, **info}),
+                           setup=setup)
+    variant = variant_name(family.features)
+    runner = _Runner(family, request, start, tol, scene0.solver.order, scene0.solver.max_nodes, report)
+
+    def finish(status: int, message: str, failure: dict | None = None) -> SceneBranch:
+        return SceneBranch(scene0, path, request, variant, status, message, runner.points, runner.events, failure,
+                           time.perf_counter() - t0, runner.shapes, family.shape.planar)
+
+    res = solution.result
+    if not res.success:
+        return finish(BranchStatus.START_FAILED, f"{BranchStatus.START_FAILED.message}: {res.message}", {"step": 0, "parameter": start,
+                                                         "residual": float(max(res.residual)), "residual_measure": "scaled",
+                                                         "reason": res.message})
+    sp = solution.setup
+    grid = guess_grid(scene0)
+    y = np.asarray(res.sol(grid))[StateRows(family.module)["y"]]
+    y_of_s = elevation_interpolant(grid, y) if sp.current_from_shape else None
+    runner.adopt(res.discretization, res.U, start, sp, y_of_s, sp.s_surface)
+    # the start on the family's own problem (the current frozen at the solution's elevations)
+    runner.system_holder._discs.clear()
+    r = cont.newton_fixed(runner.system, res.U, start, runner.metric, NEWTON_TOL, max_iter=20)
+    if not r.converged:
+        return finish(BranchStatus.START_FAILED, f"{BranchStatus.START_FAILED.message}: Newton on the continuation's problem did not converge at the start",
+                      {"step": 0, "parameter": start, "reason": "corrector failed at the start",
+                       "residual": relative_residual(runner.system, r.U, start, runner.scale)})
+    U, lam = r.U, float(start)
+    runner.record(U, lam, int(res.niter), "start")
+    return _follow(runner, U, lam, finish)
+
+
+def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
+    req = runner.request
+    method = req.method
+    step_max = 1.0 / req.steps if method == "arclength" else runner.range / req.steps
+    step = step_max
+    tangent = cont.tangent(runner.system, U, lam, runner.metric, direction=runner.direction) \
+        if method == "arclength" else None
+    lam_tol = LOCATE_RTOL * runner.range
+    switched = False
+    budget = MAX_STEPS_FACTOR * req.steps + 20
+    #: attempts include the halvings of failed steps (at most log2(1/MIN_STEP_FRACTION) ~ 14 per step)
+    for _ in range(budget + 15 * budget):
+        if len(runner.points) > budget:
+            break
+        k = len(runner.points)
+        if method == "arclength":
+            res = cont.continue_arclength(
+                runner.system, U, lam, step, tangent0=tangent, corrected=True, max_steps=1,
+                lam_bounds=runner.bounds, ds_min=MIN_STEP_FRACTION * step_max, ds_max=step_max, tol=NEWTON_TOL,
+                n_opt=N_OPT, scale=runner.scale, lam_scale=runner.range, lam_tol=lam_tol, lam_targets=(req.to,))
+        else:
+            res = cont.continue_natural(
+                runner.system, U, lam, runner.direction * step, max_steps=1, predictor="tangent",
+                lam_bounds=runner.bounds, dlam_min=MIN_STEP_FRACTION * step_max, dlam_max=step_max,
+                tol=NEWTON_TOL, n_opt=N_OPT, scale=runner.scale, lam_tol=lam_tol, max_angle=MAX_ANGLE, lam_scale=runner.range,
+                max_correction=cont.MAX_CORRECTION)
+        if len(res.points) < 2 and res.status == 1 and step / 2 >= MIN_STEP_FRACTION * step_max:
+            step /= 2          # the attempt failed (the driver's one step went on it): a shorter step
+            continue
+        if len(res.points) < 2:
+            failure = _failure(runner, U, lam, tangent, k, res.message)
+            runner.report("failed", failure)
+            return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: step {k} from {runner.family.path.text} = {lam:.10g}: "
+                             f"{failure['reason']} (relative residual {failure['residual']:.2e})", failure)
+        pa, pb = res.points[0], res.points[-1]
+        for ev in res.events:
+            rec = {"kind": ev.kind, "parameter": float(ev.lam), "lam_tol": float(ev.lam_tol),
+                   "converged": bool(ev.converged), "step": k, "branch": runner.branch,
+                   "outputs": runner.outputs_at(ev.U, ev.lam)}
+            runner.events.append(rec)
+            runner.report("event", rec)
+        target = next((t for t in res.targets if t.lam == req.to), None)
+        try:
+            if target is not None and method == "arclength":
+                U_t, _, extra = runner.settle(target.U, target.lam, None)
+                runner.record(U_t, target.lam, target.iterations + extra, "target")
+                return finish(BranchStatus.REACHED, f"{BranchStatus.REACHED.message} {req.to:g}")
+            U_b, t_b, extra = runner.settle(pb.U, pb.lam, pb.tangent)
+        except _StepFailed as exc:
+            failure = {"step": k, "parameter": exc.lam, "residual": exc.residual, "reason": exc.reason}
+            runner.report("failed", failure)
+            return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: step {k}: {exc.reason} (relative residual {exc.residual:.2e})", failure)
+        lam_b = float(pb.lam)
+        reached = method == "natural" and lam_b == (runner.bounds[1] if runner.direction > 0 else runner.bounds[0])
+        runner.record(U_b, lam_b, pb.iterations + extra, "target" if reached else "ok")
+        if reached:
+            return finish(BranchStatus.REACHED, f"{BranchStatus.REACHED.message} {req.to:g}")
+        if not (runner.bounds[0] <= lam_b <= runner.bounds[1]):
+            return finish(BranchStatus.TURNED_BACK, f"{BranchStatus.TURNED_BACK.message} ({runner.family.path.text} = {lam_b:.6g})")
+        used = (pb.s - pa.s) if method == "arclength" else abs(lam_b - lam)
+        step = float(np.clip(used * np.clip(N_OPT / max(pb.iterations, 1), 0.5, 2.0),
+                             MIN_STEP_FRACTION * step_max, step_max))
+        U, lam, tangent = U_b, lam_b, t_b
+        bif = [e for e in res.events if e.kind == "bifurcation"]
+        if req.switch_branch and not switched and bif:
+            switched = True
+            ev = bif[0]
+            try:
+                U, lam, tangent = cont.switch_branch(runner.system, ev, step_max, scale=runner.scale,
+                                                     lam_scale=runner.range, tol=NEWTON_TOL)
+            except (RuntimeError, FloatingPointError) as exc:
+                failure = {"step": k + 1, "parameter": float(ev.lam), "residual": math.nan,
+                           "reason": f"branch switching at the bifurcation failed: {exc}"}
+                return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: {failure['reason']}", failure)
+            runner.branch = 1
+            runner.record(U, lam, 0, "switched")
+            step = step_max
+    return finish(BranchStatus.STEP_BUDGET, f"{BranchStatus.STEP_BUDGET.message} ({budget}) before {req.to:g}")
+
+
+def _failure(runner: _Runner, U, lam, tangent, k: int, message: str) -> dict:
+    """Where a step failed, the relative residual of the corrector's last iterate at the smallest step, why."""
+    step_min = MIN_STEP_FRACTION * (1.0 / runner.request.steps if tangent is not None
+                                    else runner.range / runner.request.steps)
+    holder = runner.system_holder
+    holder.last_error = ""
+    if tangent is not None:
+        Xa = np.concatenate([U, [lam]])
+        r = cont.newton_arclength(runner.system, Xa, tangent, step_min, Xa + step_min * tangent, runner.metric,
+                                  NEWTON_TOL)
+    else:
+        lam_try = lam + runner.direction * step_min
+        r = cont.newton_fixed(runner.system, U, lam_try, runner.metric, NEWTON_TOL)
+    residual = relative_residual(runner.system, r.U, r.lam, runner.scale) if holder.disc(r.lam) is not None \
+        else math.inf
+    if r.converged:
+        # the corrector converges, but the step checks rejected every step down to the smallest
+        reason = (f"every step down to the smallest ({step_min:.2g}) was rejected: over it the branch tangent turns "
+                  f"by more than {MAX_ANGLE:g} rad or the corrector lands far from the predictor")
+    else:
+        reason = "the corrector did not converge down to the smallest step"
+    if "fold" in message:
+        reason += " (a fold: the natural method cannot pass it; use --method arclength)"
+    if holder.last_error:
+        reason = holder.last_error
+    return {"step": k, "parameter": float(r.lam), "residual": float(residual), "reason": reason}

@@ -1,0 +1,458 @@
+r"""Natural modes and stability of a scene: statics, then the linear dynamics about it (seed II.14, II.112).
+
+One public entry point, :func:`scene_modes` (the engine of ``riser modes``), and
+:func:`trace_scene` for root loci against a scene quantity.  Stages, each a small
+function of the one before:
+
+1. the statics of the scene (:func:`solvers.scene_problem.solve_scene`);
+2. the dynamic variant with the same features (:func:`dynamic_module`): the
+   committed ``generated.dynamic2d`` / ``dynamic3d`` when the static variant is a
+   preset, else the on-demand variant with ``dynamic=True`` and the rotary
+   inertia J kept (II.106-II.108), through
+   :func:`solvers.variant_choice.variant_module` (never re-typed equations);
+3. the segments of the linear problem (:func:`linear_segments`): the static
+   segments (a sea-surface split included), further split where the static
+   shape touches down on the seabed (the contact force k_b (y_b - y) has a kink
+   there, II.8 with the seabed load, and a kink inside a Chebyshev block would
+   make its convergence algebraic); the parameters come from
+   :func:`solvers.scene_problem.segment_params` for the dynamic variant, so the
+   added mass C_a rho_w pi D_h^2/4 of the strip-theory loads (in A) and the seabed
+   stiffness (in J) are the load model's; the current's true y-slope replaces the
+   zero slope of the frozen static solves (the linearisation needs d U_c/dy);
+   above the sea surface there is no added mass (C_a = 0);
+4. the end conditions (:func:`end_rows`): the linearisation of every static end
+   condition of the scene (positions, dead end forces in inertial components,
+   wall-force outlets, moments, twist, s*(0) = 0), plus the kinematic rows
+   v1 = lambda C0 r1 and omega1 = lambda E0 theta1 at one end (the end with fixed
+   position when there is one), see :mod:`solvers.modes`;
+5. the eigenproblem (:func:`solvers.modes.solve_modes`, shift-invert about
+   sigma = 0), solved at degrees n and n + n/2, n raised by 1.5 until the K
+   eigenvalues change by less than ``rtol`` (or at a fixed degree with that
+   check), so that every mode carries an error estimate, and the residual
+   ||K x - lambda M x|| of each computed pair.
+
+Results: :class:`SceneModes` (scipy-style status/message/success) with a table
+of modes (period [s], frequency [Hz], damping ratio -Re lambda/|lambda|, the
+dominant direction of the displacement), mode shapes as x, y, z displacements
+and the stability verdict (:func:`solvers.modes.classify`).
+
+Units SI: s and displacements in m, lambda in 1/s, periods in s.
+"""
+from __future__ import annotations
+
+import dataclasses
+import enum
+import math
+import time
+from typing import Callable
+
+import numpy as np
+
+from solvers import modes as md
+
+from .keypaths import KeyPath
+from .linearise import POSITIONS, linear_problem
+from .messages import SceneError
+from .reader import key_path, scene_with_value
+from .scene import Scene
+from .setup import build_problem
+from .statics import SceneSolution, solve_scene
+
+
+#: Adaptive degree (per segment): start, and the largest tried.  Measured on the example
+#: scenes: the 10 lowest eigenvalues change by < 1e-6 from n to 1.5 n at n = 24 (cantilever,
+#: Euler column, Greenhill), 36-54 (steel catenary), 81 (lazy wave, chinese lantern: long
+#: segments).  240 bounds the cost (19 states x 241 nodes x 4 segments ~ 18000 unknowns).
+START_DEGREE = 24
+
+
+MAX_DEGREE = 240
+
+
+#: Default target of the adaptive degree: the printed periods (5 digits) exact.
+RTOL_DEFAULT = 1e-6
+
+
+#: A computed pair (lambda, x) is accepted when ||K x - lambda M x|| <= this
+#: (||K|| + |lambda| ||M||) ||x|| (max-norms, equilibrated pencil): shift-invert
+#: Arnoldi pairs come back at ~1e-14; 1e-8 leaves room for ill-conditioning.
+RESIDUAL_RTOL = 1e-8
+
+
+#: Points along s on which the mode shapes are sampled for the direction and plots.
+SHAPE_POINTS = 201
+
+
+@dataclasses.dataclass(frozen=True)
+class ModeInfo:
+    """One mode of a scene.
+
+    Attributes
+    ----------
+    index : int
+        1-based, by increasing |lambda|.
+    eigenvalue : complex
+        lambda [1/s] (the upper one of a conjugate pair).
+    period : float
+        2 pi / Im lambda [s] (inf for a real lambda).
+    frequency_hz : float
+        Im lambda / (2 pi) [Hz].
+    damping_ratio : float
+        -Re lambda / |lambda| (negative: growing).
+    direction : str
+        "x", "y" or "z": the inertial component with the largest r.m.s. displacement
+        ("rotation" when the mode has no displacement, e.g. torsion).
+    direction_share : float
+        That component's share of the mean-square displacement (0..1).
+    error_estimate : float
+        |lambda(n) - lambda(n + n/2)| / |lambda(n + n/2)| (nan if not found at the finer degree).
+    residual : float
+        ||K x - lambda M x|| / ((||K|| + |lambda| ||M||) ||x||) of the pair.
+    """
+
+    index: int
+    eigenvalue: complex
+    period: float
+    frequency_hz: float
+    damping_ratio: float
+    direction: str
+    direction_share: float
+    error_estimate: float
+    residual: float
+
+    def as_dict(self) -> dict:
+        return {"mode": self.index, "lambda_re": float(self.eigenvalue.real), "lambda_im": float(self.eigenvalue.imag),
+                "period_s": float(self.period), "frequency_hz": float(self.frequency_hz),
+                "damping_ratio": float(self.damping_ratio), "direction": self.direction,
+                "direction_share": float(self.direction_share), "error_estimate": float(self.error_estimate),
+                "residual": float(self.residual)}
+
+
+class ModesStatus(enum.IntEnum):
+    """How :func:`scene_modes` ended (:attr:`SceneModes.status`)."""
+
+    SOLVED = 0
+    STATICS_FAILED = 1
+    RESIDUAL_TOO_LARGE = 2
+    TOO_FEW_MODES = 3
+    NOT_RESOLVED = 4
+
+
+@dataclasses.dataclass
+class SceneModes:
+    """The modes of a scene (scipy-style result).
+
+    Attributes
+    ----------
+    status : ModesStatus
+        SOLVED (0); STATICS_FAILED (1) the statics failed; RESIDUAL_TOO_LARGE (2)
+        an eigenpair's residual above :data:`RESIDUAL_RTOL`; TOO_FEW_MODES (3)
+        fewer modes than asked were found; NOT_RESOLVED (4) the eigenvalues did
+        not settle to ``rtol`` by :data:`MAX_DEGREE`.
+    message : str
+    success : bool
+    scene : Scene
+    static : SceneSolution
+    problem : LinearProblem or None
+    result : ModesResult or None
+        At degree ``n``.
+    modes : list of ModeInfo
+    verdict : str
+        "stable", "divergence" or "flutter" (:func:`solvers.modes.classify`).
+    info : dict
+        Variant, joins, degrees, sizes, timings.
+    """
+
+    status: ModesStatus
+    message: str
+    scene: Scene
+    static: SceneSolution
+    problem: md.LinearProblem | None = None
+    result: md.ModesResult | None = None
+    modes: list = dataclasses.field(default_factory=list)
+    verdict: str = "unknown"
+    info: dict = dataclasses.field(default_factory=dict)
+    _columns: list = dataclasses.field(default_factory=list, repr=False)
+
+    @property
+    def success(self) -> bool:
+        return self.status == 0
+
+    def shape(self, j: int, s: np.ndarray) -> np.ndarray:
+        """Displacements (dx, dy[, dz]) of mode j (0-based in ``modes``) at s (M,) [m], shape (dim, M) complex.
+
+        Normalised so that max |dr| over the nodes is 1 m (real and positive there).
+        """
+        return self.result.displacement(self._columns[j], s)
+
+    def static_positions(self, s: np.ndarray) -> np.ndarray:
+        """(x, y[, z]) of the static shape at s (M,) [m], shape (dim, M)."""
+        mod = self.static.setup.module
+        w = np.asarray(self.static.result.sol(np.asarray(s, dtype=float)))
+        return np.array([w[mod.STATE_INDEX[q]] for q in POSITIONS if q in mod.STATE_INDEX])
+
+    def table(self) -> list[dict]:
+        return [m.as_dict() for m in self.modes]
+
+
+def _distinct(lam: np.ndarray) -> np.ndarray:
+    """Columns of one of each conjugate pair (Im >= 0), and the real ones, ordered by |lambda|."""
+    keep = [j for j, x in enumerate(lam) if x.imag >= -md.REAL_RTOL * abs(x)]
+    return np.array(sorted(keep, key=lambda j: (abs(lam[j]), -lam[j].imag)), dtype=int)
+
+
+def _residuals(disc: md.Discretization, res: md.ModesResult) -> np.ndarray:
+    K, M = disc.K, disc.M
+    nK, nM = abs(K).max(), abs(M).max()
+    X = res.vectors / disc.col_scale[:, None]  # back to the equilibrated unknowns
+    R = K @ X - (M @ X) * res.eigenvalues[None, :]
+    return np.abs(R).max(axis=0) / ((nK + np.abs(res.eigenvalues) * nM) * np.abs(X).max(axis=0))
+
+
+def _direction(res: md.ModesResult, col: int, s: np.ndarray) -> tuple[str, float]:
+    d = np.abs(res.displacement(col, s)) ** 2
+    ms = d.mean(axis=1)
+    if ms.sum() <= 1e-24:
+        return "rotation", 1.0
+    i = int(np.argmax(ms))
+    return POSITIONS[i], float(ms[i] / ms.sum())
+
+
+def _match_error(lam: complex, fine: np.ndarray) -> float:
+    if fine.size == 0:
+        return math.nan
+    d = np.abs(fine - lam)
+    j = int(np.argmin(d))
+    return float(d[j] / abs(fine[j])) if abs(fine[j]) > 0 else math.nan
+
+
+def _selected_error(res: md.ModesResult, fine: np.ndarray, n_modes: int) -> float:
+    cols = _distinct(res.eigenvalues)[:n_modes]
+    errs = [_match_error(complex(res.eigenvalues[c]), fine) for c in cols]
+    return float(max(errs)) if errs else math.nan
+
+
+def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol: float = RTOL_DEFAULT,
+                sigma: complex = 0.0, static: SceneSolution | None = None, static_tol: float | None = None,
+                estimate_error: bool = True, progress: Callable[[str, dict], None] | None = None) -> SceneModes:
+    """The lowest modes of a scene about its static configuration.
+
+    Parameters
+    ----------
+    scene : Scene
+    n_modes : int
+        K: modes reported (one per conjugate pair), by increasing |lambda|.
+    degree : int, optional
+        Chebyshev degree n per segment (>= 4).  Default: adaptive, from
+        :data:`START_DEGREE`, times 1.5 until the K eigenvalues change by less than
+        ``rtol`` (relative) from n to n + n/2, at most :data:`MAX_DEGREE`.
+    rtol : float
+        Target relative accuracy of the eigenvalues for the adaptive degree.
+    sigma : complex
+        Shift [1/s] of the shift-invert (the modes nearest it are found).
+    static : SceneSolution, optional
+        A solved scene to reuse (default: solved here).
+    static_tol : float, optional
+        Tolerance of the statics (default the scene's ``solver.tol``).
+    estimate_error : bool
+        With a fixed degree, also solve at n + n/2 for each eigenvalue's error estimate.
+    progress : callable (stage, info), optional
+        Told about the "statics", "linearise" and "eigen" stages.
+
+    Returns
+    -------
+    SceneModes
+        Modes at the last degree n whose change to n + n/2 is the error estimate.
+    """
+    if n_modes < 1:
+        raise ValueError(f"n_modes: expected a positive integer, got {n_modes}")
+    if degree is not None and degree < 4:
+        raise ValueError(f"degree: expected an integer >= 4, got {degree}")
+    report = progress or (lambda stage, info: None)
+    t0 = time.perf_counter()
+    if static is None:
+        report("statics", {"scene": scene.name})
+        static = solve_scene(scene, tol=static_tol)
+    if not static.result.success:
+        return SceneModes(status=ModesStatus.STATICS_FAILED, message=f"statics did not converge: {static.result.message}",
+                          scene=scene, static=static)
+    report("linearise", {"variant": static.setup.variant})
+    problem, info = linear_problem(static)
+    t1 = time.perf_counter()
+    k = 2 * n_modes + 4
+
+    def solve(n):
+        disc = md.discretize(problem, n)
+        res = md.solve_modes(disc, k=min(k, disc.size - 2), sigma=sigma)
+        return disc, res
+
+    n = degree or START_DEGREE
+    disc, res = solve(n)
+    history = []
+    fine = np.array([])
+    while degree is None or estimate_error:
+        n2 = n + max(n // 2, 2)
+        disc2, res2 = solve(n2)
+        fine = res2.eigenvalues
+        err = _selected_error(res, fine, n_modes)
+        history.append({"degree": n, "check_degree": n2, "max_rel_change": err})
+        report("eigen", history[-1])
+        if degree is not None or err <= rtol or n2 * 1.5 > MAX_DEGREE:
+            break
+        n, disc, res = n2, disc2, res2
+    t2 = time.perf_counter()
+    cols = _distinct(res.eigenvalues)[:n_modes]
+    resid = _residuals(disc, res)
+    s = np.linspace(problem.segments[0].s0, problem.segments[-1].s1, SHAPE_POINTS)
+    modes = []
+    for i, c in enumerate(cols):
+        lam = complex(res.eigenvalues[c])
+        w = abs(lam.imag) if abs(lam.imag) > md.REAL_RTOL * abs(lam) else 0.0
+        direction, share = _direction(res, c, s)
+        modes.append(ModeInfo(index=i + 1, eigenvalue=lam, period=2 * math.pi / w if w > 0 else math.inf,
+                              frequency_hz=w / (2 * math.pi), damping_ratio=-lam.real / abs(lam) if lam != 0 else 0.0,
+                              direction=direction, direction_share=share,
+                              error_estimate=_match_error(lam, fine), residual=float(resid[c])))
+    verdict = res.stability.verdict
+    info.update(degree=n, unknowns=disc.size, eigenvalues_computed=len(res.eigenvalues), statics_s=t1 - t0,
+                eigen_s=t2 - t1, resolution=history, rtol=rtol,
+                static_tol=static_tol if static_tol is not None else scene.solver.tol)
+    status, message = ModesStatus.SOLVED, f"{len(modes)} modes at degree {n} per segment; verdict {verdict}"
+    worst = max((m.residual for m in modes), default=0.0)
+    if worst > RESIDUAL_RTOL:
+        status, message = ModesStatus.RESIDUAL_TOO_LARGE, f"an eigenpair's residual {worst:.2e} exceeds {RESIDUAL_RTOL:g}"
+    elif len(modes) < n_modes:
+        status, message = ModesStatus.TOO_FEW_MODES, f"only {len(modes)} of {n_modes} modes found near sigma = {sigma}"
+    elif degree is None and history and not history[-1]["max_rel_change"] <= rtol:
+        status, message = ModesStatus.NOT_RESOLVED, (f"eigenvalues not resolved to rtol = {rtol:g}: they change by "
+                              f"{history[-1]['max_rel_change']:.2e} from degree {n} to {history[-1]['check_degree']}")
+    return SceneModes(status=status, message=message, scene=scene, static=static, problem=problem, result=res,
+                      modes=modes, verdict=verdict, info=info, _columns=list(cols))
+
+
+@dataclasses.dataclass
+class SceneTrace:
+    """Root loci of a scene against one quantity.
+
+    Attributes
+    ----------
+    key : str
+    values : ndarray, shape (P,)
+    eigenvalues : ndarray, shape (P, k) complex (nan where the statics failed)
+    verdicts : list of str ("failed" where the statics failed)
+    thresholds : list of dict
+        {"kind", "value", "bracket", "eigenvalue_re", "eigenvalue_im", "tolerance"}.
+    """
+
+    key: str
+    values: np.ndarray
+    eigenvalues: np.ndarray
+    verdicts: list
+    thresholds: list
+    unit: str = ""
+
+
+def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
+    """The key path ``key`` of ``scene`` for ``--vary``, with the scene checked at ``start`` and ``stop``.
+
+    Raises
+    ------
+    SceneError
+        One line: the path is not a numeric value of the scene, or the scene
+        does not accept one of the two values.
+    """
+    path = key_path(scene, key, origin="--vary")
+    for which, value in (("--from", start), ("--to", stop)):
+        try:
+            scene_with_value(scene, path, value)
+        except SceneError as exc:
+            detail = str(exc)[len(scene.path) + 2:] if str(exc).startswith(scene.path + ": ") else str(exc)
+            raise SceneError(f"{scene.path}: {which} {value:g} for {path.text}: {detail}") from None
+    return path
+
+
+def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, k: int, sigma: complex,
+              previous: SceneSolution | None = None):
+    """(eigenvalues or None when the statics fail, the static solution) with the value at ``path`` set.
+
+    With ``previous`` (a solution at a nearby value) the statics start from it when Newton
+    fails from the scene's own guess: natural continuation along the parameter.
+    """
+    sc = scene_with_value(scene, path, value)
+    setup = build_problem(sc, features=features)
+    sol = solve_scene(sc, setup=setup)
+    if not sol.result.success and previous is not None and previous.result.success:
+        s_grid = setup.guess[0]
+        w_prev = np.asarray(previous.result.sol(s_grid), dtype=float)
+        sol = solve_scene(sc, setup=dataclasses.replace(setup, guess=(s_grid, w_prev)))
+    if not sol.result.success:
+        return None, None
+    problem, _ = linear_problem(sol)
+    return md.solve_modes(problem, n=degree, k=k, sigma=sigma).eigenvalues, sol
+
+
+def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,
+                degree: int = 48, sigma: complex = 0.0, xtol: float | None = None,
+                progress: Callable[[str, dict], None] | None = None) -> SceneTrace:
+    """Eigenvalues along the scene value ``key`` from start to stop, and the thresholds found between the steps.
+
+    ``key`` is a key path of the scene (:mod:`analysis.keypaths`: ``contents.flow_speed``,
+    ``ends.top.force.y``, ``environment.current.speed`` ...); at each value the
+    scene is read again with it (:func:`analysis.reader.scene_with_value`) and the
+    statics are re-solved (the static state follows the parameter: e.g. the
+    effective tension follows c, II.91), with the features of the base scene.  A
+    change of verdict between consecutive values brackets a divergence or
+    flutter threshold, located by bisection on the verdict to ``xtol`` (default
+    1e-6 |stop - start|).
+
+    Returns
+    -------
+    SceneTrace
+
+    Raises
+    ------
+    SceneError
+        A key path the scene does not have, or a start or stop value it does not accept.
+    """
+    if steps < 2:
+        raise ValueError(f"--steps: expected an integer >= 2, got {steps}")
+    path = vary_path(scene, key, start, stop)
+    key = path.text
+    report = progress or (lambda stage, info: None)
+    features = build_problem(scene).features
+    xtol = 1e-6 * abs(stop - start) if xtol is None else xtol
+    k = 2 * n_modes + 4
+    values = np.linspace(start, stop, steps)
+    lams, verdicts = [], []
+    sols = []
+    previous = None
+    for v in values:
+        report("trace", {"key": key, "value": float(v)})
+        lam, sol = _eigen_at(scene, features, path, v, degree, k, sigma, previous)
+        previous = sol if sol is not None else previous
+        sols.append(sol)
+        lams.append(np.full(k, np.nan + 0j) if lam is None else lam)
+        verdicts.append("failed" if lam is None else md.classify(lam).verdict)
+    thresholds = []
+    for i in range(steps - 1):
+        a, b = verdicts[i], verdicts[i + 1]
+        if a == b or "failed" in (a, b):
+            continue
+        kind = b if b != "stable" else a
+        lo, hi = float(values[i]), float(values[i + 1])
+        lam_hi = lams[i + 1]
+        while abs(hi - lo) > xtol:
+            mid = 0.5 * (lo + hi)
+            lam, _ = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i])
+            if lam is None:
+                break
+            if md.classify(lam).verdict == b:
+                hi, lam_hi = mid, lam
+            else:
+                lo = mid
+        crit = md.classify(lam_hi).critical
+        thresholds.append({"kind": kind, "from": a, "to": b, "value": 0.5 * (lo + hi), "bracket": [lo, hi],
+                           "tolerance": xtol, "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
+        report("threshold", thresholds[-1])
+    return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
+                      unit=path.unit)

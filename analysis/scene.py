@@ -1,0 +1,308 @@
+"""The scene model: a validated riser configuration as frozen dataclasses (SI units, radians).
+
+A *scene* says what is built and where it is: segments with their sections
+and loads, contents, environment, end conditions, solver options.  The reader
+(:mod:`analysis.reader`) makes one from a TOML file; nothing downstream edits
+one (a changed value is a new scene, see :mod:`analysis.keypaths`).
+
+Conventions (seed II.2): the origin O is the centroid of the bottom end, y
+points up; the sea surface is at elevation ``h_w = water_depth -
+bottom_height_above_seabed`` and the flat seabed at ``y =
+-bottom_height_above_seabed`` (so for a riser anchored on the seabed ``h_w`` is
+the water depth and the seabed is ``y = 0``).  Segments are numbered from 0
+from the bottom end (s = 0) to the top end (s = L).
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Callable, Mapping
+
+
+@dataclasses.dataclass(frozen=True)
+class Linear:
+    """A segment property that varies linearly from ``start`` (s = s0) to ``end`` (s = s1)."""
+
+    start: float
+    end: float
+
+    @classmethod
+    def const(cls, value: float) -> "Linear":
+        return cls(float(value), float(value))
+
+    @property
+    def uniform(self) -> bool:
+        return self.start == self.end
+
+    @property
+    def low(self) -> float:
+        return min(self.start, self.end)
+
+    def at(self, fraction):
+        """Value at ``fraction`` (0 at the segment start, 1 at its end; array_like)."""
+        return self.start + (self.end - self.start) * fraction
+
+    def slope(self, length: float) -> float:
+        """d(value)/ds over a segment of ``length`` (m): unit per m."""
+        return (self.end - self.start) / length
+
+    def map(self, fn: Callable[[float], float]) -> "Linear":
+        """``fn`` at both ends (exact for linear fn; the ends of a derived property otherwise)."""
+        return Linear(float(fn(self.start)), float(fn(self.end)))
+
+
+@dataclasses.dataclass(frozen=True)
+class SectionPart:
+    """One part of a cross-section (App. A): an annulus or an axis-aligned rectangle."""
+
+    shape: str
+    E: float          # Pa
+    G: float          # Pa
+    density: float    # kg/m^3
+    center: tuple     # (X, Y), m
+    outer_diameter: float | None = None
+    inner_diameter: float = 0.0
+    width: float | None = None
+    height: float | None = None
+
+
+@dataclasses.dataclass(frozen=True)
+class Buoyancy:
+    """Buoyancy modules smeared over a segment."""
+
+    outer_diameter: float   # m
+    mass_per_length: float  # kg/m of covered riser, in air
+    coverage: float         # fraction of the segment covered
+
+
+@dataclasses.dataclass(frozen=True)
+class SegmentSpec:
+    """A segment of the riser between unstretched arc lengths s0 and s1 (m)."""
+
+    index: int
+    name: str
+    s0: float
+    s1: float
+    EA: Linear                  # N
+    EI_xi: Linear               # N*m^2, maximum principal rigidity
+    EI_eta: Linear              # N*m^2, minimum principal rigidity
+    principal_axis_angle: float  # rad, from the section reference axis X to xi
+    GI_p: Linear                # N*m^2
+    outer_diameter: Linear      # m
+    inner_diameter: float       # m
+    mass_per_length: Linear     # kg/m, in air, empty
+    buoyancy: Buoyancy | None
+    hydrodynamic_diameter: Linear  # m
+    C_Dn: float
+    C_Dt: float
+    C_a: float
+    section: tuple = ()
+
+    @property
+    def length(self) -> float:
+        return self.s1 - self.s0
+
+    @property
+    def isotropic(self) -> bool:
+        return self.EI_xi == self.EI_eta
+
+    @property
+    def varies(self) -> tuple[str, ...]:
+        """Names of the properties that vary within the segment."""
+        props = {"EA": self.EA, "EI_xi": self.EI_xi, "EI_eta": self.EI_eta, "GI_p": self.GI_p,
+                 "outer_diameter": self.outer_diameter, "mass_per_length": self.mass_per_length,
+                 "hydrodynamic_diameter": self.hydrodynamic_diameter}
+        return tuple(k for k, v in props.items() if not v.uniform)
+
+    @property
+    def bending_free(self) -> bool:
+        """EI = 0 on the whole segment (a cable)."""
+        return max(self.EI_xi.start, self.EI_xi.end) == 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class Contents:
+    """Internal fluid: density (kg/m^3), flow speed c (m/s), overpressure p (Pa), h_i (m)."""
+
+    density: float
+    flow_speed: float
+    overpressure: float
+    free_surface_elevation: float
+
+
+@dataclasses.dataclass(frozen=True)
+class Current:
+    """A horizontal current: speed (m/s) against depth below the surface (m), one direction (rad)."""
+
+    direction: float
+    depths: tuple
+    speeds: tuple
+
+    @property
+    def is_zero(self) -> bool:
+        return not any(self.speeds)
+
+    @property
+    def sheared(self) -> bool:
+        return len(set(self.speeds)) > 1
+
+
+@dataclasses.dataclass(frozen=True)
+class Environment:
+    """Gravity, water and seabed.  ``medium == "air"``: no water, no buoyancy, no drag."""
+
+    medium: str
+    gravity: float                     # m/s^2
+    water_depth: float | None          # m
+    water_density: float               # kg/m^3 (0 in air)
+    bottom_height_above_seabed: float  # m
+    current: Current | None
+    seabed_stiffness: float | None     # N/m^2
+
+    @property
+    def in_water(self) -> bool:
+        return self.medium == "water"
+
+    @property
+    def h_w(self) -> float:
+        """Sea surface elevation above the origin (m); +inf-like far above in air is not used."""
+        if not self.in_water:
+            return 0.0
+        return self.water_depth - self.bottom_height_above_seabed
+
+    @property
+    def y_seabed(self) -> float | None:
+        """Elevation of the seabed (m), None in air."""
+        return -self.bottom_height_above_seabed if self.in_water else None
+
+
+@dataclasses.dataclass(frozen=True)
+class EndSpec:
+    """The conditions at one end.
+
+    Attributes
+    ----------
+    which : str
+        ``"bottom"`` (s = 0) or ``"top"`` (s = L).
+    position : tuple of 3 (float or None)
+        Fixed x, y, z (m, vessel offset included) or None where free.
+    force : tuple of 3 float
+        Applied force on the riser at this end, inertial components (N).
+    force_given : tuple of 3 bool
+        Whether each force component was given non-zero (used to find over-specified ends).
+    force_on : str
+        ``"effective"`` or ``"wall"``.
+    orientation : str
+        ``"clamped"`` or ``"pinned"``.
+    phi, theta : float or None
+        Prescribed Euler angles of the tangent (rad), None where not given.
+    torsion : str
+        ``"fixed"`` or ``"free"``.
+    psi : float or None
+        Prescribed Euler angle psi of the section reference axis (rad).
+    moment : tuple of 3 float
+        Applied moment on the riser at this end, inertial components (N*m).
+    """
+
+    which: str
+    position: tuple
+    force: tuple
+    force_given: tuple
+    force_on: str
+    orientation: str
+    phi: float | None
+    theta: float | None
+    torsion: str
+    psi: float | None
+    moment: tuple
+
+    @property
+    def end(self) -> str:
+        """``"a"`` (s start) or ``"b"`` (s end), as in :func:`solvers.problem.fix_state`."""
+        return "a" if self.which == "bottom" else "b"
+
+    @property
+    def has_moment(self) -> bool:
+        return any(self.moment)
+
+
+@dataclasses.dataclass(frozen=True)
+class OutputSpec:
+    points: int
+    csv: bool
+    plot: bool
+
+
+@dataclasses.dataclass(frozen=True)
+class SolverSpec:
+    tol: float
+    order: int
+    max_nodes: int
+    initial_guess: str
+    guess_bow: float  # m
+    output: OutputSpec
+
+
+@dataclasses.dataclass(frozen=True)
+class ContinuationSpec:
+    """The ``[continuation]`` table: follow the solution as one scene value goes from ``start`` to ``to``.
+
+    Attributes
+    ----------
+    parameter : str
+        Canonical key path (:func:`resolve_key_path`), e.g. ``ends.top.force[1]``.
+    to : float
+        End value, in the parameter's unit (degrees for ``*_deg`` keys).
+    start : float or None
+        Start value; None: the scene's own value.
+    steps : int
+    method : str
+        ``"arclength"`` or ``"natural"``.
+    monitor : str
+        One of :data:`MONITOR_OUTPUTS`.
+    switch_branch : bool
+    """
+
+    parameter: str
+    to: float
+    start: float | None
+    steps: int
+    method: str
+    monitor: str
+    switch_branch: bool
+
+
+@dataclasses.dataclass(frozen=True)
+class Scene:
+    """A validated scene (SI units, radians).
+
+    ``raw`` is the parsed TOML the scene was read from (not compared, not
+    hashed): a scene value named by its key path is changed there and the
+    scene read again (:func:`analysis.reader.scene_with_value`), so that every
+    changed value passes the validation of the file's own.
+    """
+
+    path: str
+    name: str
+    description: str
+    segments: tuple
+    contents: Contents
+    environment: Environment
+    bottom: EndSpec
+    top: EndSpec
+    solver: SolverSpec
+    continuation: "ContinuationSpec | None" = None
+    raw: Mapping[str, Any] = dataclasses.field(default_factory=dict, compare=False, repr=False)
+
+    @property
+    def length(self) -> float:
+        """Total unstretched length L (m)."""
+        return self.segments[-1].s1
+
+    @property
+    def ends(self) -> tuple[EndSpec, EndSpec]:
+        return (self.bottom, self.top)
+
+    @property
+    def cable(self) -> bool:
+        """EI = 0 on every segment."""
+        return all(seg.bending_free for seg in self.segments)

@@ -1,0 +1,249 @@
+"""The scene format: every key of a scene file, its kind, SI unit, default and range rule.
+
+The tables below are the single description of the format: the reader
+(:mod:`analysis.reader`) validates against them, key paths
+(:mod:`analysis.keypaths`) walk them, and ``scenes/README.md`` documents them
+key by key.  Angles are given in degrees (keys ending in ``_deg``); everything
+else is SI.
+"""
+from __future__ import annotations
+
+import dataclasses
+from typing import Any, Sequence
+
+
+#: Marks a key that must be given.
+REQUIRED = object()
+
+
+#: The value that leaves a position component free.
+FREE = "free"
+
+
+#: Default Poisson ratio for GI_p = (EI_xi + EI_eta) / (2 (1 + nu)) (steel, 0.3).
+DEFAULT_POISSON = 0.3
+
+
+STANDARD_GRAVITY = 9.80665  # m/s^2
+
+
+SEAWATER_DENSITY = 1025.0  # kg/m^3
+
+
+@dataclasses.dataclass(frozen=True)
+class Key:
+    """One key of the scene format.
+
+    Attributes
+    ----------
+    name : str
+        The TOML key.
+    kind : str
+        ``number``, ``integer``, ``text``, ``choice``, ``bool``, ``position``
+        (a number or ``"free"``), ``vector2``/``vector3`` (lists of numbers),
+        ``taper`` (a number, or ``[start, end]`` for a linear variation along the
+        segment), ``pairs`` (a list of ``[a, b]`` number pairs), ``table``,
+        ``tables`` (an array of tables).
+    unit : str
+        SI unit (``deg`` for angles), for messages and the README.
+    default : object
+        :data:`REQUIRED`, or the value when absent (``None``: absent stays None).
+    rule : str
+        Range rule: ``positive``, ``nonnegative``, ``fraction`` (0 < v <= 1),
+        ``poisson`` (-1 < v <= 0.5), ``theta`` (|v| < 90 deg), or ``""``.
+    choices : tuple of str
+        The allowed strings of a ``choice``.
+    keys : tuple of Key
+        The keys of a ``table`` or of each table of ``tables``.
+    doc : str
+        What it means (shown in "missing" messages).
+    """
+
+    name: str
+    kind: str
+    unit: str = "1"
+    default: Any = None
+    rule: str = ""
+    choices: tuple = ()
+    keys: tuple = ()
+    doc: str = ""
+
+
+def _k(name, kind, unit="1", default=None, rule="", doc="", choices=(), keys=()):
+    return Key(name, kind, unit, default, rule, tuple(choices), tuple(keys), doc)
+
+
+SECTION_PART_KEYS = (
+    _k("shape", "choice", default=REQUIRED, choices=("annulus", "rectangle"), doc="shape of the part"),
+    _k("E", "number", "Pa", REQUIRED, "positive", "Young's modulus of the part"),
+    _k("G", "number", "Pa", None, "positive", "shear modulus (default E / (2 (1 + poisson_ratio)))"),
+    _k("density", "number", "kg/m^3", 0.0, "nonnegative", "density of the part (for the mass per length)"),
+    _k("center", "vector2", "m", (0.0, 0.0), doc="[X, Y] of the part's centre in the section axes"),
+    _k("outer_diameter", "number", "m", None, "positive", "annulus outer diameter"),
+    _k("inner_diameter", "number", "m", 0.0, "nonnegative", "annulus inner diameter"),
+    _k("width", "number", "m", None, "positive", "rectangle width along X"),
+    _k("height", "number", "m", None, "positive", "rectangle height along Y"),
+)
+
+
+BUOYANCY_KEYS = (
+    _k("outer_diameter", "number", "m", REQUIRED, "positive", "outer diameter of the buoyancy modules"),
+    _k("mass_per_length", "number", "kg/m", REQUIRED, "nonnegative",
+       "mass of module material per metre of covered riser, in air"),
+    _k("coverage", "number", "1", 1.0, "fraction", "fraction of the segment length covered by modules"),
+)
+
+
+SEGMENT_KEYS = (
+    _k("name", "text", doc="label for messages and plots"),
+    _k("length", "number", "m", REQUIRED, "positive", "unstretched length of the segment"),
+    _k("EA", "taper", "N", None, "positive", "extensional rigidity"),
+    _k("EI", "taper", "N*m^2", None, "nonnegative", "bending rigidity of an isotropic section"),
+    _k("EI_xi", "taper", "N*m^2", None, "nonnegative", "maximum principal bending rigidity"),
+    _k("EI_eta", "taper", "N*m^2", None, "nonnegative", "minimum principal bending rigidity"),
+    _k("principal_axis_angle_deg", "number", "deg", None, "",
+       "angle from the section reference axis X to the principal axis xi"),
+    _k("GI_p", "taper", "N*m^2", None, "positive", "torsional rigidity"),
+    _k("poisson_ratio", "number", "1", DEFAULT_POISSON, "poisson", "for the default GI_p and G"),
+    _k("outer_diameter", "taper", "m", REQUIRED, "positive", "outer diameter of the riser tube(s)"),
+    _k("inner_diameter", "number", "m", 0.0, "nonnegative", "bore diameter (0: solid)"),
+    _k("mass_per_length", "taper", "kg/m", None, "positive", "mass per length in air, empty"),
+    _k("weight_per_length", "taper", "N/m", None, "positive", "weight per length in air, empty"),
+    _k("section", "tables", keys=SECTION_PART_KEYS, doc="parts of the cross-section (App. A)"),
+    _k("buoyancy", "table", keys=BUOYANCY_KEYS, doc="buoyancy modules on this segment"),
+    _k("hydrodynamic_diameter", "taper", "m", None, "positive", "diameter for drag and added mass"),
+    _k("C_Dn", "number", "1", 1.0, "nonnegative", "normal drag coefficient"),
+    _k("C_Dt", "number", "1", 0.0, "nonnegative", "tangential drag coefficient"),
+    _k("C_a", "number", "1", 1.0, "nonnegative", "normal added-mass coefficient"),
+)
+
+
+CURRENT_KEYS = (
+    _k("direction_deg", "number", "deg", 0.0, doc="direction the current flows to, from x towards z"),
+    _k("profile", "pairs", "m, m/s", REQUIRED, doc="[depth, speed] pairs, depth below the surface"),
+)
+
+
+SEABED_KEYS = (
+    _k("stiffness", "number", "N/m^2", REQUIRED, "positive",
+       "contact stiffness: upward force per metre of riser per metre of penetration"),
+)
+
+
+ENVIRONMENT_KEYS = (
+    _k("medium", "choice", default="water", choices=("water", "air"), doc="what surrounds the riser"),
+    _k("gravity", "number", "m/s^2", STANDARD_GRAVITY, "positive", "acceleration of gravity"),
+    _k("water_depth", "number", "m", None, "positive", "depth of the flat seabed below the sea surface"),
+    _k("water_density", "number", "kg/m^3", SEAWATER_DENSITY, "positive", "sea water density"),
+    _k("bottom_height_above_seabed", "number", "m", 0.0, "nonnegative",
+       "height of the bottom end (the origin) above the seabed"),
+    _k("current", "table", keys=CURRENT_KEYS, doc="steady current profile"),
+    _k("seabed", "table", keys=SEABED_KEYS, doc="seabed contact"),
+)
+
+
+CONTENTS_KEYS = (
+    _k("density", "number", "kg/m^3", 0.0, "nonnegative", "density of the internal fluid"),
+    _k("flow_speed", "number", "m/s", 0.0, doc="mean internal flow speed c, positive towards the top end"),
+    _k("overpressure", "number", "Pa", 0.0, doc="internal pressure above the gravity head, p"),
+    _k("free_surface_elevation", "number", "m", None, doc="h_i of p_i' = rho_i g (h_i - y)"),
+)
+
+
+def _end_keys(which: str) -> tuple:
+    """Keys of ``[ends.bottom]`` / ``[ends.top]`` (the bottom defaults to the origin)."""
+    position_default = 0.0 if which == "bottom" else REQUIRED
+    keys = [
+        _k("x", "position", "m", position_default, doc="x of the end, or \"free\""),
+        _k("y", "position", "m", position_default, doc="y of the end, or \"free\""),
+        _k("z", "position", "m", position_default, doc="z of the end, or \"free\""),
+        _k("force", "vector3", "N", None, doc="applied force [F_x, F_y, F_z] on the riser at this end"),
+        _k("force_on", "choice", default="effective", choices=("effective", "wall"),
+           doc="whether the applied force is on the effective section or on the pipe wall only"),
+        _k("orientation", "choice", default="pinned", choices=("clamped", "pinned"),
+           doc="clamped: tangent prescribed by phi_deg, theta_deg; pinned: bending moment prescribed"),
+        _k("phi_deg", "number", "deg", None, doc="Euler angle phi of the end (clamped)"),
+        _k("theta_deg", "number", "deg", None, "theta", doc="Euler angle theta of the end (clamped)"),
+        _k("torsion", "choice", default="fixed" if which == "bottom" else "free", choices=("fixed", "free"),
+           doc="fixed: psi prescribed; free: torque prescribed"),
+        _k("psi_deg", "number", "deg", None, doc="Euler angle psi of the section reference axis (torsion fixed)"),
+        _k("moment", "vector3", "N*m", None, doc="applied moment [M_x, M_y, M_z] on the riser at this end"),
+    ]
+    if which == "top":
+        keys.append(_k("vessel_offset", "vector2", "m", (0.0, 0.0),
+                       doc="[dx, dz] horizontal offset of the vessel added to the fixed x, z"))
+    return tuple(keys)
+
+
+ENDS_KEYS = (
+    _k("bottom", "table", default=REQUIRED, keys=_end_keys("bottom"), doc="the end at s = 0 (the origin)"),
+    _k("top", "table", default=REQUIRED, keys=_end_keys("top"), doc="the end at s = L"),
+)
+
+
+OUTPUT_KEYS = (
+    _k("points", "integer", "1", 401, "positive", "number of points of the profiles CSV"),
+    _k("csv", "bool", default=True, doc="write profiles.csv"),
+    _k("plot", "bool", default=True, doc="write profiles.png"),
+)
+
+
+SOLVER_KEYS = (
+    _k("tol", "number", "1", 1e-6, "positive", "collocation tolerance"),
+    _k("order", "integer", "1", 6, "positive", "collocation order (even: 4, 6, 8)"),
+    _k("max_nodes", "integer", "1", 20000, "positive", "largest mesh the solver may use"),
+    _k("initial_guess", "choice", default="auto", choices=("auto", "straight", "catenary"),
+       doc="where Newton starts"),
+    _k("guess_bow", "number", "m", 0.0, doc="amplitude of a half-sine bow added to the initial guess"),
+    _k("output", "table", keys=OUTPUT_KEYS, doc="what `riser solve` writes"),
+)
+
+
+#: Monitored outputs of a continuation step (:func:`solvers.scene_continuation.step_outputs`).
+MONITOR_OUTPUTS = (
+    "lateral_deflection_m", "top_T_N", "bottom_T_N", "top_P_N", "bottom_P_N", "max_T_N", "min_T_N",
+    "top_from_vertical_deg", "bottom_from_vertical_deg", "top_x_m", "top_y_m", "top_z_m",
+    "max_curvature_per_m", "max_bending_moment_Nm", "touchdown_s_m",
+)
+
+
+CONTINUATION_KEYS = (
+    _k("parameter", "text", default=REQUIRED, doc="key path of the scene value followed, e.g. ends.top.force.y"),
+    _k("to", "number", default=REQUIRED, doc="the value the continuation goes to (unit of the parameter)"),
+    _k("from", "number", default=None, doc="start value (default: the scene's own value)"),
+    _k("steps", "integer", "1", 20, "positive", "number of steps over the range (arclength: about)"),
+    _k("method", "choice", default="arclength", choices=("arclength", "natural"),
+       doc="pseudo-arclength (passes folds) or natural-parameter continuation"),
+    _k("monitor", "choice", default="top_T_N", choices=MONITOR_OUTPUTS,
+       doc="the output plotted against the parameter and shown in the progress lines"),
+    _k("switch_branch", "bool", default=False,
+       doc="at the first bifurcation, follow the branch that bifurcates (arclength only)"),
+)
+
+
+RISER_KEYS = (
+    _k("name", "text", default=REQUIRED, doc="scene name (results/<name>/)"),
+    _k("description", "text", default="", doc="free text"),
+)
+
+
+ROOT_KEYS = (
+    _k("riser", "table", default=REQUIRED, keys=RISER_KEYS, doc="name of the scene"),
+    _k("segments", "tables", default=REQUIRED, keys=SEGMENT_KEYS, doc="the riser, bottom to top"),
+    _k("contents", "table", keys=CONTENTS_KEYS, doc="internal fluid"),
+    _k("environment", "table", keys=ENVIRONMENT_KEYS, doc="water, current, seabed"),
+    _k("ends", "table", default=REQUIRED, keys=ENDS_KEYS, doc="end conditions"),
+    _k("solver", "table", keys=SOLVER_KEYS, doc="solver options"),
+    _k("continuation", "table", keys=CONTINUATION_KEYS, doc="continuation in one scene parameter"),
+)
+
+
+def schema_paths(keys: Sequence[Key] = ROOT_KEYS, prefix: str = "") -> list[str]:
+    """Every key path of the format (``segments.EA``, ``ends.top.x`` ...), for docs and tests."""
+    out = []
+    for key in keys:
+        path = f"{prefix}{key.name}"
+        out.append(path)
+        if key.kind in ("table", "tables"):
+            out.extend(schema_paths(key.keys, path + "."))
+    return out

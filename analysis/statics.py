@@ -1,0 +1,189 @@
+"""Statics of a scene: build, solve, refresh the shape-dependent loads, and recover from a failed start.
+
+:func:`solve_scene` is the analysis ``riser solve`` runs:
+
+1. :func:`analysis.setup.build_problem` (or a given set-up);
+2. :func:`solvers.collocation.solve_static` from the initial guess;
+3. when Newton fails from the guess, a factor homotopy
+   (:func:`solvers.homotopy.factor_homotopy`) in the bending stiffness
+   (:func:`continue_in_stiffness`), then in the seabed stiffness
+   (:func:`continue_in_seabed`);
+4. the current and the sea-surface join re-evaluated at the solution's
+   elevations (:func:`analysis.setup.refresh`) and the problem solved again
+   from the last solution, until they stop changing -- a fixed-point iteration
+   on y that converges fast because drag moves the riser mostly sideways;
+5. profiles and the summary (:mod:`analysis.profiles`), in a :class:`SceneSolution`.
+"""
+from __future__ import annotations
+
+import dataclasses
+import time
+from typing import Callable
+
+import numpy as np
+
+from solvers.collocation import StaticResult, solve_static
+from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled_params_problem
+from solvers.problem import StaticProblem
+
+from .profiles import profiles, summary
+from .scene import Scene
+from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
+from .shape import StateRows
+from .state_guess import state_guess
+
+
+@dataclasses.dataclass
+class SceneSolution:
+    """A solved (or failed) scene: the setup, the solver result, profiles and the summary."""
+
+    setup: SceneProblem
+    result: StaticResult
+    refreshes: int
+    profiles: dict | None
+    summary: dict
+
+
+def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str, dict], None] | None = None,
+                setup: SceneProblem | None = None) -> SceneSolution:
+    """Build and solve a scene (statics), refreshing the shape-dependent parameters from the solution.
+
+    Parameters
+    ----------
+    scene : Scene
+    tol : float, optional
+        Collocation tolerance; default ``scene.solver.tol``.
+    progress : callable (stage, info), optional
+        Passed to :func:`solvers.collocation.solve_static`; also called with
+        ``"setup"`` (variant, guess) and ``"refresh"`` (count and changes).
+    setup : SceneProblem, optional
+        A prebuilt problem (default :func:`build_problem`).
+
+    Returns
+    -------
+    SceneSolution
+        ``result.success`` tells whether it solved; the summary says how.
+    """
+    started = time.perf_counter()
+    report = progress or (lambda stage, info: None)
+    sp = setup or build_problem(scene)
+    report("setup", {"variant": sp.variant, "guess": sp.estimate.method, "n_states": len(sp.module.STATES)})
+    tol = scene.solver.tol if tol is None else tol
+    opts = dict(order=scene.solver.order, max_nodes=scene.solver.max_nodes, progress=progress)
+    newton_total = 0
+
+    def counted(result):
+        nonlocal newton_total
+        newton_total += int(result.niter)
+        return result
+
+    result = counted(solve_static(sp.problem, sp.guess_function(), tol=tol, **opts))
+    continuation: list[float] = []
+    seabed_continuation: list[float] = []
+    if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
+        report("continuation", {"reason": result.message})
+        followed = continue_in_stiffness(sp, tol, opts, report)
+        continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
+        if followed.success:
+            result = followed.result
+    if result.status in CONTINUATION_STATUSES and _has_seabed(sp.problem):
+        report("continuation", {"reason": result.message, "parameter": "k_seabed"})
+        followed = continue_in_seabed(sp, tol, opts, report)
+        seabed_continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
+        if followed.success:
+            result = followed.result
+    refreshes = 0
+    while result.success and refreshes < MAX_REFRESHES:
+        new = refresh(sp, result.sol)
+        if new is sp:
+            break
+        settled, info = refresh_change(sp, new)
+        report("refresh", {"refresh": refreshes + 1, **info})
+        if settled:
+            break
+        same_joins = [seg.s0 for seg in new.problem.segments] == [seg.s0 for seg in sp.problem.segments]
+        # A moved join changes which polynomials belong to which segment: then pass
+        # the solution as a plain function of s (and its mesh), not the result.
+        guess = result if same_joins else (lambda s, sol=result.sol: sol(s))
+        sp = new
+        refreshes += 1
+        result = counted(solve_static(sp.problem, guess, tol=tol, initial_mesh=result.mesh, **opts))
+    prof = profiles(sp, result.sol, scene.solver.output.points)
+    out = summary(sp, result, prof, refreshes)
+    out["stiffness_continuation"] = [float(v) for v in continuation]
+    out["seabed_continuation"] = [float(v) for v in seabed_continuation]
+    # Over every solve (refreshes, continuation steps), not only the last one.
+    out["newton_iterations"] = newton_total
+    out["wall_time_s"] = time.perf_counter() - started
+    return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out)
+
+
+#: Solver outcomes after which a continuation in bending stiffness is tried:
+#: Newton failed (1), a singular Jacobian (3), the Euler-angle singularity (4).
+#: A mesh limit (2) is a resolution problem that a homotopy would not fix.
+CONTINUATION_STATUSES = (1, 3, 4)
+#: The homotopy starts where the bending length sqrt(lambda EI / T) is this
+#: fraction of L: there the cable-like initial guess is close to the solution
+#: except in thin end layers that Newton resolves.
+CONTINUATION_BENDING_LENGTH = 0.01
+#: Intermediate steps are solved to this tolerance (the path only needs to be followed).
+CONTINUATION_TOL = 1e-4
+#: The seabed homotopy starts from this fraction of the contact stiffness.
+SEABED_START = 1e-3
+#: The bending and torsional rigidities (and their slopes) a stiffness homotopy scales.
+RIGIDITY_PARAMS = ("EI_xi", "EI_eta", "GI_p", "EI_xi_s", "EI_eta_s", "GI_p_s")
+
+
+def _rigidity_names(module) -> tuple[str, ...]:
+    return tuple(n for n in RIGIDITY_PARAMS if n in module.PARAMS)
+
+
+def _start_lambda(sp: SceneProblem) -> float:
+    """lambda at which the bending length sqrt(lambda EI / |T|) is CONTINUATION_BENDING_LENGTH * L."""
+    s, w = sp.guess
+    T = float(np.max(np.abs(w[StateRows(sp.module)["T"]])))
+    EI = max(max(seg.EI_xi.start, seg.EI_xi.end) for seg in sp.scene.segments)
+    if T <= 0 or EI <= 0:
+        return 1.0
+    return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, MIN_LAMBDA, 1.0))
+
+
+def _follow(sp: SceneProblem, names, lam: float, label: str, tol: float, opts: dict, report) -> HomotopyResult:
+    """The factor homotopy in the parameters ``names`` from ``lam``, each step's first guess the
+    scene's estimate with Q and Omega of *that* problem (:func:`analysis.state_guess.state_guess`)."""
+    return factor_homotopy(
+        lambda x: scaled_params_problem(sp.problem, names, x),
+        lambda problem: state_guess(sp.scene, problem, sp.estimate),
+        lam, tol, CONTINUATION_TOL, opts,
+        lambda x, result: report("continuation", {"lambda": x, "status": result.status, "parameter": label}))
+
+
+def continue_in_stiffness(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:
+    """Follow the rigidities from lambda EI (a nearly cable-like riser) up to EI.
+
+    Why: a catenary or straight guess is close to the solution of a riser whose
+    bending length is short; a stiff riser clamped at an angle the guess does
+    not have sends Newton far off (into the Euler-angle singularity).  It starts
+    where the bending length is CONTINUATION_BENDING_LENGTH of the riser's length.
+    """
+    return _follow(sp, _rigidity_names(sp.module), _start_lambda(sp), "EI", tol, opts, report)
+
+
+def _has_seabed(problem: StaticProblem) -> bool:
+    """Whether some segment has seabed contact (a stiffness that is a function of s counts as contact)."""
+    if "k_seabed" not in problem.module.PARAMS:
+        return False
+    stiffness = [seg.params.get("k_seabed", 0.0) for seg in problem.segments]
+    return any(callable(k) or np.any(np.asarray(k) != 0) for k in stiffness)
+
+
+def continue_in_seabed(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:
+    """Follow the seabed contact stiffness from SEABED_START k up to k.
+
+    Why: the contact force k (y_b - y) switches on at the touchdown; with a stiff
+    seabed (measured on the steel catenary: k >= 3e7 N/m^2, a penetration below
+    0.1 mm) Newton from the catenary guess jumps the touchdown across the grid
+    and the line search fails, while on a soft seabed the contact zone is wide
+    and Newton converges; each stiffer step then moves the touchdown a little.
+    """
+    return _follow(sp, ("k_seabed",), SEABED_START, "k_seabed", tol, opts, report)

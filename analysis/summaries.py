@@ -1,0 +1,124 @@
+"""The text the command line prints: the statics summary, continuation steps and branches, the modes table.
+
+Pure functions of the analyses' results (:class:`~analysis.statics.SceneSolution`'s
+summary, :class:`~analysis.continuation.SceneBranch`,
+:class:`~analysis.modes.SceneModes`) to text; numbers with SI prefixes
+(:func:`si`) where a reader compares magnitudes.
+"""
+from __future__ import annotations
+
+import math
+from typing import Any, Mapping
+
+from .continuation import SceneBranch, StepRecord
+from .modes import SceneModes
+
+
+def _num(value, fmt: str) -> str:
+    """``value`` formatted, or "n/a" when the solver could not compute it (None or NaN)."""
+    return "n/a" if value is None or not math.isfinite(value) else format(value, fmt)
+
+
+def si(value: float, unit: str) -> str:
+    """``value`` with an SI prefix and 4 significant digits: 1288618 N -> "1.289 MN", -97.6 N -> "-97.61 N"."""
+    magnitude = abs(value)
+    for factor, prefix in ((1e9, "G"), (1e6, "M"), (1e3, "k")):
+        if magnitude >= factor:
+            return f"{value / factor:.4g} {prefix}{unit}"
+    return f"{value:.4g} {unit}"
+
+
+def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
+    """The summary as the text ``riser solve`` prints (newline-terminated)."""
+    d = summary_
+    lines = [f"scene {d['scene']}: variant {d['variant']} ({d['n_states']} states"
+             + (f", {shape_label}" if shape_label else "") + f"), initial guess: {d['initial_guess']}"]
+    stats = (f"mesh {d['n_nodes']} nodes, {d['newton_iterations']} Newton iterations, "
+             f"residual {_num(d['residual'], '.2e')}, wall time {d['wall_time_s']:.2f} s")
+    if not d["success"]:
+        lines.append(f"FAILED (status {d['status']}): {d['message']}")
+        lines.append(f"  {stats}")
+        return "\n".join(lines) + "\n"
+    lines.append(f"solved: {d['message']}")
+    extra = f", {d['refreshes']} refresh(es) of the shape-dependent loads" if d["refreshes"] else ""
+    if d.get("stiffness_continuation"):
+        extra += f", stiffness continuation in {len(d['stiffness_continuation'])} steps"
+    if d.get("seabed_continuation"):
+        extra += f", seabed-stiffness continuation in {len(d['seabed_continuation'])} steps"
+    lines.append(f"  {stats}{extra}")
+    lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
+                 f"{'from vertical (deg)':>21}   position (m)")
+    for which in ("bottom", "top"):
+        e = d["ends"][which]
+        pos = ", ".join(f"{round(v, 3) + 0.0:.3f}" for v in e["position_m"])  # + 0.0: no "-0.000"
+        lines.append(f"  {which:<8}{si(e['T_N'], 'N'):>13}{si(e['P_N'], 'N'):>13}{e['phi_deg']:>12.3f}"
+                     f"{e['theta_deg'] + 0.0:>13.3f}{e['from_vertical_deg']:>21.3f}   ({pos})")
+    td = d.get("touchdown")
+    if td:
+        lines.append(f"  touchdown at s = {td['s']:.2f} m, x = {td['x']:.2f} m, z = {td['z'] + 0.0:.2f} m "
+                     f"(T = {si(td['T'], 'N')}, max penetration {td['max_penetration'] * 1e3:.1f} mm)")
+    else:
+        lines.append("  touchdown: none")
+    c, m, t = d["max_curvature"], d["max_bending_moment"], d["min_effective_tension"]
+    lines.append(f"  max curvature {c['value']:.4g} rad/m at s = {c['s']:.2f} m (y = {c['y'] + 0.0:.2f} m)")
+    lines.append(f"  max bending moment {si(m['value'], 'N m')} at s = {m['s']:.2f} m (y = {m['y'] + 0.0:.2f} m)")
+    lines.append(f"  min effective tension {si(t['value'], 'N')} at s = {t['s']:.2f} m (y = {t['y'] + 0.0:.2f} m)")
+    return "\n".join(lines) + "\n"
+
+
+def format_step(rec: StepRecord, parameter: str, monitor: str) -> str:
+    """One progress line: step, parameter, monitored output, Newton iterations, status."""
+    value = rec.outputs[monitor]
+    return (f"step {rec.step:3d}{' (branch 1)' if rec.branch else ''}: {parameter} = {rec.parameter:.8g}, "
+            f"{monitor} = {value:.6g}, {rec.iterations} Newton iterations, error estimate "
+            f"{rec.error_estimate:.1e}, {rec.status}")
+
+
+def format_event(ev: dict, parameter: str) -> str:
+    return (f"{ev['kind']} at {parameter} = {ev['parameter']:.10g} (+- {ev['lam_tol']:.1e}"
+            f"{'' if ev['converged'] else ', not converged'}) between steps {ev['step'] - 1} and {ev['step']}")
+
+
+def format_branch(branch: SceneBranch) -> str:
+    """The branch summary ``riser solve --continue`` prints (newline-terminated)."""
+    b, req = branch, branch.request
+    unit = f" {b.path.unit}" if b.path.unit not in ("", "1") else ""
+    start = b.points[0].parameter if b.points else req.start if req.start is not None else \
+        (b.failure or {}).get("parameter")
+    start_text = "its scene value" if start is None else f"{start:g}"
+    lines = [f"scene {b.scene.name}: continuation in {b.path.text}{unit} from {start_text} to {req.to:g} "
+             f"({req.method}, variant {b.variant})"]
+    lines.append(("done: " if b.success else "STOPPED: ") + b.message)
+    lines.append(f"  {len(b.points)} points, wall time {b.wall_time:.2f} s")
+    if b.failure:
+        f = b.failure
+        lines.append(f"  failed at step {f['step']}: {b.path.text} = {f['parameter']:.10g}, "
+                     f"{f.get('residual_measure', 'relative')} residual {f['residual']:.2e}: {f['reason']}")
+    for ev in b.events:
+        lines.append(f"  {format_event(ev, b.path.text)}; {req.monitor} = {ev['outputs'][req.monitor]:.6g}")
+    if not b.events:
+        lines.append("  no folds or bifurcations detected")
+    if b.points:
+        first, last = b.points[0], b.points[-1]
+        lines.append(f"  {req.monitor}: {first.outputs[req.monitor]:.6g} at {first.parameter:g} -> "
+                     f"{last.outputs[req.monitor]:.6g} at {last.parameter:g}")
+    return "\n".join(lines) + "\n"
+
+
+def format_modes(result: SceneModes) -> str:
+    """The text table of ``riser modes`` (pure: a SceneModes -> str)."""
+    lines = [f"scene {result.scene.name}: {result.message}",
+             f"dynamic variant {result.info.get('variant')} about static {result.info.get('static_variant')}; "
+             f"{len(result.problem.segments)} Chebyshev segment(s) ("
+             + ("joins at " + ", ".join(f"{s:.6g}" for s in result.info["joins"]) + " m"
+                if result.info.get("joins") else "no joins")
+             + f"), degree {result.info.get('degree')}, {result.info.get('unknowns')} unknowns",
+             f"{'mode':>4s} {'period [s]':>12s} {'freq [Hz]':>12s} {'damping':>10s} {'direction':>12s} "
+             f"{'rel. error':>10s} {'Re lambda [1/s]':>16s} {'Im lambda [1/s]':>16s}"]
+    for m in result.modes:
+        period = "inf (real)" if not math.isfinite(m.period) else f"{m.period:.6g}"
+        lines.append(f"{m.index:4d} {period:>12s} {m.frequency_hz:12.6g} {m.damping_ratio:10.3e} "
+                     f"{m.direction + f' ({m.direction_share:.0%})':>12s} {m.error_estimate:10.1e} "
+                     f"{m.eigenvalue.real:16.8e} {m.eigenvalue.imag:16.8e}")
+    lines.append(f"stability: {result.verdict}")
+    return "\n".join(lines) + "\n"

@@ -1,0 +1,169 @@
+"""``riser solve SCENE.toml [--explain] [--json] [--out DIR] [--tol T]`` and its continuation form.
+
+Statics of a scene (``scenes/README.md``): the model variant the scene needs
+(``--explain`` says which and why), a summary, profiles CSV and a plot in
+``results/<scene name>/``; exit 1 when the solver fails.  With ``--continue
+KEY --to VALUE [--from V] [--steps N] [--method natural|arclength] [--monitor
+OUTPUT] [--switch-branch]`` (or the scene's ``[continuation]`` table): one
+progress line per step, folds and bifurcations located, the branch in
+``results/<scene name>/continuation.{csv,png,json}``; exit 1 when a step fails
+(step, residual, reason printed; what was computed is kept).  Everything is
+done by the analysis API (:mod:`analysis`); this module only parses the
+command line and prints.
+"""
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import sys
+import time
+from pathlib import Path
+from typing import TextIO
+
+import analysis
+
+
+def add_parser(sub) -> None:
+    """Register ``riser solve`` on the ``riser`` subparsers."""
+    from .cli import positive_float, positive_int
+
+    p = sub.add_parser("solve", help="solve the statics of a scene file (scenes/README.md)")
+    p.add_argument("scene", type=Path, metavar="SCENE.toml", help="the scene file")
+    p.add_argument("--explain", action="store_true",
+                   help="print which model variant the scene needs and why, then stop")
+    p.add_argument("--json", action="store_true", help="print the summary as JSON only")
+    p.add_argument("--out", type=Path, default=None, metavar="DIR",
+                   help="where to write profiles.csv, profiles.png, summary.json (default: results/<scene name>/)")
+    p.add_argument("--tol", type=positive_float, default=None, metavar="T",
+                   help="collocation tolerance (default: the scene's solver.tol)")
+    c = p.add_argument_group("continuation in a scene value (scenes/README.md, [continuation])")
+    c.add_argument("--continue", dest="continue_key", default=None, metavar="KEY",
+                   help="key path of the value followed, e.g. segments[0].EI, ends.top.force.y, "
+                        "ends.top.vessel_offset.x, contents.flow_speed, environment.current.speed")
+    c.add_argument("--to", type=float, default=None, metavar="VALUE", help="end value (unit of the key)")
+    c.add_argument("--from", dest="start", type=float, default=None, metavar="VALUE",
+                   help="start value (default: the scene's)")
+    c.add_argument("--steps", type=positive_int, default=None, metavar="N",
+                   help="steps over the range (default 20; arclength: about N, the step adapts)")
+    c.add_argument("--method", choices=("arclength", "natural"), default=None,
+                   help="pseudo-arclength (default; passes folds) or natural-parameter continuation")
+    c.add_argument("--monitor", default=None, metavar="OUTPUT",
+                   help="output shown per step and plotted (default top_T_N), e.g. lateral_deflection_m")
+    c.add_argument("--switch-branch", action="store_true",
+                   help="at the first bifurcation, follow the branch that bifurcates (arclength)")
+    p.set_defaults(func=cmd_solve)
+
+
+class SolveProgress:
+    """Plain progress lines on stderr from the solver's callback (stage, info).
+
+    One line per mesh (with the Newton iterations it took), per refresh of the
+    shape-dependent loads and at the end; nothing per Newton step, so a long
+    solve shows it is moving without flooding the terminal.
+    """
+
+    def __init__(self, err: TextIO):
+        self.err = err
+        self.clock = time.perf_counter
+        self.t0 = self.clock()
+        self.newton = 0
+        self.mesh = ""
+
+    def line(self, text: str) -> None:
+        self.err.write(f"[{self.clock() - self.t0:7.1f} s] {text}\n")
+        self.err.flush()
+
+    def __call__(self, stage: str, info: dict) -> None:
+        if stage == "setup":
+            self.line(f"variant {info['variant']} ({info['n_states']} states), initial guess: {info['guess']}")
+        elif stage == "mesh":
+            self.newton = 0
+            self.mesh = f"mesh {info['cycle']}: {info['n_nodes']} nodes ({info['n_unknowns']} unknowns)"
+        elif stage == "newton":
+            self.newton = info.get("iteration", self.newton + 1)
+        elif stage == "error":
+            self.line(f"{self.mesh}, {self.newton} Newton iterations, error estimate {info['error_estimate']:.2e}")
+        elif stage == "continuation":
+            what = info.get("parameter", "EI")
+            if "lambda" in info:
+                self.line(f"{'stiffness' if what == 'EI' else 'seabed-stiffness'} continuation: {what} x "
+                          f"{info['lambda']:.3g}, solver status {info['status']}")
+            elif what == "k_seabed":
+                self.line("Newton failed: following the seabed stiffness up from a soft seabed")
+            else:
+                self.line("Newton failed from the initial guess: following EI up from a cable-like riser")
+        elif stage == "refresh":
+            changes = ", ".join(f"{k} {v:.2e}" for k, v in info.items() if k != "refresh")
+            self.line(f"refresh {info['refresh']} of the shape-dependent loads: {changes}")
+        elif stage == "done":
+            self.line(f"solver: {info['message']}")
+        elif stage == "solve":                       # the start of a continuation: the solver's own stages
+            self(info["stage"], {k: v for k, v in info.items() if k != "stage"})
+        elif stage == "step":
+            self.line(analysis.format_step(info["record"], self.parameter, info["monitor"]))
+        elif stage == "event":
+            self.line("found " + analysis.format_event(info, self.parameter))
+        elif stage == "remesh":
+            self.line(f"remeshed at {self.parameter} = {info['parameter']:.8g}: error estimate "
+                      f"{info['error_estimate']:.1e}, {info['before']} -> {info['after']} nodes")
+        elif stage == "failed":
+            self.line(f"step {info['step']} failed at {self.parameter} = {info['parameter']:.10g}: {info['reason']}, "
+                      f"relative residual {info['residual']:.2e}")
+
+    parameter = "parameter"
+
+
+def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
+    """``riser solve``: load a scene, choose its model, solve the statics, report and write files.
+
+    Exit 0 when solved, 1 when the solver fails (its status, message and
+    residual are printed), 2 for a bad scene (one line, via :func:`riser.cli.run`).
+    """
+    scene = analysis.load_scene(args.scene)
+    features, reasons = analysis.choose_features(scene)
+    if args.explain:
+        out.write(analysis.explain(scene, features, reasons))
+        return 0
+    request = analysis.request_for(scene, args.continue_key, args.to, args.start, args.steps, args.method,
+                                   args.monitor, True if args.switch_branch else None)
+    if request is not None:
+        return _solve_continuation(args, out, scene, request)
+    progress = None if args.json else SolveProgress(sys.stderr)
+    if progress is not None:
+        progress.line(f"scene {scene.name}: building the model (an on-demand variant is derived once, then cached)")
+    module = analysis.variant_module(features)
+    setup = dataclasses.replace(analysis.build_problem(scene, features, module), reasons=tuple(reasons))
+    solution = analysis.solve_scene(scene, tol=args.tol, progress=progress, setup=setup)
+    out_dir = args.out if args.out is not None else Path("results") / scene.name
+    written = analysis.write_outputs(solution, out_dir)
+    if args.json:
+        out.write(analysis.to_json(solution.summary, indent=2) + "\n")
+    else:
+        out.write(analysis.format_summary(solution.summary, setup.shape.label))
+        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
+    return 0 if solution.result.success else 1
+
+
+def _solve_continuation(args: argparse.Namespace, out: TextIO, scene, request) -> int:
+    """``riser solve --continue``: follow the branch, print its summary, write continuation.csv/png/json.
+
+    Exit 0 when the end value was reached, 1 when a step failed or the branch
+    stopped short (what was computed is written), 2 for a bad key path or value.
+    """
+    analysis.prepare_continuation(scene, request)   # a bad key path or value: one line, before any progress
+    progress = None if args.json else SolveProgress(sys.stderr)
+    if progress is not None:
+        progress.parameter = request.parameter
+        progress.line(f"scene {scene.name}: continuation in {request.parameter} to {request.to:g} "
+                      f"({request.method}); building the model")
+    branch = analysis.run_continuation(scene, request, tol=args.tol, progress=progress)
+    if progress is not None:
+        progress.parameter = branch.path.text
+    out_dir = args.out if args.out is not None else Path("results") / scene.name
+    written = analysis.write_branch(branch, out_dir)
+    if args.json:
+        out.write(analysis.to_json(branch.summary(), indent=2) + "\n")
+    else:
+        out.write(analysis.format_branch(branch))
+        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
+    return 0 if branch.success else 1
