@@ -52,10 +52,13 @@ verify: venv
 verify-quick: venv
 	$(BIN)/riser verify --quick
 
-# Fail if generated/ is stale, then run the tests (the browser test included).
+# Fail if generated/ is stale or an import breaks the data flow (the layer
+# contracts of pyproject.toml), then run the tests (the browser test included);
+# pytest prints the suite's wall time and its slowest tests.
 test: venv browser
 	$(BIN)/riser derive --check
-	$(BIN)/python -m pytest -q
+	$(BIN)/lint-imports
+	$(BIN)/python -m pytest -q --durations=15
 
 # Regenerate generated/ from the derivation (after editing the model).
 derive: venv

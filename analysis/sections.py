@@ -79,7 +79,7 @@ def section_properties(parts: Sequence[SectionPart]) -> SectionProperties:
     EA = sum E A (A.19); the E-weighted centroid (A.1, A.2); EI^xx = int E y^2,
     EI^yy = int E x^2, EI^xy = int E x y about it (A.6-A.8, parallel-axis theorem
     per part); principal values and angle by
-    :func:`derivation.appendix_a.principal_rigidities` (A.15-A.18).  GI_p: an
+    :func:`principal_rigidities` (A.15-A.18).  GI_p: an
     annulus centred on the centroid adds G times its polar moment; every other
     part adds only G times its own torsion constant (the parts twist
     independently, a lower bound; App. A leaves GI_p to the stress-function
@@ -94,8 +94,6 @@ def section_properties(parts: Sequence[SectionPart]) -> SectionProperties:
     -------
     SectionProperties
     """
-    from derivation.appendix_a import principal_rigidities  # NumPy only at call time
-
     geo = [_part_geometry(p) for p in parts]
     EA = sum(p.E * g[0] for p, g in zip(parts, geo))
     XC = sum(p.E * g[0] * p.center[0] for p, g in zip(parts, geo)) / EA

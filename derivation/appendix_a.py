@@ -25,7 +25,7 @@ Findings (recorded in the ledger notes):
 * A.15: the side condition ``sin 2phi < 0`` selects the *maximum* of ``EI^{xi xi}``
   only when ``EI^{xy} > 0``; the second derivative gives the general condition
   ``EI^{xy} sin 2phi < 0`` (equivalently ``(EI^{xx} - EI^{yy}) cos 2phi > 0``),
-  which :func:`principal_rigidities` uses.
+  which the numeric section rigidities (:func:`analysis.sections.principal_rigidities`) use.
 """
 from __future__ import annotations
 
@@ -297,37 +297,6 @@ def rotate_rigidities(EIxx, EIyy, EIxy, angle):
     return EI_xixi_, EI_etaeta_, EI_xieta_
 
 
-def principal_rigidities(EIxx, EIyy, EIxy):
-    """Principal bending rigidities and the angle of the axis of the maximum.
-
-    The angle solves (A.15) ``tan 2phi = 2 EI^xy / (EI^yy - EI^xx)`` with the
-    maximum condition derived from the second derivative, ``EI^xy sin 2phi < 0``
-    and ``(EI^xx - EI^yy) cos 2phi > 0`` (the seed's ``sin 2phi < 0`` holds only
-    for ``EI^xy > 0``); there ``EI^{xi eta} = 0`` (A.16).
-
-    Parameters
-    ----------
-    EIxx, EIyy, EIxy : array_like
-        Centroidal rigidities (A.6-A.8) [N m^2].
-
-    Returns
-    -------
-    EI_max : numpy.ndarray
-        ``EI^{xi xi}`` at the principal angle (A.17).
-    EI_min : numpy.ndarray
-        ``EI^{eta eta}`` at the principal angle (A.18).
-    angle : numpy.ndarray
-        Angle from C-x to the principal axis C-xi of the maximum, in (-pi/2, pi/2] [rad].
-    """
-    EIxx, EIyy, EIxy = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (EIxx, EIyy, EIxy)))
-    mean = 0.5 * (EIxx + EIyy)
-    half_diff = 0.5 * (EIxx - EIyy)
-    radius = np.hypot(half_diff, EIxy)
-    # atan2(sin, cos) with sin 2phi ~ -EIxy, cos 2phi ~ (EIxx - EIyy): the maximum branch.
-    angle = 0.5 * np.arctan2(-EIxy, half_diff)
-    return mean + radius, mean - radius, angle
-
-
 # ----------------------------------------------------------------------------
 # ledger
 # ----------------------------------------------------------------------------
@@ -406,8 +375,8 @@ def _entries() -> tuple[LedgerEntry, ...]:
         "for a maximum is right only when EI^xy > 0. At a stationary point the second derivative "
         "is d2EI^{xi xi}/dphi2 = sin 2phi ((EI^xx - EI^yy)^2 + 4 (EI^xy)^2) / EI^xy, so the "
         "maximum needs EI^xy sin 2phi < 0 (equivalently (EI^xx - EI^yy) cos 2phi > 0); with "
-        "EI^xy < 0 the printed condition picks the minimum. principal_rigidities uses the "
-        "derived condition.")
+        "EI^xy < 0 the printed condition picks the minimum. The section rigidities of the scene "
+        "analysis (analysis.sections.principal_rigidities) use the derived condition.")
     add("A.16", "principal axes: no product of rigidity", "verified",
         _eq(EI_xieta, 0), _eq(EI_xieta, d["EI_xieta_principal"]),
         "A.14 (corrected) at the angle of A.15 vanishes.")

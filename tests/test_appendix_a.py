@@ -11,6 +11,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from scipy import integrate
 
+from analysis.sections import principal_rigidities
 from derivation import appendix_a as A
 from derivation.ledger import validate_entry
 
@@ -84,7 +85,7 @@ def test_determinant_is_invariant(EIxx, EIyy, EIxy, phi):
 @DET
 @given(rigidity, rigidity, product)
 def test_principal_values_are_the_extremes_over_angles(EIxx, EIyy, EIxy):
-    EI_max, EI_min, phi_p = A.principal_rigidities(EIxx, EIyy, EIxy)
+    EI_max, EI_min, phi_p = principal_rigidities(EIxx, EIyy, EIxy)
     n = 2001
     grid = np.linspace(-np.pi / 2, np.pi / 2, n)
     a, b, _ = A.rotate_rigidities(EIxx, EIyy, EIxy, grid)
@@ -101,7 +102,7 @@ def test_principal_values_are_the_extremes_over_angles(EIxx, EIyy, EIxy):
 @DET
 @given(rigidity, rigidity, product)
 def test_product_vanishes_at_the_principal_angle(EIxx, EIyy, EIxy):
-    EI_max, EI_min, phi_p = A.principal_rigidities(EIxx, EIyy, EIxy)
+    EI_max, EI_min, phi_p = principal_rigidities(EIxx, EIyy, EIxy)
     a, b, c = A.rotate_rigidities(EIxx, EIyy, EIxy, phi_p)
     tol = 1e-12 * _scale(EIxx, EIyy, EIxy)  # rounding of sin/cos of 2 phi times the scale
     assert abs(c) <= tol                      # (A.16)
@@ -118,7 +119,7 @@ def _second_derivative():
 @given(rigidity, rigidity, product.filter(lambda v: abs(v) > 1e-3))  # EI^xy = 0: sin 2phi = 0, no rule
 def test_maximum_condition_is_EIxy_sin2phi_negative(EIxx, EIyy, EIxy):
     """The derived branch is a maximum for both signs of EI^xy; the printed sin 2phi < 0 is not."""
-    _, EI_min, phi_p = A.principal_rigidities(EIxx, EIyy, EIxy)
+    _, EI_min, phi_p = principal_rigidities(EIxx, EIyy, EIxy)
     d2 = _second_derivative()(EIxx, EIyy, EIxy, phi_p)
     assert d2 < 0
     assert EIxy * math.sin(2 * phi_p) < 0
@@ -154,7 +155,7 @@ def test_numeric_helper_is_the_symbolic_derivation(EIxx, EIyy, EIxy, phi):
 def test_helpers_broadcast():
     a, b, c = A.rotate_rigidities([1.0, 2.0], 3.0, 0.5, np.zeros((3, 1)))
     assert a.shape == b.shape == c.shape == (3, 2)
-    EI_max, EI_min, phi = A.principal_rigidities(np.array([1.0, 4.0]), 2.0, [0.0, -1.0])
+    EI_max, EI_min, phi = principal_rigidities(np.array([1.0, 4.0]), 2.0, [0.0, -1.0])
     assert EI_max.shape == (2,)
     assert np.all(EI_max >= EI_min)
 
@@ -248,7 +249,7 @@ def test_rotation_formulas_match_direct_quadrature(phi):
 
 def test_principal_values_match_brute_force_over_quadratures():
     XC, YC, EIxx, EIyy, EIxy = _section()
-    EI_max, EI_min, phi_p = A.principal_rigidities(EIxx, EIyy, EIxy)
+    EI_max, EI_min, phi_p = principal_rigidities(EIxx, EIyy, EIxy)
 
     def about_xi(phi):  # int E eta^2 dS by quadrature (A.9)
         return _integral(lambda X, Y: (-(X - XC) * np.sin(phi) + (Y - YC) * np.cos(phi)) ** 2)
@@ -270,7 +271,7 @@ def test_symmetric_offset_annulus_has_principal_axis_along_the_offset():
     EIxx = _integral(lambda X, Y: (Y - YC) ** 2, disks)
     EIyy = _integral(lambda X, Y: (X - XC) ** 2, disks)
     EIxy = _integral(lambda X, Y: (X - XC) * (Y - YC), disks)
-    _, _, phi_p = A.principal_rigidities(EIxx, EIyy, EIxy)
+    _, _, phi_p = principal_rigidities(EIxx, EIyy, EIxy)
     # principal axes are the symmetry line and its normal: phi_p = beta (mod pi/2)
     residue = (float(phi_p) - beta) % (np.pi / 2)
     # an angle error d makes EIxy ~ 2 R d; with quadrature at ~1e-10 relative, 1e-8 rad is loose

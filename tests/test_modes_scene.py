@@ -1,21 +1,17 @@
-"""Modes of scenes (solvers.scene_modes) and the ``riser modes`` command."""
+"""Modes of scenes (analysis.modes) and the ``riser modes`` command."""
 from __future__ import annotations
 
 import dataclasses
 import json
 import math
-from pathlib import Path
 
 import numpy as np
 import pytest
 
+from analysis import SceneError, key_path, load_scene, parse_scene, scene_with_value
+from analysis import modes as sm
+from examples import SCENES
 from riser import cli
-from solvers import modes as md
-from solvers import scene_modes as sm
-from solvers.scene import load_scene, parse_scene
-from solvers.scene_problem import solve_scene
-
-SCENES = Path(__file__).resolve().parent.parent / "scenes"
 
 #: A vertical tube pinned at both ends and stretched to T = EA (y_top/L - 1) = 1e3 N, in air
 #: with negligible gravity (1e-6 m/s^2: T varies by 5e-5 N along it).  (Vertical: the same tube
@@ -105,22 +101,22 @@ def test_greenhill_without_torque_is_stable_and_with_it_grows_continuously(green
     assert growth[0] < growth[1] < growth[2]
 
 
-def test_end_rows_count_for_each_kind_of_variant():
+def test_end_rows_count_for_each_kind_of_variant(solved_scene):
     for name in ("euler_column", "greenhill_twisted_rod", "top_tensioned_sheared_current"):
-        sol = solve_scene(load_scene(SCENES / f"{name}.toml"))
+        sol = solved_scene(name)
         prob, info = sm.linear_problem(sol)
         assert len(prob.bcs) == len(prob.module.STATES)
         assert prob.module.DYNAMIC
 
 
-def test_joins_at_touchdown_and_current_profile():
-    sol = solve_scene(load_scene(SCENES / "steel_catenary_riser.toml"))
+def test_joins_at_touchdown_and_current_profile(solved_scene):
+    sol = solved_scene("steel_catenary_riser")
     prob, info = sm.linear_problem(sol)
     assert len(info["touchdown_s"]) == 1 and 400.0 < info["touchdown_s"][0] < 700.0
-    iy = sol.setup.module.STATES.index("y")
+    iy = sol.setup.module.STATE_INDEX["y"]
     y_td = sol.result.sol(np.array(info["touchdown_s"]))[iy]
     assert abs(y_td[0] - sol.setup.scene.environment.y_seabed) < 1e-6
-    sol = solve_scene(load_scene(SCENES / "top_tensioned_sheared_current.toml"))
+    sol = solved_scene("top_tensioned_sheared_current")
     prob, info = sm.linear_problem(sol)
     # the profile points 50, 200, 500 m below the surface (1200 m is the wellhead, an end)
     assert len(info["current_breaks_s"]) == 3
@@ -134,9 +130,9 @@ def test_current_damps_the_ttr_modes():
     assert min(mo.damping_ratio for mo in r.modes) > 0.05
 
 
-def test_failed_statics_is_reported_not_raised():
-    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
-    sol = solve_scene(sc)
+def test_failed_statics_is_reported_not_raised(solved_scene):
+    sol = solved_scene("cantilever_pipe_conveying_fluid")
+    sc = sol.setup.scene
     broken = dataclasses.replace(sol, result=dataclasses.replace(sol.result, status=1, message="forced failure"))
     r = sm.scene_modes(sc, static=broken)
     assert r.status == 1 and not r.success and "forced failure" in r.message
@@ -148,25 +144,30 @@ def test_bad_arguments():
         sm.scene_modes(sc, n_modes=0)
     with pytest.raises(ValueError, match="degree"):
         sm.scene_modes(sc, degree=2)
-    with pytest.raises(ValueError, match="unknown key 'bogus'"):
-        sm.vary_scene(sc, "bogus", 1.0)
+    with pytest.raises(SceneError, match="unknown key 'bogus'"):
+        sm.vary_path(sc, "bogus", 0.0, 1.0)
 
 
-def test_vary_scene_sets_the_quantity():
+def test_vary_names_the_scene_value_by_its_key_path():
     sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
-    assert sm.vary_scene(sc, "flow_speed", 3.0).contents.flow_speed == 3.0
-    assert sm.vary_scene(sc, "top_force_y", -2.0).top.force[1] == -2.0
-    with pytest.raises(ValueError, match="no \\[environment.current\\]"):
-        sm.vary_scene(sc, "current", 2.0)
+    path = sm.vary_path(sc, "contents.flow_speed", 0.0, 3.0)
+    assert scene_with_value(sc, path, 3.0).contents.flow_speed == 3.0
+    force = key_path(sc, "ends.top.force.y", origin="--vary")
+    assert scene_with_value(sc, force, -2.0).top.force[1] == -2.0
+    # a value the scene does not accept is refused before any work, naming the end of the range
+    with pytest.raises(SceneError, match="--to -1 for contents.density"):
+        sm.vary_path(sc, "contents.density", 1000.0, -1.0)
+    with pytest.raises(SceneError, match="the scene has no current profile"):
+        sm.vary_path(sc, "environment.current.speed", 0.0, 2.0)
 
 
 def test_trace_finds_the_loss_of_stability_of_the_euler_column_top_load():
     """The pinned-pinned column of the scene, straight (no bow) and loaded below and above Euler's load:
     the trace of the vertical top force must find a divergence near -P_cr (weight shifts it)."""
     sc = load_scene(SCENES / "euler_column.toml")
-    straight = dataclasses.replace(sc, solver=dataclasses.replace(sc.solver, guess_bow=0.0))
+    straight = scene_with_value(sc, key_path(sc, "solver.guess_bow"), 0.0)
     P_cr = math.pi ** 2 * 3.4953e5 / 100.0
-    tr = sm.trace_scene(straight, "top_force_y", -0.5 * P_cr, -1.2 * P_cr, steps=3, n_modes=3, degree=24,
+    tr = sm.trace_scene(straight, "ends.top.force.y", -0.5 * P_cr, -1.2 * P_cr, steps=3, n_modes=3, degree=24,
                         xtol=1.0)
     assert tr.verdicts[0] == "stable"
     assert [t["kind"] for t in tr.thresholds] == ["divergence"]
@@ -197,9 +198,10 @@ def test_cli_modes_json_only(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("argv, needle", [
-    (["--vary", "flow_speed"], "need both --from A and --to B"),
+    (["--vary", "contents.flow_speed"], "need both --from A and --to B"),
     (["--from", "1"], "need --vary"),
-    (["--vary", "bogus", "--from", "0", "--to", "1"], "unknown key 'bogus'"),
+    (["--vary", "bogus", "--from", "0", "--to", "1"], "--vary: key path 'bogus': unknown key 'bogus'"),
+    (["--vary", "flow_speed", "--from", "0", "--to", "1"], "unknown key 'flow_speed'"),
     (["--n", "0"], "expected a positive integer"),
 ])
 def test_cli_modes_bad_input_is_one_line(argv, needle, capsys, tmp_path):
@@ -219,6 +221,6 @@ def test_trace_continues_the_statics_from_the_previous_value():
     restarts from the previous step's solution, so every step up to 200 m/s is solved (and stable:
     u = 4.7 < u_cr = 8.31 at its beta = 0.304)."""
     sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
-    tr = sm.trace_scene(sc, "flow_speed", 0.0, 200.0, steps=5, n_modes=3, degree=20)
+    tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 200.0, steps=5, n_modes=3, degree=20)
     assert tr.verdicts == ["stable"] * 5
     assert not tr.thresholds

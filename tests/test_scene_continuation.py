@@ -12,13 +12,12 @@ from pathlib import Path
 
 import pytest
 
+from analysis import SceneError, parse_raw, parse_scene, resolve_key_path, scene_from_raw, solve_scene
+from analysis import continuation as sc
+from examples import SCENES
 from riser import cli
-from solvers import scene_continuation as sc
-from solvers.scene import SceneError, parse_raw, parse_scene, resolve_key_path, scene_from_raw
 from verification import references as ref
 
-ROOT = Path(__file__).resolve().parents[1]
-SCENES = ROOT / "scenes"
 COLUMN = SCENES / "euler_column.toml"
 
 #: The column of scenes/euler_column.toml: EI (N m^2), L (m), EA (N).
@@ -268,8 +267,6 @@ def test_merged_features_keep_the_terms_either_end_needs():
 # a branch point is the scene solved at that value
 # ----------------------------------------------------------------------------
 def _direct(raw, label, path_text, value):
-    from solvers.scene_problem import solve_scene
-
     path = resolve_key_path(raw, path_text, label)
     solution = solve_scene(scene_from_raw(path.with_value(raw, value), label))
     assert solution.result.success, solution.summary["message"]
@@ -278,8 +275,8 @@ def _direct(raw, label, path_text, value):
 
 def test_the_end_of_the_buckled_branch_is_the_scene_solved_there():
     raw = _raw()
-    branch = sc.run(raw, str(COLUMN), sc.Request("ends.top.force.y", -40000.0, steps=4,
-                                                 monitor="lateral_deflection_m"))
+    branch = sc.run_continuation(scene_from_raw(raw, str(COLUMN)),
+                                 sc.Request("ends.top.force.y", -40000.0, steps=4, monitor="lateral_deflection_m"))
     assert branch.success, branch.message
     end = branch.points[-1].outputs
     # the direct solve needs a guess near the buckled shape (~3.1 m): from the scene's
@@ -294,13 +291,13 @@ def test_the_end_of_the_buckled_branch_is_the_scene_solved_there():
 def test_continuation_in_the_current_refreshes_the_shape_dependent_loads():
     path = SCENES / "top_tensioned_sheared_current.toml"
     raw = _raw(path)
-    branch = sc.run(raw, str(path), sc.Request("environment.current.speed", 1.3, steps=2,
-                                               monitor="lateral_deflection_m"))
+    branch = sc.run_continuation(scene_from_raw(raw, str(path)),
+                                 sc.Request("environment.current.speed", 1.3, steps=2, monitor="lateral_deflection_m"))
     assert branch.success, branch.message
     end = branch.points[-1].outputs
     direct = _direct(raw, str(path), "environment.current.speed", 1.3)
     # The current is read at the shape's elevations and refreshed until it changes by
-    # less than CURRENT_RTOL = 1e-4 of its peak (solvers.scene_problem), in the direct
+    # less than CURRENT_RTOL = 1e-4 of its peak (analysis.setup), in the direct
     # solve and at every branch point: the drag, quadratic in the speed, may then
     # differ by ~2e-4, and so may the deflection; 1e-3 bounds it with margin.
     assert end["lateral_deflection_m"] == pytest.approx(direct["lateral_deflection_m"], rel=1e-3)

@@ -1,12 +1,10 @@
 """Scenes: loading and validation, the variant choice, the scene -> problem mapping, ``riser solve``.
 
 All randomness is hypothesis with ``derandomize=True`` (or a seeded NumPy
-generator).  Tests that need the collocation solver skip, naming the missing
-module, until ``solvers/collocation.py`` exists.
+generator).
 """
 from __future__ import annotations
 
-import importlib.util
 import io
 import json
 import math
@@ -19,28 +17,15 @@ import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
+from analysis import (SceneError, build_problem, choose_features, current_speed, explain, load_scene, model_shape,
+                      parse_scene, pressure_offset, segment_params, variant_module)
+from analysis import ends, scene as scene_model, schema, sections
+from analysis.boundary import boundary_conditions
+from analysis.schema import REQUIRED
+from analysis.state_guess import omega_from_angles
 from derivation.features import variant_name
+from examples import EXAMPLE_IDS, EXAMPLES, INVALID, SCENES
 from riser import cli
-from solvers import scene as scene_mod
-from solvers.scene import REQUIRED, SceneError, load_scene, parse_scene
-from solvers.scene_problem import (
-    boundary_conditions,
-    build_problem,
-    current_speed,
-    omega_from_angles,
-    pressure_offset,
-    segment_params,
-)
-from solvers.variant_choice import choose_features, explain, model_shape, variant_module
-
-ROOT = Path(__file__).resolve().parents[1]
-SCENES = ROOT / "scenes"
-EXAMPLES = sorted(SCENES.glob("*.toml"))
-INVALID = sorted((SCENES / "invalid").glob("*.toml"))
-EXAMPLE_IDS = [p.stem for p in EXAMPLES]
-
-HAS_SOLVER = importlib.util.find_spec("solvers.collocation") is not None
-needs_solver = pytest.mark.skipif(not HAS_SOLVER, reason="solvers.collocation (solve_static) is not there yet")
 
 #: The example scenes and what the variant choice must make of them.
 EXPECTED_SHAPES = {
@@ -105,11 +90,11 @@ def _raw(path: Path) -> dict:
     return tomllib.loads(path.read_text(encoding="utf-8"))
 
 
-def _key_at(path: tuple) -> scene_mod.Key | None:
+def _key_at(path: tuple) -> schema.Key | None:
     """The schema Key of a path like ("segments", 0, "EA") (indices skipped); None for an array item."""
     if isinstance(path[-1], int):
         return None
-    keys, key = scene_mod.ROOT_KEYS, None
+    keys, key = schema.ROOT_KEYS, None
     for part in path:
         if isinstance(part, int):
             continue
@@ -196,7 +181,7 @@ def test_chinese_lantern_has_the_seeds_thirteen_conditions():
     """II.15: phi, theta, psi, x, y, z at both ends and s*(0) = 0."""
     scene = load_scene(SCENES / "chinese_lantern.toml")
     shape = model_shape(scene)
-    conds = scene_mod.end_conditions(scene, shape.planar, shape.cable, shape.torsion)
+    conds = ends.end_conditions(scene, shape.planar, shape.cable, shape.torsion)
     kinds = sorted((c.end.which if c.end else "-", c.kind, c.component) for c in conds)
     expected = sorted([(w, "position", c) for w in ("bottom", "top") for c in "xyz"]
                       + [(w, "tangent", a) for w in ("bottom", "top") for a in ("phi", "theta")]
@@ -341,7 +326,7 @@ def _misspell(data: st.DataObject, path: Path) -> tuple[str, str]:
     while table and isinstance(table[-1], int):
         table = table[:-1]                                 # an item of an array of tables
     holder = _key_at(table) if table else None
-    siblings = {k.name for k in (holder.keys if holder is not None else scene_mod.ROOT_KEYS)}
+    siblings = {k.name for k in (holder.keys if holder is not None else schema.ROOT_KEYS)}
     from hypothesis import assume
 
     assume(wrong != name and wrong not in siblings and wrong not in parent and wrong.strip() == wrong and wrong)
@@ -393,7 +378,7 @@ def test_the_round_trip_writer_keeps_valid_scenes_valid():
 # ----------------------------------------------------------------------------
 def test_readme_documents_every_key():
     readme = (SCENES / "README.md").read_text(encoding="utf-8")
-    for path in scene_mod.schema_paths():
+    for path in schema.schema_paths():
         *tables, name = path.split(".")
         assert f"`{name}`" in readme or re.search(rf"`[^`]*\b{re.escape(name)}\b[^`]*`", readme), path
         if tables:
@@ -407,12 +392,12 @@ def test_readme_documents_every_key():
 def _part(**kw):
     base = dict(shape="annulus", E=207e9, G=80e9, density=7850.0, center=(0.0, 0.0))
     base.update(kw)
-    return scene_mod.SectionPart(**base)
+    return scene_model.SectionPart(**base)
 
 
 def test_section_of_one_annulus_is_the_closed_form():
     D, d = 0.273, 0.2318
-    props = scene_mod.section_properties([_part(outer_diameter=D, inner_diameter=d)])
+    props = sections.section_properties([_part(outer_diameter=D, inner_diameter=d)])
     I = math.pi * (D ** 4 - d ** 4) / 64
     assert props.EI_xi == pytest.approx(207e9 * I, rel=1e-12)  # round-off only
     assert props.EI_eta == pytest.approx(207e9 * I, rel=1e-12)  # the same sums: round-off only
@@ -427,7 +412,7 @@ def test_section_principal_axes_of_an_offset_assembly():
 
     parts = [_part(outer_diameter=0.2, inner_diameter=0.1),
              _part(shape="rectangle", width=0.05, height=0.3, center=(0.25, 0.1), E=70e9)]
-    props = scene_mod.section_properties(parts)
+    props = sections.section_properties(parts)
     A1, A2 = math.pi * (0.2 ** 2 - 0.1 ** 2) / 4, 0.05 * 0.3
     XC = (207e9 * A1 * 0 + 70e9 * A2 * 0.25) / (207e9 * A1 + 70e9 * A2)
     YC = (70e9 * A2 * 0.1) / (207e9 * A1 + 70e9 * A2)
@@ -595,19 +580,11 @@ def test_explain_text_lists_the_reasons():
 
 
 # ----------------------------------------------------------------------------
-# solving (needs solvers.collocation)
+# solving
 # ----------------------------------------------------------------------------
-@pytest.fixture(scope="module")
-def solved():
-    from solvers.scene_problem import solve_scene
-
-    return {p.stem: solve_scene(load_scene(p)) for p in EXAMPLES}
-
-
-@needs_solver
 @pytest.mark.parametrize("name", EXAMPLE_IDS)
-def test_example_scene_solves(solved, name):
-    solution = solved[name]
+def test_example_scene_solves(solved_scene, name):
+    solution = solved_scene(name)
     assert solution.result.success, solution.summary["message"]
     summary = solution.summary
     scene = solution.setup.scene
@@ -618,9 +595,8 @@ def test_example_scene_solves(solved, name):
                 assert summary["ends"][end]["position_m"][i] == pytest.approx(fixed, abs=1e-8 * scene.length)
 
 
-@needs_solver
-def test_scr_touches_down_and_the_tension_is_least_on_the_seabed(solved):
-    summary = solved["steel_catenary_riser"].summary
+def test_scr_touches_down_and_the_tension_is_least_on_the_seabed(solved_scene):
+    summary = solved_scene("steel_catenary_riser").summary
     td = summary["touchdown"]
     assert td is not None and 0 < td["s"] < 1800.0
     # frictionless seabed: the grounded part carries the constant H; the minimum is there
@@ -629,13 +605,12 @@ def test_scr_touches_down_and_the_tension_is_least_on_the_seabed(solved):
     assert summary["max_effective_tension"]["s"] == pytest.approx(1800.0, rel=1e-12)
 
 
-@needs_solver
-def test_euler_column_deflection_is_the_elastica(solved):
+def test_euler_column_deflection_is_the_elastica(solved_scene):
     """2 k / sqrt(P/EI) with P/P_cr = (2K(k)/pi)^2 at the mean compression P + wL/2 (scene comment)."""
     from scipy.optimize import brentq
     from scipy.special import ellipk
 
-    prof = solved["euler_column"].profiles
+    prof = solved_scene("euler_column").profiles
     EI, L, w = 3.4953e5, 10.0, 11.71 * 9.80665
     P = 36223.0 + w * L / 2
     ratio = P / (math.pi ** 2 * EI / L ** 2)
@@ -646,11 +621,10 @@ def test_euler_column_deflection_is_the_elastica(solved):
     assert float(np.max(np.abs(prof["x"]))) == pytest.approx(deflection, rel=2e-3)
 
 
-@needs_solver
-def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved):
-    from solvers.scene_problem import solve_scene
+def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved_scene):
+    from analysis import solve_scene
 
-    with_flow = solved["cantilever_pipe_conveying_fluid"]
+    with_flow = solved_scene("cantilever_pipe_conveying_fluid")
     still = solve_scene(parse_scene((SCENES / "cantilever_pipe_conveying_fluid.toml").read_text()
                                     .replace("flow_speed = 8.0", "flow_speed = 0.0")))
     A_i = math.pi * 0.044 ** 2 / 4
@@ -664,17 +638,15 @@ def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved):
     assert change == pytest.approx(k2 * 3.0 ** 2 / 18, rel=0.05)
 
 
-@needs_solver
-def test_greenhill_torque_turns_the_deflection_out_of_the_plane(solved):
-    prof = solved["greenhill_twisted_rod"].profiles
+def test_greenhill_torque_turns_the_deflection_out_of_the_plane(solved_scene):
+    prof = solved_scene("greenhill_twisted_rod").profiles
     assert abs(prof["z"][-1]) > 0.1 * abs(prof["x"][-1])  # not a planar bend
     # the torque is carried as twist: GI_p Omega^zeta = M . zeta at the free end
-    tilt = math.radians(solved["greenhill_twisted_rod"].summary["ends"]["top"]["from_vertical_deg"])
+    tilt = math.radians(solved_scene("greenhill_twisted_rod").summary["ends"]["top"]["from_vertical_deg"])
     # M . zeta with zeta_y = cos(tilt); the end condition holds to Newton's tolerance: 1e-7
     assert prof["torque"][-1] == pytest.approx(10.0 * math.cos(tilt), rel=1e-7)
 
 
-@needs_solver
 def test_cli_solve_writes_the_files_and_prints_the_summary(tmp_path, capsys):
     code = cli.main(["solve", str(SCENES / "euler_column.toml"), "--out", str(tmp_path)])
     out, err = capsys.readouterr()  # progress goes to sys.stderr
@@ -685,7 +657,6 @@ def test_cli_solve_writes_the_files_and_prints_the_summary(tmp_path, capsys):
     assert "mesh" in err  # progress lines
 
 
-@needs_solver
 def test_cli_solve_json_prints_only_json(tmp_path):
     code, out, err = _solve_cli(["solve", str(SCENES / "euler_column.toml"), "--json", "--out", str(tmp_path)])
     assert code == 0, err
@@ -695,7 +666,6 @@ def test_cli_solve_json_prints_only_json(tmp_path):
             "wall_time_s"} <= set(summary)
 
 
-@needs_solver
 def test_cli_solver_failure_exits_1_with_status_message_and_residual(tmp_path):
     text = (SCENES / "steel_catenary_riser.toml").read_text().replace("order = 6", "order = 6\nmax_nodes = 25")
     scene_file = tmp_path / "limited.toml"
@@ -705,13 +675,12 @@ def test_cli_solver_failure_exits_1_with_status_message_and_residual(tmp_path):
     assert "FAILED (status" in out and "residual" in out
 
 
-@needs_solver
 def test_a_stiff_seabed_is_reached_by_continuation_in_its_stiffness(tmp_path):
     """The SCR on a seabed 300 times stiffer (k = 3e7 N/m^2, penetration 0.2 mm): Newton from the
     catenary guess failed ('the line search failed at iteration 6'); following k up from 1e-3 k solves
     it, and the touchdown agrees with the k = 1e7 solution (which Newton reaches directly) to within
     the rigid-seabed shift of the contact zone (measured 0.14 m of 540 m)."""
-    from solvers.scene_problem import solve_scene
+    from analysis import solve_scene
     base = (SCENES / "steel_catenary_riser.toml").read_text()
     assert "stiffness = 1.0e5" in base
 
@@ -728,12 +697,11 @@ def test_a_stiff_seabed_is_reached_by_continuation_in_its_stiffness(tmp_path):
     assert abs(s_stiff - s_soft) < 0.5, (s_stiff, s_soft)
 
 
-@needs_solver
 def test_a_current_read_at_a_known_shape_is_a_smooth_load(tmp_path):
     """The lazy wave in a sheared current, tol 1e-6: with y(s) of the known shape interpolated
     linearly the current had a kink at every node and the mesh grew to 1706 nodes (measured);
     with the C2 spline it needs 396.  The touchdown agrees with a tol-1e-8 solve."""
-    from solvers.scene_problem import solve_scene
+    from analysis import solve_scene
     base = (SCENES / "lazy_wave.toml").read_text()
     current = "[environment.current]\ndirection_deg = 0.0\nprofile = [[0.0, 1.0], [500.0, 0.5], [1000.0, 0.2]]\n\n"
     path = tmp_path / "lazy_wave_current.toml"
@@ -775,14 +743,13 @@ max_nodes = 4000
 """
 
 
-@needs_solver
 @settings(derandomize=True, deadline=None, max_examples=20, suppress_health_check=[HealthCheck.too_slow])
 @given(L=st.floats(100.0, 2000.0), chord_fraction=st.floats(0.5, 0.95), angle_deg=st.floats(10.0, 80.0),
        EA=st.floats(1e8, 1e10), EI=st.floats(1e3, 1e8), mass=st.floats(20.0, 300.0), D=st.floats(0.1, 0.5),
        bore_fraction=st.floats(0.5, 0.9))
 def test_random_valid_scenes_solve_or_fail_with_a_stated_reason(L, chord_fraction, angle_deg, EA, EI, mass, D,
                                                                 bore_fraction):
-    from solvers.scene_problem import solve_scene
+    from analysis import solve_scene
 
     scene = parse_scene(_random_scene(L, chord_fraction, angle_deg, EA, EI, mass, D, bore_fraction), "random.toml")
     solution = solve_scene(scene)
@@ -849,7 +816,6 @@ plot = false
 """
 
 
-@needs_solver
 @settings(derandomize=True, deadline=None, max_examples=12, suppress_health_check=[HealthCheck.too_slow])
 @given(L=st.floats(200.0, 2000.0), chord_fraction=st.floats(0.5, 0.9), angle_deg=st.floats(20.0, 70.0),
        EA=st.floats(1e8, 1e10), EI=st.floats(1e3, 1e7), mass=st.floats(30.0, 300.0), D=st.floats(0.1, 0.4),
