@@ -2,15 +2,15 @@ r"""Continuation of a scene in one of its values: ``riser solve SCENE --continue
 
 What it does
 ------------
-A scene value named by its key path (:func:`solvers.scene.resolve_key_path`:
+A scene value named by its key path (:func:`analysis.keypaths.resolve_key_path`:
 ``segments[0].EI``, ``ends.top.force.y``, ``ends.top.vessel_offset.x``,
 ``contents.flow_speed``, ``environment.current.speed`` ...) is the parameter
 lambda of F(U, lambda) = 0, the collocation equations (:class:`solvers.collocation.
 Discretization`) of the scene's static problem (II.117 in 3-D, II.120 planar) on a
 fixed mesh.  For every lambda the scene is rebuilt from its TOML with the value
-set and validated by the loader (:func:`solvers.scene.scene_from_raw`), and the
+set and validated by the loader (:func:`analysis.reader.scene_from_raw`), and the
 problem's parameters and boundary conditions are rebuilt from it
-(:func:`solvers.scene_problem.segment_params`, :func:`~solvers.scene_problem.
+(:func:`analysis.parameters.segment_params`, :func:`analysis.boundary.
 boundary_conditions`); the generated model is chosen once, for the whole range,
 and reused (never re-derived).  The branch is followed by
 :mod:`solvers.continuation`:
@@ -30,7 +30,7 @@ bifurcates (:func:`solvers.continuation.switch_branch`).
 Between steps
 -------------
 * The current and the sea-surface join, which depend on the shape (module
-  docstring of :mod:`solvers.scene_problem`), are refreshed from the accepted
+  docstring of :mod:`analysis.parameters`), are refreshed from the accepted
   point and the point re-corrected at its lambda until they settle
   (``CURRENT_RTOL``, ``SURFACE_STOL``), so that every recorded point solves the
   scene, not a lagged one.
@@ -319,6 +319,14 @@ class FrozenSystem:
                 self._discs.popitem(last=False)
         return self._discs[lam]
 
+    def keep(self, lam: float, disc) -> None:
+        """Use ``disc`` (a Discretization on this system's mesh) at ``lam``."""
+        self._discs[float(lam)] = disc
+
+    def forget(self) -> None:
+        """Drop the cached discretisations (they are rebuilt from the family's problems)."""
+        self._discs.clear()
+
     def residual(self, U: np.ndarray, lam: float) -> np.ndarray:
         d = self.disc(lam)
         return np.full(U.size, np.nan) if d is None else d.residual(U)
@@ -356,7 +364,7 @@ def lateral_deflection(prof: Mapping[str, np.ndarray], planar: bool) -> float:
 
 
 def step_outputs(sp: SceneProblem, sol, points: int) -> tuple[dict, dict]:
-    """(outputs, profiles) of one solved point: every name of :data:`solvers.scene.MONITOR_OUTPUTS`.
+    """(outputs, profiles) of one solved point: every name of :data:`analysis.schema.MONITOR_OUTPUTS`.
 
     ``touchdown_s_m`` is NaN when the riser does not touch the seabed.
     """
@@ -414,7 +422,7 @@ class StepRecord:
         0 the starting branch, 1 after a branch switch.
     parameter : float
     outputs : dict
-        :data:`solvers.scene.MONITOR_OUTPUTS` -> float.
+        :data:`analysis.schema.MONITOR_OUTPUTS` -> float.
     iterations : int
         Corrector iterations of the step (refreshes and remeshing included).
     status : str
@@ -528,14 +536,13 @@ class _Runner:
         self.events: list[dict] = []
         self.shapes: list[tuple[float, np.ndarray, np.ndarray, np.ndarray]] = []
         self.branch = 0
-        self.newton_extra = 0
 
     # -- set-up ------------------------------------------------------------
     def adopt(self, disc, U, lam, sp: SceneProblem, y_of_s, s_surface):
         """Take ``disc``'s mesh for the following steps."""
         self.sp = sp
         self.system_holder = FrozenSystem(self.family, _fractions(disc), self.order, y_of_s, s_surface)
-        self.system_holder._discs[float(lam)] = disc
+        self.system_holder.keep(lam, disc)
         self.system = self.system_holder.system()
         if not hasattr(self, "state_scale"):
             self.state_scale = continuation_scales(disc, U, self.family.scene(lam).length)
@@ -610,7 +617,7 @@ class _Runner:
                                    "error_estimate": est})
             new = FrozenSystem(self.family, _fractions(result.discretization), self.order,
                                self.system_holder.y_of_s, self.system_holder.s_surface)
-            new._discs[float(lam)] = result.discretization
+            new.keep(lam, result.discretization)
             self._switch_to(new, result.discretization)
             U = result.U
         if tangent is not None and tangent.size != U.size + 1:
@@ -743,7 +750,7 @@ def run_continuation(scene: Scene, request: Request, tol: float | None = None,
     y_of_s = elevation_interpolant(grid, y) if sp.current_from_shape else None
     runner.adopt(res.discretization, res.U, start, sp, y_of_s, sp.s_surface)
     # the start on the family's own problem (the current frozen at the solution's elevations)
-    runner.system_holder._discs.clear()
+    runner.system_holder.forget()
     r = cont.newton_fixed(runner.system, res.U, start, runner.metric, NEWTON_TOL, max_iter=20)
     if not r.converged:
         return finish(BranchStatus.START_FAILED, f"{BranchStatus.START_FAILED.message}: Newton on the continuation's problem did not converge at the start",

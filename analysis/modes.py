@@ -1,31 +1,15 @@
 r"""Natural modes and stability of a scene: statics, then the linear dynamics about it (seed II.14, II.112).
 
 One public entry point, :func:`scene_modes` (the engine of ``riser modes``), and
-:func:`trace_scene` for root loci against a scene quantity.  Stages, each a small
+:func:`trace_scene` for root loci against a scene value named by its key path.  Stages, each a small
 function of the one before:
 
-1. the statics of the scene (:func:`solvers.scene_problem.solve_scene`);
-2. the dynamic variant with the same features (:func:`dynamic_module`): the
-   committed ``generated.dynamic2d`` / ``dynamic3d`` when the static variant is a
-   preset, else the on-demand variant with ``dynamic=True`` and the rotary
-   inertia J kept (II.106-II.108), through
-   :func:`solvers.variant_choice.variant_module` (never re-typed equations);
-3. the segments of the linear problem (:func:`linear_segments`): the static
-   segments (a sea-surface split included), further split where the static
-   shape touches down on the seabed (the contact force k_b (y_b - y) has a kink
-   there, II.8 with the seabed load, and a kink inside a Chebyshev block would
-   make its convergence algebraic); the parameters come from
-   :func:`solvers.scene_problem.segment_params` for the dynamic variant, so the
-   added mass C_a rho_w pi D_h^2/4 of the strip-theory loads (in A) and the seabed
-   stiffness (in J) are the load model's; the current's true y-slope replaces the
-   zero slope of the frozen static solves (the linearisation needs d U_c/dy);
-   above the sea surface there is no added mass (C_a = 0);
-4. the end conditions (:func:`end_rows`): the linearisation of every static end
-   condition of the scene (positions, dead end forces in inertial components,
-   wall-force outlets, moments, twist, s*(0) = 0), plus the kinematic rows
-   v1 = lambda C0 r1 and omega1 = lambda E0 theta1 at one end (the end with fixed
-   position when there is one), see :mod:`solvers.modes`;
-5. the eigenproblem (:func:`solvers.modes.solve_modes`, shift-invert about
+1. the statics of the scene (:func:`analysis.statics.solve_scene`);
+2. the linear problem about it (:func:`analysis.linearise.linear_problem`): the
+   dynamic variant with the same features, its segments (joins at touchdown and
+   at the current profile's depth points), the load model's added mass and
+   seabed stiffness, and the linearised end conditions;
+3. the eigenproblem (:func:`solvers.modes.solve_modes`, shift-invert about
    sigma = 0), solved at degrees n and n + n/2, n raised by 1.5 until the K
    eigenvalues change by less than ``rtol`` (or at a fixed degree with that
    check), so that every mode carries an error estimate, and the residual

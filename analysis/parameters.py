@@ -159,7 +159,7 @@ def segment_params(scene: Scene, seg: SegmentSpec, module, shape: ModelShape,
             out[name] = _as_segment_value(table[name], seg)
         else:
             raise KeyError(f"{module.NAME}: parameter {name!r} has no scene quantity in "
-                           f"solvers.scene_problem (a new model term?)")
+                           f"analysis.parameters (a new model term?)")
     return out
 
 

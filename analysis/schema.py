@@ -199,7 +199,7 @@ SOLVER_KEYS = (
 )
 
 
-#: Monitored outputs of a continuation step (:func:`solvers.scene_continuation.step_outputs`).
+#: Monitored outputs of a continuation step (:func:`analysis.continuation.step_outputs`).
 MONITOR_OUTPUTS = (
     "lateral_deflection_m", "top_T_N", "bottom_T_N", "top_P_N", "bottom_P_N", "max_T_N", "min_T_N",
     "top_from_vertical_deg", "bottom_from_vertical_deg", "top_x_m", "top_y_m", "top_z_m",

@@ -186,9 +186,9 @@ def build_problem(scene: Scene, features: Features | None = None, module=None) -
     ----------
     scene : Scene
     features : Features, optional
-        Default :func:`~solvers.variant_choice.choose_features`.
+        Default :func:`~analysis.variant_choice.choose_features`.
     module : module, optional
-        Default :func:`~solvers.variant_choice.variant_module` of the features.
+        Default :func:`~analysis.variant_modules.variant_module` of the features.
 
     Returns
     -------

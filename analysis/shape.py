@@ -174,15 +174,18 @@ def in_plane_rigidity(seg: SegmentSpec, shape: ModelShape):
 
 
 class StateRows:
-    """State name -> row of w, or None when the variant does not have the state (it is zero)."""
+    """State name -> row of w (the generated ``STATE_INDEX``), or None when the variant does not
+    have the state (it is zero there: z of a planar variant, Q of a cable)."""
 
     def __init__(self, module):
         self.states = tuple(module.STATES)
+        self.index = dict(module.STATE_INDEX)
         self.n = len(self.states)
 
     def __getitem__(self, name: str) -> int | None:
-        return self.states.index(name) if name in self.states else None
+        return self.index.get(name)
 
     def value(self, w: np.ndarray, name: str) -> float:
-        i = self[name]
+        """The state ``name`` of one point's states w (N,), 0 where the variant does not have it."""
+        i = self.index.get(name)
         return 0.0 if i is None else float(w[i])

@@ -43,7 +43,7 @@ import functools
 import sympy as sp
 
 from . import symbols as S
-from .kinematics import BODY_UNITS, V_FIELDS, _vector_symbols, body_derivative, seed_rate_components
+from .kinematics import BODY_UNITS, V_FIELDS, vector_symbols, body_derivative, seed_rate_components
 from .ledger import LedgerEntry
 from .rotation import OMEGA_FIELDS, OMEGA_T_FIELDS, body_triad, rate_from_rotation, rotation_matrix, trig_reduce
 
@@ -146,7 +146,7 @@ def velocity_s(e) -> sp.Matrix:
 # ----------------------------------------------------------------------------
 def jacobi_residual() -> sp.Matrix:
     """a x (b x c) - b x (a x c) - (a x b) x c for generic vectors; zero (step 3a)."""
-    a, b, c = (_vector_symbols(n) for n in ("jac_a", "jac_b", "jac_c"))
+    a, b, c = (vector_symbols(n) for n in ("jac_a", "jac_b", "jac_c"))
     return (a.cross(b.cross(c)) - b.cross(a.cross(c)) - a.cross(b).cross(c)).applyfunc(sp.expand)
 
 
@@ -217,7 +217,7 @@ def _entries() -> tuple[LedgerEntry, ...]:
     e_t = e.diff(t)
     zeta_body = BODY_UNITS[0]
     Omega_seed, omega_seed = seed_rate_components(s), seed_rate_components(t)
-    v_s_vec = _vector_symbols("vs")   # body components of the vector v_s
+    v_s_vec = vector_symbols("vs")   # body components of the vector v_s
     out: list[LedgerEntry] = []
 
     # II.40 by direct differentiation of (1 + e) zeta with the Euler angles
@@ -232,8 +232,8 @@ def _entries() -> tuple[LedgerEntry, ...]:
     # II.41 frame rates along s
     d_triad = triad_s_derivatives()
     names = ("zetas", "xis", "etas")
-    printed_41 = tuple(sp.Eq(_vector_symbols(names[k]), Omega_seed.cross(BODY_UNITS[k])) for k in range(3))
-    derived_41 = tuple(sp.Eq(_vector_symbols(names[k]), d_triad[k]) for k in range(3))
+    printed_41 = tuple(sp.Eq(vector_symbols(names[k]), Omega_seed.cross(BODY_UNITS[k])) for k in range(3))
+    derived_41 = tuple(sp.Eq(vector_symbols(names[k]), d_triad[k]) for k in range(3))
     out.append(LedgerEntry(
         "II.41", "II.7", "zeta_s = Omega x zeta, xi_s = Omega x xi, eta_s = Omega x eta", "verified",
         printed_41, derived_41,
@@ -249,10 +249,10 @@ def _entries() -> tuple[LedgerEntry, ...]:
         "(Euler angles); printed side with Omega as printed in II.18-II.20."))
 
     # II.43 infinitesimal rotation
-    dphi = _vector_symbols("dphi")
+    dphi = vector_symbols("dphi")
     d_names = ("dzeta", "dxi", "deta")
-    printed_43 = tuple(sp.Eq(_vector_symbols(d_names[k]), dphi.cross(BODY_UNITS[k])) for k in range(3))
-    derived_43 = tuple(sp.Eq(_vector_symbols(d_names[k]), infinitesimal_rotation_change(dphi, BODY_UNITS[k]))
+    printed_43 = tuple(sp.Eq(vector_symbols(d_names[k]), dphi.cross(BODY_UNITS[k])) for k in range(3))
+    derived_43 = tuple(sp.Eq(vector_symbols(d_names[k]), infinitesimal_rotation_change(dphi, BODY_UNITS[k]))
                        for k in range(3))
     out.append(LedgerEntry(
         "II.43", "II.7", "d zeta = d phi x zeta, d xi = d phi x xi, d eta = d phi x eta", "verified",

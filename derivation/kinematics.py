@@ -48,7 +48,7 @@ R_FIELDS = sp.Matrix([S.x, S.y, S.z])
 _COMPONENTS = ("zeta", "xi", "eta")
 
 
-def _vector_symbols(name: str, components=_COMPONENTS) -> sp.Matrix:
+def vector_symbols(name: str, components=_COMPONENTS) -> sp.Matrix:
     """A column of plain symbols ``name_zeta, name_xi, name_eta`` standing for a vector's components."""
     return sp.Matrix([sp.Symbol(f"{name}_{c}", real=True) for c in components])
 
@@ -236,7 +236,7 @@ def _entries() -> tuple[LedgerEntry, ...]:
     # II.22 zeta is the unit tangent
     sigma = sp.Symbol("sigma", real=True)   # stretched arc length as an independent variable
     X_of_sigma = sp.Matrix([sp.Function(f"{c}_of_sstar", real=True)(sigma, t) for c in ("X", "Y", "Z")])
-    zeta_sym = _vector_symbols("zetavec", ("x", "y", "z"))
+    zeta_sym = vector_symbols("zetavec", ("x", "y", "z"))
     out.append(LedgerEntry(
         "II.22", "II.5", "zeta is the unit tangent, zeta = R_{s*}", "definition",
         sp.Eq(zeta_sym, X_of_sigma.diff(sigma)), sp.Eq(zeta_sym, X_of_sigma.diff(sigma)),
@@ -285,7 +285,7 @@ def _entries() -> tuple[LedgerEntry, ...]:
         "wrong order of the components and U (inertial) instead of U''."))
 
     # II.30 the rate rule, checked against direct differentiation with II.37-II.39
-    a_body_sym = _vector_symbols("a")
+    a_body_sym = vector_symbols("a")
     omega_seed = seed_rate_components(t)
     out.append(LedgerEntry(
         "II.30", "II.6", "a = [v_t] . U'' + omega x [v] . U''", "verified",

@@ -183,19 +183,6 @@ DISPLAY = {
 }
 
 
-def latex_symbol_names() -> dict[sp.Basic, str]:
-    """Mapping for ``sympy.latex(..., symbol_names=...)`` giving the seed's typography.
-
-    Covers the parameter symbols and the state symbols (plain symbols); fields
-    print through :func:`to_display` which first replaces them by symbols.
-    """
-    out: dict[sp.Basic, str] = {}
-    for name, tex in DISPLAY.items():
-        out[sp.Symbol(name, real=True)] = tex
-        out[sp.Symbol(name, positive=True)] = tex
-    return out
-
-
 def fields_to_symbols(expr):
     """Replace every field ``f(s, t)`` by the plain symbol ``f`` (derivatives must be gone)."""
     return expr.subs({FIELDS[n]: STATE_SYMBOLS[n] for n in STATE_NAMES_3D})
