@@ -1,4 +1,4 @@
-"""Tests of the static collocation solver solvers/collocation.py.
+"""Tests of the static collocation solver, the package solvers/collocation/.
 
 Problems used:
 
@@ -18,6 +18,10 @@ import scipy.sparse.linalg as spla
 from hypothesis import given, settings, strategies as st
 
 import solvers.collocation as C
+from solvers.collocation import StaticStatus
+from solvers.collocation.estimates import KINK_SAMPLES, KINK_ZOOMS
+from solvers.collocation.mesh import KINK_GRADING, KINK_LEVELS, MAX_SPLIT, REFINE_SAFETY
+from solvers.collocation.scaling import ABSOLUTE_SCALE_FLOOR, SAME_UNIT_FLOOR
 from solvers.catenary import solve_suspended
 from solvers.problem import BoundaryCondition, StaticProblem, fix_state
 from generated import static2d
@@ -160,7 +164,7 @@ def test_linear_solvers_agree_with_sparse_lu(jump3d):
     _, _, result = jump3d
     disc = result.discretization
     U = _perturbed(disc, result.U, 0.01)
-    lin = disc._linearisation(U)
+    lin = disc.linearisation(U)
     scale = disc.state_scale(U)
     b = np.random.default_rng(3).normal(size=disc.n)
     J = disc.jacobian(U)
@@ -220,8 +224,8 @@ def test_finite_difference_bc_jacobian_matches_analytic(jump3d):
     fd = StaticProblem(problem.module, problem.segments,
                        [BoundaryCondition(bc.residual, None, bc.label) for bc in analytic.bcs])
     w = result.w
-    ga = C.Discretization(analytic, result.mesh, 6)._bc_jacobian(w)
-    gf = C.Discretization(fd, result.mesh, 6)._bc_jacobian(w)
+    ga = C.Discretization(analytic, result.mesh, 6).bc_jacobian(w)
+    gf = C.Discretization(fd, result.mesh, 6).bc_jacobian(w)
     # linear conditions: central differences exact up to round-off (step 6e-6 x scale)
     assert np.allclose(ga, gf, atol=1e-9)
 
@@ -272,7 +276,7 @@ def test_newton_converges_quadratically_near_the_solution():
     ratios = [steps[k + 1] / steps[k] ** 2 for k in range(2)]
     print("scaled Newton steps:", ", ".join(f"{x:.3e}" for x in steps),
           "; step_{k+1}/step_k^2:", ", ".join(f"{x:.3g}" for x in ratios))
-    assert out.status == 0, out.message
+    assert out.status == StaticStatus.CONVERGED, out.message
     # quadratic convergence: step_{k+1} <= kappa step_k^2 with a bounded kappa
     # (the first steps 1e-3 -> ~5e-5 -> ~1e-11 give kappa ~ 50 and ~0.005);
     # a linearly converging (wrong-Jacobian) iteration would give ratios ~ 1/step
@@ -287,7 +291,7 @@ def test_chord_steps_reach_the_same_solution():
     full = C.solve_static(problem, case.guess, tol=1e-12, order=6, initial_mesh=mesh, adapt=False)
     disc = full.discretization
     out = C.newton(disc, _perturbed(disc, full.U, 1e-3), xtol=1e-12, reuse_jacobian=True)
-    assert out.status == 0 and any(not h["fresh_jacobian"] for h in out.history)
+    assert out.status == StaticStatus.CONVERGED and any(not h["fresh_jacobian"] for h in out.history)
     scale = np.tile(disc.state_scale(full.U), disc.n_points)
     # both converged to 1e-12 (scaled) on the same discrete equations
     assert np.max(np.abs(out.U - full.U) / scale) < 1e-10
@@ -347,7 +351,7 @@ def test_warm_start_from_a_result_needs_few_newton_steps(catenary):
 def test_mesh_limit_is_reported_with_the_estimate(catenary):
     problem, guess = catenary
     result = C.solve_static(problem, guess, tol=1e-10, order=4, max_nodes=60)
-    assert result.status == 2 and not result.success
+    assert result.status == StaticStatus.MESH_LIMIT and not result.success
     assert "max_nodes = 60" in result.message and np.isfinite(result.error_estimate)
     assert result.error_estimate > 1e-10
 
@@ -362,7 +366,7 @@ def test_impossible_problem_fails_with_message_and_residual(catenary):
     bcs = list(problem.bcs)
     bcs[1] = impossible   # replaces y(a) = 0: no real solution
     result = C.solve_static(StaticProblem(module, problem.segments, bcs), guess, tol=1e-6)
-    assert not result.success and result.status in (1, 3)
+    assert not result.success and result.status in (StaticStatus.NEWTON_FAILED, StaticStatus.SINGULAR_JACOBIAN)
     assert "Newton" in result.message or "singular" in result.message
     # the reported BC residual shows the failure: (y-1)^2 + 1 >= 1, scaled by |g'| scale_y
     assert result.residual.boundary > 1e-6
@@ -373,7 +377,7 @@ def test_singular_boundary_conditions_give_status_3(catenary):
     bcs = list(problem.bcs)
     bcs[1] = fix_state(problem.module, "a", "x", 0.0)   # x(a) twice, y(a) never
     result = C.solve_static(StaticProblem(problem.module, problem.segments, bcs), guess, tol=1e-6)
-    assert result.status == 3 and "singular" in result.message
+    assert result.status == StaticStatus.SINGULAR_JACOBIAN and "singular" in result.message
 
 
 def test_euler_angle_singularity_in_the_guess():
@@ -386,7 +390,7 @@ def test_euler_angle_singularity_in_the_guess():
         w[itheta] = np.pi / 2
         return w
     result = C.solve_static(problem, guess, tol=1e-6, order=6)
-    assert result.status == 4 and "Euler-angle singularity" in result.message and "theta" in result.message
+    assert result.status == StaticStatus.EULER_SINGULARITY and "Euler-angle singularity" in result.message and "theta" in result.message
 
 
 def test_euler_angle_singularity_when_the_bcs_demand_it():
@@ -396,7 +400,7 @@ def test_euler_angle_singularity_when_the_bcs_demand_it():
            for bc in problem.bcs]
     result = C.solve_static(StaticProblem(problem.module, problem.segments, bcs, source=problem.source),
                             case.guess, tol=1e-6, order=6, initial_mesh=np.linspace(case.a, case.b, 17))
-    assert result.status == 4, result.message
+    assert result.status == StaticStatus.EULER_SINGULARITY, result.message
     assert "Euler-angle singularity" in result.message and not result.success
 
 
@@ -429,8 +433,8 @@ def test_state_scales_floor_zero_states_by_their_unit_group():
     w = np.array([[1000.0, -2000.0], [0.0, 0.0], [0.0, 0.0]])
     scale = C.state_scales(w, ["m", "m", "rad"])
     assert scale[0] == 2000.0
-    assert scale[1] == pytest.approx(C.SAME_UNIT_FLOOR * 2000.0)
-    assert scale[2] == C.ABSOLUTE_SCALE_FLOOR
+    assert scale[1] == pytest.approx(SAME_UNIT_FLOOR * 2000.0)
+    assert scale[2] == ABSOLUTE_SCALE_FLOOR
 
 
 @DETERMINISTIC
@@ -480,7 +484,7 @@ def test_adapt_mesh_uses_the_observed_order_for_the_number_of_pieces():
     kinked = C.adapt_mesh(meshes, e, thr, local_order=7, orders=np.array([2.0]))
     # (SAFETY e / thr)^(1/p): 200^(1/7) -> 3 pieces; 200^(1/2) -> capped at MAX_SPLIT
     assert len(smooth[0]) - 1 == 3
-    assert len(kinked[0]) - 1 == C.MAX_SPLIT
+    assert len(kinked[0]) - 1 == MAX_SPLIT
 
 
 def test_lazy_wave_meets_1e8_without_stalling():
@@ -498,10 +502,10 @@ def test_schur_condensation_solves_like_the_qr_condensation(jump3d, monkeypatch)
     case, problem, result = jump3d
     disc, U = result.discretization, result.U
     U1 = _perturbed(disc, U, 1e-3)
-    lin, scale = disc._linearisation(U1), disc.state_scale(U1)
+    lin, scale = disc.linearisation(U1), disc.state_scale(U1)
     schur = C.CondensedLU(disc, lin, scale)
     assert schur.QpT[:, :, -disc.n_states:].tolist() == [np.eye(disc.n_states).tolist()] * disc.n_intervals
-    monkeypatch.setattr(C, "SCHUR_MAX_RESIDUAL", -1.0)   # forces the QR fallback
+    monkeypatch.setattr(C.linalg, "SCHUR_MAX_RESIDUAL", -1.0)   # forces the QR fallback
     qr = C.CondensedLU(disc, lin, scale)
     b = np.random.default_rng(3).standard_normal(disc.n)
     x_schur, x_qr = schur.solve_unscaled(b), qr.solve_unscaled(b)
@@ -514,8 +518,8 @@ def test_schur_condensation_solves_like_the_qr_condensation(jump3d, monkeypatch)
 
 def test_curvature_floor_is_one_micro_radian_per_riser_length():
     floors = C.absolute_floors(["N", "rad/m", "rad", "m"], 1000.0)
-    assert floors.tolist() == [C.ABSOLUTE_SCALE_FLOOR, C.SAME_UNIT_FLOOR / 1000.0,
-                               C.ABSOLUTE_SCALE_FLOOR, C.ABSOLUTE_SCALE_FLOOR]
+    assert floors.tolist() == [ABSOLUTE_SCALE_FLOOR, SAME_UNIT_FLOOR / 1000.0,
+                               ABSOLUTE_SCALE_FLOOR, ABSOLUTE_SCALE_FLOOR]
     w = np.zeros((2, 5))
     assert C.state_scales(w, ["N", "rad/m"], length=1000.0)[1] == pytest.approx(1e-9)
 
@@ -569,7 +573,7 @@ def test_kink_locations_find_the_touchdown_and_nothing_in_smooth_intervals(scr):
     found = disc.kink_locations(result.U, np.array([holder, top]))
     h = disc.h[holder]
     # located to the accuracy of the zooms, h (2 / KINK_SAMPLES)^KINK_ZOOMS = h / 1024
-    assert abs(found[0] - s_td) <= h * (2.0 / C.KINK_SAMPLES) ** C.KINK_ZOOMS
+    assert abs(found[0] - s_td) <= h * (2.0 / KINK_SAMPLES) ** KINK_ZOOMS
     assert np.isnan(found[1])
 
 
@@ -582,13 +586,13 @@ def test_adapt_mesh_grades_points_around_a_located_kink():
     assert np.array_equal(graded[0][graded[0] >= 1.0], plain[0][plain[0] >= 1.0])
     # half-width needed (thr / (SAFETY e))^(1/p) / 2 = 3.5e-3 of h: 3 levels of 1/8 (1/512 = 2.0e-3)
     # and the kink itself, so that it sits at an interval end
-    expected = np.r_[0.3, 0.3 + np.outer([-1.0, 1.0], C.KINK_GRADING ** np.arange(1, 4)).ravel()]
+    expected = np.r_[0.3, 0.3 + np.outer([-1.0, 1.0], KINK_GRADING ** np.arange(1, 4)).ravel()]
     assert np.all(np.isin(expected, graded[0]))
     assert set(graded[0]) - set(plain[0]) == set(expected)
     # the levels are capped, and points outside the interval are dropped
     near_end = C.adapt_mesh(meshes, np.array([1e12, 1e4]), thr, 7, orders, kinks=np.array([0.999, np.nan]))
     extra = set(near_end[0]) - set(plain[0])
-    assert extra == set(np.r_[0.999, 0.999 - C.KINK_GRADING ** np.arange(1, C.KINK_LEVELS + 1)])
+    assert extra == set(np.r_[0.999, 0.999 - KINK_GRADING ** np.arange(1, KINK_LEVELS + 1)])
 
 
 def test_adapt_mesh_predicts_the_local_errors_of_the_planned_mesh():
@@ -598,13 +602,13 @@ def test_adapt_mesh_predicts_the_local_errors_of_the_planned_mesh():
     orders = np.array([7.0, 7.0, 7.0, 7.0, 7.0, 2.0])
     kinks = np.array([np.nan] * 5 + [5.5])
     new, predicted = C.adapt_mesh(meshes, e, 1.0, 7, orders, kinks, return_prediction=True)
-    pieces = np.ceil((C.REFINE_SAFETY * e[:2]) ** (1 / 7))
+    pieces = np.ceil((REFINE_SAFETY * e[:2]) ** (1 / 7))
     assert np.allclose(predicted[:2], e[:2] * pieces ** -7.0)
     assert np.allclose(predicted[2:4], 2.0 ** 7 * 2e-9)            # merged: one interval of twice the width
     assert predicted[4] == 0.5
-    width = 0.5 * (1.0 / (C.REFINE_SAFETY * 1e2)) ** 0.5
-    levels = np.clip(np.ceil(np.log(width) / np.log(C.KINK_GRADING)), 1, C.KINK_LEVELS)
-    assert np.isclose(predicted[5], 1e2 * (2 * C.KINK_GRADING ** levels) ** 2.0)
+    width = 0.5 * (1.0 / (REFINE_SAFETY * 1e2)) ** 0.5
+    levels = np.clip(np.ceil(np.log(width) / np.log(KINK_GRADING)), 1, KINK_LEVELS)
+    assert np.isclose(predicted[5], 1e2 * (2 * KINK_GRADING ** levels) ** 2.0)
     assert np.array_equal(new[0], C.adapt_mesh(meshes, e, 1.0, 7, orders, kinks)[0])
 
 
@@ -615,8 +619,8 @@ def test_predicted_global_error_saves_an_adaptation_cycle(monkeypatch):
     from verification import bench_statics as bs
     setup = bs.scene_setup("lazy_wave")
     predicted = _adaptation_cycles(setup, tol=1e-8, order=8)
-    monkeypatch.setattr(C, "PREDICT_ATTEMPTS", 0)
-    monkeypatch.setattr(C, "PREDICT_BELOW", 0.0)
+    monkeypatch.setattr(C.driver, "PREDICT_ATTEMPTS", 0)
+    monkeypatch.setattr(C.driver, "PREDICT_BELOW", 0.0)
     plain = _adaptation_cycles(setup, tol=1e-8, order=8)
     assert predicted < plain, (predicted, plain)
 
@@ -637,7 +641,7 @@ def test_kink_grading_saves_refinement_cycles_at_touchdown(scr, monkeypatch):
     cycles (h 7 m -> 0.88 -> 0.11); graded points around the located kink resolve it in one."""
     setup = scr[0]
     graded = _adaptation_cycles(setup, tol=1e-7, order=6)
-    monkeypatch.setattr(C, "KINK_ORDER_GAP", np.inf)    # no interval counts as kinked
+    monkeypatch.setattr(C.driver, "KINK_ORDER_GAP", np.inf)    # no interval counts as kinked
     uniform = _adaptation_cycles(setup, tol=1e-7, order=6)
     assert graded < uniform
 
@@ -661,5 +665,5 @@ def test_adapt_mesh_with_kinks_keeps_joins_and_adds_points_only_inside_refined_i
     for s in extra:                                              # graded points: in refined kinked intervals
         i = int(np.searchsorted(x_all, s, side="right") - 1)
         assert found[i] and errors[i] > 1.0 and x_all[i] < s < x_all[i] + h_all[i]
-        distances = np.r_[0.0, h_all[i] * C.KINK_GRADING ** np.arange(1, C.KINK_LEVELS + 1)]   # s* itself too
+        distances = np.r_[0.0, h_all[i] * KINK_GRADING ** np.arange(1, KINK_LEVELS + 1)]   # s* itself too
         assert np.isclose(abs(s - kinks[i]), distances).any()

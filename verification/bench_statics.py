@@ -70,7 +70,7 @@ import numpy as np
 import scipy
 from scipy.integrate import solve_bvp
 
-from solvers.collocation import MOMENT_RIGIDITY, _segment_values, solve_static, state_scales
+from solvers.collocation import MOMENT_RIGIDITY, segment_values as _segment_values, solve_static, state_scales
 from solvers.scene import load_scene
 from solvers.scene_problem import SceneProblem, build_problem
 
