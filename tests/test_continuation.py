@@ -16,6 +16,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import scipy.sparse as sps
+import scipy.sparse.linalg as spla
 
 from solvers import continuation as C
 
@@ -77,7 +78,7 @@ def test_lu_det_sign_matches_dense_determinant(seed):
     n = 30
     A = sps.random(n, n, density=0.15, random_state=rng, format="csc")
     A = A + sps.csc_matrix(np.eye(n)[rng.permutation(n)] * rng.uniform(1, 2, n))  # nonsingular, permuted
-    sign, logdet = C.lu_det_sign(C.spla.splu(A.tocsc()))
+    sign, logdet = C.lu_det_sign(spla.splu(A.tocsc()))
     ref_sign, ref_logdet = np.linalg.slogdet(A.toarray())
     assert sign == ref_sign
     assert logdet == pytest.approx(ref_logdet, rel=1e-10, abs=1e-10)   # rounding only
@@ -127,11 +128,11 @@ def test_pseudo_arclength_passes_two_folds():
 
 def test_natural_parameter_continuation_stops_at_a_fold():
     """Natural continuation cannot pass the fold at lam = 0: the corrector fails and
-    the step shrinks to dlam_min (status 2), with the last point just before lam = 0."""
+    the step shrinks to dlam_min (STEP_TOO_SMALL), with the last point just before lam = 0."""
     sys_ = _fold_system()
     res = C.continue_natural(sys_, _start(1.0, -1.5), -1.5, 0.1, lam_bounds=(-3.0, 0.5), tol=1e-12,
                              dlam_min=1e-6, max_steps=500)
-    assert res.status == 2 and not res.success
+    assert res.status == C.ContinuationStatus.STEP_TOO_SMALL and not res.success
     assert -1e-2 < res.lam[-1] < 0.0
 
 
@@ -227,15 +228,15 @@ def test_targets_callback_and_adaptive_step():
     steps = np.diff(res.s)
     assert steps.max() > 4 * steps.min()       # the step grew where Newton converged fast
     stop = C.continue_arclength(sys_, _start(0.0, -1.0), -1.0, 0.01, callback=lambda p: p.lam > -0.9)
-    assert stop.status == 3 and stop.success and -0.9 < stop.lam[-1] < -0.85
+    assert stop.status == C.ContinuationStatus.STOPPED_BY_CALLBACK and stop.success and -0.9 < stop.lam[-1] < -0.85
 
 
-def test_bad_start_reports_status_4():
-    """x^2 + lam = 0 has no real solution at lam = 1: Newton fails, status 4."""
+def test_bad_start_reports_start_not_converged():
+    """x^2 + lam = 0 has no real solution at lam = 1: Newton fails, START_NOT_CONVERGED."""
     sys_ = C.System(lambda U, lam: np.array([U[0] ** 2 + lam]),
                     lambda U, lam: sps.csc_matrix([[2 * U[0]]]), lambda U, lam: np.array([1.0]))
     res = C.continue_arclength(sys_, np.array([1.0]), 1.0, 0.1, tol=1e-12)
-    assert res.status == 4 and not res.success and not res.points
+    assert res.status == C.ContinuationStatus.START_NOT_CONVERGED and not res.success and not res.points
 
 
 # ------------------------------------------------------------------ the eigenvalue test
@@ -297,7 +298,7 @@ def test_eigenvalue_test_finds_a_pair_through_zero_that_det_misses():
     assert abs(mu) < 1e-9                              # |mu| = sqrt(2) |lam|: a genuine zero of J
     stop = C.continue_natural(sys_, _rotating_start(-1.0), -1.0, 0.15, lam_bounds=(-1.0, 1.0), tol=1e-12,
                               test="eig", max_bifurcations=1)
-    assert stop.status == 5 and stop.success and stop.lam[-1] < 1.0
+    assert stop.status == C.ContinuationStatus.BIFURCATIONS_LOCATED and stop.success and stop.lam[-1] < 1.0
 
 
 def test_eigenvalue_test_ignores_a_pair_crossing_the_imaginary_axis():
@@ -349,11 +350,12 @@ def test_natural_continuation_stops_at_a_fold_instead_of_jumping_branches(lam0, 
     kwargs = dict(lam_bounds=(-1.0, 1.0), tol=1e-12, predictor="secant", detect=False)
     jumped = C.continue_natural(_s_curve(), _upper_start(lam0), lam0, dlam, **kwargs)
     # without the checks Newton lands on the lower branch past the fold and goes on, silently
-    assert jumped.status == 0 and jumped.observable("z0")[0] > 0.5 and jumped.observable("z0")[-1] < -1.0
+    assert jumped.status == C.ContinuationStatus.BOUND_REACHED
+    assert jumped.observable("z0")[0] > 0.5 and jumped.observable("z0")[-1] < -1.0
     stopped = C.continue_natural(_s_curve(), _upper_start(lam0), lam0, dlam, max_angle=0.3, lam_scale=1.0,
                                  max_correction=C.MAX_CORRECTION, **kwargs)
-    # with them the step shrinks at the fold and the run stops there (status 2), on the upper branch;
+    # with them the step shrinks at the fold and the run stops there (STEP_TOO_SMALL), on the upper branch;
     # the last point is within the smallest step's reach of the fold: |dlam| / 1e4 ... a few 1e-5
-    assert stopped.status == 2 and "fold" in stopped.message
+    assert stopped.status == C.ContinuationStatus.STEP_TOO_SMALL and "fold" in stopped.message
     assert np.all(stopped.observable("z0") > 1.0 / np.sqrt(3.0) - 1e-9)
     assert fold - 1e-4 < stopped.lam[-1] < fold
