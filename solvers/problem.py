@@ -1,9 +1,10 @@
 """The static boundary-value problem handed to the solvers (seed II.15, II.118).
 
-A :class:`StaticProblem` is what a scene becomes: a generated variant module
-(``STATES``, ``PARAMS``, ``rhs``, ``jac``), the riser cut into segments of
-unstretched arc length with their parameters, and the boundary conditions at the
-two ends.  The solvers (:mod:`solvers.collocation`) only read it.
+A :class:`StaticProblem` is what the static solvers are given: a generated
+variant module (``STATES``, ``STATE_INDEX``, ``PARAMS``, ``rhs``, ``jac``), the
+riser cut into segments of unstretched arc length with their parameters, and
+the boundary conditions at the two ends.  The solvers
+(:mod:`solvers.collocation`) only read it.
 
 Units are SI: s in m, forces in N, moments in N*m, angles in rad.
 """
@@ -74,7 +75,7 @@ def fix_state(module, end: str, state: str, value: float) -> BoundaryCondition:
         raise ValueError(f"end: expected 'a' or 'b', got {end!r}")
     if state not in module.STATES:
         raise KeyError(f"state {state!r} is not one of {module.STATES}")
-    i = module.STATES.index(state)
+    i = module.STATE_INDEX[state]
     n = len(module.STATES)
     unit = np.zeros(n)
     unit[i] = 1.0

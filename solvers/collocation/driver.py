@@ -41,7 +41,7 @@ TARGET_FRACTION = 0.5
 #: dominated by intervals of modest local error whose error propagates (a pinned
 #: end's layer), while the largest local errors sit in strongly damped modes; the
 #: split-merge cycle would then keep the estimate constant (measured: lazy-wave
-#: scene at tol 1e-8, order 6, stuck at 1.33e-8 for 50 cycles).
+#: riser at tol 1e-8, order 6, stuck at 1.33e-8 for 50 cycles).
 STALL_RATIO = 0.5
 STALL_RELAX = 0.1
 #: ... counted only once both estimates are within this factor of tol: on coarse
@@ -49,7 +49,7 @@ STALL_RELAX = 0.1
 STALL_NEAR = 100.0
 #: An interval whose observed local order (:func:`observed_orders`) falls short of
 #: the nominal 2K - 1 by more than this holds a point where the solution is not
-#: smooth (the seabed's kink at touchdown shows p ~ 2 against 7 at order 6): its
+#: smooth (the kink of a contact load at touchdown shows p ~ 2 against 7 at order 6): its
 #: error is dominated by that point, and a uniform split into MAX_SPLIT pieces
 #: cuts it only by MAX_SPLIT^p ~ 64 per cycle.
 KINK_ORDER_GAP = 2.0
@@ -211,7 +211,7 @@ PREDICT_BELOW = 1e4
 #: While the prediction exceeds TARGET_FRACTION tol the threshold is multiplied
 #: by PREDICT_STEP, at most PREDICT_ATTEMPTS times (a factor 0.027 in all): the
 #: values that needed the fewest adaptation cycles on the steel-catenary and
-#: lazy-wave scenes at orders 6 and 8, tol 1e-6 ... 1e-8 (measured: the lazy wave
+#: lazy-wave risers at orders 6 and 8, tol 1e-6 ... 1e-8 (measured: the lazy wave
 #: at order 6 from 4-7 to 4 cycles, at order 8 from 5 to 4-5).
 PREDICT_STEP, PREDICT_ATTEMPTS = 0.3, 3
 

@@ -142,11 +142,11 @@ def kink_locations(disc: "Discretization", U: np.ndarray, intervals: np.ndarray)
     """Where f(s, u(s)) has a kink inside each of the given intervals (nan: none found).
 
     The collocation polynomial u is smooth on an interval, so a jump of the
-    derivative of g(s) = f(s, u(s)) comes from the model (the seabed load
+    derivative of g(s) = f(s, u(s)) comes from the model (a contact load
     switching on at touchdown).  g is sampled at KINK_SAMPLES + 1 points; a
     kink makes one or two second differences stand out from those three
     samples away (for a smooth g they differ by a factor 1 + O(delta g^(3) /
-    g^(2)); the smaller of the two sides is used, since the seabed load
+    g^(2)); the smaller of the two sides is used, since a contact load
     changes g'' across the kink too), and the state where that ratio is
     largest marks the kink between
     two samples; the search zooms into that span KINK_ZOOMS times.  Sources

@@ -83,7 +83,7 @@ def observed_orders(old_meshes: Sequence[np.ndarray], old_indicators: np.ndarray
     """The exponent p of h in the local error of every interval, as observed after a split.
 
     Where the solution is smooth the local error of a Lobatto IIIA interval is
-    C h^(2K-1); where it is not (the kink of the seabed load at touchdown, a
+    C h^(2K-1); where it is not (the kink of a contact load at touchdown, a
     jump of a parameter inside an interval) it shrinks more slowly, and a split
     aimed with 2K - 1 falls short, one refinement cycle after another.  An
     interval that lies inside an interval of the previous mesh split by the

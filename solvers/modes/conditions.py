@@ -84,7 +84,7 @@ def combination(module, k_terms: Mapping[tuple[str, str], float],
             _check_end(end)
             if state not in module.STATES:
                 raise KeyError(f"state {state!r} is not one of {module.STATES}")
-            vec[part + end][module.STATES.index(state)] += float(value)
+            vec[part + end][module.STATE_INDEX[state]] += float(value)
     return LinearBC(vec["ka"], vec["kb"], vec["ma"], vec["mb"], label)
 
 
@@ -107,9 +107,9 @@ def rotation_matrix_rates(module, w0_end: np.ndarray, params: Mapping) -> np.nda
     curvatures; shape (1, 1) in 2-D (E0 = 1, II.133), (3, 3) in 3-D.
     """
     names = KINEMATIC_NAMES[variant_dimension(module)]
-    st = module.STATES
+    row = module.STATE_INDEX
     jac = module.jac(0.0, _at(w0_end, module), _scalar_params(module, params))[..., 0]
-    G = jac[np.ix_([st.index(a) for a in names["angles"]], [st.index(c) for c in names["curvatures"]])]
+    G = jac[np.ix_([row[a] for a in names["angles"]], [row[c] for c in names["curvatures"]])]
     return np.linalg.inv(G)
 
 
@@ -224,7 +224,7 @@ def linearise(bc: BoundaryCondition, module, w0_a: np.ndarray, w0_b: np.ndarray,
     missing = [s for s in states if s not in module.STATES]
     if missing:
         raise KeyError(f"states {missing} of the condition are not states of {module.NAME}")
-    idx = [module.STATES.index(s) for s in states]
+    idx = [module.STATE_INDEX[s] for s in states]
     wa = np.asarray(w0_a, dtype=float).ravel()[idx]
     wb = np.asarray(w0_b, dtype=float).ravel()[idx]
     if bc.jacobian is not None:
@@ -254,10 +254,10 @@ def static_to_dynamic(static_module, module, sol: Callable[[np.ndarray], np.ndar
     The states are matched by name; the dynamic-only states (velocities, angular
     velocities) are zero, as in a static state (II.117).
     """
-    idx = [(module.STATES.index(name), i) for i, name in enumerate(static_module.STATES)]
     missing = [name for name in static_module.STATES if name not in module.STATES]
     if missing:
         raise KeyError(f"static states {missing} are not states of {module.NAME}")
+    idx = [(module.STATE_INDEX[name], i) for i, name in enumerate(static_module.STATES)]
 
     def w0(s):
         s = np.atleast_1d(np.asarray(s, dtype=float))

@@ -156,8 +156,8 @@ class ModesResult:
         x = self.vectors[:, int(j)]
         per_seg = disc.states_at_nodes(x)
         names = KINEMATIC_NAMES[variant_dimension(mod)]
-        pos = [mod.STATES.index(s) for s in names["positions"]]
-        ang = [mod.STATES.index(s) for s in names["angles"]]
+        pos = [mod.STATE_INDEX[s] for s in names["positions"]]
+        ang = [mod.STATE_INDEX[s] for s in names["angles"]]
         disp = np.concatenate([np.sqrt((np.abs(w[pos]) ** 2).sum(axis=0)) for w in per_seg])
         use = pos if disp.max() > 1e-12 * max(np.abs(x).max(), 1e-300) else ang
         flat = np.concatenate([w[use] for w in per_seg], axis=1)
@@ -192,7 +192,7 @@ class ModesResult:
         mod = self.discretization.problem.module
         names = KINEMATIC_NAMES[variant_dimension(mod)]
         w1 = self.mode(j)(s)
-        return w1[[mod.STATES.index(q) for q in names["positions"]]]
+        return w1[[mod.STATE_INDEX[q] for q in names["positions"]]]
 
 
 def _sort(lam: np.ndarray, sigma: complex) -> np.ndarray:
@@ -210,7 +210,7 @@ def _arpack(disc: Discretization, k: int, sigma: complex, ncv: int | None) -> tu
 
     def apply(v):
         # (K - sigma M)^-1 M v with one step of iterative refinement: at high degree (n ~ 100,
-        # steel-catenary scene) the bare LU solve loses ~4e-7 of the eigenvalues' accuracy
+        # a steel catenary riser) the bare LU solve loses ~4e-7 of the eigenvalues' accuracy
         # (measured against n = 56 and a dense QZ); one correction restores ~1e-10.
         b = np.asarray(M @ v, dtype=np.result_type(dtype, v.dtype))
         x = lu.solve(b)
