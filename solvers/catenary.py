@@ -29,7 +29,7 @@ Closed forms (Irvine), with T(s) = sqrt(H**2 + (V_A + w*s)**2)::
 
 The second line is Irvine's (H/w)[sqrt(1 + ((V_A+ws)/H)**2) - sqrt(1 + (V_A/H)**2)]
 written with T, which stays well defined as H -> 0.  The differences of asinh and
-of T are evaluated in forms free of cancellation (see :func:`_asinh_increment`).
+of T are evaluated in forms free of cancellation (see :func:`asinh_increment`).
 """
 from __future__ import annotations
 
@@ -47,7 +47,7 @@ DEFAULT_MAX_STRAIN = 0.1
 # --------------------------------------------------------------------------- #
 # closed forms                                                                #
 # --------------------------------------------------------------------------- #
-def _asinh_increment(a, delta):
+def asinh_increment(a, delta):
     """asinh(a + delta) - asinh(a) for delta >= 0, without cancellation.
 
     When a and a + delta have the same sign the plain difference loses digits
@@ -126,7 +126,7 @@ def catenary_x(s, H: float, V_A: float, w: float, EA: float) -> np.ndarray:
     s = np.asarray(s, dtype=float)
     if H == 0.0:
         return np.zeros_like(s)
-    return H * s / EA + (H / w) * _asinh_increment(V_A / H, w * s / H)
+    return H * s / EA + (H / w) * asinh_increment(V_A / H, w * s / H)
 
 
 def catenary_y(s, H: float, V_A: float, w: float, EA: float) -> np.ndarray:
@@ -262,11 +262,6 @@ class CatenarySolution:
         """(phi at s = 0, phi at s = L) (rad above the horizontal)."""
         phi_lower = math.atan2(self.V_A, self.H) if not self.touches_down else 0.0
         return phi_lower, math.atan2(self.V_A + self.w * self.suspended_length, self.H)
-
-    def end_position(self) -> tuple[float, float]:
-        """(x, y) of the upper end relative to the lower end (m)."""
-        p = self.profile(np.array([self.L]))
-        return float(p.x[0]), float(p.y[0])
 
 
 # --------------------------------------------------------------------------- #
@@ -522,8 +517,3 @@ def solve_touchdown(L: float, w: float, EA: float, dx: float, dy: float,
     H = _touchdown_horizontal_tension(L_s, w, EA, dy)
     return CatenarySolution(L=float(L), w=float(w), EA=float(EA), H=float(H), V_A=0.0,
                             grounded_length=float(L - L_s))
-
-
-def sample_profile(solution: CatenarySolution, n: int = 201) -> CatenaryProfile:
-    """The profile of ``solution`` at ``n`` equally spaced s in [0, L] (arrays of shape (n,))."""
-    return solution.profile(np.linspace(0.0, solution.L, n))

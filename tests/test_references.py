@@ -69,7 +69,7 @@ def test_asinh_increment_is_exact_where_the_plain_difference_cancels():
     a = np.array([1e3, 1e6, -1e6 - 1e-6, 5.0])
     d = np.array([1e-9, 1e-6, 1e-6, 1e-10])
     series = d / np.sqrt(1 + a ** 2) - a * d ** 2 / (2 * (1 + a ** 2) ** 1.5)
-    np.testing.assert_allclose(catenary._asinh_increment(a, d), series, rtol=1e-14)
+    np.testing.assert_allclose(catenary.asinh_increment(a, d), series, rtol=1e-14)
 
 
 def classic_symmetric_catenary_H(L, w, dx):

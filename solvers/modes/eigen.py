@@ -123,11 +123,6 @@ class ModesResult:
         return self.eigenvalues.imag
 
     @property
-    def growth_rates(self) -> np.ndarray:
-        """Re λ [1/s], shape (k,)."""
-        return self.eigenvalues.real
-
-    @property
     def periods(self) -> np.ndarray:
         """2π/|Im λ| [s], shape (k,) (inf for a real λ)."""
         w = np.abs(self.eigenvalues.imag)
