@@ -513,7 +513,7 @@ class Discretization:
         return g, J
 
     def state_scale(self, U: np.ndarray) -> np.ndarray:
-        """Per-state scales (N,) of U, see :func:`state_scales`."""
+        """Per-state scales (N,) of U (n,), see :func:`.scaling.state_scales`."""
         return self._scales(U.reshape(self.n_points, self.n_states).T)
 
     def _scales(self, w: np.ndarray) -> np.ndarray:

@@ -279,7 +279,7 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
     tol : float
         Relative tolerance: the estimated global error of every state at the
         mesh points, divided by that state's scale (its largest magnitude, see
-        :func:`state_scales`), is driven below tol.
+        :func:`.scaling.state_scales`), is driven below tol.
     order : int
         Order at the mesh points: 4, 6, 8 (Lobatto IIIA with 3, 4, 5 stages), or
         any even order from 2 to 12.

@@ -22,9 +22,9 @@ if TYPE_CHECKING:
     from .discretisation import Discretization
 
 #: Samples of f(s, u(s)) across an interval of low observed order (KINK_ORDER_GAP in
-#: :mod:`.driver`), and zoom levels, to locate its kink (:func:`kink_locations`):
-#: its place is known to
-#: h (2 / KINK_SAMPLES)^KINK_ZOOMS = h / 1024 after two zooms of 64 samples.
+#: :mod:`.driver`), and zoom levels, to locate its kink (:func:`kink_locations`): its
+#: place is known to h (2 / KINK_SAMPLES)^KINK_ZOOMS = h / 1024 after two zooms of 64
+#: samples.
 KINK_SAMPLES, KINK_ZOOMS = 64, 2
 #: A kink is taken as found when the largest second difference of f along the
 #: interval exceeds the smaller of those three samples away by this factor: a jump of f' between

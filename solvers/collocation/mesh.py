@@ -33,7 +33,7 @@ COARSEN_FRACTION = 0.1
 
 
 def split_mesh(mesh: np.ndarray, segments) -> list[np.ndarray]:
-    """The mesh cut at the segment joins: one increasing array (m_k + 1,) per segment.
+    """The mesh (m + 1,) cut at the segment joins: one increasing array (m_k + 1,) per segment.
 
     Points closer than 1e-12 * length to a join are replaced by the join, so that
     a join is always a mesh point and never has a sliver interval next to it.
@@ -150,7 +150,7 @@ def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: 
         ``local_order`` everywhere.
     kinks : ndarray, shape (sum m_k,), optional
         A located kink s* per interval (nan: none; see
-        :meth:`Discretization.kink_locations`).  A refined interval with a kink
+        :func:`.estimates.kink_locations`).  A refined interval with a kink
         also gets the graded points s* +- h KINK_GRADING^k, k = 1..L, with L the
         least level (<= KINK_LEVELS) at which e (2 KINK_GRADING^L)^p <=
         threshold / REFINE_SAFETY.

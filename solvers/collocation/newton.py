@@ -63,7 +63,7 @@ class NewtonOutcome(NamedTuple):
         ``fresh_jacobian`` (False for a chord step), ``predicted_error``.
     factorization : CondensedLU or None
         The last LU factorisation (converged runs), for
-        :meth:`Discretization.global_error`.
+        :func:`.estimates.global_error`.
     kappa : float or None
         Observed quadratic-convergence constant (for the next solve).
     """
@@ -96,7 +96,7 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
            predict: bool = True, reuse_jacobian: bool = True) -> NewtonOutcome:
     """Damped Newton on ``disc.residual(U) = 0`` with the analytic Jacobian.
 
-    In scaled variables (see :class:`CondensedLU`) each step solves the linear
+    In scaled variables (see :class:`.linalg.CondensedLU`) each step solves the linear
     system and is damped by backtracking until the 2-norm of the scaled
     residual falls by the Armijo fraction.  After a small full step the LU is
     reused (chord steps) while they contract by REUSE_MAX_CONTRACTION or better.

@@ -20,13 +20,14 @@ ParamOverrides = Mapping[str, "float | Sequence[float | None] | np.ndarray"]
 
 @functools.lru_cache(maxsize=64)
 def _cached_pattern(module_name: str, derivation_hash: str, module) -> np.ndarray:
+    """The read-only pattern (N, N) of a module, computed once per (name, derivation hash, module)."""
     pattern = _generic_jacobian_pattern(module)
     pattern.setflags(write=False)
     return pattern
 
 
 def jacobian_pattern(module) -> np.ndarray:
-    """The structural pattern of a module's Jacobian, probed once per module (a copy)."""
+    """The structural pattern (N, N) bool of a module's d f / d w, probed once per module (a copy)."""
     return _cached_pattern(module.NAME, getattr(module, "DERIVATION_HASH", ""), module).copy()
 
 

@@ -34,7 +34,7 @@ Along the branch
   eigenvalue nearest 0 (ARPACK shift-invert), accepted as a zero of J only if the
   eigenvalue itself, not just its real part, passes through 0 (an eigenvalue pair
   crossing the imaginary axis at +-i omega leaves J regular): see
-  :data:`EIG_PASS_FRACTION`, :data:`EIG_ZERO_FRACTION`.
+  :data:`.events.EIG_PASS_FRACTION`, :data:`.events.EIG_ZERO_FRACTION`.
 * **folds**: a sign change of dlam/ds, the lam-component of the tangent.
 * **location**: on the segment between two accepted points, points are
   re-corrected on the hyperplanes <tau_a, X - X_a>_W = sigma (at lam_a + sigma for
@@ -55,7 +55,7 @@ Along the branch
 Correctors and steps
 --------------------
 Newton stops when the scaled step is below tol, or has stalled a little above it,
-or when the residual is at round-off (:data:`ROUNDOFF_FACTOR`): near a singular
+or when the residual is at round-off (:data:`.correctors.ROUNDOFF_FACTOR`): near a singular
 point a further step would be round-off amplified along the near-null vector.
 The step ds is multiplied by clip(n_opt / iterations, 1/2, 2) after each accepted
 point, and halved when the corrector fails, lands far from the predictor or turns
