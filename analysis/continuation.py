@@ -55,7 +55,6 @@ from __future__ import annotations
 
 import collections
 import dataclasses
-import enum
 import math
 import time
 from typing import Any, Callable, Mapping
@@ -66,6 +65,7 @@ from derivation.features import Features, variant_name
 from solvers import continuation as cont
 from solvers.collocation import Discretization, solve_static
 from solvers.problem import StaticProblem
+from solvers.status import MessageStatus
 
 from .boundary import boundary_conditions
 from .grid import guess_grid
@@ -481,7 +481,7 @@ class SceneBranch:
 
     @property
     def success(self) -> bool:
-        return self.status == 0
+        return self.status == BranchStatus.REACHED
 
     def summary(self) -> dict:
         """JSON-ready summary of the branch (what ``--json`` prints)."""
@@ -502,24 +502,14 @@ class SceneBranch:
         }
 
 
-class BranchStatus(enum.IntEnum):
-    """How a scene continuation ended (:attr:`SceneBranch.status`); ``message`` says it in words."""
+class BranchStatus(MessageStatus):
+    """How a scene continuation ended (:attr:`SceneBranch.status`), with the sentence that says so."""
 
-    REACHED = 0
-    STEP_FAILED = 1
-    TURNED_BACK = 2
-    STEP_BUDGET = 3
-    START_FAILED = 4
-
-    @property
-    def message(self) -> str:
-        return _BRANCH_MESSAGES[self]
-
-
-_BRANCH_MESSAGES = {BranchStatus.REACHED: "reached the end value", BranchStatus.STEP_FAILED: "a step failed",
-                    BranchStatus.TURNED_BACK: "the branch turned back past the start value",
-                    BranchStatus.STEP_BUDGET: "took the maximum number of steps",
-                    BranchStatus.START_FAILED: "the start did not solve"}
+    REACHED = 0, "reached the end value"
+    STEP_FAILED = 1, "a step failed"
+    TURNED_BACK = 2, "the branch turned back past the start value"
+    STEP_BUDGET = 3, "took the maximum number of steps"
+    START_FAILED = 4, "the start did not solve"
 
 
 class _Runner:
@@ -787,7 +777,8 @@ def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
                 lam_bounds=runner.bounds, dlam_min=MIN_STEP_FRACTION * step_max, dlam_max=step_max,
                 tol=NEWTON_TOL, n_opt=N_OPT, scale=runner.scale, lam_tol=lam_tol, max_angle=MAX_ANGLE, lam_scale=runner.range,
                 max_correction=cont.MAX_CORRECTION)
-        if len(res.points) < 2 and res.status == 1 and step / 2 >= MIN_STEP_FRACTION * step_max:
+        if len(res.points) < 2 and res.status == cont.ContinuationStatus.MAX_STEPS \
+                and step / 2 >= MIN_STEP_FRACTION * step_max:
             step /= 2          # the attempt failed (the driver's one step went on it): a shorter step
             continue
         if len(res.points) < 2:

@@ -25,7 +25,6 @@ Units SI: s and displacements in m, lambda in 1/s, periods in s.
 from __future__ import annotations
 
 import dataclasses
-import enum
 import math
 import time
 from typing import Callable
@@ -33,6 +32,7 @@ from typing import Callable
 import numpy as np
 
 from solvers import modes as md
+from solvers.status import MessageStatus
 
 from .keypaths import KeyPath
 from .linearise import POSITIONS, linear_problem
@@ -112,14 +112,14 @@ class ModeInfo:
                 "residual": float(self.residual)}
 
 
-class ModesStatus(enum.IntEnum):
-    """How :func:`scene_modes` ended (:attr:`SceneModes.status`)."""
+class ModesStatus(MessageStatus):
+    """How :func:`scene_modes` ended (:attr:`SceneModes.status`); ``SceneModes.message`` gives the numbers."""
 
-    SOLVED = 0
-    STATICS_FAILED = 1
-    RESIDUAL_TOO_LARGE = 2
-    TOO_FEW_MODES = 3
-    NOT_RESOLVED = 4
+    SOLVED = 0, "the modes are resolved"
+    STATICS_FAILED = 1, "the statics did not converge"
+    RESIDUAL_TOO_LARGE = 2, "an eigenpair's residual is above the accepted one"
+    TOO_FEW_MODES = 3, "fewer modes than asked were found near the shift"
+    NOT_RESOLVED = 4, "the eigenvalues did not settle to the tolerance"
 
 
 @dataclasses.dataclass
@@ -160,7 +160,7 @@ class SceneModes:
 
     @property
     def success(self) -> bool:
-        return self.status == 0
+        return self.status == ModesStatus.SOLVED
 
     def shape(self, j: int, s: np.ndarray) -> np.ndarray:
         """Displacements (dx, dy[, dz]) of mode j (0-based in ``modes``) at s (M,) [m], shape (dim, M) complex.

@@ -22,7 +22,7 @@ from typing import Callable
 
 import numpy as np
 
-from solvers.collocation import StaticResult, solve_static
+from solvers.collocation import StaticResult, StaticStatus, solve_static
 from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled_params_problem
 from solvers.problem import StaticProblem
 
@@ -119,9 +119,9 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
 
 
 #: Solver outcomes after which a continuation in bending stiffness is tried:
-#: Newton failed (1), a singular Jacobian (3), the Euler-angle singularity (4).
-#: A mesh limit (2) is a resolution problem that a homotopy would not fix.
-CONTINUATION_STATUSES = (1, 3, 4)
+#: Newton failed, a singular Jacobian, the Euler-angle singularity.  A mesh
+#: limit is a resolution problem that a homotopy would not fix.
+CONTINUATION_STATUSES = (StaticStatus.NEWTON_FAILED, StaticStatus.SINGULAR_JACOBIAN, StaticStatus.EULER_SINGULARITY)
 #: The homotopy starts where the bending length sqrt(lambda EI / T) is this
 #: fraction of L: there the cable-like initial guess is close to the solution
 #: except in thin end layers that Newton resolves.

@@ -12,6 +12,7 @@ from analysis import SceneError, key_path, load_scene, parse_scene, scene_with_v
 from analysis import modes as sm
 from examples import SCENES
 from riser import cli
+from solvers.collocation import StaticStatus
 
 #: A vertical tube pinned at both ends and stretched to T = EA (y_top/L - 1) = 1e3 N, in air
 #: with negligible gravity (1e-6 m/s^2: T varies by 5e-5 N along it).  (Vertical: the same tube
@@ -133,9 +134,10 @@ def test_current_damps_the_ttr_modes():
 def test_failed_statics_is_reported_not_raised(solved_scene):
     sol = solved_scene("cantilever_pipe_conveying_fluid")
     sc = sol.setup.scene
-    broken = dataclasses.replace(sol, result=dataclasses.replace(sol.result, status=1, message="forced failure"))
+    broken = dataclasses.replace(sol, result=dataclasses.replace(sol.result, status=StaticStatus.NEWTON_FAILED,
+                                                                 message="forced failure"))
     r = sm.scene_modes(sc, static=broken)
-    assert r.status == 1 and not r.success and "forced failure" in r.message
+    assert r.status == sm.ModesStatus.STATICS_FAILED and not r.success and "forced failure" in r.message
 
 
 def test_bad_arguments():
