@@ -23,8 +23,8 @@ AREAS = ("ledger", "mms", "limits", "invariance", "hard", "benchmark", "dynamics
 #: The section that shows each area's records.
 SECTION_OF_AREA = {"ledger": "ledger", "mms": "mms", "limits": "limits", "invariance": "limits",
                    "benchmark": "limits", "dynamics": "dynamics", "speed": "speed", "hard": "hard"}
-#: Case-name prefix of the model-variant cases (verification.cases_scenes).
-VARIANTS_PREFIX = "variants."
+#: Case-name prefix of the model-variant cases (verification.cases.invariance).
+VARIANTS_PREFIX = "invariance.variants."
 
 #: Solvers drawn as the reference (dashed) in a work-precision diagram.
 PEER_SOLVERS = ("scipy.integrate.solve_bvp", "solve_bvp")
@@ -218,6 +218,9 @@ def prepare_generic(records: Sequence) -> dict:
 
 #: Order of the areas in the limits section: the limits first, then invariances, then references.
 LIMITS_ORDER = ("limits", "invariance", "benchmark")
+#: Case-name prefixes of the limit cases that carry the computed curves (they lead the section).
+LIMITS_FIGURE_PREFIXES = ("limits.catenary.cable_suspended", "limits.buckling.elastica.pinned-pinned",
+                          "limits.buckling.elastica.clamped-free", "limits.buckling.greenhill")
 
 
 def prepare_limits(records: Sequence) -> dict:
@@ -225,7 +228,7 @@ def prepare_limits(records: Sequence) -> dict:
     invariances, then the closed-form references' self-checks."""
     def rank(r):
         area = LIMITS_ORDER.index(r.area) if r.area in LIMITS_ORDER else len(LIMITS_ORDER)
-        return (area, 0 if r.case.startswith("limits.figures.") else 1)
+        return (area, 0 if r.case.startswith(LIMITS_FIGURE_PREFIXES) else 1)
     return prepare_generic(sorted(records, key=rank))  # sorted() is stable: case order is kept
 
 

@@ -207,9 +207,9 @@ def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
 PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "verify")
 
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
-BENCHES = {"statics": "verification.bench_statics", "codegen": "verification.bench_codegen",
-           "hard": "verification.hard_cases", "modes": "verification.bench_modes",
-           "variants": "verification.bench_variants"}
+BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",
+           "hard": "verification.bench.hard", "modes": "verification.bench.modes",
+           "variants": "verification.bench.variants"}
 
 
 def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:

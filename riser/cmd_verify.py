@@ -13,7 +13,6 @@ failed, 2 for bad arguments.
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from pathlib import Path
 from typing import TextIO
@@ -76,6 +75,7 @@ class Progress:
 
 def cmd_verify(args: argparse.Namespace, out: TextIO) -> int:
     """Run the cases; exit 1 when a judged record failed."""
+    from analysis.jsonio import to_json
     from verification import registry, runner
 
     selected = [c for c in registry.cases(args.pattern, args.area) if c.quick or not args.quick]
@@ -97,7 +97,7 @@ def cmd_verify(args: argparse.Namespace, out: TextIO) -> int:
     finally:
         progress.close()
     if args.json:
-        out.write(json.dumps(result.summary(), indent=1, sort_keys=True, default=str) + "\n")
+        out.write(to_json(result.summary(), indent=1, sort_keys=True) + "\n")
     else:
         for area, c in sorted(runner.counts_by_area(result.records).items()):
             out.write(f"  {area or '?':10s} {c['ok']:4d} ok  {c['fail']:4d} FAIL  {c['data']:4d} data\n")

@@ -38,9 +38,9 @@ def records() -> list[Record]:
             metric="deflection", tolerance=1e-7),
         rec("limits.buckling.elastica.pinned-pinned", "limits", 0.394, 0.394, True, variant="P/P_cr=1.5",
             metric="deflection", tolerance=1e-7),
-        rec("limits.figures.catenary_shape", "limits", 1e-12, 0.0, True, metric="max_diff[x, y]/L", tolerance=1e-8,
+        rec("limits.catenary.cable_suspended", "limits", 1e-12, 0.0, True, metric="max_diff[x, y]/L", tolerance=1e-8,
             figures=[line_spec("catenary shape", "x [m]", "y [m]", log=False)]),
-        rec("reference.heavy_column.chebyshev", "benchmark", 7.837, 7.837, True, metric="q L^3/EI"),
+        rec("benchmark.heavy_column.chebyshev", "benchmark", 7.837, 7.837, True, metric="q L^3/EI"),
         rec("invariance.planar_vs_3d", "invariance", 2e-3, 0.0, False, metric="max_rel_diff", tolerance=1e-9),
         # dynamics: stability map records and a root locus
         *[rec(f"dynamics.stability_map", "dynamics", u, u * (1 + 1e-3), True, variant=f"beta={b}", metric="u_cr",
@@ -64,7 +64,7 @@ def records() -> list[Record]:
                     for t in (1e-4, 1e-6, 1e-8, 1e-10)]),
         rec("speed.statics.target", "speed", 6.5, 10.0, False, variant="catenary riser",
             metric="speedup_vs_solve_bvp_at_1e-8", sense="at_least"),
-        rec("codegen.generated_vs_hand", "speed", 1.2, 2.0, True, metric="time_ratio[generated/hand]",
+        rec("speed.codegen.generated_vs_hand", "speed", 1.2, 2.0, True, metric="time_ratio[generated/hand]",
             sense="at_most"),
         # hard cases
         rec("hard.boundary_layer.1e-6", "hard", 1.0, 1.0, True, metric="converged", group="boundary layer",
@@ -72,7 +72,7 @@ def records() -> list[Record]:
         rec("hard.euler_singularity", "hard", 0.0, 1.0, False, metric="converged", group="singularity",
             converged=False, status=4, error=None, time_s=0.3, reason="theta reached pi/2 at s = 3 m"),
         # model variants
-        rec("variants.scene.steel_catenary_riser", "invariance", 1.8e-16, 0.0, True, variant="scene",
+        rec("invariance.variants.steel_catenary_riser", "invariance", 1.8e-16, 0.0, True, variant="scene",
             metric="max_rel_diff", tolerance=1e-5, scene="steel_catenary_riser", variant_name="x",
             reasons=["planar: ...", "seabed contact: ..."], states=["T", "Q_xi", "Omega_eta", "phi", "x", "y", "s_star"],
             terms_off=["out-of-plane unknowns", "torsion"], solve_time_s=0.27, full_variant="variant_3d",

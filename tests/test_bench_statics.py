@@ -1,5 +1,5 @@
-"""Tests of the statics benchmark's pieces (verification/bench_statics.py) and of the
-records it becomes (verification/cases_speed_statics.py).  No timing is asserted:
+"""Tests of the statics benchmark's pieces (verification/bench/statics.py) and of the
+records it becomes (verification/cases/speed.py).  No timing is asserted:
 the benchmark's numbers are printed by ``riser bench statics``, not judged here."""
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ from generated import static2d
 from solvers.catenary import solve_suspended
 from solvers.collocation import solve_static
 from solvers.problem import Segment, StaticProblem, fix_state
-from verification import bench_statics as bs
-from verification import cases_speed_statics as cs
+from verification.bench import statics as bs
+from verification.cases import speed as cs
 
-IDX = {name: i for i, name in enumerate(static2d.STATES)}
+IDX = static2d.STATE_INDEX
 L1, L2, SPAN = 400.0, 600.0, 800.0
 W1, W2, EA, EI1, EI2 = 1000.0, 600.0, 5.0e9, 1.0e7, 3.0e7
 
@@ -195,7 +195,7 @@ def test_work_precision_records_follow_the_shared_conventions():
         assert fig["log_x"] and fig["log_y"] and fig["kind"] == "line"
         assert {s["role"] for s in fig["series"]} == {"computed", "reference"}
     assert wp[0].value == 1e-10
-    assert wp[1].value == 1e-6 and wp[1].details["points"][1]["error"] is None   # a failure is a data point
+    assert wp[1].value == 1e-6 and math.isnan(wp[1].details["points"][1]["error"])  # a failure is a data point
     (target,) = [m for m in ms if m.metric.startswith("speedup_vs_solve_bvp_at_")]
     assert target.sense == "at_least" and target.reference == 10.0 and target.tolerance == 0.0
     assert math.isinf(target.value)  # solve_bvp never reached 1e-8 in the fake data

@@ -1,4 +1,4 @@
-"""Buckling by continuation (verification.buckling) against the closed forms.
+"""Buckling by continuation (verification.builders.columns, .rods) against the closed forms.
 
 Tolerances (the why of each number):
 
@@ -19,30 +19,32 @@ import pytest
 
 from generated import static2d, static3d
 from solvers import continuation as cont
-from verification import buckling as B
-from verification import references as ref
+from generated.rotation import rotation, rotation_partials
+from verification.builders import columns as B
+from verification.builders import rods as R
+from verification.references import statics as ref
 
 
 # ------------------------------------------------------------------ conventions
 
 def test_rotation_matches_the_generated_kinematics():
-    """The C of buckling.rotation is the model's: the generated x_s, y_s, z_s are
+    """The generated C (generated.rotation) is the model's: the generated x_s, y_s, z_s are
     (1 + e) times its first row (zeta), and its s-derivative, through the generated
     phi_s, theta_s, psi_s, reproduces Omega from C_s C^T (derivation/rotation.py)."""
     rng = np.random.default_rng(3)
-    p = B.params_3d(EI_xi=1.3, EI_eta=0.8, GI_p=0.6, EA=50.0)
+    p = R.params_3d(EI_xi=1.3, EI_eta=0.8, GI_p=0.6, EA=50.0)
     for _ in range(5):
         w = rng.uniform(-1.0, 1.0, (static3d.N, 1))
         f = static3d.rhs(np.zeros(1), w, p)[:, 0]
-        ang = [w[static3d.STATES.index(k), 0] for k in ("phi", "theta", "psi")]
-        C, dC = B.rotation(*ang)
+        ang = [w[static3d.STATE_INDEX[k], 0] for k in ("phi", "theta", "psi")]
+        C, *dC = rotation_partials(*ang)
         stretch = 1.0 + w[0, 0] / p["EA"]
-        pos = [f[static3d.STATES.index(k)] for k in ("x", "y", "z")]
+        pos = [f[static3d.STATE_INDEX[k]] for k in ("x", "y", "z")]
         # products of a few O(1) sines and cosines: round-off ~1e-16, margin 100
         np.testing.assert_allclose(pos, stretch * C[0], rtol=0, atol=1e-14)
-        rates = [f[static3d.STATES.index(k)] for k in ("phi", "theta", "psi")]
+        rates = [f[static3d.STATE_INDEX[k]] for k in ("phi", "theta", "psi")]
         S = sum(dC[a] * rates[a] for a in range(3)) @ C.T          # C_s C^T, skew
-        omega = [w[static3d.STATES.index(k), 0] for k in ("Omega_zeta", "Omega_xi", "Omega_eta")]
+        omega = [w[static3d.STATE_INDEX[k], 0] for k in ("Omega_zeta", "Omega_xi", "Omega_eta")]
         # sums of ~20 such products divided by cos(theta) >= 0.54: round-off ~1e-15
         np.testing.assert_allclose([S[1, 2], -S[0, 2], S[0, 1]], omega, rtol=0, atol=1e-13)
         np.testing.assert_allclose(S + S.T, 0.0, atol=1e-13)
@@ -51,7 +53,7 @@ def test_rotation_matches_the_generated_kinematics():
         for a in range(3):
             e = np.zeros(3)
             e[a] = h
-            fd = (B.rotation(*(np.array(ang) + e))[0] - B.rotation(*(np.array(ang) - e))[0]) / (2 * h)
+            fd = (rotation(*(np.array(ang) + e)) - rotation(*(np.array(ang) - e))) / (2 * h)
             # central differences, h = 1e-6: truncation ~h^2 = 1e-12, round-off ~eps/h = 2e-10
             np.testing.assert_allclose(dC[a], fd, atol=1e-9)
 
@@ -89,9 +91,9 @@ def test_end_load_conditions_and_their_jacobians():
     w[0], w[3] = -3.0, math.pi / 2
     for bc in (B.dead_load_tension(cell), B.dead_load_shear(cell), B.vertical_end_force(cell)):
         assert abs(bc.residual(w, w)) < 1e-15      # sin(pi/2) = 1 exactly, 3 cos(pi/2) = 1.8e-16
-    p = B.params_3d()
-    for bc in (B.body_moment_is_axial_torque(1, cell, p), B.spatial_force_y(cell), B.spatial_moment(0, p),
-               B.spatial_moment(2, p)):
+    p = R.params_3d()
+    for bc in (R.body_moment_is_axial_torque(1, cell, p), R.spatial_force_y(cell), R.spatial_moment(0, p),
+               R.spatial_moment(2, p)):
         wa, wb = rng.uniform(-1, 1, static3d.N), rng.uniform(-1, 1, static3d.N)
         ga, gb = bc.jacobian(wa, wb)
         h = 1e-6
@@ -132,7 +134,7 @@ def test_critical_load_does_not_depend_on_EA():
     extensible = B.EA_SOFT / 2 * (1 - math.sqrt(1 - 4 * math.pi ** 2 / B.EA_SOFT))
     assert abs(c.value - extensible) > 0.1 * c.value
     setup = B.column_setup("pinned-pinned", B.EA_SOFT)
-    y_top = setup.disc.unpack(c.events[0].U)[static2d.STATES.index("y"), -1]
+    y_top = setup.disc.unpack(c.events[0].U)[static2d.STATE_INDEX["y"], -1]
     assert abs(y_top - (1 - c.value / B.EA_SOFT)) < 1e-12      # straight column, strain P/EA ~ 0.1
 
 
@@ -171,23 +173,23 @@ def test_ends_meet_bifurcation_on_the_pinned_branch():
     bif = [e for e in b.events if e.kind == "bifurcation"]
     assert len(bif) == 1
     ratio = bif[0].lam / ref.critical_load_factor("pinned-pinned")
-    assert abs(ratio / B.ends_meet_load_ratio() - 1) <= 1e-7        # the registry case's tolerance
+    assert abs(ratio / ref.ends_meet_load_ratio() - 1) <= 1e-7        # the registry case's tolerance
     # brentq solved 2E = K to 1e-15 in k; d(chord)/dk ~ 3: the closed form's chord is 0 to 1e-12
-    assert abs(ref.elastica_from_load(B.ends_meet_load_ratio()).chord_ratio) < 1e-12
+    assert abs(ref.elastica_from_load(ref.ends_meet_load_ratio()).chord_ratio) < 1e-12
     setup = B.column_setup("pinned-pinned")
     # the ends meet: y(L) is zero to the discretisation error (~1e-10) plus the location's
     # bracket (~2e-11 in P) times dy/dP (~0.04): 1e-8 leaves a margin of 100
-    assert abs(setup.disc.unpack(bif[0].U)[static2d.STATES.index("y"), -1]) < 1e-8
+    assert abs(setup.disc.unpack(bif[0].U)[static2d.STATE_INDEX["y"], -1]) < 1e-8
 
 
 # ------------------------------------------------------------------ 3-D rods
 
 def test_greenhill_thrust_and_torque():
-    thrust = B.greenhill_thrust(math.pi)
+    thrust = R.greenhill_thrust(math.pi)
     assert thrust.reference == pytest.approx(0.75 * math.pi ** 2, rel=1e-15)
     assert thrust.rel_error <= 1e-5 and thrust.converged
     for P, expected in ((0.0, 2 * math.pi), (-math.pi ** 2, 2 * math.sqrt(2) * math.pi)):   # M = 2 sqrt(pi^2 - P)
-        torque = B.greenhill_torque(P)
+        torque = R.greenhill_torque(P)
         assert torque.reference == pytest.approx(expected, rel=1e-15)
         assert torque.rel_error <= 1e-5 and torque.converged
 
@@ -195,15 +197,15 @@ def test_greenhill_thrust_and_torque():
 def test_greenhill_double_zero_is_invisible_to_the_determinant():
     """Why the Greenhill cases use test="eig": two eigenvalues reach 0 together (the
     rod is symmetric about its axis), so det(J) keeps its sign through P_cr."""
-    setup = B.rod_setup(B.EI, B.EI, "P", math.pi)
-    U0 = B.straight_rod(setup.disc, 0.0, math.pi, setup.params)
+    setup = R.rod_setup(B.EI, B.EI, "P", math.pi)
+    U0 = R.straight_rod(setup.disc, 0.0, math.pi, setup.params)
     res = cont.continue_natural(setup.system, U0, 0.0, 1.0, lam_bounds=(0.0, 1.2 * 0.75 * math.pi ** 2),
                                 scale=setup.scale, tol=B.NEWTON_TOL, test="det")
     assert res.success and res.lam[-1] > 0.75 * math.pi ** 2 and not res.events
 
 
 def test_anisotropic_rod_buckles_about_its_weak_axis_first():
-    a = B.anisotropic_buckling(EI_xi=2.0, EI_eta=1.0)
+    a = R.anisotropic_buckling(EI_xi=2.0, EI_eta=1.0)
     assert a.weak.reference == math.pi ** 2 and a.strong.reference == 2 * math.pi ** 2
     assert a.weak.rel_error <= 1e-6 and a.strong.rel_error <= 1e-6
     # weak axis eta: the mode deflects along xi = -e_x only; strong axis xi: along e_z only

@@ -5,7 +5,8 @@ import json
 
 import pytest
 
-from verification import cases_dynamics as cd
+from verification.builders import pipes
+from verification.cases import dynamics as cd
 from verification.registry import cases
 
 FIGURE_KEYS = {"title", "x_label", "y_label", "log_x", "log_y", "kind", "series", "command"}
@@ -34,7 +35,7 @@ def test_quick_dynamics_cases_pass(quick_records):
 
 def test_records_carry_a_command_and_are_json_ready(quick_records):
     for r in quick_records:
-        assert r.details.get("command", "").startswith("python -m verification.registry -k dynamics.")
+        assert r.details.get("command", "").startswith("riser verify -k 'dynamics.")
         json.dumps(r.details)
 
 
@@ -52,11 +53,11 @@ def test_tension_and_pressure_shift_the_divergence_as_theory_says():
 
     from solvers import modes as md
 
-    base = md.threshold(lambda u: cd.tensioned_pipe_problem(u, 0.2, ("pinned", "pinned")), 2.8, 3.5,
+    base = md.threshold(lambda u: pipes.tensioned_pipe_problem(u, 0.2, ("pinned", "pinned")), 2.8, 3.5,
                         kind="divergence", xtol=1e-9, n=20, k=8).value
-    tens = md.threshold(lambda u: cd.tensioned_pipe_problem(u, 0.2, ("pinned", "pinned"), Gamma=5.0), 3.5, 4.2,
+    tens = md.threshold(lambda u: pipes.tensioned_pipe_problem(u, 0.2, ("pinned", "pinned"), Gamma=5.0), 3.5, 4.2,
                         kind="divergence", xtol=1e-9, n=20, k=8).value
-    pres = md.threshold(lambda u: cd.tensioned_pipe_problem(u, 0.2, ("pinned", "pinned"), Pi=3.0), 2.3, 2.9,
+    pres = md.threshold(lambda u: pipes.tensioned_pipe_problem(u, 0.2, ("pinned", "pinned"), Pi=3.0), 2.3, 2.9,
                         kind="divergence", xtol=1e-9, n=20, k=8).value
     assert pres < base < tens
     assert tens == pytest.approx(math.sqrt(math.pi ** 2 + 5.0), rel=1e-7)

@@ -1,4 +1,4 @@
-"""The catenary limits and frame invariances (verification.catenary_cases).
+"""The catenary limits and frame invariances (verification.builders.cables, cases.limits, cases.invariance).
 
 Every tolerance is the registered case's (its reason is in the case); the extra checks
 here have their own comments.
@@ -10,8 +10,10 @@ import math
 import numpy as np
 import pytest
 
-from verification import catenary_cases as cc
+from generated.rotation import rotation
 from verification import registry
+from verification.builders import cables as cc
+from verification.cases import limits
 
 CASE_NAMES = ("limits.catenary.cable_suspended", "limits.catenary.cable_touchdown",
               "limits.catenary.rod_to_cable", "invariance.planar_vs_3d",
@@ -38,9 +40,9 @@ def test_case_passes(name):
 
 def test_touchdown_raw_difference_is_the_contact_layer():
     """Without the correction the crossing point sits ~lambda = sqrt(H'/k) past the
-    rigid-seabed touchdown (module docstring); the remaining O(delta) part is
+    rigid-seabed touchdown (builders/cables.py, module docstring); the remaining O(delta) part is
     ~(dX_td/d dy) delta/2 ~ 1e-4 m, so 1 % of lambda (8e-4 m) bounds it."""
-    (m,) = cc._cable_touchdown_case()
+    (m,) = limits.cable_touchdown_case()
     d = m.details
     assert d["raw_difference"] == pytest.approx(d["lambda"], rel=1e-2)
 
@@ -64,16 +66,16 @@ def test_rotated_angles_reproduce_the_rotated_frame():
     a = cc.ROTATION
     phi, theta, psi = cc.rotated_angles(phi0, a)
     for k in range(len(phi0)):
-        C = cc.rotation_and_partials(phi[k], theta[k], psi[k])[0]
-        planar = cc.rotation_and_partials(phi0[k], 0.0, 0.0)[0]
-        rotated = cc._rotate_about_j(planar.T, a).T  # rows rotated
+        C = rotation(phi[k], theta[k], psi[k])
+        planar = rotation(phi0[k], 0.0, 0.0)
+        rotated = cc.rotate_about_j(planar.T, a).T  # rows rotated
         assert np.max(np.abs(C - rotated)) < 1e-14
 
 
 def test_layer_width_tends_to_sqrt_EI_over_T():
     """width / sqrt(EI/T_A) -> 1 as EI -> 0: within 1 % at EI/(T L^2) = 1e-6 and below
     (the O(l/L) correction is ~2.6 sqrt(EI/(T L^2)) = 2.6e-3 there)."""
-    (m, _) = cc._rod_to_cable_case()
+    (m, _) = limits.rod_to_cable_case()
     ratios = m.details["width/sqrt(EI/T_A)"]
     assert all(abs(r - 1.0) < 1e-2 for r, q in zip(ratios, cc.EI_RATIOS) if q <= 1e-6)
     assert math.isclose(m.details["outer_slope"], 1.0, abs_tol=0.05)  # outer error O(EI): measured 0.993

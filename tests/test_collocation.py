@@ -22,7 +22,7 @@ from solvers.catenary import solve_suspended
 from solvers.problem import BoundaryCondition, StaticProblem, fix_state
 from generated import static2d
 from solvers.problem import Segment
-from verification import mms
+from verification.builders import mms
 
 class PinnedPipe:
     """A heavy steel pipe hanging between two pinned ends in static2d (SI units)."""
@@ -486,7 +486,7 @@ def test_adapt_mesh_uses_the_observed_order_for_the_number_of_pieces():
 def test_lazy_wave_meets_1e8_without_stalling():
     """The scene whose global error stalled at 1.33e-8 for 60 cycles (order 6, tol 1e-8):
     the largest local errors sat in damped modes, not where the global error came from."""
-    from verification import bench_statics as bs
+    from verification.bench import statics as bs
     setup = bs.scene_setup("lazy_wave")
     result = C.solve_static(setup.problem, setup.guess_function(), tol=1e-8, order=6,
                             initial_mesh=bs.segment_mesh(setup.problem, np.linspace(0.0, 1.0, 9)))
@@ -524,7 +524,7 @@ def test_straight_hanging_riser_with_near_zero_tension_converges():
     """Hard case (c): T0 = 1e-6 W L at the free lower end, bowed guess.  It used to stop
     with status 3: its zero curvature was measured against 1e-12 rad/m and the rows of
     the scaled Jacobian were ~1e7 apart."""
-    from verification import hard_cases as hc
+    from verification.builders import hard as hc
     row = hc.run_case("hanging", "c", lambda b: hc.slack_bottom(1e-6, 0.0, b), 60.0)
     assert row.status == 0, row.reason
     # the exact solution (straight, T = T0 + W s) is in the collocation space: round-off only
@@ -548,7 +548,7 @@ def _touchdown(setup, result) -> float:
 @pytest.fixture(scope="module")
 def scr():
     """The steel-catenary scene: (setup, solution at order 6 on the coarse 65-node mesh, its touchdown s)."""
-    from verification import bench_statics as bs
+    from verification.bench import statics as bs
     setup = bs.scene_setup("steel_catenary_riser")
     fine = C.solve_static(setup.problem, setup.guess_function(), tol=1e-7, order=6,
                           initial_mesh=bs.segment_mesh(setup.problem, bs.initial_t()))
@@ -612,7 +612,7 @@ def test_predicted_global_error_saves_an_adaptation_cycle(monkeypatch):
     """The lazy wave at order 8, tol 1e-8 (measured): 5 cycles when the threshold
     follows the largest local error only -- the unrefined buoyancy section then
     leaves 2e-8 -- and 4 when the planned mesh's global error is predicted."""
-    from verification import bench_statics as bs
+    from verification.bench import statics as bs
     setup = bs.scene_setup("lazy_wave")
     predicted = _adaptation_cycles(setup, tol=1e-8, order=8)
     monkeypatch.setattr(C, "PREDICT_ATTEMPTS", 0)
@@ -623,7 +623,7 @@ def test_predicted_global_error_saves_an_adaptation_cycle(monkeypatch):
 
 def _adaptation_cycles(setup, tol: float, order: int) -> int:
     """Meshes solve_static needs on a scene from the benchmark's initial mesh (asserting it converged)."""
-    from verification import bench_statics as bs
+    from verification.bench import statics as bs
     seen = []
     out = C.solve_static(setup.problem, setup.guess_function(), tol=tol, order=order,
                          initial_mesh=bs.segment_mesh(setup.problem, bs.initial_t()),

@@ -1,12 +1,13 @@
-"""Quick checks of the hard-case matrix (verification/hard_cases.py); the full matrix
-runs with ``python -m verification.hard_cases`` or ``riser bench hard``."""
+"""Quick checks of the hard-case matrix (verification/builders/hard.py, cases/hard.py); the
+full matrix runs with ``riser bench hard``."""
 import json
 import math
 
 import pytest
 
 from riser import cli
-from verification import hard_cases as hc
+from verification.builders import hard as hc
+from verification.cases import hard as hard_cases
 
 #: Generous per-case budget (s) for the test run: both cases take < 0.1 s on 2 cores;
 #: the budget only guards against a hang, it is not a timing assertion.
@@ -68,7 +69,7 @@ HARD = {c.name: c for c in registry.cases(area="hard")}
 REQUIRED_DETAILS = {"group", "converged", "status", "error", "time_s", "reason", "command"}
 
 
-def test_every_hard_case_of_the_issue_is_registered():
+def test_every_hard_case_of_the_matrix_is_registered():
     specs = hc.hard_cases()
     assert {f"hard.{c.slug}" for c in specs} == set(HARD)
     groups = {c.group for c in specs}
@@ -105,7 +106,7 @@ def test_hard_case_records_follow_the_shared_conventions(name):
 def test_a_singular_case_that_stops_for_another_reason_does_not_pass():
     spec = next(c for c in hc.hard_cases() if c.slug == "euler_singularity.theta=pi/2_exactly")
     row = hc.HardResult("x", "d", False, 1, "error vs straight rod", float("nan"), 0.1, 21, "Newton did not converge")
-    m = hc.record_measurement(spec, row)
+    m = hard_cases.record_measurement(spec, row)
     assert math.isnan(m.value) and m.reference == 0.0     # NaN never passes a comparison
 
 
@@ -116,7 +117,7 @@ def test_below_the_buckling_load_straight_above_the_elastica():
     # below: back to straight from the bowed guess (mid-span deflection to round-off)
     assert below.details["deflection_over_L"] < 1e-10 and below.details["reference_deflection_over_L"] == 0.0
     # above: the elastica's deflection (~0.06 L at 1.01 P_cr); order 8 on 16 intervals
-    # gives <= 3e-10 on the shapes (verification/buckling.py), so 1e-8 is the bound
+    # gives <= 3e-10 on the shapes (verification/builders/columns.py), so 1e-8 is the bound
     assert above.details["reference_deflection_over_L"] > 0.05 and above.value < 1e-8
 
 

@@ -1,21 +1,23 @@
-"""The Kirchhoff helix of verification.helix: an exact equilibrium of static3d, reproduced by the solver."""
+"""The Kirchhoff helix (verification.references.helix, builders.helix): an exact equilibrium of static3d,
+reproduced by the solver."""
 import numpy as np
 import pytest
 
 from generated import static3d
-from verification import helix as H
-from verification.buckling import params_3d
+from verification.builders import helix as H
+from verification.builders.rods import params_3d
+from verification.references.helix import EI, Helix
 from verification.registry import cases
 
 
-def _state(h: H.Helix, s: np.ndarray) -> np.ndarray:
+def _state(h: Helix, s: np.ndarray) -> np.ndarray:
     """The closed-form helix as static3d states, shape (13, M) (angles from C(s))."""
     w = np.zeros((static3d.N, len(s)))
     for k, sk in enumerate(s):
         C = h.triad(sk)
         theta = -np.arcsin(C[0, 2])
         phi, psi = np.arctan2(C[0, 1], C[0, 0]), np.arctan2(C[1, 2], C[2, 2])
-        values = dict(zip(H._FORCE + H._RATE, np.r_[h.force, h.rate]))
+        values = dict(zip(H.FORCE + H.RATE, np.r_[h.force, h.rate]))
         values.update(phi=phi, theta=theta, psi=psi, s_star=(1 + h.strain) * sk)
         values.update(zip("xyz", h.position(sk)))
         for name, v in values.items():
@@ -25,12 +27,12 @@ def _state(h: H.Helix, s: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize("GI_p,EA", H.SECTIONS)
 def test_closed_form_is_an_equilibrium_of_the_generated_rhs(GI_p, EA):
-    h = H.Helix(GI_p, EA, 2 * np.pi * H.TURNS / H.LENGTH)
+    h = Helix(GI_p, EA, 2 * np.pi * H.TURNS / H.LENGTH)
     s = np.linspace(0.0, H.LENGTH, 9)
     w = _state(h, s)
-    p = {k: np.full(s.size, v) for k, v in params_3d(EI_xi=H.EI, EI_eta=H.EI, GI_p=GI_p, EA=EA).items()}
+    p = {k: np.full(s.size, v) for k, v in params_3d(EI_xi=EI, EI_eta=EI, GI_p=GI_p, EA=EA).items()}
     f = static3d.rhs(s, w, p)
-    for name in H._FORCE + H._RATE:               # constant force and rotation rate
+    for name in H.FORCE + H.RATE:               # constant force and rotation rate
         assert np.max(np.abs(f[H.I[name]])) <= 1e-12 * max(1.0, np.max(np.abs(h.force))), name
     tangent = np.array([(1 + h.strain) * h.triad(sk)[0] for sk in s]).T   # r_s = (1 + e) R e_zeta
     assert np.allclose([f[H.I[n]] for n in "xyz"], tangent, rtol=0, atol=1e-12)
@@ -39,14 +41,14 @@ def test_closed_form_is_an_equilibrium_of_the_generated_rhs(GI_p, EA):
 def test_a_moment_balance_with_the_stretch_factor_is_not_this_model():
     """F_b reduced by 1/(1 + e) (the exact-strain form of II.2) leaves a curvature rate of
     order e |Omega|^2 in the generated rhs: the closed form tests the balance, not only the kinematics."""
-    h = H.Helix(1.5, 1e3, 2 * np.pi * H.TURNS / H.LENGTH)
+    h = Helix(1.5, 1e3, 2 * np.pi * H.TURNS / H.LENGTH)
     s = np.array([0.3])
     w = _state(h, s)
-    for name in H._FORCE:
+    for name in H.FORCE:
         w[H.I[name]] /= 1 + h.strain
-    p = {k: np.full(1, v) for k, v in params_3d(EI_xi=H.EI, EI_eta=H.EI, GI_p=1.5, EA=1e3).items()}
+    p = {k: np.full(1, v) for k, v in params_3d(EI_xi=EI, EI_eta=EI, GI_p=1.5, EA=1e3).items()}
     f = static3d.rhs(s, w, p)
-    assert np.max(np.abs([f[H.I[n]] for n in H._RATE])) > 0.1 * h.strain * h.w ** 2
+    assert np.max(np.abs([f[H.I[n]] for n in H.RATE])) > 0.1 * h.strain * h.w ** 2
 
 
 def test_the_registered_case_reproduces_the_helix():
@@ -64,12 +66,12 @@ def test_newton_rescales_when_the_guess_has_zero_forces():
     are floors, and without rescaling Newton stopped with 'the line search failed' at a scaled
     residual 2.6e-12 > xtol (the round-off of rows weighted by those floors)."""
     from solvers.collocation import solve_static
-    h = H.Helix(0.7, 1e12, 0.01 * 2 * np.pi * H.TURNS / H.LENGTH)
+    h = Helix(0.7, 1e12, 0.01 * 2 * np.pi * H.TURNS / H.LENGTH)
     straight = H.straight_guess(h)
 
     def force_free(s):
         w = straight(s)
-        for name in H._FORCE + H._RATE:
+        for name in H.FORCE + H.RATE:
             w[H.I[name]] = 0.0
         return w
     result = solve_static(H.helix_problem(h), force_free, tol=1e-10, order=H.ORDER)

@@ -1,6 +1,6 @@
 """Order of accuracy of the static collocation solver by manufactured solutions.
 
-See :mod:`verification.mms` for the cases (states, coefficients, symbolic
+See :mod:`verification.builders.mms` for the cases (states, coefficients, symbolic
 sources) and the mesh levels.  Every study solves on 4 uniformly refined meshes
 without adaptation and fits p = ln(E_h / E_{h/2}) / ln 2 on the finest pair.
 """
@@ -9,7 +9,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from verification import mms
+from verification.builders import mms
 
 ORDERS = (4, 6, 8)
 
@@ -58,7 +58,7 @@ def test_rigidity_jump_keeps_moment_continuous_and_curvature_jumping(name):
     for omega, rigidity in mms.RIGIDITY_OF_MOMENT.items():
         if omega not in module.STATES:
             continue
-        i = module.STATES.index(omega)
+        i = module.STATE_INDEX[omega]
         ei_left = case.pieces[0].params[rigidity](np.array([s_join]))[0]
         ei_right = case.pieces[1].params[rigidity](np.array([s_join]))[0]
         m_left, m_right = ei_left * result.w[i, left], ei_right * result.w[i, right]

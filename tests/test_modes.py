@@ -1,6 +1,6 @@
-"""solvers.modes on the generated dynamic variants, against verification.references_dynamics.
+"""solvers.modes on the generated dynamic variants, against verification.references.dynamics.
 
-The cases are built in verification.modes_cases (unit pipe L = EI = m = 1; see its
+The cases are built in verification.builders.pipes (unit pipe L = EI = m = 1; see its
 docstring for the effective tension, the extensibility correction (1 + e0) and the
 Coriolis parameter trick).
 
@@ -35,8 +35,8 @@ import generated.dynamic3d as d3
 import generated.static2d as s2
 from solvers import modes as md
 from solvers.problem import BoundaryCondition, Segment
-from verification import modes_cases as C
-from verification import references_dynamics as R
+from verification.builders import pipes as C
+from verification.references import dynamics as R
 
 
 # --------------------------------------------------------------------------- #
@@ -95,7 +95,7 @@ def test_problem_validation():
 
 def test_linearise_by_finite_differences_matches_the_analytic_jacobian():
     P = 2.5
-    iq, iphi = s2.STATES.index("Q_xi"), s2.STATES.index("phi")
+    iq, iphi = s2.STATE_INDEX["Q_xi"], s2.STATE_INDEX["phi"]
 
     def jac(wa, wb):
         gb = np.zeros(len(wa))
@@ -105,12 +105,12 @@ def test_linearise_by_finite_differences_matches_the_analytic_jacobian():
     bc = BoundaryCondition(lambda wa, wb: wb[iq] - P * math.sin(wb[iphi]), jac, "dead load")
     wa = np.zeros(10)
     wb = np.zeros(10)
-    wb[d2.STATES.index("phi")] = 0.4  # linearise about a tilted end
+    wb[d2.STATE_INDEX["phi"]] = 0.4  # linearise about a tilted end
     fd = md.linearise(dataclasses.replace(bc, jacobian=None), d2, wa, wb, states=s2.STATES)
     an = md.linearise(bc, d2, wa, wb, states=s2.STATES)
     # central differences with h = 6e-6: truncation h^2/6 |f'''| ~ 1e-11, rounding eps/h ~ 4e-11
     np.testing.assert_allclose(fd.k_b, an.k_b, atol=1e-9)
-    assert an.k_b[d2.STATES.index("phi")] == pytest.approx(-P * math.cos(0.4))
+    assert an.k_b[d2.STATE_INDEX["phi"]] == pytest.approx(-P * math.cos(0.4))
     assert not fd.k_a.any() and not fd.m_a.any() and "linearised" in fd.label
 
 
@@ -119,9 +119,9 @@ def test_static_to_dynamic_maps_states_by_name():
     w0 = md.static_to_dynamic(s2, d2, sol)(np.array([0.0, 0.5]))
     assert w0.shape == (10, 2)
     for k, name in enumerate(s2.STATES):
-        assert np.all(w0[d2.STATES.index(name)] == 1.0 + k)
+        assert np.all(w0[d2.STATE_INDEX[name]] == 1.0 + k)
     for name in ("v_zeta", "v_xi", "omega_eta"):
-        assert np.all(w0[d2.STATES.index(name)] == 0.0)
+        assert np.all(w0[d2.STATE_INDEX[name]] == 0.0)
 
 
 # --------------------------------------------------------------------------- #
@@ -186,7 +186,7 @@ def test_mode_shapes_of_the_pinned_beam_are_sines():
         # normalised to max |dr| = 1, real there; interpolated from converged nodal values
         np.testing.assert_allclose(dy * sign, exact, atol=1e-9)
         assert np.abs(dx).max() < 1e-9
-        phi = res.mode(idx)(s)[d2.STATES.index("phi")]
+        phi = res.mode(idx)(s)[d2.STATE_INDEX["phi"]]
         # phi1 = y1_s/(1 + e0): the slope, e0 = 1e-11; 1e-9 scaled by the slope amplitude j pi
         np.testing.assert_allclose(phi * sign, (j + 1) * math.pi * np.cos((j + 1) * math.pi * s),
                                    atol=1e-9 * (j + 1) * math.pi)

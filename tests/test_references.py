@@ -22,7 +22,7 @@ import pytest
 from scipy import special
 
 from solvers import catenary
-from verification import references as ref
+from verification.references import statics as ref
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -344,7 +344,7 @@ def test_long_rod_limit_of_greenhill():
 
 
 def test_long_rod_criterion_by_chebyshev_eigenvalues():
-    from verification.registry import long_rod_buckling_lengths
+    from verification.cases.benchmark import long_rod_buckling_lengths
     M, B = 4.0, 1.0
     # 2 % above the threshold tension M^2/(4B): straight at every length up to
     # 16 x 2 pi B/M; 2 % below: buckles once L^2 > (2 pi B/M)^2/0.02, i.e. L > 7.1 units.

@@ -1,4 +1,4 @@
-"""verification.references_dynamics, each reference reproduced a second, independent way.
+"""verification.references.dynamics, each reference reproduced a second, independent way.
 
 Second ways used here (written in this file, sharing no code with the references
 or with solvers.modes):
@@ -27,7 +27,7 @@ import numpy as np
 import pytest
 from scipy import integrate, linalg, optimize
 
-from verification import references_dynamics as R
+from verification.references import dynamics as R
 
 #: Chebyshev degree of the scalar discretisations (see the module docstring).
 N_CHEB = 22

@@ -36,16 +36,20 @@ def test_case(case):
         json.dumps(r.details)  # details must be plain JSON
 
 
-def test_every_case_is_described():
+@pytest.mark.parametrize("case", CASES, ids=lambda c: c.name)
+def test_case_is_described_and_lives_in_its_area(case):
+    assert case.reference and case.metric and case.tolerance_reason
+    assert case.area in AREAS and case.name.startswith(f"{case.area}.")
+    fn = getattr(case.compute, "func", case.compute)  # functools.partial -> its function
+    assert fn.__module__ == f"verification.cases.{case.area}"
+
+
+def test_every_area_has_its_case_module_and_names_are_unique():
     names = [c.name for c in CASES]
     assert len(names) == len(set(names))
-    areas = {c.area for c in CASES}
-    assert areas <= set(AREAS)
-    # The first set: the ledger, generated vs SymPy for every preset, the reference self-checks.
-    assert {"ledger", "benchmark"} <= areas
+    assert registry.CASE_MODULES == tuple(f"verification.cases.{area}" for area in AREAS)
+    assert {c.area for c in CASES} == set(AREAS)
     assert {f"ledger.generated_vs_sympy.{name}" for name in generated.VARIANTS} <= set(names)
-    for c in CASES:
-        assert c.reference and c.metric and c.tolerance_reason
 
 
 def make_case(value, reference, tolerance, relative=False, name="test.synthetic"):
@@ -98,14 +102,33 @@ def test_measurement_overrides_the_case_fields():
     assert (r.variant, r.metric, r.units, r.tolerance, r.passed) == ("v", "m", "N", 1.0, True)
 
 
+def test_measurement_overrides_whether_the_tolerance_is_relative():
+    # 10.5 vs 10 within 0.1: passes relative (bound 1.0), fails absolute (bound 0.1)
+    relative = dataclasses.replace(make_case(0.0, 0.0, 0.1, relative=True), compute=lambda: [
+        Measurement(value=10.5, reference=10.0), Measurement(value=10.5, reference=10.0, relative=False)])
+    kept, absolute = relative.run()
+    assert kept.passed and kept.details["comparison"] == "relative"
+    assert not absolute.passed and absolute.details["comparison"] == "absolute"
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [
-        Record(case="c", variant="v", metric="m", value=math.inf, reference=None, tolerance=0.0,
+        Record(case="c", variant="v", metric="m", value=math.nan, reference=None, tolerance=0.0,
                passed=False, details={"nested": {"list": [1, 2.5, "x"]}})]
     path = write_records(tmp_path / "sub" / "records.jsonl", records)
     assert len(path.read_text().splitlines()) == len(records)
     assert read_records(path) == records
+
+
+def test_non_finite_numbers_are_written_as_null_and_read_back_as_nan(tmp_path):
+    r = Record(case="c", variant="v", metric="m", value=math.inf, reference=None, tolerance=0.0, passed=False,
+               details={"error": math.nan})
+    path = write_records(tmp_path / "r.jsonl", [r])
+    data = json.loads(path.read_text())  # strict JSON: the standard parser needs no extension
+    assert data["value"] is None and data["reference"] is None and data["details"]["error"] is None
+    (back,) = read_records(path)
+    assert math.isnan(back.value) and back.reference is None
 
 
 def test_numpy_details_are_written_as_plain_json(tmp_path):
@@ -134,9 +157,9 @@ def test_register_refuses_duplicates_and_bad_areas(monkeypatch):
 
 
 def test_case_selection():
-    assert [c.name for c in registry.cases("heavy_column")] == ["reference.heavy_column.chebyshev"]
-    assert {c.name for c in registry.cases("reference.elastica.*")} == {
-        "reference.elastica.pinned_pinned", "reference.elastica.clamped_free"}
+    assert [c.name for c in registry.cases("heavy_column")] == ["benchmark.heavy_column.chebyshev"]
+    assert {c.name for c in registry.cases("benchmark.elastica.*")} == {
+        "benchmark.elastica.pinned_pinned", "benchmark.elastica.clamped_free"}
     assert all(c.area == "ledger" for c in registry.cases(area="ledger"))
     assert registry.cases("generated_vs_sympy", area="benchmark") == []
     assert registry.cases() == CASES
@@ -169,27 +192,20 @@ def test_derivation_hash_of_a_variant_and_of_all():
     assert rec.derivation_hash("reference") == combined
 
 
-def test_command_line_writes_records(tmp_path, capsys):
-    out = tmp_path / "records.jsonl"
-    assert registry.main(["-k", "heavy_column", "--out", str(out)]) == 0
-    assert "1 records, 0 failed" in capsys.readouterr().out
-    (r,) = read_records(out)
-    assert r.case == "reference.heavy_column.chebyshev" and r.passed
-
-
 # --------------------------------------------------------------------------- #
 # the registered case modules                                                 #
 # --------------------------------------------------------------------------- #
 def test_mms_studies_are_registered_for_every_variant_and_order():
-    from verification import mms
+    from verification.builders import mms
+    from verification.cases import mms as studies
     names = {c.name for c in registry.cases(area="mms")}
-    assert names == {f"mms.{case}.{bc}" for case, bc in mms.STUDIES}
-    assert {bc for _, bc in mms.STUDIES} == set(mms.BC_SETS)
+    assert names == {f"mms.{case}.{bc}" for case, bc in studies.STUDIES}
+    assert {bc for _, bc in studies.STUDIES} == set(mms.BC_SETS)
     for c in registry.cases(area="mms"):
         assert c.metric == "observed_order" and c.tolerance == 0.1 and c.quick
-    for name, _ in mms.STUDIES:
-        for order in mms.ORDERS:
-            levels = mms.registered_levels(name, order)
+    for name, _ in studies.STUDIES:
+        for order in studies.ORDERS:
+            levels = studies.registered_levels(name, order)
             assert len(levels) >= 5 and levels[-2:] == mms.LEVELS[order][-2:]  # the judged pair is LEVELS'
             if name.startswith("jump"):
                 assert all(n % 2 == 0 for n in levels)  # the join at L/2 is a mesh point
@@ -210,40 +226,40 @@ def test_an_mms_record_carries_its_convergence_curve():
 
 def test_heavy_cases_are_not_quick():
     heavy = {c.name for c in registry.CASES if not c.quick}
-    assert "codegen.regeneration" in heavy
-    assert {c.name for c in registry.CASES if c.name.startswith("variants.scene.")} <= heavy
-    assert registry.cases("codegen.generated_vs_hand")[0].sense == "at_most"
+    assert "ledger.codegen.regeneration" in heavy
+    assert {c.name for c in registry.CASES if c.name.startswith("invariance.variants.")} <= heavy
+    assert registry.cases("speed.codegen.generated_vs_hand")[0].sense == "at_most"
 
 
 def test_a_model_variant_case_per_example_scene():
-    from verification import cases_scenes
-    stems = {p.stem for p in cases_scenes.scene_paths()}
-    assert stems and {c.name for c in registry.CASES if c.name.startswith("variants.scene.")} == \
-        {f"variants.scene.{s}" for s in stems}
+    from verification.builders import scenes
+    stems = {p.stem for p in scenes.scene_paths()}
+    assert stems and {c.name for c in registry.CASES if c.name.startswith("invariance.variants.")} == \
+        {f"invariance.variants.{s}" for s in stems}
     assert not any("invalid" in c.name for c in registry.CASES)
 
 
 def test_scene_tolerance_follows_the_solver_tolerance():
     from types import SimpleNamespace
-    from verification import cases_scenes
+    from verification.cases import invariance
     scene = SimpleNamespace(solver=SimpleNamespace(tol=1e-8))
-    assert cases_scenes.tolerance_for(scene, False)[0] == pytest.approx(1e-7)
-    tol, reason = cases_scenes.tolerance_for(scene, True)
+    assert invariance.tolerance_for(scene, False)[0] == pytest.approx(1e-7)
+    tol, reason = invariance.tolerance_for(scene, True)
     assert tol == pytest.approx(1e-3) and "CURRENT_RTOL" in reason
 
 
 def test_full_features_are_3d_with_torsion_for_a_rod():
     from derivation.features import Features
-    from verification import cases_scenes
+    from verification.builders import scenes
     planar = Features(planar=True, dynamic=False, torsion=False, bending=True).normalised()
-    full = cases_scenes.full_features(planar)
+    full = scenes.full_features(planar)
     assert full.planar is False and full.torsion is True
     cable = Features(planar=True, dynamic=False, torsion=False, bending=False).normalised()
-    assert cases_scenes.full_features(cable).planar is False
+    assert scenes.full_features(cable).planar is False
 
 
 def test_codegen_differing_files(tmp_path):
-    from verification import bench_codegen
+    from verification.bench import codegen as bench_codegen
     a, b = tmp_path / "a", tmp_path / "b"
     a.mkdir()
     b.mkdir()
@@ -256,36 +272,22 @@ def test_codegen_differing_files(tmp_path):
 
 
 def test_elastica_closed_form_shape_matches_the_elliptic_integrals():
-    from verification import cases_limits
-    from verification import references as ref
+    from verification.references import statics as ref
     for ratio in (1.01, 1.5, 2.0):
         state = ref.elastica_from_load(ratio, "pinned-pinned")
-        lateral, along = cases_limits.elastica_shape_pinned(np.array([0.0, 0.5, 1.0]), ratio)
+        lateral, along = ref.elastica_shape_pinned(np.array([0.0, 0.5, 1.0]), ratio)
         assert lateral[1] == pytest.approx(state.deflection_ratio, abs=1e-12)   # mid-span deflection k/K
         assert along[2] == pytest.approx(state.chord_ratio, abs=1e-12)          # chord 2E/K - 1
         assert abs(lateral[0]) < 1e-12 and abs(along[0]) < 1e-12
 
 
-def test_every_case_module_registers_cases():
-    # Each listed module is imported (a missing one is an import error) and registers at
-    # least one case under its own module name.
-    def home(case):
-        fn = getattr(case.compute, "func", case.compute)  # functools.partial -> its function
-        return fn.__module__
-
-    homes = {home(c) for c in registry.CASES}
-    assert not set(registry.CASE_MODULES) - homes, sorted(set(registry.CASE_MODULES) - homes)
-    assert len({c.name for c in registry.CASES}) == len(registry.CASES)
-
-
 def test_clamped_free_elastica_shape_is_half_the_pinned_column_of_twice_the_length():
-    from verification import cases_limits
-    from verification import references as ref
+    from verification.references import statics as ref
     for ratio in (1.01, 1.5, 2.0):
         state = ref.elastica_from_load(ratio, "clamped-free")
-        lateral, along = cases_limits.elastica_shape(np.array([0.0, 1.0]), ratio, "clamped-free")
+        lateral, along = ref.elastica_shape(np.array([0.0, 1.0]), ratio, "clamped-free")
         assert lateral[0] == pytest.approx(0.0, abs=1e-12) and along[0] == pytest.approx(0.0, abs=1e-12)
         assert lateral[1] == pytest.approx(state.deflection_ratio, abs=1e-12)  # tip deflection 2k/K
         assert along[1] == pytest.approx(state.chord_ratio, abs=1e-12)         # tip height 2E/K - 1
     with pytest.raises(ValueError, match="support 'fixed-fixed'"):
-        cases_limits.elastica_shape(np.array([0.0]), 1.5, "fixed-fixed")
+        ref.elastica_shape(np.array([0.0]), 1.5, "fixed-fixed")

@@ -6,8 +6,9 @@ A :class:`Record` is one measured number of one case: tidy data, one row per
 Each record carries two provenance hashes:
 
 * ``code_hash``: sha256 over the project's source files (``derivation/``,
-  ``generated/``, ``solvers/``, ``verification/``: every ``*.py`` and template,
-  path and bytes), so a record can be matched to the code that produced it;
+  ``generated/``, ``solvers/``, ``analysis/``, ``verification/``: every ``*.py``
+  and template, path and bytes), so a record can be matched to the code that
+  produced it;
 * ``derivation_hash``: the ``DERIVATION_HASH`` of the generated module of the
   record's variant; for a record not tied to one variant, sha256 over all
   generated modules' ``name:DERIVATION_HASH`` lines (:func:`derivation_hash`).
@@ -19,13 +20,15 @@ import hashlib
 import json
 import math
 from pathlib import Path
-from typing import Any, Iterable
+from typing import Iterable
+
+from analysis.jsonio import number, to_json
 
 #: The project root (the folder holding derivation/, generated/, ...).
 ROOT = Path(__file__).resolve().parents[1]
 
 #: Folders whose sources make up the code hash, in data-flow order.
-CODE_FOLDERS = ("derivation", "generated", "solvers", "verification")
+CODE_FOLDERS = ("derivation", "generated", "solvers", "analysis", "verification")
 
 #: File patterns counted as source.
 SOURCE_PATTERNS = ("*.py", "*.j2")
@@ -85,35 +88,32 @@ class Record:
     area: str = ""
 
     def to_json(self) -> str:
-        """One line of JSON (keys sorted; NumPy scalars and arrays converted)."""
-        return json.dumps(dataclasses.asdict(self), sort_keys=True, default=_json_default,
-                          allow_nan=True)
+        """One line of strict JSON (keys sorted; NumPy converted; NaN and inf as null), by the
+        project's encoder :func:`analysis.jsonio.to_json`."""
+        return to_json(dataclasses.asdict(self), sort_keys=True)
 
     @classmethod
     def from_json(cls, line: str) -> "Record":
-        """The record written by :meth:`to_json`; unknown keys are an error."""
+        """The record written by :meth:`to_json`; unknown keys are an error.
+
+        A null ``value`` (a number that could not be computed, written as null) is
+        read back as NaN; a null ``reference`` stays None (nothing to compare with).
+        """
         data = json.loads(line)
         known = {f.name for f in dataclasses.fields(cls)}
         unknown = sorted(set(data) - known)
         if unknown:
             raise ValueError(f"record has unknown keys {unknown}")
+        if "value" in data:
+            data["value"] = number(data["value"])
         return cls(**data)
-
-
-def _json_default(obj: Any):
-    """NumPy scalars and arrays (and tuples inside them) as plain JSON values."""
-    if hasattr(obj, "tolist"):  # numpy.ndarray and numpy scalars
-        return obj.tolist()
-    if isinstance(obj, (set, frozenset)):
-        return sorted(obj)
-    raise TypeError(f"{type(obj).__name__} is not JSON serialisable")
 
 
 def write_records(path: str | Path, records: Iterable[Record]) -> Path:
     """Write ``records`` to ``path`` as JSON Lines (one record per line), replacing it.
 
-    Returns the path.  Non-finite values are written as NaN/Infinity (Python's
-    JSON extension), which :func:`read_records` reads back.
+    Returns the path.  Non-finite numbers are written as null (strict JSON); a
+    null value reads back as NaN (:meth:`Record.from_json`).
     """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

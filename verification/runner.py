@@ -30,7 +30,6 @@ import dataclasses
 import datetime as _dt
 import hashlib
 import importlib.metadata
-import json
 import math
 import os
 import platform
@@ -40,7 +39,9 @@ import threading
 import time
 import traceback
 from pathlib import Path
-from typing import Callable, Iterable, Sequence
+from typing import Callable, Iterable
+
+from analysis.jsonio import to_json
 
 from .records import ROOT, Record, code_hash, derivation_hash, read_records, write_records
 
@@ -112,8 +113,8 @@ class RunResult:
         return self.status == 0
 
     def summary(self) -> dict:
-        """JSON-ready summary: counts overall and per area, the failures, the files."""
-        failures = [{"case": r.case, "variant": r.variant, "metric": r.metric, "value": _finite(r.value),
+        """Summary (for :func:`analysis.jsonio.to_json`): counts overall and per area, the failures, the files."""
+        failures = [{"case": r.case, "variant": r.variant, "metric": r.metric, "value": r.value,
                      "reference": r.reference, "tolerance": r.tolerance, "units": r.units,
                      "error": r.details.get("error")}
                     for r in self.records if r.passed is False]
@@ -126,10 +127,6 @@ class RunResult:
 
 def _str(p: Path | None) -> str | None:
     return None if p is None else str(p)
-
-
-def _finite(v: float):
-    return v if math.isfinite(v) else str(v)
 
 
 # --------------------------------------------------------------------------- #
@@ -156,8 +153,8 @@ def counts_by_area(records: Iterable[Record]) -> dict:
 # --------------------------------------------------------------------------- #
 def case_key(case, source_hash: str, derivation: str) -> str:
     """sha256 (hex) of (case parameters, code hash, derivation hash of the case's variant)."""
-    payload = json.dumps({"case": case.parameters(), "code_hash": source_hash, "derivation_hash": derivation},
-                         sort_keys=True, default=repr)
+    payload = to_json({"case": case.parameters(), "code_hash": source_hash, "derivation_hash": derivation},
+                      sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()
 
 
@@ -418,7 +415,7 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
     registered = {c.name for c in registry.cases()}
     latest = write_records(out_dir / LATEST, _merge_latest(out_dir, records, registered))
     meta_file = out_dir / LATEST_META
-    meta_file.write_text(json.dumps({**meta, "run_file": run_file.name}, indent=1, sort_keys=True) + "\n",
+    meta_file.write_text(to_json({**meta, "run_file": run_file.name}, indent=1, sort_keys=True) + "\n",
                          encoding="utf-8")
     return RunResult(records, ordered, run_file, latest, meta_file, meta, status, message)
 

@@ -1,9 +1,9 @@
-r"""Verification cases for :mod:`solvers.modes` on the generated dynamic variants.
+r"""Straight pipes and columns on the generated dynamic variants, linearised by :mod:`solvers.modes`.
 
-Each case builds a straight reference configuration, linearises the GENERATED
+Each computation builds a straight reference configuration, linearises the GENERATED
 ``dynamic2d`` (``dynamic3d`` for the out-of-plane and torsion checks) about it with
-:mod:`solvers.modes`, and compares with :mod:`verification.references_dynamics`.
-Run ``python -m verification.modes_cases`` for the tables.
+:mod:`solvers.modes`, and compares with :mod:`verification.references.dynamics`; the
+dynamics cases (:mod:`verification.cases.dynamics`) record the comparisons.
 
 Units and the straight static states
 ------------------------------------
@@ -62,7 +62,7 @@ import generated.static2d as static2d
 from solvers import modes as md
 from solvers.problem import BoundaryCondition, Segment
 
-from . import references_dynamics as ref
+from ..references import dynamics as ref
 
 #: EA [N] of the "inextensible" pipe cases: |e0| = u² EI/(L² EA) ≤ 2e-10 for u ≤ 15, so the
 #: (1 + e0) m of the model moves an eigenvalue by < 1e-10 relative (measured: 1.3e-11 at
@@ -111,12 +111,12 @@ def straight_state(module, T0: float, params: dict, angles: dict | None = None):
     callable
         s (M,) [m] -> (N, M).
     """
-    st = module.STATES
-    probe = np.zeros((len(st), 1))
-    probe[st.index("T")] = T0
+    row = module.STATE_INDEX
+    probe = np.zeros((len(row), 1))
+    probe[row["T"]] = T0
     for name, value in (angles or {}).items():
-        probe[st.index(name)] = value
-    pos = [st.index(q) for q in ("x", "y", "z") if q in st]
+        probe[row[name]] = value
+    pos = [row[q] for q in ("x", "y", "z") if q in row]
     r_s = module.rhs(0.0, probe, {**module.PARAM_DEFAULTS, **params})[pos, 0]
     e0 = T0 / params["EA"]
 
@@ -124,7 +124,7 @@ def straight_state(module, T0: float, params: dict, angles: dict | None = None):
         s = np.atleast_1d(np.asarray(s, dtype=float))
         out = np.repeat(probe, s.size, axis=1)
         out[pos] = r_s[:, None] * s[None, :]
-        out[st.index("s_star")] = (1.0 + e0) * s
+        out[row["s_star"]] = (1.0 + e0) * s
         return out
 
     return w0
@@ -172,6 +172,20 @@ def pipe_problem(u: float, beta: float, supports: tuple[str, str], coriolis: boo
     return straight_problem(module, supports, T0, p)
 
 
+def tensioned_pipe_problem(u: float, beta: float, supports: tuple, Gamma: float = 0.0, Pi: float = 0.0):
+    """The unit pipe at flow u with wall tension Gamma and pressurisation Pi (both x EI/L^2).
+
+    The model's T is the effective tension (II.91): T0 = T_wall - p A_i - rho_i c^2 A_i, i.e.
+    Gamma - Pi - u^2 in units of EI/L^2.  Gamma is the wall tension of the straight
+    state (with axially fixed ends a pressurised pipe's Poisson contraction, the
+    2 nu delta Pi of Paidoussis's equation, is part of it).
+    """
+    c = u / math.sqrt(beta)
+    T0 = Gamma - Pi - beta * c * c
+    p = base_params(dynamic2d, rho_i=beta, c=c)
+    return straight_problem(dynamic2d, supports, T0, p)
+
+
 def dead_load_condition(P: float) -> BoundaryCondition:
     """Q(b) = P sin φ(b): a compressive dead load P [N] along −x at the free end (static2d states).
 
@@ -179,7 +193,7 @@ def dead_load_condition(P: float) -> BoundaryCondition:
     (ζ = (cos φ, sin φ), ξ = (−sin φ, cos φ)).  Its linearisation about φ0 = 0 is
     Q1 = P φ1 (T1 = 0), the free end of Euler's column (EI y''' + P y' = 0).
     """
-    iq, iphi = static2d.STATES.index("Q_xi"), static2d.STATES.index("phi")
+    iq, iphi = static2d.STATE_INDEX["Q_xi"], static2d.STATE_INDEX["phi"]
     return BoundaryCondition(residual=lambda wa, wb: wb[iq] - P * math.sin(wb[iphi]),
                              label=f"Q(b) = {P:g} sin phi(b)")
 
@@ -461,48 +475,3 @@ def convergence_study(u: float = 5.0, beta: float = 0.2, degrees: Sequence[int] 
         lam = md.solve_modes(pipe_problem(u, beta, ("clamped", "free")), n=n, k=2 * n_modes + 4).eigenvalues
         out.append((n, np.array([np.min(np.abs(lam - e)) / abs(e) for e in exact])))
     return out
-
-
-# --------------------------------------------------------------------------- #
-# command line                                                                #
-# --------------------------------------------------------------------------- #
-def _print_comparisons(title: str, rows: Sequence[Comparison]) -> None:
-    print(title)
-    for r in rows:
-        print(f"  {r.case:<44s} computed {r.computed:.12g}  reference {r.reference:.12g}  rel.err {r.rel_error:.2e}")
-
-
-def main(argv: Sequence[str] | None = None) -> int:
-    """Print every case (``python -m verification.modes_cases``)."""
-    _print_comparisons("Taut string (pinned-pinned, EI/(T L^2) = 1e-6)", string_case())
-    _print_comparisons("Tensioned beam (pinned-pinned)", tensioned_beam_case())
-    _print_comparisons("Clamped-free beam", clamped_free_case())
-    _print_comparisons("dynamic3d straight pipe", out_of_plane_case())
-    _print_comparisons("Euler loads (lowest frequency -> 0)", euler_cases())
-    _print_comparisons("Follower load", [beck_case()])
-    _print_comparisons("Divergence of supported pipes", pipe_divergence_cases())
-    print("Cantilever flutter u_cr(beta): generated dynamic2d vs Gregory-Paidoussis exact method")
-    print(f"  {'beta':>5s} {'dir':>4s} {'u model':>14s} {'u reference':>14s} {'rel.err':>9s} "
-          f"{'omega model':>12s} {'omega ref':>12s}")
-    for beta in FLUTTER_U_MAX:
-        comps, grid = cantilever_flutter_model(beta)
-        for c in comps:
-            print(f"  {beta:5.2f} {'+' if c.destabilising else '-':>4s} {c.u_model:14.9f} {c.u_reference:14.9f} "
-                  f"{c.rel_error:9.1e} {c.omega_model:12.6f} {c.omega_reference:12.6f}")
-        bad = [g for g in grid if g[1] != g[2]]
-        print(f"        grid check: {len(grid)} points, {len(bad)} disagreements")
-    abl = cantilever_ablations()
-    print("Ablations (cantilever, beta = 0.2):")
-    print("  T0 = 0 (T(L) = 0, no centrifugal term): max Re lambda at u =",
-          ", ".join(f"{u:g}: {g:.3e}" for u, g in abl["T(L)=0"].items()))
-    u_nc, u_beck = abl["no Coriolis"]
-    print(f"  no Coriolis (rho_i = 0 in 2 c rho_i A_i): flutter at u = {u_nc:.9f}, Beck u = {u_beck:.9f}, "
-          f"rel.err {abs(u_nc - u_beck) / u_beck:.1e} ({abl['method no Coriolis']})")
-    print("Convergence (clamped-free pipe, u = 5, beta = 0.2; rel. error of the 4 lowest lambda):")
-    for n, err in convergence_study():
-        print(f"  n = {n:3d}: " + "  ".join(f"{e:.1e}" for e in err))
-    return 0
-
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -5,9 +5,9 @@ What is benchmarked
 The static problem of each scene in :data:`SCENES` -- ``scenes/steel_catenary_riser.toml``
 (one 1800 m segment, 1000 m water, touchdown on a linear-elastic seabed) and
 ``scenes/lazy_wave.toml`` (three segments, a net-buoyant middle section, the
-seabed) -- exactly as :func:`solvers.scene_problem.solve_scene` first hands it to
+seabed) -- exactly as :func:`analysis.solve_scene` first hands it to
 the solver: the :class:`~solvers.problem.StaticProblem` of
-:func:`~solvers.scene_problem.build_problem` (the on-demand planar variant with
+:func:`analysis.build_problem` (the on-demand planar variant with
 seabed contact, the scene's end conditions with their analytic Jacobians) and
 its initial guess.  Neither scene has a current or a sea-surface switch, so
 ``solve_scene`` makes no refreshes and this solve is the whole solve.
@@ -60,7 +60,6 @@ crash.  Written to ``results/bench_statics.json``.  Nothing here asserts on time
 """
 from __future__ import annotations
 
-import json
 import platform
 import time
 from pathlib import Path
@@ -70,11 +69,12 @@ import numpy as np
 import scipy
 from scipy.integrate import solve_bvp
 
-from solvers.collocation import MOMENT_RIGIDITY, _segment_values, solve_static, state_scales
-from solvers.scene import load_scene
-from solvers.scene_problem import SceneProblem, build_problem
+import analysis
+from analysis.jsonio import to_json
+from solvers.collocation import MOMENT_RIGIDITY, solve_static, state_scales
 
-ROOT = Path(__file__).resolve().parent.parent
+from ..records import ROOT
+
 RESULTS = Path("results") / "bench_statics.json"
 SCENES = ("steel_catenary_riser", "lazy_wave")
 #: Requested tolerances, 1e-4 ... 1e-10 in half decades (the time to a given
@@ -99,7 +99,7 @@ ORDERS = (4, 6, 8, 10, 12)
 REPEATS = 3
 LONG_RUN = 3.0          # s: a run this long is timed once
 TARGET_ERROR = 1e-8     # relative curvature error of the speed ratio
-TARGET_SPEEDUP = 10.0   # issue 3, item 7
+TARGET_SPEEDUP = 10.0   # the target: solve_static at least 10x faster than solve_bvp there
 #: Intervals per segment of the common initial mesh: from 8 or 16 per segment
 #: solve_bvp stops on the lazy wave with a singular Jacobian (its Newton leaves
 #: the physical branch), and solve_static at order 4 fails Newton on its first
@@ -123,9 +123,9 @@ def collocation_name(order: int) -> str:
 # --------------------------------------------------------------------------- #
 # the problems                                                                #
 # --------------------------------------------------------------------------- #
-def scene_setup(name: str) -> SceneProblem:
+def scene_setup(name: str) -> analysis.SceneProblem:
     """The SceneProblem of ``scenes/<name>.toml`` (build_problem: problem and guess)."""
-    return build_problem(load_scene(ROOT / "scenes" / f"{name}.toml"))
+    return analysis.build_problem(analysis.load_scene(ROOT / "scenes" / f"{name}.toml"))
 
 
 def initial_t(intervals: int = INITIAL_INTERVALS) -> np.ndarray:
@@ -137,6 +137,19 @@ def segment_mesh(problem, t: np.ndarray) -> np.ndarray:
     """The s mesh (joins once) of the t grid on every segment, shape (S (len(t) - 1) + 1,)."""
     parts = [seg.s0 + t * (seg.s1 - seg.s0) for seg in problem.segments]
     return np.concatenate([parts[0]] + [p[1:] for p in parts[1:]])
+
+
+def segment_parameters(seg, s: np.ndarray, names: Sequence[str], defaults: dict) -> dict:
+    """The segment's parameters ``names`` at s (M,): scalars as floats, arrays (M,); a parameter
+    the segment does not give takes its value from ``defaults`` (the module's PARAM_DEFAULTS)."""
+    raw = seg.evaluate(s)
+    out = {}
+    for name in names:
+        if name not in raw and name not in defaults:
+            raise KeyError(f"segment {seg.name!r}: no value for parameter {name!r} (and no default)")
+        v = raw[name] if name in raw else defaults[name]
+        out[name] = float(v) if np.ndim(v) == 0 else np.broadcast_to(np.asarray(v, dtype=float), s.shape)
+    return out
 
 
 class StackedBVP:
@@ -189,7 +202,7 @@ class StackedBVP:
                     self.join_left[k, i], self.join_right[k, i] = left / mean, right / mean
 
     def _params(self, k: int, s: np.ndarray) -> dict:
-        return _segment_values(self.problem.segments[k], s, self.names, self.defaults)
+        return segment_parameters(self.problem.segments[k], s, self.names, self.defaults)
 
     def s_of(self, k: int, t: np.ndarray) -> np.ndarray:
         return self.s0[k] + self.lengths[k] * t
@@ -255,7 +268,7 @@ class StackedBVP:
 # --------------------------------------------------------------------------- #
 # the runs                                                                    #
 # --------------------------------------------------------------------------- #
-def run_collocation(setup: SceneProblem, tol: float, order: int, t0: np.ndarray | None = None) -> dict:
+def run_collocation(setup: analysis.SceneProblem, tol: float, order: int, t0: np.ndarray | None = None) -> dict:
     """solve_static from the scene's guess on the common initial mesh: curvature at its mesh points."""
     t0 = initial_t() if t0 is None else t0
     problem = setup.problem
@@ -263,13 +276,13 @@ def run_collocation(setup: SceneProblem, tol: float, order: int, t0: np.ndarray 
                           initial_mesh=segment_mesh(problem, t0), max_nodes=COLLOCATION_MAX_NODES)
     disc = result.discretization
     idx = disc.mesh_point_indices
-    i = setup.module.STATES.index(CURVATURE)
+    i = setup.module.STATE_INDEX[CURVATURE]
     return {"success": bool(result.success), "message": result.message, "nodes": int(result.n_nodes),
             "unknowns": int(disc.n), "s": disc.s[idx], "segment": disc.segment_of_point[idx],
             "omega": result.w[i, idx]}
 
 
-def guess_scale(setup: SceneProblem) -> np.ndarray:
+def guess_scale(setup: analysis.SceneProblem) -> np.ndarray:
     """Per-state scale (N,) of the scene's guess: :func:`solvers.collocation.state_scales`
     (largest magnitude, floored within each SI unit), solve_static's own yardstick."""
     s_nodes, w_nodes = setup.guess
@@ -277,7 +290,7 @@ def guess_scale(setup: SceneProblem) -> np.ndarray:
     return state_scales(np.asarray(w_nodes, dtype=float), units)
 
 
-def run_solve_bvp(setup: SceneProblem, tol: float, t0: np.ndarray | None = None,
+def run_solve_bvp(setup: analysis.SceneProblem, tol: float, t0: np.ndarray | None = None,
                   max_nodes: int = BVP_MAX_NODES) -> dict:
     """scipy.integrate.solve_bvp on the stacked problem, same guess and initial mesh."""
     t0 = initial_t() if t0 is None else t0
@@ -285,7 +298,7 @@ def run_solve_bvp(setup: SceneProblem, tol: float, t0: np.ndarray | None = None,
     sol = solve_bvp(bvp.fun, bvp.bc, t0, bvp.stack(setup.guess_function(), t0), fun_jac=bvp.fun_jac,
                     bc_jac=bvp.bc_jac, tol=tol, max_nodes=max_nodes)
     s, w, seg = bvp.unstack(sol.x, sol.y)
-    i = setup.module.STATES.index(CURVATURE)
+    i = setup.module.STATE_INDEX[CURVATURE]
     return {"success": bool(sol.success), "message": str(sol.message), "nodes": int(len(sol.x)),
             "unknowns": int(sol.y.size), "s": s, "segment": seg, "omega": w[i], "status": int(sol.status)}
 
@@ -322,10 +335,10 @@ class Reference:
     2^7 times the fine one's own.
     """
 
-    def __init__(self, setup: SceneProblem):
+    def __init__(self, setup: analysis.SceneProblem):
         self.setup = setup
         self.problem = setup.problem
-        self.index = setup.module.STATES.index(CURVATURE)
+        self.index = setup.module.STATE_INDEX[CURVATURE]
         self.result = solve_static(self.problem, setup.guess_function(), tol=REFERENCE_TOL,
                                    order=REFERENCE_ORDER, max_nodes=100000)
         if not self.result.success:
@@ -403,7 +416,7 @@ def time_to_reach(rows: Sequence[dict], target: float) -> tuple[float, float]:
 # --------------------------------------------------------------------------- #
 # the benchmark                                                               #
 # --------------------------------------------------------------------------- #
-def solver_runs(setup: SceneProblem, orders: Sequence[int] = ORDERS) -> list[tuple[str, Callable]]:
+def solver_runs(setup: analysis.SceneProblem, orders: Sequence[int] = ORDERS) -> list[tuple[str, Callable]]:
     runs = [(collocation_name(o), lambda tol, o=o: run_collocation(setup, tol, o)) for o in orders]
     return runs + [(BVP, lambda tol: run_solve_bvp(setup, tol))]
 
@@ -537,8 +550,9 @@ def format_summary(data: dict) -> str:
 
 
 def write_results(data: dict, path: Path = RESULTS) -> Path:
+    """Write the benchmark's numbers as JSON (the project's encoder); the path."""
     path.parent.mkdir(parents=True, exist_ok=True)
-    path.write_text(json.dumps(data, indent=1, default=float) + "\n")
+    path.write_text(to_json(data, indent=1) + "\n", encoding="utf-8")
     return path
 
 
@@ -558,6 +572,3 @@ def main() -> int:
     print(f"wrote {write_results(data)}")
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,16 +1,15 @@
-"""Cost of the 3-D variant against the planar one on a planar problem (issue target: <= 3x).
+"""Cost of the 3-D variant against the planar one on a planar problem (target: <= 3x).
 
-The same pinned-pinned heavy riser (verification.catenary_cases: L, W, EA, span,
+The same pinned-pinned heavy riser (verification.builders.cables: L, W, EA, span,
 EI = 1e-4 T_A L^2) is solved by ``static2d`` (7 states) and ``static3d`` (13 states,
 theta = psi = z = 0 imposed) from the same catenary guess, at the same tolerance
 and order; the best of several interleaved wall times of each is printed with
 their ratio and the agreement of the two solutions.  Prints numbers, asserts nothing about time.
 
-Run: ``python -m verification.bench_variants`` (or ``riser bench variants``).
+Run: ``riser bench variants``.
 """
 from __future__ import annotations
 
-import json
 import time
 from pathlib import Path
 
@@ -18,15 +17,17 @@ import numpy as np
 
 from generated import static2d, static3d
 from solvers import catenary
+from analysis.jsonio import to_json
 from solvers.collocation import solve_static
 
-from . import catenary_cases as cc
+from ..builders import cables as cc
 
 #: Timed runs of each variant, interleaved (2-D, 3-D, 2-D, ...): on a shared
 #: machine the load changes over seconds, and interleaving exposes both variants
 #: to the same load; the best of each is the least disturbed run.
 REPEATS = 10
-TARGET_RATIO = 3.0   # issue 3, item 7: the 3-D variant at most 3x slower than the planar one
+#: The target: the 3-D variant at most 3x slower than the planar one.
+TARGET_RATIO = 3.0
 
 
 def _best_times(solves) -> tuple[list[float], list[object]]:
@@ -51,15 +52,15 @@ def measure(tol: float = 1e-8, order: int = 8) -> dict:
         the planar mesh points), both_converged.
     """
     closed = catenary.solve_suspended(cc.L, cc.W, cc.EA, cc.DX, cc.DY)
-    EI = cc._invariance_EI(closed)
-    guess2 = cc._catenary_rod_guess(static2d, closed)
+    EI = cc.invariance_EI(closed)
+    guess2 = cc.catenary_rod_guess(static2d, closed)
     problem2, problem3 = cc.rod_problem(EI), cc.rod_problem(EI, static3d)
     (t2, t3), (r2, r3) = _best_times([
         lambda: solve_static(problem2, guess2, tol=tol, order=order),
-        lambda: solve_static(problem3, lambda s: cc._embed_planar_rows(guess2(s)), tol=tol, order=order)])
+        lambda: solve_static(problem3, lambda s: cc.embed_planar_rows(guess2(s)), tol=tol, order=order)])
     s = r2.mesh
     w2, w3 = r2.sol(s), r3.sol(s)
-    diff = max(np.max(np.abs(w3[static3d.STATES.index(n)] - w2[i])) / max(np.max(np.abs(w2[i])), 1e-300)
+    diff = max(np.max(np.abs(w3[static3d.STATE_INDEX[n]] - w2[i])) / max(np.max(np.abs(w2[i])), 1e-300)
                for i, n in enumerate(static2d.STATES))
     return {"tol": tol, "order": order, "planar_s": t2, "three_d_s": t3, "ratio": t3 / t2, "EI_Nm2": EI,
             "planar_nodes": int(r2.n_nodes), "three_d_nodes": int(r3.n_nodes), "max_rel_diff": float(diff),
@@ -92,10 +93,7 @@ def main() -> int:
         outs.append(measure(tol, order))
         print(format_measurement(outs[-1]), end="", flush=True)
     Path("results").mkdir(exist_ok=True)
-    Path("results/bench_variants.json").write_text(json.dumps(outs, indent=1, sort_keys=True))
+    Path("results/bench_variants.json").write_text(to_json(outs, indent=1, sort_keys=True) + "\n", encoding="utf-8")
     print("wrote results/bench_variants.json")
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -1,4 +1,4 @@
-"""Verification of the static collocation solver by manufactured solutions (MMS).
+"""Manufactured solutions (MMS) for the static collocation solver, and their convergence studies.
 
 Method (Salari & Knupp, SAND2000-1444; Roache 1998; Oberkampf & Roy 2010, ch. 6):
 choose smooth states w*(s) and spatially varying coefficients, derive the source
@@ -29,7 +29,8 @@ Boundary-condition sets (each end gets one kind, every kind is tested at each en
   twist angle psi at a), with finite-difference BC Jacobians (jacobian=None).
 * ``loaded-clamped``: forces, moments and s* at a; positions and angles at b.
 
-Run ``python -m verification.mms`` for the table of observed orders.
+The registered studies (one case per manufactured case and BC set) are in
+:mod:`verification.cases.mms`.
 """
 from __future__ import annotations
 
@@ -245,7 +246,7 @@ def boundary_conditions(case: ManufacturedCase, bc_set: str) -> list[BoundaryCon
     for end, values in (("a", wa), ("b", wb)):
         for name in spec[end]:
             if name in module.STATES:
-                bc = fix_state(module, end, name, float(values[module.STATES.index(name)]))
+                bc = fix_state(module, end, name, float(values[module.STATE_INDEX[name]]))
                 if bc_set == FINITE_DIFFERENCE_BC_SET:
                     bc = BoundaryCondition(bc.residual, None, bc.label)
                 out.append(bc)
@@ -371,108 +372,3 @@ def convergence_study(name: str, bc_set: str, order: int, intervals: Sequence[in
         niters.append(result.niter)
     return ConvergenceStudy(name, bc_set, order, intervals, tuple(errors), observed_orders(intervals, errors),
                             tuple(niters))
-
-
-def format_study(study: ConvergenceStudy) -> str:
-    errs = "  ".join(f"{e:9.3e}" for e in study.errors)
-    obs = "  ".join(f"{p:5.2f}" for p in study.observed)
-    return (f"{study.case:9s} {study.bc_set:15s} {study.order:5d}  {str(study.intervals):17s} "
-            f"{errs}   {obs}")
-
-
-def main() -> None:
-    print("observed order p = ln(E_h/E_h/2)/ln 2 at the mesh points (E: max relative error over states)")
-    print(f"{'case':9s} {'BCs':15s} {'order':5s}  {'intervals':17s} {'errors':43s}   observed orders")
-    for name in ("static2d", "static3d"):
-        for bc_set in BC_SETS:
-            for order in (4, 6, 8):
-                print(format_study(convergence_study(name, bc_set, order)))
-    for name in ("jump2d", "jump3d"):
-        for order in (4, 6, 8):
-            print(format_study(convergence_study(name, "clamped-loaded", order)))
-
-
-if __name__ == "__main__":
-    main()
-
-
-# --------------------------------------------------------------------------- #
-# registration (verification.registry, area "mms")                            #
-# --------------------------------------------------------------------------- #
-#: |observed - expected| allowed on the finest pair of levels (tests/test_mms.py
-#: uses the same): the levels are in the asymptotic range and >= 20x above the
-#: round-off floor, which shifts the fitted order by <= 0.07 at order 8 (LEVELS).
-ORDER_TOLERANCE = 0.1
-
-#: (manufactured case, BC set) pairs registered: every BC set for the smooth
-#: cases, the clamped-loaded set for the property jumps.
-STUDIES = tuple([(name, bc) for name in ("static2d", "static3d") for bc in BC_SETS]
-                + [(name, "clamped-loaded") for name in ("jump2d", "jump3d")])
-ORDERS = (4, 6, 8)
-
-#: Meshes of the registered studies: LEVELS with one coarser level in front, so that
-#: each study has 5 meshes (4 refinements) while the judged finest pair is LEVELS'
-#: own.  The jumps need an even number of intervals (the join at L/2 is a mesh
-#: point), so their order-8 study adds 6 intervals between 4 and 8 instead of 1.
-REGISTERED_LEVELS = {4: (4,) + LEVELS[4], 6: (2,) + LEVELS[6], 8: (1,) + LEVELS[8]}
-JUMP_LEVELS_ORDER_8 = (2, 4, 6, 8, 16)
-
-
-def registered_levels(name: str, order: int) -> tuple[int, ...]:
-    """The meshes (numbers of uniform intervals) of a registered study."""
-    if name.startswith("jump") and order == 8:
-        return JUMP_LEVELS_ORDER_8
-    return REGISTERED_LEVELS[order]
-
-
-def error_figure(study: ConvergenceStudy, command: str) -> dict:
-    """Figure spec (verification convention): error against h, with C h^p through the finest point."""
-    h = [LENGTH / n for n in study.intervals]
-    anchor = study.errors[-1] / h[-1] ** study.order
-    return {"title": f"MMS {study.case}, {study.bc_set}, order {study.order}: observed "
-                     f"{study.finest_order:.2f}",
-            "x_label": "h [m]", "y_label": "max relative error at the mesh points [-]",
-            "log_x": True, "log_y": True, "kind": "line",
-            "series": [{"label": "collocation (computed)", "x": h, "y": list(study.errors), "role": "computed"},
-                       {"label": f"slope {study.order} (expected)", "x": h, "y": [anchor * v ** study.order for v in h],
-                        "role": "reference"}],
-            "command": command}
-
-
-def _mms_case(name: str, bc_set: str):
-    from .registry import Measurement
-    out = []
-    command = f"riser verify -k 'mms.{name}.{bc_set}' --force"
-    for order in ORDERS:
-        study = convergence_study(name, bc_set, order, registered_levels(name, order))
-        out.append(Measurement(
-            value=study.finest_order, reference=float(study.order), variant=f"{name}/{bc_set}/order {order}",
-            details={"h": [LENGTH / n for n in study.intervals], "intervals": list(study.intervals),
-                     "error": list(study.errors), "observed": list(study.observed),
-                     "newton_iterations": list(study.niter), "expected_order": study.order,
-                     "case": name, "bc_set": bc_set, "order": order,
-                     "figures": [error_figure(study, command)]}))
-    return out
-
-
-def register_cases() -> None:
-    """Register one case per (manufactured case, BC set), a record per order (once)."""
-    from .registry import CASES, Case, register
-    for name, bc_set in STUDIES:
-        case_name = f"mms.{name}.{bc_set}"
-        if any(c.name == case_name for c in CASES):
-            continue
-        register(Case(
-            name=case_name, area="mms", variant="static2d" if name.endswith("2d") else "static3d",
-            reference="the scheme's order 2K - 2 at the mesh points (Lobatto IIIA, K = 3, 4, 5); manufactured "
-                      "solution with the source q = w*' - f(s, w*; p) derived symbolically from the "
-                      "first-order system (Salari & Knupp, SAND2000-1444)",
-            metric="observed_order", tolerance=ORDER_TOLERANCE,
-            tolerance_reason="the issue asks within 0.1 over >= 4 refinements (here 5 meshes); the judged "
-                             "finest pair of uniform levels is in the asymptotic range (consecutive orders agree "
-                             "to 0.05) and >= 20x above the round-off floor, which moves the order by <= 0.07 "
-                             "at order 8",
-            compute=functools.partial(_mms_case, name, bc_set)))
-
-
-register_cases()

@@ -1,21 +1,19 @@
-r"""The catenary limits and frame invariances of the static solver.
+r"""The cable and the heavy rod between two points: the static problems of the catenary
+limits and of the frame invariances.
 
-Cases (registered on import, listed in ``registry.CASE_MODULES``):
+* the cable variant (``Features(planar=True, bending=False)``: states T, phi, x, y,
+  s*) hanging between two fixed points (:func:`solve_cable_suspended`), and on a
+  flat elastic seabed (:func:`solve_cable_touchdown`), for comparison with the
+  elastic catenary of Irvine, *Cable Structures* (1981) ch. 1-2
+  (:mod:`solvers.catenary`);
+* static2d with pinned ends as EI -> 0 (:func:`solve_rod_sequence`), whose end
+  boundary layer has width ~ sqrt(EI/T);
+* the same heavy rod in static2d and static3d (:func:`solve_planar_pair`), and in
+  static3d rotated about the vertical axis j (:func:`solve_rotated_pair`).
 
-``limits.catenary.cable_suspended``
-    The cable variant (``Features(planar=True, bending=False)``: states T, phi, x, y,
-    s*) hanging between two fixed points, against the elastic catenary of Irvine,
-    *Cable Structures* (1981) ch. 1-2 (:func:`solvers.catenary.solve_suspended`):
-    end tensions and end angles to 1e-8 relative.
-``limits.catenary.cable_touchdown``
-    The cable with a flat elastic seabed (``loads=("seabed",)``) against
-    :func:`solvers.catenary.solve_touchdown` (rigid seabed).
-``limits.catenary.rod_to_cable``
-    static2d with pinned ends and EI -> 0: the outer difference from the catenary
-    decreases and the end boundary layer has width ~ sqrt(EI/T) (fitted exponent 0.5).
-``invariance.planar_vs_3d`` / ``invariance.rotation_about_vertical``
-    static2d equals static3d on a planar problem; static3d is unchanged by a rotation
-    of the problem about the vertical axis j.
+The cases are ``limits.catenary.*`` (:mod:`verification.cases.limits`) and
+``invariance.planar_vs_3d``, ``invariance.rotation_about_vertical``
+(:mod:`verification.cases.invariance`).
 
 The elastic seabed and the touchdown point (derived)
 -----------------------------------------------------
@@ -57,18 +55,16 @@ from scipy import optimize
 from derivation.codegen import load_variant
 from derivation.features import Features
 from generated import static2d, static3d
+from generated.rotation import rotation
 from solvers import catenary
 from solvers.collocation import solve_static
 from solvers.problem import Segment, StaticProblem, fix_state
-from solvers.scene_problem import rotation_and_partials
-
-from .registry import Case, Measurement, register
 
 IRVINE = "Irvine, Cable Structures (1981), ch. 1-2 (elastic catenary, solvers.catenary)"
 
-#: The span (SI): L [m], w [N/m], EA [N], dx, dy [m]; registry.SUSPENDED_SPANS[0].
+#: The span (SI): L [m], w [N/m], EA [N], dx, dy [m]; cases.benchmark.SUSPENDED_SPANS[0].
 L, W, EA, DX, DY = 1000.0, 1.0e3, 1.0e9, 800.0, 300.0
-#: Touchdown span (registry.TOUCHDOWN_SPANS[0]): hang-off DY_TD above the seabed.
+#: Touchdown span (cases.benchmark.TOUCHDOWN_SPANS[0]): hang-off DY_TD above the seabed.
 DX_TD, DY_TD = 800.0, 300.0
 Y_SEABED = -50.0
 #: Contact stiffness (N/m^2): lambda = sqrt(H'/k) ~ 0.1 m, delta = w/k ~ 5e-5 m; the
@@ -108,7 +104,7 @@ def _checked(result, what):
 
 
 # --------------------------------------------------------------------------- #
-# 1. the cable                                                                #
+# the cable                                                                   #
 # --------------------------------------------------------------------------- #
 def solve_cable_suspended():
     """(result, closed form) for the cable between (0, 0) and (DX, DY)."""
@@ -124,23 +120,9 @@ def solve_cable_suspended():
     return _checked(solve_static(problem, guess, tol=TOL, order=ORDER), "cable"), closed
 
 
-def _cable_suspended_case():
-    res, closed = solve_cable_suspended()
-    mod = cable_module()
-    i_T, i_phi = mod.STATES.index("T"), mod.STATES.index("phi")
-    w_end = res.sol(np.array([0.0, L]))
-    out = []
-    for k, end in enumerate(("A", "B")):
-        out.append(Measurement(value=w_end[i_T, k], reference=closed.end_tensions()[k], metric=f"T_{end}",
-                               units="N", details={"n_nodes": len(res.mesh)}))
-        out.append(Measurement(value=w_end[i_phi, k], reference=closed.end_angles()[k], metric=f"phi_{end}",
-                               units="rad", details={"n_nodes": len(res.mesh)}))
-    return out
-
-
 def locate_crossing(result, module, level, s_lo, s_hi):
     """(s, x) where y(s) crosses ``level`` in [s_lo, s_hi] (brentq on the collocation polynomial)."""
-    iy, ix = module.STATES.index("y"), module.STATES.index("x")
+    iy, ix = module.STATE_INDEX["y"], module.STATE_INDEX["x"]
     f = lambda s: float(result.sol(np.array([s]))[iy, 0]) - level
     s_c = optimize.brentq(f, s_lo, s_hi, xtol=1e-13, rtol=4 * np.finfo(float).eps)
     return s_c, float(result.sol(np.array([s_c]))[ix, 0])
@@ -157,7 +139,7 @@ def solve_cable_touchdown(k_seabed: float = K_SEABED):
                                                    "y_seabed": Y_SEABED}, "cable")], bcs)
     rigid = catenary.solve_touchdown(L, W, EA, DX_TD, DY_TD)
     base = _profile_guess(mod, rigid.profile)
-    iy = mod.STATES.index("y")
+    iy = mod.STATE_INDEX["y"]
 
     def guess(s):
         g = base(s)
@@ -172,21 +154,8 @@ def solve_cable_touchdown(k_seabed: float = K_SEABED):
     return res, mod, rigid, math.sqrt(H_prime / k_seabed), delta
 
 
-def _cable_touchdown_case():
-    res, mod, rigid, lam, delta = solve_cable_touchdown()
-    s_td = rigid.grounded_length
-    _, x_c = locate_crossing(res, mod, Y_SEABED, s_td - 20.0, s_td + 20.0)
-    # rigid seabed lowered by delta/2, hang-off correspondingly higher (module docstring)
-    shifted = catenary.solve_touchdown(L, W, EA, DX_TD, DY_TD + 0.5 * delta)
-    predicted = shifted.touchdown_x + lam
-    return [Measurement(value=x_c, reference=predicted, metric="x_touchdown", units="m",
-                        details={"x_rigid_closed_form": rigid.touchdown_x, "raw_difference": x_c - rigid.touchdown_x,
-                                 "lambda": lam, "delta": delta, "k_seabed": K_SEABED,
-                                 "n_nodes": len(res.mesh)})]
-
-
 # --------------------------------------------------------------------------- #
-# 2. the rod as EI -> 0                                                       #
+# the rod as EI -> 0                                                          #
 # --------------------------------------------------------------------------- #
 #: EI / (T_A L^2): boundary layers sqrt(ratio) L = 31.6 m ... 0.32 m.
 EI_RATIOS = (1e-3, 1e-4, 1e-5, 1e-6, 1e-7)
@@ -214,7 +183,8 @@ def rod_problem(EI, module=static2d, end_b=(DX, DY, 0.0), psi_a=0.0):
     return StaticProblem(module, [Segment(0.0, L, params, "rod")], bcs)
 
 
-def _catenary_rod_guess(module, closed):
+def catenary_rod_guess(module, closed):
+    """The catenary ``closed`` as rod states of ``module`` (curvature w cos(phi)/T), s (M,) -> (N, M)."""
     def extra(p):
         return {"Omega_eta": W * np.cos(p.phi) / p.T}
     return _profile_guess(module, closed.profile, extra)
@@ -224,7 +194,7 @@ def solve_rod_sequence(ratios=EI_RATIOS):
     """[(EI, result)] for decreasing EI, each started from the previous solution."""
     closed = catenary.solve_suspended(L, W, EA, DX, DY)
     T_A = closed.end_tensions()[0]
-    guess = _catenary_rod_guess(static2d, closed)
+    guess = catenary_rod_guess(static2d, closed)
     out = []
     for r in ratios:
         EI = r * T_A * L ** 2
@@ -237,7 +207,7 @@ def solve_rod_sequence(ratios=EI_RATIOS):
 
 def boundary_layer_width(result, closed, s_max):
     """The s at which 1 - Omega(s)/kappa_cat(s) first falls to 1/e (from 1 at the pinned end s = 0)."""
-    i_om = static2d.STATES.index("Omega_eta")
+    i_om = static2d.STATE_INDEX["Omega_eta"]
     prof = closed.profile
     kappa = lambda s: W * np.cos(prof(np.array([s])).phi[0]) / prof(np.array([s])).T[0]
     f = lambda s: 1.0 - float(result.sol(np.array([s]))[i_om, 0]) / kappa(s) - math.exp(-1.0)
@@ -249,69 +219,42 @@ def outer_difference(result, closed):
     s = np.linspace(0.2 * L, 0.8 * L, 61)
     w = result.sol(s)
     p = closed.profile(s)
-    ix, iy = static2d.STATES.index("x"), static2d.STATES.index("y")
+    ix, iy = static2d.STATE_INDEX["x"], static2d.STATE_INDEX["y"]
     return float(max(np.max(np.abs(w[ix] - p.x)), np.max(np.abs(w[iy] - p.y))) / L)
 
 
-def _rod_to_cable_case():
-    seq, closed = solve_rod_sequence()
-    T_A = closed.end_tensions()[0]
-    widths = [boundary_layer_width(res, closed, 6.0 * math.sqrt(EI / T_A)) for EI, res in seq]
-    outer = [outer_difference(res, closed) for _, res in seq]
-    eis = np.array([EI for EI, _ in seq])
-    slope_width = float(np.polyfit(np.log(eis), np.log(widths), 1)[0])
-    # the outer difference must fall at every step (value 1 when it does)
-    decreasing = float(all(b < a for a, b in zip(outer, outer[1:])))
-    details = {"EI": eis.tolist(), "EI/(T L^2)": list(EI_RATIOS), "width": widths,
-               "width/sqrt(EI/T_A)": [wd / math.sqrt(e / T_A) for wd, e in zip(widths, eis)],
-               "outer_difference": outer, "outer_slope": float(np.polyfit(np.log(eis), np.log(outer), 1)[0])}
-    return [Measurement(value=slope_width, reference=0.5, metric="layer_width_exponent", details=details),
-            Measurement(value=decreasing, reference=1.0, metric="outer_difference_decreasing",
-                        tolerance=0.0, details={**details, "tolerance_reason": "a yes/no outcome"})]
-
-
 # --------------------------------------------------------------------------- #
-# 3. invariances                                                              #
+# invariances                                                                 #
 # --------------------------------------------------------------------------- #
-#: EI of the invariance problems: EI/(T_A L^2) = 1e-4, a 10 m end layer.
-def _invariance_EI(closed):
+def invariance_EI(closed) -> float:
+    """EI (N m^2) of the invariance problems: EI/(T_A L^2) = 1e-4, a 10 m end layer."""
     return 1e-4 * closed.end_tensions()[0] * L ** 2
 
 
-def _embed_planar_rows(w2):
+def embed_planar_rows(w2):
     """static2d states (7, M) placed in the static3d order (theta = psi = z = 0), (13, M)."""
     w3 = np.zeros((len(static3d.STATES), w2.shape[1]))
     for i, name in enumerate(static2d.STATES):
-        w3[static3d.STATES.index(name)] = w2[i]
+        w3[static3d.STATE_INDEX[name]] = w2[i]
     return w3
 
 
 def solve_planar_pair():
+    """(static2d result, static3d result) of the same planar heavy rod, each from the catenary."""
     closed = catenary.solve_suspended(L, W, EA, DX, DY)
-    EI = _invariance_EI(closed)
-    r2 = _checked(solve_static(rod_problem(EI), _catenary_rod_guess(static2d, closed), tol=TOL, order=ORDER),
+    EI = invariance_EI(closed)
+    r2 = _checked(solve_static(rod_problem(EI), catenary_rod_guess(static2d, closed), tol=TOL, order=ORDER),
                   "planar 2d")
     # The 3-D solve starts from the catenary (not from r2), so that it finds its solution itself.
-    g2 = _catenary_rod_guess(static2d, closed)
-    r3 = _checked(solve_static(rod_problem(EI, static3d), lambda s: _embed_planar_rows(g2(s)), tol=TOL,
+    g2 = catenary_rod_guess(static2d, closed)
+    r3 = _checked(solve_static(rod_problem(EI, static3d), lambda s: embed_planar_rows(g2(s)), tol=TOL,
                                order=ORDER), "planar 3d")
     return r2, r3
 
 
-def _max_rel(a, b):
+def relative_difference(a: np.ndarray, b: np.ndarray) -> float:
+    """max |a - b| / max |b| (a, b of the same shape)."""
     return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
-
-
-def _planar_vs_3d_case():
-    r2, r3 = solve_planar_pair()
-    s = r2.mesh  # mesh points: where the error estimate (<= TOL) holds
-    w2, w3 = r2.sol(s), r3.sol(s)
-    out = [Measurement(value=_max_rel(w3[static3d.STATES.index(n)], w2[static2d.STATES.index(n)]), reference=0.0,
-                       metric=f"max_rel_diff[{n}]") for n in ("T", "Omega_eta", "x", "y")]
-    scale = {"Omega_xi": np.max(np.abs(w2[static2d.STATES.index("Omega_eta")])), "z": L, "theta": 1.0, "psi": 1.0}
-    out += [Measurement(value=float(np.max(np.abs(w3[static3d.STATES.index(n)]))) / scale[n], reference=0.0,
-                        metric=f"max_rel[{n}]") for n in scale]
-    return out
 
 
 ROTATION_TOL = 1e-10
@@ -319,7 +262,7 @@ ROTATION_TOL = 1e-10
 ROTATION = math.radians(35.0)
 
 
-def _rotate_about_j(v, a):
+def rotate_about_j(v, a):
     """R_j(a) v for inertial vectors v (3, ...): x' = cos a x + sin a z, z' = -sin a x + cos a z."""
     c, s_ = math.cos(a), math.sin(a)
     return np.stack([c * v[0] + s_ * v[2], v[1], -s_ * v[0] + c * v[2]])
@@ -332,13 +275,13 @@ def rotated_angles(phi0, a):
     eta = -sin(psi) xi' + cos(psi) eta', xi', eta' the rows of R_theta R_phi.
     """
     phi0 = np.atleast_1d(np.asarray(phi0, dtype=float))
-    zeta = _rotate_about_j(np.stack([np.cos(phi0), np.sin(phi0), 0 * phi0]), a)
-    eta = _rotate_about_j(np.stack([0 * phi0, 0 * phi0, 1 + 0 * phi0]), a)
+    zeta = rotate_about_j(np.stack([np.cos(phi0), np.sin(phi0), 0 * phi0]), a)
+    eta = rotate_about_j(np.stack([0 * phi0, 0 * phi0, 1 + 0 * phi0]), a)
     theta = -np.arcsin(np.clip(zeta[2], -1.0, 1.0))
     phi = np.unwrap(np.arctan2(zeta[1], zeta[0]))
     psi = np.empty_like(phi)
     for k in range(len(phi)):
-        C = rotation_and_partials(phi[k], theta[k], 0.0)[0]
+        C = rotation(phi[k], theta[k], 0.0)
         psi[k] = math.atan2(-float(eta[:, k] @ C[1]), float(eta[:, k] @ C[2]))
     return phi, theta, psi
 
@@ -346,95 +289,20 @@ def rotated_angles(phi0, a):
 def solve_rotated_pair(a=ROTATION):
     """(unrotated static3d result, rotated static3d result)."""
     _, r3 = solve_planar_pair()
-    end_b = _rotate_about_j(np.array([DX, DY, 0.0]), a)
-    phi_a = float(r3.sol(np.array([0.0]))[static3d.STATES.index("phi"), 0])
+    end_b = rotate_about_j(np.array([DX, DY, 0.0]), a)
+    phi_a = float(r3.sol(np.array([0.0]))[static3d.STATE_INDEX["phi"], 0])
     psi_a = float(rotated_angles(phi_a, a)[2][0])  # the base's twist orientation, rotated too
-    EI = _invariance_EI(catenary.solve_suspended(L, W, EA, DX, DY))
+    EI = invariance_EI(catenary.solve_suspended(L, W, EA, DX, DY))
     problem = rod_problem(EI, static3d, tuple(end_b), psi_a=psi_a)
-    S = static3d.STATES
+    I3 = static3d.STATE_INDEX
 
     def guess(s):
         w = r3.sol(s).copy()
-        phi, theta, psi = rotated_angles(w[S.index("phi")], a)
-        w[S.index("phi")], w[S.index("theta")], w[S.index("psi")] = phi, theta, psi
-        xyz = _rotate_about_j(np.stack([w[S.index(n)] for n in ("x", "y", "z")]), a)
+        phi, theta, psi = rotated_angles(w[I3["phi"]], a)
+        w[I3["phi"]], w[I3["theta"]], w[I3["psi"]] = phi, theta, psi
+        xyz = rotate_about_j(np.stack([w[I3[n]] for n in ("x", "y", "z")]), a)
         for n, row in zip(("x", "y", "z"), xyz):
-            w[S.index(n)] = row
+            w[I3[n]] = row
         return w
     rr = _checked(solve_static(problem, guess, tol=ROTATION_TOL, order=ORDER, max_nodes=4000), "rotated 3d")
     return r3, rr
-
-
-def _rotation_case():
-    r3, rr = solve_rotated_pair()
-    # the unrotated solution's mesh points, where its error is <= TOL (between them its
-    # continuous extension has only the stage order); rr's mesh is finer still
-    s = r3.mesh
-    w0, w1 = r3.sol(s), rr.sol(s)
-    S = static3d.STATES
-    kappa = lambda w: np.hypot(w[S.index("Omega_xi")], w[S.index("Omega_eta")])
-    return [Measurement(value=_max_rel(w1[S.index("T")], w0[S.index("T")]), reference=0.0, metric="max_rel_diff[T]"),
-            Measurement(value=_max_rel(kappa(w1), kappa(w0)), reference=0.0, metric="max_rel_diff[|Omega|]"),
-            Measurement(value=_max_rel(np.stack([w1[S.index(n)] for n in ("x", "y", "z")]),
-                                       _rotate_about_j(np.stack([w0[S.index(n)] for n in ("x", "y", "z")]), ROTATION)),
-                        reference=0.0, metric="max_rel_diff[R r]")]
-
-
-# --------------------------------------------------------------------------- #
-# registration                                                                #
-# --------------------------------------------------------------------------- #
-register(Case(
-    name="limits.catenary.cable_suspended", area="limits", variant="cable2d",
-    reference=f"{IRVINE}: solve_suspended(L=1000 m, w=1 kN/m, EA=1e9 N, dx=800 m, dy=300 m) end tensions "
-              "and angles",
-    metric="end T, phi", tolerance=1e-8, relative=True,
-    tolerance_reason="order-8 collocation with the global error estimate driven to 1e-11 of each state's "
-                     "scale (measured ~2e-13 at the ends); the closed form is solved by brentq to ~1e-15; "
-                     "1e-8 leaves a factor >1000, while a missing stretch term (H s/EA ~ 5e-4 L) or a wrong "
-                     "weight moves T by >1e-4",
-    compute=_cable_suspended_case))
-
-register(Case(
-    name="limits.catenary.cable_touchdown", area="limits", variant="cable2d_seabed",
-    reference=f"{IRVINE}: solve_touchdown on a rigid seabed lowered by delta/2 = w/(2k), plus the contact "
-              "layer lambda = sqrt(H(1+H/EA)/k) (derived in the module docstring); the raw difference "
-              "from the rigid closed form (~lambda = 0.083 m at k = 1e7 N/m^2) is in the details",
-    metric="x where y crosses y_seabed", tolerance=1e-8, relative=True, units="m",
-    tolerance_reason="the small-angle matching leaves O(lambda^3/R^2) ~ 1e-7 m (R = H/w), the solver "
-                     "~1e-11 relative: both under 1e-8 x 640 m = 6e-6 m, while dropping the lambda "
-                     "correction misses by 1.3e-4 relative and dropping delta/2 by ~1e-7 relative",
-    compute=_cable_touchdown_case))
-
-register(Case(
-    name="limits.catenary.rod_to_cable", area="limits", variant="static2d",
-    reference=f"{IRVINE}; boundary layer of a taut beam (Irvine ch. 3): Omega = kappa_cat (1 - exp(-s/l)), "
-              "l = sqrt(EI/T), at a pinned end; EI/(T_A L^2) = 1e-3 ... 1e-7",
-    metric="fitted exponent of the layer width in EI", tolerance=0.02,
-    tolerance_reason="the width is sqrt(EI/T_A) (1 - c l/L) with c ~ 2.6 (measured: T and kappa vary by "
-                     "O(l/R) across the layer), which biases the fitted slope by ~-0.01 over this range; "
-                     "0.02 leaves a factor 2, while a wrong layer law (exponent 1, or 1/4 for a beam on a "
-                     "foundation) is off by >= 0.25",
-    compute=_rod_to_cable_case))
-
-register(Case(
-    name="invariance.planar_vs_3d", area="invariance", variant="static3d",
-    reference="static2d vs static3d on the same pinned-pinned heavy rod (theta = psi = z = 0): the 3-D "
-              "equations restricted to the plane are the 2-D ones (seed II.14, II.121-II.126)",
-    metric="max |difference| / max |value| at the mesh points", tolerance=1e-9,
-    tolerance_reason="each is solved to 1e-11 of the state scale; identical discrete equations on the "
-                     "planar subspace give agreement to round-off (measured ~1e-16), and 1e-9 also covers "
-                     "different adapted meshes (2 x 1e-11 times the estimate's reliability), while a "
-                     "wrong sign or factor in a 3-D term is O(1)",
-    compute=_planar_vs_3d_case))
-
-register(Case(
-    name="invariance.rotation_about_vertical", area="invariance", variant="static3d",
-    reference="static3d: the heavy rod with its end points rotated by 35 deg about the vertical j "
-              "(gravity -W j unchanged) has the same T and |Omega| = sqrt(Omega_xi^2 + Omega_eta^2), and "
-              "positions R r",
-    metric="max |difference| / max |value| at the unrotated mesh points", tolerance=1e-9,
-    tolerance_reason="the rotated problem is solved to 1e-10 (order 8; its error estimate reaches a "
-                     "round-off floor near 1e-10 with theta, psi != 0), the unrotated one to 1e-11; 1e-9 "
-                     "leaves a factor 10 for the estimate (measured 3e-11 on |Omega|), while a rotation "
-                     "that changed the mechanics (a gravity not along j) changes T by O(1)",
-    compute=_rotation_case))

@@ -1,4 +1,4 @@
-"""Benchmark of the code-generation layer (run: ``python -m verification.bench_codegen``).
+"""Benchmark of the code-generation layer (run: ``riser bench codegen``).
 
 Measures, and prints (nothing here asserts on time):
 
@@ -17,7 +17,6 @@ The numbers are written as JSON to ``results/bench_codegen.json``.
 """
 from __future__ import annotations
 
-import json
 import platform
 import subprocess
 import sys
@@ -31,6 +30,7 @@ import sympy as sp
 
 from derivation import codegen
 from derivation import symbols as S
+from analysis.jsonio import to_json
 from derivation.features import PRESETS
 
 M_NODES = 1000
@@ -239,10 +239,7 @@ def time_regeneration() -> dict:
     costs, imports included), and stage by stage in this process.
     """
     with tempfile.TemporaryDirectory() as tmp:
-        code = f"from derivation import generated_tree; generated_tree.write_variants({tmp!r})"
-        t0 = time.perf_counter()
-        subprocess.run([sys.executable, "-c", code], check=True)
-        fresh = time.perf_counter() - t0
+        fresh = regenerate(tmp)
     print(f"  write_variants in a fresh interpreter: {fresh:.2f} s")
     build = gen = 0.0
     with tempfile.TemporaryDirectory() as tmp:
@@ -268,6 +265,7 @@ def rel_diff(a, b) -> float:
 
 
 def main() -> int:
+    """``riser bench codegen``: print (a) and (b), write results/bench_codegen.json; exit code 0."""
     print("(a) full regeneration of all presets")
     regen = time_regeneration()
     print(f"  in process: total {regen['total_s']:.2f} s (derive {regen['derive_s']:.2f} s, "
@@ -330,19 +328,16 @@ def main() -> int:
                      "sympy": sp.__version__, "generator": codegen.GENERATOR_VERSION},
     }
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps(result, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    RESULTS.write_text(to_json(result, indent=2, sort_keys=True) + "\n", encoding="utf-8")
     print(f"wrote {RESULTS}")
     return 0
 
 
-if __name__ == "__main__":
-    sys.exit(main())
-
 
 # --------------------------------------------------------------------------- #
-# registered cases (verification.registry)                                    #
+# what the cases measure (cases.ledger, cases.speed)                         #
 # --------------------------------------------------------------------------- #
-#: The issue's bound on generated / hand-written time for static3d rhs + jac.
+#: The target: generated / hand-written time for static3d rhs + jac at most this.
 GENERATED_OVER_HAND_LIMIT = 2.0
 
 
@@ -370,27 +365,7 @@ def differing_files(a: Path, b: Path) -> list[str]:
                                      and (a / n).read_bytes() == (b / n).read_bytes())]
 
 
-def _regeneration_case():
-    from .registry import Measurement
-    from .records import ROOT
-    with tempfile.TemporaryDirectory() as first, tempfile.TemporaryDirectory() as second:
-        t1, t2 = regenerate(first), regenerate(second)
-        between = differing_files(Path(first), Path(second))
-        committed = differing_files(Path(first), ROOT / "generated")
-        n_files = len(list(Path(first).glob("*.py")))
-    common = {"presets": sorted(PRESETS), "files": n_files}
-    return [
-        Measurement(value=len(between), reference=0.0, metric="files_differing[run 1 vs run 2]",
-                    details={**common, "differing": between}),
-        Measurement(value=len(committed), reference=0.0, metric="files_differing[vs committed generated/]",
-                    details={**common, "differing": committed}),
-        Measurement(value=t1, reference=None, metric="regeneration_time", units="s", sense="info",
-                    details={**common, "times_s": [t1, t2],
-                             "what": "write_variants of every preset in a fresh interpreter (imports included)"}),
-    ]
-
-
-def generated_over_hand(repeats: int = REPEATS) -> dict:
+def generated_over_hand() -> dict:
     """Best-of times of static3d rhs + jac at M_NODES: generated, hand-written, lambdify; their ratios."""
     import generated.static3d as gen
     p = {name: PARAMS_3D_STATIC.get(name, 0.0) for name in gen.PARAMS}
@@ -404,38 +379,3 @@ def generated_over_hand(repeats: int = REPEATS) -> dict:
     times = best_times(fns, {key: 50 for key in fns})
     return {"times_s": times, "agreement": agreement, "M": M_NODES,
             "ratio": times["generated"] / times["hand"], "ratio_joint": times["generated_joint"] / times["hand"]}
-
-
-def _generated_over_hand_case():
-    from .registry import Measurement
-    m = generated_over_hand()
-    return [Measurement(value=m["ratio"], reference=GENERATED_OVER_HAND_LIMIT,
-                        details={"times_s": m["times_s"], "ratio_joint_rhs_jac": m["ratio_joint"], "M": m["M"],
-                                 "hand_vs_generated_max_rel_diff": m["agreement"], "repeats": REPEATS,
-                                 "command": "riser bench codegen"})]
-
-
-def register_cases() -> None:
-    """Register the code-generation cases (once)."""
-    from .registry import CASES, Case, register
-    if any(c.name.startswith("codegen.") for c in CASES):
-        return
-    register(Case(
-        name="codegen.regeneration", area="ledger", variant="generated",
-        reference="byte-identical output of two fresh `write_variants` runs, and of the committed generated/ "
-                  "(what `riser derive --check` checks); the regeneration time is data",
-        metric="files_differing", tolerance=0.0,
-        tolerance_reason="a file count is exact: code generation must be deterministic (sorted symbols, "
-                         "no hash-ordered sets, no time stamps), so any difference is a defect",
-        compute=_regeneration_case, units="files", quick=False))
-    register(Case(
-        name="codegen.generated_vs_hand", area="speed", variant="static3d",
-        reference="a hand-written NumPy static3d rhs + jac (this module, written from II.103-II.118), timed "
-                  "in the same process and interleaved repeats",
-        metric="time_ratio[generated/hand]", tolerance=0.0, sense="at_most",
-        tolerance_reason="the issue's target is generated code at most 2x the hand-written time; the ratio "
-                         "of two timings taken in interleaved best-of-15 repeats needs no slack of its own",
-        compute=_generated_over_hand_case))
-
-
-register_cases()

@@ -1,17 +1,16 @@
-r"""Registered verification cases of the linear dynamics (area ``dynamics``; the benchmark in ``speed``).
+r"""Area ``dynamics``: linear dynamics and stability of straight pipes and of real risers.
 
-Registered on import (``registry.CASE_MODULES``).  The computations are those of
-:mod:`verification.modes_cases` (straight pipes on the generated ``dynamic2d`` /
-``dynamic3d``, linearised by :mod:`solvers.modes`) and of
-:mod:`solvers.scene_modes` (real risers from the example scenes); the references
-are those of :mod:`verification.references_dynamics`.
+The computations are those of :mod:`verification.builders.pipes` (straight pipes
+on the generated ``dynamic2d`` / ``dynamic3d``, linearised by :mod:`solvers.modes`)
+and of :func:`analysis.scene_modes` (real risers from the example scenes); the
+references are those of :mod:`verification.references.dynamics`.
 
 About the Gregory & Paidoussis comparison (what the reference really is)
 -----------------------------------------------------------------------
 The per-beta ``u_cr`` records compare the model with the *exact method* of
 Gregory & Paidoussis (1966) -- the 4x4 characteristic determinant of the exact
 solution of the scalar equation eta'''' + u^2 eta'' + 2 sqrt(beta) u eta_t' +
-eta_tt = 0 -- **recomputed here** (:func:`references_dynamics.cantilever_flutter`),
+eta_tt = 0 -- **recomputed here** (:func:`verification.references.dynamics.cantilever_flutter`),
 not numbers read off the 1966 paper: the published stability curve is a figure,
 and the only published numbers at hand (``/work/shared/REFERENCES.md``) are
 u_cr ~ 5.6 at beta = 0.2 (Paidoussis 1998, two digits), Beck's P L^2/EI = 20.05
@@ -28,7 +27,7 @@ Cases
     frequencies against Rayleigh / Euler-Bernoulli closed forms;
 ``dynamics.euler_zero_frequency``
     the load at which the lowest frequency reaches zero against the static
-    solver's bifurcation (:func:`verification.buckling.euler_critical_load`), 1e-6;
+    solver's bifurcation (:func:`verification.builders.columns.euler_critical_load`), 1e-6;
 ``dynamics.beck``
     the follower-loaded column flutters at Beck's load;
 ``dynamics.pipe_divergence``
@@ -56,46 +55,58 @@ import math
 
 import numpy as np
 
+import analysis
 from solvers import modes as md
 
-from . import modes_cases as mc
-from . import references_dynamics as ref
-from .registry import Case, Measurement, register
+from ..builders import pipes as mc
+from ..builders.columns import euler_critical_load
+from ..references import dynamics as ref
+from ..registry import Case, Measurement, register, verify_command
 
 GP = ("Gregory & Paidoussis (1966) exact method (characteristic determinant), recomputed in "
-      "verification.references_dynamics.cantilever_flutter")
-
-
-def command(name: str) -> str:
-    """The shell command that reproduces the records of case ``name``."""
-    return f"python -m verification.registry -k {name}"
+      "verification.references.dynamics.cantilever_flutter")
 
 
 # --------------------------------------------------------------------------- #
 # frequencies                                                                 #
 # --------------------------------------------------------------------------- #
-def _comparisons(name: str, rows, **extra) -> list[Measurement]:
+def comparisons(name: str, rows, **extra) -> list[Measurement]:
     return [Measurement(value=r.computed, reference=r.reference, variant=extra.get("variant"),
-                        details={"mode": r.case, "command": command(name)}) for r in rows]
+                        details={"mode": r.case, "command": verify_command(name)}) for r in rows]
 
 
-def _string():
+def string_frequencies_case() -> list[Measurement]:
+    """Taut-string frequencies: with the model's bending and stretch factors, and the bare formula."""
     rows = mc.string_case()
     corrected = [r for r in rows if "corrected" in r.case]
     raw = [r for r in rows if "raw" in r.case]
-    out = _comparisons("dynamics.string", corrected)
+    out = comparisons("dynamics.string", corrected)
     # the bare string formula: the bending stiffness EI k^2/T shifts omega by ~EI k^2/(2T) <= 1.3e-4
     out += [Measurement(value=r.computed, reference=r.reference, tolerance=2e-4, metric="omega (bare string formula)",
-                        details={"mode": r.case, "command": command("dynamics.string"),
+                        details={"mode": r.case, "command": verify_command("dynamics.string"),
                                  "tolerance_reason": "the model keeps EI = 1e-2 N m^2: omega^2 = omega_string^2 "
                                                      "(1 + EI k^2/T) differs by EI k^2/(2T) = 1.2e-4 at n = 5"})
             for r in raw]
     return out
 
 
-def _euler_zero_frequency():
-    from .buckling import euler_critical_load
+def tensioned_beam_case() -> list[Measurement]:
+    """Frequencies of the pinned-pinned beam under tension against the closed form."""
+    return comparisons("dynamics.tensioned_beam", mc.tensioned_beam_case())
 
+
+def clamped_free_case() -> list[Measurement]:
+    """Frequencies of the cantilever beam against (beta_j L)^2."""
+    return comparisons("dynamics.clamped_free", mc.clamped_free_case())
+
+
+def out_of_plane_case() -> list[Measurement]:
+    """In-plane, out-of-plane and torsion frequencies of the dynamic3d pipe."""
+    return comparisons("dynamics.out_of_plane_3d", mc.out_of_plane_case())
+
+
+def euler_zero_frequency_case() -> list[Measurement]:
+    """The load at which the lowest frequency reaches zero against the static solver's bifurcation."""
     out = []
     for c in mc.euler_cases():
         support = c.case.split()[-1]
@@ -103,56 +114,45 @@ def _euler_zero_frequency():
         out.append(Measurement(value=c.computed, reference=static.value,
                                details={"support": support, "closed_form": c.reference,
                                         "static_bifurcation_bracket": static.lam_tol,
-                                        "command": command("dynamics.euler_zero_frequency")}))
+                                        "command": verify_command("dynamics.euler_zero_frequency")}))
     return out
 
 
 @functools.lru_cache(maxsize=1)
 def beck_model():
+    """The follower-loaded column's flutter load (cached: two cases use it)."""
     return mc.beck_case()
 
 
-def _beck():
+def beck_flutter_case() -> list[Measurement]:
+    """Beck's follower column: the flutter load against the exact method."""
     c = beck_model()
     return [Measurement(value=c.computed, reference=c.reference,
                         details={"reference_method": "beck_critical_load: coalescence of the two lowest real "
                                                      "zeros of the beta = 0 determinant",
-                                 "command": command("dynamics.beck")})]
+                                 "command": verify_command("dynamics.beck")})]
 
 
 # --------------------------------------------------------------------------- #
 # supported pipes                                                             #
 # --------------------------------------------------------------------------- #
-def tensioned_pipe_problem(u: float, beta: float, supports: tuple, Gamma: float = 0.0, Pi: float = 0.0):
-    """The unit pipe at flow u with wall tension Gamma and pressurisation Pi (both x EI/L^2).
-
-    The model's T is the effective tension (II.91): T0 = T_wall - p A_i - rho_i c^2 A_i, i.e.
-    Gamma - Pi - u^2 in units of EI/L^2.  Gamma is the wall tension of the straight
-    state (with axially fixed ends a pressurised pipe's Poisson contraction, the
-    2 nu delta Pi of Paidoussis's equation, is part of it).
-    """
-    c = u / math.sqrt(beta)
-    T0 = Gamma - Pi - beta * c * c
-    p = mc.base_params(mc.dynamic2d, rho_i=beta, c=c)
-    return mc.straight_problem(mc.dynamic2d, supports, T0, p)
-
-
 #: (support, Gamma, Pi) of the tension/pressure shift cases.
 SHIFTS = (("pinned-pinned", 5.0, 0.0), ("pinned-pinned", 0.0, 3.0), ("pinned-pinned", 4.0, 6.0),
           ("clamped-clamped", 10.0, 0.0), ("clamped-clamped", 0.0, 20.0))
 
 
-def _pipe_divergence():
-    out = _comparisons("dynamics.pipe_divergence", mc.pipe_divergence_cases())
+def pipe_divergence_case() -> list[Measurement]:
+    """Divergence speeds of supported pipes, and their shift with wall tension and pressure."""
+    out = comparisons("dynamics.pipe_divergence", mc.pipe_divergence_cases())
     for support, G, P in SHIFTS:
         u_ref = ref.supported_pipe_divergence(support, Gamma=G, Pi=P)
         sup = tuple(support.split("-"))
-        th = md.threshold(lambda u: tensioned_pipe_problem(u, 0.2, sup, G, P), 0.9 * u_ref, 1.1 * u_ref,
+        th = md.threshold(lambda u: mc.tensioned_pipe_problem(u, 0.2, sup, G, P), 0.9 * u_ref, 1.1 * u_ref,
                           kind="divergence", xtol=1e-10, n=mc.N_CASES, k=8)
         out.append(Measurement(value=th.value, reference=u_ref,
                                details={"mode": f"{support} Gamma={G:g} Pi={P:g} beta=0.2",
                                         "closed_form": "u^2 = P_cr L^2/EI - Pi + Gamma",
-                                        "command": command("dynamics.pipe_divergence")}))
+                                        "command": verify_command("dynamics.pipe_divergence")}))
     return out
 
 
@@ -161,7 +161,7 @@ def _pipe_divergence():
 # --------------------------------------------------------------------------- #
 #: The beta of the per-beta records: across (0, 1), including the S-shaped parts, where one
 #: beta has three crossings (loss, regain, loss of stability).  The S's of the reference
-#: (:func:`references_dynamics.locate_s_shape`, measured): beta in [0.2931, 0.2972],
+#: (:func:`verification.references.dynamics.locate_s_shape`, measured): beta in [0.2931, 0.2972],
 #: [0.6492, 0.6953], [0.8455, 0.9246]; 0.295, 0.65, 0.68, 0.85 and 0.9 lie inside.
 FLUTTER_BETAS = (0.05, 0.1, 0.2, 0.25, 0.295, 0.3, 0.4, 0.5, 0.6, 0.65, 0.68, 0.7, 0.8, 0.85, 0.9, 0.95)
 
@@ -214,7 +214,7 @@ def stability_map(step: float = 0.025) -> list[dict]:
     return rows
 
 
-def _stability_figure(comps: list[dict]) -> dict:
+def stability_figure(comps: list[dict]) -> dict:
     ref_x, ref_y = [], []
     for row in stability_map():
         for u, _ in row["crossings"]:
@@ -230,25 +230,26 @@ def _stability_figure(comps: list[dict]) -> dict:
                         "role": "reference"},
                        {"label": "generated dynamic2d, Chebyshev (beta = 0: Beck follower column)", "x": cx, "y": cy,
                         "role": "computed"}],
-            "command": command("dynamics.cantilever_flutter")}
+            "command": verify_command("dynamics.cantilever_flutter")}
 
 
-def _cantilever_flutter():
+def cantilever_flutter_case() -> list[Measurement]:
+    """Every flutter crossing of the cantilevered pipe at FLUTTER_BETAS against G&P; the stability map."""
     comps = [flutter_comparison(b) for b in FLUTTER_BETAS]
-    fig = _stability_figure(comps)
+    fig = stability_figure(comps)
     out = []
     for i, c in enumerate(comps):
         details = {"beta": c["beta"], "omega_cr": c["omega_cr"], "omega_cr_reference": c["omega_cr_reference"],
                    "source": GP, "crossings": c["crossings"], "grid_disagreements": c["grid_disagreements"],
                    "grid_points": c["grid_points"], "u_max": c["u_max"],
-                   "command": command("dynamics.cantilever_flutter")}
+                   "command": verify_command("dynamics.cantilever_flutter")}
         if i == 0:
             details["figures"] = [fig]
         out.append(Measurement(value=c["u_cr"], reference=c["u_cr_reference"], variant="dynamic2d",
                                metric="u_cr", details=details))
         out.append(Measurement(value=c["omega_cr"], reference=c["omega_cr_reference"], metric="omega_cr",
                                details={"beta": c["beta"], "source": GP,
-                                        "command": command("dynamics.cantilever_flutter")}))
+                                        "command": verify_command("dynamics.cantilever_flutter")}))
         for x in c["crossings"]:
             if x["u"] == c["u_cr"]:
                 continue
@@ -256,27 +257,28 @@ def _cantilever_flutter():
                                    details={"beta": c["beta"], "destabilising": x["destabilising"],
                                             "omega": x["omega"], "omega_reference": x["omega_reference"],
                                             "s_shaped": c["beta"] in S_BETAS, "source": GP,
-                                            "command": command("dynamics.cantilever_flutter")}))
+                                            "command": verify_command("dynamics.cantilever_flutter")}))
         out.append(Measurement(value=float(len(c["grid_disagreements"])), reference=0.0, metric="grid_disagreements",
                                tolerance=0.0, details={"beta": c["beta"], "tolerance_reason":
                                                        "a count: the model's verdict (flutter or not) must equal "
                                                        "the reference's at every grid point",
-                                                       "command": command("dynamics.cantilever_flutter")}))
+                                                       "command": verify_command("dynamics.cantilever_flutter")}))
     return out
 
 
-def _published_anchors():
+def published_anchors_case() -> list[Measurement]:
+    """The published numbers: u_cr(0.2), Beck's load and the beta of the S-shaped jumps."""
     out = []
     c = flutter_comparison(0.2)
     out.append(Measurement(value=c["u_cr"], reference=5.6, metric="u_cr(beta=0.2)", tolerance=0.05,
                            details={"source": "Paidoussis (1998) vol. 1 ch. 3 quotes u_cr ~ 5.6 at beta = 0.2",
                                     "tolerance_reason": "half a unit of the last quoted digit",
-                                    "command": command("dynamics.cantilever_flutter.published")}))
+                                    "command": verify_command("dynamics.cantilever_flutter.published")}))
     u_beck, _ = ref.beck_critical_load()
     out.append(Measurement(value=beck_model().computed, reference=20.05, metric="P_cr L^2/EI (beta = 0, Beck)",
                            tolerance=0.005, details={"source": "Beck (1952); Ziegler (1968) sec. 4.4: 20.05",
                                                      "tolerance_reason": "half a unit of the last quoted digit",
-                                                     "command": command("dynamics.cantilever_flutter.published")}))
+                                                     "command": verify_command("dynamics.cantilever_flutter.published")}))
     # S-shaped parts: where u_cr(beta) jumps up (bisection between a beta below and one above the jump)
     for beta_pub, lo, hi in S_WINDOWS:
         jump = s_jump(lo, hi)
@@ -286,12 +288,12 @@ def _published_anchors():
                                         **jump, "reference_method": GP,
                                         "tolerance_reason": "the published locations are quoted to two digits "
                                                             "(+-0.01); the jump is located to 1e-3",
-                                        "command": command("dynamics.cantilever_flutter.published")}))
+                                        "command": verify_command("dynamics.cantilever_flutter.published")}))
     return out
 
 
 #: (published beta, a beta below the jump, one above): windows around the grid jumps of
-#: ``python -m verification.references_dynamics`` (u_cr 6.76 -> 8.27 between 0.28 and 0.30,
+#: ``python -m verification.references.dynamics`` (u_cr 6.76 -> 8.27 between 0.28 and 0.30,
 #: 10.75 -> 12.77 between 0.68 and 0.70, 14.64 -> 17.55 between 0.92 and 0.94).
 S_WINDOWS = ((0.3, 0.27, 0.31), (0.69, 0.67, 0.71), (0.92, 0.91, 0.95))
 
@@ -332,7 +334,8 @@ def free_end_growth(beta: float = 0.2) -> dict:
     return {"u": list(FREE_END_U), "right": right, "wrong": wrong}
 
 
-def _free_end():
+def free_end_case() -> list[Measurement]:
+    """Growth rates of the cantilever with the right and the wrong free-end tension."""
     g = free_end_growth()
     c = flutter_comparison(0.2)
     fig = {"title": "Cantilever, beta = 0.2: growth rate with the right and the wrong free-end condition",
@@ -344,7 +347,7 @@ def _free_end():
                        "role": "computed"},
                       {"label": "stability boundary Re lambda = 0", "x": [g["u"][0], g["u"][-1]], "y": [0.0, 0.0],
                        "role": "reference"}],
-           "command": command("dynamics.free_end_bc")}
+           "command": verify_command("dynamics.free_end_bc")}
     above = [i for i, u in enumerate(g["u"]) if u > c["u_cr"] + 0.2]
     return [Measurement(value=max(g["wrong"]), reference=0.0, metric="max Re lambda, T(L)=0, u <= 10",
                         sense="at_most", tolerance=0.0,
@@ -352,24 +355,26 @@ def _free_end():
                                            "energy (power -2 c rho_i A_i eta_t(L) ... through the free end): stable",
                                  "figures": [fig], "u": g["u"], "growth_wrong": g["wrong"], "growth_right": g["right"],
                                  "tolerance_reason": "a sign: no growth at all",
-                                 "command": command("dynamics.free_end_bc")}),
+                                 "command": verify_command("dynamics.free_end_bc")}),
             Measurement(value=min(g["right"][i] for i in above), reference=0.0,
                         metric="min Re lambda_max, right BC, u_cr + 0.2 < u <= 10", sense="at_least", tolerance=0.0,
                         details={"u_cr": c["u_cr"], "tolerance_reason": "a sign: flutter above u_cr",
-                                 "command": command("dynamics.free_end_bc")})]
+                                 "command": verify_command("dynamics.free_end_bc")})]
 
 
-def _ablation_coriolis():
+def coriolis_ablation_case() -> list[Measurement]:
+    """The cantilever without the Coriolis term flutters at Beck's load."""
     abl = mc.cantilever_ablations()
     u_nc, u_beck = abl["no Coriolis"]
     return [Measurement(value=u_nc, reference=u_beck, metric="u_cr without Coriolis (beta = 0.2)",
                         details={"theory": "without 2 c rho_i A_i omega the cantilever is Beck's follower column "
                                            "(u^2 = P L^2/EI): flutter at u = sqrt(20.05) for every beta",
                                  "with_coriolis_u_cr": flutter_comparison(0.2)["u_cr"],
-                                 "command": command("dynamics.ablation.coriolis")})]
+                                 "command": verify_command("dynamics.ablation.coriolis")})]
 
 
-def _ablation_rigidity():
+def rigidity_ablation_case() -> list[Measurement]:
+    """The effective rigidity EI - c^2 J_i lowers the divergence speed as the closed form says."""
     j = 0.01
     u_ref = ref.pinned_pipe_divergence_with_ji(j)
     th = md.threshold(lambda u: mc.pipe_problem(u, 0.2, ("pinned", "pinned"), ji_ratio=j), 0.9 * u_ref,
@@ -380,12 +385,13 @@ def _ablation_rigidity():
                         details={"j": j, "closed_form": "u^2 = pi^2/(1 + pi^2 j)", "without_Ji": th0.value,
                                  "shift": th.value - th0.value,
                                  "theory": "the effective rigidity lowers the divergence speed",
-                                 "command": command("dynamics.ablation.rigidity")}),
+                                 "command": verify_command("dynamics.ablation.rigidity")}),
             Measurement(value=th.value - th0.value, reference=u_ref - math.pi, metric="shift of u_div by J_i",
-                        details={"command": command("dynamics.ablation.rigidity")})]
+                        details={"command": verify_command("dynamics.ablation.rigidity")})]
 
 
-def _ablation_centrifugal():
+def centrifugal_ablation_case() -> list[Measurement]:
+    """Without the centrifugal term neither the cantilever flutters nor the pinned pipe diverges."""
     g = free_end_growth()
     th = md.threshold(lambda u: mc.pipe_problem(u, 0.2, ("pinned", "pinned")), 0.9 * math.pi, 1.1 * math.pi,
                       kind="divergence", xtol=1e-10, n=mc.N_CASES, k=8)
@@ -395,7 +401,7 @@ def _ablation_centrifugal():
     return [Measurement(value=float(max(g["wrong"])), reference=0.0, sense="at_most", tolerance=0.0,
                         metric="cantilever max Re lambda without the centrifugal term",
                         details={"theory": "no flutter without u^2 eta''", "tolerance_reason": "a sign",
-                                 "command": command("dynamics.ablation.centrifugal")}),
+                                 "command": verify_command("dynamics.ablation.centrifugal")}),
             Measurement(value=float(res.stability.verdict == "stable"), reference=1.0, tolerance=0.0,
                         metric="pinned-pinned stable at u = 1.2 pi without the centrifugal term",
                         details={"theory": "without u^2 eta'' there is no divergence: at 1.2 pi (beyond u_div = "
@@ -405,13 +411,14 @@ def _ablation_centrifugal():
                                  "tolerance_reason": "a verdict (solvers.modes.classify: Re lambda above "
                                                      "GROWTH_RTOL |lambda| = 1e-8 |lambda| is growth; a "
                                                      "conservative spectrum leaves the axis by rounding only)",
-                                 "command": command("dynamics.ablation.centrifugal")})]
+                                 "command": verify_command("dynamics.ablation.centrifugal")})]
 
 
 # --------------------------------------------------------------------------- #
 # convergence                                                                 #
 # --------------------------------------------------------------------------- #
-def _convergence():
+def degree_convergence_case() -> list[Measurement]:
+    """Exponential convergence of the eigenvalues in the Chebyshev degree, down to the EA floor."""
     study = mc.convergence_study(degrees=(6, 8, 10, 12, 14, 16, 18, 20, 24))
     n = np.array([d for d, _ in study], dtype=float)
     err = np.array([e for _, e in study])          # (levels, 4)
@@ -425,7 +432,7 @@ def _convergence():
                        "role": "computed"} for j in range(err.shape[1])]
            + [{"label": "EA floor 1.3e-11 (e0 = T0/EA of EA = 1e12)", "x": [float(n[0]), float(n[-1])],
                "y": [1.3e-11, 1.3e-11], "role": "reference"}],
-           "command": command("dynamics.convergence")}
+           "command": verify_command("dynamics.convergence")}
     return [Measurement(value=float(rate), reference=0.5, metric="log10 error decrease per degree",
                         sense="at_least", tolerance=0.0,
                         details={"h": list(map(float, 1.0 / n)), "degrees": list(map(float, n)),
@@ -434,11 +441,11 @@ def _convergence():
                                                      "degree at n = 10 for p = 4, falling with n; exponential "
                                                      "convergence (analytic coefficients) keeps a constant rate: "
                                                      "0.5 separates the two",
-                                 "command": command("dynamics.convergence")}),
+                                 "command": verify_command("dynamics.convergence")}),
             Measurement(value=float(worst[-1]), reference=0.0, metric="error at n = 24", sense="at_most",
                         tolerance=1e-10, details={"tolerance_reason": "the EA floor is 1.3e-11; 1e-10 is its "
                                                                       "order with a margin",
-                                                  "command": command("dynamics.convergence")})]
+                                                  "command": verify_command("dynamics.convergence")})]
 
 
 # --------------------------------------------------------------------------- #
@@ -449,13 +456,11 @@ SCENE_MODES = 10
 
 @functools.lru_cache(maxsize=None)
 def scene_result(path: str, rtol: float = 1e-8):
-    from solvers.scene import load_scene
-    from solvers.scene_modes import scene_modes
-
-    return scene_modes(load_scene(path), n_modes=SCENE_MODES, rtol=rtol, static_tol=1e-9)
+    return analysis.scene_modes(analysis.load_scene(path), n_modes=SCENE_MODES, rtol=rtol, static_tol=1e-9)
 
 
-def _scene_records(name: str, path: str) -> list[Measurement]:
+def scene_modes_case(path: str) -> list[Measurement]:
+    """Periods of the scene's lowest modes (data), their resolution study, and the stability verdict."""
     r = scene_result(path)
     cmd = f"riser modes {path} --n {SCENE_MODES} --rtol 1e-8"
     hist = r.info["resolution"]
@@ -507,14 +512,14 @@ def string_transit_time(problem: md.LinearProblem, points: int = 4001) -> float:
     """tau = int_0^L sqrt(m_eff / T) ds [s] of the static state, m_eff = m + C_a rho_w pi D_h^2/4 (added mass)."""
     from scipy.integrate import trapezoid
 
-    st = problem.module.STATES
+    row = problem.module.STATE_INDEX
     tau = 0.0
     for k, seg in enumerate(problem.segments):
         s = np.linspace(seg.s0, seg.s1, points)
         p = problem.params_at(k, s)
         m_eff = np.broadcast_to(p["m"] + p.get("C_a", 0.0) * p.get("rho_w", 0.0) * np.pi * p.get("D_h", 0.0) ** 2 / 4,
                                 s.shape)
-        tau += float(trapezoid(np.sqrt(m_eff / problem.static[k](s)[st.index("T")]), s))
+        tau += float(trapezoid(np.sqrt(m_eff / problem.static[k](s)[row["T"]]), s))
     return tau
 
 
@@ -523,21 +528,18 @@ def string_transit_time(problem: md.LinearProblem, points: int = 4001) -> float:
 ROTATION_DEG = 30.0
 
 
-def _scr_planar_vs_3d():
+def scr_planar_vs_3d_case():
     """The SCR's planar modes among the modes of the same riser rotated about the vertical (3-D model)."""
     import dataclasses as dc
 
-    from solvers.scene import load_scene
-    from solvers.scene_modes import scene_modes
-
     path = "scenes/steel_catenary_riser.toml"
-    scene = load_scene(path)
+    scene = analysis.load_scene(path)
     planar = scene_result(path)
     a = math.radians(ROTATION_DEG)
     x_top, y_top, _ = scene.top.position
     top = dc.replace(scene.top, position=(x_top * math.cos(a), y_top, x_top * math.sin(a)))
     rotated = dc.replace(scene, top=top)
-    r3 = scene_modes(rotated, n_modes=3 * SCENE_MODES + 6, rtol=1e-8, static_tol=1e-9)
+    r3 = analysis.scene_modes(rotated, n_modes=3 * SCENE_MODES + 6, rtol=1e-8, static_tol=1e-9)
     s = np.linspace(0.0, scene.length, 201)
     normal = np.array([-math.sin(a), 0.0, math.cos(a)])
     share = []
@@ -547,7 +549,7 @@ def _scr_planar_vs_3d():
         share.append(float(dn.sum() / d.sum()))
     inplane = [m for m, sh in zip(r3.modes, share) if sh < 0.5]
     lam3 = np.array([m.eigenvalue for m in inplane])
-    cmd = command("dynamics.scene.steel_catenary.planar_vs_3d")
+    cmd = verify_command("dynamics.scene.steel_catenary.planar_vs_3d")
     out = []
     for m in planar.modes:
         j = int(np.argmin(np.abs(lam3 - m.eigenvalue)))
@@ -584,30 +586,27 @@ def _scr_planar_vs_3d():
     return out
 
 
-def _cantilever_scene():
-    """Flutter of the cantilever-pipe scene found with ``riser modes --vary flow_speed``, against G&P at its beta."""
-    from solvers.scene import load_scene
-    from solvers.scene_modes import trace_scene
-    from solvers.scene_problem import inner_area
-
+def cantilever_scene_case() -> list[Measurement]:
+    """Flutter of the cantilever-pipe scene found with ``riser modes --vary contents.flow_speed``, against G&P
+    at its beta."""
     path = "scenes/cantilever_pipe_conveying_fluid.toml"
-    scene = load_scene(path)
+    scene = analysis.load_scene(path)
     # from c = 0: each static solve starts from the previous one (Newton fails from the straight
     # guess beyond ~150 m/s)
-    tr = trace_scene(scene, "flow_speed", 0.0, 400.0, steps=17, n_modes=4, degree=24, xtol=0.01)
+    tr = analysis.trace_scene(scene, "contents.flow_speed", 0.0, 400.0, steps=17, n_modes=4, degree=24, xtol=0.01)
     th = [x for x in tr.thresholds if x["kind"] == "flutter"]
     if not th:
         raise RuntimeError(f"{path}: no flutter between 0 and 400 m/s ({tr.verdicts})")
     seg = scene.segments[0]
     EI, L = float(seg.EI_eta.at(0.0)), seg.length
-    M = scene.contents.density * inner_area(seg)
+    M = scene.contents.density * analysis.inner_area(seg)
     m_total = float(seg.mass_per_length.at(0.0)) + M
     beta = M / m_total
     c_cr = th[0]["value"]
     u = c_cr * L * math.sqrt(M / EI)
     gp = next(c for c in ref.cantilever_flutter(beta, u_max=14.0, n_modes=6, du=0.05, h0=0.2) if c.destabilising)
     omega = th[0]["eigenvalue_im"] * L ** 2 * math.sqrt(m_total / EI)
-    cmd = f"riser modes {path} --vary flow_speed --from 0 --to 400 --steps 17 --xtol 0.01"
+    cmd = f"riser modes {path} --vary contents.flow_speed --from 0 --to 400 --steps 17 --xtol 0.01"
     return [Measurement(value=u, reference=gp.u, metric="u_cr of the scene", variant="scene",
                         details={"beta": beta, "c_cr_m_s": c_cr, "bracket_m_s": th[0]["bracket"],
                                  "omega_cr": omega, "omega_cr_reference": gp.omega, "source": GP,
@@ -621,144 +620,92 @@ def _cantilever_scene():
 # --------------------------------------------------------------------------- #
 # registration                                                                #
 # --------------------------------------------------------------------------- #
-def _register():
+def register_cases() -> None:
+    """The straight-pipe and real-riser dynamics cases."""
     cheb = (f"Chebyshev collocation (rectangular, degree {mc.N_CASES}) converges exponentially; measured "
             "<= 6e-11 here (dynamics.convergence)")
     register(Case(name="dynamics.string", area="dynamics", variant="dynamic2d",
                   reference="taut string omega_n = n pi sqrt(T/m)/L (Rayleigh 1894 sec. 123) with the model's "
                             "bending and (1 + e0) factors applied exactly", metric="omega", units="rad/s",
                   tolerance=1e-10, relative=True, tolerance_reason=cheb + "; the corrected formula is exact",
-                  compute=_string))
+                  compute=string_frequencies_case))
     register(Case(name="dynamics.tensioned_beam", area="dynamics", variant="dynamic2d",
                   reference="pinned-pinned beam under tension: omega^2 = (EI k^4 + T k^2)/(m (1 + T/EA))",
                   metric="omega", units="rad/s", tolerance=1e-9, relative=True, tolerance_reason=cheb,
-                  compute=lambda: _comparisons("dynamics.tensioned_beam", mc.tensioned_beam_case())))
+                  compute=tensioned_beam_case))
     register(Case(name="dynamics.clamped_free", area="dynamics", variant="dynamic2d",
                   reference="cantilever omega_j = (beta_j L)^2 sqrt(EI/(m L^4)), cos x cosh x = -1",
                   metric="omega", units="rad/s", tolerance=1e-9, relative=True, tolerance_reason=cheb,
-                  compute=lambda: _comparisons("dynamics.clamped_free", mc.clamped_free_case())))
+                  compute=clamped_free_case))
     register(Case(name="dynamics.out_of_plane_3d", area="dynamics", variant="dynamic3d",
                   reference="in-plane (EI_eta), out-of-plane (EI_xi) tensioned-beam and torsion n pi sqrt(GI_p/J) "
                             "frequencies", metric="omega", units="rad/s", tolerance=1e-9, relative=True,
-                  tolerance_reason=cheb, compute=lambda: _comparisons("dynamics.out_of_plane_3d",
-                                                                       mc.out_of_plane_case())))
+                  tolerance_reason=cheb, compute=out_of_plane_case))
     register(Case(name="dynamics.euler_zero_frequency", area="dynamics", variant="dynamic2d",
-                  reference="the static solver's bifurcation (verification.buckling.euler_critical_load: "
+                  reference="the static solver's bifurcation (verification.builders.columns.euler_critical_load: "
                             "continuation with det J sign test)", metric="P_cr L^2/EI", tolerance=1e-6,
-                  relative=True, tolerance_reason="the issue's 1e-6; both sides are located to <= 1e-10",
-                  compute=_euler_zero_frequency))
+                  relative=True,
+                  tolerance_reason="the 1e-6 asked of a critical load; both sides are located to <= 1e-10",
+                  compute=euler_zero_frequency_case))
     register(Case(name="dynamics.beck", area="dynamics", variant="dynamic2d",
-                  reference="Beck's follower column, references_dynamics.beck_critical_load (exact method)",
+                  reference="Beck's follower column, references.dynamics.beck_critical_load (exact method)",
                   metric="P_cr L^2/EI", tolerance=1e-6, relative=True, quick=False,
                   tolerance_reason="bisection on the verdict to 1e-9 and an exact reference to 1e-13; 1e-6 "
-                                   "allows the coalescence's square-root sensitivity", compute=_beck))
+                                   "allows the coalescence's square-root sensitivity", compute=beck_flutter_case))
     register(Case(name="dynamics.pipe_divergence", area="dynamics", variant="dynamic2d",
                   reference="Paidoussis (1998) sec. 3.3: u^2 + Pi - Gamma = pi^2 (pinned), 4 pi^2 (clamped), "
                             "independent of beta", metric="u_div", tolerance=1e-6, relative=True,
-                  tolerance_reason="the issue's 1e-6; brentq on lambda0^2 to 1e-10, EA floor 1e-11",
-                  compute=_pipe_divergence))
+                  tolerance_reason="the 1e-6 asked of a divergence speed; brentq on lambda0^2 to 1e-10, EA floor "
+                                   "1e-11",
+                  compute=pipe_divergence_case))
     register(Case(name="dynamics.cantilever_flutter", area="dynamics", variant="dynamic2d",
                   reference=GP, metric="u_cr", tolerance=0.005, relative=True, quick=False,
-                  tolerance_reason="the issue's 0.5 %; the model matches to ~1e-9 (both exact to the EA floor), "
-                                   "the tolerance is what was asked, not what is reached",
-                  compute=_cantilever_flutter))
+                  tolerance_reason="the 0.5 % asked of a flutter speed; the model matches to ~1e-9 (both exact to "
+                                   "the EA floor), the tolerance is what was asked, not what is reached",
+                  compute=cantilever_flutter_case))
     register(Case(name="dynamics.cantilever_flutter.published", area="dynamics", variant="dynamic2d",
                   reference="published numbers: Paidoussis (1998) u_cr(0.2) ~ 5.6; Beck 20.05; S-shapes near "
                             "beta 0.3, 0.69, 0.92", metric="see records", tolerance=0.05, quick=False,
-                  tolerance_reason="per record: half a unit of the last quoted digit", compute=_published_anchors))
+                  tolerance_reason="per record: half a unit of the last quoted digit", compute=published_anchors_case))
     register(Case(name="dynamics.free_end_bc", area="dynamics", variant="dynamic2d",
                   reference="theory: T(L) = -(p + rho_i c^2) A_i at a discharging end gives flutter above u_cr; "
                             "T(L) = 0 (wrong) removes the centrifugal term and the flutter",
                   metric="max Re lambda", tolerance=0.0, sense="at_most", quick=False,
-                  tolerance_reason="signs of growth rates", compute=_free_end))
+                  tolerance_reason="signs of growth rates", compute=free_end_case))
     register(Case(name="dynamics.ablation.coriolis", area="dynamics", variant="dynamic2d",
-                  reference="Beck's load (references_dynamics.beck_critical_load)", metric="u_cr", tolerance=1e-6,
+                  reference="Beck's load (references.dynamics.beck_critical_load)", metric="u_cr", tolerance=1e-6,
                   relative=True, quick=False,
                   tolerance_reason="bisection on the verdict to 1e-9 at a coalescence (square-root sensitivity)",
-                  compute=_ablation_coriolis))
+                  compute=coriolis_ablation_case))
     register(Case(name="dynamics.ablation.rigidity", area="dynamics", variant="dynamic2d",
                   reference="u_div^2 = pi^2/(1 + pi^2 J_i/(rho_i A_i L^2)) (II.109-II.111)", metric="u_div",
                   tolerance=1e-8, relative=True, tolerance_reason=cheb + "; brentq to 1e-10",
-                  compute=_ablation_rigidity))
+                  compute=rigidity_ablation_case))
     register(Case(name="dynamics.ablation.centrifugal", area="dynamics", variant="dynamic2d",
                   reference="theory: without the centrifugal term u^2 eta'' neither divergence nor cantilever "
                             "flutter", metric="growth", tolerance=0.0, sense="at_most", quick=False,
-                  tolerance_reason="signs of growth rates", compute=_ablation_centrifugal))
+                  tolerance_reason="signs of growth rates", compute=centrifugal_ablation_case))
     register(Case(name="dynamics.convergence", area="dynamics", variant="dynamic2d",
-                  reference="exact method eigenvalues (references_dynamics.cantilever_frequency)",
+                  reference="exact method eigenvalues (references.dynamics.cantilever_frequency)",
                   metric="convergence rate", tolerance=0.0, sense="at_least",
-                  tolerance_reason="see each record", compute=_convergence))
+                  tolerance_reason="see each record", compute=degree_convergence_case))
     for name, path in (("steel_catenary", "scenes/steel_catenary_riser.toml"), ("lazy_wave", "scenes/lazy_wave.toml")):
         register(Case(name=f"dynamics.scene.{name}", area="dynamics", variant="scene",
                       reference="resolution study (n -> 1.5 n) of the scene's own modes", metric="period",
                       tolerance=1e-8, sense="info", units="s", quick=False,
                       tolerance_reason="periods are data; the convergence record says how well resolved",
-                      compute=functools.partial(_scene_records, f"dynamics.scene.{name}", path)))
+                      compute=functools.partial(scene_modes_case, path)))
     register(Case(name="dynamics.scene.cantilever_pipe", area="dynamics", variant="scene",
                   reference=GP + ", at the scene's beta = M/(M + m) = 0.304", metric="u_cr", tolerance=2e-3,
                   relative=True, quick=False,
                   tolerance_reason="the scene is not the ideal pipe: EI_e = EI - c^2 J_i lowers EI by 9e-4 "
                                    "(u by up to ~5e-4), plus the sag and the rotary inertia (~1e-4 and less); "
                                    "the threshold is bisected to 0.01 m/s (3e-5)",
-                  compute=_cantilever_scene))
+                  compute=cantilever_scene_case))
     register(Case(name="dynamics.scene.steel_catenary.planar_vs_3d", area="dynamics", variant="scene",
                   reference="the planar model's modes = the in-plane modes of the 3-D model (invariance)",
                   metric="relative difference", tolerance=1e-7, sense="at_most", quick=False,
-                  tolerance_reason="see each record", compute=_scr_planar_vs_3d))
+                  tolerance_reason="see each record", compute=scr_planar_vs_3d_case))
 
 
-_register()
-
-
-# --------------------------------------------------------------------------- #
-# speed: the first 10 modes of the steel-catenary scene (verification.bench_modes)  #
-# --------------------------------------------------------------------------- #
-@functools.lru_cache(maxsize=1)
-def _bench():
-    from . import bench_modes
-
-    return bench_modes.measure()
-
-
-def _speed():
-    from . import bench_modes as bm
-
-    r = _bench()
-    cmd = "riser bench modes"
-    problem = f"{r['scene']}: first {bm.N_MODES} modes"
-    si_pts = [{"tol": bm.TARGET, "error": p["max_rel_error"], "time_s": p["time_s"], "nodes": p["unknowns"],
-               "degree": p["n"], "success": bool(p["max_rel_error"] < bm.TARGET)} for p in r["convergence"]]
-    de_pts = [{"tol": bm.TARGET, "error": p["max_rel_error"], "time_s": p["time_s"], "nodes": p["unknowns"],
-               "degree": p["n"], "success": bool(p["max_rel_error"] < bm.TARGET)} for p in r["dense_convergence"]]
-    fig = {"title": f"{problem}: work-precision (Chebyshev degree raised), both solvers on the same pencils",
-           "x_label": "max relative eigenvalue error [-]", "y_label": "time [s]", "log_x": True, "log_y": True,
-           "kind": "line",
-           "series": [{"label": "sparse LU + shift-invert ARPACK", "x": [p["error"] for p in si_pts],
-                       "y": [p["time_s"] for p in si_pts], "role": "computed"},
-                      {"label": "dense QZ (scipy.linalg.eig)", "x": [p["error"] for p in de_pts],
-                       "y": [p["time_s"] for p in de_pts], "role": "computed"},
-                      {"label": "target 1e-8", "x": [bm.TARGET, bm.TARGET],
-                       "y": [min(p["time_s"] for p in si_pts), max(p["time_s"] for p in de_pts)], "role": "reference"}],
-           "command": cmd}
-    common = {"problem": problem, "error_metric": f"max_j |lambda_j - lambda_j(n = {bm.N_REF})|/|lambda_j|",
-              "reference_check": r["ref_vs_n_check"], "command": cmd}
-    return [Measurement(value=min(p["error"] for p in si_pts), reference=None, metric="work_precision", sense="info",
-                        details={**common, "solver": "shift-invert", "points": si_pts, "figures": [fig]}),
-            Measurement(value=min(p["error"] for p in de_pts), reference=None, metric="work_precision", sense="info",
-                        details={**common, "solver": "dense QZ", "points": de_pts}),
-            Measurement(value=r["ratio_dense_over_shift_invert"], reference=1.0, sense="at_least", tolerance=0.0,
-                        metric="speedup_vs_dense_eig_at_1e-8",
-                        details={**common, "degree": r["chosen_n"], "unknowns": r["unknowns"],
-                                 "time_shift_invert_s": r["time_shift_invert_s"], "time_dense_s": r["time_dense_s"],
-                                 "error_shift_invert": r["error_shift_invert"], "error_dense": r["error_dense"],
-                                 "tolerance_reason": "the issue sets no number: the claim is that shift-invert is "
-                                                     "faster than the dense solve of the same discretisation"}),
-            Measurement(value=r["error_shift_invert"], reference=0.0, sense="at_most", tolerance=bm.TARGET,
-                        metric="error of the timed shift-invert solve",
-                        details={**common, "tolerance_reason": "the issue's 1e-8"})]
-
-
-register(Case(name="speed.modes.steel_catenary", area="speed", variant="scene",
-              reference="resolution study (n_ref = 96, checked against 128) and a dense QZ of the same pencil",
-              metric="work_precision", tolerance=0.0, sense="info", quick=False,
-              tolerance_reason="see each record (targets at_least/at_most)", compute=_speed))
+register_cases()

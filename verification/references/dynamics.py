@@ -3,8 +3,8 @@ r"""Closed-form and semi-analytic references for the linear dynamics of straight
 Every number is computed here (roots by a root finder, never typed in); the tests
 (``tests/test_references_dynamics.py``) reproduce each one a second, independent
 way (Galerkin with beam modes, a Chebyshev discretisation of the scalar equation,
-shooting), and :mod:`verification.modes_cases` compares them with the generated
-riser model through :mod:`solvers.modes`.
+shooting), and the dynamics cases (:mod:`verification.cases.dynamics`) compare them
+with the generated riser model through :mod:`solvers.modes`.
 
 Contents
 --------
@@ -14,7 +14,7 @@ Contents
   ω_n² = (EI (nπ/L)⁴ + T (nπ/L)²)/m; clamped–free beam ω_j = (β_j L)²·√(EI/(m L⁴))
   with β_j L the roots of cos x·cosh x = −1.
 * Euler loads P_cr L²/EI (Timoshenko & Gere §2.1–2.3), from
-  :func:`verification.references.critical_load_factor`.
+  :func:`verification.references.statics.critical_load_factor`.
 * Pipe conveying fluid (Paidoussis, *Fluid–Structure Interactions* vol. 1 (1998)
   ch. 3; Gregory & Paidoussis, Proc. R. Soc. A 293 (1966) 512–527).  With M the
   fluid mass per length, m_p the pipe mass per length, U the flow speed,
@@ -55,7 +55,7 @@ from typing import Sequence
 import numpy as np
 from scipy import optimize
 
-from .references import critical_load_factor
+from .statics import critical_load_factor
 
 __all__ = [
     "string_frequencies", "tensioned_beam_frequencies", "clamped_free_roots", "clamped_free_frequencies",
@@ -157,7 +157,7 @@ def clamped_free_frequencies(n_modes: int, L: float, EI: float, m: float) -> np.
 def euler_load(support: str, EI: float, L: float) -> float:
     """Euler's critical compressive load P_cr [N] = factor·EI/L² (Timoshenko & Gere §2.1–2.3).
 
-    ``support`` is one of ``verification.references.SUPPORTS``: π² (pinned–pinned),
+    ``support`` is one of ``verification.references.statics.SUPPORTS``: π² (pinned–pinned),
     π²/4 (clamped–free, dead load), 4π² (clamped–clamped).
     """
     return critical_load_factor(support) * EI / L ** 2
@@ -614,7 +614,7 @@ def stability_table(betas: Sequence[float], **kwargs) -> list[dict]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Print u_cr(β) across [0, 1] with every crossing, and the S-shaped parts
-    (``python -m verification.references_dynamics``)."""
+    (``python -m verification.references.dynamics``)."""
     import argparse
     parser = argparse.ArgumentParser(description=main.__doc__)
     parser.add_argument("--step", type=float, default=0.02, help="beta step (default 0.02)")

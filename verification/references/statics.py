@@ -1,11 +1,11 @@
-"""Closed-form references for the verification cases, and a second way to each.
+"""Closed-form references of the static cases, and a second way to each.
 
 Part 1 holds closed forms, each with its source; every number is computed here
 (roots by a root finder, elliptic integrals and Bessel functions from
 ``scipy.special``), never typed in.  Part 2 reproduces each closed form a second,
 independent way (ODE integration, shooting, spectral eigenvalues), so that a wrong
 formula shows up as a disagreement; the tests (``tests/test_references.py``) and
-the registry's reference cases (``verification.registry``) compare the two.
+the benchmark cases (:mod:`verification.cases.benchmark`) compare the two.
 
 The elastic catenary's closed form lives in :mod:`solvers.catenary` (the solvers
 use it for initial guesses); its second way, :func:`integrate_catenary`, is here.
@@ -165,6 +165,75 @@ def elastica_from_load(load_ratio: float, support: str = "pinned-pinned") -> Ela
 
     alpha = optimize.brentq(excess, _ALPHA_MARGIN, math.pi - _ALPHA_MARGIN, xtol=1e-15, rtol=4 * _EPS)
     return elastica_from_angle(alpha, support)
+
+
+# --- the elastica's shape and the ends meeting ------------------------------ #
+@functools.lru_cache(maxsize=None)
+def ends_meet_load_ratio() -> float:
+    """P/P_cr at which the ends of the pinned-pinned elastica meet (chord 0).
+
+    chord/L = 2E(k)/K(k) - 1 (:func:`elastica_from_angle`) vanishes where
+    2E = K; P/P_cr = (2K/pi)^2 there (~2.183; alpha ~ 130.7 deg).  With the roller
+    at the top the horizontal end reaction has no lever arm when the ends meet, so J
+    is singular there and its determinant changes sign: a bifurcation of this
+    boundary-value problem that continuation must find on the post-buckled branch.
+    brentq on k in (0.5, 0.99): 2E - K goes from +1.35 to -1.6 there.
+    """
+    k = optimize.brentq(lambda k: 2.0 * special.ellipe(k * k) - special.ellipk(k * k), 0.5, 0.99,
+                        xtol=1e-15, rtol=4 * _EPS)
+    return (2.0 * special.ellipk(k * k) / math.pi) ** 2
+
+
+def elastica_shape_pinned(s: np.ndarray, load_ratio: float, length: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-form shape of the pinned-pinned elastica at P/P_cr = ``load_ratio``.
+
+    Returns
+    -------
+    lateral, along : ndarray (M,)
+        Deflection (2k/lam) cn(u) and the coordinate along the load line
+        [(2E - K) - (2E(am u) - u)]/lam, u = K - lam s, lam = 2K/L, k = sin(alpha/2).
+    """
+    state = elastica_from_load(load_ratio, "pinned-pinned")
+    m = state.k ** 2
+    K, E = special.ellipk(m), special.ellipe(m)
+    lam = 2.0 * K / length
+    u = K - lam * np.asarray(s, dtype=float)
+    _, cn, _, ph = special.ellipj(u, m)
+    lateral = 2.0 * state.k / lam * cn
+    along = ((2.0 * E - K) - (2.0 * incomplete_e(ph, m) - u)) / lam
+    return lateral, along
+
+
+def incomplete_e(phi: np.ndarray, m: float) -> np.ndarray:
+    """E(phi | m) = int_0^phi sqrt(1 - m sin^2 t) dt by adaptive quadrature (to ~1e-13).
+
+    Not ``scipy.special.ellipeinc``: on scipy 1.17.1 it returned -1.1768 for
+    E(-0.98404769 | 0.0197283) (the quadrature, and the same call with the
+    argument's sign flipped, give -0.98146), which broke this check.
+    """
+    f = lambda t: math.sqrt(1.0 - m * math.sin(t) ** 2)  # noqa: E731
+    return np.array([integrate.quad(f, 0.0, float(p), epsabs=1e-14, epsrel=1e-13)[0]
+                     for p in np.atleast_1d(phi)]).reshape(np.shape(phi))
+
+
+def elastica_shape(s: np.ndarray, load_ratio: float, support: str,
+                   length: float = 1.0) -> tuple[np.ndarray, np.ndarray]:
+    """Closed-form shape of the elastica on ``support``: (lateral deflection, coordinate along the load).
+
+    The clamped-free column of length L is the upper half of the pinned-pinned one
+    of length 2L at the same P/P_cr (its P_cr = pi^2 EI/(2L)^2): the clamp is that
+    column's mid-span (vertical tangent), the free end its pinned end (no moment).
+    Both are measured from the column's base (s = 0); the lateral deflection is >= 0.
+    """
+    s = np.asarray(s, dtype=float)
+    if support == "pinned-pinned":
+        lateral, along = elastica_shape_pinned(s, load_ratio, length)
+        return np.abs(lateral), along
+    if support == "clamped-free":
+        lateral, along = elastica_shape_pinned(length + s, load_ratio, 2.0 * length)
+        mid_lat, mid_along = elastica_shape_pinned(np.array([length]), load_ratio, 2.0 * length)
+        return mid_lat[0] - lateral, along - mid_along[0]
+    raise ValueError(f"support {support!r}: expected one of {ELASTICA_SUPPORTS}")
 
 
 # --- heavy column ------------------------------------------------------------- #

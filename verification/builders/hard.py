@@ -1,8 +1,7 @@
-"""A matrix of hard static cases, each under a wall-clock budget
-(run: ``python -m verification.hard_cases``).
+"""A matrix of hard static cases, each under a wall-clock budget.
 
 Every case builds a small static problem, runs :func:`solvers.collocation.solve_static`
-(or :func:`solvers.scene_problem.solve_scene`) with a budget, and is recorded as one
+(or :func:`analysis.solve_scene`) with a budget, and is recorded as one
 :class:`HardResult`: case, converged, solver status, an error against a closed form
 (or, without one, the solver's own scaled residual / error estimate), wall time,
 mesh nodes and the reason it stopped (the solver's message).
@@ -41,43 +40,42 @@ Groups
     closed form, so the error is the solver's global error estimate; the jumps of
     Omega and of the bending moment EI Omega (continuous, II.11) across the two
     joins are recorded.
-(f) ``buckling``  pinned-pinned Euler column (verification.buckling set-up: EI = 1,
+(f) ``buckling``  pinned-pinned Euler column (verification.builders.columns set-up: EI = 1,
     L = 1, EA = 1e12) at P = 0.99 and 1.01 P_cr, both from a bowed guess: below
     P_cr it must return to straight (mid-span deflection 0), above it buckles;
     error: mid-span deflection / L against the elastica closed form
-    (:func:`verification.references.elastica_from_load`).  And the column of
+    (:func:`verification.references.statics.elastica_from_load`).  And the column of
     scenes/euler_column.toml (weightless) followed by continuation
-    (:mod:`solvers.scene_continuation`) from 0.9 to 1.1 P_cr: straight below, the
+    (:func:`analysis.run_continuation`) from 0.9 to 1.1 P_cr: straight below, the
     bifurcation at pi^2 EI/L^2, the elastica on the switched branch above.
 
-Registry: :func:`register_cases` registers one case per row (area ``hard``,
-metric ``converged``, value 1/0; reference 1, or 0 at theta = +-pi/2 exactly,
-where the right outcome is status 4), with the details of the shared record
-conventions (group, converged, status, error, time_s, reason, command).
+The registered cases (area ``hard``, one per row) are in :mod:`verification.cases.hard`;
+``riser bench hard`` (:mod:`verification.bench.hard`) prints the matrix as a table.
 
 Budget: each case's solver callback checks the clock; a case past its budget is
-stopped and recorded with status :data:`BUDGET_STATUS` and the reason.  Printed
-as an aligned table; written to ``results/hard_cases.json``.  Nothing asserts on
-time here; ``tests/test_hard_cases.py`` checks two quick cases.
+stopped and recorded with status :data:`BUDGET_STATUS` and the reason.  Nothing
+asserts on time here; ``tests/test_hard_cases.py`` checks two quick cases.
 """
 from __future__ import annotations
 
 import dataclasses
-import json
 import math
-import platform
 import time
-from pathlib import Path
+import types
 from typing import Callable
 
 import numpy as np
 
+import analysis
 from generated import static2d, static3d
 from solvers.catenary import catenary_profile, solve_suspended
 from solvers.collocation import StaticResult, solve_static
+from solvers.continuation import ParameterCell
 from solvers.problem import BoundaryCondition, Segment, StaticProblem, fix_state
 
-RESULTS = Path("results") / "hard_cases.json"
+from ..records import ROOT
+from ..references import statics as ref
+from . import columns
 
 #: Status recorded when a case ran out of its wall-clock budget (solver statuses are 0..4).
 BUDGET_STATUS = -1
@@ -234,8 +232,8 @@ def _params(module, **values) -> dict:
 # =========================================================================== #
 # (a), (b): catenary-like risers                                              #
 # =========================================================================== #
-I2 = {name: i for i, name in enumerate(static2d.STATES)}
-I3 = {name: i for i, name in enumerate(static3d.STATES)}
+I2 = static2d.STATE_INDEX
+I3 = static3d.STATE_INDEX
 
 
 def suspended_problem(L: float, span: float, rise: float, W: float, EA: float, EI: float) -> StaticProblem:
@@ -304,7 +302,7 @@ def long_stiff(budget: Budget) -> Outcome:
 def bottom_force(component: str, value: float) -> BoundaryCondition:
     """A dead load at s = 0: F_x(0) = T cos(phi) - Q_xi sin(phi) or F_y(0) = T sin(phi)
     + Q_xi cos(phi) equals ``value`` (F = T zeta + Q_xi xi, zeta = (cos phi, sin phi),
-    xi = (-sin phi, cos phi), as in verification.buckling)."""
+    xi = (-sin phi, cos phi), as in verification.builders.columns)."""
     n, iT, iQ, ip = static2d.N, I2["T"], I2["Q_xi"], I2["phi"]
 
     def parts(wa):
@@ -458,7 +456,7 @@ def euler_singularity(offset: float, budget: Budget, sign: float = 1.0) -> Outco
 # =========================================================================== #
 # (e) property jumps                                                          #
 # =========================================================================== #
-LAZY_WAVE = Path(__file__).resolve().parent.parent / "scenes" / "lazy_wave.toml"
+LAZY_WAVE = ROOT / "scenes" / "lazy_wave.toml"
 
 
 #: EI of the buoyancy section relative to the pipe's in the second (e) case: a stiff
@@ -474,13 +472,10 @@ def property_jumps(budget: Budget, stiff_factor: float = 1.0) -> Outcome:
     details record the bending moment across the joins (continuous, II.11, while
     Omega jumps with EI).
     """
-    from solvers.scene import parse_raw, read_scene_text, scene_from_raw
-    from solvers.scene_problem import solve_scene
-
-    raw = parse_raw(read_scene_text(LAZY_WAVE), str(LAZY_WAVE))
+    raw = analysis.parse_raw(analysis.read_scene_text(LAZY_WAVE), str(LAZY_WAVE))
     raw["segments"][1]["EI"] = raw["segments"][1]["EI"] * stiff_factor
-    scene = scene_from_raw(raw, str(LAZY_WAVE))
-    solution = solve_scene(scene, progress=budget)
+    scene = analysis.scene_from_raw(raw, str(LAZY_WAVE))
+    solution = analysis.solve_scene(scene, progress=budget)
     r = solution.result
     details = {"error_estimate": r.error_estimate, "residual_collocation": r.residual.collocation,
                "residual_joins": r.residual.joins, "scaled_residual": float(max(r.residual)),
@@ -501,9 +496,7 @@ def property_jumps(budget: Budget, stiff_factor: float = 1.0) -> Outcome:
 
 
 def _segment_weights(scene) -> list:
-    from solvers.scene_problem import effective_weight
-
-    return [effective_weight(scene, seg, 0.5) for seg in scene.segments]
+    return [analysis.effective_weight(scene, seg, 0.5) for seg in scene.segments]
 
 
 def _bending_rigidity_at(setup, s: np.ndarray) -> np.ndarray:
@@ -525,12 +518,8 @@ def _bending_rigidity_at(setup, s: np.ndarray) -> np.ndarray:
 # (f) buckling                                                                #
 # =========================================================================== #
 def buckling(ratio: float, budget: Budget) -> Outcome:
-    """(f) pinned-pinned column at P = ratio P_cr from a bowed guess (verification.buckling set-up)."""
-    from solvers.continuation import ParameterCell
-
-    from . import buckling as bk
-    from . import references as ref
-
+    """(f) pinned-pinned column at P = ratio P_cr from a bowed guess (builders.columns set-up)."""
+    bk = columns
     P_cr = ref.critical_load_factor("pinned-pinned") * bk.EI / bk.LENGTH ** 2
     P = ratio * P_cr
     problem = bk.column_problem("pinned-pinned", ParameterCell(P))
@@ -548,7 +537,7 @@ def buckling(ratio: float, budget: Budget) -> Outcome:
         w[I2["T"]], w[I2["Q_xi"]] = -P * np.sin(phi), -P * np.cos(phi)
         return w
 
-    # verification.buckling's scheme and mesh (order 8, 16 intervals, s = L/2 a mesh
+    # builders.columns' scheme and mesh (order 8, 16 intervals, s = L/2 a mesh
     # point): shape error ~3e-10 there, so no adaptation is needed.
     result = solve_static(problem, guess, tol=TOL, order=bk.ORDER, max_nodes=MAX_NODES, progress=budget,
                           initial_mesh=np.linspace(0.0, L, bk.INTERVALS + 1), adapt=False)
@@ -566,11 +555,11 @@ def buckling(ratio: float, budget: Budget) -> Outcome:
 #: scenes/euler_column.toml (g -> 1e-9 m/s^2, so P_cr = pi^2 EI/L^2 exactly) from
 #: COLUMN_SWEEP[0] to COLUMN_SWEEP[1] P_cr, switching to the buckled branch.
 COLUMN_SWEEP = (0.9, 1.1)
-COLUMN_SCENE = Path(__file__).resolve().parent.parent / "scenes" / "euler_column.toml"
+COLUMN_SCENE = ROOT / "scenes" / "euler_column.toml"
 
 
 def buckling_continuation(budget: Budget) -> Outcome:
-    """(f) the pinned column followed through P_cr (solvers.scene_continuation, arclength).
+    """(f) the pinned column followed through P_cr (analysis.run_continuation, arclength).
 
     Below P_cr the branch must stay straight (largest lateral deflection ~0), the
     bifurcation must be at pi^2 EI/L^2, and above it the switched branch must be the
@@ -578,21 +567,15 @@ def buckling_continuation(budget: Budget) -> Outcome:
     largest of |P_bif - P_cr| / P_cr, max |deflection| / L below P_cr and
     |deflection - elastica| / L at the end load.
     """
-    import types
-
-    from solvers import scene_continuation as sc
-    from solvers.scene import parse_raw, read_scene_text
-
-    from . import references as ref
-
-    raw = parse_raw(read_scene_text(COLUMN_SCENE), str(COLUMN_SCENE))
+    raw = analysis.parse_raw(analysis.read_scene_text(COLUMN_SCENE), str(COLUMN_SCENE))
     raw["environment"]["gravity"] = 1e-9            # weightless: w L / 2 = 6e-11 N
     seg = raw["segments"][0]
     L, EI, EA = seg["length"], seg["EI"], seg["EA"]
     P_cr = math.pi ** 2 * EI / L ** 2
-    request = sc.Request("ends.top.force.y", -COLUMN_SWEEP[1] * P_cr, start=-COLUMN_SWEEP[0] * P_cr, steps=10,
-                         monitor="lateral_deflection_m", switch_branch=True)
-    branch = sc.run(raw, "euler_column (weightless)", request, progress=budget)
+    request = analysis.Request("ends.top.force.y", -COLUMN_SWEEP[1] * P_cr, start=-COLUMN_SWEEP[0] * P_cr, steps=10,
+                               monitor="lateral_deflection_m", switch_branch=True)
+    scene = analysis.scene_from_raw(raw, "euler_column (weightless)")
+    branch = analysis.run_continuation(scene, request, progress=budget)
     nodes = branch.points[-1].n_nodes if branch.points else 0
     result = types.SimpleNamespace(status=0 if branch.success else 1, n_nodes=nodes, message=branch.message)
     details = {"P_cr_N": P_cr, "sweep_over_P_cr": list(COLUMN_SWEEP), "n_points": len(branch.points),
@@ -677,136 +660,3 @@ def hard_cases() -> list[HardCase]:
                         buckling_continuation, "buckling.continuation_through_P_cr", quick=False,
                         variant="scene:euler_column"))
     return out
-
-
-def case_list() -> list[tuple[str, str, Callable[[Budget], Outcome]]]:
-    """(name, group, fn(budget) -> Outcome) of every case, in table order."""
-    return [(c.name, c.group, c.fn) for c in hard_cases()]
-
-
-def run_all(budget: float = DEFAULT_BUDGET) -> list[HardResult]:
-    return [run_case(name, group, fn, budget) for name, group, fn in case_list()]
-
-
-def _cell(x) -> str:
-    if isinstance(x, float):
-        return "nan" if math.isnan(x) else f"{x:.3e}"
-    return str(x)
-
-
-def format_table(rows: list[HardResult], reason_width: int = 70) -> str:
-    """The matrix as an aligned text table, newline-terminated."""
-    header = ("case", "grp", "conv", "status", "metric", "value", "time [s]", "nodes", "reason")
-    body = []
-    for r in rows:
-        reason = " ".join(r.reason.split())
-        reason = reason if len(reason) <= reason_width else reason[: reason_width - 1] + "\u2026"
-        body.append((r.case, r.group, "yes" if r.converged else "no", str(r.status), r.metric, _cell(r.value),
-                     f"{r.wall_time:.2f}", str(r.n_nodes), reason))
-    widths = [max(len(row[i]) for row in [header, *body]) for i in range(len(header))]
-    right = {3, 5, 6, 7}
-
-    def line(cells):
-        return "  ".join(c.rjust(w) if i in right else c.ljust(w)
-                         for i, (c, w) in enumerate(zip(cells, widths))).rstrip()
-    return "\n".join([line(header), line(["-" * w for w in widths]), *(line(b) for b in body)]) + "\n"
-
-
-# =========================================================================== #
-# the registry (area "hard")                                                  #
-# =========================================================================== #
-#: The groups' names in the records (details["group"]).
-GROUP_NAMES = {"a": "boundary_layer", "b": "long_stiff", "c": "slack_bottom", "d": "euler_singularity",
-               "e": "property_jumps", "f": "buckling"}
-
-#: What each group is checked against (the Case's ``reference``).
-GROUP_REFERENCES = {
-    "a": "elastic catenary (solvers.catenary; Irvine 1981) away from the end layers, error bound sqrt(EI/H)/L",
-    "b": "elastic catenary (solvers.catenary; Irvine 1981)",
-    "c": "straight riser T = T0 + W s (exact), or the catenary through the lower end",
-    "d": "straight rod along the clamped tangent (exact); at theta = +-pi/2 exactly the Euler angles of "
-         "II.14 are singular: the solver must stop with status 4 and say so",
-    "e": "no closed form: the solver's global error estimate; bending moment continuous across the joins (II.11)",
-    "f": "Euler load pi^2 EI/L^2 and the elastica (Timoshenko & Gere 1961, sec. 2.7), "
-         "verification.references.elastica_from_load",
-}
-
-
-def _json_ready(value):
-    """NaN/inf -> None, NumPy scalars -> float, tuples -> lists (records must be JSON-ready)."""
-    if isinstance(value, dict):
-        return {str(k): _json_ready(v) for k, v in value.items()}
-    if isinstance(value, (list, tuple)):
-        return [_json_ready(v) for v in value]
-    if isinstance(value, (bool, np.bool_)):
-        return bool(value)
-    if isinstance(value, (int, np.integer)):
-        return int(value)
-    if isinstance(value, (float, np.floating)):
-        return float(value) if math.isfinite(value) else None
-    return value
-
-
-def record_measurement(case: HardCase, row: HardResult):
-    """The registry Measurement of one run: metric "converged", value 1.0 / 0.0.
-
-    The reference is the right outcome: 1.0 (converged), or 0.0 for theta = +-pi/2
-    exactly, where stopping with the singularity detected (status 4) is right; a
-    stop of another kind there is recorded as NaN, which never passes.
-    """
-    from .registry import Measurement
-
-    value = 1.0 if row.converged else 0.0
-    if not case.expect_converged and not row.converged and row.status != 4:
-        value = float("nan")
-    error = row.value if math.isfinite(row.value) else None
-    details = {"group": GROUP_NAMES[case.group], "group_letter": case.group, "case": row.case,
-               "converged": bool(row.converged), "status": int(row.status), "error": error,
-               "error_metric": row.metric, "time_s": float(row.wall_time), "n_nodes": int(row.n_nodes),
-               "reason": " ".join(row.reason.split()), "expected": "converged" if case.expect_converged else
-               "stopped: Euler-angle singularity detected (status 4)",
-               "command": f"python -m verification.registry -k hard.{case.slug}  # or: riser bench hard",
-               "case_details": _json_ready(row.details)}
-    return Measurement(value=value, reference=1.0 if case.expect_converged else 0.0, details=details)
-
-
-def register_cases() -> None:
-    """One registry case per hard case (area "hard", metric "converged"; once)."""
-    from .registry import CASES, Case, register
-
-    if any(c.name.startswith("hard.") and c.area == "hard" for c in CASES):
-        return
-    for case in hard_cases():
-        register(Case(
-            name=f"hard.{case.slug}", area="hard", variant=case.variant,
-            reference=GROUP_REFERENCES[case.group], metric="converged", tolerance=0.0,
-            tolerance_reason="converged is 1 or 0 (solver status 0 or not): an exact comparison with the "
-                             "right outcome" + ("" if case.expect_converged else
-                                                "; here 0 = stopped with the singularity detected"),
-            compute=lambda case=case: [record_measurement(case, run_case(case.name, case.group, case.fn))],
-            quick=case.quick))
-
-
-def main() -> int:
-    t0 = time.perf_counter()
-    rows = run_all()
-    total = time.perf_counter() - t0
-    print(format_table(rows), end="")
-    print(f"\n{sum(r.converged for r in rows)}/{len(rows)} converged; total {total:.1f} s "
-          f"(budget {DEFAULT_BUDGET:g} s per case; status {BUDGET_STATUS} = budget exceeded)")
-    RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps({
-        "cases": [dataclasses.asdict(r) for r in rows],
-        "budget_s": DEFAULT_BUDGET, "tol": TOL, "max_nodes": MAX_NODES, "total_time_s": total,
-        "boundary_layer_tolerance_factor": BOUNDARY_LAYER_FACTOR,
-        "machine": {"python": platform.python_version(), "numpy": np.__version__,
-                    "processor": platform.processor() or platform.machine()},
-    }, indent=2, default=float) + "\n")
-    print(f"wrote {RESULTS}")
-    return 0
-
-
-register_cases()
-
-if __name__ == "__main__":
-    raise SystemExit(main())

@@ -5,7 +5,7 @@ Measures, and prints (nothing here asserts on time):
 1. the statics of ``scenes/steel_catenary_riser.toml`` solved to 1e-10 (so that the
    static state is far more accurate than the eigenvalue target, which is then a
    property of the eigen-discretisation about that state), and the linear problem
-   about it (:func:`solvers.scene_modes.linear_problem`: the generated planar
+   about it (:func:`analysis.linear_problem`: the generated planar
    dynamic variant with strip loads and seabed, added mass, a join at touchdown);
 2. a resolution study of the first 10 modes (one of each conjugate pair, by |lambda|):
    the Chebyshev degree n per segment is raised until
@@ -17,25 +17,27 @@ Measures, and prints (nothing here asserts on time):
    ratio, and how far their 10 modes agree.
 
 :func:`measure` returns the numbers (used by the ``speed`` records of
-:mod:`verification.cases_dynamics`); :func:`main` prints them and writes
+:mod:`verification.cases.speed`); :func:`main` prints them and writes
 ``results/bench_modes.json``.
 """
 from __future__ import annotations
 
-import json
 import os
 import platform
-import sys
 import time
 from pathlib import Path
 
 import numpy as np
 import scipy
 
+import analysis
+from analysis.jsonio import to_json
 from solvers import modes as md
 
+from ..records import ROOT
+
 RESULTS = Path("results") / "bench_modes.json"
-SCENE = Path(__file__).resolve().parent.parent / "scenes" / "steel_catenary_riser.toml"
+SCENE = ROOT / "scenes" / "steel_catenary_riser.toml"
 N_MODES = 10
 TARGET = 1e-8
 #: Statics tolerance: 1e-10 (the static state enters J(s); its error moves the eigenvalues
@@ -48,16 +50,12 @@ REPEATS = 3
 
 def scene_problem():
     """(LinearProblem, info, statics seconds) of the steel-catenary scene, statics to STATIC_TOL."""
-    from solvers.scene import load_scene
-    from solvers.scene_modes import linear_problem
-    from solvers.scene_problem import solve_scene
-
     t0 = time.perf_counter()
-    sol = solve_scene(load_scene(SCENE), tol=STATIC_TOL)
+    sol = analysis.solve_scene(analysis.load_scene(SCENE), tol=STATIC_TOL)
     if not sol.result.success:
         raise RuntimeError(f"statics of {SCENE.name} failed: {sol.result.message}")
     t_static = time.perf_counter() - t0
-    prob, info = linear_problem(sol)
+    prob, info = analysis.linear_problem(sol)
     return prob, info, t_static
 
 
@@ -128,6 +126,7 @@ def measure(progress=None) -> dict:
 
 
 def main() -> int:
+    """``riser bench modes``: print the study, write results/bench_modes.json; exit code 0."""
     print(f"scene {SCENE.name}: first {N_MODES} modes to relative eigenvalue accuracy {TARGET:g}")
     r = measure(progress=print)
     print(f"statics to {STATIC_TOL:g}: {r['time_statics_s']:.2f} s; variant {r['variant']}, segments "
@@ -141,10 +140,7 @@ def main() -> int:
     print(f"  ratio dense / shift-invert: {r['ratio_dense_over_shift_invert']:.1f}")
     print(f"  agreement of the 10 modes, shift-invert vs dense: {r['agreement_shift_invert_dense']:.1e}")
     RESULTS.parent.mkdir(parents=True, exist_ok=True)
-    RESULTS.write_text(json.dumps(r, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    RESULTS.write_text(to_json(r, indent=2, sort_keys=True) + "\n", encoding="utf-8")
     print(f"wrote {RESULTS}")
     return 0
 
-
-if __name__ == "__main__":
-    sys.exit(main())

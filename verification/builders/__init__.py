@@ -1,0 +1,12 @@
+"""The problems the verification cases and benchmarks solve, and the computations on them.
+
+* :mod:`.columns`, :mod:`.rods` -- buckling columns (static2d) and twisted or
+  anisotropic rods (static3d) under continuation;
+* :mod:`.cables` -- the cable and the heavy rod between two points (catenary
+  limits, frame invariances);
+* :mod:`.helix` -- the Kirchhoff helix as a boundary-value problem;
+* :mod:`.mms` -- manufactured solutions and their convergence studies;
+* :mod:`.pipes` -- straight pipes and columns on the dynamic variants;
+* :mod:`.scenes` -- the example scenes with their chosen and the full 3-D model;
+* :mod:`.hard` -- the hard-case matrix under wall-clock budgets.
+"""

@@ -1,0 +1,440 @@
+"""Area ``limits``: solver results in limits with closed forms, and the curves they lie on.
+
+* ``limits.buckling.*``: Euler columns on four supports, the EA-independence of
+  the critical load, the heavy column, the post-buckled elastica (with its shapes
+  and load-deflection curves as figures), the ends-meet bifurcation, Greenhill's
+  twisted rod (with the interaction curve), an anisotropic rod and its mode
+  planes -- continuation on static2d/static3d (:mod:`verification.builders.columns`,
+  :mod:`verification.builders.rods`) against :mod:`verification.references.statics`;
+* ``limits.catenary.*``: the cable variant against Irvine's elastic catenary
+  (end values, and the shape and tension at the mesh points as figures), on an
+  elastic seabed, and static2d as EI -> 0 (:mod:`verification.builders.cables`);
+* ``limits.helix``: the Kirchhoff helix in static3d
+  (:mod:`verification.builders.helix`, :mod:`verification.references.helix`).
+
+A case that computes a curve carries it: its records hold the figure specs
+(``details["figures"]``, :mod:`report.figures`) and the point-by-point
+comparisons beside the judged numbers.
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+
+import numpy as np
+
+from solvers import catenary
+
+from ..builders import cables as cab
+from ..builders.columns import (EA_SOFT, EA_STIFF, EI, I2, INTERVALS, LENGTH, ORDER, Critical, ElasticaBranch,
+                                elastica_branch, euler_critical_load, heavy_column_critical_load)
+from ..builders.helix import SECTIONS, TURNS, helix_errors, solve_helix
+from ..builders.rods import GREENHILL_THRUSTS, anisotropic_buckling, greenhill_thrust, greenhill_torque
+from ..references import statics as ref
+from ..references.helix import EI as HELIX_EI
+from ..registry import Case, Measurement, register, verify_command
+
+#: The scheme of the buckling cases, quoted by their tolerance reasons.
+SCHEME = (f"order-{ORDER} Lobatto IIIA on {INTERVALS} intervals: discretisation error measured "
+          f"<= 5e-11 on the critical loads (O(h^8))")
+#: The same scheme on the post-buckled shapes (builders/columns.py, module docstring).
+SHAPE_SCHEME = (f"order-{ORDER} Lobatto IIIA on {INTERVALS} intervals: error O(h^8) at the mesh points, "
+                "measured <= 3e-10 on the elastica observables")
+
+
+# =========================================================================== #
+# buckling                                                                    #
+# =========================================================================== #
+def critical_measurement(c: Critical, variant: str, **details) -> Measurement:
+    """The record of a critical load found by continuation, with how it was located."""
+    return Measurement(value=c.value, reference=c.reference, variant=variant,
+                       details={"lam_tol": c.lam_tol, "located": bool(c.converged), "steps": c.steps,
+                                "order": ORDER, "intervals": INTERVALS, "continuation_time": c.wall_time,
+                                **details})
+
+
+def euler_case() -> list[Measurement]:
+    """P_cr L^2/EI of the column on each of the four supports."""
+    return [critical_measurement(euler_critical_load(s), s, EA=EA_STIFF) for s in
+            ("pinned-pinned", "clamped-free", "clamped-clamped", "clamped-pinned")]
+
+
+def extensible_case() -> list[Measurement]:
+    """P_cr L^2/EI at EA = 100 EI/L^2, beside the extensible elastica's value it must not take."""
+    c = euler_critical_load("pinned-pinned", EA_SOFT)
+    reissner = EA_SOFT / 2 * (1 - math.sqrt(1 - 4 * math.pi ** 2 * EI / (EA_SOFT * LENGTH ** 2)))
+    return [critical_measurement(c, "pinned-pinned", EA=EA_SOFT, extensible_elastica_value=reissner)]
+
+
+def self_weight_case() -> list[Measurement]:
+    """q L^3/EI of the heavy column, continuation in the weight."""
+    return [critical_measurement(heavy_column_critical_load(), "clamped-free, self-weight")]
+
+
+def elastica_point_measurements(branch: ElasticaBranch) -> list[Measurement]:
+    """alpha, deflection/L and chord/L at each P/P_cr of LOAD_RATIOS against the elliptic integrals."""
+    out = []
+    for p in branch.points:
+        for name in ("alpha", "deflection", "chord"):
+            out.append(Measurement(value=p[name], reference=p["ref_" + name], variant=f"P/P_cr={p['ratio']:g}",
+                                   metric=name, units="rad" if name == "alpha" else "",
+                                   details={"support": branch.support, "order": ORDER, "intervals": INTERVALS,
+                                            "EA": EA_STIFF, "continuation_time": branch.wall_time}))
+    return out
+
+
+def elastica_shape_measurements(branch: ElasticaBranch, command: str) -> list[Measurement]:
+    """max |(x, y) - closed-form shape| / L at the mesh points, per P/P_cr; the shapes as a figure.
+
+    The closed form is :func:`verification.references.statics.elastica_shape`; the
+    column may buckle to either side, so the lateral deflection takes the computed
+    side.  The first record carries the figure of every shape.
+    """
+    support, disc = branch.support, branch.setup.disc
+    idx = disc.mesh_point_indices
+    ix, iy = I2["x"], I2["y"]
+    series, out = [], []
+    dense = np.linspace(0.0, LENGTH, 300)
+    for target in branch.result.targets:
+        ratio = target.lam / branch.P_cr
+        w = disc.unpack(target.U)
+        lateral, along = ref.elastica_shape(disc.s[idx], ratio, support)
+        sign = 1.0 if w[ix, idx][int(np.argmax(np.abs(w[ix, idx])))] >= 0 else -1.0
+        diff = float(max(np.max(np.abs(w[ix, idx] - sign * lateral)), np.max(np.abs(w[iy, idx] - along)))) / LENGTH
+        out.append(Measurement(value=diff, reference=0.0, variant=f"P/P_cr={ratio:.6g}", metric="max_diff[x, y]/L",
+                               details={"support": support, "mesh_points": int(len(idx)),
+                                        "order": ORDER, "intervals": INTERVALS}))
+        lat_d, along_d = ref.elastica_shape(dense, ratio, support)
+        series.append({"label": f"P/P_cr = {ratio:.3g}, collocation", "x": w[ix, idx].tolist(),
+                       "y": w[iy, idx].tolist(), "role": "computed"})
+        series.append({"label": f"P/P_cr = {ratio:.3g}, elliptic functions", "x": (sign * lat_d).tolist(),
+                       "y": along_d.tolist(), "role": "reference"})
+    fig = {"title": f"{support} elastica: post-buckled shapes", "x_label": "lateral deflection x [m] (L = 1 m)",
+           "y_label": "along the load y [m]", "log_x": False, "log_y": False, "kind": "line", "aspect_equal": True,
+           "series": series, "command": command}
+    out[0] = dataclasses.replace(out[0], details={**out[0].details, "figures": [fig]})
+    return out
+
+
+def load_deflection_measurement(branch: ElasticaBranch, command: str) -> Measurement:
+    """max |deflection - closed form|, |alpha - closed form| over every point of the branch above
+    P_cr, with the deflection and end rotation against P/P_cr as figures."""
+    support = branch.support
+    pts = [(p.lam / branch.P_cr, p.observables) for p in branch.result.points
+           if p.observables and p.lam >= branch.P_cr]
+    # The closed form as a function of the load covers the branch up to its largest load.
+    top = max(r for r, _ in pts)
+    ratios = np.linspace(1.0 + 1e-6, top, 120)
+    closed = [ref.elastica_from_load(float(r), support) for r in ratios]
+    errors = [max(abs(obs["deflection"] - ref.elastica_from_load(r, support).deflection_ratio),
+                  abs(obs["alpha"] - ref.elastica_from_load(r, support).alpha)) for r, obs in pts if r > 1.0 + 1e-9]
+    figs = []
+    for key, label, attr, units in (("deflection", "deflection / L", "deflection_ratio", "[-]"),
+                                    ("alpha", "end rotation alpha" if support == "clamped-free" else "end slope alpha",
+                                     "alpha", "[rad]")):
+        figs.append({"title": f"{support} elastica: {label} against the load", "x_label": "P/P_cr [-]",
+                     "y_label": f"{label} {units}", "log_x": False, "log_y": False, "kind": "scatter",
+                     "command": command,
+                     "series": [{"label": "continuation (static2d collocation)", "x": [r for r, _ in pts],
+                                 "y": [o[key] for _, o in pts], "role": "computed"},
+                                {"label": "elliptic integrals", "x": ratios.tolist(),
+                                 "y": [getattr(c, attr) for c in closed], "role": "reference"}]})
+    return Measurement(value=max(errors), reference=0.0, variant=support, metric="max_diff[deflection/L, alpha]",
+                       details={"branch_points": len(pts), "max_load_ratio": top, "figures": figs})
+
+
+def elastica_case(support: str) -> list[Measurement]:
+    """The post-buckled branch on ``support``: the observables at the load ratios, the shapes at
+    the mesh points and every branch point's deflection and rotation, against the closed forms."""
+    branch = elastica_branch(support)
+    command = verify_command(f"limits.buckling.elastica.{support}")
+    return (elastica_point_measurements(branch) + elastica_shape_measurements(branch, command)
+            + [load_deflection_measurement(branch, command)])
+
+
+def ends_meet_case() -> list[Measurement]:
+    """The bifurcation on the pinned-pinned branch where the ends meet, as P/P_cr."""
+    branch = elastica_branch("pinned-pinned")
+    bif = [e for e in branch.events if e.kind == "bifurcation"]
+    P_cr = ref.critical_load_factor("pinned-pinned")
+    value = bif[0].lam / P_cr if bif else math.nan
+    return [Measurement(value=value, reference=ref.ends_meet_load_ratio(),
+                        details={"lam_tol": bif[0].lam_tol / P_cr if bif else None,
+                                 "bifurcations_found": len(bif), "continuation_time": branch.wall_time})]
+
+
+#: Tolerance of the points on Greenhill's interaction curve (the figure's records).
+GREENHILL_CURVE_TOL = 1e-6
+
+
+def greenhill_case() -> list[Measurement]:
+    """Critical thrust at M = pi EI/L and critical torques at GREENHILL_THRUSTS; then the same
+    points on the interaction curve P/B + M^2/(4 B^2) = pi^2/L^2, drawn as a figure."""
+    out = [critical_measurement(greenhill_thrust(math.pi), "thrust at M = pi EI/L", M=math.pi)]
+    for P in GREENHILL_THRUSTS:
+        out.append(critical_measurement(greenhill_torque(P), f"torque at P = {P:.6g} EI/L^2", P=P))
+    reason = (f"{GREENHILL_CURVE_TOL:g} relative: the 1e-6 asked of a critical load; {SHAPE_SCHEME}; located to a "
+              "1e-12 bracket")
+    curve, xs, ys = [], [], []
+    for P in GREENHILL_THRUSTS:
+        c = greenhill_torque(P)
+        xs.append(c.value)
+        ys.append(P)
+        curve.append(Measurement(value=c.value, reference=c.reference, variant=f"P L^2/EI={P:.6g}",
+                                 metric="M_cr L/EI", tolerance=GREENHILL_CURVE_TOL,
+                                 details={"located": bool(c.converged), "tolerance_reason": reason}))
+    c = greenhill_thrust(math.pi)
+    xs.append(math.pi)
+    ys.append(c.value)
+    curve.append(Measurement(value=c.value, reference=c.reference, variant="M L/EI=pi", metric="P_cr L^2/EI",
+                             tolerance=GREENHILL_CURVE_TOL, details={"tolerance_reason": reason}))
+    M = np.linspace(0.0, 2.0 * math.pi * 1.05, 200)
+    fig = {"title": "Greenhill: critical thrust and torque of a pinned rod", "x_label": "M L/EI [-]",
+           "y_label": "P L^2/EI [-]", "log_x": False, "log_y": False, "kind": "scatter",
+           "command": verify_command("limits.buckling.greenhill"),
+           "series": [{"label": "continuation (static3d collocation)", "x": xs, "y": ys, "role": "computed"},
+                      {"label": "P/B + M^2/(4B^2) = pi^2/L^2", "x": M.tolist(),
+                       "y": [ref.greenhill_critical_thrust(float(m), EI, LENGTH) for m in M], "role": "reference"}]}
+    curve[0] = dataclasses.replace(curve[0], details={**curve[0].details, "figures": [fig]})
+    return out + curve
+
+
+def anisotropic_case() -> list[Measurement]:
+    """The weak- and strong-axis critical loads of the rod with EI_xi = 2 EI_eta."""
+    a = anisotropic_buckling()
+    return [critical_measurement(a.weak, "weak axis (EI_eta = 1)"),
+            critical_measurement(a.strong, "strong axis (EI_xi = 2)")]
+
+
+def anisotropic_modes_case() -> list[Measurement]:
+    """The out-of-plane share of each buckling mode of the anisotropic rod."""
+    a = anisotropic_buckling()
+    return [Measurement(value=a.weak_out_of_plane, reference=0.0, variant="weak-axis mode",
+                        metric="max|z|/max|x|"),
+            Measurement(value=a.strong_out_of_plane, reference=0.0, variant="strong-axis mode",
+                        metric="max|x|/max|z|")]
+
+
+# =========================================================================== #
+# the catenary                                                                #
+# =========================================================================== #
+def catenary_shape_measurements(res, closed) -> list[Measurement]:
+    """The cable's x, y and T at the mesh points against the closed form, absolute; the shape
+    and the tension along the cable as figures (on the first record)."""
+    idx = cab.cable_module().STATE_INDEX
+    s = np.asarray(res.mesh, dtype=float)
+    w = res.sol(s)
+    exact = closed.profile(s)
+    pos = float(max(np.max(np.abs(w[idx["x"]] - exact.x)), np.max(np.abs(w[idx["y"]] - exact.y)))) / cab.L
+    ten = float(np.max(np.abs(w[idx["T"]] - exact.T)) / np.max(exact.T))
+    dense = np.linspace(0.0, cab.L, 400)
+    ref_dense = closed.profile(dense)
+    command = verify_command("limits.catenary.cable_suspended")
+    figs = [
+        {"title": "Suspended cable: collocation (cable variant) against the elastic catenary",
+         "x_label": "x [m]", "y_label": "y [m]", "log_x": False, "log_y": False, "kind": "line",
+         "aspect_equal": True, "command": command,
+         "series": [{"label": "collocation, mesh points", "x": w[idx["x"]].tolist(), "y": w[idx["y"]].tolist(),
+                     "role": "computed"},
+                    {"label": "Irvine (1981) closed form", "x": ref_dense.x.tolist(), "y": ref_dense.y.tolist(),
+                     "role": "reference"}]},
+        {"title": "Suspended cable: tension along the cable", "x_label": "s [m]", "y_label": "T [N]",
+         "log_x": False, "log_y": False, "kind": "line", "command": command,
+         "series": [{"label": "collocation, mesh points", "x": s.tolist(), "y": w[idx["T"]].tolist(),
+                     "role": "computed"},
+                    {"label": "Irvine (1981) closed form", "x": dense.tolist(), "y": ref_dense.T.tolist(),
+                     "role": "reference"}]}]
+    reason = ("absolute, 1e-8: the global error estimate is driven to 1e-11 of each state's scale "
+              "(builders.cables.TOL), leaving a factor > 100, while a missing stretch term "
+              "(H s/EA ~ 5e-4 L) is far larger")
+    common = {"n_nodes": int(len(s)), "L": cab.L, "w": cab.W, "EA": cab.EA, "dx": cab.DX, "dy": cab.DY,
+              "tolerance_reason": reason}
+    return [Measurement(value=pos, reference=0.0, metric="max_diff[x, y]/L", tolerance=1e-8, relative=False,
+                        details={**common, "figures": figs}),
+            Measurement(value=ten, reference=0.0, metric="max_diff[T]/max T", tolerance=1e-8, relative=False,
+                        details=common)]
+
+
+def cable_suspended_case() -> list[Measurement]:
+    """End tensions and angles of the suspended cable against the closed form (relative), then
+    its shape and tension at the mesh points (absolute) with their figures."""
+    res, closed = cab.solve_cable_suspended()
+    row = cab.cable_module().STATE_INDEX
+    w_end = res.sol(np.array([0.0, cab.L]))
+    out = []
+    for k, end in enumerate(("A", "B")):
+        out.append(Measurement(value=w_end[row["T"], k], reference=closed.end_tensions()[k], metric=f"T_{end}",
+                               units="N", details={"n_nodes": len(res.mesh)}))
+        out.append(Measurement(value=w_end[row["phi"], k], reference=closed.end_angles()[k], metric=f"phi_{end}",
+                               units="rad", details={"n_nodes": len(res.mesh)}))
+    return out + catenary_shape_measurements(res, closed)
+
+
+def cable_touchdown_case() -> list[Measurement]:
+    """Where the cable on the elastic seabed touches down, against the corrected rigid-seabed closed form."""
+    res, mod, rigid, lam, delta = cab.solve_cable_touchdown()
+    s_td = rigid.grounded_length
+    _, x_c = cab.locate_crossing(res, mod, cab.Y_SEABED, s_td - 20.0, s_td + 20.0)
+    # rigid seabed lowered by delta/2, hang-off correspondingly higher (builders.cables, module docstring)
+    shifted = catenary.solve_touchdown(cab.L, cab.W, cab.EA, cab.DX_TD, cab.DY_TD + 0.5 * delta)
+    predicted = shifted.touchdown_x + lam
+    return [Measurement(value=x_c, reference=predicted, metric="x_touchdown", units="m",
+                        details={"x_rigid_closed_form": rigid.touchdown_x, "raw_difference": x_c - rigid.touchdown_x,
+                                 "lambda": lam, "delta": delta, "k_seabed": cab.K_SEABED,
+                                 "n_nodes": len(res.mesh)})]
+
+
+def rod_to_cable_case() -> list[Measurement]:
+    """The fitted exponent of the end layer width in EI, and whether the outer difference falls with EI."""
+    seq, closed = cab.solve_rod_sequence()
+    T_A = closed.end_tensions()[0]
+    widths = [cab.boundary_layer_width(res, closed, 6.0 * math.sqrt(EI / T_A)) for EI, res in seq]
+    outer = [cab.outer_difference(res, closed) for _, res in seq]
+    eis = np.array([EI for EI, _ in seq])
+    slope_width = float(np.polyfit(np.log(eis), np.log(widths), 1)[0])
+    # the outer difference must fall at every step (value 1 when it does)
+    decreasing = float(all(b < a for a, b in zip(outer, outer[1:])))
+    details = {"EI": eis.tolist(), "EI/(T L^2)": list(cab.EI_RATIOS), "width": widths,
+               "width/sqrt(EI/T_A)": [wd / math.sqrt(e / T_A) for wd, e in zip(widths, eis)],
+               "outer_difference": outer, "outer_slope": float(np.polyfit(np.log(eis), np.log(outer), 1)[0])}
+    return [Measurement(value=slope_width, reference=0.5, metric="layer_width_exponent", details=details),
+            Measurement(value=decreasing, reference=1.0, metric="outer_difference_decreasing",
+                        tolerance=0.0, details={**details, "tolerance_reason": "a yes/no outcome"})]
+
+
+# =========================================================================== #
+# the helix                                                                   #
+# =========================================================================== #
+def helix_case() -> list[Measurement]:
+    """Triad, position, rotation rate and force of each section's helix against the closed form."""
+    out = []
+    for GI_p, EA in SECTIONS:
+        result, h, steps = solve_helix(GI_p, EA)
+        errors = helix_errors(result, h)
+        details = {"GI_p": GI_p, "EA": EA, "EI": HELIX_EI, "turns": TURNS, "strain": h.strain,
+                   "nodes": int(result.n_nodes), "error_estimate": float(result.error_estimate),
+                   "continuation_steps": steps, "angle_ranges_rad": errors["angle_ranges"],
+                   "theta_max_rad": errors["theta_max"], "command": verify_command("limits.helix")}
+        for metric in ("triad", "position/L", "Omega_b/|Omega|", "F_b/|F|"):
+            out.append(Measurement(value=errors[metric], reference=0.0, metric=metric,
+                                   variant=f"GI_p/EI={GI_p:g}, EA L^2/EI={EA:g}", details=details))
+    return out
+
+
+# =========================================================================== #
+# registration                                                                #
+# =========================================================================== #
+def register_cases() -> None:
+    """The buckling, catenary and helix cases."""
+    register(Case(
+        name="limits.buckling.euler", area="limits", variant="static2d",
+        reference="Euler: P_cr L^2/EI = pi^2, pi^2/4, 4 pi^2 (Timoshenko & Gere 1961, sec. 2.1-2.3), "
+                  "references.statics.critical_load_factor",
+        metric="P_cr L^2/EI", tolerance=1e-6, relative=True,
+        tolerance_reason=f"the required 1e-6; {SCHEME}, located to a 1e-12 bracket; EA = 1e12 EI/L^2, "
+                         "and this model's critical loads do not depend on EA anyway",
+        compute=euler_case))
+    register(Case(
+        name="limits.buckling.euler_extensible", area="limits", variant="static2d",
+        reference="P_cr L^2/EI = pi^2 for any EA in this model (seed II.2 drops e zeta x F'; the "
+                  "extensible elastica's P(1 - P/EA) = pi^2 EI/L^2 would give ~11 % more at EA = 100)",
+        metric="P_cr L^2/EI", tolerance=1e-6, relative=True,
+        tolerance_reason=f"{SCHEME}; the alternative (stretch factor kept) differs by 0.11, so 1e-6 "
+                         "separates the two models by 5 orders of magnitude",
+        compute=extensible_case))
+    register(Case(
+        name="limits.buckling.self_weight", area="limits", variant="static2d",
+        reference="q L^3/EI = (3 j/2)^2, j the first zero of J_{-1/3} (Greenhill 1881), "
+                  "references.statics.heavy_column_critical_load",
+        metric="q L^3/EI", tolerance=1e-6, relative=True,
+        tolerance_reason=f"the required 1e-6; {SCHEME}; continuation in the parameter W",
+        compute=self_weight_case))
+    for support in ref.ELASTICA_SUPPORTS:
+        register(Case(
+            name=f"limits.buckling.elastica.{support}", area="limits", variant="static2d",
+            reference="elastica in elliptic integrals (Timoshenko & Gere 1961, sec. 2.7; Love ch. XIX), "
+                      "references.statics.elastica_from_load at P/P_cr in LOAD_RATIOS and at every continuation "
+                      "point; the shape in Jacobi elliptic functions, x = (2k/lam) cn(u), y = [(2E - K) - "
+                      "(2E(am u) - u)]/lam, at the mesh points (clamped-free as half of the pinned-pinned column "
+                      "of length 2L), references.statics.elastica_shape",
+            metric="alpha, deflection/L, chord/L; max_diff of the shape and of the load-deflection curve",
+            tolerance=1e-7,
+            tolerance_reason=f"the required 1e-7; order-{ORDER} on {INTERVALS} intervals gives <= 3e-10 "
+                             "(h^8; order 6 gives ~1e-8) at the mesh points and at every branch point (each a "
+                             "corrected, Newton-converged point); EA = 1e12 EI/L^2 moves x, y by <= 2.3e-11 L",
+            compute=functools.partial(elastica_case, support)))
+    register(Case(
+        name="limits.buckling.elastica.ends_meet", area="limits", variant="static2d",
+        reference="pinned-pinned elastica: the ends meet (2E(k) = K(k)) at P/P_cr = (2K/pi)^2 ~ 2.183, "
+                  "where the roller's horizontal reaction loses its lever arm and det J changes sign",
+        metric="P/P_cr", tolerance=1e-7, relative=True,
+        tolerance_reason="the post-buckled branch is resolved to ~3e-10; locating a bifurcation on a "
+                         "curved branch is limited by round-off over the small singular value (~1e-9)",
+        compute=ends_meet_case))
+    register(Case(
+        name="limits.buckling.greenhill", area="limits", variant="static3d",
+        reference="Greenhill (1883): P/B + M^2/(4 B^2) = pi^2/L^2, pinned ends, axial end couple of fixed "
+                  "direction (references.statics.greenhill_critical_thrust / _torque)",
+        metric="P L^2/EI or M L/EI", tolerance=1e-5, relative=True,
+        tolerance_reason=f"the required 1e-5 (1e-6 on the interaction curve's records, each saying so); {SCHEME} "
+                         "(measured ~2e-11 with torque); the eigenvalue test locates the double zero to a 1e-12 "
+                         "bracket",
+        compute=greenhill_case))
+    register(Case(
+        name="limits.buckling.anisotropic", area="limits", variant="static3d",
+        reference="Euler about each principal axis: pi^2 EI_eta/L^2 (weak), pi^2 EI_xi/L^2 (strong)",
+        metric="P_cr L^2/EI", tolerance=1e-6, relative=True,
+        tolerance_reason=f"{SCHEME}; the two modes are simple crossings of det J",
+        compute=anisotropic_case))
+    register(Case(
+        name="limits.buckling.anisotropic_modes", area="limits", variant="static3d",
+        reference="the weak-axis mode deflects along xi = -e_x only, the strong-axis mode along e_z only "
+                  "(the planes decouple on the straight rod)",
+        metric="out-of-plane ratio", tolerance=1e-8,
+        tolerance_reason="the planes decouple exactly; the null vector from 8 inverse iterations near a "
+                         "located zero (bracket 1e-12) carries ~1e-12 of the other plane at most",
+        compute=anisotropic_modes_case))
+    register(Case(
+        name="limits.catenary.cable_suspended", area="limits", variant="cable2d",
+        reference=f"{cab.IRVINE}: solve_suspended(L=1000 m, w=1 kN/m, EA=1e9 N, dx=800 m, dy=300 m) end "
+                  "tensions and angles; x(s), y(s), T(s) at the collocation mesh points",
+        metric="end T, phi; max_diff of the shape", tolerance=1e-8, relative=True,
+        tolerance_reason="order-8 collocation with the global error estimate driven to 1e-11 of each state's "
+                         "scale (measured ~2e-13 at the ends); the closed form is solved by brentq to ~1e-15; "
+                         "1e-8 leaves a factor >1000, while a missing stretch term (H s/EA ~ 5e-4 L) or a wrong "
+                         "weight moves T by >1e-4 (the shape records: absolute, each saying why)",
+        compute=cable_suspended_case))
+    register(Case(
+        name="limits.catenary.cable_touchdown", area="limits", variant="cable2d_seabed",
+        reference=f"{cab.IRVINE}: solve_touchdown on a rigid seabed lowered by delta/2 = w/(2k), plus the contact "
+                  "layer lambda = sqrt(H(1+H/EA)/k) (derived in builders/cables.py); the raw difference "
+                  "from the rigid closed form (~lambda = 0.083 m at k = 1e7 N/m^2) is in the details",
+        metric="x where y crosses y_seabed", tolerance=1e-8, relative=True, units="m",
+        tolerance_reason="the small-angle matching leaves O(lambda^3/R^2) ~ 1e-7 m (R = H/w), the solver "
+                         "~1e-11 relative: both under 1e-8 x 640 m = 6e-6 m, while dropping the lambda "
+                         "correction misses by 1.3e-4 relative and dropping delta/2 by ~1e-7 relative",
+        compute=cable_touchdown_case))
+    register(Case(
+        name="limits.catenary.rod_to_cable", area="limits", variant="static2d",
+        reference=f"{cab.IRVINE}; boundary layer of a taut beam (Irvine ch. 3): Omega = kappa_cat (1 - exp(-s/l)), "
+                  "l = sqrt(EI/T), at a pinned end; EI/(T_A L^2) = 1e-3 ... 1e-7",
+        metric="fitted exponent of the layer width in EI", tolerance=0.02,
+        tolerance_reason="the width is sqrt(EI/T_A) (1 - c l/L) with c ~ 2.6 (measured: T and kappa vary by "
+                         "O(l/R) across the layer), which biases the fitted slope by ~-0.01 over this range; "
+                         "0.02 leaves a factor 2, while a wrong layer law (exponent 1, or 1/4 for a beam on a "
+                         "foundation) is off by >= 0.25",
+        compute=rod_to_cable_case))
+    register(Case(
+        name="limits.helix", area="limits", variant="static3d",
+        reference="Kirchhoff helix with constant Omega_b (Love ch. XIX; derived in verification.references.helix): "
+                  "C(s) = (R(0) exp(s [Omega]x))^T, r(s) by Rodrigues, F_b = (GI_p - EI) Omega_zeta Omega_b",
+        metric="max_diff at the mesh points", tolerance=1e-8,
+        tolerance_reason="order-8 collocation with the global error estimate driven below 1e-10 of each "
+                         "state's scale; the rotation matrix amplifies angle errors by <= 1 per entry and the "
+                         "estimate is trusted to a factor 10, leaving 1e-8 a margin of 10; a moment balance "
+                         "with (1 + e) zeta x F would miss F_b by the strain e (0.035 and 0.042 at EA = 1e3)",
+        compute=helix_case))
+
+
+register_cases()
