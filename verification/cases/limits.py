@@ -72,15 +72,27 @@ def self_weight_case() -> list[Measurement]:
     return [critical_measurement(heavy_column_critical_load(), "clamped-free, self-weight")]
 
 
-def elastica_point_measurements(branch: ElasticaBranch) -> list[Measurement]:
-    """alpha, deflection/L and chord/L at each P/P_cr of LOAD_RATIOS against the elliptic integrals."""
-    out = []
+def elastica_point_measurements(branch: ElasticaBranch, name: str) -> list[Measurement]:
+    """alpha, deflection/L and chord/L at each P/P_cr of LOAD_RATIOS against the elliptic integrals;
+    the first record carries each of the three against P/P_cr as a figure."""
+    out, figs = [], []
+    for metric in ("alpha", "deflection", "chord"):
+        units = "rad" if metric == "alpha" else ""
+        ratios = [p["ratio"] for p in branch.points]
+        figs.append({"title": f"{name}: {metric} against P/P_cr", "x_label": "P/P_cr [-]",
+                     "y_label": f"{metric} [{units or '-'}]", "log_x": False, "log_y": False, "kind": "line",
+                     "series": [{"label": "computed", "x": ratios, "y": [p[metric] for p in branch.points],
+                                 "role": "computed"},
+                                {"label": "reference", "x": ratios, "y": [p["ref_" + metric] for p in branch.points],
+                                 "role": "reference"}],
+                     "command": verify_command(name)})
     for p in branch.points:
-        for name in ("alpha", "deflection", "chord"):
-            out.append(Measurement(value=p[name], reference=p["ref_" + name], variant=f"P/P_cr={p['ratio']:g}",
-                                   metric=name, units="rad" if name == "alpha" else "",
+        for metric in ("alpha", "deflection", "chord"):
+            out.append(Measurement(value=p[metric], reference=p["ref_" + metric], variant=f"P/P_cr={p['ratio']:g}",
+                                   metric=metric, units="rad" if metric == "alpha" else "",
                                    details={"support": branch.support, "order": ORDER, "intervals": INTERVALS,
                                             "EA": EA_STIFF, "continuation_time": branch.wall_time}))
+    out[0] = dataclasses.replace(out[0], details={**out[0].details, "figures": figs})
     return out
 
 
@@ -148,8 +160,9 @@ def elastica_case(support: str) -> list[Measurement]:
     """The post-buckled branch on ``support``: the observables at the load ratios, the shapes at
     the mesh points and every branch point's deflection and rotation, against the closed forms."""
     branch = elastica_branch(support)
-    command = verify_command(f"limits.buckling.elastica.{support}")
-    return (elastica_point_measurements(branch) + elastica_shape_measurements(branch, command)
+    name = f"limits.buckling.elastica.{support}"
+    command = verify_command(name)
+    return (elastica_point_measurements(branch, name) + elastica_shape_measurements(branch, command)
             + [load_deflection_measurement(branch, command)])
 
 
