@@ -519,12 +519,11 @@ def _bending_rigidity_at(setup, s: np.ndarray) -> np.ndarray:
 # =========================================================================== #
 def buckling(ratio: float, budget: Budget) -> Outcome:
     """(f) pinned-pinned column at P = ratio P_cr from a bowed guess (builders.columns set-up)."""
-    bk = columns
-    P_cr = ref.critical_load_factor("pinned-pinned") * bk.EI / bk.LENGTH ** 2
+    P_cr = ref.critical_load_factor("pinned-pinned") * columns.EI / columns.LENGTH ** 2
     P = ratio * P_cr
-    problem = bk.column_problem("pinned-pinned", ParameterCell(P))
+    problem = columns.column_problem("pinned-pinned", ParameterCell(P))
     alpha = ref.elastica_from_load(COLUMN_BOW_RATIO).alpha
-    L = bk.LENGTH
+    L = columns.LENGTH
 
     def guess(s):
         # phi = pi/2 + alpha cos(pi s/L): Omega = phi_s = 0 at both pins, x(0) = x(L) = 0
@@ -539,8 +538,8 @@ def buckling(ratio: float, budget: Budget) -> Outcome:
 
     # builders.columns' scheme and mesh (order 8, 16 intervals, s = L/2 a mesh
     # point): shape error ~3e-10 there, so no adaptation is needed.
-    result = solve_static(problem, guess, tol=TOL, order=bk.ORDER, max_nodes=MAX_NODES, progress=budget,
-                          initial_mesh=np.linspace(0.0, L, bk.INTERVALS + 1), adapt=False)
+    result = solve_static(problem, guess, tol=TOL, order=columns.ORDER, max_nodes=MAX_NODES, progress=budget,
+                          initial_mesh=np.linspace(0.0, L, columns.INTERVALS + 1), adapt=False)
     reference = ref.elastica_from_load(ratio).deflection_ratio if ratio > 1.0 else 0.0
     details = {"P_over_Pcr": ratio, "guess_end_slope_rad": alpha, "reference_deflection_over_L": reference}
     if result.status != 0:
@@ -563,7 +562,7 @@ def buckling_continuation(budget: Budget) -> Outcome:
 
     Below P_cr the branch must stay straight (largest lateral deflection ~0), the
     bifurcation must be at pi^2 EI/L^2, and above it the switched branch must be the
-    elastica (mid-span deflection, references.elastica_from_load).  Error: the
+    elastica (mid-span deflection, references.statics.elastica_from_load).  Error: the
     largest of |P_bif - P_cr| / P_cr, max |deflection| / L below P_cr and
     |deflection - elastica| / L at the end load.
     """

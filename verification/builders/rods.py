@@ -121,7 +121,7 @@ def spatial_moment(j: int, p: dict) -> BoundaryCondition:
 def twisted_rod_problem(P_cell: cont.ParameterCell, M_cell: cont.ParameterCell, p: dict) -> StaticProblem:
     """static3d rod on the y axis, ball-jointed at both ends, thrust P and axial torque M.
 
-    Greenhill's end-torque model (:data:`references.GREENHILL_TORQUE_MODEL`, with the
+    Greenhill's end-torque model (:data:`verification.references.statics.GREENHILL_TORQUE_MODEL`, with the
     axis e_y here): each end applies a couple M of fixed direction e_y.  Thirteen
     conditions:
 
