@@ -14,12 +14,12 @@ the names listed in :data:`__all__`.  Stages of an analysis, each a module:
 3. set up: Scene + variant -> :class:`SceneProblem`, the static boundary-value
    problem with its parameters, boundary conditions and initial guess
    (:mod:`analysis.loads`, :mod:`analysis.parameters`, :mod:`analysis.boundary`,
-   :mod:`analysis.guess`, :mod:`analysis.state_guess`, :mod:`analysis.setup`);
+   :mod:`analysis.guess`, :mod:`analysis.initial_states`, :mod:`analysis.setup`);
 4. analyse: statics (:func:`solve_scene` -> :class:`SceneSolution`),
    continuation in a scene value (:func:`run_continuation` ->
    :class:`SceneBranch`), natural modes and stability (:func:`scene_modes` ->
    :class:`SceneModes`, :func:`trace_scene` -> :class:`SceneTrace`);
-5. report: profiles and summaries (:mod:`analysis.profiles`), printed text
+5. report: profiles and summaries (:mod:`analysis.quantities`), printed text
    (:mod:`analysis.summaries`), files (:mod:`analysis.output`; JSON through
    :mod:`analysis.jsonio`).
 
@@ -54,11 +54,12 @@ _API = {
     "current_speed": "loads", "current_components": "loads",
     "segment_params": "parameters",
     "CentrelineEstimate": "guess", "centreline_estimate": "guess",
-    "state_guess": "state_guess",
+    "state_guess": "initial_states",
     "SceneProblem": "setup", "build_problem": "setup", "refresh": "setup", "CURRENT_RTOL": "setup",
+    "problem_segments": "setup", "elevation_interpolant": "setup", "boundary_conditions": "boundary",
     # the analyses and their results
     "SceneSolution": "statics", "solve_scene": "statics",
-    "profiles": "profiles", "summary": "profiles", "touchdown": "profiles", "PROFILE_UNITS": "profiles",
+    "profiles": "quantities", "summary": "quantities", "touchdown": "quantities", "PROFILE_UNITS": "quantities",
     "Request": "continuation", "request_for": "continuation", "prepare_continuation": "continuation",
     "run_continuation": "continuation", "SceneBranch": "continuation", "StepRecord": "continuation",
     "BranchStatus": "continuation",

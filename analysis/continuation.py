@@ -72,7 +72,7 @@ from .grid import guess_grid
 from .keypaths import KeyPath, resolve_key_path
 from .loads import current_speed
 from .messages import SceneError
-from .profiles import from_vertical_deg, profiles, touchdown
+from .quantities import from_vertical_deg, profiles, touchdown
 from .reader import scene_from_raw
 from .scene import Scene
 from .schema import MONITOR_OUTPUTS

@@ -5,7 +5,7 @@ of :mod:`solvers.catenary` (uniform weight, with its touchdown on a seabed), a
 piecewise catenary (weights that differ between segments, buoyancy sections),
 or a straight line when the riser is taut or an end is free; optionally bowed,
 and settled into the seabed by its static penetration.  The states of the
-model follow from it in :mod:`analysis.state_guess`.
+model follow from it in :mod:`analysis.initial_states`.
 """
 from __future__ import annotations
 

@@ -32,7 +32,7 @@ from matplotlib.figure import Figure
 from .continuation import OUTPUT_UNITS, SceneBranch
 from .jsonio import to_json
 from .modes import SceneModes, SceneTrace
-from .profiles import PROFILE_UNITS
+from .quantities import PROFILE_UNITS
 from .schema import MONITOR_OUTPUTS
 from .setup import SceneProblem
 from .statics import SceneSolution

@@ -4,7 +4,7 @@
 loads its module, builds the segments with their parameters
 (:mod:`analysis.parameters`), the boundary conditions
 (:mod:`analysis.boundary`) and the initial guess (:mod:`analysis.guess`,
-:mod:`analysis.state_guess`) into a :class:`SceneProblem`.  :func:`refresh`
+:mod:`analysis.initial_states`) into a :class:`SceneProblem`.  :func:`refresh`
 rebuilds the shape-dependent parts from a solution.
 
 The sea surface
@@ -32,7 +32,7 @@ from .guess import CentrelineEstimate, centreline_estimate, settle_on_seabed
 from .parameters import segment_params
 from .scene import Scene, SegmentSpec
 from .shape import ModelShape, StateRows, model_shape
-from .state_guess import state_guess
+from .initial_states import state_guess
 from .variant_choice import choose_features
 from .variant_modules import variant_module
 

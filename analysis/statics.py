@@ -12,7 +12,7 @@
    elevations (:func:`analysis.setup.refresh`) and the problem solved again
    from the last solution, until they stop changing -- a fixed-point iteration
    on y that converges fast because drag moves the riser mostly sideways;
-5. profiles and the summary (:mod:`analysis.profiles`), in a :class:`SceneSolution`.
+5. profiles and the summary (:mod:`analysis.quantities`), in a :class:`SceneSolution`.
 """
 from __future__ import annotations
 
@@ -26,11 +26,11 @@ from solvers.collocation import StaticResult, StaticStatus, solve_static
 from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled_params_problem
 from solvers.problem import StaticProblem
 
-from .profiles import profiles, summary
+from .quantities import profiles, summary
 from .scene import Scene
 from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
 from .shape import StateRows
-from .state_guess import state_guess
+from .initial_states import state_guess
 
 
 @dataclasses.dataclass
@@ -150,7 +150,7 @@ def _start_lambda(sp: SceneProblem) -> float:
 
 def _follow(sp: SceneProblem, names, lam: float, label: str, tol: float, opts: dict, report) -> HomotopyResult:
     """The factor homotopy in the parameters ``names`` from ``lam``, each step's first guess the
-    scene's estimate with Q and Omega of *that* problem (:func:`analysis.state_guess.state_guess`)."""
+    scene's estimate with Q and Omega of *that* problem (:func:`analysis.initial_states.state_guess`)."""
     return factor_homotopy(
         lambda x: scaled_params_problem(sp.problem, names, x),
         lambda problem: state_guess(sp.scene, problem, sp.estimate),

@@ -13,8 +13,8 @@ Subcommands
     :mod:`riser.cmd_verify`), each over the analysis API (:mod:`analysis`) or
     the verification runner.
 ``riser bench statics|codegen|hard|modes``
-    Run a benchmark script's ``main()`` (``verification.bench_statics``,
-    ``bench_codegen``, ``hard_cases``, ``bench_modes``) and print its output.
+    Run a benchmark's ``main()`` (``verification.bench.statics``, ``.codegen``,
+    ``.hard``, ``.modes``, ``.variants``) and print its output.
 
 Errors (bad arguments, and the ``ValueError``/``KeyError``/``FileNotFoundError``
 that the library layers raise with a message) are printed as one line to stderr
@@ -207,9 +207,9 @@ def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
 PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "verify")
 
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
-BENCHES = {"statics": "verification.bench_statics", "codegen": "verification.bench_codegen",
-           "hard": "verification.hard_cases", "modes": "verification.bench_modes",
-           "variants": "verification.bench_variants"}
+BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",
+           "hard": "verification.bench.hard", "modes": "verification.bench.modes",
+           "variants": "verification.bench.variants"}
 
 
 def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
@@ -276,9 +276,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes, variants) and print it")
     p.add_argument("name", choices=tuple(BENCHES), metavar="{" + ",".join(BENCHES) + "}",
-                   help="statics: verification.bench_statics; codegen: verification.bench_codegen; "
-                        "hard: verification.hard_cases; modes: verification.bench_modes; "
-                        "variants: verification.bench_variants (static3d vs static2d on a planar riser)")
+                   help="statics: verification.bench.statics; codegen: verification.bench.codegen; "
+                        "hard: verification.bench.hard; modes: verification.bench.modes; "
+                        "variants: verification.bench.variants (static3d vs static2d on a planar riser)")
     p.set_defaults(func=cmd_bench)
 
     # Subcommands that live in their own module (riser/cmd_<name>.py), each with

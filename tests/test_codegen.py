@@ -526,6 +526,7 @@ def test_derive_main_check_exit_codes(tmp_path, capsys):
     assert "dynamic2d" in out.splitlines()[-1] and "FAILED" in out
 
 
+@pytest.mark.slow
 def test_preset_generation_does_not_depend_on_hash_seed():
     # The whole chain (build_system, CSE, printing) under another hash seed gives
     # the committed bytes of the largest preset.

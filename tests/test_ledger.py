@@ -47,6 +47,7 @@ def test_known_corrections_are_found():
         assert eq in corrected, eq
 
 
+@pytest.mark.slow
 def test_records_have_the_keys_of_the_json_output(tmp_path, monkeypatch):
     monkeypatch.setenv("RISER_CACHE", str(tmp_path))
     recs = ledger.records()

@@ -16,7 +16,7 @@ from analysis import SceneError, parse_raw, parse_scene, resolve_key_path, scene
 from analysis import continuation as sc
 from examples import SCENES
 from riser import cli
-from verification import references as ref
+from verification.references import statics as ref
 
 COLUMN = SCENES / "euler_column.toml"
 
@@ -183,7 +183,7 @@ def test_continuation_finds_the_euler_load_as_a_bifurcation(through_buckling):
     # LOCATE_RTOL x 25 kN = 2.5e-5 N at most) plus the discretisation error of the
     # critical load, O((pi h / L)^6) ~ 6e-11 relative for order 6 on h = L/155, bounded
     # by 1e-9 P_cr (measured: 2.6e-12 relative).  Critical loads do not depend on EA in
-    # this model (verification/buckling.py), so pi^2 EI / L^2 is exact.
+    # this model (verification/builders/columns.py), so pi^2 EI / L^2 is exact.
     assert abs(-ev["parameter"] - P_CR) <= ev["lam_tol"] + 1e-9 * P_CR
     assert ev["lam_tol"] <= sc.LOCATE_RTOL * 25000.0
 
@@ -194,7 +194,7 @@ def test_the_buckled_branch_is_the_elastica(through_buckling):
     assert last["status"] == "target" and last["parameter"] == -45000.0 and last["branch"] == 1
     # The largest distance from the chord is the mid-span deflection of the symmetric
     # elastica; the model's positions differ from the inextensible elastica's by at
-    # most P L / EA (verification/buckling.py, module docstring): 1.5e-3 m here.
+    # most P L / EA (verification/builders/columns.py, module docstring): 1.5e-3 m here.
     expected = ref.elastica_from_load(45000.0 / P_CR).deflection_ratio * L
     assert abs(last["lateral_deflection_m"]) == pytest.approx(expected, abs=45000.0 * L / EA)
     straight = [p for p in summary["points"] if p["branch"] == 0]

@@ -22,7 +22,7 @@ from analysis import (SceneError, build_problem, choose_features, current_speed,
 from analysis import ends, scene as scene_model, schema, sections
 from analysis.boundary import boundary_conditions
 from analysis.schema import REQUIRED
-from analysis.state_guess import omega_from_angles
+from analysis.initial_states import omega_from_angles
 from derivation.features import variant_name
 from examples import EXAMPLE_IDS, EXAMPLES, INVALID, SCENES
 from riser import cli

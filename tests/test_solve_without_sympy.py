@@ -13,6 +13,8 @@ import subprocess
 import sys
 import textwrap
 
+import pytest
+
 from analysis import choose_features, dynamic_module, load_scene, variant_module
 from examples import EXAMPLES, ROOT
 
@@ -38,6 +40,7 @@ def _run_child(commands: list[list[str]]) -> list[dict]:
     return json.loads(done.stdout)
 
 
+@pytest.mark.slow
 def test_riser_solve_and_modes_import_no_sympy(tmp_path):
     for path in EXAMPLES:
         features = choose_features(load_scene(path))[0]

@@ -20,7 +20,7 @@ from .loads import current_speed, pressure_offset
 from .scene import Scene
 from .setup import SceneProblem
 from .shape import StateRows, in_plane_rigidity
-from .state_guess import problem_params
+from .initial_states import problem_params
 
 
 PROFILE_UNITS = {
