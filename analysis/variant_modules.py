@@ -23,6 +23,8 @@ from derivation.banner import content_hash, split_banner
 from derivation.cache import cache_folder
 from derivation.features import PRESETS, Features, variant_name
 
+from .jsonio import to_json
+
 
 #: Name of the index of on-demand variants, in the variants folder of the cache.
 VARIANT_INDEX = "scene-variant-index.json"
@@ -70,7 +72,7 @@ def _record_variant(features: Features, fingerprint: str, module: ModuleType) ->
     index[features.key()] = {"fingerprint": fingerprint, "file": Path(module.__file__).name,
                              "variant": module.NAME}
     tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
-    tmp.write_text(json.dumps(index, indent=1, sort_keys=True), encoding="utf-8")
+    tmp.write_text(to_json(index, indent=1, sort_keys=True), encoding="utf-8")
     os.replace(tmp, path)
 
 

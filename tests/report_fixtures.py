@@ -43,7 +43,7 @@ def records() -> list[Record]:
         rec("benchmark.heavy_column.chebyshev", "benchmark", 7.837, 7.837, True, metric="q L^3/EI"),
         rec("invariance.planar_vs_3d", "invariance", 2e-3, 0.0, False, metric="max_rel_diff", tolerance=1e-9),
         # dynamics: stability map records and a root locus
-        *[rec(f"dynamics.stability_map", "dynamics", u, u * (1 + 1e-3), True, variant=f"beta={b}", metric="u_cr",
+        *[rec("dynamics.stability_map", "dynamics", u, u * (1 + 1e-3), True, variant=f"beta={b}", metric="u_cr",
               tolerance=0.005, beta=b, omega_cr=10.0 + b, omega_cr_reference=10.0 + b,
               source="Gregory & Paidoussis (1966), table 1")
           for b, u in ((0.1, 5.6), (0.3, 7.0), (0.5, 9.3))],

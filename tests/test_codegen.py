@@ -26,11 +26,11 @@ from hypothesis import given, settings, strategies as st
 from hypothesis.extra import numpy as hnp
 
 from derivation import banner, codegen, generated_tree
+from examples import ROOT
 from derivation import symbols as S
 from derivation.features import PRESETS, Features
 from derivation.variants import FirstOrderSystem
 
-ROOT = Path(__file__).resolve().parents[1]
 GENERATED = ROOT / "generated"
 PRESET_NAMES = sorted(PRESETS)
 

@@ -359,3 +359,19 @@ def test_natural_continuation_stops_at_a_fold_instead_of_jumping_branches(lam0, 
     assert stopped.status == C.ContinuationStatus.STEP_TOO_SMALL and "fold" in stopped.message
     assert np.all(stopped.observable("z0") > 1.0 / np.sqrt(3.0) - 1e-9)
     assert fold - 1e-4 < stopped.lam[-1] < fold
+
+
+def test_nearest_eigenvalue_is_reproducible_whatever_ran_before():
+    """ARPACK's own start vector is random with a state kept between calls; the seeded start
+    makes the eigenvalue the same to the last bit however many eigen-solves ran before."""
+    n = 200
+    rng = np.random.default_rng(7)
+    J = sps.diags([rng.uniform(1.0, 2.0, n), rng.uniform(-0.5, 0.5, n - 1), rng.uniform(-0.5, 0.5, n - 1)],
+                  [0, 1, -1], format="csc")
+    first = C.nearest_eigenvalue(J)
+    other = sps.diags([np.linspace(1.0, 3.0, n)], [0], format="csc")
+    for _ in range(3):
+        C.nearest_eigenvalue(other)
+    assert C.nearest_eigenvalue(J) == first
+    dense = np.linalg.eigvals(J.toarray())
+    assert abs(first - dense[np.argmin(np.abs(dense))]) <= 1e-10 * abs(first)

@@ -8,7 +8,6 @@ import subprocess
 import pytest
 import sympy as sp
 
-from derivation import ledger
 from derivation.ledger import LedgerEntry
 from report import build as B
 

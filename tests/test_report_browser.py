@@ -7,7 +7,6 @@ Runs wherever Chromium is installed (``make browser`` installs Debian's
 from __future__ import annotations
 
 import io
-import json
 import os
 import re
 

@@ -96,7 +96,7 @@ def null_vector(lu, n: int, iterations: int = 8, seed: int = 0) -> np.ndarray:
     return v
 
 
-def nearest_eigenvalue(J, k: int = 4) -> complex:
+def nearest_eigenvalue(J, k: int = 4, seed: int = 0) -> complex:
     """The eigenvalue of J nearest 0 (of a conjugate pair, the one with Im >= 0).
 
     Dense ``numpy.linalg.eigvals`` for n <= 60, else ARPACK in shift-invert mode
@@ -109,7 +109,10 @@ def nearest_eigenvalue(J, k: int = 4) -> complex:
     else:
         lu = sparse_lu(J)
         op = spla.LinearOperator((n, n), matvec=lu.solve, dtype=float)
+        # A fixed, seeded start vector: ARPACK's default start is random with a state kept
+        # between calls, so the eigenvalue's last digits would depend on what ran before.
+        v0 = np.random.default_rng(seed).standard_normal(n)
         vals = spla.eigs(sps.csc_matrix(J), k=min(k, n - 2), sigma=0.0, OPinv=op, return_eigenvectors=False,
-                         tol=1e-12)
+                         tol=1e-12, v0=v0)
     mu = complex(vals[np.argmin(np.abs(vals))])
     return mu if mu.imag >= 0 else mu.conjugate()   # one member of a conjugate pair, consistently
