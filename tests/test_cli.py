@@ -185,6 +185,7 @@ def _missing_ledger_modules() -> list[str]:
 
 @pytest.mark.skipif(bool(_missing_ledger_modules()),
                     reason=f"ledger modules not written yet: {_missing_ledger_modules()}")
+@pytest.mark.slow
 def test_real_ledger_json(capsys):
     assert cli.main(["ledger", "--json"]) == 0
     recs = json.loads(capsys.readouterr().out)
