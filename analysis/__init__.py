@@ -58,7 +58,7 @@ _API = {
     "SceneProblem": "setup", "build_problem": "setup", "refresh": "setup", "CURRENT_RTOL": "setup",
     "problem_segments": "setup", "elevation_interpolant": "setup", "boundary_conditions": "boundary",
     # the analyses and their results
-    "SceneSolution": "statics", "solve_scene": "statics",
+    "SceneSolution": "statics", "solve_scene": "statics", "solve_file": "statics",
     "profiles": "quantities", "summary": "quantities", "touchdown": "quantities", "PROFILE_UNITS": "quantities",
     "Request": "continuation", "request_for": "continuation", "prepare_continuation": "continuation",
     "run_continuation": "continuation", "SceneBranch": "continuation", "StepRecord": "continuation",

@@ -72,7 +72,7 @@ from .grid import guess_grid
 from .keypaths import KeyPath, resolve_key_path
 from .loads import current_speed
 from .messages import SceneError
-from .quantities import from_vertical_deg, profiles, touchdown
+from .quantities import extreme, from_vertical_deg, lateral_deflection, profiles, touchdown
 from .reader import scene_from_raw
 from .scene import Scene
 from .schema import MONITOR_OUTPUTS
@@ -341,44 +341,25 @@ class FrozenSystem:
         return cont.System(residual=self.residual, jacobian=self.jacobian)
 
 
-def lateral_deflection(prof: Mapping[str, np.ndarray], planar: bool) -> float:
-    """The largest distance (m) of the centreline from the chord joining its ends.
-
-    Planar: signed (positive to the left of the chord from the bottom end to the
-    top end, in the x-y plane), so that the two halves of a pitchfork are told
-    apart; 3-D: the distance, >= 0.
-    """
-    r = np.stack([prof["x"], prof["y"], prof["z"]])            # (3, M)
-    chord = r[:, -1] - r[:, 0]
-    length = float(np.linalg.norm(chord))
-    rel = r - r[:, :1]
-    if length == 0.0:
-        d = np.linalg.norm(rel, axis=0)
-        return float(d.max())
-    t = chord / length
-    if planar:
-        signed = (t[0] * rel[1] - t[1] * rel[0])               # z-component of t x rel
-        return float(signed[np.argmax(np.abs(signed))])
-    perp = rel - t[:, None] * (t @ rel)[None, :]
-    return float(np.linalg.norm(perp, axis=0).max())
-
-
 def step_outputs(sp: SceneProblem, sol, points: int) -> tuple[dict, dict]:
     """(outputs, profiles) of one solved point: every name of :data:`analysis.schema.MONITOR_OUTPUTS`.
 
-    ``touchdown_s_m`` is NaN when the riser does not touch the seabed.
+    The outputs come from the continuous solution (end values, and the extremes
+    and the touchdown of :mod:`analysis.quantities`); the profiles on the
+    ``points`` output points only draw the shapes.  ``touchdown_s_m`` is NaN
+    when the riser does not touch the seabed.
     """
     prof = profiles(sp, sol, points)
-    td = touchdown(sp.scene, prof)
+    td = touchdown(sp, sol)
     out = {
-        "lateral_deflection_m": lateral_deflection(prof, sp.shape.planar),
+        "lateral_deflection_m": lateral_deflection(sp, sol),
         "top_T_N": float(prof["T"][-1]), "bottom_T_N": float(prof["T"][0]),
         "top_P_N": float(prof["P"][-1]), "bottom_P_N": float(prof["P"][0]),
-        "max_T_N": float(prof["T"].max()), "min_T_N": float(prof["T"].min()),
+        "max_T_N": extreme(sp, sol, "T")["value"], "min_T_N": extreme(sp, sol, "T", largest=False)["value"],
         "top_from_vertical_deg": from_vertical_deg(prof, -1), "bottom_from_vertical_deg": from_vertical_deg(prof, 0),
         "top_x_m": float(prof["x"][-1]), "top_y_m": float(prof["y"][-1]), "top_z_m": float(prof["z"][-1]),
-        "max_curvature_per_m": float(prof["curvature"].max()),
-        "max_bending_moment_Nm": float(prof["bending_moment"].max()),
+        "max_curvature_per_m": extreme(sp, sol, "curvature")["value"],
+        "max_bending_moment_Nm": extreme(sp, sol, "bending_moment")["value"],
         "touchdown_s_m": float(td["s"]) if td else math.nan,
     }
     return out, prof

@@ -12,21 +12,30 @@ import math
 from typing import Mapping
 
 import numpy as np
+from scipy import optimize
 
-from solvers.collocation import StaticResult
+from solvers.collocation import CollocationSolution, StaticResult, segment_values
 
-from .grid import along, guess_grid
+from .grid import along, guess_grid, segment_index
 from .loads import current_speed, pressure_offset
-from .scene import Scene
+from .scene import Scene, SegmentSpec
 from .setup import SceneProblem
 from .shape import StateRows, in_plane_rigidity
 from .initial_states import problem_params
 
 
+#: Samples refined per segment when a maximum is looked for: the largest few, so that
+#: a second peak within round-off of the first is not missed.
+EXTREME_CANDIDATES = 3
+#: Location tolerances (fraction of the riser length): far below what the solution's
+#: accuracy (the solver's tolerance, >= 1e-10 relative) can tell apart.
+EXTREME_XTOL = 1e-10
+TOUCHDOWN_XTOL = 1e-12
+
 PROFILE_UNITS = {
     "s": "m", "s_star": "m", "x": "m", "y": "m", "z": "m", "T": "N", "P": "N",
     "phi_deg": "deg", "theta_deg": "deg", "psi_deg": "deg", "curvature": "rad/m",
-    "bending_moment": "N*m", "torque": "N*m", "shear": "N", "penetration": "m", "current": "m/s",
+    "bending_moment": "N*m", "torque": "N*m", "shear": "N", "penetration": "m", "current": "m/s", "strain": "1",
 }
 
 
@@ -35,8 +44,22 @@ def profile_points(scene: Scene, points: int) -> np.ndarray:
     return guess_grid(scene, points)
 
 
-def profiles(sp: SceneProblem, sol, points: int) -> dict[str, np.ndarray]:
-    """Engineering profiles along s from a solution callable s (M,) -> (N, M).
+def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None = None) -> dict[str, np.ndarray]:
+    """The engineering quantities of the states ``w`` (N, M) at the points ``s`` (M,).
+
+    Parameters
+    ----------
+    sp : SceneProblem
+    w : ndarray, shape (N, M)
+        States of the variant at ``s``.
+    s : ndarray, shape (M,)
+    piece : int, optional
+        The problem segment the points lie on (``sp.problem.segments[piece]``,
+        a scene segment or the part of one on one side of the sea surface): its
+        section and parameters are used at every point, ends included, so that
+        a quantity that jumps at a join (the bending moment where EI changes) is
+        the one-sided value of that piece.  None: the segment of each point, the
+        left one at a join (the output profiles).
 
     Returns
     -------
@@ -48,27 +71,37 @@ def profiles(sp: SceneProblem, sol, points: int) -> dict[str, np.ndarray]:
     """
     scene, module = sp.scene, sp.module
     idx = StateRows(module)
-    s = profile_points(scene, points)
-    w = np.asarray(sol(s), dtype=float)
+    s = np.asarray(s, dtype=float)
     get = lambda n: w[idx[n]] if idx[n] is not None else np.zeros_like(s)  # noqa: E731
+    if piece is None:
+        prop = lambda fn: along(scene, s, fn)  # noqa: E731
+    else:
+        spec = scene_segment_of(sp, piece)
+        prop = lambda fn: np.broadcast_to(np.asarray(fn(spec, (s - spec.s0) / spec.length), dtype=float),  # noqa: E731
+                                          s.shape)
     y = get("y")
     out = {"s": s, "s_star": get("s_star"), "x": get("x"), "y": y, "z": get("z"), "T": get("T")}
-    offset = along(scene, s, lambda seg, f: pressure_offset(scene, seg, f, np.interp(seg.s0 + f * seg.length, s, y)))
+    offset = prop(lambda seg, f: pressure_offset(scene, seg, f, np.interp(seg.s0 + f * seg.length, s, y)))
     out["P"] = out["T"] - offset
+    out["strain"] = out["T"] / prop(lambda seg, f: seg.EA.at(f))        # e = T/EA (II.13, C.21)
     for n in ("phi", "theta", "psi"):
         out[f"{n}_deg"] = np.degrees(get(n))
     if idx["Omega_eta"] is not None:
         Ox, Oe = get("Omega_xi"), get("Omega_eta")
-        EI_eta = along(scene, s, lambda seg, f: in_plane_rigidity(seg, sp.shape).at(f))
-        EI_xi = along(scene, s, lambda seg, f: seg.EI_xi.at(f))
+        EI_eta = prop(lambda seg, f: in_plane_rigidity(seg, sp.shape).at(f))
+        EI_xi = prop(lambda seg, f: seg.EI_xi.at(f))
         out["curvature"] = np.hypot(Ox, Oe)
         out["bending_moment"] = np.hypot(EI_xi * Ox, EI_eta * Oe)
-        GI = along(scene, s, lambda seg, f: seg.GI_p.at(f))
+        GI = prop(lambda seg, f: seg.GI_p.at(f))
         out["torque"] = GI * get("Omega_zeta")
         out["shear"] = np.hypot(get("Q_xi"), get("Q_eta"))
     else:
         # The cable: curvature |zeta_s| = sqrt(theta_s^2 + cos^2(theta) phi_s^2) from the rhs rows.
-        params = problem_params(sp.problem, scene, s)
+        if piece is None:
+            params = problem_params(sp.problem, scene, s)
+        else:
+            params = segment_values(sp.problem.segments[piece], s, module.PARAMS,
+                                    getattr(module, "PARAM_DEFAULTS", {}))
         f = module.rhs(s, w, params)
         phi_s = f[idx["phi"]]
         theta_s = f[idx["theta"]] if idx["theta"] is not None else 0.0
@@ -82,35 +115,159 @@ def profiles(sp: SceneProblem, sol, points: int) -> dict[str, np.ndarray]:
     return out
 
 
-def touchdown(scene: Scene, prof: Mapping[str, np.ndarray]) -> dict | None:
-    """The last point (from the bottom) where the riser rests on the seabed, or None.
+def scene_segment_of(sp: SceneProblem, piece: int) -> SegmentSpec:
+    """The scene segment that problem segment ``piece`` is (or is the part of)."""
+    seg = sp.problem.segments[piece]
+    mid = 0.5 * (seg.s0 + seg.s1)
+    return sp.scene.segments[int(segment_index(sp.scene, np.array([mid]))[0])]
 
-    Contact is y < y_seabed (the linear seabed pushes back only when penetrated);
-    the touchdown point is where y crosses y_seabed upwards after the last contact
-    point, interpolated linearly between output points.
+
+def profiles(sp: SceneProblem, sol, points: int) -> dict[str, np.ndarray]:
+    """The quantities of :func:`quantities` on the output points (``points`` in s, plus the joins).
+
+    The output grid decides only what is written and drawn; the numbers the
+    summary reports come from the continuous solution (:func:`touchdown`,
+    :func:`extreme`).
+
+    Parameters
+    ----------
+    sp : SceneProblem
+    sol : callable s (M,) -> (N, M)
+        The solution (a :class:`~solvers.collocation.CollocationSolution`).
+    points : int
     """
+    s = profile_points(sp.scene, points)
+    return quantities(sp, np.asarray(sol(s), dtype=float), s)
+
+
+def _piece_quantity(sp: SceneProblem, sol: CollocationSolution, piece: int, name: str):
+    """s (M,) -> the quantity ``name`` (M,) on problem segment ``piece``, from its own polynomials."""
+    return lambda s: quantities(sp, np.asarray(sol.on_segment(piece, np.atleast_1d(s)), dtype=float),
+                                np.atleast_1d(np.asarray(s, dtype=float)), piece)[name]
+
+
+def maximise(sol: CollocationSolution, quantity_on) -> tuple[float, float, int]:
+    """(largest value, where, on which problem segment) of a function of the solution along the riser.
+
+    ``quantity_on(piece)`` gives the function s (M,) -> (M,) on problem segment
+    ``piece``, from that segment's own polynomials.  On every segment it is
+    sampled at the collocation points (accurate to the solver's tolerance, and
+    dense where the mesh adaptation found the solution varying); around the
+    best :data:`EXTREME_CANDIDATES` samples it is maximised by bounded Brent
+    iteration between the neighbouring points, to EXTREME_XTOL of the
+    segment's length.  The segment's ends are samples too, so a quantity that
+    jumps at a join (the moment where EI changes) has its one-sided extreme
+    there.
+    """
+    best = (-math.inf, math.nan, 0)
+    for piece in range(sol.n_segments):
+        fn = quantity_on(piece)
+        pts = sol.segment_points(piece)
+        vals = np.asarray(fn(pts), dtype=float)
+        a, b = sol.segment_bounds(piece)
+        xtol = EXTREME_XTOL * max(b - a, np.finfo(float).tiny)
+        for j in np.argsort(vals)[::-1][:EXTREME_CANDIDATES]:
+            lo, hi = pts[max(j - 1, 0)], pts[min(j + 1, len(pts) - 1)]
+            s_best, v_best = float(pts[j]), float(vals[j])
+            if hi > lo:
+                res = optimize.minimize_scalar(lambda x: -float(fn(np.array([x]))[0]), bounds=(lo, hi),
+                                               method="bounded", options={"xatol": xtol})
+                if -res.fun > v_best:
+                    s_best, v_best = float(res.x), float(-res.fun)
+            if v_best > best[0]:
+                best = (v_best, s_best, piece)
+    return best
+
+
+def extreme(sp: SceneProblem, sol: CollocationSolution, name: str, largest: bool = True) -> dict:
+    """The largest (or least) value of the quantity ``name`` (:func:`quantities`) along the riser, and where,
+    from the continuous solution (:func:`maximise`).
+
+    Returns
+    -------
+    dict
+        ``value`` (the quantity's unit), ``s`` (m), ``y`` (m) and ``x``, ``z`` (m).
+    """
+    sign = 1.0 if largest else -1.0
+    value, s_at, piece = maximise(sol, lambda k: (lambda s: sign * _piece_quantity(sp, sol, k, name)(s)))
+    w = np.asarray(sol.on_segment(piece, np.array([s_at])), dtype=float)
+    q = quantities(sp, w, np.array([s_at]), piece)
+    return {"value": sign * value, "s": s_at, "y": float(q["y"][0]), "x": float(q["x"][0]), "z": float(q["z"][0])}
+
+
+def lateral_deflection(sp: SceneProblem, sol: CollocationSolution) -> float:
+    """The largest distance (m) of the centreline from the chord joining its ends, from the continuous solution.
+
+    Planar: signed (positive to the left of the chord from the bottom end to the
+    top end, in the x-y plane), so that the two halves of a pitchfork are told
+    apart; 3-D: the distance, >= 0.  Maximised as :func:`maximise` does.
+    """
+    idx = StateRows(sp.module)
+    L = sp.scene.length
+
+    def position(piece, s):
+        w = np.asarray(sol.on_segment(piece, np.atleast_1d(s)), dtype=float)
+        return np.stack([w[idx[c]] if idx[c] is not None else np.zeros(w.shape[1]) for c in "xyz"])
+
+    r0, r1 = position(0, 0.0)[:, 0], position(sol.n_segments - 1, L)[:, 0]
+    chord = r1 - r0
+    length = float(np.linalg.norm(chord))
+    t = chord / length if length > 0.0 else None
+
+    def distance(piece, s):
+        rel = position(piece, s) - r0[:, None]
+        if t is None:
+            return np.linalg.norm(rel, axis=0)
+        if sp.shape.planar:
+            return t[0] * rel[1] - t[1] * rel[0]               # z-component of t x rel
+        return np.linalg.norm(rel - t[:, None] * (t @ rel)[None, :], axis=0)
+
+    value, s_at, piece = maximise(sol, lambda k: (lambda s: np.abs(distance(k, s))))
+    return float(distance(piece, np.array([s_at]))[0]) if (t is not None and sp.shape.planar) else float(value)
+
+
+def touchdown(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
+    """The touchdown: where the penetration of the seabed vanishes beyond the last contact, or None.
+
+    Contact is y < y_seabed (the linear seabed pushes back only when
+    penetrated).  The last collocation point in contact (from the bottom) and
+    the next one bracket the root of y(s) - y_seabed on the solution's own
+    polynomials, found by Brent's method to TOUCHDOWN_XTOL of the riser length
+    (far below the solution's accuracy, which the solver's tolerance sets).
+
+    Returns
+    -------
+    dict or None
+        ``s``, ``x``, ``z`` (m), ``T`` (N) at the touchdown and
+        ``max_penetration`` (m, the deepest point, :func:`extreme`).
+    """
+    scene = sp.scene
     y_b = scene.environment.y_seabed
     if y_b is None or scene.environment.seabed_stiffness is None:
         return None
-    s, y = prof["s"], prof["y"]
-    contact = np.nonzero(y < y_b)[0]
-    if contact.size == 0:
+    iy = StateRows(sp.module)["y"]
+    last = None
+    for piece in range(sol.n_segments):
+        pts = sol.segment_points(piece)
+        depth = np.asarray(sol.on_segment(piece, pts), dtype=float)[iy] - y_b
+        inside = np.nonzero(depth < 0.0)[0]
+        if inside.size:
+            last = (piece, pts, depth, int(inside[-1]))
+    if last is None:
         return None
-    i = int(contact[-1])
-    if i + 1 < len(s):
-        frac = (y_b - y[i]) / (y[i + 1] - y[i]) if y[i + 1] != y[i] else 0.0
-        s_td = s[i] + frac * (s[i + 1] - s[i])
+    piece, pts, depth, i = last
+    L = scene.length
+    if i + 1 < len(pts):
+        height = lambda x: float(np.asarray(sol.on_segment(piece, np.array([x])))[iy, 0]) - y_b  # noqa: E731
+        s_td = optimize.brentq(height, pts[i], pts[i + 1], xtol=TOUCHDOWN_XTOL * L) if depth[i + 1] > 0.0 \
+            else float(pts[i + 1])
     else:
-        s_td = s[i]
-    at = lambda name: float(np.interp(s_td, s, prof[name]))  # noqa: E731
-    return {"s": float(s_td), "x": at("x"), "z": at("z"), "T": at("T"),
-            "max_penetration": float(prof["penetration"].max())}
-
-
-def _extreme(prof, name: str, largest: bool = True) -> dict:
-    values = prof[name]
-    i = int(np.argmax(values) if largest else np.argmin(values))
-    return {"value": float(values[i]), "s": float(prof["s"][i]), "y": float(prof["y"][i])}
+        s_td = float(pts[i])
+    w = np.asarray(sol.on_segment(piece, np.array([s_td])), dtype=float)
+    q = quantities(sp, w, np.array([s_td]), piece)
+    deepest = extreme(sp, sol, "penetration")
+    return {"s": float(s_td), "x": float(q["x"][0]), "z": float(q["z"][0]), "T": float(q["T"][0]),
+            "max_penetration": float(deepest["value"])}
 
 
 def from_vertical_deg(prof: Mapping[str, np.ndarray], i: int) -> float:
@@ -124,6 +281,19 @@ def end_angles(prof: Mapping[str, np.ndarray], i: int) -> dict:
     """phi, theta and the angle from the vertical (deg) at output point i (0 or -1: an end)."""
     return {"phi_deg": float(prof["phi_deg"][i]), "theta_deg": float(prof["theta_deg"][i]),
             "from_vertical_deg": from_vertical_deg(prof, i)}
+
+
+def end_heights(scene: Scene, y: float) -> dict:
+    """Where an end at elevation ``y`` (m) sits: ``above_seabed_m`` and ``below_surface_m`` (NaN in air)."""
+    env = scene.environment
+    if not env.in_water:
+        return {"above_seabed_m": math.nan, "below_surface_m": math.nan}
+    return {"above_seabed_m": float(y - env.y_seabed), "below_surface_m": float(env.h_w - y)}
+
+
+def _where(found: dict) -> dict:
+    """value, s, y of an extreme (what the summary prints)."""
+    return {"value": found["value"], "s": found["s"], "y": found["y"]}
 
 
 def summary(sp: SceneProblem, result: StaticResult, prof: Mapping[str, np.ndarray] | None,
@@ -153,13 +323,14 @@ def summary(sp: SceneProblem, result: StaticResult, prof: Mapping[str, np.ndarra
         return out
     out["ends"] = {
         "bottom": {"T_N": float(prof["T"][0]), "P_N": float(prof["P"][0]), **end_angles(prof, 0),
-                   "position_m": [float(prof[c][0]) for c in "xyz"]},
+                   "position_m": [float(prof[c][0]) for c in "xyz"], **end_heights(sp.scene, float(prof["y"][0]))},
         "top": {"T_N": float(prof["T"][-1]), "P_N": float(prof["P"][-1]), **end_angles(prof, -1),
-                "position_m": [float(prof[c][-1]) for c in "xyz"]},
+                "position_m": [float(prof[c][-1]) for c in "xyz"], **end_heights(sp.scene, float(prof["y"][-1]))},
     }
-    out["touchdown"] = touchdown(sp.scene, prof)
-    out["max_curvature"] = _extreme(prof, "curvature")
-    out["max_bending_moment"] = _extreme(prof, "bending_moment")
-    out["min_effective_tension"] = _extreme(prof, "T", largest=False)
-    out["max_effective_tension"] = _extreme(prof, "T")
+    sol = result.sol
+    out["touchdown"] = touchdown(sp, sol)
+    out["max_curvature"] = _where(extreme(sp, sol, "curvature"))
+    out["max_bending_moment"] = _where(extreme(sp, sol, "bending_moment"))
+    out["min_effective_tension"] = _where(extreme(sp, sol, "T", largest=False))
+    out["max_effective_tension"] = _where(extreme(sp, sol, "T"))
     return out

@@ -20,7 +20,8 @@ from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, is_number, show
 from .scene import (Buoyancy, ContinuationSpec, Contents, Current, EndSpec, Environment, Linear, OutputSpec, Scene,
                     SectionPart, SegmentSpec, SolverSpec)
-from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, OUTPUT_KEYS, REQUIRED, ROOT_KEYS, SOLVER_KEYS, Key)
+from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, OUTPUT_KEYS, REQUIRED, ROOT_KEYS,
+                     SOLVER_KEYS, Key)
 from .sections import section_properties
 
 
@@ -49,13 +50,22 @@ def _unit_suffix(unit: str) -> str:
     return f" ({unit})" if unit and unit != "1" else ""
 
 
+def _within_limit(value: float, unit: str, path: str, where: Where) -> float:
+    """``value`` if its magnitude is physical for its unit (:data:`analysis.schema.MAGNITUDE_LIMITS`)."""
+    limit = MAGNITUDE_LIMITS.get(unit)
+    if limit is not None and abs(value) > limit:
+        raise where.error(path, f"expected a magnitude of at most {limit:g} {unit} (beyond any riser: a unit "
+                                f"slip?), got {show(value)}")
+    return float(value)
+
+
 def _number(value, key: Key, path: str, where: Where) -> float:
     expected = _RULE_TEXT[key.rule] + _unit_suffix(key.unit)
     if not is_number(value) or not math.isfinite(value):
         raise where.error(path, f"expected {expected}, got {show(value)}")
     if not _rule_ok(key.rule, value):
         raise where.error(path, f"expected {expected}, got {show(value)}")
-    return float(value)
+    return _within_limit(value, key.unit, path, where)
 
 
 def _integer(value, key: Key, path: str, where: Where) -> int:
@@ -72,6 +82,7 @@ def _vector(value, key: Key, path: str, where: Where, n: int) -> tuple:
     for i, v in enumerate(value):
         if not is_number(v) or not math.isfinite(v):
             raise where.error(f"{path}[{i}]", f"expected a number{_unit_suffix(key.unit)}, got {show(v)}")
+        _within_limit(v, key.unit, f"{path}[{i}]", where)
     return tuple(float(v) for v in value)
 
 
@@ -97,7 +108,8 @@ def _pairs(value, key: Key, path: str, where: Where) -> tuple:
     for i, pair in enumerate(value):
         if not isinstance(pair, list) or len(pair) != 2 or not all(is_number(v) and math.isfinite(v) for v in pair):
             raise where.error(f"{path}[{i}]", f"expected a pair [depth (m), speed (m/s)] of numbers, got {show(pair)}")
-        out.append((float(pair[0]), float(pair[1])))
+        out.append((_within_limit(pair[0], "m", f"{path}[{i}][0]", where),
+                    _within_limit(pair[1], "m/s", f"{path}[{i}][1]", where)))
     return tuple(out)
 
 
@@ -126,7 +138,7 @@ def _scalar(value, key: Key, path: str, where: Where):
         if not is_number(value) or not math.isfinite(value):
             raise where.error(path, f"expected a number (m) or \"free\", got {show(value)}"
                                     f"{did_you_mean(value, (FREE,))}")
-        return float(value)
+        return _within_limit(value, "m", path, where)
     if key.kind == "vector2":
         return _vector(value, key, path, where, 2)
     if key.kind == "vector3":
@@ -418,6 +430,7 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
     ends = root["ends"]
     bottom = _end(ends["bottom"], "bottom", where)
     top = _end(ends["top"], "top", where)
+    _check_above_seabed(top, env, where)
     contents = _contents(root["contents"], segments, top.position[1], env, where)
     scene = Scene(path=label, name=_check_name(root["riser"]["name"], where),
                   description=root["riser"]["description"], segments=tuple(segments), contents=contents,
@@ -445,6 +458,19 @@ def _continuation(table: dict | None, raw: Mapping[str, Any], where: Where) -> C
         raise where.error("continuation.switch_branch", "branch switching needs method = \"arclength\"")
     return ContinuationSpec(parameter=path.text, to=table["to"], start=table["from"], steps=table["steps"],
                             method=table["method"], monitor=table["monitor"], switch_branch=table["switch_branch"])
+
+
+def _check_above_seabed(end: EndSpec, env: Environment, where: Where) -> None:
+    """A fixed end cannot lie below the flat seabed (y_seabed = -bottom_height_above_seabed).
+
+    The bottom end is the origin, at or above the seabed by construction; a top
+    end below it is a sign slip (the solver would otherwise search for an
+    equilibrium inside the soil and fail after hundreds of Newton iterations).
+    """
+    y = end.position[1]
+    if env.in_water and y is not None and y < env.y_seabed:
+        raise where.error(f"ends.{end.which}.y", f"expected at or above the seabed (y >= {env.y_seabed + 0.0:g} m: the "
+                                                 f"origin is the bottom end, y up), got {y:g}")
 
 
 def _check_bending(segments: Sequence[SegmentSpec], where: Where) -> None:

@@ -30,6 +30,17 @@ STANDARD_GRAVITY = 9.80665  # m/s^2
 SEAWATER_DENSITY = 1025.0  # kg/m^3
 
 
+#: The largest magnitude a value of each SI unit may have: beyond these no riser,
+#: mooring or pipe is built (a length of 100 km, a 1000 GN force, a rigidity of a
+#: 10 m-diameter steel tube ~1e14 N m^2, ten times the densest metal, a flow at
+#: the speed of sound in steel), so a larger value is a unit slip or a typo; the
+#: reader refuses it naming the key instead of letting the solver overflow.
+MAGNITUDE_LIMITS = {
+    "m": 1.0e5, "N": 1.0e12, "N*m": 1.0e12, "N*m^2": 1.0e15, "N/m": 1.0e7, "N/m^2": 1.0e12, "Pa": 1.0e13,
+    "kg/m": 1.0e6, "kg/m^3": 2.5e5, "m/s": 6.0e3, "m/s^2": 1.0e3,
+}
+
+
 @dataclasses.dataclass(frozen=True)
 class Key:
     """One key of the scene format.

@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import dataclasses
 import time
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
@@ -27,6 +28,8 @@ from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled
 from solvers.problem import StaticProblem
 
 from .quantities import profiles, summary
+from .reader import load_scene
+from .validity import scene_warnings, solution_warnings
 from .scene import Scene
 from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
 from .shape import StateRows
@@ -108,14 +111,43 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         sp = new
         refreshes += 1
         result = counted(solve_static(sp.problem, guess, tol=tol, initial_mesh=result.mesh, **opts))
+    unsettled = _unsettled(sp, result) if refreshes == MAX_REFRESHES else None
     prof = profiles(sp, result.sol, scene.solver.output.points)
     out = summary(sp, result, prof, refreshes)
+    out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success else [])
+    if unsettled:
+        out["warnings"].append(f"the shape-dependent loads did not settle in {MAX_REFRESHES} refreshes ("
+                               + ", ".join(f"{k} {v:.3g}" for k, v in unsettled.items())
+                               + "): the solution is that of loads one refresh old")
     out["stiffness_continuation"] = [float(v) for v in continuation]
     out["seabed_continuation"] = [float(v) for v in seabed_continuation]
     # Over every solve (refreshes, continuation steps), not only the last one.
     out["newton_iterations"] = newton_total
     out["wall_time_s"] = time.perf_counter() - started
     return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out)
+
+
+def solve_file(path: str | Path, tol: float | None = None,
+               progress: Callable[[str, dict], None] | None = None) -> SceneSolution:
+    """``riser solve SCENE``: read the scene file and solve its statics (:func:`solve_scene`).
+
+    Raises
+    ------
+    SceneError
+        One line naming the file, the key and what was expected.
+    """
+    return solve_scene(load_scene(path), tol=tol, progress=progress)
+
+
+def _unsettled(sp: SceneProblem, result: StaticResult) -> dict | None:
+    """What still changes when the last solution's shape-dependent loads are refreshed (None: settled)."""
+    if not result.success:
+        return None
+    new = refresh(sp, result.sol)
+    if new is sp:
+        return None
+    settled, info = refresh_change(sp, new)
+    return None if settled else info
 
 
 #: Solver outcomes after which a continuation in bending stiffness is tried:

@@ -38,7 +38,7 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     if not d["success"]:
         lines.append(f"FAILED (status {d['status']}): {d['message']}")
         lines.append(f"  {stats}")
-        return "\n".join(lines) + "\n"
+        return "\n".join(lines + _warning_lines(d)) + "\n"
     lines.append(f"solved: {d['message']}")
     extra = f", {d['refreshes']} refresh(es) of the shape-dependent loads" if d["refreshes"] else ""
     if d.get("stiffness_continuation"):
@@ -52,7 +52,7 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
         e = d["ends"][which]
         pos = ", ".join(f"{round(v, 3) + 0.0:.3f}" for v in e["position_m"])  # + 0.0: no "-0.000"
         lines.append(f"  {which:<8}{si(e['T_N'], 'N'):>13}{si(e['P_N'], 'N'):>13}{e['phi_deg']:>12.3f}"
-                     f"{e['theta_deg'] + 0.0:>13.3f}{e['from_vertical_deg']:>21.3f}   ({pos})")
+                     f"{e['theta_deg'] + 0.0:>13.3f}{e['from_vertical_deg']:>21.3f}   ({pos}){_heights(e)}")
     td = d.get("touchdown")
     if td:
         lines.append(f"  touchdown at s = {td['s']:.2f} m, x = {td['x']:.2f} m, z = {td['z'] + 0.0:.2f} m "
@@ -63,7 +63,22 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     lines.append(f"  max curvature {c['value']:.4g} rad/m at s = {c['s']:.2f} m (y = {c['y'] + 0.0:.2f} m)")
     lines.append(f"  max bending moment {si(m['value'], 'N m')} at s = {m['s']:.2f} m (y = {m['y'] + 0.0:.2f} m)")
     lines.append(f"  min effective tension {si(t['value'], 'N')} at s = {t['s']:.2f} m (y = {t['y'] + 0.0:.2f} m)")
-    return "\n".join(lines) + "\n"
+    return "\n".join(lines + _warning_lines(d)) + "\n"
+
+
+def _heights(end: Mapping[str, Any]) -> str:
+    """``, 20.00 m below the surface, 980.00 m above the seabed`` for an end in water, else ``""``."""
+    below, above = end.get("below_surface_m"), end.get("above_seabed_m")
+    if below is None or above is None or not (math.isfinite(below) and math.isfinite(above)):
+        return ""
+    below, above = round(below, 2) + 0.0, round(above, 2) + 0.0          # + 0.0: no "-0.00"
+    where = f"{below:.2f} m below the surface" if below >= 0 else f"{-below:.2f} m above the surface"
+    return f", {where}, {above:.2f} m above the seabed"
+
+
+def _warning_lines(d: Mapping[str, Any]) -> list[str]:
+    """``WARNING: ...`` lines, one per warning of the summary (none: no lines)."""
+    return [f"  WARNING: {w}" for w in d.get("warnings", ())]
 
 
 def format_step(rec: StepRecord, parameter: str, monitor: str) -> str:

@@ -27,6 +27,7 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import warnings
 from pathlib import Path
 from typing import Callable, Sequence, TextIO
 
@@ -291,7 +292,22 @@ def build_parser() -> argparse.ArgumentParser:
 
 
 def run(argv: Sequence[str] | None, out: TextIO, err: TextIO) -> int:
-    """Parse ``argv`` and run the subcommand; errors become one line on ``err``, code 2."""
+    """Parse ``argv`` and run the subcommand; errors become one line on ``err``, code 2.
+
+    A Python or library warning raised on the way (a NumPy overflow, a SciPy
+    convergence notice) never reaches the terminal in its multi-line form: each
+    distinct one is one line ``riser: warning: <category>: <message>`` after
+    the command's own output.
+    """
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        code = _run(argv, out, err)
+    for text in dict.fromkeys(f"{w.category.__name__}: {one_line(str(w.message))}" for w in caught):
+        err.write(f"{PROG}: warning: {text}\n")
+    return code
+
+
+def _run(argv: Sequence[str] | None, out: TextIO, err: TextIO) -> int:
     try:
         args = build_parser().parse_args(argv)
         func: Callable[[argparse.Namespace, TextIO], int] = args.func

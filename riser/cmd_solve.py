@@ -14,7 +14,6 @@ command line and prints.
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import sys
 import time
 from pathlib import Path
@@ -131,9 +130,8 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     progress = None if args.json else SolveProgress(sys.stderr)
     if progress is not None:
         progress.line(f"scene {scene.name}: building the model (an on-demand variant is derived once, then cached)")
-    module = analysis.variant_module(features)
-    setup = dataclasses.replace(analysis.build_problem(scene, features, module), reasons=tuple(reasons))
-    solution = analysis.solve_scene(scene, tol=args.tol, progress=progress, setup=setup)
+    solution = analysis.solve_scene(scene, tol=args.tol, progress=progress)
+    setup = solution.setup
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     written = analysis.write_outputs(solution, out_dir)
     if args.json:

@@ -599,9 +599,13 @@ def test_scr_touches_down_and_the_tension_is_least_on_the_seabed(solved_scene):
     summary = solved_scene("steel_catenary_riser").summary
     td = summary["touchdown"]
     assert td is not None and 0 < td["s"] < 1800.0
-    # frictionless seabed: the grounded part carries the constant H; the minimum is there
-    assert summary["min_effective_tension"]["s"] <= td["s"] + 1.0  # one output spacing (4.5 m) of slack
-    # the hang-off carries the whole suspended weight: the maximum is the last output point
+    # frictionless seabed: the grounded part carries the constant H; the least tension is
+    # there or where the pipe bends up from it, within a bending length sqrt(EI/H) (9.4 m)
+    # of the touchdown, and it is H to the solver's tolerance (1e-6 of the largest state)
+    bending_length = math.sqrt(2.710e7 / td["T"])
+    assert summary["min_effective_tension"]["s"] <= td["s"] + bending_length
+    assert summary["min_effective_tension"]["value"] == pytest.approx(td["T"], abs=1e-6 * 1.29e6)
+    # the hang-off carries the whole suspended weight: the maximum is at the top end
     assert summary["max_effective_tension"]["s"] == pytest.approx(1800.0, rel=1e-12)
 
 

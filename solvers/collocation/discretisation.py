@@ -600,6 +600,25 @@ class CollocationSolution:
         """u(s): (M,) -> (N, M)."""
         return self._evaluate(s, 0, len(self.h))
 
+    @property
+    def n_segments(self) -> int:
+        """Number of segments (joins between them: n_segments - 1)."""
+        return len(self.interval_slices)
+
+    def segment_bounds(self, k: int) -> tuple[float, float]:
+        """(start, end) of segment k (m)."""
+        sl = self.interval_slices[k]
+        return float(self.left[sl.start]), float(self.left[sl.stop - 1] + self.h[sl.stop - 1])
+
+    def segment_points(self, k: int) -> np.ndarray:
+        """The collocation points of segment k, shape (P_k,): every interval's stage points
+        s_i + c_j h_i (j = 1..K-1) and the segment's end, increasing -- where the solution is
+        as accurate as the mesh makes it, and dense where the mesh was refined."""
+        sl = self.interval_slices[k]
+        left, h = self.left[sl], self.h[sl]
+        stages = (left[:, None] + h[:, None] * self.tableau.c[None, :-1]).ravel()
+        return np.append(stages, left[-1] + h[-1])
+
     def on_segment(self, k: int, s):
         """u(s) from the polynomials of segment k only: (M,) -> (N, M)."""
         sl = self.interval_slices[k]

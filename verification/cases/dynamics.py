@@ -54,11 +54,13 @@ import functools
 import math
 
 import numpy as np
+from scipy import special
 
 import analysis
 from solvers import modes as md
 
 from ..builders import pipes as mc
+from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
 from ..references import dynamics as ref
 from ..registry import Case, Measurement, register, verify_command
@@ -620,10 +622,68 @@ def cantilever_scene_case() -> list[Measurement]:
 # --------------------------------------------------------------------------- #
 # registration                                                                #
 # --------------------------------------------------------------------------- #
+# --------------------------------------------------------------------------- #
+# the printed periods                                                         #
+# --------------------------------------------------------------------------- #
+#: The printed-period scenes (SI): a tube stretched by 1e-5 m over 10 m (T = 1 kN) and a
+#: tube hanging from its top; both of outer diameter 0.02 m (user_path.string_text, chain_text).
+PRINTED_STRING = dict(L=10.0, EA=1.0e9, EI=1.0e-2, mass=5.0, stretch=1.0e-5)
+PRINTED_CHAIN = dict(L=10.0, EA=1.0e9, EI=1.0e-3, mass=2.0)
+PRINTED_DIAMETER, PRINTED_MODES = 0.02, 4
+
+
+def printed_string_case() -> list[Measurement]:
+    """The periods ``riser modes --json`` prints for a tube stretched between pinned ends, against the
+    Rayleigh beam: omega^2 (m (1 + e0) + J k^2) = EI k^4 + T k^2, J = m D^2/16 (the tube's rotary
+    inertia), e0 = T/EA (the unstretched mass spread over the stretched length, as in dynamics.tensioned_beam)."""
+    c = PRINTED_STRING
+    doc = up.modes_json(up.string_text(c["L"], c["EA"], c["EI"], c["mass"], c["stretch"]), PRINTED_MODES, "string")
+    T = c["EA"] * c["stretch"] / c["L"]
+    J = c["mass"] * PRINTED_DIAMETER ** 2 / 16.0
+    out = []
+    for n, mode in enumerate(doc["modes"], start=1):
+        k = n * math.pi / c["L"]
+        omega = math.sqrt((c["EI"] * k ** 4 + T * k ** 2) / (c["mass"] * (1.0 + T / c["EA"]) + J * k ** 2))
+        out.append(Measurement(value=mode["period_s"], reference=2.0 * math.pi / omega, variant=f"mode {n}",
+                               details={**c, "T": T, "direction": mode["direction"], "message": doc["message"],
+                                        "user_command": "riser modes SCENE --n 4 --json"}))
+    return out
+
+
+def printed_chain_case() -> list[Measurement]:
+    """The periods ``riser modes --json`` prints for a heavy tube hanging from its top, against the
+    hanging chain: omega_n = (j_0,n / 2) sqrt(g/L), j_0,n the zeros of J_0 (Rayleigh 1894 sec. 174)."""
+    c = PRINTED_CHAIN
+    doc = up.modes_json(up.chain_text(c["L"], c["EA"], c["EI"], c["mass"]), PRINTED_MODES, "chain")
+    zeros = special.jn_zeros(0, len(doc["modes"]))
+    return [Measurement(value=mode["period_s"], reference=2.0 * math.pi / (z / 2.0 * math.sqrt(up.G / c["L"])),
+                        variant=f"mode {n}", details={**c, "direction": mode["direction"], "message": doc["message"],
+                                                      "user_command": "riser modes SCENE --n 4 --json"})
+            for n, (mode, z) in enumerate(zip(doc["modes"], zeros), start=1)]
+
+
 def register_cases() -> None:
     """The straight-pipe and real-riser dynamics cases."""
     cheb = (f"Chebyshev collocation (rectangular, degree {mc.N_CASES}) converges exponentially; measured "
             "<= 6e-11 here (dynamics.convergence)")
+    register(Case(name="dynamics.printed.taut_string", area="dynamics", variant="dynamic2d",
+                  reference="Rayleigh beam under tension: omega^2 (m (1 + e0) + J k^2) = EI k^4 + T k^2, "
+                            "k = n pi/L, J = m D^2/16, e0 = T/EA (Rayleigh 1894 sec. 123, 162)",
+                  metric="printed period", units="s", tolerance=1e-7, relative=True,
+                  tolerance_reason="riser modes raises the Chebyshev degree until the eigenvalues change by < "
+                                   "1e-6 from n to 1.5 n, and the convergence is exponential, so the error at n is "
+                                   "orders below (measured 3e-11); the formula is exact for the model; a period "
+                                   "without the rotary inertia (2.5e-6 ... 4e-5) or the stretch (5e-7) of the "
+                                   "tube, or of another mode, is outside",
+                  compute=printed_string_case))
+    register(Case(name="dynamics.printed.hanging_chain", area="dynamics", variant="dynamic2d",
+                  reference="hanging chain omega_n = (j_0,n/2) sqrt(g/L) (Rayleigh 1894 sec. 174)",
+                  metric="printed period", units="s", tolerance=2e-4, relative=True,
+                  tolerance_reason="the tube has what the chain has not: bending (EI k^2/T ~ 2e-5 at the 4th "
+                                   "mode) and rotary inertia (D^2 k^2/16 ~ 4e-5), and a bending layer "
+                                   "(EI/w)^(1/3) = 0.04 m at its free end; measured 7e-7 (mode 1) to 9e-5 "
+                                   "(mode 4); a wrong mode order or the string formula is off by > 1e-1",
+                  compute=printed_chain_case))
     register(Case(name="dynamics.string", area="dynamics", variant="dynamic2d",
                   reference="taut string omega_n = n pi sqrt(T/m)/L (Rayleigh 1894 sec. 123) with the model's "
                             "bending and (1 + e0) factors applied exactly", metric="omega", units="rad/s",

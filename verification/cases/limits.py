@@ -10,7 +10,13 @@
   (end values, and the shape and tension at the mesh points as figures), on an
   elastic seabed, and static2d as EI -> 0 (:mod:`verification.builders.cables`);
 * ``limits.helix``: the Kirchhoff helix in static3d
-  (:mod:`verification.builders.helix`, :mod:`verification.references.helix`).
+  (:mod:`verification.builders.helix`, :mod:`verification.references.helix`);
+* ``limits.printed.*``: the numbers ``riser solve --json`` and ``riser solve
+  --continue ... --json`` print for scenes a user would write -- the touchdown
+  and end tensions of a cable on an elastic seabed, the end tensions of a
+  suspended cable, the post-buckled elastica's deflection and chord along the
+  branch -- through the command line's own code
+  (:mod:`verification.builders.user_path`), against the closed forms.
 
 A case that computes a curve carries it: its records hold the figure specs
 (``details["figures"]``, :mod:`report.figures`) and the point-by-point
@@ -27,6 +33,7 @@ import numpy as np
 from solvers import catenary
 
 from ..builders import cables as cab
+from ..builders import user_path as up
 from ..builders.columns import (EA_SOFT, EA_STIFF, EI, I2, INTERVALS, LENGTH, ORDER, Critical, ElasticaBranch,
                                 elastica_branch, euler_critical_load, heavy_column_critical_load)
 from ..builders.helix import SECTIONS, TURNS, helix_errors, solve_helix
@@ -336,6 +343,91 @@ def helix_case() -> list[Measurement]:
 
 
 # =========================================================================== #
+# the printed numbers                                                         #
+# =========================================================================== #
+#: The catenary of the printed cases (SI): the cable of the catenary cases on a stiff
+#: seabed (lambda = sqrt(H'/k) = 0.33 m at k = 1e7 N/m^2), and the suspended span.
+PRINTED_CABLE = dict(L=1800.0, w=1000.0, EA=1.0e9, dx=1400.0, dy=1000.0)
+PRINTED_K, PRINTED_TOL = 1.0e7, 1e-8
+PRINTED_SPAN = dict(L=1000.0, w=1000.0, EA=1.0e9, dx=800.0, dy=300.0)
+#: The elastica of the printed continuation: EA = 1e12 N makes the stretch P/EA <= 1.1e-7.
+PRINTED_COLUMN = dict(EI=3.4953e5, L=10.0, EA=1.0e12)
+#: Loads along the printed branch that are compared: past P/P_cr = 1.02, where the
+#: deflection has grown beyond 0.19 L (below it the branch is close to the bifurcation
+#: and the loads are located, not compared).
+PRINTED_MIN_RATIO = 1.02
+
+
+def printed_seabed_catenary_case() -> list[Measurement]:
+    """The touchdown and end tensions ``riser solve --json`` prints for a cable on an elastic seabed."""
+    c, k = PRINTED_CABLE, PRINTED_K
+    doc = up.solve_json(up.cable_text(c["L"], c["w"], c["EA"], c["dx"], c["dy"], k, PRINTED_TOL), "seabed_cable")
+    delta = c["w"] / k
+    # rigid seabed lowered by delta/2 plus the contact layer lambda (builders/cables.py, module docstring)
+    shifted = catenary.solve_touchdown(c["L"], c["w"], c["EA"], c["dx"], c["dy"] + 0.5 * delta)
+    H = shifted.H
+    lam = math.sqrt(H * (1.0 + H / c["EA"]) / k)
+    # on the grounded part the cable lies flat with tension H: x = s (1 + H/EA)
+    s_td = (shifted.touchdown_x + lam) / (1.0 + H / c["EA"])
+    # the anchor sits at y_b while the grounded cable sinks delta: its layer tilts the end by
+    # delta/lambda, a vertical force ~ w lambda at the anchor
+    bottom = math.hypot(H, c["w"] * lam)
+    rigid = catenary.solve_touchdown(c["L"], c["w"], c["EA"], c["dx"], c["dy"])
+    common = {**c, "k_seabed": k, "lambda": lam, "delta": delta, "rigid_grounded_length": rigid.grounded_length,
+              "message": doc["message"], "warnings": doc["warnings"], "user_command": "riser solve SCENE --json"}
+    return [
+        Measurement(value=doc["touchdown"]["s"], reference=s_td, metric="touchdown s", units="m",
+                    tolerance=2e-5, relative=False,
+                    details={**common, "tolerance_reason": "the root of the solution's polynomial, placed to ~1e-8 "
+                             "x 1400 m = 1.4e-5 m by the solution's accuracy (tol 1e-8), beside the O(lambda^3/R^2) "
+                             "= 3e-8 m of the contact matching; a grid reading misses by up to 4.5 m"}),
+        Measurement(value=doc["ends"]["bottom"]["T_N"], reference=bottom, metric="T at the anchor", units="N",
+                    details=common),
+        Measurement(value=doc["ends"]["top"]["T_N"], reference=shifted.end_tensions()[1], metric="T at the hang-off",
+                    units="N", details=common),
+    ]
+
+
+def printed_suspended_catenary_case() -> list[Measurement]:
+    """The end tensions ``riser solve --json`` prints for a cable hanging between two points."""
+    c = PRINTED_SPAN
+    doc = up.solve_json(up.cable_text(c["L"], c["w"], c["EA"], c["dx"], c["dy"], None, PRINTED_TOL),
+                        "suspended_cable")
+    closed = catenary.solve_suspended(c["L"], c["w"], c["EA"], c["dx"], c["dy"])
+    T0, T1 = closed.end_tensions()
+    details = {**c, "message": doc["message"], "warnings": doc["warnings"], "user_command": "riser solve SCENE --json"}
+    return [Measurement(value=doc["ends"][which]["T_N"], reference=T, metric=f"T at the {which} end", units="N",
+                        details=details) for which, T in (("bottom", T0), ("top", T1))]
+
+
+def printed_elastica_case() -> list[Measurement]:
+    """Deflection and chord that ``riser solve --continue ends.top.force.y --switch-branch --json`` prints
+    along the buckled branch of the weightless pinned-pinned column, against the elastica."""
+    c = PRINTED_COLUMN
+    p_cr = math.pi ** 2 * c["EI"] / c["L"] ** 2
+    doc = up.continue_json(up.column_text(c["EI"], c["L"], c["EA"], -0.9 * p_cr, 1e-9, 0.0), "ends.top.force.y",
+                           -3.0 * p_cr, 20, "lateral_deflection_m", True, "column")
+    rows = []
+    for point in doc["points"]:
+        ratio = -point["parameter"] / p_cr
+        if point["branch"] != 1 or ratio < PRINTED_MIN_RATIO:
+            continue
+        closed = ref.elastica_from_load(ratio, "pinned-pinned")
+        rows.append((ratio, abs(point["lateral_deflection_m"]) / c["L"], closed.deflection_ratio,
+                     point["top_y_m"] / c["L"], closed.chord_ratio))
+    if not rows:
+        raise RuntimeError(f"the continuation printed no point of the buckled branch: {doc['message']}")
+    rows = np.array(rows)
+    details = {**c, "P_cr": p_cr, "points": len(rows), "P/P_cr": rows[:, 0].tolist(), "message": doc["message"],
+               "events": [{"kind": e["kind"], "P/P_cr": -e["parameter"] / p_cr} for e in doc["events"]],
+               "user_command": "riser solve SCENE --continue ends.top.force.y --to -3Pcr --switch-branch --json"}
+    return [Measurement(value=float(np.max(np.abs(rows[:, 1] - rows[:, 2]))), reference=0.0,
+                        metric="max |deflection/L - closed form|", details=details),
+            Measurement(value=float(np.max(np.abs(rows[:, 3] - rows[:, 4]))), reference=0.0,
+                        metric="max |chord/L - closed form|", details=details)]
+
+
+# =========================================================================== #
 # registration                                                                #
 # =========================================================================== #
 def register_cases() -> None:
@@ -448,6 +540,39 @@ def register_cases() -> None:
                          "estimate is trusted to a factor 10, leaving 1e-8 a margin of 10; a moment balance "
                          "with (1 + e) zeta x F would miss F_b by the strain e (0.035 and 0.042 at EA = 1e3)",
         compute=helix_case))
+    _register_printed()
+
+
+def _register_printed() -> None:
+    register(Case(
+        name="limits.printed.seabed_catenary", area="limits", variant="cable2d_seabed",
+        reference=f"{cab.IRVINE}: solve_touchdown on a rigid seabed lowered by w/(2k), plus the contact layer "
+                  "lambda = sqrt(H(1+H/EA)/k), in arc length s = x/(1 + H/EA); at the anchor sqrt(H^2 + (w "
+                  "lambda)^2) (its layer); the rigid grounded length is in the details",
+        metric="printed touchdown s and end tensions", tolerance=1e-8, relative=True,
+        tolerance_reason="the scene is solved to 1e-8 (order 8): the printed tensions carry that relative error; "
+                         "the touchdown (own tolerance 2e-5 m) is the root of the solution's polynomial, placed to "
+                         "~1e-8 x 1400 m = 1.4e-5 m by the solution's accuracy, beside an O(lambda^3/R^2) = 3e-8 m "
+                         "matching error; an output-grid reading misses by up to a grid spacing (4.5 m), the "
+                         "rigid-seabed closed form by lambda = 0.33 m",
+        compute=printed_seabed_catenary_case))
+    register(Case(
+        name="limits.printed.suspended_catenary", area="limits", variant="cable2d",
+        reference=f"{cab.IRVINE}: solve_suspended end tensions",
+        metric="printed end tensions", tolerance=1e-8, relative=True,
+        tolerance_reason="the scene is solved to 1e-8 of each state's scale; the closed form is exact",
+        compute=printed_suspended_catenary_case))
+    register(Case(
+        name="limits.printed.elastica", area="limits", variant="static2d",
+        reference="Timoshenko & Gere (1961) 2.7: deflection k/K and chord 2E/K - 1 of the pinned-pinned elastica at "
+                  "P/P_cr = (2K/pi)^2 (references.statics.elastica_from_load), at every printed point of the "
+                  "buckled branch from 1.02 to 3 P_cr",
+        metric="max difference / L", tolerance=3e-7,
+        tolerance_reason="the closed forms are inextensible, the scene's EA = 1e12 N stretches by P/EA <= 1.1e-7 "
+                         "(chord and deflection move by at most that times L); the continuation's points are "
+                         "solved to 1e-9 with the deflection maximised on the continuous solution; a deflection "
+                         "read off the 401-point output grid misses by up to ~1e-5 L",
+        compute=printed_elastica_case, quick=False))
 
 
 register_cases()

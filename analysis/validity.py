@@ -1,0 +1,95 @@
+"""Where a solved scene lies outside the model's validity, said in words (the summary's ``warnings``).
+
+The seed's model is small-strain (assumption 3: T = EA e, and II.2 drops the
+stretch e in the moment balance), its cable equations hold for a cable in
+tension, its Euler angles are singular at theta = +-pi/2 (II.48, II.50), and
+the scene's data (a current profile) cover only the depths they list.  A
+solution that leaves any of these is still reported, with a warning that names
+the quantity, its value and where.  Two pure functions: :func:`scene_warnings`
+(from the scene alone) and :func:`solution_warnings` (from the continuous
+solution, through :mod:`analysis.quantities`).
+"""
+from __future__ import annotations
+
+
+import numpy as np
+
+from solvers.collocation import CollocationSolution
+
+from .quantities import extreme, maximise
+from .scene import Scene
+from .setup import SceneProblem
+from .shape import StateRows
+
+#: Largest strain |T/EA| the small-strain model is trusted to: its neglected terms are
+#: O(e) relative (II.2 drops e zeta x F'), so beyond 1 % they exceed 1 % of what they
+#: change.  (Steel yields near 0.2 %; the limit is the model's, not the material's.)
+STRAIN_LIMIT = 0.01
+#: |cos theta| below this is near the Euler-angle singularity: the angle rates of
+#: II.48 and II.50 are amplified by more than 1e3 (the solver stops at 1e-8).
+EULER_COS_WARN = 1e-3
+#: A cable (EI = 0) is in compression when its least tension is below -this x its largest
+#: |T|: the solver's default tolerance, under which a sign is round-off.
+CABLE_COMPRESSION_RTOL = 1e-6
+#: An end this far above the sea surface (the larger of the two) is unusual enough to be
+#: a unit slip in the water depth: a riser hangs from a porch below the surface or a
+#: tensioner a few tens of metres above it.
+ABOVE_SURFACE_WARN_M, ABOVE_SURFACE_WARN_FRACTION = 50.0, 0.1
+#: The riser must reach this much deeper than a current profile's last point (m) for the
+#: profile to count as extrapolated (its speed is held constant below that point).
+CURRENT_DEPTH_MARGIN = 1.0
+
+
+def scene_warnings(scene: Scene) -> list[str]:
+    """Warnings from the scene alone: a fixed end far above the sea surface."""
+    env = scene.environment
+    out = []
+    if not env.in_water:
+        return out
+    limit = max(ABOVE_SURFACE_WARN_M, ABOVE_SURFACE_WARN_FRACTION * env.water_depth)
+    for end in scene.ends:
+        y = end.position[1]
+        if y is not None and y - env.h_w > limit:
+            out.append(f"the {end.which} end is {y - env.h_w:.6g} m above the sea surface (h_w = {env.h_w:g} m, "
+                       f"water_depth = {env.water_depth:g} m): is the water depth in metres?")
+    return out
+
+
+def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """Warnings from the continuous solution: strain, a cable in compression, the Euler-angle singularity,
+    a current profile read beyond its data."""
+    out = []
+    stretched, squeezed = extreme(sp, sol, "strain"), extreme(sp, sol, "strain", largest=False)
+    strain = stretched if abs(stretched["value"]) >= abs(squeezed["value"]) else squeezed
+    if abs(strain["value"]) > STRAIN_LIMIT:
+        out.append(f"the strain T/EA reaches {strain['value']:.3g} at s = {strain['s']:.6g} m, beyond the "
+                   f"small-strain model's {STRAIN_LIMIT:g} (T = EA e, seed assumption 3)")
+    if sp.shape.cable:
+        least, largest = extreme(sp, sol, "T", largest=False), extreme(sp, sol, "T")
+        scale = max(abs(least["value"]), abs(largest["value"]))
+        if least["value"] < -CABLE_COMPRESSION_RTOL * scale:
+            out.append(f"the cable (EI = 0) is in compression: T = {least['value']:.6g} N at s = {least['s']:.6g} m "
+                       f"(a cable cannot carry it; give the line a bending stiffness)")
+    idx = StateRows(sp.module)
+    if idx["theta"] is not None:
+        closest, s_at, _ = maximise(sol, lambda k: (lambda s: -np.abs(np.cos(
+            np.asarray(sol.on_segment(k, np.atleast_1d(s)), dtype=float)[idx["theta"]]))))
+        if -closest < EULER_COS_WARN:
+            out.append(f"the tangent comes within |cos theta| = {-closest:.2e} of the Euler-angle singularity at "
+                       f"s = {s_at:.6g} m (II.48, II.50 divide by cos theta): turn the x-z axes")
+    out.extend(_current_warnings(sp, sol))
+    return out
+
+
+def _current_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    env = sp.scene.environment
+    cur = env.current
+    if cur is None or cur.is_zero or "strip" not in sp.features.loads:
+        return []
+    lowest = extreme(sp, sol, "y", largest=False)
+    depth = env.h_w - lowest["y"]
+    if depth > cur.depths[-1] + CURRENT_DEPTH_MARGIN:
+        return [f"the current profile ends at a depth of {cur.depths[-1]:g} m but the riser reaches "
+                f"{depth:.6g} m (at s = {lowest['s']:.6g} m): the last speed, {cur.speeds[-1]:g} m/s, is held "
+                f"constant below it"]
+    return []

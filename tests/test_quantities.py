@@ -1,0 +1,87 @@
+"""What a user reads comes from the continuous solution: the touchdown, the extremes, the monitors.
+
+The output grid (401 points by default) decides only what is written to CSV
+and drawn; a number read off it would be off by up to a grid spacing (4.5 m on
+the 1800 m examples).  These tests compare the printed numbers with the
+solution's own polynomials sampled far more densely, and with closed forms.
+"""
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from analysis import continuation, quantities
+from verification.registry import cases
+
+#: Points per riser at which the dense reference samples the solution: 200 times the
+#: output grid, so that a maximum between samples is missed by < 1e-10 relative.
+DENSE = 80001
+
+
+def _dense_extreme(solution, name: str, largest: bool = True) -> float:
+    sp, sol = solution.setup, solution.result.sol
+    values = []
+    for piece in range(sol.n_segments):
+        a, b = sol.segment_bounds(piece)
+        s = np.linspace(a, b, max(2, int(DENSE * (b - a) / sp.scene.length)))
+        values.append(quantities.quantities(sp, np.asarray(sol.on_segment(piece, s)), s, piece)[name])
+    values = np.concatenate(values)
+    return float(values.max() if largest else values.min())
+
+
+@pytest.mark.parametrize("scene", ["steel_catenary_riser", "lazy_wave", "euler_column", "chinese_lantern"])
+@pytest.mark.parametrize("name, key, largest", [("curvature", "max_curvature", True),
+                                                ("bending_moment", "max_bending_moment", True),
+                                                ("T", "min_effective_tension", False),
+                                                ("T", "max_effective_tension", True)])
+def test_printed_extremes_are_those_of_the_continuous_solution(solved_scene, scene, name, key, largest):
+    """The summary's extreme is at least as extreme as every one of 80001 samples of the solution
+    (to round-off, 1e-12 of the value), and it is the value the solution takes where the summary
+    says (so it is attained, not extrapolated)."""
+    solution = solved_scene(scene)
+    sp, sol = solution.setup, solution.result.sol
+    printed, at = solution.summary[key]["value"], solution.summary[key]["s"]
+    dense = _dense_extreme(solution, name, largest)
+    scale = max(abs(dense), 1e-300)
+    sign = 1.0 if largest else -1.0
+    assert sign * (printed - dense) >= -1e-12 * scale, (printed, dense)
+    attained = []
+    for piece in range(sol.n_segments):
+        a, b = sol.segment_bounds(piece)
+        if a <= at <= b:
+            w = np.asarray(sol.on_segment(piece, np.array([at])))
+            attained.append(float(quantities.quantities(sp, w, np.array([at]), piece)[name][0]))
+    assert any(abs(v - printed) <= 1e-12 * scale for v in attained), (printed, attained)
+
+
+def test_printed_touchdown_is_the_root_of_the_solution(solved_scene):
+    """At the printed touchdown the solution's elevation is the seabed's to round-off, and it is the
+    last such crossing (the solution stays above beyond it, up to the hang-off)."""
+    solution = solved_scene("steel_catenary_riser")
+    sp, sol = solution.setup, solution.result.sol
+    td = solution.summary["touchdown"]
+    iy = sp.module.STATE_INDEX["y"]
+    y_b = sp.scene.environment.y_seabed
+    assert abs(float(sol(np.array([td["s"]]))[iy, 0]) - y_b) < 1e-9
+    beyond = np.linspace(td["s"] + 1e-6, sp.scene.length, DENSE)
+    assert np.all(sol(beyond)[iy] > y_b)
+
+
+def test_the_cable_touchdown_printed_by_riser_solve_is_the_closed_form():
+    """The catenary cable of the issue's user (1800 m, 1000 N/m, EA 1e9 N, k = 1e7 N/m^2): the printed
+    touchdown and end tensions against the corrected closed form (case limits.printed.seabed_catenary,
+    which reads the JSON riser solve prints)."""
+    (case,) = cases("limits.printed.seabed_catenary")
+    records = case.run()
+    assert all(r.passed for r in records), [(r.metric, r.value, r.reference) for r in records]
+
+
+def test_continuation_monitors_are_the_summary_numbers(solved_scene):
+    """The monitored outputs of a continuation point are the continuous extremes, as the summary's."""
+    solution = solved_scene("steel_catenary_riser")
+    out, _ = continuation.step_outputs(solution.setup, solution.result.sol, 401)
+    s = solution.summary
+    assert out["max_curvature_per_m"] == s["max_curvature"]["value"]
+    assert out["max_bending_moment_Nm"] == s["max_bending_moment"]["value"]
+    assert out["min_T_N"] == s["min_effective_tension"]["value"]
+    assert out["touchdown_s_m"] == s["touchdown"]["s"]

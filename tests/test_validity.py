@@ -1,0 +1,154 @@
+"""A scene outside the model's validity solves with a warning, in the summary and its JSON.
+
+Each scene here is one a user could write by mistake or on purpose: a line
+stretched to 40 % strain, a 1.8 m line between ends 1800 m apart (a unit slip),
+a water depth given in km, a cable pushed into compression, a tangent that
+runs next to the Euler-angle singularity, a current profile shorter than the
+riser's depth.
+"""
+from __future__ import annotations
+
+import io
+import json
+import warnings
+from pathlib import Path
+
+import pytest
+
+from examples import SCENES
+from riser import cli, cmd_solve
+
+STRETCHED = """
+[riser]
+name = "stretched"
+[[segments]]
+length = 10.0
+EA = 1.0e6
+EI = 1.0e3
+outer_diameter = 0.05
+mass_per_length = 1.0
+[environment]
+medium = "air"
+[ends.bottom]
+orientation = "pinned"
+torsion = "fixed"
+[ends.top]
+x = 0.0
+y = 14.0
+z = 0.0
+orientation = "pinned"
+"""
+
+PUSHED_CABLE = """
+[riser]
+name = "pushed_cable"
+[[segments]]
+length = 100.0
+EA = 1.0e8
+EI = 0.0
+outer_diameter = 0.05
+mass_per_length = 1.0
+[environment]
+medium = "air"
+[ends.bottom]
+[ends.top]
+x = 0.0
+y = "free"
+z = 0.0
+force = [0.0, -5000.0, 0.0]
+"""
+
+NEAR_Z = """
+[riser]
+name = "near_z"
+[[segments]]
+length = 10.0
+EA = 1.0e9
+EI = 1.0e4
+outer_diameter = 0.05
+mass_per_length = 1.0
+[environment]
+medium = "air"
+gravity = 1e-6
+[ends.bottom]
+orientation = "pinned"
+torsion = "fixed"
+[ends.top]
+x = 0.002
+y = 0.0
+z = 10.00001
+orientation = "pinned"
+"""
+
+
+def _scr(**replace) -> str:
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    for old, new in replace.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+def _solve(tmp_path: Path, text: str) -> dict:
+    scene = tmp_path / "scene.toml"
+    scene.write_text(text, encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    assert cli.run(["solve", str(scene), "--json", "--out", str(tmp_path / "out")], out, err) == 0, err.getvalue()
+    assert "warning" not in err.getvalue().lower(), err.getvalue()
+    return json.loads(out.getvalue())
+
+
+@pytest.mark.parametrize("text, needle", [
+    (STRETCHED, "the strain T/EA reaches 0.4 at s = 10 m"),
+    (_scr(**{"length = 1800.0 ": "length = 1.8 "}), "the strain T/EA reaches 8"),
+    (_scr(**{"water_depth = 1000.0 ": "water_depth = 1.5 "}), "the top end is 978.5 m above the sea surface"),
+    (PUSHED_CABLE, "the cable (EI = 0) is in compression: T = -5980"),
+    (NEAR_Z, "of the Euler-angle singularity"),
+], ids=["stretched_40_percent", "unit_slip_in_length", "water_depth_in_km", "cable_in_compression",
+        "tangent_near_z"])
+def test_outside_the_model_is_a_warning_in_the_summary_and_the_json(tmp_path, text, needle):
+    summary = _solve(tmp_path, text)
+    assert summary["success"]
+    assert any(needle in w for w in summary["warnings"]), summary["warnings"]
+    printed = io.StringIO()
+    scene = tmp_path / "scene.toml"
+    assert cli.run(["solve", str(scene), "--out", str(tmp_path / "out")], printed, io.StringIO()) == 0
+    assert f"WARNING: " in printed.getvalue() and needle in printed.getvalue()
+
+
+def test_a_current_profile_shorter_than_the_riser_is_said_to_be_extrapolated(tmp_path):
+    import re
+
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text(encoding="utf-8")
+    shorter, n = re.subn(r"profile = \[.*?\n\]", "profile = [[0.0, 1.0], [300.0, 0.5]]", text, flags=re.S)
+    assert n == 1
+    summary = _solve(tmp_path, shorter)
+    assert any("the current profile ends at a depth of 300 m" in w for w in summary["warnings"]), summary["warnings"]
+
+
+def test_the_example_scenes_solve_without_warnings(solved_scene):
+    for name in ("steel_catenary_riser", "lazy_wave", "euler_column", "top_tensioned_sheared_current"):
+        assert solved_scene(name).summary["warnings"] == [], name
+
+
+def test_the_summary_says_where_each_end_sits(solved_scene):
+    ends = solved_scene("steel_catenary_riser").summary["ends"]
+    assert ends["top"]["below_surface_m"] == pytest.approx(20.0) and ends["top"]["above_seabed_m"] == pytest.approx(980.0)
+    assert ends["bottom"]["above_seabed_m"] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_unsettled_shape_dependent_loads_are_a_warning(tmp_path):
+    """The SCR in 1.5 m of water crosses the surface almost at once; its sea-surface join still moves
+    after the last refresh, and the summary says so instead of presenting a settled solution."""
+    summary = _solve(tmp_path, _scr(**{"water_depth = 1000.0 ": "water_depth = 1.5 "}))
+    assert any("did not settle in 12 refreshes" in w for w in summary["warnings"]), summary["warnings"]
+
+
+def test_a_library_warning_is_one_line(monkeypatch, tmp_path):
+    def noisy(args, out):
+        warnings.warn("overflow encountered in multiply", RuntimeWarning)
+        return 0
+    monkeypatch.setattr(cmd_solve, "cmd_solve", noisy)
+    err = io.StringIO()
+    assert cli.run(["solve", str(SCENES / "euler_column.toml")], io.StringIO(), err) == 0
+    assert err.getvalue() == "riser: warning: RuntimeWarning: overflow encountered in multiply\n"

@@ -1,0 +1,192 @@
+"""Scenes a user would write for the closed-form limits, analysed through the command line's own code.
+
+``riser solve SCENE --json`` is :func:`analysis.solve_file` and the JSON of
+its summary (:func:`analysis.to_json`); ``riser solve --continue ...`` is
+:func:`analysis.run_continuation` and ``branch.summary()``; ``riser modes
+SCENE --json`` is :func:`analysis.scene_modes` and
+:func:`analysis.modes_document`.  The functions here write a scene file,
+run it through exactly that code and return the parsed JSON document -- the
+numbers as printed -- so that a case comparing them with a closed form fails
+when any printed number regresses (the touchdown read off an output grid, an
+extreme taken at a sample, a period of the wrong mode).
+
+The scenes (SI units):
+
+* :func:`cable_text`: a cable (EI = 0) of submerged weight w in water, its anchor
+  on the seabed at the origin, the hang-off at (dx, dy); with a seabed of
+  contact stiffness k, or none (suspended).  The weight per length in air is
+  w + rho_w g A_o, so that the effective weight II.8 is exactly w.
+* :func:`column_text`: a weightless pinned-pinned column (g = 1e-9 m/s^2) with a
+  vertical dead load at its free-to-slide top, for the elastica.
+* :func:`string_text`: a tube pinned at both ends and stretched vertically to a
+  tension T in air with negligible gravity: a taut string with a small EI.
+* :func:`chain_text`: a heavy tube hanging from a pinned top, its bottom free:
+  the hanging chain.
+"""
+from __future__ import annotations
+
+import json
+import math
+import tempfile
+from pathlib import Path
+
+import analysis
+
+#: Water of the cable scenes (the scene format's defaults).
+RHO_W, G = 1025.0, 9.80665
+#: Outer diameter of the cable scenes' line (m): only sets the displaced weight, which
+#: the weight in air compensates exactly.
+CABLE_DIAMETER = 0.1
+
+
+def displaced_weight(diameter: float = CABLE_DIAMETER) -> float:
+    """rho_w g pi D^2/4 (N/m): the buoyancy B* of II.8 for the line's outer diameter."""
+    return RHO_W * G * math.pi * diameter ** 2 / 4.0
+
+
+def cable_text(L: float, w: float, EA: float, dx: float, dy: float, k: float | None, tol: float,
+               depth: float | None = None) -> str:
+    """A cable scene: submerged weight ``w`` (N/m), seabed of stiffness ``k`` (N/m^2) or none."""
+    depth = depth if depth is not None else dy + 100.0
+    seabed = f"\n[environment.seabed]\nstiffness = {k!r}\n" if k is not None else ""
+    return f"""
+[riser]
+name = "cable"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = 0.0
+outer_diameter = {CABLE_DIAMETER!r}
+weight_per_length = {w + displaced_weight()!r}
+C_Dn = 0.0
+[environment]
+water_depth = {depth!r}
+water_density = {RHO_W!r}
+gravity = {G!r}
+{seabed}
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = {dx!r}
+y = {dy!r}
+z = 0.0
+[solver]
+tol = {tol!r}
+order = 8
+"""
+
+
+def column_text(EI: float, L: float, EA: float, load: float, tol: float, bow: float) -> str:
+    """A weightless pinned-pinned column under the vertical dead load ``load`` (N, negative: compression)."""
+    return f"""
+[riser]
+name = "column"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = {EI!r}
+outer_diameter = 0.1
+mass_per_length = 1.0
+[environment]
+medium = "air"
+gravity = 1e-9
+[ends.bottom]
+orientation = "pinned"
+torsion = "fixed"
+[ends.top]
+x = 0.0
+y = "free"
+z = 0.0
+force = [0.0, {load!r}, 0.0]
+orientation = "pinned"
+[solver]
+tol = {tol!r}
+order = 8
+guess_bow = {bow!r}
+"""
+
+
+def string_text(L: float, EA: float, EI: float, mass: float, stretch: float) -> str:
+    """A vertical tube pinned at both ends, stretched by ``stretch`` (m) in air with negligible gravity."""
+    return f"""
+[riser]
+name = "string"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = {EI!r}
+outer_diameter = 0.02
+mass_per_length = {mass!r}
+[environment]
+medium = "air"
+gravity = 1e-6
+[ends.bottom]
+orientation = "pinned"
+torsion = "fixed"
+[ends.top]
+x = 0.0
+y = {L + stretch!r}
+z = 0.0
+orientation = "pinned"
+"""
+
+
+def chain_text(L: float, EA: float, EI: float, mass: float) -> str:
+    """A tube hanging from a pinned top at (0, L, 0), its bottom end free, in air."""
+    return f"""
+[riser]
+name = "chain"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = {EI!r}
+outer_diameter = 0.02
+mass_per_length = {mass!r}
+[environment]
+medium = "air"
+[ends.bottom]
+x = "free"
+y = "free"
+z = "free"
+orientation = "pinned"
+torsion = "fixed"
+[ends.top]
+x = 0.0
+y = {L!r}
+z = 0.0
+orientation = "pinned"
+"""
+
+
+def _scene_file(text: str, folder: Path, name: str) -> Path:
+    path = folder / f"{name}.toml"
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def solve_json(text: str, name: str = "scene") -> dict:
+    """``riser solve SCENE --json``: the summary as printed, parsed back."""
+    with tempfile.TemporaryDirectory(prefix="riser-user-path-") as folder:
+        solution = analysis.solve_file(_scene_file(text, Path(folder), name))
+        return json.loads(analysis.to_json(solution.summary))
+
+
+def continue_json(text: str, key: str, to: float, steps: int, monitor: str, switch_branch: bool,
+                  name: str = "scene") -> dict:
+    """``riser solve SCENE --continue KEY --to TO --steps N --monitor M [--switch-branch] --json``."""
+    with tempfile.TemporaryDirectory(prefix="riser-user-path-") as folder:
+        scene = analysis.load_scene(_scene_file(text, Path(folder), name))
+        request = analysis.request_for(scene, key, to=to, steps=steps, monitor=monitor,
+                                       switch_branch=switch_branch or None)
+        branch = analysis.run_continuation(scene, request)
+        return json.loads(analysis.to_json(branch.summary()))
+
+
+def modes_json(text: str, n_modes: int, name: str = "scene") -> dict:
+    """``riser modes SCENE --n K --json``: the modes document as printed, parsed back."""
+    with tempfile.TemporaryDirectory(prefix="riser-user-path-") as folder:
+        scene = analysis.load_scene(_scene_file(text, Path(folder), name))
+        result = analysis.scene_modes(scene, n_modes=n_modes)
+        return json.loads(analysis.to_json(analysis.modes_document(result)))
