@@ -12,7 +12,10 @@ generated Jacobian and A the generated coefficient of the time derivatives.
    split included), further split where the static shape touches down on the
    seabed and where it passes a depth point of the current profile (the contact
    force and the current's slope have kinks there, and a kink inside a
-   Chebyshev block would make its convergence algebraic); the parameters are
+   Chebyshev block would make its convergence algebraic); joins closer than
+   :data:`JOIN_MERGE` L to each other or to a segment end are one join
+   (:func:`merge_joins`: a current depth point at the seabed's depth passes
+   where the shape touches down); the parameters are
    those of :func:`analysis.parameters.segment_params` for the dynamic variant,
    so the added mass C_a rho_w pi D_h^2/4 (in A) and the seabed stiffness (in J)
    are the load model's; the current's true y-slope replaces the zero slope of
@@ -22,11 +25,25 @@ generated Jacobian and A the generated coefficient of the time derivatives.
    v1 = lambda C0 r1 and omega1 = lambda E0 theta1 at one end (the end with a
    fixed position when there is one).
 
+Two variants of the same linearisation, on request:
+
+* ``undamped=True``: the drag coefficients C_Dn, C_Dt of the dynamic problem's
+  segments are zero (:func:`undamped_params`), the added mass is kept: the
+  natural periods without hydrodynamic damping, about the same static state
+  (which keeps its drag);
+* ``out_of_plane=True`` for a planar scene: the 3-D dynamic variant about the
+  planar static state (:func:`out_of_plane_statics`), whose 3-D form is the
+  planar one with z = theta = psi = 0 and zero out-of-plane forces and
+  curvatures (Q_eta = Omega_xi = Omega_zeta = 0; II.120 is the restriction of
+  II.115 to that plane); the in-plane modes are those of the planar problem and
+  the out-of-plane ones (direction z) are added.
+
 Units SI: s in m, lambda in 1/s.
 """
 from __future__ import annotations
 
 import dataclasses
+import math
 from typing import Callable, Sequence
 
 import numpy as np
@@ -37,10 +54,13 @@ from generated.rotation import rotation
 from solvers import modes as md
 from solvers.problem import Segment
 
+from .boundary import boundary_conditions
 from .loads import current_components
+from .messages import SceneError
 from .parameters import segment_params
 from .scene import Scene
 from .setup import surface_pieces
+from .shape import ModelShape, _torsion_needed
 from .statics import SceneSolution
 from .variant_modules import variant_module
 
@@ -52,6 +72,28 @@ TOUCHDOWN_GRID = 20001
 
 
 END_SNAP = 1e-6
+
+
+#: Joins closer than this fraction of L to each other or to a segment end (the riser's ends,
+#: a join of the scene's segments, the sea-surface split) are one join (:func:`merge_joins`).
+#: Why 1e-6: it is the statics' own rule for the sea-surface split (``setup.SURFACE_SNAP``, no
+#: sliver segment) and :data:`END_SNAP`; merging moves a kink of the coefficients by at most
+#: 1e-6 L, which changes an eigenvalue by that relative order times the share of the kinked
+#: term (seabed stiffness, current slope) in it, below the default rtol 1e-6 of the periods; and
+#: a touchdown and a current depth point at the seabed's depth are the same crossing (found by
+#: brentq to 1e-9 L), which a zero-length Chebyshev block between them cannot represent.
+JOIN_MERGE = 1e-6
+
+
+#: Drag coefficients of the strip loads, zero in the undamped linear problem (:func:`undamped_params`).
+DRAG_PARAMS = ("C_Dn", "C_Dt")
+
+
+#: An end condition of the 3-D problem must hold at the planar static state to this relative
+#: residual |g| / sum_i |dg/dw_i| max_s |w_i| (:func:`out_of_plane_statics`).  Why: the planar rows
+#: hold to Newton's convergence (~1e-12); a row that fails is off by O(1) (a psi fixed away from 0,
+#: which the planar model does not carry): 1e-6, the scenes' default static tolerance, separates them.
+OUT_OF_PLANE_BC_RTOL = 1e-6
 
 
 POSITIONS = ("x", "y", "z")
@@ -111,6 +153,43 @@ def current_breaks(scene: Scene, y_of_s: Callable[[np.ndarray], np.ndarray]) -> 
     return sorted(x for d in cur.depths if d > 0.0 for x in level_crossings(scene, y_of_s, h_w - d))
 
 
+def merge_joins(points: Sequence[float], boundaries: Sequence[float], length: float,
+                tol: float = JOIN_MERGE) -> list[float]:
+    """The joins of the linear problem: ``points`` merged where closer than ``tol`` L.
+
+    Parameters
+    ----------
+    points : sequence of float, shape (P,)
+        Candidate joins [m] (touchdown points, current-profile crossings), any order.
+    boundaries : sequence of float
+        Where the segments already end [m] (0, L, the scene's segment joins, the
+        sea-surface split): a candidate within ``tol`` L of one is dropped (that end is the join).
+    length : float
+        The riser length L [m].
+    tol : float
+        :data:`JOIN_MERGE`.
+
+    Returns
+    -------
+    list of float
+        Increasing; consecutive candidates no more than ``tol`` L apart form one cluster, which
+        becomes its mean; no two results, and no result and boundary, are within ``tol`` L.
+    """
+    gap = tol * length
+    clusters: list[list[float]] = []
+    for x in sorted(float(p) for p in points):
+        if clusters and x - clusters[-1][-1] <= gap:
+            clusters[-1].append(x)
+        else:
+            clusters.append([x])
+    out = []
+    for c in clusters:
+        mid = sum(c) / len(c)
+        if all(abs(mid - b) > gap for b in boundaries) and all(abs(x - b) > gap for x in c for b in boundaries):
+            out.append(mid)
+    return out
+
+
 def _true_current_slopes(scene: Scene, y_of_s, side: str) -> dict:
     """U_cx_y, U_cz_y (1/s) at the static shape's elevation (0 above the surface)."""
     cur = scene.environment.current
@@ -120,8 +199,19 @@ def _true_current_slopes(scene: Scene, y_of_s, side: str) -> dict:
             for name in ("U_cx_y", "U_cz_y")}
 
 
+def undamped_params(params: dict) -> dict:
+    """Segment parameters with the drag coefficients C_Dn, C_Dt zero (added mass C_a kept).
+
+    The linearised Morison drag of the strip-load model (:mod:`derivation.loads`:
+    1/2 rho_w C_Dn D_h |u_n| u_n, 1/2 rho_w C_Dt pi D_h |u_zeta| u_zeta) -- its damping (the
+    v-derivative) and its change with the riser's inclination and elevation in the current --
+    vanishes with them; the static state keeps its drag.
+    """
+    return {**params, **{k: 0.0 for k in DRAG_PARAMS if k in params}}
+
+
 def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], np.ndarray],
-                    s_surface: float | None, breaks: Sequence[float] = ()) -> list[Segment]:
+                    s_surface: float | None, breaks: Sequence[float] = (), undamped: bool = False) -> list[Segment]:
     """The segments of the linear problem, with the dynamic variant's parameters.
 
     Parameters
@@ -133,7 +223,9 @@ def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], 
     s_surface : float or None
         The sea-surface split of the statics (``SceneProblem.s_surface``).
     breaks : sequence of float
-        Further joins (touchdown points) [m].
+        Further joins (touchdown points, current crossings) [m], as :func:`merge_joins` gives them.
+    undamped : bool
+        Drag coefficients zero (:func:`undamped_params`).
 
     Returns
     -------
@@ -146,6 +238,8 @@ def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], 
             p.update(_true_current_slopes(scene, y_of_s, piece.side))
         if piece.side == "above" and "C_a" in p:
             p["C_a"] = 0.0  # no water: no added mass
+        if undamped:
+            p = undamped_params(p)
         cuts = [piece.s0] + sorted(b for b in breaks if piece.s0 < b < piece.s1) + [piece.s1]
         name = piece.spec.name if piece.side == "both" else f"{piece.spec.name} ({piece.side} the surface)"
         for k, (a, b) in enumerate(zip(cuts[:-1], cuts[1:])):
@@ -200,15 +294,18 @@ def _fixed_position(scene: Scene, which: str, dim: int) -> bool:
     return all(end.position[i] is not None for i in range(dim))
 
 
-def end_rows(scene: Scene, static_problem, module, w0_a: np.ndarray, w0_b: np.ndarray) -> list[md.LinearBC]:
+def end_rows(scene: Scene, static_bcs, static_states: Sequence[str], module, w0_a: np.ndarray,
+             w0_b: np.ndarray) -> list[md.LinearBC]:
     """The linearised static end conditions of the scene plus the kinematic rows at one end.
 
     Parameters
     ----------
     scene : Scene
-    static_problem : StaticProblem
-        Its ``bcs`` (in its module's states) are linearised by their analytic
-        Jacobians (:func:`solvers.modes.linearise`).
+    static_bcs : sequence of BoundaryCondition
+        The static end conditions, in the states ``static_states``; each is linearised by
+        its analytic Jacobian (:func:`solvers.modes.linearise`).
+    static_states : sequence of str
+        The static variant's ``STATES``.
     module : generated dynamic variant
     w0_a, w0_b : ndarray, shape (N,)
         The static state at s = 0 and s = L in the dynamic variant's states.
@@ -217,8 +314,7 @@ def end_rows(scene: Scene, static_problem, module, w0_a: np.ndarray, w0_b: np.nd
     -------
     list of LinearBC, exactly N
     """
-    states = static_problem.module.STATES
-    rows = [md.linearise(bc, module, w0_a, w0_b, states=states) for bc in static_problem.bcs]
+    rows = [md.linearise(bc, module, w0_a, w0_b, states=static_states) for bc in static_bcs]
     dim = 3 if "z" in module.STATES else 2
     end = "a" if _fixed_position(scene, "a", dim) or not _fixed_position(scene, "b", dim) else "b"
     rows += kinematic_end_rows(module, end, w0_a if end == "a" else w0_b)
@@ -228,33 +324,156 @@ def end_rows(scene: Scene, static_problem, module, w0_a: np.ndarray, w0_b: np.nd
     return rows
 
 
-def linear_problem(solution: SceneSolution) -> tuple[md.LinearProblem, dict]:
+@dataclasses.dataclass(frozen=True)
+class StaticState:
+    """The static state a linear problem is built about, in the states of a static variant.
+
+    Attributes
+    ----------
+    scene : Scene
+        As the end conditions read it.
+    features : Features
+        Of the static variant (the dynamic one has the same, ``dynamic=True``).
+    module : generated static variant
+        Its ``STATES`` order the vectors of ``bcs`` and the rows of ``sol``.
+    shape : ModelShape
+    bcs : list of BoundaryCondition
+        The static end conditions (N0 of them).
+    sol : callable s (M,) -> (N0, M)
+        The static solution.
+    from_planar : bool
+        True when a planar solution is seen in 3-D (:func:`out_of_plane_statics`).
+    """
+
+    scene: Scene
+    features: object
+    module: object
+    shape: ModelShape
+    bcs: list
+    sol: Callable[[np.ndarray], np.ndarray]
+    from_planar: bool = False
+
+
+def scene_statics(solution: SceneSolution) -> StaticState:
+    """The solved scene as it is: its variant, end conditions and solution."""
+    sp = solution.setup
+    return StaticState(sp.scene, sp.features, sp.module, sp.shape, list(sp.problem.bcs), solution.result.sol)
+
+
+def _three_d_ends(scene: Scene) -> Scene:
+    """The planar scene's ends as the 3-D model reads them: a clamped end's theta, implicit 0 in the plane, given."""
+    ends = {e.which: (dataclasses.replace(e, theta=0.0) if e.orientation == "clamped" and e.theta is None else e)
+            for e in scene.ends}
+    return dataclasses.replace(scene, bottom=ends["bottom"], top=ends["top"])
+
+
+def _out_of_plane_rigid_motions(scene: Scene, torsion: bool) -> list[str]:
+    """What the ends leave free in 3-D that the planar model did not have (zero eigenvalues)."""
+    out = []
+    if scene.bottom.position[2] is None and scene.top.position[2] is None:
+        out.append("z is free at both ends (a rigid translation across the plane)")
+    if torsion and not scene.cable and all(e.torsion == "free" for e in scene.ends):
+        out.append("torsion is free at both ends (a rigid twist about the tangent)")
+    return out
+
+
+def _relative_bc_residual(bc, wa: np.ndarray, wb: np.ndarray, size: np.ndarray) -> float:
+    """|g(wa, wb)| / sum_i (|dg/dwa_i| + |dg/dwb_i|) size_i, with size (N,) the states' largest |w_i| on the riser.
+
+    Measured on the states' sizes, not their end values: a moment-free end has Omega ~ 1e-15
+    there.  A state that is zero everywhere gives no scale: g must then be exactly 0 (else inf).
+    """
+    g = abs(float(bc.residual(wa, wb)))
+    ga, gb = bc.jacobian(wa, wb) if bc.jacobian is not None else (np.ones_like(wa), np.ones_like(wb))
+    scale = float(((np.abs(ga) + np.abs(gb)) * size).sum())
+    return g / scale if scale > 0.0 else (0.0 if g == 0.0 else math.inf)
+
+
+def out_of_plane_statics(solution: SceneSolution) -> StaticState:
+    """A planar scene's static solution seen by the 3-D model (a 3-D scene's as it is).
+
+    The 3-D static state is the planar one with z = theta = psi = 0 and zero out-of-plane
+    forces and curvatures (Q_eta = Omega_xi = Omega_zeta = 0): the states are mapped by name
+    (:func:`solvers.modes.static_to_dynamic`, missing ones zero).  The 3-D variant has the
+    planar one's features with ``planar=False`` (torsion as a 3-D scene would need it), and the
+    3-D end conditions of the scene (a clamped end's theta = 0) must hold at the mapped state
+    to :data:`OUT_OF_PLANE_BC_RTOL`: the planar model does not carry a psi fixed away from 0.
+
+    Raises
+    ------
+    SceneError
+        One line: the ends leave a rigid motion free in 3-D, or the planar state is not a
+        3-D static state of the scene.
+    """
+    sp = solution.setup
+    if not sp.shape.planar:
+        return scene_statics(solution)
+    scene = _three_d_ends(sp.scene)
+    cable = sp.shape.cable
+    torsion = False if cable else _torsion_needed(scene)[0]
+    free = _out_of_plane_rigid_motions(scene, torsion)
+    if free:
+        raise SceneError(f"{scene.path}: out-of-plane modes: {'; '.join(free)}; fix it at one end")
+    shape = ModelShape(planar=False, cable=cable, torsion=torsion, planar_axis="eta",
+                       reasons=sp.shape.reasons + ("3-D about the planar static state (out-of-plane modes)",))
+    features = dataclasses.replace(sp.features, planar=False, torsion=torsion).normalised()
+    module = variant_module(features)
+    bcs = boundary_conditions(scene, module, shape)
+    sol = md.static_to_dynamic(sp.module, module, solution.result.sol)
+    w = sol(np.linspace(0.0, scene.length, 201))
+    size = np.abs(w).max(axis=1)
+    for bc in bcs:
+        r = _relative_bc_residual(bc, w[:, 0], w[:, -1], size)
+        if not r <= OUT_OF_PLANE_BC_RTOL:
+            raise SceneError(f"{scene.path}: out-of-plane modes: the planar static state does not satisfy the 3-D "
+                             f"end condition {bc.label} (relative residual {r:.2g}); the planar model carries "
+                             f"psi = 0 only")
+    return StaticState(scene, features, module, shape, bcs, sol, from_planar=True)
+
+
+def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
+                   undamped: bool = False) -> tuple[md.LinearProblem, dict]:
     """The LinearProblem about a solved scene, and what was done to build it (variant, joins).
+
+    Parameters
+    ----------
+    solution : SceneSolution
+    out_of_plane : bool
+        A planar scene's 3-D linear problem about its planar static state
+        (:func:`out_of_plane_statics`): in-plane and out-of-plane modes.  No change for a
+        3-D scene.
+    undamped : bool
+        The drag coefficients zero in the dynamic problem (:func:`undamped_params`).
 
     Raises
     ------
     ValueError
         When the statics did not converge (the message says why, with its residual).
+    SceneError
+        With ``out_of_plane``, a planar state the 3-D model cannot take (one line).
     """
     sp, result = solution.setup, solution.result
     scene = sp.scene
     if not result.success:
         raise ValueError(f"{scene.path}: statics did not converge ({result.message}); no modes about it")
-    module = dynamic_module(sp.features)
-    static_mod = sp.module
-    iy = static_mod.STATE_INDEX["y"]
+    static = out_of_plane_statics(solution) if out_of_plane else scene_statics(solution)
+    module = dynamic_module(static.features)
+    iy = sp.module.STATE_INDEX["y"]
 
     def y_of_s(s):
         return np.asarray(result.sol(np.atleast_1d(np.asarray(s, dtype=float))))[iy]
 
-    touchdown = touchdown_points(scene, y_of_s) if "seabed" in sp.features.loads else []
-    profile = current_breaks(scene, y_of_s) if "strip" in sp.features.loads else []
-    breaks = sorted(touchdown + profile)
-    segments = linear_segments(scene, sp.shape, module, y_of_s, sp.s_surface, breaks)
-    w0 = md.static_to_dynamic(static_mod, module, result.sol)
+    touchdown = touchdown_points(scene, y_of_s) if "seabed" in static.features.loads else []
+    profile = current_breaks(scene, y_of_s) if "strip" in static.features.loads else []
     L = scene.length
-    rows = end_rows(scene, sp.problem, module, w0(0.0)[:, 0], w0(L)[:, 0])
+    ends = sorted({b for piece in surface_pieces(scene, sp.s_surface) for b in (piece.s0, piece.s1)})
+    joins = merge_joins(touchdown + profile, ends, L)
+    segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface, joins, undamped=undamped)
+    w0 = md.static_to_dynamic(static.module, module, static.sol)
+    rows = end_rows(static.scene, static.bcs, static.module.STATES, module, w0(0.0)[:, 0], w0(L)[:, 0])
     problem = md.LinearProblem(module, segments, w0, rows)
     info = {"variant": module.NAME, "static_variant": sp.variant, "touchdown_s": touchdown, "current_breaks_s": profile,
-            "joins": [seg.s1 for seg in segments[:-1]], "segments": [seg.name for seg in segments]}
+            "joins": [seg.s1 for seg in segments[:-1]], "segments": [seg.name for seg in segments],
+            "merged_joins": len(touchdown) + len(profile) - len(joins), "undamped": undamped,
+            "out_of_plane": static.from_planar}
     return problem, info

@@ -18,7 +18,21 @@ function of the one before:
 Results: :class:`SceneModes` (scipy-style status/message/success) with a table
 of modes (period [s], frequency [Hz], damping ratio -Re lambda/|lambda|, the
 dominant direction of the displacement), mode shapes as x, y, z displacements
-and the stability verdict (:func:`solvers.modes.classify`).
+and the stability verdict (:func:`solvers.modes.classify`).  A failure of any
+stage is a status and a one-line message, not an exception (a SceneError only
+for a request the scene cannot take).
+
+On request (keywords of :func:`scene_modes`):
+
+* ``undamped``: the same stages with the drag coefficients zero in the linear
+  problem (:func:`analysis.linearise.undamped_params`; added mass kept), and
+  each damped mode paired with the undamped mode of the most similar shape
+  (:func:`pair_modes`: the modal assurance criterion
+  MAC = |a^H b|^2 / (|a|^2 |b|^2) of the displacements, an optimal assignment),
+  whose period, frequency and damping stand beside the damped ones;
+* ``out_of_plane``: for a planar scene, the 3-D linear problem about its planar
+  static state (:func:`analysis.linearise.out_of_plane_statics`): the in-plane
+  modes of the planar problem and the out-of-plane ones (direction "z").
 
 Units SI: s and displacements in m, lambda in 1/s, periods in s.
 """
@@ -30,6 +44,8 @@ import time
 from typing import Callable
 
 import numpy as np
+from scipy.optimize import linear_sum_assignment
+from scipy.sparse.linalg import ArpackError
 
 from solvers import modes as md
 from solvers.status import MessageStatus
@@ -92,6 +108,11 @@ class ModeInfo:
         |lambda(n) - lambda(n + n/2)| / |lambda(n + n/2)| (nan if not found at the finer degree).
     residual : float
         ||K x - lambda M x|| / ((||K|| + |lambda| ||M||) ||x||) of the pair.
+    undamped : ModeInfo or None
+        With ``scene_modes(undamped=True)``: the mode of the undamped problem paired with
+        this one (:func:`pair_modes`).
+    undamped_match : float
+        The MAC (0..1) of that pairing (nan without one).
     """
 
     index: int
@@ -103,13 +124,22 @@ class ModeInfo:
     direction_share: float
     error_estimate: float
     residual: float
+    undamped: "ModeInfo | None" = None
+    undamped_match: float = math.nan
 
     def as_dict(self) -> dict:
-        return {"mode": self.index, "lambda_re": float(self.eigenvalue.real), "lambda_im": float(self.eigenvalue.imag),
-                "period_s": float(self.period), "frequency_hz": float(self.frequency_hz),
-                "damping_ratio": float(self.damping_ratio), "direction": self.direction,
-                "direction_share": float(self.direction_share), "error_estimate": float(self.error_estimate),
-                "residual": float(self.residual)}
+        out = {"mode": self.index, "lambda_re": float(self.eigenvalue.real), "lambda_im": float(self.eigenvalue.imag),
+               "period_s": float(self.period), "frequency_hz": float(self.frequency_hz),
+               "damping_ratio": float(self.damping_ratio), "direction": self.direction,
+               "direction_share": float(self.direction_share), "error_estimate": float(self.error_estimate),
+               "residual": float(self.residual)}
+        if self.undamped is not None:
+            u = self.undamped
+            out.update(undamped_mode=u.index, undamped_period_s=float(u.period),
+                       undamped_frequency_hz=float(u.frequency_hz), undamped_damping_ratio=float(u.damping_ratio),
+                       undamped_direction=u.direction, undamped_error_estimate=float(u.error_estimate),
+                       undamped_match=float(self.undamped_match))
+        return out
 
 
 class ModesStatus(MessageStatus):
@@ -120,6 +150,8 @@ class ModesStatus(MessageStatus):
     RESIDUAL_TOO_LARGE = 2, "an eigenpair's residual is above the accepted one"
     TOO_FEW_MODES = 3, "fewer modes than asked were found near the shift"
     NOT_RESOLVED = 4, "the eigenvalues did not settle to the tolerance"
+    NO_LINEAR_PROBLEM = 5, "the linear problem about the static state could not be built"
+    EIGEN_FAILED = 6, "the eigen-solution failed"
 
 
 @dataclasses.dataclass
@@ -132,7 +164,10 @@ class SceneModes:
         SOLVED (0); STATICS_FAILED (1) the statics failed; RESIDUAL_TOO_LARGE (2)
         an eigenpair's residual above :data:`RESIDUAL_RTOL`; TOO_FEW_MODES (3)
         fewer modes than asked were found; NOT_RESOLVED (4) the eigenvalues did
-        not settle to ``rtol`` by :data:`MAX_DEGREE`.
+        not settle to ``rtol`` by :data:`MAX_DEGREE`; NO_LINEAR_PROBLEM (5) the linear
+        problem could not be built; EIGEN_FAILED (6) the eigen-solver failed (e.g. the
+        shift is an eigenvalue).  With ``undamped``, the undamped problem's failure is
+        the status when the damped one succeeded.
     message : str
     success : bool
     scene : Scene
@@ -145,6 +180,8 @@ class SceneModes:
         "stable", "divergence" or "flutter" (:func:`solvers.modes.classify`).
     info : dict
         Variant, joins, degrees, sizes, timings.
+    undamped : SceneModes or None
+        With ``scene_modes(undamped=True)``: the modes of the problem without drag.
     """
 
     status: ModesStatus
@@ -156,6 +193,7 @@ class SceneModes:
     modes: list = dataclasses.field(default_factory=list)
     verdict: str = "unknown"
     info: dict = dataclasses.field(default_factory=dict)
+    undamped: "SceneModes | None" = None
     _columns: list = dataclasses.field(default_factory=list, repr=False)
 
     @property
@@ -169,11 +207,19 @@ class SceneModes:
         """
         return self.result.displacement(self._columns[j], s)
 
+    @property
+    def dimension(self) -> int:
+        """3 when the linear problem (else the statics) is 3-D, else 2."""
+        module = self.problem.module if self.problem is not None else self.static.setup.module
+        return 3 if "z" in module.STATES else 2
+
     def static_positions(self, s: np.ndarray) -> np.ndarray:
-        """(x, y[, z]) of the static shape at s (M,) [m], shape (dim, M)."""
+        """(x, y[, z]) of the static shape at s (M,) [m], shape (dim, M) (z = 0 for planar statics in 3-D)."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
         mod = self.static.setup.module
-        w = np.asarray(self.static.result.sol(np.asarray(s, dtype=float)))
-        return np.array([w[mod.STATE_INDEX[q]] for q in POSITIONS if q in mod.STATE_INDEX])
+        w = np.asarray(self.static.result.sol(s))
+        return np.array([w[mod.STATE_INDEX[q]] if q in mod.STATE_INDEX else np.zeros(s.size)
+                         for q in POSITIONS[:self.dimension]])
 
     def table(self) -> list[dict]:
         return [m.as_dict() for m in self.modes]
@@ -216,9 +262,131 @@ def _selected_error(res: md.ModesResult, fine: np.ndarray, n_modes: int) -> floa
     return float(max(errs)) if errs else math.nan
 
 
+def _one_line(exc: Exception) -> str:
+    """An exception's message on one line."""
+    return " ".join(str(exc).split()) or type(exc).__name__
+
+
+def _resolve(problem: md.LinearProblem, n_modes: int, degree: int | None, rtol: float, sigma: complex,
+             estimate_error: bool, start: int, report: Callable[[str, dict], None]):
+    """The adaptive degree: (n, disc, res at n, history, eigenvalues at the check degree).
+
+    From ``start`` (or at the fixed ``degree``) the problem is solved at n and n + n/2, n
+    raised by 1.5 until the K eigenvalues change by less than ``rtol`` or 1.5 n exceeds
+    :data:`MAX_DEGREE`; ``history`` lists each check {"degree", "check_degree", "max_rel_change"}.
+    """
+    k = 2 * n_modes + 4
+
+    def solve(n):
+        disc = md.discretize(problem, n)
+        res = md.solve_modes(disc, k=min(k, disc.size - 2), sigma=sigma)
+        return disc, res
+
+    n = degree or start
+    disc, res = solve(n)
+    history = []
+    fine = np.array([])
+    while degree is None or estimate_error:
+        n2 = n + max(n // 2, 2)
+        disc2, res2 = solve(n2)
+        fine = res2.eigenvalues
+        err = _selected_error(res, fine, n_modes)
+        history.append({"degree": n, "check_degree": n2, "max_rel_change": err})
+        report("eigen", history[-1])
+        if degree is not None or err <= rtol or n2 * 1.5 > MAX_DEGREE:
+            break
+        n, disc, res = n2, disc2, res2
+    return n, disc, res, history, fine
+
+
+def _mode_table(problem: md.LinearProblem, disc: md.Discretization, res: md.ModesResult, fine: np.ndarray,
+                n_modes: int) -> tuple[list, list]:
+    """(ModeInfo list, their columns in ``res``): the K lowest distinct modes, by |lambda|."""
+    cols = _distinct(res.eigenvalues)[:n_modes]
+    resid = _residuals(disc, res)
+    s = np.linspace(problem.segments[0].s0, problem.segments[-1].s1, SHAPE_POINTS)
+    modes = []
+    for i, c in enumerate(cols):
+        lam = complex(res.eigenvalues[c])
+        w = abs(lam.imag) if abs(lam.imag) > md.REAL_RTOL * abs(lam) else 0.0
+        direction, share = _direction(res, c, s)
+        modes.append(ModeInfo(index=i + 1, eigenvalue=lam, period=2 * math.pi / w if w > 0 else math.inf,
+                              frequency_hz=w / (2 * math.pi), damping_ratio=-lam.real / abs(lam) if lam != 0 else 0.0,
+                              direction=direction, direction_share=share,
+                              error_estimate=_match_error(lam, fine), residual=float(resid[c])))
+    return modes, list(cols)
+
+
+def _modes_about(scene: Scene, static: SceneSolution, n_modes: int, degree: int | None, rtol: float,
+                 sigma: complex, estimate_error: bool, report: Callable[[str, dict], None], start: int = START_DEGREE,
+                 out_of_plane: bool = False, undamped: bool = False) -> SceneModes:
+    """Stages 2 and 3 of :func:`scene_modes` about a converged static state (timings in ``info``)."""
+    t1 = time.perf_counter()
+    report("linearise", {"variant": static.setup.variant, "out_of_plane": out_of_plane, "undamped": undamped})
+    try:
+        problem, info = linear_problem(static, out_of_plane=out_of_plane, undamped=undamped)
+    except SceneError:
+        raise
+    except ValueError as exc:
+        return SceneModes(status=ModesStatus.NO_LINEAR_PROBLEM, message=f"no linear problem: {_one_line(exc)}",
+                          scene=scene, static=static)
+    try:
+        n, disc, res, history, fine = _resolve(problem, n_modes, degree, rtol, sigma, estimate_error, start, report)
+    except (ValueError, ArpackError) as exc:  # a singular shift, a segment too short, ARPACK not converging
+        return SceneModes(status=ModesStatus.EIGEN_FAILED, message=f"eigen-solution failed: {_one_line(exc)}",
+                          scene=scene, static=static, problem=problem, info=info)
+    t2 = time.perf_counter()
+    modes, cols = _mode_table(problem, disc, res, fine, n_modes)
+    verdict = res.stability.verdict
+    info.update(degree=n, unknowns=disc.size, eigenvalues_computed=len(res.eigenvalues), eigen_s=t2 - t1,
+                resolution=history, rtol=rtol)
+    status, message = ModesStatus.SOLVED, f"{len(modes)} modes at degree {n} per segment; verdict {verdict}"
+    worst = max((m.residual for m in modes), default=0.0)
+    if worst > RESIDUAL_RTOL:
+        status, message = ModesStatus.RESIDUAL_TOO_LARGE, f"an eigenpair's residual {worst:.2e} exceeds {RESIDUAL_RTOL:g}"
+    elif len(modes) < n_modes:
+        status, message = ModesStatus.TOO_FEW_MODES, f"only {len(modes)} of {n_modes} modes found near sigma = {sigma}"
+    elif degree is None and history and not history[-1]["max_rel_change"] <= rtol:
+        status, message = ModesStatus.NOT_RESOLVED, (f"eigenvalues not resolved to rtol = {rtol:g}: they change by "
+                              f"{history[-1]['max_rel_change']:.2e} from degree {n} to {history[-1]['check_degree']}")
+    return SceneModes(status=status, message=message, scene=scene, static=static, problem=problem, result=res,
+                      modes=modes, verdict=verdict, info=info, _columns=cols)
+
+
+def mode_match(a: SceneModes, b: SceneModes, points: int = SHAPE_POINTS) -> np.ndarray:
+    """MAC_ij = |a_i^H b_j|^2 / (|a_i|^2 |b_j|^2) of the displacements of two mode sets, shape (K_a, K_b).
+
+    Both on the same riser (same s range and dimension); 1 for equal shapes (up to a complex
+    factor), 0 for orthogonal ones.
+    """
+    s = np.linspace(a.problem.segments[0].s0, a.problem.segments[-1].s1, points)
+    A = np.array([a.shape(j, s).ravel() for j in range(len(a.modes))])
+    B = np.array([b.shape(j, s).ravel() for j in range(len(b.modes))])
+    na = (np.abs(A) ** 2).sum(axis=1)
+    nb = (np.abs(B) ** 2).sum(axis=1)
+    return np.abs(A.conj() @ B.T) ** 2 / np.maximum(na[:, None] * nb[None, :], 1e-300)
+
+
+def pair_modes(damped: SceneModes, free: SceneModes) -> list[ModeInfo]:
+    """The damped modes, each with its undamped partner: the assignment of largest total MAC.
+
+    An optimal assignment (``scipy.optimize.linear_sum_assignment``) rather than the nearest
+    eigenvalue: drag shifts the frequencies (and may make a mode overdamped, a real lambda)
+    but not the shapes much.  A damped mode left without a partner keeps ``undamped=None``.
+    """
+    if not damped.modes or not free.modes:
+        return list(damped.modes)
+    mac = mode_match(damped, free)
+    rows, cols = linear_sum_assignment(-mac)
+    partner = {int(i): int(j) for i, j in zip(rows, cols)}
+    return [dataclasses.replace(m, undamped=free.modes[partner[i]], undamped_match=float(mac[i, partner[i]]))
+            if i in partner else m for i, m in enumerate(damped.modes)]
+
+
 def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol: float = RTOL_DEFAULT,
                 sigma: complex = 0.0, static: SceneSolution | None = None, static_tol: float | None = None,
-                estimate_error: bool = True, progress: Callable[[str, dict], None] | None = None) -> SceneModes:
+                estimate_error: bool = True, progress: Callable[[str, dict], None] | None = None,
+                undamped: bool = False, out_of_plane: bool = False) -> SceneModes:
     """The lowest modes of a scene about its static configuration.
 
     Parameters
@@ -241,12 +409,27 @@ def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol
     estimate_error : bool
         With a fixed degree, also solve at n + n/2 for each eigenvalue's error estimate.
     progress : callable (stage, info), optional
-        Told about the "statics", "linearise" and "eigen" stages.
+        Told about the "statics", "linearise" and "eigen" stages (``info["undamped"]``
+        True for those of the undamped problem).
+    undamped : bool
+        Also the modes without drag (C_Dn = C_Dt = 0 in the linear problem, added mass
+        kept), each paired with a damped mode (:func:`pair_modes`): ``ModeInfo.undamped``,
+        ``SceneModes.undamped``.
+    out_of_plane : bool
+        For a planar scene, the 3-D linear problem about its planar static state: the
+        out-of-plane modes (direction "z") beside the in-plane ones.  No change for a 3-D scene.
 
     Returns
     -------
     SceneModes
         Modes at the last degree n whose change to n + n/2 is the error estimate.
+
+    Raises
+    ------
+    ValueError
+        ``n_modes`` < 1 or ``degree`` < 4.
+    SceneError
+        ``out_of_plane`` for a planar scene the 3-D model cannot take (one line).
     """
     if n_modes < 1:
         raise ValueError(f"n_modes: expected a positive integer, got {n_modes}")
@@ -260,58 +443,23 @@ def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol
     if not static.result.success:
         return SceneModes(status=ModesStatus.STATICS_FAILED, message=f"statics did not converge: {static.result.message}",
                           scene=scene, static=static)
-    report("linearise", {"variant": static.setup.variant})
-    problem, info = linear_problem(static)
     t1 = time.perf_counter()
-    k = 2 * n_modes + 4
+    common = dict(n_modes=n_modes, degree=degree, rtol=rtol, sigma=sigma, estimate_error=estimate_error,
+                  out_of_plane=out_of_plane)
+    result = _modes_about(scene, static, report=report, **common)
+    result.info.update(statics_s=t1 - t0, static_tol=static_tol if static_tol is not None else scene.solver.tol)
+    if undamped and result.problem is not None:
+        def tagged(stage, info):
+            report(stage, {**info, "undamped": True})
 
-    def solve(n):
-        disc = md.discretize(problem, n)
-        res = md.solve_modes(disc, k=min(k, disc.size - 2), sigma=sigma)
-        return disc, res
-
-    n = degree or START_DEGREE
-    disc, res = solve(n)
-    history = []
-    fine = np.array([])
-    while degree is None or estimate_error:
-        n2 = n + max(n // 2, 2)
-        disc2, res2 = solve(n2)
-        fine = res2.eigenvalues
-        err = _selected_error(res, fine, n_modes)
-        history.append({"degree": n, "check_degree": n2, "max_rel_change": err})
-        report("eigen", history[-1])
-        if degree is not None or err <= rtol or n2 * 1.5 > MAX_DEGREE:
-            break
-        n, disc, res = n2, disc2, res2
-    t2 = time.perf_counter()
-    cols = _distinct(res.eigenvalues)[:n_modes]
-    resid = _residuals(disc, res)
-    s = np.linspace(problem.segments[0].s0, problem.segments[-1].s1, SHAPE_POINTS)
-    modes = []
-    for i, c in enumerate(cols):
-        lam = complex(res.eigenvalues[c])
-        w = abs(lam.imag) if abs(lam.imag) > md.REAL_RTOL * abs(lam) else 0.0
-        direction, share = _direction(res, c, s)
-        modes.append(ModeInfo(index=i + 1, eigenvalue=lam, period=2 * math.pi / w if w > 0 else math.inf,
-                              frequency_hz=w / (2 * math.pi), damping_ratio=-lam.real / abs(lam) if lam != 0 else 0.0,
-                              direction=direction, direction_share=share,
-                              error_estimate=_match_error(lam, fine), residual=float(resid[c])))
-    verdict = res.stability.verdict
-    info.update(degree=n, unknowns=disc.size, eigenvalues_computed=len(res.eigenvalues), statics_s=t1 - t0,
-                eigen_s=t2 - t1, resolution=history, rtol=rtol,
-                static_tol=static_tol if static_tol is not None else scene.solver.tol)
-    status, message = ModesStatus.SOLVED, f"{len(modes)} modes at degree {n} per segment; verdict {verdict}"
-    worst = max((m.residual for m in modes), default=0.0)
-    if worst > RESIDUAL_RTOL:
-        status, message = ModesStatus.RESIDUAL_TOO_LARGE, f"an eigenpair's residual {worst:.2e} exceeds {RESIDUAL_RTOL:g}"
-    elif len(modes) < n_modes:
-        status, message = ModesStatus.TOO_FEW_MODES, f"only {len(modes)} of {n_modes} modes found near sigma = {sigma}"
-    elif degree is None and history and not history[-1]["max_rel_change"] <= rtol:
-        status, message = ModesStatus.NOT_RESOLVED, (f"eigenvalues not resolved to rtol = {rtol:g}: they change by "
-                              f"{history[-1]['max_rel_change']:.2e} from degree {n} to {history[-1]['check_degree']}")
-    return SceneModes(status=status, message=message, scene=scene, static=static, problem=problem, result=res,
-                      modes=modes, verdict=verdict, info=info, _columns=list(cols))
+        free = _modes_about(scene, static, report=tagged, undamped=True,
+                            start=result.info.get("degree", START_DEGREE), **common)
+        result.undamped = free
+        if free.modes and result.modes:
+            result.modes = pair_modes(result, free)
+        if result.success and not free.success:
+            result.status, result.message = free.status, f"undamped problem: {free.message}"
+    return result
 
 
 @dataclasses.dataclass
@@ -371,8 +519,13 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         sol = solve_scene(sc, setup=dataclasses.replace(setup, guess=(s_grid, w_prev)))
     if not sol.result.success:
         return None, None
-    problem, _ = linear_problem(sol)
-    return md.solve_modes(problem, n=degree, k=k, sigma=sigma).eigenvalues, sol
+    try:
+        problem, _ = linear_problem(sol)
+        return md.solve_modes(problem, n=degree, k=k, sigma=sigma).eigenvalues, sol
+    except SceneError:
+        raise
+    except (ValueError, ArpackError):  # no linear problem or no eigen-solution at this value: "failed"
+        return None, sol
 
 
 def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,

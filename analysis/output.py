@@ -177,15 +177,23 @@ def plot_branch(branch: SceneBranch, path) -> None:
     fig.savefig(path, dpi=110)
 
 
-#: Modes drawn in the shape plot (the table shows all K).
-PLOT_MODES = 6
+#: Mode-shape panels per row of modes.png (one small panel per mode, every listed mode drawn).
+PANEL_COLUMNS = 4
+
+
+#: Size of one mode-shape panel [in].
+PANEL_SIZE = (3.6, 3.3)
 
 
 def modes_document(result: SceneModes, trace: SceneTrace | None = None) -> dict:
-    """The JSON document of ``riser modes``."""
+    """The JSON document of ``riser modes`` (with ``undamped``: the undamped problem's own table too)."""
     out = {"scene": result.scene.name, "status": result.status, "message": result.message,
            "success": result.success, "verdict": result.verdict, "modes": result.table(),
            "info": {k: v for k, v in result.info.items()}}
+    free = result.undamped
+    if free is not None:
+        out["undamped"] = {"status": free.status, "message": free.message, "success": free.success,
+                           "verdict": free.verdict, "modes": free.table(), "info": dict(free.info)}
     if trace is not None:
         out["trace"] = {"key": trace.key, "values": [float(v) for v in trace.values], "verdicts": trace.verdicts,
                         "eigenvalues_re": [[float(z.real) for z in row] for row in trace.eigenvalues],
@@ -194,31 +202,75 @@ def modes_document(result: SceneModes, trace: SceneTrace | None = None) -> dict:
     return out
 
 
+def shape_view(direction: str, r0: np.ndarray) -> tuple[int, int]:
+    """The (horizontal, vertical) position rows a mode is drawn in, of r0 (dim, M).
+
+    The elevation x-y, except a mode across the x-y plane (direction "z"): seen from above
+    (x-z) when the static shape spreads more horizontally than vertically (a catenary's laid
+    part would otherwise collapse onto the seabed line), else from the side (z-y, a riser
+    standing up).
+    """
+    if direction != "z" or r0.shape[0] < 3:
+        return 0, 1
+    return (0, 2) if float(np.ptp(r0[0])) >= float(np.ptp(r0[1])) else (2, 1)
+
+
+def _mode_title(m) -> str:
+    period = f"T = {m.period:.4g} s" if math.isfinite(m.period) else f"real lambda = {m.eigenvalue.real:.3g} 1/s"
+    title = f"mode {m.index} ({m.direction}): {period}, zeta = {m.damping_ratio:.2g}"
+    if m.undamped is not None:
+        u = m.undamped
+        title += "\nundamped " + (f"T = {u.period:.4g} s" if math.isfinite(u.period) else "real lambda")
+    return title
+
+
 def plot_shapes(result, path: Path) -> None:
-    """Mode shapes over the static shape (x-y plane, and x-z when 3-D) as a PNG."""
+    """Every listed mode's shape over the static shape as a PNG: one small panel per mode.
+
+    Each panel is the plane of :func:`shape_view` (x-y, or x-z / z-y for a mode across the
+    plane); the static shape dashed, the mode's real part drawn with max |dr| at a common
+    scale; in elevation the seabed and the sea surface when the scene is in water.
+    """
     L = result.scene.length
     s = np.linspace(result.problem.segments[0].s0, result.problem.segments[-1].s1, 401)
     r0 = result.static_positions(s)
-    dim = r0.shape[0]
-    planes = [(0, 1, "x [m]", "y [m]")] + ([(0, 2, "x [m]", "z [m]")] if dim == 3 else [])
-    fig = Figure(figsize=(6.5 * len(planes), 5.5))
-    axes = fig.subplots(1, len(planes), squeeze=False)
-    scale = 0.08 * max(float(np.ptp(r0[0])), float(np.ptp(r0[1])), 0.1 * L)
-    for ax, (i, j, xl, yl) in zip(axes[0], planes):
-        ax.plot(r0[i], r0[j], color="black", linestyle="--", linewidth=1.5, label="static shape")
-        for q, m in enumerate(result.modes[:PLOT_MODES]):
-            d = result.shape(q, s).real
-            lab = (f"mode {m.index}: T = {m.period:.4g} s" if math.isfinite(m.period)
-                   else f"mode {m.index}: real lambda = {m.eigenvalue.real:.3g} 1/s")
-            ax.plot(r0[i] + scale * d[i], r0[j] + scale * d[j], linewidth=1.0, label=lab)
-        ax.set_xlabel(xl)
-        ax.set_ylabel(yl)
+    env = result.scene.environment
+    scale = 0.08 * max(max(float(np.ptp(r)) for r in r0), 0.1 * L)
+    K = len(result.modes)
+    cols = min(K, PANEL_COLUMNS)
+    rows = math.ceil(K / cols)
+    fig = Figure(figsize=(PANEL_SIZE[0] * cols, PANEL_SIZE[1] * rows + 0.9), layout="constrained")
+    axes = fig.subplots(rows, cols, squeeze=False)
+    names = "xyz"
+    colours = matplotlib.colormaps["tab10"]
+    for q, m in enumerate(result.modes):
+        ax = axes[q // cols][q % cols]
+        i, j = shape_view(m.direction, r0)
+        d = result.shape(q, s).real
+        ax.plot(r0[i], r0[j], color="black", linestyle="--", linewidth=1.0, label="static shape")
+        ax.plot(r0[i] + scale * d[i], r0[j] + scale * d[j], color=colours(q % 10), linewidth=1.3,
+                label=f"mode {m.index}")
+        if j == 1 and env.y_seabed is not None:
+            ax.axhline(env.y_seabed, color="tab:brown", linewidth=0.9, alpha=0.8, label="seabed")
+        if j == 1 and env.in_water:
+            ax.axhline(env.h_w, color="tab:blue", linewidth=0.9, alpha=0.6, label="sea surface")
+        ax.set_xlabel(f"{names[i]} [m]", fontsize=8)
+        ax.set_ylabel(f"{names[j]} [m]", fontsize=8)
+        ax.tick_params(labelsize=7)
+        ax.set_title(_mode_title(m), fontsize=8)
         ax.set_aspect("equal", adjustable="datalim")
         ax.grid(True, alpha=0.3)
-    axes[0][0].legend(fontsize=7, loc="best")
-    fig.suptitle(f"{result.scene.name}: mode shapes (max |dr| drawn as {scale:.3g} m) over the static shape",
-                 fontsize=10)
-    fig.tight_layout()
+    for q in range(K, rows * cols):
+        axes[q // cols][q % cols].set_axis_off()
+    handles = {}
+    for ax in axes.flat:
+        for h, lab in zip(*ax.get_legend_handles_labels()):
+            if not lab.startswith("mode "):  # each panel's title names its mode
+                handles.setdefault(lab, h)
+    fig.legend(list(handles.values()), list(handles), loc="outside lower center", ncols=len(handles), fontsize=8)
+    dims = "3-D" if r0.shape[0] == 3 else "planar"
+    fig.suptitle(f"{result.scene.name}: {K} mode shapes ({dims}; max |dr| drawn as {scale:.3g} m) "
+                 "over the static shape", fontsize=10)
     fig.savefig(path, dpi=110)
 
 

@@ -105,20 +105,40 @@ def format_branch(branch: SceneBranch) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _period(value: float) -> str:
+    return "inf (real)" if not math.isfinite(value) else f"{value:.6g}"
+
+
 def format_modes(result: SceneModes) -> str:
-    """The text table of ``riser modes`` (pure: a SceneModes -> str)."""
+    """The text table of ``riser modes`` (pure: a SceneModes -> str).
+
+    With the undamped modes (``scene_modes(undamped=True)``) three more columns: the
+    paired undamped mode's period and damping ratio, and the MAC of the pairing.
+    """
+    info = result.info
+    about = f"static {info.get('static_variant')}" + (" seen in 3-D (out-of-plane modes)" if info.get("out_of_plane")
+                                                      else "")
+    free = result.undamped
+    paired = any(m.undamped is not None for m in result.modes)
     lines = [f"scene {result.scene.name}: {result.message}",
-             f"dynamic variant {result.info.get('variant')} about static {result.info.get('static_variant')}; "
+             f"dynamic variant {info.get('variant')} about {about}; "
              f"{len(result.problem.segments)} Chebyshev segment(s) ("
-             + ("joins at " + ", ".join(f"{s:.6g}" for s in result.info["joins"]) + " m"
-                if result.info.get("joins") else "no joins")
-             + f"), degree {result.info.get('degree')}, {result.info.get('unknowns')} unknowns",
+             + ("joins at " + ", ".join(f"{s:.6g}" for s in info["joins"]) + " m"
+                if info.get("joins") else "no joins")
+             + f"), degree {info.get('degree')}, {info.get('unknowns')} unknowns",
              f"{'mode':>4s} {'period [s]':>12s} {'freq [Hz]':>12s} {'damping':>10s} {'direction':>12s} "
-             f"{'rel. error':>10s} {'Re lambda [1/s]':>16s} {'Im lambda [1/s]':>16s}"]
+             f"{'rel. error':>10s} {'Re lambda [1/s]':>16s} {'Im lambda [1/s]':>16s}"
+             + (f" {'undamped T [s]':>14s} {'undamped damping':>16s} {'MAC':>6s}" if paired else "")]
     for m in result.modes:
-        period = "inf (real)" if not math.isfinite(m.period) else f"{m.period:.6g}"
-        lines.append(f"{m.index:4d} {period:>12s} {m.frequency_hz:12.6g} {m.damping_ratio:10.3e} "
-                     f"{m.direction + f' ({m.direction_share:.0%})':>12s} {m.error_estimate:10.1e} "
-                     f"{m.eigenvalue.real:16.8e} {m.eigenvalue.imag:16.8e}")
+        row = (f"{m.index:4d} {_period(m.period):>12s} {m.frequency_hz:12.6g} {m.damping_ratio:10.3e} "
+               f"{m.direction + f' ({m.direction_share:.0%})':>12s} {m.error_estimate:10.1e} "
+               f"{m.eigenvalue.real:16.8e} {m.eigenvalue.imag:16.8e}")
+        if paired:
+            u = m.undamped
+            row += (f" {_period(u.period):>14s} {u.damping_ratio:16.3e} {m.undamped_match:6.3f}" if u is not None
+                    else f" {'-':>14s} {'-':>16s} {'-':>6s}")
+        lines.append(row)
+    if free is not None:
+        lines.append(f"undamped (drag coefficients C_Dn = C_Dt = 0, added mass kept): {free.message}")
     lines.append(f"stability: {result.verdict}")
     return "\n".join(lines) + "\n"

@@ -1,10 +1,18 @@
-"""``riser modes SCENE.toml [--n K] [--json] [--out DIR] [--vary KEY --from A --to B [--steps N]]``.
+"""``riser modes SCENE.toml [--n K] [--undamped] [--out-of-plane] [--json] [--out DIR] [--vary KEY --from A --to B]``.
 
 Natural modes and stability of a scene about its static configuration
 (:func:`analysis.scene_modes`): a table of the first K modes (period [s],
 frequency [Hz], damping ratio, dominant direction, estimated relative error of
-the eigenvalue), the stability verdict, and ``modes.png`` (the mode shapes over
-the static shape) and ``modes.json`` in ``results/<scene name>/`` (or ``--out``).
+the eigenvalue), the stability verdict, and ``modes.png`` (one panel per mode,
+its shape over the static shape) and ``modes.json`` in ``results/<scene name>/``
+(or ``--out``).
+
+``--undamped`` adds the natural periods with the hydrodynamic drag switched off
+(C_Dn = C_Dt = 0 in the linear problem, added mass kept) beside the damped ones,
+each undamped mode paired with the damped mode of the most similar shape (MAC).
+``--out-of-plane`` gives a planar scene's modes in 3-D (the 3-D linear problem
+about the planar static state): the out-of-plane modes (direction z) with the
+in-plane ones.
 
 With ``--vary KEY --from A --to B`` the statics and the modes are recomputed at
 ``--steps`` values of the scene value named by the key path KEY (as for
@@ -37,6 +45,12 @@ def add_parser(sub) -> None:
                    help="Chebyshev degree per segment (default: adaptive to --rtol)")
     p.add_argument("--rtol", type=positive_float, default=1e-6, metavar="R",
                    help="relative eigenvalue accuracy of the adaptive degree (default 1e-6)")
+    p.add_argument("--undamped", action="store_true",
+                   help="also the natural periods with the drag switched off (C_Dn = C_Dt = 0, added mass kept), "
+                        "beside the damped ones")
+    p.add_argument("--out-of-plane", dest="out_of_plane", action="store_true",
+                   help="for a planar scene, the modes of the 3-D model about its planar static state "
+                        "(out-of-plane modes, direction z, with the in-plane ones)")
     p.add_argument("--json", action="store_true", help="print the result as JSON only")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="where to write modes.png, modes.json, root_loci.png (default: results/<scene name>/)")
@@ -64,7 +78,8 @@ class _Progress:
         if stage == "statics":
             text = f"statics of {info['scene']}"
         elif stage == "linearise":
-            text = f"linearising about the static state (static variant {info['variant']})"
+            text = (f"linearising about the static state (static variant {info['variant']}"
+                    + (", in 3-D" if info.get("out_of_plane") else "") + ")")
         elif stage == "eigen":
             text = (f"degree {info['degree']}: eigenvalues change by {info['max_rel_change']:.2e} "
                     f"to degree {info['check_degree']}")
@@ -74,6 +89,8 @@ class _Progress:
             text = f"{info['kind']} threshold at {info['value']:.8g} (+- {info['tolerance']:.2g})"
         else:
             text = stage
+        if info.get("undamped"):
+            text += " [undamped]"
         self.err.write(f"[{self.clock() - self.t0:7.1f} s] {text}\n")
         self.err.flush()
 
@@ -91,13 +108,15 @@ def _check_vary(args) -> None:
 
 
 def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
-    """``riser modes``: exit 0 when solved, 1 when the statics or the eigen-solution fail, 2 bad input."""
+    """``riser modes``: exit 0 when solved, 1 when the statics, the linearisation or the eigen-solution fail
+    (status and a one-line message), 2 bad input."""
     _check_vary(args)
     scene = analysis.load_scene(args.scene)
     if args.vary is not None:
         analysis.vary_path(scene, args.vary, args.start, args.stop)  # a bad key or value: one line, no work
     progress = None if args.json else _Progress(sys.stderr)
-    result = analysis.scene_modes(scene, n_modes=args.n, degree=args.degree, rtol=args.rtol, progress=progress)
+    result = analysis.scene_modes(scene, n_modes=args.n, degree=args.degree, rtol=args.rtol, progress=progress,
+                                  undamped=args.undamped, out_of_plane=args.out_of_plane)
     trace = None
     if args.vary is not None:
         trace = analysis.trace_scene(scene, args.vary, args.start, args.stop, steps=args.steps,
@@ -108,7 +127,7 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
     if args.json:
         out.write(analysis.to_json(analysis.modes_document(result, trace), indent=2) + "\n")
     else:
-        if result.problem is not None:
+        if result.result is not None:
             out.write(analysis.format_modes(result))
         else:
             out.write(f"scene {scene.name}: {result.message}\n")

@@ -93,6 +93,21 @@ def test_problem_validation():
         md.zero(d2, "c", "x")
 
 
+def test_a_zero_length_segment_is_refused_not_divided_by():
+    """Two joins at one point leave a segment of length 0: a ValueError naming it (no ZeroDivisionError
+    from the 2/h of its Chebyshev block); a segment whose nodes round together is refused by discretize."""
+    p = C.base_params(d2)
+    w0 = C.straight_state(d2, 1.0, p)
+    rows = md.support_rows(d2, "a", "pinned", w0(0.0)[:, 0], p, kinematic=True) + md.support_rows(d2, "b", "pinned")
+    with pytest.raises(ValueError, match="sliver has length 0 .*needs s1 > s0"):
+        md.LinearProblem(d2, [Segment(0.0, 0.5, p), Segment(0.5, 0.5, p, "sliver"), Segment(0.5, 1.0, p)], w0, rows)
+    # 1e-15 m at s = 0.5 (~9 ulp): a valid segment whose 17 Lobatto nodes are not distinct doubles
+    tiny = md.LinearProblem(d2, [Segment(0.0, 0.5, p), Segment(0.5, 0.5 + 1e-15, p, "sliver"),
+                                 Segment(0.5 + 1e-15, 1.0, p)], w0, rows)
+    with pytest.raises(ValueError, match="sliver .*too short for degree 16"):
+        md.discretize(tiny, 16)
+
+
 def test_linearise_by_finite_differences_matches_the_analytic_jacobian():
     P = 2.5
     iq, iphi = s2.STATE_INDEX["Q_xi"], s2.STATE_INDEX["phi"]

@@ -8,7 +8,8 @@ import math
 import numpy as np
 import pytest
 
-from analysis import SceneError, key_path, load_scene, parse_scene, scene_with_value
+from analysis import SceneError, key_path, load_scene, parse_scene, scene_with_value, solve_scene
+from analysis import linearise as lin
 from analysis import modes as sm
 from examples import SCENES
 from riser import cli
@@ -226,3 +227,162 @@ def test_trace_continues_the_statics_from_the_previous_value():
     tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 200.0, steps=5, n_modes=3, degree=20)
     assert tr.verdicts == ["stable"] * 5
     assert not tr.thresholds
+
+
+# --------------------------------------------------------------------------- #
+# joins that coincide                                                         #
+# --------------------------------------------------------------------------- #
+def scr_with_current(profile: str = "[[0.0, 1.0], [1000.0, 0.2]]") -> str:
+    """The steel catenary's text with a current along x; its last point at the seabed's depth (1000 m)."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    return text.replace("[environment.seabed]", f"[environment.current]\nprofile = {profile}\n\n[environment.seabed]")
+
+
+def test_merge_joins_makes_one_join_of_coinciding_ones_and_none_at_an_end():
+    L = 1000.0
+    gap = lin.JOIN_MERGE * L
+    assert lin.merge_joins([], [0.0, L], L) == []
+    # a touchdown and a profile crossing at one point; another 0.4 gap away joins the cluster (its mean)
+    assert lin.merge_joins([500.0, 500.0, 500.0 + 0.4 * gap, 700.0], [0.0, L], L) == \
+        [pytest.approx(500.0 + 0.4 * gap / 3), 700.0]
+    # within a gap of an end (or of a segment join / the sea-surface split) the end is the join
+    assert lin.merge_joins([0.5 * gap, 300.0, L - 0.5 * gap, 600.0 + 0.9 * gap], [0.0, 600.0, L], L) == [300.0]
+    # two gaps apart they stay two joins
+    assert lin.merge_joins([400.0, 400.0 + 2 * gap], [0.0, L], L) == [400.0, 400.0 + 2 * gap]
+
+
+def test_current_point_at_the_seabed_depth_meets_the_touchdown(tmp_path, capsys):
+    """The profile's last point is the seabed's depth: its crossing is the touchdown point.  ``riser modes``
+    used to divide by the zero length of the segment between the two; now they are one join."""
+    path = tmp_path / "scr_current.toml"
+    path.write_text(scr_with_current(), encoding="utf-8")
+    code = cli.main(["modes", str(path), "--n", "3", "--out", str(tmp_path)])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    assert "stability: stable" in out.out and "Traceback" not in out.err
+    doc = json.loads((tmp_path / "modes.json").read_text())
+    info = doc["info"]
+    assert info["touchdown_s"] == pytest.approx(info["current_breaks_s"], abs=1e-9 * 1800.0)  # brentq's xtol
+    assert len(info["joins"]) == 1 and info["merged_joins"] == 1
+    assert len(doc["modes"]) == 3
+
+
+def test_a_profile_point_at_the_top_ends_depth_is_no_join():
+    """The hang-off is 20 m below the surface: the shape reaches that depth at its end, which is not a join."""
+    sc = parse_scene(scr_with_current("[[0.0, 1.0], [20.0, 0.8], [1000.0, 0.2]]"), "scr_current.toml")
+    prob, info = sm.linear_problem(solve_scene(sc))
+    assert len(info["joins"]) == 1
+    assert all(0.0 < s < sc.length * (1 - lin.END_SNAP) for s in info["current_breaks_s"])
+
+
+# --------------------------------------------------------------------------- #
+# undamped modes, out-of-plane modes, the shape plot                          #
+# --------------------------------------------------------------------------- #
+def test_undamped_periods_equal_the_damped_ones_in_still_water(solved_scene):
+    """Without current the only damping is the regularisation u_reg of |u| (zeta ~ 1e-6): the periods
+    agree to 1e-6 (zeta^2/2 ~ 1e-12 and the eigen-solution's ~1e-10; measured <= 1e-9)."""
+    sol = solved_scene("steel_catenary_riser")
+    r = sm.scene_modes(sol.setup.scene, n_modes=4, static=sol, undamped=True)
+    assert r.success, r.message
+    assert r.undamped is not None and r.undamped.info["undamped"] and not r.info["undamped"]
+    for m in r.modes:
+        assert m.undamped is not None and m.undamped_match > 0.999  # the same shapes
+        assert m.undamped.period == pytest.approx(m.period, rel=1e-6)
+        assert 0.0 < m.damping_ratio < 1e-5
+        # no drag at all: only rounding leaves the imaginary axis (GROWTH_RTOL measured <= 2e-11)
+        assert abs(m.undamped.damping_ratio) < 1e-9
+
+
+def test_undamped_modes_of_the_ttr_in_its_current_have_no_damping():
+    """The linearised drag about the current damps (zeta > 0.05); with C_Dn = C_Dt = 0 in the linear
+    problem nothing does: zeta at rounding level (< 1e-9, as in still water)."""
+    sc = load_scene(SCENES / "top_tensioned_sheared_current.toml")
+    r = sm.scene_modes(sc, n_modes=3, degree=24, estimate_error=False, undamped=True)
+    assert r.success, r.message
+    assert min(m.damping_ratio for m in r.modes) > 0.05
+    assert max(abs(m.damping_ratio) for m in r.undamped.modes) < 1e-9
+    assert all(math.isfinite(m.period) for m in r.undamped.modes)
+    assert all(m.undamped is not None for m in r.modes)
+
+
+def test_undamped_drag_coefficients_are_zero_and_added_mass_kept(solved_scene):
+    sol = solved_scene("top_tensioned_sheared_current")
+    prob, info = sm.linear_problem(sol, undamped=True)
+    for seg in prob.segments:
+        assert seg.params["C_Dn"] == 0.0 and seg.params["C_Dt"] == 0.0
+    damped, _ = sm.linear_problem(sol)
+    assert [s.params["C_a"] for s in prob.segments] == [s.params["C_a"] for s in damped.segments]
+    assert damped.segments[0].params["C_Dn"] == 1.1
+
+
+@pytest.fixture(scope="module")
+def scr_out_of_plane(solved_scene):
+    sol = solved_scene("steel_catenary_riser")
+    planar = sm.scene_modes(sol.setup.scene, n_modes=4, static=sol)
+    spatial = sm.scene_modes(sol.setup.scene, n_modes=14, static=sol, out_of_plane=True)
+    return planar, spatial
+
+
+def test_out_of_plane_modes_of_the_planar_catenary(scr_out_of_plane):
+    """The 3-D problem about the planar state: its in-plane modes are the planar ones (to the rtol both are
+    resolved to), and the out-of-plane ones are purely z (the planes decouple exactly), near the taut-string
+    (WKB) estimate n pi / tau of verification case dynamics.scene.steel_catenary.planar_vs_3d."""
+    from verification.cases.dynamics import string_transit_time
+
+    planar, spatial = scr_out_of_plane
+    assert planar.success and spatial.success, spatial.message
+    assert spatial.info["out_of_plane"] and "z" in spatial.problem.module.STATES
+    s = np.linspace(0.0, planar.scene.length, 201)
+    share = []
+    for q in range(len(spatial.modes)):
+        d = np.abs(spatial.shape(q, s)) ** 2
+        share.append(float(d[2].sum() / d.sum()))  # the normal of the plane is z
+    inplane = [m for m, sh in zip(spatial.modes, share) if sh < 0.5]
+    outplane = [m for m, sh in zip(spatial.modes, share) if sh >= 0.5]
+    assert [m.direction for m in outplane] == ["z"] * len(outplane) and len(outplane) >= 6
+    assert all(sh < 1e-12 or sh > 1 - 1e-12 for sh in share)  # exact decoupling, up to rounding
+    for m in planar.modes:
+        got = min(inplane, key=lambda x: abs(x.eigenvalue - m.eigenvalue))
+        assert abs(got.eigenvalue - m.eigenvalue) <= sm.RTOL_DEFAULT * abs(m.eigenvalue)
+    tau = string_transit_time(planar.problem)
+    for n, m in enumerate(outplane[:4], start=1):
+        if n >= 2:  # the case's tolerance: 2 % from n = 2 (bending and the WKB error)
+            assert 2 * math.pi / m.period == pytest.approx(n * math.pi / tau, rel=0.02)
+
+
+def test_out_of_plane_of_a_planar_state_the_3d_model_cannot_take_is_one_line(solved_scene):
+    """psi = 90 deg at the anchor is planar (isotropic pipe), but the mapped 3-D state has psi = 0."""
+    sc = load_scene(SCENES / "steel_catenary_riser.toml")
+    turned = scene_with_value(sc, key_path(sc, "ends.bottom.psi_deg"), 90.0)
+    with pytest.raises(SceneError, match="out-of-plane modes: the planar static state does not satisfy") as exc:
+        sm.scene_modes(turned, n_modes=2, degree=16, estimate_error=False, out_of_plane=True)
+    assert "\n" not in str(exc.value)
+
+
+def test_shape_plot_draws_every_mode_with_the_seabed_and_the_surface(solved_scene, tmp_path, monkeypatch):
+    from matplotlib.figure import Figure
+
+    from analysis import output
+
+    saved = []
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: saved.append(self))
+    sol = solved_scene("steel_catenary_riser")
+    r = sm.scene_modes(sol.setup.scene, n_modes=8, static=sol, degree=24, estimate_error=False)
+    output.plot_shapes(r, tmp_path / "modes.png")
+    lines = [ln for ax in saved[0].axes for ln in ax.get_lines()]
+    drawn = {ln.get_label().split(":")[0] for ln in lines if ln.get_label().startswith("mode ")}
+    assert drawn == {f"mode {m.index}" for m in r.modes}
+    env = r.scene.environment
+    assert any(ln.get_label() == "seabed" and np.allclose(ln.get_ydata(), env.y_seabed) for ln in lines)
+    assert any(ln.get_label() == "sea surface" and np.allclose(ln.get_ydata(), env.h_w) for ln in lines)
+
+
+def test_cli_modes_undamped_and_out_of_plane(tmp_path, capsys):
+    code = cli.main(["modes", str(SCENES / "steel_catenary_riser.toml"), "--n", "6", "--degree", "24",
+                     "--undamped", "--out-of-plane", "--out", str(tmp_path)])
+    out = capsys.readouterr()
+    assert code == 0, out.err
+    assert "undamped T [s]" in out.out and "z (100%)" in out.out and "seen in 3-D" in out.out
+    doc = json.loads((tmp_path / "modes.json").read_text())
+    assert {"undamped_period_s", "undamped_damping_ratio", "undamped_match"} <= set(doc["modes"][0])
+    assert doc["info"]["out_of_plane"] and len(doc["undamped"]["modes"]) == 6

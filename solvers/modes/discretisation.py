@@ -47,6 +47,8 @@ class LinearProblem:
         every segment.
     bcs : sequence of LinearBC
         Exactly N = len(module.STATES) rows.
+        Each segment must have s1 > s0 (a ValueError otherwise: a zero-length Chebyshev block
+        has no derivative).
     moment_continuity : bool
         At joins keep EI_e·Ω continuous instead of Ω (see the module docstring).
     """
@@ -67,6 +69,11 @@ class LinearProblem:
             object.__setattr__(self, "static", tuple(self.static for _ in self.segments))
         if len(self.static) != len(self.segments):
             raise ValueError(f"static: expected one w0 per segment ({len(self.segments)}), got {len(self.static)}")
+        for seg in self.segments:
+            # the Chebyshev block of a segment maps [-1, 1] onto [s0, s1]: d/ds = (2 / h) d/dx
+            if not (np.isfinite(seg.s0) and np.isfinite(seg.s1) and seg.s1 > seg.s0):
+                raise ValueError(f"segments: {seg.name or 'a segment'} has length {seg.s1 - seg.s0:g} (s = {seg.s0:g} "
+                                 f"to {seg.s1:g}); a Chebyshev segment needs s1 > s0")
         for a, b in zip(self.segments[:-1], self.segments[1:]):
             if not np.isclose(a.s1, b.s0):
                 raise ValueError(f"segments: {a.name or 'segment'} ends at s = {a.s1} but the next starts at {b.s0}")
@@ -162,6 +169,11 @@ def discretize(problem: LinearProblem, n: int = 32, equilibrate: bool = True) ->
     Returns
     -------
     Discretization
+
+    Raises
+    ------
+    ValueError
+        n < 4, or a segment whose nodes coincide in floating point.
     """
     if n < 4:
         raise ValueError("n must be at least 4")
@@ -189,6 +201,10 @@ def discretize(problem: LinearProblem, n: int = 32, equilibrate: bool = True) ->
     for k, seg in enumerate(problem.segments):
         h = seg.s1 - seg.s0
         s_nodes = seg.s0 + 0.5 * (x + 1.0) * h
+        if not np.all(np.diff(s_nodes) > 0.0):
+            # a segment so short next to |s0| that its nodes round together: D would divide by zero
+            raise ValueError(f"discretize: {seg.name or f'segment {k}'} (length {h:g} at s = {seg.s0:g}) is too short "
+                             f"for degree {n}: its Chebyshev nodes coincide in floating point")
         s_col = seg.s0 + 0.5 * (y + 1.0) * h
         nodes.append(s_nodes)
         p = problem.params_at(k, s_col)

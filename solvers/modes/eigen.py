@@ -200,7 +200,12 @@ def _arpack(disc: Discretization, k: int, sigma: complex, ncv: int | None) -> tu
     cplx = np.iscomplexobj(sigma) and complex(sigma).imag != 0.0
     dtype = complex if cplx else float
     shifted = (disc.K - (sigma if cplx else float(np.real(sigma))) * disc.M).astype(dtype).tocsc()
-    lu = splu(shifted)
+    try:
+        lu = splu(shifted)
+    except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
+        raise ValueError(f"K - sigma M is singular at sigma = {sigma}: sigma is an eigenvalue (a motion the end "
+                         f"conditions leave free, or a static state at a stability threshold); shift it ({exc})"
+                         ) from None
     M = disc.M.astype(dtype)
 
     def apply(v):
@@ -250,6 +255,11 @@ def solve_modes(problem: LinearProblem | Discretization, n: int = 32, k: int = 1
     Returns
     -------
     ModesResult
+
+    Raises
+    ------
+    ValueError
+        With "shift-invert", when K - sigma M is singular (sigma is an eigenvalue).
     """
     disc = problem if isinstance(problem, Discretization) else discretize(problem, n)
     if method == "shift-invert":
