@@ -504,11 +504,12 @@ def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
 
 
 def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, k: int, sigma: complex,
-              previous: SceneSolution | None = None):
-    """(eigenvalues or None when the statics fail, the static solution) with the value at ``path`` set.
+              previous: SceneSolution | None = None, linearise: dict | None = None):
+    """(eigenvalues or None when a stage fails, the static solution) with the value at ``path`` set.
 
     With ``previous`` (a solution at a nearby value) the statics start from it when Newton
-    fails from the scene's own guess: natural continuation along the parameter.
+    fails from the scene's own guess: natural continuation along the parameter.  ``linearise``:
+    keywords of :func:`analysis.linearise.linear_problem` (``out_of_plane``, ``undamped``).
     """
     sc = scene_with_value(scene, path, value)
     setup = build_problem(sc, features=features)
@@ -520,7 +521,7 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
     if not sol.result.success:
         return None, None
     try:
-        problem, _ = linear_problem(sol)
+        problem, _ = linear_problem(sol, **(linearise or {}))
         return md.solve_modes(problem, n=degree, k=k, sigma=sigma).eigenvalues, sol
     except SceneError:
         raise
@@ -530,7 +531,8 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
 
 def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,
                 degree: int = 48, sigma: complex = 0.0, xtol: float | None = None,
-                progress: Callable[[str, dict], None] | None = None) -> SceneTrace:
+                progress: Callable[[str, dict], None] | None = None, out_of_plane: bool = False,
+                undamped: bool = False) -> SceneTrace:
     """Eigenvalues along the scene value ``key`` from start to stop, and the thresholds found between the steps.
 
     ``key`` is a key path of the scene (:mod:`analysis.keypaths`: ``contents.flow_speed``,
@@ -540,7 +542,9 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     effective tension follows c, II.91), with the features of the base scene.  A
     change of verdict between consecutive values brackets a divergence or
     flutter threshold, located by bisection on the verdict to ``xtol`` (default
-    1e-6 |stop - start|).
+    1e-6 |stop - start|).  ``out_of_plane`` and ``undamped`` choose the linear problem
+    as for :func:`scene_modes`; a value whose linear problem or eigen-solution fails is
+    "failed", like one whose statics fail.
 
     Returns
     -------
@@ -557,6 +561,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     key = path.text
     report = progress or (lambda stage, info: None)
     features = build_problem(scene).features
+    linearise = {"out_of_plane": out_of_plane, "undamped": undamped}
     xtol = 1e-6 * abs(stop - start) if xtol is None else xtol
     k = 2 * n_modes + 4
     values = np.linspace(start, stop, steps)
@@ -565,7 +570,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     previous = None
     for v in values:
         report("trace", {"key": key, "value": float(v)})
-        lam, sol = _eigen_at(scene, features, path, v, degree, k, sigma, previous)
+        lam, sol = _eigen_at(scene, features, path, v, degree, k, sigma, previous, linearise)
         previous = sol if sol is not None else previous
         sols.append(sol)
         lams.append(np.full(k, np.nan + 0j) if lam is None else lam)
@@ -580,7 +585,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
         lam_hi = lams[i + 1]
         while abs(hi - lo) > xtol:
             mid = 0.5 * (lo + hi)
-            lam, _ = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i])
+            lam, _ = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise)
             if lam is None:
                 break
             if md.classify(lam).verdict == b:

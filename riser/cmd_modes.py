@@ -12,7 +12,8 @@ its shape over the static shape) and ``modes.json`` in ``results/<scene name>/``
 each undamped mode paired with the damped mode of the most similar shape (MAC).
 ``--out-of-plane`` gives a planar scene's modes in 3-D (the 3-D linear problem
 about the planar static state): the out-of-plane modes (direction z) with the
-in-plane ones.
+in-plane ones.  With ``--vary`` the root loci are those of the damped problem,
+in 3-D with ``--out-of-plane``.
 
 With ``--vary KEY --from A --to B`` the statics and the modes are recomputed at
 ``--steps`` values of the scene value named by the key path KEY (as for
@@ -121,7 +122,7 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
     if args.vary is not None:
         trace = analysis.trace_scene(scene, args.vary, args.start, args.stop, steps=args.steps,
                                      n_modes=min(args.n, 6), degree=result.info.get("degree") or 48,
-                                     xtol=args.xtol, progress=progress)
+                                     xtol=args.xtol, progress=progress, out_of_plane=args.out_of_plane)
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     written = analysis.write_modes(result, out_dir, trace)
     if args.json:
