@@ -70,7 +70,7 @@ _API = {
     "format_summary": "summaries", "format_step": "summaries", "format_event": "summaries",
     "format_branch": "summaries", "format_modes": "summaries", "si": "summaries",
     "write_outputs": "output", "write_branch": "output", "write_modes": "output", "write_json": "output",
-    "modes_document": "output",
+    "modes_document": "output", "stale_files": "output",
     "to_json": "jsonio", "json_ready": "jsonio",
 }
 

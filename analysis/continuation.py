@@ -84,14 +84,6 @@ from .variant_choice import choose_features
 from .variant_modules import variant_module
 
 
-#: Units of the monitored outputs (:data:`analysis.schema.MONITOR_OUTPUTS`).
-OUTPUT_UNITS = {
-    "lateral_deflection_m": "m", "top_T_N": "N", "bottom_T_N": "N", "top_P_N": "N", "bottom_P_N": "N",
-    "max_T_N": "N", "min_T_N": "N", "top_from_vertical_deg": "deg", "bottom_from_vertical_deg": "deg",
-    "top_x_m": "m", "top_y_m": "m", "top_z_m": "m", "max_curvature_per_m": "rad/m",
-    "max_bending_moment_Nm": "N*m", "touchdown_s_m": "m",
-}
-
 #: Newton's tolerance on the scaled step (scales: :func:`continuation_scales`): the
 #: algebraic error left, ~tol^2, is far below the collocation error (>= 1e-10 relative).
 NEWTON_TOL = 1e-9

@@ -22,20 +22,39 @@ from __future__ import annotations
 import csv
 import math
 import textwrap
+import time
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
-import matplotlib
 import numpy as np
-from matplotlib.figure import Figure
 
-from .continuation import OUTPUT_UNITS, SceneBranch
 from .jsonio import to_json
-from .modes import SceneModes, SceneTrace
 from .quantities import PROFILE_UNITS
-from .schema import MONITOR_OUTPUTS
-from .setup import SceneProblem
-from .statics import SceneSolution
+from .schema import MONITOR_OUTPUTS, OUTPUT_UNITS
+
+if TYPE_CHECKING:   # the results this module writes; not imported to write a statics summary
+    from .continuation import SceneBranch
+    from .modes import SceneModes, SceneTrace
+    from .setup import SceneProblem
+    from .statics import SceneSolution
+
+
+#: Resolution of profiles.png (dots per inch): 11 x 8 in at 100 dpi is 1100 x 800 pixels.
+PROFILE_DPI = 100
+
+
+def _figure(**kwargs):
+    """A new :class:`matplotlib.figure.Figure` (matplotlib is imported here, on the first plot: a run
+    that draws nothing does not pay for it)."""
+    from matplotlib.figure import Figure
+
+    return Figure(**kwargs)
+
+
+def _colormap(name: str):
+    import matplotlib
+
+    return matplotlib.colormaps[name]
 
 
 def write_json(obj: Any, path: Path) -> Path:
@@ -58,7 +77,7 @@ def write_profiles_csv(prof: Mapping[str, np.ndarray], path) -> None:
 def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> None:
     """A PNG of the shape (x-y, and z-y in 3-D), the tensions, curvature and bending moment along s."""
     scene = sp.scene
-    fig = Figure(figsize=(11, 8), layout="constrained")
+    fig = _figure(figsize=(11, 8))
     ax = fig.subplots(2, 2)
     shape = ax[0, 0]
     shape.plot(prof["x"], prof["y"], label="x-y")
@@ -71,14 +90,14 @@ def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> Non
     shape.set_xlabel("horizontal position x (or z) (m)")
     shape.set_ylabel("elevation y (m)")
     shape.set_title("shape")
-    shape.legend(fontsize="small")
+    shape.legend(fontsize="small", loc="upper left")
     tension = ax[0, 1]
     tension.plot(prof["s"], prof["T"] / 1e3, label="effective tension T")
     tension.plot(prof["s"], prof["P"] / 1e3, "--", label="wall tension P (II.91.2)")
     tension.set_xlabel("unstretched arc length s (m)")
     tension.set_ylabel("tension (kN)")
     tension.set_title("tension")
-    tension.legend(fontsize="small")
+    tension.legend(fontsize="small", loc="upper left")
     curv = ax[1, 0]
     curv.plot(prof["s"], prof["curvature"])
     curv.set_xlabel("unstretched arc length s (m)")
@@ -92,25 +111,59 @@ def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> Non
     for a in ax.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(f"{scene.name} ({sp.variant})")
-    fig.savefig(path, dpi=110)
+    # fixed margins instead of a layout engine: the same look at a fraction of the time
+    fig.subplots_adjust(left=0.07, right=0.98, bottom=0.07, top=0.91, wspace=0.22, hspace=0.34)
+    fig.savefig(path, dpi=PROFILE_DPI)
 
 
-def write_outputs(solution: SceneSolution, out_dir) -> list:
-    """profiles.csv, profiles.png (as the scene's [solver.output] asks) and summary.json in out_dir."""
+def write_outputs(solution: SceneSolution, out_dir, plot: bool | None = None,
+                  timings: dict | None = None) -> list[Path]:
+    """profiles.csv, profiles.png and summary.json in ``out_dir`` (the scene's ``[solver.output]``
+    decides which; ``plot`` overrides its ``plot``).
+
+    Parameters
+    ----------
+    solution : SceneSolution
+    out_dir : path
+    plot : bool, optional
+        Draw profiles.png (None: as the scene says).
+    timings : dict, optional
+        Filled with the seconds each file took (``csv``, ``plot``, ``json``).
+
+    Returns
+    -------
+    list of Path
+        The files written, in order.
+    """
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []
+    clock = timings if timings is not None else {}
     opts = solution.setup.scene.solver.output
+    plot = opts.plot if plot is None else plot
     if solution.result.success and solution.profiles is not None:
         if opts.csv:
+            t0 = time.perf_counter()
             write_profiles_csv(solution.profiles, out / "profiles.csv")
             written.append(out / "profiles.csv")
-        if opts.plot:
+            clock["csv"] = time.perf_counter() - t0
+        if plot:
+            t0 = time.perf_counter()
             plot_profiles(solution.setup, solution.profiles, out / "profiles.png")
             written.append(out / "profiles.png")
-    write_json(solution.summary, out / "summary.json")
-    written.append(out / "summary.json")
+            clock["plot"] = time.perf_counter() - t0
+    t0 = time.perf_counter()
+    written.append(write_json(solution.summary, out / "summary.json"))
+    clock["json"] = time.perf_counter() - t0
     return written
+
+
+def stale_files(out_dir, names=("profiles.csv", "profiles.png", "summary.json", "continuation.csv",
+                                "continuation.png", "continuation.json", "modes.png", "root_loci.png",
+                                "modes.json")) -> list[Path]:
+    """The output files of an earlier run already in ``out_dir`` (what a new run there replaces)."""
+    out = Path(out_dir)
+    return [out / n for n in names if (out / n).is_file()]
 
 
 #: Profiles kept for the shapes panel of continuation.png.
@@ -142,7 +195,7 @@ def write_branch(branch: SceneBranch, out_dir) -> list:
 def plot_branch(branch: SceneBranch, path) -> None:
     """The monitored output against the parameter (folds and bifurcations marked) and the shapes."""
     req = branch.request
-    fig = Figure(figsize=(12, 5), layout="constrained")
+    fig = _figure(figsize=(12, 5), layout="constrained")
     ax, shapes = fig.subplots(1, 2)
     for b in sorted({p.branch for p in branch.points}):
         pts = [p for p in branch.points if p.branch == b]
@@ -162,7 +215,7 @@ def plot_branch(branch: SceneBranch, path) -> None:
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize="small")
     every = max(1, len(branch.shapes) // SHAPES_SHOWN)
-    cmap = matplotlib.colormaps["viridis"]
+    cmap = _colormap("viridis")
     chosen = branch.shapes[::every]
     if chosen and chosen[-1] is not branch.shapes[-1]:
         chosen.append(branch.shapes[-1])      # the last point always shown
@@ -239,10 +292,10 @@ def plot_shapes(result, path: Path) -> None:
     K = len(result.modes)
     cols = min(K, PANEL_COLUMNS)
     rows = math.ceil(K / cols)
-    fig = Figure(figsize=(PANEL_SIZE[0] * cols, PANEL_SIZE[1] * rows + 0.9), layout="constrained")
+    fig = _figure(figsize=(PANEL_SIZE[0] * cols, PANEL_SIZE[1] * rows + 0.9), layout="constrained")
     axes = fig.subplots(rows, cols, squeeze=False)
     names = "xyz"
-    colours = matplotlib.colormaps["tab10"]
+    colours = _colormap("tab10")
     for q, m in enumerate(result.modes):
         ax = axes[q // cols][q % cols]
         i, j = shape_view(m.direction, r0)
@@ -276,7 +329,7 @@ def plot_shapes(result, path: Path) -> None:
 
 def plot_loci(trace, path: Path, title: str) -> None:
     """Argand diagram of the eigenvalues along the trace (colour = parameter value)."""
-    fig = Figure(figsize=(7, 5.5))
+    fig = _figure(figsize=(7, 5.5))
     ax = fig.subplots()
     vals = np.repeat(trace.values[:, None], trace.eigenvalues.shape[1], axis=1)
     lam = trace.eigenvalues

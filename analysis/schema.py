@@ -218,6 +218,15 @@ MONITOR_OUTPUTS = (
 )
 
 
+#: Units of the monitored outputs (:data:`MONITOR_OUTPUTS`).
+OUTPUT_UNITS = {
+    "lateral_deflection_m": "m", "top_T_N": "N", "bottom_T_N": "N", "top_P_N": "N", "bottom_P_N": "N",
+    "max_T_N": "N", "min_T_N": "N", "top_from_vertical_deg": "deg", "bottom_from_vertical_deg": "deg",
+    "top_x_m": "m", "top_y_m": "m", "top_z_m": "m", "max_curvature_per_m": "rad/m",
+    "max_bending_moment_Nm": "N*m", "touchdown_s_m": "m",
+}
+
+
 CONTINUATION_KEYS = (
     _k("parameter", "text", default=REQUIRED, doc="key path of the scene value followed, e.g. ends.top.force.y"),
     _k("to", "number", default=REQUIRED, doc="the value the continuation goes to (unit of the parameter)"),

@@ -27,7 +27,7 @@ from solvers.collocation import StaticResult, StaticStatus, solve_static
 from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled_params_problem
 from solvers.problem import StaticProblem
 
-from .quantities import profiles, summary
+from .quantities import profiles, quantities, summary
 from .reader import load_scene
 from .validity import scene_warnings, solution_warnings
 from .scene import Scene
@@ -38,13 +38,38 @@ from .initial_states import state_guess
 
 @dataclasses.dataclass
 class SceneSolution:
-    """A solved (or failed) scene: the setup, the solver result, profiles and the summary."""
+    """A solved (or failed) scene.
+
+    Attributes
+    ----------
+    setup : SceneProblem
+        The problem solved last (its segments carry the refreshed loads).
+    result : StaticResult
+        The collocation solver's result; ``result.sol(s)`` gives the states (N, M) at any s (M,).
+    refreshes : int
+        Refreshes of the shape-dependent loads.
+    profiles : dict
+        The output profiles (name -> (P,) array on the output points; what profiles.csv holds).
+    summary : dict
+        The headline numbers, from the continuous solution (what ``riser solve --json`` prints).
+    timings : dict
+        Seconds per stage: ``setup``, ``solve`` (Newton, mesh adaptation, refreshes, homotopies),
+        ``summary`` (profiles, continuous extremes and touchdown, warnings).
+    """
 
     setup: SceneProblem
     result: StaticResult
     refreshes: int
     profiles: dict | None
     summary: dict
+    timings: dict = dataclasses.field(default_factory=dict)
+
+    def at(self, s) -> dict[str, np.ndarray]:
+        """The engineering quantities (:func:`analysis.quantities.quantities`: T, P, x, y, z, angles,
+        curvature, bending moment, strain, ...) at any points s (m, array_like) of the solution,
+        evaluated on its polynomials; at a segment join, the segment after it."""
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        return quantities(self.setup, np.asarray(self.result.sol(s), dtype=float), s)
 
 
 def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str, dict], None] | None = None,
@@ -70,6 +95,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     started = time.perf_counter()
     report = progress or (lambda stage, info: None)
     sp = setup or build_problem(scene)
+    set_up = time.perf_counter()
     report("setup", {"variant": sp.variant, "guess": sp.estimate.method, "n_states": len(sp.module.STATES)})
     tol = scene.solver.tol if tol is None else tol
     opts = dict(order=scene.solver.order, max_nodes=scene.solver.max_nodes, progress=progress)
@@ -112,6 +138,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         refreshes += 1
         result = counted(solve_static(sp.problem, guess, tol=tol, initial_mesh=result.mesh, **opts))
     unsettled = _unsettled(sp, result) if refreshes == MAX_REFRESHES else None
+    solved = time.perf_counter()
     prof = profiles(sp, result.sol, scene.solver.output.points)
     out = summary(sp, result, prof, refreshes)
     out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success else [])
@@ -123,8 +150,10 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     out["seabed_continuation"] = [float(v) for v in seabed_continuation]
     # Over every solve (refreshes, continuation steps), not only the last one.
     out["newton_iterations"] = newton_total
-    out["wall_time_s"] = time.perf_counter() - started
-    return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out)
+    finished = time.perf_counter()
+    out["wall_time_s"] = finished - started
+    timings = {"setup": set_up - started, "solve": solved - set_up, "summary": finished - solved}
+    return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out, timings=timings)
 
 
 def solve_file(path: str | Path, tol: float | None = None,

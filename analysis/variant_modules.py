@@ -35,6 +35,12 @@ def variants_folder() -> Path:
     return cache_folder("variants")
 
 
+def _index_key(features: Features, fingerprint: str) -> str:
+    """The index entry of ``features`` under the derivation sources ``fingerprint``: one per pair, so
+    that checkouts with different derivation sources sharing a cache do not evict each other."""
+    return f"{features.key()}-{fingerprint[:16]}"
+
+
 def _read_index(path: Path) -> dict:
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
@@ -46,7 +52,7 @@ def _read_index(path: Path) -> dict:
 def _cached_variant(features: Features, fingerprint: str) -> ModuleType | None:
     """The module recorded for ``features`` under ``fingerprint``, or None (any doubt: None)."""
     folder = variants_folder()
-    entry = _read_index(folder / VARIANT_INDEX).get(features.key())
+    entry = _read_index(folder / VARIANT_INDEX).get(_index_key(features, fingerprint))
     if not isinstance(entry, dict) or entry.get("fingerprint") != fingerprint:
         return None
     path = folder / str(entry.get("file", ""))
@@ -69,8 +75,8 @@ def _record_variant(features: Features, fingerprint: str, module: ModuleType) ->
     """Add ``module`` to the index (written to a temporary file and renamed: safe for parallel runs)."""
     path = variants_folder() / VARIANT_INDEX
     index = _read_index(path)
-    index[features.key()] = {"fingerprint": fingerprint, "file": Path(module.__file__).name,
-                             "variant": module.NAME}
+    index[_index_key(features, fingerprint)] = {"fingerprint": fingerprint, "file": Path(module.__file__).name,
+                                                "variant": module.NAME}
     tmp = path.with_name(f"{path.name}.{os.getpid()}.tmp")
     tmp.write_text(to_json(index, indent=1, sort_keys=True), encoding="utf-8")
     os.replace(tmp, path)

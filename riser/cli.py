@@ -27,11 +27,16 @@ from __future__ import annotations
 import argparse
 import os
 import sys
+import time
 import warnings
 from pathlib import Path
 from typing import Callable, Sequence, TextIO
 
 PROG = "riser"
+
+#: When this module was imported: the start of a ``riser`` command as the console script
+#: sees it (``riser solve --profile`` counts the start-up from here).
+STARTED = time.perf_counter()
 
 #: Exceptions the library layers raise with a message meant for the user.
 KNOWN_ERRORS = (ValueError, KeyError, FileNotFoundError)
@@ -210,7 +215,7 @@ PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "verify")
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
 BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",
            "hard": "verification.bench.hard", "modes": "verification.bench.modes",
-           "variants": "verification.bench.variants"}
+           "variants": "verification.bench.variants", "cli": "verification.bench.cli"}
 
 
 def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
@@ -279,7 +284,8 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("name", choices=tuple(BENCHES), metavar="{" + ",".join(BENCHES) + "}",
                    help="statics: verification.bench.statics; codegen: verification.bench.codegen; "
                         "hard: verification.bench.hard; modes: verification.bench.modes; "
-                        "variants: verification.bench.variants (static3d vs static2d on a planar riser)")
+                        "variants: verification.bench.variants (static3d vs static2d on a planar riser); "
+                        "cli: verification.bench.cli (the whole riser solve process on the example scenes)")
     p.set_defaults(func=cmd_bench)
 
     # Subcommands that live in their own module (riser/cmd_<name>.py), each with

@@ -21,6 +21,8 @@ from typing import TextIO
 
 import analysis
 
+from .cli import STARTED
+
 
 def add_parser(sub) -> None:
     """Register ``riser solve`` on the ``riser`` subparsers."""
@@ -35,6 +37,9 @@ def add_parser(sub) -> None:
                    help="where to write profiles.csv, profiles.png, summary.json (default: results/<scene name>/)")
     p.add_argument("--tol", type=positive_float, default=None, metavar="T",
                    help="collocation tolerance (default: the scene's solver.tol)")
+    p.add_argument("--no-plot", action="store_true",
+                   help="do not draw profiles.png (the fastest run; the scene's [solver.output] plot otherwise)")
+    p.add_argument("--profile", action="store_true", help="print the wall time of every stage on stderr")
     c = p.add_argument_group("continuation in a scene value (scenes/README.md, [continuation])")
     c.add_argument("--continue", dest="continue_key", default=None, metavar="KEY",
                    help="key path of the value followed, e.g. segments[0].EI, ends.top.force.y, "
@@ -118,7 +123,14 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     Exit 0 when solved, 1 when the solver fails (its status, message and
     residual are printed), 2 for a bad scene (one line, via :func:`riser.cli.run`).
     """
+    # the analysis is imported on first use: import what a solve needs now, so that --profile
+    # counts it as start-up and not as the first stage that touches it
+    import analysis.output  # noqa: F401
+    import analysis.statics  # noqa: F401
+    import analysis.summaries  # noqa: F401
+    clock = Stages(time.perf_counter())
     scene = analysis.load_scene(args.scene)
+    clock.lap("read the scene")
     features, reasons = analysis.choose_features(scene)
     if args.explain:
         out.write(analysis.explain(scene, features, reasons))
@@ -131,15 +143,71 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     if progress is not None:
         progress.line(f"scene {scene.name}: building the model (an on-demand variant is derived once, then cached)")
     solution = analysis.solve_scene(scene, tol=args.tol, progress=progress)
+    clock.add("model choice and set-up", solution.timings["setup"])
+    clock.add("solve", solution.timings["solve"])
+    clock.add("summary (continuous extremes, warnings)", solution.timings["summary"])
+    clock.lap(None)
     setup = solution.setup
     out_dir = args.out if args.out is not None else Path("results") / scene.name
-    written = analysis.write_outputs(solution, out_dir)
+    replaced = analysis.stale_files(out_dir)
+    files: dict = {}
+    written = analysis.write_outputs(solution, out_dir, plot=False if args.no_plot else None, timings=files)
+    for name, seconds in files.items():
+        clock.add(f"write {name}", seconds)
+    clock.lap(None)
     if args.json:
         out.write(analysis.to_json(solution.summary, indent=2) + "\n")
     else:
         out.write(analysis.format_summary(solution.summary, setup.shape.label))
-        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
+        out.write("wrote " + ", ".join(str(p) for p in written) + _replaced(replaced, written) + "\n")
+    if args.profile:
+        clock.lap("print")
+        clock.report(sys.stderr)
     return 0 if solution.result.success else 1
+
+
+def _replaced(before: list, written: list) -> str:
+    """`` (replacing the files of an earlier run: ...)`` when ``written`` overwrote some of ``before``."""
+    again = [p.name for p in before if p in written]
+    gone = [p.name for p in before if p not in written]
+    text = f" (replacing those of an earlier run: {', '.join(again)})" if again else ""
+    if gone:
+        text += f"; left from an earlier run: {', '.join(gone)}"
+    return text
+
+
+class Stages:
+    """Wall time per stage of a command, for ``--profile`` (seconds, in the order they ran).
+
+    The first line is the time before the command started: the interpreter,
+    NumPy, SciPy and the project's modules, measured from the import of
+    :mod:`riser.cli` (the console script's first import).
+    """
+
+    def __init__(self, started: float):
+        self.rows = [("start-up: interpreter, NumPy, SciPy, the analysis (since riser.cli was imported)",
+                      started - STARTED)]
+        self.last = started
+
+    def add(self, name: str, seconds: float) -> None:
+        self.rows.append((name, seconds))
+        self.last += seconds
+
+    def lap(self, name: str | None) -> None:
+        """Close a stage at the present time (None: whatever the added stages did not cover goes to "other")."""
+        now = time.perf_counter()
+        gap = now - self.last
+        if name is not None:
+            self.rows.append((name, gap))
+        elif gap > 0:
+            self.rows.append(("other", gap))
+        self.last = now
+
+    def report(self, err: TextIO) -> None:
+        total = sum(s for _, s in self.rows)
+        for name, seconds in self.rows:
+            err.write(f"profile: {seconds:8.3f} s  {name}\n")
+        err.write(f"profile: {total:8.3f} s  total\n")
 
 
 def _solve_continuation(args: argparse.Namespace, out: TextIO, scene, request) -> int:

@@ -848,3 +848,60 @@ def test_random_scenes_with_offsets_current_and_buoyancy_solve_or_say_why(L, cho
         assert top[1] == pytest.approx(scene.top.position[1], abs=1e-8 * L)
     else:
         assert summary["residual"] is None or math.isfinite(summary["residual"])
+
+
+def test_no_plot_writes_no_png_and_a_second_run_says_what_it_replaced(tmp_path):
+    argv = ["solve", str(SCENES / "euler_column.toml"), "--no-plot", "--out", str(tmp_path)]
+    code, out, err = _solve_cli(argv)
+    assert code == 0, err
+    assert not (tmp_path / "profiles.png").exists()
+    assert "replacing" not in out
+    (tmp_path / "modes.json").write_text("{}")           # a file of an earlier riser modes run
+    code, out, err = _solve_cli(argv)
+    assert code == 0, err
+    wrote = next(line for line in out.splitlines() if line.startswith("wrote "))
+    assert "(replacing those of an earlier run: profiles.csv, summary.json)" in wrote
+    assert wrote.endswith("left from an earlier run: modes.json")
+
+
+def test_profile_prints_every_stage_and_a_total_that_adds_up(tmp_path, capsys):
+    code = cli.main(["solve", str(SCENES / "euler_column.toml"), "--json", "--profile", "--out", str(tmp_path)])
+    out, err = capsys.readouterr()        # the profile goes to sys.stderr, beside the progress
+    assert code == 0, err
+    json.loads(out)                                        # stdout stays pure JSON
+    rows = [line.split(None, 3) for line in err.splitlines() if line.startswith("profile:")]
+    names = [r[3] for r in rows]
+    for stage in ("read the scene", "solve", "write csv", "write plot", "write json", "total"):
+        assert any(n.startswith(stage) for n in names), names
+    seconds = [float(r[1]) for r in rows]
+    # each row is printed to 1 ms; the total is their sum before rounding
+    assert seconds[-1] == pytest.approx(sum(seconds[:-1]), abs=1e-3 * len(seconds))
+
+
+def test_a_solve_without_plots_does_not_import_matplotlib(tmp_path):
+    """The fast path: matplotlib's import is a third of a second the --no-plot user never asked for."""
+    import subprocess
+    import sys
+
+    script = ("import sys; from riser import cli; "
+              f"code = cli.main(['solve', {str(SCENES / 'euler_column.toml')!r}, '--json', '--no-plot', "
+              f"'--out', {str(tmp_path)!r}]); "
+              "print('matplotlib' in sys.modules, file=sys.stderr); sys.exit(code)")
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    assert done.stderr.strip().splitlines()[-1] == "False"
+
+
+def test_the_solution_at_any_s_is_its_polynomial_not_the_output_grid(solved_scene):
+    solution = solved_scene("steel_catenary_riser")
+    prof = solution.profiles
+    # at the output points it is what profiles.csv holds (the same evaluation: 1e-12 of the value)
+    at = solution.at(prof["s"])
+    for name in ("x", "y", "T", "curvature"):
+        np.testing.assert_allclose(at[name], prof[name], rtol=1e-12, atol=1e-12 * np.max(np.abs(prof[name])))
+    # between two output points it is not their linear interpolation: the riser is curved there
+    s = 0.5 * (prof["s"][200] + prof["s"][201])
+    y = float(solution.at(s)["y"][0])
+    chord = 0.5 * (prof["y"][200] + prof["y"][201])
+    assert y != pytest.approx(chord, abs=1e-9)
+    assert float(solution.at([s])["y"][0]) == y

@@ -53,3 +53,18 @@ def test_riser_solve_and_modes_import_no_sympy(tmp_path):
     report = _run_child(commands)
     assert [r["code"] for r in report] == [0] * len(commands), [r for r in report if r["code"]]
     assert not any(r["sympy"] for r in report), [r["argv"][:2] for r in report if r["sympy"]]
+
+
+def test_the_variant_index_keeps_one_entry_per_derivation_source(tmp_path, monkeypatch):
+    """Two checkouts with different derivation sources share a cache: neither evicts the other's entry."""
+    import types
+
+    from analysis import variant_modules
+
+    monkeypatch.setattr(variant_modules, "variants_folder", lambda: tmp_path)
+    features = choose_features(load_scene(EXAMPLES[0]))[0].normalised()
+    for fingerprint, file in (("a" * 64, "variant_one.py"), ("b" * 64, "variant_two.py")):
+        variant_modules._record_variant(features, fingerprint,
+                                        types.SimpleNamespace(__file__=str(tmp_path / file), NAME=file[:-3]))
+    index = variant_modules._read_index(tmp_path / variant_modules.VARIANT_INDEX)
+    assert sorted(e["file"] for e in index.values()) == ["variant_one.py", "variant_two.py"]
