@@ -23,9 +23,23 @@ and reused (never re-derived).  The branch is followed by
 Each step starts from the previous point; folds (a sign change of dlambda/ds)
 and bifurcations (a sign change of det of the bordered matrix, det J for the
 natural method) are located on the segment where they occur, with the bracket
-width in lambda reported as their tolerance (``lam_tol``).  With
-``switch_branch`` the run follows, from the first bifurcation, the branch that
-bifurcates (:func:`solvers.continuation.switch_branch`).
+width in lambda reported as their tolerance (``lam_tol``).  A sign change is
+reported as a bifurcation only when it is confirmed (located to ``lam_tol``, the
+determinant zero there, a null vector and a second branch direction:
+:func:`solvers.continuation.confirm_bifurcation`); otherwise as an
+``"unconfirmed sign change"`` with the reason -- e.g. where a step lands across
+the small gap of a slightly imperfect bifurcation, as on the post-buckled Euler
+column where its ends meet (~2.18 P_cr: the weightless elastica bifurcates there,
+the loop rotating about the meeting ends, but on a mesh that is not symmetric end
+to end the branch folds back just before, and the step lands on the branch
+beyond).  With
+``switch_branch`` the run follows, from the first confirmed bifurcation, the
+branch that bifurcates (:func:`solvers.continuation.switch_branch`).
+
+Names: the parameter is echoed as the user wrote it (``ends.top.vessel_offset.z``,
+:func:`given_name`) in messages, the summary and the files; the canonical key path
+(``ends.top.vessel_offset[1]``) is ``SceneBranch.path.text`` and the JSON's
+``parameter_canonical``.
 
 Between steps
 -------------
@@ -35,9 +49,12 @@ Between steps
   (``CURRENT_RTOL``, ``SURFACE_STOL``), so that every recorded point solves the
   scene, not a lagged one.
 * The collocation error estimate (the solver's, at the mesh points) is computed
-  at every point; above the scene's tolerance the mesh is adapted by
-  :func:`solvers.collocation.solve_static` from that point, and the branch goes
-  on on the new mesh.
+  at every point -- the start and the first point after a branch switch
+  included; above the scene's tolerance (:data:`REMESH_FACTOR` = 1) the mesh is
+  adapted by :func:`solvers.collocation.solve_static` from that point to
+  ``REMESH_MARGIN`` x tol, and the branch goes on on the new mesh.  Every
+  recorded point's estimate is therefore <= tol (the summary gives the largest
+  and counts the points above).
 
 One step is one call of the continuation driver with ``max_steps=1``; the step
 size is adapted here as the driver would (x clip(n_opt / iterations, 1/2, 2)).
@@ -122,9 +139,12 @@ MIN_STEP_FRACTION = 1e-4
 MAX_STEPS_FACTOR = 10
 
 
-#: The mesh is adapted when a point's error estimate exceeds this multiple of the tolerance
-#: (a little slack: the estimate itself is good to a factor of about 2).
-REMESH_FACTOR = 2.0
+#: The mesh is adapted when a point's error estimate exceeds this multiple of the tolerance.
+#: 1: a branch point is the scene solved at that value, so it is held to the bound a single
+#: solve guarantees (:func:`analysis.statics.solve_scene`: estimate <= tol), and every
+#: recorded point satisfies it.  Slack above 1 would record points up to that multiple of
+#: tol; the remeshing margin below already keeps remeshing rare.
+REMESH_FACTOR = 1.0
 
 
 #: ... to this fraction of the tolerance, so that the new mesh holds for several steps
@@ -138,7 +158,11 @@ DISC_CACHE = 8
 
 @dataclasses.dataclass(frozen=True)
 class Request:
-    """What to follow: ``parameter`` (a key path) from ``start`` (None: the scene's value) to ``to``."""
+    """What to follow: ``parameter`` (a key path) from ``start`` (None: the scene's value) to ``to``.
+
+    ``parameter`` is kept as written (``ends.top.force.y``, not the canonical
+    ``ends.top.force[1]``): the outputs echo it (:func:`given_name`).
+    """
 
     parameter: str
     to: float
@@ -171,8 +195,10 @@ def request_for(scene: Scene, parameter: str | None = None, to: float | None = N
             raise SceneError(f"{scene.path}: {given[0]}: only with --continue KEY (or a [continuation] table); "
                              f"expected --continue KEY --to VALUE")
         return None
-    base = Request(spec.parameter, spec.to, spec.start, spec.steps, spec.method, spec.monitor,
-                   spec.switch_branch) if spec is not None and parameter in (None, spec.parameter) else None
+    table_key = _table_parameter(scene) if spec is not None else None
+    base = Request(parameter or table_key, spec.to, spec.start, spec.steps, spec.method, spec.monitor,
+                   spec.switch_branch) \
+        if spec is not None and (parameter is None or _same_key(scene, parameter, table_key)) else None
     if base is None:
         if to is None:
             raise SceneError(f"{scene.path}: --to: missing; expected --continue {parameter} --to VALUE")
@@ -189,6 +215,32 @@ def request_for(scene: Scene, parameter: str | None = None, to: float | None = N
     if not (isinstance(out.steps, int) and out.steps > 0):
         raise SceneError(f"{scene.path}: --steps: expected a positive integer, got {out.steps!r}")
     return out
+
+
+def given_name(text: str) -> str:
+    """A key path as the user wrote it, blanks collapsed (as the key-path messages show it).
+
+    Outputs echo this spelling, not the canonical :attr:`KeyPath.text`: a user who wrote
+    ``ends.top.vessel_offset.z`` reads ``ends.top.vessel_offset[1]`` as the y offset.
+    """
+    return " ".join(str(text).split())
+
+
+def _table_parameter(scene: Scene) -> str:
+    """The ``[continuation]`` table's parameter as written in the file (the reader keeps the canonical form)."""
+    table = scene.raw.get("continuation") if isinstance(scene.raw, Mapping) else None
+    written = table.get("parameter") if isinstance(table, Mapping) else None
+    return written if isinstance(written, str) else scene.continuation.parameter
+
+
+def _same_key(scene: Scene, a: str, b: str) -> bool:
+    """``a`` and ``b`` name the same value of the scene (``force.y`` and ``force[1]`` do)."""
+    if given_name(a) == given_name(b):
+        return True
+    try:
+        return resolve_key_path(scene.raw, a, scene.path).text == resolve_key_path(scene.raw, b, scene.path).text
+    except SceneError:
+        return False        # a bad key: prepare_continuation reports it, in the usual words
 
 
 def _strip_label(message: str, label: str) -> str:
@@ -224,10 +276,15 @@ class SceneFamily:
     label : str
         The file, for messages.
     path : KeyPath
+    name : str, optional
+        The key path as the user wrote it (``ends.top.vessel_offset.z``), which every
+        message and output echoes; default the canonical ``path.text``
+        (``ends.top.vessel_offset[1]``), which a reader could take for another axis.
     """
 
-    def __init__(self, raw: Mapping[str, Any], label: str, path: KeyPath):
+    def __init__(self, raw: Mapping[str, Any], label: str, path: KeyPath, name: str | None = None):
         self.raw, self.label, self.path = raw, label, path
+        self.name = name or path.text
         self._scenes: collections.OrderedDict = collections.OrderedDict()
         self.features = self.module = self.shape = None
 
@@ -245,7 +302,7 @@ class SceneFamily:
         try:
             return self.scene(lam)
         except SceneError as exc:
-            raise SceneError(f"{self.label}: {which} {lam:g} for {self.path.text}: "
+            raise SceneError(f"{self.label}: {which} {lam:g} for {self.name}: "
                              f"{_strip_label(str(exc), self.label)}") from None
 
     def choose_model(self, start: float, to: float) -> None:
@@ -255,7 +312,7 @@ class SceneFamily:
         merged = fa if fa == fb else merged_features(fa, fb)
         if merged is None:
             sa, sb = model_shape(self.scene(start)), model_shape(self.scene(to))
-            raise SceneError(f"{self.label}: --continue {self.path.text}: the model changes over the range "
+            raise SceneError(f"{self.label}: --continue {self.name}: the model changes over the range "
                              f"({sa.label} at {start:g}, {sb.label} at {to:g}); expected a range within one "
                              f"model (the unknowns cannot change along a branch)")
         self.features, self.module, self.shape = merged, variant_module(merged), model_shape(self.scene(start))
@@ -311,7 +368,7 @@ class FrozenSystem:
             try:
                 problem = self.family.problem(lam, self.y_of_s, self.s_surface)
             except SceneError as exc:
-                self.last_error = f"the scene is invalid at {self.family.path.text} = {lam:.10g}: " \
+                self.last_error = f"the scene is invalid at {self.family.name} = {lam:.10g}: " \
                                   f"{_strip_label(str(exc), self.family.label)}"
                 return None
             self._discs[lam] = Discretization(problem, _mesh(problem, self.fractions), self.order)
@@ -457,13 +514,22 @@ class SceneBranch:
     success : bool
         status == 0.
     points : list of StepRecord
+        Every point's error estimate is <= ``tol`` (the mesh is adapted above it,
+        :data:`REMESH_FACTOR`); the summary counts the points above it all the same.
     events : list of dict
-        ``kind`` (bifurcation, fold), ``parameter``, ``lam_tol``, ``converged``,
-        ``step`` (between points step - 1 and step), ``branch``, ``outputs``.
+        ``kind`` (bifurcation, fold, or "unconfirmed sign change": the bifurcation
+        test changed sign but no bifurcation was confirmed there,
+        :func:`solvers.continuation.confirm_bifurcation`), ``parameter``,
+        ``lam_tol``, ``converged``, ``step`` (between points step - 1 and step),
+        ``branch``, ``outputs``, ``reason`` (why a sign change is unconfirmed, or
+        why a location did not converge; None otherwise) and ``checks`` (the
+        confirmation's ratios, :class:`solvers.continuation.Event`; None for a fold).
     failure : dict or None
         ``step``, ``parameter``, ``residual`` (relative, :func:`relative_residual`;
         for a start that did not solve, ``residual_measure = "scaled"``: the
         collocation solver's scaled residual), ``reason``.
+    tol : float
+        The collocation tolerance of the run.
     """
 
     scene: Scene
@@ -478,21 +544,35 @@ class SceneBranch:
     wall_time: float
     shapes: list = dataclasses.field(default_factory=list)
     planar: bool = True
+    tol: float = math.nan
 
     @property
     def success(self) -> bool:
         return self.status == BranchStatus.REACHED
 
+    @property
+    def name(self) -> str:
+        """The parameter's key path as the user wrote it (``path.text`` is the canonical form)."""
+        return given_name(self.request.parameter)
+
+    @property
+    def points_above_tol(self) -> int:
+        """How many points have an error estimate above ``tol`` (0 unless a point escaped the remeshing)."""
+        return sum(1 for p in self.points if not p.error_estimate <= self.tol)
+
     def summary(self) -> dict:
         """JSON-ready summary of the branch (what ``--json`` prints)."""
         clean = lambda v: None if isinstance(v, float) and not math.isfinite(v) else v  # noqa: E731
         return {
-            "scene": self.scene.name, "variant": self.variant, "parameter": self.path.text,
-            "unit": self.path.unit, "from": self.points[0].parameter if self.points else self.request.start,
+            "scene": self.scene.name, "variant": self.variant, "parameter": self.name,
+            "parameter_canonical": self.path.text, "unit": self.path.unit,
+            "from": self.points[0].parameter if self.points else self.request.start,
             "to": self.request.to, "method": self.request.method, "monitor": self.request.monitor,
             "switch_branch": self.request.switch_branch,
             "status": self.status, "success": self.success, "message": self.message,
-            "n_points": len(self.points), "wall_time_s": self.wall_time,
+            "n_points": len(self.points), "wall_time_s": self.wall_time, "tol": clean(self.tol),
+            "max_error_estimate": clean(max((p.error_estimate for p in self.points), default=math.nan)),
+            "points_above_tol": self.points_above_tol,
             "events": [{k: clean(v) if not isinstance(v, dict) else {a: clean(b) for a, b in v.items()}
                         for k, v in e.items()} for e in self.events],
             "failure": None if self.failure is None else {k: clean(v) for k, v in self.failure.items()},
@@ -601,7 +681,7 @@ class _Runner:
                                   max_nodes=self.max_nodes, initial_mesh=disc.mesh)
             extra += int(result.niter)
             if not result.success:
-                raise _StepFailed(f"remeshing at {self.family.path.text} = {lam:.10g} failed: {result.message}",
+                raise _StepFailed(f"remeshing at {self.family.name} = {lam:.10g} failed: {result.message}",
                                   lam, float(max(result.residual)))
             self.report("remesh", {"parameter": lam, "before": len(disc.mesh), "after": result.n_nodes,
                                    "error_estimate": est})
@@ -634,7 +714,7 @@ class _Runner:
         r = cont.newton_fixed(self.system, U0, lam, self.metric, NEWTON_TOL, max_iter=20)
         if not r.converged:
             raise _StepFailed(f"the refresh of the shape-dependent loads did not converge at "
-                              f"{self.family.path.text} = {lam:.10g}", lam,
+                              f"{self.family.name} = {lam:.10g}", lam,
                               relative_residual(self.system, r.U, lam, self.scale))
         return r.U, r.iterations
 
@@ -676,13 +756,14 @@ def prepare_continuation(scene: Scene, request: Request) -> tuple[SceneFamily, f
     """
     raw, label = scene.raw, scene.path
     path = resolve_key_path(raw, request.parameter, label)
+    name = given_name(request.parameter)
     start = request.start if request.start is not None else path.value(raw)
     if start is None:
-        raise SceneError(f"{label}: --continue {path.text}: the scene gives no value to start from; "
+        raise SceneError(f"{label}: --continue {name}: the scene gives no value to start from; "
                          f"expected --from VALUE (or the key in the scene)")
     if start == request.to:
-        raise SceneError(f"{label}: --to: equal to the start value {start:g} of {path.text}; expected another value")
-    family = SceneFamily(raw, label, path)
+        raise SceneError(f"{label}: --to: equal to the start value {start:g} of {name}; expected another value")
+    family = SceneFamily(raw, label, path, name)
     family.choose_model(start, request.to)
     return family, float(start)
 
@@ -727,7 +808,7 @@ def run_continuation(scene: Scene, request: Request, tol: float | None = None,
 
     def finish(status: int, message: str, failure: dict | None = None) -> SceneBranch:
         return SceneBranch(scene0, path, request, variant, status, message, runner.points, runner.events, failure,
-                           time.perf_counter() - t0, runner.shapes, family.shape.planar)
+                           time.perf_counter() - t0, runner.shapes, family.shape.planar, tol)
 
     res = solution.result
     if not res.success:
@@ -747,7 +828,15 @@ def run_continuation(scene: Scene, request: Request, tol: float | None = None,
                       {"step": 0, "parameter": start, "reason": "corrector failed at the start",
                        "residual": relative_residual(runner.system, r.U, start, runner.scale)})
     U, lam = r.U, float(start)
-    runner.record(U, lam, int(res.niter), "start")
+    try:
+        # held to tol like every point: the start was solved on the solver's problem, not this one
+        U, _, extra = runner.settle(U, lam, None)
+    except _StepFailed as exc:
+        failure = {"step": 0, "parameter": exc.lam, "residual": exc.residual, "reason": exc.reason}
+        runner.report("failed", failure)
+        return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: step 0: {exc.reason} "
+                      f"(relative residual {exc.residual:.2e})", failure)
+    runner.record(U, lam, int(res.niter) + extra, "start")
     return _follow(runner, U, lam, finish)
 
 
@@ -784,13 +873,15 @@ def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
         if len(res.points) < 2:
             failure = _failure(runner, U, lam, tangent, k, res.message)
             runner.report("failed", failure)
-            return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: step {k} from {runner.family.path.text} = {lam:.10g}: "
+            return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: step {k} from {runner.family.name} = {lam:.10g}: "
                              f"{failure['reason']} (relative residual {failure['residual']:.2e})", failure)
         pa, pb = res.points[0], res.points[-1]
         for ev in res.events:
             rec = {"kind": ev.kind, "parameter": float(ev.lam), "lam_tol": float(ev.lam_tol),
                    "converged": bool(ev.converged), "step": k, "branch": runner.branch,
-                   "outputs": runner.outputs_at(ev.U, ev.lam)}
+                   "outputs": runner.outputs_at(ev.U, ev.lam), "reason": ev.reason or None,
+                   "checks": None if ev.kind == cont.FOLD else
+                   {"zero_ratio": ev.zero_ratio, "null_ratio": ev.null_ratio, "second_ratio": ev.second_ratio}}
             runner.events.append(rec)
             runner.report("event", rec)
         target = next((t for t in res.targets if t.lam == req.to), None)
@@ -810,12 +901,12 @@ def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
         if reached:
             return finish(BranchStatus.REACHED, f"{BranchStatus.REACHED.message} {req.to:g}")
         if not (runner.bounds[0] <= lam_b <= runner.bounds[1]):
-            return finish(BranchStatus.TURNED_BACK, f"{BranchStatus.TURNED_BACK.message} ({runner.family.path.text} = {lam_b:.6g})")
+            return finish(BranchStatus.TURNED_BACK, f"{BranchStatus.TURNED_BACK.message} ({runner.family.name} = {lam_b:.6g})")
         used = (pb.s - pa.s) if method == "arclength" else abs(lam_b - lam)
         step = float(np.clip(used * np.clip(N_OPT / max(pb.iterations, 1), 0.5, 2.0),
                              MIN_STEP_FRACTION * step_max, step_max))
         U, lam, tangent = U_b, lam_b, t_b
-        bif = [e for e in res.events if e.kind == "bifurcation"]
+        bif = [e for e in res.events if e.kind == cont.BIFURCATION]      # confirmed ones only
         if req.switch_branch and not switched and bif:
             switched = True
             ev = bif[0]
@@ -827,7 +918,14 @@ def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
                            "reason": f"branch switching at the bifurcation failed: {exc}"}
                 return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: {failure['reason']}", failure)
             runner.branch = 1
-            runner.record(U, lam, 0, "switched")
+            try:
+                U, tangent, extra = runner.settle(U, lam, tangent)     # refreshed and held to tol as every point
+            except _StepFailed as exc:
+                failure = {"step": k + 1, "parameter": exc.lam, "residual": exc.residual, "reason": exc.reason}
+                runner.report("failed", failure)
+                return finish(BranchStatus.STEP_FAILED, f"{BranchStatus.STEP_FAILED.message}: step {k + 1}: "
+                              f"{exc.reason} (relative residual {exc.residual:.2e})", failure)
+            runner.record(U, lam, extra, "switched")
             step = step_max
     return finish(BranchStatus.STEP_BUDGET, f"{BranchStatus.STEP_BUDGET.message} ({budget}) before {req.to:g}")
 

@@ -401,7 +401,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     if steps < 2:
         raise ValueError(f"--steps: expected an integer >= 2, got {steps}")
     path = vary_path(scene, key, start, stop)
-    key = path.text
+    key = " ".join(str(key).split())     # echoed as the user wrote it: path.text would say vessel_offset[1] for .z
     report = progress or (lambda stage, info: None)
     features = build_problem(scene).features
     xtol = 1e-6 * abs(stop - start) if xtol is None else xtol

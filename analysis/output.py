@@ -118,14 +118,18 @@ SHAPES_SHOWN = 12
 
 
 def write_branch(branch: SceneBranch, out_dir) -> list:
-    """continuation.csv, continuation.png and continuation.json in ``out_dir``."""
+    """continuation.csv, continuation.png and continuation.json in ``out_dir``.
+
+    The parameter is named as the user wrote it (``SceneBranch.name``) in the CSV header,
+    the plot and the JSON's ``parameter``; the JSON's ``parameter_canonical`` is the
+    canonical key path."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     names = list(MONITOR_OUTPUTS)
     path_csv = out / "continuation.csv"
     with open(path_csv, "w", newline="", encoding="utf-8") as fh:
         w = csv.writer(fh)
-        w.writerow(["step", "branch", "status", f"{branch.path.text} ({branch.path.unit})", "newton_iterations",
+        w.writerow(["step", "branch", "status", f"{branch.name} ({branch.path.unit})", "newton_iterations",
                     "error_estimate", "n_nodes"] + [f"{n} ({OUTPUT_UNITS[n]})" for n in names])
         for p in branch.points:
             w.writerow([p.step, p.branch, p.status, f"{p.parameter:.12g}", p.iterations, f"{p.error_estimate:.3e}",
@@ -140,7 +144,8 @@ def write_branch(branch: SceneBranch, out_dir) -> list:
 
 
 def plot_branch(branch: SceneBranch, path) -> None:
-    """The monitored output against the parameter (folds and bifurcations marked) and the shapes."""
+    """The monitored output against the parameter (folds, bifurcations and unconfirmed sign changes of the
+    bifurcation test marked) and the shapes."""
     req = branch.request
     fig = Figure(figsize=(12, 5), layout="constrained")
     ax, shapes = fig.subplots(1, 2)
@@ -148,7 +153,8 @@ def plot_branch(branch: SceneBranch, path) -> None:
         pts = [p for p in branch.points if p.branch == b]
         ax.plot([p.parameter for p in pts], [p.outputs[req.monitor] for p in pts], "o-", ms=3,
                 label="starting branch" if b == 0 else "branch after the switch")
-    for kind, marker, colour in (("bifurcation", "X", "tab:red"), ("fold", "^", "tab:purple")):
+    for kind, marker, colour in (("bifurcation", "X", "tab:red"), ("fold", "^", "tab:purple"),
+                                 ("unconfirmed sign change", "x", "tab:gray")):
         evs = [e for e in branch.events if e["kind"] == kind]
         if evs:
             ax.plot([e["parameter"] for e in evs], [e["outputs"][req.monitor] for e in evs], marker, color=colour,
@@ -156,7 +162,7 @@ def plot_branch(branch: SceneBranch, path) -> None:
     if branch.failure:
         ax.axvline(branch.failure["parameter"], color="k", ls=":", label="failed step")
     unit = branch.path.unit
-    ax.set_xlabel(f"{branch.path.text} [{unit}]")
+    ax.set_xlabel(f"{branch.name} [{unit}]")
     ax.set_ylabel(f"{req.monitor} [{OUTPUT_UNITS[req.monitor]}]")
     ax.set_title(f"{branch.scene.name}: {req.method} continuation")
     ax.grid(True, alpha=0.3)
@@ -171,9 +177,9 @@ def plot_branch(branch: SceneBranch, path) -> None:
                     label=f"{lam:.4g}" if i in (0, len(chosen) - 1) else None)
     shapes.set_xlabel("x [m]" if branch.planar else "horizontal distance sqrt(x^2 + z^2) [m]")
     shapes.set_ylabel("y [m]")
-    shapes.set_title(f"shapes along the branch ({branch.path.text})")
+    shapes.set_title(f"shapes along the branch ({branch.name})")
     shapes.grid(True, alpha=0.3)
-    shapes.legend(fontsize="small", title=f"{branch.path.text}")
+    shapes.legend(fontsize="small", title=f"{branch.name}")
     fig.savefig(path, dpi=110)
 
 

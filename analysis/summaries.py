@@ -74,28 +74,45 @@ def format_step(rec: StepRecord, parameter: str, monitor: str) -> str:
             f"{rec.error_estimate:.1e}, {rec.status}")
 
 
-def format_event(ev: dict, parameter: str) -> str:
-    return (f"{ev['kind']} at {parameter} = {ev['parameter']:.10g} (+- {ev['lam_tol']:.1e}"
+def format_event(ev: dict, parameter: str, reason: bool = True) -> str:
+    """One event: kind, where (with its bracket) and between which steps; for an unconfirmed
+    sign change of the bifurcation test also why it is not a bifurcation (unless ``reason`` is
+    False: :func:`format_branch` puts it on a line of its own)."""
+    text = (f"{ev['kind']} at {parameter} = {ev['parameter']:.10g} (+- {ev['lam_tol']:.1e}"
             f"{'' if ev['converged'] else ', not converged'}) between steps {ev['step'] - 1} and {ev['step']}")
+    if reason and ev.get("reason"):
+        text += f": {_unconfirmed_why(ev)}"
+    return text
+
+
+def _unconfirmed_why(ev: dict) -> str:
+    """Why a sign change is not reported as a bifurcation, or why a location did not converge (``reason``)."""
+    return f"not confirmed as a bifurcation: {ev['reason']}" if ev["kind"] != "bifurcation" else ev["reason"]
 
 
 def format_branch(branch: SceneBranch) -> str:
     """The branch summary ``riser solve --continue`` prints (newline-terminated)."""
     b, req = branch, branch.request
+    name = b.name
     unit = f" {b.path.unit}" if b.path.unit not in ("", "1") else ""
     start = b.points[0].parameter if b.points else req.start if req.start is not None else \
         (b.failure or {}).get("parameter")
     start_text = "its scene value" if start is None else f"{start:g}"
-    lines = [f"scene {b.scene.name}: continuation in {b.path.text}{unit} from {start_text} to {req.to:g} "
+    lines = [f"scene {b.scene.name}: continuation in {name}{unit} from {start_text} to {req.to:g} "
              f"({req.method}, variant {b.variant})"]
     lines.append(("done: " if b.success else "STOPPED: ") + b.message)
     lines.append(f"  {len(b.points)} points, wall time {b.wall_time:.2f} s")
+    if b.points and math.isfinite(b.tol):
+        worst = max(p.error_estimate for p in b.points)
+        lines.append(f"  error estimate at most {worst:.1e} (tol {b.tol:g}; {b.points_above_tol} points above tol)")
     if b.failure:
         f = b.failure
-        lines.append(f"  failed at step {f['step']}: {b.path.text} = {f['parameter']:.10g}, "
+        lines.append(f"  failed at step {f['step']}: {name} = {f['parameter']:.10g}, "
                      f"{f.get('residual_measure', 'relative')} residual {f['residual']:.2e}: {f['reason']}")
     for ev in b.events:
-        lines.append(f"  {format_event(ev, b.path.text)}; {req.monitor} = {ev['outputs'][req.monitor]:.6g}")
+        lines.append(f"  {format_event(ev, name, reason=False)}; {req.monitor} = {ev['outputs'][req.monitor]:.6g}")
+        if ev.get("reason"):
+            lines.append(f"    {_unconfirmed_why(ev)}")
     if not b.events:
         lines.append("  no folds or bifurcations detected")
     if b.points:

@@ -153,12 +153,10 @@ def _solve_continuation(args: argparse.Namespace, out: TextIO, scene, request) -
     analysis.prepare_continuation(scene, request)   # a bad key path or value: one line, before any progress
     progress = None if args.json else SolveProgress(sys.stderr)
     if progress is not None:
-        progress.parameter = request.parameter
+        progress.parameter = request.parameter      # echoed as the user wrote it, not canonical
         progress.line(f"scene {scene.name}: continuation in {request.parameter} to {request.to:g} "
                       f"({request.method}); building the model")
     branch = analysis.run_continuation(scene, request, tol=args.tol, progress=progress)
-    if progress is not None:
-        progress.parameter = branch.path.text
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     written = analysis.write_branch(branch, out_dir)
     if args.json:

@@ -214,6 +214,59 @@ def test_transcritical_detected_and_switched():
         assert not new.events
 
 
+# ------------------------------------------------------------------ confirmation
+
+def _imperfect_pitchfork(eps):
+    """f0 = (lam + z1) z0 - z0^3 + eps: for eps > 0 the trivial branch no longer meets the
+    nontrivial one.  The branch from lam < 0 turns smoothly onto z0 = +sqrt(lam); the branch
+    beyond (z0 ~ -eps/lam) folds back at lam ~ 3 (eps/2)^(2/3) onto z0 = -sqrt(lam)."""
+    return _system(lambda z, lam: (lam + z[1]) * z[0] - z[0] ** 3 + eps,
+                   lambda z, lam: lam + z[1] - 3 * z[0] ** 2,
+                   lambda z, lam: z[0],
+                   lambda z, lam: z[0])
+
+
+def test_a_step_across_an_imperfect_pitchfork_is_an_unconfirmed_sign_change():
+    """Steps of 0.2 jump the 2e-4 gap of the imperfect pitchfork (eps = 1e-6): the point after
+    lam = 0 is on the other branch (z0 ~ -eps/lam), det(A) has the other sign, but no zero of
+    it lies between the two points on either branch.  Reported as an unconfirmed sign change,
+    with the reason, never as a bifurcation; the perfect pitchfork (eps = 0), stepped the same
+    way, gives a confirmed bifurcation."""
+    kwargs = dict(lam_bounds=(-2, 1), tol=1e-12, lam_tol=1e-10, ds_max=0.2)
+    jumped = C.continue_arclength(_imperfect_pitchfork(1e-6), _start(0.0, -1.0), -1.0, 0.2, **kwargs)
+    assert jumped.success
+    assert abs(jumped.observable("z0")[-1]) < 1e-5          # it did land on the branch beyond
+    assert not jumped.events_of("bifurcation")
+    [ev] = jumped.events_of("unconfirmed sign change")
+    assert ev.kind == C.UNCONFIRMED and ev.reason and abs(ev.lam) < 1e-2
+    perfect = C.continue_arclength(_imperfect_pitchfork(0.0), _start(0.0, -1.0), -1.0, 0.2, **kwargs)
+    [bif] = perfect.events_of(C.BIFURCATION)
+    assert not perfect.events_of(C.UNCONFIRMED) and bif.converged and abs(bif.lam) <= 1e-10 + 1e-13
+    assert max(bif.zero_ratio, bif.null_ratio, bif.second_ratio) <= C.ZERO_FRACTION and bif.reason == ""
+
+
+def test_a_singular_bordered_matrix_at_a_fold_is_not_a_bifurcation():
+    """At the fold z0 = 0, lam = 0 of lam = -(z0^2 + z0^3/2), bordered by the lam direction (a
+    hyperplane lam = const, tangent to the branch there), A is singular -- what a step that
+    jumped onto another branch near its fold would show.  The null vector is the branch's own
+    tangent; bordered by it, the matrix is regular: no second direction, no bifurcation.  The
+    pitchfork's located point passes the same checks."""
+    sys_ = _fold_system()
+    metric = C.Metric.make(4)
+    border = np.array([0.0, 0.0, 0.0, 0.0, 1.0])
+    at_fold = C.Event(C.BIFURCATION, 0.0, _start(0.0, 0.0), 0.0, 0.0, 0, border, True, 0, zero_ratio=0.0)
+    pa = C.BranchPoint(-0.0105, _start(0.1, -0.0105), tangent=border)
+    ev = C.confirm_bifurcation(at_fold, sys_, metric, pa, natural=False)
+    assert ev.kind == C.UNCONFIRMED and "no second direction" in ev.reason
+    assert ev.null_ratio < 1e-12 < C.ZERO_FRACTION < ev.second_ratio       # singular, but one direction only
+    res = C.continue_arclength(_pitchfork(), _start(0.0, -1.0), -1.0, 0.07, lam_bounds=(-2, 1), tol=1e-12,
+                               lam_tol=1e-10)
+    [bif] = res.events_of(C.BIFURCATION)
+    pa = res.points[bif.index]
+    again = C.confirm_bifurcation(bif, _pitchfork(), C.Metric.make(4), pa, natural=False)
+    assert again.kind == C.BIFURCATION and again.second_ratio <= C.ZERO_FRACTION
+
+
 # ------------------------------------------------------------------ bookkeeping
 
 def test_targets_callback_and_adaptive_step():

@@ -5,6 +5,7 @@ steel-catenary example (touchdown remeshing, ~50 s) is left to the README.
 """
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import math
@@ -12,8 +13,10 @@ from pathlib import Path
 
 import pytest
 
-from analysis import SceneError, parse_raw, parse_scene, resolve_key_path, scene_from_raw, solve_scene
+from analysis import SceneError, format_branch, parse_raw, parse_scene, resolve_key_path, scene_from_raw, \
+    solve_scene, write_branch
 from analysis import continuation as sc
+from analysis import modes as sm
 from examples import SCENES
 from riser import cli
 from verification.references import statics as ref
@@ -125,6 +128,33 @@ def test_bad_key_paths_are_one_line_errors_naming_the_path(text, fragment):
 
 
 # ----------------------------------------------------------------------------
+# riser modes --vary takes the same keys
+# ----------------------------------------------------------------------------
+@pytest.mark.parametrize("scene, key, to", [
+    ("euler_column", "segments[0].EI", 3.6e5), ("euler_column", "segments.tube.EI", 3.6e5),
+    ("euler_column", "segments[tube].EA", 3.0e8), ("euler_column", "segments[0].EA.start", 3.0e8),
+    ("euler_column", "ends.top.force.y", -30000.0), ("euler_column", "ends.top.force[1]", -30000.0),
+    ("euler_column", "ends.top.vessel_offset.x", 0.1), ("euler_column", "ends.bottom.moment.z", 1.0),
+    ("euler_column", "environment.gravity", 9.0),
+    ("cantilever_pipe_conveying_fluid", "contents.flow_speed", 3.0),
+    ("top_tensioned_sheared_current", "environment.current.speed", 1.3),
+    ("steel_catenary_riser", "ends.top.vessel_offset.x", 10.0),
+])
+def test_vary_accepts_every_key_continue_accepts(scene, key, to):
+    loaded = parse_scene((SCENES / f"{scene}.toml").read_text(), f"{scene}.toml")
+    family, start = sc.prepare_continuation(loaded, sc.Request(key, to))     # --continue accepts it
+    assert sm.vary_path(loaded, key, start, to).text == family.path.text     # and --vary names the same value
+
+
+def test_vary_echoes_the_key_as_written():
+    """trace_scene's key (the modes table, modes.json and the root-loci plot) as the user wrote it:
+    vessel_offset.x, not the canonical vessel_offset[0]."""
+    column = parse_scene(COLUMN.read_text(), str(COLUMN))
+    trace = sm.trace_scene(column, "ends.top.vessel_offset.x", 0.0, 0.1, steps=2, n_modes=2, degree=16)
+    assert trace.key == "ends.top.vessel_offset.x" and trace.unit == "m"
+
+
+# ----------------------------------------------------------------------------
 # the command line
 # ----------------------------------------------------------------------------
 def test_cli_bad_key_path_exits_2_with_one_line(tmp_path, capsys):
@@ -201,21 +231,97 @@ def test_the_buckled_branch_is_the_elastica(through_buckling):
     assert max(abs(p["lateral_deflection_m"]) for p in straight) < 1e-9 * L   # straight up to the switch
 
 
-def test_continuation_writes_csv_png_json_and_prints_progress(weightless, tmp_path, capsys):
-    code, out, err = _cli_progress(["solve", weightless, "--continue", "ends.top.force.y", "--from", "-30000", "--to",
-                           "-32000", "--steps", "4", "--out", tmp_path], capsys)
+@pytest.fixture(scope="module")
+def past_the_ends_meeting(weightless):
+    """The weightless column from 0.58 to 2.5 P_cr, switching at P_cr onto the buckled branch,
+    on which the ends meet at ~2.18 P_cr; 8 steps over the range (~30 points, a few seconds)."""
+    scene = parse_scene(weightless.read_text(encoding="utf-8"), str(weightless))
+    request = sc.Request("ends.top.force.y", -2.5 * P_CR, start=-20000.0, steps=8, monitor="lateral_deflection_m",
+                         switch_branch=True)
+    return sc.run_continuation(scene, request)
+
+
+def test_where_the_ends_meet_the_sign_change_is_not_reported_as_a_bifurcation(past_the_ends_meeting, tmp_path):
+    """One bifurcation, at P_cr.  Where the ends meet the weightless elastica bifurcates (the
+    loop may rotate about the meeting ends), but the mesh is not symmetric end to end, so on
+    it the bifurcation is slightly imperfect: the branch folds back just before it, and an
+    ordinary step lands across the gap on the branch beyond, with the other sign of det(A) and
+    no zero of it on either branch.  That is an unconfirmed sign change, printed and written
+    as such, with its reason."""
+    branch = past_the_ends_meeting
+    assert branch.success, branch.message
+    write_branch(branch, tmp_path)
+    events = json.loads((tmp_path / "continuation.json").read_text())["events"]
+    assert {e["kind"] for e in events} <= {"bifurcation", "unconfirmed sign change"}
+    [bif] = [e for e in events if e["kind"] == "bifurcation"]
+    assert bif["converged"] and bif["branch"] == 0 and bif["reason"] is None
+    assert abs(-bif["parameter"] - P_CR) <= bif["lam_tol"] + 1e-9 * P_CR      # as in the run through buckling
+    assert max(bif["checks"].values()) <= 1e-4                               # solvers.continuation.ZERO_FRACTION
+    [sign] = [e for e in events if e["kind"] == "unconfirmed sign change"]
+    assert sign["branch"] == 1 and sign["reason"] and not sign["converged"]
+    # where the inextensible ends meet, to the stretch P L / EA (2.4e-4 relative) and the bracket
+    assert -sign["parameter"] / P_CR == pytest.approx(ref.ends_meet_load_ratio(), rel=1e-3)
+    text = format_branch(branch)
+    assert text.count("bifurcation at ends.top.force.y") == 1
+    assert "unconfirmed sign change at ends.top.force.y" in text and "not confirmed as a bifurcation: " in text
+
+
+def test_every_point_of_the_branch_meets_the_tolerance(past_the_ends_meeting):
+    """The mesh is adapted where a point's estimate exceeds tol itself (not a multiple), so every
+    recorded point -- the start and the point after the branch switch included -- is within it."""
+    branch = past_the_ends_meeting
+    tol = 1e-8                                                               # the scene's solver.tol
+    assert len({p.n_nodes for p in branch.points}) > 1                       # the run did remesh
+    assert [p.status for p in branch.points].count("switched") == 1
+    assert max(p.error_estimate for p in branch.points) <= tol
+    assert branch.tol == tol and branch.points_above_tol == 0
+    summary = branch.summary()
+    assert summary["tol"] == tol and summary["points_above_tol"] == 0 and summary["max_error_estimate"] <= tol
+    assert f"(tol {tol:g}; 0 points above tol)" in format_branch(branch)
+
+
+@pytest.mark.parametrize("key", ["ends.top.force.y", "ends.top.force[1]"])
+def test_continuation_writes_csv_png_json_and_prints_progress(weightless, tmp_path, capsys, monkeypatch, key):
+    """The key is echoed as written -- progress, summary, CSV header, JSON, plot labels -- with
+    the canonical form beside it in the JSON: force.y stays .y, force[1] stays [1]."""
+    from matplotlib.figure import Figure
+
+    labels, save = [], Figure.savefig
+
+    def keep_labels(fig, *args, **kwargs):
+        """The axes' labels and titles of every figure saved, then the figure saved."""
+        labels.append([t for ax in fig.axes for t in (ax.get_xlabel(), ax.get_title())])
+        return save(fig, *args, **kwargs)
+
+    monkeypatch.setattr(Figure, "savefig", keep_labels)
+    code, out, err = _cli_progress(["solve", weightless, "--continue", key, "--from", "-30000", "--to",
+                                    "-32000", "--steps", "4", "--out", tmp_path], capsys)
     assert code == 0, err
     assert "done: reached the end value -32000" in out and "no folds or bifurcations detected" in out
+    assert f"continuation in {key} N from -30000 to -32000" in out
     steps = [line for line in err.splitlines() if "] step " in line]
     assert len(steps) >= 5                                  # the start and >= 4 steps
-    assert "ends.top.force.y = -30000" in steps[0] and "Newton iterations" in steps[0] and "top_T_N" in steps[0]
+    assert f"{key} = -30000" in steps[0] and "Newton iterations" in steps[0] and "top_T_N" in steps[0]
     rows = (tmp_path / "continuation.csv").read_text().splitlines()
-    assert rows[0].startswith("step,branch,status,ends.top.force[1] (N),newton_iterations")
+    assert rows[0].startswith(f"step,branch,status,{key} (N),newton_iterations")
     assert len(rows) == len(steps) + 1
     assert (tmp_path / "continuation.png").stat().st_size > 1000
+    assert f"{key} [N]" in labels[-1] and f"shapes along the branch ({key})" in labels[-1]
     data = json.loads((tmp_path / "continuation.json").read_text())
+    assert data["parameter"] == key and data["parameter_canonical"] == "ends.top.force[1]"
     # the straight column: T = F_y at both ends (no weight), to Newton's tolerance
     assert data["points"][-1]["top_T_N"] == pytest.approx(-32000.0, rel=1e-9)
+
+
+def test_a_key_named_by_its_components_name_is_echoed_so(tmp_path, capsys):
+    """vessel_offset's components are (x, z): canonically .z is [1], which reads as y.  The
+    messages keep .z (here: the refusal of a range over which the planar column turns 3-D)."""
+    code, out, err = _cli_progress(["solve", COLUMN, "--continue", "ends.top.vessel_offset.z", "--to", "0.5",
+                                    "--out", tmp_path], capsys)
+    assert code == 2
+    _one_line(err)
+    assert "--continue ends.top.vessel_offset.z: the model changes over the range" in err
+    assert "[1]" not in err
 
 
 def test_a_failing_step_exits_1_with_the_step_residual_and_reason(tmp_path, capsys):
@@ -240,9 +346,13 @@ def test_a_failing_step_exits_1_with_the_step_residual_and_reason(tmp_path, caps
 def test_the_scene_table_runs_the_continuation(tmp_path):
     scene = parse_scene((SCENES / "euler_column_buckling.toml").read_text(), "b.toml")
     request = sc.request_for(scene)
-    assert request == sc.Request("ends.top.force[1]", -45000.0, None, 20, "arclength", "lateral_deflection_m", True)
+    # the key as the table writes it (the outputs echo it), not the canonical ends.top.force[1]
+    assert request == sc.Request("ends.top.force.y", -45000.0, None, 20, "arclength", "lateral_deflection_m", True)
     # the command line overrides the table
     assert sc.request_for(scene, steps=3, method="natural", switch_branch=False).method == "natural"
+    # the same key spelled otherwise on the command line is the table's key: its settings, the user's spelling
+    other = sc.request_for(scene, "ends.top.force[1]")
+    assert other == dataclasses.replace(request, parameter="ends.top.force[1]")
 
 
 def test_a_bad_parameter_in_the_scene_table_names_the_table_key():

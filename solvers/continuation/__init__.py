@@ -34,7 +34,7 @@ Along the branch
   eigenvalue nearest 0 (ARPACK shift-invert), accepted as a zero of J only if the
   eigenvalue itself, not just its real part, passes through 0 (an eigenvalue pair
   crossing the imaginary axis at +-i omega leaves J regular): see
-  :data:`.events.EIG_PASS_FRACTION`, :data:`.events.EIG_ZERO_FRACTION`.
+  :data:`.events.EIG_PASS_FRACTION`, :data:`.events.ZERO_FRACTION`.
 * **folds**: a sign change of dlam/ds, the lam-component of the tangent.
 * **location**: on the segment between two accepted points, points are
   re-corrected on the hyperplanes <tau_a, X - X_a>_W = sigma (at lam_a + sigma for
@@ -45,6 +45,15 @@ Along the branch
   the width in lam of the final bracket, which contains the located point; for a
   fold, where lam is stationary, the distance in lam from the bracket ends to the
   fold estimated from the quadratic lam(sigma) (see :func:`.events.locate_on_segment`).
+* **confirmation** (:func:`.events.confirm_bifurcation`): a located sign change
+  is reported as a bifurcation only if it was located to ``lam_tol``, the test
+  function vanishes there, the test's matrix has a null vector d there and the
+  matrix bordered by d is singular too (ker [J, F_lam] two-dimensional: the
+  branch has a second direction); otherwise it is an event of kind
+  ``"unconfirmed sign change"`` (:data:`.results.UNCONFIRMED`) with the reason.
+  The sign is compared at two accepted points assumed to be on one branch; a
+  step that lands on a nearby branch instead (across the gap of a slightly
+  imperfect bifurcation) changes it with no zero on either.
 * **branch switching** (:func:`switch_branch`): at a simple bifurcation the
   kernel of [J, F_lam] is two-dimensional; the null vector of A (inverse
   iteration on its LU factors) is the direction of that kernel orthogonal to the
@@ -85,12 +94,12 @@ Shapes: U (n,), X = (U, lam) (n + 1,), J a scipy.sparse (n, n) matrix.
     Output: a :class:`Correction` (U (n,), lam, iterations, converged, the LU
             at the point); the unit tangent (n + 1,).
 :mod:`.results` -- what a run returns
-    :class:`BranchPoint`, :class:`Event`, :class:`ContinuationResult` with its
-    :class:`ContinuationStatus`.
-:mod:`.events` -- detection and location of bifurcations and folds
+    :class:`BranchPoint`, :class:`Event` (kinds BIFURCATION, FOLD, UNCONFIRMED),
+    :class:`ContinuationResult` with its :class:`ContinuationStatus`.
+:mod:`.events` -- detection, location and confirmation of bifurcations and folds
     Input:  two accepted BranchPoints and the test ("det" or "eig").
-    Output: whether the test changed sign; a located :class:`Event`; points
-            at requested values of lam.
+    Output: whether the test changed sign; a located :class:`Event`, confirmed
+            or relabelled unconfirmed; points at requested values of lam.
 :mod:`.drivers` -- natural and arclength continuation, branch switching
     Input:  a System, a start U0 (n,), lam0 and a first step.
     Output: a ContinuationResult; :func:`switch_branch`: a point (n,), lam and
@@ -99,7 +108,8 @@ Shapes: U (n,), X = (U, lam) (n + 1,), J a scipy.sparse (n, n) matrix.
 from .correctors import Correction, newton_arclength, newton_fixed, tangent
 from .drivers import MAX_CORRECTION, continue_arclength, continue_natural, switch_branch
 from .linalg import bordered_matrix, lu_det_sign, nearest_eigenvalue, null_vector, permutation_parity
-from .results import STATUS, BranchPoint, ContinuationResult, ContinuationStatus, Event
+from .events import ZERO_FRACTION, confirm_bifurcation
+from .results import BIFURCATION, FOLD, STATUS, UNCONFIRMED, BranchPoint, ContinuationResult, ContinuationStatus, Event
 from .systems import Metric, ParameterCell, System, cell_system, param_system
 
 __all__ = [
@@ -108,4 +118,5 @@ __all__ = [
     "tangent", "null_vector", "nearest_eigenvalue", "continue_natural", "continue_arclength", "switch_branch",
     "param_system", "cell_system", "STATUS",
     "ContinuationStatus", "Correction", "MAX_CORRECTION",
+    "BIFURCATION", "FOLD", "UNCONFIRMED", "ZERO_FRACTION", "confirm_bifurcation",
 ]

@@ -14,9 +14,9 @@ from typing import Callable, Sequence
 import numpy as np
 
 from .correctors import Correction, newton_arclength, newton_fixed, tangent
-from .events import bifurcation_crossed, bifurcation_genuine, locate_on_segment, target_points
+from .events import bifurcation_crossed, confirm_bifurcation, locate_on_segment, target_points
 from .linalg import bordered_matrix, lu_det_sign, nearest_eigenvalue, null_vector, sparse_lu
-from .results import BranchPoint, ContinuationResult, ContinuationStatus, Event
+from .results import BIFURCATION, FOLD, BranchPoint, ContinuationResult, ContinuationStatus, Event
 from .systems import Metric, System
 
 
@@ -56,6 +56,11 @@ def _point(system: System, r: Correction, lu, s: float, tangent_: np.ndarray | N
     sgn, ld = lu_det_sign(lu)
     eig = nearest_eigenvalue(system.jacobian(r.U, r.lam)) if test == "eig" else complex(math.nan)
     return BranchPoint(float(r.lam), r.U, s, tangent_, sgn, ld, eig, r.iterations, system.observe(r.U, r.lam))
+
+
+def _bifurcations(events) -> int:
+    """How many of the events are confirmed bifurcations (not unconfirmed sign changes)."""
+    return sum(e.kind == BIFURCATION for e in events)
 
 
 def _in_bounds(lam, bounds):
@@ -170,16 +175,15 @@ def continue_natural(system: System, U0: np.ndarray, lam0: float, dlam: float, *
             continue
         pb = _point(system, r, r.lu, pa.s + abs(lam - pa.lam), None, test)
         if detect and bifurcation_crossed(pa, pb, test):
-            ev = locate_on_segment(system, metric, pa, pb, "bifurcation", len(pts) - 1, lam - pa.lam,
+            ev = locate_on_segment(system, metric, pa, pb, BIFURCATION, len(pts) - 1, lam - pa.lam,
                                    tol, lam_tol, natural=True, test=test)
             ev.tangent = tangent(system, pa.U, pa.lam, metric, direction=direction)
-            if bifurcation_genuine(ev, system, pa, pb, test):
-                events.append(ev)
+            events.append(confirm_bifurcation(ev, system, metric, pa, natural=True))
         targets += target_points(system, metric, pa, pb, lam_targets, tol, True)
         pts.append(pb)
         if callback and callback(pb):
             return _finish(pts, events, targets, ContinuationStatus.STOPPED_BY_CALLBACK)
-        if max_bifurcations is not None and len(events) >= max_bifurcations:
+        if max_bifurcations is not None and _bifurcations(events) >= max_bifurcations:
             return _finish(pts, events, targets, ContinuationStatus.BIFURCATIONS_LOCATED)
         if hit_bound:
             return _finish(pts, events, targets, ContinuationStatus.BOUND_REACHED)
@@ -308,16 +312,15 @@ def continue_arclength(system: System, U0: np.ndarray, lam0: float, ds: float, *
         idx = len(pts) - 1
         fold = pa.tangent[n] * tb[n] < 0
         if "bifurcation" in detect and bifurcation_crossed(pa, pb, test) and not (test == "eig" and fold):
-            ev = locate_on_segment(system, metric, pa, pb, "bifurcation", idx, step, tol, lam_tol, False, test)
-            if bifurcation_genuine(ev, system, pa, pb, test):
-                events.append(ev)
+            ev = locate_on_segment(system, metric, pa, pb, BIFURCATION, idx, step, tol, lam_tol, False, test)
+            events.append(confirm_bifurcation(ev, system, metric, pa, natural=False))
         if "fold" in detect and fold:
-            events.append(locate_on_segment(system, metric, pa, pb, "fold", idx, step, tol, lam_tol, False))
+            events.append(locate_on_segment(system, metric, pa, pb, FOLD, idx, step, tol, lam_tol, False))
         targets += target_points(system, metric, pa, pb, lam_targets, tol, False)
         pts.append(pb)
         if callback and callback(pb):
             return _finish(pts, events, targets, ContinuationStatus.STOPPED_BY_CALLBACK)
-        if max_bifurcations is not None and sum(e.kind == "bifurcation" for e in events) >= max_bifurcations:
+        if max_bifurcations is not None and _bifurcations(events) >= max_bifurcations:
             return _finish(pts, events, targets, ContinuationStatus.BIFURCATIONS_LOCATED)
         if not _in_bounds(pb.lam, lam_bounds) or pb.s >= s_max:
             return _finish(pts, events, targets, ContinuationStatus.BOUND_REACHED)
@@ -357,7 +360,7 @@ def switch_branch(system: System, event: Event, ds: float, *, direction: float =
         bifurcation; pass them to :func:`continue_arclength` with ``corrected=True``
         and ``tangent0``.
     """
-    if event.kind != "bifurcation":
+    if event.kind != BIFURCATION:
         raise ValueError(f"switch_branch: expected a bifurcation event, got {event.kind!r}")
     n = event.U.size
     metric = Metric.make(n, scale, lam_scale)

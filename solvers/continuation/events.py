@@ -1,16 +1,24 @@
-"""Detection and location of bifurcations and folds along a branch of :mod:`solvers.continuation`.
+"""Detection, location and confirmation of bifurcations and folds along a branch of :mod:`solvers.continuation`.
 
 Input: two accepted :class:`~.results.BranchPoint` s pa, pb (U (n,), lam, the
 tangent (n + 1,), the determinant sign or the eigenvalue nearest 0) and the
 test ("det" or "eig").  Output: whether the bifurcation test changed sign
-between them (:func:`bifurcation_crossed`) and whether a located zero is one
-(:func:`bifurcation_genuine`); an :class:`~.results.Event` located on the
-segment between them by regula falsi on re-corrected points
-(:func:`locate_on_segment`); and the points at requested values of lam
-between them (:func:`target_points`).
+between them (:func:`bifurcation_crossed`); an :class:`~.results.Event` located
+on the segment between them by regula falsi on re-corrected points
+(:func:`locate_on_segment`); the same event confirmed as a bifurcation or
+relabelled an unconfirmed sign change, with the reason (:func:`confirm_bifurcation`);
+and the points at requested values of lam between them (:func:`target_points`).
+
+Why a sign change needs confirming: the test's sign is compared at two accepted
+points, which are assumed to lie on one branch.  A step can land on another,
+nearby branch instead -- across the small gap of a slightly imperfect
+bifurcation, where the branch folds back just before the crossing (a pitchfork
+whose symmetry the mesh breaks) -- and the sign then differs with no zero of the
+test in between on either branch.
 """
 from __future__ import annotations
 
+import dataclasses
 import math
 from typing import Callable
 
@@ -18,7 +26,7 @@ import numpy as np
 
 from .correctors import newton_arclength, newton_fixed, tangent
 from .linalg import bordered_matrix, lu_det_sign, nearest_eigenvalue, sparse_lu
-from .results import BranchPoint, Event
+from .results import BIFURCATION, FOLD, UNCONFIRMED, BranchPoint, Event
 from .systems import System
 
 
@@ -74,7 +82,10 @@ def locate_on_segment(system, metric, pa: BranchPoint, pb: BranchPoint, kind: st
     Bifurcation: g = det / det_a (smooth, from the LU log-determinants; with
     test="eig", g = Re of J's eigenvalue nearest 0), stop when the bracket is
     narrower than lam_tol in lam; the event's lam is the last trial point (inside
-    the bracket), so |error| <= the reported width.
+    the bracket), so |error| <= the reported width.  The event carries
+    ``zero_ratio``, |g| there over the larger |g| of the segment's ends (|mu| for
+    test="eig"), for :func:`confirm_bifurcation`; when the corrector fails at a
+    trial point or the bracket does not narrow in lam, ``reason`` says so.
 
     Fold: g = dlam/dsigma = tau_lam / <tau_a, tau>_W.  Near the fold
     lam(sigma) = lam* - kappa (sigma - sigma*)^2 / 2, so an end e of the bracket lies
@@ -89,6 +100,7 @@ def locate_on_segment(system, metric, pa: BranchPoint, pb: BranchPoint, kind: st
     Xb = np.concatenate([pb.U, [pb.lam]])
     ta = pa.tangent
     X_of, g_of = {0.0: Xa, sigma_b: Xb}, {}
+    size_of = {}            # |test| at each point: |g|, or |mu| for test="eig" (the zero check)
     ref = pa.logdet
 
     def solve_at(sig):
@@ -100,18 +112,20 @@ def locate_on_segment(system, metric, pa: BranchPoint, pb: BranchPoint, kind: st
             r = newton_arclength(system, Xa, ta, sig, (1 - t) * Xa + t * Xb, metric, tol)
         if not r.converged:
             raise _LocateFailed(sig)
-        if kind == "fold":
+        if kind == FOLD:
             tau = tangent(system, r.U, r.lam, metric, c=ta, lu=r.lu)
             val = tau[n] / metric.dot(ta, tau)
         elif test == "eig":
-            val = nearest_eigenvalue(system.jacobian(r.U, r.lam)).real
+            mu = nearest_eigenvalue(system.jacobian(r.U, r.lam))
+            val, size_of[sig] = mu.real, abs(mu)
         else:
             sgn, ld = lu_det_sign(r.lu)
             val = sgn * _ratio(ld, ref)
         X_of[sig], g_of[sig] = np.concatenate([r.U, [r.lam]]), val
+        size_of.setdefault(sig, abs(val))
         return val, X_of[sig]
 
-    if kind == "fold":
+    if kind == FOLD:
         ga, gb = ta[n], pb.tangent[n] / metric.dot(ta, pb.tangent)
     elif test == "eig":
         ga, gb = pa.eig_real, pb.eig_real
@@ -124,6 +138,7 @@ def locate_on_segment(system, metric, pa: BranchPoint, pb: BranchPoint, kind: st
                                                         system.f_lambda(pa.U, pa.lam), metric.w * ta)))
         ga, gb = float(sa), pb.det_sign * _ratio(pb.logdet, ref)
     g_of[0.0], g_of[sigma_b] = ga, gb
+    size_of[0.0], size_of[sigma_b] = (abs(pa.eig), abs(pb.eig)) if test == "eig" else (abs(ga), abs(gb))
     lam_at = lambda sig: X_of[sig][n]
 
     def fold_estimate(lo, hi):
@@ -137,28 +152,34 @@ def locate_on_segment(system, metric, pa: BranchPoint, pb: BranchPoint, kind: st
     def done(lo, hi):
         if abs(hi - lo) <= 1e-15 * max(abs(sigma_b), 1.0):
             return True
-        if kind == "fold":
+        if kind == FOLD:
             return fold_estimate(lo, hi)[1] <= lam_tol
         return abs(lam_at(lo) - lam_at(hi)) <= lam_tol
 
     bracket = [0.0, sigma_b]
+    reason = ""
     try:
         x, _, lo, hi, its, ok = _illinois(solve_at, 0.0, sigma_b, ga, gb, done, on_bracket=bracket)
-    except _LocateFailed:
+    except _LocateFailed as failed:
         # the corrector failed at a trial point: report the last bracket, unconverged
         lo, hi = sorted(bracket)
         its, ok = len(X_of) - 2, False
-        x = lo if kind == "fold" else min(bracket, key=lambda e: abs(g_of[e]))
-    if kind == "fold":
+        x = lo if kind == FOLD else min(bracket, key=lambda e: abs(g_of[e]))
+        trial = float(failed.args[0])
+        guess = pa.lam + trial if natural else pa.lam + (pb.lam - pa.lam) * trial / sigma_b
+        reason = f"the corrector did not converge at a trial point (lam ~ {guess:.10g})"
+    if kind == FOLD:
         lam_ev, width, near = fold_estimate(lo, hi)
         X = X_of[near]
         x = near
     else:
         X, width = X_of[x], abs(lam_at(lo) - lam_at(hi))
         lam_ev = X[n]
-    ok = ok and width <= lam_tol    # a bracket collapsed in sigma but not in lam: round-off limited
+    if ok and width > lam_tol:      # a bracket collapsed in sigma but not in lam: round-off limited
+        ok, reason = False, f"the bracket collapsed in sigma but is {width:.2g} wide in lam"
+    zero_ratio = size_of[x] / max(size_of[0.0], size_of[sigma_b]) if kind == BIFURCATION else math.nan
     return Event(kind, float(lam_ev), X[:n].copy(), float(width), pa.s + abs(x), index,
-                 None if ta is None else ta.copy(), ok, its)
+                 None if ta is None else ta.copy(), ok, its, reason=reason, zero_ratio=float(zero_ratio))
 
 
 #: test="eig": a sign change of Re mu is taken for a zero of mu only if the linear
@@ -167,9 +188,15 @@ def locate_on_segment(system, metric, pa: BranchPoint, pb: BranchPoint, kind: st
 #: interpolates to ~0; a pair crossing the imaginary axis at +-i omega (J regular) or
 #: a change of which eigenvalue is nearest interpolates to |mu*| ~ |mu|.
 EIG_PASS_FRACTION = 0.25
-#: ... and, once located, only if |mu| there is below EIG_ZERO_FRACTION of the larger
-#: end value (a located simple zero gives |mu| ~ slope * lam_tol, far below).
-EIG_ZERO_FRACTION = 1e-4
+#: A located zero of the bifurcation test is confirmed only if, at the located point,
+#: the test (|det(A)/det(A_a)|, or |mu| for test="eig") and the smallest singular values
+#: of the two matrices of :func:`confirm_bifurcation` (by inverse iteration) are below
+#: ZERO_FRACTION of their values at the segment's ends (at its start, for the singular
+#: values).  A simple zero located to lam_tol vanishes linearly: the ratios are ~ lam_tol
+#: / (the segment's span in lam), <= 1e-6 when lam_tol is 1e-6 of the span or less (1e-9
+#: of the range against steps of ~1/20 of it in the scene layer), so 1e-4 leaves a margin
+#: of 100.  A sign change without a zero (two points on different branches) leaves them O(1).
+ZERO_FRACTION = 1e-4
 
 
 def bifurcation_crossed(pa: BranchPoint, pb: BranchPoint, test: str) -> bool:
@@ -183,12 +210,84 @@ def bifurcation_crossed(pa: BranchPoint, pb: BranchPoint, test: str) -> bool:
     return bool(pa.det_sign and pb.det_sign and pa.det_sign != pb.det_sign)
 
 
-def bifurcation_genuine(event: Event, system: System, pa: BranchPoint, pb: BranchPoint, test: str) -> bool:
-    """test="eig": J's eigenvalue nearest 0 is (nearly) 0 at the located point."""
-    if test != "eig":
-        return True
-    mu = nearest_eigenvalue(system.jacobian(event.U, event.lam))
-    return abs(mu) <= EIG_ZERO_FRACTION * max(abs(pa.eig), abs(pb.eig))
+#: Inverse iterations of :func:`smallest_singular`: each multiplies the unwanted
+#: components by (sigma_min / sigma_2)^2, so 8 resolve a singular value 10 times below
+#: the next one to 1e-16, and one at a located zero (1e-4 below or less) at once.
+SINGULAR_ITERATIONS = 8
+
+
+def smallest_singular(M, iterations: int = SINGULAR_ITERATIONS, seed: int = 0) -> tuple[float, np.ndarray]:
+    """(||M v||_2, v): v (unit 2-norm) M's right singular vector of the smallest singular
+    value, by inverse iteration on M^T M through M's LU (v <- M^-1 M^-T v), and its residual,
+    that singular value.  Not inverse iteration on M itself: where M's zero eigenvalue is
+    defective (its left and right null vectors orthogonal, as for the bordered matrix of
+    :func:`confirm_bifurcation`'s second check) that alternates instead of converging.
+    A matrix singular to working precision (the iterate overflows) gives (0.0, the last
+    finite iterate)."""
+    lu = sparse_lu(M)
+    v = np.random.default_rng(seed).standard_normal(M.shape[0])
+    v /= np.linalg.norm(v)
+    for _ in range(iterations):
+        w = lu.solve(lu.solve(v, trans="T"))
+        if not np.all(np.isfinite(w)) or not np.linalg.norm(w) > 0:
+            return 0.0, v
+        v = w / np.linalg.norm(w)
+    return float(np.linalg.norm(M @ v)), v
+
+
+def _test_matrices(system: System, metric, U: np.ndarray, lam: float, border: np.ndarray | None):
+    """(J, F_lam, the matrix of the test): the bordered [[J, F_lam], [W border]], or J (border None)."""
+    J, Fl = system.jacobian(U, lam), system.f_lambda(U, lam)
+    return J, Fl, (J if border is None else bordered_matrix(J, Fl, metric.w * border))
+
+
+def confirm_bifurcation(event: Event, system: System, metric, pa: BranchPoint, natural: bool) -> Event:
+    """The located ``event`` as a bifurcation if it is one, else relabelled an unconfirmed sign change.
+
+    A bifurcation is confirmed when all of these hold (ratios: :data:`ZERO_FRACTION`):
+
+    1. located: the bracket narrowed to lam_tol with every trial point corrected;
+    2. a true zero: the test function there is ``zero_ratio`` <= ZERO_FRACTION of
+       its larger end value (:func:`locate_on_segment`);
+    3. a null vector: the test's matrix M there -- the bordered matrix
+       [[J, F_lam], [W tau_a]] (arclength) or J (natural) -- has a singular vector d
+       with ||M d|| <= ZERO_FRACTION of the smallest at pa (``null_ratio``);
+    4. a second direction: with d (natural: (d, 0)) as the border instead,
+       [[J, F_lam], [W d]] is singular too (``second_ratio``, the same reference).
+       Then ker [J, F_lam] is two-dimensional: d and a direction across it, two
+       branches.  At a fold of another branch seen through the segment's border
+       (a step that jumped branches) M is singular only because tau_a is orthogonal
+       to that branch's tangent, which is d itself: the second matrix is regular.
+
+    Otherwise the event keeps its lam, bracket and ratios, with kind
+    :data:`~.results.UNCONFIRMED` and ``reason`` saying which check failed and by
+    how much.  Costs three LU factorisations and inverse iterations.
+    """
+    checks = {"zero_ratio": event.zero_ratio}
+    border_a = None if natural else pa.tangent
+    ref, _ = smallest_singular(_test_matrices(system, metric, pa.U, pa.lam, border_a)[2])
+    J, Fl, M = _test_matrices(system, metric, event.U, event.lam, None if natural else event.tangent)
+    null_res, d = smallest_singular(M)
+    if natural:
+        d = np.concatenate([d, [0.0]])
+    second_res, _ = smallest_singular(bordered_matrix(J, Fl, metric.w * d / metric.norm(d)))
+    tiny = np.finfo(float).tiny
+    checks["null_ratio"] = null_res / max(ref, tiny)
+    checks["second_ratio"] = second_res / max(ref, tiny)
+    failed = []
+    if not event.converged:
+        failed.append("not located" + (f": {event.reason}" if event.reason else ""))
+    if not checks["zero_ratio"] <= ZERO_FRACTION:
+        failed.append(f"the test function is not zero there ({checks['zero_ratio']:.1e} of its value at the "
+                      f"segment's ends)")
+    if not checks["null_ratio"] <= ZERO_FRACTION:
+        failed.append(f"the {'Jacobian' if natural else 'bordered matrix'} has no null vector there (smallest "
+                      f"singular value {checks['null_ratio']:.1e} of that at the segment's start)")
+    elif not checks["second_ratio"] <= ZERO_FRACTION:
+        failed.append(f"no second direction of the branch there (the matrix bordered by its null vector has "
+                      f"smallest singular value {checks['second_ratio']:.1e} of the reference)")
+    kind, reason = (BIFURCATION, "") if not failed else (UNCONFIRMED, "; ".join(failed))
+    return dataclasses.replace(event, kind=kind, reason=reason, **checks)
 
 
 def target_points(system, metric, pa, pb, targets, tol, natural):

@@ -2,7 +2,9 @@
 
 A :class:`ContinuationResult` holds the accepted :class:`BranchPoint` s (U (n,),
 lam, tangent (n + 1,), test values), the located :class:`Event` s and the
-points at requested values of lam, with a :class:`ContinuationStatus`.
+points at requested values of lam, with a :class:`ContinuationStatus`.  An
+event's kind is :data:`BIFURCATION`, :data:`FOLD` or :data:`UNCONFIRMED` (a sign
+change of the bifurcation test that could not be confirmed as a bifurcation).
 """
 from __future__ import annotations
 
@@ -12,6 +14,12 @@ import math
 import numpy as np
 
 from ..status import MessageStatus
+
+
+#: The kinds of :class:`Event`.  UNCONFIRMED: the bifurcation test changed sign between
+#: two accepted points but no bifurcation was confirmed between them
+#: (:func:`.events.confirm_bifurcation`; ``Event.reason`` says why).
+BIFURCATION, FOLD, UNCONFIRMED = "bifurcation", "fold", "unconfirmed sign change"
 
 
 class ContinuationStatus(MessageStatus):
@@ -59,9 +67,11 @@ class Event:
 
     Attributes
     ----------
-    kind : {"bifurcation", "fold"}
+    kind : {"bifurcation", "fold", "unconfirmed sign change"}
+        :data:`BIFURCATION`, :data:`FOLD` or :data:`UNCONFIRMED`.
     lam : float
-        Located value of the parameter.
+        Located value of the parameter (for UNCONFIRMED: the trial point where the
+        test was smallest).
     U : ndarray, shape (n,)
         The state there.
     lam_tol : float
@@ -78,6 +88,13 @@ class Event:
         Whether the requested tolerance was reached.
     iterations : int
         Corrections spent locating it.
+    reason : str
+        Why a sign change is UNCONFIRMED (or why a location did not converge); "" otherwise.
+    zero_ratio, null_ratio, second_ratio : float
+        The checks of a bifurcation (:func:`.events.confirm_bifurcation`): the test
+        function, and the smallest singular values of the test's matrix and of the
+        matrix bordered by its null vector, at the located point, relative to the
+        segment's ends; NaN for folds.
     """
 
     kind: str
@@ -89,6 +106,10 @@ class Event:
     tangent: np.ndarray
     converged: bool
     iterations: int
+    reason: str = ""
+    zero_ratio: float = math.nan
+    null_ratio: float = math.nan
+    second_ratio: float = math.nan
 
 
 @dataclasses.dataclass
@@ -134,5 +155,5 @@ class ContinuationResult:
         return np.array([p.observables[name] for p in self.points])
 
     def events_of(self, kind: str) -> list:
-        """The events of one kind ("bifurcation" or "fold"), in branch order."""
+        """The events of one kind (BIFURCATION, FOLD or UNCONFIRMED), in branch order."""
         return [e for e in self.events if e.kind == kind]
