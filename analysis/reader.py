@@ -440,8 +440,25 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
     return scene
 
 
-def scene_with_value(scene: Scene, path: KeyPath, value: float) -> Scene:
-    """The scene read again with the value named by ``path`` set to ``value``; SceneError when invalid there."""
+def scene_with_value(scene: Scene, path: KeyPath | str, value: float) -> Scene:
+    """The scene read again with the value named by ``path`` set to ``value``.
+
+    Parameters
+    ----------
+    scene : Scene
+    path : KeyPath or str
+        A key path as ``--continue`` takes it (``segments[0].EI``, ``ends.top.vessel_offset.x``,
+        ``contents.flow_speed``, ...; :mod:`analysis.keypaths`), or one resolved by :func:`key_path`.
+    value : float
+        In the key's SI unit (scenes/README.md).
+
+    Raises
+    ------
+    SceneError
+        A key the scene does not have, or a scene that is invalid with the value (one line naming the key).
+    """
+    if isinstance(path, str):
+        path = key_path(scene, path, origin="scene_with_value")
     return scene_from_raw(path.with_value(scene.raw, value), scene.path)
 
 

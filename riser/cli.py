@@ -229,6 +229,19 @@ def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
     return int(code or 0)
 
 
+def wrote_line(written: list, before: list) -> str:
+    """``wrote a, b, c`` and, when the folder held an earlier run's files (``before``), which of them
+    were replaced and which were left as they were (a reader must not take them for this run's)."""
+    again = [p.name for p in before if p in written]
+    left = [p.name for p in before if p not in written]
+    text = "wrote " + ", ".join(str(p) for p in written)
+    if again:
+        text += f" (replacing those of an earlier run: {', '.join(again)})"
+    if left:
+        text += f"; left from an earlier run: {', '.join(left)}"
+    return text + "\n"
+
+
 def positive_float(text: str) -> float:
     try:
         value = float(text)

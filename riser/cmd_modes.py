@@ -35,6 +35,8 @@ from typing import TextIO
 
 import analysis
 
+from .cli import wrote_line
+
 def add_parser(sub) -> None:
     """Register ``riser modes`` on the subparsers ``sub``."""
     from .cli import positive_float, positive_int
@@ -124,6 +126,7 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
                                      n_modes=min(args.n, 6), degree=result.info.get("degree") or 48,
                                      xtol=args.xtol, progress=progress, out_of_plane=args.out_of_plane)
     out_dir = args.out if args.out is not None else Path("results") / scene.name
+    replaced = analysis.stale_files(out_dir)
     written = analysis.write_modes(result, out_dir, trace)
     if args.json:
         out.write(analysis.to_json(analysis.modes_document(result, trace), indent=2) + "\n")
@@ -141,5 +144,5 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
                 out.write(f"{th['kind']} threshold ({th['from']} -> {th['to']}): {trace.key} = {th['value']:.10g} "
                           f"+- {th['tolerance']:.2g} (bracket {th['bracket'][0]:.10g} .. {th['bracket'][1]:.10g}); "
                           f"critical lambda = {th['eigenvalue_re']:.4e} + {th['eigenvalue_im']:.6e} i 1/s\n")
-        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
+        out.write(wrote_line(written, replaced))
     return 0 if result.success else 1

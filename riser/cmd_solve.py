@@ -21,7 +21,7 @@ from typing import TextIO
 
 import analysis
 
-from .cli import STARTED
+from .cli import STARTED, wrote_line
 
 
 def add_parser(sub) -> None:
@@ -159,21 +159,11 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
         out.write(analysis.to_json(solution.summary, indent=2) + "\n")
     else:
         out.write(analysis.format_summary(solution.summary, setup.shape.label))
-        out.write("wrote " + ", ".join(str(p) for p in written) + _replaced(replaced, written) + "\n")
+        out.write(wrote_line(written, replaced))
     if args.profile:
         clock.lap("print")
         clock.report(sys.stderr)
     return 0 if solution.result.success else 1
-
-
-def _replaced(before: list, written: list) -> str:
-    """`` (replacing the files of an earlier run: ...)`` when ``written`` overwrote some of ``before``."""
-    again = [p.name for p in before if p in written]
-    gone = [p.name for p in before if p not in written]
-    text = f" (replacing those of an earlier run: {', '.join(again)})" if again else ""
-    if gone:
-        text += f"; left from an earlier run: {', '.join(gone)}"
-    return text
 
 
 class Stages:
@@ -224,10 +214,11 @@ def _solve_continuation(args: argparse.Namespace, out: TextIO, scene, request) -
                       f"({request.method}); building the model")
     branch = analysis.run_continuation(scene, request, tol=args.tol, progress=progress)
     out_dir = args.out if args.out is not None else Path("results") / scene.name
+    replaced = analysis.stale_files(out_dir)
     written = analysis.write_branch(branch, out_dir)
     if args.json:
         out.write(analysis.to_json(branch.summary(), indent=2) + "\n")
     else:
         out.write(analysis.format_branch(branch))
-        out.write("wrote " + ", ".join(str(p) for p in written) + "\n")
+        out.write(wrote_line(written, replaced))
     return 0 if branch.success else 1

@@ -386,3 +386,22 @@ def test_cli_modes_undamped_and_out_of_plane(tmp_path, capsys):
     doc = json.loads((tmp_path / "modes.json").read_text())
     assert {"undamped_period_s", "undamped_damping_ratio", "undamped_match"} <= set(doc["modes"][0])
     assert doc["info"]["out_of_plane"] and len(doc["undamped"]["modes"]) == 6
+
+
+def test_a_second_modes_run_and_a_continuation_into_a_solve_folder_say_what_they_replaced(tmp_path):
+    import io
+
+    def run(argv):
+        out, err = io.StringIO(), io.StringIO()
+        code = cli.run(argv, out, err)
+        assert code == 0, err.getvalue()
+        return next(line for line in out.getvalue().splitlines() if line.startswith("wrote "))
+
+    scene = str(SCENES / "euler_column.toml")
+    first = run(["modes", scene, "--n", "2", "--degree", "16", "--out", str(tmp_path)])
+    assert "earlier run" not in first
+    again = run(["modes", scene, "--n", "2", "--degree", "16", "--out", str(tmp_path)])
+    assert "(replacing those of an earlier run: modes.png, modes.json)" in again
+    branch = run(["solve", scene, "--continue", "ends.top.force.y", "--to", "-37000", "--steps", "2",
+                  "--out", str(tmp_path)])
+    assert branch.endswith("left from an earlier run: modes.png, modes.json")

@@ -17,46 +17,11 @@ import pytest
 
 from examples import SCENES
 from riser import cli, cmd_solve
+from verification.builders import user_path as up
 
-STRETCHED = """
-[riser]
-name = "stretched"
-[[segments]]
-length = 10.0
-EA = 1.0e6
-EI = 1.0e3
-outer_diameter = 0.05
-mass_per_length = 1.0
-[environment]
-medium = "air"
-[ends.bottom]
-orientation = "pinned"
-torsion = "fixed"
-[ends.top]
-x = 0.0
-y = 14.0
-z = 0.0
-orientation = "pinned"
-"""
-
-PUSHED_CABLE = """
-[riser]
-name = "pushed_cable"
-[[segments]]
-length = 100.0
-EA = 1.0e8
-EI = 0.0
-outer_diameter = 0.05
-mass_per_length = 1.0
-[environment]
-medium = "air"
-[ends.bottom]
-[ends.top]
-x = 0.0
-y = "free"
-z = 0.0
-force = [0.0, -5000.0, 0.0]
-"""
+#: 40 % strain; a cable pushed down by 5 kN at its sliding top (the scenes of the verification cases).
+STRETCHED = up.stretched_text(10.0, 1.0e6, 1.0e3, 0.4)
+PUSHED_CABLE = up.pushed_cable_text(100.0, 1.0e8, 1.0, 5000.0)
 
 NEAR_Z = """
 [riser]
@@ -152,3 +117,15 @@ def test_a_library_warning_is_one_line(monkeypatch, tmp_path):
     err = io.StringIO()
     assert cli.run(["solve", str(SCENES / "euler_column.toml")], io.StringIO(), err) == 0
     assert err.getvalue() == "riser: warning: RuntimeWarning: overflow encountered in multiply\n"
+
+
+def test_the_scene_readme_gives_the_bounds_the_loader_applies():
+    from analysis.schema import MAGNITUDE_LIMITS
+    from examples import SCENES
+
+    text = (SCENES / "README.md").read_text(encoding="utf-8")
+    units_row = next(line for line in text.splitlines() if line.strip().startswith("| unit |"))
+    largest_row = next(line for line in text.splitlines() if line.strip().startswith("| largest |"))
+    units = [c.strip() for c in units_row.strip().strip("|").split("|")][1:]
+    largest = [float(c) for c in largest_row.strip().strip("|").split("|")[1:]]
+    assert dict(zip(units, largest)) == MAGNITUDE_LIMITS

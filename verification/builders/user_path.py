@@ -22,6 +22,10 @@ The scenes (SI units):
   tension T in air with negligible gravity: a taut string with a small EI.
 * :func:`chain_text`: a heavy tube hanging from a pinned top, its bottom free:
   the hanging chain.
+* :func:`stretched_text`: a straight tube in air pulled by its end positions to a
+  strain far beyond the small-strain model's: the validity warning's scene.
+* :func:`pushed_cable_text`: a vertical cable in air, its top free to slide down
+  under a dead load larger than the cable's weight: a cable in compression.
 """
 from __future__ import annotations
 
@@ -157,6 +161,58 @@ x = 0.0
 y = {L!r}
 z = 0.0
 orientation = "pinned"
+"""
+
+
+def stretched_text(L: float, EA: float, EI: float, strain: float) -> str:
+    """A straight vertical tube of length ``L`` pinned at both ends ``(1 + strain) L`` apart, in air.
+
+    Straight, it carries T = EA strain everywhere (T = EA e, II.13), its weight
+    aside (1 kg/m against EA strain).
+    """
+    return f"""
+[riser]
+name = "stretched"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = {EI!r}
+outer_diameter = 0.05
+mass_per_length = 1.0
+[environment]
+medium = "air"
+[ends.bottom]
+orientation = "pinned"
+torsion = "fixed"
+[ends.top]
+x = 0.0
+y = {(1.0 + strain) * L!r}
+z = 0.0
+orientation = "pinned"
+"""
+
+
+def pushed_cable_text(L: float, EA: float, mass: float, load: float) -> str:
+    """A vertical cable (EI = 0) of mass ``mass`` (kg/m) in air, its bottom fixed, its top free to move
+    vertically under the downward dead load ``load`` (N): T(s) = -load - m g (L - s)."""
+    return f"""
+[riser]
+name = "pushed_cable"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = 0.0
+outer_diameter = 0.05
+mass_per_length = {mass!r}
+[environment]
+medium = "air"
+gravity = {G!r}
+[ends.bottom]
+[ends.top]
+x = 0.0
+y = "free"
+z = 0.0
+force = [0.0, {-load!r}, 0.0]
 """
 
 

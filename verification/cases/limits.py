@@ -428,6 +428,56 @@ def printed_elastica_case() -> list[Measurement]:
 
 
 # =========================================================================== #
+# outside the model: the printed warnings                                     #
+# =========================================================================== #
+#: A straight tube pulled to 40 % strain by its end positions (SI), and a vertical
+#: cable pushed down at its sliding top by more than its weight.
+STRETCHED = dict(L=10.0, EA=1.0e6, EI=1.0e3, strain=0.4)
+PUSHED = dict(L=100.0, EA=1.0e8, mass=1.0, load=5000.0)
+
+
+def _warned(doc: dict, needle: str) -> Measurement:
+    """1 when a printed warning contains ``needle`` (a yes/no outcome), with the warnings in the details."""
+    hit = any(needle in w for w in doc["warnings"])
+    return Measurement(value=float(hit), reference=1.0, metric=f"warning printed: {needle!r}", units="",
+                       tolerance=0.0, relative=False,
+                       details={"warnings": doc["warnings"], "tolerance_reason": "a yes/no outcome",
+                                "user_command": "riser solve SCENE --json"})
+
+
+def validity_strain_case() -> list[Measurement]:
+    """The largest tension ``riser solve --json`` prints for a tube stretched to 40 % strain, and its warning.
+
+    Straight and vertical, the tube carries T(s) = T_b + w s (w = m g) with
+    integral (1 + T/EA) ds = (1 + e) L: T_b = e EA - w L/2, and the largest T,
+    at the top, is e EA + w L/2 -- exact in the model (T = EA e, II.13), however
+    far beyond the strain it is valid for.
+    """
+    c = STRETCHED
+    doc = up.solve_json(up.stretched_text(c["L"], c["EA"], c["EI"], c["strain"]), "stretched")
+    w = 1.0 * up.G
+    details = {**c, "message": doc["message"], "warnings": doc["warnings"], "user_command": "riser solve SCENE --json"}
+    return [Measurement(value=doc["max_effective_tension"]["value"], reference=c["strain"] * c["EA"] + w * c["L"] / 2,
+                        metric="printed max T", units="N", details=details),
+            _warned(doc, f"the strain T/EA reaches {c['strain'] + w * c['L'] / 2 / c['EA']:.3g}")]
+
+
+def validity_compression_case() -> list[Measurement]:
+    """The least tension ``riser solve --json`` prints for a cable pushed into compression, and its warning.
+
+    The dead load P at the sliding top and the weight below: T(s) = -P - m g (L - s),
+    least at the bottom, -P - m g L.
+    """
+    c = PUSHED
+    doc = up.solve_json(up.pushed_cable_text(c["L"], c["EA"], c["mass"], c["load"]), "pushed_cable")
+    least = -c["load"] - c["mass"] * up.G * c["L"]
+    details = {**c, "message": doc["message"], "warnings": doc["warnings"], "user_command": "riser solve SCENE --json"}
+    return [Measurement(value=doc["min_effective_tension"]["value"], reference=least, metric="printed min T",
+                        units="N", details=details),
+            _warned(doc, "the cable (EI = 0) is in compression")]
+
+
+# =========================================================================== #
 # registration                                                                #
 # =========================================================================== #
 def register_cases() -> None:
@@ -573,6 +623,21 @@ def _register_printed() -> None:
                          "solved to 1e-9 with the deflection maximised on the continuous solution; a deflection "
                          "read off the 401-point output grid misses by up to ~1e-5 L",
         compute=printed_elastica_case, quick=False))
+    register(Case(
+        name="limits.validity.large_strain", area="limits", variant="static2d",
+        reference="a straight tube pulled to (1 + e) L with e = 0.4: largest T = e EA + m g L/2 (T = EA e, II.13), "
+                  "and a printed warning that the strain is beyond the small-strain model's limit",
+        metric="printed max T; the warning", tolerance=1e-8, relative=True,
+        tolerance_reason="the straight tube is solved to 1e-8 of each state's scale (T linear in s: the "
+                         "collocation is exact up to Newton's tolerance); the warning is yes/no",
+        compute=validity_strain_case))
+    register(Case(
+        name="limits.validity.cable_compression", area="limits", variant="cable2d",
+        reference="a vertical cable under a 5 kN dead load at its sliding top: least T = -P - m g L, and a "
+                  "printed warning that a cable is in compression",
+        metric="printed min T; the warning", tolerance=1e-8, relative=True,
+        tolerance_reason="T is linear in s, solved to 1e-8 of each state's scale; the warning is yes/no",
+        compute=validity_compression_case))
 
 
 register_cases()

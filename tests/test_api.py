@@ -1,0 +1,66 @@
+"""The Python API of ``riser``: the names a script imports, and the README's example run as written."""
+from __future__ import annotations
+
+import importlib
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+
+import riser
+from examples import ROOT, SCENES
+
+
+@pytest.mark.parametrize("name", riser.__all__)
+def test_every_riser_name_is_the_documented_analysis_object(name):
+    module, attr = riser._API[name]
+    target = getattr(importlib.import_module(module), attr)
+    assert getattr(riser, name) is target
+    assert target.__doc__, f"{module}.{attr} has no docstring"
+
+
+def test_an_unknown_name_is_an_attribute_error():
+    with pytest.raises(AttributeError, match="no attribute 'solve_statix'"):
+        riser.solve_statix  # noqa: B018
+
+
+def test_import_riser_is_light():
+    """The console script imports riser first: NumPy and the analysis come only with a name that needs them."""
+    code = "import sys, riser; print('numpy' in sys.modules, 'analysis' in sys.modules)"
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert done.stdout.split() == ["False", "False"]
+
+
+def test_a_loop_over_a_scene_value_gives_what_the_command_line_gives():
+    base = riser.load_scene(SCENES / "steel_catenary_riser.toml")
+    tops = []
+    for offset in (0.0, 50.0):
+        solution = riser.solve_statics(riser.scene_with_value(base, "ends.top.vessel_offset.x", offset))
+        assert solution.result.success, solution.summary["message"]
+        assert solution.summary["ends"]["top"]["position_m"][0] == pytest.approx(1200.0 + offset, abs=1e-6)
+        tops.append(solution.summary["ends"]["top"]["T_N"])
+        # the interpolant at any s: at the touchdown the penetration vanishes (the printed touchdown is its root)
+        td = solution.summary["touchdown"]["s"]
+        assert float(solution.at(td)["penetration"][0]) == pytest.approx(0.0, abs=1e-9)
+        assert isinstance(solution.profiles["s"], np.ndarray)
+    assert tops[1] > tops[0]                 # pulled away from the anchor: a tauter riser
+
+
+def test_a_bad_key_is_one_scene_error_naming_it():
+    base = riser.load_scene(SCENES / "steel_catenary_riser.toml")
+    with pytest.raises(riser.SceneError, match=r"scene_with_value: key path 'ends\.top\.vessel_ofset\.x'"):
+        riser.scene_with_value(base, "ends.top.vessel_ofset.x", 1.0)
+
+
+def test_the_readme_example_runs_as_written(tmp_path):
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    section = text[text.index("### The Python API"):]
+    example = section.split("```python\n", 1)[1].split("```", 1)[0]
+    script = tmp_path / "example.py"
+    script.write_text(example, encoding="utf-8")
+    done = subprocess.run([sys.executable, str(script)], cwd=ROOT, capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    lines = done.stdout.splitlines()
+    assert sum(line.startswith("offset") for line in lines) == 3, done.stdout
+    assert lines[-1].startswith("periods (s):"), done.stdout
