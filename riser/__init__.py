@@ -56,7 +56,11 @@ _API = {
     "SceneBranch": ("analysis", "SceneBranch"), "SceneTrace": ("analysis", "SceneTrace"),
 }
 
-__all__ = sorted(_API)
+#: The public names (those of :data:`_API`; a literal, for tools that read it).
+__all__ = ['ContinuationRequest', 'Scene', 'SceneBranch', 'SceneError', 'SceneModes', 'SceneSolution',
+           'SceneTrace', 'continuation', 'format_summary', 'key_path', 'load_scene', 'modes', 'parse_scene',
+           'root_loci', 'scene_with_value', 'solve_file', 'solve_statics', 'write_branch', 'write_modes',
+           'write_outputs']
 
 
 def __getattr__(name: str) -> Any:

@@ -64,3 +64,7 @@ def test_the_readme_example_runs_as_written(tmp_path):
     lines = done.stdout.splitlines()
     assert sum(line.startswith("offset") for line in lines) == 3, done.stdout
     assert lines[-1].startswith("periods (s):"), done.stdout
+
+
+def test_all_lists_exactly_the_forwarded_names():
+    assert sorted(riser.__all__) == sorted(riser._API)
