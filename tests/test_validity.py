@@ -78,7 +78,7 @@ def test_outside_the_model_is_a_warning_in_the_summary_and_the_json(tmp_path, te
     printed = io.StringIO()
     scene = tmp_path / "scene.toml"
     assert cli.run(["solve", str(scene), "--out", str(tmp_path / "out")], printed, io.StringIO()) == 0
-    assert f"WARNING: " in printed.getvalue() and needle in printed.getvalue()
+    assert "WARNING: " in printed.getvalue() and needle in printed.getvalue()
 
 
 def test_a_current_profile_shorter_than_the_riser_is_said_to_be_extrapolated(tmp_path):
