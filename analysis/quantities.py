@@ -24,9 +24,13 @@ from .shape import StateRows, in_plane_rigidity
 from .initial_states import problem_params
 
 
-#: Samples refined per segment when a maximum is looked for: the largest few, so that
-#: a second peak within round-off of the first is not missed.
+#: Samples looked at closely when a maximum is looked for: the largest few (over the
+#: whole riser), so that a second peak within round-off of the first is not missed.
 EXTREME_CANDIDATES = 3
+#: Points of the close look between a candidate sample's neighbours: the highest of
+#: them starts the Brent iteration, within 2/(EXTREME_LOOK - 1) of a collocation
+#: interval of the maximum.
+EXTREME_LOOK = 33
 #: Location tolerances (fraction of the riser length): far below what the solution's
 #: accuracy (the solver's tolerance, >= 1e-10 relative) can tell apart.
 EXTREME_XTOL = 1e-10
@@ -150,33 +154,49 @@ def maximise(sol: CollocationSolution, quantity_on) -> tuple[float, float, int]:
     """(largest value, where, on which problem segment) of a function of the solution along the riser.
 
     ``quantity_on(piece)`` gives the function s (M,) -> (M,) on problem segment
-    ``piece``, from that segment's own polynomials.  On every segment it is
-    sampled at the collocation points (accurate to the solver's tolerance, and
-    dense where the mesh adaptation found the solution varying); around the
-    best :data:`EXTREME_CANDIDATES` samples it is maximised by bounded Brent
-    iteration between the neighbouring points, to EXTREME_XTOL of the
-    segment's length.  The segment's ends are samples too, so a quantity that
-    jumps at a join (the moment where EI changes) has its one-sided extreme
-    there.
+    ``piece``, from that segment's own polynomials.  Three stages, each on the
+    continuous solution:
+
+    1. every segment is sampled at its collocation points (accurate to the
+       solver's tolerance, and dense where the mesh adaptation found the
+       solution varying; a segment's ends are samples too, so a quantity that
+       jumps at a join, the moment where EI changes, has its one-sided extreme
+       there);
+    2. between the neighbours of each of the best :data:`EXTREME_CANDIDATES`
+       samples (over all segments) it is evaluated at :data:`EXTREME_LOOK`
+       points in one vectorised call, which decides which peak is highest
+       when two are close;
+    3. around the best of those it is maximised by bounded Brent iteration to
+       EXTREME_XTOL of the segment's length.
     """
-    best = (-math.inf, math.nan, 0)
+    fns, samples = {}, []
     for piece in range(sol.n_segments):
-        fn = quantity_on(piece)
+        fn = fns[piece] = quantity_on(piece)
         pts = sol.segment_points(piece)
         vals = np.asarray(fn(pts), dtype=float)
-        a, b = sol.segment_bounds(piece)
-        xtol = EXTREME_XTOL * max(b - a, np.finfo(float).tiny)
         for j in np.argsort(vals)[::-1][:EXTREME_CANDIDATES]:
-            lo, hi = pts[max(j - 1, 0)], pts[min(j + 1, len(pts) - 1)]
-            s_best, v_best = float(pts[j]), float(vals[j])
-            if hi > lo:
-                res = optimize.minimize_scalar(lambda x: -float(fn(np.array([x]))[0]), bounds=(lo, hi),
-                                               method="bounded", options={"xatol": xtol})
-                if -res.fun > v_best:
-                    s_best, v_best = float(res.x), float(-res.fun)
-            if v_best > best[0]:
-                best = (v_best, s_best, piece)
-    return best
+            samples.append((float(vals[j]), piece, float(pts[max(j - 1, 0)]), float(pts[min(j + 1, len(pts) - 1)]),
+                            float(pts[j])))
+    samples.sort(key=lambda c: -c[0])
+    best_value, best_s, best_piece, lo, hi = -math.inf, math.nan, 0, 0.0, 0.0
+    for value, piece, a, b, s_j in samples[:EXTREME_CANDIDATES]:
+        if value > best_value:
+            best_value, best_s, best_piece, lo, hi = value, s_j, piece, s_j, s_j
+        if b > a:
+            x = np.linspace(a, b, EXTREME_LOOK)
+            y = np.asarray(fns[piece](x), dtype=float)
+            i = int(np.argmax(y))
+            if y[i] > best_value:
+                best_value, best_s, best_piece = float(y[i]), float(x[i]), piece
+                lo, hi = float(x[max(i - 1, 0)]), float(x[min(i + 1, EXTREME_LOOK - 1)])
+    if hi > lo:
+        fn = fns[best_piece]
+        a, b = sol.segment_bounds(best_piece)
+        res = optimize.minimize_scalar(lambda x: -float(fn(np.array([x]))[0]), bounds=(lo, hi), method="bounded",
+                                       options={"xatol": EXTREME_XTOL * max(b - a, np.finfo(float).tiny)})
+        if -res.fun > best_value:
+            best_value, best_s = float(-res.fun), float(res.x)
+    return best_value, best_s, best_piece
 
 
 def extreme(sp: SceneProblem, sol: CollocationSolution, name: str, largest: bool = True) -> dict:

@@ -8,10 +8,11 @@ summary, :class:`~analysis.continuation.SceneBranch`,
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, Mapping
 
-from .continuation import SceneBranch, StepRecord
-from .modes import SceneModes
+if TYPE_CHECKING:   # the results formatted here: a statics summary does not import the continuation or modes
+    from .continuation import SceneBranch, StepRecord
+    from .modes import SceneModes
 
 
 def _num(value, fmt: str) -> str:
