@@ -424,7 +424,17 @@ def printed_elastica_case() -> list[Measurement]:
     return [Measurement(value=float(np.max(np.abs(rows[:, 1] - rows[:, 2]))), reference=0.0,
                         metric="max |deflection/L - closed form|", details=details),
             Measurement(value=float(np.max(np.abs(rows[:, 3] - rows[:, 4]))), reference=0.0,
-                        metric="max |chord/L - closed form|", details=details)]
+                        metric="max |chord/L - closed form|", details=details),
+            # the one bifurcation of the branch is P_cr; where the ends meet (2.18 P_cr) the test function
+            # changes sign on a near-degenerate rotation of the loop, which is not a confirmed event
+            Measurement(value=float(sum(e["kind"] == "bifurcation" for e in doc["events"])), reference=1.0,
+                        metric="confirmed bifurcations printed", units="", tolerance=0.0, relative=False,
+                        details={**details, "tolerance_reason": "a count"}),
+            Measurement(value=next((e["P/P_cr"] for e in details["events"] if e["kind"] == "bifurcation"), math.nan),
+                        reference=1.0, metric="printed bifurcation P/P_cr", units="", tolerance=1e-8, relative=True,
+                        details={**details, "tolerance_reason": "P_cr = pi^2 EI/L^2 for any EA in this model; the "
+                                 "weight (g = 1e-9) moves it by ~1e-10 relative, and the event is located to the "
+                                 "continuation's parameter tolerance (~1e-12 relative)"})]
 
 
 # =========================================================================== #
