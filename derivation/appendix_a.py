@@ -26,6 +26,8 @@ Findings (recorded in the ledger notes):
   only when ``EI^{xy} > 0``; the second derivative gives the general condition
   ``EI^{xy} sin 2phi < 0`` (equivalently ``(EI^{xx} - EI^{yy}) cos 2phi > 0``),
   which the numeric section rigidities (:func:`analysis.sections.principal_rigidities`) use.
+  The ledger compares the root each condition picks on a section with ``EI^{xy} < 0``
+  (:data:`EI_xy_negative`), where they differ: A.15 as printed is corrected.
 """
 from __future__ import annotations
 
@@ -60,6 +62,9 @@ varphi = sp.Symbol("varphi", real=True)
 EI_xx = sp.Symbol("EI^xx", positive=True)
 EI_yy = sp.Symbol("EI^yy", positive=True)
 EI_xy = sp.Symbol("EI^xy", real=True)
+#: EI^xy of a section whose product of rigidity is negative: the case where the
+#: side condition of (A.15) as printed and as derived pick different roots.
+EI_xy_negative = sp.Symbol("EI^xy", negative=True)
 #: Rigidities about the rotated axes: EI^{xi xi}, EI^{eta eta} are the shared
 #: symbols S.EI_xi, S.EI_eta (their principal values are what II.11 uses);
 #: the product of inertia about xi, eta is local.
@@ -369,14 +374,28 @@ def _entries() -> tuple[LedgerEntry, ...]:
         _eq(EI_xixi, half * s2 + EI_xy * c2), _eq(EI_xieta, d["EI_xieta"]),
         "OCR slip: the left-hand side is printed EI^{xi xi}; int E xi eta dS (A.11) gives "
         "EI^{xi eta}. The right-hand side, signs included, is confirmed.")
-    add("A.15", "principal angle: dEI^{xi xi}/dphi = 0", "verified",
-        _eq(sp.tan(2 * varphi), 2 * EI_xy / (EI_yy - EI_xx)), _eq(sp.tan(2 * varphi), d["tan2phi"]),
-        "Equation confirmed from dEI^{xi xi}/dphi = 0. Side condition: the print's 'sin 2phi < 0' "
-        "for a maximum is right only when EI^xy > 0. At a stationary point the second derivative "
-        "is d2EI^{xi xi}/dphi2 = sin 2phi ((EI^xx - EI^yy)^2 + 4 (EI^xy)^2) / EI^xy, so the "
-        "maximum needs EI^xy sin 2phi < 0 (equivalently (EI^xx - EI^yy) cos 2phi > 0); with "
-        "EI^xy < 0 the printed condition picks the minimum. The section rigidities of the scene "
-        "analysis (analysis.sections.principal_rigidities) use the derived condition.")
+    # A.15 with its side condition, as the pair (tan 2phi, sin 2phi of the root picked).
+    # With tan 2phi given, the print's 'sin 2phi < 0' picks sin 2phi = -2|EI^xy|/R; the
+    # maximum (second derivative < 0) is sin 2phi = -2 EI^xy/R.  They coincide for
+    # EI^xy > 0, so the pair is compared on a section with EI^xy < 0, where they differ.
+    on_negative = {EI_xy: EI_xy_negative}
+    radius_n = sp.sqrt((EI_xx - EI_yy) ** 2 + 4 * EI_xy_negative**2)
+    # evaluate=False keeps |EI^xy| in the display; the comparison (doit) evaluates it.
+    picked_by_print = -2 * sp.Abs(EI_xy_negative, evaluate=False) / radius_n
+    add("A.15", "principal angle: dEI^{xi xi}/dphi = 0 and its side condition", "corrected",
+        (_eq(sp.tan(2 * varphi), 2 * EI_xy_negative / (EI_yy - EI_xx)),
+         _eq(sp.sin(2 * varphi), picked_by_print)),
+        (_eq(sp.tan(2 * varphi), d["tan2phi"].subs(on_negative)),
+         _eq(sp.sin(2 * varphi), d["principal_trig"][sp.sin(2 * varphi)].subs(on_negative))),
+        "The equation tan 2phi = 2EI^xy/(EI^yy - EI^xx) is confirmed from dEI^{xi xi}/dphi = 0; "
+        "its side condition is not. The print's 'sin 2phi < 0' for a maximum picks the root "
+        "sin 2phi = -2|EI^xy|/R, right only when EI^xy > 0. At a stationary point the second "
+        "derivative is d2EI^{xi xi}/dphi2 = sin 2phi ((EI^xx - EI^yy)^2 + 4 (EI^xy)^2) / EI^xy, so "
+        "the maximum needs EI^xy sin 2phi < 0 (equivalently (EI^xx - EI^yy) cos 2phi > 0), the "
+        "root sin 2phi = -2EI^xy/R; with EI^xy < 0 the printed condition picks the minimum. "
+        "Printed and derived are shown for a section with EI^xy < 0, where they differ. The "
+        "section rigidities of the scene analysis (analysis.sections.principal_rigidities) use "
+        "the derived condition.")
     add("A.16", "principal axes: no product of rigidity", "verified",
         _eq(EI_xieta, 0), _eq(EI_xieta, d["EI_xieta_principal"]),
         "A.14 (corrected) at the angle of A.15 vanishes.")

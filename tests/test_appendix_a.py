@@ -1,6 +1,7 @@
 """Appendix A: rigidities of a cross-section (A.1-A.19)."""
 from __future__ import annotations
 
+import dataclasses
 import functools
 import math
 
@@ -43,7 +44,23 @@ def test_entry_status_is_what_the_computation_says(entry):
 
 def test_the_corrections_found():
     status = {e.eq: e.status for e in A.ledger_entries()}
-    assert {eq for eq, st_ in status.items() if st_ == "corrected"} == {"A.5", "A.14"}
+    assert {eq for eq, st_ in status.items() if st_ == "corrected"} == {"A.5", "A.14", "A.15"}
+
+
+def test_a15_compares_the_side_condition_on_a_section_where_it_fails():
+    """The printed sin 2phi < 0 and the derived EI^xy sin 2phi < 0 pick different roots
+    of the same tan 2phi when EI^xy < 0; the ledger compares the picked roots there."""
+    a15 = next(e for e in A.ledger_entries() if e.eq == "A.15")
+    tan_printed, branch_printed = a15.printed
+    tan_derived, branch_derived = a15.derived
+    # the equation itself holds ...
+    assert validate_entry(dataclasses.replace(a15, printed=tan_printed, derived=tan_derived,
+                                              status="verified")).agree
+    # ... its side condition does not, on a section with EI^xy < 0
+    assert branch_printed.lhs == branch_derived.lhs == sp.sin(2 * A.varphi)
+    (product_,) = branch_derived.rhs.atoms(sp.Symbol) - {A.EI_xx, A.EI_yy}
+    assert product_.is_negative
+    assert sp.simplify(branch_printed.rhs.doit() + branch_derived.rhs) == 0
 
 
 def test_a14_left_hand_side_is_the_product_and_its_sign_holds():

@@ -43,7 +43,7 @@ def test_status_is_what_the_comparison_says(entry):
 def test_known_corrections_are_found():
     """Slips a careful reader finds in the seed; the derivation must flag each one."""
     corrected = {e.eq for e in ENTRIES if e.status == "corrected"}
-    for eq in ("II.50b", "II.109", "II.127", "II.128", "A.14"):
+    for eq in ("II.50b", "II.109", "II.127", "II.128", "A.14", "A.15"):
         assert eq in corrected, eq
 
 
