@@ -4,8 +4,9 @@
   DevTools protocol (CDP) over ``--remote-debugging-pipe`` (file descriptors 3
   and 4, NUL-separated JSON: no websocket library, no network port), waits for
   the load event and returns a :class:`PageCheck`: every ``<img>`` with its
-  ``naturalWidth``, the ids of the ``<section>`` elements, and every console
-  error, uncaught exception and browser log error.
+  ``naturalWidth``, the ids of the ``<section>`` elements, every formula with
+  whether its content is clipped (on screen, or on paper with ``media="print"``),
+  and every console error, uncaught exception and browser log error.
 * :func:`print_pdf` prints a page with ``--print-to-pdf`` (``riser report --pdf``).
 
 The browser is Debian's ``chromium`` (``/usr/bin/chromium``; the project's
@@ -37,6 +38,14 @@ FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-
 
 #: Seconds to wait for the page to load (a report with many PNGs takes a few).
 LOAD_TIMEOUT = 90.0
+
+#: CSS pixels across the printed page: A4 landscape (297 mm) less the two 10 mm
+#: margins of report.css's ``@page``, at 96 px per inch.  ``media="print"`` lays
+#: the page out at this width, as ``--print-to-pdf`` does.
+PRINT_WIDTH = round((297 - 2 * 10) / 25.4 * 96)
+
+#: Window size of a screen check when none is given (a laptop's browser window).
+SCREEN_SIZE = (1280, 900)
 
 
 class BrowserError(RuntimeError):
@@ -74,6 +83,16 @@ class PageCheck:
         Console errors, uncaught exceptions, log entries of level error.
     load_time : float
         Seconds from navigation to the load event.
+    formulas : list of dict
+        One per formula (``.formula`` element): ``{"eq", "role", "scroll_width",
+        "client_width", "overflow_x", "clipped", "reason"}``.  ``eq`` is the ledger
+        number of its row, ``role`` the column (``printed (seed)``, ``derived``,
+        ``exact``); ``clipped`` is true when part of its content cannot be seen
+        (:data:`_PAGE_FACTS` says how that is decided) and ``reason`` says where.
+    media : str
+        ``"screen"`` or ``"print"``: the CSS media the page was laid out for.
+    width : int
+        Width of the layout viewport [CSS px].
     """
 
     url: str
@@ -82,10 +101,30 @@ class PageCheck:
     sections: list
     errors: list
     load_time: float
+    formulas: list = dataclasses.field(default_factory=list)
+    media: str = "screen"
+    width: int = 0
 
     @property
     def broken_images(self) -> list:
         return [i for i in self.images if not (i["complete"] and i["natural_width"] > 0)]
+
+    @property
+    def clipped_formulas(self) -> list:
+        """Equation numbers (with the column when not the formula's only one) of the
+        formulas whose content is clipped, in page order, each once."""
+        return clipped_labels(self.formulas)
+
+
+def clipped_labels(formulas: list) -> list:
+    """``"II.82 derived"``-style labels of the clipped formulas, in order, each once."""
+    out: list[str] = []
+    for f in formulas:
+        if f.get("clipped"):
+            label = f"{f.get('eq') or '?'} {f.get('role') or 'formula'}".strip()
+            if label not in out:
+                out.append(label)
+    return out
 
 
 class _Pipe:
@@ -188,11 +227,49 @@ class _Pipe:
             self.proc.stderr.close()
 
 
-_PAGE_FACTS = """JSON.stringify({
-  title: document.title,
-  images: Array.from(document.images).map(i => ({alt: i.alt, natural_width: i.naturalWidth, complete: i.complete})),
-  sections: Array.from(document.querySelectorAll('section')).map(s => s.id)
-})"""
+#: What the page says about itself, as one JSON string.  A formula is clipped when
+#: its content is larger than the part of it one can see: wider (scrollWidth >
+#: clientWidth) or higher than its own box where that box does not scroll, or
+#: reaching past the visible box of a container (an ancestor that hides or scrolls
+#: its overflow, the table cell it stands in, or the page).  On screen a box with
+#: overflow auto or scroll can be scrolled, so only hidden/clip hides content; on
+#: paper nothing scrolls, so any overflow other than visible does.
+_PAGE_FACTS = """(() => {
+  const print = matchMedia('print').matches;
+  const hides = v => print ? v !== 'visible' : (v === 'hidden' || v === 'clip');
+  const page = document.documentElement;
+  const formulas = Array.from(document.querySelectorAll('.formula')).map(el => {
+    const row = el.closest('[id^="eq-"]');
+    const cell = el.closest('td, th');
+    const role = el.closest('.exact') ? 'exact' : (cell && cell.dataset.label) || '';
+    const cs = getComputedStyle(el);
+    const box = el.getBoundingClientRect();
+    let reason = '';
+    if (el.scrollWidth > el.clientWidth + 1 && hides(cs.overflowX))
+      reason = `content ${el.scrollWidth} px wide in a box of ${el.clientWidth} px with overflow-x ${cs.overflowX}`;
+    else if (el.scrollHeight > el.clientHeight + 1 && hides(cs.overflowY))
+      reason = `content ${el.scrollHeight} px high in a box of ${el.clientHeight} px with overflow-y ${cs.overflowY}`;
+    // Where the content ends: a box that does not show its overflow keeps it inside.
+    const right = cs.overflowX === 'visible' ? box.left + el.scrollWidth : box.right;
+    for (let a = el.parentElement; a && !reason; a = a.parentElement) {
+      const isCell = a === cell, isPage = a === page;
+      if (!(isCell || isPage || hides(getComputedStyle(a).overflowX))) continue;
+      const visible = isPage ? page.clientWidth : a.getBoundingClientRect().left + a.clientLeft + a.clientWidth;
+      if (right > visible + 1)
+        reason = `content reaches ${Math.round(right)} px, past the visible edge of ` +
+                 `${isPage ? 'the page' : '<' + a.tagName.toLowerCase() + (a.className ? ' class=' + a.className : '') + '>'} ` +
+                 `at ${Math.round(visible)} px`;
+    }
+    return {eq: row ? row.id.slice(3) : '', role, scroll_width: el.scrollWidth, client_width: el.clientWidth,
+            overflow_x: cs.overflowX, clipped: reason !== '', reason};
+  });
+  return JSON.stringify({
+    title: document.title,
+    images: Array.from(document.images).map(i => ({alt: i.alt, natural_width: i.naturalWidth, complete: i.complete})),
+    sections: Array.from(document.querySelectorAll('section')).map(s => s.id),
+    formulas, media: print ? 'print' : 'screen', width: page.clientWidth
+  });
+})()"""
 
 
 def _errors(events: list[dict]) -> list[str]:
@@ -210,14 +287,33 @@ def _errors(events: list[dict]) -> list[str]:
     return out
 
 
-def inspect_page(path: str | Path, timeout: float = LOAD_TIMEOUT) -> PageCheck:
-    """Open ``path`` in headless Chromium and report images, sections and errors.
+def inspect_page(path: str | Path, timeout: float = LOAD_TIMEOUT, media: str = "screen",
+                 width: int | None = None) -> PageCheck:
+    """Open ``path`` in headless Chromium and report images, sections, formulas and errors.
+
+    Parameters
+    ----------
+    path : path
+        The HTML file.
+    timeout : float
+        Seconds to wait for the load event.
+    media : {"screen", "print"}
+        The CSS media to lay the page out for; ``"print"`` is what ``riser report
+        --pdf`` prints (the formulas' check then counts scrolling boxes as clipped).
+    width : int, optional
+        Viewport width [CSS px]; default :data:`SCREEN_SIZE` on screen and
+        :data:`PRINT_WIDTH` in print.
 
     Raises
     ------
     BrowserError
         Chromium missing, or no load event within ``timeout`` seconds.
+    ValueError
+        For another ``media``.
     """
+    if media not in ("screen", "print"):
+        raise ValueError(f"media must be 'screen' or 'print', not {media!r}")
+    width = width or (PRINT_WIDTH if media == "print" else SCREEN_SIZE[0])
     binary = _require_chromium()
     url = Path(path).resolve().as_uri()
     with tempfile.TemporaryDirectory(prefix="riser-chromium-") as profile:
@@ -227,6 +323,11 @@ def inspect_page(path: str | Path, timeout: float = LOAD_TIMEOUT) -> PageCheck:
             session = pipe.call("Target.attachToTarget", {"targetId": target, "flatten": True})["sessionId"]
             for domain in ("Page.enable", "Runtime.enable", "Log.enable"):
                 pipe.call(domain, session=session)
+            # Layout depends on the viewport and the media: fix both before loading.
+            pipe.call("Emulation.setDeviceMetricsOverride",
+                      {"width": width, "height": SCREEN_SIZE[1], "deviceScaleFactor": 1, "mobile": False},
+                      session=session)
+            pipe.call("Emulation.setEmulatedMedia", {"media": media}, session=session)
             t0 = time.monotonic()
             nav = pipe.call("Page.navigate", {"url": url}, session=session)
             if nav.get("errorText"):
@@ -240,7 +341,8 @@ def inspect_page(path: str | Path, timeout: float = LOAD_TIMEOUT) -> PageCheck:
             errors = _errors(pipe.events)
         finally:
             pipe.close()
-    return PageCheck(url, facts["title"], facts["images"], facts["sections"], errors, load_time)
+    return PageCheck(url, facts["title"], facts["images"], facts["sections"], errors, load_time,
+                     facts["formulas"], facts["media"], facts["width"])
 
 
 def print_pdf(path: str | Path, pdf: str | Path, timeout: float = 180.0) -> Path:

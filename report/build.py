@@ -30,12 +30,14 @@ import base64
 import collections
 import dataclasses
 import datetime as _dt
+import html
 import importlib
 import importlib.metadata
 import io
 import os
 import pkgutil
 import platform
+import re
 import subprocess
 from pathlib import Path
 from typing import Any, Callable, Iterable
@@ -207,10 +209,146 @@ class Math:
     ok: bool
 
 
-def render_math(tex: str) -> Math:
-    """Convert LaTeX to inline MathML; degrade to the LaTeX source in ``<code>``.
+MATHML_NS = "http://www.w3.org/1998/Math/MathML"
 
-    A conversion fails when latex2mathml raises, or when a backslash survives in
+#: Operators of the outermost row after which a formula may wrap (relations, the
+#: comma between the relations of a tuple) and before which it may wrap (binary
+#: plus and minus), as in displayed TeX.
+BREAK_AFTER = frozenset("=,")
+BREAK_BEFORE = frozenset("+\u2212")
+
+
+_TAG = re.compile(r"<(/?)([A-Za-z][\\w:.-]*)[^>]*?(/?)>")
+
+
+def _top_level_children(row: str) -> list[str]:
+    """The child elements of a MathML row's content, as source slices (kept verbatim)."""
+    children, depth, begin = [], 0, None
+    for m in _TAG.finditer(row):
+        closing, _, empty = m.group(1), m.group(2), m.group(3)
+        if not closing and depth == 0:
+            begin = m.start()
+        if closing:
+            depth -= 1
+        elif not empty:
+            depth += 1
+        if depth == 0 and begin is not None:
+            children.append(row[begin:m.end()])
+            begin = None
+    return children
+
+
+def _operator(child: str) -> str | None:
+    """The text of an ``<mo>`` element (entities decoded), None for any other element."""
+    m = re.fullmatch(r"<mo\b[^>]*>(.*)</mo>", child, re.DOTALL)
+    return html.unescape(m.group(1)).strip() if m else None
+
+
+_FENCE = re.compile(r'<mo\b[^>]*\bfence="true"[^>]*\bform="(prefix|postfix)"')
+
+
+def _is_fence(child: str, form: str) -> bool:
+    m = _FENCE.match(child)
+    return bool(m) and m.group(1) == form
+
+
+def _ends_operand(child: str | None) -> bool:
+    """Whether ``child`` closes an operand, so that a plus or minus after it is binary."""
+    return child is not None and (_operator(child) is None or _is_fence(child, "postfix"))
+
+
+def _has_break(children: list[str]) -> bool:
+    """Whether a binary plus or minus stands among ``children`` (at their level)."""
+    return any(_operator(c) in BREAK_BEFORE and _ends_operand(p) for p, c in zip(children, children[1:]))
+
+
+#: A bracketed group of more tokens (identifiers, numbers, operators) than this is
+#: opened so that it may wrap inside; a shorter one, e.g. ``(J^xx - J^yy)``, stays on
+#: one line, since a break inside it reads worse than one before or after it.
+OPEN_GROUP_TOKENS = 16
+
+_TOKEN = re.compile(r"<m[ino]\b")
+
+
+def _open_fences(children: list[str]) -> list[str]:
+    """Children with every long bracketed group that holds a sum opened into its parts.
+
+    ``c (a + b + ...)`` is one row ``c``, ``<mrow>( a + b + ... )</mrow>``; opened,
+    its pluses are breaks like those outside the brackets (the brackets are
+    stretchy operators, so each still fits what its piece holds).  Groups without
+    a sum, or shorter than :data:`OPEN_GROUP_TOKENS`, stay whole.
+    """
+    out: list[str] = []
+    for child in children:
+        inner = re.fullmatch(r"<mrow>(.*)</mrow>", child, re.DOTALL)
+        parts = _top_level_children(inner.group(1)) if inner else []
+        if (len(parts) >= 2 and _is_fence(parts[0], "prefix") and _is_fence(parts[-1], "postfix")
+                and "".join(parts) == inner.group(1) and len(_TOKEN.findall(child)) > OPEN_GROUP_TOKENS):
+            body = _open_fences(parts[1:-1])
+            if _has_break(body):
+                out.extend([parts[0], *body, parts[-1]])
+                continue
+        out.append(child)
+    return out
+
+
+def mathml_pieces(mathml: str) -> list[str]:
+    """Split one MathML formula into ``<math>`` pieces between which a line may wrap.
+
+    Browsers do not break MathML across lines, so a long formula would be wider
+    than its table cell or page.  The outermost row is cut after a relation or a
+    tuple's comma and before a binary plus or minus; every piece is a complete
+    ``<math>`` element, and the page puts them side by side, wrapping where the
+    width ends.  A binary operator that starts a piece is marked ``form="infix"``
+    so it keeps its spacing (the first child of a row would be read as a sign).
+    Brackets around a sum are opened (:func:`_open_fences`) so that the sum can
+    wrap too; fractions, scripts and matrices are never cut, and the elements
+    are copied verbatim.
+
+    Parameters
+    ----------
+    mathml : str
+        One ``<math>`` element whose content is one ``<mrow>``, as latex2mathml
+        writes it.
+
+    Returns
+    -------
+    list of str
+        The pieces; ``[mathml]`` when there is nothing to cut or another shape.
+    """
+    m = re.fullmatch(r"(<math\b[^>]*>)<mrow>(.*)</mrow></math>", mathml.strip(), re.DOTALL)
+    if not m:
+        return [mathml]
+    head, children = m.group(1), _top_level_children(m.group(2))
+    if "".join(children) != m.group(2):  # text outside elements: not a plain row
+        return [mathml]
+    children = _open_fences(children)
+    pieces: list[list[str]] = [[]]
+    previous: str | None = None
+    for child in children:
+        op = _operator(child)
+        if op in BREAK_BEFORE and _ends_operand(previous) and pieces[-1]:
+            child = child.replace("<mo", '<mo form="infix"', 1) if "form=" not in child else child
+            pieces.append([])
+        if child.startswith("<mspace") and not pieces[-1] and len(pieces) > 1:
+            pieces[-2].append(child)  # the quad after a comma ends its line, not starts the next
+        else:
+            pieces[-1].append(child)
+        if op in BREAK_AFTER:
+            pieces.append([])
+        previous = child
+    pieces = [p for p in pieces if p]
+    if len(pieces) <= 1:
+        return [mathml]
+    return [f"{head}<mrow>{''.join(p)}</mrow></math>" for p in pieces]
+
+
+def render_math(tex: str) -> Math:
+    """Convert LaTeX to MathML that wraps; degrade to the LaTeX source in ``<code>``.
+
+    The MathML is cut into pieces (:func:`mathml_pieces`) joined by ``<wbr>``, so
+    that a long formula wraps inside its cell instead of running past it.  A
+    conversion fails when latex2mathml raises, or when a backslash survives in
     its output (it passes unknown commands such as ``\\foo`` through as text).
 
     Parameters
@@ -231,7 +369,7 @@ def render_math(tex: str) -> Math:
         mathml = None
     if mathml is None or "\\" in mathml:
         return Math(tex, Markup('<code class="tex">{}</code>').format(tex), False)
-    return Math(tex, Markup(mathml), True)
+    return Math(tex, Markup("<wbr>".join(mathml_pieces(mathml))), True)
 
 
 # ----------------------------------------------------------------------------

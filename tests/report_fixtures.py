@@ -84,3 +84,49 @@ def records() -> list[Record]:
         rec("misc.something", "", 1.0, 1.0, True),
     ]
     return out
+
+
+def long_ledger_records() -> list[dict]:
+    """Ledger records whose formulas are as long as the seed's longest (II.100, II.41,
+    II.94, the exact II.10) and a long formula that does not convert to MathML.
+
+    The LaTeX is written by the ledger's own :func:`derivation.ledger.to_latex`, so the
+    shapes (sums in brackets, tuples of matrices, matrices of fractions) are the
+    ledger's.
+    """
+    import sympy as sp
+    from derivation.ledger import to_latex
+
+    J = sp.symbols("J^xx J^yy J^zz J_i^xx J_i^yy J_i^zz", real=True)
+    w = sp.symbols("omega^zeta omega^xi omega^eta Omega^zeta Omega^xi Omega^eta", real=True)
+    c, e, lhs = sp.symbols("c e dHC_dt", real=True)
+    # II.100: a sum of products, with a bracketed sum inside a bracketed sum
+    nested = sp.Mul(c, sp.Add(*[J[k] * sp.Add(*[2 * w[j] * w[(j + k) % 6] for j in range(4)]) for k in range(3)],
+                              evaluate=False), evaluate=False)
+    long_sum = sp.Eq(lhs, sp.Add(*[J[i % 6] * w[i % 6] * w[(i + 1) % 6] * c ** (i % 3) for i in range(24)]) + nested)
+    # II.41: a tuple of three matrix equations
+    col = sp.Matrix([w[0] * sp.cos(w[1]) * sp.sin(w[2]) - w[3] * sp.sin(w[4]),
+                     w[1] * sp.cos(w[2]) * sp.cos(w[0]) + w[4] * sp.sin(w[5]), 0])
+    tup = tuple(sp.Eq(sp.Matrix(sp.symbols(f"a{k}:3")), col * (k + 1)) for k in range(3))
+    # II.94: a matrix equation with long rows
+    rows = sp.Matrix([sp.Add(*[J[(i + j) % 6] * w[j] * w[(i + 2 * j) % 6] for j in range(6)]) for i in range(3)])
+    wide = sp.Eq(rows, sp.zeros(3, 1))
+    # II.10 exact: a matrix of fractions
+    exact = sp.Eq(sp.Matrix(w[3:]), sp.Matrix([(w[0] * sp.sin(w[1]) * sp.cos(w[2]) + w[2] * sp.cos(w[1])) / (e + 1)
+                                               for _ in range(3)]))
+
+    def record(eq, printed, derived, exact_=""):
+        return {"eq": eq, "section": "II.12", "title": "long", "status": "verified", "printed": printed,
+                "derived": derived, "exact": exact_, "note": "n", "agree": True, "check": "symbolic",
+                "check_detail": "difference expands to zero"}
+
+    unparsable = r"\nosuchcommand{x} = " + " + ".join(rf"J_{{{i}}} \omega^{{{i}}}" for i in range(90))
+    return [
+        record("II.41", to_latex(tup), to_latex(tup)),
+        record("II.94", to_latex(wide), to_latex(wide)),
+        record("II.100", to_latex(long_sum), to_latex(long_sum)),
+        record("II.10", to_latex(sp.Eq(sp.Matrix(w[3:]), sp.Matrix(w[:3]))), to_latex(sp.Eq(sp.Matrix(w[3:]),
+                                                                                               sp.Matrix(w[:3]))),
+               to_latex(exact)),
+        record("II.7", unparsable, to_latex(long_sum)),
+    ]

@@ -119,6 +119,38 @@ def test_render_math_degrades_to_code(tex):
     assert "<b>" not in m.html  # the source is escaped, not interpreted
 
 
+def _pieces(tex: str) -> list[str]:
+    return B.render_math(tex).html.split("<wbr>")
+
+
+def test_a_long_formula_is_cut_into_math_pieces_that_wrap():
+    tex = r"a = b + c - d,\quad e = - f - \frac{g}{h}"
+    pieces = _pieces(tex)
+    # after each relation and comma, before each binary plus or minus
+    assert len(pieces) == 7
+    assert all(p.startswith("<math") and p.endswith("</math>") and p.count("<math") == 1 for p in pieces)
+    # nothing lost or added: the pieces' rows are the formula's row, in order
+    whole = B._latex_to_mathml(tex)
+    rows = "".join(re.fullmatch(r"<math[^>]*><mrow>(.*)</mrow></math>", p).group(1) for p in pieces)
+    assert rows.replace(' form="infix"', "") == re.fullmatch(r"<math[^>]*><mrow>(.*)</mrow></math>", whole).group(1)
+    # a binary operator starting a piece keeps its spacing; the sign after "=" is a sign
+    assert pieces[2].count('form="infix"') == 1 and pieces[3].count('form="infix"') == 1
+    assert 'form="infix"' not in pieces[5]
+    # the quad after the comma ends its line
+    assert pieces[3].endswith('<mspace width="1em" /></mrow></math>')
+
+
+def test_brackets_open_only_around_long_sums():
+    short = _pieces(r"x = c \left(a - b\right)")
+    assert len(short) == 2  # "x =" and "c (a - b)": a short bracket stays whole
+    terms = " + ".join(f"a_{{{i}}} b_{{{i}}}" for i in range(8))
+    long = _pieces(rf"x = c \left({terms}\right) + d")
+    assert len(long) == 1 + 8 + 1
+    # matrices, fractions and scripts are never cut
+    assert len(_pieces(r"\left[\begin{matrix}a + b\\c - d\end{matrix}\right]")) == 1
+    assert len(_pieces(r"\frac{a + b + c}{d - e}")) == 1
+
+
 def test_render_math_empty_is_empty_and_ok():
     assert B.render_math("") == B.Math("", "", True)
 

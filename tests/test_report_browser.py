@@ -1,4 +1,5 @@
-"""The built report in a real browser (headless Chromium): images load, sections are there, no errors.
+"""The built report in a real browser (headless Chromium): images load, sections are there,
+no formula is clipped (on screen or on paper), no errors.
 
 Runs wherever Chromium is installed (``make browser`` installs Debian's
 ``chromium``).  Outside CI a machine without it skips these tests; under
@@ -17,7 +18,7 @@ from report import build as B
 from riser import cli
 from verification.records import write_records
 
-from report_fixtures import records
+from report_fixtures import long_ledger_records, records
 
 SECTIONS = ["dashboard", "ledger", "mms", "limits", "dynamics", "speed", "hard", "variants", "other"]
 
@@ -54,6 +55,52 @@ def test_report_loads_in_chromium_without_errors(chromium, built):
     assert check.broken_images == []
     assert all(i["natural_width"] > 100 for i in check.images)
     assert check.errors == []
+
+
+@pytest.fixture
+def long_formulas(tmp_path):
+    """index.html of a ledger whose formulas are as long as the seed's longest."""
+    recs = long_ledger_records()
+    section = B.Section(name="ledger", title="Ledger", template="ledger.html.j2",
+                        load=lambda record_set: {"ledger": recs, "records": []},
+                        prepare=B.SECTIONS["ledger"].prepare, command="riser ledger --json")
+    return B.build_report(tmp_path / "long", sections=[section], records=B.RecordSet([], {}, None, "test")), recs
+
+
+@pytest.mark.parametrize("media, width", [("screen", 1280), ("screen", 900), ("print", None)])
+def test_no_formula_is_clipped(chromium, long_formulas, media, width):
+    """Long sums wrap, wide matrices scroll on screen, and on paper everything fits the page."""
+    index, recs = long_formulas
+    check = browser.inspect_page(index, media=media, width=width)
+    assert check.media == media
+    # printed and derived of each row, and the one exact form
+    assert len(check.formulas) == 2 * len(recs) + 1
+    assert {f["eq"] for f in check.formulas} == {r["eq"] for r in recs}
+    assert check.clipped_formulas == [], [f["reason"] for f in check.formulas if f["clipped"]]
+    assert check.errors == []
+
+
+def test_the_check_sees_clipped_formulas(chromium, tmp_path):
+    # Guard the guard: content hidden by its own box, by a container, or running
+    # past its cell is clipped; a box that scrolls is not, except on paper.
+    wide = '<span style="display:inline-block;width:900px">x</span>'
+    page = tmp_path / "clipped.html"
+    page.write_text(
+        '<!DOCTYPE html><html><head><title>clipped</title></head><body><table style="table-layout:fixed;width:600px">'
+        f'<tr id="eq-II.1"><td data-label="derived"><div class="formula" style="overflow:hidden">{wide}</div></td></tr>'
+        f'<tr id="eq-II.2"><td data-label="derived"><div style="overflow:hidden"><div class="formula">{wide}</div>'
+        '</div></td></tr>'
+        f'<tr id="eq-II.3"><td data-label="derived"><div class="formula">{wide}</div></td></tr>'
+        f'<tr id="eq-II.4"><td data-label="derived"><div class="formula" style="overflow-x:auto">{wide}</div></td></tr>'
+        '<tr id="eq-II.5"><td data-label="derived"><div class="formula">short</div></td></tr>'
+        '</table></body></html>')
+    screen = browser.inspect_page(page, width=1200)
+    assert screen.clipped_formulas == ["II.1 derived", "II.2 derived", "II.3 derived"]
+    assert "overflow-x hidden" in screen.formulas[0]["reason"]
+    on_paper = browser.inspect_page(page, media="print")
+    assert on_paper.clipped_formulas == ["II.1 derived", "II.2 derived", "II.3 derived", "II.4 derived"]
+    with pytest.raises(ValueError, match="media"):
+        browser.inspect_page(page, media="tv")
 
 
 def test_the_check_sees_broken_images_and_console_errors(chromium, tmp_path):
