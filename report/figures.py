@@ -30,6 +30,30 @@ ROLES = ("computed", "reference")
 MAX_POINTS = 5000
 FIGSIZE = (6.4, 4.0)
 DPI = 96
+#: Font size of a figure's title [pt].
+TITLE_FONTSIZE = 10
+#: Average width of a character of the title font, in units of its size (DejaVu
+#: Sans, matplotlib's default, is about 0.55-0.6 em wide on running text).
+TITLE_CHAR_EM = 0.6
+
+
+def title_width(figsize: tuple[float, float] = FIGSIZE, fontsize: float = TITLE_FONTSIZE) -> int:
+    """Characters of title per line that fit across a figure ``figsize`` inches wide.
+
+    The axes' title is centred over the whole figure (constrained layout), and a
+    line longer than the figure is cut at its edges: 72 pt per inch over the
+    average character width, less a little for the margins.
+    """
+    return max(20, int(figsize[0] * 72 / (TITLE_CHAR_EM * fontsize)) - 4)
+
+
+def wrap_title(title: str, width: int | None = None) -> str:
+    """``title`` broken into lines of at most ``width`` characters (at spaces; existing
+    line breaks kept), so that no line is wider than the figure."""
+    import textwrap
+    width = width or title_width()
+    return "\n".join(textwrap.fill(line, width, break_long_words=False, break_on_hyphens=False) or line
+                     for line in title.split("\n"))
 
 
 class SpecError(ValueError):
@@ -111,6 +135,14 @@ def _kept(x: list[float], y: list[float], log_x: bool, log_y: bool) -> tuple[lis
 
 def figure_png(spec: Mapping) -> tuple[bytes, int]:
     """PNG bytes of a validated spec, and the number of points dropped."""
+    fig, dropped = build_figure(spec)
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
+    return buf.getvalue(), dropped
+
+
+def build_figure(spec: Mapping):
+    """The matplotlib Figure of a spec (validated here), and the number of points dropped."""
     from matplotlib.figure import Figure  # no pyplot: no GUI backend, no global state
 
     spec = validate(spec)
@@ -154,12 +186,10 @@ def figure_png(spec: Mapping) -> tuple[bytes, int]:
     ax.set_xlabel(spec["x_label"])
     ax.set_ylabel(spec["y_label"])
     title = spec["title"] + (f"\n({dropped} point(s) not drawn: non-finite or <= 0 on a log axis)" if dropped else "")
-    ax.set_title(title, fontsize=10)
+    ax.set_title(wrap_title(title), fontsize=TITLE_FONTSIZE)
     ax.grid(True, which="major", alpha=0.3)
     ax.legend(fontsize=8)
-    buf = io.BytesIO()
-    fig.savefig(buf, format="png", dpi=DPI, metadata={"Software": None})
-    return buf.getvalue(), dropped
+    return fig, dropped
 
 
 #: Drawn figures by the spec's JSON text (filled by :func:`predraw`).

@@ -3,13 +3,19 @@
 Nothing here runs a case or judges a number: ``passed`` and every value come
 from the records (:class:`verification.records.Record`).  What is done here is
 arrangement -- grouping, sorting, formatting numbers as text -- and drawing the
-records' own figure specs (:mod:`report.figures`), plus a few figures assembled
-from several records' values (a stability map u_cr(beta), a work-precision
-diagram per problem, a curve over a case's parameter), every point of which is a
-record's value or reference.
+records' own figure specs (:mod:`report.figures`; a spec several records carry
+is drawn once), plus a few figures assembled from several records' values (a
+stability map u_cr(beta), a work-precision diagram per problem whose records
+draw none, a curve over a case's parameter), every point of which is a record's
+value or reference.  Model variants named by a hash of their features are also
+said in words (:func:`variant_words`).
 """
 from __future__ import annotations
 
+import dataclasses
+import functools
+import itertools
+import json
 import math
 import re
 from typing import Any, Iterable, Mapping, Sequence
@@ -81,10 +87,117 @@ def claim(record) -> str:
     return f"|v - ref| <= {tol}"
 
 
+# --------------------------------------------------------------------------- #
+# model variants in words                                                     #
+# --------------------------------------------------------------------------- #
+#: How each load model reads (derivation.features.LOAD_MODELS).
+LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed"}
+#: Prefix of the variants named by the hash of their features (derivation.features.variant_name).
+HASHED_PREFIX = "variant_"
+
+
+def variant_words(features: Mapping | None) -> str:
+    """A variant's features as words, e.g. ``"planar static rod, seabed, strip loads (current)"``.
+
+    Parameters
+    ----------
+    features : mapping or None
+        ``derivation.features.Features.as_dict()`` of the variant (as the records
+        carry it): planar, dynamic, bending, torsion, internal_flow,
+        rotary_inertia, varying_rigidity, loads, tension_strain.
+
+    Returns
+    -------
+    str
+        The kind of model (planar or 3-D, static or dynamic, rod or cable), then
+        the terms it keeps and its loads; the seed's tension-strain law (C.21) is
+        not named, the other is.  ``""`` without features.
+    """
+    if not isinstance(features, Mapping) or not features:
+        return ""
+    f = features
+    kind = " ".join(["planar" if f.get("planar") else "3-D", "dynamic" if f.get("dynamic") else "static",
+                     "rod" if f.get("bending", True) else "cable"])
+    kept = [words for key, words in (("torsion", "torsion"), ("internal_flow", "internal flow"),
+                                     ("rotary_inertia", "rotary inertia"),
+                                     ("varying_rigidity", "varying rigidity"))
+            # torsion has no effect in a planar model: not a feature of it
+            if f.get(key) and not (key == "torsion" and f.get("planar"))]
+    loads = [LOAD_WORDS.get(str(ld), f"{ld} loads") for ld in sorted(_as_list(f.get("loads")))]
+    law = [] if f.get("tension_strain", "C.21") == "C.21" else [f"tension-strain law {f['tension_strain']}"]
+    return ", ".join([kind, *kept, *loads, *law])
+
+
+def _feature_domains() -> dict[str, list]:
+    """Every value each field of derivation.features.Features can take."""
+    from derivation import features as DF  # SymPy-free: names and hashes of feature sets only
+    domains: dict[str, list] = {}
+    for field in dataclasses.fields(DF.Features):
+        if field.name == "loads":
+            domains[field.name] = [c for k in range(len(DF.LOAD_MODELS) + 1)
+                                   for c in itertools.combinations(DF.LOAD_MODELS, k)]
+        elif field.name == "tension_strain":
+            domains[field.name] = list(DF.TENSION_STRAIN_LAWS)
+        elif isinstance(field.default, bool):
+            domains[field.name] = [False, True]
+        else:  # a field of another kind: only its default is known here
+            domains[field.name] = [field.default]
+    return domains
+
+
+@functools.lru_cache(maxsize=1)
+def _features_by_name() -> dict[str, dict]:
+    """Variant name -> features, for every feature set (a few thousand, hashed once).
+
+    A hashed name (``variant_<key>``) cannot be read back; records made before
+    the cases stored their features still name their variants, so the report
+    names them by finding the feature set whose name it is.
+    """
+    from derivation import features as DF
+    domains = _feature_domains()
+    out: dict[str, dict] = {}
+    for values in itertools.product(*domains.values()):
+        try:
+            feats = DF.Features(**dict(zip(domains, values)))
+        except ValueError:  # a combination the model does not have (a dynamic cable)
+            continue
+        out.setdefault(DF.variant_name(feats), feats.as_dict())
+    return out
+
+
+def known_features(name: str) -> dict | None:
+    """The features of the variant called ``name`` (a preset or ``variant_<key>``), or None."""
+    try:
+        return _features_by_name().get(name)
+    except ImportError:  # the report of records alone, without the derivation package
+        return None
+
+
+def named_variant(name: str, features: Mapping | None = None) -> str:
+    """Words for the variant ``name``: from ``features`` when given, else from its name."""
+    return variant_words(features if isinstance(features, Mapping) and features else known_features(name))
+
+
+def record_variant_words(record) -> str:
+    """Words for a record's variant when it is named by a hash ("" for any other variant).
+
+    The record's own ``details["features"]`` are used when they describe its
+    variant (a model-variant record's ``features`` are those of
+    ``details["variant"]``, not of its ``variant`` field).
+    """
+    name = record.variant
+    if not name.startswith(HASHED_PREFIX):
+        return ""
+    d = record.details
+    own = d.get("features") if d.get("variant", name) == name else None
+    return named_variant(name, own)
+
+
 def record_row(record) -> dict:
     """The row of one record in a table."""
     d = record.details
-    return {"case": record.case, "variant": record.variant, "metric": record.metric,
+    return {"case": record.case, "variant": record.variant, "variant_words": record_variant_words(record),
+            "metric": record.metric,
             "value": fmt(record.value), "reference": fmt(record.reference), "tolerance": fmt(record.tolerance, 3),
             "claim": claim(record), "units": record.units, "mark": mark(record.passed),
             "wall_time": fmt(record.wall_time, 3), "command": str(d.get("command", "")),
@@ -114,10 +227,44 @@ def draw_figures(record) -> list[F.Drawn]:
     return [F.draw(_with_command(spec, record)) for spec in specs]
 
 
+def distinct_figures(records: Iterable) -> list[F.Drawn]:
+    """The records' own figures, each distinct spec drawn once (first-seen order).
+
+    A case that measures several things about one computation gives each record
+    the same figure (every solver of a work-precision study carries the study's
+    diagram, so that a record read alone still has it); drawn per record, the
+    page would show that figure once per record.
+    """
+    seen: set[str] = set()
+    out: list[F.Drawn] = []
+    for r in records:
+        specs = r.details.get("figures") or []
+        if not isinstance(specs, list):
+            out.extend(draw_figures(r))  # the error figure says what is wrong
+            continue
+        for spec in specs:
+            spec = _with_command(spec, r)
+            key = json.dumps(spec, sort_keys=True, default=str)
+            if key not in seen:
+                seen.add(key)
+                out.append(F.draw(spec))
+    return out
+
+
 def counts(records: Iterable) -> dict:
     out = {"ok": 0, "fail": 0, "data": 0}
     for r in records:
         out["data" if r.passed is None else ("ok" if r.passed else "fail")] += 1
+    return out
+
+
+def words_once(rows: list[dict]) -> list[dict]:
+    """``rows`` with a variant's words kept on the first of each run of rows of that
+    variant only: a table of ten modes of one model says what the model is once."""
+    out, previous = [], None
+    for row in rows:
+        out.append(row if row["variant"] != previous else {**row, "variant_words": ""})
+        previous = row["variant"]
     return out
 
 
@@ -128,9 +275,10 @@ def group_by_case(records: Sequence) -> list[dict]:
         groups.setdefault(r.case, []).append(r)
     out = []
     for name, rs in groups.items():
-        figs = [f for r in rs for f in draw_figures(r)]
+        figs = distinct_figures(rs)
         figs.extend(parameter_curves(rs))
-        out.append({"case": name, "rows": [record_row(r) for r in rs], "figures": figs, "counts": counts(rs),
+        out.append({"case": name, "rows": words_once([record_row(r) for r in rs]), "figures": figs,
+                    "counts": counts(rs),
                     "command": str(rs[0].details.get("command", "")), "area": rs[0].area,
                     "anchor": re.sub(r"[^A-Za-z0-9_.-]+", "_", f"case-{name}")})
     return out
@@ -281,7 +429,7 @@ def stability_map(records: Sequence) -> dict:
                          "log_x": False, "log_y": False, "kind": "line", "series": series,
                          "command": str(pts[0].details.get("command", "riser verify --area dynamics"))})
     # The records' own figures (e.g. every crossing, the S-shaped parts) come after the map.
-    own = [f for r in pts for f in draw_figures(r)]
+    own = distinct_figures(pts)
     return {"rows": rows, "figure": figure, "figures": own}
 
 
@@ -298,7 +446,9 @@ def _solver_role(solver: str, details: Mapping) -> str:
 
 
 def work_precision(records: Sequence) -> list[dict]:
-    """One diagram per problem: time against error, a series per (solver) record."""
+    """One diagram per problem: the records' own figures when they carry some (each
+    distinct spec once), else time against error assembled from the points, a
+    series per (solver) record."""
     problems: dict[str, list] = {}
     for r in records:
         if r.metric == "work_precision" and isinstance(r.details.get("points"), list):
@@ -316,13 +466,18 @@ def work_precision(records: Sequence) -> list[dict]:
                            "command": str(r.details.get("command", "")),
                            "points": [{"tol": fmt(p.get("tol"), 3), "error": fmt(p.get("error"), 3),
                                        "time_s": fmt(p.get("time_s"), 3), "nodes": fmt(p.get("nodes")),
-                                       "success": fmt(bool(p.get("success", True)))} for p in pts],
-                           "own_figures": draw_figures(r)})
-        metric = str(rs[0].details.get("error_metric", "error"))
-        fig = F.draw({"title": f"Work-precision: {problem}", "x_label": f"{metric} [-]", "y_label": "wall time [s]",
-                      "log_x": True, "log_y": True, "kind": "line", "series": series,
-                      "command": str(rs[0].details.get("command", ""))})
-        out.append({"problem": problem, "figure": fig, "solvers": tables})
+                                       "success": fmt(bool(p.get("success", True)))} for p in pts]})
+        figures = distinct_figures(rs)
+        if not figures:
+            # Nothing drawn by the case: the same points, assembled here.
+            metric = str(rs[0].details.get("error_metric", "error"))
+            figures = [F.draw({"title": f"Work-precision: {problem}", "x_label": f"{metric} [-]",
+                               "y_label": "wall time [s]", "log_x": True, "log_y": True, "kind": "line",
+                               "series": series, "command": str(rs[0].details.get("command", ""))})]
+        # The model the study solves (a hashed variant, in words), said once for the problem.
+        models = dict.fromkeys((r.variant, record_variant_words(r)) for r in rs)
+        out.append({"problem": problem, "figures": figures, "solvers": tables,
+                    "models": [{"variant": v, "words": w} for v, w in models if w]})
     return out
 
 
@@ -365,7 +520,10 @@ def prepare_variants(records: Sequence) -> dict:
     for r in records:
         d = r.details
         feats = d.get("features") if isinstance(d.get("features"), Mapping) else {}
-        rows.append({**record_row(r), "scene": str(d.get("scene", r.variant)), "chosen": str(d.get("variant", "")),
+        chosen, full = str(d.get("variant", "")), str(d.get("full_variant", ""))
+        rows.append({**record_row(r), "scene": str(d.get("scene", r.variant)), "chosen": chosen,
+                     "chosen_words": named_variant(chosen, feats),
+                     "full_words": named_variant(full, d.get("full_features")),
                      "features": ", ".join(f"{k}={v}" for k, v in feats.items()) or "-",
                      "reasons": _as_list(d.get("reasons")), "states": _as_list(d.get("states")),
                      "terms_off": _as_list(d.get("terms_off")), "solve_time": fmt(d.get("solve_time_s"), 3),

@@ -22,6 +22,31 @@ def line_spec(title, x_label="h [m]", y_label="error [-]", log=True, n=5, kind="
             "command": "riser verify -k mms --force"}
 
 
+#: Features of a planar static rod on a seabed under strip loads, as the records carry them
+#: (derivation.features.Features.as_dict()); WP_VARIANT is its hashed name.
+WP_FEATURES = {"planar": True, "dynamic": False, "torsion": False, "internal_flow": False, "rotary_inertia": False,
+               "varying_rigidity": False, "loads": ["seabed", "strip"], "tension_strain": "C.21", "bending": True}
+
+
+def _variant_name(features: dict) -> str:
+    from derivation.features import Features, variant_name
+    return variant_name(Features(**{**features, "loads": tuple(features["loads"])}))
+
+
+WP_VARIANT = _variant_name(WP_FEATURES)
+
+
+def work_precision_spec() -> dict:
+    """The one figure every record of a work-precision study carries (as speed.statics does)."""
+    return {"title": "work-precision, catenary riser: curvature error vs wall time", "x_label": "wall time [s]",
+            "y_label": "max |Omega_eta - ref| / max |Omega_eta| [-]", "log_x": True, "log_y": True, "kind": "line",
+            "series": [{"label": "riser collocation", "x": [0.01, 0.02, 0.04], "y": [1e-4, 1e-7, 1e-10],
+                        "role": "computed"},
+                       {"label": "scipy.integrate.solve_bvp", "x": [0.1, 0.3, 0.9], "y": [1e-4, 1e-6, 1e-8],
+                        "role": "reference"}],
+            "command": "riser bench statics"}
+
+
 def records() -> list[Record]:
     """One or more records of each section's convention, including a failure of each kind."""
     out = [
@@ -52,18 +77,26 @@ def records() -> list[Record]:
                       "log_x": False, "log_y": False, "kind": "argand",
                       "series": [{"label": "mode 1", "x": [3.5, 4.0, 5.0], "y": [0.5, 0.1, -0.2], "role": "computed"}],
                       "command": "riser verify -k root_locus"}]),
-        # speed: work-precision per (problem, solver), and a target
-        rec("speed.statics.collocation", "speed", 1e-10, None, None, variant="collocation", metric="work_precision",
+        # speed: work-precision per (problem, solver), and a target; every record of the
+        # study carries the study's figure and the features of its (hashed) variant
+        rec("speed.statics.collocation", "speed", 1e-10, None, None, variant=WP_VARIANT, metric="work_precision",
             sense="info", problem="catenary riser", solver="riser collocation", error_metric="max relative error",
             points=[{"tol": t, "error": t * 0.3, "time_s": 0.01 / t ** 0.1, "nodes": 50, "success": True}
-                    for t in (1e-4, 1e-6, 1e-8, 1e-10)]),
-        rec("speed.statics.solve_bvp", "speed", 1e-8, None, None, variant="solve_bvp", metric="work_precision",
+                    for t in (1e-4, 1e-6, 1e-8, 1e-10)], features=WP_FEATURES, figures=[work_precision_spec()]),
+        rec("speed.statics.solve_bvp", "speed", 1e-8, None, None, variant=WP_VARIANT, metric="work_precision",
             sense="info", problem="catenary riser", solver="scipy.integrate.solve_bvp",
             error_metric="max relative error",
             points=[{"tol": t, "error": t * 3, "time_s": 0.1 / t ** 0.15, "nodes": 500, "success": t > 1e-9}
-                    for t in (1e-4, 1e-6, 1e-8, 1e-10)]),
-        rec("speed.statics.target", "speed", 6.5, 10.0, False, variant="catenary riser",
-            metric="speedup_vs_solve_bvp_at_1e-8", sense="at_least"),
+                    for t in (1e-4, 1e-6, 1e-8, 1e-10)], features=WP_FEATURES, figures=[work_precision_spec()]),
+        rec("speed.statics.target", "speed", 6.5, 10.0, False, variant=WP_VARIANT,
+            metric="speedup_vs_solve_bvp_at_1e-8", sense="at_least", features=WP_FEATURES,
+            figures=[work_precision_spec()]),
+        # several records of one case with one figure (the case's convergence study)
+        *[rec("dynamics.scene.catenary", "dynamics", 1.0 + k, None, None, variant=WP_VARIANT,
+              metric=f"period mode {k + 1}", sense="info", units="s",
+              figures=[line_spec("catenary riser: convergence of the lowest eigenvalues", "n [-]",
+                                 "max relative change n -> 1.5 n [-]")])
+          for k in range(3)],
         rec("speed.codegen.generated_vs_hand", "speed", 1.2, 2.0, True, metric="time_ratio[generated/hand]",
             sense="at_most"),
         # hard cases

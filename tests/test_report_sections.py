@@ -12,7 +12,7 @@ from report import figures as F
 from report import sections as S
 from verification.records import write_records
 
-from report_fixtures import line_spec, rec, records
+from report_fixtures import WP_FEATURES, WP_VARIANT, line_spec, rec, records, work_precision_spec
 
 
 def _write_record_file(tmp_path):
@@ -89,7 +89,7 @@ def test_dashboard_counts_per_area_and_provenance(page):
     data = S.prepare_dashboard(records(), {})
     mms = [a for a in data["areas"] if a["area"] == "mms"][0]
     assert (mms["ok"], mms["fail"], mms["data"], mms["cases"]) == (1, 1, 0, 2)
-    assert data["totals"] == {"ok": 14, "fail": 5, "data": 3}
+    assert data["totals"] == {"ok": 14, "fail": 5, "data": 6}
     for text in ("abc1234", "riser verify", "Linux-test", "2026-12-13T10:00:00Z", "c" * 64):
         assert text in dash
     # the record's code hash differs from the checkout's: the dashboard says so
@@ -128,6 +128,88 @@ def test_speed_work_precision_and_targets(page):
     (wp,) = S.work_precision(records())
     assert [s["solver"] for s in wp["solvers"]] == ["riser collocation", "scipy.integrate.solve_bvp"]
     assert len(wp["solvers"][1]["points"]) == 4  # the failed point is listed in the table ...
+
+
+def test_each_figure_is_embedded_once(page):
+    # every record of the work-precision study (and of the convergence study) carries
+    # the same figure: it is drawn once
+    uris = re.findall(r'<img src="(data:image/png;base64,[^"]+)"', page)
+    assert len(uris) == len(set(uris))
+    speed = _section(page, "speed")
+    assert speed.count("<img") == 1 and "work-precision, catenary riser: curvature error vs wall time" in speed
+    assert _section(page, "dynamics").count('alt="catenary riser: convergence of the lowest eigenvalues"') == 1
+
+
+def test_work_precision_is_assembled_only_when_the_records_draw_nothing():
+    own = [r for r in records() if r.metric == "work_precision"]
+    (wp,) = S.work_precision(own)
+    assert [f.title for f in wp["figures"]] == [work_precision_spec()["title"]]
+    bare = [rec(r.case, r.area, r.value, r.reference, r.passed, variant=r.variant, metric=r.metric,
+                **{k: v for k, v in r.details.items() if k != "figures"}) for r in own]
+    (wp,) = S.work_precision(bare)
+    assert [f.title for f in wp["figures"]] == ["Work-precision: catenary riser"]
+
+
+def test_hashed_variants_are_named_by_their_features(page):
+    words = "planar static rod, seabed, strip loads (current)"
+    assert S.variant_words(WP_FEATURES) == words
+    # from the record's features, and from the name alone (records made without them)
+    (row,) = [S.record_row(r) for r in records() if r.case == "speed.statics.target"]
+    assert row["variant"] == WP_VARIANT and row["variant_words"] == words
+    assert S.named_variant(WP_VARIANT) == words
+    speed = _section(page, "speed")
+    assert f"Model: <code>{WP_VARIANT}</code> ({words})" in speed  # the work-precision study's model
+    assert f'{WP_VARIANT}<div class="variant-words">{words}</div>' in speed  # the target's row
+    # a case's table names its model once, on the first of its rows
+    dyn = _section(page, "dynamics")
+    assert dyn.count(f'{WP_VARIANT}<div class="variant-words">{words}</div>') == 1
+    assert dyn.count(f"<td>{WP_VARIANT}</td>") == 2
+    # presets and other variants are named as they are
+    assert S.record_row(rec("c", "limits", 1.0, 1.0, True, variant="static2d"))["variant_words"] == ""
+    assert S.named_variant("static2d").startswith("planar static rod")
+    assert S.named_variant("variant_000000000000") == ""
+
+
+def test_variant_words_say_what_the_model_keeps():
+    full = {"planar": False, "dynamic": True, "torsion": True, "internal_flow": True, "rotary_inertia": True,
+            "varying_rigidity": True, "loads": ["general"], "tension_strain": "C.20", "bending": True}
+    assert S.variant_words(full) == ("3-D dynamic rod, torsion, internal flow, rotary inertia, varying rigidity, "
+                                     "general loads, tension-strain law C.20")
+    cable = {**WP_FEATURES, "bending": False, "loads": ["strip"]}
+    assert S.variant_words(cable) == "planar static cable, strip loads (current)"
+    assert S.variant_words(None) == "" and S.variant_words({}) == ""
+
+
+def test_the_model_variants_section_names_the_chosen_and_the_full_model():
+    r = rec("invariance.variants.x", "invariance", 0.0, 0.0, True, variant="scene", scene="x",
+            features=WP_FEATURES, full_variant="static3d")
+    r.details["variant"] = WP_VARIANT  # the chosen variant (rec's own `variant` is the record's)
+    (row,) = S.prepare_variants([r])["rows"]
+    assert row["chosen"] == WP_VARIANT and row["chosen_words"] == "planar static rod, seabed, strip loads (current)"
+    assert row["full_words"].startswith("3-D static rod, torsion")  # a preset: named from its name
+    assert row["variant_words"] == ""  # the record's own variant is "scene"
+
+
+def test_speed_records_carry_the_features_of_their_variant():
+    from test_bench_statics import _fake_benchmark
+    from verification.cases import speed as cs
+    data = _fake_benchmark()
+    for sc in data["scenes"].values():
+        sc["features"] = WP_FEATURES
+    ms = cs.work_precision_measurements(data)
+    assert ms and all(m.details["features"] == WP_FEATURES for m in ms)
+
+
+def test_dimensionless_records_of_the_scene_modes_have_no_time_unit():
+    from verification import registry
+    from verification.registry import Measurement
+    registry.load_case_modules()
+    for case in registry.cases("dynamics.scene.*"):
+        if case.name.count(".") != 2 or case.name.endswith("cantilever_pipe"):
+            continue  # the two scene-mode cases: dynamics.scene.steel_catenary, .lazy_wave
+        change = case._record(Measurement(value=1e-9, reference=0.0, metric="max rel. change n -> 1.5 n"), 0.0, "h")
+        period = case._record(Measurement(value=12.0, reference=None, metric="period mode 1", units="s"), 0.0, "h")
+        assert (change.units, period.units) == ("", "s"), case.name
 
 
 def test_hard_case_matrix(page):
@@ -209,6 +291,31 @@ def test_a_bad_spec_in_a_record_shows_its_error_on_the_page(tmp_path, fake_ledge
     bad = rec("limits.bad_figure", "limits", 0.0, 0.0, True, figures=[{"series": "nope"}])
     page = B.build_report(tmp_path / "b", records=write_records(tmp_path / "r.jsonl", [bad])).read_text()
     assert "figure could not be drawn: series: expected a non-empty list" in page
+
+
+def _title_box(spec):
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    fig, _ = F.build_figure(spec)
+    canvas = FigureCanvasAgg(fig)
+    canvas.draw()
+    return fig.axes[0].title.get_window_extent(canvas.get_renderer()), fig.bbox
+
+
+@pytest.mark.parametrize("title", [
+    "steel_catenary_riser: first 10 modes: work-precision (Chebyshev degree raised), both solvers on the same pencils",
+    "invariance.variants.top_tensioned_sheared_current: chosen variant_4b1d4c561b7d against the full 3-D model "
+    "variant_69782d409baf, positions and tensions along the riser",
+])
+def test_long_figure_titles_are_wrapped_inside_the_figure(title):
+    box, figure = _title_box(line_spec(title))
+    assert figure.x0 <= box.x0 and box.x1 <= figure.x1, (box, figure)
+
+
+def test_wrap_title_breaks_at_spaces_and_keeps_line_breaks():
+    wrapped = F.wrap_title("a " * 60 + "\n(3 point(s) not drawn)", width=30)
+    assert all(len(line) <= 30 for line in wrapped.split("\n"))
+    assert wrapped.endswith("\n(3 point(s) not drawn)")
+    assert F.wrap_title("short") == "short"
 
 
 def test_argand_is_drawn_with_equal_axes():

@@ -691,8 +691,10 @@ def register_cases() -> None:
                   tolerance_reason="see each record", compute=degree_convergence_case))
     for name, path in (("steel_catenary", "scenes/steel_catenary_riser.toml"), ("lazy_wave", "scenes/lazy_wave.toml")):
         register(Case(name=f"dynamics.scene.{name}", area="dynamics", variant="scene",
+                      # No case-wide units: the periods carry their seconds, the resolution
+                      # study's relative change and the stability verdict are numbers.
                       reference="resolution study (n -> 1.5 n) of the scene's own modes", metric="period",
-                      tolerance=1e-8, sense="info", units="s", quick=False,
+                      tolerance=1e-8, sense="info", quick=False,
                       tolerance_reason="periods are data; the convergence record says how well resolved",
                       compute=functools.partial(scene_modes_case, path)))
     register(Case(name="dynamics.scene.cantilever_pipe", area="dynamics", variant="scene",

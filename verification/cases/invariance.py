@@ -130,7 +130,8 @@ def compare_scene(path: str | Path) -> list[Measurement]:
     full = full_features(features)
     if full == features.normalised():
         return [Measurement(value=0.0, reference=None, sense="info", metric="chosen_is_full_3d",
-                            details={**details, "full_variant": name, "full_time_s": wall, "speedup": 1.0,
+                            details={**details, "full_variant": name, "full_features": features.as_dict(),
+                                     "full_time_s": wall, "speedup": 1.0,
                                      "note": "the scene needs the full 3-D model: nothing to compare"})]
     full_solution, full_wall = solve(scene, build_full_problem(setup, full), "full 3-D")
     diff = profile_difference(scene, chosen, full_solution)
@@ -138,7 +139,8 @@ def compare_scene(path: str | Path) -> list[Measurement]:
     tol, reason = tolerance_for(scene, setup.current_from_shape)
     full_name = variant_name(full)
     return [Measurement(value=max(diff["position"], diff["tension"]), reference=0.0, tolerance=tol,
-                        details={**details, "full_variant": full_name, "full_time_s": full_wall,
+                        details={**details, "full_variant": full_name, "full_features": full.as_dict(),
+                                 "full_time_s": full_wall,
                                  "full_states": list(full_solution.setup.module.STATES),
                                  "speedup": full_wall / wall if wall > 0 else None,
                                  "difference": diff, "tolerance_reason": reason,

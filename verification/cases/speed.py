@@ -7,7 +7,8 @@
   target record per scene, ``speedup_vs_solve_bvp_at_1e-8`` (sense ``at_least``,
   reference 10, tolerance 0): solve_bvp's time to a relative curvature error of
   1e-8 over the best solve_static order's, both read off their curves in the
-  same run (:func:`verification.bench.statics.speedups`).
+  same run (:func:`verification.bench.statics.speedups`).  Each record of a
+  scene carries the ``features`` of its variant (the name is their hash).
 * ``speed.statics.static3d_vs_static2d`` -- :func:`verification.bench.variants.measure`
   (``riser bench variants``): ``time_ratio_static3d_over_static2d`` (sense
   ``at_most``, reference 3, tolerance 0) on a planar riser at tol 1e-8, orders 8
@@ -33,6 +34,7 @@ from ..bench import codegen as bc
 from ..bench import modes as bm
 from ..bench import statics as bs
 from ..bench import variants as bv
+from ..records import ROOT
 from ..registry import Case, Measurement, register
 
 STATICS_COMMAND = "riser bench statics"
@@ -74,6 +76,8 @@ def work_precision_measurements(data: dict) -> list[Measurement]:
     out = []
     for scene, sc in data["scenes"].items():
         figure = work_precision_figure(scene, sc["runs"])
+        # What the variant's hashed name stands for, so that the report can say it in words.
+        features = {"features": sc["features"]} if sc.get("features") else {}
         for solver, rows in sc["runs"].items():
             points = [{"tol": float(r["tol"]), "error": float(r["error"]), "time_s": float(r["time"]),
                        "cpu_time_s": float(r.get("cpu_time", math.nan)),
@@ -84,7 +88,7 @@ def work_precision_measurements(data: dict) -> list[Measurement]:
                 value=min(errors) if errors else float("nan"), reference=None, variant=sc["variant"],
                 metric="work_precision", sense="info",
                 details={"problem": scene, "solver": solver, "error_metric": data["error_metric"],
-                         "points": points, "reference_solution": sc["reference"],
+                         "points": points, "reference_solution": sc["reference"], **features,
                          "command": STATICS_COMMAND, "figures": [figure]}))
         speed = sc["speedup"]
         target = sc["target_error"]
@@ -97,14 +101,27 @@ def work_precision_measurements(data: dict) -> list[Measurement]:
                      "time_to_target_s": sc["time_to_target"],
                      "how": "time to the target error read off each work-precision curve (log time "
                             "interpolated in log error between the runs that bracket it), same run",
-                     "tolerance_reason": TARGET_REASON,
+                     "tolerance_reason": TARGET_REASON, **features,
                      "command": STATICS_COMMAND, "figures": [figure]}))
     return out
 
 
+def scene_features(scene: str, variant: str) -> dict | None:
+    """The features of the model the analysis chooses for ``scenes/<scene>.toml``, as a
+    dict (:meth:`derivation.features.Features.as_dict`), or None when they are not
+    those of ``variant`` (the benchmark's variant name)."""
+    import analysis
+    from derivation.features import variant_name
+    features, _ = analysis.choose_features(analysis.load_scene(ROOT / "scenes" / f"{scene}.toml"))
+    return features.as_dict() if variant_name(features) == variant else None
+
+
 def work_precision_case() -> list[Measurement]:
     """The work-precision benchmark of the static solvers on the scenes, as records."""
-    return work_precision_measurements(bs.run_benchmark())
+    data = bs.run_benchmark()
+    for scene, sc in data["scenes"].items():
+        sc.setdefault("features", scene_features(scene, sc["variant"]))
+    return work_precision_measurements(data)
 
 
 def variants_measurements(outs: Sequence[dict]) -> list[Measurement]:
