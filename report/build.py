@@ -292,18 +292,20 @@ def _open_fences(children: list[str]) -> list[str]:
     return out
 
 
-def mathml_pieces(mathml: str) -> list[str]:
-    """Split one MathML formula into ``<math>`` pieces between which a line may wrap.
+def mathml_relations(mathml: str) -> list[list[str]]:
+    """Split one MathML formula into relations, each a list of ``<math>`` pieces
+    between which a line may wrap.
 
     Browsers do not break MathML across lines, so a long formula would be wider
-    than its table cell or page.  The outermost row is cut after a relation or a
-    tuple's comma and before a binary plus or minus; every piece is a complete
-    ``<math>`` element, and the page puts them side by side, wrapping where the
-    width ends.  A binary operator that starts a piece is marked ``form="infix"``
-    so it keeps its spacing (the first child of a row would be read as a sign).
-    Brackets around a sum are opened (:func:`_open_fences`) so that the sum can
-    wrap too; fractions, scripts and matrices are never cut, and the elements
-    are copied verbatim.
+    than its table cell or page.  The outermost row is cut at a tuple's commas
+    into relations, and within a relation after its relation sign and before a
+    binary plus or minus; every piece is a complete ``<math>`` element, and the
+    page puts them side by side, wrapping where the width ends.  A binary
+    operator that starts a piece is marked ``form="infix"`` so it keeps its
+    spacing (the first child of a row would be read as a sign).  Brackets around
+    a long sum are opened (:func:`_open_fences`) so that the sum can wrap too;
+    fractions, scripts and matrices are never cut, and the elements are copied
+    verbatim.
 
     Parameters
     ----------
@@ -313,41 +315,62 @@ def mathml_pieces(mathml: str) -> list[str]:
 
     Returns
     -------
-    list of str
-        The pieces; ``[mathml]`` when there is nothing to cut or another shape.
+    list of list of str
+        The relations' pieces; ``[[mathml]]`` when there is nothing to cut or
+        another shape.
     """
     m = re.fullmatch(r"(<math\b[^>]*>)<mrow>(.*)</mrow></math>", mathml.strip(), re.DOTALL)
     if not m:
-        return [mathml]
+        return [[mathml]]
     head, children = m.group(1), _top_level_children(m.group(2))
     if "".join(children) != m.group(2):  # text outside elements: not a plain row
-        return [mathml]
+        return [[mathml]]
     children = _open_fences(children)
-    pieces: list[list[str]] = [[]]
+    relations: list[list[list[str]]] = [[[]]]
     previous: str | None = None
     for child in children:
         op = _operator(child)
+        pieces = relations[-1]
         if op in BREAK_BEFORE and _ends_operand(previous) and pieces[-1]:
             child = child.replace("<mo", '<mo form="infix"', 1) if "form=" not in child else child
             pieces.append([])
-        if child.startswith("<mspace") and not pieces[-1] and len(pieces) > 1:
-            pieces[-2].append(child)  # the quad after a comma ends its line, not starts the next
+        if child.startswith("<mspace") and not pieces[-1] and (len(pieces) > 1 or len(relations) > 1):
+            # the quad after a comma ends its relation, it does not start the next
+            (pieces[-2] if len(pieces) > 1 else relations[-2][-1]).append(child)
         else:
             pieces[-1].append(child)
-        if op in BREAK_AFTER:
+        if op == ",":
+            relations.append([[]])
+        elif op in BREAK_AFTER:
             pieces.append([])
         previous = child
-    pieces = [p for p in pieces if p]
-    if len(pieces) <= 1:
-        return [mathml]
-    return [f"{head}<mrow>{''.join(p)}</mrow></math>" for p in pieces]
+    relations = [[p for p in rel if p] for rel in relations]
+    relations = [rel for rel in relations if rel]
+    if sum(len(rel) for rel in relations) <= 1:
+        return [[mathml]]
+    return [[f"{head}<mrow>{''.join(p)}</mrow></math>" for p in rel] for rel in relations]
+
+
+def mathml_pieces(mathml: str) -> list[str]:
+    """The ``<math>`` pieces of :func:`mathml_relations`, in order, relations run together."""
+    return [piece for rel in mathml_relations(mathml) for piece in rel]
+
+
+def wrapping_mathml(mathml: str) -> str:
+    """MathML that wraps: the pieces joined by ``<wbr>``, each relation of a tuple
+    in a ``<span class="relation">`` (an inline block: a relation that fits on the
+    rest of a line moves to the next one whole, rather than break after its sign)."""
+    relations = mathml_relations(mathml)
+    if len(relations) == 1:
+        return "<wbr>".join(relations[0])
+    return "<wbr>".join('<span class="relation">' + "<wbr>".join(rel) + "</span>" for rel in relations)
 
 
 def render_math(tex: str) -> Math:
     """Convert LaTeX to MathML that wraps; degrade to the LaTeX source in ``<code>``.
 
-    The MathML is cut into pieces (:func:`mathml_pieces`) joined by ``<wbr>``, so
-    that a long formula wraps inside its cell instead of running past it.  A
+    The MathML is cut into pieces that wrap (:func:`wrapping_mathml`), so that a
+    long formula wraps inside its cell instead of running past it.  A
     conversion fails when latex2mathml raises, or when a backslash survives in
     its output (it passes unknown commands such as ``\\foo`` through as text).
 
@@ -369,7 +392,7 @@ def render_math(tex: str) -> Math:
         mathml = None
     if mathml is None or "\\" in mathml:
         return Math(tex, Markup('<code class="tex">{}</code>').format(tex), False)
-    return Math(tex, Markup("<wbr>".join(mathml_pieces(mathml))), True)
+    return Math(tex, Markup(wrapping_mathml(mathml)), True)
 
 
 # ----------------------------------------------------------------------------

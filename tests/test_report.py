@@ -120,7 +120,7 @@ def test_render_math_degrades_to_code(tex):
 
 
 def _pieces(tex: str) -> list[str]:
-    return B.render_math(tex).html.split("<wbr>")
+    return B.mathml_pieces(B._latex_to_mathml(tex))
 
 
 def test_a_long_formula_is_cut_into_math_pieces_that_wrap():
@@ -138,6 +138,15 @@ def test_a_long_formula_is_cut_into_math_pieces_that_wrap():
     assert 'form="infix"' not in pieces[5]
     # the quad after the comma ends its line
     assert pieces[3].endswith('<mspace width="1em" /></mrow></math>')
+
+
+def test_the_relations_of_a_tuple_wrap_whole_when_they_fit():
+    html = B.render_math(r"a = b + c,\quad d = e").html
+    relations = re.findall(r'<span class="relation">(.*?)</span>', html)
+    assert len(relations) == 2 and html == "<wbr>".join(f'<span class="relation">{r}</span>' for r in relations)
+    assert relations[0].count("<math") == 3 and relations[1].count("<math") == 2
+    # a single relation has no span: its pieces are the whole formula
+    assert B.render_math(r"a = b + c").html.startswith("<math")
 
 
 def test_brackets_open_only_around_long_sums():
