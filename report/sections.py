@@ -333,9 +333,29 @@ def parameter_curves(records: Sequence, min_points: int = 3) -> list[F.Drawn]:
 # --------------------------------------------------------------------------- #
 # dashboard                                                                   #
 # --------------------------------------------------------------------------- #
+def validity_warnings(records: Iterable) -> list[dict]:
+    """The model-validity warnings the records' solutions printed (``details["warnings"]``), once per case.
+
+    Returns
+    -------
+    list of dict
+        ``case``, ``anchor`` (of its first record) and ``warnings`` (the distinct texts, in order),
+        cases in record order.
+    """
+    by_case: dict[str, dict] = {}
+    for r in records:
+        texts = r.details.get("warnings") or []
+        if not texts:
+            continue
+        entry = by_case.setdefault(r.case, {"case": r.case, "anchor": anchor(r), "warnings": []})
+        entry["warnings"].extend(t for t in texts if t not in entry["warnings"])
+    return list(by_case.values())
+
+
 def prepare_dashboard(records: Sequence, meta: Mapping, current_code_hash: str | None = None,
                       source: str = "") -> dict:
-    """Failures first (with their numbers), counts per area, targets, provenance of the records."""
+    """Failures first (with their numbers), counts per area, targets, the model-validity warnings the
+    cases' solutions printed, provenance of the records."""
     by_area: dict[str, list] = {}
     for r in records:
         by_area.setdefault(r.area or "?", []).append(r)
@@ -350,7 +370,7 @@ def prepare_dashboard(records: Sequence, meta: Mapping, current_code_hash: str |
     targets = [record_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
     stale = sorted({r.case for r in records if current_code_hash and r.code_hash and r.code_hash != current_code_hash})
     made = sorted(str(r.details["recorded_at"]) for r in records if r.details.get("recorded_at"))
-    return {"failures": failures, "areas": areas, "totals": counts(records), "n_records": len(records),
+    return {"failures": failures, "validity_warnings": validity_warnings(records), "areas": areas, "totals": counts(records), "n_records": len(records),
             "n_cases": len({r.case for r in records}), "targets": targets, "stale_cases": stale,
             "meta": dict(meta), "source": source, "made_from": made[0] if made else None,
             "made_to": made[-1] if made else None}

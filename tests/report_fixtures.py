@@ -6,6 +6,10 @@ import math
 from verification.records import Record
 
 
+#: A validity warning two records of one case carry (the dashboard lists it once).
+STRAIN_WARNING = "the strain T/EA reaches 0.4 at s = 10 m, beyond the small-strain model's 0.01"
+
+
 def rec(case, area, value, reference, passed, variant="v", metric="m", tolerance=0.0, sense="two_sided",
         units="", **details) -> Record:
     return Record(case=case, variant=variant, metric=metric, value=value, reference=reference, tolerance=tolerance,
@@ -60,9 +64,9 @@ def records() -> list[Record]:
         rec("limits.buckling.elastica.pinned-pinned", "limits", 0.089, 0.089, True, variant="P/P_cr=1.01",
             metric="deflection", tolerance=1e-7),
         rec("limits.buckling.elastica.pinned-pinned", "limits", 0.254, 0.254, True, variant="P/P_cr=1.1",
-            metric="deflection", tolerance=1e-7),
+            metric="deflection", tolerance=1e-7, warnings=[STRAIN_WARNING]),
         rec("limits.buckling.elastica.pinned-pinned", "limits", 0.394, 0.394, True, variant="P/P_cr=1.5",
-            metric="deflection", tolerance=1e-7),
+            metric="deflection", tolerance=1e-7, warnings=[STRAIN_WARNING, "the cable (EI = 0) is in compression"]),
         rec("limits.catenary.cable_suspended", "limits", 1e-12, 0.0, True, metric="max_diff[x, y]/L", tolerance=1e-8,
             figures=[line_spec("catenary shape", "x [m]", "y [m]", log=False)]),
         rec("benchmark.heavy_column.chebyshev", "benchmark", 7.837, 7.837, True, metric="q L^3/EI"),

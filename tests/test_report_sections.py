@@ -358,3 +358,16 @@ def test_no_parameter_curve_for_differences_or_cases_with_their_own_figures():
     assert len(S.parameter_curves(values)) == 1
     own = [rec("c", "limits", 1.1, 1.1, True, variant="P/P_cr=1.1", figures=[line_spec("own")]), *values[1:]]
     assert S.parameter_curves(own) == []
+
+
+def test_the_dashboard_lists_each_cases_validity_warnings_once(page):
+    from report_fixtures import STRAIN_WARNING
+
+    data = S.prepare_dashboard(records(), {})
+    (entry,) = data["validity_warnings"]
+    assert entry["case"] == "limits.buckling.elastica.pinned-pinned"
+    assert entry["warnings"] == [STRAIN_WARNING, "the cable (EI = 0) is in compression"]
+    dash = _section(page, "dashboard")
+    assert "Outside the model&#39;s validity" in dash or "Outside the model's validity" in dash
+    assert dash.count("the strain T/EA reaches 0.4") == 1
+    assert f'href="#{entry["anchor"]}"' in dash
