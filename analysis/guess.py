@@ -14,7 +14,6 @@ import functools
 import math
 
 import numpy as np
-from scipy import optimize
 
 from solvers import catenary
 
@@ -138,6 +137,8 @@ def _piecewise_catenary(scene: Scene, s: np.ndarray, w: np.ndarray, EA: np.ndarr
     def miss(params):
         x, y, _ = shape(params)
         return [(x[-1] - span) / L, (y[-1] - rise) / L]
+
+    from scipy import optimize   # on first use: most guesses need no fit
 
     best = None
     for log_h in (0.0, -2.0, 2.0):  # a few starts: H from 0.1 to 10 times the total weight

@@ -12,7 +12,6 @@ import math
 from typing import Mapping
 
 import numpy as np
-from scipy import optimize
 
 from solvers.collocation import CollocationSolution, StaticResult, segment_values
 
@@ -27,10 +26,12 @@ from .initial_states import problem_params
 #: Samples looked at closely when a maximum is looked for: the largest few (over the
 #: whole riser), so that a second peak within round-off of the first is not missed.
 EXTREME_CANDIDATES = 3
-#: Points of the close look between a candidate sample's neighbours: the highest of
-#: them starts the Brent iteration, within 2/(EXTREME_LOOK - 1) of a collocation
-#: interval of the maximum.
+#: Points of one look of :func:`zoom_maximum` and :func:`zoom_root` (each look narrows
+#: the bracket to 2/(EXTREME_LOOK - 1) of itself, or 1/(EXTREME_LOOK - 1) for a root).
 EXTREME_LOOK = 33
+#: Looks at most: from a whole riser to 1e-12 of it takes 10 looks; the bound only
+#: guards against a tolerance below the spacing of floating-point numbers.
+ZOOM_MAX_LOOKS = 40
 #: Location tolerances (fraction of the riser length): far below what the solution's
 #: accuracy (the solver's tolerance, >= 1e-10 relative) can tell apart.
 EXTREME_XTOL = 1e-10
@@ -150,6 +151,53 @@ def _piece_quantity(sp: SceneProblem, sol: CollocationSolution, piece: int, name
                                 np.atleast_1d(np.asarray(s, dtype=float)), piece)[name]
 
 
+def zoom_maximum(fn, lo: float, hi: float, xtol: float) -> tuple[float, float]:
+    """(where, value) of the largest value of ``fn`` (s (M,) -> (M,)) on [lo, hi], to ``xtol`` in s.
+
+    Repeated looks: ``fn`` at :data:`EXTREME_LOOK` points, then the same between
+    the best point's neighbours (16x narrower), until the bracket is below
+    ``xtol``.  One vectorised call per look on the solution's own polynomials:
+    fewer evaluations than a scalar Brent iteration, no assumption that the
+    function is unimodal beyond one look's spacing, and no import of
+    ``scipy.optimize`` on the command line's path (a fifth of its start-up).
+    """
+    best_s, best_v = lo, -math.inf
+    for _ in range(ZOOM_MAX_LOOKS):
+        x = np.linspace(lo, hi, EXTREME_LOOK)
+        y = np.asarray(fn(x), dtype=float)
+        i = int(np.argmax(y))
+        if y[i] > best_v:
+            best_s, best_v = float(x[i]), float(y[i])
+        if hi - lo <= xtol:
+            break
+        lo, hi = float(x[max(i - 1, 0)]), float(x[min(i + 1, EXTREME_LOOK - 1)])
+    return best_s, best_v
+
+
+def zoom_root(fn, lo: float, hi: float, xtol: float) -> float:
+    """The root of ``fn`` (s (M,) -> (M,)) between ``lo`` and ``hi``, where its sign differs, to ``xtol`` in s.
+
+    Repeated looks as in :func:`zoom_maximum`: the first sign change among
+    :data:`EXTREME_LOOK` points narrows the bracket 32x per vectorised call;
+    the last bracket is closed by linear interpolation.
+    """
+    f_lo = float(np.asarray(fn(np.array([lo])), dtype=float)[0])
+    f_hi = float(np.asarray(fn(np.array([hi])), dtype=float)[0])
+    for _ in range(ZOOM_MAX_LOOKS):
+        if hi - lo <= xtol or f_lo == 0.0 or f_hi == 0.0:
+            break
+        x = np.linspace(lo, hi, EXTREME_LOOK)
+        y = np.asarray(fn(x), dtype=float)
+        y[0], y[-1] = f_lo, f_hi
+        k = int(np.argmax(np.sign(y[1:]) != np.sign(f_lo))) + 1      # first point past the sign change
+        lo, hi, f_lo, f_hi = float(x[k - 1]), float(x[k]), float(y[k - 1]), float(y[k])
+    if f_lo == 0.0:
+        return lo
+    if f_hi == 0.0:
+        return hi
+    return lo - f_lo * (hi - lo) / (f_hi - f_lo)
+
+
 def maximise(sol: CollocationSolution, quantity_on) -> tuple[float, float, int]:
     """(largest value, where, on which problem segment) of a function of the solution along the riser.
 
@@ -166,7 +214,7 @@ def maximise(sol: CollocationSolution, quantity_on) -> tuple[float, float, int]:
        samples (over all segments) it is evaluated at :data:`EXTREME_LOOK`
        points in one vectorised call, which decides which peak is highest
        when two are close;
-    3. around the best of those it is maximised by bounded Brent iteration to
+    3. around the best of those it is maximised by :func:`zoom_maximum` to
        EXTREME_XTOL of the segment's length.
     """
     fns, samples = {}, []
@@ -190,12 +238,10 @@ def maximise(sol: CollocationSolution, quantity_on) -> tuple[float, float, int]:
                 best_value, best_s, best_piece = float(y[i]), float(x[i]), piece
                 lo, hi = float(x[max(i - 1, 0)]), float(x[min(i + 1, EXTREME_LOOK - 1)])
     if hi > lo:
-        fn = fns[best_piece]
         a, b = sol.segment_bounds(best_piece)
-        res = optimize.minimize_scalar(lambda x: -float(fn(np.array([x]))[0]), bounds=(lo, hi), method="bounded",
-                                       options={"xatol": EXTREME_XTOL * max(b - a, np.finfo(float).tiny)})
-        if -res.fun > best_value:
-            best_value, best_s = float(-res.fun), float(res.x)
+        s_zoom, v_zoom = zoom_maximum(fns[best_piece], lo, hi, EXTREME_XTOL * max(b - a, np.finfo(float).tiny))
+        if v_zoom > best_value:
+            best_value, best_s = v_zoom, s_zoom
     return best_value, best_s, best_piece
 
 
@@ -252,7 +298,7 @@ def touchdown(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
     Contact is y < y_seabed (the linear seabed pushes back only when
     penetrated).  The last collocation point in contact (from the bottom) and
     the next one bracket the root of y(s) - y_seabed on the solution's own
-    polynomials, found by Brent's method to TOUCHDOWN_XTOL of the riser length
+    polynomials, found by :func:`zoom_root` to TOUCHDOWN_XTOL of the riser length
     (far below the solution's accuracy, which the solver's tolerance sets).
 
     Returns
@@ -278,8 +324,8 @@ def touchdown(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
     piece, pts, depth, i = last
     L = scene.length
     if i + 1 < len(pts):
-        height = lambda x: float(np.asarray(sol.on_segment(piece, np.array([x])))[iy, 0]) - y_b  # noqa: E731
-        s_td = optimize.brentq(height, pts[i], pts[i + 1], xtol=TOUCHDOWN_XTOL * L) if depth[i + 1] > 0.0 \
+        height = lambda x: np.asarray(sol.on_segment(piece, x), dtype=float)[iy] - y_b  # noqa: E731
+        s_td = zoom_root(height, float(pts[i]), float(pts[i + 1]), TOUCHDOWN_XTOL * L) if depth[i + 1] > 0.0 \
             else float(pts[i + 1])
     else:
         s_td = float(pts[i])

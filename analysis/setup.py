@@ -21,7 +21,6 @@ import dataclasses
 from typing import Any, Callable
 
 import numpy as np
-from scipy.interpolate import CubicSpline
 
 from derivation.features import Features, variant_name
 from solvers.problem import Segment, StaticProblem
@@ -170,6 +169,8 @@ def elevation_interpolant(s_nodes: np.ndarray, y_nodes: np.ndarray) -> Callable[
     tol 1e-6, 1706 nodes and 1.6 s with np.interp).
     """
     s_nodes, y_nodes = np.asarray(s_nodes, dtype=float).copy(), np.asarray(y_nodes, dtype=float).copy()
+    from scipy.interpolate import CubicSpline   # on first use: only shape-dependent loads need it
+
     spline = CubicSpline(s_nodes, y_nodes)
     return lambda s: spline(np.asarray(s, dtype=float))
 

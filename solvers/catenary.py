@@ -37,7 +37,8 @@ import dataclasses
 import math
 
 import numpy as np
-from scipy import optimize
+
+from .roots import brentq
 
 #: Largest strain (T/EA) that :func:`solve_suspended` accepts by default: the linear
 #: law T = EA*e is meaningless far beyond it (steel yields at ~0.2 %).
@@ -305,7 +306,7 @@ def inextensible_solution(L: float, w: float, dx: float, dy: float) -> tuple[flo
     xi_lo = min(1e-3, xi_hi) * 1e-3
     while log_sinhc_minus(xi_lo) > 0.0:
         xi_lo *= 1e-3
-    xi = optimize.brentq(log_sinhc_minus, xi_lo, xi_hi, xtol=1e-300, rtol=4 * np.finfo(float).eps)
+    xi = brentq(log_sinhc_minus, xi_lo, xi_hi, xtol=1e-300, rtol=4 * np.finfo(float).eps)
     a = dx / (2.0 * xi)
     u_A = math.asinh(dy / (2.0 * a * math.sinh(xi))) - xi
     H = w * a
@@ -363,7 +364,7 @@ def solve_suspended(L: float, w: float, EA: float, dx: float, dy: float,
 
     The upper end is at (dx, dy) relative to the lower end.  Solved as nested
     one-dimensional roots, each bracketed from a good starting guess
-    (:func:`_initial_guess`) and found by ``scipy.optimize.brentq``:
+    (:func:`_initial_guess`) and found by Brent's method (:func:`solvers.roots.brentq`):
 
     * for a given H, the rise y(L) is strictly increasing in V_A
       (dy(L)/dV_A = L/EA + (sin phi_B - sin phi_A)/w > 0), so V_A(H) is unique;
@@ -417,13 +418,13 @@ def solve_suspended(L: float, w: float, EA: float, dx: float, dy: float,
         def rise_error(V_A):
             return float(catenary_y(L, H, V_A, w, EA)) - dy
         lo, hi = _expand_bracket(rise_error, V0 - w * L, V0 + w * L)
-        return optimize.brentq(rise_error, lo, hi, xtol=1e-15 * w * L, rtol=tiny)
+        return brentq(rise_error, lo, hi, xtol=1e-15 * w * L, rtol=tiny)
 
     def span_error(H):
         return float(catenary_x(L, H, vertical_force(H), w, EA)) - dx
 
     H_lo, H_hi = _expand_bracket(span_error, 0.5 * H0, 2.0 * H0, positive=True)
-    H = optimize.brentq(span_error, H_lo, H_hi, xtol=1e-15 * w * L, rtol=tiny)
+    H = brentq(span_error, H_lo, H_hi, xtol=1e-15 * w * L, rtol=tiny)
     return CatenarySolution(L=float(L), w=float(w), EA=float(EA), H=float(H),
                             V_A=float(vertical_force(H)))
 
@@ -450,7 +451,7 @@ def solve_touchdown(L: float, w: float, EA: float, dx: float, dy: float,
     so H is constant and stretches it to L_g (1 + H/EA)); the suspended length
     L_s = L - L_g leaves the touchdown point tangentially (V = 0).  For each L_s the
     rise fixes H in closed form (:func:`_touchdown_horizontal_tension`); L_s then
-    follows from the span by ``scipy.optimize.brentq`` on
+    follows from the span by Brent's method (:func:`solvers.roots.brentq`) on
     [L_hang, L], where L_hang is the length that hangs vertically (H = 0) over dy.
 
     When even L_s = L (touchdown at the anchor) reaches less than dx, the anchor
@@ -513,7 +514,7 @@ def solve_touchdown(L: float, w: float, EA: float, dx: float, dy: float,
             raise RuntimeError(f"fully suspended fallback dips below the seabed (V_A = {solution.V_A:.6g} N)")
         return solution
     tiny = 4.0 * np.finfo(float).eps
-    L_s = optimize.brentq(span_error, L_hang, L_s_hi, xtol=1e-15 * L, rtol=tiny)
+    L_s = brentq(span_error, L_hang, L_s_hi, xtol=1e-15 * L, rtol=tiny)
     H = _touchdown_horizontal_tension(L_s, w, EA, dy)
     return CatenarySolution(L=float(L), w=float(w), EA=float(EA), H=float(H), V_A=0.0,
                             grounded_length=float(L - L_s))
