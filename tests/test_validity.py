@@ -20,7 +20,7 @@ from riser import cli, cmd_solve
 from verification.builders import user_path as up
 
 #: 40 % strain; a cable pushed down by 5 kN at its sliding top (the scenes of the verification cases).
-STRETCHED = up.stretched_text(10.0, 1.0e6, 1.0e3, 0.4)
+STRETCHED = up.string_text(10.0, 1.0e6, 1.0e3, 1.0, 4.0, up.G)
 PUSHED_CABLE = up.pushed_cable_text(100.0, 1.0e8, 1.0, 5000.0)
 
 NEAR_Z = """

@@ -19,11 +19,10 @@ The scenes (SI units):
 * :func:`column_text`: a weightless pinned-pinned column (g = 1e-9 m/s^2) with a
   vertical dead load at its free-to-slide top, for the elastica.
 * :func:`string_text`: a tube pinned at both ends and stretched vertically to a
-  tension T in air with negligible gravity: a taut string with a small EI.
+  tension T in air with negligible gravity: a taut string with a small EI (with
+  gravity and stretched far beyond the small-strain model: the strain warning's scene).
 * :func:`chain_text`: a heavy tube hanging from a pinned top, its bottom free:
   the hanging chain.
-* :func:`stretched_text`: a straight tube in air pulled by its end positions to a
-  strain far beyond the small-strain model's: the validity warning's scene.
 * :func:`pushed_cable_text`: a vertical cable in air, its top free to slide down
   under a dead load larger than the cable's weight: a cable in compression.
 """
@@ -112,8 +111,12 @@ guess_bow = {bow!r}
 """
 
 
-def string_text(L: float, EA: float, EI: float, mass: float, stretch: float) -> str:
-    """A vertical tube pinned at both ends, stretched by ``stretch`` (m) in air with negligible gravity."""
+def string_text(L: float, EA: float, EI: float, mass: float, stretch: float, gravity: float = 1e-6) -> str:
+    """A vertical tube pinned at both ends, stretched by ``stretch`` (m) in air (gravity: m/s^2, negligible
+    by default: the taut string; at ``G`` the stretched tube of the strain warning).
+
+    Straight, it carries T(s) = T_b + m g s with integral (1 + T/EA) ds = L + stretch (T = EA e, II.13).
+    """
     return f"""
 [riser]
 name = "string"
@@ -125,7 +128,7 @@ outer_diameter = 0.02
 mass_per_length = {mass!r}
 [environment]
 medium = "air"
-gravity = 1e-6
+gravity = {gravity!r}
 [ends.bottom]
 orientation = "pinned"
 torsion = "fixed"
@@ -159,34 +162,6 @@ torsion = "fixed"
 [ends.top]
 x = 0.0
 y = {L!r}
-z = 0.0
-orientation = "pinned"
-"""
-
-
-def stretched_text(L: float, EA: float, EI: float, strain: float) -> str:
-    """A straight vertical tube of length ``L`` pinned at both ends ``(1 + strain) L`` apart, in air.
-
-    Straight, it carries T = EA strain everywhere (T = EA e, II.13), its weight
-    aside (1 kg/m against EA strain).
-    """
-    return f"""
-[riser]
-name = "stretched"
-[[segments]]
-length = {L!r}
-EA = {EA!r}
-EI = {EI!r}
-outer_diameter = 0.05
-mass_per_length = 1.0
-[environment]
-medium = "air"
-[ends.bottom]
-orientation = "pinned"
-torsion = "fixed"
-[ends.top]
-x = 0.0
-y = {(1.0 + strain) * L!r}
 z = 0.0
 orientation = "pinned"
 """

@@ -464,7 +464,7 @@ def validity_strain_case() -> list[Measurement]:
     far beyond the strain it is valid for.
     """
     c = STRETCHED
-    doc = up.solve_json(up.stretched_text(c["L"], c["EA"], c["EI"], c["strain"]), "stretched")
+    doc = up.solve_json(up.string_text(c["L"], c["EA"], c["EI"], 1.0, c["strain"] * c["L"], up.G), "stretched")
     w = 1.0 * up.G
     details = {**c, "message": doc["message"], "warnings": doc["warnings"], "user_command": "riser solve SCENE --json"}
     return [Measurement(value=doc["max_effective_tension"]["value"], reference=c["strain"] * c["EA"] + w * c["L"] / 2,
