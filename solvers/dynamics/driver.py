@@ -1,0 +1,277 @@
+"""Stage 3 of :mod:`solvers.dynamics`: the time loop, :func:`integrate`.
+
+Input: a :class:`~.problem.DynamicProblem`, a mesh, the initial state (II.16)
+and the scheme's settings.  Output: a :class:`DynamicResult` (status, message,
+success, the states at the output times or what the observer was given, steps,
+rejected steps, wall time).  Every step is one Newton solve of a
+:class:`~.step.StepDiscretization`; the step size follows a local estimate of
+the time error (:func:`time_error`), and a step whose Newton iteration fails is
+retried with half the step.  A run that cannot go on stops with the time, the
+residual and the reason, and keeps what it computed.
+"""
+from __future__ import annotations
+
+import dataclasses
+import math
+import time
+from typing import Callable, Sequence
+
+import numpy as np
+
+from ..collocation import StaticStatus, newton
+from ..status import MessageStatus
+from .problem import DynamicProblem
+from .schemes import DEFAULT_RHO_INF, GeneralizedAlpha, error_constant
+from .step import StepDiscretization
+
+#: The controller's safety factor and its limits on the step ratio per step: the usual
+#: values of embedded Runge-Kutta codes (Hairer, Noersett & Wanner I, II.4): 0.9 keeps the
+#: next step's estimate below the tolerance most of the time, 0.2 and 2 keep it from
+#: over-reacting to one estimate.
+SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 2.0
+#: Newton's tolerance on the scaled step and residual of every time step: far below any
+#: time tolerance a user sets (>= 1e-8), so the algebraic error never shows in the answer.
+NEWTON_TOL = 1e-10
+#: Newton iterations per step before the step is retried smaller: a step from a good
+#: predictor converges in 2-5; more means the step is too long for the nonlinearity.
+NEWTON_MAX_ITER = 12
+
+
+class DynamicStatus(MessageStatus):
+    """Why :func:`integrate` stopped."""
+
+    COMPLETED = 0, "reached the end time"
+    STEP_FAILED = 1, "Newton did not converge at the smallest allowed time step"
+    EULER_SINGULARITY = 2, "the motion reached the Euler-angle singularity (theta = +-pi/2)"
+    MAX_STEPS = 3, "stopped at the step limit before the end time"
+    STOPPED = 4, "stopped by the observer"
+
+
+@dataclasses.dataclass
+class DynamicResult:
+    """What :func:`integrate` returns.
+
+    Attributes
+    ----------
+    status : DynamicStatus
+    message : str
+    t_reached : float
+        The last accepted time (s).
+    times : ndarray, shape (K,)
+        Output times reached (s).
+    states : ndarray, shape (K, N, P) or None
+        States at the collocation points at the output times (None when an
+        observer took them).
+    s : ndarray, shape (P,)
+        The collocation points (m), segment joins twice.
+    steps, rejected, newton_iterations : int
+        Accepted steps, rejected steps (error too large or Newton failed), Newton
+        iterations in all.
+    wall_time : float
+        Seconds spent in :func:`integrate`.
+    final : (ndarray (N, P), ndarray (N, P))
+        W and V = dW/dt at t_reached.
+    step_history : list of dict
+        Per accepted step: t, dt, error (the scaled estimate / tol), newton iterations.
+    discretisation : StepDiscretization
+    """
+
+    status: DynamicStatus
+    message: str
+    t_reached: float
+    times: np.ndarray
+    states: np.ndarray | None
+    s: np.ndarray
+    steps: int
+    rejected: int
+    newton_iterations: int
+    wall_time: float
+    final: tuple
+    step_history: list
+    discretisation: StepDiscretization
+
+    @property
+    def success(self) -> bool:
+        return self.status == DynamicStatus.COMPLETED
+
+
+def time_error(v_prev: np.ndarray | None, v_n: np.ndarray, v_next: np.ndarray, dt_prev: float, dt: float,
+               constant: float) -> np.ndarray | None:
+    """Estimate of the local time error, shape like v_n: c dt^3 |W'''|.
+
+    W''' from the rates at three times, 2 [(V_{n+1} - V_n)/dt - (V_n - V_{n-1})/dt_prev] /
+    (dt + dt_prev); None on the first step (no V_{n-1}).
+    """
+    if v_prev is None:
+        return None
+    third = 2.0 * ((v_next - v_n) / dt - (v_n - v_prev) / dt_prev) / (dt + dt_prev)
+    return constant * dt ** 3 * np.abs(third)
+
+
+def hermite(theta: float, w0, v0, w1, v1, dt: float):
+    """The cubic Hermite interpolant between two steps at fraction theta in [0, 1]."""
+    t2, t3 = theta * theta, theta * theta * theta
+    return ((2 * t3 - 3 * t2 + 1) * w0 + (t3 - 2 * t2 + theta) * dt * v0
+            + (-2 * t3 + 3 * t2) * w1 + (t3 - t2) * dt * v1)
+
+
+def _initial(value, disc: StepDiscretization, what: str) -> np.ndarray:
+    shape = (disc.n_states, disc.n_points)
+    arr = np.asarray(value(disc.s) if callable(value) else value, dtype=float)
+    if arr.shape != shape:
+        raise ValueError(f"{what}: expected shape {shape} (states x collocation points), got {arr.shape}")
+    return arr.copy()
+
+
+def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: float = 0.0, order: int = 4,
+              rho_inf: float = DEFAULT_RHO_INF, tol: float = 1e-4, dt: float | None = None,
+              adaptive: bool = True, dt_min: float | None = None, dt_max: float | None = None,
+              output_times: Sequence[float] | None = None,
+              observer: Callable[[float, np.ndarray], bool | None] | None = None,
+              max_steps: int = 1_000_000, progress: Callable[[float, int, int], None] | None = None
+              ) -> DynamicResult:
+    """Integrate w_s = f + A w_t from the initial state (II.16) to ``t_end``.
+
+    Parameters
+    ----------
+    problem : DynamicProblem
+    mesh : array_like, shape (m + 1,)
+        The mesh in s (the static solution's, typically); fixed during the run.
+    w0 : ndarray (N, P) or callable s (P,) -> (N, P)
+        The states at t0 at the collocation points (:attr:`DynamicResult.s`).
+    t_end : float
+        End time (s), > t0.
+    v0 : ndarray (N, P) or callable, optional
+        dW/dt at t0; zero (a riser at rest) by default.
+    order : int
+        Collocation order in s at the mesh points (4, 6, ...).
+    rho_inf : float
+        Spectral radius of the generalised-alpha method at infinite step, [0, 1].
+    tol : float
+        Local time-error tolerance, relative to each state's scale (the largest
+        magnitude of that state along the riser, with the statics' floors).
+    dt : float, optional
+        First (or, with ``adaptive=False``, every) step; default (t_end - t0) / 1000.
+    adaptive : bool
+        Follow the error estimate (False: fixed steps; a failed Newton still halves).
+    dt_min, dt_max : float, optional
+        Limits of the step; default 1e-9 (t_end - t0) and t_end - t0.
+    output_times : sequence of float, optional
+        Times (s) at which the states are reported (cubic Hermite between steps);
+        default every accepted step.
+    observer : callable (t, w (N, P)) -> bool or None, optional
+        Receives every output instead of the result storing it; returning True stops the run.
+    max_steps : int
+    progress : callable (t, steps, rejected), optional
+        Called after every accepted step.
+
+    Returns
+    -------
+    DynamicResult
+    """
+    start = time.perf_counter()
+    t0, t_end = float(t0), float(t_end)
+    if not t_end > t0:
+        raise ValueError(f"t_end: expected a time after t0 = {t0}, got {t_end}")
+    span = t_end - t0
+    scheme = GeneralizedAlpha.from_rho(rho_inf)
+    constant = error_constant(scheme)
+    disc = StepDiscretization(problem, mesh, order)
+    w_n = _initial(w0, disc, "w0")
+    v_n = np.zeros_like(w_n) if v0 is None else _initial(v0, disc, "v0")
+    dt = float(dt) if dt is not None else span / 1000.0
+    dt_min = float(dt_min) if dt_min is not None else 1e-9 * span
+    dt_max = float(dt_max) if dt_max is not None else span
+    if not (dt > 0 and dt_min > 0 and dt_max >= dt_min):
+        raise ValueError(f"time steps: expected 0 < dt_min <= dt_max and dt > 0, got dt = {dt}, "
+                         f"dt_min = {dt_min}, dt_max = {dt_max}")
+    dt = min(max(dt, dt_min), dt_max)
+    outputs = None if output_times is None else np.asarray(sorted(float(x) for x in output_times))
+    next_out = 0
+    times, states = [], []
+    stop_requested = False
+
+    def emit(t, w):
+        nonlocal stop_requested
+        if observer is not None:
+            stop_requested = bool(observer(t, w)) or stop_requested
+        else:
+            times.append(t)
+            states.append(w.copy())
+
+    if outputs is None or (len(outputs) and outputs[0] <= t0):
+        emit(t0, w_n)
+        if outputs is not None:
+            next_out = int(np.searchsorted(outputs, t0, side="right"))
+
+    t, steps, rejected, iterations = t0, 0, 0, 0
+    v_prev, dt_prev = None, None
+    history = []
+    status, message = DynamicStatus.COMPLETED, ""
+    while t < t_end - 1e-12 * span:
+        if stop_requested:
+            status, message = DynamicStatus.STOPPED, f"stopped by the observer at t = {t:.6g} s"
+            break
+        if steps >= max_steps:
+            status = DynamicStatus.MAX_STEPS
+            message = f"stopped after {steps} steps at t = {t:.6g} s (max_steps)"
+            break
+        h = min(dt, t_end - t)
+        kappa, beta = scheme.rate_map(h)
+        disc.set_step(t + scheme.alpha_f * h, kappa, w_n, beta * v_n)
+        predicted = w_n + h * v_n
+        if v_prev is not None:
+            predicted = predicted + 0.5 * h * h * (v_n - v_prev) / dt_prev
+        guess = w_n + scheme.alpha_f * (predicted - w_n)
+        outcome = newton(disc, disc.pack(guess), xtol=NEWTON_TOL, max_iter=NEWTON_MAX_ITER)
+        iterations += outcome.niter
+        if outcome.status != StaticStatus.CONVERGED:
+            rejected += 1
+            if h <= dt_min * (1 + 1e-12):
+                residual = float(np.max(np.abs(outcome.scaled_residual))) if len(outcome.scaled_residual) else math.nan
+                status = (DynamicStatus.EULER_SINGULARITY if outcome.status == StaticStatus.EULER_SINGULARITY
+                          else DynamicStatus.STEP_FAILED)
+                message = (f"{status.message} at t = {t:.6g} s (step {h:.3g} s, scaled residual "
+                           f"{residual:.3e}): {outcome.message}")
+                break
+            dt = max(0.5 * h, dt_min)
+            continue
+        x = disc.unpack(outcome.U)
+        w_next, v_next = scheme.advance(w_n, v_n, x, h)
+        error = None
+        if adaptive:
+            est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
+            if est is not None:
+                scale = disc.state_scale(disc.pack(w_next))
+                error = float(np.max(est[disc.differential] / scale[disc.differential, None])) / tol
+                if error > 1.0 and h > dt_min * (1 + 1e-12):
+                    rejected += 1
+                    dt = max(h * max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)), dt_min)
+                    continue
+        # accepted
+        if outputs is not None:
+            while next_out < len(outputs) and outputs[next_out] <= t + h * (1 + 1e-12):
+                tau = outputs[next_out]
+                emit(tau, hermite(min(max((tau - t) / h, 0.0), 1.0), w_n, v_n, w_next, v_next, h))
+                next_out += 1
+        v_prev, dt_prev = v_n, h
+        w_n, v_n = w_next, v_next
+        t = t + h
+        steps += 1
+        history.append({"t": t, "dt": h, "error": error, "newton": outcome.niter})
+        if outputs is None:
+            emit(t, w_n)
+        if progress is not None:
+            progress(t, steps, rejected)
+        if adaptive and error is not None:
+            factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)))
+            dt = min(max(h * factor, dt_min), dt_max)
+        elif adaptive:
+            dt = h          # first step: no estimate yet
+        else:
+            dt = min(dt, dt_max)
+    if status == DynamicStatus.COMPLETED:
+        message = f"reached t = {t:.6g} s in {steps} steps ({rejected} rejected)"
+    return DynamicResult(status, message, t, np.array(times), np.array(states) if observer is None else None,
+                         disc.s.copy(), steps, rejected, iterations, time.perf_counter() - start,
+                         (w_n, v_n), history, disc)

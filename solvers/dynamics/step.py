@@ -1,0 +1,170 @@
+"""Stage 2 of :mod:`solvers.dynamics`: one time step as a boundary-value problem in s.
+
+Input: a :class:`~.problem.DynamicProblem`, a mesh (m + 1,), the collocation
+order.  Output: a :class:`StepDiscretization`, the static solver's
+:class:`~solvers.collocation.Discretization` of the same segments and mesh
+whose equations, once :meth:`StepDiscretization.set_step` has fixed the step,
+are those of the generalised-alpha step: with X = W_{n+af} the unknowns (the
+states at the collocation points at t_n + af dt) and V_{n+am} = kappa (X - W_n)
++ beta V_n (:meth:`~.schemes.GeneralizedAlpha.rate_map`),
+
+    X_s = f(s, X; p(t, X)) + A (kappa (X - W_n) + beta V_n) + q(s, t_n + af dt),
+    g(X(start), X(end), t_n + af dt) = 0,
+
+collocated by Lobatto IIIA exactly as the statics (the same joins, moment
+continuity, banded or condensed LU): a step is a static solve of a modified
+right-hand side, whose Jacobian is d f / d w + kappa A (+ d(A(w) V) / d w for a
+state-dependent A).  Newton (:func:`solvers.collocation.newton`) runs on it
+unchanged.
+"""
+from __future__ import annotations
+
+import numpy as np
+
+from ..collocation import Discretization, Linearisation
+from ..problem import BoundaryCondition, StaticProblem
+from .problem import DynamicProblem
+
+
+class _Clock:
+    """What the step's end conditions read: the time t_n + af dt and the rate map at the ends,
+    v_end = kappa w_end + offset_end."""
+
+    def __init__(self, n: int):
+        self.t = 0.0
+        self.kappa = 0.0
+        self.offset_a = np.zeros(n)
+        self.offset_b = np.zeros(n)
+
+    def rates(self, wa, wb):
+        return self.kappa * wa + self.offset_a, self.kappa * wb + self.offset_b
+
+
+def _frozen(bc, clock: _Clock) -> BoundaryCondition:
+    """A time-dependent condition as a static one read at ``clock``: the rates are affine in
+    the step's unknowns, so d g / d w = dg/dw + kappa dg/dv."""
+    if not bc.uses_rates:
+        jac = None if bc.jacobian is None else (lambda wa, wb: bc.jacobian(wa, wb, clock.t))
+        return BoundaryCondition(lambda wa, wb: bc.residual(wa, wb, clock.t), jac, bc.label)
+
+    def residual(wa, wb):
+        return bc.residual(wa, wb, clock.t, *clock.rates(wa, wb))
+
+    def jacobian(wa, wb):
+        ga, gb, gva, gvb = bc.jacobian(wa, wb, clock.t, *clock.rates(wa, wb))
+        return ga + clock.kappa * gva, gb + clock.kappa * gvb
+
+    return BoundaryCondition(residual, None if bc.jacobian is None else jacobian, bc.label)
+
+
+class StepDiscretization(Discretization):
+    """The collocation equations of one generalised-alpha step (see the module docstring).
+
+    Parameters
+    ----------
+    problem : DynamicProblem
+    mesh : array_like, shape (m + 1,)
+    order : int
+        Collocation order at the mesh points (2K - 2).
+
+    Attributes (besides the Discretization's)
+    -----------------------------------------
+    dynamic : DynamicProblem
+    differential : ndarray of bool, shape (N,)
+        States whose time derivative enters the equations (a non-zero column of A):
+        the ones the time-error estimate measures.
+    """
+
+    def __init__(self, problem: DynamicProblem, mesh, order: int = 4):
+        self.dynamic = problem
+        self._clock = _Clock(len(problem.module.STATES))
+        static = StaticProblem(problem.module, problem.segments, [_frozen(bc, self._clock) for bc in problem.bcs],
+                               problem.moment_continuity)
+        super().__init__(static, mesh, order)
+        self._state_a = problem.state_dependent_a
+        self._kappa = 0.0
+        self._offset = None     # beta V_n - kappa W_n at the points, (N, P)
+        self._source_now = None
+        if self._state_a:
+            probe = self.module.A(self.s, np.ones((self.n_states, self.n_points)), self._point_params)
+            self._A = None
+        else:
+            probe = self._A = np.asarray(self.module.A(self.s, self._point_params), dtype=float)
+        a_pattern = (probe != 0).any(axis=2)
+        self.differential = a_pattern.any(axis=0)
+        self._pattern = self._pattern | a_pattern
+        self._rows = None   # rebuild the Jacobian structure with A's entries
+
+    # ------------------------------------------------------------- the step
+    def set_step(self, t_alpha: float, kappa: float, w_n: np.ndarray, beta_v_n: np.ndarray) -> None:
+        """Fix the step: V_{n+am} = kappa (X - w_n) + beta_v_n at the points, time t_alpha.
+
+        Parameters
+        ----------
+        t_alpha : float
+            t_n + af dt (s).
+        kappa : float
+            am / (af gamma dt) (1/s).
+        w_n, beta_v_n : ndarray, shape (N, P)
+            W_n and beta V_n at the points.
+        """
+        self._clock.t = float(t_alpha)
+        self._kappa = self._clock.kappa = float(kappa)
+        self._offset = beta_v_n - kappa * w_n
+        self._clock.offset_a, self._clock.offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
+        self._last_f = None
+        q = self.dynamic.source
+        self._source_now = None if q is None else np.asarray(q(self.s, self._clock.t), dtype=float)
+
+    @property
+    def t(self) -> float:
+        return self._clock.t
+
+    def rates(self, w: np.ndarray) -> np.ndarray:
+        """V_{n+am} (N, P) at the step's states w = X (N, P)."""
+        return self._kappa * w + self._offset
+
+    def params_at(self, w: np.ndarray) -> dict:
+        """The parameters at the points for the states w (N, P): the segments' with the loads applied."""
+        loads = self.dynamic.loads
+        if loads is None:
+            return self._point_params
+        p = dict(self._point_params)
+        p.update(loads(self._clock.t, self.s, w))
+        return p
+
+    def a_matrix(self, w: np.ndarray, p: dict) -> np.ndarray:
+        """A (N, N, P) at the points."""
+        return self.module.A(self.s, w, p) if self._state_a else self._A
+
+    def _dynamic_rhs(self, w, p, f):
+        v = self.rates(w)
+        f = f + np.einsum("ijk,jk->ik", self.a_matrix(w, p), v)
+        return f if self._source_now is None else f + self._source_now
+
+    # ------------------------------------------------ Newton's two entries
+    def residual(self, U: np.ndarray, param_overrides=None) -> np.ndarray:
+        """The step's collocation residual (n,) at U = pack(X)."""
+        w = self.unpack(U)
+        p = self.params_at(w)
+        f = self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
+        return self._assemble_residual(w, f, p)
+
+    def linearisation(self, U: np.ndarray, param_overrides=None) -> Linearisation:
+        """Residual and block Jacobian at U: d f / d w + kappa A (+ d(A(w) V) / d w)."""
+        w = self.unpack(U)
+        p = self.params_at(w)
+        f, J = self.module.rhs_jac(self.s, w, p)
+        A = self.a_matrix(w, p)
+        J = J + self._kappa * A
+        if self._state_a:
+            J = J + self.module.A_jac(self.s, w, self.rates(w), p)
+        f = self._dynamic_rhs(w, p, f)
+        cl, cr = self._join_coefficients(p)
+        return Linearisation(self._assemble_residual(w, f, p), w, J, self.bc_jacobian(w), cl, cr)
+
+    def rhs_at_points(self, U: np.ndarray, w: np.ndarray, param_overrides=None) -> np.ndarray:
+        """w_s (N, P) at the step's states w = unpack(U): f + A V (+ q), the slopes of the
+        collocation polynomial (:meth:`solution` reads them)."""
+        p = self.params_at(w)
+        return self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
