@@ -66,6 +66,10 @@ _API = {
     "linear_problem": "linearise", "dynamic_module": "linearise",
     "scene_modes": "modes", "SceneModes": "modes", "ModeInfo": "modes", "ModesStatus": "modes",
     "trace_scene": "modes", "SceneTrace": "modes", "vary_path": "modes",
+    "simulate_scene": "simulation", "SceneSimulation": "simulation", "simulation_settings": "simulation",
+    "SimulationSettings": "simulation", "end_motion": "motions", "EndMotion": "motions",
+    "simulation_summary": "simulation_output", "write_simulation": "simulation_output",
+    "format_simulation_summary": "simulation_output",
     # text and files
     "format_summary": "summaries", "format_step": "summaries", "format_event": "summaries",
     "format_branch": "summaries", "format_modes": "summaries", "si": "summaries",

@@ -160,7 +160,8 @@ def write_outputs(solution: SceneSolution, out_dir, plot: bool | None = None,
 
 def stale_files(out_dir, names=("profiles.csv", "profiles.png", "summary.json", "continuation.csv",
                                 "continuation.png", "continuation.json", "modes.png", "root_loci.png",
-                                "modes.json")) -> list[Path]:
+                                "modes.json", "timeseries.nc", "channels.csv", "simulation.png",
+                                "simulation.json")) -> list[Path]:
     """The output files of an earlier run already in ``out_dir`` (what a new run there replaces)."""
     out = Path(out_dir)
     return [out / n for n in names if (out / n).is_file()]

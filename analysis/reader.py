@@ -18,10 +18,10 @@ from typing import Any, Mapping, Sequence
 from .ends import check_end_conditions
 from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, is_number, show
-from .scene import (Buoyancy, ContinuationSpec, Contents, Current, EndSpec, Environment, Linear, OutputSpec, Scene,
-                    SectionPart, SegmentSpec, SolverSpec)
-from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, OUTPUT_KEYS, REQUIRED, ROOT_KEYS,
-                     SOLVER_KEYS, Key)
+from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec, EndSpec, Environment, Harmonic,
+                    Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec)
+from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, MOTION_DOFS, OUTPUT_KEYS, REQUIRED,
+                     ROOT_KEYS, SOLVER_KEYS, Key)
 from .sections import section_properties
 
 
@@ -147,6 +147,10 @@ def _scalar(value, key: Key, path: str, where: Where):
         return _taper(value, key, path, where)
     if key.kind == "pairs":
         return _pairs(value, key, path, where)
+    if key.kind == "numbers":
+        if not isinstance(value, list) or not all(is_number(v) and math.isfinite(v) for v in value):
+            raise where.error(path, f"expected a list of numbers ({key.unit}), got {show(value)}")
+        return tuple(_within_limit(float(v), key.unit, f"{path}[{i}]", where) for i, v in enumerate(value))
     raise AssertionError(f"schema: unknown kind {key.kind!r}")  # a bug in the schema, not in the scene
 
 
@@ -435,7 +439,8 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
     scene = Scene(path=label, name=_check_name(root["riser"]["name"], where),
                   description=root["riser"]["description"], segments=tuple(segments), contents=contents,
                   environment=env, bottom=bottom, top=top, solver=_solver(root["solver"], where),
-                  continuation=_continuation(root["continuation"], raw, where), raw=copy.deepcopy(dict(raw)))
+                  continuation=_continuation(root["continuation"], raw, where),
+                  dynamics=_dynamics(root["dynamics"], label, where), raw=copy.deepcopy(dict(raw)))
     check_end_conditions(scene, where)
     return scene
 
@@ -475,6 +480,79 @@ def _continuation(table: dict | None, raw: Mapping[str, Any], where: Where) -> C
         raise where.error("continuation.switch_branch", "branch switching needs method = \"arclength\"")
     return ContinuationSpec(parameter=path.text, to=table["to"], start=table["from"], steps=table["steps"],
                             method=table["method"], monitor=table["monitor"], switch_branch=table["switch_branch"])
+
+
+_ROTATIONS = ("roll", "yaw", "pitch")
+
+
+def _motion_series(source: str, label: str, path: str, where: Where) -> tuple[tuple, tuple]:
+    """The time series of a motion from its CSV file: (times, ((dof, values), ...)) in s, m and rad."""
+    file = Path(source) if Path(source).is_absolute() else Path(label).parent / source
+    try:
+        lines = [line for line in file.read_text(encoding="utf-8").splitlines() if line.strip()]
+    except OSError as exc:
+        raise where.error(path, f"cannot read the time series {show(str(file))}: {exc.strerror or exc}") from None
+    if len(lines) < 3:
+        raise where.error(path, f"{file}: expected a header line and at least two rows, got {len(lines)} lines")
+    header = [h.strip() for h in lines[0].split(",")]
+    if header[0] != "t" or len(header) < 2:
+        raise where.error(path, f"{file}: expected a header t,<dof>,... with dofs from {', '.join(MOTION_DOFS)}, "
+                                f"got {show(lines[0])}")
+    for name in header[1:]:
+        if name not in MOTION_DOFS:
+            raise where.error(path, f"{file}: unknown column {show(name)}; expected one of "
+                                    f"{', '.join(MOTION_DOFS)}{did_you_mean(name, MOTION_DOFS)}")
+    rows = []
+    for k, line in enumerate(lines[1:], start=2):
+        cells = line.split(",")
+        try:
+            values = [float(c) for c in cells]
+        except ValueError:
+            raise where.error(path, f"{file} line {k}: expected {len(header)} numbers, got {show(line)}") from None
+        if len(values) != len(header) or not all(math.isfinite(v) for v in values):
+            raise where.error(path, f"{file} line {k}: expected {len(header)} finite numbers, got {show(line)}")
+        rows.append(values)
+    times = tuple(r[0] for r in rows)
+    if any(b <= a for a, b in zip(times[:-1], times[1:])):
+        raise where.error(path, f"{file}: the times t must increase from row to row")
+    if len(set(header)) != len(header):
+        raise where.error(path, f"{file}: a column appears twice in the header {show(lines[0])}")
+    series = []
+    for j, name in enumerate(header[1:], start=1):
+        scale = math.pi / 180.0 if name in _ROTATIONS else 1.0
+        series.append((name, tuple(scale * r[j] for r in rows)))
+    return times, tuple(series)
+
+
+def _motion(raw: dict | None, label: str, path: str, where: Where) -> MotionSpec | None:
+    if raw is None:
+        return None
+    harmonics = []
+    for i, h in enumerate(raw["harmonics"] or ()):
+        scale = math.pi / 180.0 if h["dof"] in _ROTATIONS else 1.0
+        if h["dof"] not in _ROTATIONS:
+            _within_limit(h["amplitude"], "m", f"{path}.harmonics[{i}].amplitude", where)
+        harmonics.append(Harmonic(h["dof"], scale * h["amplitude"], h["period"], math.radians(h["phase_deg"])))
+    times, series = ((), ())
+    if raw["time_series"] is not None:
+        times, series = _motion_series(raw["time_series"], label, f"{path}.time_series", where)
+    if not harmonics and not series:
+        raise where.error(path, "expected harmonics or a time_series (a motion that moves)")
+    return MotionSpec(tuple(harmonics), times, series, raw["ramp"], raw["time_series"] or "")
+
+
+def _dynamics(raw: dict | None, label: str, where: Where) -> DynamicsSpec:
+    if raw is None:
+        return DynamicsSpec()
+    if raw["order"] % 2 or raw["order"] < 4:
+        raise where.error("dynamics.order", f"expected an even integer >= 4 (Lobatto IIIA: 4, 6, 8), got {raw['order']}")
+    if not 0.0 <= raw["rho_inf"] <= 1.0:
+        raise where.error("dynamics.rho_inf", f"expected a number in [0, 1], got {show(raw['rho_inf'])}")
+    return DynamicsSpec(duration=raw["duration"], tol=raw["tol"], rho_inf=raw["rho_inf"],
+                        output_interval=raw["output_interval"], dt=raw["dt"], order=raw["order"],
+                        max_steps=raw["max_steps"], curvature_at=tuple(raw["curvature_at"]),
+                        top_motion=_motion(raw["top_motion"], label, "dynamics.top_motion", where),
+                        bottom_motion=_motion(raw["bottom_motion"], label, "dynamics.bottom_motion", where))
 
 
 def _check_above_seabed(end: EndSpec, env: Environment, where: Where) -> None:

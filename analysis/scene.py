@@ -272,6 +272,103 @@ class ContinuationSpec:
 
 
 @dataclasses.dataclass(frozen=True)
+class Harmonic:
+    """One harmonic of a prescribed end motion: amplitude * sin(2 pi t / period + phase).
+
+    Attributes
+    ----------
+    dof : str
+        One of :data:`analysis.schema.MOTION_DOFS`.
+    amplitude : float
+        m (surge, heave, sway) or rad (roll, yaw, pitch).
+    period : float
+        s.
+    phase : float
+        rad.
+    """
+
+    dof: str
+    amplitude: float
+    period: float
+    phase: float = 0.0
+
+
+@dataclasses.dataclass(frozen=True)
+class MotionSpec:
+    """A prescribed motion of one end: harmonics plus a time series, times a ramp (SI, radians).
+
+    Attributes
+    ----------
+    harmonics : tuple of Harmonic
+    series_times : tuple of float
+        Times (s) of the time series, increasing; empty when there is none.
+    series : tuple of (dof, tuple of float)
+        Values at ``series_times`` (m or rad), one pair per column (hashable, as the scene is).
+    ramp : float
+        Ramp-in time (s); 0: none.
+    source : str
+        The time-series file as the scene names it ("" when none).
+    """
+
+    harmonics: tuple = ()
+    series_times: tuple = ()
+    series: tuple = ()
+    ramp: float = 0.0
+    source: str = ""
+
+    @property
+    def dofs(self) -> tuple[str, ...]:
+        """The dofs that move (amplitude > 0 or a series column)."""
+        names = {h.dof for h in self.harmonics if h.amplitude > 0.0} | {dof for dof, _ in self.series}
+        return tuple(sorted(names))
+
+    def column(self, dof: str) -> tuple | None:
+        """The time-series values of ``dof``, or None."""
+        return dict(self.series).get(dof)
+
+    @property
+    def slowest_period(self) -> float | None:
+        periods = [h.period for h in self.harmonics if h.amplitude > 0.0]
+        return max(periods) if periods else None
+
+
+@dataclasses.dataclass(frozen=True)
+class DynamicsSpec:
+    """The ``[dynamics]`` table: what `riser simulate` integrates and writes (SI units).
+
+    Attributes
+    ----------
+    duration, output_interval, dt : float or None
+        s; None: the defaults of :func:`analysis.simulation.simulation_settings`.
+    tol : float
+        Local time-error tolerance (relative to each state's scale).
+    rho_inf : float
+        Generalised-alpha spectral radius, 0..1.
+    order : int
+        Collocation order in s.
+    max_steps : int
+    curvature_at : tuple of float
+        Arc lengths (m) of the curvature channels.
+    top_motion, bottom_motion : MotionSpec or None
+    """
+
+    duration: float | None = None
+    tol: float = 1e-4
+    rho_inf: float = 0.5
+    output_interval: float | None = None
+    dt: float | None = None
+    order: int = 4
+    max_steps: int = 1_000_000
+    curvature_at: tuple = ()
+    top_motion: MotionSpec | None = None
+    bottom_motion: MotionSpec | None = None
+
+    def motion(self, which: str) -> MotionSpec | None:
+        """The motion of the end ``which`` ("bottom" or "top")."""
+        return self.top_motion if which == "top" else self.bottom_motion
+
+
+@dataclasses.dataclass(frozen=True)
 class Scene:
     """A validated scene (SI units, radians).
 
@@ -291,6 +388,7 @@ class Scene:
     top: EndSpec
     solver: SolverSpec
     continuation: "ContinuationSpec | None" = None
+    dynamics: DynamicsSpec = dataclasses.field(default_factory=DynamicsSpec)
     raw: Mapping[str, Any] = dataclasses.field(default_factory=dict, compare=False, repr=False)
 
     @property

@@ -54,7 +54,7 @@ class Key:
         (a number or ``"free"``), ``vector2``/``vector3`` (lists of numbers),
         ``taper`` (a number, or ``[start, end]`` for a linear variation along the
         segment), ``pairs`` (a list of ``[a, b]`` number pairs), ``table``,
-        ``tables`` (an array of tables).
+        ``tables`` (an array of tables), ``numbers`` (a list of numbers).
     unit : str
         SI unit (``deg`` for angles), for messages and the README.
     default : object
@@ -241,6 +241,47 @@ CONTINUATION_KEYS = (
 )
 
 
+#: Degrees of freedom of a prescribed end motion: translations along x (surge), y (heave, up) and
+#: z (sway), rotations about x (roll), y (yaw) and z (pitch), in the inertial axes of the scene.
+MOTION_DOFS = ("surge", "heave", "sway", "roll", "yaw", "pitch")
+
+
+HARMONIC_KEYS = (
+    _k("dof", "choice", default=REQUIRED, choices=MOTION_DOFS, doc="which motion"),
+    _k("amplitude", "number", "m or deg", REQUIRED, "nonnegative",
+       "amplitude: m for surge, heave, sway; deg for roll, yaw, pitch"),
+    _k("period", "number", "s", REQUIRED, "positive", "period"),
+    _k("phase_deg", "number", "deg", 0.0, doc="phase: the motion is amplitude * sin(2 pi t / period + phase)"),
+)
+
+
+MOTION_KEYS = (
+    _k("harmonics", "tables", keys=HARMONIC_KEYS, doc="harmonic motions, summed: [[dynamics.top_motion.harmonics]]"),
+    _k("time_series", "text", doc="CSV file (relative to the scene file): a column t (s) and columns named by "
+                                   "the dofs (m, deg), interpolated by a cubic spline"),
+    _k("ramp", "number", "s", 0.0, "nonnegative",
+       "the motion is multiplied by (1 - cos(pi t / ramp)) / 2 over the first ramp seconds"),
+)
+
+
+DYNAMICS_KEYS = (
+    _k("duration", "number", "s", None, "positive", "simulated time (default: `riser simulate --duration`, "
+                                                    "else 10 periods of the slowest motion, else 60 s)"),
+    _k("tol", "number", "1", 1e-4, "positive",
+       "local time-error tolerance per step, relative to each state's scale along the riser"),
+    _k("rho_inf", "number", "1", 0.5, "", "spectral radius of the generalised-alpha scheme at infinite step, "
+                                           "0 (most dissipative) .. 1 (none)"),
+    _k("output_interval", "number", "s", None, "positive",
+       "time between written states (default: duration / 500)"),
+    _k("dt", "number", "s", None, "positive", "first time step (default: output_interval / 4)"),
+    _k("order", "integer", "1", 4, "positive", "collocation order in s of the dynamic solve (even: 4, 6, 8)"),
+    _k("max_steps", "integer", "1", 1_000_000, "positive", "largest number of time steps"),
+    _k("curvature_at", "numbers", "m", (), doc="arc lengths s at which curvature histories are written"),
+    _k("top_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the top end"),
+    _k("bottom_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the bottom end"),
+)
+
+
 RISER_KEYS = (
     _k("name", "text", default=REQUIRED, doc="scene name (results/<name>/)"),
     _k("description", "text", default="", doc="free text"),
@@ -255,6 +296,7 @@ ROOT_KEYS = (
     _k("ends", "table", default=REQUIRED, keys=ENDS_KEYS, doc="end conditions"),
     _k("solver", "table", keys=SOLVER_KEYS, doc="solver options"),
     _k("continuation", "table", keys=CONTINUATION_KEYS, doc="continuation in one scene parameter"),
+    _k("dynamics", "table", keys=DYNAMICS_KEYS, doc="time-domain simulation (`riser simulate`)"),
 )
 
 

@@ -210,7 +210,7 @@ def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
 
 
 #: Subcommands defined in ``riser/cmd_<name>.py`` (see :func:`build_parser`).
-PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "verify")
+PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "simulate", "verify")
 
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
 BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",

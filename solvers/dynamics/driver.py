@@ -20,7 +20,7 @@ import numpy as np
 
 from ..collocation import StaticStatus, newton
 from ..status import MessageStatus
-from .problem import DynamicProblem
+from .problem import DynamicProblem, TimeBoundaryCondition
 from .schemes import DEFAULT_RHO_INF, GeneralizedAlpha, error_constant
 from .step import StepDiscretization
 
@@ -72,7 +72,8 @@ class DynamicResult:
     final : (ndarray (N, P), ndarray (N, P))
         W and V = dW/dt at t_reached.
     step_history : list of dict
-        Per accepted step: t, dt, error (the scaled estimate / tol), newton iterations.
+        Per accepted step: t, dt, error (the scaled estimate / tol), newton iterations and
+        ``limited_by`` (the state and s where the error estimate is largest).
     discretisation : StepDiscretization
     """
 
@@ -109,10 +110,13 @@ def time_error(v_prev: np.ndarray | None, v_n: np.ndarray, v_next: np.ndarray, d
 
 
 def hermite(theta: float, w0, v0, w1, v1, dt: float):
-    """The cubic Hermite interpolant between two steps at fraction theta in [0, 1]."""
+    """The cubic Hermite interpolant between two steps at fraction theta in [0, 1], and its rate:
+    (w(theta), dw/dt(theta)), arrays like w0."""
     t2, t3 = theta * theta, theta * theta * theta
-    return ((2 * t3 - 3 * t2 + 1) * w0 + (t3 - 2 * t2 + theta) * dt * v0
-            + (-2 * t3 + 3 * t2) * w1 + (t3 - t2) * dt * v1)
+    w = ((2 * t3 - 3 * t2 + 1) * w0 + (t3 - 2 * t2 + theta) * dt * v0
+         + (-2 * t3 + 3 * t2) * w1 + (t3 - t2) * dt * v1)
+    v = ((6 * t2 - 6 * theta) * (w0 - w1) / dt + (3 * t2 - 4 * theta + 1) * v0 + (3 * t2 - 2 * theta) * v1)
+    return w, v
 
 
 def _initial(value, disc: StepDiscretization, what: str) -> np.ndarray:
@@ -127,7 +131,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
               rho_inf: float = DEFAULT_RHO_INF, tol: float = 1e-4, dt: float | None = None,
               adaptive: bool = True, dt_min: float | None = None, dt_max: float | None = None,
               output_times: Sequence[float] | None = None,
-              observer: Callable[[float, np.ndarray], bool | None] | None = None,
+              observer: Callable[[float, np.ndarray, np.ndarray], bool | None] | None = None,
+              step_observer: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
+              settle: bool | Sequence[TimeBoundaryCondition] = False, error_floor: np.ndarray | None = None,
               max_steps: int = 1_000_000, progress: Callable[[float, int, int], None] | None = None
               ) -> DynamicResult:
     """Integrate w_s = f + A w_t from the initial state (II.16) to ``t_end``.
@@ -148,8 +154,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     rho_inf : float
         Spectral radius of the generalised-alpha method at infinite step, [0, 1].
     tol : float
-        Local time-error tolerance, relative to each state's scale (the largest
-        magnitude of that state along the riser, with the statics' floors).
+        Local time-error tolerance, relative to each state's scale: the largest
+        magnitude of that state along the riser so far in the run, with the
+        statics' floors and at least ``error_floor``.
     dt : float, optional
         First (or, with ``adaptive=False``, every) step; default (t_end - t0) / 1000.
     adaptive : bool
@@ -159,8 +166,20 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     output_times : sequence of float, optional
         Times (s) at which the states are reported (cubic Hermite between steps);
         default every accepted step.
-    observer : callable (t, w (N, P)) -> bool or None, optional
-        Receives every output instead of the result storing it; returning True stops the run.
+    observer : callable (t, w (N, P), v (N, P)) -> bool or None, optional
+        Receives every output (states and rates) instead of the result storing it; returning
+        True stops the run.
+    step_observer : callable (t, w (N, P), v (N, P)), optional
+        Receives every accepted step (for extremes between output times).
+    settle : bool or sequence of TimeBoundaryCondition
+        First solve the equations at t0 for w with the rates held at v0 (II.16 on this
+        mesh): the static state interpolated from another discretisation becomes an exact
+        discrete equilibrium, so the run does not start with a spurious transient.  A
+        sequence: the end conditions of that solve (when the run's own, e.g. a velocity in
+        place of a position, leave it undetermined with the rates held).
+    error_floor : ndarray, shape (N,), optional
+        Smallest scale of each state in the error test (its SI unit): what "small" means for a
+        state that starts at zero (the velocities of a riser at rest).
     max_steps : int
     progress : callable (t, steps, rejected), optional
         Called after every accepted step.
@@ -191,19 +210,30 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     times, states = [], []
     stop_requested = False
 
-    def emit(t, w):
+    def emit(t, w, v):
         nonlocal stop_requested
         if observer is not None:
-            stop_requested = bool(observer(t, w)) or stop_requested
+            stop_requested = bool(observer(t, w, v)) or stop_requested
         else:
             times.append(t)
             states.append(w.copy())
 
+    if settle is not False:
+        rest = disc if settle is True else StepDiscretization(dataclasses.replace(problem, bcs=tuple(settle)),
+                                                              mesh, order)
+        rest.set_step(t0, 0.0, w_n, v_n)
+        outcome = newton(rest, rest.pack(w_n), xtol=NEWTON_TOL, max_iter=30)
+        if outcome.status != StaticStatus.CONVERGED:
+            raise ValueError(f"w0: the initial state does not settle on this mesh: {outcome.message}")
+        w_n = rest.unpack(outcome.U)
     if outputs is None or (len(outputs) and outputs[0] <= t0):
-        emit(t0, w_n)
+        emit(t0, w_n, v_n)
         if outputs is not None:
             next_out = int(np.searchsorted(outputs, t0, side="right"))
 
+    running_scale = disc.state_scale(disc.pack(w_n))
+    if error_floor is not None:
+        running_scale = np.maximum(running_scale, np.asarray(error_floor, dtype=float))
     t, steps, rejected, iterations = t0, 0, 0, 0
     v_prev, dt_prev = None, None
     history = []
@@ -242,25 +272,33 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         if adaptive:
             est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
             if est is not None:
-                scale = disc.state_scale(disc.pack(w_next))
-                error = float(np.max(est[disc.differential] / scale[disc.differential, None])) / tol
+                scale = np.maximum(running_scale, disc.state_scale(disc.pack(w_next)))
+                ratio = np.where(disc.differential[:, None], est / scale[:, None], 0.0)
+                worst = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
+                error = float(ratio[worst]) / tol
                 if error > 1.0 and h > dt_min * (1 + 1e-12):
                     rejected += 1
                     dt = max(h * max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)), dt_min)
                     continue
         # accepted
+        running_scale = np.maximum(running_scale, disc.state_scale(disc.pack(w_next)))
         if outputs is not None:
             while next_out < len(outputs) and outputs[next_out] <= t + h * (1 + 1e-12):
                 tau = outputs[next_out]
-                emit(tau, hermite(min(max((tau - t) / h, 0.0), 1.0), w_n, v_n, w_next, v_next, h))
+                emit(tau, *hermite(min(max((tau - t) / h, 0.0), 1.0), w_n, v_n, w_next, v_next, h))
                 next_out += 1
         v_prev, dt_prev = v_n, h
         w_n, v_n = w_next, v_next
         t = t + h
         steps += 1
-        history.append({"t": t, "dt": h, "error": error, "newton": outcome.niter})
+        entry = {"t": t, "dt": h, "error": error, "newton": outcome.niter}
+        if error is not None:
+            entry["limited_by"] = (disc.states[worst[0]], float(disc.s[worst[1]]))
+        history.append(entry)
         if outputs is None:
-            emit(t, w_n)
+            emit(t, w_n, v_n)
+        if step_observer is not None:
+            step_observer(t, w_n, v_n)
         if progress is not None:
             progress(t, steps, rejected)
         if adaptive and error is not None:

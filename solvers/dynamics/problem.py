@@ -18,8 +18,9 @@ import numpy as np
 
 from ..problem import BoundaryCondition, Segment
 
-#: loads(t, s (P,), w (N, P)) -> {parameter name: value (P,) or scalar} overriding the segments'.
-LoadFunction = Callable[[float, np.ndarray, np.ndarray], Mapping[str, "np.ndarray | float"]]
+#: loads(t, s (P,), w (N, P), segment (P,) int) -> {parameter name: value (P,) or scalar} overriding
+#: the segments' values; ``segment[k]`` is the index of the segment point k lies on (a join twice).
+LoadFunction = Callable[[float, np.ndarray, np.ndarray, np.ndarray], Mapping[str, "np.ndarray | float"]]
 
 
 @dataclasses.dataclass(frozen=True)

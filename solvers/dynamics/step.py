@@ -21,7 +21,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..collocation import Discretization, Linearisation
+from ..collocation import CollocationSolution, Discretization, Linearisation
+from ..collocation.scaling import SAME_UNIT_FLOOR
 from ..problem import BoundaryCondition, StaticProblem
 from .problem import DynamicProblem
 
@@ -90,6 +91,9 @@ class StepDiscretization(Discretization):
             self._A = None
         else:
             probe = self._A = np.asarray(self.module.A(self.s, self._point_params), dtype=float)
+        units = np.array(self.units, dtype=object)
+        self._rate_groups = [(np.flatnonzero(units == u[:-2]), np.flatnonzero(units == u))
+                             for u in sorted(set(self.units)) if u.endswith("/s") and u[:-2] in set(self.units)]
         a_pattern = (probe != 0).any(axis=2)
         self.differential = a_pattern.any(axis=0)
         self._pattern = self._pattern | a_pattern
@@ -120,6 +124,19 @@ class StepDiscretization(Discretization):
     def t(self) -> float:
         return self._clock.t
 
+    def _scales(self, w: np.ndarray) -> np.ndarray:
+        """The statics' state scales, with the rates (units ``u/s``) floored at
+        SAME_UNIT_FLOOR * kappa * (the largest scale of unit u): a riser at rest has v = omega = 0,
+        whose last-resort floor (1e-12) would make their columns vanish beside kappa * positions in
+        the kinematic end conditions; a rate is measured against what the step can produce from a
+        change of SAME_UNIT_FLOOR in the matching displacement.  kappa = 0 (the initial settle): 1/s."""
+        scale = super()._scales(w)
+        rate = self._kappa if self._kappa > 0.0 else 1.0
+        for base, rows in self._rate_groups:
+            floor = SAME_UNIT_FLOOR * rate * float(np.max(scale[base]))
+            scale[rows] = np.maximum(scale[rows], floor)
+        return scale
+
     def rates(self, w: np.ndarray) -> np.ndarray:
         """V_{n+am} (N, P) at the step's states w = X (N, P)."""
         return self._kappa * w + self._offset
@@ -130,7 +147,7 @@ class StepDiscretization(Discretization):
         if loads is None:
             return self._point_params
         p = dict(self._point_params)
-        p.update(loads(self._clock.t, self.s, w))
+        p.update(loads(self._clock.t, self.s, w, self.segment_of_point))
         return p
 
     def a_matrix(self, w: np.ndarray, p: dict) -> np.ndarray:
@@ -162,6 +179,21 @@ class StepDiscretization(Discretization):
         f = self._dynamic_rhs(w, p, f)
         cl, cr = self._join_coefficients(p)
         return Linearisation(self._assemble_residual(w, f, p), w, J, self.bc_jacobian(w), cl, cr)
+
+    def solution_at(self, t: float, w: np.ndarray, v: np.ndarray) -> CollocationSolution:
+        """The collocation polynomial u(s) of the states w (N, P) with rates v (N, P) at time t: its
+        slopes at the points are f(s, w; p(t, w)) + A v (+ q(s, t)); evaluate it anywhere in s."""
+        saved = (self._clock.t, self._kappa, self._offset, self._source_now)
+        self._clock.t, self._kappa, self._offset = float(t), 0.0, v
+        q = self.dynamic.source
+        self._source_now = None if q is None else np.asarray(q(self.s, float(t)), dtype=float)
+        try:
+            p = self.params_at(w)
+            f = self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
+        finally:
+            self._clock.t, self._kappa, self._offset, self._source_now = saved
+        return CollocationSolution(self.tableau, self.interval_left, self.h, w[:, self.interval_points[:, 0]],
+                                   f[:, self.interval_points], self.interval_slices, self.states)
 
     def rhs_at_points(self, U: np.ndarray, w: np.ndarray, param_overrides=None) -> np.ndarray:
         """w_s (N, P) at the step's states w = unpack(U): f + A V (+ q), the slopes of the

@@ -1,0 +1,486 @@
+"""Time-domain simulation of a scene: statics, then the dynamic variant integrated in time (II.112, II.15, II.16).
+
+:func:`simulate_scene` is the analysis ``riser simulate`` runs:
+
+1. the statics (:func:`analysis.statics.solve_scene`): the initial state (II.16),
+   at rest;
+2. the dynamic variant with the statics' features (:func:`analysis.linearise.dynamic_module`):
+   the planar system for a planar scene whose end motions stay in its plane, else
+   the 3-D system about the planar state (:func:`analysis.linearise.out_of_plane_statics`);
+3. the segments with the dynamic variant's parameters (added mass, drag,
+   :func:`analysis.linearise.linear_segments`), the current evaluated at every
+   node's instantaneous elevation by the load function (:func:`current_loads`);
+4. the end conditions (:func:`dynamic_end_conditions`): the static ones, with the
+   prescribed positions and angles of a moving end following its motion
+   (:mod:`analysis.motions`), plus the kinematic conditions v = C r_t and
+   omega = E theta_t at one end;
+5. :func:`solvers.dynamics.integrate` on the statics' mesh, the static state
+   settled on it first;
+6. the histories, envelopes and extremes (:class:`SceneSimulation`).
+
+Units SI: s in m, t in s, forces N, angles rad (degrees in outputs named ``_deg``).
+"""
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+import time
+from typing import Callable
+
+import numpy as np
+
+from generated.rotation import rotation_partials
+from solvers import modes as md
+from solvers.dynamics import DynamicProblem, DynamicResult, TimeBoundaryCondition, integrate
+
+from .boundary import boundary_conditions
+from .ends import end_conditions
+from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_segments, out_of_plane_statics, \
+    scene_statics
+from .loads import current_components
+from .messages import SceneError
+from .motions import DOF_OF_POSITION, end_motion, moves_out_of_plane
+from .quantities import quantities
+from .scene import Scene
+from .setup import surface_pieces
+from .statics import SceneSolution, solve_scene
+
+#: Default number of written states over the run when [dynamics] gives no output_interval.
+DEFAULT_OUTPUTS = 500
+#: Default simulated time when neither the scene nor the command line gives one and no end moves (s).
+DEFAULT_DURATION = 60.0
+#: Periods of the slowest motion simulated by default.
+DEFAULT_PERIODS = 10
+
+#: Step (rad) of the central differences of E(theta) in the spin conditions: error O(h^2) ~ 1e-12
+#: relative, round-off O(eps / h) ~ 2e-10 of E's O(1) entries.
+SPIN_FD_STEP = 1e-6
+
+_VELOCITIES = ("v_zeta", "v_xi", "v_eta")
+_OMEGAS = ("omega_zeta", "omega_xi", "omega_eta")
+_ANGLES = ("phi", "theta", "psi")
+_POSITIONS = ("x", "y", "z")
+
+
+@dataclasses.dataclass(frozen=True)
+class SimulationSettings:
+    """What the integrator is given (SI): from the scene's [dynamics] table and the command line."""
+
+    duration: float
+    output_interval: float
+    dt: float
+    tol: float
+    rho_inf: float
+    order: int
+    max_steps: int
+
+
+def simulation_settings(scene: Scene, duration: float | None = None) -> SimulationSettings:
+    """The settings of a run: ``duration`` (s) overrides the scene's; defaults as in scenes/README.md."""
+    spec = scene.dynamics
+    if duration is None:
+        duration = spec.duration
+    if duration is None:
+        periods = [m.slowest_period for m in (spec.top_motion, spec.bottom_motion) if m is not None]
+        periods = [p for p in periods if p is not None]
+        duration = DEFAULT_PERIODS * max(periods) if periods else DEFAULT_DURATION
+    if not (math.isfinite(duration) and duration > 0.0):
+        raise SceneError(f"{scene.path}: --duration: expected a positive number of seconds, got {duration!r}")
+    interval = spec.output_interval or duration / DEFAULT_OUTPUTS
+    dt = spec.dt or interval / 4.0
+    return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
+                              spec.max_steps)
+
+
+# --------------------------------------------------------------------------- loads
+def current_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
+    """The load function of the current at the nodes' instantaneous elevations, or None (no current).
+
+    U_cx, U_cz and their y-slopes at y(s, t) (:func:`analysis.loads.current_components`); the
+    generated Jacobian carries the slopes (chain rule through y), so Newton keeps its rate.  On a
+    piece above the sea surface there is no current; below it the profile is read at depth >= 0.
+    """
+    cur = scene.environment.current
+    if cur is None or cur.is_zero or "U_cx" not in module.PARAMS:
+        return None
+    iy = module.STATE_INDEX["y"]
+    h_w = scene.environment.h_w
+    above = np.array([side == "above" for side in sides])
+    below = np.array([side == "below" for side in sides])
+
+    def loads(t, s, w, segment):
+        y = w[iy]
+        y = np.where(below[segment], np.minimum(y, h_w), y)
+        values = current_components(scene, y)
+        return {name: np.where(above[segment], 0.0, v) for name, v in values.items()}
+
+    return loads
+
+
+# --------------------------------------------------------------------------- ends
+def _moving(bc, value_of_t: Callable[[float], float]) -> TimeBoundaryCondition:
+    """The static condition g(w) = 0 as g(w) = value(t) - value(0): a prescribed state that moves."""
+    return TimeBoundaryCondition(lambda wa, wb, t: bc.residual(wa, wb) - value_of_t(t),
+                                 None if bc.jacobian is None else (lambda wa, wb, t: bc.jacobian(wa, wb)),
+                                 bc.label + " + motion(t)")
+
+
+@functools.lru_cache(maxsize=256)
+def _rotation_partials(phi: float, theta: float, psi: float):
+    """:func:`generated.rotation.rotation_partials` of one orientation, cached: an end condition's
+    residual and Jacobian read the same end angles several times per Newton iteration."""
+    return rotation_partials(phi, theta, psi)
+
+
+def _slots(end: str, n: int, grad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    zero = np.zeros(n)
+    return (grad, zero) if end == "a" else (zero, grad)
+
+
+def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray]) -> list[TimeBoundaryCondition]:
+    """v = C(theta) X_t(t) at one end (II.29): the end's velocity in body components from its
+    prescribed inertial velocity X_t (m/s, shape (3,)); C and its angle derivatives from
+    :func:`generated.rotation.rotation_partials` (rows zeta, xi, eta), analytic Jacobians."""
+    st = module.STATE_INDEX
+    n = len(module.STATES)
+    dim = 3 if "z" in st else 2
+    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
+    rows = []
+    for i, vname in enumerate(_VELOCITIES[:dim]):
+        def evaluate(w, t, i=i, vname=vname):
+            C, *partials = _rotation_partials(*_angles(w, st))
+            xt = velocity(t)[:dim]
+            grad = np.zeros(n)
+            grad[st[vname]] = 1.0
+            for a, dC in zip(_ANGLES, partials):
+                if a in st:
+                    grad[st[a]] = -float(dC[i, :dim] @ xt)
+            return float(w[st[vname]] - C[i, :dim] @ xt), grad
+
+        rows.append(TimeBoundaryCondition(
+            lambda wa, wb, t, ev=evaluate: ev(pick(wa, wb), t)[0],
+            lambda wa, wb, t, ev=evaluate: _slots(end, n, ev(pick(wa, wb), t)[1]),
+            f"{vname}({end}) = (C X_t)({end})"))
+    return rows
+
+
+def spin_conditions(module, end: str) -> list[TimeBoundaryCondition]:
+    """omega = E(theta) theta_t at one end (II.31): 1 row (planar, omega_eta = phi_t) or 3.
+
+    The angles' rates are the integrator's (generalised-alpha) rates of those states; E from the
+    generated angle rows (:func:`analysis.linearise._rate_matrix`), its angle derivatives by
+    central differences (E is smooth away from theta = +-pi/2)."""
+    st = module.STATE_INDEX
+    n = len(module.STATES)
+    dim = 3 if "z" in st else 2
+    pick = (lambda wa, wb, va, vb: (wa, va)) if end == "a" else (lambda wa, wb, va, vb: (wb, vb))
+    omegas = _OMEGAS if dim == 3 else ("omega_eta",)
+    names = _ANGLES if dim == 3 else ("phi",)
+    rows = []
+    for i, oname in enumerate(omegas):
+        def evaluate(w, v, i=i, oname=oname):
+            E = _rate_matrix(module, w)
+            rates = np.array([v[st[a]] for a in names])
+            g_w, g_v = np.zeros(n), np.zeros(n)
+            g_w[st[oname]] = 1.0
+            for j, a in enumerate(names):
+                g_v[st[a]] = -E[i, j]
+            if dim == 3:
+                for a in names:
+                    h = SPIN_FD_STEP
+                    up, down = w.copy(), w.copy()
+                    up[st[a]] += h
+                    down[st[a]] -= h
+                    g_w[st[a]] -= float((_rate_matrix(module, up)[i] - _rate_matrix(module, down)[i]) @ rates) / (2 * h)
+            return float(w[st[oname]] - E[i] @ rates), g_w, g_v
+
+        def jacobian(wa, wb, t, va, vb, ev=evaluate):
+            w, v = pick(wa, wb, va, vb)
+            _, g_w, g_v = ev(w, v)
+            return (*_slots(end, n, g_w), *_slots(end, n, g_v))
+
+        rows.append(TimeBoundaryCondition(lambda wa, wb, t, va, vb, ev=evaluate: ev(*pick(wa, wb, va, vb))[0],
+                                          jacobian, f"{oname}({end}) = (E theta_t)({end})", uses_rates=True))
+    return rows
+
+
+def _angles(w, st) -> list[float]:
+    return [float(w[st[a]]) if a in st else 0.0 for a in _ANGLES]
+
+
+def _in_states(bc, static_module, module):
+    """A static condition on the static variant's states, read on the dynamic variant's (by name)."""
+    idx = np.array([module.STATE_INDEX[n] for n in static_module.STATES])
+    n = len(module.STATES)
+
+    def scatter(g):
+        out = np.zeros(n)
+        out[idx] = g
+        return out
+
+    def jac(wa, wb):
+        ga, gb = bc.jacobian(wa[idx], wb[idx])
+        return scatter(ga), scatter(gb)
+
+    return dataclasses.replace(bc, residual=lambda wa, wb: bc.residual(wa[idx], wb[idx]),
+                               jacobian=None if bc.jacobian is None else jac)
+
+
+def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: bool, at_rest: bool = False
+                           ) -> list[TimeBoundaryCondition]:
+    """The N end conditions of the dynamic problem (II.15).
+
+    The static conditions of the scene (:func:`analysis.boundary.boundary_conditions` for the static
+    variant ``static_module``, in the order of :func:`analysis.ends.end_conditions`) read on the
+    dynamic variant's states; a prescribed position of a moving end
+    follows its translation, a clamped end's phi its pitch (planar); then the kinematic
+    conditions at the ends with a fixed position: v = C X_t at each (the top's in place of its
+    position when both are fixed: a stiff bending or axial layer at each end needs a local
+    condition there, and a position is only an integral of the shape) and omega = E theta_t at the
+    first.  ``at_rest``: the conditions of the static state held at rest (all positions, v = 0 and
+    omega = E theta_t at one end), for the settle of the initial state.
+
+    Raises
+    ------
+    SceneError
+        A motion the end cannot take (a translation of a component that is free, a rotation of
+        a pinned end or in 3-D), one line naming the key.
+    """
+    static = [_in_states(bc, static_module, module) for bc in boundary_conditions(scene, static_module, shape)]
+    specs = end_conditions(scene, shape.planar, shape.cable, shape.torsion)
+    out = []
+    used = {"top": set(), "bottom": set()}
+    for spec, bc in zip(specs, static):
+        end = spec.end
+        motion = end_motion(scene, end.which) if end is not None else None
+        if motion is None:
+            out.append(TimeBoundaryCondition.steady(bc))
+            continue
+        if spec.kind == "position" and DOF_OF_POSITION[spec.component] in motion.dofs:
+            dof = DOF_OF_POSITION[spec.component]
+            out.append(_moving(bc, lambda t, m=motion, d=dof: m.value(d, t)))
+            used[end.which].add(dof)
+        elif spec.kind == "tangent" and spec.component == "phi" and planar and "pitch" in motion.dofs:
+            out.append(_moving(bc, lambda t, m=motion: m.value("pitch", t)))
+            used[end.which].add("pitch")
+        else:
+            out.append(TimeBoundaryCondition.steady(bc))
+    for which in ("bottom", "top"):
+        motion = end_motion(scene, which)
+        if motion is None:
+            continue
+        unused = [d for d in motion.dofs if d not in used[which]]
+        if unused:
+            key = f"dynamics.{which}_motion"
+            raise SceneError(f"{scene.path}: {key}: {', '.join(unused)} cannot move the {which} end: "
+                             + _why_not(scene, which, unused, planar))
+    fixed = fixed_ends(scene, module)
+    if at_rest:
+        return out + velocity_conditions(module, fixed[0], lambda t: np.zeros(3)) + spin_conditions(module, fixed[0])
+    if len(fixed) == 2:
+        # Both ends' positions prescribed: at the top the velocity takes the place of the position
+        # (the position follows from it), so that each end has the local conditions of its stiff
+        # layers (see the module docstring).
+        out = [bc for spec, bc in zip(specs, out) if not (spec.kind == "position" and spec.end.end == "b")]
+    for e in fixed:
+        out += velocity_conditions(module, e, _end_velocity(scene, "bottom" if e == "a" else "top"))
+    out += spin_conditions(module, fixed[0])
+    if len(out) != len(module.STATES):
+        raise ValueError(f"{scene.path}: {len(out)} dynamic end conditions for the {len(module.STATES)} states "
+                         f"of {module.NAME}")
+    return out
+
+
+def fixed_ends(scene: Scene, module) -> list[str]:
+    """The ends ('a' bottom, 'b' top) whose position is prescribed in every component of the
+    variant's plane or space; ['a'] when none is (the kinematic conditions go there)."""
+    dim = 3 if "z" in module.STATE_INDEX else 2
+    return [e for e in ("a", "b") if _fixed_position(scene, e, dim)] or ["a"]
+
+
+def _end_velocity(scene: Scene, which: str) -> Callable[[float], np.ndarray]:
+    """The prescribed inertial velocity (m/s, shape (3,)) of an end: zero, or its motion's rate."""
+    motion = end_motion(scene, which)
+    if motion is None:
+        return lambda t: np.zeros(3)
+    return lambda t: np.array([motion.rate(DOF_OF_POSITION[c], t) for c in _POSITIONS])
+
+
+def _why_not(scene: Scene, which: str, dofs, planar: bool) -> str:
+    end = scene.top if which == "top" else scene.bottom
+    reasons = []
+    for d in dofs:
+        if d in ("surge", "heave", "sway"):
+            reasons.append(f"{d} needs a fixed {'xyz'[('surge', 'heave', 'sway').index(d)]} "
+                           f"(ends.{which} gives a force there)")
+        elif end.orientation != "clamped":
+            reasons.append(f"{d} needs a clamped end (ends.{which}.orientation = \"pinned\")")
+        else:
+            reasons.append(f"{d} of a clamped end is only supported as pitch of a planar scene")
+    return "; ".join(reasons)
+
+
+# --------------------------------------------------------------------------- result
+@dataclasses.dataclass
+class SceneSimulation:
+    """A simulated scene.
+
+    Attributes
+    ----------
+    scene : Scene
+    statics : SceneSolution
+        The initial state.
+    result : DynamicResult or None
+        The integrator's result (None when the statics failed).
+    module : generated dynamic variant
+    settings : SimulationSettings
+    times : ndarray, shape (K,)
+        Output times (s).
+    s : ndarray, shape (P,)
+        Output points: the collocation points (m), segment joins twice.
+    states : ndarray, shape (K, N, P)
+        Every state at every output point and time.
+    history : dict
+        Quantities at the output times and points: name -> (K, P) (T, curvature,
+        bending_moment, x, y, z, ...), from :func:`analysis.quantities.quantities`.
+    info : dict
+        Variant, planar, end conditions, load model.
+    wall_time : float
+        Seconds for the whole simulation (statics included).
+    """
+
+    scene: Scene
+    statics: SceneSolution
+    result: DynamicResult | None
+    module: object
+    settings: SimulationSettings
+    times: np.ndarray
+    s: np.ndarray
+    states: np.ndarray
+    history: dict
+    info: dict
+    wall_time: float
+
+    @property
+    def success(self) -> bool:
+        return self.result is not None and self.result.success
+
+    @property
+    def message(self) -> str:
+        if self.result is None:
+            return f"statics did not converge: {self.statics.result.message}"
+        return self.result.message
+
+
+def motion_time_scale(scene: Scene, settings: SimulationSettings) -> float:
+    """The time over which the scene's motions change by O(1) (s): the shortest motion period
+    over 2 pi, else the duration over 2 pi."""
+    periods = [h.period for m in (scene.dynamics.top_motion, scene.dynamics.bottom_motion) if m is not None
+               for h in m.harmonics if h.amplitude > 0.0]
+    return (min(periods) if periods else settings.duration) / (2.0 * math.pi)
+
+
+def error_floors(module, w0: Callable[[np.ndarray], np.ndarray], length: float, time_scale: float) -> np.ndarray:
+    """Smallest scale (N,) of each dynamic state in the time-error test (SI units).
+
+    A riser at rest has v = omega = 0, so their own size gives no yardstick: a rate state (unit
+    u/s) is measured against the largest initial state of unit u (positions for velocities,
+    angles for angular velocities) over ``time_scale``: the rate at which the motion moves it.
+    The other states get no floor here (0: the statics' scales apply).
+
+    Parameters
+    ----------
+    module : generated dynamic variant
+    w0 : callable s (M,) -> (N, M)
+        The initial state in the variant's states.
+    length : float
+        Riser length (m).
+    time_scale : float
+        s (:func:`motion_time_scale`).
+    """
+    w = np.asarray(w0(np.linspace(0.0, length, 201)), dtype=float)
+    units = [getattr(module, "STATE_UNITS", {}).get(n, "") for n in module.STATES]
+    size: dict[str, float] = {}
+    for unit, row in zip(units, w):
+        size[unit] = max(size.get(unit, 0.0), float(np.max(np.abs(row))))
+    return np.array([size[u[:-2]] / time_scale if u.endswith("/s") and size.get(u[:-2], 0.0) > 0.0 else 0.0
+                     for u in units])
+
+
+def _dynamic_statics(solution: SceneSolution, planar_motion: bool):
+    return scene_statics(solution) if planar_motion else out_of_plane_statics(solution)
+
+
+def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSolution | None = None,
+                   progress: Callable[[float, int, int], None] | None = None) -> SceneSimulation:
+    """Simulate a scene in time from its static state (the stages in the module docstring).
+
+    Parameters
+    ----------
+    scene : Scene
+    duration : float, optional
+        Simulated time (s); default the scene's [dynamics] duration (see :func:`simulation_settings`).
+    statics : SceneSolution, optional
+        A solved static state of ``scene`` (default: solved here).
+    progress : callable (t, steps, rejected), optional
+        After every accepted step.
+
+    Returns
+    -------
+    SceneSimulation
+        ``success`` tells whether the run reached the end; ``message`` says why not.
+    """
+    started = time.perf_counter()
+    settings = simulation_settings(scene, duration)
+    statics = statics or solve_scene(scene)
+    sp = statics.setup
+    if not statics.result.success:
+        return SceneSimulation(scene, statics, None, None, settings, np.empty(0), np.empty(0),
+                               np.empty((0, 0, 0)), {}, {"variant": None}, time.perf_counter() - started)
+    planar = sp.shape.planar and not moves_out_of_plane(scene)
+    static = _dynamic_statics(statics, planar)
+    module = dynamic_module(static.features)
+    iy = static.module.STATE_INDEX["y"]
+
+    def y_of_s(s):
+        return np.asarray(static.sol(np.atleast_1d(np.asarray(s, dtype=float))))[iy]
+
+    segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
+    sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
+    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar)
+    problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
+    w0 = md.static_to_dynamic(static.module, module, static.sol)
+    outputs = np.arange(0.0, settings.duration * (1 + 1e-12), settings.output_interval)
+    if outputs[-1] < settings.duration * (1 - 1e-9):
+        outputs = np.append(outputs, settings.duration)
+    times, states = [], []
+
+    def keep(t, w, v):
+        times.append(t)
+        states.append(w.copy())
+
+    floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
+    at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True)
+    result = integrate(problem, statics.result.mesh, w0, settings.duration, order=settings.order,
+                       rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
+                       output_times=outputs, observer=keep,
+                       max_steps=settings.max_steps, progress=progress, settle=at_rest, error_floor=floor)
+    s = result.s
+    states_arr = np.array(states) if states else np.empty((0, len(module.STATES), len(s)))
+    dyn_sp = dataclasses.replace(sp, module=module, shape=static.shape)
+    history = _history(dyn_sp, states_arr, s)
+    info = {"variant": module.NAME, "static_variant": sp.variant, "planar": planar,
+            "end_conditions": [bc.label for bc in bcs], "segments": [seg.name for seg in segments],
+            "top_velocity_prescribed": fixed_ends(static.scene, module) == ["a", "b"],
+            "settings": dataclasses.asdict(settings)}
+    return SceneSimulation(scene, statics, result, module, settings, np.array(times), s, states_arr, history, info,
+                           time.perf_counter() - started)
+
+
+def _history(sp, states: np.ndarray, s: np.ndarray) -> dict:
+    """Quantities (K, P) at the output times from the states (K, N, P)."""
+    if not len(states):
+        return {}
+    rows = [quantities(sp, w, s) for w in states]
+    return {name: np.array([r[name] for r in rows]) for name in rows[0] if name != "s"}
