@@ -16,6 +16,9 @@ The scenes (SI units):
   on the seabed at the origin, the hang-off at (dx, dy); with a seabed of
   contact stiffness k, or none (suspended).  The weight per length in air is
   w + rho_w g A_o, so that the effective weight II.8 is exactly w.
+  :func:`catenary_line_text` is the line of the catenary cases on its seabed
+  (:data:`CATENARY_LINE`), which the printed cases and the MoorDyn peer
+  (:mod:`verification.bench.moordyn_peer`) share.
 * :func:`column_text`: a weightless pinned-pinned column (g = 1e-9 m/s^2) with a
   vertical dead load at its free-to-slide top, for the elastica.
 * :func:`string_text`: a tube pinned at both ends and stretched vertically to a
@@ -47,9 +50,20 @@ def displaced_weight(diameter: float = CABLE_DIAMETER) -> float:
     return RHO_W * G * math.pi * diameter ** 2 / 4.0
 
 
+#: The line of the catenary cases (SI): L [m], submerged weight w [N/m], EA [N], hang-off (dx, dy) [m]
+#: from the anchor, on a seabed of stiffness CATENARY_SEABED_STIFFNESS [N/m^2] (lambda = sqrt(H'/k)
+#: = 0.33 m), solved to CATENARY_TOL.
+CATENARY_LINE = dict(L=1800.0, w=1000.0, EA=1.0e9, dx=1400.0, dy=1000.0)
+CATENARY_SEABED_STIFFNESS, CATENARY_TOL = 1.0e7, 1e-8
+
+
 def cable_text(L: float, w: float, EA: float, dx: float, dy: float, k: float | None, tol: float,
-               depth: float | None = None) -> str:
-    """A cable scene: submerged weight ``w`` (N/m), seabed of stiffness ``k`` (N/m^2) or none."""
+               depth: float | None = None, C_Dn: float = 0.0, C_Dt: float = 0.0) -> str:
+    """A cable scene: submerged weight ``w`` (N/m), seabed of stiffness ``k`` (N/m^2) or none.
+
+    The water depth is ``dy`` + 100 m unless given; the drag coefficients ``C_Dn``, ``C_Dt``
+    (1) do not enter the statics of these still-water scenes (0 by default).
+    """
     depth = depth if depth is not None else dy + 100.0
     seabed = f"\n[environment.seabed]\nstiffness = {k!r}\n" if k is not None else ""
     return f"""
@@ -61,7 +75,8 @@ EA = {EA!r}
 EI = 0.0
 outer_diameter = {CABLE_DIAMETER!r}
 weight_per_length = {w + displaced_weight()!r}
-C_Dn = 0.0
+C_Dn = {C_Dn!r}
+C_Dt = {C_Dt!r}
 [environment]
 water_depth = {depth!r}
 water_density = {RHO_W!r}
@@ -79,6 +94,13 @@ z = 0.0
 tol = {tol!r}
 order = 8
 """
+
+
+def catenary_line_text(C_Dn: float = 0.0, C_Dt: float = 0.0) -> str:
+    """The scene of :data:`CATENARY_LINE` on its seabed (drag coefficients ``C_Dn``, ``C_Dt``: 1)."""
+    c = CATENARY_LINE
+    return cable_text(c["L"], c["w"], c["EA"], c["dx"], c["dy"], CATENARY_SEABED_STIFFNESS, CATENARY_TOL,
+                      C_Dn=C_Dn, C_Dt=C_Dt)
 
 
 def column_text(EI: float, L: float, EA: float, load: float, tol: float, bow: float) -> str:

@@ -347,8 +347,8 @@ def helix_case() -> list[Measurement]:
 # =========================================================================== #
 #: The catenary of the printed cases (SI): the cable of the catenary cases on a stiff
 #: seabed (lambda = sqrt(H'/k) = 0.33 m at k = 1e7 N/m^2), and the suspended span.
-PRINTED_CABLE = dict(L=1800.0, w=1000.0, EA=1.0e9, dx=1400.0, dy=1000.0)
-PRINTED_K, PRINTED_TOL = 1.0e7, 1e-8
+PRINTED_CABLE = up.CATENARY_LINE
+PRINTED_K, PRINTED_TOL = up.CATENARY_SEABED_STIFFNESS, up.CATENARY_TOL
 PRINTED_SPAN = dict(L=1000.0, w=1000.0, EA=1.0e9, dx=800.0, dy=300.0)
 #: The elastica of the printed continuation: EA = 1e12 N makes the stretch P/EA <= 1.1e-7.
 PRINTED_COLUMN = dict(EI=3.4953e5, L=10.0, EA=1.0e12)
@@ -361,7 +361,7 @@ PRINTED_MIN_RATIO = 1.02
 def printed_seabed_catenary_case() -> list[Measurement]:
     """The touchdown and end tensions ``riser solve --json`` prints for a cable on an elastic seabed."""
     c, k = PRINTED_CABLE, PRINTED_K
-    doc = up.solve_json(up.cable_text(c["L"], c["w"], c["EA"], c["dx"], c["dy"], k, PRINTED_TOL), "seabed_cable")
+    doc = up.solve_json(up.catenary_line_text(), "seabed_cable")
     delta = c["w"] / k
     # rigid seabed lowered by delta/2 plus the contact layer lambda (builders/cables.py, module docstring)
     shifted = catenary.solve_touchdown(c["L"], c["w"], c["EA"], c["dx"], c["dy"] + 0.5 * delta)
