@@ -15,9 +15,11 @@ CHROMIUM ?= /usr/bin/chromium
 
 venv: $(STAMP)
 
+# The tests' extras and the peers (MoorDyn: one binary wheel, no dependencies, under a second
+# to install): its tests run with the suite instead of being skipped.
 $(STAMP): pyproject.toml
 	$(PYTHON) -m venv $(VENV)
-	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test]'
+	$(BIN)/python -m pip install --quiet --disable-pip-version-check -e '.[test,peers]'
 	touch $@
 
 # Headless Chromium for the browser test and the PDF: Debian's package, installed
