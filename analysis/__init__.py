@@ -67,7 +67,8 @@ _API = {
     "scene_modes": "modes", "SceneModes": "modes", "ModeInfo": "modes", "ModesStatus": "modes",
     "trace_scene": "modes", "SceneTrace": "modes", "vary_path": "modes",
     "simulate_scene": "simulation", "SceneSimulation": "simulation", "simulation_settings": "simulation",
-    "SimulationSettings": "simulation", "end_motion": "motions", "EndMotion": "motions",
+    "SimulationSettings": "simulation", "dynamic_setup": "simulation", "DynamicSetup": "simulation",
+    "end_motion": "motions", "EndMotion": "motions",
     "simulation_summary": "simulation_output", "write_simulation": "simulation_output",
     "format_simulation_summary": "simulation_output",
     # text and files

@@ -412,6 +412,86 @@ def _dynamic_statics(solution: SceneSolution, planar_motion: bool):
     return scene_statics(solution) if planar_motion else out_of_plane_statics(solution)
 
 
+@dataclasses.dataclass
+class DynamicSetup:
+    """The dynamic problem of a solved scene, ready to integrate (stages 2-4 of the module docstring).
+
+    Attributes
+    ----------
+    scene : Scene
+        As the end conditions read it (3-D ends for a planar scene run in 3-D).
+    statics : SceneSolution
+    problem : DynamicProblem
+    module : generated dynamic variant
+    mesh : ndarray, shape (m + 1,)
+        The statics' mesh.
+    w0 : callable s (M,) -> (N, M)
+        The static state in the dynamic variant's states (velocities zero).
+    at_rest : list of TimeBoundaryCondition
+        The end conditions of the static state held at rest (the settle of II.16).
+    error_floor : ndarray, shape (N,)
+        :func:`error_floors` of the run.
+    planar : bool
+    quantities_setup : SceneProblem
+        The statics' set-up with the dynamic variant, for :func:`analysis.quantities.quantities`.
+    """
+
+    scene: Scene
+    statics: SceneSolution
+    problem: DynamicProblem
+    module: object
+    mesh: np.ndarray
+    w0: Callable[[np.ndarray], np.ndarray]
+    at_rest: list
+    error_floor: np.ndarray
+    planar: bool
+    quantities_setup: object
+
+    def quantities(self, w: np.ndarray, s: np.ndarray) -> dict[str, np.ndarray]:
+        """Engineering quantities (:func:`analysis.quantities.quantities`) of dynamic states w (N, M) at s (M,)."""
+        return quantities(self.quantities_setup, w, s)
+
+
+def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSettings) -> DynamicSetup:
+    """The dynamic problem about a converged static solution of ``scene``.
+
+    Raises
+    ------
+    ValueError
+        When the statics did not converge.
+    SceneError
+        A motion the scene's ends cannot take (one line naming the key).
+    """
+    sp = statics.setup
+    if not statics.result.success:
+        raise ValueError(f"{scene.path}: statics did not converge ({statics.result.message}); no dynamics from it")
+    planar = sp.shape.planar and not moves_out_of_plane(scene)
+    static = _dynamic_statics(statics, planar)
+    module = dynamic_module(static.features)
+    iy = static.module.STATE_INDEX["y"]
+
+    def y_of_s(s):
+        return np.asarray(static.sol(np.atleast_1d(np.asarray(s, dtype=float))))[iy]
+
+    segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
+    sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
+    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar)
+    problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
+    w0 = md.static_to_dynamic(static.module, module, static.sol)
+    floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
+    at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True)
+    return DynamicSetup(static.scene, statics, problem, module, np.asarray(statics.result.mesh), w0, at_rest,
+                        floor, planar, dataclasses.replace(sp, module=module, shape=static.shape))
+
+
+def output_times(settings: SimulationSettings) -> np.ndarray:
+    """0, output_interval, ..., duration (the last one included), shape (K,)."""
+    outputs = np.arange(0.0, settings.duration * (1 + 1e-12), settings.output_interval)
+    if outputs[-1] < settings.duration * (1 - 1e-9):
+        outputs = np.append(outputs, settings.duration)
+    return outputs
+
+
 def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSolution | None = None,
                    progress: Callable[[float, int, int], None] | None = None) -> SceneSimulation:
     """Simulate a scene in time from its static state (the stages in the module docstring).
@@ -434,53 +514,36 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     started = time.perf_counter()
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)
-    sp = statics.setup
     if not statics.result.success:
         return SceneSimulation(scene, statics, None, None, settings, np.empty(0), np.empty(0),
                                np.empty((0, 0, 0)), {}, {"variant": None}, time.perf_counter() - started)
-    planar = sp.shape.planar and not moves_out_of_plane(scene)
-    static = _dynamic_statics(statics, planar)
-    module = dynamic_module(static.features)
-    iy = static.module.STATE_INDEX["y"]
-
-    def y_of_s(s):
-        return np.asarray(static.sol(np.atleast_1d(np.asarray(s, dtype=float))))[iy]
-
-    segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
-    sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
-    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar)
-    problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
-    w0 = md.static_to_dynamic(static.module, module, static.sol)
-    outputs = np.arange(0.0, settings.duration * (1 + 1e-12), settings.output_interval)
-    if outputs[-1] < settings.duration * (1 - 1e-9):
-        outputs = np.append(outputs, settings.duration)
+    setup = dynamic_setup(scene, statics, settings)
+    module = setup.module
     times, states = [], []
 
     def keep(t, w, v):
         times.append(t)
         states.append(w.copy())
 
-    floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
-    at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True)
-    result = integrate(problem, statics.result.mesh, w0, settings.duration, order=settings.order,
+    result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
                        rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
-                       output_times=outputs, observer=keep,
-                       max_steps=settings.max_steps, progress=progress, settle=at_rest, error_floor=floor)
+                       output_times=output_times(settings), observer=keep, max_steps=settings.max_steps,
+                       progress=progress, settle=setup.at_rest, error_floor=setup.error_floor)
     s = result.s
     states_arr = np.array(states) if states else np.empty((0, len(module.STATES), len(s)))
-    dyn_sp = dataclasses.replace(sp, module=module, shape=static.shape)
-    history = _history(dyn_sp, states_arr, s)
-    info = {"variant": module.NAME, "static_variant": sp.variant, "planar": planar,
-            "end_conditions": [bc.label for bc in bcs], "segments": [seg.name for seg in segments],
-            "top_velocity_prescribed": fixed_ends(static.scene, module) == ["a", "b"],
+    history = _history(setup, states_arr, s)
+    info = {"variant": module.NAME, "static_variant": statics.setup.variant, "planar": setup.planar,
+            "end_conditions": [bc.label for bc in setup.problem.bcs],
+            "segments": [seg.name for seg in setup.problem.segments],
+            "top_velocity_prescribed": fixed_ends(setup.scene, module) == ["a", "b"],
             "settings": dataclasses.asdict(settings)}
     return SceneSimulation(scene, statics, result, module, settings, np.array(times), s, states_arr, history, info,
                            time.perf_counter() - started)
 
 
-def _history(sp, states: np.ndarray, s: np.ndarray) -> dict:
+def _history(setup: DynamicSetup, states: np.ndarray, s: np.ndarray) -> dict:
     """Quantities (K, P) at the output times from the states (K, N, P)."""
     if not len(states):
         return {}
-    rows = [quantities(sp, w, s) for w in states]
+    rows = [setup.quantities(w, s) for w in states]
     return {name: np.array([r[name] for r in rows]) for name in rows[0] if name != "s"}
