@@ -1,0 +1,140 @@
+"""riser simulate and the analysis it runs: a scene at rest stays at rest, a moving end is followed,
+the outputs are written and readable, bad motions are refused in one line."""
+from __future__ import annotations
+
+import io
+import json
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import analysis
+from analysis.messages import SceneError
+from analysis.motions import end_motion, ramp, ramp_rate
+from riser.cli import run
+
+SCENES = Path(__file__).resolve().parents[1] / "scenes"
+SCR = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+
+SURGE = """
+[dynamics]
+duration = {duration}
+output_interval = 0.1
+[dynamics.top_motion]
+ramp = 4.0
+[[dynamics.top_motion.harmonics]]
+dof = "surge"
+amplitude = 2.0
+period = 8.0
+"""
+
+
+def _scene(extra: str, label: str = "scr.toml"):
+    return analysis.parse_scene(SCR + extra, label)
+
+
+@pytest.fixture(scope="module")
+def surged():
+    return analysis.simulate_scene(_scene(SURGE.format(duration=4.0)))
+
+
+def test_a_scene_without_motion_stays_at_its_static_state():
+    sim = analysis.simulate_scene(_scene("[dynamics]\nduration = 2.0\n"))
+    assert sim.success, sim.message
+    T = sim.history["T"]
+    # The settled initial state is a discrete equilibrium of the dynamic equations: only Newton's
+    # tolerance (1e-10 scaled) and round-off move it.
+    assert np.abs(T - T[0]).max() / np.abs(T[0]).max() < 1e-8
+    assert np.abs(sim.history["x"] - sim.history["x"][0]).max() < 1e-8
+
+
+def test_the_moving_top_follows_its_motion(surged):
+    assert surged.success, surged.message
+    motion = end_motion(surged.scene, "top")
+    x_top = surged.history["x"][:, -1]
+    wanted = 1200.0 + np.array([motion.value("surge", t) for t in surged.times])
+    # The top's velocity is prescribed (its position follows from it): the drift is the time
+    # integration's error of the position, far below a millimetre at tol 1e-4 over 4 s.
+    assert np.abs(x_top - wanted).max() < 1e-3
+    summary = analysis.simulation_summary(surged)
+    assert summary["top_position_drift_m"] == pytest.approx(np.abs(x_top - wanted).max())
+    T_top = surged.history["T"][:, -1]
+    assert T_top.max() > T_top[0] * 1.001, "surge must change the top tension"
+    assert summary["top_T_N"]["max"] == pytest.approx(T_top.max())
+    assert summary["steps"] == surged.result.steps and summary["warnings"] == []
+
+
+def test_outputs_are_written_with_units_and_the_scene(surged, tmp_path):
+    import xarray as xr
+
+    written = analysis.write_simulation(surged, tmp_path, plot=False)
+    assert [p.name for p in written] == ["timeseries.nc", "channels.csv", "simulation.json"]
+    with xr.open_dataset(tmp_path / "timeseries.nc") as ds:
+        assert ds["T"].attrs["units"] == "N" and ds["time"].attrs["units"] == "s"
+        assert ds.sizes["time"] == len(surged.times)
+        assert np.allclose(ds["T"].values, surged.history["T"])
+        assert "[dynamics]" in ds.attrs["scene_toml"] or "steel_catenary_riser" in ds.attrs["scene_toml"]
+    header = (tmp_path / "channels.csv").read_text().splitlines()[0]
+    assert header.startswith("t_s,top_T_N,bottom_T_N")
+    doc = json.loads((tmp_path / "simulation.json").read_text())
+    assert doc["success"] is True and doc["max_T_N"]["value"] > 0
+
+
+def test_cli_runs_writes_and_exits_zero(tmp_path):
+    path = tmp_path / "scr_surge.toml"
+    path.write_text(SCR + SURGE.format(duration=1.0), encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    code = run(["simulate", str(path), "--json", "--out", str(tmp_path / "out"), "--no-plot"], out, err)
+    assert code == 0, err.getvalue()
+    doc = json.loads(out.getvalue())
+    assert doc["success"] and doc["t_reached_s"] == pytest.approx(1.0)
+    assert (tmp_path / "out" / "timeseries.nc").is_file() and not (tmp_path / "out" / "simulation.png").exists()
+
+
+@pytest.mark.parametrize("extra, message", [
+    ('[dynamics.top_motion]\n[[dynamics.top_motion.harmonics]]\ndof = "roll"\namplitude = 1.0\nperiod = 5.0\n',
+     "dynamics.top_motion: roll cannot move the top end: roll needs a clamped end"),
+    ('[dynamics.top_motion]\n[[dynamics.top_motion.harmonics]]\ndof = "surge"\namplitude = 1.0\nperiod = -5.0\n',
+     "dynamics.top_motion.harmonics[0].period"),
+    ('[dynamics.top_motion]\nramp = 3.0\n', "dynamics.top_motion: expected harmonics or a time_series"),
+    ('[dynamics.top_motion]\ntime_series = "no_such_file.csv"\n', "cannot read the time series"),
+    ('[dynamics]\nrho_inf = 2.0\n', "dynamics.rho_inf: expected a number in [0, 1]"),
+])
+def test_bad_motions_are_one_line_errors(extra, message):
+    text = extra if extra.startswith("[dynamics]") else "[dynamics]\nduration = 1.0\n" + extra
+    with pytest.raises(SceneError) as err:
+        scene = _scene("\n" + text)
+        analysis.simulate_scene(scene)
+    assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_time_series_motion_is_the_spline_of_its_rows(tmp_path):
+    t = np.linspace(0.0, 20.0, 401)
+    rows = "\n".join(f"{a:.6f},{3.0 * math.sin(2 * math.pi * a / 10.0):.12f}" for a in t)
+    (tmp_path / "surge.csv").write_text("t,surge\n" + rows + "\n", encoding="utf-8")
+    scene = _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "surge.csv"\n', str(tmp_path / "s.toml"))
+    motion = end_motion(scene, "top")
+    for a in (0.37, 5.0, 13.3):
+        # a natural cubic spline through 20 rows per period: error ~ (h omega)^4 / 384 * amplitude
+        assert motion.value("surge", a) == pytest.approx(3.0 * math.sin(2 * math.pi * a / 10.0), abs=1e-6)
+        assert motion.rate("surge", a) == pytest.approx(3.0 * 2 * math.pi / 10 * math.cos(2 * math.pi * a / 10),
+                                                         abs=1e-4)
+    assert motion.value("surge", 25.0) == pytest.approx(motion.value("surge", 20.0))
+
+
+def test_bad_time_series_rows_name_the_file_and_line(tmp_path):
+    (tmp_path / "bad.csv").write_text("t,surge\n0,0\n1,x\n", encoding="utf-8")
+    with pytest.raises(SceneError, match=r"bad.csv line 3: expected 2 numbers"):
+        _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "bad.csv"\n', str(tmp_path / "s.toml"))
+    (tmp_path / "cols.csv").write_text("t,surf\n0,0\n1,1\n", encoding="utf-8")
+    with pytest.raises(SceneError, match=r'unknown column "surf"'):
+        _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "cols.csv"\n', str(tmp_path / "s.toml"))
+
+
+def test_ramp_is_smooth_and_reaches_one():
+    assert ramp(0.0, 4.0) == 0.0 and ramp(4.0, 4.0) == 1.0 and ramp(2.0, 4.0) == pytest.approx(0.5)
+    h = 1e-6
+    assert ramp_rate(1.0, 4.0) == pytest.approx((ramp(1.0 + h, 4.0) - ramp(1.0 - h, 4.0)) / (2 * h), rel=1e-8)
+    assert ramp_rate(0.0, 4.0) == 0.0 and ramp_rate(4.0, 4.0) == 0.0
