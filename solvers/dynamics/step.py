@@ -150,18 +150,36 @@ class StepDiscretization(Discretization):
         f = self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
         return self._assemble_residual(w, f, p)
 
+    def _step_rhs_jac(self, w, p):
+        """The step's right-hand side f + A V (+ q) (N, P) and its derivative in X,
+        d f / d w + kappa A (+ d(A(w) V) / d w) (N, N, P)."""
+        f, J = self.module.rhs_jac(self.s, w, p)
+        J = J + self._kappa * self.a_matrix(w, p)
+        if self._state_a:
+            J = J + self.module.A_jac(self.s, w, self.rates(w), p)
+        return self._dynamic_rhs(w, p, f), J
+
     def linearisation(self, U: np.ndarray, param_overrides=None) -> Linearisation:
         """Residual and block Jacobian at U: d f / d w + kappa A (+ d(A(w) V) / d w)."""
         w = self.unpack(U)
         p = self.params_at(w)
-        f, J = self.module.rhs_jac(self.s, w, p)
-        A = self.a_matrix(w, p)
-        J = J + self._kappa * A
-        if self._state_a:
-            J = J + self.module.A_jac(self.s, w, self.rates(w), p)
-        f = self._dynamic_rhs(w, p, f)
+        f, J = self._step_rhs_jac(w, p)
         cl, cr = self._join_coefficients(p)
         return Linearisation(self._assemble_residual(w, f, p), w, J, self.bc_jacobian(w), cl, cr)
+
+    def _residual_and_values(self, U, param_overrides=None):
+        """(residual (n,), Jacobian values (nnz,)) of the step, from one ``rhs_jac`` pass: what the
+        inherited public ``jacobian`` and ``residual_and_jacobian`` return, so that they differentiate
+        :meth:`residual` (the step's equations, not the static ones)."""
+        w = self.unpack(U)
+        p = self.params_at(w)
+        f, J = self._step_rhs_jac(w, p)
+        self._ensure_structure()
+        if np.any(J[self._outside_pattern]):
+            # a structural non-zero the probes missed (as in the statics): widen the pattern
+            self._pattern = self._pattern | (J != 0).any(axis=2)
+            self._build_structure()
+        return self._assemble_residual(w, f, p), self._jacobian_values(w, J, p)
 
     def rhs_at_points(self, U: np.ndarray, w: np.ndarray, param_overrides=None) -> np.ndarray:
         """w_s (N, P) at the step's states w = unpack(U): f + A V (+ q), the slopes of the
