@@ -418,10 +418,12 @@ def _fallback_order_figure(record) -> list[F.Drawn]:
 
 
 def prepare_mms(records: Sequence) -> dict:
-    """Observed-order table (expected beside observed) and every error-vs-h figure."""
+    """Observed-order table (expected beside observed) and every error-vs-h (or, for the
+    time-domain solver's order in time, error-vs-dt) figure."""
     orders = [r for r in records if r.metric == "observed_order"]
     rows = [{**record_row(r), "expected": fmt(r.details.get("expected_order", r.reference)),
-             "levels": len(r.details.get("h", [])), "figures": draw_figures(r) + _fallback_order_figure(r)}
+             "levels": len(r.details.get("h") or r.details.get("dt") or []),
+             "figures": draw_figures(r) + _fallback_order_figure(r)}
             for r in orders]
     others = [r for r in records if r.metric != "observed_order"]
     return {"orders": rows, "others": group_by_case(others), "counts": counts(records), "n": len(records)}

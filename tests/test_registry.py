@@ -41,7 +41,9 @@ def test_case_is_described_and_lives_in_its_area(case):
     assert case.reference and case.metric and case.tolerance_reason
     assert case.area in AREAS and case.name.startswith(f"{case.area}.")
     fn = getattr(case.compute, "func", case.compute)  # functools.partial -> its function
-    assert fn.__module__ == f"verification.cases.{case.area}"
+    # the area's module, or a module of its own that the area's module imports (mms_dynamic)
+    module = f"verification.cases.{case.area}"
+    assert fn.__module__ == module or fn.__module__.startswith(module + "_")
 
 
 def test_every_area_has_its_case_module_and_names_are_unique():
@@ -198,9 +200,12 @@ def test_derivation_hash_of_a_variant_and_of_all():
 def test_mms_studies_are_registered_for_every_variant_and_order():
     from verification.builders import mms
     from verification.cases import mms as studies
-    names = {c.name for c in registry.cases(area="mms")}
+    static = [c for c in registry.cases(area="mms") if c.compute.func.__module__ == studies.__name__]
+    names = {c.name for c in static}
     assert names == {f"mms.{case}.{bc}" for case, bc in studies.STUDIES}
     assert {bc for _, bc in studies.STUDIES} == set(mms.BC_SETS)
+    # the rest of the area: the time-domain solver's studies (tests/test_mms_dynamic.py)
+    assert {c.name for c in registry.cases(area="mms")} - names == {c.name for c in registry.cases("mms.dynamic*")}
     for c in registry.cases(area="mms"):
         assert c.metric == "observed_order" and c.tolerance == 0.1 and c.quick
     for name, _ in studies.STUDIES:

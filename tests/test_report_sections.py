@@ -107,6 +107,15 @@ def test_mms_section_has_a_figure_per_variant_with_expected_and_observed(page):
     assert "static2d/clamped-loaded/order 4" in mms and "4.004" in mms
 
 
+def test_mms_levels_of_a_study_in_time_count_its_steps():
+    r = rec("mms.dynamic2d-time.clamped-loaded", "mms", 2.0003, 2.0, True,
+            variant="dynamic2d-time/clamped-loaded/rho_inf 0.5", metric="observed_order", tolerance=0.1,
+            dt=[0.125, 0.0625, 0.03125], error=[4e-2, 1e-2, 2.5e-3], expected_order=2,
+            figures=[line_spec("MMS dynamic2d-time", x_label="dt [s]")])
+    (row,) = S.prepare_mms([r])["orders"]
+    assert row["levels"] == 3 and row["expected"] == "2" and len(row["figures"]) == 1
+
+
 def test_limits_curve_from_a_cases_records(page):
     limits = _section(page, "limits")
     assert "deflection against P/P_cr" in limits  # assembled from three records

@@ -10,7 +10,8 @@ against the tolerance and stamped with the code and derivation hashes.
     records = [r for case in cases(area="benchmark") for r in case.run()]
 
 The cases live in :mod:`verification.cases`, one module per area, named as the
-area; every case's name starts with ``<area>.``.  Areas (:data:`AREAS`):
+area (an area's module may import a module of its own, ``<area>_<topic>``, e.g.
+``mms_dynamic``); every case's name starts with ``<area>.``.  Areas (:data:`AREAS`):
 
 ``ledger``      the derivation chain agrees with itself: ledger statuses, the
                 generated code against the SymPy expressions, its regeneration;

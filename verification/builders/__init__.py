@@ -5,7 +5,8 @@
 * :mod:`.cables` -- the cable and the heavy rod between two points (catenary
   limits, frame invariances);
 * :mod:`.helix` -- the Kirchhoff helix as a boundary-value problem;
-* :mod:`.mms` -- manufactured solutions and their convergence studies;
+* :mod:`.mms` -- manufactured solutions and their convergence studies (statics);
+* :mod:`.mms_dynamic` -- manufactured solutions of the time-domain solver, orders in time and space;
 * :mod:`.pipes` -- straight pipes and columns on the dynamic variants;
 * :mod:`.scenes` -- the example scenes with their chosen and the full 3-D model;
 * :mod:`.hard` -- the hard-case matrix under wall-clock budgets.

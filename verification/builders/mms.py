@@ -82,7 +82,7 @@ RIGIDITY_OF_MOMENT = {"Omega_eta": "EI_eta", "Omega_xi": "EI_xi", "Omega_zeta": 
 # --------------------------------------------------------------------------- #
 # manufactured states and coefficients                                        #
 # --------------------------------------------------------------------------- #
-def _states_3d() -> dict[str, sp.Expr]:
+def states_3d() -> dict[str, sp.Expr]:
     """Smooth states with realistic magnitudes for a 100 m riser section (SI)."""
     L = LENGTH
     return {
@@ -102,7 +102,7 @@ def _states_3d() -> dict[str, sp.Expr]:
     }
 
 
-def _params_3d() -> dict[str, sp.Expr]:
+def params_3d() -> dict[str, sp.Expr]:
     """Spatially varying coefficients and modest loads (SI); *_s added later."""
     return {
         "EA": 5.0e8 * (1 + 0.2 * u),
@@ -129,7 +129,7 @@ def _params_3d() -> dict[str, sp.Expr]:
     }
 
 
-def _with_rigidity_gradients(params: dict[str, sp.Expr], names) -> dict[str, sp.Expr]:
+def with_rigidity_gradients(params: dict[str, sp.Expr], names) -> dict[str, sp.Expr]:
     """Add EI_xi_s = dEI_xi/ds etc., consistently, for the parameters the variant uses."""
     out = {k: v for k, v in params.items() if k in names}
     for rigidity in ("EI_eta", "EI_xi", "GI_p"):
@@ -145,24 +145,34 @@ def _with_rigidity_gradients(params: dict[str, sp.Expr], names) -> dict[str, sp.
 # the symbolic source and its numeric form                                    #
 # --------------------------------------------------------------------------- #
 def manufactured_source(variant: str, states: dict[str, sp.Expr], params: dict[str, sp.Expr]) -> list[sp.Expr]:
-    """q = w*' - f(s, w*; p(s)) from the derived FirstOrderSystem, one expression per state."""
+    """q = w*_s - f(s, w*; p(s)) - A(s; p) w*_t from the derived FirstOrderSystem, one expression per state.
+
+    f is the system's ``rhs`` and A its coefficient of w_t (II.112, the dynamic variants; A is
+    None for the static ones, II.118, and there w* does not depend on t).
+    """
     system = preset(variant)
     subs = {sym: states[sym.name] for sym in system.states}
     subs.update({sym: params[sym.name] for sym in system.params})
-    return [sp.diff(states[sym.name], s) - row.xreplace(subs) for sym, row in zip(system.states, system.rhs)]
+    q = [sp.diff(states[sym.name], s) - row.xreplace(subs) for sym, row in zip(system.states, system.rhs)]
+    if system.A is not None:
+        rates = sp.Matrix([sp.diff(states[sym.name], S.t) for sym in system.states])
+        inertia = system.A.xreplace(subs) * rates
+        q = [qi - inertia[i] for i, qi in enumerate(q)]
+    return q
 
 
-def _vector_function(exprs: Sequence[sp.Expr]) -> Callable[[np.ndarray], np.ndarray]:
-    """Lambdify once: s (M,) -> (len(exprs), M), constants broadcast."""
-    fn = sp.lambdify(s, list(exprs), modules="numpy", cse=True)
+def vector_function(exprs: Sequence[sp.Expr], variables: Sequence[sp.Symbol] = (s,)) -> Callable[..., np.ndarray]:
+    """Lambdify once: (s (M,), *others) -> (len(exprs), M), constants broadcast; ``variables``
+    are s and the scalars after it (t for the dynamic cases)."""
+    fn = sp.lambdify(tuple(variables), list(exprs), modules="numpy", cse=True)
 
-    def evaluate(x):
+    def evaluate(x, *others):
         x = np.asarray(x, dtype=float)
-        return np.stack([np.broadcast_to(np.asarray(v, dtype=float), x.shape) for v in fn(x)])
+        return np.stack([np.broadcast_to(np.asarray(v, dtype=float), x.shape) for v in fn(x, *others)])
     return evaluate
 
 
-def _param_value(expr: sp.Expr):
+def param_value(expr: sp.Expr):
     """A Segment parameter: a float for a constant, else a lambdified s (M,) -> (M,)."""
     expr = sp.sympify(expr)
     if not expr.free_symbols:
@@ -260,10 +270,10 @@ def _build_case(name: str, variant: str, piece_specs) -> ManufacturedCase:
     pieces = []
     for s0, s1, states, params in piece_specs:
         states = {k: states[k] for k in state_names}
-        params = _with_rigidity_gradients(params, param_names)
+        params = with_rigidity_gradients(params, param_names)
         q = manufactured_source(variant, states, params)
-        pieces.append(Piece(s0, s1, _vector_function([states[k] for k in state_names]), _vector_function(q),
-                            {k: _param_value(v) for k, v in params.items()}))
+        pieces.append(Piece(s0, s1, vector_function([states[k] for k in state_names]), vector_function(q),
+                            {k: param_value(v) for k, v in params.items()}))
     sample = np.concatenate([np.linspace(p.s0, p.s1, 401) for p in pieces])
     seg = np.repeat(np.arange(len(pieces)), 401)
     values = np.concatenate([p.exact(sample[seg == k]) for k, p in enumerate(pieces)], axis=1)
@@ -274,13 +284,13 @@ def _build_case(name: str, variant: str, piece_specs) -> ManufacturedCase:
 def case(name: str) -> ManufacturedCase:
     """The manufactured case ``static2d``, ``static3d``, ``jump2d`` or ``jump3d`` (cached)."""
     if name in ("static2d", "static3d"):
-        return _build_case(name, name, [(0.0, LENGTH, _states_3d(), _params_3d())])
+        return _build_case(name, name, [(0.0, LENGTH, states_3d(), params_3d())])
     if name in ("jump2d", "jump3d"):
         variant = "static2d" if name == "jump2d" else "static3d"
         mid = 0.5 * LENGTH
         factors = ({"EI_eta": 1.0, "EI_xi": 1.0, "GI_p": 1.0},      # left segment
                    {"EI_eta": 2.5, "EI_xi": 0.6, "GI_p": 1.8})      # right: rigidities jump at s = L/2
-        base_states, base_params = _states_3d(), _params_3d()
+        base_states, base_params = states_3d(), params_3d()
         # smooth manufactured moments m = EI * Omega (and GI_p * Omega_zeta) across the join
         moments = {om: base_states[om] * base_params[ei] for om, ei in RIGIDITY_OF_MOMENT.items()}
         specs = []
@@ -335,6 +345,19 @@ def observed_orders(intervals: Sequence[int], errors: Sequence[float]) -> tuple[
     """p = ln(E_h / E_{h/r}) / ln r between consecutive levels, r = n_{i+1}/n_i."""
     return tuple(math.log(errors[i] / errors[i + 1]) / math.log(intervals[i + 1] / intervals[i])
                  for i in range(len(errors) - 1))
+
+
+def order_figure(title: str, sizes, errors, order: int, x_label: str, y_label: str, label: str,
+                 command: str) -> dict:
+    """The figure spec of a convergence study (verification convention): the errors against
+    the step or mesh size, log-log, with C size^order through the finest point."""
+    anchor = errors[-1] / sizes[-1] ** order
+    return {"title": title, "x_label": x_label, "y_label": y_label,
+            "log_x": True, "log_y": True, "kind": "line",
+            "series": [{"label": f"{label} (computed)", "x": list(sizes), "y": list(errors), "role": "computed"},
+                       {"label": f"slope {order} (expected)", "x": list(sizes),
+                        "y": [anchor * v ** order for v in sizes], "role": "reference"}],
+            "command": command}
 
 
 def mesh_error(mms: ManufacturedCase, result) -> float:

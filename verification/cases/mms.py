@@ -5,12 +5,14 @@ One case per (manufactured case, boundary-condition set) of
 static3d cases, the clamped-loaded set for the property jumps), one record per
 order 4, 6, 8: the observed order on the finest pair of uniformly refined
 meshes against the scheme's 2K - 2, with the error-vs-h curve as its figure.
+The time-domain solver's studies (orders in time and space, II.112) are
+registered by :mod:`verification.cases.mms_dynamic`, imported at the end.
 """
 from __future__ import annotations
 
 import functools
 
-from ..builders.mms import BC_SETS, LENGTH, LEVELS, ConvergenceStudy, convergence_study
+from ..builders.mms import BC_SETS, LENGTH, LEVELS, ConvergenceStudy, convergence_study, order_figure
 from ..registry import Case, Measurement, register
 
 #: |observed - expected| allowed on the finest pair of levels (tests/test_mms.py
@@ -40,17 +42,10 @@ def registered_levels(name: str, order: int) -> tuple[int, ...]:
 
 
 def error_figure(study: ConvergenceStudy, command: str) -> dict:
-    """Figure spec (verification convention): error against h, with C h^p through the finest point."""
-    h = [LENGTH / n for n in study.intervals]
-    anchor = study.errors[-1] / h[-1] ** study.order
-    return {"title": f"MMS {study.case}, {study.bc_set}, order {study.order}: observed "
-                     f"{study.finest_order:.2f}",
-            "x_label": "h [m]", "y_label": "max relative error at the mesh points [-]",
-            "log_x": True, "log_y": True, "kind": "line",
-            "series": [{"label": "collocation (computed)", "x": h, "y": list(study.errors), "role": "computed"},
-                       {"label": f"slope {study.order} (expected)", "x": h, "y": [anchor * v ** study.order for v in h],
-                        "role": "reference"}],
-            "command": command}
+    """The error-vs-h figure of a static study (:func:`order_figure`)."""
+    return order_figure(f"MMS {study.case}, {study.bc_set}, order {study.order}: observed {study.finest_order:.2f}",
+                        [LENGTH / n for n in study.intervals], study.errors, study.order, "h [m]",
+                        "max relative error at the mesh points [-]", "collocation", command)
 
 
 def convergence_case(name: str, bc_set: str) -> list[Measurement]:
@@ -86,3 +81,6 @@ def register_cases() -> None:
 
 
 register_cases()
+
+# The time-domain solver's studies: their own module, registered with this area's cases.
+from . import mms_dynamic  # noqa: E402,F401
