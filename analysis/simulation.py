@@ -26,13 +26,14 @@ import dataclasses
 import functools
 import math
 import time
+from pathlib import Path
 from typing import Callable
 
 import numpy as np
 
 from generated.rotation import rotation_partials
 from solvers import modes as md
-from solvers.dynamics import DynamicProblem, DynamicResult, TimeBoundaryCondition, integrate
+from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, TimeBoundaryCondition, integrate
 
 from .boundary import boundary_conditions
 from .ends import end_conditions
@@ -41,10 +42,13 @@ from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_seg
 from .loads import current_components
 from .messages import SceneError
 from .motions import DOF_OF_POSITION, end_motion, moves_out_of_plane
+from .jsonio import to_json
 from .quantities import quantities
+from .recording import SNAPSHOTS, Recorder, Recording
 from .scene import Scene
 from .setup import surface_pieces
 from .statics import SceneSolution, solve_scene
+from .timeseries_file import TimeSeriesFile
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
@@ -148,20 +152,23 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
     pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
     rows = []
     for i, vname in enumerate(_VELOCITIES[:dim]):
-        def evaluate(w, t, i=i, vname=vname):
-            C, *partials = _rotation_partials(*_angles(w, st))
+        def residual(wa, wb, t, i=i, vname=vname):
+            w = pick(wa, wb)
+            C = _rotation_partials(*_angles(w, st))[0]
+            return float(w[st[vname]] - C[i, :dim] @ velocity(t)[:dim])
+
+        def jacobian(wa, wb, t, i=i, vname=vname):
+            w = pick(wa, wb)
+            partials = _rotation_partials(*_angles(w, st))[1:]
             xt = velocity(t)[:dim]
             grad = np.zeros(n)
             grad[st[vname]] = 1.0
             for a, dC in zip(_ANGLES, partials):
                 if a in st:
                     grad[st[a]] = -float(dC[i, :dim] @ xt)
-            return float(w[st[vname]] - C[i, :dim] @ xt), grad
+            return _slots(end, n, grad)
 
-        rows.append(TimeBoundaryCondition(
-            lambda wa, wb, t, ev=evaluate: ev(pick(wa, wb), t)[0],
-            lambda wa, wb, t, ev=evaluate: _slots(end, n, ev(pick(wa, wb), t)[1]),
-            f"{vname}({end}) = (C X_t)({end})"))
+        rows.append(TimeBoundaryCondition(residual, jacobian, f"{vname}({end}) = (C X_t)({end})"))
     return rows
 
 
@@ -304,7 +311,15 @@ def _end_velocity(scene: Scene, which: str) -> Callable[[float], np.ndarray]:
     motion = end_motion(scene, which)
     if motion is None:
         return lambda t: np.zeros(3)
-    return lambda t: np.array([motion.rate(DOF_OF_POSITION[c], t) for c in _POSITIONS])
+
+    @functools.lru_cache(maxsize=8)
+    def at(t: float) -> np.ndarray:
+        # every end-condition row and its Jacobian read it at the same step time: once per time
+        out = np.array([motion.rate(DOF_OF_POSITION[c], t) for c in _POSITIONS])
+        out.setflags(write=False)
+        return out
+
+    return at
 
 
 def _why_not(scene: Scene, which: str, dofs, planar: bool) -> str:
@@ -335,17 +350,15 @@ class SceneSimulation:
         The integrator's result (None when the statics failed).
     module : generated dynamic variant
     settings : SimulationSettings
-    times : ndarray, shape (K,)
-        Output times (s).
-    s : ndarray, shape (P,)
-        Output points: the collocation points (m), segment joins twice.
-    states : ndarray, shape (K, N, P)
-        Every state at every output point and time.
-    history : dict
+    record : Recording or None
+        Channels, envelopes, extremes and snapshots (:mod:`analysis.recording`).
+    states : ndarray, shape (K, N, P), or None
+        Every state at every output point and time (None when not kept: a streamed run).
+    history : dict or None
         Quantities at the output times and points: name -> (K, P) (T, curvature,
-        bending_moment, x, y, z, ...), from :func:`analysis.quantities.quantities`.
+        bending_moment, x, y, z, ...), from :func:`analysis.quantities.quantities`; None when not kept.
     info : dict
-        Variant, planar, end conditions, load model.
+        Variant, planar, end conditions, segments, settings, the streamed file.
     wall_time : float
         Seconds for the whole simulation (statics included).
     """
@@ -355,10 +368,9 @@ class SceneSimulation:
     result: DynamicResult | None
     module: object
     settings: SimulationSettings
-    times: np.ndarray
-    s: np.ndarray
-    states: np.ndarray
-    history: dict
+    record: Recording | None
+    states: np.ndarray | None
+    history: dict | None
     info: dict
     wall_time: float
 
@@ -371,6 +383,16 @@ class SceneSimulation:
         if self.result is None:
             return f"statics did not converge: {self.statics.result.message}"
         return self.result.message
+
+    @property
+    def times(self) -> np.ndarray:
+        """Output times (K,), s."""
+        return self.record.times if self.record is not None else np.empty(0)
+
+    @property
+    def s(self) -> np.ndarray:
+        """Output points (P,): the collocation points (m), segment joins twice."""
+        return self.record.s if self.record is not None else np.empty(0)
 
 
 def motion_time_scale(scene: Scene, settings: SimulationSettings) -> float:
@@ -493,7 +515,8 @@ def output_times(settings: SimulationSettings) -> np.ndarray:
 
 
 def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSolution | None = None,
-                   progress: Callable[[float, int, int], None] | None = None) -> SceneSimulation:
+                   progress: Callable[[float, int, int], None] | None = None, keep: bool = True,
+                   stream_to: str | Path | None = None) -> SceneSimulation:
     """Simulate a scene in time from its static state (the stages in the module docstring).
 
     Parameters
@@ -505,6 +528,11 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
         A solved static state of ``scene`` (default: solved here).
     progress : callable (t, steps, rejected), optional
         After every accepted step.
+    keep : bool
+        Keep every state at every output time in memory (``states``, ``history``); False for long
+        runs that stream them to a file.
+    stream_to : path, optional
+        Write the time series to this netCDF file as the run goes (:class:`TimeSeriesFile`).
 
     Returns
     -------
@@ -515,35 +543,42 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)
     if not statics.result.success:
-        return SceneSimulation(scene, statics, None, None, settings, np.empty(0), np.empty(0),
-                               np.empty((0, 0, 0)), {}, {"variant": None}, time.perf_counter() - started)
+        return SceneSimulation(scene, statics, None, None, settings, None, None, None, {"variant": None},
+                               time.perf_counter() - started)
     setup = dynamic_setup(scene, statics, settings)
     module = setup.module
-    times, states = [], []
-
-    def keep(t, w, v):
-        times.append(t)
-        states.append(w.copy())
-
-    result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
-                       rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
-                       output_times=output_times(settings), observer=keep, max_steps=settings.max_steps,
-                       progress=progress, settle=setup.at_rest, error_floor=setup.error_floor)
-    s = result.s
-    states_arr = np.array(states) if states else np.empty((0, len(module.STATES), len(s)))
-    history = _history(setup, states_arr, s)
     info = {"variant": module.NAME, "static_variant": statics.setup.variant, "planar": setup.planar,
             "end_conditions": [bc.label for bc in setup.problem.bcs],
             "segments": [seg.name for seg in setup.problem.segments],
             "top_velocity_prescribed": fixed_ends(setup.scene, module) == ["a", "b"],
             "settings": dataclasses.asdict(settings)}
-    return SceneSimulation(scene, statics, result, module, settings, np.array(times), s, states_arr, history, info,
+    disc_s = StepDiscretization(setup.problem, setup.mesh, settings.order).s
+    sink = None
+    if stream_to is not None:
+        sink = TimeSeriesFile(Path(stream_to), module, disc_s, _file_attributes(scene, info))
+        info["timeseries_file"] = str(stream_to)
+    recorder = Recorder(setup.quantities, disc_s, scene.dynamics.curvature_at,
+                        np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink)
+    try:
+        result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
+                           rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
+                           output_times=output_times(settings), observer=recorder.output,
+                           step_observer=recorder.step, max_steps=settings.max_steps, progress=progress,
+                           settle=setup.at_rest, error_floor=setup.error_floor)
+    finally:
+        if sink is not None:
+            sink.close()
+    states, history = recorder.kept(len(module.STATES))
+    return SceneSimulation(scene, statics, result, module, settings, recorder.recording(), states, history, info,
                            time.perf_counter() - started)
 
 
-def _history(setup: DynamicSetup, states: np.ndarray, s: np.ndarray) -> dict:
-    """Quantities (K, P) at the output times from the states (K, N, P)."""
-    if not len(states):
-        return {}
-    rows = [setup.quantities(w, s) for w in states]
-    return {name: np.array([r[name] for r in rows]) for name in rows[0] if name != "s"}
+def _file_attributes(scene: Scene, info: dict) -> dict:
+    """Global attributes of timeseries.nc: the scene (its file's text), the variant, the conventions."""
+    try:
+        text = Path(scene.path).read_text(encoding="utf-8")
+    except OSError:
+        text = to_json(scene.raw)
+    return {"title": f"riser simulate {scene.name}", "scene": scene.name, "scene_file": str(scene.path),
+            "scene_toml": text, "variant": info["variant"], "planar": str(info["planar"]),
+            "conventions": "SI units; y up; s from the bottom end; points are the collocation points"}

@@ -66,14 +66,16 @@ def cmd_simulate(args: argparse.Namespace, out: TextIO) -> int:
     """``riser simulate``: exit 0 when the run reached its end, 1 when it stopped, 2 bad input."""
     scene = analysis.load_scene(args.scene)
     settings = analysis.simulation_settings(scene, args.duration)   # a bad duration: one line, no work
+    out_dir = args.out if args.out is not None else Path("results") / scene.name
+    replaced = analysis.stale_files(out_dir)
     bar = None if args.json else _Bar(settings.duration, sys.stderr)
     try:
-        sim = analysis.simulate_scene(scene, duration=args.duration, progress=bar)
+        # the time series go to disk as they come: memory stays bounded however long the run
+        sim = analysis.simulate_scene(scene, duration=args.duration, progress=bar, keep=False,
+                                      stream_to=Path(out_dir) / "timeseries.nc")
     finally:
         if bar is not None:
             bar.close()
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
-    replaced = analysis.stale_files(out_dir)
     written = analysis.write_simulation(sim, out_dir, plot=not args.no_plot)
     summary = analysis.simulation_summary(sim)
     if args.json:

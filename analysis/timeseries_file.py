@@ -1,0 +1,75 @@
+"""The netCDF file of a run's time series, written as the run goes (bounded memory for long runs).
+
+``timeseries.nc`` holds every state of the dynamic variant and the engineering quantities at every
+output point (dimension ``point``, coordinate ``s``) and output time (unlimited dimension ``time``),
+with their SI units and descriptions, and the scene (its TOML text, name and variant) as global
+attributes.  Written with netCDF4 (an unlimited dimension appended to one time at a time, which
+xarray cannot do in place); read it with ``xarray.open_dataset``.
+"""
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+
+#: Quantities written besides the states, with their units.
+QUANTITY_UNITS = {"T": "N", "P": "N", "curvature": "rad/m", "bending_moment": "N*m", "strain": "1"}
+
+
+class TimeSeriesFile:
+    """An open ``timeseries.nc`` (see the module docstring); a callable sink (t, w (N, P), quantities).
+
+    Parameters
+    ----------
+    path : Path
+    module : generated dynamic variant
+        Its STATES, STATE_UNITS, STATE_DOCS name the variables.
+    s : ndarray, shape (P,)
+    attrs : dict
+        Global attributes (strings).
+    """
+
+    def __init__(self, path: Path, module, s: np.ndarray, attrs: dict):
+        import netCDF4  # only runs that write the file pay its import
+
+        self.path = Path(path)
+        self.path.parent.mkdir(parents=True, exist_ok=True)
+        self._nc = netCDF4.Dataset(self.path, "w", format="NETCDF4")
+        nc = self._nc
+        nc.createDimension("time", None)
+        nc.createDimension("point", len(s))
+        time = nc.createVariable("time", "f8", ("time",))
+        time.units, time.long_name = "s", "time since the start from the static state"
+        svar = nc.createVariable("s", "f8", ("point",))
+        svar.units, svar.long_name = "m", "unstretched arc length (collocation points; a join twice)"
+        svar[:] = np.asarray(s, dtype=float)
+        units = getattr(module, "STATE_UNITS", {})
+        docs = getattr(module, "STATE_DOCS", {})
+        self._states = list(module.STATES)
+        for name in self._states:
+            var = nc.createVariable(name, "f8", ("time", "point"), zlib=True, complevel=1)
+            var.units, var.long_name = units.get(name, ""), docs.get(name, name)
+            var.coordinates = "s"
+        self._quantities = [q for q in QUANTITY_UNITS if q not in self._states]
+        for name in self._quantities:
+            var = nc.createVariable(name, "f8", ("time", "point"), zlib=True, complevel=1)
+            var.units = QUANTITY_UNITS[name]
+            var.coordinates = "s"
+        for key, value in attrs.items():
+            nc.setncattr(key, str(value))
+        self._k = 0
+
+    def __call__(self, t: float, w: np.ndarray, quantities: dict) -> None:
+        k = self._k
+        nc = self._nc
+        nc["time"][k] = float(t)
+        for i, name in enumerate(self._states):
+            nc[name][k, :] = w[i]
+        for name in self._quantities:
+            if name in quantities:
+                nc[name][k, :] = np.asarray(quantities[name], dtype=float)
+        self._k += 1
+
+    def close(self) -> Path:
+        self._nc.close()
+        return self.path
