@@ -5,7 +5,8 @@ The pipeline is a chain of small pure functions; each stage's input and output:
 1. :func:`symbolic_parts`
    ``FirstOrderSystem`` -> :class:`SymbolicParts`: the N rows of f, the
    structurally non-zero entries ((i, j), expr) of the Jacobian d f / d w and of
-   A (row-major order), all as SymPy expressions.
+   A (row-major order), all as SymPy expressions; where A depends on the state
+   (the dynamic cable) also those of A_jac = d(A(w) u)/dw.
 2. :func:`collect_node_factors`
    :class:`SymbolicParts` -> :class:`SymbolicParts`: in every sum, the terms with
    the same node-dependent factor (a product of states, s and functions of
@@ -17,10 +18,12 @@ The pipeline is a chain of small pure functions; each stage's input and output:
    :class:`SymbolicParts` -> :class:`ReducedParts`: one ``sympy.cse`` over f,
    d f / d w and A together (symbols ``_x0, _x1, ...`` from
    ``numbered_symbols('_x')``, ``optimizations=None``: deterministic and fast),
-   so a subexpression shared by f and its Jacobian is named once.
+   so a subexpression shared by f and its Jacobian is named once (A_jac joins
+   the same CSE where it exists).
 4. :func:`local_names`
    ``FirstOrderSystem`` -> {Symbol: identifier}: the Python local name of every
-   state, parameter and of ``s`` (reserved names get a trailing ``_``).
+   state, parameter, time derivative u of A_jac and of ``s`` (reserved names get
+   a trailing ``_``).
 5. :func:`function_body`
    :class:`ReducedParts` + which outputs + names -> :class:`FunctionBody`: the
    statements one generated function needs (the CSE replacements its outputs
@@ -78,7 +81,7 @@ TEMPLATE_DIR = Path(__file__).resolve().parent / "templates"
 
 #: Names the generated function bodies use for themselves; a state or parameter
 #: with one of these names gets another local name.
-_RESERVED_LOCALS = frozenset({"s", "w", "p", "np", "M", "out", "f", "J",
+_RESERVED_LOCALS = frozenset({"s", "w", "p", "u", "np", "M", "out", "f", "J",
                               "_states", "_nodes", "_check_params"})
 
 #: Prefix of the CSE temporaries (see :func:`common_subexpressions`).
@@ -102,12 +105,16 @@ class SymbolicParts:
     jac : tuple of ((int, int), sympy.Expr)
         The non-zero entries of d f / d w, row-major.
     A : tuple of ((int, int), sympy.Expr) or None
-        The non-zero entries of A(s; p), row-major; None for static variants.
+        The non-zero entries of A(s; p) (A(s, w; p) for the dynamic cable),
+        row-major; None for static variants.
+    A_jac : tuple of ((int, int), sympy.Expr) or None
+        The non-zero entries of d(A(w) u)/dw where A depends on the state, else None.
     """
 
     rhs: tuple
     jac: tuple
     A: tuple | None
+    A_jac: tuple | None = None
 
 
 def _nonzero_entries(matrix: sp.Matrix) -> tuple:
@@ -137,7 +144,8 @@ def symbolic_parts(system: FirstOrderSystem) -> SymbolicParts:
     rhs = tuple(system.rhs[i, 0] for i in range(n))
     jac = _nonzero_entries(system.jacobian())
     A = _nonzero_entries(system.A) if system.A is not None else None
-    return SymbolicParts(rhs=rhs, jac=jac, A=A)
+    A_jac = _nonzero_entries(system.A_jac) if system.A_jac is not None else None
+    return SymbolicParts(rhs=rhs, jac=jac, A=A, A_jac=A_jac)
 
 
 # --------------------------------------------------------------------------- #
@@ -177,7 +185,8 @@ def collect_node_factors(parts: SymbolicParts, nodal: Iterable[sp.Symbol]) -> Sy
     ----------
     parts : SymbolicParts
     nodal : iterable of sympy.Symbol
-        The symbols that vary from node to node (the states and s).
+        The symbols that vary from node to node (the states, s and the time
+        derivatives u of A_jac).
 
     Returns
     -------
@@ -190,7 +199,8 @@ def collect_node_factors(parts: SymbolicParts, nodal: Iterable[sp.Symbol]) -> Sy
     rhs = tuple(_collect(e, nodal, memo) for e in parts.rhs)
     jac = tuple((ij, _collect(e, nodal, memo)) for ij, e in parts.jac)
     A = tuple((ij, _collect(e, nodal, memo)) for ij, e in parts.A) if parts.A is not None else None
-    return SymbolicParts(rhs=rhs, jac=jac, A=A)
+    A_jac = tuple((ij, _collect(e, nodal, memo)) for ij, e in parts.A_jac) if parts.A_jac is not None else None
+    return SymbolicParts(rhs=rhs, jac=jac, A=A, A_jac=A_jac)
 
 
 # --------------------------------------------------------------------------- #
@@ -204,7 +214,7 @@ class ReducedParts:
     ----------
     replacements : tuple of (sympy.Symbol, sympy.Expr)
         ``_xk = expr`` in dependency order (each uses only earlier ``_x``).
-    rhs, jac, A
+    rhs, jac, A, A_jac
         As in :class:`SymbolicParts`, rewritten in terms of the ``_x`` symbols.
     """
 
@@ -212,6 +222,7 @@ class ReducedParts:
     rhs: tuple
     jac: tuple
     A: tuple | None
+    A_jac: tuple | None = None
 
 
 def common_subexpressions(parts: SymbolicParts) -> ReducedParts:
@@ -231,17 +242,21 @@ def common_subexpressions(parts: SymbolicParts) -> ReducedParts:
     -------
     ReducedParts
     """
-    n_rhs, n_jac = len(parts.rhs), len(parts.jac)
+    n_rhs, n_jac, n_A = len(parts.rhs), len(parts.jac), len(parts.A or ())
     a_entries = parts.A or ()
     exprs = list(parts.rhs) + [e for _, e in parts.jac] + [e for _, e in a_entries]
+    exprs += [e for _, e in parts.A_jac or ()]
     replacements, reduced = sp.cse(exprs, symbols=sp.numbered_symbols(CSE_PREFIX),
                                    optimizations=None, order="canonical", list=True)
     rhs = tuple(reduced[:n_rhs])
     jac = tuple((ij, e) for (ij, _), e in zip(parts.jac, reduced[n_rhs:n_rhs + n_jac]))
     A = None
     if parts.A is not None:
-        A = tuple((ij, e) for (ij, _), e in zip(parts.A, reduced[n_rhs + n_jac:]))
-    return ReducedParts(replacements=tuple(replacements), rhs=rhs, jac=jac, A=A)
+        A = tuple((ij, e) for (ij, _), e in zip(parts.A, reduced[n_rhs + n_jac:n_rhs + n_jac + n_A]))
+    A_jac = None
+    if parts.A_jac is not None:
+        A_jac = tuple((ij, e) for (ij, _), e in zip(parts.A_jac, reduced[n_rhs + n_jac + n_A:]))
+    return ReducedParts(replacements=tuple(replacements), rhs=rhs, jac=jac, A=A, A_jac=A_jac)
 
 
 # --------------------------------------------------------------------------- #
@@ -268,16 +283,22 @@ def local_names(system: FirstOrderSystem) -> dict[sp.Symbol, str]:
     Returns
     -------
     dict
-        Symbol -> identifier; states first (seed order), then parameters (sorted).
+        Symbol -> identifier; states first (seed order), then parameters (sorted),
+        then the time derivatives u of A_jac (seed order), where A_jac exists.
     """
     names: dict[sp.Symbol, str] = {}
     taken: set[str] = set()
-    for sym in tuple(system.states) + tuple(system.params):
+    for sym in tuple(system.states) + tuple(system.params) + _rate_symbols(system):
         if sym in names:
             raise ValueError(f"{system.name}: symbol {sym} is both a state and a parameter")
         names[sym] = _safe_identifier(sym.name, taken)
         taken.add(names[sym])
     return names
+
+
+def _rate_symbols(system: FirstOrderSystem) -> tuple:
+    """The symbols u = w_t that ``A_jac`` reads (empty where A does not depend on the state)."""
+    return system.rates if system.A_jac is not None else ()
 
 
 def _independent_variable(system: FirstOrderSystem) -> set[sp.Symbol]:
@@ -382,6 +403,8 @@ class FunctionBody:
     ----------
     states : tuple of (str, int)
         (local name, row index in w) of each state read.
+    rates : tuple of (str, int)
+        (local name, row index in u) of each time derivative read (A_jac only).
     params : tuple of (str, str)
         (local name, key in p) of each parameter read.
     statements : tuple of (str, str)
@@ -398,6 +421,7 @@ class FunctionBody:
     statements: tuple
     arrays: tuple
     outputs: tuple
+    rates: tuple = ()
 
 
 def _needed_replacements(replacements: Sequence, outputs: Iterable[sp.Expr]) -> tuple:
@@ -439,8 +463,8 @@ def function_body(reduced: ReducedParts, outputs: dict[str, Sequence],
     all_names = dict(names)
     all_names.update({sym: "s" for sym in _independent_variable(system)})
     all_names.update({sym: sym.name for sym, _ in replacements})
-    # Node-dependent values: states, s, and every temporary computed from them.
-    nodal = set(system.states) | _independent_variable(system)
+    # Node-dependent values: states, s, the rates u, and every temporary computed from them.
+    nodal = set(system.states) | _independent_variable(system) | set(_rate_symbols(system))
     for sym, expr in replacements:
         if expr.free_symbols & nodal:
             nodal.add(sym)
@@ -452,29 +476,36 @@ def function_body(reduced: ReducedParts, outputs: dict[str, Sequence],
     for _, _, expr in entries:
         used |= expr.free_symbols
     states = tuple((names[sym], i) for i, sym in enumerate(system.states) if sym in used)
+    rates = tuple((names[sym], i) for i, sym in enumerate(_rate_symbols(system)) if sym in used)
     params = tuple((names[sym], sym.name) for sym in system.params if sym in used)
     statements = tuple((sym.name, printer.doprint(expr)) for sym, expr in replacements)
     arrays = tuple((target, n_axes) for target, (n_axes, _) in outputs.items())
     printed = tuple((target, ", ".join(str(k) for k in index), printer.doprint(expr))
                     for target, index, expr in entries)
     return FunctionBody(states=states, params=params, statements=statements,
-                        arrays=arrays, outputs=printed)
+                        arrays=arrays, outputs=printed, rates=rates)
 
 
 def _check_symbols(system: FirstOrderSystem, parts: SymbolicParts) -> None:
-    """Refuse expressions in symbols the generated code cannot evaluate (e.g. t)."""
+    """Refuse expressions in symbols the generated code cannot evaluate (e.g. t), and a
+    state-dependent A for the rod (II.112: A = A(s)) or without its A_jac."""
     allowed = set(system.states) | set(system.params) | _independent_variable(system)
     exprs = list(parts.rhs) + [e for _, e in parts.jac] + [e for _, e in parts.A or ()]
     free = set().union(*(e.free_symbols for e in exprs)) if exprs else set()
     unknown = sorted(str(x) for x in free - allowed)
+    a_jac_free = set().union(*(e.free_symbols for _, e in parts.A_jac)) if parts.A_jac else set()
+    unknown += sorted(str(x) for x in a_jac_free - allowed - set(_rate_symbols(system)))
     if unknown:
         raise ValueError(f"{system.name}: expressions use symbols that are neither states, "
                          f"parameters nor s: {unknown}")
     if parts.A is not None:
         in_states = sorted(str(x) for _, e in parts.A for x in e.free_symbols & set(system.states))
-        if in_states:
+        if in_states and system.features.bending:
             raise ValueError(f"{system.name}: A depends on states {sorted(set(in_states))}; "
-                             f"II.112 requires A = A(s) only")
+                             f"II.112 requires A = A(s) only for the rod")
+        if in_states and system.A_jac is None:
+            raise ValueError(f"{system.name}: A depends on states {sorted(set(in_states))} "
+                             f"but the system has no A_jac")
 
 
 # --------------------------------------------------------------------------- #
@@ -525,6 +556,7 @@ def _template_context(system: FirstOrderSystem, bodies: dict[str, FunctionBody])
         "name": system.name,
         "generator": f"{GENERATOR_NAME} {GENERATOR_VERSION}",
         "dynamic": system.A is not None,
+        "a_state": system.A_jac is not None,
         "n": n,
         "states": state_names,
         "params": param_names,
@@ -542,6 +574,7 @@ def _template_context(system: FirstOrderSystem, bodies: dict[str, FunctionBody])
         "jac": bodies["jac"],
         "rhs_jac": bodies["rhs_jac"],
         "A": bodies.get("A"),
+        "A_jac": bodies.get("A_jac"),
     }
 
 
@@ -552,7 +585,8 @@ def render_body(system: FirstOrderSystem, bodies: dict[str, FunctionBody]) -> st
     ----------
     system : FirstOrderSystem
     bodies : dict
-        ``"rhs"``, ``"jac"``, ``"rhs_jac"`` (and ``"A"`` if dynamic) -> FunctionBody.
+        ``"rhs"``, ``"jac"``, ``"rhs_jac"`` (and ``"A"`` if dynamic, ``"A_jac"``
+        if A depends on the state) -> FunctionBody.
 
     Returns
     -------
@@ -602,10 +636,11 @@ def add_banner(body: str, derivation_hash: str) -> str:
 # entry point for one system                                                  #
 # --------------------------------------------------------------------------- #
 def function_bodies(system: FirstOrderSystem) -> dict[str, FunctionBody]:
-    """Stages 1-5 for ``system``: name -> FunctionBody of rhs, jac, rhs_jac (and A)."""
+    """Stages 1-5 for ``system``: name -> FunctionBody of rhs, jac, rhs_jac (and A, A_jac)."""
     parts = symbolic_parts(system)
     _check_symbols(system, parts)
-    parts = collect_node_factors(parts, set(system.states) | _independent_variable(system))
+    parts = collect_node_factors(parts, set(system.states) | _independent_variable(system)
+                                 | set(_rate_symbols(system)))
     reduced = common_subexpressions(parts)
     names = local_names(system)
     rhs_out = tuple(((i,), e) for i, e in enumerate(reduced.rhs) if e != 0)
@@ -618,6 +653,8 @@ def function_bodies(system: FirstOrderSystem) -> dict[str, FunctionBody]:
     }
     if reduced.A is not None:
         bodies["A"] = function_body(reduced, {"out": (2, tuple(reduced.A))}, system, names)
+    if reduced.A_jac is not None:
+        bodies["A_jac"] = function_body(reduced, {"out": (2, tuple(reduced.A_jac))}, system, names)
     return bodies
 
 
@@ -693,7 +730,9 @@ def load_variant(features: Features, directory: Path | None = None):
     Returns
     -------
     module
-        With ``STATES``, ``PARAMS``, ``rhs``, ``jac`` (and ``A``) as in ``generated/``.
+        With ``STATES``, ``PARAMS``, ``rhs``, ``jac`` (and ``A``) as in ``generated/``;
+        the dynamic cable's has ``A_DEPENDS_ON_STATE = True``, ``A(s, w, p)`` and
+        ``A_jac(s, w, u, p)``.
     """
     key = features.normalised()
     name = variant_name(key)

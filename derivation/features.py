@@ -34,9 +34,11 @@ class Features:
     internal_flow : bool
         Keep the terms in the flow speed c: Coriolis 2c rho_i A_i omega x zeta, the
         effective rigidities (II.109-II.111) and the c-terms of II.100-II.102.
-        Contents still count in m and W when this is off.
+        Contents still count in m and W when this is off.  The static cable has
+        none of these terms; the dynamic cable keeps the Coriolis force (II.94).
     rotary_inertia : bool
-        Keep the rotary inertia J of II.106-II.108 (dynamic only).
+        Keep the rotary inertia J of II.106-II.108 (dynamic rods only: the cable has
+        no moment equations).
     varying_rigidity : bool
         Keep the s-derivatives of EI and GI from (EI Omega)_s in II.106-II.108.
     loads : tuple of str
@@ -50,10 +52,14 @@ class Features:
         ``"C.21"`` (T = EA e, nu = 1/2, the seed's choice) or ``"C.20"``
         (T = EA e + (1 - 2 nu)(p_o A_o - p_i A_i), general Poisson ratio).
     bending : bool
-        Keep bending stiffness (the rod).  ``False`` is the cable model (EI = 0,
-        static only): no shear, no moments, Q = 0 and, since a cable has no torsional
-        stiffness, the gauge psi = 0; the normal force balance fixes the curvature
-        (II.104, II.105 with Q = 0), leaving T, phi, theta, x, y, z, s*.
+        Keep bending stiffness (the rod).  ``False`` is the cable model (EI = 0): no
+        shear, no moments, Q = 0 and, since a cable has no torsional stiffness, the
+        gauge psi = 0; the normal force balance fixes the curvature (II.104, II.105
+        with Q = 0), leaving T, phi, theta, x, y, z, s* in statics.  With
+        ``dynamic`` the velocities v^zeta, v^xi, v^eta join them; the angular
+        velocity follows from the Euler-angle rates (II.37-II.39 with psi = 0), so
+        the curvature, and with it A of w_s = f + A w_t (II.112), depends on the
+        state (see :func:`derivation.first_order.to_first_order`).
     """
 
     planar: bool = False
@@ -73,16 +79,15 @@ class Features:
         if self.tension_strain not in TENSION_STRAIN_LAWS:
             raise ValueError(
                 f"features.tension_strain: {self.tension_strain!r}; expected one of {TENSION_STRAIN_LAWS}")
-        if not self.bending and self.dynamic:
-            raise ValueError("features.bending: the cable model (bending=False) is derived for statics only; "
-                             "expected dynamic=False")
 
     def normalised(self) -> "Features":
         """Drop features that have no effect in this combination (so equal models hash equal)."""
         torsion = self.torsion and not self.planar and self.bending
-        rotary = self.rotary_inertia and self.dynamic
-        # Without bending the flow terms (effective rigidities) have nothing to act on.
-        flow = self.internal_flow and self.bending
+        # The cable has no moment equations for the rotary inertia to enter.
+        rotary = self.rotary_inertia and self.dynamic and self.bending
+        # Without bending the static flow terms (effective rigidities) have nothing to
+        # act on; the dynamic cable keeps the Coriolis force 2 c rho_i A_i omega x zeta.
+        flow = self.internal_flow and (self.bending or self.dynamic)
         varying = self.varying_rigidity and self.bending
         return dataclasses.replace(self, torsion=torsion, rotary_inertia=rotary, internal_flow=flow,
                                    varying_rigidity=varying, loads=tuple(sorted(set(self.loads))))

@@ -1,5 +1,8 @@
 """The governing equations as a first-order system w_s = f(s, w) + A(s) w_t (II.14, II.17).
 
+For the rod A depends on s only (II.112); for the dynamic cable (no bending) it
+depends on the state, w_s = f(s, w) + A(s, w) w_t (see :func:`to_first_order`).
+
 :func:`build_system` is the one entry point; its stages, each a small function:
 
 1. :func:`field_equations` (features -> list of :class:`RowEquation`): for every
@@ -17,7 +20,8 @@
    placeholders, solves each row for its s-derivative (each is linear in it), and
    splits the solution into f (w_t = 0) and A = d(solution)/d(w_t).
 4. :class:`~derivation.variants.FirstOrderSystem` assembly: parameters collected
-   from the expressions, rows labelled with their seed equations.
+   from the expressions, rows labelled with their seed equations, and, where A
+   depends on the state, A_jac = d(A(w) u)/dw for the time integrator.
 """
 from __future__ import annotations
 
@@ -29,7 +33,7 @@ import sympy as sp
 from . import symbols as S
 from .ledger import LedgerEntry
 from .features import PRESETS, Features, variant_name
-from .variants import FirstOrderSystem
+from .variants import FirstOrderSystem, rate_symbol
 
 s, t = S.s, S.t
 
@@ -40,6 +44,9 @@ PLANAR_ZERO_LOADS = ("F_H_eta", "M_H_zeta", "M_H_xi", "Delta_eta", "Theta_zeta",
 #: Unknowns that the cable model (no bending) drops: Q = 0, psi = 0 (gauge), and
 #: Omega fixed algebraically by the normal force balance.
 CABLE_ALGEBRAIC_STATES = ("Q_xi", "Q_eta", "Omega_zeta", "Omega_xi", "Omega_eta", "psi")
+#: Unknowns that the dynamic cable drops: the angular velocity follows from the
+#: Euler-angle rates (II.37-II.39 with psi = 0), so II.54-II.56 hold identically.
+CABLE_KINEMATIC_STATES = ("omega_zeta", "omega_xi", "omega_eta")
 DYNAMIC_ONLY_STATES = ("v_zeta", "v_xi", "v_eta", "omega_zeta", "omega_xi", "omega_eta")
 
 SOURCES_3D = {
@@ -167,7 +174,7 @@ def kept_states(features: Features) -> tuple[str, ...]:
     elif not f.torsion:
         names = [n for n in names if n != "Omega_zeta"]
     if not f.bending:
-        names = [n for n in names if n not in CABLE_ALGEBRAIC_STATES]
+        names = [n for n in names if n not in CABLE_ALGEBRAIC_STATES + CABLE_KINEMATIC_STATES]
     if not f.dynamic:
         names = [n for n in names if n not in DYNAMIC_ONLY_STATES]
     return tuple(names)
@@ -188,7 +195,7 @@ def reduce_fields(rows: list[RowEquation], features: Features) -> list[RowEquati
     if not f.varying_rigidity:
         param_zero.update({S.EI_xi_s: 0, S.EI_eta_s: 0, S.GI_p_s: 0})
     if not f.bending:
-        rows = _cable_rows(rows)
+        rows = _cable_rows(rows, f.dynamic)
     out = []
     for row in rows:
         if row.state not in keep:
@@ -204,31 +211,73 @@ def reduce_fields(rows: list[RowEquation], features: Features) -> list[RowEquati
     return out
 
 
-def _cable_rows(rows: list[RowEquation]) -> list[RowEquation]:
+#: Seed equations behind the cable's rows that differ from the rod's.
+CABLE_SOURCES = {"T": "II.103 (Q = 0)", "phi": "II.48 + II.104 (cable)", "theta": "II.49 + II.105 (cable)"}
+#: The same for the dynamic cable: the angular velocity from II.37-II.39 enters the
+#: accelerations (II.33-II.35) and II.46-II.47; the curvature from II.104-II.105 and
+#: the twist from II.50a enter II.45-II.47.
+DYNAMIC_CABLE_SOURCES = {
+    "T": "II.103 (Q = 0) + II.37-II.39",
+    "phi": "II.48 + II.104 + II.37-II.39 (cable)",
+    "theta": "II.49 + II.105 + II.37-II.39 (cable)",
+    "v_zeta": "II.45 + II.104-II.105 (cable)",
+    "v_xi": "II.46 + II.104-II.105 + II.50a + II.37-II.39 (cable)",
+    "v_eta": "II.47 + II.104-II.105 + II.50a + II.37-II.39 (cable)",
+}
+
+
+def cable_angular_velocity() -> dict:
+    """The cable's angular velocity: omega field -> Euler-angle form (II.37-II.39 with psi = 0).
+
+    omega^zeta = -phi_t sin(theta), omega^xi = theta_t, omega^eta = phi_t cos(theta).
+    """
+    from .rotation import OMEGA_T_FIELDS, rate_from_rotation
+    rates = rate_from_rotation(t)
+    return {OMEGA_T_FIELDS[k]: rates[k].subs(S.psi, 0).doit() for k in range(3)}
+
+
+def _cable_rows(rows: list[RowEquation], dynamic: bool = False) -> list[RowEquation]:
     """The cable model: Q = 0 and psi = 0 in every row; Omega^eta and Omega^xi solved
-    from the normal force balance (II.104, II.105 with Q = 0: T Omega^eta = W c_22 - F^xi,
-    T Omega^xi = F^eta - W c_32) and substituted in the Euler-angle rates (II.48, II.49)."""
+    from the normal force balance (II.104, II.105 with Q = 0: T Omega^eta = W c_22 - F^xi
+    + m a^xi, T Omega^xi = F^eta - W c_32 - m a^eta) and substituted in the Euler-angle
+    rates (II.48, II.49).
+
+    Dynamic: the angular velocity is not an unknown; it follows from the Euler-angle
+    rates (:func:`cable_angular_velocity`, II.37-II.39 with psi = 0), so the
+    accelerations a^xi, a^eta (II.34, II.35) and the Coriolis force (II.94) carry
+    phi_t, theta_t and the curvature carries w_t divided by T.  The frame's twist in
+    the gauge psi = 0, Omega^zeta = -Omega^eta tan(theta) (II.50a with psi_s = 0 and
+    II.48), is kept in the velocity compatibility II.45-II.47 (in statics nothing
+    reads it).  The omega_s rows II.54-II.56 hold identically for rates derived from
+    one set of angles (:func:`derivation.compatibility.mixed_partial_residual_euler`)
+    and are dropped with the moment rows.
+    """
     by_state = {r.state: r for r in rows}
     gauge = {S.Q_xi: 0, S.Q_eta: 0, S.psi: 0}
+    spin = cable_angular_velocity() if dynamic else {}
 
-    def static(expr):
-        return _static_part(expr.subs(gauge).doit())
+    def reduce(expr):
+        expr = expr.subs(gauge).doit()
+        return expr.subs(spin) if dynamic else _static_part(expr)
 
-    curvature = {}
-    for state, omega in (("Q_xi", S.Omega_eta), ("Q_eta", S.Omega_xi)):
-        res = static(by_state[state].residual)
-        coeff = sp.diff(res, omega)
-        if coeff == 0 or sp.diff(coeff, omega) != 0:
-            raise ValueError(f"cable model: the {state} balance is not linear in {omega}")
-        curvature[omega] = -res.subs(omega, 0) / coeff
+    def solve_linear(state, unknown):
+        res = reduce(by_state[state].residual)
+        coeff = sp.diff(res, unknown)
+        if coeff == 0 or sp.diff(coeff, unknown) != 0:
+            raise ValueError(f"cable model: the {state} row is not linear in {unknown}")
+        return -res.subs(unknown, 0) / coeff
+
+    curvature = {S.Omega_eta: solve_linear("Q_xi", S.Omega_eta), S.Omega_xi: solve_linear("Q_eta", S.Omega_xi)}
+    if dynamic:
+        # The psi row (II.50b) with psi = 0 is the gauge condition that fixes the twist.
+        curvature[S.Omega_zeta] = solve_linear("psi", S.Omega_zeta).subs(curvature)
+    sources = DYNAMIC_CABLE_SOURCES if dynamic else CABLE_SOURCES
     out = []
     for r in rows:
-        if r.state in ("Q_xi", "Q_eta") or r.state in CABLE_ALGEBRAIC_STATES:
+        if r.state in CABLE_ALGEBRAIC_STATES + CABLE_KINEMATIC_STATES:
             continue
-        res = static(r.residual).subs(curvature)
-        src = {"T": "II.103 (Q = 0)", "phi": "II.48 + II.104 (cable)",
-               "theta": "II.49 + II.105 (cable)"}.get(r.state, r.source)
-        out.append(RowEquation(r.state, res, src))
+        res = reduce(r.residual).subs(curvature)
+        out.append(RowEquation(r.state, res, sources.get(r.state, r.source)))
     return out
 
 
@@ -243,6 +292,13 @@ def _placeholders(names):
 
 def to_first_order(rows: list[RowEquation], features: Features) -> tuple[sp.Matrix, sp.Matrix | None]:
     """Stage 3: solve each row for its s-derivative; split into f and A.
+
+    Each row's solution is affine in the time derivatives w_t: f is its value at
+    w_t = 0 and A = d(solution)/d(w_t).  For the rod A depends on s and the
+    parameters only (II.112), which is checked.  For the dynamic cable it depends
+    on the state: the curvature T Omega = ... + m a (II.104, II.105) carries w_t
+    divided by T, and the angular velocity in a (II.33-II.35) and in II.46-II.47 is
+    phi_t, theta_t times functions of the angles (II.37-II.39).
 
     Returns
     -------
@@ -288,6 +344,8 @@ def to_first_order(rows: list[RowEquation], features: Features) -> tuple[sp.Matr
         stray = [d for d in dt.values() if d not in dt_used and xe.has(d)]
         if stray:
             raise ValueError(f"row {names[i]}: t-derivative of a removed unknown {stray}")
+    if not features.normalised().bending:
+        return rhs, A
     state_syms = [S.STATE_SYMBOLS[n] for n in names]
     for i in range(A.rows):
         for j in range(A.cols):
@@ -313,12 +371,16 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
     Returns
     -------
     FirstOrderSystem
-        states (N,), params, rhs (N, 1), A (N, N) for dynamic variants, sources (N,).
+        states (N,), params, rhs (N, 1), A (N, N) for dynamic variants, sources (N,);
+        for the dynamic cable also A_jac (N, N) = d(A(w) u)/dw.
     """
     f = features.normalised()
     rows = reduce_fields(field_equations(f), f)
     rhs, A = to_first_order(rows, f)
     states = tuple(S.STATE_SYMBOLS[r.state] for r in rows)
+    A_jac = None
+    if A is not None and A.free_symbols & set(states):
+        A_jac = state_dependent_A_jacobian(A, states)
     jac = None
     if "strip" in f.loads:
         from .loads import profile_function_map
@@ -326,16 +388,34 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
         jac = rhs.jacobian(sp.Matrix(states)).subs(fmap)
         rhs = rhs.subs(fmap)
         A = A.subs(fmap) if A is not None else None
+        A_jac = A_jac.subs(fmap) if A_jac is not None else None
     free = set(rhs.free_symbols)
-    if A is not None:
-        free |= A.free_symbols
-    if jac is not None:
-        free |= jac.free_symbols
-    params = tuple(sorted((x for x in free if x not in states and x != s), key=lambda x: x.name))
-    sources = tuple(r.source + (" + strip loads" if "strip" in f.loads and r.state in ("T", "Q_xi", "Q_eta") else "")
+    for extra in (A, jac, A_jac):
+        if extra is not None:
+            free |= extra.free_symbols
+    rates = {rate_symbol(x) for x in states} if A_jac is not None else set()
+    params = tuple(sorted((x for x in free if x not in states and x not in rates and x != s), key=lambda x: x.name))
+    # The rows the strip loads enter: the force balances (II.103-II.105), which for the
+    # cable are T and the curvature's phi, theta.  The static cable's sources stay as
+    # they were first generated: the cache of on-demand modules is keyed by the
+    # derivation hash, which does not see the sources.
+    strip_rows = ("T", "Q_xi", "Q_eta") + (("phi", "theta") if f.dynamic and not f.bending else ())
+    sources = tuple(r.source + (" + strip loads" if "strip" in f.loads and r.state in strip_rows else "")
                     for r in rows)
     return FirstOrderSystem(name=name or variant_name(f), features=f, states=states, params=params,
-                            rhs=rhs, A=A, sources=sources, jac_override=jac)
+                            rhs=rhs, A=A, sources=sources, jac_override=jac, A_jac=A_jac)
+
+
+def state_dependent_A_jacobian(A: sp.Matrix, states) -> sp.Matrix:
+    """d(A(w) u)/dw, shape (N, N): entry (i, j) = sum_l d A_il / d w_j u_l.
+
+    u_l is the :func:`~derivation.variants.rate_symbol` of state l (u = w_t).  The
+    time integrator of w_s = f(s, w) + A(s, w) w_t linearises the product A(w) w_t
+    in w with it (the rod's A(s) of II.112 needs none).
+    """
+    u = sp.Matrix([rate_symbol(x) for x in states])
+    Au = A * u
+    return Au.jacobian(sp.Matrix(states))
 
 
 def preset(name: str) -> FirstOrderSystem:

@@ -190,11 +190,6 @@ def test_cable_3d_keeps_the_angles_and_drops_moments():
     assert not {"EI_xi", "EI_eta", "GI_p", "c"} & set(sys_.param_names)
 
 
-def test_dynamic_cable_is_refused_with_a_reason():
-    with pytest.raises(ValueError, match="bending"):
-        Features(bending=False, dynamic=True)
-
-
 def test_seabed_contact_pushes_up_only_below_the_seabed():
     sys_ = build_system(Features(planar=True, bending=False, loads=("seabed",)))
     yb, kb = sp.Symbol("y_seabed", real=True), sp.Symbol("k_seabed", real=True)
