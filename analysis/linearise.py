@@ -114,7 +114,20 @@ def dynamic_features(features):
 
 
 def dynamic_module(features):
-    """The generated dynamic variant of ``features`` (a preset, or on demand: seconds the first time)."""
+    """The generated dynamic variant of ``features`` (a preset, or on demand: seconds the first time).
+
+    Raises
+    ------
+    ValueError
+        For the cable model: its dynamic variant exists, but its A depends on the
+        state, A(s, w), and it has no angular-velocity unknowns (they follow from the
+        Euler-angle rates, II.37-II.39), while this linearisation's A(s) and end
+        rows are the rod's (II.112).
+    """
+    if not features.bending:
+        raise ValueError("the modes of the cable model (EI = 0) are not built here: its dynamic variant has "
+                         "A(s, w) depending on the state and no angular-velocity unknowns, while the linear "
+                         "problem is set up for the rod's A(s) (II.112)")
     return variant_module(dynamic_features(features))
 
 
