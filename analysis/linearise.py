@@ -114,21 +114,22 @@ def dynamic_features(features):
 
 
 def dynamic_module(features):
-    """The generated dynamic variant of ``features`` (a preset, or on demand: seconds the first time).
+    """The generated dynamic variant of ``features`` (a preset, or on demand: seconds the first time);
+    for the cable model (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
+    return variant_module(dynamic_features(features))
 
-    Raises
-    ------
-    ValueError
-        For the cable model: its dynamic variant exists, but its A depends on the
-        state, A(s, w), and it has no angular-velocity unknowns (they follow from the
-        Euler-angle rates, II.37-II.39), while this linearisation's A(s) and end
-        rows are the rod's (II.112).
+
+def _refuse_cable(features) -> None:
+    """The linear problem is the rod's: for the cable model, a one-line reason.
+
+    Its dynamic variant exists, but its A depends on the state, A(s, w), and it has no
+    angular-velocity unknowns (they follow from the Euler-angle rates, II.37-II.39), while this
+    linearisation's A(s) and end rows are the rod's (II.112).
     """
     if not features.bending:
         raise ValueError("the modes of the cable model (EI = 0) are not built here: its dynamic variant has "
                          "A(s, w) depending on the state and no angular-velocity unknowns, while the linear "
                          "problem is set up for the rod's A(s) (II.112)")
-    return variant_module(dynamic_features(features))
 
 
 def touchdown_points(scene: Scene, y_of_s: Callable[[np.ndarray], np.ndarray]) -> list[float]:
@@ -470,6 +471,7 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
     if not result.success:
         raise ValueError(f"{scene.path}: statics did not converge ({result.message}); no modes about it")
     static = out_of_plane_statics(solution) if out_of_plane else scene_statics(solution)
+    _refuse_cable(static.features)
     module = dynamic_module(static.features)
     iy = sp.module.STATE_INDEX["y"]
 

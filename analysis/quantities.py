@@ -49,7 +49,8 @@ def profile_points(scene: Scene, points: int) -> np.ndarray:
     return guess_grid(scene, points)
 
 
-def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None = None) -> dict[str, np.ndarray]:
+def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None = None,
+               slopes: np.ndarray | None = None) -> dict[str, np.ndarray]:
     """The engineering quantities of the states ``w`` (N, M) at the points ``s`` (M,).
 
     Parameters
@@ -65,6 +66,9 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
         a quantity that jumps at a join (the bending moment where EI changes) is
         the one-sided value of that piece.  None: the segment of each point, the
         left one at a join (the output profiles).
+    slopes : ndarray, shape (N, M), optional
+        w_s at ``s`` when it is not the variant's rhs alone: the dynamic cable's curvature
+        carries the accelerations (its A(s, w) w_t), so a time-domain run gives its slopes.
 
     Returns
     -------
@@ -102,12 +106,13 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
         out["shear"] = np.hypot(get("Q_xi"), get("Q_eta"))
     else:
         # The cable: curvature |zeta_s| = sqrt(theta_s^2 + cos^2(theta) phi_s^2) from the rhs rows.
-        if piece is None:
-            params = problem_params(sp.problem, scene, s)
+        if slopes is not None:
+            f = np.asarray(slopes, dtype=float)
+        elif piece is None:
+            f = module.rhs(s, w, problem_params(sp.problem, scene, s))
         else:
-            params = segment_values(sp.problem.segments[piece], s, module.PARAMS,
-                                    getattr(module, "PARAM_DEFAULTS", {}))
-        f = module.rhs(s, w, params)
+            f = module.rhs(s, w, segment_values(sp.problem.segments[piece], s, module.PARAMS,
+                                                getattr(module, "PARAM_DEFAULTS", {})))
         phi_s = f[idx["phi"]]
         theta_s = f[idx["theta"]] if idx["theta"] is not None else 0.0
         out["curvature"] = np.sqrt(theta_s ** 2 + (np.cos(get("theta")) * phi_s) ** 2)

@@ -57,8 +57,9 @@ class Recorder:
 
     Parameters
     ----------
-    quantities : callable (w (N, P), s (P,)) -> dict of (P,)
-        The engineering quantities of a state (:meth:`analysis.simulation.DynamicSetup.quantities`).
+    quantities : callable (w (N, P), v (N, P), t) -> dict of (P,)
+        The engineering quantities of a state with its rates at the points ``s``
+        (:meth:`analysis.simulation.DynamicSetup.quantities`).
     s : ndarray, shape (P,)
     curvature_at : sequence of float
         Arc lengths of the curvature channels (m); the nearest point is read.
@@ -88,6 +89,9 @@ class Recorder:
 
     # --------------------------------------------------------------- feeding
     def _track(self, t: float, q: dict) -> None:
+        if "theta_deg" in q:
+            # closeness to the Euler-angle singularity (II.48, II.50 divide by cos theta)
+            self._extreme("min_cos_theta", t, np.abs(np.cos(np.radians(q["theta_deg"]))), largest=False)
         for name in TRACKED:
             if name not in q:
                 continue
@@ -109,7 +113,7 @@ class Recorder:
 
     def output(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         """One output time: channels, envelopes, snapshots, the sink and (``keep``) memory."""
-        q = self._quantities(w, self.s)
+        q = self._quantities(w, v, t)
         if not self.times:
             self.static = {k: np.array(q[k], dtype=float) for k in (*TRACKED, "x", "y", "z") if k in q}
         self.times.append(float(t))
@@ -133,7 +137,7 @@ class Recorder:
 
     def step(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         """One accepted step: only the envelopes and extremes (the peaks between outputs)."""
-        self._track(t, self._quantities(w, self.s))
+        self._track(t, self._quantities(w, v, t))
 
     # ---------------------------------------------------------------- result
     def recording(self) -> Recording:

@@ -283,8 +283,10 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
             raise SceneError(f"{scene.path}: {key}: {', '.join(unused)} cannot move the {which} end: "
                              + _why_not(scene, which, unused, planar))
     fixed = fixed_ends(scene, module)
+    # a cable has no angular-velocity unknowns (they follow from the Euler-angle rates): no spin rows
+    spin = spin_conditions if "omega_eta" in module.STATE_INDEX else (lambda module, end: [])
     if at_rest:
-        return out + velocity_conditions(module, fixed[0], lambda t: np.zeros(3)) + spin_conditions(module, fixed[0])
+        return out + velocity_conditions(module, fixed[0], lambda t: np.zeros(3)) + spin(module, fixed[0])
     if len(fixed) == 2:
         # Both ends' positions prescribed: at the top the velocity takes the place of the position
         # (the position follows from it), so that each end has the local conditions of its stiff
@@ -292,7 +294,7 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         out = [bc for spec, bc in zip(specs, out) if not (spec.kind == "position" and spec.end.end == "b")]
     for e in fixed:
         out += velocity_conditions(module, e, _end_velocity(scene, "bottom" if e == "a" else "top"))
-    out += spin_conditions(module, fixed[0])
+    out += spin(module, fixed[0])
     if len(out) != len(module.STATES):
         raise ValueError(f"{scene.path}: {len(out)} dynamic end conditions for the {len(module.STATES)} states "
                          f"of {module.NAME}")
@@ -456,6 +458,8 @@ class DynamicSetup:
     planar : bool
     quantities_setup : SceneProblem
         The statics' set-up with the dynamic variant, for :func:`analysis.quantities.quantities`.
+    discretisation : StepDiscretization
+        The run's discretisation (its points ``s`` are the output points).
     """
 
     scene: Scene
@@ -468,10 +472,17 @@ class DynamicSetup:
     error_floor: np.ndarray
     planar: bool
     quantities_setup: object
+    discretisation: StepDiscretization
 
-    def quantities(self, w: np.ndarray, s: np.ndarray) -> dict[str, np.ndarray]:
-        """Engineering quantities (:func:`analysis.quantities.quantities`) of dynamic states w (N, M) at s (M,)."""
-        return quantities(self.quantities_setup, w, s)
+    def quantities(self, w: np.ndarray, v: np.ndarray | None = None, t: float = 0.0) -> dict[str, np.ndarray]:
+        """Engineering quantities (:func:`analysis.quantities.quantities`) of the states w (N, P) with
+        rates v (N, P) at time t, at the discretisation's points; a cable's curvature from its slopes
+        (which carry the accelerations)."""
+        s = self.discretisation.s
+        slopes = None
+        if "Q_xi" not in self.module.STATE_INDEX:
+            slopes = self.discretisation.slopes_at(t, w, np.zeros_like(w) if v is None else v)
+        return quantities(self.quantities_setup, w, s, slopes=slopes)
 
 
 def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSettings) -> DynamicSetup:
@@ -502,8 +513,10 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True)
-    return DynamicSetup(static.scene, statics, problem, module, np.asarray(statics.result.mesh), w0, at_rest,
-                        floor, planar, dataclasses.replace(sp, module=module, shape=static.shape))
+    mesh = np.asarray(statics.result.mesh)
+    return DynamicSetup(static.scene, statics, problem, module, mesh, w0, at_rest, floor, planar,
+                        dataclasses.replace(sp, module=module, shape=static.shape),
+                        StepDiscretization(problem, mesh, settings.order))
 
 
 def output_times(settings: SimulationSettings) -> np.ndarray:
@@ -552,7 +565,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
             "segments": [seg.name for seg in setup.problem.segments],
             "top_velocity_prescribed": fixed_ends(setup.scene, module) == ["a", "b"],
             "settings": dataclasses.asdict(settings)}
-    disc_s = StepDiscretization(setup.problem, setup.mesh, settings.order).s
+    disc_s = setup.discretisation.s
     sink = None
     if stream_to is not None:
         sink = TimeSeriesFile(Path(stream_to), module, disc_s, _file_attributes(scene, info))

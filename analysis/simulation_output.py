@@ -22,6 +22,7 @@ from pathlib import Path
 import numpy as np
 
 from .output import write_json
+from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import SceneSimulation
 
 def _range(sim: SceneSimulation, channel: str) -> dict | None:
@@ -42,8 +43,12 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
     if low is not None and sim.scene.cable and low["value"] < 0.0:
         out.append(f"the cable is in compression (T = {low['value']:.4g} N at s = {low['s_m']:.2f} m, "
                    f"t = {low['t_s']:.3f} s): a cable cannot carry it; the model is outside its validity")
+    near = rec.extremes.get("min_cos_theta") if rec is not None else None
+    if near is not None and near["value"] < EULER_COS_WARN:
+        out.append(f"the tangent comes within |cos theta| = {near['value']:.2e} of the Euler-angle singularity at "
+                   f"s = {near['s_m']:.6g} m, t = {near['t_s']:.4g} s (II.48, II.50 divide by cos theta): turn "
+                   f"the x-z axes")
     if rec is not None and "T" in rec.envelope_max:
-        from .validity import STRAIN_LIMIT
 
         EA = np.array([_axial_rigidity(sim, s) for s in rec.s])
         worst = float(np.max(np.maximum(np.abs(rec.envelope_max["T"]), np.abs(rec.envelope_min["T"])) / EA))
@@ -78,7 +83,7 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "wall_time_per_simulated_s": r.wall_time / r.t_reached if r.t_reached > 0 else None,
         "max_T_N": ext.get("max_T"), "min_T_N": ext.get("min_T"),
         "max_curvature_per_m": ext.get("max_curvature"),
-        "max_bending_moment_Nm": ext.get("max_bending_moment"),
+        "max_bending_moment_Nm": None if sim.scene.cable else ext.get("max_bending_moment"),
         "top_T_N": _range(sim, "top_T_N"), "bottom_T_N": _range(sim, "bottom_T_N"),
         "extremes_sampled": "at the collocation points, at every accepted step and output time",
         "output_points": int(len(sim.s)), "output_times": int(len(sim.times)),

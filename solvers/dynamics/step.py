@@ -184,18 +184,23 @@ class StepDiscretization(Discretization):
         cl, cr = self._join_coefficients(p)
         return Linearisation(self._assemble_residual(w, f, p), w, J, self.bc_jacobian(w), cl, cr)
 
-    def solution_at(self, t: float, w: np.ndarray, v: np.ndarray) -> CollocationSolution:
-        """The collocation polynomial u(s) of the states w (N, P) with rates v (N, P) at time t: its
-        slopes at the points are f(s, w; p(t, w)) + A v (+ q(s, t)); evaluate it anywhere in s."""
+    def slopes_at(self, t: float, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """w_s (N, P) at the points for the states w (N, P) with rates v (N, P) at time t:
+        f(s, w; p(t, w)) + A v (+ q(s, t)), the slopes of the collocation polynomial."""
         saved = (self._clock.t, self._kappa, self._offset, self._source_now)
         self._clock.t, self._kappa, self._offset = float(t), 0.0, v
         q = self.dynamic.source
         self._source_now = None if q is None else np.asarray(q(self.s, float(t)), dtype=float)
         try:
             p = self.params_at(w)
-            f = self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
+            return self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
         finally:
             self._clock.t, self._kappa, self._offset, self._source_now = saved
+
+    def solution_at(self, t: float, w: np.ndarray, v: np.ndarray) -> CollocationSolution:
+        """The collocation polynomial u(s) of the states w (N, P) with rates v (N, P) at time t
+        (slopes :meth:`slopes_at`); evaluate it anywhere in s."""
+        f = self.slopes_at(t, w, v)
         return CollocationSolution(self.tableau, self.interval_left, self.h, w[:, self.interval_points[:, 0]],
                                    f[:, self.interval_points], self.interval_slices, self.states)
 
