@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.2.0
 # sympy: 1.14.0
 # derivation-hash: 92fa90fd0c48cb950c4624334b82e9d6a64cfada6c5ff9634883d46ec1be3cfe
-# content-hash: fcee528aa6286730c1c830f774087b240f75a64c92f34d5b530e24daad79b084
+# content-hash: 614b8338fcbc590eb7eb604c044f1814295eb9c759de4c71fac9e003c449fd3b
 # DO NOT EDIT: regenerate with `riser derive`
 r"""rotation: the rotation matrix C(phi, theta, psi) of the Euler angles and its partial derivatives.
 
@@ -39,6 +39,9 @@ ANGLES = ('phi', 'theta', 'psi')
 def _matrix(rows, phi, theta, psi):
     """(3, 3) entries, scalars or arrays of the angles' broadcast shape -> one float array."""
     shape = np.broadcast(phi, theta, psi).shape
+    if not shape:
+        # scalar angles (an end condition, every Newton iteration): no broadcasting to pay for
+        return np.array(rows, dtype=float)
     return np.array([[np.broadcast_to(value, shape) for value in row] for row in rows], dtype=float)
 
 

@@ -18,7 +18,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from ..collocation import StaticStatus, newton
+from ..collocation import NewtonOutcome, StaticStatus, newton
 from ..status import MessageStatus
 from .problem import DynamicProblem, TimeBoundaryCondition
 from .schemes import DEFAULT_RHO_INF, GeneralizedAlpha, error_constant
@@ -29,12 +29,25 @@ from .step import StepDiscretization
 #: next step's estimate below the tolerance most of the time, 0.2 and 2 keep it from
 #: over-reacting to one estimate.
 SAFETY, MIN_FACTOR, MAX_FACTOR = 0.9, 0.2, 2.0
-#: Newton's tolerance on the scaled step and residual of every time step: far below any
-#: time tolerance a user sets (>= 1e-8), so the algebraic error never shows in the answer.
+#: Newton's tolerance on the scaled step and residual of every time step, the floor: the
+#: fixed-step runs (manufactured solutions to 1e-9) use it, and no adaptive run goes below it.
 NEWTON_TOL = 1e-10
+#: An adaptive run solves each step to this fraction of its time-error tolerance: the
+#: algebraic error is then a thousandth of the time error the step may make, invisible in
+#: the answer, and the chord iterations stop one or two iterations earlier than at 1e-10.
+NEWTON_TOL_FRACTION = 1e-3
 #: Newton iterations per step before the step is retried smaller: a step from a good
 #: predictor converges in 2-5; more means the step is too long for the nonlinearity.
 NEWTON_MAX_ITER = 12
+#: A step the controller would change by a factor in [KEEP_LOW, KEEP_HIGH] keeps its size: the
+#: same step keeps kappa, so the last Newton solve's LU serves the next steps' chord
+#: iterations (a factorisation is most of a Newton iteration's cost).  0.9 = SAFETY: an
+#: accepted step never shrinks by less; 1.5: growing by less would buy under a third of the
+#: steps back, and the LU's reuse is worth more.
+KEEP_LOW, KEEP_HIGH = 0.9, 1.5
+#: Chord iterations with an earlier step's LU: at most this many, each contracting the step by
+#: at least CHORD_CONTRACTION, else a fresh Newton solve (the state moved too far from the LU's).
+CHORD_MAX_ITER, CHORD_CONTRACTION = 6, 0.3
 
 
 class DynamicStatus(MessageStatus):
@@ -75,6 +88,8 @@ class DynamicResult:
         Per accepted step: t, dt, error (the scaled estimate / tol), newton iterations and
         ``limited_by`` (the state and s where the error estimate is largest).
     discretisation : StepDiscretization
+    chord_steps : int
+        Accepted steps solved by chord iterations with an earlier step's LU (no factorisation).
     """
 
     status: DynamicStatus
@@ -90,6 +105,7 @@ class DynamicResult:
     final: tuple
     step_history: list
     discretisation: StepDiscretization
+    chord_steps: int = 0
 
     @property
     def success(self) -> bool:
@@ -119,6 +135,37 @@ def hermite(theta: float, w0, v0, w1, v1, dt: float):
     return w, v
 
 
+def _chord(disc: StepDiscretization, lu, U0: np.ndarray, xtol: float):
+    """The step's equations solved by chord iterations with ``lu`` (an earlier step's, same kappa):
+    a converged NewtonOutcome, or None when they do not contract fast enough.
+
+    Converged when theta / (1 - theta) * step <= xtol (the error left after a contraction
+    theta, as Newton's own chord steps judge it), or the first step is already below it.
+    """
+    U, previous = np.array(U0, dtype=float), None
+    for k in range(1, CHORD_MAX_ITER + 1):
+        R = disc.residual(U)
+        if not np.all(np.isfinite(R)):
+            return None
+        dz = -lu.solve(lu.row_scale * R)
+        step = float(np.max(np.abs(dz)))
+        if not np.isfinite(step):
+            return None
+        U = U + lu.col_scale * dz
+        if previous is None:
+            done = step <= xtol
+        else:
+            theta = step / previous if previous > 0 else 0.0
+            if theta > CHORD_CONTRACTION:
+                return None
+            done = theta / (1.0 - theta) * step <= xtol
+        if done:
+            return NewtonOutcome(U, StaticStatus.CONVERGED, f"chord iterations converged in {k}", k,
+                                 lu.norm_row_scale * R, [], lu)
+        previous = step
+    return None
+
+
 def _initial(value, disc: StepDiscretization, what: str) -> np.ndarray:
     shape = (disc.n_states, disc.n_points)
     arr = np.asarray(value(disc.s) if callable(value) else value, dtype=float)
@@ -134,6 +181,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
               observer: Callable[[float, np.ndarray, np.ndarray], bool | None] | None = None,
               step_observer: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
               settle: bool | Sequence[TimeBoundaryCondition] = False, error_floor: np.ndarray | None = None,
+              newton_tol: float | None = None,
               max_steps: int = 1_000_000, progress: Callable[[float, int, int], None] | None = None
               ) -> DynamicResult:
     """Integrate w_s = f + A w_t from the initial state (II.16) to ``t_end``.
@@ -180,6 +228,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     error_floor : ndarray, shape (N,), optional
         Smallest scale of each state in the error test (its SI unit): what "small" means for a
         state that starts at zero (the velocities of a riser at rest).
+    newton_tol : float, optional
+        Scaled tolerance of each step's Newton or chord iterations; default NEWTON_TOL_FRACTION *
+        tol for an adaptive run (at least NEWTON_TOL), NEWTON_TOL with fixed steps.
     max_steps : int
     progress : callable (t, steps, rejected), optional
         Called after every accepted step.
@@ -194,6 +245,8 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         raise ValueError(f"t_end: expected a time after t0 = {t0}, got {t_end}")
     span = t_end - t0
     scheme = GeneralizedAlpha.from_rho(rho_inf)
+    xtol = float(newton_tol) if newton_tol is not None else (
+        max(NEWTON_TOL, NEWTON_TOL_FRACTION * tol) if adaptive else NEWTON_TOL)
     constant = error_constant(scheme)
     disc = StepDiscretization(problem, mesh, order)
     w_n = _initial(w0, disc, "w0")
@@ -234,7 +287,8 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     running_scale = disc.state_scale(disc.pack(w_n))
     if error_floor is not None:
         running_scale = np.maximum(running_scale, np.asarray(error_floor, dtype=float))
-    t, steps, rejected, iterations = t0, 0, 0, 0
+    t, steps, rejected, iterations, chord_steps = t0, 0, 0, 0, 0
+    factorization = None      # (kappa, LU) of the last Newton solve: the chord iterations' matrix
     v_prev, dt_prev = None, None
     history = []
     status, message = DynamicStatus.COMPLETED, ""
@@ -252,8 +306,15 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         predicted = w_n + h * v_n
         if v_prev is not None:
             predicted = predicted + 0.5 * h * h * (v_n - v_prev) / dt_prev
-        guess = w_n + scheme.alpha_f * (predicted - w_n)
-        outcome = newton(disc, disc.pack(guess), xtol=NEWTON_TOL, max_iter=NEWTON_MAX_ITER)
+        guess = disc.pack(w_n + scheme.alpha_f * (predicted - w_n))
+        chord = _chord(disc, factorization[1], guess, xtol) if factorization is not None and factorization[0] == kappa \
+            else None
+        if chord is not None:
+            outcome, chord_steps = chord, chord_steps + 1
+        else:
+            outcome = newton(disc, guess, xtol=xtol, max_iter=NEWTON_MAX_ITER)
+            if outcome.factorization is not None:
+                factorization = (kappa, outcome.factorization)
         iterations += outcome.niter
         if outcome.status != StaticStatus.CONVERGED:
             rejected += 1
@@ -303,6 +364,8 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             progress(t, steps, rejected)
         if adaptive and error is not None:
             factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)))
+            if KEEP_LOW <= factor <= KEEP_HIGH and h == dt:
+                factor = 1.0   # keep the step, and with it kappa and the LU of the chord iterations
             dt = min(max(h * factor, dt_min), dt_max)
         elif adaptive:
             dt = h          # first step: no estimate yet
@@ -312,4 +375,4 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         message = f"reached t = {t:.6g} s in {steps} steps ({rejected} rejected)"
     return DynamicResult(status, message, t, np.array(times), np.array(states) if observer is None else None,
                          disc.s.copy(), steps, rejected, iterations, time.perf_counter() - start,
-                         (w_n, v_n), history, disc)
+                         (w_n, v_n), history, disc, chord_steps)
