@@ -21,6 +21,8 @@ from pathlib import Path
 
 import numpy as np
 
+from derivation.features import feature_words
+
 from .output import write_json
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import SceneSimulation
@@ -67,7 +69,9 @@ def _axial_rigidity(sim: SceneSimulation, s: float) -> float:
 def simulation_summary(sim: SceneSimulation) -> dict:
     """The headline numbers of a run (what ``riser simulate --json`` prints)."""
     r = sim.result
-    out = {"scene": sim.scene.name, "variant": sim.info.get("variant"), "static_variant":
+    features = getattr(sim.module, "FEATURES", None)
+    out = {"scene": sim.scene.name, "variant": sim.info.get("variant"), "model": feature_words(features),
+           "static_variant":
            sim.info.get("static_variant"), "planar": sim.info.get("planar"), "success": sim.success,
            "message": sim.message, "duration_s": sim.settings.duration, "settings": sim.info.get("settings")}
     if r is None:
@@ -120,7 +124,8 @@ def format_simulation_summary(summary: dict) -> str:
     lines = [f"scene {summary['scene']}: {summary['message']}"]
     if "steps" not in summary:
         return "\n".join(lines) + "\n"
-    lines.append(f"  variant {summary['variant']} ({'planar' if summary['planar'] else '3-D'}), "
+    lines.append(f"  model {summary['model']} ({summary['variant']})")
+    lines.append(f"  "
                  f"{summary['steps']} steps ({summary['rejected_steps']} rejected), dt {summary['dt_min_s']:.3g}.."
                  f"{summary['dt_max_s']:.3g} s, {summary['wall_time_per_simulated_s']:.3g} s wall per simulated s")
     for key, label, unit in (("max_T_N", "max effective tension", "N"), ("min_T_N", "min effective tension", "N"),

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 import dataclasses
 import hashlib
-from typing import Any
+from typing import Any, Mapping
 
 LOAD_MODELS = ("general", "strip", "seabed")
 TENSION_STRAIN_LAWS = ("C.21", "C.20")
@@ -117,3 +117,46 @@ def variant_name(features: Features) -> str:
         if pf.normalised() == f:
             return name
     return f"variant_{f.key()}"
+
+
+# ----------------------------------------------------------------------------
+# a variant in words (the summaries, the JSON and the report name variants so)
+# ----------------------------------------------------------------------------
+#: How each load model reads (:data:`LOAD_MODELS`).
+LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed"}
+def feature_words(features: Mapping | None) -> str:
+    """A variant's features as words, e.g. ``"planar static rod, seabed, strip loads (current)"``.
+
+    Parameters
+    ----------
+    features : mapping or None
+        ``derivation.features.Features.as_dict()`` of the variant (as the records
+        carry it): planar, dynamic, bending, torsion, internal_flow,
+        rotary_inertia, varying_rigidity, loads, tension_strain.
+
+    Returns
+    -------
+    str
+        The kind of model (planar or 3-D, static or dynamic, rod or cable), then
+        the terms it keeps and its loads; the seed's tension-strain law (C.21) is
+        not named, the other is.  ``""`` without features.
+    """
+    if not isinstance(features, Mapping) or not features:
+        return ""
+    f = features
+    kind = " ".join(["planar" if f.get("planar") else "3-D", "dynamic" if f.get("dynamic") else "static",
+                     "rod" if f.get("bending", True) else "cable"])
+    kept = [words for key, words in (("torsion", "torsion"), ("internal_flow", "internal flow"),
+                                     ("rotary_inertia", "rotary inertia"),
+                                     ("varying_rigidity", "varying rigidity"))
+            # torsion has no effect in a planar model: not a feature of it
+            if f.get(key) and not (key == "torsion" and f.get("planar"))]
+    loads = [LOAD_WORDS.get(str(ld), f"{ld} loads") for ld in sorted(_names(f.get("loads")))]
+    law = [] if f.get("tension_strain", "C.21") == "C.21" else [f"tension-strain law {f['tension_strain']}"]
+    return ", ".join([kind, *kept, *loads, *law])
+
+
+def _names(v) -> list[str]:
+    if isinstance(v, (list, tuple)):
+        return [str(x) for x in v]
+    return [str(v)] if v else []

@@ -20,6 +20,8 @@ import math
 import re
 from typing import Any, Iterable, Mapping, Sequence
 
+from derivation.features import feature_words as variant_words
+
 from . import figures as F
 
 #: Areas in dashboard order (verification.registry.AREAS, repeated so that the
@@ -90,42 +92,8 @@ def claim(record) -> str:
 # --------------------------------------------------------------------------- #
 # model variants in words                                                     #
 # --------------------------------------------------------------------------- #
-#: How each load model reads (derivation.features.LOAD_MODELS).
-LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed"}
 #: Prefix of the variants named by the hash of their features (derivation.features.variant_name).
 HASHED_PREFIX = "variant_"
-
-
-def variant_words(features: Mapping | None) -> str:
-    """A variant's features as words, e.g. ``"planar static rod, seabed, strip loads (current)"``.
-
-    Parameters
-    ----------
-    features : mapping or None
-        ``derivation.features.Features.as_dict()`` of the variant (as the records
-        carry it): planar, dynamic, bending, torsion, internal_flow,
-        rotary_inertia, varying_rigidity, loads, tension_strain.
-
-    Returns
-    -------
-    str
-        The kind of model (planar or 3-D, static or dynamic, rod or cable), then
-        the terms it keeps and its loads; the seed's tension-strain law (C.21) is
-        not named, the other is.  ``""`` without features.
-    """
-    if not isinstance(features, Mapping) or not features:
-        return ""
-    f = features
-    kind = " ".join(["planar" if f.get("planar") else "3-D", "dynamic" if f.get("dynamic") else "static",
-                     "rod" if f.get("bending", True) else "cable"])
-    kept = [words for key, words in (("torsion", "torsion"), ("internal_flow", "internal flow"),
-                                     ("rotary_inertia", "rotary inertia"),
-                                     ("varying_rigidity", "varying rigidity"))
-            # torsion has no effect in a planar model: not a feature of it
-            if f.get(key) and not (key == "torsion" and f.get("planar"))]
-    loads = [LOAD_WORDS.get(str(ld), f"{ld} loads") for ld in sorted(_as_list(f.get("loads")))]
-    law = [] if f.get("tension_strain", "C.21") == "C.21" else [f"tension-strain law {f['tension_strain']}"]
-    return ", ".join([kind, *kept, *loads, *law])
 
 
 def _feature_domains() -> dict[str, list]:

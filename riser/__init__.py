@@ -21,6 +21,7 @@ name                       is                                     gives
 ``modes(scene)``           :func:`analysis.scene_modes`           :class:`SceneModes`
 ``root_loci(scene, ...)``  :func:`analysis.trace_scene`           :class:`SceneTrace`
 ``continuation``           :func:`analysis.run_continuation`      :class:`SceneBranch`
+``simulate(scene)``        :func:`analysis.simulate_scene`        :class:`SceneSimulation` (time domain)
 ``ContinuationRequest``    :class:`analysis.continuation.Request` what a continuation follows
 =========================  =====================================  ==========================================
 
@@ -38,6 +39,8 @@ if TYPE_CHECKING:   # the names as a type checker sees them
                           write_modes, write_outputs)
     from analysis import run_continuation as continuation
     from analysis import scene_modes as modes
+    from analysis import simulate_scene as simulate
+    from analysis import SceneSimulation, write_simulation
     from analysis import solve_scene as solve_statics
     from analysis import trace_scene as root_loci
     from analysis.continuation import Request as ContinuationRequest
@@ -54,13 +57,15 @@ _API = {
     "Scene": ("analysis", "Scene"), "SceneError": ("analysis", "SceneError"),
     "SceneSolution": ("analysis", "SceneSolution"), "SceneModes": ("analysis", "SceneModes"),
     "SceneBranch": ("analysis", "SceneBranch"), "SceneTrace": ("analysis", "SceneTrace"),
+    "simulate": ("analysis", "simulate_scene"), "SceneSimulation": ("analysis", "SceneSimulation"),
+    "write_simulation": ("analysis", "write_simulation"),
 }
 
 #: The public names (those of :data:`_API`; a literal, for tools that read it).
-__all__ = ['ContinuationRequest', 'Scene', 'SceneBranch', 'SceneError', 'SceneModes', 'SceneSolution',
-           'SceneTrace', 'continuation', 'format_summary', 'key_path', 'load_scene', 'modes', 'parse_scene',
-           'root_loci', 'scene_with_value', 'solve_file', 'solve_statics', 'write_branch', 'write_modes',
-           'write_outputs']
+__all__ = ['ContinuationRequest', 'Scene', 'SceneBranch', 'SceneError', 'SceneModes', 'SceneSimulation',
+           'SceneSolution', 'SceneTrace', 'continuation', 'format_summary', 'key_path', 'load_scene', 'modes',
+           'parse_scene', 'root_loci', 'scene_with_value', 'simulate', 'solve_file', 'solve_statics',
+           'write_branch', 'write_modes', 'write_outputs', 'write_simulation']
 
 
 def __getattr__(name: str) -> Any:

@@ -63,7 +63,8 @@ def test_the_readme_example_runs_as_written(tmp_path):
     assert done.returncode == 0, done.stderr
     lines = done.stdout.splitlines()
     assert sum(line.startswith("offset") for line in lines) == 3, done.stdout
-    assert lines[-1].startswith("periods (s):"), done.stdout
+    assert lines[-2].startswith("periods (s):"), done.stdout
+    assert lines[-1].startswith("reached t = 12 s") and "top tension" in lines[-1], done.stdout
 
 
 def test_all_lists_exactly_the_forwarded_names():
