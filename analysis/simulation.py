@@ -57,6 +57,12 @@ DEFAULT_DURATION = 60.0
 #: Periods of the slowest motion simulated by default.
 DEFAULT_PERIODS = 10
 
+#: The top's position relaxes onto the prescribed one in this fraction of the motion's time scale
+#: (period / 2 pi) where its velocity is prescribed in place of its position: a position error
+#: decays within a twentieth of a radian of the motion, while the velocity it adds, error / tau,
+#: stays that error's size over tau -- millimetres per second against metres per second of motion.
+POSITION_RELAXATION = 0.05
+
 #: Step (rad) of the central differences of E(theta) in the spin conditions: error O(h^2) ~ 1e-12
 #: relative, round-off O(eps / h) ~ 2e-10 of E's O(1) entries.
 SPIN_FD_STEP = 1e-6
@@ -142,33 +148,54 @@ def _slots(end: str, n: int, grad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     return (grad, zero) if end == "a" else (zero, grad)
 
 
-def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray]) -> list[TimeBoundaryCondition]:
+def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray],
+                        position: Callable[[float], np.ndarray] | None = None,
+                        relaxation: float | None = None) -> list[TimeBoundaryCondition]:
     """v = C(theta) X_t(t) at one end (II.29): the end's velocity in body components from its
     prescribed inertial velocity X_t (m/s, shape (3,)); C and its angle derivatives from
-    :func:`generated.rotation.rotation_partials` (rows zeta, xi, eta), analytic Jacobians."""
+    :func:`generated.rotation.rotation_partials` (rows zeta, xi, eta), analytic Jacobians.
+
+    With ``position`` X(t) (m, shape (3,)) and a ``relaxation`` time tau (s), the velocity is
+    X_t + (X - r)/tau, r the end's position: where the velocity takes the place of a prescribed
+    position, the position's discretisation error, which the velocity alone lets accumulate,
+    decays in tau instead (Baumgarte's stabilisation of a constraint given through its rate).
+    """
     st = module.STATE_INDEX
     n = len(module.STATES)
     dim = 3 if "z" in st else 2
     pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
+    rows_r = [st[p] for p in _POSITIONS[:dim]]
+    rate = 0.0 if position is None else 1.0 / float(relaxation)
+
+    def target(w, t):
+        xt = velocity(t)[:dim]
+        if position is None:
+            return xt
+        return xt + rate * (position(t)[:dim] - w[rows_r])
+
     rows = []
     for i, vname in enumerate(_VELOCITIES[:dim]):
         def residual(wa, wb, t, i=i, vname=vname):
             w = pick(wa, wb)
             C = _rotation_partials(*_angles(w, st))[0]
-            return float(w[st[vname]] - C[i, :dim] @ velocity(t)[:dim])
+            return float(w[st[vname]] - C[i, :dim] @ target(w, t))
 
         def jacobian(wa, wb, t, i=i, vname=vname):
             w = pick(wa, wb)
-            partials = _rotation_partials(*_angles(w, st))[1:]
-            xt = velocity(t)[:dim]
+            C, *partials = _rotation_partials(*_angles(w, st))
+            u = target(w, t)
             grad = np.zeros(n)
             grad[st[vname]] = 1.0
             for a, dC in zip(_ANGLES, partials):
                 if a in st:
-                    grad[st[a]] = -float(dC[i, :dim] @ xt)
+                    grad[st[a]] = -float(dC[i, :dim] @ u)
+            if position is not None:
+                grad[rows_r] += rate * C[i, :dim]
             return _slots(end, n, grad)
 
-        rows.append(TimeBoundaryCondition(residual, jacobian, f"{vname}({end}) = (C X_t)({end})"))
+        label = f"{vname}({end}) = (C X_t)({end})" if position is None else \
+            f"{vname}({end}) = (C (X_t + (X - r) / {relaxation:.3g} s))({end})"
+        rows.append(TimeBoundaryCondition(residual, jacobian, label))
     return rows
 
 
@@ -234,8 +261,8 @@ def _in_states(bc, static_module, module):
                                jacobian=None if bc.jacobian is None else jac)
 
 
-def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: bool, at_rest: bool = False
-                           ) -> list[TimeBoundaryCondition]:
+def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: bool, at_rest: bool = False,
+                           relaxation: float = 1.0) -> list[TimeBoundaryCondition]:
     """The N end conditions of the dynamic problem (II.15).
 
     The static conditions of the scene (:func:`analysis.boundary.boundary_conditions` for the static
@@ -245,7 +272,8 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
     conditions at the ends with a fixed position: v = C X_t at each (the top's in place of its
     position when both are fixed: a stiff bending or axial layer at each end needs a local
     condition there, and a position is only an integral of the shape) and omega = E theta_t at the
-    first.  ``at_rest``: the conditions of the static state held at rest (all positions, v = 0 and
+    first; the top's velocity then relaxes its position onto the prescribed one in ``relaxation``
+    seconds (:func:`velocity_conditions`).  ``at_rest``: the conditions of the static state held at rest (all positions, v = 0 and
     omega = E theta_t at one end), for the settle of the initial state.
 
     Raises
@@ -293,7 +321,12 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         # layers (see the module docstring).
         out = [bc for spec, bc in zip(specs, out) if not (spec.kind == "position" and spec.end.end == "b")]
     for e in fixed:
-        out += velocity_conditions(module, e, _end_velocity(scene, "bottom" if e == "a" else "top"))
+        which = "bottom" if e == "a" else "top"
+        if len(fixed) == 2 and e == "b":
+            out += velocity_conditions(module, e, _end_velocity(scene, which), _end_position(scene, which),
+                                       relaxation)
+        else:
+            out += velocity_conditions(module, e, _end_velocity(scene, which))
     out += spin(module, fixed[0])
     if len(out) != len(module.STATES):
         raise ValueError(f"{scene.path}: {len(out)} dynamic end conditions for the {len(module.STATES)} states "
@@ -306,6 +339,23 @@ def fixed_ends(scene: Scene, module) -> list[str]:
     variant's plane or space; ['a'] when none is (the kinematic conditions go there)."""
     dim = 3 if "z" in module.STATE_INDEX else 2
     return [e for e in ("a", "b") if _fixed_position(scene, e, dim)] or ["a"]
+
+
+def _end_position(scene: Scene, which: str) -> Callable[[float], np.ndarray]:
+    """The prescribed inertial position (m, shape (3,)) of an end: its static position plus its motion."""
+    end = scene.top if which == "top" else scene.bottom
+    base = np.array([0.0 if p is None else float(p) for p in end.position])
+    motion = end_motion(scene, which)
+    if motion is None:
+        return lambda t: base
+
+    @functools.lru_cache(maxsize=8)
+    def at(t: float) -> np.ndarray:
+        out = base + np.array([motion.value(DOF_OF_POSITION[c], t) for c in _POSITIONS])
+        out.setflags(write=False)
+        return out
+
+    return at
 
 
 def _end_velocity(scene: Scene, which: str) -> Callable[[float], np.ndarray]:
@@ -411,7 +461,9 @@ def error_floors(module, w0: Callable[[np.ndarray], np.ndarray], length: float, 
     A riser at rest has v = omega = 0, so their own size gives no yardstick: a rate state (unit
     u/s) is measured against the largest initial state of unit u (positions for velocities,
     angles for angular velocities) over ``time_scale``: the rate at which the motion moves it.
-    The other states get no floor here (0: the statics' scales apply).
+    The other states get no floor here (0: the statics' scales apply).  (A floor from the
+    motion's amplitude instead measured: 15x the steps on the vessel-motion scene at tol 1e-3,
+    with the tension history 7x closer to the reference; the choice is the tolerance's meaning.)
 
     Parameters
     ----------
@@ -508,7 +560,8 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
 
     segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
     sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
-    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar)
+    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar,
+                                 relaxation=POSITION_RELAXATION * motion_time_scale(scene, settings))
     problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
     w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))

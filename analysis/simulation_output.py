@@ -27,6 +27,12 @@ from .output import write_json
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import SceneSimulation
 
+#: A cable whose least tension falls below this fraction of its largest is slack: the curvature
+#: of its equations is a force over T, amplified a thousandfold there, and the step size the
+#: integrator needs collapses (measured: a 1800 m line stopped at T = 286 N of 2.8 MN).
+CABLE_SLACK_FRACTION = 1e-3
+
+
 def _range(sim: SceneSimulation, channel: str) -> dict | None:
     """min and max (with when) and the static value of one channel of the recording."""
     series = sim.record.channels.get(channel)
@@ -42,9 +48,12 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
     out = []
     rec = sim.record
     low = rec.extremes.get("min_T") if rec is not None else None
-    if low is not None and sim.scene.cable and low["value"] < 0.0:
-        out.append(f"the cable is in compression (T = {low['value']:.4g} N at s = {low['s_m']:.2f} m, "
-                   f"t = {low['t_s']:.3f} s): a cable cannot carry it; the model is outside its validity")
+    high = rec.extremes.get("max_T") if rec is not None else None
+    if low is not None and sim.scene.cable and low["value"] < CABLE_SLACK_FRACTION * abs(high["value"]):
+        state = "in compression" if low["value"] < 0.0 else "slack"
+        out.append(f"the cable goes {state} (T = {low['value']:.4g} N at s = {low['s_m']:.2f} m, "
+                   f"t = {low['t_s']:.3f} s): a cable carries no compression and its equations divide by T "
+                   f"(II.104, II.105 with Q = 0); give it bending stiffness (EI > 0) to follow it through")
     near = rec.extremes.get("min_cos_theta") if rec is not None else None
     if near is not None and near["value"] < EULER_COS_WARN:
         out.append(f"the tangent comes within |cos theta| = {near['value']:.2e} of the Euler-angle singularity at "
@@ -94,10 +103,34 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "timeseries_file": sim.info.get("timeseries_file"),
     })
     drift = top_position_drift(sim)
+    out["warnings"] = simulation_warnings(sim)
     if drift is not None:
         out["top_position_drift_m"] = drift
-    out["warnings"] = simulation_warnings(sim)
+        amplitude = _largest_translation(sim)
+        if drift > max(DRIFT_WARN_FRACTION * amplitude, DRIFT_WARN_FLOOR):
+            out["warnings"].append(
+                f"the top drifted {drift:.3g} m from its prescribed position (its velocity is prescribed and "
+                f"its position integrated along the riser): the mesh in s is too coarse for this motion; raise "
+                f"[dynamics] order (4 -> 6, 8) or lower [solver] tol for a finer mesh")
     return out
+
+
+#: The top's drift from its prescribed position is reported as a warning beyond this fraction of
+#: the largest translation amplitude (or DRIFT_WARN_FLOOR m): the drift is the spatial
+#: discretisation error of the position, and a thousandth of the motion is where it starts to
+#: show in the tensions (measured on 10 m heave at 7 s: 4 cm of drift at order 4 with the
+#: least tension 5 % off the order-8 value).
+DRIFT_WARN_FRACTION, DRIFT_WARN_FLOOR = 1e-3, 1e-3
+
+
+def _largest_translation(sim: SceneSimulation) -> float:
+    """The largest translation amplitude of the top's motion (m; 0 when it does not move)."""
+    spec = sim.scene.dynamics.top_motion
+    if spec is None:
+        return 0.0
+    amps = [h.amplitude for h in spec.harmonics if h.dof in ("surge", "heave", "sway")]
+    amps += [float(np.max(np.abs(values))) for dof, values in spec.series if dof in ("surge", "heave", "sway")]
+    return max(amps, default=0.0)
 
 
 def top_position_drift(sim: SceneSimulation) -> float | None:

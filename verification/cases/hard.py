@@ -74,3 +74,5 @@ def register_cases() -> None:
 
 
 register_cases()
+
+from . import hard_time  # noqa: E402,F401  (the time-domain stress cases register on import)
