@@ -207,6 +207,12 @@ class SceneModes:
         """
         return self.result.displacement(self._columns[j], s)
 
+    def state(self, j: int, s: np.ndarray) -> np.ndarray:
+        """Every state w1 of mode j (0-based in ``modes``) at s (M,), shape (N, M) complex, in the rows of
+        ``problem.module.STATES`` (the dynamic variant's), normalised as :meth:`shape`: the motion
+        about the static state is Re(w1(s) e^{lambda t}) (II.112 linearised)."""
+        return self.result.mode(self._columns[j])(s)
+
     @property
     def dimension(self) -> int:
         """3 when the linear problem (else the statics) is 3-D, else 2."""

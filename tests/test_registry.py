@@ -41,7 +41,8 @@ def test_case_is_described_and_lives_in_its_area(case):
     assert case.reference and case.metric and case.tolerance_reason
     assert case.area in AREAS and case.name.startswith(f"{case.area}.")
     fn = getattr(case.compute, "func", case.compute)  # functools.partial -> its function
-    assert fn.__module__ == f"verification.cases.{case.area}"
+    # the area's module, or a module of its own that the area's module registers (verification.cases.dynamics_time)
+    assert fn.__module__ == f"verification.cases.{case.area}" or fn.__module__.startswith(f"verification.cases.{case.area}_")
 
 
 def test_every_area_has_its_case_module_and_names_are_unique():

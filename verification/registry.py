@@ -10,7 +10,8 @@ against the tolerance and stamped with the code and derivation hashes.
     records = [r for case in cases(area="benchmark") for r in case.run()]
 
 The cases live in :mod:`verification.cases`, one module per area, named as the
-area; every case's name starts with ``<area>.``.  Areas (:data:`AREAS`):
+area (which may register further ``<area>_<topic>`` modules' cases); every case's
+name starts with ``<area>.``.  Areas (:data:`AREAS`):
 
 ``ledger``      the derivation chain agrees with itself: ledger statuses, the
                 generated code against the SymPy expressions, its regeneration;
@@ -22,7 +23,8 @@ area; every case's name starts with ``<area>.``.  Areas (:data:`AREAS`):
 ``benchmark``   the closed-form references of :mod:`verification.references`,
                 each reproduced a second way;
 ``dynamics``    linear dynamics and stability: natural frequencies, divergence
-                and flutter thresholds, modes of real risers;
+                and flutter thresholds, modes of real risers; the time-domain
+                solver against them;
 ``speed``       work-precision and timing data against peers measured in the
                 same run (targets judged ``at_least``/``at_most``; curve points
                 are ``sense="info"`` data, never timed assertions).

@@ -7,6 +7,8 @@
 * :mod:`.helix` -- the Kirchhoff helix as a boundary-value problem;
 * :mod:`.mms` -- manufactured solutions and their convergence studies;
 * :mod:`.pipes` -- straight pipes and columns on the dynamic variants;
+* :mod:`.oscillations` -- a scene started in one of its modes and integrated in time,
+  and the measurements of its period, growth rate and shape;
 * :mod:`.scenes` -- the example scenes with their chosen and the full 3-D model;
 * :mod:`.hard` -- the hard-case matrix under wall-clock budgets.
 """

@@ -23,7 +23,9 @@ The scenes (SI units):
   vertical dead load at its free-to-slide top, for the elastica.
 * :func:`string_text`: a tube pinned at both ends and stretched vertically to a
   tension T in air with negligible gravity: a taut string with a small EI (with
-  gravity and stretched far beyond the small-strain model: the strain warning's scene).
+  gravity and stretched far beyond the small-strain model: the strain warning's scene;
+  with a larger EI and in a current: the tensioned beam of the time-domain cases,
+  :mod:`verification.cases.dynamics_time`).
 * :func:`chain_text`: a heavy tube hanging from a pinned top, its bottom free:
   the hanging chain.
 * :func:`pushed_cable_text`: a vertical cable in air, its top free to slide down
@@ -133,12 +135,21 @@ guess_bow = {bow!r}
 """
 
 
-def string_text(L: float, EA: float, EI: float, mass: float, stretch: float, gravity: float = 1e-6) -> str:
+def string_text(L: float, EA: float, EI: float, mass: float, stretch: float, gravity: float = 1e-6,
+                current: float | None = None, C_Dn: float = 1.0) -> str:
     """A vertical tube pinned at both ends, stretched by ``stretch`` (m) in air (gravity: m/s^2, negligible
     by default: the taut string; at ``G`` the stretched tube of the strain warning).
 
     Straight, it carries T(s) = T_b + m g s with integral (1 + T/EA) ds = L + stretch (T = EA e, II.13).
+    With ``current`` (m/s) the tube stands in water of depth 2 L (its bottom on the seabed) under a
+    uniform current of that speed along +x, with the normal drag coefficient ``C_Dn`` (1) and no
+    tangential drag: the current bends it by its drag.
     """
+    drag, environment = "", f'medium = "air"\ngravity = {gravity!r}'
+    if current is not None:
+        drag = f"\nC_Dn = {C_Dn!r}\nC_Dt = 0.0"
+        environment = (f"water_depth = {2.0 * L!r}\ngravity = {gravity!r}\n[environment.current]\n"
+                       f"profile = [[0.0, {current!r}], [{2.0 * L!r}, {current!r}]]")
     return f"""
 [riser]
 name = "string"
@@ -147,10 +158,9 @@ length = {L!r}
 EA = {EA!r}
 EI = {EI!r}
 outer_diameter = 0.02
-mass_per_length = {mass!r}
+mass_per_length = {mass!r}{drag}
 [environment]
-medium = "air"
-gravity = {gravity!r}
+{environment}
 [ends.bottom]
 orientation = "pinned"
 torsion = "fixed"

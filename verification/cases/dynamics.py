@@ -46,7 +46,11 @@ Cases
 ``dynamics.scene.*``
     modes of the steel-catenary and lazy-wave scenes: periods (info) and their
     convergence with resolution; the SCR's planar modes against the in-plane
-    modes of the 3-D model (invariance).
+    modes of the 3-D model (invariance);
+``dynamics.time.*``
+    the time-domain solver started in a mode against that mode: period, shape,
+    decay by drag, growth and decay about the cantilever's flutter speed
+    (:mod:`verification.cases.dynamics_time`, registered from here).
 """
 from __future__ import annotations
 
@@ -64,6 +68,7 @@ from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
 from ..references import dynamics as ref
 from ..registry import Case, Measurement, register, verify_command
+from . import dynamics_time
 
 GP = ("Gregory & Paidoussis (1966) exact method (characteristic determinant), recomputed in "
       "verification.references.dynamics.cantilever_flutter")
@@ -768,6 +773,7 @@ def register_cases() -> None:
                   reference="the planar model's modes = the in-plane modes of the 3-D model (invariance)",
                   metric="relative difference", tolerance=1e-7, sense="at_most", quick=False,
                   tolerance_reason="see each record", compute=scr_planar_vs_3d_case))
+    dynamics_time.register_cases()
 
 
 register_cases()
