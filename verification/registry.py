@@ -23,7 +23,8 @@ area (an area's module may import a module of its own, ``<area>_<topic>``, e.g.
 ``benchmark``   the closed-form references of :mod:`verification.references`,
                 each reproduced a second way;
 ``dynamics``    linear dynamics and stability: natural frequencies, divergence
-                and flutter thresholds, modes of real risers;
+                and flutter thresholds, modes of real risers; the time-domain
+                solver against them;
 ``speed``       work-precision and timing data against peers measured in the
                 same run (targets judged ``at_least``/``at_most``; curve points
                 are ``sense="info"`` data, never timed assertions).

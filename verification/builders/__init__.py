@@ -8,6 +8,8 @@
 * :mod:`.mms` -- manufactured solutions and their convergence studies (statics);
 * :mod:`.mms_dynamic` -- manufactured solutions of the time-domain solver, orders in time and space;
 * :mod:`.pipes` -- straight pipes and columns on the dynamic variants;
+* :mod:`.oscillations` -- a scene started in one of its modes and integrated in time,
+  and the measurements of its period, growth rate and shape;
 * :mod:`.scenes` -- the example scenes with their chosen and the full 3-D model;
 * :mod:`.hard` -- the hard-case matrix under wall-clock budgets.
 """
