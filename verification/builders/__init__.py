@@ -9,5 +9,7 @@
 * :mod:`.mms_dynamic` -- manufactured solutions of the time-domain solver, orders in time and space;
 * :mod:`.pipes` -- straight pipes and columns on the dynamic variants;
 * :mod:`.scenes` -- the example scenes with their chosen and the full 3-D model;
+* :mod:`.time_domain` -- scenes simulated in time: the taut bar with a velocity step, the
+  SCR surging (planar, 3-D, rotated about the vertical);
 * :mod:`.hard` -- the hard-case matrix under wall-clock budgets.
 """

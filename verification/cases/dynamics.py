@@ -46,7 +46,10 @@ Cases
 ``dynamics.scene.*``
     modes of the steel-catenary and lazy-wave scenes: periods (info) and their
     convergence with resolution; the SCR's planar modes against the in-plane
-    modes of the 3-D model (invariance).
+    modes of the 3-D model (invariance);
+``dynamics.waves.*``
+    the time-domain solver: an axial wave in a taut bar against d'Alembert, and
+    its ringing against rho_inf (:mod:`verification.cases.dynamics_waves`).
 """
 from __future__ import annotations
 
@@ -59,6 +62,7 @@ from scipy import special
 import analysis
 from solvers import modes as md
 
+from . import dynamics_waves
 from ..builders import pipes as mc
 from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
@@ -768,6 +772,7 @@ def register_cases() -> None:
                   reference="the planar model's modes = the in-plane modes of the 3-D model (invariance)",
                   metric="relative difference", tolerance=1e-7, sense="at_most", quick=False,
                   tolerance_reason="see each record", compute=scr_planar_vs_3d_case))
+    dynamics_waves.register_cases()
 
 
 register_cases()

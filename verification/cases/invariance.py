@@ -22,6 +22,10 @@ changes by less than that fraction.  A scene whose chosen model is already the
 full 3-D one gives a ``sense="info"`` record (nothing to compare).  The scene
 cases are quick=False: the scenes take seconds to a minute each, and a 3-D cable
 or rod variant that is not a preset is generated once on demand (SymPy).
+
+``invariance.time.*`` (:mod:`verification.cases.invariance_time`): the time-domain
+solver's tension histories in the planar and the 3-D model, and under a rotation
+of a scene about the vertical.
 """
 from __future__ import annotations
 
@@ -35,6 +39,7 @@ import analysis
 from derivation.features import variant_name
 from generated import static2d, static3d
 
+from . import invariance_time
 from ..builders.cables import ROTATION, L, relative_difference, rotate_about_j, solve_planar_pair, solve_rotated_pair
 from ..builders.scenes import build_full_problem, full_features, profile_difference, scene_paths, solve
 from ..records import ROOT
@@ -182,6 +187,7 @@ def register_cases() -> None:
             tolerance_reason="per scene, in the record's details: 10 x the scene's solver.tol (10 x 1e-4 when "
                              "the current is refreshed from the shape); see verification.cases.invariance",
             compute=functools.partial(compare_scene, str(path)), quick=False))
+    invariance_time.register_cases()
 
 
 register_cases()
