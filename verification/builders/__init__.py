@@ -11,5 +11,7 @@
 * :mod:`.oscillations` -- a scene started in one of its modes and integrated in time,
   and the measurements of its period, growth rate and shape;
 * :mod:`.scenes` -- the example scenes with their chosen and the full 3-D model;
+* :mod:`.time_domain` -- scenes simulated in time: the taut bar with a velocity step, the
+  SCR surging (planar, 3-D, rotated about the vertical);
 * :mod:`.hard` -- the hard-case matrix under wall-clock budgets.
 """

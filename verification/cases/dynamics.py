@@ -51,6 +51,9 @@ Cases
     the time-domain solver started in a mode against that mode: period, shape,
     decay by drag, growth and decay about the cantilever's flutter speed
     (:mod:`verification.cases.dynamics_time`, registered from here).
+``dynamics.waves.*``
+    the time-domain solver: an axial wave in a taut bar against d'Alembert, and
+    its ringing against rho_inf (:mod:`verification.cases.dynamics_waves`).
 """
 from __future__ import annotations
 
@@ -63,6 +66,7 @@ from scipy import special
 import analysis
 from solvers import modes as md
 
+from . import dynamics_waves
 from ..builders import pipes as mc
 from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
@@ -774,6 +778,7 @@ def register_cases() -> None:
                   metric="relative difference", tolerance=1e-7, sense="at_most", quick=False,
                   tolerance_reason="see each record", compute=scr_planar_vs_3d_case))
     dynamics_time.register_cases()
+    dynamics_waves.register_cases()
 
 
 register_cases()
