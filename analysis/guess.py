@@ -15,7 +15,7 @@ import math
 
 import numpy as np
 
-from solvers import catenary
+from solvers import catenary, roots
 
 from .grid import along, cumulative, guess_grid
 from .loads import effective_weight, pressure_offset
@@ -115,8 +115,9 @@ def _piecewise_catenary(scene: Scene, s: np.ndarray, w: np.ndarray, EA: np.ndarr
     V(s) = V_A + int_0^s w: the vertical force; T = sqrt(H^2 + V^2); the
     tangent makes atan2(V, H) with the horizontal; positions integrate
     (1 + T/EA) times it.  With ``grounded`` the part before V first reaches 0
-    lies on the seabed (y = 0, tension H).  (H, V_A) from scipy least squares;
-    None when it does not converge.
+    lies on the seabed (y = 0, tension H).  (H, V_A) by Newton's method on the
+    end position (:func:`solvers.roots.newton_system`) from a few starts; None
+    when none converges.
     """
     W = cumulative(w, s)
     L = s[-1]
@@ -138,25 +139,20 @@ def _piecewise_catenary(scene: Scene, s: np.ndarray, w: np.ndarray, EA: np.ndarr
         x, y, _ = shape(params)
         return [(x[-1] - span) / L, (y[-1] - rise) / L]
 
-    from scipy import optimize   # on first use: most guesses need no fit
-
     best = None
     for log_h in (0.0, -2.0, 2.0):  # a few starts: H from 0.1 to 10 times the total weight
         # V_A of a uniform cable with this H whose chord has the ends' slope: the
         # vertical force is then symmetric about mid-length (any sign of w).
         v0 = (-0.5 * W[-1] + math.exp(log_h) * scale * rise / span) / scale
-        try:
-            with np.errstate(all="ignore"):
-                sol = optimize.least_squares(miss, [log_h, v0], method="lm", xtol=1e-14, ftol=1e-14)
-        except ValueError:  # the residual overflowed at this start (a huge H): try the next one
+        with np.errstate(all="ignore"):   # a huge H at a start overflows: that start fails
+            found = roots.newton_system(miss, [log_h, v0])
+        if not math.isfinite(found.residual):
             continue
-        if not np.isfinite(sol.cost):
-            continue
-        if best is None or sol.cost < best.cost:
-            best = sol
-        if math.sqrt(2.0 * best.cost) < CATENARY_RTOL:
+        if best is None or found.residual < best.residual:
+            best = found
+        if best.residual < CATENARY_RTOL:
             break
-    if best is None or math.sqrt(2.0 * best.cost) > CATENARY_RTOL:
+    if best is None or best.residual > CATENARY_RTOL:
         return None
     return shape(best.x)
 
