@@ -24,6 +24,7 @@ import numpy as np
 
 from derivation.features import Features, variant_name
 from solvers.problem import Segment, StaticProblem
+from solvers.spline import CubicSpline
 
 from .boundary import boundary_conditions
 from .grid import guess_grid
@@ -161,18 +162,15 @@ def problem_segments(scene: Scene, module, shape: ModelShape, y_of_s, s_surface:
 
 
 def elevation_interpolant(s_nodes: np.ndarray, y_nodes: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
-    """y(s) of a known shape for the shape-dependent loads: a C2 cubic spline through the nodes.
+    """y(s) of a known shape for the shape-dependent loads: a C2 cubic spline through the nodes (n,)
+    (not-a-knot, :class:`solvers.spline.CubicSpline`), a callable s (any shape) -> y (that shape).
 
     Why not linear interpolation: the current U(y(s)) then has a kink at every
     node, a load the collocation sees as non-smooth everywhere; its error
     estimates stall and the mesh grows (measured: the lazy wave in a current,
     tol 1e-6, 1706 nodes and 1.6 s with np.interp).
     """
-    s_nodes, y_nodes = np.asarray(s_nodes, dtype=float).copy(), np.asarray(y_nodes, dtype=float).copy()
-    from scipy.interpolate import CubicSpline   # on first use: only shape-dependent loads need it
-
-    spline = CubicSpline(s_nodes, y_nodes)
-    return lambda s: spline(np.asarray(s, dtype=float))
+    return CubicSpline(s_nodes, y_nodes)   # it copies the nodes: a later change of the arrays is not seen
 
 
 def _splits_at_surface(scene: Scene, features: Features) -> bool:
