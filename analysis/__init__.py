@@ -60,7 +60,7 @@ _API = {
     # the analyses and their results
     "SceneSolution": "statics", "solve_scene": "statics", "solve_file": "statics",
     "profiles": "quantities", "summary": "quantities", "touchdown": "quantities", "PROFILE_UNITS": "quantities",
-    "Request": "continuation", "request_for": "continuation", "prepare_continuation": "continuation",
+    "Request": "continuation_request", "request_for": "continuation_request", "prepare_continuation": "continuation",
     "run_continuation": "continuation", "SceneBranch": "continuation", "StepRecord": "continuation",
     "BranchStatus": "continuation",
     "linear_problem": "linearise", "dynamic_module": "linearise",

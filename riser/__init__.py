@@ -43,7 +43,7 @@ if TYPE_CHECKING:   # the names as a type checker sees them
     from analysis import SceneSimulation, write_simulation
     from analysis import solve_scene as solve_statics
     from analysis import trace_scene as root_loci
-    from analysis.continuation import Request as ContinuationRequest
+    from analysis.continuation_request import Request as ContinuationRequest
 
 #: Public name -> (module, name there).
 _API = {
@@ -51,7 +51,8 @@ _API = {
     "scene_with_value": ("analysis", "scene_with_value"), "key_path": ("analysis", "key_path"),
     "solve_statics": ("analysis", "solve_scene"), "solve_file": ("analysis", "solve_file"),
     "modes": ("analysis", "scene_modes"), "root_loci": ("analysis", "trace_scene"),
-    "continuation": ("analysis", "run_continuation"), "ContinuationRequest": ("analysis.continuation", "Request"),
+    "continuation": ("analysis", "run_continuation"),
+    "ContinuationRequest": ("analysis.continuation_request", "Request"),
     "format_summary": ("analysis", "format_summary"), "write_outputs": ("analysis", "write_outputs"),
     "write_branch": ("analysis", "write_branch"), "write_modes": ("analysis", "write_modes"),
     "Scene": ("analysis", "Scene"), "SceneError": ("analysis", "SceneError"),

@@ -127,7 +127,8 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     # counts it as start-up and not as the first stage that touches it
     import analysis.output  # noqa: F401
     import analysis.statics  # noqa: F401
-    import analysis.summaries  # noqa: F401
+    if not args.json:     # the printed summary (--json prints the summary's JSON only)
+        import analysis.summaries  # noqa: F401
     clock = Stages(time.perf_counter())
     scene = analysis.load_scene(args.scene)
     clock.lap("read the scene")

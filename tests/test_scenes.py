@@ -880,18 +880,34 @@ def test_profile_prints_every_stage_and_a_total_that_adds_up(tmp_path, capsys):
     assert seconds[-1] == pytest.approx(sum(seconds[:-1]), abs=1e-3 * len(seconds))
 
 
-def test_a_solve_without_plots_does_not_import_matplotlib(tmp_path):
-    """The fast path: matplotlib's import is a third of a second the --no-plot user never asked for."""
+#: What a statics solve without plots does without: SciPy's optimisers, interpolators and special
+#: functions (the guesses' roots and the loads' spline are the project's own, solvers.roots and
+#: solvers.spline), its sparse matrices (a banded LU solves every example; SuperLU is for conditions
+#: that couple both ends), the continuation machinery, the printed summary (--json), and matplotlib
+#: (a third of a second the --no-plot user never asked for).
+NOT_FOR_A_SOLVE = ("scipy.optimize", "scipy.interpolate", "scipy.special", "scipy.sparse", "solvers.continuation",
+                   "analysis.continuation", "analysis.summaries", "matplotlib")
+
+
+def test_a_solve_without_plots_imports_only_what_it_needs(tmp_path):
+    """Every single-solve example, solved one after the other in one fresh interpreter."""
     import subprocess
     import sys
 
-    script = ("import sys; from riser import cli; "
-              f"code = cli.main(['solve', {str(SCENES / 'euler_column.toml')!r}, '--json', '--no-plot', "
-              f"'--out', {str(tmp_path)!r}]); "
-              "print('matplotlib' in sys.modules, file=sys.stderr); sys.exit(code)")
+    from analysis import variant_module
+
+    singles = [path for path in EXAMPLES if load_scene(path).continuation is None]
+    for path in singles:
+        variant_module(choose_features(load_scene(path))[0])   # an on-demand variant derived here, if new
+    runs = [["solve", str(path), "--json", "--no-plot", "--out", str(tmp_path / path.stem)] for path in singles]
+    script = ("import json, sys; from riser import cli; "
+              f"codes = [cli.main(argv) for argv in {runs!r}]; "
+              f"print(json.dumps([codes, [m for m in {NOT_FOR_A_SOLVE!r} if m in sys.modules]]), file=sys.stderr)")
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
     assert done.returncode == 0, done.stderr
-    assert done.stderr.strip().splitlines()[-1] == "False"
+    codes, imported = json.loads(done.stderr.strip().splitlines()[-1])
+    assert codes == [0] * len(singles)
+    assert imported == []
 
 
 def test_the_solution_at_any_s_is_its_polynomial_not_the_output_grid(solved_scene):

@@ -10,8 +10,9 @@ The error estimates of a U (stage 6, :mod:`.estimates`) are methods too.
 """
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
-import scipy.sparse as sparse
 
 from ..problem import StaticProblem
 from . import estimates
@@ -20,6 +21,9 @@ from .mesh import join_meshes, split_mesh
 from .parameters import ParamOverrides, concatenate_params, jacobian_pattern, segment_values
 from .scaling import SAME_UNIT_FLOOR, absolute_floors
 from .tableau import lobatto_tableau
+
+if TYPE_CHECKING:   # the whole sparse Jacobian is for continuation and tests: scipy.sparse on first use
+    import scipy.sparse as sparse
 
 #: Relative finite-difference step for boundary-condition Jacobians (central
 #: differences: error O(step^2) ~ 1e-12, round-off O(eps/step) ~ 2e-11).
@@ -242,6 +246,8 @@ class Discretization:
     def _csc_structure(self):
         self._ensure_structure()
         if self._csc is None:
+            import scipy.sparse as sparse
+
             order = sparse.coo_matrix((np.arange(1, len(self._rows) + 1, dtype=float), (self._rows, self._cols)),
                                       shape=(self.n, self.n)).tocsc()
             order.sort_indices()
@@ -252,6 +258,8 @@ class Discretization:
 
     def csc_from_values(self, values: np.ndarray) -> sparse.csc_matrix:
         """The Jacobian (n, n) as CSC from its COO values (order of the internal structure)."""
+        import scipy.sparse as sparse
+
         perm, indices, indptr = self._csc_structure()
         return sparse.csc_matrix((values[perm], indices.copy(), indptr.copy()), shape=(self.n, self.n))
 

@@ -15,9 +15,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, NamedTuple, Sequence
 
 import numpy as np
-import scipy.sparse as sparse
 from scipy.linalg import lapack
-from scipy.sparse.linalg import splu
 
 if TYPE_CHECKING:
     from .discretisation import Discretization
@@ -93,6 +91,10 @@ class _BandLU:
                 return
             pivots = np.abs(self.lub[st.kl + st.ku])
         else:
+            # conditions coupling both ends: SuperLU, imported here (a banded solve needs no scipy.sparse)
+            import scipy.sparse as sparse
+            from scipy.sparse.linalg import splu
+
             try:
                 self.lu = splu(sparse.csc_matrix((values, (st.rows, st.cols)), shape=(st.n, st.n)))
             except RuntimeError as exc:  # SuperLU: "Factor is exactly singular"
