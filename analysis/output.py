@@ -41,6 +41,11 @@ if TYPE_CHECKING:   # the results this module writes; not imported to write a st
 
 #: Resolution of profiles.png (dots per inch): 11 x 8 in at 100 dpi is 1100 x 800 pixels.
 PROFILE_DPI = 100
+#: Height of the panel titles of profiles.png (axes fraction; the pad above it is matplotlib's).
+#: Given, matplotlib does not place each title itself, which measures every tick label of the
+#: panel's y axis for an offset text that might reach the title (a tenth of the drawing's time):
+#: the panels have no decoration above their top edge, where the automatic place is this one too.
+TITLE_Y = 1.0
 
 
 def _figure(**kwargs):
@@ -89,25 +94,25 @@ def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> Non
         shape.axhline(env.y_seabed, color="tab:brown", lw=0.8, alpha=0.6, label="seabed")
     shape.set_xlabel("horizontal position x (or z) (m)")
     shape.set_ylabel("elevation y (m)")
-    shape.set_title("shape")
+    shape.set_title("shape", y=TITLE_Y)
     shape.legend(fontsize="small", loc="upper left")
     tension = ax[0, 1]
     tension.plot(prof["s"], prof["T"] / 1e3, label="effective tension T")
     tension.plot(prof["s"], prof["P"] / 1e3, "--", label="wall tension P (II.91.2)")
     tension.set_xlabel("unstretched arc length s (m)")
     tension.set_ylabel("tension (kN)")
-    tension.set_title("tension")
+    tension.set_title("tension", y=TITLE_Y)
     tension.legend(fontsize="small", loc="upper left")
     curv = ax[1, 0]
     curv.plot(prof["s"], prof["curvature"])
     curv.set_xlabel("unstretched arc length s (m)")
     curv.set_ylabel("curvature (rad/m)")
-    curv.set_title("curvature")
+    curv.set_title("curvature", y=TITLE_Y)
     moment = ax[1, 1]
     moment.plot(prof["s"], prof["bending_moment"] / 1e3)
     moment.set_xlabel("unstretched arc length s (m)")
     moment.set_ylabel("bending moment (kN m)")
-    moment.set_title("bending moment")
+    moment.set_title("bending moment", y=TITLE_Y)
     for a in ax.flat:
         a.grid(True, alpha=0.3)
     fig.suptitle(f"{scene.name} ({sp.variant})")
