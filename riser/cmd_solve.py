@@ -14,6 +14,7 @@ command line and prints.
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import time
 from pathlib import Path
@@ -117,12 +118,36 @@ class SolveProgress:
     parameter = "parameter"
 
 
+#: The variables by which a user chooses OpenBLAS's number of threads (in the order it reads them).
+BLAS_THREAD_VARIABLES = ("OPENBLAS_NUM_THREADS", "GOTO_NUM_THREADS", "OMP_NUM_THREADS")
+
+
+def one_blas_thread(environ=os.environ, modules=sys.modules) -> bool:
+    """Ask for one BLAS thread in this process, unless the user chose a number or NumPy is already loaded.
+
+    Why: a statics solve factorises banded matrices whose half-bandwidths are
+    tens (``dgbtrf``) and batches of dense blocks of tens of rows; OpenBLAS's
+    threads cost more to hand such products to than they save, and while they
+    wait for work they spin on the other core, which a second process (or the
+    plot's drawing) would use (measured on the lazy wave, the solve alone, 2
+    cores shared with other work: 0.29 s of CPU with the default threads,
+    0.16 s with one).  OpenBLAS reads the variable once, when NumPy loads it:
+    a process that has NumPy already (the tests, a caller of the API) keeps
+    what it has.  Returns whether the variable was set.
+    """
+    if "numpy" in modules or any(name in environ for name in BLAS_THREAD_VARIABLES):
+        return False
+    environ["OPENBLAS_NUM_THREADS"] = "1"
+    return True
+
+
 def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     """``riser solve``: load a scene, choose its model, solve the statics, report and write files.
 
     Exit 0 when solved, 1 when the solver fails (its status, message and
     residual are printed), 2 for a bad scene (one line, via :func:`riser.cli.run`).
     """
+    one_blas_thread()
     # the analysis is imported on first use: import what a solve needs now, so that --profile
     # counts it as start-up and not as the first stage that touches it
     import analysis.output  # noqa: F401

@@ -8,6 +8,7 @@ from __future__ import annotations
 import io
 import json
 import math
+import os
 import re
 import tempfile
 from pathlib import Path
@@ -25,7 +26,7 @@ from analysis.schema import REQUIRED
 from analysis.initial_states import omega_from_angles
 from derivation.features import variant_name
 from examples import EXAMPLE_IDS, EXAMPLES, INVALID, SCENES
-from riser import cli
+from riser import cli, cmd_solve
 
 #: The example scenes and what the variant choice must make of them.
 EXPECTED_SHAPES = {
@@ -900,14 +901,27 @@ def test_a_solve_without_plots_imports_only_what_it_needs(tmp_path):
     for path in singles:
         variant_module(choose_features(load_scene(path))[0])   # an on-demand variant derived here, if new
     runs = [["solve", str(path), "--json", "--no-plot", "--out", str(tmp_path / path.stem)] for path in singles]
-    script = ("import json, sys; from riser import cli; "
+    script = ("import json, os, sys; from riser import cli; "
               f"codes = [cli.main(argv) for argv in {runs!r}]; "
-              f"print(json.dumps([codes, [m for m in {NOT_FOR_A_SOLVE!r} if m in sys.modules]]), file=sys.stderr)")
-    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False)
+              f"print(json.dumps([codes, [m for m in {NOT_FOR_A_SOLVE!r} if m in sys.modules], "
+              "os.environ.get('OPENBLAS_NUM_THREADS')]), file=sys.stderr)")
+    env = {k: v for k, v in os.environ.items() if k not in cmd_solve.BLAS_THREAD_VARIABLES}
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, check=False, env=env)
     assert done.returncode == 0, done.stderr
-    codes, imported = json.loads(done.stderr.strip().splitlines()[-1])
+    codes, imported, threads = json.loads(done.stderr.strip().splitlines()[-1])
     assert codes == [0] * len(singles)
     assert imported == []
+    assert threads == "1"          # asked for before NumPy was loaded
+
+
+def test_a_solve_asks_for_one_blas_thread_unless_the_user_chose_or_numpy_is_loaded():
+    environ: dict = {}
+    assert cmd_solve.one_blas_thread(environ, {}) and environ == {"OPENBLAS_NUM_THREADS": "1"}
+    for chosen in ({"OPENBLAS_NUM_THREADS": "4"}, {"GOTO_NUM_THREADS": "2"}, {"OMP_NUM_THREADS": "3"}):
+        environ = dict(chosen)
+        assert not cmd_solve.one_blas_thread(environ, {}) and environ == chosen
+    environ = {}
+    assert not cmd_solve.one_blas_thread(environ, {"numpy": np}) and environ == {}
 
 
 def test_the_solution_at_any_s_is_its_polynomial_not_the_output_grid(solved_scene):
