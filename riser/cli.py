@@ -215,7 +215,8 @@ PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "simulate", "verify")
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
 BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",
            "hard": "verification.bench.hard", "modes": "verification.bench.modes",
-           "variants": "verification.bench.variants", "cli": "verification.bench.cli"}
+           "variants": "verification.bench.variants", "cli": "verification.bench.cli",
+           "dynamics": "verification.bench.dynamics"}
 
 
 def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
@@ -298,7 +299,8 @@ def build_parser() -> argparse.ArgumentParser:
                    help="statics: verification.bench.statics; codegen: verification.bench.codegen; "
                         "hard: verification.bench.hard; modes: verification.bench.modes; "
                         "variants: verification.bench.variants (static3d vs static2d on a planar riser); "
-                        "cli: verification.bench.cli (the whole riser solve process on the example scenes)")
+                        "cli: verification.bench.cli (the whole riser solve process on the example scenes); "
+                        "dynamics: verification.bench.dynamics (the time-domain solver against MoorDyn)")
     p.set_defaults(func=cmd_bench)
 
     # Subcommands that live in their own module (riser/cmd_<name>.py), each with

@@ -167,6 +167,10 @@ class LineSpec:
         P [s].
     ramp_time : float
         T_r [s]: the amplitude grows smoothly from 0 to A over [0, T_r] (:func:`ramp`).
+    ramp_shape : str
+        ``"quintic"`` (:func:`ramp`: C2, no jump of the acceleration) or ``"cosine"``
+        (:func:`cosine_ramp`: the project's scene ramp, (1 - cos(pi t / T_r)) / 2, so that
+        MoorDyn's fairlead moves exactly as a scene's ``[dynamics.top_motion]`` with ``ramp``).
     """
 
     length: float
@@ -188,6 +192,7 @@ class LineSpec:
     surge_amplitude: float
     surge_period: float
     ramp_time: float
+    ramp_shape: str = "quintic"
 
     def __post_init__(self) -> None:
         positive = ("length", "mass_per_length", "diameter", "EA", "water_depth", "water_density", "gravity",
@@ -199,6 +204,8 @@ class LineSpec:
                      "surge_amplitude", "ramp_time"):
             if not getattr(self, name) >= 0.0:
                 raise ValueError(f"LineSpec.{name}: expected a number >= 0, got {getattr(self, name)!r}")
+        if self.ramp_shape not in RAMPS:
+            raise ValueError(f"LineSpec.ramp_shape: expected one of {tuple(RAMPS)}, got {self.ramp_shape!r}")
         for name in ("anchor", "fairlead"):
             point = getattr(self, name)
             if len(point) != 3:
@@ -225,12 +232,12 @@ class LineSpec:
     def surge(self, t: np.ndarray) -> np.ndarray:
         """Prescribed surge displacement of the fairlead along x [m] at the times ``t`` (K,) [s]: (K,)."""
         t = np.asarray(t, dtype=float)
-        return self.surge_amplitude * ramp(t, self.ramp_time)[0] * np.sin(self.omega * t)
+        return self.surge_amplitude * RAMPS[self.ramp_shape](t, self.ramp_time)[0] * np.sin(self.omega * t)
 
     def surge_acceleration(self, t: np.ndarray) -> np.ndarray:
         """Second time derivative of :meth:`surge` [m/s^2] at the times ``t`` (K,) [s]: (K,)."""
         t = np.asarray(t, dtype=float)
-        r, dr, ddr = ramp(t, self.ramp_time)
+        r, dr, ddr = RAMPS[self.ramp_shape](t, self.ramp_time)
         w = self.omega
         s, c = np.sin(w * t), np.cos(w * t)
         return self.surge_amplitude * (ddr * s + 2.0 * dr * w * c - r * w * w * s)
@@ -251,6 +258,26 @@ def ramp(t: np.ndarray, ramp_time: float) -> tuple[np.ndarray, np.ndarray, np.nd
     dr = inside * 30.0 * u * u * (1.0 - u) ** 2 / ramp_time
     ddr = inside * 60.0 * u * (1.0 - u) * (1.0 - 2.0 * u) / ramp_time ** 2
     return r, dr, ddr
+
+
+def cosine_ramp(t: np.ndarray, ramp_time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The project's ramp (analysis.motions.ramp) and its first two derivatives at the times ``t`` (K,) [s].
+
+    rho = (1 - cos(pi t / T_r)) / 2 on [0, T_r], 1 after (1 throughout for T_r = 0): rho and
+    rho' are continuous, rho'' jumps at 0 and T_r (the prescribed acceleration with it).
+    """
+    t = np.asarray(t, dtype=float)
+    if ramp_time <= 0.0:
+        return np.ones_like(t), np.zeros_like(t), np.zeros_like(t)
+    inside = ((t >= 0.0) & (t < ramp_time)).astype(float)
+    a = math.pi / ramp_time
+    u = np.clip(t, 0.0, ramp_time)
+    r = np.where(t >= ramp_time, 1.0, 0.5 * (1.0 - np.cos(a * u)))
+    return r, inside * 0.5 * a * np.sin(a * u), inside * 0.5 * a * a * np.cos(a * u)
+
+
+#: The ramps a LineSpec can take, by ``ramp_shape``.
+RAMPS = {"quintic": ramp, "cosine": cosine_ramp}
 
 
 def axial_transit_time(spec: LineSpec, segments: int) -> float:

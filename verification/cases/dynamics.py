@@ -43,6 +43,9 @@ Cases
     centrifugal, Coriolis and effective-rigidity terms dropped in turn;
 ``dynamics.convergence``
     eigenvalue error against the Chebyshev degree (exponential);
+``dynamics.moordyn.fairlead_tension``
+    the time-domain solver's fairlead tension on the catenary line in surge against MoorDyn's
+    at 25 .. 200 segments (:mod:`verification.cases.peer_dynamics`);
 ``dynamics.scene.*``
     modes of the steel-catenary and lazy-wave scenes: periods (info) and their
     convergence with resolution; the SCR's planar modes against the in-plane
@@ -64,6 +67,7 @@ from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
 from ..references import dynamics as ref
 from ..registry import Case, Measurement, register, verify_command
+from . import peer_dynamics
 
 GP = ("Gregory & Paidoussis (1966) exact method (characteristic determinant), recomputed in "
       "verification.references.dynamics.cantilever_flutter")
@@ -771,3 +775,4 @@ def register_cases() -> None:
 
 
 register_cases()
+peer_dynamics.register_dynamics_cases()

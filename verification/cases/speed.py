@@ -19,6 +19,11 @@
 * ``speed.modes.steel_catenary`` -- :func:`verification.bench.modes.measure`
   (``riser bench modes``): the first 10 modes of the steel-catenary scene,
   shift-invert against a dense QZ of the same pencil.
+* ``speed.dynamics.moordyn`` -- :func:`verification.bench.dynamics.run_benchmark`
+  (``riser bench dynamics``, :mod:`verification.cases.peer_dynamics`): work-precision of the
+  time-domain solver and of MoorDyn on the catenary line in surge (info), and the target
+  ``speedup_vs_moordyn_at_100_segments`` (sense ``at_least``, reference 10, tolerance 0), which
+  the pure-Python solver does not meet today: a FAIL record, as every target not met.
 
 The cases are quick=False but for the generated-code timing (a second).  The
 numbers are wall times measured in the run that makes the records; nothing
@@ -36,6 +41,7 @@ from ..bench import statics as bs
 from ..bench import variants as bv
 from ..records import ROOT
 from ..registry import Case, Measurement, register
+from . import peer_dynamics
 
 STATICS_COMMAND = "riser bench statics"
 VARIANTS_COMMAND = "riser bench variants"
@@ -222,6 +228,7 @@ def register_cases() -> None:
                   reference="resolution study (n_ref = 96, checked against 128) and a dense QZ of the same pencil",
                   metric="work_precision", tolerance=0.0, sense="info", quick=False,
                   tolerance_reason="see each record (targets at_least/at_most)", compute=modes_case))
+    peer_dynamics.register_speed_cases()
 
 
 register_cases()

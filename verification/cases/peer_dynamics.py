@@ -1,0 +1,182 @@
+"""The time-domain solver against MoorDyn on the catenary line: a speed case and a dynamics case.
+
+Both come from one computation, :func:`verification.bench.dynamics.run_benchmark` (the code of
+``riser bench dynamics``), with :data:`CASE_SETTINGS`:
+
+* ``speed.dynamics.moordyn`` (area ``speed``, registered from :mod:`verification.cases.speed`):
+  one ``work_precision`` record (sense ``info``) per solver -- the project's tolerances, MoorDyn's
+  segment counts at each step fraction -- with every run as a point and the log-log figure of
+  error against wall time per simulated second; and the target record
+  ``speedup_vs_moordyn_at_100_segments`` (sense ``at_least``, reference 10, tolerance 0): MoorDyn's
+  wall time per simulated second over the project's at the error MoorDyn reaches with 100
+  segments.  The project's solver is pure Python and does not meet it today: the record FAILs,
+  as a target that is not met does in this area (``passed`` False, listed among the failures).
+* ``dynamics.moordyn.fairlead_tension`` (area ``dynamics``, registered from
+  :mod:`verification.cases.dynamics`): MoorDyn's periodic difference from the project's reference
+  at 25, 50, 100, 200 segments (info, one record each, the last with the figure of the two tension
+  histories), judged: no increase from one segment count to the next (at_most 0) and the
+  200-segment difference at most :data:`DIFFERENCE_200`.
+
+The run takes longer than ``riser verify``'s default time limit of a case (900 s): run these
+cases with ``riser verify -k moordyn --timeout 7200`` (a case past its limit is a FAIL record
+saying so).  Nothing here is a timed assertion; the tests check the records' shapes on fake
+data (tests/test_bench_dynamics.py).
+"""
+from __future__ import annotations
+
+import math
+
+from ..bench import dynamics as bd
+from ..registry import Case, Measurement, register
+
+COMMAND = bd.COMMAND
+#: What the cases run: the curve to tol 1e-5, the reference at 3e-6 and order 6, its check at
+#: 1e-5 and order 6, two processes.  The benchmark's own defaults (to 1e-6, reference 1e-7) take
+#: hours on this machine: the adaptive step follows the touchdown ripple (module docstring of
+#: verification.bench.dynamics), and its cost grows ~5x per decade of tolerance.
+CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3e-6, reference_order=6,
+                            check_tol=1e-5, jobs=2)
+#: The 200-segment difference allowed (relative to the reference's amplitude): 0.02.  MoorDyn's
+#: lumped line converges at first order in L/N (its static top-segment tension is 0.47 % off at
+#: 80 segments, the peer's module docstring), so at 200 segments a difference of order 1e-3 of
+#: the mean tension, 5e-3 of the amplitude (the mean is 4.5x the amplitude) remains from the
+#: discretisation alone; the seabed damping the project's line does not have, and the segments'
+#: internal damping, add their own (measured by the benchmark's physics checks), and the
+#: reference's own resolution (its time and spatial refinement, 1e-3 .. 1e-2 at these settings)
+#: enters both.  0.02 is four times the discretisation's share: it fails a model that differs
+#: in the physics (the peer's BA = EA x 0.01 s, a wrong ramp, another drag) by more than that.
+DIFFERENCE_200 = 0.02
+SPEED_TARGET_REASON = "a target: met or not met (at least 10x less wall time per simulated second than MoorDyn)"
+
+
+def _finite(x) -> float:
+    x = float(x)
+    return x if math.isfinite(x) else float("nan")
+
+
+def work_precision_figure(data: dict) -> dict:
+    """Log-log error against wall time per simulated second: the project's curve, MoorDyn's per step fraction."""
+    series = [{"label": f"project (tol {min(r['tol'] for r in data['project']):g} .. "
+                        f"{max(r['tol'] for r in data['project']):g})" if data["project"] else "project",
+               "x": [r["time"] for r in data["project"] if r["success"]],
+               "y": [r["error"] for r in data["project"] if r["success"]], "role": "computed"}]
+    for fraction in sorted({r["dt_fraction"] for r in data["moordyn"]}, reverse=True):
+        rows = sorted((r for r in data["moordyn"] if r["dt_fraction"] == fraction), key=lambda r: r["segments"])
+        series.append({"label": f"MoorDyn 25 .. 200 segments, step {fraction:g} x stable",
+                       "x": [r["time"] for r in rows], "y": [r["error"] for r in rows], "role": "reference"})
+    return {"title": "work-precision, catenary line in 5 m surge at 10 s: fairlead tension error vs wall time",
+            "x_label": "wall time per simulated second [s/s]",
+            "y_label": "periodic fairlead-tension error / amplitude [-]", "log_x": True, "log_y": True,
+            "kind": "line", "series": series, "command": COMMAND}
+
+
+def history_figure(data: dict) -> dict:
+    """The fairlead tension of the project's reference and of MoorDyn at the most segments, against time."""
+    h = data["histories"]
+    return {"title": f"fairlead tension, catenary line in 5 m surge at 10 s: project (reference) and MoorDyn "
+                     f"({h['moordyn_segments']} segments)",
+            "x_label": "t [s]", "y_label": "fairlead tension [kN]", "log_x": False, "log_y": False, "kind": "line",
+            "series": [{"label": "project, reference run", "x": h["times"], "y": h["project_kN"], "role": "computed"},
+                       {"label": f"MoorDyn, {h['moordyn_segments']} segments", "x": h["moordyn_times"],
+                        "y": h["moordyn_kN"], "role": "reference"}],
+            "command": COMMAND}
+
+
+def _common(data: dict) -> dict:
+    return {"problem": "catenary line (1800 m) in 5 m surge at 10 s", "error_metric": data["error_metric"],
+            "reference_solution": data["reference"], "duration_s": data["duration_s"], "ramp_s": data["ramp_s"],
+            "settings": data.get("settings", {}), "command": COMMAND}
+
+
+def speed_measurements(data: dict) -> list[Measurement]:
+    """The work-precision (info) records and the speed-ratio target of a :func:`run_benchmark` result."""
+    figure = work_precision_figure(data)
+    common = _common(data)
+    project = [{"tol": r["tol"], "error": _finite(r["error"]), "time_s": r["time"], "cpu_time_s": r.get("cpu_time"),
+                "nodes": r["nodes"], "steps": r["steps"], "success": bool(r["success"]), "message": r["message"],
+                "full_signal": _finite(r["full_signal"])} for r in data["project"]]
+    ok = [p["error"] for p in project if p["success"] and math.isfinite(p["error"])]
+    out = [Measurement(value=min(ok) if ok else float("nan"), reference=None, variant="dynamic cable",
+                       metric="work_precision", sense="info",
+                       details={**common, "solver": bd.PROJECT, "points": project, "figures": [figure]})]
+    for fraction in sorted({r["dt_fraction"] for r in data["moordyn"]}, reverse=True):
+        rows = [r for r in data["moordyn"] if r["dt_fraction"] == fraction]
+        points = [{"tol": r["dt"], "error": _finite(r["error"]), "time_s": r["time"], "nodes": r["segments"],
+                   "segments": r["segments"], "BA": r["BA"], "success": True,
+                   "full_signal": _finite(r["full_signal"])} for r in rows]
+        out.append(Measurement(value=min(p["error"] for p in points), reference=None, variant="MoorDyn",
+                               metric="work_precision", sense="info",
+                               details={**common, "solver": f"{bd.MOORDYN}, step {fraction:g} x stable",
+                                        "role": "reference", "points": points,
+                                        "points_note": "tol is MoorDyn's step dt [s], nodes its segment count",
+                                        "figures": [figure]}))
+    sp = data["speedup"]
+    out.append(Measurement(
+        value=_finite(sp["interpolated"]), reference=bd.TARGET_SPEEDUP, variant="dynamic cable",
+        metric=f"speedup_vs_moordyn_at_{data['segments']}_segments", sense="at_least", tolerance=0.0,
+        details={**common, "solver": bd.PROJECT, "versus": f"{bd.MOORDYN}, {data['segments']} segments",
+                 "target_error": data["target_error"], "moordyn_time_per_s": data["moordyn_time"],
+                 "project_time_per_s": data["project_time"], "speedup_fastest_run": _finite(sp["fastest_run"]),
+                 "how": "the project's wall time per simulated second at MoorDyn's error read off its curve (log "
+                        "time interpolated in log error between the tolerances that bracket it), same run",
+                 "tolerance_reason": SPEED_TARGET_REASON, "figures": [figure]}))
+    return out
+
+
+def dynamics_measurements(data: dict) -> list[Measurement]:
+    """MoorDyn's difference from the project's reference by segment count, and the two judged records."""
+    c = data["convergence"]
+    common = _common(data)
+    figure = history_figure(data)
+    out = []
+    for i, (n, e) in enumerate(zip(c["segments"], c["errors"])):
+        out.append(Measurement(value=_finite(e), reference=None, variant=f"MoorDyn N={n}",
+                               metric="periodic fairlead-tension difference / amplitude", sense="info",
+                               details={**common, "segments": n, "dt_fraction": c["dt_fraction"],
+                                        "step_effect": c["step_effect"].get(str(n)),
+                                        **({"figures": [figure]} if i == len(c["segments"]) - 1 else {})}))
+    increases = sum(1 for a, b in zip(c["errors"], c["errors"][1:]) if not b < a)
+    out.append(Measurement(value=float(increases), reference=0.0, variant="MoorDyn", sense="at_most", tolerance=0.0,
+                           metric="segment counts at which the difference did not decrease",
+                           details={**common, "segments": c["segments"], "errors": c["errors"],
+                                    "observed_orders": c["observed_orders"],
+                                    "tolerance_reason": "MoorDyn converges to the project's line as its segments "
+                                                        "grow (its internal damping vanishes with them): the "
+                                                        "difference must shrink at every doubling"}))
+    last = c["errors"][-1] if c["errors"] else float("nan")
+    out.append(Measurement(value=_finite(last), reference=0.0, variant=f"MoorDyn N={c['segments'][-1]}",
+                           sense="at_most", tolerance=DIFFERENCE_200,
+                           metric="periodic fairlead-tension difference / amplitude",
+                           details={**common, "segments": c["segments"][-1], "physics_checks": data["physics_checks"],
+                                    "tolerance_reason": "see verification.cases.peer_dynamics.DIFFERENCE_200: four "
+                                                        "times MoorDyn's first-order discretisation share at 200 "
+                                                        "segments", "figures": [figure]}))
+    return out
+
+
+def speed_case() -> list[Measurement]:
+    return speed_measurements(bd.run_benchmark(settings=CASE_SETTINGS))
+
+
+def dynamics_case() -> list[Measurement]:
+    return dynamics_measurements(bd.run_benchmark(settings=CASE_SETTINGS))
+
+
+def register_speed_cases() -> None:
+    register(Case(
+        name="speed.dynamics.moordyn", area="speed", variant="dynamic cable",
+        reference="MoorDyn v2 (moordyn package) on the same line, ramp and surge, measured in the same run; errors "
+                  "against the project's refined run", metric="work_precision", tolerance=0.0, sense="info",
+                  quick=False,
+        tolerance_reason="work-precision points are data (sense info); the speed ratio is a target (at least 10x "
+                         "less wall time per simulated second than MoorDyn at its 100-segment accuracy), judged "
+                         "with tolerance 0", compute=speed_case))
+
+
+def register_dynamics_cases() -> None:
+    register(Case(
+        name="dynamics.moordyn.fairlead_tension", area="dynamics", variant="dynamic cable",
+        reference="MoorDyn v2 at 25, 50, 100, 200 segments against the project's refined run (riser bench dynamics)",
+        metric="periodic fairlead-tension difference / amplitude", tolerance=DIFFERENCE_200, sense="at_most",
+        quick=False, tolerance_reason="see each record: no increase with the segments; 0.02 at 200 segments "
+                                      "(DIFFERENCE_200)", compute=dynamics_case))
