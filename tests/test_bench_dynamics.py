@@ -108,38 +108,41 @@ def test_resampling_refuses_to_extrapolate():
 # the table and the speed ratio (made-up numbers)                             #
 # --------------------------------------------------------------------------- #
 def fake_rows():
-    project = [{"solver": bd.PROJECT, "tol": tol, "error": err, "full_signal": 2 * err, "time": time,
-                "wall_time_per_second": time, "steps": steps, "success": True, "message": "", "nodes": 99,
-                "cpu_time": time * 40}
+    project = [{"solver": bd.PROJECT, "tol": tol, "order": order, "error": err, "full_signal": 2 * err,
+                "time": time * slower, "wall_time_per_second": time * slower, "steps": steps, "success": True,
+                "message": "", "nodes": 99, "cpu_time": time * 40}
+               for order, slower in ((4, 2.0), (6, 1.0))
                for tol, err, time, steps in ((1e-2, 1e-1, 1.0, 100), (1e-3, 1e-2, 10.0, 1000))]
     peer = [{"solver": bd.MOORDYN, "segments": n, "dt": 0.005 / f, "dt_fraction": f, "error": err, "full_signal": err,
              "time": time / f, "wall_time_per_second": time / f, "success": True, "message": "", "BA": 1.0,
              "coef": (COEF * (1 + err)).tolist()}
             for n, err, time in ((25, 0.1, 0.002), (50, 0.05, 0.005), (100, 10 ** -1.5, 0.01), (200, 0.01, 0.04))
-            for f in (1.0, 0.5)]
+            for f in (0.5, 0.25)]
     return project, peer
 
 
 def test_the_speed_ratio_reads_the_project_curve_at_moordyns_100_segment_error():
     project, peer = fake_rows()
     sp = bd.speedup(project, peer)
-    # 10^-1.5 lies halfway in log between 1e-1 and 1e-2: the time halfway in log between 1 and 10
-    assert sp["target_error"] == pytest.approx(10 ** -1.5)
+    # 10^-1.5 lies halfway in log between 1e-1 and 1e-2: the time halfway in log between 1 and 10, on the
+    # faster curve (order 6; order 4 takes twice as long here)
+    assert sp["target_error"] == pytest.approx(10 ** -1.5) and sp["best_order"] == 6
+    assert sp["time_by_order"]["4"]["interpolated"] == pytest.approx(2.0 * math.sqrt(10.0))
     assert sp["project_time"]["interpolated"] == pytest.approx(math.sqrt(10.0))
     assert sp["project_time"]["fastest_run"] == 10.0
-    assert sp["speedup"]["interpolated"] == pytest.approx(0.01 / math.sqrt(10.0))
+    assert sp["speedup"]["interpolated"] == pytest.approx(0.02 / math.sqrt(10.0))   # MoorDyn at its larger step
     # a curve that never reaches the error: the project's time is inf, the ratio 0
-    assert bd.speedup(project[:1], peer, 200)["speedup"]["interpolated"] == 0.0
+    assert bd.speedup([project[0]], peer, 200, 0.5)["speedup"]["interpolated"] == 0.0
 
 
 def test_moordyns_convergence_with_its_segments():
     _, peer = fake_rows()
-    c = bd.convergence(peer, 0.5, amplitude=bd.periodic_amplitude(COEF))
+    c = bd.convergence(peer, 0.25, amplitude=bd.periodic_amplitude(COEF))
     assert c["segments"] == [25, 50, 100, 200] and c["monotone"]
     assert c["observed_orders"][0] == pytest.approx(1.0)
     assert set(c["step_effect"]) == {"25", "50", "100", "200"}
     peer[2]["error"] = peer[3]["error"] = 0.2                 # 50 segments worse than 25 at both steps
-    assert not bd.convergence(peer, 0.5)["monotone"]
+    assert not bd.convergence(peer, 0.25)["monotone"]
 
 
 def test_the_table_rows_say_what_each_run_is():
@@ -147,17 +150,17 @@ def test_the_table_rows_say_what_each_run_is():
     head = bd.HEADER.split()
     assert head[:3] == ["solver", "tol/N", "dt"]
     line = bd.format_row(project[0]).split()
-    assert line[:3] == ["project", "1e-02", "adaptive"] and line[-1] == "ok"
-    assert float(line[3]) == 0.1 and float(line[5]) == 1.0
+    assert line[:4] == ["project", "o4", "1e-02", "adaptive"] and line[-1] == "ok"
+    assert float(line[4]) == 0.1 and float(line[6]) == 2.0
     line = bd.format_row(peer[0]).split()
-    assert line[:3] == ["MoorDyn", "25", "5.000"] and float(line[3]) == 0.1
+    assert line[:3] == ["MoorDyn", "25", "10.000"] and float(line[3]) == 0.1
 
 
 def fake_data():
     project, peer = fake_rows()
     data = {"command": bd.COMMAND, "duration_s": T_END, "ramp_s": bd.RAMP_TIME, "error_metric": bd.ERROR_METRIC,
             "reference": {"tol": 3e-6, "order": 6}, "project": project, "moordyn": peer,
-            "physics_checks": [], "convergence": bd.convergence(peer, 0.5), "settings": {},
+            "physics_checks": [], "convergence": bd.convergence(peer, 0.25), "settings": {},
             "histories": {"times": [0.0, 1.0], "project_kN": [2000.0, 2001.0], "moordyn_times": [0.0, 1.0],
                           "moordyn_kN": [2000.0, 2000.5], "moordyn_segments": 200}}
     data.update(bd.speedup(project, peer))
@@ -181,15 +184,16 @@ def judged(case_name, area, measurements):
 def test_the_speed_records_are_curves_and_a_failing_target():
     records = judged("speed.dynamics.moordyn", "speed", pd.speed_measurements(fake_data()))
     curves = [r for r in records if r.metric == "work_precision"]
-    assert [r.details["solver"] for r in curves] == [bd.PROJECT, f"{bd.MOORDYN}, step 1 x stable",
-                                                     f"{bd.MOORDYN}, step 0.5 x stable"]
+    assert [r.details["solver"] for r in curves] == [f"{bd.PROJECT}, order 4", f"{bd.PROJECT}, order 6",
+                                                     f"{bd.MOORDYN}, step 0.5 x the peer's stable step",
+                                                     f"{bd.MOORDYN}, step 0.25 x the peer's stable step"]
     assert all(r.passed is None for r in curves) and len(curves[0].details["points"]) == 2
     (target,) = [r for r in records if r.metric == "speedup_vs_moordyn_at_100_segments"]
     assert target.details["sense"] == "at_least" and target.reference == 10.0 and target.tolerance == 0.0
-    assert target.value == pytest.approx(0.01 / math.sqrt(10.0)) and target.passed is False    # honest FAIL
+    assert target.value == pytest.approx(0.02 / math.sqrt(10.0)) and target.passed is False    # honest FAIL
     fig = curves[0].details["figures"][0]
-    assert fig["log_x"] and fig["log_y"] and [s["role"] for s in fig["series"]] == ["computed", "reference",
-                                                                                     "reference"]
+    assert fig["log_x"] and fig["log_y"]
+    assert [s["role"] for s in fig["series"]] == ["computed", "computed", "reference", "reference"]
 
 
 def test_the_dynamics_records_judge_the_trend_and_the_200_segment_difference():
@@ -272,7 +276,7 @@ def test_the_report_draws_the_work_precision_and_the_histories():
     speed = judged("speed.dynamics.moordyn", "speed", pd.speed_measurements(fake_data()))
     wp = sections.prepare_speed(speed)["work_precision"]
     assert len(wp) == 1 and len(wp[0]["figures"]) == 1 and wp[0]["figures"][0].error is None
-    assert len(wp[0]["solvers"]) == 3
+    assert len(wp[0]["solvers"]) == 4
     dyn = judged("dynamics.moordyn.fairlead_tension", "dynamics", pd.dynamics_measurements(fake_data()))
     (group,) = sections.prepare_dynamics(dyn)["groups"]
     assert len(group["figures"]) == 1 and group["figures"][0].error is None     # drawn once for the case

@@ -13,13 +13,15 @@ minutes per period (measured below); three periods after it because the window o
 been damped by the drag for a period.
 
 * the project: ``analysis.simulate_scene`` (what ``riser simulate`` runs: the dynamic cable
-  variant on the statics' mesh, generalised-alpha with the scene's defaults rho_inf = 0.5 and
-  order 4) at tol :data:`TOLERANCES`; its wall time per simulated second is that of the time
-  loop (``result.wall_time``, the recorder's work included; the statics, solved once, excluded);
+  variant on the statics' mesh, generalised-alpha with the scene's default rho_inf = 0.5) at
+  tol :data:`TOLERANCES`, at the default collocation order 4 and at 6 (:data:`ORDERS`); its
+  wall time per simulated second is that of the time loop (``result.wall_time``, the
+  recorder's work included; the statics, solved once, excluded);
 * MoorDyn v2 (:mod:`verification.bench.moordyn_peer`) at :data:`MOORDYN_SEGMENTS` segments, each
-  at its explicit step :func:`~verification.bench.moordyn_peer.stable_dt` and at fractions of it
-  (:data:`MOORDYN_DT_FRACTIONS`); its wall time per simulated second is that of its stepping loop
-  (the Python calls to ``moordyn.Step`` included, its static state excluded).
+  at fractions (:data:`MOORDYN_DT_FRACTIONS`) of the peer's explicit step
+  :func:`~verification.bench.moordyn_peer.stable_dt`; its wall time per simulated second is that
+  of its stepping loop (the Python calls to ``moordyn.Step`` included, its static state
+  excluded).
 
 Both write the fairlead tension every :data:`OUTPUT_INTERVAL` at the same times: MoorDyn at its
 step ends, the project by its dense output (cubic Hermite between steps, part of its error).
@@ -62,10 +64,11 @@ The reference
 -------------
 The project's solver refined in t and in s: tol :data:`REFERENCE_TOL` at collocation order
 :data:`REFERENCE_ORDER` on the statics' mesh.  Its convergence by its own refinement is measured
-(``reference``): the difference of the fits of the check run (tol :data:`CHECK_TOL`, the same
-order: the time refinement) bounds the reference's time error (it is the coarser run's, larger);
-the difference between the order-4 and the reference-order runs at CHECK_TOL is the spatial
-error of the order-4 curve.  Errors near those are not resolved; errors well above them are.
+(``reference``): the periodic difference of the check run (tol :data:`CHECK_TOL`, the same order)
+bounds the reference's time error (it is the coarser run's, larger); at CHECK_TOL, order
+:data:`SPACE_CHECK_ORDER` against the reference's order bounds its spatial error the same way,
+and order 4 against it is the spatial error of the default order.  Errors near those are not
+resolved; errors well above them are.
 
 The speed ratio
 ---------------
@@ -117,6 +120,12 @@ OUTPUT_INTERVAL = 0.05
 TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 #: The scene's defaults, what ``riser simulate`` runs: rho_inf 0.5 and order 4.
 ORDER, RHO_INF = 4, 0.5
+#: The curve's collocation orders: the default 4, and 6, which needs a quarter of order 4's
+#: steps at tol 1e-5 (measured: 28137 against 113174 over the 40 s): at order 4 the statics'
+#: mesh carries more of the touchdown ripple, which the step follows.
+ORDERS = (4, 6)
+#: The reference's spatial refinement is checked against order 8 at CHECK_TOL.
+SPACE_CHECK_ORDER = 8
 #: The reference: a tenth of the tightest tolerance of the curve, at order 6 (the next the
 #: collocation offers) on the same mesh.
 REFERENCE_TOL, REFERENCE_ORDER = 1e-7, 6
@@ -125,9 +134,12 @@ REFERENCE_TOL, REFERENCE_ORDER = 1e-7, 6
 #: (order 4) the spatial one.
 CHECK_TOL = 1e-6
 MOORDYN_SEGMENTS = (25, 50, 100, 200)
-#: MoorDyn's steps as fractions of its stable step (0.8 of the smallest explicit limit): the
-#: step's error is the difference between the two.
-MOORDYN_DT_FRACTIONS = (1.0, 0.5)
+#: MoorDyn's steps as fractions of the peer's stable step (0.8 of the smallest explicit limit
+#: of :func:`~verification.bench.moordyn_peer.explicit_dt_limits`): with the light per-segment
+#: damping that step is not enough -- 50 segments at dt = 5 ms (0.8 of the axial-mode limit
+#: 6.3 ms) stopped on a NaN at t = 11.75 s -- so half of it and a quarter; the step's error is
+#: the difference between the two.
+MOORDYN_DT_FRACTIONS = (0.5, 0.25)
 #: zeta of MoorDyn's internal damping BA = zeta l sqrt(EA m_a): a tenth of critical damps the
 #: segments' own axial mode (the one the lumped line has and the continuous line has not)
 #: while adding omega BA / EA = 4e-4 at 100 segments to the elastic force at the surge
@@ -399,37 +411,55 @@ class Settings:
     """
 
     tolerances: tuple = TOLERANCES
+    orders: tuple = ORDERS
     reference_tol: float = REFERENCE_TOL
     reference_order: int = REFERENCE_ORDER
     check_tol: float = CHECK_TOL
+    space_check_order: int = SPACE_CHECK_ORDER
     segments: tuple = MOORDYN_SEGMENTS
     dt_fractions: tuple = MOORDYN_DT_FRACTIONS
     jobs: int = 1
+    #: A folder where every project run is kept (``project_tol<tol>_order<k>.npz``) and read back
+    #: by a later run of the same settings instead of being recomputed: a crash late in a run of
+    #: hours loses nothing.  Whoever sets it answers for the code being the same.
+    runs_dir: str | None = None
 
     def project_runs(self) -> list[tuple[float, int]]:
-        """(tol, order) of every project run: the reference, the check, the curve (tightest first)."""
-        curve = sorted(self.tolerances)
-        return [(self.reference_tol, self.reference_order), (self.check_tol, self.reference_order)] + \
-            [(tol, ORDER) for tol in curve]
+        """(tol, order) of every project run, once each: the reference, the checks, the curves (tightest first)."""
+        todo = [(self.reference_tol, self.reference_order), (self.check_tol, self.reference_order),
+                (self.check_tol, self.space_check_order)]
+        todo += [(tol, order) for tol in sorted(self.tolerances) for order in self.orders]
+        return list(dict.fromkeys(todo))
 
 
-def _project_job(args: tuple[float, int]) -> dict:
-    return run_project(*args)
+def _project_job(args: tuple[float, int, str | None]) -> dict:
+    tol, order, folder = args
+    path = None if folder is None else Path(folder) / f"project_tol{tol:g}_order{order}.npz"
+    if path is not None and path.exists():
+        with np.load(path, allow_pickle=False) as z:
+            run = {k: (z[k] if z[k].ndim else z[k].item()) for k in z.files}
+        return {k: (str(v) if isinstance(v, np.str_) else v) for k, v in run.items()}
+    run = run_project(tol, order)
+    if path is not None:
+        path.parent.mkdir(parents=True, exist_ok=True)
+        np.savez(path, **run)
+    return run
 
 
 def project_runs(settings: Settings, echo: Callable[[str], None] = lambda s: None) -> dict[tuple[float, int], dict]:
     """Every project run of ``settings``, by (tol, order)."""
     todo = settings.project_runs()
+    jobs = [(tol, order, settings.runs_dir) for tol, order in todo]
     out = {}
     if settings.jobs > 1:
         from concurrent.futures import ProcessPoolExecutor
 
         with ProcessPoolExecutor(max_workers=settings.jobs) as pool:
-            for key, run in zip(todo, pool.map(_project_job, todo)):
+            for key, run in zip(todo, pool.map(_project_job, jobs)):
                 out[key] = run
     else:
-        for key in todo:
-            out[key] = run_project(*key)
+        for key, job in zip(todo, jobs):
+            out[key] = _project_job(job)
     for (tol, order), run in out.items():
         echo(f"  project tol {tol:g} order {order}: {run['steps']} steps ({run['rejected']} rejected), "
              f"{run['wall_time']:.1f} s wall, {run['cpu_time']:.1f} s CPU: {run['message']}")
@@ -440,7 +470,7 @@ def project_runs(settings: Settings, echo: Callable[[str], None] = lambda s: Non
 # the benchmark                                                               #
 # --------------------------------------------------------------------------- #
 def _row(run: dict, ref: Reference) -> dict:
-    """A table row: what the run is, its errors and times (no arrays)."""
+    """A table row: what the run is, its errors and times (no arrays; a failed run's errors are NaN)."""
     keys = ("solver", "tol", "order", "segments", "dt", "dt_fraction", "damping", "BA", "seabed_fraction", "steps",
             "rejected", "nodes", "success", "message", "wall_time", "cpu_time", "wall_time_per_second",
             "init_wall_time", "static_tension")
@@ -448,15 +478,20 @@ def _row(run: dict, ref: Reference) -> dict:
     row["error"] = ref.error(run) if run["success"] else float("nan")
     row["coef"] = periodic_part(run["times"], run["tension"], DURATION).tolist() if run["success"] else []
     row["full_signal"] = ref.full_signal(run) if run["success"] else float("nan")
-    row["time"] = run["wall_time_per_second"]
+    row["time"] = run["wall_time_per_second"] if run["success"] else float("nan")
     return row
 
 
 @functools.lru_cache(maxsize=None)
 def peer_run(segments: int, dt_fraction: float = 1.0, damping: str = "segment", seabed_fraction: float = 1.0,
              dt: float | None = None) -> dict:
-    """:func:`run_peer`, once per process per setting."""
-    return run_peer(segments, dt_fraction, damping, seabed_fraction, dt)
+    """:func:`run_peer`, once per process per setting; a run MoorDyn stops on a NaN is a failed row."""
+    try:
+        return run_peer(segments, dt_fraction, damping, seabed_fraction, dt)
+    except mp.MoorDynError as exc:
+        return {"solver": MOORDYN, "segments": int(segments), "dt": float("nan") if dt is None else float(dt),
+                "dt_fraction": float(dt_fraction), "damping": damping, "seabed_fraction": float(seabed_fraction),
+                "success": False, "message": str(exc).splitlines()[0], "wall_time_per_second": float("nan")}
 
 
 def moordyn_rows(ref: Reference, segments: Sequence[int] = MOORDYN_SEGMENTS,
@@ -483,44 +518,58 @@ def physics_checks(ref: Reference, echo: Callable[[str], None] = lambda s: None)
     return out
 
 
-def speedup(project: Sequence[dict], peer: Sequence[dict], segments: int = TARGET_SEGMENTS) -> dict:
-    """The project's time at the error of MoorDyn with ``segments`` at its stable step, and the ratio.
+def speedup(project: Sequence[dict], peer: Sequence[dict], segments: int = TARGET_SEGMENTS,
+            fraction: float = max(MOORDYN_DT_FRACTIONS)) -> dict:
+    """The project's time at the error of MoorDyn with ``segments`` at its larger step, and the ratio.
+
+    Each of the project's orders is a curve (its rows, tol decreasing); the fastest at the error counts.
 
     Returns
     -------
     dict
         ``target_error``, ``moordyn_time`` (s per simulated s), ``project_time`` {interpolated,
-        fastest_run} (inf when no run reached the error), ``speedup`` {interpolated, fastest_run}:
-        MoorDyn's time over the project's (0 when the project never reached it).
+        fastest_run} (inf when no run reached the error), ``best_order``, ``time_by_order``,
+        ``speedup`` {interpolated, fastest_run}: MoorDyn's time over the project's (0 when the
+        project never reached the error).
     """
-    found = [r for r in peer if r["segments"] == segments and r["dt_fraction"] == 1.0]
+    found = [r for r in peer if r["segments"] == segments and r["dt_fraction"] == fraction and r["success"]]
+    nan = float("nan")
     if not found:
-        nan = float("nan")
-        return {"segments": segments, "target_error": nan, "moordyn_time": nan,
-                "project_time": {"interpolated": nan, "fastest_run": nan},
+        return {"segments": segments, "target_error": nan, "moordyn_time": nan, "best_order": None,
+                "time_by_order": {}, "project_time": {"interpolated": nan, "fastest_run": nan},
                 "speedup": {"interpolated": nan, "fastest_run": nan}, "target_speedup": TARGET_SPEEDUP}
     md = found[0]
     target = md["error"]
-    rows = sorted(project, key=lambda r: -r["tol"])
-    interpolated, fastest = time_to_reach(rows, target)
-    return {"segments": segments, "target_error": target, "moordyn_time": md["time"],
-            "project_time": {"interpolated": interpolated, "fastest_run": fastest},
-            "speedup": {"interpolated": md["time"] / interpolated, "fastest_run": md["time"] / fastest},
+    by_order = {}
+    for order in sorted({r.get("order", ORDER) for r in project}):
+        rows = sorted((r for r in project if r.get("order", ORDER) == order), key=lambda r: -r["tol"])
+        by_order[str(order)] = dict(zip(("interpolated", "fastest_run"), time_to_reach(rows, target)))
+    best = min(by_order, key=lambda k: by_order[k]["interpolated"]) if by_order else None
+    times = by_order[best] if best else {"interpolated": math.inf, "fastest_run": math.inf}
+    return {"segments": segments, "dt_fraction": fraction, "target_error": target, "moordyn_time": md["time"],
+            "best_order": None if best is None else int(best), "time_by_order": by_order, "project_time": times,
+            "speedup": {"interpolated": md["time"] / times["interpolated"],
+                        "fastest_run": md["time"] / times["fastest_run"]},
             "target_speedup": TARGET_SPEEDUP}
 
 
 def convergence(peer: Sequence[dict], fraction: float = min(MOORDYN_DT_FRACTIONS), amplitude: float = 1.0) -> dict:
-    """MoorDyn's periodic difference from the reference against its segment count (at its finest step)."""
+    """MoorDyn's periodic difference from the reference against its segment count (at its finest step).
+
+    ``step_effect``: per segment count, the periodic difference between its runs at the two
+    steps over ``amplitude`` (the time error of the coarser step).
+    """
     rows = sorted((r for r in peer if r["dt_fraction"] == fraction), key=lambda r: r["segments"])
     errors = [r["error"] for r in rows]
+    segs = [r["segments"] for r in rows]
     steps = {}
-    for r in rows:       # the step's effect: the difference of the fits at the stable step and the finest
-        coarse = [q for q in peer if q["segments"] == r["segments"] and q["dt_fraction"] == 1.0]
-        if coarse and "coef" in r and "coef" in coarse[0]:
+    for r in rows:
+        coarse = [q for q in peer if q["segments"] == r["segments"] and q["dt_fraction"] != fraction]
+        if coarse and r.get("coef") and coarse[0].get("coef"):
             steps[str(r["segments"])] = periodic_rms_difference(r["coef"], coarse[0]["coef"]) / amplitude
-    orders = [math.log(a / b) / math.log(nb / na) for (na, a), (nb, b) in
-              zip(zip([r["segments"] for r in rows], errors), list(zip([r["segments"] for r in rows], errors))[1:])]
-    return {"segments": [r["segments"] for r in rows], "errors": errors, "dt_fraction": fraction,
+    orders = [math.log(a / b) / math.log(nb / na) if a > 0 and b > 0 else float("nan")
+              for na, nb, a, b in zip(segs, segs[1:], errors, errors[1:])]
+    return {"segments": segs, "errors": errors, "dt_fraction": fraction,
             "monotone": bool(all(b < a for a, b in zip(errors, errors[1:]))), "observed_orders": orders,
             "step_effect": steps}
 
@@ -531,26 +580,35 @@ def run_benchmark(echo: Callable[[str], None] = lambda line: None, settings: Set
     runs = project_runs(settings, echo)
     ref = make_reference(runs[(settings.reference_tol, settings.reference_order)],
                          runs[(settings.check_tol, settings.reference_order)])
-    echo(f"reference: tol {settings.reference_tol:g}, order {settings.reference_order}: {ref.run['steps']} steps, "
-         f"{ref.run['wall_time']:.1f} s; amplitude {ref.amplitude:.1f} N about {ref.coef[0]:.1f} N; time refinement "
-         f"(tol {settings.check_tol:g}) {ref.time_refinement:.2e}; harmonics {HARMONICS + 1}..{2 * HARMONICS} "
-         f"{ref.harmonic_content:.1e}; spline {ref.resampling_error:.1e}; non-periodic part {ref.transient:.2e}")
-    echo(HEADER)
-    project = []
-    for tol in settings.tolerances:
-        project.append(_row(runs[(tol, ORDER)], ref))
-        echo(format_row(project[-1]))
-    peer = moordyn_rows(ref, settings.segments, settings.dt_fractions, echo=echo)
-    checks = physics_checks(ref, echo)
     summary = ref.summary()
     summary.update(tol=settings.reference_tol, order=settings.reference_order, check_tol=settings.check_tol)
-    order4 = runs.get((settings.check_tol, ORDER))
-    summary["spatial_order4_vs_reference_order"] = (
-        None if order4 is None or not (order4["success"] and ref.check["success"]) else periodic_error(order4["times"], order4["tension"],
-                                                   periodic_part(ref.check["times"], ref.check["tension"], DURATION),
-                                                   DURATION, ref.amplitude))
-    echo(f"spatial refinement: order {ORDER} against order {settings.reference_order} at tol {settings.check_tol:g}: "
-         f"{summary['spatial_order4_vs_reference_order']}")
+    check_fit = periodic_part(ref.check["times"], ref.check["tension"], DURATION)
+
+    def against_check(run):
+        if run is None or not run["success"]:
+            return None
+        return periodic_error(run["times"], run["tension"], check_fit, DURATION, ref.amplitude)
+
+    # the spatial refinement at CHECK_TOL: the next order up against the reference's, and the curve's default
+    summary["space_check_order"] = settings.space_check_order
+    summary["space_refinement"] = against_check(runs.get((settings.check_tol, settings.space_check_order)))
+    summary["order4_vs_reference_order"] = against_check(runs.get((settings.check_tol, ORDER)))
+    echo(f"reference: tol {settings.reference_tol:g}, order {settings.reference_order}: {ref.run['steps']} steps, "
+         f"{ref.run['wall_time']:.1f} s; amplitude {ref.amplitude:.1f} N about {ref.coef[0]:.1f} N")
+    echo(f"  its refinement: in t (tol {settings.check_tol:g}) {ref.time_refinement:.2e}; in s (order "
+         f"{settings.space_check_order} against {settings.reference_order} at tol {settings.check_tol:g}) "
+         f"{summary['space_refinement']}; order {ORDER} against {settings.reference_order} there "
+         f"{summary['order4_vs_reference_order']}")
+    echo(f"  harmonics {HARMONICS + 1}..{2 * HARMONICS}: {ref.harmonic_content:.1e}; spline on its samples "
+         f"{ref.resampling_error:.1e}; non-periodic part in the window {ref.transient:.2e} (all / amplitude)")
+    echo(HEADER)
+    project = []
+    for order in settings.orders:
+        for tol in sorted(settings.tolerances, reverse=True):
+            project.append(_row(runs[(tol, order)], ref))
+            echo(format_row(project[-1]))
+    peer = moordyn_rows(ref, settings.segments, settings.dt_fractions, echo=echo)
+    checks = physics_checks(ref, echo)
     data = {"command": COMMAND, "settings": dataclasses.asdict(settings),
             "duration_s": DURATION, "ramp_s": RAMP_TIME, "window_periods": WINDOW_PERIODS,
             "harmonics": HARMONICS, "output_interval_s": OUTPUT_INTERVAL,
@@ -562,7 +620,7 @@ def run_benchmark(echo: Callable[[str], None] = lambda line: None, settings: Set
             "convergence": convergence(peer, min(settings.dt_fractions), ref.amplitude),
             "machine": {"python": platform.python_version(), "numpy": np.__version__,
                         "processor": platform.processor() or platform.machine()}}
-    data.update(speedup(project, peer))
+    data.update(speedup(project, peer, fraction=max(settings.dt_fractions)))
     data["histories"] = histories(ref, max(settings.segments), min(settings.dt_fractions))
     data["wall_time_s"] = time.perf_counter() - started
     return data
@@ -588,7 +646,7 @@ HEADER = (f"  {'solver':10s} {'tol/N':>7s} {'dt [ms]':>8s} {'error':>9s} {'raw d
 def format_row(row: dict) -> str:
     if row["solver"] == PROJECT:
         what, dt, steps = f"{row['tol']:7.0e}", "adaptive", f"{row['steps']:7d}"
-        name = "project"
+        name = f"project o{row.get('order', ORDER)}"
     else:
         what, dt, steps = f"{row['segments']:7d}", f"{1e3 * row['dt']:8.3f}", f"{'':7s}"
         name = "MoorDyn"
@@ -600,10 +658,11 @@ def format_summary(data: dict) -> str:
     sp = data["speedup"]
     met = sp["interpolated"] >= TARGET_SPEEDUP
     c = data["convergence"]
-    lines = [f"MoorDyn at {data['segments']} segments (stable step): error {data['target_error']:.2e}, "
-             f"{data['moordyn_time']:.4f} s per simulated s",
-             f"project at that error: {data['project_time']['interpolated']:.4f} s per simulated s (interpolated), "
-             f"{data['project_time']['fastest_run']:.4f} (fastest run that reached it)",
+    lines = [f"MoorDyn at {data['segments']} segments (step {data.get('dt_fraction', 1.0):g} x the peer's stable "
+             f"step): error {data['target_error']:.2e}, {data['moordyn_time']:.4f} s per simulated s",
+             "project at that error, by order: " + ", ".join(
+                 f"{k}: {v['interpolated']:.4f} (interpolated) / {v['fastest_run']:.4f} (fastest run) s per simulated s"
+                 for k, v in data.get("time_by_order", {}).items()),
              f"speed ratio MoorDyn / project: {sp['interpolated']:.3g}x (interpolated), {sp['fastest_run']:.3g}x "
              f"(fastest run); target >= {TARGET_SPEEDUP:g}x: {'met' if met else 'NOT met'}",
              "MoorDyn against the reference by segments (finest step): "

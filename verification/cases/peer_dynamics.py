@@ -30,8 +30,8 @@ from ..bench import dynamics as bd
 from ..registry import Case, Measurement, register
 
 COMMAND = bd.COMMAND
-#: What the cases run: the curve to tol 1e-5, the reference at 3e-6 and order 6, its check at
-#: 1e-5 and order 6, two processes.  The benchmark's own defaults (to 1e-6, reference 1e-7) take
+#: What the cases run: the curves (orders 4 and 6) to tol 1e-5, the reference at 3e-6 and order 6,
+#: its checks at 1e-5 (orders 6 and 8), two processes.  The benchmark's own defaults (to 1e-6, reference 1e-7) take
 #: hours on this machine: the adaptive step follows the touchdown ripple (module docstring of
 #: verification.bench.dynamics), and its cost grows ~5x per decade of tolerance.
 CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3e-6, reference_order=6,
@@ -54,15 +54,26 @@ def _finite(x) -> float:
     return x if math.isfinite(x) else float("nan")
 
 
+def _orders(data: dict) -> list[int]:
+    return sorted({int(r.get("order", bd.ORDER)) for r in data["project"]})
+
+
+def _fractions(data: dict) -> list[float]:
+    return sorted({r["dt_fraction"] for r in data["moordyn"]}, reverse=True)
+
+
 def work_precision_figure(data: dict) -> dict:
-    """Log-log error against wall time per simulated second: the project's curve, MoorDyn's per step fraction."""
-    series = [{"label": f"project (tol {min(r['tol'] for r in data['project']):g} .. "
-                        f"{max(r['tol'] for r in data['project']):g})" if data["project"] else "project",
-               "x": [r["time"] for r in data["project"] if r["success"]],
-               "y": [r["error"] for r in data["project"] if r["success"]], "role": "computed"}]
-    for fraction in sorted({r["dt_fraction"] for r in data["moordyn"]}, reverse=True):
-        rows = sorted((r for r in data["moordyn"] if r["dt_fraction"] == fraction), key=lambda r: r["segments"])
-        series.append({"label": f"MoorDyn 25 .. 200 segments, step {fraction:g} x stable",
+    """Log-log error against wall time per simulated second: the project's curve per order, MoorDyn's per step."""
+    series = []
+    for order in _orders(data):
+        rows = [r for r in data["project"] if int(r.get("order", bd.ORDER)) == order and r["success"]]
+        series.append({"label": f"project, order {order}, tol {max(r['tol'] for r in rows):g} .. "
+                                f"{min(r['tol'] for r in rows):g}" if rows else f"project, order {order}",
+                       "x": [r["time"] for r in rows], "y": [r["error"] for r in rows], "role": "computed"})
+    for fraction in _fractions(data):
+        rows = sorted((r for r in data["moordyn"] if r["dt_fraction"] == fraction and r["success"]),
+                      key=lambda r: r["segments"])
+        series.append({"label": f"MoorDyn, 25 .. 200 segments, step {fraction:g} x the peer's stable step",
                        "x": [r["time"] for r in rows], "y": [r["error"] for r in rows], "role": "reference"})
     return {"title": "work-precision, catenary line in 5 m surge at 10 s: fairlead tension error vs wall time",
             "x_label": "wall time per simulated second [s/s]",
@@ -92,21 +103,26 @@ def speed_measurements(data: dict) -> list[Measurement]:
     """The work-precision (info) records and the speed-ratio target of a :func:`run_benchmark` result."""
     figure = work_precision_figure(data)
     common = _common(data)
-    project = [{"tol": r["tol"], "error": _finite(r["error"]), "time_s": r["time"], "cpu_time_s": r.get("cpu_time"),
-                "nodes": r["nodes"], "steps": r["steps"], "success": bool(r["success"]), "message": r["message"],
-                "full_signal": _finite(r["full_signal"])} for r in data["project"]]
-    ok = [p["error"] for p in project if p["success"] and math.isfinite(p["error"])]
-    out = [Measurement(value=min(ok) if ok else float("nan"), reference=None, variant="dynamic cable",
-                       metric="work_precision", sense="info",
-                       details={**common, "solver": bd.PROJECT, "points": project, "figures": [figure]})]
-    for fraction in sorted({r["dt_fraction"] for r in data["moordyn"]}, reverse=True):
-        rows = [r for r in data["moordyn"] if r["dt_fraction"] == fraction]
-        points = [{"tol": r["dt"], "error": _finite(r["error"]), "time_s": r["time"], "nodes": r["segments"],
-                   "segments": r["segments"], "BA": r["BA"], "success": True,
-                   "full_signal": _finite(r["full_signal"])} for r in rows]
-        out.append(Measurement(value=min(p["error"] for p in points), reference=None, variant="MoorDyn",
+    out = []
+    for order in _orders(data):
+        points = [{"tol": r["tol"], "error": _finite(r["error"]), "time_s": _finite(r["time"]),
+                   "cpu_time_s": r.get("cpu_time"), "nodes": r["nodes"], "steps": r["steps"],
+                   "success": bool(r["success"]), "message": r["message"], "full_signal": _finite(r["full_signal"])}
+                  for r in data["project"] if int(r.get("order", bd.ORDER)) == order]
+        ok = [p["error"] for p in points if p["success"] and math.isfinite(p["error"])]
+        out.append(Measurement(value=min(ok) if ok else float("nan"), reference=None, variant="dynamic cable",
                                metric="work_precision", sense="info",
-                               details={**common, "solver": f"{bd.MOORDYN}, step {fraction:g} x stable",
+                               details={**common, "solver": f"{bd.PROJECT}, order {order}", "order": order,
+                                        "points": points, "figures": [figure]}))
+    for fraction in _fractions(data):
+        rows = [r for r in data["moordyn"] if r["dt_fraction"] == fraction]
+        points = [{"tol": _finite(r["dt"]), "error": _finite(r["error"]), "time_s": _finite(r["time"]),
+                   "nodes": r["segments"], "segments": r["segments"], "BA": r.get("BA"), "success": bool(r["success"]),
+                   "message": r["message"], "full_signal": _finite(r["full_signal"])} for r in rows]
+        ok = [p["error"] for p in points if p["success"] and math.isfinite(p["error"])]
+        out.append(Measurement(value=min(ok) if ok else float("nan"), reference=None, variant="MoorDyn",
+                               metric="work_precision", sense="info",
+                               details={**common, "solver": f"{bd.MOORDYN}, step {fraction:g} x the peer's stable step",
                                         "role": "reference", "points": points,
                                         "points_note": "tol is MoorDyn's step dt [s], nodes its segment count",
                                         "figures": [figure]}))
@@ -114,7 +130,9 @@ def speed_measurements(data: dict) -> list[Measurement]:
     out.append(Measurement(
         value=_finite(sp["interpolated"]), reference=bd.TARGET_SPEEDUP, variant="dynamic cable",
         metric=f"speedup_vs_moordyn_at_{data['segments']}_segments", sense="at_least", tolerance=0.0,
-        details={**common, "solver": bd.PROJECT, "versus": f"{bd.MOORDYN}, {data['segments']} segments",
+        details={**common, "solver": f"{bd.PROJECT}, order {data.get('best_order')}",
+                 "time_by_order": data.get("time_by_order", {}),
+                 "versus": f"{bd.MOORDYN}, {data['segments']} segments, step {data.get('dt_fraction', 1.0):g} x stable",
                  "target_error": data["target_error"], "moordyn_time_per_s": data["moordyn_time"],
                  "project_time_per_s": data["project_time"], "speedup_fastest_run": _finite(sp["fastest_run"]),
                  "how": "the project's wall time per simulated second at MoorDyn's error read off its curve (log "
