@@ -1,5 +1,5 @@
 """Tests of the dynamics benchmark's pieces (verification/bench/dynamics.py) and of the records it
-becomes (verification/cases/peer_dynamics.py): the error metric, the resampling, the table and the
+becomes (verification/cases/dynamics_moordyn.py): the error metric, the resampling, the table and the
 speed ratio on made-up numbers, short runs of both solvers.  No timing is asserted: the benchmark's
 numbers are printed by ``riser bench dynamics``, not judged here."""
 from __future__ import annotations
@@ -14,7 +14,7 @@ from analysis import motions
 from riser.cli import BENCHES
 from verification.bench import dynamics as bd
 from verification.bench import moordyn_peer as mp
-from verification.cases import peer_dynamics as pd
+from verification.cases import dynamics_moordyn as pd
 from verification.registry import Case
 
 P = bd.SURGE_PERIOD
@@ -159,7 +159,8 @@ def test_the_table_rows_say_what_each_run_is():
 def fake_data():
     project, peer = fake_rows()
     data = {"command": bd.COMMAND, "duration_s": T_END, "ramp_s": bd.RAMP_TIME, "error_metric": bd.ERROR_METRIC,
-            "reference": {"tol": 3e-6, "order": 6}, "project": project, "moordyn": peer,
+            "reference": {"tol": 3e-6, "order": 6, "time_refinement": 1e-3, "space_refinement": 2e-3},
+            "project": project, "moordyn": peer,
             "physics_checks": [], "convergence": bd.convergence(peer, 0.25), "settings": {},
             "histories": {"times": [0.0, 1.0], "project_kN": [2000.0, 2001.0], "moordyn_times": [0.0, 1.0],
                           "moordyn_kN": [2000.0, 2000.5], "moordyn_segments": 200}}
@@ -201,9 +202,22 @@ def test_the_dynamics_records_judge_the_trend_and_the_200_segment_difference():
     info = [r for r in records if r.details["sense"] == "info"]
     assert [r.details["segments"] for r in info] == [25, 50, 100, 200]
     trend, last = [r for r in records if r.details["sense"] == "at_most"]
-    assert trend.value == 0.0 and trend.passed is True
+    assert trend.value == 0.0 and trend.passed is True and trend.details["resolution"] == 2e-3
     assert last.value == pytest.approx(0.01) and last.tolerance == pd.DIFFERENCE_200 and last.passed is True
     assert last.details["figures"][0]["series"][0]["label"] == "project, reference run"
+
+
+def test_an_increase_counts_only_above_the_references_resolution():
+    data = fake_data()
+    c = data["convergence"]
+    c["errors"] = [2e-2, 7e-3, 4.7e-3, 4.8e-3]          # the last doubling within the resolution
+    data["reference"]["space_refinement"] = 8e-3
+    trend = pd.dynamics_measurements(data)[-2]
+    assert trend.value == 0.0 and trend.details["strict_increases"] == 1
+    c["errors"] = [2e-2, 7e-3, 9e-3, 4.8e-3]            # 50 -> 100 grows, both above 8e-3? no: 7e-3 is below
+    assert pd.dynamics_measurements(data)[-2].value == 0.0
+    c["errors"] = [2e-2, 9e-3, 1.2e-2, 4.8e-3]          # 50 -> 100 grows above it
+    assert pd.dynamics_measurements(data)[-2].value == 1.0
 
 
 def test_the_cases_and_the_bench_are_registered():

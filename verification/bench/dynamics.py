@@ -109,9 +109,9 @@ RAMP_TIME = RAMP_PERIODS * SURGE_PERIOD
 DURATION = (RAMP_PERIODS + PERIODS_AFTER_RAMP) * SURGE_PERIOD
 #: Periods at the end of the run over which the error is taken.
 WINDOW_PERIODS = 2
-#: Harmonics of the surge period in the fit: the reference's periodic part has 1e-3 of its
-#: amplitude above the 5th (measured: printed as ``harmonic_content``), and the touchdown ripple
-#: sits at ~35 (3.5 Hz), far above.
+#: Harmonics of the surge period in the fit: the 6th to 10th carry 1.7e-2 of the reference's
+#: amplitude (measured, printed as ``harmonic_content``), the first five the rest of its periodic
+#: part; the touchdown ripple sits at ~35 (3.5 Hz), far above.
 HARMONICS = 5
 #: Output interval [s]: 200 a period, so the 5th harmonic has 40 samples a cycle; a divisor of
 #: every MoorDyn step used (stable_dt rounds its step to one).
@@ -127,7 +127,10 @@ ORDERS = (4, 6)
 #: The reference's spatial refinement is checked against order 8 at CHECK_TOL.
 SPACE_CHECK_ORDER = 8
 #: The reference: a tenth of the tightest tolerance of the curve, at order 6 (the next the
-#: collocation offers) on the same mesh.
+#: collocation offers) on the same mesh.  These defaults take hours here: the steps follow the
+#: touchdown ripple, measured over the 40 s at order 4: 1401, 6124 and 113174 steps at tol 1e-3,
+#: 1e-4, 1e-5 (the last 785 s of wall time, 542 s of CPU); at order 6 and tol 3e-6, 92993 steps
+#: (909 s, 447 s of CPU).  The cases run less (verification.cases.dynamics_moordyn.CASE_SETTINGS).
 REFERENCE_TOL, REFERENCE_ORDER = 1e-7, 6
 #: The check run: the reference's order at the curve's tightest tolerance.  Against the
 #: reference it measures the time refinement; against the curve's run at the same tolerance

@@ -45,7 +45,7 @@ Cases
     eigenvalue error against the Chebyshev degree (exponential);
 ``dynamics.moordyn.fairlead_tension``
     the time-domain solver's fairlead tension on the catenary line in surge against MoorDyn's
-    at 25 .. 200 segments (:mod:`verification.cases.peer_dynamics`);
+    at 25 .. 200 segments (:mod:`verification.cases.dynamics_moordyn`);
 ``dynamics.scene.*``
     modes of the steel-catenary and lazy-wave scenes: periods (info) and their
     convergence with resolution; the SCR's planar modes against the in-plane
@@ -67,7 +67,7 @@ from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
 from ..references import dynamics as ref
 from ..registry import Case, Measurement, register, verify_command
-from . import peer_dynamics
+from . import dynamics_moordyn
 
 GP = ("Gregory & Paidoussis (1966) exact method (characteristic determinant), recomputed in "
       "verification.references.dynamics.cantilever_flutter")
@@ -775,4 +775,4 @@ def register_cases() -> None:
 
 
 register_cases()
-peer_dynamics.register_dynamics_cases()
+dynamics_moordyn.register_dynamics_cases()

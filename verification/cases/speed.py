@@ -20,7 +20,7 @@
   (``riser bench modes``): the first 10 modes of the steel-catenary scene,
   shift-invert against a dense QZ of the same pencil.
 * ``speed.dynamics.moordyn`` -- :func:`verification.bench.dynamics.run_benchmark`
-  (``riser bench dynamics``, :mod:`verification.cases.peer_dynamics`): work-precision of the
+  (``riser bench dynamics``, :mod:`verification.cases.dynamics_moordyn`): work-precision of the
   time-domain solver and of MoorDyn on the catenary line in surge (info), and the target
   ``speedup_vs_moordyn_at_100_segments`` (sense ``at_least``, reference 10, tolerance 0), which
   the pure-Python solver does not meet today: a FAIL record, as every target not met.
@@ -41,7 +41,7 @@ from ..bench import statics as bs
 from ..bench import variants as bv
 from ..records import ROOT
 from ..registry import Case, Measurement, register
-from . import peer_dynamics
+from . import dynamics_moordyn as dm
 
 STATICS_COMMAND = "riser bench statics"
 VARIANTS_COMMAND = "riser bench variants"
@@ -199,6 +199,13 @@ def modes_case() -> list[Measurement]:
                         details={**common, "tolerance_reason": "the 1e-8 asked of the modes"})]
 
 
+def dynamics_vs_moordyn_case() -> list[Measurement]:
+    """The time-domain solver against MoorDyn on the catenary line (verification.cases.dynamics_moordyn)."""
+    from ..bench import dynamics as bd
+
+    return dm.speed_measurements(bd.run_benchmark(settings=dm.CASE_SETTINGS))
+
+
 def register_cases() -> None:
     """The speed cases of the statics, the variants, the generated code and the modes."""
     register(Case(
@@ -228,7 +235,14 @@ def register_cases() -> None:
                   reference="resolution study (n_ref = 96, checked against 128) and a dense QZ of the same pencil",
                   metric="work_precision", tolerance=0.0, sense="info", quick=False,
                   tolerance_reason="see each record (targets at_least/at_most)", compute=modes_case))
-    peer_dynamics.register_speed_cases()
+    register(Case(
+        name="speed.dynamics.moordyn", area="speed", variant="dynamic cable",
+        reference="MoorDyn v2 (moordyn package) on the same line, ramp and surge, measured in the same run; errors "
+                  "against the project's refined run", metric="work_precision", tolerance=0.0, sense="info",
+        quick=False,
+        tolerance_reason="work-precision points are data (sense info); the speed ratio is a target (at least 10x "
+                         "less wall time per simulated second than MoorDyn at its 100-segment accuracy), judged "
+                         "with tolerance 0", compute=dynamics_vs_moordyn_case))
 
 
 register_cases()

@@ -3,7 +3,8 @@
 Both come from one computation, :func:`verification.bench.dynamics.run_benchmark` (the code of
 ``riser bench dynamics``), with :data:`CASE_SETTINGS`:
 
-* ``speed.dynamics.moordyn`` (area ``speed``, registered from :mod:`verification.cases.speed`):
+* ``speed.dynamics.moordyn`` (area ``speed``, registered by :mod:`verification.cases.speed` with
+  :func:`speed_measurements` from here):
   one ``work_precision`` record (sense ``info``) per solver -- the project's tolerances, MoorDyn's
   segment counts at each step fraction -- with every run as a point and the log-log figure of
   error against wall time per simulated second; and the target record
@@ -11,11 +12,12 @@ Both come from one computation, :func:`verification.bench.dynamics.run_benchmark
   wall time per simulated second over the project's at the error MoorDyn reaches with 100
   segments.  The project's solver is pure Python and does not meet it today: the record FAILs,
   as a target that is not met does in this area (``passed`` False, listed among the failures).
-* ``dynamics.moordyn.fairlead_tension`` (area ``dynamics``, registered from
+* ``dynamics.moordyn.fairlead_tension`` (area ``dynamics``, registered here, on the import by
   :mod:`verification.cases.dynamics`): MoorDyn's periodic difference from the project's reference
   at 25, 50, 100, 200 segments (info, one record each, the last with the figure of the two tension
-  histories), judged: no increase from one segment count to the next (at_most 0) and the
-  200-segment difference at most :data:`DIFFERENCE_200`.
+  histories), judged: no increase from one segment count to the next above the reference's
+  resolution (at_most 0; the strict count beside it) and the 200-segment difference at most
+  :data:`DIFFERENCE_200`.
 
 The run takes longer than ``riser verify``'s default time limit of a case (900 s): run these
 cases with ``riser verify -k moordyn --timeout 7200`` (a case past its limit is a FAIL record
@@ -36,21 +38,25 @@ COMMAND = bd.COMMAND
 #: verification.bench.dynamics), and its cost grows ~5x per decade of tolerance.
 CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3e-6, reference_order=6,
                             check_tol=1e-5, jobs=2)
-#: The 200-segment difference allowed (relative to the reference's amplitude): 0.02.  MoorDyn's
-#: lumped line converges at first order in L/N (its static top-segment tension is 0.47 % off at
-#: 80 segments, the peer's module docstring), so at 200 segments a difference of order 1e-3 of
-#: the mean tension, 5e-3 of the amplitude (the mean is 4.5x the amplitude) remains from the
-#: discretisation alone; the seabed damping the project's line does not have, and the segments'
-#: internal damping, add their own (measured by the benchmark's physics checks), and the
-#: reference's own resolution (its time and spatial refinement, 1e-3 .. 1e-2 at these settings)
-#: enters both.  0.02 is four times the discretisation's share: it fails a model that differs
-#: in the physics (the peer's BA = EA x 0.01 s, a wrong ramp, another drag) by more than that.
-DIFFERENCE_200 = 0.02
+#: The 200-segment difference allowed (relative to the reference's amplitude): 0.015, the sum of
+#: what is known to stand between the two at 200 segments, each measured by the benchmark at
+#: CASE_SETTINGS (``riser bench dynamics``, 40 s simulated):
+#: * the reference's own resolution: its periodic part moves by 5.5e-3 from tol 1e-5 to 3e-6 and
+#:   by 8.4e-3 from order 6 to 8 at 1e-5: 1e-2 taken;
+#: * MoorDyn's discretisation at 200 segments: first order in L/N (observed 1.5 from 25 to 50),
+#:   so a quarter of the 2.0e-2 at 50 .. a half of the 7.3e-3 at 100: 3e-3; its step: 7e-5;
+#: * the physics the two do not share: MoorDyn's seabed damping (a hundredth of it moves the
+#:   100-segment difference by 1.8e-4) and its per-segment internal damping (the peer's BA =
+#:   EA x 0.01 s instead moves it by 1e-5): 2e-3 allowed for both.
+#: A model that differs in the physics -- the peer's quintic ramp for the scene's cosine, a
+#: drag coefficient 10 % off -- is outside.
+DIFFERENCE_200 = 0.015
 SPEED_TARGET_REASON = "a target: met or not met (at least 10x less wall time per simulated second than MoorDyn)"
 
 
 def _finite(x) -> float:
-    x = float(x)
+    """A float, NaN for None (how the JSON of a result writes NaN and inf) or a non-finite number."""
+    x = float("nan") if x is None else float(x)
     return x if math.isfinite(x) else float("nan")
 
 
@@ -60,6 +66,16 @@ def _orders(data: dict) -> list[int]:
 
 def _fractions(data: dict) -> list[float]:
     return sorted({r["dt_fraction"] for r in data["moordyn"]}, reverse=True)
+
+
+def resolution(data: dict) -> float:
+    """The reference's resolution, below which two differences from it are not ordered: the larger of
+    its time and spatial refinements (the benchmark's ``reference``), measured in the same run (NaN
+    when neither was: then every increase counts)."""
+    ref = data["reference"]
+    values = [v for v in (_finite(ref.get("time_refinement")), _finite(ref.get("space_refinement")))
+              if math.isfinite(v)]
+    return max(values) if values else float("nan")
 
 
 def work_precision_figure(data: dict) -> dict:
@@ -153,42 +169,39 @@ def dynamics_measurements(data: dict) -> list[Measurement]:
                                details={**common, "segments": n, "dt_fraction": c["dt_fraction"],
                                         "step_effect": c["step_effect"].get(str(n)),
                                         **({"figures": [figure]} if i == len(c["segments"]) - 1 else {})}))
+    floor = resolution(data)
     increases = sum(1 for a, b in zip(c["errors"], c["errors"][1:]) if not b < a)
-    out.append(Measurement(value=float(increases), reference=0.0, variant="MoorDyn", sense="at_most", tolerance=0.0,
-                           metric="segment counts at which the difference did not decrease",
+    # an increase counts only where both differences stand above the reference's resolution: below
+    # it the reference cannot tell which of two MoorDyn runs is closer to the converged line
+    resolved = sum(1 for a, b in zip(c["errors"], c["errors"][1:])
+                   if not b < a and not (math.isfinite(floor) and min(a, b) <= floor))
+    out.append(Measurement(value=float(resolved), reference=0.0, variant="MoorDyn", sense="at_most", tolerance=0.0,
+                           metric="segment counts at which the difference grew above the reference's resolution",
                            details={**common, "segments": c["segments"], "errors": c["errors"],
-                                    "observed_orders": c["observed_orders"],
+                                    "observed_orders": c["observed_orders"], "resolution": floor,
+                                    "strict_increases": increases, "strictly_monotone": c["monotone"],
                                     "tolerance_reason": "MoorDyn converges to the project's line as its segments "
                                                         "grow (its internal damping vanishes with them): the "
-                                                        "difference must shrink at every doubling"}))
+                                                        "difference must shrink at every doubling until it is "
+                                                        "within the reference's own resolution (the larger of its "
+                                                        "time and spatial refinement), where the reference cannot "
+                                                        "order two runs; strict_increases says whether it also "
+                                                        "shrank below that"}))
     last = c["errors"][-1] if c["errors"] else float("nan")
     out.append(Measurement(value=_finite(last), reference=0.0, variant=f"MoorDyn N={c['segments'][-1]}",
                            sense="at_most", tolerance=DIFFERENCE_200,
                            metric="periodic fairlead-tension difference / amplitude",
                            details={**common, "segments": c["segments"][-1], "physics_checks": data["physics_checks"],
-                                    "tolerance_reason": "see verification.cases.peer_dynamics.DIFFERENCE_200: four "
-                                                        "times MoorDyn's first-order discretisation share at 200 "
-                                                        "segments", "figures": [figure]}))
+                                    "tolerance_reason": "verification.cases.dynamics_moordyn.DIFFERENCE_200: the "
+                                                        "reference's resolution (1e-2) + MoorDyn's first-order "
+                                                        "discretisation at 200 segments (3e-3) + the seabed and "
+                                                        "internal damping the project's line has not (2e-3)",
+                                    "figures": [figure]}))
     return out
-
-
-def speed_case() -> list[Measurement]:
-    return speed_measurements(bd.run_benchmark(settings=CASE_SETTINGS))
 
 
 def dynamics_case() -> list[Measurement]:
     return dynamics_measurements(bd.run_benchmark(settings=CASE_SETTINGS))
-
-
-def register_speed_cases() -> None:
-    register(Case(
-        name="speed.dynamics.moordyn", area="speed", variant="dynamic cable",
-        reference="MoorDyn v2 (moordyn package) on the same line, ramp and surge, measured in the same run; errors "
-                  "against the project's refined run", metric="work_precision", tolerance=0.0, sense="info",
-                  quick=False,
-        tolerance_reason="work-precision points are data (sense info); the speed ratio is a target (at least 10x "
-                         "less wall time per simulated second than MoorDyn at its 100-segment accuracy), judged "
-                         "with tolerance 0", compute=speed_case))
 
 
 def register_dynamics_cases() -> None:
@@ -196,5 +209,5 @@ def register_dynamics_cases() -> None:
         name="dynamics.moordyn.fairlead_tension", area="dynamics", variant="dynamic cable",
         reference="MoorDyn v2 at 25, 50, 100, 200 segments against the project's refined run (riser bench dynamics)",
         metric="periodic fairlead-tension difference / amplitude", tolerance=DIFFERENCE_200, sense="at_most",
-        quick=False, tolerance_reason="see each record: no increase with the segments; 0.02 at 200 segments "
-                                      "(DIFFERENCE_200)", compute=dynamics_case))
+        quick=False, tolerance_reason="see each record: no increase with the segments above the reference's "
+                                      "resolution; 0.015 at 200 segments (DIFFERENCE_200)", compute=dynamics_case))
