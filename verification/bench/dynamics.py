@@ -146,11 +146,15 @@ MOORDYN_DT_FRACTIONS = (0.5, 0.25)
 #: zeta of MoorDyn's internal damping BA = zeta l sqrt(EA m_a): a tenth of critical damps the
 #: segments' own axial mode (the one the lumped line has and the continuous line has not)
 #: while adding omega BA / EA = 4e-4 at 100 segments to the elastic force at the surge
-#: frequency (the peer's BA = EA x 0.01 s adds 6e-3).
+#: frequency (the peer's BA = EA x 0.01 s adds 6e-3).  Measured both ways at 100 segments
+#: (``riser bench dynamics``, CASE_SETTINGS): the periodic difference from the reference is
+#: 4.67e-3 with zeta = 0.1 (BA = 6.0e5 N s) and 4.68e-3 with the peer's BA = 1e7 N s: in this
+#: metric the choice costs nothing measurable; it matters for the segment trend (BA vanishing).
 SEGMENT_DAMPING_RATIO = 0.1
 #: The seabed damping of the check of its effect, as a fraction of the peer's critical damping;
 #: MoorDyn's explicit step must then be shortened to STABLE_DT_LIGHT_SEABED (its RK2 limit for
 #: a lightly damped spring at 290 rad/s: 1.5 ms; a 1 ms step ran).
+#: Measured at 100 segments: 4.49e-3 against 4.67e-3 with the critical damping.
 LIGHT_SEABED_FRACTION = 0.01
 LIGHT_SEABED_DT = 1.0e-3
 TARGET_SEGMENTS = 100
