@@ -43,6 +43,10 @@ Cases
     centrifugal, Coriolis and effective-rigidity terms dropped in turn;
 ``dynamics.convergence``
     eigenvalue error against the Chebyshev degree (exponential);
+``dynamics.moordyn.fairlead_tension`` (defined in :mod:`verification.cases.dynamics_moordyn`, not
+    registered in the default run: ~28 min; ``riser bench dynamics`` measures it)
+    the time-domain solver's fairlead tension on the catenary line in surge against MoorDyn's
+    at 25 .. 200 segments;
 ``dynamics.scene.*``
     modes of the steel-catenary and lazy-wave scenes: periods (info) and their
     convergence with resolution; the SCR's planar modes against the in-plane

@@ -78,7 +78,7 @@ def heave_snap_case() -> list[Measurement]:
             large = drift > SNAP_DRIFT_TOL
             out.append(Measurement(value=1.0 if warned == large else 0.0, reference=1.0,
                                    metric="drift_warned_when_large", details=details))
-            out.append(Measurement(value=drift, reference=0.0, metric="top_position_drift_m", units="m",
+            out.append(Measurement(value=drift, reference=None, metric="top_position_drift_m", units="m",
                                    sense="info", details=details))
         else:
             out.append(Measurement(value=drift, reference=0.0, metric=f"top_position_drift_order_{order}_m",
@@ -102,13 +102,13 @@ def register_cases() -> None:
                             "position is the prescribed one",
                   metric="completed", tolerance=0.0,
                   tolerance_reason="completed is 1 or 0: an exact comparison with the right outcome",
-                  compute=heave_snap_case))
+                  compute=heave_snap_case, quick=False))
     register(Case(name="hard.time.slack_cable", area="hard", variant="dynamic (planar cable, strip + seabed)",
                   reference="a cable that goes slack cannot be followed (its equations divide by T): the run "
                             "stops with the time, the residual and the reason, and warns",
                   metric="stopped_and_warned", tolerance=0.0,
                   tolerance_reason="1 or 0: an exact comparison with the right outcome",
-                  compute=slack_cable_case))
+                  compute=slack_cable_case, quick=False))
 
 
 register_cases()
