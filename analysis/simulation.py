@@ -57,11 +57,12 @@ DEFAULT_DURATION = 60.0
 #: Periods of the slowest motion simulated by default.
 DEFAULT_PERIODS = 10
 
-#: The top's position relaxes onto the prescribed one in this fraction of the motion's time scale
-#: (period / 2 pi) where its velocity is prescribed in place of its position: a position error
-#: decays within a twentieth of a radian of the motion, while the velocity it adds, error / tau,
-#: stays that error's size over tau -- millimetres per second against metres per second of motion.
-POSITION_RELAXATION = 0.05
+#: Where the top's velocity is prescribed in place of its position, its position may be relaxed onto
+#: the prescribed one in this fraction of the motion's time scale (period / 2 pi); None: not relaxed.
+#: Measured: at 0.05 the drift under 10 m heave at 7 s falls from 0.30 m to 0.041 m, but the taut bar's
+#: axial wave (a time-series motion, tau ~ 2 ms beside 1 ms steps) then stops at t = 1 ms with a
+#: singular step, so it is off until tau is chosen from the step and the axial transit time too.
+POSITION_RELAXATION = None
 
 #: Step (rad) of the central differences of E(theta) in the spin conditions: error O(h^2) ~ 1e-12
 #: relative, round-off O(eps / h) ~ 2e-10 of E's O(1) entries.
@@ -262,7 +263,7 @@ def _in_states(bc, static_module, module):
 
 
 def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: bool, at_rest: bool = False,
-                           relaxation: float = 1.0) -> list[TimeBoundaryCondition]:
+                           relaxation: float | None = None) -> list[TimeBoundaryCondition]:
     """The N end conditions of the dynamic problem (II.15).
 
     The static conditions of the scene (:func:`analysis.boundary.boundary_conditions` for the static
@@ -272,8 +273,8 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
     conditions at the ends with a fixed position: v = C X_t at each (the top's in place of its
     position when both are fixed: a stiff bending or axial layer at each end needs a local
     condition there, and a position is only an integral of the shape) and omega = E theta_t at the
-    first; the top's velocity then relaxes its position onto the prescribed one in ``relaxation``
-    seconds (:func:`velocity_conditions`).  ``at_rest``: the conditions of the static state held at rest (all positions, v = 0 and
+    first; with ``relaxation`` (s) the top's velocity then relaxes its position onto the prescribed
+    one in that time (:func:`velocity_conditions`).  ``at_rest``: the conditions of the static state held at rest (all positions, v = 0 and
     omega = E theta_t at one end), for the settle of the initial state.
 
     Raises
@@ -322,7 +323,7 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         out = [bc for spec, bc in zip(specs, out) if not (spec.kind == "position" and spec.end.end == "b")]
     for e in fixed:
         which = "bottom" if e == "a" else "top"
-        if len(fixed) == 2 and e == "b":
+        if len(fixed) == 2 and e == "b" and relaxation is not None:
             out += velocity_conditions(module, e, _end_velocity(scene, which), _end_position(scene, which),
                                        relaxation)
         else:
@@ -560,8 +561,8 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
 
     segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
     sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
-    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar,
-                                 relaxation=POSITION_RELAXATION * motion_time_scale(scene, settings))
+    relaxation = None if POSITION_RELAXATION is None else POSITION_RELAXATION * motion_time_scale(scene, settings)
+    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation)
     problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
     w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
