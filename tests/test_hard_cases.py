@@ -71,7 +71,9 @@ REQUIRED_DETAILS = {"group", "converged", "status", "error", "time_s", "reason",
 
 def test_every_hard_case_of_the_matrix_is_registered():
     specs = hc.hard_cases()
-    assert {f"hard.{c.slug}" for c in specs} == set(HARD)
+    # the static matrix, and beside it the time-domain stress cases (verification.cases.hard_time)
+    assert {f"hard.{c.slug}" for c in specs} == {n for n in HARD if not n.startswith("hard.time.")}
+    assert {n for n in HARD if n.startswith("hard.time.")} == {"hard.time.heave_snap", "hard.time.slack_cable"}
     groups = {c.group for c in specs}
     assert groups == set("abcdef")
     assert min(hc.BL_RATIOS) == 1e-10                      # EI/(T L^2) down to 1e-10
