@@ -85,7 +85,10 @@ def test_every_hard_case_of_the_matrix_is_registered():
     assert any("continuation" in c.slug for c in specs if c.group == "f")
     assert len([c for c in specs if c.group == "e"]) == 2                   # weight jumps; EI and weight jumps
     for c in HARD.values():
-        assert c.metric == "converged" and c.tolerance == 0.0 and c.area == "hard"
+        assert c.tolerance == 0.0 and c.area == "hard"
+        assert c.metric == ("converged" if not c.name.startswith("hard.time.") else
+                            {"hard.time.heave_snap": "completed",
+                             "hard.time.slack_cable": "stopped_and_warned"}[c.name])
 
 
 @pytest.mark.parametrize("name", ["hard.euler_singularity.theta=pi/2_exactly",
