@@ -140,8 +140,6 @@ def test_planar_and_3d_models_give_the_same_top_tension():
 
 
 @pytest.mark.slow
-@pytest.mark.xfail(run=False, reason="the turned SCR's run stops (t = 0.37 s, line search failed) on main: "
-                                     "the record invariance.time.rotation_about_vertical FAILs and says so")
 def test_a_rotation_about_the_vertical_leaves_the_tensions():
     top, anchor, static = it.rotation_case()
     for m in (top, anchor):
