@@ -3,7 +3,8 @@
 Input: the preset feature sets (:data:`derivation.features.PRESETS`) and the
 derived rotation matrix.  Output: ``generated/<preset>.py`` for every preset
 (:func:`derivation.codegen.generate_source`), ``generated/rotation.py``
-(:func:`derivation.rotation_codegen.generate_rotation_source`) and
+(:func:`derivation.rotation_codegen.generate_rotation_source`), ``generated/waves.py``
+(the linear-wave kinematics, :func:`derivation.wave_codegen.generate_waves_source`) and
 ``generated/__init__.py``, the registry of the presets; or, with
 :func:`check_variants`, the list of problems of an existing tree (missing,
 stale, edited by hand, or not byte-identical to a fresh regeneration).
@@ -23,6 +24,7 @@ from .codegen import (GENERATOR_NAME, GENERATOR_VERSION, template_environment, n
                       derive_system, generate_source, write_text)
 from .features import PRESETS
 from .rotation_codegen import MODULE_NAME, generate_rotation_source, rotation_parts, rotation_signature
+from .wave_codegen import MODULE_NAME as WAVES_MODULE, generate_waves_source, wave_parts, waves_signature
 
 
 def registry_hash(names: Sequence[str]) -> str:
@@ -37,6 +39,13 @@ def generate_registry(names: Sequence[str] | None = None) -> str:
         variants=[(nm, PRESETS[nm].normalised().as_dict()["dynamic"]) for nm in names],
         generator=f"{GENERATOR_NAME} {GENERATOR_VERSION}")
     return add_banner(normalise_text(body), registry_hash(names))
+
+
+#: The generated modules that are not model variants: (name, parts, source from parts, derivation hash).
+_SINGLE_MODULES = (
+    (MODULE_NAME, rotation_parts, generate_rotation_source, rotation_signature),
+    (WAVES_MODULE, wave_parts, generate_waves_source, waves_signature),
+)
 
 
 def _preset_names(names: Iterable[str] | None) -> list[str]:
@@ -75,12 +84,13 @@ def write_variants(out_dir: Path = Path("generated"), names: Iterable[str] | Non
         written.append(path)
         if log:
             log(f"wrote {path} (derivation {system.signature()[:12]})")
-    path = out_dir / f"{MODULE_NAME}.py"
-    parts = rotation_parts()
-    write_text(path, generate_rotation_source(parts))
-    written.append(path)
-    if log:
-        log(f"wrote {path} (derivation {rotation_signature(parts)[:12]})")
+    for module, parts_of, source_of, signature_of in _SINGLE_MODULES:
+        path = out_dir / f"{module}.py"
+        parts = parts_of()
+        write_text(path, source_of(parts))
+        written.append(path)
+        if log:
+            log(f"wrote {path} (derivation {signature_of(parts)[:12]})")
     path = out_dir / "__init__.py"
     write_text(path, generate_registry())
     written.append(path)
@@ -123,6 +133,13 @@ def check_rotation(out_dir: Path) -> list[str]:
                           rotation_signature(parts))
 
 
+def check_waves(out_dir: Path) -> list[str]:
+    """The problems of ``out_dir/waves.py`` against a fresh generation."""
+    parts = wave_parts()
+    return file_problems(WAVES_MODULE, Path(out_dir) / f"{WAVES_MODULE}.py", generate_waves_source(parts),
+                          waves_signature(parts))
+
+
 def check_registry(out_dir: Path) -> list[str]:
     """The problems of ``out_dir/__init__.py`` against a fresh registry."""
     return file_problems("__init__", Path(out_dir) / "__init__.py", generate_registry(),
@@ -141,7 +158,7 @@ def check_variants(out_dir: Path = Path("generated"), names: Iterable[str] | Non
     ----------
     out_dir : Path
     names : iterable of str, optional
-        Presets to check (default all); the rotation module and the registry are always checked.
+        Presets to check (default all); the rotation and wave modules and the registry are always checked.
 
     Returns
     -------
@@ -151,7 +168,7 @@ def check_variants(out_dir: Path = Path("generated"), names: Iterable[str] | Non
     problems = []
     for name in _preset_names(names):
         problems += check_module(out_dir, name)
-    return problems + check_rotation(out_dir) + check_registry(out_dir)
+    return problems + check_rotation(out_dir) + check_waves(out_dir) + check_registry(out_dir)
 
 
 def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
@@ -172,7 +189,7 @@ def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
     start = time.perf_counter()
     if not check:
         written = write_variants(out_dir, log=print)
-        print(f"derived {len(written) - 2} variants and the rotation module into {out_dir} in "
+        print(f"derived {len(written) - 3} variants, the rotation and wave modules into {out_dir} in "
               f"{time.perf_counter() - start:.1f} s")
         return 0
     problems: list[str] = []
@@ -180,7 +197,8 @@ def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
         found = check_module(out_dir, name)
         print(f"checked {out_dir / (name + '.py')}: " + ("ok" if not found else "; ".join(found)))
         problems += found
-    for label, check_one in ((f"{MODULE_NAME}.py", check_rotation), ("__init__.py", check_registry)):
+    for label, check_one in ((f"{MODULE_NAME}.py", check_rotation), (f"{WAVES_MODULE}.py", check_waves),
+                             ("__init__.py", check_registry)):
         found = check_one(out_dir)
         print(f"checked {out_dir / label}: " + ("ok" if not found else "; ".join(found)))
         problems += found
@@ -190,6 +208,6 @@ def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
         print(f"check FAILED in {elapsed:.1f} s: {len(problems)} problem(s) in {', '.join(bad)}; "
               f"regenerate with `riser derive`")
         return 1
-    print(f"check ok: {len(PRESETS)} variants, the rotation module and the registry are up to date "
+    print(f"check ok: {len(PRESETS)} variants, the rotation and wave modules and the registry are up to date "
           f"({elapsed:.1f} s)")
     return 0
