@@ -52,6 +52,8 @@ _API = {
     # loads and set-up
     "effective_weight": "loads", "inner_area": "loads", "outer_area": "loads", "pressure_offset": "loads",
     "current_speed": "loads", "current_components": "loads",
+    "Waves": "scene", "wave_components": "waves", "WaveComponents": "waves", "WaveKinematics": "waves",
+    "morison_per_length": "waves", "MorisonLoad": "waves", "jonswap": "waves", "miche_height": "waves",
     "segment_params": "parameters",
     "CentrelineEstimate": "guess", "centreline_estimate": "guess",
     "state_guess": "initial_states",

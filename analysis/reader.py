@@ -20,6 +20,7 @@ from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, is_number, show
 from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec, EndSpec, Environment, Harmonic,
                     Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec)
+from .waves import read_waves
 from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, MOTION_DOFS, OUTPUT_KEYS, REQUIRED,
                      ROOT_KEYS, SOLVER_KEYS, Key)
 from .sections import section_properties
@@ -305,7 +306,7 @@ def _environment(raw: dict | None, where: Where) -> Environment:
         raise where.error("environment.water_depth", "missing (depth of the seabed below the sea surface, m; "
                                                      "or medium = \"air\")")
     if not water:
-        for name in ("water_depth", "current", "seabed"):
+        for name in ("water_depth", "current", "seabed", "waves"):
             if raw[name] is not None:
                 raise where.error(f"environment.{name}", "not used in air (medium = \"air\"); remove it")
     if water and raw["bottom_height_above_seabed"] >= raw["water_depth"]:
@@ -314,10 +315,11 @@ def _environment(raw: dict | None, where: Where) -> Environment:
                           f"got {raw['bottom_height_above_seabed']:g}")
     current = _current(raw["current"], raw["water_depth"], where) if raw["current"] is not None else None
     seabed = raw["seabed"]["stiffness"] if raw["seabed"] is not None else None
+    waves = read_waves(raw["waves"], raw["water_depth"], raw["gravity"], where) if raw["waves"] is not None else None
     return Environment(medium=raw["medium"], gravity=raw["gravity"], water_depth=raw["water_depth"],
                        water_density=raw["water_density"] if water else 0.0,
                        bottom_height_above_seabed=raw["bottom_height_above_seabed"] if water else 0.0,
-                       current=current, seabed_stiffness=seabed)
+                       current=current, seabed_stiffness=seabed, waves=waves)
 
 
 def _current(raw: dict, water_depth: float, where: Where) -> Current:

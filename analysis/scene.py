@@ -147,6 +147,51 @@ class Current:
 
 
 @dataclasses.dataclass(frozen=True)
+class Waves:
+    """A sea state (``[environment.waves]``; SI units, radians): one regular linear wave, or an
+    irregular sea from a spectrum as a seeded sum of components (:mod:`analysis.waves`).
+
+    Attributes
+    ----------
+    kind : str
+        ``"regular"`` or ``"irregular"``.
+    direction : float
+        Direction the waves travel towards, from x towards z (rad); the mean direction of a spread sea.
+    stretching : str
+        ``"wheeler"`` or ``"vertical"``: how the kinematics reach above the mean level.
+    height, period, phase : float or None
+        Regular: wave height H (m), period T (s), phase (rad) of eta = (H/2) cos(k.x - omega t + phase).
+    spectrum : str or None
+        Irregular: ``"jonswap"``.
+    Hs, Tp, gamma : float or None
+        Irregular: significant wave height (m), peak period (s), peak enhancement factor.
+    spreading : float or None
+        Irregular: the exponent s of the cos-2s directional spreading; None: long-crested.
+    seed : int or None
+        Irregular: the random phases', frequencies' and directions' seed.
+    components : int or None
+        Irregular: the number of components N.
+    band : (float, float) or None
+        Irregular: the angular-frequency band [omega_lo, omega_hi] (rad/s) the components cover.
+    """
+
+    kind: str
+    direction: float
+    stretching: str
+    height: float | None = None
+    period: float | None = None
+    phase: float | None = None
+    spectrum: str | None = None
+    Hs: float | None = None
+    Tp: float | None = None
+    gamma: float | None = None
+    spreading: float | None = None
+    seed: int | None = None
+    components: int | None = None
+    band: tuple | None = None
+
+
+@dataclasses.dataclass(frozen=True)
 class Environment:
     """Gravity, water and seabed.  ``medium == "air"``: no water, no buoyancy, no drag."""
 
@@ -157,6 +202,7 @@ class Environment:
     bottom_height_above_seabed: float  # m
     current: Current | None
     seabed_stiffness: float | None     # N/m^2
+    waves: Waves | None = None         # a sea state (parsed and validated; not yet applied by riser simulate)
 
     @property
     def in_water(self) -> bool:

@@ -141,6 +141,28 @@ SEABED_KEYS = (
 )
 
 
+#: The wave spectra of an irregular sea (analysis.waves).
+WAVE_SPECTRA = ("jonswap",)
+
+
+WAVES_KEYS = (
+    _k("height", "number", "m", None, "positive", "regular wave: height H, crest to trough"),
+    _k("period", "number", "s", None, "positive", "regular wave: period T"),
+    _k("phase_deg", "number", "deg", None, doc="regular wave: phase of eta = (H/2) cos(k.x - omega t + phase)"),
+    _k("direction_deg", "number", "deg", 0.0, doc="direction the waves travel towards, from x towards z"),
+    _k("spectrum", "choice", default=None, choices=WAVE_SPECTRA, doc="irregular sea: its spectrum"),
+    _k("Hs", "number", "m", None, "positive", "irregular sea: significant wave height H_s = 4 sqrt(m0)"),
+    _k("Tp", "number", "s", None, "positive", "irregular sea: peak period"),
+    _k("gamma", "number", "1", None, "", "irregular sea: JONSWAP peak enhancement factor, in [1, 7]"),
+    _k("spreading", "number", "1", None, "positive", "irregular sea: exponent s of the cos-2s spreading"),
+    _k("seed", "integer", "1", None, "", "irregular sea: seed of the random phases, frequencies, directions"),
+    _k("components", "integer", "1", None, "positive", "irregular sea: number of components"),
+    _k("band", "vector2", "rad/s", None, doc="irregular sea: [omega_lo, omega_hi] the components cover"),
+    _k("stretching", "choice", default="wheeler", choices=("wheeler", "vertical"),
+       doc="how the kinematics reach above the mean water level"),
+)
+
+
 ENVIRONMENT_KEYS = (
     _k("medium", "choice", default="water", choices=("water", "air"), doc="what surrounds the riser"),
     _k("gravity", "number", "m/s^2", STANDARD_GRAVITY, "positive", "acceleration of gravity"),
@@ -150,6 +172,7 @@ ENVIRONMENT_KEYS = (
        "height of the bottom end (the origin) above the seabed"),
     _k("current", "table", keys=CURRENT_KEYS, doc="steady current profile"),
     _k("seabed", "table", keys=SEABED_KEYS, doc="seabed contact"),
+    _k("waves", "table", keys=WAVES_KEYS, doc="sea state: a regular wave or an irregular sea"),
 )
 
 

@@ -607,6 +607,11 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
         ``success`` tells whether the run reached the end; ``message`` says why not.
     """
     started = time.perf_counter()
+    if scene.environment.waves is not None:
+        # Read and validated (analysis.waves), but no load function applies it yet: a run that
+        # silently left the sea out would look like its response.
+        raise SceneError(f"{scene.path}: environment.waves: riser simulate does not apply wave loads yet "
+                         f"(the sea state is read and validated only); remove the table to simulate without waves")
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)
     if not statics.result.success:
