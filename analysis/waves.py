@@ -238,6 +238,15 @@ class WaveComponents:
         a, w, k, b, ph = self._columns()
         return np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
 
+    def elevation_series(self, times, x: float = 0.0, z: float = 0.0, chunk: int = 2_000_000) -> np.ndarray:
+        """eta (m) at one horizontal position (x, z) at ``times`` (s, shape (M,)) -> shape (M,),
+        summed over the components in blocks of about ``chunk`` terms (memory, not speed)."""
+        times = np.atleast_1d(np.asarray(times, dtype=float))
+        a, w, k, b, ph = self._columns()
+        step = max(1, chunk // max(1, self.amplitude.size))
+        return np.concatenate([np.sum(gw.elevation(x, z, times[None, i:i + step], a, w, k, b, ph), axis=0)
+                               for i in range(0, times.size, step)])
+
     def stretched(self, zeta: np.ndarray, eta: np.ndarray) -> np.ndarray:
         """zeta' at which the linear kinematics are read for points at zeta under the surface eta."""
         if self.stretching == "wheeler":

@@ -656,6 +656,8 @@ RECORD_SECTIONS = (
     ("limits", "Limits, invariances and references against closed forms", "limits.html.j2", "prepare_limits",
      "riser verify --area limits; riser verify --area benchmark; riser verify --area invariance"),
     ("dynamics", "Dynamics and stability", "dynamics.html.j2", "prepare_dynamics", "riser verify --area dynamics"),
+    ("waves", "Waves: dispersion, kinematics, irregular seas, Morison loads", "limits.html.j2", "prepare_generic",
+     "riser verify --area waves"),
     ("speed", "Speed against error", "speed.html.j2", "prepare_speed", "riser verify --area speed"),
     ("hard", "Hard cases", "hard.html.j2", "prepare_hard", "riser verify --area hard"),
     ("variants", "Model variants of the example scenes", "variants.html.j2", "prepare_variants",

@@ -26,11 +26,12 @@ from . import figures as F
 
 #: Areas in dashboard order (verification.registry.AREAS, repeated so that the
 #: report does not import the registry and every case module).
-AREAS = ("ledger", "mms", "limits", "invariance", "hard", "benchmark", "dynamics", "speed")
+AREAS = ("ledger", "mms", "limits", "invariance", "hard", "benchmark", "dynamics", "waves", "speed")
 
 #: The section that shows each area's records.
 SECTION_OF_AREA = {"ledger": "ledger", "mms": "mms", "limits": "limits", "invariance": "limits",
-                   "benchmark": "limits", "dynamics": "dynamics", "speed": "speed", "hard": "hard"}
+                   "benchmark": "limits", "dynamics": "dynamics", "waves": "waves", "speed": "speed",
+                   "hard": "hard"}
 #: Case-name prefix of the model-variant cases (verification.cases.invariance).
 VARIANTS_PREFIX = "invariance.variants."
 

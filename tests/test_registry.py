@@ -25,7 +25,7 @@ def test_case(case):
     records = case.run()
     assert records, f"{case.name} produced no records"
     failed = [f"{r.variant} {r.metric} = {r.value!r} vs {r.reference!r} (tol {r.tolerance:g})"
-              for r in records if not r.passed]
+              for r in records if r.passed is False]  # None: a data record (sense "info"), not a claim
     assert not failed, f"{case.name}: " + "; ".join(failed)
     for r in records:
         assert r.case == case.name

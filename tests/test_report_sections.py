@@ -70,7 +70,7 @@ def _section(page: str, name: str) -> str:
 # --------------------------------------------------------------------------- #
 def test_every_section_is_on_the_page_in_order(page):
     ids = re.findall(r'<section id="([^"]+)"', page)
-    assert ids == ["dashboard", "ledger", "mms", "limits", "dynamics", "speed", "hard", "variants", "other"]
+    assert ids == ["dashboard", "ledger", "mms", "limits", "dynamics", "waves", "speed", "hard", "variants", "other"]
 
 
 def test_failing_records_are_on_top_of_the_dashboard_with_their_numbers(page):

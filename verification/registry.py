@@ -25,6 +25,8 @@ area (an area's module may import a module of its own, ``<area>_<topic>``, e.g.
 ``dynamics``    linear dynamics and stability: natural frequencies, divergence
                 and flutter thresholds, modes of real risers; the time-domain
                 solver against them;
+``waves``       the linear-wave model: dispersion, kinematics (symbolic and generated),
+                irregular seas (H_s, Welch spectrum, seeds), Morison loads on a rigid cylinder;
 ``speed``       work-precision and timing data against peers measured in the
                 same run (targets judged ``at_least``/``at_most``; curve points
                 are ``sense="info"`` data, never timed assertions).
@@ -42,7 +44,7 @@ from typing import Callable, Sequence
 
 from .records import SENSES, Record, code_hash, derivation_hash, within_tolerance
 
-AREAS = ("ledger", "mms", "limits", "invariance", "hard", "benchmark", "dynamics", "speed")
+AREAS = ("ledger", "mms", "limits", "invariance", "hard", "benchmark", "dynamics", "waves", "speed")
 
 #: The case modules, one per area (``verification.cases.<area>``), each registering its
 #: cases on import (Dedalus-style).  A listed module that cannot be imported is an

@@ -1,0 +1,109 @@
+"""Scenes of the wave cases, read by the code ``riser`` reads them with (:func:`analysis.parse_scene`).
+
+* :func:`cylinder_text` -- a very stiff vertical cylinder (EA = EI = 1e12 N, N m^2: a rigid column) fixed
+  at the seabed and at a top above any crest, in a regular wave of ``[environment.waves]``;
+  :func:`cylinder_points` are points on it (the straight line between its fixed ends).
+* :func:`irregular_text` -- a JONSWAP sea (a riser is there only because a scene needs one).
+
+Both are planar scenes with the bottom on the seabed (h_w = water depth).
+"""
+from __future__ import annotations
+
+import functools
+
+import numpy as np
+
+import analysis
+
+#: The cylinder and its wave (SI): diameter D, C_D, C_a (C_M = 1 + C_a = 2), water density.
+CYLINDER = dict(D=1.0, C_D=1.2, C_a=1.0, rho=1025.0)
+#: The regular waves of the Morison cases: depth h (m), height H (m), period T (s), phase (deg).
+#: Intermediate depth (k h = 4.0) and shallow (k h = 0.68) water, each well below Miche's limit.
+MORISON_WAVES = {"intermediate": dict(h=100.0, H=6.0, T=10.0, phase_deg=30.0),
+                 "shallow": dict(h=20.0, H=2.0, T=14.0, phase_deg=-50.0)}
+#: The JONSWAP sea of the irregular-sea cases (SI): 1000 components over the default band
+#: [0.5, 3] omega_p, so that a Welch bin of 1/256 Hz (2 pi / 256 = 0.0245 rad/s) holds about 16.
+SEA = dict(h=200.0, Hs=4.0, Tp=10.0, gamma=3.3, components=1000, seed=20261224)
+
+
+def cylinder_text(h: float, H: float, T: float, phase_deg: float, stretching: str) -> str:
+    """Scene TOML of the stiff vertical cylinder in a regular wave (module docstring)."""
+    c = CYLINDER
+    top = h + 2.0 * H
+    return f"""
+[riser]
+name = "stiff_cylinder_regular_wave"
+[[segments]]
+length = {top!r}
+EA = 1.0e12
+EI = 1.0e12
+outer_diameter = {c['D']!r}
+mass_per_length = 800.0
+C_Dn = {c['C_D']!r}
+C_a = {c['C_a']!r}
+[environment]
+water_depth = {h!r}
+water_density = {c['rho']!r}
+[environment.waves]
+height = {H!r}
+period = {T!r}
+phase_deg = {phase_deg!r}
+stretching = "{stretching}"
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 0.0
+y = {top!r}
+z = 0.0
+"""
+
+
+def cylinder_points(scene, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """(points (3, P), unit tangents (3, P)) at elevations ``y`` on the straight line between the
+    scene's fixed ends (the rigid cylinder)."""
+    bottom = np.array(scene.bottom.position, dtype=float)
+    top = np.array(scene.top.position, dtype=float)
+    axis = (top - bottom) / np.linalg.norm(top - bottom)
+    points = bottom[:, None] + axis[:, None] * ((np.asarray(y) - bottom[1]) / axis[1])[None, :]
+    return points, np.repeat(axis[:, None], points.shape[1], axis=1)
+
+
+def irregular_text(seed: int = SEA["seed"], spreading: float | None = None) -> str:
+    """Scene TOML of the JONSWAP sea of :data:`SEA` (a spread sea with ``spreading``)."""
+    s = SEA
+    spread = "" if spreading is None else f"spreading = {spreading!r}\n"
+    return f"""
+[riser]
+name = "jonswap_sea"
+[[segments]]
+length = 210.0
+EA = 1.0e10
+EI = 1.0e8
+outer_diameter = 0.5
+mass_per_length = 200.0
+[environment]
+water_depth = {s['h']!r}
+[environment.waves]
+spectrum = "jonswap"
+Hs = {s['Hs']!r}
+Tp = {s['Tp']!r}
+gamma = {s['gamma']!r}
+components = {s['components']!r}
+seed = {seed!r}
+{spread}[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 0.0
+y = 210.0
+z = 0.0
+"""
+
+
+@functools.lru_cache(maxsize=8)
+def sea_components(seed: int = SEA["seed"], spreading: float | None = None):
+    """:func:`analysis.wave_components` of :func:`irregular_text`'s scene (cached per process)."""
+    return analysis.wave_components(analysis.parse_scene(irregular_text(seed, spreading), "jonswap_sea.toml"))
