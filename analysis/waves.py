@@ -67,9 +67,13 @@ DEFAULT_COMPONENTS = 200
 DEFAULT_BAND = (0.5, 3.0)
 #: Miche's breaking limit H/L <= MICHE tanh(k h).
 MICHE = 0.142
-#: Gauss-Legendre points per bin for a component's m0_i: JONSWAP is smooth on a bin (200 bins
-#: over the band: d omega / (sigma omega_p) < 0.2), where 8 points integrate to round-off.
+#: Gauss-Legendre points per bin (on each side of omega_p) for a component's m0_i: JONSWAP is
+#: smooth there (200 bins over the band: d omega / (sigma omega_p) < 0.2), where 8 points integrate
+#: to 1e-9 of the bin's moment or better (tests, against adaptive quadrature on 40 coarser bins).
 QUADRATURE_POINTS = 8
+#: A point this many ulps of max(h_w, h) above the instantaneous surface still counts as wet (and
+#: takes the surface's kinematics): the rounding of y - h_w, not water.
+SURFACE_ULPS = 8.0
 #: Angles of the tabulated cos-2s distribution function (its inverse is interpolated on it).
 SPREADING_GRID = 4001
 
@@ -89,13 +93,22 @@ def jonswap(omega, Hs: float, Tp: float, gamma: float) -> np.ndarray:
     return (1.0 - 0.287 * math.log(gamma)) * pm * gamma ** np.exp(-0.5 * ((omega - wp) / (sigma * wp)) ** 2)
 
 
+def _gauss_legendre(lo: np.ndarray, hi: np.ndarray, Hs: float, Tp: float, gamma: float) -> np.ndarray:
+    """int_lo^hi S d omega for each pair (shape (N,)) by Gauss-Legendre with :data:`QUADRATURE_POINTS`."""
+    nodes, weights = np.polynomial.legendre.leggauss(QUADRATURE_POINTS)
+    omega = 0.5 * (lo + hi)[:, None] + 0.5 * (hi - lo)[:, None] * nodes[None, :]
+    return 0.5 * (hi - lo) * (jonswap(omega, Hs, Tp, gamma) @ weights)
+
+
 def band_moments(edges: np.ndarray, Hs: float, Tp: float, gamma: float) -> np.ndarray:
     """m0 of each bin [edges[i], edges[i+1]] of the JONSWAP spectrum (m^2), shape (N,): Gauss-Legendre
-    with :data:`QUADRATURE_POINTS` per bin."""
-    nodes, weights = np.polynomial.legendre.leggauss(QUADRATURE_POINTS)
-    lo, hi = edges[:-1, None], edges[1:, None]
-    omega = 0.5 * (lo + hi) + 0.5 * (hi - lo) * nodes[None, :]
-    return 0.5 * (hi - lo)[:, 0] * (jonswap(omega, Hs, Tp, gamma) @ weights)
+    with :data:`QUADRATURE_POINTS` on each side of omega_p, where sigma jumps from 0.07 to 0.09 and
+    the spectrum's second derivative with it (one rule across it errs by 2e-5 on a bin of
+    0.07 omega_p, measured)."""
+    edges = np.asarray(edges, dtype=float)
+    lo, hi = edges[:-1], edges[1:]
+    peak = np.clip(2.0 * math.pi / Tp, lo, hi)
+    return _gauss_legendre(lo, peak, Hs, Tp, gamma) + _gauss_legendre(peak, hi, Hs, Tp, gamma)
 
 
 def spreading_density(theta, s: float) -> np.ndarray:
@@ -259,8 +272,9 @@ class WaveComponents:
         x, y, z = points
         eta = self.elevation(t, x, z)
         zeta = y - self.mean_level
-        wet = zeta <= eta
-        zs = np.where(wet, self.stretched(zeta, eta), 0.0)
+        # y - h_w rounds: a point given at the surface, y = h_w + eta, may land an ulp of h_w above it
+        wet = zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+        zs = np.where(wet, np.minimum(self.stretched(zeta, eta), 0.0), 0.0)
         a, w, k, b, ph = self._columns()
         sums = [np.sum(part, axis=0) for part in
                 gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)]
