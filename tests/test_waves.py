@@ -174,15 +174,7 @@ mass_per_length = 100.0
 {env}
 [environment.waves]
 {waves}
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = 0.0
-y = 110.0
-z = 0.0
-"""
+""" + B.fixed_ends_text(110.0)
 
 
 def test_regular_and_irregular_seas_are_read():

@@ -26,6 +26,19 @@ MORISON_WAVES = {"intermediate": dict(h=100.0, H=6.0, T=10.0, phase_deg=30.0),
 SEA = dict(h=200.0, Hs=4.0, Tp=10.0, gamma=3.3, components=1000, seed=20261224)
 
 
+def fixed_ends_text(top_y: float) -> str:
+    """TOML of both ends fixed on the vertical through the origin, the top at elevation ``top_y`` (m)."""
+    return f"""[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 0.0
+y = {top_y!r}
+z = 0.0
+"""
+
+
 def cylinder_text(h: float, H: float, T: float, phase_deg: float, stretching: str) -> str:
     """Scene TOML of the stiff vertical cylinder in a regular wave (module docstring)."""
     c = CYLINDER
@@ -49,15 +62,7 @@ height = {H!r}
 period = {T!r}
 phase_deg = {phase_deg!r}
 stretching = "{stretching}"
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = 0.0
-y = {top!r}
-z = 0.0
-"""
+""" + fixed_ends_text(top)
 
 
 def cylinder_points(scene, y: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -92,15 +97,7 @@ Tp = {s['Tp']!r}
 gamma = {s['gamma']!r}
 components = {s['components']!r}
 seed = {seed!r}
-{spread}[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = 0.0
-y = 210.0
-z = 0.0
-"""
+{spread}""" + fixed_ends_text(210.0)
 
 
 @functools.lru_cache(maxsize=8)
