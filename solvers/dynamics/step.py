@@ -204,6 +204,31 @@ class StepDiscretization(Discretization):
         return CollocationSolution(self.tableau, self.interval_left, self.h, w[:, self.interval_points[:, 0]],
                                    f[:, self.interval_points], self.interval_slices, self.states)
 
+    def gauss_states(self, t: float, w: np.ndarray, v: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, dict]:
+        """The collocation polynomial of the states w (N, P) with rates v (N, P) at time t, at the
+        Gauss-Legendre points of every interval (K + 1 per interval, exact to degree 2K + 1: an
+        integral of a quadratic in the states of the degree-K polynomial is exact).
+
+        Returns
+        -------
+        s_q : ndarray, shape (m (K + 1),)
+            The Gauss points (m), interval after interval.
+        weights : ndarray, shape (m (K + 1),)
+            Their quadrature weights h_i b_q (m): sum weights * g(s_q) = integral of g over the riser.
+        u_q : ndarray, shape (N, m (K + 1))
+            The states there.
+        params_q : dict
+            The segments' parameters there (scalars or (m (K + 1),) arrays), without the
+            state-dependent loads.
+        """
+        f = self.slopes_at(t, w, v)
+        tab = self.tableau
+        Y1 = w[:, self.interval_points[:, 0]]                                   # (N, m)
+        F = f[:, self.interval_points]                                          # (N, m, K)
+        u_q = Y1[:, :, None] + self.h[None, :, None] * (F @ tab.quad_primitive.T)   # (N, m, K + 1)
+        weights = (self.h[:, None] * tab.quad_weights[None, :]).ravel()
+        return self.quad_s.copy(), weights, u_q.reshape(self.n_states, -1), self._resolve(None, "quad")
+
     def _residual_and_values(self, U, param_overrides=None):
         """(residual (n,), Jacobian values (nnz,)) of the step, from one ``rhs_jac`` pass: what the
         inherited public ``jacobian`` and ``residual_and_jacobian`` return, so that they differentiate

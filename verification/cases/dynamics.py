@@ -58,6 +58,10 @@ Cases
 ``dynamics.waves.*``
     the time-domain solver: an axial wave in a taut bar against d'Alembert, and
     its ringing against rho_inf (:mod:`verification.cases.dynamics_waves`).
+``dynamics.energy.*``
+    the time-domain solver's energy balance: conserved to second order in dt at rho_inf = 1, and
+    at rho_inf < 1 each mode losing energy at the rate of the method's amplification
+    (:mod:`verification.cases.dynamics_energy`).
 """
 from __future__ import annotations
 
@@ -70,7 +74,7 @@ from scipy import special
 import analysis
 from solvers import modes as md
 
-from . import dynamics_waves
+from . import dynamics_energy, dynamics_waves
 from ..builders import pipes as mc
 from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
@@ -783,6 +787,7 @@ def register_cases() -> None:
                   tolerance_reason="see each record", compute=scr_planar_vs_3d_case))
     dynamics_time.register_cases()
     dynamics_waves.register_cases()
+    dynamics_energy.register_cases()
 
 
 register_cases()
