@@ -283,7 +283,7 @@ def register_cases() -> None:
                   "the generalised-alpha method at rho_inf = 1, second order in dt",
         metric="observed order of the energy drift", tolerance=ORDER_TOL,
         tolerance_reason="per record: the order within 0.1 of 2; the remainder after the dt^2 term at least "
-                         "order 3", compute=conservation_case, quick=True))
+                         "order 3", compute=conservation_case, quick=False))
     register(Case(
         name="dynamics.energy.dissipation", area="dynamics", variant="scene",
         reference="the energy decay rate 2 ln|mu_p(i omega dt)|/dt of the generalised-alpha method's principal "
