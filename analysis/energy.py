@@ -55,7 +55,6 @@ import math
 import numpy as np
 
 from generated.rotation import rotation
-from solvers.dynamics import hermite
 
 from .linearise import _rate_matrix
 
@@ -219,15 +218,25 @@ def moment_defect_power(disc, t: float, w: np.ndarray, v: np.ndarray) -> float:
     return float(weights @ (u[st["T"]] / p["EA"] * arm))
 
 
+def defect_work_increment(disc, t0: float, w0: np.ndarray, t1: float, w1: np.ndarray) -> float:
+    """The work (J) of P_e over one step from (t0, w0) to (t1, w1), states (N, P): (t1 - t0) P_e at the mean
+    state (w0 + w1)/2 with the mean rate (w1 - w0)/(t1 - t0) (the midpoint rule's state and rate at
+    rho_inf = 1; the rate only shapes the polynomial between the points)."""
+    dt = t1 - t0
+    return dt * moment_defect_power(disc, 0.5 * (t0 + t1), 0.5 * (w0 + w1), (w1 - w0) / dt)
+
+
 @dataclasses.dataclass
 class EnergyBalance:
     """E, the work of the end forces and the work of P_e along a run, step by step.
 
     Call it as the ``step_observer`` of :func:`solvers.dynamics.integrate` and once with the
-    initial state (the ``observer`` at t0); the works are integrated over every step by
-    Simpson's rule, the mid-step state from the cubic Hermite interpolant of the step
-    (:func:`solvers.dynamics.hermite`, fourth order), so that their quadrature error,
-    O(dt^4), stays below the scheme's O(dt^2).
+    initial state (the ``observer`` at t0).  The works are summed step by step at the step's mean
+    state (:func:`end_work_increment`, :func:`defect_work_increment`): symmetric rules, second order
+    like the scheme with no odd terms, from the states alone -- at rho_inf = 1 the scheme's rates
+    carry its undamped parasitic root (-1 per step), which a quadrature through them (a Hermite
+    mid-step state) picks up: measured, the work of P_e under a surging top then grew with t and
+    with 1/dt.
 
     Attributes
     ----------
@@ -249,17 +258,15 @@ class EnergyBalance:
 
     def __call__(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         t = float(t)
-        defect = moment_defect_power(self.disc, t, w, v)
         if self._last is None:
             self.end_work.append(0.0)
             self.defect_work.append(0.0)
         else:
-            t0, w0, v0, defect0 = self._last
+            t0, w0 = self._last
             dt = t - t0
-            mid = moment_defect_power(self.disc, t0 + 0.5 * dt, *hermite(0.5, w0, v0, w, v, dt))
             self.end_work.append(self.end_work[-1] + end_work_increment(self.disc, w0, w))
-            self.defect_work.append(self.defect_work[-1] + dt / 6.0 * (defect0 + 4.0 * mid + defect))
-        self._last = (t, w.copy(), v.copy(), defect)
+            self.defect_work.append(self.defect_work[-1] + defect_work_increment(self.disc, t0, w0, t, w))
+        self._last = (t, w.copy())
         self.times.append(t)
         self.parts.append(energy(self.disc, t, w, v))
 

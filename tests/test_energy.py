@@ -133,7 +133,7 @@ def test_the_energy_cases_are_registered():
 def test_conservation_case_passes():
     out = de.conservation_case()
     judged = [m for m in out if (m.sense or "two_sided") != "info"]
-    assert len(judged) == 2
+    assert len(judged) == 3   # the drift's order, the remainder's order, the driven run's order
     for m in judged:
         assert _judged(m, de.ORDER_TOL), (m.metric, m.value)
 

@@ -56,16 +56,22 @@ AMPLITUDE = 1e-3
 N_MODES = 5
 
 
-def beam_scene(beam: str, rho_inf: float):
-    """The scene of :data:`BEAMS` [beam] with ``[dynamics] rho_inf`` and order :data:`ORDER`."""
-    text = string_text(**BEAMS[beam], gravity=GRAVITIES[beam])
-    return analysis.parse_scene(with_dynamics(text, rho_inf=float(rho_inf), order=ORDER), f"{beam}_energy.toml")
+def beam_scene(beam: str, rho_inf: float, surge: tuple | None = None):
+    """The scene of :data:`BEAMS` [beam] with ``[dynamics] rho_inf`` and order :data:`ORDER`; with ``surge`` =
+    (amplitude m, period s, ramp s) the top surges (``[dynamics.top_motion]``, scenes/README.md)."""
+    text = with_dynamics(string_text(**BEAMS[beam], gravity=GRAVITIES[beam]), rho_inf=float(rho_inf), order=ORDER)
+    if surge is not None:
+        amplitude, period, ramp = (float(x) for x in surge)
+        text += (f"[dynamics.top_motion]\nramp = {ramp!r}\n[[dynamics.top_motion.harmonics]]\n"
+                 f'dof = "surge"\namplitude = {amplitude!r}\nperiod = {period!r}\n')
+    return analysis.parse_scene(text, f"{beam}_energy.toml")
 
 
 @functools.lru_cache(maxsize=None)
-def _base(beam: str):
-    """(statics, modes) of the beam (they do not depend on rho_inf)."""
-    scene = beam_scene(beam, 1.0)
+def _base(beam: str, surge: tuple | None = None):
+    """(statics, modes) of the beam (they do not depend on rho_inf; the scene they hold carries the surge,
+    which the dynamic set-up reads from it)."""
+    scene = beam_scene(beam, 1.0, surge)
     statics = analysis.solve_scene(scene)
     if not statics.result.success:
         raise RuntimeError(f"{scene.name}: statics did not converge: {statics.result.message}")
@@ -136,17 +142,17 @@ class EnergyRun:
 
 @functools.lru_cache(maxsize=None)
 def energy_run(beam: str, rho_inf: float, seeds: tuple = (0, 1), steps_per_period: int = 100,
-               periods: float = 2.0, amplitude: float = AMPLITUDE) -> EnergyRun:
+               periods: float = 2.0, amplitude: float = AMPLITUDE, surge: tuple | None = None) -> EnergyRun:
     """``beam`` started in ``seeds`` and integrated ``periods`` periods of mode 1 with the fixed step
-    T_1 / ``steps_per_period`` at the scene's rho_inf.
+    T_1 / ``steps_per_period`` at the scene's rho_inf; with ``surge`` (:func:`beam_scene`) its top surging.
 
     Raises
     ------
     RuntimeError
         The statics, the modes or the run failed.
     """
-    statics, modes = _base(beam)
-    scene = beam_scene(beam, rho_inf)
+    statics, modes = _base(beam, surge)
+    scene = beam_scene(beam, rho_inf, surge)
     period = modes.modes[0].period
     settings = analysis.simulation_settings(scene, periods * period)
     setup = analysis.dynamic_setup(scene, statics, settings)

@@ -15,7 +15,9 @@ Cases
     at 50, 100, 200 and 400 steps per period: the largest relative change of B over the run falls
     as dt^2 (observed order at the finest pair, within 0.1 of the design order 2), and what is left
     after the dt^2 term is removed (Richardson) falls as dt^4 -- the balance closes, no term is
-    missing; beside it, as data, E alone (II.2's P_e not counted) and the top's position drift.
+    missing; the beam at rest with its top surging: the balance against the work put in by the end
+    forces falls as dt^2; beside them, as data, E alone (II.2's P_e not counted) and the top's
+    position drift.
 ``dynamics.energy.dissipation``
     rho_inf = 0.8 and 0.5 on the beam with EA 1000 times larger (P_e 1000 times smaller), mode 1
     (omega dt = 0.1), mode 4 (omega dt = 1) and both with the same energy, 4 periods at 60 steps
@@ -39,14 +41,17 @@ from ..registry import Case, Measurement, register, verify_command
 CONSERVATION_STEPS = (50, 100, 200, 400)
 CONSERVATION_SEEDS = (0, 1)
 CONSERVATION_PERIODS = 2.0
+#: The driven runs: the beam at rest, its top surging (amplitude m, period s, ramp s): between the
+#: periods of modes 1 (1.16 s) and 2 (0.41 s), 1e-4 L, ramped in over half a period.
+SURGE = (1e-3, 0.8, 0.4)
 #: The band of the observed order: the dt^4 remainder (below) changes the ratio of two drifts by a
 #: fraction (omega_2 dt)^2 ~ 0.03 at the finest pair (omega_2 dt = 2 pi 2.8 / 200), 0.04 in the order;
 #: 0.1 is the band asked of every observed order of the time-domain solver.
 ORDER_TOL = 0.1
 DESIGN_ORDER = 2.0
-#: The remainder after the dt^2 term: design order 4 (the scheme's next term, the quadratures of
-#: the works are fourth order); at least 3 -- a dt-independent imbalance (a missing term: P_e left
-#: out leaves 2e-3 of the energy) gives 0.
+#: The remainder after the dt^2 term: design order 4 (the scheme and the works' mean-state rules are
+#: symmetric: no odd terms); at least 3 -- a dt-independent imbalance (a missing term: P_e left out
+#: leaves 2e-3 of the energy) gives 0.
 REMAINDER_ORDER = 3.0
 
 #: The dissipation runs: the stiff beam, mode 1 and mode 4 (omega_4 / omega_1 = 9.8), 60 steps per
@@ -83,6 +88,16 @@ def _conservation_runs() -> list[eb.EnergyRun]:
     return [eb.energy_run("beam", 1.0, CONSERVATION_SEEDS, n, CONSERVATION_PERIODS) for n in CONSERVATION_STEPS]
 
 
+def _driven_runs() -> list[eb.EnergyRun]:
+    return [eb.energy_run("beam", 1.0, (), n, CONSERVATION_PERIODS, surge=SURGE) for n in CONSERVATION_STEPS]
+
+
+def driven_drift(run: eb.EnergyRun) -> float:
+    """max |B(t) - B(0)| / max |end work| of a run started at rest: the balance against the energy put in."""
+    b = run.balanced
+    return float(np.max(np.abs(b - b[0])) / np.max(np.abs(run.parts["end_work"])))
+
+
 def _unbalanced(run: eb.EnergyRun) -> float:
     """max |E(t) - E(0) - end work| / B(0): the change of E when P_e (II.2) is not counted."""
     change = run.oscillation - run.oscillation[0] - run.parts["end_work"]
@@ -99,6 +114,9 @@ def conservation_case() -> list[Measurement]:
     remainders = [eb.extrapolated_remainder(a, b) for a, b in zip(runs[:-1], runs[1:])]
     remainder_orders = eb.observed_orders(remainders)
     finest = runs[-1]
+    driven = _driven_runs()
+    driven_drifts = [driven_drift(r) for r in driven]
+    driven_orders = eb.observed_orders(driven_drifts)
     common = {"steps_per_period": list(CONSERVATION_STEPS), "dt_s": [r.dt for r in runs], "drifts": drifts,
               "orders": orders, "remainders": remainders, "remainder_orders": remainder_orders,
               "omega_dt": [[w * r.dt for w in r.omegas] for r in runs], "seeded_modes": [k + 1 for k in CONSERVATION_SEEDS],
@@ -115,6 +133,8 @@ def conservation_case() -> list[Measurement]:
                          {"label": "E - end work (P_e of II.2 not counted)",
                           "x": [1.0 / n for n in CONSERVATION_STEPS], "y": [_unbalanced(r) for r in runs],
                           "role": "computed"},
+                         {"label": "top surging from rest: max |B - B(0)| / max |end work|",
+                          "x": [1.0 / n for n in CONSERVATION_STEPS], "y": driven_drifts, "role": "computed"},
                          {"label": "slope 2 through the finest drift",
                           "x": [1.0 / n for n in CONSERVATION_STEPS],
                           "y": [drifts[-1] * (CONSERVATION_STEPS[-1] / n) ** 2 for n in CONSERVATION_STEPS],
@@ -140,10 +160,22 @@ def conservation_case() -> list[Measurement]:
                        variant="rho_inf=1",
                        metric="observed order of the balance's remainder after its dt^2 term (Richardson), "
                               "finest pair",
-                       details={**common, "tolerance_reason": "design order 4 (the scheme's next term; the "
-                                                              "works' quadratures are fourth order); a term "
-                                                              "missing from the balance leaves a remainder "
+                       details={**common, "tolerance_reason": "design order 4 (the scheme and the works' "
+                                                              "mean-state rules are symmetric: no dt^3 term); a "
+                                                              "term missing from the balance leaves a remainder "
                                                               "independent of dt (order 0)"}),
+           Measurement(value=driven_orders[-1], reference=DESIGN_ORDER, tolerance=ORDER_TOL,
+                       variant="rho_inf=1, top surging",
+                       metric=f"observed order in dt of the balance against the end forces' work, top surging "
+                              f"{SURGE[0]:g} m at {SURGE[1]:g} s from rest, {CONSERVATION_STEPS[-2]} -> "
+                              f"{CONSERVATION_STEPS[-1]} steps per period",
+                       details={**common, "driven_drifts": driven_drifts, "driven_orders": driven_orders,
+                                "surge_amplitude_period_ramp": list(SURGE),
+                                "end_work_max_J": float(np.max(np.abs(driven[-1].parts["end_work"]))),
+                                "driven_run_wall_s": [r.wall_time for r in driven],
+                                "tolerance_reason": "as for the free oscillation: the order within 0.1 of 2; "
+                                                    "the end work, F . dX of the top's position states at the "
+                                                    "step's mean state, is the only energy put in"}),
            Measurement(value=drifts[-1], reference=None, sense="info", variant="rho_inf=1",
                        metric=f"max |B(t) - B(0)| / B(0) over {CONSERVATION_PERIODS:g} periods, "
                               f"{CONSERVATION_STEPS[-1]} steps per period", details=common),
