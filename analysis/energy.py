@@ -29,7 +29,11 @@ unstretched length s:
   the seabed (its elastic contact force).
 
 F = (T, Q_xi, Q_eta) and M = (GI_p Omega_zeta, EI_xi Omega_xi, EI_eta Omega_eta) are the end
-forces and moments in body components, v and omega the end velocities.
+forces and moments in body components, v and omega the end velocities.  Along a run the end
+power is taken on the end's motion as its position and angle states make it, F . dX + M . dtheta
+per step (:func:`end_work_increment`): where the velocity is prescribed in place of a position
+(``riser simulate``'s top) the scheme's positions drift from the velocities' integral, and the
+tension works on that drift (see :func:`end_work_increment`).
 
 P_e is the model's own: the moment balance of the seed carries zeta x F where the exact
 balance of a stretched rod has r_s x F = (1 + e) zeta x F (the small-strain model drops terms
@@ -42,7 +46,9 @@ cubic in the motion; the internal-flow terms (c != 0) carry energy in and out wi
 :func:`energy` evaluates E on the solution's own collocation polynomials at the Gauss
 points of every mesh interval (:meth:`solvers.dynamics.StepDiscretization.gauss_states`),
 exact for the quadratic terms; :class:`EnergyBalance` follows E, the work of the end forces
-and the work of P_e along a run.
+and the work of P_e along a run.  The 3-D terms (torsion, the second bending axis, omega =
+E(theta) theta_t at the ends) follow the same derivation; the verification cases
+(``dynamics.energy.*``) run the planar system, in air (no added mass, no seabed).
 
 Units SI: J, W (power), s in m, t in s.
 """
@@ -58,8 +64,8 @@ from generated.rotation import rotation
 
 from .linearise import _rate_matrix
 
-#: Parts of E, in the order of :class:`EnergyParts`.
 _ANGLES = ("phi", "theta", "psi")
+#: Parts of E, in the order of :class:`EnergyParts`.
 PARTS = ("kinetic", "rotary", "strain", "bending", "torsion", "weight", "seabed")
 
 
