@@ -7,6 +7,29 @@ harmonics and of the time series (a cubic spline through its rows, held at its
 first and last values outside them), times the ramp
 r(t) = (1 - cos(pi t / T_r)) / 2 for t < T_r, 1 after (continuous with its
 slope, so the end starts from rest without a jump in velocity).
+
+The six dofs are a rigid-body motion of the vessel about its motion origin
+X_ref (``reference_point``; default the end itself): the end, at X0 in the
+static state, is prescribed at
+
+    X(t) = X_ref + u(t) + R(t) (X0 - X_ref),   dX/dt = u'(t) + R'(t) (X0 - X_ref),
+
+u = (surge, heave, sway), and a clamped end's triad turns with the vessel: its
+rotation matrix (II.14, II.15; rows the body triad in i, j, k) is
+C(t) = C0 R(t)^T, since each body vector e(t) = R(t) e0 and a row of C is e^T.
+R is composed of active right-handed rotations about the inertial axes (x
+surge, y up, z the third axis of the right-handed triad),
+
+    R = R_y(yaw) R_z(pitch) R_x(roll),
+
+the marine yaw-pitch-roll sequence (about the vertical, then about the yawed
+transverse axis, then about the twice-turned longitudinal axis, which is the
+same product read about the fixed axes in the opposite order): the convention
+of the vessel-motion time series a user brings.  For small angles
+R = I + [theta]_x + O(theta^2) with theta = (roll, yaw, pitch) along (x, y, z),
+so X - X0 = u + theta x (X0 - X_ref) to first order, whatever the order: the
+linear RAO convention.  Positive pitch turns +x towards +y, positive roll +y
+towards +z, positive yaw +z towards +x.
 """
 from __future__ import annotations
 
@@ -15,12 +38,77 @@ import math
 
 import numpy as np
 
+from generated.rotation import rotation as euler_rotation
+
 from .scene import MotionSpec, Scene
 
 #: The motion dof that moves each position component of an end.
 DOF_OF_POSITION = {"x": "surge", "y": "heave", "z": "sway"}
 #: Dofs that leave the vertical plane Oxy of a planar scene.
 OUT_OF_PLANE_DOFS = ("sway", "roll", "yaw")
+#: The translations, in the order of u = (x, y, z).
+TRANSLATION_DOFS = ("surge", "heave", "sway")
+#: The rotations and the inertial axis (0 x, 1 y, 2 z) each turns about.
+ROTATION_AXIS = {"roll": 0, "yaw": 1, "pitch": 2}
+#: R = R(first) R(second) R(third) (module docstring): yaw, then pitch, then roll, as a vessel's.
+ROTATION_ORDER = ("yaw", "pitch", "roll")
+
+
+def axis_rotation(axis: int, angle: float) -> np.ndarray:
+    """The active right-handed rotation by ``angle`` (rad) about inertial axis ``axis`` (0 x, 1 y,
+    2 z), shape (3, 3): it turns axis + 1 towards axis + 2 (cyclically)."""
+    c, s = math.cos(angle), math.sin(angle)
+    j, k = (axis + 1) % 3, (axis + 2) % 3
+    out = np.eye(3)
+    out[j, j] = out[k, k] = c
+    out[k, j], out[j, k] = s, -s
+    return out
+
+
+def axis_rotation_derivative(axis: int, angle: float) -> np.ndarray:
+    """d :func:`axis_rotation` / d angle, shape (3, 3)."""
+    c, s = math.cos(angle), math.sin(angle)
+    j, k = (axis + 1) % 3, (axis + 2) % 3
+    out = np.zeros((3, 3))
+    out[j, j] = out[k, k] = -s
+    out[k, j], out[j, k] = c, -c
+    return out
+
+
+def vessel_rotation(angles: dict[str, float]) -> np.ndarray:
+    """R = R_y(yaw) R_z(pitch) R_x(roll) (module docstring) of ``angles`` {dof: rad}, shape (3, 3)."""
+    out = np.eye(3)
+    for dof in ROTATION_ORDER:
+        out = out @ axis_rotation(ROTATION_AXIS[dof], angles.get(dof, 0.0))
+    return out
+
+
+def vessel_rotation_rate(angles: dict[str, float], rates: dict[str, float]) -> np.ndarray:
+    """dR/dt of :func:`vessel_rotation` (product rule over its three factors), shape (3, 3)."""
+    factors = [axis_rotation(ROTATION_AXIS[d], angles.get(d, 0.0)) for d in ROTATION_ORDER]
+    out = np.zeros((3, 3))
+    for i, dof in enumerate(ROTATION_ORDER):
+        rate = rates.get(dof, 0.0)
+        if rate == 0.0:
+            continue
+        term = np.eye(3)
+        for j, f in enumerate(factors):
+            term = term @ (axis_rotation_derivative(ROTATION_AXIS[dof], angles.get(dof, 0.0)) if j == i else f)
+        out += rate * term
+    return out
+
+
+def angular_velocity(angles: dict[str, float], rates: dict[str, float]) -> np.ndarray:
+    """The vessel's angular velocity Omega in inertial components (rad/s, shape (3,)), [Omega]_x = R' R^T:
+    yaw' e_y + pitch' R_y e_z + roll' R_y R_z e_x (each rate about its axis as the factors before it
+    have turned it)."""
+    out = np.zeros(3)
+    turned = np.eye(3)
+    for dof in ROTATION_ORDER:
+        axis = ROTATION_AXIS[dof]
+        out += rates.get(dof, 0.0) * turned[:, axis]
+        turned = turned @ axis_rotation(axis, angles.get(dof, 0.0))
+    return out
 
 
 def ramp_rate(t: float, duration: float) -> float:
@@ -84,6 +172,81 @@ class EndMotion:
         """d value / dt at time t (m/s or rad/s)."""
         value, rate = self._unramped(dof, t)
         return ramp(t, self.spec.ramp) * rate + ramp_rate(t, self.spec.ramp) * value
+
+    @property
+    def rotations(self) -> tuple[str, ...]:
+        """The rotation dofs that move."""
+        return tuple(d for d in self.dofs if d in ROTATION_AXIS)
+
+    def arm(self, x0: np.ndarray) -> np.ndarray:
+        """X0 - X_ref (m, shape (3,)) of an end statically at ``x0``: zero without a reference point."""
+        if self.spec.reference_point is None:
+            return np.zeros(3)
+        return np.asarray(x0, dtype=float) - np.asarray(self.spec.reference_point, dtype=float)
+
+    def _angles(self, t: float) -> tuple[dict[str, float], dict[str, float]]:
+        return ({d: self.value(d, t) for d in self.rotations}, {d: self.rate(d, t) for d in self.rotations})
+
+    def rotation(self, t: float) -> np.ndarray:
+        """R(t) (:func:`vessel_rotation`), shape (3, 3)."""
+        return vessel_rotation(self._angles(t)[0])
+
+    def angular_velocity(self, t: float) -> np.ndarray:
+        """Omega(t) in inertial components (rad/s, shape (3,); :func:`angular_velocity`)."""
+        return angular_velocity(*self._angles(t))
+
+    def position(self, t: float, x0: np.ndarray) -> np.ndarray:
+        """X(t) = X_ref + u + R (X0 - X_ref) = X0 + u + (R - I)(X0 - X_ref) (m, shape (3,))."""
+        u = np.array([self.value(d, t) for d in TRANSLATION_DOFS])
+        arm = self.arm(x0)
+        return np.asarray(x0, dtype=float) + u + (self.rotation(t) - np.eye(3)) @ arm
+
+    def velocity(self, t: float, x0: np.ndarray) -> np.ndarray:
+        """dX/dt = u' + R' (X0 - X_ref) (m/s, shape (3,))."""
+        u_t = np.array([self.rate(d, t) for d in TRANSLATION_DOFS])
+        if not self.rotations:
+            return u_t
+        return u_t + vessel_rotation_rate(*self._angles(t)) @ self.arm(x0)
+
+    def moved_components(self, x0: np.ndarray) -> tuple[str, ...]:
+        """The position components ("x", "y", "z") of an end statically at ``x0`` that the motion moves.
+
+        A translation moves its own; one rotation about axis a moves the components other than a
+        when the arm X0 - X_ref has a part across a; rotations about two or more axes (their
+        product couples them) move every component when the arm is not zero."""
+        moved = {"xyz"[i] for i, d in enumerate(TRANSLATION_DOFS) if d in self.dofs}
+        arm = self.arm(x0)
+        axes = {ROTATION_AXIS[d] for d in self.rotations}
+        if len(axes) == 1:
+            (a,) = axes
+            if np.hypot(*np.delete(arm, a)) > 0.0:
+                moved |= {"xyz"[i] for i in range(3) if i != a}
+        elif len(axes) > 1 and np.any(arm != 0.0):
+            moved |= set("xyz")
+        return tuple(c for c in "xyz" if c in moved)
+
+
+def _near(angle: float, centre: float) -> float:
+    """angle + 2 pi k closest to centre (rad)."""
+    return centre + math.remainder(angle - centre, 2.0 * math.pi)
+
+
+def euler_angles(C: np.ndarray, near: tuple[float, float, float]) -> tuple[float, float, float]:
+    """(phi, theta, psi) (rad) of a rotation matrix C (3, 3) of the seed's convention (II.15:
+    C[0] = (cos th cos ph, cos th sin ph, -sin th), C[1, 2] = sin ps cos th, C[2, 2] = cos ps cos th),
+    each within pi of ``near`` (a continuous history from the static angles).  Defined away
+    from theta = +-pi/2 (II.48, II.50), where phi and psi are not."""
+    theta = math.atan2(-C[0, 2], math.hypot(C[0, 0], C[0, 1]))
+    phi = math.atan2(C[0, 1], C[0, 0])
+    psi = math.atan2(C[1, 2], C[2, 2])
+    return _near(phi, near[0]), _near(theta, near[1]), _near(psi, near[2])
+
+
+def turned_angles(motion: EndMotion, t: float, angles0: tuple[float, float, float]) -> tuple[float, float, float]:
+    """The Euler angles (rad) at time t of an end whose triad turns with the vessel from the static
+    angles ``angles0`` (phi0, theta0, psi0): the solution of C(angles) = C(angles0) R(t)^T
+    (module docstring), continuous from angles0."""
+    return euler_angles(euler_rotation(*angles0) @ motion.rotation(t).T, angles0)
 
 
 def end_motion(scene: Scene, which: str) -> EndMotion | None:

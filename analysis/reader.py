@@ -440,7 +440,8 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
                   description=root["riser"]["description"], segments=tuple(segments), contents=contents,
                   environment=env, bottom=bottom, top=top, solver=_solver(root["solver"], where),
                   continuation=_continuation(root["continuation"], raw, where),
-                  dynamics=_dynamics(root["dynamics"], label, where), raw=copy.deepcopy(dict(raw)))
+                  dynamics=_dynamics(root["dynamics"], label, where, ends["top"].get("vessel_offset", (0.0, 0.0))),
+                  raw=copy.deepcopy(dict(raw)))
     check_end_conditions(scene, where)
     return scene
 
@@ -524,7 +525,10 @@ def _motion_series(source: str, label: str, path: str, where: Where) -> tuple[tu
     return times, tuple(series)
 
 
-def _motion(raw: dict | None, label: str, path: str, where: Where) -> MotionSpec | None:
+def _motion(raw: dict | None, label: str, path: str, where: Where,
+            offset: tuple = (0.0, 0.0)) -> MotionSpec | None:
+    """One end's motion table; ``offset`` the end's vessel offset [dx, dz] (m), which moves the
+    vessel and so its motion origin, the reference point."""
     if raw is None:
         return None
     harmonics = []
@@ -538,10 +542,13 @@ def _motion(raw: dict | None, label: str, path: str, where: Where) -> MotionSpec
         times, series = _motion_series(raw["time_series"], label, f"{path}.time_series", where)
     if not harmonics and not series:
         raise where.error(path, "expected harmonics or a time_series (a motion that moves)")
-    return MotionSpec(tuple(harmonics), times, series, raw["ramp"], raw["time_series"] or "")
+    reference = raw["reference_point"]
+    if reference is not None:
+        reference = (reference[0] + offset[0], reference[1], reference[2] + offset[1])
+    return MotionSpec(tuple(harmonics), times, series, raw["ramp"], raw["time_series"] or "", reference)
 
 
-def _dynamics(raw: dict | None, label: str, where: Where) -> DynamicsSpec:
+def _dynamics(raw: dict | None, label: str, where: Where, top_offset: tuple = (0.0, 0.0)) -> DynamicsSpec:
     if raw is None:
         return DynamicsSpec()
     if raw["order"] % 2 or raw["order"] < 4:
@@ -551,7 +558,7 @@ def _dynamics(raw: dict | None, label: str, where: Where) -> DynamicsSpec:
     return DynamicsSpec(duration=raw["duration"], tol=raw["tol"], rho_inf=raw["rho_inf"],
                         output_interval=raw["output_interval"], dt=raw["dt"], order=raw["order"],
                         max_steps=raw["max_steps"], curvature_at=tuple(raw["curvature_at"]),
-                        top_motion=_motion(raw["top_motion"], label, "dynamics.top_motion", where),
+                        top_motion=_motion(raw["top_motion"], label, "dynamics.top_motion", where, top_offset),
                         bottom_motion=_motion(raw["bottom_motion"], label, "dynamics.bottom_motion", where))
 
 

@@ -308,6 +308,9 @@ class MotionSpec:
         Ramp-in time (s); 0: none.
     source : str
         The time-series file as the scene names it ("" when none).
+    reference_point : tuple of 3 float or None
+        The point (m, inertial x, y, z; a top's vessel offset included) about which the
+        rotations act; None: the end's own position (rotations then do not translate it).
     """
 
     harmonics: tuple = ()
@@ -315,6 +318,7 @@ class MotionSpec:
     series: tuple = ()
     ramp: float = 0.0
     source: str = ""
+    reference_point: tuple | None = None
 
     @property
     def dofs(self) -> tuple[str, ...]:

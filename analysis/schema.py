@@ -261,6 +261,9 @@ MOTION_KEYS = (
                                    "the dofs (m, deg), interpolated by a cubic spline"),
     _k("ramp", "number", "s", 0.0, "nonnegative",
        "the motion is multiplied by (1 - cos(pi t / ramp)) / 2 over the first ramp seconds"),
+    _k("reference_point", "vector3", "m", None,
+       doc="[x, y, z] of the point the rotations act about (the vessel's motion origin; the top's "
+           "vessel_offset is added to it); default the end itself"),
 )
 
 

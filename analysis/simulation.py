@@ -41,12 +41,13 @@ from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_seg
     scene_statics
 from .loads import current_components
 from .messages import SceneError
-from .motions import DOF_OF_POSITION, end_motion, moves_out_of_plane
+from .motions import TRANSLATION_DOFS, end_motion, moves_out_of_plane, turned_angles
 from .jsonio import to_json
 from .quantities import quantities
 from .recording import SNAPSHOTS, Recorder, Recording
 from .scene import Scene
 from .setup import surface_pieces
+from .shape import principal_psi
 from .statics import SceneSolution, solve_scene
 from .timeseries_file import TimeSeriesFile
 
@@ -263,54 +264,66 @@ def _in_states(bc, static_module, module):
 
 
 def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: bool, at_rest: bool = False,
-                           relaxation: float | None = None) -> list[TimeBoundaryCondition]:
+                           relaxation: float | None = None,
+                           end_positions: dict[str, np.ndarray] | None = None) -> list[TimeBoundaryCondition]:
     """The N end conditions of the dynamic problem (II.15).
 
     The static conditions of the scene (:func:`analysis.boundary.boundary_conditions` for the static
     variant ``static_module``, in the order of :func:`analysis.ends.end_conditions`) read on the
-    dynamic variant's states; a prescribed position of a moving end
-    follows its translation, a clamped end's phi its pitch (planar); then the kinematic
+    dynamic variant's states; at a moving end a prescribed position component follows the
+    rigid-body motion X(t) = X_ref + u + R (X0 - X_ref) where it moves
+    (:meth:`analysis.motions.EndMotion.moved_components`), and a clamped end's prescribed angles
+    follow its turned triad: phi0 + pitch(t) in the plane, the solution of
+    C(phi, theta, psi) = C0 R(t)^T in 3-D (:func:`analysis.motions.turned_angles`; psi only where
+    the torsion is fixed, a pinned end's psi stays the static one).  Then the kinematic
     conditions at the ends with a fixed position: v = C X_t at each (the top's in place of its
     position when both are fixed: a stiff bending or axial layer at each end needs a local
     condition there, and a position is only an integral of the shape) and omega = E theta_t at the
-    first; with ``relaxation`` (s) the top's velocity then relaxes its position onto the prescribed
-    one in that time (:func:`velocity_conditions`).  ``at_rest``: the conditions of the static state held at rest (all positions, v = 0 and
-    omega = E theta_t at one end), for the settle of the initial state.
+    first, with the integrator's rates of the angle states, so that they hold for prescribed
+    angles as for free ones; with ``relaxation`` (s) the top's velocity then relaxes its position
+    onto the prescribed one in that time (:func:`velocity_conditions`).  ``at_rest``: the
+    conditions of the static state held at rest (all positions, v = 0 and omega = E theta_t at
+    one end), for the settle of the initial state.
+
+    Parameters
+    ----------
+    end_positions : dict, optional
+        "bottom", "top" -> the ends' static positions X0 (m, shape (3,)), from the statics
+        (:func:`static_end_positions`); default the scene's positions, 0 where free.
 
     Raises
     ------
     SceneError
-        A motion the end cannot take (a translation of a component that is free, a rotation of
-        a pinned end or in 3-D), one line naming the key.
+        A motion the end cannot take (:func:`motion_refusals`), one line naming the key.
     """
+    x0 = end_positions or {w: _scene_position(scene, w) for w in ("bottom", "top")}
+    for which in ("bottom", "top"):
+        reasons = motion_refusals(scene, which, x0[which])
+        if reasons:
+            raise SceneError(f"{scene.path}: dynamics.{which}_motion: " + "; ".join(reasons))
     static = [_in_states(bc, static_module, module) for bc in boundary_conditions(scene, static_module, shape)]
     specs = end_conditions(scene, shape.planar, shape.cable, shape.torsion)
     out = []
-    used = {"top": set(), "bottom": set()}
     for spec, bc in zip(specs, static):
         end = spec.end
         motion = end_motion(scene, end.which) if end is not None else None
         if motion is None:
             out.append(TimeBoundaryCondition.steady(bc))
-            continue
-        if spec.kind == "position" and DOF_OF_POSITION[spec.component] in motion.dofs:
-            dof = DOF_OF_POSITION[spec.component]
-            out.append(_moving(bc, lambda t, m=motion, d=dof: m.value(d, t)))
-            used[end.which].add(dof)
-        elif spec.kind == "tangent" and spec.component == "phi" and planar and "pitch" in motion.dofs:
-            out.append(_moving(bc, lambda t, m=motion: m.value("pitch", t)))
-            used[end.which].add("pitch")
+        elif spec.kind == "position" and spec.component in motion.moved_components(x0[end.which]):
+            i = "xyz".index(spec.component)
+            position = prescribed_end_position(scene, end.which, x0[end.which])
+            out.append(_moving(bc, lambda t, X=position, i=i, a=x0[end.which][i]: X(t)[i] - a))
+        elif spec.kind in ("tangent", "twist") and end.orientation == "clamped" and motion.rotations:
+            if planar:
+                # the plane's only rotation is pitch about z: phi turns by it (C0 R_z^T = C(phi0 + pitch))
+                out.append(_moving(bc, lambda t, m=motion: m.value("pitch", t)))
+            else:
+                k = _ANGLES.index(spec.component)
+                angles0 = _scene_angles(scene, end)
+                turned = _turned(motion, angles0)
+                out.append(_moving(bc, lambda t, f=turned, k=k, a=angles0[k]: f(t)[k] - a))
         else:
             out.append(TimeBoundaryCondition.steady(bc))
-    for which in ("bottom", "top"):
-        motion = end_motion(scene, which)
-        if motion is None:
-            continue
-        unused = [d for d in motion.dofs if d not in used[which]]
-        if unused:
-            key = f"dynamics.{which}_motion"
-            raise SceneError(f"{scene.path}: {key}: {', '.join(unused)} cannot move the {which} end: "
-                             + _why_not(scene, which, unused, planar))
     fixed = fixed_ends(scene, module)
     # a cable has no angular-velocity unknowns (they follow from the Euler-angle rates): no spin rows
     spin = spin_conditions if "omega_eta" in module.STATE_INDEX else (lambda module, end: [])
@@ -323,16 +336,76 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         out = [bc for spec, bc in zip(specs, out) if not (spec.kind == "position" and spec.end.end == "b")]
     for e in fixed:
         which = "bottom" if e == "a" else "top"
+        velocity = _end_velocity(scene, which, x0[which])
         if len(fixed) == 2 and e == "b" and relaxation is not None:
-            out += velocity_conditions(module, e, _end_velocity(scene, which), _end_position(scene, which),
-                                       relaxation)
+            out += velocity_conditions(module, e, velocity, prescribed_end_position(scene, which, x0[which]), relaxation)
         else:
-            out += velocity_conditions(module, e, _end_velocity(scene, which))
+            out += velocity_conditions(module, e, velocity)
     out += spin(module, fixed[0])
     if len(out) != len(module.STATES):
         raise ValueError(f"{scene.path}: {len(out)} dynamic end conditions for the {len(module.STATES)} states "
                          f"of {module.NAME}")
     return out
+
+
+def motion_refusals(scene: Scene, which: str, x0: np.ndarray) -> list[str]:
+    """Why the end ``which`` (statically at ``x0``, m, shape (3,)) cannot take its motion: empty when it can.
+
+    A component the motion moves (a translation, or a rotation about a reference point off the
+    end) must be a fixed position of the end; a rotation needs a clamped end (its triad turns) or
+    a fixed position (a pinned end turning about a point: a flex joint takes the rotation)."""
+    motion = end_motion(scene, which)
+    if motion is None:
+        return []
+    end = scene.top if which == "top" else scene.bottom
+    reasons = []
+    rotations = ", ".join(motion.rotations)
+    for c in motion.moved_components(x0):
+        i = "xyz".index(c)
+        if end.position[i] is not None:
+            continue
+        if TRANSLATION_DOFS[i] in motion.dofs:
+            reasons.append(f"{TRANSLATION_DOFS[i]} cannot move the {which} end: it needs a fixed {c} "
+                           f"(ends.{which}.{c} is free, a force is given there)")
+        else:
+            reasons.append(f"{rotations} cannot move the {which} end: about dynamics.{which}_motion.reference_point "
+                           f"they move its {c}, but ends.{which}.{c} is free (a force is given there)")
+    if motion.rotations and end.orientation != "clamped" and all(p is None for p in end.position):
+        reasons.append(f"{rotations} cannot move the {which} end: it is free (ends.{which}.orientation = "
+                       f"\"pinned\" and no fixed position): a rotation needs a clamped end or a fixed position")
+    return reasons
+
+
+def _scene_position(scene: Scene, which: str) -> np.ndarray:
+    end = scene.top if which == "top" else scene.bottom
+    return np.array([0.0 if p is None else float(p) for p in end.position])
+
+
+def _scene_angles(scene: Scene, end) -> tuple[float, float, float]:
+    """The static Euler angles (rad) of a clamped end, as its conditions prescribe them (psi the
+    principal axes' angle where the torsion is fixed, else 0: only read where it is fixed)."""
+    psi = 0.0 if end.psi is None else principal_psi(scene, end.psi)
+    return float(end.phi), float(end.theta or 0.0), float(psi)
+
+
+def _turned(motion, angles0: tuple[float, float, float]) -> Callable[[float], tuple[float, float, float]]:
+    """t -> :func:`analysis.motions.turned_angles`, cached: each angle row reads it at the same times."""
+
+    @functools.lru_cache(maxsize=8)
+    def at(t: float) -> tuple[float, float, float]:
+        return turned_angles(motion, t, angles0)
+
+    return at
+
+
+def static_end_positions(solution: SceneSolution) -> dict[str, np.ndarray]:
+    """"bottom", "top" -> the ends' positions X0 (m, shape (3,)) in a static solution (z = 0 in a
+    planar one): the fixed ones as given, the free ones as solved."""
+    sp = solution.setup
+    st = sp.module.STATE_INDEX
+    w = np.asarray(solution.result.sol(np.array([0.0, sp.scene.length])))
+    return {which: np.array([float(w[st[c], k]) if c in st else 0.0 for c in _POSITIONS])
+            for which, k in (("bottom", 0), ("top", 1))}
 
 
 def fixed_ends(scene: Scene, module) -> list[str]:
@@ -342,51 +415,40 @@ def fixed_ends(scene: Scene, module) -> list[str]:
     return [e for e in ("a", "b") if _fixed_position(scene, e, dim)] or ["a"]
 
 
-def _end_position(scene: Scene, which: str) -> Callable[[float], np.ndarray]:
-    """The prescribed inertial position (m, shape (3,)) of an end: its static position plus its motion."""
-    end = scene.top if which == "top" else scene.bottom
-    base = np.array([0.0 if p is None else float(p) for p in end.position])
+def prescribed_end_position(scene: Scene, which: str, x0: np.ndarray) -> Callable[[float], np.ndarray]:
+    """t -> the prescribed inertial position X(t) (m, shape (3,)) of an end statically at ``x0``
+    (:meth:`analysis.motions.EndMotion.position`)."""
     motion = end_motion(scene, which)
+    base = np.array(x0, dtype=float)
+    base.setflags(write=False)
     if motion is None:
         return lambda t: base
 
     @functools.lru_cache(maxsize=8)
     def at(t: float) -> np.ndarray:
-        out = base + np.array([motion.value(DOF_OF_POSITION[c], t) for c in _POSITIONS])
+        out = motion.position(t, base)
         out.setflags(write=False)
         return out
 
     return at
 
 
-def _end_velocity(scene: Scene, which: str) -> Callable[[float], np.ndarray]:
-    """The prescribed inertial velocity (m/s, shape (3,)) of an end: zero, or its motion's rate."""
+def _end_velocity(scene: Scene, which: str, x0: np.ndarray) -> Callable[[float], np.ndarray]:
+    """The prescribed inertial velocity dX/dt (m/s, shape (3,)) of an end statically at ``x0``: zero,
+    or u' + R' (X0 - X_ref) (:meth:`analysis.motions.EndMotion.velocity`)."""
     motion = end_motion(scene, which)
     if motion is None:
         return lambda t: np.zeros(3)
+    base = np.array(x0, dtype=float)
 
     @functools.lru_cache(maxsize=8)
     def at(t: float) -> np.ndarray:
         # every end-condition row and its Jacobian read it at the same step time: once per time
-        out = np.array([motion.rate(DOF_OF_POSITION[c], t) for c in _POSITIONS])
+        out = motion.velocity(t, base)
         out.setflags(write=False)
         return out
 
     return at
-
-
-def _why_not(scene: Scene, which: str, dofs, planar: bool) -> str:
-    end = scene.top if which == "top" else scene.bottom
-    reasons = []
-    for d in dofs:
-        if d in ("surge", "heave", "sway"):
-            reasons.append(f"{d} needs a fixed {'xyz'[('surge', 'heave', 'sway').index(d)]} "
-                           f"(ends.{which} gives a force there)")
-        elif end.orientation != "clamped":
-            reasons.append(f"{d} needs a clamped end (ends.{which}.orientation = \"pinned\")")
-        else:
-            reasons.append(f"{d} of a clamped end is only supported as pitch of a planar scene")
-    return "; ".join(reasons)
 
 
 # --------------------------------------------------------------------------- result
@@ -562,11 +624,14 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
     sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
     relaxation = None if POSITION_RELAXATION is None else POSITION_RELAXATION * motion_time_scale(scene, settings)
-    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation)
+    x0 = static_end_positions(statics)
+    bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation,
+                                 end_positions=x0)
     problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
     w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
-    at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True)
+    at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
+                                     end_positions=x0)
     mesh = np.asarray(statics.result.mesh)
     return DynamicSetup(static.scene, statics, problem, module, mesh, w0, at_rest, floor, planar,
                         dataclasses.replace(sp, module=module, shape=static.shape),

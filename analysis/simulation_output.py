@@ -25,7 +25,7 @@ from derivation.features import feature_words
 
 from .output import write_json
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
-from .simulation import SceneSimulation
+from .simulation import SceneSimulation, prescribed_end_position, static_end_positions
 
 #: A cable whose least tension falls below this fraction of its largest is slack: the curvature
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
@@ -134,21 +134,19 @@ def _largest_translation(sim: SceneSimulation) -> float:
 
 
 def top_position_drift(sim: SceneSimulation) -> float | None:
-    """max over the output times of |r(L, t) - R(t)| (m) for the top's prescribed position R(t)
-    (static position plus motion), when the top's velocity took the place of its position
+    """max over the output times of |r(L, t) - X(t)| (m) for the top's prescribed position X(t)
+    (:func:`analysis.simulation.prescribed_end_position`: the static position moved rigidly with
+    the vessel), when the top's velocity took the place of its position
     (:func:`analysis.simulation.dynamic_end_conditions`); None otherwise."""
     if not sim.info.get("top_velocity_prescribed") or not len(sim.times):
         return None
-    from .motions import DOF_OF_POSITION, end_motion
-
-    motion = end_motion(sim.scene, "top")
+    x0 = static_end_positions(sim.statics)["top"]
+    wanted = np.array([prescribed_end_position(sim.scene, "top", x0)(float(t)) for t in sim.times])
     worst = 0.0
-    for c in ("x", "y", "z"):
-        given = sim.scene.top.position["xyz".index(c)]
-        if given is None:
+    for i, c in enumerate("xyz"):
+        if sim.scene.top.position[i] is None:
             continue
-        moved = np.array([motion.value(DOF_OF_POSITION[c], t) if motion is not None else 0.0 for t in sim.times])
-        worst = max(worst, float(np.max(np.abs(sim.record.channels[f"top_{c}_m"] - given - moved))))
+        worst = max(worst, float(np.max(np.abs(sim.record.channels[f"top_{c}_m"] - wanted[:, i]))))
     return worst
 
 

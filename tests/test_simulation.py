@@ -94,8 +94,8 @@ def test_cli_runs_writes_and_exits_zero(tmp_path):
 
 
 @pytest.mark.parametrize("extra, message", [
-    ('[dynamics.top_motion]\n[[dynamics.top_motion.harmonics]]\ndof = "roll"\namplitude = 1.0\nperiod = 5.0\n',
-     "dynamics.top_motion: roll cannot move the top end: roll needs a clamped end"),
+    ('[dynamics.top_motion]\nreference_point = [1.0, 2.0]\n[[dynamics.top_motion.harmonics]]\ndof = "roll"\n'
+     'amplitude = 1.0\nperiod = 5.0\n', "dynamics.top_motion.reference_point: expected a list of 3 numbers"),
     ('[dynamics.top_motion]\n[[dynamics.top_motion.harmonics]]\ndof = "surge"\namplitude = 1.0\nperiod = -5.0\n',
      "dynamics.top_motion.harmonics[0].period"),
     ('[dynamics.top_motion]\nramp = 3.0\n', "dynamics.top_motion: expected harmonics or a time_series"),
