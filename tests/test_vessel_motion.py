@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 import io
+import math
 
 import numpy as np
 import pytest
@@ -216,3 +217,45 @@ def test_a_free_end_cannot_be_turned():
         'roll cannot move the top end: it is free (ends.top.orientation = "pinned" and no fixed position): '
         'a rotation needs a clamped end or a fixed position']
     assert motion_refusals(scene, "top", TOP) == []
+
+
+# --------------------------------------------------------------------------- a clamped end in 3-D
+
+def test_a_clamped_top_under_yaw_gets_the_turned_triad_in_the_3d_model():
+    # The 3-D problem is built as `riser simulate` builds it (yaw takes the planar scene to the 3-D
+    # model about its planar statics) and its end conditions are checked at the turned triad; this
+    # small scene's 3-D integration is not run here (its out-of-plane dynamics need steps far
+    # below a millisecond, minutes of wall time).
+    text = _small('\n[dynamics]\nduration = 1.0\n[dynamics.top_motion]\nramp = 2.0\n'
+                  '[[dynamics.top_motion.harmonics]]\ndof = "yaw"\namplitude = 5.0\nperiod = 8.0\n')
+    phi0 = 67.7
+    text = text.replace('z = 0.0\norientation = "pinned"\ntorsion = "free"',
+                        f'z = 0.0\norientation = "clamped"\nphi_deg = {phi0}\ntheta_deg = 0.0\n'
+                        f'torsion = "fixed"\npsi_deg = 0.0')
+    scene = analysis.parse_scene(text, "small_clamped.toml")
+    statics = analysis.solve_scene(scene)
+    setup = analysis.dynamic_setup(scene, statics, analysis.simulation_settings(scene))
+    assert not setup.planar and "z" in setup.module.STATE_INDEX
+    st = setup.module.STATE_INDEX
+    rows = {bc.label.split("(")[0]: bc for bc in setup.problem.bcs if bc.label.endswith("(b) = 0 + motion(t)")
+            or bc.label.startswith("phi(b)")}
+    assert set(rows) == {"phi", "theta", "psi"}, [bc.label for bc in setup.problem.bcs]
+    w = setup.w0(np.array([0.0, scene.length]))
+    wa, wb = w[:, 0].copy(), w[:, 1].copy()
+    motion = end_motion(scene, "top")
+    t0 = np.array([math.cos(math.radians(phi0)), math.sin(math.radians(phi0)), 0.0])
+    for t in (0.7, 1.5, 3.0):
+        yaw = motion.value("yaw", t)
+        assert abs(yaw) > 0.01
+        # the tangent turned about the vertical y by scipy's rotation, independent of analysis.motions
+        wanted = Rotation.from_rotvec([0.0, yaw, 0.0]).apply(t0)
+        turned = turned_angles(motion, t, (math.radians(phi0), 0.0, 0.0))
+        wb[[st["phi"], st["theta"], st["psi"]]] = turned
+        tangent = euler_rotation(*turned)[0]
+        # atan2 and three products of sines and cosines: round-off
+        assert np.abs(tangent - wanted).max() < 1e-12
+        for name, bc in rows.items():
+            # the prescribed-angle rows hold at the turned triad (round-off of the angles ~1e-16 rad)
+            assert abs(bc.residual(wa, wb, t)) < 1e-12, f"{name}(b) at t = {t}"
+        # and not at the static one: the rows move with the yaw
+        assert abs(rows["theta"].residual(wa, w[:, 1], t)) > 0.1 * abs(yaw) * t0[0]
