@@ -138,3 +138,59 @@ def test_ramp_is_smooth_and_reaches_one():
     h = 1e-6
     assert ramp_rate(1.0, 4.0) == pytest.approx((ramp(1.0 + h, 4.0) - ramp(1.0 - h, 4.0)) / (2 * h), rel=1e-8)
     assert ramp_rate(0.0, 4.0) == 0.0 and ramp_rate(4.0, 4.0) == 0.0
+
+
+CLAMPED_SWAY = """
+[riser]
+name = "clamped_catenary_sway"
+[[segments]]
+name = "line"
+length = 120.0
+EA = 1.0e9
+EI = 1.0e6
+outer_diameter = 0.2
+inner_diameter = 0.15
+mass_per_length = 60.0
+C_Dn = 1.0
+C_Dt = 0.01
+C_a = 1.0
+[environment]
+water_depth = 200.0
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+orientation = "pinned"
+torsion = "fixed"
+psi_deg = 0.0
+[ends.top]
+x = 80.0
+y = 80.0
+z = 0.0
+orientation = "clamped"
+phi_deg = 67.7
+theta_deg = 0.0
+torsion = "fixed"
+psi_deg = 0.0
+[dynamics]
+duration = 0.1
+output_interval = 0.01
+[dynamics.top_motion]
+ramp = 2.0
+[[dynamics.top_motion.harmonics]]
+dof = "sway"
+amplitude = 0.5
+period = 8.0
+"""
+
+
+def test_a_small_out_of_plane_component_does_not_set_the_time_step():
+    """The clamped catenary set swaying runs the 3-D model about its planar statics, where the
+    out-of-plane curvature Omega_xi starts at zero: its time error is measured against its group
+    (the largest curvature), so the first 0.1 s of a 2 s ramp take tens of steps, not thousands."""
+    sim = analysis.simulate_scene(analysis.parse_scene(CLAMPED_SWAY, "clamped_sway.toml"))
+    assert sim.success, sim.message
+    assert not sim.info["planar"]
+    # measured: 39 steps (9 rejected); 4709 steps with dt down to 1.7e-7 s when Omega_xi was
+    # measured against the statics' same-unit floor (1e-6 of the largest curvature)
+    assert sim.result.steps < 200, sim.message

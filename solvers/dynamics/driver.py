@@ -48,6 +48,24 @@ KEEP_LOW, KEEP_HIGH = 0.9, 1.5
 #: Chord iterations with an earlier step's LU: at most this many, each contracting the step by
 #: at least CHORD_CONTRACTION, else a fresh Newton solve (the state moved too far from the LU's).
 CHORD_MAX_ITER, CHORD_CONTRACTION = 6, 0.3
+#: In the time-error test a state is measured against at least this fraction of the largest scale
+#: of the states with its unit (a curvature against the largest curvature, a position against the
+#: largest position).  The statics' same-unit floor (1e-6) keeps Newton exact on a state that is
+#: zero at rest, but as a time-error yardstick it asks for 1e-6 tol of the group: measured on a
+#: 120 m clamped catenary set swaying, Omega_xi (zero in the plane, scale 1.7e-8 1/m beside
+#: Omega_eta's 1.7e-2) took the steps from 2.5e-3 s to 1.7e-7 s, 4709 steps for 0.1 s; a hundredth
+#: of the group leaves the small component's error below 1e-6 of its group's scale at tol 1e-4.
+TIME_ERROR_GROUP_FLOOR = 1e-2
+
+
+def group_floor(scale: np.ndarray, units: Sequence[str], fraction: float = TIME_ERROR_GROUP_FLOOR) -> np.ndarray:
+    """``scale`` (N,) raised to ``fraction`` of the largest scale among the states of the same unit."""
+    units = np.asarray(units, dtype=object)
+    out = np.array(scale, dtype=float)
+    for u in set(units.tolist()):
+        rows = np.flatnonzero(units == u)
+        out[rows] = np.maximum(out[rows], fraction * float(np.max(scale[rows])))
+    return out
 
 
 class DynamicStatus(MessageStatus):
@@ -333,7 +351,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         if adaptive:
             est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
             if est is not None:
-                scale = np.maximum(running_scale, disc.state_scale(disc.pack(w_next)))
+                scale = group_floor(np.maximum(running_scale, disc.state_scale(disc.pack(w_next))), disc.units)
                 ratio = np.where(disc.differential[:, None], est / scale[:, None], 0.0)
                 worst = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
                 error = float(ratio[worst]) / tol
