@@ -18,3 +18,44 @@ def scene_file(name: str) -> Path:
     if not path.is_file():
         raise FileNotFoundError(f"no example scene {name!r}; expected one of {EXAMPLE_IDS}")
     return path
+
+
+#: A small planar catenary (SI): 120 m of pipe between a pinned anchor at the origin and a pinned
+#: hang-off at (80, 80, 0), in water, no seabed; its statics solve in ~0.05 s on 25 nodes.
+SMALL = """
+[riser]
+name = "small_catenary"
+
+[[segments]]
+name = "line"
+length = 120.0
+EA = 1.0e9
+EI = 1.0e6
+outer_diameter = 0.2
+inner_diameter = 0.15
+mass_per_length = 60.0
+C_Dn = 1.0
+C_Dt = 0.01
+C_a = 1.0
+
+[environment]
+water_depth = 200.0
+water_density = 1025.0
+gravity = 9.80665
+
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+orientation = "pinned"
+torsion = "fixed"
+psi_deg = 0.0
+
+[ends.top]
+x = 80.0
+y = {top_y}
+z = 0.0
+orientation = "pinned"
+torsion = "free"
+{top_extra}
+"""

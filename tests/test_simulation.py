@@ -15,6 +15,8 @@ from analysis.messages import SceneError
 from analysis.motions import end_motion, ramp, ramp_rate
 from riser.cli import run
 
+from examples import SMALL
+
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 SCR = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
 
@@ -140,38 +142,10 @@ def test_ramp_is_smooth_and_reaches_one():
     assert ramp_rate(0.0, 4.0) == 0.0 and ramp_rate(4.0, 4.0) == 0.0
 
 
-CLAMPED_SWAY = """
-[riser]
-name = "clamped_catenary_sway"
-[[segments]]
-name = "line"
-length = 120.0
-EA = 1.0e9
-EI = 1.0e6
-outer_diameter = 0.2
-inner_diameter = 0.15
-mass_per_length = 60.0
-C_Dn = 1.0
-C_Dt = 0.01
-C_a = 1.0
-[environment]
-water_depth = 200.0
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-orientation = "pinned"
-torsion = "fixed"
-psi_deg = 0.0
-[ends.top]
-x = 80.0
-y = 80.0
-z = 0.0
-orientation = "clamped"
-phi_deg = 67.7
-theta_deg = 0.0
-torsion = "fixed"
-psi_deg = 0.0
+#: The small catenary with its top clamped at the static angle, swaying 0.5 m at 8 s (ramp 2 s), 0.1 s.
+CLAMPED_SWAY = SMALL.format(top_y="80.0", top_extra="").replace(
+    'orientation = "pinned"\ntorsion = "free"',
+    'orientation = "clamped"\nphi_deg = 67.7\ntheta_deg = 0.0\ntorsion = "fixed"\npsi_deg = 0.0') + """
 [dynamics]
 duration = 0.1
 output_interval = 0.01
@@ -182,6 +156,7 @@ dof = "sway"
 amplitude = 0.5
 period = 8.0
 """
+assert 'orientation = "clamped"' in CLAMPED_SWAY
 
 
 def test_a_small_out_of_plane_component_does_not_set_the_time_step():

@@ -18,45 +18,7 @@ from analysis.simulation import motion_refusals, prescribed_end_position, static
 from generated.rotation import rotation as euler_rotation
 from riser.cli import run
 
-#: A small planar catenary (SI): 120 m of pipe between a pinned anchor at the origin and a pinned
-#: hang-off at (80, 80, 0), in water, no seabed; its statics solve in ~0.05 s on 25 nodes.
-SMALL = """
-[riser]
-name = "small_catenary"
-
-[[segments]]
-name = "line"
-length = 120.0
-EA = 1.0e9
-EI = 1.0e6
-outer_diameter = 0.2
-inner_diameter = 0.15
-mass_per_length = 60.0
-C_Dn = 1.0
-C_Dt = 0.01
-C_a = 1.0
-
-[environment]
-water_depth = 200.0
-water_density = 1025.0
-gravity = 9.80665
-
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-orientation = "pinned"
-torsion = "fixed"
-psi_deg = 0.0
-
-[ends.top]
-x = 80.0
-y = {top_y}
-z = 0.0
-orientation = "pinned"
-torsion = "free"
-{top_extra}
-"""
+from examples import SMALL
 
 TOP = np.array([80.0, 80.0, 0.0])
 #: The vessel's motion origin of the pitch runs: 10 m inboard of and 15 m above the hang-off.
