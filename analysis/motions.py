@@ -5,8 +5,12 @@ An :class:`EndMotion` is the displacement of one end in each degree of freedom
 x, yaw about y, pitch about z in rad) as a function of time: the sum of the
 harmonics and of the time series (a cubic spline through its rows, held at its
 first and last values outside them), times the ramp
-r(t) = (1 - cos(pi t / T_r)) / 2 for t < T_r, 1 after (continuous with its
-slope, so the end starts from rest without a jump in velocity).
+r(t) = 10 u^3 - 15 u^4 + 6 u^5, u = t / T_r, for t < T_r, 1 after: r, r' and r''
+are continuous, so the end starts from rest and the prescribed acceleration
+never jumps.  (A (1 - cos(pi t / T_r)) / 2 ramp, continuous with its slope only,
+jumps the acceleration at T_r; measured on a 120 m clamped catenary set swaying
+0.5 m at 8 s: with T_r = 1 or 2 s the steps then fell to 4e-9 s at t = T_r and
+the run stopped, the jump's flexural response at the clamped end not resolved.)
 
 The six dofs are a rigid-body motion of the vessel about its motion origin
 X_ref (``reference_point``; default the end itself): the end, at X0 in the
@@ -112,19 +116,22 @@ def angular_velocity(angles: dict[str, float], rates: dict[str, float]) -> np.nd
 
 
 def ramp_rate(t: float, duration: float) -> float:
-    """d ramp / dt (1/s)."""
+    """d ramp / dt (1/s): 30 u^2 (1 - u)^2 / duration."""
     if duration <= 0.0 or t <= 0.0 or t >= duration:
         return 0.0
-    return 0.5 * math.pi / duration * math.sin(math.pi * t / duration)
+    u = t / duration
+    return 30.0 * u * u * (1.0 - u) ** 2 / duration
 
 
 def ramp(t: float, duration: float) -> float:
-    """(1 - cos(pi t / duration)) / 2 for 0 <= t < duration, 1 after, 0 before."""
+    """10 u^3 - 15 u^4 + 6 u^5 (u = t / duration) for 0 <= t < duration, 1 after, 0 before: the
+    smoothstep whose first two derivatives vanish at both ends."""
     if duration <= 0.0 or t >= duration:
         return 1.0 if t >= 0.0 or duration <= 0.0 else 0.0
     if t <= 0.0:
         return 0.0
-    return 0.5 * (1.0 - math.cos(math.pi * t / duration))
+    u = t / duration
+    return u ** 3 * (10.0 - 15.0 * u + 6.0 * u * u)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -283,7 +283,7 @@ MOTION_KEYS = (
     _k("time_series", "text", doc="CSV file (relative to the scene file): a column t (s) and columns named by "
                                    "the dofs (m, deg), interpolated by a cubic spline"),
     _k("ramp", "number", "s", 0.0, "nonnegative",
-       "the motion is multiplied by (1 - cos(pi t / ramp)) / 2 over the first ramp seconds"),
+       "the motion is multiplied by 10 u^3 - 15 u^4 + 6 u^5 (u = t / ramp) over the first ramp seconds"),
     _k("reference_point", "vector3", "m", None,
        doc="[x, y, z] of the point the rotations act about (the vessel's motion origin; the top's "
            "vessel_offset is added to it); default the end itself"),

@@ -239,7 +239,7 @@ def test_moordyn_gets_the_scenes_ramp_and_surge():
     t = np.linspace(0.0, T_END, 801)
     x = np.array([motion.value("surge", ti) for ti in t])
     assert np.max(np.abs(spec.surge(t) - x)) < 1e-12        # the same formula, round-off apart
-    r, dr, _ = mp.cosine_ramp(t, bd.RAMP_TIME)
+    r, dr, _ = mp.ramp(t, bd.RAMP_TIME)
     assert np.max(np.abs(dr - [motions.ramp_rate(ti, bd.RAMP_TIME) for ti in t])) < 1e-15
     # the acceleration the tension's end-node correction uses: central differences, O(h^2) = 1e-7
     h, tt = 1e-4, np.linspace(0.5, T_END - 0.5, 77)

@@ -169,3 +169,21 @@ def test_a_small_out_of_plane_component_does_not_set_the_time_step():
     # measured: 39 steps (9 rejected); 4709 steps with dt down to 1.7e-7 s when Omega_xi was
     # measured against the statics' same-unit floor (1e-6 of the largest curvature)
     assert sim.result.steps < 200, sim.message
+
+
+def test_a_clamped_top_swaying_passes_the_end_of_its_ramp():
+    """The ramp's acceleration is continuous, so its end (t = 1 s here) is not a shock at the clamped
+    end: measured 646 steps to t = 4 s; with a (1 - cos) ramp the steps fell to 4e-9 s at t = 1.0025 s
+    and the run stopped."""
+    text = CLAMPED_SWAY.replace("duration = 0.1", "duration = 1.5").replace("ramp = 2.0", "ramp = 1.0")
+    sim = analysis.simulate_scene(analysis.parse_scene(text, "clamped_sway_ramp.toml"))
+    assert sim.success, sim.message
+
+
+def test_the_ramp_starts_and_ends_with_zero_acceleration():
+    h = 1e-4
+    for t in (0.0, 4.0):
+        accel = (ramp_rate(t + h, 4.0) - ramp_rate(t - h, 4.0)) / (2 * h)
+        # a smooth start and end: the difference is O(h) = 15 h / T^3 ~ 2e-5; a ramp whose second
+        # derivative jumps there (the (1 - cos) one: pi^2 / 2 T^2 = 0.31) gives half the jump, 0.15
+        assert abs(accel) < 1e-3, f"ramp'' at t = {t}: {accel:.3g} (a jump in the prescribed acceleration)"

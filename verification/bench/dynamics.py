@@ -5,11 +5,11 @@ What is benchmarked
 The 1800 m line of the catenary cases (:func:`verification.bench.moordyn_peer.catenary_scene_text`:
 EA = 1e9 N, w = 1079 N/m in air, 1000 m of water above the anchor, a linear-elastic seabed,
 C_Dn = 1.2, C_Dt = 0.008, C_a = 1) with its fairlead in prescribed surge,
-``5 m sin(2 pi t / 10 s)`` ramped in over one period by the scene's ramp (1 - cos(pi t / T_r)) / 2,
+``5 m sin(2 pi t / 10 s)`` ramped in over one period by the scene's ramp 10 u^3 - 15 u^4 + 6 u^5 (u = t / T_r),
 then :data:`PERIODS_AFTER_RAMP` periods: :data:`DURATION` = 40 s simulated.  One period of ramp
 (the peer's own demonstration takes two) because the project's runs at tight tolerances cost
 minutes per period (measured below); three periods after it because the window of the error
-(the last two) then starts one period after the ramp, when the ramp's acceleration jump has
+(the last two) then starts one period after the ramp, when the ramp's transient has
 been damped by the drag for a period.
 
 * the project: ``analysis.simulate_scene`` (what ``riser simulate`` runs: the dynamic cable
@@ -309,7 +309,7 @@ def run_project(tol: float, order: int = ORDER, rho_inf: float = RHO_INF, durati
 def line_spec() -> mp.LineSpec:
     """The peer's catenary line with the project's ramp over RAMP_TIME (BA set per run, :func:`peer_spec`)."""
     return dataclasses.replace(mp.catenary_case_spec(SURGE_AMPLITUDE, SURGE_PERIOD), ramp_time=RAMP_TIME,
-                               ramp_shape="cosine")
+                               ramp_shape="quintic")
 
 
 def segment_damping(spec: mp.LineSpec, segments: int, zeta: float = SEGMENT_DAMPING_RATIO) -> float:

@@ -168,9 +168,10 @@ class LineSpec:
     ramp_time : float
         T_r [s]: the amplitude grows smoothly from 0 to A over [0, T_r] (:func:`ramp`).
     ramp_shape : str
-        ``"quintic"`` (:func:`ramp`: C2, no jump of the acceleration) or ``"cosine"``
-        (:func:`cosine_ramp`: the project's scene ramp, (1 - cos(pi t / T_r)) / 2, so that
-        MoorDyn's fairlead moves exactly as a scene's ``[dynamics.top_motion]`` with ``ramp``).
+        ``"quintic"`` (:func:`ramp`: C2, no jump of the acceleration; the project's scene ramp,
+        so that MoorDyn's fairlead moves exactly as a scene's ``[dynamics.top_motion]`` with
+        ``ramp``) or ``"cosine"`` (:func:`cosine_ramp`, (1 - cos(pi t / T_r)) / 2: its
+        acceleration jumps at 0 and T_r; a model that differs from the scene's).
     """
 
     length: float
@@ -261,7 +262,7 @@ def ramp(t: np.ndarray, ramp_time: float) -> tuple[np.ndarray, np.ndarray, np.nd
 
 
 def cosine_ramp(t: np.ndarray, ramp_time: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The project's ramp (analysis.motions.ramp) and its first two derivatives at the times ``t`` (K,) [s].
+    """A cosine ramp and its first two derivatives at the times ``t`` (K,) [s] (not the scenes' ramp).
 
     rho = (1 - cos(pi t / T_r)) / 2 on [0, T_r], 1 after (1 throughout for T_r = 0): rho and
     rho' are continuous, rho'' jumps at 0 and T_r (the prescribed acceleration with it).

@@ -48,7 +48,7 @@ CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3
 #: * the physics the two do not share: MoorDyn's seabed damping (a hundredth of it moves the
 #:   100-segment difference by 1.8e-4) and its per-segment internal damping (the peer's BA =
 #:   EA x 0.01 s instead moves it by 1e-5): 2e-3 allowed for both.
-#: A model that differs in the physics -- the peer's quintic ramp for the scene's cosine, a
+#: A model that differs in the physics -- the peer's cosine ramp for the scene's quintic, a
 #: drag coefficient 10 % off -- is outside.
 DIFFERENCE_200 = 0.015
 SPEED_TARGET_REASON = "a target: met or not met (at least 10x less wall time per simulated second than MoorDyn)"

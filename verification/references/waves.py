@@ -30,8 +30,8 @@ of a straight bar).  Two ways to its tension:
   modes' 1/n^3 for the ramped step below; the tests compare the two.
 
 The end's velocity is a ramped step (:func:`ramped_step_velocity`): V(t) = v
-(1 - cos(pi t/t_r))/2 for 0 <= t < t_r, v after -- the ramp of the scenes'
-motions (scenes/README.md, ``ramp``), continuous with its slope.  Its half
+(1 - cos(pi t/t_r))/2 for 0 <= t < t_r, v after, continuous with its slope
+(the cases give it as the top's time series).  Its half
 value is reached at t_r/2, so the front's half height arrives at s at
 (L - s)/c + t_r/2.
 
