@@ -6,8 +6,9 @@ generated Jacobian and A the generated coefficient of the time derivatives.
 
 1. the dynamic variant with the same features (:func:`dynamic_module`): the
    committed ``generated.dynamic2d`` / ``dynamic3d`` when the static variant is a
-   preset, else the on-demand variant with ``dynamic=True`` and the rotary
-   inertia J kept (II.106-II.108), never re-typed equations;
+   preset, else the on-demand variant with ``dynamic=True``, the rotary
+   inertia J kept (II.106-II.108) and the scene's damping models
+   (:func:`analysis.variant_choice.choose_damping`), never re-typed equations;
 2. the segments (:func:`linear_segments`): the static segments (a sea-surface
    split included), further split where the static shape touches down on the
    seabed and where it passes a depth point of the current profile (the contact
@@ -17,7 +18,8 @@ generated Jacobian and A the generated coefficient of the time derivatives.
    (:func:`merge_joins`: a current depth point at the seabed's depth passes
    where the shape touches down); the parameters are
    those of :func:`analysis.parameters.segment_params` for the dynamic variant,
-   so the added mass C_a rho_w pi D_h^2/4 (in A) and the seabed stiffness (in J)
+   so the added mass C_a rho_w pi D_h^2/4 (in A), the seabed stiffness and the
+   structural and seabed damping of the scene (in J, :mod:`derivation.damping`)
    are the load model's; the current's true y-slope replaces the zero slope of
    the frozen static solves; above the sea surface there is no added mass;
 3. the end conditions (:func:`end_rows`): the linearisation of every static
@@ -27,10 +29,10 @@ generated Jacobian and A the generated coefficient of the time derivatives.
 
 Two variants of the same linearisation, on request:
 
-* ``undamped=True``: the drag coefficients C_Dn, C_Dt of the dynamic problem's
-  segments are zero (:func:`undamped_params`), the added mass is kept: the
-  natural periods without hydrodynamic damping, about the same static state
-  (which keeps its drag);
+* ``undamped=True``: the drag coefficients C_Dn, C_Dt and the structural and
+  seabed damping coefficients of the dynamic problem's segments are zero
+  (:func:`undamped_params`), the added mass is kept: the natural periods without
+  damping, about the same static state (which keeps its drag);
 * ``out_of_plane=True`` for a planar scene: the 3-D dynamic variant about the
   planar static state (:func:`out_of_plane_statics`), whose 3-D form is the
   planar one with z = theta = psi = 0 and zero out-of-plane forces and
@@ -62,6 +64,7 @@ from .scene import Scene
 from .setup import surface_pieces
 from .shape import ModelShape, _torsion_needed
 from .statics import SceneSolution
+from .variant_choice import choose_damping
 from .variant_modules import variant_module
 
 
@@ -89,6 +92,10 @@ JOIN_MERGE = 1e-6
 DRAG_PARAMS = ("C_Dn", "C_Dt")
 
 
+#: Damping coefficients (derivation.damping: structural, seabed), zero in the undamped linear problem too.
+DAMPING_PARAMS = ("c_Delta", "c_Theta", "c_seabed")
+
+
 #: An end condition of the 3-D problem must hold at the planar static state to this relative
 #: residual |g| / sum_i |dg/dw_i| max_s |w_i| (:func:`out_of_plane_statics`).  Why: the planar rows
 #: hold to Newton's convergence (~1e-12); a row that fails is off by O(1) (a psi fixed away from 0,
@@ -108,15 +115,16 @@ _OMEGAS = ("omega_zeta", "omega_xi", "omega_eta")
 _ANGLES = ("phi", "theta", "psi")
 
 
-def dynamic_features(features):
-    """The static features with ``dynamic=True`` and the rotary inertia kept (normalised)."""
-    return dataclasses.replace(features, dynamic=True, rotary_inertia=True).normalised()
+def dynamic_features(features, damping: Sequence[str] = ()):
+    """The static features with ``dynamic=True``, the rotary inertia kept and the scene's ``damping``
+    models (:func:`analysis.variant_choice.choose_damping`; the statics have none), normalised."""
+    return dataclasses.replace(features, dynamic=True, rotary_inertia=True, damping=tuple(damping)).normalised()
 
 
-def dynamic_module(features):
-    """The generated dynamic variant of ``features`` (a preset, or on demand: seconds the first time);
-    for the cable model (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
-    return variant_module(dynamic_features(features))
+def dynamic_module(features, damping: Sequence[str] = ()):
+    """The generated dynamic variant of ``features`` with ``damping`` (a preset, or on demand: seconds
+    the first time); for the cable model (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
+    return variant_module(dynamic_features(features, damping))
 
 
 def _refuse_cable(features) -> None:
@@ -214,14 +222,16 @@ def _true_current_slopes(scene: Scene, y_of_s, side: str) -> dict:
 
 
 def undamped_params(params: dict) -> dict:
-    """Segment parameters with the drag coefficients C_Dn, C_Dt zero (added mass C_a kept).
+    """Segment parameters with the drag coefficients C_Dn, C_Dt and the damping coefficients
+    c_Delta, c_Theta, c_seabed zero (added mass C_a kept).
 
     The linearised Morison drag of the strip-load model (:mod:`derivation.loads`:
     1/2 rho_w C_Dn D_h |u_n| u_n, 1/2 rho_w C_Dt pi D_h |u_zeta| u_zeta) -- its damping (the
     v-derivative) and its change with the riser's inclination and elevation in the current --
-    vanishes with them; the static state keeps its drag.
+    vanishes with them, and so do the structural and seabed damping of :mod:`derivation.damping`;
+    the static state keeps its drag.
     """
-    return {**params, **{k: 0.0 for k in DRAG_PARAMS if k in params}}
+    return {**params, **{k: 0.0 for k in DRAG_PARAMS + DAMPING_PARAMS if k in params}}
 
 
 def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], np.ndarray],
@@ -472,7 +482,7 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
         raise ValueError(f"{scene.path}: statics did not converge ({result.message}); no modes about it")
     static = out_of_plane_statics(solution) if out_of_plane else scene_statics(solution)
     _refuse_cable(static.features)
-    module = dynamic_module(static.features)
+    module = dynamic_module(static.features, choose_damping(scene)[0])
     iy = sp.module.STATE_INDEX["y"]
 
     def y_of_s(s):

@@ -2,8 +2,8 @@
 
 :func:`segment_params` maps the scene's quantities -- rigidities, weights from
 masses x g, buoyancy from displaced volume x rho_w g, contents rho_i A_i g,
-internal-fluid inertias, drag and added-mass coefficients, the seabed, and the
-current at the riser's elevation -- onto the symbols of the derivation, as
+internal-fluid inertias, drag and added-mass coefficients, the seabed (its
+stiffness and damping), the structural damping, and the current at the riser's elevation -- onto the symbols of the derivation, as
 floats on a uniform segment and functions of s where the segment tapers.
 
 The current and the iterate's elevation
@@ -89,6 +89,9 @@ def _providers(scene: Scene, seg: SegmentSpec, shape: ModelShape) -> dict[str, C
         "u_reg": const(DRAG_REGULARISATION),
         "y_seabed": const(env.y_seabed if env.y_seabed is not None else 0.0),
         "k_seabed": const(env.seabed_stiffness or 0.0),
+        "c_seabed": const(env.seabed_damping),
+        "c_Delta": const(seg.damping_translational),
+        "c_Theta": const(seg.damping_rotational),
         "Ji_zeta": const(2.0 * Ji_bend),
         "Ji_xi": const(Ji_bend),
         "Ji_eta": const(Ji_bend),

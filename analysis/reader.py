@@ -271,6 +271,7 @@ def _segment(raw: dict, index: int, s0: float, env: Environment, where: Where) -
             raise where.error(f"{path}.buoyancy.outer_diameter", f"expected more than the segment's outer_diameter "
                                                                  f"= {outer.low:g} m, got {b['outer_diameter']:g}")
         buoyancy = Buoyancy(b["outer_diameter"], b["mass_per_length"], b["coverage"])
+    damping = raw["damping"] if raw["damping"] is not None else {"translational": 0.0, "rotational": 0.0}
     D_h = raw["hydrodynamic_diameter"]
     if D_h is None:
         # Drag scales with the diameter, so modules covering a fraction of the
@@ -282,7 +283,8 @@ def _segment(raw: dict, index: int, s0: float, env: Environment, where: Where) -
                        EA=EA, EI_xi=EI_xi, EI_eta=EI_eta, principal_axis_angle=angle, GI_p=GI_p,
                        outer_diameter=outer, inner_diameter=raw["inner_diameter"], mass_per_length=mass,
                        buoyancy=buoyancy, hydrodynamic_diameter=D_h, C_Dn=raw["C_Dn"], C_Dt=raw["C_Dt"],
-                       C_a=raw["C_a"], section=parts)
+                       C_a=raw["C_a"], section=parts,
+                       damping_translational=damping["translational"], damping_rotational=damping["rotational"])
 
 
 def _mass_per_length(raw: dict, path: str, props, env: Environment, where: Where) -> Linear:
@@ -315,11 +317,12 @@ def _environment(raw: dict | None, where: Where) -> Environment:
                           f"got {raw['bottom_height_above_seabed']:g}")
     current = _current(raw["current"], raw["water_depth"], where) if raw["current"] is not None else None
     seabed = raw["seabed"]["stiffness"] if raw["seabed"] is not None else None
+    seabed_damping = raw["seabed"]["damping"] if raw["seabed"] is not None else 0.0
     waves = read_waves(raw["waves"], raw["water_depth"], raw["gravity"], where) if raw["waves"] is not None else None
     return Environment(medium=raw["medium"], gravity=raw["gravity"], water_depth=raw["water_depth"],
                        water_density=raw["water_density"] if water else 0.0,
                        bottom_height_above_seabed=raw["bottom_height_above_seabed"] if water else 0.0,
-                       current=current, seabed_stiffness=seabed, waves=waves)
+                       current=current, seabed_stiffness=seabed, waves=waves, seabed_damping=seabed_damping)
 
 
 def _current(raw: dict, water_depth: float, where: Where) -> Current:

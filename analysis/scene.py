@@ -96,6 +96,12 @@ class SegmentSpec:
     C_Dt: float
     C_a: float
     section: tuple = ()
+    damping_translational: float = 0.0  # N*s/m^2: Delta = -c v (II.1, derivation.damping)
+    damping_rotational: float = 0.0     # N*s: Theta = -c omega (II.2)
+
+    @property
+    def structurally_damped(self) -> bool:
+        return self.damping_translational > 0.0 or self.damping_rotational > 0.0
 
     @property
     def length(self) -> float:
@@ -203,6 +209,7 @@ class Environment:
     current: Current | None
     seabed_stiffness: float | None     # N/m^2
     waves: Waves | None = None         # a sea state (parsed and validated; not yet applied by riser simulate)
+    seabed_damping: float = 0.0        # N*s/m^2, vertical, where the riser penetrates (derivation.damping)
 
     @property
     def in_water(self) -> bool:

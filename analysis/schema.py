@@ -38,6 +38,9 @@ SEAWATER_DENSITY = 1025.0  # kg/m^3
 MAGNITUDE_LIMITS = {
     "m": 1.0e5, "N": 1.0e12, "N*m": 1.0e12, "N*m^2": 1.0e15, "N/m": 1.0e7, "N/m^2": 1.0e12, "Pa": 1.0e13,
     "kg/m": 1.0e6, "kg/m^3": 2.5e5, "m/s": 6.0e3, "m/s^2": 1.0e3,
+    # damping per length: critical damping 2 m omega of the heaviest line (1e6 kg/m) at 1000 rad/s
+    # is 2e9 N s/m^2; a rotational coefficient that of a 10 m pipe's rotary inertia (~1e7 kg m) likewise
+    "N*s/m^2": 1.0e10, "N*s": 1.0e10,
 }
 
 
@@ -105,6 +108,14 @@ BUOYANCY_KEYS = (
 )
 
 
+DAMPING_KEYS = (
+    _k("translational", "number", "N*s/m^2", 0.0, "nonnegative",
+       "structural damping force per length per unit velocity: Delta = -c v (II.1)"),
+    _k("rotational", "number", "N*s", 0.0, "nonnegative",
+       "structural damping moment per length per unit angular velocity: Theta = -c omega (II.2)"),
+)
+
+
 SEGMENT_KEYS = (
     _k("name", "text", doc="label for messages and plots"),
     _k("length", "number", "m", REQUIRED, "positive", "unstretched length of the segment"),
@@ -126,6 +137,7 @@ SEGMENT_KEYS = (
     _k("C_Dn", "number", "1", 1.0, "nonnegative", "normal drag coefficient"),
     _k("C_Dt", "number", "1", 0.0, "nonnegative", "tangential drag coefficient"),
     _k("C_a", "number", "1", 1.0, "nonnegative", "normal added-mass coefficient"),
+    _k("damping", "table", keys=DAMPING_KEYS, doc="structural damping of this segment (dynamics)"),
 )
 
 
@@ -138,6 +150,8 @@ CURRENT_KEYS = (
 SEABED_KEYS = (
     _k("stiffness", "number", "N/m^2", REQUIRED, "positive",
        "contact stiffness: upward force per metre of riser per metre of penetration"),
+    _k("damping", "number", "N*s/m^2", 0.0, "nonnegative",
+       "contact damping: vertical force per metre of penetrating riser per m/s of its vertical velocity"),
 )
 
 

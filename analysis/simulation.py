@@ -4,7 +4,8 @@
 
 1. the statics (:func:`analysis.statics.solve_scene`): the initial state (II.16),
    at rest;
-2. the dynamic variant with the statics' features (:func:`analysis.linearise.dynamic_module`):
+2. the dynamic variant with the statics' features and the scene's damping
+   (:func:`analysis.linearise.dynamic_module`, :func:`analysis.variant_choice.choose_damping`):
    the planar system for a planar scene whose end motions stay in its plane, else
    the 3-D system about the planar state (:func:`analysis.linearise.out_of_plane_statics`);
 3. the segments with the dynamic variant's parameters (added mass, drag,
@@ -49,6 +50,7 @@ from .scene import Scene
 from .setup import surface_pieces
 from .shape import principal_psi
 from .statics import SceneSolution, solve_scene
+from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
@@ -615,7 +617,7 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
         raise ValueError(f"{scene.path}: statics did not converge ({statics.result.message}); no dynamics from it")
     planar = sp.shape.planar and not moves_out_of_plane(scene)
     static = _dynamic_statics(statics, planar)
-    module = dynamic_module(static.features)
+    module = dynamic_module(static.features, choose_damping(scene)[0])
     iy = static.module.STATE_INDEX["y"]
 
     def y_of_s(s):

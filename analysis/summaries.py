@@ -172,6 +172,6 @@ def format_modes(result: SceneModes) -> str:
                     else f" {'-':>14s} {'-':>16s} {'-':>6s}")
         lines.append(row)
     if free is not None:
-        lines.append(f"undamped (drag coefficients C_Dn = C_Dt = 0, added mass kept): {free.message}")
+        lines.append(f"undamped (drag coefficients C_Dn = C_Dt = 0, no structural or seabed damping, added mass kept): {free.message}")
     lines.append(f"stability: {result.verdict}")
     return "\n".join(lines) + "\n"

@@ -109,6 +109,26 @@ def choose_loads(scene: Scene) -> tuple[tuple[str, ...], list[str]]:
     return tuple(loads), reasons
 
 
+def choose_damping(scene: Scene) -> tuple[tuple[str, ...], list[str]]:
+    """The damping models of the scene's dynamic variant (:mod:`derivation.damping`) and why.
+
+    ``"structural"`` when a segment gives a non-zero ``damping.translational`` or
+    ``damping.rotational``; ``"seabed"`` when ``environment.seabed.damping`` is not zero
+    (it takes effect with the seabed load only: :meth:`Features.normalised`).  The statics
+    have no velocities, so their variant never carries damping.
+    """
+    damping, reasons = [], []
+    damped = [seg.name for seg in scene.segments if seg.structurally_damped]
+    if damped:
+        damping.append("structural")
+        reasons.append(f"structural damping on {', '.join(damped)}: Delta = -c v, Theta = -c omega (II.1, II.2)")
+    if scene.environment.seabed_damping > 0.0:
+        damping.append("seabed")
+        reasons.append(f"seabed contact damping {scene.environment.seabed_damping:g} N s/m^2 where the riser "
+                       f"penetrates the seabed")
+    return tuple(damping), reasons
+
+
 def choose_features(scene: Scene) -> tuple[Features, list[str]]:
     """The smallest model of the scene.
 

@@ -15,6 +15,8 @@ import hashlib
 from typing import Any, Mapping
 
 LOAD_MODELS = ("general", "strip", "seabed")
+#: Damping models of the dynamic variants (:mod:`derivation.damping`).
+DAMPING_MODELS = ("structural", "seabed")
 TENSION_STRAIN_LAWS = ("C.21", "C.20")
 
 
@@ -51,6 +53,12 @@ class Features:
     tension_strain : str
         ``"C.21"`` (T = EA e, nu = 1/2, the seed's choice) or ``"C.20"``
         (T = EA e + (1 - 2 nu)(p_o A_o - p_i A_i), general Poisson ratio).
+    damping : tuple of str
+        Dynamic variants only (:mod:`derivation.damping`): ``"structural"``, the
+        structural damping Delta = -c_Delta v, Theta = -c_Theta omega (II.1, II.2);
+        ``"seabed"``, the seabed's contact damping -c_seabed y_t j where y < y_seabed
+        (with the ``"seabed"`` load only).  Empty (the default) leaves the features'
+        dictionary, hash and generated code as they were without damping.
     bending : bool
         Keep bending stiffness (the rod).  ``False`` is the cable model (EI = 0): no
         shear, no moments, Q = 0 and, since a cable has no torsional stiffness, the
@@ -71,11 +79,15 @@ class Features:
     loads: tuple[str, ...] = ("general",)
     tension_strain: str = "C.21"
     bending: bool = True
+    damping: tuple[str, ...] = ()
 
     def __post_init__(self):
         for ld in self.loads:
             if ld not in LOAD_MODELS:
                 raise ValueError(f"features.loads: unknown load model {ld!r}; expected one of {LOAD_MODELS}")
+        for dm in self.damping:
+            if dm not in DAMPING_MODELS:
+                raise ValueError(f"features.damping: unknown damping model {dm!r}; expected one of {DAMPING_MODELS}")
         if self.tension_strain not in TENSION_STRAIN_LAWS:
             raise ValueError(
                 f"features.tension_strain: {self.tension_strain!r}; expected one of {TENSION_STRAIN_LAWS}")
@@ -89,11 +101,19 @@ class Features:
         # act on; the dynamic cable keeps the Coriolis force 2 c rho_i A_i omega x zeta.
         flow = self.internal_flow and (self.bending or self.dynamic)
         varying = self.varying_rigidity and self.bending
+        # Damping acts on velocities: none in statics; the seabed's only where there is contact.
+        damping = tuple(sorted(d for d in set(self.damping)
+                               if self.dynamic and (d != "seabed" or "seabed" in self.loads)))
         return dataclasses.replace(self, torsion=torsion, rotary_inertia=rotary, internal_flow=flow,
-                                   varying_rigidity=varying, loads=tuple(sorted(set(self.loads))))
+                                   varying_rigidity=varying, loads=tuple(sorted(set(self.loads))), damping=damping)
 
     def as_dict(self) -> dict[str, Any]:
-        return dataclasses.asdict(self.normalised())
+        """The normalised features by name; ``damping`` only when there is some, so that the
+        variants without damping keep the dictionary, the hash and the generated text they had."""
+        out = dataclasses.asdict(self.normalised())
+        if not out["damping"]:
+            del out["damping"]
+        return out
 
     def key(self) -> str:
         """A short stable hash of the normalised features (names on-demand variants)."""
@@ -124,6 +144,8 @@ def variant_name(features: Features) -> str:
 # ----------------------------------------------------------------------------
 #: How each load model reads (:data:`LOAD_MODELS`).
 LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed"}
+#: How each damping model reads (:data:`DAMPING_MODELS`).
+DAMPING_WORDS = {"structural": "structural damping", "seabed": "seabed damping"}
 def feature_words(features: Mapping | None) -> str:
     """A variant's features as words, e.g. ``"planar static rod, seabed, strip loads (current)"``.
 
@@ -132,7 +154,7 @@ def feature_words(features: Mapping | None) -> str:
     features : mapping or None
         ``derivation.features.Features.as_dict()`` of the variant (as the records
         carry it): planar, dynamic, bending, torsion, internal_flow,
-        rotary_inertia, varying_rigidity, loads, tension_strain.
+        rotary_inertia, varying_rigidity, loads, tension_strain (and damping).
 
     Returns
     -------
@@ -152,8 +174,9 @@ def feature_words(features: Mapping | None) -> str:
             # torsion has no effect in a planar model: not a feature of it
             if f.get(key) and not (key == "torsion" and f.get("planar"))]
     loads = [LOAD_WORDS.get(str(ld), f"{ld} loads") for ld in sorted(_names(f.get("loads")))]
+    damping = [DAMPING_WORDS.get(str(d), f"{d} damping") for d in sorted(_names(f.get("damping")))]
     law = [] if f.get("tension_strain", "C.21") == "C.21" else [f"tension-strain law {f['tension_strain']}"]
-    return ", ".join([kind, *kept, *loads, *law])
+    return ", ".join([kind, *kept, *loads, *damping, *law])
 
 
 def _names(v) -> list[str]:

@@ -87,8 +87,13 @@ def strain(features: Features) -> sp.Expr:
     return strain_from_tension(S.T, S.y, features.tension_strain)
 
 
-def _loads(features: Features, C, v_body, a_body):
-    """Body components of (F_H, M_H, Delta, Theta) and the weight W for the features."""
+def _loads(features: Features, C, v_body, a_body, omega_body=None):
+    """Body components of (F_H, M_H, Delta, Theta) and the weight W for the features.
+
+    The damping models of ``features.damping`` (:mod:`derivation.damping`) add the
+    structural damping to Delta, Theta (II.1, II.2) and the seabed's contact damping
+    to F_H; ``omega_body`` (Matrix (3, 1), II.31) is needed with ``"structural"``.
+    """
     zero = sp.zeros(3, 1)
     F_H, M_H, Delta, Theta, W = zero, zero, zero, zero, S.W
     if "general" in features.loads:
@@ -104,6 +109,13 @@ def _loads(features: Features, C, v_body, a_body):
     if "seabed" in features.loads:
         from .loads import seabed_force
         F_H = F_H + seabed_force(C, S.y)
+    if "structural" in features.damping:
+        from .damping import structural_damping
+        Delta_d, Theta_d = structural_damping(v_body, omega_body)
+        Delta, Theta = Delta + Delta_d, Theta + Theta_d
+    if "seabed" in features.damping:
+        from .damping import seabed_damping_force
+        F_H = F_H + seabed_damping_force(C, S.y, v_body)
     return F_H, M_H, Delta, Theta, W
 
 
@@ -127,7 +139,8 @@ def field_equations(features: Features) -> list[RowEquation]:
     e = strain(features)
     v_body = sp.Matrix([S.v_zeta, S.v_xi, S.v_eta])
     a_body = body_acceleration()
-    F_H, M_H, Delta, Theta, W = _loads(features, C, v_body, a_body)
+    omega_body = sp.Matrix([S.omega_zeta, S.omega_xi, S.omega_eta])
+    F_H, M_H, Delta, Theta, W = _loads(features, C, v_body, a_body, omega_body)
     dH = dHC_dt()
     if not features.rotary_inertia:
         # Without rotary inertia only the part of dH_C/dt that survives in statics
@@ -400,7 +413,11 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
     # they were first generated: the cache of on-demand modules is keyed by the
     # derivation hash, which does not see the sources.
     strip_rows = ("T", "Q_xi", "Q_eta") + (("phi", "theta") if f.dynamic and not f.bending else ())
+    # The damping enters the force balances (Delta, the seabed's damping) and the moment
+    # balances (Theta, II.106-II.108).
+    damped_rows = strip_rows + (("Omega_zeta", "Omega_xi", "Omega_eta") if "structural" in f.damping else ())
     sources = tuple(r.source + (" + strip loads" if "strip" in f.loads and r.state in strip_rows else "")
+                    + (" + damping" if f.damping and r.state in damped_rows else "")
                     for r in rows)
     return FirstOrderSystem(name=name or variant_name(f), features=f, states=states, params=params,
                             rhs=rhs, A=A, sources=sources, jac_override=jac, A_jac=A_jac)

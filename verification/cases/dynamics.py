@@ -80,7 +80,7 @@ from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
 from ..references import dynamics as ref
 from ..registry import Case, Measurement, register, verify_command
-from . import dynamics_time
+from . import dynamics_damping, dynamics_time
 
 GP = ("Gregory & Paidoussis (1966) exact method (characteristic determinant), recomputed in "
       "verification.references.dynamics.cantilever_flutter")
@@ -786,6 +786,7 @@ def register_cases() -> None:
                   metric="relative difference", tolerance=1e-7, sense="at_most", quick=False,
                   tolerance_reason="see each record", compute=scr_planar_vs_3d_case))
     dynamics_time.register_cases()
+    dynamics_damping.register_cases()
     dynamics_waves.register_cases()
     dynamics_energy.register_cases()
 
