@@ -12,7 +12,7 @@ import analysis
 from analysis.linearise import dynamic_features, linear_problem, undamped_params
 from analysis.messages import SceneError
 from analysis.variant_choice import choose_damping
-from derivation import damping, ledger
+from derivation import damping, damping_checks, ledger
 from derivation.codegen import load_variant
 from derivation.features import PRESETS, Features, feature_words
 from derivation.first_order import build_system
@@ -52,7 +52,7 @@ def test_damping_is_a_dynamic_feature_and_seabed_damping_needs_the_seabed():
 @pytest.mark.parametrize("planar, bending", [(True, True), (False, True), (True, False), (False, False)],
                          ids=["planar rod", "3-D rod", "planar cable", "3-D cable"])
 def test_damping_enters_as_the_seeds_general_loads(planar, bending):
-    result = ledger.validate_entry(damping.general_form_entry(planar, bending))
+    result = ledger.validate_entry(damping_checks.general_form_entry(planar, bending))
     assert result.agree, result.detail
 
 
@@ -62,7 +62,7 @@ def test_the_check_sees_a_damping_without_its_moment(monkeypatch):
     monkeypatch.setattr(damping, "structural_damping", lambda v, omega: (-damping.c_Delta * v, 0 * omega))
     first_order.build_system.cache_clear()
     try:
-        result = ledger.check_entry(damping.general_form_entry(True, True))
+        result = ledger.check_entry(damping_checks.general_form_entry(True, True))
     finally:
         first_order.build_system.cache_clear()
     assert not result.agree
@@ -71,8 +71,8 @@ def test_the_check_sees_a_damping_without_its_moment(monkeypatch):
 def test_damping_is_in_f_not_in_A():
     """Delta, Theta and the seabed's damping are forces on the velocities (states): they enter f, and with
     it the Jacobian the integrator's Newton and the linearisation use; A (the w_t terms) is unchanged."""
-    damped = build_system(damping.damped_features(True))
-    plain = build_system(damping.damped_features(True, damping=()))
+    damped = build_system(damping_checks.damped_features(True))
+    plain = build_system(damping_checks.damped_features(True, damping=()))
     assert damped.A == plain.A
     assert {damping.c_Delta, damping.c_Theta, damping.c_seabed} <= damped.rhs.free_symbols
     assert not {damping.c_Delta, damping.c_Theta, damping.c_seabed} & plain.rhs.free_symbols
@@ -82,7 +82,7 @@ def test_damping_is_in_f_not_in_A():
 
 @pytest.fixture(scope="module")
 def damped_module(tmp_path_factory):
-    return load_variant(damping.damped_features(True), directory=tmp_path_factory.mktemp("damped"))
+    return load_variant(damping_checks.damped_features(True), directory=tmp_path_factory.mktemp("damped"))
 
 
 @pytest.mark.parametrize("side", ["in contact", "off the seabed"])
@@ -178,3 +178,16 @@ def test_seabed_closed_form_is_the_damped_oscillator():
     """Mode n of the pipe on the damped seabed: Re lambda = -c / (2 (m + J k^2)), J = m D^2/16."""
     m, D, L = cases.PIPE["mass"], cases.PIPE["diameter"], cases.PIPE["L"]
     assert cases.seabed_decay_rate(1) == pytest.approx(cases.SEABED_C / (2 * m * (1 + (D * math.pi / L) ** 2 / 16)))
+
+
+def test_simulate_runs_the_damped_scene_from_its_file(tmp_path):
+    """The scene file's damping reaches ``riser simulate``'s model (the API it runs): a short run of the
+    pipe on the damped seabed, started at rest, stays at rest and carries c_seabed in its variant."""
+    path = tmp_path / "pipe_on_seabed.toml"
+    path.write_text(cases.pipe_on_seabed_text() + "\n[dynamics]\nduration = 0.2\ntol = 1e-4\n", encoding="utf-8")
+    run = analysis.simulate_scene(analysis.load_scene(path))
+    assert run.success, run.message
+    assert "c_seabed" in run.module.PARAMS and "c_Delta" not in run.module.PARAMS
+    iy = run.module.STATE_INDEX["y"]
+    # at rest: the static state is an equilibrium of the damped model too (damping acts on velocities)
+    assert np.abs(run.states[-1][iy] - run.states[0][iy]).max() < 1e-9
