@@ -9,10 +9,12 @@ e = T/EA (II.13, C.21), the force balances
 
 the moment balance (EI Omega)_s + Q = J omega_t and the compatibility rows
 v_zeta,s - Omega v_xi = T_t/EA, v_xi,s + Omega v_zeta = (1 + e) omega, omega_s = Omega_t
-(drag, damping, moments and internal flow off: F_H = Delta = M_H = Theta = 0, c = 0) give
+(drag, moments and internal flow off: F_H = M_H = 0, c = 0; the damping of
+:mod:`derivation.damping` in D) give
 
-    d/dt E = [v . F + omega . M]_a^b - P_e,        P_e = integral e (zeta x F) . omega ds,
+    d/dt E = [v . F + omega . M]_a^b - P_e - D,    P_e = integral e (zeta x F) . omega ds,
 
+with D >= 0 the power of the structural and seabed damping (:func:`damping_power`), and
 with the energy (J) E = kinetic + rotary + strain + bending + torsion + weight, per unit
 unstretched length s:
 
@@ -224,6 +226,36 @@ def moment_defect_power(disc, t: float, w: np.ndarray, v: np.ndarray) -> float:
     return float(weights @ (u[st["T"]] / p["EA"] * arm))
 
 
+def damping_power(disc, t: float, w: np.ndarray, v: np.ndarray) -> float:
+    """D (W), the power the structural and seabed damping of the variant (:mod:`derivation.damping`)
+    take from the riser at the states w (N, P): the integral along s of c_Delta |v|^2 + c_Theta |omega|^2
+    + c_seabed y_t^2 where y < y_seabed, y_t = (C^T v)_y the vertical velocity (II.29); 0 without damping.
+    (-Delta . v - Theta . omega and the seabed's -F . R_t: each force is minus its coefficient times the
+    velocity it works on, so D >= 0.)  ``v`` is not used: the velocities are states."""
+    st, p_names = disc.module.STATE_INDEX, set(disc.module.PARAMS)
+    if not {"c_Delta", "c_Theta", "c_seabed"} & p_names:
+        return 0.0
+    _, weights, u, p = disc.gauss_states(t, w, v)
+    vel = [_row(u, st, n) for n in ("v_zeta", "v_xi", "v_eta")]
+    density = np.zeros(u.shape[1])
+    if "c_Delta" in p:
+        density = density + p["c_Delta"] * sum(x ** 2 for x in vel)
+    if "c_Theta" in p:
+        density = density + p["c_Theta"] * sum(_row(u, st, f"omega_{a}") ** 2 for a in ("zeta", "xi", "eta"))
+    if "c_seabed" in p:
+        angles = [_row(u, st, a) for a in _ANGLES]
+        y_t = np.array([rotation(*abc)[:, 1] @ np.array(vv) for abc, vv in zip(zip(*angles), zip(*vel))])
+        density = density + p["c_seabed"] * np.where(u[st["y"]] < p["y_seabed"], y_t ** 2, 0.0)
+    return float(weights @ density)
+
+
+def damping_work_increment(disc, t0: float, w0: np.ndarray, t1: float, w1: np.ndarray) -> float:
+    """The energy (J) the damping takes over one step: (t1 - t0) D at the mean state (as
+    :func:`defect_work_increment`)."""
+    dt = t1 - t0
+    return dt * damping_power(disc, 0.5 * (t0 + t1), 0.5 * (w0 + w1), (w1 - w0) / dt)
+
+
 def defect_work_increment(disc, t0: float, w0: np.ndarray, t1: float, w1: np.ndarray) -> float:
     """The work (J) of P_e over one step from (t0, w0) to (t1, w1), states (N, P): (t1 - t0) P_e at the mean
     state (w0 + w1)/2 with the mean rate (w1 - w0)/(t1 - t0) (the midpoint rule's state and rate at
@@ -253,6 +285,9 @@ class EnergyBalance:
         E(t_k).
     end_work, defect_work : list of float
         integral_0^t_k of end_power dt and of P_e dt (J).
+    damping_work : list of float
+        integral_0^t_k of D dt (J), the energy the structural and seabed damping took
+        (:func:`damping_power`; zeros without damping).
     """
 
     disc: object
@@ -260,6 +295,7 @@ class EnergyBalance:
     parts: list = dataclasses.field(default_factory=list)
     end_work: list = dataclasses.field(default_factory=list)
     defect_work: list = dataclasses.field(default_factory=list)
+    damping_work: list = dataclasses.field(default_factory=list)
     _last: tuple | None = None
 
     def __call__(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
@@ -267,11 +303,13 @@ class EnergyBalance:
         if self._last is None:
             self.end_work.append(0.0)
             self.defect_work.append(0.0)
+            self.damping_work.append(0.0)
         else:
             t0, w0 = self._last
             dt = t - t0
             self.end_work.append(self.end_work[-1] + end_work_increment(self.disc, w0, w))
             self.defect_work.append(self.defect_work[-1] + defect_work_increment(self.disc, t0, w0, t, w))
+            self.damping_work.append(self.damping_work[-1] + damping_work_increment(self.disc, t0, w0, t, w))
         self._last = (t, w.copy())
         self.times.append(t)
         self.parts.append(energy(self.disc, t, w, v))
@@ -284,11 +322,12 @@ class EnergyBalance:
         out["total"] = np.array([x.total for x in self.parts])
         out["end_work"] = np.array(self.end_work)
         out["defect_work"] = np.array(self.defect_work)
+        out["damping_work"] = np.array(self.damping_work)
         return out
 
     def change(self, balanced: bool = False) -> np.ndarray:
-        """E(t) - E(0) - end work (K,) (J); with ``balanced`` also + the work of P_e (the model's own
-        balance, zero up to the discretisation)."""
+        """E(t) - E(0) - end work (K,) (J); with ``balanced`` also + the work of P_e and + the energy the
+        damping took (the model's own balance, zero up to the discretisation)."""
         a = self.arrays()
         out = a["total"] - a["total"][0] - a["end_work"]
-        return out + a["defect_work"] if balanced else out
+        return out + a["defect_work"] + a["damping_work"] if balanced else out
