@@ -234,3 +234,27 @@ def test_the_energy_the_damping_takes_closes_the_balance(which):
     assert lost > 0.0
     assert coarse < 2e-3
     assert abs(math.log2(coarse / fine) - 2.0) < 0.1
+
+
+def test_damped_variant_is_generated_reproducibly_with_its_banner():
+    """The same bytes twice in this process and once under another hash seed, with the banner that
+    records the derivation hash (``riser derive`` / ``load_variant`` write exactly this)."""
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from derivation import codegen
+    from derivation.banner import split_banner
+
+    root = Path(__file__).resolve().parents[1]
+    system = build_system(damping_checks.damped_features(True))
+    first = codegen.generate_source(system)
+    assert codegen.generate_source(system) == first
+    fields, _ = split_banner(first)
+    assert fields is not None and fields["derivation-hash"] == system.signature()
+    code = ("import sys; from derivation import codegen, damping_checks; "
+            "from derivation.first_order import build_system; "
+            "sys.stdout.write(codegen.generate_source(build_system(damping_checks.damped_features(True))))")
+    out = subprocess.run([sys.executable, "-c", code], cwd=root, capture_output=True, check=True,
+                         env={"PYTHONHASHSEED": "4321", "PATH": "", "PYTHONPATH": str(root)}).stdout
+    assert out.decode("utf-8") == first
