@@ -193,33 +193,6 @@ def test_simulate_runs_the_damped_scene_from_its_file(tmp_path):
     assert np.abs(run.states[-1][iy] - run.states[0][iy]).max() < 1e-9
 
 
-def _energy_remainder(text: str, amplitude: float, steps_per_period: int) -> tuple[float, float]:
-    """Mode 1 of the scene, two periods at rho_inf = 1 with a fixed step: (max_t |balance| / energy the
-    damping took, that energy), the balance E(t) - E(0) - end work + work of P_e + damping work
-    (analysis.energy.EnergyBalance)."""
-    from analysis.energy import EnergyBalance
-    from solvers.dynamics import integrate
-    from verification.builders import oscillations as osc
-
-    scene = analysis.parse_scene(osc.with_dynamics(text, rho_inf=1.0, order=6), "energy.toml")
-    statics = analysis.solve_scene(scene)
-    modes = analysis.scene_modes(scene, n_modes=2, static=statics)
-    lam, period = complex(modes.modes[0].eigenvalue), modes.modes[0].period
-    settings = analysis.simulation_settings(scene, 2 * period)
-    setup = analysis.dynamic_setup(scene, statics, settings)
-    rest, s = osc.rest_state(setup, setup.mesh, settings.order)
-    w1 = modes.state(0, s)
-    balance = EnergyBalance(setup.discretisation)
-    steps = 2 * steps_per_period
-    run = integrate(setup.problem, setup.mesh, rest + amplitude * w1.real, settings.duration,
-                    v0=amplitude * (lam * w1).real, order=settings.order, rho_inf=1.0, dt=settings.duration / steps,
-                    adaptive=False, settle=setup.at_rest, output_times=[0.0], observer=balance,
-                    step_observer=balance, max_steps=steps + 1)
-    assert run.success, run.message
-    lost = balance.arrays()["damping_work"][-1]
-    return float(np.abs(balance.change(balanced=True)).max() / lost), float(lost)
-
-
 @pytest.mark.parametrize("which", ["structural", "seabed"])
 def test_the_energy_the_damping_takes_closes_the_balance(which):
     """d/dt E = end power - P_e - D (analysis.energy): on the midpoint rule (rho_inf = 1) the balance with the
@@ -229,8 +202,8 @@ def test_the_energy_the_damping_takes_closes_the_balance(which):
     of the dissipated energy at every step size)."""
     text, amplitude = ((cases.damped_beam_text(), 1e-3) if which == "structural"
                        else (cases.pipe_on_seabed_text(), cases.PIPE_AMPLITUDE))
-    coarse, lost = _energy_remainder(text, amplitude, 100)
-    fine, _ = _energy_remainder(text, amplitude, 200)
+    coarse, lost = cases.energy_remainder(text, amplitude, 100)
+    fine, _ = cases.energy_remainder(text, amplitude, 200)
     assert lost > 0.0
     assert coarse < 2e-3
     assert abs(math.log2(coarse / fine) - 2.0) < 0.1

@@ -29,17 +29,24 @@ Cases
     that rate.  The pipe is nearly neutrally buoyant so that its static sag into the soil,
     whose slope couples a horizontal motion the seabed does not damp, is small (module
     constants).
+
+Both cases also close the energy balance d/dt E = end power - P_e - D with the damping's
+power D (:func:`energy_remainder`, :mod:`analysis.energy`) at the midpoint rule's second order.
 """
 from __future__ import annotations
 
 import functools
 import math
 
+import numpy as np
+
 import analysis
+from analysis.energy import EnergyBalance
+from solvers.dynamics import integrate
 
 from ..builders import oscillations as osc
 from ..builders import user_path as up
-from ..registry import Case, Measurement, register
+from ..registry import Case, Measurement, register, verify_command
 from .dynamics_time import BEAM, BEAM_AMPLITUDE, _details, measured
 
 #: Mass-proportional damping of the beam, a (1/s): zeta = a / (2 |lambda|) = 0.028 in mode 1
@@ -87,6 +94,17 @@ DECAY_RTOL = 1e-3
 DECAY_REASON = ("the scheme's own error of the decay rate at the steps taken (1.5e-4 to 8e-4 of Re lambda, "
                 "predicted from the amplification matrix and reported) and the rest (<= 1e-4: the residual record) "
                 "hold inside; no damping, or a damping of a wrong factor, is off by O(1)")
+#: The energy balance d/dt E = end power - P_e - D (analysis.energy, D the damping's power) on the midpoint
+#: rule (rho_inf = 1, fixed steps): two periods of mode 1 at these steps per period.
+ENERGY_PERIODS = 2.0
+ENERGY_STEPS = (100, 200)
+ENERGY_REMAINDER_TOL = 2e-3
+ENERGY_REMAINDER_REASON = ("the midpoint rule's O((omega dt)^2) error of the balance at omega dt = 0.063: measured "
+                           "1.2e-3 (beam) and 3.7e-4 (pipe) of the dissipated energy; a power D off by any factor "
+                           "leaves O(1) of the dissipated energy at every step")
+ENERGY_ORDER_TOL = 0.1
+ENERGY_ORDER_REASON = ("the scheme's second order, its next term (omega dt)^2 ~ 4e-3 smaller; a balance missing a "
+                       "term would not fall with dt (order ~0); measured 2.00 (beam) and 1.98 (pipe)")
 RESIDUAL_TOL = 1e-4
 RESIDUAL_REASON = ("what is left after the scheme's predicted error: the order-6 collocation's spatial error of "
                    "Re lambda, the amplitude's nonlinearity ((eps/L)^2 ~ 1e-8 for the beam; for the pipe on the "
@@ -162,6 +180,48 @@ def pipe_run() -> osc.FreeOscillation:
     return osc.free_oscillation(scene, PIPE_AMPLITUDE, DAMPED_PERIODS, mode=0, n_modes=MODES_COMPARED)
 
 
+@functools.lru_cache(maxsize=None)
+def energy_remainder(text: str, amplitude: float, steps_per_period: int) -> tuple[float, float]:
+    """Mode 1 of the scene ``text``, two periods at rho_inf = 1 with the fixed step T_1 / ``steps_per_period``:
+    (max_t |balance| / the energy the damping took, that energy [J]), the balance E(t) - E(0) - end work +
+    work of P_e + damping work (:meth:`analysis.energy.EnergyBalance.change`)."""
+    scene = analysis.parse_scene(osc.with_dynamics(text, rho_inf=1.0, order=DAMPED_DYNAMICS["order"]), "energy.toml")
+    statics = analysis.solve_scene(scene)
+    modes = analysis.scene_modes(scene, n_modes=2, static=statics)
+    lam, period = complex(modes.modes[0].eigenvalue), modes.modes[0].period
+    settings = analysis.simulation_settings(scene, ENERGY_PERIODS * period)
+    setup = analysis.dynamic_setup(scene, statics, settings)
+    rest, s = osc.rest_state(setup, setup.mesh, settings.order)
+    w1 = modes.state(0, s)
+    balance = EnergyBalance(setup.discretisation)
+    steps = int(round(ENERGY_PERIODS * steps_per_period))
+    run = integrate(setup.problem, setup.mesh, rest + amplitude * w1.real, settings.duration,
+                    v0=amplitude * (lam * w1).real, order=settings.order, rho_inf=1.0, dt=settings.duration / steps,
+                    adaptive=False, settle=setup.at_rest, output_times=[0.0], observer=balance,
+                    step_observer=balance, max_steps=steps + 1)
+    if not run.success:
+        raise RuntimeError(f"{scene.name}: the energy run failed: {run.message}")
+    lost = float(balance.arrays()["damping_work"][-1])
+    return float(np.abs(balance.change(balanced=True)).max() / lost), lost
+
+
+def _energy_records(name: str, text: str, amplitude: float, variant: str) -> list[Measurement]:
+    """The energy balance with the damping's power: its remainder at ENERGY_STEPS[0] steps per period and the
+    observed order between ENERGY_STEPS."""
+    (coarse, lost), (fine, _) = (energy_remainder(text, amplitude, n) for n in ENERGY_STEPS)
+    order = math.log2(coarse / fine)
+    details = {"remainder_coarse": coarse, "remainder_fine": fine, "dissipated_J": lost,
+               "steps_per_period": list(ENERGY_STEPS), "command": verify_command(name)}
+    return [Measurement(value=coarse, reference=0.0, variant=variant, units="",
+                        metric=f"energy balance remainder / dissipated energy, {ENERGY_STEPS[0]} steps per period",
+                        tolerance=ENERGY_REMAINDER_TOL, sense="at_most", relative=False,
+                        details={**details, "tolerance_reason": ENERGY_REMAINDER_REASON}),
+            Measurement(value=order, reference=2.0, variant=variant, units="",
+                        metric="observed order of the energy balance with the damping's power",
+                        tolerance=ENERGY_ORDER_TOL, relative=False,
+                        details={**details, "tolerance_reason": ENERGY_ORDER_REASON})]
+
+
 def _decay_records(name: str, run: osc.FreeOscillation, m: dict, extra: dict) -> list[Measurement]:
     """The damping ratio of the free oscillation against ``riser modes``'s, and its residual after the scheme's."""
     variant = run.setup.module.NAME
@@ -205,7 +265,8 @@ def structural_damping_case() -> list[Measurement]:
              "c_Theta_N_s": BEAM_ALPHA * rotary_inertia(BEAM["mass"], BEAM_DIAMETER)}
     out = _eigenvalue_records(name, run, m, lambda n: -0.5 * BEAM_ALPHA, PROPORTIONAL_RTOL, PROPORTIONAL_REASON,
                               "-a/2 (mass-proportional damping)")
-    return out + _decay_records(name, run, m, extra)
+    energy = _energy_records(name, damped_beam_text(), BEAM_AMPLITUDE, run.setup.module.NAME)
+    return out + _decay_records(name, run, m, extra) + energy
 
 
 def seabed_damping_case() -> list[Measurement]:
@@ -218,7 +279,8 @@ def seabed_damping_case() -> list[Measurement]:
              "sigma_vs_closed_form": m["sigma"] / -seabed_decay_rate(1) - 1.0}
     out = _eigenvalue_records(name, run, m, lambda n: -seabed_decay_rate(n), SEABED_RTOL, SEABED_REASON,
                               "-c/(2 (m + J k^2)) (damped elastic foundation)")
-    return out + _decay_records(name, run, m, extra)
+    energy = _energy_records(name, pipe_on_seabed_text(), PIPE_AMPLITUDE, run.setup.module.NAME)
+    return out + _decay_records(name, run, m, extra) + energy
 
 
 def register_cases() -> None:
