@@ -21,7 +21,10 @@ the names listed in :data:`__all__`.  Stages of an analysis, each a module:
    :class:`SceneModes`, :func:`trace_scene` -> :class:`SceneTrace`);
 5. report: profiles and summaries (:mod:`analysis.quantities`), printed text
    (:mod:`analysis.summaries`), files (:mod:`analysis.output`; JSON through
-   :mod:`analysis.jsonio`).
+   :mod:`analysis.jsonio`);
+6. sweep: a sweep file (:mod:`analysis.sweep_file`) -> every case on Dask
+   (:mod:`analysis.sweep`, cached by the provenance hashes of
+   :mod:`analysis.provenance`) -> a table, plots and a page (:mod:`analysis.sweep_output`).
 
 Nothing here imports SymPy: a variant that was never generated is derived on
 demand (:func:`derivation.codegen.load_variant`) and cached, and every later
@@ -79,6 +82,12 @@ _API = {
     "write_outputs": "output", "write_branch": "output", "write_modes": "output", "write_json": "output",
     "modes_document": "output", "stale_files": "output",
     "to_json": "jsonio", "json_ready": "jsonio",
+    # sweeps of scene values (scenes/SWEEPS.md)
+    "Sweep": "sweep_file", "Vary": "sweep_file", "load_sweep": "sweep_file", "sweep_from_raw": "sweep_file",
+    "case_scene": "sweep_file", "run_sweep": "sweep", "run_case": "sweep", "SweepRun": "sweep",
+    "sweep_table": "sweep_output", "write_sweep": "sweep_output", "format_sweep": "sweep_output",
+    "sweep_summary": "sweep_output",
+    "code_hash": "provenance", "derivation_hash": "provenance",
 }
 
 __all__ = sorted(_API)

@@ -8,9 +8,9 @@ Subcommands
     The equation ledger as an aligned table, or as JSON records.
 ``riser report [--out DIR] [--open]``
     Build the self-contained HTML verification report.
-``riser solve SCENE.toml ...``, ``riser modes SCENE.toml ...``, ``riser verify ...``
+``riser solve SCENE.toml ...``, ``riser modes SCENE.toml ...``, ``riser sweep SWEEP.toml ...``, ``riser verify ...``
     In their own modules (:mod:`riser.cmd_solve`, :mod:`riser.cmd_modes`,
-    :mod:`riser.cmd_verify`), each over the analysis API (:mod:`analysis`) or
+    :mod:`riser.cmd_sweep`, :mod:`riser.cmd_verify`), each over the analysis API (:mod:`analysis`) or
     the verification runner.
 ``riser bench statics|codegen|hard|modes``
     Run a benchmark's ``main()`` (``verification.bench.statics``, ``.codegen``,
@@ -210,7 +210,7 @@ def cmd_report(args: argparse.Namespace, out: TextIO) -> int:
 
 
 #: Subcommands defined in ``riser/cmd_<name>.py`` (see :func:`build_parser`).
-PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "simulate", "verify")
+PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "simulate", "sweep", "verify")
 
 #: ``riser bench NAME`` -> the module whose ``main()`` it runs.
 BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",

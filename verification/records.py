@@ -16,22 +16,15 @@ Each record carries two provenance hashes:
 from __future__ import annotations
 
 import dataclasses
-import hashlib
 import json
 import math
 from pathlib import Path
 from typing import Iterable
 
 from analysis.jsonio import number, to_json
-
-#: The project root (the folder holding derivation/, generated/, ...).
-ROOT = Path(__file__).resolve().parents[1]
-
-#: Folders whose sources make up the code hash, in data-flow order.
-CODE_FOLDERS = ("derivation", "generated", "solvers", "analysis", "verification")
-
-#: File patterns counted as source.
-SOURCE_PATTERNS = ("*.py", "*.j2")
+# The hashes live in the analysis layer, so that a sweep's cache (analysis.sweep) is keyed as the records are.
+from analysis.provenance import (CODE_FOLDERS, ROOT, SOURCE_PATTERNS, code_hash, derivation_hash,  # noqa: F401
+                                 derivation_hashes, source_files)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -128,46 +121,6 @@ def read_records(path: str | Path) -> list[Record]:
     """The records of a JSON Lines file written by :func:`write_records` (blank lines skipped)."""
     text = Path(path).read_text(encoding="utf-8")
     return [Record.from_json(line) for line in text.splitlines() if line.strip()]
-
-
-# --------------------------------------------------------------------------- #
-# provenance                                                                  #
-# --------------------------------------------------------------------------- #
-def source_files(root: Path = ROOT) -> list[Path]:
-    """The source files of :data:`CODE_FOLDERS` under ``root``, sorted by relative path."""
-    files: set[Path] = set()
-    for folder in CODE_FOLDERS:
-        for pattern in SOURCE_PATTERNS:
-            files.update(p for p in (root / folder).rglob(pattern)
-                         if "__pycache__" not in p.parts and p.is_file())
-    return sorted(files, key=lambda p: p.relative_to(root).as_posix())
-
-
-def code_hash(root: Path = ROOT) -> str:
-    """sha256 (hex) over the relative path and bytes of every :func:`source_files` file."""
-    h = hashlib.sha256()
-    for path in source_files(root):
-        h.update(path.relative_to(root).as_posix().encode())
-        h.update(b"\0")
-        h.update(path.read_bytes())
-        h.update(b"\0")
-    return h.hexdigest()
-
-
-def derivation_hashes() -> dict[str, str]:
-    """Variant name -> DERIVATION_HASH of every generated module (``generated.VARIANTS``)."""
-    import generated
-    return {name: generated.load(name).DERIVATION_HASH for name in sorted(generated.VARIANTS)}
-
-
-def derivation_hash(variant: str | None = None) -> str:
-    """The DERIVATION_HASH of ``variant``'s generated module; for a variant that is not
-    a generated one (or None), sha256 over the sorted ``name:hash`` lines of all of them."""
-    hashes = derivation_hashes()
-    if variant in hashes:
-        return hashes[variant]
-    joined = "".join(f"{name}:{value}\n" for name, value in sorted(hashes.items()))
-    return hashlib.sha256(joined.encode()).hexdigest()
 
 
 #: How a value is judged against its reference (:func:`within_tolerance`).

@@ -1,0 +1,268 @@
+"""The sweep engine: every case of a :class:`~analysis.sweep_file.Sweep` on Dask, cached by its hash.
+
+Each case is the base scene with the varied values set (:func:`analysis.sweep_file.case_scene`,
+so every value passes the scene's validation), solved by the same
+:func:`analysis.statics.solve_scene` as ``riser solve``, its outputs the
+continuation's monitored outputs (:func:`analysis.continuation.step_outputs`,
+from the continuous solution).  A case is solved from the scene's own initial
+guess, never from a neighbour's solution, so that its row does not depend on
+which worker took it or in which order.
+
+A row is kept in ``<out>/cases/<key>.json`` as soon as it arrives, ``key`` the
+sha256 of (base scene TOML, analysis, outputs, the case's values, code hash,
+derivation hash) -- the hashes of the verification records
+(:mod:`analysis.provenance`) -- so that a sweep that was stopped starts again
+where it was, and a case whose inputs and code have not changed is not
+computed again.
+
+Where the cases run: a ``dask.distributed.LocalCluster`` of worker processes
+on this machine (default), an existing scheduler (``scheduler=ADDRESS``), a
+client the caller made (``client=``), or this process one case after another
+(``serial=True``).  Nothing else differs between them.
+"""
+from __future__ import annotations
+
+import dataclasses
+import hashlib
+import json
+import os
+import time
+from pathlib import Path
+from typing import Any, Callable, Mapping
+
+from .jsonio import to_json
+from .messages import SceneError
+from .provenance import code_hash, derivation_hash
+from .sweep_file import Sweep, case_scene
+
+#: Folder of the per-case rows inside the output folder.
+CASES = "cases"
+
+#: Status of a row: solved; the solver did not converge; the scene rejected the values; the case raised.
+STATUSES = ("ok", "failed", "invalid", "error")
+
+
+@dataclasses.dataclass(frozen=True)
+class CaseTask:
+    """What a worker needs for one case (small, picklable: the raw TOML, not the Scene)."""
+
+    index: int
+    key: str
+    base_raw: Mapping[str, Any]
+    label: str
+    paths: tuple
+    values: tuple
+    outputs: tuple
+
+
+def _worker_name() -> str:
+    """The dask worker's name, or ``local`` outside a worker."""
+    try:
+        from distributed import get_worker
+        return str(get_worker().name)
+    except (ImportError, ValueError):
+        return "local"
+
+
+def _one_line(exc: BaseException) -> str:
+    text = " ".join(str(exc).split())
+    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
+
+
+def run_case(task: CaseTask) -> dict:
+    """Solve one case; always returns its row (a failure or an exception is a status and a reason).
+
+    Returns
+    -------
+    dict
+        ``case``, ``key``, the output names (NaN when not solved), ``status``
+        (one of :data:`STATUSES`), ``reason`` ("" when ok), ``wall_time_s``, ``worker``.
+    """
+    from .continuation import step_outputs
+    from .statics import solve_scene
+
+    started = time.perf_counter()
+    outputs = {name: float("nan") for name in task.outputs}
+    status, reason = "ok", ""
+    try:
+        scene = case_scene(task.base_raw, task.label, task.paths, task.values)
+        solution = solve_scene(scene)
+        if solution.result.success:
+            values, _ = step_outputs(solution.setup, solution.result.sol, scene.solver.output.points)
+            outputs = {name: float(values[name]) for name in task.outputs}
+        else:
+            status, reason = "failed", " ".join(str(solution.result.message).split())
+    except SceneError as exc:
+        status, reason = "invalid", " ".join(str(exc).split())
+    except Exception as exc:  # noqa: BLE001 -- a case that raises is a row, never the end of the sweep
+        status, reason = "error", _one_line(exc)
+    return {"case": task.index, "key": task.key, **outputs, "status": status, "reason": reason,
+            "wall_time_s": time.perf_counter() - started, "worker": _worker_name()}
+
+
+def case_key(sweep: Sweep, values: tuple, source_hash: str, derivation: str) -> str:
+    """sha256 (hex) of (base scene TOML, analysis, outputs, the case's values, code hash, derivation hash)."""
+    payload = to_json({"base": sweep.base.raw, "analysis": sweep.analysis, "outputs": list(sweep.outputs),
+                       "values": {v.path.text: x for v, x in zip(sweep.vary, values)},
+                       "code_hash": source_hash, "derivation_hash": derivation}, sort_keys=True)
+    return hashlib.sha256(payload.encode()).hexdigest()
+
+
+def tasks(sweep: Sweep) -> list[CaseTask]:
+    """One :class:`CaseTask` per case, in case order."""
+    source, derivation = code_hash(), derivation_hash(None)
+    paths = tuple(v.path for v in sweep.vary)
+    return [CaseTask(i, case_key(sweep, values, source, derivation), sweep.base.raw, sweep.base.path, paths, values,
+                     sweep.outputs) for i, values in enumerate(sweep.cases())]
+
+
+def _cache_file(out_dir: Path, key: str) -> Path:
+    return out_dir / CASES / f"{key}.json"
+
+
+def cached_row(out_dir: Path, key: str) -> dict | None:
+    """The kept row of ``key``, or None (none, or unreadable: then it is computed again)."""
+    path = _cache_file(out_dir, key)
+    if not path.is_file():
+        return None
+    try:
+        row = json.loads(path.read_text(encoding="utf-8"))
+    except (ValueError, OSError):
+        return None
+    return row if isinstance(row, dict) and row.get("key") == key else None
+
+
+def keep_row(out_dir: Path, row: dict) -> None:
+    """Write ``row`` to its cache file (atomically: a stopped sweep never leaves half a row)."""
+    path = _cache_file(out_dir, row["key"])
+    path.parent.mkdir(parents=True, exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp")
+    tmp.write_text(to_json(row, sort_keys=True), encoding="utf-8")
+    tmp.replace(path)
+
+
+@dataclasses.dataclass
+class SweepRun:
+    """The outcome of :func:`run_sweep`.
+
+    Attributes
+    ----------
+    sweep : Sweep
+    rows : list of dict
+        One per case, in case order, with the varied values under their key names.
+    computed : int
+        Cases computed in this run (the rest were read from the cache).
+    where : str
+        Where the cases ran (``serial``, ``LocalCluster (N workers)``, the scheduler's address).
+    wall_time_s : float
+    """
+
+    sweep: Sweep
+    rows: list
+    computed: int
+    where: str
+    wall_time_s: float
+
+    def counts(self) -> dict[str, int]:
+        return {s: sum(r["status"] == s for r in self.rows) for s in STATUSES}
+
+
+def _with_inputs(sweep: Sweep, task: CaseTask, row: dict) -> dict:
+    """The row with the varied values first, under the names the sweep file gives them."""
+    return {"case": task.index, **dict(zip(sweep.keys, task.values)),
+            **{k: v for k, v in row.items() if k != "case"}}
+
+
+def _lost_row(task: CaseTask, exc: BaseException) -> dict:
+    """The row of a case whose worker raised outside :func:`run_case` (a lost worker): not cached."""
+    return {"case": task.index, "key": task.key, **{n: float("nan") for n in task.outputs}, "status": "error",
+            "reason": _one_line(exc), "wall_time_s": float("nan"), "worker": ""}
+
+
+def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None, workers: int | None = None,
+              client=None, serial: bool = False,
+              progress: Callable[[dict, int], None] | None = None) -> SweepRun:
+    """Run every case of ``sweep`` not already in ``out_dir``'s cache; the rows of all of them.
+
+    Parameters
+    ----------
+    sweep : Sweep
+    out_dir : path
+        The cache ``<out_dir>/cases/`` is read and written.
+    scheduler : str, optional
+        Address of a running ``dask.distributed`` scheduler (``tcp://host:8786``).
+    workers : int, optional
+        Worker processes of the default LocalCluster (default: the machine's cores).
+    client : distributed.Client, optional
+        A client to use as it is (the caller closes it).
+    serial : bool
+        Run the cases in this process, one after another (no Dask).
+    progress : callable (row, remaining), optional
+        Called once per finished case (cached ones first).
+
+    Returns
+    -------
+    SweepRun
+        Rows in case order, whatever order the workers finished them in.
+    """
+    started = time.perf_counter()
+    out = Path(out_dir)
+    report = progress or (lambda row, remaining: None)
+    todo = tasks(sweep)
+    rows: dict[int, dict] = {}
+    missing = []
+    for task in todo:
+        row = cached_row(out, task.key)
+        if row is None:
+            missing.append(task)
+        else:
+            rows[task.index] = _with_inputs(sweep, task, row)
+            report(rows[task.index], len(todo) - len(rows))
+
+    def finish(task: CaseTask, row: dict, keep: bool) -> None:
+        if keep:
+            keep_row(out, row)
+        rows[task.index] = _with_inputs(sweep, task, row)
+        report(rows[task.index], len(todo) - len(rows))
+
+    if not missing:
+        where = "nowhere (every case from the cache)"
+    elif serial:
+        where = "serial"
+        for task in missing:
+            finish(task, run_case(task), True)
+    else:
+        where = _run_dask(missing, finish, scheduler, workers, client)
+    ordered = [rows[i] for i in range(len(todo))]
+    return SweepRun(sweep, ordered, len(missing), where, time.perf_counter() - started)
+
+
+def _run_dask(missing: list, finish, scheduler: str | None, workers: int | None, client) -> str:
+    """Submit the cases to a Dask client and hand each row to ``finish`` as it arrives; where they ran."""
+    from distributed import Client, LocalCluster, as_completed
+
+    own_cluster = own_client = None
+    if client is None:
+        if scheduler is not None:
+            client = own_client = Client(scheduler)
+        else:
+            n = workers or os.cpu_count() or 1
+            # one thread per worker process: the solves are NumPy-bound and hold the GIL between calls
+            own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+            client = own_client = Client(own_cluster)
+    where = scheduler or (f"LocalCluster ({len(client.scheduler_info()['workers'])} workers)")
+    try:
+        futures = {client.submit(run_case, task, key=f"riser-case-{task.key}", pure=False): task
+                   for task in missing}
+        for future in as_completed(futures):
+            task = futures[future]
+            if future.status == "finished":
+                finish(task, future.result(), True)
+            else:
+                finish(task, _lost_row(task, future.exception()), False)
+    finally:
+        if own_client is not None:
+            own_client.close()
+        if own_cluster is not None:
+            own_cluster.close()
+    return where

@@ -1,0 +1,226 @@
+"""Sweep files: TOML text -> a validated :class:`Sweep` (the base scene, the varied keys, the cases).
+
+A sweep names a base scene, optionally changes it (``[patch]``, merged into
+its TOML), and varies one or more scene values by their key paths
+(:mod:`analysis.keypaths`, the ones ``riser solve --continue`` takes), each
+over a list of values or a linear or logarithmic range; the keys are combined
+as a grid (every combination) or zipped (the i-th value of every key).  The
+format is documented key by key in ``scenes/SWEEPS.md``; every problem is a
+one-line :class:`~analysis.messages.SceneError` naming the key, as for scenes.
+"""
+from __future__ import annotations
+
+import copy
+import dataclasses
+import itertools
+from pathlib import Path
+from typing import Any, Mapping
+
+import numpy as np
+
+from .keypaths import KeyPath, resolve_key_path
+from .messages import SceneError, Where, did_you_mean, show
+from .reader import _read_table, parse_raw, read_scene_text, scene_from_raw
+from .scene import Scene
+from .schema import MONITOR_OUTPUTS, REQUIRED, _k
+
+#: The analyses a sweep can run per case.
+ANALYSES = ("statics",)
+
+#: How the varied keys are combined.
+COMBINE = ("grid", "zip")
+
+RANGE_KEYS = (
+    _k("start", "number", default=REQUIRED, doc="first value (unit of the key)"),
+    _k("stop", "number", default=REQUIRED, doc="last value, included (unit of the key)"),
+    _k("num", "integer", "1", REQUIRED, "positive", "number of values"),
+    _k("spacing", "choice", default="linear", choices=("linear", "log"),
+       doc="equal steps (linear) or equal ratios (log) from start to stop"),
+)
+
+VARY_KEYS = (
+    _k("key", "text", default=REQUIRED, doc="key path of the scene value varied, e.g. ends.top.x"),
+    _k("values", "numbers", default=None, doc="the values (unit of the key)"),
+    _k("range", "table", keys=RANGE_KEYS, doc="a range of values instead of a list"),
+)
+
+SWEEP_KEYS = (
+    _k("base", "text", default=REQUIRED, doc="the base scene file, relative to the sweep file"),
+    _k("analysis", "choice", default="statics", choices=ANALYSES, doc="the analysis run per case"),
+    _k("combine", "choice", default="grid", choices=COMBINE,
+       doc="every combination of the values (grid) or the i-th value of every key (zip)"),
+    _k("outputs", "outputs", default=("top_T_N",), doc="the outputs kept per case"),
+    _k("patch", "patch", default=None, doc="TOML merged into the base scene before the cases are made"),
+    _k("vary", "tables", default=REQUIRED, keys=VARY_KEYS, doc="the varied keys, [[vary]] tables"),
+)
+
+#: Keys of the sweep file that the generic table reader does not know (checked here).
+_OWN_KINDS = ("outputs", "patch")
+
+
+@dataclasses.dataclass(frozen=True)
+class Vary:
+    """One varied key.
+
+    Attributes
+    ----------
+    name : str
+        The key path as the sweep file writes it (the table's column name).
+    path : KeyPath
+        The resolved key path.
+    values : tuple of float
+        Its values, in the key's SI unit.
+    spacing : str
+        ``"linear"`` or ``"log"`` (how the plots scale the axis).
+    """
+
+    name: str
+    path: KeyPath
+    values: tuple
+    spacing: str = "linear"
+
+
+@dataclasses.dataclass(frozen=True)
+class Sweep:
+    """A validated sweep file.
+
+    Attributes
+    ----------
+    label : str
+        The sweep file's path, for messages.
+    name : str
+        The file's stem (the default results folder, ``results/<name>/``).
+    base : Scene
+        The base scene, patched.
+    analysis : str
+    combine : str
+    outputs : tuple of str
+        Names from :data:`analysis.schema.MONITOR_OUTPUTS`.
+    vary : tuple of Vary
+    """
+
+    label: str
+    name: str
+    base: Scene
+    analysis: str
+    combine: str
+    outputs: tuple
+    vary: tuple
+
+    def cases(self) -> list[tuple[float, ...]]:
+        """The value of every varied key per case, in case order (C, K): a grid varies the last key fastest."""
+        lists = [v.values for v in self.vary]
+        if self.combine == "zip":
+            return [tuple(vals) for vals in zip(*lists)]
+        return [tuple(vals) for vals in itertools.product(*lists)]
+
+    @property
+    def keys(self) -> tuple[str, ...]:
+        return tuple(v.name for v in self.vary)
+
+
+def case_scene(base_raw: Mapping[str, Any], label: str, paths: tuple, values: tuple) -> Scene:
+    """The base scene's TOML with each key path set to its value, read again (every value validated).
+
+    Raises
+    ------
+    SceneError
+        The scene is invalid with these values (one line naming the key).
+    """
+    raw = dict(base_raw)
+    for path, value in zip(paths, values):
+        raw = path.with_value(raw, value)
+    return scene_from_raw(raw, label)
+
+
+def _outputs(value: Any, where: Where) -> tuple:
+    if value is None:
+        return ("top_T_N",)
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+        raise where.error("outputs", f"expected a non-empty list of output names, got {show(value)}")
+    for name in value:
+        if name not in MONITOR_OUTPUTS:
+            raise where.error("outputs", f"unknown output {show(name)}{did_you_mean(name, MONITOR_OUTPUTS)}; "
+                                         f"expected names from: {', '.join(MONITOR_OUTPUTS)}")
+    if len(set(value)) != len(value):
+        raise where.error("outputs", f"an output is named twice in {show(value)}")
+    return tuple(value)
+
+
+def _merged(raw: dict, patch: Mapping[str, Any]) -> dict:
+    """``raw`` with the tables of ``patch`` merged in (a patch value replaces the value it names)."""
+    out = copy.deepcopy(raw)
+    for key, value in patch.items():
+        if isinstance(value, dict) and isinstance(out.get(key), dict):
+            out[key] = _merged(out[key], value)
+        else:
+            out[key] = copy.deepcopy(value)
+    return out
+
+
+def _base_scene(base: str, patch: Any, label: str, where: Where) -> Scene:
+    """The base scene (relative to the sweep file), with the patch merged into its TOML."""
+    path = Path(base) if Path(base).is_absolute() else Path(label).parent / base
+    try:
+        text = read_scene_text(path)
+    except SceneError as exc:
+        raise where.error("base", str(exc)) from None
+    raw = parse_raw(text, str(path))
+    if patch is None:
+        return scene_from_raw(raw, str(path))
+    if not isinstance(patch, dict):
+        raise where.error("patch", f"expected a table [patch] of scene keys, got {show(patch)}")
+    try:
+        return scene_from_raw(_merged(raw, patch), str(path))
+    except SceneError as exc:
+        raise where.error("patch", str(exc)) from None
+
+
+def _values(table: Mapping[str, Any], path: str, where: Where) -> tuple[tuple, str]:
+    """(values, spacing) of one [[vary]] table: its list, or its range."""
+    values, rng = table["values"], table["range"]
+    if (values is None) == (rng is None):
+        raise where.error(path, "expected exactly one of values = [...] or range = {start, stop, num}")
+    if values is not None:
+        if not values:
+            raise where.error(f"{path}.values", "expected a non-empty list of numbers, got []")
+        return tuple(values), "linear"
+    start, stop, num, spacing = rng["start"], rng["stop"], rng["num"], rng["spacing"]
+    if spacing == "log":
+        if not (start > 0 and stop > 0):
+            raise where.error(f"{path}.range", f"spacing = \"log\" needs start and stop > 0, got {start:g}, {stop:g}")
+        return tuple(float(v) for v in np.geomspace(start, stop, num)), spacing
+    return tuple(float(v) for v in np.linspace(start, stop, num)), spacing
+
+
+def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
+    """A validated :class:`Sweep` from the parsed TOML of a sweep file (``label`` its path)."""
+    where = Where(label)
+    own = {k: raw.get(k) for k in ("outputs", "patch")}
+    generic = tuple(k for k in SWEEP_KEYS if k.kind not in _OWN_KINDS)
+    root = _read_table({k: v for k, v in raw.items() if k not in own}, generic, "", where)
+    outputs = _outputs(own["outputs"], where)
+    base = _base_scene(root["base"], own["patch"], label, where)
+    vary: list[Vary] = []
+    for i, table in enumerate(root["vary"]):
+        at = f"vary[{i}]"
+        path = resolve_key_path(base.raw, table["key"], label, f"{at}.key")
+        if any(v.path.text == path.text for v in vary):
+            raise where.error(f"{at}.key", f"{show(table['key'])} is varied twice")
+        values, spacing = _values(table, at, where)
+        vary.append(Vary(table["key"], path, values, spacing))
+    if root["combine"] == "zip":
+        sizes = {len(v.values) for v in vary}
+        if len(sizes) > 1:
+            raise where.error("combine", "\"zip\" needs the same number of values for every key, got "
+                              + ", ".join(f"{v.name}: {len(v.values)}" for v in vary))
+    stem = Path(label).stem
+    return Sweep(label=label, name=stem, base=base, analysis=root["analysis"], combine=root["combine"],
+                 outputs=outputs, vary=tuple(vary))
+
+
+def load_sweep(path: str | Path) -> Sweep:
+    """Read and validate a sweep file (``scenes/SWEEPS.md``); a problem is a one-line SceneError."""
+    text = read_scene_text(path)
+    return sweep_from_raw(parse_raw(text, str(path)), str(path))
+
