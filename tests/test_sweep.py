@@ -1,0 +1,163 @@
+"""Load-case sweeps: the sweep file, the engine on Dask and serially, the cache, failed cases, ``riser sweep``.
+
+The sweeps are 2 x 2 statics of the steel catenary with a current added
+(about 0.15 s a case once the model is loaded); the runs on a Dask cluster
+start two worker processes (a few seconds each, to import the analysis).
+"""
+from __future__ import annotations
+
+import io
+
+import pandas as pd
+import pytest
+
+from analysis import SceneError, load_sweep, run_sweep, sweep_table, write_sweep
+from analysis import statics
+from examples import SCENES
+from riser import cli
+
+SCR = SCENES / "steel_catenary_riser.toml"
+
+#: Columns that say where and how fast a case ran, not what it computed.
+RUN_COLUMNS = ["wall_time_s", "worker"]
+
+
+def sweep_text(x_values="[1180.0, 1220.0]", speed_values="[0.0, 1.0]", extra="", vary_extra="") -> str:
+    return f'''base = "{SCR}"
+outputs = ["top_T_N", "touchdown_s_m"]
+{extra}
+[patch.environment.current]
+profile = [[0.0, 1.0], [1000.0, 0.2]]
+
+[[vary]]
+key = "ends.top.x"
+values = {x_values}
+
+[[vary]]
+key = "environment.current.speed"
+values = {speed_values}
+{vary_extra}'''
+
+
+def write(tmp_path, text: str, name: str = "sweep.toml"):
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def computed(table: pd.DataFrame) -> pd.DataFrame:
+    return table.drop(columns=RUN_COLUMNS)
+
+
+def test_cases_of_a_grid_and_a_zip(tmp_path):
+    grid = load_sweep(write(tmp_path, sweep_text("[1180.0, 1200.0, 1220.0]")))
+    assert grid.cases() == [(x, v) for x in (1180.0, 1200.0, 1220.0) for v in (0.0, 1.0)]
+    zipped = load_sweep(write(tmp_path, sweep_text(extra='combine = "zip"')))
+    assert zipped.cases() == [(1180.0, 0.0), (1220.0, 1.0)]
+    ranged = load_sweep(write(tmp_path, sweep_text("{ start = 1.0, stop = 100.0, num = 3, spacing = \"log\" }")
+                              .replace("values = {", "range = {", 1)))
+    assert [c[0] for c in ranged.cases()[::2]] == pytest.approx([1.0, 10.0, 100.0], rel=1e-12)  # geomspace rounding
+
+
+def test_serial_and_dask_clusters_give_the_same_table(tmp_path):
+    """Serial, the default LocalCluster (worker processes) and a test-made 2-worker cluster: one table.
+
+    Compared exactly: each case is solved from its own inputs by the same code, so any
+    difference would mean that a row depends on where or in which order it ran."""
+    from distributed import Client, LocalCluster
+
+    sweep = load_sweep(write(tmp_path, sweep_text()))
+    serial = run_sweep(sweep, tmp_path / "serial", serial=True)
+    assert serial.counts()["ok"] == 4 and serial.computed == 4
+    local = run_sweep(sweep, tmp_path / "local", workers=2)
+    assert local.where.startswith("LocalCluster") and local.computed == 4
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
+            Client(cluster) as client:
+        remote = run_sweep(sweep, tmp_path / "client", client=client)
+    reference = computed(sweep_table(serial))
+    pd.testing.assert_frame_equal(computed(sweep_table(local)), reference, check_exact=True)
+    pd.testing.assert_frame_equal(computed(sweep_table(remote)), reference, check_exact=True)
+    assert set(sweep_table(remote)["worker"]) <= {"0", "1"}
+
+
+def test_a_stopped_sweep_computes_only_the_remaining_cases(tmp_path):
+    out = tmp_path / "out"
+    first = run_sweep(load_sweep(write(tmp_path, sweep_text("[1180.0]"))), out, serial=True)
+    assert first.computed == 2
+    whole = load_sweep(write(tmp_path, sweep_text("[1180.0, 1220.0]")))
+    again = run_sweep(whole, out, serial=True)
+    assert again.computed == 2 and len(again.rows) == 4
+    fresh = run_sweep(whole, tmp_path / "fresh", serial=True)
+    pd.testing.assert_frame_equal(computed(sweep_table(again)), computed(sweep_table(fresh)), check_exact=True)
+    assert run_sweep(whole, out, serial=True).computed == 0
+
+
+def test_a_changed_base_scene_is_computed_again(tmp_path):
+    out = tmp_path / "out"
+    run_sweep(load_sweep(write(tmp_path, sweep_text("[1180.0]"))), out, serial=True)
+    other = sweep_text("[1180.0]").replace("[[0.0, 1.0], [1000.0, 0.2]]", "[[0.0, 1.0], [1000.0, 0.5]]")
+    assert run_sweep(load_sweep(write(tmp_path, other)), out, serial=True).computed == 2
+
+
+def test_failing_cases_are_rows_and_the_sweep_completes(tmp_path, monkeypatch):
+    text = sweep_text("[1180.0]", "[0.0]", vary_extra='\n[[vary]]\nkey = "segments[0].EA"\nvalues = [3.381e9, -1.0]\n')
+    sweep = load_sweep(write(tmp_path, text))
+    run = run_sweep(sweep, tmp_path / "out", serial=True)
+    table = sweep_table(run)
+    assert list(table["status"]) == ["ok", "invalid"]
+    assert "segments[0].EA" in table["reason"][1] and "\n" not in table["reason"][1]
+    assert pd.isna(table["top_T_N"][1])
+
+    def raises(*args, **kwargs):
+        raise RuntimeError("a solver that raises")
+
+    monkeypatch.setattr(statics, "solve_scene", raises)
+    broken = run_sweep(sweep, tmp_path / "broken", serial=True)
+    assert [r["status"] for r in broken.rows] == ["error", "invalid"]
+    assert broken.rows[0]["reason"] == "RuntimeError: a solver that raises"
+
+
+def test_the_files_load_with_pandas(tmp_path):
+    run = run_sweep(load_sweep(write(tmp_path, sweep_text())), tmp_path / "out", serial=True)
+    written = write_sweep(run, tmp_path / "out")
+    names = {p.name for p in written}
+    assert {"sweep.parquet", "sweep.csv", "sweep.html", "sweep_top_T_N.png", "sweep_touchdown_s_m.png"} <= names
+    parquet = pd.read_parquet(tmp_path / "out" / "sweep.parquet")
+    csv = pd.read_csv(tmp_path / "out" / "sweep.csv")
+    assert list(parquet.columns[:5]) == ["case", "ends.top.x", "environment.current.speed", "top_T_N",
+                                         "touchdown_s_m"]
+    numbers = list(parquet.columns[:5])
+    # the CSV holds each float's shortest round-trip repr: the same numbers, exactly
+    pd.testing.assert_frame_equal(csv[numbers], parquet[numbers], check_exact=True)
+    assert "<table" in (tmp_path / "out" / "sweep.html").read_text(encoding="utf-8")
+
+
+@pytest.mark.parametrize("change, fragment", [
+    (lambda t: t.replace("values = [1180.0, 1220.0]", "valeus = [1180.0, 1220.0]"), "vary[0].valeus: unknown key"),
+    (lambda t: t.replace('"ends.top.x"', '"ends.top.xx"'), "vary[0].key: key path 'ends.top.xx'"),
+    (lambda t: t.replace('"touchdown_s_m"', '"touchdown"'), "outputs: unknown output"),
+    (lambda t: t.replace("values = [1180.0, 1220.0]", "range = { start = 1.0, stop = 2.0, num = 0 }"),
+     "vary[0].range.num: expected a positive integer"),
+    (lambda t: t.replace("values = [1180.0, 1220.0]", "range = { start = -1.0, stop = 2.0, num = 3, "
+                                                      "spacing = \"log\" }"), "vary[0].range: spacing = \"log\""),
+    (lambda t: t.replace("values = [1180.0, 1220.0]", "values = [1180.0, 1220.0]\nrange = { start = 1.0, "
+                                                      "stop = 2.0, num = 2 }"), "vary[0]: expected exactly one"),
+    (lambda t: "combine = \"zip\"\n" + t.replace("values = [0.0, 1.0]", "values = [0.0]"), "combine: \"zip\" needs"),
+    (lambda t: t.replace(f'base = "{SCR}"', 'base = "nowhere.toml"'), "base: "),
+    (lambda t: t.replace("[[0.0, 1.0], [1000.0, 0.2]]", "[[0.0, -1.0]]"), "patch: "),
+    (lambda t: t.replace("ends.top.x", "riser.name"), "vary[0].key: key path 'riser.name': riser.name is a string"),
+    (lambda t: "analysis = \"simulate\"\n" + t, "analysis: expected one of \"statics\""),
+])
+def test_a_bad_sweep_file_is_one_line_naming_the_key(tmp_path, change, fragment):
+    path = write(tmp_path, change(sweep_text()))
+    with pytest.raises(SceneError) as caught:
+        load_sweep(path)
+    message = str(caught.value)
+    assert "\n" not in message and message.startswith(str(path)) and fragment in message, message
+
+
+def test_riser_sweep_bad_file_exit_2_one_line(tmp_path):
+    path = write(tmp_path, sweep_text().replace('"touchdown_s_m"', '"touchdown"'))
+    out, err = io.StringIO(), io.StringIO()
+    assert cli.run(["sweep", str(path)], out, err) == 2
+    assert err.getvalue().count("\n") == 1 and "outputs: unknown output" in err.getvalue()
