@@ -161,3 +161,9 @@ def test_riser_sweep_bad_file_exit_2_one_line(tmp_path):
     out, err = io.StringIO(), io.StringIO()
     assert cli.run(["sweep", str(path)], out, err) == 2
     assert err.getvalue().count("\n") == 1 and "outputs: unknown output" in err.getvalue()
+
+
+def test_the_example_sweeps_are_valid():
+    sweep = load_sweep(SCENES / "sweeps" / "scr_offset_current.toml")
+    assert len(sweep.cases()) == 30 and sweep.keys == ("ends.top.x", "environment.current.speed")
+    assert sweep.base.environment.current is not None         # the patch added the current
