@@ -237,6 +237,21 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None
     return SweepRun(sweep, ordered, len(missing), where, time.perf_counter() - started)
 
 
+#: How long to wait for a scheduler given by its address (seconds) before giving up.
+CONNECT_TIMEOUT = 10
+
+
+def connect(address: str):
+    """A ``distributed.Client`` of the scheduler at ``address``; a one-line ValueError when there is none."""
+    from distributed import Client
+
+    try:
+        return Client(address, timeout=CONNECT_TIMEOUT)
+    except (OSError, TimeoutError, ValueError, TypeError) as exc:
+        raise ValueError(f"--scheduler: no Dask scheduler answered at {address!r} within {CONNECT_TIMEOUT} s "
+                         f"({_one_line(exc)})") from None
+
+
 def _run_dask(missing: list, finish, scheduler: str | None, workers: int | None, client) -> str:
     """Submit the cases to a Dask client and hand each row to ``finish`` as it arrives; where they ran."""
     from distributed import Client, LocalCluster, as_completed
@@ -244,7 +259,7 @@ def _run_dask(missing: list, finish, scheduler: str | None, workers: int | None,
     own_cluster = own_client = None
     if client is None:
         if scheduler is not None:
-            client = own_client = Client(scheduler)
+            client = own_client = connect(scheduler)
         else:
             n = workers or os.cpu_count() or 1
             # one thread per worker process: the solves are NumPy-bound and hold the GIL between calls

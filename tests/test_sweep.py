@@ -71,9 +71,11 @@ def test_serial_and_dask_clusters_give_the_same_table(tmp_path):
     assert serial.counts()["ok"] == 4 and serial.computed == 4
     local = run_sweep(sweep, tmp_path / "local", workers=2)
     assert local.where.startswith("LocalCluster") and local.computed == 4
-    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster, \
-            Client(cluster) as client:
-        remote = run_sweep(sweep, tmp_path / "client", client=client)
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        remote = run_sweep(sweep, tmp_path / "client", scheduler=cluster.scheduler_address)   # as --scheduler does
+        assert remote.where == cluster.scheduler_address
+        with Client(cluster) as client:        # a client of the caller's: used as it is, every case now cached
+            assert run_sweep(sweep, tmp_path / "client", client=client).computed == 0
     reference = computed(sweep_table(serial))
     pd.testing.assert_frame_equal(computed(sweep_table(local)), reference, check_exact=True)
     pd.testing.assert_frame_equal(computed(sweep_table(remote)), reference, check_exact=True)
@@ -167,3 +169,14 @@ def test_the_example_sweeps_are_valid():
     sweep = load_sweep(SCENES / "sweeps" / "scr_offset_current.toml")
     assert len(sweep.cases()) == 30 and sweep.keys == ("ends.top.x", "environment.current.speed")
     assert sweep.base.environment.current is not None         # the patch added the current
+
+
+def test_riser_sweep_without_a_scheduler_is_one_line(tmp_path, monkeypatch):
+    from analysis import sweep as engine
+
+    monkeypatch.setattr(engine, "CONNECT_TIMEOUT", 1)      # nothing listens on port 1: no need to wait longer
+    out, err = io.StringIO(), io.StringIO()
+    path = write(tmp_path, sweep_text("[1180.0]", "[0.0]"))
+    assert cli.run(["sweep", str(path), "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path / "o")],
+                   out, err) == 2
+    assert err.getvalue().count("\n") == 1 and "--scheduler: no Dask scheduler answered" in err.getvalue()
