@@ -25,6 +25,7 @@ from __future__ import annotations
 import dataclasses
 import hashlib
 import json
+import math
 import os
 import time
 from pathlib import Path
@@ -53,6 +54,8 @@ class CaseTask:
     paths: tuple
     values: tuple
     outputs: tuple
+    analysis: str = "statics"
+    n_modes: int = 0
 
 
 def _worker_name() -> str:
@@ -62,6 +65,11 @@ def _worker_name() -> str:
         return str(get_worker().name)
     except (ImportError, ValueError):
         return "local"
+
+
+def _finite(value) -> float:
+    value = float(value)
+    return value if math.isfinite(value) else math.nan
 
 
 def _one_line(exc: BaseException) -> str:
@@ -78,20 +86,16 @@ def run_case(task: CaseTask) -> dict:
         ``case``, ``key``, the output names (NaN when not solved), ``status``
         (one of :data:`STATUSES`), ``reason`` ("" when ok), ``wall_time_s``, ``worker``.
     """
-    from .continuation import step_outputs
-    from .statics import solve_scene
-
     started = time.perf_counter()
     outputs = {name: float("nan") for name in task.outputs}
     status, reason = "ok", ""
     try:
         scene = case_scene(task.base_raw, task.label, task.paths, task.values)
-        solution = solve_scene(scene)
-        if solution.result.success:
-            values, _ = step_outputs(solution.setup, solution.result.sol, scene.solver.output.points)
-            outputs = {name: float(values[name]) for name in task.outputs}
-        else:
-            status, reason = "failed", " ".join(str(solution.result.message).split())
+        values, failure = _analyse(scene, task.analysis, task.n_modes)
+        # a number that is not finite (the period of a mode that does not oscillate) is NaN, as in the cache
+        outputs.update({name: _finite(values[name]) for name in task.outputs if name in values})
+        if failure:
+            status, reason = "failed", " ".join(failure.split())
     except SceneError as exc:
         status, reason = "invalid", " ".join(str(exc).split())
     except Exception as exc:  # noqa: BLE001 -- a case that raises is a row, never the end of the sweep
@@ -100,9 +104,31 @@ def run_case(task: CaseTask) -> dict:
             "wall_time_s": time.perf_counter() - started, "worker": _worker_name()}
 
 
+def _analyse(scene, analysis: str, n_modes: int) -> tuple[dict, str]:
+    """(outputs computed, the reason it failed or "") of one case's scene: the statics
+    (:func:`analysis.statics.solve_scene`, the continuation's monitored outputs), and for
+    ``"modes"`` the lowest ``n_modes`` modes about it (:func:`analysis.modes.scene_modes`)."""
+    from .continuation import step_outputs
+    from .modes import scene_modes
+    from .statics import solve_scene
+
+    solution = solve_scene(scene)
+    if not solution.result.success:
+        return {}, str(solution.result.message)
+    values, _ = step_outputs(solution.setup, solution.result.sol, scene.solver.output.points)
+    if analysis != "modes":
+        return values, ""
+    modes = scene_modes(scene, n_modes=n_modes, static=solution)
+    for k, mode in enumerate(modes.modes[:n_modes], start=1):
+        values.update({f"mode{k}_period_s": mode.period, f"mode{k}_frequency_hz": mode.frequency_hz,
+                       f"mode{k}_damping_ratio": mode.damping_ratio})
+    return values, "" if modes.success else f"modes: {modes.message}"
+
+
 def case_key(sweep: Sweep, values: tuple, source_hash: str, derivation: str) -> str:
     """sha256 (hex) of (base scene TOML, analysis, outputs, the case's values, code hash, derivation hash)."""
-    payload = to_json({"base": sweep.base.raw, "analysis": sweep.analysis, "outputs": list(sweep.outputs),
+    payload = to_json({"base": sweep.base.raw, "analysis": sweep.analysis, "n_modes": sweep.n_modes,
+                       "outputs": list(sweep.outputs),
                        "values": {v.path.text: x for v, x in zip(sweep.vary, values)},
                        "code_hash": source_hash, "derivation_hash": derivation}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()
@@ -113,7 +139,7 @@ def tasks(sweep: Sweep) -> list[CaseTask]:
     source, derivation = code_hash(), derivation_hash(None)
     paths = tuple(v.path for v in sweep.vary)
     return [CaseTask(i, case_key(sweep, values, source, derivation), sweep.base.raw, sweep.base.path, paths, values,
-                     sweep.outputs) for i, values in enumerate(sweep.cases())]
+                     sweep.outputs, sweep.analysis, sweep.n_modes) for i, values in enumerate(sweep.cases())]
 
 
 def _cache_file(out_dir: Path, key: str) -> Path:
@@ -129,7 +155,10 @@ def cached_row(out_dir: Path, key: str) -> dict | None:
         row = json.loads(path.read_text(encoding="utf-8"))
     except (ValueError, OSError):
         return None
-    return row if isinstance(row, dict) and row.get("key") == key else None
+    if not isinstance(row, dict) or row.get("key") != key:
+        return None
+    # strict JSON wrote NaN as null; no text column is ever null
+    return {name: (math.nan if value is None else value) for name, value in row.items()}
 
 
 def keep_row(out_dir: Path, row: dict) -> None:

@@ -22,10 +22,26 @@ from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, show
 from .reader import _read_table, parse_raw, read_scene_text, scene_from_raw
 from .scene import Scene
-from .schema import MONITOR_OUTPUTS, REQUIRED, _k
+from .schema import MONITOR_OUTPUTS, OUTPUT_UNITS, REQUIRED, _k
 
 #: The analyses a sweep can run per case.
-ANALYSES = ("statics",)
+ANALYSES = ("statics", "modes")
+
+#: Outputs of each mode k (1, 2, ...) with ``analysis = "modes"``: name pattern -> unit.
+MODE_OUTPUTS = {"mode{k}_period_s": "s", "mode{k}_frequency_hz": "Hz", "mode{k}_damping_ratio": "1"}
+
+
+def output_names(analysis: str, n_modes: int) -> dict[str, str]:
+    """Every output a case of ``analysis`` can keep -> its unit: the statics' (the continuation's
+    monitored outputs), and for modes those of modes 1 .. ``n_modes`` (:data:`MODE_OUTPUTS`)."""
+    names = {name: OUTPUT_UNITS[name] for name in MONITOR_OUTPUTS}
+    if analysis == "modes":
+        names.update({pattern.format(k=k): unit for k in range(1, n_modes + 1)
+                      for pattern, unit in MODE_OUTPUTS.items()})
+    return names
+
+#: Modes per case when the sweep file does not say.
+DEFAULT_MODES = 3
 
 #: How the varied keys are combined.
 COMBINE = ("grid", "zip")
@@ -47,6 +63,7 @@ VARY_KEYS = (
 SWEEP_KEYS = (
     _k("base", "text", default=REQUIRED, doc="the base scene file, relative to the sweep file"),
     _k("analysis", "choice", default="statics", choices=ANALYSES, doc="the analysis run per case"),
+    _k("modes", "integer", "1", None, "positive", "modes computed per case (analysis = \"modes\"; default 3)"),
     _k("combine", "choice", default="grid", choices=COMBINE,
        doc="every combination of the values (grid) or the i-th value of every key (zip)"),
     _k("outputs", "outputs", default=("top_T_N",), doc="the outputs kept per case"),
@@ -95,8 +112,10 @@ class Sweep:
     analysis : str
     combine : str
     outputs : tuple of str
-        Names from :data:`analysis.schema.MONITOR_OUTPUTS`.
+        Names from :func:`output_names`.
     vary : tuple of Vary
+    n_modes : int
+        Modes per case (``analysis = "modes"``; 0 for statics).
     """
 
     label: str
@@ -106,6 +125,12 @@ class Sweep:
     combine: str
     outputs: tuple
     vary: tuple
+    n_modes: int = 0
+
+    def units(self) -> dict[str, str]:
+        """Output name -> unit, for the kept outputs."""
+        names = output_names(self.analysis, self.n_modes)
+        return {name: names[name] for name in self.outputs}
 
     def cases(self) -> list[tuple[float, ...]]:
         """The value of every varied key per case, in case order (C, K): a grid varies the last key fastest."""
@@ -133,15 +158,15 @@ def case_scene(base_raw: Mapping[str, Any], label: str, paths: tuple, values: tu
     return scene_from_raw(raw, label)
 
 
-def _outputs(value: Any, where: Where) -> tuple:
+def _outputs(value: Any, allowed: dict, where: Where) -> tuple:
     if value is None:
         return ("top_T_N",)
     if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
         raise where.error("outputs", f"expected a non-empty list of output names, got {show(value)}")
     for name in value:
-        if name not in MONITOR_OUTPUTS:
-            raise where.error("outputs", f"unknown output {show(name)}{did_you_mean(name, MONITOR_OUTPUTS)}; "
-                                         f"expected names from: {', '.join(MONITOR_OUTPUTS)}")
+        if name not in allowed:
+            raise where.error("outputs", f"unknown output {show(name)}{did_you_mean(name, list(allowed))}; "
+                                         f"expected names from: {', '.join(allowed)}")
     if len(set(value)) != len(value):
         raise where.error("outputs", f"an output is named twice in {show(value)}")
     return tuple(value)
@@ -199,7 +224,10 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
     own = {k: raw.get(k) for k in ("outputs", "patch")}
     generic = tuple(k for k in SWEEP_KEYS if k.kind not in _OWN_KINDS)
     root = _read_table({k: v for k, v in raw.items() if k not in own}, generic, "", where)
-    outputs = _outputs(own["outputs"], where)
+    if root["modes"] is not None and root["analysis"] != "modes":
+        raise where.error("modes", f"only with analysis = \"modes\", got analysis = {show(root['analysis'])}")
+    n_modes = (root["modes"] or DEFAULT_MODES) if root["analysis"] == "modes" else 0
+    outputs = _outputs(own["outputs"], output_names(root["analysis"], n_modes), where)
     base = _base_scene(root["base"], own["patch"], label, where)
     vary: list[Vary] = []
     for i, table in enumerate(root["vary"]):
@@ -216,7 +244,7 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
                               + ", ".join(f"{v.name}: {len(v.values)}" for v in vary))
     stem = Path(label).stem
     return Sweep(label=label, name=stem, base=base, analysis=root["analysis"], combine=root["combine"],
-                 outputs=outputs, vary=tuple(vary))
+                 outputs=outputs, vary=tuple(vary), n_modes=n_modes)
 
 
 def load_sweep(path: str | Path) -> Sweep:

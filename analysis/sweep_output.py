@@ -21,7 +21,6 @@ from pathlib import Path
 
 import numpy as np
 
-from .schema import OUTPUT_UNITS
 from .sweep import STATUSES, SweepRun
 
 #: Columns of the table after the varied values and the outputs.
@@ -65,6 +64,7 @@ def plot_output(run: SweepRun, table, output: str, path: Path) -> Path:
     sweep = run.sweep
     fig = _figure()
     ax = fig.add_subplot()
+    unit = sweep.units()[output]
     ok = (table["status"] == "ok").to_numpy()
     values = table[output].to_numpy(dtype=float)
     first = sweep.vary[0]
@@ -76,7 +76,7 @@ def plot_output(run: SweepRun, table, output: str, path: Path) -> Path:
                     label="not solved", clip_on=False)
             ax.legend()
         ax.set_xlabel(_label(first.name, first.path.unit))
-        ax.set_ylabel(_label(output, OUTPUT_UNITS[output]))
+        ax.set_ylabel(_label(output, unit))
         if first.spacing == "log":
             ax.set_xscale("log")
     else:
@@ -84,7 +84,7 @@ def plot_output(run: SweepRun, table, output: str, path: Path) -> Path:
         shape = (len(first.values), len(second.values))
         grid = np.where(ok, values, np.nan).reshape(shape)      # a grid varies the last key fastest
         mesh = ax.pcolormesh(np.asarray(second.values), np.asarray(first.values), grid, shading="nearest")
-        fig.colorbar(mesh, ax=ax, label=_label(output, OUTPUT_UNITS[output]))
+        fig.colorbar(mesh, ax=ax, label=_label(output, unit))
         if np.isfinite(grid).all() and min(shape) > 1:
             lines = ax.contour(np.asarray(second.values), np.asarray(first.values), grid, colors="k",
                                linewidths=0.6)

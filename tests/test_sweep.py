@@ -109,6 +109,9 @@ def test_failing_cases_are_rows_and_the_sweep_completes(tmp_path, monkeypatch):
     assert list(table["status"]) == ["ok", "invalid"]
     assert "segments[0].EA" in table["reason"][1] and "\n" not in table["reason"][1]
     assert pd.isna(table["top_T_N"][1])
+    again = run_sweep(sweep, tmp_path / "out", serial=True)      # the failed row comes from the cache as it was
+    assert again.computed == 0
+    pd.testing.assert_frame_equal(computed(sweep_table(again)), computed(table), check_exact=True)
 
     def raises(*args, **kwargs):
         raise RuntimeError("a solver that raises")
@@ -149,6 +152,9 @@ def test_the_files_load_with_pandas(tmp_path):
     (lambda t: t.replace("[[0.0, 1.0], [1000.0, 0.2]]", "[[0.0, -1.0]]"), "patch: "),
     (lambda t: t.replace("ends.top.x", "riser.name"), "vary[0].key: key path 'riser.name': riser.name is a string"),
     (lambda t: "analysis = \"simulate\"\n" + t, "analysis: expected one of \"statics\""),
+    (lambda t: "modes = 2\n" + t, "modes: only with analysis = \"modes\""),
+    (lambda t: "analysis = \"modes\"\nmodes = 2\n" + t.replace('"touchdown_s_m"', '"mode3_period_s"'),
+     "outputs: unknown output \"mode3_period_s\""),
 ])
 def test_a_bad_sweep_file_is_one_line_naming_the_key(tmp_path, change, fragment):
     path = write(tmp_path, change(sweep_text()))
@@ -180,3 +186,18 @@ def test_riser_sweep_without_a_scheduler_is_one_line(tmp_path, monkeypatch):
     assert cli.run(["sweep", str(path), "--scheduler", "tcp://127.0.0.1:1", "--out", str(tmp_path / "o")],
                    out, err) == 2
     assert err.getvalue().count("\n") == 1 and "--scheduler: no Dask scheduler answered" in err.getvalue()
+
+
+def test_a_modes_sweep_keeps_the_periods_and_resumes_exactly(tmp_path):
+    text = "analysis = \"modes\"\nmodes = 2\n" + sweep_text("[1200.0]", "[0.0, 1.0]").replace(
+        '"touchdown_s_m"', '"mode2_period_s", "mode2_damping_ratio"')
+    sweep = load_sweep(write(tmp_path, text))
+    run = run_sweep(sweep, tmp_path / "out", serial=True)
+    table = sweep_table(run)
+    assert list(table["status"]) == ["ok", "ok"], table["reason"].tolist()
+    # the second mode of the SCR is a damped sway of about 24 s (riser modes on the base scene): the
+    # bounds check that the column holds that mode's period, not its value (tests/test_modes_scene.py does)
+    assert table["mode2_period_s"].between(10.0, 100.0).all() and table["mode2_damping_ratio"].between(0.0, 1.0).all()
+    again = run_sweep(sweep, tmp_path / "out", serial=True)
+    assert again.computed == 0
+    pd.testing.assert_frame_equal(computed(sweep_table(again)), computed(table), check_exact=True)
