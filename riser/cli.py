@@ -216,7 +216,7 @@ PLUGIN_COMMANDS: tuple[str, ...] = ("solve", "modes", "simulate", "sweep", "veri
 BENCHES = {"statics": "verification.bench.statics", "codegen": "verification.bench.codegen",
            "hard": "verification.bench.hard", "modes": "verification.bench.modes",
            "variants": "verification.bench.variants", "cli": "verification.bench.cli",
-           "dynamics": "verification.bench.dynamics"}
+           "dynamics": "verification.bench.dynamics", "sweep": "verification.bench.sweep"}
 
 
 def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
@@ -300,7 +300,8 @@ def build_parser() -> argparse.ArgumentParser:
                         "hard: verification.bench.hard; modes: verification.bench.modes; "
                         "variants: verification.bench.variants (static3d vs static2d on a planar riser); "
                         "cli: verification.bench.cli (the whole riser solve process on the example scenes); "
-                        "dynamics: verification.bench.dynamics (the time-domain solver against MoorDyn)")
+                        "dynamics: verification.bench.dynamics (the time-domain solver against MoorDyn); "
+                        "sweep: verification.bench.sweep (cases per second of riser sweep, serial and on Dask)")
     p.set_defaults(func=cmd_bench)
 
     # Subcommands that live in their own module (riser/cmd_<name>.py), each with
