@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import itertools
+import os
 from pathlib import Path
 from typing import Any, Mapping
 
@@ -185,7 +186,7 @@ def _merged(raw: dict, patch: Mapping[str, Any]) -> dict:
 
 def _base_scene(base: str, patch: Any, label: str, where: Where) -> Scene:
     """The base scene (relative to the sweep file), with the patch merged into its TOML."""
-    path = Path(base) if Path(base).is_absolute() else Path(label).parent / base
+    path = Path(base) if Path(base).is_absolute() else Path(os.path.normpath(Path(label).parent / base))
     try:
         text = read_scene_text(path)
     except SceneError as exc:

@@ -70,7 +70,8 @@ def plot_output(run: SweepRun, table, output: str, path: Path) -> Path:
     first = sweep.vary[0]
     if plot_kind(run) == "line":
         x = table[first.name].to_numpy(dtype=float)
-        ax.plot(x[ok], values[ok], "o-", label="solved")
+        order = np.argsort(x[ok], kind="stable")              # the values may be listed in any order
+        ax.plot(x[ok][order], values[ok][order], "o-", label="solved")
         if (~ok).any():
             ax.plot(x[~ok], np.zeros(int((~ok).sum())), "x", color="C3", transform=ax.get_xaxis_transform(),
                     label="not solved", clip_on=False)

@@ -201,3 +201,16 @@ def test_a_modes_sweep_keeps_the_periods_and_resumes_exactly(tmp_path):
     again = run_sweep(sweep, tmp_path / "out", serial=True)
     assert again.computed == 0
     pd.testing.assert_frame_equal(computed(sweep_table(again)), computed(table), check_exact=True)
+
+
+def test_one_key_gets_a_line_plot_with_the_unsolved_case_marked(tmp_path):
+    text = f'''base = "{SCR}"
+[[vary]]
+key = "segments[0].EA"
+values = [3.381e9, 3.0e9, -1.0]
+'''
+    run = run_sweep(load_sweep(write(tmp_path, text)), tmp_path / "out", serial=True)
+    assert [r["status"] for r in run.rows] == ["ok", "ok", "invalid"]
+    written = write_sweep(run, tmp_path / "out")
+    assert [p.name for p in written] == ["sweep.parquet", "sweep.csv", "sweep_top_T_N.png", "sweep.html"]
+    assert (tmp_path / "out" / "sweep_top_T_N.png").stat().st_size > 0
