@@ -23,6 +23,9 @@ name                       is                                     gives
 ``continuation``           :func:`analysis.run_continuation`      :class:`SceneBranch`
 ``simulate(scene)``        :func:`analysis.simulate_scene`        :class:`SceneSimulation` (time domain)
 ``ContinuationRequest``    :class:`analysis.continuation.Request` what a continuation follows
+``load_sweep(path)``       :func:`analysis.load_sweep`            :class:`Sweep` (scenes/SWEEPS.md)
+``run_sweep(sweep, out)``  :func:`analysis.run_sweep`             :class:`SweepRun` (every case, on Dask)
+``sweep_table(run)``       :func:`analysis.sweep_table`           the rows as a pandas DataFrame
 =========================  =====================================  ==========================================
 
 The names are imported on first use (PEP 562): ``import riser`` (and the
@@ -41,6 +44,7 @@ if TYPE_CHECKING:   # the names as a type checker sees them
     from analysis import scene_modes as modes
     from analysis import simulate_scene as simulate
     from analysis import SceneSimulation, write_simulation
+    from analysis import Sweep, SweepRun, load_sweep, run_sweep, sweep_table, write_sweep
     from analysis import solve_scene as solve_statics
     from analysis import trace_scene as root_loci
     from analysis.continuation_request import Request as ContinuationRequest
@@ -60,13 +64,17 @@ _API = {
     "SceneBranch": ("analysis", "SceneBranch"), "SceneTrace": ("analysis", "SceneTrace"),
     "simulate": ("analysis", "simulate_scene"), "SceneSimulation": ("analysis", "SceneSimulation"),
     "write_simulation": ("analysis", "write_simulation"),
+    "Sweep": ("analysis", "Sweep"), "SweepRun": ("analysis", "SweepRun"), "load_sweep": ("analysis", "load_sweep"),
+    "run_sweep": ("analysis", "run_sweep"), "sweep_table": ("analysis", "sweep_table"),
+    "write_sweep": ("analysis", "write_sweep"),
 }
 
 #: The public names (those of :data:`_API`; a literal, for tools that read it).
 __all__ = ['ContinuationRequest', 'Scene', 'SceneBranch', 'SceneError', 'SceneModes', 'SceneSimulation',
-           'SceneSolution', 'SceneTrace', 'continuation', 'format_summary', 'key_path', 'load_scene', 'modes',
-           'parse_scene', 'root_loci', 'scene_with_value', 'simulate', 'solve_file', 'solve_statics',
-           'write_branch', 'write_modes', 'write_outputs', 'write_simulation']
+           'SceneSolution', 'SceneTrace', 'Sweep', 'SweepRun', 'continuation', 'format_summary', 'key_path',
+           'load_scene', 'load_sweep', 'modes', 'parse_scene', 'root_loci', 'run_sweep', 'scene_with_value',
+           'simulate', 'solve_file', 'solve_statics', 'sweep_table', 'write_branch', 'write_modes', 'write_outputs',
+           'write_simulation', 'write_sweep']
 
 
 def __getattr__(name: str) -> Any:

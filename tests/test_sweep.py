@@ -175,6 +175,7 @@ def test_the_example_sweeps_are_valid():
     sweep = load_sweep(SCENES / "sweeps" / "scr_offset_current.toml")
     assert len(sweep.cases()) == 30 and sweep.keys == ("ends.top.x", "environment.current.speed")
     assert sweep.base.environment.current is not None         # the patch added the current
+    assert len(load_sweep(SCENES / "sweeps" / "lazy_wave_density_offset.toml").cases()) == 16
 
 
 def test_riser_sweep_without_a_scheduler_is_one_line(tmp_path, monkeypatch):
