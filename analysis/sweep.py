@@ -15,10 +15,11 @@ derivation hash) -- the hashes of the verification records
 where it was, and a case whose inputs and code have not changed is not
 computed again.
 
-Where the cases run: a ``dask.distributed.LocalCluster`` of worker processes
-on this machine (default), an existing scheduler (``scheduler=ADDRESS``), a
-client the caller made (``client=``), or this process one case after another
-(``serial=True``).  Nothing else differs between them.
+Where the cases run (:func:`analysis.engine.dask_map`): a
+``dask.distributed.LocalCluster`` of worker processes on this machine
+(default), an existing scheduler (``scheduler=ADDRESS``), a client the caller
+made (``client=``), or this process one case after another (``serial=True``).
+Nothing else differs between them.
 """
 from __future__ import annotations
 
@@ -26,11 +27,11 @@ import dataclasses
 import hashlib
 import json
 import math
-import os
 import time
 from pathlib import Path
 from typing import Any, Callable, Mapping
 
+from .engine import dask_map, one_line
 from .jsonio import to_json
 from .messages import SceneError
 from .provenance import code_hash, derivation_hash
@@ -72,11 +73,6 @@ def _finite(value) -> float:
     return value if math.isfinite(value) else math.nan
 
 
-def _one_line(exc: BaseException) -> str:
-    text = " ".join(str(exc).split())
-    return f"{type(exc).__name__}: {text}" if text else type(exc).__name__
-
-
 def run_case(task: CaseTask) -> dict:
     """Solve one case; always returns its row (a failure or an exception is a status and a reason).
 
@@ -99,7 +95,7 @@ def run_case(task: CaseTask) -> dict:
     except SceneError as exc:
         status, reason = "invalid", " ".join(str(exc).split())
     except Exception as exc:  # noqa: BLE001 -- a case that raises is a row, never the end of the sweep
-        status, reason = "error", _one_line(exc)
+        status, reason = "error", one_line(exc)
     return {"case": task.index, "key": task.key, **outputs, "status": status, "reason": reason,
             "wall_time_s": time.perf_counter() - started, "worker": _worker_name()}
 
@@ -205,7 +201,7 @@ def _with_inputs(sweep: Sweep, task: CaseTask, row: dict) -> dict:
 def _lost_row(task: CaseTask, exc: BaseException) -> dict:
     """The row of a case whose worker raised outside :func:`run_case` (a lost worker): not cached."""
     return {"case": task.index, "key": task.key, **{n: float("nan") for n in task.outputs}, "status": "error",
-            "reason": _one_line(exc), "wall_time_s": float("nan"), "worker": ""}
+            "reason": one_line(exc), "wall_time_s": float("nan"), "worker": ""}
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None, workers: int | None = None,
@@ -261,52 +257,10 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None
         for task in missing:
             finish(task, run_case(task), True)
     else:
-        where = _run_dask(missing, finish, scheduler, workers, client)
+        def arrived(task: CaseTask, row: dict | None, error: BaseException | None) -> None:
+            finish(task, row if error is None else _lost_row(task, error), error is None)
+
+        where = dask_map(run_case, missing, [f"riser-case-{task.key}" for task in missing], arrived,
+                         scheduler=scheduler, workers=workers, client=client)
     ordered = [rows[i] for i in range(len(todo))]
     return SweepRun(sweep, ordered, len(missing), where, time.perf_counter() - started)
-
-
-#: How long to wait for a scheduler given by its address (seconds) before giving up.
-CONNECT_TIMEOUT = 10
-
-
-def connect(address: str):
-    """A ``distributed.Client`` of the scheduler at ``address``; a one-line ValueError when there is none."""
-    from distributed import Client
-
-    try:
-        return Client(address, timeout=CONNECT_TIMEOUT)
-    except (OSError, TimeoutError, ValueError, TypeError) as exc:
-        raise ValueError(f"--scheduler: no Dask scheduler answered at {address!r} within {CONNECT_TIMEOUT} s "
-                         f"({_one_line(exc)})") from None
-
-
-def _run_dask(missing: list, finish, scheduler: str | None, workers: int | None, client) -> str:
-    """Submit the cases to a Dask client and hand each row to ``finish`` as it arrives; where they ran."""
-    from distributed import Client, LocalCluster, as_completed
-
-    own_cluster = own_client = None
-    if client is None:
-        if scheduler is not None:
-            client = own_client = connect(scheduler)
-        else:
-            n = workers or os.cpu_count() or 1
-            # one thread per worker process: the solves are NumPy-bound and hold the GIL between calls
-            own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
-            client = own_client = Client(own_cluster)
-    where = scheduler or (f"LocalCluster ({len(client.scheduler_info()['workers'])} workers)")
-    try:
-        futures = {client.submit(run_case, task, key=f"riser-case-{task.key}", pure=False): task
-                   for task in missing}
-        for future in as_completed(futures):
-            task = futures[future]
-            if future.status == "finished":
-                finish(task, future.result(), True)
-            else:
-                finish(task, _lost_row(task, future.exception()), False)
-    finally:
-        if own_client is not None:
-            own_client.close()
-        if own_cluster is not None:
-            own_cluster.close()
-    return where

@@ -4,6 +4,7 @@
     riser verify --quick          # the quick subset CI runs (a few minutes)
     riser verify -k catenary      # cases whose name contains "catenary" (or a glob)
     riser verify --json           # the summary as JSON on stdout (progress on stderr)
+    riser verify --scheduler tcp://host:8786   # on the workers of a Dask cluster
 
 Prints a progress bar (on a terminal) and one line per case; writes
 ``results/records/run-<time>.jsonl`` and ``results/records/latest.jsonl`` (what
@@ -38,6 +39,9 @@ def add_parser(sub) -> None:
                         "(default: verification.runner.CASE_TIME_LIMIT = 900 s)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="folder of the records (default: results/records)")
+    p.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the cases on the workers of a running dask.distributed scheduler (as riser sweep "
+                        "--scheduler), e.g. tcp://10.0.0.5:8786; the same records and cache")
     p.add_argument("--list", action="store_true", help="list the selected cases and stop")
     p.set_defaults(func=cmd_verify)
 
@@ -93,7 +97,8 @@ def cmd_verify(args: argparse.Namespace, out: TextIO) -> int:
         result = runner.run(args.pattern, args.area, quick=args.quick, jobs=args.jobs, force=args.force,
                             out_dir=args.out or runner.RECORDS_DIR, on_case=progress.case,
                             on_start=progress.start,
-                            time_limit=args.timeout if args.timeout is not None else runner.CASE_TIME_LIMIT)
+                            time_limit=args.timeout if args.timeout is not None else runner.CASE_TIME_LIMIT,
+                            scheduler=args.scheduler)
     finally:
         progress.close()
     if args.json:

@@ -211,3 +211,23 @@ def test_a_case_past_its_time_limit_is_a_fail_record_saying_so(monkeypatch, tmp_
 def test_riser_verify_rejects_a_non_positive_timeout(synthetic):
     code, _, err = _cli(["verify", "--timeout", "0"])
     assert code == 2 and "--timeout" in err
+
+
+def test_riser_verify_on_a_dask_scheduler_gives_the_records_of_the_process_pool(synthetic, tmp_path):
+    """The cases on a test-made 2-worker Dask cluster (threads: they see the synthetic registry) through
+    the scheduler's address, as ``riser verify --scheduler`` runs them: the same records as in-process,
+    and the same cache (an in-process run afterwards computes nothing)."""
+    from distributed import LocalCluster
+
+    def judged(res):
+        # NaN != NaN: a value that is not a number compares as None
+        return [(r.case, r.variant, r.metric, None if math.isnan(r.value) else r.value, r.passed)
+                for r in res.records]
+
+    local = runner.run(jobs=1, out_dir=tmp_path / "local")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=False, dashboard_address=None) as cluster:
+        on_dask = runner.run(out_dir=tmp_path / "dask", scheduler=cluster.scheduler_address)
+    assert judged(on_dask) == judged(local)
+    assert f"on the Dask scheduler at {cluster.scheduler_address}" in on_dask.message
+    again = runner.run(jobs=1, out_dir=tmp_path / "dask")
+    assert all(o.reused for o in again.outcomes if o.error is None)

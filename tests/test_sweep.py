@@ -179,7 +179,7 @@ def test_the_example_sweeps_are_valid():
 
 
 def test_riser_sweep_without_a_scheduler_is_one_line(tmp_path, monkeypatch):
-    from analysis import sweep as engine
+    from analysis import engine
 
     monkeypatch.setattr(engine, "CONNECT_TIMEOUT", 1)      # nothing listens on port 1: no need to wait longer
     out, err = io.StringIO(), io.StringIO()

@@ -28,6 +28,7 @@ import concurrent.futures as cf
 import contextlib
 import dataclasses
 import datetime as _dt
+import functools
 import hashlib
 import importlib.metadata
 import math
@@ -41,6 +42,7 @@ import traceback
 from pathlib import Path
 from typing import Callable, Iterable
 
+from analysis.engine import dask_map, one_line
 from analysis.jsonio import to_json
 
 from .records import ROOT, Record, code_hash, derivation_hash, read_records, write_records
@@ -316,7 +318,7 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
         force: bool = False, out_dir: str | Path = RECORDS_DIR,
         on_case: Callable[[CaseOutcome, int, int], None] | None = None,
         on_start: Callable[[int, int], None] | None = None,
-        time_limit: float | None = CASE_TIME_LIMIT) -> RunResult:
+        time_limit: float | None = CASE_TIME_LIMIT, scheduler: str | None = None) -> RunResult:
     """Run the selected cases and write their records.
 
     Parameters
@@ -339,7 +341,13 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
         Called once the reusable cases are known.
     time_limit : float or None
         Wall-time limit per case (s); a case past it is a FAIL record saying so.
-        None: no limit.
+        None: no limit.  Not applied on a Dask worker (the limit is an alarm
+        signal, which only a process's main thread receives).
+    scheduler : str, optional
+        Address of a running ``dask.distributed`` scheduler: the cases run on its
+        workers (:func:`analysis.engine.dask_map`, the engine of ``riser sweep``)
+        instead of a local process pool, through the same :func:`run_one`, with
+        the same records and cache.
 
     Returns
     -------
@@ -382,7 +390,21 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
         if on_case is not None:
             on_case(o, done, len(selected))
 
-    if jobs == 1 or len(todo) <= 1:
+    where = None
+    if scheduler is not None and todo:
+        by_name = {c.name: c for c in todo}
+
+        def arrived(name: str, result, error: BaseException | None) -> None:
+            if error is None:
+                finish(by_name[name], *result)
+            else:                     # the task failed on the cluster (a lost worker): not cached
+                message = f"the Dask task of this case failed: {one_line(error)}"
+                finish(by_name[name], [failure_record(by_name[name], message, 0.0, source_hash,
+                                                      derivation_hash(None))], 0.0, message)
+
+        where = dask_map(functools.partial(run_one, time_limit=time_limit), [c.name for c in todo],
+                         [f"riser-verify-{keys[c.name]}" for c in todo], arrived, scheduler=scheduler)
+    elif jobs == 1 or len(todo) <= 1:
         for c in todo:
             finish(c, *run_one(c.name, time_limit))
     else:
@@ -402,9 +424,11 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
     reused = sum(o.reused for o in ordered)
     wall = time.perf_counter() - t0
     message = (f"{len(ordered)} cases ({reused} reused, {len(ordered) - reused} computed), {len(records)} records: "
-               f"{counts['ok']} ok, {counts['fail']} FAIL, {counts['data']} data; {wall:.1f} s on {jobs} jobs")
+               f"{counts['ok']} ok, {counts['fail']} FAIL, {counts['data']} data; {wall:.1f} s on "
+               + (f"the Dask scheduler at {where}" if where else f"{jobs} jobs"))
     run_id = started.replace(":", "").replace("-", "")
     meta = {"run_id": run_id, "started": started, "finished": _now(), "wall_time_s": wall, "jobs": jobs,
+            "scheduler": scheduler,
             "selection": {"pattern": pattern, "area": area, "quick": quick, "force": force},
             "cases": len(ordered), "reused": reused, "computed": len(ordered) - reused,
             "counts": counts, "git_commit": git_commit(), "code_hash": source_hash,
