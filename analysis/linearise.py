@@ -52,6 +52,7 @@ from scipy import optimize
 import generated.dynamic3d as dynamic3d
 from generated.rotation import rotation
 from solvers import modes as md
+from solvers.collocation import state_scales
 from solvers.problem import Segment
 
 from .boundary import boundary_conditions
@@ -435,7 +436,10 @@ def out_of_plane_statics(solution: SceneSolution) -> StaticState:
     bcs = boundary_conditions(scene, module, shape)
     sol = md.static_to_dynamic(sp.module, module, solution.result.sol)
     w = sol(np.linspace(0.0, scene.length, 201))
-    size = np.abs(w).max(axis=1)
+    # a state that is round-off everywhere (x of a vertical riser) is measured against the largest
+    # of its unit (y), as the statics' own tolerances measure it: against itself, x(b) = 1e-16
+    # would read as a relative residual of 1
+    size = state_scales(w, [module.STATE_UNITS[n] for n in module.STATES], scene.length)
     for bc in bcs:
         r = _relative_bc_residual(bc, w[:, 0], w[:, -1], size)
         if not r <= OUT_OF_PLANE_BC_RTOL:

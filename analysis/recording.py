@@ -1,14 +1,17 @@
 """What a run keeps while it runs: channels, envelopes, extremes, snapshots, and optionally everything.
 
 A :class:`Recorder` receives the states of every output time (and of every accepted step, for the
-extremes between outputs) and keeps, in memory bounded by the number of output times times a few
-channels, what the summary, the plots and the CSV need (a :class:`Recording`); the full states go
+extremes between outputs) and keeps what the summary, the plots and the CSV need (a
+:class:`Recording`): the envelopes and extremes in place (arrays of shape (P,), updated, never
+appended: nothing per step), and the channels as packed doubles, 8 bytes per channel per output
+time (with the 5 fixed channels and the time, 48 bytes: 5 MB for three hours at 0.1 s); the full states go
 to a :class:`~analysis.timeseries_file.TimeSeriesFile` as they come (a three-hour run does not
 hold them) and, on request, to memory (the Python API's ``SceneSimulation.states``/``history``).
 Units SI.
 """
 from __future__ import annotations
 
+import array
 import dataclasses
 from typing import Callable, Sequence
 
@@ -77,8 +80,9 @@ class Recorder:
         self._curvature_points = [(float(x), int(np.argmin(np.abs(self.s - x)))) for x in curvature_at]
         self._snapshot_times = sorted(float(x) for x in snapshot_times)
         self.keep, self.sink = keep, sink
-        self.times: list[float] = []
-        self.channels: dict[str, list[float]] = {}
+        # packed doubles (array.array), not lists of floats: 8 bytes a value instead of ~32
+        self.times = array.array("d")
+        self.channels: dict[str, array.array] = {}
         self.states: list[np.ndarray] = []
         self.history: dict[str, list[np.ndarray]] = {}
         self.static: dict[str, np.ndarray] = {}
@@ -122,7 +126,7 @@ class Recorder:
         for at, j in self._curvature_points:
             row[f"curvature_at_{at:g}m_per_m"] = q["curvature"][j]
         for k, value in row.items():
-            self.channels.setdefault(k, []).append(float(value))
+            self.channels.setdefault(k, array.array("d")).append(float(value))
         self._track(t, q)
         if self._snapshot_times and t >= self._snapshot_times[0] - 1e-12:
             self._snapshot_times.pop(0)
@@ -141,7 +145,8 @@ class Recorder:
 
     # ---------------------------------------------------------------- result
     def recording(self) -> Recording:
-        return Recording(self.s, np.array(self.times), {k: np.array(v) for k, v in self.channels.items()},
+        return Recording(self.s, np.array(self.times, dtype=float),
+                         {k: np.array(v, dtype=float) for k, v in self.channels.items()},
                          self.static, self.env_min, self.env_max, dict(self.extremes), list(self.snapshots))
 
     def kept(self, n_states: int) -> tuple[np.ndarray | None, dict | None]:

@@ -596,8 +596,10 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     progress : callable (t, steps, rejected), optional
         After every accepted step.
     keep : bool
-        Keep every state at every output time in memory (``states``, ``history``); False for long
-        runs that stream them to a file.
+        Keep every state at every output time in memory (``states``, ``history``) and the
+        integrator's per-step history (``result.step_history``); False for long runs that stream
+        the states to a file: memory then grows only by the channels' 8 bytes per channel per
+        output time (:mod:`analysis.recording`), not with the steps or the points.
     stream_to : path, optional
         Write the time series to this netCDF file as the run goes (:class:`TimeSeriesFile`).
 
@@ -631,7 +633,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
                            rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
                            output_times=output_times(settings), observer=recorder.output,
                            step_observer=recorder.step, max_steps=settings.max_steps, progress=progress,
-                           settle=setup.at_rest, error_floor=setup.error_floor)
+                           settle=setup.at_rest, error_floor=setup.error_floor, keep_history=keep)
     finally:
         if sink is not None:
             sink.close()

@@ -86,12 +86,10 @@ def simulation_summary(sim: SceneSimulation) -> dict:
     if r is None:
         out["warnings"] = []
         return out
-    steps = [h["dt"] for h in r.step_history]
     ext = sim.record.extremes
     out.update({
         "status": int(r.status), "t_reached_s": r.t_reached, "steps": r.steps, "rejected_steps": r.rejected,
-        "newton_iterations": r.newton_iterations, "dt_min_s": min(steps) if steps else None,
-        "dt_max_s": max(steps) if steps else None, "integration_wall_time_s": r.wall_time,
+        "newton_iterations": r.newton_iterations, "dt_min_s": r.dt_smallest, "dt_max_s": r.dt_largest, "integration_wall_time_s": r.wall_time,
         "wall_time_s": sim.wall_time,
         "wall_time_per_simulated_s": r.wall_time / r.t_reached if r.t_reached > 0 else None,
         "max_T_N": ext.get("max_T"), "min_T_N": ext.get("min_T"),

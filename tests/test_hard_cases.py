@@ -73,7 +73,9 @@ def test_every_hard_case_of_the_matrix_is_registered():
     specs = hc.hard_cases()
     # the static matrix, and beside it the time-domain stress cases (verification.cases.hard_time)
     assert {f"hard.{c.slug}" for c in specs} == {n for n in HARD if not n.startswith("hard.time.")}
-    assert {n for n in HARD if n.startswith("hard.time.")} == {"hard.time.heave_snap", "hard.time.slack_cable"}
+    assert {n for n in HARD if n.startswith("hard.time.")} == {
+        "hard.time.heave_snap", "hard.time.slack_cable", "hard.time.riser_3000m", "hard.time.large_surge",
+        "hard.time.three_hours"}
     groups = {c.group for c in specs}
     assert groups == set("abcdef")
     assert min(hc.BL_RATIOS) == 1e-10                      # EI/(T L^2) down to 1e-10
@@ -87,8 +89,10 @@ def test_every_hard_case_of_the_matrix_is_registered():
     for c in HARD.values():
         assert c.tolerance == 0.0 and c.area == "hard"
         assert c.metric == ("converged" if not c.name.startswith("hard.time.") else
-                            {"hard.time.heave_snap": "completed",
-                             "hard.time.slack_cable": "stopped_and_warned"}[c.name])
+                            {"hard.time.heave_snap": "completed", "hard.time.slack_cable": "stopped_and_warned",
+                             "hard.time.riser_3000m": "completed", "hard.time.large_surge": "completed",
+                             "hard.time.three_hours": "completed"}[c.name])
+    assert all(not c.quick for n, c in HARD.items() if n.startswith("hard.time."))   # minutes each
 
 
 @pytest.mark.parametrize("name", ["hard.euler_singularity.theta=pi/2_exactly",

@@ -33,6 +33,7 @@ EXPECTED_SHAPES = {
     "steel_catenary_riser": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
     "steel_catenary_riser_vessel_motion": dict(planar=True, bending=True, loads=("seabed", "strip"),
                                                internal_flow=False),
+    "steel_catenary_riser_3000m": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
     "lazy_wave": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
     "chinese_lantern": dict(planar=False, torsion=True, loads=("strip",)),
     "top_tensioned_sheared_current": dict(planar=False, torsion=False, loads=("strip",)),

@@ -90,6 +90,9 @@ class DynamicResult:
     discretisation : StepDiscretization
     chord_steps : int
         Accepted steps solved by chord iterations with an earlier step's LU (no factorisation).
+    dt_smallest, dt_largest : float or None
+        The shortest and the longest accepted step (s); None before the first.  Kept whether or
+        not ``step_history`` is (a long run without the history still reports its step range).
     """
 
     status: DynamicStatus
@@ -106,6 +109,8 @@ class DynamicResult:
     step_history: list
     discretisation: StepDiscretization
     chord_steps: int = 0
+    dt_smallest: float | None = None
+    dt_largest: float | None = None
 
     @property
     def success(self) -> bool:
@@ -181,7 +186,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
               observer: Callable[[float, np.ndarray, np.ndarray], bool | None] | None = None,
               step_observer: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
               settle: bool | Sequence[TimeBoundaryCondition] = False, error_floor: np.ndarray | None = None,
-              newton_tol: float | None = None,
+              newton_tol: float | None = None, keep_history: bool = True,
               max_steps: int = 1_000_000, progress: Callable[[float, int, int], None] | None = None
               ) -> DynamicResult:
     """Integrate w_s = f + A w_t from the initial state (II.16) to ``t_end``.
@@ -231,6 +236,10 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     newton_tol : float, optional
         Scaled tolerance of each step's Newton or chord iterations; default NEWTON_TOL_FRACTION *
         tol for an adaptive run (at least NEWTON_TOL), NEWTON_TOL with fixed steps.
+    keep_history : bool
+        Keep :attr:`DynamicResult.step_history` (one dict per accepted step, ~0.5 kB each); False
+        for long runs, whose memory must not grow with the number of steps (the step range and
+        the counts are kept either way).
     max_steps : int
     progress : callable (t, steps, rejected), optional
         Called after every accepted step.
@@ -291,6 +300,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     factorization = None      # (kappa, LU) of the last Newton solve: the chord iterations' matrix
     v_prev, dt_prev = None, None
     history = []
+    dt_smallest = dt_largest = None
     status, message = DynamicStatus.COMPLETED, ""
     while t < t_end - 1e-12 * span:
         if stop_requested:
@@ -352,10 +362,13 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         w_n, v_n = w_next, v_next
         t = t + h
         steps += 1
-        entry = {"t": t, "dt": h, "error": error, "newton": outcome.niter}
-        if error is not None:
-            entry["limited_by"] = (disc.states[worst[0]], float(disc.s[worst[1]]))
-        history.append(entry)
+        dt_smallest = h if dt_smallest is None else min(dt_smallest, h)
+        dt_largest = h if dt_largest is None else max(dt_largest, h)
+        if keep_history:
+            entry = {"t": t, "dt": h, "error": error, "newton": outcome.niter}
+            if error is not None:
+                entry["limited_by"] = (disc.states[worst[0]], float(disc.s[worst[1]]))
+            history.append(entry)
         if outputs is None:
             emit(t, w_n, v_n)
         if step_observer is not None:
@@ -375,4 +388,4 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         message = f"reached t = {t:.6g} s in {steps} steps ({rejected} rejected)"
     return DynamicResult(status, message, t, np.array(times), np.array(states) if observer is None else None,
                          disc.s.copy(), steps, rejected, iterations, time.perf_counter() - start,
-                         (w_n, v_n), history, disc, chord_steps)
+                         (w_n, v_n), history, disc, chord_steps, dt_smallest, dt_largest)

@@ -10,12 +10,38 @@ and records what the user must be told:
 * ``hard.time.slack_cable``: the 1800 m line of the catenary cases (a cable, EI = 0) under 15 m
   of heave at 6 s: its top goes slack within the first half period; a cable's equations divide
   by T, so the right outcome is the run stopping there with the time, the residual and the reason,
-  and a warning that the cable went slack and needs bending stiffness.
+  and a warning that the cable went slack and needs bending stiffness;
+* ``hard.time.riser_3000m``: ``scenes/steel_catenary_riser_3000m.toml`` (4500 m of steel pipe in
+  3000 m of water, 8 m surge and 3 m heave at 12 s, 72 s): it completes, its top tension history
+  at the default time tolerance is converged against the run at a tenth of it, and the wall
+  time per simulated second of both is recorded;
+* ``hard.time.large_surge``: the SCR of the example scenes under 25 m of surge at 25 s (a top
+  velocity of 6.3 m/s, 50 s): it completes, and the extremes of the effective tension are
+  converged in the time tolerance;
+* ``hard.time.three_hours``: the vessel-motion SCR simulated for three hours (10800 s, outputs
+  every 1 s streamed to netCDF, ``keep=False``): it completes, the peak resident memory grows by
+  less than THREE_HOURS_RSS_GROWTH from the first hour to the third, and the file holds every
+  output time.  It takes ~11 min of wall time on the shared 2-core machine (0.06 s per
+  simulated second at tol 1e-3): run it with ``riser verify -k hard.time.three_hours --timeout 3600``.
+
+Convergence in time (the first two): at the default tolerance tol = 1e-4 and at tol/10, on the
+same mesh in s, the largest difference of the quantity over its run, over the largest |T| of the
+run (the scale the tolerance is relative to), must be below tol^(2/3) = 2.2e-3: under local
+error control a second-order method's global error is O(tol^(2/3)) of the state's scale, and
+the tol/10 run is 10^(2/3) = 4.6x closer, so the difference is ~0.8x the coarse run's own error.
 """
 from __future__ import annotations
 
+import resource
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+
+import analysis
 from analysis.reader import parse_scene
-from analysis.simulation import simulate_scene
+from analysis.simulation import output_times, simulate_scene, simulation_settings
 from analysis.simulation_output import simulation_summary
 
 from ..bench.moordyn_peer import catenary_scene_text
@@ -33,8 +59,10 @@ SLACK_HEAVE = (15.0, 6.0, 6.0, 10.0)
 SNAP_DRIFT_TOL = 1e-2
 
 
-def _heave(amplitude: float, period: float, ramp: float, duration: float, order: int | None = None) -> str:
-    """The [dynamics] table of a ramped heave of the top (and the collocation order, when given)."""
+def _motion(dof: str, amplitude: float, period: float, ramp: float, duration: float,
+            order: int | None = None) -> str:
+    """The [dynamics] table of a ramped harmonic motion of the top in ``dof`` (and the collocation
+    order, when given), outputs every 0.1 s."""
     order_line = "" if order is None else f"order = {order}\n"
     return f"""
 [dynamics]
@@ -43,10 +71,15 @@ output_interval = 0.1
 {order_line}[dynamics.top_motion]
 ramp = {ramp!r}
 [[dynamics.top_motion.harmonics]]
-dof = "heave"
+dof = "{dof}"
 amplitude = {amplitude!r}
 period = {period!r}
 """
+
+
+def _heave(amplitude: float, period: float, ramp: float, duration: float, order: int | None = None) -> str:
+    """The [dynamics] table of a ramped heave of the top."""
+    return _motion("heave", amplitude, period, ramp, duration, order)
 
 
 def _summary(text: str, label: str) -> dict:
@@ -95,6 +128,151 @@ def slack_cable_case() -> list[Measurement]:
                                            "warnings")}
     return [Measurement(value=1.0 if told else 0.0, reference=1.0, details=details)]
 
+#: The time tolerances of the convergence comparisons: the scene default and a tenth of it.
+TOL, FINER_TOL = 1e-4, 1e-5
+#: Bound on a converged quantity's difference between TOL and FINER_TOL over the run's largest
+#: |T| (module docstring: the global error of a second-order method under local control).
+CONVERGED_TOL = TOL ** (2.0 / 3.0)
+#: The large surge: amplitude (m), period (s), ramp (s), simulated time (s).
+LARGE_SURGE = (25.0, 25.0, 25.0, 50.0)
+#: The three-hour run: simulated time (s), output interval (s), time tolerance.  Why tol 1e-3: the
+#: case is about memory, not accuracy (the convergence cases above judge that), and at 1e-4 the
+#: run takes ~4x the steps (~45 min of wall time); why 1 s: 10801 output times, a 320 MB file.
+THREE_HOURS = (10800.0, 1.0, 1e-3)
+#: The simulated time after which the memory is read first (s): one hour, by when the run's
+#: caches (netCDF's chunk cache of each variable, the allocator's pools) are filled.
+FIRST_HOUR = 3600.0
+#: Largest growth of the peak resident memory from the first hour to the end (bytes).  Why
+#: 32 MiB: a streamed run still keeps 8 B per channel and output time (7200 outputs x 8
+#: channels = 0.5 MB, :mod:`analysis.recording`), and allocator and HDF5 jitter of a few MB;
+#: a run that kept its states (keep=True) holds ~67 kB more per output time (measured by
+#: tracemalloc on this scene, tests/test_hard_time.py): 7200 x 67 kB = 480 MB, 15x the bound.
+THREE_HOURS_RSS_GROWTH = 32 * 1024 * 1024
+
+
+def _with_dynamics(text: str, label: str, **values) -> analysis.Scene:
+    """The scene of ``text`` with [dynamics] keys replaced (tol, duration, output_interval, ...)."""
+    raw = analysis.parse_raw(text, label)
+    raw["dynamics"].update(values)
+    return analysis.scene_from_raw(raw, label)
+
+
+def _surge(amplitude: float, period: float, ramp: float, duration: float) -> str:
+    """The [dynamics] table of a ramped surge of the top."""
+    return _motion("surge", amplitude, period, ramp, duration)
+
+
+def _converged_pair(text: str, label: str) -> tuple:
+    """The runs at TOL and FINER_TOL (streamed nowhere, nothing kept but the recording)."""
+    return tuple(simulate_scene(_with_dynamics(text, label, tol=tol), keep=False) for tol in (TOL, FINER_TOL))
+
+
+def _run_details(sim) -> dict:
+    summary = simulation_summary(sim)
+    return {k: summary.get(k) for k in ("message", "t_reached_s", "steps", "rejected_steps", "dt_min_s", "dt_max_s",
+                                        "max_T_N", "min_T_N", "max_curvature_per_m", "integration_wall_time_s",
+                                        "wall_time_per_simulated_s", "warnings", "top_position_drift_m")}
+
+
+def _convergence_tolerance_reason() -> str:
+    return (f"tol^(2/3) = {CONVERGED_TOL:.2g} of the run's largest |T|: the global error of a second-order "
+            f"method under local error control tol; the tol/10 run is 4.6x closer")
+
+
+def riser_3000m_case() -> list[Measurement]:
+    """The 3000 m SCR: completed at both tolerances (1/0); max_t |T_top(tol) - T_top(tol/10)| over
+    max |T|; the wall time per simulated second at each tolerance (data, s/s)."""
+    path = ROOT / "scenes" / "steel_catenary_riser_3000m.toml"
+    coarse, fine = _converged_pair(path.read_text(encoding="utf-8"), str(path))
+    details = {"tol": _run_details(coarse), "tol/10": _run_details(fine),
+               "command": "riser simulate scenes/steel_catenary_riser_3000m.toml"}
+    out = [Measurement(value=1.0 if coarse.success and fine.success else 0.0, reference=1.0, metric="completed",
+                       details=details)]
+    if not out[0].value:
+        return out
+    a, b = coarse.record.channels["top_T_N"], fine.record.channels["top_T_N"]
+    k = int(np.argmax(np.abs(a - b)))
+    scale = max(abs(coarse.record.extremes["max_T"]["value"]), abs(coarse.record.extremes["min_T"]["value"]))
+    details = dict(details, largest_difference_N=float(abs(a[k] - b[k])), at_t_s=float(coarse.times[k]),
+                   max_abs_T_N=scale, tolerance_reason=_convergence_tolerance_reason())
+    out.append(Measurement(value=float(abs(a[k] - b[k])) / scale, reference=0.0, metric="top_tension_history_difference",
+                           tolerance=CONVERGED_TOL, sense="at_most", details=details))
+    for label, sim in (("tol", coarse), ("tol_over_10", fine)):
+        out.append(Measurement(value=sim.result.wall_time / sim.result.t_reached, reference=None,
+                               metric=f"wall_time_per_simulated_s_{label}", units="s/s", sense="info",
+                               details={"tol": sim.settings.tol, "steps": sim.result.steps,
+                                        "timing": "wall time of the integration on a shared machine: noisy"}))
+    return out
+
+
+def large_surge_case() -> list[Measurement]:
+    """The SCR under 25 m of surge: completed at both tolerances (1/0); the differences of the
+    largest and the least effective tension (over (s, t)) between them, over max |T|."""
+    text = (ROOT / "scenes" / "steel_catenary_riser.toml").read_text(encoding="utf-8") + _surge(*LARGE_SURGE)
+    coarse, fine = _converged_pair(text, "scr_large_surge.toml")
+    details = {"tol": _run_details(coarse), "tol/10": _run_details(fine)}
+    out = [Measurement(value=1.0 if coarse.success and fine.success else 0.0, reference=1.0, metric="completed",
+                       details=details)]
+    if not out[0].value:
+        return out
+    ea, eb = coarse.record.extremes, fine.record.extremes
+    scale = max(abs(ea["max_T"]["value"]), abs(ea["min_T"]["value"]))
+    for key in ("max_T", "min_T"):
+        out.append(Measurement(value=abs(ea[key]["value"] - eb[key]["value"]) / scale, reference=0.0,
+                               metric=f"{key}_difference", tolerance=CONVERGED_TOL, sense="at_most",
+                               details=dict(details, tol_extreme=ea[key], finer_extreme=eb[key], max_abs_T_N=scale,
+                                            tolerance_reason=_convergence_tolerance_reason())))
+    return out
+
+
+def _peak_rss_bytes() -> int:
+    """The process's peak resident memory (bytes): ru_maxrss is in KiB on Linux, bytes on macOS."""
+    peak = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss
+    return int(peak if sys.platform == "darwin" else peak * 1024)
+
+
+def three_hours_case() -> list[Measurement]:
+    """Three hours of the vessel-motion SCR streamed to disk: completed (1/0); the growth of the
+    peak resident memory from the first hour to the end (bytes, at most THREE_HOURS_RSS_GROWTH);
+    every output time in the file (1/0)."""
+    import netCDF4
+
+    path = ROOT / "scenes" / "steel_catenary_riser_vessel_motion.toml"
+    duration, interval, tol = THREE_HOURS
+    scene = _with_dynamics(path.read_text(encoding="utf-8"), str(path), duration=duration,
+                           output_interval=interval, tol=tol)
+    marks = {}
+
+    def progress(t, steps, rejected):
+        if "first_hour" not in marks and t >= FIRST_HOUR:
+            marks["first_hour"] = {"t_s": t, "steps": steps, "peak_rss_bytes": _peak_rss_bytes()}
+
+    with tempfile.TemporaryDirectory() as tmp:
+        nc_path = Path(tmp) / "timeseries.nc"
+        sim = simulate_scene(scene, progress=progress, keep=False, stream_to=nc_path)
+        end_rss = _peak_rss_bytes()
+        with netCDF4.Dataset(nc_path) as nc:
+            file_times = np.asarray(nc["time"][:])
+        file_bytes = nc_path.stat().st_size
+    details = _run_details(sim)
+    details.update(first_hour=marks.get("first_hour"), end_peak_rss_bytes=end_rss, file_bytes=file_bytes,
+                   output_times=int(len(sim.times)), file_times=int(file_times.size),
+                   wall_time_s=sim.wall_time, settings={"duration_s": duration, "output_interval_s": interval,
+                                                        "tol": tol},
+                   command="riser verify -k hard.time.three_hours --force --timeout 3600")
+    out = [Measurement(value=1.0 if sim.success else 0.0, reference=1.0, metric="completed", details=details)]
+    if "first_hour" in marks:
+        growth = end_rss - marks["first_hour"]["peak_rss_bytes"]
+        out.append(Measurement(value=float(growth), reference=0.0, metric="peak_rss_growth_after_first_hour",
+                               units="B", tolerance=float(THREE_HOURS_RSS_GROWTH), sense="at_most",
+                               details=dict(details, tolerance_reason="THREE_HOURS_RSS_GROWTH: the channels' "
+                                            "8 B per output time, allocator and HDF5 jitter; a kept run grows 15x more")))
+    expected = output_times(simulation_settings(scene))[:len(sim.times)]
+    whole = file_times.size == len(sim.times) and np.array_equal(file_times, expected)
+    out.append(Measurement(value=1.0 if whole else 0.0, reference=1.0, metric="file_holds_every_output_time",
+                           details=details))
+    return out
+
 
 def register_cases() -> None:
     register(Case(name="hard.time.heave_snap", area="hard", variant="dynamic (planar rod, strip + seabed)",
@@ -109,6 +287,22 @@ def register_cases() -> None:
                   metric="stopped_and_warned", tolerance=0.0,
                   tolerance_reason="1 or 0: an exact comparison with the right outcome",
                   compute=slack_cable_case, quick=False))
+    for name, compute, what in (("riser_3000m", riser_3000m_case, "its top tension history"),
+                                ("large_surge", large_surge_case, "the tension extremes")):
+        register(Case(name=f"hard.time.{name}", area="hard", variant="dynamic (planar rod, strip + seabed)",
+                      reference=f"the run completes; {what} at tol = 1e-4 are within tol^(2/3) of those of tol = 1e-5",
+                      metric="completed", tolerance=0.0,
+                      tolerance_reason="completed is 1 or 0; the convergence measurements carry their own "
+                                       "tolerance (tol^(2/3), the global error of a second-order method under "
+                                       "local control)",
+                      compute=compute, quick=False))
+    register(Case(name="hard.time.three_hours", area="hard", variant="dynamic (planar rod, strip + seabed)",
+                  reference="three hours streamed to disk complete in bounded memory, with every output time in "
+                            "the file (~11 min of wall time)",
+                  metric="completed", tolerance=0.0,
+                  tolerance_reason="completed and file_holds_every_output_time are 1 or 0; the memory growth has "
+                                   "its own bound (THREE_HOURS_RSS_GROWTH)",
+                  compute=three_hours_case, quick=False))
 
 
 register_cases()

@@ -1,0 +1,86 @@
+"""The time-domain hard cases' machinery: a streamed run's memory does not grow with simulated time,
+and its netCDF file holds every output time (verification/cases/hard_time.py runs three hours)."""
+import tracemalloc
+
+import numpy as np
+import pytest
+
+import analysis
+from analysis.simulation import output_times, simulate_scene, simulation_settings
+from verification.records import ROOT
+
+SCENE = ROOT / "scenes" / "steel_catenary_riser_vessel_motion.toml"
+#: Simulated times of the short and the long run (s): 50 and 200 output times at the scene's 0.1 s.
+SHORT, LONG = 5.0, 20.0
+#: What a streamed run may still keep per output time (bytes): the time and the channels of
+#: channels.csv (top and bottom tension, top x, y, z, two curvature points) as packed doubles,
+#: 8 x 8 = 64 B, doubled for array.array's over-allocation on growth.
+BYTES_PER_OUTPUT = 2 * 8 * 8
+#: Allocator slack on the retained memory (bytes): the lru caches of the end conditions and
+#: numpy's small-array pools fill to their bounds whatever the run's length (measured 7 kB).
+RETAINED_SLACK = 32 * 1024
+#: Relative slack on the peak: the peak is a Newton step's transient (the banded Jacobian and its
+#: LU, ~6 MB here), which step sizes move by ~1 % between runs (measured 0.8 %); a kept run
+#: instead grows its peak by ~2.5x from 50 to 200 output times.
+PEAK_RTOL = 0.03
+
+
+def _traced_run(scene, statics, duration, keep, path):
+    tracemalloc.start()
+    try:
+        sim = simulate_scene(scene, duration=duration, statics=statics, keep=keep, stream_to=path)
+        retained, peak = tracemalloc.get_traced_memory()
+    finally:
+        tracemalloc.stop()
+    assert sim.success, sim.message
+    return sim, retained, peak
+
+
+@pytest.fixture(scope="module")
+def scr():
+    scene = analysis.load_scene(SCENE)
+    statics = analysis.solve_scene(scene)
+    assert statics.result.success
+    return scene, statics
+
+
+def test_streamed_run_memory_does_not_grow_with_simulated_time(scr, tmp_path):
+    scene, statics = scr
+    # warm-up: the variant's import, the caches and netCDF's first open are paid before tracing
+    simulate_scene(scene, duration=1.0, statics=statics, keep=False, stream_to=tmp_path / "warm.nc")
+    short, retained_short, peak_short = _traced_run(scene, statics, SHORT, False, tmp_path / "short.nc")
+    long, retained_long, peak_long = _traced_run(scene, statics, LONG, False, tmp_path / "long.nc")
+    more_outputs = len(long.times) - len(short.times)
+    assert more_outputs == 150 and long.result.steps > 4 * short.result.steps   # 4x the outputs, >4x the steps
+    # nothing per step or per point is kept: the retained memory grows only by the channels' rows
+    assert retained_long - retained_short <= more_outputs * BYTES_PER_OUTPUT + RETAINED_SLACK
+    assert peak_long <= peak_short * (1.0 + PEAK_RTOL)
+    assert long.result.step_history == [] and long.states is None and long.history is None
+    # the step range is still reported without the per-step history
+    assert 0.0 < long.result.dt_smallest <= long.result.dt_largest
+
+
+def test_kept_run_memory_grows_so_the_bound_can_fail(scr, tmp_path):
+    """The same measurement with keep=True: every state at every output time is held, so the
+    bound of the streamed run is exceeded many times over (the test above can fail)."""
+    scene, statics = scr
+    simulate_scene(scene, duration=1.0, statics=statics, keep=True, stream_to=tmp_path / "warm.nc")
+    short, retained_short, _ = _traced_run(scene, statics, SHORT, True, tmp_path / "short.nc")
+    long, retained_long, _ = _traced_run(scene, statics, LONG, True, tmp_path / "long.nc")
+    more_outputs = len(long.times) - len(short.times)
+    assert retained_long - retained_short > 10 * (more_outputs * BYTES_PER_OUTPUT + RETAINED_SLACK)
+
+
+def test_streamed_file_holds_every_output_time(scr, tmp_path):
+    netCDF4 = pytest.importorskip("netCDF4")
+    scene, statics = scr
+    sim = simulate_scene(scene, duration=SHORT, statics=statics, keep=False, stream_to=tmp_path / "ts.nc")
+    assert sim.success, sim.message
+    expected = output_times(simulation_settings(scene, SHORT))
+    with netCDF4.Dataset(tmp_path / "ts.nc") as nc:
+        np.testing.assert_array_equal(np.asarray(nc["time"][:]), expected)
+        assert nc["T"].shape == (len(expected), len(sim.s))
+        # the file's top and bottom tensions are the recorder's channels at every output time
+        np.testing.assert_array_equal(np.asarray(nc["T"][:, -1]), sim.record.channels["top_T_N"])
+        np.testing.assert_array_equal(np.asarray(nc["T"][:, 0]), sim.record.channels["bottom_T_N"])
+        assert np.all(np.isfinite(np.asarray(nc["x"][:])))
