@@ -84,3 +84,44 @@ def test_streamed_file_holds_every_output_time(scr, tmp_path):
         np.testing.assert_array_equal(np.asarray(nc["T"][:, -1]), sim.record.channels["top_T_N"])
         np.testing.assert_array_equal(np.asarray(nc["T"][:, 0]), sim.record.channels["bottom_T_N"])
         assert np.all(np.isfinite(np.asarray(nc["x"][:])))
+
+
+def test_closest_approach_to_the_euler_singularity_is_warned_with_time_and_place():
+    """The recorder keeps the least |cos theta| over the outputs and the accepted steps between
+    them, and the summary warns of it with its time and place (II.48, II.50 divide by cos theta).
+    (The end-to-end run of a 3-D scene driven onto the singularity is not in the matrix: see
+    verification/cases/hard_time.py.)"""
+    from types import SimpleNamespace
+
+    from analysis.recording import Recorder
+    from analysis.simulation_output import simulation_warnings
+    from analysis.validity import EULER_COS_WARN
+
+    scene = analysis.load_scene(SCENE)
+    s = np.linspace(0.0, scene.length, 11)
+    closest_t, closest_j = 0.35, 7                     # between two outputs, at an interior point
+
+    def quantities(w, v, t):
+        theta = np.full(s.size, 30.0)
+        theta[closest_j] = 90.0 - (0.005 if t == closest_t else 1.0)   # within 8.7e-5 of the singularity
+        return {"theta_deg": theta, "T": np.full(s.size, 1e6), "curvature": np.zeros(s.size),
+                "bending_moment": np.zeros(s.size), "x": s, "y": np.zeros(s.size), "z": np.zeros(s.size)}
+
+    rec = Recorder(quantities, s, keep=False)
+    w = np.zeros((1, s.size))
+    for t in (0.0, 0.1, 0.2, 0.3, 0.4):
+        rec.output(t, w, w)
+    for t in (0.05, 0.15, 0.25, closest_t):
+        rec.step(t, w, w)
+    near = rec.extremes["min_cos_theta"]
+    assert near["t_s"] == closest_t and near["s_m"] == s[closest_j]
+    assert near["value"] == pytest.approx(np.cos(np.radians(89.995)), rel=1e-12) and near["value"] < EULER_COS_WARN
+    (warning,) = [m for m in simulation_warnings(SimpleNamespace(record=rec.recording(), scene=scene))
+                  if "Euler-angle singularity" in m]
+    assert f"t = {closest_t:.4g} s" in warning and f"s = {s[closest_j]:.6g} m" in warning
+    # one degree away (|cos theta| = 1.7e-2) is not warned of
+    far = Recorder(quantities, s, keep=False)
+    for t in (0.0, 0.1):
+        far.output(t, w, w)
+    assert not [m for m in simulation_warnings(SimpleNamespace(record=far.recording(), scene=scene))
+                if "Euler-angle singularity" in m]

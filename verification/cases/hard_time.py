@@ -24,6 +24,16 @@ and records what the user must be told:
   output time.  It takes ~11 min of wall time on the shared 2-core machine (0.06 s per
   simulated second at tol 1e-3): run it with ``riser verify -k hard.time.three_hours --timeout 3600``.
 
+Not in the matrix yet: a 3-D scene whose motion drives the tangent onto the Euler-angle
+singularity (theta -> +-pi/2).  Tried: a 10 m pinned rod in air (EA = 1e8 N, T = 1e4 N) tipped by
+its top along a circle from 30 deg towards the z axis (the same motion in the x-y plane, run by the
+planar model, as the reference).  The planar twin completes 12 s in 34353 steps (654 rejected):
+after the first, blind step the error estimate resolves the short rod's transverse modes (the
+steps fall to ~1e-7 s, limited by Omega_eta), which rho_inf cannot damp at steps that resolve
+them; the 3-D run advances ~20 steps per wall second there, so 12 s would take hours.  The
+detection and its warning (the recorder's least |cos theta| over outputs and steps, with time
+and place) are tested on their own in tests/test_hard_time.py.
+
 Convergence in time (the first two): at the default tolerance tol = 1e-4 and at tol/10, on the
 same mesh in s, the largest difference of the quantity over its run, over the largest |T| of the
 run (the scale the tolerance is relative to), must be below tol^(2/3) = 2.2e-3: under local
