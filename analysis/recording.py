@@ -55,6 +55,43 @@ class Recording:
     snapshots: list
 
 
+def unit_tangent(phi_deg: np.ndarray, theta_deg: np.ndarray) -> np.ndarray:
+    """The unit tangent zeta in inertial components, shape (P, 3): the first row of C (II.14),
+    (cos theta cos phi, cos theta sin phi, -sin theta)."""
+    phi, theta = np.radians(np.asarray(phi_deg, dtype=float)), np.radians(np.asarray(theta_deg, dtype=float))
+    return np.column_stack([np.cos(theta) * np.cos(phi), np.cos(theta) * np.sin(phi), -np.sin(theta)])
+
+
+def closest_approach_to_z(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """For unit vectors a, b (P, 3): the least |cos theta| = sqrt(1 - t_z^2) (the sine of the angle
+    to the z axis) on the shorter great-circle arc from a to b, and where on it (fraction of the
+    arc's angle, in [0, 1]), each shape (P,).
+
+    On the great circle with unit normal n the closest points to +-z are +-(z - (z.n) n)
+    normalised, at distance asin|z.n|; the arc's minimum is there when that point lies on the arc,
+    else at an end."""
+    ends_a, ends_b = np.hypot(a[:, 0], a[:, 1]), np.hypot(b[:, 0], b[:, 1])   # not sqrt(1 - t_z^2): exact near z
+    best = np.minimum(ends_a, ends_b)
+    fraction = np.where(ends_b < ends_a, 1.0, 0.0)
+    normal = np.cross(a, b)
+    size = np.linalg.norm(normal, axis=1)
+    arc = np.arctan2(size, np.einsum("ij,ij->i", a, b))
+    ok = size > 1e-15
+    n = np.where(ok[:, None], normal / np.where(ok, size, 1.0)[:, None], 0.0)
+    foot = np.array([0.0, 0.0, 1.0]) - n[:, 2:3] * n
+    foot_size = np.linalg.norm(foot, axis=1)
+    for sign in (1.0, -1.0):
+        p = sign * foot / np.where(foot_size > 0, foot_size, 1.0)[:, None]
+        to_p = np.arctan2(np.linalg.norm(np.cross(a, p), axis=1), np.einsum("ij,ij->i", a, p))
+        from_p = np.arctan2(np.linalg.norm(np.cross(p, b), axis=1), np.einsum("ij,ij->i", p, b))
+        on_arc = ok & (foot_size > 0) & (np.abs(to_p + from_p - arc) <= 1e-9 * np.maximum(arc, 1.0))
+        inside = np.abs(n[:, 2])
+        better = on_arc & (inside < best)
+        best = np.where(better, inside, best)
+        fraction = np.where(better, to_p / np.where(arc > 0, arc, 1.0), fraction)
+    return best, fraction
+
+
 class Recorder:
     """The observer of a run (see the module docstring).
 
@@ -90,12 +127,18 @@ class Recorder:
         self.env_max: dict[str, np.ndarray] = {}
         self.extremes: dict[str, dict] = {}
         self.snapshots: list = []
+        self._previous_t, self._previous_tangent = 0.0, None
 
     # --------------------------------------------------------------- feeding
     def _track(self, t: float, q: dict) -> None:
         if "theta_deg" in q:
-            # closeness to the Euler-angle singularity (II.48, II.50 divide by cos theta)
+            # closeness to the Euler-angle singularity (II.48, II.50 divide by cos theta), at the
+            # recorded states and on the way between them
             self._extreme("min_cos_theta", t, np.abs(np.cos(np.radians(q["theta_deg"]))), largest=False)
+            tangent = unit_tangent(q["phi_deg"], q["theta_deg"])
+            if self._previous_tangent is not None and t > self._previous_t:
+                self._passage(self._previous_t, t, self._previous_tangent, tangent)
+            self._previous_t, self._previous_tangent = float(t), tangent
         for name in TRACKED:
             if name not in q:
                 continue
@@ -108,6 +151,19 @@ class Recorder:
             self._extreme(f"max_{name}", t, values, largest=True)
             if name == "T":
                 self._extreme("min_T", t, values, largest=False)
+
+    def _passage(self, t0: float, t1: float, a: np.ndarray, b: np.ndarray) -> None:
+        """The least |cos theta| on the way from the tangents a to b (P, 3) between two recorded
+        times, the way taken as the shorter great-circle arc: a tangent that turns past the z axis
+        between two steps, where neither end state is near it, is still seen (its Euler angles then
+        jump by pi).  The time is interpolated along the arc."""
+        closest, fraction = closest_approach_to_z(a, b)
+        if closest.size:
+            j = int(np.argmin(closest))
+            old = self.extremes.get("min_cos_theta")
+            if old is None or closest[j] < old["value"]:
+                self.extremes["min_cos_theta"] = {"value": float(closest[j]), "s_m": float(self.s[j]),
+                                                  "t_s": float(t0 + fraction[j] * (t1 - t0))}
 
     def _extreme(self, key: str, t: float, values: np.ndarray, largest: bool) -> None:
         j = int(np.argmax(values) if largest else np.argmin(values))

@@ -75,7 +75,7 @@ def test_every_hard_case_of_the_matrix_is_registered():
     assert {f"hard.{c.slug}" for c in specs} == {n for n in HARD if not n.startswith("hard.time.")}
     assert {n for n in HARD if n.startswith("hard.time.")} == {
         "hard.time.heave_snap", "hard.time.slack_cable", "hard.time.riser_3000m", "hard.time.large_surge",
-        "hard.time.three_hours"}
+        "hard.time.three_hours", "hard.time.euler_tipping"}
     groups = {c.group for c in specs}
     assert groups == set("abcdef")
     assert min(hc.BL_RATIOS) == 1e-10                      # EI/(T L^2) down to 1e-10
@@ -91,7 +91,8 @@ def test_every_hard_case_of_the_matrix_is_registered():
         assert c.metric == ("converged" if not c.name.startswith("hard.time.") else
                             {"hard.time.heave_snap": "completed", "hard.time.slack_cable": "stopped_and_warned",
                              "hard.time.riser_3000m": "completed", "hard.time.large_surge": "completed",
-                             "hard.time.three_hours": "completed"}[c.name])
+                             "hard.time.three_hours": "completed",
+                             "hard.time.euler_tipping": "completed_or_stopped_at_the_singularity"}[c.name])
     assert all(not c.quick for n, c in HARD.items() if n.startswith("hard.time."))   # minutes each
 
 

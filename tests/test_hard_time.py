@@ -104,7 +104,8 @@ def test_closest_approach_to_the_euler_singularity_is_warned_with_time_and_place
     def quantities(w, v, t):
         theta = np.full(s.size, 30.0)
         theta[closest_j] = 90.0 - (0.005 if t == closest_t else 1.0)   # within 8.7e-5 of the singularity
-        return {"theta_deg": theta, "T": np.full(s.size, 1e6), "curvature": np.zeros(s.size),
+        return {"theta_deg": theta, "phi_deg": np.full(s.size, 90.0), "T": np.full(s.size, 1e6),
+                "curvature": np.zeros(s.size),
                 "bending_moment": np.zeros(s.size), "x": s, "y": np.zeros(s.size), "z": np.zeros(s.size)}
 
     rec = Recorder(quantities, s, keep=False)
@@ -125,3 +126,42 @@ def test_closest_approach_to_the_euler_singularity_is_warned_with_time_and_place
         far.output(t, w, w)
     assert not [m for m in simulation_warnings(SimpleNamespace(record=far.recording(), scene=scene))
                 if "Euler-angle singularity" in m]
+
+
+def test_a_tangent_turning_past_the_z_axis_between_two_steps_is_seen():
+    """From 80 to 100 deg from the vertical in the y-z plane in one step: both states are 10 deg
+    (|cos theta| = 0.17) from the singular direction, but the way between passes it (phi jumps
+    from 90 to -90 deg, theta = -80 deg at both); the recorder finds the passage half-way."""
+    from analysis.recording import Recorder
+
+    s = np.array([0.0, 1.0])
+
+    def quantities(w, v, t):
+        phi = np.array([90.0, 90.0 if t < 1.0 else -90.0])
+        return {"theta_deg": np.array([0.0, -80.0]), "phi_deg": phi, "T": np.ones(2), "x": s, "y": s, "z": s}
+
+    rec = Recorder(quantities, s, keep=False)
+    w = np.zeros((1, 2))
+    rec.output(0.5, w, w)
+    rec.step(1.5, w, w)
+    near = rec.extremes["min_cos_theta"]
+    assert near["value"] < 1e-15 and near["s_m"] == 1.0
+    assert near["t_s"] == pytest.approx(1.0, rel=1e-12)        # half-way along the 20 deg arc
+
+
+@pytest.mark.slow
+def test_tipping_rod_through_the_euler_singularity_is_warned_and_matches_its_planar_twin():
+    """The registered case end to end (~2-4 min on the shared machine): the 3-D run of a rod whose
+    tangent passes the z axis warns of it with the planar twin's time and place, and its top
+    tension and tangent are the planar twin's."""
+    from verification import registry
+
+    (case,) = [c for c in registry.cases(area="hard") if c.name == "hard.time.euler_tipping"]
+    records = {r.metric: r for r in case.run()}
+    assert set(records) == {"completed_or_stopped_at_the_singularity", "warned_with_time_and_place",
+                            "top_tension_vs_planar", "tangent_vs_planar"}
+    for r in records.values():
+        assert r.passed, (r.metric, r.value, r.tolerance)
+    (warning,) = records["warned_with_time_and_place"].details["warning"]
+    closest = records["warned_with_time_and_place"].details["closest"]
+    assert f"t = {closest['t_s']:.4g} s" in warning and closest["value"] < 1e-3

@@ -21,20 +21,20 @@ and records what the user must be told:
 * ``hard.time.three_hours``: the vessel-motion SCR simulated for three hours (10800 s, outputs
   every 1 s streamed to netCDF, ``keep=False``): it completes, the peak resident memory grows by
   less than THREE_HOURS_RSS_GROWTH from the first hour to the third, and the file holds every
-  output time.  It takes ~11 min of wall time on the shared 2-core machine (0.06 s per
-  simulated second at tol 1e-3): run it with ``riser verify -k hard.time.three_hours --timeout 3600``.
+  output time.  It took 1079 s of wall time on the shared, loaded 2-core machine (185325
+  steps, 0.10 s per simulated second at tol 1e-3; ~0.06 s unloaded), past the runner's default
+  900 s per case: run it with ``riser verify -k hard.time.three_hours --timeout 3600``.
 
-Not in the matrix yet: a 3-D scene whose motion drives the tangent onto the Euler-angle
-singularity (theta -> +-pi/2).  Tried: a 10 m pinned rod in air (EA = 1e8 N, T = 1e4 N) tipped by
-its top along a circle from 30 deg towards the z axis (the same motion in the x-y plane, run by the
-planar model, as the reference).  The planar twin completes 12 s in 34353 steps (654 rejected):
-after the first, blind step the error estimate resolves the short rod's transverse modes (the
-steps fall to ~1e-7 s, limited by Omega_eta), which rho_inf cannot damp at steps that resolve
-them; the 3-D run advances ~20 steps per wall second there, so 12 s would take hours.  The
-detection and its warning (the recorder's least |cos theta| over outputs and steps, with time
-and place) are tested on their own in tests/test_hard_time.py.
+* ``hard.time.euler_tipping``: a 10 m taut rod in air, pinned at both ends, its top carried along
+  a circle about the bottom from 30 deg to 100 deg from the vertical in the y-z plane (a time
+  series), so that its tangent passes the z axis, the direction where the Euler angles of II.14
+  are singular (II.48, II.50 divide by cos theta), at t ~ 7.5 s; the 3-D model runs it.  The
+  reference is the same motion in the x-y plane, run by the planar model, which has no
+  singularity there: the run must warn of the closest approach with its time and place (the
+  place and time where the planar twin's tangent is closest to its x axis), and its top tension
+  and tangent must be the planar twin's -- or, if the step cannot go on, stop saying so.
 
-Convergence in time (the first two): at the default tolerance tol = 1e-4 and at tol/10, on the
+Convergence in time (the 3000 m riser and the large surge): at the default tolerance tol = 1e-4 and at tol/10, on the
 same mesh in s, the largest difference of the quantity over its run, over the largest |T| of the
 run (the scale the tolerance is relative to), must be below tol^(2/3) = 2.2e-3: under local
 error control a second-order method's global error is O(tol^(2/3)) of the state's scale, and
@@ -52,6 +52,8 @@ import numpy as np
 import analysis
 from analysis.reader import parse_scene
 from analysis.simulation import output_times, simulate_scene, simulation_settings
+from analysis.validity import EULER_COS_WARN
+from solvers.dynamics import DynamicStatus
 from analysis.simulation_output import simulation_summary
 
 from ..bench.moordyn_peer import catenary_scene_text
@@ -147,7 +149,7 @@ CONVERGED_TOL = TOL ** (2.0 / 3.0)
 LARGE_SURGE = (25.0, 25.0, 25.0, 50.0)
 #: The three-hour run: simulated time (s), output interval (s), time tolerance.  Why tol 1e-3: the
 #: case is about memory, not accuracy (the convergence cases above judge that), and at 1e-4 the
-#: run takes ~4x the steps (~45 min of wall time); why 1 s: 10801 output times, a 320 MB file.
+#: run takes ~4x the steps (over an hour of wall time); why 1 s: 10801 output times, a 326 MB file.
 THREE_HOURS = (10800.0, 1.0, 1e-3)
 #: The simulated time after which the memory is read first (s): one hour, by when the run's
 #: caches (netCDF's chunk cache of each variable, the allocator's pools) are filled.
@@ -283,6 +285,112 @@ def three_hours_case() -> list[Measurement]:
                            details=details))
     return out
 
+#: The tipping rod: length (m), chord (m; the top's circle about the bottom: stretch 1e-4, T ~ 1e4 N),
+#: the chord's angle from the vertical at the start and at the end (deg), the ramp between them
+#: and the simulated time (s).
+TIPPING = (9.999, 10.0, 30.0, 100.0, 10.0, 12.0)
+#: The tipping runs' time tolerance.  Why 1e-3: at 1e-2 the top tension of the planar twin swings
+#: between 2.5 and 10.7 kN, against 10.02..10.08 kN at 1e-3 (the short, taut rod's ringing after
+#: the start is stepped over, not resolved); below 1e-3 the error estimate resolves the rod's
+#: transverse modes (7 Hz and up) with steps of ~1e-7 s, limited by Omega_eta (the planar twin:
+#: 378 steps at 1e-2, 2746 at 1e-3, 34353 at 1e-4), which the 3-D model, ~7x costlier a step,
+#: would take an hour over.  The tolerance of the comparison comes from the planar twin at 1e-3
+#: and 1e-4 (TIPPING_ERROR_FACTOR).
+TIPPING_TOL = 1e-3
+#: The 3-D run may differ from its planar twin by this many times E = max_t |T(tol) - T(tol/10)|
+#: of the planar run, as ``invariance.time.*`` (verification/cases/invariance_time.py): the global
+#: error is ~1.27 E (tol^(2/3) scaling), two runs' errors add, and the other model may have 1.5x.
+TIPPING_ERROR_FACTOR = 4.0
+
+
+def tipping_rod_scene(plane: str, tol: float, directory: Path) -> analysis.Scene:
+    """The tipping rod (TIPPING) in the ``plane`` "yz" (3-D: the top sways and heaves) or "xy"
+    (planar: it surges and heaves), written with its motion's CSV into ``directory``."""
+    length, chord, start, end, ramp, duration = TIPPING
+    t = np.linspace(0.0, duration, 1201)
+    a0, a1 = np.radians(start), np.radians(end)
+    alpha = a0 + (a1 - a0) * (1.0 - np.cos(np.pi * np.minimum(t, ramp) / ramp)) / 2.0
+    heave, side = chord * (np.cos(alpha) - np.cos(a0)), chord * (np.sin(alpha) - np.sin(a0))
+    dof, across = ("sway", "z") if plane == "yz" else ("surge", "x")
+    rows = "\n".join(",".join(f"{v:.15g}" for v in row) for row in zip(t, heave, side))
+    (directory / f"tipping_{plane}.csv").write_text(f"t,heave,{dof}\n{rows}\n", encoding="utf-8")
+    top = {"x": 0.0, "y": chord * float(np.cos(a0)), "z": 0.0, across: chord * float(np.sin(a0))}
+    raw = {"riser": {"name": f"tipping_rod_{plane}"},
+           "segments": [{"name": "rod", "length": length, "EA": 1.0e8, "EI": 1.0e3, "outer_diameter": 0.05,
+                         "mass_per_length": 0.5}],
+           "environment": {"medium": "air"},
+           "ends": {"bottom": {"x": 0.0, "y": 0.0, "z": 0.0, "orientation": "pinned", "torsion": "fixed",
+                               "psi_deg": 0.0},
+                    "top": dict(top, orientation="pinned", torsion="free")},
+           "dynamics": {"duration": duration, "output_interval": 0.05, "tol": tol,
+                        "top_motion": {"time_series": f"tipping_{plane}.csv"}}}
+    return analysis.scene_from_raw(raw, str(directory / f"tipping_{plane}.toml"))
+
+
+def _zero_crossing(t: np.ndarray, f: np.ndarray) -> float | None:
+    """The first time (s) where the samples f (K,) at t (K,) change sign, linearly interpolated; None if none."""
+    k = np.flatnonzero(np.sign(f[1:]) != np.sign(f[:-1]))
+    if not k.size:
+        return None
+    i = int(k[0])
+    return float(t[i] - f[i] * (t[i + 1] - t[i]) / (f[i + 1] - f[i]))
+
+
+def euler_tipping_case() -> list[Measurement]:
+    """The tipping rod (module docstring): the 3-D run reached its end or stopped at the singularity
+    (1/0); warned of the closest approach at the planar twin's time and place (1/0); its top
+    tension against the planar twin's (N, at most TIPPING_ERROR_FACTOR E); its |cos theta| against
+    the planar twin's |sin phi| (the same direction's z component seen in the x-y plane) at every
+    output time and point (1, at most the planar angle's TIPPING_ERROR_FACTOR E)."""
+    with tempfile.TemporaryDirectory() as tmp:
+        folder = Path(tmp)
+        planar = simulate_scene(tipping_rod_scene("xy", TIPPING_TOL, folder))
+        finer = simulate_scene(tipping_rod_scene("xy", TIPPING_TOL / 10, folder))
+        turned = simulate_scene(tipping_rod_scene("yz", TIPPING_TOL, folder))
+    summary = simulation_summary(turned)
+    details = {"3-D": _run_details(turned), "planar": _run_details(planar), "planar tol/10": _run_details(finer),
+               "command": "riser verify -k hard.time.euler_tipping --force"}
+    stopped_at_singularity = turned.result is not None and turned.result.status == DynamicStatus.EULER_SINGULARITY
+    out = [Measurement(value=1.0 if turned.success or stopped_at_singularity else 0.0, reference=1.0,
+                       metric="completed_or_stopped_at_the_singularity", details=details)]
+    if not (planar.success and finer.success) or turned.record is None:
+        return out
+    n = len(turned.times)                     # the planar twin reached the end: compare what the 3-D run has
+    sin_phi = np.abs(np.sin(np.radians(planar.history["phi_deg"][:n])))
+    near = turned.record.extremes.get("min_cos_theta")
+    warned = [w for w in summary["warnings"] if "Euler-angle singularity" in w]
+    # every point's tangent passes the singular direction once; at the warned point, the planar
+    # twin's tangent must cross its x axis (cos phi = +-1, sin phi through 0) at the warned time,
+    # to within the output interval at which the twin is sampled
+    crossing = None
+    if near is not None:
+        point = int(np.argmin(np.abs(planar.s - near["s_m"])))
+        crossing = _zero_crossing(planar.times[:n], np.sin(np.radians(planar.history["phi_deg"][:n, point])))
+    at_place = (near is not None and near["value"] < EULER_COS_WARN and len(warned) == 1 and crossing is not None
+                and abs(near["t_s"] - crossing) <= turned.settings.output_interval)
+    details = dict(details, warning=warned, closest=near, planar_crossing_t_s=crossing)
+    out.append(Measurement(value=1.0 if at_place else 0.0, reference=1.0, metric="warned_with_time_and_place",
+                           details=details))
+    T2, T3 = planar.record.channels["top_T_N"], turned.record.channels["top_T_N"]
+    E = float(np.max(np.abs(T2 - finer.record.channels["top_T_N"])))
+    out.append(Measurement(value=float(np.max(np.abs(T3 - T2[:n]))), reference=0.0, metric="top_tension_vs_planar",
+                           units="N", tolerance=TIPPING_ERROR_FACTOR * E, sense="at_most",
+                           details=dict(details, error_estimate_N=E, tolerance_reason="TIPPING_ERROR_FACTOR x E, "
+                                        "E = max_t |T(tol) - T(tol/10)| of the planar twin")))
+    phi_E = float(np.max(np.abs(np.radians(planar.history["phi_deg"]) - np.radians(finer.history["phi_deg"]))))
+    cos_theta = np.abs(np.cos(np.radians(turned.history["theta_deg"])))
+    out.append(Measurement(value=float(np.max(np.abs(cos_theta - sin_phi))), reference=0.0,
+                           metric="tangent_vs_planar", tolerance=TIPPING_ERROR_FACTOR * phi_E, sense="at_most",
+                           details=dict(details, error_estimate_rad=phi_E, tolerance_reason="TIPPING_ERROR_FACTOR x "
+                                        "E_phi (|d|sin phi|| <= |d phi|), E_phi = max |phi(tol) - phi(tol/10)| of "
+                                        "the planar twin")))
+    return out
+
+
+def _register(name: str, compute, variant: str, reference: str, metric: str, reason: str) -> None:
+    register(Case(name=f"hard.time.{name}", area="hard", variant=variant, reference=reference, metric=metric,
+                  tolerance=0.0, tolerance_reason=reason, compute=compute, quick=False))
+
 
 def register_cases() -> None:
     register(Case(name="hard.time.heave_snap", area="hard", variant="dynamic (planar rod, strip + seabed)",
@@ -299,20 +407,19 @@ def register_cases() -> None:
                   compute=slack_cable_case, quick=False))
     for name, compute, what in (("riser_3000m", riser_3000m_case, "its top tension history"),
                                 ("large_surge", large_surge_case, "the tension extremes")):
-        register(Case(name=f"hard.time.{name}", area="hard", variant="dynamic (planar rod, strip + seabed)",
-                      reference=f"the run completes; {what} at tol = 1e-4 are within tol^(2/3) of those of tol = 1e-5",
-                      metric="completed", tolerance=0.0,
-                      tolerance_reason="completed is 1 or 0; the convergence measurements carry their own "
-                                       "tolerance (tol^(2/3), the global error of a second-order method under "
-                                       "local control)",
-                      compute=compute, quick=False))
-    register(Case(name="hard.time.three_hours", area="hard", variant="dynamic (planar rod, strip + seabed)",
-                  reference="three hours streamed to disk complete in bounded memory, with every output time in "
-                            "the file (~11 min of wall time)",
-                  metric="completed", tolerance=0.0,
-                  tolerance_reason="completed and file_holds_every_output_time are 1 or 0; the memory growth has "
-                                   "its own bound (THREE_HOURS_RSS_GROWTH)",
-                  compute=three_hours_case, quick=False))
-
+        _register(name, compute, "dynamic (planar rod, strip + seabed)",
+                  f"the run completes; {what} at tol = 1e-4 are within tol^(2/3) of those of tol = 1e-5",
+                  "completed", "completed is 1 or 0; the convergence measurements carry their own tolerance "
+                               "(tol^(2/3), the global error of a second-order method under local control)")
+    _register("euler_tipping", euler_tipping_case, "dynamic (3-D rod with torsion, air)",
+              "the planar model on the same motion turned into the x-y plane (no singularity there); the "
+              "closest approach warned with its time and place", "completed_or_stopped_at_the_singularity",
+              "1 or 0; the comparisons with the planar twin carry their own tolerance (TIPPING_ERROR_FACTOR x "
+              "the planar run's time error)")
+    _register("three_hours", three_hours_case, "dynamic (planar rod, strip + seabed)",
+              "three hours streamed to disk complete in bounded memory, with every output time in the file "
+              "(~18 min of wall time)", "completed",
+              "completed and file_holds_every_output_time are 1 or 0; the memory growth has its own bound "
+              "(THREE_HOURS_RSS_GROWTH)")
 
 register_cases()
