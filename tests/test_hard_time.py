@@ -89,8 +89,7 @@ def test_streamed_file_holds_every_output_time(scr, tmp_path):
 def test_closest_approach_to_the_euler_singularity_is_warned_with_time_and_place():
     """The recorder keeps the least |cos theta| over the outputs and the accepted steps between
     them, and the summary warns of it with its time and place (II.48, II.50 divide by cos theta).
-    (The end-to-end run of a 3-D scene driven onto the singularity is not in the matrix: see
-    verification/cases/hard_time.py.)"""
+    (End to end: hard.time.euler_tipping, the slow test below.)"""
     from types import SimpleNamespace
 
     from analysis.recording import Recorder
@@ -165,3 +164,22 @@ def test_tipping_rod_through_the_euler_singularity_is_warned_and_matches_its_pla
     (warning,) = records["warned_with_time_and_place"].details["warning"]
     closest = records["warned_with_time_and_place"].details["closest"]
     assert f"t = {closest['t_s']:.4g} s" in warning and closest["value"] < 1e-3
+
+
+def test_a_vertical_planar_rod_is_a_3d_static_state():
+    """A planar scene whose riser is vertical (x = 0 everywhere, up to round-off) runs a sway in 3-D
+    about its planar statics: its end condition x(b) = 0 holds to round-off, measured against the
+    positions' scale (before, against x's own 1e-16 it read as a relative residual of 1)."""
+    from analysis.linearise import out_of_plane_statics
+
+    raw = {"riser": {"name": "vertical_rod"},
+           "segments": [{"name": "rod", "length": 9.999, "EA": 1.0e8, "EI": 1.0e3, "outer_diameter": 0.05,
+                         "mass_per_length": 0.5}],
+           "environment": {"medium": "air"},
+           "ends": {"bottom": {"x": 0.0, "y": 0.0, "z": 0.0, "orientation": "pinned", "torsion": "fixed",
+                               "psi_deg": 0.0},
+                    "top": {"x": 0.0, "y": 10.0, "z": 0.0, "orientation": "pinned", "torsion": "free"}}}
+    statics = analysis.solve_scene(analysis.scene_from_raw(raw, "vertical_rod.toml"))
+    assert statics.result.success
+    state = out_of_plane_statics(statics)
+    assert state.from_planar and "z" in state.module.STATE_INDEX
