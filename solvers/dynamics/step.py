@@ -28,32 +28,44 @@ from .problem import DynamicProblem
 
 
 class _Clock:
-    """What the step's end conditions read: the time t_n + af dt and the rate map at the ends,
-    v_end = kappa w_end + offset_end."""
+    """What the step's end conditions read: their time and the end states and rates as affine
+    maps of the step's unknowns X at the ends, w_end = scale X_end + offset_end and
+    v_end = kappa X_end + rate_offset_end (by default the alpha-point: scale 1, offset 0)."""
 
     def __init__(self, n: int):
-        self.t = 0.0
+        self.t = 0.0            # t_n + af dt: the loads' time
+        self.t_ends = 0.0       # the end conditions' time
+        self.scale = 1.0
+        self.offset_wa = np.zeros(n)
+        self.offset_wb = np.zeros(n)
         self.kappa = 0.0
         self.offset_a = np.zeros(n)
         self.offset_b = np.zeros(n)
+
+    def states(self, wa, wb):
+        return self.scale * wa + self.offset_wa, self.scale * wb + self.offset_wb
 
     def rates(self, wa, wb):
         return self.kappa * wa + self.offset_a, self.kappa * wb + self.offset_b
 
 
 def _frozen(bc, clock: _Clock) -> BoundaryCondition:
-    """A time-dependent condition as a static one read at ``clock``: the rates are affine in
-    the step's unknowns, so d g / d w = dg/dw + kappa dg/dv."""
+    """A time-dependent condition as a static one read at ``clock``: the end states and rates are
+    affine in the step's unknowns, so d g / d X = scale dg/dw + kappa dg/dv."""
     if not bc.uses_rates:
-        jac = None if bc.jacobian is None else (lambda wa, wb: bc.jacobian(wa, wb, clock.t))
-        return BoundaryCondition(lambda wa, wb: bc.residual(wa, wb, clock.t), jac, bc.label)
+        def residual(wa, wb):
+            return bc.residual(*clock.states(wa, wb), clock.t_ends)
 
-    def residual(wa, wb):
-        return bc.residual(wa, wb, clock.t, *clock.rates(wa, wb))
+        def jacobian(wa, wb):
+            ga, gb = bc.jacobian(*clock.states(wa, wb), clock.t_ends)
+            return clock.scale * ga, clock.scale * gb
+    else:
+        def residual(wa, wb):
+            return bc.residual(*clock.states(wa, wb), clock.t_ends, *clock.rates(wa, wb))
 
-    def jacobian(wa, wb):
-        ga, gb, gva, gvb = bc.jacobian(wa, wb, clock.t, *clock.rates(wa, wb))
-        return ga + clock.kappa * gva, gb + clock.kappa * gvb
+        def jacobian(wa, wb):
+            ga, gb, gva, gvb = bc.jacobian(*clock.states(wa, wb), clock.t_ends, *clock.rates(wa, wb))
+            return clock.scale * ga + clock.kappa * gva, clock.scale * gb + clock.kappa * gvb
 
     return BoundaryCondition(residual, None if bc.jacobian is None else jacobian, bc.label)
 
@@ -100,7 +112,8 @@ class StepDiscretization(Discretization):
         self._rows = None   # rebuild the Jacobian structure with A's entries
 
     # ------------------------------------------------------------- the step
-    def set_step(self, t_alpha: float, kappa: float, w_n: np.ndarray, beta_v_n: np.ndarray) -> None:
+    def set_step(self, t_alpha: float, kappa: float, w_n: np.ndarray, beta_v_n: np.ndarray,
+                 ends: tuple | None = None) -> None:
         """Fix the step: V_{n+am} = kappa (X - w_n) + beta_v_n at the points, time t_alpha.
 
         Parameters
@@ -111,11 +124,24 @@ class StepDiscretization(Discretization):
             am / (af gamma dt) (1/s).
         w_n, beta_v_n : ndarray, shape (N, P)
             W_n and beta V_n at the points.
+        ends : (t, scale, offset (N, P), rate, rate_offset (N, P)), optional
+            Where the end conditions are imposed: at time t on the end states scale X + offset
+            with rates rate X + rate_offset (:meth:`~.schemes.GeneralizedAlpha.end_map`: W_{n+1},
+            V_{n+1} at t_{n+1}).  Default: on X itself at t_alpha, rates V_{n+am}.
         """
         self._clock.t = float(t_alpha)
-        self._kappa = self._clock.kappa = float(kappa)
+        self._kappa = float(kappa)
         self._offset = beta_v_n - kappa * w_n
-        self._clock.offset_a, self._clock.offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
+        c = self._clock
+        if ends is None:
+            c.t_ends, c.scale, c.kappa = float(t_alpha), 1.0, float(kappa)
+            c.offset_wa, c.offset_wb = np.zeros(self.n_states), np.zeros(self.n_states)
+            c.offset_a, c.offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
+        else:
+            t_ends, scale, offset, rate, rate_offset = ends
+            c.t_ends, c.scale, c.kappa = float(t_ends), float(scale), float(rate)
+            c.offset_wa, c.offset_wb = offset[:, 0].copy(), offset[:, -1].copy()
+            c.offset_a, c.offset_b = rate_offset[:, 0].copy(), rate_offset[:, -1].copy()
         self._last_f = None
         q = self.dynamic.source
         self._source_now = None if q is None else np.asarray(q(self.s, self._clock.t), dtype=float)
