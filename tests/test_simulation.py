@@ -15,6 +15,8 @@ from analysis.messages import SceneError
 from analysis.motions import end_motion, ramp, ramp_rate
 from riser.cli import run
 
+from examples import SMALL
+
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 SCR = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
 
@@ -138,3 +140,50 @@ def test_ramp_is_smooth_and_reaches_one():
     h = 1e-6
     assert ramp_rate(1.0, 4.0) == pytest.approx((ramp(1.0 + h, 4.0) - ramp(1.0 - h, 4.0)) / (2 * h), rel=1e-8)
     assert ramp_rate(0.0, 4.0) == 0.0 and ramp_rate(4.0, 4.0) == 0.0
+
+
+#: The small catenary with its top clamped at the static angle, swaying 0.5 m at 8 s (ramp 2 s), 0.1 s.
+CLAMPED_SWAY = SMALL.format(top_y="80.0", top_extra="").replace(
+    'orientation = "pinned"\ntorsion = "free"',
+    'orientation = "clamped"\nphi_deg = 67.7\ntheta_deg = 0.0\ntorsion = "fixed"\npsi_deg = 0.0') + """
+[dynamics]
+duration = 0.1
+output_interval = 0.01
+[dynamics.top_motion]
+ramp = 2.0
+[[dynamics.top_motion.harmonics]]
+dof = "sway"
+amplitude = 0.5
+period = 8.0
+"""
+assert 'orientation = "clamped"' in CLAMPED_SWAY
+
+
+def test_a_small_out_of_plane_component_does_not_set_the_time_step():
+    """The clamped catenary set swaying runs the 3-D model about its planar statics, where the
+    out-of-plane curvature Omega_xi starts at zero: its time error is measured against its group
+    (the largest curvature), so the first 0.1 s of a 2 s ramp take tens of steps, not thousands."""
+    sim = analysis.simulate_scene(analysis.parse_scene(CLAMPED_SWAY, "clamped_sway.toml"))
+    assert sim.success, sim.message
+    assert not sim.info["planar"]
+    # measured: 39 steps (9 rejected); 4709 steps with dt down to 1.7e-7 s when Omega_xi was
+    # measured against the statics' same-unit floor (1e-6 of the largest curvature)
+    assert sim.result.steps < 200, sim.message
+
+
+def test_a_clamped_top_swaying_passes_the_end_of_its_ramp():
+    """The ramp's acceleration is continuous, so its end (t = 1 s here) is not a shock at the clamped
+    end: measured 646 steps to t = 4 s; with a (1 - cos) ramp the steps fell to 4e-9 s at t = 1.0025 s
+    and the run stopped."""
+    text = CLAMPED_SWAY.replace("duration = 0.1", "duration = 1.5").replace("ramp = 2.0", "ramp = 1.0")
+    sim = analysis.simulate_scene(analysis.parse_scene(text, "clamped_sway_ramp.toml"))
+    assert sim.success, sim.message
+
+
+def test_the_ramp_starts_and_ends_with_zero_acceleration():
+    h = 1e-4
+    for t in (0.0, 4.0):
+        accel = (ramp_rate(t + h, 4.0) - ramp_rate(t - h, 4.0)) / (2 * h)
+        # a smooth start and end: the difference is O(h) = 15 h / T^3 ~ 2e-5; a ramp whose second
+        # derivative jumps there (the (1 - cos) one: pi^2 / 2 T^2 = 0.31) gives half the jump, 0.15
+        assert abs(accel) < 1e-3, f"ramp'' at t = {t}: {accel:.3g} (a jump in the prescribed acceleration)"
