@@ -96,38 +96,35 @@ def _by(records, metric_start, rho):
 def test_rho_inf_1_rings_the_most_with_fixed_steps(rho_records):
     ring = {r: _by(rho_records, "ringing on the plateau at s = L/2, fixed steps, at the steps", r).value
             for r in dw.RHO_VALUES}
-    # measured: 3.7e-5, 9.8e-4, 1.3e-3, 7.9e-3 (less dissipation, more ringing)
+    # measured: 3.7e-5, 9.2e-4, 1.18e-3, 1.25e-3 (less dissipation, more ringing); 7.9e-3 at 1 when the
+    # end conditions held at the alpha-level, whose alternating miss rang on top of the scheme's
     assert ring[0.0] < ring[0.5] < ring[0.8] < ring[1.0], f"fixed-step ringing {ring}"
-    assert ring[1.0] > 3 * ring[0.8], f"fixed-step ringing {ring}"
     claim = next(m for m in rho_records if m.sense == "at_least")
     assert _judged(claim), f"ringing(1) - max(others) = {claim.value:.3g}"
 
 
-@pytest.mark.parametrize("rho", [0.0, 0.5])
+@pytest.mark.parametrize("rho", [0.0, 0.5, 0.8])
 def test_riser_simulate_runs_the_bar_at_rho_inf(rho, rho_records):
     done = _by(rho_records, "riser simulate reached", rho)
     assert _judged(done), f"rho_inf = {rho}: {done.details['message']}"
     ring = _by(rho_records, "ringing on the plateau at s = L/2, riser simulate", rho).value
-    assert 0.0 < ring < 2e-3, f"rho_inf = {rho}: ringing {ring:.3g} (measured 7.1e-5 at 0, 8.8e-4 at 0.5)"
+    # measured 3.2e-4 at 0, 9.1e-4 at 0.5, 1.3e-3 at 0.8: the scheme's own ringing (fixed steps)
+    assert 0.0 < ring < 2e-3, f"rho_inf = {rho}: ringing {ring:.3g}"
 
 
-@pytest.mark.xfail(strict=True, reason="the adaptive steps shrink to dt_min: the alternating error of the end "
-                                       "states (the end conditions hold at the alpha-point) and, at rho_inf = 1, "
-                                       "the resonating rates keep the error estimate from falling with the step "
-                                       "(verification.cases.dynamics_waves, module docstring)")
-@pytest.mark.parametrize("rho", [0.8, 1.0])
-def test_riser_simulate_runs_the_bar_at_high_rho_inf(rho, rho_records):
-    done = _by(rho_records, "riser simulate reached", rho)
-    assert _judged(done), f"rho_inf = {rho}: {done.details['message']}"
+@pytest.mark.xfail(strict=True, reason="at rho_inf = 1 the adaptive steps still shrink to dt_min (t = 0.073 s): "
+                                       "the rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n keep any alternation of the "
+                                       "modes the step does not resolve (verification.cases.dynamics_waves)")
+def test_riser_simulate_runs_the_bar_at_rho_inf_1(rho_records):
+    done = _by(rho_records, "riser simulate reached", 1.0)
+    assert _judged(done), f"rho_inf = 1: {done.details['message']}"
 
 
-@pytest.mark.xfail(strict=True, reason="at rho_inf = 1 the rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n resonate "
-                                       "with the alternation of the unresolved modes, and the outputs between the "
-                                       "steps are cubic Hermite with them (verification.cases.dynamics_waves)")
 def test_the_outputs_between_the_steps_ring_no_more_than_the_steps_at_rho_inf_1(rho_records):
     steps = _by(rho_records, "ringing on the plateau at s = L/2, fixed steps, at the steps", 1.0).value
     outputs = _by(rho_records, "ringing on the plateau at s = L/2, fixed steps, outputs", 1.0).value
-    # measured 7.9e-3 at the steps, 0.40 at the outputs
+    # measured 1.25e-3 at the steps, 1.3e-3 at the outputs (7.9e-3 and 0.40 when the end conditions
+    # held at the alpha-level)
     assert outputs < 2 * steps, f"outputs {outputs:.3g}, steps {steps:.3g}"
 
 

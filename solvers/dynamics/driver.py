@@ -320,7 +320,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             break
         h = min(dt, t_end - t)
         kappa, beta = scheme.rate_map(h)
-        disc.set_step(t + scheme.alpha_f * h, kappa, w_n, beta * v_n, (t + h, *scheme.end_map(h, w_n, v_n)))
+        disc.set_step(t + scheme.alpha_f * h, kappa, w_n, beta * v_n, (t + h, *scheme.end_map(w_n)))
         predicted = w_n + h * v_n
         if v_prev is not None:
             predicted = predicted + 0.5 * h * h * (v_n - v_prev) / dt_prev

@@ -73,12 +73,11 @@ class GeneralizedAlpha:
         v_next = (w_next - w_n) / (self.gamma * dt) - (1.0 - self.gamma) / self.gamma * v_n
         return w_next, v_next
 
-    def end_map(self, dt: float, w_n, v_n):
-        """(scale, offset, rate, rate_offset): W_{n+1} = scale X + offset and V_{n+1} = rate X +
-        rate_offset as affine maps of the solved X = W_{n+af} (:meth:`advance`, arrays like w_n)."""
+    def end_map(self, w_n):
+        """(scale, offset): W_{n+1} = scale X + offset, the affine map of the solved X = W_{n+af}
+        (:meth:`advance`; offset like w_n)."""
         scale = 1.0 / self.alpha_f
-        rate = 1.0 / (self.alpha_f * self.gamma * dt)
-        return scale, (1.0 - scale) * w_n, rate, -rate * w_n - (1.0 - self.gamma) / self.gamma * v_n
+        return scale, (1.0 - scale) * w_n
 
 
 #: The named schemes a caller may ask for: name -> spectral radius.

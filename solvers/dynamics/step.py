@@ -9,7 +9,9 @@ states at the collocation points at t_n + af dt) and V_{n+am} = kappa (X - W_n)
 + beta V_n (:meth:`~.schemes.GeneralizedAlpha.rate_map`),
 
     X_s = f(s, X; p(t, X)) + A (kappa (X - W_n) + beta V_n) + q(s, t_n + af dt),
-    g(X(start), X(end), t_n + af dt) = 0,
+    g(W_{n+1}(start), W_{n+1}(end), t_{n+1}) = 0,   W_{n+1} = W_n + (X - W_n) / af,
+
+(a condition on the rates, omega = E theta_t, at the alpha-level with V_{n+am}: :class:`_Clock`)
 
 collocated by Lobatto IIIA exactly as the statics (the same joins, moment
 continuity, banded or condensed LU): a step is a static solve of a modified
@@ -28,44 +30,56 @@ from .problem import DynamicProblem
 
 
 class _Clock:
-    """What the step's end conditions read: their time and the end states and rates as affine
-    maps of the step's unknowns X at the ends, w_end = scale X_end + offset_end and
-    v_end = kappa X_end + rate_offset_end (by default the alpha-point: scale 1, offset 0)."""
+    """What the step's end conditions read.
+
+    A condition on the end states (positions, angles, forces, velocities) holds at the step's
+    end: on W_{n+1} = scale X + offset at t_end (:meth:`~.schemes.GeneralizedAlpha.end_map`);
+    a condition on the rates (omega = E theta_t) holds where the step's equations have their
+    rates: on X at t (the alpha-level time) with V_{n+am} = kappa X + rate_offset.  (Held on X at
+    the alpha-level, a condition on the states leaves W_{n+1} off it by -rho_inf times the
+    previous step's miss, an alternation that the time-error estimate reads as a third
+    derivative: measured, the taut bar's axial wave then stopped at rho_inf = 0.8 and the
+    clamped catenary's sway crawled; the rate conditions held at the step's end made a beam's
+    high mode gain energy at rho_inf = 0.5.)
+    """
 
     def __init__(self, n: int):
-        self.t = 0.0            # t_n + af dt: the loads' time
-        self.t_ends = 0.0       # the end conditions' time
+        self.t = 0.0            # t_n + af dt: the loads' and the rate conditions' time
+        self.t_end = 0.0        # t_{n+1}: the state conditions' time
         self.scale = 1.0
-        self.offset_wa = np.zeros(n)
-        self.offset_wb = np.zeros(n)
-        self.kappa = 0.0
         self.offset_a = np.zeros(n)
         self.offset_b = np.zeros(n)
+        self.kappa = 0.0
+        self.rate_offset_a = np.zeros(n)
+        self.rate_offset_b = np.zeros(n)
 
     def states(self, wa, wb):
-        return self.scale * wa + self.offset_wa, self.scale * wb + self.offset_wb
+        """W_{n+1} at the ends from the unknowns X there."""
+        return self.scale * wa + self.offset_a, self.scale * wb + self.offset_b
 
     def rates(self, wa, wb):
-        return self.kappa * wa + self.offset_a, self.kappa * wb + self.offset_b
+        """V_{n+am} at the ends from the unknowns X there."""
+        return self.kappa * wa + self.rate_offset_a, self.kappa * wb + self.rate_offset_b
 
 
 def _frozen(bc, clock: _Clock) -> BoundaryCondition:
-    """A time-dependent condition as a static one read at ``clock``: the end states and rates are
-    affine in the step's unknowns, so d g / d X = scale dg/dw + kappa dg/dv."""
+    """A time-dependent condition as a static one read at ``clock`` (see :class:`_Clock`): the end
+    states and rates are affine in the step's unknowns, so d g / d X = scale dg/dw, or
+    dg/dw + kappa dg/dv for a condition on the rates."""
     if not bc.uses_rates:
         def residual(wa, wb):
-            return bc.residual(*clock.states(wa, wb), clock.t_ends)
+            return bc.residual(*clock.states(wa, wb), clock.t_end)
 
         def jacobian(wa, wb):
-            ga, gb = bc.jacobian(*clock.states(wa, wb), clock.t_ends)
+            ga, gb = bc.jacobian(*clock.states(wa, wb), clock.t_end)
             return clock.scale * ga, clock.scale * gb
     else:
         def residual(wa, wb):
-            return bc.residual(*clock.states(wa, wb), clock.t_ends, *clock.rates(wa, wb))
+            return bc.residual(wa, wb, clock.t, *clock.rates(wa, wb))
 
         def jacobian(wa, wb):
-            ga, gb, gva, gvb = bc.jacobian(*clock.states(wa, wb), clock.t_ends, *clock.rates(wa, wb))
-            return clock.scale * ga + clock.kappa * gva, clock.scale * gb + clock.kappa * gvb
+            ga, gb, gva, gvb = bc.jacobian(wa, wb, clock.t, *clock.rates(wa, wb))
+            return ga + clock.kappa * gva, gb + clock.kappa * gvb
 
     return BoundaryCondition(residual, None if bc.jacobian is None else jacobian, bc.label)
 
@@ -124,24 +138,24 @@ class StepDiscretization(Discretization):
             am / (af gamma dt) (1/s).
         w_n, beta_v_n : ndarray, shape (N, P)
             W_n and beta V_n at the points.
-        ends : (t, scale, offset (N, P), rate, rate_offset (N, P)), optional
-            Where the end conditions are imposed: at time t on the end states scale X + offset
-            with rates rate X + rate_offset (:meth:`~.schemes.GeneralizedAlpha.end_map`: W_{n+1},
-            V_{n+1} at t_{n+1}).  Default: on X itself at t_alpha, rates V_{n+am}.
+        ends : (t_end, scale, offset (N, P)), optional
+            Where the conditions on the end states hold: at t_end on scale X + offset
+            (:meth:`~.schemes.GeneralizedAlpha.end_map`: W_{n+1} at t_{n+1}).  Default: on X at
+            t_alpha (scale 1, offset 0: the initial settle, and a step of a static kind).
         """
         self._clock.t = float(t_alpha)
         self._kappa = float(kappa)
         self._offset = beta_v_n - kappa * w_n
         c = self._clock
+        c.kappa = float(kappa)
+        c.rate_offset_a, c.rate_offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
         if ends is None:
-            c.t_ends, c.scale, c.kappa = float(t_alpha), 1.0, float(kappa)
-            c.offset_wa, c.offset_wb = np.zeros(self.n_states), np.zeros(self.n_states)
-            c.offset_a, c.offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
+            c.t_end, c.scale = float(t_alpha), 1.0
+            c.offset_a, c.offset_b = np.zeros(self.n_states), np.zeros(self.n_states)
         else:
-            t_ends, scale, offset, rate, rate_offset = ends
-            c.t_ends, c.scale, c.kappa = float(t_ends), float(scale), float(rate)
-            c.offset_wa, c.offset_wb = offset[:, 0].copy(), offset[:, -1].copy()
-            c.offset_a, c.offset_b = rate_offset[:, 0].copy(), rate_offset[:, -1].copy()
+            t_end, scale, offset = ends
+            c.t_end, c.scale = float(t_end), float(scale)
+            c.offset_a, c.offset_b = offset[:, 0].copy(), offset[:, -1].copy()
         self._last_f = None
         q = self.dynamic.source
         self._source_now = None if q is None else np.asarray(q(self.s, self._clock.t), dtype=float)

@@ -25,26 +25,21 @@ II.9, II.13, II.40; :mod:`verification.references.waves`).
 
 What the runs show of the time integrator (measured; the records carry the numbers)
 -----------------------------------------------------------------------------------
-* ``riser simulate`` stops at rho_inf = 0.8 and 1 on this smooth scene ("Newton
-  did not converge at the smallest allowed time step ... singular Jacobian"):
-  the accepted steps shrink by about half each, with the error estimate near
-  tol at every one, down to dt_min = 1e-9 x duration, where the step's Jacobian
-  is singular to working precision.  The estimate c dt^3 |d3W/dt3| (from the
-  rates V at three steps) does not fall with the step.  The end conditions hold
-  at the alpha-point X = W_{n+af}, so a prescribed end velocity at the step's
-  end, W_{n+1} = W_n + (X - W_n)/af, carries an alternating error e_{n+1} =
-  -rho_inf e_n + O(dt^2 V'') (measured +-7.1e-7 m/s, the same from dt = 5e-4 to
-  1e-6 s, on a harmonic heave of the bar at rho_inf = 1), which enters the next
-  step's rate kappa (X - W_n) as ~e/dt; and at rho_inf = 1 the rates V_{n+1} =
-  2 (W_{n+1} - W_n)/dt - V_n resonate with any alternation of W (the modes of
-  the mesh the step does not resolve) and grow linearly.  Imposing the end
-  conditions on W_{n+1} at t_{n+1} lets a harmonic heave of the bar run at
-  rho_inf = 0.8 and 1, but not the step at rho_inf = 1 (the resonance stays),
-  and it raises the drift of a velocity-driven top position (the SCR surging
-  in tests/test_simulation.py: 1.0e-3 m against 8e-5 m), so it is not in the code.
-* At rho_inf = 1 the outputs between the steps, cubic Hermite with those rates,
-  oscillate with a growing amplitude (0.4 m c v at mid-length after 0.15 s of
-  1 ms steps) while the states at the steps ring at 8e-3 m c v.
+* The conditions on the end states hold at the step's end, on W_{n+1} at
+  t_{n+1} (:mod:`solvers.dynamics.step`).  Held at the alpha-point X = W_{n+af}
+  instead, a prescribed end velocity at the step's end, W_{n+1} = W_n + (X -
+  W_n)/af, carried an alternating error e_{n+1} = -rho_inf e_n + O(dt^2 V'')
+  (measured +-7.1e-7 m/s from dt = 5e-4 to 1e-6 s on a harmonic heave of the bar
+  at rho_inf = 1), which entered the next step's rate kappa (X - W_n) as ~e/dt:
+  ``riser simulate`` then stopped at rho_inf = 0.8 and 1, the fixed-step
+  ringing at rho_inf = 1 was 7.9e-3 m c v and the outputs between its steps
+  0.40 m c v.  Now: 0.8 completes, the ringing at 1 is 1.25e-3 (1.3e-3 between
+  the steps).
+* ``riser simulate`` still stops at rho_inf = 1 (t = 0.073 s, the steps halved
+  to dt_min, where the step's Jacobian is singular to working precision): the
+  rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n keep any alternation of the modes
+  of the mesh the step does not resolve, which the error estimate c dt^3
+  |d3W/dt3| (from the rates at three steps) reads as not falling with the step.
 """
 from __future__ import annotations
 
