@@ -73,6 +73,12 @@ class GeneralizedAlpha:
         v_next = (w_next - w_n) / (self.gamma * dt) - (1.0 - self.gamma) / self.gamma * v_n
         return w_next, v_next
 
+    def end_map(self, w_n):
+        """(scale, offset): W_{n+1} = scale X + offset, the affine map of the solved X = W_{n+af}
+        (:meth:`advance`; offset like w_n)."""
+        scale = 1.0 / self.alpha_f
+        return scale, (1.0 - scale) * w_n
+
 
 #: The named schemes a caller may ask for: name -> spectral radius.
 SCHEMES = {

@@ -9,7 +9,9 @@ states at the collocation points at t_n + af dt) and V_{n+am} = kappa (X - W_n)
 + beta V_n (:meth:`~.schemes.GeneralizedAlpha.rate_map`),
 
     X_s = f(s, X; p(t, X)) + A (kappa (X - W_n) + beta V_n) + q(s, t_n + af dt),
-    g(X(start), X(end), t_n + af dt) = 0,
+    g(W_{n+1}(start), W_{n+1}(end), t_{n+1}) = 0,   W_{n+1} = W_n + (X - W_n) / af,
+
+(a condition on the rates, omega = E theta_t, at the alpha-level with V_{n+am}: :class:`_Clock`)
 
 collocated by Lobatto IIIA exactly as the statics (the same joins, moment
 continuity, banded or condensed LU): a step is a static solve of a modified
@@ -28,32 +30,56 @@ from .problem import DynamicProblem
 
 
 class _Clock:
-    """What the step's end conditions read: the time t_n + af dt and the rate map at the ends,
-    v_end = kappa w_end + offset_end."""
+    """What the step's end conditions read.
+
+    A condition on the end states (positions, angles, forces, velocities) holds at the step's
+    end: on W_{n+1} = scale X + offset at t_end (:meth:`~.schemes.GeneralizedAlpha.end_map`);
+    a condition on the rates (omega = E theta_t) holds where the step's equations have their
+    rates: on X at t (the alpha-level time) with V_{n+am} = kappa X + rate_offset.  (Held on X at
+    the alpha-level, a condition on the states leaves W_{n+1} off it by -rho_inf times the
+    previous step's miss, an alternation that the time-error estimate reads as a third
+    derivative: measured, the taut bar's axial wave then stopped at rho_inf = 0.8 and the
+    clamped catenary's sway crawled; the rate conditions held at the step's end made a beam's
+    high mode gain energy at rho_inf = 0.5.)
+    """
 
     def __init__(self, n: int):
-        self.t = 0.0
-        self.kappa = 0.0
+        self.t = 0.0            # t_n + af dt: the loads' and the rate conditions' time
+        self.t_end = 0.0        # t_{n+1}: the state conditions' time
+        self.scale = 1.0
         self.offset_a = np.zeros(n)
         self.offset_b = np.zeros(n)
+        self.kappa = 0.0
+        self.rate_offset_a = np.zeros(n)
+        self.rate_offset_b = np.zeros(n)
+
+    def states(self, wa, wb):
+        """W_{n+1} at the ends from the unknowns X there."""
+        return self.scale * wa + self.offset_a, self.scale * wb + self.offset_b
 
     def rates(self, wa, wb):
-        return self.kappa * wa + self.offset_a, self.kappa * wb + self.offset_b
+        """V_{n+am} at the ends from the unknowns X there."""
+        return self.kappa * wa + self.rate_offset_a, self.kappa * wb + self.rate_offset_b
 
 
 def _frozen(bc, clock: _Clock) -> BoundaryCondition:
-    """A time-dependent condition as a static one read at ``clock``: the rates are affine in
-    the step's unknowns, so d g / d w = dg/dw + kappa dg/dv."""
+    """A time-dependent condition as a static one read at ``clock`` (see :class:`_Clock`): the end
+    states and rates are affine in the step's unknowns, so d g / d X = scale dg/dw, or
+    dg/dw + kappa dg/dv for a condition on the rates."""
     if not bc.uses_rates:
-        jac = None if bc.jacobian is None else (lambda wa, wb: bc.jacobian(wa, wb, clock.t))
-        return BoundaryCondition(lambda wa, wb: bc.residual(wa, wb, clock.t), jac, bc.label)
+        def residual(wa, wb):
+            return bc.residual(*clock.states(wa, wb), clock.t_end)
 
-    def residual(wa, wb):
-        return bc.residual(wa, wb, clock.t, *clock.rates(wa, wb))
+        def jacobian(wa, wb):
+            ga, gb = bc.jacobian(*clock.states(wa, wb), clock.t_end)
+            return clock.scale * ga, clock.scale * gb
+    else:
+        def residual(wa, wb):
+            return bc.residual(wa, wb, clock.t, *clock.rates(wa, wb))
 
-    def jacobian(wa, wb):
-        ga, gb, gva, gvb = bc.jacobian(wa, wb, clock.t, *clock.rates(wa, wb))
-        return ga + clock.kappa * gva, gb + clock.kappa * gvb
+        def jacobian(wa, wb):
+            ga, gb, gva, gvb = bc.jacobian(wa, wb, clock.t, *clock.rates(wa, wb))
+            return ga + clock.kappa * gva, gb + clock.kappa * gvb
 
     return BoundaryCondition(residual, None if bc.jacobian is None else jacobian, bc.label)
 
@@ -100,7 +126,8 @@ class StepDiscretization(Discretization):
         self._rows = None   # rebuild the Jacobian structure with A's entries
 
     # ------------------------------------------------------------- the step
-    def set_step(self, t_alpha: float, kappa: float, w_n: np.ndarray, beta_v_n: np.ndarray) -> None:
+    def set_step(self, t_alpha: float, kappa: float, w_n: np.ndarray, beta_v_n: np.ndarray,
+                 ends: tuple | None = None) -> None:
         """Fix the step: V_{n+am} = kappa (X - w_n) + beta_v_n at the points, time t_alpha.
 
         Parameters
@@ -111,11 +138,24 @@ class StepDiscretization(Discretization):
             am / (af gamma dt) (1/s).
         w_n, beta_v_n : ndarray, shape (N, P)
             W_n and beta V_n at the points.
+        ends : (t_end, scale, offset (N, P)), optional
+            Where the conditions on the end states hold: at t_end on scale X + offset
+            (:meth:`~.schemes.GeneralizedAlpha.end_map`: W_{n+1} at t_{n+1}).  Default: on X at
+            t_alpha (scale 1, offset 0: the initial settle, and a step of a static kind).
         """
         self._clock.t = float(t_alpha)
-        self._kappa = self._clock.kappa = float(kappa)
+        self._kappa = float(kappa)
         self._offset = beta_v_n - kappa * w_n
-        self._clock.offset_a, self._clock.offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
+        c = self._clock
+        c.kappa = float(kappa)
+        c.rate_offset_a, c.rate_offset_b = self._offset[:, 0].copy(), self._offset[:, -1].copy()
+        if ends is None:
+            c.t_end, c.scale = float(t_alpha), 1.0
+            c.offset_a, c.offset_b = np.zeros(self.n_states), np.zeros(self.n_states)
+        else:
+            t_end, scale, offset = ends
+            c.t_end, c.scale = float(t_end), float(scale)
+            c.offset_a, c.offset_b = offset[:, 0].copy(), offset[:, -1].copy()
         self._last_f = None
         q = self.dynamic.source
         self._source_now = None if q is None else np.asarray(q(self.s, self._clock.t), dtype=float)
