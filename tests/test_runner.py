@@ -231,3 +231,20 @@ def test_riser_verify_on_a_dask_scheduler_gives_the_records_of_the_process_pool(
     assert f"on the Dask scheduler at {cluster.scheduler_address}" in on_dask.message
     again = runner.run(jobs=1, out_dir=tmp_path / "dask")
     assert all(o.reused for o in again.outcomes if o.error is None)
+
+
+def _sleep_then_pass():
+    import time
+    time.sleep(0.8)
+    return [Measurement(value=0.0, reference=0.0)]
+
+
+def test_a_case_with_its_own_longer_time_limit_gets_it(monkeypatch, tmp_path):
+    long = Case(name="syn.long", area="hard", variant="synthetic", reference="-", metric="m", tolerance=0.0,
+                tolerance_reason="for the test", compute=_sleep_then_pass, time_limit=5.0)
+    short = dataclasses.replace(long, name="syn.short", time_limit=None)
+    monkeypatch.setattr(registry, "CASES", [long, short])
+    res = runner.run(jobs=1, out_dir=tmp_path, time_limit=0.5)
+    outcome = {o.name: o for o in res.outcomes}
+    assert outcome["syn.long"].records[0].passed, outcome["syn.long"].error
+    assert outcome["syn.short"].records[0].passed is False and "time limit of 0.5 s" in outcome["syn.short"].error

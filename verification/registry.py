@@ -121,6 +121,9 @@ class Case:
         SI units of the values ("" dimensionless).
     quick : bool
         Runs in a few seconds (the test suite runs the quick cases).
+    time_limit : float or None
+        Wall-time limit (s) of a case known to run longer than the runner's default
+        (:data:`verification.runner.CASE_TIME_LIMIT`): the larger of the two applies.
     """
 
     name: str
@@ -135,6 +138,7 @@ class Case:
     sense: str = "two_sided"
     units: str = ""
     quick: bool = True
+    time_limit: float | None = None
 
     def __post_init__(self):
         if self.area not in AREAS:

@@ -224,11 +224,14 @@ def _time_limit(seconds: float | None):
 def run_one(name: str, time_limit: float | None = CASE_TIME_LIMIT) -> tuple[list[Record], float, str | None]:
     """Run the registered case ``name`` (in a worker): (records, wall time, error or None).
 
-    An exception, or running past ``time_limit`` seconds, becomes one FAIL record
-    carrying its message; nothing escapes.
+    An exception, or running past ``time_limit`` seconds (or the case's own, longer
+    :attr:`~verification.registry.Case.time_limit`), becomes one FAIL record carrying its
+    message; nothing escapes.
     """
     from . import registry
     (case,) = [c for c in registry.cases() if c.name == name]
+    if time_limit is not None and case.time_limit is not None:
+        time_limit = max(time_limit, case.time_limit)
     start = time.perf_counter()
     try:
         with _time_limit(time_limit):

@@ -387,9 +387,15 @@ def euler_tipping_case() -> list[Measurement]:
     return out
 
 
-def _register(name: str, compute, variant: str, reference: str, metric: str, reason: str) -> None:
+#: The three-hour run's wall-time limit (s): measured 1079 s on the shared 2-core machine under load
+#: (0.10 s per simulated second), past the runner's default 900 s; a third of the limit to spare.
+THREE_HOURS_TIME_LIMIT = 3600.0
+
+
+def _register(name: str, compute, variant: str, reference: str, metric: str, reason: str,
+              time_limit: float | None = None) -> None:
     register(Case(name=f"hard.time.{name}", area="hard", variant=variant, reference=reference, metric=metric,
-                  tolerance=0.0, tolerance_reason=reason, compute=compute, quick=False))
+                  tolerance=0.0, tolerance_reason=reason, compute=compute, quick=False, time_limit=time_limit))
 
 
 def register_cases() -> None:
@@ -420,6 +426,6 @@ def register_cases() -> None:
               "three hours streamed to disk complete in bounded memory, with every output time in the file "
               "(~18 min of wall time)", "completed",
               "completed and file_holds_every_output_time are 1 or 0; the memory growth has its own bound "
-              "(THREE_HOURS_RSS_GROWTH)")
+              "(THREE_HOURS_RSS_GROWTH)", time_limit=THREE_HOURS_TIME_LIMIT)
 
 register_cases()
