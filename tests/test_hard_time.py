@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import analysis
+from analysis import simulation
 from analysis.simulation import output_times, simulate_scene, simulation_settings
 from verification.records import ROOT
 
@@ -16,9 +17,11 @@ SHORT, LONG = 5.0, 20.0
 #: channels.csv (top and bottom tension, top x, y, z, two curvature points) as packed doubles,
 #: 8 x 8 = 64 B, doubled for array.array's over-allocation on growth.
 BYTES_PER_OUTPUT = 2 * 8 * 8
-#: Allocator slack on the retained memory (bytes): the lru caches of the end conditions and
-#: numpy's small-array pools fill to their bounds whatever the run's length (measured 7 kB).
-RETAINED_SLACK = 32 * 1024
+#: Allocator slack on the retained memory (bytes): the end conditions' cache of orientations fills
+#: to its bound (maxsize entries of C and its three angle partials, 3 x 3 doubles in ~192 B blocks)
+#: whatever the run's length -- measured +87 kB between the 5 s and the 20 s run, the short run
+#: having met ~140 of its 256 orientations -- and numpy's small-array pools add ~7 kB.
+RETAINED_SLACK = simulation._rotation_partials.cache_info().maxsize * 4 * 192 + 32 * 1024
 #: Relative slack on the peak: the peak is a Newton step's transient (the banded Jacobian and its
 #: LU, ~6 MB here), which step sizes move by ~1 % between runs (measured 0.8 %); a kept run
 #: instead grows its peak by ~2.5x from 50 to 200 output times.
