@@ -257,8 +257,13 @@ def turned_angles(motion: EndMotion, t: float, angles0: tuple[float, float, floa
 
 
 def end_motion(scene: Scene, which: str) -> EndMotion | None:
-    """The motion of the end ``which`` ("bottom" or "top"), or None when it does not move."""
+    """The motion of the end ``which`` ("bottom" or "top"), or None when it does not move: the
+    prescribed ``[dynamics.<which>_motion]``, or the ``[vessel]``'s motion from its RAOs in the
+    scene's waves (:mod:`analysis.raos`) when the vessel carries that end."""
     spec = scene.dynamics.motion(which)
+    vessel = scene.vessel
+    if spec is None and vessel is not None and vessel.end == which:
+        spec = vessel.motion
     return EndMotion(spec) if spec is not None and spec.dofs else None
 
 

@@ -10,6 +10,7 @@ and meaning, is documented in ``scenes/README.md``.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import math
 import tomllib
 from pathlib import Path
@@ -19,8 +20,9 @@ from .ends import check_end_conditions
 from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, is_number, show
 from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec, EndSpec, Environment, Harmonic,
-                    Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec)
-from .waves import read_waves
+                    Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec, Vessel)
+from .raos import read_rao_table, vessel_motion_spec
+from .waves import read_waves, wave_components
 from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, MOTION_DOFS, OUTPUT_KEYS, REQUIRED,
                      ROOT_KEYS, SOLVER_KEYS, Key)
 from .sections import section_properties
@@ -447,8 +449,61 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
                   continuation=_continuation(root["continuation"], raw, where),
                   dynamics=_dynamics(root["dynamics"], label, where, ends["top"].get("vessel_offset", (0.0, 0.0))),
                   raw=copy.deepcopy(dict(raw)))
+    if root["vessel"] is not None:
+        scene = dataclasses.replace(scene, vessel=_vessel(root["vessel"], scene, ends["top"], where))
     check_end_conditions(scene, where)
     return scene
+
+
+def _vessel(raw: dict, scene: Scene, top_raw: dict, where: Where) -> Vessel:
+    """The ``[vessel]`` table: its RAO table read, and, with ``[environment.waves]``, the carried end's
+    motion in that sea (:mod:`analysis.raos`).  A prescribed motion of the same end is refused: the
+    two would need one reference point and one ramp, and which of them the user meant is not ours to
+    guess."""
+    end = raw["end"]
+    if scene.dynamics.motion(end) is not None:
+        raise where.error("vessel.end", f"the {end} end is moved by [vessel] and by [dynamics.{end}_motion]; "
+                                        f"give one of them (the vessel's motion comes from its RAOs in the waves)")
+    if not scene.environment.in_water:
+        raise where.error("vessel", "not used in air (medium = \"air\"); remove it")
+    source = raw["rao_file"]
+    file = Path(source) if Path(source).is_absolute() else Path(scene.path).parent / source
+    table = read_rao_table(file, "vessel.rao_file", where)
+    dx, dz = top_raw.get("vessel_offset", (0.0, 0.0)) if end == "top" else (0.0, 0.0)
+    x, y, z = raw["rao_origin"]
+    origin = (x + dx, y, z + dz)
+    heading = math.radians(raw["heading_deg"])
+    components = wave_components(scene)
+    motion = None
+    if components is not None:
+        _check_headings(table, components.direction, heading, where)
+        _check_regular_frequency(table, scene, components.omega, where)
+        motion = vessel_motion_spec(table, components, origin, heading, raw["ramp"])
+    return Vessel(rao_file=source, table=table, origin=origin, heading=heading, end=end, ramp=raw["ramp"],
+                  motion=motion)
+
+
+def _check_headings(table, directions, heading: float, where: Where) -> None:
+    """Every wave component's heading relative to the vessel within the table's headings."""
+    for b in directions:
+        beta = math.degrees(b - heading)
+        if table.covers_heading(beta) is None:
+            raise where.error("vessel.heading_deg", f"the waves meet the vessel at {beta % 360.0:g} deg "
+                                                    f"(environment.waves.direction_deg - vessel.heading_deg), outside "
+                                                    f"the headings {table.heading_deg[0]:g}..{table.heading_deg[-1]:g} "
+                                                    f"deg of {table.source}")
+
+
+def _check_regular_frequency(table, scene: Scene, omega, where: Where) -> None:
+    """A regular wave's frequency within the table's (an irregular sea's components outside it get no
+    motion, scenes/README.md): a regular wave outside it is a table that does not fit the scene."""
+    if scene.environment.waves.kind != "regular":
+        return
+    lo, hi = table.omega[0], table.omega[-1]
+    if not lo <= float(omega[0]) <= hi:
+        raise where.error("environment.waves.period", f"the wave's period {scene.environment.waves.period:g} s is "
+                                                      f"outside the periods {2 * math.pi / hi:.4g}..{2 * math.pi / lo:.4g} "
+                                                      f"s of the RAO table {table.source}")
 
 
 def scene_with_value(scene: Scene, path: KeyPath | str, value: float) -> Scene:

@@ -426,6 +426,38 @@ class DynamicsSpec:
 
 
 @dataclasses.dataclass(frozen=True)
+class Vessel:
+    """The ``[vessel]`` table (SI, radians): the vessel an end hangs from and its RAOs (:mod:`analysis.raos`).
+
+    Attributes
+    ----------
+    rao_file : str
+        The RAO CSV file as the scene names it.
+    table : analysis.raos.RaoTable
+        Its RAOs.
+    origin : tuple of 3 float
+        The RAO origin (m, scene axes; a carried top's vessel offset included).
+    heading : float
+        Direction of the bow from x towards z (rad).
+    end : str
+        ``"top"`` or ``"bottom"``: the end it carries.
+    ramp : float
+        Ramp-in time of the motion (s).
+    motion : MotionSpec or None
+        The end's rigid-body motion in the scene's sea state (:func:`analysis.raos.vessel_motion_spec`);
+        None without ``[environment.waves]`` (the vessel then stays still).
+    """
+
+    rao_file: str
+    table: Any
+    origin: tuple
+    heading: float
+    end: str
+    ramp: float
+    motion: "MotionSpec | None" = None
+
+
+@dataclasses.dataclass(frozen=True)
 class Scene:
     """A validated scene (SI units, radians).
 
@@ -446,6 +478,7 @@ class Scene:
     solver: SolverSpec
     continuation: "ContinuationSpec | None" = None
     dynamics: DynamicsSpec = dataclasses.field(default_factory=DynamicsSpec)
+    vessel: Vessel | None = None
     raw: Mapping[str, Any] = dataclasses.field(default_factory=dict, compare=False, repr=False)
 
     @property

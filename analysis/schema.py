@@ -322,6 +322,19 @@ DYNAMICS_KEYS = (
 )
 
 
+VESSEL_KEYS = (
+    _k("rao_file", "text", default=REQUIRED,
+       doc="CSV file of the vessel's RAOs (relative to the scene file; layout in scenes/README.md)"),
+    _k("rao_origin", "vector3", "m", REQUIRED,
+       doc="[x, y, z] of the RAO origin, the point the RAO translations move and the rotations act "
+           "about (the top's vessel_offset is added to it when the vessel carries the top)"),
+    _k("heading_deg", "number", "deg", 0.0, doc="direction of the vessel's bow, from x towards z"),
+    _k("end", "choice", default="top", choices=("top", "bottom"), doc="the end the vessel carries"),
+    _k("ramp", "number", "s", 0.0, "nonnegative",
+       "the motion is multiplied by 10 u^3 - 15 u^4 + 6 u^5 (u = t / ramp) over the first ramp seconds"),
+)
+
+
 RISER_KEYS = (
     _k("name", "text", default=REQUIRED, doc="scene name (results/<name>/)"),
     _k("description", "text", default="", doc="free text"),
@@ -337,6 +350,7 @@ ROOT_KEYS = (
     _k("solver", "table", keys=SOLVER_KEYS, doc="solver options"),
     _k("continuation", "table", keys=CONTINUATION_KEYS, doc="continuation in one scene parameter"),
     _k("dynamics", "table", keys=DYNAMICS_KEYS, doc="time-domain simulation (`riser simulate`)"),
+    _k("vessel", "table", keys=VESSEL_KEYS, doc="the vessel an end hangs from, moving with its RAOs in the waves"),
 )
 
 

@@ -1,0 +1,210 @@
+"""Vessel motions from RAOs (analysis/raos.py): the CSV reader, the interpolation, the rigid-body motion of the
+hang-off in a regular wave and an irregular sea, and the [vessel] table's errors."""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import analysis
+from analysis.messages import SceneError, Where
+from analysis.motions import ramp
+from analysis.raos import read_rao_table
+from solvers.dispersion import wavenumber
+
+ROOT = Path(__file__).resolve().parents[1]
+EXAMPLE = ROOT / "scenes" / "rao" / "semi_sub_example.csv"
+SCR = (ROOT / "scenes" / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+WHERE = Where("scene.toml")
+G = 9.80665
+
+
+def table_text(columns: dict[str, tuple[float, float]], omegas=(0.2, 3.0), headings=(0.0, 360.0)) -> str:
+    """A frequency_rad_s table with every (omega, heading) row carrying the same (amplitude, phase_deg) per dof."""
+    names = [n for dof in columns for n in (f"{dof}_{'deg' if dof in ('roll', 'yaw', 'pitch') else 'm'}_per_m",
+                                              f"{dof}_phase_deg")]
+    rows = [",".join(["frequency_rad_s", "heading_deg", *names])]
+    for w in omegas:
+        for h in headings:
+            rows.append(",".join(f"{v!r}" for v in (w, h, *(x for pair in columns.values() for x in pair))))
+    return "\n".join(rows) + "\n"
+
+
+def scene_with(tmp_path: Path, rao: str, waves: str, vessel: str = "", extra: str = ""):
+    (tmp_path / "rao.csv").write_text(rao, encoding="utf-8")
+    file = "" if "rao_file" in vessel else 'rao_file = "rao.csv"\n'
+    text = (SCR + f"\n[environment.waves]\n{waves}\n[vessel]\n{file}"
+            f"rao_origin = [1180.0, 1000.0, 15.0]\n{vessel}\n{extra}")
+    return analysis.parse_scene(text, str(tmp_path / "scene.toml"))
+
+
+REGULAR = "height = 6.0\nperiod = 10.0\ndirection_deg = 30.0\nphase_deg = 40.0"
+TIMES = (3.0, 7.7, 12.5, 21.0, 33.3)
+
+
+def eta_at(x: float, z: float, t: float, H=6.0, T=10.0, direction=30.0, phase=40.0, depth=1000.0) -> float:
+    """The regular wave's elevation (scenes/README.md, [environment.waves]) written out afresh."""
+    w = 2.0 * math.pi / T
+    k = float(wavenumber(w, depth, G))
+    b = math.radians(direction)
+    return 0.5 * H * math.cos(k * (x * math.cos(b) + z * math.sin(b)) - w * t + math.radians(phase))
+
+
+def rodrigues(axis, angle: float) -> np.ndarray:
+    """The rotation by ``angle`` about the unit vector ``axis``, (3, 3), by Rodrigues' formula."""
+    n = np.asarray(axis, dtype=float)
+    K = np.array([[0.0, -n[2], n[1]], [n[2], 0.0, -n[0]], [-n[1], n[0], 0.0]])
+    return np.eye(3) + math.sin(angle) * K + (1.0 - math.cos(angle)) * K @ K
+
+
+# --------------------------------------------------------------------------- the reader
+def test_example_table_reads():
+    table = read_rao_table(EXAMPLE, "vessel.rao_file", WHERE)
+    assert len(table.omega) == 8 and table.heading_deg == (0.0, 45.0, 90.0, 135.0, 180.0, 225.0, 270.0, 315.0, 360.0)
+    assert table.dofs == ("surge", "heave", "sway", "roll", "yaw", "pitch")
+    assert np.all(np.diff(table.omega) > 0.0)
+    # the 10 s, 180 deg row: pitch 0.0227979... deg/m is read in rad/m
+    amp = dict(table.amplitude)["pitch"]
+    i = int(np.argmin(np.abs(np.asarray(table.omega) - 2.0 * math.pi / 10.0)))
+    row = next(line for line in EXAMPLE.read_text().splitlines() if line.startswith("10,180,"))
+    assert amp[i][4] == pytest.approx(math.radians(float(row.split(",")[12])), rel=1e-12)
+
+
+@pytest.mark.parametrize("text, where", [
+    ("period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n12,0,x,0\n", "line 3, column 3 (heave_m_per_m)"),
+    ("period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n12,0,-1,0\n", "line 3, column 3"),
+    ("period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n12,400,1,0\n", "line 3, column 2"),
+    ("period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n12,0,1\n", "line 3: expected 4 columns"),
+    ("period_s,heading_deg,heav_m_per_m,heave_phase_deg\n10,0,1,0\n", "line 1, column 3: unknown column"),
+    ("period,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n", "line 1, column 1"),
+    ("period_s,heading_deg,heave_m_per_m\n10,0,1\n", "heave_m_per_m without heave_phase_deg"),
+    ("# a comment\nperiod_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n10,0,1,0\n",
+     "line 4: period_s = 10, heading_deg = 0 already given on line 3"),
+    ("period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n10,90,1,0\n12,0,1,0\n",
+     "no row for period_s = 12, heading_deg = 90"),
+    ("period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n", "at least two frequencies"),
+])
+def test_bad_tables_one_line(tmp_path, text, where):
+    file = tmp_path / "bad.csv"
+    file.write_text(text, encoding="utf-8")
+    with pytest.raises(SceneError) as err:
+        read_rao_table(file, "vessel.rao_file", WHERE)
+    message = str(err.value)
+    assert "\n" not in message and message.startswith(f"scene.toml: vessel.rao_file: {file}") and where in message
+
+
+# --------------------------------------------------------------------------- interpolation
+def test_interpolation_linear_in_frequency_and_heading(tmp_path):
+    file = tmp_path / "t.csv"
+    file.write_text("frequency_rad_s,heading_deg,heave_m_per_m,heave_phase_deg\n"
+                    "0.5,0,1.0,170\n0.5,90,3.0,10\n1.0,0,2.0,-170\n1.0,90,5.0,30\n", encoding="utf-8")
+    table = read_rao_table(file, "vessel.rao_file", WHERE)
+    amp, phase = table.interpolate([0.5, 0.75, 0.75, 1.0, 0.6, 0.4, 1.2], [0.0, 0.0, 45.0, 90.0, 90.0, 0.0, 0.0])["heave"]
+    assert amp[:5] == pytest.approx([1.0, 1.5, 0.5 * (1.5 + 4.0), 5.0, 3.4], rel=1e-14)
+    # 170 -> -170 deg unwraps to 170 -> 190: the midpoint is 180, not 0
+    assert math.degrees(phase[1]) == pytest.approx(180.0, abs=1e-12)
+    # at 0.75 rad/s: 180 deg at heading 0 and 20 deg at 90; halfway the short way round, 100 deg
+    assert math.degrees(phase[2]) % 360.0 == pytest.approx(100.0, abs=1e-12)
+    assert math.degrees(phase[4]) == pytest.approx(14.0, abs=1e-12)
+    assert amp[5] == 0.0 and amp[6] == 0.0   # outside the table's frequencies: no motion
+    assert table.covers_heading(45.0) == 45.0 and table.covers_heading(-300.0) == pytest.approx(60.0)
+    assert table.covers_heading(120.0) is None
+
+
+# --------------------------------------------------------------------------- rigid-body motion
+@pytest.mark.parametrize("lead", [0.0, 90.0, -35.0])
+def test_pure_heave_is_the_elevation_at_the_origin(tmp_path, lead):
+    scene = scene_with(tmp_path, table_text({"heave": (0.8, lead)}), REGULAR, "ramp = 20.0")
+    motion = analysis.end_motion(scene, "top")
+    x0 = np.array(scene.top.position, dtype=float)
+    w = 2.0 * math.pi / 10.0
+    for t in TIMES:
+        # phase lead phi: the heave now is 0.8 times the elevation at the RAO origin phi / omega later
+        expected = x0 + np.array([0.0, 0.8 * ramp(t, 20.0) * eta_at(1180.0, 15.0, t + math.radians(lead) / w), 0.0])
+        assert np.max(np.abs(motion.position(t, x0) - expected)) < 1e-12 * 1200.0
+
+
+@pytest.mark.parametrize("dof, axis", [("pitch", (0.0, 0.0, 1.0)), ("roll", (1.0, 0.0, 0.0)), ("yaw", (0.0, 1.0, 0.0))])
+def test_pure_rotation_turns_the_hang_off_about_the_origin(tmp_path, dof, axis):
+    """X = X_o + R (X0 - X_o), R by Rodrigues about the dof's axis by the RAO angle (4 deg/m: +-12 deg)."""
+    scene = scene_with(tmp_path, table_text({dof: (4.0, 25.0)}), REGULAR)
+    motion = analysis.end_motion(scene, "top")
+    x0 = np.array(scene.top.position, dtype=float)
+    origin = np.array([1180.0, 1000.0, 15.0])
+    w = 2.0 * math.pi / 10.0
+    for t in TIMES:
+        angle = math.radians(4.0) * eta_at(1180.0, 15.0, t + math.radians(25.0) / w)
+        expected = origin + rodrigues(axis, angle) @ (x0 - origin)
+        assert np.max(np.abs(motion.position(t, x0) - expected)) < 1e-12 * 1200.0
+
+
+def test_heading_turns_the_vessel_axes(tmp_path):
+    """At heading 60 deg a surge along the bow moves along (cos 60, 0, sin 60) exactly; a pitch about the
+    bow-x-up axis e3 matches Rodrigues about e3 to second order in the angle (the linear RAO convention)."""
+    psi = math.radians(60.0)
+    bow, e3 = np.array([math.cos(psi), 0.0, math.sin(psi)]), np.array([-math.sin(psi), 0.0, math.cos(psi)])
+    waves = "height = 6.0\nperiod = 10.0\ndirection_deg = 30.0\nphase_deg = 40.0"
+    surge = scene_with(tmp_path, table_text({"surge": (0.5, 0.0)}), waves, "heading_deg = 60.0")
+    pitch = scene_with(tmp_path, table_text({"pitch": (0.1, 0.0)}), waves, "heading_deg = 60.0")
+    x0 = np.array(surge.top.position, dtype=float)
+    origin = np.array([1180.0, 1000.0, 15.0])
+    for t in TIMES:
+        eta = eta_at(1180.0, 15.0, t)
+        moved = analysis.end_motion(surge, "top").position(t, x0)
+        assert np.max(np.abs(moved - (x0 + 0.5 * eta * bow))) < 1e-12 * 1200.0
+        angle = math.radians(0.1) * eta
+        exact = origin + rodrigues(e3, angle) @ (x0 - origin)
+        moved = analysis.end_motion(pitch, "top").position(t, x0)
+        # R_z(a cos psi) R_x(-a sin psi) - R_e3(a) = O(a^2): within a^2 |X0 - X_o|
+        assert np.max(np.abs(moved - exact)) < angle ** 2 * np.linalg.norm(x0 - origin) + 1e-12 * 1200.0
+        # and the linear RAO motion theta e3 x (X0 - X_o) to the same order
+        linear = x0 + angle * np.cross(e3, x0 - origin)
+        assert np.max(np.abs(moved - linear)) < angle ** 2 * np.linalg.norm(x0 - origin) + 1e-12 * 1200.0
+
+
+IRREGULAR = "spectrum = \"jonswap\"\nHs = 4.0\nTp = 10.0\nseed = {seed}\ncomponents = 40\ndirection_deg = 20.0"
+
+
+def test_irregular_sea_heave_is_the_sum_over_components(tmp_path):
+    scene = scene_with(tmp_path, table_text({"heave": (0.7, 0.0)}, omegas=(0.1, 5.0)), IRREGULAR.format(seed=7))
+    motion = analysis.end_motion(scene, "top")
+    sea = analysis.wave_components(scene)
+    x0 = np.array(scene.top.position, dtype=float)
+    assert len(scene.vessel.motion.harmonics) == 40
+    for t in TIMES:
+        expected = 0.7 * float(sea.elevation(t, [1180.0], [15.0])[0])
+        assert motion.position(t, x0)[1] - x0[1] == pytest.approx(expected, abs=1e-12 * 4.0 * 40)
+
+
+def test_same_seed_same_vessel_motion(tmp_path):
+    rao = EXAMPLE.read_text(encoding="utf-8")
+    a, b, c = (scene_with(tmp_path, rao, IRREGULAR.format(seed=s)) for s in (3, 3, 4))
+    x0 = np.array(a.top.position, dtype=float)
+    assert a.vessel.motion == b.vessel.motion
+    positions = [[analysis.end_motion(s, "top").position(t, x0) for t in TIMES] for s in (a, b, c)]
+    assert np.array_equal(positions[0], positions[1])
+    assert np.max(np.abs(np.subtract(positions[0], positions[2]))) > 1e-3
+
+
+# --------------------------------------------------------------------------- the [vessel] table
+def test_vessel_without_waves_stays_still(tmp_path):
+    (tmp_path / "rao.csv").write_text(table_text({"heave": (1.0, 0.0)}), encoding="utf-8")
+    text = SCR + '\n[vessel]\nrao_file = "rao.csv"\nrao_origin = [1180.0, 1000.0, 0.0]\n'
+    scene = analysis.parse_scene(text, str(tmp_path / "scene.toml"))
+    assert scene.vessel.motion is None and analysis.end_motion(scene, "top") is None
+
+
+@pytest.mark.parametrize("rao, waves, vessel, extra, where", [
+    (table_text({"heave": (1.0, 0.0)}), REGULAR, "", "[dynamics.top_motion]\n[[dynamics.top_motion.harmonics]]\n"
+     "dof = \"surge\"\namplitude = 1.0\nperiod = 10.0\n", "vessel.end: the top end is moved by [vessel] and by"),
+    (table_text({"heave": (1.0, 0.0)}, headings=(0.0, 20.0)), REGULAR, "", "", "vessel.heading_deg: the waves meet"),
+    (table_text({"heave": (1.0, 0.0)}, omegas=(1.0, 2.0)), REGULAR, "", "", "environment.waves.period: the wave's"),
+    (table_text({"heave": (1.0, 0.0)}), REGULAR, "end = \"middle\"", "", "vessel.end"),
+    (table_text({"heave": (1.0, 0.0)}), REGULAR, "rao_file = \"none.csv\"", "", "vessel.rao_file"),
+])
+def test_vessel_errors_one_line(tmp_path, rao, waves, vessel, extra, where):
+    with pytest.raises(SceneError) as err:
+        scene_with(tmp_path, rao, waves, vessel, extra)
+    assert "\n" not in str(err.value) and where in str(err.value)
