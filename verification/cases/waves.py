@@ -25,6 +25,8 @@ kinematics and :func:`analysis.morison_per_length`.  References:
   cylinder (a rigid column fixed on the seabed) in a regular wave, the Morison load per length
   integrated over the wet column by Gauss-Legendre, against its closed form (inertia and drag
   separately; Wheeler and vertical stretching; intermediate and shallow water).
+* ``waves.rao.rigid_body.<dof>.<sea>`` (:mod:`.waves_rao`): pure heave, pitch and roll RAO tables move
+  the hang-off as the rigid-body formula says, in a regular wave and a JONSWAP sea.
 """
 from __future__ import annotations
 
@@ -43,6 +45,7 @@ from solvers.dispersion import dimensionless_root, wavenumber
 from ..builders import sea as B
 from ..references import sea as ref
 from ..registry import Case, Measurement, register
+from . import waves_rao
 
 G = 9.80665
 EPS = float(np.finfo(float).eps)
@@ -405,6 +408,7 @@ def register_cases() -> None:
                                      "1e-13 (details: the difference to 96 points); 1e-10 leaves room for the "
                                      "round-off of summing 48 loads",
                     compute=functools.partial(_morison, depth, stretching, part)))
+    waves_rao.register_cases()
 
 
 register_cases()
