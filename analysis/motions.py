@@ -256,14 +256,21 @@ def turned_angles(motion: EndMotion, t: float, angles0: tuple[float, float, floa
     return euler_angles(euler_rotation(*angles0) @ motion.rotation(t).T, angles0)
 
 
-def end_motion(scene: Scene, which: str) -> EndMotion | None:
-    """The motion of the end ``which`` ("bottom" or "top"), or None when it does not move: the
-    prescribed ``[dynamics.<which>_motion]``, or the ``[vessel]``'s motion from its RAOs in the
-    scene's waves (:mod:`analysis.raos`) when the vessel carries that end."""
+def motion_spec(scene: Scene, which: str) -> MotionSpec | None:
+    """The motion table of the end ``which`` ("bottom" or "top"): the prescribed
+    ``[dynamics.<which>_motion]``, or the ``[vessel]``'s motion from its RAOs in the scene's waves
+    (:mod:`analysis.raos`) when the vessel carries that end (the reader refuses both at once); None
+    when neither."""
     spec = scene.dynamics.motion(which)
     vessel = scene.vessel
     if spec is None and vessel is not None and vessel.end == which:
         spec = vessel.motion
+    return spec
+
+
+def end_motion(scene: Scene, which: str) -> EndMotion | None:
+    """The motion of the end ``which`` (:func:`motion_spec`), or None when it does not move."""
+    spec = motion_spec(scene, which)
     return EndMotion(spec) if spec is not None and spec.dofs else None
 
 

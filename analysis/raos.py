@@ -262,11 +262,24 @@ def read_rao_table(file: str | Path, key: str, where: Where) -> RaoTable:
 _PAIRS = (("surge", "sway"), ("roll", "pitch"))
 
 
+#: |cos|, |sin| of the heading within this of 0 or 1 are taken as exactly that: the rounding of pi/2,
+#: pi, ... in radians (sin(pi) = 1.2e-16), which would otherwise give a vessel heading along x a
+#: sway of 1e-16 times its surge and turn a planar scene 3-D.
+AXIS_SNAP = 4.0 * np.finfo(float).eps
+
+
+def _snapped(v: float) -> float:
+    for exact in (0.0, 1.0, -1.0):
+        if abs(v - exact) <= AXIS_SNAP:
+            return exact
+    return v
+
+
 def scene_axes(vessel_amplitudes: dict[str, np.ndarray], heading: float) -> dict[str, np.ndarray]:
     """Complex amplitudes {dof: (N,)} of the vessel-axes dofs turned into the scene's axes by the
     vessel heading psi (rad) about y (module docstring, "Axes"): translations and the rotation
     vector alike; heave and yaw, along y, unchanged."""
-    c, s = math.cos(heading), math.sin(heading)
+    c, s = _snapped(math.cos(heading)), _snapped(math.sin(heading))
     zero = np.zeros_like(next(iter(vessel_amplitudes.values())))
     out = {d: vessel_amplitudes.get(d, zero) for d in ("heave", "yaw")}
     for first, second in _PAIRS:

@@ -321,6 +321,8 @@ def _environment(raw: dict | None, where: Where) -> Environment:
     seabed = raw["seabed"]["stiffness"] if raw["seabed"] is not None else None
     seabed_damping = raw["seabed"]["damping"] if raw["seabed"] is not None else 0.0
     waves = read_waves(raw["waves"], raw["water_depth"], raw["gravity"], where) if raw["waves"] is not None else None
+    if waves is not None:
+        waves = dataclasses.replace(waves, loads_on_riser=raw["waves"]["loads_on_riser"])
     return Environment(medium=raw["medium"], gravity=raw["gravity"], water_depth=raw["water_depth"],
                        water_density=raw["water_density"] if water else 0.0,
                        bottom_height_above_seabed=raw["bottom_height_above_seabed"] if water else 0.0,
@@ -451,6 +453,9 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
                   raw=copy.deepcopy(dict(raw)))
     if root["vessel"] is not None:
         scene = dataclasses.replace(scene, vessel=_vessel(root["vessel"], scene, ends["top"], where))
+    elif env.waves is not None and not env.waves.loads_on_riser:
+        raise where.error("environment.waves.loads_on_riser", "false without a [vessel]: the sea would do nothing; "
+                                                              "give a [vessel] with its RAOs, or remove the key")
     check_end_conditions(scene, where)
     return scene
 

@@ -179,6 +179,8 @@ class Waves:
         Irregular: the number of components N.
     band : (float, float) or None
         Irregular: the angular-frequency band [omega_lo, omega_hi] (rad/s) the components cover.
+    loads_on_riser : bool
+        False: the sea moves the ``[vessel]`` only; no wave loads act on the riser.
     """
 
     kind: str
@@ -195,6 +197,7 @@ class Waves:
     seed: int | None = None
     components: int | None = None
     band: tuple | None = None
+    loads_on_riser: bool = True
 
 
 @dataclasses.dataclass(frozen=True)

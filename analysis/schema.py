@@ -174,6 +174,8 @@ WAVES_KEYS = (
     _k("band", "vector2", "rad/s", None, doc="irregular sea: [omega_lo, omega_hi] the components cover"),
     _k("stretching", "choice", default="wheeler", choices=("wheeler", "vertical"),
        doc="how the kinematics reach above the mean water level"),
+    _k("loads_on_riser", "bool", default=True,
+       doc="false: the sea moves the [vessel] only, no wave loads on the riser (`riser simulate` runs)"),
 )
 
 

@@ -42,7 +42,7 @@ from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_seg
     scene_statics
 from .loads import current_components
 from .messages import SceneError
-from .motions import TRANSLATION_DOFS, end_motion, moves_out_of_plane, turned_angles
+from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_plane, turned_angles
 from .jsonio import to_json
 from .quantities import quantities
 from .recording import SNAPSHOTS, Recorder, Recording
@@ -96,7 +96,8 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     if duration is None:
         duration = spec.duration
     if duration is None:
-        periods = [m.slowest_period for m in (spec.top_motion, spec.bottom_motion) if m is not None]
+        periods = [m.slowest_period for m in (motion_spec(scene, "top"), motion_spec(scene, "bottom"))
+                   if m is not None]
         periods = [p for p in periods if p is not None]
         duration = DEFAULT_PERIODS * max(periods) if periods else DEFAULT_DURATION
     if not (math.isfinite(duration) and duration > 0.0):
@@ -515,7 +516,7 @@ class SceneSimulation:
 def motion_time_scale(scene: Scene, settings: SimulationSettings) -> float:
     """The time over which the scene's motions change by O(1) (s): the shortest motion period
     over 2 pi, else the duration over 2 pi."""
-    periods = [h.period for m in (scene.dynamics.top_motion, scene.dynamics.bottom_motion) if m is not None
+    periods = [h.period for m in (motion_spec(scene, "top"), motion_spec(scene, "bottom")) if m is not None
                for h in m.harmonics if h.amplitude > 0.0]
     return (min(periods) if periods else settings.duration) / (2.0 * math.pi)
 
@@ -674,11 +675,13 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
         ``success`` tells whether the run reached the end; ``message`` says why not.
     """
     started = time.perf_counter()
-    if scene.environment.waves is not None:
+    if scene.environment.waves is not None and scene.environment.waves.loads_on_riser:
         # Read and validated (analysis.waves), but no load function applies it yet: a run that
-        # silently left the sea out would look like its response.
+        # silently left the sea out would look like its response.  loads_on_riser = false says so
+        # explicitly: the sea then moves the [vessel] only.
         raise SceneError(f"{scene.path}: environment.waves: riser simulate does not apply wave loads yet "
-                         f"(the sea state is read and validated only); remove the table to simulate without waves")
+                         f"(the sea state is read and validated only); remove the table to simulate without "
+                         f"waves, or set loads_on_riser = false to move a [vessel] in them without wave loads")
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)
     if not statics.result.success:

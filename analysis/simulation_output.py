@@ -23,6 +23,7 @@ import numpy as np
 
 from derivation.features import feature_words
 
+from .motions import motion_spec
 from .output import write_json
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import SceneSimulation, prescribed_end_position, static_end_positions
@@ -104,6 +105,10 @@ def simulation_summary(sim: SceneSimulation) -> dict:
     })
     drift = top_position_drift(sim)
     out["warnings"] = simulation_warnings(sim)
+    waves = sim.scene.environment.waves
+    if waves is not None and not waves.loads_on_riser:
+        out["warnings"].append("the waves move the vessel only (environment.waves.loads_on_riser = false): no wave "
+                               "loads act on the riser")
     if drift is not None:
         out["top_position_drift_m"] = drift
         amplitude = _largest_translation(sim)
@@ -125,7 +130,7 @@ DRIFT_WARN_FRACTION, DRIFT_WARN_FLOOR = 1e-3, 1e-3
 
 def _largest_translation(sim: SceneSimulation) -> float:
     """The largest translation amplitude of the top's motion (m; 0 when it does not move)."""
-    spec = sim.scene.dynamics.top_motion
+    spec = motion_spec(sim.scene, "top")
     if spec is None:
         return 0.0
     amps = [h.amplitude for h in spec.harmonics if h.dof in ("surge", "heave", "sway")]

@@ -208,3 +208,46 @@ def test_vessel_errors_one_line(tmp_path, rao, waves, vessel, extra, where):
     with pytest.raises(SceneError) as err:
         scene_with(tmp_path, rao, waves, vessel, extra)
     assert "\n" not in str(err.value) and where in str(err.value)
+
+
+# --------------------------------------------------------------------------- a run with the vessel's motion only
+def test_loads_on_riser_false_needs_a_vessel():
+    from examples import SMALL
+    text = SMALL.format(top_y="80.0", top_extra="") + "\n[environment.waves]\nheight = 2.0\nperiod = 6.0\nloads_on_riser = false\n"
+    with pytest.raises(SceneError, match=r"environment.waves.loads_on_riser: false without a \[vessel\]"):
+        analysis.parse_scene(text, "small.toml")
+    with pytest.raises(SceneError, match="riser simulate does not apply wave loads yet"):
+        analysis.simulate_scene(analysis.parse_scene(text.replace("loads_on_riser = false\n", ""), "small.toml"))
+
+
+def test_simulate_moves_the_top_with_the_vessel_in_the_waves(tmp_path):
+    """loads_on_riser = false: `riser simulate`'s integration follows the RAO motion at the top (pitch about an
+    origin 10 m inboard of and 15 m above the hang-off)."""
+    from examples import SMALL
+    (tmp_path / "rao.csv").write_text(table_text({"pitch": (2.0, 30.0)}), encoding="utf-8")
+    text = SMALL.format(top_y="80.0", top_extra="") + """
+[environment.waves]
+height = 2.0
+period = 6.0
+loads_on_riser = false
+[vessel]
+rao_file = "rao.csv"
+rao_origin = [70.0, 95.0, 0.0]
+ramp = 1.0
+[dynamics]
+duration = 2.0
+output_interval = 0.05
+"""
+    scene = analysis.parse_scene(text, str(tmp_path / "small.toml"))
+    sim = analysis.simulate_scene(scene)
+    assert sim.success, sim.message
+    summary = analysis.simulation_summary(sim)
+    assert any("loads_on_riser = false" in w for w in summary["warnings"]) and summary["planar"]
+    x0 = np.array([80.0, 80.0, 0.0])
+    motion = analysis.end_motion(scene, "top")
+    wanted = np.array([motion.position(float(t), x0) for t in sim.times])
+    got = np.column_stack([sim.record.channels[f"top_{c}_m"] for c in "xyz"])
+    assert np.abs(wanted - x0).max() > 0.2
+    # the top's velocity is prescribed and its position integrated (as for a prescribed pitch,
+    # tests/test_vessel_motion.py): 6.2e-6 m measured at tol 1e-4 over 2 s; 1e-4 m is 2e-4 of the 0.52 m motion
+    assert np.abs(got - wanted).max() < 1e-4
