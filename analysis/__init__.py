@@ -73,7 +73,8 @@ _API = {
     "trace_scene": "modes", "SceneTrace": "modes", "vary_path": "modes",
     "simulate_scene": "simulation", "SceneSimulation": "simulation", "simulation_settings": "simulation",
     "SimulationSettings": "simulation", "dynamic_setup": "simulation", "DynamicSetup": "simulation",
-    "end_motion": "motions", "EndMotion": "motions",
+    "end_motion": "motions", "EndMotion": "motions", "motion_spec": "motions",
+    "Vessel": "scene", "RaoTable": "raos", "read_rao_table": "raos", "vessel_motion_spec": "raos",
     "simulation_summary": "simulation_output", "write_simulation": "simulation_output",
     "format_simulation_summary": "simulation_output",
     # text and files

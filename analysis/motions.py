@@ -154,14 +154,23 @@ class EndMotion:
             self.__dict__.setdefault("_splines", {})[dof] = spline
         return spline
 
+    def _harmonics(self, dof: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(amplitudes, omega = 2 pi / period, phases) of the harmonics of ``dof``, each shape (n,), cached:
+        a vessel in an irregular sea has one harmonic per wave component and dof (analysis.raos), and
+        the time integration evaluates them at every step."""
+        arrays = self.__dict__.get("_harmonic_arrays", {}).get(dof)
+        if arrays is None:
+            rows = [(h.amplitude, 2.0 * math.pi / h.period, h.phase) for h in self.spec.harmonics if h.dof == dof]
+            arrays = tuple(np.array(column, dtype=float) for column in zip(*rows)) if rows else (np.zeros(0),) * 3
+            self.__dict__.setdefault("_harmonic_arrays", {})[dof] = arrays
+        return arrays
+
     def _unramped(self, dof: str, t: float) -> tuple[float, float]:
         """(value, rate) of the harmonics plus the series at t, before the ramp."""
-        value = rate = 0.0
-        for h in self.spec.harmonics:
-            if h.dof == dof:
-                omega = 2.0 * math.pi / h.period
-                value += h.amplitude * math.sin(omega * t + h.phase)
-                rate += h.amplitude * omega * math.cos(omega * t + h.phase)
+        amplitude, omega, phase = self._harmonics(dof)
+        argument = omega * t + phase
+        value = float(np.sum(amplitude * np.sin(argument)))
+        rate = float(np.sum(amplitude * omega * np.cos(argument)))
         if self.spec.column(dof) is not None:
             times = self.spec.series_times
             inside = times[0] <= t <= times[-1]

@@ -251,3 +251,15 @@ output_interval = 0.05
     # the top's velocity is prescribed and its position integrated (as for a prescribed pitch,
     # tests/test_vessel_motion.py): 6.2e-6 m measured at tol 1e-4 over 2 s; 1e-4 m is 2e-4 of the 0.52 m motion
     assert np.abs(got - wanted).max() < 1e-4
+
+
+def test_head_seas_on_a_vessel_along_x_stay_planar(tmp_path):
+    """Heading 180 deg (bow towards -x) in waves along +x: head seas, surge, heave and pitch only; cos and sin
+    of pi are snapped (sin(pi) = 1.2e-16 would otherwise give a sway and a 3-D run)."""
+    scene = scene_with(tmp_path, EXAMPLE.read_text(encoding="utf-8"), "height = 6.0\nperiod = 10.0",
+                       "heading_deg = 180.0")
+    assert set(scene.vessel.motion.dofs) == {"surge", "heave", "pitch"}
+    assert not analysis.motions.moves_out_of_plane(scene)
+    # the 10 s head-sea row: surge 0.447027 m/m leading by 90 deg along the bow, which points to -x
+    surge = next(h for h in scene.vessel.motion.harmonics if h.dof == "surge")
+    assert surge.amplitude == pytest.approx(0.447027 * 3.0, rel=1e-12)
