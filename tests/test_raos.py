@@ -263,3 +263,11 @@ def test_head_seas_on_a_vessel_along_x_stay_planar(tmp_path):
     # the 10 s head-sea row: surge 0.447027 m/m leading by 90 deg along the bow, which points to -x
     surge = next(h for h in scene.vessel.motion.harmonics if h.dof == "surge")
     assert surge.amplitude == pytest.approx(0.447027 * 3.0, rel=1e-12)
+
+
+def test_key_paths_reach_the_vessel_and_the_offset_moves_its_origin(tmp_path):
+    scene = scene_with(tmp_path, EXAMPLE.read_text(encoding="utf-8"), REGULAR)
+    turned = analysis.scene_with_value(scene, "vessel.heading_deg", 90.0)
+    assert turned.vessel.heading == pytest.approx(math.pi / 2) and turned.vessel.motion != scene.vessel.motion
+    moved = analysis.scene_with_value(scene, "ends.top.vessel_offset.x", 25.0)
+    assert moved.vessel.origin == (1205.0, 1000.0, 15.0)
