@@ -131,11 +131,13 @@ class RaoTable:
         beta = np.atleast_1d(np.asarray(beta_deg, dtype=float))
         grid = np.asarray(self.omega)
         headings = np.asarray(self.heading_deg)
-        upper = np.clip(np.searchsorted(headings, beta, side="left"), 1, max(1, headings.size - 1))
-        lower = upper - 1 if headings.size > 1 else np.zeros_like(upper)
-        upper = np.minimum(upper, headings.size - 1)
-        span = headings[upper] - headings[lower]
-        weight = np.where(span > 0.0, (beta - headings[lower]) / np.where(span > 0.0, span, 1.0), 0.0)
+        if headings.size == 1:
+            lower = upper = np.zeros(beta.size, dtype=int)
+            weight = np.zeros(beta.size)
+        else:
+            upper = np.clip(np.searchsorted(headings, beta, side="left"), 1, headings.size - 1)
+            lower = upper - 1
+            weight = (beta - headings[lower]) / (headings[upper] - headings[lower])
         inside = (omega >= grid[0]) & (omega <= grid[-1])
         out = {}
         for (dof, amp), (_, ph) in zip(self.amplitude, self.phase):
@@ -194,12 +196,23 @@ def _row(line: str, lineno: int, names: list[str], file: Path, key: str, where: 
         if not math.isfinite(v):
             raise _fail(where, key, file, f"line {lineno}, column {c} ({name}): expected a number, got "
                                           f"{show(cell.strip())}")
-        rule = ("positive", v > 0.0) if c == 1 else ("in [0, 360]", 0.0 <= v <= 360.0) if c == 2 else \
-            ("a number >= 0", v >= 0.0) if DOF_COLUMNS[name][1] == "amplitude" else ("", True)
-        if not rule[1]:
-            raise _fail(where, key, file, f"line {lineno}, column {c} ({name}): expected {rule[0]}, got {v:g}")
+        expected, ok = _cell_rule(c, name, v)
+        if not ok:
+            raise _fail(where, key, file, f"line {lineno}, column {c} ({name}): expected {expected}, got {v:g}")
         values.append(v)
     return values
+
+
+def _cell_rule(column: int, name: str, v: float) -> tuple[str, bool]:
+    """(what a cell of ``column`` (1-based) must be, whether ``v`` is): a positive frequency or period,
+    a heading in [0, 360], an amplitude >= 0; a phase is any number."""
+    if column == 1:
+        return "a positive number", v > 0.0
+    if column == 2:
+        return "a heading in [0, 360] deg", 0.0 <= v <= 360.0
+    if DOF_COLUMNS[name][1] == "amplitude":
+        return "a number >= 0", v >= 0.0
+    return "a number", True
 
 
 def read_rao_table(file: str | Path, key: str, where: Where) -> RaoTable:

@@ -271,3 +271,16 @@ def test_key_paths_reach_the_vessel_and_the_offset_moves_its_origin(tmp_path):
     assert turned.vessel.heading == pytest.approx(math.pi / 2) and turned.vessel.motion != scene.vessel.motion
     moved = analysis.scene_with_value(scene, "ends.top.vessel_offset.x", 25.0)
     assert moved.vessel.origin == (1205.0, 1000.0, 15.0)
+
+
+def test_a_one_heading_table_serves_that_heading_only(tmp_path):
+    file = tmp_path / "t.csv"
+    file.write_text("period_s,heading_deg,pitch_deg_per_m,pitch_phase_deg\n8,180,1.0,10\n12,180,3.0,50\n",
+                    encoding="utf-8")
+    table = read_rao_table(file, "vessel.rao_file", WHERE)
+    assert table.covers_heading(-180.0) == 180.0 and table.covers_heading(170.0) is None
+    w = 2.0 * math.pi / 10.0   # between the rows' 2 pi / 12 and 2 pi / 8, linearly in omega
+    amp, phase = table.interpolate([w], [180.0])["pitch"]
+    u = (w - 2.0 * math.pi / 12.0) / (2.0 * math.pi / 8.0 - 2.0 * math.pi / 12.0)
+    assert amp[0] == pytest.approx(math.radians(3.0 + u * (1.0 - 3.0)), rel=1e-13)
+    assert phase[0] == pytest.approx(math.radians(50.0 + u * (10.0 - 50.0)), rel=1e-13)
