@@ -154,14 +154,23 @@ class EndMotion:
             self.__dict__.setdefault("_splines", {})[dof] = spline
         return spline
 
+    def _harmonics(self, dof: str) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(amplitudes, omega = 2 pi / period, phases) of the harmonics of ``dof``, each shape (n,), cached:
+        a vessel in an irregular sea has one harmonic per wave component and dof (analysis.raos), and
+        the time integration evaluates them at every step."""
+        arrays = self.__dict__.get("_harmonic_arrays", {}).get(dof)
+        if arrays is None:
+            rows = [(h.amplitude, 2.0 * math.pi / h.period, h.phase) for h in self.spec.harmonics if h.dof == dof]
+            arrays = tuple(np.array(column, dtype=float) for column in zip(*rows)) if rows else (np.zeros(0),) * 3
+            self.__dict__.setdefault("_harmonic_arrays", {})[dof] = arrays
+        return arrays
+
     def _unramped(self, dof: str, t: float) -> tuple[float, float]:
         """(value, rate) of the harmonics plus the series at t, before the ramp."""
-        value = rate = 0.0
-        for h in self.spec.harmonics:
-            if h.dof == dof:
-                omega = 2.0 * math.pi / h.period
-                value += h.amplitude * math.sin(omega * t + h.phase)
-                rate += h.amplitude * omega * math.cos(omega * t + h.phase)
+        amplitude, omega, phase = self._harmonics(dof)
+        argument = omega * t + phase
+        value = float(np.sum(amplitude * np.sin(argument)))
+        rate = float(np.sum(amplitude * omega * np.cos(argument)))
         if self.spec.column(dof) is not None:
             times = self.spec.series_times
             inside = times[0] <= t <= times[-1]
@@ -256,9 +265,21 @@ def turned_angles(motion: EndMotion, t: float, angles0: tuple[float, float, floa
     return euler_angles(euler_rotation(*angles0) @ motion.rotation(t).T, angles0)
 
 
-def end_motion(scene: Scene, which: str) -> EndMotion | None:
-    """The motion of the end ``which`` ("bottom" or "top"), or None when it does not move."""
+def motion_spec(scene: Scene, which: str) -> MotionSpec | None:
+    """The motion table of the end ``which`` ("bottom" or "top"): the prescribed
+    ``[dynamics.<which>_motion]``, or the ``[vessel]``'s motion from its RAOs in the scene's waves
+    (:mod:`analysis.raos`) when the vessel carries that end (the reader refuses both at once); None
+    when neither."""
     spec = scene.dynamics.motion(which)
+    vessel = scene.vessel
+    if spec is None and vessel is not None and vessel.end == which:
+        spec = vessel.motion
+    return spec
+
+
+def end_motion(scene: Scene, which: str) -> EndMotion | None:
+    """The motion of the end ``which`` (:func:`motion_spec`), or None when it does not move."""
+    spec = motion_spec(scene, which)
     return EndMotion(spec) if spec is not None and spec.dofs else None
 
 
