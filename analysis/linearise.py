@@ -115,16 +115,25 @@ _OMEGAS = ("omega_zeta", "omega_xi", "omega_eta")
 _ANGLES = ("phi", "theta", "psi")
 
 
-def dynamic_features(features, damping: Sequence[str] = ()):
+def dynamic_features(features, damping: Sequence[str] = (), waves: bool = False):
     """The static features with ``dynamic=True``, the rotary inertia kept and the scene's ``damping``
-    models (:func:`analysis.variant_choice.choose_damping`; the statics have none), normalised."""
-    return dataclasses.replace(features, dynamic=True, rotary_inertia=True, damping=tuple(damping)).normalised()
+    models (:func:`analysis.variant_choice.choose_damping`; the statics have none), normalised.
+
+    ``waves``: the wave loads of :mod:`derivation.wave_loads` too, on the strip loads (which take
+    the place of ``"general"``: the same weight, W_R + W_i + W_b - B_b - B* under the surface, and
+    F_H = 0 at rest, plus the drag and added mass the waves need)."""
+    loads = tuple(features.loads)
+    if waves:
+        loads = tuple(ld for ld in loads if ld != "general") + ("strip", "waves")
+    return dataclasses.replace(features, dynamic=True, rotary_inertia=True, damping=tuple(damping),
+                               loads=loads).normalised()
 
 
-def dynamic_module(features, damping: Sequence[str] = ()):
-    """The generated dynamic variant of ``features`` with ``damping`` (a preset, or on demand: seconds
-    the first time); for the cable model (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
-    return variant_module(dynamic_features(features, damping))
+def dynamic_module(features, damping: Sequence[str] = (), waves: bool = False):
+    """The generated dynamic variant of ``features`` with ``damping`` (and the wave loads with ``waves``:
+    :func:`dynamic_features`; a preset, or on demand: seconds the first time); for the cable model
+    (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
+    return variant_module(dynamic_features(features, damping, waves))
 
 
 def _refuse_cable(features) -> None:

@@ -111,6 +111,10 @@ def _providers(scene: Scene, seg: SegmentSpec, shape: ModelShape) -> dict[str, C
 
 
 CURRENT_PARAMS = ("U_cx", "U_cz", "U_cx_y", "U_cz_y")
+#: The wave loads' fluid velocity and acceleration and their position slopes (derivation.wave_loads):
+#: supplied at every node, position and time by the load function of ``riser simulate``
+#: (:func:`analysis.simulation.wave_loads`), which overrides these segment values (0) always.
+FLUID_PARAMS = tuple(f"{q}_f{c}{slope}" for q in ("U", "A") for c in "xyz" for slope in ("", "_x", "_y", "_z"))
 
 
 def _as_segment_value(fn: Callable, seg: SegmentSpec):
@@ -156,6 +160,8 @@ def segment_params(scene: Scene, seg: SegmentSpec, module, shape: ModelShape,
     for name in module.PARAMS:
         if name in CURRENT_PARAMS:
             out[name] = _current_param(scene, name, y_of_s, side)
+        elif name in FLUID_PARAMS:
+            out[name] = 0.0
         elif name == "h_w" and side != "both":
             out[name] = scene.environment.h_w + (SURFACE_FAR if side == "below" else -SURFACE_FAR)
         elif name in table:

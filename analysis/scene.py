@@ -179,6 +179,9 @@ class Waves:
         Irregular: the number of components N.
     band : (float, float) or None
         Irregular: the angular-frequency band [omega_lo, omega_hi] (rad/s) the components cover.
+    ramp : float or None
+        Time (s) over which ``riser simulate`` ramps the waves' kinematics in (the motions'
+        smoothstep, :func:`analysis.motions.ramp`); None: one period (T, or Tp).
     """
 
     kind: str
@@ -195,6 +198,7 @@ class Waves:
     seed: int | None = None
     components: int | None = None
     band: tuple | None = None
+    ramp: float | None = None
 
 
 @dataclasses.dataclass(frozen=True)

@@ -160,7 +160,7 @@ WAVE_SPECTRA = ("jonswap",)
 
 
 WAVES_KEYS = (
-    _k("height", "number", "m", None, "positive", "regular wave: height H, crest to trough"),
+    _k("height", "number", "m", None, "nonnegative", "regular wave: height H, crest to trough (0: a calm sea)"),
     _k("period", "number", "s", None, "positive", "regular wave: period T"),
     _k("phase_deg", "number", "deg", None, doc="regular wave: phase of eta = (H/2) cos(k.x - omega t + phase)"),
     _k("direction_deg", "number", "deg", 0.0, doc="direction the waves travel towards, from x towards z"),
@@ -174,6 +174,9 @@ WAVES_KEYS = (
     _k("band", "vector2", "rad/s", None, doc="irregular sea: [omega_lo, omega_hi] the components cover"),
     _k("stretching", "choice", default="wheeler", choices=("wheeler", "vertical"),
        doc="how the kinematics reach above the mean water level"),
+    _k("ramp", "number", "s", None, "nonnegative",
+       "riser simulate: the waves' velocity and acceleration are multiplied by 10 u^3 - 15 u^4 + 6 u^5 "
+       "(u = t / ramp) over the first ramp seconds; default one period (T, or Tp)"),
 )
 
 

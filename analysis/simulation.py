@@ -10,7 +10,9 @@
    the 3-D system about the planar state (:func:`analysis.linearise.out_of_plane_statics`);
 3. the segments with the dynamic variant's parameters (added mass, drag,
    :func:`analysis.linearise.linear_segments`), the current evaluated at every
-   node's instantaneous elevation by the load function (:func:`current_loads`);
+   node's instantaneous elevation by the load function (:func:`current_loads`),
+   or with ``[environment.waves]`` the sea and the current at every node's
+   instantaneous position and time (:func:`wave_loads`, the variant's wave loads);
 4. the end conditions (:func:`dynamic_end_conditions`): the static ones, with the
    prescribed positions and angles of a moving end following its motion
    (:mod:`analysis.motions`), plus the kinematic conditions v = C r_t and
@@ -40,7 +42,7 @@ from .boundary import boundary_conditions
 from .ends import end_conditions
 from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_segments, out_of_plane_statics, \
     scene_statics
-from .loads import current_components
+from .loads import current_components, current_speed
 from .messages import SceneError
 from .motions import TRANSLATION_DOFS, end_motion, moves_out_of_plane, turned_angles
 from .jsonio import to_json
@@ -128,6 +130,93 @@ def current_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
         y = np.where(below[segment], np.minimum(y, h_w), y)
         values = current_components(scene, y)
         return {name: np.where(above[segment], 0.0, v) for name, v in values.items()}
+
+    return loads
+
+
+#: The fluid fields of the wave loads and their position slopes (:mod:`derivation.wave_loads`).
+_FLUID_AXES = "xyz"
+
+
+def wave_refusal(scene: Scene, sides: list[str]) -> str | None:
+    """Why ``riser simulate`` cannot apply the scene's waves, or None when it can.
+
+    The wave loads need the water's added mass and buoyancy on every wetted piece; the
+    statics split the riser at the mean surface and keep a piece above it dry (no added mass,
+    no buoyancy, :func:`analysis.linearise.linear_segments`), so a crest would load a piece
+    whose water the model leaves out.  A riser under the mean level is taken: a trough that
+    uncovers its top zeroes the wave loads there (the buoyancy stays, switching at the mean level).
+    """
+    if any(side == "above" for side in sides):
+        return ("part of the riser is above the mean sea surface in its static state: wave loads are applied "
+                "only to a riser under the mean level (buoyancy and added mass switch at the mean surface, "
+                "not at the instantaneous one)")
+    return None
+
+
+def wave_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
+    """The load function of the sea (and the current) at the nodes' instantaneous positions and time,
+    or None without ``[environment.waves]`` or wave loads in the variant.
+
+    Every Newton iteration: the fluid's velocity U_f = current + u_wave and local acceleration
+    A_f = a_wave at the nodes' (x, y, z) (the Wheeler- or vertically stretched Airy kinematics,
+    zero above the instantaneous surface, :meth:`analysis.waves.WaveComponents.fluid_at`), with
+    their x-, y-, z-slopes (complex-step derivatives of the same sum, exact to round-off; the
+    current's y-slope from its profile), into the parameters of :mod:`derivation.wave_loads`; the
+    generated Jacobian carries the slopes.  The sea is ramped in: every amplitude times the
+    smoothstep r(t) over ``environment.waves.ramp`` (:func:`analysis.motions.ramp`), so the surface
+    rises with it, and A_f = r a + r' u (the growing amplitude's rate).  The current is zero above
+    the instantaneous surface too.  A planar variant reads z = 0 and has no z-components.  Zero on
+    a piece above the mean surface (:func:`wave_refusal` keeps such scenes out).
+
+    Returns
+    -------
+    callable (t, s (P,), w (N, P), segment (P,)) -> {name: (P,)}
+    """
+    from .motions import ramp, ramp_rate
+    from .waves import wave_components
+    sea = wave_components(scene)
+    if sea is None or "U_fx" not in module.PARAMS:
+        return None
+    st = module.STATE_INDEX
+    planar = "z" not in st
+    axes = 2 if planar else 3
+    duration = float(scene.environment.waves.ramp or 0.0)
+    h_w = scene.environment.h_w
+    above = np.array([side == "above" for side in sides])
+    below = np.array([side == "below" for side in sides])
+    has_current = scene.environment.current is not None and not scene.environment.current.is_zero
+    beta = scene.environment.current.direction if has_current else 0.0
+
+    def loads(t, s, w, segment):
+        x, y = w[st["x"]], w[st["y"]]
+        z = np.zeros_like(x) if planar else w[st["z"]]
+        r = ramp(t, duration)
+        # the ramped sea: every amplitude times r(t) (eta, the wet test and the stretching with them);
+        # its local acceleration is r a + r' u, the r' u from the amplitude's growth
+        fluid = dataclasses.replace(sea, amplitude=r * sea.amplitude).fluid_at(t, np.vstack([x, y, z]))
+        growth = ramp_rate(t, duration) / r if r > 0.0 else 0.0
+        u, du = fluid.velocity, fluid.velocity_slopes
+        a = fluid.acceleration + growth * u
+        da = fluid.acceleration_slopes + growth * du
+        if has_current:
+            # the current where the water is: none above the instantaneous surface
+            speed, slope = current_speed(scene, np.where(below[segment], np.minimum(y, h_w), y))
+            speed, slope = np.where(fluid.wet, speed, 0.0), np.where(fluid.wet, slope, 0.0)
+            u = u + np.array([math.cos(beta) * speed, 0.0 * speed, math.sin(beta) * speed])
+            du = du.copy()
+            du[0, 1] += math.cos(beta) * slope
+            du[2, 1] += math.sin(beta) * slope
+        dry = above[segment]
+        out = {}
+        for i in range(axes):
+            c = _FLUID_AXES[i]
+            out[f"U_f{c}"] = np.where(dry, 0.0, u[i])
+            out[f"A_f{c}"] = np.where(dry, 0.0, a[i])
+            for j in range(axes):
+                out[f"U_f{c}_{_FLUID_AXES[j]}"] = np.where(dry, 0.0, du[i, j])
+                out[f"A_f{c}_{_FLUID_AXES[j]}"] = np.where(dry, 0.0, da[i, j])
+        return out
 
     return loads
 
@@ -617,19 +706,25 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
         raise ValueError(f"{scene.path}: statics did not converge ({statics.result.message}); no dynamics from it")
     planar = sp.shape.planar and not moves_out_of_plane(scene)
     static = _dynamic_statics(statics, planar)
-    module = dynamic_module(static.features, choose_damping(scene)[0])
+    sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
+    waves = scene.environment.waves is not None
+    if waves:
+        why = wave_refusal(scene, sides)
+        if why is not None:
+            raise SceneError(f"{scene.path}: environment.waves: {why}")
+    module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves)
     iy = static.module.STATE_INDEX["y"]
 
     def y_of_s(s):
         return np.asarray(static.sol(np.atleast_1d(np.asarray(s, dtype=float))))[iy]
 
     segments = linear_segments(static.scene, static.shape, module, y_of_s, sp.s_surface)
-    sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
     relaxation = None if POSITION_RELAXATION is None else POSITION_RELAXATION * motion_time_scale(scene, settings)
     x0 = static_end_positions(statics)
     bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation,
                                  end_positions=x0)
-    problem = DynamicProblem(module, segments, bcs, loads=current_loads(scene, module, sides))
+    load_function = wave_loads(scene, module, sides) if waves else current_loads(scene, module, sides)
+    problem = DynamicProblem(module, segments, bcs, loads=load_function)
     w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
@@ -674,11 +769,6 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
         ``success`` tells whether the run reached the end; ``message`` says why not.
     """
     started = time.perf_counter()
-    if scene.environment.waves is not None:
-        # Read and validated (analysis.waves), but no load function applies it yet: a run that
-        # silently left the sea out would look like its response.
-        raise SceneError(f"{scene.path}: environment.waves: riser simulate does not apply wave loads yet "
-                         f"(the sea state is read and validated only); remove the table to simulate without waves")
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)
     if not statics.result.success:

@@ -37,9 +37,10 @@ pressure.  A wet point is evaluated at a modified elevation zeta':
 * ``vertical``: zeta' = min(zeta, 0): linear theory up to the mean level, its kinematics
   held constant from there to a crest, the column cut at a trough.
 
-Not yet applied by ``riser simulate``: the scene keys are read and validated, the wave field
-and the Morison load above are what its load function will evaluate (it plugs into
-:data:`solvers.dynamics.problem.LoadFunction` as the current does).
+``riser simulate`` applies the sea through :func:`analysis.simulation.wave_loads`: the fluid's
+velocity and acceleration with their position slopes (:meth:`WaveComponents.fluid_at`) at every
+node's instantaneous position each Newton iteration, into the dynamic variant's wave loads
+(:mod:`derivation.wave_loads`).
 """
 from __future__ import annotations
 
@@ -170,7 +171,8 @@ def read_waves(raw: dict, depth: float, gravity: float, where: Where) -> Waves:
         _check_breaking(raw["height"], raw["period"], depth, gravity, "environment.waves.height",
                         "the regular wave's", where)
         return Waves(kind="regular", direction=direction, stretching=raw["stretching"], height=raw["height"],
-                     period=raw["period"], phase=math.radians(raw["phase_deg"] or 0.0))
+                     period=raw["period"], phase=math.radians(raw["phase_deg"] or 0.0),
+                     ramp=raw["period"] if raw["ramp"] is None else raw["ramp"])
     _refuse(raw, _REGULAR_ONLY, f"an irregular sea (spectrum = \"{raw['spectrum']}\")", where)
     for name, doc in (("Hs", "significant wave height, m"), ("Tp", "peak period, s"),
                       ("seed", "an integer: the same seed gives the same sea")):
@@ -190,7 +192,8 @@ def read_waves(raw: dict, depth: float, gravity: float, where: Where) -> Waves:
                     where)
     return Waves(kind="irregular", direction=direction, stretching=raw["stretching"], spectrum=raw["spectrum"],
                  Hs=raw["Hs"], Tp=raw["Tp"], gamma=gamma, spreading=raw["spreading"], seed=raw["seed"],
-                 components=raw["components"] or DEFAULT_COMPONENTS, band=band)
+                 components=raw["components"] or DEFAULT_COMPONENTS, band=band,
+                 ramp=raw["Tp"] if raw["ramp"] is None else raw["ramp"])
 
 
 # --------------------------------------------------------------------------- components
@@ -214,6 +217,31 @@ class WaveKinematics:
     acceleration: np.ndarray
     pressure_over_rho: np.ndarray
     eta: np.ndarray
+    wet: np.ndarray
+
+
+#: Imaginary step (m) of the complex-step position derivatives (:meth:`WaveComponents.fluid_at`):
+#: far below any length of the sea (k h ~ 1e-20 rad), far above underflow.
+COMPLEX_STEP = 1e-20
+
+
+@dataclasses.dataclass(frozen=True)
+class FluidAtPoints:
+    """The water's velocity and local acceleration at P points and one time, with their position slopes.
+
+    Attributes
+    ----------
+    velocity, acceleration : ndarray, shape (3, P)
+        (x, y, z) components, m/s and m/s^2; 0 where dry.
+    velocity_slopes, acceleration_slopes : ndarray, shape (3, 3, P)
+        [i, j, p] = d(component i) / d(coordinate j) at point p (1/s, 1/s^2).
+    wet : ndarray of bool, shape (P,)
+    """
+
+    velocity: np.ndarray
+    acceleration: np.ndarray
+    velocity_slopes: np.ndarray
+    acceleration_slopes: np.ndarray
     wet: np.ndarray
 
 
@@ -283,6 +311,44 @@ class WaveComponents:
             part[dry] = 0.0
         return WaveKinematics(velocity=np.array(sums[0:3]), acceleration=np.array(sums[3:6]),
                               pressure_over_rho=sums[6], eta=eta, wet=wet)
+
+    def _linear_sea(self, t: float, x, y, z):
+        """(velocity (3, P), acceleration (3, P), wet (P,)) at points x, y, z (P,) of any dtype: the
+        stretched linear kinematics of :meth:`kinematics`, written so that complex coordinates pass
+        through analytically (the wet test and the clamp at zeta' = 0 read the real parts)."""
+        a, w, k, b, ph = self._columns()
+        eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
+        zeta = y - self.mean_level
+        wet = zeta.real <= eta.real + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+        zs = self.stretched(zeta, eta)
+        zs = np.where(wet & (zs.real < 0.0), zs, 0.0)
+        parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)
+        sums = [np.where(wet, np.sum(part, axis=0), 0.0) for part in parts[:6]]
+        return np.array(sums[0:3]), np.array(sums[3:6]), wet
+
+    def fluid_at(self, t: float, points: np.ndarray) -> "FluidAtPoints":
+        """Velocity and local acceleration at ``points`` (3, P; m) and time t (s), with their
+        derivatives with respect to the points' x, y, z (:class:`FluidAtPoints`).
+
+        The derivatives are complex-step ones, Im f(r + i h e_j) / h with h = :data:`COMPLEX_STEP`
+        m, of the same stretched sum as the values (the generated kinematics are analytic and
+        pass complex arguments through): no subtraction, so exact to round-off (1e-16 relative)
+        for any h this small, the chain rule through Wheeler's zeta'(x, y, z, t) included.  Zero
+        where dry and, with vertical stretching, zero y-slope above the mean level (the
+        kinematics held constant there); the wet/dry switch itself is a jump (taken branch by
+        branch, as the seabed's kink).
+        """
+        points = np.asarray(points, dtype=float).reshape(3, -1)
+        velocity, acceleration, wet = self._linear_sea(t, *points)
+        dv = np.empty((3, 3, points.shape[1]))
+        da = np.empty_like(dv)
+        for j in range(3):
+            shifted = points.astype(complex)
+            shifted[j] += 1j * COMPLEX_STEP
+            v, acc, _ = self._linear_sea(t, *shifted)
+            dv[:, j] = v.imag / COMPLEX_STEP
+            da[:, j] = acc.imag / COMPLEX_STEP
+        return FluidAtPoints(velocity.real, acceleration.real, dv, da, wet)
 
     def describe(self) -> dict:
         """What the sea is, for outputs: :attr:`info` and the components' count."""

@@ -14,7 +14,7 @@ import dataclasses
 import hashlib
 from typing import Any, Mapping
 
-LOAD_MODELS = ("general", "strip", "seabed")
+LOAD_MODELS = ("general", "strip", "seabed", "waves")
 #: Damping models of the dynamic variants (:mod:`derivation.damping`).
 DAMPING_MODELS = ("structural", "seabed")
 TENSION_STRAIN_LAWS = ("C.21", "C.20")
@@ -49,7 +49,11 @@ class Features:
         weight from weights and buoyancy, Morison drag of the current relative to the
         riser, added mass) in place of the general F_H and W;
         ``"seabed"``: contact with a flat seabed at y = y_seabed, a vertical force
-        k_seabed * (y_seabed - y) per unit length where y < y_seabed.
+        k_seabed * (y_seabed - y) per unit length where y < y_seabed;
+        ``"waves"`` (dynamic variants, with ``"strip"``): the strip loads' drag on the
+        velocity of the fluid U_f (current + waves) at the node's position in place of the
+        current profile, and the fluid acceleration's Froude-Krylov and added-mass inertia
+        (:mod:`derivation.wave_loads`).
     tension_strain : str
         ``"C.21"`` (T = EA e, nu = 1/2, the seed's choice) or ``"C.20"``
         (T = EA e + (1 - 2 nu)(p_o A_o - p_i A_i), general Poisson ratio).
@@ -85,6 +89,8 @@ class Features:
         for ld in self.loads:
             if ld not in LOAD_MODELS:
                 raise ValueError(f"features.loads: unknown load model {ld!r}; expected one of {LOAD_MODELS}")
+        if "waves" in self.loads and "strip" not in self.loads:
+            raise ValueError("features.loads: \"waves\" needs \"strip\" (its diameter and coefficients)")
         for dm in self.damping:
             if dm not in DAMPING_MODELS:
                 raise ValueError(f"features.damping: unknown damping model {dm!r}; expected one of {DAMPING_MODELS}")
@@ -104,8 +110,10 @@ class Features:
         # Damping acts on velocities: none in statics; the seabed's only where there is contact.
         damping = tuple(sorted(d for d in set(self.damping)
                                if self.dynamic and (d != "seabed" or "seabed" in self.loads)))
+        # Wave loads act on a moving riser in a moving fluid: dynamics only.
+        loads = tuple(sorted(ld for ld in set(self.loads) if self.dynamic or ld != "waves"))
         return dataclasses.replace(self, torsion=torsion, rotary_inertia=rotary, internal_flow=flow,
-                                   varying_rigidity=varying, loads=tuple(sorted(set(self.loads))), damping=damping)
+                                   varying_rigidity=varying, loads=loads, damping=damping)
 
     def as_dict(self) -> dict[str, Any]:
         """The normalised features by name; ``damping`` only when there is some, so that the
@@ -143,7 +151,8 @@ def variant_name(features: Features) -> str:
 # a variant in words (the summaries, the JSON and the report name variants so)
 # ----------------------------------------------------------------------------
 #: How each load model reads (:data:`LOAD_MODELS`).
-LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed"}
+LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed",
+              "waves": "wave loads (Morison, at the instantaneous position)"}
 #: How each damping model reads (:data:`DAMPING_MODELS`).
 DAMPING_WORDS = {"structural": "structural damping", "seabed": "seabed damping"}
 def feature_words(features: Mapping | None) -> str:

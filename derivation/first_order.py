@@ -101,11 +101,18 @@ def _loads(features: Features, C, v_body, a_body, omega_body=None):
         M_H = sp.Matrix([S.M_H_zeta, S.M_H_xi, S.M_H_eta])
         Delta = sp.Matrix([S.Delta_zeta, S.Delta_xi, S.Delta_eta])
         Theta = sp.Matrix([S.Theta_zeta, S.Theta_xi, S.Theta_eta])
+    fluid_velocity = fluid_acceleration = None
+    if "waves" in features.loads:
+        from .wave_loads import fluid_fields
+        fluid_velocity, fluid_acceleration = fluid_fields(features.planar)
     if "strip" in features.loads:
         from .loads import strip_loads
-        strip = strip_loads(C, S.y, v_body, a_body)
+        strip = strip_loads(C, S.y, v_body, a_body, fluid_velocity)
         F_H = F_H + strip.drag + strip.added_mass
         W = strip.weight
+    if fluid_acceleration is not None:
+        from .wave_loads import fluid_inertia
+        F_H = F_H + fluid_inertia(C, fluid_acceleration)
     if "seabed" in features.loads:
         from .loads import seabed_force
         F_H = F_H + seabed_force(C, S.y)
@@ -402,6 +409,13 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
         rhs = rhs.subs(fmap)
         A = A.subs(fmap) if A is not None else None
         A_jac = A_jac.subs(fmap) if A_jac is not None else None
+    if "waves" in f.loads:
+        # the fluid's functions of (x, y, z) and their position slopes become parameters
+        from .wave_loads import fluid_function_map
+        wmap = fluid_function_map(rhs, A, jac, A_jac)
+        rhs, jac = rhs.xreplace(wmap), jac.xreplace(wmap)
+        A = A.xreplace(wmap) if A is not None else None
+        A_jac = A_jac.xreplace(wmap) if A_jac is not None else None
     free = set(rhs.free_symbols)
     for extra in (A, jac, A_jac):
         if extra is not None:
@@ -417,6 +431,7 @@ def build_system(features: Features, name: str | None = None) -> FirstOrderSyste
     # balances (Theta, II.106-II.108).
     damped_rows = strip_rows + (("Omega_zeta", "Omega_xi", "Omega_eta") if "structural" in f.damping else ())
     sources = tuple(r.source + (" + strip loads" if "strip" in f.loads and r.state in strip_rows else "")
+                    + (" + wave loads" if "waves" in f.loads and r.state in strip_rows else "")
                     + (" + damping" if f.damping and r.state in damped_rows else "")
                     for r in rows)
     return FirstOrderSystem(name=name or variant_name(f), features=f, states=states, params=params,

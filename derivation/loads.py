@@ -74,7 +74,7 @@ def _smooth_abs(u):
     return sp.sqrt(u ** 2 + u_reg ** 2)
 
 
-def strip_loads(C: sp.Matrix, y, v_body: sp.Matrix, a_body: sp.Matrix) -> StripLoads:
+def strip_loads(C: sp.Matrix, y, v_body: sp.Matrix, a_body: sp.Matrix, fluid: sp.Matrix | None = None) -> StripLoads:
     """Strip-theory loads for a riser with rotation matrix C at elevation y.
 
     Parameters
@@ -85,8 +85,11 @@ def strip_loads(C: sp.Matrix, y, v_body: sp.Matrix, a_body: sp.Matrix) -> StripL
         Elevation of the centroid (field or symbol).
     v_body, a_body : Matrix (3, 1)
         Velocity (II.29) and acceleration (II.33-II.35) in body components.
+    fluid : Matrix (3, 1), optional
+        The fluid's velocity in i, j, k (the waves' U_f of :mod:`derivation.wave_loads`, current
+        included) in place of the current profile [U_cx(y), 0, U_cz(y)].
     """
-    current = sp.Matrix([U_cx_fn(y), 0, U_cz_fn(y)])
+    current = sp.Matrix([U_cx_fn(y), 0, U_cz_fn(y)]) if fluid is None else fluid
     u = C * current - v_body
     un = sp.sqrt(u[1] ** 2 + u[2] ** 2 + u_reg ** 2)  # regularised |u_n|
     half_rho = sp.Rational(1, 2) * S.rho_w

@@ -104,3 +104,98 @@ seed = {seed!r}
 def sea_components(seed: int = SEA["seed"], spreading: float | None = None):
     """:func:`analysis.wave_components` of :func:`irregular_text`'s scene (cached per process)."""
     return analysis.wave_components(analysis.parse_scene(irregular_text(seed, spreading), "jonswap_sea.toml"))
+
+
+
+#: The submerged riser of the time-domain cases (SI): water depth h, the top's depth below the mean
+#: level, a small regular wave (H, T, phase), the top tension, the time-error tolerance of the runs
+#: (their error in the end forces falls with it: README of verification.cases.waves_time).  The top
+#: stays below the deepest trough (5 m > H/2), so the whole riser is always wet and, with vertical
+#: stretching, sees the linear kinematics (zeta' = zeta below the mean level) the closed form integrates.
+SUBMERGED = dict(h=30.0, top_depth=5.0, H=2.0, T=6.0, phase_deg=20.0, tension=1.0e5, tol=1.0e-5)
+#: The rigid column (EA = EI = 1e12: deflection ~1e-7 m under the wave) and a flexible riser of the
+#: same geometry for the calm-sea case (EI = 1e7 N m^2, EA = 1e9 N: it sways under its surging top).
+RIGID = dict(EA=1.0e12, EI=1.0e12)
+FLEXIBLE = dict(EA=1.0e9, EI=1.0e7)
+
+
+def submerged_riser_text(H: float | None = SUBMERGED["H"], C_D: float = CYLINDER["C_D"],
+                         current: tuple[float, float] | None = None, rigidity: dict = RIGID,
+                         surge: float | None = None, tensioned: bool = True) -> str:
+    """Scene TOML of a short top-tensioned riser from the seabed to :data:`SUBMERGED`'s depth below
+    the mean level, clamped (vertical) at both ends.
+
+    Parameters
+    ----------
+    H : float or None
+        Height (m) of the regular wave of :data:`SUBMERGED` (0: a calm sea); None: no waves table.
+    C_D : float
+        Normal drag coefficient (0: the inertia alone).
+    current : (float, float) or None
+        A sheared current along x, (speed at the surface, speed at the seabed) in m/s.
+    rigidity : dict
+        EA (N), EI (N m^2): :data:`RIGID` or :data:`FLEXIBLE`.
+    surge : float or None
+        Amplitude (m) of a surge of the top at the wave's period, ramped in over one period.
+    tensioned : bool
+        The top's y free under the tension (a tensioner); False: fixed at its elevation (a top that
+        surges needs that: with its y free under a force the time integrator stops within 0.1 s,
+        measured, with or without waves).
+    """
+    c, s = CYLINDER, SUBMERGED
+    top = s["h"] - s["top_depth"]
+    flow = "" if current is None else (f"\n[environment.current]\nprofile = [[0.0, {current[0]!r}], "
+                                       f"[{s['h']!r}, {current[1]!r}]]\n")
+    sea = "" if H is None else f"""
+[environment.waves]
+height = {H!r}
+period = {s['T']!r}
+phase_deg = {s['phase_deg']!r}
+stretching = "vertical"
+"""
+    top_y = f'"free"\nforce = [0.0, {s["tension"]!r}, 0.0]' if tensioned else repr(top)
+    motion = "" if surge is None else f"""
+[dynamics.top_motion]
+ramp = {s['T']!r}
+
+[[dynamics.top_motion.harmonics]]
+dof = "surge"
+amplitude = {surge!r}
+period = {s['T']!r}
+"""
+    return f"""
+[riser]
+name = "submerged_riser_regular_wave"
+
+[[segments]]
+length = {top!r}
+EA = {rigidity['EA']!r}
+EI = {rigidity['EI']!r}
+outer_diameter = {c['D']!r}
+mass_per_length = 800.0
+C_Dn = {C_D!r}
+C_a = {c['C_a']!r}
+
+[environment]
+water_depth = {s['h']!r}
+water_density = {c['rho']!r}
+{flow}{sea}
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+orientation = "clamped"
+phi_deg = 90.0
+
+[ends.top]
+x = 0.0
+y = {top_y}
+z = 0.0
+orientation = "clamped"
+phi_deg = 90.0
+
+[dynamics]
+duration = {3.0 * s['T']!r}
+output_interval = {s['T'] / 60.0!r}
+tol = {s['tol']!r}
+{motion}"""

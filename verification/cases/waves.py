@@ -25,6 +25,9 @@ kinematics and :func:`analysis.morison_per_length`.  References:
   cylinder (a rigid column fixed on the seabed) in a regular wave, the Morison load per length
   integrated over the wet column by Gauss-Legendre, against its closed form (inertia and drag
   separately; Wheeler and vertical stretching; intermediate and shallow water).
+* ``waves.time_domain.*`` (:mod:`.waves_time`): the wave loads of ``riser simulate`` -- the in-line
+  force a rigid submerged riser carries to its ends against the closed form, and a calm sea giving
+  the current-only run.
 """
 from __future__ import annotations
 
@@ -405,6 +408,8 @@ def register_cases() -> None:
                                      "1e-13 (details: the difference to 96 points); 1e-10 leaves room for the "
                                      "round-off of summing 48 loads",
                     compute=functools.partial(_morison, depth, stretching, part)))
+    from . import waves_time
+    waves_time.register_cases()
 
 
 register_cases()

@@ -18,7 +18,8 @@ the derivation's form (:mod:`derivation.waves`) and of the solvers under test.
       J1 = int_{-h}^{zeta_1} cosh(k (zeta + h)) d zeta = sinh(k (zeta_1 + h)) / k,
       J2 = int_{-h}^{zeta_1} cosh^2(k (zeta + h)) d zeta = (zeta_1 + h)/2 + sinh(2 k (zeta_1 + h)) / (4 k),
 
-  to the mean level zeta_1 = 0 (the classical result, F_I = rho C_M A (2 pi^2 H / T^2) sin theta / k);
+  to the mean level zeta_1 = 0 (the classical result, F_I = rho C_M A (2 pi^2 H / T^2) sin theta / k),
+  or, for a submerged column without stretching, to its top zeta_1 < 0;
   with Wheeler's stretching the wet column -h..eta maps linearly onto -h..0, so both parts are
   (1 + eta/h) times their zeta_1 = 0 values; with vertical stretching they are the integral to
   zeta_1 = min(eta, 0), plus, under a crest, eta times the integrand at zeta = 0.
@@ -63,10 +64,11 @@ def _column_integrals(k: float, h: float, zeta_1) -> tuple[np.ndarray, np.ndarra
 
 
 def morison_inline_force(t, *, H: float, T: float, k: float, h: float, D: float, C_D: float, C_M: float,
-                         rho: float, phase: float = 0.0, stretching: str = "wheeler") -> dict:
+                         rho: float, phase: float = 0.0, stretching: str = "wheeler", top: float = 0.0) -> dict:
     """The in-line force (N) on the vertical cylinder at x = 0 at times ``t`` (s): ``inertia`` and
     ``drag`` (each the shape of t) and ``eta`` (m), for ``stretching`` "wheeler", "vertical" or
-    "linear" (to the mean level, no stretching)."""
+    "linear" (no stretching: the column -h..``top``, top <= 0 m above the mean level, always wet,
+    J1 and J2 to zeta_1 = top)."""
     t = np.asarray(t, dtype=float)
     omega = 2.0 * math.pi / T
     theta = phase - omega * t
@@ -75,6 +77,9 @@ def morison_inline_force(t, *, H: float, T: float, k: float, h: float, D: float,
     inertia_density = rho * C_M * area * (2.0 * math.pi ** 2 * H / T ** 2) * np.sin(theta) / math.sinh(k * h)
     drag_density = (0.5 * rho * C_D * D * (math.pi * H / T) ** 2 * np.abs(np.cos(theta)) * np.cos(theta)
                     / math.sinh(k * h) ** 2)
+    if stretching == "linear" and top != 0.0:
+        J1, J2 = _column_integrals(k, h, top)
+        return {"inertia": inertia_density * J1, "drag": drag_density * J2, "eta": eta}
     if stretching in ("wheeler", "linear"):
         J1, J2 = _column_integrals(k, h, 0.0)
         factor = 1.0 + eta / h if stretching == "wheeler" else 1.0

@@ -1,0 +1,153 @@
+"""Wave loads in the time domain: the derivation's waves feature, the fluid's position slopes, the load
+function of ``riser simulate`` and its refusals (derivation.wave_loads, analysis.simulation.wave_loads)."""
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+import analysis
+from analysis.parameters import FLUID_PARAMS
+from analysis.simulation import wave_loads
+from analysis.variant_modules import variant_module
+from derivation.features import PRESETS, Features
+from verification.builders import sea as B
+from verification.cases import waves_time
+
+PLANAR_WAVES = Features(planar=True, dynamic=True, internal_flow=False, varying_rigidity=False,
+                        loads=("strip", "waves"))
+
+
+def test_waves_need_strip_loads_and_vanish_in_statics():
+    with pytest.raises(ValueError, match="needs"):
+        Features(dynamic=True, loads=("general", "waves"))
+    static = Features(planar=True, loads=("strip", "waves")).normalised()
+    assert static.loads == ("strip",)
+    # the committed variants are untouched by the feature (same dictionaries, same hashes)
+    assert all("waves" not in f.normalised().loads for f in PRESETS.values())
+
+
+def test_the_waves_variant_has_the_fluid_and_its_slopes_in_place_of_the_current():
+    module = variant_module(PLANAR_WAVES)
+    params = set(module.PARAMS)
+    assert not params & {"U_cx", "U_cz", "U_cx_y", "U_cz_y"}
+    planar = {n for n in FLUID_PARAMS if "z" not in n[3:]}
+    assert planar <= params and not (set(FLUID_PARAMS) - planar) & params
+
+
+def _params_at(module, w, s):
+    """Segment values of a planar riser and a fluid field linear in position: U_f = u0 + G r,
+    A_f = a0 + H r (so the exact slopes are G, H)."""
+    G = np.array([[0.3, -0.2], [0.1, 0.4]])
+    H = np.array([[-0.5, 0.2], [0.3, 0.1]])
+    u0, a0 = np.array([0.7, -0.2]), np.array([0.4, 0.6])
+    r = np.vstack([w[module.STATE_INDEX["x"]], w[module.STATE_INDEX["y"]]])
+    base = {name: 1.0 for name in module.PARAMS}
+    base.update(EA=1e6, EI_eta=1e4, m=100.0, rho_w=1025.0, g=9.81, D_h=0.5, C_Dn=1.2, C_Dt=0.01, C_a=1.0,
+                u_reg=1e-6, h_w=1e3, A_o=0.2, A_i=0.1, rho_i=800.0)
+    for i, c in enumerate("xy"):
+        base[f"U_f{c}"] = u0[i] + G[i] @ r
+        base[f"A_f{c}"] = a0[i] + H[i] @ r
+        for j, d in enumerate("xy"):
+            base[f"U_f{c}_{d}"] = np.full(s.shape, G[i, j])
+            base[f"A_f{c}_{d}"] = np.full(s.shape, H[i, j])
+    return base
+
+
+def test_the_generated_jacobian_carries_the_chain_rule_through_the_position():
+    module = variant_module(PLANAR_WAVES)
+    rng = np.random.default_rng(7)
+    s = np.linspace(0.0, 10.0, 5)
+    w = rng.uniform(-1.0, 1.0, (len(module.STATES), s.size))
+    w[module.STATE_INDEX["T"]] += 5e3
+    jac = np.asarray(module.jac(s, w, _params_at(module, w, s)))
+    h = 1e-6
+    for name in ("x", "y", "v_xi", "phi"):
+        k = module.STATE_INDEX[name]
+        up, down = w.copy(), w.copy()
+        up[k] += h
+        down[k] -= h
+        fd = (np.asarray(module.rhs(s, up, _params_at(module, up, s)))
+              - np.asarray(module.rhs(s, down, _params_at(module, down, s)))) / (2 * h)
+        scale = np.max(np.abs(fd)) + 1.0
+        # central differences: truncation O(h^2) of O(1) derivatives, round-off ~1e-16 |rhs| / h
+        assert np.max(np.abs(jac[:, k] - fd)) / scale < 1e-6, name
+
+
+def test_the_fluid_slopes_are_the_derivatives_of_the_stretched_kinematics():
+    for stretching in ("wheeler", "vertical"):
+        sea = analysis.wave_components(analysis.parse_scene(
+            B.submerged_riser_text().replace('"vertical"', f'"{stretching}"'), "s.toml"))
+        rng = np.random.default_rng(3)
+        points = np.vstack([rng.uniform(-20, 20, 8), rng.uniform(2.0, 30.8, 8), rng.uniform(-5, 5, 8)])
+        fluid = sea.fluid_at(1.7, points)
+        plain = sea.kinematics(1.7, points)
+        assert np.array_equal(fluid.velocity, plain.velocity) and np.array_equal(fluid.wet, plain.wet)
+        h = 1e-5
+        for j in range(3):
+            up, down = points.copy(), points.copy()
+            up[j] += h
+            down[j] -= h
+            fd = (sea.kinematics(1.7, up).acceleration - sea.kinematics(1.7, down).acceleration) / (2 * h)
+            # central differences of O(1) fields over lengths of ~10 m: truncation ~1e-12, round-off ~1e-11
+            assert np.max(np.abs(fd - fluid.acceleration_slopes[:, j])) < 1e-9
+
+
+def _submerged(**kw):
+    return analysis.parse_scene(B.submerged_riser_text(**kw), "s.toml")
+
+
+def _load_function(scene):
+    module = variant_module(PLANAR_WAVES)
+    return wave_loads(scene, module, ["both"]), module
+
+
+def test_the_load_function_adds_the_current_ramps_the_sea_and_is_zero_above_the_surface():
+    scene = _submerged(current=(0.8, 0.2))
+    loads, module = _load_function(scene)
+    s = np.zeros(3)
+    w = np.zeros((len(module.STATES), 3))
+    w[module.STATE_INDEX["y"]] = [15.0, 27.0, 40.0]   # in the water, under the deepest trough, above a crest
+    segment = np.zeros(3, dtype=int)
+    current = 0.2 + 0.6 * np.array([15.0, 27.0]) / 30.0
+    at_rest = loads(0.0, s, w, segment)     # the ramp starts at zero: the current alone
+    assert np.allclose(at_rest["U_fx"][:2], current, rtol=1e-14) and at_rest["U_fx"][2] == 0.0
+    assert np.all(at_rest["A_fx"] == 0.0) and np.allclose(at_rest["U_fx_y"][:2], 0.6 / 30.0, rtol=1e-12)
+    later = loads(10.0, s, w, segment)
+    sea = analysis.wave_components(scene).kinematics(10.0, np.vstack([w[module.STATE_INDEX["x"]],
+                                                                      w[module.STATE_INDEX["y"]], np.zeros(3)]))
+    assert np.allclose(later["U_fx"][:2], current + sea.velocity[0, :2], rtol=1e-14)
+    assert np.array_equal(later["A_fy"], sea.acceleration[1]) and later["U_fx"][2] == 0.0
+
+
+def test_a_calm_sea_is_read_and_gives_no_wave_load():
+    scene = _submerged(H=0.0)
+    assert scene.environment.waves.height == 0.0
+    loads, module = _load_function(scene)
+    w = np.zeros((len(module.STATES), 2))
+    w[module.STATE_INDEX["y"]] = [5.0, 20.0]
+    out = loads(9.0, np.zeros(2), w, np.zeros(2, dtype=int))
+    assert all(np.all(v == 0.0) for v in out.values())
+
+
+def test_the_wave_ramp_defaults_to_one_period():
+    assert _submerged().environment.waves.ramp == B.SUBMERGED["T"]
+    text = B.submerged_riser_text().replace('stretching = "vertical"', 'stretching = "vertical"\nramp = 2.5')
+    assert analysis.parse_scene(text, "s.toml").environment.waves.ramp == 2.5
+
+
+def test_the_calm_sea_run_is_the_current_only_run():
+    (m,) = waves_time._calm_sea()
+    # both runs take the same fixed steps; their Newton stops at 1e-10 (the case's tolerance reason)
+    assert m.value < 1e-8 and m.details["sway_m"] > 0.4
+    assert m.details["variants"][0] != m.details["variants"][1]
+
+
+def test_the_rigid_riser_carries_the_closed_form_inertia_force():
+    (m,) = waves_time._morison_part("inertia")
+    # the case's tolerance (the integrator's error at tol 1e-5, measured 2.4e-4)
+    assert m.value < 2e-3 and m.details["max_sway_m"] < 1e-6
+    assert m.details["amplitude_N"] == pytest.approx(
+        1025.0 * 2.0 * math.pi / 4 * (2 * math.pi ** 2 * 2.0 / 36.0) * math.sinh(
+            m.details["kh"] * 25.0 / 30.0) / math.sinh(m.details["kh"]) / (m.details["kh"] / 30.0), rel=1e-2)
