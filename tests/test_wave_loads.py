@@ -36,34 +36,42 @@ def test_the_waves_variant_has_the_fluid_and_its_slopes_in_place_of_the_current(
     assert planar <= params and not (set(FLUID_PARAMS) - planar) & params
 
 
+SPATIAL_WAVES = Features(planar=False, dynamic=True, torsion=False, internal_flow=False, varying_rigidity=False,
+                         loads=("strip", "waves"))
+
+
 def _params_at(module, w, s):
-    """Segment values of a planar riser and a fluid field linear in position: U_f = u0 + G r,
-    A_f = a0 + H r (so the exact slopes are G, H)."""
-    G = np.array([[0.3, -0.2], [0.1, 0.4]])
-    H = np.array([[-0.5, 0.2], [0.3, 0.1]])
-    u0, a0 = np.array([0.7, -0.2]), np.array([0.4, 0.6])
-    r = np.vstack([w[module.STATE_INDEX["x"]], w[module.STATE_INDEX["y"]]])
+    """Segment values of a riser and a fluid field linear in position: U_f = u0 + G r, A_f = a0 + H r
+    (so the exact slopes are G, H), r = (x, y[, z])."""
+    axes = "xyz" if "z" in module.STATE_INDEX else "xy"
+    n = len(axes)
+    G = np.array([[0.3, -0.2, 0.15], [0.1, 0.4, -0.3], [-0.25, 0.05, 0.2]])[:n, :n]
+    H = np.array([[-0.5, 0.2, 0.1], [0.3, 0.1, -0.2], [0.05, -0.4, 0.3]])[:n, :n]
+    u0, a0 = np.array([0.7, -0.2, 0.3])[:n], np.array([0.4, 0.6, -0.1])[:n]
+    r = np.vstack([w[module.STATE_INDEX[c]] for c in axes])
     base = {name: 1.0 for name in module.PARAMS}
-    base.update(EA=1e6, EI_eta=1e4, m=100.0, rho_w=1025.0, g=9.81, D_h=0.5, C_Dn=1.2, C_Dt=0.01, C_a=1.0,
-                u_reg=1e-6, h_w=1e3, A_o=0.2, A_i=0.1, rho_i=800.0)
-    for i, c in enumerate("xy"):
+    base.update({k: v for k, v in dict(EA=1e6, EI_eta=1e4, EI_xi=1e4, m=100.0, rho_w=1025.0, g=9.81, D_h=0.5,
+                                       C_Dn=1.2, C_Dt=0.01, C_a=1.0, u_reg=1e-6, h_w=1e3, A_o=0.2, A_i=0.1,
+                                       rho_i=800.0).items() if k in base})
+    for i, c in enumerate(axes):
         base[f"U_f{c}"] = u0[i] + G[i] @ r
         base[f"A_f{c}"] = a0[i] + H[i] @ r
-        for j, d in enumerate("xy"):
+        for j, d in enumerate(axes):
             base[f"U_f{c}_{d}"] = np.full(s.shape, G[i, j])
             base[f"A_f{c}_{d}"] = np.full(s.shape, H[i, j])
     return base
 
 
-def test_the_generated_jacobian_carries_the_chain_rule_through_the_position():
-    module = variant_module(PLANAR_WAVES)
+@pytest.mark.parametrize("features", [PLANAR_WAVES, SPATIAL_WAVES], ids=["planar", "3-D"])
+def test_the_generated_jacobian_carries_the_chain_rule_through_the_position(features):
+    module = variant_module(features)
     rng = np.random.default_rng(7)
     s = np.linspace(0.0, 10.0, 5)
     w = rng.uniform(-1.0, 1.0, (len(module.STATES), s.size))
     w[module.STATE_INDEX["T"]] += 5e3
     jac = np.asarray(module.jac(s, w, _params_at(module, w, s)))
     h = 1e-6
-    for name in ("x", "y", "v_xi", "phi"):
+    for name in [n for n in ("x", "y", "z", "v_xi", "v_eta", "phi", "theta") if n in module.STATE_INDEX]:
         k = module.STATE_INDEX[name]
         up, down = w.copy(), w.copy()
         up[k] += h
@@ -146,7 +154,7 @@ def test_the_calm_sea_run_is_the_current_only_run():
 
 def test_the_rigid_riser_carries_the_closed_form_inertia_force():
     (m,) = waves_time._morison_part("inertia")
-    # the case's tolerance (the integrator's error at tol 1e-5, measured 2.4e-4)
+    # the case's tolerance (the integrator's error at tol 1e-5, measured 3.2e-4)
     assert m.value < 2e-3 and m.details["max_sway_m"] < 1e-6
     assert m.details["amplitude_N"] == pytest.approx(
         1025.0 * 2.0 * math.pi / 4 * (2 * math.pi ** 2 * 2.0 / 36.0) * math.sinh(

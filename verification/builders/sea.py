@@ -4,8 +4,11 @@
   at the seabed and at a top above any crest, in a regular wave of ``[environment.waves]``;
   :func:`cylinder_points` are points on it (the straight line between its fixed ends).
 * :func:`irregular_text` -- a JONSWAP sea (a riser is there only because a scene needs one).
+* :func:`submerged_riser_text` -- a short top-tensioned riser clamped on the seabed with its top 5 m
+  under the mean level (rigid, or flexible with a surging top), in a small regular wave or a calm
+  sea, with or without a current: the time-domain cases of ``riser simulate``'s wave loads.
 
-Both are planar scenes with the bottom on the seabed (h_w = water depth).
+All are planar scenes with the bottom on the seabed (h_w = water depth).
 """
 from __future__ import annotations
 
@@ -109,7 +112,7 @@ def sea_components(seed: int = SEA["seed"], spreading: float | None = None):
 
 #: The submerged riser of the time-domain cases (SI): water depth h, the top's depth below the mean
 #: level, a small regular wave (H, T, phase), the top tension, the time-error tolerance of the runs
-#: (their error in the end forces falls with it: README of verification.cases.waves_time).  The top
+#: (their error in the end forces falls with it: the docstring of verification.cases.waves_time).  The top
 #: stays below the deepest trough (5 m > H/2), so the whole riser is always wet and, with vertical
 #: stretching, sees the linear kinematics (zeta' = zeta below the mean level) the closed form integrates.
 SUBMERGED = dict(h=30.0, top_depth=5.0, H=2.0, T=6.0, phase_deg=20.0, tension=1.0e5, tol=1.0e-5)

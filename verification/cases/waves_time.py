@@ -20,10 +20,11 @@ with the wave loads of :mod:`derivation.wave_loads`, the load function
   integrated with the same fixed steps (adaptive runs differ by the step controller's choices:
   1e-3 of omega_eta, measured, each within its time tolerance).
 
-Measured (README's figures, noisy timings aside): the integrator's error in F falls with the time
-tolerance -- max |F - F_closed| / max |F_closed| = 2.4e-3, 4.8e-4, 9.6e-5 at tol = 1e-4, 1e-5,
-1e-6 (H = 1 m) -- so it is the time discretisation's (the loads at the collocation points are the
-closed form's integrand exactly), and the cases run at tol = 1e-5.
+Measured (noisy timings aside): the integrator's error in F falls with the time tolerance --
+max |F - F_closed| / max |F_closed| = 3.2e-3, 3.2e-4, 6.1e-5 (inertia) and 1.8e-2, 2.4e-3, 4.8e-4
+(drag, the difference of two runs over an amplitude 1/8.8 of the inertia's) at tol = 1e-4, 1e-5,
+1e-6 -- so it is the time discretisation's (the loads at the collocation points are the closed
+form's integrand exactly), and the cases run at tol = 1e-5 (about 3 s each on a shared core).
 """
 from __future__ import annotations
 
@@ -136,15 +137,15 @@ def register_cases() -> None:
     """The time-domain wave cases (called by :func:`verification.cases.waves.register_cases`)."""
     for part, tolerance, reason in (
             ("inertia", 2e-3,
-             "the time integrator's error at tol = 1e-5: measured 4.8e-4 of the amplitude, falling with the "
-             "tolerance (module docstring); the load model's own errors are far below (the stretch T/EA ~ 1e-7, "
-             "the column's inertia and velocity ~1e-9 of the load); 2e-3 is 4x the measured error, while a "
-             "missing Froude-Krylov term would be 50 %"),
-            ("drag", 3e-2,
-             "the difference of two runs, each with the integrator's error (4.8e-4 of the total force at "
-             "tol = 1e-5, module docstring), over the drag's amplitude, 1/9 of the inertia's: 2 x 4.8e-4 x 10 "
-             "~ 1e-2, with a factor 3 of margin; a drag on the absolute instead of the relative velocity, or "
-             "a missing tangential/normal split, is O(1)")):
+             "the time integrator's error at tol = 1e-5: measured 3.2e-4 of the amplitude, falling with the "
+             "tolerance (3.2e-3 at 1e-4, 6.1e-5 at 1e-6; module docstring); the load model's own errors are far "
+             "below (the stretch T/EA ~ 1e-7, the column's inertia and velocity ~1e-9 of the load); 2e-3 is 6x "
+             "the measured error, while a missing Froude-Krylov term would be 50 %"),
+            ("drag", 1e-2,
+             "the difference of two runs, each with the integrator's error (3.2e-4 of the inertia's amplitude "
+             "at tol = 1e-5, module docstring), over the drag's amplitude, 1/8.8 of the inertia's: at most "
+             "2 x 3.2e-4 x 8.8 = 5.6e-3 (measured 2.4e-3; 4.8e-4 at tol 1e-6); a drag on the absolute instead "
+             "of the relative velocity, or a wrong normal/tangential split, is O(1)")):
         register(Case(
             name=f"waves.time_domain.morison.{part}", area="waves", variant="riser simulate (wave loads)",
             reference=f"closed-form in-line {part} force on a vertical cylinder from the seabed to 5 m below the "
