@@ -128,7 +128,7 @@ def _features_by_name() -> dict[str, dict]:
     for values in itertools.product(*domains.values()):
         try:
             feats = DF.Features(**dict(zip(domains, values)))
-        except ValueError:  # a combination Features refuses (today every one of these is a model)
+        except ValueError:  # a combination Features refuses (wave loads without the strip loads)
             continue
         out.setdefault(DF.variant_name(feats), feats.as_dict())
     return out
