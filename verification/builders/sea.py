@@ -124,7 +124,7 @@ FLEXIBLE = dict(EA=1.0e9, EI=1.0e7)
 
 def submerged_riser_text(H: float | None = SUBMERGED["H"], C_D: float = CYLINDER["C_D"],
                          current: tuple[float, float] | None = None, rigidity: dict = RIGID,
-                         surge: float | None = None, tensioned: bool = True) -> str:
+                         surge: float | None = None, tensioned: bool = True, stretching: str = "vertical") -> str:
     """Scene TOML of a short top-tensioned riser from the seabed to :data:`SUBMERGED`'s depth below
     the mean level, clamped (vertical) at both ends.
 
@@ -140,6 +140,8 @@ def submerged_riser_text(H: float | None = SUBMERGED["H"], C_D: float = CYLINDER
         EA (N), EI (N m^2): :data:`RIGID` or :data:`FLEXIBLE`.
     surge : float or None
         Amplitude (m) of a surge of the top at the wave's period, ramped in over one period.
+    stretching : str
+        ``"vertical"`` (the linear kinematics under the mean level) or ``"wheeler"``.
     tensioned : bool
         The top's y free under the tension (a tensioner); False: fixed at its elevation (a top that
         surges needs that: with its y free under a force the time integrator stops within 0.1 s,
@@ -154,7 +156,7 @@ def submerged_riser_text(H: float | None = SUBMERGED["H"], C_D: float = CYLINDER
 height = {H!r}
 period = {s['T']!r}
 phase_deg = {s['phase_deg']!r}
-stretching = "vertical"
+stretching = "{stretching}"
 """
     top_y = f'"free"\nforce = [0.0, {s["tension"]!r}, 0.0]' if tensioned else repr(top)
     motion = "" if surge is None else f"""

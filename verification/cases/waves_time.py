@@ -14,6 +14,9 @@ with the wave loads of :mod:`derivation.wave_loads`, the load function
   column deflects ~1e-7 m), after the ramp of one period.  The inertia part is the run with
   C_D = 0, the drag part the run with C_D = 1.2 minus it; each against
   :func:`verification.references.sea.morison_inline_force` integrated to the riser's top.
+* ``waves.time_domain.morison.wheeler``: the same riser with Wheeler stretching, its total force
+  against :func:`analysis.morison_per_length` integrated over its column (Gauss-Legendre): the
+  stretched kinematics evaluated where the riser is, through the time integrator.
 * ``waves.time_domain.calm_sea``: a flexible riser (EI = 1e7) fixed at both ends, its top surging
   0.5 m, in a sheared current: the run with a wave of zero height (the wave-load variant, U_f = current)
   against the run without ``[environment.waves]`` (the current's variant, U_c), state by state, both
@@ -53,12 +56,18 @@ def _end_force_jump(sim) -> np.ndarray:
 
 
 @functools.lru_cache(maxsize=4)
-def _run(C_D: float):
-    """(times (K,), F (K,), the closed form's parts, the run's info) of the rigid riser's run."""
-    scene = analysis.parse_scene(B.submerged_riser_text(C_D=C_D), "submerged_riser.toml")
+def _simulated(C_D: float, stretching: str = "vertical"):
+    """(scene, simulation) of the rigid riser in the wave of :data:`verification.builders.sea.SUBMERGED`."""
+    scene = analysis.parse_scene(B.submerged_riser_text(C_D=C_D, stretching=stretching), "submerged_riser.toml")
     sim = analysis.simulate_scene(scene)
     if not sim.success:
-        raise RuntimeError(f"submerged riser, C_D = {C_D}: {sim.message}")
+        raise RuntimeError(f"submerged riser, C_D = {C_D}, {stretching} stretching: {sim.message}")
+    return scene, sim
+
+
+def _run(C_D: float):
+    """(times (K,), F (K,), the closed form's parts, the run's info) of the rigid riser's run."""
+    scene, sim = _simulated(C_D)
     s, c = B.SUBMERGED, B.CYLINDER
     sea = analysis.wave_components(scene)
     exact = ref.morison_inline_force(sim.times, H=s["H"], T=s["T"], k=float(sea.k[0]), h=s["h"], D=c["D"],
@@ -92,6 +101,38 @@ def _morison_part(part: str) -> list[Measurement]:
         "amplitude_N": amplitude, "inertia_amplitude_N": float(np.max(np.abs(exact0["inertia"][after]))),
         "wave": {k: B.SUBMERGED[k] for k in ("h", "top_depth", "H", "T", "phase_deg")}, "time_tol": B.SUBMERGED["tol"],
         **info, "figures": [_figure(t[after], computed[after], exact[after], part)]})]
+
+
+#: Gauss-Legendre points over the riser's column for the Wheeler case's reference: the integrand is
+#: analytic (exponentials in zeta, k h = 3.4) on -h..-5 m, where 48 points integrate it to round-off.
+COLUMN_POINTS = 48
+
+
+def _column_force(sea, t: float) -> float:
+    """The in-line force (N) at time t on the rigid riser's column 0 <= y <= h - top_depth at x = 0:
+    :func:`analysis.morison_per_length` (the riser at rest) integrated by Gauss-Legendre."""
+    s, c = B.SUBMERGED, B.CYLINDER
+    nodes, weights = np.polynomial.legendre.leggauss(COLUMN_POINTS)
+    top = s["h"] - s["top_depth"]
+    y = 0.5 * top * (1.0 + nodes)
+    points = np.vstack([np.zeros_like(y), y, np.zeros_like(y)])
+    tangent = np.vstack([np.zeros_like(y), np.ones_like(y), np.zeros_like(y)])
+    load = analysis.morison_per_length(sea.kinematics(t, points), tangent, np.zeros_like(points), c["D"],
+                                       c["C_D"], 0.0, c["C_a"], c["rho"])
+    return 0.5 * top * float(load.total[0] @ weights)
+
+
+def _wheeler() -> list[Measurement]:
+    scene, sim = _simulated(B.CYLINDER["C_D"], "wheeler")
+    sea = analysis.wave_components(scene)
+    t = sim.times
+    after = t >= B.SUBMERGED["T"]
+    computed = _end_force_jump(sim)[after]
+    exact = np.array([_column_force(sea, ti) for ti in t[after]])
+    amplitude = float(np.max(np.abs(exact)))
+    return [Measurement(float(np.max(np.abs(computed - exact))) / amplitude, 0.0, details={
+        "amplitude_N": amplitude, "message": sim.message, "quadrature_points": COLUMN_POINTS,
+        "figures": [_figure(t[after], computed, exact, "Wheeler stretching, inertia + drag")]})]
 
 
 #: Fixed steps of the calm-sea runs: a sixtieth of the surge's period (both runs then take the same
@@ -153,6 +194,17 @@ def register_cases() -> None:
                       f"verification.references.sea.morison_inline_force to the column's top)",
             metric="max |F - F_closed| / max |F_closed| after the ramp, F = P_x(0) - P_x(L)",
             tolerance=tolerance, tolerance_reason=reason, compute=functools.partial(_morison_part, part)))
+    register(Case(
+        name="waves.time_domain.morison.wheeler", area="waves", variant="riser simulate (wave loads)",
+        reference="analysis.morison_per_length on the column (Wheeler-stretched kinematics, the riser at rest) "
+                  "integrated over 0 <= y <= h - 5 m by Gauss-Legendre (48 points)",
+        metric="max |F - F_column| / max |F_column| after the ramp, F = P_x(0) - P_x(L)", tolerance=2e-3,
+        tolerance_reason="as waves.time_domain.morison.inertia: the integrator's error at tol = 1e-5 (3.2e-4 of "
+                         "the amplitude measured there); the quadrature's error is at round-off (an analytic "
+                         "integrand on 25 m, k h = 3.4); Wheeler's zeta' = h (zeta - eta)/(h + eta) differs from "
+                         "the linear zeta by enough to change the load on this column by 4 % of its "
+                         "amplitude (measured against vertical stretching), which the case must see",
+        compute=_wheeler))
     register(Case(
         name="waves.time_domain.calm_sea", area="waves", variant="riser simulate (wave loads)",
         reference="the same scene without [environment.waves] (the current's variant and load function)",
