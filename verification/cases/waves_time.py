@@ -174,6 +174,11 @@ def _calm_sea() -> list[Measurement]:
         "steps_per_period": CALM_STEPS_PER_PERIOD, "sway_m": float(np.max(np.abs(plain[:, ix, :] - plain[0, ix, :])))})]
 
 
+def _register(name: str, **fields) -> None:
+    """Register ``waves.time_domain.<name>``: every case here runs ``riser simulate``'s wave loads."""
+    register(Case(name=f"waves.time_domain.{name}", area="waves", variant="riser simulate (wave loads)", **fields))
+
+
 def register_cases() -> None:
     """The time-domain wave cases (called by :func:`verification.cases.waves.register_cases`)."""
     for part, tolerance, reason in (
@@ -187,15 +192,15 @@ def register_cases() -> None:
              "at tol = 1e-5, module docstring), over the drag's amplitude, 1/8.8 of the inertia's: at most "
              "2 x 3.2e-4 x 8.8 = 5.6e-3 (measured 2.4e-3; 4.8e-4 at tol 1e-6); a drag on the absolute instead "
              "of the relative velocity, or a wrong normal/tangential split, is O(1)")):
-        register(Case(
-            name=f"waves.time_domain.morison.{part}", area="waves", variant="riser simulate (wave loads)",
+        _register(
+            f"morison.{part}",
             reference=f"closed-form in-line {part} force on a vertical cylinder from the seabed to 5 m below the "
                       f"mean level in a regular linear wave (Sarpkaya & Isaacson 1981 ch. 5; "
                       f"verification.references.sea.morison_inline_force to the column's top)",
             metric="max |F - F_closed| / max |F_closed| after the ramp, F = P_x(0) - P_x(L)",
-            tolerance=tolerance, tolerance_reason=reason, compute=functools.partial(_morison_part, part)))
-    register(Case(
-        name="waves.time_domain.morison.wheeler", area="waves", variant="riser simulate (wave loads)",
+            tolerance=tolerance, tolerance_reason=reason, compute=functools.partial(_morison_part, part))
+    _register(
+        "morison.wheeler",
         reference="analysis.morison_per_length on the column (Wheeler-stretched kinematics, the riser at rest) "
                   "integrated over 0 <= y <= h - 5 m by Gauss-Legendre (48 points)",
         metric="max |F - F_column| / max |F_column| after the ramp, F = P_x(0) - P_x(L)", tolerance=2e-3,
@@ -204,9 +209,9 @@ def register_cases() -> None:
                          "integrand on 25 m, k h = 3.4); Wheeler's zeta' = h (zeta - eta)/(h + eta) differs from "
                          "the linear zeta by enough to change the load on this column by 4 % of its "
                          "amplitude (measured against vertical stretching), which the case must see",
-        compute=_wheeler))
-    register(Case(
-        name="waves.time_domain.calm_sea", area="waves", variant="riser simulate (wave loads)",
+        compute=_wheeler)
+    _register(
+        "calm_sea",
         reference="the same scene without [environment.waves] (the current's variant and load function)",
         metric="max over states of max |w_calm - w_plain| / max |w_plain|, both with the same fixed steps",
         tolerance=1e-8,
@@ -215,4 +220,4 @@ def register_cases() -> None:
                          "equal to O(1e-10) of their scales (measured 1.1e-10); 1e-8 is 100x that, while a wave "
                          "load that did not vanish or a current read differently changes the response at the "
                          "size of the drag (the surging riser's drag moves it by centimetres)",
-        compute=_calm_sea))
+        compute=_calm_sea)
