@@ -194,7 +194,7 @@ def wave_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
         r = ramp(t, duration)
         # the ramped sea: every amplitude times r(t) (eta, the wet test and the stretching with them);
         # its local acceleration is r a + r' u, the r' u from the amplitude's growth
-        fluid = dataclasses.replace(sea, amplitude=r * sea.amplitude).fluid_at(t, np.vstack([x, y, z]))
+        fluid = dataclasses.replace(sea, amplitude=r * sea.amplitude).fluid_at(t, np.vstack([x, y, z]), axes)
         growth = ramp_rate(t, duration) / r if r > 0.0 else 0.0
         u, du = fluid.velocity, fluid.velocity_slopes
         a = fluid.acceleration + growth * u

@@ -326,9 +326,10 @@ class WaveComponents:
         sums = [np.where(wet, np.sum(part, axis=0), 0.0) for part in parts[:6]]
         return np.array(sums[0:3]), np.array(sums[3:6]), wet
 
-    def fluid_at(self, t: float, points: np.ndarray) -> "FluidAtPoints":
+    def fluid_at(self, t: float, points: np.ndarray, axes: int = 3) -> "FluidAtPoints":
         """Velocity and local acceleration at ``points`` (3, P; m) and time t (s), with their
-        derivatives with respect to the points' x, y, z (:class:`FluidAtPoints`).
+        derivatives with respect to the points' x, y, z (:class:`FluidAtPoints`); with ``axes`` = 2
+        only those with respect to x, y (a planar model's: the z-slopes are left zero).
 
         The derivatives are complex-step ones, Im f(r + i h e_j) / h with h = :data:`COMPLEX_STEP`
         m, of the same stretched sum as the values (the generated kinematics are analytic and
@@ -340,9 +341,9 @@ class WaveComponents:
         """
         points = np.asarray(points, dtype=float).reshape(3, -1)
         velocity, acceleration, wet = self._linear_sea(t, *points)
-        dv = np.empty((3, 3, points.shape[1]))
-        da = np.empty_like(dv)
-        for j in range(3):
+        dv = np.zeros((3, 3, points.shape[1]))
+        da = np.zeros_like(dv)
+        for j in range(axes):
             shifted = points.astype(complex)
             shifted[j] += 1j * COMPLEX_STEP
             v, acc, _ = self._linear_sea(t, *shifted)

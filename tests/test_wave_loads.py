@@ -91,6 +91,9 @@ def test_the_fluid_slopes_are_the_derivatives_of_the_stretched_kinematics():
         points = np.vstack([rng.uniform(-20, 20, 8), rng.uniform(2.0, 30.8, 8), rng.uniform(-5, 5, 8)])
         fluid = sea.fluid_at(1.7, points)
         plain = sea.kinematics(1.7, points)
+        in_plane = sea.fluid_at(1.7, points, axes=2)   # a planar model's: no z-slopes
+        assert np.array_equal(in_plane.velocity_slopes[:, :2], fluid.velocity_slopes[:, :2])
+        assert np.all(in_plane.acceleration_slopes[:, 2] == 0.0)
         assert np.array_equal(fluid.velocity, plain.velocity) and np.array_equal(fluid.wet, plain.wet)
         h = 1e-5
         for j in range(3):
