@@ -6,7 +6,7 @@
    at rest;
 2. the dynamic variant with the statics' features and the scene's damping
    (:func:`analysis.linearise.dynamic_module`, :func:`analysis.variant_choice.choose_damping`):
-   the planar system for a planar scene whose end motions stay in its plane, else
+   the planar system for a planar scene whose end motions and waves stay in its plane, else
    the 3-D system about the planar state (:func:`analysis.linearise.out_of_plane_statics`);
 3. the segments with the dynamic variant's parameters (added mass, drag,
    :func:`analysis.linearise.linear_segments`), the current evaluated at every
@@ -136,6 +136,19 @@ def current_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
 
 #: The fluid fields of the wave loads and their position slopes (:mod:`derivation.wave_loads`).
 _FLUID_AXES = "xyz"
+
+
+#: |sin beta| below which a wave travels in the scene's x-y plane: sin(pi) = 1.2e-16 is round-off, and
+#: a z-velocity 1e-12 of the wave's would be far below anything the run resolves.
+IN_PLANE_SIN = 1e-12
+
+
+def waves_leave_plane(scene: Scene) -> bool:
+    """True when the scene's sea has a component travelling out of the x-y plane (a direction off
+    +-x, or a spread sea): its z-velocity loads the riser out of plane, so the run is 3-D."""
+    from .waves import wave_components
+    sea = wave_components(scene)
+    return sea is not None and bool(np.any((np.abs(np.sin(sea.direction)) > IN_PLANE_SIN) & (sea.amplitude > 0.0)))
 
 
 def wave_refusal(scene: Scene, sides: list[str]) -> str | None:
@@ -704,7 +717,7 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     sp = statics.setup
     if not statics.result.success:
         raise ValueError(f"{scene.path}: statics did not converge ({statics.result.message}); no dynamics from it")
-    planar = sp.shape.planar and not moves_out_of_plane(scene)
+    planar = sp.shape.planar and not moves_out_of_plane(scene) and not waves_leave_plane(scene)
     static = _dynamic_statics(statics, planar)
     sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
     waves = scene.environment.waves is not None

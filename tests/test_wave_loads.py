@@ -9,7 +9,7 @@ import pytest
 
 import analysis
 from analysis.parameters import FLUID_PARAMS
-from analysis.simulation import wave_loads
+from analysis.simulation import wave_loads, waves_leave_plane
 from analysis.variant_modules import variant_module
 from derivation.features import PRESETS, Features
 from verification.builders import sea as B
@@ -162,3 +162,14 @@ def test_the_rigid_riser_carries_the_closed_form_inertia_force():
     assert m.details["amplitude_N"] == pytest.approx(
         1025.0 * 2.0 * math.pi / 4 * (2 * math.pi ** 2 * 2.0 / 36.0) * math.sinh(
             m.details["kh"] * 25.0 / 30.0) / math.sinh(m.details["kh"]) / (m.details["kh"] / 30.0), rel=1e-2)
+
+
+@pytest.mark.parametrize("extra, leaves", [
+    ("", False),                                     # along +x
+    ("direction_deg = 180.0", False),                # along -x: sin(pi) is round-off
+    ("direction_deg = 30.0", True),
+])
+def test_a_wave_off_the_plane_makes_the_run_three_dimensional(extra, leaves):
+    text = B.submerged_riser_text().replace('stretching = "vertical"', f'stretching = "vertical"\n{extra}')
+    assert waves_leave_plane(analysis.parse_scene(text, "s.toml")) is leaves
+    assert waves_leave_plane(_submerged(H=None)) is False
