@@ -181,6 +181,9 @@ class Waves:
         Irregular: the angular-frequency band [omega_lo, omega_hi] (rad/s) the components cover.
     loads_on_riser : bool
         False: the sea moves the ``[vessel]`` only; no wave loads act on the riser.
+    ramp : float or None
+        Time (s) over which ``riser simulate`` ramps the waves' kinematics in (the motions'
+        smoothstep, :func:`analysis.motions.ramp`); None: one period (T, or Tp).
     """
 
     kind: str
@@ -198,6 +201,7 @@ class Waves:
     components: int | None = None
     band: tuple | None = None
     loads_on_riser: bool = True
+    ramp: float | None = None
 
 
 @dataclasses.dataclass(frozen=True)

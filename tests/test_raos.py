@@ -216,8 +216,6 @@ def test_loads_on_riser_false_needs_a_vessel():
     text = SMALL.format(top_y="80.0", top_extra="") + "\n[environment.waves]\nheight = 2.0\nperiod = 6.0\nloads_on_riser = false\n"
     with pytest.raises(SceneError, match=r"environment.waves.loads_on_riser: false without a \[vessel\]"):
         analysis.parse_scene(text, "small.toml")
-    with pytest.raises(SceneError, match="riser simulate does not apply wave loads yet"):
-        analysis.simulate_scene(analysis.parse_scene(text.replace("loads_on_riser = false\n", ""), "small.toml"))
 
 
 def test_simulate_moves_the_top_with_the_vessel_in_the_waves(tmp_path):

@@ -27,6 +27,9 @@ kinematics and :func:`analysis.morison_per_length`.  References:
   separately; Wheeler and vertical stretching; intermediate and shallow water).
 * ``waves.rao.rigid_body.<dof>.<sea>`` (:mod:`.waves_rao`): pure heave, pitch and roll RAO tables move
   the hang-off as the rigid-body formula says, in a regular wave and a JONSWAP sea.
+* ``waves.time_domain.*`` (:mod:`.waves_time`): the wave loads of ``riser simulate`` -- the in-line
+  force a rigid submerged riser carries to its ends against the closed form, and a calm sea giving
+  the current-only run.
 """
 from __future__ import annotations
 
@@ -409,6 +412,8 @@ def register_cases() -> None:
                                      "round-off of summing 48 loads",
                     compute=functools.partial(_morison, depth, stretching, part)))
     waves_rao.register_cases()
+    from . import waves_time
+    waves_time.register_cases()
 
 
 register_cases()
