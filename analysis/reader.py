@@ -479,12 +479,16 @@ def _vessel(raw: dict, scene: Scene, top_raw: dict, where: Where) -> Vessel:
     origin = (x + dx, y, z + dz)
     heading = math.radians(raw["heading_deg"])
     components = wave_components(scene)
+    waves = scene.environment.waves
+    # the same sea moves the vessel and loads the riser: by default both grow over the waves' ramp
+    # (a vessel started at full motion jumps its end's velocity at t = 0)
+    ramp = raw["ramp"] if raw["ramp"] is not None else (float(waves.ramp or 0.0) if waves is not None else 0.0)
     motion = None
     if components is not None:
         _check_headings(table, components.direction, heading, where)
         _check_regular_frequency(table, scene, components.omega, where)
-        motion = vessel_motion_spec(table, components, origin, heading, raw["ramp"])
-    return Vessel(rao_file=source, table=table, origin=origin, heading=heading, end=end, ramp=raw["ramp"],
+        motion = vessel_motion_spec(table, components, origin, heading, ramp)
+    return Vessel(rao_file=source, table=table, origin=origin, heading=heading, end=end, ramp=ramp,
                   motion=motion)
 
 

@@ -335,8 +335,9 @@ VESSEL_KEYS = (
            "about (the top's vessel_offset is added to it when the vessel carries the top)"),
     _k("heading_deg", "number", "deg", 0.0, doc="direction of the vessel's bow, from x towards z"),
     _k("end", "choice", default="top", choices=("top", "bottom"), doc="the end the vessel carries"),
-    _k("ramp", "number", "s", 0.0, "nonnegative",
-       "the motion is multiplied by 10 u^3 - 15 u^4 + 6 u^5 (u = t / ramp) over the first ramp seconds"),
+    _k("ramp", "number", "s", None, "nonnegative",
+       "the motion is multiplied by 10 u^3 - 15 u^4 + 6 u^5 (u = t / ramp) over the first ramp seconds "
+       "(default: the waves' ramp, so the vessel and the wave loads grow together)"),
 )
 
 

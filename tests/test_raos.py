@@ -32,9 +32,12 @@ def table_text(columns: dict[str, tuple[float, float]], omegas=(0.2, 3.0), headi
     return "\n".join(rows) + "\n"
 
 
-def scene_with(tmp_path: Path, rao: str, waves: str, vessel: str = "", extra: str = ""):
+def scene_with(tmp_path: Path, rao: str, waves: str, vessel: str = "", extra: str = "", ramp: float | None = 0.0):
+    """The SCR with the RAO table ``rao``, the sea ``waves`` and a [vessel] (``ramp``: the vessel's, 0 so
+    that the rigid-body checks compare the unramped motion; None: the key left out)."""
     (tmp_path / "rao.csv").write_text(rao, encoding="utf-8")
     file = "" if "rao_file" in vessel else 'rao_file = "rao.csv"\n'
+    vessel = vessel if ramp is None else vessel + f"\nramp = {ramp!r}"
     text = (SCR + f"\n[environment.waves]\n{waves}\n[vessel]\n{file}"
             f"rao_origin = [1180.0, 1000.0, 15.0]\n{vessel}\n{extra}")
     return analysis.parse_scene(text, str(tmp_path / "scene.toml"))
@@ -116,7 +119,7 @@ def test_interpolation_linear_in_frequency_and_heading(tmp_path):
 # --------------------------------------------------------------------------- rigid-body motion
 @pytest.mark.parametrize("lead", [0.0, 90.0, -35.0])
 def test_pure_heave_is_the_elevation_at_the_origin(tmp_path, lead):
-    scene = scene_with(tmp_path, table_text({"heave": (0.8, lead)}), REGULAR, "ramp = 20.0")
+    scene = scene_with(tmp_path, table_text({"heave": (0.8, lead)}), REGULAR, ramp=20.0)
     motion = analysis.end_motion(scene, "top")
     x0 = np.array(scene.top.position, dtype=float)
     w = 2.0 * math.pi / 10.0
@@ -282,3 +285,16 @@ def test_a_one_heading_table_serves_that_heading_only(tmp_path):
     u = (w - 2.0 * math.pi / 12.0) / (2.0 * math.pi / 8.0 - 2.0 * math.pi / 12.0)
     assert amp[0] == pytest.approx(math.radians(3.0 + u * (1.0 - 3.0)), rel=1e-13)
     assert phase[0] == pytest.approx(math.radians(50.0 + u * (10.0 - 50.0)), rel=1e-13)
+
+
+def test_the_vessel_grows_with_the_waves_by_default(tmp_path):
+    """Without its own ramp the vessel takes the waves' (one period by default): a vessel started at full
+    motion would jump its end's velocity at t = 0 (measured on the SCR in a 6 m / 10 s head sea: 19887
+    steps for 20 s, the anchor tension going negative, against 812 steps with the ramp)."""
+    rao = table_text({"heave": (1.0, 0.0)})
+    default = scene_with(tmp_path, rao, REGULAR, ramp=None)
+    assert default.vessel.ramp == pytest.approx(10.0)      # the regular wave's period
+    own = scene_with(tmp_path, rao, REGULAR + "\nramp = 4.0", ramp=None)
+    assert own.vessel.ramp == pytest.approx(4.0)
+    assert scene_with(tmp_path, rao, REGULAR, ramp=0.0).vessel.ramp == 0.0
+    assert analysis.end_motion(default, "top").value("heave", 0.0) == 0.0

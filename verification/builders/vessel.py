@@ -64,6 +64,7 @@ top = {{ x = {x!r}, y = {y!r}, z = {z!r} }}
 rao_file = "rao.csv"
 rao_origin = {list(RAO_ORIGIN)!r}
 heading_deg = 0.0
+ramp = 0.0
 """
 
 
