@@ -220,12 +220,15 @@ def test_an_increase_counts_only_above_the_references_resolution():
     assert pd.dynamics_measurements(data)[-2].value == 1.0
 
 
-def test_the_bench_is_registered_and_the_long_cases_are_not():
+def test_the_bench_is_registered_and_the_moordyn_runs_are_one_long_case():
     from verification import registry
 
-    # the MoorDyn comparison takes ~28 min at its settings, past the runner's 900 s per case:
-    # `riser bench dynamics` runs it; the registry does not, until it fits
-    assert not registry.cases("moordyn")
+    # the MoorDyn comparison takes ~17 min at its settings, past the runner's 900 s per case: one
+    # case with its own time limit, not quick, carrying the speed records of the same runs
+    (case,) = registry.cases("moordyn")
+    assert case.name == "dynamics.moordyn.fairlead_tension" and not case.quick
+    assert case.time_limit >= 2 * 1047.0
+    assert case.compute is pd.dynamics_case
     assert BENCHES["dynamics"] == "verification.bench.dynamics"
 
 

@@ -43,10 +43,10 @@ Cases
     centrifugal, Coriolis and effective-rigidity terms dropped in turn;
 ``dynamics.convergence``
     eigenvalue error against the Chebyshev degree (exponential);
-``dynamics.moordyn.fairlead_tension`` (defined in :mod:`verification.cases.dynamics_moordyn`, not
-    registered in the default run: ~28 min; ``riser bench dynamics`` measures it)
+``dynamics.moordyn.fairlead_tension`` (:mod:`verification.cases.dynamics_moordyn`, not quick:
+    ~17 min, its own time limit)
     the time-domain solver's fairlead tension on the catenary line in surge against MoorDyn's
-    at 25 .. 200 segments;
+    at 25 .. 200 segments, with the work-precision records and the speed ratio of the same runs;
 ``dynamics.scene.*``
     modes of the steel-catenary and lazy-wave scenes: periods (info) and their
     convergence with resolution; the SCR's planar modes against the in-plane
@@ -80,7 +80,7 @@ from ..builders import user_path as up
 from ..builders.columns import euler_critical_load
 from ..references import dynamics as ref
 from ..registry import Case, Measurement, register, verify_command
-from . import dynamics_damping, dynamics_time
+from . import dynamics_damping, dynamics_moordyn, dynamics_time
 
 GP = ("Gregory & Paidoussis (1966) exact method (characteristic determinant), recomputed in "
       "verification.references.dynamics.cantilever_flutter")
@@ -789,6 +789,7 @@ def register_cases() -> None:
     dynamics_damping.register_cases()
     dynamics_waves.register_cases()
     dynamics_energy.register_cases()
+    dynamics_moordyn.register_dynamics_cases()
 
 
 register_cases()

@@ -19,9 +19,10 @@ Both come from one computation, :func:`verification.bench.dynamics.run_benchmark
   resolution (at_most 0; the strict count beside it) and the 200-segment difference at most
   :data:`DIFFERENCE_200`.
 
-The run takes longer than ``riser verify``'s default time limit of a case (900 s): run these
-cases with ``riser verify -k moordyn --timeout 7200`` (a case past its limit is a FAIL record
-saying so).  Nothing here is a timed assertion; the tests check the records' shapes on fake
+The run takes longer than ``riser verify``'s default time limit of a case (900 s):
+``dynamics.moordyn.fairlead_tension`` carries its own (:data:`CASE_TIME_LIMIT`) and, so that the
+runs are paid once, the speed records too; ``speed.dynamics.moordyn`` is defined (its own
+computation) but not registered.  Nothing here is a timed assertion; the tests check the records' shapes on fake
 data (tests/test_bench_dynamics.py).
 """
 from __future__ import annotations
@@ -200,8 +201,18 @@ def dynamics_measurements(data: dict) -> list[Measurement]:
     return out
 
 
+#: The case's wall-time limit (s): one run_benchmark at CASE_SETTINGS measured 1047 s on the shared
+#: 2-core machine under load (and ~28 min with the touchdown ripple of the earlier ramp), past the
+#: runner's default 900 s; twice that to spare.
+CASE_TIME_LIMIT = 3600.0
+
+
 def dynamics_case() -> list[Measurement]:
-    return dynamics_measurements(bd.run_benchmark(settings=CASE_SETTINGS))
+    """One run_benchmark: MoorDyn's differences by segment count and, from the same runs, the
+    work-precision records and the speed ratio (so the hour of runs is paid once; the records of
+    :func:`speed_measurements` keep their metrics, in this case's area)."""
+    data = bd.run_benchmark(settings=CASE_SETTINGS)
+    return dynamics_measurements(data) + speed_measurements(data)
 
 
 def register_dynamics_cases() -> None:
@@ -209,5 +220,7 @@ def register_dynamics_cases() -> None:
         name="dynamics.moordyn.fairlead_tension", area="dynamics", variant="dynamic cable",
         reference="MoorDyn v2 at 25, 50, 100, 200 segments against the project's refined run (riser bench dynamics)",
         metric="periodic fairlead-tension difference / amplitude", tolerance=DIFFERENCE_200, sense="at_most",
-        quick=False, tolerance_reason="see each record: no increase with the segments above the reference's "
-                                      "resolution; 0.015 at 200 segments (DIFFERENCE_200)", compute=dynamics_case))
+        quick=False, time_limit=CASE_TIME_LIMIT,
+        tolerance_reason="see each record: no increase with the segments above the reference's "
+                         "resolution; 0.015 at 200 segments (DIFFERENCE_200); the speed ratio a target of 10",
+        compute=dynamics_case))

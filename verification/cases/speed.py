@@ -235,8 +235,8 @@ def register_cases() -> None:
                   reference="resolution study (n_ref = 96, checked against 128) and a dense QZ of the same pencil",
                   metric="work_precision", tolerance=0.0, sense="info", quick=False,
                   tolerance_reason="see each record (targets at_least/at_most)", compute=modes_case))
-    # speed.dynamics.moordyn (dynamics_vs_moordyn_case) is not registered in the default run: at its
-    # settings it takes ~28 min, past the runner's 900 s per case; `riser bench dynamics` measures it.
+    # speed.dynamics.moordyn (dynamics_vs_moordyn_case) is not registered: the same runs (~17 min)
+    # give its records in dynamics.moordyn.fairlead_tension, which is, so they are paid once.
 
 
 register_cases()
