@@ -20,7 +20,7 @@ from verification.records import write_records
 
 from report_fixtures import long_ledger_records, records
 
-SECTIONS = ["dashboard", "ledger", "mms", "limits", "dynamics", "speed", "hard", "variants", "other"]
+SECTIONS = ["dashboard", "ledger", "mms", "limits", "dynamics", "waves", "speed", "hard", "variants", "other"]
 
 
 @pytest.fixture(scope="module")

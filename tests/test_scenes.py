@@ -34,6 +34,9 @@ EXPECTED_SHAPES = {
     "steel_catenary_riser_vessel_motion": dict(planar=True, bending=True, loads=("seabed", "strip"),
                                                internal_flow=False),
     "steel_catenary_riser_3000m": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
+    "steel_catenary_riser_regular_wave": dict(planar=True, bending=True, loads=("seabed", "strip"),
+                                              internal_flow=False),
+    "lazy_wave_jonswap": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
     "lazy_wave": dict(planar=True, bending=True, loads=("seabed", "strip"), internal_flow=False),
     "chinese_lantern": dict(planar=False, torsion=True, loads=("strip",)),
     "top_tensioned_sheared_current": dict(planar=False, torsion=False, loads=("strip",)),
@@ -136,7 +139,7 @@ def _solve_cli(argv):
 # ----------------------------------------------------------------------------
 # the example scenes
 # ----------------------------------------------------------------------------
-def test_there_are_the_nine_example_scenes():
+def test_there_are_the_example_scenes():
     assert set(EXPECTED_SHAPES) == set(EXAMPLE_IDS)
 
 

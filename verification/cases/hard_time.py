@@ -361,11 +361,13 @@ def euler_tipping_case() -> list[Measurement]:
     warned = [w for w in summary["warnings"] if "Euler-angle singularity" in w]
     # every point's tangent passes the singular direction once; at the warned point, the planar
     # twin's tangent must cross its x axis (cos phi = +-1, sin phi through 0) at the warned time,
-    # to within the output interval at which the twin is sampled
+    # to within the output interval at which the twin is sampled -- over the twin's whole run: a 3-D
+    # run that stops at the singularity (measured: at t = 7.51624 s, the twin crossing at 7.51615 s)
+    # has no output after the crossing
     crossing = None
     if near is not None:
         point = int(np.argmin(np.abs(planar.s - near["s_m"])))
-        crossing = _zero_crossing(planar.times[:n], np.sin(np.radians(planar.history["phi_deg"][:n, point])))
+        crossing = _zero_crossing(planar.times, np.sin(np.radians(planar.history["phi_deg"][:, point])))
     at_place = (near is not None and near["value"] < EULER_COS_WARN and len(warned) == 1 and crossing is not None
                 and abs(near["t_s"] - crossing) <= turned.settings.output_interval)
     details = dict(details, warning=warned, closest=near, planar_crossing_t_s=crossing)
