@@ -430,6 +430,10 @@ def parse_scene(text: str, label: str = "scene.toml") -> Scene:
 def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
     """A validated :class:`Scene` from the parsed TOML dict (what a continuation edits and re-reads)."""
     where = Where(label)
+    if "base" in raw and "vary" in raw:
+        # a sweep description (scenes/SWEEPS.md) given where a scene is expected: say what it is
+        raise where.error("base", "this is a sweep file (base, vary), not a scene: run `riser sweep` on it, "
+                                  "or `riser solve` on its base scene")
     root = _read_table(raw, ROOT_KEYS, "", where)
     env = _environment(root["environment"], where)
     segments = []

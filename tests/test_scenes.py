@@ -228,6 +228,12 @@ def test_unknown_key_suggests_the_closest():
         parse_scene(text, "scene.toml")
 
 
+@pytest.mark.parametrize("path", sorted((SCENES / "sweeps").glob("*.toml")), ids=lambda p: p.stem)
+def test_a_sweep_file_given_as_a_scene_says_what_it_is(path):
+    with pytest.raises(SceneError, match=r"base: this is a sweep file \(base, vary\), not a scene: run `riser sweep`"):
+        load_scene(path)
+
+
 def test_the_brief_example_message():
     text = (SCENES / "lazy_wave.toml").read_text().replace("EA = 6.0e8", "EA = -3.0", 2)
     with pytest.raises(SceneError) as info:
