@@ -151,6 +151,11 @@ class Recorder:
             self._extreme(f"max_{name}", t, values, largest=True)
             if name == "T":
                 self._extreme("min_T", t, values, largest=False)
+                # the end tensions' extremes at every step too (a peak between two outputs counts)
+                for end, j in (("top", -1), ("bottom", 0)):
+                    one = values[j:j + 1] if j >= 0 else values[j:]
+                    self._extreme(f"max_{end}_T", t, one, largest=True, at=j)
+                    self._extreme(f"min_{end}_T", t, one, largest=False, at=j)
 
     def _passage(self, t0: float, t1: float, a: np.ndarray, b: np.ndarray) -> None:
         """The least |cos theta| on the way from the tangents a to b (P, 3) between two recorded
@@ -165,11 +170,14 @@ class Recorder:
                 self.extremes["min_cos_theta"] = {"value": float(closest[j]), "s_m": float(self.s[j]),
                                                   "t_s": float(t0 + fraction[j] * (t1 - t0))}
 
-    def _extreme(self, key: str, t: float, values: np.ndarray, largest: bool) -> None:
+    def _extreme(self, key: str, t: float, values: np.ndarray, largest: bool, at: int | None = None) -> None:
+        """Keep the largest (smallest) of ``values`` (P,) -- or of the one value at point ``at`` -- with
+        its place and time."""
         j = int(np.argmax(values) if largest else np.argmin(values))
+        point = j if at is None else at
         old = self.extremes.get(key)
         if old is None or (values[j] > old["value"] if largest else values[j] < old["value"]):
-            self.extremes[key] = {"value": float(values[j]), "s_m": float(self.s[j]), "t_s": float(t)}
+            self.extremes[key] = {"value": float(values[j]), "s_m": float(self.s[point]), "t_s": float(t)}
 
     def output(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         """One output time: channels, envelopes, snapshots, the sink and (``keep``) memory."""

@@ -35,13 +35,20 @@ CABLE_SLACK_FRACTION = 1e-3
 
 
 def _range(sim: SceneSimulation, channel: str) -> dict | None:
-    """min and max (with when) and the static value of one channel of the recording."""
+    """min and max (with when) of an end tension, at every accepted step and output time (the
+    recorder's extremes), its static value, and the mean and standard deviation of its output
+    series (equally spaced in time: the statistics a riser engineer reads)."""
     series = sim.record.channels.get(channel)
     if series is None or not series.size:
         return None
-    i, j = int(np.argmin(series)), int(np.argmax(series))
-    return {"min": float(series[i]), "t_min_s": float(sim.times[i]), "max": float(series[j]),
-            "t_max_s": float(sim.times[j]), "static": float(series[0])}
+    end = channel.split("_")[0]
+    low, high = sim.record.extremes.get(f"min_{end}_T"), sim.record.extremes.get(f"max_{end}_T")
+    if low is None or high is None:
+        i, j = int(np.argmin(series)), int(np.argmax(series))
+        low = {"value": float(series[i]), "t_s": float(sim.times[i])}
+        high = {"value": float(series[j]), "t_s": float(sim.times[j])}
+    return {"min": low["value"], "t_min_s": low["t_s"], "max": high["value"], "t_max_s": high["t_s"],
+            "static": float(series[0]), "mean": float(np.mean(series)), "std": float(np.std(series))}
 
 
 def simulation_warnings(sim: SceneSimulation) -> list[str]:

@@ -64,7 +64,13 @@ def test_the_moving_top_follows_its_motion(surged):
     assert summary["top_position_drift_m"] == pytest.approx(np.abs(x_top - wanted).max())
     T_top = surged.history["T"][:, -1]
     assert T_top.max() > T_top[0] * 1.001, "surge must change the top tension"
-    assert summary["top_T_N"]["max"] == pytest.approx(T_top.max())
+    # the end tension's extremes are those of every step and output (a peak between outputs counts)
+    top = summary["top_T_N"]
+    # between two 0.1 s outputs of an 8 s surge the tension moves by ~(omega dt)^2 / 8 = 3e-4 of its
+    # swing, far below 1e-3 of its value
+    assert T_top.max() <= top["max"] < T_top.max() * (1 + 1e-3) and T_top.min() >= top["min"]
+    assert top["max"] == surged.record.extremes["max_top_T"]["value"]
+    assert top["std"] == pytest.approx(np.std(T_top)) and top["mean"] == pytest.approx(np.mean(T_top))
     assert summary["steps"] == surged.result.steps and summary["warnings"] == []
 
 
