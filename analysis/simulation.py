@@ -520,6 +520,18 @@ def fixed_ends(scene: Scene, module) -> list[str]:
     return [e for e in ("a", "b") if _fixed_position(scene, e, dim)] or ["a"]
 
 
+def _per_time(evaluate: Callable[[float], np.ndarray]) -> Callable[[float], np.ndarray]:
+    """``evaluate`` (t -> read-only (3,)) cached per time: every end-condition row and its Jacobian
+    read it at the same step time, so it is computed once per time."""
+    @functools.lru_cache(maxsize=8)
+    def at(t: float) -> np.ndarray:
+        out = evaluate(t)
+        out.setflags(write=False)
+        return out
+
+    return at
+
+
 def prescribed_end_position(scene: Scene, which: str, x0: np.ndarray) -> Callable[[float], np.ndarray]:
     """t -> the prescribed inertial position X(t) (m, shape (3,)) of an end statically at ``x0``
     (:meth:`analysis.motions.EndMotion.position`)."""
@@ -528,14 +540,7 @@ def prescribed_end_position(scene: Scene, which: str, x0: np.ndarray) -> Callabl
     base.setflags(write=False)
     if motion is None:
         return lambda t: base
-
-    @functools.lru_cache(maxsize=8)
-    def at(t: float) -> np.ndarray:
-        out = motion.position(t, base)
-        out.setflags(write=False)
-        return out
-
-    return at
+    return _per_time(lambda t: motion.position(t, base))
 
 
 def _end_velocity(scene: Scene, which: str, x0: np.ndarray) -> Callable[[float], np.ndarray]:
@@ -545,15 +550,7 @@ def _end_velocity(scene: Scene, which: str, x0: np.ndarray) -> Callable[[float],
     if motion is None:
         return lambda t: np.zeros(3)
     base = np.array(x0, dtype=float)
-
-    @functools.lru_cache(maxsize=8)
-    def at(t: float) -> np.ndarray:
-        # every end-condition row and its Jacobian read it at the same step time: once per time
-        out = motion.velocity(t, base)
-        out.setflags(write=False)
-        return out
-
-    return at
+    return _per_time(lambda t: motion.velocity(t, base))
 
 
 # --------------------------------------------------------------------------- result
