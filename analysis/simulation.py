@@ -30,7 +30,7 @@ import functools
 import math
 import time
 from pathlib import Path
-from typing import Callable
+from typing import Callable, Sequence
 
 import numpy as np
 
@@ -306,6 +306,46 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
     return rows
 
 
+def inertial_velocity_conditions(module, end: str, components: Sequence[str],
+                                 velocity: Callable[[float], np.ndarray]) -> list[TimeBoundaryCondition]:
+    """(C^T v)_k = X_t,k(t) at one end for the inertial components k in ``components`` (a subset of
+    x, y, z): the end's inertial velocity (II.29 read backwards, C orthogonal) along the
+    components whose position is prescribed, from the prescribed X_t (m/s, shape (3,)).
+
+    What an end with some position components prescribed and the others free (a tensioner's
+    vertical force at a top held in x and z) takes in place of those positions: the local
+    condition its stiff layer needs (the end's position is only an integral of the shape;
+    see :func:`dynamic_end_conditions`), one row per component, analytic Jacobians.
+    """
+    st = module.STATE_INDEX
+    n = len(module.STATES)
+    dim = 3 if "z" in st else 2
+    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
+    rows_v = [st[v] for v in _VELOCITIES[:dim]]
+
+    rows = []
+    for c in components:
+        k = _POSITIONS.index(c)
+
+        def residual(wa, wb, t, k=k):
+            w = pick(wa, wb)
+            C = _rotation_partials(*_angles(w, st))[0]
+            return float(C[:dim, k] @ w[rows_v] - velocity(t)[k])
+
+        def jacobian(wa, wb, t, k=k):
+            w = pick(wa, wb)
+            C, *partials = _rotation_partials(*_angles(w, st))
+            grad = np.zeros(n)
+            grad[rows_v] = C[:dim, k]
+            for a, dC in zip(_ANGLES, partials):
+                if a in st:
+                    grad[st[a]] = float(dC[:dim, k] @ w[rows_v])
+            return _slots(end, n, grad)
+
+        rows.append(TimeBoundaryCondition(residual, jacobian, f"{c}_t({end}) = (C^T v)_{c}({end})"))
+    return rows
+
+
 def spin_conditions(module, end: str) -> list[TimeBoundaryCondition]:
     """omega = E(theta) theta_t at one end (II.31): 1 row (planar, omega_eta = phi_t) or 3.
 
@@ -439,6 +479,14 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         # (the position follows from it), so that each end has the local conditions of its stiff
         # layers (see the module docstring).
         out = [bc for spec, bc in zip(specs, out) if not (spec.kind == "position" and spec.end.end == "b")]
+    held = partly_held_top(scene, module) if fixed == ["a"] else []
+    if held:
+        # The top held in some components and free in the others: its velocity along the held ones
+        # takes the place of their positions, as at a fully held top (the position is an integral of
+        # the shape; its stiff layer needs a local condition).
+        out = [bc for spec, bc in zip(specs, out)
+               if not (spec.kind == "position" and spec.end.end == "b" and spec.component in held)]
+        out += inertial_velocity_conditions(module, "b", held, _end_velocity(scene, "top", x0["top"]))
     for e in fixed:
         which = "bottom" if e == "a" else "top"
         velocity = _end_velocity(scene, which, x0[which])
@@ -511,6 +559,15 @@ def static_end_positions(solution: SceneSolution) -> dict[str, np.ndarray]:
     w = np.asarray(solution.result.sol(np.array([0.0, sp.scene.length])))
     return {which: np.array([float(w[st[c], k]) if c in st else 0.0 for c in _POSITIONS])
             for which, k in (("bottom", 0), ("top", 1))}
+
+
+def partly_held_top(scene: Scene, module) -> list[str]:
+    """The position components ("x", "y", "z") prescribed at a top that is free in others (a
+    tensioner's force along y, the vessel holding x and z); [] when the top is held in every
+    component of the variant's plane or space, or in none."""
+    dim = 3 if "z" in module.STATE_INDEX else 2
+    held = [c for i, c in enumerate(_POSITIONS[:dim]) if scene.top.position[i] is not None]
+    return held if 0 < len(held) < dim else []
 
 
 def fixed_ends(scene: Scene, module) -> list[str]:

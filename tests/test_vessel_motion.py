@@ -221,3 +221,43 @@ def test_a_clamped_top_under_yaw_gets_the_turned_triad_in_the_3d_model():
             assert abs(bc.residual(wa, wb, t)) < 1e-12, f"{name}(b) at t = {t}"
         # and not at the static one: the rows move with the yaw
         assert abs(rows["theta"].residual(wa, w[:, 1], t)) > 0.1 * abs(yaw) * t0[0]
+
+
+# --------------------------------------------------------------------------- a tensioner-held top
+TENSIONER = """
+[dynamics]
+duration = 2.0
+output_interval = 0.05
+[dynamics.top_motion]
+ramp = 2.0
+[[dynamics.top_motion.harmonics]]
+dof = "surge"
+amplitude = 2.0
+period = 6.0
+"""
+
+
+def test_a_tensioner_held_top_follows_the_surging_vessel_and_keeps_its_vertical_force():
+    """A top held in x and z by the vessel and in y by a tensioner's force: its velocity along x and z
+    takes the place of their positions (analysis.simulation.inertial_velocity_conditions).  Held by
+    the positions alone, a 1180 m top-tensioned riser in 3 m surge stopped at t = 0.67 s (the steps
+    halved to 3e-9 s), and this one at its first steps."""
+    # the small line made a vertical top-tensioned riser: its top right above the anchor
+    text = _small(TENSIONER, top_y='"free"', top_extra="force = [0.0, 2.0e5, 0.0]").replace("x = 80.0", "x = 0.0")
+    scene = analysis.parse_scene(text, "tensioned.toml")
+    sim = analysis.simulate_scene(scene)
+    assert sim.success, sim.message
+    t = np.asarray(sim.times)
+    wanted = np.array([prescribed_end_position(scene, "top", np.zeros(3))(tau)[0] for tau in t])
+    got = sim.history["x"][:, -1]
+    assert np.abs(wanted).max() > 0.9, "the ramped surge should move the top ~1 m in 2 s"
+    # the velocity is held and the position integrated by the scheme: measured 2.0e-4 m over 4 s at
+    # the default tol 1e-4; 1e-3 m is 5e-4 of the motion
+    assert np.abs(got - wanted).max() < 1e-3, f"top x off by {np.abs(got - wanted).max():.3g} m"
+    assert np.abs(sim.history["z"][:, -1]).max() < 1e-6
+    angles = [np.radians(sim.history[f"{a}_deg"][:, -1]) for a in ("phi", "theta", "psi")]
+    t_y = np.array([euler_rotation(*abc)[0, 1] for abc in zip(*angles)])
+    vertical = sim.history["T"][:, -1] * t_y
+    # the tensioner's force is the top's vertical effective force; T t_y leaves out the pinned top's
+    # shear (EI times the curvature's slope, ~1e-5 of T here): measured within 7e-5 of 2e5 N
+    assert np.abs(vertical - 2.0e5).max() < 1e-3 * 2.0e5, f"{vertical.min():.6g} .. {vertical.max():.6g} N"
