@@ -166,9 +166,11 @@ def format_simulation_summary(summary: dict) -> str:
     if "steps" not in summary:
         return "\n".join(lines) + "\n"
     lines.append(f"  model {summary['model']} ({summary['variant']})")
-    lines.append(f"  "
-                 f"{summary['steps']} steps ({summary['rejected_steps']} rejected), dt {summary['dt_min_s']:.3g}.."
-                 f"{summary['dt_max_s']:.3g} s, {summary['wall_time_per_simulated_s']:.3g} s wall per simulated s")
+    # a run that stopped before its first accepted step has no step range
+    steps = (f"dt {summary['dt_min_s']:.3g}..{summary['dt_max_s']:.3g} s" if summary.get("dt_min_s") is not None
+             else "no step accepted")
+    lines.append(f"  {summary['steps']} steps ({summary['rejected_steps']} rejected), {steps}, "
+                 f"{summary['wall_time_per_simulated_s']:.3g} s wall per simulated s")
     for key, label, unit in (("max_T_N", "max effective tension", "N"), ("min_T_N", "min effective tension", "N"),
                              ("max_curvature_per_m", "max curvature", "1/m"),
                              ("max_bending_moment_Nm", "max bending moment", "N m")):

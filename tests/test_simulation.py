@@ -193,3 +193,14 @@ def test_the_ramp_starts_and_ends_with_zero_acceleration():
         # a smooth start and end: the difference is O(h) = 15 h / T^3 ~ 2e-5; a ramp whose second
         # derivative jumps there (the (1 - cos) one: pi^2 / 2 T^2 = 0.31) gives half the jump, 0.15
         assert abs(accel) < 1e-3, f"ramp'' at t = {t}: {accel:.3g} (a jump in the prescribed acceleration)"
+
+
+def test_the_summary_of_a_run_stopped_before_its_first_accepted_step_prints(surged):
+    """A run whose first step never converges has no step range (dt_min_s, dt_max_s None): its
+    summary still prints, with the stop's message, instead of failing on the missing range."""
+    from analysis.simulation_output import format_simulation_summary, simulation_summary
+
+    summary = dict(simulation_summary(surged), steps=0, dt_min_s=None, dt_max_s=None,
+                   message="Newton did not converge at the smallest allowed time step at t = 0 s")
+    text = format_simulation_summary(summary)
+    assert "no step accepted" in text and "at t = 0 s" in text
