@@ -469,7 +469,7 @@ def out_of_plane_statics(solution: SceneSolution) -> StaticState:
 
 
 def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
-                   undamped: bool = False) -> tuple[md.LinearProblem, dict]:
+                   undamped: bool = False, waves: bool = False) -> tuple[md.LinearProblem, dict]:
     """The LinearProblem about a solved scene, and what was done to build it (variant, joins).
 
     Parameters
@@ -481,6 +481,11 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
         3-D scene.
     undamped : bool
         The drag coefficients zero in the dynamic problem (:func:`undamped_params`).
+    waves : bool
+        The dynamic variant with the wave loads (:func:`dynamic_features`), the one ``riser
+        simulate`` integrates in a sea: linearised at still water (its fluid parameters U_f, A_f
+        and their slopes are the segments' zeros), where it is the variant without them plus
+        parameters that the harmonic response (:mod:`analysis.response`) drives.
 
     Raises
     ------
@@ -495,7 +500,7 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
         raise ValueError(f"{scene.path}: statics did not converge ({result.message}); no modes about it")
     static = out_of_plane_statics(solution) if out_of_plane else scene_statics(solution)
     _refuse_cable(static.features)
-    module = dynamic_module(static.features, choose_damping(scene)[0])
+    module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves)
     iy = sp.module.STATE_INDEX["y"]
 
     def y_of_s(s):
@@ -512,6 +517,6 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
     problem = md.LinearProblem(module, segments, w0, rows)
     info = {"variant": module.NAME, "static_variant": sp.variant, "touchdown_s": touchdown, "current_breaks_s": profile,
             "joins": [seg.s1 for seg in segments[:-1]], "segments": [seg.name for seg in segments],
-            "merged_joins": len(touchdown) + len(profile) - len(joins), "undamped": undamped,
+            "merged_joins": len(touchdown) + len(profile) - len(joins), "undamped": undamped, "waves": waves,
             "out_of_plane": static.from_planar}
     return problem, info

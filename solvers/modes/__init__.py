@@ -104,6 +104,10 @@ N states, S segments, degree n per segment: the unknowns are S N (n + 1).
     Input:  value -> LinearProblem, parameter values (P,) or a bracket.
     Output: a :class:`TraceResult` (eigenvalues (P, k), verdicts (P,)); a
             located :class:`Threshold`.
+:mod:`.response` -- steady harmonic response
+    Input:  a LinearProblem or Discretization, omega, a forcing g(s) per segment
+            (s (M,) -> (N, M)).
+    Output: a :class:`HarmonicResponse` (w1(s) of w1_s = J w1 + i omega A w1 + g).
 """
 from .chebyshev import barycentric_weights, chebyshev_gauss, chebyshev_lobatto, differentiation_matrix, \
     interpolation_matrix
@@ -112,6 +116,7 @@ from .conditions import (SUPPORT_KINDS, LinearBC, combination, kinematic_rows, l
 from .discretisation import Discretization, LinearProblem, discretize
 from .eigen import GROWTH_RTOL, REAL_RTOL, SCALE_FLOOR, ModesResult, Stability, classify, solve_modes
 from .loci import Threshold, TraceResult, find_thresholds, growth_function, threshold, trace, vary_parameter
+from .response import HarmonicResponse, collocation_points, forcing_vector, harmonic_response
 
 __all__ = [
     "chebyshev_lobatto", "chebyshev_gauss", "barycentric_weights", "interpolation_matrix",
@@ -119,4 +124,5 @@ __all__ = [
     "rotation_matrix_rates", "kinematic_rows", "support_rows", "SUPPORT_KINDS", "linearise", "static_to_dynamic",
     "LinearProblem", "Discretization", "discretize", "Stability", "classify", "ModesResult", "solve_modes",
     "TraceResult", "trace", "vary_parameter", "Threshold", "growth_function", "threshold", "find_thresholds",
+    "HarmonicResponse", "collocation_points", "forcing_vector", "harmonic_response",
 ]

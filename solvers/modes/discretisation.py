@@ -101,6 +101,9 @@ class Discretization:
     col_scale : ndarray, shape (S N (n+1),)
     nodes : list of ndarray, shape (n+1,) each
         The Lobatto nodes of each segment, in s [m].
+    row_scale : ndarray, shape (S N (n+1),), or None
+        The row scaling r of the equilibration (None: ones), for a right-hand side of the
+        unscaled rows (:mod:`.response`): K x = b becomes K̃ x̃ = r b.
     """
 
     problem: LinearProblem
@@ -109,6 +112,7 @@ class Discretization:
     M: sparse.csc_matrix
     col_scale: np.ndarray
     nodes: list
+    row_scale: np.ndarray | None = None
 
     @property
     def size(self) -> int:
@@ -118,6 +122,12 @@ class Discretization:
         """Index of w1_state at a node of a segment in the unknown vector."""
         N = len(self.problem.module.STATES)
         return (segment * N + state) * (self.n + 1) + node
+
+    def collocation_row(self, segment: int, state: int) -> int:
+        """Index of the first of the n rows of state ``state``'s equation on ``segment``, imposed at the
+        segment's Chebyshev-Gauss points (in their order); the join and end rows follow all of them."""
+        N = len(self.problem.module.STATES)
+        return (segment * N + state) * self.n
 
     def states_at_nodes(self, x: np.ndarray) -> list[np.ndarray]:
         """Unscaled unknowns x (size,) -> per segment, the (N, n+1) nodal values."""
@@ -259,4 +269,5 @@ def discretize(problem: LinearProblem, n: int = 32, equilibrate: bool = True) ->
         r, c = _ruiz(K, RUIZ_SWEEPS)
     else:
         r, c = np.ones(size), np.ones(size)
-    return Discretization(problem=problem, n=n, K=_scaled(K, r, c), M=_scaled(M, r, c), col_scale=c, nodes=nodes)
+    return Discretization(problem=problem, n=n, K=_scaled(K, r, c), M=_scaled(M, r, c), col_scale=c, nodes=nodes,
+                          row_scale=r)

@@ -94,6 +94,35 @@ def classify(eigenvalues: np.ndarray, growth_atol: float = 0.0) -> Stability:
     return Stability(kind, complex(crit), float(crit.real))
 
 
+def nodal_function(disc: Discretization, per_seg: list) -> Callable[[np.ndarray], np.ndarray]:
+    """The piecewise polynomial through nodal values: s (M,) [m] -> w (N, M) complex.
+
+    ``per_seg``: per segment the (N, n + 1) values at its Lobatto nodes
+    (:meth:`Discretization.states_at_nodes`); a point on a join takes the right segment's
+    value, a point outside [s0, s1] the nearest end segment's extrapolation.
+    """
+    mod = disc.problem.module
+    xn = chebyshev_lobatto(disc.n)
+    bw = barycentric_weights(disc.n)
+    bounds = [(seg.s0, seg.s1) for seg in disc.problem.segments]
+
+    def w1(s):
+        s = np.atleast_1d(np.asarray(s, dtype=float))
+        out = np.zeros((len(mod.STATES), s.size), dtype=complex)
+        for k, (a, b) in enumerate(bounds):
+            sel = (s >= a) & (s <= b) if k == len(bounds) - 1 else (s >= a) & (s < b)
+            if k == 0:
+                sel |= s < a
+            if k == len(bounds) - 1:
+                sel |= s > b
+            if sel.any():
+                xi = 2.0 * (s[sel] - a) / (b - a) - 1.0
+                out[:, sel] = per_seg[k] @ interpolation_matrix(xn, bw, xi).T
+        return out
+
+    return w1
+
+
 @dataclasses.dataclass(frozen=True)
 class ModesResult:
     """Eigenvalues and modes of a linear problem nearest a shift.
@@ -162,25 +191,7 @@ class ModesResult:
         ref = comp[int(np.argmax(np.abs(comp)))]
         scale = mag[kmax] * ref / abs(ref)
         per_seg = [w / scale for w in per_seg]
-        xn = chebyshev_lobatto(disc.n)
-        bw = barycentric_weights(disc.n)
-        bounds = [(seg.s0, seg.s1) for seg in disc.problem.segments]
-
-        def w1(s):
-            s = np.atleast_1d(np.asarray(s, dtype=float))
-            out = np.zeros((len(mod.STATES), s.size), dtype=complex)
-            for k, (a, b) in enumerate(bounds):
-                sel = (s >= a) & (s <= b) if k == len(bounds) - 1 else (s >= a) & (s < b)
-                if k == 0:
-                    sel |= s < a
-                if k == len(bounds) - 1:
-                    sel |= s > b
-                if sel.any():
-                    xi = 2.0 * (s[sel] - a) / (b - a) - 1.0
-                    out[:, sel] = per_seg[k] @ interpolation_matrix(xn, bw, xi).T
-            return out
-
-        return w1
+        return nodal_function(disc, per_seg)
 
     def displacement(self, j: int, s: np.ndarray) -> np.ndarray:
         """(δx, δy) or (δx, δy, δz) of mode j at s [m], shape (dim, M) complex (linearised positions)."""
