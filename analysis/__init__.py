@@ -18,7 +18,8 @@ the names listed in :data:`__all__`.  Stages of an analysis, each a module:
 4. analyse: statics (:func:`solve_scene` -> :class:`SceneSolution`),
    continuation in a scene value (:func:`run_continuation` ->
    :class:`SceneBranch`), natural modes and stability (:func:`scene_modes` ->
-   :class:`SceneModes`, :func:`trace_scene` -> :class:`SceneTrace`);
+   :class:`SceneModes`, :func:`trace_scene` -> :class:`SceneTrace`), the linear response
+   to a regular wave (:func:`wave_response` -> :class:`SceneWaveResponse`);
 5. report: profiles and summaries (:mod:`analysis.quantities`), printed text
    (:mod:`analysis.summaries`), files (:mod:`analysis.output`; JSON through
    :mod:`analysis.jsonio`);
@@ -71,6 +72,7 @@ _API = {
     "linear_problem": "linearise", "dynamic_module": "linearise",
     "scene_modes": "modes", "SceneModes": "modes", "ModeInfo": "modes", "ModesStatus": "modes",
     "trace_scene": "modes", "SceneTrace": "modes", "vary_path": "modes",
+    "wave_response": "response", "SceneWaveResponse": "response",
     "simulate_scene": "simulation", "SceneSimulation": "simulation", "simulation_settings": "simulation",
     "SimulationSettings": "simulation", "dynamic_setup": "simulation", "DynamicSetup": "simulation",
     "end_motion": "motions", "EndMotion": "motions", "motion_spec": "motions",
