@@ -414,6 +414,8 @@ def register_cases() -> None:
     waves_rao.register_cases()
     from . import waves_time
     waves_time.register_cases()
+    from . import waves_linear
+    waves_linear.register_cases()
 
 
 register_cases()
