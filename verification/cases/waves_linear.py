@@ -23,15 +23,15 @@ Why this scene (the numbers from ``riser modes scenes/top_tensioned_small_wave.t
 * the structural damping c_t = 21.4 N s/m^2 (``[segments.damping]``) makes every transverse mode
   decay at Re lambda = -0.0499 1/s (the modes' table: -4.9937e-2 for all 14, the mass-proportional
   damping of derivation/damping.py over m + m_a, lowered by 1e-3 by the rotary inertia): the
-  transient the ramp (three periods, 30.6 s) leaves has decayed by exp(-0.0499 x 178) = 1.4e-4
+  transient the ramp (three periods, 30.6 s) leaves has decayed by exp(-0.0499 x 178.8) = 1.3e-4
   at the start of the fit window (t >= 209.4 s);
 * the period 10.2 s (omega = 0.616 rad/s) lies midway in frequency between the 3rd and the 4th
   natural frequencies (0.528 and 0.706 rad/s: periods 11.89 s and 8.89 s), 0.088 rad/s = 1.8 decay
   rates from each: the farthest a wave can be from resonance on this riser (its modes are 0.18 rad/s
   apart), so the response is a sum of several modes with none dominant.
 * the vertical top-tensioned riser of the brief is tilted by 0.24 deg: exactly vertical (x = 0
-  along the riser) ``riser simulate`` stops in its first steps (Newton's scaled step on x rows
-  without a scale of their own), which this case does not mend.
+  along the riser) ``riser simulate`` stops in its first steps (Newton's line search, or a singular
+  Jacobian with waves, at a residual of round-off), which this case does not mend.
 
 What else stands in the difference (measured; the records carry them):
 
@@ -68,7 +68,7 @@ from ..registry import Case, Measurement, register
 #: The scene of the case.
 SCENE = Path(__file__).resolve().parents[2] / "scenes" / "top_tensioned_small_wave.toml"
 #: Wave periods at the end of the run over which the steady amplitude is fitted (the transient has
-#: decayed by 1.4e-4 by their start, module docstring; three periods average the integrator's
+#: decayed by 1.3e-4 by their start, module docstring; three periods average the integrator's
 #: step-to-step error).
 FIT_PERIODS = 3
 #: Fractions of the riser's length at which the amplitude is compared (the output point nearest
@@ -221,7 +221,7 @@ def register_cases() -> None:
                          "6.5e-3, 8.3e-4 at dynamics.tol = 1e-4, 1e-5, 1e-6; the run uses 1e-6), the wave's "
                          "nonlinearity at k H = 3.9e-3 (second harmonic and mean recorded, their effect on the "
                          "first harmonic an order k H smaller), the kinematics at the displaced position "
-                         "(k |x1| = 2.5e-5), the transient left in the fit window (1.4e-4 of its size after "
+                         "(k |x1| = 2.5e-5), the transient left in the fit window (1.3e-4 of its size after "
                          "the ramp) and the frequency response's discretisation (1e-11); a missing added-mass "
                          "or Froude-Krylov part of the load, or a damping read differently, moves the amplitude "
                          "by tens of per cent",
