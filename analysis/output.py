@@ -69,6 +69,17 @@ def write_json(obj: Any, path: Path) -> Path:
     return path
 
 
+def write_columns(names, columns, path) -> Path:
+    """A CSV table: a header of ``names``, then one row per index of the equally long ``columns``
+    (10 significant digits, as every CSV output); returns the path."""
+    with open(path, "w", newline="", encoding="utf-8") as fh:
+        writer = csv.writer(fh)
+        writer.writerow(list(names))
+        for row in np.column_stack(list(columns)):
+            writer.writerow([f"{v:.10g}" for v in row])
+    return Path(path)
+
+
 def write_profiles_csv(prof: Mapping[str, np.ndarray], path) -> None:
     """The profiles as CSV: one column per quantity, the unit in the header, e.g. ``T (N)``."""
     names = list(PROFILE_UNITS)
@@ -166,7 +177,7 @@ def write_outputs(solution: SceneSolution, out_dir, plot: bool | None = None,
 def stale_files(out_dir, names=("profiles.csv", "profiles.png", "summary.json", "continuation.csv",
                                 "continuation.png", "continuation.json", "modes.png", "root_loci.png",
                                 "modes.json", "timeseries.nc", "channels.csv", "simulation.png",
-                                "simulation.json")) -> list[Path]:
+                                "simulation.json", "spectra.csv", "spectra.png")) -> list[Path]:
     """The output files of an earlier run already in ``out_dir`` (what a new run there replaces)."""
     out = Path(out_dir)
     return [out / n for n in names if (out / n).is_file()]

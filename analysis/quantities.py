@@ -297,20 +297,15 @@ def lateral_deflection(sp: SceneProblem, sol: CollocationSolution) -> float:
     return float(distance(piece, np.array([s_at]))[0]) if (t is not None and sp.shape.planar) else float(value)
 
 
-def touchdown(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
-    """The touchdown: where the penetration of the seabed vanishes beyond the last contact, or None.
+def touchdown_location(sp: SceneProblem, sol: CollocationSolution) -> tuple[int, float] | None:
+    """(piece, s) of the touchdown: where the penetration of the seabed vanishes beyond the last
+    contact; None without a seabed or without contact.
 
     Contact is y < y_seabed (the linear seabed pushes back only when
     penetrated).  The last collocation point in contact (from the bottom) and
     the next one bracket the root of y(s) - y_seabed on the solution's own
     polynomials, found by :func:`zoom_root` to TOUCHDOWN_XTOL of the riser length
     (far below the solution's accuracy, which the solver's tolerance sets).
-
-    Returns
-    -------
-    dict or None
-        ``s``, ``x``, ``z`` (m), ``T`` (N) at the touchdown and
-        ``max_penetration`` (m, the deepest point, :func:`extreme`).
     """
     scene = sp.scene
     y_b = scene.environment.y_seabed
@@ -327,13 +322,28 @@ def touchdown(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
     if last is None:
         return None
     piece, pts, depth, i = last
-    L = scene.length
     if i + 1 < len(pts):
         height = lambda x: np.asarray(sol.on_segment(piece, x), dtype=float)[iy] - y_b  # noqa: E731
-        s_td = zoom_root(height, float(pts[i]), float(pts[i + 1]), TOUCHDOWN_XTOL * L) if depth[i + 1] > 0.0 \
-            else float(pts[i + 1])
+        s_td = zoom_root(height, float(pts[i]), float(pts[i + 1]), TOUCHDOWN_XTOL * scene.length) \
+            if depth[i + 1] > 0.0 else float(pts[i + 1])
     else:
         s_td = float(pts[i])
+    return piece, float(s_td)
+
+
+def touchdown(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
+    """The touchdown (:func:`touchdown_location`), or None.
+
+    Returns
+    -------
+    dict or None
+        ``s``, ``x``, ``z`` (m), ``T`` (N) at the touchdown and
+        ``max_penetration`` (m, the deepest point, :func:`extreme`).
+    """
+    where = touchdown_location(sp, sol)
+    if where is None:
+        return None
+    piece, s_td = where
     w = np.asarray(sol.on_segment(piece, np.array([s_td])), dtype=float)
     q = quantities(sp, w, np.array([s_td]), piece)
     deepest = extreme(sp, sol, "penetration")

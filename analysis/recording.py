@@ -17,6 +17,9 @@ from typing import Callable, Sequence
 
 import numpy as np
 
+from .sea_surface import ELEVATION, HANGOFF_CHANNEL, HANGOFF_ELEVATION
+from .touchdown_series import TOUCHDOWN_CURVATURE, TOUCHDOWN_S, TOUCHDOWN_VARIABLES
+
 #: Quantities whose envelopes along s and extremes over (s, t) are kept.
 TRACKED = ("T", "curvature", "bending_moment")
 #: Shapes kept for the snapshots panel.
@@ -35,7 +38,11 @@ class Recording:
         Output times, s.
     channels : dict name -> ndarray (K,)
         ``top_T_N``, ``bottom_T_N``, ``top_x_m``, ``top_y_m``, ``top_z_m`` and
-        ``curvature_at_<s>m_per_m`` for each requested point.
+        ``curvature_at_<s>m_per_m`` for each requested point; with waves ``hangoff_eta_m`` (the
+        ramped wave elevation over the top end's plan position, :mod:`analysis.sea_surface`); with an
+        elastic seabed ``touchdown_s_m`` and ``touchdown_curvature_per_m`` (the touchdown on the
+        state's polynomial and the curvature there, NaN while nothing touches down:
+        :mod:`analysis.touchdown_series`).
     static : dict name -> ndarray (P,)
         The tracked quantities and x, y, z at t = 0 (the static state).
     envelope_min, envelope_max : dict name -> ndarray (P,)
@@ -109,11 +116,19 @@ class Recorder:
         Also keep every state and quantity at every output time in memory.
     sink : callable (t, w, quantities), optional
         Receives every output (the netCDF writer).
+    sea : callable (t, x (P,), z (P,)) -> eta (P,), optional
+        The sea surface (:func:`analysis.sea_surface.surface_elevation`): its elevation over the
+        points' instantaneous plan positions joins the quantities (``eta``, and ``eta_hangoff``
+        over the last point, the top end) and the channels.
+    touchdown : callable (t, w, v) -> (s, curvature) or None, optional
+        The touchdown reader (:func:`analysis.touchdown_series.touchdown_reader`).
     """
 
     def __init__(self, quantities: Callable, s: np.ndarray, curvature_at: Sequence[float] = (),
-                 snapshot_times: Sequence[float] = (), keep: bool = True, sink: Callable | None = None):
+                 snapshot_times: Sequence[float] = (), keep: bool = True, sink: Callable | None = None,
+                 sea: Callable | None = None, touchdown: Callable | None = None):
         self._quantities, self.s = quantities, np.asarray(s, dtype=float)
+        self._sea, self._touchdown = sea, touchdown
         self._curvature_points = [(float(x), int(np.argmin(np.abs(self.s - x)))) for x in curvature_at]
         self._snapshot_times = sorted(float(x) for x in snapshot_times)
         self.keep, self.sink = keep, sink
@@ -189,6 +204,7 @@ class Recorder:
         row = {"top_T_N": T[-1], "bottom_T_N": T[0], "top_x_m": x[-1], "top_y_m": y[-1], "top_z_m": z[-1]}
         for at, j in self._curvature_points:
             row[f"curvature_at_{at:g}m_per_m"] = q["curvature"][j]
+        q = {**q, **self._beside(t, w, v, q, row)}
         for k, value in row.items():
             self.channels.setdefault(k, array.array("d")).append(float(value))
         self._track(t, q)
@@ -202,6 +218,22 @@ class Recorder:
             for k, value in q.items():
                 if k != "s":
                     self.history.setdefault(k, []).append(np.array(value, dtype=float))
+
+    def _beside(self, t: float, w: np.ndarray, v: np.ndarray, q: dict, row: dict) -> dict:
+        """The wave elevation and the touchdown at an output time: their channels into ``row``,
+        their netCDF quantities returned."""
+        extra = {}
+        if self._sea is not None:
+            eta = np.asarray(self._sea(t, q["x"], q["z"]), dtype=float)
+            extra[ELEVATION], extra[HANGOFF_ELEVATION] = eta, float(eta[-1])
+            row[HANGOFF_CHANNEL] = eta[-1]
+        if self._touchdown is not None:
+            found = self._touchdown(t, w, v)
+            values = found if found is not None else (float("nan"), float("nan"))
+            for channel, value in zip((TOUCHDOWN_S, TOUCHDOWN_CURVATURE), values):
+                row[channel] = value
+                extra[TOUCHDOWN_VARIABLES[channel]] = float(value)
+        return extra
 
     def step(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         """One accepted step: only the envelopes and extremes (the peaks between outputs)."""
@@ -219,3 +251,16 @@ class Recorder:
             return None, None
         states = np.array(self.states) if self.states else np.empty((0, n_states, len(self.s)))
         return states, {k: np.array(v) for k, v in self.history.items()}
+
+
+def beside_variables(scene, touchdown: bool) -> dict[str, dict]:
+    """The netCDF variables recorded beside the states and quantities
+    (:class:`analysis.timeseries_file.TimeSeriesFile`'s ``extra``): the wave elevation when the
+    scene has waves, the touchdown's series when ``touchdown`` (a touchdown reader runs)."""
+    from .sea_surface import elevation_variables
+    from .touchdown_series import touchdown_variables
+
+    out = dict(elevation_variables(scene) or {})
+    if touchdown:
+        out.update(touchdown_variables())
+    return out

@@ -47,13 +47,15 @@ from .messages import SceneError
 from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_plane, turned_angles
 from .jsonio import to_json
 from .quantities import quantities
-from .recording import SNAPSHOTS, Recorder, Recording
+from .recording import SNAPSHOTS, Recorder, Recording, beside_variables
 from .scene import Scene
+from .sea_surface import surface_elevation
 from .setup import surface_pieces
 from .shape import principal_psi
 from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
+from .touchdown_series import touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
@@ -797,12 +799,15 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
             "top_velocity_prescribed": fixed_ends(setup.scene, module) == ["a", "b"],
             "settings": dataclasses.asdict(settings)}
     disc_s = setup.discretisation.s
+    sea, touchdown = surface_elevation(scene), touchdown_reader(setup)   # written beside the response
     sink = None
     if stream_to is not None:
-        sink = TimeSeriesFile(Path(stream_to), module, disc_s, _file_attributes(scene, info))
+        sink = TimeSeriesFile(Path(stream_to), module, disc_s, _file_attributes(scene, info),
+                              beside_variables(scene, touchdown is not None))
         info["timeseries_file"] = str(stream_to)
     recorder = Recorder(setup.quantities, disc_s, scene.dynamics.curvature_at,
-                        np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink)
+                        np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink, sea=sea,
+                        touchdown=touchdown)
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
                            rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,

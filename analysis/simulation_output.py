@@ -15,7 +15,6 @@ every accepted step and output time (:mod:`analysis.recording`).  Units SI.
 """
 from __future__ import annotations
 
-import csv
 import math
 from pathlib import Path
 
@@ -24,7 +23,8 @@ import numpy as np
 from derivation.features import feature_words
 
 from .motions import motion_spec
-from .output import write_json
+from .output import write_columns, write_json
+from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, write_spectra
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import SceneSimulation, prescribed_end_position, static_end_positions
 
@@ -107,6 +107,8 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "extremes_sampled": "at the collocation points, at every accepted step and output time",
         "output_points": int(len(sim.s)), "output_times": int(len(sim.times)),
         "timeseries_file": sim.info.get("timeseries_file"),
+        "statistics": response_statistics(sim),
+        "spectra": spectra_summary(response_spectra(sim)),
     })
     drift = top_position_drift(sim)
     out["warnings"] = simulation_warnings(sim)
@@ -179,21 +181,45 @@ def format_simulation_summary(summary: dict) -> str:
         e = summary.get(key)
         if e is not None:
             lines.append(f"  {label:<22} {e['min']:.6g} .. {e['max']:.6g} N (static {e['static']:.6g} N)")
+    lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
     for w in summary.get("warnings", []):
         lines.append(f"  warning: {w}")
     return "\n".join(lines) + "\n"
 
 
+#: The statistics printed: summary key, label, unit, scale of the printed value.
+_STATISTICS_LINES = (("top_T_N", "top tension", "kN", 1e-3),
+                     ("touchdown_curvature_per_m", "touchdown curvature", "1/m", 1.0),
+                     ("hangoff_eta_m", "hang-off elevation", "m", 1.0))
+
+
+def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
+    """The post-ramp statistics and the spectra's settings as lines of the printed summary."""
+    if not stats:
+        return []
+    lines = [f"  from t = {stats['start_s']:.4g} s to {stats['end_s']:.4g} s ({stats['samples']} outputs; the ramp "
+             f"left out):", f"    {'':<28}" + "".join(f"{k:>12}" for k in ("mean", "std", "min", "max"))]
+    for key, label, unit, scale in _STATISTICS_LINES:
+        e = stats.get(key)
+        if e is None:
+            continue
+        missing = f" ({e['missing']} outputs without a touchdown)" if e["missing"] else ""
+        lines.append(f"    {label + ' [' + unit + ']':<28}" + "".join(f"{e[k] * scale:>12.6g}" for k in
+                                                                       ("mean", "std", "min", "max")) + missing)
+    if spectra:
+        lines.append(f"  spectra ({spectra['file']}): Welch, Hann segments of {spectra['segment_s']:.4g} s, "
+                     f"{spectra['overlap_fraction']:.0%} overlap, {spectra['segments']} segments, resolution "
+                     f"{spectra['resolution_Hz']:.3g} Hz")
+        eta, target = spectra.get("hangoff_eta"), spectra.get("target")
+        if eta is not None and target is not None:
+            lines.append(f"    hang-off elevation: m0 = {eta['m0_m2']:.4g} m^2 (the {target['kind']} sea's "
+                         f"{target['m0_m2']:.4g} m^2), peak at {eta['peak_Hz']:.4g} Hz")
+    return lines
+
+
 def write_channels(sim: SceneSimulation, path: Path) -> Path:
     """channels.csv: t and every channel of the recording, one row per output time."""
-    names = ["t_s", *sim.record.channels]
-    table = np.column_stack([sim.times, *sim.record.channels.values()])
-    with open(path, "w", newline="", encoding="utf-8") as fh:
-        writer = csv.writer(fh)
-        writer.writerow(names)
-        for row in table:
-            writer.writerow([f"{v:.10g}" for v in row])
-    return path
+    return write_columns(["t_s", *sim.record.channels], [sim.times, *sim.record.channels.values()], path)
 
 
 def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
@@ -259,18 +285,25 @@ def write_simulation(sim: SceneSimulation, out_dir, plot: bool = True) -> list[P
         elif sim.states is not None:
             written.append(write_timeseries(sim, out / "timeseries.nc"))
         written.append(write_channels(sim, out / "channels.csv"))
+        spectra = response_spectra(sim)
+        if spectra is not None:
+            written.append(write_spectra(spectra, out / "spectra.csv"))
         if plot:
             written.append(plot_simulation(sim, out / "simulation.png"))
+            if spectra is not None:
+                written.append(plot_spectra(sim, spectra, out / "spectra.png"))
     written.append(write_json(simulation_summary(sim), out / "simulation.json"))
     return written
 
 
 def write_timeseries(sim: SceneSimulation, path: Path) -> Path:
     """timeseries.nc of a run kept in memory (the same file a streamed run writes as it goes)."""
+    from .recording import beside_variables
     from .simulation import _file_attributes
     from .timeseries_file import TimeSeriesFile
 
-    sink = TimeSeriesFile(path, sim.module, sim.s, _file_attributes(sim.scene, sim.info))
+    extra = beside_variables(sim.scene, "touchdown_s" in sim.history)
+    sink = TimeSeriesFile(path, sim.module, sim.s, _file_attributes(sim.scene, sim.info), extra)
     for k, t in enumerate(sim.times):
         sink(t, sim.states[k], {name: values[k] for name, values in sim.history.items()})
     return sink.close()

@@ -27,9 +27,14 @@ class TimeSeriesFile:
     s : ndarray, shape (P,)
     attrs : dict
         Global attributes (strings).
+    extra : dict, optional
+        Further variables the quantities carry, name -> {"dims": ("time", "point") or ("time",),
+        "units", "long_name", other attributes}: the wave elevation
+        (:func:`analysis.sea_surface.elevation_variables`), the touchdown
+        (:func:`analysis.touchdown_series.touchdown_variables`).
     """
 
-    def __init__(self, path: Path, module, s: np.ndarray, attrs: dict):
+    def __init__(self, path: Path, module, s: np.ndarray, attrs: dict, extra: dict | None = None):
         import netCDF4  # only runs that write the file pay its import
 
         self.path = Path(path)
@@ -55,6 +60,15 @@ class TimeSeriesFile:
             var = nc.createVariable(name, "f8", ("time", "point"), zlib=True, complevel=1)
             var.units = QUANTITY_UNITS[name]
             var.coordinates = "s"
+        self._extra = list(extra or {})
+        for name, spec in (extra or {}).items():
+            dims = tuple(spec["dims"])
+            var = nc.createVariable(name, "f8", dims, zlib=True, complevel=1)
+            for key, value in spec.items():
+                if key != "dims":
+                    var.setncattr(key, value if isinstance(value, (int, float)) else str(value))
+            if "point" in dims:
+                var.coordinates = "s"
         for key, value in attrs.items():
             nc.setncattr(key, str(value))
         self._k = 0
@@ -68,8 +82,12 @@ class TimeSeriesFile:
         for name in self._quantities:
             if name in quantities:
                 nc[name][k, :] = np.asarray(quantities[name], dtype=float)
+        for name in self._extra:
+            if name in quantities:
+                nc[name][k, ...] = np.asarray(quantities[name], dtype=float)
         self._k += 1
 
     def close(self) -> Path:
         self._nc.close()
         return self.path
+

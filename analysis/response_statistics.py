@@ -1,0 +1,257 @@
+"""The response a riser engineer reads from a run: statistics and spectra over the post-ramp window.
+
+* :func:`response_window`: the output times the statistics and spectra use: from the end of
+  the start-up transient t_0 (:func:`analysis.sea_surface.response_start`: the longest ramp of
+  the waves and of the ends' motions) to the last output time reached at the output interval
+  (a last, shorter interval up to the duration is dropped, so the samples are equally spaced);
+* :func:`response_statistics`: max, min, mean and standard deviation (numpy's, ddof = 0) over
+  the window of the top tension, of the touchdown's curvature (on the state's polynomial at the
+  instantaneous touchdown, :mod:`analysis.touchdown_series`; output times without a touchdown
+  are left out and counted) and, with waves, of the elevation over the hang-off;
+* :func:`response_spectra`: one-sided power spectral densities (per Hz) of the top tension and
+  of the elevation over the hang-off by Welch's method (:func:`scipy.signal.welch`) with the
+  settings of :func:`welch_settings`: Hann windows of 2 n / (K + 1) samples for K =
+  :data:`WELCH_SEGMENTS` half-overlapping segments over the window's n samples (at least
+  :data:`MIN_SEGMENT_SAMPLES`, at most n), each segment's mean removed; with the target
+  spectrum of the sea: JONSWAP in Hz, S_f(f) = 2 pi S(2 pi f) over the components' band (zero
+  outside it, where no component is), or a regular wave's line, variance H^2/8 at 1/T;
+* :func:`write_spectra` (``spectra.csv``) and :func:`plot_spectra` (``spectra.png``).
+
+Units SI; frequencies in Hz.
+"""
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+
+from .output import write_columns
+from .sea_surface import HANGOFF_CHANNEL, response_start
+from .touchdown_series import TOUCHDOWN_CURVATURE
+
+#: Half-overlapping Welch segments over the window: 7 (the record split in 4, overlapping by half)
+#: trades resolution (1 / (segment length)) for the estimate's scatter (about 1/sqrt(7 * 0.9) of it
+#: per bin for Hann at 50 %, against 1 for a single periodogram).
+WELCH_SEGMENTS = 7
+#: The shortest Welch segment (samples): below it the window leaves a handful of bins.
+MIN_SEGMENT_SAMPLES = 16
+#: Fewer window samples than this: no spectra (nothing to resolve).
+MIN_SPECTRUM_SAMPLES = 8
+#: An output time within this fraction of the output interval of t_0 counts as at t_0 (the output
+#: times are 0, dt, 2 dt, ... in floating point: 60 * 0.1 = 6.000000000000001).
+TIME_SLACK = 1e-9
+
+
+def response_window(times: np.ndarray, interval: float, start: float) -> np.ndarray:
+    """Indices (n,) of the output times ``times`` (K,) in the window: t >= ``start`` (s) and on the
+    grid of the output ``interval`` (s) from the first of them (module docstring)."""
+    times = np.asarray(times, dtype=float)
+    chosen = np.flatnonzero(times >= start - TIME_SLACK * interval)
+    if not chosen.size:
+        return chosen
+    steps = (times[chosen] - times[chosen[0]]) / interval
+    return chosen[np.abs(steps - np.round(steps)) < 1e-6]
+
+
+def welch_settings(samples: int, interval: float) -> dict:
+    """The Welch settings for ``samples`` equally spaced values ``interval`` (s) apart: segment
+    and overlap in samples and seconds, the window, the number of segments averaged, the
+    frequency resolution (Hz) and the samples used (Welch leaves out a tail shorter than a step)."""
+    segment = min(samples, max(MIN_SEGMENT_SAMPLES, 2 * samples // (WELCH_SEGMENTS + 1)))
+    overlap = segment // 2
+    count = (samples - segment) // (segment - overlap) + 1
+    return {"window": "hann", "segment_samples": segment, "segment_s": segment * interval,
+            "overlap_samples": overlap, "overlap_fraction": overlap / segment, "segments": count,
+            "detrend": "each segment's mean removed", "scaling": "one-sided power spectral density per Hz",
+            "sample_interval_s": interval, "resolution_Hz": 1.0 / (segment * interval),
+            "samples_used": (count - 1) * (segment - overlap) + segment}
+
+
+def welch(values: np.ndarray, settings: dict) -> tuple[np.ndarray, np.ndarray]:
+    """(f (Hz, (M,)), one-sided PSD (M,), unit^2/Hz) of ``values`` by :func:`scipy.signal.welch`
+    with ``settings`` (:func:`welch_settings`)."""
+    from scipy import signal
+
+    return signal.welch(np.asarray(values, dtype=float), fs=1.0 / settings["sample_interval_s"],
+                        window=settings["window"], nperseg=settings["segment_samples"],
+                        noverlap=settings["overlap_samples"], detrend="constant", scaling="density")
+
+
+def series_statistics(values: np.ndarray) -> dict | None:
+    """max, min, mean, std (ddof = 0) of ``values`` leaving NaNs out, with the count of each; None
+    when all are NaN."""
+    values = np.asarray(values, dtype=float)
+    finite = values[np.isfinite(values)]
+    if not finite.size:
+        return None
+    return {"max": float(np.max(finite)), "min": float(np.min(finite)), "mean": float(np.mean(finite)),
+            "std": float(np.std(finite)), "samples": int(finite.size), "missing": int(values.size - finite.size)}
+
+
+#: The statistics' series: channel -> (summary key, what it is).
+STATISTICS = {"top_T_N": ("top_T_N", "effective tension at the top end"),
+              TOUCHDOWN_CURVATURE: ("touchdown_curvature_per_m",
+                                    "curvature at the instantaneous touchdown, on the state's polynomial"),
+              HANGOFF_CHANNEL: ("hangoff_eta_m", "wave elevation over the hang-off's plan position")}
+
+
+def _window(sim) -> tuple[np.ndarray, float] | None:
+    if sim.record is None or not len(sim.times):
+        return None
+    start = response_start(sim.scene)
+    return response_window(sim.times, sim.settings.output_interval, start), start
+
+
+def response_statistics(sim) -> dict | None:
+    """The statistics of a :class:`analysis.simulation.SceneSimulation` over its post-ramp window
+    (module docstring): {"start_s", "end_s", "samples", "excluded", <series>: {max, min, mean, std,
+    samples, missing} or None}; None when the run has no output in the window."""
+    found = _window(sim)
+    if found is None or not found[0].size:
+        return None
+    chosen, start = found
+    times = sim.times[chosen]
+    out = {"start_s": float(times[0]), "end_s": float(times[-1]), "samples": int(chosen.size),
+           "excluded": f"the start-up transient before t = {start:g} s (the longest ramp of the waves and the "
+                       f"end motions)", "std": "population standard deviation (ddof = 0) of the output samples"}
+    for channel, (key, _) in STATISTICS.items():
+        series = sim.record.channels.get(channel)
+        if series is not None:
+            out[key] = series_statistics(series[chosen])
+    return out
+
+
+def target_spectrum(scene, f: np.ndarray) -> np.ndarray | None:
+    """The sea's elevation spectrum S_f(f) (m^2/Hz, (M,)) at ``f`` (Hz): JONSWAP as 2 pi S(2 pi f)
+    inside the components' band and 0 outside; None for a regular wave (a line: :func:`target_line`)
+    or without waves."""
+    from .waves import jonswap
+
+    waves = scene.environment.waves
+    if waves is None or waves.kind != "irregular":
+        return None
+    omega = 2.0 * math.pi * np.asarray(f, dtype=float)
+    lo, hi = waves.band
+    inside = (omega >= lo) & (omega <= hi)
+    out = np.zeros(omega.shape)
+    out[inside] = 2.0 * math.pi * jonswap(omega[inside], waves.Hs, waves.Tp, waves.gamma)
+    return out
+
+
+def target_line(scene) -> dict | None:
+    """A regular wave's line: {"frequency_Hz": 1/T, "variance_m2": H^2/8}; None otherwise."""
+    waves = scene.environment.waves
+    if waves is None or waves.kind != "regular":
+        return None
+    return {"frequency_Hz": 1.0 / waves.period, "variance_m2": waves.height ** 2 / 8.0}
+
+
+def _band_summary(f: np.ndarray, psd: np.ndarray, unit: str) -> dict:
+    """m0 = sum(PSD) df (the spectrum's integral on Welch's grid: the segments' mean windowed
+    variance), the peak frequency and density."""
+    df = float(f[1] - f[0]) if f.size > 1 else 0.0
+    k = int(np.argmax(psd))
+    return {f"m0_{unit}2": float(np.sum(psd) * df), "peak_Hz": float(f[k]), f"peak_{unit}2_per_Hz": float(psd[k])}
+
+
+def response_spectra(sim) -> dict | None:
+    """Welch spectra of the top tension and (with waves) of the hang-off elevation over the post-ramp
+    window, with the target spectrum (module docstring): {"settings", "start_s", "f_Hz", "top_T_N2_per_Hz",
+    ["hangoff_eta_m2_per_Hz", "target_eta_m2_per_Hz" (irregular)], "summary"}; None with fewer than
+    :data:`MIN_SPECTRUM_SAMPLES` samples in the window."""
+    found = _window(sim)
+    if found is None or found[0].size < MIN_SPECTRUM_SAMPLES:
+        return None
+    chosen, _ = found
+    settings = welch_settings(int(chosen.size), sim.settings.output_interval)
+    f, top = welch(sim.record.channels["top_T_N"][chosen], settings)
+    out = {"settings": settings, "start_s": float(sim.times[chosen[0]]), "f_Hz": f, "top_T_N2_per_Hz": top}
+    summary = {"top_T": _band_summary(f, top, "N")}
+    eta = sim.record.channels.get(HANGOFF_CHANNEL)
+    if eta is not None:
+        _, psd = welch(eta[chosen], settings)
+        out["hangoff_eta_m2_per_Hz"] = psd
+        summary["hangoff_eta"] = _band_summary(f, psd, "m")
+        summary["hangoff_eta"]["Hs_m"] = 4.0 * math.sqrt(summary["hangoff_eta"]["m0_m2"])
+        target = target_spectrum(sim.scene, f)
+        if target is not None:
+            out["target_eta_m2_per_Hz"] = target
+            summary["target"] = _target_summary(sim.scene)
+        line = target_line(sim.scene)
+        if line is not None:
+            summary["target"] = {"kind": "regular", "frequency_Hz": line["frequency_Hz"], "m0_m2": line["variance_m2"],
+                                 "height_m": sim.scene.environment.waves.height}
+    out["summary"] = summary
+    return out
+
+
+def _target_summary(scene) -> dict:
+    """The irregular sea's target: its components' m0 (sum a_i^2 / 2) and H_s = 4 sqrt(m0)."""
+    from .waves import wave_components
+
+    sea = wave_components(scene)
+    m0 = float(np.sum(sea.amplitude ** 2) / 2.0)
+    waves = scene.environment.waves
+    return {"kind": "jonswap", "m0_m2": m0, "Hs_m": 4.0 * math.sqrt(m0), "peak_Hz": 1.0 / waves.Tp,
+            "band_Hz": [waves.band[0] / (2.0 * math.pi), waves.band[1] / (2.0 * math.pi)]}
+
+
+def spectra_summary(spectra: dict | None) -> dict | None:
+    """What the run's summary (--json) says of the spectra: the settings, the window's start, m0
+    and the peaks, the target; the arrays are in spectra.csv."""
+    if spectra is None:
+        return None
+    return {"file": "spectra.csv", "start_s": spectra["start_s"], "method": "scipy.signal.welch",
+            **spectra["settings"], **spectra["summary"]}
+
+
+#: spectra.csv's columns, in order: key of :func:`response_spectra` (each written when present).
+SPECTRA_COLUMNS = ("f_Hz", "top_T_N2_per_Hz", "hangoff_eta_m2_per_Hz", "target_eta_m2_per_Hz")
+
+
+def write_spectra(spectra: dict, path: Path) -> Path:
+    """spectra.csv: one row per Welch frequency, the columns of :data:`SPECTRA_COLUMNS` present."""
+    names = [c for c in SPECTRA_COLUMNS if c in spectra]
+    return write_columns(names, [spectra[c] for c in names], path)
+
+
+def plot_spectra(sim, spectra: dict, path: Path) -> Path:
+    """spectra.png: the top tension's Welch spectrum and, with waves, the hang-off elevation's beside
+    the target (object-oriented matplotlib, as simulation.png)."""
+    from matplotlib.backends.backend_agg import FigureCanvasAgg
+    from matplotlib.figure import Figure
+
+    f = spectra["f_Hz"]
+    waves = "hangoff_eta_m2_per_Hz" in spectra
+    fig = Figure(figsize=(11, 4.5), layout="constrained")
+    FigureCanvasAgg(fig)
+    axes = np.atleast_1d(fig.subplots(1, 2 if waves else 1))
+    s = spectra["settings"]
+    about = (f"Welch: Hann, {s['segment_s']:.4g} s segments, {s['overlap_fraction']:.0%} overlap, "
+             f"{s['segments']} segments, df = {s['resolution_Hz']:.3g} Hz, from t = {spectra['start_s']:.4g} s")
+    ax = axes[0]
+    ax.semilogy(f[1:], spectra["top_T_N2_per_Hz"][1:] / 1e6, label="top tension")
+    ax.set_xlabel("f [Hz]")
+    ax.set_ylabel("PSD [kN^2/Hz]")
+    ax.set_title("top tension")
+    ax.legend()
+    if waves:
+        ax = axes[1]
+        ax.semilogy(f[1:], spectra["hangoff_eta_m2_per_Hz"][1:], label="elevation at the hang-off (Welch)")
+        if "target_eta_m2_per_Hz" in spectra:
+            inside = spectra["target_eta_m2_per_Hz"] > 0.0
+            ax.semilogy(f[inside], spectra["target_eta_m2_per_Hz"][inside], "k--", lw=0.9, label="JONSWAP target")
+        line = target_line(sim.scene)
+        if line is not None:
+            # a line spectrum drawn as its variance spread over one Welch bin
+            ax.semilogy([line["frequency_Hz"]] * 2, [1e-6 * line["variance_m2"] / s["resolution_Hz"],
+                                                     line["variance_m2"] / s["resolution_Hz"]], "k--", lw=0.9,
+                        label="regular wave: H^2/8 over one bin")
+        ax.set_xlabel("f [Hz]")
+        ax.set_ylabel("PSD [m^2/Hz]")
+        ax.set_title("wave elevation at the hang-off")
+        ax.legend(fontsize=8)
+    fig.suptitle(f"{sim.scene.name}: {about}", fontsize=9)
+    fig.savefig(path, dpi=110)
+    return path

@@ -1,0 +1,72 @@
+"""The touchdown of a time-domain run at every output time: where it is and the curvature there.
+
+The touchdown moves with the riser.  At each output time the state's collocation polynomial
+u(s) (:meth:`solvers.dynamics.step.StepDiscretization.solution_at`: the states at the points
+and their slopes w_s = f + A w_t, so the polynomial of the step itself) is searched for the
+touchdown as the statics search theirs (:func:`analysis.quantities.touchdown_location`: the
+root of y(s) - y_seabed beyond the last contact, on the polynomials, to 1e-12 of the length),
+and the curvature is read there from the polynomial, not from the nearest output point:
+|(Omega_xi, Omega_eta)| of u(s_td) for a riser with bending stiffness, |zeta_s| from the
+polynomial's slope u'(s_td) for a cable (II.104, II.105).  Units SI.
+"""
+from __future__ import annotations
+
+from typing import Callable
+
+import numpy as np
+
+from solvers.collocation.tableau import lagrange_basis
+
+from .quantities import quantities, touchdown_location
+
+#: The recording's channels of the touchdown (channels.csv): its arc length and its curvature.
+TOUCHDOWN_S, TOUCHDOWN_CURVATURE = "touchdown_s_m", "touchdown_curvature_per_m"
+#: Their netCDF variables (time series in timeseries.nc), by channel.
+TOUCHDOWN_VARIABLES = {TOUCHDOWN_S: "touchdown_s", TOUCHDOWN_CURVATURE: "touchdown_curvature"}
+
+
+def polynomial_slope(sol, piece: int, s: np.ndarray) -> np.ndarray:
+    """u'(s) (N, M) of the collocation polynomial ``sol`` (a
+    :class:`solvers.collocation.CollocationSolution`) on its segment ``piece`` at ``s`` (M,):
+    sum_l L_l(tau) F_l on the interval holding s (the derivative of Y_1 + h sum_l int L_l F_l)."""
+    s = np.atleast_1d(np.asarray(s, dtype=float))
+    sl = sol.interval_slices[piece]
+    i = np.clip(np.searchsorted(sol.left[sl], s, side="right") - 1, 0, sl.stop - sl.start - 1) + sl.start
+    tau = (s - sol.left[i]) / sol.h[i]
+    basis = lagrange_basis(sol.tableau.c, tau)                                   # (K, M)
+    return np.einsum("lm,nml->nm", basis, sol.F[:, i, :])
+
+
+def touchdown_reader(setup) -> Callable[[float, np.ndarray, np.ndarray], tuple[float, float] | None] | None:
+    """(t, w (N, P), v (N, P)) -> (s_td (m), curvature there (rad/m)) or None when nothing touches
+    down, for a :class:`analysis.simulation.DynamicSetup`; None when the scene has no elastic seabed."""
+    sp = setup.quantities_setup
+    env = sp.scene.environment
+    if env.y_seabed is None or env.seabed_stiffness is None:
+        return None
+    disc = setup.discretisation
+    cable = "Q_xi" not in setup.module.STATE_INDEX
+
+    def read(t: float, w: np.ndarray, v: np.ndarray) -> tuple[float, float] | None:
+        sol = disc.solution_at(t, w, v)
+        where = touchdown_location(sp, sol)
+        if where is None:
+            return None
+        piece, s_td = where
+        at = np.array([s_td])
+        u = np.asarray(sol.on_segment(piece, at), dtype=float)
+        slopes = polynomial_slope(sol, piece, at) if cable else None
+        return s_td, float(quantities(sp, u, at, piece, slopes=slopes)["curvature"][0])
+
+    return read
+
+
+def touchdown_variables() -> dict[str, dict]:
+    """The netCDF variables of the touchdown's time series (for
+    :class:`analysis.timeseries_file.TimeSeriesFile`'s ``extra``)."""
+    how = ("on the state's collocation polynomial at each output time (the root of y - y_seabed beyond the last "
+           "contact), not at an output point; NaN while nothing touches down")
+    return {TOUCHDOWN_VARIABLES[TOUCHDOWN_S]: {"dims": ("time",), "units": "m", "method": how,
+                                               "long_name": "unstretched arc length of the touchdown"},
+            TOUCHDOWN_VARIABLES[TOUCHDOWN_CURVATURE]: {"dims": ("time",), "units": "rad/m", "method": how,
+                                                       "long_name": "curvature at the touchdown"}}
