@@ -11,8 +11,10 @@
 * :func:`response_spectra`: one-sided power spectral densities (per Hz) of the top tension and
   of the elevation over the hang-off by Welch's method (:func:`scipy.signal.welch`) with the
   settings of :func:`welch_settings`: Hann windows of 2 n / (K + 1) samples for K =
-  :data:`WELCH_SEGMENTS` half-overlapping segments over the window's n samples (at least
-  :data:`MIN_SEGMENT_SAMPLES`, at most n), each segment's mean removed; with the target
+  :data:`WELCH_SEGMENTS` half-overlapping segments over the window's n samples, lengthened to
+  hold :data:`PERIODS_PER_SEGMENT` of the scene's slowest period (the wave's T or T_p, the end
+  motions' slowest harmonic) where the window allows (at least :data:`MIN_SEGMENT_SAMPLES`, at
+  most n: a short run gets one segment, a Hann periodogram), each segment's mean removed; with the target
   spectrum of the sea: JONSWAP in Hz, S_f(f) = 2 pi S(2 pi f) over the components' band (zero
   outside it, where no component is), or a regular wave's line, variance H^2/8 at 1/T;
 * :func:`write_spectra` (``spectra.csv``) and :func:`plot_spectra` (``spectra.png``).
@@ -34,6 +36,11 @@ from .touchdown_series import TOUCHDOWN_CURVATURE
 #: trades resolution (1 / (segment length)) for the estimate's scatter (about 1/sqrt(7 * 0.9) of it
 #: per bin for Hann at 50 %, against 1 for a single periodogram).
 WELCH_SEGMENTS = 7
+#: A Welch segment holds at least this many of the scene's slowest periods when the window allows:
+#: a regular wave's line then falls within 1/8 of its frequency of a bin and the Hann window's
+#: weighting of whole periods leaves its variance within a few per cent (1.25 periods per
+#: segment, the 7-segment rule's on a 50 s window of a 10 s wave, measured m0 23 % high).
+PERIODS_PER_SEGMENT = 8
 #: The shortest Welch segment (samples): below it the window leaves a handful of bins.
 MIN_SEGMENT_SAMPLES = 16
 #: Fewer window samples than this: no spectra (nothing to resolve).
@@ -54,11 +61,32 @@ def response_window(times: np.ndarray, interval: float, start: float) -> np.ndar
     return chosen[np.abs(steps - np.round(steps)) < 1e-6]
 
 
-def welch_settings(samples: int, interval: float) -> dict:
-    """The Welch settings for ``samples`` equally spaced values ``interval`` (s) apart: segment
-    and overlap in samples and seconds, the window, the number of segments averaged, the
-    frequency resolution (Hz) and the samples used (Welch leaves out a tail shorter than a step)."""
-    segment = min(samples, max(MIN_SEGMENT_SAMPLES, 2 * samples // (WELCH_SEGMENTS + 1)))
+def slowest_period(scene) -> float | None:
+    """The scene's slowest period (s): the regular wave's T or the sea's T_p, the end motions'
+    slowest harmonic; None when none is given."""
+    from .motions import motion_spec
+
+    periods = []
+    waves = scene.environment.waves
+    if waves is not None:
+        periods.append(waves.period if waves.kind == "regular" else waves.Tp)
+    for end in ("top", "bottom"):
+        spec = motion_spec(scene, end)
+        if spec is not None and spec.slowest_period is not None:
+            periods.append(spec.slowest_period)
+    periods = [p for p in periods if p is not None and math.isfinite(p) and p > 0.0]
+    return max(periods) if periods else None
+
+
+def welch_settings(samples: int, interval: float, period: float | None = None) -> dict:
+    """The Welch settings for ``samples`` equally spaced values ``interval`` (s) apart, a slowest
+    ``period`` (s) to resolve: segment and overlap in samples and seconds, the window, the number
+    of segments averaged, the frequency resolution (Hz) and the samples used (Welch leaves out a
+    tail shorter than a step)."""
+    wanted = 2 * samples // (WELCH_SEGMENTS + 1)
+    if period is not None:
+        wanted = max(wanted, math.ceil(PERIODS_PER_SEGMENT * period / interval))
+    segment = min(samples, max(MIN_SEGMENT_SAMPLES, wanted))
     overlap = segment // 2
     count = (samples - segment) // (segment - overlap) + 1
     return {"window": "hann", "segment_samples": segment, "segment_s": segment * interval,
@@ -164,7 +192,7 @@ def response_spectra(sim) -> dict | None:
     if found is None or found[0].size < MIN_SPECTRUM_SAMPLES:
         return None
     chosen, _ = found
-    settings = welch_settings(int(chosen.size), sim.settings.output_interval)
+    settings = welch_settings(int(chosen.size), sim.settings.output_interval, slowest_period(sim.scene))
     f, top = welch(sim.record.channels["top_T_N"][chosen], settings)
     out = {"settings": settings, "start_s": float(sim.times[chosen[0]]), "f_Hz": f, "top_T_N2_per_Hz": top}
     summary = {"top_T": _band_summary(f, top, "N")}

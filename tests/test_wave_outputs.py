@@ -10,7 +10,7 @@ import pytest
 
 import analysis
 from analysis.motions import ramp
-from analysis.response_statistics import welch_settings
+from analysis.response_statistics import slowest_period, welch_settings
 from verification.builders import sea as B
 
 from examples import SMALL
@@ -87,8 +87,8 @@ def test_the_spectra_file_is_welchs_of_the_written_series(regular):
     stated = analysis.simulation_summary(sim)["spectra"]
     window = channels["t_s"] >= stated["start_s"] - 1e-9
     eta = channels["hangoff_eta_m"][window]
-    settings = welch_settings(eta.size, sim.settings.output_interval)
-    assert {k: stated[k] for k in settings} == settings
+    settings = welch_settings(eta.size, sim.settings.output_interval, slowest_period(sim.scene))
+    assert {k: stated[k] for k in settings} == settings and slowest_period(sim.scene) == 6.0
     f, psd = signal.welch(eta, fs=10.0, window="hann", nperseg=settings["segment_samples"],
                           noverlap=settings["segment_samples"] // 2)
     assert np.allclose(spectra["f_Hz"], f) and stated["resolution_Hz"] == pytest.approx(f[1] - f[0])
