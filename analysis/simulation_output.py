@@ -2,12 +2,15 @@
 
 * :func:`simulation_summary`: the headline numbers of a :class:`~analysis.simulation.SceneSimulation`
   (extremes of effective tension, curvature and bending moment with where and when, the end
-  tensions' ranges, steps, rejected steps, wall time per simulated second, warnings);
+  tensions' ranges, steps, rejected steps, wall time per simulated second, warnings; the post-ramp
+  statistics and the spectra's settings of :mod:`analysis.response_statistics`);
 * :func:`write_simulation`: ``timeseries.nc`` (every state and quantity at every output point
   and time, with units, and the scene as attributes: :mod:`analysis.timeseries_file`), ``channels.csv``
-  (top and bottom tension, top position, curvature at the scene's ``curvature_at`` points),
-  ``simulation.png`` (end tensions against time, envelopes along s, snapshots of the shape)
-  and ``simulation.json`` (the summary);
+  (top and bottom tension, top position, curvature at the scene's ``curvature_at`` points, the
+  hang-off's wave elevation, the touchdown and its curvature), ``spectra.csv`` (Welch spectra of
+  the top tension and the hang-off elevation with the sea's target), ``simulation.png`` (end
+  tensions against time, envelopes along s, snapshots of the shape), ``spectra.png`` and
+  ``simulation.json`` (the summary);
 * :func:`format_simulation_summary`: the summary as text.
 
 Extremes and envelopes are taken at the collocation points (the solution's own nodes in s) at
@@ -273,8 +276,9 @@ def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
 
 
 def write_simulation(sim: SceneSimulation, out_dir, plot: bool = True) -> list[Path]:
-    """timeseries.nc (unless the run streamed it), channels.csv, simulation.png (``plot``) and
-    simulation.json in ``out_dir``."""
+    """timeseries.nc (unless the run streamed it), channels.csv, spectra.csv (when the post-ramp
+    window holds enough outputs), simulation.png and spectra.png (``plot``) and simulation.json in
+    ``out_dir``."""
     out = Path(out_dir)
     out.mkdir(parents=True, exist_ok=True)
     written = []

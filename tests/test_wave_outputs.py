@@ -230,3 +230,23 @@ def test_the_welch_spectrum_of_the_written_jonswap_elevation_integrates_to_m0(tm
     assert std / m0 < 0.02, f"the sampling error {std / m0:.3g} of m0 is not a test at this length"
     print(f"Welch m0 {m0_written:.6g} m^2, components' m0 {m0:.6g} m^2, E[Q] {expected:.6g} m^2, std {std:.3g} m^2")
     assert (tmp_path / "spectra.png").is_file() and np.all(spectra["target_eta_m2_per_Hz"] >= 0.0)
+
+
+def test_the_polynomial_slope_is_the_derivative_of_the_collocation_polynomial():
+    from analysis.touchdown_series import polynomial_slope
+
+    solved = analysis.solve_scene(analysis.parse_scene(SMALL.format(top_y=80.0, top_extra=""), "small.toml"))
+    sol = solved.result.sol
+    lo, hi = sol.segment_bounds(0)
+    s = np.linspace(lo, hi, 41)[1:-1] + 0.37          # off the mesh and the collocation points
+    h = 1e-4
+    fd = (sol.on_segment(0, s + h) - sol.on_segment(0, s - h)) / (2 * h)
+    slope = polynomial_slope(sol, 0, s)
+    scale = np.max(np.abs(slope), axis=1, keepdims=True) + 1e-300
+    # central differences over 1e-4 m of a polynomial on ~5 m intervals: truncation ~1e-9, round-off
+    # ~eps |u| / h ~ 1e-10 of the slopes' scale (a point within h of an interval end takes two pieces)
+    inside = np.all(np.abs(s[:, None] - np.asarray(sol.left)[None, :]) > 2 * h, axis=1)
+    assert np.max(np.abs(fd - slope)[:, inside] / scale) < 1e-6
+    # at the stages the slope is the collocation's F itself (the Lagrange basis is a delta there)
+    stages = sol.left[0] + sol.h[0] * sol.tableau.c
+    assert np.allclose(polynomial_slope(sol, 0, stages), sol.F[:, 0, :], rtol=1e-12, atol=1e-12 * scale)
