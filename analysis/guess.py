@@ -124,7 +124,7 @@ def _piecewise_catenary(scene: Scene, s: np.ndarray, w: np.ndarray, EA: np.ndarr
     scale = max(float(np.mean(np.abs(w))) * L, 1.0)
 
     def shape(params):
-        H = math.exp(params[0]) * scale
+        H = float(np.exp(params[0])) * scale   # inf (not an OverflowError) at a runaway start: that start fails
         V = params[1] * scale + W
         if grounded:
             first = np.argmax(V >= 0.0) if (V >= 0.0).any() else len(V) - 1

@@ -161,3 +161,18 @@ def test_the_piecewise_catenary_guess_is_the_fit_least_squares_finds(name, monke
     with np.errstate(all="ignore"):
         theirs = optimize.least_squares(f, x0, method="lm", xtol=1e-14, ftol=1e-14)
     np.testing.assert_allclose(found.x, theirs.x, rtol=1e-12)
+
+
+def test_a_piecewise_catenary_start_that_runs_away_fails_without_an_overflow():
+    """A slack line lying on the seabed with no horizontal tension (L = span + rise: no catenary
+    has it): Newton's starts of the piecewise cable run to H = e^(>709), which must be a failed start
+    (inf), not an OverflowError out of the guess; the guess then falls back to the straight line."""
+    import analysis
+    from analysis import guess
+
+    from examples import SMALL
+
+    text = SMALL.format(top_y="40.0", top_extra="").replace(
+        "gravity = 9.80665", "gravity = 9.80665\n[environment.seabed]\nstiffness = 1.0e5")
+    est = guess.centreline_estimate.__wrapped__(analysis.parse_scene(text, "slack.toml"))
+    assert est.method == "straight line"
