@@ -73,7 +73,7 @@ class SceneSolution:
 
 
 def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str, dict], None] | None = None,
-                setup: SceneProblem | None = None) -> SceneSolution:
+                setup: SceneProblem | None = None, start: "SceneSolution | None" = None) -> SceneSolution:
     """Build and solve a scene (statics), refreshing the shape-dependent parameters from the solution.
 
     Parameters
@@ -86,6 +86,13 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         ``"setup"`` (variant, guess) and ``"refresh"`` (count and changes).
     setup : SceneProblem, optional
         A prebuilt problem (default :func:`build_problem`).
+    start : SceneSolution, optional
+        A solved neighbouring scene (another value of the same scene's keys) to
+        start from -- natural continuation between load cases, as the sweeps'
+        chains do: its shape sets the shape-dependent loads and is the first
+        guess (:func:`neighbour_guess`).  When it cannot be used (another model)
+        or Newton fails from it, the solve starts from the scene's own guess, as
+        without ``start``.  The solution is the scene's to the tolerance either way.
 
     Returns
     -------
@@ -106,7 +113,18 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         newton_total += int(result.niter)
         return result
 
-    result = counted(solve_static(sp.problem, sp.guess_function(), tol=tol, **opts))
+    result = None
+    neighbour = neighbour_guess(sp, start) if start is not None else None
+    if neighbour is not None:
+        continued, guess, mesh = neighbour
+        result = counted(solve_static(continued.problem, guess, tol=tol, initial_mesh=mesh, **opts))
+        report("neighbour", {"status": result.status, "message": result.message})
+        if result.success:
+            sp = continued
+        else:
+            result = None
+    if result is None:
+        result = counted(solve_static(sp.problem, sp.guess_function(), tol=tol, **opts))
     continuation: list[float] = []
     seabed_continuation: list[float] = []
     if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
@@ -154,6 +172,35 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     out["wall_time_s"] = finished - started
     timings = {"setup": set_up - started, "solve": solved - set_up, "summary": finished - solved}
     return SceneSolution(setup=sp, result=result, refreshes=refreshes, profiles=prof, summary=out, timings=timings)
+
+
+def neighbour_guess(sp: SceneProblem, start: SceneSolution) -> tuple[SceneProblem, Callable, np.ndarray | None] | None:
+    """(problem, first guess) of ``sp`` started from a neighbouring scene's solution; None when it cannot be.
+
+    The neighbour's states are used as they are, as a function of the fraction
+    s / L of the riser's length (so that a changed length still maps end to
+    end); the shape-dependent loads (the current at the riser's elevations, the
+    sea-surface join) are refreshed from the neighbour's shape, which is closer
+    than the scene's estimate.  Only for the same model (the same states).
+
+    Returns
+    -------
+    (SceneProblem, callable s (M,) -> (N, M)) or None
+    """
+    if not start.result.success or tuple(start.setup.module.STATES) != tuple(sp.module.STATES) \
+            or start.setup.module.__name__ != sp.module.__name__:
+        return None
+    ratio = start.setup.scene.length / sp.scene.length
+    sol = start.result.sol
+
+    def guess(s, sol=sol, ratio=ratio):
+        return np.asarray(sol(np.asarray(s, dtype=float) * ratio), dtype=float)
+
+    mesh = np.asarray(start.result.mesh, dtype=float) / ratio if NEIGHBOUR_MESH else None
+    return refresh(sp, guess), guess, mesh
+
+
+NEIGHBOUR_MESH = True
 
 
 def solve_file(path: str | Path, tol: float | None = None,

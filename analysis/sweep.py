@@ -4,9 +4,19 @@ Each case is the base scene with the varied values set (:func:`analysis.sweep_fi
 so every value passes the scene's validation), solved by the same
 :func:`analysis.statics.solve_scene` as ``riser solve``, its outputs the
 continuation's monitored outputs (:func:`analysis.continuation.step_outputs`,
-from the continuous solution).  A case is solved from the scene's own initial
-guess, never from a neighbour's solution, so that its row does not depend on
-which worker took it or in which order.
+from the continuous solution), the profile quantities at the named points (read
+on the solution's polynomials, :meth:`analysis.statics.SceneSolution.at`), and
+for ``"modes"`` / ``"simulate"`` what ``riser modes`` / ``riser simulate`` compute
+about that static state.
+
+Neighbour continuation: the cases are partitioned into chains of neighbours by
+the sweep file alone (:meth:`analysis.sweep_file.Sweep.chains`, along the
+fastest key); a chain is one task, solved in its order, each case's statics
+starting from the previous solved case's solution (``solve_scene(start=...)``).
+Which case starts from which is therefore fixed before anything runs: the table
+does not depend on the number of workers or the order they took the chains in.
+A resumed sweep solves only the missing cases, a chain's missing stretch starting
+from the scene's own guess.
 
 A row is kept in ``<out>/cases/<key>.json`` as soon as it arrives, ``key`` the
 sha256 of (base scene TOML, analysis, outputs, the case's values, code hash,
@@ -35,7 +45,7 @@ from .engine import dask_map, one_line
 from .jsonio import to_json
 from .messages import SceneError
 from .provenance import code_hash, derivation_hash
-from .sweep_file import Sweep, case_scene
+from .sweep_file import Sweep, case_scene, point_column
 
 #: Folder of the per-case rows inside the output folder.
 CASES = "cases"
@@ -57,6 +67,9 @@ class CaseTask:
     outputs: tuple
     analysis: str = "statics"
     n_modes: int = 0
+    points: tuple = ()
+    point_outputs: tuple = ()
+    duration: float | None = None
 
 
 def _worker_name() -> str:
@@ -73,58 +86,165 @@ def _finite(value) -> float:
     return value if math.isfinite(value) else math.nan
 
 
+def columns(task: CaseTask) -> tuple[str, ...]:
+    """The output columns of the task's row: its outputs, then each point output at each point."""
+    return task.outputs + tuple(point_column(q, name) for name, _ in task.points for q in task.point_outputs)
+
+
 def run_case(task: CaseTask) -> dict:
-    """Solve one case; always returns its row (a failure or an exception is a status and a reason).
+    """Solve one case from the scene's own guess; always returns its row (:func:`solve_case`)."""
+    return solve_case(task, None)[0]
+
+
+def solve_case(task: CaseTask, start=None) -> tuple[dict, Any]:
+    """Solve one case, its statics from ``start`` (a neighbour's SceneSolution) or the scene's guess.
 
     Returns
     -------
-    dict
-        ``case``, ``key``, the output names (NaN when not solved), ``status``
-        (one of :data:`STATUSES`), ``reason`` ("" when ok), ``wall_time_s``, ``worker``.
+    (dict, SceneSolution or None)
+        The row -- ``case``, ``key``, the output columns (NaN when not computed),
+        ``status`` (one of :data:`STATUSES`), ``reason`` ("" when ok),
+        ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
+        (the next case of a chain starts from it), else None.  A failure or an
+        exception is a status and a reason, never raised.
     """
     started = time.perf_counter()
-    outputs = {name: float("nan") for name in task.outputs}
-    status, reason = "ok", ""
+    outputs = {name: float("nan") for name in columns(task)}
+    status, reason, solved = "ok", "", None
     try:
         scene = case_scene(task.base_raw, task.label, task.paths, task.values)
-        values, failure = _analyse(scene, task.analysis, task.n_modes)
+        values, failure, solved = _analyse(scene, task, start)
         # a number that is not finite (the period of a mode that does not oscillate) is NaN, as in the cache
-        outputs.update({name: _finite(values[name]) for name in task.outputs if name in values})
+        outputs.update({name: _finite(values[name]) for name in outputs if name in values})
         if failure:
             status, reason = "failed", " ".join(failure.split())
     except SceneError as exc:
         status, reason = "invalid", " ".join(str(exc).split())
     except Exception as exc:  # noqa: BLE001 -- a case that raises is a row, never the end of the sweep
         status, reason = "error", one_line(exc)
-    return {"case": task.index, "key": task.key, **outputs, "status": status, "reason": reason,
-            "wall_time_s": time.perf_counter() - started, "worker": _worker_name()}
+    row = {"case": task.index, "key": task.key, **outputs, "status": status, "reason": reason,
+           "wall_time_s": time.perf_counter() - started, "worker": _worker_name()}
+    return row, solved
 
 
-def _analyse(scene, analysis: str, n_modes: int) -> tuple[dict, str]:
-    """(outputs computed, the reason it failed or "") of one case's scene: the statics
-    (:func:`analysis.statics.solve_scene`, the continuation's monitored outputs), and for
-    ``"modes"`` the lowest ``n_modes`` modes about it (:func:`analysis.modes.scene_modes`)."""
+def run_chain(chain: tuple) -> list[dict]:
+    """Solve a chain of neighbouring cases (CaseTasks) in its order; their rows, in that order.
+
+    Each case's statics start from the solution of the last case before it in the
+    chain that solved (the first from the scene's own guess), so which case starts
+    from which depends on the chain alone.
+    """
+    rows, start = [], None
+    for task in chain:
+        row, solved = solve_case(task, start)
+        rows.append(row)
+        start = solved if solved is not None else start
+    return rows
+
+
+def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any]:
+    """(outputs computed, the reason it failed or "", the static solution or None) of one case's scene:
+    the statics (:func:`analysis.statics.solve_scene`, the continuation's monitored outputs, the
+    point outputs), then for ``"modes"`` the lowest modes about it (:func:`analysis.modes.scene_modes`),
+    for ``"simulate"`` the run from it (:func:`analysis.simulation.simulate_scene`)."""
     from .continuation import step_outputs
-    from .modes import scene_modes
     from .statics import solve_scene
 
-    solution = solve_scene(scene)
+    solution = solve_scene(scene, start=start)
     if not solution.result.success:
-        return {}, str(solution.result.message)
+        return {}, str(solution.result.message), None
     values, _ = step_outputs(solution.setup, solution.result.sol, scene.solver.output.points)
-    if analysis != "modes":
-        return values, ""
+    points, failure = point_values(solution, task.points, task.point_outputs, values.get("touchdown_s_m"))
+    values.update(points)
+    if task.analysis == "modes":
+        failure = _join(failure, _modes(scene, task.n_modes, solution, values))
+    elif task.analysis == "simulate":
+        failure = _join(failure, _simulate(scene, task.duration, solution, values))
+    return values, failure, solution
+
+
+def _join(*reasons: str) -> str:
+    return "; ".join(r for r in reasons if r)
+
+
+def _modes(scene, n_modes: int, solution, values: dict) -> str:
+    """The lowest ``n_modes`` modes about the static solution into ``values``; the reason they failed or ""."""
+    from .modes import scene_modes
+
     modes = scene_modes(scene, n_modes=n_modes, static=solution)
     for k, mode in enumerate(modes.modes[:n_modes], start=1):
         values.update({f"mode{k}_period_s": mode.period, f"mode{k}_frequency_hz": mode.frequency_hz,
                        f"mode{k}_damping_ratio": mode.damping_ratio})
-    return values, "" if modes.success else f"modes: {modes.message}"
+    return "" if modes.success else f"modes: {modes.message}"
+
+
+def _simulate(scene, duration: float | None, solution, values: dict) -> str:
+    """The time-domain run from the static solution (as ``riser simulate``) into ``values``
+    (:data:`analysis.sweep_file.SIMULATE_OUTPUTS`, from its summary); the reason it failed or "".
+
+    A run that stops early keeps nothing of its extremes (they would be those of a shorter
+    run); its row is failed with the integrator's message."""
+    from .simulation import simulate_scene
+    from .simulation_output import simulation_summary
+
+    sim = simulate_scene(scene, duration=duration, statics=solution, keep=False)
+    if not sim.success:
+        return f"simulate: {sim.message}"
+    summary = simulation_summary(sim)
+    for name in ("max_T", "min_T"):
+        extreme = summary[f"{name}_N"]
+        values.update({f"sim_{name}_N": extreme["value"], f"sim_{name}_s_m": extreme["s_m"],
+                       f"sim_{name}_t_s": extreme["t_s"]})
+    values["sim_max_curvature_per_m"] = summary["max_curvature_per_m"]["value"]
+    moment = summary["max_bending_moment_Nm"]
+    values["sim_max_bending_moment_Nm"] = math.nan if moment is None else moment["value"]
+    for end in ("top", "bottom"):
+        series = summary[f"{end}_T_N"] or {}
+        values.update({f"sim_{end}_T_{stat}_N": series.get(stat, math.nan) for stat in ("max", "min", "mean", "std")})
+    values["sim_t_reached_s"], values["sim_steps"] = summary["t_reached_s"], summary["steps"]
+    return ""
+
+
+def point_values(solution, points: tuple, quantities: tuple, touchdown_s: float | None) -> tuple[dict, str]:
+    """The quantities at the named points, on the solution's polynomials (never an output grid).
+
+    Parameters
+    ----------
+    solution : SceneSolution
+    points : tuple of (name, s (m) or "touchdown")
+    quantities : tuple of str
+        Names of :data:`analysis.sweep_file.POINT_QUANTITIES`.
+    touchdown_s : float or None
+        The case's touchdown s (m; NaN without touchdown), where ``"touchdown"`` points are.
+
+    Returns
+    -------
+    (dict, str)
+        column -> value (NaN at a point the case does not have: no touchdown, or an s beyond
+        this case's length), and "" or the reason a point was outside the riser.
+    """
+    out, problems = {}, []
+    length = solution.setup.scene.length
+    for name, where in points:
+        s = touchdown_s if where == "touchdown" else where
+        inside = s is not None and math.isfinite(s) and 0.0 <= s <= length
+        if not inside and where != "touchdown":
+            problems.append(f"points.{name}: s = {s:g} m is beyond this case's riser (length {length:g} m)")
+        at = solution.at([s]) if inside else {}
+        out.update({point_column(q, name): float(at[q][0]) if inside else math.nan for q in quantities})
+    return out, "; ".join(problems)
 
 
 def case_key(sweep: Sweep, values: tuple, source_hash: str, derivation: str) -> str:
-    """sha256 (hex) of (base scene TOML, analysis, outputs, the case's values, code hash, derivation hash)."""
+    """sha256 (hex) of (base scene TOML, analysis and its settings, outputs and points, whether with
+    neighbour continuation, the case's values, code hash, derivation hash).
+
+    The chain a case was solved in is not part of it: a continued case's solution is
+    the scene's to the solver's tolerance, whichever neighbour it started from."""
     payload = to_json({"base": sweep.base.raw, "analysis": sweep.analysis, "n_modes": sweep.n_modes,
-                       "outputs": list(sweep.outputs),
+                       "outputs": list(sweep.outputs), "duration": sweep.duration,
+                       "points": [[name, s] for name, s in sweep.points], "point_outputs": list(sweep.point_outputs),
+                       "continuation": sweep.continuation,
                        "values": {v.path.text: x for v, x in zip(sweep.vary, values)},
                        "code_hash": source_hash, "derivation_hash": derivation}, sort_keys=True)
     return hashlib.sha256(payload.encode()).hexdigest()
@@ -135,7 +255,28 @@ def tasks(sweep: Sweep) -> list[CaseTask]:
     source, derivation = code_hash(), derivation_hash(None)
     paths = tuple(v.path for v in sweep.vary)
     return [CaseTask(i, case_key(sweep, values, source, derivation), sweep.base.raw, sweep.base.path, paths, values,
-                     sweep.outputs, sweep.analysis, sweep.n_modes) for i, values in enumerate(sweep.cases())]
+                     sweep.outputs, sweep.analysis, sweep.n_modes, sweep.points, sweep.point_outputs, sweep.duration)
+            for i, values in enumerate(sweep.cases())]
+
+
+def missing_chains(sweep: Sweep, missing: set) -> list[tuple]:
+    """The chains to solve: every stretch of consecutive missing cases of each chain of
+    :meth:`Sweep.chains`, as a tuple of indices (a stretch after a cached case starts afresh)."""
+    out = []
+    for chain in sweep.chains():
+        stretch: list[int] = []
+        for i in chain + [None]:
+            if i is not None and i in missing:
+                stretch.append(i)
+            elif stretch:
+                out.append(tuple(stretch))
+                stretch = []
+    return out
+
+
+def chain_key(chain: tuple) -> str:
+    """The Dask key of a chain of CaseTasks (the same cases in the same order: the same key)."""
+    return "riser-chain-" + hashlib.sha256(" ".join(task.key for task in chain).encode()).hexdigest()
 
 
 def _cache_file(out_dir: Path, key: str) -> Path:
@@ -199,8 +340,8 @@ def _with_inputs(sweep: Sweep, task: CaseTask, row: dict) -> dict:
 
 
 def _lost_row(task: CaseTask, exc: BaseException) -> dict:
-    """The row of a case whose worker raised outside :func:`run_case` (a lost worker): not cached."""
-    return {"case": task.index, "key": task.key, **{n: float("nan") for n in task.outputs}, "status": "error",
+    """The row of a case whose worker raised outside :func:`run_chain` (a lost worker): not cached."""
+    return {"case": task.index, "key": task.key, **{n: float("nan") for n in columns(task)}, "status": "error",
             "reason": one_line(exc), "wall_time_s": float("nan"), "worker": ""}
 
 
@@ -243,6 +384,7 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None
         else:
             rows[task.index] = _with_inputs(sweep, task, row)
             report(rows[task.index], len(todo) - len(rows))
+    chains = [tuple(todo[i] for i in chain) for chain in missing_chains(sweep, {t.index for t in missing})]
 
     def finish(task: CaseTask, row: dict, keep: bool) -> None:
         if keep:
@@ -254,13 +396,15 @@ def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None
         where = "nowhere (every case from the cache)"
     elif serial:
         where = "serial"
-        for task in missing:
-            finish(task, run_case(task), True)
+        for chain in chains:
+            for task, row in zip(chain, run_chain(chain)):
+                finish(task, row, True)
     else:
-        def arrived(task: CaseTask, row: dict | None, error: BaseException | None) -> None:
-            finish(task, row if error is None else _lost_row(task, error), error is None)
+        def arrived(chain: tuple, chain_rows: list | None, error: BaseException | None) -> None:
+            for k, task in enumerate(chain):
+                finish(task, chain_rows[k] if error is None else _lost_row(task, error), error is None)
 
-        where = dask_map(run_case, missing, [f"riser-case-{task.key}" for task in missing], arrived,
+        where = dask_map(run_chain, chains, [chain_key(chain) for chain in chains], arrived,
                          scheduler=scheduler, workers=workers, client=client)
     ordered = [rows[i] for i in range(len(todo))]
     return SweepRun(sweep, ordered, len(missing), where, time.perf_counter() - started)

@@ -13,6 +13,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import itertools
+import math
 import os
 from pathlib import Path
 from typing import Any, Mapping
@@ -23,26 +24,64 @@ from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, show
 from .reader import _read_table, parse_raw, read_scene_text, scene_from_raw
 from .scene import Scene
+from .quantities import PROFILE_UNITS
 from .schema import MONITOR_OUTPUTS, OUTPUT_UNITS, REQUIRED, _k
 
 #: The analyses a sweep can run per case.
-ANALYSES = ("statics", "modes")
+ANALYSES = ("statics", "modes", "simulate")
 
 #: Outputs of each mode k (1, 2, ...) with ``analysis = "modes"``: name pattern -> unit.
 MODE_OUTPUTS = {"mode{k}_period_s": "s", "mode{k}_frequency_hz": "Hz", "mode{k}_damping_ratio": "1"}
 
 
+#: Outputs of ``analysis = "simulate"`` (from ``riser simulate``'s summary,
+#: :func:`analysis.simulation_output.simulation_summary`) -> unit.  The extremes are over the
+#: collocation points at every accepted step and output time; the end tensions' mean and
+#: standard deviation over the output times.
+SIMULATE_OUTPUTS = {
+    "sim_max_T_N": "N", "sim_max_T_s_m": "m", "sim_max_T_t_s": "s",
+    "sim_min_T_N": "N", "sim_min_T_s_m": "m", "sim_min_T_t_s": "s",
+    "sim_max_curvature_per_m": "rad/m", "sim_max_bending_moment_Nm": "N*m",
+    "sim_top_T_max_N": "N", "sim_top_T_min_N": "N", "sim_top_T_mean_N": "N", "sim_top_T_std_N": "N",
+    "sim_bottom_T_max_N": "N", "sim_bottom_T_min_N": "N", "sim_bottom_T_mean_N": "N", "sim_bottom_T_std_N": "N",
+    "sim_t_reached_s": "s", "sim_steps": "1",
+}
+
+
 def output_names(analysis: str, n_modes: int) -> dict[str, str]:
     """Every output a case of ``analysis`` can keep -> its unit: the statics' (the continuation's
-    monitored outputs), and for modes those of modes 1 .. ``n_modes`` (:data:`MODE_OUTPUTS`)."""
+    monitored outputs), for modes those of modes 1 .. ``n_modes`` (:data:`MODE_OUTPUTS`), for
+    simulate those of the run (:data:`SIMULATE_OUTPUTS`)."""
     names = {name: OUTPUT_UNITS[name] for name in MONITOR_OUTPUTS}
     if analysis == "modes":
         names.update({pattern.format(k=k): unit for k in range(1, n_modes + 1)
                       for pattern, unit in MODE_OUTPUTS.items()})
+    if analysis == "simulate":
+        names.update(SIMULATE_OUTPUTS)
     return names
+
+
+#: The profile quantities a point output can read (:func:`analysis.quantities.quantities`) -> unit.
+POINT_QUANTITIES = {name: unit for name, unit in PROFILE_UNITS.items() if name != "s"}
+
+#: Named points that are not a number: where the summary finds them on each case's solution.
+NAMED_POINTS = ("touchdown",)
+
+#: How a unit reads in a column name (the outputs' convention: top_T_N, max_curvature_per_m).
+_UNIT_SUFFIX = {"N": "_N", "m": "_m", "deg": "", "rad/m": "_per_m", "N*m": "_Nm", "m/s": "_m_per_s", "1": ""}
+
+
+def point_column(quantity: str, point: str) -> str:
+    """The table's column of ``quantity`` at the named point, e.g. ``T_N_at_sag_bend``."""
+    return f"{quantity}{_UNIT_SUFFIX[POINT_QUANTITIES[quantity]]}_at_{point}"
 
 #: Modes per case when the sweep file does not say.
 DEFAULT_MODES = 3
+
+#: The most cases in one chain of neighbour continuation when the sweep file does not say: long
+#: enough that most cases start from a neighbour, short enough that a sweep along one key still
+#: has a chain per worker.
+DEFAULT_CHAIN = 10
 
 #: How the varied keys are combined.
 COMBINE = ("grid", "zip")
@@ -65,15 +104,22 @@ SWEEP_KEYS = (
     _k("base", "text", default=REQUIRED, doc="the base scene file, relative to the sweep file"),
     _k("analysis", "choice", default="statics", choices=ANALYSES, doc="the analysis run per case"),
     _k("modes", "integer", "1", None, "positive", "modes computed per case (analysis = \"modes\"; default 3)"),
+    _k("duration", "number", "s", None, "positive",
+       "simulated time per case (analysis = \"simulate\"; default the scene's [dynamics] duration)"),
+    _k("continuation", "bool", default=True,
+       doc="start each case from its neighbour's solution, in fixed chains along the fastest key"),
+    _k("chain", "integer", "1", DEFAULT_CHAIN, "positive", "the most cases in one chain of continuation"),
     _k("combine", "choice", default="grid", choices=COMBINE,
        doc="every combination of the values (grid) or the i-th value of every key (zip)"),
     _k("outputs", "outputs", default=("top_T_N",), doc="the outputs kept per case"),
+    _k("points", "points", default=None, doc="named arc lengths s (m) where point_outputs are read"),
+    _k("point_outputs", "quantities", default=None, doc="profile quantities read at every named point"),
     _k("patch", "patch", default=None, doc="TOML merged into the base scene before the cases are made"),
     _k("vary", "tables", default=REQUIRED, keys=VARY_KEYS, doc="the varied keys, [[vary]] tables"),
 )
 
 #: Keys of the sweep file that the generic table reader does not know (checked here).
-_OWN_KINDS = ("outputs", "patch")
+_OWN_KINDS = ("outputs", "patch", "points", "quantities")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -116,7 +162,17 @@ class Sweep:
         Names from :func:`output_names`.
     vary : tuple of Vary
     n_modes : int
-        Modes per case (``analysis = "modes"``; 0 for statics).
+        Modes per case (``analysis = "modes"``; 0 otherwise).
+    continuation : bool
+        Neighbour continuation: each case of a chain starts from the previous one's solution.
+    chain : int
+        The most cases in one chain (:meth:`chains`).
+    duration : float or None
+        Simulated time per case (``analysis = "simulate"``; None: the scene's).
+    points : tuple of (str, float or str)
+        Named points: (name, s in m from the bottom end) or (name, one of :data:`NAMED_POINTS`).
+    point_outputs : tuple of str
+        Quantities of :data:`POINT_QUANTITIES` read at every point.
     """
 
     label: str
@@ -127,11 +183,45 @@ class Sweep:
     outputs: tuple
     vary: tuple
     n_modes: int = 0
+    continuation: bool = True
+    chain: int = DEFAULT_CHAIN
+    duration: float | None = None
+    points: tuple = ()
+    point_outputs: tuple = ()
+
+    @property
+    def columns(self) -> tuple[str, ...]:
+        """Every output column of a row: the outputs, then each point output at each point."""
+        return self.outputs + tuple(point_column(q, name) for name, _ in self.points for q in self.point_outputs)
 
     def units(self) -> dict[str, str]:
-        """Output name -> unit, for the kept outputs."""
+        """Output column -> unit, for the kept outputs and point outputs."""
         names = output_names(self.analysis, self.n_modes)
-        return {name: names[name] for name in self.outputs}
+        units = {name: names[name] for name in self.outputs}
+        units.update({point_column(q, name): POINT_QUANTITIES[q] for name, _ in self.points
+                      for q in self.point_outputs})
+        return units
+
+    def chains(self) -> list[list[int]]:
+        """The case indices partitioned into chains of neighbours, each in the order it is solved.
+
+        A run is the cases along the fastest key with every other key fixed (a grid's
+        consecutive cases sharing all but the last key; a zip's or a single key's whole
+        list); each run is cut into ceil(n / chain) chains of nearly equal length.  The
+        partition depends on the sweep file only (never on the workers), so that every
+        case starts from the same neighbour however the chains are scheduled.  Without
+        continuation, every case is its own chain.
+        """
+        n = len(self.cases())
+        if not self.continuation:
+            return [[i] for i in range(n)]
+        run = len(self.vary[-1].values) if self.combine == "grid" and len(self.vary) > 1 else n
+        out: list[list[int]] = []
+        for first in range(0, n, run):
+            indices = list(range(first, min(first + run, n)))
+            pieces = -(-len(indices) // self.chain)
+            out.extend(part.tolist() for part in np.array_split(np.array(indices), pieces))
+        return out
 
     def cases(self) -> list[tuple[float, ...]]:
         """The value of every varied key per case, in case order (C, K): a grid varies the last key fastest."""
@@ -170,6 +260,49 @@ def _outputs(value: Any, allowed: dict, where: Where) -> tuple:
                                          f"expected names from: {', '.join(allowed)}")
     if len(set(value)) != len(value):
         raise where.error("outputs", f"an output is named twice in {show(value)}")
+    return tuple(value)
+
+
+def _points(value: Any, length: float, where: Where) -> tuple:
+    """The named points: name -> s (m, inside [0, L] of the base scene) or a name of :data:`NAMED_POINTS`."""
+    if value is None:
+        return ()
+    if not isinstance(value, dict) or not value:
+        raise where.error("points", f"expected a table of name = s (m) or name = \"touchdown\", got {show(value)}")
+    out = []
+    for name, s in value.items():
+        if isinstance(s, str):
+            if s not in NAMED_POINTS:
+                raise where.error(f"points.{name}", f"unknown point {show(s)}; expected an arc length s (m) "
+                                                    f"or one of: {', '.join(NAMED_POINTS)}")
+        elif isinstance(s, bool) or not isinstance(s, (int, float)) or not math.isfinite(s):
+            raise where.error(f"points.{name}", f"expected an arc length s (m) or \"touchdown\", got {show(s)}")
+        elif not 0.0 <= s <= length:
+            raise where.error(f"points.{name}", f"s = {s:g} m is outside the riser; expected 0 <= s <= {length:g} m "
+                                                f"(the base scene's length, from the bottom end)")
+        else:
+            s = float(s)
+        out.append((name, s))
+    return tuple(out)
+
+
+def _quantities(value: Any, points: tuple, where: Where) -> tuple:
+    if value is None:
+        if points:
+            raise where.error("point_outputs", "expected a list of profile quantities to read at the points, "
+                                               f"from: {', '.join(POINT_QUANTITIES)}")
+        return ()
+    if not isinstance(value, list) or not value or not all(isinstance(v, str) for v in value):
+        raise where.error("point_outputs", f"expected a non-empty list of quantity names, got {show(value)}")
+    for name in value:
+        if name not in POINT_QUANTITIES:
+            raise where.error("point_outputs", f"unknown quantity {show(name)}"
+                                               f"{did_you_mean(name, list(POINT_QUANTITIES))}; "
+                                               f"expected names from: {', '.join(POINT_QUANTITIES)}")
+    if len(set(value)) != len(value):
+        raise where.error("point_outputs", f"a quantity is named twice in {show(value)}")
+    if not points:
+        raise where.error("point_outputs", "needs [points], the named arc lengths to read them at")
     return tuple(value)
 
 
@@ -222,14 +355,18 @@ def _values(table: Mapping[str, Any], path: str, where: Where) -> tuple[tuple, s
 def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
     """A validated :class:`Sweep` from the parsed TOML of a sweep file (``label`` its path)."""
     where = Where(label)
-    own = {k: raw.get(k) for k in ("outputs", "patch")}
+    own = {k.name: raw.get(k.name) for k in SWEEP_KEYS if k.kind in _OWN_KINDS}
     generic = tuple(k for k in SWEEP_KEYS if k.kind not in _OWN_KINDS)
     root = _read_table({k: v for k, v in raw.items() if k not in own}, generic, "", where)
     if root["modes"] is not None and root["analysis"] != "modes":
         raise where.error("modes", f"only with analysis = \"modes\", got analysis = {show(root['analysis'])}")
+    if root["duration"] is not None and root["analysis"] != "simulate":
+        raise where.error("duration", f"only with analysis = \"simulate\", got analysis = {show(root['analysis'])}")
     n_modes = (root["modes"] or DEFAULT_MODES) if root["analysis"] == "modes" else 0
     outputs = _outputs(own["outputs"], output_names(root["analysis"], n_modes), where)
     base = _base_scene(root["base"], own["patch"], label, where)
+    points = _points(own["points"], base.length, where)
+    point_outputs = _quantities(own["point_outputs"], points, where)
     vary: list[Vary] = []
     for i, table in enumerate(root["vary"]):
         at = f"vary[{i}]"
@@ -245,7 +382,8 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
                               + ", ".join(f"{v.name}: {len(v.values)}" for v in vary))
     stem = Path(label).stem
     return Sweep(label=label, name=stem, base=base, analysis=root["analysis"], combine=root["combine"],
-                 outputs=outputs, vary=tuple(vary), n_modes=n_modes)
+                 outputs=outputs, vary=tuple(vary), n_modes=n_modes, continuation=root["continuation"],
+                 chain=root["chain"], duration=root["duration"], points=points, point_outputs=point_outputs)
 
 
 def load_sweep(path: str | Path) -> Sweep:

@@ -32,7 +32,7 @@ def sweep_table(run: SweepRun):
     import pandas as pd
 
     sweep = run.sweep
-    columns = ["case", *sweep.keys, *sweep.outputs, *TRAILING]
+    columns = ["case", *sweep.keys, *sweep.columns, *TRAILING]
     return pd.DataFrame([{c: row.get(c) for c in columns} for row in run.rows], columns=columns)
 
 
@@ -135,7 +135,7 @@ def write_sweep(run: SweepRun, out_dir: str | Path, plot: bool = True) -> list[P
     table.to_csv(written[1], index=False)
     plots = []
     if plot and plot_kind(run) is not None:
-        plots = [plot_output(run, table, name, out / f"sweep_{name}.png") for name in run.sweep.outputs]
+        plots = [plot_output(run, table, name, out / f"sweep_{name}.png") for name in run.sweep.columns]
     page = out / "sweep.html"
     page.write_text(_page(run, table, plots), encoding="utf-8")
     return written + plots + [page]

@@ -14,39 +14,14 @@ import pytest
 from analysis import SceneError, load_sweep, run_sweep, sweep_table, write_sweep
 from analysis import statics
 from examples import SCENES
+from sweep_files import computed, scr_sweep, write
 from riser import cli
 
 SCR = SCENES / "steel_catenary_riser.toml"
 
-#: Columns that say where and how fast a case ran, not what it computed.
-RUN_COLUMNS = ["wall_time_s", "worker"]
-
 
 def sweep_text(x_values="[1180.0, 1220.0]", speed_values="[0.0, 1.0]", extra="", vary_extra="") -> str:
-    return f'''base = "{SCR}"
-outputs = ["top_T_N", "touchdown_s_m"]
-{extra}
-[patch.environment.current]
-profile = [[0.0, 1.0], [1000.0, 0.2]]
-
-[[vary]]
-key = "ends.top.x"
-values = {x_values}
-
-[[vary]]
-key = "environment.current.speed"
-values = {speed_values}
-{vary_extra}'''
-
-
-def write(tmp_path, text: str, name: str = "sweep.toml"):
-    path = tmp_path / name
-    path.write_text(text, encoding="utf-8")
-    return path
-
-
-def computed(table: pd.DataFrame) -> pd.DataFrame:
-    return table.drop(columns=RUN_COLUMNS)
+    return scr_sweep('["top_T_N", "touchdown_s_m"]', x_values, speed_values, extra, vary_extra)
 
 
 def test_cases_of_a_grid_and_a_zip(tmp_path):
@@ -151,7 +126,18 @@ def test_the_files_load_with_pandas(tmp_path):
     (lambda t: t.replace(f'base = "{SCR}"', 'base = "nowhere.toml"'), "base: "),
     (lambda t: t.replace("[[0.0, 1.0], [1000.0, 0.2]]", "[[0.0, -1.0]]"), "patch: "),
     (lambda t: t.replace("ends.top.x", "riser.name"), "vary[0].key: key path 'riser.name': riser.name is a string"),
-    (lambda t: "analysis = \"simulate\"\n" + t, "analysis: expected one of \"statics\""),
+    (lambda t: "analysis = \"fatigue\"\n" + t, "analysis: expected one of \"statics\""),
+    (lambda t: "duration = 5.0\n" + t, "duration: only with analysis = \"simulate\""),
+    (lambda t: "continuation = 1\n" + t, "continuation: "),
+    (lambda t: "chain = 0\n" + t, "chain: expected a positive integer"),
+    (lambda t: "point_outputs = [\"T\"]\n" + t, "point_outputs: needs [points]"),
+    (lambda t: "point_outputs = [\"tension\"]\n" + t + "\n[points]\nsag = 100.0\n",
+     "point_outputs: unknown quantity \"tension\""),
+    (lambda t: "point_outputs = [\"T\"]\n" + t + "\n[points]\nbeyond = 5000.0\n",
+     "points.beyond: s = 5000 m is outside the riser; expected 0 <= s <= 1800 m"),
+    (lambda t: "point_outputs = [\"T\"]\n" + t + "\n[points]\nsag = \"sag_bend\"\n",
+     "points.sag: unknown point \"sag_bend\""),
+    (lambda t: t + "\n[points]\nsag = 100.0\n", "point_outputs: expected a list of profile quantities"),
     (lambda t: "modes = 2\n" + t, "modes: only with analysis = \"modes\""),
     (lambda t: "analysis = \"modes\"\nmodes = 2\n" + t.replace('"touchdown_s_m"', '"mode3_period_s"'),
      "outputs: unknown output \"mode3_period_s\""),
