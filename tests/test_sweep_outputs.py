@@ -1,0 +1,102 @@
+"""What a sweep case can keep beyond the summary: profile quantities at named points, and a simulation.
+
+The point sweeps are a few statics of the steel catenary (about 0.1 s a case once
+the model is loaded); the simulate sweeps run 1 s of the SCR moved by its vessel
+(riser simulate's scene; the motion is ramped in over 20 s, so the run is short
+and smooth: about 0.2 s a case after the first model load, a few seconds in all).
+"""
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from analysis import SceneError, load_sweep, run_sweep, sweep_table
+from analysis.simulation import simulate_scene
+from analysis.simulation_output import simulation_summary
+from analysis.statics import solve_scene
+from analysis.sweep_file import case_scene
+from examples import SCENES
+from sweep_files import scr_sweep, write
+
+MOTION = SCENES / "steel_catenary_riser_vessel_motion.toml"
+
+
+def point_sweep(extra: str = "", x_values: str = "[1180.0, 1220.0]", tail: str = "") -> str:
+    return scr_sweep('["top_T_N", "touchdown_s_m"]', x_values, "[0.5]",
+                     'point_outputs = ["T", "y", "curvature", "theta_deg"]\n' + extra,
+                     '\n[points]\nsag = 902.5\ntop = 1800.0\ntd = "touchdown"\n' + tail)
+
+
+def test_points_are_read_on_the_continuous_solution(tmp_path):
+    sweep = load_sweep(write(tmp_path, point_sweep("continuation = false")))
+    table = sweep_table(run_sweep(sweep, tmp_path / "out", serial=True))
+    assert list(table["status"]) == ["ok", "ok"]
+    assert "T_N_at_sag" in table and "theta_deg_at_td" in table and "curvature_per_m_at_top" in table
+    paths = tuple(v.path for v in sweep.vary)
+    for i, values in enumerate(sweep.cases()):
+        direct = solve_scene(case_scene(sweep.base.raw, sweep.base.path, paths, values))
+        # s = 902.5 m is not an output point (the scene writes 401 of them, 4.5 m apart): the solution's
+        # polynomials there, the same solve from the case's own inputs, so exactly
+        at = direct.at([902.5])
+        for q, column in (("T", "T_N_at_sag"), ("y", "y_m_at_sag"), ("curvature", "curvature_per_m_at_sag")):
+            assert table[column][i] == float(at[q][0])
+        # the top end's tension is the summary's top tension (both the solution at s = L)
+        assert table["T_N_at_top"][i] == pytest.approx(table["top_T_N"][i], rel=1e-12)  # rounding only
+        # at the touchdown the riser is on the seabed (y = 0): the root is found to 1e-12 L, so
+        # y there is zero to the root's accuracy times the slope, far below a micrometre
+        assert abs(table["y_m_at_td"][i]) < 1e-6
+
+
+def test_a_point_beyond_a_shorter_case_is_a_failed_row_with_the_other_outputs(tmp_path):
+    text = scr_sweep('["top_T_N"]', "[1200.0]", "[0.0]", 'point_outputs = ["T"]',
+                     '\n[[vary]]\nkey = "segments[0].length"\nvalues = [1800.0, 1795.0]\n'
+                     '\n[points]\nhang_off = 1800.0\n')
+    table = sweep_table(run_sweep(load_sweep(write(tmp_path, text)), tmp_path / "out", serial=True))
+    assert list(table["status"]) == ["ok", "failed"]
+    assert table["reason"][1] == "points.hang_off: s = 1800 m is beyond this case's riser (length 1795 m)"
+    assert math.isnan(table["T_N_at_hang_off"][1]) and table["top_T_N"][1] > 0.0
+
+
+def simulate_sweep(patch: str = "") -> str:
+    return f'''base = "{MOTION}"
+analysis = "simulate"
+duration = 1.0
+outputs = ["top_T_N", "sim_max_T_N", "sim_min_T_t_s", "sim_top_T_std_N", "sim_max_bending_moment_Nm",
+           "sim_t_reached_s"]
+{patch}
+[[vary]]
+key = "ends.top.x"
+values = [1190.0, 1210.0]
+'''
+
+
+def test_a_simulate_sweep_keeps_riser_simulates_numbers(tmp_path):
+    sweep = load_sweep(write(tmp_path, simulate_sweep()))
+    table = sweep_table(run_sweep(sweep, tmp_path / "out", serial=True))
+    assert list(table["status"]) == ["ok", "ok"], table["reason"].tolist()
+    assert list(table["sim_t_reached_s"]) == [1.0, 1.0]
+    # the first case of the chain starts from the scene's own guess: riser simulate's run, exactly
+    scene = case_scene(sweep.base.raw, sweep.base.path, tuple(v.path for v in sweep.vary), (1190.0,))
+    summary = simulation_summary(simulate_scene(scene, duration=1.0, keep=False))
+    assert table["sim_max_T_N"][0] == summary["max_T_N"]["value"]
+    assert table["sim_min_T_t_s"][0] == summary["min_T_N"]["t_s"]
+    assert table["sim_top_T_std_N"][0] == summary["top_T_N"]["std"]
+    assert table["sim_max_bending_moment_Nm"][0] == summary["max_bending_moment_Nm"]["value"]
+    # the largest tension over the run is at least the static top tension (the run starts there)
+    assert (table["sim_max_T_N"] >= table["top_T_N"] * (1 - 1e-9)).all()   # 1e-9: the dynamic state's rounding
+
+
+def test_a_simulation_that_stops_is_a_failed_row_with_its_reason(tmp_path):
+    sweep = load_sweep(write(tmp_path, simulate_sweep("[patch.dynamics]\nmax_steps = 3\n")))
+    table = sweep_table(run_sweep(sweep, tmp_path / "out", serial=True))
+    assert list(table["status"]) == ["failed", "failed"]
+    assert all(r.startswith("simulate: stopped after 3 steps") and "\n" not in r for r in table["reason"])
+    assert table["sim_max_T_N"].isna().all() and (table["top_T_N"] > 0).all()   # the statics are kept
+
+
+def test_simulate_outputs_need_the_simulate_analysis(tmp_path):
+    statics = simulate_sweep().replace('analysis = "simulate"\nduration = 1.0\n', "")
+    with pytest.raises(SceneError) as caught:
+        load_sweep(write(tmp_path, statics))
+    assert "outputs: unknown output \"sim_max_T_N\"" in str(caught.value) and "\n" not in str(caught.value)
