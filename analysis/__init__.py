@@ -85,7 +85,7 @@ _API = {
     "to_json": "jsonio", "json_ready": "jsonio",
     # sweeps of scene values (scenes/SWEEPS.md)
     "Sweep": "sweep_file", "Vary": "sweep_file", "load_sweep": "sweep_file", "sweep_from_raw": "sweep_file",
-    "case_scene": "sweep_file", "run_sweep": "sweep", "run_case": "sweep", "SweepRun": "sweep",
+    "case_scene": "sweep_file", "run_sweep": "sweep", "run_case": "sweep", "run_chain": "sweep", "SweepRun": "sweep",
     "sweep_table": "sweep_output", "write_sweep": "sweep_output", "format_sweep": "sweep_output",
     "sweep_summary": "sweep_output",
     "code_hash": "provenance", "derivation_hash": "provenance",

@@ -106,8 +106,9 @@ SWEEP_KEYS = (
     _k("modes", "integer", "1", None, "positive", "modes computed per case (analysis = \"modes\"; default 3)"),
     _k("duration", "number", "s", None, "positive",
        "simulated time per case (analysis = \"simulate\"; default the scene's [dynamics] duration)"),
-    _k("continuation", "bool", default=True,
-       doc="start each case from its neighbour's solution, in fixed chains along the fastest key"),
+    _k("continuation", "bool", default=None,
+       doc="start each case from its neighbour's solution, in fixed chains along the fastest key "
+           "(default true, false with analysis = \"simulate\")"),
     _k("chain", "integer", "1", DEFAULT_CHAIN, "positive", "the most cases in one chain of continuation"),
     _k("combine", "choice", default="grid", choices=COMBINE,
        doc="every combination of the values (grid) or the i-th value of every key (zip)"),
@@ -352,6 +353,18 @@ def _values(table: Mapping[str, Any], path: str, where: Where) -> tuple[tuple, s
     return tuple(float(v) for v in np.linspace(start, stop, num)), spacing
 
 
+def _continuation(root: Mapping[str, Any]) -> bool:
+    """The sweep file's ``continuation``, or its default: on, but for simulations.
+
+    Measured (``riser bench sweep``, scenes/SWEEPS.md): continuation makes the lazy wave's
+    statics about 3x faster; a simulation case is the run after its statics (13-20 s
+    against 0.1-0.6 s for the SCR of scr_motion_offset.toml), so chaining would
+    only take the cases off the other workers."""
+    if root["continuation"] is not None:
+        return bool(root["continuation"])
+    return root["analysis"] != "simulate"
+
+
 def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
     """A validated :class:`Sweep` from the parsed TOML of a sweep file (``label`` its path)."""
     where = Where(label)
@@ -382,7 +395,7 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
                               + ", ".join(f"{v.name}: {len(v.values)}" for v in vary))
     stem = Path(label).stem
     return Sweep(label=label, name=stem, base=base, analysis=root["analysis"], combine=root["combine"],
-                 outputs=outputs, vary=tuple(vary), n_modes=n_modes, continuation=root["continuation"],
+                 outputs=outputs, vary=tuple(vary), n_modes=n_modes, continuation=_continuation(root),
                  chain=root["chain"], duration=root["duration"], points=points, point_outputs=point_outputs)
 
 

@@ -161,7 +161,10 @@ def test_the_example_sweeps_are_valid():
     sweep = load_sweep(SCENES / "sweeps" / "scr_offset_current.toml")
     assert len(sweep.cases()) == 30 and sweep.keys == ("ends.top.x", "environment.current.speed")
     assert sweep.base.environment.current is not None         # the patch added the current
-    assert len(load_sweep(SCENES / "sweeps" / "lazy_wave_density_offset.toml").cases()) == 16
+    lazy = load_sweep(SCENES / "sweeps" / "lazy_wave_density_offset.toml")
+    assert len(lazy.cases()) == 16 and "y_m_at_hog" in lazy.columns
+    motion = load_sweep(SCENES / "sweeps" / "scr_motion_offset.toml")
+    assert (motion.analysis, motion.duration, len(motion.cases())) == ("simulate", 30.0, 3)
 
 
 def test_riser_sweep_without_a_scheduler_is_one_line(tmp_path, monkeypatch):

@@ -76,7 +76,7 @@ def test_a_simulate_sweep_keeps_riser_simulates_numbers(tmp_path):
     table = sweep_table(run_sweep(sweep, tmp_path / "out", serial=True))
     assert list(table["status"]) == ["ok", "ok"], table["reason"].tolist()
     assert list(table["sim_t_reached_s"]) == [1.0, 1.0]
-    # the first case of the chain starts from the scene's own guess: riser simulate's run, exactly
+    # every case from the scene's own guess (no continuation for simulations): riser simulate's run, exactly
     scene = case_scene(sweep.base.raw, sweep.base.path, tuple(v.path for v in sweep.vary), (1190.0,))
     summary = simulation_summary(simulate_scene(scene, duration=1.0, keep=False))
     assert table["sim_max_T_N"][0] == summary["max_T_N"]["value"]
