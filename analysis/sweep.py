@@ -19,8 +19,9 @@ A resumed sweep solves only the missing cases, a chain's missing stretch startin
 from the scene's own guess.
 
 A row is kept in ``<out>/cases/<key>.json`` as soon as it arrives, ``key`` the
-sha256 of (base scene TOML, analysis, outputs, the case's values, code hash,
-derivation hash) -- the hashes of the verification records
+sha256 of (base scene TOML, analysis and its settings, outputs and points,
+whether with continuation, the case's values, code hash, derivation hash:
+:func:`case_key`) -- the hashes of the verification records
 (:mod:`analysis.provenance`) -- so that a sweep that was stopped starts again
 where it was, and a case whose inputs and code have not changed is not
 computed again.

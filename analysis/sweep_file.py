@@ -357,7 +357,7 @@ def _continuation(root: Mapping[str, Any]) -> bool:
     """The sweep file's ``continuation``, or its default: on, but for simulations.
 
     Measured (``riser bench sweep``, scenes/SWEEPS.md): continuation makes the lazy wave's
-    statics about 3x faster.  A simulation case is mostly its run (13-20 s against 0.1-0.6 s
+    statics 2.5-3.6x faster.  A simulation case is mostly its run (13-20 s against 0.1-0.6 s
     of statics for 30 s of scr_motion_offset.toml), and its adaptive time steps carry a
     difference of the static state at the statics' tolerance to one at the integrator's
     (measured: 2e-4 of the largest tension, [dynamics] tol 1e-4): without continuation each

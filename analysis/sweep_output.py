@@ -146,7 +146,7 @@ def format_sweep(run: SweepRun) -> str:
     counts = run.counts()
     lines = [f"sweep {run.sweep.name}: {len(run.rows)} cases ({', '.join(f'{counts[s]} {s}' for s in STATUSES)})",
              f"ran on {run.where}: {run.computed} computed, {len(run.rows) - run.computed} from the cache, "
-             f"{run.wall_time_s:.1f} s"]
+             f"{run.wall_time_s:.1f} s ({_chains(run)})"]
     for row in run.rows:
         if row["status"] != "ok":
             lines.append(f"  case {row['case']} {row['status']}: {row['reason']}")
@@ -157,4 +157,12 @@ def sweep_summary(run: SweepRun, written: list[Path]) -> dict:
     """What ``riser sweep --json`` prints."""
     return {"sweep": run.sweep.name, "cases": len(run.rows), "counts": run.counts(), "where": run.where,
             "computed": run.computed, "cached": len(run.rows) - run.computed, "wall_time_s": run.wall_time_s,
+            "continuation": run.sweep.continuation, "chains": len(run.sweep.chains()),
             "files": [str(p) for p in written]}
+
+
+def _chains(run: SweepRun) -> str:
+    """How the cases were grouped: the chains of neighbour continuation, or one task each."""
+    if not run.sweep.continuation:
+        return "no neighbour continuation: one task a case"
+    return f"neighbour continuation in {len(run.sweep.chains())} chains"

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 import pandas as pd
 
-from analysis import load_sweep, run_sweep, sweep_table
+from analysis import load_sweep, run_sweep, sweep_summary, sweep_table
 from analysis.setup import CURRENT_RTOL
 from analysis.statics import solve_scene
 from analysis.sweep_file import case_scene
@@ -85,8 +85,10 @@ def test_continuation_on_and_off_give_the_same_table_to_the_tolerance(tmp_path):
     on = load_sweep(write(tmp_path, sweep_text(), "on.toml"))
     off = load_sweep(write(tmp_path, sweep_text(extra="continuation = false"), "off.toml"))
     assert on.continuation and not off.continuation
-    a = sweep_table(run_sweep(on, tmp_path / "on", serial=True))
-    b = sweep_table(run_sweep(off, tmp_path / "off", serial=True))
+    run_on, run_off = run_sweep(on, tmp_path / "on", serial=True), run_sweep(off, tmp_path / "off", serial=True)
+    assert [(s["continuation"], s["chains"]) for s in (sweep_summary(run_on, []), sweep_summary(run_off, []))] \
+        == [(True, 2), (False, 6)]
+    a, b = sweep_table(run_on), sweep_table(run_off)
     assert list(a["status"]) == ["ok"] * 6 and list(b["status"]) == ["ok"] * 6
     assert_same_to_tolerance(a, b, on.columns)
 
