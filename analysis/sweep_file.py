@@ -272,6 +272,10 @@ def _points(value: Any, length: float, where: Where) -> tuple:
         raise where.error("points", f"expected a table of name = s (m) or name = \"touchdown\", got {show(value)}")
     out = []
     for name, s in value.items():
+        # the name goes into a column and a plot's file name: plain characters only
+        if not all(c.isascii() and (c.isalnum() or c in "_-") for c in name):
+            raise where.error(f"points.{name}", "expected a name of letters, digits, _ and - (it names the "
+                                                f"columns, e.g. T_N_at_sag_bend), got {show(name)}")
         if isinstance(s, str):
             if s not in NAMED_POINTS:
                 raise where.error(f"points.{name}", f"unknown point {show(s)}; expected an arc length s (m) "

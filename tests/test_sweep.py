@@ -138,6 +138,8 @@ def test_the_files_load_with_pandas(tmp_path):
     (lambda t: "point_outputs = [\"T\"]\n" + t + "\n[points]\nsag = \"sag_bend\"\n",
      "points.sag: unknown point \"sag_bend\""),
     (lambda t: t + "\n[points]\nsag = 100.0\n", "point_outputs: expected a list of profile quantities"),
+    (lambda t: "point_outputs = [\"T\"]\n" + t + "\n[points]\n\"sag bend\" = 100.0\n",
+     "points.sag bend: expected a name of letters, digits, _ and -"),
     (lambda t: "modes = 2\n" + t, "modes: only with analysis = \"modes\""),
     (lambda t: "analysis = \"modes\"\nmodes = 2\n" + t.replace('"touchdown_s_m"', '"mode3_period_s"'),
      "outputs: unknown output \"mode3_period_s\""),
