@@ -244,6 +244,13 @@ def undamped_params(params: dict) -> dict:
     return {**params, **{k: 0.0 for k in DRAG_PARAMS + DAMPING_PARAMS if k in params}}
 
 
+def piece_added_mass(piece) -> float:
+    """The added-mass coefficient C_a of the dynamics' mass matrix on a piece of the surface split
+    (:func:`analysis.setup.surface_pieces`): the segment's below the mean level, 0 above it (no
+    water: no added mass).  The added mass switches at the mean level, not the instantaneous one."""
+    return 0.0 if piece.side == "above" else float(piece.spec.C_a)
+
+
 def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], np.ndarray],
                     s_surface: float | None, breaks: Sequence[float] = (), undamped: bool = False) -> list[Segment]:
     """The segments of the linear problem, with the dynamic variant's parameters.
@@ -270,8 +277,8 @@ def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], 
         p = segment_params(scene, piece.spec, module, shape, y_of_s, piece.side)
         if "U_cx_y" in p:
             p.update(_true_current_slopes(scene, y_of_s, piece.side))
-        if piece.side == "above" and "C_a" in p:
-            p["C_a"] = 0.0  # no water: no added mass
+        if "C_a" in p:
+            p["C_a"] = piece_added_mass(piece)
         if undamped:
             p = undamped_params(p)
         cuts = [piece.s0] + sorted(b for b in breaks if piece.s0 < b < piece.s1) + [piece.s1]

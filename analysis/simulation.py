@@ -41,7 +41,7 @@ from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, 
 from .boundary import boundary_conditions
 from .ends import end_conditions
 from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_segments, out_of_plane_statics, \
-    scene_statics
+    piece_added_mass, scene_statics
 from .loads import current_components, current_speed
 from .messages import SceneError
 from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_plane, turned_angles
@@ -50,7 +50,8 @@ from .quantities import quantities
 from .recording import SNAPSHOTS, Recorder, Recording, beside_variables
 from .scene import Scene
 from .sea_surface import surface_elevation
-from .setup import surface_pieces
+from .setup import Piece, surface_pieces
+from .splash import SPLASH_REACH, PointCells, highest_crest, point_cells, splash_mesh, wet_fraction
 from .shape import principal_psi
 from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
@@ -154,36 +155,53 @@ def waves_leave_plane(scene: Scene) -> bool:
     return sea is not None and bool(np.any((np.abs(np.sin(sea.direction)) > IN_PLANE_SIN) & (sea.amplitude > 0.0)))
 
 
-def wave_refusal(scene: Scene, sides: list[str]) -> str | None:
-    """Why ``riser simulate`` cannot apply the scene's waves, or None when it can.
-
-    The wave loads need the water's added mass and buoyancy on every wetted piece; the
-    statics split the riser at the mean surface and keep a piece above it dry (no added mass,
-    no buoyancy, :func:`analysis.linearise.linear_segments`), so a crest would load a piece
-    whose water the model leaves out.  A riser under the mean level is taken: a trough that
-    uncovers its top zeroes the wave loads there (the buoyancy stays, switching at the mean level).
-    """
-    if any(side == "above" for side in sides):
-        return ("part of the riser is above the mean sea surface in its static state: wave loads are applied "
-                "only to a riser under the mean level (buoyancy and added mass switch at the mean surface, "
-                "not at the instantaneous one)")
-    return None
+def wave_reach(scene: Scene) -> float:
+    """Half-width (m) of the band about the mean level where the sea's surface moves: the highest
+    crest of the components (:func:`analysis.splash.highest_crest`) times
+    :data:`analysis.splash.SPLASH_REACH`; 0 without waves."""
+    from .waves import wave_components
+    sea = wave_components(scene)
+    return 0.0 if sea is None else SPLASH_REACH * highest_crest(sea.amplitude)
 
 
-def wave_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
+def wave_loads(scene: Scene, module, pieces: list[Piece], cells: PointCells | None = None) -> Callable | None:
     """The load function of the sea (and the current) at the nodes' instantaneous positions and time,
     or None without ``[environment.waves]`` or wave loads in the variant.
 
     Every Newton iteration: the fluid's velocity U_f = current + u_wave and local acceleration
     A_f = a_wave at the nodes' (x, y, z) (the Wheeler- or vertically stretched Airy kinematics,
-    zero above the instantaneous surface, :meth:`analysis.waves.WaveComponents.fluid_at`), with
-    their x-, y-, z-slopes (complex-step derivatives of the same sum, exact to round-off; the
-    current's y-slope from its profile), into the parameters of :mod:`derivation.wave_loads`; the
-    generated Jacobian carries the slopes.  The sea is ramped in: every amplitude times the
-    smoothstep r(t) over ``environment.waves.ramp`` (:func:`analysis.motions.ramp`), so the surface
-    rises with it, and A_f = r a + r' u (the growing amplitude's rate).  The current is zero above
-    the instantaneous surface too.  A planar variant reads z = 0 and has no z-components.  Zero on
-    a piece above the mean surface (:func:`wave_refusal` keeps such scenes out).
+    :meth:`analysis.waves.WaveComponents.fluid_at`), with their x-, y-, z-slopes (complex-step
+    derivatives of the same sum, exact to round-off; the current's y-slope from its profile), into
+    the parameters of :mod:`derivation.wave_loads`; the generated Jacobian carries the slopes.  The
+    sea is ramped in: every amplitude times the smoothstep r(t) over ``environment.waves.ramp``
+    (:func:`analysis.motions.ramp`), so the surface rises with it, and A_f = r a + r' u (the growing
+    amplitude's rate).  A planar variant reads z = 0 and has no z-components.
+
+    Where the water is: the loads act on the part of the riser under the **instantaneous**
+    surface y = h_w + eta, on every piece of the surface split (a crest wets the piece above the
+    mean level, a trough uncovers the piece below it).  With ``cells`` each point's loads are
+    weighted by the wet fraction chi of its cell (:func:`analysis.splash.wet_fraction`): the drag
+    coefficients C_Dn, C_Dt (drag on the relative velocity, the current's and the waves') and the
+    fluid inertia (A_f) times chi, the kinematics of a point above the surface whose cell is partly
+    wet held at the surface's; without ``cells`` chi is 1 at or below the surface over the point
+    and 0 above it (a sharp switch).  The current in a crest is the surface's (its profile starts
+    at depth 0).  The Froude-Krylov + added-mass inertia is rho (1 + C_a) A a_n with the segment's
+    C_a wherever the water is, also on the piece above the mean level, whose mass matrix has no
+    added mass (:func:`analysis.linearise.piece_added_mass`): A_f is scaled there by
+    (1 + C_a) / (1 + C_a of the piece's model), so the generated rho_w (1 + C_a) term gives it.
+    The slopes carry chi but not chi's own derivative in the position (Newton's rate is then that of
+    a chord method in the few cut cells).
+
+    Parameters
+    ----------
+    scene : Scene
+    module : generated dynamic variant with the wave loads
+    pieces : list of Piece
+        The surface split's pieces (:func:`analysis.setup.surface_pieces`), one per segment of
+        the problem, in order.
+    cells : PointCells, optional
+        The cells of the discretisation's points (:func:`analysis.splash.point_cells`); the load
+        function then takes only those points.
 
     Returns
     -------
@@ -199,10 +217,19 @@ def wave_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
     axes = 2 if planar else 3
     duration = float(scene.environment.waves.ramp or 0.0)
     h_w = scene.environment.h_w
-    above = np.array([side == "above" for side in sides])
-    below = np.array([side == "below" for side in sides])
     has_current = scene.environment.current is not None and not scene.environment.current.is_zero
     beta = scene.environment.current.direction if has_current else 0.0
+    # per piece: the drag coefficients, and the factor that makes the generated (1 + C_a) the water's
+    drag_n = np.array([float(p.spec.C_Dn) for p in pieces])
+    drag_t = np.array([float(p.spec.C_Dt) for p in pieces])
+    inertia = np.array([(1.0 + float(p.spec.C_a)) / (1.0 + piece_added_mass(p)) for p in pieces])
+
+    def wetness(s, y, fluid):
+        if cells is None:
+            return fluid.wet.astype(float)
+        if s.shape != cells.s.shape or not np.array_equal(s, cells.s):
+            raise ValueError("wave loads: called at points other than the discretisation's cells")
+        return wet_fraction(cells, y, h_w + fluid.eta)
 
     def loads(t, s, w, segment):
         x, y = w[st["x"]], w[st["y"]]
@@ -210,29 +237,32 @@ def wave_loads(scene: Scene, module, sides: list[str]) -> Callable | None:
         r = ramp(t, duration)
         # the ramped sea: every amplitude times r(t) (eta, the wet test and the stretching with them);
         # its local acceleration is r a + r' u, the r' u from the amplitude's growth
-        fluid = dataclasses.replace(sea, amplitude=r * sea.amplitude).fluid_at(t, np.vstack([x, y, z]), axes)
+        fluid = dataclasses.replace(sea, amplitude=r * sea.amplitude).fluid_at(
+            t, np.vstack([x, y, z]), axes, extended=cells is not None)
+        chi = wetness(np.asarray(s), y, fluid)
         growth = ramp_rate(t, duration) / r if r > 0.0 else 0.0
         u, du = fluid.velocity, fluid.velocity_slopes
         a = fluid.acceleration + growth * u
         da = fluid.acceleration_slopes + growth * du
         if has_current:
-            # the current where the water is: none above the instantaneous surface
-            speed, slope = current_speed(scene, np.where(below[segment], np.minimum(y, h_w), y))
-            speed, slope = np.where(fluid.wet, speed, 0.0), np.where(fluid.wet, slope, 0.0)
+            # the current where the water is (a crest: the surface's), its slope zero above h_w
+            speed, slope = current_speed(scene, np.minimum(y, h_w))
+            slope = np.where(y > h_w, 0.0, slope)
             u = u + np.array([math.cos(beta) * speed, 0.0 * speed, math.sin(beta) * speed])
             du = du.copy()
             du[0, 1] += math.cos(beta) * slope
             du[2, 1] += math.sin(beta) * slope
-        dry = above[segment]
-        out = {}
+        wet = chi > 0.0
+        scale = chi * inertia[segment]
+        out = {"C_Dn": chi * drag_n[segment], "C_Dt": chi * drag_t[segment]}
         for i in range(axes):
             c = _FLUID_AXES[i]
-            out[f"U_f{c}"] = np.where(dry, 0.0, u[i])
-            out[f"A_f{c}"] = np.where(dry, 0.0, a[i])
+            out[f"U_f{c}"] = np.where(wet, u[i], 0.0)
+            out[f"A_f{c}"] = scale * a[i]
             for j in range(axes):
-                out[f"U_f{c}_{_FLUID_AXES[j]}"] = np.where(dry, 0.0, du[i, j])
-                out[f"A_f{c}_{_FLUID_AXES[j]}"] = np.where(dry, 0.0, da[i, j])
-        return out
+                out[f"U_f{c}_{_FLUID_AXES[j]}"] = np.where(wet, du[i, j], 0.0)
+                out[f"A_f{c}_{_FLUID_AXES[j]}"] = scale * da[i, j]
+        return {name: value for name, value in out.items() if name in module.PARAMS}
 
     return loads
 
@@ -724,7 +754,8 @@ class DynamicSetup:
     problem : DynamicProblem
     module : generated dynamic variant
     mesh : ndarray, shape (m + 1,)
-        The statics' mesh.
+        The statics' mesh; with wave loads, with the splash zone's nodes added
+        (:func:`analysis.splash.splash_mesh`).
     w0 : callable s (M,) -> (N, M)
         The static state in the dynamic variant's states (velocities zero).
     at_rest : list of TimeBoundaryCondition
@@ -777,13 +808,10 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     planar = sp.shape.planar and not moves_out_of_plane(scene) and not (
         scene.environment.waves is not None and scene.environment.waves.loads_on_riser and waves_leave_plane(scene))
     static = _dynamic_statics(statics, planar)
-    sides = [piece.side for piece in surface_pieces(static.scene, sp.s_surface)]  # one segment per piece
+    pieces = surface_pieces(static.scene, sp.s_surface)  # one segment per piece
+    sides = [piece.side for piece in pieces]
     # loads_on_riser = false: the sea moves the [vessel] only (its end motion), no wave loads
     waves = scene.environment.waves is not None and scene.environment.waves.loads_on_riser
-    if waves:
-        why = wave_refusal(scene, sides)
-        if why is not None:
-            raise SceneError(f"{scene.path}: environment.waves: {why}")
     module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves)
     iy = static.module.STATE_INDEX["y"]
 
@@ -795,13 +823,20 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     x0 = static_end_positions(statics)
     bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation,
                                  end_positions=x0)
-    load_function = wave_loads(scene, module, sides) if waves else current_loads(scene, module, sides)
+    mesh = np.asarray(statics.result.mesh)
+    if waves:
+        # short cells where the surface moves along the riser (analysis.splash)
+        mesh = splash_mesh(mesh, y_of_s, scene.environment.h_w, wave_reach(scene))
+        bare = StepDiscretization(DynamicProblem(module, segments, bcs), mesh, settings.order)
+        cells = point_cells(bare.s, bare.interval_points, bare.h, bare.tableau.b, bare.segment_of_point)
+        load_function = wave_loads(scene, module, pieces, cells)
+    else:
+        load_function = current_loads(scene, module, sides)
     problem = DynamicProblem(module, segments, bcs, loads=load_function)
     w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
                                      end_positions=x0)
-    mesh = np.asarray(statics.result.mesh)
     return DynamicSetup(static.scene, statics, problem, module, mesh, w0, at_rest, floor, planar,
                         dataclasses.replace(sp, module=module, shape=static.shape),
                         StepDiscretization(problem, mesh, settings.order))

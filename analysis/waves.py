@@ -236,6 +236,8 @@ class FluidAtPoints:
     velocity_slopes, acceleration_slopes : ndarray, shape (3, 3, P)
         [i, j, p] = d(component i) / d(coordinate j) at point p (1/s, 1/s^2).
     wet : ndarray of bool, shape (P,)
+    eta : ndarray, shape (P,)
+        The surface elevation above the mean level over each point (m).
     """
 
     velocity: np.ndarray
@@ -243,6 +245,7 @@ class FluidAtPoints:
     velocity_slopes: np.ndarray
     acceleration_slopes: np.ndarray
     wet: np.ndarray
+    eta: np.ndarray
 
 
 @dataclasses.dataclass(frozen=True)
@@ -312,24 +315,30 @@ class WaveComponents:
         return WaveKinematics(velocity=np.array(sums[0:3]), acceleration=np.array(sums[3:6]),
                               pressure_over_rho=sums[6], eta=eta, wet=wet)
 
-    def _linear_sea(self, t: float, x, y, z):
-        """(velocity (3, P), acceleration (3, P), wet (P,)) at points x, y, z (P,) of any dtype: the
-        stretched linear kinematics of :meth:`kinematics`, written so that complex coordinates pass
-        through analytically (the wet test and the clamp at zeta' = 0 read the real parts)."""
+    def _linear_sea(self, t: float, x, y, z, extended: bool = False):
+        """(velocity (3, P), acceleration (3, P), wet (P,), eta (P,)) at points x, y, z (P,) of any
+        dtype: the stretched linear kinematics of :meth:`kinematics`, written so that complex
+        coordinates pass through analytically (the wet test and the clamp at zeta' = 0 read the real
+        parts).  ``extended``: not zeroed above the surface (there zeta' is clamped to 0, the
+        surface's kinematics)."""
         a, w, k, b, ph = self._columns()
         eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
         zeta = y - self.mean_level
         wet = zeta.real <= eta.real + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+        keep = np.ones_like(wet) if extended else wet
         zs = self.stretched(zeta, eta)
-        zs = np.where(wet & (zs.real < 0.0), zs, 0.0)
+        zs = np.where(keep & (zs.real < 0.0), zs, 0.0)
         parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)
-        sums = [np.where(wet, np.sum(part, axis=0), 0.0) for part in parts[:6]]
-        return np.array(sums[0:3]), np.array(sums[3:6]), wet
+        sums = [np.where(keep, np.sum(part, axis=0), 0.0) for part in parts[:6]]
+        return np.array(sums[0:3]), np.array(sums[3:6]), wet, eta
 
-    def fluid_at(self, t: float, points: np.ndarray, axes: int = 3) -> "FluidAtPoints":
+    def fluid_at(self, t: float, points: np.ndarray, axes: int = 3, extended: bool = False) -> "FluidAtPoints":
         """Velocity and local acceleration at ``points`` (3, P; m) and time t (s), with their
         derivatives with respect to the points' x, y, z (:class:`FluidAtPoints`); with ``axes`` = 2
-        only those with respect to x, y (a planar model's: the z-slopes are left zero).
+        only those with respect to x, y (a planar model's: the z-slopes are left zero).  With
+        ``extended`` the fields are not zeroed above the instantaneous surface but held at the
+        surface's (zeta' = 0) values there: what a point whose cell is partly wet reads
+        (:mod:`analysis.splash`).
 
         The derivatives are complex-step ones, Im f(r + i h e_j) / h with h = :data:`COMPLEX_STEP`
         m, of the same stretched sum as the values (the generated kinematics are analytic and
@@ -340,16 +349,16 @@ class WaveComponents:
         branch, as the seabed's kink).
         """
         points = np.asarray(points, dtype=float).reshape(3, -1)
-        velocity, acceleration, wet = self._linear_sea(t, *points)
+        velocity, acceleration, wet, eta = self._linear_sea(t, *points, extended=extended)
         dv = np.zeros((3, 3, points.shape[1]))
         da = np.zeros_like(dv)
         for j in range(axes):
             shifted = points.astype(complex)
             shifted[j] += 1j * COMPLEX_STEP
-            v, acc, _ = self._linear_sea(t, *shifted)
+            v, acc, _, _ = self._linear_sea(t, *shifted, extended=extended)
             dv[:, j] = v.imag / COMPLEX_STEP
             da[:, j] = acc.imag / COMPLEX_STEP
-        return FluidAtPoints(velocity.real, acceleration.real, dv, da, wet)
+        return FluidAtPoints(velocity.real, acceleration.real, dv, da, wet, eta.real)
 
     def describe(self) -> dict:
         """What the sea is, for outputs: :attr:`info` and the components' count."""

@@ -9,6 +9,7 @@ import pytest
 
 import analysis
 from analysis.parameters import FLUID_PARAMS
+from analysis.setup import surface_pieces
 from analysis.simulation import wave_loads, waves_leave_plane
 from analysis.variant_modules import variant_module
 from derivation.features import PRESETS, Features
@@ -111,7 +112,7 @@ def _submerged(**kw):
 
 def _load_function(scene):
     module = variant_module(PLANAR_WAVES)
-    return wave_loads(scene, module, ["both"]), module
+    return wave_loads(scene, module, surface_pieces(scene, None)), module
 
 
 def test_the_load_function_adds_the_current_ramps_the_sea_and_is_zero_above_the_surface():
@@ -124,6 +125,8 @@ def test_the_load_function_adds_the_current_ramps_the_sea_and_is_zero_above_the_
     current = 0.2 + 0.6 * np.array([15.0, 27.0]) / 30.0
     at_rest = loads(0.0, s, w, segment)     # the ramp starts at zero: the current alone
     assert np.allclose(at_rest["U_fx"][:2], current, rtol=1e-14) and at_rest["U_fx"][2] == 0.0
+    # above the surface no drag either: the drag coefficients are the segment's times the wet fraction
+    assert np.array_equal(at_rest["C_Dn"], [B.CYLINDER["C_D"], B.CYLINDER["C_D"], 0.0])
     assert np.all(at_rest["A_fx"] == 0.0) and np.allclose(at_rest["U_fx_y"][:2], 0.6 / 30.0, rtol=1e-12)
     later = loads(10.0, s, w, segment)
     sea = analysis.wave_components(scene).kinematics(10.0, np.vstack([w[module.STATE_INDEX["x"]],
@@ -139,7 +142,8 @@ def test_a_calm_sea_is_read_and_gives_no_wave_load():
     w = np.zeros((len(module.STATES), 2))
     w[module.STATE_INDEX["y"]] = [5.0, 20.0]
     out = loads(9.0, np.zeros(2), w, np.zeros(2, dtype=int))
-    assert all(np.all(v == 0.0) for v in out.values())
+    assert all(np.all(v == 0.0) for name, v in out.items() if name in FLUID_PARAMS)
+    assert np.all(out["C_Dn"] == B.CYLINDER["C_D"])    # the still water's drag on the riser's own motion
 
 
 def test_the_wave_ramp_defaults_to_one_period():
@@ -173,3 +177,95 @@ def test_a_wave_off_the_plane_makes_the_run_three_dimensional(extra, leaves):
     text = B.submerged_riser_text().replace('stretching = "vertical"', f'stretching = "vertical"\n{extra}')
     assert waves_leave_plane(analysis.parse_scene(text, "s.toml")) is leaves
     assert waves_leave_plane(_submerged(H=None)) is False
+
+
+# --------------------------------------------------------------------------- through the surface
+@pytest.fixture(scope="module")
+def piercing_setup():
+    """The dynamic set-up of the rigid riser through the surface (verification.builders.sea.PIERCING)."""
+    from analysis.simulation import dynamic_setup, simulation_settings
+    scene = analysis.parse_scene(B.piercing_riser_text(), "piercing.toml")
+    return scene, dynamic_setup(scene, analysis.solve_scene(scene), simulation_settings(scene))
+
+
+def _load_per_length(setup, t):
+    """(points' y (P,), wet fraction's proxy C_Dn / C_D (P,), the in-line load per length the generated
+    equations receive (P,): the change of Q_xi_s between the loads and no loads, the riser at rest)."""
+    disc, module = setup.discretisation, setup.module
+    s, seg = disc.s, disc.segment_of_point
+    w = np.asarray(setup.w0(s), dtype=float)
+    loads = setup.problem.loads(t, s, w, seg)
+    params = {name: np.array([setup.problem.segments[k].params[name] for k in seg], dtype=float)
+              for name in module.PARAMS}
+    dry = {name: np.zeros_like(v) if name in FLUID_PARAMS or name in ("C_Dn", "C_Dt") else v
+           for name, v in params.items()}
+    iq = module.STATE_INDEX["Q_xi"]
+    change = np.asarray(module.rhs(s, w, {**params, **loads}))[iq] - np.asarray(module.rhs(s, w, dry))[iq]
+    return w[module.STATE_INDEX["y"]], loads["C_Dn"] / B.CYLINDER["C_D"], change
+
+
+def test_the_splash_zone_gets_short_cells(piercing_setup):
+    scene, setup = piercing_setup
+    mesh, h_w = setup.mesh, scene.environment.h_w
+    crest = 0.5 * B.PIERCING["H"]
+    near = mesh[np.abs(mesh - h_w) < crest]
+    # splash_mesh: 16 intervals over the band of 1.25 x the crest either side of the mean level
+    assert near.size >= 12 and np.max(np.diff(near)) <= 2.5 * crest / 16 * (1 + 1e-9)
+    assert len(setup.problem.segments) == 2   # below and above the mean level
+
+
+@pytest.mark.parametrize("when", ["crest", "trough"])
+def test_the_load_is_zero_above_the_instantaneous_surface_and_morison_below(piercing_setup, when):
+    scene, setup = piercing_setup
+    p, c = B.PIERCING, B.CYLINDER
+    omega = 2 * math.pi / p["T"]
+    t = p["T"] + math.radians(p["phase_deg"]) / omega + (0.5 * p["T"] if when == "trough" else 0.0)
+    sea = analysis.wave_components(scene)
+    eta = float(sea.elevation(t, 0.0, 0.0)[0])
+    assert eta == pytest.approx(0.5 * p["H"] * (1 if when == "crest" else -1), rel=1e-12)
+    y, chi, load = _load_per_length(setup, t)
+    surface = scene.environment.h_w + eta
+    cell = 0.1    # m: longer than any cell in the splash zone (16 intervals of 0.23 m, 4 points each)
+    dry, wet = y > surface + cell, y < surface - cell
+    assert np.all(load[dry] == 0.0) and np.all(chi[dry] == 0.0) and np.any(dry)
+    assert np.all(chi[wet] == 1.0)
+    # below the surface: the Morison load per length on the riser at rest, the same kinematics
+    points = np.vstack([np.zeros_like(y[wet]), y[wet], np.zeros_like(y[wet])])
+    tangent = np.vstack([np.zeros_like(y[wet]), np.ones_like(y[wet]), np.zeros_like(y[wet])])
+    expected = analysis.morison_per_length(sea.kinematics(t, points), tangent, np.zeros_like(points), c["D"],
+                                           c["C_D"], 0.0, c["C_a"], c["rho"]).total[0]
+    # round-off of loads of ~1e3 N/m beside the rhs' tension terms (T ~ 1e5 N)
+    assert np.allclose(np.abs(load[wet]), np.abs(expected), rtol=1e-9, atol=1e-6)
+    assert np.all(np.abs(load[wet]) > 0.0)
+    h_w = scene.environment.h_w
+    if when == "crest":
+        # the crest wets the piece above the mean level, with the water's (1 + C_a), not the dry piece's 1
+        splash = wet & (y > h_w + cell)
+    else:
+        # the trough uncovers the piece below it: no load there, whose model is the wet piece's
+        splash = dry & (y < h_w - cell)
+    assert np.any(splash)
+
+
+def test_the_wet_fraction_of_a_cell_is_its_share_under_the_surface():
+    from analysis.splash import point_cells, wet_fraction
+    # one segment, two intervals of 1 m with the 3-point Lobatto rule (weights 1/6, 2/3, 1/6)
+    s = np.array([0.0, 0.5, 1.0, 1.5, 2.0])
+    cells = point_cells(s, np.array([[0, 1, 2], [2, 3, 4]]), np.array([1.0, 1.0]),
+                        np.array([1 / 6, 2 / 3, 1 / 6]), np.zeros(5, dtype=int))
+    assert np.allclose(cells.upper - cells.lower, [1 / 6, 2 / 3, 1 / 3, 2 / 3, 1 / 6], rtol=1e-14)
+    y = 10.0 + 2.0 * s                     # rising: dy/ds = 2
+    # the surface at y = 11.2 (s = 0.6): the middle point's cell [1/6, 5/6] is wet up to s = 0.6
+    chi = wet_fraction(cells, y, np.full(5, 11.2))
+    assert np.allclose(chi, [1.0, (0.6 - 1 / 6) / (2 / 3), 0.0, 0.0, 0.0], rtol=1e-12)
+    # the sum of the weighted fractions is the wet length: 0.6 m, wherever the surface cuts a cell
+    for level in (10.3, 11.2, 12.1, 13.9):
+        wet_length = float(np.sum((cells.upper - cells.lower) * wet_fraction(cells, y, np.full(5, level))))
+        assert wet_length == pytest.approx((level - 10.0) / 2.0, rel=1e-12)
+
+
+@pytest.mark.slow
+def test_the_riser_through_the_surface_carries_the_closed_form_force():
+    (m,) = waves_time._piercing("wheeler")
+    # the case's tolerance (the integrator's error at tol 1e-5; measured 8.3e-5)
+    assert m.value < 2e-3 and m.details["max_sway_m"] < 1e-5

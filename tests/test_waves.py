@@ -220,16 +220,6 @@ def test_miche_limit_is_the_breaking_height():
         analysis.parse_scene(_scene(f"height = {1.001 * limit}\nperiod = 10.0"))
 
 
-def test_riser_simulate_refuses_waves_on_a_riser_above_the_mean_surface():
-    # the riser reaches y = 110 m in 100 m of water: a piece is above the mean level, where the
-    # model has no added mass or buoyancy for a crest to act with
-    scene = analysis.parse_scene(_scene("height = 1.0\nperiod = 8.0"), "w.toml")
-    with pytest.raises(analysis.SceneError) as err:
-        analysis.simulate_scene(scene, duration=1.0)
-    message = str(err.value)
-    assert "\n" not in message and message.startswith("w.toml: environment.waves: ") and "mean sea surface" in message
-
-
 # --------------------------------------------------------------------------- components and kinematics
 def test_the_same_seed_gives_the_same_components_and_the_components_their_band():
     text = _scene('spectrum = "jonswap"\nHs = 4.0\nTp = 10.0\nseed = 11\nspreading = 6.0\ncomponents = 64')

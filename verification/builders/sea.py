@@ -122,9 +122,28 @@ RIGID = dict(EA=1.0e12, EI=1.0e12)
 FLEXIBLE = dict(EA=1.0e9, EI=1.0e7)
 
 
+def _column_text(length: float, rigidity: dict, C_D: float, depth: float) -> str:
+    """The [[segments]] and [environment] TOML of the time-domain cases' column of :data:`CYLINDER`."""
+    c = CYLINDER
+    return f"""[[segments]]
+length = {length!r}
+EA = {rigidity['EA']!r}
+EI = {rigidity['EI']!r}
+outer_diameter = {c['D']!r}
+mass_per_length = 800.0
+C_Dn = {C_D!r}
+C_a = {c['C_a']!r}
+
+[environment]
+water_depth = {depth!r}
+water_density = {c['rho']!r}
+"""
+
+
 def submerged_riser_text(H: float | None = SUBMERGED["H"], C_D: float = CYLINDER["C_D"],
                          current: tuple[float, float] | None = None, rigidity: dict = RIGID,
-                         surge: float | None = None, tensioned: bool = True, stretching: str = "vertical") -> str:
+                         surge: float | None = None, tensioned: bool = True, stretching: str = "vertical",
+                         top_depth: float = SUBMERGED["top_depth"], name: str = "submerged_riser_regular_wave") -> str:
     """Scene TOML of a short top-tensioned riser from the seabed to :data:`SUBMERGED`'s depth below
     the mean level, clamped (vertical) at both ends.
 
@@ -146,9 +165,13 @@ def submerged_riser_text(H: float | None = SUBMERGED["H"], C_D: float = CYLINDER
         The top's y free under the tension (a tensioner); False: fixed at its elevation (a top that
         surges needs that: with its y free under a force the time integrator stops within 0.1 s,
         measured, with or without waves).
+    top_depth : float
+        The top's depth below the mean level (m; negative: above it, through the surface).
+    name : str
+        The scene's name.
     """
     c, s = CYLINDER, SUBMERGED
-    top = s["h"] - s["top_depth"]
+    top = s["h"] - top_depth
     flow = "" if current is None else (f"\n[environment.current]\nprofile = [[0.0, {current[0]!r}], "
                                        f"[{s['h']!r}, {current[1]!r}]]\n")
     sea = "" if H is None else f"""
@@ -170,21 +193,9 @@ period = {s['T']!r}
 """
     return f"""
 [riser]
-name = "submerged_riser_regular_wave"
+name = "{name}"
 
-[[segments]]
-length = {top!r}
-EA = {rigidity['EA']!r}
-EI = {rigidity['EI']!r}
-outer_diameter = {c['D']!r}
-mass_per_length = 800.0
-C_Dn = {C_D!r}
-C_a = {c['C_a']!r}
-
-[environment]
-water_depth = {s['h']!r}
-water_density = {c['rho']!r}
-{flow}{sea}
+{_column_text(top, rigidity, C_D, s['h'])}{flow}{sea}
 [ends.bottom]
 x = 0.0
 y = 0.0
@@ -204,3 +215,19 @@ duration = {3.0 * s['T']!r}
 output_interval = {s['T'] / 60.0!r}
 tol = {s['tol']!r}
 {motion}"""
+
+
+#: The surface-piercing riser of the time-domain cases (SI): the rigid column of :data:`RIGID` from the
+#: seabed in h = 30 m to ``top_above`` m above the mean level, through the surface, in a regular wave
+#: of height H and period T (k h = 3.4) whose crest (H/2 = 1.5 m) and trough both stay below the top
+#: and above the seabed: the splash zone of a top-tensioned riser hanging from a platform.
+#: The water, the wave's period and phase, the tension and the time tolerance are :data:`SUBMERGED`'s.
+PIERCING = {**SUBMERGED, "top_depth": -4.0, "top_above": 4.0, "H": 3.0}
+
+
+def piercing_riser_text(C_D: float = CYLINDER["C_D"], stretching: str = "wheeler", H: float = PIERCING["H"]) -> str:
+    """Scene TOML of :data:`PIERCING`'s rigid riser through the surface: :func:`submerged_riser_text`'s
+    riser (clamped vertical on the seabed, its top clamped vertical with y free under the tension,
+    3 wave periods of simulation) with its top ``top_above`` m above the mean level."""
+    return submerged_riser_text(H=H, C_D=C_D, stretching=stretching, top_depth=-PIERCING["top_above"],
+                                name="surface_piercing_riser_regular_wave")

@@ -17,6 +17,14 @@ with the wave loads of :mod:`derivation.wave_loads`, the load function
 * ``waves.time_domain.morison.wheeler``: the same riser with Wheeler stretching, its total force
   against :func:`analysis.morison_per_length` integrated over its column (Gauss-Legendre): the
   stretched kinematics evaluated where the riser is, through the time integrator.
+* ``waves.time_domain.piercing.wheeler`` and ``.vertical``: the same rigid column reaching 4 m above
+  the mean level (a top-tensioned riser through the surface, its top's y free under the tension) in
+  a 3 m / 6 s wave: the load acts up to the instantaneous surface, on the piece above the mean level
+  under a crest and not on the piece below it in a trough (:mod:`analysis.splash`'s wet fractions).
+  F = P_x(0) - P_x(L) against :func:`verification.references.sea.morison_inline_force` integrated
+  to eta with the stretching's kinematics (Wheeler: (1 + eta/h) times the linear column's load;
+  vertical: the mean level's kinematics held up to a crest, the column cut at a trough),
+  inertia + drag.
 * ``waves.time_domain.calm_sea``: a flexible riser (EI = 1e7) fixed at both ends, its top surging
   0.5 m, in a sheared current: the run with a wave of zero height (the wave-load variant, U_f = current)
   against the run without ``[environment.waves]`` (the current's variant, U_c), state by state, both
@@ -135,6 +143,32 @@ def _wheeler() -> list[Measurement]:
         "figures": [_figure(t[after], computed, exact, "Wheeler stretching, inertia + drag")]})]
 
 
+@functools.lru_cache(maxsize=2)
+def _piercing(stretching: str) -> list[Measurement]:
+    """The surface-piercing rigid riser's in-line force against the closed form integrated to eta."""
+    s, c = B.PIERCING, B.CYLINDER
+    scene = analysis.parse_scene(B.piercing_riser_text(stretching=stretching), "surface_piercing_riser.toml")
+    sim = analysis.simulate_scene(scene)
+    if not sim.success:
+        raise RuntimeError(f"surface-piercing riser, {stretching} stretching: {sim.message}")
+    sea = analysis.wave_components(scene)
+    t = sim.times
+    after = t >= s["T"]   # the ramp is over
+    exact = ref.morison_inline_force(t[after], H=s["H"], T=s["T"], k=float(sea.k[0]), h=s["h"], D=c["D"],
+                                     C_D=c["C_D"], C_M=1.0 + c["C_a"], rho=c["rho"],
+                                     phase=math.radians(s["phase_deg"]), stretching=stretching)
+    total = exact["inertia"] + exact["drag"]
+    computed = _end_force_jump(sim)[after]
+    amplitude = float(np.max(np.abs(total)))
+    st = sim.module.STATE_INDEX
+    return [Measurement(float(np.max(np.abs(computed - total))) / amplitude, 0.0, details={
+        "amplitude_N": amplitude, "message": sim.message, "variant": sim.info["variant"],
+        "segments": sim.info["segments"], "kh": float(sea.k[0] * s["h"]),
+        "crest_m": 0.5 * s["H"], "top_above_mean_level_m": s["top_above"], "time_tol": s["tol"],
+        "max_sway_m": float(np.max(np.abs(sim.states[:, st["x"], :]))), "wall_time_s": sim.wall_time,
+        "figures": [_figure(t[after], computed, total, f"through the surface, {stretching} stretching")]})]
+
+
 #: Fixed steps of the calm-sea runs: a sixtieth of the surge's period (both runs then take the same
 #: steps, so that what differs is the model and not the step controller's choices).
 CALM_STEPS_PER_PERIOD = 60
@@ -210,6 +244,21 @@ def register_cases() -> None:
                          "the linear zeta by enough to change the load on this column by 4 % of its "
                          "amplitude (measured against vertical stretching), which the case must see",
         compute=_wheeler)
+    for stretching, closed in (("wheeler", "(1 + eta/h) x the linear load on -h..0"),
+                               ("vertical", "the linear load on -h..min(eta, 0) + the mean level's up to a crest")):
+        _register(
+            f"piercing.{stretching}",
+            reference=f"closed-form in-line force (inertia + drag) on a vertical cylinder from the seabed through "
+                      f"the surface in a regular linear wave, integrated to the instantaneous surface with "
+                      f"{stretching} stretching: {closed} (verification.references.sea.morison_inline_force)",
+            metric="max |F - F_closed| / max |F_closed| after the ramp, F = P_x(0) - P_x(L)", tolerance=2e-3,
+            tolerance_reason="as waves.time_domain.morison.inertia: the integrator's error at tol = 1e-5 (3.2e-4 of "
+                             "the amplitude there; measured 8.3e-5 with Wheeler and 1.0e-4 with vertical stretching "
+                             "here); the cut cell's load is read at its point, an error of the load's change over "
+                             "one cell (~0.08 m of the 4.7 m splash band, k = 0.11 /m: ~1e-4 of the force); a load "
+                             "cut at the mean level instead of the instantaneous surface is k H/2 ~ 17 % of it",
+            compute=functools.partial(_piercing, stretching),
+            quick=stretching == "wheeler")   # ~15 s each on a shared core: the default stretching in quick runs
     _register(
         "calm_sea",
         reference="the same scene without [environment.waves] (the current's variant and load function)",
