@@ -12,7 +12,10 @@
    :func:`analysis.linearise.linear_segments`), the current evaluated at every
    node's instantaneous elevation by the load function (:func:`current_loads`),
    or with ``[environment.waves]`` the sea and the current at every node's
-   instantaneous position and time (:func:`wave_loads`, the variant's wave loads);
+   instantaneous position and time, up to the instantaneous surface, through it on a
+   riser that pierces it (:func:`wave_loads`, the variant's wave loads; the wet
+   fractions and the splash zone's mesh of :mod:`analysis.splash`; buoyancy, the
+   external pressure p_e (II.91) and the structural added mass stay the mean level's);
 4. the end conditions (:func:`dynamic_end_conditions`): the static ones, with the
    prescribed positions and angles of a moving end following its motion
    (:mod:`analysis.motions`), plus the kinematic conditions v = C r_t and

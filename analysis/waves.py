@@ -40,7 +40,12 @@ pressure.  A wet point is evaluated at a modified elevation zeta':
 ``riser simulate`` applies the sea through :func:`analysis.simulation.wave_loads`: the fluid's
 velocity and acceleration with their position slopes (:meth:`WaveComponents.fluid_at`) at every
 node's instantaneous position each Newton iteration, into the dynamic variant's wave loads
-(:mod:`derivation.wave_loads`).
+(:mod:`derivation.wave_loads`), weighted by the share of each point's stretch of riser under the
+instantaneous surface (:mod:`analysis.splash`: a riser through the surface is loaded up to it).
+The dynamic pressure (:attr:`WaveKinematics.pressure_over_rho`) is not in the model's external
+pressure p_e (II.91): its force on the pipe is the Morison Froude-Krylov inertia; what that
+leaves out (p_d A_e times the curvature; p_d A_e in the reported effective tension) is stated in
+scenes/README.md, ``[environment.waves]``.
 """
 from __future__ import annotations
 

@@ -19,8 +19,14 @@ the strip-theory loads of :mod:`derivation.loads` become, in body components
 
 The current is part of U_f: the caller supplies U_f = current + wave velocity,
 so a variant with waves has no U_cx, U_cz parameters (one drag law on the total
-relative velocity; a sum of two drag laws would not be the Morison drag).  Zero
-above the instantaneous surface is the caller's too (U_f = A_f = 0 there).
+relative velocity; a sum of two drag laws would not be the Morison drag).  Where
+the water is, is the caller's too: ``riser simulate`` weights every point's C_Dn,
+C_Dt and A_f by the share of its stretch of riser under the instantaneous surface
+(:mod:`analysis.splash`), zero above it.  The wave's dynamic pressure enters only
+as this normal Froude-Krylov inertia: the external pressure p_e of the effective
+tension T = T_w + p_e A_e - p_i A_i (II.91) and the buoyancy B* (II.8) stay the
+mean level's hydrostatics (scenes/README.md, ``[environment.waves]``, says what
+that neglects: p_d A_e times the curvature).
 
 In the generated code each function's value and its three position slopes at
 the node are parameters (``U_fx``, ``U_fx_x``, ``U_fx_y``, ``U_fx_z``, ...): the

@@ -41,6 +41,7 @@ EXPECTED_SHAPES = {
     "chinese_lantern": dict(planar=False, torsion=True, loads=("strip",)),
     "top_tensioned_sheared_current": dict(planar=False, torsion=False, loads=("strip",)),
     "top_tensioned_small_wave": dict(planar=True, bending=True, loads=("strip",), internal_flow=False),
+    "top_tensioned_regular_wave": dict(planar=True, bending=True, loads=("strip",), internal_flow=False),
     "euler_column": dict(planar=True, loads=("general",)),
     "euler_column_buckling": dict(planar=True, loads=("general",)),
     "greenhill_twisted_rod": dict(planar=False, torsion=True, loads=("general",)),

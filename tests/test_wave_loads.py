@@ -269,3 +269,15 @@ def test_the_riser_through_the_surface_carries_the_closed_form_force():
     (m,) = waves_time._piercing("wheeler")
     # the case's tolerance (the integrator's error at tol 1e-5; measured 8.3e-5)
     assert m.value < 2e-3 and m.details["max_sway_m"] < 1e-5
+
+
+def test_the_top_tensioned_riser_through_the_surface_simulates():
+    from examples import SCENES
+    scene = analysis.load_scene(SCENES / "top_tensioned_regular_wave.toml")
+    sim = analysis.simulate_scene(scene, duration=12.0)      # past the ramp of one period (10 s)
+    assert sim.success, sim.message
+    assert any("above the surface" in name for name in sim.info["segments"])
+    # the wave moves the riser where it loads it: the sway at the mean level from 2 s on (the ramp rising)
+    k = int(np.argmin(np.abs(sim.s - scene.environment.h_w)))
+    sway = sim.history["x"][sim.times >= 2.0, k]
+    assert float(np.ptp(sway)) > 1e-3
