@@ -117,14 +117,16 @@ def wet_fraction(cells: PointCells, y: np.ndarray, surface: np.ndarray) -> np.nd
     """
     y = np.asarray(y, dtype=float)
     s = cells.s
-    total = cells.upper - cells.lower
+    total = np.zeros_like(y)
     parts = np.zeros_like(y)
     for side, end in ((cells.below, cells.lower), (cells.above, cells.upper)):
         has = side >= 0
         other = np.where(has, side, np.arange(y.size))
         gap = np.where(has, s[other] - s, 1.0)
         y_end = y + (y[other] - y) * np.where(has, (end - s) / gap, 0.0)
-        parts += np.abs(end - s) * _share_below(y, y_end, surface)
+        half = np.abs(end - s)
+        total += half       # the sum of the halves, so that a wholly wet cell has chi = 1 exactly
+        parts += half * _share_below(y, y_end, surface)
     return np.where(total > 0.0, parts / np.where(total > 0.0, total, 1.0), (y <= surface).astype(float))
 
 
