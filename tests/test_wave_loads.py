@@ -267,7 +267,7 @@ def test_the_wet_fraction_of_a_cell_is_its_share_under_the_surface():
 @pytest.mark.slow
 def test_the_riser_through_the_surface_carries_the_closed_form_force():
     (m,) = waves_time._piercing("wheeler")
-    # the case's tolerance (the integrator's error at tol 1e-5; measured 8.3e-5)
+    # the case's tolerance (the integrator's error at tol 1e-5; measured 7.8e-5)
     assert m.value < 2e-3 and m.details["max_sway_m"] < 1e-5
 
 

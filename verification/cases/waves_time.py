@@ -253,7 +253,7 @@ def register_cases() -> None:
                       f"{stretching} stretching: {closed} (verification.references.sea.morison_inline_force)",
             metric="max |F - F_closed| / max |F_closed| after the ramp, F = P_x(0) - P_x(L)", tolerance=2e-3,
             tolerance_reason="as waves.time_domain.morison.inertia: the integrator's error at tol = 1e-5 (3.2e-4 of "
-                             "the amplitude there; measured 8.3e-5 with Wheeler and 1.0e-4 with vertical stretching "
+                             "the amplitude there; measured 7.8e-5 with Wheeler and 1.0e-4 with vertical stretching "
                              "here); the cut cell's load is read at its point, an error of the load's change over "
                              "one cell (~0.08 m of the 4.7 m splash band, k = 0.11 /m: ~1e-4 of the force); a load "
                              "cut at the mean level instead of the instantaneous surface is k H/2 ~ 17 % of it",
