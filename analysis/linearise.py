@@ -279,6 +279,10 @@ def linear_segments(scene: Scene, shape, module, y_of_s: Callable[[np.ndarray], 
             p.update(_true_current_slopes(scene, y_of_s, piece.side))
         if "C_a" in p:
             p["C_a"] = piece_added_mass(piece)
+        if piece.side == "above":
+            # no water above the mean level: no drag on the riser's own velocity there (a wave's
+            # crest that wets the piece brings its drag back point by point: the wave loads)
+            p = {**p, **{k: 0.0 for k in DRAG_PARAMS if k in p}}
         if undamped:
             p = undamped_params(p)
         cuts = [piece.s0] + sorted(b for b in breaks if piece.s0 < b < piece.s1) + [piece.s1]

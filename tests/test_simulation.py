@@ -204,3 +204,18 @@ def test_the_summary_of_a_run_stopped_before_its_first_accepted_step_prints(surg
                    message="Newton did not converge at the smallest allowed time step at t = 0 s")
     text = format_simulation_summary(summary)
     assert "no step accepted" in text and "at t = 0 s" in text
+
+
+def test_the_piece_above_the_mean_surface_has_no_drag_in_the_dynamics():
+    """The top-tensioned riser's 20 m above the water: no drag on its own velocity there (no water),
+    the segment's drag below the surface."""
+    from analysis.simulation import dynamic_setup, simulation_settings
+
+    scene = analysis.load_scene(SCENES / "top_tensioned_sheared_current.toml")
+    setup = dynamic_setup(scene, analysis.solve_scene(scene), simulation_settings(scene))
+    drag = {seg.name: (seg.params["C_Dn"], seg.params["C_Dt"]) for seg in setup.problem.segments}
+    above = [v for name, v in drag.items() if "above the surface" in name]
+    below = [v for name, v in drag.items() if "below the surface" in name]
+    assert above and below
+    assert all(v == (0.0, 0.0) for v in above)
+    assert all(v == (1.1, 0.01) for v in below)
