@@ -25,7 +25,7 @@ import numpy as np
 
 from derivation.features import feature_words
 
-from .motions import motion_spec
+from .motions import end_motion, motion_spec
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, write_spectra
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
@@ -70,12 +70,38 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
         out.append(f"the tangent comes within |cos theta| = {near['value']:.2e} of the Euler-angle singularity at "
                    f"s = {near['s_m']:.6g} m, t = {near['t_s']:.4g} s (II.48, II.50 divide by cos theta): turn "
                    f"the x-z axes")
+    out += start_jumps(sim)
     if rec is not None and "T" in rec.envelope_max:
 
         EA = np.array([_axial_rigidity(sim, s) for s in rec.s])
         worst = float(np.max(np.maximum(np.abs(rec.envelope_max["T"]), np.abs(rec.envelope_min["T"])) / EA))
         if worst > STRAIN_LIMIT:
             out.append(f"strain reaches {worst:.3g} (> {STRAIN_LIMIT:g}, the small-strain model of T = EA e)")
+    return out
+
+
+def start_jumps(sim: SceneSimulation) -> list[str]:
+    """Warnings for an end whose motion does not start from rest: without a ramp, a motion that at
+    t = 0 has already moved the end (a time series not starting at 0, a phase) or moves it (a
+    harmonic's A omega) asks the riser, at rest in its static state (II.16), to jump: a shock
+    travels along it (short steps, spurious peaks of tension).  Judged against 1e-9 of the
+    riser's length (m) and of the length per second (m/s): round-off of a motion that starts at 0."""
+    out = []
+    if sim.statics is None:
+        return out
+    x0 = static_end_positions(sim.statics)
+    small = 1e-9 * sim.scene.length
+    for which in ("bottom", "top"):
+        motion, spec = end_motion(sim.scene, which), motion_spec(sim.scene, which)
+        if motion is None or spec.ramp > 0.0:
+            continue
+        moved = float(np.linalg.norm(motion.position(0.0, x0[which]) - x0[which]))
+        speed = float(np.linalg.norm(motion.velocity(0.0, x0[which])))
+        if moved > small or speed > small:
+            key = "vessel.ramp" if sim.scene.dynamics.motion(which) is None else f"dynamics.{which}_motion.ramp"
+            out.append(f"the {which} end's motion starts with a jump (at t = 0 it has moved the end by {moved:.3g} m "
+                       f"and moves it at {speed:.3g} m/s, the riser at rest in its static state): a shock sets off "
+                       f"along the riser; give {key} (s) to start it smoothly")
     return out
 
 

@@ -219,3 +219,14 @@ def test_the_piece_above_the_mean_surface_has_no_drag_in_the_dynamics():
     assert above and below
     assert all(v == (0.0, 0.0) for v in above)
     assert all(v == (1.1, 0.01) for v in below)
+
+
+def test_a_motion_that_starts_with_a_jump_is_a_warning(surged):
+    """A harmonic surge without a ramp moves the top at A omega = 2 m x 2 pi / 8 s = 1.571 m/s at t = 0,
+    the riser at rest: warned, naming the key; the ramped one of the fixture is not."""
+    from analysis.simulation_output import simulation_warnings
+
+    sim = analysis.simulate_scene(_scene(SURGE.format(duration=0.02).replace("ramp = 4.0", "ramp = 0.0")))
+    jumps = [w for w in simulation_warnings(sim) if "starts with a jump" in w]
+    assert len(jumps) == 1 and "1.57 m/s" in jumps[0] and "dynamics.top_motion.ramp" in jumps[0]
+    assert not [w for w in simulation_warnings(surged) if "starts with a jump" in w]
