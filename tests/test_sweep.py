@@ -161,7 +161,7 @@ def test_riser_sweep_bad_file_exit_2_one_line(tmp_path):
 
 def test_the_example_sweeps_are_valid():
     sweep = load_sweep(SCENES / "sweeps" / "scr_offset_current.toml")
-    assert len(sweep.cases()) == 30 and sweep.keys == ("ends.top.x", "environment.current.speed")
+    assert len(sweep.cases()) == 231 and sweep.keys == ("ends.top.x", "environment.current.speed")
     assert sweep.base.environment.current is not None         # the patch added the current
     lazy = load_sweep(SCENES / "sweeps" / "lazy_wave_density_offset.toml")
     assert len(lazy.cases()) == 16 and "y_m_at_hog" in lazy.columns

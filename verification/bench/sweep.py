@@ -1,6 +1,6 @@
 """Cases per second of the example sweeps, serial and on Dask, with and without neighbour continuation.
 
-The steel-catenary sweep (``scenes/sweeps/scr_offset_current.toml``, 30 statics)
+The steel-catenary sweep (``scenes/sweeps/scr_offset_current.toml``, 231 statics)
 is run, each time into an empty scratch folder (nothing from the cache):
 
 * serial: this process, one case after another (after one warm-up case, so
