@@ -10,6 +10,8 @@ between a local and a remote cluster.
 """
 from __future__ import annotations
 
+import logging
+
 import os
 from typing import Any, Callable, Sequence
 
@@ -71,7 +73,10 @@ def dask_map(func: Callable[[Any], Any], items: Sequence, keys: Sequence[str],
         else:
             n = workers or os.cpu_count() or 1
             # one thread per worker process: the computations are NumPy-bound and hold the GIL between calls
-            own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None)
+            # silence_logs ERROR: the cluster's own shutdown notices (a busy worker killed at close) are not the
+            # user's business; a case's failure is its row
+            own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
+                                       silence_logs=logging.ERROR)
             client = own_client = Client(own_cluster)
     where = scheduler or f"LocalCluster ({len(client.scheduler_info()['workers'])} workers)"
     try:

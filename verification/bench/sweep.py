@@ -29,6 +29,8 @@ Run: ``riser bench sweep``.
 """
 from __future__ import annotations
 
+import logging
+
 import dataclasses
 import tempfile
 import time
@@ -86,7 +88,8 @@ def _warm_cluster(sweep, first, out_dir: Path, workers: int) -> list[dict]:
 
     from analysis.sweep import run_case
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
+    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
+                      silence_logs=logging.ERROR) as cluster, \
             Client(cluster) as client:
         names = list(client.scheduler_info()["workers"])
         client.gather([client.submit(run_case, first, workers=[w], pure=False) for w in names])
