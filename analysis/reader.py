@@ -631,6 +631,7 @@ def _dynamics(raw: dict | None, label: str, where: Where, top_offset: tuple = (0
     return DynamicsSpec(duration=raw["duration"], tol=raw["tol"], rho_inf=raw["rho_inf"],
                         output_interval=raw["output_interval"], dt=raw["dt"], order=raw["order"],
                         max_steps=raw["max_steps"], curvature_at=tuple(raw["curvature_at"]),
+                        touchdown_band=raw["touchdown_band"],
                         top_motion=_motion(raw["top_motion"], label, "dynamics.top_motion", where, top_offset),
                         bottom_motion=_motion(raw["bottom_motion"], label, "dynamics.bottom_motion", where))
 

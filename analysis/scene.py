@@ -413,6 +413,9 @@ class DynamicsSpec:
     max_steps : int
     curvature_at : tuple of float
         Arc lengths (m) of the curvature channels.
+    touchdown_band : float or None
+        Half-width (m) of the mesh's band about the static touchdown (:mod:`analysis.touchdown_zone`);
+        None: the default from the ends' excursion; 0: none.
     top_motion, bottom_motion : MotionSpec or None
     """
 
@@ -424,6 +427,7 @@ class DynamicsSpec:
     order: int = 4
     max_steps: int = 1_000_000
     curvature_at: tuple = ()
+    touchdown_band: float | None = None
     top_motion: MotionSpec | None = None
     bottom_motion: MotionSpec | None = None
 

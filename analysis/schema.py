@@ -322,6 +322,9 @@ DYNAMICS_KEYS = (
     _k("order", "integer", "1", 4, "positive", "collocation order in s of the dynamic solve (even: 4, 6, 8)"),
     _k("max_steps", "integer", "1", 1_000_000, "positive", "largest number of time steps"),
     _k("curvature_at", "numbers", "m", (), doc="arc lengths s at which curvature histories are written"),
+    _k("touchdown_band", "number", "m", None, "nonnegative",
+       "half-width of the band of short intervals about the static touchdown (default: 6 x the ends' "
+       "largest excursion; 0: none)"),
     _k("top_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the top end"),
     _k("bottom_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the bottom end"),
 )

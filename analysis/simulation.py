@@ -59,6 +59,7 @@ from .shape import principal_psi
 from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
+from .touchdown_zone import band_half_width, touchdown_mesh
 from .touchdown_series import touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
@@ -757,8 +758,8 @@ class DynamicSetup:
     problem : DynamicProblem
     module : generated dynamic variant
     mesh : ndarray, shape (m + 1,)
-        The statics' mesh; with wave loads, with the splash zone's nodes added
-        (:func:`analysis.splash.splash_mesh`).
+        The statics' mesh, with the touchdown band's nodes (:func:`analysis.touchdown_zone.
+        touchdown_mesh`) and, with wave loads, the splash zone's (:func:`analysis.splash.splash_mesh`).
     w0 : callable s (M,) -> (N, M)
         The static state in the dynamic variant's states (velocities zero).
     at_rest : list of TimeBoundaryCondition
@@ -770,6 +771,9 @@ class DynamicSetup:
         The statics' set-up with the dynamic variant, for :func:`analysis.quantities.quantities`.
     discretisation : StepDiscretization
         The run's discretisation (its points ``s`` are the output points).
+    touchdown_band : (float, float) or None
+        (lo, hi) of s (m) over which the mesh has the touchdown's short intervals
+        (:mod:`analysis.touchdown_zone`); None without a touchdown or a band.
     """
 
     scene: Scene
@@ -783,6 +787,7 @@ class DynamicSetup:
     planar: bool
     quantities_setup: object
     discretisation: StepDiscretization
+    touchdown_band: tuple | None = None
 
     def quantities(self, w: np.ndarray, v: np.ndarray | None = None, t: float = 0.0) -> dict[str, np.ndarray]:
         """Engineering quantities (:func:`analysis.quantities.quantities`) of the states w (N, P) with
@@ -827,6 +832,14 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation,
                                  end_positions=x0)
     mesh = np.asarray(statics.result.mesh)
+    # short intervals over the band the touchdown travels (analysis.touchdown_zone)
+    band = None
+    touchdown = (statics.summary or {}).get("touchdown")
+    if touchdown is not None and touchdown.get("s") is not None:
+        half_width = band_half_width(scene, x0, settings.duration)
+        if half_width > 0.0:
+            mesh = touchdown_mesh(mesh, float(touchdown["s"]), half_width)
+            band = (max(float(touchdown["s"]) - half_width, 0.0), min(float(touchdown["s"]) + half_width, scene.length))
     if waves:
         # short cells where the surface moves along the riser (analysis.splash)
         mesh = splash_mesh(mesh, y_of_s, scene.environment.h_w, wave_reach(scene))
@@ -842,7 +855,7 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
                                      end_positions=x0)
     return DynamicSetup(static.scene, statics, problem, module, mesh, w0, at_rest, floor, planar,
                         dataclasses.replace(sp, module=module, shape=static.shape),
-                        StepDiscretization(problem, mesh, settings.order))
+                        StepDiscretization(problem, mesh, settings.order), band)
 
 
 def output_times(settings: SimulationSettings) -> np.ndarray:
@@ -892,7 +905,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
             "end_conditions": [bc.label for bc in setup.problem.bcs],
             "segments": [seg.name for seg in setup.problem.segments],
             "top_velocity_prescribed": fixed_ends(setup.scene, module) == ["a", "b"],
-            "settings": dataclasses.asdict(settings)}
+            "settings": dataclasses.asdict(settings), "mesh_intervals": int(len(setup.mesh) - 1),
+            "touchdown_band_m": None if setup.touchdown_band is None else list(setup.touchdown_band)}
     disc_s = setup.discretisation.s
     sea, touchdown = surface_elevation(scene), touchdown_reader(setup)   # written beside the response
     sink = None

@@ -28,6 +28,7 @@ from derivation.features import feature_words
 from .motions import end_motion, motion_spec
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, write_spectra
+from .touchdown_zone import band_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import SceneSimulation, prescribed_end_position, static_end_positions
 
@@ -71,6 +72,10 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
                    f"s = {near['s_m']:.6g} m, t = {near['t_s']:.4g} s (II.48, II.50 divide by cos theta): turn "
                    f"the x-z axes")
     out += start_jumps(sim)
+    if rec is not None and "touchdown_s_m" in rec.channels and sim.info.get("touchdown_band_m") is not None:
+        left = band_warning(rec.channels["touchdown_s_m"], tuple(sim.info["touchdown_band_m"]))
+        if left is not None:
+            out.append(left)
     if rec is not None and "T" in rec.envelope_max:
 
         EA = np.array([_axial_rigidity(sim, s) for s in rec.s])

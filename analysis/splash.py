@@ -143,7 +143,13 @@ def splash_mesh(mesh: np.ndarray, y_of_s, level: float, half_width: float) -> np
         return mesh
     # a node within one spacing (in elevation) of the band: the band's ends get full intervals too
     inside = np.abs(np.asarray(y_of_s(candidates), dtype=float) - level) <= half_width + spacing
-    candidates = candidates[inside]
+    return insert_nodes(mesh, candidates[inside], spacing)
+
+
+def insert_nodes(mesh: np.ndarray, candidates: np.ndarray, spacing: float) -> np.ndarray:
+    """``mesh`` (m + 1,) with the ``candidates`` (n,) added, but for those closer than a quarter of
+    ``spacing`` (m) to an existing node (no sliver intervals); sorted, shape (m' + 1,)."""
+    mesh, candidates = np.asarray(mesh, dtype=float), np.asarray(candidates, dtype=float)
     if candidates.size == 0:
         return mesh
     nearest = np.min(np.abs(candidates[:, None] - mesh[None, :]), axis=1)
