@@ -630,7 +630,8 @@ def _dynamics(raw: dict | None, label: str, where: Where, top_offset: tuple = (0
         raise where.error("dynamics.rho_inf", f"expected a number in [0, 1], got {show(raw['rho_inf'])}")
     return DynamicsSpec(duration=raw["duration"], tol=raw["tol"], rho_inf=raw["rho_inf"],
                         output_interval=raw["output_interval"], dt=raw["dt"], order=raw["order"],
-                        max_steps=raw["max_steps"], curvature_at=tuple(raw["curvature_at"]),
+                        max_interval=raw["max_interval"], max_steps=raw["max_steps"],
+                        curvature_at=tuple(raw["curvature_at"]),
                         top_motion=_motion(raw["top_motion"], label, "dynamics.top_motion", where, top_offset),
                         bottom_motion=_motion(raw["bottom_motion"], label, "dynamics.bottom_motion", where))
 

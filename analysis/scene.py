@@ -410,6 +410,9 @@ class DynamicsSpec:
         Generalised-alpha spectral radius, 0..1.
     order : int
         Collocation order in s.
+    max_interval : float or None
+        m: the longest interval of the dynamic solve's mesh (the statics' longer ones cut into
+        equal ones); None: the statics' mesh.
     max_steps : int
     curvature_at : tuple of float
         Arc lengths (m) of the curvature channels.
@@ -422,6 +425,7 @@ class DynamicsSpec:
     output_interval: float | None = None
     dt: float | None = None
     order: int = 4
+    max_interval: float | None = None
     max_steps: int = 1_000_000
     curvature_at: tuple = ()
     top_motion: MotionSpec | None = None

@@ -320,6 +320,9 @@ DYNAMICS_KEYS = (
        "time between written states (default: duration / 500)"),
     _k("dt", "number", "s", None, "positive", "first time step (default: output_interval / 4)"),
     _k("order", "integer", "1", 4, "positive", "collocation order in s of the dynamic solve (even: 4, 6, 8)"),
+    _k("max_interval", "number", "m", None, "positive",
+       "longest mesh interval of the dynamic solve: the statics' longer intervals are cut into equal ones "
+       "(default: the statics' mesh as it is)"),
     _k("max_steps", "integer", "1", 1_000_000, "positive", "largest number of time steps"),
     _k("curvature_at", "numbers", "m", (), doc="arc lengths s at which curvature histories are written"),
     _k("top_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the top end"),

@@ -36,6 +36,7 @@ import numpy as np
 
 from generated.rotation import rotation_partials
 from solvers import modes as md
+from solvers.collocation import cap_intervals
 from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, TimeBoundaryCondition, integrate
 
 from .boundary import boundary_conditions
@@ -92,6 +93,8 @@ class SimulationSettings:
     rho_inf: float
     order: int
     max_steps: int
+    #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is).
+    max_interval: float | None = None
 
 
 def simulation_settings(scene: Scene, duration: float | None = None) -> SimulationSettings:
@@ -109,7 +112,7 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     interval = spec.output_interval or duration / DEFAULT_OUTPUTS
     dt = spec.dt or interval / 4.0
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
-                              spec.max_steps)
+                              spec.max_steps, spec.max_interval)
 
 
 # --------------------------------------------------------------------------- loads
@@ -761,6 +764,19 @@ class DynamicSetup:
         return quantities(self.quantities_setup, w, s, slopes=slopes)
 
 
+def dynamic_mesh(static_mesh: np.ndarray, max_interval: float | None) -> np.ndarray:
+    """The mesh (m' + 1,) of the dynamic solve: the statics' mesh (m + 1,), its intervals longer than
+    ``max_interval`` (m) cut into equal ones (``[dynamics] max_interval``; None: as it is).
+
+    The statics' mesh follows the static solution, whose suspended span is smooth: on the
+    catenary line of the MoorDyn comparison (verification.bench.dynamics) it has intervals of
+    360 m, a third of the transverse wavelength at the 10 s surge, and at the default order 4
+    the fairlead tension's periodic part is 2.1e-2 of its amplitude off on it, 5.5e-4 with 30 m.
+    """
+    mesh = np.asarray(static_mesh, dtype=float)
+    return mesh if max_interval is None else cap_intervals(mesh, max_interval)
+
+
 def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSettings) -> DynamicSetup:
     """The dynamic problem about a converged static solution of ``scene``.
 
@@ -801,7 +817,7 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
                                      end_positions=x0)
-    mesh = np.asarray(statics.result.mesh)
+    mesh = dynamic_mesh(statics.result.mesh, settings.max_interval)
     return DynamicSetup(static.scene, statics, problem, module, mesh, w0, at_rest, floor, planar,
                         dataclasses.replace(sp, module=module, shape=static.shape),
                         StepDiscretization(problem, mesh, settings.order))

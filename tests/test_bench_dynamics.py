@@ -271,7 +271,8 @@ def test_a_short_project_run_gives_the_fairlead_tension_history():
     assert run["times"][0] == 0.0 and run["times"][-1] == pytest.approx(1.0)
     assert np.all(np.diff(run["times"]) == pytest.approx(bd.OUTPUT_INTERVAL))
     # at rest at first: the static top tension (2.08 MN) as the order-4 dynamic discretisation settles it
-    # on the statics' mesh (the statics solve at order 8): measured 2.9e-5 apart, 1e-4 allowed
+    # on the statics' mesh capped at bd.MAX_INTERVAL (the statics solve at order 8): measured 1.9e-9
+    # apart (2.9e-5 on the statics' mesh as it is), 1e-4 allowed
     assert run["tension"][0] == pytest.approx(bd.statics().summary["ends"]["top"]["T_N"], rel=1e-4)
     assert run["wall_time_per_second"] == pytest.approx(run["wall_time"] / 1.0)
 

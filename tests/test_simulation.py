@@ -2,6 +2,7 @@
 the outputs are written and readable, bad motions are refused in one line."""
 from __future__ import annotations
 
+import dataclasses
 import io
 import json
 import math
@@ -13,7 +14,9 @@ import pytest
 import analysis
 from analysis.messages import SceneError
 from analysis.motions import end_motion, ramp, ramp_rate
+from analysis.simulation import simulation_settings
 from riser.cli import run
+from solvers.collocation import cap_intervals
 
 from examples import SMALL
 
@@ -109,6 +112,7 @@ def test_cli_runs_writes_and_exits_zero(tmp_path):
     ('[dynamics.top_motion]\nramp = 3.0\n', "dynamics.top_motion: expected harmonics or a time_series"),
     ('[dynamics.top_motion]\ntime_series = "no_such_file.csv"\n', "cannot read the time series"),
     ('[dynamics]\nrho_inf = 2.0\n', "dynamics.rho_inf: expected a number in [0, 1]"),
+    ('[dynamics]\nmax_interval = 0.0\n', "dynamics.max_interval: expected a positive number (m)"),
 ])
 def test_bad_motions_are_one_line_errors(extra, message):
     text = extra if extra.startswith("[dynamics]") else "[dynamics]\nduration = 1.0\n" + extra
@@ -204,3 +208,32 @@ def test_the_summary_of_a_run_stopped_before_its_first_accepted_step_prints(surg
                    message="Newton did not converge at the smallest allowed time step at t = 0 s")
     text = format_simulation_summary(summary)
     assert "no step accepted" in text and "at t = 0 s" in text
+
+
+def test_the_mesh_cap_cuts_only_the_long_intervals_into_equal_ones():
+    mesh = np.array([0.0, 0.5, 1.0, 31.0, 100.0])
+    capped = cap_intervals(mesh, 10.0)
+    assert np.all(np.isin(mesh, capped))                   # every point kept (joins, the surface)
+    assert np.diff(capped).max() <= 10.0 * (1 + 1e-12)
+    # 0.5, 0.5 untouched; 30 m in 3 (not 4: an exact multiple); 69 m in 7 equal intervals
+    assert len(capped) == len(mesh) + 2 + 6
+    assert np.allclose(np.diff(capped)[-7:], 69.0 / 7)
+    assert np.array_equal(cap_intervals(mesh, 1e3), mesh)
+    with pytest.raises(ValueError, match="max_interval"):
+        cap_intervals(mesh, 0.0)
+
+
+def test_the_dynamic_mesh_is_the_statics_one_capped_by_max_interval():
+    scene = _scene("[dynamics]\nduration = 0.5\nmax_interval = 50.0\n")
+    statics = analysis.solve_scene(scene)
+    setup = analysis.dynamic_setup(scene, statics, simulation_settings(scene))
+    static_mesh = np.asarray(statics.result.mesh)
+    assert np.diff(static_mesh).max() > 50.0, "the check needs a statics' mesh with longer intervals"
+    assert np.all(np.isin(static_mesh, setup.mesh)) and np.diff(setup.mesh).max() <= 50.0 * (1 + 1e-12)
+    plain = analysis.dynamic_setup(scene, statics, dataclasses.replace(simulation_settings(scene), max_interval=None))
+    assert np.array_equal(plain.mesh, static_mesh)
+    # the static state settles on the finer mesh too: at rest it stays there (Newton's tolerance)
+    sim = analysis.simulate_scene(scene, statics=statics)
+    assert sim.success, sim.message
+    T = sim.history["T"]
+    assert np.abs(T - T[0]).max() / np.abs(T[0]).max() < 1e-8

@@ -90,7 +90,7 @@ Units are SI throughout (s in m).
 from .discretisation import MOMENT_RIGIDITY, CollocationSolution, Discretization
 from .driver import Residuals, StaticResult, solve_static
 from .linalg import BandedLU, CondensedLU, Linearisation, factorize
-from .mesh import adapt_mesh, observed_orders
+from .mesh import adapt_mesh, cap_intervals, observed_orders
 from .newton import NewtonOutcome, newton
 from .parameters import segment_values
 from .scaling import EULER_COS_THRESHOLD, absolute_floors, euler_singularity, state_scales
@@ -99,7 +99,7 @@ from .tableau import LobattoTableau, gauss_lobatto_nodes, lagrange_basis, lagran
 
 __all__ = [
     "LobattoTableau", "lobatto_tableau", "gauss_lobatto_nodes", "lagrange_basis", "lagrange_primitive",
-    "state_scales", "Discretization", "CollocationSolution", "NewtonOutcome", "newton", "adapt_mesh",
+    "state_scales", "Discretization", "CollocationSolution", "NewtonOutcome", "newton", "adapt_mesh", "cap_intervals",
     "observed_orders", "absolute_floors",
     "Residuals", "StaticResult", "solve_static", "euler_singularity", "Linearisation", "CondensedLU",
     "EULER_COS_THRESHOLD",

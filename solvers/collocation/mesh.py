@@ -3,10 +3,11 @@
 A mesh is handled per segment: one increasing array of m_k + 1 points per
 segment, a join being the last point of one and the first of the next
 (:func:`split_mesh`, :func:`join_meshes`, :func:`uniform_mesh`,
-:func:`split_uniformly`).  Input of the adaptation (:func:`adapt_mesh`): those
-meshes, the scaled local error of every interval (sum m_k,) from stage 6, a
-threshold and the local order 2K - 1, optionally the observed orders
-(sum m_k,) (:func:`observed_orders`) and located kinks (sum m_k,).  Output: the
+:func:`split_uniformly`; :func:`cap_intervals` bounds the intervals' length).
+Input of the adaptation (:func:`adapt_mesh`): those meshes, the scaled local
+error of every interval (sum m_k,) from stage 6, a threshold and the local
+order 2K - 1, optionally the observed orders (sum m_k,) (:func:`observed_orders`)
+and located kinks (sum m_k,).  Output: the
 new meshes, one array (m_k' + 1,) per segment, and on request the predicted
 local error of every old interval (sum m_k,).  Around a located kink graded
 points (KINK_GRADING, KINK_LEVELS) resolve it in one cycle.
@@ -76,6 +77,23 @@ def split_uniformly(meshes: Sequence[np.ndarray], pieces: int = 2) -> list[np.nd
         fine = (x[:-1, None] + np.diff(x)[:, None] * t).ravel()
         out.append(np.append(fine, x[-1]))
     return out
+
+
+def cap_intervals(mesh: np.ndarray, max_interval: float) -> np.ndarray:
+    """The mesh (m + 1,) with every interval longer than ``max_interval`` cut into equal ones: (m' + 1,).
+
+    Every point of ``mesh`` is kept (segment joins, the surface crossing), an interval of
+    length h becomes ceil(h / max_interval) intervals; shorter ones are left as they are.
+    """
+    mesh = np.asarray(mesh, dtype=float)
+    if mesh.ndim != 1 or mesh.size < 2 or np.any(np.diff(mesh) <= 0):
+        raise ValueError(f"mesh: expected a strictly increasing 1-D array of >= 2 points, got {mesh!r}")
+    if not max_interval > 0.0:
+        raise ValueError(f"max_interval: expected a positive length, got {max_interval!r}")
+    h = np.diff(mesh)
+    pieces = np.maximum(1, np.ceil(h / max_interval * (1.0 - 1e-12)).astype(int))
+    parts = [a + (b - a) * np.arange(k) / k for a, b, k in zip(mesh[:-1], mesh[1:], pieces)]
+    return np.append(np.concatenate(parts), mesh[-1])
 
 
 def observed_orders(old_meshes: Sequence[np.ndarray], old_indicators: np.ndarray,

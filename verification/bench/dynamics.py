@@ -13,7 +13,9 @@ minutes per period (measured below); three periods after it because the window o
 been damped by the drag for a period.
 
 * the project: ``analysis.simulate_scene`` (what ``riser simulate`` runs: the dynamic cable
-  variant on the statics' mesh, generalised-alpha with the scene's default rho_inf = 0.5) at
+  variant on the statics' mesh with its intervals capped at :data:`MAX_INTERVAL` = 30 m by the
+  scene's ``[dynamics] max_interval`` (why: "The finding" below), generalised-alpha with the
+  scene's default rho_inf = 0.5) at
   tol :data:`TOLERANCES`, at the default collocation order 4 and at 6 (:data:`ORDERS`); its
   wall time per simulated second is that of the time loop (``result.wall_time``, the
   recorder's work included; the statics, solved once, excluded);
@@ -43,6 +45,62 @@ t = 0.51 s, 100 segments).  MoorDyn is therefore given:
   line's tension then carries a high-frequency ripple from the touchdown that the project's
   undamped contact has too (``full_signal`` differences in the table).
 
+The finding: the statics' mesh, not the physics
+-----------------------------------------------
+MoorDyn's difference from the project at order 4 on the statics' mesh (tol 1e-4) stayed at
+2.6e-2, 2.2e-2, 2.1e-2, 2.1e-2 at 25, 50, 100, 200 segments, its mean 6.5 kN (1.4e-2) above,
+its 2nd harmonic 1.20x and its 4th 0.72x the project's (at 100 segments).  Every model candidate was put to the
+test and is not it: the static tensions agree to 5e-5; the project with MoorDyn's critical seabed
+damping moves 8.8e-5 (on the 30 m mesh below); in MoorDyn v2.7's source (Line.cpp, Point.cpp,
+MoorDyn2.cpp) drag, added mass and buoyancy are per unstretched length on d (the tangential drag
+on pi d, C_at = 0 given), as the project's, a coupled point moves linearly over a step (the
+peer's secant velocity makes it exact at the step ends) and its force is returned without the
+end node's inertia (the peer takes M a off once); the peer's ramp is the scene's (a cosine ramp instead: 4.50e-4 against
+4.41e-4 at 100 segments below, the window starting a period after the ramp); without drag in
+both the line rings undamped, the project's run stops at t = 24.3 s (Newton at the smallest
+step) and the two part within the first period, so that comparison says nothing.  What differs
+is the project's spatial resolution: the statics' mesh of this line (50 intervals) is dense over
+the 25 m on the seabed but 360 m long on the suspended span, a third of the transverse
+wavelength at the 10 s surge, where the dynamics carries waves the static shape has not.  On it
+the project's own refinements move by as much as MoorDyn's difference, with the same signature:
+order 6 against order 4 2.1e-2, mean +5.9 kN, 2nd harmonic 1.21x; and its fairlead drifts from
+the prescribed surge (the top's position follows from its prescribed velocity through the
+shape) by -0.30 m at 40 s (-0.39 m at tol 1e-3; x 6.65 kN/m, the static stiffness, -2 kN of
+the mean).  With the intervals capped (``[dynamics] max_interval``, :func:`analysis.simulation.dynamic_mesh`):
+
+* order 6 on the statics' mesh against order 6 at 60 m: 5.1e-3;
+* order 6 at 60 m against 30 m: 5.5e-4;
+* at 30 m, orders 4 and 8 against 6: 3.5e-4 and 3.0e-4 (all at tol 1e-4); order 6 at tol 1e-4
+  against 1e-5: 4.4e-4 (steps over the 40 s at tol 1e-4: 1747 at order 4, against 5388 on the
+  statics' mesh)
+
+(the fairlead's drift at 40 s: -8.8 mm at tol 1e-4, -0.1 mm at 1e-5) and MoorDyn (dt 0.5 x
+stable, BA per segment) against the project at order 6, 30 m, tol 1e-5 converges:
+
+========  ========  ==============  ==========================
+segments  periodic  mean [N]        2nd / 4th harmonic (ratio)
+========  ========  ==============  ==========================
+25        1.86e-2   -1071           0.743 / 1.48
+50        3.92e-3   -131            1.002 / 0.790
+100       4.41e-4   0               0.999 / 1.014
+200       2.68e-4   -10             0.998 / 0.988
+========  ========  ==============  ==========================
+
+observed orders 2.2, 3.2, then 0.7 at 200, where the difference is within the reference's own
+resolution (the 4.4e-4 from tol 1e-4 to 1e-5).  Against the project at order 4, 30 m, tol 1e-4:
+1.85e-2, 3.95e-3, 6.3e-4, 6.9e-4.  At 100 segments half the step moves MoorDyn by 1.5e-4, the
+peer's BA = EA x 0.01 s in place of the per-segment BA by 2.7e-3 (now resolved), and a model
+error stands out: MoorDyn at 100 with C_an 10 % low is 2.9e-3 off, with C_Dt = 0 4.4e-3, with
+C_Dn 10 % high 4.5e-2.
+Commands (each project run 0.5 .. 4 min here, MoorDyn's 3 .. 90 s; the timings are noisy)::
+
+    from verification.bench import dynamics as bd
+    ref = bd.make_reference(bd.run_project(1e-5, 6), bd.run_project(1e-4, 6))  # 30 m mesh
+    ref.time_refinement                                  # 4.4e-4
+    [ref.error(bd.run_peer(n, 0.5)) for n in (25, 50, 100, 200)]
+    ref.error(bd.run_project(1e-4, 4, max_interval=None))   # the statics' mesh: 2.1e-2
+    ref.error(bd.run_project(1e-4, 8))                   # 6.3e-4 (and order 4: 5.5e-4)
+
 The error metric
 ----------------
 Each run's fairlead tension over the last :data:`WINDOW_PERIODS` periods is fitted by least
@@ -63,9 +121,9 @@ spline's own error (:func:`resampling_error`), so the ripple is visible.
 The reference
 -------------
 The project's solver refined in t and in s: tol :data:`REFERENCE_TOL` at collocation order
-:data:`REFERENCE_ORDER` on the statics' mesh.  Its convergence by its own refinement is measured
-(``reference``): the periodic difference of the check run (tol :data:`CHECK_TOL`, the same order)
-bounds the reference's time error (it is the coarser run's, larger); at CHECK_TOL, order
+:data:`REFERENCE_ORDER` on the same mesh (intervals at most :data:`MAX_INTERVAL`).  Its convergence
+by its own refinement is measured (``reference``): the periodic difference of the check run (tol
+:data:`CHECK_TOL`, the same order) bounds the reference's time error (it is the coarser run's, larger); at CHECK_TOL, order
 :data:`SPACE_CHECK_ORDER` against the reference's order bounds its spatial error the same way,
 and order 4 against it is the spatial error of the default order.  Errors near those are not
 resolved; errors well above them are.
@@ -120,15 +178,25 @@ OUTPUT_INTERVAL = 0.05
 TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
 #: The scene's defaults, what ``riser simulate`` runs: rho_inf 0.5 and order 4.
 ORDER, RHO_INF = 4, 0.5
-#: The curve's collocation orders: the default 4, and 6, which needs a quarter of order 4's
-#: steps at tol 1e-5 (measured: 28137 against 113174 over the 40 s): at order 4 the statics'
-#: mesh carries more of the touchdown ripple, which the step follows.
+#: The longest interval of the project's dynamic mesh [m] (``[dynamics] max_interval``): the statics'
+#: mesh of this line has 50 intervals, dense over the 25 m on the seabed and up to 360 m along the
+#: suspended span, a third of the transverse wavelength at the 10 s surge (sqrt(T / m_n) P ~ 1.1 km);
+#: on it the default order 4 is 2.1e-2 off in the error metric (module docstring, "The finding").
+#: Capped at 30 m (103 points), measured at tol 1e-4 (the module docstring's commands): order 4
+#: against order 6 3.5e-4, order 6 against order 6 at 60 m 5.5e-4 -- and a third of the steps of
+#: the statics' mesh (1747 against 5388 at order 4).
+MAX_INTERVAL = 30.0
+#: The curve's collocation orders: the default 4, and 6, which needed a quarter of order 4's
+#: steps at tol 1e-5 on the statics' mesh (before MAX_INTERVAL; measured: 28137 against 113174 over
+#: the 40 s): at order 4 the statics' mesh carries more of the touchdown ripple, which the step
+#: follows.
 ORDERS = (4, 6)
 #: The reference's spatial refinement is checked against order 8 at CHECK_TOL.
 SPACE_CHECK_ORDER = 8
 #: The reference: a tenth of the tightest tolerance of the curve, at order 6 (the next the
-#: collocation offers) on the same mesh.  These defaults take hours here: the steps follow the
-#: touchdown ripple, measured over the 40 s at order 4: 1401, 6124 and 113174 steps at tol 1e-3,
+#: collocation offers) on the same mesh.  These defaults took hours here on the statics' mesh
+#: (before MAX_INTERVAL; at 30 m order 6 took 1673 and 13414 steps at tol 1e-4, 1e-5): the steps
+#: follow the touchdown ripple, measured over the 40 s at order 4: 1401, 6124 and 113174 steps at tol 1e-3,
 #: 1e-4, 1e-5 (the last 785 s of wall time, 542 s of CPU); at order 6 and tol 3e-6, 92993 steps
 #: (909 s, 447 s of CPU).  The cases run less (verification.cases.dynamics_moordyn.CASE_SETTINGS).
 REFERENCE_TOL, REFERENCE_ORDER = 1e-7, 6
@@ -147,14 +215,17 @@ MOORDYN_DT_FRACTIONS = (0.5, 0.25)
 #: segments' own axial mode (the one the lumped line has and the continuous line has not)
 #: while adding omega BA / EA = 4e-4 at 100 segments to the elastic force at the surge
 #: frequency (the peer's BA = EA x 0.01 s adds 6e-3).  Measured both ways at 100 segments
-#: (``riser bench dynamics``, CASE_SETTINGS): the periodic difference from the reference is
-#: 4.67e-3 with zeta = 0.1 (BA = 6.0e5 N s) and 4.68e-3 with the peer's BA = 1e7 N s: in this
-#: metric the choice costs nothing measurable; it matters for the segment trend (BA vanishing).
+#: (``riser bench dynamics``, CASE_SETTINGS, on the statics' mesh before MAX_INTERVAL): the periodic
+#: difference from that reference was 4.67e-3 with zeta = 0.1 (BA = 6.0e5 N s) and 4.68e-3 with the
+#: peer's BA = 1e7 N s, the reference's own spatial error hiding the choice; against the reference
+#: on the 30 m mesh (tol 1e-5, module docstring) it shows: 4.4e-4 with zeta = 0.1, 2.8e-3 with the
+#: peer's BA -- the per-segment ratio is what lets MoorDyn converge to the project's undamped line.
 SEGMENT_DAMPING_RATIO = 0.1
 #: The seabed damping of the check of its effect, as a fraction of the peer's critical damping;
 #: MoorDyn's explicit step must then be shortened to STABLE_DT_LIGHT_SEABED (its RK2 limit for
 #: a lightly damped spring at 290 rad/s: 1.5 ms; a 1 ms step ran).
-#: Measured at 100 segments: 4.49e-3 against 4.67e-3 with the critical damping.
+#: Measured at 100 segments: 4.49e-3 against 4.67e-3 with the critical damping (against the reference
+#: on the statics' mesh, before MAX_INTERVAL).
 LIGHT_SEABED_FRACTION = 0.01
 LIGHT_SEABED_DT = 1.0e-3
 TARGET_SEGMENTS = 100
@@ -259,8 +330,11 @@ def full_signal_difference(times: np.ndarray, values: np.ndarray, ref_times: np.
 # --------------------------------------------------------------------------- #
 # the two solvers                                                             #
 # --------------------------------------------------------------------------- #
-def scene_text(tol: float, order: int = ORDER, rho_inf: float = RHO_INF, duration: float = DURATION) -> str:
-    """The project's scene of the line (the peer's catenary_scene_text) with the surge as [dynamics]."""
+def scene_text(tol: float, order: int = ORDER, rho_inf: float = RHO_INF, duration: float = DURATION,
+               max_interval: float | None = MAX_INTERVAL) -> str:
+    """The project's scene of the line (the peer's catenary_scene_text) with the surge as [dynamics]
+    (``max_interval`` None: the dynamics on the statics' mesh as it is)."""
+    mesh = "" if max_interval is None else f"max_interval = {max_interval!r}\n"
     return mp.catenary_scene_text() + f"""
 [dynamics]
 duration = {duration!r}
@@ -268,7 +342,7 @@ tol = {tol!r}
 rho_inf = {rho_inf!r}
 order = {order!r}
 output_interval = {OUTPUT_INTERVAL!r}
-
+{mesh}
 [dynamics.top_motion]
 ramp = {RAMP_TIME!r}
 
@@ -290,11 +364,12 @@ def statics():
     return solution
 
 
-def run_project(tol: float, order: int = ORDER, rho_inf: float = RHO_INF, duration: float = DURATION) -> dict:
+def run_project(tol: float, order: int = ORDER, rho_inf: float = RHO_INF, duration: float = DURATION,
+                max_interval: float | None = MAX_INTERVAL) -> dict:
     """One ``simulate_scene`` run: output times, fairlead tension, wall and CPU time of the time loop."""
     import analysis
 
-    scene = analysis.parse_scene(scene_text(tol, order, rho_inf, duration))
+    scene = analysis.parse_scene(scene_text(tol, order, rho_inf, duration, max_interval))
     c0 = time.process_time()
     sim = analysis.simulate_scene(scene, statics=statics(), keep=False)
     cpu = time.process_time() - c0
