@@ -203,8 +203,13 @@ def test_the_dynamics_records_judge_the_trend_and_the_200_segment_difference():
     assert [r.details["segments"] for r in info] == [25, 50, 100, 200]
     trend, last = [r for r in records if r.details["sense"] == "at_most"]
     assert trend.value == 0.0 and trend.passed is True and trend.details["resolution"] == 2e-3
-    assert last.value == pytest.approx(0.01) and last.tolerance == pd.DIFFERENCE_200 and last.passed is True
+    # the made-up 200-segment difference, 1e-2, lies above DIFFERENCE_200 (2e-3): a FAIL; a tenth of it passes
+    assert last.value == pytest.approx(0.01) and last.tolerance == pd.DIFFERENCE_200 and last.passed is False
     assert last.details["figures"][0]["series"][0]["label"] == "project, reference run"
+    data = fake_data()
+    data["convergence"]["errors"][-1] = 1e-3
+    last = judged("dynamics.moordyn.fairlead_tension", "dynamics", pd.dynamics_measurements(data))[-1]
+    assert last.value == pytest.approx(1e-3) and last.passed is True
 
 
 def test_an_increase_counts_only_above_the_references_resolution():

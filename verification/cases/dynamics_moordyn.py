@@ -34,24 +34,30 @@ from ..registry import Case, Measurement, register
 
 COMMAND = bd.COMMAND
 #: What the cases run: the curves (orders 4 and 6) to tol 1e-5, the reference at 3e-6 and order 6,
-#: its checks at 1e-5 (orders 6 and 8), two processes.  The benchmark's own defaults (to 1e-6, reference 1e-7) take
-#: hours on this machine: the adaptive step follows the touchdown ripple (module docstring of
-#: verification.bench.dynamics), and its cost grows ~5x per decade of tolerance.
+#: its checks at 1e-5 (orders 6 and 8), two processes, all on the 30 m mesh of the benchmark
+#: (verification.bench.dynamics.MAX_INTERVAL).  The benchmark's own defaults (to 1e-6, reference
+#: 1e-7) took hours on this machine on the statics' mesh: the adaptive step follows the touchdown
+#: ripple (module docstring of verification.bench.dynamics); on the 30 m mesh order 6 took 1673 and
+#: 13414 steps over the 40 s at tol 1e-4 and 1e-5, order 8 7280 at 1e-5.
 CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3e-6, reference_order=6,
                             check_tol=1e-5, jobs=2)
-#: The 200-segment difference allowed (relative to the reference's amplitude): 0.015, the sum of
-#: what is known to stand between the two at 200 segments, each measured by the benchmark at
-#: CASE_SETTINGS (``riser bench dynamics``, 40 s simulated):
-#: * the reference's own resolution: its periodic part moves by 5.5e-3 from tol 1e-5 to 3e-6 and
-#:   by 8.4e-3 from order 6 to 8 at 1e-5: 1e-2 taken;
-#: * MoorDyn's discretisation at 200 segments: first order in L/N (observed 1.5 from 25 to 50),
-#:   so a quarter of the 2.0e-2 at 50 .. a half of the 7.3e-3 at 100: 3e-3; its step: 7e-5;
-#: * the physics the two do not share: MoorDyn's seabed damping (a hundredth of it moves the
-#:   100-segment difference by 1.8e-4) and its per-segment internal damping (the peer's BA =
-#:   EA x 0.01 s instead moves it by 1e-5): 2e-3 allowed for both.
-#: A model that differs in the physics -- the peer's cosine ramp for the scene's quintic, a
-#: drag coefficient 10 % off -- is outside.
-DIFFERENCE_200 = 0.015
+#: The 200-segment difference allowed (relative to the reference's amplitude): 2e-3, what is known
+#: to stand between the two at 200 segments, measured on the project's 30 m mesh over the 40 s
+#: (the finding and its commands in verification.bench.dynamics's docstring; not at CASE_SETTINGS,
+#: whose reference, tol 3e-6, was not run):
+#: * MoorDyn at 200 segments against the project at order 6, tol 1e-5: 2.7e-4 at either step
+#:   (0.5 and 0.25 of the stable one), against order 8: 1.1e-4 (25 .. 100 segments: 1.9e-2 ..
+#:   4.4e-4, shrinking at every doubling);
+#: * the reference's own resolution: order 6 moves by 4.4e-4 from tol 1e-4 to 1e-5 and by 3.0e-4
+#:   from order 6 to 8 at tol 1e-5 (the physics the two do not share is below these: MoorDyn's
+#:   critical seabed damping moves the project by 8.8e-5, its per-segment BA vanishes with N);
+#: sum 1.0e-3, doubled for the case's own reference and steps, which were not measured.  A model
+#: that differs lies outside: MoorDyn at 100 segments with C_an 10 % low is 2.9e-3 off, with
+#: C_Dt = 0 4.4e-3, with C_Dn 10 % high 4.5e-2, with the peer's constant BA = EA x 0.01 s 2.8e-3
+#: (a cosine ramp for the scene's quintic does not show: 4.5e-4, the window starts a period after
+#: the ramp).  (It was 0.015 while the project ran on the statics' mesh, whose own spatial error
+#: at order 6 was 5e-3: MoorDyn then stood 2.1e-2 .. 2.6e-2 from order 4 at every segment count.)
+DIFFERENCE_200 = 2e-3
 SPEED_TARGET_REASON = "a target: met or not met (at least 10x less wall time per simulated second than MoorDyn)"
 
 
@@ -193,17 +199,19 @@ def dynamics_measurements(data: dict) -> list[Measurement]:
                            sense="at_most", tolerance=DIFFERENCE_200,
                            metric="periodic fairlead-tension difference / amplitude",
                            details={**common, "segments": c["segments"][-1], "physics_checks": data["physics_checks"],
-                                    "tolerance_reason": "verification.cases.dynamics_moordyn.DIFFERENCE_200: the "
-                                                        "reference's resolution (1e-2) + MoorDyn's first-order "
-                                                        "discretisation at 200 segments (3e-3) + the seabed and "
-                                                        "internal damping the project's line has not (2e-3)",
+                                    "tolerance_reason": "verification.cases.dynamics_moordyn.DIFFERENCE_200: "
+                                                        "MoorDyn's measured 200-segment difference (2.7e-4) + "
+                                                        "the reference's resolution in t and s (4.4e-4, "
+                                                        "3.0e-4), doubled for the case's unmeasured settings",
                                     "figures": [figure]}))
     return out
 
 
 #: The case's wall-time limit (s): one run_benchmark at CASE_SETTINGS measured 1047 s on the shared
 #: 2-core machine under load (and ~28 min with the touchdown ripple of the earlier ramp), past the
-#: runner's default 900 s; twice that to spare.
+#: runner's default 900 s; twice that to spare.  Measured on the statics' mesh; on the 30 m mesh
+#: (twice the points; at tol 1e-4 a third of the steps at order 4, a quarter at 6) it was not
+#: re-measured.
 CASE_TIME_LIMIT = 3600.0
 
 
@@ -222,5 +230,5 @@ def register_dynamics_cases() -> None:
         metric="periodic fairlead-tension difference / amplitude", tolerance=DIFFERENCE_200, sense="at_most",
         quick=False, time_limit=CASE_TIME_LIMIT,
         tolerance_reason="see each record: no increase with the segments above the reference's "
-                         "resolution; 0.015 at 200 segments (DIFFERENCE_200); the speed ratio a target of 10",
+                         "resolution; 2e-3 at 200 segments (DIFFERENCE_200); the speed ratio a target of 10",
         compute=dynamics_case))
