@@ -90,7 +90,11 @@ observed orders 2.2, 3.2, then 0.7 at 200, where the difference is within the re
 resolution (4.4e-4 from tol 1e-4 to 1e-5, 3.0e-4 from order 6 to 8 at tol 1e-5).  Against the
 project at order 8, 30 m, tol 1e-5 (7280 steps, against 13414 at order 6): 1.86e-2, 3.74e-3,
 6.0e-4, 1.08e-4 (orders 2.3, 2.6, 2.5; the means 1061, 120, 11, 0 N apart): MoorDyn converges
-to the project's line.  Against order 4, 30 m, tol 1e-4: 1.85e-2, 3.95e-3, 6.3e-4, 6.9e-4.  At 100 segments half the step moves MoorDyn by 1.5e-4, the
+to the project's line.  Against order 4, 30 m, tol 1e-4: 1.85e-2, 3.95e-3, 6.3e-4, 6.9e-4.
+Against the reference the case runs (order 6, 30 m, tol 3e-6: 46540 steps; it moves 4.1e-4 from
+tol 1e-5, order 8 at tol 1e-5 is 3.8e-4 from it): 1.85e-2, 3.81e-3, 5.4e-4, 3.5e-4 (at a quarter
+of the stable step, 100 and 200 segments: 6.4e-4, 3.4e-4); order 4 on the statics' mesh at tol
+1e-4 is 2.1e-2 from it, order 4 at 30 m 8.2e-4.  At 100 segments half the step moves MoorDyn by 1.5e-4, the
 peer's BA = EA x 0.01 s in place of the per-segment BA by 2.7e-3 (now resolved), and a model
 error stands out: MoorDyn at 100 with C_an 10 % low is 2.9e-3 off, with C_Dt = 0 4.4e-3, with
 C_Dn 10 % high 4.5e-2.
@@ -105,6 +109,8 @@ Commands (each project run 0.5 .. 4 min here, MoorDyn's 3 .. 90 s; the timings a
     ref8 = bd.make_reference(bd.run_project(1e-5, 8), bd.run_project(1e-5, 6))
     ref8.time_refinement                                 # here order 6 against 8: 3.0e-4
     [ref8.error(bd.run_peer(n, 0.5)) for n in (25, 50, 100, 200)]
+    ref3 = bd.make_reference(bd.run_project(3e-6, 6), bd.run_project(1e-5, 6))   # ~5 min
+    [ref3.error(bd.run_peer(n, f)) for n in (25, 50, 100, 200) for f in (0.5, 0.25)]
 
 The error metric
 ----------------

@@ -37,26 +37,29 @@ COMMAND = bd.COMMAND
 #: its checks at 1e-5 (orders 6 and 8), two processes, all on the 30 m mesh of the benchmark
 #: (verification.bench.dynamics.MAX_INTERVAL).  The benchmark's own defaults (to 1e-6, reference
 #: 1e-7) took hours on this machine on the statics' mesh: the adaptive step follows the touchdown
-#: ripple (module docstring of verification.bench.dynamics); on the 30 m mesh order 6 took 1673 and
-#: 13414 steps over the 40 s at tol 1e-4 and 1e-5, order 8 7280 at 1e-5.
+#: ripple (module docstring of verification.bench.dynamics); on the 30 m mesh order 6 took 1673,
+#: 13414 and 46540 steps over the 40 s at tol 1e-4, 1e-5, 3e-6 (the last 287 s of wall time, 152 s
+#: of CPU here, under load), order 8 7280 at 1e-5.
 CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3e-6, reference_order=6,
                             check_tol=1e-5, jobs=2)
 #: The 200-segment difference allowed (relative to the reference's amplitude): 2e-3, what is known
 #: to stand between the two at 200 segments, measured on the project's 30 m mesh over the 40 s
-#: (the finding and its commands in verification.bench.dynamics's docstring; not at CASE_SETTINGS,
-#: whose reference, tol 3e-6, was not run):
-#: * MoorDyn at 200 segments against the project at order 6, tol 1e-5: 2.7e-4 at either step
-#:   (0.5 and 0.25 of the stable one), against order 8: 1.1e-4 (25 .. 100 segments: 1.9e-2 ..
-#:   4.4e-4, shrinking at every doubling);
-#: * the reference's own resolution: order 6 moves by 4.4e-4 from tol 1e-4 to 1e-5 and by 3.0e-4
-#:   from order 6 to 8 at tol 1e-5 (the physics the two do not share is below these: MoorDyn's
-#:   critical seabed damping moves the project by 8.8e-5, its per-segment BA vanishes with N);
-#: sum 1.0e-3, doubled for the case's own reference and steps, which were not measured.  A model
-#: that differs lies outside: MoorDyn at 100 segments with C_an 10 % low is 2.9e-3 off, with
-#: C_Dt = 0 4.4e-3, with C_Dn 10 % high 4.5e-2, with the peer's constant BA = EA x 0.01 s 2.8e-3
-#: (a cosine ramp for the scene's quintic does not show: 4.5e-4, the window starts a period after
-#: the ramp).  (It was 0.015 while the project ran on the statics' mesh, whose own spatial error
-#: at order 6 was 5e-3: MoorDyn then stood 2.1e-2 .. 2.6e-2 from order 4 at every segment count.)
+#: (the finding and its commands in verification.bench.dynamics's docstring; MoorDyn by run_peer,
+#: the reference by run_project(3e-6, 6) as CASE_SETTINGS run them, not by one run_benchmark):
+#: * MoorDyn at 200 segments against the case's reference (order 6, tol 3e-6): 3.4e-4 at the step
+#:   0.25 x stable, 3.5e-4 at 0.5 (25 .. 100 segments: 1.85e-2, 3.81e-3, 5.4e-4 at 0.5: shrinking
+#:   at every doubling); against order 8 at tol 1e-5, 1.1e-4;
+#: * the reference's own resolution: it moves by 4.1e-4 from tol 1e-5 (the case's check), order 8
+#:   at tol 1e-5 is 3.0e-4 from order 6 there (the physics the two do not share is below these:
+#:   MoorDyn's critical seabed damping moves the project by 8.8e-5, its per-segment BA vanishes
+#:   with N);
+#: sum 1.05e-3, doubled: at the reference's resolution the differences are not ordered.  A model
+#: that differs lies outside: MoorDyn at 100 segments with C_an 10 % low is 2.9e-3 off (against
+#: order 6 at tol 1e-5), with C_Dt = 0 4.4e-3, with C_Dn 10 % high 4.5e-2, with the peer's constant
+#: BA = EA x 0.01 s 2.8e-3 (a cosine ramp for the scene's quintic does not show: 4.5e-4, the window
+#: starts a period after the ramp).  (It was 0.015 while the project ran on the statics' mesh,
+#: whose own spatial error at order 6 was 5e-3: MoorDyn then stood 2.1e-2 .. 2.6e-2 from order 4 at
+#: every segment count.)
 DIFFERENCE_200 = 2e-3
 SPEED_TARGET_REASON = "a target: met or not met (at least 10x less wall time per simulated second than MoorDyn)"
 
@@ -200,9 +203,10 @@ def dynamics_measurements(data: dict) -> list[Measurement]:
                            metric="periodic fairlead-tension difference / amplitude",
                            details={**common, "segments": c["segments"][-1], "physics_checks": data["physics_checks"],
                                     "tolerance_reason": "verification.cases.dynamics_moordyn.DIFFERENCE_200: "
-                                                        "MoorDyn's measured 200-segment difference (2.7e-4) + "
-                                                        "the reference's resolution in t and s (4.4e-4, "
-                                                        "3.0e-4), doubled for the case's unmeasured settings",
+                                                        "MoorDyn's measured 200-segment difference (3.4e-4) + "
+                                                        "the reference's resolution in t and s (4.1e-4, "
+                                                        "3.0e-4), doubled: at the resolution differences are "
+                                                        "not ordered",
                                     "figures": [figure]}))
     return out
 
