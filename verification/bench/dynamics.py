@@ -47,26 +47,27 @@ t = 0.51 s, 100 segments).  MoorDyn is therefore given:
 
 The finding: the statics' mesh, not the physics
 -----------------------------------------------
-MoorDyn's difference from the project at order 4 on the statics' mesh (tol 1e-4) stayed at
-2.6e-2, 2.2e-2, 2.1e-2, 2.1e-2 at 25, 50, 100, 200 segments, its mean 6.5 kN (1.4e-2) above,
-its 2nd harmonic 1.20x and its 4th 0.72x the project's (at 100 segments).  Every model candidate was put to the
-test and is not it: the static tensions agree to 5e-5; the project with MoorDyn's critical seabed
-damping moves 8.8e-5 (on the 30 m mesh below); in MoorDyn v2.7's source (Line.cpp, Point.cpp,
-MoorDyn2.cpp) drag, added mass and buoyancy are per unstretched length on d (the tangential drag
-on pi d, C_at = 0 given), as the project's, a coupled point moves linearly over a step (the
-peer's secant velocity makes it exact at the step ends) and its force is returned without the
-end node's inertia (the peer takes M a off once); the peer's ramp is the scene's (a cosine ramp instead: 4.50e-4 against
-4.41e-4 at 100 segments below, the window starting a period after the ramp); without drag in
-both the line rings undamped, the project's run stops at t = 24.3 s (Newton at the smallest
-step) and the two part within the first period, so that comparison says nothing.  What differs
-is the project's spatial resolution: the statics' mesh of this line (50 intervals) is dense over
-the 25 m on the seabed but 360 m long on the suspended span, a third of the transverse
-wavelength at the 10 s surge, where the dynamics carries waves the static shape has not.  On it
-the project's own refinements move by as much as MoorDyn's difference, with the same signature:
-order 6 against order 4 2.1e-2, mean +5.9 kN, 2nd harmonic 1.21x; and its fairlead drifts from
-the prescribed surge (the top's position follows from its prescribed velocity through the
-shape) by -0.30 m at 40 s (-0.39 m at tol 1e-3; x 6.65 kN/m, the static stiffness, -2 kN of
-the mean).  With the intervals capped (``[dynamics] max_interval``, :func:`analysis.simulation.dynamic_mesh`):
+MoorDyn's difference from the project at order 4 on the statics' mesh (tol 1e-4) stayed at 2.6e-2,
+2.2e-2, 2.1e-2, 2.1e-2 at 25, 50, 100, 200 segments, its mean 6.5 kN (1.4e-2) above, its 2nd
+harmonic 1.20x and its 4th 0.72x the project's (at 100 segments).  The candidates in the models are
+not it: the static tensions agree to 5e-5; the project with MoorDyn's critical seabed damping moves
+8.8e-5 (on the 30 m mesh below); in MoorDyn v2.7's source (Line.cpp, Point.cpp, MoorDyn2.cpp) drag,
+added mass and buoyancy are per unstretched length on d (the tangential drag on pi d, C_at = 0
+given), as the project's, a coupled point moves linearly over a step (the peer's secant velocity
+makes it exact at the step ends) and its force is returned without the end node's inertia (the peer
+takes M a off once); the peer's ramp is the scene's (a cosine ramp instead: 4.50e-4 against 4.41e-4
+at 100 segments below, the window starting a period after the ramp).  Without drag in both the line
+rings undamped and the project's run stops at t = 24.3 s (Newton at the smallest step); over 0 ..
+20 s the two part as the ringing grows (RMS difference 5 kN over the first 5 s, 340 kN over 15 ..
+20 s, 100 segments): that comparison says nothing.  What differs is the project's spatial
+resolution: the statics' mesh of this line (50 intervals) is dense over the 25 m on the seabed but
+360 m long on the suspended span, a third of the transverse wavelength at the 10 s surge, where the
+dynamics carries waves the static shape has not.  On it the project's own refinements move by as
+much as MoorDyn's difference, with the same signature: order 6 against order 4 2.1e-2, mean +5.9
+kN, 2nd harmonic 1.21x; and its fairlead drifts from the prescribed surge (the top's position
+follows from its prescribed velocity through the shape) by -0.30 m at 40 s (-0.39 m at tol 1e-3; x
+6.65 kN/m, the static stiffness, -2 kN of the mean).  With the intervals capped (``[dynamics]
+max_interval``, :func:`analysis.simulation.dynamic_mesh`):
 
 * order 6 on the statics' mesh against order 6 at 60 m: 5.1e-3;
 * order 6 at 60 m against 30 m: 5.5e-4;
@@ -87,17 +88,17 @@ segments  periodic  mean [N]        2nd / 4th harmonic (ratio)
 ========  ========  ==============  ==========================
 
 observed orders 2.2, 3.2, then 0.7 at 200, where the difference is within the reference's own
-resolution (4.4e-4 from tol 1e-4 to 1e-5, 3.0e-4 from order 6 to 8 at tol 1e-5).  Against the
+resolution (4.4e-4 from tol 1e-4 to 1e-5, 3.0e-4 from order 6 to 8 at tol 1e-5). Against the
 project at order 8, 30 m, tol 1e-5 (7280 steps, against 13414 at order 6): 1.86e-2, 3.74e-3,
-6.0e-4, 1.08e-4 (orders 2.3, 2.6, 2.5; the means 1061, 120, 11, 0 N apart): MoorDyn converges
-to the project's line.  Against order 4, 30 m, tol 1e-4: 1.85e-2, 3.95e-3, 6.3e-4, 6.9e-4.
-Against the reference the case runs (order 6, 30 m, tol 3e-6: 46540 steps; it moves 4.1e-4 from
-tol 1e-5, order 8 at tol 1e-5 is 3.8e-4 from it): 1.85e-2, 3.81e-3, 5.4e-4, 3.5e-4 (at a quarter
-of the stable step, 100 and 200 segments: 6.4e-4, 3.4e-4); order 4 on the statics' mesh at tol
-1e-4 is 2.1e-2 from it, order 4 at 30 m 8.2e-4.  At 100 segments half the step moves MoorDyn by 1.5e-4, the
-peer's BA = EA x 0.01 s in place of the per-segment BA by 2.7e-3 (now resolved), and a model
-error stands out: MoorDyn at 100 with C_an 10 % low is 2.9e-3 off, with C_Dt = 0 4.4e-3, with
-C_Dn 10 % high 4.5e-2.
+6.0e-4, 1.08e-4 (orders 2.3, 2.6, 2.5; the means 1061, 120, 11, 0 N apart): MoorDyn converges to
+the project's line. Against order 4, 30 m, tol 1e-4: 1.85e-2, 3.95e-3, 6.3e-4, 6.9e-4. Against the
+reference the case runs (order 6, 30 m, tol 3e-6: 46540 steps; it moves 4.1e-4 from tol 1e-5, order
+8 at tol 1e-5 is 3.8e-4 from it): 1.85e-2, 3.81e-3, 5.4e-4, 3.5e-4 (at a quarter of the stable
+step, 100 and 200 segments: 6.4e-4, 3.4e-4); order 4 on the statics' mesh at tol 1e-4 is 2.1e-2
+from it, order 4 at 30 m 8.2e-4. At 100 segments half the step moves MoorDyn by 1.5e-4, the peer's
+BA = EA x 0.01 s in place of the per-segment BA by 2.7e-3 (now resolved), and a model error stands
+out: MoorDyn at 100 with C_an 10 % low is 2.9e-3 off, with C_Dt = 0 4.4e-3, with C_Dn 10 % high
+4.5e-2.
 Commands (each project run 0.5 .. 4 min here, MoorDyn's 3 .. 90 s; the timings are noisy)::
 
     from verification.bench import dynamics as bd
@@ -132,12 +133,12 @@ spline's own error (:func:`resampling_error`), so the ripple is visible.
 The reference
 -------------
 The project's solver refined in t and in s: tol :data:`REFERENCE_TOL` at collocation order
-:data:`REFERENCE_ORDER` on the same mesh (intervals at most :data:`MAX_INTERVAL`).  Its convergence
+:data:`REFERENCE_ORDER` on the same mesh (intervals at most :data:`MAX_INTERVAL`). Its convergence
 by its own refinement is measured (``reference``): the periodic difference of the check run (tol
-:data:`CHECK_TOL`, the same order) bounds the reference's time error (it is the coarser run's, larger); at CHECK_TOL, order
-:data:`SPACE_CHECK_ORDER` against the reference's order bounds its spatial error the same way,
-and order 4 against it is the spatial error of the default order.  Errors near those are not
-resolved; errors well above them are.
+:data:`CHECK_TOL`, the same order) bounds the reference's time error (it is the coarser run's,
+larger); at CHECK_TOL, order :data:`SPACE_CHECK_ORDER` against the reference's order bounds its
+spatial error the same way, and order 4 against it is the spatial error of the default order.
+Errors near those are not resolved; errors well above them are.
 
 The speed ratio
 ---------------
