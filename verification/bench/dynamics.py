@@ -99,6 +99,12 @@ from it, order 4 at 30 m 8.2e-4. At 100 segments half the step moves MoorDyn by 
 BA = EA x 0.01 s in place of the per-segment BA by 2.7e-3 (now resolved), and a model error stands
 out: MoorDyn at 100 with C_an 10 % low is 2.9e-3 off, with C_Dt = 0 4.4e-3, with C_Dn 10 % high
 4.5e-2.
+The speed on the 30 m mesh, one run each on the shared machine under load (noisy): order 4 at
+tol 1e-3, 1e-4, 1e-5 is 4.6e-3, 8.2e-4, 8.3e-4 from the case's reference (the last two at order
+4's spatial floor there) at 0.91, 0.53, 1.9 s of wall time per simulated second (2047, 1747,
+12693 steps); MoorDyn at 100 segments 5.4e-4 at 0.031 s: order 4 does not reach MoorDyn's
+100-segment error at 30 m (the speed ratio's rule then gives 0), and at tol 1e-4 it is 17x
+slower for 1.5x its error.
 Commands (each project run 0.5 .. 4 min here, MoorDyn's 3 .. 90 s; the timings are noisy)::
 
     from verification.bench import dynamics as bd
@@ -112,6 +118,7 @@ Commands (each project run 0.5 .. 4 min here, MoorDyn's 3 .. 90 s; the timings a
     [ref8.error(bd.run_peer(n, 0.5)) for n in (25, 50, 100, 200)]
     ref3 = bd.make_reference(bd.run_project(3e-6, 6), bd.run_project(1e-5, 6))   # ~5 min
     [ref3.error(bd.run_peer(n, f)) for n in (25, 50, 100, 200) for f in (0.5, 0.25)]
+    [(ref3.error(r), r["wall_time_per_second"]) for r in (bd.run_project(t, 4) for t in (1e-3, 1e-4, 1e-5))]
 
 The error metric
 ----------------
