@@ -39,6 +39,7 @@ import numpy as np
 
 from generated.rotation import rotation_partials
 from solvers import modes as md
+from solvers.collocation import cap_intervals
 from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, TimeBoundaryCondition, integrate
 
 from .boundary import boundary_conditions
@@ -97,6 +98,8 @@ class SimulationSettings:
     rho_inf: float
     order: int
     max_steps: int
+    #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is).
+    max_interval: float | None = None
 
 
 def simulation_settings(scene: Scene, duration: float | None = None) -> SimulationSettings:
@@ -114,7 +117,7 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     interval = spec.output_interval or duration / DEFAULT_OUTPUTS
     dt = spec.dt or interval / 4.0
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
-                              spec.max_steps)
+                              spec.max_steps, spec.max_interval)
 
 
 # --------------------------------------------------------------------------- loads
@@ -800,6 +803,19 @@ class DynamicSetup:
         return quantities(self.quantities_setup, w, s, slopes=slopes)
 
 
+def dynamic_mesh(static_mesh: np.ndarray, max_interval: float | None) -> np.ndarray:
+    """The mesh (m' + 1,) of the dynamic solve: the statics' mesh (m + 1,), its intervals longer than
+    ``max_interval`` (m) cut into equal ones (``[dynamics] max_interval``; None: as it is).
+
+    The statics' mesh follows the static solution, whose suspended span is smooth: on the
+    catenary line of the MoorDyn comparison (verification.bench.dynamics) it has intervals of
+    360 m, a third of the transverse wavelength at the 10 s surge, and at the default order 4
+    the fairlead tension's periodic part is 2.1e-2 of its amplitude off on it, 5.5e-4 with 30 m.
+    """
+    mesh = np.asarray(static_mesh, dtype=float)
+    return mesh if max_interval is None else cap_intervals(mesh, max_interval)
+
+
 def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSettings) -> DynamicSetup:
     """The dynamic problem about a converged static solution of ``scene``.
 
@@ -831,7 +847,8 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     x0 = static_end_positions(statics)
     bcs = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, relaxation=relaxation,
                                  end_positions=x0)
-    mesh = np.asarray(statics.result.mesh)
+    # the statics' mesh, cut to dynamics.max_interval (dynamic_mesh)
+    mesh = dynamic_mesh(statics.result.mesh, settings.max_interval)
     # short intervals over the band the touchdown travels (analysis.touchdown_zone)
     band = None
     touchdown = (statics.summary or {}).get("touchdown")

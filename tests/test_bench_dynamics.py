@@ -203,8 +203,13 @@ def test_the_dynamics_records_judge_the_trend_and_the_200_segment_difference():
     assert [r.details["segments"] for r in info] == [25, 50, 100, 200]
     trend, last = [r for r in records if r.details["sense"] == "at_most"]
     assert trend.value == 0.0 and trend.passed is True and trend.details["resolution"] == 2e-3
-    assert last.value == pytest.approx(0.01) and last.tolerance == pd.DIFFERENCE_200 and last.passed is True
+    # the made-up 200-segment difference, 1e-2, lies above DIFFERENCE_200 (2e-3): a FAIL; a tenth of it passes
+    assert last.value == pytest.approx(0.01) and last.tolerance == pd.DIFFERENCE_200 and last.passed is False
     assert last.details["figures"][0]["series"][0]["label"] == "project, reference run"
+    data = fake_data()
+    data["convergence"]["errors"][-1] = 1e-3
+    last = judged("dynamics.moordyn.fairlead_tension", "dynamics", pd.dynamics_measurements(data))[-1]
+    assert last.value == pytest.approx(1e-3) and last.passed is True
 
 
 def test_an_increase_counts_only_above_the_references_resolution():
@@ -271,7 +276,8 @@ def test_a_short_project_run_gives_the_fairlead_tension_history():
     assert run["times"][0] == 0.0 and run["times"][-1] == pytest.approx(1.0)
     assert np.all(np.diff(run["times"]) == pytest.approx(bd.OUTPUT_INTERVAL))
     # at rest at first: the static top tension (2.08 MN) as the order-4 dynamic discretisation settles it
-    # on the statics' mesh (the statics solve at order 8): measured 2.9e-5 apart, 1e-4 allowed
+    # on the statics' mesh capped at bd.MAX_INTERVAL (the statics solve at order 8): measured 1.9e-9
+    # apart (2.9e-5 on the statics' mesh as it is), 1e-4 allowed
     assert run["tension"][0] == pytest.approx(bd.statics().summary["ends"]["top"]["T_N"], rel=1e-4)
     assert run["wall_time_per_second"] == pytest.approx(run["wall_time"] / 1.0)
 
