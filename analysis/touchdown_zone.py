@@ -64,7 +64,9 @@ def band_half_width(scene: Scene, positions: dict[str, np.ndarray], duration: fl
 
 def touchdown_mesh(mesh: np.ndarray, s_touchdown: float, half_width: float) -> np.ndarray:
     """``mesh`` (m + 1,) with nodes every 2 W / :data:`TOUCHDOWN_BAND_INTERVALS` over
-    [s_td - W, s_td + W] within the riser (W = ``half_width``, m); unchanged for W = 0."""
+    [s_td - W, s_td + W] within the riser (W = ``half_width``, m), but for those within a quarter
+    of that spacing of a node of ``mesh`` (:func:`analysis.splash.insert_nodes`): every interval in
+    the band at most 1.25 spacings.  Unchanged for W = 0."""
     mesh = np.asarray(mesh, dtype=float)
     if half_width <= 0.0:
         return mesh
