@@ -65,6 +65,14 @@ from .touchdown_series import touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
+#: The dynamic mesh's longest interval when the scene gives no ``max_interval``, over the length: the
+#: statics' mesh follows the static shape, smooth along a suspended span (intervals of 360 m on the
+#: 1800 m line of ``riser bench dynamics``), where the dynamics carries waves.  On that line at the
+#: default order 4 and tol 1e-4 the fairlead tension's periodic part is 2.1e-2 of its amplitude off
+#: on the statics' mesh; with intervals of 60 m it is 5.5e-4 from the run with 30 m
+#: (verification.bench.dynamics); L / 50 = 36 m lies between, the resolution of a lumped-mass line
+#: of 50 segments.
+DEFAULT_MAX_INTERVAL_FRACTION = 1.0 / 50.0
 #: Default simulated time when neither the scene nor the command line gives one and no end moves (s).
 DEFAULT_DURATION = 60.0
 #: Periods of the slowest motion simulated by default.
@@ -98,7 +106,8 @@ class SimulationSettings:
     rho_inf: float
     order: int
     max_steps: int
-    #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is).
+    #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is; the scene's
+    #: default DEFAULT_MAX_INTERVAL_FRACTION of its length).
     max_interval: float | None = None
 
 
@@ -116,8 +125,9 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
         raise SceneError(f"{scene.path}: --duration: expected a positive number of seconds, got {duration!r}")
     interval = spec.output_interval or duration / DEFAULT_OUTPUTS
     dt = spec.dt or interval / 4.0
+    longest = spec.max_interval if spec.max_interval is not None else DEFAULT_MAX_INTERVAL_FRACTION * scene.length
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
-                              spec.max_steps, spec.max_interval)
+                              spec.max_steps, float(longest))
 
 
 # --------------------------------------------------------------------------- loads

@@ -92,7 +92,7 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
     travels along it (short steps, spurious peaks of tension).  Judged against 1e-9 of the
     riser's length (m) and of the length per second (m/s): round-off of a motion that starts at 0."""
     out = []
-    if sim.statics is None:
+    if getattr(sim, "statics", None) is None:
         return out
     x0 = static_end_positions(sim.statics)
     small = 1e-9 * sim.scene.length

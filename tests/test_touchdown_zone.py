@@ -7,7 +7,7 @@ import pytest
 
 import analysis
 from analysis.messages import SceneError
-from analysis.simulation import dynamic_setup, simulation_settings, static_end_positions
+from analysis.simulation import dynamic_mesh, dynamic_setup, simulation_settings, static_end_positions
 from analysis.touchdown_zone import (TOUCHDOWN_BAND_INTERVALS, TOUCHDOWN_BAND_PER_EXCURSION, band_half_width,
                                      band_warning, end_excursion, touchdown_mesh)
 
@@ -54,7 +54,8 @@ def test_the_key_sets_the_band_and_zero_turns_it_off(tmp_path):
         statics = analysis.solve_scene(scene)
         setup = dynamic_setup(scene, statics, simulation_settings(scene))
         if expected is None:
-            assert setup.touchdown_band is None and np.array_equal(setup.mesh, statics.result.mesh)
+            capped = dynamic_mesh(statics.result.mesh, simulation_settings(scene).max_interval)
+            assert setup.touchdown_band is None and np.array_equal(setup.mesh, capped)
         else:
             lo, hi = setup.touchdown_band
             assert hi - lo == pytest.approx(2 * expected)

@@ -209,8 +209,9 @@ def test_the_splash_zone_gets_short_cells(piercing_setup):
     mesh, h_w = setup.mesh, scene.environment.h_w
     crest = 0.5 * B.PIERCING["H"]
     near = mesh[np.abs(mesh - h_w) < crest]
-    # splash_mesh: 16 intervals over the band of 1.25 x the crest either side of the mean level
-    assert near.size >= 12 and np.max(np.diff(near)) <= 2.5 * crest / 16 * (1 + 1e-9)
+    # splash_mesh: 16 intervals over the band of 1.25 x the crest either side of the mean level, but for
+    # a node within a quarter spacing of one already there (analysis.splash.insert_nodes): at most 1.25 spacings
+    assert near.size >= 12 and np.max(np.diff(near)) <= 1.25 * 2.5 * crest / 16 * (1 + 1e-9)
     assert len(setup.problem.segments) == 2   # below and above the mean level
 
 

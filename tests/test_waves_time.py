@@ -112,9 +112,6 @@ def test_riser_simulate_runs_the_bar_at_rho_inf(rho, rho_records):
     assert 0.0 < ring < 2e-3, f"rho_inf = {rho}: ringing {ring:.3g}"
 
 
-@pytest.mark.xfail(strict=True, reason="at rho_inf = 1 the adaptive steps still shrink to dt_min (t = 0.073 s): "
-                                       "the rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n keep any alternation of the "
-                                       "modes the step does not resolve (verification.cases.dynamics_waves)")
 def test_riser_simulate_runs_the_bar_at_rho_inf_1(rho_records):
     done = _by(rho_records, "riser simulate reached", 1.0)
     assert _judged(done), f"rho_inf = 1: {done.details['message']}"

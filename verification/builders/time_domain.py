@@ -20,7 +20,8 @@ The scenes (SI units):
   velocity to 2e-6 of v).  On the straight bar the riser equations are the
   wave equation (seed II.1, II.9, II.13, II.40; :mod:`verification.references.waves`);
   the ramp t_r = 0.04 s spreads the front over c t_r = 40 m = 8 intervals of
-  the statics' 5 m mesh (20 intervals), which the default order-4 collocation
+  the statics' 5 m mesh (20 intervals; 20 of the 2 m intervals ``riser simulate``
+  cuts them to by default, L / 50), which the default order-4 collocation
   resolves: its phase error per interval is ~ (k h)^4/720 = 3e-5 at the ramp's
   wavenumber k = pi/(c t_r);
 * the **steel catenary riser** of ``scenes/steel_catenary_riser.toml`` with the
@@ -137,9 +138,13 @@ class FixedStepRun:
 
 @functools.lru_cache(maxsize=1)
 def _bar_setup():
+    """The fixed-step study's set-up: on the statics' own mesh (``max_interval`` None), whose long
+    intervals carry modes that the fixed step does not resolve -- the ones whose ringing shows
+    each rho_inf's dissipation; ``riser simulate``'s runs (:func:`simulate_bar`) take the scene's
+    default mesh, its intervals cut to L / 50."""
     def build(scene):
         statics = analysis.solve_scene(scene)
-        settings = analysis.simulation_settings(scene)
+        settings = dataclasses.replace(analysis.simulation_settings(scene), max_interval=None)
         return analysis.dynamic_setup(scene, statics, settings), settings
     return _with_bar_files(0.5, build)
 

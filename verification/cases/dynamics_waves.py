@@ -35,7 +35,11 @@ What the runs show of the time integrator (measured; the records carry the numbe
   ringing at rho_inf = 1 was 7.9e-3 m c v and the outputs between its steps
   0.40 m c v.  Now: 0.8 completes, the ringing at 1 is 1.25e-3 (1.3e-3 between
   the steps).
-* ``riser simulate`` still stops at rho_inf = 1 (t = 0.073 s, the steps halved
+* The fixed-step study runs on the statics' own mesh (20 intervals of 5 m:
+  modes the 1 ms step does not resolve); ``riser simulate``'s runs on the
+  scene's default mesh, its intervals cut to L / 50 = 2 m
+  (``dynamics.max_interval``).  There every rho_inf completes; on the statics'
+  mesh ``riser simulate`` stopped at rho_inf = 1 (t = 0.073 s, the steps halved
   to dt_min, where the step's Jacobian is singular to working precision): the
   rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n keep any alternation of the modes
   of the mesh the step does not resolve, which the error estimate c dt^3
