@@ -80,6 +80,10 @@ def closest_approach_to_z(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.
     ends_a, ends_b = np.hypot(a[:, 0], a[:, 1]), np.hypot(b[:, 0], b[:, 1])   # not sqrt(1 - t_z^2): exact near z
     best = np.minimum(ends_a, ends_b)
     fraction = np.where(ends_b < ends_a, 1.0, 0.0)
+    if not (a[:, 2].any() or b[:, 2].any()):
+        # both in the x-y plane (a planar run: theta = 0 exactly): the arcs' normals are +-z, whose
+        # feet below vanish, so no foot is on an arc and the ends are the answer
+        return best, fraction
     normal = np.cross(a, b)
     size = np.linalg.norm(normal, axis=1)
     arc = np.arctan2(size, np.einsum("ij,ij->i", a, b))
@@ -97,6 +101,27 @@ def closest_approach_to_z(a: np.ndarray, b: np.ndarray) -> tuple[np.ndarray, np.
         best = np.where(better, inside, best)
         fraction = np.where(better, to_p / np.where(arc > 0, arc, 1.0), fraction)
     return best, fraction
+
+
+#: Margin of :func:`_may_pass_below` on |cos theta| (a sine, at most 1): far above the round-off of
+#: both sides (~1e-16) and above what closest_approach_to_z's test of a foot on the arc, to 1e-9 rad
+#: of the arc's ends, can move its answer below the arc's true least value.
+PASSAGE_MARGIN = 1e-6
+
+
+def _may_pass_below(a: np.ndarray, b: np.ndarray, value: float) -> np.ndarray:
+    """The points (indices, increasing) whose arc from the tangent a to b (P, 3) may come closer to
+    the z axis than ``value`` (a |cos theta|): all others provably do not, so
+    :func:`closest_approach_to_z` on these alone finds the same least value where it is below.
+
+    The angular distance delta(p) = asin |(p_x, p_y)| from p to the nearer of +-z is 1-Lipschitz on
+    the sphere, so on the arc it is at least max(delta(a), delta(b)) - arc, the arc's angle
+    2 asin(|b - a| / 2); a point is kept unless the sine of that bound exceeds ``value`` by
+    PASSAGE_MARGIN."""
+    delta = np.arcsin(np.minimum(np.maximum(np.hypot(a[:, 0], a[:, 1]), np.hypot(b[:, 0], b[:, 1])), 1.0))
+    arc = 2.0 * np.arcsin(np.minimum(0.5 * np.linalg.norm(b - a, axis=1), 1.0))
+    bound = np.sin(np.clip(delta - arc, 0.0, 0.5 * np.pi))
+    return np.flatnonzero(bound <= value + PASSAGE_MARGIN)
 
 
 class Recorder:
@@ -177,13 +202,15 @@ class Recorder:
         times, the way taken as the shorter great-circle arc: a tangent that turns past the z axis
         between two steps, where neither end state is near it, is still seen (its Euler angles then
         jump by pi).  The time is interpolated along the arc."""
-        closest, fraction = closest_approach_to_z(a, b)
+        old = self.extremes.get("min_cos_theta")
+        points = np.arange(len(a)) if old is None else _may_pass_below(a, b, old["value"])
+        closest, fraction = closest_approach_to_z(a[points], b[points])
         if closest.size:
-            j = int(np.argmin(closest))
-            old = self.extremes.get("min_cos_theta")
-            if old is None or closest[j] < old["value"]:
-                self.extremes["min_cos_theta"] = {"value": float(closest[j]), "s_m": float(self.s[j]),
-                                                  "t_s": float(t0 + fraction[j] * (t1 - t0))}
+            k = int(np.argmin(closest))
+            j = int(points[k])
+            if old is None or closest[k] < old["value"]:
+                self.extremes["min_cos_theta"] = {"value": float(closest[k]), "s_m": float(self.s[j]),
+                                                  "t_s": float(t0 + fraction[k] * (t1 - t0))}
 
     def _extreme(self, key: str, t: float, values: np.ndarray, largest: bool, at: int | None = None) -> None:
         """Keep the largest (smallest) of ``values`` (P,) -- or of the one value at point ``at`` -- with

@@ -34,7 +34,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from generated.rotation import rotation_partials
+from generated.rotation import rotation, rotation_partials
 from solvers import modes as md
 from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, TimeBoundaryCondition, integrate
 
@@ -252,6 +252,14 @@ def _rotation_partials(phi: float, theta: float, psi: float):
     return rotation_partials(phi, theta, psi)
 
 
+@functools.lru_cache(maxsize=256)
+def _rotation(phi: float, theta: float, psi: float):
+    """:func:`generated.rotation.rotation`, C alone, cached: what an end condition's residual reads
+    (every Newton and chord iterate, a new end orientation each time) without the three partials
+    its Jacobian needs (a quarter of the work); the same values as ``rotation_partials(...)[0]``."""
+    return rotation(phi, theta, psi)
+
+
 def _slots(end: str, n: int, grad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     zero = np.zeros(n)
     return (grad, zero) if end == "a" else (zero, grad)
@@ -286,7 +294,7 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
     for i, vname in enumerate(_VELOCITIES[:dim]):
         def residual(wa, wb, t, i=i, vname=vname):
             w = pick(wa, wb)
-            C = _rotation_partials(*_angles(w, st))[0]
+            C = _rotation(*_angles(w, st))
             return float(w[st[vname]] - C[i, :dim] @ target(w, t))
 
         def jacobian(wa, wb, t, i=i, vname=vname):
@@ -331,7 +339,7 @@ def inertial_velocity_conditions(module, end: str, components: Sequence[str],
 
         def residual(wa, wb, t, k=k):
             w = pick(wa, wb)
-            C = _rotation_partials(*_angles(w, st))[0]
+            C = _rotation(*_angles(w, st))
             return float(C[:dim, k] @ w[rows_v] - velocity(t)[k])
 
         def jacobian(wa, wb, t, k=k):

@@ -164,6 +164,46 @@ class StepDiscretization(Discretization):
     def t(self) -> float:
         return self._clock.t
 
+    # ------------------------------------------------- the end conditions
+    def _bc_residual(self, w: np.ndarray) -> np.ndarray:
+        """The N end-condition rows (N,) at the step's states w (N, P), all from one evaluation of
+        the end states W_{n+1} and rates V_{n+am} (:class:`_Clock`), not one per row: the rows are
+        what the frozen conditions (:func:`_frozen`) return, evaluated on the same arrays."""
+        c = self._clock
+        wa, wb = w[:, 0], w[:, -1]
+        sa, sb = c.states(wa, wb)
+        ra = rb = None
+        out = np.empty(len(self.dynamic.bcs))
+        for r, bc in enumerate(self.dynamic.bcs):
+            if bc.uses_rates:
+                if ra is None:
+                    ra, rb = c.rates(wa, wb)
+                out[r] = bc.residual(wa, wb, c.t, ra, rb)
+            else:
+                out[r] = bc.residual(sa, sb, c.t_end)
+        return out
+
+    def bc_jacobian(self, w: np.ndarray) -> np.ndarray:
+        """The end conditions' Jacobian (N, 2N) in the step's unknowns X at w (N, P), the analytic
+        rows from one evaluation of the end states and rates (as :meth:`_bc_residual`), the rows
+        without a Jacobian by the statics' central differences of the frozen conditions."""
+        if any(bc.jacobian is None for bc in self.dynamic.bcs):
+            return super().bc_jacobian(w)
+        c = self._clock
+        N = self.n_states
+        wa, wb = w[:, 0].copy(), w[:, -1].copy()
+        sa, sb = c.states(wa, wb)
+        ra, rb = c.rates(wa, wb)
+        out = np.empty((N, 2 * N))
+        for r, bc in enumerate(self.dynamic.bcs):
+            if bc.uses_rates:
+                ga, gb, gva, gvb = bc.jacobian(wa, wb, c.t, ra, rb)
+                out[r, :N], out[r, N:] = ga + c.kappa * gva, gb + c.kappa * gvb
+            else:
+                ga, gb = bc.jacobian(sa, sb, c.t_end)
+                out[r, :N], out[r, N:] = c.scale * ga, c.scale * gb
+        return out
+
     def _scales(self, w: np.ndarray) -> np.ndarray:
         """The statics' state scales, with the rates (units ``u/s``) floored at
         SAME_UNIT_FLOOR * kappa * (the largest scale of unit u): a riser at rest has v = omega = 0,
@@ -194,9 +234,10 @@ class StepDiscretization(Discretization):
         """A (N, N, P) at the points."""
         return self.module.A(self.s, w, p) if self._state_a else self._A
 
-    def _dynamic_rhs(self, w, p, f):
+    def _dynamic_rhs(self, w, p, f, a=None):
+        """f + A V (+ q) (N, P); ``a``: A (N, N, P) at (w, p) when the caller has it already."""
         v = self.rates(w)
-        f = f + np.einsum("ijk,jk->ik", self.a_matrix(w, p), v)
+        f = f + np.einsum("ijk,jk->ik", self.a_matrix(w, p) if a is None else a, v)
         return f if self._source_now is None else f + self._source_now
 
     # ------------------------------------------------ Newton's two entries
@@ -211,10 +252,11 @@ class StepDiscretization(Discretization):
         """The step's right-hand side f + A V (+ q) (N, P) and its derivative in X,
         d f / d w + kappa A (+ d(A(w) V) / d w) (N, N, P)."""
         f, J = self.module.rhs_jac(self.s, w, p)
-        J = J + self._kappa * self.a_matrix(w, p)
+        a = self.a_matrix(w, p)     # once: a state-dependent A costs as much as the rhs
+        J = J + self._kappa * a
         if self._state_a:
             J = J + self.module.A_jac(self.s, w, self.rates(w), p)
-        return self._dynamic_rhs(w, p, f), J
+        return self._dynamic_rhs(w, p, f, a), J
 
     def linearisation(self, U: np.ndarray, param_overrides=None) -> Linearisation:
         """Residual and block Jacobian at U: d f / d w + kappa A (+ d(A(w) V) / d w)."""
