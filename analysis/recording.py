@@ -203,7 +203,8 @@ class Recorder:
         between two steps, where neither end state is near it, is still seen (its Euler angles then
         jump by pi).  The time is interpolated along the arc."""
         old = self.extremes.get("min_cos_theta")
-        points = np.arange(len(a)) if old is None else _may_pass_below(a, b, old["value"])
+        planar = not (a[:, 2].any() or b[:, 2].any())   # closest_approach_to_z reads the ends alone
+        points = np.arange(len(a)) if old is None or planar else _may_pass_below(a, b, old["value"])
         closest, fraction = closest_approach_to_z(a[points], b[points])
         if closest.size:
             k = int(np.argmin(closest))

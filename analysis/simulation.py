@@ -260,6 +260,22 @@ def _rotation(phi: float, theta: float, psi: float):
     return rotation(phi, theta, psi)
 
 
+def _per_end_state(evaluate: Callable[[np.ndarray, float], list]) -> Callable[[np.ndarray, float], list]:
+    """``evaluate`` (end state w (N,), t -> one entry per row of an end's conditions) kept for the
+    last (w, t) it saw: the rows of one end read the same state and time, every Newton and chord
+    iterate, so the orientation and the prescribed motion there are evaluated once for all of
+    them, not once per row."""
+    last: list = [None, None]
+
+    def at(w: np.ndarray, t: float) -> list:
+        key = (np.asarray(w, dtype=float).tobytes(), t)
+        if last[0] != key:
+            last[0], last[1] = key, evaluate(w, t)
+        return last[1]
+
+    return at
+
+
 def _slots(end: str, n: int, grad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     zero = np.zeros(n)
     return (grad, zero) if end == "a" else (zero, grad)
@@ -290,17 +306,19 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
             return xt
         return xt + rate * (position(t)[:dim] - w[rows_r])
 
-    rows = []
-    for i, vname in enumerate(_VELOCITIES[:dim]):
-        def residual(wa, wb, t, i=i, vname=vname):
-            w = pick(wa, wb)
-            C = _rotation(*_angles(w, st))
-            return float(w[st[vname]] - C[i, :dim] @ target(w, t))
+    velocities = _VELOCITIES[:dim]
 
-        def jacobian(wa, wb, t, i=i, vname=vname):
-            w = pick(wa, wb)
-            C, *partials = _rotation_partials(*_angles(w, st))
-            u = target(w, t)
+    @_per_end_state
+    def residuals(w, t):
+        C = _rotation(*_angles(w, st))
+        return [float(w[st[vname]] - C[i, :dim] @ target(w, t)) for i, vname in enumerate(velocities)]
+
+    @_per_end_state
+    def gradients(w, t):
+        C, *partials = _rotation_partials(*_angles(w, st))
+        u = target(w, t)
+        out = []
+        for i, vname in enumerate(velocities):
             grad = np.zeros(n)
             grad[st[vname]] = 1.0
             for a, dC in zip(_ANGLES, partials):
@@ -308,7 +326,16 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
                     grad[st[a]] = -float(dC[i, :dim] @ u)
             if position is not None:
                 grad[rows_r] += rate * C[i, :dim]
-            return _slots(end, n, grad)
+            out.append(grad)
+        return out
+
+    rows = []
+    for i, vname in enumerate(velocities):
+        def residual(wa, wb, t, i=i):
+            return residuals(pick(wa, wb), t)[i]
+
+        def jacobian(wa, wb, t, i=i):
+            return _slots(end, n, gradients(pick(wa, wb), t)[i].copy())
 
         label = f"{vname}({end}) = (C X_t)({end})" if position is None else \
             f"{vname}({end}) = (C (X_t + (X - r) / {relaxation:.3g} s))({end})"
@@ -333,24 +360,33 @@ def inertial_velocity_conditions(module, end: str, components: Sequence[str],
     pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
     rows_v = [st[v] for v in _VELOCITIES[:dim]]
 
-    rows = []
-    for c in components:
-        k = _POSITIONS.index(c)
+    ks = [_POSITIONS.index(c) for c in components]
 
-        def residual(wa, wb, t, k=k):
-            w = pick(wa, wb)
-            C = _rotation(*_angles(w, st))
-            return float(C[:dim, k] @ w[rows_v] - velocity(t)[k])
+    @_per_end_state
+    def residuals(w, t):
+        C = _rotation(*_angles(w, st))
+        return [float(C[:dim, k] @ w[rows_v] - velocity(t)[k]) for k in ks]
 
-        def jacobian(wa, wb, t, k=k):
-            w = pick(wa, wb)
-            C, *partials = _rotation_partials(*_angles(w, st))
+    @_per_end_state
+    def gradients(w, t):
+        C, *partials = _rotation_partials(*_angles(w, st))
+        out = []
+        for k in ks:
             grad = np.zeros(n)
             grad[rows_v] = C[:dim, k]
             for a, dC in zip(_ANGLES, partials):
                 if a in st:
                     grad[st[a]] = float(dC[:dim, k] @ w[rows_v])
-            return _slots(end, n, grad)
+            out.append(grad)
+        return out
+
+    rows = []
+    for j, c in enumerate(components):
+        def residual(wa, wb, t, j=j):
+            return residuals(pick(wa, wb), t)[j]
+
+        def jacobian(wa, wb, t, j=j):
+            return _slots(end, n, gradients(pick(wa, wb), t)[j].copy())
 
         rows.append(TimeBoundaryCondition(residual, jacobian, f"{c}_t({end}) = (C^T v)_{c}({end})"))
     return rows
