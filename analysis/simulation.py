@@ -276,6 +276,23 @@ def _per_end_state(evaluate: Callable[[np.ndarray, float], list]) -> Callable[[n
     return at
 
 
+def _end_rows(end: str, n: int, residuals: Callable, gradients: Callable, labels: Sequence[str]
+              ) -> list[TimeBoundaryCondition]:
+    """One TimeBoundaryCondition per label on the state of one end ('a' or 'b'): row j reads entry j
+    of ``residuals(w, t)`` and ``gradients(w, t)`` (:func:`_per_end_state`, shared by the rows)."""
+    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
+    rows = []
+    for j, label in enumerate(labels):
+        def residual(wa, wb, t, j=j):
+            return residuals(pick(wa, wb), t)[j]
+
+        def jacobian(wa, wb, t, j=j):
+            return _slots(end, n, gradients(pick(wa, wb), t)[j].copy())
+
+        rows.append(TimeBoundaryCondition(residual, jacobian, label))
+    return rows
+
+
 def _slots(end: str, n: int, grad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     zero = np.zeros(n)
     return (grad, zero) if end == "a" else (zero, grad)
@@ -296,7 +313,6 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
     st = module.STATE_INDEX
     n = len(module.STATES)
     dim = 3 if "z" in st else 2
-    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
     rows_r = [st[p] for p in _POSITIONS[:dim]]
     rate = 0.0 if position is None else 1.0 / float(relaxation)
 
@@ -329,18 +345,9 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
             out.append(grad)
         return out
 
-    rows = []
-    for i, vname in enumerate(velocities):
-        def residual(wa, wb, t, i=i):
-            return residuals(pick(wa, wb), t)[i]
-
-        def jacobian(wa, wb, t, i=i):
-            return _slots(end, n, gradients(pick(wa, wb), t)[i].copy())
-
-        label = f"{vname}({end}) = (C X_t)({end})" if position is None else \
-            f"{vname}({end}) = (C (X_t + (X - r) / {relaxation:.3g} s))({end})"
-        rows.append(TimeBoundaryCondition(residual, jacobian, label))
-    return rows
+    labels = [f"{vname}({end}) = (C X_t)({end})" if position is None else
+              f"{vname}({end}) = (C (X_t + (X - r) / {relaxation:.3g} s))({end})" for vname in velocities]
+    return _end_rows(end, n, residuals, gradients, labels)
 
 
 def inertial_velocity_conditions(module, end: str, components: Sequence[str],
@@ -357,7 +364,6 @@ def inertial_velocity_conditions(module, end: str, components: Sequence[str],
     st = module.STATE_INDEX
     n = len(module.STATES)
     dim = 3 if "z" in st else 2
-    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
     rows_v = [st[v] for v in _VELOCITIES[:dim]]
 
     ks = [_POSITIONS.index(c) for c in components]
@@ -380,16 +386,7 @@ def inertial_velocity_conditions(module, end: str, components: Sequence[str],
             out.append(grad)
         return out
 
-    rows = []
-    for j, c in enumerate(components):
-        def residual(wa, wb, t, j=j):
-            return residuals(pick(wa, wb), t)[j]
-
-        def jacobian(wa, wb, t, j=j):
-            return _slots(end, n, gradients(pick(wa, wb), t)[j].copy())
-
-        rows.append(TimeBoundaryCondition(residual, jacobian, f"{c}_t({end}) = (C^T v)_{c}({end})"))
-    return rows
+    return _end_rows(end, n, residuals, gradients, [f"{c}_t({end}) = (C^T v)_{c}({end})" for c in components])
 
 
 def spin_conditions(module, end: str) -> list[TimeBoundaryCondition]:
