@@ -315,7 +315,7 @@ def touchdown_location(sp: SceneProblem, sol: CollocationSolution) -> tuple[int,
     last = None
     for piece in range(sol.n_segments):
         pts = sol.segment_points(piece)
-        depth = np.asarray(sol.on_segment(piece, pts), dtype=float)[iy] - y_b
+        depth = np.asarray(sol.on_segment(piece, pts, [iy]), dtype=float)[0] - y_b
         inside = np.nonzero(depth < 0.0)[0]
         if inside.size:
             last = (piece, pts, depth, int(inside[-1]))
@@ -323,7 +323,7 @@ def touchdown_location(sp: SceneProblem, sol: CollocationSolution) -> tuple[int,
         return None
     piece, pts, depth, i = last
     if i + 1 < len(pts):
-        height = lambda x: np.asarray(sol.on_segment(piece, x), dtype=float)[iy] - y_b  # noqa: E731
+        height = lambda x: np.asarray(sol.on_segment(piece, x, [iy]), dtype=float)[0] - y_b  # noqa: E731
         s_td = zoom_root(height, float(pts[i]), float(pts[i + 1]), TOUCHDOWN_XTOL * scene.length) \
             if depth[i + 1] > 0.0 else float(pts[i + 1])
     else:

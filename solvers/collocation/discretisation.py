@@ -594,14 +594,15 @@ class CollocationSolution:
         self.interval_slices = interval_slices
         self.states = states
 
-    def _evaluate(self, s, lo, hi):
+    def _evaluate(self, s, lo, hi, rows=None):
         s = np.asarray(s, dtype=float)
         scalar = s.ndim == 0
         s = np.atleast_1d(s)
         i = np.clip(np.searchsorted(self.left[lo:hi], s, side="right") - 1, 0, hi - lo - 1) + lo
         tau = (s - self.left[i]) / self.h[i]
         weights = self.tableau.primitive(tau)                                  # (K, M)
-        out = self.Y1[:, i] + self.h[i] * np.einsum("lm,nml->nm", weights, self.F[:, i, :])
+        Y1, F = (self.Y1, self.F) if rows is None else (self.Y1[rows], self.F[rows])
+        out = Y1[:, i] + self.h[i] * np.einsum("lm,nml->nm", weights, F[:, i, :])
         return out[:, 0] if scalar else out
 
     def __call__(self, s):
@@ -627,7 +628,9 @@ class CollocationSolution:
         stages = (left[:, None] + h[:, None] * self.tableau.c[None, :-1]).ravel()
         return np.append(stages, left[-1] + h[-1])
 
-    def on_segment(self, k: int, s):
-        """u(s) from the polynomials of segment k only: (M,) -> (N, M)."""
+    def on_segment(self, k: int, s, rows=None):
+        """u(s) from the polynomials of segment k only: (M,) -> (N, M), or with ``rows`` (a sequence
+        of state indices, R of them) only those states, (R, M): the same values, less work where a
+        search reads one state (the touchdown's y)."""
         sl = self.interval_slices[k]
-        return self._evaluate(s, sl.start, sl.stop)
+        return self._evaluate(s, sl.start, sl.stop, rows)

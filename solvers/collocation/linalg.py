@@ -124,6 +124,23 @@ def _bc_entries(bcs, top, mixed, row_of, col_a, col_b):
     return rows, cols, vals
 
 
+def _stage_coefficients(disc: "Discretization") -> dict:
+    """What :func:`_stage_blocks` reads of the mesh and the tableau, once per Discretization (in
+    ``disc.lu_structures``): the coefficients h A_j+1,l (m, K-1, K) as the products need them, and
+    the index arrays of the identity entries."""
+    c = disc.lu_structures.get("stage_coefficients")
+    if c is None:
+        N, K = disc.n_states, disc.tableau.stages
+        coef = disc.h[:, None, None] * disc.tableau.A[1:][None, :, :]              # (m, K-1, K)
+        stage = np.arange(1, K)
+        j = np.arange(K - 1)[:, None]
+        c = {"stage": stage, "abs": np.abs(coef), "minus": -coef[:, :, None, :, None],
+             "own": coef[:, np.arange(K - 1), stage][:, :, None], "start": coef[:, :, 0][:, :, None],
+             "diagonal": (j, np.arange(N)[None, :], j + 1)}
+        disc.lu_structures["stage_coefficients"] = c
+    return c
+
+
 def _stage_blocks(disc: "Discretization", J: np.ndarray, scale: np.ndarray,
                   out: Sequence[tuple[slice, np.ndarray]] | None = None):
     """The collocation rows of every interval, scaled and row-equilibrated.
@@ -162,29 +179,29 @@ def _stage_blocks(disc: "Discretization", J: np.ndarray, scale: np.ndarray,
         sum_c |B_rc| of the blocks before equilibration (1 where that is 0).
     """
     N, K, m = disc.n_states, disc.tableau.stages, disc.n_intervals
+    c = _stage_coefficients(disc)
     Js = J * (scale[None, :, None] / scale[:, None, None])
     JT = np.ascontiguousarray(Js[:, :, disc.interval_points].transpose(2, 0, 3, 1))   # (m, N, K, N): [i, a, l, b]
-    coef = disc.h[:, None, None] * disc.tableau.A[1:][None, :, :]              # (m, K-1, K)
     absJ = np.abs(JT).sum(axis=3)                                             # (m, N, K)
     diag = np.diagonal(JT, axis1=1, axis2=3)                                  # (m, K, N): Js_aa(l)
-    stage = np.arange(1, K)
-    own = coef[:, np.arange(K - 1), stage][:, :, None] * diag[:, stage, :]   # (m, K-1, N): h A_j+1,j+1 Js_aa
-    start = coef[:, :, 0][:, :, None] * diag[:, :1, :]                       # h A_j+1,0 Js_aa(0)
-    rows = np.einsum("mjl,mal->mja", np.abs(coef), absJ)
+    own = c["own"] * diag[:, c["stage"], :]                                   # (m, K-1, N): h A_j+1,j+1 Js_aa
+    start = c["start"] * diag[:, :1, :]                                       # h A_j+1,0 Js_aa(0)
+    rows = np.einsum("mjl,mal->mja", c["abs"], absJ)
     rows += np.abs(1.0 - own) - np.abs(own) + np.abs(1.0 + start) - np.abs(start)
     rows = np.where(rows > 0, rows, 1.0)
     inv_rows = 1.0 / rows                                                     # (m, K-1, N)
-    factor = (-coef[:, :, None, :, None]) * inv_rows[:, :, :, None, None]    # (m, K-1, N, K, 1)
+    factor = c["minus"] * inv_rows[:, :, :, None, None]                       # (m, K-1, N, K, 1)
     B = None
     if out is None:
         B = np.empty((m, K - 1, N, K, N))
         out = ((slice(0, m), B),)
-    a = np.arange(N)
+    j, a, plus = c["diagonal"]
     for intervals, view in out:
         np.multiply(factor[intervals], JT[intervals, None], out=view)
-        for j in range(K - 1):
-            view[:, j, a, j + 1, a] += inv_rows[intervals, j, :]
-            view[:, j, a, 0, a] -= inv_rows[intervals, j, :]
+        # the identity entries, +1 at stage j + 1 and -1 at stage 0 of row (j, a): distinct
+        # entries, so one indexed update each for all rows
+        view[:, j, a, plus, a] += inv_rows[intervals]
+        view[:, j, a, 0, a] -= inv_rows[intervals]
     if B is not None:
         B = B.reshape(m, (K - 1) * N, K * N)
     return B, rows.reshape(m, (K - 1) * N)
