@@ -399,9 +399,11 @@ class Discretization:
             joins = np.empty(0)
         return np.concatenate([bc, col.ravel(), joins])
 
-    def linearisation(self, U: np.ndarray, param_overrides: ParamOverrides | None = None) -> Linearisation:
+    def linearisation(self, U: np.ndarray, param_overrides: ParamOverrides | None = None,
+                      residual: bool = True) -> Linearisation:
         """Residual (n,) and the Jacobian in block form at U (n,) from one rhs_jac pass (Newton's hot
-        path): the input of the factorisations of stage 4."""
+        path): the input of the factorisations of stage 4.  ``residual=False``: R is None (Newton
+        has the residual of U already, from its line search)."""
         w = self.unpack(U)
         p = self._resolve(param_overrides)
         f, J = self.module.rhs_jac(self.s, w, p)
@@ -410,7 +412,8 @@ class Discretization:
         if not param_overrides:
             self._last_f = (np.array(U, dtype=float), f)
         cl, cr = self._join_coefficients(p)
-        return Linearisation(self._assemble_residual(w, f, p), w, J, self.bc_jacobian(w), cl, cr)
+        R = self._assemble_residual(w, f, p) if residual else None
+        return Linearisation(R, w, J, self.bc_jacobian(w), cl, cr)
 
     def _residual_and_values(self, U, param_overrides=None):
         """(residual (n,), Jacobian values (nnz,)) from one rhs_jac pass (Newton's hot path)."""

@@ -30,8 +30,8 @@ class Linearisation(NamedTuple):
 
     Attributes
     ----------
-    R : ndarray, shape (n,)
-        Residual.
+    R : ndarray, shape (n,), or None
+        Residual (None when the caller asked for the Jacobian alone).
     w : ndarray, shape (N, P)
         States at the points.
     J : ndarray, shape (N, N, P)

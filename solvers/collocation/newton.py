@@ -192,8 +192,8 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
                 return failure(f"Newton did not converge: the line search failed at iteration {iteration} "
                                f"(scaled residual {np.max(np.abs(r)):.3e}, scaled step {step:.3e})")
         if not fresh and not (finite and damping == 1.0):
-            fresh = True  # rejected chord step: same iterate, new Jacobian
-            lin = disc.linearisation(U, param_overrides)
+            fresh = True  # rejected chord step: same iterate, new Jacobian (R is U's already)
+            lin = disc.linearisation(U, param_overrides, residual=False)
             continue
         U, R, r = U_try, R_try, r_try
         res = float(np.max(np.abs(r)))
@@ -221,7 +221,7 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
         fresh = not (reuse_jacobian and damping == 1.0 and step <= REUSE_MAX_STEP
                      and (theta is None or theta <= REUSE_MAX_CONTRACTION))
         if fresh:
-            lin = disc.linearisation(U, param_overrides)
+            lin = disc.linearisation(U, param_overrides, residual=False)   # R: the line search's
             if not (np.all(np.isfinite(lin.J)) and np.all(np.isfinite(lin.bc_jac))):
                 return NewtonOutcome(U, StaticStatus.NEWTON_FAILED,
                                      f"the Jacobian is not finite at Newton iteration {iteration}",

@@ -248,27 +248,39 @@ class StepDiscretization(Discretization):
         f = self._dynamic_rhs(w, p, self.module.rhs(self.s, w, p))
         return self._assemble_residual(w, f, p)
 
-    def _step_rhs_jac(self, w, p):
-        """The step's right-hand side f + A V (+ q) (N, P) and its derivative in X,
-        d f / d w + kappa A (+ d(A(w) V) / d w) (N, N, P)."""
+    def _step_rhs_jac(self, w, p, rhs: bool = True):
+        """The step's right-hand side f + A V (+ q) (N, P) (None unless ``rhs``) and its derivative
+        in X, d f / d w + kappa A (+ d(A(w) V) / d w) (N, N, P)."""
         f, J = self.module.rhs_jac(self.s, w, p)
         a = self.a_matrix(w, p)     # once: a state-dependent A costs as much as the rhs
         J = J + self._kappa * a
         if self._state_a:
             J = J + self.module.A_jac(self.s, w, self.rates(w), p)
-        return self._dynamic_rhs(w, p, f, a), J
+        return (self._dynamic_rhs(w, p, f, a) if rhs else None), J
 
-    def linearisation(self, U: np.ndarray, param_overrides=None) -> Linearisation:
-        """Residual and block Jacobian at U: d f / d w + kappa A (+ d(A(w) V) / d w)."""
+    def linearisation(self, U: np.ndarray, param_overrides=None, residual: bool = True) -> Linearisation:
+        """Residual and block Jacobian at U: d f / d w + kappa A (+ d(A(w) V) / d w); R is None
+        with ``residual=False`` (as :meth:`Discretization.linearisation`)."""
         w = self.unpack(U)
         p = self.params_at(w)
-        f, J = self._step_rhs_jac(w, p)
+        f, J = self._step_rhs_jac(w, p, residual)
         cl, cr = self._join_coefficients(p)
-        return Linearisation(self._assemble_residual(w, f, p), w, J, self.bc_jacobian(w), cl, cr)
+        R = self._assemble_residual(w, f, p) if residual else None
+        return Linearisation(R, w, J, self.bc_jacobian(w), cl, cr)
 
     def slopes_at(self, t: float, w: np.ndarray, v: np.ndarray) -> np.ndarray:
         """w_s (N, P) at the points for the states w (N, P) with rates v (N, P) at time t:
-        f(s, w; p(t, w)) + A v (+ q(s, t)), the slopes of the collocation polynomial."""
+        f(s, w; p(t, w)) + A v (+ q(s, t)), the slopes of the collocation polynomial.  The last
+        one is kept: an output's quantities and its touchdown read the same state."""
+        w, v = np.asarray(w, dtype=float), np.asarray(v, dtype=float)
+        key = (float(t), w.tobytes(), v.tobytes())
+        last = getattr(self, "_last_slopes", None)
+        if last is None or last[0] != key:
+            last = self._last_slopes = (key, self._slopes(float(t), w, v))
+        return last[1].copy()
+
+    def _slopes(self, t: float, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+        """:meth:`slopes_at`, computed: the step's clock set to (t, rates v) and restored."""
         saved = (self._clock.t, self._kappa, self._offset, self._source_now)
         self._clock.t, self._kappa, self._offset = float(t), 0.0, v
         q = self.dynamic.source
