@@ -151,6 +151,28 @@ def test_a_tangent_turning_past_the_z_axis_between_two_steps_is_seen():
     assert near["t_s"] == pytest.approx(1.0, rel=1e-12)        # half-way along the 20 deg arc
 
 
+def test_the_passage_bound_keeps_every_point_whose_arc_passes_below_the_value():
+    """The recorder tests only the points whose arc may come closer to the z axis than the least
+    |cos theta| so far (recording._may_pass_below): the bound must keep every point whose arc does
+    (closest_approach_to_z below the value) -- tangents near the axis, steps up to ~30 deg, seeded --
+    and, to save anything, drop the points far from it."""
+    from analysis.recording import _may_pass_below, closest_approach_to_z, unit_tangent
+
+    rng = np.random.default_rng(20261224)
+    P = 400
+    phi = rng.uniform(-180.0, 180.0, P)
+    theta = np.where(rng.uniform(size=P) < 0.5, rng.uniform(-89.9, 89.9, P),
+                     np.sign(rng.uniform(-1, 1, P)) * (90.0 - 10.0 ** rng.uniform(-4, 1, P)))
+    a = unit_tangent(phi, theta)
+    b = unit_tangent(phi + rng.normal(0.0, 10.0 ** rng.uniform(-3, 1.5, P)),
+                     theta + rng.normal(0.0, 10.0 ** rng.uniform(-3, 1.5, P)))
+    closest, _ = closest_approach_to_z(a, b)
+    for value in np.quantile(closest, [0.01, 0.1, 0.5]):
+        kept = _may_pass_below(a, b, value)
+        assert set(np.flatnonzero(closest < value)) <= set(kept.tolist())
+        assert len(kept) < P
+
+
 @pytest.mark.slow
 def test_tipping_rod_through_the_euler_singularity_is_warned_and_matches_its_planar_twin():
     """The registered case end to end (~2-4 min on the shared machine): the 3-D run of a rod whose
