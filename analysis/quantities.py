@@ -49,8 +49,28 @@ def profile_points(scene: Scene, points: int) -> np.ndarray:
     return guess_grid(scene, points)
 
 
+#: The section properties of :func:`quantities` that depend on s alone: name -> fn(segment, fraction).
+SECTION_PROPERTIES = {
+    "EA": lambda sp, seg, f: seg.EA.at(f),
+    "EI_eta": lambda sp, seg, f: in_plane_rigidity(seg, sp.shape).at(f),
+    "EI_xi": lambda sp, seg, f: seg.EI_xi.at(f),
+    "GI_p": lambda sp, seg, f: seg.GI_p.at(f),
+}
+
+
+def section_properties(sp: SceneProblem, s: np.ndarray) -> dict[str, np.ndarray]:
+    """The section properties :func:`quantities` reads at the points ``s`` (M,) with ``piece``
+    None (EA, and EI_eta, EI_xi, GI_p for a variant with bending, each (M,)): what a caller
+    evaluating many states at the same points (a time-domain run, every step) computes once and
+    passes as ``sections``."""
+    s = np.asarray(s, dtype=float)
+    names = SECTION_PROPERTIES if StateRows(sp.module)["Omega_eta"] is not None else ("EA",)
+    return {name: along(sp.scene, s, lambda seg, f, fn=SECTION_PROPERTIES[name]: fn(sp, seg, f)) for name in names}
+
+
 def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None = None,
-               slopes: np.ndarray | None = None) -> dict[str, np.ndarray]:
+               slopes: np.ndarray | None = None,
+               sections: Mapping[str, np.ndarray] | None = None) -> dict[str, np.ndarray]:
     """The engineering quantities of the states ``w`` (N, M) at the points ``s`` (M,).
 
     Parameters
@@ -69,6 +89,9 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
     slopes : ndarray, shape (N, M), optional
         w_s at ``s`` when it is not the variant's rhs alone: the dynamic cable's curvature
         carries the accelerations (its A(s, w) w_t), so a time-domain run gives its slopes.
+    sections : mapping, optional
+        :func:`section_properties` of ``sp`` at these ``s`` (with ``piece`` None), computed once by
+        a caller that evaluates many states at the same points.
 
     Returns
     -------
@@ -88,20 +111,24 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
         spec = scene_segment_of(sp, piece)
         prop = lambda fn: np.broadcast_to(np.asarray(fn(spec, (s - spec.s0) / spec.length), dtype=float),  # noqa: E731
                                           s.shape)
+
+    def section(name):
+        if sections is not None and piece is None:
+            return sections[name]
+        return prop(lambda seg, f: SECTION_PROPERTIES[name](sp, seg, f))
     y = get("y")
     out = {"s": s, "s_star": get("s_star"), "x": get("x"), "y": y, "z": get("z"), "T": get("T")}
     offset = prop(lambda seg, f: pressure_offset(scene, seg, f, np.interp(seg.s0 + f * seg.length, s, y)))
     out["P"] = out["T"] - offset
-    out["strain"] = out["T"] / prop(lambda seg, f: seg.EA.at(f))        # e = T/EA (II.13, C.21)
+    out["strain"] = out["T"] / section("EA")        # e = T/EA (II.13, C.21)
     for n in ("phi", "theta", "psi"):
         out[f"{n}_deg"] = np.degrees(get(n))
     if idx["Omega_eta"] is not None:
         Ox, Oe = get("Omega_xi"), get("Omega_eta")
-        EI_eta = prop(lambda seg, f: in_plane_rigidity(seg, sp.shape).at(f))
-        EI_xi = prop(lambda seg, f: seg.EI_xi.at(f))
+        EI_eta, EI_xi = section("EI_eta"), section("EI_xi")
         out["curvature"] = np.hypot(Ox, Oe)
         out["bending_moment"] = np.hypot(EI_xi * Ox, EI_eta * Oe)
-        GI = prop(lambda seg, f: seg.GI_p.at(f))
+        GI = section("GI_p")
         out["torque"] = GI * get("Omega_zeta")
         out["shear"] = np.hypot(get("Q_xi"), get("Q_eta"))
     else:

@@ -46,7 +46,7 @@ from .loads import current_components, current_speed
 from .messages import SceneError
 from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_plane, turned_angles
 from .jsonio import to_json
-from .quantities import quantities
+from .quantities import quantities, section_properties
 from .recording import SNAPSHOTS, Recorder, Recording, beside_variables
 from .scene import Scene
 from .sea_surface import surface_elevation
@@ -799,7 +799,13 @@ class DynamicSetup:
         slopes = None
         if "Q_xi" not in self.module.STATE_INDEX:
             slopes = self.discretisation.slopes_at(t, w, np.zeros_like(w) if v is None else v)
-        return quantities(self.quantities_setup, w, s, slopes=slopes)
+        return quantities(self.quantities_setup, w, s, slopes=slopes, sections=self.sections)
+
+    @functools.cached_property
+    def sections(self) -> dict[str, np.ndarray]:
+        """The section properties at the discretisation's points, once per run
+        (:func:`analysis.quantities.section_properties`)."""
+        return section_properties(self.quantities_setup, self.discretisation.s)
 
 
 def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSettings) -> DynamicSetup:
