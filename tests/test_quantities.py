@@ -85,3 +85,17 @@ def test_continuation_monitors_are_the_summary_numbers(solved_scene):
     assert out["max_bending_moment_Nm"] == s["max_bending_moment"]["value"]
     assert out["min_T_N"] == s["min_effective_tension"]["value"]
     assert out["touchdown_s_m"] == s["touchdown"]["s"]
+
+
+@pytest.mark.parametrize("scene", ["steel_catenary_riser", "lazy_wave"])
+def test_quantities_from_precomputed_sections_are_the_same(solved_scene, scene):
+    """quantities(..., sections=section_properties(sp, s)) -- what a time-domain run passes at every
+    step -- gives every quantity exactly as evaluating the sections itself, at points crossing
+    the segments' joins."""
+    solution = solved_scene(scene)
+    sp, sol = solution.setup, solution.result.sol
+    s = np.linspace(0.0, sp.scene.length, 301)
+    w = np.asarray(sol(s))
+    own, given = quantities.quantities(sp, w, s), quantities.quantities(sp, w, s, sections=quantities.section_properties(sp, s))
+    assert own.keys() == given.keys()
+    assert all(np.array_equal(own[k], given[k]) for k in own)
