@@ -37,7 +37,7 @@ from typing import Callable, Sequence
 
 import numpy as np
 
-from generated.rotation import rotation_partials
+from generated.rotation import rotation, rotation_partials
 from solvers import modes as md
 from solvers.collocation import cap_intervals
 from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, TimeBoundaryCondition, integrate
@@ -50,7 +50,7 @@ from .loads import current_components, current_speed
 from .messages import SceneError
 from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_plane, turned_angles
 from .jsonio import to_json
-from .quantities import quantities
+from .quantities import quantities, section_properties
 from .recording import SNAPSHOTS, Recorder, Recording, beside_variables
 from .scene import Scene
 from .sea_surface import surface_elevation
@@ -299,6 +299,47 @@ def _rotation_partials(phi: float, theta: float, psi: float):
     return rotation_partials(phi, theta, psi)
 
 
+@functools.lru_cache(maxsize=256)
+def _rotation(phi: float, theta: float, psi: float):
+    """:func:`generated.rotation.rotation`, C alone, cached: what an end condition's residual reads
+    (every Newton and chord iterate, a new end orientation each time) without the three partials
+    its Jacobian needs (a quarter of the work); the same values as ``rotation_partials(...)[0]``."""
+    return rotation(phi, theta, psi)
+
+
+def _per_end_state(evaluate: Callable[[np.ndarray, float], list]) -> Callable[[np.ndarray, float], list]:
+    """``evaluate`` (end state w (N,), t -> one entry per row of an end's conditions) kept for the
+    last (w, t) it saw: the rows of one end read the same state and time, every Newton and chord
+    iterate, so the orientation and the prescribed motion there are evaluated once for all of
+    them, not once per row."""
+    last: list = [None, None]
+
+    def at(w: np.ndarray, t: float) -> list:
+        key = (np.asarray(w, dtype=float).tobytes(), t)
+        if last[0] != key:
+            last[0], last[1] = key, evaluate(w, t)
+        return last[1]
+
+    return at
+
+
+def _end_rows(end: str, n: int, residuals: Callable, gradients: Callable, labels: Sequence[str]
+              ) -> list[TimeBoundaryCondition]:
+    """One TimeBoundaryCondition per label on the state of one end ('a' or 'b'): row j reads entry j
+    of ``residuals(w, t)`` and ``gradients(w, t)`` (:func:`_per_end_state`, shared by the rows)."""
+    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
+    rows = []
+    for j, label in enumerate(labels):
+        def residual(wa, wb, t, j=j):
+            return residuals(pick(wa, wb), t)[j]
+
+        def jacobian(wa, wb, t, j=j):
+            return _slots(end, n, gradients(pick(wa, wb), t)[j].copy())
+
+        rows.append(TimeBoundaryCondition(residual, jacobian, label))
+    return rows
+
+
 def _slots(end: str, n: int, grad: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     zero = np.zeros(n)
     return (grad, zero) if end == "a" else (zero, grad)
@@ -319,7 +360,6 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
     st = module.STATE_INDEX
     n = len(module.STATES)
     dim = 3 if "z" in st else 2
-    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
     rows_r = [st[p] for p in _POSITIONS[:dim]]
     rate = 0.0 if position is None else 1.0 / float(relaxation)
 
@@ -329,17 +369,19 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
             return xt
         return xt + rate * (position(t)[:dim] - w[rows_r])
 
-    rows = []
-    for i, vname in enumerate(_VELOCITIES[:dim]):
-        def residual(wa, wb, t, i=i, vname=vname):
-            w = pick(wa, wb)
-            C = _rotation_partials(*_angles(w, st))[0]
-            return float(w[st[vname]] - C[i, :dim] @ target(w, t))
+    velocities = _VELOCITIES[:dim]
 
-        def jacobian(wa, wb, t, i=i, vname=vname):
-            w = pick(wa, wb)
-            C, *partials = _rotation_partials(*_angles(w, st))
-            u = target(w, t)
+    @_per_end_state
+    def residuals(w, t):
+        C = _rotation(*_angles(w, st))
+        return [float(w[st[vname]] - C[i, :dim] @ target(w, t)) for i, vname in enumerate(velocities)]
+
+    @_per_end_state
+    def gradients(w, t):
+        C, *partials = _rotation_partials(*_angles(w, st))
+        u = target(w, t)
+        out = []
+        for i, vname in enumerate(velocities):
             grad = np.zeros(n)
             grad[st[vname]] = 1.0
             for a, dC in zip(_ANGLES, partials):
@@ -347,12 +389,12 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
                     grad[st[a]] = -float(dC[i, :dim] @ u)
             if position is not None:
                 grad[rows_r] += rate * C[i, :dim]
-            return _slots(end, n, grad)
+            out.append(grad)
+        return out
 
-        label = f"{vname}({end}) = (C X_t)({end})" if position is None else \
-            f"{vname}({end}) = (C (X_t + (X - r) / {relaxation:.3g} s))({end})"
-        rows.append(TimeBoundaryCondition(residual, jacobian, label))
-    return rows
+    labels = [f"{vname}({end}) = (C X_t)({end})" if position is None else
+              f"{vname}({end}) = (C (X_t + (X - r) / {relaxation:.3g} s))({end})" for vname in velocities]
+    return _end_rows(end, n, residuals, gradients, labels)
 
 
 def inertial_velocity_conditions(module, end: str, components: Sequence[str],
@@ -369,30 +411,29 @@ def inertial_velocity_conditions(module, end: str, components: Sequence[str],
     st = module.STATE_INDEX
     n = len(module.STATES)
     dim = 3 if "z" in st else 2
-    pick = (lambda wa, wb: wa) if end == "a" else (lambda wa, wb: wb)
     rows_v = [st[v] for v in _VELOCITIES[:dim]]
 
-    rows = []
-    for c in components:
-        k = _POSITIONS.index(c)
+    ks = [_POSITIONS.index(c) for c in components]
 
-        def residual(wa, wb, t, k=k):
-            w = pick(wa, wb)
-            C = _rotation_partials(*_angles(w, st))[0]
-            return float(C[:dim, k] @ w[rows_v] - velocity(t)[k])
+    @_per_end_state
+    def residuals(w, t):
+        C = _rotation(*_angles(w, st))
+        return [float(C[:dim, k] @ w[rows_v] - velocity(t)[k]) for k in ks]
 
-        def jacobian(wa, wb, t, k=k):
-            w = pick(wa, wb)
-            C, *partials = _rotation_partials(*_angles(w, st))
+    @_per_end_state
+    def gradients(w, t):
+        C, *partials = _rotation_partials(*_angles(w, st))
+        out = []
+        for k in ks:
             grad = np.zeros(n)
             grad[rows_v] = C[:dim, k]
             for a, dC in zip(_ANGLES, partials):
                 if a in st:
                     grad[st[a]] = float(dC[:dim, k] @ w[rows_v])
-            return _slots(end, n, grad)
+            out.append(grad)
+        return out
 
-        rows.append(TimeBoundaryCondition(residual, jacobian, f"{c}_t({end}) = (C^T v)_{c}({end})"))
-    return rows
+    return _end_rows(end, n, residuals, gradients, [f"{c}_t({end}) = (C^T v)_{c}({end})" for c in components])
 
 
 def spin_conditions(module, end: str) -> list[TimeBoundaryCondition]:
@@ -810,7 +851,13 @@ class DynamicSetup:
         slopes = None
         if "Q_xi" not in self.module.STATE_INDEX:
             slopes = self.discretisation.slopes_at(t, w, np.zeros_like(w) if v is None else v)
-        return quantities(self.quantities_setup, w, s, slopes=slopes)
+        return quantities(self.quantities_setup, w, s, slopes=slopes, sections=self.sections)
+
+    @functools.cached_property
+    def sections(self) -> dict[str, np.ndarray]:
+        """The section properties at the discretisation's points, once per run
+        (:func:`analysis.quantities.section_properties`)."""
+        return section_properties(self.quantities_setup, self.discretisation.s)
 
 
 def dynamic_mesh(static_mesh: np.ndarray, max_interval: float | None) -> np.ndarray:
