@@ -150,9 +150,11 @@ def test_hermite_interpolant_reproduces_a_cubic_and_its_rate():
 
 
 def test_time_error_estimate_is_c_dt3_times_the_third_derivative():
-    # W = t^3 / 6: W''' = 1; the rates are exact (V = t^2 / 2) at three equally spaced times
-    dt, c = 0.1, 1.0 / 12.0
-    v = [np.array([(k * dt) ** 2 / 2.0]) for k in range(3)]
-    est = time_error(v[0], v[1], v[2], dt, dt, c)
-    assert est[0] == pytest.approx(c * dt ** 3, rel=1e-12)
-    assert time_error(None, v[1], v[2], dt, dt, c) is None
+    # W = t^3 / 6 + t^2 has d3W/dt3 = 1; the third divided difference is exact on a cubic at any
+    # four times, so the estimate is c dt^3 with dt the last step
+    c = 1.0 / 12.0
+    times = [0.0, 0.1, 0.25, 0.32]
+    w = [np.array([t ** 3 / 6.0 + t ** 2]) for t in times]
+    est = time_error(times, w, c)
+    assert est[0] == pytest.approx(c * 0.07 ** 3, rel=1e-10)
+    assert time_error(times[1:], w[1:], c) is None
