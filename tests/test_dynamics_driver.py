@@ -98,6 +98,7 @@ def test_the_adaptive_step_meets_a_tighter_tolerance_with_a_smaller_error():
         r = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 1.0, v0=lambda s: exact(s, 0.0, "t"), order=4,
                       tol=tol, dt=1e-3)
         assert r.success, r.message
+        assert r.above_tolerance == 0 and "above the time tolerance" not in r.message, r.message
         runs[tol] = (r.steps, np.abs(r.final[0] - exact(r.s, 1.0)).max())
     assert runs[1e-5][0] > runs[1e-3][0], runs
     assert runs[1e-5][1] < runs[1e-3][1] / 10, runs
@@ -158,3 +159,22 @@ def test_time_error_estimate_is_c_dt3_times_the_third_derivative():
     est = time_error(times, w, c)
     assert est[0] == pytest.approx(c * 0.07 ** 3, rel=1e-10)
     assert time_error(times[1:], w[1:], c) is None
+
+
+def test_a_step_whose_estimate_does_not_fall_with_the_step_is_accepted_and_reported(monkeypatch):
+    # a stand-in for a mode the steps do not resolve: an estimate of 1e3 |W| whatever the step,
+    # far above tol = 1e-4 of the scales; the controller must not halve the steps to dt_min
+    # but accept after STALL_RETRIES retries that did not lower it, and say so
+    import solvers.dynamics.driver as driver
+
+    def unresolved(times, states, constant):
+        return None if len(times) < 4 else 1e3 * np.abs(states[-1]) + 1.0
+
+    monkeypatch.setattr(driver, "time_error", unresolved)
+    r = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 0.2, v0=lambda s: exact(s, 0.0, "t"), order=4,
+                  rho_inf=1.0, tol=1e-4, dt=1e-2)
+    assert r.success, r.message
+    assert r.above_tolerance >= r.steps - 2 and r.worst_above[0] > 1e3, (r.above_tolerance, r.worst_above)
+    assert "accepted above the time tolerance" in r.message and "did not fall with the step" in r.message
+    # each stalled step: two retries, each shrinking by at most MIN_FACTOR
+    assert r.dt_smallest >= 1e-2 * driver.MIN_FACTOR ** driver.STALL_RETRIES * (1 - 1e-9), r.dt_smallest

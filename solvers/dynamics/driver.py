@@ -352,8 +352,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     history = []
     dt_smallest = dt_largest = None
     level = 1.0          # the error test's bound / tol: above 1 only after a stalled step (STALL_RETRIES)
-    attempt = None       # (t, step, error) of the last step rejected for its error, and how often in a row
+    attempt = None       # (t, step, error, first step tried) of the last step rejected for its error
     stalls, above_tolerance, worst_above = 0, 0, None
+    resume = None        # after a stalled step: the step to go on with (the first tried; smaller did not help)
     status, message = DynamicStatus.COMPLETED, ""
     while t < t_end - 1e-12 * span:
         if stop_requested:
@@ -404,11 +405,11 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
                     stalled = attempt is not None and attempt[0] == t and error > attempt[2] * math.sqrt(h / attempt[1])
                     stalls = stalls + 1 if stalled else 0
                     if stalls < STALL_RETRIES:
-                        attempt = (t, h, error)
+                        attempt = (t, h, error, h if attempt is None or attempt[0] != t else attempt[3])
                         rejected += 1
                         dt = max(h * max(MIN_FACTOR, SAFETY * (error / level) ** (-1.0 / 3.0)), dt_min)
                         continue
-                    level = error       # smaller steps do not lower it: accept at this level
+                    level, resume = error, attempt[3]   # smaller steps do not lower it: accept at this level
                 if error > 1.0:
                     above_tolerance += 1
                     if worst_above is None or error > worst_above[0]:
@@ -440,7 +441,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             step_observer(t, w_n, v_n)
         if progress is not None:
             progress(t, steps, rejected)
-        if adaptive and error is not None:
+        if resume is not None:
+            dt, resume = min(max(resume, dt_min), dt_max), None
+        elif adaptive and error is not None:
             ratio_level = error / level
             factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * ratio_level ** (-1.0 / 3.0)))
             if KEEP_LOW <= factor <= KEEP_HIGH and h == dt:
