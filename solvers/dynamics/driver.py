@@ -7,8 +7,8 @@ rejected steps, wall time).  Every step is one Newton solve of a
 :class:`~.step.StepDiscretization`; the step size follows a local estimate of
 the time error (:func:`time_error`, from the states at four steps), and a step whose Newton
 iteration fails is retried with half the step; a step whose estimate does not fall when it is
-retried smaller (STALL_RETRIES) is accepted at that level, and the run says so.  A run that cannot go on stops with the time, the
-residual and the reason, and keeps what it computed.
+retried smaller (STALL_RETRIES) is accepted at that level, and the run says so.  A run that
+cannot go on stops with the time, the residual and the reason, and keeps what it computed.
 """
 from __future__ import annotations
 
@@ -348,7 +348,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     t, steps, rejected, iterations, chord_steps = t0, 0, 0, 0, 0
     factorization = None      # (kappa, LU) of the last Newton solve: the chord iterations' matrix
     v_prev, dt_prev = None, None
-    past_t, past_w = (), ()   # the two accepted times and states before t_n: the error estimate's
+    past_t, past_w = (), ()   # the two accepted times and states before t_n: with t_n, t_{n+1} the estimate's four
     history = []
     dt_smallest = dt_largest = None
     level = 1.0          # the error test's bound / tol: above 1 only after a stalled step (STALL_RETRIES)
@@ -444,13 +444,13 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         if resume is not None:
             dt, resume = min(max(resume, dt_min), dt_max), None
         elif adaptive and error is not None:
-            ratio_level = error / level
-            factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * ratio_level ** (-1.0 / 3.0)))
+            relative = error / level
+            factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * relative ** (-1.0 / 3.0)))
             if KEEP_LOW <= factor <= KEEP_HIGH and h == dt:
                 factor = 1.0   # keep the step, and with it kappa and the LU of the chord iterations
             dt = min(max(h * factor, dt_min), dt_max)
         elif adaptive:
-            dt = h          # first step: no estimate yet
+            dt = h          # first two steps: no estimate yet
         else:
             dt = min(dt, dt_max)
     if status == DynamicStatus.COMPLETED:
@@ -458,8 +458,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     if above_tolerance:
         e, te, state, se = worst_above
         message += (f"; {above_tolerance} steps accepted above the time tolerance (up to {e:.3g} x tol, {state} at "
-                    f"s = {se:.6g} m, t = {te:.6g} s): their error estimate did not fall with the step, the sign of "
-                    f"a mode of the mesh that the steps do not resolve (a smaller rho_inf damps it)")
+                    f"s = {se:.6g} m, t = {te:.6g} s): their error estimate did not fall with the step (or the step "
+                    f"was dt_min), the sign of a mode of the mesh that the steps do not resolve (a smaller rho_inf "
+                    f"damps it)")
     return DynamicResult(status, message, t, np.array(times), np.array(states) if observer is None else None,
                          disc.s.copy(), steps, rejected, iterations, time.perf_counter() - start,
                          (w_n, v_n), history, disc, chord_steps, dt_smallest, dt_largest, above_tolerance,
