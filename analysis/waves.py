@@ -225,11 +225,6 @@ class WaveKinematics:
     wet: np.ndarray
 
 
-#: Imaginary step (m) of the complex-step position derivatives (:meth:`WaveComponents.fluid_at`):
-#: far below any length of the sea (k h ~ 1e-20 rad), far above underflow.
-COMPLEX_STEP = 1e-20
-
-
 @dataclasses.dataclass(frozen=True)
 class FluidAtPoints:
     """The water's velocity and local acceleration at P points and one time, with their position slopes.
@@ -320,22 +315,22 @@ class WaveComponents:
         return WaveKinematics(velocity=np.array(sums[0:3]), acceleration=np.array(sums[3:6]),
                               pressure_over_rho=sums[6], eta=eta, wet=wet)
 
-    def _linear_sea(self, t: float, x, y, z, extended: bool = False):
-        """(velocity (3, P), acceleration (3, P), wet (P,), eta (P,)) at points x, y, z (P,) of any
-        dtype: the stretched linear kinematics of :meth:`kinematics`, written so that complex
-        coordinates pass through analytically (the wet test and the clamp at zeta' = 0 read the real
-        parts).  ``extended``: not zeroed above the surface (there zeta' is clamped to 0, the
-        surface's kinematics)."""
-        a, w, k, b, ph = self._columns()
-        eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
-        zeta = y - self.mean_level
-        wet = zeta.real <= eta.real + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
-        keep = np.ones_like(wet) if extended else wet
-        zs = self.stretched(zeta, eta)
-        zs = np.where(keep & (zs.real < 0.0), zs, 0.0)
-        parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)
-        sums = [np.where(keep, np.sum(part, axis=0), 0.0) for part in parts[:6]]
-        return np.array(sums[0:3]), np.array(sums[3:6]), wet, eta
+    def stretch_slopes(self, zeta: np.ndarray, eta: np.ndarray, eta_x: np.ndarray,
+                       eta_z: np.ndarray) -> np.ndarray:
+        """d zeta' / d(x, y, z) of :meth:`stretched` (shape (3, P)) for points at zeta (P,) under the
+        surface eta with slopes eta_x, eta_z (P,), where zeta' < 0 (the caller zeroes the rest).
+
+        * wheeler, zeta' = h (zeta - eta) / (h + eta): d zeta'/dy = h / (h + eta),
+          d zeta'/d eta = -h (h + zeta) / (h + eta)^2, times eta_x and eta_z for x and z;
+        * vertical, zeta' = zeta below the mean level: d zeta'/dy = 1, no x- or z-slope.
+        """
+        if self.stretching == "wheeler":
+            h = self.depth
+            column = h + eta
+            along = -h * (h + zeta) / column ** 2
+            return np.array([along * eta_x, h / column, along * eta_z])
+        one = np.ones_like(zeta)
+        return np.array([0.0 * one, one, 0.0 * one])
 
     def fluid_at(self, t: float, points: np.ndarray, axes: int = 3, extended: bool = False) -> "FluidAtPoints":
         """Velocity and local acceleration at ``points`` (3, P; m) and time t (s), with their
@@ -345,25 +340,47 @@ class WaveComponents:
         surface's (zeta' = 0) values there: what a point whose cell is partly wet reads
         (:mod:`analysis.splash`).
 
-        The derivatives are complex-step ones, Im f(r + i h e_j) / h with h = :data:`COMPLEX_STEP`
-        m, of the same stretched sum as the values (the generated kinematics are analytic and
-        pass complex arguments through): no subtraction, so exact to round-off (1e-16 relative)
-        for any h this small, the chain rule through Wheeler's zeta'(x, y, z, t) included.  Zero
-        where dry and, with vertical stretching, zero y-slope above the mean level (the
-        kinematics held constant there); the wet/dry switch itself is a jump (taken branch by
-        branch, as the seabed's kink).
+        The values are those of :meth:`kinematics` (bit for bit); the slopes are analytic, one pass
+        over the (components x points) arrays: the generated values and slopes at the linear
+        coordinates (x, zeta', z) (``generated/waves.py`` ``kinematics_slopes``, derived in
+        :func:`derivation.waves.slopes_in_fields`) summed over the components, then the chain rule
+        through the stretching zeta'(x, y, z, t) (:meth:`stretch_slopes`, with eta's x- and z-slopes
+        from ``elevation_slopes``):
+
+            dF/dx = F_x + F_zeta' d zeta'/dx,  dF/dy = F_zeta' d zeta'/dy,  dF/dz = F_z + F_zeta' d zeta'/dz.
+
+        Where zeta' is clamped to 0 (with vertical stretching above the mean level; above the surface
+        with ``extended``) d zeta' = 0: the kinematics held there have x- and z-slopes but no y-slope.
+        Zero where dry; the wet/dry switch itself is a jump (taken branch by branch, as the seabed's
+        kink).
         """
         points = np.asarray(points, dtype=float).reshape(3, -1)
-        velocity, acceleration, wet, eta = self._linear_sea(t, *points, extended=extended)
-        dv = np.zeros((3, 3, points.shape[1]))
-        da = np.zeros_like(dv)
-        for j in range(axes):
-            shifted = points.astype(complex)
-            shifted[j] += 1j * COMPLEX_STEP
-            v, acc, _, _ = self._linear_sea(t, *shifted, extended=extended)
-            dv[:, j] = v.imag / COMPLEX_STEP
-            da[:, j] = acc.imag / COMPLEX_STEP
-        return FluidAtPoints(velocity.real, acceleration.real, dv, da, wet, eta.real)
+        x, y, z = points
+        a, w, k, b, ph = self._columns()
+        eta, eta_x, eta_z = (np.sum(part, axis=0) for part in gw.elevation_slopes(x[None, :], z[None, :], t,
+                                                                                   a, w, k, b, ph))
+        zeta = y - self.mean_level
+        # y - h_w rounds: a point given at the surface, y = h_w + eta, may land an ulp of h_w above it
+        wet = zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+        keep = np.ones_like(wet) if extended else wet
+        zs = self.stretched(zeta, eta)
+        stretched = keep & (zs < 0.0)
+        zs = np.where(stretched, zs, 0.0)
+        parts = gw.kinematics_slopes(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth,
+                                     self.gravity)
+        P = points.shape[1]
+        values = np.array([np.where(keep, np.sum(part, axis=0), 0.0) for part in parts[:6]]).reshape(2, 3, P)
+        # [field (u, du), component i, coordinate (x, zeta', z), point]; the z-slopes only in 3-D
+        linear = np.zeros((2, 3, 3, P))
+        for n, part in enumerate(parts[6:]):
+            f, i, j = n // 9, (n // 3) % 3, n % 3
+            if j < axes:
+                linear[f, i, j] = np.where(keep, np.sum(part, axis=0), 0.0)
+        dzs = np.where(stretched, self.stretch_slopes(zeta, eta, eta_x, eta_z), 0.0)   # (3, P)
+        direct = np.array([1.0, 0.0, 1.0])[:axes, None]   # F_x, no y but through zeta', F_z
+        slopes = np.zeros_like(linear)
+        slopes[:, :, :axes] = linear[:, :, :axes] * direct + linear[:, :, 1:2] * dzs[None, None, :axes]
+        return FluidAtPoints(values[0], values[1], slopes[0], slopes[1], wet, eta)
 
     def describe(self) -> dict:
         """What the sea is, for outputs: :attr:`info` and the components' count."""

@@ -4,7 +4,8 @@ Stages, each a pure function of the one before:
 
 1. :func:`wave_parts`
    nothing -> :class:`WaveParts`: the expressions of every generated function
-   (:func:`derivation.waves.wave_fields`), in a fixed order.
+   (:func:`derivation.waves.wave_fields` and their slopes,
+   :func:`derivation.waves.wave_slopes`), in a fixed order.
 2. :func:`function_code`
    one function's expressions -> its printed statements: one ``sympy.cse`` over
    the function's outputs (temporaries ``_x0, _x1, ...``, ``optimizations=None``,
@@ -48,6 +49,10 @@ class GeneratedFunction:
     arguments: tuple
     outputs: tuple
     doc: str
+    #: (name of an earlier function, the symbols its outputs stand for, None for one not used): the
+    #: function calls it first and its outputs are written in those symbols (the values bit for bit
+    #: those of the earlier function, its subexpressions shared).
+    base: tuple = ()
 
 
 @dataclasses.dataclass(frozen=True)
@@ -60,6 +65,7 @@ class WaveParts:
 def wave_parts() -> WaveParts:
     """Stage 1: the expressions of :func:`derivation.waves.wave_fields`, one group per function."""
     f = W.wave_fields()
+    d = W.wave_slopes(f)
     full = tuple(ARGUMENT_NAMES)
     surface = (W.x, W.z, W.t, W.a, W.omega, W.k, W.beta, W.phase)
     return WaveParts((
@@ -75,7 +81,32 @@ def wave_parts() -> WaveParts:
                           "(u_x, u_y, u_z) = grad Phi (m/s), their time derivatives (m/s^2) and the "
                           "dynamic pressure over the density p_d/rho = -Phi_t (m^2/s^2), one tuple of "
                           "seven arrays of the arguments' broadcast shape."),
+        GeneratedFunction("elevation_slopes", surface,
+                          (("eta", W.ETA), ("eta_x", d.elevation[0]), ("eta_z", d.elevation[1])),
+                          "eta (m), the values of :func:`elevation`, and its slopes eta_x, eta_z (-), one "
+                          "tuple of three arrays of the arguments' broadcast shape.",
+                          base=("elevation", (W.ETA,))),
+        GeneratedFunction("kinematics_slopes", full, _values_and_slopes(W.slopes_in_fields()),
+                          "(u_x, u_y, u_z) (m/s) and (du_x, du_y, du_z) (m/s^2), the values of "
+                          ":func:`kinematics`, then their derivatives with respect to x, zeta, z (1/s, "
+                          "1/s^2): u_x_x, u_x_zeta, u_x_z, u_y_x, ..., du_z_z (derivation.waves."
+                          "slopes_in_fields: each a multiple of a field); one tuple of 24 arrays of the "
+                          "arguments' broadcast shape.",
+                          base=("kinematics", (*W.FIELD_SYMBOLS, None))),
     ))
+
+
+#: The coordinates of the slopes, in the order of :func:`kinematics_slopes`' outputs.
+SLOPE_NAMES = ("x", "zeta", "z")
+
+
+def _values_and_slopes(slopes: W.WaveSlopes) -> tuple:
+    """((name, expression), ...): the six fields (as :data:`derivation.waves.FIELD_SYMBOLS`), then
+    each field's three slopes, field by field."""
+    rows = (*slopes.velocity, *slopes.acceleration)
+    return (tuple((str(f), f) for f in W.FIELD_SYMBOLS)
+            + tuple((f"{f}_{c}", row[j]) for f, row in zip(W.FIELD_SYMBOLS, rows)
+                    for j, c in enumerate(SLOPE_NAMES)))
 
 
 def waves_signature(parts: WaveParts) -> str:
@@ -84,23 +115,45 @@ def waves_signature(parts: WaveParts) -> str:
     for fn in parts.functions:
         digest.update(fn.name.encode())
         digest.update(repr(tuple(ARGUMENT_NAMES[a] for a in fn.arguments)).encode())
+        if fn.base:
+            digest.update(repr((fn.base[0], tuple(str(b) for b in fn.base[1]))).encode())
         for name, expr in fn.outputs:
             digest.update(name.encode())
             digest.update(sp.srepr(expr).encode())
     return digest.hexdigest()
 
 
+def _node_dependent(replacements, nodes: frozenset) -> frozenset:
+    """``nodes`` and the CSE temporaries that depend on them (replacements in dependency order)."""
+    out = set(nodes)
+    for sym, expr in replacements:
+        if expr.free_symbols & out:
+            out.add(sym)
+    return frozenset(out)
+
+
 def function_code(fn: GeneratedFunction) -> dict:
-    """Stage 2: {name, arguments, doc, statements [(temporary, code)], outputs [(name, code)]}."""
+    """Stage 2: {name, arguments, doc, base [(call, unpacked names)], statements [(temporary, code)],
+    outputs [(name, code)]}.  A function with a ``base`` prints with the points' coordinates and the
+    base's outputs as node symbols (arrays over the points): its products put the per-wave factors
+    first, ``(k*cos(beta)/omega)*du_x`` one array operation, not three."""
     replacements, reduced = sp.cse([e for _, e in fn.outputs], symbols=sp.numbered_symbols("_x"),
                                    optimizations=None, order="canonical", list=True)
     names = {sym: ARGUMENT_NAMES[sym] for sym in fn.arguments}
     names.update({sym: sym.name for sym, _ in replacements})
-    printer = RiserNumPyPrinter(names)
+    base = []
+    nodes = frozenset()
+    if fn.base:
+        called, symbols = fn.base
+        names.update({sym: str(sym) for sym in symbols if sym is not None})
+        base = [(f"{called}({', '.join(ARGUMENT_NAMES[a] for a in fn.arguments)})",
+                 ", ".join("_" if sym is None else str(sym) for sym in symbols))]
+        nodes = _node_dependent(replacements, frozenset({W.x, W.zeta, W.z}) | {s for s in symbols if s is not None})
+    printer = RiserNumPyPrinter(names, nodes)
     return {"name": fn.name, "arguments": [ARGUMENT_NAMES[a] for a in fn.arguments], "doc": fn.doc,
-            "statements": [(sym.name, printer.doprint(expr)) for sym, expr in replacements],
+            "base": base, "statements": [(sym.name, printer.doprint(expr)) for sym, expr in replacements],
             "outputs": [(name, printer.doprint(expr)) for (name, _), expr in zip(fn.outputs, reduced)],
-            "derived": [(name, sp.sstr(expr)) for name, expr in fn.outputs]}
+            "derived": [(name, sp.sstr(expr)) for name, expr in fn.outputs if not expr.is_Symbol]}
 
 
 def generate_waves_source(parts: WaveParts | None = None) -> str:

@@ -118,6 +118,72 @@ def wave_fields() -> WaveFields:
                       pressure_over_rho=-sp.diff(phi, t), elevation=elevation())
 
 
+#: The coordinates of the slopes, in the scene's axes (x, y, z): y = h_w + zeta, so d/dy = d/dzeta.
+COORDINATES = (x, zeta, z)
+
+
+@dataclasses.dataclass(frozen=True)
+class WaveSlopes:
+    """The position slopes of :class:`WaveFields` at the linear (unstretched) coordinates, each a
+    SymPy expression in :data:`POINT` and :data:`WAVE`.
+
+    Attributes
+    ----------
+    velocity, acceleration : tuple of 3 tuples of 3
+        [i][j] = d(u_i) / d(coordinate j) and d(du_i/dt) / d(coordinate j), coordinates
+        :data:`COORDINATES` (1/s, 1/s^2).
+    elevation : tuple of 2
+        (eta_x, eta_z), the surface's slopes (-).
+    """
+
+    velocity: tuple
+    acceleration: tuple
+    elevation: tuple
+
+
+def wave_slopes(fields: WaveFields | None = None) -> WaveSlopes:
+    """The x-, zeta- and z-derivatives of the velocity and acceleration of :func:`wave_fields`, and
+    eta's x- and z-derivatives: what the chain rule through a stretching (analysis.waves) is made of."""
+    f = wave_fields() if fields is None else fields
+    return WaveSlopes(velocity=tuple(gradient(u) for u in f.velocity),
+                      acceleration=tuple(gradient(du) for du in f.acceleration),
+                      elevation=(sp.diff(f.elevation, x), sp.diff(f.elevation, z)))
+
+
+#: The six fields of one wave as symbols, in the order of the generated ``kinematics``:
+#: :func:`slopes_in_fields` writes the slopes in them.
+FIELD_SYMBOLS = sp.symbols("u_x u_y u_z du_x du_y du_z", real=True)
+#: eta as a symbol (the generated ``elevation``'s output).
+ETA = sp.Symbol("eta", real=True)
+
+
+def slopes_in_fields() -> WaveSlopes:
+    """:func:`wave_slopes` written in the wave's own fields (:data:`FIELD_SYMBOLS`): each slope is a
+    multiple of one field or two, so that the generated slopes cost one product each.
+
+    A plane wave depends on x, z, t through theta alone, so d/dx = k cos beta d/dtheta =
+    -(k cos beta / omega) d/dt and d/dz = -(k sin beta / omega) d/dt; d2/dt2 = -omega^2 on every
+    field (a sine or cosine of theta).  Hence, with c_x = k cos beta / omega, c_z = k sin beta / omega,
+
+    * d u_i/dx = -c_x du_i,  d u_i/dz = -c_z du_i;  d du_i/dx = omega^2 c_x u_i,  d du_i/dz = omega^2 c_z u_i;
+    * the zeta-slopes from the irrotational flow (d u_x/d zeta = d u_y/dx, d u_z/d zeta = d u_y/dz)
+      and Laplace's equation (d u_y/d zeta = -(d u_x/dx + d u_z/dz)), the same for du.
+
+    That they are the derivatives is :func:`slope_checks`'s (symbolically) and the verification's
+    ``waves.kinematics.generated`` (numerically, against complex steps of the generated fields).
+    """
+    ux, uy, uz, ax, ay, az = FIELD_SYMBOLS
+    cx, cz = k * sp.cos(beta) / omega, k * sp.sin(beta) / omega
+    w2 = omega ** 2
+    velocity = ((-cx * ax, -cx * ay, -cz * ax),
+                (-cx * ay, cx * ax + cz * az, -cz * ay),
+                (-cx * az, -cz * ay, -cz * az))
+    acceleration = ((w2 * cx * ux, w2 * cx * uy, w2 * cz * ux),
+                    (w2 * cx * uy, -w2 * (cx * ux + cz * uz), w2 * cz * uy),
+                    (w2 * cx * uz, w2 * cz * uy, w2 * cz * uz))
+    return WaveSlopes(velocity=velocity, acceleration=acceleration, elevation=wave_slopes().elevation)
+
+
 # --------------------------------------------------------------------------- checks
 @dataclasses.dataclass(frozen=True)
 class WaveCheck:
@@ -204,3 +270,17 @@ def wave_checks() -> tuple[WaveCheck, ...]:
         _check("free_surface_needs_dispersion", "the combined condition without omega^2 = g k tanh(k h) "
                "(must not vanish)", combined, False, expect_zero=False),
     )
+
+
+def slope_checks() -> tuple[WaveCheck, ...]:
+    """Each slope of :func:`slopes_in_fields`, its fields replaced by :func:`wave_fields`, against the
+    derivative of :func:`wave_slopes` (any g): one check per field and coordinate, ``slope_<field>_<coordinate>``."""
+    fields = wave_fields()
+    values = dict(zip(FIELD_SYMBOLS, (*fields.velocity, *fields.acceleration)))
+    exact, written = wave_slopes(fields), slopes_in_fields()
+    names = [str(s) for s in FIELD_SYMBOLS]
+    rows = zip(names, (*exact.velocity, *exact.acceleration), (*written.velocity, *written.acceleration))
+    return tuple(_check(f"slope_{name}_{c}", f"d {name} / d {c} as written in the fields is the derivative",
+                        w.xreplace(values) - e, False)
+                 for name, exact_row, written_row in rows
+                 for c, e, w in zip(("x", "zeta", "z"), exact_row, written_row))

@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.2.0
 # sympy: 1.14.0
-# derivation-hash: 991980b94a05171fb3d2cc1c6b8f5c951926ecb7ffdeadc0d0f4320771fddb58
-# content-hash: 3a50e85f03e2b48f00d633f929ee5309f914c2c3e9aa9aa37b5030520639eb1f
+# derivation-hash: 27371b1829af6815ae60e7c326e79355c4cdd79756f90fc7b0b8e69b870fa43a
+# content-hash: 378e101e5678ae53ea2c26a682d261e6c907be4acd875e53edd332b6cadf0fe8
 # DO NOT EDIT: regenerate with `riser derive`
 r"""waves: the kinematics of one linear (Airy) wave in water of depth h, from its velocity potential.
 
@@ -20,7 +20,12 @@ Valid for -h <= zeta <= 0 (the linear theory); how a point above the mean
 level is treated (Wheeler stretching) is analysis.waves's.  Every argument may
 be a scalar or an array; they broadcast together (e.g. components (N, 1)
 against points (1, P)), and complex values pass through (the verification's
-complex-step derivatives).
+complex-step derivatives).  ``elevation_slopes`` and ``kinematics_slopes``
+return the values of ``elevation`` and ``kinematics`` (they call them) with
+their position slopes at the linear (unstretched) coordinates; the kinematics'
+slopes are written in the fields themselves (derivation.waves.slopes_in_fields:
+d/dx = -(k cos beta / omega) d/dt, d/dz = -(k sin beta / omega) d/dt,
+d2/dt2 = -omega^2, the zeta-slopes by irrotationality and Laplace's equation).
 
 Derived expressions (before common subexpressions)
 --------------------------------------------------
@@ -33,6 +38,26 @@ Derived expressions (before common subexpressions)
     kinematics.du_y = -a*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k)) + 2*a*g*k*exp(k*zeta)*exp(-2*k*(h + zeta))*cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k))
     kinematics.du_z = a*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*sin(beta)*sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k))
     kinematics.p_over_rho = a*g*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k))
+    elevation_slopes.eta_x = -a*k*sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)*cos(beta)
+    elevation_slopes.eta_z = -a*k*sin(beta)*sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)
+    kinematics_slopes.u_x_x = -du_x*k*cos(beta)/omega
+    kinematics_slopes.u_x_zeta = -du_y*k*cos(beta)/omega
+    kinematics_slopes.u_x_z = -du_x*k*sin(beta)/omega
+    kinematics_slopes.u_y_x = -du_y*k*cos(beta)/omega
+    kinematics_slopes.u_y_zeta = du_x*k*cos(beta)/omega + du_z*k*sin(beta)/omega
+    kinematics_slopes.u_y_z = -du_y*k*sin(beta)/omega
+    kinematics_slopes.u_z_x = -du_z*k*cos(beta)/omega
+    kinematics_slopes.u_z_zeta = -du_y*k*sin(beta)/omega
+    kinematics_slopes.u_z_z = -du_z*k*sin(beta)/omega
+    kinematics_slopes.du_x_x = k*omega*u_x*cos(beta)
+    kinematics_slopes.du_x_zeta = k*omega*u_y*cos(beta)
+    kinematics_slopes.du_x_z = k*omega*u_x*sin(beta)
+    kinematics_slopes.du_y_x = k*omega*u_y*cos(beta)
+    kinematics_slopes.du_y_zeta = -omega**2*(k*u_x*cos(beta)/omega + k*u_z*sin(beta)/omega)
+    kinematics_slopes.du_y_z = k*omega*u_y*sin(beta)
+    kinematics_slopes.du_z_x = k*omega*u_z*cos(beta)
+    kinematics_slopes.du_z_zeta = k*omega*u_y*sin(beta)
+    kinematics_slopes.du_z_z = k*omega*u_z*sin(beta)
 """
 from __future__ import annotations
 
@@ -76,4 +101,60 @@ def kinematics(x, zeta, z, t, a, omega, k, beta, phase, h, g):
         -_x12 + 2*_x4*_x6*_x7*_x8*a*g*k,  # du_y
         _x17*_x2,  # du_z
         _x11,  # p_over_rho
+    )
+
+def elevation_slopes(x, z, t, a, omega, k, beta, phase):
+    """eta (m), the values of :func:`elevation`, and its slopes eta_x, eta_z (-), one tuple of three arrays of the arguments' broadcast shape."""
+    eta = elevation(x, z, t, a, omega, k, beta, phase)
+    _x0 = np.cos(beta)
+    _x1 = np.sin(beta)
+    _x2 = (a*k)*np.sin((-omega*t + phase) + k*(_x0*x + _x1*z))
+    return (
+        eta,  # eta
+        (-_x0)*_x2,  # eta_x
+        (-_x1)*_x2,  # eta_z
+    )
+
+def kinematics_slopes(x, zeta, z, t, a, omega, k, beta, phase, h, g):
+    """(u_x, u_y, u_z) (m/s) and (du_x, du_y, du_z) (m/s^2), the values of :func:`kinematics`, then their derivatives with respect to x, zeta, z (1/s, 1/s^2): u_x_x, u_x_zeta, u_x_z, u_y_x, ..., du_z_z (derivation.waves.slopes_in_fields: each a multiple of a field); one tuple of 24 arrays of the arguments' broadcast shape."""
+    u_x, u_y, u_z, du_x, du_y, du_z, _ = kinematics(x, zeta, z, t, a, omega, k, beta, phase, h, g)
+    _x0 = np.cos(beta)
+    _x1 = k/omega
+    _x2 = _x0*_x1
+    _x3 = _x2*du_x
+    _x4 = (-_x2)*du_y
+    _x5 = np.sin(beta)
+    _x6 = _x1*_x5
+    _x7 = _x6*du_z
+    _x8 = (-_x6)*du_y
+    _x9 = k*omega
+    _x10 = _x0*_x9
+    _x11 = _x10*u_y
+    _x12 = _x5*_x9
+    _x13 = _x12*u_y
+    return (
+        u_x,  # u_x
+        u_y,  # u_y
+        u_z,  # u_z
+        du_x,  # du_x
+        du_y,  # du_y
+        du_z,  # du_z
+        -_x3,  # u_x_x
+        _x4,  # u_x_zeta
+        (-_x6)*du_x,  # u_x_z
+        _x4,  # u_y_x
+        _x3 + _x7,  # u_y_zeta
+        _x8,  # u_y_z
+        (-_x2)*du_z,  # u_z_x
+        _x8,  # u_z_zeta
+        -_x7,  # u_z_z
+        _x10*u_x,  # du_x_x
+        _x11,  # du_x_zeta
+        _x12*u_x,  # du_x_z
+        _x11,  # du_y_x
+        (-omega**2)*(_x2*u_x + _x6*u_z),  # du_y_zeta
+        _x13,  # du_y_z
+        _x10*u_z,  # du_z_x
+        _x13,  # du_z_zeta
+        _x12*u_z,  # du_z_z
     )
