@@ -2,17 +2,20 @@
 function of ``riser simulate`` and its refusals (derivation.wave_loads, analysis.simulation.wave_loads)."""
 from __future__ import annotations
 
+import dataclasses
 import math
 
 import numpy as np
 import pytest
 
 import analysis
+from analysis import waves as aw
 from analysis.parameters import FLUID_PARAMS
 from analysis.setup import surface_pieces
 from analysis.simulation import wave_loads, waves_leave_plane
 from analysis.variant_modules import variant_module
 from derivation.features import PRESETS, Features
+from generated import waves as gw
 from verification.builders import sea as B
 from verification.cases import waves_time
 
@@ -104,6 +107,83 @@ def test_the_fluid_slopes_are_the_derivatives_of_the_stretched_kinematics():
             fd = (sea.kinematics(1.7, up).acceleration - sea.kinematics(1.7, down).acceleration) / (2 * h)
             # central differences of O(1) fields over lengths of ~10 m: truncation ~1e-12, round-off ~1e-11
             assert np.max(np.abs(fd - fluid.acceleration_slopes[:, j])) < 1e-9
+
+
+#: Imaginary step (m) of the complex-step reference slopes: far below any length of the sea (k h ~
+#: 1e-20 rad: the O(h^2) error is below round-off), far above underflow.
+COMPLEX_STEP = 1e-20
+
+
+def _complex_sea(sea, t: float, x, y, z, extended: bool) -> np.ndarray:
+    """The stretched linear sea of :meth:`analysis.waves.WaveComponents.kinematics` (velocity and
+    acceleration, shape (6, P)) in complex arithmetic: the wet test and the clamp at zeta' = 0 read the
+    real parts, everything else passes the imaginary step through (the generated functions are
+    analytic).  A reference for the analytic slopes of ``fluid_at``, not its code path."""
+    a, w, k, b, ph = sea._columns()
+    eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
+    zeta = y - sea.mean_level
+    wet = zeta.real <= eta.real + aw.SURFACE_ULPS * np.spacing(max(abs(sea.mean_level), sea.depth))
+    keep = np.ones_like(wet) if extended else wet
+    if sea.stretching == "wheeler":
+        zs = sea.depth * (zeta - eta) / (sea.depth + eta)
+    else:
+        zs = np.where(zeta.real < 0.0, zeta, 0.0)
+    zs = np.where(keep & (zs.real < 0.0), zs, 0.0)
+    parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, sea.depth, sea.gravity)
+    return np.array([np.where(keep, np.sum(part, axis=0), 0.0) for part in parts[:6]])
+
+
+def _complex_step_slopes(sea, t: float, points: np.ndarray, extended: bool) -> np.ndarray:
+    """[field (u_x .. du_z), coordinate (x, y, z), point] by the complex step, shape (6, 3, P)."""
+    out = np.zeros((6, 3, points.shape[1]))
+    for j in range(3):
+        shifted = points.astype(complex)
+        shifted[j] += 1j * COMPLEX_STEP
+        out[:, j] = _complex_sea(sea, t, *shifted, extended).imag / COMPLEX_STEP
+    return out
+
+
+def _column_points(sea, t: float, rng) -> np.ndarray:
+    """Points (3, P) over the spread sea's (x, z) at t: deep, near the mean level, in the crests between
+    it and the surface, a little above the surface (dry), and above the mean level in the troughs."""
+    n = 60
+    x, z = rng.uniform(-80.0, 80.0, n), rng.uniform(-80.0, 80.0, n)
+    eta = sea.elevation(t, x, z)
+    h_w = sea.mean_level
+    y = np.concatenate([h_w - sea.depth * rng.uniform(0.0, 1.0, n) ** 2,   # the column, denser near the top
+                        h_w - rng.uniform(0.0, 0.5, n),                    # just below the mean level
+                        h_w + np.maximum(eta, 0.0) * rng.uniform(0.0, 1.0, n),   # crests (and the mean level)
+                        h_w + eta + rng.uniform(0.01, 1.0, n)])            # above the surface
+    return np.vstack([np.tile(x, 4), y, np.tile(z, 4)])
+
+
+@pytest.mark.parametrize("extended", [False, True], ids=["sharp", "extended"])
+@pytest.mark.parametrize("stretching", ["wheeler", "vertical"])
+def test_the_analytic_fluid_slopes_are_the_complex_step_ones(stretching, extended):
+    """A spread JONSWAP sea (1000 components, 200 m): fluid_at's slopes against complex steps of the
+    stretched sum, below and above the mean level, wet and dry (or held at the surface's)."""
+    sea = dataclasses.replace(B.sea_components(spreading=5.0), stretching=stretching)
+    t = 7.3
+    points = _column_points(sea, t, np.random.default_rng(11))
+    fluid = sea.fluid_at(t, points, extended=extended)
+    assert np.any(fluid.eta > 0.5) and np.any(fluid.wet) and not np.all(fluid.wet)
+    reference = _complex_step_slopes(sea, t, points, extended)
+    analytic = np.concatenate([fluid.velocity_slopes, fluid.acceleration_slopes])
+    for field in range(6):
+        scale = np.max(np.abs(reference[field]))
+        # each slope is a sum of 1000 components of size <= scale, rounded to ~1e-16 of each: a few
+        # 1e-14 of the scale at worst; 1e-12 is round-off with a margin, an error of the chain rule is O(1)
+        assert np.max(np.abs(analytic[field] - reference[field])) < 1e-12 * scale, field
+    above = points[1] > sea.mean_level
+    if stretching == "vertical":   # the kinematics held from the mean level up: no y-slope there
+        assert np.all(analytic[:, 1, above] == 0.0)
+    else:                          # Wheeler's zeta' moves with y up to the surface
+        assert np.any(analytic[:, 1, above & fluid.wet] != 0.0)
+    if not extended:
+        assert np.all(analytic[:, :, ~fluid.wet] == 0.0)
+        plain = sea.kinematics(t, points)
+        assert np.array_equal(fluid.velocity, plain.velocity)
+        assert np.array_equal(fluid.acceleration, plain.acceleration)
 
 
 def _submerged(**kw):

@@ -75,6 +75,51 @@ def test_generated_kinematics_equal_the_derived_expressions(seed):
     np.testing.assert_allclose(got, expected, rtol=1e-12, atol=1e-13 * scale)
 
 
+def test_every_slope_written_in_the_fields_is_the_derivative():
+    checks = dw.slope_checks()
+    assert len(checks) == 18 and all(c.expect_zero and c.vanishes for c in checks), \
+        [c.name for c in checks if not c.vanishes]
+
+
+def test_a_wrong_slope_fails_its_check():
+    """The control: d u_x/dz written as d u_x/dx's multiple (cos beta for sin beta) does not vanish."""
+    fields = dw.wave_fields()
+    values = dict(zip(dw.FIELD_SYMBOLS, (*fields.velocity, *fields.acceleration)))
+    wrong = dw.slopes_in_fields().velocity[0][0].xreplace(values)
+    assert not dw._vanishes(wrong - dw.wave_slopes(fields).velocity[0][2], False)
+
+
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 2**32 - 1))
+def test_generated_slopes_equal_the_derived_derivatives_and_the_values_those_of_kinematics(seed):
+    rng = np.random.default_rng(seed)
+    h = rng.uniform(5.0, 500.0)
+    n = 5
+    omega = rng.uniform(0.3, 3.0, n)
+    args = dict(x=rng.uniform(-100, 100, n), zeta=-h * rng.uniform(size=n), z=rng.uniform(-100, 100, n),
+                t=rng.uniform(0, 30), a=rng.uniform(0.1, 5, n), omega=omega, k=disp.wavenumber(omega, h, G),
+                beta=rng.uniform(-3, 3, n), phase=rng.uniform(0, 6, n), h=h, g=G)
+    symbols = [getattr(dw, name) for name in args]
+    slopes = dw.wave_slopes()
+    exprs = [e for row in (*slopes.velocity, *slopes.acceleration) for e in row]
+    expected = sp.lambdify(symbols, exprs, "numpy")(*args.values())
+    got = gw.kinematics_slopes(*args.values())
+    # |slope| <= g a k^2 / omega (velocity) and g a k^2 (acceleration): the fields' coefficients times k
+    # (cosh and sinh ratios <= 1 in the water); the two forms round differently (the derived one has
+    # (1 + E) - 2 E), a few 1e-16 of that scale: 1e-13 of it and 1e-12 relative is round-off with a margin
+    scale = np.max(G * args["a"] * args["k"] ** 2 * np.maximum(1.0 / omega, 1.0))
+    np.testing.assert_allclose(got[6:], expected, rtol=1e-12, atol=1e-13 * scale)
+    values = gw.kinematics(*args.values())
+    assert all(np.array_equal(a, b) for a, b in zip(got[:6], values[:6]))   # bit for bit: the same code
+    surface = [args[name] for name in ("x", "z", "t", "a", "omega", "k", "beta", "phase")]
+    eta = gw.elevation_slopes(*surface)
+    # |eta_x|, |eta_z| <= a k: the same expressions printed two ways, round-off of that scale
+    assert np.array_equal(eta[0], gw.elevation(*surface))
+    np.testing.assert_allclose(eta[1:], sp.lambdify([dw.x, dw.z, dw.t, dw.a, dw.omega, dw.k, dw.beta, dw.phase],
+                                                    list(slopes.elevation), "numpy")(*surface),
+                               rtol=1e-12, atol=1e-13 * np.max(args["a"] * args["k"]))
+
+
 def test_deep_water_kinematics_do_not_overflow():
     """k h = 3000 (a 2 s wave in 3000 m): cosh(k h) overflows a float, the generated form does not."""
     omega = 2 * math.pi / 2.0

@@ -12,11 +12,14 @@ kinematics and :func:`analysis.morison_per_length`.  References:
   k = omega^2/g (k h >= 20) and the shallow-water series (omega^2 h/g <= 1e-3).
 * ``waves.kinematics.symbolic``: each condition of :func:`derivation.waves.wave_checks`
   (Laplace, seabed, kinematic, dynamic and combined free-surface conditions; the combined one
-  shown to fail without the dispersion relation).
+  shown to fail without the dispersion relation), and each slope as written in the fields
+  (:func:`derivation.waves.slope_checks`) the derivative.
 * ``waves.kinematics.generated``: the generated functions at seeded random points and waves:
   divergence-free, no flow through the seabed, the combined free-surface condition, u = grad Phi
-  and du/dt its time derivative -- every derivative by the complex step (exact to round-off,
-  no difference quotient's truncation).
+  and du/dt its time derivative, the generated slopes (``kinematics_slopes``,
+  ``elevation_slopes``) the x-, zeta- and z-derivatives of the generated fields and their values
+  those of ``kinematics`` -- every derivative by the complex step (exact to round-off, no
+  difference quotient's truncation).
 * ``waves.irregular.hs``, ``.welch``, ``.seed``: the synthesised JONSWAP sea's H_s = 4 sqrt(m0)
   against its components' within the sampling error over the random phases, its Welch spectrum
   against the expected one within the chi-square bounds and the expected one against JONSWAP,
@@ -94,11 +97,11 @@ def _dispersion_shallow() -> list[Measurement]:
 
 # --------------------------------------------------------------------------- kinematics
 def _symbolic_checks() -> list[Measurement]:
-    from derivation.waves import wave_checks  # SymPy: imported only when the case runs
+    from derivation.waves import slope_checks, wave_checks  # SymPy: imported only when the case runs
     return [Measurement(1.0 if c.vanishes else 0.0, 1.0 if c.expect_zero else 0.0, metric=f"{c.name}_vanishes",
                         details={"title": c.title, "with_dispersion": c.with_dispersion,
                                  "residual": c.as_record()["residual"]})
-            for c in wave_checks()]
+            for c in wave_checks() + slope_checks()]
 
 
 #: Seeded random waves and points of the numeric kinematics check.
@@ -125,6 +128,8 @@ def _random_waves(rng, n: int) -> dict:
 def _call(fn, p: dict, **shift):
     """A generated function at the points of ``p``, with complex shifts of some coordinates."""
     q = {name: p[name] + shift.get(name, 0.0) for name in ("x", "zeta", "z", "t")}
+    if fn is gw.elevation or fn is gw.elevation_slopes:
+        return fn(q["x"], q["z"], q["t"], p["a"], p["omega"], p["k"], p["beta"], p["phase"])
     return fn(q["x"], q["zeta"], q["z"], q["t"], p["a"], p["omega"], p["k"], p["beta"], p["phase"], p["h"], G)
 
 
@@ -159,10 +164,36 @@ def _kinematics_generated() -> list[Measurement]:
            ("velocity_is_grad_phi", max(worst(u - gp, speed_scale) for u, gp in zip(kin[:3], grad_phi)),
             "max |u - grad Phi| / (a omega)"),
            ("acceleration_is_du_dt", max(worst(du - r, speed_scale * p["omega"]) for du, r in zip(kin[3:6], rate)),
-            "max |du/dt - d/dt u| / (a omega^2)")]
+            "max |du/dt - d/dt u| / (a omega^2)"),
+           *_slopes_generated(p, gradient_scale)]
     return [Measurement(value, 0.0, metric=name, details={"normalised_by": what, "points": KINEMATICS_POINTS,
                                                           "seed": KINEMATICS_SEED})
             for name, value, what in out]
+
+
+def _slopes_generated(p: dict, gradient_scale: np.ndarray) -> list[tuple]:
+    """(metric, value, normalisation) of the generated slopes against complex steps of the generated
+    fields: kinematics_slopes' 18 slopes (velocity's by a omega k, acceleration's by a omega^2 k) and its
+    values against kinematics', elevation_slopes' eta_x, eta_z (by a k)."""
+    slopes = _call(gw.kinematics_slopes, p)
+    kin = _call(gw.kinematics, p)
+    steps = [[_d(gw.kinematics, p, c, i) for c in ("x", "zeta", "z")] for i in range(6)]
+    scales = [gradient_scale] * 3 + [gradient_scale * p["omega"]] * 3
+    velocity = max(float(np.max(np.abs(slopes[6 + 3 * i + j] - steps[i][j]) / scales[i]))
+                   for i in range(3) for j in range(3))
+    acceleration = max(float(np.max(np.abs(slopes[6 + 3 * i + j] - steps[i][j]) / scales[i]))
+                       for i in range(3, 6) for j in range(3))
+    values = max(float(np.max(np.abs(slopes[i] - kin[i]))) for i in range(6))
+    eta = _call(gw.elevation_slopes, p)
+    eta_steps = [_d(gw.elevation, p, c) for c in ("x", "z")]
+    elevation = max(float(np.max(np.abs(e - d) / (p["a"] * p["k"]))) for e, d in zip(eta[1:], eta_steps))
+    return [("velocity_slopes_are_derivatives", velocity,
+             "max |d u_i/d x_j (kinematics_slopes) - complex step of kinematics| / (a omega k)"),
+            ("acceleration_slopes_are_derivatives", acceleration,
+             "max |d du_i/d x_j (kinematics_slopes) - complex step of kinematics| / (a omega^2 k)"),
+            ("slope_values_are_kinematics", values, "max |kinematics_slopes' values - kinematics'| (bit for bit: 0)"),
+            ("elevation_slopes_are_derivatives", elevation,
+             "max |eta_x, eta_z (elevation_slopes) - complex step of elevation| / (a k)")]
 
 
 # --------------------------------------------------------------------------- irregular sea
@@ -372,10 +403,12 @@ SIMPLE_CASES = (
      "the series (a few eps)", _dispersion_shallow, ""),
     ("kinematics.symbolic", "derivation.waves",
      "linear wave theory: Laplace, seabed, kinematic and dynamic free-surface conditions (each must vanish; "
-     "the combined one must not without the dispersion relation)",
+     "the combined one must not without the dispersion relation); each slope written in the fields minus "
+     "the derivative (must vanish)",
      "residual vanishes (1) or not (0)", 0.0, "a symbolic identity holds or it does not", _symbolic_checks, ""),
     ("kinematics.generated", "generated.waves",
-     "0: div u, the seabed's u_y, Phi_tt + g Phi_zeta at the surface, u - grad Phi, du/dt - d/dt u "
+     "0: div u, the seabed's u_y, Phi_tt + g Phi_zeta at the surface, u - grad Phi, du/dt - d/dt u, the "
+     "generated slopes of u, du/dt and eta minus the derivatives of the generated fields "
      "(complex-step derivatives of the generated functions)",
      "max over 400 seeded points of the normalised residual", 1e-12,
      "each residual is a sum of a few terms of size 1 (normalised) evaluated in double precision with k from "
