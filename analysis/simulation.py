@@ -173,8 +173,8 @@ def wave_loads(scene: Scene, module, pieces: list[Piece], cells: PointCells | No
 
     Every Newton iteration: the fluid's velocity U_f = current + u_wave and local acceleration
     A_f = a_wave at the nodes' (x, y, z) (the Wheeler- or vertically stretched Airy kinematics,
-    :meth:`analysis.waves.WaveComponents.fluid_at`), with their x-, y-, z-slopes (complex-step
-    derivatives of the same sum, exact to round-off; the current's y-slope from its profile), into
+    :meth:`analysis.waves.WaveComponents.fluid_at`), with their x-, y-, z-slopes (analytic:
+    the generated slopes and the chain rule through the stretching; the current's y-slope from its profile), into
     the parameters of :mod:`derivation.wave_loads`; the generated Jacobian carries the slopes.  The
     sea is ramped in: every amplitude times the smoothstep r(t) over ``environment.waves.ramp``
     (:func:`analysis.motions.ramp`), so the surface rises with it, and A_f = r a + r' u (the growing
