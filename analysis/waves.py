@@ -82,6 +82,11 @@ QUADRATURE_POINTS = 8
 SURFACE_ULPS = 8.0
 #: Angles of the tabulated cos-2s distribution function (its inverse is interpolated on it).
 SPREADING_GRID = 4001
+#: Terms (components x points) per block of the kinematics' evaluation: the generated functions'
+#: temporaries of one block (100 kB) are reused by the allocator, where (N, P) ones of a whole riser
+#: (1.3 MB at 200 components x 793 points) are fresh pages on every call: fluid_at there took 38 ms
+#: in one block and 16 ms in blocks of 64 points (measured, noisy shared machine).
+BLOCK_TERMS = 12_800
 
 _IRREGULAR_ONLY = ("Hs", "Tp", "gamma", "spreading", "seed", "components", "band")
 _REGULAR_ONLY = ("height", "period", "phase_deg")
@@ -297,23 +302,38 @@ class WaveComponents:
             return self.depth * (zeta - eta) / (self.depth + eta)
         return np.minimum(zeta, 0.0)
 
+    def point_blocks(self, n: int) -> list[slice]:
+        """Slices of n points, :data:`BLOCK_TERMS` terms each over the components, none of a single
+        point when n > 1 (NumPy sums an (N, 1) array over its components in another order than an
+        (N, B >= 2) one: with these blocks :meth:`kinematics` and :meth:`fluid_at` agree bit for bit)."""
+        size = max(2, BLOCK_TERMS // max(1, self.amplitude.size))
+        starts = list(range(0, n, size)) or [0]
+        if len(starts) > 1 and n - starts[-1] == 1:
+            starts.pop()
+        return [slice(a, b) for a, b in zip(starts, starts[1:] + [n])]
+
+    def _wet(self, zeta: np.ndarray, eta: np.ndarray) -> np.ndarray:
+        """At or below the instantaneous surface (P,): y - h_w rounds, so a point given at the surface,
+        y = h_w + eta, may land a few ulps of h_w above it and still counts."""
+        return zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+
+    def _kinematics_block(self, t: float, x, y, z) -> tuple:
+        """(the seven sums of ``generated.waves.kinematics`` (7, B), eta (B,), wet (B,)) at B points."""
+        a, w, k, b, ph = self._columns()
+        eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
+        zeta = y - self.mean_level
+        wet = self._wet(zeta, eta)
+        zs = np.where(wet, np.minimum(self.stretched(zeta, eta), 0.0), 0.0)
+        parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)
+        return np.where(wet, np.array([np.sum(part, axis=0) for part in parts]), 0.0), eta, wet
+
     def kinematics(self, t: float, points: np.ndarray) -> WaveKinematics:
         """The sea at ``points`` (shape (3, P): x, y, z in the scene's axes, m) at time t (s)."""
         points = np.asarray(points, dtype=float).reshape(3, -1)
-        x, y, z = points
-        eta = self.elevation(t, x, z)
-        zeta = y - self.mean_level
-        # y - h_w rounds: a point given at the surface, y = h_w + eta, may land an ulp of h_w above it
-        wet = zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
-        zs = np.where(wet, np.minimum(self.stretched(zeta, eta), 0.0), 0.0)
-        a, w, k, b, ph = self._columns()
-        sums = [np.sum(part, axis=0) for part in
-                gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)]
-        dry = ~wet
-        for part in sums:
-            part[dry] = 0.0
-        return WaveKinematics(velocity=np.array(sums[0:3]), acceleration=np.array(sums[3:6]),
-                              pressure_over_rho=sums[6], eta=eta, wet=wet)
+        blocks = [self._kinematics_block(t, *points[:, s]) for s in self.point_blocks(points.shape[1])]
+        sums, eta, wet = (np.concatenate(part, axis=-1) for part in zip(*blocks))
+        return WaveKinematics(velocity=sums[0:3], acceleration=sums[3:6], pressure_over_rho=sums[6], eta=eta,
+                              wet=wet)
 
     def stretch_slopes(self, zeta: np.ndarray, eta: np.ndarray, eta_x: np.ndarray,
                        eta_z: np.ndarray) -> np.ndarray:
@@ -355,32 +375,37 @@ class WaveComponents:
         kink).
         """
         points = np.asarray(points, dtype=float).reshape(3, -1)
-        x, y, z = points
+        blocks = [self._fluid_block(t, *points[:, s], axes, extended) for s in self.point_blocks(points.shape[1])]
+        values, slopes, wet, eta = (np.concatenate(part, axis=-1) for part in zip(*blocks))
+        return FluidAtPoints(values[0], values[1], slopes[0], slopes[1], wet, eta)
+
+    def _fluid_block(self, t: float, x, y, z, axes: int, extended: bool) -> tuple:
+        """(values (2, 3, B), slopes (2, 3, 3, B), wet (B,), eta (B,)) of :meth:`fluid_at` at B points:
+        [field (u, du), component i, (coordinate j,) point]."""
         a, w, k, b, ph = self._columns()
         eta, eta_x, eta_z = (np.sum(part, axis=0) for part in gw.elevation_slopes(x[None, :], z[None, :], t,
                                                                                    a, w, k, b, ph))
         zeta = y - self.mean_level
-        # y - h_w rounds: a point given at the surface, y = h_w + eta, may land an ulp of h_w above it
-        wet = zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+        wet = self._wet(zeta, eta)
         keep = np.ones_like(wet) if extended else wet
         zs = self.stretched(zeta, eta)
         stretched = keep & (zs < 0.0)
         zs = np.where(stretched, zs, 0.0)
         parts = gw.kinematics_slopes(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth,
                                      self.gravity)
-        P = points.shape[1]
-        values = np.array([np.where(keep, np.sum(part, axis=0), 0.0) for part in parts[:6]]).reshape(2, 3, P)
-        # [field (u, du), component i, coordinate (x, zeta', z), point]; the z-slopes only in 3-D
-        linear = np.zeros((2, 3, 3, P))
-        for n, part in enumerate(parts[6:]):
-            f, i, j = n // 9, (n // 3) % 3, n % 3
+        n = x.size
+        values = np.where(keep, np.array([np.sum(part, axis=0) for part in parts[:6]]), 0.0).reshape(2, 3, n)
+        # the slopes at the linear coordinates (x, zeta', z); the z-slopes only in 3-D
+        linear = np.zeros((2, 3, 3, n))
+        for m, part in enumerate(parts[6:]):
+            f, i, j = m // 9, (m // 3) % 3, m % 3
             if j < axes:
                 linear[f, i, j] = np.where(keep, np.sum(part, axis=0), 0.0)
-        dzs = np.where(stretched, self.stretch_slopes(zeta, eta, eta_x, eta_z), 0.0)   # (3, P)
+        dzs = np.where(stretched, self.stretch_slopes(zeta, eta, eta_x, eta_z), 0.0)   # (3, B)
         direct = np.array([1.0, 0.0, 1.0])[:axes, None]   # F_x, no y but through zeta', F_z
         slopes = np.zeros_like(linear)
         slopes[:, :, :axes] = linear[:, :, :axes] * direct + linear[:, :, 1:2] * dzs[None, None, :axes]
-        return FluidAtPoints(values[0], values[1], slopes[0], slopes[1], wet, eta)
+        return values, slopes, wet, eta
 
     def describe(self) -> dict:
         """What the sea is, for outputs: :attr:`info` and the components' count."""

@@ -186,6 +186,24 @@ def test_the_analytic_fluid_slopes_are_the_complex_step_ones(stretching, extende
         assert np.array_equal(fluid.acceleration, plain.acceleration)
 
 
+def test_the_point_blocks_change_no_bit(monkeypatch):
+    """fluid_at and kinematics evaluate the sea in blocks of points (analysis.waves.BLOCK_TERMS): the
+    same bits as one block, and fluid_at's values those of kinematics, also with a remainder of one
+    point (merged into the block before it)."""
+    sea = B.sea_components(spreading=5.0)
+    size = sea.point_blocks(100)[0].stop
+    points = _column_points(sea, 2.9, np.random.default_rng(4))[:, :2 * size + 1]
+    blocked, plain = sea.fluid_at(2.9, points), sea.kinematics(2.9, points)
+    assert len(sea.point_blocks(points.shape[1])) == 2
+    assert np.array_equal(blocked.velocity, plain.velocity) and np.array_equal(blocked.eta, plain.eta)
+    monkeypatch.setattr(aw, "BLOCK_TERMS", 10 ** 9)
+    whole = sea.fluid_at(2.9, points)
+    assert len(sea.point_blocks(points.shape[1])) == 1
+    for name in ("velocity", "acceleration", "velocity_slopes", "acceleration_slopes", "wet", "eta"):
+        assert np.array_equal(getattr(blocked, name), getattr(whole, name)), name
+    assert np.array_equal(sea.kinematics(2.9, points).acceleration, plain.acceleration)
+
+
 def _submerged(**kw):
     return analysis.parse_scene(B.submerged_riser_text(**kw), "s.toml")
 
