@@ -317,14 +317,21 @@ class WaveComponents:
         y = h_w + eta, may land a few ulps of h_w above it and still counts."""
         return zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
 
-    def _kinematics_block(self, t: float, x, y, z) -> tuple:
-        """(the seven sums of ``generated.waves.kinematics`` (7, B), eta (B,), wet (B,)) at B points."""
+    def _surface_block(self, t: float, x, z) -> tuple:
+        """((cos theta, sin theta) of every component at B points (N, B) each, eta, eta_x, eta_z (B,)):
+        the phases evaluated once for the elevation and the kinematics (``generated.waves.phase_terms``)."""
         a, w, k, b, ph = self._columns()
-        eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
+        phase = gw.phase_terms(x[None, :], z[None, :], t, a, w, k, b, ph)
+        return phase, *(np.sum(part, axis=0) for part in gw.elevation_at_phase(*phase, a, k, b))
+
+    def _kinematics_block(self, t: float, x, y, z) -> tuple:
+        """(the seven sums of ``generated.waves.kinematics_at_phase`` (7, B), eta (B,), wet (B,)) at B points."""
+        a, w, k, b, _ = self._columns()
+        phase, eta, _, _ = self._surface_block(t, x, z)
         zeta = y - self.mean_level
         wet = self._wet(zeta, eta)
         zs = np.where(wet, np.minimum(self.stretched(zeta, eta), 0.0), 0.0)
-        parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)
+        parts = gw.kinematics_at_phase(*phase, zs[None, :], a, w, k, b, self.depth, self.gravity)
         return np.where(wet, np.array([np.sum(part, axis=0) for part in parts]), 0.0), eta, wet
 
     def kinematics(self, t: float, points: np.ndarray) -> WaveKinematics:
@@ -361,11 +368,12 @@ class WaveComponents:
         (:mod:`analysis.splash`).
 
         The values are those of :meth:`kinematics` (bit for bit); the slopes are analytic, one pass
-        over the (components x points) arrays: the generated values and slopes at the linear
-        coordinates (x, zeta', z) (``generated/waves.py`` ``kinematics_slopes``, derived in
+        over the (components x points) arrays in blocks of points (:meth:`point_blocks`): the phases'
+        cosines and sines once (``generated/waves.py`` ``phase_terms``), the elevation and its x- and
+        z-slopes from them (``elevation_at_phase``), the generated values and slopes at the linear
+        coordinates (x, zeta', z) (``kinematics_slopes_at_phase``, derived in
         :func:`derivation.waves.slopes_in_fields`) summed over the components, then the chain rule
-        through the stretching zeta'(x, y, z, t) (:meth:`stretch_slopes`, with eta's x- and z-slopes
-        from ``elevation_slopes``):
+        through the stretching zeta'(x, y, z, t) (:meth:`stretch_slopes`):
 
             dF/dx = F_x + F_zeta' d zeta'/dx,  dF/dy = F_zeta' d zeta'/dy,  dF/dz = F_z + F_zeta' d zeta'/dz.
 
@@ -382,17 +390,15 @@ class WaveComponents:
     def _fluid_block(self, t: float, x, y, z, axes: int, extended: bool) -> tuple:
         """(values (2, 3, B), slopes (2, 3, 3, B), wet (B,), eta (B,)) of :meth:`fluid_at` at B points:
         [field (u, du), component i, (coordinate j,) point]."""
-        a, w, k, b, ph = self._columns()
-        eta, eta_x, eta_z = (np.sum(part, axis=0) for part in gw.elevation_slopes(x[None, :], z[None, :], t,
-                                                                                   a, w, k, b, ph))
+        a, w, k, b, _ = self._columns()
+        phase, eta, eta_x, eta_z = self._surface_block(t, x, z)
         zeta = y - self.mean_level
         wet = self._wet(zeta, eta)
         keep = np.ones_like(wet) if extended else wet
         zs = self.stretched(zeta, eta)
         stretched = keep & (zs < 0.0)
         zs = np.where(stretched, zs, 0.0)
-        parts = gw.kinematics_slopes(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth,
-                                     self.gravity)
+        parts = gw.kinematics_slopes_at_phase(*phase, zs[None, :], a, w, k, b, self.depth, self.gravity)
         n = x.size
         values = np.where(keep, np.array([np.sum(part, axis=0) for part in parts[:6]]), 0.0).reshape(2, 3, n)
         # the slopes at the linear coordinates (x, zeta', z); the z-slopes only in 3-D

@@ -184,6 +184,26 @@ def slopes_in_fields() -> WaveSlopes:
     return WaveSlopes(velocity=velocity, acceleration=acceleration, elevation=wave_slopes().elevation)
 
 
+#: cos theta and sin theta of :func:`wave_phase` as symbols: :func:`phase_form` writes the fields in them.
+COS_THETA, SIN_THETA = sp.symbols("cos_theta sin_theta", real=True)
+
+
+def phase_form(expr: sp.Expr) -> sp.Expr:
+    """``expr`` with cos(theta) and sin(theta) replaced by :data:`COS_THETA` and :data:`SIN_THETA`.
+
+    Every field of one wave depends on x, z and t through its phase theta alone: in this form it is a
+    function of zeta, the phase's cosine and sine and the wave's parameters, so that a sea's
+    elevation (needed first, for the stretching) and its kinematics share one evaluation of the
+    phases (analysis.waves).  Raises ValueError if x, z or t remain (an expression not of that kind).
+    """
+    theta = wave_phase()
+    out = expr.xreplace({sp.cos(theta): COS_THETA, sp.sin(theta): SIN_THETA})
+    left = out.free_symbols & {x, z, t, phase}
+    if left:
+        raise ValueError(f"phase_form: {sorted(map(str, left))} remain outside cos(theta), sin(theta)")
+    return out
+
+
 # --------------------------------------------------------------------------- checks
 @dataclasses.dataclass(frozen=True)
 class WaveCheck:

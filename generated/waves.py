@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.2.0
 # sympy: 1.14.0
-# derivation-hash: 27371b1829af6815ae60e7c326e79355c4cdd79756f90fc7b0b8e69b870fa43a
-# content-hash: 378e101e5678ae53ea2c26a682d261e6c907be4acd875e53edd332b6cadf0fe8
+# derivation-hash: 77ddf3b657c8881db80d8b35d3ecce1beec13c9bd3e7ac49b9efeb97ff1f720f
+# content-hash: c61b2c1223f2dfb03f3980e159ddd73eeb3017136ba5407969d44605868363bf
 # DO NOT EDIT: regenerate with `riser derive`
 r"""waves: the kinematics of one linear (Airy) wave in water of depth h, from its velocity potential.
 
@@ -38,26 +38,36 @@ Derived expressions (before common subexpressions)
     kinematics.du_y = -a*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k)) + 2*a*g*k*exp(k*zeta)*exp(-2*k*(h + zeta))*cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k))
     kinematics.du_z = a*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*sin(beta)*sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k))
     kinematics.p_over_rho = a*g*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)/(1 + exp(-2*h*k))
-    elevation_slopes.eta_x = -a*k*sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)*cos(beta)
-    elevation_slopes.eta_z = -a*k*sin(beta)*sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)
-    kinematics_slopes.u_x_x = -du_x*k*cos(beta)/omega
-    kinematics_slopes.u_x_zeta = -du_y*k*cos(beta)/omega
-    kinematics_slopes.u_x_z = -du_x*k*sin(beta)/omega
-    kinematics_slopes.u_y_x = -du_y*k*cos(beta)/omega
-    kinematics_slopes.u_y_zeta = du_x*k*cos(beta)/omega + du_z*k*sin(beta)/omega
-    kinematics_slopes.u_y_z = -du_y*k*sin(beta)/omega
-    kinematics_slopes.u_z_x = -du_z*k*cos(beta)/omega
-    kinematics_slopes.u_z_zeta = -du_y*k*sin(beta)/omega
-    kinematics_slopes.u_z_z = -du_z*k*sin(beta)/omega
-    kinematics_slopes.du_x_x = k*omega*u_x*cos(beta)
-    kinematics_slopes.du_x_zeta = k*omega*u_y*cos(beta)
-    kinematics_slopes.du_x_z = k*omega*u_x*sin(beta)
-    kinematics_slopes.du_y_x = k*omega*u_y*cos(beta)
-    kinematics_slopes.du_y_zeta = -omega**2*(k*u_x*cos(beta)/omega + k*u_z*sin(beta)/omega)
-    kinematics_slopes.du_y_z = k*omega*u_y*sin(beta)
-    kinematics_slopes.du_z_x = k*omega*u_z*cos(beta)
-    kinematics_slopes.du_z_zeta = k*omega*u_y*sin(beta)
-    kinematics_slopes.du_z_z = k*omega*u_z*sin(beta)
+    phase_terms.cos_theta = cos(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)
+    phase_terms.sin_theta = sin(k*(x*cos(beta) + z*sin(beta)) - omega*t + phase)
+    elevation_at_phase.eta = a*cos_theta
+    elevation_at_phase.eta_x = -a*k*sin_theta*cos(beta)
+    elevation_at_phase.eta_z = -a*k*sin_theta*sin(beta)
+    kinematics_at_phase.u_x = a*cos_theta*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*cos(beta)/(omega*(1 + exp(-2*h*k)))
+    kinematics_at_phase.u_y = a*g*k*sin_theta*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)/(omega*(1 + exp(-2*h*k))) - 2*a*g*k*sin_theta*exp(k*zeta)*exp(-2*k*(h + zeta))/(omega*(1 + exp(-2*h*k)))
+    kinematics_at_phase.u_z = a*cos_theta*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*sin(beta)/(omega*(1 + exp(-2*h*k)))
+    kinematics_at_phase.du_x = a*g*k*sin_theta*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*cos(beta)/(1 + exp(-2*h*k))
+    kinematics_at_phase.du_y = -a*cos_theta*g*k*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)/(1 + exp(-2*h*k)) + 2*a*cos_theta*g*k*exp(k*zeta)*exp(-2*k*(h + zeta))/(1 + exp(-2*h*k))
+    kinematics_at_phase.du_z = a*g*k*sin_theta*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)*sin(beta)/(1 + exp(-2*h*k))
+    kinematics_at_phase.p_over_rho = a*cos_theta*g*(1 + exp(-2*k*(h + zeta)))*exp(k*zeta)/(1 + exp(-2*h*k))
+    kinematics_slopes_at_phase.u_x_x = -du_x*k*cos(beta)/omega
+    kinematics_slopes_at_phase.u_x_zeta = -du_y*k*cos(beta)/omega
+    kinematics_slopes_at_phase.u_x_z = -du_x*k*sin(beta)/omega
+    kinematics_slopes_at_phase.u_y_x = -du_y*k*cos(beta)/omega
+    kinematics_slopes_at_phase.u_y_zeta = du_x*k*cos(beta)/omega + du_z*k*sin(beta)/omega
+    kinematics_slopes_at_phase.u_y_z = -du_y*k*sin(beta)/omega
+    kinematics_slopes_at_phase.u_z_x = -du_z*k*cos(beta)/omega
+    kinematics_slopes_at_phase.u_z_zeta = -du_y*k*sin(beta)/omega
+    kinematics_slopes_at_phase.u_z_z = -du_z*k*sin(beta)/omega
+    kinematics_slopes_at_phase.du_x_x = k*omega*u_x*cos(beta)
+    kinematics_slopes_at_phase.du_x_zeta = k*omega*u_y*cos(beta)
+    kinematics_slopes_at_phase.du_x_z = k*omega*u_x*sin(beta)
+    kinematics_slopes_at_phase.du_y_x = k*omega*u_y*cos(beta)
+    kinematics_slopes_at_phase.du_y_zeta = -omega**2*(k*u_x*cos(beta)/omega + k*u_z*sin(beta)/omega)
+    kinematics_slopes_at_phase.du_y_z = k*omega*u_y*sin(beta)
+    kinematics_slopes_at_phase.du_z_x = k*omega*u_z*cos(beta)
+    kinematics_slopes_at_phase.du_z_zeta = k*omega*u_y*sin(beta)
+    kinematics_slopes_at_phase.du_z_z = k*omega*u_z*sin(beta)
 """
 from __future__ import annotations
 
@@ -103,21 +113,53 @@ def kinematics(x, zeta, z, t, a, omega, k, beta, phase, h, g):
         _x11,  # p_over_rho
     )
 
-def elevation_slopes(x, z, t, a, omega, k, beta, phase):
-    """eta (m), the values of :func:`elevation`, and its slopes eta_x, eta_z (-), one tuple of three arrays of the arguments' broadcast shape."""
-    eta = elevation(x, z, t, a, omega, k, beta, phase)
-    _x0 = np.cos(beta)
-    _x1 = np.sin(beta)
-    _x2 = (a*k)*np.sin((-omega*t + phase) + k*(_x0*x + _x1*z))
+def phase_terms(x, z, t, a, omega, k, beta, phase):
+    """(cos theta, sin theta) of the phase theta = k (x cos beta + z sin beta) - omega t + phase: what the functions *_at_phase take."""
+    _x0 = (-omega*t + phase) + k*(x*np.cos(beta) + z*np.sin(beta))
     return (
-        eta,  # eta
-        (-_x0)*_x2,  # eta_x
-        (-_x1)*_x2,  # eta_z
+        np.cos(_x0),  # cos_theta
+        np.sin(_x0),  # sin_theta
     )
 
-def kinematics_slopes(x, zeta, z, t, a, omega, k, beta, phase, h, g):
-    """(u_x, u_y, u_z) (m/s) and (du_x, du_y, du_z) (m/s^2), the values of :func:`kinematics`, then their derivatives with respect to x, zeta, z (1/s, 1/s^2): u_x_x, u_x_zeta, u_x_z, u_y_x, ..., du_z_z (derivation.waves.slopes_in_fields: each a multiple of a field); one tuple of 24 arrays of the arguments' broadcast shape."""
-    u_x, u_y, u_z, du_x, du_y, du_z, _ = kinematics(x, zeta, z, t, a, omega, k, beta, phase, h, g)
+def elevation_at_phase(cos_theta, sin_theta, a, k, beta):
+    """eta (m) and its slopes eta_x, eta_z (-) from the phase's cosine and sine (:func:`phase_terms`), one tuple of three arrays of the arguments' broadcast shape."""
+    _x0 = (a*k)*sin_theta
+    return (
+        a*cos_theta,  # eta
+        (-np.cos(beta))*_x0,  # eta_x
+        (-np.sin(beta))*_x0,  # eta_z
+    )
+
+def kinematics_at_phase(cos_theta, sin_theta, zeta, a, omega, k, beta, h, g):
+    """The seven arrays of :func:`kinematics` from the phase's cosine and sine (:func:`phase_terms`) and zeta."""
+    _x0 = np.cos(beta)
+    _x1 = 1/omega
+    _x2 = 2*k
+    _x3 = np.exp((-_x2)*(h + zeta))
+    _x4 = 1/(1 + np.exp(-_x2*h))
+    _x5 = np.exp(k*zeta)
+    _x6 = (_x4*a*g)*_x5
+    _x7 = _x6*(_x3 + 1)
+    _x8 = _x7*cos_theta
+    _x9 = _x8*k
+    _x10 = _x1*_x9
+    _x11 = _x1*sin_theta
+    _x12 = _x7*k
+    _x13 = np.sin(beta)
+    _x14 = _x12*sin_theta
+    return (
+        _x0*_x10,  # u_x
+        _x11*_x12 + (-_x2)*(_x11*_x3*_x6),  # u_y
+        _x10*_x13,  # u_z
+        _x0*_x14,  # du_x
+        (2*_x4*a*g*k)*(_x3*_x5*cos_theta) - _x9,  # du_y
+        _x13*_x14,  # du_z
+        _x8,  # p_over_rho
+    )
+
+def kinematics_slopes_at_phase(cos_theta, sin_theta, zeta, a, omega, k, beta, h, g):
+    """(u_x, u_y, u_z) (m/s) and (du_x, du_y, du_z) (m/s^2), the values of :func:`kinematics_at_phase`, then their derivatives with respect to x, zeta, z (1/s, 1/s^2): u_x_x, u_x_zeta, u_x_z, u_y_x, ..., du_z_z (derivation.waves.slopes_in_fields: each a multiple of a field); one tuple of 24 arrays of the arguments' broadcast shape."""
+    u_x, u_y, u_z, du_x, du_y, du_z, _ = kinematics_at_phase(cos_theta, sin_theta, zeta, a, omega, k, beta, h, g)
     _x0 = np.cos(beta)
     _x1 = k/omega
     _x2 = _x0*_x1

@@ -91,7 +91,7 @@ def test_a_wrong_slope_fails_its_check():
 
 @settings(max_examples=30, deadline=None)
 @given(seed=st.integers(0, 2**32 - 1))
-def test_generated_slopes_equal_the_derived_derivatives_and_the_values_those_of_kinematics(seed):
+def test_generated_slopes_equal_the_derived_derivatives_and_the_values_those_of_the_kinematics(seed):
     rng = np.random.default_rng(seed)
     h = rng.uniform(5.0, 500.0)
     n = 5
@@ -103,21 +103,32 @@ def test_generated_slopes_equal_the_derived_derivatives_and_the_values_those_of_
     slopes = dw.wave_slopes()
     exprs = [e for row in (*slopes.velocity, *slopes.acceleration) for e in row]
     expected = sp.lambdify(symbols, exprs, "numpy")(*args.values())
-    got = gw.kinematics_slopes(*args.values())
+    surface = [args[name] for name in ("x", "z", "t", "a", "omega", "k", "beta", "phase")]
+    phase = gw.phase_terms(*surface)
+    at_phase = (*phase, args["zeta"], args["a"], omega, args["k"], args["beta"], h, G)
+    got = gw.kinematics_slopes_at_phase(*at_phase)
     # |slope| <= g a k^2 / omega (velocity) and g a k^2 (acceleration): the fields' coefficients times k
     # (cosh and sinh ratios <= 1 in the water); the two forms round differently (the derived one has
     # (1 + E) - 2 E), a few 1e-16 of that scale: 1e-13 of it and 1e-12 relative is round-off with a margin
     scale = np.max(G * args["a"] * args["k"] ** 2 * np.maximum(1.0 / omega, 1.0))
     np.testing.assert_allclose(got[6:], expected, rtol=1e-12, atol=1e-13 * scale)
-    values = gw.kinematics(*args.values())
+    values = gw.kinematics_at_phase(*at_phase)
     assert all(np.array_equal(a, b) for a, b in zip(got[:6], values[:6]))   # bit for bit: the same code
-    surface = [args[name] for name in ("x", "z", "t", "a", "omega", "k", "beta", "phase")]
-    eta = gw.elevation_slopes(*surface)
-    # |eta_x|, |eta_z| <= a k: the same expressions printed two ways, round-off of that scale
-    assert np.array_equal(eta[0], gw.elevation(*surface))
+    # the phase form against the generated kinematics of (x, zeta, z, t): the same fields printed two ways
+    field_scale = np.max(args["a"] * np.maximum(omega ** 2, omega) * max(1.0, G))
+    np.testing.assert_allclose(values, gw.kinematics(*args.values()), rtol=1e-12, atol=1e-13 * field_scale)
+    eta = gw.elevation_at_phase(*phase, args["a"], args["k"], args["beta"])
+    # |eta| <= a, |eta_x|, |eta_z| <= a k: the same expressions printed two ways, round-off of that scale
+    np.testing.assert_allclose(eta[0], gw.elevation(*surface), rtol=1e-12, atol=1e-13 * np.max(args["a"]))
     np.testing.assert_allclose(eta[1:], sp.lambdify([dw.x, dw.z, dw.t, dw.a, dw.omega, dw.k, dw.beta, dw.phase],
                                                     list(slopes.elevation), "numpy")(*surface),
                                rtol=1e-12, atol=1e-13 * np.max(args["a"] * args["k"]))
+
+
+def test_the_phase_form_refuses_what_depends_on_the_point_otherwise():
+    assert dw.phase_form(dw.elevation()) == dw.a * dw.COS_THETA
+    with pytest.raises(ValueError, match="remain"):
+        dw.phase_form(dw.elevation() + dw.x)
 
 
 def test_deep_water_kinematics_do_not_overflow():

@@ -16,10 +16,10 @@ kinematics and :func:`analysis.morison_per_length`.  References:
   (:func:`derivation.waves.slope_checks`) the derivative.
 * ``waves.kinematics.generated``: the generated functions at seeded random points and waves:
   divergence-free, no flow through the seabed, the combined free-surface condition, u = grad Phi
-  and du/dt its time derivative, the generated slopes (``kinematics_slopes``,
-  ``elevation_slopes``) the x-, zeta- and z-derivatives of the generated fields and their values
-  those of ``kinematics`` -- every derivative by the complex step (exact to round-off, no
-  difference quotient's truncation).
+  and du/dt its time derivative, the generated slopes (``kinematics_slopes_at_phase``,
+  ``elevation_at_phase``, of the phase's cosine and sine) the x-, zeta- and z-derivatives of the
+  generated fields and their values those of ``kinematics`` and ``elevation`` -- every derivative
+  by the complex step (exact to round-off, no difference quotient's truncation).
 * ``waves.irregular.hs``, ``.welch``, ``.seed``: the synthesised JONSWAP sea's H_s = 4 sqrt(m0)
   against its components' within the sampling error over the random phases, its Welch spectrum
   against the expected one within the chi-square bounds and the expected one against JONSWAP,
@@ -128,7 +128,7 @@ def _random_waves(rng, n: int) -> dict:
 def _call(fn, p: dict, **shift):
     """A generated function at the points of ``p``, with complex shifts of some coordinates."""
     q = {name: p[name] + shift.get(name, 0.0) for name in ("x", "zeta", "z", "t")}
-    if fn is gw.elevation or fn is gw.elevation_slopes:
+    if fn is gw.elevation:
         return fn(q["x"], q["z"], q["t"], p["a"], p["omega"], p["k"], p["beta"], p["phase"])
     return fn(q["x"], q["zeta"], q["z"], q["t"], p["a"], p["omega"], p["k"], p["beta"], p["phase"], p["h"], G)
 
@@ -172,10 +172,13 @@ def _kinematics_generated() -> list[Measurement]:
 
 
 def _slopes_generated(p: dict, gradient_scale: np.ndarray) -> list[tuple]:
-    """(metric, value, normalisation) of the generated slopes against complex steps of the generated
-    fields: kinematics_slopes' 18 slopes (velocity's by a omega k, acceleration's by a omega^2 k) and its
-    values against kinematics', elevation_slopes' eta_x, eta_z (by a k)."""
-    slopes = _call(gw.kinematics_slopes, p)
+    """(metric, value, normalisation) of the generated functions of the phase (``phase_terms``, then
+    ``kinematics_slopes_at_phase`` and ``elevation_at_phase``) against the generated fields of the
+    point: the 18 slopes against complex steps of ``kinematics`` (velocity's by a omega k,
+    acceleration's by a omega^2 k), the values against ``kinematics``' (by a omega and a omega^2),
+    eta_x, eta_z against complex steps of ``elevation`` (by a k)."""
+    phase = gw.phase_terms(p["x"], p["z"], p["t"], p["a"], p["omega"], p["k"], p["beta"], p["phase"])
+    slopes = gw.kinematics_slopes_at_phase(*phase, p["zeta"], p["a"], p["omega"], p["k"], p["beta"], p["h"], G)
     kin = _call(gw.kinematics, p)
     steps = [[_d(gw.kinematics, p, c, i) for c in ("x", "zeta", "z")] for i in range(6)]
     scales = [gradient_scale] * 3 + [gradient_scale * p["omega"]] * 3
@@ -183,17 +186,20 @@ def _slopes_generated(p: dict, gradient_scale: np.ndarray) -> list[tuple]:
                    for i in range(3) for j in range(3))
     acceleration = max(float(np.max(np.abs(slopes[6 + 3 * i + j] - steps[i][j]) / scales[i]))
                        for i in range(3, 6) for j in range(3))
-    values = max(float(np.max(np.abs(slopes[i] - kin[i]))) for i in range(6))
-    eta = _call(gw.elevation_slopes, p)
+    values = max(float(np.max(np.abs(slopes[i] - kin[i]) / (scales[i] / p["k"]))) for i in range(6))
+    eta = gw.elevation_at_phase(*phase, p["a"], p["k"], p["beta"])
     eta_steps = [_d(gw.elevation, p, c) for c in ("x", "z")]
     elevation = max(float(np.max(np.abs(e - d) / (p["a"] * p["k"]))) for e, d in zip(eta[1:], eta_steps))
+    eta_value = float(np.max(np.abs(eta[0] - _call(gw.elevation, p)) / p["a"]))
     return [("velocity_slopes_are_derivatives", velocity,
-             "max |d u_i/d x_j (kinematics_slopes) - complex step of kinematics| / (a omega k)"),
+             "max |d u_i/d x_j (kinematics_slopes_at_phase) - complex step of kinematics| / (a omega k)"),
             ("acceleration_slopes_are_derivatives", acceleration,
-             "max |d du_i/d x_j (kinematics_slopes) - complex step of kinematics| / (a omega^2 k)"),
-            ("slope_values_are_kinematics", values, "max |kinematics_slopes' values - kinematics'| (bit for bit: 0)"),
+             "max |d du_i/d x_j (kinematics_slopes_at_phase) - complex step of kinematics| / (a omega^2 k)"),
+            ("phase_form_values_are_kinematics", values,
+             "max |kinematics_slopes_at_phase's values - kinematics'| / (a omega, a omega^2)"),
             ("elevation_slopes_are_derivatives", elevation,
-             "max |eta_x, eta_z (elevation_slopes) - complex step of elevation| / (a k)")]
+             "max |eta_x, eta_z (elevation_at_phase) - complex step of elevation| / (a k)"),
+            ("phase_form_elevation_is_elevation", eta_value, "max |eta (elevation_at_phase) - elevation| / a")]
 
 
 # --------------------------------------------------------------------------- irregular sea
