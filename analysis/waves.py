@@ -84,8 +84,9 @@ SURFACE_ULPS = 8.0
 SPREADING_GRID = 4001
 #: Terms (components x points) per block of the kinematics' evaluation: the generated functions'
 #: temporaries of one block (100 kB) are reused by the allocator, where (N, P) ones of a whole riser
-#: (1.3 MB at 200 components x 793 points) are fresh pages on every call: fluid_at there took 38 ms
-#: in one block and 16 ms in blocks of 64 points (measured, noisy shared machine).
+#: (1.3 MB at 200 components x 793 points) are fresh pages on every call: the generated values and
+#: slopes there, with their sums over the components, took 38 ms in one block and 16 ms in blocks of
+#: 64 points (measured on a shared machine, noisy; 16 to 128 points did about as well).
 BLOCK_TERMS = 12_800
 
 _IRREGULAR_ONLY = ("Hs", "Tp", "gamma", "spreading", "seed", "components", "band")

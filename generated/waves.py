@@ -1,7 +1,7 @@
 # generator: derivation.codegen 1.2.0
 # sympy: 1.14.0
 # derivation-hash: 77ddf3b657c8881db80d8b35d3ecce1beec13c9bd3e7ac49b9efeb97ff1f720f
-# content-hash: c61b2c1223f2dfb03f3980e159ddd73eeb3017136ba5407969d44605868363bf
+# content-hash: d137e7462587aad9d699d9a0edf6ebe693106a84596eaafb6903fb45372de827
 # DO NOT EDIT: regenerate with `riser derive`
 r"""waves: the kinematics of one linear (Airy) wave in water of depth h, from its velocity potential.
 
@@ -20,12 +20,17 @@ Valid for -h <= zeta <= 0 (the linear theory); how a point above the mean
 level is treated (Wheeler stretching) is analysis.waves's.  Every argument may
 be a scalar or an array; they broadcast together (e.g. components (N, 1)
 against points (1, P)), and complex values pass through (the verification's
-complex-step derivatives).  ``elevation_slopes`` and ``kinematics_slopes``
-return the values of ``elevation`` and ``kinematics`` (they call them) with
-their position slopes at the linear (unstretched) coordinates; the kinematics'
-slopes are written in the fields themselves (derivation.waves.slopes_in_fields:
-d/dx = -(k cos beta / omega) d/dt, d/dz = -(k sin beta / omega) d/dt,
-d2/dt2 = -omega^2, the zeta-slopes by irrotationality and Laplace's equation).
+complex-step derivatives).  ``phase_terms`` gives every wave's cos theta and
+sin theta at the points; the functions ``*_at_phase`` take them (with zeta)
+in place of x, z, t (derivation.waves.phase_form: the fields depend on x, z, t
+through theta alone), so that a sea's elevation, needed first for the
+stretching, and its kinematics share one evaluation of the phases.
+``kinematics_slopes_at_phase`` returns the values of ``kinematics_at_phase``
+(it calls it) with their position slopes at the linear (unstretched)
+coordinates, written in the fields themselves (derivation.waves.
+slopes_in_fields: d/dx = -(k cos beta / omega) d/dt, d/dz = -(k sin beta /
+omega) d/dt, d2/dt2 = -omega^2, the zeta-slopes by irrotationality and
+Laplace's equation); ``elevation_at_phase`` eta with its x- and z-slopes.
 
 Derived expressions (before common subexpressions)
 --------------------------------------------------
