@@ -82,6 +82,12 @@ QUADRATURE_POINTS = 8
 SURFACE_ULPS = 8.0
 #: Angles of the tabulated cos-2s distribution function (its inverse is interpolated on it).
 SPREADING_GRID = 4001
+#: Terms (components x points) per block of the kinematics' evaluation: the generated functions'
+#: temporaries of one block (100 kB) are reused by the allocator, where (N, P) ones of a whole riser
+#: (1.3 MB at 200 components x 793 points) are fresh pages on every call: the generated values and
+#: slopes there, with their sums over the components, took 38 ms in one block and 16 ms in blocks of
+#: 64 points (measured on a shared machine, noisy; 16 to 128 points did about as well).
+BLOCK_TERMS = 12_800
 
 _IRREGULAR_ONLY = ("Hs", "Tp", "gamma", "spreading", "seed", "components", "band")
 _REGULAR_ONLY = ("height", "period", "phase_deg")
@@ -225,11 +231,6 @@ class WaveKinematics:
     wet: np.ndarray
 
 
-#: Imaginary step (m) of the complex-step position derivatives (:meth:`WaveComponents.fluid_at`):
-#: far below any length of the sea (k h ~ 1e-20 rad), far above underflow.
-COMPLEX_STEP = 1e-20
-
-
 @dataclasses.dataclass(frozen=True)
 class FluidAtPoints:
     """The water's velocity and local acceleration at P points and one time, with their position slopes.
@@ -302,40 +303,62 @@ class WaveComponents:
             return self.depth * (zeta - eta) / (self.depth + eta)
         return np.minimum(zeta, 0.0)
 
+    def point_blocks(self, n: int) -> list[slice]:
+        """Slices of n points, :data:`BLOCK_TERMS` terms each over the components, none of a single
+        point when n > 1 (NumPy sums an (N, 1) array over its components in another order than an
+        (N, B >= 2) one: with these blocks :meth:`kinematics` and :meth:`fluid_at` agree bit for bit)."""
+        size = max(2, BLOCK_TERMS // max(1, self.amplitude.size))
+        starts = list(range(0, n, size)) or [0]
+        if len(starts) > 1 and n - starts[-1] == 1:
+            starts.pop()
+        return [slice(a, b) for a, b in zip(starts, starts[1:] + [n])]
+
+    def _wet(self, zeta: np.ndarray, eta: np.ndarray) -> np.ndarray:
+        """At or below the instantaneous surface (P,): y - h_w rounds, so a point given at the surface,
+        y = h_w + eta, may land a few ulps of h_w above it and still counts."""
+        return zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
+
+    def _surface_block(self, t: float, x, z) -> tuple:
+        """((cos theta, sin theta) of every component at B points (N, B) each, eta, eta_x, eta_z (B,)):
+        the phases evaluated once for the elevation and the kinematics (``generated.waves.phase_terms``)."""
+        a, w, k, b, ph = self._columns()
+        phase = gw.phase_terms(x[None, :], z[None, :], t, a, w, k, b, ph)
+        return phase, *(np.sum(part, axis=0) for part in gw.elevation_at_phase(*phase, a, k, b))
+
+    def _kinematics_block(self, t: float, x, y, z) -> tuple:
+        """(the seven sums of ``generated.waves.kinematics_at_phase`` (7, B), eta (B,), wet (B,)) at B points."""
+        a, w, k, b, _ = self._columns()
+        phase, eta, _, _ = self._surface_block(t, x, z)
+        zeta = y - self.mean_level
+        wet = self._wet(zeta, eta)
+        zs = np.where(wet, np.minimum(self.stretched(zeta, eta), 0.0), 0.0)
+        parts = gw.kinematics_at_phase(*phase, zs[None, :], a, w, k, b, self.depth, self.gravity)
+        return np.where(wet, np.array([np.sum(part, axis=0) for part in parts]), 0.0), eta, wet
+
     def kinematics(self, t: float, points: np.ndarray) -> WaveKinematics:
         """The sea at ``points`` (shape (3, P): x, y, z in the scene's axes, m) at time t (s)."""
         points = np.asarray(points, dtype=float).reshape(3, -1)
-        x, y, z = points
-        eta = self.elevation(t, x, z)
-        zeta = y - self.mean_level
-        # y - h_w rounds: a point given at the surface, y = h_w + eta, may land an ulp of h_w above it
-        wet = zeta <= eta + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
-        zs = np.where(wet, np.minimum(self.stretched(zeta, eta), 0.0), 0.0)
-        a, w, k, b, ph = self._columns()
-        sums = [np.sum(part, axis=0) for part in
-                gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)]
-        dry = ~wet
-        for part in sums:
-            part[dry] = 0.0
-        return WaveKinematics(velocity=np.array(sums[0:3]), acceleration=np.array(sums[3:6]),
-                              pressure_over_rho=sums[6], eta=eta, wet=wet)
+        blocks = [self._kinematics_block(t, *points[:, s]) for s in self.point_blocks(points.shape[1])]
+        sums, eta, wet = (np.concatenate(part, axis=-1) for part in zip(*blocks))
+        return WaveKinematics(velocity=sums[0:3], acceleration=sums[3:6], pressure_over_rho=sums[6], eta=eta,
+                              wet=wet)
 
-    def _linear_sea(self, t: float, x, y, z, extended: bool = False):
-        """(velocity (3, P), acceleration (3, P), wet (P,), eta (P,)) at points x, y, z (P,) of any
-        dtype: the stretched linear kinematics of :meth:`kinematics`, written so that complex
-        coordinates pass through analytically (the wet test and the clamp at zeta' = 0 read the real
-        parts).  ``extended``: not zeroed above the surface (there zeta' is clamped to 0, the
-        surface's kinematics)."""
-        a, w, k, b, ph = self._columns()
-        eta = np.sum(gw.elevation(x[None, :], z[None, :], t, a, w, k, b, ph), axis=0)
-        zeta = y - self.mean_level
-        wet = zeta.real <= eta.real + SURFACE_ULPS * np.spacing(max(abs(self.mean_level), self.depth))
-        keep = np.ones_like(wet) if extended else wet
-        zs = self.stretched(zeta, eta)
-        zs = np.where(keep & (zs.real < 0.0), zs, 0.0)
-        parts = gw.kinematics(x[None, :], zs[None, :], z[None, :], t, a, w, k, b, ph, self.depth, self.gravity)
-        sums = [np.where(keep, np.sum(part, axis=0), 0.0) for part in parts[:6]]
-        return np.array(sums[0:3]), np.array(sums[3:6]), wet, eta
+    def stretch_slopes(self, zeta: np.ndarray, eta: np.ndarray, eta_x: np.ndarray,
+                       eta_z: np.ndarray) -> np.ndarray:
+        """d zeta' / d(x, y, z) of :meth:`stretched` (shape (3, P)) for points at zeta (P,) under the
+        surface eta with slopes eta_x, eta_z (P,), where zeta' < 0 (the caller zeroes the rest).
+
+        * wheeler, zeta' = h (zeta - eta) / (h + eta): d zeta'/dy = h / (h + eta),
+          d zeta'/d eta = -h (h + zeta) / (h + eta)^2, times eta_x and eta_z for x and z;
+        * vertical, zeta' = zeta below the mean level: d zeta'/dy = 1, no x- or z-slope.
+        """
+        if self.stretching == "wheeler":
+            h = self.depth
+            column = h + eta
+            along = -h * (h + zeta) / column ** 2
+            return np.array([along * eta_x, h / column, along * eta_z])
+        one = np.ones_like(zeta)
+        return np.array([0.0 * one, one, 0.0 * one])
 
     def fluid_at(self, t: float, points: np.ndarray, axes: int = 3, extended: bool = False) -> "FluidAtPoints":
         """Velocity and local acceleration at ``points`` (3, P; m) and time t (s), with their
@@ -345,25 +368,51 @@ class WaveComponents:
         surface's (zeta' = 0) values there: what a point whose cell is partly wet reads
         (:mod:`analysis.splash`).
 
-        The derivatives are complex-step ones, Im f(r + i h e_j) / h with h = :data:`COMPLEX_STEP`
-        m, of the same stretched sum as the values (the generated kinematics are analytic and
-        pass complex arguments through): no subtraction, so exact to round-off (1e-16 relative)
-        for any h this small, the chain rule through Wheeler's zeta'(x, y, z, t) included.  Zero
-        where dry and, with vertical stretching, zero y-slope above the mean level (the
-        kinematics held constant there); the wet/dry switch itself is a jump (taken branch by
-        branch, as the seabed's kink).
+        The values are those of :meth:`kinematics` (bit for bit); the slopes are analytic, one pass
+        over the (components x points) arrays in blocks of points (:meth:`point_blocks`): the phases'
+        cosines and sines once (``generated/waves.py`` ``phase_terms``), the elevation and its x- and
+        z-slopes from them (``elevation_at_phase``), the generated values and slopes at the linear
+        coordinates (x, zeta', z) (``kinematics_slopes_at_phase``, derived in
+        :func:`derivation.waves.slopes_in_fields`) summed over the components, then the chain rule
+        through the stretching zeta'(x, y, z, t) (:meth:`stretch_slopes`):
+
+            dF/dx = F_x + F_zeta' d zeta'/dx,  dF/dy = F_zeta' d zeta'/dy,  dF/dz = F_z + F_zeta' d zeta'/dz.
+
+        Where zeta' is clamped to 0 (with vertical stretching above the mean level; above the surface
+        with ``extended``) d zeta' = 0: the kinematics held there have x- and z-slopes but no y-slope.
+        Zero where dry; the wet/dry switch itself is a jump (taken branch by branch, as the seabed's
+        kink).
         """
         points = np.asarray(points, dtype=float).reshape(3, -1)
-        velocity, acceleration, wet, eta = self._linear_sea(t, *points, extended=extended)
-        dv = np.zeros((3, 3, points.shape[1]))
-        da = np.zeros_like(dv)
-        for j in range(axes):
-            shifted = points.astype(complex)
-            shifted[j] += 1j * COMPLEX_STEP
-            v, acc, _, _ = self._linear_sea(t, *shifted, extended=extended)
-            dv[:, j] = v.imag / COMPLEX_STEP
-            da[:, j] = acc.imag / COMPLEX_STEP
-        return FluidAtPoints(velocity.real, acceleration.real, dv, da, wet, eta.real)
+        blocks = [self._fluid_block(t, *points[:, s], axes, extended) for s in self.point_blocks(points.shape[1])]
+        values, slopes, wet, eta = (np.concatenate(part, axis=-1) for part in zip(*blocks))
+        return FluidAtPoints(values[0], values[1], slopes[0], slopes[1], wet, eta)
+
+    def _fluid_block(self, t: float, x, y, z, axes: int, extended: bool) -> tuple:
+        """(values (2, 3, B), slopes (2, 3, 3, B), wet (B,), eta (B,)) of :meth:`fluid_at` at B points:
+        [field (u, du), component i, (coordinate j,) point]."""
+        a, w, k, b, _ = self._columns()
+        phase, eta, eta_x, eta_z = self._surface_block(t, x, z)
+        zeta = y - self.mean_level
+        wet = self._wet(zeta, eta)
+        keep = np.ones_like(wet) if extended else wet
+        zs = self.stretched(zeta, eta)
+        stretched = keep & (zs < 0.0)
+        zs = np.where(stretched, zs, 0.0)
+        parts = gw.kinematics_slopes_at_phase(*phase, zs[None, :], a, w, k, b, self.depth, self.gravity)
+        n = x.size
+        values = np.where(keep, np.array([np.sum(part, axis=0) for part in parts[:6]]), 0.0).reshape(2, 3, n)
+        # the slopes at the linear coordinates (x, zeta', z); the z-slopes only in 3-D
+        linear = np.zeros((2, 3, 3, n))
+        for m, part in enumerate(parts[6:]):
+            f, i, j = m // 9, (m // 3) % 3, m % 3
+            if j < axes:
+                linear[f, i, j] = np.where(keep, np.sum(part, axis=0), 0.0)
+        dzs = np.where(stretched, self.stretch_slopes(zeta, eta, eta_x, eta_z), 0.0)   # (3, B)
+        direct = np.array([1.0, 0.0, 1.0])[:axes, None]   # F_x, no y but through zeta', F_z
+        slopes = np.zeros_like(linear)
+        slopes[:, :, :axes] = linear[:, :, :axes] * direct + linear[:, :, 1:2] * dzs[None, None, :axes]
+        return values, slopes, wet, eta
 
     def describe(self) -> dict:
         """What the sea is, for outputs: :attr:`info` and the components' count."""
