@@ -98,7 +98,6 @@ def test_the_adaptive_step_meets_a_tighter_tolerance_with_a_smaller_error():
         r = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 1.0, v0=lambda s: exact(s, 0.0, "t"), order=4,
                       tol=tol, dt=1e-3)
         assert r.success, r.message
-        assert r.above_tolerance == 0 and "above the time tolerance" not in r.message, r.message
         runs[tol] = (r.steps, np.abs(r.final[0] - exact(r.s, 1.0)).max())
     assert runs[1e-5][0] > runs[1e-3][0], runs
     assert runs[1e-5][1] < runs[1e-3][1] / 10, runs
@@ -151,30 +150,9 @@ def test_hermite_interpolant_reproduces_a_cubic_and_its_rate():
 
 
 def test_time_error_estimate_is_c_dt3_times_the_third_derivative():
-    # W = t^3 / 6 + t^2 has d3W/dt3 = 1; the third divided difference is exact on a cubic at any
-    # four times, so the estimate is c dt^3 with dt the last step
-    c = 1.0 / 12.0
-    times = [0.0, 0.1, 0.25, 0.32]
-    w = [np.array([t ** 3 / 6.0 + t ** 2]) for t in times]
-    est = time_error(times, w, c)
-    assert est[0] == pytest.approx(c * 0.07 ** 3, rel=1e-10)
-    assert time_error(times[1:], w[1:], c) is None
-
-
-def test_a_step_whose_estimate_does_not_fall_with_the_step_is_accepted_and_reported(monkeypatch):
-    # a stand-in for a mode the steps do not resolve: an estimate of 1e3 |W| whatever the step,
-    # far above tol = 1e-4 of the scales; the controller must not halve the steps to dt_min
-    # but accept after STALL_RETRIES retries that did not lower it, and say so
-    import solvers.dynamics.driver as driver
-
-    def unresolved(times, states, constant):
-        return None if len(times) < 4 else 1e3 * np.abs(states[-1]) + 1.0
-
-    monkeypatch.setattr(driver, "time_error", unresolved)
-    r = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 0.2, v0=lambda s: exact(s, 0.0, "t"), order=4,
-                  rho_inf=1.0, tol=1e-4, dt=1e-2)
-    assert r.success, r.message
-    assert r.above_tolerance >= r.steps - 2 and r.worst_above[0] > 1e3, (r.above_tolerance, r.worst_above)
-    assert "accepted above the time tolerance" in r.message and "did not fall with the step" in r.message
-    # each stalled step: two retries, each shrinking by at most MIN_FACTOR
-    assert r.dt_smallest >= 1e-2 * driver.MIN_FACTOR ** driver.STALL_RETRIES * (1 - 1e-9), r.dt_smallest
+    # W = t^3 / 6: W''' = 1; the rates are exact (V = t^2 / 2) at three equally spaced times
+    dt, c = 0.1, 1.0 / 12.0
+    v = [np.array([(k * dt) ** 2 / 2.0]) for k in range(3)]
+    est = time_error(v[0], v[1], v[2], dt, dt, c)
+    assert est[0] == pytest.approx(c * dt ** 3, rel=1e-12)
+    assert time_error(None, v[1], v[2], dt, dt, c) is None

@@ -24,10 +24,8 @@ Stage 3: the time loop (:mod:`.driver`)
     Output: a :class:`DynamicResult` -- the states at the output times (or
             streamed to an observer), steps, rejected steps, Newton
             iterations, wall time, status and message.  The step size
-            follows a local time-error estimate c dt^3 |W'''| from the
-            states at four steps; a step whose estimate does not fall when
-            retried smaller is accepted and reported; a failed Newton
-            halves the step.
+            follows a local time-error estimate c dt^3 |W'''|; a failed
+            Newton halves the step.
 
 Units are SI (s in m, t in s).
 """

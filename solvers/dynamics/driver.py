@@ -5,10 +5,9 @@ and the scheme's settings.  Output: a :class:`DynamicResult` (status, message,
 success, the states at the output times or what the observer was given, steps,
 rejected steps, wall time).  Every step is one Newton solve of a
 :class:`~.step.StepDiscretization`; the step size follows a local estimate of
-the time error (:func:`time_error`, from the states at four steps), and a step whose Newton
-iteration fails is retried with half the step; a step whose estimate does not fall when it is
-retried smaller (STALL_RETRIES) is accepted at that level, and the run says so.  A run that
-cannot go on stops with the time, the residual and the reason, and keeps what it computed.
+the time error (:func:`time_error`), and a step whose Newton iteration fails is
+retried with half the step.  A run that cannot go on stops with the time, the
+residual and the reason, and keeps what it computed.
 """
 from __future__ import annotations
 
@@ -57,15 +56,6 @@ CHORD_MAX_ITER, CHORD_CONTRACTION = 6, 0.3
 #: Omega_eta's 1.7e-2) took the steps from 2.5e-3 s to 1.7e-7 s, 4709 steps for 0.1 s; a hundredth
 #: of the group leaves the small component's error below 1e-6 of its group's scale at tol 1e-4.
 TIME_ERROR_GROUP_FLOOR = 1e-2
-#: A step rejected for its error and retried smaller, whose estimate then fell by less than the
-#: square root of the step ratio (half an order, where a local error of a second-order step falls
-#: with the cube, and even the error at a kink of the rates, the estimate's worst smooth case,
-#: falls with the first power), STALL_RETRIES times in a row, is not limited by its step: what
-#: the estimate reads is a mode of the mesh that no step the run can afford resolves (an
-#: undamped alternation at rho_inf = 1).  The step is then accepted at that level, the test
-#: follows the level down as it fades, and the run says so (:attr:`DynamicResult.above_tolerance`).
-#: Two: one retry that does not fall can be a step that moved onto a sharper part of the motion.
-STALL_RETRIES = 2
 
 
 def group_floor(scale: np.ndarray, units: Sequence[str], fraction: float = TIME_ERROR_GROUP_FLOOR) -> np.ndarray:
@@ -121,11 +111,6 @@ class DynamicResult:
     dt_smallest, dt_largest : float or None
         The shortest and the longest accepted step (s); None before the first.  Kept whether or
         not ``step_history`` is (a long run without the history still reports its step range).
-    above_tolerance : int
-        Accepted steps whose error estimate exceeded the tolerance because retrying them smaller
-        did not lower it (STALL_RETRIES); the message says so when there are any.
-    worst_above : tuple or None
-        (estimate / tol, t (s), state, s (m)) of the largest such estimate; None without any.
     """
 
     status: DynamicStatus
@@ -144,38 +129,22 @@ class DynamicResult:
     chord_steps: int = 0
     dt_smallest: float | None = None
     dt_largest: float | None = None
-    above_tolerance: int = 0
-    worst_above: tuple | None = None
 
     @property
     def success(self) -> bool:
         return self.status == DynamicStatus.COMPLETED
 
 
-def time_error(times: Sequence[float], states: Sequence[np.ndarray], constant: float) -> np.ndarray | None:
-    """Estimate of the local time error of the last step, shape like a state: c dt^3 |d3W/dt3|.
+def time_error(v_prev: np.ndarray | None, v_n: np.ndarray, v_next: np.ndarray, dt_prev: float, dt: float,
+               constant: float) -> np.ndarray | None:
+    """Estimate of the local time error, shape like v_n: c dt^3 |W'''|.
 
-    d3W/dt3 = 6 W[t_{n-2}, t_{n-1}, t_n, t_{n+1}], the third divided difference of the states W
-    at the last four times (``times`` (4,), ``states`` four arrays of one shape), dt = t_{n+1} -
-    t_n; None before four states exist.  Equivalently: W_{n+1} minus the explicit second-order
-    predictor (the quadratic through W_{n-2}, W_{n-1}, W_n at t_{n+1}), times
-    6 dt^2 / ((dt + dt_{n-1}) (dt + dt_{n-1} + dt_{n-2})).
-
-    Why the states and not the rates V (three rates give the same derivative on a smooth
-    solution): generalised-alpha carries V as a second variable with a spurious root -rho_inf at
-    dt -> 0 (:func:`~.schemes.amplification_matrix`), and V_{n+1} = (W_{n+1} - W_n)/(gamma dt) -
-    (1 - gamma)/gamma V_n keeps an alternation that is not in W; at rho_inf = 1 nothing damps it.
-    On the taut bar (verification.cases.dynamics_waves) the rates' estimate grew step after step
-    at a fixed step (0.81, 0.93, 0.97, 1.00 of the tolerance at dt = 5.8e-8 s) and the steps
-    were halved to dt_min, where the step's Jacobian is singular.
+    W''' from the rates at three times, 2 [(V_{n+1} - V_n)/dt - (V_n - V_{n-1})/dt_prev] /
+    (dt + dt_prev); None on the first step (no V_{n-1}).
     """
-    if len(times) < 4:
+    if v_prev is None:
         return None
-    t = [float(x) for x in times]
-    d1 = [(states[k + 1] - states[k]) / (t[k + 1] - t[k]) for k in range(3)]
-    d2 = [(d1[k + 1] - d1[k]) / (t[k + 2] - t[k]) for k in range(2)]
-    third = 6.0 * (d2[1] - d2[0]) / (t[3] - t[0])
-    dt = t[3] - t[2]
+    third = 2.0 * ((v_next - v_n) / dt - (v_n - v_prev) / dt_prev) / (dt + dt_prev)
     return constant * dt ** 3 * np.abs(third)
 
 
@@ -348,13 +317,8 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     t, steps, rejected, iterations, chord_steps = t0, 0, 0, 0, 0
     factorization = None      # (kappa, LU) of the last Newton solve: the chord iterations' matrix
     v_prev, dt_prev = None, None
-    past_t, past_w = (), ()   # the two accepted times and states before t_n: with t_n, t_{n+1} the estimate's four
     history = []
     dt_smallest = dt_largest = None
-    level = 1.0          # the error test's bound / tol: above 1 only after a stalled step (STALL_RETRIES)
-    attempt = None       # (t, step, error, first step tried) of the last step rejected for its error
-    stalls, above_tolerance, worst_above = 0, 0, None
-    resume = None        # after a stalled step: the step to go on with (the first tried; smaller did not help)
     status, message = DynamicStatus.COMPLETED, ""
     while t < t_end - 1e-12 * span:
         if stop_requested:
@@ -395,27 +359,16 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         w_next, v_next = scheme.advance(w_n, v_n, x, h)
         error = None
         if adaptive:
-            est = time_error((*past_t, t, t + h), (*past_w, w_n, w_next), constant)
+            est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
             if est is not None:
                 scale = group_floor(np.maximum(running_scale, disc.state_scale(disc.pack(w_next))), disc.units)
                 ratio = np.where(disc.differential[:, None], est / scale[:, None], 0.0)
                 worst = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
                 error = float(ratio[worst]) / tol
-                if error > level and h > dt_min * (1 + 1e-12):
-                    stalled = attempt is not None and attempt[0] == t and error > attempt[2] * math.sqrt(h / attempt[1])
-                    stalls = stalls + 1 if stalled else 0
-                    if stalls < STALL_RETRIES:
-                        attempt = (t, h, error, h if attempt is None or attempt[0] != t else attempt[3])
-                        rejected += 1
-                        dt = max(h * max(MIN_FACTOR, SAFETY * (error / level) ** (-1.0 / 3.0)), dt_min)
-                        continue
-                    level, resume = error, attempt[3]   # smaller steps do not lower it: accept at this level
-                if error > 1.0:
-                    above_tolerance += 1
-                    if worst_above is None or error > worst_above[0]:
-                        worst_above = (error, t + h, disc.states[worst[0]], float(disc.s[worst[1]]))
-                level = max(1.0, min(level, error))
-        attempt, stalls = None, 0
+                if error > 1.0 and h > dt_min * (1 + 1e-12):
+                    rejected += 1
+                    dt = max(h * max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)), dt_min)
+                    continue
         # accepted
         running_scale = np.maximum(running_scale, disc.state_scale(disc.pack(w_next)))
         if outputs is not None:
@@ -424,7 +377,6 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
                 emit(tau, *hermite(min(max((tau - t) / h, 0.0), 1.0), w_n, v_n, w_next, v_next, h))
                 next_out += 1
         v_prev, dt_prev = v_n, h
-        past_t, past_w = (*past_t, t)[-2:], (*past_w, w_n)[-2:]
         w_n, v_n = w_next, v_next
         t = t + h
         steps += 1
@@ -441,27 +393,17 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             step_observer(t, w_n, v_n)
         if progress is not None:
             progress(t, steps, rejected)
-        if resume is not None:
-            dt, resume = min(max(resume, dt_min), dt_max), None
-        elif adaptive and error is not None:
-            relative = error / level
-            factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * relative ** (-1.0 / 3.0)))
+        if adaptive and error is not None:
+            factor = MAX_FACTOR if error == 0.0 else min(MAX_FACTOR, max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)))
             if KEEP_LOW <= factor <= KEEP_HIGH and h == dt:
                 factor = 1.0   # keep the step, and with it kappa and the LU of the chord iterations
             dt = min(max(h * factor, dt_min), dt_max)
         elif adaptive:
-            dt = h          # first two steps: no estimate yet
+            dt = h          # first step: no estimate yet
         else:
             dt = min(dt, dt_max)
     if status == DynamicStatus.COMPLETED:
         message = f"reached t = {t:.6g} s in {steps} steps ({rejected} rejected)"
-    if above_tolerance:
-        e, te, state, se = worst_above
-        message += (f"; {above_tolerance} steps accepted above the time tolerance (up to {e:.3g} x tol, {state} at "
-                    f"s = {se:.6g} m, t = {te:.6g} s): their error estimate did not fall with the step (or the step "
-                    f"was dt_min), the sign of a mode of the mesh that the steps do not resolve (a smaller rho_inf "
-                    f"damps it)")
     return DynamicResult(status, message, t, np.array(times), np.array(states) if observer is None else None,
                          disc.s.copy(), steps, rejected, iterations, time.perf_counter() - start,
-                         (w_n, v_n), history, disc, chord_steps, dt_smallest, dt_largest, above_tolerance,
-                         worst_above)
+                         (w_n, v_n), history, disc, chord_steps, dt_smallest, dt_largest)

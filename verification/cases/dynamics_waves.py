@@ -38,18 +38,12 @@ What the runs show of the time integrator (measured; the records carry the numbe
 * The fixed-step study runs on the statics' own mesh (20 intervals of 5 m:
   modes the 1 ms step does not resolve); ``riser simulate``'s runs on the
   scene's default mesh, its intervals cut to L / 50 = 2 m
-  (``dynamics.max_interval``).
-* On the statics' mesh ``riser simulate`` stopped at rho_inf = 1 (t = 0.073 s, 422 steps,
-  93 rejected, the steps halved to dt_min, where the step's Jacobian is singular to working
-  precision) while the time-error estimate was c dt^3 |d3W/dt3| from the rates at three steps:
-  the rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n keep any alternation of the modes of the mesh
-  the step does not resolve, and the estimate grew step after step at a fixed step.  The
-  estimate is now taken from the states W at four steps (:func:`solvers.dynamics.time_error`),
-  which do not carry the rates' alternation: there all four rho_inf complete (rho_inf = 0, 0.5,
-  0.8, 1: 334/6, 236/1, 232/3, 260/1 steps/rejected; they were 326/3, 223/2, 246/5 and the
-  stop), the adaptive ringing at rho_inf < 1 within 15 % of what it was (3.1e-4, 1.04e-3,
-  1.30e-3 of m c v; were 3.1e-4, 9.1e-4, 1.27e-3), 2.5e-3 at rho_inf = 1; the records carry
-  the figures on the default mesh.
+  (``dynamics.max_interval``).  There every rho_inf completes; on the statics'
+  mesh ``riser simulate`` stopped at rho_inf = 1 (t = 0.073 s, the steps halved
+  to dt_min, where the step's Jacobian is singular to working precision): the
+  rates V_{n+1} = 2 (W_{n+1} - W_n)/dt - V_n keep any alternation of the modes
+  of the mesh the step does not resolve, which the error estimate c dt^3
+  |d3W/dt3| (from the rates at three steps) reads as not falling with the step.
 """
 from __future__ import annotations
 

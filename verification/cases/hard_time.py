@@ -67,12 +67,7 @@ SLACK_HEAVE = (15.0, 6.0, 6.0, 10.0)
 #: How far the snap case's top may drift from its prescribed position at order 8 (m).  Why 1 cm:
 #: a thousandth of the 10 m amplitude, where the drift (the spatial error of the position) starts
 #: to show in the tensions; measured 4.1 cm at order 4, 1.2 cm at order 6, 0.58 cm at order 8 on
-#: the statics' mesh while the top's position was relaxed onto the prescribed one
-#: (analysis.simulation.POSITION_RELAXATION = 0.05).  With the relaxation off (None, as now) it is
-#: 25.7 cm at order 4 and 2.38 cm at order 8 (the case fails), the same with the time-error
-#: estimate from the rates or from the states and at tol 1e-4 or 1e-5 (25.7 and 25.8 cm at order
-#: 4): the velocity-held top's position integrates the spatial error, which the time step does
-#: not change; what closes it is the relaxation (or a finer mesh), not this tolerance.
+#: the statics' mesh (it does not change with the time tolerance: 1e-4 and 1e-5 give the same).
 SNAP_DRIFT_TOL = 1e-2
 
 
