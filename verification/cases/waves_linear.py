@@ -46,12 +46,12 @@ What else stands in the difference (measured; the records carry them):
 * the kinematics at the displaced rather than the static position: k |x1| = 0.039 x 6.5e-4 m = 2.5e-5;
 * the frequency response's own discretisation: its degree's change to the next (1e-11).
 
-Measured (``riser verify --area waves``, the run at 1e-6: 4083 steps, 108 s of wall time on a shared
-machine, noisy): the worst relative error of the amplitude along the riser 8.9e-4 (at s = 299 m;
-4.9e-3 at tol = 1e-5), the points of :data:`POINTS` within 3.6e-5 .. 8.9e-4, the phases within
-8.4e-4 rad; the second harmonic 2.2e-3 of the first, the mean 8.6e-6 of it; the effective
-tension's first harmonic 0.117055 N at the top against 0.117023 N (2.7e-4) and 0.062837 against
-0.062817 N at the bottom (3.2e-4).
+Measured (``riser verify --area waves --jobs 2 --force``, the run at 1e-6: 4060 steps, 21.7 s of
+wall time on a free core): the worst relative error of the amplitude along the riser 9.1e-4 (at
+s = 299 m; 5.0e-3 at tol = 1e-5), the points of :data:`POINTS` within 1.8e-5 .. 9.1e-4, the
+phases within 8.9e-4 rad; the second harmonic 2.3e-3 of the first, the mean 1.4e-5 of it; the
+effective tension's first harmonic 0.117054 N at the top against 0.117023 N (2.7e-4) and
+0.062836 against 0.062817 N at the bottom (3.1e-4).
 """
 from __future__ import annotations
 
