@@ -156,3 +156,19 @@ def test_time_error_estimate_is_c_dt3_times_the_third_derivative():
     est = time_error(v[0], v[1], v[2], dt, dt, c)
     assert est[0] == pytest.approx(c * dt ** 3, rel=1e-12)
     assert time_error(None, v[1], v[2], dt, dt, c) is None
+
+
+def test_the_settle_accepts_a_newton_stop_only_at_round_off():
+    """A failed line search with the scaled residual at round-off is a settled state (the equations
+    hold to working precision); above SETTLE_ROUND_OFF, or a singular Jacobian, it is not."""
+    import numpy as np
+
+    from solvers.collocation import NewtonOutcome, StaticStatus
+    from solvers.dynamics.driver import SETTLE_ROUND_OFF, _at_round_off
+
+    def outcome(status, residual):
+        return NewtonOutcome(np.zeros(3), status, "", 5, np.full(3, residual), [], None)
+
+    assert _at_round_off(outcome(StaticStatus.NEWTON_FAILED, 6.6e-17))
+    assert not _at_round_off(outcome(StaticStatus.NEWTON_FAILED, 10 * SETTLE_ROUND_OFF))
+    assert not _at_round_off(outcome(StaticStatus.SINGULAR_JACOBIAN, 1e-17))

@@ -36,6 +36,10 @@ NEWTON_TOL = 1e-10
 #: algebraic error is then a thousandth of the time error the step may make, invisible in
 #: the answer, and the chord iterations stop one or two iterations earlier than at 1e-10.
 NEWTON_TOL_FRACTION = 1e-3
+#: The settle of the initial state (II.16) accepts a Newton solve that stops with its scaled residual
+#: below this, a thousand times the double precision's epsilon times a few: the equations then hold
+#: to working precision whatever the last step's size.
+SETTLE_ROUND_OFF = 1e-12
 #: Newton iterations per step before the step is retried smaller: a step from a good
 #: predictor converges in 2-5; more means the step is too long for the nonlinearity.
 NEWTON_MAX_ITER = 12
@@ -189,6 +193,15 @@ def _chord(disc: StepDiscretization, lu, U0: np.ndarray, xtol: float):
     return None
 
 
+def _at_round_off(outcome: NewtonOutcome) -> bool:
+    """True when Newton stopped (a failed line search) with the scaled residual at round-off,
+    below SETTLE_ROUND_OFF: the equations hold to working precision although the step could not
+    fall below the tolerance (a stiff, finely meshed riser: measured a rigid column on intervals
+    of 0.5 m, residual 6.6e-17 with the scaled step stuck at 7.2e-9)."""
+    r = outcome.scaled_residual
+    return outcome.status == StaticStatus.NEWTON_FAILED and len(r) > 0 and float(np.max(np.abs(r))) <= SETTLE_ROUND_OFF
+
+
 def _initial(value, disc: StepDiscretization, what: str) -> np.ndarray:
     shape = (disc.n_states, disc.n_points)
     arr = np.asarray(value(disc.s) if callable(value) else value, dtype=float)
@@ -303,7 +316,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
                                                               mesh, order)
         rest.set_step(t0, 0.0, w_n, v_n)
         outcome = newton(rest, rest.pack(w_n), xtol=NEWTON_TOL, max_iter=30)
-        if outcome.status != StaticStatus.CONVERGED:
+        if outcome.status != StaticStatus.CONVERGED and not _at_round_off(outcome):
             raise ValueError(f"w0: the initial state does not settle on this mesh: {outcome.message}")
         w_n = rest.unpack(outcome.U)
     if outputs is None or (len(outputs) and outputs[0] <= t0):
