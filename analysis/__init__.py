@@ -86,7 +86,7 @@ _API = {
     "modes_document": "output", "stale_files": "output",
     "to_json": "jsonio", "json_ready": "jsonio",
     # sweeps of scene values (scenes/SWEEPS.md)
-    "Sweep": "sweep_file", "Vary": "sweep_file", "load_sweep": "sweep_file", "sweep_from_raw": "sweep_file",
+    "Sweep": "sweep_file", "Vary": "sweep_file", "load_sweep": "sweep_file", "load_scene_or_sweep_base": "sweep_file", "sweep_base_note": "sweep_file", "sweep_from_raw": "sweep_file",
     "case_scene": "sweep_file", "run_sweep": "sweep", "run_case": "sweep", "run_chain": "sweep", "SweepRun": "sweep",
     "sweep_table": "sweep_output", "write_sweep": "sweep_output", "format_sweep": "sweep_output",
     "sweep_summary": "sweep_output",

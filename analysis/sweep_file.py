@@ -410,3 +410,21 @@ def load_sweep(path: str | Path) -> Sweep:
     text = read_scene_text(path)
     return sweep_from_raw(parse_raw(text, str(path)), str(path))
 
+
+def load_scene_or_sweep_base(path: str | Path) -> tuple[Scene, Sweep | None]:
+    """(scene, None) for a scene file; (the sweep's base scene with its patch, the sweep) for a sweep
+    file (a table with ``base`` and ``vary``): what ``riser solve``, ``modes`` and ``simulate`` run
+    when given a sweep, saying so (:func:`sweep_base_note`).  A problem is a one-line SceneError."""
+    text = read_scene_text(path)
+    raw = parse_raw(text, str(path))
+    if "base" in raw and "vary" in raw:
+        sweep = sweep_from_raw(raw, str(path))
+        return sweep.base, sweep
+    return scene_from_raw(raw, str(path)), None
+
+
+def sweep_base_note(sweep: Sweep, command: str) -> str:
+    """The line a command prints when it was given a sweep file and runs its base scene."""
+    return (f"{sweep.label}: a sweep file ({len(sweep.cases())} cases): `{command}` runs its base scene "
+            f"{sweep.base.path} with the sweep's patch; `riser sweep {sweep.label}` runs the cases")
+

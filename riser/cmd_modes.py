@@ -114,7 +114,9 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
     """``riser modes``: exit 0 when solved, 1 when the statics, the linearisation or the eigen-solution fail
     (status and a one-line message), 2 bad input."""
     _check_vary(args)
-    scene = analysis.load_scene(args.scene)
+    scene, sweep = analysis.load_scene_or_sweep_base(args.scene)
+    if sweep is not None:
+        sys.stderr.write(analysis.sweep_base_note(sweep, "riser modes") + "\n")
     if args.vary is not None:
         analysis.vary_path(scene, args.vary, args.start, args.stop)  # a bad key or value: one line, no work
     progress = None if args.json else _Progress(sys.stderr)

@@ -64,7 +64,9 @@ class _Bar:
 
 def cmd_simulate(args: argparse.Namespace, out: TextIO) -> int:
     """``riser simulate``: exit 0 when the run reached its end, 1 when it stopped, 2 bad input."""
-    scene = analysis.load_scene(args.scene)
+    scene, sweep = analysis.load_scene_or_sweep_base(args.scene)
+    if sweep is not None:
+        sys.stderr.write(analysis.sweep_base_note(sweep, "riser simulate") + "\n")
     settings = analysis.simulation_settings(scene, args.duration)   # a bad duration: one line, no work
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     replaced = analysis.stale_files(out_dir)

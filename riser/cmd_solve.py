@@ -155,7 +155,9 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     if not args.json:     # the printed summary (--json prints the summary's JSON only)
         import analysis.summaries  # noqa: F401
     clock = Stages(time.perf_counter())
-    scene = analysis.load_scene(args.scene)
+    scene, sweep = analysis.load_scene_or_sweep_base(args.scene)
+    if sweep is not None:
+        sys.stderr.write(analysis.sweep_base_note(sweep, "riser solve") + "\n")
     clock.lap("read the scene")
     features, reasons = analysis.choose_features(scene)
     if args.explain:

@@ -236,6 +236,22 @@ def test_a_sweep_file_given_as_a_scene_says_what_it_is(path):
         load_scene(path)
 
 
+@pytest.mark.parametrize("path", sorted((SCENES / "sweeps").glob("*.toml")), ids=lambda p: p.stem)
+def test_riser_solve_on_a_sweep_file_solves_its_base_scene_and_says_so(path, tmp_path, capsys):
+    """The commands that take a scene run a sweep file's base scene (with its patch), saying so on
+    stderr in one line, and exit as for that scene."""
+    import analysis
+    from riser.cli import run
+
+    out = io.StringIO()
+    code = run(["solve", str(path), "--json", "--out", str(tmp_path)], out, io.StringIO())
+    assert code == 0
+    note = capsys.readouterr().err.strip().splitlines()
+    sweep = analysis.load_sweep(path)
+    assert note == [analysis.sweep_base_note(sweep, "riser solve")]
+    assert json.loads(out.getvalue())["scene"] == sweep.base.name
+
+
 def test_the_brief_example_message():
     text = (SCENES / "lazy_wave.toml").read_text().replace("EA = 6.0e8", "EA = -3.0", 2)
     with pytest.raises(SceneError) as info:
