@@ -5,7 +5,8 @@ and the scheme's settings.  Output: a :class:`DynamicResult` (status, message,
 success, the states at the output times or what the observer was given, steps,
 rejected steps, wall time).  Every step is one Newton solve of a
 :class:`~.step.StepDiscretization`; the step size follows a local estimate of
-the time error (:func:`time_error`), and a step whose Newton iteration fails is
+the time error (:func:`time_error`; the first step's by step doubling,
+:func:`_first_step_error`), and a step whose Newton iteration fails is
 retried with half the step.  A run that cannot go on stops with the time, the
 residual and the reason, and keeps what it computed.
 """
@@ -193,6 +194,63 @@ def _chord(disc: StepDiscretization, lu, U0: np.ndarray, xtol: float):
     return None
 
 
+def _solve_step(disc: StepDiscretization, scheme: GeneralizedAlpha, t: float, h: float, w_n: np.ndarray,
+                v_n: np.ndarray, v_prev: np.ndarray | None, dt_prev: float | None, factorization, xtol: float):
+    """One generalised-alpha step of ``h`` from (W_n, V_n) at t: the step's equations set on ``disc``
+    and solved, by chord iterations with ``factorization`` (kappa, LU) when its kappa is this step's
+    and they contract, else by Newton from the predictor (W_n + h V_n, with the rate's change over
+    the previous step ``dt_prev`` when there is one).
+
+    Returns
+    -------
+    outcome : NewtonOutcome
+    advanced : (ndarray (N, P), ndarray (N, P)) or None
+        (W_{n+1}, V_{n+1}) when converged.
+    factorization : (float, LU) or None
+        The latest Newton solve's (kappa, LU), for the next steps' chord iterations.
+    by_chord : int
+        1 when the chord iterations solved the step.
+    """
+    kappa, beta = scheme.rate_map(h)
+    disc.set_step(t + scheme.alpha_f * h, kappa, w_n, beta * v_n, (t + h, *scheme.end_map(w_n)))
+    predicted = w_n + h * v_n
+    if v_prev is not None:
+        predicted = predicted + 0.5 * h * h * (v_n - v_prev) / dt_prev
+    guess = disc.pack(w_n + scheme.alpha_f * (predicted - w_n))
+    chord = _chord(disc, factorization[1], guess, xtol) if factorization is not None and factorization[0] == kappa \
+        else None
+    if chord is not None:
+        outcome, by_chord = chord, 1
+    else:
+        outcome, by_chord = newton(disc, guess, xtol=xtol, max_iter=NEWTON_MAX_ITER), 0
+        if outcome.factorization is not None:
+            factorization = (kappa, outcome.factorization)
+    if outcome.status != StaticStatus.CONVERGED:
+        return outcome, None, factorization, by_chord
+    return outcome, scheme.advance(w_n, v_n, disc.unpack(outcome.U), h), factorization, by_chord
+
+
+def _first_step_error(disc: StepDiscretization, scheme: GeneralizedAlpha, t: float, h: float, w_n: np.ndarray,
+                      v_n: np.ndarray, w_next: np.ndarray, xtol: float) -> tuple[np.ndarray, int]:
+    """The local error (N, P) of the first step, by step doubling, and the Newton iterations it took.
+
+    The three-rate estimate (:func:`time_error`) needs the rate before V_n, which the first step
+    has not; a first step far too long for the motion (a ``dt`` given, or one set by a long output
+    interval) would be accepted as it came and the run go on from a wrong state.  Here the step is
+    taken again as two of h/2: with the local error c h^3 W''' of the second-order scheme, the one
+    step errs by e and the two halves by e/4, so e = 4/3 (W_h - W_{h/2,h/2}).  Two solves, once a
+    run.  A half step whose Newton fails gives an infinite error: the step is retried shorter.
+    """
+    w, v, iterations = w_n, v_n, 0
+    for k in range(2):
+        outcome, advanced, _, _ = _solve_step(disc, scheme, t + 0.5 * k * h, 0.5 * h, w, v, None, None, None, xtol)
+        iterations += outcome.niter
+        if advanced is None:
+            return np.full_like(w_n, np.inf), iterations
+        w, v = advanced
+    return 4.0 / 3.0 * np.abs(w_next - w), iterations
+
+
 def _at_round_off(outcome: NewtonOutcome) -> bool:
     """True when Newton stopped (a failed line search) with the scaled residual at round-off,
     below SETTLE_ROUND_OFF: the equations hold to working precision although the step could not
@@ -242,7 +300,8 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         magnitude of that state along the riser so far in the run, with the
         statics' floors and at least ``error_floor``.
     dt : float, optional
-        First (or, with ``adaptive=False``, every) step; default (t_end - t0) / 1000.
+        First (or, with ``adaptive=False``, every) step; default (t_end - t0) / 1000.  An adaptive
+        run tests the first step like the others (by step doubling) and shortens it as they are.
     adaptive : bool
         Follow the error estimate (False: fixed steps; a failed Newton still halves).
     dt_min, dt_max : float, optional
@@ -342,20 +401,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             message = f"stopped after {steps} steps at t = {t:.6g} s (max_steps)"
             break
         h = min(dt, t_end - t)
-        kappa, beta = scheme.rate_map(h)
-        disc.set_step(t + scheme.alpha_f * h, kappa, w_n, beta * v_n, (t + h, *scheme.end_map(w_n)))
-        predicted = w_n + h * v_n
-        if v_prev is not None:
-            predicted = predicted + 0.5 * h * h * (v_n - v_prev) / dt_prev
-        guess = disc.pack(w_n + scheme.alpha_f * (predicted - w_n))
-        chord = _chord(disc, factorization[1], guess, xtol) if factorization is not None and factorization[0] == kappa \
-            else None
-        if chord is not None:
-            outcome, chord_steps = chord, chord_steps + 1
-        else:
-            outcome = newton(disc, guess, xtol=xtol, max_iter=NEWTON_MAX_ITER)
-            if outcome.factorization is not None:
-                factorization = (kappa, outcome.factorization)
+        outcome, advanced, factorization, by_chord = _solve_step(disc, scheme, t, h, w_n, v_n, v_prev, dt_prev,
+                                                                factorization, xtol)
+        chord_steps += by_chord
         iterations += outcome.niter
         if outcome.status != StaticStatus.CONVERGED:
             rejected += 1
@@ -368,11 +416,13 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
                 break
             dt = max(0.5 * h, dt_min)
             continue
-        x = disc.unpack(outcome.U)
-        w_next, v_next = scheme.advance(w_n, v_n, x, h)
+        w_next, v_next = advanced
         error = None
         if adaptive:
             est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
+            if est is None:
+                est, half_iterations = _first_step_error(disc, scheme, t, h, w_n, v_n, w_next, xtol)
+                iterations += half_iterations
             if est is not None:
                 scale = group_floor(np.maximum(running_scale, disc.state_scale(disc.pack(w_next))), disc.units)
                 ratio = np.where(disc.differential[:, None], est / scale[:, None], 0.0)
@@ -411,9 +461,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             if KEEP_LOW <= factor <= KEEP_HIGH and h == dt:
                 factor = 1.0   # keep the step, and with it kappa and the LU of the chord iterations
             dt = min(max(h * factor, dt_min), dt_max)
-        elif adaptive:
-            dt = h          # first step: no estimate yet
-        else:
+        elif not adaptive:
             dt = min(dt, dt_max)
     if status == DynamicStatus.COMPLETED:
         message = f"reached t = {t:.6g} s in {steps} steps ({rejected} rejected)"

@@ -193,8 +193,8 @@ HARMONICS = 5
 #: Output interval [s]: 200 a period, so the 5th harmonic has 40 samples a cycle; a divisor of
 #: every MoorDyn step used (stable_dt rounds its step to one).
 OUTPUT_INTERVAL = 0.05
-#: The project's tolerances, the curve (1e-2 .. 1e-6, a decade apart).
-TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5, 1e-6)
+#: The project's tolerances, the curve (1e-2 .. 1e-5, a decade apart; :data:`TIGHT` adds 1e-6).
+TOLERANCES = (1e-2, 1e-3, 1e-4, 1e-5)
 #: The scene's defaults, what ``riser simulate`` runs: rho_inf 0.5 and order 4.
 ORDER, RHO_INF = 4, 0.5
 #: The longest interval of the project's dynamic mesh [m] (``[dynamics] max_interval``): the statics'
@@ -212,17 +212,18 @@ MAX_INTERVAL = 30.0
 ORDERS = (4, 6)
 #: The reference's spatial refinement is checked against order 8 at CHECK_TOL.
 SPACE_CHECK_ORDER = 8
-#: The reference: a tenth of the tightest tolerance of the curve, at order 6 (the next the
-#: collocation offers) on the same mesh.  These defaults took hours here on the statics' mesh
-#: (before MAX_INTERVAL; at 30 m order 6 took 1673 and 13414 steps at tol 1e-4, 1e-5): the steps
-#: follow the touchdown ripple, measured over the 40 s at order 4: 1401, 6124 and 113174 steps at tol 1e-3,
-#: 1e-4, 1e-5 (the last 785 s of wall time, 542 s of CPU); at order 6 and tol 3e-6, 92993 steps
-#: (909 s, 447 s of CPU).  The cases run less (verification.cases.dynamics_moordyn.CASE_SETTINGS).
-REFERENCE_TOL, REFERENCE_ORDER = 1e-7, 6
+#: The reference: a third of the tightest tolerance of the curve, at order 6 (the next the
+#: collocation offers) on the same mesh: on the 30 m mesh order 6 took 1673, 13414 and 46540 steps
+#: over the 40 s at tol 1e-4, 1e-5, 3e-6 (the last 287 s of wall time, 152 s of CPU, under load);
+#: the whole benchmark then 226 s on two processes (quiet machine).  The steps follow the
+#: touchdown ripple (module docstring): a tenth, 1e-6 for the curve and 1e-7 for the reference
+#: (:data:`TIGHT`), took hours on the statics' mesh (order 4: 1401, 6124 and 113174 steps at tol
+#: 1e-3, 1e-4, 1e-5, the last 785 s of wall time; order 6 at 3e-6, 92993 steps, 909 s).
+REFERENCE_TOL, REFERENCE_ORDER = 3e-6, 6
 #: The check run: the reference's order at the curve's tightest tolerance.  Against the
 #: reference it measures the time refinement; against the curve's run at the same tolerance
 #: (order 4) the spatial one.
-CHECK_TOL = 1e-6
+CHECK_TOL = 1e-5
 MOORDYN_SEGMENTS = (25, 50, 100, 200)
 #: MoorDyn's steps as fractions of the peer's stable step (0.8 of the smallest explicit limit
 #: of :func:`~verification.bench.moordyn_peer.explicit_dt_limits`): with the light per-segment
@@ -475,9 +476,10 @@ class Reference:
                                       self.amplitude)
 
     def summary(self) -> dict:
-        return {"tol": REFERENCE_TOL, "order": REFERENCE_ORDER, "rho_inf": RHO_INF,
+        """What the reference is (its run's own tol, order and rho_inf, and its check's tol) and how converged."""
+        return {"tol": self.run["tol"], "order": self.run["order"], "rho_inf": self.run["rho_inf"],
                 "steps": self.run["steps"], "wall_time_s": self.run["wall_time"],
-                "check_tol": CHECK_TOL, "check_steps": self.check["steps"],
+                "check_tol": self.check["tol"], "check_order": self.check["order"], "check_steps": self.check["steps"],
                 "amplitude_N": self.amplitude, "mean_N": float(self.coef[0]),
                 "time_refinement": self.time_refinement, "harmonic_content": self.harmonic_content,
                 "resampling_error": self.resampling_error, "transient": self.transient}
@@ -519,7 +521,8 @@ class Settings:
     space_check_order: int = SPACE_CHECK_ORDER
     segments: tuple = MOORDYN_SEGMENTS
     dt_fractions: tuple = MOORDYN_DT_FRACTIONS
-    jobs: int = 1
+    #: Two processes: the machine's two cores (``riser bench dynamics`` runs these defaults).
+    jobs: int = 2
     #: A folder where every project run is kept (``project_tol<tol>_order<k>.npz``) and read back
     #: by a later run of the same settings instead of being recomputed: a crash late in a run of
     #: hours loses nothing.  Whoever sets it answers for the code being the same.
@@ -531,6 +534,11 @@ class Settings:
                 (self.check_tol, self.space_check_order)]
         todo += [(tol, order) for tol in sorted(self.tolerances) for order in self.orders]
         return list(dict.fromkeys(todo))
+
+
+#: A decade tighter: the curve to tol 1e-6, the reference at 1e-7, its checks at 1e-6 (hours on this
+#: machine: the REFERENCE_TOL comment); ``main(TIGHT)`` from Python.
+TIGHT = Settings(tolerances=TOLERANCES + (1e-6,), reference_tol=1e-7, check_tol=1e-6)
 
 
 def _project_job(args: tuple[float, int, str | None]) -> dict:

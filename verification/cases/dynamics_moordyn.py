@@ -33,15 +33,11 @@ from ..bench import dynamics as bd
 from ..registry import Case, Measurement, register
 
 COMMAND = bd.COMMAND
-#: What the cases run: the curves (orders 4 and 6) to tol 1e-5, the reference at 3e-6 and order 6,
-#: its checks at 1e-5 (orders 6 and 8), two processes, all on the 30 m mesh of the benchmark
-#: (verification.bench.dynamics.MAX_INTERVAL).  The benchmark's own defaults (to 1e-6, reference
-#: 1e-7) took hours on this machine on the statics' mesh: the adaptive step follows the touchdown
-#: ripple (module docstring of verification.bench.dynamics); on the 30 m mesh order 6 took 1673,
-#: 13414 and 46540 steps over the 40 s at tol 1e-4, 1e-5, 3e-6 (the last 287 s of wall time, 152 s
-#: of CPU here, under load), order 8 7280 at 1e-5.
-CASE_SETTINGS = bd.Settings(tolerances=(1e-2, 1e-3, 1e-4, 1e-5), reference_tol=3e-6, reference_order=6,
-                            check_tol=1e-5, jobs=2)
+#: What the cases run: what ``riser bench dynamics`` runs, the benchmark's defaults -- the curves
+#: (orders 4 and 6) to tol 1e-5, the reference at 3e-6 and order 6, its checks at 1e-5 (orders 6
+#: and 8), two processes, all on the 30 m mesh of the benchmark
+#: (verification.bench.dynamics.MAX_INTERVAL): the records are the benchmark's printed numbers.
+CASE_SETTINGS = bd.Settings()
 #: The 200-segment difference allowed (relative to the reference's amplitude): 2e-3, what is known
 #: to stand between the two at 200 segments, measured on the project's 30 m mesh over the 40 s
 #: (the finding and its commands in verification.bench.dynamics's docstring; MoorDyn by run_peer,
