@@ -265,7 +265,13 @@ class Recorder:
 
     def step(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         """One accepted step: only the envelopes and extremes (the peaks between outputs)."""
-        self._track(t, self._quantities(w, v, t))
+        self.step_quantities(t, w, v)
+
+    def step_quantities(self, t: float, w: np.ndarray, v: np.ndarray) -> dict:
+        """:meth:`step`, returning the step's quantities (for a guard that reads them)."""
+        q = self._quantities(w, v, t)
+        self._track(t, q)
+        return q
 
     # ---------------------------------------------------------------- result
     def recording(self) -> Recording:

@@ -40,7 +40,8 @@ import numpy as np
 from generated.rotation import rotation, rotation_partials
 from solvers import modes as md
 from solvers.collocation import cap_intervals
-from solvers.dynamics import DynamicProblem, DynamicResult, StepDiscretization, TimeBoundaryCondition, integrate
+from solvers.dynamics import (DynamicProblem, DynamicResult, DynamicStatus, StepDiscretization, TimeBoundaryCondition,
+                              integrate)
 
 from .boundary import boundary_conditions
 from .ends import end_conditions
@@ -991,18 +992,54 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     recorder = Recorder(setup.quantities, disc_s, scene.dynamics.curvature_at,
                         np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink, sea=sea,
                         touchdown=touchdown)
+    guard = CableCompressionStop(recorder.step_quantities, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
                            rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
                            output_times=output_times(settings), observer=recorder.output,
-                           step_observer=recorder.step, max_steps=settings.max_steps, progress=progress,
+                           step_observer=guard or recorder.step, max_steps=settings.max_steps, progress=progress,
                            settle=setup.at_rest, error_floor=setup.error_floor, keep_history=keep)
     finally:
         if sink is not None:
             sink.close()
+    if guard is not None and guard.found is not None and result.status == DynamicStatus.STOPPED:
+        result = dataclasses.replace(result, message=guard.message())
     states, history = recorder.kept(len(module.STATES))
     return SceneSimulation(scene, statics, result, module, settings, recorder.recording(), states, history, info,
                            time.perf_counter() - started)
+
+
+class CableCompressionStop:
+    """The step observer of a cable's run (EI = 0): records the step (``record``, the recorder's
+    ``step_quantities``, which returns the step's quantities) and stops the run at the first accepted step
+    with a tension below zero anywhere.
+
+    A cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0):
+    past T = 0 the states are no longer a cable's (measured on a light polyester line going
+    slack under heave: the steps then fell to 1e-8 s before Newton gave up, and the last
+    accepted states carried curvatures of 5e3 .. 5e5 1/m, printed as the run's extremes).
+    Stopped at the first compressed step, the run keeps what is a cable's and says where and
+    when it went slack.
+    """
+
+    def __init__(self, record: Callable[[float, np.ndarray, np.ndarray], dict], s: np.ndarray):
+        self._record, self._s = record, np.asarray(s, dtype=float)
+        #: (t (s), T (N), s (m)) of the first compressed step, or None.
+        self.found: tuple[float, float, float] | None = None
+
+    def __call__(self, t: float, w: np.ndarray, v: np.ndarray) -> bool:
+        T = np.asarray(self._record(t, w, v)["T"], dtype=float)
+        j = int(np.argmin(T))
+        if T[j] < 0.0 and self.found is None:
+            self.found = (float(t), float(T[j]), float(self._s[j]))
+        return self.found is not None
+
+    def message(self) -> str:
+        """Why the run stopped (one line)."""
+        t, T, s = self.found
+        return (f"stopped at t = {t:.6g} s: the cable went into compression (T = {T:.4g} N at s = {s:.2f} m); a "
+                f"cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0): give it "
+                f"bending stiffness (EI > 0) to follow it through")
 
 
 def _file_attributes(scene: Scene, info: dict) -> dict:

@@ -208,3 +208,76 @@ def test_a_vertical_planar_rod_is_a_3d_static_state():
     assert statics.result.success
     state = out_of_plane_statics(statics)
     assert state.from_planar and "z" in state.module.STATE_INDEX
+
+
+#: A light polyester mooring line (submerged weight 127 N/m), its fairlead surging 3 m at 12 s and
+#: heaving 1.5 m at 9 s: the dynamic tension (MoorDyn and the project agree on it under the surge
+#: alone, 147 .. 206 kN at the top) takes the line slack within 5 s (measured: the first compressed
+#: step at t = 4.95 s, at s = 1178 m, the anchor's static 52 kN then down to 6.4 kN).
+SLACKENING_LINE = """
+[riser]
+name = "polyester_line"
+[[segments]]
+length = 1900.0
+EA = 2.0e8
+EI = 0.0
+outer_diameter = 0.2
+mass_per_length = 45.0
+C_Dn = 1.2
+C_Dt = 0.01
+C_a = 1.0
+[environment]
+water_depth = 1000.0
+[environment.seabed]
+stiffness = 1.0e6
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 1350.0
+y = 980.0
+z = 0.0
+[dynamics]
+duration = 7.0
+output_interval = 0.1
+[dynamics.top_motion]
+ramp = 10.0
+[[dynamics.top_motion.harmonics]]
+dof = "surge"
+amplitude = 3.0
+period = 12.0
+[[dynamics.top_motion.harmonics]]
+dof = "heave"
+amplitude = 1.5
+period = 9.0
+"""
+
+
+def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():
+    """A cable (EI = 0) that goes slack: the run stops at the first accepted step with T < 0 (its
+    equations divide by T), says when and where, and keeps a cable's states (it used to go on to
+    1e-8 s steps, the last states' curvatures 5e3 .. 5e5 1/m, printed as the run's extremes)."""
+    sim = simulate_scene(analysis.parse_scene(SLACKENING_LINE, "polyester_line.toml"))
+    assert not sim.success and sim.result.status == simulation.DynamicStatus.STOPPED, sim.message
+    assert "the cable went into compression" in sim.message and "\n" not in sim.message, sim.message
+    low = sim.record.extremes["min_T"]
+    assert low["value"] < 0.0 and f"t = {sim.result.t_reached:.6g} s" in sim.message
+    assert low["t_s"] == pytest.approx(sim.result.t_reached)   # the compressed step is the last
+    # 1e3 1/m: a cable's curvature is its normal load over T and grows as T -> 0 at the slack
+    # point (measured 0.33 1/m here, 9.7 1/m on a line slackening at its anchor); the states past
+    # such a stop reached 5e3 .. 5e5
+    assert sim.record.extremes["max_curvature"]["value"] < 1e3
+
+
+def test_the_compression_stop_records_every_step_and_stops_only_below_zero():
+    seen = []
+
+    def record(t, w, v):
+        seen.append(t)
+        return {"T": np.array([5.0, 1e-9, 3.0]) if t < 2 else np.array([5.0, -2.0, 3.0])}
+
+    guard = simulation.CableCompressionStop(record, np.array([0.0, 10.0, 20.0]))
+    assert [guard(t, None, None) for t in (0.0, 1.0, 2.0, 3.0)] == [False, False, True, True]
+    assert seen == [0.0, 1.0, 2.0, 3.0] and guard.found == (2.0, -2.0, 10.0)
+    assert "T = -2 N at s = 10.00 m" in guard.message()

@@ -273,7 +273,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
               adaptive: bool = True, dt_min: float | None = None, dt_max: float | None = None,
               output_times: Sequence[float] | None = None,
               observer: Callable[[float, np.ndarray, np.ndarray], bool | None] | None = None,
-              step_observer: Callable[[float, np.ndarray, np.ndarray], None] | None = None,
+              step_observer: Callable[[float, np.ndarray, np.ndarray], bool | None] | None = None,
               settle: bool | Sequence[TimeBoundaryCondition] = False, error_floor: np.ndarray | None = None,
               newton_tol: float | None = None, keep_history: bool = True,
               max_steps: int = 1_000_000, progress: Callable[[float, int, int], None] | None = None
@@ -312,8 +312,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     observer : callable (t, w (N, P), v (N, P)) -> bool or None, optional
         Receives every output (states and rates) instead of the result storing it; returning
         True stops the run.
-    step_observer : callable (t, w (N, P), v (N, P)), optional
-        Receives every accepted step (for extremes between output times).
+    step_observer : callable (t, w (N, P), v (N, P)) -> bool or None, optional
+        Receives every accepted step (for extremes between output times); returning True stops
+        the run after that step (a state the model cannot follow: a cable in compression).
     settle : bool or sequence of TimeBoundaryCondition
         First solve the equations at t0 for w with the rates held at v0 (II.16 on this
         mesh): the static state interpolated from another discretisation becomes an exact
@@ -453,7 +454,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         if outputs is None:
             emit(t, w_n, v_n)
         if step_observer is not None:
-            step_observer(t, w_n, v_n)
+            stop_requested = bool(step_observer(t, w_n, v_n)) or stop_requested
         if progress is not None:
             progress(t, steps, rejected)
         if adaptive and error is not None:
