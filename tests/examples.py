@@ -59,3 +59,13 @@ orientation = "pinned"
 torsion = "free"
 {top_extra}
 """
+
+
+def top_motion(duration: float, output_interval: float, ramp: float, *harmonics: tuple[str, float, float]) -> str:
+    """A [dynamics] table (TOML text) moving the top by ``harmonics`` (dof, amplitude, period), ramped."""
+    text = (f"\n[dynamics]\nduration = {duration!r}\noutput_interval = {output_interval!r}\n"
+            f"[dynamics.top_motion]\nramp = {ramp!r}\n")
+    for dof, amplitude, period in harmonics:
+        text += (f"[[dynamics.top_motion.harmonics]]\ndof = \"{dof}\"\namplitude = {amplitude!r}\n"
+                 f"period = {period!r}\n")
+    return text

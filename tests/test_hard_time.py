@@ -10,6 +10,8 @@ from analysis import simulation
 from analysis.simulation import output_times, simulate_scene, simulation_settings
 from verification.records import ROOT
 
+from examples import top_motion
+
 SCENE = ROOT / "scenes" / "steel_catenary_riser_vessel_motion.toml"
 #: Simulated times of the short and the long run (s): 50 and 200 output times at the scene's 0.1 s.
 SHORT, LONG = 5.0, 20.0
@@ -238,20 +240,7 @@ z = 0.0
 x = 1350.0
 y = 980.0
 z = 0.0
-[dynamics]
-duration = 7.0
-output_interval = 0.1
-[dynamics.top_motion]
-ramp = 10.0
-[[dynamics.top_motion.harmonics]]
-dof = "surge"
-amplitude = 3.0
-period = 12.0
-[[dynamics.top_motion.harmonics]]
-dof = "heave"
-amplitude = 1.5
-period = 9.0
-"""
+""" + top_motion(7.0, 0.1, 10.0, ("surge", 3.0, 12.0), ("heave", 1.5, 9.0))
 
 
 def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():
