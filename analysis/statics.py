@@ -256,13 +256,15 @@ def _start_lambda(sp: SceneProblem) -> float:
     return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, MIN_LAMBDA, 1.0))
 
 
-def _follow(sp: SceneProblem, names, lam: float, label: str, tol: float, opts: dict, report) -> HomotopyResult:
+def _follow(sp: SceneProblem, names, lam: float, label: str, tol: float, opts: dict, report,
+            step_tol: float = CONTINUATION_TOL) -> HomotopyResult:
     """The factor homotopy in the parameters ``names`` from ``lam``, each step's first guess the
-    scene's estimate with Q and Omega of *that* problem (:func:`analysis.initial_states.state_guess`)."""
+    scene's estimate with Q and Omega of *that* problem (:func:`analysis.initial_states.state_guess`),
+    the intermediate steps solved to ``step_tol``."""
     return factor_homotopy(
         lambda x: scaled_params_problem(sp.problem, names, x),
         lambda problem: state_guess(sp.scene, problem, sp.estimate),
-        lam, tol, CONTINUATION_TOL, opts,
+        lam, tol, step_tol, opts,
         lambda x, result: report("continuation", {"lambda": x, "status": result.status, "parameter": label}))
 
 
@@ -293,5 +295,13 @@ def continue_in_seabed(sp: SceneProblem, tol: float, opts: dict, report) -> Homo
     0.1 mm) Newton from the catenary guess jumps the touchdown across the grid
     and the line search fails, while on a soft seabed the contact zone is wide
     and Newton converges; each stiffer step then moves the touchdown a little.
+
+    Every step is solved to the scene's ``tol``, not CONTINUATION_TOL: the contact's boundary layer
+    at the touchdown, sqrt(T / k) long (7 cm for 50 kN on 1e7 N/m^2), is resolved by the mesh only at
+    the scene's tolerance, and the next, stiffer step starts from that mesh.  Measured on a light
+    polyester line (127 N/m submerged) in a sheared current, 50 scenes over k = 1e5 .. 1e7 N/m^2,
+    surface current 0.2 .. 1 m/s and two hang-offs: with the steps at 1e-4, 6 failed (the line
+    search, at scaled residuals down to 4e-6, the mesh's touchdown a step too coarse); at the
+    scene's 1e-6, none (10.5 s against 6.1 s for the 50).
     """
-    return _follow(sp, ("k_seabed",), SEABED_START, "k_seabed", tol, opts, report)
+    return _follow(sp, ("k_seabed",), SEABED_START, "k_seabed", tol, opts, report, step_tol=tol)

@@ -69,3 +69,33 @@ def top_motion(duration: float, output_interval: float, ramp: float, *harmonics:
         text += (f"[[dynamics.top_motion.harmonics]]\ndof = \"{dof}\"\namplitude = {amplitude!r}\n"
                  f"period = {period!r}\n")
     return text
+
+
+#: A light polyester mooring line (submerged weight 127 N/m) from an anchor on the seabed to a
+#: fairlead 20 m under the surface: the seabed's stiffness ``k`` (N/m^2), the fairlead's ``top_x``
+#: (m), and ``extra`` TOML text (an [environment.current], a [dynamics] table).
+POLYESTER_LINE = """
+[riser]
+name = "polyester_line"
+[[segments]]
+length = 1900.0
+EA = 2.0e8
+EI = 0.0
+outer_diameter = 0.2
+mass_per_length = 45.0
+C_Dn = 1.2
+C_Dt = 0.01
+C_a = 1.0
+[environment]
+water_depth = 1000.0
+[environment.seabed]
+stiffness = {k!r}
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = {top_x!r}
+y = 980.0
+z = 0.0
+{extra}"""

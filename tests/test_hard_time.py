@@ -10,7 +10,7 @@ from analysis import simulation
 from analysis.simulation import output_times, simulate_scene, simulation_settings
 from verification.records import ROOT
 
-from examples import top_motion
+from examples import POLYESTER_LINE, top_motion
 
 SCENE = ROOT / "scenes" / "steel_catenary_riser_vessel_motion.toml"
 #: Simulated times of the short and the long run (s): 50 and 200 output times at the scene's 0.1 s.
@@ -216,31 +216,8 @@ def test_a_vertical_planar_rod_is_a_3d_static_state():
 #: heaving 1.5 m at 9 s: the dynamic tension (MoorDyn and the project agree on it under the surge
 #: alone, 147 .. 206 kN at the top) takes the line slack within 5 s (measured: the first compressed
 #: step at t = 4.95 s, at s = 1178 m, the anchor's static 52 kN then down to 6.4 kN).
-SLACKENING_LINE = """
-[riser]
-name = "polyester_line"
-[[segments]]
-length = 1900.0
-EA = 2.0e8
-EI = 0.0
-outer_diameter = 0.2
-mass_per_length = 45.0
-C_Dn = 1.2
-C_Dt = 0.01
-C_a = 1.0
-[environment]
-water_depth = 1000.0
-[environment.seabed]
-stiffness = 1.0e6
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = 1350.0
-y = 980.0
-z = 0.0
-""" + top_motion(7.0, 0.1, 10.0, ("surge", 3.0, 12.0), ("heave", 1.5, 9.0))
+SLACKENING_LINE = POLYESTER_LINE.format(k=1.0e6, top_x=1350.0, extra=top_motion(
+    7.0, 0.1, 10.0, ("surge", 3.0, 12.0), ("heave", 1.5, 9.0)))
 
 
 def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():

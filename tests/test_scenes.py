@@ -710,6 +710,21 @@ def test_cli_solver_failure_exits_1_with_status_message_and_residual(tmp_path):
     assert "FAILED (status" in out and "residual" in out
 
 
+@pytest.mark.parametrize("k, top_x, surface_current", [(1e7, 1250.0, 0.2), (1e7, 1250.0, 1.0), (1e7, 1350.0, 0.6)])
+def test_a_light_line_in_current_on_a_stiff_seabed_solves_by_the_seabed_continuation(k, top_x, surface_current):
+    """A polyester line in a sheared current on a stiff seabed: Newton from the catenary guess fails
+    at the touchdown, and with the continuation's steps at 1e-4 the last step to the full stiffness
+    failed too (these three among 5 of 12 such scenes), its mesh not resolving the contact's
+    boundary layer sqrt(T / k) (7 cm); with the steps at the scene's tolerance each solves."""
+    from analysis import parse_scene, solve_scene
+    from examples import POLYESTER_LINE
+
+    current = f"[environment.current]\nprofile = [[0.0, {surface_current!r}], [1000.0, {0.4 * surface_current!r}]]\n"
+    solution = solve_scene(parse_scene(POLYESTER_LINE.format(k=k, top_x=top_x, extra=current), "line.toml"))
+    assert solution.result.success, solution.result.message
+    assert solution.summary["seabed_continuation"][-1] == 1.0
+
+
 def test_a_stiff_seabed_is_reached_by_continuation_in_its_stiffness(tmp_path):
     """The SCR on a seabed 300 times stiffer (k = 3e7 N/m^2, penetration 0.2 mm): Newton from the
     catenary guess failed ('the line search failed at iteration 6'); following k up from 1e-3 k solves
