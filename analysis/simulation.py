@@ -1017,7 +1017,7 @@ class CableCompressionStop:
     A cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0):
     past T = 0 the states are no longer a cable's (measured on a light polyester line going
     slack under heave: the steps then fell to 1e-8 s before Newton gave up, and the last
-    accepted states carried curvatures of 5e3 .. 5e5 1/m, printed as the run's extremes).
+    accepted states carried curvatures of 2.7e3 .. 4.7e5 1/m, printed as the run's extremes).
     Stopped at the first compressed step, the run keeps what is a cable's and says where and
     when it went slack.
     """

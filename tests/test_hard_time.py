@@ -223,7 +223,7 @@ SLACKENING_LINE = POLYESTER_LINE.format(k=1.0e6, top_x=1350.0, extra=top_motion(
 def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():
     """A cable (EI = 0) that goes slack: the run stops at the first accepted step with T < 0 (its
     equations divide by T), says when and where, and keeps a cable's states (it used to go on to
-    1e-8 s steps, the last states' curvatures 5e3 .. 5e5 1/m, printed as the run's extremes)."""
+    1e-8 s steps, the last states' curvatures 2.7e3 .. 4.7e5 1/m, printed as the run's extremes)."""
     sim = simulate_scene(analysis.parse_scene(SLACKENING_LINE, "polyester_line.toml"))
     assert not sim.success and sim.result.status == simulation.DynamicStatus.STOPPED, sim.message
     assert "the cable went into compression" in sim.message and "\n" not in sim.message, sim.message
@@ -232,7 +232,7 @@ def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():
     assert low["t_s"] == pytest.approx(sim.result.t_reached)   # the compressed step is the last
     # 1e3 1/m: a cable's curvature is its normal load over T and grows as T -> 0 at the slack
     # point (measured 0.33 1/m here, 9.7 1/m on a line slackening at its anchor); the states past
-    # such a stop reached 5e3 .. 5e5
+    # such a stop reached 2.7e3 .. 4.7e5
     assert sim.record.extremes["max_curvature"]["value"] < 1e3
 
 
