@@ -74,6 +74,11 @@ DEFAULT_OUTPUTS = 500
 #: (verification.bench.dynamics); L / 50 = 36 m lies between, the resolution of a lumped-mass line
 #: of 50 segments.
 DEFAULT_MAX_INTERVAL_FRACTION = 1.0 / 50.0
+#: The default first step is at most this fraction of the scene's shortest time scale: at
+#: omega dt = 2 pi / 100 the scheme's local error c (omega dt)^3 (c = 0.08 .. 0.33 for rho_inf
+#: 1 .. 0, schemes.error_constant) is 2e-5 .. 8e-5 of the motion's amplitude, below the default
+#: tol 1e-4.
+FIRST_STEP_FRACTION = 1.0 / 100.0
 #: Default simulated time when neither the scene nor the command line gives one and no end moves (s).
 DEFAULT_DURATION = 60.0
 #: Periods of the slowest motion simulated by default.
@@ -125,10 +130,39 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     if not (math.isfinite(duration) and duration > 0.0):
         raise SceneError(f"{scene.path}: --duration: expected a positive number of seconds, got {duration!r}")
     interval = spec.output_interval or duration / DEFAULT_OUTPUTS
-    dt = spec.dt or interval / 4.0
+    dt = spec.dt or default_first_step(scene, interval)
     longest = spec.max_interval if spec.max_interval is not None else DEFAULT_MAX_INTERVAL_FRACTION * scene.length
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
                               spec.max_steps, float(longest))
+
+
+def shortest_time_scale(scene: Scene) -> float | None:
+    """The scene's shortest time scale (s): its end motions' shortest harmonic period and their
+    ramps, the regular wave's T or the sea's T_p and the waves' ramp; None when nothing moves."""
+    scales = []
+    for which in ("top", "bottom"):
+        spec = motion_spec(scene, which)
+        if spec is not None:
+            scales += [h.period for h in spec.harmonics if h.amplitude > 0.0]
+            scales += [spec.ramp] if spec.ramp else []
+    waves = scene.environment.waves
+    if waves is not None:
+        scales.append(waves.period if waves.kind == "regular" else waves.Tp)
+        scales += [waves.ramp] if waves.ramp else []
+    return min(scales) if scales else None
+
+
+def default_first_step(scene: Scene, output_interval: float) -> float:
+    """The first time step when the scene gives no ``dt`` (s): a quarter of the output interval, at
+    most FIRST_STEP_FRACTION of the scene's shortest time scale (:func:`shortest_time_scale`).
+
+    The first step has no error estimate (the integrator's reads the rate before the step's), so
+    it is taken as given: a long output interval made it long (an output every 100 s of a 20 s
+    run: a first step of 10 s on a riser surging at 12 s, whose top then drifted 16.8 m).
+    """
+    dt = output_interval / 4.0
+    scale = shortest_time_scale(scene)
+    return dt if scale is None else min(dt, FIRST_STEP_FRACTION * scale)
 
 
 # --------------------------------------------------------------------------- loads

@@ -103,25 +103,6 @@ def test_the_adaptive_step_meets_a_tighter_tolerance_with_a_smaller_error():
     assert runs[1e-5][1] < runs[1e-3][1] / 10, runs
 
 
-def test_a_first_step_far_too_long_is_tested_and_shortened():
-    """The first step has no earlier rate for the three-rate estimate: it is checked by step
-    doubling, so a first step of the whole run (a third of the motion's period) is rejected and the
-    run ends as close to the exact state as one started with a short step."""
-    def final_error(first):
-        r = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 1.0, v0=lambda s: exact(s, 0.0, "t"), order=4,
-                      tol=1e-4, dt=first)
-        assert r.success, r.message
-        return r, float(np.abs(r.final[0] - exact(r.s, 1.0)).max())
-
-    long_run, long_error = final_error(1.0)
-    _, short_error = final_error(1e-3)
-    assert long_run.rejected >= 1 and long_run.dt_largest < 0.5, (long_run.rejected, long_run.dt_largest)
-    # 3x: both runs meet the same local tolerance from different first steps, so their global
-    # errors differ by the accumulation, not by the first step (measured 0.45 and 0.66; the long
-    # first step accepted untested, as before the doubling, ended 667 off)
-    assert long_error < 3.0 * short_error, (long_error, short_error)
-
-
 def test_outputs_at_requested_times_and_the_observer_can_stop_the_run():
     times = [0.0, 0.25, 0.5]
     r = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 0.5, v0=lambda s: exact(s, 0.0, "t"), order=4, dt=0.01,

@@ -61,10 +61,9 @@ def test_the_moving_top_follows_its_motion(surged):
     x_top = surged.history["x"][:, -1]
     wanted = 1200.0 + np.array([motion.value("surge", t) for t in surged.times])
     # The top's velocity is prescribed (its position follows from it): the drift is the time
-    # integration's error of the position, measured 1.1 mm over 4 s at tol 1e-4 (0.87 mm before the
-    # first step was tested by step doubling, which lets the steps grow a little sooner); 2 mm keeps
-    # it a regression guard, far inside the 0.12 m per step that tol 1e-4 of the 1200 m positions allows.
-    assert np.abs(x_top - wanted).max() < 2e-3
+    # integration's error of the position, far below a millimetre at tol 1e-4 over 4 s (measured
+    # 0.87 mm).
+    assert np.abs(x_top - wanted).max() < 1e-3
     summary = analysis.simulation_summary(surged)
     assert summary["top_position_drift_m"] == pytest.approx(np.abs(x_top - wanted).max())
     T_top = surged.history["T"][:, -1]
@@ -228,15 +227,20 @@ def test_the_piece_above_the_mean_surface_has_no_drag_in_the_dynamics():
 
 
 def test_an_output_interval_longer_than_the_run_gives_the_same_end_state(surged):
-    """The first step is output_interval / 4 by default: here 5 s, longer than the 4 s run.  It is
-    tested like any step and shortened, so the run ends where the fixture's does (before, the
-    first step was accepted untested: a 3-D scene so set drifted 16.8 m off its prescribed top)."""
+    """The default first step, a quarter of the output interval, would here be 5 s, longer than the
+    4 s run; it has no error estimate, so it is capped at a hundredth of the scene's shortest time
+    scale (the 4 s ramp: 0.04 s) and the run ends where the fixture's does (before, a 3-D scene so
+    set took a first step of 10 s and its top drifted 16.8 m off its prescribed path)."""
+    from analysis.simulation import default_first_step
+
+    assert default_first_step(surged.scene, 20.0) == pytest.approx(0.04)
+    assert default_first_step(surged.scene, 0.1) == pytest.approx(0.025)   # a quarter: below the cap
     sim = analysis.simulate_scene(_scene(SURGE.format(duration=4.0).replace("output_interval = 0.1",
                                                                              "output_interval = 20.0")))
     assert sim.success, sim.message
     assert list(sim.times) == [0.0, 4.0]
     T_end, T_fixture = sim.history["T"][-1, -1], surged.history["T"][-1, -1]
-    # 1e-4: both runs meet tol 1e-4 from different first steps (measured 4.1e-5 apart)
+    # 1e-4: both runs meet tol 1e-4 from different first steps (measured 6.1e-5 apart)
     assert abs(T_end - T_fixture) < 1e-4 * abs(T_fixture), (T_end, T_fixture)
     assert analysis.simulation_summary(sim)["top_position_drift_m"] < 2e-3
 

@@ -5,8 +5,7 @@ and the scheme's settings.  Output: a :class:`DynamicResult` (status, message,
 success, the states at the output times or what the observer was given, steps,
 rejected steps, wall time).  Every step is one Newton solve of a
 :class:`~.step.StepDiscretization`; the step size follows a local estimate of
-the time error (:func:`time_error`; the first step's by step doubling,
-:func:`_first_step_error`), and a step whose Newton iteration fails is
+the time error (:func:`time_error`), and a step whose Newton iteration fails is
 retried with half the step.  A run that cannot go on stops with the time, the
 residual and the reason, and keeps what it computed.
 """
@@ -230,27 +229,6 @@ def _solve_step(disc: StepDiscretization, scheme: GeneralizedAlpha, t: float, h:
     return outcome, scheme.advance(w_n, v_n, disc.unpack(outcome.U), h), factorization, by_chord
 
 
-def _first_step_error(disc: StepDiscretization, scheme: GeneralizedAlpha, t: float, h: float, w_n: np.ndarray,
-                      v_n: np.ndarray, w_next: np.ndarray, xtol: float) -> tuple[np.ndarray, int]:
-    """The local error (N, P) of the first step, by step doubling, and the Newton iterations it took.
-
-    The three-rate estimate (:func:`time_error`) needs the rate before V_n, which the first step
-    has not; a first step far too long for the motion (a ``dt`` given, or one set by a long output
-    interval) would be accepted as it came and the run go on from a wrong state.  Here the step is
-    taken again as two of h/2: with the local error c h^3 W''' of the second-order scheme, the one
-    step errs by e and the two halves by e/4, so e = 4/3 (W_h - W_{h/2,h/2}).  Two solves, once a
-    run.  A half step whose Newton fails gives an infinite error: the step is retried shorter.
-    """
-    w, v, iterations = w_n, v_n, 0
-    for k in range(2):
-        outcome, advanced, _, _ = _solve_step(disc, scheme, t + 0.5 * k * h, 0.5 * h, w, v, None, None, None, xtol)
-        iterations += outcome.niter
-        if advanced is None:
-            return np.full_like(w_n, np.inf), iterations
-        w, v = advanced
-    return 4.0 / 3.0 * np.abs(w_next - w), iterations
-
-
 def _at_round_off(outcome: NewtonOutcome) -> bool:
     """True when Newton stopped (a failed line search) with the scaled residual at round-off,
     below SETTLE_ROUND_OFF: the equations hold to working precision although the step could not
@@ -300,8 +278,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         magnitude of that state along the riser so far in the run, with the
         statics' floors and at least ``error_floor``.
     dt : float, optional
-        First (or, with ``adaptive=False``, every) step; default (t_end - t0) / 1000.  An adaptive
-        run tests the first step like the others (by step doubling) and shortens it as they are.
+        First (or, with ``adaptive=False``, every) step; default (t_end - t0) / 1000.  The first
+        step has no error estimate (the estimate reads the rate before V_n): it is taken as given,
+        so it must be short beside the motion's time scale.
     adaptive : bool
         Follow the error estimate (False: fixed steps; a failed Newton still halves).
     dt_min, dt_max : float, optional
@@ -421,9 +400,6 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         error = None
         if adaptive:
             est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
-            if est is None:
-                est, half_iterations = _first_step_error(disc, scheme, t, h, w_n, v_n, w_next, xtol)
-                iterations += half_iterations
             if est is not None:
                 scale = group_floor(np.maximum(running_scale, disc.state_scale(disc.pack(w_next))), disc.units)
                 ratio = np.where(disc.differential[:, None], est / scale[:, None], 0.0)
@@ -462,7 +438,9 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             if KEEP_LOW <= factor <= KEEP_HIGH and h == dt:
                 factor = 1.0   # keep the step, and with it kappa and the LU of the chord iterations
             dt = min(max(h * factor, dt_min), dt_max)
-        elif not adaptive:
+        elif adaptive:
+            dt = h          # first step: no estimate yet
+        else:
             dt = min(dt, dt_max)
     if status == DynamicStatus.COMPLETED:
         message = f"reached t = {t:.6g} s in {steps} steps ({rejected} rejected)"
