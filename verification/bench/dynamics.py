@@ -213,8 +213,8 @@ ORDERS = (4, 6)
 #: The reference's spatial refinement is checked against order 8 at CHECK_TOL.
 SPACE_CHECK_ORDER = 8
 #: The reference: a third of the tightest tolerance of the curve, at order 6 (the next the
-#: collocation offers) on the same mesh: on the 30 m mesh order 6 took 12524 and 35670 steps over
-#: the 40 s at tol 1e-5 and 3e-6 (the latter 107 s of wall time), the whole benchmark 216 s on two
+#: collocation offers) on the same mesh: on the 30 m mesh order 6 took 12973 and 36127 steps over
+#: the 40 s at tol 1e-5 and 3e-6 (the latter 103 s of wall time), the whole benchmark 222 s on two
 #: processes (quiet machine; ``riser verify -k dynamics.moordyn.fairlead_tension --force``).  The steps follow the
 #: touchdown ripple (module docstring): a tenth, 1e-6 for the curve and 1e-7 for the reference
 #: (:data:`TIGHT`), took hours on the statics' mesh (order 4: 1401, 6124 and 113174 steps at tol

@@ -209,7 +209,7 @@ def dynamics_measurements(data: dict) -> list[Measurement]:
 
 #: The case's wall-time limit (s): one run_benchmark at CASE_SETTINGS measured 1047 s on the shared
 #: 2-core machine under load on the statics' mesh (and ~28 min with the touchdown ripple of the
-#: earlier ramp), past the runner's default 900 s; on the 30 m mesh 216 s on a quiet machine
+#: earlier ramp), past the runner's default 900 s; on the 30 m mesh 222 s on a quiet machine
 #: (`riser verify -k dynamics.moordyn.fairlead_tension --force --jobs 1`).  The limit keeps the
 #: margin for a loaded machine.
 CASE_TIME_LIMIT = 3600.0
