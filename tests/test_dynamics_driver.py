@@ -113,6 +113,11 @@ def test_outputs_at_requested_times_and_the_observer_can_stop_the_run():
                         dt=0.01, adaptive=False, observer=lambda t, w, v: seen.append(t) or t >= 0.1)
     assert stopped.status == DynamicStatus.STOPPED and not stopped.success
     assert stopped.states is None and 0.1 <= stopped.t_reached < 0.2
+    steps = []
+    by_step = integrate(PROBLEM, MESH, lambda s: exact(s, 0.0), 0.5, v0=lambda s: exact(s, 0.0, "t"), order=4,
+                        dt=0.01, adaptive=False, step_observer=lambda t, w, v: steps.append(t) or len(steps) == 3)
+    assert by_step.status == DynamicStatus.STOPPED and by_step.steps == 3
+    assert by_step.t_reached == pytest.approx(0.03) and len(steps) == 3
 
 
 def test_a_step_that_cannot_converge_stops_with_time_residual_and_reason():
