@@ -29,7 +29,7 @@ from solvers.problem import StaticProblem
 
 from .quantities import profiles, quantities, summary
 from .reader import load_scene
-from .validity import scene_warnings, solution_warnings
+from .validity import failure_warnings, scene_warnings, solution_warnings
 from .scene import Scene
 from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
 from .shape import StateRows
@@ -159,7 +159,8 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     solved = time.perf_counter()
     prof = profiles(sp, result.sol, scene.solver.output.points)
     out = summary(sp, result, prof, refreshes)
-    out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success else [])
+    out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success
+                                               else failure_warnings(sp, result.sol))
     if unsettled:
         out["warnings"].append(f"the shape-dependent loads did not settle in {MAX_REFRESHES} refreshes ("
                                + ", ".join(f"{k} {v:.3g}" for k, v in unsettled.items())

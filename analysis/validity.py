@@ -5,9 +5,10 @@ stretch e in the moment balance), its cable equations hold for a cable in
 tension, its Euler angles are singular at theta = +-pi/2 (II.48, II.50), and
 the scene's data (a current profile) cover only the depths they list.  A
 solution that leaves any of these is still reported, with a warning that names
-the quantity, its value and where.  Two pure functions: :func:`scene_warnings`
-(from the scene alone) and :func:`solution_warnings` (from the continuous
-solution, through :mod:`analysis.quantities`).
+the quantity, its value and where.  Three pure functions: :func:`scene_warnings`
+(from the scene alone), :func:`solution_warnings` (from the continuous
+solution, through :mod:`analysis.quantities`) and :func:`failure_warnings` (why
+a solve that failed may have had no solution to find).
 """
 from __future__ import annotations
 
@@ -16,6 +17,7 @@ import numpy as np
 
 from solvers.collocation import CollocationSolution
 
+from .loads import effective_weight
 from .quantities import extreme, maximise
 from .scene import Scene
 from .setup import SceneProblem
@@ -93,3 +95,32 @@ def _current_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
                 f"{depth:.6g} m (at s = {lowest['s']:.6g} m): the last speed, {cur.speeds[-1]:g} m/s, is held "
                 f"constant below it"]
     return []
+
+
+def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[str]:
+    """Why a failed solve may have had no equilibrium to find, from its last iterate ``sol``.
+
+    A segment that is net buoyant in water (W < 0 in II.8) and that the iterate
+    lifts to the sea surface: its buoyancy B* switches off sharply at y = h_w
+    (II.8), so a stretch floating at the surface is held by no load of this
+    model (dry it sinks, wet it rises) and Newton has nothing to converge to.
+    """
+    env = sp.scene.environment
+    if sol is None or not env.in_water:
+        return []
+    iy = StateRows(sp.module)["y"]
+    out = []
+    for k, seg in enumerate(sp.scene.segments):
+        net = effective_weight(sp.scene, seg, 0.5)
+        if net >= 0.0:
+            continue
+        s = np.linspace(seg.s0, seg.s1, 201)
+        y = np.asarray(sol(s), dtype=float)[iy]
+        if not np.all(np.isfinite(y)) or y.max() < env.h_w:
+            continue
+        out.append(f"segments[{k}] ('{seg.name}') is net buoyant ({-net:.4g} N/m of lift in water) and the "
+                   f"solver's last iterate lifts it to the sea surface (y = {y.max():.6g} m at s = "
+                   f"{s[int(np.argmax(y))]:.6g} m, h_w = {env.h_w:g} m): a stretch floating at the surface has "
+                   f"no equilibrium in this model, whose buoyancy switches off sharply at y = h_w (II.8); less "
+                   f"buoyancy or a lower hang-off keeps it submerged")
+    return out

@@ -129,3 +129,52 @@ def test_the_scene_readme_gives_the_bounds_the_loader_applies():
     units = [c.strip() for c in units_row.strip().strip("|").split("|")][1:]
     largest = [float(c) for c in largest_row.strip().strip("|").split("|")[1:]]
     assert dict(zip(units, largest)) == MAGNITUDE_LIMITS
+
+
+def _lazy_wave(coverage: str) -> str:
+    text = (SCENES / "lazy_wave.toml").read_text(encoding="utf-8")
+    assert "coverage = 0.3 " in text
+    return text.replace("coverage = 0.3 ", f"coverage = {coverage} ")
+
+
+def _solve_failing(tmp_path: Path, text: str) -> tuple[dict, str]:
+    scene = tmp_path / "scene.toml"
+    scene.write_text(text, encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    assert cli.run(["solve", str(scene), "--json", "--out", str(tmp_path / "out")], out, err) == 1, err.getvalue()
+    printed = io.StringIO()
+    assert cli.run(["solve", str(scene), "--no-plot", "--out", str(tmp_path / "out")], printed, io.StringIO()) == 1
+    return json.loads(out.getvalue()), printed.getvalue()
+
+
+def test_a_buoyant_section_floating_up_to_the_surface_is_named_when_the_solve_fails(tmp_path):
+    """The lazy wave's hog reaches the surface at 38 % module coverage (985 m at 37 %, the sea at 1000 m):
+    with the buoyancy switched off sharply at the surface a floating stretch has no equilibrium, and
+    the failure says which segment floated up and why, instead of only that Newton failed."""
+    summary, printed = _solve_failing(tmp_path, _lazy_wave("0.42"))
+    assert not summary["success"]
+    needle = "segments[1] ('buoyancy section') is net buoyant"
+    assert any(needle in w and "to the sea surface" in w for w in summary["warnings"]), summary["warnings"]
+    assert "FAILED" in printed and "WARNING: " + needle in printed
+
+
+@pytest.mark.parametrize("name, buoyant", [("lazy_wave", True), ("steel_catenary_riser", False)])
+def test_the_floating_warning_is_for_net_buoyant_segments_only(name, buoyant):
+    """An iterate lifted 10 m above the sea surface everywhere: the warning names the lazy wave's
+    buoyancy section (net buoyant) and nothing of the steel catenary (every segment heavy in water)."""
+    import numpy as np
+
+    from analysis import load_scene
+    from analysis.setup import build_problem
+    from analysis.validity import failure_warnings
+
+    sp = build_problem(load_scene(SCENES / f"{name}.toml"))
+    iy, n = sp.module.STATE_INDEX["y"], len(sp.module.STATES)
+
+    def lifted(s):
+        w = np.zeros((n, np.size(s)))
+        w[iy] = sp.scene.environment.h_w + 10.0
+        return w
+
+    found = failure_warnings(sp, lifted)
+    assert [("segments[1] ('buoyancy section') is net buoyant" in w) for w in found] == ([True] if buoyant else [])
