@@ -56,6 +56,18 @@ Between steps
   recorded point's estimate is therefore <= tol (the summary gives the largest
   and counts the points above).
 
+The metric
+----------
+The driver measures steps (arclength, the predictor's distance, the tangent's
+turn) in the states scaled by :func:`continuation_scales` and weighted by each
+collocation point's share of the riser (:func:`point_scales`): an L2 norm along
+s, not a mean over the points.  Why: the adapted mesh crowds its points into
+the boundary layers (the touchdown), and with every point weighted alike a
+parameter that moves the touchdown (buoyancy coverage of a lazy wave: ~4 km of
+touchdown travel per unit coverage) had its steps measured by the few metres
+where the touchdown passed; the continuation then crawled (220 steps reached
+coverage 0.32 from 0.3 against 0.36 asked).
+
 One step is one call of the continuation driver with ``max_steps=1``; the step
 size is adapted here as the driver would (x clip(n_opt / iterations, 1/2, 2)).
 
@@ -343,6 +355,23 @@ def continuation_scales(disc, U: np.ndarray, length: float) -> np.ndarray:
     return np.array([max(s, floor.get(u, 0.0)) for s, u in zip(scale, units)])
 
 
+def point_scales(state_scale: np.ndarray, disc) -> np.ndarray:
+    """The scale (n,) of every unknown: its state's scale (N,) over sqrt(q_p / mean q), q_p the share of
+    the riser (m) that point p's quadrature weight covers.
+
+    The driver's metric is mean(dU^2 / scale^2), which these scales make
+    sum_p q_p |dU_p / state_scale|^2 / sum q: the L2 norm along s of the change
+    (module docstring, "The metric").  The Newton test (the largest scaled
+    step) is looser by sqrt(mean q / q_p) in the shortest cells, ~10x at the
+    touchdown of the example scenes: ~1e-8 there, two decades below the
+    default collocation tolerance (1e-6) every point is held to by its error
+    estimate.
+    """
+    q = np.zeros(disc.n_points)
+    np.add.at(q, disc.interval_points, disc.h[:, None] * disc.tableau.b[None, :])
+    return (np.asarray(state_scale, dtype=float)[None, :] * np.sqrt(q.mean() / q)[:, None]).ravel()
+
+
 def relative_residual(system: cont.System, U: np.ndarray, lam: float, scale: np.ndarray) -> float:
     """max_i |F_i| / (|J| max(|U|, scale))_i: the residual relative to the size of each row's terms."""
     F = np.asarray(system.residual(U, lam), dtype=float)
@@ -502,7 +531,7 @@ class _Runner:
         self.system = self.system_holder.system()
         if not hasattr(self, "state_scale"):
             self.state_scale = continuation_scales(disc, U, self.family.scene(lam).length)
-        self.scale = np.tile(self.state_scale, disc.n_points)
+        self.scale = point_scales(self.state_scale, disc)
         self.metric = cont.Metric.make(disc.n, self.scale, self.range)
 
     # -- one point's bookkeeping --------------------------------------------
@@ -586,7 +615,7 @@ class _Runner:
     def _switch_to(self, holder: FrozenSystem, disc):
         self.system_holder = holder
         self.system = holder.system()
-        self.scale = np.tile(self.state_scale, disc.n_points)
+        self.scale = point_scales(self.state_scale, disc)
         self.metric = cont.Metric.make(disc.n, self.scale, self.range)
 
     def _correct_on(self, holder: FrozenSystem, sol, lam):

@@ -229,6 +229,46 @@ def settle_on_seabed(scene: Scene, est: CentrelineEstimate) -> CentrelineEstimat
     return dataclasses.replace(est, y=y, note=est.note + "; grounded part sunk by W/k")
 
 
+def _force_text(scene: Scene) -> str:
+    return f"{max(abs(f) for f in (scene.top.force[0], scene.top.force[2])):.6g} N"
+
+
+def top_from_horizontal_force(scene: Scene) -> np.ndarray | None:
+    """Where a top end held by a horizontal force H (its one free horizontal coordinate) sits on the
+    inextensible catenary of the riser's mean weight w, or None when that is not the scene.
+
+    a = H / w.  With the bottom end on a seabed and the suspended length
+    sqrt(h^2 + 2 a h) (h the top's height above the bottom) at most L, the rest
+    lies on the seabed and the span is L - sqrt(h^2 + 2 a h) + a acosh(1 + h / a);
+    otherwise the catenary through both ends has the span X of
+    2 a sinh(X / 2a) = sqrt(L^2 - h^2).  Why: for such a scene the straight line
+    the estimate falls back to knows nothing of the sag, and Newton from it did
+    not converge (a steel catenary held by 300 kN; a 4500 m mooring cable by 650 kN).
+    """
+    top, bottom = scene.top, scene.bottom
+    free = [i for i in range(3) if top.position[i] is None]
+    if len(free) != 1 or free[0] == 1 or any(p is None for p in bottom.position):
+        return None
+    i = free[0]
+    H, L, env = float(top.force[i]), scene.length, scene.environment
+    w = float(np.mean(along(scene, guess_grid(scene), lambda seg, f: effective_weight(
+        scene, seg, f, submerged=env.in_water))))
+    h = float(top.position[1]) - float(bottom.position[1])
+    other = 2 - i if i != 1 else 0
+    if H <= 0.0 or w <= 0.0 or abs(h) >= L or abs(float(top.position[other]) - float(bottom.position[other])) > 0.0:
+        return None
+    a = H / w
+    grounded = env.seabed_stiffness is not None and env.bottom_height_above_seabed == 0.0 and h > 0.0
+    hanging = math.sqrt(h * h + 2.0 * a * h) if h > 0.0 else math.inf
+    if grounded and hanging <= L:
+        span = L - hanging + a * math.acosh(1.0 + h / a)
+    else:
+        span = 2.0 * a * math.asinh(math.sqrt(L * L - h * h) / (2.0 * a))
+    pos = np.array([float(p) if p is not None else 0.0 for p in top.position])
+    pos[i] = float(bottom.position[i]) + span
+    return pos
+
+
 @functools.lru_cache(maxsize=8)
 def centreline_estimate(scene: Scene) -> CentrelineEstimate:
     """A first shape of the riser: catenary when it sags between fixed ends, else a straight line.
@@ -248,7 +288,13 @@ def centreline_estimate(scene: Scene) -> CentrelineEstimate:
         raise ValueError(f"{scene.path}: solver.initial_guess: \"catenary\" needs both ends fixed and a chord "
                          f"shorter than L = {scene.length:g} m (chord {chord:.6g} m); use \"auto\" or \"straight\"")
     elif not both_fixed:
-        est = _straight(scene, s, "an end position is free")
+        held = top_from_horizontal_force(scene)
+        est = _catenary(scene, s, held) if held is not None else None
+        if est is not None:
+            est = dataclasses.replace(est, note=f"the top's free coordinate where its horizontal force "
+                                                f"{_force_text(scene)} holds the catenary")
+        else:
+            est = _straight(scene, s, "an end position is free")
     elif chord >= (1.0 - TAUT_FRACTION) * scene.length:
         est = _straight(scene, s, f"taut: chord {chord:.6g} m >= (1 - {TAUT_FRACTION:g}) L")
     elif math.hypot(top[0], top[2]) < TAUT_FRACTION * scene.length:

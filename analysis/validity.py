@@ -18,7 +18,7 @@ import numpy as np
 from solvers.collocation import CollocationSolution
 
 from .loads import effective_weight
-from .quantities import extreme, maximise
+from .quantities import extreme, lateral_deflection, maximise, quantities
 from .scene import Scene
 from .setup import SceneProblem
 from .shape import StateRows
@@ -37,6 +37,22 @@ CABLE_COMPRESSION_RTOL = 1e-6
 #: a unit slip in the water depth: a riser hangs from a porch below the surface or a
 #: tensioner a few tens of metres above it.
 ABOVE_SURFACE_WARN_M, ABOVE_SURFACE_WARN_FRACTION = 50.0, 0.1
+#: A riser this far below the seabed (fraction of L) where the model has no seabed goes through it:
+#: ten times the collocation tolerance's share of a position (1e-6 L by default), so that a
+#: bottom end resting on the seabed (y = 0 to round-off) is not taken for it.
+SEABED_BREACH_FRACTION = 1e-5
+#: The rod's compressed stretch is taken to buckle when its largest compression exceeds this
+#: fraction of pi^2 EI / L_c^2 (the Euler load of the stretch pinned at both ends, L_c its
+#: length): the warning says "may" -- a clamped stretch holds up to 4x that, a free one 1/4 --
+#: so that a column loaded beyond its first critical load is not reported as if the straight
+#: shape were the answer (the statics find it, unstable).
+EULER_WARN_FRACTION = 1.0
+#: Samples of T along the riser that delimit the compressed stretch (its length to L / 2000).
+COMPRESSION_SAMPLES = 2001
+#: ... and only a (nearly) straight shape is the suspect: one within this fraction of the compressed
+#: length of its chord.  A buckled (post-critical) shape bows by ~2 k / sqrt(P / EI), several
+#: per cent of the length a few per cent beyond the critical load, and is the stable answer.
+STRAIGHT_FRACTION = 1e-2
 #: The riser must reach this much deeper than a current profile's last point (m) for the
 #: profile to count as extrapolated (its speed is held constant below that point).
 CURRENT_DEPTH_MARGIN = 1.0
@@ -80,7 +96,53 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
             out.append(f"the tangent comes within |cos theta| = {-closest:.2e} of the Euler-angle singularity at "
                        f"s = {s_at:.6g} m (II.48, II.50 divide by cos theta): turn the x-z axes")
     out.extend(_current_warnings(sp, sol))
+    out.extend(_seabed_warnings(sp, sol))
+    if not sp.shape.cable:
+        out.extend(_compression_warnings(sp, sol))
     return out
+
+
+def _seabed_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """The riser below the seabed where the model has no seabed load."""
+    env = sp.scene.environment
+    if not env.in_water or "seabed" in sp.features.loads:
+        return []
+    lowest = extreme(sp, sol, "y", largest=False)
+    depth = env.y_seabed - lowest["y"]
+    if depth <= SEABED_BREACH_FRACTION * sp.scene.length:
+        return []
+    why = ("the scene gives no seabed contact ([environment.seabed])" if env.seabed_stiffness is None else
+           "the seabed contact was left out of the model (its initial shape stayed clear of the seabed)")
+    return [f"the riser passes {depth:.6g} m below the seabed (y = {lowest['y']:.6g} m at s = {lowest['s']:.6g} m, "
+            f"the seabed at y = {env.y_seabed + 0.0:g} m) and {why}: the shape there is not physical"]
+
+
+def _compression_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """A straight rod compressed beyond the Euler load of its compressed stretch (EULER_WARN_FRACTION,
+    STRAIGHT_FRACTION)."""
+    least = extreme(sp, sol, "T", largest=False)
+    if least["value"] >= 0.0:
+        return []
+    s = np.linspace(0.0, sp.scene.length, COMPRESSION_SAMPLES)
+    T = np.asarray(quantities(sp, np.asarray(sol(s), dtype=float), s)["T"], dtype=float)
+    compressed = T < 0.0
+    # the stretch around the least tension: the run of compressed samples holding it
+    k = int(np.argmin(np.abs(s - least["s"])))
+    lo, hi = k, k
+    while lo > 0 and compressed[lo - 1]:
+        lo -= 1
+    while hi < s.size - 1 and compressed[hi + 1]:
+        hi += 1
+    L_c = max(s[hi] - s[lo], sp.scene.length / (COMPRESSION_SAMPLES - 1))
+    seg = next(g for g in sp.scene.segments if g.s0 <= least["s"] <= g.s1)
+    f = (least["s"] - seg.s0) / max(seg.length, 1e-300)
+    EI = min(seg.EI_xi.at(f), seg.EI_eta.at(f))
+    euler = np.pi ** 2 * EI / L_c ** 2
+    if -least["value"] <= EULER_WARN_FRACTION * euler or abs(lateral_deflection(sp, sol)) > STRAIGHT_FRACTION * L_c:
+        return []
+    return [f"the riser is in effective compression over about {L_c:.4g} m (least T = {least['value']:.6g} N at "
+            f"s = {least['s']:.6g} m), beyond that stretch's Euler load pi^2 EI / L_c^2 = {euler:.4g} N: the "
+            f"solved shape, straight, may be unstable (buckling); riser modes finds whether it diverges"]
 
 
 def _current_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:

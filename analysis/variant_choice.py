@@ -72,6 +72,11 @@ def _touches_seabed(scene: Scene) -> tuple[bool, str]:
     if low > env.y_seabed:
         return False, f"the riser cannot reach the seabed (lowest reach y = {low:.4g} m > {env.y_seabed:g} m)"
     est = centreline_estimate(scene)
+    free = [end.which for end in scene.ends if any(p is None for p in end.position)]
+    if free and est.method == "straight line":
+        # a straight line for want of the free end's position knows nothing of the sag
+        return True, (f"the riser can reach the seabed (lowest reach y = {low:.4g} m) and the {free[0]} end's "
+                      f"position is free, so the initial shape (a straight line) cannot tell whether it touches")
     margin = max(SEABED_MARGIN * env.water_depth, MIN_SEABED_MARGIN)
     interior = (est.s > 0.02 * scene.length) & (est.s < 0.98 * scene.length)
     lowest = float(est.y[interior].min()) if interior.any() else float(est.y.min())

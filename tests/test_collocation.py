@@ -20,7 +20,7 @@ from hypothesis import given, settings, strategies as st
 import solvers.collocation as C
 from solvers.collocation import StaticStatus
 from solvers.collocation.estimates import KINK_SAMPLES, KINK_ZOOMS
-from solvers.collocation.mesh import KINK_GRADING, KINK_LEVELS, MAX_SPLIT, REFINE_SAFETY
+from solvers.collocation.mesh import KINK_GRADING, KINK_LEVELS, MAX_SPLIT, REFINE_SAFETY, SLIVER_FRACTION
 from solvers.collocation.scaling import ABSOLUTE_SCALE_FLOOR, SAME_UNIT_FLOOR
 from solvers.catenary import solve_suspended
 from solvers.problem import BoundaryCondition, StaticProblem, fix_state
@@ -667,3 +667,16 @@ def test_adapt_mesh_with_kinks_keeps_joins_and_adds_points_only_inside_refined_i
         assert found[i] and errors[i] > 1.0 and x_all[i] < s < x_all[i] + h_all[i]
         distances = np.r_[0.0, h_all[i] * KINK_GRADING ** np.arange(1, KINK_LEVELS + 1)]   # s* itself too
         assert np.isclose(abs(s - kinks[i]), distances).any()
+
+
+@pytest.mark.parametrize("offset", [6e-14, -6e-14, 1e-4])
+def test_a_kink_located_at_a_mesh_point_adds_no_sliver_interval(offset):
+    """A kink located (to h / 1024) at an existing mesh point is at that point: its graded points
+    still come, but not s* itself as a second point 6e-14 m away (a moving touchdown put one
+    there, and the continuation's meshes then disagreed in their point counts)."""
+    meshes = [np.array([0.0, 1.0, 2.0, 3.0])]
+    errors = np.array([0.0, 50.0, 0.0])
+    kinks = np.array([np.nan, 1.0 + offset, np.nan])
+    (x,) = C.adapt_mesh(meshes, errors, 1.0, 7, kinks=kinks)
+    assert np.min(np.diff(x)) >= SLIVER_FRACTION * 1.0, np.diff(x)
+    assert np.any((x > 1.0) & (x < 1.0 + 0.2))          # the grading towards the kink is there

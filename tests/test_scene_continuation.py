@@ -11,6 +11,7 @@ import json
 import math
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 from analysis import SceneError, format_branch, parse_raw, parse_scene, resolve_key_path, scene_from_raw, \
@@ -424,3 +425,42 @@ def test_a_start_that_does_not_solve_exits_1_and_says_so(tmp_path):
     assert code == 1
     assert "STOPPED: the start did not solve: mesh limit" in out and "scaled residual" in out
     assert json.loads((tmp_path / "out" / "continuation.json").read_text())["n_points"] == 0
+
+
+@pytest.mark.parametrize("method", ["arclength", "natural"])
+def test_a_continuation_that_moves_the_touchdown_takes_the_steps_asked(method):
+    """The lazy wave's module coverage 0.3 -> 0.31 moves its touchdown ~40 m (0.4 m per 1e-4 of
+    coverage) through the graded mesh of its contact boundary layer.  Measured in a mean over the
+    points (most of them in that layer) the branch crawled: ~110 points for the 20 steps asked
+    (arclength; 220 steps reached 0.32 of 0.36).  Weighted by each point's share of the riser it
+    takes about the steps asked; 2x that bounds the step halvings a remesh may cost."""
+    path = SCENES / "lazy_wave.toml"
+    raw = _raw(path)
+    steps = 20
+    branch = sc.run_continuation(scene_from_raw(raw, str(path)),
+                                 sc.Request("segments[1].buoyancy.coverage", 0.31, steps=steps, method=method,
+                                            monitor="touchdown_s_m"))
+    assert branch.success, branch.message
+    assert len(branch.points) <= 2 * steps + 1, len(branch.points)
+    end, start = branch.points[-1].outputs, branch.points[0].outputs
+    direct = _direct(raw, str(path), "segments[1].buoyancy.coverage", 0.31)
+    assert start["touchdown_s_m"] - end["touchdown_s_m"] > 20.0       # the touchdown did move
+    # both are the same scene solved to the collocation tolerance 1e-6 of the state scales
+    assert end["touchdown_s_m"] == pytest.approx(direct["touchdown_s_m"], rel=1e-5)
+    assert end["top_T_N"] == pytest.approx(direct["top_T_N"], rel=1e-5)
+
+
+def test_the_continuation_metric_weights_each_point_by_its_share_of_the_riser():
+    from solvers.collocation import Discretization
+
+    solution = solve_scene(scene_from_raw(_raw(), str(COLUMN)))
+    disc = Discretization(solution.setup.problem, [0.0, 1.0, 4.0, 10.0], order=6)
+    state_scale = np.arange(1.0, disc.n_states + 1.0)
+    scale = sc.point_scales(state_scale, disc).reshape(disc.n_points, disc.n_states)
+    weights = (state_scale[None, :] / scale) ** 2                           # q_p / mean q, every state alike
+    assert np.allclose(weights, weights[:, :1])
+    q = weights[:, 0] * (10.0 / disc.n_points)                                # back to metres
+    assert q.sum() == pytest.approx(10.0)                                     # the cells cover the riser once
+    assert q[0] == pytest.approx(1.0 / 12.0)                                  # Lobatto end weight 1/12 x h = 1 m
+    assert q[1] == pytest.approx(5.0 / 12.0)
+    assert q[3] == pytest.approx(1.0 / 12.0 + 3.0 / 12.0)                    # a node: both intervals' ends

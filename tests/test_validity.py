@@ -178,3 +178,108 @@ def test_the_floating_warning_is_for_net_buoyant_segments_only(name, buoyant):
 
     found = failure_warnings(sp, lifted)
     assert [("segments[1] ('buoyancy section') is net buoyant" in w) for w in found] == ([True] if buoyant else [])
+
+
+#: A 1500 m line between ends 1000 m apart and 500 m up, in 2000 m of water with no seabed given:
+#: its catenary sags 245 m below the bottom end, through the seabed.
+THROUGH_SEABED = """
+[riser]
+name = "through_seabed"
+[[segments]]
+length = 1500.0
+EA = 5.0e8
+EI = 0.0
+outer_diameter = 0.1
+mass_per_length = 20.0
+[environment]
+water_depth = 2000.0
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 1000.0
+y = 500.0
+z = 0.0
+"""
+
+#: A 210 m steel riser held up by 100 kN at its sliding top: its submerged weight puts the lower
+#: half in effective compression (-100 kN at the base), far beyond that stretch's Euler load.
+SAGGING_TENSIONER = """
+[riser]
+name = "low_tension"
+[[segments]]
+length = 210.0
+EA = 3.154e9
+EI = 2.556e7
+outer_diameter = 0.273
+inner_diameter = 0.2349
+mass_per_length = 119.6
+[contents]
+density = 800.0
+[environment]
+water_depth = 200.0
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 0.0
+y = "free"
+z = 0.0
+force = [0.0, 1.0e5, 0.0]
+"""
+
+
+@pytest.mark.parametrize("text, needle", [
+    (THROUGH_SEABED, "the riser passes 244.9"),
+    (SAGGING_TENSIONER, "the riser is in effective compression over about"),
+], ids=["through_the_seabed", "straight_and_compressed_beyond_euler"])
+def test_a_shape_the_statics_cannot_vouch_for_is_a_warning(tmp_path, text, needle):
+    summary = _solve(tmp_path, text)
+    assert summary["success"]
+    assert any(needle in w for w in summary["warnings"]), summary["warnings"]
+
+
+def test_a_buckled_column_has_no_compression_warning(solved_scene):
+    """The Euler column at 1.07 P_cr solves on its buckled (stable) branch: bowed 2.15 m, not straight."""
+    assert not any("compression" in w for w in solved_scene("euler_column").summary["warnings"])
+
+
+def test_a_line_held_by_a_horizontal_force_starts_from_its_catenary_and_keeps_its_seabed(tmp_path):
+    """A 4500 m cable in 3000 m of water, its top's x free and held by H = 650 kN: from the straight
+    line the estimate fell back to, the seabed was left out and Newton failed.  Now the estimate is
+    the catenary of H (analysis.guess.top_from_horizontal_force); on a frictionless seabed the
+    horizontal tension is H all along, so the grounded bottom end carries T = H."""
+    text = """
+[riser]
+name = "held_cable"
+[[segments]]
+length = 4500.0
+EA = 3.381e9
+EI = 0.0
+outer_diameter = 0.273
+inner_diameter = 0.2318
+mass_per_length = 128.2
+[contents]
+density = 800.0
+[environment]
+water_depth = 3000.0
+[environment.seabed]
+stiffness = 1.0e7
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = "free"
+force = [6.5e5, 0.0, 0.0]
+y = 2980.0
+z = 0.0
+"""
+    summary = _solve(tmp_path, text)
+    assert summary["success"], summary["message"]
+    assert summary["initial_guess"] == "touchdown catenary"
+    assert summary["touchdown"] is not None and summary["touchdown"]["s"] > 500.0
+    # the solver's tolerance 1e-6 of the force scale (~3.6 MN): a few N on 650 kN
+    assert summary["ends"]["bottom"]["T_N"] == pytest.approx(6.5e5, rel=1e-5)

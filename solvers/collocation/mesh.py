@@ -28,6 +28,10 @@ MAX_SPLIT = 8
 #: error e (2 / 8^L)^p, for about 2 L extra points instead of a uniform split into
 #: 8^L; KINK_LEVELS = 3 (h / 512) stays above the location accuracy h / 1024.
 KINK_GRADING, KINK_LEVELS = 0.125, 3
+#: A graded point closer than this fraction of its old interval to another point is dropped: the
+#: kinks are located to h / 1024, so a located kink that close to a mesh point is at that point
+#: (kept as a sliver interval it only made the mesh ill-conditioned; one of 6e-14 m was seen).
+SLIVER_FRACTION = 1.0 / 1024.0
 #: Two neighbours are merged when their predicted merged local error is below
 #: this fraction of the threshold (the merged interval then needs no refinement).
 COARSEN_FRACTION = 0.1
@@ -216,13 +220,25 @@ def adapt_mesh(meshes: Sequence[np.ndarray], indicators: np.ndarray, threshold: 
         inserted = x[owner] + h[owner] * rank / pieces[owner]
         if kink is not None:
             graded, graded_at, levels = _graded_points(x, e, p, kink, refine, threshold)
-            inserted = np.concatenate([inserted, graded])
+            # a located kink at a mesh point (to its accuracy) adds no sliver interval
+            inserted = np.concatenate([inserted, _away_from(graded, np.union1d(x[keep], inserted), x)])
             pred[graded_at] = e[graded_at] * (2.0 * KINK_GRADING ** levels) ** p[graded_at]
         out.append(np.union1d(x[keep], inserted))
         predicted.append(pred)
     if return_prediction:
         return out, (np.concatenate(predicted) if predicted else np.empty(0))
     return out
+
+
+def _away_from(new: np.ndarray, points: np.ndarray, old: np.ndarray) -> np.ndarray:
+    """The ``new`` points (g,) that lie at least SLIVER_FRACTION x their old interval (of ``old`` (m + 1,))
+    from every one of ``points`` (q,, sorted)."""
+    if not new.size:
+        return new
+    h_old = np.diff(old)[np.clip(np.searchsorted(old, new, side="right") - 1, 0, old.size - 2)]
+    at = np.clip(np.searchsorted(points, new), 1, points.size - 1)
+    nearest = np.minimum(np.abs(new - points[at - 1]), np.abs(points[at] - new))
+    return new[nearest >= SLIVER_FRACTION * h_old]
 
 
 def _graded_points(x: np.ndarray, e: np.ndarray, p: np.ndarray, kink: np.ndarray, refine: np.ndarray,
