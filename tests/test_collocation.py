@@ -518,8 +518,10 @@ def test_schur_condensation_solves_like_the_qr_condensation(jump3d, monkeypatch)
 
 def test_curvature_floor_is_one_micro_radian_per_riser_length():
     floors = C.absolute_floors(["N", "rad/m", "rad", "m"], 1000.0)
+    # angles floor at one micro-radian too: an all-zero phi (a horizontal straight guess)
+    # scaled by 1e-12 made the scaled Jacobian singular
     assert floors.tolist() == [ABSOLUTE_SCALE_FLOOR, SAME_UNIT_FLOOR / 1000.0,
-                               ABSOLUTE_SCALE_FLOOR, ABSOLUTE_SCALE_FLOOR]
+                               SAME_UNIT_FLOOR, ABSOLUTE_SCALE_FLOOR]
     w = np.zeros((2, 5))
     assert C.state_scales(w, ["N", "rad/m"], length=1000.0)[1] == pytest.approx(1e-9)
 

@@ -656,6 +656,44 @@ def test_euler_column_deflection_is_the_elastica(solved_scene):
     assert float(np.max(np.abs(prof["x"]))) == pytest.approx(deflection, rel=2e-3)
 
 
+def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam():
+    """The Euler column's tube laid horizontal, pinned at both ends 10.001 m apart (a free span).
+
+    Its straight guess has phi = 0 at every point, so phi's state scale fell to the
+    absolute floor 1e-12 rad and Newton stopped at its first iteration with a
+    'singular Jacobian' (the same span tilted by 1 deg solved).  Reference: the
+    pinned-pinned beam under a uniform load q with the axial force N set by the
+    stretch, v = q/(N k^2) (cosh k(x - a/2)/cosh(k a/2) - 1) + q x (a - x)/(2 N),
+    k^2 = N/EI, N = EA (arc length / L - 1), solved for N independently here.
+    """
+    from scipy.optimize import brentq
+    from analysis import solve_scene
+
+    text = _scene_text(**{"[ends.top]\nx = 0.0\ny = \"free\"": "[ends.top]\nx = 10.001\ny = 0.0",
+                          "force = [0.0, -36223.0, 0.0]   # N, 1.05 P_cr downwards\n": "",
+                          "guess_bow = 2.0": "guess_bow = 0.0"})
+    solution = solve_scene(parse_scene(text, "span.toml"))
+    assert solution.result.success, solution.result.message
+    EA, EI, L, a, q = 3.089e8, 3.4953e5, 10.0, 10.001, 11.71 * 9.80665
+    x = np.linspace(0.0, a, 20001)
+
+    def sag(N: float) -> np.ndarray:
+        k = math.sqrt(N / EI)
+        return q / (N * k * k) * (np.cosh(k * (x - a / 2)) / math.cosh(k * a / 2) - 1) + q * x * (a - x) / (2 * N)
+
+    def stretch_miss(N: float) -> float:
+        slope = np.gradient(sag(N), x)
+        return EA * (np.trapezoid(np.sqrt(1 + slope ** 2), x) / L - 1) - N
+
+    N = brentq(stretch_miss, 1e3, 1e6)
+    midspan = float(sag(N)[x.size // 2])
+    # The closed form is the moderate-rotation beam (slopes 0.3 deg: terms of order
+    # slope^2 ~ 3e-5 dropped) on a 20001-point quadrature: 1e-3 is far above both
+    # and far below the 1e-12-rad failure it guards.
+    assert -float(np.min(solution.profiles["y"])) == pytest.approx(midspan, rel=1e-3)
+    assert solution.summary["ends"]["bottom"]["T_N"] == pytest.approx(N, rel=1e-3)
+
+
 def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved_scene):
     from analysis import solve_scene
 

@@ -69,7 +69,12 @@ def absolute_floors(units: Sequence[str], length: float) -> np.ndarray:
     removes (the adaptation then refines until the mesh limit).  A curvature of
     1e-6 rad over the whole length is below anything a riser's statics can
     resolve, and far below the 1/L at which the Euler-angle detection (EULER_SINGULARITY)
-    changed behaviour.  Other units keep ABSOLUTE_SCALE_FLOOR.
+    changed behaviour.  Angles (``rad``) are floored at SAME_UNIT_FLOOR rad for the
+    same reason: on an exactly horizontal straight guess (a pinned span) every angle
+    is zero, and a phi column scaled by 1e-12 made the scaled Jacobian singular at the
+    first Newton iteration; 1e-6 rad is far below any angle the statics resolve, and
+    a group with any angle above it keeps its own magnitude.  Other units keep
+    ABSOLUTE_SCALE_FLOOR.
 
     Parameters
     ----------
@@ -81,7 +86,8 @@ def absolute_floors(units: Sequence[str], length: float) -> np.ndarray:
     -------
     ndarray, shape (N,)
     """
-    return np.array([SAME_UNIT_FLOOR / length if unit == "rad/m" else ABSOLUTE_SCALE_FLOOR for unit in units])
+    floor = {"rad/m": SAME_UNIT_FLOOR / length, "rad": SAME_UNIT_FLOOR}
+    return np.array([floor.get(unit, ABSOLUTE_SCALE_FLOOR) for unit in units])
 
 
 # --------------------------------------------------------------------------- #
