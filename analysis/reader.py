@@ -444,6 +444,7 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
         s0 = seg.s1
     _check_bending(segments, where)
     _check_principal_axes(segments, where)
+    _check_curvature_points(root["dynamics"], s0, where)
     ends = root["ends"]
     bottom = _end(ends["bottom"], "bottom", where)
     top = _end(ends["top"], "top", where)
@@ -647,6 +648,15 @@ def _check_above_seabed(end: EndSpec, env: Environment, where: Where) -> None:
     if env.in_water and y is not None and y < env.y_seabed:
         raise where.error(f"ends.{end.which}.y", f"expected at or above the seabed (y >= {env.y_seabed + 0.0:g} m: the "
                                                  f"origin is the bottom end, y up), got {y:g}")
+
+
+def _check_curvature_points(raw: dict | None, length: float, where: Where) -> None:
+    """Every ``dynamics.curvature_at`` arc length lies on the riser, 0 <= s <= L (m): a point off it
+    would be read at the nearest end, a channel named for a place the riser does not have."""
+    for i, s in enumerate((raw or {}).get("curvature_at") or ()):
+        if not 0.0 <= s <= length:
+            raise where.error(f"dynamics.curvature_at[{i}]", f"expected an arc length in [0, {length:g}] m "
+                                                            f"(s from the bottom end along the riser), got {s:g}")
 
 
 def _check_bending(segments: Sequence[SegmentSpec], where: Where) -> None:
