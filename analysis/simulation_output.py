@@ -72,6 +72,9 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
                    f"s = {near['s_m']:.6g} m, t = {near['t_s']:.4g} s (II.48, II.50 divide by cos theta): turn "
                    f"the x-z axes")
     out += start_jumps(sim)
+    if getattr(sim, "statics", None) is not None:
+        # the run asked for (a run that stopped at the jump is the one that most needs to hear of it)
+        out += series_end_jumps(sim.scene, static_end_positions(sim.statics), sim.settings.duration)
     if rec is not None and "touchdown_s_m" in rec.channels and sim.info.get("touchdown_band_m") is not None:
         left = band_warning(rec.channels["touchdown_s_m"], tuple(sim.info["touchdown_band_m"]))
         if left is not None:
@@ -107,6 +110,40 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
             out.append(f"the {which} end's motion starts with a jump (at t = 0 it has moved the end by {moved:.3g} m "
                        f"and moves it at {speed:.3g} m/s, the riser at rest in its static state): a shock sets off "
                        f"along the riser; give {key} (s) to start it smoothly")
+    return out
+
+
+def series_end_jumps(scene, x0: dict, t_end: float) -> list[str]:
+    """Warnings for a time-series motion that does not cover the run from 0 to ``t_end`` (s).
+
+    Outside its rows a series is held at its first or last row (``analysis.motions``), so where
+    the run passes its last row (or starts before its first) while the series still moves the end,
+    the prescribed velocity v = C X_t (II.29) jumps to (from) zero there: the riser is struck as
+    by an unramped start (steps down to ~1e-9 s, tension peaks set by the step, not by the
+    riser).  ``x0`` maps "bottom"/"top" to the end's static position (3,), m.  The jump is the
+    difference of the one-sided velocities at the row's time (the held side one ulp outside it),
+    judged against 1e-9 of the riser's length per second, as :func:`start_jumps` judges a start."""
+    out = []
+    small = 1e-9 * scene.length
+    for which in ("bottom", "top"):
+        spec = scene.dynamics.motion(which)
+        if spec is None or not spec.series_times:
+            continue
+        motion = end_motion(scene, which)
+        first, last = spec.series_times[0], spec.series_times[-1]
+        # (the row's time, the time one ulp on the held side, words), only where the run passes it
+        edges = [(last, math.nextafter(last, math.inf), "ends"), (first, math.nextafter(first, -math.inf), "starts")]
+        for t, held, words in edges:
+            if (words == "ends" and not last < t_end) or (words == "starts" and not 0.0 < first < t_end):
+                continue
+            jump = float(np.linalg.norm(motion.velocity(t, x0[which]) - motion.velocity(held, x0[which])))
+            if jump > small:
+                out.append(f"dynamics.{which}_motion.time_series {words} at t = {t:g} s, inside the run (0 .. "
+                           f"{t_end:g} s): the motion is held at its {'last' if words == 'ends' else 'first'} "
+                           f"row {'after' if words == 'ends' else 'before'} it, so the {which} end's velocity "
+                           f"jumps by {jump:.3g} m/s there: a shock sets off along the riser (short steps, "
+                           f"spurious peaks of tension); give rows over the whole run, coming to rest at "
+                           f"their ends")
     return out
 
 

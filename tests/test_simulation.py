@@ -283,3 +283,51 @@ def test_the_dynamic_mesh_is_the_statics_one_capped_by_max_interval():
     assert sim.success, sim.message
     T = sim.history["T"]
     assert np.abs(T - T[0]).max() / np.abs(T[0]).max() < 1e-8
+
+
+def test_a_time_series_that_ends_before_the_run_is_a_warning(tmp_path):
+    """Outside its rows a time series is held at its first or last row, so a series that stops
+    while it still moves the end makes the prescribed velocity jump to zero there: the same shock
+    as an unramped start (measured: a 0.01 m / 1 s heave series ending at 1 s on a 140 m riser, run
+    for 1.5 s, took 92470 steps down to 1.5e-9 s and printed top tension peaks of +-12 MN where
+    m c dv = sqrt(EA m) x 0.0628 m/s is 20 kN).  Here a 3 m / 10 s surge series ends at 10 s at
+    its largest rate, 2 pi x 3 / 10 = 1.885 m/s: warned, naming the key, with the time and the
+    jump; a run that ends inside the series is not."""
+    from analysis.simulation_output import series_end_jumps
+
+    t = np.linspace(0.0, 10.0, 201)
+    rows = "\n".join(f"{a:.6f},{3.0 * math.sin(2 * math.pi * a / 10.0):.12f}" for a in t)
+    (tmp_path / "surge.csv").write_text("t,surge\n" + rows + "\n", encoding="utf-8")
+    scene = _scene('\n[dynamics]\n[dynamics.top_motion]\nramp = 2.0\ntime_series = "surge.csv"\n',
+                   str(tmp_path / "s.toml"))
+    x0 = {"bottom": np.zeros(3), "top": np.array([1200.0, 980.0, 0.0])}
+    jumps = series_end_jumps(scene, x0, 12.0)
+    assert len(jumps) == 1 and "dynamics.top_motion.time_series" in jumps[0] and "t = 10 s" in jumps[0]
+    assert "1.88 m/s" in jumps[0] and "\n" not in jumps[0]
+    assert series_end_jumps(scene, x0, 10.0) == [] and series_end_jumps(scene, x0, 6.0) == []
+
+
+def test_a_time_series_that_starts_after_the_run_does_is_a_warning(tmp_path):
+    """Before its first row the series is held too: a series from t = 1 s that moves the end there at
+    3 x 2 pi / 10 = 1.885 m/s makes the velocity jump at 1 s."""
+    from analysis.simulation_output import series_end_jumps
+
+    t = np.linspace(1.0, 11.0, 201)
+    rows = "\n".join(f"{a:.6f},{3.0 * math.sin(2 * math.pi * (a - 1.0) / 10.0):.12f}" for a in t)
+    (tmp_path / "late.csv").write_text("t,surge\n" + rows + "\n", encoding="utf-8")
+    scene = _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "late.csv"\n', str(tmp_path / "s.toml"))
+    x0 = {"bottom": np.zeros(3), "top": np.array([1200.0, 980.0, 0.0])}
+    jumps = series_end_jumps(scene, x0, 5.0)
+    assert len(jumps) == 1 and "starts at t = 1 s" in jumps[0] and "1.88 m/s" in jumps[0]
+    assert series_end_jumps(scene, x0, 0.5) == []
+
+
+def test_curvature_channels_beyond_the_riser_are_refused():
+    """``curvature_at`` names arc lengths along the riser (0 .. L = 1800 m); a point off it was read at
+    the nearest end, a channel named for a place the riser does not have."""
+    for bad in ("[2000.0]", "[-5.0]"):
+        with pytest.raises(SceneError, match=r"dynamics\.curvature_at\[0\]: expected an arc length in "
+                                             r"\[0, 1800\] m") as err:
+            _scene(f"\n[dynamics]\ncurvature_at = {bad}\n")
+        assert "\n" not in str(err.value)
+    assert _scene("\n[dynamics]\ncurvature_at = [0.0, 1800.0]\n").dynamics.curvature_at == (0.0, 1800.0)
