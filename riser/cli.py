@@ -38,8 +38,10 @@ PROG = "riser"
 #: sees it (``riser solve --profile`` counts the start-up from here).
 STARTED = time.perf_counter()
 
-#: Exceptions the library layers raise with a message meant for the user.
-KNOWN_ERRORS = (ValueError, KeyError, FileNotFoundError)
+#: Exceptions the library layers raise with a message meant for the user; OSError for the file
+#: system's refusals too (an --out that is a file, a directory without write permission), which
+#: name the path and the reason.
+KNOWN_ERRORS = (ValueError, KeyError, OSError)
 
 #: Widest note shown in the text table (the full note is in ``--json``).
 NOTE_WIDTH = 60
@@ -77,6 +79,9 @@ def error_message(exc: BaseException) -> str:
     """
     if isinstance(exc, KeyError) and exc.args:
         return one_line(exc.args[0])
+    if isinstance(exc, OSError) and exc.strerror and exc.filename:
+        # "<path>: File exists", not Python's "[Errno 17] File exists: '<path>'"
+        return one_line(f"{exc.filename}: {exc.strerror}")
     return one_line(str(exc)) or type(exc).__name__
 
 

@@ -6,6 +6,7 @@ import json
 import subprocess
 import sys
 import types
+from pathlib import Path
 
 import pytest
 import sympy as sp
@@ -191,3 +192,13 @@ def test_real_ledger_json(capsys):
     recs = json.loads(capsys.readouterr().out)
     assert recs and all(REQUIRED_KEYS <= r.keys() for r in recs)
     assert len({r["eq"] for r in recs}) == len(recs)
+
+
+def test_an_out_directory_that_is_a_file_is_one_line(tmp_path, capsys):
+    """--out naming an existing file: the file system's refusal, one line naming the path, exit 2
+    (it was a FileExistsError traceback from the netCDF writer's mkdir)."""
+    scene = Path(__file__).resolve().parents[1] / "scenes" / "steel_catenary_riser.toml"
+    taken = tmp_path / "taken"
+    taken.write_text("", encoding="utf-8")
+    assert cli.main(["simulate", str(scene), "--duration", "0.01", "--out", str(taken), "--no-plot"]) == 2
+    assert _one_error_line(capsys.readouterr().err) == f"riser: error: {taken}: File exists"
