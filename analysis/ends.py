@@ -126,6 +126,9 @@ def end_conditions(scene: Scene, planar: bool, cable: bool, torsion: bool = True
         if not planar:
             # Without Omega^zeta (isotropic, torque-free) psi is still a state: one end fixes it.
             out.extend(_torsion_conditions(end, torsion))
+        elif end.torsion != "fixed" and end.psi is not None:
+            # psi drops out of the planar model, but the scene still contradicts itself
+            out.append(ConditionSpec(end, "conflict", "psi", "psi_deg given with torsion = \"free\""))
     out.append(ConditionSpec(None, "arc", "s_star", "s*(0) = 0"))
     return out
 

@@ -426,6 +426,7 @@ def summary(sp: SceneProblem, result: StaticResult, prof: Mapping[str, np.ndarra
         "refreshes": int(refreshes),
         "wall_time_s": float(result.wall_time),
         "initial_guess": sp.estimate.method,
+        "cable": bool(sp.shape.cable),
     }
     if prof is None or not result.success:
         return out

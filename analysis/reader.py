@@ -449,6 +449,7 @@ def scene_from_raw(raw: Mapping[str, Any], label: str = "scene.toml") -> Scene:
     bottom = _end(ends["bottom"], "bottom", where)
     top = _end(ends["top"], "top", where)
     _check_above_seabed(top, env, where)
+    _check_ends_apart(bottom, top, s0, where)
     contents = _contents(root["contents"], segments, top.position[1], env, where)
     scene = Scene(path=label, name=_check_name(root["riser"]["name"], where),
                   description=root["riser"]["description"], segments=tuple(segments), contents=contents,
@@ -648,6 +649,17 @@ def _check_above_seabed(end: EndSpec, env: Environment, where: Where) -> None:
     if env.in_water and y is not None and y < env.y_seabed:
         raise where.error(f"ends.{end.which}.y", f"expected at or above the seabed (y >= {env.y_seabed + 0.0:g} m: the "
                                                  f"origin is the bottom end, y up), got {y:g}")
+
+
+def _check_ends_apart(bottom: EndSpec, top: EndSpec, length: float, where: Where) -> None:
+    """Two fixed ends at one point (to 1e-9 L) give the riser no chord: the initial shape has no
+    direction, the solver a singular Jacobian (a loop through one point is not a scene it solves)."""
+    if any(p is None for p in bottom.position + top.position):
+        return
+    gap = math.dist(bottom.position, top.position)
+    if gap <= 1e-9 * length:
+        at = ", ".join(f"{v:g}" for v in top.position)
+        raise where.error("ends.top", f"expected the top end away from the bottom end, got both at ({at}) m")
 
 
 def _check_curvature_points(raw: dict | None, length: float, where: Where) -> None:

@@ -30,12 +30,19 @@ from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, write_spectra
 from .touchdown_zone import band_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
-from .simulation import SceneSimulation, prescribed_end_position, static_end_positions
+from .simulation import FIRST_STEP_FRACTION, SceneSimulation, prescribed_end_position, shortest_time_scale, \
+    static_end_positions
 
 #: A cable whose least tension falls below this fraction of its largest is slack: the curvature
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
 #: integrator needs collapses (measured: a 1800 m line stopped at T = 286 N of 2.8 MN).
 CABLE_SLACK_FRACTION = 1e-3
+#: A given first step (dynamics.dt) longer than this fraction of the scene's shortest time scale is
+#: warned of: it is taken without an error estimate, and at a tenth of a period (omega dt = 0.63) the
+#: second-order step's local error is ~(omega dt)^3 / 12 = 2 % of the motion -- ten times the default
+#: first step's bound (FIRST_STEP_FRACTION).  Measured: dt = 5 s on a 2 s surge, a 2 s run in one step,
+#: top tension 20 % high against the adaptive run.
+GIVEN_STEP_WARN_FRACTION = 10.0 * FIRST_STEP_FRACTION
 
 
 def _range(sim: SceneSimulation, channel: str) -> dict | None:
@@ -72,6 +79,7 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
                    f"s = {near['s_m']:.6g} m, t = {near['t_s']:.4g} s (II.48, II.50 divide by cos theta): turn "
                    f"the x-z axes")
     out += start_jumps(sim)
+    out += given_step_warnings(sim.scene)
     if getattr(sim, "statics", None) is not None:
         # the run asked for (a run that stopped at the jump is the one that most needs to hear of it)
         out += series_end_jumps(sim.scene, static_end_positions(sim.statics), sim.settings.duration)
@@ -86,6 +94,17 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
         if worst > STRAIN_LIMIT:
             out.append(f"strain reaches {worst:.3g} (> {STRAIN_LIMIT:g}, the small-strain model of T = EA e)")
     return out
+
+
+def given_step_warnings(scene) -> list[str]:
+    """A given first step (``dynamics.dt``) long against the scene's shortest time scale
+    (:data:`GIVEN_STEP_WARN_FRACTION`)."""
+    dt, scale = scene.dynamics.dt, shortest_time_scale(scene)
+    if dt is None or scale is None or dt <= GIVEN_STEP_WARN_FRACTION * scale:
+        return []
+    return [f"dynamics.dt = {dt:g} s is {dt / scale:.3g} x the scene's shortest time scale ({scale:g} s, of its "
+            f"motions, ramps and waves): the first step is taken as given, without an error estimate, and one "
+            f"that long does not follow the motion; leave dt out (the default is {FIRST_STEP_FRACTION:g} of it)"]
 
 
 def start_jumps(sim: SceneSimulation) -> list[str]:

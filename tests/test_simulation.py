@@ -331,3 +331,16 @@ def test_curvature_channels_beyond_the_riser_are_refused():
             _scene(f"\n[dynamics]\ncurvature_at = {bad}\n")
         assert "\n" not in str(err.value)
     assert _scene("\n[dynamics]\ncurvature_at = [0.0, 1800.0]\n").dynamics.curvature_at == (0.0, 1800.0)
+
+
+@pytest.mark.parametrize("dt, warned", [(5.0, True), (0.3, False), (None, False)])
+def test_a_given_first_step_long_against_the_motion_is_warned_of(dt, warned):
+    """The SCR surging at 8 s after a 4 s ramp: its shortest time scale is the 4 s ramp, and a given
+    first step over a tenth of it (0.4 s) is taken without an error estimate."""
+    from analysis.simulation_output import given_step_warnings
+
+    extra = SURGE.format(duration=4.0).replace("output_interval = 0.1", "output_interval = 0.1"
+                                               + (f"\ndt = {dt!r}" if dt is not None else ""))
+    found = given_step_warnings(_scene(extra))
+    assert [("dynamics.dt = 5 s is 1.25 x the scene's shortest time scale (4 s" in w) for w in found] \
+        == ([True] if warned else [])
