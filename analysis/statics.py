@@ -127,18 +127,23 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         result = counted(solve_static(sp.problem, sp.guess_function(), tol=tol, **opts))
     continuation: list[float] = []
     seabed_continuation: list[float] = []
+    recovery: list[str] = []      # the continuations tried that failed too, for a failed solve's summary
     if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
         report("continuation", {"reason": result.message})
         followed = continue_in_stiffness(sp, tol, opts, report)
         continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
         if followed.success:
             result = followed.result
+        elif followed.reason:
+            recovery.append(f"following EI up from a cable-like riser: {followed.reason}")
     if result.status in CONTINUATION_STATUSES and _has_seabed(sp.problem):
         report("continuation", {"reason": result.message, "parameter": "k_seabed"})
         followed = continue_in_seabed(sp, tol, opts, report)
         seabed_continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
         if followed.success:
             result = followed.result
+        elif followed.reason:
+            recovery.append(f"following the seabed stiffness up from a soft seabed: {followed.reason}")
     refreshes = 0
     while result.success and refreshes < MAX_REFRESHES:
         new = refresh(sp, result.sol)
@@ -166,6 +171,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
                                + ", ".join(f"{k} {v:.3g}" for k, v in unsettled.items())
                                + "): the solution is that of loads one refresh old")
     out["stiffness_continuation"] = [float(v) for v in continuation]
+    out["recovery_failed"] = [] if result.success else recovery
     out["seabed_continuation"] = [float(v) for v in seabed_continuation]
     # Over every solve (refreshes, continuation steps), not only the last one.
     out["newton_iterations"] = newton_total

@@ -39,6 +39,7 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     if not d["success"]:
         lines.append(f"FAILED (status {d['status']}): {d['message']}")
         lines.append(f"  {stats}")
+        lines += [f"  also tried, and failed: {how}" for how in d.get("recovery_failed", ())]
         return "\n".join(lines + _warning_lines(d)) + "\n"
     lines.append(f"solved: {d['message']}")
     extra = f", {d['refreshes']} refresh(es) of the shape-dependent loads" if d["refreshes"] else ""

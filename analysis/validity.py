@@ -13,6 +13,8 @@ a solve that failed may have had no solution to find).
 from __future__ import annotations
 
 
+import math
+
 import numpy as np
 
 from solvers.collocation import CollocationSolution
@@ -166,12 +168,16 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
     lifts to the sea surface: its buoyancy B* switches off sharply at y = h_w
     (II.8), so a stretch floating at the surface is held by no load of this
     model (dry it sinks, wet it rises) and Newton has nothing to converge to.
+    And a riser too long to lie on the seabed and hang from its top without
+    folding (:func:`_folding_warnings`).
     """
     env = sp.scene.environment
-    if sol is None or not env.in_water:
+    if not env.in_water:
         return []
+    out = _folding_warnings(sp.scene)
+    if sol is None:
+        return out
     iy = StateRows(sp.module)["y"]
-    out = []
     for k, seg in enumerate(sp.scene.segments):
         net = effective_weight(sp.scene, seg, 0.5)
         if net >= 0.0:
@@ -186,3 +192,21 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
                    f"no equilibrium in this model, whose buoyancy switches off sharply at y = h_w (II.8); less "
                    f"buoyancy or a lower hang-off keeps it submerged")
     return out
+
+
+def _folding_warnings(scene: Scene) -> list[str]:
+    """A riser from the seabed longer than its ends' horizontal distance plus the top's height above
+    the seabed: even lying straight on the seabed and then hanging straight down (the longest shape
+    in tension, H -> 0) it cannot take up its length; the rest must fold on the seabed, in compression."""
+    env, bottom, top = scene.environment, scene.bottom, scene.top
+    if env.seabed_stiffness is None or env.bottom_height_above_seabed != 0.0 \
+            or any(p is None for p in bottom.position + top.position):
+        return []
+    reach = math.hypot(top.position[0] - bottom.position[0], top.position[2] - bottom.position[2]) \
+        + (top.position[1] - env.y_seabed)
+    if scene.length <= reach:
+        return []
+    return [f"the riser (L = {scene.length:g} m) is longer than its ends' horizontal distance plus the top's "
+            f"height above the seabed ({reach:.6g} m): lying on the seabed and hanging straight down it still "
+            f"has {scene.length - reach:.6g} m to fold on the seabed, in compression, which has no equilibrium "
+            f"this solver finds; move the ends apart or shorten the riser"]

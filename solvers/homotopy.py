@@ -44,11 +44,14 @@ class HomotopyResult:
         The lambdas solved, in order.
     newton_iterations : int
         Over every step, failed ones included.
+    reason : str
+        Why the path could not be followed ("" when it was, or when there was nothing to follow).
     """
 
     result: StaticResult | None
     lambdas: list
     newton_iterations: int
+    reason: str = ""
 
     @property
     def success(self) -> bool:
@@ -120,9 +123,11 @@ def factor_homotopy(problem_at: Callable[[float], StaticProblem], first_guess: C
         if last is None:  # not even the first step: start further from the target
             lam /= FACTOR ** 2
             if lam < MIN_LAMBDA:
-                return HomotopyResult(None, done, newton)
+                return HomotopyResult(None, done, newton, f"no start solved down to lambda = {lam * FACTOR ** 2:.3g} "
+                                                          f"({result.message})")
             continue
         factor = math.sqrt(factor)
         if factor < MIN_FACTOR:
-            return HomotopyResult(None, done, newton)
+            return HomotopyResult(None, done, newton, f"stuck at lambda = {last:.3g}: the step to {lam:.3g} did not "
+                                                      f"solve ({result.message})")
         lam = min(1.0, last * factor)

@@ -156,6 +156,10 @@ def test_a_buoyant_section_floating_up_to_the_surface_is_named_when_the_solve_fa
     needle = "segments[1] ('buoyancy section') is net buoyant"
     assert any(needle in w and "to the sea surface" in w for w in summary["warnings"]), summary["warnings"]
     assert "FAILED" in printed and "WARNING: " + needle in printed
+    # the seabed continuation was tried too, and the summary says how it ended
+    assert [w.split(":")[0] for w in summary["recovery_failed"]] == ["following the seabed stiffness up from a "
+                                                                     "soft seabed"]
+    assert "also tried, and failed: following the seabed stiffness up" in printed
 
 
 @pytest.mark.parametrize("name, buoyant", [("lazy_wave", True), ("steel_catenary_riser", False)])
@@ -283,3 +287,16 @@ z = 0.0
     assert summary["touchdown"] is not None and summary["touchdown"]["s"] > 500.0
     # the solver's tolerance 1e-6 of the force scale (~3.6 MN): a few N on 650 kN
     assert summary["ends"]["bottom"]["T_N"] == pytest.approx(6.5e5, rel=1e-5)
+
+
+@pytest.mark.parametrize("x, folds", [(600.0, True), (900.0, False)])
+def test_a_riser_too_long_to_lie_and_hang_is_said_to_fold(x, folds):
+    """The 1800 m SCR with its hang-off 980 m up: at 600 m from the anchor it could lie 600 m on the
+    seabed and hang 980 m, 220 m short of its length; at 900 m it hangs as a catenary."""
+    from analysis import parse_scene
+    from analysis.setup import build_problem
+    from analysis.validity import failure_warnings
+
+    sp = build_problem(parse_scene(_scr(**{"x = 1200.0": f"x = {x!r}"}), "scr.toml"))
+    found = [w for w in failure_warnings(sp, None) if "to fold on the seabed" in w]
+    assert [("has 220 m to fold" in w) for w in found] == ([True] if folds else [])
