@@ -7,7 +7,8 @@
 3. when Newton fails from the guess, a factor homotopy
    (:func:`solvers.homotopy.factor_homotopy`) in the bending stiffness
    (:func:`continue_in_stiffness`), then in the seabed stiffness
-   (:func:`continue_in_seabed`);
+   (:func:`continue_in_seabed`), then in the distributed loads
+   (:func:`continue_in_loads`); a failure keeps what each tried;
 4. the current and the sea-surface join re-evaluated at the solution's
    elevations (:func:`analysis.setup.refresh`) and the problem solved again
    from the last solution, until they stop changing -- a fixed-point iteration
@@ -144,6 +145,15 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
             result = followed.result
         elif followed.reason:
             recovery.append(f"following the seabed stiffness up from a soft seabed: {followed.reason}")
+    load_continuation: list[float] = []
+    if result.status in CONTINUATION_STATUSES and _load_names(sp.module):
+        report("continuation", {"reason": result.message, "parameter": "loads"})
+        followed = continue_in_loads(sp, tol, opts, report)
+        load_continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
+        if followed.success:
+            result = followed.result
+        elif followed.reason:
+            recovery.append(f"following the distributed loads up from {LOAD_START:g} of them: {followed.reason}")
     refreshes = 0
     while result.success and refreshes < MAX_REFRESHES:
         new = refresh(sp, result.sol)
@@ -172,6 +182,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
                                + "): the solution is that of loads one refresh old")
     out["stiffness_continuation"] = [float(v) for v in continuation]
     out["recovery_failed"] = [] if result.success else recovery
+    out["load_continuation"] = [float(v) for v in load_continuation]
     out["seabed_continuation"] = [float(v) for v in seabed_continuation]
     # Over every solve (refreshes, continuation steps), not only the last one.
     out["newton_iterations"] = newton_total
@@ -246,6 +257,11 @@ CONTINUATION_TOL = 1e-4
 #: The seabed homotopy starts from this fraction of the contact stiffness.
 SEABED_START = 1e-3
 #: The bending and torsional rigidities (and their slopes) a stiffness homotopy scales.
+#: The distributed loads followed up by :func:`continue_in_loads`: the general loads' W, the strip
+#: loads' weights, module buoyancy and g (which scales B*, W_i and the pressures with them).
+LOAD_PARAMS = ("W", "W_R", "W_b", "B_b", "g")
+#: Where the load continuation starts (a thousandth of the loads: a sag ~1e-3 of the full one).
+LOAD_START = 1e-3
 RIGIDITY_PARAMS = ("EI_xi", "EI_eta", "GI_p", "EI_xi_s", "EI_eta_s", "GI_p_s")
 
 
@@ -292,6 +308,23 @@ def _has_seabed(problem: StaticProblem) -> bool:
         return False
     stiffness = [seg.params.get("k_seabed", 0.0) for seg in problem.segments]
     return any(callable(k) or np.any(np.asarray(k) != 0) for k in stiffness)
+
+
+def _load_names(module) -> tuple[str, ...]:
+    return tuple(n for n in LOAD_PARAMS if n in module.PARAMS)
+
+
+def continue_in_loads(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:
+    """Follow the distributed loads (weights, buoyancy, g: LOAD_PARAMS) from LOAD_START of them up.
+
+    Why: under a small load the shape is the guess's plus a small, nearly linear change, which
+    Newton finds; each step then adds load to a shape that already carries most of it.  The case
+    it is for: a span pinned at both ends with exactly its length between them -- zero tension in
+    the straight guess, a sag set by the stretch it causes (cubic in the sag): Newton from the
+    guess did not converge in 30 iterations, the loads followed up from 1e-3 give the sag of the
+    tensioned beam (0.045241 m against 0.045240 m from the beam-column with the stretch's N).
+    """
+    return _follow(sp, _load_names(sp.module), LOAD_START, "loads", tol, opts, report)
 
 
 def continue_in_seabed(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:

@@ -47,6 +47,8 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
         extra += f", stiffness continuation in {len(d['stiffness_continuation'])} steps"
     if d.get("seabed_continuation"):
         extra += f", seabed-stiffness continuation in {len(d['seabed_continuation'])} steps"
+    if d.get("load_continuation"):
+        extra += f", load continuation in {len(d['load_continuation'])} steps"
     lines.append(f"  {stats}{extra}")
     lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
                  f"{'from vertical (deg)':>21}   position (m)")

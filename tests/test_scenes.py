@@ -656,12 +656,17 @@ def test_euler_column_deflection_is_the_elastica(solved_scene):
     assert float(np.max(np.abs(prof["x"]))) == pytest.approx(deflection, rel=2e-3)
 
 
-def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam():
-    """The Euler column's tube laid horizontal, pinned at both ends 10.001 m apart (a free span).
+@pytest.mark.parametrize("a", [10.001, 10.0])
+def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam(a):
+    """The Euler column's tube laid horizontal, pinned at both ends a = 10.001 m apart (a free span),
+    and exactly its length apart (10 m: no tension at all in the straight guess).
 
     Its straight guess has phi = 0 at every point, so phi's state scale fell to the
     absolute floor 1e-12 rad and Newton stopped at its first iteration with a
-    'singular Jacobian' (the same span tilted by 1 deg solved).  Reference: the
+    'singular Jacobian' (the same span tilted by 1 deg solved).  At a = L Newton from
+    the guess does not converge (the sag is set by the stretch it causes, cubic in the
+    sag); the loads followed up from a thousandth (analysis.statics.continue_in_loads)
+    reach it.  Reference: the
     pinned-pinned beam under a uniform load q with the axial force N set by the
     stretch, v = q/(N k^2) (cosh k(x - a/2)/cosh(k a/2) - 1) + q x (a - x)/(2 N),
     k^2 = N/EI, N = EA (arc length / L - 1), solved for N independently here.
@@ -669,12 +674,12 @@ def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam():
     from scipy.optimize import brentq
     from analysis import solve_scene
 
-    text = _scene_text(**{"[ends.top]\nx = 0.0\ny = \"free\"": "[ends.top]\nx = 10.001\ny = 0.0",
+    text = _scene_text(**{"[ends.top]\nx = 0.0\ny = \"free\"": f"[ends.top]\nx = {a!r}\ny = 0.0",
                           "force = [0.0, -36223.0, 0.0]   # N, 1.05 P_cr downwards\n": "",
                           "guess_bow = 2.0": "guess_bow = 0.0"})
     solution = solve_scene(parse_scene(text, "span.toml"))
     assert solution.result.success, solution.result.message
-    EA, EI, L, a, q = 3.089e8, 3.4953e5, 10.0, 10.001, 11.71 * 9.80665
+    EA, EI, L, q = 3.089e8, 3.4953e5, 10.0, 11.71 * 9.80665
     x = np.linspace(0.0, a, 20001)
 
     def sag(N: float) -> np.ndarray:
@@ -692,6 +697,7 @@ def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam():
     # and far below the 1e-12-rad failure it guards.
     assert -float(np.min(solution.profiles["y"])) == pytest.approx(midspan, rel=1e-3)
     assert solution.summary["ends"]["bottom"]["T_N"] == pytest.approx(N, rel=1e-3)
+    assert bool(solution.summary["load_continuation"]) == (a == L)
 
 
 def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved_scene):

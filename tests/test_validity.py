@@ -156,9 +156,9 @@ def test_a_buoyant_section_floating_up_to_the_surface_is_named_when_the_solve_fa
     needle = "segments[1] ('buoyancy section') is net buoyant"
     assert any(needle in w and "to the sea surface" in w for w in summary["warnings"]), summary["warnings"]
     assert "FAILED" in printed and "WARNING: " + needle in printed
-    # the seabed continuation was tried too, and the summary says how it ended
-    assert [w.split(":")[0] for w in summary["recovery_failed"]] == ["following the seabed stiffness up from a "
-                                                                     "soft seabed"]
+    # the seabed and load continuations were tried too, and the summary says how each ended
+    assert [w.split(":")[0] for w in summary["recovery_failed"]] == [
+        "following the seabed stiffness up from a soft seabed", "following the distributed loads up from 0.001 of them"]
     assert "also tried, and failed: following the seabed stiffness up" in printed
 
 
