@@ -126,34 +126,20 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
             result = None
     if result is None:
         result = counted(solve_static(sp.problem, sp.guess_function(), tol=tol, **opts))
-    continuation: list[float] = []
-    seabed_continuation: list[float] = []
+    followed_lambdas: dict[str, list[float]] = {}
     recovery: list[str] = []      # the continuations tried that failed too, for a failed solve's summary
-    if result.status in CONTINUATION_STATUSES and _rigidity_names(sp.module):
-        report("continuation", {"reason": result.message})
-        followed = continue_in_stiffness(sp, tol, opts, report)
-        continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
+    for recovery_step in RECOVERIES:
+        if result.status not in CONTINUATION_STATUSES or not recovery_step.applies(sp):
+            continue
+        report("continuation", {"reason": result.message, "parameter": recovery_step.parameter,
+                                "how": recovery_step.how})
+        followed = recovery_step.follow(sp, tol, opts, report)
+        followed_lambdas[recovery_step.parameter] = followed.lambdas
+        newton_total += followed.newton_iterations
         if followed.success:
             result = followed.result
         elif followed.reason:
-            recovery.append(f"following EI up from a cable-like riser: {followed.reason}")
-    if result.status in CONTINUATION_STATUSES and _has_seabed(sp.problem):
-        report("continuation", {"reason": result.message, "parameter": "k_seabed"})
-        followed = continue_in_seabed(sp, tol, opts, report)
-        seabed_continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
-        if followed.success:
-            result = followed.result
-        elif followed.reason:
-            recovery.append(f"following the seabed stiffness up from a soft seabed: {followed.reason}")
-    load_continuation: list[float] = []
-    if result.status in CONTINUATION_STATUSES and _load_names(sp.module):
-        report("continuation", {"reason": result.message, "parameter": "loads"})
-        followed = continue_in_loads(sp, tol, opts, report)
-        load_continuation, newton_total = followed.lambdas, newton_total + followed.newton_iterations
-        if followed.success:
-            result = followed.result
-        elif followed.reason:
-            recovery.append(f"following the distributed loads up from {LOAD_START:g} of them: {followed.reason}")
+            recovery.append(f"{recovery_step.how}: {followed.reason}")
     refreshes = 0
     while result.success and refreshes < MAX_REFRESHES:
         new = refresh(sp, result.sol)
@@ -180,10 +166,9 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         out["warnings"].append(f"the shape-dependent loads did not settle in {MAX_REFRESHES} refreshes ("
                                + ", ".join(f"{k} {v:.3g}" for k, v in unsettled.items())
                                + "): the solution is that of loads one refresh old")
-    out["stiffness_continuation"] = [float(v) for v in continuation]
+    for recovery_step in RECOVERIES:
+        out[recovery_step.summary_key] = [float(v) for v in followed_lambdas.get(recovery_step.parameter, [])]
     out["recovery_failed"] = [] if result.success else recovery
-    out["load_continuation"] = [float(v) for v in load_continuation]
-    out["seabed_continuation"] = [float(v) for v in seabed_continuation]
     # Over every solve (refreshes, continuation steps), not only the last one.
     out["newton_iterations"] = newton_total
     finished = time.perf_counter()
@@ -327,6 +312,17 @@ def continue_in_loads(sp: SceneProblem, tol: float, opts: dict, report) -> Homot
     return _follow(sp, _load_names(sp.module), LOAD_START, "loads", tol, opts, report)
 
 
+@dataclasses.dataclass(frozen=True)
+class Recovery:
+    """One way to a solution when Newton fails from the guess: a factor homotopy in ``parameter``."""
+
+    parameter: str                  # what is followed (the progress and the summary name it)
+    how: str                        # in words, for the progress line and a failure's summary
+    summary_key: str                # the summary's list of the lambdas it solved
+    applies: Callable[[SceneProblem], bool]
+    follow: Callable[..., HomotopyResult]
+
+
 def continue_in_seabed(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:
     """Follow the seabed contact stiffness from SEABED_START k up to k.
 
@@ -345,3 +341,14 @@ def continue_in_seabed(sp: SceneProblem, tol: float, opts: dict, report) -> Homo
     scene's 1e-6, none (10.5 s against 6.1 s for the 50).
     """
     return _follow(sp, ("k_seabed",), SEABED_START, "k_seabed", tol, opts, report, step_tol=tol)
+
+
+#: The recoveries, tried in turn while the solve has not converged (each from the scene's guess).
+RECOVERIES = (
+    Recovery("EI", "following EI up from a cable-like riser", "stiffness_continuation",
+             lambda sp: bool(_rigidity_names(sp.module)) and _start_lambda(sp) < 1.0, continue_in_stiffness),
+    Recovery("k_seabed", "following the seabed stiffness up from a soft seabed", "seabed_continuation",
+             lambda sp: _has_seabed(sp.problem), continue_in_seabed),
+    Recovery("loads", f"following the distributed loads up from {LOAD_START:g} of them", "load_continuation",
+             lambda sp: bool(_load_names(sp.module)), continue_in_loads),
+)

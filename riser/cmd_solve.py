@@ -91,12 +91,10 @@ class SolveProgress:
         elif stage == "continuation":
             what = info.get("parameter", "EI")
             if "lambda" in info:
-                self.line(f"{'stiffness' if what == 'EI' else 'seabed-stiffness'} continuation: {what} x "
-                          f"{info['lambda']:.3g}, solver status {info['status']}")
-            elif what == "k_seabed":
-                self.line("Newton failed: following the seabed stiffness up from a soft seabed")
+                name = {"EI": "stiffness", "k_seabed": "seabed-stiffness", "loads": "load"}.get(what, what)
+                self.line(f"{name} continuation: {what} x {info['lambda']:.3g}, solver status {info['status']}")
             else:
-                self.line("Newton failed from the initial guess: following EI up from a cable-like riser")
+                self.line(f"Newton failed from the initial guess: {info.get('how', 'following ' + what + ' up')}")
         elif stage == "refresh":
             changes = ", ".join(f"{k} {v:.2e}" for k, v in info.items() if k != "refresh")
             self.line(f"refresh {info['refresh']} of the shape-dependent loads: {changes}")
