@@ -123,10 +123,12 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     if duration is None:
         duration = spec.duration
     if duration is None:
-        periods = [m.slowest_period for m in (motion_spec(scene, "top"), motion_spec(scene, "bottom"))
-                   if m is not None]
-        periods = [p for p in periods if p is not None]
-        duration = DEFAULT_PERIODS * max(periods) if periods else DEFAULT_DURATION
+        specs = [m for m in (motion_spec(scene, "top"), motion_spec(scene, "bottom")) if m is not None]
+        # a time series is the motion's record: the run covers it (beyond its last row it is held,
+        # and a series that still moves there would shock the riser)
+        ends = [m.series_times[-1] for m in specs if m.series_times and m.series_times[-1] > 0.0]
+        periods = [m.slowest_period for m in specs if m.slowest_period is not None]
+        duration = (max(ends) if ends else DEFAULT_PERIODS * max(periods) if periods else DEFAULT_DURATION)
     if not (math.isfinite(duration) and duration > 0.0):
         raise SceneError(f"{scene.path}: --duration: expected a positive number of seconds, got {duration!r}")
     interval = spec.output_interval or duration / DEFAULT_OUTPUTS

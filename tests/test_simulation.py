@@ -135,6 +135,9 @@ def test_time_series_motion_is_the_spline_of_its_rows(tmp_path):
         assert motion.rate("surge", a) == pytest.approx(3.0 * 2 * math.pi / 10 * math.cos(2 * math.pi * a / 10),
                                                          abs=1e-4)
     assert motion.value("surge", 25.0) == pytest.approx(motion.value("surge", 20.0))
+    # without a duration the run covers the series, to its last row (not the 60 s default)
+    assert simulation_settings(scene).duration == 20.0
+    assert simulation_settings(scene, duration=5.0).duration == 5.0
 
 
 def test_bad_time_series_rows_name_the_file_and_line(tmp_path):
