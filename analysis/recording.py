@@ -134,7 +134,7 @@ class Recorder:
         (:meth:`analysis.simulation.DynamicSetup.quantities`).
     s : ndarray, shape (P,)
     curvature_at : sequence of float
-        Arc lengths of the curvature channels (m); the nearest point is read.
+        Arc lengths of the curvature channels (m), read by ``curvature_reader``.
     snapshot_times : sequence of float
         Output times near which shapes are kept.
     keep : bool
@@ -147,13 +147,17 @@ class Recorder:
         over the last point, the top end) and the channels.
     touchdown : callable (t, w, v) -> (s, curvature) or None, optional
         The touchdown reader (:func:`analysis.touchdown_series.touchdown_reader`).
+    curvature_reader : callable (t, w, v) -> (Q,), optional
+        The curvature at the ``curvature_at`` points on the state's collocation polynomial
+        (:func:`analysis.touchdown_series.point_curvature_reader`); without it the nearest point's.
     """
 
     def __init__(self, quantities: Callable, s: np.ndarray, curvature_at: Sequence[float] = (),
                  snapshot_times: Sequence[float] = (), keep: bool = True, sink: Callable | None = None,
-                 sea: Callable | None = None, touchdown: Callable | None = None):
+                 sea: Callable | None = None, touchdown: Callable | None = None,
+                 curvature_reader: Callable | None = None):
         self._quantities, self.s = quantities, np.asarray(s, dtype=float)
-        self._sea, self._touchdown = sea, touchdown
+        self._sea, self._touchdown, self._curvature_reader = sea, touchdown, curvature_reader
         self._curvature_points = [(float(x), int(np.argmin(np.abs(self.s - x)))) for x in curvature_at]
         self._snapshot_times = sorted(float(x) for x in snapshot_times)
         self.keep, self.sink = keep, sink
@@ -230,8 +234,10 @@ class Recorder:
         self.times.append(float(t))
         T, x, y, z = q["T"], q["x"], q["y"], q["z"]
         row = {"top_T_N": T[-1], "bottom_T_N": T[0], "top_x_m": x[-1], "top_y_m": y[-1], "top_z_m": z[-1]}
-        for at, j in self._curvature_points:
-            row[f"curvature_at_{at:g}m_per_m"] = q["curvature"][j]
+        read = self._curvature_reader(t, w, v) if self._curvature_reader is not None and self._curvature_points \
+            else [q["curvature"][j] for _, j in self._curvature_points]
+        for (at, _), value in zip(self._curvature_points, read):
+            row[f"curvature_at_{at:g}m_per_m"] = value
         q = {**q, **self._beside(t, w, v, q, row)}
         for k, value in row.items():
             self.channels.setdefault(k, array.array("d")).append(float(value))

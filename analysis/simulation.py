@@ -62,7 +62,7 @@ from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
 from .touchdown_zone import band_half_width, touchdown_mesh
-from .touchdown_series import touchdown_reader
+from .touchdown_series import point_curvature_reader, touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
@@ -1027,7 +1027,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
         info["timeseries_file"] = str(stream_to)
     recorder = Recorder(setup.quantities, disc_s, scene.dynamics.curvature_at,
                         np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink, sea=sea,
-                        touchdown=touchdown)
+                        touchdown=touchdown, curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at))
     guard = CableCompressionStop(recorder.step_quantities, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,

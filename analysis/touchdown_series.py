@@ -1,4 +1,5 @@
-"""The touchdown of a time-domain run at every output time: where it is and the curvature there.
+"""The touchdown of a time-domain run at every output time: where it is and the curvature there
+(and the curvature at the scene's fixed ``curvature_at`` points, read the same way).
 
 The touchdown moves with the riser.  At each output time the state's collocation polynomial
 u(s) (:meth:`solvers.dynamics.step.StepDiscretization.solution_at`: the states at the points
@@ -37,6 +38,36 @@ def polynomial_slope(sol, piece: int, s: np.ndarray) -> np.ndarray:
     return np.einsum("lm,nml->nm", basis, sol.F[:, i, :])
 
 
+def _curvature_on(sp, sol, piece: int, at: np.ndarray, cable: bool) -> np.ndarray:
+    """The curvature (M,) of the collocation polynomial ``sol`` at ``at`` (M,) on its segment ``piece``:
+    |(Omega_xi, Omega_eta)| of u(s) for a rod, |zeta_s| from the slope u'(s) for a cable."""
+    u = np.asarray(sol.on_segment(piece, at), dtype=float)
+    slopes = polynomial_slope(sol, piece, at) if cable else None
+    return np.asarray(quantities(sp, u, at, piece, slopes=slopes)["curvature"], dtype=float)
+
+
+def point_curvature_reader(setup, points) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray] | None:
+    """(t, w (N, P), v (N, P)) -> the curvature (rad/m) at each of ``points`` (Q,) (m, on the riser),
+    read on the state's collocation polynomial (as the touchdown's), not at the nearest point: the
+    scene's ``dynamics.curvature_at`` channels.  None without points.
+
+    A point at a segment join is read on the segment below it (the curvature is continuous there).
+    """
+    points = np.asarray(points, dtype=float)
+    if not points.size:
+        return None
+    sp, disc = setup.quantities_setup, setup.discretisation
+    cable = "Q_xi" not in setup.module.STATE_INDEX
+    segments = setup.problem.segments
+    pieces = [next(k for k, seg in enumerate(segments) if s <= seg.s1 or k == len(segments) - 1) for s in points]
+
+    def read(t: float, w: np.ndarray, v: np.ndarray) -> np.ndarray:
+        sol = disc.solution_at(t, w, v)
+        return np.array([_curvature_on(sp, sol, k, np.array([s]), cable)[0] for k, s in zip(pieces, points)])
+
+    return read
+
+
 def touchdown_reader(setup) -> Callable[[float, np.ndarray, np.ndarray], tuple[float, float] | None] | None:
     """(t, w (N, P), v (N, P)) -> (s_td (m), curvature there (rad/m)) or None when nothing touches
     down, for a :class:`analysis.simulation.DynamicSetup`; None when the scene has no elastic seabed."""
@@ -53,10 +84,7 @@ def touchdown_reader(setup) -> Callable[[float, np.ndarray, np.ndarray], tuple[f
         if where is None:
             return None
         piece, s_td = where
-        at = np.array([s_td])
-        u = np.asarray(sol.on_segment(piece, at), dtype=float)
-        slopes = polynomial_slope(sol, piece, at) if cable else None
-        return s_td, float(quantities(sp, u, at, piece, slopes=slopes)["curvature"][0])
+        return s_td, float(_curvature_on(sp, sol, piece, np.array([s_td]), cable)[0])
 
     return read
 

@@ -1,7 +1,7 @@
 """Continuation in a scene value: key paths, ``riser solve --continue`` and the ``[continuation]`` table.
 
 The Euler column runs take a few seconds each (a 156-node mesh, ~25 steps); the
-steel-catenary example (touchdown remeshing, ~50 s) is left to the README.
+steel-catenary example (touchdown remeshing, ~10 s) is left to the README.
 """
 from __future__ import annotations
 

@@ -347,3 +347,22 @@ def test_a_given_first_step_long_against_the_motion_is_warned_of(dt, warned):
     found = given_step_warnings(_scene(extra))
     assert [("dynamics.dt = 5 s is 1.25 x the scene's shortest time scale (4 s" in w) for w in found] \
         == ([True] if warned else [])
+
+
+def test_a_curvature_channel_is_read_at_its_point_not_at_the_nearest_one():
+    """The SCR's curvature at s = 1000 m at t = 0 is the statics' there, read on the solution's
+    polynomials; the nearest collocation point (1001.25 m on this mesh) was 0.4 % off."""
+    from analysis.quantities import quantities
+
+    extra = SURGE.format(duration=0.2).replace("output_interval = 0.1", "output_interval = 0.1\ncurvature_at = [1000.0]")
+    run = analysis.simulate_scene(_scene(extra))
+    assert run.result.success, run.result.message
+    channel = run.record.channels["curvature_at_1000m_per_m"][0]
+    statics = run.statics
+    sol = statics.result.sol
+    piece = next(k for k, seg in enumerate(statics.setup.problem.segments) if seg.s0 <= 1000.0 <= seg.s1)
+    at = np.array([1000.0])
+    expected = quantities(statics.setup, np.asarray(sol.on_segment(piece, at)), at, piece)["curvature"][0]
+    # the run starts from the static state settled on its own mesh: the same solution to the
+    # statics' tolerance (1e-6 of the curvature scale, 3e-3 1/m), far inside the nearest point's 4e-6
+    assert channel == pytest.approx(expected, abs=1e-7)
