@@ -32,6 +32,9 @@ from .output import write_columns
 from .sea_surface import HANGOFF_CHANNEL, response_start
 from .touchdown_series import TOUCHDOWN_CURVATURE
 
+#: Statistics need at least this many post-ramp outputs: the standard deviation of n samples
+#: scatters by ~1/sqrt(2 (n - 1)) of itself, 24 % at 10 (one output gave a std of 0).
+MIN_STATISTICS_SAMPLES = 10
 #: Half-overlapping Welch segments over the window: 7 (the record split in 4, overlapping by half)
 #: trades resolution (1 / (segment length)) for the estimate's scatter (about 1/sqrt(7 * 0.9) of it
 #: per bin for Hann at 50 %, against 1 for a single periodogram).
@@ -134,9 +137,10 @@ def _window(sim) -> tuple[np.ndarray, float] | None:
 def response_statistics(sim) -> dict | None:
     """The statistics of a :class:`analysis.simulation.SceneSimulation` over its post-ramp window
     (module docstring): {"start_s", "end_s", "samples", "excluded", <series>: {max, min, mean, std,
-    samples, missing} or None}; None when the run has no output in the window."""
+    samples, missing} or None}; None with fewer than MIN_STATISTICS_SAMPLES outputs in the window
+    (:func:`statistics_note` says why)."""
     found = _window(sim)
-    if found is None or not found[0].size:
+    if found is None or found[0].size < MIN_STATISTICS_SAMPLES:
         return None
     chosen, start = found
     times = sim.times[chosen]
@@ -148,6 +152,18 @@ def response_statistics(sim) -> dict | None:
         if series is not None:
             out[key] = series_statistics(series[chosen])
     return out
+
+
+def statistics_note(sim) -> str | None:
+    """Why a run has no statistics (too few outputs after the ramp), or None when it has them."""
+    found = _window(sim)
+    if found is None:
+        return None
+    chosen, start = found
+    if chosen.size >= MIN_STATISTICS_SAMPLES:
+        return None
+    return (f"no statistics: {chosen.size} output(s) after the ramp ends at t = {start:g} s, fewer than "
+            f"{MIN_STATISTICS_SAMPLES}; a longer run or a shorter output interval gives them")
 
 
 def target_spectrum(scene, f: np.ndarray) -> np.ndarray | None:

@@ -27,7 +27,8 @@ from derivation.features import feature_words
 
 from .motions import end_motion, motion_spec
 from .output import write_columns, write_json
-from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, write_spectra
+from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, \
+    statistics_note, write_spectra
 from .touchdown_zone import band_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import FIRST_STEP_FRACTION, SceneSimulation, prescribed_end_position, shortest_time_scale, \
@@ -197,7 +198,7 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "extremes_sampled": "at the collocation points, at every accepted step and output time",
         "output_points": int(len(sim.s)), "output_times": int(len(sim.times)),
         "timeseries_file": sim.info.get("timeseries_file"),
-        "statistics": response_statistics(sim),
+        "statistics": response_statistics(sim), "statistics_note": statistics_note(sim),
         "spectra": spectra_summary(response_spectra(sim)),
     })
     drift = top_position_drift(sim)
@@ -274,6 +275,8 @@ def format_simulation_summary(summary: dict) -> str:
         if e is not None:
             lines.append(f"  {label:<22} {e['min']:.6g} .. {e['max']:.6g} N (static {e['static']:.6g} N)")
     lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
+    if summary.get("statistics_note"):
+        lines.append(f"  {summary['statistics_note']}")
     for w in summary.get("warnings", []):
         lines.append(f"  warning: {w}")
     return "\n".join(lines) + "\n"

@@ -366,3 +366,13 @@ def test_a_curvature_channel_is_read_at_its_point_not_at_the_nearest_one():
     # the run starts from the static state settled on its own mesh: the same solution to the
     # statics' tolerance (1e-6 of the curvature scale, 3e-3 1/m), far inside the nearest point's 4e-6
     assert channel == pytest.approx(expected, abs=1e-7)
+
+
+def test_a_run_with_too_few_outputs_after_the_ramp_says_why_it_has_no_statistics(surged):
+    """4 s of the SCR surging after a 4 s ramp: at most the one output at t = 4 s is past the ramp,
+    whose std would be 0; the summary has no statistics and says why."""
+    from analysis.response_statistics import MIN_STATISTICS_SAMPLES, response_statistics, statistics_note
+
+    assert response_statistics(surged) is None
+    note = statistics_note(surged)
+    assert note is not None and note.startswith("no statistics: ") and f"fewer than {MIN_STATISTICS_SAMPLES}" in note
