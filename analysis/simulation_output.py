@@ -38,6 +38,11 @@ from .simulation import FIRST_STEP_FRACTION, SceneSimulation, prescribed_end_pos
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
 #: integrator needs collapses (measured: a 1800 m line stopped at T = 286 N of 2.8 MN).
 CABLE_SLACK_FRACTION = 1e-3
+#: A time series' start is a jump when its speed at t = 0 exceeds this fraction of its peak speed at
+#: its rows: the natural spline's end slope is its own, not the data's (measured 4e-5 m/s at the start
+#: of a series at rest whose peak is 0.063 m/s: 6e-4 of it), while a series started mid-motion
+#: moves at its full speed there.
+SERIES_START_FRACTION = 1e-2
 #: A given first step (dynamics.dt) longer than this fraction of the scene's shortest time scale is
 #: warned of: it is taken without an error estimate, and at a tenth of a period (omega dt = 0.63) the
 #: second-order step's local error is ~(omega dt)^3 / 12 = 2 % of the motion -- ten times the default
@@ -125,7 +130,11 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
             continue
         moved = float(np.linalg.norm(motion.position(0.0, x0[which]) - x0[which]))
         speed = float(np.linalg.norm(motion.velocity(0.0, x0[which])))
-        if moved > small or speed > small:
+        rows = spec.series_times if sim.scene.dynamics.motion(which) is not None else ()
+        # a series' spline has its own end slope, not the data's: judged against its peak speed
+        slow = max(small, SERIES_START_FRACTION * max((float(np.linalg.norm(motion.velocity(r, x0[which])))
+                                                       for r in rows), default=0.0))
+        if moved > small or speed > slow:
             key = "vessel.ramp" if sim.scene.dynamics.motion(which) is None else f"dynamics.{which}_motion.ramp"
             out.append(f"the {which} end's motion starts with a jump (at t = 0 it has moved the end by {moved:.3g} m "
                        f"and moves it at {speed:.3g} m/s, the riser at rest in its static state): a shock sets off "

@@ -6,6 +6,7 @@ import dataclasses
 import io
 import json
 import math
+import types
 from pathlib import Path
 
 import numpy as np
@@ -376,3 +377,21 @@ def test_a_run_with_too_few_outputs_after_the_ramp_says_why_it_has_no_statistics
     assert response_statistics(surged) is None
     note = statistics_note(surged)
     assert note is not None and note.startswith("no statistics: ") and f"fewer than {MIN_STATISTICS_SAMPLES}" in note
+
+
+@pytest.mark.parametrize("at_rest", [True, False])
+def test_a_time_series_starts_with_a_jump_only_when_its_data_do(tmp_path, at_rest):
+    """A 2 m surge at 8 s as rows every 0.1 s: started mid-swing it moves the top at 1.57 m/s at t = 0
+    (warned); faded in by t^3 from rest its spline still has an end slope of its own (natural end
+    conditions), a small fraction of the peak speed, which is not a jump."""
+    from analysis.simulation_output import start_jumps
+
+    t = np.linspace(0.0, 20.0, 201)
+    fade = np.minimum(t / 8.0, 1.0) ** 3 if at_rest else np.ones_like(t)
+    rows = "\n".join(f"{a:.6f},{u:.12f}" for a, u in zip(t, 2.0 * fade * np.sin(2 * np.pi * t / 8.0)))
+    (tmp_path / "surge.csv").write_text("t,surge\n" + rows + "\n", encoding="utf-8")
+    extra = '\n[dynamics]\nduration = 0.02\n[dynamics.top_motion]\ntime_series = "surge.csv"\n'
+    scene = _scene(extra, str(tmp_path / "s.toml"))
+    # the warning reads the scene and its statics only (the run of a jump crawls through its shock)
+    jumps = start_jumps(types.SimpleNamespace(scene=scene, statics=analysis.solve_scene(scene)))
+    assert len(jumps) == (0 if at_rest else 1), jumps
