@@ -299,7 +299,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=cmd_report)
 
 
-    p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes, variants) and print it")
+    p = sub.add_parser("bench", help="run a benchmark (statics, codegen, hard cases, modes, variants, cli, dynamics against MoorDyn, sweep) and print it")
     p.add_argument("name", choices=tuple(BENCHES), metavar="{" + ",".join(BENCHES) + "}",
                    help="statics: verification.bench.statics; codegen: verification.bench.codegen; "
                         "hard: verification.bench.hard; modes: verification.bench.modes; "
