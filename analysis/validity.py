@@ -104,15 +104,23 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     return out
 
 
+def seabed_breach(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
+    """Where the solution lies deepest below the seabed (:func:`analysis.quantities.extreme` of y), when
+    the model has no seabed load there and the breach exceeds SEABED_BREACH_FRACTION of L; else None."""
+    env = sp.scene.environment
+    if not env.in_water or "seabed" in sp.features.loads:
+        return None
+    lowest = extreme(sp, sol, "y", largest=False)
+    return lowest if env.y_seabed - lowest["y"] > SEABED_BREACH_FRACTION * sp.scene.length else None
+
+
 def _seabed_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     """The riser below the seabed where the model has no seabed load."""
     env = sp.scene.environment
-    if not env.in_water or "seabed" in sp.features.loads:
+    lowest = seabed_breach(sp, sol)
+    if lowest is None:
         return []
-    lowest = extreme(sp, sol, "y", largest=False)
     depth = env.y_seabed - lowest["y"]
-    if depth <= SEABED_BREACH_FRACTION * sp.scene.length:
-        return []
     why = ("the scene gives no seabed contact ([environment.seabed])" if env.seabed_stiffness is None else
            "the seabed contact was left out of the model (its initial shape stayed clear of the seabed)")
     return [f"the riser passes {depth:.6g} m below the seabed (y = {lowest['y']:.6g} m at s = {lowest['s']:.6g} m, "
