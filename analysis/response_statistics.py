@@ -90,7 +90,7 @@ def welch_settings(samples: int, interval: float, period: float | None = None) -
     if period is not None:
         wanted = max(wanted, math.ceil(PERIODS_PER_SEGMENT * period / interval))
     segment = min(samples, max(MIN_SEGMENT_SAMPLES, wanted))
-    overlap = segment // 2
+    overlap = segment // 2 if segment < samples else 0     # one segment over the record overlaps nothing
     count = (samples - segment) // (segment - overlap) + 1
     return {"window": "hann", "segment_samples": segment, "segment_s": segment * interval,
             "overlap_samples": overlap, "overlap_fraction": overlap / segment, "segments": count,
@@ -273,7 +273,8 @@ def plot_spectra(sim, spectra: dict, path: Path) -> Path:
     axes = np.atleast_1d(fig.subplots(1, 2 if waves else 1))
     s = spectra["settings"]
     about = (f"Welch: Hann, {s['segment_s']:.4g} s segments, {s['overlap_fraction']:.0%} overlap, "
-             f"{s['segments']} segments, df = {s['resolution_Hz']:.3g} Hz, from t = {spectra['start_s']:.4g} s")
+             f"{s['segments']} segment{'s' if s['segments'] != 1 else ''}, df = {s['resolution_Hz']:.3g} Hz, "
+             f"from t = {spectra['start_s']:.4g} s")
     ax = axes[0]
     ax.semilogy(f[1:], spectra["top_T_N2_per_Hz"][1:] / 1e6, label="top tension")
     ax.set_xlabel("f [Hz]")

@@ -312,7 +312,8 @@ def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
                                                                        ("mean", "std", "min", "max")) + missing)
     if spectra:
         lines.append(f"  spectra ({spectra['file']}): Welch, Hann segments of {spectra['segment_s']:.4g} s, "
-                     f"{spectra['overlap_fraction']:.0%} overlap, {spectra['segments']} segments, resolution "
+                     f"{spectra['overlap_fraction']:.0%} overlap, {spectra['segments']} "
+                     f"segment{'s' if spectra['segments'] != 1 else ''}, resolution "
                      f"{spectra['resolution_Hz']:.3g} Hz")
         eta, target = spectra.get("hangoff_eta"), spectra.get("target")
         if eta is not None and target is not None:

@@ -250,3 +250,13 @@ def test_the_polynomial_slope_is_the_derivative_of_the_collocation_polynomial():
     # at the stages the slope is the collocation's F itself (the Lagrange basis is a delta there)
     stages = sol.left[0] + sol.h[0] * sol.tableau.c
     assert np.allclose(polynomial_slope(sol, 0, stages), sol.F[:, 0, :], rtol=1e-12, atol=1e-12 * scale)
+
+
+def test_one_welch_segment_over_the_record_overlaps_nothing():
+    from analysis.response_statistics import welch_settings
+
+    one = welch_settings(100, 0.1, period=20.0)         # the slowest period asks for more than the record
+    assert one["segments"] == 1 and one["segment_samples"] == 100
+    assert one["overlap_samples"] == 0 and one["overlap_fraction"] == 0.0
+    many = welch_settings(1000, 0.1)
+    assert many["segments"] > 1 and many["overlap_samples"] == many["segment_samples"] // 2
