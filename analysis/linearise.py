@@ -116,25 +116,31 @@ _OMEGAS = ("omega_zeta", "omega_xi", "omega_eta")
 _ANGLES = ("phi", "theta", "psi")
 
 
-def dynamic_features(features, damping: Sequence[str] = (), waves: bool = False):
+def dynamic_features(features, damping: Sequence[str] = (), waves: bool = False, in_water: bool = False):
     """The static features with ``dynamic=True``, the rotary inertia kept and the scene's ``damping``
     models (:func:`analysis.variant_choice.choose_damping`; the statics have none), normalised.
 
-    ``waves``: the wave loads of :mod:`derivation.wave_loads` too, on the strip loads (which take
-    the place of ``"general"``: the same weight, W_R + W_i + W_b - B_b - B* under the surface, and
-    F_H = 0 at rest, plus the drag and added mass the waves need)."""
+    ``in_water`` (the scene's ``environment.in_water``): the strip loads take the place of
+    ``"general"``, which the statics choose for a riser in still water that cannot reach the sea
+    surface (no drag at rest): the same weight, W_R + W_i + W_b - B_b - B* under the surface, and
+    F_H = 0 at rest, so the static state is theirs too, plus what a moving riser in water has, the
+    added mass C_a rho_w pi D_h^2/4 and the Morison drag on its own velocity.  In air "general" stays
+    (no water: no added mass, drag or buoyancy).
+    ``waves``: the wave loads of :mod:`derivation.wave_loads` too, on the strip loads."""
     loads = tuple(features.loads)
+    if (in_water or waves) and "general" in loads:
+        loads = tuple("strip" if ld == "general" else ld for ld in loads)
     if waves:
-        loads = tuple(ld for ld in loads if ld != "general") + ("strip", "waves")
+        loads = loads + ("waves",)
     return dataclasses.replace(features, dynamic=True, rotary_inertia=True, damping=tuple(damping),
                                loads=loads).normalised()
 
 
-def dynamic_module(features, damping: Sequence[str] = (), waves: bool = False):
-    """The generated dynamic variant of ``features`` with ``damping`` (and the wave loads with ``waves``:
-    :func:`dynamic_features`; a preset, or on demand: seconds the first time); for the cable model
-    (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
-    return variant_module(dynamic_features(features, damping, waves))
+def dynamic_module(features, damping: Sequence[str] = (), waves: bool = False, in_water: bool = False):
+    """The generated dynamic variant of ``features`` with ``damping`` (the strip loads in water, and the
+    wave loads with ``waves``: :func:`dynamic_features`; a preset, or on demand: seconds the first time);
+    for the cable model (EI = 0) the dynamic cable, whose A(s, w) depends on the state."""
+    return variant_module(dynamic_features(features, damping, waves, in_water))
 
 
 def _refuse_cable(features) -> None:
@@ -511,7 +517,8 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
         raise ValueError(f"{scene.path}: statics did not converge ({result.message}); no modes about it")
     static = out_of_plane_statics(solution) if out_of_plane else scene_statics(solution)
     _refuse_cable(static.features)
-    module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves)
+    module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves,
+                            in_water=scene.environment.in_water)
     iy = sp.module.STATE_INDEX["y"]
 
     def y_of_s(s):

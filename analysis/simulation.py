@@ -928,7 +928,8 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     sides = [piece.side for piece in pieces]
     # loads_on_riser = false: the sea moves the [vessel] only (its end motion), no wave loads
     waves = scene.environment.waves is not None and scene.environment.waves.loads_on_riser
-    module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves)
+    module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves,
+                            in_water=scene.environment.in_water)
     iy = static.module.STATE_INDEX["y"]
 
     def y_of_s(s):

@@ -23,8 +23,8 @@ Cases
     a straight light pipe resting on the seabed between two pins, in contact all along,
     oscillating vertically: a beam on a damped elastic foundation,
     (m + J k^2) y_tt + c y_t + (EI k^4 + T k^2 + k_s) y = 0 for y = sin(k s) e^{lambda t},
-    k = n pi / L (rotary inertia J = m D^2/16 of the tube about a diameter, no added mass:
-    C_a = 0 and the general loads of still water), so Re lambda = -c / (2 (m + J k^2)),
+    k = n pi / L (rotary inertia J = m D^2/16 of the tube about a diameter, no added mass
+    and no drag: C_a = C_Dn = C_Dt = 0), so Re lambda = -c / (2 (m + J k^2)),
     the reference of the ``riser modes`` records; the free oscillation of mode 1 decays at
     that rate.  The pipe is nearly neutrally buoyant so that its static sag into the soil,
     whose slope couples a horizontal motion the seabed does not damp, is small (module
@@ -141,6 +141,8 @@ EI = {p['EI']!r}
 outer_diameter = {p['diameter']!r}
 mass_per_length = {p['mass']!r}
 C_a = 0.0
+C_Dn = 0.0
+C_Dt = 0.0
 [environment]
 water_depth = 100.0
 [environment.seabed]

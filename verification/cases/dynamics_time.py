@@ -193,7 +193,8 @@ def measured(run: osc.FreeOscillation) -> dict:
             "run_wall_s": float(run.result.wall_time), "duration_s": float(run.settings.duration),
             "dynamics": {"tol": run.settings.tol, "rho_inf": run.settings.rho_inf, "order": run.settings.order},
             "mesh_intervals": int(len(run.setup.mesh) - 1), "modes_message": run.modes.message,
-            "features": dynamic_features(run.setup.statics.setup.features, choose_damping(run.scene)[0]).as_dict()}
+            "features": dynamic_features(run.setup.statics.setup.features, choose_damping(run.scene)[0],
+                                         in_water=run.scene.environment.in_water).as_dict()}
 
 
 def _details(name: str, m: dict, **extra) -> dict:
