@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import dataclasses
 import math
+import numbers
 import time
 from typing import Callable
 
@@ -433,12 +434,12 @@ def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol
     Raises
     ------
     ValueError
-        ``n_modes`` < 1 or ``degree`` < 4.
+        ``n_modes`` not a positive integer or ``degree`` < 4.
     SceneError
         ``out_of_plane`` for a planar scene the 3-D model cannot take (one line).
     """
-    if n_modes < 1:
-        raise ValueError(f"n_modes: expected a positive integer, got {n_modes}")
+    if isinstance(n_modes, bool) or not isinstance(n_modes, numbers.Integral) or n_modes < 1:
+        raise ValueError(f"n_modes: expected a positive integer, got {n_modes!r}")
     if degree is not None and degree < 4:
         raise ValueError(f"degree: expected an integer >= 4, got {degree}")
     report = progress or (lambda stage, info: None)

@@ -67,8 +67,19 @@ class SceneSolution:
     def at(self, s) -> dict[str, np.ndarray]:
         """The engineering quantities (:func:`analysis.quantities.quantities`: T, P, x, y, z, angles,
         curvature, bending moment, strain, ...) at any points s (m, array_like) of the solution,
-        evaluated on its polynomials; at a segment join, the segment after it."""
+        evaluated on its polynomials; at a segment join, the segment after it.
+
+        Raises
+        ------
+        ValueError
+            An s outside 0 <= s <= L (or not finite): the polynomials would extrapolate there.
+        """
         s = np.atleast_1d(np.asarray(s, dtype=float))
+        length = self.setup.scene.length
+        outside = ~((s >= 0.0) & (s <= length))  # NaN is outside too
+        if outside.any():
+            raise ValueError(f"SceneSolution.at: s = {s[outside][0]:g} m is outside the riser; "
+                             f"expected 0 <= s <= {length:g} m (the unstretched arc length from the bottom end)")
         return quantities(self.setup, np.asarray(self.result.sol(s), dtype=float), s)
 
 

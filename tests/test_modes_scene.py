@@ -145,6 +145,11 @@ def test_bad_arguments():
     sc = load_scene(SCENES / "euler_column.toml")
     with pytest.raises(ValueError, match="n_modes"):
         sm.scene_modes(sc, n_modes=0)
+    # a non-integer count is refused in one line, not passed on to ARPACK (which failed on 2.5
+    # with a SystemError) or compared with 1 (a TypeError on "3")
+    for count in (2.5, "3", True):
+        with pytest.raises(ValueError, match="n_modes: expected a positive integer"):
+            sm.scene_modes(sc, n_modes=count)
     with pytest.raises(ValueError, match="degree"):
         sm.scene_modes(sc, degree=2)
     with pytest.raises(SceneError, match="unknown key 'bogus'"):

@@ -1018,3 +1018,13 @@ def test_the_solution_at_any_s_is_its_polynomial_not_the_output_grid(solved_scen
     chord = 0.5 * (prof["y"][200] + prof["y"][201])
     assert y != pytest.approx(chord, abs=1e-9)
     assert float(solution.at([s])["y"][0]) == y
+
+
+@pytest.mark.parametrize("s", [-1.0, 1800.5, 5000.0, math.nan])
+def test_the_solution_is_not_read_beyond_the_riser(solved_scene, s):
+    """An s outside 0 <= s <= L is an error naming it, not the polynomials' extrapolation (which put
+    the steel catenary's s = 5000 m at x = 3.3e7 m)."""
+    solution = solved_scene("steel_catenary_riser")
+    with pytest.raises(ValueError, match=r"outside the riser; expected 0 <= s <= 1800 m"):
+        solution.at([100.0, s])
+    assert solution.at([0.0, 1800.0])["s"].tolist() == [0.0, 1800.0]
