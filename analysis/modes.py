@@ -55,7 +55,7 @@ from .keypaths import KeyPath
 from .linearise import POSITIONS, linear_problem
 from .messages import SceneError
 from .reader import key_path, scene_with_value
-from .scene import Scene
+from .scene import Scene, require_scene
 from .setup import build_problem
 from .statics import SceneSolution, solve_scene
 
@@ -438,6 +438,7 @@ def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol
     SceneError
         ``out_of_plane`` for a planar scene the 3-D model cannot take (one line).
     """
+    require_scene(scene, "scene_modes")
     if isinstance(n_modes, bool) or not isinstance(n_modes, numbers.Integral) or n_modes < 1:
         raise ValueError(f"n_modes: expected a positive integer, got {n_modes!r}")
     if degree is not None and degree < 4:

@@ -15,6 +15,7 @@ from the bottom end (s = 0) to the top end (s = L).
 from __future__ import annotations
 
 import dataclasses
+import os
 from typing import Any, Callable, Mapping
 
 
@@ -509,3 +510,11 @@ class Scene:
     def cable(self) -> bool:
         """EI = 0 on every segment."""
         return all(seg.bending_free for seg in self.segments)
+
+
+def require_scene(value: Any, caller: str) -> None:
+    """A one-line TypeError when ``value`` is not a :class:`Scene` (e.g. the path of a scene file given
+    where the scene read from it belongs), instead of an AttributeError deep in the analysis."""
+    if not isinstance(value, Scene):
+        hint = ": read the file first, analysis.load_scene(path)" if isinstance(value, (str, os.PathLike)) else ""
+        raise TypeError(f"{caller}: expected a Scene{hint}; got {type(value).__name__} {value!r:.60}")

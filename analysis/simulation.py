@@ -53,7 +53,7 @@ from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_pla
 from .jsonio import to_json
 from .quantities import quantities, section_properties
 from .recording import SNAPSHOTS, Recorder, Recording, beside_variables
-from .scene import Scene
+from .scene import Scene, require_scene
 from .sea_surface import surface_elevation
 from .setup import Piece, surface_pieces
 from .splash import SPLASH_REACH, PointCells, highest_crest, point_cells, splash_mesh, wet_fraction
@@ -1003,6 +1003,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     SceneSimulation
         ``success`` tells whether the run reached the end; ``message`` says why not.
     """
+    require_scene(scene, "simulate_scene")
     started = time.perf_counter()
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)

@@ -30,7 +30,7 @@ from solvers.problem import StaticProblem
 from .quantities import profiles, quantities, summary
 from .reader import load_scene
 from .validity import failure_warnings, scene_warnings, solution_warnings
-from .scene import Scene
+from .scene import Scene, require_scene
 from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
 from .shape import StateRows
 from .initial_states import state_guess
@@ -110,6 +110,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     SceneSolution
         ``result.success`` tells whether it solved; the summary says how.
     """
+    require_scene(scene, "solve_scene")
     started = time.perf_counter()
     report = progress or (lambda stage, info: None)
     sp = setup or build_problem(scene)

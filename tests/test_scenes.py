@@ -1028,3 +1028,16 @@ def test_the_solution_is_not_read_beyond_the_riser(solved_scene, s):
     with pytest.raises(ValueError, match=r"outside the riser; expected 0 <= s <= 1800 m"):
         solution.at([100.0, s])
     assert solution.at([0.0, 1800.0])["s"].tolist() == [0.0, 1800.0]
+
+
+@pytest.mark.parametrize("analyse", ["solve_scene", "scene_modes", "simulate_scene"])
+@pytest.mark.parametrize("value", [str(SCENES / "steel_catenary_riser.toml"), None])
+def test_an_analysis_of_something_not_a_scene_says_so(analyse, value):
+    """A path (or None) where the Scene belongs: one line naming the function and the type, with the
+    way to read a path, not an AttributeError from inside the set-up."""
+    import analysis
+
+    with pytest.raises(TypeError, match=rf"^{analyse}: expected a Scene") as caught:
+        getattr(analysis, analyse)(value)
+    assert "\n" not in str(caught.value)
+    assert ("analysis.load_scene(path)" in str(caught.value)) == isinstance(value, str)
