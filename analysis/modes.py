@@ -183,6 +183,8 @@ class SceneModes:
         Variant, joins, degrees, sizes, timings.
     undamped : SceneModes or None
         With ``scene_modes(undamped=True)``: the modes of the problem without drag.
+    static_warnings : list of str
+        The static state's validity warnings (property).
     """
 
     status: ModesStatus
@@ -200,6 +202,13 @@ class SceneModes:
     @property
     def success(self) -> bool:
         return self.status == ModesStatus.SOLVED
+
+    @property
+    def static_warnings(self) -> list[str]:
+        """The validity warnings of the static state the modes are about (its summary's ``warnings``,
+        :mod:`analysis.validity`: a strain above 1 %, a rod compressed beyond its Euler load, ...)."""
+        summary = self.static.summary if self.static is not None else None
+        return list((summary or {}).get("warnings", ()))
 
     def shape(self, j: int, s: np.ndarray) -> np.ndarray:
         """Displacements (dx, dy[, dz]) of mode j (0-based in ``modes``) at s (M,) [m], shape (dim, M) complex.

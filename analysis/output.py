@@ -265,7 +265,7 @@ def modes_document(result: SceneModes, trace: SceneTrace | None = None) -> dict:
     """The JSON document of ``riser modes`` (with ``undamped``: the undamped problem's own table too)."""
     out = {"scene": result.scene.name, "status": result.status, "message": result.message,
            "success": result.success, "verdict": result.verdict, "modes": result.table(),
-           "info": {k: v for k, v in result.info.items()}}
+           "info": {k: v for k, v in result.info.items()}, "static_warnings": result.static_warnings}
     free = result.undamped
     if free is not None:
         out["undamped"] = {"status": free.status, "message": free.message, "success": free.success,

@@ -175,5 +175,6 @@ def format_modes(result: SceneModes) -> str:
         lines.append(row)
     if free is not None:
         lines.append(f"undamped (drag coefficients C_Dn = C_Dt = 0, no structural or seabed damping, added mass kept): {free.message}")
+    lines.extend(f"WARNING (static state): {w}" for w in result.static_warnings)
     lines.append(f"stability: {result.verdict}")
     return "\n".join(lines) + "\n"

@@ -410,3 +410,19 @@ def test_a_second_modes_run_and_a_continuation_into_a_solve_folder_say_what_they
     branch = run(["solve", scene, "--continue", "ends.top.force.y", "--to", "-37000", "--steps", "2",
                   "--out", str(tmp_path)])
     assert branch.endswith("left from an earlier run: modes.png, modes.json")
+
+
+def test_the_static_states_warnings_are_printed_with_its_modes(taut_tube):
+    """Modes about a state outside the model's validity say so, as ``riser solve`` does: the taut tube
+    stretched by 2 % (EA = 1e5 N) has its strain warning in the table and in modes.json."""
+    from analysis import format_modes, modes_document
+
+    stretched = parse_scene(TAUT_TUBE.replace("EA = 1.0e9", "EA = 1.0e5").replace("y = 10.00001", "y = 10.2"),
+                            "stretched_tube.toml")
+    r = sm.scene_modes(stretched, n_modes=2)
+    assert r.success, r.message
+    assert r.static_warnings == r.static.summary["warnings"] and any("strain" in w for w in r.static_warnings)
+    assert "WARNING (static state): the strain T/EA reaches" in format_modes(r)
+    assert modes_document(r)["static_warnings"] == r.static_warnings
+    # within the model's validity: no warning lines
+    assert taut_tube.static_warnings == [] and "WARNING" not in format_modes(taut_tube)
