@@ -104,17 +104,18 @@ def solve_case(task: CaseTask, start=None) -> tuple[dict, Any]:
     -------
     (dict, SceneSolution or None)
         The row -- ``case``, ``key``, the output columns (NaN when not computed),
-        ``status`` (one of :data:`STATUSES`), ``reason`` ("" when ok),
-        ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
+        ``status`` (one of :data:`STATUSES`), ``reason`` ("" when ok), ``warnings`` (the
+        solved static state's validity warnings, :mod:`analysis.validity`, and with ``"modes"`` an
+        unstable verdict, joined by "; "; "" without), ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
         (the next case of a chain starts from it), else None.  A failure or an
         exception is a status and a reason, never raised.
     """
     started = time.perf_counter()
     outputs = {name: float("nan") for name in columns(task)}
-    status, reason, solved = "ok", "", None
+    status, reason, warnings, solved = "ok", "", "", None
     try:
         scene = case_scene(task.base_raw, task.label, task.paths, task.values)
-        values, failure, solved = _analyse(scene, task, start)
+        values, failure, solved, warnings = _analyse(scene, task, start)
         # a number that is not finite (the period of a mode that does not oscillate) is NaN, as in the cache
         outputs.update({name: _finite(values[name]) for name in outputs if name in values})
         if failure:
@@ -123,7 +124,7 @@ def solve_case(task: CaseTask, start=None) -> tuple[dict, Any]:
         status, reason = "invalid", " ".join(str(exc).split())
     except Exception as exc:  # noqa: BLE001 -- a case that raises is a row, never the end of the sweep
         status, reason = "error", one_line(exc)
-    row = {"case": task.index, "key": task.key, **outputs, "status": status, "reason": reason,
+    row = {"case": task.index, "key": task.key, **outputs, "status": status, "reason": reason, "warnings": warnings,
            "wall_time_s": time.perf_counter() - started, "worker": _worker_name()}
     return row, solved
 
@@ -143,8 +144,9 @@ def run_chain(chain: tuple) -> list[dict]:
     return rows
 
 
-def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any]:
-    """(outputs computed, the reason it failed or "", the static solution or None) of one case's scene:
+def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any, str]:
+    """(outputs computed, the reason it failed or "", the static solution or None, its warnings or "")
+    of one case's scene:
     the statics (:func:`analysis.statics.solve_scene`, the continuation's monitored outputs, the
     point outputs), then for ``"modes"`` the lowest modes about it (:func:`analysis.modes.scene_modes`),
     for ``"simulate"`` the run from it (:func:`analysis.simulation.simulate_scene`)."""
@@ -153,30 +155,35 @@ def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any]:
 
     solution = solve_scene(scene, start=start)
     if not solution.result.success:
-        return {}, str(solution.result.message), None
+        return {}, str(solution.result.message), None, ""
+    warnings = _join(*solution.summary.get("warnings", ()))
     values, _ = step_outputs(solution.setup, solution.result.sol, scene.solver.output.points)
     points, failure = point_values(solution, task.points, task.point_outputs, values.get("touchdown_s_m"))
     values.update(points)
     if task.analysis == "modes":
-        failure = _join(failure, _modes(scene, task.n_modes, solution, values))
+        modes_failure, verdict = _modes(scene, task.n_modes, solution, values)
+        failure, warnings = _join(failure, modes_failure), _join(warnings, verdict)
     elif task.analysis == "simulate":
         failure = _join(failure, _simulate(scene, task.duration, solution, values))
-    return values, failure, solution
+    return values, failure, solution, warnings
 
 
 def _join(*reasons: str) -> str:
     return "; ".join(r for r in reasons if r)
 
 
-def _modes(scene, n_modes: int, solution, values: dict) -> str:
-    """The lowest ``n_modes`` modes about the static solution into ``values``; the reason they failed or ""."""
+def _modes(scene, n_modes: int, solution, values: dict) -> tuple[str, str]:
+    """The lowest ``n_modes`` modes about the static solution into ``values``; (the reason they failed or "",
+    "modes: verdict divergence" or "... flutter" when they show the static state unstable, else "")."""
     from .modes import scene_modes
 
     modes = scene_modes(scene, n_modes=n_modes, static=solution)
     for k, mode in enumerate(modes.modes[:n_modes], start=1):
         values.update({f"mode{k}_period_s": mode.period, f"mode{k}_frequency_hz": mode.frequency_hz,
                        f"mode{k}_damping_ratio": mode.damping_ratio})
-    return "" if modes.success else f"modes: {modes.message}"
+    if not modes.success:
+        return f"modes: {modes.message}", ""
+    return "", ("" if modes.verdict == "stable" else f"modes: verdict {modes.verdict} (the static state is unstable)")
 
 
 def _simulate(scene, duration: float | None, solution, values: dict) -> str:
@@ -343,7 +350,7 @@ def _with_inputs(sweep: Sweep, task: CaseTask, row: dict) -> dict:
 def _lost_row(task: CaseTask, exc: BaseException) -> dict:
     """The row of a case whose worker raised outside :func:`run_chain` (a lost worker): not cached."""
     return {"case": task.index, "key": task.key, **{n: float("nan") for n in columns(task)}, "status": "error",
-            "reason": one_line(exc), "wall_time_s": float("nan"), "worker": ""}
+            "reason": one_line(exc), "warnings": "", "wall_time_s": float("nan"), "worker": ""}
 
 
 def run_sweep(sweep: Sweep, out_dir: str | Path, *, scheduler: str | None = None, workers: int | None = None,

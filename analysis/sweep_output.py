@@ -1,7 +1,7 @@
 """The files of a sweep: one tidy table (Parquet and CSV), plots chosen from its shape, an HTML page.
 
 * ``sweep.parquet`` and ``sweep.csv``: one row per case (``case``, the varied
-  values under their key paths, the outputs, ``status``, ``reason``,
+  values under their key paths, the outputs, ``status``, ``reason``, ``warnings``,
   ``wall_time_s``, ``worker``, ``key``), loadable with ``pandas.read_parquet``
   / ``read_csv``;
 * ``sweep_<output>.png`` per output: a line against the one varied key, or a
@@ -24,7 +24,7 @@ import numpy as np
 from .sweep import STATUSES, SweepRun
 
 #: Columns of the table after the varied values and the outputs.
-TRAILING = ("status", "reason", "wall_time_s", "worker", "key")
+TRAILING = ("status", "reason", "warnings", "wall_time_s", "worker", "key")
 
 
 def sweep_table(run: SweepRun):
@@ -150,6 +150,8 @@ def format_sweep(run: SweepRun) -> str:
     for row in run.rows:
         if row["status"] != "ok":
             lines.append(f"  case {row['case']} {row['status']}: {row['reason']}")
+        if row.get("warnings"):
+            lines.append(f"  case {row['case']} WARNING: {row['warnings']}")
     return "\n".join(lines) + "\n"
 
 

@@ -100,3 +100,46 @@ def test_simulate_outputs_need_the_simulate_analysis(tmp_path):
     with pytest.raises(SceneError) as caught:
         load_sweep(write(tmp_path, statics))
     assert "outputs: unknown output \"sim_max_T_N\"" in str(caught.value) and "\n" not in str(caught.value)
+
+
+def test_a_case_outside_the_models_validity_or_unstable_says_so_in_its_row(tmp_path):
+    """The strain warning of a 10 % stretched case and the divergence of a compressed one are in the
+    ``warnings`` column and printed, as ``riser solve`` and ``riser modes`` say them; a case within
+    the model's validity has none."""
+    from analysis import format_sweep, load_sweep, run_sweep, sweep_table
+
+    base = tmp_path / "string.toml"
+    base.write_text(STRING_FOR_WARNINGS)
+    sweep_file = tmp_path / "s.toml"
+    sweep_file.write_text('base = "string.toml"\nanalysis = "modes"\nmodes = 2\ncombine = "zip"\n'
+                          'outputs = ["top_T_N", "mode1_period_s"]\n'
+                          '[[vary]]\nkey = "segments[0].EA"\nvalues = [1.0e10, 1.0e6, 1.0e10]\n'
+                          '[[vary]]\nkey = "ends.top.force.y"\nvalues = [1.0e5, 1.0e5, -1.0]\n')
+    run = run_sweep(load_sweep(sweep_file), tmp_path / "out", serial=True)
+    table = sweep_table(run)
+    assert list(table["status"]) == ["ok", "ok", "ok"], table["reason"].tolist()
+    fine, stretched, compressed = table["warnings"]
+    assert fine == ""
+    assert "the strain T/EA reaches 0.1" in stretched and "\n" not in stretched
+    assert "modes: verdict divergence" in compressed
+    printed = format_sweep(run)
+    assert "case 1 WARNING: the strain T/EA reaches 0.1" in printed and "case 0 WARNING" not in printed
+
+
+#: A vertical tube pulled up by a dead force at its top in air (negligible gravity): a taut string.
+STRING_FOR_WARNINGS = """
+[riser]
+name = "string"
+[[segments]]
+length = 100.0
+EA = 1.0e10
+EI = 1.0
+outer_diameter = 0.02
+mass_per_length = 10.0
+[environment]
+medium = "air"
+gravity = 1e-6
+[ends]
+bottom = { orientation = "pinned", torsion = "fixed" }
+top = { x = 0.0, y = "free", z = 0.0, force = [0.0, 1.0e5, 0.0], orientation = "pinned" }
+"""
