@@ -51,13 +51,16 @@ from scipy.sparse.linalg import ArpackError
 from solvers import modes as md
 from solvers.status import MessageStatus
 
+from .continuation import merged_features
 from .keypaths import KeyPath
 from .linearise import POSITIONS, linear_problem
 from .messages import SceneError
 from .reader import key_path, scene_with_value
 from .scene import Scene, require_scene
 from .setup import build_problem
+from .shape import model_shape
 from .statics import SceneSolution, solve_scene
+from .variant_choice import choose_features
 
 
 #: Adaptive degree (per segment): start, and the largest tried.  Measured on the example
@@ -546,6 +549,29 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         return None, sol
 
 
+def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: float):
+    """One model for the whole trace: the base scene's features with the terms the scene at ``start`` or
+    ``stop`` also needs (:func:`analysis.continuation.merged_features`: e.g. the internal-flow terms, whose
+    Coriolis force makes the flutter of a pipe conveying fluid, when the base scene has c = 0).
+
+    Raises
+    ------
+    SceneError
+        One line when the unknowns change over the range (planar to 3-D, rod to cable, torsion).
+    """
+    merged = build_problem(scene).features
+    for value in (start, stop):
+        at = choose_features(scene_with_value(scene, path, value))[0]
+        both = merged if merged == at else merged_features(merged, at)
+        if both is None:
+            shown = model_shape(scene_with_value(scene, path, value)).label
+            raise SceneError(f"{scene.path}: --vary {key}: the model changes over the range ({shown} at {value:g}, "
+                             f"{model_shape(scene).label} for the scene's own value); expected a range within one "
+                             f"model (the root loci follow one set of unknowns)")
+        merged = both
+    return merged
+
+
 def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,
                 degree: int = 48, sigma: complex = 0.0, xtol: float | None = None,
                 progress: Callable[[str, dict], None] | None = None, out_of_plane: bool = False,
@@ -556,7 +582,8 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     ``ends.top.force.y``, ``environment.current.speed`` ...); at each value the
     scene is read again with it (:func:`analysis.reader.scene_with_value`) and the
     statics are re-solved (the static state follows the parameter: e.g. the
-    effective tension follows c, II.91), with the features of the base scene.  A
+    effective tension follows c, II.91), with one model for the whole range: the base
+    scene's features with the terms either end of the range needs (:func:`_trace_features`).  A
     change of verdict between consecutive values brackets a divergence or
     flutter threshold, located by bisection on the verdict to ``xtol`` (default
     1e-6 |stop - start|).  ``out_of_plane`` and ``undamped`` choose the linear problem
@@ -570,14 +597,15 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     Raises
     ------
     SceneError
-        A key path the scene does not have, or a start or stop value it does not accept.
+        A key path the scene does not have, a start or stop value it does not accept, or a range
+        over which the model's unknowns change.
     """
     if steps < 2:
         raise ValueError(f"--steps: expected an integer >= 2, got {steps}")
     path = vary_path(scene, key, start, stop)
     key = " ".join(str(key).split())     # echoed as the user wrote it: path.text would say vessel_offset[1] for .z
     report = progress or (lambda stage, info: None)
-    features = build_problem(scene).features
+    features = _trace_features(scene, path, key, start, stop)
     linearise = {"out_of_plane": out_of_plane, "undamped": undamped}
     xtol = 1e-6 * abs(stop - start) if xtol is None else xtol
     k = 2 * n_modes + 4

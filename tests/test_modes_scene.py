@@ -234,6 +234,60 @@ def test_trace_continues_the_statics_from_the_previous_value():
     assert not tr.thresholds
 
 
+#: A pinned-pinned pipe conveying water in air (negligible gravity), its top free to slide axially
+#: under a pull of F = 100 N on its wall: it diverges at rho_i A_i c^2 = F + EI pi^2 / L^2 and, its
+#: Coriolis force coupling the first two modes, flutters beyond; ``{c}`` is the scene's flow speed.
+PINNED_PIPE = """
+[riser]
+name = "pinned_pipe"
+[[segments]]
+length = 100.0
+EA = 1.0e10
+EI = 1.0e4
+outer_diameter = 0.3
+inner_diameter = 0.25
+mass_per_length = 10.0
+[contents]
+density = 1000.0
+flow_speed = {c!r}
+[environment]
+medium = "air"
+gravity = 1e-6
+[ends]
+bottom = {{ orientation = "pinned", torsion = "fixed" }}
+top = {{ x = 0.0, y = "free", z = 0.0, force = [0.0, 100.0, 0.0], force_on = "wall", orientation = "pinned" }}
+"""
+
+
+def test_root_loci_keep_the_terms_the_range_needs_whatever_the_scenes_own_value():
+    """Root loci in c from a scene at c = 0 (whose own model has no internal-flow terms) are those from the
+    same scene at c = 0.5: the divergence at the closed form and the flutter after it (without the flow
+    terms' Coriolis force the trace found no flutter).
+
+    Tolerances: the divergence 2e-5 of the closed form (the contents' gravity head at g = 1e-6 m/s^2
+    lowers T by ~2.5e-3 N of 110 N, c_cr by ~1.1e-5); the two traces' thresholds within the bisection's
+    2 xtol (xtol = 2.5e-6 m/s).
+    """
+    traces = [sm.trace_scene(parse_scene(PINNED_PIPE.format(c=c), "pinned_pipe.toml"), "contents.flow_speed",
+                             0.0, 2.5, steps=6, n_modes=3, degree=24) for c in (0.0, 0.5)]
+    for tr in traces:
+        assert tr.verdicts[-1] == "flutter", tr.verdicts
+        assert [th["kind"] for th in tr.thresholds] == ["divergence", "flutter"]
+    inner = 1000.0 * math.pi * 0.25 ** 2 / 4.0
+    c_div = math.sqrt((100.0 + 1.0e4 * math.pi ** 2 / 100.0 ** 2) / inner)
+    assert traces[0].thresholds[0]["value"] == pytest.approx(c_div, rel=2e-5)
+    for a, b in zip(*(tr.thresholds for tr in traces)):
+        assert a["value"] == pytest.approx(b["value"], abs=2 * 2.5e-6)
+
+
+def test_root_loci_over_a_change_of_unknowns_are_refused_in_one_line():
+    """A hang-off moved out of the plane makes the planar catenary 3-D: one model cannot follow it."""
+    sc = load_scene(SCENES / "steel_catenary_riser.toml")
+    with pytest.raises(SceneError, match=r"--vary ends.top.z: the model changes over the range \(3-D static rod "
+                                         r"at 20, planar static rod"):
+        sm.trace_scene(sc, "ends.top.z", 0.0, 20.0, steps=3)
+
+
 # --------------------------------------------------------------------------- #
 # joins that coincide                                                         #
 # --------------------------------------------------------------------------- #
