@@ -143,9 +143,18 @@ def describe_conditions(conditions: Sequence[ConditionSpec]) -> str:
     return "; ".join(parts)
 
 
-def _check_cable_ends(scene: Scene, where: Where) -> None:
+def _check_cable_ends(scene: Scene, planar: bool, where: Where) -> None:
     for end in scene.ends:
         path = f"ends.{end.which}"
+        axes = range(2 if planar else 3)
+        if (end.force_on == "effective" and all(end.position[i] is None for i in axes)
+                and not any(end.force[i] for i in axes)):
+            # nothing holds the end: T = 0 there, and the cable's angle equations divide by T (a slack
+            # end's direction is undetermined), so no collocation can start
+            raise where.error(f"{path}.force", "a cable (EI = 0 on every segment) with an end free in every "
+                                               "direction and no force on it is slack there (T = 0), where the "
+                                               "cable's equations divide by the tension: expected a force on "
+                                               "that end, or a small EI on the segments (the rod model)")
         if end.orientation == "clamped":
             raise where.error(f"{path}.orientation", "a cable (EI = 0 on every segment) cannot be clamped: expected "
                                                      "\"pinned\"")
@@ -169,7 +178,7 @@ def check_end_conditions(scene: Scene, where: Where | None = None) -> None:
     where = where or Where(scene.path)
     shape = model_shape(scene)
     if shape.cable:
-        _check_cable_ends(scene, where)
+        _check_cable_ends(scene, shape.planar, where)
     conditions = end_conditions(scene, shape.planar, shape.cable, shape.torsion)
     conflicts = [c for c in conditions if c.kind == "conflict"]
     n = shape.n_states

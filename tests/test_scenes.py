@@ -19,7 +19,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from analysis import (SceneError, build_problem, choose_features, current_speed, explain, load_scene, model_shape,
-                      parse_scene, pressure_offset, segment_params, variant_module)
+                      parse_scene, pressure_offset, segment_params, solve_scene, variant_module)
 from analysis import ends, scene as scene_model, schema, sections
 from analysis.boundary import boundary_conditions
 from analysis.schema import REQUIRED
@@ -1041,3 +1041,34 @@ def test_an_analysis_of_something_not_a_scene_says_so(analyse, value):
         getattr(analysis, analyse)(value)
     assert "\n" not in str(caught.value)
     assert ("analysis.load_scene(path)" in str(caught.value)) == isinstance(value, str)
+
+
+#: A cable hanging from a pinned top in air, its bottom end free: ``{force}`` on the bottom end.
+HANGING_CABLE = """
+[riser]
+name = "hanging_cable"
+[[segments]]
+length = 50.0
+EA = 1.0e10
+EI = 0.0
+outer_diameter = 0.02
+mass_per_length = 5.0
+[environment]
+medium = "air"
+[ends]
+bottom = {{ x = "free", y = "free", z = "free", force = {force} }}
+top = {{ x = 0.0, y = 50.0, z = 0.0 }}
+"""
+
+
+def test_a_cable_slack_at_a_free_end_is_refused_in_one_line():
+    """With nothing on its free end a hanging cable has T = 0 there, where its equations divide by T
+    (the solve failed with a residual "not finite at the initial guess" and NumPy's invalid-value
+    warnings); with a weight on that end it hangs straight: T = F + m g L at the top."""
+    with pytest.raises(SceneError, match=r"ends.bottom.force: a cable \(EI = 0 on every segment\) with an end free "
+                                         r"in every direction and no force on it is slack there \(T = 0\)"):
+        parse_scene(HANGING_CABLE.format(force="[0.0, 0.0, 0.0]"), "hanging_cable.toml")
+    solution = solve_scene(parse_scene(HANGING_CABLE.format(force="[0.0, -10.0, 0.0]"), "hanging_cable.toml"))
+    assert solution.result.success, solution.result.message
+    # the solver's tolerance (1e-6 of the state scales) on the straight line's end tension
+    assert solution.summary["ends"]["top"]["T_N"] == pytest.approx(10.0 + 5.0 * 9.80665 * 50.0, rel=1e-6)
