@@ -31,7 +31,7 @@ from solvers.problem import StaticProblem
 from .quantities import profiles, quantities, summary
 from .reader import load_scene
 from .validity import failure_warnings, scene_warnings, solution_warnings
-from .scene import Scene
+from .scene import Scene, require_scene
 from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
 from .shape import StateRows
 from .initial_states import state_guess
@@ -68,8 +68,19 @@ class SceneSolution:
     def at(self, s) -> dict[str, np.ndarray]:
         """The engineering quantities (:func:`analysis.quantities.quantities`: T, P, x, y, z, angles,
         curvature, bending moment, strain, ...) at any points s (m, array_like) of the solution,
-        evaluated on its polynomials; at a segment join, the segment after it."""
+        evaluated on its polynomials; at a segment join, the segment after it.
+
+        Raises
+        ------
+        ValueError
+            An s outside 0 <= s <= L (or not finite): the polynomials would extrapolate there.
+        """
         s = np.atleast_1d(np.asarray(s, dtype=float))
+        length = self.setup.scene.length
+        outside = ~((s >= 0.0) & (s <= length))  # NaN is outside too
+        if outside.any():
+            raise ValueError(f"SceneSolution.at: s = {s[outside][0]:g} m is outside the riser; "
+                             f"expected 0 <= s <= {length:g} m (the unstretched arc length from the bottom end)")
         return quantities(self.setup, np.asarray(self.result.sol(s), dtype=float), s)
 
 
@@ -100,6 +111,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     SceneSolution
         ``result.success`` tells whether it solved; the summary says how.
     """
+    require_scene(scene, "solve_scene")
     started = time.perf_counter()
     report = progress or (lambda stage, info: None)
     sp = setup or build_problem(scene)

@@ -145,6 +145,11 @@ def test_bad_arguments():
     sc = load_scene(SCENES / "euler_column.toml")
     with pytest.raises(ValueError, match="n_modes"):
         sm.scene_modes(sc, n_modes=0)
+    # a non-integer count is refused in one line, not passed on to ARPACK (which failed on 2.5
+    # with a SystemError) or compared with 1 (a TypeError on "3")
+    for count in (2.5, "3", True):
+        with pytest.raises(ValueError, match="n_modes: expected a positive integer"):
+            sm.scene_modes(sc, n_modes=count)
     with pytest.raises(ValueError, match="degree"):
         sm.scene_modes(sc, degree=2)
     with pytest.raises(SceneError, match="unknown key 'bogus'"):
@@ -227,6 +232,60 @@ def test_trace_continues_the_statics_from_the_previous_value():
     tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 200.0, steps=5, n_modes=3, degree=20)
     assert tr.verdicts == ["stable"] * 5
     assert not tr.thresholds
+
+
+#: A pinned-pinned pipe conveying water in air (negligible gravity), its top free to slide axially
+#: under a pull of F = 100 N on its wall: it diverges at rho_i A_i c^2 = F + EI pi^2 / L^2 and, its
+#: Coriolis force coupling the first two modes, flutters beyond; ``{c}`` is the scene's flow speed.
+PINNED_PIPE = """
+[riser]
+name = "pinned_pipe"
+[[segments]]
+length = 100.0
+EA = 1.0e10
+EI = 1.0e4
+outer_diameter = 0.3
+inner_diameter = 0.25
+mass_per_length = 10.0
+[contents]
+density = 1000.0
+flow_speed = {c!r}
+[environment]
+medium = "air"
+gravity = 1e-6
+[ends]
+bottom = {{ orientation = "pinned", torsion = "fixed" }}
+top = {{ x = 0.0, y = "free", z = 0.0, force = [0.0, 100.0, 0.0], force_on = "wall", orientation = "pinned" }}
+"""
+
+
+def test_root_loci_keep_the_terms_the_range_needs_whatever_the_scenes_own_value():
+    """Root loci in c from a scene at c = 0 (whose own model has no internal-flow terms) are those from the
+    same scene at c = 0.5: the divergence at the closed form and the flutter after it (without the flow
+    terms' Coriolis force the trace found no flutter).
+
+    Tolerances: the divergence 2e-5 of the closed form (the contents' gravity head at g = 1e-6 m/s^2
+    lowers T by ~2.5e-3 N of 110 N, c_cr by ~1.1e-5); the two traces' thresholds within the bisection's
+    2 xtol (xtol = 2.5e-6 m/s).
+    """
+    traces = [sm.trace_scene(parse_scene(PINNED_PIPE.format(c=c), "pinned_pipe.toml"), "contents.flow_speed",
+                             0.0, 2.5, steps=6, n_modes=3, degree=24) for c in (0.0, 0.5)]
+    for tr in traces:
+        assert tr.verdicts[-1] == "flutter", tr.verdicts
+        assert [th["kind"] for th in tr.thresholds] == ["divergence", "flutter"]
+    inner = 1000.0 * math.pi * 0.25 ** 2 / 4.0
+    c_div = math.sqrt((100.0 + 1.0e4 * math.pi ** 2 / 100.0 ** 2) / inner)
+    assert traces[0].thresholds[0]["value"] == pytest.approx(c_div, rel=2e-5)
+    for a, b in zip(*(tr.thresholds for tr in traces)):
+        assert a["value"] == pytest.approx(b["value"], abs=2 * 2.5e-6)
+
+
+def test_root_loci_over_a_change_of_unknowns_are_refused_in_one_line():
+    """A hang-off moved out of the plane makes the planar catenary 3-D: one model cannot follow it."""
+    sc = load_scene(SCENES / "steel_catenary_riser.toml")
+    with pytest.raises(SceneError, match=r"--vary ends.top.z: the model changes over the range \(3-D static rod "
+                                         r"at 20, planar static rod"):
+        sm.trace_scene(sc, "ends.top.z", 0.0, 20.0, steps=3)
 
 
 # --------------------------------------------------------------------------- #
@@ -405,3 +464,19 @@ def test_a_second_modes_run_and_a_continuation_into_a_solve_folder_say_what_they
     branch = run(["solve", scene, "--continue", "ends.top.force.y", "--to", "-37000", "--steps", "2",
                   "--out", str(tmp_path)])
     assert branch.endswith("left from an earlier run: modes.png, modes.json")
+
+
+def test_the_static_states_warnings_are_printed_with_its_modes(taut_tube):
+    """Modes about a state outside the model's validity say so, as ``riser solve`` does: the taut tube
+    stretched by 2 % (EA = 1e5 N) has its strain warning in the table and in modes.json."""
+    from analysis import format_modes, modes_document
+
+    stretched = parse_scene(TAUT_TUBE.replace("EA = 1.0e9", "EA = 1.0e5").replace("y = 10.00001", "y = 10.2"),
+                            "stretched_tube.toml")
+    r = sm.scene_modes(stretched, n_modes=2)
+    assert r.success, r.message
+    assert r.static_warnings == r.static.summary["warnings"] and any("strain" in w for w in r.static_warnings)
+    assert "WARNING (static state): the strain T/EA reaches" in format_modes(r)
+    assert modes_document(r)["static_warnings"] == r.static_warnings
+    # within the model's validity: no warning lines
+    assert taut_tube.static_warnings == [] and "WARNING" not in format_modes(taut_tube)
