@@ -124,8 +124,13 @@ NEWTON_TOL = 1e-9
 LOCATE_RTOL = 1e-9
 
 
-#: Target corrector iterations of the step adaptation (as in solvers.continuation).
-N_OPT = 4
+#: Target corrector iterations of the step adaptation (the step grows when fewer, shrinks when more).
+#: 8, not the 4 of smooth problems: where the touchdown moves along the riser the contact load
+#: switches on and off at collocation points during the correction (a semi-smooth Newton), which
+#: takes 7-9 iterations at any step size, so a target of 4 halved every step.  Measured on the lazy
+#: wave's module coverage 0.3 -> 0.36 (20 steps asked): 102 points and 49 s at 4, 28 and 30 s at 6,
+#: 22 and 21 s at 8; the steps of a smooth branch stay bounded by 1/steps and the turn/correction tests.
+N_OPT = 8
 
 
 #: Largest turn of the branch tangent over one step (rad), both methods: 0.3 rad, as

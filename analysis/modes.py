@@ -55,6 +55,7 @@ from .continuation import merged_features
 from .keypaths import KeyPath
 from .linearise import POSITIONS, linear_problem
 from .messages import SceneError
+from .quantities import extreme
 from .reader import key_path, scene_with_value
 from .scene import Scene, require_scene
 from .setup import build_problem
@@ -81,6 +82,10 @@ RTOL_DEFAULT = 1e-6
 #: (||K|| + |lambda| ||M||) ||x|| (max-norms, equilibrated pencil): shift-invert
 #: Arnoldi pairs come back at ~1e-14; 1e-8 leaves room for ill-conditioning.
 RESIDUAL_RTOL = 1e-8
+#: The stability verdict's zero growth, in units of the static state's largest strain
+#: (:func:`model_growth_rtol`): the model's neglected terms are O(e) relative, so a real part below
+#: e |λ| is within them.
+MODEL_GROWTH_FRACTION = 1.0
 
 
 #: Points along s on which the mode shapes are sampled for the direction and plots.
@@ -356,9 +361,10 @@ def _modes_about(scene: Scene, static: SceneSolution, n_modes: int, degree: int 
                           scene=scene, static=static, problem=problem, info=info)
     t2 = time.perf_counter()
     modes, cols = _mode_table(problem, disc, res, fine, n_modes)
-    verdict = res.stability.verdict
+    growth_rtol = model_growth_rtol(static)
+    verdict = md.classify(res.eigenvalues, growth_rtol=growth_rtol).verdict
     info.update(degree=n, unknowns=disc.size, eigenvalues_computed=len(res.eigenvalues), eigen_s=t2 - t1,
-                resolution=history, rtol=rtol)
+                resolution=history, rtol=rtol, growth_rtol=growth_rtol)
     status, message = ModesStatus.SOLVED, f"{len(modes)} modes at degree {n} per segment; verdict {verdict}"
     worst = max((m.residual for m in modes), default=0.0)
     if worst > RESIDUAL_RTOL:
@@ -523,6 +529,24 @@ def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
     return path
 
 
+def model_growth_rtol(static: SceneSolution | None) -> float:
+    """The growth Re λ / |λ| the stability verdict counts as zero about the static state ``static``:
+    the eigen-solution's rounding (:data:`solvers.modes.GROWTH_RTOL`), or the small-strain model's
+    accuracy, MODEL_GROWTH_FRACTION x the largest strain |T / EA| of the static state, when larger.
+
+    Why: the seed's model drops terms of relative order e (assumption 3; II.2 drops e zeta x F), so
+    its eigenvalues are known to ~e |λ| and a real part that small is not a verdict.  Measured on
+    the steel catenary conveying 20 m/s (largest strain 3.8e-4): Re λ ~ 1e-6 |λ| in a conservative
+    system (fixed ends), growing with T / EA (x100 smaller with EA x100) -- read as flutter at
+    19.08 m/s against 1e-8 |λ|.
+    """
+    if static is None or not static.result.success:
+        return md.GROWTH_RTOL
+    sp, sol = static.setup, static.result.sol
+    strain = max(abs(extreme(sp, sol, "strain")["value"]), abs(extreme(sp, sol, "strain", largest=False)["value"]))
+    return max(md.GROWTH_RTOL, MODEL_GROWTH_FRACTION * strain)
+
+
 def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, k: int, sigma: complex,
               previous: SceneSolution | None = None, linearise: dict | None = None):
     """(eigenvalues or None when a stage fails, the static solution) with the value at ``path`` set.
@@ -619,7 +643,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
         previous = sol if sol is not None else previous
         sols.append(sol)
         lams.append(np.full(k, np.nan + 0j) if lam is None else lam)
-        verdicts.append("failed" if lam is None else md.classify(lam).verdict)
+        verdicts.append("failed" if lam is None else md.classify(lam, growth_rtol=model_growth_rtol(sol)).verdict)
     thresholds = []
     for i in range(steps - 1):
         a, b = verdicts[i], verdicts[i + 1]
@@ -627,17 +651,17 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
             continue
         kind = b if b != "stable" else a
         lo, hi = float(values[i]), float(values[i + 1])
-        lam_hi = lams[i + 1]
+        lam_hi, sol_hi = lams[i + 1], sols[i + 1]
         while abs(hi - lo) > xtol:
             mid = 0.5 * (lo + hi)
-            lam, _ = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise)
+            lam, mid_sol = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise)
             if lam is None:
                 break
-            if md.classify(lam).verdict == b:
-                hi, lam_hi = mid, lam
+            if md.classify(lam, growth_rtol=model_growth_rtol(mid_sol)).verdict == b:
+                hi, lam_hi, sol_hi = mid, lam, mid_sol
             else:
                 lo = mid
-        crit = md.classify(lam_hi).critical
+        crit = md.classify(lam_hi, growth_rtol=model_growth_rtol(sol_hi)).critical
         thresholds.append({"kind": kind, "from": a, "to": b, "value": 0.5 * (lo + hi), "bracket": [lo, hi],
                            "tolerance": xtol, "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
         report("threshold", thresholds[-1])

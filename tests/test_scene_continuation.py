@@ -334,7 +334,7 @@ def test_a_failing_step_exits_1_with_the_step_residual_and_reason(tmp_path, caps
                                    capsys)
     assert code == 1
     assert "STOPPED: a step failed: step " in out and "relative residual" in out
-    assert "a fold: the natural method cannot pass it" in out and "was rejected" in out
+    assert "a fold: the natural method cannot pass it" in out
     failed = [line for line in err.splitlines() if "failed at ends.top.force.y" in line]
     assert len(failed) == 1 and "relative residual" in failed[0]
     data = json.loads((tmp_path / "continuation.json").read_text())

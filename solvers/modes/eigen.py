@@ -72,7 +72,7 @@ class Stability:
         return self.verdict == "stable"
 
 
-def classify(eigenvalues: np.ndarray, growth_atol: float = 0.0) -> Stability:
+def classify(eigenvalues: np.ndarray, growth_atol: float = 0.0, growth_rtol: float = GROWTH_RTOL) -> Stability:
     """Stability of the computed eigenvalues (:data:`GROWTH_RTOL`, :data:`SCALE_FLOOR`, :data:`REAL_RTOL`).
 
     Parameters
@@ -80,12 +80,15 @@ def classify(eigenvalues: np.ndarray, growth_atol: float = 0.0) -> Stability:
     eigenvalues : ndarray, shape (k,) complex
     growth_atol : float
         Absolute growth [1/s] below which Re λ counts as zero (default 0).
+    growth_rtol : float
+        Re λ up to this fraction of |λ| counts as zero (default :data:`GROWTH_RTOL`, the rounding of
+        the eigen-solution; a caller whose model is known to less may give its accuracy).
     """
     lam = np.asarray(eigenvalues, dtype=complex)
     i = int(np.argmax(lam.real))
     crit = lam[i]
     scale = np.maximum(np.abs(lam), SCALE_FLOOR * np.abs(lam).max())
-    unstable = lam.real > GROWTH_RTOL * scale + growth_atol
+    unstable = lam.real > max(growth_rtol, GROWTH_RTOL) * scale + growth_atol
     if not unstable.any():
         return Stability("stable", complex(crit), float(crit.real))
     j = int(np.argmax(np.where(unstable, lam.real, -np.inf)))
