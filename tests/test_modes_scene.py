@@ -480,3 +480,19 @@ def test_the_static_states_warnings_are_printed_with_its_modes(taut_tube):
     assert modes_document(r)["static_warnings"] == r.static_warnings
     # within the model's validity: no warning lines
     assert taut_tube.static_warnings == [] and "WARNING" not in format_modes(taut_tube)
+
+
+def test_the_steel_catenary_conveying_fluid_is_not_called_flutter():
+    """Both ends fixed: the pipe conveying fluid is a conservative (gyroscopic) system, whose
+    eigenvalues sit on the imaginary axis.  The extensible model's O(e) terms leave Re lambda ~ 1e-8
+    .. 1e-6 |lambda| at 20 m/s (growing with T / EA), which the verdict read as flutter at 19.08 m/s;
+    the verdict now counts growth below the largest strain (3.8e-4 here) x |lambda| as zero."""
+    scene = load_scene(SCENES / "steel_catenary_riser.toml")
+    trace = sm.trace_scene(scene, "contents.flow_speed", 0.0, 20.0, steps=3, n_modes=4)
+    assert trace.verdicts == ["stable", "stable", "stable"], trace.verdicts
+    assert trace.thresholds == []
+    strain = 1.288e6 / 3.381e9                      # the top tension over EA: the largest strain
+    assert sm.model_growth_rtol(solve_scene(scene)) == pytest.approx(strain, rel=2e-3)
+    # a genuine real part well above that bound is still a verdict (the classification itself)
+    from solvers.modes import classify
+    assert classify(np.array([1e-2 + 1j, -1e-3 + 2j]), growth_rtol=strain).verdict == "flutter"
