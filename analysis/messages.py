@@ -7,12 +7,13 @@ naming the file, the key path and what was expected, e.g.::
 
 :class:`Where` makes them (the file label is its only state); :func:`show`
 renders a TOML value short enough for one line, :func:`did_you_mean` suggests
-the closest allowed word.
+the closest allowed word, :func:`read_scene_data` reads a data file a scene names.
 """
 from __future__ import annotations
 
 import dataclasses
 import difflib
+from pathlib import Path
 from typing import Any, Sequence
 
 
@@ -56,3 +57,23 @@ def did_you_mean(word: Any, options: Sequence[str]) -> str:
         return ""
     close = difflib.get_close_matches(word, list(options), n=1, cutoff=0.6)
     return f'; did you mean "{close[0]}"?' if close else ""
+
+
+def read_scene_data(file: str | Path, what: str, key: str, where: Where) -> str:
+    """The text of a data file the scene key ``key`` names (``what``: "RAO table", "time series"), as
+    UTF-8; a leading byte-order mark is dropped (a spreadsheet's "CSV UTF-8" export starts with one, and
+    it would otherwise be the first header's first character, invisible in the message about it).
+
+    Raises
+    ------
+    SceneError
+        One line naming ``key``: the file cannot be read, or is not UTF-8 (the first bad byte and
+        its offset, so that a degree sign saved in another encoding is found).
+    """
+    try:
+        return Path(file).read_text(encoding="utf-8-sig")
+    except UnicodeDecodeError as exc:
+        raise where.error(key, f"the {what} {show(str(file))} is not UTF-8 text (byte "
+                               f"0x{exc.object[exc.start]:02x} at offset {exc.start}); save it as UTF-8") from None
+    except OSError as exc:
+        raise where.error(key, f"cannot read the {what} {show(str(file))}: {exc.strerror or exc}") from None

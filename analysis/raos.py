@@ -59,7 +59,7 @@ from pathlib import Path
 
 import numpy as np
 
-from .messages import SceneError, Where, did_you_mean, show
+from .messages import SceneError, Where, did_you_mean, read_scene_data, show
 from .scene import Harmonic, MotionSpec
 from .schema import MOTION_DOFS
 
@@ -221,16 +221,13 @@ def read_rao_table(file: str | Path, key: str, where: Where) -> RaoTable:
     Raises
     ------
     SceneError
-        One line naming ``key``, the file, and the line and column: an unreadable file, a header
+        One line naming ``key``, the file, and the line and column: an unreadable file or one that
+        is not UTF-8 (a leading byte-order mark is skipped: :func:`read_scene_data`), a header
         that is not the layout, a cell that is not a number or out of range, a (frequency, heading)
         given twice or missing from the grid, fewer than two frequencies.
     """
     file = Path(file)
-    try:
-        text = file.read_text(encoding="utf-8")
-    except (OSError, UnicodeDecodeError) as exc:
-        raise where.error(key, f"cannot read the RAO table {show(str(file))}: "
-                               f"{getattr(exc, 'strerror', None) or exc}") from None
+    text = read_scene_data(file, "RAO table", key, where)
     lines = [(n, line) for n, line in enumerate(text.splitlines(), start=1)
              if line.strip() and not line.lstrip().startswith("#")]
     if not lines:

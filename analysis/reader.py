@@ -18,7 +18,7 @@ from typing import Any, Mapping, Sequence
 
 from .ends import check_end_conditions
 from .keypaths import KeyPath, resolve_key_path
-from .messages import SceneError, Where, did_you_mean, is_number, show
+from .messages import SceneError, Where, did_you_mean, is_number, read_scene_data, show
 from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec, EndSpec, Environment, Harmonic,
                     Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec, Vessel)
 from .raos import read_rao_table, vessel_motion_spec
@@ -564,10 +564,7 @@ _ROTATIONS = ("roll", "yaw", "pitch")
 def _motion_series(source: str, label: str, path: str, where: Where) -> tuple[tuple, tuple]:
     """The time series of a motion from its CSV file: (times, ((dof, values), ...)) in s, m and rad."""
     file = Path(source) if Path(source).is_absolute() else Path(label).parent / source
-    try:
-        lines = [line for line in file.read_text(encoding="utf-8").splitlines() if line.strip()]
-    except OSError as exc:
-        raise where.error(path, f"cannot read the time series {show(str(file))}: {exc.strerror or exc}") from None
+    lines = [line for line in read_scene_data(file, "time series", path, where).splitlines() if line.strip()]
     if len(lines) < 3:
         raise where.error(path, f"{file}: expected a header line and at least two rows, got {len(lines)} lines")
     header = [h.strip() for h in lines[0].split(",")]

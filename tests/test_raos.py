@@ -98,6 +98,25 @@ def test_bad_tables_one_line(tmp_path, text, where):
     assert "\n" not in message and message.startswith(f"scene.toml: vessel.rao_file: {file}") and where in message
 
 
+def test_a_spreadsheets_byte_order_mark_and_line_ends_are_read(tmp_path):
+    # a spreadsheet's "CSV UTF-8" export starts with U+FEFF and ends its lines with CR LF: the same table
+    text = "period_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n12,0,2,0\n"
+    plain, exported = tmp_path / "plain.csv", tmp_path / "exported.csv"
+    plain.write_text(text, encoding="utf-8")
+    exported.write_bytes(("\ufeff" + text.replace("\n", "\r\n")).encode("utf-8"))
+    a, b = (read_rao_table(f, "vessel.rao_file", WHERE) for f in (exported, plain))
+    assert (a.omega, a.heading_deg, a.amplitude, a.phase) == (b.omega, b.heading_deg, b.amplitude, b.phase)
+
+
+def test_a_table_that_is_not_utf8_is_one_line(tmp_path):
+    file = tmp_path / "latin1.csv"
+    file.write_bytes("# heading in \u00b0\nperiod_s,heading_deg,heave_m_per_m,heave_phase_deg\n10,0,1,0\n12,0,1,0\n"
+                     .encode("latin-1"))
+    with pytest.raises(SceneError) as err:
+        read_rao_table(file, "vessel.rao_file", WHERE)
+    assert "\n" not in str(err.value) and "vessel.rao_file" in str(err.value) and "UTF-8" in str(err.value)
+
+
 # --------------------------------------------------------------------------- interpolation
 def test_interpolation_linear_in_frequency_and_heading(tmp_path):
     file = tmp_path / "t.csv"

@@ -150,6 +150,22 @@ def test_bad_time_series_rows_name_the_file_and_line(tmp_path):
         _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "cols.csv"\n', str(tmp_path / "s.toml"))
 
 
+def test_time_series_from_a_spreadsheet_and_not_utf8(tmp_path):
+    # a spreadsheet's "CSV UTF-8" export (U+FEFF first, CR LF line ends) is the same series
+    rows = "t,surge\n0,0\n1,0.5\n2,1\n"
+    (tmp_path / "plain.csv").write_text(rows, encoding="utf-8")
+    (tmp_path / "exported.csv").write_bytes(("\ufeff" + rows.replace("\n", "\r\n")).encode("utf-8"))
+    plain = _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "plain.csv"\n', str(tmp_path / "s.toml"))
+    exported = _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "exported.csv"\n', str(tmp_path / "s.toml"))
+    a, b = exported.dynamics.motion("top"), plain.dynamics.motion("top")
+    assert (a.series_times, a.series) == (b.series_times, b.series) and len(a.series_times) == 3
+    # a file in another encoding: one line naming the key, not the codec's message alone
+    (tmp_path / "latin1.csv").write_bytes("t,surge\n0,0\n1,0.5\n# \u00b0\n".encode("latin-1"))
+    with pytest.raises(SceneError) as err:
+        _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "latin1.csv"\n', str(tmp_path / "s.toml"))
+    assert "dynamics.top_motion.time_series" in str(err.value) and "UTF-8" in str(err.value)
+
+
 def test_ramp_is_smooth_and_reaches_one():
     assert ramp(0.0, 4.0) == 0.0 and ramp(4.0, 4.0) == 1.0 and ramp(2.0, 4.0) == pytest.approx(0.5)
     h = 1e-6
