@@ -18,7 +18,8 @@ Stages, each a small pure function:
    headings beta: linear in omega between the tabulated frequencies, on the phases unwrapped along
    omega (so a phase that turns through 360 deg between two rows is interpolated the short way);
    linear in heading between the two tabulated headings that bracket beta (the phase difference
-   taken in (-180, 180]); zero amplitude outside the table's frequency range; a heading outside the
+   taken in [-180, 180)); between a zero amplitude and another the other's phase (a zero's phase
+   means nothing: the complex RAO's linear interpolation); zero amplitude outside the table's frequency range; a heading outside the
    table's heading range (beta brought into [h_min, h_min + 360)) is refused by the caller.
 3. :func:`vessel_motion_spec`: the sea state's components (:func:`analysis.waves.wave_components`)
    and the vessel -> a :class:`analysis.scene.MotionSpec` of harmonics for
@@ -126,7 +127,8 @@ class RaoTable:
         """{dof: (|RAO|, phase (rad))} at frequencies ``omega`` (rad/s) and relative headings ``beta_deg``
         (deg; each within the table's headings, :meth:`covers_heading`), both shape (N,) -> (N,) each.
         Linear in omega on the unwrapped phases, zero amplitude outside [omega_1, omega_F]; linear in
-        heading, the phase difference between the two headings taken in (-pi, pi]."""
+        heading, the phase difference between the two headings taken in [-pi, pi); next to a zero
+        amplitude the other end's phase (:func:`_between`)."""
         omega = np.atleast_1d(np.asarray(omega, dtype=float))
         beta = np.atleast_1d(np.asarray(beta_deg, dtype=float))
         grid = np.asarray(self.omega)
@@ -139,17 +141,29 @@ class RaoTable:
             lower = upper - 1
             weight = (beta - headings[lower]) / (headings[upper] - headings[lower])
         inside = (omega >= grid[0]) & (omega <= grid[-1])
+        f_upper = np.clip(np.searchsorted(grid, omega, side="left"), 1, grid.size - 1)
+        f_weight = np.clip((omega - grid[f_upper - 1]) / (grid[f_upper] - grid[f_upper - 1]), 0.0, 1.0)
         out = {}
         for (dof, amp), (_, ph) in zip(self.amplitude, self.phase):
             amp, ph = np.asarray(amp), np.asarray(ph)
-            a_cols = np.array([np.interp(omega, grid, amp[:, j]) for j in range(headings.size)])
-            p_cols = np.array([np.interp(omega, grid, ph[:, j]) for j in range(headings.size)])
+            columns = [_between(amp[f_upper - 1, j], amp[f_upper, j], ph[f_upper - 1, j], ph[f_upper, j], f_weight)
+                       for j in range(headings.size)]
+            a_cols, p_cols = np.array([c[0] for c in columns]), np.array([c[1] for c in columns])
             n = np.arange(omega.size)
-            a0, a1 = a_cols[lower, n], a_cols[upper, n]
-            p0, p1 = p_cols[lower, n], p_cols[upper, n]
-            dp = np.remainder(p1 - p0 + math.pi, 2.0 * math.pi) - math.pi
-            out[dof] = (np.where(inside, a0 + weight * (a1 - a0), 0.0), p0 + weight * dp)
+            p0, p1 = p_cols[lower, n], p_cols[lower, n] + np.remainder(
+                p_cols[upper, n] - p_cols[lower, n] + math.pi, 2.0 * math.pi) - math.pi
+            a, p = _between(a_cols[lower, n], a_cols[upper, n], p0, p1, weight)
+            out[dof] = (np.where(inside, a, 0.0), p)
         return out
+
+
+def _between(a0, a1, p0, p1, weight):
+    """(amplitude, phase) a fraction ``weight`` of the way from (a0, p0) to (a1, p1), all shape (N,):
+    both linear, except that a zero amplitude's phase, which means nothing (a table gives any number
+    there), is the other end's -- so that where one end is zero the result is the linear interpolation
+    of the complex RAO, w a1 e^{i p1}, whatever phase the table wrote beside the zero."""
+    p0, p1 = np.where(a0 == 0.0, p1, p0), np.where(a1 == 0.0, p0, p1)
+    return a0 + weight * (a1 - a0), p0 + weight * (p1 - p0)
 
 
 def _fail(where: Where, key: str, file: Path, text: str) -> SceneError:

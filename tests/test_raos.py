@@ -135,6 +135,26 @@ def test_interpolation_linear_in_frequency_and_heading(tmp_path):
     assert table.covers_heading(120.0) is None
 
 
+def test_a_zero_amplitudes_phase_does_not_steer_the_interpolation(tmp_path):
+    # Sway in head seas is zero, and the table's phase there is any number (the example's -90 deg);
+    # between 180 deg (zero) and 225 deg (0.2 m/m at +90 deg) the sway grows from zero with the
+    # 225 deg phase, as the complex RAO interpolated linearly gives.  Interpolated on amplitude and
+    # phase the meaningless -90 deg turned it through -180 deg at 202.5 deg instead.  Likewise in
+    # frequency, between a row of zero amplitude and one of 0.4 m/m at 30 deg.
+    file = tmp_path / "t.csv"
+    file.write_text("frequency_rad_s,heading_deg,sway_m_per_m,sway_phase_deg\n"
+                    "0.5,180,0.0,-90\n0.5,225,0.2,90\n1.0,180,0.0,-90\n1.0,225,0.4,30\n", encoding="utf-8")
+    table = read_rao_table(file, "vessel.rao_file", WHERE)
+    amp, phase = table.interpolate([0.5, 0.5, 1.0], [202.5, 190.0, 200.0])["sway"]
+    complex_rao = [0.5 * 0.2 * np.exp(0.5j * math.pi), (10.0 / 45.0) * 0.2 * np.exp(0.5j * math.pi),
+                   (20.0 / 45.0) * 0.4 * np.exp(1j * math.radians(30.0))]
+    assert amp * np.exp(1j * phase) == pytest.approx(complex_rao, rel=1e-13, abs=1e-15)
+    file.write_text("frequency_rad_s,heading_deg,heave_m_per_m,heave_phase_deg\n"
+                    "0.5,0,0.0,-120\n1.0,0,0.4,30\n", encoding="utf-8")
+    amp, phase = read_rao_table(file, "vessel.rao_file", WHERE).interpolate([0.75], [0.0])["heave"]
+    assert amp[0] * np.exp(1j * phase[0]) == pytest.approx(0.2 * np.exp(1j * math.radians(30.0)), rel=1e-13)
+
+
 # --------------------------------------------------------------------------- rigid-body motion
 @pytest.mark.parametrize("lead", [0.0, 90.0, -35.0])
 def test_pure_heave_is_the_elevation_at_the_origin(tmp_path, lead):
