@@ -78,7 +78,7 @@ _API = {
     "end_motion": "motions", "EndMotion": "motions", "motion_spec": "motions",
     "Vessel": "scene", "RaoTable": "raos", "read_rao_table": "raos", "vessel_motion_spec": "raos",
     "simulation_summary": "simulation_output", "write_simulation": "simulation_output",
-    "format_simulation_summary": "simulation_output",
+    "format_simulation_summary": "simulation_output", "setup_warnings": "simulation_output",
     # text and files
     "format_summary": "summaries", "format_step": "summaries", "format_event": "summaries",
     "format_branch": "summaries", "format_modes": "summaries", "si": "summaries",

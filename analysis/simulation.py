@@ -40,8 +40,8 @@ import numpy as np
 from generated.rotation import rotation, rotation_partials
 from solvers import modes as md
 from solvers.collocation import cap_intervals
-from solvers.dynamics import (DynamicProblem, DynamicResult, DynamicStatus, StepDiscretization, TimeBoundaryCondition,
-                              integrate)
+from solvers.dynamics import (DynamicProblem, DynamicResult, DynamicStatus, SettleError, StepDiscretization,
+                              TimeBoundaryCondition, integrate)
 
 from .boundary import boundary_conditions
 from .ends import end_conditions
@@ -79,6 +79,11 @@ DEFAULT_MAX_INTERVAL_FRACTION = 1.0 / 50.0
 #: 1 .. 0, schemes.error_constant) is 2e-5 .. 8e-5 of the motion's amplitude, below the default
 #: tol 1e-4.
 FIRST_STEP_FRACTION = 1.0 / 100.0
+#: A time series' start is a jump when its speed at t = 0 exceeds this fraction of its peak speed at
+#: its rows: the natural spline's end slope is its own, not the data's (measured 4e-5 m/s at the start
+#: of a series at rest whose peak is 0.063 m/s: 6e-4 of it), while a series started mid-motion
+#: moves at its full speed there.
+SERIES_START_FRACTION = 1e-2
 #: Default simulated time when neither the scene nor the command line gives one and no end moves (s).
 DEFAULT_DURATION = 60.0
 #: Periods of the slowest motion simulated by default.
@@ -978,6 +983,30 @@ def output_times(settings: SimulationSettings) -> np.ndarray:
     return outputs
 
 
+def start_offsets(scene, statics) -> list[dict]:
+    """The ends whose unramped motion does not start from rest, with ``statics`` (a solved
+    SceneSolution): {"which", "moved" (m), "speed" (m/s), "key"} each.  Judged against 1e-9 of the
+    riser's length (m) and of the length per second (m/s), round-off of a motion that starts at 0;
+    a time series' speed against SERIES_START_FRACTION of its peak (its spline's own end slope)."""
+    out = []
+    x0 = static_end_positions(statics)
+    small = 1e-9 * scene.length
+    for which in ("bottom", "top"):
+        motion, spec = end_motion(scene, which), motion_spec(scene, which)
+        if motion is None or spec.ramp > 0.0:
+            continue
+        moved = float(np.linalg.norm(motion.position(0.0, x0[which]) - x0[which]))
+        speed = float(np.linalg.norm(motion.velocity(0.0, x0[which])))
+        rows = spec.series_times if scene.dynamics.motion(which) is not None else ()
+        slow = max(small, SERIES_START_FRACTION * max((float(np.linalg.norm(motion.velocity(r, x0[which])))
+                                                       for r in rows), default=0.0))
+        if moved > small or speed > slow:
+            key = "vessel.ramp" if scene.dynamics.motion(which) is None else f"dynamics.{which}_motion.ramp"
+            out.append({"which": which, "moved": moved if moved > small else 0.0,
+                        "speed": speed if speed > slow else 0.0, "key": key})
+    return out
+
+
 def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSolution | None = None,
                    progress: Callable[[float, int, int], None] | None = None, keep: bool = True,
                    stream_to: str | Path | None = None) -> SceneSimulation:
@@ -1037,6 +1066,14 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
                            output_times=output_times(settings), observer=recorder.output,
                            step_observer=guard or recorder.step, max_steps=settings.max_steps, progress=progress,
                            settle=setup.at_rest, error_floor=setup.error_floor, keep_history=keep)
+    except SettleError as exc:
+        moved = [f for f in start_offsets(scene, statics) if f["moved"]]
+        if not moved:
+            raise
+        f = moved[0]
+        raise SceneError(f"{scene.path}: {f['key'].replace('.ramp', '')}: the motion at t = 0 moves the {f['which']} "
+                         f"end {f['moved']:.4g} m from its static position, and the equilibrium there did not solve "
+                         f"({exc}); give {f['key']} (s) to start from the statics") from None
     finally:
         if sink is not None:
             sink.close()

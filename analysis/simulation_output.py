@@ -20,6 +20,7 @@ from __future__ import annotations
 
 import math
 from pathlib import Path
+from types import SimpleNamespace
 
 import numpy as np
 
@@ -32,17 +33,12 @@ from .response_statistics import plot_spectra, response_spectra, response_statis
 from .touchdown_zone import band_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import FIRST_STEP_FRACTION, SceneSimulation, prescribed_end_position, shortest_time_scale, \
-    static_end_positions
+    start_offsets, static_end_positions
 
 #: A cable whose least tension falls below this fraction of its largest is slack: the curvature
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
 #: integrator needs collapses (measured: a 1800 m line stopped at T = 286 N of 2.8 MN).
 CABLE_SLACK_FRACTION = 1e-3
-#: A time series' start is a jump when its speed at t = 0 exceeds this fraction of its peak speed at
-#: its rows: the natural spline's end slope is its own, not the data's (measured 4e-5 m/s at the start
-#: of a series at rest whose peak is 0.063 m/s: 6e-4 of it), while a series started mid-motion
-#: moves at its full speed there.
-SERIES_START_FRACTION = 1e-2
 #: A given first step (dynamics.dt) longer than this fraction of the scene's shortest time scale is
 #: warned of: it is taken without an error estimate, and at a tenth of a period (omega dt = 0.63) the
 #: second-order step's local error is ~(omega dt)^3 / 12 = 2 % of the motion -- ten times the default
@@ -114,32 +110,35 @@ def given_step_warnings(scene) -> list[str]:
 
 
 def start_jumps(sim: SceneSimulation) -> list[str]:
-    """Warnings for an end whose motion does not start from rest: without a ramp, a motion that at
-    t = 0 has already moved the end (a time series not starting at 0, a phase) or moves it (a
-    harmonic's A omega) asks the riser, at rest in its static state (II.16), to jump: a shock
-    travels along it (short steps, spurious peaks of tension).  Judged against 1e-9 of the
-    riser's length (m) and of the length per second (m/s): round-off of a motion that starts at 0."""
-    out = []
+    """Warnings for an end whose motion does not start from rest (:func:`start_offsets`), by what it does.
+
+    An end the motion has already moved at t = 0 (a time series not starting at 0, a phase): the
+    run settles its initial state (II.16) with the end there, so it starts from that equilibrium,
+    not from the scene's statics (whose numbers ``riser solve`` prints).  An end the motion moves
+    at t = 0 (a harmonic's A omega): the riser at rest is asked to jump, and a shock travels
+    along it (steps of microseconds, spurious peaks of tension)."""
     if getattr(sim, "statics", None) is None:
-        return out
-    x0 = static_end_positions(sim.statics)
-    small = 1e-9 * sim.scene.length
-    for which in ("bottom", "top"):
-        motion, spec = end_motion(sim.scene, which), motion_spec(sim.scene, which)
-        if motion is None or spec.ramp > 0.0:
-            continue
-        moved = float(np.linalg.norm(motion.position(0.0, x0[which]) - x0[which]))
-        speed = float(np.linalg.norm(motion.velocity(0.0, x0[which])))
-        rows = spec.series_times if sim.scene.dynamics.motion(which) is not None else ()
-        # a series' spline has its own end slope, not the data's: judged against its peak speed
-        slow = max(small, SERIES_START_FRACTION * max((float(np.linalg.norm(motion.velocity(r, x0[which])))
-                                                       for r in rows), default=0.0))
-        if moved > small or speed > slow:
-            key = "vessel.ramp" if sim.scene.dynamics.motion(which) is None else f"dynamics.{which}_motion.ramp"
-            out.append(f"the {which} end's motion starts with a jump (at t = 0 it has moved the end by {moved:.3g} m "
-                       f"and moves it at {speed:.3g} m/s, the riser at rest in its static state): a shock sets off "
-                       f"along the riser; give {key} (s) to start it smoothly")
+        return []
+    out = []
+    for found in start_offsets(sim.scene, sim.statics):
+        which, key = found["which"], found["key"]
+        if found["moved"]:
+            out.append(f"the {which} end's motion has moved it {found['moved']:.3g} m at t = 0, without a ramp: "
+                       f"the run starts from the equilibrium with the end there, not from the scene's statics (the "
+                       f"'static' values here are that state's); give {key} (s) to start from the statics")
+        if found["speed"]:
+            out.append(f"the {which} end's motion starts with a jump (at t = 0 it moves the end at "
+                       f"{found['speed']:.3g} m/s, the riser at rest): a shock sets off along the riser (short "
+                       f"steps, spurious peaks of tension); give {key} (s) to start it smoothly")
     return out
+
+
+def setup_warnings(scene, statics, duration: float) -> list[str]:
+    """The warnings known before a run (the start, a given first step, a series shorter than the
+    run), for a front end to show before integrating: a shock's run can take minutes."""
+    sim = SimpleNamespace(scene=scene, statics=statics)
+    return (start_jumps(sim) + given_step_warnings(scene)
+            + series_end_jumps(scene, static_end_positions(statics), duration))
 
 
 def series_end_jumps(scene, x0: dict, t_end: float) -> list[str]:

@@ -70,10 +70,15 @@ def cmd_simulate(args: argparse.Namespace, out: TextIO) -> int:
     settings = analysis.simulation_settings(scene, args.duration)   # a bad duration: one line, no work
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     replaced = analysis.stale_files(out_dir)
+    statics = analysis.solve_scene(scene)
+    if statics.result.success:
+        # what is known before the run is said before it: a shock's run can take minutes
+        for warning in analysis.setup_warnings(scene, statics, settings.duration):
+            sys.stderr.write(f"warning (before the run): {warning}\n")
     bar = None if args.json else _Bar(settings.duration, sys.stderr)
     try:
         # the time series go to disk as they come: memory stays bounded however long the run
-        sim = analysis.simulate_scene(scene, duration=args.duration, progress=bar, keep=False,
+        sim = analysis.simulate_scene(scene, duration=args.duration, statics=statics, progress=bar, keep=False,
                                       stream_to=Path(out_dir) / "timeseries.nc")
     finally:
         if bar is not None:

@@ -411,3 +411,37 @@ def test_a_time_series_starts_with_a_jump_only_when_its_data_do(tmp_path, at_res
     # the warning reads the scene and its statics only (the run of a jump crawls through its shock)
     jumps = start_jumps(types.SimpleNamespace(scene=scene, statics=analysis.solve_scene(scene)))
     assert len(jumps) == (0 if at_rest else 1), jumps
+
+
+def _phase_surge(amplitude: float) -> str:
+    return (f"\n[dynamics]\nduration = 0.2\noutput_interval = 0.05\n[[dynamics.top_motion.harmonics]]\n"
+            f"dof = \"surge\"\namplitude = {amplitude!r}\nperiod = 100.0\nphase_deg = 90.0\n")
+
+
+def test_a_motion_that_has_moved_the_end_at_t0_starts_from_that_equilibrium_and_says_so():
+    """A 30 m surge at 100 s with phase 90 deg, unramped: the top is 30 m off at t = 0 and at rest.
+    The run settles its initial state there (no shock), and the warning says whose 'static' it is;
+    it is said before the run (setup_warnings) as well as after."""
+    from analysis.simulation_output import setup_warnings
+
+    scene = _scene(_phase_surge(30.0))
+    statics = analysis.solve_scene(scene)
+    early = setup_warnings(scene, statics, 0.2)
+    assert len(early) == 1 and "has moved it 30 m at t = 0" in early[0] and "not from the scene's statics" in early[0]
+    assert not any("starts with a jump" in w for w in early)       # cos(0) x 0: no speed at t = 0
+
+
+def test_a_start_offset_whose_equilibrium_does_not_solve_names_the_motion():
+    """200 m of surge at t = 0: the equilibrium with the top there does not solve from the statics;
+    one SceneError naming dynamics.top_motion and the ramp, not the integrator's w0 message alone."""
+    with pytest.raises(SceneError, match=r"dynamics\.top_motion: the motion at t = 0 moves the top end 200 m"):
+        analysis.simulate_scene(_scene(_phase_surge(200.0)))
+
+
+def test_riser_simulate_says_what_it_knows_before_the_run(tmp_path, capsys):
+    scene = tmp_path / "moved.toml"
+    scene.write_text(SCR + _phase_surge(30.0), encoding="utf-8")
+    out = io.StringIO()
+    assert run(["simulate", str(scene), "--no-plot", "--out", str(tmp_path / "out")], out, io.StringIO()) == 0
+    err = capsys.readouterr().err
+    assert "warning (before the run): the top end's motion has moved it 30 m at t = 0" in err

@@ -29,13 +29,13 @@ Stage 3: the time loop (:mod:`.driver`)
 
 Units are SI (s in m, t in s).
 """
-from .driver import DynamicResult, DynamicStatus, hermite, integrate, time_error
+from .driver import DynamicResult, DynamicStatus, SettleError, hermite, integrate, time_error
 from .problem import DynamicProblem, LoadFunction, TimeBoundaryCondition, prescribed_state
 from .schemes import DEFAULT_RHO_INF, SCHEMES, GeneralizedAlpha, amplification_matrix, error_constant
 from .step import StepDiscretization
 
 __all__ = [
-    "integrate", "DynamicResult", "DynamicStatus", "hermite", "time_error",
+    "integrate", "DynamicResult", "DynamicStatus", "SettleError", "hermite", "time_error",
     "DynamicProblem", "TimeBoundaryCondition", "prescribed_state", "LoadFunction",
     "GeneralizedAlpha", "DEFAULT_RHO_INF", "SCHEMES", "amplification_matrix", "error_constant",
     "StepDiscretization",

@@ -72,6 +72,10 @@ def group_floor(scale: np.ndarray, units: Sequence[str], fraction: float = TIME_
     return out
 
 
+class SettleError(ValueError):
+    """The initial state (II.16) did not solve with the rates held (``integrate``'s ``settle``)."""
+
+
 class DynamicStatus(MessageStatus):
     """Why :func:`integrate` stopped."""
 
@@ -356,7 +360,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
         rest.set_step(t0, 0.0, w_n, v_n)
         outcome = newton(rest, rest.pack(w_n), xtol=NEWTON_TOL, max_iter=30)
         if outcome.status != StaticStatus.CONVERGED and not _at_round_off(outcome):
-            raise ValueError(f"w0: the initial state does not settle on this mesh: {outcome.message}")
+            raise SettleError(f"w0: the initial state does not settle on this mesh: {outcome.message}")
         w_n = rest.unpack(outcome.U)
     if outputs is None or (len(outputs) and outputs[0] <= t0):
         emit(t0, w_n, v_n)
