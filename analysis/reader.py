@@ -669,8 +669,14 @@ def _check_curvature_points(raw: dict | None, length: float, where: Where) -> No
 
 
 def _check_bending(segments: Sequence[SegmentSpec], where: Where) -> None:
-    """EI > 0 everywhere (a rod) or EI = 0 everywhere (a cable): the rod model divides by EI."""
+    """EI > 0 everywhere (a rod) or EI = 0 everywhere (a cable): the rod model divides by EI.  A cable
+    has no moment equations, so a rotational damping given for it would act on nothing."""
     if all(seg.bending_free for seg in segments):
+        for seg in segments:
+            if seg.damping_rotational > 0.0:
+                raise where.error(f"segments[{seg.index}].damping.rotational",
+                                  "a cable (EI = 0) has no moment equations (II.106-II.108) for a rotational "
+                                  "damping to act in; leave it out, or give the line EI > 0")
         return
     for seg in segments:
         if min(seg.EI_eta.start, seg.EI_eta.end) <= 0.0:
