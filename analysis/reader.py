@@ -500,13 +500,17 @@ def _vessel(raw: dict, scene: Scene, top_raw: dict, where: Where) -> Vessel:
 
 def _check_headings(table, directions, heading: float, where: Where) -> None:
     """Every wave component's heading relative to the vessel within the table's headings."""
+    spread = len({round(float(b), 12) for b in directions}) > 1
     for b in directions:
         beta = math.degrees(b - heading)
         if table.covers_heading(beta) is None:
-            raise where.error("vessel.heading_deg", f"the waves meet the vessel at {beta % 360.0:g} deg "
-                                                    f"(environment.waves.direction_deg - vessel.heading_deg), outside "
-                                                    f"the headings {table.heading_deg[0]:g}..{table.heading_deg[-1]:g} "
-                                                    f"deg of {table.source}")
+            who = (f"a component of the spread sea (travelling towards {math.degrees(b) % 360.0:g} deg) meets the "
+                   f"vessel at {beta % 360.0:g} deg (its direction - vessel.heading_deg)" if spread else
+                   f"the waves meet the vessel at {beta % 360.0:g} deg (environment.waves.direction_deg - "
+                   f"vessel.heading_deg)")
+            raise where.error("vessel.heading_deg", f"{who}, outside the headings "
+                                                    f"{table.heading_deg[0]:g}..{table.heading_deg[-1]:g} deg of "
+                                                    f"{table.source}")
 
 
 def _check_regular_frequency(table, scene: Scene, omega, where: Where) -> None:
