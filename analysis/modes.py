@@ -72,6 +72,10 @@ START_DEGREE = 24
 
 
 MAX_DEGREE = 240
+#: Most modes asked of one run: a Chebyshev degree n resolves the modes whose wavelength spans more
+#: than ~pi/2 of its nodes' spacing, about n / 2.4 of a segment (a taut string: mode 92 was 18.7 %
+#: off at the cap, 60 modes within 3e-5); beyond 100 ARPACK refused (ncv > the pencil's size).
+MAX_MODES = 100
 
 
 #: Default target of the adaptive degree: the printed periods (5 digits) exact.
@@ -452,15 +456,20 @@ def scene_modes(scene: Scene, n_modes: int = 10, degree: int | None = None, rtol
     Raises
     ------
     ValueError
-        ``n_modes`` not a positive integer or ``degree`` < 4.
+        ``n_modes`` not a positive integer or ``degree`` outside [4, MAX_DEGREE].
     SceneError
         ``out_of_plane`` for a planar scene the 3-D model cannot take (one line).
     """
     require_scene(scene, "scene_modes")
     if isinstance(n_modes, bool) or not isinstance(n_modes, numbers.Integral) or n_modes < 1:
         raise ValueError(f"n_modes: expected a positive integer, got {n_modes!r}")
-    if degree is not None and degree < 4:
-        raise ValueError(f"degree: expected an integer >= 4, got {degree}")
+    if n_modes > MAX_MODES:
+        raise ValueError(f"n_modes: expected at most {MAX_MODES} (the degree cap {MAX_DEGREE} resolves about that "
+                         f"many modes of a segment), got {n_modes}")
+    if degree is not None and not 4 <= degree <= MAX_DEGREE:
+        # beyond it the dense pencil's memory grows as (19 states x degree x segments)^2 (degree
+        # 2000 on one segment: 8.3 GB and a MemoryError)
+        raise ValueError(f"degree: expected an integer in [4, {MAX_DEGREE}], got {degree}")
     report = progress or (lambda stage, info: None)
     t0 = time.perf_counter()
     if static is None:

@@ -152,6 +152,12 @@ def test_bad_arguments():
             sm.scene_modes(sc, n_modes=count)
     with pytest.raises(ValueError, match="degree"):
         sm.scene_modes(sc, degree=2)
+    # beyond the caps: refused before any work (degree 2000 took 8.3 GB and ended in a MemoryError;
+    # 300 modes in an ARPACK "ncv must be k+1<ncv<=n")
+    with pytest.raises(ValueError, match=rf"degree: expected an integer in \[4, {sm.MAX_DEGREE}\], got 2000"):
+        sm.scene_modes(sc, degree=2000)
+    with pytest.raises(ValueError, match=f"n_modes: expected at most {sm.MAX_MODES}"):
+        sm.scene_modes(sc, n_modes=300)
     with pytest.raises(SceneError, match="unknown key 'bogus'"):
         sm.vary_path(sc, "bogus", 0.0, 1.0)
 
