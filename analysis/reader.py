@@ -703,6 +703,8 @@ def read_scene_text(path: str | Path) -> str:
     """The text of a scene file; a missing, unreadable or non-UTF-8 file is a one-line SceneError."""
     label = str(path)
     p = Path(path)
+    if p.is_dir():
+        raise SceneError(f"{label}: a directory, not a scene file (give the .toml file in it)")
     if not p.is_file():
         raise SceneError(f"{label}: no such scene file")
     try:

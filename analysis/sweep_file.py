@@ -408,7 +408,11 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
 def load_sweep(path: str | Path) -> Sweep:
     """Read and validate a sweep file (``scenes/SWEEPS.md``); a problem is a one-line SceneError."""
     text = read_scene_text(path)
-    return sweep_from_raw(parse_raw(text, str(path)), str(path))
+    raw = parse_raw(text, str(path))
+    if "base" not in raw and "segments" in raw:
+        raise SceneError(f"{path}: a scene file, not a sweep file (a sweep names its scene in `base` and what "
+                         f"it varies in [[vary]], scenes/SWEEPS.md); `riser solve {path}` runs the scene")
+    return sweep_from_raw(raw, str(path))
 
 
 def load_scene_or_sweep_base(path: str | Path) -> tuple[Scene, Sweep | None]:

@@ -206,3 +206,12 @@ values = [3.381e9, 3.0e9, -1.0]
     written = write_sweep(run, tmp_path / "out")
     assert [p.name for p in written] == ["sweep.parquet", "sweep.csv", "sweep_top_T_N.png", "sweep.html"]
     assert (tmp_path / "out" / "sweep_top_T_N.png").stat().st_size > 0
+
+
+def test_a_scene_file_given_as_a_sweep_and_a_directory_given_as_a_scene_say_what_they_are(tmp_path):
+    from analysis import SceneError, load_scene, load_sweep
+
+    with pytest.raises(SceneError, match="a scene file, not a sweep file"):
+        load_sweep(SCENES / "steel_catenary_riser.toml")
+    with pytest.raises(SceneError, match="a directory, not a scene file"):
+        load_scene(tmp_path)
