@@ -350,6 +350,9 @@ def _values(table: Mapping[str, Any], path: str, where: Where) -> tuple[tuple, s
             raise where.error(f"{path}.values", "expected a non-empty list of numbers, got []")
         return tuple(values), "linear"
     start, stop, num, spacing = rng["start"], rng["stop"], rng["num"], rng["spacing"]
+    if num == 1 and start != stop:
+        raise where.error(f"{path}.range.num", f"expected at least 2 for a range from {start:g} to {stop:g} (one "
+                                               f"value would be the start alone); give values = [{start:g}] for one")
     if spacing == "log":
         if not (start > 0 and stop > 0):
             raise where.error(f"{path}.range", f"spacing = \"log\" needs start and stop > 0, got {start:g}, {stop:g}")

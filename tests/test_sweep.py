@@ -118,6 +118,8 @@ def test_the_files_load_with_pandas(tmp_path):
     (lambda t: t.replace('"touchdown_s_m"', '"touchdown"'), "outputs: unknown output"),
     (lambda t: t.replace("values = [1180.0, 1220.0]", "range = { start = 1.0, stop = 2.0, num = 0 }"),
      "vary[0].range.num: expected a positive integer"),
+    (lambda t: t.replace("values = [1180.0, 1220.0]", "range = { start = 1.0, stop = 2.0, num = 1 }"),
+     "vary[0].range.num: expected at least 2 for a range from 1 to 2"),
     (lambda t: t.replace("values = [1180.0, 1220.0]", "range = { start = -1.0, stop = 2.0, num = 3, "
                                                       "spacing = \"log\" }"), "vary[0].range: spacing = \"log\""),
     (lambda t: t.replace("values = [1180.0, 1220.0]", "values = [1180.0, 1220.0]\nrange = { start = 1.0, "
