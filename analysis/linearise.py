@@ -151,9 +151,10 @@ def _refuse_cable(features) -> None:
     linearisation's A(s) and end rows are the rod's (II.112).
     """
     if not features.bending:
-        raise ValueError("the modes of the cable model (EI = 0) are not built here: its dynamic variant has "
-                         "A(s, w) depending on the state and no angular-velocity unknowns, while the linear "
-                         "problem is set up for the rod's A(s) (II.112)")
+        raise ValueError("riser modes takes risers with bending stiffness: for a cable (EI = 0) give a small EI "
+                         "(its bending length sqrt(EI / T) far below the line's length leaves the modes a cable's), "
+                         "or follow it in time with riser simulate (the cable's dynamic equations, II.104-II.105, "
+                         "have a state-dependent A(s, w) this linearisation does not take)")
 
 
 def touchdown_points(scene: Scene, y_of_s: Callable[[np.ndarray], np.ndarray]) -> list[float]:

@@ -502,3 +502,29 @@ def test_the_steel_catenary_conveying_fluid_is_not_called_flutter():
     # a genuine real part well above that bound is still a verdict (the classification itself)
     from solvers.modes import classify
     assert classify(np.array([1e-2 + 1j, -1e-3 + 2j]), growth_rtol=strain).verdict == "flutter"
+
+
+def test_the_modes_of_a_cable_are_refused_with_what_to_do_instead():
+    text = """
+[riser]
+name = "cable"
+[[segments]]
+length = 1500.0
+EA = 5.0e8
+EI = 0.0
+outer_diameter = 0.1
+mass_per_length = 20.0
+[environment]
+water_depth = 2000.0
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 1000.0
+y = 800.0
+z = 0.0
+"""
+    result = sm.scene_modes(parse_scene(text, "cable.toml"), n_modes=2)
+    assert result.status == sm.ModesStatus.NO_LINEAR_PROBLEM and not result.success
+    assert "give a small EI" in result.message and "riser simulate" in result.message
