@@ -12,6 +12,7 @@ from __future__ import annotations
 import copy
 import dataclasses
 import math
+import numbers
 import tomllib
 from pathlib import Path
 from typing import Any, Mapping, Sequence
@@ -544,6 +545,8 @@ def scene_with_value(scene: Scene, path: KeyPath | str, value: float) -> Scene:
     """
     if isinstance(path, str):
         path = key_path(scene, path, origin="scene_with_value")
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        raise SceneError(f"{scene.path}: {path.text}: expected a number (the key's unit), got {value!r}")
     return scene_from_raw(path.with_value(scene.raw, value), scene.path)
 
 

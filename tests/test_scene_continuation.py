@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from analysis import SceneError, format_branch, parse_raw, parse_scene, resolve_key_path, scene_from_raw, \
-    solve_scene, write_branch
+    scene_with_value, solve_scene, write_branch
 from analysis import continuation as sc
 from analysis import modes as sm
 from examples import SCENES
@@ -95,6 +95,9 @@ def test_setting_a_value_goes_through_the_loaders_validation():
     with pytest.raises(SceneError, match=r"segments\[0\]\.EA: expected a positive number \(N\), got -1\.0"):
         scene_from_raw(ea.with_value(raw, -1.0), "col.toml")
     assert raw["segments"][0]["EA"] == 3.089e8                  # with_value copies
+    # the API's scene_with_value names the key when given something that is not a number
+    with pytest.raises(SceneError, match=r"segments\[0\]\.EA: expected a number \(the key's unit\), got 'big'"):
+        scene_with_value(scene_from_raw(raw, str(COLUMN)), "segments[0].EA", "big")
 
 
 def test_current_speed_scales_the_profile():
