@@ -19,7 +19,7 @@ with the energy (J) E = kinetic + rotary + strain + bending + torsion + weight, 
 unstretched length s:
 
 * kinetic 1/2 m |v|^2 + 1/2 m_a (v_xi^2 + v_eta^2): the mass m (II.93) on the whole velocity,
-  the added mass m_a = C_a rho_w pi D_h^2 / 4 of the strip loads on its normal part, as the
+  the added mass m_a = C_a rho_w pi D_m^2 / 4 of the strip loads on its normal part, as the
   generated A puts them on the accelerations (II.33-II.35);
 * rotary 1/2 (J_zeta omega_zeta^2 + J_xi omega_xi^2 + J_eta omega_eta^2) (II.97-II.99);
 * strain T^2 / (2 EA): the model's tension-strain law T = EA e (C.21; assumption 3);
@@ -113,10 +113,10 @@ def check_model(module) -> None:
 
 
 def added_mass(p: dict):
-    """m_a = C_a rho_w pi D_h^2 / 4 (kg/m) of the strip loads (0 without them), scalar or (Q,)."""
+    """m_a = C_a rho_w pi D_m^2 / 4 (kg/m) of the strip loads (0 without them), scalar or (Q,)."""
     if "C_a" not in p:
         return 0.0
-    return p["C_a"] * p["rho_w"] * math.pi * p["D_h"] ** 2 / 4.0
+    return p["C_a"] * p["rho_w"] * math.pi * p["D_m"] ** 2 / 4.0
 
 
 def weight_potential(p: dict, y: np.ndarray) -> np.ndarray:

@@ -18,7 +18,7 @@ generated Jacobian and A the generated coefficient of the time derivatives.
    (:func:`merge_joins`: a current depth point at the seabed's depth passes
    where the shape touches down); the parameters are
    those of :func:`analysis.parameters.segment_params` for the dynamic variant,
-   so the added mass C_a rho_w pi D_h^2/4 (in A), the seabed stiffness and the
+   so the added mass C_a rho_w pi D_m^2/4 (in A), the seabed stiffness and the
    structural and seabed damping of the scene (in J, :mod:`derivation.damping`)
    are the load model's; the current's true y-slope replaces the zero slope of
    the frozen static solves; above the sea surface there is no added mass;
@@ -124,7 +124,7 @@ def dynamic_features(features, damping: Sequence[str] = (), waves: bool = False,
     ``"general"``, which the statics choose for a riser in still water that cannot reach the sea
     surface (no drag at rest): the same weight, W_R + W_i + W_b - B_b - B* under the surface, and
     F_H = 0 at rest, so the static state is theirs too, plus what a moving riser in water has, the
-    added mass C_a rho_w pi D_h^2/4 and the Morison drag on its own velocity.  In air "general" stays
+    added mass C_a rho_w pi D_m^2/4 and the Morison drag on its own velocity.  In air "general" stays
     (no water: no added mass, drag or buoyancy).
     ``waves``: the wave loads of :mod:`derivation.wave_loads` too, on the strip loads."""
     loads = tuple(features.loads)

@@ -83,6 +83,7 @@ def _providers(scene: Scene, seg: SegmentSpec, shape: ModelShape) -> dict[str, C
         "p": const(con.overpressure),
         "nu": const(0.5),  # C.21 is the seed's nu = 1/2; only C.20 variants read nu
         "D_h": seg.hydrodynamic_diameter.at,
+        "D_m": seg.added_mass_diameter.at,
         "C_Dn": const(seg.C_Dn),
         "C_Dt": const(seg.C_Dt),
         "C_a": const(seg.C_a),

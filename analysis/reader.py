@@ -276,18 +276,25 @@ def _segment(raw: dict, index: int, s0: float, env: Environment, where: Where) -
         buoyancy = Buoyancy(b["outer_diameter"], b["mass_per_length"], b["coverage"])
     damping = raw["damping"] if raw["damping"] is not None else {"translational": 0.0, "rotational": 0.0}
     D_h = raw["hydrodynamic_diameter"]
+    D_m = None
     if D_h is None:
         # Drag scales with the diameter, so modules covering a fraction of the
         # length add that fraction of their extra diameter (smeared).
         extra = 0.0 if buoyancy is None else buoyancy.coverage * buoyancy.outer_diameter
         keep = 1.0 if buoyancy is None else 1.0 - buoyancy.coverage
         D_h = outer.map(lambda d: keep * d + extra)
+        if buoyancy is not None:
+            # the added mass and the water's inertia scale with the displaced volume, D^2:
+            # smeared, the covered fraction's D_b^2 and the rest's D_o^2
+            c, D_b = buoyancy.coverage, buoyancy.outer_diameter
+            D_m = outer.map(lambda d: math.sqrt((1.0 - c) * d * d + c * D_b * D_b))
     return SegmentSpec(index=index, name=raw["name"] or f"segment {index}", s0=s0, s1=s0 + raw["length"],
                        EA=EA, EI_xi=EI_xi, EI_eta=EI_eta, principal_axis_angle=angle, GI_p=GI_p,
                        outer_diameter=outer, inner_diameter=raw["inner_diameter"], mass_per_length=mass,
                        buoyancy=buoyancy, hydrodynamic_diameter=D_h, C_Dn=raw["C_Dn"], C_Dt=raw["C_Dt"],
                        C_a=raw["C_a"], section=parts,
-                       damping_translational=damping["translational"], damping_rotational=damping["rotational"])
+                       damping_translational=damping["translational"], damping_rotational=damping["rotational"],
+                       inertia_diameter=D_m)
 
 
 def _mass_per_length(raw: dict, path: str, props, env: Environment, where: Where) -> Linear:

@@ -9,7 +9,7 @@
    dynamic variant with the wave loads (``waves=True``: the variant ``riser simulate`` integrates
    in a sea), at still water;
 3. the load: the Morison inertia load of the wave (Froude-Krylov and added mass,
-   rho_w (1 + C_a) (pi D_h^2 / 4) times the normal part of the water's local acceleration,
+   rho_w (1 + C_a) (pi D_m^2 / 4) times the normal part of the water's local acceleration,
    :mod:`derivation.wave_loads`) at the static position, linear in the wave height.  Its
    complex amplitude A(s) (A_f(t) = Re[A e^{i omega t}]) comes from the linear Airy kinematics
    (``generated.waves``) at the static positions, unstretched (the load is linear: Wheeler's

@@ -99,6 +99,13 @@ class SegmentSpec:
     section: tuple = ()
     damping_translational: float = 0.0  # N*s/m^2: Delta = -c v (II.1, derivation.damping)
     damping_rotational: float = 0.0     # N*s: Theta = -c omega (II.2)
+    #: The diameter of the added mass and the water's inertia (m); None: the hydrodynamic diameter's.
+    inertia_diameter: Linear | None = None
+
+    @property
+    def added_mass_diameter(self) -> Linear:
+        """D_m of the added mass C_a rho_w pi D_m^2 / 4 and the waves' inertia (derivation.loads)."""
+        return self.inertia_diameter if self.inertia_diameter is not None else self.hydrodynamic_diameter
 
     @property
     def structurally_damped(self) -> bool:

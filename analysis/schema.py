@@ -133,7 +133,7 @@ SEGMENT_KEYS = (
     _k("weight_per_length", "taper", "N/m", None, "positive", "weight per length in air, empty"),
     _k("section", "tables", keys=SECTION_PART_KEYS, doc="parts of the cross-section (App. A)"),
     _k("buoyancy", "table", keys=BUOYANCY_KEYS, doc="buoyancy modules on this segment"),
-    _k("hydrodynamic_diameter", "taper", "m", None, "positive", "diameter for drag and added mass"),
+    _k("hydrodynamic_diameter", "taper", "m", None, "positive", "diameter for drag (and added mass when given)"),
     _k("C_Dn", "number", "1", 1.0, "nonnegative", "normal drag coefficient"),
     _k("C_Dt", "number", "1", 0.0, "nonnegative", "tangential drag coefficient"),
     _k("C_a", "number", "1", 1.0, "nonnegative", "normal added-mass coefficient"),

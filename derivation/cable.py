@@ -40,7 +40,7 @@ part of the ledger itself (:data:`derivation.ledger.LEDGER_MODULES`).
      (II.104, II.46), so with c = 0 phi_ss = m_n (1 + T/EA) / T phi_tt: speed
      sqrt(T / (m_n (1 + T/EA))) along s, i.e. sqrt(T / m_n) for an inextensible
      string; the factor 1 + e = ds*/ds (II.23) is the stretch of the unstretched
-     arc length s.  m_n = m, plus the added mass C_a rho_w pi D_h^2 / 4 with the
+     arc length s.  m_n = m, plus the added mass C_a rho_w pi D_m^2 / 4 with the
      strip loads (on the normal acceleration only).
 """
 from __future__ import annotations
@@ -174,9 +174,9 @@ def taut_string_state(system) -> dict:
 
 
 def normal_mass(loads) -> sp.Expr:
-    """m_n, the mass per length on the normal acceleration: m, plus C_a rho_w pi D_h^2/4 with strip loads."""
-    from .loads import C_a, D_h
-    return S.m + (C_a * S.rho_w * sp.pi * D_h ** 2 / 4 if "strip" in loads else 0)
+    """m_n, the mass per length on the normal acceleration: m, plus C_a rho_w pi D_m^2/4 with strip loads."""
+    from .loads import C_a, D_m
+    return S.m + (C_a * S.rho_w * sp.pi * D_m ** 2 / 4 if "strip" in loads else 0)
 
 
 def taut_string_A(system) -> sp.Matrix:

@@ -13,8 +13,11 @@ body components [zeta, xi, eta], so that its Jacobian is generated with the rest
   wetted perimeter pi D_h),
   where |.| is regularised as sqrt(. ^2 + u_reg^2) so that the Jacobian exists at
   zero relative velocity (u_reg is a small speed, default 1e-6 m/s);
-* added mass on the normal acceleration: -C_a rho_w (pi D_h^2 / 4) [0, a^xi, a^eta]
-  (steady current: no fluid acceleration term).
+* added mass on the normal acceleration: -C_a rho_w (pi D_m^2 / 4) [0, a^xi, a^eta]
+  (steady current: no fluid acceleration term), D_m the diameter of the displaced
+  volume the water's inertia acts on (D_h, the drag's, unless buoyancy modules are
+  smeared over the segment: the drag follows their projected width, the inertia
+  their volume).
 
 The current is horizontal, U_c = [U_cx(y), 0, U_cz(y)] in i, j, k, a profile of
 depth.  In the generated code the profile's value and slope at the node's
@@ -30,6 +33,7 @@ import sympy as sp
 from . import symbols as S
 
 D_h = sp.Symbol("D_h", positive=True)
+D_m = sp.Symbol("D_m", positive=True)
 C_Dn = sp.Symbol("C_Dn", real=True)
 C_Dt = sp.Symbol("C_Dt", real=True)
 C_a = sp.Symbol("C_a", real=True)
@@ -45,7 +49,8 @@ k_seabed = sp.Symbol("k_seabed", real=True)
 LOAD_PARAM_DOC = {
     "y_seabed": ("m", "elevation of the flat seabed (contact where y < y_seabed)"),
     "k_seabed": ("N/m^2", "seabed contact stiffness: vertical force per unit length per metre of penetration"),
-    "D_h": ("m", "hydrodynamic diameter for drag and added mass"),
+    "D_h": ("m", "hydrodynamic diameter for drag"),
+    "D_m": ("m", "diameter of the added mass and the water's inertia (of the displaced volume)"),
     "C_Dn": ("1", "normal drag coefficient"),
     "C_Dt": ("1", "tangential (skin-friction) drag coefficient on the wetted perimeter pi*D_h"),
     "C_a": ("1", "normal added-mass coefficient"),
@@ -56,7 +61,7 @@ LOAD_PARAM_DOC = {
     "U_cz_y": ("1/s", "dU_cz/dy of the current profile at the node's elevation"),
 }
 S.PARAM_DOC.update(LOAD_PARAM_DOC)
-S.DISPLAY.update({"y_seabed": r"y_{b}", "k_seabed": r"k_{b}", "D_h": r"D_{h}", "C_Dn": r"C_{Dn}", "C_Dt": r"C_{Dt}", "C_a": r"C_{a}",
+S.DISPLAY.update({"y_seabed": r"y_{b}", "k_seabed": r"k_{b}", "D_h": r"D_{h}", "D_m": r"D_{m}", "C_Dn": r"C_{Dn}", "C_Dt": r"C_{Dt}", "C_a": r"C_{a}",
                   "u_reg": r"u_{reg}", "U_cx": r"U_{cx}", "U_cz": r"U_{cz}",
                   "U_cx_y": r"U_{cx,y}", "U_cz_y": r"U_{cz,y}"})
 
@@ -98,7 +103,7 @@ def strip_loads(C: sp.Matrix, y, v_body: sp.Matrix, a_body: sp.Matrix, fluid: sp
         half_rho * C_Dn * D_h * un * u[1],
         half_rho * C_Dn * D_h * un * u[2],
     ])
-    m_added = C_a * S.rho_w * sp.pi * D_h ** 2 / 4
+    m_added = C_a * S.rho_w * sp.pi * D_m ** 2 / 4
     added = -m_added * sp.Matrix([0, a_body[1], a_body[2]])
     displaced = sp.Piecewise((S.rho_w * S.g * S.A_o, y <= S.h_w), (0, True))
     weight = S.W_R + S.rho_i * S.g * S.A_i + S.W_b - S.B_b - displaced

@@ -13,8 +13,8 @@ the strip-theory loads of :mod:`derivation.loads` become, in body components
   1/2 rho_w C_Dt pi D_h |u^zeta| u^zeta, exactly the current's law of
   :func:`derivation.loads.strip_loads` with C U_f in place of C U_c;
 * the inertia of the fluid's acceleration, Froude-Krylov and added mass,
-  rho_w (1 + C_a) (pi D_h^2 / 4) [0, (C A_f)^xi, (C A_f)^eta] (the normal part; the
-  added mass on the riser's own acceleration, -C_a rho_w (pi D_h^2/4) a_n, stays in
+  rho_w (1 + C_a) (pi D_m^2 / 4) [0, (C A_f)^xi, (C A_f)^eta] (the normal part; the
+  added mass on the riser's own acceleration, -C_a rho_w (pi D_m^2/4) a_n, stays in
   the strip loads and so in A of w_s = f + A w_t, II.112).
 
 The current is part of U_f: the caller supplies U_f = current + wave velocity,
@@ -76,10 +76,10 @@ def fluid_fields(planar: bool) -> tuple[sp.Matrix, sp.Matrix]:
 
 def fluid_inertia(C: sp.Matrix, acceleration: sp.Matrix) -> sp.Matrix:
     """Froude-Krylov + added-mass force per length in body components, shape (3, 1):
-    rho_w (1 + C_a) (pi D_h^2 / 4) times the normal part of C A_f (rows xi, eta; none along zeta)."""
-    from .loads import C_a, D_h
+    rho_w (1 + C_a) (pi D_m^2 / 4) times the normal part of C A_f (rows xi, eta; none along zeta)."""
+    from .loads import C_a, D_m
     a = C * acceleration
-    return S.rho_w * (1 + C_a) * sp.pi * D_h ** 2 / 4 * sp.Matrix([0, a[1], a[2]])
+    return S.rho_w * (1 + C_a) * sp.pi * D_m ** 2 / 4 * sp.Matrix([0, a[1], a[2]])
 
 
 def fluid_function_map(*exprs) -> dict:

@@ -63,14 +63,15 @@ def test_the_unknowns_are_tension_angles_position_velocity_and_s_star(planar, ex
 @pytest.mark.parametrize("planar", [True, False], ids=["planar", "3-D"])
 def test_strip_loads_enter_A_by_the_added_mass_only(planar):
     """The drag reads the relative velocity C U_c - v (states, so f), the seabed the
-    position (f); only the added mass C_a rho_w pi D_h^2/4 on a^xi, a^eta enters A."""
+    position (f); only the added mass C_a rho_w pi D_m^2/4 on a^xi, a^eta enters A (D_m the
+    displaced volume's diameter; the drag's D_h stays in f)."""
     from derivation import loads
     system = build_system(features(planar, ("seabed", "strip")))
     A_syms = system.A.free_symbols
     assert not {loads.C_Dn, loads.C_Dt, loads.u_reg, loads.k_seabed, loads.y_seabed,
-                loads.U_cx, loads.U_cz, loads.U_cx_y} & A_syms
-    assert {loads.C_a, loads.D_h} <= A_syms
-    assert {loads.C_Dn, loads.C_Dt, loads.k_seabed} <= system.rhs.free_symbols
+                loads.U_cx, loads.U_cz, loads.U_cx_y, loads.D_h} & A_syms
+    assert {loads.C_a, loads.D_m} <= A_syms
+    assert {loads.C_Dn, loads.C_Dt, loads.k_seabed, loads.D_h} <= system.rhs.free_symbols
 
 
 def test_the_rod_keeps_A_of_s_only():
@@ -391,14 +392,15 @@ def test_taut_string_waves_with_internal_flow(planar, variant_dir):
 
 @pytest.mark.parametrize("planar", [True, False], ids=["planar", "3-D"])
 def test_taut_string_waves_with_strip_loads(planar, variant_dir):
-    """Strip loads (seabed far below): the added mass C_a rho_w pi D_h^2/4 joins m on the
+    """Strip loads (seabed far below): the added mass C_a rho_w pi D_m^2/4 joins m on the
     normal acceleration only (so only the transverse speed drops), and the linearised drag
     of the relative velocity C U_c - v (no current) damps: with the regularised |u|,
     b_n = rho_w C_Dn D_h u_reg / 2, b_t = rho_w C_Dt pi D_h u_reg / 2 (derivation/loads.py)."""
     module = codegen.load_variant(features(planar, ("seabed", "strip")), directory=variant_dir)
-    params = dict(rho_w=1025.0, D_h=0.1, C_a=1.0, g=0.0, W_R=0.0, W_b=0.0, B_b=0.0, rho_i=0.0, A_i=0.0,
+    # D_m (the added mass's) apart from D_h (the drag's), so that each is seen where it acts
+    params = dict(rho_w=1025.0, D_h=0.1, D_m=0.14, C_a=1.0, g=0.0, W_R=0.0, W_b=0.0, B_b=0.0, rho_i=0.0, A_i=0.0,
                   A_o=0.01, h_w=10.0, y_seabed=-100.0, k_seabed=1e3, U_cx=0.0, U_cz=0.0)
-    m_a = params["C_a"] * params["rho_w"] * np.pi * params["D_h"] ** 2 / 4
+    m_a = params["C_a"] * params["rho_w"] * np.pi * params["D_m"] ** 2 / 4
     J, A = taut_string(module, C_Dn=0.0, C_Dt=0.0, **params)
     assert np.all(J == 0.0)
     for omega in OMEGAS:

@@ -75,3 +75,22 @@ def test_simulation_of_a_submerged_riser_has_added_mass_and_drag():
     assert statics.result.success, statics.result.message
     setup = dynamic_setup(sc, statics, simulation_settings(sc))
     assert {"C_a", "C_Dn"} <= set(setup.module.PARAMS)
+
+
+def test_smeared_buoyancy_modules_add_the_added_mass_of_their_volume():
+    """The same string half covered by neutrally buoyant modules of D_b = 0.4 m: the water's inertia
+    acts on the displaced volume, pi/4 ((1 - c) D^2 + c D_b^2) per metre (the drag on the projected
+    width (1 - c) D + c D_b): omega_1 = pi / L* sqrt(T / (m + c m_b + C_a rho_w that)).  The drag
+    diameter's square instead gave 10 % less added mass here (D_h^2 = 0.09 against 0.10 m^2, x pi/4).
+    Tolerance 1e-5 as above (the rotary inertia, now of the modules too, stays below it at n = 1)."""
+    c, D_b = 0.5, 0.4
+    m_b = RHO_W * math.pi * (D_b ** 2 - D ** 2) / 4.0        # per covered metre: neutrally buoyant
+    text = STRING_IN_WATER.format(mass=MASS, depth=300.0).replace(
+        "C_Dn = 1.0\n", f"C_Dn = 1.0\n[segments.buoyancy]\nouter_diameter = {D_b!r}\nmass_per_length = {m_b!r}\n"
+                        f"coverage = {c!r}\n")
+    r = sm.scene_modes(parse_scene(text, "covered.toml"), n_modes=1, rtol=1e-9)
+    assert r.success, r.message
+    stretch = 1.0 + T / EA
+    added = 1.0 * RHO_W * math.pi / 4.0 * ((1.0 - c) * D ** 2 + c * D_b ** 2)
+    omega = math.pi / (L * stretch) * math.sqrt(T * stretch / (MASS + c * m_b + added))
+    assert r.modes[0].eigenvalue.imag == pytest.approx(omega, rel=1e-5), (r.modes[0].eigenvalue, omega)
