@@ -99,3 +99,27 @@ x = {top_x!r}
 y = 980.0
 z = 0.0
 {extra}"""
+
+
+#: A 1500 m cable (EI = 0, 20 kg/m, D = 0.1 m) from the origin to a top ``top_y`` m up and 1000 m
+#: across, in 2000 m of water with no seabed given.
+SUSPENDED_CABLE = """
+[riser]
+name = "{name}"
+[[segments]]
+length = 1500.0
+EA = 5.0e8
+EI = 0.0
+outer_diameter = 0.1
+mass_per_length = 20.0
+[environment]
+water_depth = 2000.0
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 1000.0
+y = {top_y!r}
+z = 0.0
+"""

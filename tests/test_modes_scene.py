@@ -11,7 +11,7 @@ import pytest
 from analysis import SceneError, key_path, load_scene, parse_scene, scene_with_value, solve_scene
 from analysis import linearise as lin
 from analysis import modes as sm
-from examples import SCENES
+from examples import SCENES, SUSPENDED_CABLE
 from riser import cli
 from solvers.collocation import StaticStatus
 
@@ -505,26 +505,7 @@ def test_the_steel_catenary_conveying_fluid_is_not_called_flutter():
 
 
 def test_the_modes_of_a_cable_are_refused_with_what_to_do_instead():
-    text = """
-[riser]
-name = "cable"
-[[segments]]
-length = 1500.0
-EA = 5.0e8
-EI = 0.0
-outer_diameter = 0.1
-mass_per_length = 20.0
-[environment]
-water_depth = 2000.0
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = 1000.0
-y = 800.0
-z = 0.0
-"""
+    text = SUSPENDED_CABLE.format(name="cable", top_y=800.0)
     result = sm.scene_modes(parse_scene(text, "cable.toml"), n_modes=2)
     assert result.status == sm.ModesStatus.NO_LINEAR_PROBLEM and not result.success
     assert "give a small EI" in result.message and "riser simulate" in result.message

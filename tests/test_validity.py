@@ -15,7 +15,7 @@ from pathlib import Path
 
 import pytest
 
-from examples import SCENES
+from examples import SCENES, SUSPENDED_CABLE
 from riser import cli, cmd_solve
 from verification.builders import user_path as up
 
@@ -186,26 +186,7 @@ def test_the_floating_warning_is_for_net_buoyant_segments_only(name, buoyant):
 
 #: A 1500 m line between ends 1000 m apart and 500 m up, in 2000 m of water with no seabed given:
 #: its catenary sags 245 m below the bottom end, through the seabed.
-THROUGH_SEABED = """
-[riser]
-name = "through_seabed"
-[[segments]]
-length = 1500.0
-EA = 5.0e8
-EI = 0.0
-outer_diameter = 0.1
-mass_per_length = 20.0
-[environment]
-water_depth = 2000.0
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = 1000.0
-y = 500.0
-z = 0.0
-"""
+THROUGH_SEABED = SUSPENDED_CABLE.format(name="through_seabed", top_y=500.0)
 
 #: A 210 m steel riser held up by 100 kN at its sliding top: its submerged weight puts the lower
 #: half in effective compression (-100 kN at the base), far beyond that stretch's Euler load.
