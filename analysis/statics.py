@@ -253,12 +253,12 @@ CONTINUATION_BENDING_LENGTH = 0.01
 CONTINUATION_TOL = 1e-4
 #: The seabed homotopy starts from this fraction of the contact stiffness.
 SEABED_START = 1e-3
-#: The bending and torsional rigidities (and their slopes) a stiffness homotopy scales.
 #: The distributed loads followed up by :func:`continue_in_loads`: the general loads' W, the strip
 #: loads' weights, module buoyancy and g (which scales B*, W_i and the pressures with them).
 LOAD_PARAMS = ("W", "W_R", "W_b", "B_b", "g")
 #: Where the load continuation starts (a thousandth of the loads: a sag ~1e-3 of the full one).
 LOAD_START = 1e-3
+#: The bending and torsional rigidities (and their slopes) a stiffness homotopy scales.
 RIGIDITY_PARAMS = ("EI_xi", "EI_eta", "GI_p", "EI_xi_s", "EI_eta_s", "GI_p_s")
 
 
