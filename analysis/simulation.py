@@ -62,7 +62,7 @@ from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
 from .touchdown_zone import band_half_width, touchdown_mesh
-from .touchdown_series import point_curvature_reader, touchdown_reader
+from .touchdown_series import point_curvature_reader, polynomial_at, touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
@@ -1050,7 +1050,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
             "settings": dataclasses.asdict(settings), "mesh_intervals": int(len(setup.mesh) - 1),
             "touchdown_band_m": None if setup.touchdown_band is None else list(setup.touchdown_band)}
     disc_s = setup.discretisation.s
-    sea, touchdown = surface_elevation(scene), touchdown_reader(setup)   # written beside the response
+    polynomial = polynomial_at(setup.discretisation)      # one per output, for both readers
+    sea, touchdown = surface_elevation(scene), touchdown_reader(setup, polynomial)   # beside the response
     sink = None
     if stream_to is not None:
         sink = TimeSeriesFile(Path(stream_to), module, disc_s, _file_attributes(scene, info),
@@ -1058,7 +1059,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
         info["timeseries_file"] = str(stream_to)
     recorder = Recorder(setup.quantities, disc_s, scene.dynamics.curvature_at,
                         np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink, sea=sea,
-                        touchdown=touchdown, curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at))
+                        touchdown=touchdown,
+                        curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at, polynomial))
     guard = CableCompressionStop(recorder.step_quantities, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,

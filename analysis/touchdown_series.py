@@ -38,6 +38,19 @@ def polynomial_slope(sol, piece: int, s: np.ndarray) -> np.ndarray:
     return np.einsum("lm,nml->nm", basis, sol.F[:, i, :])
 
 
+def polynomial_at(disc) -> Callable[[float, np.ndarray, np.ndarray], object]:
+    """(t, w, v) -> ``disc.solution_at(t, w, v)``, computed once per output: the touchdown and the
+    curvature points read the same state's polynomial (its slopes cost a right-hand side)."""
+    last: list = [None, None, None, None]      # t, w, v (held, so that `is` cannot meet a new array), sol
+
+    def at(t: float, w: np.ndarray, v: np.ndarray):
+        if not (last[0] == t and last[1] is w and last[2] is v):
+            last[:] = [t, w, v, disc.solution_at(t, w, v)]
+        return last[3]
+
+    return at
+
+
 def _curvature_on(sp, sol, piece: int, at: np.ndarray, cable: bool) -> np.ndarray:
     """The curvature (M,) of the collocation polynomial ``sol`` at ``at`` (M,) on its segment ``piece``:
     |(Omega_xi, Omega_eta)| of u(s) for a rod, |zeta_s| from the slope u'(s) for a cable."""
@@ -46,40 +59,45 @@ def _curvature_on(sp, sol, piece: int, at: np.ndarray, cable: bool) -> np.ndarra
     return np.asarray(quantities(sp, u, at, piece, slopes=slopes)["curvature"], dtype=float)
 
 
-def point_curvature_reader(setup, points) -> Callable[[float, np.ndarray, np.ndarray], np.ndarray] | None:
+def point_curvature_reader(setup, points, polynomial=None) -> Callable[[float, np.ndarray, np.ndarray],
+                                                                         np.ndarray] | None:
     """(t, w (N, P), v (N, P)) -> the curvature (rad/m) at each of ``points`` (Q,) (m, on the riser),
     read on the state's collocation polynomial (as the touchdown's), not at the nearest point: the
     scene's ``dynamics.curvature_at`` channels.  None without points.
 
     A point at a segment join is read on the segment below it (the curvature is continuous there).
+    ``polynomial``: a shared :func:`polynomial_at` (default one of its own).
     """
     points = np.asarray(points, dtype=float)
     if not points.size:
         return None
-    sp, disc = setup.quantities_setup, setup.discretisation
+    sp = setup.quantities_setup
+    polynomial = polynomial or polynomial_at(setup.discretisation)
     cable = "Q_xi" not in setup.module.STATE_INDEX
     segments = setup.problem.segments
     pieces = [next(k for k, seg in enumerate(segments) if s <= seg.s1 or k == len(segments) - 1) for s in points]
 
     def read(t: float, w: np.ndarray, v: np.ndarray) -> np.ndarray:
-        sol = disc.solution_at(t, w, v)
+        sol = polynomial(t, w, v)
         return np.array([_curvature_on(sp, sol, k, np.array([s]), cable)[0] for k, s in zip(pieces, points)])
 
     return read
 
 
-def touchdown_reader(setup) -> Callable[[float, np.ndarray, np.ndarray], tuple[float, float] | None] | None:
+def touchdown_reader(setup, polynomial=None) -> Callable[[float, np.ndarray, np.ndarray],
+                                                        tuple[float, float] | None] | None:
     """(t, w (N, P), v (N, P)) -> (s_td (m), curvature there (rad/m)) or None when nothing touches
-    down, for a :class:`analysis.simulation.DynamicSetup`; None when the scene has no elastic seabed."""
+    down, for a :class:`analysis.simulation.DynamicSetup`; None when the scene has no elastic seabed.
+    ``polynomial``: a shared :func:`polynomial_at` (default one of its own)."""
     sp = setup.quantities_setup
     env = sp.scene.environment
     if env.y_seabed is None or env.seabed_stiffness is None:
         return None
-    disc = setup.discretisation
+    polynomial = polynomial or polynomial_at(setup.discretisation)
     cable = "Q_xi" not in setup.module.STATE_INDEX
 
     def read(t: float, w: np.ndarray, v: np.ndarray) -> tuple[float, float] | None:
-        sol = disc.solution_at(t, w, v)
+        sol = polynomial(t, w, v)
         where = touchdown_location(sp, sol)
         if where is None:
             return None

@@ -260,3 +260,23 @@ def test_one_welch_segment_over_the_record_overlaps_nothing():
     assert one["overlap_samples"] == 0 and one["overlap_fraction"] == 0.0
     many = welch_settings(1000, 0.1)
     assert many["segments"] > 1 and many["overlap_samples"] == many["segment_samples"] // 2
+
+
+def test_the_touchdown_and_curvature_readers_share_one_polynomial_per_output():
+    """The state's polynomial (a right-hand side for its slopes) is made once per output state."""
+    from analysis.touchdown_series import polynomial_at
+
+    calls = []
+
+    class Disc:
+        def solution_at(self, t, w, v):
+            calls.append(t)
+            return object()
+
+    at = polynomial_at(Disc())
+    w, v = np.zeros((2, 3)), np.zeros((2, 3))
+    assert at(0.5, w, v) is at(0.5, w, v)                 # both readers of one output: one polynomial
+    w2 = w.copy()
+    at(0.5, w2, v)                                       # another state, even at the same time: afresh
+    at(0.6, w2, v)
+    assert calls == [0.5, 0.5, 0.6]
