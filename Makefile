@@ -55,12 +55,13 @@ verify-quick: venv
 	$(BIN)/riser verify --quick
 
 # Fail if generated/ is stale or an import breaks the data flow (the layer
-# contracts of pyproject.toml), then run the tests (the browser test included);
+# contracts of pyproject.toml), then run the tests (the browser test included)
+# on every core (pytest-xdist; each test is independent of the others' order);
 # pytest prints the suite's wall time and its slowest tests.
 test: venv browser
 	$(BIN)/riser derive --check
 	$(BIN)/lint-imports
-	$(BIN)/python -m pytest -q --durations=15
+	$(BIN)/python -m pytest -q -n auto --durations=15
 
 # Regenerate generated/ from the derivation (after editing the model).
 derive: venv

@@ -71,6 +71,7 @@ class CaseTask:
     points: tuple = ()
     point_outputs: tuple = ()
     duration: float | None = None
+    out_of_plane: bool = False
 
 
 def _worker_name() -> str:
@@ -161,7 +162,7 @@ def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any, str]:
     points, failure = point_values(solution, task.points, task.point_outputs, values.get("touchdown_s_m"))
     values.update(points)
     if task.analysis == "modes":
-        modes_failure, verdict = _modes(scene, task.n_modes, solution, values)
+        modes_failure, verdict = _modes(scene, task.n_modes, solution, values, task.out_of_plane)
         failure, warnings = _join(failure, modes_failure), _join(warnings, verdict)
     elif task.analysis == "simulate":
         failure = _join(failure, _simulate(scene, task.duration, solution, values))
@@ -172,12 +173,13 @@ def _join(*reasons: str) -> str:
     return "; ".join(r for r in reasons if r)
 
 
-def _modes(scene, n_modes: int, solution, values: dict) -> tuple[str, str]:
-    """The lowest ``n_modes`` modes about the static solution into ``values``; (the reason they failed or "",
+def _modes(scene, n_modes: int, solution, values: dict, out_of_plane: bool) -> tuple[str, str]:
+    """The lowest ``n_modes`` modes about the static solution into ``values`` (a planar case's from the 3-D
+    linear problem with ``out_of_plane``); (the reason they failed or "",
     "modes: verdict divergence" or "... flutter" when they show the static state unstable, else "")."""
     from .modes import scene_modes
 
-    modes = scene_modes(scene, n_modes=n_modes, static=solution)
+    modes = scene_modes(scene, n_modes=n_modes, static=solution, out_of_plane=out_of_plane)
     for k, mode in enumerate(modes.modes[:n_modes], start=1):
         values.update({f"mode{k}_period_s": mode.period, f"mode{k}_frequency_hz": mode.frequency_hz,
                        f"mode{k}_damping_ratio": mode.damping_ratio})
@@ -244,12 +246,14 @@ def point_values(solution, points: tuple, quantities: tuple, touchdown_s: float 
 
 
 def case_key(sweep: Sweep, values: tuple, source_hash: str, derivation: str) -> str:
-    """sha256 (hex) of (base scene TOML, analysis and its settings, outputs and points, whether with
+    """sha256 (hex) of (base scene TOML, analysis and its settings (modes: how many, whether out of the
+    plane), outputs and points, whether with
     neighbour continuation, the case's values, code hash, derivation hash).
 
     The chain a case was solved in is not part of it: a continued case's solution is
     the scene's to the solver's tolerance, whichever neighbour it started from."""
     payload = to_json({"base": sweep.base.raw, "analysis": sweep.analysis, "n_modes": sweep.n_modes,
+                       "out_of_plane": sweep.out_of_plane,
                        "outputs": list(sweep.outputs), "duration": sweep.duration,
                        "points": [[name, s] for name, s in sweep.points], "point_outputs": list(sweep.point_outputs),
                        "continuation": sweep.continuation,
@@ -263,7 +267,8 @@ def tasks(sweep: Sweep) -> list[CaseTask]:
     source, derivation = code_hash(), derivation_hash(None)
     paths = tuple(v.path for v in sweep.vary)
     return [CaseTask(i, case_key(sweep, values, source, derivation), sweep.base.raw, sweep.base.path, paths, values,
-                     sweep.outputs, sweep.analysis, sweep.n_modes, sweep.points, sweep.point_outputs, sweep.duration)
+                     sweep.outputs, sweep.analysis, sweep.n_modes, sweep.points, sweep.point_outputs, sweep.duration,
+                     sweep.out_of_plane)
             for i, values in enumerate(sweep.cases())]
 
 

@@ -104,6 +104,10 @@ SWEEP_KEYS = (
     _k("base", "text", default=REQUIRED, doc="the base scene file, relative to the sweep file"),
     _k("analysis", "choice", default="statics", choices=ANALYSES, doc="the analysis run per case"),
     _k("modes", "integer", "1", None, "positive", "modes computed per case (analysis = \"modes\"; default 3)"),
+    _k("out_of_plane", "bool", default=None,
+       doc="modes of planar cases from the 3-D linear problem, as riser modes --out-of-plane (analysis = "
+           "\"modes\"; default true when some cases are planar and some 3-D, so that every case numbers "
+           "its modes alike, else false)"),
     _k("duration", "number", "s", None, "positive",
        "simulated time per case (analysis = \"simulate\"; default the scene's [dynamics] duration)"),
     _k("continuation", "bool", default=None,
@@ -174,6 +178,9 @@ class Sweep:
         Named points: (name, s in m from the bottom end) or (name, one of :data:`NAMED_POINTS`).
     point_outputs : tuple of str
         Quantities of :data:`POINT_QUANTITIES` read at every point.
+    out_of_plane : bool
+        ``analysis = "modes"``: the planar cases' modes from the 3-D linear problem
+        (:func:`analysis.modes.scene_modes` ``out_of_plane``), given or :func:`_mixed_planarity`.
     """
 
     label: str
@@ -189,6 +196,7 @@ class Sweep:
     duration: float | None = None
     points: tuple = ()
     point_outputs: tuple = ()
+    out_of_plane: bool = False
 
     @property
     def columns(self) -> tuple[str, ...]:
@@ -382,6 +390,8 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
     root = _read_table({k: v for k, v in raw.items() if k not in own}, generic, "", where)
     if root["modes"] is not None and root["analysis"] != "modes":
         raise where.error("modes", f"only with analysis = \"modes\", got analysis = {show(root['analysis'])}")
+    if root["out_of_plane"] is not None and root["analysis"] != "modes":
+        raise where.error("out_of_plane", f"only with analysis = \"modes\", got analysis = {show(root['analysis'])}")
     if root["duration"] is not None and root["analysis"] != "simulate":
         raise where.error("duration", f"only with analysis = \"simulate\", got analysis = {show(root['analysis'])}")
     n_modes = (root["modes"] or DEFAULT_MODES) if root["analysis"] == "modes" else 0
@@ -403,9 +413,33 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
             raise where.error("combine", "\"zip\" needs the same number of values for every key, got "
                               + ", ".join(f"{v.name}: {len(v.values)}" for v in vary))
     stem = Path(label).stem
-    return Sweep(label=label, name=stem, base=base, analysis=root["analysis"], combine=root["combine"],
-                 outputs=outputs, vary=tuple(vary), n_modes=n_modes, continuation=_continuation(root),
-                 chain=root["chain"], duration=root["duration"], points=points, point_outputs=point_outputs)
+    sweep = Sweep(label=label, name=stem, base=base, analysis=root["analysis"], combine=root["combine"],
+                  outputs=outputs, vary=tuple(vary), n_modes=n_modes, continuation=_continuation(root),
+                  chain=root["chain"], duration=root["duration"], points=points, point_outputs=point_outputs)
+    if root["analysis"] != "modes":
+        return sweep
+    given = root["out_of_plane"]
+    return dataclasses.replace(sweep, out_of_plane=_mixed_planarity(sweep) if given is None else bool(given))
+
+
+def _mixed_planarity(sweep: Sweep) -> bool:
+    """Whether some of the sweep's cases are planar and some 3-D (:func:`analysis.shape.model_shape`).
+
+    A planar case's modes are those of the planar linear problem (in-plane only), a 3-D
+    case's both families: mode k of the table would then mean different modes in different
+    rows.  Cases the scene rejects are left out (their rows say why)."""
+    from .shape import model_shape
+
+    paths = tuple(v.path for v in sweep.vary)
+    planar = set()
+    for values in sweep.cases():
+        try:
+            planar.add(model_shape(case_scene(sweep.base.raw, sweep.label, paths, values)).planar)
+        except SceneError:
+            continue
+        if len(planar) == 2:
+            return True
+    return False
 
 
 def load_sweep(path: str | Path) -> Sweep:

@@ -147,6 +147,9 @@ def format_sweep(run: SweepRun) -> str:
     lines = [f"sweep {run.sweep.name}: {len(run.rows)} cases ({', '.join(f'{counts[s]} {s}' for s in STATUSES)})",
              f"ran on {run.where}: {run.computed} computed, {len(run.rows) - run.computed} from the cache, "
              f"{run.wall_time_s:.1f} s ({_chains(run)})"]
+    if run.sweep.out_of_plane:
+        lines.append("modes: planar cases' from the 3-D linear problem (in-plane and out-of-plane modes, "
+                     "numbered as the 3-D cases')")
     for row in run.rows:
         if row["status"] != "ok":
             lines.append(f"  case {row['case']} {row['status']}: {row['reason']}")
@@ -160,6 +163,7 @@ def sweep_summary(run: SweepRun, written: list[Path]) -> dict:
     return {"sweep": run.sweep.name, "cases": len(run.rows), "counts": run.counts(), "where": run.where,
             "computed": run.computed, "cached": len(run.rows) - run.computed, "wall_time_s": run.wall_time_s,
             "continuation": run.sweep.continuation, "chains": len(run.sweep.chains()),
+            **({"out_of_plane": run.sweep.out_of_plane} if run.sweep.analysis == "modes" else {}),
             "files": [str(p) for p in written]}
 
 

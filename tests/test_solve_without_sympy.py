@@ -16,6 +16,7 @@ import textwrap
 import pytest
 
 from analysis import choose_features, dynamic_module, load_scene, variant_module
+from analysis.variant_choice import choose_damping
 from examples import EXAMPLES, ROOT
 
 #: Runs every command line given on the command line through riser's own entry point and
@@ -43,9 +44,11 @@ def _run_child(commands: list[list[str]]) -> list[dict]:
 @pytest.mark.slow
 def test_riser_solve_and_modes_import_no_sympy(tmp_path):
     for path in EXAMPLES:
-        features = choose_features(load_scene(path))[0]
+        scene = load_scene(path)
+        features = choose_features(scene)[0]
         variant_module(features)
-        dynamic_module(features)
+        # the variant `riser modes` linearises: the scene's damping, the strip loads in water
+        dynamic_module(features, choose_damping(scene)[0], in_water=scene.environment.in_water)
     commands = []
     for path in EXAMPLES:
         commands.append(["solve", str(path), "--json", "--out", str(tmp_path / path.stem)])

@@ -11,7 +11,7 @@ import io
 import pandas as pd
 import pytest
 
-from analysis import SceneError, load_sweep, run_sweep, sweep_table, write_sweep
+from analysis import SceneError, format_sweep, load_sweep, run_sweep, sweep_table, write_sweep
 from analysis import statics
 from examples import SCENES
 from sweep_files import computed, scr_sweep, write
@@ -197,6 +197,35 @@ def test_a_modes_sweep_keeps_the_periods_and_resumes_exactly(tmp_path):
     pd.testing.assert_frame_equal(computed(sweep_table(again)), computed(table), check_exact=True)
 
 
+def test_a_modes_sweep_over_planar_and_3d_cases_numbers_their_modes_alike(tmp_path):
+    """A current turned from the riser's plane (planar case) to across it (3-D case): the planar
+    case's modes come from the 3-D linear problem too, so that mode 1 is the same family in both
+    rows (the SCR's first in-plane mode is a 29 s surge, its first out-of-plane one a 71 s sway:
+    the in-plane-only numbering would put different modes in one column)."""
+    from analysis import scene_modes
+    from analysis.sweep_file import case_scene
+
+    text = (f'base = "{SCR}"\nanalysis = "modes"\nmodes = 1\noutputs = ["mode1_period_s"]\n'
+            '[patch.environment.current]\nprofile = [[0.0, 0.3], [1000.0, 0.3]]\ndirection_deg = 0.0\n'
+            '[[vary]]\nkey = "environment.current.direction_deg"\nvalues = [0.0, 90.0]\n')
+    sweep = load_sweep(write(tmp_path, text))
+    assert sweep.out_of_plane
+    assert not load_sweep(write(tmp_path, text.replace("[0.0, 90.0]", "[0.0, 180.0]"), "planar.toml")).out_of_plane
+    assert not load_sweep(write(tmp_path, text.replace("modes = 1", "modes = 1\nout_of_plane = false"),
+                                "given.toml")).out_of_plane
+    run = run_sweep(sweep, tmp_path / "out", serial=True)
+    table = sweep_table(run)
+    assert list(table["status"]) == ["ok", "ok"], table["reason"].tolist()
+    planar = case_scene(sweep.base.raw, sweep.label, (sweep.vary[0].path,), (0.0,))
+    both = scene_modes(planar, n_modes=1, out_of_plane=True).modes[0].period
+    in_plane = scene_modes(planar, n_modes=1).modes[0].period
+    # the row is that same computation (same code, same inputs), up to the statics' start
+    # (continuation or not) at the solver's tolerance: 1e-6 of the period
+    assert table["mode1_period_s"][0] == pytest.approx(both, rel=1e-6)
+    assert abs(in_plane - both) > 0.5 * in_plane, (in_plane, both)
+    assert "modes: planar cases' from the 3-D linear problem" in format_sweep(run)
+
+
 def test_one_key_gets_a_line_plot_with_the_unsolved_case_marked(tmp_path):
     text = f'''base = "{SCR}"
 [[vary]]
@@ -217,3 +246,16 @@ def test_a_scene_file_given_as_a_sweep_and_a_directory_given_as_a_scene_say_what
         load_sweep(SCENES / "steel_catenary_riser.toml")
     with pytest.raises(SceneError, match="a directory, not a scene file"):
         load_scene(tmp_path)
+
+
+def test_the_sweep_format_documents_every_key():
+    """Each key of the sweep file has its row in the key table of scenes/SWEEPS.md."""
+    from analysis.sweep_file import RANGE_KEYS, SWEEP_KEYS, VARY_KEYS
+
+    doc = (SCENES / "SWEEPS.md").read_text(encoding="utf-8")
+    rows = [line for line in doc.splitlines() if line.startswith("| `")]
+    heads = {row.split("`")[1].strip("[]") for row in rows}
+    missing = [k.name for k in SWEEP_KEYS + VARY_KEYS if k.name not in heads]
+    range_row = next(row for row in rows if row.startswith("| `range` |"))
+    missing += [f"range.{k.name}" for k in RANGE_KEYS if k.name not in range_row]
+    assert not missing, missing
