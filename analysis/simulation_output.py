@@ -46,6 +46,38 @@ CABLE_SLACK_FRACTION = 1e-3
 #: top tension 20 % high against the adaptive run.
 GIVEN_STEP_WARN_FRACTION = 10.0 * FIRST_STEP_FRACTION
 
+#: A run whose time series file would pass this many bytes is warned of before it starts: beyond a
+#: few GB the file outgrows the disk of a CI runner and the memory xarray opens it into on a laptop
+#: (a 3-hour run of a 355-point riser written every 0.1 s is ~10 GB).
+LARGE_OUTPUT_BYTES = 2e9
+
+
+def fewest_output_points(scene, statics, order: int) -> int:
+    """The collocation points a run of ``order`` has at least (the statics' mesh, which the run's
+    refines: order / 2 new Lobatto points an interval, a segment join twice)."""
+    return (len(statics.result.mesh) - 1) * (order // 2) + len(scene.segments)
+
+
+def output_size_warnings(scene, statics, duration: float) -> list[str]:
+    """A time series file (timeseries.nc) larger than :data:`LARGE_OUTPUT_BYTES`, estimated from the
+    output times (``dynamics.output_interval`` over ``duration``, s), the collocation points of the
+    statics' mesh at the run's order (Lobatto: order / 2 new points an interval; the run's mesh is
+    refined from it, so at least that) and a float64 per point, output and variable (the states and
+    the engineering quantities)."""
+    from .simulation import simulation_settings
+    from .timeseries_file import QUANTITY_UNITS
+
+    settings = simulation_settings(scene, duration)
+    outputs = math.floor(settings.duration / settings.output_interval + 1e-9) + 1
+    points = fewest_output_points(scene, statics, settings.order)
+    variables = len(statics.setup.module.STATES) + len(QUANTITY_UNITS)
+    size = 8.0 * outputs * points * variables
+    if size <= LARGE_OUTPUT_BYTES:
+        return []
+    return [f"dynamics.output_interval = {settings.output_interval:g} s over {settings.duration:g} s writes "
+            f"{outputs} outputs of {variables} variables at {points} or more points: timeseries.nc will take at "
+            f"least {size / 1e9:.3g} GB before compression; give a longer output_interval"]
+
 
 def _range(sim: SceneSimulation, channel: str) -> dict | None:
     """min and max (with when) of an end tension, at every accepted step and output time (the
@@ -135,10 +167,11 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
 
 def setup_warnings(scene, statics, duration: float) -> list[str]:
     """The warnings known before a run (the start, a given first step, a series shorter than the
-    run), for a front end to show before integrating: a shock's run can take minutes."""
+    run, a time series file of gigabytes), for a front end to show before integrating: a shock's run can take minutes."""
     sim = SimpleNamespace(scene=scene, statics=statics)
     return (start_jumps(sim) + given_step_warnings(scene)
-            + series_end_jumps(scene, static_end_positions(statics), duration))
+            + series_end_jumps(scene, static_end_positions(statics), duration)
+            + output_size_warnings(scene, statics, duration))
 
 
 def series_end_jumps(scene, x0: dict, t_end: float) -> list[str]:

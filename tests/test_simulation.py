@@ -445,3 +445,21 @@ def test_riser_simulate_says_what_it_knows_before_the_run(tmp_path, capsys):
     assert run(["simulate", str(scene), "--no-plot", "--out", str(tmp_path / "out")], out, io.StringIO()) == 0
     err = capsys.readouterr().err
     assert "warning (before the run): the top end's motion has moved it 30 m at t = 0" in err
+
+
+def test_a_run_that_would_write_gigabytes_is_warned_of_before_it_starts():
+    """Three hours of the SCR written every 0.05 s: 216001 outputs of every state and quantity at its
+    460-odd points, ~14 GB; written every 10 s, 1081 outputs, ~70 MB, no warning.  The point count
+    the estimate uses is at most the run's own (the file's 'at least')."""
+    from analysis.simulation_output import fewest_output_points, output_size_warnings, setup_warnings
+
+    base = "\n[dynamics]\nduration = 10800.0\noutput_interval = {interval}\n"
+    scene = _scene(base.format(interval=0.05))
+    statics = analysis.solve_scene(scene)
+    warned = setup_warnings(scene, statics, 10800.0)
+    assert len(warned) == 1 and warned[0].startswith("dynamics.output_interval = 0.05 s over 10800 s writes "
+                                                     "216001 outputs") and " GB before compression" in warned[0]
+    assert output_size_warnings(_scene(base.format(interval=10.0)), statics, 10800.0) == []
+    run = analysis.simulate_scene(scene, duration=0.1, statics=statics)
+    assert run.success, run.message
+    assert fewest_output_points(scene, statics, run.settings.order) <= len(run.record.s)
