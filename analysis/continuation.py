@@ -106,7 +106,7 @@ from .quantities import extreme, from_vertical_deg, lateral_deflection, profiles
 from .reader import scene_from_raw
 from .scene import Scene
 from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, build_problem, elevation_interpolant,
-                    problem_segments, surface_crossing)
+                    problem_segments, scale_floors, surface_crossing)
 from .shape import StateRows, model_shape
 from .statics import solve_scene
 from .variant_choice import choose_features
@@ -244,7 +244,8 @@ class SceneFamily:
         scene = self.scene(lam)
         segments = problem_segments(scene, self.module, self.shape, y_of_s, s_surface)
         return StaticProblem(module=self.module, segments=segments,
-                             bcs=boundary_conditions(scene, self.module, self.shape))
+                             bcs=boundary_conditions(scene, self.module, self.shape),
+                             scale_floors=scale_floors(scene, self.module))
 
 
 def _fractions(disc) -> list[np.ndarray]:

@@ -54,6 +54,23 @@ SURFACE_STOL = 1e-9
 #: A crossing this close (fraction of L) to a segment end is left there (no sliver segment).
 SURFACE_SNAP = 1e-6
 
+#: The strain below which a tension is zero for the model: the effective tension T is measured
+#: against at least max EA x this (:func:`scale_floors`).  Far below anything the small-strain model
+#: or a riser's gauges resolve (steel's working strains are 1e-4 .. 1e-3); without it a span that
+#: carries almost no tension (a pinned jumper under a light load: T ~ EA x 5e-13 from its sag alone)
+#: had T measured against its own magnitude, its round-off read as an error no mesh removes (the
+#: adaptation refined to the mesh limit) and Newton's steps in T scaled by 1e-12 from a straight guess.
+STRAIN_RESOLUTION = 1e-9
+
+
+def scale_floors(scene: Scene, module) -> dict[str, float]:
+    """The problem's least state scales (:attr:`solvers.problem.StaticProblem.scale_floors`):
+    the tension T at max EA x :data:`STRAIN_RESOLUTION` (N)."""
+    if "T" not in module.STATES:
+        return {}
+    stiffest = max(max(float(seg.EA.at(0.0)), float(seg.EA.at(1.0))) for seg in scene.segments)
+    return {"T": stiffest * STRAIN_RESOLUTION}
+
 
 @dataclasses.dataclass(frozen=True)
 class SceneProblem:
@@ -207,7 +224,8 @@ def build_problem(scene: Scene, features: Features | None = None, module=None) -
     bcs = boundary_conditions(scene, module, shape)
     s_surface = surface_crossing(scene, est.s, est.y) if split else None
     y_of_s = elevation_interpolant(est.s, est.y) if from_shape else None
-    problem = StaticProblem(module=module, segments=problem_segments(scene, module, shape, y_of_s, s_surface), bcs=bcs)
+    problem = StaticProblem(module=module, segments=problem_segments(scene, module, shape, y_of_s, s_surface), bcs=bcs,
+                            scale_floors=scale_floors(scene, module))
     guess = state_guess(scene, problem, est)
     return SceneProblem(scene=scene, features=features, reasons=tuple(reasons), module=module, shape=shape,
                         problem=problem, guess=guess, estimate=est, current_from_shape=from_shape,

@@ -106,6 +106,11 @@ class StaticProblem:
     source : callable s (M,) -> (N, M), optional
         An extra term q(s) added to the right-hand side, w_s = rhs + q: the
         manufactured-solution source of the verification cases (zero otherwise).
+    scale_floors : mapping state name -> float, optional
+        The least scale (the state's SI unit) each named state is measured against,
+        besides the unit floors of :func:`solvers.collocation.scaling.absolute_floors`:
+        what the problem knows of a state's resolution (a tension is resolved to its
+        axial rigidity times a strain far below any the model carries).
     """
 
     module: object
@@ -113,6 +118,7 @@ class StaticProblem:
     bcs: Sequence[BoundaryCondition]
     moment_continuity: bool = True
     source: Callable[[np.ndarray], np.ndarray] | None = None
+    scale_floors: Mapping[str, float] | None = None
 
     def __post_init__(self):
         n = len(self.module.STATES)

@@ -116,7 +116,9 @@ class Discretization:
         self.segment_meshes = split_mesh(mesh, segments)
         self.mesh = join_meshes(self.segment_meshes)
         self.length = problem.length
-        self._absolute_floor = absolute_floors(self.units, self.length)
+        floors = getattr(problem, "scale_floors", None) or {}
+        self._absolute_floor = np.maximum(absolute_floors(self.units, self.length),
+                                          [float(floors.get(name, 0.0)) for name in self.states])
         K, c = self.tableau.stages, self.tableau.c
 
         # --- points and intervals -------------------------------------------
