@@ -94,8 +94,31 @@ def _tension_along_line(scene: Scene, s: np.ndarray, t: np.ndarray, chord: float
         return T_bottom + climb, "bottom force"
     EA = along(scene, s, lambda seg, f: seg.EA.at(f))
     mid = np.interp(0.5 * scene.length, s, climb)
-    T_mid = float(np.mean(EA)) * max(chord / scene.length - 1.0, 0.0)
-    return T_mid + climb - mid, "stretch of the chord"
+    w_normal = abs(float(np.mean(W))) * math.hypot(t[0], t[2])
+    T_mid = sagged_chord_tension(scene.length, chord, float(np.mean(EA)), w_normal)
+    return T_mid + climb - mid, "stretch and sag of the chord"
+
+
+def sagged_chord_tension(length: float, chord: float, EA: float, w_normal: float) -> float:
+    """The tension H (N) of a shallow elastic cable of ``length`` (m) between points ``chord`` (m)
+    apart under the load ``w_normal`` (N/m) across the chord: the parabola's extra length (Irvine,
+    *Cable Structures*, 1981, 2.1) L (1 + H/EA) - S = w_n^2 S^3 / (24 H^2), whose left side grows
+    with H and right side falls, so it has one root.  Without a load across the chord it is the
+    stretch alone, EA max(S/L - 1, 0).  Why not the stretch alone: a taut chord a little shorter
+    than the riser has no stretch, and a straight guess with T = 0 leaves a cable's equations (1/T)
+    undefined; the sag's tension is the one that holds it."""
+    if not (w_normal > 0.0 and chord > 0.0):
+        return EA * max(chord / length - 1.0, 0.0)
+
+    def excess(H):
+        return length * (1.0 + H / EA) - chord - w_normal ** 2 * chord ** 3 / (24.0 * H ** 2)
+
+    low = high = w_normal * chord
+    while excess(low) > 0.0:
+        low *= 0.1
+    while excess(high) < 0.0:
+        high *= 10.0
+    return roots.brentq(excess, low, high, rtol=1e-10)
 
 
 def _straight(scene: Scene, s: np.ndarray, why: str) -> CentrelineEstimate:

@@ -17,6 +17,7 @@
 """
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 import time
 from pathlib import Path
@@ -170,10 +171,13 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         result = counted(solve_static(sp.problem, guess, tol=tol, initial_mesh=result.mesh, **opts))
     unsettled = _unsettled(sp, result) if refreshes == MAX_REFRESHES else None
     solved = time.perf_counter()
-    prof = profiles(sp, result.sol, scene.solver.output.points)
-    out = summary(sp, result, prof, refreshes)
-    out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success
-                                               else failure_warnings(sp, result.sol))
+    # a failed solve's last iterate may hold non-finite states (a cable's 1/T at T = 0): its
+    # profiles are NaN there, which the status already says, so NumPy's warnings would only repeat it
+    with np.errstate(all="ignore") if not result.success else contextlib.nullcontext():
+        prof = profiles(sp, result.sol, scene.solver.output.points)
+        out = summary(sp, result, prof, refreshes)
+        out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success
+                                                   else failure_warnings(sp, result.sol))
     if unsettled:
         out["warnings"].append(f"the shape-dependent loads did not settle in {MAX_REFRESHES} refreshes ("
                                + ", ".join(f"{k} {v:.3g}" for k, v in unsettled.items())

@@ -19,6 +19,7 @@ import numpy as np
 
 from solvers.collocation import CollocationSolution
 
+from .guess import TAUT_FRACTION
 from .loads import effective_weight
 from .quantities import extreme, lateral_deflection, maximise, quantities
 from .scene import Scene
@@ -181,8 +182,8 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
     """
     env = sp.scene.environment
     if not env.in_water:
-        return []
-    out = _folding_warnings(sp.scene)
+        return _slack_vertical_cable(sp.scene)
+    out = _slack_vertical_cable(sp.scene) + _folding_warnings(sp.scene)
     if sol is None:
         return out
     iy = StateRows(sp.module)["y"]
@@ -200,6 +201,23 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
                    f"no equilibrium in this model, whose buoyancy switches off sharply at y = h_w (II.8); less "
                    f"buoyancy or a lower hang-off keeps it submerged")
     return out
+
+
+def _slack_vertical_cable(scene: Scene) -> list[str]:
+    """A cable (EI = 0) between fixed ends above one another (less than TAUT_FRACTION L apart across)
+    and nearer each other than its length: its slack hangs folded below the lower end, doubled back
+    where T = 0, and the cable's equations divide by T (II.104-II.105)."""
+    bottom, top = scene.bottom, scene.top
+    if not scene.cable or any(p is None for p in bottom.position + top.position):
+        return []
+    d = np.subtract(top.position, bottom.position)
+    chord = float(np.linalg.norm(d))
+    if math.hypot(d[0], d[2]) >= TAUT_FRACTION * scene.length or chord >= scene.length:
+        return []
+    return [f"the cable (EI = 0, L = {scene.length:g} m) hangs between ends above one another, {chord:.6g} m "
+            f"apart: its slack folds back on itself below the lower end, where the tension is zero and the "
+            f"cable's equations (which divide by T) have no solution; give the ends a horizontal offset, a "
+            f"longer chord, or the segments a small EI"]
 
 
 def _folding_warnings(scene: Scene) -> list[str]:

@@ -663,10 +663,11 @@ def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam(a):
 
     Its straight guess has phi = 0 at every point, so phi's state scale fell to the
     absolute floor 1e-12 rad and Newton stopped at its first iteration with a
-    'singular Jacobian' (the same span tilted by 1 deg solved).  At a = L Newton from
-    the guess does not converge (the sag is set by the stretch it causes, cubic in the
-    sag); the loads followed up from a thousandth (analysis.statics.continue_in_loads)
-    reach it.  Reference: the
+    'singular Jacobian' (the same span tilted by 1 deg solved).  At a = L the sag is set
+    by the stretch it causes (cubic in the sag): from the chord's stretch alone, T = 0,
+    Newton did not converge and the loads had to be followed up from a thousandth
+    (analysis.statics.continue_in_loads); the straight guess's tension is now the shallow
+    parabola's (analysis.guess.sagged_chord_tension), from which Newton converges.  Reference: the
     pinned-pinned beam under a uniform load q with the axial force N set by the
     stretch, v = q/(N k^2) (cosh k(x - a/2)/cosh(k a/2) - 1) + q x (a - x)/(2 N),
     k^2 = N/EI, N = EA (arc length / L - 1), solved for N independently here.
@@ -697,7 +698,7 @@ def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam(a):
     # and far below the 1e-12-rad failure it guards.
     assert -float(np.min(solution.profiles["y"])) == pytest.approx(midspan, rel=1e-3)
     assert solution.summary["ends"]["bottom"]["T_N"] == pytest.approx(N, rel=1e-3)
-    assert bool(solution.summary["load_continuation"]) == (a == L)
+    assert not solution.summary["load_continuation"]
 
 
 def test_discharging_flow_reduces_the_cantilever_sag_by_k2l2_over_18(solved_scene):
