@@ -420,7 +420,7 @@ class DynamicsSpec:
         Collocation order in s.
     max_interval : float or None
         m: the longest interval of the dynamic solve's mesh (the statics' longer ones cut into
-        equal ones); None: the statics' mesh.
+        equal ones); None: not given, L / 50 (:func:`analysis.simulation.simulation_settings`).
     max_steps : int
     curvature_at : tuple of float
         Arc lengths (m) of the curvature channels.

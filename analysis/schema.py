@@ -322,7 +322,7 @@ DYNAMICS_KEYS = (
     _k("order", "integer", "1", 4, "positive", "collocation order in s of the dynamic solve (even: 4, 6, 8)"),
     _k("max_interval", "number", "m", None, "positive",
        "longest mesh interval of the dynamic solve: the statics' longer intervals are cut into equal ones "
-       "(default: the statics' mesh as it is)"),
+       "(default: L / 50, the riser's length over 50)"),
     _k("max_steps", "integer", "1", 1_000_000, "positive", "largest number of time steps"),
     _k("curvature_at", "numbers", "m", (), doc="arc lengths s at which curvature histories are written"),
     _k("touchdown_band", "number", "m", None, "nonnegative",

@@ -14,6 +14,12 @@ import numpy as np
 
 #: Quantities written besides the states, with their units.
 QUANTITY_UNITS = {"T": "N", "P": "N", "curvature": "rad/m", "bending_moment": "N*m", "strain": "1"}
+#: Their descriptions (the variables' long_name; a state among them keeps its generated one).
+QUANTITY_DOCS = {"T": "effective tension (II.91)",
+                 "P": "wall tension P = T - p_o A_o + (p_i' + p + rho_i c^2) A_i (II.91.2)",
+                 "curvature": "curvature |zeta_s| of the centreline",
+                 "bending_moment": "bending moment |M^xi xi + M^eta eta|",
+                 "strain": "axial strain e = T / EA (II.13, C.21)"}
 
 
 class TimeSeriesFile:
@@ -58,7 +64,7 @@ class TimeSeriesFile:
         self._quantities = [q for q in QUANTITY_UNITS if q not in self._states]
         for name in self._quantities:
             var = nc.createVariable(name, "f8", ("time", "point"), zlib=True, complevel=1)
-            var.units = QUANTITY_UNITS[name]
+            var.units, var.long_name = QUANTITY_UNITS[name], QUANTITY_DOCS[name]
             var.coordinates = "s"
         self._extra = list(extra or {})
         for name, spec in (extra or {}).items():

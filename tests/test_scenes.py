@@ -417,6 +417,73 @@ def test_readme_documents_every_key():
             assert header in readme, (path, header)
 
 
+def _readme_key_tables(text: str) -> dict[str, dict[str, str]]:
+    """The key tables of scenes/README.md: table path (``segments.damping``, ``ends.bottom`` ...) ->
+    {key: its default column}, each table under the heading (or the paragraph) that names it."""
+    tables: dict[str, dict[str, str]] = {}
+    current: list[str] = []
+    for line in text.splitlines():
+        named = re.findall(r"`\[\[?([\w.]+)\]?\]`", line)
+        if line.startswith("#") or (named and line.startswith("`[")):
+            current = named
+            continue
+        row = re.match(r"\| ((?:`\w+`(?:, )?)+) \| [^|]* \| (.*?) \| (.*)", line)
+        if row and current:
+            # "Top only: ..." (the vessel offset) is a row of the top end's table alone
+            for table in [c for c in current if not (row.group(3).startswith("Top only") and c != "ends.top")]:
+                for key in re.findall(r"`(\w+)`", row.group(1)):
+                    tables.setdefault(table, {})[key] = row.group(2).strip()
+    return tables
+
+
+def _literal(text: str):
+    """A default column as a value when it is one literal (a number, true/false, a quoted word,
+    an empty list), else None (a formula or words: not compared)."""
+    text = text.strip("`")
+    if text in ("true", "false"):
+        return text == "true"
+    if text == "[]":
+        return ()
+    if re.fullmatch(r'"\w+"', text):
+        return text.strip('"')
+    try:
+        return float(text)
+    except ValueError:
+        return None
+
+
+def _schema_table(path: str):
+    keys = schema.ROOT_KEYS
+    for name in path.split("."):
+        keys = next(k for k in keys if k.name == name).keys
+    return keys
+
+
+def test_the_documented_keys_and_defaults_are_the_schemas():
+    """Each key table of scenes/README.md lists exactly the keys analysis/schema.py accepts there, and
+    a default written as one literal is the schema's."""
+    documented = _readme_key_tables((SCENES / "README.md").read_text(encoding="utf-8"))
+    for table, rows in documented.items():
+        keys = {k.name: k for k in _schema_table(table)}
+        assert set(rows) <= set(keys), (table, sorted(set(rows) - set(keys)))
+        # the harmonics' own keys are documented in their row of the motion table
+        assert set(keys) - set(rows) <= ({"dof", "amplitude", "period", "phase_deg"} if "harmonics" in table
+                                         else set()), (table, sorted(set(keys) - set(rows)))
+        for name, column in rows.items():
+            value, default = _literal(column), keys[name].default
+            if value is None or default is None or default is REQUIRED:
+                continue
+            assert value == (tuple(default) if isinstance(default, (tuple, list)) else default), (table, name, column)
+    # every table of the format with keys of its own is documented (the harmonics' within the
+    # motion tables; [ends] holds only the two end tables)
+    for path in schema.schema_paths():
+        head, _, name = path.rpartition(".")
+        key = next(k for k in (_schema_table(head) if head else schema.ROOT_KEYS) if k.name == name)
+        own = [k for k in key.keys if k.kind not in ("table", "tables")]
+        if key.kind in ("table", "tables") and own and not path.endswith("harmonics"):
+            assert path in documented, path
+
+
 # ----------------------------------------------------------------------------
 # section rigidities (App. A), end conditions, variant choice
 # ----------------------------------------------------------------------------

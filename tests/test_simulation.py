@@ -89,6 +89,11 @@ def test_outputs_are_written_with_units_and_the_scene(surged, tmp_path):
         assert ds.sizes["time"] == len(surged.times)
         assert np.allclose(ds["T"].values, surged.history["T"])
         assert "[dynamics]" in ds.attrs["scene_toml"] or "steel_catenary_riser" in ds.attrs["scene_toml"]
+        # every variable a reader opens says what it is and in which unit (the quantities beside
+        # the states too: P, curvature, bending moment, strain)
+        for name, var in {**ds.data_vars, **ds.coords}.items():
+            assert var.attrs.get("units"), name
+            assert var.attrs.get("long_name"), name
     header = (tmp_path / "channels.csv").read_text().splitlines()[0]
     assert header.startswith("t_s,top_T_N,bottom_T_N")
     doc = json.loads((tmp_path / "simulation.json").read_text())
@@ -287,6 +292,16 @@ def test_the_mesh_cap_cuts_only_the_long_intervals_into_equal_ones():
     assert np.array_equal(cap_intervals(mesh, 1e3), mesh)
     with pytest.raises(ValueError, match="max_interval"):
         cap_intervals(mesh, 0.0)
+
+
+def test_the_default_max_interval_is_the_length_over_50_as_documented():
+    from analysis import schema
+
+    scene = _scene("[dynamics]\nduration = 0.5\n")
+    assert simulation_settings(scene).max_interval == pytest.approx(scene.length / 50.0, rel=1e-15)  # round-off
+    key = next(k for k in next(k for k in schema.ROOT_KEYS if k.name == "dynamics").keys if k.name == "max_interval")
+    assert "L / 50" in key.doc
+    assert "| `max_interval` | m | L / 50 " in (SCENES / "README.md").read_text(encoding="utf-8")
 
 
 def test_the_dynamic_mesh_is_the_statics_one_capped_by_max_interval():
