@@ -273,7 +273,7 @@ def format_simulation_summary(summary: dict) -> str:
     lines.append(f"  {summary['steps']} steps ({summary['rejected_steps']} rejected), {steps}, "
                  f"{summary['wall_time_per_simulated_s']:.3g} s wall per simulated s")
     for key, label, unit in (("max_T_N", "max effective tension", "N"), ("min_T_N", "min effective tension", "N"),
-                             ("max_curvature_per_m", "max curvature", "1/m"),
+                             ("max_curvature_per_m", "max curvature", "rad/m"),
                              ("max_bending_moment_Nm", "max bending moment", "N m")):
         e = summary.get(key)
         if e is not None:
@@ -292,7 +292,7 @@ def format_simulation_summary(summary: dict) -> str:
 
 #: The statistics printed: summary key, label, unit, scale of the printed value.
 _STATISTICS_LINES = (("top_T_N", "top tension", "kN", 1e-3),
-                     ("touchdown_curvature_per_m", "touchdown curvature", "1/m", 1.0),
+                     ("touchdown_curvature_per_m", "touchdown curvature", "rad/m", 1.0),
                      ("hangoff_eta_m", "hang-off elevation", "m", 1.0))
 
 
@@ -353,12 +353,15 @@ def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
     ax.plot(sim.s, rec.envelope_max["curvature"], label="max curvature")
     ax.plot(sim.s, rec.static["curvature"], "k--", lw=0.8, label="static")
     ax.set_xlabel("s [m]")
-    ax.set_ylabel("curvature [1/m]")
+    ax.set_ylabel("curvature [rad/m]")
     ax2 = ax.twinx()
-    ax2.plot(sim.s, rec.envelope_max["bending_moment"] / 1e3, color="C3", lw=0.8)
+    # dashed: with a uniform EI the moment's curve lies on the curvature's, which must stay visible
+    moment, = ax2.plot(sim.s, rec.envelope_max["bending_moment"] / 1e3, color="C3", lw=0.8, ls="--",
+                       label="max bending moment")
     ax2.set_ylabel("max bending moment [kN m]", color="C3")
     ax.set_title("curvature and bending-moment envelopes")
-    ax.legend(loc="upper left")
+    handles, labels = ax.get_legend_handles_labels()
+    ax.legend([*handles, moment], [*labels, moment.get_label()], loc="upper left")
     ax = axes[1, 1]
     for t, x, y, _ in rec.snapshots:
         ax.plot(x, y, lw=0.8, label=f"t = {t:.3g} s")

@@ -100,6 +100,15 @@ def test_outputs_are_written_with_units_and_the_scene(surged, tmp_path):
     assert doc["success"] is True and doc["max_T_N"]["value"] > 0
 
 
+def test_the_printed_curvatures_are_in_the_projects_unit(surged):
+    """Curvatures are rad/m everywhere (README, Units; `riser solve`, timeseries.nc): so in the run's
+    printed summary too."""
+    text = analysis.format_simulation_summary(analysis.simulation_summary(surged))
+    curvature = [line for line in text.splitlines() if "curvature" in line]
+    assert curvature and all("rad/m" in line for line in curvature), curvature
+    assert " 1/m" not in text
+
+
 def test_cli_runs_writes_and_exits_zero(tmp_path):
     path = tmp_path / "scr_surge.toml"
     path.write_text(SCR + SURGE.format(duration=1.0), encoding="utf-8")
