@@ -67,5 +67,51 @@ def test_the_readme_example_runs_as_written(tmp_path):
     assert lines[-1].startswith("reached t = 12 s") and "top tension" in lines[-1], done.stdout
 
 
+def _run_block(path, after: str, tmp_path, check: str) -> str:
+    """Run the first ```python block after the heading ``after`` of ``path`` as written, from a
+    folder that holds the project's scenes (so that what it writes lands in tmp_path), then the
+    lines ``check`` that read its names; returns stdout."""
+    text = path.read_text(encoding="utf-8")
+    block = text[text.index(after):].split("```python\n", 1)[1].split("```", 1)[0]
+    (tmp_path / "scenes").symlink_to(SCENES)
+    script = tmp_path / "block.py"
+    script.write_text(block + "\n" + check, encoding="utf-8")
+    done = subprocess.run([sys.executable, str(script)], cwd=tmp_path, capture_output=True, text=True, check=False)
+    assert done.returncode == 0, done.stderr
+    return done.stdout
+
+
+def test_the_readmes_analysis_example_runs_as_written(tmp_path):
+    """The README's `import analysis` block: solve, write, continue, trace, each what its comment says."""
+    out = _run_block(ROOT / "README.md", "The whole analysis API is", tmp_path,
+                     "print('branch', branch.success, branch.points[-1].parameter)\n"
+                     "print('trace', type(trace).__name__)\n")
+    assert {p.name for p in (tmp_path / "results" / "scr").iterdir()} == {"profiles.csv", "profiles.png",
+                                                                         "summary.json"}
+    assert "branch True 100.0" in out and "trace SceneTrace" in out, out
+
+
+def test_the_scene_readmes_example_runs_as_written(tmp_path):
+    """scenes/README.md's block: the moved scene has its top 50 m further, and its modes are solved."""
+    out = _run_block(SCENES / "README.md", "Scenes are read and analysed", tmp_path,
+                     "print('offset', list(moved.raw['ends']['top']['vessel_offset']))\n"
+                     "print('modes', modes.success, len(modes.modes))\n")
+    assert "offset [50.0, 0.0]" in out and "modes True 5" in out, out
+
+
+def test_the_readmes_modes_example_is_what_riser_modes_prints():
+    """The README quotes `riser modes scenes/steel_catenary_riser.toml --n 5`: its header lines are the
+    printed ones, and mode 1's period, frequency, damping and direction too (the error estimate and
+    lambda's last digits are left out: they move with the BLAS's rounding)."""
+    import analysis
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    quoted = text.split("$ .venv/bin/riser modes scenes/steel_catenary_riser.toml --n 5\n", 1)[1].splitlines()[:4]
+    printed = analysis.format_modes(analysis.scene_modes(riser.load_scene(SCENES / "steel_catenary_riser.toml"),
+                                                         n_modes=5)).splitlines()
+    assert quoted[:3] == printed[:3]
+    assert quoted[3].split()[:6] == printed[3].split()[:6]
+
+
 def test_all_lists_exactly_the_forwarded_names():
     assert sorted(riser.__all__) == sorted(riser._API)
