@@ -90,23 +90,36 @@ def write_profiles_csv(prof: Mapping[str, np.ndarray], path) -> None:
             writer.writerow([f"{v:.10g}" for v in row])
 
 
+def shape_panel(shape, sp: SceneProblem, prof: Mapping[str, np.ndarray]):
+    """Draw the shape on the axes ``shape``: x-y, and in 3-D z-y on an axis of its own along the top
+    (an out-of-plane deflection of metres beside a span of a kilometre would be a flat line on the
+    x axis); the sea surface and the seabed.  Returns the z axis (None for a planar scene)."""
+    lines = shape.plot(prof["x"], prof["y"], label="x-y")
+    side = None
+    if not sp.shape.planar:
+        side = shape.twiny()
+        lines += side.plot(prof["z"], prof["y"], "--", color="tab:orange", label="z-y (top axis)")
+        side.set_xlabel("out-of-plane position z (m)", color="tab:orange")
+        side.tick_params(axis="x", colors="tab:orange")
+    env = sp.scene.environment
+    if env.in_water:
+        lines.append(shape.axhline(env.h_w, color="tab:blue", lw=0.8, alpha=0.6, label="sea surface"))
+        lines.append(shape.axhline(env.y_seabed, color="tab:brown", lw=0.8, alpha=0.6, label="seabed"))
+    shape.set_xlabel("horizontal position x (m)")
+    shape.set_ylabel("elevation y (m)")
+    shape.legend(lines, [line.get_label() for line in lines], fontsize="small", loc="upper left")
+    return side
+
+
 def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> None:
     """A PNG of the shape (x-y, and z-y in 3-D), the tensions, curvature and bending moment along s."""
     scene = sp.scene
     fig = _figure(figsize=(11, 8))
     ax = fig.subplots(2, 2)
     shape = ax[0, 0]
-    shape.plot(prof["x"], prof["y"], label="x-y")
-    if not sp.shape.planar:
-        shape.plot(prof["z"], prof["y"], "--", label="z-y")
-    env = scene.environment
-    if env.in_water:
-        shape.axhline(env.h_w, color="tab:blue", lw=0.8, alpha=0.6, label="sea surface")
-        shape.axhline(env.y_seabed, color="tab:brown", lw=0.8, alpha=0.6, label="seabed")
-    shape.set_xlabel("horizontal position x (or z) (m)")
-    shape.set_ylabel("elevation y (m)")
-    shape.set_title("shape", y=TITLE_Y)
-    shape.legend(fontsize="small", loc="upper left")
+    if shape_panel(shape, sp, prof) is None:
+        # in 3-D the z axis's label holds that place (a title above it would meet the figure's)
+        shape.set_title("shape", y=TITLE_Y)
     tension = ax[0, 1]
     tension.plot(prof["s"], prof["T"] / 1e3, label="effective tension T")
     tension.plot(prof["s"], prof["P"] / 1e3, "--", label="wall tension P (II.91.2)")

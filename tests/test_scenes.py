@@ -793,6 +793,24 @@ def test_greenhill_torque_turns_the_deflection_out_of_the_plane(solved_scene):
     assert prof["torque"][-1] == pytest.approx(10.0 * math.cos(tilt), rel=1e-7)
 
 
+@pytest.mark.parametrize("name", ["top_tensioned_sheared_current", "steel_catenary_riser"])
+def test_the_shape_plot_shows_the_out_of_plane_deflection_on_its_own_scale(solved_scene, name):
+    """In 3-D, z-y has an axis of its own: the TTR's 6 m of z fill it (on the x axis of a 3-D catenary
+    a few metres of z beside a kilometre of x were a flat line); a planar scene (the SCR) has none."""
+    from analysis.output import _figure, shape_panel
+
+    solution = solved_scene(name)
+    ax = _figure().subplots()
+    side = shape_panel(ax, solution.setup, solution.profiles)
+    if solution.setup.shape.planar:
+        assert side is None and ax.get_xlabel() == "horizontal position x (m)"
+        return
+    z = solution.profiles["z"]
+    lo, hi = side.get_xlim()
+    # matplotlib's autoscale margin is 5 % a side: the data span at least 80 % of the axis
+    assert lo <= z.min() and z.max() <= hi and (z.max() - z.min()) >= 0.8 * (hi - lo)
+
+
 def test_cli_solve_writes_the_files_and_prints_the_summary(tmp_path, capsys):
     code = cli.main(["solve", str(SCENES / "euler_column.toml"), "--out", str(tmp_path)])
     out, err = capsys.readouterr()  # progress goes to sys.stderr
