@@ -113,5 +113,22 @@ def test_the_readmes_modes_example_is_what_riser_modes_prints():
     assert quoted[3].split()[:6] == printed[3].split()[:6]
 
 
+@pytest.mark.slow
+def test_the_readmes_simulate_example_is_what_riser_simulate_prints():
+    """The README quotes `riser simulate scenes/steel_catenary_riser_vessel_motion.toml`: its extremes,
+    end tensions and statistics lines are the printed ones (the step counts and the wall time are
+    left out: the first moves with the BLAS's rounding through the step controller, the second with
+    the machine)."""
+    import analysis
+
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    quoted = text.split("$ .venv/bin/riser simulate scenes/steel_catenary_riser_vessel_motion.toml --out /tmp/vm\n",
+                        1)[1].split("```", 1)[0].splitlines()
+    sim = analysis.simulate_scene(riser.load_scene(SCENES / "steel_catenary_riser_vessel_motion.toml"), keep=False)
+    printed = analysis.format_simulation_summary(analysis.simulation_summary(sim)).splitlines()
+    wanted = [line for line in printed if line.lstrip().startswith(("max ", "min ", "top ", "bottom ", "from t"))]
+    assert wanted and all(line in quoted for line in wanted), (wanted, quoted)
+
+
 def test_all_lists_exactly_the_forwarded_names():
     assert sorted(riser.__all__) == sorted(riser._API)
