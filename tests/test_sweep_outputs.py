@@ -143,3 +143,25 @@ gravity = 1e-6
 bottom = { orientation = "pinned", torsion = "fixed" }
 top = { x = 0.0, y = "free", z = 0.0, force = [0.0, 1.0e5, 0.0], orientation = "pinned" }
 """
+
+
+def test_the_lazy_wave_sweeps_sag_and_hog_points_are_by_its_bends():
+    """scenes/sweeps/lazy_wave_density_offset.toml reads the height and tension "by the sag and hog
+    bends": its named points must lie by the base scene's bends, the hog the crest of the wave (the
+    first local maximum of the height past the touchdown segment) and the sag the trough after it,
+    found on the continuous solution."""
+    import numpy as np
+
+    sweep = load_sweep(SCENES / "sweeps" / "lazy_wave_density_offset.toml")
+    points = dict(sweep.points)
+    solution = solve_scene(sweep.base)
+    s = np.linspace(sweep.base.segments[0].length, sweep.base.length, 20001)   # the arch and the upper catenary
+    y = solution.at(s)["y"]
+    rising = np.diff(y) > 0
+    hog = int(np.argmax(rising[:-1] & ~rising[1:])) + 1      # the first local maximum of y
+    sag = hog + int(np.argmax(~rising[hog:-1] & rising[hog + 1:])) + 1   # the first minimum after it
+    # 25 m: the bends move by up to 40 m over the sweep's cases (the sag 1810-1883 m), so a point
+    # within 25 m of the base scene's bend stays by the bend in every case
+    assert abs(points["hog"] - s[hog]) < 25.0, (points["hog"], s[hog])
+    assert abs(points["sag"] - s[sag]) < 25.0, (points["sag"], s[sag])
+    assert s[hog] < s[sag] < sweep.base.length
