@@ -138,7 +138,7 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
         else:
             out.write(f"scene {scene.name}: {result.message}\n")
         if trace is not None:
-            out.write(f"root loci: {trace.key} from {args.start:g} to {args.stop:g} in {args.steps} steps; "
+            out.write(f"root loci: {trace.key} from {args.start:g} to {args.stop:g} at {len(trace.values)} values; "
                       f"verdicts: {', '.join(f'{v:.4g}: {d}' for v, d in zip(trace.values, trace.verdicts))}\n")
             if not trace.thresholds:
                 out.write("no change of stability in the range\n")

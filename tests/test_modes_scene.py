@@ -211,6 +211,17 @@ def test_cli_modes_json_only(tmp_path, capsys):
     assert out.err == ""
 
 
+def test_cli_root_loci_line_counts_the_values_it_lists(tmp_path, capsys):
+    """--steps N is the number of values of KEY (its help): the printed line says N values, as many
+    as its verdicts list (it said "in N steps", N - 1 of them)."""
+    code = cli.main(["modes", str(SCENES / "euler_column.toml"), "--n", "2", "--vary", "ends.top.force.y",
+                     "--from", "-20000", "--to", "-30000", "--steps", "3", "--out", str(tmp_path)])
+    out = capsys.readouterr().out
+    assert code == 0
+    [line] = [x for x in out.splitlines() if x.startswith("root loci:")]
+    assert "at 3 values" in line and line.split("verdicts: ")[1].count(": ") == 3, line
+
+
 @pytest.mark.parametrize("argv, needle", [
     (["--vary", "contents.flow_speed"], "need both --from A and --to B"),
     (["--from", "1"], "need --vary"),
