@@ -226,8 +226,22 @@ def response_spectra(sim) -> dict | None:
         if line is not None:
             summary["target"] = {"kind": "regular", "frequency_Hz": line["frequency_Hz"], "m0_m2": line["variance_m2"],
                                  "height_m": sim.scene.environment.waves.height}
+    note = short_window_note(settings, slowest_period(sim.scene))
+    if note is not None:
+        summary["note"] = note
     out["summary"] = summary
     return out
+
+
+def short_window_note(settings: dict, period: float | None) -> str | None:
+    """What a Welch segment shorter than the scene's slowest ``period`` (s) means, else None: its
+    spectra start at 1/segment, above the sea's (or the motion's) frequency, so their m0 and peak
+    are not those of the response to it (a run of a few seconds)."""
+    if period is None or settings["segment_s"] >= period:
+        return None
+    return (f"the window's {settings['segment_s']:.4g} s are shorter than the scene's slowest period "
+            f"({period:.4g} s): the spectra resolve nothing below {settings['resolution_Hz']:.3g} Hz, and their "
+            f"m0 and peak are not the response's to it; a longer run gives them")
 
 
 def _target_summary(scene) -> dict:

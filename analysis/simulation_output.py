@@ -318,6 +318,8 @@ def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
         if eta is not None and target is not None:
             lines.append(f"    hang-off elevation: m0 = {eta['m0_m2']:.4g} m^2 (the {target['kind']} sea's "
                          f"{target['m0_m2']:.4g} m^2), peak at {eta['peak_Hz']:.4g} Hz")
+        if spectra.get("note"):
+            lines.append(f"    {spectra['note']}")
     return lines
 
 

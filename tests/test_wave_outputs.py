@@ -96,6 +96,17 @@ def test_the_spectra_file_is_welchs_of_the_written_series(regular):
     assert np.allclose(spectra["hangoff_eta_m2_per_Hz"], psd, rtol=1e-7, atol=1e-9 * psd.max())
     assert "target_eta_m2_per_Hz" not in spectra and stated["target"]["kind"] == "regular"
     assert (out / "spectra.png").is_file()
+    # the 2.5 s window after the ramp is shorter than the wave's 6 s: said, in the JSON and printed
+    assert stated["segment_s"] < 6.0 and "shorter than the scene's slowest period (6 s)" in stated["note"]
+    assert stated["note"] in analysis.format_simulation_summary(analysis.simulation_summary(sim))
+
+
+def test_a_window_that_holds_the_slowest_period_has_no_note():
+    from analysis.response_statistics import short_window_note
+
+    assert short_window_note(welch_settings(601, 0.1, 10.0), 10.0) is None     # 60 s of a 10 s sea
+    assert short_window_note(welch_settings(601, 0.1), None) is None            # nothing periodic
+    assert "resolve nothing below 0.476 Hz" in short_window_note(welch_settings(21, 0.1, 10.0), 10.0)
 
 
 def test_a_scene_without_waves_writes_no_elevation_and_reads_the_touchdown_from_the_polynomial(tmp_path):
