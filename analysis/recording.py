@@ -150,14 +150,22 @@ class Recorder:
     curvature_reader : callable (t, w, v) -> (Q,), optional
         The curvature at the ``curvature_at`` points on the state's collocation polynomial
         (:func:`analysis.touchdown_series.point_curvature_reader`); without it the nearest point's.
+    extreme_reader : callable (name, t, w, v, largest) -> (value, s), optional
+        The extreme of a tracked quantity along the riser on a state's collocation polynomial
+        (:func:`analysis.touchdown_series.extreme_reader`).  With it, the state of each extreme's
+        record time is kept (a copy, replaced at each new record) and :meth:`recording` reads the
+        extreme there on the polynomial: the place and value between the points, at the time
+        the points found (the time's own accuracy is the integrator's); without it the points'.
     """
 
     def __init__(self, quantities: Callable, s: np.ndarray, curvature_at: Sequence[float] = (),
                  snapshot_times: Sequence[float] = (), keep: bool = True, sink: Callable | None = None,
                  sea: Callable | None = None, touchdown: Callable | None = None,
-                 curvature_reader: Callable | None = None):
+                 curvature_reader: Callable | None = None, extreme_reader: Callable | None = None):
         self._quantities, self.s = quantities, np.asarray(s, dtype=float)
         self._sea, self._touchdown, self._curvature_reader = sea, touchdown, curvature_reader
+        self._extreme_reader = extreme_reader
+        self._record_states: dict[str, tuple] = {}     # key -> (name, largest, t, w, v) of its record
         self._curvature_points = [(float(x), int(np.argmin(np.abs(self.s - x)))) for x in curvature_at]
         self._snapshot_times = sorted(float(x) for x in snapshot_times)
         self.keep, self.sink = keep, sink
@@ -174,7 +182,7 @@ class Recorder:
         self._previous_t, self._previous_tangent = 0.0, None
 
     # --------------------------------------------------------------- feeding
-    def _track(self, t: float, q: dict) -> None:
+    def _track(self, t: float, q: dict, w: np.ndarray | None = None, v: np.ndarray | None = None) -> None:
         if "theta_deg" in q:
             # closeness to the Euler-angle singularity (II.48, II.50 divide by cos theta), at the
             # recorded states and on the way between them
@@ -192,9 +200,11 @@ class Recorder:
             else:
                 np.minimum(self.env_min[name], values, out=self.env_min[name])
                 np.maximum(self.env_max[name], values, out=self.env_max[name])
-            self._extreme(f"max_{name}", t, values, largest=True)
+            if self._extreme(f"max_{name}", t, values, largest=True):
+                self._keep_record(f"max_{name}", name, True, t, w, v)
             if name == "T":
-                self._extreme("min_T", t, values, largest=False)
+                if self._extreme("min_T", t, values, largest=False):
+                    self._keep_record("min_T", name, False, t, w, v)
                 # the end tensions' extremes at every step too (a peak between two outputs counts)
                 for end, j in (("top", -1), ("bottom", 0)):
                     one = values[j:j + 1] if j >= 0 else values[j:]
@@ -217,14 +227,32 @@ class Recorder:
                 self.extremes["min_cos_theta"] = {"value": float(closest[k]), "s_m": float(self.s[j]),
                                                   "t_s": float(t0 + fraction[k] * (t1 - t0))}
 
-    def _extreme(self, key: str, t: float, values: np.ndarray, largest: bool, at: int | None = None) -> None:
+    def _extreme(self, key: str, t: float, values: np.ndarray, largest: bool, at: int | None = None) -> bool:
         """Keep the largest (smallest) of ``values`` (P,) -- or of the one value at point ``at`` -- with
-        its place and time."""
+        its place and time; whether it is a new record."""
         j = int(np.argmax(values) if largest else np.argmin(values))
         point = j if at is None else at
         old = self.extremes.get(key)
         if old is None or (values[j] > old["value"] if largest else values[j] < old["value"]):
             self.extremes[key] = {"value": float(values[j]), "s_m": float(self.s[point]), "t_s": float(t)}
+            return True
+        return False
+
+    def _keep_record(self, key: str, name: str, largest: bool, t: float, w, v) -> None:
+        """The state of ``key``'s new record time, for :meth:`_refined_extremes`."""
+        if self._extreme_reader is not None and w is not None:
+            self._record_states[key] = (name, largest, float(t), np.array(w), np.array(v))
+
+    def _refined_extremes(self) -> dict:
+        """The extremes, each tracked one read on its record state's collocation polynomial (the
+        points' value is one of the polynomial's, so the refined one is at least as extreme)."""
+        out = dict(self.extremes)
+        for key, (name, largest, t, w, v) in self._record_states.items():
+            value, s_at = self._extreme_reader(name, t, w, v, largest)
+            old = out[key]
+            if np.isfinite(value) and (value >= old["value"] if largest else value <= old["value"]):
+                out[key] = {**old, "value": float(value), "s_m": float(s_at)}
+        return out
 
     def output(self, t: float, w: np.ndarray, v: np.ndarray) -> None:
         """One output time: channels, envelopes, snapshots, the sink and (``keep``) memory."""
@@ -241,7 +269,7 @@ class Recorder:
         q = {**q, **self._beside(t, w, v, q, row)}
         for k, value in row.items():
             self.channels.setdefault(k, array.array("d")).append(float(value))
-        self._track(t, q)
+        self._track(t, q, w, v)
         if self._snapshot_times and t >= self._snapshot_times[0] - 1e-12:
             self._snapshot_times.pop(0)
             self.snapshots.append((float(t), np.array(x), np.array(y), np.array(z)))
@@ -276,14 +304,14 @@ class Recorder:
     def step_quantities(self, t: float, w: np.ndarray, v: np.ndarray) -> dict:
         """:meth:`step`, returning the step's quantities (for a guard that reads them)."""
         q = self._quantities(w, v, t)
-        self._track(t, q)
+        self._track(t, q, w, v)
         return q
 
     # ---------------------------------------------------------------- result
     def recording(self) -> Recording:
         return Recording(self.s, np.array(self.times, dtype=float),
                          {k: np.array(v, dtype=float) for k, v in self.channels.items()},
-                         self.static, self.env_min, self.env_max, dict(self.extremes), list(self.snapshots))
+                         self.static, self.env_min, self.env_max, self._refined_extremes(), list(self.snapshots))
 
     def kept(self, n_states: int) -> tuple[np.ndarray | None, dict | None]:
         """(states (K, N, P), history {name: (K, P)}) when kept, else (None, None)."""

@@ -62,7 +62,7 @@ from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
 from .touchdown_zone import band_half_width, touchdown_mesh
-from .touchdown_series import point_curvature_reader, polynomial_at, touchdown_reader
+from .touchdown_series import extreme_reader, point_curvature_reader, polynomial_at, touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
@@ -1060,7 +1060,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     recorder = Recorder(setup.quantities, disc_s, scene.dynamics.curvature_at,
                         np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink, sea=sea,
                         touchdown=touchdown,
-                        curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at, polynomial))
+                        curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at, polynomial),
+                        extreme_reader=extreme_reader(setup, polynomial))
     guard = CableCompressionStop(recorder.step_quantities, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,

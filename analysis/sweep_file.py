@@ -35,9 +35,9 @@ MODE_OUTPUTS = {"mode{k}_period_s": "s", "mode{k}_frequency_hz": "Hz", "mode{k}_
 
 
 #: Outputs of ``analysis = "simulate"`` (from ``riser simulate``'s summary,
-#: :func:`analysis.simulation_output.simulation_summary`) -> unit.  The extremes are over the
-#: collocation points at every accepted step and output time; the end tensions' mean and
-#: standard deviation over the output times.
+#: :func:`analysis.simulation_output.simulation_summary`) -> unit.  The extremes are over every
+#: accepted step and output time, each record's place and value read on that state's collocation
+#: polynomial; the end tensions' mean and standard deviation over the output times.
 SIMULATE_OUTPUTS = {
     "sim_max_T_N": "N", "sim_max_T_s_m": "m", "sim_max_T_t_s": "s",
     "sim_min_T_N": "N", "sim_min_T_s_m": "m", "sim_min_T_t_s": "s",

@@ -18,7 +18,7 @@ import numpy as np
 
 from solvers.collocation.tableau import lagrange_basis
 
-from .quantities import quantities, touchdown_location
+from .quantities import maximise, quantities, touchdown_location
 
 #: The recording's channels of the touchdown (channels.csv): its arc length and its curvature.
 TOUCHDOWN_S, TOUCHDOWN_CURVATURE = "touchdown_s_m", "touchdown_curvature_per_m"
@@ -57,6 +57,36 @@ def _curvature_on(sp, sol, piece: int, at: np.ndarray, cable: bool) -> np.ndarra
     u = np.asarray(sol.on_segment(piece, at), dtype=float)
     slopes = polynomial_slope(sol, piece, at) if cable else None
     return np.asarray(quantities(sp, u, at, piece, slopes=slopes)["curvature"], dtype=float)
+
+
+def extreme_reader(setup, polynomial=None) -> Callable[[str, float, np.ndarray, np.ndarray, bool],
+                                                      tuple[float, float]]:
+    """(name, t, w (N, P), v (N, P), largest) -> (value, s (m)): the largest (``largest``) or least
+    value of the quantity ``name`` (:func:`analysis.quantities.quantities`: ``T``, ``curvature``,
+    ``bending_moment``) along the riser on the state's collocation polynomial, maximised as the
+    statics' extremes are (:func:`analysis.quantities.maximise`), not at the points: a peak between
+    two points (5.6 m apart on a 3-D catenary) was read 2.4e-4 low.  ``polynomial``: a shared
+    :func:`polynomial_at`."""
+    sp = setup.quantities_setup
+    polynomial = polynomial or polynomial_at(setup.discretisation)
+    cable = "Q_xi" not in setup.module.STATE_INDEX
+
+    def read(name: str, t: float, w: np.ndarray, v: np.ndarray, largest: bool) -> tuple[float, float]:
+        sol = polynomial(t, w, v)
+        sign = 1.0 if largest else -1.0
+
+        def on(piece: int):
+            def signed(s):
+                s = np.atleast_1d(np.asarray(s, dtype=float))
+                u = np.asarray(sol.on_segment(piece, s), dtype=float)
+                slopes = polynomial_slope(sol, piece, s) if cable else None
+                return sign * np.asarray(quantities(sp, u, s, piece, slopes=slopes)[name], dtype=float)
+            return signed
+
+        value, s_at, _ = maximise(sol, on)
+        return sign * value, s_at
+
+    return read
 
 
 def point_curvature_reader(setup, points, polynomial=None) -> Callable[[float, np.ndarray, np.ndarray],

@@ -487,3 +487,21 @@ def test_a_run_that_would_write_gigabytes_is_warned_of_before_it_starts():
     run = analysis.simulate_scene(scene, duration=0.1, statics=statics)
     assert run.success, run.message
     assert fewest_output_points(scene, statics, run.settings.order) <= len(run.record.s)
+
+
+def test_the_runs_extremes_are_read_on_the_polynomial_not_at_the_points():
+    """The SCR at rest for 0.2 s: its largest curvature and bending moment are the statics' (read on
+    the continuous solution); the collocation points' largest under-read them by 8.5e-5 (points
+    ~4 m apart at the sag bend)."""
+    sim = analysis.simulate_scene(_scene("\n[dynamics]\nduration = 0.2\noutput_interval = 0.1\n"))
+    assert sim.success, sim.message
+    statics = sim.statics.summary
+    for key, name in (("max_curvature", "curvature"), ("max_bending_moment", "bending_moment")):
+        run, static = sim.record.extremes[key], statics[key]
+        points = float(sim.record.envelope_max[name].max())
+        # the run starts from the static state settled on its own mesh: the same solution to the
+        # statics' tolerance (1e-6 of the scale; measured 1.3e-6 apart), 1e-5 leaves a margin and is
+        # far inside the points' 8.5e-5
+        assert run["value"] == pytest.approx(static["value"], rel=1e-5), (key, run, static)
+        assert run["s_m"] == pytest.approx(static["s"], abs=1.0), (key, run, static)
+        assert (run["value"] - points) / run["value"] > 3e-5, (key, run["value"], points)
