@@ -151,12 +151,12 @@ def variant_name(features: Features) -> str:
 # a variant in words (the summaries, the JSON and the report name variants so)
 # ----------------------------------------------------------------------------
 #: How each load model reads (:data:`LOAD_MODELS`).
-LOAD_WORDS = {"general": "general loads", "strip": "strip loads (current)", "seabed": "seabed",
+LOAD_WORDS = {"general": "general loads", "strip": "strip loads (Morison)", "seabed": "seabed",
               "waves": "wave loads (Morison, at the instantaneous position)"}
 #: How each damping model reads (:data:`DAMPING_MODELS`).
 DAMPING_WORDS = {"structural": "structural damping", "seabed": "seabed damping"}
 def feature_words(features: Mapping | None) -> str:
-    """A variant's features as words, e.g. ``"planar static rod, seabed, strip loads (current)"``.
+    """A variant's features as words, e.g. ``"planar static rod, seabed, strip loads (Morison)"``.
 
     Parameters
     ----------

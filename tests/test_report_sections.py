@@ -160,7 +160,7 @@ def test_work_precision_is_assembled_only_when_the_records_draw_nothing():
 
 
 def test_hashed_variants_are_named_by_their_features(page):
-    words = "planar static rod, seabed, strip loads (current)"
+    words = "planar static rod, seabed, strip loads (Morison)"
     assert S.variant_words(WP_FEATURES) == words
     # from the record's features, and from the name alone (records made without them)
     (row,) = [S.record_row(r) for r in records() if r.case == "speed.statics.target"]
@@ -185,7 +185,7 @@ def test_variant_words_say_what_the_model_keeps():
     assert S.variant_words(full) == ("3-D dynamic rod, torsion, internal flow, rotary inertia, varying rigidity, "
                                      "general loads, tension-strain law C.20")
     cable = {**WP_FEATURES, "bending": False, "loads": ["strip"]}
-    assert S.variant_words(cable) == "planar static cable, strip loads (current)"
+    assert S.variant_words(cable) == "planar static cable, strip loads (Morison)"
     assert S.variant_words(None) == "" and S.variant_words({}) == ""
 
 
@@ -194,7 +194,7 @@ def test_the_model_variants_section_names_the_chosen_and_the_full_model():
             features=WP_FEATURES, full_variant="static3d")
     r.details["variant"] = WP_VARIANT  # the chosen variant (rec's own `variant` is the record's)
     (row,) = S.prepare_variants([r])["rows"]
-    assert row["chosen"] == WP_VARIANT and row["chosen_words"] == "planar static rod, seabed, strip loads (current)"
+    assert row["chosen"] == WP_VARIANT and row["chosen_words"] == "planar static rod, seabed, strip loads (Morison)"
     assert row["full_words"].startswith("3-D static rod, torsion")  # a preset: named from its name
     assert row["variant_words"] == ""  # the record's own variant is "scene"
 
