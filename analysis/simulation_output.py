@@ -254,16 +254,18 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         if drift > max(DRIFT_WARN_FRACTION * amplitude, DRIFT_WARN_FLOOR):
             out["warnings"].append(
                 f"the top drifted {drift:.3g} m from its prescribed position (its velocity is prescribed and "
-                f"its position integrated along the riser): the mesh in s is too coarse for this motion; raise "
-                f"[dynamics] order (4 -> 6, 8) or lower [solver] tol for a finer mesh")
+                f"its position follows from the integration, in time and along the riser): lower [dynamics] "
+                f"tol ({sim.settings.tol:g} -> {sim.settings.tol / 10:g}) for the time error, raise [dynamics] "
+                f"order ({sim.settings.order} -> {sim.settings.order + 2}) for the error in s")
     return out
 
 
 #: The top's drift from its prescribed position is reported as a warning beyond this fraction of
-#: the largest translation amplitude (or DRIFT_WARN_FLOOR m): the drift is the spatial
-#: discretisation error of the position, and a thousandth of the motion is where it starts to
-#: show in the tensions (measured on 10 m heave at 7 s: 4 cm of drift at order 4 with the
-#: least tension 5 % off the order-8 value).
+#: the largest translation amplitude (or DRIFT_WARN_FLOOR m): the drift is the integration error
+#: of the position, in s and in time, and a thousandth of the motion is where it starts to show in
+#: the tensions (measured on 10 m heave at 7 s: 4 cm of drift at order 4 with the least tension 5 %
+#: off the order-8 value; on the regular-wave SCR's 1.34 m surge the drift is the time error's:
+#: 2.0e-3 m at [dynamics] tol 1e-4, 1.4e-4 m at 1e-5, same mesh and order).
 DRIFT_WARN_FRACTION, DRIFT_WARN_FLOOR = 1e-3, 1e-3
 
 
