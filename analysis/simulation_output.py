@@ -402,6 +402,12 @@ def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
     ax = axes[1, 1]
     for t, x, y, _ in rec.snapshots:
         ax.plot(x, y, lw=0.8, label=f"t = {t:.3g} s")
+    if any(np.any(z != 0.0) for _, _, _, z in rec.snapshots):
+        # a 3-D run's out-of-plane motion, metres beside a kilometre of x, on an axis of its own
+        side = ax.twiny()
+        for k, (_, _, y, z) in enumerate(rec.snapshots):
+            side.plot(z, y, lw=0.8, ls="--", color=f"C{k % 10}")
+        side.set_xlabel("out-of-plane position z [m] (dashed, top axis)")
     env = sim.scene.environment
     if env.y_seabed is not None:
         ax.axhline(env.y_seabed, color="saddlebrown", lw=1.0)
