@@ -49,7 +49,8 @@ def add_parser(sub) -> None:
     c.add_argument("--from", dest="start", type=float, default=None, metavar="VALUE",
                    help="start value (default: the scene's)")
     c.add_argument("--steps", type=positive_int, default=None, metavar="N",
-                   help="steps over the range (default 20; arclength: about N, the step adapts)")
+                   help="steps over the range (default 20; arclength: steps of at most 1/N of the scaled arclength, "
+                        "adapted: N or more)")
     c.add_argument("--method", choices=("arclength", "natural"), default=None,
                    help="pseudo-arclength (default; passes folds) or natural-parameter continuation")
     c.add_argument("--monitor", default=None, metavar="OUTPUT",
