@@ -143,20 +143,6 @@ def dynamic_module(features, damping: Sequence[str] = (), waves: bool = False, i
     return variant_module(dynamic_features(features, damping, waves, in_water))
 
 
-def _refuse_cable(features) -> None:
-    """The linear problem is the rod's: for the cable model, a one-line reason.
-
-    Its dynamic variant exists, but its A depends on the state, A(s, w), and it has no
-    angular-velocity unknowns (they follow from the Euler-angle rates, II.37-II.39), while this
-    linearisation's A(s) and end rows are the rod's (II.112).
-    """
-    if not features.bending:
-        raise ValueError("riser modes takes risers with bending stiffness: for a cable (EI = 0) give a small EI "
-                         "(its bending length sqrt(EI / T) far below the line's length leaves the modes a cable's), "
-                         "or follow it in time with riser simulate (the cable's dynamic equations, II.104-II.105, "
-                         "have a state-dependent A(s, w) this linearisation does not take)")
-
-
 def touchdown_points(scene: Scene, y_of_s: Callable[[np.ndarray], np.ndarray]) -> list[float]:
     """Arc lengths s (m) where the static shape y(s) crosses the seabed elevation, ends excluded."""
     y_b = scene.environment.y_seabed
@@ -318,7 +304,8 @@ def _rate_matrix(module, w_end: np.ndarray) -> np.ndarray:
 
 
 def kinematic_end_rows(module, end: str, w_end: np.ndarray) -> list[md.LinearBC]:
-    """v1 = lambda C0 r1 and omega1 = lambda E0 theta1 at one end (dim + 1 or 6 rows).
+    """v1 = lambda C0 r1 and omega1 = lambda E0 theta1 at one end (dim + 1 or 6 rows; the cable
+    model, which has no angular velocities, dim rows).
 
     C0 is the rotation matrix of the static state there (v = C r_t, II.29; rows
     zeta, xi, eta in i, j, k), E0 from :func:`_rate_matrix`.  With the end's position
@@ -332,6 +319,9 @@ def kinematic_end_rows(module, end: str, w_end: np.ndarray) -> list[md.LinearBC]
     for i, v in enumerate(_VELOCITIES[:dim]):
         m_terms = {(end, POSITIONS[j]): C0[i, j] for j in range(dim) if C0[i, j] != 0.0}
         rows.append(md.combination(module, {(end, v): 1.0}, m_terms, label=f"{v}({end}) = lambda (C0 r)({end})"))
+    if "omega_eta" not in st:
+        # the cable (II.104, II.105): its angles' rates follow from the velocities along s, no unknowns
+        return rows
     E0 = _rate_matrix(module, w_end)
     omegas = _OMEGAS if dim == 3 else ("omega_eta",)
     angles = _ANGLES if dim == 3 else ("phi",)
@@ -517,7 +507,6 @@ def linear_problem(solution: SceneSolution, out_of_plane: bool = False,
     if not result.success:
         raise ValueError(f"{scene.path}: statics did not converge ({result.message}); no modes about it")
     static = out_of_plane_statics(solution) if out_of_plane else scene_statics(solution)
-    _refuse_cable(static.features)
     module = dynamic_module(static.features, choose_damping(scene)[0], waves=waves,
                             in_water=scene.environment.in_water)
     iy = sp.module.STATE_INDEX["y"]

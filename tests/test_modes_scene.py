@@ -2,16 +2,18 @@
 from __future__ import annotations
 
 import dataclasses
+import io
 import json
 import math
 
 import numpy as np
 import pytest
 
+import analysis
 from analysis import SceneError, key_path, load_scene, parse_scene, scene_with_value, solve_scene
 from analysis import linearise as lin
 from analysis import modes as sm
-from examples import SCENES, SUSPENDED_CABLE
+from examples import POLYESTER_LINE, SCENES, SUSPENDED_CABLE
 from riser import cli
 from solvers.collocation import StaticStatus
 
@@ -515,8 +517,28 @@ def test_the_steel_catenary_conveying_fluid_is_not_called_flutter():
     assert classify(np.array([1e-2 + 1j, -1e-3 + 2j]), growth_rtol=strain).verdict == "flutter"
 
 
-def test_the_modes_of_a_cable_are_refused_with_what_to_do_instead():
-    text = SUSPENDED_CABLE.format(name="cable", top_y=800.0)
-    result = sm.scene_modes(parse_scene(text, "cable.toml"), n_modes=2)
-    assert result.status == sm.ModesStatus.NO_LINEAR_PROBLEM and not result.success
-    assert "give a small EI" in result.message and "riser simulate" in result.message
+def test_riser_modes_of_a_cable_prints_its_modes(tmp_path):
+    """A suspended cable (EI = 0): the dynamic cable's A(s, w) at the static state (its closed forms:
+    the cases dynamics.printed.taut_cable and irvine_cable)."""
+    path = tmp_path / "cable.toml"
+    path.write_text(SUSPENDED_CABLE.format(name="cable", top_y=800.0), encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    assert cli.run(["modes", str(path), "--n", "3", "--json", "--out", str(tmp_path / "o")], out, err) == 0, \
+        err.getvalue()
+    doc = json.loads(out.getvalue())
+    assert doc["success"] and doc["verdict"] == "stable", doc["message"]
+    periods = [m["period_s"] for m in doc["modes"]]
+    assert len(periods) == 3 and all(np.isfinite(periods)) and periods == sorted(periods, reverse=True), periods
+
+
+@pytest.mark.slow
+def test_a_mooring_lines_cable_modes_are_those_of_the_rod_with_a_little_bending_stiffness():
+    """The polyester line on its seabed: the cable's periods and those of the same line with EI = 1e3 N m^2
+    (its bending length sqrt(EI/T) ~ 0.1 m, 5e-5 of the line) agree; measured 2.5e-6."""
+    cable = analysis.parse_scene(POLYESTER_LINE.format(k=1e6, top_x=1500.0, extra=""), "cable.toml")
+    rod = analysis.parse_scene(POLYESTER_LINE.format(k=1e6, top_x=1500.0, extra="").replace("EI = 0.0", "EI = 1.0e3"),
+                               "rod.toml")
+    a, b = (sm.scene_modes(scene, n_modes=4) for scene in (cable, rod))
+    assert a.success and b.success, (a.message, b.message)
+    # the rod's bending adds ~sqrt(EI/T)/L = 5e-5 at its end layers: 2e-4 is four times that
+    np.testing.assert_allclose([m.period for m in a.modes], [m.period for m in b.modes], rtol=2e-4)

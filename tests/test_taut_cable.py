@@ -16,49 +16,27 @@ import pytest
 
 import analysis
 from analysis.guess import TAUT_FRACTION, sagged_chord_tension
-from solvers import roots
+from verification.builders.user_path import G, level_cable_text
+from verification.references.dynamics import level_cable_tension
 
-CABLE = """
-[riser]
-name = "taut_cable"
-[[segments]]
-length = 100.0
-EA = 1.0e9
-EI = 0.0
-outer_diameter = 0.05
-mass_per_length = 10.0
-[environment]
-medium = "air"
-[ends.bottom]
-x = 0.0
-y = 0.0
-z = 0.0
-[ends.top]
-x = {x!r}
-y = {y!r}
-z = 0.0
-"""
-
-W = 10.0 * 9.80665   # N/m, the cable's weight in air (standard gravity)
+W = 10.0 * G   # N/m, the cable's weight in air (standard gravity)
 
 
-def _elastic_catenary_level(span: float, length: float = 100.0, EA: float = 1.0e9) -> float:
-    """H (N) of the elastic catenary between level ends ``span`` apart (Irvine 1981, 2.2): half the
-    span is (H / w) asinh(w L / 2 H) + H L / (2 EA)."""
-    def miss(H):
-        return 2.0 * (H / W * math.asinh(W * length / (2.0 * H)) + H * length / (2.0 * EA)) - span
-    return roots.brentq(miss, 1.0, 1.0e9)
+def _cable(span: float, top_y: float = 0.0) -> str:
+    """100 m of cable (EI = 0, 10 kg/m, EA = 1e9 N) in air from the origin to (span, top_y)."""
+    text = level_cable_text(100.0, span, 1.0e9, 10.0)
+    return text.replace(f"[ends.top]\nx = {span!r}\ny = 0.0", f"[ends.top]\nx = {span!r}\ny = {top_y!r}")
 
 
 def test_a_cable_a_tenth_of_a_percent_longer_than_its_chord_solves_to_the_elastic_catenary():
     span = (1.0 - TAUT_FRACTION) * 100.0     # the edge of the straight guess
     with warnings.catch_warnings():
         warnings.simplefilter("error")       # no NumPy warning on the way either
-        sol = analysis.solve_scene(analysis.parse_scene(CABLE.format(x=span, y=0.0), "taut.toml"))
+        sol = analysis.solve_scene(analysis.parse_scene(_cable(span), "taut.toml"))
     assert sol.result.success, sol.result.message
-    H = _elastic_catenary_level(span)
+    H = level_cable_tension(100.0, span, 1.0e9, W)
     at = sol.at([0.0, 50.0, 100.0])
-    # the solver's tolerance 1e-6 on T's scale; the catenary's root to 1e-10
+    # the solver's tolerance 1e-6 on T's scale; the catenary's root to 1e-14
     assert at["T"][1] == pytest.approx(H, rel=1e-6)
     assert at["T"][0] == pytest.approx(math.hypot(H, W * 50.0), rel=1e-6)
     assert at["T"][2] == pytest.approx(at["T"][0], rel=1e-6)
@@ -83,7 +61,7 @@ def test_a_slack_cable_between_ends_above_one_another_says_it_folds():
     failed solve says so in its warnings (and prints no NumPy warning)."""
     with warnings.catch_warnings():
         warnings.simplefilter("error")
-        sol = analysis.solve_scene(analysis.parse_scene(CABLE.format(x=0.0, y=90.0), "vertical.toml"))
+        sol = analysis.solve_scene(analysis.parse_scene(_cable(0.0, 90.0), "vertical.toml"))
     assert not sol.result.success
     found = [w for w in sol.summary["warnings"] if "hangs between ends above one another, 90 m apart" in w]
     assert len(found) == 1 and "\n" not in found[0], sol.summary["warnings"]

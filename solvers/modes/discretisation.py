@@ -188,6 +188,7 @@ def discretize(problem: LinearProblem, n: int = 32, equilibrate: bool = True) ->
     if n < 4:
         raise ValueError("n must be at least 4")
     mod = problem.module
+    state_dependent_a = bool(getattr(mod, "A_DEPENDS_ON_STATE", False))
     N = len(mod.STATES)
     S = len(problem.segments)
     size = S * N * (n + 1)
@@ -220,7 +221,9 @@ def discretize(problem: LinearProblem, n: int = 32, equilibrate: bool = True) ->
         p = problem.params_at(k, s_col)
         w0 = np.asarray(problem.static[k](s_col), dtype=float)
         J = mod.jac(s_col, w0, p)               # (N, N, n)
-        Am = mod.A(s_col, p)                    # (N, N, n)
+        # a state-dependent A(s, w) (the cable's, II.104-II.105) at the static state: the
+        # linearisation of A(w) w_t about w_t = 0 is A(w0) w1_t, its d(A(w) w_t)/dw term vanishes
+        Am = mod.A(s_col, w0, p) if state_dependent_a else mod.A(s_col, p)   # (N, N, n)
         for i in range(N):
             r0 = row + i * n
             block(Kr, Kc, Kv, r0, (k * N + i) * (n + 1), PD * (2.0 / h))

@@ -184,7 +184,7 @@ class ModesResult:
         per_seg = disc.states_at_nodes(x)
         names = KINEMATIC_NAMES[variant_dimension(mod)]
         pos = [mod.STATE_INDEX[s] for s in names["positions"]]
-        ang = [mod.STATE_INDEX[s] for s in names["angles"]]
+        ang = [mod.STATE_INDEX[s] for s in names["angles"] if s in mod.STATE_INDEX]   # a cable has no psi
         disp = np.concatenate([np.sqrt((np.abs(w[pos]) ** 2).sum(axis=0)) for w in per_seg])
         use = pos if disp.max() > 1e-12 * max(np.abs(x).max(), 1e-300) else ang
         flat = np.concatenate([w[use] for w in per_seg], axis=1)

@@ -172,6 +172,33 @@ orientation = "pinned"
 """
 
 
+def level_cable_text(L: float, span: float, EA: float, mass: float, gravity: float = G) -> str:
+    """A cable (EI = 0) of unstretched length ``L`` (m) between supports ``span`` (m) apart at one
+    level, in air under ``gravity`` (m/s^2): the suspended cable of Irvine's theory, or with little
+    gravity a taut string."""
+    return f"""
+[riser]
+name = "level_cable"
+[[segments]]
+length = {L!r}
+EA = {EA!r}
+EI = 0.0
+outer_diameter = 0.05
+mass_per_length = {mass!r}
+[environment]
+medium = "air"
+gravity = {gravity!r}
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = {span!r}
+y = 0.0
+z = 0.0
+"""
+
+
 def chain_text(L: float, EA: float, EI: float, mass: float) -> str:
     """A tube hanging from a pinned top at (0, L, 0), its bottom end free, in air."""
     return f"""
@@ -247,9 +274,9 @@ def continue_json(text: str, key: str, to: float, steps: int, monitor: str, swit
         return json.loads(analysis.to_json(branch.summary()))
 
 
-def modes_json(text: str, n_modes: int, name: str = "scene") -> dict:
-    """``riser modes SCENE --n K --json``: the modes document as printed, parsed back."""
+def modes_json(text: str, n_modes: int, name: str = "scene", out_of_plane: bool = False) -> dict:
+    """``riser modes SCENE --n K --json`` (``--out-of-plane``): the modes document as printed, parsed back."""
     with tempfile.TemporaryDirectory(prefix="riser-user-path-") as folder:
         scene = analysis.load_scene(_scene_file(text, Path(folder), name))
-        result = analysis.scene_modes(scene, n_modes=n_modes)
+        result = analysis.scene_modes(scene, n_modes=n_modes, out_of_plane=out_of_plane)
         return json.loads(analysis.to_json(analysis.modes_document(result)))

@@ -679,6 +679,58 @@ def printed_chain_case() -> list[Measurement]:
             for n, (mode, z) in enumerate(zip(doc["modes"], zeros), start=1)]
 
 
+#: The cable-mode scenes (SI; user_path.level_cable_text): 100 m of cable (EI = 0, 10 kg/m) between
+#: supports at one level.  Taut: 100.02 m apart under g = 0.01 m/s^2 (T = 2.0e5 N, a sag of 6e-7 of
+#: the span), a stretched string.  Sagging: 100 m apart under standard gravity with EA = 4.6e8 N: a
+#: sag of 1/100 of the span and Irvine's lambda^2 = 24, where the first symmetric in-plane mode has
+#: come within 15 % of the first antisymmetric one (they cross at 4 pi^2).
+TAUT_CABLE = dict(L=100.0, span=100.02, EA=1.0e9, mass=10.0, gravity=0.01)
+SAGGING_CABLE = dict(L=100.0, span=100.0, EA=4.6e8, mass=10.0, gravity=up.G)
+
+
+def _by_family(doc: dict) -> list[tuple[str, int, dict]]:
+    """The printed modes as (family "in plane" / "out of plane", its n-th of that family, mode)."""
+    seen = {"y": 0, "z": 0}
+    out = []
+    for mode in doc["modes"]:
+        direction = "y" if mode["direction"] in ("x", "y") else mode["direction"]
+        seen[direction] = seen.get(direction, 0) + 1
+        out.append(("in plane" if direction == "y" else "out of plane", seen[direction], mode))
+    return out
+
+
+def printed_taut_cable_case() -> list[Measurement]:
+    """The periods ``riser modes --out-of-plane --json`` prints for a taut cable (EI = 0), in and out of
+    its plane, against the stretched string omega_n = (n pi/L) sqrt(T/(m (1 + T/EA))), T the level
+    elastic catenary's tension (computed here by its own equation)."""
+    c = TAUT_CABLE
+    doc = up.modes_json(up.level_cable_text(**c), 6, "taut_cable", out_of_plane=True)
+    T = ref.level_cable_tension(c["L"], c["span"], c["EA"], c["mass"] * c["gravity"])
+    omegas = ref.stretched_string_frequencies(3, c["L"], T, c["mass"], c["EA"])
+    return [Measurement(value=mode["period_s"], reference=2.0 * math.pi / omegas[n - 1], variant=f"{family} {n}",
+                        details={**c, "T": T, "direction": mode["direction"], "message": doc["message"],
+                                 "user_command": "riser modes SCENE --n 6 --out-of-plane --json"})
+            for family, n, mode in _by_family(doc)]
+
+
+def printed_irvine_cable_case() -> list[Measurement]:
+    """The periods ``riser modes --out-of-plane --json`` prints for a sagging cable (EI = 0) against
+    Irvine's shallow-cable theory: out of plane omega_bar = pi, 2 pi; in plane the first symmetric
+    mode (tan(omega_bar/2) = omega_bar/2 - (4/lambda^2)(omega_bar/2)^3) and the first antisymmetric, 2 pi."""
+    c = SAGGING_CABLE
+    doc = up.modes_json(up.level_cable_text(**c), 4, "sagging_cable", out_of_plane=True)
+    cable = ref.irvine_cable(c["L"], c["span"], c["EA"], c["mass"], c["gravity"])
+    expected = {("out of plane", 1): math.pi, ("out of plane", 2): 2.0 * math.pi,
+                ("in plane", 1): cable.first_symmetric(), ("in plane", 2): 2.0 * math.pi}
+    return [Measurement(value=mode["period_s"], reference=2.0 * math.pi / cable.omega(expected[(family, n)]),
+                        variant=f"{family} {n}",
+                        details={**c, "H": cable.H, "sag_ratio": cable.sag_ratio, "lambda2": cable.lambda2,
+                                 "omega_bar": expected[(family, n)], "direction": mode["direction"],
+                                 "message": doc["message"],
+                                 "user_command": "riser modes SCENE --n 4 --out-of-plane --json"})
+            for family, n, mode in _by_family(doc)]
+
+
 def register_cases() -> None:
     """The straight-pipe and real-riser dynamics cases."""
     cheb = (f"Chebyshev collocation (rectangular, degree {mc.N_CASES}) converges exponentially; measured "
@@ -693,6 +745,26 @@ def register_cases() -> None:
                                    "without the rotary inertia (2.5e-6 ... 4e-5) or the stretch (5e-7) of the "
                                    "tube, or of another mode, is outside",
                   compute=printed_string_case))
+    register(Case(name="dynamics.printed.taut_cable", area="dynamics", variant="dynamic cable (on demand)",
+                  reference="stretched string omega_n = (n pi/L) sqrt(T/(m (1 + T/EA))) (Rayleigh 1894 sec. 123), "
+                            "T of the level elastic catenary (Irvine 1981, 2.2)",
+                  metric="printed period", units="s", tolerance=2e-6, relative=True,
+                  tolerance_reason="the formula is exact for the cable model's out-of-plane and antisymmetric "
+                                   "in-plane modes (measured 1e-10); the symmetric in-plane ones carry Irvine's "
+                                   "elastic-sag stiffening, lambda^2 = 1.3e-5 here (measured 5e-7); the periods "
+                                   "without the stretch's 1 + T/EA are 1e-4 off",
+                  compute=printed_taut_cable_case))
+    register(Case(name="dynamics.printed.irvine_cable", area="dynamics", variant="dynamic cable (on demand)",
+                  reference="Irvine & Caughey (1974), Irvine (1981) ch. 3: shallow cable, out of plane n pi, in "
+                            "plane antisymmetric 2 n pi, symmetric tan(w/2) = w/2 - (4/lambda^2)(w/2)^3, "
+                            "w = omega l/sqrt(H/m)",
+                  metric="printed period", units="s", tolerance=8e-4, relative=True,
+                  tolerance_reason="the shallow-cable theory drops terms of order (d/l)^2 = 1e-4 here: along the "
+                                   "span the slope's square changes the tension and the mass per horizontal length "
+                                   "by up to (4 d/l)^2 / 2 = 8 (d/l)^2 = 8e-4 (measured 1.4e-4 .. 3.1e-3 at "
+                                   "d/l = 0.028, within 4 (d/l)^2); without the symmetric mode's elastic "
+                                   "coupling it is 12 % off",
+                  compute=printed_irvine_cable_case))
     register(Case(name="dynamics.printed.hanging_chain", area="dynamics", variant="dynamic2d",
                   reference="hanging chain omega_n = (j_0,n/2) sqrt(g/L) (Rayleigh 1894 sec. 174)",
                   metric="printed period", units="s", tolerance=2e-4, relative=True,

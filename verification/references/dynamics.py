@@ -58,7 +58,8 @@ from scipy import optimize
 from .statics import critical_load_factor
 
 __all__ = [
-    "string_frequencies", "tensioned_beam_frequencies", "clamped_free_roots", "clamped_free_frequencies",
+    "string_frequencies", "level_cable_tension", "stretched_string_frequencies", "IrvineCable", "irvine_cable",
+    "tensioned_beam_frequencies", "clamped_free_roots", "clamped_free_frequencies",
     "euler_load", "PipeGroups", "pipe_groups", "supported_pipe_divergence", "pinned_pipe_divergence_with_ji",
     "cantilever_roots", "cantilever_function", "cantilever_frequency", "cantilever_branches",
     "FlutterCrossing", "cantilever_flutter", "cantilever_critical_velocity", "beck_critical_load",
@@ -99,6 +100,64 @@ def string_frequencies(n_modes: int, L: float, T: float, m: float) -> np.ndarray
     """
     n = np.arange(1, n_modes + 1)
     return n * math.pi / L * math.sqrt(T / m)
+
+
+def level_cable_tension(L: float, span: float, EA: float, w: float) -> float:
+    """Horizontal tension H (N) of an elastic cable of unstretched length ``L`` (m) between level
+    supports ``span`` (m) apart under its weight ``w`` (N/m) (Irvine, *Cable Structures* 1981, 2.2):
+    span / 2 = (H / w) asinh(w L / 2H) + H L / (2 EA), solved by Brent's method."""
+    def miss(H):
+        return 2.0 * (H / w * math.asinh(w * L / (2.0 * H)) + H * L / (2.0 * EA)) - span
+    return float(optimize.brentq(miss, 1e-9 * w * L, 1e3 * EA, xtol=1e-12, rtol=1e-14))
+
+
+def stretched_string_frequencies(n_modes: int, L: float, T: float, m: float, EA: float) -> np.ndarray:
+    """omega_n = (n pi / L) sqrt(T / (m (1 + T/EA))), n = 1..n_modes [rad/s], of a string of unstretched
+    length L (m), mass m (kg/m) per unstretched length, stretched by T = EA e (N): the transverse
+    stiffness T/(1 + e) per unstretched length (Rayleigh 1894 sec. 123 in the unstretched arc length)."""
+    n = np.arange(1, n_modes + 1)
+    return n * np.pi / L * math.sqrt(T / (m * (1.0 + T / EA)))
+
+
+@dataclasses.dataclass(frozen=True)
+class IrvineCable:
+    """The linear modes of a shallow elastic cable between level supports (Irvine & Caughey, Proc. R.
+    Soc. A 341 (1974) 299-315; Irvine, *Cable Structures* 1981, ch. 3), as omega_bar = omega l / sqrt(H/m):
+    out of plane n pi; in plane antisymmetric 2 n pi; in plane symmetric the roots of
+    tan(omega_bar/2) = omega_bar/2 - (4/lambda^2) (omega_bar/2)^3, with
+    lambda^2 = (w l / H)^2 l / (H L_e / EA), L_e = l (1 + 8 (d/l)^2), d = w l^2 / (8 H) the sag.
+
+    Attributes: ``span`` l (m), ``H`` (N), ``m`` (kg/m), ``sag_ratio`` d/l, ``lambda2``, ``speed`` sqrt(H/m) (m/s).
+    """
+
+    span: float
+    H: float
+    m: float
+    sag_ratio: float
+    lambda2: float
+    speed: float
+
+    def omega(self, omega_bar: float) -> float:
+        """omega (rad/s) of a non-dimensional omega_bar."""
+        return omega_bar * self.speed / self.span
+
+    def first_symmetric(self) -> float:
+        """The least omega_bar of the symmetric in-plane modes (in (pi, 3 pi): one root there)."""
+        def f(x):
+            return math.tan(x / 2.0) - x / 2.0 + 4.0 / self.lambda2 * (x / 2.0) ** 3
+        # tan jumps at x = pi (+inf -> -inf), so the bracket starts just above it
+        lo, hi = math.pi * (1.0 + 1e-12), 3.0 * math.pi * (1.0 - 1e-12)
+        return float(optimize.brentq(f, lo, hi, xtol=1e-14, rtol=1e-14))
+
+
+def irvine_cable(L: float, span: float, EA: float, m: float, g: float) -> IrvineCable:
+    """The :class:`IrvineCable` of a cable of unstretched length L (m), EA (N) and mass m (kg/m)
+    between level supports ``span`` (m) apart under gravity g (m/s^2)."""
+    w = m * g
+    H = level_cable_tension(L, span, EA, w)
+    d = w * span ** 2 / (8.0 * H)
+    L_e = span * (1.0 + 8.0 * (d / span) ** 2)
+    return IrvineCable(span, H, m, d / span, (w * span / H) ** 2 * span / (H * L_e / EA), math.sqrt(H / m))
 
 
 def tensioned_beam_frequencies(n_modes: int, L: float, EI: float, T: float, m: float) -> np.ndarray:
