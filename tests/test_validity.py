@@ -281,3 +281,42 @@ def test_a_riser_too_long_to_lie_and_hang_is_said_to_fold(x, folds):
     sp = build_problem(parse_scene(_scr(**{"x = 1200.0": f"x = {x!r}"}), "scr.toml"))
     found = [w for w in failure_warnings(sp, None) if "to fold on the seabed" in w]
     assert [("has 220 m to fold" in w) for w in found] == ([True] if folds else [])
+
+
+#: A chain 300 m long between an anchor and a fairlead 150 m away and 90 m up: 60 m too long to lie
+#: and hang.  Its straight-line guess is compressed, so the cable's T passes through zero.
+FOLDED_CHAIN = """
+[riser]
+name = "folded_chain"
+[[segments]]
+length = 300.0
+EA = 1.23e9
+EI = 0.0
+outer_diameter = 0.216
+mass_per_length = 286.6
+[environment]
+water_depth = 100.0
+[environment.seabed]
+stiffness = 1.0e5
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+x = 150.0
+y = 90.0
+z = 0.0
+"""
+
+
+def test_a_cable_too_long_to_lie_and_hang_fails_with_its_reason_and_no_library_warning(tmp_path):
+    """The failed solve's profiles come from an iterate where the cable's T is zero or not finite;
+    the cable's curvature there (its rhs divides by T) must not print floating-point warnings."""
+    scene = tmp_path / "scene.toml"
+    scene.write_text(FOLDED_CHAIN, encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    code = cli.run(["solve", str(scene), "--json", "--no-plot", "--out", str(tmp_path / "out")], out, err)
+    assert code == 1, err.getvalue()
+    assert "riser: warning" not in err.getvalue(), err.getvalue()
+    summary = json.loads(out.getvalue())
+    assert any("has 60 m to fold on the seabed" in w for w in summary["warnings"]), summary["warnings"]
