@@ -410,6 +410,7 @@ def test_euler_singularity_detects_a_crossing_between_points():
     assert C.euler_singularity(states, s, np.array([[1.0, 1.5, 1.55]])) is None
     crossing = C.euler_singularity(states, s, np.array([[1.0, 1.5, 1.7]]))
     assert crossing is not None and "crosses" in crossing
+    assert crossing.endswith("turn the inertial x-z axes so that no part of the riser points along z")
     assert C.euler_singularity(("phi",), s, np.array([[1.0, np.pi / 2, 1.7]])) is None  # planar: nothing to check
 
 

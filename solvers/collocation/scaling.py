@@ -93,6 +93,11 @@ def absolute_floors(units: Sequence[str], length: float) -> np.ndarray:
 # --------------------------------------------------------------------------- #
 # Euler-angle singularity                                                     #
 # --------------------------------------------------------------------------- #
+#: What a user can do about either message of :func:`euler_singularity`: the
+#: singularity is one of the angles, not of the riser, so turning the axes moves it.
+EULER_HINT = "turn the inertial x-z axes so that no part of the riser points along z"
+
+
 def euler_singularity(states: Sequence[str], s: np.ndarray, w: np.ndarray,
                       segment_of_point: np.ndarray | None = None) -> str | None:
     """A message if theta reaches +-pi/2 (II.48, II.50 divide by cos theta), else None.
@@ -124,8 +129,7 @@ def euler_singularity(states: Sequence[str], s: np.ndarray, w: np.ndarray,
         return (f"Euler-angle singularity: |cos theta| = {abs(cos[k]):.2e} < {EULER_COS_THRESHOLD:g} at "
                 f"s = {s[k]:.6g} m (theta = {theta[k]:.12g} rad): the riser tangent is along the z axis "
                 f"(z_s = -(1+e) sin theta, II.27), where the angles (phi, theta, psi) of II.14 are singular "
-                f"(1/cos theta in II.48, II.50); turn the inertial x-z axes so that no part of the riser "
-                f"points along z")
+                f"(1/cos theta in II.48, II.50); {EULER_HINT}")
     same = np.ones(len(s) - 1, dtype=bool) if segment_of_point is None else \
         segment_of_point[1:] == segment_of_point[:-1]
     crossing = np.flatnonzero(same & (np.sign(cos[1:]) != np.sign(cos[:-1])))
@@ -133,5 +137,5 @@ def euler_singularity(states: Sequence[str], s: np.ndarray, w: np.ndarray,
         i = int(crossing[0])
         return (f"Euler-angle singularity: theta crosses +-pi/2 between s = {s[i]:.6g} m and "
                 f"s = {s[i + 1]:.6g} m (theta = {theta[i]:.6g}, {theta[i + 1]:.6g} rad); the angles of "
-                f"II.14 are singular there (II.48, II.50)")
+                f"II.14 are singular there (II.48, II.50); {EULER_HINT}")
     return None
