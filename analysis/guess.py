@@ -27,6 +27,11 @@ from .scene import Scene
 TAUT_FRACTION = 1e-3
 
 
+#: Smallest 1 + e of a straight guess stretched by its tension (a guess compressed
+#: to nothing would fold the line onto a point; Newton corrects a guess, not a fold).
+STRETCH_FLOOR = 0.5
+
+
 #: Residual of the piecewise catenary's end position accepted, relative to L
 #: (a guess only needs to be close; 1e-6 L is far below what Newton corrects).
 CATENARY_RTOL = 1e-6
@@ -56,9 +61,9 @@ class CentrelineEstimate:
     note: str
 
 
-def _top_point_estimate(scene: Scene) -> tuple[np.ndarray, str]:
-    """The top end's position, with free components filled in so that the chord is about L (m)."""
-    L = scene.length
+def _top_point_estimate(scene: Scene, length: float | None = None) -> tuple[np.ndarray, str]:
+    """The top end's position, with free components filled in so that the chord is ``length`` (m; default L)."""
+    L = scene.length if length is None else length
     pos = [scene.top.position[i] for i in range(3)]
     free = [i for i in range(3) if pos[i] is None]
     if not free:
@@ -122,11 +127,30 @@ def sagged_chord_tension(length: float, chord: float, EA: float, w_normal: float
 
 
 def _straight(scene: Scene, s: np.ndarray, why: str) -> CentrelineEstimate:
+    """A straight line to the top; in water with a free top component, stretched by its tension (T = EA e, C.21).
+
+    Why the stretch: a free top goes where the stretched riser reaches, and in
+    water the shape-dependent loads are read from the guess -- a tensioned
+    riser whose length equals the water depth pokes its top through the sea
+    surface only once stretched, and a guess ending exactly at the surface
+    leaves the switch of B* (II.8) inside the last interval, where Newton's
+    first step cannot descend.  In air nothing depends on the shape, and a
+    compressed column's guess stays the unshortened line its continuations
+    start from.
+    """
     top, how = _top_point_estimate(scene)
     chord = float(np.linalg.norm(top))
     t = top / chord if chord > 0 else np.array([0.0, 1.0, 0.0])
-    r = np.outer(s / scene.length, top)
     T, t_how = _tension_along_line(scene, s, t, chord)
+    fraction = s / scene.length
+    if scene.environment.in_water and any(p is None for p in scene.top.position):
+        EA = along(scene, s, lambda seg, f: seg.EA.at(f))
+        # 1 + e kept positive: a guess compressed beyond EA is no shape (Newton corrects the rest)
+        stretched = cumulative(np.maximum(1.0 + T / EA, STRETCH_FLOOR), s)
+        top, how = _top_point_estimate(scene, float(stretched[-1]))
+        fraction = stretched / stretched[-1]
+        how += ", stretched by T/EA"
+    r = np.outer(fraction, top)
     return CentrelineEstimate(s, r[:, 0], r[:, 1], r[:, 2], T, "straight line",
                               f"{why}; {how}; tension from the {t_how}")
 

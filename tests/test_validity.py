@@ -10,11 +10,13 @@ from __future__ import annotations
 
 import io
 import json
+import math
 import warnings
 from pathlib import Path
 
 import pytest
 
+from analysis import parse_scene, solve_scene
 from examples import SCENES, SUSPENDED_CABLE
 from riser import cli, cmd_solve
 from verification.builders import user_path as up
@@ -320,3 +322,33 @@ def test_a_cable_too_long_to_lie_and_hang_fails_with_its_reason_and_no_library_w
     assert "riser: warning" not in err.getvalue(), err.getvalue()
     summary = json.loads(out.getvalue())
     assert any("has 60 m to fold on the seabed" in w for w in summary["warnings"]), summary["warnings"]
+
+
+def _replaced(text: str, **replace: str) -> str:
+    for old, new in replace.items():
+        assert old in text, old
+        text = text.replace(old, new)
+    return text
+
+
+#: The tensioned riser above, 300 m long in 300 m of water, carrying heavy mud under a 1.2 MN
+#: tensioner: unstretched it ends at the mean level; stretched, its top stands above it.
+TTR_TO_THE_SURFACE = _replaced(SAGGING_TENSIONER, **{
+    '"low_tension"': '"ttr_to_the_surface"', "length = 210.0": "length = 300.0", "density = 800.0": "density = 1800.0",
+    "water_depth = 200.0": "water_depth = 300.0", "force = [0.0, 1.0e5, 0.0]": "force = [0.0, 1.2e6, 0.0]"})
+
+
+def test_a_tensioned_riser_as_long_as_the_water_is_deep_starts_from_its_stretched_line():
+    """The straight guess of a free top in water is stretched by its tension, so that it crosses the sea
+    surface where the solution does and the switch of B* (II.8) falls on a segment join: Newton converges
+    from it, with no continuation in EI or in the loads (unstretched, the guess ended exactly at the
+    surface and Newton's first step could not descend: 8 failed EI steps, then 6 load steps)."""
+    solution = solve_scene(parse_scene(TTR_TO_THE_SURFACE, "ttr_to_the_surface.toml"))
+    summary = solution.summary
+    assert solution.result.success, solution.result.message
+    assert summary["stiffness_continuation"] == [] and summary["load_continuation"] == []
+    g, L, EA, T_top = 9.80665, 300.0, 3.154e9, 1.2e6
+    w = g * (119.6 + 1800.0 * math.pi / 4 * 0.2349 ** 2 - 1025.0 * math.pi / 4 * 0.273 ** 2)
+    # top y = L + int_0^L T/EA ds with T = T_top - w (L - s); the ~0.1 m above the surface has no
+    # buoyancy, 56 N more tension below it: 56 N * L / EA = 5e-6 m, hence 1e-5 m
+    assert summary["ends"]["top"]["position_m"][1] == pytest.approx(L + (T_top * L - w * L ** 2 / 2) / EA, abs=1e-5)
