@@ -390,8 +390,14 @@ def from_vertical_deg(prof: Mapping[str, np.ndarray], i: int) -> float:
 
 
 def end_angles(prof: Mapping[str, np.ndarray], i: int) -> dict:
-    """phi, theta and the angle from the vertical (deg) at output point i (0 or -1: an end)."""
-    return {"phi_deg": float(prof["phi_deg"][i]), "theta_deg": float(prof["theta_deg"][i]),
+    """phi, theta and the angle from the vertical (deg) at output point i (0 or -1: an end).
+
+    phi and theta are given in [-180, 180]: along s the solution's angles are continuous and
+    may wind past +-180 deg (a riser leaving its anchor towards -x starts at phi = -180 deg and,
+    rising, ends near -270 deg), which is the same tangent (II.15) as the angle 360 deg on.
+    """
+    return {"phi_deg": math.remainder(float(prof["phi_deg"][i]), 360.0),
+            "theta_deg": math.remainder(float(prof["theta_deg"][i]), 360.0),
             "from_vertical_deg": from_vertical_deg(prof, i)}
 
 

@@ -99,3 +99,32 @@ def test_quantities_from_precomputed_sections_are_the_same(solved_scene, scene):
     own, given = quantities.quantities(sp, w, s), quantities.quantities(sp, w, s, sections=quantities.section_properties(sp, s))
     assert own.keys() == given.keys()
     assert all(np.array_equal(own[k], given[k]) for k in own)
+
+
+#: A flexible in 50 m of water hanging from a hang-off 110 m on the -x side of its anchor.
+TOWARDS_MINUS_X = {
+    "riser": {"name": "towards_minus_x"},
+    "segments": [{"length": 150.0, "EA": 4.0e8, "EI": 1.0e4, "outer_diameter": 0.25, "inner_diameter": 0.152,
+                  "mass_per_length": 90.0}],
+    "environment": {"water_depth": 50.0, "seabed": {"stiffness": 1.0e5}},
+    "ends": {"bottom": {"x": 0.0, "y": 0.0, "z": 0.0}, "top": {"x": -110.0, "y": 45.0, "z": 0.0}}}
+
+
+def test_the_end_angles_are_given_between_minus_and_plus_180_deg():
+    """Leaving its anchor towards -x (phi = -180 deg) and rising, the riser's phi winds on along s
+    to about -268.5 deg at the hang-off: the summary gives that tangent as +91.5 deg."""
+    from analysis import scene_from_raw, solve_scene
+
+    solution = solve_scene(scene_from_raw(TOWARDS_MINUS_X, "towards_minus_x.toml"))
+    assert solution.result.success, solution.result.message
+    raw = solution.profiles["phi_deg"]
+    assert raw[-1] < -180.0          # the continuous angle, as profiles.csv keeps it
+    for i, end in ((0, "bottom"), (-1, "top")):
+        phi = solution.summary["ends"][end]["phi_deg"]
+        assert -180.0 <= phi <= 180.0
+        # the same tangent (II.15): equal to rounding (1e-12 of a unit vector's components)
+        assert np.cos(np.radians(phi)) == pytest.approx(np.cos(np.radians(raw[i])), abs=1e-12)
+        assert np.sin(np.radians(phi)) == pytest.approx(np.sin(np.radians(raw[i])), abs=1e-12)
+    # the hang-off points up and back towards -x: 1.5 deg from the vertical
+    assert solution.summary["ends"]["top"]["phi_deg"] == pytest.approx(
+        90.0 + solution.summary["ends"]["top"]["from_vertical_deg"], abs=1e-9)
