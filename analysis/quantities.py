@@ -133,20 +133,16 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
         out["shear"] = np.hypot(get("Q_xi"), get("Q_eta"))
     else:
         # The cable: curvature |zeta_s| = sqrt(theta_s^2 + cos^2(theta) phi_s^2) from the rhs rows.
-        # Its rhs divides by T (II.104, II.105): where a failed solve's last iterate has T = 0
-        # or is not finite, the curvature is inf or NaN there, not a floating-point warning
-        # on the terminal (the failure's own message and warnings say what went wrong).
-        with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
-            if slopes is not None:
-                f = np.asarray(slopes, dtype=float)
-            elif piece is None:
-                f = module.rhs(s, w, problem_params(sp.problem, scene, s))
-            else:
-                f = module.rhs(s, w, segment_values(sp.problem.segments[piece], s, module.PARAMS,
-                                                    getattr(module, "PARAM_DEFAULTS", {})))
-            phi_s = f[idx["phi"]]
-            theta_s = f[idx["theta"]] if idx["theta"] is not None else 0.0
-            out["curvature"] = np.sqrt(theta_s ** 2 + (np.cos(get("theta")) * phi_s) ** 2)
+        if slopes is not None:
+            f = np.asarray(slopes, dtype=float)
+        elif piece is None:
+            f = module.rhs(s, w, problem_params(sp.problem, scene, s))
+        else:
+            f = module.rhs(s, w, segment_values(sp.problem.segments[piece], s, module.PARAMS,
+                                                getattr(module, "PARAM_DEFAULTS", {})))
+        phi_s = f[idx["phi"]]
+        theta_s = f[idx["theta"]] if idx["theta"] is not None else 0.0
+        out["curvature"] = np.sqrt(theta_s ** 2 + (np.cos(get("theta")) * phi_s) ** 2)
         out["bending_moment"] = np.zeros_like(s)
         out["torque"] = np.zeros_like(s)
         out["shear"] = np.zeros_like(s)

@@ -91,6 +91,8 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
         if least["value"] < -CABLE_COMPRESSION_RTOL * scale:
             out.append(f"the cable (EI = 0) is in compression: T = {least['value']:.6g} N at s = {least['s']:.6g} m "
                        f"(a cable cannot carry it; give the line a bending stiffness)")
+            # a line too long to lie and hang has only such compressed solutions: say why
+            out.extend(_folding_warnings(sp.scene, solved=True))
     idx = StateRows(sp.module)
     if idx["theta"] is not None:
         closest, s_at, _ = maximise(sol, lambda k: (lambda s: -np.abs(np.cos(
@@ -220,10 +222,13 @@ def _slack_vertical_cable(scene: Scene) -> list[str]:
             f"longer chord, or the segments a small EI"]
 
 
-def _folding_warnings(scene: Scene) -> list[str]:
+def _folding_warnings(scene: Scene, solved: bool = False) -> list[str]:
     """A riser from the seabed longer than its ends' horizontal distance plus the top's height above
     the seabed: even lying straight on the seabed and then hanging straight down (the longest shape
-    in tension, H -> 0) it cannot take up its length; the rest must fold on the seabed, in compression."""
+    in tension, H -> 0) it cannot take up its length; the rest must fold on the seabed, in compression.
+
+    ``solved``: said of a cable's solution in compression (a straight line squeezed to its chord,
+    which the load continuation reaches), rather than of a failed solve."""
     env, bottom, top = scene.environment, scene.bottom, scene.top
     if env.seabed_stiffness is None or env.bottom_height_above_seabed != 0.0 \
             or any(p is None for p in bottom.position + top.position):
@@ -234,5 +239,7 @@ def _folding_warnings(scene: Scene) -> list[str]:
         return []
     return [f"the riser (L = {scene.length:g} m) is longer than its ends' horizontal distance plus the top's "
             f"height above the seabed ({reach:.6g} m): lying on the seabed and hanging straight down it still "
-            f"has {scene.length - reach:.6g} m to fold on the seabed, in compression, which has no equilibrium "
-            f"this solver finds; move the ends apart or shorten the riser"]
+            f"has {scene.length - reach:.6g} m to fold on the seabed, in compression, "
+            + ("so the compressed solution found is no equilibrium of a cable"
+               if solved else "which has no equilibrium this solver finds")
+            + "; move the ends apart or shorten the riser"]

@@ -311,17 +311,20 @@ z = 0.0
 """
 
 
-def test_a_cable_too_long_to_lie_and_hang_fails_with_its_reason_and_no_library_warning(tmp_path):
-    """The failed solve's profiles come from an iterate where the cable's T is zero or not finite;
-    the cable's curvature there (its rhs divides by T) must not print floating-point warnings."""
+def test_a_cable_too_long_to_lie_and_hang_says_so_and_prints_no_library_warning(tmp_path):
+    """The chain's only solutions are compressed ones (a straight line squeezed to its chord, which
+    the load continuation reaches): the summary says why, with the fold it would need, and the
+    cable's curvature (its rhs divides by T) prints no floating-point warning on the way."""
     scene = tmp_path / "scene.toml"
     scene.write_text(FOLDED_CHAIN, encoding="utf-8")
     out, err = io.StringIO(), io.StringIO()
-    code = cli.run(["solve", str(scene), "--json", "--no-plot", "--out", str(tmp_path / "out")], out, err)
-    assert code == 1, err.getvalue()
+    cli.run(["solve", str(scene), "--json", "--no-plot", "--out", str(tmp_path / "out")], out, err)
     assert "riser: warning" not in err.getvalue(), err.getvalue()
     summary = json.loads(out.getvalue())
     assert any("has 60 m to fold on the seabed" in w for w in summary["warnings"]), summary["warnings"]
+    assert summary["success"]   # the squeezed straight line, solved: the warnings say what it is
+    assert any("the cable (EI = 0) is in compression" in w for w in summary["warnings"])
+    assert any("the compressed solution found is no equilibrium of a cable" in w for w in summary["warnings"])
 
 
 def _replaced(text: str, **replace: str) -> str:
