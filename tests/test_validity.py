@@ -355,3 +355,21 @@ def test_a_tensioned_riser_as_long_as_the_water_is_deep_starts_from_its_stretche
     # top y = L + int_0^L T/EA ds with T = T_top - w (L - s); the ~0.1 m above the surface has no
     # buoyancy, 56 N more tension below it: 56 N * L / EA = 5e-6 m, hence 1e-5 m
     assert summary["ends"]["top"]["position_m"][1] == pytest.approx(L + (T_top * L - w * L ** 2 / 2) / EA, abs=1e-5)
+
+
+@pytest.mark.parametrize("heading, warned", [(45.0, False), (80.0, True), (90.0, True)])
+def test_a_3d_riser_whose_first_shape_points_along_z_is_warned_of_before_it_is_solved(heading, warned):
+    """The suspended cable turned about the vertical: its catenary's tangents lie in the vertical plane
+    of the chord, their plan direction ``heading`` from x; at 80 and 90 deg its flattest tangent is
+    within 14 deg of z, where the Euler angles are singular, at 45 deg no tangent comes near."""
+    from analysis.validity import scene_warnings, z_pointing_warnings
+
+    b = math.radians(heading)
+    text = SUSPENDED_CABLE.format(name="turned", top_y=800.0).replace(
+        "x = 1000.0\ny = 800.0\nz = 0.0", f"x = {1000.0 * math.cos(b)!r}\ny = 800.0\nz = {1000.0 * math.sin(b)!r}")
+    scene = parse_scene(text, "turned.toml")
+    found = z_pointing_warnings(scene)
+    assert len(found) == (1 if warned else 0), found
+    if warned:
+        assert f"its chord is {heading:.4g} deg from x towards z" in found[0] and "\n" not in found[0]
+        assert found[0] in scene_warnings(scene)
