@@ -182,8 +182,10 @@ class Recorder:
         self._previous_t, self._previous_tangent = 0.0, None
 
     # --------------------------------------------------------------- feeding
-    def _track(self, t: float, q: dict, w: np.ndarray | None = None, v: np.ndarray | None = None) -> None:
-        if "theta_deg" in q:
+    def _track(self, t: float, q: dict, w: np.ndarray | None = None, v: np.ndarray | None = None,
+               only: Sequence[str] | None = None) -> None:
+        """Envelopes and extremes of the quantities ``q`` at t (of :data:`TRACKED`, or of ``only``)."""
+        if "theta_deg" in q and only is None:
             # closeness to the Euler-angle singularity (II.48, II.50 divide by cos theta), at the
             # recorded states and on the way between them
             self._extreme("min_cos_theta", t, np.abs(np.cos(np.radians(q["theta_deg"]))), largest=False)
@@ -192,7 +194,7 @@ class Recorder:
                 self._passage(self._previous_t, t, self._previous_tangent, tangent)
             self._previous_t, self._previous_tangent = float(t), tangent
         for name in TRACKED:
-            if name not in q:
+            if name not in q or (only is not None and name not in only):
                 continue
             values = np.asarray(q[name], dtype=float)
             if name not in self.env_min:
@@ -306,6 +308,15 @@ class Recorder:
         q = self._quantities(w, v, t)
         self._track(t, q, w, v)
         return q
+
+    def quantities_at(self, t: float, w: np.ndarray, v: np.ndarray) -> dict:
+        """The engineering quantities of a step's state, not recorded (:meth:`track_step` records them)."""
+        return self._quantities(w, v, t)
+
+    def track_step(self, t: float, q: dict, w: np.ndarray, v: np.ndarray, only: Sequence[str] | None = None) -> None:
+        """Record a step's quantities ``q`` (:meth:`quantities_at`): the envelopes and extremes of
+        every tracked quantity, or of those in ``only``."""
+        self._track(t, q, w, v, only)
 
     # ---------------------------------------------------------------- result
     def recording(self) -> Recording:

@@ -1062,7 +1062,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
                         touchdown=touchdown,
                         curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at, polynomial),
                         extreme_reader=extreme_reader(setup, polynomial))
-    guard = CableCompressionStop(recorder.step_quantities, disc_s) if scene.cable else None
+    guard = CableCompressionStop(recorder, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
                            rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
@@ -1088,9 +1088,11 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
 
 
 class CableCompressionStop:
-    """The step observer of a cable's run (EI = 0): records the step (``record``, the recorder's
-    ``step_quantities``, which returns the step's quantities) and stops the run at the first accepted step
-    with a tension below zero anywhere.
+    """The step observer of a cable's run (EI = 0): records the step on ``recorder`` (a
+    :class:`~analysis.recording.Recorder`) and stops the run at the first accepted step with a
+    tension below zero anywhere.  That step's tension is recorded (the run's least tension shows the
+    compression), its curvature and moment are not: a cable's curvature is its normal load over T,
+    unbounded as T -> 0 (measured: 5175 rad/m printed as the extreme of a 50 m chain going slack).
 
     A cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0):
     past T = 0 the states are no longer a cable's (measured on a light polyester line going
@@ -1100,16 +1102,18 @@ class CableCompressionStop:
     when it went slack.
     """
 
-    def __init__(self, record: Callable[[float, np.ndarray, np.ndarray], dict], s: np.ndarray):
-        self._record, self._s = record, np.asarray(s, dtype=float)
+    def __init__(self, recorder, s: np.ndarray):
+        self._recorder, self._s = recorder, np.asarray(s, dtype=float)
         #: (t (s), T (N), s (m)) of the first compressed step, or None.
         self.found: tuple[float, float, float] | None = None
 
     def __call__(self, t: float, w: np.ndarray, v: np.ndarray) -> bool:
-        T = np.asarray(self._record(t, w, v)["T"], dtype=float)
+        q = self._recorder.quantities_at(t, w, v)
+        T = np.asarray(q["T"], dtype=float)
         j = int(np.argmin(T))
         if T[j] < 0.0 and self.found is None:
             self.found = (float(t), float(T[j]), float(self._s[j]))
+        self._recorder.track_step(t, q, w, v, only=("T",) if self.found is not None else None)
         return self.found is not None
 
     def message(self) -> str:

@@ -237,13 +237,18 @@ def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():
 
 
 def test_the_compression_stop_records_every_step_and_stops_only_below_zero():
+    """Every step is recorded; from the first compressed one on only its tension (a slack cable's
+    curvature, its normal load over T, is unbounded there)."""
     seen = []
 
-    def record(t, w, v):
-        seen.append(t)
-        return {"T": np.array([5.0, 1e-9, 3.0]) if t < 2 else np.array([5.0, -2.0, 3.0])}
+    class Recorder:
+        def quantities_at(self, t, w, v):
+            return {"T": np.array([5.0, 1e-9, 3.0]) if t < 2 else np.array([5.0, -2.0, 3.0])}
 
-    guard = simulation.CableCompressionStop(record, np.array([0.0, 10.0, 20.0]))
+        def track_step(self, t, q, w, v, only=None):
+            seen.append((t, only))
+
+    guard = simulation.CableCompressionStop(Recorder(), np.array([0.0, 10.0, 20.0]))
     assert [guard(t, None, None) for t in (0.0, 1.0, 2.0, 3.0)] == [False, False, True, True]
-    assert seen == [0.0, 1.0, 2.0, 3.0] and guard.found == (2.0, -2.0, 10.0)
+    assert seen == [(0.0, None), (1.0, None), (2.0, ("T",)), (3.0, ("T",))] and guard.found == (2.0, -2.0, 10.0)
     assert "T = -2 N at s = 10.00 m" in guard.message()
