@@ -111,6 +111,19 @@ def z_pointing_warnings(scene: Scene) -> list[str]:
             f"b = {heading:.4g} deg)"]
 
 
+def _bending_strain_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """The outer fibre's bending strain kappa D_o / 2 at the largest curvature beyond STRAIN_LIMIT: the
+    rod's small-strain assumption (seed assumption 3) holds for the fibres as for the axis."""
+    bent = extreme(sp, sol, "curvature")
+    seg = next((g for g in sp.scene.segments if g.s0 <= bent["s"] <= g.s1), sp.scene.segments[-1])
+    fibre = bent["value"] * float(seg.outer_diameter.at((bent["s"] - seg.s0) / seg.length)) / 2.0
+    if fibre <= STRAIN_LIMIT:
+        return []
+    return [f"the bending strain kappa D_o/2 of the outer fibre reaches {fibre:.3g} at s = {bent['s']:.6g} m "
+            f"(curvature {bent['value']:.4g} rad/m), beyond the small-strain model's {STRAIN_LIMIT:g} (seed "
+            f"assumption 3); a steel pipe yields near 0.002"]
+
+
 def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     """Warnings from the continuous solution: strain, a cable in compression, the Euler-angle singularity,
     a current profile read beyond its data."""
@@ -120,6 +133,8 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     if abs(strain["value"]) > STRAIN_LIMIT:
         out.append(f"the strain T/EA reaches {strain['value']:.3g} at s = {strain['s']:.6g} m, beyond the "
                    f"small-strain model's {STRAIN_LIMIT:g} (T = EA e, seed assumption 3)")
+    if not sp.shape.cable:
+        out.extend(_bending_strain_warnings(sp, sol))
     if sp.shape.cable:
         least, largest = extreme(sp, sol, "T", largest=False), extreme(sp, sol, "T")
         scale = max(abs(least["value"]), abs(largest["value"]))

@@ -94,8 +94,17 @@ def test_a_current_profile_shorter_than_the_riser_is_said_to_be_extrapolated(tmp
 
 
 def test_the_example_scenes_solve_without_warnings(solved_scene):
-    for name in ("steel_catenary_riser", "lazy_wave", "euler_column", "top_tensioned_sheared_current"):
+    for name in ("steel_catenary_riser", "lazy_wave", "top_tensioned_sheared_current"):
         assert solved_scene(name).summary["warnings"] == [], name
+
+
+def test_a_bending_strain_beyond_the_small_strain_model_is_a_warning(solved_scene):
+    """The Euler column's elastica bows 2.15 m: its curvature 0.2267 rad/m at mid-span bends the 0.1 m
+    tube's outer fibre by kappa D_o / 2 = 1.13 %, past the small-strain model's 1 % (and far past the
+    steel's yield): the one warning of that example."""
+    found = solved_scene("euler_column").summary["warnings"]
+    assert len(found) == 1 and found[0].startswith("the bending strain kappa D_o/2 of the outer fibre reaches 0.0113"), \
+        found
 
 
 def test_the_summary_says_where_each_end_sits(solved_scene):
