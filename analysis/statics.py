@@ -29,9 +29,9 @@ from solvers.collocation import StaticResult, StaticStatus, solve_static
 from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled_params_problem
 from solvers.problem import StaticProblem
 
-from .quantities import profiles, quantities, summary
+from .quantities import extreme, profiles, quantities, summary
 from .reader import load_scene
-from .validity import failure_warnings, scene_warnings, solution_warnings
+from .validity import CABLE_COMPRESSION_RTOL, failure_warnings, scene_warnings, solution_warnings
 from .scene import Scene, require_scene
 from .setup import MAX_REFRESHES, SceneProblem, build_problem, refresh, refresh_change
 from .shape import StateRows
@@ -280,16 +280,41 @@ def _start_lambda(sp: SceneProblem) -> float:
     return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, MIN_LAMBDA, 1.0))
 
 
+def _cable_compressed(sp: SceneProblem, result: StaticResult) -> bool:
+    """Whether a cable's solution is in compression somewhere (as :func:`solution_warnings` says it,
+    its least T from the continuous solution)."""
+    least, largest = extreme(sp, result.sol, "T", largest=False), extreme(sp, result.sol, "T")
+    return least["value"] < -CABLE_COMPRESSION_RTOL * max(abs(least["value"]), abs(largest["value"]))
+
+
+def _stays_on_path(sp: SceneProblem) -> Callable[[StaticResult, StaticResult], bool] | None:
+    """For a cable: refuse a homotopy step from a solution in tension to one in compression.
+
+    Why: the straight line squeezed to its chord solves a cable's equations for every seabed
+    stiffness and load (it does not touch the seabed), so a long step can land on it and stay:
+    measured on a chain-wire-chain mooring leg (1700 m in 300 m, fairlead 1575 m out), the seabed
+    stiffness x 0.001 -> 0.004 went from 277 kN at the fairlead to -40 MN, and the solve "converged"
+    there; the steps halved (x 2) stay in tension (95.6 kN on the seabed, as from the neighbouring
+    1574 m).  A path that starts in compression (a line too long to lie and hang has no other
+    solution) is left as it is.
+    """
+    if not sp.shape.cable:
+        return None
+    return lambda result, previous: _cable_compressed(sp, previous) or not _cable_compressed(sp, result)
+
+
 def _follow(sp: SceneProblem, names, lam: float, label: str, tol: float, opts: dict, report,
             step_tol: float = CONTINUATION_TOL) -> HomotopyResult:
     """The factor homotopy in the parameters ``names`` from ``lam``, each step's first guess the
     scene's estimate with Q and Omega of *that* problem (:func:`analysis.initial_states.state_guess`),
-    the intermediate steps solved to ``step_tol``."""
+    the intermediate steps solved to ``step_tol``; a cable's step into compression is refused
+    (:func:`_stays_on_path`)."""
     return factor_homotopy(
         lambda x: scaled_params_problem(sp.problem, names, x),
         lambda problem: state_guess(sp.scene, problem, sp.estimate),
         lam, tol, step_tol, opts,
-        lambda x, result: report("continuation", {"lambda": x, "status": result.status, "parameter": label}))
+        lambda x, result: report("continuation", {"lambda": x, "status": result.status, "parameter": label}),
+        accept=_stays_on_path(sp))
 
 
 def continue_in_stiffness(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:

@@ -9,8 +9,9 @@ solved on the way and the Newton iterations spent.
 Natural-parameter continuation in the factor: each step starts from the last
 solution (the first from ``first_guess`` of *that* problem) and is solved to a
 looser tolerance (the path only needs to be followed); lambda grows by
-``factor`` per step; a failed step is retried with the square root of the
-factor, and a failed first step from a lambda factor^2 smaller.  Nothing here
+``factor`` per step; a failed step (or one the caller's ``accept`` refuses) is
+retried with the square root of the factor, and a failed first step from a
+lambda factor^2 smaller.  Nothing here
 knows what the parameters mean: the caller chooses them (bending stiffness,
 contact stiffness, ...) and where to start.
 """
@@ -74,7 +75,8 @@ def scaled_params_problem(problem: StaticProblem, names: Sequence[str], lam: flo
 
 def factor_homotopy(problem_at: Callable[[float], StaticProblem], first_guess: Callable[[StaticProblem], Any],
                     lam: float, tol: float, step_tol: float, solve_options: dict | None = None,
-                    report: Callable[[float, StaticResult], None] | None = None) -> HomotopyResult:
+                    report: Callable[[float, StaticResult], None] | None = None,
+                    accept: Callable[[StaticResult, StaticResult], bool] | None = None) -> HomotopyResult:
     """Follow the problems ``problem_at(lambda)`` from ``lam`` up to lambda = 1.
 
     Parameters
@@ -93,6 +95,9 @@ def factor_homotopy(problem_at: Callable[[float], StaticProblem], first_guess: C
         Further keyword arguments of ``solve_static`` (order, max_nodes, progress).
     report : callable (lambda, result), optional
         Called after every step.
+    accept : callable (result, previous result) -> bool, optional
+        Asked of every converged step after the first: False makes it a failed step (retried
+        with a smaller factor), e.g. a step that left the path for another branch.
 
     Returns
     -------
@@ -113,7 +118,8 @@ def factor_homotopy(problem_at: Callable[[float], StaticProblem], first_guess: C
         newton += int(result.niter)
         if report is not None:
             report(lam, result)
-        if result.success:
+        refused = result.success and current is not None and accept is not None and not accept(result, current)
+        if result.success and not refused:
             done.append(lam)
             if lam >= 1.0:
                 return HomotopyResult(result, done, newton)
@@ -128,6 +134,6 @@ def factor_homotopy(problem_at: Callable[[float], StaticProblem], first_guess: C
             continue
         factor = math.sqrt(factor)
         if factor < MIN_FACTOR:
-            return HomotopyResult(None, done, newton, f"stuck at lambda = {last:.3g}: the step to {lam:.3g} did not "
-                                                      f"solve ({result.message})")
+            why = "left the path (another branch)" if refused else f"did not solve ({result.message})"
+            return HomotopyResult(None, done, newton, f"stuck at lambda = {last:.3g}: the step to {lam:.3g} {why}")
         lam = min(1.0, last * factor)

@@ -101,6 +101,43 @@ z = 0.0
 {extra}"""
 
 
+#: A chain-wire-chain mooring leg (EI = 0): 800 m of 84 mm chain (140 kg/m, volume-equivalent
+#: D 0.151 m) on an elastic seabed, 800 m of 96 mm wire (45 kg/m), 100 m of chain to a fairlead
+#: 20 m under the surface of 300 m of water, ``top_x`` (m) from the anchor.
+CHAIN_WIRE_CHAIN = """
+[riser]
+name = "chain_wire_chain"
+[[segments]]
+name = "ground_chain"
+length = 800.0
+<chain>
+[[segments]]
+name = "wire"
+length = 800.0
+EA = 8.0e8
+EI = 0.0
+outer_diameter = 0.096
+mass_per_length = 45.0
+C_Dn = 1.2
+C_Dt = 0.01
+[[segments]]
+name = "top_chain"
+length = 100.0
+<chain>
+[environment]
+water_depth = 300.0
+seabed = {{ stiffness = 1.0e5 }}
+[ends]
+bottom = {{ x = 0.0, y = 0.0, z = 0.0 }}
+top = {{ x = {top_x!r}, y = 280.0, z = 0.0 }}
+""".replace("<chain>", """EA = 6.0e8
+EI = 0.0
+outer_diameter = 0.151
+mass_per_length = 140.0
+C_Dn = 2.4
+C_Dt = 0.4""")
+
+
 #: A 1500 m cable (EI = 0, 20 kg/m, D = 0.1 m) from the origin to a top ``top_y`` m up and 1000 m
 #: across, in 2000 m of water with no seabed given.
 SUSPENDED_CABLE = """

@@ -22,11 +22,11 @@ def scr():
     return scene, build_problem(scene)
 
 
-def _follow(scene, sp, **options) -> HomotopyResult:
+def _follow(scene, sp, accept=None, **options) -> HomotopyResult:
     names = tuple(n for n in RIGIDITY_PARAMS if n in sp.module.PARAMS)
     return factor_homotopy(lambda lam: scaled_params_problem(sp.problem, names, lam),
                            lambda problem: state_guess(scene, problem, sp.estimate),
-                           1e-3, scene.solver.tol, 1e-4, dict(order=scene.solver.order, **options))
+                           1e-3, scene.solver.tol, 1e-4, dict(order=scene.solver.order, **options), accept=accept)
 
 
 def test_the_rigidities_followed_up_end_at_the_scenes_solution(scr):
@@ -47,3 +47,30 @@ def test_a_path_that_cannot_start_says_so(scr):
     assert not followed.success
     assert followed.reason.startswith("no start solved down to lambda = "), followed.reason
     assert "mesh" in followed.reason
+
+
+def test_a_refused_step_is_retried_shorter_and_a_path_refused_throughout_stops(scr):
+    """``accept`` makes a converged step a failed one: with steps beyond x 2 refused the path goes up by
+    x 2 (the square root of the factor 4) and still ends at lambda = 1; with every step refused it stops
+    after the first, saying so."""
+    scene, sp = scr
+    names = tuple(n for n in RIGIDITY_PARAMS if n in sp.module.PARAMS)
+    tried, accepted = [], [1e-3]
+
+    def problem_at(lam):
+        tried.append(lam)
+        return scaled_params_problem(sp.problem, names, lam)
+
+    def at_most_double(result, previous):
+        if tried[-1] > 2.0 * accepted[-1] * (1.0 + 1e-12):
+            return False
+        accepted.append(tried[-1])
+        return True
+
+    guarded = factor_homotopy(problem_at, lambda problem: state_guess(scene, problem, sp.estimate), 1e-3,
+                              scene.solver.tol, 1e-4, dict(order=scene.solver.order), accept=at_most_double)
+    assert guarded.success and guarded.lambdas == pytest.approx(accepted) and guarded.lambdas[-1] == 1.0
+    assert tried[1] == pytest.approx(4e-3) and guarded.lambdas[1] == pytest.approx(2e-3)
+    stuck = _follow(scene, sp, accept=lambda result, previous: False)
+    assert not stuck.success and stuck.lambdas == [pytest.approx(1e-3)]
+    assert stuck.reason.endswith("left the path (another branch)"), stuck.reason

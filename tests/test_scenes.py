@@ -855,6 +855,27 @@ def test_a_light_line_in_current_on_a_stiff_seabed_solves_by_the_seabed_continua
     assert solution.summary["seabed_continuation"][-1] == 1.0
 
 
+def test_a_mooring_legs_seabed_continuation_stays_in_tension():
+    """A chain-wire-chain leg whose fairlead is 1575 m out: Newton from the guess fails there (only in
+    a window about 0.05 m wide), and the seabed continuation's step from 1e-3 k to 4e-3 k jumped to the
+    straight line squeezed to its chord (T = -40 MN, "converged" with the compression warning); the
+    step refused, the path stays in tension and ends at the solution Newton reaches from the neighbour
+    1 m closer (its fairlead tension 272.2 kN)."""
+    from analysis import parse_scene, solve_scene
+    from examples import CHAIN_WIRE_CHAIN
+
+    near = solve_scene(parse_scene(CHAIN_WIRE_CHAIN.format(top_x=1574.0), "leg.toml"))
+    leg = parse_scene(CHAIN_WIRE_CHAIN.format(top_x=1575.0), "leg.toml")
+    alone, continued = solve_scene(leg), solve_scene(leg, start=near)
+    assert alone.result.success and alone.summary["seabed_continuation"][-1] == 1.0, alone.result.message
+    assert not any("compression" in w for w in alone.summary["warnings"]), alone.summary["warnings"]
+    top = alone.summary["ends"]["top"]["T_N"]
+    # both solve one problem to the scene's tolerance, 1e-6 of the state scales (T ~ 0.3 MN): 1e-5
+    # leaves room for the two meshes; the compressed branch is 150 times the tension off
+    assert top == pytest.approx(continued.summary["ends"]["top"]["T_N"], rel=1e-5)
+    assert top > 0.0
+
+
 def test_a_stiff_seabed_is_reached_by_continuation_in_its_stiffness(tmp_path):
     """The SCR on a seabed 300 times stiffer (k = 3e7 N/m^2, penetration 0.2 mm): Newton from the
     catenary guess failed ('the line search failed at iteration 6'); following k up from 1e-3 k solves
