@@ -119,6 +119,37 @@ def stretched_string_frequencies(n_modes: int, L: float, T: float, m: float, EA:
     return n * np.pi / L * math.sqrt(T / (m * (1.0 + T / EA)))
 
 
+def hanging_chain_frequencies(n_modes: int, L: float, m: float, g: float, P: float, M: float = 0.0) -> np.ndarray:
+    """Lowest circular frequencies (rad/s) of a chain of length ``L`` (m) and mass ``m`` (kg/m) hanging
+    from a fixed point under gravity ``g`` (m/s^2), its lower end pulled down by a force ``P`` (N, > 0)
+    carried by a point mass ``M`` (kg; 0: a force without mass).  Inextensible.
+
+    With s up from the lower end, T(s) = P + m g s and (T u')' = -omega^2 m u; in zeta = (2 omega/g)
+    sqrt(T/m) the solutions are J0(zeta), Y0(zeta) (Rayleigh 1894 sec. 174 with P = 0); u(L) = 0 and at
+    the lower end T u' + M omega^2 u = 0 (the mass's equation of motion M u_tt = T u').  The roots of
+    that 2 x 2 determinant in omega, bracketed on a grid of omega and refined by Brent's method.
+    """
+    from scipy import special
+
+    def det(w):
+        z0, zL = 2.0 * w / g * math.sqrt(P / m), 2.0 * w / g * math.sqrt((P + m * g * L) / m)
+        dz0 = w * math.sqrt(m / P)          # dzeta/ds at the lower end
+        c0 = -P * dz0 * special.j1(z0) + M * w ** 2 * special.j0(z0)
+        c1 = -P * dz0 * special.y1(z0) + M * w ** 2 * special.y0(z0)
+        return c0 * special.y0(zL) - c1 * special.j0(zL)
+
+    # below the n-th frequency of a string fixed at both ends under the largest tension P + m g L
+    # everywhere (less tension, a free lower end and an end mass all lower it): grid up to the (n+1)-th
+    w_max = (n_modes + 1) * math.pi / L * math.sqrt((P + m * g * L) / m)
+    grid = np.linspace(1e-6 * w_max, w_max, 400 * (n_modes + 1))
+    values = [det(w) for w in grid]
+    roots = [optimize.brentq(det, a, b, xtol=1e-14, rtol=1e-14)
+             for a, b, fa, fb in zip(grid, grid[1:], values, values[1:]) if fa * fb < 0.0]
+    if len(roots) < n_modes:
+        raise ValueError(f"found {len(roots)} of {n_modes} frequencies below {w_max:.6g} rad/s")
+    return np.array(roots[:n_modes])
+
+
 @dataclasses.dataclass(frozen=True)
 class IrvineCable:
     """The linear modes of a shallow elastic cable between level supports (Irvine & Caughey, Proc. R.
