@@ -78,7 +78,8 @@ def dask_map(func: Callable[[Any], Any], items: Sequence, keys: Sequence[str],
             own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
                                        silence_logs=logging.ERROR)
             client = own_client = Client(own_cluster)
-    where = scheduler or f"LocalCluster ({len(client.scheduler_info()['workers'])} workers)"
+    workers = len(client.scheduler_info()["workers"])
+    where = scheduler or f"LocalCluster ({workers} worker{'' if workers == 1 else 's'})"
     try:
         futures = {client.submit(func, item, key=key, pure=False): item for item, key in zip(items, keys)}
         for future in as_completed(futures):
