@@ -113,6 +113,18 @@ def test_measurement_overrides_whether_the_tolerance_is_relative():
     assert not absolute.passed and absolute.details["comparison"] == "absolute"
 
 
+def test_records_carry_the_cases_reference_and_the_reason_of_their_tolerance():
+    case = dataclasses.replace(make_case(0.0, 0.0, 1e-12), reference="the closed form of X (source Y)",
+                               tolerance_reason="ten round-offs of the closed form", compute=lambda: [
+        Measurement(value=0.0, reference=0.0),
+        Measurement(value=0.5, reference=0.0, tolerance=1.0),  # its own tolerance: not the case's reason
+        Measurement(value=0.5, reference=0.0, tolerance=1.0, details={"tolerance_reason": "its own"})])
+    same, bare, own = case.run()
+    assert [r.details.get("case_reference") for r in (same, bare, own)] == ["the closed form of X (source Y)"] * 3
+    assert same.details["tolerance_reason"] == "ten round-offs of the closed form"
+    assert "tolerance_reason" not in bare.details and own.details["tolerance_reason"] == "its own"
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

@@ -178,8 +178,13 @@ class Case:
         reference = None if m.reference is None else float(m.reference)
         sense = self.sense if m.sense is None else m.sense
         relative = self.relative if m.relative is None else m.relative
+        # What the case compares with, and why its tolerance is that number, go with every record
+        # (the report shows them); a measurement's own tolerance brings its own reason.
+        own = {"case_reference": self.reference}
+        if m.tolerance is None:
+            own["tolerance_reason"] = self.tolerance_reason
         details = {"comparison": "relative" if relative else "absolute", "sense": sense,
-                   "command": self.command, **m.details}
+                   "command": self.command, **own, **m.details}
         return Record(
             area=self.area, case=self.name, variant=variant, metric=self.metric if m.metric is None else m.metric,
             value=value, reference=reference, tolerance=float(tolerance),
