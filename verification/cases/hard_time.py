@@ -207,7 +207,8 @@ def riser_3000m_case() -> list[Measurement]:
     scale = max(abs(coarse.record.extremes["max_T"]["value"]), abs(coarse.record.extremes["min_T"]["value"]))
     details = dict(details, largest_difference_N=float(abs(a[k] - b[k])), at_t_s=float(coarse.times[k]),
                    max_abs_T_N=scale, tolerance_reason=_convergence_tolerance_reason())
-    out.append(Measurement(value=float(abs(a[k] - b[k])) / scale, reference=0.0, metric="top_tension_history_difference",
+    out.append(Measurement(value=float(abs(a[k] - b[k])) / scale, reference=0.0,
+                           metric="max_t |T_top(tol) - T_top(tol/10)| / max |T|",
                            tolerance=CONVERGED_TOL, sense="at_most", details=details))
     for label, sim in (("tol", coarse), ("tol_over_10", fine)):
         out.append(Measurement(value=sim.result.wall_time / sim.result.t_reached, reference=None,
@@ -231,7 +232,8 @@ def large_surge_case() -> list[Measurement]:
     scale = max(abs(ea["max_T"]["value"]), abs(ea["min_T"]["value"]))
     for key in ("max_T", "min_T"):
         out.append(Measurement(value=abs(ea[key]["value"] - eb[key]["value"]) / scale, reference=0.0,
-                               metric=f"{key}_difference", tolerance=CONVERGED_TOL, sense="at_most",
+                               metric=f"|{key}(tol) - {key}(tol/10)| / max |T|", tolerance=CONVERGED_TOL,
+                               sense="at_most",
                                details=dict(details, tol_extreme=ea[key], finer_extreme=eb[key], max_abs_T_N=scale,
                                             tolerance_reason=_convergence_tolerance_reason())))
     return out
@@ -370,7 +372,10 @@ def euler_tipping_case() -> list[Measurement]:
         crossing = _zero_crossing(planar.times, np.sin(np.radians(planar.history["phi_deg"][:, point])))
     at_place = (near is not None and near["value"] < EULER_COS_WARN and len(warned) == 1 and crossing is not None
                 and abs(near["t_s"] - crossing) <= turned.settings.output_interval)
-    details = dict(details, warning=warned, closest=near, planar_crossing_t_s=crossing)
+    # every warning of the 3-D run under "warnings", as the other cases keep them (the report lists
+    # them with the model-validity warnings), the singularity's under "warning"
+    details = dict(details, warnings=summary["warnings"], warning=warned, closest=near,
+                   planar_crossing_t_s=crossing)
     out.append(Measurement(value=1.0 if at_place else 0.0, reference=1.0, metric="warned_with_time_and_place",
                            details=details))
     T2, T3 = planar.record.channels["top_T_N"], turned.record.channels["top_T_N"]
@@ -416,7 +421,7 @@ def register_cases() -> None:
     for name, compute, what in (("riser_3000m", riser_3000m_case, "its top tension history"),
                                 ("large_surge", large_surge_case, "the tension extremes")):
         _register(name, compute, "dynamic (planar rod, strip + seabed)",
-                  f"the run completes; {what} at tol = 1e-4 are within tol^(2/3) of those of tol = 1e-5",
+                  f"the run completes; {what} at tol = 1e-4 within tol^(2/3) of max |T| of those at tol = 1e-5",
                   "completed", "completed is 1 or 0; the convergence measurements carry their own tolerance "
                                "(tol^(2/3), the global error of a second-order method under local control)")
     _register("euler_tipping", euler_tipping_case, "dynamic (3-D rod with torsion, air)",
@@ -425,8 +430,8 @@ def register_cases() -> None:
               "1 or 0; the comparisons with the planar twin carry their own tolerance (TIPPING_ERROR_FACTOR x "
               "the planar run's time error)")
     _register("three_hours", three_hours_case, "dynamic (planar rod, strip + seabed)",
-              "three hours streamed to disk complete in bounded memory, with every output time in the file "
-              "(~18 min of wall time)", "completed",
+              "three hours streamed to disk complete in bounded memory, with every output time in the file",
+              "completed",
               "completed and file_holds_every_output_time are 1 or 0; the memory growth has its own bound "
               "(THREE_HOURS_RSS_GROWTH)", time_limit=THREE_HOURS_TIME_LIMIT)
 

@@ -79,6 +79,10 @@ def self_weight_case() -> list[Measurement]:
     return [critical_measurement(heavy_column_critical_load(), "clamped-free, self-weight")]
 
 
+#: The metric names of the elastica's observables: the deflection and the chord are over L.
+ELASTICA_LABELS = {"alpha": "alpha", "deflection": "deflection/L", "chord": "chord/L"}
+
+
 def elastica_point_measurements(branch: ElasticaBranch, name: str) -> list[Measurement]:
     """alpha, deflection/L and chord/L at each P/P_cr of LOAD_RATIOS against the elliptic integrals;
     the first record carries each of the three against P/P_cr as a figure."""
@@ -86,8 +90,9 @@ def elastica_point_measurements(branch: ElasticaBranch, name: str) -> list[Measu
     for metric in ("alpha", "deflection", "chord"):
         units = "rad" if metric == "alpha" else ""
         ratios = [p["ratio"] for p in branch.points]
-        figs.append({"title": f"{name}: {metric} against P/P_cr", "x_label": "P/P_cr [-]",
-                     "y_label": f"{metric} [{units or '-'}]", "log_x": False, "log_y": False, "kind": "line",
+        figs.append({"title": f"{name}: {ELASTICA_LABELS[metric]} against P/P_cr", "x_label": "P/P_cr [-]",
+                     "y_label": f"{ELASTICA_LABELS[metric]} [{units or '-'}]", "log_x": False, "log_y": False,
+                     "kind": "line",
                      "series": [{"label": "computed", "x": ratios, "y": [p[metric] for p in branch.points],
                                  "role": "computed"},
                                 {"label": "reference", "x": ratios, "y": [p["ref_" + metric] for p in branch.points],
@@ -96,7 +101,7 @@ def elastica_point_measurements(branch: ElasticaBranch, name: str) -> list[Measu
     for p in branch.points:
         for metric in ("alpha", "deflection", "chord"):
             out.append(Measurement(value=p[metric], reference=p["ref_" + metric], variant=f"P/P_cr={p['ratio']:g}",
-                                   metric=metric, units="rad" if metric == "alpha" else "",
+                                   metric=ELASTICA_LABELS[metric], units="rad" if metric == "alpha" else "",
                                    details={"support": branch.support, "order": ORDER, "intervals": INTERVALS,
                                             "EA": EA_STIFF, "continuation_time": branch.wall_time}))
     out[0] = dataclasses.replace(out[0], details={**out[0].details, "figures": figs})
@@ -526,8 +531,10 @@ def register_cases() -> None:
             metric="alpha, deflection/L, chord/L; max_diff of the shape and of the load-deflection curve",
             tolerance=1e-7,
             tolerance_reason=f"the required 1e-7; order-{ORDER} on {INTERVALS} intervals gives <= 3e-10 "
-                             "(h^8; order 6 gives ~1e-8) at the mesh points and at every branch point (each a "
-                             "corrected, Newton-converged point); EA = 1e12 EI/L^2 moves x, y by <= 2.3e-11 L",
+                             "(h^8; order 6 gives ~1e-8) at the mesh points and the load ratios, and <= 1.4e-9 "
+                             "at the continuation's branch points (each a corrected, Newton-converged point; "
+                             "measured 1.3e-9 on the pinned-pinned branch to 2.32 P_cr, 1.1e-12 clamped-free); "
+                             "EA = 1e12 EI/L^2 moves x, y by <= 2.3e-11 L",
             compute=functools.partial(elastica_case, support)))
     register(Case(
         name="limits.buckling.elastica.ends_meet", area="limits", variant="static2d",
