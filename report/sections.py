@@ -39,10 +39,24 @@ VARIANTS_PREFIX = "invariance.variants."
 PEER_SOLVERS = ("scipy.integrate.solve_bvp", "solve_bvp")
 
 
+#: Metrics of timing records, which the speed section shows whatever the case's area: a case
+#: that measures accuracy and speed in one computation (dynamics.moordyn.fairlead_tension)
+#: records both, and its speed target, met or not, belongs with the other targets.
+SPEED_METRIC = "work_precision"
+SPEED_METRIC_PREFIXES = ("speedup_", "time_ratio")
+
+
+def is_speed_record(record) -> bool:
+    """Whether a record is a work-precision curve or a speed target (by its metric)."""
+    return record.metric == SPEED_METRIC or record.metric.startswith(SPEED_METRIC_PREFIXES)
+
+
 def section_of(record) -> str:
     """The section a record belongs to."""
     if record.case.startswith(VARIANTS_PREFIX):
         return "variants"
+    if is_speed_record(record):
+        return "speed"
     return SECTION_OF_AREA.get(record.area, "other")
 
 
@@ -173,7 +187,9 @@ def record_row(record) -> dict:
             # An exception's message (the runner's FAIL records); "error" is also a number or
             # a list in other conventions (hard cases, convergence studies), not shown here.
             "error": d["error"] if isinstance(d.get("error"), str) else "", "anchor": anchor(record),
-            "area": record.area, "recorded_at": str(d.get("recorded_at", ""))}
+            "area": record.area, "recorded_at": str(d.get("recorded_at", "")),
+            # why the tolerance is that number, for a judged record (a data record claims nothing)
+            "why": str(d.get("tolerance_reason") or "") if record.passed is not None else ""}
 
 
 def _with_command(spec, record):
@@ -246,7 +262,14 @@ def group_by_case(records: Sequence) -> list[dict]:
     for name, rs in groups.items():
         figs = distinct_figures(rs)
         figs.extend(parameter_curves(rs))
-        out.append({"case": name, "rows": words_once([record_row(r) for r in rs]), "figures": figs,
+        rows = words_once([record_row(r) for r in rs])
+        # A reason every judged record shares is said once for the case, not on each row.
+        reasons = {row["why"] for row in rows if row["mark"] != "data"}
+        why = reasons.pop() if len(reasons) == 1 else ""
+        if why:
+            rows = [{**row, "why": ""} for row in rows]
+        out.append({"case": name, "rows": rows, "figures": figs, "why": why,
+                    "reference": str(rs[0].details.get("case_reference") or ""),
                     "counts": counts(rs),
                     "command": str(rs[0].details.get("command", "")), "area": rs[0].area,
                     "anchor": re.sub(r"[^A-Za-z0-9_.-]+", "_", f"case-{name}")})
@@ -472,31 +495,64 @@ def work_precision(records: Sequence) -> list[dict]:
     return out
 
 
+def target_about(details: Mapping) -> str:
+    """What a speed target is measured on, from its details: the problem, the peer it is
+    timed against, the tolerance and order of a setting (two records of one case differ there)."""
+    parts = [str(details["problem"])] if details.get("problem") else []
+    if details.get("versus"):
+        parts.append(f"against {details['versus']}")
+    if isinstance(details.get("tol"), (int, float)):
+        parts.append(f"tol {details['tol']:g}")
+    if isinstance(details.get("order"), int):
+        parts.append(f"order {details['order']}")
+    return "; ".join(parts)
+
+
+def target_row(record) -> dict:
+    """The row of a judged one-sided speed record: :func:`record_row` with what it is measured
+    on (``about``) and how (``how``: the record's ``how``, else its tolerance's reason)."""
+    d = record.details
+    return {**record_row(record), "about": target_about(d),
+            "how": str(d.get("how") or d.get("tolerance_reason") or "")}
+
+
 def prepare_speed(records: Sequence) -> dict:
+    """Work-precision diagrams per problem, and the targets: every judged one-sided record,
+    those not met listed by name above the table (a target not met is a FAIL record)."""
     wp = work_precision(records)
-    targets = [record_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
+    targets = [target_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
     rest = [r for r in records if r.metric != "work_precision" and r.details.get("sense") not in ("at_least", "at_most")]
-    return {"work_precision": wp, "targets": targets, "groups": group_by_case(rest), "counts": counts(records),
-            "n": len(records)}
+    return {"work_precision": wp, "targets": targets, "targets_met": sum(t["mark"] == "ok" for t in targets),
+            "targets_not_met": [t for t in targets if t["mark"] == "FAIL"],
+            "groups": group_by_case(rest), "counts": counts(records), "n": len(records)}
 
 
 def prepare_hard(records: Sequence) -> dict:
-    """The hard-case matrix: group, case, converged, status, error, time, reason."""
+    """The hard-case matrix of the static solves (records with a ``group``, or of metric
+    ``converged``): group, case, converged, status, error, time, reason; every other hard
+    record (the time-domain runs, judged by their own metrics) grouped by case as elsewhere,
+    not counted as a solve that did not converge."""
+    matrix = [r for r in records if r.details.get("group") is not None or r.metric == "converged"]
+    others = [r for r in records if not (r.details.get("group") is not None or r.metric == "converged")]
     rows = []
-    for r in records:
+    for r in matrix:
         d = r.details
         conv = d.get("converged", None if r.metric != "converged" else bool(r.value))
         rows.append({**record_row(r), "group": str(d.get("group", "")), "converged": conv,
                      "status": fmt(d.get("status")), "err": fmt(d.get("error") if not isinstance(d.get("error"), str)
                                                                 else None, 3),
-                     "time_s": fmt(d.get("time_s", r.wall_time), 3), "reason": str(d.get("reason", d.get("error", "")))})
+                     "time_s": fmt(d.get("time_s", r.wall_time), 3), "reason": str(d.get("reason", d.get("error", ""))),
+                     # what the error is measured against (the catenary, the straight rod, the estimate)
+                     "err_metric": str(d.get("error_metric") or ""),
+                     "reference": str(d.get("case_reference") or "")})
     rows.sort(key=lambda row: (row["group"], row["case"]))
     groups: dict[str, dict] = {}
     for row in rows:
         g = groups.setdefault(row["group"], {"group": row["group"], "converged": 0, "total": 0})
         g["total"] += 1
         g["converged"] += bool(row["converged"])
-    return {"rows": rows, "groups": list(groups.values()), "counts": counts(records), "n": len(records)}
+    return {"rows": rows, "groups": list(groups.values()), "others": group_by_case(others),
+            "counts": counts(records), "n": len(records)}
 
 
 def _as_list(v) -> list[str]:

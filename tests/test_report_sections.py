@@ -118,7 +118,7 @@ def test_mms_levels_of_a_study_in_time_count_its_steps():
 
 def test_limits_curve_from_a_cases_records(page):
     limits = _section(page, "limits")
-    assert "deflection against P/P_cr" in limits  # assembled from three records
+    assert "deflection/L against P/P_cr" in limits  # assembled from three records
     assert "catenary shape" in limits
 
 
@@ -380,3 +380,60 @@ def test_the_dashboard_lists_each_cases_validity_warnings_once(page):
     assert "Outside the model&#39;s validity" in dash or "Outside the model's validity" in dash
     assert dash.count("the strain T/EA reaches 0.4") == 1
     assert f'href="#{entry["anchor"]}"' in dash
+
+
+def _render(name: str, recs) -> str:
+    """One section of the page, rendered from ``recs`` alone."""
+    return str(B.render_section(B.environment(), B.SECTIONS[name], B.RecordSet(list(recs), {}, None))["html"])
+
+
+def test_a_speed_target_of_another_area_is_in_the_speed_section_and_said_not_met():
+    # dynamics.moordyn.fairlead_tension records its speed target and curves beside its accuracy
+    recs = [rec("dynamics.moordyn.fairlead_tension", "dynamics", 0.0268, 10.0, False, variant="dynamic cable",
+                metric="speedup_vs_moordyn_at_100_segments", sense="at_least", problem="catenary line in surge",
+                versus="MoorDyn, 100 segments", how="time read off each curve at MoorDyn's error, same run"),
+            rec("dynamics.moordyn.fairlead_tension", "dynamics", 3e-4, 0.0, True, variant="MoorDyn N=200",
+                metric="periodic fairlead-tension difference / amplitude", sense="at_most", tolerance=2e-3),
+            rec("speed.statics.static3d_vs_static2d", "speed", 1.9, 3.0, True, variant="static3d",
+                metric="time_ratio_static3d_over_static2d", sense="at_most", problem="planar riser", tol=1e-8,
+                order=8)]
+    assert [S.section_of(r) for r in recs] == ["speed", "dynamics", "speed"]
+    speed = _render("speed", [r for r in recs if S.section_of(r) == "speed"])
+    assert "1 of 2 targets met; not met:" in speed
+    assert "speedup_vs_moordyn_at_100_segments</a> (0.0268 against &gt;= ref with ref = 10)" in speed
+    assert "catenary line in surge; against MoorDyn, 100 segments" in speed  # what each target is measured on
+    assert "planar riser; tol 1e-08; order 8" in speed
+    assert "time read off each curve at MoorDyn&#39;s error, same run" in speed
+
+
+def test_hard_runs_judged_by_their_own_metrics_are_not_counted_as_unconverged_solves():
+    static = rec("hard.boundary_layer.1e-6", "hard", 1.0, 1.0, True, metric="converged", group="boundary layer",
+                 converged=True, status=0, error=3e-9, time_s=1.2, reason="converged", error_metric="error vs catenary",
+                 case_reference="elastic catenary away from the end layers")
+    run = rec("hard.time.large_surge", "hard", 8.7e-6, 0.0, True, metric="|max_T(tol) - max_T(tol/10)| / max |T|",
+              sense="at_most", tolerance=2.15e-3)
+    data = S.prepare_hard([static, run])
+    assert [r["case"] for r in data["rows"]] == ["hard.boundary_layer.1e-6"]
+    assert {g["group"]: (g["converged"], g["total"]) for g in data["groups"]} == {"boundary layer": (1, 1)}
+    assert [g["case"] for g in data["others"]] == ["hard.time.large_surge"]
+    hard = _render("hard", [static, run])
+    assert "(no group)" not in hard and "|max_T(tol) - max_T(tol/10)| / max |T|" in hard
+    # the matrix says what its error is measured against, and each case's reference
+    assert "3e-09<div class=\"how\">error vs catenary</div>" in hard
+    assert "reference: elastic catenary away from the end layers" in hard
+
+
+def test_a_case_group_says_its_reference_and_why_its_tolerance_is_that_number():
+    reason = "ten round-offs of the closed form"
+    recs = [rec("limits.x", "limits", 1.0, 1.0, True, variant=f"P={p}", metric="q", tolerance=1e-9,
+                case_reference="the closed form of X (source Y)", tolerance_reason=reason) for p in (1, 2)]
+    odd = rec("limits.y", "limits", 1.0, 1.0, True, metric="q", case_reference="Z",
+              tolerance_reason="the case's reason")
+    own = rec("limits.y", "limits", 2.0, 2.0, True, metric="r", tolerance_reason="a reason of its own")
+    (x, y) = S.group_by_case([*recs, odd, own])
+    assert (x["reference"], x["why"]) == ("the closed form of X (source Y)", reason)
+    assert [row["why"] for row in x["rows"]] == ["", ""]  # said once, for the case
+    assert y["why"] == "" and [row["why"] for row in y["rows"]] == ["the case's reason", "a reason of its own"]
+    limits = _render("limits", [*recs, odd, own])
+    assert "<strong>Reference:</strong> the closed form of X (source Y)" in limits
+    assert f"<strong>Tolerance:</strong> {reason}" in limits and "tolerance: a reason of its own" in limits
