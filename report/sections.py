@@ -176,12 +176,27 @@ def record_variant_words(record) -> str:
     return named_variant(name, own)
 
 
+def difference(record) -> str:
+    """The judged difference as text, as the claim reads it: ``v - ref = ...`` (or
+    ``(v - ref)/|ref| = ...`` for a relative comparison); "" for a data record, a
+    missing reference, or a value that is not a finite number.  Beside a value and a
+    reference that agree to the digits shown, it says how far apart they are."""
+    v, ref = record.value, record.reference
+    if record.passed is None or ref is None or not all(isinstance(x, (int, float)) for x in (v, ref)) \
+            or not (math.isfinite(v) and math.isfinite(ref)):
+        return ""
+    if record.details.get("comparison") == "relative" and ref != 0.0:
+        return f"(v - ref)/|ref| = {fmt((v - ref) / abs(ref), 2)}"
+    return f"v - ref = {fmt(v - ref, 2)}"
+
+
 def record_row(record) -> dict:
     """The row of one record in a table."""
     d = record.details
     return {"case": record.case, "variant": record.variant, "variant_words": record_variant_words(record),
             "metric": record.metric,
             "value": fmt(record.value), "reference": fmt(record.reference), "tolerance": fmt(record.tolerance, 3),
+            "difference": difference(record),
             "claim": claim(record), "units": record.units, "mark": mark(record.passed),
             "wall_time": fmt(record.wall_time, 3), "command": str(d.get("command", "")),
             # An exception's message (the runner's FAIL records); "error" is also a number or

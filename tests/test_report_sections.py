@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import base64
 import json
+import math
 import re
 
 import pytest
@@ -437,3 +438,15 @@ def test_a_case_group_says_its_reference_and_why_its_tolerance_is_that_number():
     limits = _render("limits", [*recs, odd, own])
     assert "<strong>Reference:</strong> the closed form of X (source Y)" in limits
     assert f"<strong>Tolerance:</strong> {reason}" in limits and "tolerance: a reason of its own" in limits
+
+
+def test_a_judged_row_says_how_far_its_value_is_from_its_reference():
+    # 4.4449 against 4.4449 at six digits: the difference says by how much they differ
+    close = rec("dynamics.x", "dynamics", 4.444896313241657, 4.444896313458795, True, tolerance=0.005)
+    close.details["comparison"] = "relative"
+    assert S.record_row(close)["difference"] == "(v - ref)/|ref| = -4.9e-11"
+    absolute = rec("limits.x", "limits", 1.5e-12, 0.0, True, tolerance=1e-8)
+    assert S.record_row(absolute)["difference"] == "v - ref = 1.5e-12"
+    for quiet in (rec("d", "dynamics", 1.0, None, None, sense="info"), rec("d", "dynamics", math.nan, 1.0, False)):
+        assert S.record_row(quiet)["difference"] == ""
+    assert "(v - ref)/|ref| = -4.9e-11" in _render("dynamics", [close])
