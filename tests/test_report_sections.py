@@ -234,7 +234,8 @@ def test_hard_case_matrix(page):
 
 def test_model_variants_section(page):
     var = _section(page, "variants")
-    for text in ("steel_catenary_riser", "seabed contact", "Omega_eta", "torsion", "0.27", "variant_3d", "1.8e-16"):
+    for text in ("steel_catenary_riser", "seabed contact", "Omega_eta", "torsion", "0.27", "variant_3d", "1.8e-16",
+                 "full over chosen 2.5; one solve each"):
         assert text in var
     assert var.count("<img") == 1
 
