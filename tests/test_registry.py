@@ -125,6 +125,13 @@ def test_records_carry_the_cases_reference_and_the_reason_of_their_tolerance():
     assert "tolerance_reason" not in bare.details and own.details["tolerance_reason"] == "its own"
 
 
+def test_a_model_variant_record_carries_the_warnings_riser_solve_prints_for_its_scene():
+    # the Chinese lantern bends its outer fibre to 3.6 % (riser solve warns of it), the model's limit is 1 %
+    (case,) = registry.cases("invariance.variants.chinese_lantern")
+    (r,) = case.run()
+    assert any("bending strain" in w for w in r.details["warnings"]), r.details["warnings"]
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

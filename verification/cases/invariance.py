@@ -131,6 +131,8 @@ def compare_scene(path: str | Path) -> list[Measurement]:
                else str(path), "variant": name, "features": features.as_dict(), "reasons": list(reasons), "states": list(module.STATES),
                "terms_off": analysis.switched_off(features, analysis.model_shape(scene)), "solve_time_s": wall,
                "n_nodes": int(chosen.result.n_nodes), "command": command,
+               # what `riser solve` warns of for the scene (outside the model's validity): the report lists it
+               "warnings": list(chosen.summary.get("warnings", ())),
                "explain": f"riser solve {Path(path).relative_to(ROOT) if Path(path).is_relative_to(ROOT) else path} --explain"}
     full = full_features(features)
     if full == features.normalised():
