@@ -451,3 +451,13 @@ def test_a_judged_row_says_how_far_its_value_is_from_its_reference():
     for quiet in (rec("d", "dynamics", 1.0, None, None, sense="info"), rec("d", "dynamics", math.nan, 1.0, False)):
         assert S.record_row(quiet)["difference"] == ""
     assert "(v - ref)/|ref| = -4.9e-11" in _render("dynamics", [close])
+
+
+def test_a_scenes_validity_warnings_are_shown_with_its_model_variant_and_on_the_dashboard():
+    warning = "the bending strain kappa D_o/2 of the outer fibre reaches 0.0363 at s = 253.565 m"
+    r = rec("invariance.variants.chinese_lantern", "invariance", 0.0, None, None, variant="scene", sense="info",
+            metric="chosen_is_full_3d", scene="chinese_lantern", warnings=[warning])
+    (row,) = S.prepare_variants([r])["rows"]
+    assert row["warnings"] == [warning]
+    assert f'<li class="warning-text">{warning}</li>' in _render("variants", [r])
+    assert [w["case"] for w in S.validity_warnings([r])] == ["invariance.variants.chinese_lantern"]
