@@ -340,6 +340,18 @@ def parameter_curves(records: Sequence, min_points: int = 3) -> list[F.Drawn]:
 # --------------------------------------------------------------------------- #
 # dashboard                                                                   #
 # --------------------------------------------------------------------------- #
+def record_warnings(details: Mapping) -> list[str]:
+    """The warnings a record's details carry: its ``warnings``, then those of each run it
+    keeps under a key of its own (``details["tol/10"]["warnings"]``: a case that compares two
+    runs keeps each run's summary), each text once."""
+    out: list[str] = []
+    runs = [details, *(v for v in details.values() if isinstance(v, Mapping))]
+    for run in runs:
+        texts = run.get("warnings") or []
+        out.extend(t for t in (texts if isinstance(texts, list) else [texts]) if isinstance(t, str) and t not in out)
+    return out
+
+
 def validity_warnings(records: Iterable) -> list[dict]:
     """The model-validity warnings the records' solutions printed (``details["warnings"]``), once per case.
 
@@ -351,7 +363,7 @@ def validity_warnings(records: Iterable) -> list[dict]:
     """
     by_case: dict[str, dict] = {}
     for r in records:
-        texts = r.details.get("warnings") or []
+        texts = record_warnings(r.details)
         if not texts:
             continue
         entry = by_case.setdefault(r.case, {"case": r.case, "anchor": anchor(r), "warnings": []})

@@ -461,3 +461,11 @@ def test_a_scenes_validity_warnings_are_shown_with_its_model_variant_and_on_the_
     assert row["warnings"] == [warning]
     assert f'<li class="warning-text">{warning}</li>' in _render("variants", [r])
     assert [w["case"] for w in S.validity_warnings([r])] == ["invariance.variants.chinese_lantern"]
+
+
+def test_the_warnings_of_the_runs_a_case_keeps_are_on_the_dashboard():
+    band = "the touchdown travelled over s = 781.3 .. 879.7 m, beyond the mesh's touchdown band"
+    r = rec("hard.time.riser_3000m", "hard", 1.0, 1.0, True, metric="completed",
+            **{"tol": {"warnings": [band], "steps": 10}, "tol/10": {"warnings": [band]}})
+    assert S.record_warnings(r.details) == [band]
+    assert S.validity_warnings([r]) == [{"case": "hard.time.riser_3000m", "anchor": S.anchor(r), "warnings": [band]}]
