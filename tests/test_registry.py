@@ -132,6 +132,12 @@ def test_a_model_variant_record_carries_the_warnings_riser_solve_prints_for_its_
     assert any("bending strain" in w for w in r.details["warnings"]), r.details["warnings"]
 
 
+def test_the_catenary_differences_say_what_they_are_over_and_the_angle_is_in_radians():
+    (case,) = registry.cases("benchmark.catenary.closed_form_vs_ode")
+    units = {r.metric: r.units for r in case.run()}
+    assert units == {"max_diff[x, y]/L": "", "max_diff[T]/max T": "", "max_diff[phi]": "rad"}
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

@@ -97,12 +97,19 @@ def touchdown_end_miss(L, w, EA, dx, dy) -> tuple[float, bool]:
     return float(math.hypot(ode.x[-1] - dx, ode.y[-1] - dy) / L), sol.touches_down
 
 
+#: The metric and units of each difference of :func:`catenary_closed_form_vs_ode`: positions over
+#: L and tensions over the largest T are dimensionless, the angle is in radians.
+CATENARY_DIFFERENCES = {"position": ("max_diff[x, y]/L", ""), "tension": ("max_diff[T]/max T", ""),
+                        "angle": ("max_diff[phi]", "rad")}
+
+
 def catenary_ode_case() -> list[Measurement]:
     out = []
     for i, (H, V_A, w, EA, L) in enumerate(CATENARY_CABLES):
         diffs = catenary_closed_form_vs_ode(H, V_A, w, EA, L)
         for what, value in diffs.items():
-            out.append(Measurement(value=value, reference=0.0, variant=f"cable{i}", metric=f"max_diff[{what}]",
+            metric, units = CATENARY_DIFFERENCES[what]
+            out.append(Measurement(value=value, reference=0.0, variant=f"cable{i}", metric=metric, units=units,
                                    details={"H": H, "V_A": V_A, "w": w, "EA": EA, "L": L}))
     return out
 
