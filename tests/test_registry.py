@@ -138,6 +138,15 @@ def test_the_catenary_differences_say_what_they_are_over_and_the_angle_is_in_rad
     assert units == {"max_diff[x, y]/L": "", "max_diff[T]/max T": "", "max_diff[phi]": "rad"}
 
 
+def test_the_rao_figure_draws_a_readable_span_of_the_compared_history():
+    from verification.cases import waves_rao
+    (case,) = registry.cases("waves.rao.rigid_body.heave.regular")
+    (r,) = case.run()
+    (figure,) = r.details["figures"]
+    assert all(max(s["x"]) <= waves_rao.FIGURE_SPAN < waves_rao.TIMES[-1] for s in figure["series"])
+    assert f"the first {waves_rao.FIGURE_SPAN:g} s of 300 s compared" in figure["title"]
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

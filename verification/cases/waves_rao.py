@@ -28,6 +28,9 @@ from ..registry import Case, Measurement, register
 
 #: Times of the comparison (s): 601 over 300 s, thirty periods of the regular wave.
 TIMES = np.linspace(0.0, 300.0, 601)
+#: The span the figure draws (s): four periods of the regular wave, so that the two curves can be read
+#: (the comparison covers all of TIMES).
+FIGURE_SPAN = 40.0
 #: The dofs' axes of rotation (scene axes; the vessel's heading is 0, so its axes are the scene's).
 AXES = {"pitch": (0.0, 0.0, 1.0), "roll": (1.0, 0.0, 0.0)}
 #: Tolerance on max |X - X_ref| / max |X_ref - X0|: round-off.  The arguments omega t reach 190 rad and
@@ -66,12 +69,14 @@ def _rigid_body(dof: str, sea: str) -> list[Measurement]:
     computed = np.array([motion.position(t, x0) for t in TIMES])
     displacement = float(np.max(np.linalg.norm(expected - x0, axis=1)))
     error = float(np.max(np.linalg.norm(computed - expected, axis=1)))
-    figure = {"kind": "line", "title": f"hang-off, pure {dof} RAO, {sea} sea", "x_label": "t (s)",
+    shown = TIMES <= FIGURE_SPAN
+    figure = {"kind": "line", "title": f"hang-off, pure {dof} RAO, {sea} sea (the first {FIGURE_SPAN:g} s of "
+                                       f"{TIMES[-1]:g} s compared)", "x_label": "t (s)",
               "y_label": "|X - X0| (m)", "series": [
-                  {"label": "EndMotion.position", "x": TIMES.tolist(),
-                   "y": np.linalg.norm(computed - x0, axis=1).tolist(), "role": "computed"},
-                  {"label": "rigid-body formula", "x": TIMES.tolist(),
-                   "y": np.linalg.norm(expected - x0, axis=1).tolist(), "role": "reference"}]}
+                  {"label": "EndMotion.position", "x": TIMES[shown].tolist(),
+                   "y": np.linalg.norm(computed - x0, axis=1)[shown].tolist(), "role": "computed"},
+                  {"label": "rigid-body formula", "x": TIMES[shown].tolist(),
+                   "y": np.linalg.norm(expected - x0, axis=1)[shown].tolist(), "role": "reference"}]}
     return [Measurement(error / displacement, 0.0, details={
         "max_error_m": error, "max_displacement_m": displacement, "rao": rao, "phase_lead_deg": lead_deg,
         "hang_off_m": list(B.HANG_OFF), "rao_origin_m": list(B.RAO_ORIGIN), "components": int(np.size(components[0])),
