@@ -213,26 +213,28 @@ def register_cases() -> None:
         reference="scipy.integrate.solve_bvp on the same generated rhs/jac, analytic bc_jac, same guess and "
                   "initial mesh, measured in the same run; errors against an order-10 tol-1e-12 reference",
         metric="work_precision", tolerance=0.0, sense="info", quick=False,
-        tolerance_reason="work-precision points are data (sense info); the speed-up records are targets "
-                         "(at least 10x at a curvature error of 1e-8), judged with tolerance 0",
+        tolerance_reason=f"work-precision points are data (sense info); the speed-up records are targets "
+                         f"(at least {bs.TARGET_SPEEDUP:g}x at a curvature error of {bs.TARGET_ERROR:g}), judged "
+                         "with tolerance 0",
         compute=work_precision_case))
     register(Case(
         name="speed.statics.static3d_vs_static2d", area="speed", variant="static3d",
         reference="static2d on the same planar riser, timed in the same run (interleaved)",
         metric="time_ratio_static3d_over_static2d", tolerance=0.0, sense="at_most", quick=False,
-        tolerance_reason="a target: the 3-D variant at most 3x slower than the planar one",
+        tolerance_reason=f"a target: the 3-D variant at most {bv.TARGET_RATIO:g}x slower than the planar one",
         compute=variants_case))
     register(Case(
         name="speed.codegen.generated_vs_hand", area="speed", variant="static3d",
         reference="a hand-written NumPy static3d rhs + jac (verification.bench.codegen, written from "
-                  "II.103-II.118), timed "
-                  "in the same process and interleaved repeats",
+                  "II.103-II.118), timed in the same process and interleaved repeats",
         metric="time_ratio[generated/hand]", tolerance=0.0, sense="at_most",
-        tolerance_reason="the target is generated code at most 2x the hand-written time; the ratio "
-                         "of two timings taken in interleaved best-of-15 repeats needs no slack of its own",
+        tolerance_reason=f"the target is generated code at most {bc.GENERATED_OVER_HAND_LIMIT:g}x the "
+                         f"hand-written time; the ratio of two timings taken in interleaved best-of-{bc.REPEATS} "
+                         "repeats needs no slack of its own",
         compute=generated_vs_hand_case))
     register(Case(name="speed.modes.steel_catenary", area="speed", variant="scene",
-                  reference="resolution study (n_ref = 96, checked against 128) and a dense QZ of the same pencil",
+                  reference=f"resolution study (n_ref = {bm.N_REF}, checked against {bm.N_CHECK}) and a dense QZ of "
+                            "the same pencil",
                   metric="work_precision", tolerance=0.0, sense="info", quick=False,
                   tolerance_reason="see each record (targets at_least/at_most)", compute=modes_case))
     # speed.dynamics.moordyn (dynamics_vs_moordyn_case) is not registered: the same runs (~17 min)
