@@ -383,7 +383,9 @@ def prepare_dashboard(records: Sequence, meta: Mapping, current_code_hash: str |
         rs = by_area.get(area, [])
         c = counts(rs)
         section = SECTION_OF_AREA.get(area, "other")
-        areas.append({"area": area, **c, "cases": len({r.case for r in rs}), "section": section,
+        # the area's section, then any other that shows some of its records (a speed target of a dynamics case)
+        shown = [section, *sorted({section_of(r) for r in rs} - {section, "variants"})]
+        areas.append({"area": area, **c, "cases": len({r.case for r in rs}), "section": section, "sections": shown,
                       "time": fmt(sum({r.case: r.wall_time for r in rs}.values()), 3)})
     failures = [record_row(r) for r in records if r.passed is False]
     targets = [record_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
