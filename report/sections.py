@@ -541,7 +541,11 @@ def target_row(record) -> dict:
     """The row of a judged one-sided speed record: :func:`record_row` with what it is measured
     on (``about``) and how (``how``: the record's ``how``, else its tolerance's reason)."""
     d = record.details
-    return {**record_row(record), "about": target_about(d),
+    v = record.value
+    # a speed-up below 1 is a slow-down: said the way round a reader weighs it
+    slower = (f"{fmt(1.0 / v, 3)}x slower than the peer"
+              if record.metric.startswith("speedup_") and isinstance(v, float) and 0.0 < v < 1.0 else "")
+    return {**record_row(record), "about": target_about(d), "slower": slower,
             "how": str(d.get("how") or d.get("tolerance_reason") or "")}
 
 

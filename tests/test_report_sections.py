@@ -404,7 +404,8 @@ def test_a_speed_target_of_another_area_is_in_the_speed_section_and_said_not_met
     assert dyn["sections"] == ["dynamics", "speed"]  # the dashboard links both
     speed = _render("speed", [r for r in recs if S.section_of(r) == "speed"])
     assert "1 of 2 targets met; not met:" in speed
-    assert "speedup_vs_moordyn_at_100_segments</a> (0.0268 against &gt;= ref with ref = 10)" in speed
+    assert "speedup_vs_moordyn_at_100_segments</a> (0.0268 against &gt;= ref with ref = 10: 37.3x slower than the peer)" \
+        in speed
     assert "catenary line in surge; against MoorDyn, 100 segments" in speed  # what each target is measured on
     assert "planar riser; tol 1e-08; order 8" in speed
     assert "time read off each curve at MoorDyn&#39;s error, same run" in speed
