@@ -147,6 +147,12 @@ def test_the_rao_figure_draws_a_readable_span_of_the_compared_history():
     assert f"the first {waves_rao.FIGURE_SPAN:g} s of 300 s compared" in figure["title"]
 
 
+def test_a_share_of_the_spectrum_is_dimensionless_beside_the_wave_heights():
+    (case,) = registry.cases("waves.irregular.hs")
+    units = {r.metric: r.units for r in case.run()}
+    assert units == {"Hs_synthesised_m": "m", "Hs_components_m": "m", "band_share_of_m0": ""}
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

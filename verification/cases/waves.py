@@ -255,7 +255,7 @@ def _irregular_hs() -> list[Measurement]:
                         "tolerance_reason": "the components' m0 is the sum of Gauss-Legendre (8 points) bin "
                                             "integrals of JONSWAP, the reference its adaptive integral over the "
                                             "band (quad, epsrel 1e-13): 1e-10 of H_s is far above both errors"}),
-        Measurement(band_m0 / full_m0, None, metric="band_share_of_m0", sense="info", details={
+        Measurement(band_m0 / full_m0, None, metric="band_share_of_m0", units="", sense="info", details={
             "m0_band_m2": band_m0, "m0_spectrum_m2": full_m0, "Hs_sq_over_16_m2": s["Hs"] ** 2 / 16.0,
             "note": "the default band [0.5, 3] omega_p leaves out the tail above 3 omega_p; JONSWAP's "
                     "A_gamma normalisation makes its m0 Hs^2/16 only approximately"}),
