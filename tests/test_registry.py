@@ -153,6 +153,13 @@ def test_a_share_of_the_spectrum_is_dimensionless_beside_the_wave_heights():
     assert units == {"Hs_synthesised_m": "m", "Hs_components_m": "m", "band_share_of_m0": ""}
 
 
+def test_a_damping_ratio_is_dimensionless_beside_the_decay_rates():
+    (case,) = registry.cases("dynamics.time.structural_damping")
+    units = {r.metric: r.units for r in case.run()}
+    assert units["damping ratio from the decay per cycle, mode 1"] == ""
+    assert {u for m, u in units.items() if m.startswith("Re lambda")} == {"1/s"}, units
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

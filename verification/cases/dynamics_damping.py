@@ -230,7 +230,8 @@ def _decay_records(name: str, run: osc.FreeOscillation, m: dict, extra: dict) ->
     deviation = (m["sigma"] - m["sigma_reference"]) / abs(m["sigma_reference"])
     scheme = m["scheme_sigma"] / abs(m["sigma_reference"])
     return [Measurement(value=m["damping_ratio"], reference=m["damping_ratio_reference"], variant=variant,
-                        metric="damping ratio from the decay per cycle, mode 1", tolerance=DECAY_RTOL, relative=True,
+                        metric="damping ratio from the decay per cycle, mode 1", units="", tolerance=DECAY_RTOL,
+                        relative=True,
                         details=_details(name, m, cycle_ratio=m["cycle_ratio"],
                                          cycle_ratio_reference=m["cycle_ratio_reference"],
                                          tolerance_reason=DECAY_REASON, **extra)),

@@ -296,12 +296,13 @@ def dissipation_case() -> list[Measurement]:
         if rho == DISSIPATION_RHO[-1]:
             details["figures"] = dissipation_figures(cmd)
         out.append(Measurement(value=float(np.max(np.abs(apart)) / mixed.balanced[0]), reference=0.0,
-                               tolerance=MIXED_TOL, sense="at_most", relative=False, variant=v,
+                               tolerance=MIXED_TOL, sense="at_most", relative=False, variant=v, units="",
                                metric="modes 1 and 4 together: max |B_1+4 - B_1 - B_4| / B_1+4(0) (each mode loses "
                                       "what it loses alone)",
                                details=details))
         out.append(Measurement(value=low["loss_per_period"] / high["loss_per_period"], reference=None, sense="info",
-                               variant=v, metric="energy lost per period: mode 1 over mode 4 (the amplification's)",
+                               variant=v, units="",
+                               metric="energy lost per period: mode 1 over mode 4 (the amplification's)",
                                details={"low": low, "high": high, "command": cmd}))
     return out
 

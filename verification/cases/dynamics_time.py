@@ -296,7 +296,7 @@ def drag_decay_case() -> list[Measurement]:
     scheme = m["scheme_sigma"] / abs(m["sigma_reference"])
     velocity = run.amplitude * abs(run.eigenvalue)
     out = [Measurement(value=m["damping_ratio"], reference=m["damping_ratio_reference"], variant=variant,
-                       metric="damping ratio from the decay per cycle, mode 1",
+                       metric="damping ratio from the decay per cycle, mode 1", units="",
                        details=_details(name, m, figures=[fig], cycle_ratio=m["cycle_ratio"],
                                         cycle_ratio_reference=m["cycle_ratio_reference"],
                                         velocity_amplitude_m_s=velocity, current_m_s=CURRENT,

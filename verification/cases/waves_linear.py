@@ -185,7 +185,7 @@ def _measurements() -> list[Measurement]:
     worst_coarse, where_coarse, _ = _along(coarse, lin)
     first = np.abs(run["first"][keep])
     out.append(Measurement(worst, 0.0, metric="max over the output points with |x1| >= 0.1 max |x1| of "
-                                              "| |x1_sim| / |x1_lin| - 1 |", relative=False, details={
+                                              "| |x1_sim| / |x1_lin| - 1 |", units="", relative=False, details={
         **common, "at_s_m": where, "points": int(keep.sum()),
         "second_harmonic_ratio": float(np.max(np.abs(run["second"][keep]) / first)),
         "mean_ratio": float(np.max(np.abs(run["mean"][keep]) / first)),
