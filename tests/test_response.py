@@ -183,4 +183,5 @@ def test_the_case_records():
     along = [r for r in records if r.metric.startswith("max over")]
     assert len(along) == 1 and along[0].value < 1e-2
     assert along[0].details["worst_at_coarse_tol"] > along[0].value   # the error is the integrator's
-    assert all(r.units in ("m", "N") for r in records)
+    # amplitudes in m, tensions in N; the along-the-riser metric is a relative difference
+    assert along[0].units == "" and all(r.units in ("m", "N") for r in records if r is not along[0])
