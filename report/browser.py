@@ -31,7 +31,8 @@ from typing import Any
 #: Where Debian installs the browser; :func:`find_chromium` also looks on PATH.
 CHROMIUM_PATHS = ("/usr/bin/chromium", "/usr/bin/chromium-browser")
 
-#: Flags of every headless run (the issue's list).
+#: Flags of every headless run: no sandbox or GPU (a container as root), and nothing that reaches the
+#: network on its own (background updates, sync, QUIC), so the page's offline check means what it says.
 FLAGS = ("--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
          "--disable-background-networking", "--disable-component-update", "--disable-sync",
          "--disable-dev-shm-usage", "--no-default-browser-check", "--mute-audio")
