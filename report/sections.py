@@ -447,7 +447,21 @@ def prepare_mms(records: Sequence) -> dict:
              "figures": draw_figures(r) + _fallback_order_figure(r)}
             for r in orders]
     others = [r for r in records if r.metric != "observed_order"]
-    return {"orders": rows, "others": group_by_case(others), "counts": counts(records), "n": len(records)}
+    return {"orders": rows, "basis": order_basis(orders), "others": group_by_case(others), "counts": counts(records),
+            "n": len(records)}
+
+
+def order_basis(records: Sequence) -> list[dict]:
+    """What the observed orders are compared with and why the tolerance is that number, once per
+    distinct (reference, reason), with the cases it applies to (first-seen order)."""
+    out: dict[tuple[str, str], list[str]] = {}
+    for r in records:
+        key = (str(r.details.get("case_reference") or ""), str(r.details.get("tolerance_reason") or ""))
+        if any(key):
+            cases = out.setdefault(key, [])
+            if r.case not in cases:
+                cases.append(r.case)
+    return [{"reference": ref, "why": why, "cases": cases} for (ref, why), cases in out.items()]
 
 
 def stability_map(records: Sequence) -> dict:

@@ -472,3 +472,16 @@ def test_the_warnings_of_the_runs_a_case_keeps_are_on_the_dashboard():
             **{"tol": {"warnings": [band], "steps": 10}, "tol/10": {"warnings": [band]}})
     assert S.record_warnings(r.details) == [band]
     assert S.validity_warnings([r]) == [{"case": "hard.time.riser_3000m", "anchor": S.anchor(r), "warnings": [band]}]
+
+
+def test_the_observed_orders_say_their_reference_and_tolerance_once_per_kind():
+    static = [rec(f"mms.static2d.{bc}", "mms", 4.0, 4.0, True, variant=f"static2d/{bc}/order 4",
+                  metric="observed_order", tolerance=0.1, case_reference="the scheme's order 2K - 2",
+                  tolerance_reason="within 0.1 over >= 4 refinements") for bc in ("clamped-loaded", "pinned-pinned")]
+    timed = rec("mms.dynamic2d-time.clamped-loaded", "mms", 2.0, 2.0, True, metric="observed_order", tolerance=0.1,
+                case_reference="the generalised-alpha method's order 2", tolerance_reason="within 0.1 over 4 dt")
+    basis = S.prepare_mms([*static, timed])["basis"]
+    assert [(b["cases"], b["reference"]) for b in basis] == [
+        (["mms.static2d.clamped-loaded", "mms.static2d.pinned-pinned"], "the scheme's order 2K - 2"),
+        (["mms.dynamic2d-time.clamped-loaded"], "the generalised-alpha method's order 2")]
+    assert "<strong>Tolerance:</strong> within 0.1 over 4 dt." in _render("mms", [*static, timed])
