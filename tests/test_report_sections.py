@@ -463,6 +463,9 @@ def test_a_scenes_validity_warnings_are_shown_with_its_model_variant_and_on_the_
     (row,) = S.prepare_variants([r])["rows"]
     assert row["warnings"] == [warning]
     assert f'<li class="warning-text">{warning}</li>' in _render("variants", [r])
+    judged = rec("invariance.variants.x", "invariance", 1e-9, 0.0, True, variant="scene", tolerance=1e-5, scene="x",
+                 tolerance_reason="10 x the scene's collocation tolerance 1e-06")
+    assert "tolerance 1e-05: 10 x the scene&#39;s collocation tolerance 1e-06)" in _render("variants", [judged])
     assert [w["case"] for w in S.validity_warnings([r])] == ["invariance.variants.chinese_lantern"]
 
 
