@@ -62,6 +62,13 @@ def test_run_writes_judged_records_and_files(synthetic, tmp_path, jobs):
         assert r.area and r.details["command"].startswith("riser verify -k")
 
 
+def test_a_quick_run_names_every_registered_case_for_the_report_to_say_which_have_no_record(synthetic, tmp_path):
+    res = runner.run(jobs=1, out_dir=tmp_path, quick=True)
+    meta = json.loads((tmp_path / runner.LATEST_META).read_text())
+    assert meta["registered_cases"] == sorted(c.name for c in synthetic)
+    assert "syn.heavy" not in {r.case for r in res.records}  # the slow case: registered, not run
+
+
 def test_a_case_that_raises_is_a_fail_record_and_the_run_goes_on(synthetic, tmp_path):
     res = runner.run(jobs=2, out_dir=tmp_path)
     (rec,) = [o for o in res.outcomes if o.name == "syn.raises"][0].records

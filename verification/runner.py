@@ -442,6 +442,8 @@ def run(pattern: str | None = None, area: str | None = None, quick: bool = False
     registered = {c.name for c in registry.cases()}
     latest = write_records(out_dir / LATEST, _merge_latest(out_dir, records, registered))
     meta_file = out_dir / LATEST_META
+    # every registered case, so that a report of these records can say which have none (a quick run's)
+    meta["registered_cases"] = sorted(registered)
     meta_file.write_text(to_json({**meta, "run_file": run_file.name}, indent=1, sort_keys=True) + "\n",
                          encoding="utf-8")
     return RunResult(records, ordered, run_file, latest, meta_file, meta, status, message)
