@@ -391,9 +391,13 @@ def prepare_dashboard(records: Sequence, meta: Mapping, current_code_hash: str |
     targets = [record_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
     stale = sorted({r.case for r in records if current_code_hash and r.code_hash and r.code_hash != current_code_hash})
     made = sorted(str(r.details["recorded_at"]) for r in records if r.details.get("recorded_at"))
+    # registered cases with no record here (the slow ones after `riser verify --quick`)
+    recorded = {r.case for r in records}
+    missing = [c for c in meta.get("registered_cases") or [] if c not in recorded]
     return {"failures": failures, "validity_warnings": validity_warnings(records), "areas": areas, "totals": counts(records), "n_records": len(records),
             "n_cases": len({r.case for r in records}), "targets": targets, "stale_cases": stale,
             "meta": dict(meta), "source": source, "made_from": made[0] if made else None,
+            "missing_cases": missing, "n_registered": len(meta.get("registered_cases") or []),
             "made_to": made[-1] if made else None}
 
 

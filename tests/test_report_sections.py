@@ -488,3 +488,17 @@ def test_the_observed_orders_say_their_reference_and_tolerance_once_per_kind():
         (["mms.static2d.clamped-loaded", "mms.static2d.pinned-pinned"], "the scheme's order 2K - 2"),
         (["mms.dynamic2d-time.clamped-loaded"], "the generalised-alpha method's order 2")]
     assert "<strong>Tolerance:</strong> within 0.1 over 4 dt." in _render("mms", [*static, timed])
+
+
+def test_the_dashboard_names_the_registered_cases_without_a_record():
+    recs = [rec("limits.x", "limits", 0.0, 0.0, True)]
+    meta = {"command": "riser verify --quick", "started": "2026-12-13T10:00:00Z", "finished": "2026-12-13T10:01:00Z",
+            "wall_time_s": 60.0, "jobs": 2, "reused": 0, "cases": 1, "git_commit": "abc1234", "code_hash": "c" * 64,
+            "derivation_hash": "d" * 64, "versions": {"python": "3.11"},
+            "machine": {"platform": "Linux-test", "machine": "x86_64", "cpus": 2},
+            "registered_cases": ["limits.x", "speed.statics.work_precision"]}
+    dash = S.prepare_dashboard(recs, meta)
+    assert dash["missing_cases"] == ["speed.statics.work_precision"] and dash["n_registered"] == 2
+    html = str(B.render_section(B.environment(), B.SECTIONS["dashboard"], B.RecordSet(recs, meta, None))["html"])
+    assert "1 of the 2 registered cases have no record here" in html and "speed.statics.work_precision" in html
+    assert "Every judged record passed (of the cases that were run)." in html
