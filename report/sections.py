@@ -383,8 +383,9 @@ def prepare_dashboard(records: Sequence, meta: Mapping, current_code_hash: str |
         rs = by_area.get(area, [])
         c = counts(rs)
         section = SECTION_OF_AREA.get(area, "other")
-        # the area's section, then any other that shows some of its records (a speed target of a dynamics case)
-        shown = [section, *sorted({section_of(r) for r in rs} - {section, "variants"})]
+        # the area's section, then any other that shows some of its records (a speed target of a dynamics
+        # case, the model variants of the invariance area)
+        shown = [section, *sorted({section_of(r) for r in rs} - {section})]
         areas.append({"area": area, **c, "cases": len({r.case for r in rs}), "section": section, "sections": shown,
                       "time": fmt(sum({r.case: r.wall_time for r in rs}.values()), 3)})
     failures = [record_row(r) for r in records if r.passed is False]

@@ -402,6 +402,8 @@ def test_a_speed_target_of_another_area_is_in_the_speed_section_and_said_not_met
     assert [S.section_of(r) for r in recs] == ["speed", "dynamics", "speed"]
     (dyn,) = [a for a in S.prepare_dashboard(recs, {})["areas"] if a["area"] == "dynamics"]
     assert dyn["sections"] == ["dynamics", "speed"]  # the dashboard links both
+    (inv,) = [a for a in S.prepare_dashboard(records(), {})["areas"] if a["area"] == "invariance"]
+    assert inv["sections"] == ["limits", "variants"]
     speed = _render("speed", [r for r in recs if S.section_of(r) == "speed"])
     assert "1 of 2 targets met; not met:" in speed
     assert "speedup_vs_moordyn_at_100_segments</a> (0.0268 against &gt;= ref with ref = 10: 37.3x slower than the peer)" \
