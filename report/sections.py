@@ -39,10 +39,24 @@ VARIANTS_PREFIX = "invariance.variants."
 PEER_SOLVERS = ("scipy.integrate.solve_bvp", "solve_bvp")
 
 
+#: Metrics of timing records, which the speed section shows whatever the case's area: a case
+#: that measures accuracy and speed in one computation (dynamics.moordyn.fairlead_tension)
+#: records both, and its speed target, met or not, belongs with the other targets.
+SPEED_METRIC = "work_precision"
+SPEED_METRIC_PREFIXES = ("speedup_", "time_ratio")
+
+
+def is_speed_record(record) -> bool:
+    """Whether a record is a work-precision curve or a speed target (by its metric)."""
+    return record.metric == SPEED_METRIC or record.metric.startswith(SPEED_METRIC_PREFIXES)
+
+
 def section_of(record) -> str:
     """The section a record belongs to."""
     if record.case.startswith(VARIANTS_PREFIX):
         return "variants"
+    if is_speed_record(record):
+        return "speed"
     return SECTION_OF_AREA.get(record.area, "other")
 
 
@@ -162,18 +176,35 @@ def record_variant_words(record) -> str:
     return named_variant(name, own)
 
 
+def difference(record) -> str:
+    """The judged difference as text, as the claim reads it: ``v - ref = ...`` (or
+    ``(v - ref)/|ref| = ...`` for a relative comparison); "" for a data record, a
+    missing reference, or a value that is not a finite number.  Beside a value and a
+    reference that agree to the digits shown, it says how far apart they are."""
+    v, ref = record.value, record.reference
+    if record.passed is None or ref is None or not all(isinstance(x, (int, float)) for x in (v, ref)) \
+            or not (math.isfinite(v) and math.isfinite(ref)):
+        return ""
+    if record.details.get("comparison") == "relative" and ref != 0.0:
+        return f"(v - ref)/|ref| = {fmt((v - ref) / abs(ref), 2)}"
+    return f"v - ref = {fmt(v - ref, 2)}"
+
+
 def record_row(record) -> dict:
     """The row of one record in a table."""
     d = record.details
     return {"case": record.case, "variant": record.variant, "variant_words": record_variant_words(record),
             "metric": record.metric,
             "value": fmt(record.value), "reference": fmt(record.reference), "tolerance": fmt(record.tolerance, 3),
+            "difference": difference(record),
             "claim": claim(record), "units": record.units, "mark": mark(record.passed),
             "wall_time": fmt(record.wall_time, 3), "command": str(d.get("command", "")),
             # An exception's message (the runner's FAIL records); "error" is also a number or
             # a list in other conventions (hard cases, convergence studies), not shown here.
             "error": d["error"] if isinstance(d.get("error"), str) else "", "anchor": anchor(record),
-            "area": record.area, "recorded_at": str(d.get("recorded_at", ""))}
+            "area": record.area, "recorded_at": str(d.get("recorded_at", "")),
+            # why the tolerance is that number, for a judged record (a data record claims nothing)
+            "why": str(d.get("tolerance_reason") or "") if record.passed is not None else ""}
 
 
 def _with_command(spec, record):
@@ -246,7 +277,14 @@ def group_by_case(records: Sequence) -> list[dict]:
     for name, rs in groups.items():
         figs = distinct_figures(rs)
         figs.extend(parameter_curves(rs))
-        out.append({"case": name, "rows": words_once([record_row(r) for r in rs]), "figures": figs,
+        rows = words_once([record_row(r) for r in rs])
+        # A reason every judged record shares is said once for the case, not on each row.
+        reasons = {row["why"] for row in rows if row["mark"] != "data"}
+        why = reasons.pop() if len(reasons) == 1 else ""
+        if why:
+            rows = [{**row, "why": ""} for row in rows]
+        out.append({"case": name, "rows": rows, "figures": figs, "why": why,
+                    "reference": str(rs[0].details.get("case_reference") or ""),
                     "counts": counts(rs),
                     "command": str(rs[0].details.get("command", "")), "area": rs[0].area,
                     "anchor": re.sub(r"[^A-Za-z0-9_.-]+", "_", f"case-{name}")})
@@ -302,6 +340,18 @@ def parameter_curves(records: Sequence, min_points: int = 3) -> list[F.Drawn]:
 # --------------------------------------------------------------------------- #
 # dashboard                                                                   #
 # --------------------------------------------------------------------------- #
+def record_warnings(details: Mapping) -> list[str]:
+    """The warnings a record's details carry: its ``warnings``, then those of each run it
+    keeps under a key of its own (``details["tol/10"]["warnings"]``: a case that compares two
+    runs keeps each run's summary), each text once."""
+    out: list[str] = []
+    runs = [details, *(v for v in details.values() if isinstance(v, Mapping))]
+    for run in runs:
+        texts = run.get("warnings") or []
+        out.extend(t for t in (texts if isinstance(texts, list) else [texts]) if isinstance(t, str) and t not in out)
+    return out
+
+
 def validity_warnings(records: Iterable) -> list[dict]:
     """The model-validity warnings the records' solutions printed (``details["warnings"]``), once per case.
 
@@ -313,7 +363,7 @@ def validity_warnings(records: Iterable) -> list[dict]:
     """
     by_case: dict[str, dict] = {}
     for r in records:
-        texts = r.details.get("warnings") or []
+        texts = record_warnings(r.details)
         if not texts:
             continue
         entry = by_case.setdefault(r.case, {"case": r.case, "anchor": anchor(r), "warnings": []})
@@ -333,15 +383,22 @@ def prepare_dashboard(records: Sequence, meta: Mapping, current_code_hash: str |
         rs = by_area.get(area, [])
         c = counts(rs)
         section = SECTION_OF_AREA.get(area, "other")
-        areas.append({"area": area, **c, "cases": len({r.case for r in rs}), "section": section,
+        # the area's section, then any other that shows some of its records (a speed target of a dynamics
+        # case, the model variants of the invariance area)
+        shown = [section, *sorted({section_of(r) for r in rs} - {section})]
+        areas.append({"area": area, **c, "cases": len({r.case for r in rs}), "section": section, "sections": shown,
                       "time": fmt(sum({r.case: r.wall_time for r in rs}.values()), 3)})
     failures = [record_row(r) for r in records if r.passed is False]
     targets = [record_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
     stale = sorted({r.case for r in records if current_code_hash and r.code_hash and r.code_hash != current_code_hash})
     made = sorted(str(r.details["recorded_at"]) for r in records if r.details.get("recorded_at"))
+    # registered cases with no record here (the slow ones after `riser verify --quick`)
+    recorded = {r.case for r in records}
+    missing = [c for c in meta.get("registered_cases") or [] if c not in recorded]
     return {"failures": failures, "validity_warnings": validity_warnings(records), "areas": areas, "totals": counts(records), "n_records": len(records),
             "n_cases": len({r.case for r in records}), "targets": targets, "stale_cases": stale,
             "meta": dict(meta), "source": source, "made_from": made[0] if made else None,
+            "missing_cases": missing, "n_registered": len(meta.get("registered_cases") or []),
             "made_to": made[-1] if made else None}
 
 
@@ -395,7 +452,21 @@ def prepare_mms(records: Sequence) -> dict:
              "figures": draw_figures(r) + _fallback_order_figure(r)}
             for r in orders]
     others = [r for r in records if r.metric != "observed_order"]
-    return {"orders": rows, "others": group_by_case(others), "counts": counts(records), "n": len(records)}
+    return {"orders": rows, "basis": order_basis(orders), "others": group_by_case(others), "counts": counts(records),
+            "n": len(records)}
+
+
+def order_basis(records: Sequence) -> list[dict]:
+    """What the observed orders are compared with and why the tolerance is that number, once per
+    distinct (reference, reason), with the cases it applies to (first-seen order)."""
+    out: dict[tuple[str, str], list[str]] = {}
+    for r in records:
+        key = (str(r.details.get("case_reference") or ""), str(r.details.get("tolerance_reason") or ""))
+        if any(key):
+            cases = out.setdefault(key, [])
+            if r.case not in cases:
+                cases.append(r.case)
+    return [{"reference": ref, "why": why, "cases": cases} for (ref, why), cases in out.items()]
 
 
 def stability_map(records: Sequence) -> dict:
@@ -472,31 +543,68 @@ def work_precision(records: Sequence) -> list[dict]:
     return out
 
 
+def target_about(details: Mapping) -> str:
+    """What a speed target is measured on, from its details: the problem, the peer it is
+    timed against, the tolerance and order of a setting (two records of one case differ there)."""
+    parts = [str(details["problem"])] if details.get("problem") else []
+    if details.get("versus"):
+        parts.append(f"against {details['versus']}")
+    if isinstance(details.get("tol"), (int, float)):
+        parts.append(f"tol {details['tol']:g}")
+    if isinstance(details.get("order"), int):
+        parts.append(f"order {details['order']}")
+    return "; ".join(parts)
+
+
+def target_row(record) -> dict:
+    """The row of a judged one-sided speed record: :func:`record_row` with what it is measured
+    on (``about``) and how (``how``: the record's ``how``, else its tolerance's reason)."""
+    d = record.details
+    v = record.value
+    # a speed-up below 1 is a slow-down: said the way round a reader weighs it
+    slower = (f"{fmt(1.0 / v, 3)}x slower than the peer"
+              if record.metric.startswith("speedup_") and isinstance(v, float) and 0.0 < v < 1.0 else "")
+    return {**record_row(record), "about": target_about(d), "slower": slower,
+            "how": str(d.get("how") or d.get("tolerance_reason") or "")}
+
+
 def prepare_speed(records: Sequence) -> dict:
+    """Work-precision diagrams per problem, and the targets: every judged one-sided record,
+    those not met listed by name above the table (a target not met is a FAIL record)."""
     wp = work_precision(records)
-    targets = [record_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
+    targets = [target_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
     rest = [r for r in records if r.metric != "work_precision" and r.details.get("sense") not in ("at_least", "at_most")]
-    return {"work_precision": wp, "targets": targets, "groups": group_by_case(rest), "counts": counts(records),
-            "n": len(records)}
+    return {"work_precision": wp, "targets": targets, "targets_met": sum(t["mark"] == "ok" for t in targets),
+            "targets_not_met": [t for t in targets if t["mark"] == "FAIL"],
+            "groups": group_by_case(rest), "counts": counts(records), "n": len(records)}
 
 
 def prepare_hard(records: Sequence) -> dict:
-    """The hard-case matrix: group, case, converged, status, error, time, reason."""
+    """The hard-case matrix of the static solves (records with a ``group``, or of metric
+    ``converged``): group, case, converged, status, error, time, reason; every other hard
+    record (the time-domain runs, judged by their own metrics) grouped by case as elsewhere,
+    not counted as a solve that did not converge."""
+    matrix = [r for r in records if r.details.get("group") is not None or r.metric == "converged"]
+    others = [r for r in records if not (r.details.get("group") is not None or r.metric == "converged")]
     rows = []
-    for r in records:
+    for r in matrix:
         d = r.details
         conv = d.get("converged", None if r.metric != "converged" else bool(r.value))
         rows.append({**record_row(r), "group": str(d.get("group", "")), "converged": conv,
                      "status": fmt(d.get("status")), "err": fmt(d.get("error") if not isinstance(d.get("error"), str)
                                                                 else None, 3),
-                     "time_s": fmt(d.get("time_s", r.wall_time), 3), "reason": str(d.get("reason", d.get("error", "")))})
+                     "time_s": fmt(d.get("time_s", r.wall_time), 3), "reason": str(d.get("reason", d.get("error", ""))),
+                     # what the error is measured against (the catenary, the straight rod, the estimate)
+                     "err_metric": str(d.get("error_metric") or ""),
+                     "reference": str(d.get("case_reference") or "")})
     rows.sort(key=lambda row: (row["group"], row["case"]))
     groups: dict[str, dict] = {}
     for row in rows:
         g = groups.setdefault(row["group"], {"group": row["group"], "converged": 0, "total": 0})
         g["total"] += 1
         g["converged"] += bool(row["converged"])
-    return {"rows": rows, "groups": list(groups.values()), "counts": counts(records), "n": len(records)}
+    return {"rows": rows, "groups": list(groups.values()), "others": group_by_case(others),
+            "counts": counts(records), "n": len(records)}
 
 
 def _as_list(v) -> list[str]:
@@ -519,5 +627,6 @@ def prepare_variants(records: Sequence) -> dict:
                      "reasons": _as_list(d.get("reasons")), "states": _as_list(d.get("states")),
                      "terms_off": _as_list(d.get("terms_off")), "solve_time": fmt(d.get("solve_time_s"), 3),
                      "full_variant": str(d.get("full_variant", "")), "full_time": fmt(d.get("full_time_s"), 3),
-                     "speedup": fmt(d.get("speedup"), 3), "figures": draw_figures(r)})
+                     "speedup": fmt(d.get("speedup"), 3), "warnings": _as_list(d.get("warnings")),
+                     "figures": draw_figures(r)})
     return {"rows": rows, "counts": counts(records), "n": len(records)}

@@ -113,6 +113,53 @@ def test_measurement_overrides_whether_the_tolerance_is_relative():
     assert not absolute.passed and absolute.details["comparison"] == "absolute"
 
 
+def test_records_carry_the_cases_reference_and_the_reason_of_their_tolerance():
+    case = dataclasses.replace(make_case(0.0, 0.0, 1e-12), reference="the closed form of X (source Y)",
+                               tolerance_reason="ten round-offs of the closed form", compute=lambda: [
+        Measurement(value=0.0, reference=0.0),
+        Measurement(value=0.5, reference=0.0, tolerance=1.0),  # its own tolerance: not the case's reason
+        Measurement(value=0.5, reference=0.0, tolerance=1.0, details={"tolerance_reason": "its own"})])
+    same, bare, own = case.run()
+    assert [r.details.get("case_reference") for r in (same, bare, own)] == ["the closed form of X (source Y)"] * 3
+    assert same.details["tolerance_reason"] == "ten round-offs of the closed form"
+    assert "tolerance_reason" not in bare.details and own.details["tolerance_reason"] == "its own"
+
+
+def test_a_model_variant_record_carries_the_warnings_riser_solve_prints_for_its_scene():
+    # the Chinese lantern bends its outer fibre to 3.6 % (riser solve warns of it), the model's limit is 1 %
+    (case,) = registry.cases("invariance.variants.chinese_lantern")
+    (r,) = case.run()
+    assert any("bending strain" in w for w in r.details["warnings"]), r.details["warnings"]
+
+
+def test_the_catenary_differences_say_what_they_are_over_and_the_angle_is_in_radians():
+    (case,) = registry.cases("benchmark.catenary.closed_form_vs_ode")
+    units = {r.metric: r.units for r in case.run()}
+    assert units == {"max_diff[x, y]/L": "", "max_diff[T]/max T": "", "max_diff[phi]": "rad"}
+
+
+def test_the_rao_figure_draws_a_readable_span_of_the_compared_history():
+    from verification.cases import waves_rao
+    (case,) = registry.cases("waves.rao.rigid_body.heave.regular")
+    (r,) = case.run()
+    (figure,) = r.details["figures"]
+    assert all(max(s["x"]) <= waves_rao.FIGURE_SPAN < waves_rao.TIMES[-1] for s in figure["series"])
+    assert f"the first {waves_rao.FIGURE_SPAN:g} s of 300 s compared" in figure["title"]
+
+
+def test_a_share_of_the_spectrum_is_dimensionless_beside_the_wave_heights():
+    (case,) = registry.cases("waves.irregular.hs")
+    units = {r.metric: r.units for r in case.run()}
+    assert units == {"Hs_synthesised_m": "m", "Hs_components_m": "m", "band_share_of_m0": ""}
+
+
+def test_a_damping_ratio_is_dimensionless_beside_the_decay_rates():
+    (case,) = registry.cases("dynamics.time.structural_damping")
+    units = {r.metric: r.units for r in case.run()}
+    assert units["damping ratio from the decay per cycle, mode 1"] == ""
+    assert {u for m, u in units.items() if m.startswith("Re lambda")} == {"1/s"}, units
+
+
 def test_records_round_trip_through_json_lines(tmp_path):
     (heavy,) = registry.cases("heavy_column")
     records = heavy.run() + make_case(2e-12, 0.0, 1e-12).run() + [

@@ -3,6 +3,7 @@ from __future__ import annotations
 
 import base64
 import json
+import math
 import re
 
 import pytest
@@ -118,7 +119,7 @@ def test_mms_levels_of_a_study_in_time_count_its_steps():
 
 def test_limits_curve_from_a_cases_records(page):
     limits = _section(page, "limits")
-    assert "deflection against P/P_cr" in limits  # assembled from three records
+    assert "deflection/L against P/P_cr" in limits  # assembled from three records
     assert "catenary shape" in limits
 
 
@@ -233,7 +234,8 @@ def test_hard_case_matrix(page):
 
 def test_model_variants_section(page):
     var = _section(page, "variants")
-    for text in ("steel_catenary_riser", "seabed contact", "Omega_eta", "torsion", "0.27", "variant_3d", "1.8e-16"):
+    for text in ("steel_catenary_riser", "seabed contact", "Omega_eta", "torsion", "0.27", "variant_3d", "1.8e-16",
+                 "full over chosen 2.5; one solve each"):
         assert text in var
     assert var.count("<img") == 1
 
@@ -380,3 +382,125 @@ def test_the_dashboard_lists_each_cases_validity_warnings_once(page):
     assert "Outside the model&#39;s validity" in dash or "Outside the model's validity" in dash
     assert dash.count("the strain T/EA reaches 0.4") == 1
     assert f'href="#{entry["anchor"]}"' in dash
+
+
+def _render(name: str, recs) -> str:
+    """One section of the page, rendered from ``recs`` alone."""
+    return str(B.render_section(B.environment(), B.SECTIONS[name], B.RecordSet(list(recs), {}, None))["html"])
+
+
+def test_a_speed_target_of_another_area_is_in_the_speed_section_and_said_not_met():
+    # dynamics.moordyn.fairlead_tension records its speed target and curves beside its accuracy
+    recs = [rec("dynamics.moordyn.fairlead_tension", "dynamics", 0.0268, 10.0, False, variant="dynamic cable",
+                metric="speedup_vs_moordyn_at_100_segments", sense="at_least", problem="catenary line in surge",
+                versus="MoorDyn, 100 segments", how="time read off each curve at MoorDyn's error, same run"),
+            rec("dynamics.moordyn.fairlead_tension", "dynamics", 3e-4, 0.0, True, variant="MoorDyn N=200",
+                metric="periodic fairlead-tension difference / amplitude", sense="at_most", tolerance=2e-3),
+            rec("speed.statics.static3d_vs_static2d", "speed", 1.9, 3.0, True, variant="static3d",
+                metric="time_ratio_static3d_over_static2d", sense="at_most", problem="planar riser", tol=1e-8,
+                order=8)]
+    assert [S.section_of(r) for r in recs] == ["speed", "dynamics", "speed"]
+    (dyn,) = [a for a in S.prepare_dashboard(recs, {})["areas"] if a["area"] == "dynamics"]
+    assert dyn["sections"] == ["dynamics", "speed"]  # the dashboard links both
+    (inv,) = [a for a in S.prepare_dashboard(records(), {})["areas"] if a["area"] == "invariance"]
+    assert inv["sections"] == ["limits", "variants"]
+    speed = _render("speed", [r for r in recs if S.section_of(r) == "speed"])
+    assert "1 of 2 targets met; not met:" in speed
+    assert "speedup_vs_moordyn_at_100_segments</a> (0.0268 against &gt;= ref with ref = 10: 37.3x slower than the peer)" \
+        in speed
+    assert "catenary line in surge; against MoorDyn, 100 segments" in speed  # what each target is measured on
+    assert "planar riser; tol 1e-08; order 8" in speed
+    assert "time read off each curve at MoorDyn&#39;s error, same run" in speed
+
+
+def test_hard_runs_judged_by_their_own_metrics_are_not_counted_as_unconverged_solves():
+    static = rec("hard.boundary_layer.1e-6", "hard", 1.0, 1.0, True, metric="converged", group="boundary layer",
+                 converged=True, status=0, error=3e-9, time_s=1.2, reason="converged", error_metric="error vs catenary",
+                 case_reference="elastic catenary away from the end layers")
+    run = rec("hard.time.large_surge", "hard", 8.7e-6, 0.0, True, metric="|max_T(tol) - max_T(tol/10)| / max |T|",
+              sense="at_most", tolerance=2.15e-3)
+    data = S.prepare_hard([static, run])
+    assert [r["case"] for r in data["rows"]] == ["hard.boundary_layer.1e-6"]
+    assert {g["group"]: (g["converged"], g["total"]) for g in data["groups"]} == {"boundary layer": (1, 1)}
+    assert [g["case"] for g in data["others"]] == ["hard.time.large_surge"]
+    hard = _render("hard", [static, run])
+    assert "(no group)" not in hard and "|max_T(tol) - max_T(tol/10)| / max |T|" in hard
+    # the matrix says what its error is measured against, and each case's reference
+    assert "3e-09<div class=\"how\">error vs catenary</div>" in hard
+    assert "reference: elastic catenary away from the end layers" in hard
+
+
+def test_a_case_group_says_its_reference_and_why_its_tolerance_is_that_number():
+    reason = "ten round-offs of the closed form"
+    recs = [rec("limits.x", "limits", 1.0, 1.0, True, variant=f"P={p}", metric="q", tolerance=1e-9,
+                case_reference="the closed form of X (source Y)", tolerance_reason=reason) for p in (1, 2)]
+    odd = rec("limits.y", "limits", 1.0, 1.0, True, metric="q", case_reference="Z",
+              tolerance_reason="the case's reason")
+    own = rec("limits.y", "limits", 2.0, 2.0, True, metric="r", tolerance_reason="a reason of its own")
+    (x, y) = S.group_by_case([*recs, odd, own])
+    assert (x["reference"], x["why"]) == ("the closed form of X (source Y)", reason)
+    assert [row["why"] for row in x["rows"]] == ["", ""]  # said once, for the case
+    assert y["why"] == "" and [row["why"] for row in y["rows"]] == ["the case's reason", "a reason of its own"]
+    limits = _render("limits", [*recs, odd, own])
+    assert "<strong>Reference:</strong> the closed form of X (source Y)" in limits
+    assert f"<strong>Tolerance:</strong> {reason}" in limits and "tolerance: a reason of its own" in limits
+
+
+def test_a_judged_row_says_how_far_its_value_is_from_its_reference():
+    # 4.4449 against 4.4449 at six digits: the difference says by how much they differ
+    close = rec("dynamics.x", "dynamics", 4.444896313241657, 4.444896313458795, True, tolerance=0.005)
+    close.details["comparison"] = "relative"
+    assert S.record_row(close)["difference"] == "(v - ref)/|ref| = -4.9e-11"
+    absolute = rec("limits.x", "limits", 1.5e-12, 0.0, True, tolerance=1e-8)
+    assert S.record_row(absolute)["difference"] == "v - ref = 1.5e-12"
+    for quiet in (rec("d", "dynamics", 1.0, None, None, sense="info"), rec("d", "dynamics", math.nan, 1.0, False)):
+        assert S.record_row(quiet)["difference"] == ""
+    assert "(v - ref)/|ref| = -4.9e-11" in _render("dynamics", [close])
+
+
+def test_a_scenes_validity_warnings_are_shown_with_its_model_variant_and_on_the_dashboard():
+    warning = "the bending strain kappa D_o/2 of the outer fibre reaches 0.0363 at s = 253.565 m"
+    r = rec("invariance.variants.chinese_lantern", "invariance", 0.0, None, None, variant="scene", sense="info",
+            metric="chosen_is_full_3d", scene="chinese_lantern", warnings=[warning])
+    (row,) = S.prepare_variants([r])["rows"]
+    assert row["warnings"] == [warning]
+    assert f'<li class="warning-text">{warning}</li>' in _render("variants", [r])
+    judged = rec("invariance.variants.x", "invariance", 1e-9, 0.0, True, variant="scene", tolerance=1e-5, scene="x",
+                 tolerance_reason="10 x the scene's collocation tolerance 1e-06")
+    assert "tolerance 1e-05: 10 x the scene&#39;s collocation tolerance 1e-06)" in _render("variants", [judged])
+    assert [w["case"] for w in S.validity_warnings([r])] == ["invariance.variants.chinese_lantern"]
+
+
+def test_the_warnings_of_the_runs_a_case_keeps_are_on_the_dashboard():
+    band = "the touchdown travelled over s = 781.3 .. 879.7 m, beyond the mesh's touchdown band"
+    r = rec("hard.time.riser_3000m", "hard", 1.0, 1.0, True, metric="completed",
+            **{"tol": {"warnings": [band], "steps": 10}, "tol/10": {"warnings": [band]}})
+    assert S.record_warnings(r.details) == [band]
+    assert S.validity_warnings([r]) == [{"case": "hard.time.riser_3000m", "anchor": S.anchor(r), "warnings": [band]}]
+
+
+def test_the_observed_orders_say_their_reference_and_tolerance_once_per_kind():
+    static = [rec(f"mms.static2d.{bc}", "mms", 4.0, 4.0, True, variant=f"static2d/{bc}/order 4",
+                  metric="observed_order", tolerance=0.1, case_reference="the scheme's order 2K - 2",
+                  tolerance_reason="within 0.1 over >= 4 refinements") for bc in ("clamped-loaded", "pinned-pinned")]
+    timed = rec("mms.dynamic2d-time.clamped-loaded", "mms", 2.0, 2.0, True, metric="observed_order", tolerance=0.1,
+                case_reference="the generalised-alpha method's order 2", tolerance_reason="within 0.1 over 4 dt")
+    basis = S.prepare_mms([*static, timed])["basis"]
+    assert [(b["cases"], b["reference"]) for b in basis] == [
+        (["mms.static2d.clamped-loaded", "mms.static2d.pinned-pinned"], "the scheme's order 2K - 2"),
+        (["mms.dynamic2d-time.clamped-loaded"], "the generalised-alpha method's order 2")]
+    assert "<strong>Tolerance:</strong> within 0.1 over 4 dt." in _render("mms", [*static, timed])
+
+
+def test_the_dashboard_names_the_registered_cases_without_a_record():
+    recs = [rec("limits.x", "limits", 0.0, 0.0, True)]
+    meta = {"command": "riser verify --quick", "started": "2026-12-13T10:00:00Z", "finished": "2026-12-13T10:01:00Z",
+            "wall_time_s": 60.0, "jobs": 2, "reused": 0, "cases": 1, "git_commit": "abc1234", "code_hash": "c" * 64,
+            "derivation_hash": "d" * 64, "versions": {"python": "3.11"},
+            "machine": {"platform": "Linux-test", "machine": "x86_64", "cpus": 2},
+            "registered_cases": ["limits.x", "speed.statics.work_precision"]}
+    dash = S.prepare_dashboard(recs, meta)
+    assert dash["missing_cases"] == ["speed.statics.work_precision"] and dash["n_registered"] == 2
+    html = str(B.render_section(B.environment(), B.SECTIONS["dashboard"], B.RecordSet(recs, meta, None))["html"])
+    assert "1 of the 2 registered cases have no record here" in html and "speed.statics.work_precision" in html
+    assert "Every judged record passed (of the cases that were run)." in html
