@@ -109,6 +109,7 @@ from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, bui
                     problem_segments, scale_floors, surface_crossing)
 from .shape import StateRows, model_shape
 from .statics import solve_scene
+from .validity import solution_warnings
 from .variant_choice import choose_features
 from .variant_modules import variant_module
 
@@ -408,6 +409,9 @@ class StepRecord:
     error_estimate : float
         The collocation error estimate at the point.
     n_nodes : int
+    warnings : tuple of str
+        The point's validity warnings (:func:`analysis.validity.solution_warnings`: strain,
+        bending strain, a cable in compression, the Euler-angle singularity ...).
     """
 
     step: int
@@ -418,6 +422,7 @@ class StepRecord:
     status: str
     error_estimate: float
     n_nodes: int
+    warnings: tuple = ()
 
 
 @dataclasses.dataclass
@@ -481,6 +486,20 @@ class SceneBranch:
         """How many points have an error estimate above ``tol`` (0 unless a point escaped the remeshing)."""
         return sum(1 for p in self.points if not p.error_estimate <= self.tol)
 
+    def validity_warnings(self) -> list[dict]:
+        """Each kind of validity warning along the branch once: ``warning`` (its text at the first point
+        that has it), ``parameter`` (that point's value), ``points`` (how many points have it).  A kind
+        is a warning's text up to its first number (the numbers change from point to point)."""
+        found: dict[str, dict] = {}
+        for p in self.points:
+            for text in p.warnings:
+                kind = text[:next((i for i, c in enumerate(text) if c.isdigit()), len(text))]
+                if kind in found:
+                    found[kind]["points"] += 1
+                else:
+                    found[kind] = {"warning": text, "parameter": p.parameter, "points": 1}
+        return list(found.values())
+
     def summary(self) -> dict:
         """JSON-ready summary of the branch (what ``--json`` prints)."""
         clean = lambda v: None if isinstance(v, float) and not math.isfinite(v) else v  # noqa: E731
@@ -493,13 +512,14 @@ class SceneBranch:
             "status": self.status, "success": self.success, "message": self.message,
             "n_points": len(self.points), "wall_time_s": self.wall_time, "tol": clean(self.tol),
             "max_error_estimate": clean(max((p.error_estimate for p in self.points), default=math.nan)),
-            "points_above_tol": self.points_above_tol,
+            "points_above_tol": self.points_above_tol, "warnings": self.validity_warnings(),
             "events": [{k: clean(v) if not isinstance(v, dict) else {a: clean(b) for a, b in v.items()}
                         for k, v in e.items()} for e in self.events],
             "failure": None if self.failure is None else {k: clean(v) for k, v in self.failure.items()},
             "points": [{"step": p.step, "branch": p.branch, "parameter": p.parameter, "status": p.status,
                         "iterations": p.iterations, "error_estimate": clean(p.error_estimate),
-                        "n_nodes": p.n_nodes, **{k: clean(v) for k, v in p.outputs.items()}} for p in self.points],
+                        "n_nodes": p.n_nodes, **{k: clean(v) for k, v in p.outputs.items()},
+                        "warnings": list(p.warnings)} for p in self.points],
         }
 
 
@@ -559,7 +579,7 @@ class _Runner:
         sol = disc.solution(U)
         outputs, prof = step_outputs(sp, sol, sp.scene.solver.output.points)
         rec = StepRecord(len(self.points), self.branch, float(lam), outputs, int(iterations), status,
-                         self.error_estimate(disc, U), len(disc.mesh))
+                         self.error_estimate(disc, U), len(disc.mesh), tuple(solution_warnings(sp, sol)))
         self.points.append(rec)
         self.shapes.append((float(lam), prof["x"], prof["y"], prof["z"]))
         self.report("step", {"record": rec, "monitor": self.request.monitor})

@@ -139,6 +139,9 @@ def format_branch(branch: SceneBranch) -> str:
         first, last = b.points[0], b.points[-1]
         lines.append(f"  {req.monitor}: {first.outputs[req.monitor]:.6g} at {first.parameter:g} -> "
                      f"{last.outputs[req.monitor]:.6g} at {last.parameter:g}")
+    for w in b.validity_warnings():
+        lines.append(f"  WARNING (from {name} = {w['parameter']:.6g}, {w['points']} of {len(b.points)} points): "
+                     f"{w['warning']}")
     return "\n".join(lines) + "\n"
 
 

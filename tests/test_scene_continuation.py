@@ -235,6 +235,19 @@ def test_the_buckled_branch_is_the_elastica(through_buckling):
     assert max(abs(p["lateral_deflection_m"]) for p in straight) < 1e-9 * L   # straight up to the switch
 
 
+def test_the_branch_says_where_it_leaves_the_models_validity(through_buckling):
+    """Past the switch the elastica bends its 0.1 m tube harder and harder: every point whose outer
+    fibre strain kappa D_o/2 passes 1 % carries that warning, and the branch names each kind once,
+    at the first such point, in the JSON (and as a WARNING line of the printed summary)."""
+    _, summary, _, _ = through_buckling
+    bent = [p for p in summary["points"] if any(w.startswith("the bending strain") for w in p["warnings"])]
+    assert bent and all(p["branch"] == 1 for p in bent), [p["parameter"] for p in bent]
+    [kind] = [w for w in summary["warnings"] if w["warning"].startswith("the bending strain")]
+    assert kind["points"] == len(bent) and kind["parameter"] == bent[0]["parameter"]
+    # the straight branch below P_cr is within the model: no warning there
+    assert all(not p["warnings"] for p in summary["points"] if -p["parameter"] < 0.99 * P_CR)
+
+
 @pytest.fixture(scope="module")
 def past_the_ends_meeting(weightless):
     """The weightless column from 0.58 to 2.5 P_cr, switching at P_cr onto the buckled branch,
