@@ -60,7 +60,10 @@ SURFACE_SNAP = 1e-6
 #: carries almost no tension (a pinned jumper under a light load: T ~ EA x 5e-13 from its sag alone)
 #: had T measured against its own magnitude, its round-off read as an error no mesh removes (the
 #: adaptation refined to the mesh limit) and Newton's steps in T scaled by 1e-12 from a straight guess.
-STRAIN_RESOLUTION = 1e-9
+#: That round-off is ~EA x 6e-17 (measured on the steel span): 1e-7 keeps it below tol = 1e-9 (at 1e-9
+#: the span still failed at tol = 1e-8), and leaves T resolved to tol x EA x 1e-7, 3e-4 N for steel pipe
+#: at tol 1e-6.
+STRAIN_RESOLUTION = 1e-7
 
 
 def scale_floors(scene: Scene, module) -> dict[str, float]:

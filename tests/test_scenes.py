@@ -723,6 +723,34 @@ def test_euler_column_deflection_is_the_elastica(solved_scene):
     assert float(np.max(np.abs(prof["x"]))) == pytest.approx(deflection, rel=2e-3)
 
 
+def test_a_nearly_tensionless_span_converges_to_the_beam_and_its_membrane_tension():
+    """The Euler column's tube laid horizontal and pinned exactly its length apart under g = 1e-3 m/s^2
+    (the scene's solver tol 1e-8): its sag 4.4e-6 m stretches it by ~5e-13, T ~ 1.5e-4 N.  Measured
+    against that magnitude its round-off (1.8e-8 N) read as a relative error that no mesh removed (at
+    tol 1e-6: 21 -> 8731 nodes, the mesh limit); against EA x STRAIN_RESOLUTION it converges on the
+    first mesh."""
+    from analysis import solve_scene
+    from analysis.setup import STRAIN_RESOLUTION
+
+    text = _scene_text(**{"[ends.top]\nx = 0.0\ny = \"free\"": "[ends.top]\nx = 10.0\ny = 0.0",
+                          "force = [0.0, -36223.0, 0.0]   # N, 1.05 P_cr downwards\n": "",
+                          "guess_bow = 2.0": "guess_bow = 0.0", 'medium = "air"': 'medium = "air"\ngravity = 1e-3'})
+    sol = solve_scene(parse_scene(text, "light_span.toml"))
+    assert sol.result.success, sol.result.message
+    assert len(sol.result.mesh) < 100, len(sol.result.mesh)
+    g, L, EI, EA = 1e-3, 10.0, 3.4953e5, 3.089e8
+    w = 11.71 * g
+    at = sol.at([0.5 * L])
+    # the Euler-Bernoulli sag 5 w L^4 / (384 EI); the tension's stiffening (k L = sqrt(T/EI) L ~ 2e-4)
+    # changes it by ~(kL)^2 / 10 ~ 4e-9, the extension by T/EA ~ 5e-13: 1e-6 is far above both and
+    # the scene's solver tolerance (1e-8)
+    assert -at["y"][0] == pytest.approx(5 * w * L ** 4 / (384 * EI), rel=1e-6)
+    # the membrane tension of that sag: T = EA / (2 L) int y'^2 = EA 17 w^2 L^6 / (2 x 35 x 576 EI^2),
+    # resolved to the scene's tol x EA x STRAIN_RESOLUTION = 1e-8 x 31 N absolute (2e-3 of its 1.46e-4 N)
+    membrane = EA * 17 * w ** 2 * L ** 6 / (2 * 35 * 576 * EI ** 2)
+    assert at["T"][0] == pytest.approx(membrane, abs=sol.setup.scene.solver.tol * EA * STRAIN_RESOLUTION)
+
+
 @pytest.mark.parametrize("a", [10.001, 10.0])
 def test_horizontal_pinned_span_under_its_weight_is_the_tensioned_beam(a):
     """The Euler column's tube laid horizontal, pinned at both ends a = 10.001 m apart (a free span),
