@@ -99,14 +99,14 @@ def shape_panel(shape, sp: SceneProblem, prof: Mapping[str, np.ndarray]):
     if not sp.shape.planar:
         side = shape.twiny()
         lines += side.plot(prof["z"], prof["y"], "--", color="tab:orange", label="z-y (top axis)")
-        side.set_xlabel("out-of-plane position z (m)", color="tab:orange")
+        side.set_xlabel("out-of-plane position z [m]", color="tab:orange")
         side.tick_params(axis="x", colors="tab:orange")
     env = sp.scene.environment
     if env.in_water:
         lines.append(shape.axhline(env.h_w, color="tab:blue", lw=0.8, alpha=0.6, label="sea surface"))
         lines.append(shape.axhline(env.y_seabed, color="tab:brown", lw=0.8, alpha=0.6, label="seabed"))
-    shape.set_xlabel("horizontal position x (m)")
-    shape.set_ylabel("elevation y (m)")
+    shape.set_xlabel("horizontal position x [m]")
+    shape.set_ylabel("elevation y [m]")
     shape.legend(lines, [line.get_label() for line in lines], fontsize="small", loc="upper left")
     return side
 
@@ -123,18 +123,18 @@ def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> Non
     tension = ax[0, 1]
     tension.plot(prof["s"], prof["T"] / 1e3, label="effective tension T")
     tension.plot(prof["s"], prof["P"] / 1e3, "--", label="wall tension P (II.91.2)")
-    tension.set_xlabel("unstretched arc length s (m)")
-    tension.set_ylabel("tension (kN)")
+    tension.set_xlabel("unstretched arc length s [m]")
+    tension.set_ylabel("tension [kN]")
     tension.set_title("tension", y=TITLE_Y)
     tension.legend(fontsize="small", loc="upper left")
     curv = ax[1, 0]
     curv.plot(prof["s"], prof["curvature"])
-    curv.set_xlabel("unstretched arc length s (m)")
-    curv.set_ylabel("curvature (rad/m)")
+    curv.set_xlabel("unstretched arc length s [m]")
+    curv.set_ylabel("curvature [rad/m]")
     curv.set_title("curvature", y=TITLE_Y)
     moment = ax[1, 1]
     moment.plot(prof["s"], prof["bending_moment"] / 1e3)
-    moment.set_xlabel("unstretched arc length s (m)")
+    moment.set_xlabel("unstretched arc length s [m]")
     moment.set_ylabel("bending moment (kN m)")
     moment.set_title("bending moment", y=TITLE_Y)
     for a in ax.flat:

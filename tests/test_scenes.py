@@ -832,7 +832,7 @@ def test_the_shape_plot_shows_the_out_of_plane_deflection_on_its_own_scale(solve
     ax = _figure().subplots()
     side = shape_panel(ax, solution.setup, solution.profiles)
     if solution.setup.shape.planar:
-        assert side is None and ax.get_xlabel() == "horizontal position x (m)"
+        assert side is None and ax.get_xlabel() == "horizontal position x [m]"
         return
     z = solution.profiles["z"]
     lo, hi = side.get_xlim()

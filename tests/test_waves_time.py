@@ -141,3 +141,17 @@ def test_a_rotation_about_the_vertical_leaves_the_tensions():
         assert _judged(m), f"{m.metric}: {m.value:.3g}, tolerance {m.tolerance:.3g} ({m.details['tolerance_reason']})"
     assert static.value < 1e-6, f"statics differ by {static.value:.3g} of max T (measured 1.3e-8)"
     assert math.isclose(top.details["rotation_deg"], td.ROTATION_DEG)
+
+
+def test_a_case_keeps_each_warning_riser_simulate_prints_once():
+    """The SCR with a given first step of 5 s (over its 4 s ramp, warned before the run) simulated for
+    0.2 s: the warnings a case records are the summary's, each text once over the runs it compares."""
+    import analysis
+
+    scene = td.scr_scene("planar", 1e-3)
+    for key, value in (("dynamics.dt", 5.0), ("dynamics.duration", 0.2)):
+        scene = analysis.scene_with_value(scene, key, value)
+    sim = analysis.simulate_scene(scene)
+    printed = analysis.simulation_summary(sim)["warnings"]
+    assert any(w.startswith("dynamics.dt = 5 s") for w in printed), printed
+    assert td.run_warnings(sim, sim) == printed

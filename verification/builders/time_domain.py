@@ -248,6 +248,16 @@ def scr_scene(kind: str, tol: float, current: bool = False):
     return scene
 
 
+def run_warnings(*sims) -> list[str]:
+    """The warnings ``riser simulate`` prints for the runs ``sims`` (each an
+    :class:`analysis.SceneSimulation`), each text once, in order: what a case's record keeps
+    (``details["warnings"]``) so that the report shows a run outside the model beside its result."""
+    out: list[str] = []
+    for sim in sims:
+        out.extend(w for w in analysis.simulation_summary(sim)["warnings"] if w not in out)
+    return out
+
+
 @functools.lru_cache(maxsize=None)
 def simulate_scr(kind: str, tol: float, current: bool = False):
     """``riser simulate`` of :func:`scr_scene`: the :class:`analysis.SceneSimulation`."""

@@ -171,7 +171,7 @@ def axial_bar_case() -> list[Measurement]:
            "largest_step_s": max(e["dt"] for e in sim.result.step_history), "wave_speed_m_s": c,
            "tension_step_N": J, "ramp_s": t_r, "intervals": len(sim.statics.result.mesh) - 1,
            "collocation_order": sim.settings.order, "tol": sim.settings.tol, "rho_inf": sim.settings.rho_inf,
-           "command": cmd}
+           "warnings": td.run_warnings(sim), "command": cmd}
     out = []
     for metric, k, level, after, travel in (
             ("arrival of the front's half height at s = L/2", mid, 0.5, 0.0, L / 2),

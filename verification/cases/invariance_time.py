@@ -64,7 +64,8 @@ def _compare(a, b, current: bool, end: int, what: str, command: str, extra: dict
         raise RuntimeError("the two runs' output times differ")
     diff = float(np.max(np.abs(_end_tension(a, end) - _end_tension(b, end))))
     steps = {"steps": [a.result.steps, b.result.steps], "rejected": [a.result.rejected, b.result.rejected],
-             "variants": [a.info["variant"], b.info["variant"]], "planar": [a.info["planar"], b.info["planar"]]}
+             "variants": [a.info["variant"], b.info["variant"]], "planar": [a.info["planar"], b.info["planar"]],
+             "warnings": td.run_warnings(a, b)}
     return Measurement(
         value=diff / span, reference=0.0, tolerance=ERROR_FACTOR * e / span, sense="at_most",
         metric=f"max_t |T_{what} difference| / range of T_{what}",

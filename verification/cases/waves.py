@@ -285,7 +285,7 @@ def _irregular_welch() -> list[Measurement]:
            f"(probability {WELCH_FALSE_ALARM:g} that any of the {bins} bins leaves them); the components' "
            f"fixed amplitudes make the estimate less variable than noise's, so the bounds are conservative")
     omega_c = 2 * math.pi * fc
-    figure = {"kind": "line", "title": "Welch spectrum of the JONSWAP sea", "x_label": "omega (rad/s)",
+    figure = {"kind": "line", "title": "Welch spectrum of the JONSWAP sea", "x_label": "omega [rad/s]",
               "y_label": "S (m^2 s/rad)", "series": [
                   {"label": "Welch estimate", "x": omega_c.tolist(), "y": (estimate[compared] / (2 * math.pi)).tolist(),
                    "role": "computed"},
@@ -378,7 +378,7 @@ def _morison(depth: str, stretching: str, part: str) -> list[Measurement]:
     finer = np.array([_column_force(sea, scene, t, stretching, 2 * MORISON_POINTS)[part] for t in times])
     amplitude = float(np.max(np.abs(exact)))
     figure = {"kind": "line", "title": f"{part}, {depth} depth, {stretching}",
-              "x_label": "t (s)", "y_label": "F (N)", "series": [
+              "x_label": "t [s]", "y_label": "F [N]", "series": [
                   {"label": "integrated Morison load", "x": times.tolist(), "y": computed.tolist(), "role": "computed"},
                   {"label": "closed form", "x": times.tolist(), "y": exact.tolist(), "role": "reference"}]}
     return [Measurement(float(np.max(np.abs(computed - exact))) / amplitude, 0.0, details={

@@ -63,6 +63,7 @@ import numpy as np
 
 import analysis
 
+from ..builders import time_domain as td
 from ..registry import Case, Measurement, register
 
 #: The scene of the case.
@@ -136,7 +137,7 @@ def simulated(tol: float | None = None) -> dict:
     tension = harmonic_fit(t[window], sim.states[window][:, st["T"], :][:, [0, -1]], omega)
     return {"s": sim.s, "first": fit["first"], "second": fit["second"], "mean": fit["mean"],
             "rms": fit["rms_residual"], "T_first": tension["first"], "wall_time_s": sim.wall_time,
-            "steps": int(sim.result.steps), "message": sim.message,
+            "steps": int(sim.result.steps), "message": sim.message, "warnings": td.run_warnings(sim),
             "window_s": [float(t[window][0]), float(t[-1])]}
 
 
@@ -154,7 +155,7 @@ def _figure(run: dict, lin) -> dict:
     s = run["s"]
     dense = np.linspace(0.0, lin.scene.length, 801)
     return {"kind": "line", "title": "steady in-line amplitude along the riser, 0.1 m / 10.2 s wave",
-            "x_label": "s (m)", "y_label": "|x1| (m)", "series": [
+            "x_label": "s [m]", "y_label": "|x1| [m]", "series": [
                 {"label": "riser simulate: first harmonic over the last 3 periods", "x": s.tolist(),
                  "y": np.abs(run["first"]).tolist(), "role": "computed"},
                 {"label": "frequency response of the linear problem", "x": dense.tolist(),
@@ -170,7 +171,7 @@ def _measurements() -> list[Measurement]:
     common = {"wave_height_m": lin.scene.environment.waves.height, "period_s": lin.period,
               "omega_rad_s": lin.omega, "linear_degree": lin.degree, "linear_degree_change": lin.degree_change,
               "linear_residual": lin.info["residual"], "fit_window_s": run["window_s"],
-              "run_wall_time_s": run["wall_time_s"], "run_message": run["message"]}
+              "run_wall_time_s": run["wall_time_s"], "run_message": run["message"], "warnings": run["warnings"]}
     out = []
     for fraction in POINTS:
         j = int(np.argmin(np.abs(s - fraction * lin.scene.length)))

@@ -47,6 +47,7 @@ import numpy as np
 import analysis
 
 from ..builders import sea as B
+from ..builders import time_domain as td
 from ..references import sea as ref
 from ..registry import Case, Measurement, register
 
@@ -83,13 +84,14 @@ def _run(C_D: float):
                                      stretching="linear", top=-s["top_depth"])
     st = sim.module.STATE_INDEX
     info = {"message": sim.message, "variant": sim.info["variant"], "kh": float(sea.k[0] * s["h"]),
-            "max_sway_m": float(np.max(np.abs(sim.states[:, st["x"], :]))), "wall_time_s": sim.wall_time}
+            "max_sway_m": float(np.max(np.abs(sim.states[:, st["x"], :]))), "wall_time_s": sim.wall_time,
+            "warnings": td.run_warnings(sim)}
     return sim.times, _end_force_jump(sim), exact, info
 
 
 def _figure(t, computed, exact, part: str) -> dict:
-    return {"kind": "line", "title": f"in-line wave force on the rigid riser: {part}", "x_label": "t (s)",
-            "y_label": "F (N)", "series": [
+    return {"kind": "line", "title": f"in-line wave force on the rigid riser: {part}", "x_label": "t [s]",
+            "y_label": "F [N]", "series": [
                 {"label": "riser simulate: P_x(0) - P_x(L)", "x": t.tolist(), "y": computed.tolist(),
                  "role": "computed"},
                 {"label": "closed-form Morison integral", "x": t.tolist(), "y": exact.tolist(), "role": "reference"}]}
@@ -140,6 +142,7 @@ def _wheeler() -> list[Measurement]:
     amplitude = float(np.max(np.abs(exact)))
     return [Measurement(float(np.max(np.abs(computed - exact))) / amplitude, 0.0, details={
         "amplitude_N": amplitude, "message": sim.message, "quadrature_points": COLUMN_POINTS,
+        "warnings": td.run_warnings(sim),
         "figures": [_figure(t[after], computed, exact, "Wheeler stretching, inertia + drag")]})]
 
 
@@ -166,7 +169,7 @@ def _piercing(stretching: str) -> list[Measurement]:
         "segments": sim.info["segments"], "kh": float(sea.k[0] * s["h"]),
         "crest_m": 0.5 * s["H"], "top_above_mean_level_m": s["top_above"], "time_tol": s["tol"],
         "max_sway_m": float(np.max(np.abs(sim.states[:, st["x"], :]))), "wall_time_s": sim.wall_time,
-        "figures": [_figure(t[after], computed, total, f"through the surface, {stretching} stretching")]})]
+        "warnings": td.run_warnings(sim), "figures": [_figure(t[after], computed, total, f"through the surface, {stretching} stretching")]})]
 
 
 #: Fixed steps of the calm-sea runs: a sixtieth of the surge's period (both runs then take the same
