@@ -48,6 +48,7 @@ import numpy as np
 from scipy.optimize import linear_sum_assignment
 from scipy.sparse.linalg import ArpackError
 
+from derivation.features import Features
 from solvers import modes as md
 from solvers.status import MessageStatus
 
@@ -509,6 +510,12 @@ class SceneTrace:
     verdicts : list of str ("failed" where the statics failed)
     thresholds : list of dict
         {"kind", "value", "bracket", "eigenvalue_re", "eigenvalue_im", "tolerance"}.
+    unit : str
+        The unit of the varied value.
+    out_of_plane : bool
+        The modes are the 3-D ones (in-plane and out-of-plane) at every value.
+    lifted : bool
+        The statics are planar at some values and 3-D at others, and the modes 3-D at all.
     """
 
     key: str
@@ -517,6 +524,8 @@ class SceneTrace:
     verdicts: list
     thresholds: list
     unit: str = ""
+    out_of_plane: bool = False
+    lifted: bool = False
 
 
 def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
@@ -557,14 +566,21 @@ def model_growth_rtol(static: SceneSolution | None) -> float:
 
 
 def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, k: int, sigma: complex,
-              previous: SceneSolution | None = None, linearise: dict | None = None):
+              previous: SceneSolution | None = None, linearise: dict | None = None, lifted: bool = False,
+              variants: set | None = None):
     """(eigenvalues or None when a stage fails, the static solution) with the value at ``path`` set.
 
     With ``previous`` (a solution at a nearby value) the statics start from it when Newton
     fails from the scene's own guess: natural continuation along the parameter.  ``linearise``:
     keywords of :func:`analysis.linearise.linear_problem` (``out_of_plane``, ``undamped``).
+    ``lifted`` (a range over which the statics are planar at some values and 3-D at others,
+    :func:`_trace_features`): the statics in the model the value's scene needs, the modes in 3-D
+    about them; the linear problem's variant is added to ``variants``.
     """
     sc = scene_with_value(scene, path, value)
+    if lifted:
+        own = choose_features(sc)[0]
+        features = dataclasses.replace(features, planar=own.planar, torsion=own.torsion).normalised()
     setup = build_problem(sc, features=features)
     sol = solve_scene(sc, setup=setup)
     if not sol.result.success and previous is not None and previous.result.success:
@@ -575,6 +591,8 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         return None, None
     try:
         problem, _ = linear_problem(sol, **(linearise or {}))
+        if variants is not None:
+            variants.add(problem.module.NAME)
         return md.solve_modes(problem, n=degree, k=k, sigma=sigma).eigenvalues, sol
     except SceneError:
         raise
@@ -582,27 +600,35 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         return None, sol
 
 
-def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: float):
+def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: float) -> tuple[Features, bool]:
     """One model for the whole trace: the base scene's features with the terms the scene at ``start`` or
     ``stop`` also needs (:func:`analysis.continuation.merged_features`: e.g. the internal-flow terms, whose
-    Coriolis force makes the flutter of a pipe conveying fluid, when the base scene has c = 0).
+    Coriolis force makes the flutter of a pipe conveying fluid, when the base scene has c = 0), and
+    whether the range is *lifted*: planar at some values and 3-D at others (a current turned out of
+    the plane from zero speed), when every value's modes are the 3-D ones (about a planar static
+    state, :func:`analysis.linearise.out_of_plane_statics`), so that the loci follow one set of unknowns.
 
     Raises
     ------
     SceneError
-        One line when the unknowns change over the range (planar to 3-D, rod to cable, torsion).
+        One line when the unknowns change over the range otherwise (rod to cable).
     """
     merged = build_problem(scene).features
+    lifted = False
     for value in (start, stop):
         at = choose_features(scene_with_value(scene, path, value))[0]
         both = merged if merged == at else merged_features(merged, at)
+        if both is None and merged.bending == at.bending and merged.planar != at.planar:
+            lifted = True
+            both = merged_features(dataclasses.replace(merged, planar=False, torsion=False),
+                                   dataclasses.replace(at, planar=False, torsion=False))
         if both is None:
             shown = model_shape(scene_with_value(scene, path, value)).label
             raise SceneError(f"{scene.path}: --vary {key}: the model changes over the range ({shown} at {value:g}, "
                              f"{model_shape(scene).label} for the scene's own value); expected a range within one "
                              f"model (the root loci follow one set of unknowns)")
         merged = both
-    return merged
+    return merged, lifted
 
 
 def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,
@@ -638,8 +664,10 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     path = vary_path(scene, key, start, stop)
     key = " ".join(str(key).split())     # echoed as the user wrote it: path.text would say vessel_offset[1] for .z
     report = progress or (lambda stage, info: None)
-    features = _trace_features(scene, path, key, start, stop)
-    linearise = {"out_of_plane": out_of_plane, "undamped": undamped}
+    features, lifted = _trace_features(scene, path, key, start, stop)
+    linearise = {"out_of_plane": out_of_plane or lifted, "undamped": undamped}
+    variants: set = set()
+    at = {"lifted": lifted, "variants": variants}
     xtol = 1e-6 * abs(stop - start) if xtol is None else xtol
     k = 2 * n_modes + 4
     values = np.linspace(start, stop, steps)
@@ -648,11 +676,15 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     previous = None
     for v in values:
         report("trace", {"key": key, "value": float(v)})
-        lam, sol = _eigen_at(scene, features, path, v, degree, k, sigma, previous, linearise)
+        lam, sol = _eigen_at(scene, features, path, v, degree, k, sigma, previous, linearise, **at)
         previous = sol if sol is not None else previous
         sols.append(sol)
         lams.append(np.full(k, np.nan + 0j) if lam is None else lam)
         verdicts.append("failed" if lam is None else md.classify(lam, growth_rtol=model_growth_rtol(sol)).verdict)
+    if len(variants) > 1:
+        raise SceneError(f"{scene.path}: --vary {key}: the modes' model changes over the range (variants "
+                         f"{', '.join(sorted(variants))}: the torsion the 3-D scenes need differs); expected a range "
+                         f"within one model (the root loci follow one set of unknowns)")
     thresholds = []
     for i in range(steps - 1):
         a, b = verdicts[i], verdicts[i + 1]
@@ -663,7 +695,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
         lam_hi, sol_hi = lams[i + 1], sols[i + 1]
         while abs(hi - lo) > xtol:
             mid = 0.5 * (lo + hi)
-            lam, mid_sol = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise)
+            lam, mid_sol = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise, **at)
             if lam is None:
                 break
             if md.classify(lam, growth_rtol=model_growth_rtol(mid_sol)).verdict == b:
@@ -675,4 +707,4 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
                            "tolerance": xtol, "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
         report("threshold", thresholds[-1])
     return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
-                      unit=path.unit)
+                      unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted)

@@ -287,7 +287,7 @@ def modes_document(result: SceneModes, trace: SceneTrace | None = None) -> dict:
         out["trace"] = {"key": trace.key, "values": [float(v) for v in trace.values], "verdicts": trace.verdicts,
                         "eigenvalues_re": [[float(z.real) for z in row] for row in trace.eigenvalues],
                         "eigenvalues_im": [[float(z.imag) for z in row] for row in trace.eigenvalues],
-                        "thresholds": trace.thresholds}
+                        "thresholds": trace.thresholds, "out_of_plane": trace.out_of_plane, "lifted": trace.lifted}
     return out
 
 

@@ -140,6 +140,9 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
         if trace is not None:
             out.write(f"root loci: {trace.key} from {args.start:g} to {args.stop:g} at {len(trace.values)} values; "
                       f"verdicts: {', '.join(f'{v:.4g}: {d}' for v, d in zip(trace.values, trace.verdicts))}\n")
+            if trace.lifted:
+                out.write("root loci: the statics are planar at some values and 3-D at others: the modes are the "
+                          "3-D ones (in-plane and out-of-plane) at every value\n")
             if not trace.thresholds:
                 out.write("no change of stability in the range\n")
             for th in trace.thresholds:

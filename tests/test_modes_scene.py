@@ -300,11 +300,27 @@ def test_root_loci_keep_the_terms_the_range_needs_whatever_the_scenes_own_value(
 
 
 def test_root_loci_over_a_change_of_unknowns_are_refused_in_one_line():
-    """A hang-off moved out of the plane makes the planar catenary 3-D: one model cannot follow it."""
+    """EI -> 0 makes the rod a cable (no moments, other unknowns): one model cannot follow it."""
     sc = load_scene(SCENES / "steel_catenary_riser.toml")
-    with pytest.raises(SceneError, match=r"--vary ends.top.z: the model changes over the range \(3-D static rod "
-                                         r"at 20, planar static rod"):
-        sm.trace_scene(sc, "ends.top.z", 0.0, 20.0, steps=3)
+    EI = sc.segments[0].EI_eta.start
+    with pytest.raises(SceneError, match=r"--vary segments\[0\].EI: the model changes over the range \(planar "
+                                         r"static cable at 0, planar static rod"):
+        sm.trace_scene(sc, "segments[0].EI", EI, 0.0, steps=3)
+
+
+def test_root_loci_from_a_planar_to_a_3d_statics_follow_the_3d_modes():
+    """A hang-off moved out of the plane makes the planar catenary 3-D: the loci then follow the 3-D
+    modes at every value, and at z = 0 (planar statics) they are those of ``riser modes --out-of-plane``."""
+    sc = load_scene(SCENES / "steel_catenary_riser.toml")
+    tr = sm.trace_scene(sc, "ends.top.z", 0.0, 20.0, steps=2, n_modes=3, degree=24)
+    assert tr.lifted and tr.out_of_plane and tr.verdicts == ["stable", "stable"]
+    modes = sm.scene_modes(sc, n_modes=5, degree=24, out_of_plane=True, estimate_error=False)
+    reference = modes.result.eigenvalues
+    gaps = [float(np.min(np.abs(reference - lam))) / abs(lam) for lam in tr.eigenvalues[0] if abs(lam.imag) > 0.0]
+    # the same discretised problem about the same statics: equal to the eigen-solver's rounding
+    assert gaps and max(gaps) < 1e-8, f"the trace's eigenvalues at z = 0 against riser modes --out-of-plane: {gaps}"
+    # the out-of-plane hang-off moves the loci: they are not the planar ones repeated
+    assert np.max(np.abs(tr.eigenvalues[1] - tr.eigenvalues[0])) > 1e-6 * np.max(np.abs(tr.eigenvalues[0]))
 
 
 # --------------------------------------------------------------------------- #
