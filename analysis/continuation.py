@@ -107,7 +107,7 @@ from .reader import scene_from_raw
 from .scene import Scene
 from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, build_problem, elevation_interpolant,
                     problem_segments, scale_floors, surface_crossing)
-from .shape import StateRows, model_shape
+from .shape import StateRows, model_shape, three_d_ends
 from .statics import solve_scene
 from .validity import solution_warnings
 from .variant_choice import choose_features
@@ -210,6 +210,7 @@ class SceneFamily:
         self.name = name or path.text
         self._scenes: collections.OrderedDict = collections.OrderedDict()
         self.features = self.module = self.shape = None
+        self.lifted = False
 
     def scene(self, lam: float) -> Scene:
         """The validated scene with the parameter at ``lam`` (cached); SceneError when invalid."""
@@ -229,20 +230,36 @@ class SceneFamily:
                              f"{_strip_label(str(exc), self.label)}") from None
 
     def choose_model(self, start: float, to: float) -> None:
-        """The features and module for the whole range (SceneError when the model's unknowns change)."""
+        """The features, module and shape for the whole range (SceneError when the model's unknowns change).
+
+        A range planar at one end and 3-D at the other (a hang-off moved out of the plane from z = 0)
+        is *lifted*: the 3-D model at every value (:func:`analysis.shape.lifted_shape`), which solves
+        the planar scenes exactly, with the 3-D end's torsion.
+        """
         fa, _ = choose_features(self.checked_scene(start, "--from"))
         fb, _ = choose_features(self.checked_scene(to, "--to"))
         merged = fa if fa == fb else merged_features(fa, fb)
+        self.lifted = merged is None and fa.bending == fb.bending and fa.planar != fb.planar
+        if self.lifted:
+            three_d, at = (fb, to) if fa.planar else (fa, start)
+            merged = merged_features(dataclasses.replace(fa, planar=False, torsion=three_d.torsion),
+                                     dataclasses.replace(fb, planar=False, torsion=three_d.torsion))
         if merged is None:
             sa, sb = model_shape(self.scene(start)), model_shape(self.scene(to))
             raise SceneError(f"{self.label}: --continue {self.name}: the model changes over the range "
                              f"({sa.label} at {start:g}, {sb.label} at {to:g}); expected a range within one "
                              f"model (the unknowns cannot change along a branch)")
-        self.features, self.module, self.shape = merged, variant_module(merged), model_shape(self.scene(start))
+        self.features, self.module = merged, variant_module(merged)
+        self.shape = model_shape(self.scene(at if self.lifted else start))
+
+    def model_scene(self, lam: float) -> Scene:
+        """scene(lam) as the family's model reads it: a planar one's ends lifted in a lifted range."""
+        scene = self.scene(lam)
+        return three_d_ends(scene) if self.lifted and model_shape(scene).planar else scene
 
     def problem(self, lam: float, y_of_s, s_surface):
         """The StaticProblem at ``lam`` (the current frozen at ``y_of_s``, the surface join at ``s_surface``)."""
-        scene = self.scene(lam)
+        scene = self.model_scene(lam)
         segments = problem_segments(scene, self.module, self.shape, y_of_s, s_surface)
         return StaticProblem(module=self.module, segments=segments,
                              bcs=boundary_conditions(scene, self.module, self.shape),
@@ -456,6 +473,8 @@ class SceneBranch:
         collocation solver's scaled residual), ``reason``.
     tol : float
         The collocation tolerance of the run.
+    lifted : bool
+        The scene is planar at some values and 3-D at others: the 3-D model at every value.
     """
 
     scene: Scene
@@ -471,6 +490,7 @@ class SceneBranch:
     shapes: list = dataclasses.field(default_factory=list)
     planar: bool = True
     tol: float = math.nan
+    lifted: bool = False
 
     @property
     def success(self) -> bool:
@@ -508,7 +528,7 @@ class SceneBranch:
             "parameter_canonical": self.path.text, "unit": self.path.unit,
             "from": self.points[0].parameter if self.points else self.request.start,
             "to": self.request.to, "method": self.request.method, "monitor": self.request.monitor,
-            "switch_branch": self.request.switch_branch,
+            "switch_branch": self.request.switch_branch, "lifted": self.lifted,
             "status": self.status, "success": self.success, "message": self.message,
             "n_points": len(self.points), "wall_time_s": self.wall_time, "tol": clean(self.tol),
             "max_error_estimate": clean(max((p.error_estimate for p in self.points), default=math.nan)),
@@ -563,7 +583,7 @@ class _Runner:
     # -- one point's bookkeeping --------------------------------------------
     def point_sp(self, lam: float) -> tuple[SceneProblem, Any]:
         disc = self.system_holder.disc(lam)
-        scene = self.family.scene(lam)
+        scene = self.family.model_scene(lam)
         sp = dataclasses.replace(self.sp, scene=scene, problem=disc.problem)
         return sp, disc
 
@@ -739,9 +759,9 @@ def run_continuation(scene: Scene, request: Request, tol: float | None = None,
     report = progress or (lambda stage, info: None)
     family, start = prepare_continuation(scene, request)
     path = family.path
-    scene0 = family.scene(start)
+    scene0 = family.model_scene(start)
     tol = scene0.solver.tol if tol is None else tol
-    setup = build_problem(scene0, family.features, family.module)
+    setup = build_problem(scene0, family.features, family.module, shape=family.shape)
     solution = solve_scene(scene0, tol=tol, progress=lambda st, info: report("solve", {"stage": st, **info}),
                            setup=setup)
     variant = variant_name(family.features)
@@ -749,7 +769,7 @@ def run_continuation(scene: Scene, request: Request, tol: float | None = None,
 
     def finish(status: int, message: str, failure: dict | None = None) -> SceneBranch:
         return SceneBranch(scene0, path, request, variant, status, message, runner.points, runner.events, failure,
-                           time.perf_counter() - t0, runner.shapes, family.shape.planar, tol)
+                           time.perf_counter() - t0, runner.shapes, family.shape.planar, tol, family.lifted)
 
     res = solution.result
     if not res.success:

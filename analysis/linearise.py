@@ -63,7 +63,7 @@ from .messages import SceneError
 from .parameters import segment_params
 from .scene import Scene
 from .setup import surface_pieces
-from .shape import ModelShape, _torsion_needed
+from .shape import ModelShape, lifted_shape
 from .statics import SceneSolution
 from .variant_choice import choose_damping
 from .variant_modules import variant_module
@@ -402,13 +402,6 @@ def scene_statics(solution: SceneSolution) -> StaticState:
     return StaticState(sp.scene, sp.features, sp.module, sp.shape, list(sp.problem.bcs), solution.result.sol)
 
 
-def _three_d_ends(scene: Scene) -> Scene:
-    """The planar scene's ends as the 3-D model reads them: a clamped end's theta, implicit 0 in the plane, given."""
-    ends = {e.which: (dataclasses.replace(e, theta=0.0) if e.orientation == "clamped" and e.theta is None else e)
-            for e in scene.ends}
-    return dataclasses.replace(scene, bottom=ends["bottom"], top=ends["top"])
-
-
 def _out_of_plane_rigid_motions(scene: Scene, torsion: bool) -> list[str]:
     """What the ends leave free in 3-D that the planar model did not have (zero eigenvalues)."""
     out = []
@@ -450,14 +443,11 @@ def out_of_plane_statics(solution: SceneSolution) -> StaticState:
     sp = solution.setup
     if not sp.shape.planar:
         return scene_statics(solution)
-    scene = _three_d_ends(sp.scene)
-    cable = sp.shape.cable
-    torsion = False if cable else _torsion_needed(scene)[0]
+    scene, shape = lifted_shape(sp.scene, "3-D about the planar static state (out-of-plane modes)")
+    torsion = shape.torsion
     free = _out_of_plane_rigid_motions(scene, torsion)
     if free:
         raise SceneError(f"{scene.path}: out-of-plane modes: {'; '.join(free)}; fix it at one end")
-    shape = ModelShape(planar=False, cable=cable, torsion=torsion, planar_axis="eta",
-                       reasons=sp.shape.reasons + ("3-D about the planar static state (out-of-plane modes)",))
     features = dataclasses.replace(sp.features, planar=False, torsion=torsion).normalised()
     module = variant_module(features)
     bcs = boundary_conditions(scene, module, shape)

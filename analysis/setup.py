@@ -198,7 +198,8 @@ def _splits_at_surface(scene: Scene, features: Features) -> bool:
     return scene.environment.in_water and "strip" in features.loads and features.tension_strain == "C.21"
 
 
-def build_problem(scene: Scene, features: Features | None = None, module=None) -> SceneProblem:
+def build_problem(scene: Scene, features: Features | None = None, module=None,
+                  shape: ModelShape | None = None) -> SceneProblem:
     """The StaticProblem of a scene, with its initial guess.
 
     Parameters
@@ -208,6 +209,9 @@ def build_problem(scene: Scene, features: Features | None = None, module=None) -
         Default :func:`~analysis.variant_choice.choose_features`.
     module : module, optional
         Default :func:`~analysis.variant_modules.variant_module` of the features.
+    shape : ModelShape, optional
+        Default :func:`~analysis.shape.model_shape` of the scene; a planar scene solved by the 3-D
+        model passes its :func:`~analysis.shape.lifted_shape` (with the lifted scene).
 
     Returns
     -------
@@ -217,7 +221,7 @@ def build_problem(scene: Scene, features: Features | None = None, module=None) -
     if features is None:
         features, reasons = choose_features(scene)
     module = module if module is not None else variant_module(features)
-    shape = model_shape(scene)
+    shape = shape if shape is not None else model_shape(scene)
     est = centreline_estimate(scene)
     if "seabed" in features.loads:
         est = settle_on_seabed(scene, est)

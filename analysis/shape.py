@@ -168,6 +168,29 @@ def model_shape(scene: Scene) -> ModelShape:
     return ModelShape(planar=planar, cable=cable, torsion=torsion, planar_axis=axis, reasons=tuple(reasons))
 
 
+def three_d_ends(scene: Scene) -> Scene:
+    """The planar scene's ends as the 3-D model reads them: a clamped end's theta, implicit 0 in the plane, given."""
+    ends = {e.which: (dataclasses.replace(e, theta=0.0) if e.orientation == "clamped" and e.theta is None else e)
+            for e in scene.ends}
+    return dataclasses.replace(scene, bottom=ends["bottom"], top=ends["top"])
+
+
+def lifted_shape(scene: Scene, why: str, torsion: bool | None = None) -> tuple[Scene, ModelShape]:
+    """A planar scene as the 3-D model reads it: (its ends by :func:`three_d_ends`, the 3-D ModelShape).
+
+    The 3-D model solves a planar problem exactly (z = theta = psi = 0 and the out-of-plane forces and
+    curvatures zero): what the out-of-plane modes about a planar static state and a continuation that
+    leaves the plane from it need.  ``torsion`` as a 3-D scene would need it (:func:`_torsion_needed`
+    of the lifted ends) unless given; ``why`` is added to the shape's reasons.
+    """
+    lifted = three_d_ends(scene)
+    shape = model_shape(scene)
+    if torsion is None:
+        torsion = False if shape.cable else _torsion_needed(lifted)[0]
+    return lifted, ModelShape(planar=False, cable=shape.cable, torsion=bool(torsion) and not shape.cable,
+                              planar_axis="eta", reasons=shape.reasons + (why,))
+
+
 def in_plane_rigidity(seg: SegmentSpec, shape: ModelShape):
     """The principal rigidity (Linear) that bends in the plane of a planar model."""
     return seg.EI_xi if shape.planar and shape.planar_axis == "xi" else seg.EI_eta

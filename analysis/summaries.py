@@ -121,6 +121,8 @@ def format_branch(branch: SceneBranch) -> str:
     lines = [f"scene {b.scene.name}: continuation in {name}{unit} from {start_text} to {req.to:g} "
              f"({req.method}, variant {b.variant})"]
     lines.append(("done: " if b.success else "STOPPED: ") + b.message)
+    if b.lifted:
+        lines.append("  the scene is planar at some values and 3-D at others: the 3-D model at every value")
     lines.append(f"  {len(b.points)} points, wall time {b.wall_time:.2f} s")
     if b.points and math.isfinite(b.tol):
         worst = max(p.error_estimate for p in b.points)

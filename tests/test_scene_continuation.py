@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 from analysis import SceneError, format_branch, parse_raw, parse_scene, resolve_key_path, scene_from_raw, \
-    scene_with_value, solve_scene, write_branch
+    load_scene, request_for, scene_with_value, solve_scene, write_branch
 from analysis import continuation as sc
 from analysis import modes as sm
 from examples import SCENES
@@ -332,13 +332,28 @@ def test_continuation_writes_csv_png_json_and_prints_progress(weightless, tmp_pa
 
 def test_a_key_named_by_its_components_name_is_echoed_so(tmp_path, capsys):
     """vessel_offset's components are (x, z): canonically .z is [1], which reads as y.  The
-    messages keep .z (here: the refusal of a range over which the planar column turns 3-D)."""
+    messages keep .z (here: a range over which the planar column turns 3-D, lifted)."""
     code, out, err = _cli_progress(["solve", COLUMN, "--continue", "ends.top.vessel_offset.z", "--to", "0.5",
                                     "--out", tmp_path], capsys)
-    assert code == 2
-    _one_line(err)
-    assert "--continue ends.top.vessel_offset.z: the model changes over the range" in err
-    assert "[1]" not in err
+    assert "continuation in ends.top.vessel_offset.z m from 0 to 0.5" in out
+    assert "the 3-D model at every value" in out
+    assert "[1]" not in out and "[1]" not in err
+
+
+def test_a_continuation_out_of_the_plane_lifts_the_planar_start_to_3d(tmp_path):
+    """The SCR's hang-off moved from z = 0 (planar) to 30 m (3-D): one branch in the 3-D model, whose
+    end tensions at both values are the direct solves' (the planar model's at z = 0)."""
+    scene = load_scene(SCENES / "steel_catenary_riser.toml")
+    branch = sc.run_continuation(scene, request_for(scene, "ends.top.z", 30.0))
+    assert branch.success and branch.lifted and not branch.planar, branch.message
+    assert branch.summary()["lifted"] is True
+    for point in (branch.points[0], branch.points[-1]):
+        direct = solve_scene(scene_with_value(scene, "ends.top.z", point.parameter))
+        # both at the scene's tol 1e-6 on their own meshes: equal to the collocation's accuracy
+        assert point.outputs["top_T_N"] == pytest.approx(direct.summary["ends"]["top"]["T_N"], rel=1e-6), \
+            (point.parameter, direct.setup.variant)
+    assert branch.points[-1].parameter == 30.0
+    assert branch.points[-1].outputs["top_z_m"] == pytest.approx(30.0, abs=1e-9)
 
 
 def test_a_failing_step_exits_1_with_the_step_residual_and_reason(tmp_path, capsys):
