@@ -56,6 +56,7 @@ from .continuation import merged_features
 from .keypaths import KeyPath
 from .linearise import POSITIONS, linear_problem
 from .messages import SceneError
+from .plan_turn import user_vectors, working_scene
 from .quantities import extreme
 from .reader import key_path, scene_with_value
 from .scene import Scene, require_scene
@@ -226,14 +227,20 @@ class SceneModes:
     def shape(self, j: int, s: np.ndarray) -> np.ndarray:
         """Displacements (dx, dy[, dz]) of mode j (0-based in ``modes``) at s (M,) [m], shape (dim, M) complex.
 
-        Normalised so that max |dr| over the nodes is 1 m (real and positive there).
+        Normalised so that max |dr| over the nodes is 1 m (real and positive there).  In the scene's
+        axes (of a scene solved turned, :mod:`analysis.plan_turn`, turned back).
         """
-        return self.result.displacement(self._columns[j], s)
+        return self._in_scene_axes(self.result.displacement(self._columns[j], s))
+
+    def _in_scene_axes(self, v: np.ndarray) -> np.ndarray:
+        turns = self.static.setup.scene.plan_turn if self.static is not None else 0
+        return user_vectors(v, turns) if len(v) == 3 else v
 
     def state(self, j: int, s: np.ndarray) -> np.ndarray:
         """Every state w1 of mode j (0-based in ``modes``) at s (M,), shape (N, M) complex, in the rows of
         ``problem.module.STATES`` (the dynamic variant's), normalised as :meth:`shape`: the motion
-        about the static state is Re(w1(s) e^{lambda t}) (II.112 linearised)."""
+        about the static state is Re(w1(s) e^{lambda t}) (II.112 linearised).  In the model's axes
+        (a scene solved turned has its x, z and angles in the turned ones, :mod:`analysis.plan_turn`)."""
         return self.result.mode(self._columns[j])(s)
 
     @property
@@ -247,8 +254,8 @@ class SceneModes:
         s = np.atleast_1d(np.asarray(s, dtype=float))
         mod = self.static.setup.module
         w = np.asarray(self.static.result.sol(s))
-        return np.array([w[mod.STATE_INDEX[q]] if q in mod.STATE_INDEX else np.zeros(s.size)
-                         for q in POSITIONS[:self.dimension]])
+        return self._in_scene_axes(np.array([w[mod.STATE_INDEX[q]] if q in mod.STATE_INDEX else np.zeros(s.size)
+                                             for q in POSITIONS[:self.dimension]]))
 
     def table(self) -> list[dict]:
         return [m.as_dict() for m in self.modes]
@@ -268,8 +275,10 @@ def _residuals(disc: md.Discretization, res: md.ModesResult) -> np.ndarray:
     return np.abs(R).max(axis=0) / ((nK + np.abs(res.eigenvalues) * nM) * np.abs(X).max(axis=0))
 
 
-def _direction(res: md.ModesResult, col: int, s: np.ndarray) -> tuple[str, float]:
-    d = np.abs(res.displacement(col, s)) ** 2
+def _direction(res: md.ModesResult, col: int, s: np.ndarray, turns: int = 0) -> tuple[str, float]:
+    """(the position component the mode moves most, in the scene's axes, and its share of the motion)."""
+    d = res.displacement(col, s)
+    d = np.abs(user_vectors(d, turns) if len(d) == 3 else d) ** 2
     ms = d.mean(axis=1)
     if ms.sum() <= 1e-24:
         return "rotation", 1.0
@@ -329,7 +338,7 @@ def _resolve(problem: md.LinearProblem, n_modes: int, degree: int | None, rtol: 
 
 
 def _mode_table(problem: md.LinearProblem, disc: md.Discretization, res: md.ModesResult, fine: np.ndarray,
-                n_modes: int) -> tuple[list, list]:
+                n_modes: int, turns: int = 0) -> tuple[list, list]:
     """(ModeInfo list, their columns in ``res``): the K lowest distinct modes, by |lambda|."""
     cols = _distinct(res.eigenvalues)[:n_modes]
     resid = _residuals(disc, res)
@@ -338,7 +347,7 @@ def _mode_table(problem: md.LinearProblem, disc: md.Discretization, res: md.Mode
     for i, c in enumerate(cols):
         lam = complex(res.eigenvalues[c])
         w = abs(lam.imag) if abs(lam.imag) > md.REAL_RTOL * abs(lam) else 0.0
-        direction, share = _direction(res, c, s)
+        direction, share = _direction(res, c, s, turns)
         modes.append(ModeInfo(index=i + 1, eigenvalue=lam, period=2 * math.pi / w if w > 0 else math.inf,
                               frequency_hz=w / (2 * math.pi), damping_ratio=-lam.real / abs(lam) if lam != 0 else 0.0,
                               direction=direction, direction_share=share,
@@ -365,7 +374,7 @@ def _modes_about(scene: Scene, static: SceneSolution, n_modes: int, degree: int 
         return SceneModes(status=ModesStatus.EIGEN_FAILED, message=f"eigen-solution failed: {_one_line(exc)}",
                           scene=scene, static=static, problem=problem, info=info)
     t2 = time.perf_counter()
-    modes, cols = _mode_table(problem, disc, res, fine, n_modes)
+    modes, cols = _mode_table(problem, disc, res, fine, n_modes, static.setup.scene.plan_turn)
     growth_rtol = model_growth_rtol(static)
     verdict = md.classify(res.eigenvalues, growth_rtol=growth_rtol).verdict
     info.update(degree=n, unknowns=disc.size, eigenvalues_computed=len(res.eigenvalues), eigen_s=t2 - t1,
@@ -662,6 +671,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     if steps < 2:
         raise ValueError(f"--steps: expected an integer >= 2, got {steps}")
     path = vary_path(scene, key, start, stop)
+    scene = working_scene(scene)         # turned (analysis.plan_turn) when it points along z: every value so
     key = " ".join(str(key).split())     # echoed as the user wrote it: path.text would say vessel_offset[1] for .z
     report = progress or (lambda stage, info: None)
     features, lifted = _trace_features(scene, path, key, start, stop)

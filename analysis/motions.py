@@ -44,6 +44,7 @@ import numpy as np
 
 from generated.rotation import rotation as euler_rotation
 
+from .plan_turn import TurnedMotion
 from .scene import MotionSpec, Scene
 
 #: The motion dof that moves each position component of an end.
@@ -278,9 +279,13 @@ def motion_spec(scene: Scene, which: str) -> MotionSpec | None:
 
 
 def end_motion(scene: Scene, which: str) -> EndMotion | None:
-    """The motion of the end ``which`` (:func:`motion_spec`), or None when it does not move."""
+    """The motion of the end ``which`` (:func:`motion_spec`), or None when it does not move; of a scene
+    solved turned (``scene.plan_turn``), read in its turned axes (:class:`analysis.plan_turn.TurnedMotion`:
+    the motion is given in the scene's)."""
     spec = motion_spec(scene, which)
-    return EndMotion(spec) if spec is not None and spec.dofs else None
+    if spec is None or not spec.dofs:
+        return None
+    return TurnedMotion(EndMotion(spec)) if scene.plan_turn else EndMotion(spec)
 
 
 def moves_out_of_plane(scene: Scene) -> bool:

@@ -93,19 +93,22 @@ def write_profiles_csv(prof: Mapping[str, np.ndarray], path) -> None:
 def shape_panel(shape, sp: SceneProblem, prof: Mapping[str, np.ndarray]):
     """Draw the shape on the axes ``shape``: x-y, and in 3-D z-y on an axis of its own along the top
     (an out-of-plane deflection of metres beside a span of a kilometre would be a flat line on the
-    x axis); the sea surface and the seabed.  Returns the z axis (None for a planar scene)."""
-    lines = shape.plot(prof["x"], prof["y"], label="x-y")
+    x axis) -- or z-y below and x-y above when the riser spans more along z; the sea surface and the
+    seabed.  Returns the top axis (None for a planar scene)."""
+    along_z = not sp.shape.planar and float(np.ptp(prof["z"])) > float(np.ptp(prof["x"]))
+    main, other = ("z", "x") if along_z else ("x", "z")
+    lines = shape.plot(prof[main], prof["y"], label=f"{main}-y")
     side = None
     if not sp.shape.planar:
         side = shape.twiny()
-        lines += side.plot(prof["z"], prof["y"], "--", color="tab:orange", label="z-y (top axis)")
-        side.set_xlabel("out-of-plane position z [m]", color="tab:orange")
+        lines += side.plot(prof[other], prof["y"], "--", color="tab:orange", label=f"{other}-y (top axis)")
+        side.set_xlabel(f"{'out-of-plane ' if other == 'z' else ''}position {other} [m]", color="tab:orange")
         side.tick_params(axis="x", colors="tab:orange")
     env = sp.scene.environment
     if env.in_water:
         lines.append(shape.axhline(env.h_w, color="tab:blue", lw=0.8, alpha=0.6, label="sea surface"))
         lines.append(shape.axhline(env.y_seabed, color="tab:brown", lw=0.8, alpha=0.6, label="seabed"))
-    shape.set_xlabel("horizontal position x [m]")
+    shape.set_xlabel(f"horizontal position {main} [m]")
     shape.set_ylabel("elevation y [m]")
     shape.legend(lines, [line.get_label() for line in lines], fontsize="small", loc="upper left")
     return side
@@ -135,7 +138,7 @@ def plot_profiles(sp: SceneProblem, prof: Mapping[str, np.ndarray], path) -> Non
     moment = ax[1, 1]
     moment.plot(prof["s"], prof["bending_moment"] / 1e3)
     moment.set_xlabel("unstretched arc length s [m]")
-    moment.set_ylabel("bending moment (kN m)")
+    moment.set_ylabel("bending moment [kN m]")
     moment.set_title("bending moment", y=TITLE_Y)
     for a in ax.flat:
         a.grid(True, alpha=0.3)

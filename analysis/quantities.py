@@ -17,6 +17,7 @@ from solvers.collocation import CollocationSolution, StaticResult, segment_value
 
 from .grid import along, guess_grid, segment_index
 from .loads import current_speed, pressure_offset
+from .plan_turn import user_angles, user_positions
 from .scene import Scene, SegmentSpec
 from .setup import SceneProblem
 from .shape import StateRows, in_plane_rigidity
@@ -149,7 +150,22 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
     y_seabed = scene.environment.y_seabed
     out["penetration"] = np.maximum(y_seabed - y, 0.0) if y_seabed is not None else np.zeros_like(s)
     out["current"] = current_speed(scene, y)[0]
+    if scene.plan_turn:
+        _in_scene_axes(out, get, scene.plan_turn, idx["psi"] is not None)
     return out
+
+
+def _in_scene_axes(out: dict, get, turns: int, has_psi: bool) -> None:
+    """Positions and angles of a turned scene's model (:mod:`analysis.plan_turn`) in the scene's axes, in
+    place; the model's own phi and theta are kept as ``model_phi_deg``, ``model_theta_deg`` (how near its
+    angles' singularity it is).
+    A cable has no psi (no section axes): its psi_deg stays 0."""
+    out["x"], out["z"] = user_positions(out["x"], out["z"], turns)
+    out["model_phi_deg"], out["model_theta_deg"] = out["phi_deg"], out["theta_deg"]
+    phi, theta, psi = user_angles(get("phi"), get("theta"), get("psi"), turns)
+    out["phi_deg"], out["theta_deg"] = np.degrees(phi), np.degrees(theta)
+    if has_psi:
+        out["psi_deg"] = np.degrees(psi)
 
 
 def scene_segment_of(sp: SceneProblem, piece: int) -> SegmentSpec:
@@ -433,6 +449,7 @@ def summary(sp: SceneProblem, result: StaticResult, prof: Mapping[str, np.ndarra
         "wall_time_s": float(result.wall_time),
         "initial_guess": sp.estimate.method,
         "cable": bool(sp.shape.cable),
+        "plan_turn_deg": 90.0 * sp.scene.plan_turn,
     }
     if prof is None or not result.success:
         return out

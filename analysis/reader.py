@@ -20,6 +20,7 @@ from typing import Any, Mapping, Sequence
 from .ends import check_end_conditions
 from .keypaths import KeyPath, resolve_key_path
 from .messages import SceneError, Where, did_you_mean, is_number, read_scene_data, show
+from .plan_turn import turned_scene
 from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec, EndSpec, Environment, Harmonic,
                     Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec, Vessel)
 from .raos import read_rao_table, vessel_motion_spec
@@ -545,6 +546,11 @@ def scene_with_value(scene: Scene, path: KeyPath | str, value: float) -> Scene:
     value : float
         In the key's SI unit (scenes/README.md).
 
+    Returns
+    -------
+    Scene
+        Turned as ``scene`` is (``plan_turn``, :func:`analysis.plan_turn.turned_scene`).
+
     Raises
     ------
     SceneError
@@ -554,7 +560,9 @@ def scene_with_value(scene: Scene, path: KeyPath | str, value: float) -> Scene:
         path = key_path(scene, path, origin="scene_with_value")
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
         raise SceneError(f"{scene.path}: {path.text}: expected a number (the key's unit), got {value!r}")
-    return scene_from_raw(path.with_value(scene.raw, value), scene.path)
+    changed = scene_from_raw(path.with_value(scene.raw, value), scene.path)
+    # a scene an analysis solves turned (analysis.plan_turn) stays turned: one analysis, one set of axes
+    return turned_scene(changed) if scene.plan_turn else changed
 
 
 def key_path(scene: Scene, text: str, origin: str = "--continue") -> KeyPath:

@@ -156,13 +156,19 @@ class Recorder:
         record time is kept (a copy, replaced at each new record) and :meth:`recording` reads the
         extreme there on the polynomial: the place and value between the points, at the time
         the points found (the time's own accuracy is the integrator's); without it the points'.
+    user_states : callable w (N, P) -> (N, P), optional
+        The states as the sink writes them and ``keep`` keeps them: a scene solved turned
+        (:func:`analysis.plan_turn.user_states`) has them in the scene's axes; default as they are.
     """
 
     def __init__(self, quantities: Callable, s: np.ndarray, curvature_at: Sequence[float] = (),
                  snapshot_times: Sequence[float] = (), keep: bool = True, sink: Callable | None = None,
                  sea: Callable | None = None, touchdown: Callable | None = None,
-                 curvature_reader: Callable | None = None, extreme_reader: Callable | None = None):
+                 curvature_reader: Callable | None = None, extreme_reader: Callable | None = None,
+                 user_states: Callable | None = None):
         self._quantities, self.s = quantities, np.asarray(s, dtype=float)
+        # the states as written and kept: in the scene's axes (analysis.plan_turn.user_states)
+        self._user_states = user_states or (lambda w: w)
         self._sea, self._touchdown, self._curvature_reader = sea, touchdown, curvature_reader
         self._extreme_reader = extreme_reader
         self._record_states: dict[str, tuple] = {}     # key -> (name, largest, t, w, v) of its record
@@ -187,9 +193,11 @@ class Recorder:
         """Envelopes and extremes of the quantities ``q`` at t (of :data:`TRACKED`, or of ``only``)."""
         if "theta_deg" in q and only is None:
             # closeness to the Euler-angle singularity (II.48, II.50 divide by cos theta), at the
-            # recorded states and on the way between them
-            self._extreme("min_cos_theta", t, np.abs(np.cos(np.radians(q["theta_deg"]))), largest=False)
-            tangent = unit_tangent(q["phi_deg"], q["theta_deg"])
+            # recorded states and on the way between them: of the model's angles (a scene solved
+            # turned, analysis.plan_turn, reports its angles in the scene's axes)
+            phi, theta = q.get("model_phi_deg", q["phi_deg"]), q.get("model_theta_deg", q["theta_deg"])
+            self._extreme("min_cos_theta", t, np.abs(np.cos(np.radians(theta))), largest=False)
+            tangent = unit_tangent(phi, theta)
             if self._previous_tangent is not None and t > self._previous_t:
                 self._passage(self._previous_t, t, self._previous_tangent, tangent)
             self._previous_t, self._previous_tangent = float(t), tangent
@@ -275,6 +283,8 @@ class Recorder:
         if self._snapshot_times and t >= self._snapshot_times[0] - 1e-12:
             self._snapshot_times.pop(0)
             self.snapshots.append((float(t), np.array(x), np.array(y), np.array(z)))
+        if self.sink is not None or self.keep:
+            w = self._user_states(w)
         if self.sink is not None:
             self.sink(t, w, q)
         if self.keep:

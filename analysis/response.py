@@ -43,7 +43,7 @@ from solvers import modes as md
 from .linearise import linear_problem
 from .messages import SceneError
 from .scene import Scene
-from .setup import surface_pieces
+from .setup import build_problem, surface_pieces
 from .statics import SceneSolution, solve_scene
 from .waves import wave_components
 
@@ -202,7 +202,9 @@ def wave_response(scene: Scene, static: SceneSolution | None = None, degree: int
         or a wave frequency at an undamped natural frequency.
     """
     started = time.perf_counter()
-    static = static or solve_scene(scene)
+    # in the scene's own axes (not turned, analysis.plan_turn): the response's displacements are read
+    # in them, and the sea's components with them
+    static = static or solve_scene(scene, setup=build_problem(scene))
     if not static.result.success:
         raise SceneError(f"{scene.path}: statics did not converge ({static.result.message}): no linear response")
     why = _refusal(scene, static)

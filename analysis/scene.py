@@ -487,7 +487,8 @@ class Scene:
     ``raw`` is the parsed TOML the scene was read from (not compared, not
     hashed): a scene value named by its key path is changed there and the
     scene read again (:func:`analysis.reader.scene_with_value`), so that every
-    changed value passes the validation of the file's own.
+    changed value passes the validation of the file's own.  ``plan_turn``: the
+    quarter turns about the vertical an analysis solved it in (:mod:`analysis.plan_turn`).
     """
 
     path: str
@@ -503,6 +504,9 @@ class Scene:
     dynamics: DynamicsSpec = dataclasses.field(default_factory=DynamicsSpec)
     vessel: Vessel | None = None
     raw: Mapping[str, Any] = dataclasses.field(default_factory=dict, compare=False, repr=False)
+    #: Quarter turns about the vertical the analysis applied (:mod:`analysis.plan_turn`): 0 as read, 1
+    #: turned so that a riser pointing along z points along x; its outputs are turned back.
+    plan_turn: int = 0
 
     @property
     def length(self) -> float:

@@ -49,6 +49,7 @@ from .linearise import _fixed_position, _rate_matrix, dynamic_module, linear_seg
     piece_added_mass, scene_statics
 from .loads import current_components, current_speed
 from .messages import SceneError
+from .plan_turn import turned_scene, user_states
 from .motions import TRANSLATION_DOFS, end_motion, motion_spec, moves_out_of_plane, turned_angles
 from .jsonio import to_json
 from .quantities import quantities, section_properties
@@ -928,6 +929,8 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     sp = statics.setup
     if not statics.result.success:
         raise ValueError(f"{scene.path}: statics did not converge ({statics.result.message}); no dynamics from it")
+    if sp.scene.plan_turn and not scene.plan_turn:
+        scene = turned_scene(scene)   # in the statics' axes (analysis.plan_turn)
     planar = sp.shape.planar and not moves_out_of_plane(scene) and not (
         scene.environment.waves is not None and scene.environment.waves.loads_on_riser and waves_leave_plane(scene))
     static = _dynamic_statics(statics, planar)
@@ -1038,6 +1041,9 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     started = time.perf_counter()
     settings = simulation_settings(scene, duration)
     statics = statics or solve_scene(scene)
+    user = scene
+    if statics.setup.scene.plan_turn and not scene.plan_turn:
+        scene = turned_scene(scene)   # the statics were solved turned: so is the run (analysis.plan_turn)
     if not statics.result.success:
         return SceneSimulation(scene, statics, None, None, settings, None, None, None, {"variant": None},
                                time.perf_counter() - started)
@@ -1051,7 +1057,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
             "touchdown_band_m": None if setup.touchdown_band is None else list(setup.touchdown_band)}
     disc_s = setup.discretisation.s
     polynomial = polynomial_at(setup.discretisation)      # one per output, for both readers
-    sea, touchdown = surface_elevation(scene), touchdown_reader(setup, polynomial)   # beside the response
+    # the sea surface over the points' positions in the scene's axes, as the recorder has them
+    sea, touchdown = surface_elevation(user), touchdown_reader(setup, polynomial)   # beside the response
     sink = None
     if stream_to is not None:
         sink = TimeSeriesFile(Path(stream_to), module, disc_s, _file_attributes(scene, info),
@@ -1061,7 +1068,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
                         np.linspace(0.0, settings.duration, SNAPSHOTS), keep=keep, sink=sink, sea=sea,
                         touchdown=touchdown,
                         curvature_reader=point_curvature_reader(setup, scene.dynamics.curvature_at, polynomial),
-                        extreme_reader=extreme_reader(setup, polynomial))
+                        extreme_reader=extreme_reader(setup, polynomial),
+                        user_states=(lambda w: user_states(module, w, scene.plan_turn)) if scene.plan_turn else None)
     guard = CableCompressionStop(recorder, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,

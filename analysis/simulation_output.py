@@ -26,6 +26,8 @@ import numpy as np
 
 from derivation.features import feature_words
 
+from .plan_turn import user_vectors
+from .summaries import TURN_NOTE
 from .motions import end_motion, motion_spec
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, \
@@ -222,7 +224,8 @@ def simulation_summary(sim: SceneSimulation) -> dict:
     out = {"scene": sim.scene.name, "variant": sim.info.get("variant"), "model": feature_words(features),
            "static_variant":
            sim.info.get("static_variant"), "planar": sim.info.get("planar"), "success": sim.success,
-           "message": sim.message, "duration_s": sim.settings.duration, "settings": sim.info.get("settings")}
+           "message": sim.message, "duration_s": sim.settings.duration, "settings": sim.info.get("settings"),
+           "plan_turn_deg": 90.0 * sim.scene.plan_turn}
     if r is None:
         out["warnings"] = []
         return out
@@ -288,9 +291,13 @@ def top_position_drift(sim: SceneSimulation) -> float | None:
         return None
     x0 = static_end_positions(sim.statics)["top"]
     wanted = np.array([prescribed_end_position(sim.scene, "top", x0)(float(t)) for t in sim.times])
+    # the channels are in the scene's axes; the model's positions and conditions in its own (plan_turn)
+    turns = sim.scene.plan_turn
+    wanted = user_vectors(wanted.T, turns).T
+    held = user_vectors(np.array([p is not None for p in sim.scene.top.position], dtype=float), turns) != 0.0
     worst = 0.0
     for i, c in enumerate("xyz"):
-        if sim.scene.top.position[i] is None:
+        if not held[i]:
             continue
         worst = max(worst, float(np.max(np.abs(sim.record.channels[f"top_{c}_m"] - wanted[:, i]))))
     return worst
@@ -302,6 +309,8 @@ def format_simulation_summary(summary: dict) -> str:
     if "steps" not in summary:
         return "\n".join(lines) + "\n"
     lines.append(f"  model {summary['model']} ({summary['variant']})")
+    if summary.get("plan_turn_deg"):
+        lines.append(TURN_NOTE)
     # a run that stopped before its first accepted step has no step range
     steps = (f"dt {summary['dt_min_s']:.3g}..{summary['dt_max_s']:.3g} s" if summary.get("dt_min_s") is not None
              else "no step accepted")
@@ -400,20 +409,23 @@ def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
     handles, labels = ax.get_legend_handles_labels()
     ax.legend([*handles, moment], [*labels, moment.get_label()], loc="upper left")
     ax = axes[1, 1]
-    for t, x, y, _ in rec.snapshots:
-        ax.plot(x, y, lw=0.8, label=f"t = {t:.3g} s")
-    if any(np.any(z != 0.0) for _, _, _, z in rec.snapshots):
-        # a 3-D run's out-of-plane motion, metres beside a kilometre of x, on an axis of its own
+    # the horizontal axis along which the riser spans most below, the other on an axis of its own
+    # above (a 3-D run's out-of-plane motion, metres beside a kilometre, would be a flat line)
+    spans = [max(float(np.ptp(snap[i])) for snap in rec.snapshots) if rec.snapshots else 0.0 for i in (1, 3)]
+    main, other = (("x", 1), ("z", 3)) if spans[0] >= spans[1] else (("z", 3), ("x", 1))
+    for snap in rec.snapshots:
+        ax.plot(snap[main[1]], snap[2], lw=0.8, label=f"t = {snap[0]:.3g} s")
+    if any(np.any(snap[other[1]] != 0.0) for snap in rec.snapshots):
         side = ax.twiny()
-        for k, (_, _, y, z) in enumerate(rec.snapshots):
-            side.plot(z, y, lw=0.8, ls="--", color=f"C{k % 10}")
-        side.set_xlabel("out-of-plane position z [m] (dashed, top axis)")
+        for k, snap in enumerate(rec.snapshots):
+            side.plot(snap[other[1]], snap[2], lw=0.8, ls="--", color=f"C{k % 10}")
+        side.set_xlabel(f"position {other[0]} [m] (dashed, top axis)")
     env = sim.scene.environment
     if env.y_seabed is not None:
         ax.axhline(env.y_seabed, color="saddlebrown", lw=1.0)
     if env.h_w is not None and math.isfinite(env.h_w):
         ax.axhline(env.h_w, color="tab:blue", lw=0.6, ls=":")
-    ax.set_xlabel("x [m]")
+    ax.set_xlabel(f"{main[0]} [m]")
     ax.set_ylabel("y [m]")
     ax.set_title("shape snapshots")
     ax.legend(fontsize=7)

@@ -30,6 +30,7 @@ from solvers.homotopy import MIN_LAMBDA, HomotopyResult, factor_homotopy, scaled
 from solvers.problem import StaticProblem
 
 from .quantities import extreme, profiles, quantities, summary
+from .plan_turn import working_scene
 from .reader import load_scene
 from .validity import CABLE_COMPRESSION_RTOL, failure_warnings, scene_warnings, solution_warnings
 from .scene import Scene, require_scene
@@ -92,13 +93,15 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     Parameters
     ----------
     scene : Scene
+        Solved as :func:`analysis.plan_turn.working_scene` gives it: a 3-D riser pointing along z
+        turned a quarter turn about the vertical (its outputs in the scene's axes all the same).
     tol : float, optional
         Collocation tolerance; default ``scene.solver.tol``.
     progress : callable (stage, info), optional
         Passed to :func:`solvers.collocation.solve_static`; also called with
         ``"setup"`` (variant, guess) and ``"refresh"`` (count and changes).
     setup : SceneProblem, optional
-        A prebuilt problem (default :func:`build_problem`).
+        A prebuilt problem (default :func:`build_problem` of the working scene), solved as it is.
     start : SceneSolution, optional
         A solved neighbouring scene (another value of the same scene's keys) to
         start from -- natural continuation between load cases, as the sweeps'
@@ -115,6 +118,8 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     require_scene(scene, "solve_scene")
     started = time.perf_counter()
     report = progress or (lambda stage, info: None)
+    if setup is None:
+        scene = working_scene(scene)   # turned a quarter turn when the riser points along z
     sp = setup or build_problem(scene)
     set_up = time.perf_counter()
     report("setup", {"variant": sp.variant, "guess": sp.estimate.method, "n_states": len(sp.module.STATES)})
@@ -208,8 +213,8 @@ def neighbour_guess(sp: SceneProblem, start: SceneSolution) -> tuple[SceneProble
     (SceneProblem, callable s (M,) -> (N, M), mesh (m + 1,)) or None
     """
     if not start.result.success or tuple(start.setup.module.STATES) != tuple(sp.module.STATES) \
-            or start.setup.module.__name__ != sp.module.__name__:
-        return None
+            or start.setup.module.__name__ != sp.module.__name__ or start.setup.scene.plan_turn != sp.scene.plan_turn:
+        return None   # another model, or the same one in other axes
     ratio = start.setup.scene.length / sp.scene.length
     sol = start.result.sol
 

@@ -29,6 +29,11 @@ def si(value: float, unit: str) -> str:
     return f"{value:.4g} {unit}"
 
 
+#: What the summary of a scene solved turned (:mod:`analysis.plan_turn`) says of it.
+TURN_NOTE = ("  solved turned 90 deg about the vertical (the riser points along z, where the Euler angles are "
+             "singular: II.48, II.50); every number below is in the scene's axes")
+
+
 def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     """The summary as the text ``riser solve`` prints (newline-terminated)."""
     d = summary_
@@ -50,6 +55,8 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     if d.get("load_continuation"):
         extra += f", load continuation in {len(d['load_continuation'])} steps"
     lines.append(f"  {stats}{extra}")
+    if d.get("plan_turn_deg"):
+        lines.append(TURN_NOTE)
     lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
                  f"{'from vertical (deg)':>21}   position (m)")
     for which in ("bottom", "top"):
@@ -123,6 +130,8 @@ def format_branch(branch: SceneBranch) -> str:
     lines.append(("done: " if b.success else "STOPPED: ") + b.message)
     if b.lifted:
         lines.append("  the scene is planar at some values and 3-D at others: the 3-D model at every value")
+    if b.scene.plan_turn:
+        lines.append(TURN_NOTE)
     lines.append(f"  {len(b.points)} points, wall time {b.wall_time:.2f} s")
     if b.points and math.isfinite(b.tol):
         worst = max(p.error_estimate for p in b.points)

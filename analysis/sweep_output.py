@@ -56,7 +56,7 @@ def _figure():
 
 
 def _label(name: str, unit: str) -> str:
-    return f"{name} ({unit})" if unit and unit != "1" else name
+    return f"{name} [{unit}]" if unit and unit != "1" else name
 
 
 def plot_output(run: SweepRun, table, output: str, path: Path) -> Path:

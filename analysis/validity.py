@@ -22,6 +22,7 @@ from solvers.collocation import CollocationSolution
 from .guess import TAUT_FRACTION, centreline_estimate
 from .loads import effective_weight
 from .quantities import extreme, lateral_deflection, maximise, quantities
+from .plan_turn import Z_POINTING_DEG, closest_to_z
 from .scene import Scene
 from .setup import SceneProblem
 from .shape import StateRows, model_shape
@@ -61,12 +62,6 @@ STRAIGHT_FRACTION = 1e-2
 CURRENT_DEPTH_MARGIN = 1.0
 
 
-#: A 3-D scene whose first shape has a tangent within this angle of the z axis is warned of before
-#: it is solved (:func:`z_pointing_warnings`).  Measured on a chain-wire-chain mooring leg turned
-#: about the vertical: at 30 .. 75 deg from x it solved to the planar leg's tension, at 80 and 85 deg
-#: Newton's iterates crossed theta = -90 deg on the first mesh and the loads' continuation ended on a
-#: compressed branch (-80 MN), at 89 and 90 deg it stopped at the singularity.
-Z_POINTING_DEG = 14.0
 
 
 def scene_warnings(scene: Scene) -> list[str]:
@@ -86,29 +81,21 @@ def scene_warnings(scene: Scene) -> list[str]:
 
 
 def z_pointing_warnings(scene: Scene) -> list[str]:
-    """A 3-D scene whose first shape (:func:`analysis.guess.centreline_estimate`) has a tangent within
-    :data:`Z_POINTING_DEG` of the z axis: the Euler angles of II.14 are singular along z (II.48, II.50
-    divide by cos theta), so the solve may stop there or converge to a spurious branch.  The
-    singularity is the angles', not the riser's: the advice is to turn the scene about the vertical
-    so that x points along the riser's plan (its chord's heading from x towards z)."""
+    """A 3-D scene whose first shape still has a tangent within :data:`analysis.plan_turn.Z_POINTING_DEG`
+    of the z axis in the axes it is solved in: the Euler angles of II.14 are singular along z (II.48,
+    II.50 divide by cos theta), so the solve may stop there or converge to a spurious branch.  A scene
+    pointing along z is solved turned a quarter turn (:func:`analysis.plan_turn.working_scene`); this
+    is said of one that points along z even so (of a turned scene: along the scene's x as well), or
+    of a scene an analysis does not turn."""
     if model_shape(scene).planar:
         return []
-    est = centreline_estimate(scene)
-    r = np.stack([est.x, est.y, est.z])
-    d = np.gradient(r, est.s, axis=1)
-    t_z = np.abs(d[2]) / np.maximum(np.linalg.norm(d, axis=0), 1e-300)
-    k = int(np.argmax(t_z))
-    if t_z[k] <= math.cos(math.radians(Z_POINTING_DEG)):
+    angle, s_at = closest_to_z(scene)
+    if angle >= Z_POINTING_DEG:
         return []
-    chord = np.subtract(scene.top.position, scene.bottom.position) \
-        if all(p is not None for p in scene.top.position + scene.bottom.position) else r[:, -1] - r[:, 0]
-    heading = math.degrees(math.atan2(chord[2], chord[0]))
-    return [f"the riser's first shape ({est.method}) points {math.degrees(math.acos(min(t_z[k], 1.0))):.3g} deg "
-            f"from the z axis at s = {est.s[k]:.6g} m, where the 3-D Euler angles are singular (II.48, II.50 divide "
-            f"by cos theta): the solve may stop there or converge to a spurious branch; turn the scene about the "
-            f"vertical so that x points along the riser's plan (its chord is {heading:.4g} deg from x towards z: "
-            f"x' = x cos b + z sin b, z' = z cos b - x sin b and every direction_deg, heading_deg less b, "
-            f"b = {heading:.4g} deg)"]
+    axis = "the scene's x axis (solved turned a quarter turn about the vertical)" if scene.plan_turn else "the z axis"
+    return [f"the riser's first shape ({centreline_estimate(scene).method}) points {angle:.3g} deg from {axis} "
+            f"at s = {s_at:.6g} m, where the 3-D Euler angles are singular (II.48, II.50 divide by cos theta): the "
+            f"solve may stop there or converge to a spurious branch"]
 
 
 def _bending_strain_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:

@@ -70,9 +70,7 @@ def _solve(tmp_path: Path, text: str) -> dict:
     (_scr(**{"length = 1800.0 ": "length = 1.8 "}), "the strain T/EA reaches 8"),
     (_scr(**{"water_depth = 1000.0 ": "water_depth = 1.5 "}), "the top end is 978.5 m above the sea surface"),
     (PUSHED_CABLE, "the cable (EI = 0) is in compression: T = -5980"),
-    (NEAR_Z, "of the Euler-angle singularity"),
-], ids=["stretched_40_percent", "unit_slip_in_length", "water_depth_in_km", "cable_in_compression",
-        "tangent_near_z"])
+], ids=["stretched_40_percent", "unit_slip_in_length", "water_depth_in_km", "cable_in_compression"])
 def test_outside_the_model_is_a_warning_in_the_summary_and_the_json(tmp_path, text, needle):
     summary = _solve(tmp_path, text)
     assert summary["success"]
@@ -81,6 +79,26 @@ def test_outside_the_model_is_a_warning_in_the_summary_and_the_json(tmp_path, te
     scene = tmp_path / "scene.toml"
     assert cli.run(["solve", str(scene), "--out", str(tmp_path / "out")], printed, io.StringIO()) == 0
     assert "WARNING: " in printed.getvalue() and needle in printed.getvalue()
+
+
+def test_a_rod_along_z_is_solved_turned_and_its_singularity_is_warned_of_when_it_is_not(tmp_path):
+    """The 10 m rod 2e-4 rad from z: solved as given (a prebuilt problem is solved as it is) its tangent
+    sits at the Euler angles' singularity, which the summary says; ``riser solve`` turns it a quarter
+    turn about the vertical (analysis.plan_turn) and says that instead, its numbers in the scene's axes."""
+    from analysis import build_problem
+
+    scene = parse_scene(NEAR_Z, "near_z.toml")
+    as_given = solve_scene(scene, setup=build_problem(scene))
+    assert as_given.result.success and as_given.summary["plan_turn_deg"] == 0.0
+    assert any("of the Euler-angle singularity" in w for w in as_given.summary["warnings"]), as_given.summary
+    summary = _solve(tmp_path, NEAR_Z)
+    assert summary["plan_turn_deg"] == 90.0 and summary["warnings"] == [], summary["warnings"]
+    # the top is where the scene puts it (x, z given; y free), in the scene's axes, to round-off
+    top = summary["ends"]["top"]["position_m"]
+    assert top[0] == pytest.approx(0.002, abs=1e-12) and top[2] == pytest.approx(10.00001, abs=1e-12), top
+    printed = io.StringIO()
+    assert cli.run(["solve", str(tmp_path / "scene.toml"), "--out", str(tmp_path / "out")], printed, io.StringIO()) == 0
+    assert "solved turned 90 deg about the vertical" in printed.getvalue()
 
 
 def test_a_current_profile_shorter_than_the_riser_is_said_to_be_extrapolated(tmp_path):
@@ -366,19 +384,23 @@ def test_a_tensioned_riser_as_long_as_the_water_is_deep_starts_from_its_stretche
     assert summary["ends"]["top"]["position_m"][1] == pytest.approx(L + (T_top * L - w * L ** 2 / 2) / EA, abs=1e-5)
 
 
-@pytest.mark.parametrize("heading, warned", [(45.0, False), (80.0, True), (90.0, True)])
-def test_a_3d_riser_whose_first_shape_points_along_z_is_warned_of_before_it_is_solved(heading, warned):
+@pytest.mark.parametrize("heading, turned", [(45.0, False), (80.0, True), (90.0, True), (260.0, True)])
+def test_a_3d_riser_whose_first_shape_points_along_z_is_solved_turned(heading, turned):
     """The suspended cable turned about the vertical: its catenary's tangents lie in the vertical plane
-    of the chord, their plan direction ``heading`` from x; at 80 and 90 deg its flattest tangent is
-    within 14 deg of z, where the Euler angles are singular, at 45 deg no tangent comes near."""
+    of the chord, their plan direction ``heading`` from x; at 80, 90 and 260 deg its flattest tangent is
+    within 14 deg of z, where the Euler angles are singular, and the analyses solve it turned a quarter
+    turn (in the turned axes it points along x: nothing left to warn of); at 45 deg no tangent comes near."""
+    from analysis.plan_turn import needs_turn, turned_scene
     from analysis.validity import scene_warnings, z_pointing_warnings
 
     b = math.radians(heading)
     text = SUSPENDED_CABLE.format(name="turned", top_y=800.0).replace(
         "x = 1000.0\ny = 800.0\nz = 0.0", f"x = {1000.0 * math.cos(b)!r}\ny = 800.0\nz = {1000.0 * math.sin(b)!r}")
     scene = parse_scene(text, "turned.toml")
+    assert needs_turn(scene) is turned
     found = z_pointing_warnings(scene)
-    assert len(found) == (1 if warned else 0), found
-    if warned:
-        assert f"its chord is {heading:.4g} deg from x towards z" in found[0] and "\n" not in found[0]
-        assert found[0] in scene_warnings(scene)
+    assert len(found) == (1 if turned else 0), found
+    if turned:
+        assert "deg from the z axis" in found[0] and "\n" not in found[0]
+        working = turned_scene(scene)
+        assert z_pointing_warnings(working) == [] and scene_warnings(working) == scene_warnings(scene)[1:]

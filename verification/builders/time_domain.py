@@ -248,6 +248,24 @@ def scr_scene(kind: str, tol: float, current: bool = False):
     return scene
 
 
+#: The current's direction (deg from x towards z) of the quarter-turn pair: across the riser's plane,
+#: so that both scenes are 3-D.
+QUARTER_TURN_CURRENT_DEG = 30.0
+
+
+def quarter_turn_texts(tol: float) -> tuple[str, str]:
+    """The SCR surging in a current at :data:`QUARTER_TURN_CURRENT_DEG`, laid along x, and the same riser
+    turned 90 deg about the vertical -- laid along z (its hang-off at z = 1200 m), swaying, the current
+    90 deg on -- which the analyses solve turned back a quarter turn (:mod:`analysis.plan_turn`): scene
+    texts at the time tolerance ``tol``."""
+    along_x = scr_text([("surge", SURGE["amplitude"])], tol, QUARTER_TURN_CURRENT_DEG)
+    along_z = scr_text([("sway", SURGE["amplitude"])], tol, QUARTER_TURN_CURRENT_DEG + 90.0)
+    hang_off = f"x = {SCR_TOP_X!r}\ny = 980.0\nz = 0.0"
+    if hang_off not in along_z:
+        raise ValueError(f"{SCR_FILE}: expected the hang-off at x = {SCR_TOP_X:g}, y = 980, z = 0")
+    return along_x, along_z.replace(hang_off, f"x = 0.0\ny = 980.0\nz = {SCR_TOP_X!r}", 1)
+
+
 def run_warnings(*sims) -> list[str]:
     """The warnings ``riser simulate`` prints for the runs ``sims`` (each an
     :class:`analysis.SceneSimulation`), each text once, in order: what a case's record keeps

@@ -4,6 +4,9 @@
   pinned-pinned heavy rod of :mod:`verification.builders.cables`);
 * ``invariance.rotation_about_vertical``: static3d is unchanged by a rotation of
   that problem about the vertical axis j;
+* ``invariance.quarter_turn``: ``riser solve`` of the SCR in a current laid along z,
+  where the seed's Euler angles are singular (solved turned a quarter turn,
+  :mod:`analysis.plan_turn`), gives the summary of the same riser laid along x;
 * ``invariance.variants.<scene>``: every example scene solved with the model
   :func:`analysis.choose_features` picks for it and with the full 3-D model
   (:mod:`verification.builders.scenes`), compared at the output points:
@@ -82,6 +85,33 @@ def rotation_case() -> list[Measurement]:
                                                   rotate_about_j(np.stack([w0[I3[n]] for n in ("x", "y", "z")]),
                                                                  ROTATION)),
                         reference=0.0, metric="max_rel_diff[R r]")]
+
+
+#: What the quarter-turn case compares in ``riser solve --json``'s summary: (label, path into it).
+QUARTER_TURN_NUMBERS = (("top T", ("ends", "top", "T_N")), ("anchor T", ("ends", "bottom", "T_N")),
+                        ("touchdown s", ("touchdown", "s")), ("max curvature", ("max_curvature", "value")),
+                        ("s of the max curvature", ("max_curvature", "s")))
+
+
+def quarter_turn_case() -> list[Measurement]:
+    """``riser solve``'s summary of the SCR in a current laid along z (solved turned a quarter turn)
+    against the same riser laid along x: tensions, touchdown, curvature."""
+    from ..builders.time_domain import quarter_turn_texts
+
+    along_x, along_z = (analysis.solve_scene(analysis.parse_scene(text, "quarter_turn.toml")).summary
+                        for text in quarter_turn_texts(invariance_time.TOL))
+    out = []
+    for label, keys in QUARTER_TURN_NUMBERS:
+        a, b = along_x, along_z
+        for k in keys:
+            a, b = a[k], b[k]
+        out.append(Measurement(value=abs(b - a) / abs(a), reference=0.0, metric=f"|{label} difference| / |{label}|",
+                               tolerance=invariance_time.QUARTER_TURN_RTOL, sense="at_most",
+                               details={"along_x": a, "along_z": b, "plan_turn_deg": along_z["plan_turn_deg"],
+                                        "warnings": along_x["warnings"] + along_z["warnings"],
+                                        "user_command": "riser solve SCENE --json",
+                                        "tolerance_reason": invariance_time.QUARTER_TURN_REASON}))
+    return out
 
 
 # --------------------------------------------------------------------------- #
@@ -181,6 +211,13 @@ def register_cases() -> None:
                          "leaves a factor 10 for the estimate (measured 3e-11 on |Omega|), while a rotation "
                          "that changed the mechanics (a gravity not along j) changes T by O(1)",
         compute=rotation_case))
+    register(Case(
+        name="invariance.quarter_turn", area="invariance", variant="scene",
+        reference="the SCR in a current laid along z (where the seed's Euler angles are singular: solved turned "
+                  "a quarter turn about the vertical) has the summary of the same riser laid along x",
+        metric="|difference| / |value| of each number of riser solve's summary",
+        tolerance=invariance_time.QUARTER_TURN_RTOL, sense="at_most",
+        tolerance_reason=invariance_time.QUARTER_TURN_REASON, compute=quarter_turn_case))
     for path in scene_paths():
         register(Case(
             name=f"{VARIANTS_PREFIX}{path.stem}", area="invariance", variant="scene",

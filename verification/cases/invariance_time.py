@@ -11,7 +11,11 @@ at the default time tolerance 1e-4 (:mod:`verification.builders.time_domain`):
 * ``invariance.time.rotation_about_vertical``: the scene turned by 35 deg about
   the vertical y (top end, surge and a current turned from x towards z; gravity,
   the flat seabed and the water unchanged) gives the top and anchor tension
-  histories of the unturned one, both in the 3-D model.
+  histories of the unturned one, both in the 3-D model;
+* ``invariance.time.quarter_turn``: the scene laid along z, where the Euler angles
+  are singular, which ``riser simulate`` runs turned a quarter turn back
+  (:mod:`analysis.plan_turn`), gives the histories of the one laid along x (to
+  round-off: the turn is exact).
 
 The tolerance is set by the time tolerance: a run's tension carries the global
 error of the generalised-alpha steps the controller chose (the two runs of a
@@ -110,6 +114,46 @@ def rotation_case() -> list[Measurement]:
                         details={"command": cmd})]
 
 
+#: Tolerance of the quarter-turn comparisons (relative): the turn (x, y, z) -> (z, y, -x) of
+#: analysis.plan_turn is exact in floating point, so the turned scene's model is the unturned one's to
+#: the last bit and its run takes the same steps (measured: 0 N apart); 1e-10 leaves room for a sum's
+#: order of operations, while a sign wrong in the turn of the current, an end or the motion moves the
+#: tensions by the current's drag or the surge's response, 1e-3 of them or more.
+QUARTER_TURN_RTOL = 1e-10
+QUARTER_TURN_REASON = ("the quarter turn (x, y, z) -> (z, y, -x) is exact in floating point: the same model to the "
+                       "last bit, the same steps (measured 0 N apart); 1e-10 for a sum's order of operations, "
+                       "while a wrong sign in the turned current, end or motion moves the tensions 1e-3 or more")
+
+
+def quarter_turn_runs():
+    """The SCR surging in a current along x and the same riser laid along z (:func:`td.quarter_turn_texts`),
+    each through ``riser simulate``'s code (the second solved and run turned a quarter turn)."""
+    import analysis
+
+    return tuple(analysis.simulate_scene(analysis.parse_scene(text, str(td.SCR_FILE)))
+                 for text in td.quarter_turn_texts(TOL))
+
+
+def quarter_turn_case() -> list[Measurement]:
+    """Top and anchor tension histories of the riser along z against the one along x."""
+    name = "invariance.time.quarter_turn"
+    cmd = verify_command(name)
+    along_x, along_z = quarter_turn_runs()
+    figure = _figure(along_x, along_z, ("laid along x", "laid along z (solved turned 90 deg)"),
+                     "SCR surging in a current: top tension, along x and along z", cmd)
+    out = []
+    for end, what in ((-1, "top"), (0, "anchor")):
+        a, b = _end_tension(along_x, end), _end_tension(along_z, end)
+        out.append(Measurement(
+            value=float(np.max(np.abs(a - b))) / float(np.ptp(a)), reference=0.0, tolerance=QUARTER_TURN_RTOL,
+            sense="at_most", metric=f"max_t |T_{what} difference| / range of T_{what}",
+            details={"steps": [along_x.result.steps, along_z.result.steps],
+                     "plan_turn_deg": [90.0 * r.scene.plan_turn for r in (along_x, along_z)],
+                     "warnings": td.run_warnings(along_x, along_z), "command": cmd,
+                     "tolerance_reason": QUARTER_TURN_REASON, **({"figures": [figure]} if end == -1 else {})}))
+    return out
+
+
 def register_cases() -> None:
     """The time-domain invariance cases (called by :func:`verification.cases.invariance.register_cases`)."""
     reason = (f"{ERROR_FACTOR:g} x the time error estimate of the planar run (module docstring): the two runs "
@@ -127,3 +171,10 @@ def register_cases() -> None:
                   "(gravity -W j, the flat seabed and the water unchanged) have the unturned tension histories",
         metric="max_t |T difference| / range of T, top and anchor", tolerance=0.0, sense="at_most",
         tolerance_reason=reason, compute=rotation_case, quick=False))
+    register(Case(
+        name="invariance.time.quarter_turn", area="invariance", variant="scene",
+        reference="the SCR surging in a current, laid along z (where the seed's Euler angles are singular: "
+                  "solved turned a quarter turn about the vertical), has the tension histories of the same "
+                  "riser laid along x",
+        metric="max_t |T difference| / range of T, top and anchor", tolerance=QUARTER_TURN_RTOL, sense="at_most",
+        tolerance_reason=QUARTER_TURN_REASON, compute=quarter_turn_case, quick=False))
