@@ -598,6 +598,11 @@ def _motion_series(source: str, label: str, path: str, where: Where) -> tuple[tu
             raise where.error(path, f"{file} line {k}: expected {len(header)} numbers, got {show(line)}") from None
         if len(values) != len(header) or not all(math.isfinite(v) for v in values):
             raise where.error(path, f"{file} line {k}: expected {len(header)} finite numbers, got {show(line)}")
+        for name, value in zip(header[1:], values[1:]):
+            # a translation is bounded as the harmonics' amplitudes are (MAGNITUDE_LIMITS)
+            if name not in _ROTATIONS and abs(value) > MAGNITUDE_LIMITS["m"]:
+                raise where.error(path, f"{file} line {k}: {name} = {value:g} m: expected a magnitude of at most "
+                                        f"{MAGNITUDE_LIMITS['m']:g} m (beyond any riser: a unit slip?)")
         rows.append(values)
     times = tuple(r[0] for r in rows)
     if any(b <= a for a, b in zip(times[:-1], times[1:])):

@@ -66,6 +66,11 @@ from .touchdown_series import extreme_reader, point_curvature_reader, polynomial
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
 DEFAULT_OUTPUTS = 500
+#: The most output times a run may have: the channels (t, end tensions, top position, curvature and
+#: touchdown channels) are held in memory at 8 bytes each per output, ~0.1 GB at 1e7 outputs (116
+#: days at 1 s, 11.6 days at 0.1 s); beyond it the output times alone would not be allocated (an
+#: output every 0.01 s over 1e9 s: 745 GiB), so a longer run is refused before any work.
+MAX_OUTPUTS = 10_000_000
 #: The dynamic mesh's longest interval when the scene gives no ``max_interval``, over the length: the
 #: statics' mesh follows the static shape, smooth along a suspended span (intervals of 360 m on the
 #: 1800 m line of ``riser bench dynamics``), where the dynamics carries waves.  On that line at the
@@ -137,6 +142,11 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     if not (math.isfinite(duration) and duration > 0.0):
         raise SceneError(f"{scene.path}: --duration: expected a positive number of seconds, got {duration!r}")
     interval = spec.output_interval or duration / DEFAULT_OUTPUTS
+    outputs = math.floor(duration / interval + 1e-9) + 1
+    if outputs > MAX_OUTPUTS:
+        raise SceneError(f"{scene.path}: dynamics.output_interval: {interval:g} s over {duration:g} s are {outputs} "
+                         f"output times, more than {MAX_OUTPUTS:g} (their channels are kept in memory): give a "
+                         f"longer output_interval or a shorter duration")
     dt = spec.dt or default_first_step(scene, interval)
     longest = spec.max_interval if spec.max_interval is not None else DEFAULT_MAX_INTERVAL_FRACTION * scene.length
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,

@@ -26,11 +26,11 @@ import numpy as np
 
 from derivation.features import feature_words
 
-from .motions import end_motion, motion_spec
+from .motions import end_motion, motion_spec, ramp
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, \
     statistics_note, write_spectra
-from .touchdown_zone import band_warning
+from .touchdown_zone import band_warning, end_excursion
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import FIRST_STEP_FRACTION, SceneSimulation, prescribed_end_position, shortest_time_scale, \
     start_offsets, static_end_positions
@@ -114,6 +114,8 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
                    f"the x-z axes")
     out += start_jumps(sim)
     out += given_step_warnings(sim.scene)
+    if getattr(sim, "settings", None) is not None:
+        out += ramp_warnings(sim.scene, sim.settings.duration)
     if getattr(sim, "statics", None) is not None:
         # the run asked for (a run that stopped at the jump is the one that most needs to hear of it)
         out += series_end_jumps(sim.scene, static_end_positions(sim.statics), sim.settings.duration)
@@ -139,6 +141,25 @@ def given_step_warnings(scene) -> list[str]:
     return [f"dynamics.dt = {dt:g} s is {dt / scale:.3g} x the scene's shortest time scale ({scale:g} s, of its "
             f"motions, ramps and waves): the first step is taken as given, without an error estimate, and one "
             f"that long does not follow the motion; leave dt out (the default is {FIRST_STEP_FRACTION:g} of it)"]
+
+
+def ramp_warnings(scene, duration: float) -> list[str]:
+    """A ramp longer than the run (``duration``, s): the ends' motions or the waves never reach their
+    full size (the smoothstep at t = duration is said), and no output follows the ramp for the
+    statistics and spectra, which leave it out."""
+    ramps = []
+    for which in ("top", "bottom"):
+        spec = motion_spec(scene, which)
+        if spec is not None and spec.ramp:
+            own = scene.dynamics.motion(which) is not None
+            ramps.append((f"dynamics.{which}_motion.ramp" if own else "vessel.ramp", spec.ramp,
+                          f"the {which} end's motion reaches"))
+    waves = scene.environment.waves
+    if waves is not None and waves.ramp:
+        ramps.append(("environment.waves.ramp", waves.ramp, "the waves reach"))
+    return [f"{key} = {length:g} s is longer than the run ({duration:g} s): {what} only "
+            f"{ramp(duration, length):.3g} of full size by its end, and no output follows the ramp for the "
+            f"statistics; give a shorter ramp or a longer duration" for key, length, what in ramps if length > duration]
 
 
 def start_jumps(sim: SceneSimulation) -> list[str]:
@@ -169,7 +190,7 @@ def setup_warnings(scene, statics, duration: float) -> list[str]:
     """The warnings known before a run (the start, a given first step, a series shorter than the
     run, a time series file of gigabytes), for a front end to show before integrating: a shock's run can take minutes."""
     sim = SimpleNamespace(scene=scene, statics=statics)
-    return (start_jumps(sim) + given_step_warnings(scene)
+    return (start_jumps(sim) + given_step_warnings(scene) + ramp_warnings(scene, duration)
             + series_end_jumps(scene, static_end_positions(statics), duration)
             + output_size_warnings(scene, statics, duration))
 
@@ -250,33 +271,30 @@ def simulation_summary(sim: SceneSimulation) -> dict:
                                "loads act on the riser")
     if drift is not None:
         out["top_position_drift_m"] = drift
-        amplitude = _largest_translation(sim)
-        if drift > max(DRIFT_WARN_FRACTION * amplitude, DRIFT_WARN_FLOOR):
+        excursion = end_excursion(sim.scene, static_end_positions(sim.statics), r.t_reached)
+        out["end_excursion_m"] = excursion
+        if drift > (DRIFT_WARN_FRACTION * excursion if excursion > 0.0 else DRIFT_WARN_FLOOR):
+            share = f" ({drift / excursion:.2g} of the ends' largest excursion, {excursion:.3g} m)" if excursion else ""
             out["warnings"].append(
-                f"the top drifted {drift:.3g} m from its prescribed position (its velocity is prescribed and "
-                f"its position follows from the integration, in time and along the riser): lower [dynamics] "
+                f"the top drifted {drift:.3g} m from its prescribed position{share} (its velocity is prescribed "
+                f"and its position follows from the integration, in time and along the riser): lower [dynamics] "
                 f"tol ({sim.settings.tol:g} -> {sim.settings.tol / 10:g}) for the time error, raise [dynamics] "
                 f"order ({sim.settings.order} -> {sim.settings.order + 2}) for the error in s")
     return out
 
 
 #: The top's drift from its prescribed position is reported as a warning beyond this fraction of
-#: the largest translation amplitude (or DRIFT_WARN_FLOOR m): the drift is the integration error
-#: of the position, in s and in time, and a thousandth of the motion is where it starts to show in
-#: the tensions (measured on 10 m heave at 7 s: 4 cm of drift at order 4 with the least tension 5 %
-#: off the order-8 value; on the regular-wave SCR's 1.34 m surge the drift is the time error's:
-#: 2.0e-3 m at [dynamics] tol 1e-4, 1.4e-4 m at 1e-5, same mesh and order).
+#: the ends' largest excursion over the run (:func:`analysis.touchdown_zone.end_excursion`; the
+#: motion the drift is an error of, whichever end moves), or beyond DRIFT_WARN_FLOOR m when no end
+#: moves: the drift is the integration error of the position, in s and in time, and a thousandth
+#: of the motion is where it starts to show in the tensions (measured on 10 m heave at 7 s: 4 cm of
+#: drift at order 4 with the least tension 5 % off the order-8 value; on the regular-wave SCR's
+#: 1.34 m surge the drift is the time error's: 2.0e-3 m at [dynamics] tol 1e-4, 1.4e-4 m at 1e-5,
+#: same mesh and order; on a taut 100 m bar, EA/L = 1e6 N/m, heaved 1 mm at 1 s: 9.7e-5 m of drift
+#: at tol 1e-4 with the top tension's amplitude 6.7 % under the closed form's, 3.9e-6 m and 0.29 %
+#: at 1e-6, 9.7e-8 m and 6e-5 at 1e-8, tests/test_simulation_taut_bar.py).  No floor beside the
+#: fraction while an end moves: a millimetre's floor hid that small heave's 10 %.
 DRIFT_WARN_FRACTION, DRIFT_WARN_FLOOR = 1e-3, 1e-3
-
-
-def _largest_translation(sim: SceneSimulation) -> float:
-    """The largest translation amplitude of the top's motion (m; 0 when it does not move)."""
-    spec = motion_spec(sim.scene, "top")
-    if spec is None:
-        return 0.0
-    amps = [h.amplitude for h in spec.harmonics if h.dof in ("surge", "heave", "sway")]
-    amps += [float(np.max(np.abs(values))) for dof, values in spec.series if dof in ("surge", "heave", "sway")]
-    return max(amps, default=0.0)
 
 
 def top_position_drift(sim: SceneSimulation) -> float | None:
@@ -317,6 +335,9 @@ def format_simulation_summary(summary: dict) -> str:
         e = summary.get(key)
         if e is not None:
             lines.append(f"  {label:<22} {e['min']:.6g} .. {e['max']:.6g} N (static {e['static']:.6g} N)")
+    if summary.get("top_position_drift_m") is not None:
+        lines.append(f"  {'top position drift':<22} {summary['top_position_drift_m']:.3g} m off the prescribed motion "
+                     f"(ends' largest excursion {summary['end_excursion_m']:.3g} m; the top's velocity is prescribed)")
     lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
     if summary.get("statistics_note"):
         lines.append(f"  {summary['statistics_note']}")

@@ -235,6 +235,22 @@ def cmd_bench(args: argparse.Namespace, out: TextIO) -> int:
     return int(code or 0)
 
 
+def output_folder(path: Path) -> Path:
+    """``--out`` made ready before any work (``path`` created with its parents): a file in its place or
+    a folder that cannot be made is one :class:`UsageError` line naming ``--out``, not the file
+    system's "File exists" once a run is done."""
+    path = Path(path)
+    if path.exists() and not path.is_dir():
+        raise UsageError(f"{PROG}: error: --out {path}: expected a folder, got a file")
+    try:
+        path.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise UsageError(f"{PROG}: error: --out {path}: cannot make the folder ({exc.strerror or exc})") from None
+    if not os.access(path, os.W_OK):
+        raise UsageError(f"{PROG}: error: --out {path}: the folder is not writable")
+    return path
+
+
 def wrote_line(written: list, before: list) -> str:
     """``wrote a, b, c`` and, when the folder held an earlier run's files (``before``), which of them
     were replaced and which were left as they were (a reader must not take them for this run's)."""

@@ -23,7 +23,7 @@ from typing import TextIO
 
 import analysis
 
-from .cli import wrote_line
+from .cli import output_folder, wrote_line
 
 
 def add_parser(sub) -> None:
@@ -68,7 +68,7 @@ def cmd_simulate(args: argparse.Namespace, out: TextIO) -> int:
     if sweep is not None:
         sys.stderr.write(analysis.sweep_base_note(sweep, "riser simulate") + "\n")
     settings = analysis.simulation_settings(scene, args.duration)   # a bad duration: one line, no work
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
+    out_dir = output_folder(args.out if args.out is not None else Path("results") / scene.name)
     replaced = analysis.stale_files(out_dir)
     statics = analysis.solve_scene(scene)
     if statics.result.success:

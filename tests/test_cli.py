@@ -195,10 +195,10 @@ def test_real_ledger_json(capsys):
 
 
 def test_an_out_directory_that_is_a_file_is_one_line(tmp_path, capsys):
-    """--out naming an existing file: the file system's refusal, one line naming the path, exit 2
-    (it was a FileExistsError traceback from the netCDF writer's mkdir)."""
+    """--out naming an existing file: one line naming --out and the path, exit 2, before any work
+    (it was a FileExistsError traceback from the netCDF writer's mkdir, then "<path>: File exists")."""
     scene = Path(__file__).resolve().parents[1] / "scenes" / "steel_catenary_riser.toml"
     taken = tmp_path / "taken"
     taken.write_text("", encoding="utf-8")
     assert cli.main(["simulate", str(scene), "--duration", "0.01", "--out", str(taken), "--no-plot"]) == 2
-    assert _one_error_line(capsys.readouterr().err) == f"riser: error: {taken}: File exists"
+    assert _one_error_line(capsys.readouterr().err) == f"riser: error: --out {taken}: expected a folder, got a file"
