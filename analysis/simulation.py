@@ -584,10 +584,7 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         A motion the end cannot take (:func:`motion_refusals`), one line naming the key.
     """
     x0 = end_positions or {w: _scene_position(scene, w) for w in ("bottom", "top")}
-    for which in ("bottom", "top"):
-        reasons = motion_refusals(scene, which, x0[which])
-        if reasons:
-            raise SceneError(f"{scene.path}: dynamics.{which}_motion: " + "; ".join(reasons))
+    check_end_motions(scene, x0)
     static = [_in_states(bc, static_module, module) for bc in boundary_conditions(scene, static_module, shape)]
     specs = end_conditions(scene, shape.planar, shape.cable, shape.torsion)
     out = []
@@ -641,6 +638,15 @@ def dynamic_end_conditions(scene: Scene, static_module, module, shape, planar: b
         raise ValueError(f"{scene.path}: {len(out)} dynamic end conditions for the {len(module.STATES)} states "
                          f"of {module.NAME}")
     return out
+
+
+def check_end_motions(scene: Scene, x0: dict) -> None:
+    """A SceneError, one line naming the motion's key, when an end cannot take its motion
+    (:func:`motion_refusals`); ``x0`` "bottom"/"top" -> the ends' static positions (m, shape (3,))."""
+    for which in ("bottom", "top"):
+        reasons = motion_refusals(scene, which, x0[which])
+        if reasons:
+            raise SceneError(f"{scene.path}: dynamics.{which}_motion: " + "; ".join(reasons))
 
 
 def motion_refusals(scene: Scene, which: str, x0: np.ndarray) -> list[str]:

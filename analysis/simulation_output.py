@@ -32,8 +32,8 @@ from .response_statistics import plot_spectra, response_spectra, response_statis
     statistics_note, write_spectra
 from .touchdown_zone import band_warning, end_excursion
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
-from .simulation import FIRST_STEP_FRACTION, SceneSimulation, prescribed_end_position, shortest_time_scale, \
-    start_offsets, static_end_positions
+from .simulation import FIRST_STEP_FRACTION, SceneSimulation, check_end_motions, prescribed_end_position, \
+    shortest_time_scale, start_offsets, static_end_positions
 
 #: A cable whose least tension falls below this fraction of its largest is slack: the curvature
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
@@ -187,8 +187,12 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
 
 
 def setup_warnings(scene, statics, duration: float) -> list[str]:
-    """The warnings known before a run (the start, a given first step, a series shorter than the
-    run, a time series file of gigabytes), for a front end to show before integrating: a shock's run can take minutes."""
+    """The warnings known before a run (the start, a given first step, a ramp or a series shorter
+    than the run, a time series file of gigabytes), for a front end to show before integrating: a
+    shock's run can take minutes.  A motion an end cannot take is the run's SceneError, raised here
+    first (:func:`analysis.simulation.check_end_motions`), so that no warning precedes it."""
+    # a motion the run refuses is its one error line, not the last of these warnings
+    check_end_motions(scene, static_end_positions(statics))
     sim = SimpleNamespace(scene=scene, statics=statics)
     return (start_jumps(sim) + given_step_warnings(scene) + ramp_warnings(scene, duration)
             + series_end_jumps(scene, static_end_positions(statics), duration)

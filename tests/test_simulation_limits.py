@@ -64,3 +64,19 @@ def test_a_ramp_longer_than_the_run_is_warned_of():
     assert "only 0.0579 of full size" in warned[0]
     assert ramp_warnings(long, 20.0) == []
     assert ramp_warnings(analysis.parse_scene(SCR + motion.format(ramp=1.0), "scr.toml"), 2.0) == []
+
+
+def test_a_motion_an_end_cannot_take_is_the_only_line(tmp_path, capsys):
+    """A tensioner's free y heaved: the refusal is the one line on stderr, with no before-the-run
+    warning (here the waves' 30.6 s ramp against a 2 s run) printed ahead of it."""
+    text = (SCENES / "top_tensioned_small_wave.toml").read_text(encoding="utf-8").split("[dynamics]")[0]
+    scene = tmp_path / "ttr.toml"
+    scene.write_text(text + '[dynamics]\nduration = 2.0\n[dynamics.top_motion]\nramp = 1.0\n'
+                            '[[dynamics.top_motion.harmonics]]\ndof = "heave"\namplitude = 1.0\nperiod = 10.0\n',
+                     encoding="utf-8")
+    out, err = io.StringIO(), io.StringIO()
+    code = run(["simulate", str(scene), "--out", str(tmp_path / "out"), "--no-plot"], out, err)
+    # the before-the-run warnings go to the process's stderr, the error line to run()'s
+    lines = capsys.readouterr().err.splitlines() + err.getvalue().splitlines()
+    assert code == 2 and len(lines) == 1 and lines[0].startswith("riser: error: "), lines
+    assert "dynamics.top_motion: heave cannot move the top end" in lines[0]
