@@ -341,7 +341,8 @@ def format_simulation_summary(summary: dict) -> str:
             lines.append(f"  {label:<22} {e['min']:.6g} .. {e['max']:.6g} N (static {e['static']:.6g} N)")
     if summary.get("top_position_drift_m") is not None:
         lines.append(f"  {'top position drift':<22} {summary['top_position_drift_m']:.3g} m off the prescribed motion "
-                     f"(ends' largest excursion {summary['end_excursion_m']:.3g} m; the top's velocity is prescribed)")
+                     f"at the {summary['output_times']} outputs (ends' largest excursion "
+                     f"{summary['end_excursion_m']:.3g} m; the top's velocity is prescribed)")
     lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
     if summary.get("statistics_note"):
         lines.append(f"  {summary['statistics_note']}")
@@ -433,6 +434,7 @@ def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
         for k, (_, _, y, z) in enumerate(rec.snapshots):
             side.plot(z, y, lw=0.8, ls="--", color=f"C{k % 10}")
         side.set_xlabel("out-of-plane position z [m] (dashed, top axis)")
+    _at_least_wide(ax, SNAPSHOT_MIN_WIDTH * sim.scene.length)
     env = sim.scene.environment
     if env.y_seabed is not None:
         ax.axhline(env.y_seabed, color="saddlebrown", lw=1.0)
@@ -445,6 +447,19 @@ def plot_simulation(sim: SceneSimulation, path: Path) -> Path:
     fig.suptitle(f"{sim.scene.name}: {sim.message}", fontsize=10)
     fig.savefig(path, dpi=110)
     return path
+
+
+#: The snapshots' x axis spans at least this fraction of the riser's length: a vertical riser's x
+#: is round-off (1e-13 m), which matplotlib's autoscale drew as a riser swinging across the panel.
+SNAPSHOT_MIN_WIDTH = 1e-3
+
+
+def _at_least_wide(ax, width: float) -> None:
+    """Widen ``ax``'s x limits about their middle to ``width`` where they are narrower."""
+    low, high = ax.get_xlim()
+    if high - low < width:
+        middle = 0.5 * (low + high)
+        ax.set_xlim(middle - 0.5 * width, middle + 0.5 * width)
 
 
 def write_simulation(sim: SceneSimulation, out_dir, plot: bool = True) -> list[Path]:

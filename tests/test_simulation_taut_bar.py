@@ -59,8 +59,13 @@ def test_the_top_tension_oscillates_with_the_axial_closed_form_and_a_tight_run_i
     assert not [w for w in summary["warnings"] if "drifted" in w], summary["warnings"]
 
 
-def test_a_drift_of_a_tenth_of_a_small_heave_is_warned_and_printed():
-    sim, summary = _run(None)
+@pytest.fixture(scope="module")
+def default_run():
+    return _run(None)
+
+
+def test_a_drift_of_a_tenth_of_a_small_heave_is_warned_and_printed(default_run):
+    sim, summary = default_run
     drift = summary["top_position_drift_m"]
     # at the default tol 1e-4 the top drifts ~1e-4 m, a tenth of its 1 mm heave (the tension's
     # amplitude is then 6.7 % low): far above the thousandth the warning is given at
@@ -68,3 +73,16 @@ def test_a_drift_of_a_tenth_of_a_small_heave_is_warned_and_printed():
     assert [w for w in summary["warnings"] if "drifted" in w and "of the ends' largest excursion" in w]
     text = analysis.format_simulation_summary(summary)
     assert f"top position drift     {drift:.3g} m" in text
+
+
+def test_the_snapshots_of_a_vertical_riser_do_not_magnify_round_off(default_run, tmp_path, monkeypatch):
+    """The bar's x is round-off (~1e-13 m): the shape panel spans at least a thousandth of the length
+    in x, where autoscale made the straight bar swing across the panel."""
+    from matplotlib.figure import Figure
+
+    figures = []
+    monkeypatch.setattr(Figure, "savefig", lambda self, *a, **k: figures.append(self))
+    analysis.write_simulation(default_run[0], tmp_path, plot=True)
+    (shape,) = [ax for fig in figures for ax in fig.axes if ax.get_title() == "shape snapshots"]
+    low, high = shape.get_xlim()
+    assert high - low >= 1e-3 * LENGTH * (1 - 1e-12)
