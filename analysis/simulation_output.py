@@ -339,10 +339,12 @@ def format_simulation_summary(summary: dict) -> str:
         e = summary.get(key)
         if e is not None:
             lines.append(f"  {label:<22} {e['min']:.6g} .. {e['max']:.6g} N (static {e['static']:.6g} N)")
-    if summary.get("top_position_drift_m") is not None:
-        lines.append(f"  {'top position drift':<22} {summary['top_position_drift_m']:.3g} m off the prescribed motion "
-                     f"at the {summary['output_times']} outputs (ends' largest excursion "
-                     f"{summary['end_excursion_m']:.3g} m; the top's velocity is prescribed)")
+    drift, excursion = summary.get("top_position_drift_m"), summary.get("end_excursion_m")
+    # without a motion the drift is round-off (1e-13 m at rest), not a line of its own
+    if drift is not None and (excursion or drift > DRIFT_WARN_FLOOR):
+        lines.append(f"  {'top position drift':<22} {drift:.3g} m off the prescribed motion at the "
+                     f"{summary['output_times']} outputs (ends' largest excursion {excursion:.3g} m; the top's "
+                     f"velocity is prescribed)")
     lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
     if summary.get("statistics_note"):
         lines.append(f"  {summary['statistics_note']}")

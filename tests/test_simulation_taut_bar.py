@@ -86,3 +86,12 @@ def test_the_snapshots_of_a_vertical_riser_do_not_magnify_round_off(default_run,
     (shape,) = [ax for fig in figures for ax in fig.axes if ax.get_title() == "shape snapshots"]
     low, high = shape.get_xlim()
     assert high - low >= 1e-3 * LENGTH * (1 - 1e-12)
+
+
+def test_a_bar_at_rest_prints_no_drift_line():
+    """Nothing moves: the top's drift is round-off (~1e-13 m), kept in the JSON, not printed."""
+    scene = analysis.parse_scene(BAR.split("[dynamics]")[0] + "[dynamics]\nduration = 0.5\n", "bar_at_rest.toml")
+    summary = analysis.simulation_summary(analysis.simulate_scene(scene))
+    # round-off of positions ~100 m: far below a micrometre
+    assert summary["end_excursion_m"] == 0.0 and summary["top_position_drift_m"] < 1e-6
+    assert "top position drift" not in analysis.format_simulation_summary(summary)
