@@ -249,7 +249,12 @@ def simulation_summary(sim: SceneSimulation) -> dict:
            sim.info.get("static_variant"), "planar": sim.info.get("planar"), "success": sim.success,
            "message": sim.message, "duration_s": sim.settings.duration, "settings": sim.info.get("settings")}
     if r is None:
-        out["warnings"] = []
+        # the statics failed: say why as `riser solve` does (what it also tried, and the scene's
+        # warnings, e.g. a riser too long to hang without folding on the seabed)
+        statics = getattr(sim, "statics", None)
+        told = statics.summary if statics is not None else {}
+        out["statics_also_tried"] = list(told.get("recovery_failed") or ())
+        out["warnings"] = list(told.get("warnings") or ())
         return out
     ext = sim.record.extremes
     out.update({
@@ -322,6 +327,8 @@ def format_simulation_summary(summary: dict) -> str:
     """The summary as a few aligned lines."""
     lines = [f"scene {summary['scene']}: {summary['message']}"]
     if "steps" not in summary:
+        lines += [f"  statics also tried, and failed: {how}" for how in summary.get("statics_also_tried", ())]
+        lines += [f"  warning: {w}" for w in summary.get("warnings", ())]
         return "\n".join(lines) + "\n"
     lines.append(f"  model {summary['model']} ({summary['variant']})")
     # a run that stopped before its first accepted step has no step range

@@ -80,3 +80,17 @@ def test_a_motion_an_end_cannot_take_is_the_only_line(tmp_path, capsys):
     lines = capsys.readouterr().err.splitlines() + err.getvalue().splitlines()
     assert code == 2 and len(lines) == 1 and lines[0].startswith("riser: error: "), lines
     assert "dynamics.top_motion: heave cannot move the top end" in lines[0]
+
+
+def test_a_run_whose_statics_fail_says_why_as_riser_solve_does():
+    """2500 m of the SCR between ends 2180 m apart (horizontal distance plus the top's height): no
+    equilibrium without folding on the seabed.  The run's summary carries the statics' warning
+    saying so and what they also tried, not only Newton's last line."""
+    text = SCR.replace("length = 1800.0", "length = 2500.0", 1) + "\n[dynamics]\nduration = 1.0\n"
+    sim = analysis.simulate_scene(analysis.parse_scene(text, "scr_long.toml"))
+    summary = analysis.simulation_summary(sim)
+    assert not summary["success"] and summary["message"].startswith("statics did not converge")
+    assert any("is longer than its ends' horizontal distance" in w for w in summary["warnings"])
+    assert summary["statics_also_tried"]
+    text = analysis.format_simulation_summary(summary)
+    assert "warning: the riser (L = 2500 m) is longer" in text and "statics also tried, and failed: " in text
