@@ -116,6 +116,7 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
     out += given_step_warnings(sim.scene)
     if getattr(sim, "settings", None) is not None:
         out += ramp_warnings(sim.scene, sim.settings.duration)
+    out += unused_band_warnings(sim.scene, getattr(sim, "statics", None))
     if getattr(sim, "statics", None) is not None:
         # the run asked for (a run that stopped at the jump is the one that most needs to hear of it)
         out += series_end_jumps(sim.scene, static_end_positions(sim.statics), sim.settings.duration)
@@ -162,6 +163,19 @@ def ramp_warnings(scene, duration: float) -> list[str]:
             f"statistics; give a shorter ramp or a longer duration" for key, length, what in ramps if length > duration]
 
 
+def unused_band_warnings(scene, statics) -> list[str]:
+    """A ``dynamics.touchdown_band`` given for a riser whose statics have no touchdown (no seabed,
+    or one it does not reach): the band is made about the static touchdown, so there is none."""
+    given = scene.dynamics.touchdown_band
+    touchdown = (getattr(statics, "summary", None) or {}).get("touchdown")
+    if not given or (touchdown is not None and touchdown.get("s") is not None):
+        return []
+    where = ("the scene has no seabed" if scene.environment.seabed_stiffness is None
+             else "the static riser does not touch the seabed")
+    return [f"dynamics.touchdown_band = {given:g} m is given, but {where}: there is no touchdown to refine about, "
+            f"and the key does nothing"]
+
+
 def start_jumps(sim: SceneSimulation) -> list[str]:
     """Warnings for an end whose motion does not start from rest (:func:`start_offsets`), by what it does.
 
@@ -195,6 +209,7 @@ def setup_warnings(scene, statics, duration: float) -> list[str]:
     check_end_motions(scene, static_end_positions(statics))
     sim = SimpleNamespace(scene=scene, statics=statics)
     return (start_jumps(sim) + given_step_warnings(scene) + ramp_warnings(scene, duration)
+            + unused_band_warnings(scene, statics)
             + series_end_jumps(scene, static_end_positions(statics), duration)
             + output_size_warnings(scene, statics, duration))
 

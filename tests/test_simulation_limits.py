@@ -11,8 +11,10 @@ import pytest
 import analysis
 from analysis.messages import SceneError
 from analysis.simulation import MAX_OUTPUTS, simulation_settings
-from analysis.simulation_output import ramp_warnings
+from analysis.simulation_output import ramp_warnings, unused_band_warnings
 from riser.cli import run
+
+from examples import SMALL
 
 SCENES = Path(__file__).resolve().parents[1] / "scenes"
 SCR = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
@@ -94,3 +96,14 @@ def test_a_run_whose_statics_fail_says_why_as_riser_solve_does():
     assert summary["statics_also_tried"]
     text = analysis.format_simulation_summary(summary)
     assert "warning: the riser (L = 2500 m) is longer" in text and "statics also tried, and failed: " in text
+
+
+def test_a_touchdown_band_with_no_touchdown_is_warned_of():
+    """The band refines about the static touchdown: on a catenary without a seabed the key does
+    nothing, and says so; on the SCR, which touches down, it is used and nothing is said."""
+    band = "\n[dynamics]\nduration = 1.0\ntouchdown_band = 10.0\n"
+    small = analysis.parse_scene(SMALL.format(top_y=80.0, top_extra="") + band, "small.toml")
+    (warned,) = unused_band_warnings(small, analysis.solve_scene(small))
+    assert warned.startswith("dynamics.touchdown_band = 10 m is given, but the scene has no seabed")
+    scr = analysis.parse_scene(SCR + band, "scr.toml")
+    assert unused_band_warnings(scr, analysis.solve_scene(scr)) == []
