@@ -177,7 +177,7 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
         prof = profiles(sp, result.sol, scene.solver.output.points)
         out = summary(sp, result, prof, refreshes)
         out["warnings"] = scene_warnings(scene) + (solution_warnings(sp, result.sol) if result.success
-                                                   else failure_warnings(sp, result.sol))
+                                                   else failure_warnings(sp, result.sol, result.status))
     if unsettled:
         out["warnings"].append(f"the shape-dependent loads did not settle in {MAX_REFRESHES} refreshes ("
                                + ", ".join(f"{k} {v:.3g}" for k, v in unsettled.items())

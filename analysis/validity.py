@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from solvers.collocation import CollocationSolution
+from solvers.collocation import CollocationSolution, StaticStatus
 
 from .guess import TAUT_FRACTION, centreline_estimate
 from .loads import effective_weight
@@ -100,15 +100,49 @@ def z_pointing_warnings(scene: Scene) -> list[str]:
     k = int(np.argmax(t_z))
     if t_z[k] <= math.cos(math.radians(Z_POINTING_DEG)):
         return []
-    chord = np.subtract(scene.top.position, scene.bottom.position) \
-        if all(p is not None for p in scene.top.position + scene.bottom.position) else r[:, -1] - r[:, 0]
-    heading = math.degrees(math.atan2(chord[2], chord[0]))
     return [f"the riser's first shape ({est.method}) points {math.degrees(math.acos(min(t_z[k], 1.0))):.3g} deg "
             f"from the z axis at s = {est.s[k]:.6g} m, where the 3-D Euler angles are singular (II.48, II.50 divide "
-            f"by cos theta): the solve may stop there or converge to a spurious branch; turn the scene about the "
-            f"vertical so that x points along the riser's plan (its chord is {heading:.4g} deg from x towards z: "
-            f"x' = x cos b + z sin b, z' = z cos b - x sin b and every direction_deg, heading_deg less b, "
-            f"b = {heading:.4g} deg)"]
+            f"by cos theta): the solve may stop there or converge to a spurious branch; " + _turn_advice(scene)]
+
+
+def _chord_heading(scene: Scene) -> float:
+    """The plan direction of the riser's chord, bottom to top, in degrees from x towards z."""
+    if all(p is not None for p in scene.top.position + scene.bottom.position):
+        chord = np.subtract(scene.top.position, scene.bottom.position)
+    else:
+        est = centreline_estimate(scene)
+        chord = np.array([est.x[-1] - est.x[0], 0.0, est.z[-1] - est.z[0]])
+    return math.degrees(math.atan2(chord[2], chord[0]))
+
+
+def _turn_advice(scene: Scene) -> str:
+    """How to turn a scene about the vertical so that x runs along its chord's plan direction b."""
+    heading = _chord_heading(scene)
+    return (f"turn the scene about the vertical so that x points along the riser's plan (its chord is "
+            f"{heading:.4g} deg from x towards z: x' = x cos b + z sin b, z' = z cos b - x sin b and every "
+            f"direction_deg, heading_deg less b, b = {heading:.4g} deg)")
+
+
+#: A failed 3-D solve stopped at the Euler-angle singularity is told to turn the scene about the
+#: vertical when its chord runs more than this far (deg) from the x axis: the singularity lies along z,
+#: and the Newton steps from a first shape whose tangents turn far from x (a lazy wave whose plane runs
+#: 55 deg from x: theta -55 deg on the seabed) cross it although the solution does not come near it;
+#: the same scene with x along its chord solves.  Closer to x a turn gains little.
+TURN_ADVICE_DEG = 10.0
+
+
+def _singularity_failure_warnings(scene: Scene, status) -> list[str]:
+    """A 3-D solve that failed at the Euler-angle singularity, its chord far from the x axis: the
+    singularity is the angles' (along z), which the iterates reached, not necessarily the riser's, and a
+    turn about the vertical (the physics is invariant) moves it away from the riser's plan."""
+    if status != StaticStatus.EULER_SINGULARITY or model_shape(scene).planar or z_pointing_warnings(scene):
+        return []   # (a first shape along z has had the advice before the solve)
+    heading = _chord_heading(scene)
+    if abs(math.sin(math.radians(heading))) <= math.sin(math.radians(TURN_ADVICE_DEG)):
+        return []
+    return [f"the solver's iterates crossed the Euler-angle singularity (theta = +-90 deg, a tangent along "
+            f"z: II.48, II.50 divide by cos theta), which belongs to the angles, not to the riser; "
+            + _turn_advice(scene)]
 
 
 def _bending_strain_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
@@ -222,7 +256,7 @@ def _current_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     return []
 
 
-def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[str]:
+def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None, status=None) -> list[str]:
     """Why a failed solve may have had no equilibrium to find, from its last iterate ``sol``.
 
     A segment that is net buoyant in water (W < 0 in II.8) and that the iterate
@@ -230,12 +264,15 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
     (II.8), so a stretch floating at the surface is held by no load of this
     model (dry it sinks, wet it rises) and Newton has nothing to converge to.
     And a riser too long to lie on the seabed and hang from its top without
-    folding (:func:`_folding_warnings`).
+    folding (:func:`_folding_warnings`).  ``status`` (the solve's :class:`StaticStatus`): a 3-D solve
+    stopped at the Euler-angle singularity is told how to turn the scene about the vertical
+    (:func:`_singularity_failure_warnings`).
     """
     env = sp.scene.environment
+    turned = _singularity_failure_warnings(sp.scene, status)
     if not env.in_water:
-        return _slack_vertical_cable(sp.scene)
-    out = _slack_vertical_cable(sp.scene) + _folding_warnings(sp.scene)
+        return _slack_vertical_cable(sp.scene) + turned
+    out = _slack_vertical_cable(sp.scene) + _folding_warnings(sp.scene) + turned
     if sol is None:
         return out
     iy = StateRows(sp.module)["y"]

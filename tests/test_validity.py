@@ -382,3 +382,27 @@ def test_a_3d_riser_whose_first_shape_points_along_z_is_warned_of_before_it_is_s
     if warned:
         assert f"its chord is {heading:.4g} deg from x towards z" in found[0] and "\n" not in found[0]
         assert found[0] in scene_warnings(scene)
+
+
+def _lazy_wave_turned(heading: float):
+    """scenes/lazy_wave.toml with its top turned about the vertical to ``heading`` deg from x towards z."""
+    b = math.radians(heading)
+    text = (SCENES / "lazy_wave.toml").read_text().replace(
+        "x = 1600.0\ny = 980.0\nz = 0.0", f"x = {1600.0 * math.cos(b)!r}\ny = 980.0\nz = {1600.0 * math.sin(b)!r}")
+    assert f"{1600.0 * math.cos(b)!r}" in text
+    return parse_scene(text, "lazy_wave_turned.toml")
+
+
+def test_a_3d_solve_stopped_at_the_euler_singularity_says_how_far_to_turn_the_scene():
+    """The lazy wave's vertical plane turned 60 deg from x: its solution's tangents stay 30 deg or more
+    from z (theta -60 deg on the seabed), so its first shape is not warned of (Z_POINTING_DEG), but
+    Newton's iterates cross theta = -90 deg and the solve fails there.  The summary names the chord's
+    heading and the turn that brings x along it (the untouched scene, heading 0, solves)."""
+    from solvers.collocation import StaticStatus
+
+    solution = solve_scene(_lazy_wave_turned(60.0))
+    assert not solution.result.success
+    assert solution.result.status == StaticStatus.EULER_SINGULARITY, solution.result.message
+    found = [w for w in solution.summary["warnings"] if "crossed the Euler-angle singularity" in w]
+    assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
+    assert "its chord is 60 deg from x towards z" in found[0] and "b = 60 deg" in found[0]
