@@ -406,3 +406,19 @@ def test_a_3d_solve_stopped_at_the_euler_singularity_says_how_far_to_turn_the_sc
     found = [w for w in solution.summary["warnings"] if "crossed the Euler-angle singularity" in w]
     assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
     assert "its chord is 60 deg from x towards z" in found[0] and "b = 60 deg" in found[0]
+
+
+def test_a_solve_whose_ends_are_farther_apart_than_the_riser_is_long_says_so():
+    """The TTR with its vessel offset typed 1300 m instead of 13 m: the top, free in y under the
+    tensioner's 1.6 MN, is held 1300 m from the wellhead, 80 m beyond the riser's 1220 m.  Newton
+    fails (singular Jacobians in the continuations); the summary says the ends are out of reach of
+    the small-strain model: at least 1300 / 1220 - 1 = 6.6 % of stretch."""
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text()
+    assert "vessel_offset = [15.0, 5.0]" in text and "direction_deg = 30.0 " in text
+    text = text.replace("vessel_offset = [15.0, 5.0]", "vessel_offset = [1300.0, 0.0]").replace(
+        "direction_deg = 30.0 ", "direction_deg = 0.0 ")
+    solution = solve_scene(parse_scene(text, "ttr_far.toml"))
+    assert not solution.result.success
+    found = [w for w in solution.summary["warnings"] if "farther than the riser is long" in w]
+    assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
+    assert "1300 m apart horizontally" in found[0] and f"at least {1300.0 / 1220.0 - 1.0:.3g}" in found[0]
