@@ -200,8 +200,8 @@ def stale_files(out_dir, names=("profiles.csv", "profiles.png", "summary.json", 
 SHAPES_SHOWN = 12
 
 
-def write_branch(branch: SceneBranch, out_dir) -> list:
-    """continuation.csv, continuation.png and continuation.json in ``out_dir``.
+def write_branch(branch: SceneBranch, out_dir, plot: bool = True) -> list:
+    """continuation.csv, continuation.png (``plot``) and continuation.json in ``out_dir``.
 
     The parameter is named as the user wrote it (``SceneBranch.name``) in the CSV header,
     the plot and the JSON's ``parameter``; the JSON's ``parameter_canonical`` is the
@@ -218,7 +218,7 @@ def write_branch(branch: SceneBranch, out_dir) -> list:
             w.writerow([p.step, p.branch, p.status, f"{p.parameter:.12g}", p.iterations, f"{p.error_estimate:.3e}",
                         p.n_nodes] + [f"{p.outputs[n]:.10g}" for n in names])
     written = [path_csv]
-    if branch.points:
+    if plot and branch.points:
         plot_branch(branch, out / "continuation.png")
         written.append(out / "continuation.png")
     write_json(branch.summary(), out / "continuation.json")

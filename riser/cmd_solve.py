@@ -39,7 +39,8 @@ def add_parser(sub) -> None:
     p.add_argument("--tol", type=positive_float, default=None, metavar="T",
                    help="collocation tolerance (default: the scene's solver.tol)")
     p.add_argument("--no-plot", action="store_true",
-                   help="do not draw profiles.png (the fastest run; the scene's [solver.output] plot otherwise)")
+                   help="do not draw profiles.png (the fastest run; the scene's [solver.output] plot otherwise), "
+                        "nor continuation.png with --continue")
     p.add_argument("--profile", action="store_true", help="print the wall time of every stage on stderr")
     c = p.add_argument_group("continuation in a scene value (scenes/README.md, [continuation])")
     c.add_argument("--continue", dest="continue_key", default=None, metavar="KEY",
@@ -242,7 +243,7 @@ def _solve_continuation(args: argparse.Namespace, out: TextIO, scene, request) -
     branch = analysis.run_continuation(scene, request, tol=args.tol, progress=progress)
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     replaced = analysis.stale_files(out_dir)
-    written = analysis.write_branch(branch, out_dir)
+    written = analysis.write_branch(branch, out_dir, plot=not args.no_plot)
     if args.json:
         out.write(analysis.to_json(branch.summary(), indent=2) + "\n")
     else:

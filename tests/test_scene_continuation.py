@@ -480,3 +480,15 @@ def test_the_continuation_metric_weights_each_point_by_its_share_of_the_riser():
     assert q[0] == pytest.approx(1.0 / 12.0)                                  # Lobatto end weight 1/12 x h = 1 m
     assert q[1] == pytest.approx(5.0 / 12.0)
     assert q[3] == pytest.approx(1.0 / 12.0 + 3.0 / 12.0)                    # a node: both intervals' ends
+
+
+def test_cli_no_plot_leaves_out_the_continuation_plot(tmp_path, capsys):
+    """``--no-plot`` with ``--continue`` writes the branch's CSV and JSON but no continuation.png (two
+    natural steps of the Euler column below its critical load)."""
+    code, out, err = _cli_progress(["solve", COLUMN, "--continue", "ends.top.force.y", "--from", "-20000", "--to",
+                                    "-21000", "--steps", "2", "--method", "natural", "--no-plot", "--out", tmp_path],
+                                   capsys)
+    assert code == 0, err
+    assert (tmp_path / "continuation.csv").is_file() and (tmp_path / "continuation.json").is_file()
+    assert not (tmp_path / "continuation.png").exists()
+    assert "continuation.png" not in out
