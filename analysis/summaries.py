@@ -63,11 +63,14 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
                      f"(T = {si(td['T'], 'N')}, max penetration {td['max_penetration'] * 1e3:.1f} mm)")
     else:
         lines.append("  touchdown: none")
-    c, m, t = d["max_curvature"], d["max_bending_moment"], d["min_effective_tension"]
+    c, m = d["max_curvature"], d["max_bending_moment"]
     lines.append(f"  max curvature {c['value']:.4g} rad/m at s = {c['s']:.2f} m (y = {c['y'] + 0.0:.2f} m)")
     if not d.get("cable"):    # a cable's model has no bending moment (EI = 0): nothing to report
         lines.append(f"  max bending moment {si(m['value'], 'N m')} at s = {m['s']:.2f} m (y = {m['y'] + 0.0:.2f} m)")
-    lines.append(f"  min effective tension {si(t['value'], 'N')} at s = {t['s']:.2f} m (y = {t['y'] + 0.0:.2f} m)")
+    for label, t in (("max", d.get("max_effective_tension")), ("min", d["min_effective_tension"])):
+        if t is not None:   # the largest need not be at the top: a lazy wave's is at its buoyancy section's foot
+            lines.append(f"  {label} effective tension {si(t['value'], 'N')} at s = {t['s']:.2f} m "
+                         f"(y = {t['y'] + 0.0:.2f} m)")
     return "\n".join(lines + _warning_lines(d)) + "\n"
 
 

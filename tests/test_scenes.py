@@ -1213,3 +1213,19 @@ def test_a_cable_slack_at_a_free_end_is_refused_in_one_line():
     assert solution.result.success, solution.result.message
     # the solver's tolerance (1e-6 of the state scales) on the straight line's end tension
     assert solution.summary["ends"]["top"]["T_N"] == pytest.approx(10.0 + 5.0 * 9.80665 * 50.0, rel=1e-6)
+
+
+def test_the_printed_summary_gives_the_largest_tension_where_it_is(solved_scene):
+    """The lazy wave's largest effective tension is not at either end but at the foot of its buoyancy
+    section (s = 1300 m), which the touchdown segment hangs from: the summary prints it, as its JSON
+    has it, and it exceeds the top's (the line a reader would otherwise take for the largest)."""
+    from analysis import format_summary
+
+    summary = solved_scene("lazy_wave").summary
+    top, largest = summary["ends"]["top"]["T_N"], summary["max_effective_tension"]
+    assert largest["value"] > 1.5 * top
+    # the buoyancy section's foot, to the placement of the bounded maximisation on the polynomials
+    assert largest["s"] == pytest.approx(1300.0, abs=1e-6)
+    lines = [ln for ln in format_summary(summary).splitlines() if "max effective tension" in ln]
+    assert lines == [f"  max effective tension {largest['value'] / 1e3:.4g} kN at s = {largest['s']:.2f} m "
+                     f"(y = {largest['y']:.2f} m)"]
