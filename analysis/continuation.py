@@ -868,7 +868,23 @@ def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
                               f"{exc.reason} (relative residual {exc.residual:.2e})", failure)
             runner.record(U, lam, extra, "switched")
             step = step_max
-    return finish(BranchStatus.STEP_BUDGET, f"{BranchStatus.STEP_BUDGET.message} ({budget}) before {req.to:g}")
+    return finish(BranchStatus.STEP_BUDGET, f"{BranchStatus.STEP_BUDGET.message} ({budget}) before {req.to:g}"
+                  + _budget_hint(runner, lam))
+
+
+def _budget_hint(runner: _Runner, lam: float) -> str:
+    """Where a branch out of steps stopped, how far its steps went on average against the requested
+    ones, and what raises the budget (MAX_STEPS_FACTOR x steps + 20 points).  The steps shrink where
+    the tangent turns fast in the scaled metric (MAX_ANGLE), not where the branch is hard to follow:
+    on the steel catenary's hang-off pulled 500 m in towards the anchor, where the state's change,
+    the touchdown's boundary layer moving along the riser, outweighs the parameter's, each step
+    moved the hang-off ~1.9 m, whatever the steps asked."""
+    req, done = runner.request, max(len(runner.points) - 1, 1)
+    mean = abs(lam - runner.start) / done
+    return (f", at {runner.family.name} = {lam:.6g}: {done} steps of {mean:.4g} on average against "
+            f"{runner.range / req.steps:.4g} asked (a step shrinks where the corrector needs many iterations or "
+            f"the branch's tangent turns by more than {MAX_ANGLE:g} rad); more steps (--steps or [continuation] "
+            f"steps; the budget is {MAX_STEPS_FACTOR} x steps + 20) or a shorter range reach further")
 
 
 def _failure(runner: _Runner, U, lam, tangent, k: int, message: str) -> dict:

@@ -492,3 +492,17 @@ def test_cli_no_plot_leaves_out_the_continuation_plot(tmp_path, capsys):
     assert (tmp_path / "continuation.csv").is_file() and (tmp_path / "continuation.json").is_file()
     assert not (tmp_path / "continuation.png").exists()
     assert "continuation.png" not in out
+
+
+def test_a_branch_out_of_steps_says_where_it_stopped_and_what_reaches_further():
+    """The steel catenary's hang-off pulled 500 m towards the anchor in one requested step: the
+    budget is 10 x 1 + 20 = 30 steps, and each moves the hang-off ~1.9 m (the tangent's turn, the
+    touchdown's boundary layer moving along the riser), so the run stops short of 700 m.  The
+    message says where, how long the steps were against the 500 m asked, and how to go further."""
+    scene = parse_scene((SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8"), "scr.toml")
+    branch = sc.run_continuation(scene, sc.Request("ends.top.x", 700.0, steps=1))
+    assert branch.status == sc.BranchStatus.STEP_BUDGET, branch.message
+    last = branch.points[-1].parameter
+    assert 700.0 < last < 1200.0
+    assert f"at ends.top.x = {last:.6g}: {len(branch.points) - 1} steps of " in branch.message
+    assert "on average against 500 asked" in branch.message and "--steps" in branch.message and "\n" not in branch.message
