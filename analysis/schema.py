@@ -242,7 +242,7 @@ OUTPUT_KEYS = (
 
 
 SOLVER_KEYS = (
-    _k("tol", "number", "1", 1e-6, "positive", "collocation tolerance"),
+    _k("tol", "number", "1", 1e-6, "tolerance", "collocation tolerance"),
     _k("order", "integer", "1", 6, "positive", "collocation order (even: 4, 6, 8)"),
     _k("max_nodes", "integer", "1", 20000, "positive", "largest mesh the solver may use"),
     _k("initial_guess", "choice", default="auto", choices=("auto", "straight", "catenary"),
@@ -312,7 +312,7 @@ MOTION_KEYS = (
 DYNAMICS_KEYS = (
     _k("duration", "number", "s", None, "positive", "simulated time (default: `riser simulate --duration`, "
                                                     "else 10 periods of the slowest motion, else 60 s)"),
-    _k("tol", "number", "1", 1e-4, "positive",
+    _k("tol", "number", "1", 1e-4, "tolerance",
        "local time-error tolerance per step, relative to each state's scale along the riser"),
     _k("rho_inf", "number", "1", 0.5, "", "spectral radius of the generalised-alpha scheme at infinite step, "
                                            "0 (most dissipative) .. 1 (none)"),

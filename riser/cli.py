@@ -258,6 +258,15 @@ def positive_float(text: str) -> float:
     return value
 
 
+def tolerance(text: str) -> float:
+    """A relative tolerance: a number in (0, 1) (1 would accept an error the size of the states)."""
+    value = positive_float(text)
+    if not value < 1:
+        raise argparse.ArgumentTypeError(f"expected a number in (0, 1) (an error relative to the states' "
+                                         f"scales), got {text!r}")
+    return value
+
+
 def positive_int(text: str) -> int:
     try:
         value = int(text)

@@ -27,7 +27,7 @@ from .cli import STARTED, wrote_line
 
 def add_parser(sub) -> None:
     """Register ``riser solve`` on the ``riser`` subparsers."""
-    from .cli import positive_float, positive_int
+    from .cli import positive_int, tolerance
 
     p = sub.add_parser("solve", help="solve the statics of a scene file (scenes/README.md)")
     p.add_argument("scene", type=Path, metavar="SCENE.toml", help="the scene file")
@@ -36,7 +36,7 @@ def add_parser(sub) -> None:
     p.add_argument("--json", action="store_true", help="print the summary as JSON only")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="where to write profiles.csv, profiles.png, summary.json (default: results/<scene name>/)")
-    p.add_argument("--tol", type=positive_float, default=None, metavar="T",
+    p.add_argument("--tol", type=tolerance, default=None, metavar="T",
                    help="collocation tolerance (default: the scene's solver.tol)")
     p.add_argument("--no-plot", action="store_true",
                    help="do not draw profiles.png (the fastest run; the scene's [solver.output] plot otherwise), "

@@ -1229,3 +1229,21 @@ def test_the_printed_summary_gives_the_largest_tension_where_it_is(solved_scene)
     lines = [ln for ln in format_summary(summary).splitlines() if "max effective tension" in ln]
     assert lines == [f"  max effective tension {largest['value'] / 1e3:.4g} kN at s = {largest['s']:.2f} m "
                      f"(y = {largest['y']:.2f} m)"]
+
+
+@pytest.mark.parametrize("table, value", [("solver", 10.0), ("solver", 1.0), ("dynamics", 1.0)])
+def test_a_tolerance_of_one_or_more_is_refused_naming_the_key(table, value):
+    """A relative tolerance of 1 accepts an error the size of the states themselves (the SCR at
+    solver.tol = 10 'converged' with an estimate of 2.07 on 18 nodes): one line naming the key."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    text = text.replace("tol = 1e-6", f"tol = {value}") if table == "solver" else text + f"\n[dynamics]\ntol = {value}\n"
+    with pytest.raises(SceneError, match=rf"{table}\.tol: expected a number in \(0, 1\)") as err:
+        parse_scene(text, "tol.toml")
+    assert "\n" not in str(err.value)
+
+
+def test_cli_solve_refuses_a_tolerance_of_one_or_more(tmp_path, capsys):
+    code = cli.main(["solve", str(SCENES / "euler_column.toml"), "--tol", "10", "--out", str(tmp_path)])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    assert "argument --tol: expected a number in (0, 1)" in err and err.count("\n") == 1
