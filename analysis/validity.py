@@ -272,7 +272,8 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None, status=N
     turned = _singularity_failure_warnings(sp.scene, status)
     if not env.in_water:
         return _slack_vertical_cable(sp.scene) + _unreachable_warnings(sp.scene) + turned
-    out = _slack_vertical_cable(sp.scene) + _folding_warnings(sp.scene) + _unreachable_warnings(sp.scene) + turned
+    out = _slack_vertical_cable(sp.scene) + _weightless_slack_cable(sp.scene) + _folding_warnings(sp.scene) \
+        + _unreachable_warnings(sp.scene) + turned
     if sol is None:
         return out
     iy = StateRows(sp.module)["y"]
@@ -290,6 +291,33 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None, status=N
                    f"no equilibrium in this model, whose buoyancy switches off sharply at y = h_w (II.8); less "
                    f"buoyancy or a lower hang-off keeps it submerged")
     return out
+
+
+#: A cable segment is taken as weightless in water when its submerged weight is below this fraction of
+#: its weight in air: the solver's default tolerance, under which the catenary's sag is round-off.
+WEIGHTLESS_FRACTION = 1e-6
+
+
+def _weightless_slack_cable(scene: Scene) -> list[str]:
+    """A cable (EI = 0) neutrally buoyant (W = 0, II.8) on every segment, in still water, between fixed
+    ends nearer each other than its length: nothing pulls its slack taut, so it has T = 0 everywhere,
+    in any shape, and the cable's equations (which divide by T, II.104-II.105) have no solution."""
+    bottom, top, env = scene.bottom, scene.top, scene.environment
+    if not scene.cable or any(p is None for p in bottom.position + top.position):
+        return []
+    if env.current is not None and not env.current.is_zero:
+        return []
+    weights = [(effective_weight(scene, seg, 0.5), seg.mass_per_length.at(0.5) * env.gravity)
+               for seg in scene.segments]
+    if any(abs(net) > WEIGHTLESS_FRACTION * dry for net, dry in weights):
+        return []
+    chord = float(np.linalg.norm(np.subtract(top.position, bottom.position)))
+    if chord >= scene.length:
+        return []
+    return [f"the cable (EI = 0, L = {scene.length:g} m) is neutrally buoyant (submerged weight "
+            f"{max(abs(net) for net, _ in weights):.3g} N/m) in still water between ends {chord:.6g} m apart: "
+            f"nothing pulls its slack taut, its tension is zero everywhere, and the cable's equations (which "
+            f"divide by T) have no solution; give it a weight, a current, a chord as long as it, or a small EI"]
 
 
 def _unreachable_warnings(scene: Scene) -> list[str]:

@@ -422,3 +422,17 @@ def test_a_solve_whose_ends_are_farther_apart_than_the_riser_is_long_says_so():
     found = [w for w in solution.summary["warnings"] if "farther than the riser is long" in w]
     assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
     assert "1300 m apart horizontally" in found[0] and f"at least {1300.0 / 1220.0 - 1.0:.3g}" in found[0]
+
+
+def test_a_neutrally_buoyant_slack_cable_is_said_to_have_no_tension_to_solve_for():
+    """The suspended cable with the mass of the water it displaces (rho_w pi D^2 / 4 = 8.05 kg/m):
+    weightless in still water, 1500 m of it between ends 1280.6 m apart, it has T = 0 everywhere and
+    the solve fails ("not finite at the initial guess"); the summary says why and what would hold it."""
+    neutral = 1025.0 * math.pi / 4 * 0.1 ** 2
+    text = SUSPENDED_CABLE.format(name="neutral", top_y=800.0).replace(
+        "mass_per_length = 20.0", f"mass_per_length = {neutral!r}")
+    solution = solve_scene(parse_scene(text, "neutral.toml"))
+    assert not solution.result.success
+    found = [w for w in solution.summary["warnings"] if "neutrally buoyant" in w]
+    assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
+    assert f"between ends {math.hypot(1000.0, 800.0):.6g} m apart" in found[0]
