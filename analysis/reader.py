@@ -382,8 +382,12 @@ def _end(raw: dict, which: str, where: Where) -> EndSpec:
     if which == "bottom":
         for c, v in zip("xyz", pos):
             if v != FREE and v != 0.0:
+                shift = (f"; for a bottom end {v:g} m above the seabed give environment.bottom_height_above_seabed "
+                         f"= {v:g} and subtract {v:g} from ends.top.y" if c == "y" and isinstance(v, (int, float))
+                         and v > 0 else f"; put the origin at the bottom end: move ends.top.{c} (and any reference_point) "
+                         f"by {-v:+g} m" if isinstance(v, (int, float)) else "")
                 raise where.error(f"{path}.{c}", f"the origin is the bottom end (seed II.2): expected 0 or \"free\", "
-                                                 f"got {show(v)}")
+                                                 f"got {show(v)}{shift}")
     offset = raw.get("vessel_offset", (0.0, 0.0))
     for c, i, d in (("x", 0, offset[0]), ("z", 2, offset[1])):
         if d != 0.0:

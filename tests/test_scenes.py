@@ -1247,3 +1247,20 @@ def test_cli_solve_refuses_a_tolerance_of_one_or_more(tmp_path, capsys):
     out, err = capsys.readouterr()
     assert code == 2 and out == ""
     assert "argument --tol: expected a number in (0, 1)" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("coordinate, value, advice", [
+    ("z", 5.0, "move ends.top.z (and any reference_point) by -5 m"),
+    ("x", -20.0, "move ends.top.x (and any reference_point) by +20 m"),
+    ("y", 3.0, "give environment.bottom_height_above_seabed = 3 and subtract 3 from ends.top.y"),
+])
+def test_an_anchor_off_the_origin_is_refused_with_the_shift_that_puts_it_there(coordinate, value, advice):
+    """An anchor given at its own coordinates (out of the x-y plane, say): the origin is the bottom end
+    (seed II.2), and the one-line error says how to move the scene onto it."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    old = "x = 0.0\ny = 0.0\nz = 0.0"
+    assert old in text
+    text = text.replace(old, old.replace(f"{coordinate} = 0.0", f"{coordinate} = {value!r}"), 1)
+    with pytest.raises(SceneError, match=rf"ends\.bottom\.{coordinate}: the origin is the bottom end") as err:
+        parse_scene(text, "anchor.toml")
+    assert advice in str(err.value) and "\n" not in str(err.value)
