@@ -107,7 +107,7 @@ def solve_case(task: CaseTask, start=None) -> tuple[dict, Any]:
         The row -- ``case``, ``key``, the output columns (NaN when not computed),
         ``status`` (one of :data:`STATUSES`), ``reason`` ("" when ok), ``warnings`` (the
         solved static state's validity warnings, :mod:`analysis.validity`, and with ``"modes"`` an
-        unstable verdict, joined by "; "; "" without), ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
+        unstable verdict; of a failed solve, what its summary says of why; joined by "; "; "" without), ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
         (the next case of a chain starts from it), else None.  A failure or an
         exception is a status and a reason, never raised.
     """
@@ -155,9 +155,9 @@ def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any, str]:
     from .statics import solve_scene
 
     solution = solve_scene(scene, start=start)
-    if not solution.result.success:
-        return {}, str(solution.result.message), None, ""
     warnings = _join(*solution.summary.get("warnings", ()))
+    if not solution.result.success:   # its warnings say why it may have had no equilibrium to find
+        return {}, str(solution.result.message), None, warnings
     values, _ = step_outputs(solution.setup, solution.result.sol, scene.solver.output.points)
     points, failure = point_values(solution, task.points, task.point_outputs, values.get("touchdown_s_m"))
     values.update(points)

@@ -165,3 +165,15 @@ def test_the_lazy_wave_sweeps_sag_and_hog_points_are_by_its_bends():
     assert abs(points["hog"] - s[hog]) < 25.0, (points["hog"], s[hog])
     assert abs(points["sag"] - s[sag]) < 25.0, (points["sag"], s[sag])
     assert s[hog] < s[sag] < sweep.base.length
+
+
+def test_a_failed_case_keeps_what_its_summary_says_of_why(tmp_path):
+    """The SCR's hang-off moved to 300 m from the anchor: 1800 m of riser cannot lie and hang in the
+    1280 m of reach, the solve fails, and the row's ``warnings`` carry the summary's reason (the
+    riser would fold on the seabed), as ``riser solve`` prints it, beside the solver's ``reason``."""
+    run = run_sweep(load_sweep(write(tmp_path, scr_sweep('["top_T_N"]', "[1200.0, 300.0]", "[0.0]"))),
+                    tmp_path / "out", serial=True)
+    table = sweep_table(run)
+    assert list(table["status"]) == ["ok", "failed"], table["reason"].tolist()
+    assert table["warnings"][0] == ""
+    assert "to fold on the seabed" in table["warnings"][1] and "\n" not in table["warnings"][1]
