@@ -43,6 +43,8 @@ def show(value: Any) -> str:
         text = '"' + value.replace("\n", "\\n") + '"'
     elif isinstance(value, bool):
         text = "true" if value else "false"
+    elif hasattr(value, "isoformat"):     # a TOML date or time, as the file wrote it
+        text = value.isoformat()
     else:
         text = " ".join(repr(value).split())
     return text if len(text) <= SHOW_WIDTH else text[: SHOW_WIDTH - 1] + "\u2026"

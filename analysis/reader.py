@@ -716,7 +716,8 @@ def _check_principal_axes(segments: Sequence[SegmentSpec], where: Where) -> None
 
 
 def read_scene_text(path: str | Path) -> str:
-    """The text of a scene file; a missing, unreadable or non-UTF-8 file is a one-line SceneError."""
+    """The text of a scene file; a missing, unreadable or non-UTF-8 file is a one-line SceneError.  A leading
+    byte-order mark (Windows editors write one) is skipped, as in a motion's CSV: TOML does not allow it."""
     label = str(path)
     p = Path(path)
     if p.is_dir():
@@ -728,7 +729,7 @@ def read_scene_text(path: str | Path) -> str:
     except OSError as exc:
         raise SceneError(f"{label}: cannot read: {exc.strerror}") from None
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise SceneError(f"{label}: not UTF-8 text (byte {exc.start})") from None
 

@@ -1264,3 +1264,19 @@ def test_an_anchor_off_the_origin_is_refused_with_the_shift_that_puts_it_there(c
     with pytest.raises(SceneError, match=rf"ends\.bottom\.{coordinate}: the origin is the bottom end") as err:
         parse_scene(text, "anchor.toml")
     assert advice in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_scene_file_with_a_byte_order_mark_reads_as_without(tmp_path):
+    """Windows editors start a UTF-8 file with a byte-order mark, which TOML does not allow: the scene
+    read 'TOML syntax: Invalid statement (at line 1, column 1)'.  It is skipped, as in a motion's CSV."""
+    text = (SCENES / "euler_column.toml").read_text(encoding="utf-8")
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + text.encode("utf-8"))
+    assert load_scene(path) == parse_scene(text, str(path))
+
+
+def test_a_toml_date_where_a_number_belongs_is_shown_as_written():
+    text = (SCENES / "euler_column.toml").read_text(encoding="utf-8")
+    assert "length = 10.0" in text
+    with pytest.raises(SceneError, match=r"segments\[0\]\.length: expected a positive number \(m\), got 1979-05-27$"):
+        parse_scene(text.replace("length = 10.0", "length = 1979-05-27", 1), "date.toml")
