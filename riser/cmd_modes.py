@@ -137,6 +137,8 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
             out.write(analysis.format_modes(result))
         else:
             out.write(f"scene {scene.name}: {result.message}\n")
+            # a failed statics' summary says why it may have had no equilibrium (analysis.validity)
+            out.writelines(f"WARNING (static state): {w}\n" for w in result.static_warnings)
         if trace is not None:
             out.write(f"root loci: {trace.key} from {args.start:g} to {args.stop:g} at {len(trace.values)} values; "
                       f"verdicts: {', '.join(f'{v:.4g}: {d}' for v, d in zip(trace.values, trace.verdicts))}\n")

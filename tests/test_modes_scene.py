@@ -542,3 +542,18 @@ def test_a_mooring_lines_cable_modes_are_those_of_the_rod_with_a_little_bending_
     assert a.success and b.success, (a.message, b.message)
     # the rod's bending adds ~sqrt(EI/T)/L = 5e-5 at its end layers: 2e-4 is four times that
     np.testing.assert_allclose([m.period for m in a.modes], [m.period for m in b.modes], rtol=2e-4)
+
+
+def test_cli_modes_on_failed_statics_prints_why_they_may_have_no_equilibrium(tmp_path, capsys):
+    """The TTR with its vessel offset typed 1300 m: the statics fail, and ``riser modes`` prints,
+    after the one-line reason, the statics' own account of why (as ``riser solve`` does), then exits 1."""
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text(encoding="utf-8")
+    assert "vessel_offset = [15.0, 5.0]" in text
+    path = tmp_path / "far.toml"
+    path.write_text(text.replace("vessel_offset = [15.0, 5.0]", "vessel_offset = [1300.0, 5.0]"), encoding="utf-8")
+    code = cli.main(["modes", str(path), "--n", "2", "--out", str(tmp_path / "out")])
+    out, err = capsys.readouterr()
+    assert code == 1, err
+    lines = out.splitlines()
+    assert "statics did not converge" in lines[0]
+    assert lines[1].startswith("WARNING (static state): the ends are held 1300.01 m apart horizontally")
