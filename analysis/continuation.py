@@ -453,7 +453,8 @@ class SceneBranch:
     failure : dict or None
         ``step``, ``parameter``, ``residual`` (relative, :func:`relative_residual`;
         for a start that did not solve, ``residual_measure = "scaled"``: the
-        collocation solver's scaled residual), ``reason``.
+        collocation solver's scaled residual, and ``warnings``: its summary's, why it may have had no
+        equilibrium), ``reason``.
     tol : float
         The collocation tolerance of the run.
     """
@@ -755,7 +756,9 @@ def run_continuation(scene: Scene, request: Request, tol: float | None = None,
     if not res.success:
         return finish(BranchStatus.START_FAILED, f"{BranchStatus.START_FAILED.message}: {res.message}", {"step": 0, "parameter": start,
                                                          "residual": float(max(res.residual)), "residual_measure": "scaled",
-                                                         "reason": res.message})
+                                                         "reason": res.message,
+                                                         # why the start may have no equilibrium (analysis.validity)
+                                                         "warnings": list(solution.summary.get("warnings", ()))})
     sp = solution.setup
     grid = guess_grid(scene0)
     y = np.asarray(res.sol(grid))[StateRows(family.module)["y"]]

@@ -132,6 +132,7 @@ def format_branch(branch: SceneBranch) -> str:
         f = b.failure
         lines.append(f"  failed at step {f['step']}: {name} = {f['parameter']:.10g}, "
                      f"{f.get('residual_measure', 'relative')} residual {f['residual']:.2e}: {f['reason']}")
+        lines.extend(f"  WARNING (the start): {w}" for w in f.get("warnings", ()))
     for ev in b.events:
         lines.append(f"  {format_event(ev, name, reason=False)}; {req.monitor} = {ev['outputs'][req.monitor]:.6g}")
         if ev.get("reason"):

@@ -506,3 +506,17 @@ def test_a_branch_out_of_steps_says_where_it_stopped_and_what_reaches_further():
     assert 700.0 < last < 1200.0
     assert f"at ends.top.x = {last:.6g}: {len(branch.points) - 1} steps of " in branch.message
     assert "on average against 500 asked" in branch.message and "--steps" in branch.message and "\n" not in branch.message
+
+
+def test_a_start_that_does_not_solve_says_why_it_may_have_no_equilibrium():
+    """The TTR with its vessel offset typed 1300 m, followed in its tensioner force: the start fails,
+    and the branch's failure carries the start's warnings (the ends out of reach), printed and in the
+    JSON, as ``riser solve`` gives them for the single solve."""
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text(encoding="utf-8")
+    assert "vessel_offset = [15.0, 5.0]" in text
+    scene = parse_scene(text.replace("vessel_offset = [15.0, 5.0]", "vessel_offset = [1300.0, 5.0]"), "far.toml")
+    branch = sc.run_continuation(scene, sc.Request("ends.top.force.y", 2.0e6, steps=2))
+    assert branch.status == sc.BranchStatus.START_FAILED
+    [why] = [w for w in branch.failure["warnings"] if "apart horizontally" in w]
+    assert f"  WARNING (the start): {why}" in format_branch(branch).splitlines()
+    assert branch.summary()["failure"]["warnings"] == branch.failure["warnings"]
