@@ -253,6 +253,13 @@ CONTINUATION_STATUSES = (StaticStatus.NEWTON_FAILED, StaticStatus.SINGULAR_JACOB
 #: fraction of L: there the cable-like initial guess is close to the solution
 #: except in thin end layers that Newton resolves.
 CONTINUATION_BENDING_LENGTH = 0.01
+#: A rod whose bending length sqrt(EI / T) is below this fraction of L is slender: when Newton fails
+#: from the guess its stiffness is followed down (:func:`continue_down_in_stiffness`).  Measured on
+#: the steel catenary: Newton failed from the guess at bending lengths of 1e-5 and 3.1e-5 L (EI = 100,
+#: 1000 N m^2) and converged at 5.4e-5 L (EI = 3000, with the seabed continuation); the lazy wave's
+#: 1.6e-4 L converges from its guess, and a failing lazy wave (a hog lifted to the surface) gains
+#: nothing from another continuation.
+SLENDER_BENDING_LENGTH = 1e-4
 #: Intermediate steps are solved to this tolerance (the path only needs to be followed).
 CONTINUATION_TOL = 1e-4
 #: The seabed homotopy starts from this fraction of the contact stiffness.
@@ -270,14 +277,20 @@ def _rigidity_names(module) -> tuple[str, ...]:
     return tuple(n for n in RIGIDITY_PARAMS if n in module.PARAMS)
 
 
-def _start_lambda(sp: SceneProblem) -> float:
-    """lambda at which the bending length sqrt(lambda EI / |T|) is CONTINUATION_BENDING_LENGTH * L."""
+def _bending_factor(sp: SceneProblem) -> float:
+    """The factor on EI at which the bending length sqrt(factor EI / |T|) is CONTINUATION_BENDING_LENGTH
+    * L (1 when the guess has no tension or the riser no rigidity)."""
     s, w = sp.guess
     T = float(np.max(np.abs(w[StateRows(sp.module)["T"]])))
     EI = max(max(seg.EI_xi.start, seg.EI_xi.end) for seg in sp.scene.segments)
     if T <= 0 or EI <= 0:
         return 1.0
-    return float(np.clip((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI, MIN_LAMBDA, 1.0))
+    return float((CONTINUATION_BENDING_LENGTH * sp.scene.length) ** 2 * T / EI)
+
+
+def _start_lambda(sp: SceneProblem) -> float:
+    """lambda at which the bending length sqrt(lambda EI / |T|) is CONTINUATION_BENDING_LENGTH * L."""
+    return float(np.clip(_bending_factor(sp), MIN_LAMBDA, 1.0))
 
 
 def _cable_compressed(sp: SceneProblem, result: StaticResult) -> bool:
@@ -326,6 +339,27 @@ def continue_in_stiffness(sp: SceneProblem, tol: float, opts: dict, report) -> H
     where the bending length is CONTINUATION_BENDING_LENGTH of the riser's length.
     """
     return _follow(sp, _rigidity_names(sp.module), _start_lambda(sp), "EI", tol, opts, report)
+
+
+def continue_down_in_stiffness(sp: SceneProblem, tol: float, opts: dict, report) -> HomotopyResult:
+    """Follow the rigidities from a stiffer riser, bending length CONTINUATION_BENDING_LENGTH * L, down
+    to EI (the factor homotopy in x = 1 / the factor on EI, x rising to 1).
+
+    Why: a slender rod (an umbilical, a wire given a small EI) has bending lengths sqrt(EI / T) far
+    below the first mesh's intervals at its pinned ends and its touchdown, and Newton from the cable
+    -like guess fails there, while the same riser with those layers a few mesh intervals wide
+    converges and each more slender step starts from the last one's mesh.  Measured on the steel
+    catenary with EI = 100 and 1000 N m^2 (bending lengths 1.8 and 5.6 cm at 309 kN): Newton failed
+    from the guess and after the seabed and load continuations; down from 2.6e5 x EI (18 m) it
+    solved in 12 steps, 0.5 s, the top tension within 7e-8 of the cable's (EI = 0).  The lambdas
+    reported are the factors on EI."""
+    names = _rigidity_names(sp.module)
+    followed = factor_homotopy(
+        lambda x: scaled_params_problem(sp.problem, names, 1.0 / x),
+        lambda problem: state_guess(sp.scene, problem, sp.estimate),
+        1.0 / _bending_factor(sp), tol, CONTINUATION_TOL, opts,
+        lambda x, result: report("continuation", {"lambda": 1.0 / x, "status": result.status, "parameter": "EI"}))
+    return dataclasses.replace(followed, lambdas=[1.0 / x for x in followed.lambdas])
 
 
 def _has_seabed(problem: StaticProblem) -> bool:
@@ -388,6 +422,10 @@ def continue_in_seabed(sp: SceneProblem, tol: float, opts: dict, report) -> Homo
 RECOVERIES = (
     Recovery("EI", "following EI up from a cable-like riser", "stiffness_continuation",
              lambda sp: bool(_rigidity_names(sp.module)) and _start_lambda(sp) < 1.0, continue_in_stiffness),
+    Recovery("EI", "following EI down from a stiffer riser", "stiffness_continuation",
+             lambda sp: bool(_rigidity_names(sp.module))
+             and _bending_factor(sp) > (CONTINUATION_BENDING_LENGTH / SLENDER_BENDING_LENGTH) ** 2,
+             continue_down_in_stiffness),
     Recovery("k_seabed", "following the seabed stiffness up from a soft seabed", "seabed_continuation",
              lambda sp: _has_seabed(sp.problem), continue_in_seabed),
     Recovery("loads", f"following the distributed loads up from {LOAD_START:g} of them", "load_continuation",

@@ -153,3 +153,26 @@ def test_lazy_wave_with_an_EI_jump_keeps_the_moment_continuous():
     assert all(abs(j) > 1e-6 for j in d["omega_jump_at_joins"])
     assert all(abs(j) <= 1e-12 * d["max_moment_N_m"] for j in d["moment_jump_at_joins_Nm"])
     assert row.value <= 1e-6                                               # the scene's tol
+
+
+@pytest.mark.parametrize("EI", [100.0, 1000.0])
+def test_a_slender_rod_is_reached_down_from_a_stiffer_one(EI):
+    """The steel catenary with the bending rigidity of an umbilical or a wire (bending lengths
+    sqrt(EI / T) of 1.8 and 5.6 cm at the touchdown's 309 kN): Newton failed from the catenary guess
+    and after the seabed and load continuations; the stiffness is now followed down from the riser
+    whose bending length is 1 % of L, and the solution is the cable's (EI = 0) to its bending terms."""
+    from analysis import parse_scene, solve_scene
+    from examples import SCENES
+
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    assert text.count("\nEI = 2.710e7 ") == 1     # the segment's line, not the header's comment
+    rod = solve_scene(parse_scene(text.replace("\nEI = 2.710e7 ", f"\nEI = {EI!r} "), "slender.toml"))
+    assert rod.result.success, rod.summary["message"]
+    factors = rod.summary["stiffness_continuation"]
+    assert factors[-1] == 1.0 and all(a > b for a, b in zip(factors, factors[1:]))
+    cable = solve_scene(parse_scene(text.replace("\nEI = 2.710e7 ", "\nEI = 0.0 "), "cable.toml")).summary
+    # measured 6.0e-8 and 6.6e-8 of the top tension apart (EI = 100, 1000): 1e-6 leaves the bending
+    # terms room and fails a solution that is not the cable's (the SCR's own EI moves it by 1.6e-4);
+    # the touchdowns 2e-5 m and 0.8 mm apart: 5 mm is a tenth of the 5.6 cm bending length at 1000
+    assert rod.summary["ends"]["top"]["T_N"] == pytest.approx(cable["ends"]["top"]["T_N"], rel=1e-6)
+    assert rod.summary["touchdown"]["s"] == pytest.approx(cable["touchdown"]["s"], abs=5e-3)
