@@ -127,8 +127,11 @@ def _turn_advice(scene: Scene) -> str:
 #: vertical when its chord runs more than this far (deg) from the x axis: the singularity lies along z,
 #: and the Newton steps from a first shape whose tangents turn far from x (a lazy wave whose plane runs
 #: 55 deg from x: theta -55 deg on the seabed) cross it although the solution does not come near it;
-#: the same scene with x along its chord solves.  Closer to x a turn gains little.
-TURN_ADVICE_DEG = 10.0
+#: the same scene with x along its chord solves.  Measured on the lazy wave turned about the vertical:
+#: solved at 40, 45 and 50 deg, failed so at 55 and 60; nearer x the iterates that reach theta = 90 deg
+#: have diverged for another reason (a slender rod's unresolved layers did so at 30 deg), which a turn
+#: does not cure.
+TURN_ADVICE_DEG = 45.0
 
 
 def _singularity_failure_warnings(scene: Scene, status) -> list[str]:
@@ -141,7 +144,8 @@ def _singularity_failure_warnings(scene: Scene, status) -> list[str]:
     if abs(math.sin(math.radians(heading))) <= math.sin(math.radians(TURN_ADVICE_DEG)):
         return []
     return [f"the solver's iterates crossed the Euler-angle singularity (theta = +-90 deg, a tangent along "
-            f"z: II.48, II.50 divide by cos theta), which belongs to the angles, not to the riser; "
+            f"z: II.48, II.50 divide by cos theta), which belongs to the angles, not to the riser, and lies "
+            f"nearer a riser whose plan runs far from x; the same scene turned may solve: "
             + _turn_advice(scene)]
 
 
