@@ -205,12 +205,33 @@ def seabed_breach(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
     return lowest if env.y_seabed - lowest["y"] > SEABED_BREACH_FRACTION * sp.scene.length else None
 
 
+#: A riser sunk into the seabed by more than this many outer diameters is buried far beyond what a
+#: surface contact spring stands for (a pipe on soft clay embeds a fraction of its diameter): the
+#: stiffness is likely a unit slip (1 N/m^2 for 1e5 let the steel catenary sink 86 m).
+BURIED_DIAMETERS = 10.0
+
+
+def _penetration_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """The seabed contact's penetration beyond BURIED_DIAMETERS outer diameters."""
+    env = sp.scene.environment
+    if env.seabed_stiffness is None or "seabed" not in sp.features.loads:
+        return []
+    deepest = extreme(sp, sol, "penetration")
+    seg = next((g for g in sp.scene.segments if g.s0 <= deepest["s"] <= g.s1), sp.scene.segments[-1])
+    D = float(seg.outer_diameter.at((deepest["s"] - seg.s0) / seg.length))
+    if deepest["value"] <= BURIED_DIAMETERS * D:
+        return []
+    return [f"the riser sinks {deepest['value']:.4g} m into the seabed at s = {deepest['s']:.6g} m, "
+            f"{deepest['value'] / D:.3g} outer diameters (D_o = {D:g} m): buried beyond what the seabed's contact "
+            f"spring stands for; is environment.seabed.stiffness = {env.seabed_stiffness:g} N/m^2 in N/m^2?"]
+
+
 def _seabed_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
-    """The riser below the seabed where the model has no seabed load."""
+    """The riser below the seabed where the model has no seabed load, or sunk deep into it."""
     env = sp.scene.environment
     lowest = seabed_breach(sp, sol)
     if lowest is None:
-        return []
+        return _penetration_warnings(sp, sol)
     depth = env.y_seabed - lowest["y"]
     why = ("the scene gives no seabed contact ([environment.seabed])" if env.seabed_stiffness is None else
            "the seabed contact was left out of the model (its initial shape stayed clear of the seabed)")

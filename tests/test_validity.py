@@ -436,3 +436,19 @@ def test_a_neutrally_buoyant_slack_cable_is_said_to_have_no_tension_to_solve_for
     found = [w for w in solution.summary["warnings"] if "neutrally buoyant" in w]
     assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
     assert f"between ends {math.hypot(1000.0, 800.0):.6g} m apart" in found[0]
+
+
+@pytest.mark.parametrize("stiffness, warned", [("1.0e5", False), ("1.0", True)])
+def test_a_riser_sunk_deep_into_the_seabed_is_warned_of(stiffness, warned):
+    """The steel catenary on a seabed of 1 N/m^2 (a unit slip for 1e5): its 1 kN/m sinks it 86 m into
+    the soil, 315 diameters, which a contact spring does not stand for; on 1e5 it sinks 15 mm."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    assert "stiffness = 1.0e5 " in text
+    summary = solve_scene(parse_scene(text.replace("stiffness = 1.0e5 ", f"stiffness = {stiffness} "),
+                                      "soft.toml")).summary
+    assert summary["success"], summary["message"]
+    found = [w for w in summary["warnings"] if "into the seabed" in w]
+    assert len(found) == (1 if warned else 0), summary["warnings"]
+    if warned:
+        depth = summary["touchdown"]["max_penetration"]
+        assert f"sinks {depth:.4g} m into the seabed" in found[0] and "stiffness = 1 N/m^2" in found[0]
