@@ -34,6 +34,7 @@ _RULE_TEXT = {
     "positive": "a positive number",
     "nonnegative": "a number >= 0",
     "fraction": "a number in (0, 1]",
+    "tolerance": "a number in (0, 1) (an error relative to the states' scales)",
     "poisson": "a number in (-1, 0.5]",
     "theta": "a number strictly between -90 and 90",
     "": "a number",
@@ -45,6 +46,7 @@ def _rule_ok(rule: str, v: float) -> bool:
         "positive": v > 0,
         "nonnegative": v >= 0,
         "fraction": 0 < v <= 1,
+        "tolerance": 0 < v < 1,
         "poisson": -1 < v <= 0.5,
         "theta": -90 < v < 90,
         "": True,
@@ -381,8 +383,12 @@ def _end(raw: dict, which: str, where: Where) -> EndSpec:
     if which == "bottom":
         for c, v in zip("xyz", pos):
             if v != FREE and v != 0.0:
+                shift = (f"; for a bottom end {v:g} m above the seabed give environment.bottom_height_above_seabed "
+                         f"= {v:g} and subtract {v:g} from ends.top.y" if c == "y" and isinstance(v, (int, float))
+                         and v > 0 else f"; put the origin at the bottom end: move ends.top.{c} (and any reference_point) "
+                         f"by {-v:+g} m" if isinstance(v, (int, float)) else "")
                 raise where.error(f"{path}.{c}", f"the origin is the bottom end (seed II.2): expected 0 or \"free\", "
-                                                 f"got {show(v)}")
+                                                 f"got {show(v)}{shift}")
     offset = raw.get("vessel_offset", (0.0, 0.0))
     for c, i, d in (("x", 0, offset[0]), ("z", 2, offset[1])):
         if d != 0.0:
@@ -723,7 +729,8 @@ def _check_principal_axes(segments: Sequence[SegmentSpec], where: Where) -> None
 
 
 def read_scene_text(path: str | Path) -> str:
-    """The text of a scene file; a missing, unreadable or non-UTF-8 file is a one-line SceneError."""
+    """The text of a scene file; a missing, unreadable or non-UTF-8 file is a one-line SceneError.  A leading
+    byte-order mark (Windows editors write one) is skipped, as in a motion's CSV: TOML does not allow it."""
     label = str(path)
     p = Path(path)
     if p.is_dir():
@@ -735,7 +742,7 @@ def read_scene_text(path: str | Path) -> str:
     except OSError as exc:
         raise SceneError(f"{label}: cannot read: {exc.strerror}") from None
     try:
-        return data.decode("utf-8")
+        return data.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
         raise SceneError(f"{label}: not UTF-8 text (byte {exc.start})") from None
 

@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from solvers.collocation import CollocationSolution
+from solvers.collocation import CollocationSolution, StaticStatus
 
 from .guess import TAUT_FRACTION, centreline_estimate
 from .loads import effective_weight
@@ -98,6 +98,50 @@ def z_pointing_warnings(scene: Scene) -> list[str]:
             f"solve may stop there or converge to a spurious branch"]
 
 
+def _chord_heading(scene: Scene) -> float:
+    """The plan direction of the riser's chord, bottom to top, in degrees from x towards z."""
+    if all(p is not None for p in scene.top.position + scene.bottom.position):
+        chord = np.subtract(scene.top.position, scene.bottom.position)
+    else:
+        est = centreline_estimate(scene)
+        chord = np.array([est.x[-1] - est.x[0], 0.0, est.z[-1] - est.z[0]])
+    return math.degrees(math.atan2(chord[2], chord[0]))
+
+
+def _turn_advice(scene: Scene) -> str:
+    """How to turn a scene about the vertical so that x runs along its chord's plan direction b."""
+    heading = _chord_heading(scene)
+    return (f"turn the scene about the vertical so that x points along the riser's plan (its chord is "
+            f"{heading:.4g} deg from x towards z: x' = x cos b + z sin b, z' = z cos b - x sin b and every "
+            f"direction_deg, heading_deg less b, b = {heading:.4g} deg)")
+
+
+#: A failed 3-D solve stopped at the Euler-angle singularity is told to turn the scene about the
+#: vertical when its chord runs more than this far (deg) from the x axis: the singularity lies along z,
+#: and the Newton steps from a first shape whose tangents turn far from x (a lazy wave whose plane runs
+#: 55 deg from x: theta -55 deg on the seabed) cross it although the solution does not come near it;
+#: the same scene with x along its chord solves.  Measured on the lazy wave turned about the vertical:
+#: solved at 40, 45 and 50 deg, failed so at 55 and 60; nearer x the iterates that reach theta = 90 deg
+#: have diverged for another reason (a slender rod's unresolved layers did so at 30 deg), which a turn
+#: does not cure.
+TURN_ADVICE_DEG = 45.0
+
+
+def _singularity_failure_warnings(scene: Scene, status) -> list[str]:
+    """A 3-D solve that failed at the Euler-angle singularity, its chord far from the x axis: the
+    singularity is the angles' (along z), which the iterates reached, not necessarily the riser's, and a
+    turn about the vertical (the physics is invariant) moves it away from the riser's plan."""
+    if status != StaticStatus.EULER_SINGULARITY or model_shape(scene).planar or z_pointing_warnings(scene):
+        return []   # (a first shape along z has had the advice before the solve)
+    heading = _chord_heading(scene)
+    if abs(math.sin(math.radians(heading))) <= math.sin(math.radians(TURN_ADVICE_DEG)):
+        return []
+    return [f"the solver's iterates crossed the Euler-angle singularity (theta = +-90 deg, a tangent along "
+            f"z: II.48, II.50 divide by cos theta), which belongs to the angles, not to the riser, and lies "
+            f"nearer a riser whose plan runs far from x; the same scene turned may solve: "
+            + _turn_advice(scene)]
+
+
 def _bending_strain_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     """The outer fibre's bending strain kappa D_o / 2 at the largest curvature beyond STRAIN_LIMIT: the
     rod's small-strain assumption (seed assumption 3) holds for the fibres as for the axis."""
@@ -154,12 +198,33 @@ def seabed_breach(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
     return lowest if env.y_seabed - lowest["y"] > SEABED_BREACH_FRACTION * sp.scene.length else None
 
 
+#: A riser sunk into the seabed by more than this many outer diameters is buried far beyond what a
+#: surface contact spring stands for (a pipe on soft clay embeds a fraction of its diameter): the
+#: stiffness is likely a unit slip (1 N/m^2 for 1e5 let the steel catenary sink 86 m).
+BURIED_DIAMETERS = 10.0
+
+
+def _penetration_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """The seabed contact's penetration beyond BURIED_DIAMETERS outer diameters."""
+    env = sp.scene.environment
+    if env.seabed_stiffness is None or "seabed" not in sp.features.loads:
+        return []
+    deepest = extreme(sp, sol, "penetration")
+    seg = next((g for g in sp.scene.segments if g.s0 <= deepest["s"] <= g.s1), sp.scene.segments[-1])
+    D = float(seg.outer_diameter.at((deepest["s"] - seg.s0) / seg.length))
+    if deepest["value"] <= BURIED_DIAMETERS * D:
+        return []
+    return [f"the riser sinks {deepest['value']:.4g} m into the seabed at s = {deepest['s']:.6g} m, "
+            f"{deepest['value'] / D:.3g} outer diameters (D_o = {D:g} m): buried beyond what the seabed's contact "
+            f"spring stands for; is environment.seabed.stiffness = {env.seabed_stiffness:g} N/m^2 in N/m^2?"]
+
+
 def _seabed_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
-    """The riser below the seabed where the model has no seabed load."""
+    """The riser below the seabed where the model has no seabed load, or sunk deep into it."""
     env = sp.scene.environment
     lowest = seabed_breach(sp, sol)
     if lowest is None:
-        return []
+        return _penetration_warnings(sp, sol)
     depth = env.y_seabed - lowest["y"]
     why = ("the scene gives no seabed contact ([environment.seabed])" if env.seabed_stiffness is None else
            "the seabed contact was left out of the model (its initial shape stayed clear of the seabed)")
@@ -209,7 +274,7 @@ def _current_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     return []
 
 
-def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[str]:
+def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None, status=None) -> list[str]:
     """Why a failed solve may have had no equilibrium to find, from its last iterate ``sol``.
 
     A segment that is net buoyant in water (W < 0 in II.8) and that the iterate
@@ -217,12 +282,16 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
     (II.8), so a stretch floating at the surface is held by no load of this
     model (dry it sinks, wet it rises) and Newton has nothing to converge to.
     And a riser too long to lie on the seabed and hang from its top without
-    folding (:func:`_folding_warnings`).
+    folding (:func:`_folding_warnings`).  ``status`` (the solve's :class:`StaticStatus`): a 3-D solve
+    stopped at the Euler-angle singularity is told how to turn the scene about the vertical
+    (:func:`_singularity_failure_warnings`).
     """
     env = sp.scene.environment
+    turned = _singularity_failure_warnings(sp.scene, status)
     if not env.in_water:
-        return _slack_vertical_cable(sp.scene)
-    out = _slack_vertical_cable(sp.scene) + _folding_warnings(sp.scene)
+        return _slack_vertical_cable(sp.scene) + _unreachable_warnings(sp.scene) + turned
+    out = _slack_vertical_cable(sp.scene) + _weightless_slack_cable(sp.scene) + _folding_warnings(sp.scene) \
+        + _unreachable_warnings(sp.scene) + turned
     if sol is None:
         return out
     iy = StateRows(sp.module)["y"]
@@ -240,6 +309,52 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None) -> list[
                    f"no equilibrium in this model, whose buoyancy switches off sharply at y = h_w (II.8); less "
                    f"buoyancy or a lower hang-off keeps it submerged")
     return out
+
+
+#: A cable segment is taken as weightless in water when its submerged weight is below this fraction of
+#: its weight in air: the solver's default tolerance, under which the catenary's sag is round-off.
+WEIGHTLESS_FRACTION = 1e-6
+
+
+def _weightless_slack_cable(scene: Scene) -> list[str]:
+    """A cable (EI = 0) neutrally buoyant (W = 0, II.8) on every segment, in still water, between fixed
+    ends nearer each other than its length: nothing pulls its slack taut, so it has T = 0 everywhere,
+    in any shape, and the cable's equations (which divide by T, II.104-II.105) have no solution."""
+    bottom, top, env = scene.bottom, scene.top, scene.environment
+    if not scene.cable or any(p is None for p in bottom.position + top.position):
+        return []
+    if env.current is not None and not env.current.is_zero:
+        return []
+    weights = [(effective_weight(scene, seg, 0.5), seg.mass_per_length.at(0.5) * env.gravity)
+               for seg in scene.segments]
+    if any(abs(net) > WEIGHTLESS_FRACTION * dry for net, dry in weights):
+        return []
+    chord = float(np.linalg.norm(np.subtract(top.position, bottom.position)))
+    if chord >= scene.length:
+        return []
+    return [f"the cable (EI = 0, L = {scene.length:g} m) is neutrally buoyant (submerged weight "
+            f"{max(abs(net) for net, _ in weights):.3g} N/m) in still water between ends {chord:.6g} m apart: "
+            f"nothing pulls its slack taut, its tension is zero everywhere, and the cable's equations (which "
+            f"divide by T) have no solution; give it a weight, a current, a chord as long as it, or a small EI"]
+
+
+def _unreachable_warnings(scene: Scene) -> list[str]:
+    """Ends held farther apart horizontally than the riser is long (their x and z fixed; a top free in
+    y, under a tensioner's force, included): the riser spans them only stretched by at least D / L - 1,
+    and beyond STRAIN_LIMIT that is no equilibrium of the small-strain model (a vessel offset of 1300
+    instead of 13 m, say)."""
+    bottom, top = scene.bottom, scene.top
+    if any(e.position[i] is None for e in (bottom, top) for i in (0, 2)):
+        return []
+    span = math.hypot(top.position[0] - bottom.position[0], top.position[2] - bottom.position[2])
+    stretch = span / scene.length - 1.0
+    if stretch <= STRAIN_LIMIT:
+        return []
+    EA = min(seg.EA.low for seg in scene.segments)
+    return [f"the ends are held {span:.6g} m apart horizontally (ends.top x, z and vessel_offset), farther than "
+            f"the riser is long (L = {scene.length:g} m): it spans them only stretched by at least {stretch:.3g} "
+            f"(T >= {stretch * EA:.3g} N on EA = {EA:.4g} N), beyond the small-strain model's {STRAIN_LIMIT:g} "
+            f"(T = EA e, seed assumption 3); check the top's position and the vessel offset"]
 
 
 def _slack_vertical_cable(scene: Scene) -> list[str]:

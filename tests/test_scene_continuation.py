@@ -495,3 +495,43 @@ def test_the_continuation_metric_weights_each_point_by_its_share_of_the_riser():
     assert q[0] == pytest.approx(1.0 / 12.0)                                  # Lobatto end weight 1/12 x h = 1 m
     assert q[1] == pytest.approx(5.0 / 12.0)
     assert q[3] == pytest.approx(1.0 / 12.0 + 3.0 / 12.0)                    # a node: both intervals' ends
+
+
+def test_cli_no_plot_leaves_out_the_continuation_plot(tmp_path, capsys):
+    """``--no-plot`` with ``--continue`` writes the branch's CSV and JSON but no continuation.png (two
+    natural steps of the Euler column below its critical load)."""
+    code, out, err = _cli_progress(["solve", COLUMN, "--continue", "ends.top.force.y", "--from", "-20000", "--to",
+                                    "-21000", "--steps", "2", "--method", "natural", "--no-plot", "--out", tmp_path],
+                                   capsys)
+    assert code == 0, err
+    assert (tmp_path / "continuation.csv").is_file() and (tmp_path / "continuation.json").is_file()
+    assert not (tmp_path / "continuation.png").exists()
+    assert "continuation.png" not in out
+
+
+def test_a_branch_out_of_steps_says_where_it_stopped_and_what_reaches_further():
+    """The steel catenary's hang-off pulled 500 m towards the anchor in one requested step: the
+    budget is 10 x 1 + 20 = 30 steps, and each moves the hang-off ~1.9 m (the tangent's turn, the
+    touchdown's boundary layer moving along the riser), so the run stops short of 700 m.  The
+    message says where, how long the steps were against the 500 m asked, and how to go further."""
+    scene = parse_scene((SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8"), "scr.toml")
+    branch = sc.run_continuation(scene, sc.Request("ends.top.x", 700.0, steps=1))
+    assert branch.status == sc.BranchStatus.STEP_BUDGET, branch.message
+    last = branch.points[-1].parameter
+    assert 700.0 < last < 1200.0
+    assert f"at ends.top.x = {last:.6g}: {len(branch.points) - 1} steps of " in branch.message
+    assert "on average against 500 asked" in branch.message and "--steps" in branch.message and "\n" not in branch.message
+
+
+def test_a_start_that_does_not_solve_says_why_it_may_have_no_equilibrium():
+    """The TTR with its vessel offset typed 1300 m, followed in its tensioner force: the start fails,
+    and the branch's failure carries the start's warnings (the ends out of reach), printed and in the
+    JSON, as ``riser solve`` gives them for the single solve."""
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text(encoding="utf-8")
+    assert "vessel_offset = [15.0, 5.0]" in text
+    scene = parse_scene(text.replace("vessel_offset = [15.0, 5.0]", "vessel_offset = [1300.0, 5.0]"), "far.toml")
+    branch = sc.run_continuation(scene, sc.Request("ends.top.force.y", 2.0e6, steps=2))
+    assert branch.status == sc.BranchStatus.START_FAILED
+    [why] = [w for w in branch.failure["warnings"] if "apart horizontally" in w]
+    assert f"  WARNING (the start): {why}" in format_branch(branch).splitlines()
+    assert branch.summary()["failure"]["warnings"] == branch.failure["warnings"]

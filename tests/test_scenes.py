@@ -1213,3 +1213,70 @@ def test_a_cable_slack_at_a_free_end_is_refused_in_one_line():
     assert solution.result.success, solution.result.message
     # the solver's tolerance (1e-6 of the state scales) on the straight line's end tension
     assert solution.summary["ends"]["top"]["T_N"] == pytest.approx(10.0 + 5.0 * 9.80665 * 50.0, rel=1e-6)
+
+
+def test_the_printed_summary_gives_the_largest_tension_where_it_is(solved_scene):
+    """The lazy wave's largest effective tension is not at either end but at the foot of its buoyancy
+    section (s = 1300 m), which the touchdown segment hangs from: the summary prints it, as its JSON
+    has it, and it exceeds the top's (the line a reader would otherwise take for the largest)."""
+    from analysis import format_summary
+
+    summary = solved_scene("lazy_wave").summary
+    top, largest = summary["ends"]["top"]["T_N"], summary["max_effective_tension"]
+    assert largest["value"] > 1.5 * top
+    # the buoyancy section's foot, to the placement of the bounded maximisation on the polynomials
+    assert largest["s"] == pytest.approx(1300.0, abs=1e-6)
+    lines = [ln for ln in format_summary(summary).splitlines() if "max effective tension" in ln]
+    assert lines == [f"  max effective tension {largest['value'] / 1e3:.4g} kN at s = {largest['s']:.2f} m "
+                     f"(y = {largest['y']:.2f} m)"]
+
+
+@pytest.mark.parametrize("table, value", [("solver", 10.0), ("solver", 1.0), ("dynamics", 1.0)])
+def test_a_tolerance_of_one_or_more_is_refused_naming_the_key(table, value):
+    """A relative tolerance of 1 accepts an error the size of the states themselves (the SCR at
+    solver.tol = 10 'converged' with an estimate of 2.07 on 18 nodes): one line naming the key."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    text = text.replace("tol = 1e-6", f"tol = {value}") if table == "solver" else text + f"\n[dynamics]\ntol = {value}\n"
+    with pytest.raises(SceneError, match=rf"{table}\.tol: expected a number in \(0, 1\)") as err:
+        parse_scene(text, "tol.toml")
+    assert "\n" not in str(err.value)
+
+
+def test_cli_solve_refuses_a_tolerance_of_one_or_more(tmp_path, capsys):
+    code = cli.main(["solve", str(SCENES / "euler_column.toml"), "--tol", "10", "--out", str(tmp_path)])
+    out, err = capsys.readouterr()
+    assert code == 2 and out == ""
+    assert "argument --tol: expected a number in (0, 1)" in err and err.count("\n") == 1
+
+
+@pytest.mark.parametrize("coordinate, value, advice", [
+    ("z", 5.0, "move ends.top.z (and any reference_point) by -5 m"),
+    ("x", -20.0, "move ends.top.x (and any reference_point) by +20 m"),
+    ("y", 3.0, "give environment.bottom_height_above_seabed = 3 and subtract 3 from ends.top.y"),
+])
+def test_an_anchor_off_the_origin_is_refused_with_the_shift_that_puts_it_there(coordinate, value, advice):
+    """An anchor given at its own coordinates (out of the x-y plane, say): the origin is the bottom end
+    (seed II.2), and the one-line error says how to move the scene onto it."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    old = "x = 0.0\ny = 0.0\nz = 0.0"
+    assert old in text
+    text = text.replace(old, old.replace(f"{coordinate} = 0.0", f"{coordinate} = {value!r}"), 1)
+    with pytest.raises(SceneError, match=rf"ends\.bottom\.{coordinate}: the origin is the bottom end") as err:
+        parse_scene(text, "anchor.toml")
+    assert advice in str(err.value) and "\n" not in str(err.value)
+
+
+def test_a_scene_file_with_a_byte_order_mark_reads_as_without(tmp_path):
+    """Windows editors start a UTF-8 file with a byte-order mark, which TOML does not allow: the scene
+    read 'TOML syntax: Invalid statement (at line 1, column 1)'.  It is skipped, as in a motion's CSV."""
+    text = (SCENES / "euler_column.toml").read_text(encoding="utf-8")
+    path = tmp_path / "bom.toml"
+    path.write_bytes(b"\xef\xbb\xbf" + text.encode("utf-8"))
+    assert load_scene(path) == parse_scene(text, str(path))
+
+
+def test_a_toml_date_where_a_number_belongs_is_shown_as_written():
+    text = (SCENES / "euler_column.toml").read_text(encoding="utf-8")
+    assert "length = 10.0" in text
+    with pytest.raises(SceneError, match=r"segments\[0\]\.length: expected a positive number \(m\), got 1979-05-27$"):
+        parse_scene(text.replace("length = 10.0", "length = 1979-05-27", 1), "date.toml")

@@ -404,3 +404,73 @@ def test_a_3d_riser_whose_first_shape_points_along_z_is_solved_turned(heading, t
         assert "deg from the z axis" in found[0] and "\n" not in found[0]
         working = turned_scene(scene)
         assert z_pointing_warnings(working) == [] and scene_warnings(working) == scene_warnings(scene)[1:]
+
+
+def _lazy_wave_turned(heading: float):
+    """scenes/lazy_wave.toml with its top turned about the vertical to ``heading`` deg from x towards z."""
+    b = math.radians(heading)
+    text = (SCENES / "lazy_wave.toml").read_text().replace(
+        "x = 1600.0\ny = 980.0\nz = 0.0", f"x = {1600.0 * math.cos(b)!r}\ny = 980.0\nz = {1600.0 * math.sin(b)!r}")
+    assert f"{1600.0 * math.cos(b)!r}" in text
+    return parse_scene(text, "lazy_wave_turned.toml")
+
+
+def test_a_3d_solve_stopped_at_the_euler_singularity_says_how_far_to_turn_the_scene():
+    """The lazy wave's vertical plane turned 60 deg from x: its solution's tangents stay 30 deg or more
+    from z (theta -60 deg on the seabed), so its first shape is not warned of (Z_POINTING_DEG), but
+    Newton's iterates cross theta = -90 deg and the solve fails there.  The summary names the chord's
+    heading and the turn that brings x along it (the untouched scene, heading 0, solves)."""
+    from solvers.collocation import StaticStatus
+
+    solution = solve_scene(_lazy_wave_turned(60.0))
+    assert not solution.result.success
+    assert solution.result.status == StaticStatus.EULER_SINGULARITY, solution.result.message
+    found = [w for w in solution.summary["warnings"] if "crossed the Euler-angle singularity" in w]
+    assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
+    assert "its chord is 60 deg from x towards z" in found[0] and "b = 60 deg" in found[0]
+
+
+def test_a_solve_whose_ends_are_farther_apart_than_the_riser_is_long_says_so():
+    """The TTR with its vessel offset typed 1300 m instead of 13 m: the top, free in y under the
+    tensioner's 1.6 MN, is held 1300 m from the wellhead, 80 m beyond the riser's 1220 m.  Newton
+    fails (singular Jacobians in the continuations); the summary says the ends are out of reach of
+    the small-strain model: at least 1300 / 1220 - 1 = 6.6 % of stretch."""
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text()
+    assert "vessel_offset = [15.0, 5.0]" in text and "direction_deg = 30.0 " in text
+    text = text.replace("vessel_offset = [15.0, 5.0]", "vessel_offset = [1300.0, 0.0]").replace(
+        "direction_deg = 30.0 ", "direction_deg = 0.0 ")
+    solution = solve_scene(parse_scene(text, "ttr_far.toml"))
+    assert not solution.result.success
+    found = [w for w in solution.summary["warnings"] if "farther than the riser is long" in w]
+    assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
+    assert "1300 m apart horizontally" in found[0] and f"at least {1300.0 / 1220.0 - 1.0:.3g}" in found[0]
+
+
+def test_a_neutrally_buoyant_slack_cable_is_said_to_have_no_tension_to_solve_for():
+    """The suspended cable with the mass of the water it displaces (rho_w pi D^2 / 4 = 8.05 kg/m):
+    weightless in still water, 1500 m of it between ends 1280.6 m apart, it has T = 0 everywhere and
+    the solve fails ("not finite at the initial guess"); the summary says why and what would hold it."""
+    neutral = 1025.0 * math.pi / 4 * 0.1 ** 2
+    text = SUSPENDED_CABLE.format(name="neutral", top_y=800.0).replace(
+        "mass_per_length = 20.0", f"mass_per_length = {neutral!r}")
+    solution = solve_scene(parse_scene(text, "neutral.toml"))
+    assert not solution.result.success
+    found = [w for w in solution.summary["warnings"] if "neutrally buoyant" in w]
+    assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
+    assert f"between ends {math.hypot(1000.0, 800.0):.6g} m apart" in found[0]
+
+
+@pytest.mark.parametrize("stiffness, warned", [("1.0e5", False), ("1.0", True)])
+def test_a_riser_sunk_deep_into_the_seabed_is_warned_of(stiffness, warned):
+    """The steel catenary on a seabed of 1 N/m^2 (a unit slip for 1e5): its 1 kN/m sinks it 86 m into
+    the soil, 315 diameters, which a contact spring does not stand for; on 1e5 it sinks 15 mm."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    assert "stiffness = 1.0e5 " in text
+    summary = solve_scene(parse_scene(text.replace("stiffness = 1.0e5 ", f"stiffness = {stiffness} "),
+                                      "soft.toml")).summary
+    assert summary["success"], summary["message"]
+    found = [w for w in summary["warnings"] if "into the seabed" in w]
+    assert len(found) == (1 if warned else 0), summary["warnings"]
+    if warned:
+        depth = summary["touchdown"]["max_penetration"]
+        assert f"sinks {depth:.4g} m into the seabed" in found[0] and "stiffness = 1 N/m^2" in found[0]
