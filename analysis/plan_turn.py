@@ -6,8 +6,9 @@ stops there or lands on a spurious branch (measured on a suspended cable turned 
 vertical: "converged" to T = -73 MN).  The singularity is the angles', not the riser's: the
 problem is invariant under a rotation about the vertical y (gravity along -y, a flat seabed, the
 current and the waves turned with the riser).  So a 3-D scene whose first shape
-(:func:`analysis.guess.centreline_estimate`) comes within :data:`Z_POINTING_DEG` of z is solved
-*turned*: every inertial vector of the scene is mapped by
+(:func:`analysis.guess.centreline_estimate`) comes within :data:`Z_POINTING_DEG` of z, or whose
+chord's plan runs more than :data:`CHORD_TURN_DEG` from the x axis, is solved *turned*: every
+inertial vector of the scene is mapped by
 
     X' = Q X,   Q = R_y(90 deg):  (x, y, z) -> (z, y, -x),
 
@@ -43,6 +44,14 @@ from .shape import model_shape
 #: crossed theta = -90 deg on the first mesh and the loads' continuation ended on a compressed
 #: branch (-80 MN), at 89 and 90 deg it stopped at the singularity; 14 deg covers 80 deg with margin.
 Z_POINTING_DEG = 14.0
+#: A 3-D scene whose chord's plan runs more than this (deg) from the x axis is turned too: Newton's
+#: iterates from a first shape whose tangents turn far from x cross the singularity though the
+#: solution does not come near it.  Measured on scenes/lazy_wave.toml turned about the vertical (no
+#: current): solved at 40, 45 and 50 deg, failed at the singularity at 55, 60 and 90 deg; turned a
+#: quarter turn, a chord more than 45 deg from x is less than 45 deg from it.
+CHORD_TURN_DEG = 45.0
+#: Below this fraction of the length the chord's plan projection gives no heading (a riser standing up).
+PLAN_CHORD_FRACTION = 0.1
 #: Q = R_y(90 deg): turned = Q @ scene axes.
 QUARTER = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
 #: The turn's angle about the vertical (rad): directions from x towards z are this much less.
@@ -59,11 +68,36 @@ def closest_to_z(scene: Scene) -> tuple[float, float]:
     return float(math.degrees(math.acos(min(1.0, float(t_z[k]))))), float(est.s[k])
 
 
+def chord_heading(scene: Scene) -> float:
+    """The plan direction of the riser's chord, bottom to top, in degrees from x towards z (of the first
+    shape's ends where an end's position is free)."""
+    if all(p is not None for p in scene.top.position + scene.bottom.position):
+        chord = np.subtract(scene.top.position, scene.bottom.position)
+    else:
+        est = centreline_estimate(scene)
+        chord = np.array([est.x[-1] - est.x[0], 0.0, est.z[-1] - est.z[0]])
+    return math.degrees(math.atan2(chord[2], chord[0]))
+
+
+def _plan_chord(scene: Scene) -> float:
+    """The length (m) of the chord's plan projection."""
+    if all(p is not None for p in scene.top.position + scene.bottom.position):
+        chord = np.subtract(scene.top.position, scene.bottom.position)
+        return float(math.hypot(chord[0], chord[2]))
+    est = centreline_estimate(scene)
+    return float(math.hypot(est.x[-1] - est.x[0], est.z[-1] - est.z[0]))
+
+
 def needs_turn(scene: Scene) -> bool:
-    """A 3-D scene (not yet turned) whose first shape has a tangent within :data:`Z_POINTING_DEG` of z."""
+    """A 3-D scene (not yet turned) whose first shape has a tangent within :data:`Z_POINTING_DEG` of z, or
+    whose chord's plan runs more than :data:`CHORD_TURN_DEG` from the x axis (either way along it)."""
     if scene.plan_turn or model_shape(scene).planar:
         return False
-    return closest_to_z(scene)[0] < Z_POINTING_DEG
+    if closest_to_z(scene)[0] < Z_POINTING_DEG:
+        return True
+    if _plan_chord(scene) < PLAN_CHORD_FRACTION * scene.length:
+        return False   # a riser standing up: its chord's heading says nothing of its tangents
+    return abs(math.sin(math.radians(chord_heading(scene)))) > math.sin(math.radians(CHORD_TURN_DEG))
 
 
 def turn_vector(v):

@@ -30,8 +30,8 @@ def si(value: float, unit: str) -> str:
 
 
 #: What the summary of a scene solved turned (:mod:`analysis.plan_turn`) says of it.
-TURN_NOTE = ("  solved turned 90 deg about the vertical (the riser points along z, where the Euler angles are "
-             "singular: II.48, II.50); every number below is in the scene's axes")
+TURN_NOTE = ("  solved turned 90 deg about the vertical (the riser runs nearer z than x, and the Euler angles are "
+             "singular along z: II.48, II.50); every number below is in the scene's axes")
 
 
 def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:

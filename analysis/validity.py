@@ -22,7 +22,7 @@ from solvers.collocation import CollocationSolution, StaticStatus
 from .guess import TAUT_FRACTION, centreline_estimate
 from .loads import effective_weight
 from .quantities import extreme, lateral_deflection, maximise, quantities
-from .plan_turn import Z_POINTING_DEG, closest_to_z
+from .plan_turn import Z_POINTING_DEG, chord_heading, closest_to_z
 from .scene import Scene
 from .setup import SceneProblem
 from .shape import StateRows, model_shape
@@ -98,19 +98,9 @@ def z_pointing_warnings(scene: Scene) -> list[str]:
             f"solve may stop there or converge to a spurious branch"]
 
 
-def _chord_heading(scene: Scene) -> float:
-    """The plan direction of the riser's chord, bottom to top, in degrees from x towards z."""
-    if all(p is not None for p in scene.top.position + scene.bottom.position):
-        chord = np.subtract(scene.top.position, scene.bottom.position)
-    else:
-        est = centreline_estimate(scene)
-        chord = np.array([est.x[-1] - est.x[0], 0.0, est.z[-1] - est.z[0]])
-    return math.degrees(math.atan2(chord[2], chord[0]))
-
-
 def _turn_advice(scene: Scene) -> str:
     """How to turn a scene about the vertical so that x runs along its chord's plan direction b."""
-    heading = _chord_heading(scene)
+    heading = chord_heading(scene)
     return (f"turn the scene about the vertical so that x points along the riser's plan (its chord is "
             f"{heading:.4g} deg from x towards z: x' = x cos b + z sin b, z' = z cos b - x sin b and every "
             f"direction_deg, heading_deg less b, b = {heading:.4g} deg)")
@@ -133,7 +123,7 @@ def _singularity_failure_warnings(scene: Scene, status) -> list[str]:
     turn about the vertical (the physics is invariant) moves it away from the riser's plan."""
     if status != StaticStatus.EULER_SINGULARITY or model_shape(scene).planar or z_pointing_warnings(scene):
         return []   # (a first shape along z has had the advice before the solve)
-    heading = _chord_heading(scene)
+    heading = chord_heading(scene)
     if abs(math.sin(math.radians(heading))) <= math.sin(math.radians(TURN_ADVICE_DEG)):
         return []
     return [f"the solver's iterates crossed the Euler-angle singularity (theta = +-90 deg, a tangent along "

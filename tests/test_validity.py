@@ -416,18 +416,34 @@ def _lazy_wave_turned(heading: float):
 
 
 def test_a_3d_solve_stopped_at_the_euler_singularity_says_how_far_to_turn_the_scene():
-    """The lazy wave's vertical plane turned 60 deg from x: its solution's tangents stay 30 deg or more
-    from z (theta -60 deg on the seabed), so its first shape is not warned of (Z_POINTING_DEG), but
-    Newton's iterates cross theta = -90 deg and the solve fails there.  The summary names the chord's
-    heading and the turn that brings x along it (the untouched scene, heading 0, solves)."""
+    """The lazy wave's vertical plane turned 60 deg from x, solved as given (a prebuilt problem is solved
+    as it is): its solution's tangents stay 30 deg or more from z (theta -60 deg on the seabed), so its
+    first shape is not warned of (Z_POINTING_DEG), but Newton's iterates cross theta = -90 deg and the
+    solve fails there.  The summary names the chord's heading and the turn that brings x along it."""
+    from analysis import build_problem
     from solvers.collocation import StaticStatus
 
-    solution = solve_scene(_lazy_wave_turned(60.0))
+    scene = _lazy_wave_turned(60.0)
+    solution = solve_scene(scene, setup=build_problem(scene))
     assert not solution.result.success
     assert solution.result.status == StaticStatus.EULER_SINGULARITY, solution.result.message
     found = [w for w in solution.summary["warnings"] if "crossed the Euler-angle singularity" in w]
     assert len(found) == 1 and "\n" not in found[0], solution.summary["warnings"]
     assert "its chord is 60 deg from x towards z" in found[0] and "b = 60 deg" in found[0]
+
+
+@pytest.mark.parametrize("heading", [55.0, 60.0, 90.0, 250.0])
+def test_a_lazy_wave_whose_plan_runs_far_from_x_is_solved_turned(heading):
+    """``riser solve``'s path turns the lazy wave a quarter turn (its chord more than 45 deg from x) and
+    solves it to the unturned top tension: to the solver's tolerance 1e-6 (measured 1e-10)."""
+    along_x = solve_scene(_lazy_wave_turned(0.0)).summary
+    turned = solve_scene(_lazy_wave_turned(heading)).summary
+    assert turned["success"] and turned["plan_turn_deg"] == 90.0, turned["message"]
+    for end in ("top", "bottom"):
+        assert turned["ends"][end]["T_N"] == pytest.approx(along_x["ends"][end]["T_N"], rel=1e-6)
+    b = math.radians(heading)
+    assert turned["ends"]["top"]["position_m"] == pytest.approx([1600.0 * math.cos(b), 980.0, 1600.0 * math.sin(b)],
+                                                                abs=1e-9)
 
 
 def test_a_solve_whose_ends_are_farther_apart_than_the_riser_is_long_says_so():

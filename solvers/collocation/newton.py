@@ -41,6 +41,12 @@ KAPPA_MIN_STEP = 1e-8
 REUSE_MAX_STEP = 0.5
 #: A chord step that contracts worse than this gets a fresh Jacobian next.
 REUSE_MAX_CONTRACTION = 0.25
+#: A scaled residual (each row over sum_c |J_rc| scale_c) at or below this is round-off (~45 ulps of
+#: the rows' terms): an iterate there whose line search cannot descend is converged -- no step can
+#: improve it.  Its Newton step can still be large in a state whose scale is at its floor (measured:
+#: a straight vertical rod's curvature at the 1e-8 rad/m floor, its clamped top pitched: residual
+#: 8e-17, scaled step 8e-6, i.e. 8e-14 rad/m), which the line search took for a failure.
+ROUNDOFF_RESIDUAL = 1e-14
 
 
 class NewtonOutcome(NamedTuple):
@@ -104,7 +110,9 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
     scaled step is <= xtol or (``predict``) the error left after it is below
     xtol / PREDICTION_SAFETY: kappa * step^2 after a Newton step, with kappa the
     largest step_k / step_{k-1}^2 seen (here or, through ``kappa``, on earlier
-    meshes), and theta / (1 - theta) * step after a chord step contracting by theta.
+    meshes), and theta / (1 - theta) * step after a chord step contracting by theta;
+    or when the scaled residual is at round-off (:data:`ROUNDOFF_RESIDUAL`) and the
+    line search cannot descend from it.
 
     Parameters
     ----------
@@ -189,6 +197,11 @@ def newton(disc: Discretization, U0: np.ndarray, xtol: float = 1e-10, max_iter: 
             if damping < MIN_DAMPING or not fresh:
                 if not fresh:  # a chord step that does not descend: retry with a fresh Jacobian
                     break
+                if np.max(np.abs(r)) <= ROUNDOFF_RESIDUAL:
+                    return NewtonOutcome(U, StaticStatus.CONVERGED,
+                                         f"Newton converged to round-off in {iteration - 1} iterations (scaled "
+                                         f"residual {np.max(np.abs(r)):.3e}; the next step, {step:.3e} scaled, is "
+                                         f"below what round-off resolves)", iteration - 1, r, history, lu, kappa)
                 return failure(f"Newton did not converge: the line search failed at iteration {iteration} "
                                f"(scaled residual {np.max(np.abs(r)):.3e}, scaled step {step:.3e})")
         if not fresh and not (finite and damping == 1.0):

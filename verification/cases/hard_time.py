@@ -26,9 +26,9 @@ and records what the user must be told:
   900 s per case: run it with ``riser verify -k hard.time.three_hours --timeout 3600``.
 
 * ``hard.time.euler_tipping``: a 10 m taut rod in air, pinned at both ends, its top carried along
-  a circle about the bottom from 30 deg to 100 deg from the vertical in the y-z plane (a time
+  a circle about the bottom from 5 deg to 100 deg from the vertical in the y-z plane (a time
   series), so that its tangent passes the z axis, the direction where the Euler angles of II.14
-  are singular (II.48, II.50 divide by cos theta), at t ~ 7.5 s; the 3-D model runs it.  The
+  are singular (II.48, II.50 divide by cos theta), at t ~ 7.9 s; the 3-D model runs it.  The
   reference is the same motion in the x-y plane, run by the planar model, which has no
   singularity there: the run must warn of the closest approach with its time and place (the
   place and time where the planar twin's tangent is closest to its x axis), and its top tension
@@ -290,12 +290,16 @@ def three_hours_case() -> list[Measurement]:
 #: The tipping rod: length (m), chord (m; the top's circle about the bottom: stretch 1e-4, T ~ 1e4 N),
 #: the chord's angle from the vertical at the start and at the end (deg), the ramp between them
 #: and the simulated time (s).
-TIPPING = (9.999, 10.0, 30.0, 100.0, 10.0, 12.0)
+#: Why 5 deg at the start: a rod standing up is solved in the scene's axes (its chord's plan, 0.87 m, is
+#: below a tenth of its length and no tangent is near z: analysis.plan_turn), so that the motion
+#: carries its tangent through the z axis of the model; from 30 deg its plan would run along z and
+#: the analyses would solve it turned a quarter turn, where it never comes near the singularity.
+TIPPING = (9.999, 10.0, 5.0, 100.0, 10.0, 12.0)
 #: The tipping runs' time tolerance.  Why 1e-3: at 1e-2 the top tension of the planar twin swings
 #: between 2.5 and 10.7 kN, against 10.02..10.08 kN at 1e-3 (the short, taut rod's ringing after
 #: the start is stepped over, not resolved); below 1e-3 the error estimate resolves the rod's
 #: transverse modes (7 Hz and up) with steps of ~1e-7 s, limited by Omega_eta (the planar twin:
-#: 378 steps at 1e-2, 2746 at 1e-3, 34353 at 1e-4), which the 3-D model, ~7x costlier a step,
+#: 378 steps at 1e-2, 2746 at 1e-3, 34353 at 1e-4, measured from a 30 deg start), which the 3-D model, ~7x costlier a step,
 #: would take an hour over.  The tolerance of the comparison comes from the planar twin at 1e-3
 #: and 1e-4 (TIPPING_ERROR_FACTOR).
 TIPPING_TOL = 1e-3
