@@ -205,3 +205,38 @@ def test_the_quarter_turn_cases_are_registered_and_the_statics_one_holds():
         # measured 0 (the turn is exact); the tolerance's reason is in the record
         assert within_tolerance(m.value, 0.0, m.tolerance, relative=False, sense="at_most"), (m.metric, m.value)
         assert m.details["plan_turn_deg"] == 90.0
+
+
+def _regular_wave_scene(heading_deg: float, folder) -> "analysis.Scene":
+    """scenes/steel_catenary_riser_regular_wave.toml (a vessel moved by its RAOs in a regular wave, the
+    wave loads on the riser) for 5 s, planar as given (0) or turned 90 deg about the vertical with its
+    vessel, its RAO origin and its wave (90)."""
+    from examples import SCENES
+
+    text = (SCENES / "steel_catenary_riser_regular_wave.toml").read_text(encoding="utf-8")
+    text = text.replace('rao_file = "rao/', f'rao_file = "{SCENES / "rao"}/').replace("duration = 60.0 ", "duration = 5.0 ")
+    if heading_deg == 90.0:
+        for old, new in (("x = 1200.0\ny = 980.0\nz = 0.0", "x = 0.0\ny = 980.0\nz = 1200.0"),
+                         ("rao_origin = [1220.0, 1000.0, 0.0]", "rao_origin = [0.0, 1000.0, 1220.0]"),
+                         ("heading_deg = 0.0 ", "heading_deg = 90.0 "),
+                         ("direction_deg = 180.0 ", "direction_deg = 270.0 ")):
+            assert text.count(old) == 1, old
+            text = text.replace(old, new)
+    path = folder / f"regular_wave_{heading_deg:g}.toml"
+    path.write_text(text, encoding="utf-8")
+    return analysis.load_scene(path)
+
+
+def test_a_vessel_in_a_wave_turned_about_the_vertical_moves_the_riser_as_unturned(tmp_path):
+    """The SCR hung from a vessel in head seas, all of it turned 90 deg: the vessel's RAO motion (given
+    in the scene's axes, read turned) and the wave loads give the planar run's top tension history; the
+    3-D model about the same statics, so to Newton's size (measured 2.1e-14 of the largest tension;
+    the hang-off's path 9e-13 m apart)."""
+    planar = analysis.simulate_scene(_regular_wave_scene(0.0, tmp_path))
+    turned = analysis.simulate_scene(_regular_wave_scene(90.0, tmp_path))
+    assert planar.success and turned.success, turned.message
+    assert planar.info["planar"] and not turned.info["planar"] and turned.scene.plan_turn == 1
+    a, b = planar.record.channels["top_T_N"], turned.record.channels["top_T_N"]
+    assert np.max(np.abs(a - b)) < 1e-9 * np.max(np.abs(a)), float(np.max(np.abs(a - b)))
+    # the hang-off's path in the scene's axes: the planar run's x is the turned run's z
+    assert np.allclose(turned.record.channels["top_z_m"], planar.record.channels["top_x_m"], rtol=0, atol=1e-6)
