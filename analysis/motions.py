@@ -44,7 +44,7 @@ import numpy as np
 
 from generated.rotation import rotation as euler_rotation
 
-from .plan_turn import TurnedMotion
+from .plan_turn import TurnedMotion, triad_angles
 from .scene import MotionSpec, Scene
 
 #: The motion dof that moves each position component of an end.
@@ -253,9 +253,7 @@ def euler_angles(C: np.ndarray, near: tuple[float, float, float]) -> tuple[float
     C[0] = (cos th cos ph, cos th sin ph, -sin th), C[1, 2] = sin ps cos th, C[2, 2] = cos ps cos th),
     each within pi of ``near`` (a continuous history from the static angles).  Defined away
     from theta = +-pi/2 (II.48, II.50), where phi and psi are not."""
-    theta = math.atan2(-C[0, 2], math.hypot(C[0, 0], C[0, 1]))
-    phi = math.atan2(C[0, 1], C[0, 0])
-    psi = math.atan2(C[1, 2], C[2, 2])
+    phi, theta, psi = (float(a) for a in triad_angles(C))
     return _near(phi, near[0]), _near(theta, near[1]), _near(psi, near[2])
 
 

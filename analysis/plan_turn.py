@@ -111,23 +111,23 @@ def _turn_flags(flags):
     return (z, y, x)
 
 
-def _tangent_angles(phi: float, theta: float) -> tuple[float, float]:
-    """(phi', theta') of the tangent (II.15: (cos th cos ph, cos th sin ph, -sin th)) turned by Q."""
-    t = QUARTER @ np.array([math.cos(theta) * math.cos(phi), math.cos(theta) * math.sin(phi), -math.sin(theta)])
-    return math.atan2(t[1], t[0]), math.atan2(-t[2], math.hypot(t[0], t[1]))
+def triad_angles(C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(phi, theta, psi) (rad) of rotation matrices C (3, 3) or (3, 3, M) of the seed's convention (II.15:
+    C[0] = (cos th cos ph, cos th sin ph, -sin th), C[1, 2] = sin ps cos th, C[2, 2] = cos ps cos th),
+    phi and psi in (-pi, pi].  Defined away from theta = +-pi/2 (II.48, II.50), where phi and psi are
+    not defined apart."""
+    theta = np.arctan2(-C[0, 2], np.hypot(C[0, 0], C[0, 1]))
+    return np.arctan2(C[0, 1], C[0, 0]), theta, np.arctan2(C[1, 2], C[2, 2])
 
 
 def _turn_end(end: EndSpec) -> EndSpec:
-    """The end's conditions in the turned axes: positions, force and moment by Q, its angles from C' = C Q^T."""
+    """The end's conditions in the turned axes: positions, force and moment by Q, its prescribed angles
+    from C' = C Q^T (psi turned only where it is prescribed with the tangent: at a clamped end)."""
     phi, theta, psi = end.phi, end.theta, end.psi
     if phi is not None or theta is not None:
-        given_phi, given_theta = phi, theta
-        C = euler_rotation(phi or 0.0, theta or 0.0, psi or 0.0) @ QUARTER.T
-        phi_t, theta_t = _tangent_angles(phi or 0.0, theta or 0.0)
-        phi = phi_t if given_phi is not None or given_theta is not None else None
-        theta = theta_t if given_theta is not None or given_phi is not None else None
-        if psi is not None:
-            psi = math.atan2(C[1, 2], C[2, 2])
+        turned = triad_angles(euler_rotation(phi or 0.0, theta or 0.0, psi or 0.0) @ QUARTER.T)
+        phi, theta = float(turned[0]), float(turned[1])
+        psi = float(turned[2]) if psi is not None else None
     force = tuple(float(c) for c in turn_vector(end.force))
     moment = tuple(float(c) for c in turn_vector(end.moment))
     return dataclasses.replace(end, position=turn_vector(end.position), force=force,
@@ -182,10 +182,8 @@ def user_angles(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray, turns: int)
         return phi, theta, psi
     phi, theta, psi = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (phi, theta, psi))
     C = np.einsum("ijm,jk->ikm", euler_rotation(phi, theta, psi).reshape(3, 3, -1), QUARTER)
-    theta_u = np.arctan2(-C[0, 2], np.hypot(C[0, 0], C[0, 1]))
-    phi_u = np.unwrap(np.arctan2(C[0, 1], C[0, 0]))
-    psi_u = np.unwrap(np.arctan2(C[1, 2], C[2, 2]))
-    return phi_u, theta_u, psi_u
+    phi_u, theta_u, psi_u = triad_angles(C)
+    return np.unwrap(phi_u), theta_u, np.unwrap(psi_u)
 
 
 def user_states(module, w: np.ndarray, turns: int) -> np.ndarray:
