@@ -107,7 +107,7 @@ from .reader import scene_from_raw
 from .scene import Scene
 from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, build_problem, elevation_interpolant,
                     problem_segments, scale_floors, surface_crossing)
-from .plan_turn import needs_turn, turned_scene
+from .plan_turn import turn_angle, turned_scene
 from .shape import StateRows, model_shape, three_d_ends
 from .statics import solve_scene
 from .validity import solution_warnings
@@ -211,14 +211,14 @@ class SceneFamily:
         self.name = name or path.text
         self._scenes: collections.OrderedDict = collections.OrderedDict()
         self.features = self.module = self.shape = None
-        self.lifted = self.turned = False
+        self.lifted, self.turn = False, 0.0
 
     def scene(self, lam: float) -> Scene:
         """The validated scene with the parameter at ``lam`` (cached); SceneError when invalid."""
         lam = float(lam)
         if lam not in self._scenes:
             scene = scene_from_raw(self.path.with_value(self.raw, lam), self.label)
-            self._scenes[lam] = turned_scene(scene) if self.turned else scene
+            self._scenes[lam] = turned_scene(scene, self.turn) if self.turn else scene
             if len(self._scenes) > 4 * DISC_CACHE:
                 self._scenes.popitem(last=False)
         return self._scenes[lam]
@@ -251,8 +251,8 @@ class SceneFamily:
             raise SceneError(f"{self.label}: --continue {self.name}: the model changes over the range "
                              f"({sa.label} at {start:g}, {sb.label} at {to:g}); expected a range within one "
                              f"model (the unknowns cannot change along a branch)")
-        # a riser pointing along z at the start is followed turned a quarter turn (analysis.plan_turn)
-        self.turned = needs_turn(self.scene(start))
+        # a riser running nearer z than x at the start is followed turned (analysis.plan_turn)
+        self.turn = turn_angle(self.scene(start))
         self._scenes.clear()
         self.features, self.module = merged, variant_module(merged)
         self.shape = model_shape(self.scene(at if self.lifted else start))
@@ -535,7 +535,7 @@ class SceneBranch:
             "from": self.points[0].parameter if self.points else self.request.start,
             "to": self.request.to, "method": self.request.method, "monitor": self.request.monitor,
             "switch_branch": self.request.switch_branch, "lifted": self.lifted,
-            "plan_turn_deg": 90.0 * self.scene.plan_turn,
+            "plan_turn_deg": self.scene.plan_turn,
             "status": self.status, "success": self.success, "message": self.message,
             "n_points": len(self.points), "wall_time_s": self.wall_time, "tol": clean(self.tol),
             "max_error_estimate": clean(max((p.error_estimate for p in self.points), default=math.nan)),

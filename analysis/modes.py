@@ -233,8 +233,8 @@ class SceneModes:
         return self._in_scene_axes(self.result.displacement(self._columns[j], s))
 
     def _in_scene_axes(self, v: np.ndarray) -> np.ndarray:
-        turns = self.static.setup.scene.plan_turn if self.static is not None else 0
-        return user_vectors(v, turns) if len(v) == 3 else v
+        b = self.static.setup.scene.plan_turn if self.static is not None else 0.0
+        return user_vectors(v, b) if len(v) == 3 else v
 
     def state(self, j: int, s: np.ndarray) -> np.ndarray:
         """Every state w1 of mode j (0-based in ``modes``) at s (M,), shape (N, M) complex, in the rows of
@@ -275,10 +275,10 @@ def _residuals(disc: md.Discretization, res: md.ModesResult) -> np.ndarray:
     return np.abs(R).max(axis=0) / ((nK + np.abs(res.eigenvalues) * nM) * np.abs(X).max(axis=0))
 
 
-def _direction(res: md.ModesResult, col: int, s: np.ndarray, turns: int = 0) -> tuple[str, float]:
+def _direction(res: md.ModesResult, col: int, s: np.ndarray, turn: float = 0.0) -> tuple[str, float]:
     """(the position component the mode moves most, in the scene's axes, and its share of the motion)."""
     d = res.displacement(col, s)
-    d = np.abs(user_vectors(d, turns) if len(d) == 3 else d) ** 2
+    d = np.abs(user_vectors(d, turn) if len(d) == 3 else d) ** 2
     ms = d.mean(axis=1)
     if ms.sum() <= 1e-24:
         return "rotation", 1.0
@@ -338,7 +338,7 @@ def _resolve(problem: md.LinearProblem, n_modes: int, degree: int | None, rtol: 
 
 
 def _mode_table(problem: md.LinearProblem, disc: md.Discretization, res: md.ModesResult, fine: np.ndarray,
-                n_modes: int, turns: int = 0) -> tuple[list, list]:
+                n_modes: int, turn: float = 0.0) -> tuple[list, list]:
     """(ModeInfo list, their columns in ``res``): the K lowest distinct modes, by |lambda|."""
     cols = _distinct(res.eigenvalues)[:n_modes]
     resid = _residuals(disc, res)
@@ -347,7 +347,7 @@ def _mode_table(problem: md.LinearProblem, disc: md.Discretization, res: md.Mode
     for i, c in enumerate(cols):
         lam = complex(res.eigenvalues[c])
         w = abs(lam.imag) if abs(lam.imag) > md.REAL_RTOL * abs(lam) else 0.0
-        direction, share = _direction(res, c, s, turns)
+        direction, share = _direction(res, c, s, turn)
         modes.append(ModeInfo(index=i + 1, eigenvalue=lam, period=2 * math.pi / w if w > 0 else math.inf,
                               frequency_hz=w / (2 * math.pi), damping_ratio=-lam.real / abs(lam) if lam != 0 else 0.0,
                               direction=direction, direction_share=share,
@@ -671,7 +671,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     if steps < 2:
         raise ValueError(f"--steps: expected an integer >= 2, got {steps}")
     path = vary_path(scene, key, start, stop)
-    scene = working_scene(scene)         # turned (analysis.plan_turn) when it points along z: every value so
+    scene = working_scene(scene)         # turned (analysis.plan_turn) when it runs nearer z: every value so
     key = " ".join(str(key).split())     # echoed as the user wrote it: path.text would say vessel_offset[1] for .z
     report = progress or (lambda stage, info: None)
     features, lifted = _trace_features(scene, path, key, start, stop)

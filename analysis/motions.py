@@ -283,7 +283,7 @@ def end_motion(scene: Scene, which: str) -> EndMotion | None:
     spec = motion_spec(scene, which)
     if spec is None or not spec.dofs:
         return None
-    return TurnedMotion(EndMotion(spec)) if scene.plan_turn else EndMotion(spec)
+    return TurnedMotion(EndMotion(spec), scene.plan_turn) if scene.plan_turn else EndMotion(spec)
 
 
 def moves_out_of_plane(scene: Scene) -> bool:

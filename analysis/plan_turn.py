@@ -1,4 +1,4 @@
-"""A quarter turn about the vertical for a 3-D scene whose riser points along z.
+"""A turn about the vertical for a 3-D scene whose riser runs nearer z than x.
 
 The seed's Euler angles (II.14) are singular where the tangent points along +-z: the angle rates of
 II.48 and II.50 divide by cos theta, and a Newton iterate or a time step that reaches theta = +-pi/2
@@ -7,23 +7,24 @@ vertical: "converged" to T = -73 MN).  The singularity is the angles', not the r
 problem is invariant under a rotation about the vertical y (gravity along -y, a flat seabed, the
 current and the waves turned with the riser).  So a 3-D scene whose first shape
 (:func:`analysis.guess.centreline_estimate`) comes within :data:`Z_POINTING_DEG` of z, or whose
-chord's plan runs more than :data:`CHORD_TURN_DEG` from the x axis, is solved *turned*: every
-inertial vector of the scene is mapped by
+chord's plan runs more than :data:`CHORD_TURN_DEG` from the x axis, is solved *turned* by the
+chord's heading b (:func:`turn_angle`): every inertial vector of the scene is mapped by
 
-    X' = Q X,   Q = R_y(90 deg):  (x, y, z) -> (z, y, -x),
+    X' = R X,   R = R_y(b):  x' = x cos b + z sin b,  z' = z cos b - x sin b,
 
-every direction measured from x towards z is 90 deg less, and the riser then points along x.  A
-quarter turn is exact in floating point (a permutation with one sign): the turned scene's numbers
-are the scene's, moved.  What is prescribed in time stays in the scene's axes (a vessel's motion,
-the ``[dynamics.*_motion]`` tables: :class:`TurnedMotion` conjugates them by Q), and what a user
-reads is turned back: positions, the Euler angles (C = C' Q, as :func:`user_angles`), the states of
-the time series (:func:`user_states`).  The body components (tensions, shear, curvatures, moments,
-velocities along the triad) do not change under the turn.
+every direction measured from x towards z is b less, and the riser's chord then runs along x.  A
+turn by a multiple of 90 deg (the heading is snapped to one within :data:`SNAP_DEG`, and an end free
+in x but not in z is turned so) is exact in floating point: a permutation with signs.  What is
+prescribed in time stays in the scene's axes (a vessel's motion, the ``[dynamics.*_motion]``
+tables: :class:`TurnedMotion` conjugates them by R), and what a user reads is turned back:
+positions, the Euler angles (C = C' R, :func:`user_angles`), the states of the time series
+(:func:`user_states`), mode shapes (:func:`user_vectors`).  The body components (tensions, shear,
+curvatures, moments, velocities along the triad) do not change under the turn.
 
-Stages (pure functions): :func:`needs_turn` (scene -> bool), :func:`turned_scene` (scene -> the
-turned scene, ``plan_turn = 1``), :func:`working_scene` (the one an analysis solves),
-:func:`user_positions`, :func:`user_vectors`, :func:`user_angles`, :func:`user_states` (the turned model's numbers in the
-scene's axes).
+Stages (pure functions): :func:`turn_angle` (scene -> b in deg, 0 for none), :func:`turned_scene`
+(scene, b -> the turned scene, ``plan_turn = b``), :func:`working_scene` (the one an analysis
+solves), :func:`user_positions`, :func:`user_vectors`, :func:`user_angles`, :func:`user_states`
+(the turned model's numbers in the scene's axes).
 """
 from __future__ import annotations
 
@@ -46,16 +47,30 @@ from .shape import model_shape
 Z_POINTING_DEG = 14.0
 #: A 3-D scene whose chord's plan runs more than this (deg) from the x axis is turned too: Newton's
 #: iterates from a first shape whose tangents turn far from x cross the singularity though the
-#: solution does not come near it.  Measured on scenes/lazy_wave.toml turned about the vertical (no
-#: current): solved at 40, 45 and 50 deg, failed at the singularity at 55, 60 and 90 deg; turned a
-#: quarter turn, a chord more than 45 deg from x is less than 45 deg from it.
-CHORD_TURN_DEG = 45.0
+#: solution does not come near it.  Measured on scenes/lazy_wave.toml turned about the vertical: with
+#: no current solved at 40, 45 and 50 deg, failed at the singularity at 55, 60 and 90 deg; in a current
+#: across its plane solved at 0, 10, 30, 170 and 200 deg, failed at 45 deg (Newton not converging).
+#: Turned by the chord's heading, every one of them solves to the heading-0 top tension (1e-10).
+CHORD_TURN_DEG = 40.0
 #: Below this fraction of the length the chord's plan projection gives no heading (a riser standing up).
 PLAN_CHORD_FRACTION = 0.1
-#: Q = R_y(90 deg): turned = Q @ scene axes.
-QUARTER = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])
-#: The turn's angle about the vertical (rad): directions from x towards z are this much less.
-TURN = 0.5 * math.pi
+#: A heading within this (deg) of a multiple of 90 deg is turned by that multiple, exactly.
+SNAP_DEG = 1e-6
+
+
+def turn_matrix(b_deg: float) -> np.ndarray:
+    """R = R_y(b) (3, 3): turned = R @ scene axes, x' = x cos b + z sin b, z' = z cos b - x sin b; exact
+    (entries 0, +-1) at multiples of 90 deg."""
+    quarter = b_deg / 90.0
+    if quarter == round(quarter):
+        c, s = ((1.0, 0.0), (0.0, 1.0), (-1.0, 0.0), (0.0, -1.0))[int(round(quarter)) % 4]
+    else:
+        c, s = math.cos(math.radians(b_deg)), math.sin(math.radians(b_deg))
+    return np.array([[c, 0.0, s], [0.0, 1.0, 0.0], [-s, 0.0, c]])
+
+
+#: R_y(90 deg), the quarter turn: (x, y, z) -> (z, y, -x).
+QUARTER = turn_matrix(90.0)
 
 
 def closest_to_z(scene: Scene) -> tuple[float, float]:
@@ -100,15 +115,45 @@ def needs_turn(scene: Scene) -> bool:
     return abs(math.sin(math.radians(chord_heading(scene)))) > math.sin(math.radians(CHORD_TURN_DEG))
 
 
-def turn_vector(v):
-    """Q v of a 3-vector whose entries may be None (a free component stays free): (z, y, -x)."""
+def _mixed_ends(scene: Scene) -> bool:
+    """An end fixed in one of x, z and free in the other: only a quarter turn keeps that (it swaps them)."""
+    return any((e.position[0] is None) != (e.position[2] is None) for e in scene.ends)
+
+
+def turn_angle(scene: Scene) -> float:
+    """The turn b (deg) an analysis solves the scene in (0: none): the chord's heading when
+    :func:`needs_turn` (90 deg when the chord's plan is too short to give one), snapped to a multiple of
+    90 deg within :data:`SNAP_DEG`, and to the nearest quarter turn for an end with a mixed x, z."""
+    if not needs_turn(scene):
+        return 0.0
+    b = chord_heading(scene) if _plan_chord(scene) >= PLAN_CHORD_FRACTION * scene.length else 90.0
+    if _mixed_ends(scene) or abs(b - 90.0 * round(b / 90.0)) <= SNAP_DEG:
+        b = 90.0 * round(b / 90.0)
+    # a chord along x with a tangent near z (a clamp pointing along it): the quarter turn moves that to x
+    return float(b) if b % 360.0 else 90.0
+
+
+def turn_vector(v, b_deg: float):
+    """R v of a 3-vector whose x, z entries may both be None (free: they stay free); at a quarter turn
+    one of them may be (it moves to the other)."""
     x, y, z = v
-    return (z, y, None if x is None else -x)
+    if x is None or z is None:
+        R = turn_matrix(b_deg)
+        if R[0, 0] == 0.0:          # a quarter turn: x' = +-z, z' = -+x
+            return (None if z is None else R[0, 2] * z, y, None if x is None else R[2, 0] * x)
+        if x is None and z is None:
+            return (None, y, None)
+        raise ValueError(f"turn_vector: x and z of {v} must be both free or both given for a turn of {b_deg:g} deg")
+    turned = turn_matrix(b_deg) @ np.array([x, y, z], dtype=float)
+    return (float(turned[0]), y, float(turned[2]))
 
 
-def _turn_flags(flags):
+def _turn_flags(flags, b_deg: float):
+    """Which force components are given, in the turned axes: swapped by a quarter turn, mixed otherwise."""
     x, y, z = flags
-    return (z, y, x)
+    if turn_matrix(b_deg)[0, 0] == 0.0:
+        return (z, y, x)
+    return (x or z, y, x or z)
 
 
 def triad_angles(C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -120,86 +165,91 @@ def triad_angles(C: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     return np.arctan2(C[0, 1], C[0, 0]), theta, np.arctan2(C[1, 2], C[2, 2])
 
 
-def _turn_end(end: EndSpec) -> EndSpec:
-    """The end's conditions in the turned axes: positions, force and moment by Q, its prescribed angles
-    from C' = C Q^T (psi turned only where it is prescribed with the tangent: at a clamped end)."""
+def _turn_end(end: EndSpec, b_deg: float) -> EndSpec:
+    """The end's conditions in the turned axes: positions, force and moment by R, its prescribed angles
+    from C' = C R^T (psi turned only where it is prescribed with the tangent: at a clamped end)."""
     phi, theta, psi = end.phi, end.theta, end.psi
     if phi is not None or theta is not None:
-        turned = triad_angles(euler_rotation(phi or 0.0, theta or 0.0, psi or 0.0) @ QUARTER.T)
+        turned = triad_angles(euler_rotation(phi or 0.0, theta or 0.0, psi or 0.0) @ turn_matrix(b_deg).T)
         phi, theta = float(turned[0]), float(turned[1])
         psi = float(turned[2]) if psi is not None else None
-    force = tuple(float(c) for c in turn_vector(end.force))
-    moment = tuple(float(c) for c in turn_vector(end.moment))
-    return dataclasses.replace(end, position=turn_vector(end.position), force=force,
-                               force_given=_turn_flags(end.force_given), moment=moment,
+    force = tuple(float(c) for c in turn_vector(end.force, b_deg))
+    moment = tuple(float(c) for c in turn_vector(end.moment, b_deg))
+    return dataclasses.replace(end, position=turn_vector(end.position, b_deg), force=force,
+                               force_given=_turn_flags(end.force_given, b_deg), moment=moment,
                                phi=phi, theta=theta, psi=psi)
 
 
-def turned_scene(scene: Scene) -> Scene:
-    """The scene turned a quarter turn about the vertical (module docstring), ``plan_turn = 1``.
+def turned_scene(scene: Scene, b_deg: float) -> Scene:
+    """The scene turned by ``b_deg`` about the vertical (module docstring), ``plan_turn = b_deg``.
 
     The ends (positions, forces, moments, prescribed angles), the current's and the waves' directions
     are turned; the vessel and the prescribed end motions stay in the scene's axes (their motion is
     conjugated by :class:`TurnedMotion` where it is evaluated)."""
+    b = math.radians(b_deg)
     env = scene.environment
     current = env.current
     if current is not None:
-        current = dataclasses.replace(current, direction=current.direction - TURN)
+        current = dataclasses.replace(current, direction=current.direction - b)
     waves = env.waves
     if waves is not None:
-        waves = dataclasses.replace(waves, direction=waves.direction - TURN)
+        waves = dataclasses.replace(waves, direction=waves.direction - b)
     environment = dataclasses.replace(env, current=current, waves=waves)
-    return dataclasses.replace(scene, environment=environment, bottom=_turn_end(scene.bottom),
-                               top=_turn_end(scene.top), plan_turn=1)
+    return dataclasses.replace(scene, environment=environment, bottom=_turn_end(scene.bottom, b_deg),
+                               top=_turn_end(scene.top, b_deg), plan_turn=float(b_deg))
 
 
 def working_scene(scene: Scene) -> Scene:
-    """The scene an analysis solves: :func:`turned_scene` when :func:`needs_turn`, else the scene."""
-    return turned_scene(scene) if needs_turn(scene) else scene
+    """The scene an analysis solves: :func:`turned_scene` by :func:`turn_angle`, or the scene."""
+    b = turn_angle(scene)
+    return turned_scene(scene, b) if b else scene
 
 
-def user_positions(x: np.ndarray, z: np.ndarray, turns: int) -> tuple[np.ndarray, np.ndarray]:
-    """(x, z) in the scene's axes of the turned model's (x', z'): X = Q^T X', x = -z', z = x'."""
-    if not turns:
+def user_positions(x: np.ndarray, z: np.ndarray, b_deg: float) -> tuple[np.ndarray, np.ndarray]:
+    """(x, z) in the scene's axes of the turned model's (x', z'): X = R^T X'."""
+    if not b_deg:
         return x, z
-    return -np.asarray(z), np.asarray(x)
+    R = turn_matrix(b_deg)
+    x, z = np.asarray(x), np.asarray(z)
+    return R[0, 0] * x + R[2, 0] * z, R[0, 2] * x + R[2, 2] * z
 
 
-def user_vectors(v: np.ndarray, turns: int) -> np.ndarray:
-    """Q^T v of the turned model's vectors v (3, ...) (displacements, positions): the scene's axes."""
-    if not turns:
+def user_vectors(v: np.ndarray, b_deg: float) -> np.ndarray:
+    """R^T v of the turned model's vectors v (3, ...) (displacements, positions, flags): the scene's axes."""
+    if not b_deg:
         return v
     v = np.asarray(v)
-    return np.stack([-v[2], v[1], v[0]])
+    x, z = user_positions(v[0], v[2], b_deg)
+    return np.stack([x, v[1], z])
 
 
-def user_angles(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray, turns: int):
-    """(phi, theta, psi) (rad, each (M,)) in the scene's axes of the turned model's angles: from C = C' Q
-    (rows the body triad; Q^T maps the turned axes back).  Each is continuous along the arrays where
-    the scene's tangent stays away from +-z; where it points along z (why the scene was turned) phi
+def user_angles(phi: np.ndarray, theta: np.ndarray, psi: np.ndarray, b_deg: float):
+    """(phi, theta, psi) (rad, each (M,)) in the scene's axes of the turned model's angles: from C = C' R
+    (rows the body triad; R^T maps the turned axes back).  Each is continuous along the arrays where
+    the scene's tangent stays away from +-z; where it points along z (why the scene may be turned) phi
     and psi are not defined separately (II.48, II.50) and take the values atan2 gives."""
-    if not turns:
+    if not b_deg:
         return phi, theta, psi
     phi, theta, psi = (np.atleast_1d(np.asarray(a, dtype=float)) for a in (phi, theta, psi))
-    C = np.einsum("ijm,jk->ikm", euler_rotation(phi, theta, psi).reshape(3, 3, -1), QUARTER)
+    C = np.einsum("ijm,jk->ikm", euler_rotation(phi, theta, psi).reshape(3, 3, -1), turn_matrix(b_deg))
     phi_u, theta_u, psi_u = triad_angles(C)
     return np.unwrap(phi_u), theta_u, np.unwrap(psi_u)
 
 
-def user_states(module, w: np.ndarray, turns: int) -> np.ndarray:
+def user_states(module, w: np.ndarray, b_deg: float) -> np.ndarray:
     """The states ``w`` (N, ...) of ``module`` with x, z and the Euler angles in the scene's axes
     (the other states are body components, unchanged by the turn)."""
-    if not turns:
+    if not b_deg:
         return w
     idx = module.STATE_INDEX
     out = np.array(w, dtype=float, copy=True)
     if "z" in idx:
-        out[idx["x"]], out[idx["z"]] = user_positions(w[idx["x"]], w[idx["z"]], turns)
+        out[idx["x"]], out[idx["z"]] = user_positions(w[idx["x"]], w[idx["z"]], b_deg)
     if "theta" in idx:
         flat = lambda n: np.asarray(w[idx[n]], dtype=float).reshape(-1) if n in idx else None  # noqa: E731
         phi, theta = flat("phi"), flat("theta")
         psi = flat("psi") if "psi" in idx else np.zeros_like(phi)
-        pu, tu, su = user_angles(phi, theta, psi, turns)
+        pu, tu, su = user_angles(phi, theta, psi, b_deg)
         shape = np.shape(w[idx["phi"]])
         out[idx["phi"]], out[idx["theta"]] = pu.reshape(shape), tu.reshape(shape)
         if "psi" in idx:
@@ -208,12 +258,12 @@ def user_states(module, w: np.ndarray, turns: int) -> np.ndarray:
 
 
 class TurnedMotion:
-    """An end motion given in the scene's axes (:class:`analysis.motions.EndMotion`), read in the turned
-    axes: X'(t) = Q X(Q^T X0'), R'(t) = Q R(t) Q^T, Omega' = Q Omega."""
+    """An end motion given in the scene's axes (:class:`analysis.motions.EndMotion`), read in the axes
+    turned by ``b_deg``: X'(t) = R X(R^T X0'), R'(t) = R R(t) R^T, Omega' = R Omega."""
 
-    def __init__(self, motion):
-        self.motion = motion
-        self.spec = motion.spec
+    def __init__(self, motion, b_deg: float):
+        self.motion, self.spec = motion, motion.spec
+        self._R = turn_matrix(b_deg)
 
     @property
     def dofs(self) -> tuple[str, ...]:
@@ -230,18 +280,21 @@ class TurnedMotion:
         return self.motion.rate(dof, t)
 
     def rotation(self, t: float) -> np.ndarray:
-        return QUARTER @ self.motion.rotation(t) @ QUARTER.T
+        return self._R @ self.motion.rotation(t) @ self._R.T
 
     def angular_velocity(self, t: float) -> np.ndarray:
-        return QUARTER @ self.motion.angular_velocity(t)
+        return self._R @ self.motion.angular_velocity(t)
 
     def position(self, t: float, x0: np.ndarray) -> np.ndarray:
-        return QUARTER @ self.motion.position(t, QUARTER.T @ np.asarray(x0, dtype=float))
+        return self._R @ self.motion.position(t, self._R.T @ np.asarray(x0, dtype=float))
 
     def velocity(self, t: float, x0: np.ndarray) -> np.ndarray:
-        return QUARTER @ self.motion.velocity(t, QUARTER.T @ np.asarray(x0, dtype=float))
+        return self._R @ self.motion.velocity(t, self._R.T @ np.asarray(x0, dtype=float))
 
     def moved_components(self, x0: np.ndarray) -> tuple[str, ...]:
-        moved = self.motion.moved_components(QUARTER.T @ np.asarray(x0, dtype=float))
-        turned = {"x": "z", "y": "y", "z": "x"}
-        return tuple(c for c in "xyz" if c in {turned[m] for m in moved})
+        """The turned axes' components the motion moves: the images of those it moves in the scene's."""
+        moved = self.motion.moved_components(self._R.T @ np.asarray(x0, dtype=float))
+        picks = np.zeros(3)
+        picks[["xyz".index(c) for c in moved]] = 1.0
+        images = np.abs(self._R) @ picks
+        return tuple(c for c, v in zip("xyz", images) if v > 0.0)

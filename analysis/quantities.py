@@ -155,14 +155,14 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
     return out
 
 
-def _in_scene_axes(out: dict, get, turns: int, has_psi: bool) -> None:
+def _in_scene_axes(out: dict, get, turn: float, has_psi: bool) -> None:
     """Positions and angles of a turned scene's model (:mod:`analysis.plan_turn`) in the scene's axes, in
     place; the model's own phi and theta are kept as ``model_phi_deg``, ``model_theta_deg`` (how near its
     angles' singularity it is).
     A cable has no psi (no section axes): its psi_deg stays 0."""
-    out["x"], out["z"] = user_positions(out["x"], out["z"], turns)
+    out["x"], out["z"] = user_positions(out["x"], out["z"], turn)
     out["model_phi_deg"], out["model_theta_deg"] = out["phi_deg"], out["theta_deg"]
-    phi, theta, psi = user_angles(get("phi"), get("theta"), get("psi"), turns)
+    phi, theta, psi = user_angles(get("phi"), get("theta"), get("psi"), turn)
     out["phi_deg"], out["theta_deg"] = np.degrees(phi), np.degrees(theta)
     if has_psi:
         out["psi_deg"] = np.degrees(psi)
@@ -449,7 +449,7 @@ def summary(sp: SceneProblem, result: StaticResult, prof: Mapping[str, np.ndarra
         "wall_time_s": float(result.wall_time),
         "initial_guess": sp.estimate.method,
         "cable": bool(sp.shape.cable),
-        "plan_turn_deg": 90.0 * sp.scene.plan_turn,
+        "plan_turn_deg": sp.scene.plan_turn,
     }
     if prof is None or not result.success:
         return out

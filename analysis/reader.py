@@ -568,7 +568,7 @@ def scene_with_value(scene: Scene, path: KeyPath | str, value: float) -> Scene:
         raise SceneError(f"{scene.path}: {path.text}: expected a number (the key's unit), got {value!r}")
     changed = scene_from_raw(path.with_value(scene.raw, value), scene.path)
     # a scene an analysis solves turned (analysis.plan_turn) stays turned: one analysis, one set of axes
-    return turned_scene(changed) if scene.plan_turn else changed
+    return turned_scene(changed, scene.plan_turn) if scene.plan_turn else changed
 
 
 def key_path(scene: Scene, text: str, origin: str = "--continue") -> KeyPath:

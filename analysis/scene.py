@@ -488,7 +488,7 @@ class Scene:
     hashed): a scene value named by its key path is changed there and the
     scene read again (:func:`analysis.reader.scene_with_value`), so that every
     changed value passes the validation of the file's own.  ``plan_turn``: the
-    quarter turns about the vertical an analysis solved it in (:mod:`analysis.plan_turn`).
+    turn about the vertical (deg) an analysis solved it in (:mod:`analysis.plan_turn`).
     """
 
     path: str
@@ -504,9 +504,9 @@ class Scene:
     dynamics: DynamicsSpec = dataclasses.field(default_factory=DynamicsSpec)
     vessel: Vessel | None = None
     raw: Mapping[str, Any] = dataclasses.field(default_factory=dict, compare=False, repr=False)
-    #: Quarter turns about the vertical the analysis applied (:mod:`analysis.plan_turn`): 0 as read, 1
-    #: turned so that a riser pointing along z points along x; its outputs are turned back.
-    plan_turn: int = 0
+    #: The turn about the vertical (deg, from x towards z) the analysis applied (:mod:`analysis.plan_turn`):
+    #: 0 as read; b so that a riser running nearer z than x runs along x; its outputs are turned back.
+    plan_turn: float = 0.0
 
     @property
     def length(self) -> float:

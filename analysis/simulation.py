@@ -946,7 +946,7 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     if not statics.result.success:
         raise ValueError(f"{scene.path}: statics did not converge ({statics.result.message}); no dynamics from it")
     if sp.scene.plan_turn and not scene.plan_turn:
-        scene = turned_scene(scene)   # in the statics' axes (analysis.plan_turn)
+        scene = turned_scene(scene, sp.scene.plan_turn)   # in the statics' axes (analysis.plan_turn)
     planar = sp.shape.planar and not moves_out_of_plane(scene) and not (
         scene.environment.waves is not None and scene.environment.waves.loads_on_riser and waves_leave_plane(scene))
     static = _dynamic_statics(statics, planar)
@@ -1059,7 +1059,8 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     statics = statics or solve_scene(scene)
     user = scene
     if statics.setup.scene.plan_turn and not scene.plan_turn:
-        scene = turned_scene(scene)   # the statics were solved turned: so is the run (analysis.plan_turn)
+        # the statics were solved turned: so is the run (analysis.plan_turn)
+        scene = turned_scene(scene, statics.setup.scene.plan_turn)
     if not statics.result.success:
         return SceneSimulation(scene, statics, None, None, settings, None, None, None, {"variant": None},
                                time.perf_counter() - started)

@@ -26,8 +26,8 @@ import numpy as np
 
 from derivation.features import feature_words
 
-from .plan_turn import user_vectors
-from .summaries import TURN_NOTE
+from .plan_turn import turn_matrix, user_vectors
+from .summaries import turn_note
 from .motions import end_motion, motion_spec, ramp
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, \
@@ -265,7 +265,7 @@ def simulation_summary(sim: SceneSimulation) -> dict:
            "static_variant":
            sim.info.get("static_variant"), "planar": sim.info.get("planar"), "success": sim.success,
            "message": sim.message, "duration_s": sim.settings.duration, "settings": sim.info.get("settings"),
-           "plan_turn_deg": 90.0 * sim.scene.plan_turn}
+           "plan_turn_deg": sim.scene.plan_turn}
     if r is None:
         # the statics failed: say why as `riser solve` does (what it also tried, and the scene's
         # warnings, e.g. a riser too long to hang without folding on the seabed)
@@ -334,9 +334,11 @@ def top_position_drift(sim: SceneSimulation) -> float | None:
     x0 = static_end_positions(sim.statics)["top"]
     wanted = np.array([prescribed_end_position(sim.scene, "top", x0)(float(t)) for t in sim.times])
     # the channels are in the scene's axes; the model's positions and conditions in its own (plan_turn)
-    turns = sim.scene.plan_turn
-    wanted = user_vectors(wanted.T, turns).T
-    held = user_vectors(np.array([p is not None for p in sim.scene.top.position], dtype=float), turns) != 0.0
+    b = sim.scene.plan_turn
+    wanted = user_vectors(wanted.T, b).T
+    # a turn keeps an end's x and z both held or both free, or (a quarter turn) swaps them
+    x, y, z = (p is not None for p in sim.scene.top.position)
+    held = (z, y, x) if b and turn_matrix(b)[0, 0] == 0.0 else (x, y, z)
     worst = 0.0
     for i, c in enumerate("xyz"):
         if not held[i]:
@@ -354,7 +356,7 @@ def format_simulation_summary(summary: dict) -> str:
         return "\n".join(lines) + "\n"
     lines.append(f"  model {summary['model']} ({summary['variant']})")
     if summary.get("plan_turn_deg"):
-        lines.append(TURN_NOTE)
+        lines.append(turn_note(summary["plan_turn_deg"]))
     # a run that stopped before its first accepted step has no step range
     steps = (f"dt {summary['dt_min_s']:.3g}..{summary['dt_max_s']:.3g} s" if summary.get("dt_min_s") is not None
              else "no step accepted")

@@ -29,9 +29,10 @@ def si(value: float, unit: str) -> str:
     return f"{value:.4g} {unit}"
 
 
-#: What the summary of a scene solved turned (:mod:`analysis.plan_turn`) says of it.
-TURN_NOTE = ("  solved turned 90 deg about the vertical (the riser runs nearer z than x, and the Euler angles are "
-             "singular along z: II.48, II.50); every number below is in the scene's axes")
+def turn_note(b_deg: float) -> str:
+    """What the summary of a scene solved turned by ``b_deg`` (:mod:`analysis.plan_turn`) says of it."""
+    return (f"  solved turned {b_deg:.6g} deg about the vertical (the riser runs nearer z than x, and the Euler "
+            f"angles are singular along z: II.48, II.50); every number below is in the scene's axes")
 
 
 def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
@@ -56,7 +57,7 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
         extra += f", load continuation in {len(d['load_continuation'])} steps"
     lines.append(f"  {stats}{extra}")
     if d.get("plan_turn_deg"):
-        lines.append(TURN_NOTE)
+        lines.append(turn_note(d["plan_turn_deg"]))
     lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
                  f"{'from vertical (deg)':>21}   position (m)")
     for which in ("bottom", "top"):
@@ -134,7 +135,7 @@ def format_branch(branch: SceneBranch) -> str:
     if b.lifted:
         lines.append("  the scene is planar at some values and 3-D at others: the 3-D model at every value")
     if b.scene.plan_turn:
-        lines.append(TURN_NOTE)
+        lines.append(turn_note(b.scene.plan_turn))
     lines.append(f"  {len(b.points)} points, wall time {b.wall_time:.2f} s")
     if b.points and math.isfinite(b.tol):
         worst = max(p.error_estimate for p in b.points)

@@ -84,7 +84,7 @@ def z_pointing_warnings(scene: Scene) -> list[str]:
     """A 3-D scene whose first shape still has a tangent within :data:`analysis.plan_turn.Z_POINTING_DEG`
     of the z axis in the axes it is solved in: the Euler angles of II.14 are singular along z (II.48,
     II.50 divide by cos theta), so the solve may stop there or converge to a spurious branch.  A scene
-    pointing along z is solved turned a quarter turn (:func:`analysis.plan_turn.working_scene`); this
+    running nearer z than x is solved turned (:func:`analysis.plan_turn.working_scene`); this
     is said of one that points along z even so (of a turned scene: along the scene's x as well), or
     of a scene an analysis does not turn."""
     if model_shape(scene).planar:
@@ -92,7 +92,8 @@ def z_pointing_warnings(scene: Scene) -> list[str]:
     angle, s_at = closest_to_z(scene)
     if angle >= Z_POINTING_DEG:
         return []
-    axis = "the scene's x axis (solved turned a quarter turn about the vertical)" if scene.plan_turn else "the z axis"
+    axis = (f"the z axis of the axes it is solved in (turned {scene.plan_turn:.6g} deg about the vertical)"
+            if scene.plan_turn else "the z axis")
     return [f"the riser's first shape ({centreline_estimate(scene).method}) points {angle:.3g} deg from {axis} "
             f"at s = {s_at:.6g} m, where the 3-D Euler angles are singular (II.48, II.50 divide by cos theta): the "
             f"solve may stop there or converge to a spurious branch"]

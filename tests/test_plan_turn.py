@@ -13,7 +13,7 @@ from hypothesis import strategies as st
 import analysis
 from analysis import parse_scene, solve_scene
 from analysis.motions import EndMotion
-from analysis.plan_turn import (QUARTER, TurnedMotion, needs_turn, turn_vector, turned_scene, user_angles,
+from analysis.plan_turn import (QUARTER, TurnedMotion, needs_turn, turn_matrix, turn_vector, user_angles,
                                 user_positions, user_vectors)
 from analysis.scene import Harmonic, MotionSpec
 from examples import SUSPENDED_CABLE
@@ -29,11 +29,17 @@ def _cable(heading_deg: float) -> str:
 def test_the_quarter_turn_is_a_rotation_about_y_and_turns_back_exactly():
     assert np.array_equal(QUARTER @ QUARTER.T, np.eye(3)) and np.linalg.det(QUARTER) == 1.0
     assert np.array_equal(QUARTER @ np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))   # z -> x
-    assert turn_vector((1.5, 2.0, None)) == (None, 2.0, -1.5)      # a free z becomes a free x
+    assert turn_vector((1.5, 2.0, None), 90.0) == (None, 2.0, -1.5)      # a free z becomes a free x
+    assert turn_vector((None, 2.0, None), 30.0) == (None, 2.0, None)
+    with pytest.raises(ValueError, match="both free or both given"):
+        turn_vector((1.5, 2.0, None), 30.0)
+    R = turn_matrix(30.0)
+    assert np.allclose(R @ np.array([math.cos(math.radians(30.0)), 0.0, math.sin(math.radians(30.0))]),
+                       [1.0, 0.0, 0.0], rtol=0, atol=1e-15)
     v = np.array([[1.25, -3.0], [2.0, 4.0], [-7.5, 0.5]])
     turned = QUARTER @ v
-    assert np.array_equal(user_vectors(turned, 1), v)
-    x, z = user_positions(turned[0], turned[2], 1)
+    assert np.array_equal(user_vectors(turned, 90.0), v)
+    x, z = user_positions(turned[0], turned[2], 90.0)
     assert np.array_equal(x, v[0]) and np.array_equal(z, v[2])
 
 
@@ -49,7 +55,7 @@ def test_the_turned_models_angles_give_the_scenes_triad(phi, theta, psi):
     # the turned angles must be a regular triple (the turn's purpose); near theta' = +-90 deg skip
     if abs(math.cos(t_theta)) < 1e-3:
         return
-    back = user_angles(np.array([t_phi]), np.array([t_theta]), np.array([t_psi]), 1)
+    back = user_angles(np.array([t_phi]), np.array([t_theta]), np.array([t_psi]), 90.0)
     C_back = rotation(*(float(a[0]) for a in back))
     # rounding of the atan2s and the products of sines: a few ulps of 1, hence 1e-12
     assert np.max(np.abs(C_back - C)) < 1e-12
@@ -66,9 +72,11 @@ def test_a_cable_along_z_solves_as_the_same_cable_along_x(heading):
     assert needs_turn(scene)
     solved = solve_scene(scene)
     out = solved.summary
-    assert solved.result.success and out["plan_turn_deg"] == 90.0, out["message"]
-    assert solved.setup.scene.plan_turn == 1 and not any("singular" in w for w in out["warnings"]), out["warnings"]
-    rtol = 1e-12 if heading % 90.0 == 0.0 else 1e-6
+    # turned by the chord's heading, in (-180, 180]
+    assert solved.result.success and out["plan_turn_deg"] == pytest.approx(math.remainder(heading, 360.0)), out
+    assert not any("singular" in w for w in out["warnings"]), out["warnings"]
+    # the turned problem is the heading-0 one, its positions rounded (exactly so at 90 and 270 deg)
+    rtol = 1e-12
     for end in ("bottom", "top"):
         assert out["ends"][end]["T_N"] == pytest.approx(base["ends"][end]["T_N"], rel=rtol), end
         assert out["ends"][end]["from_vertical_deg"] == pytest.approx(base["ends"][end]["from_vertical_deg"],
@@ -119,7 +127,7 @@ def test_a_clamped_end_pointing_near_z_is_turned_with_its_angles():
     assert needs_turn(scene)
     turned = solve_scene(scene)
     assert along_x.result.success and turned.result.success, turned.summary["message"]
-    assert turned.summary["plan_turn_deg"] == 90.0
+    assert turned.summary["plan_turn_deg"] == pytest.approx(80.0, abs=1e-9)
     tip_x, tip_t = along_x.summary["ends"]["top"]["position_m"], turned.summary["ends"]["top"]["position_m"]
     # the drop w L^4 / (8 EI) = 1.25 m would be exact for small deflections; the two agree to the tol
     assert tip_t[1] == pytest.approx(tip_x[1], abs=1e-6), (tip_t, tip_x)
@@ -137,15 +145,17 @@ def test_a_motion_given_in_the_scenes_axes_is_read_in_the_turned_ones():
     """X'(t) = Q X(Q^T X0'), R' = Q R Q^T: surge and roll about a reference point off the end."""
     spec = MotionSpec(harmonics=(Harmonic("surge", 2.0, 10.0), Harmonic("roll", 0.05, 12.0, 0.3),
                                  Harmonic("pitch", 0.03, 9.0)), ramp=0.0, reference_point=(5.0, 20.0, -3.0))
-    plain, turned = EndMotion(spec), TurnedMotion(EndMotion(spec))
+    plain, turned = EndMotion(spec), TurnedMotion(EndMotion(spec), 90.0)
     x0 = np.array([1.0, 18.0, 4.0])
     for t in (0.0, 1.3, 7.7):
         assert np.allclose(turned.position(t, QUARTER @ x0), QUARTER @ plain.position(t, x0), rtol=0, atol=1e-14)
         assert np.allclose(turned.velocity(t, QUARTER @ x0), QUARTER @ plain.velocity(t, x0), rtol=0, atol=1e-14)
         assert np.allclose(turned.rotation(t), QUARTER @ plain.rotation(t) @ QUARTER.T, rtol=0, atol=1e-15)
     assert set(turned.moved_components(QUARTER @ x0)) == {"x", "y", "z"}
-    only_surge = TurnedMotion(EndMotion(MotionSpec(harmonics=(Harmonic("surge", 1.0, 10.0),))))
+    only_surge = TurnedMotion(EndMotion(MotionSpec(harmonics=(Harmonic("surge", 1.0, 10.0),))), 90.0)
     assert only_surge.moved_components(QUARTER @ x0) == ("z",)   # the scene's x is the turned -z
+    oblique = TurnedMotion(EndMotion(MotionSpec(harmonics=(Harmonic("surge", 1.0, 10.0),))), 30.0)
+    assert oblique.moved_components(x0) == ("x", "z")
 
 
 def test_modes_of_a_cable_along_z_are_those_of_the_cable_along_x():
@@ -179,7 +189,7 @@ def test_a_catenary_riser_surging_along_z_has_the_tensions_of_the_one_along_x():
     scene = analysis.scene_with_value(scene, "ends.top.z", td.SCR_TOP_X)
     turned = analysis.simulate_scene(scene)
     assert plain.success and turned.success, turned.message
-    assert turned.scene.plan_turn == 1
+    assert turned.scene.plan_turn == 90.0
     # the same warnings (here the top's drift at tol 1e-3, the same in both), the drift in the scene's axes
     summaries = [analysis.simulation_summary(r) for r in (plain, turned)]
     assert summaries[1]["warnings"] == summaries[0]["warnings"]
@@ -235,7 +245,7 @@ def test_a_vessel_in_a_wave_turned_about_the_vertical_moves_the_riser_as_unturne
     planar = analysis.simulate_scene(_regular_wave_scene(0.0, tmp_path))
     turned = analysis.simulate_scene(_regular_wave_scene(90.0, tmp_path))
     assert planar.success and turned.success, turned.message
-    assert planar.info["planar"] and not turned.info["planar"] and turned.scene.plan_turn == 1
+    assert planar.info["planar"] and not turned.info["planar"] and turned.scene.plan_turn == 90.0
     a, b = planar.record.channels["top_T_N"], turned.record.channels["top_T_N"]
     assert np.max(np.abs(a - b)) < 1e-9 * np.max(np.abs(a)), float(np.max(np.abs(a - b)))
     # the hang-off's path in the scene's axes: the planar run's x is the turned run's z

@@ -92,13 +92,14 @@ def test_a_rod_along_z_is_solved_turned_and_its_singularity_is_warned_of_when_it
     assert as_given.result.success and as_given.summary["plan_turn_deg"] == 0.0
     assert any("of the Euler-angle singularity" in w for w in as_given.summary["warnings"]), as_given.summary
     summary = _solve(tmp_path, NEAR_Z)
-    assert summary["plan_turn_deg"] == 90.0 and summary["warnings"] == [], summary["warnings"]
+    assert summary["plan_turn_deg"] == pytest.approx(math.degrees(math.atan2(10.00001, 0.002))), summary
+    assert summary["warnings"] == [], summary["warnings"]
     # the top is where the scene puts it (x, z given; y free), in the scene's axes, to round-off
     top = summary["ends"]["top"]["position_m"]
     assert top[0] == pytest.approx(0.002, abs=1e-12) and top[2] == pytest.approx(10.00001, abs=1e-12), top
     printed = io.StringIO()
     assert cli.run(["solve", str(tmp_path / "scene.toml"), "--out", str(tmp_path / "out")], printed, io.StringIO()) == 0
-    assert "solved turned 90 deg about the vertical" in printed.getvalue()
+    assert "solved turned 89.9885 deg about the vertical" in printed.getvalue()
 
 
 def test_a_current_profile_shorter_than_the_riser_is_said_to_be_extrapolated(tmp_path):
@@ -384,34 +385,42 @@ def test_a_tensioned_riser_as_long_as_the_water_is_deep_starts_from_its_stretche
     assert summary["ends"]["top"]["position_m"][1] == pytest.approx(L + (T_top * L - w * L ** 2 / 2) / EA, abs=1e-5)
 
 
-@pytest.mark.parametrize("heading, turned", [(45.0, False), (80.0, True), (90.0, True), (260.0, True)])
-def test_a_3d_riser_whose_first_shape_points_along_z_is_solved_turned(heading, turned):
+@pytest.mark.parametrize("heading, warned, turned", [(30.0, False, False), (45.0, False, True), (80.0, True, True),
+                                                    (90.0, True, True), (260.0, True, True)])
+def test_a_3d_riser_whose_first_shape_points_along_z_is_solved_turned(heading, warned, turned):
     """The suspended cable turned about the vertical: its catenary's tangents lie in the vertical plane
     of the chord, their plan direction ``heading`` from x; at 80, 90 and 260 deg its flattest tangent is
-    within 14 deg of z, where the Euler angles are singular, and the analyses solve it turned a quarter
-    turn (in the turned axes it points along x: nothing left to warn of); at 45 deg no tangent comes near."""
-    from analysis.plan_turn import needs_turn, turned_scene
+    within 14 deg of z, where the Euler angles are singular, and at 45 deg its chord runs more than 40
+    deg from x: the analyses solve it turned by the chord's heading (in the turned axes it points along
+    x: nothing left to warn of); at 30 deg it is solved as it is."""
+    from analysis.plan_turn import turn_angle, turned_scene
     from analysis.validity import scene_warnings, z_pointing_warnings
 
     b = math.radians(heading)
     text = SUSPENDED_CABLE.format(name="turned", top_y=800.0).replace(
         "x = 1000.0\ny = 800.0\nz = 0.0", f"x = {1000.0 * math.cos(b)!r}\ny = 800.0\nz = {1000.0 * math.sin(b)!r}")
     scene = parse_scene(text, "turned.toml")
-    assert needs_turn(scene) is turned
+    assert turn_angle(scene) == (pytest.approx(math.remainder(heading, 360.0)) if turned else 0.0)
     found = z_pointing_warnings(scene)
-    assert len(found) == (1 if turned else 0), found
-    if turned:
+    assert len(found) == (1 if warned else 0), found
+    if warned:
         assert "deg from the z axis" in found[0] and "\n" not in found[0]
-        working = turned_scene(scene)
+        working = turned_scene(scene, turn_angle(scene))
         assert z_pointing_warnings(working) == [] and scene_warnings(working) == scene_warnings(scene)[1:]
 
 
-def _lazy_wave_turned(heading: float):
-    """scenes/lazy_wave.toml with its top turned about the vertical to ``heading`` deg from x towards z."""
+def _lazy_wave_turned(heading: float, cross_current: bool = False):
+    """scenes/lazy_wave.toml with its top turned about the vertical to ``heading`` deg from x towards z;
+    with ``cross_current``, in a sheared current flowing across its plane (90 deg from the chord)."""
     b = math.radians(heading)
     text = (SCENES / "lazy_wave.toml").read_text().replace(
         "x = 1600.0\ny = 980.0\nz = 0.0", f"x = {1600.0 * math.cos(b)!r}\ny = 980.0\nz = {1600.0 * math.sin(b)!r}")
     assert f"{1600.0 * math.cos(b)!r}" in text
+    if cross_current:
+        current = (f"[environment.current]\ndirection_deg = {heading + 90.0!r}\n"
+                   "profile = [[0.0, 0.6], [300.0, 0.4], [1000.0, 0.1]]\n\n[environment.seabed]")
+        assert text.count("[environment.seabed]") == 1
+        text = text.replace("[environment.seabed]", current)
     return parse_scene(text, "lazy_wave_turned.toml")
 
 
@@ -432,13 +441,15 @@ def test_a_3d_solve_stopped_at_the_euler_singularity_says_how_far_to_turn_the_sc
     assert "its chord is 60 deg from x towards z" in found[0] and "b = 60 deg" in found[0]
 
 
-@pytest.mark.parametrize("heading", [55.0, 60.0, 90.0, 250.0])
-def test_a_lazy_wave_whose_plan_runs_far_from_x_is_solved_turned(heading):
-    """``riser solve``'s path turns the lazy wave a quarter turn (its chord more than 45 deg from x) and
-    solves it to the unturned top tension: to the solver's tolerance 1e-6 (measured 1e-10)."""
-    along_x = solve_scene(_lazy_wave_turned(0.0)).summary
-    turned = solve_scene(_lazy_wave_turned(heading)).summary
-    assert turned["success"] and turned["plan_turn_deg"] == 90.0, turned["message"]
+@pytest.mark.parametrize("heading, cross_current", [(55.0, False), (60.0, False), (90.0, False), (250.0, False),
+                                                    (45.0, True)])
+def test_a_lazy_wave_whose_plan_runs_far_from_x_is_solved_turned(heading, cross_current):
+    """``riser solve``'s path turns the lazy wave by its chord's heading (more than 40 deg from x; unturned
+    it failed at the singularity, or in a cross current at 45 deg did not converge) and solves it to the
+    heading-0 top tension: to the solver's tolerance 1e-6 (measured 1e-10)."""
+    along_x = solve_scene(_lazy_wave_turned(0.0, cross_current)).summary
+    turned = solve_scene(_lazy_wave_turned(heading, cross_current)).summary
+    assert turned["success"] and turned["plan_turn_deg"] == pytest.approx(math.remainder(heading, 360.0)), turned
     for end in ("top", "bottom"):
         assert turned["ends"][end]["T_N"] == pytest.approx(along_x["ends"][end]["T_N"], rel=1e-6)
     b = math.radians(heading)

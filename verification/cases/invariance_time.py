@@ -148,7 +148,7 @@ def quarter_turn_case() -> list[Measurement]:
             value=float(np.max(np.abs(a - b))) / float(np.ptp(a)), reference=0.0, tolerance=QUARTER_TURN_RTOL,
             sense="at_most", metric=f"max_t |T_{what} difference| / range of T_{what}",
             details={"steps": [along_x.result.steps, along_z.result.steps],
-                     "plan_turn_deg": [90.0 * r.scene.plan_turn for r in (along_x, along_z)],
+                     "plan_turn_deg": [r.scene.plan_turn for r in (along_x, along_z)],
                      "warnings": td.run_warnings(along_x, along_z), "command": cmd,
                      "tolerance_reason": QUARTER_TURN_REASON, **({"figures": [figure]} if end == -1 else {})}))
     return out
