@@ -134,13 +134,15 @@ def turn_angle(scene: Scene) -> float:
 
 
 def turn_vector(v, b_deg: float):
-    """R v of a 3-vector whose x, z entries may both be None (free: they stay free); at a quarter turn
-    one of them may be (it moves to the other)."""
+    """R v of a 3-vector whose x, z entries may both be None (free: they stay free); at a quarter or a
+    half turn one of them may be (it moves to the other, or stays)."""
     x, y, z = v
     if x is None or z is None:
         R = turn_matrix(b_deg)
         if R[0, 0] == 0.0:          # a quarter turn: x' = +-z, z' = -+x
             return (None if z is None else R[0, 2] * z, y, None if x is None else R[2, 0] * x)
+        if R[0, 2] == 0.0:          # a half turn: x' = -x, z' = -z
+            return (None if x is None else R[0, 0] * x, y, None if z is None else R[2, 2] * z)
         if x is None and z is None:
             return (None, y, None)
         raise ValueError(f"turn_vector: x and z of {v} must be both free or both given for a turn of {b_deg:g} deg")
@@ -151,8 +153,11 @@ def turn_vector(v, b_deg: float):
 def _turn_flags(flags, b_deg: float):
     """Which force components are given, in the turned axes: swapped by a quarter turn, mixed otherwise."""
     x, y, z = flags
-    if turn_matrix(b_deg)[0, 0] == 0.0:
+    R = turn_matrix(b_deg)
+    if R[0, 0] == 0.0:
         return (z, y, x)
+    if R[0, 2] == 0.0:
+        return (x, y, z)
     return (x or z, y, x or z)
 
 

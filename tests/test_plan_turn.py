@@ -31,6 +31,7 @@ def test_the_quarter_turn_is_a_rotation_about_y_and_turns_back_exactly():
     assert np.array_equal(QUARTER @ np.array([0.0, 0.0, 1.0]), np.array([1.0, 0.0, 0.0]))   # z -> x
     assert turn_vector((1.5, 2.0, None), 90.0) == (None, 2.0, -1.5)      # a free z becomes a free x
     assert turn_vector((None, 2.0, None), 30.0) == (None, 2.0, None)
+    assert turn_vector((1.5, 2.0, None), 180.0) == (-1.5, 2.0, None)        # a half turn keeps which is free
     with pytest.raises(ValueError, match="both free or both given"):
         turn_vector((1.5, 2.0, None), 30.0)
     R = turn_matrix(30.0)
