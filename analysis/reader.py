@@ -340,6 +340,11 @@ def _environment(raw: dict | None, where: Where) -> Environment:
                        current=current, seabed_stiffness=seabed, waves=waves, seabed_damping=seabed_damping)
 
 
+#: The fastest current a scene may give (m/s): the strongest tidal races reach about 10 m/s
+#: (Saltstraumen); twice that is beyond any sea, a unit slip (cm/s for m/s, say).
+CURRENT_SPEED_LIMIT = 20.0
+
+
 def _current(raw: dict, water_depth: float, where: Where) -> Current:
     pairs = raw["profile"]
     depths = [d for d, _ in pairs]
@@ -350,6 +355,10 @@ def _current(raw: dict, water_depth: float, where: Where) -> Current:
         if speed < 0:
             raise where.error(f"environment.current.profile[{i}]", f"expected a speed >= 0 (m/s; the direction "
                                                                    f"is direction_deg), got {speed:g}")
+        if speed > CURRENT_SPEED_LIMIT:
+            raise where.error(f"environment.current.profile[{i}]", f"expected a speed of at most "
+                                                                   f"{CURRENT_SPEED_LIMIT:g} m/s (beyond any sea "
+                                                                   f"current: a unit slip?), got {speed:g}")
         if i and depth <= depths[i - 1]:
             raise where.error(f"environment.current.profile[{i}]", f"expected depths increasing downwards, got "
                                                                    f"{depth:g} m after {depths[i - 1]:g} m")

@@ -41,6 +41,8 @@ MAGNITUDE_LIMITS = {
     # damping per length: critical damping 2 m omega of the heaviest line (1e6 kg/m) at 1000 rad/s
     # is 2e9 N s/m^2; a rotational coefficient that of a 10 m pipe's rotary inertia (~1e7 kg m) likewise
     "N*s/m^2": 1.0e10, "N*s": 1.0e10,
+    # an angle of a thousand turns: an end twisted that far is beyond any riser's torsion
+    "deg": 3.6e5,
 }
 
 

@@ -1004,9 +1004,12 @@ def output_times(settings: SimulationSettings) -> np.ndarray:
 
 def start_offsets(scene, statics) -> list[dict]:
     """The ends whose unramped motion does not start from rest, with ``statics`` (a solved
-    SceneSolution): {"which", "moved" (m), "speed" (m/s), "key"} each.  Judged against 1e-9 of the
-    riser's length (m) and of the length per second (m/s), round-off of a motion that starts at 0;
-    a time series' speed against SERIES_START_FRACTION of its peak (its spline's own end slope)."""
+    SceneSolution): {"which", "moved" (m), "speed" (m/s), "spin" (rad/s), "key"} each.  "spin" is
+    the angular velocity at t = 0 of a clamped end's triad (whose angles the motion prescribes: a
+    pinned end's rotation acts through its arm, in "speed").  Judged against 1e-9 of the riser's
+    length (m) and of the length per second (m/s), and 1e-9 rad/s, round-off of a motion that
+    starts at 0; a time series' speed and spin against SERIES_START_FRACTION of their peaks (its
+    spline's own end slope)."""
     out = []
     x0 = static_end_positions(statics)
     small = 1e-9 * scene.length
@@ -1014,15 +1017,20 @@ def start_offsets(scene, statics) -> list[dict]:
         motion, spec = end_motion(scene, which), motion_spec(scene, which)
         if motion is None or spec.ramp > 0.0:
             continue
+        clamped = (scene.top if which == "top" else scene.bottom).orientation == "clamped" and bool(motion.rotations)
         moved = float(np.linalg.norm(motion.position(0.0, x0[which]) - x0[which]))
         speed = float(np.linalg.norm(motion.velocity(0.0, x0[which])))
+        spin = float(np.linalg.norm(motion.angular_velocity(0.0))) if clamped else 0.0
         rows = spec.series_times if scene.dynamics.motion(which) is not None else ()
         slow = max(small, SERIES_START_FRACTION * max((float(np.linalg.norm(motion.velocity(r, x0[which])))
                                                        for r in rows), default=0.0))
-        if moved > small or speed > slow:
+        slow_spin = max(1e-9, SERIES_START_FRACTION * max((float(np.linalg.norm(motion.angular_velocity(r)))
+                                                           for r in rows), default=0.0)) if clamped else 0.0
+        if moved > small or speed > slow or (clamped and spin > slow_spin):
             key = "vessel.ramp" if scene.dynamics.motion(which) is None else f"dynamics.{which}_motion.ramp"
             out.append({"which": which, "moved": moved if moved > small else 0.0,
-                        "speed": speed if speed > slow else 0.0, "key": key})
+                        "speed": speed if speed > slow else 0.0,
+                        "spin": spin if clamped and spin > slow_spin else 0.0, "key": key})
     return out
 
 

@@ -199,6 +199,10 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
             out.append(f"the {which} end's motion starts with a jump (at t = 0 it moves the end at "
                        f"{found['speed']:.3g} m/s, the riser at rest): a shock sets off along the riser (short "
                        f"steps, spurious peaks of tension); give {key} (s) to start it smoothly")
+        if found["spin"]:
+            out.append(f"the {which} end's motion starts with a jump (at t = 0 it turns the clamped end at "
+                       f"{math.degrees(found['spin']):.3g} deg/s, the riser at rest): a bending shock sets off from "
+                       f"it (steps down to nanoseconds); give {key} (s) to start it smoothly")
     return out
 
 

@@ -505,3 +505,50 @@ def test_the_runs_extremes_are_read_on_the_polynomial_not_at_the_points():
         assert run["value"] == pytest.approx(static["value"], rel=1e-5), (key, run, static)
         assert run["s_m"] == pytest.approx(static["s"], abs=1.0), (key, run, static)
         assert (run["value"] - points) / run["value"] > 3e-5, (key, run["value"], points)
+
+
+CLAMPED_PITCH = """
+[riser]
+name = "vertical_pitch"
+[[segments]]
+length = 100.0
+EA = 1e8
+EI = 1e4
+outer_diameter = 0.2
+mass_per_length = 50.0
+[environment]
+water_depth = 100.0
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+orientation = "pinned"
+[ends.top]
+x = 0.0
+y = "free"
+z = 0.0
+force = [0.0, 2.0e5, 0.0]
+orientation = "clamped"
+phi_deg = 90.0
+[dynamics]
+duration = 1.0
+[dynamics.top_motion]
+ramp = {ramp}
+[[dynamics.top_motion.harmonics]]
+dof = "pitch"
+amplitude = 1.0
+period = 4.0
+"""
+
+
+def test_a_clamped_end_turned_without_a_ramp_is_a_warning_before_the_run():
+    """A 1 deg, 4 s pitch of a clamped top turns it at 1 deg x 2 pi / 4 s = 1.571 deg/s at t = 0: the
+    bending shock from it held a 100 m rod's steps at 1e-10..3e-4 s (0.2 s in 156353 steps, measured),
+    so the warning comes before the run; the end does not move (no arm), so no speed is warned of."""
+    from analysis.simulation_output import setup_warnings
+
+    scene = analysis.parse_scene(CLAMPED_PITCH.format(ramp=0.0))
+    jumps = [w for w in setup_warnings(scene, analysis.solve_scene(scene), 1.0) if "starts with a jump" in w]
+    assert len(jumps) == 1 and "1.57 deg/s" in jumps[0] and "dynamics.top_motion.ramp" in jumps[0], jumps
+    ramped = analysis.parse_scene(CLAMPED_PITCH.format(ramp=4.0))
+    assert not [w for w in setup_warnings(ramped, analysis.solve_scene(ramped), 1.0) if "jump" in w]
