@@ -683,3 +683,20 @@ def test_a_kink_located_at_a_mesh_point_adds_no_sliver_interval(offset):
     (x,) = C.adapt_mesh(meshes, errors, 1.0, 7, kinks=kinks)
     assert np.min(np.diff(x)) >= SLIVER_FRACTION * 1.0, np.diff(x)
     assert np.any((x > 1.0) & (x < 1.0 + 0.2))          # the grading towards the kink is there
+
+
+@pytest.mark.parametrize("join", [99.80916906, 99.80904898])
+def test_a_moved_join_leaves_no_sliver_beside_it(join):
+    """The sea-surface join moved by 6e-5 m (a 100 m rod's crossing, re-solved): the old join's point,
+    beside 4.99 m intervals, would make a 6e-5 m interval (its bending waves stiff beyond any time
+    step); it is dropped, on either side of the join, and the other points stay."""
+    from solvers.collocation.mesh import split_mesh
+
+    mesh = np.r_[np.linspace(0.0, 99.80910902, 21), 99.90455451, 100.0]
+    segments = [Segment(0.0, join, {}), Segment(join, 100.0, {})]
+    below, above = split_mesh(mesh, segments)
+    for part in (below, above):
+        h = np.diff(part)
+        assert np.all(h[:-1] >= SLIVER_FRACTION * h[1:]) and np.all(h[1:] >= SLIVER_FRACTION * h[:-1]), h
+    assert len(below) + len(above) == len(mesh) + 1     # the join in both, the old join's point in neither
+    assert below[-1] == above[0] == join

@@ -41,7 +41,11 @@ def split_mesh(mesh: np.ndarray, segments) -> list[np.ndarray]:
     """The mesh (m + 1,) cut at the segment joins: one increasing array (m_k + 1,) per segment.
 
     Points closer than 1e-12 * length to a join are replaced by the join, so that
-    a join is always a mesh point and never has a sliver interval next to it.
+    a join is always a mesh point and never has a sliver interval next to it; so is a
+    point whose interval to the join would be below SLIVER_FRACTION of the interval
+    beyond it (a join that moved to follow the solution, the sea-surface crossing,
+    leaves the old join's point beside it: measured 6e-5 m from it, beside 4.99 m
+    intervals, on a 100 m rod piercing the surface).
     """
     mesh = np.asarray(mesh, dtype=float)
     if mesh.ndim != 1 or mesh.size < 2:
@@ -55,8 +59,12 @@ def split_mesh(mesh: np.ndarray, segments) -> list[np.ndarray]:
     out = []
     for seg in segments:
         s0, s1 = float(seg.s0), float(seg.s1)
-        inside = mesh[(mesh > s0 + tiny) & (mesh < s1 - tiny)]
-        out.append(np.concatenate(([s0], inside, [s1])))
+        points = np.concatenate(([s0], mesh[(mesh > s0 + tiny) & (mesh < s1 - tiny)], [s1]))
+        if points.size > 2 and points[1] - points[0] < SLIVER_FRACTION * (points[2] - points[1]):
+            points = np.delete(points, 1)
+        if points.size > 2 and points[-1] - points[-2] < SLIVER_FRACTION * (points[-2] - points[-3]):
+            points = np.delete(points, -2)
+        out.append(points)
     return out
 
 
