@@ -428,3 +428,30 @@ def test_nearest_eigenvalue_is_reproducible_whatever_ran_before():
     assert C.nearest_eigenvalue(J) == first
     dense = np.linalg.eigvals(J.toarray())
     assert abs(first - dense[np.argmin(np.abs(dense))]) <= 1e-10 * abs(first)
+
+
+# ----------------------------------------------------------------------------- the corrector at round-off
+
+def test_a_predictor_at_round_off_is_returned_as_it_is_however_short_the_step():
+    """The predictor solves F exactly and lies on the hyperplane to the rounding of its own
+    components (eps |X| ~ 1e-16), a step 3e-7 long: the corrector takes it as it is.  Judged on
+    |X - X0| instead, the hyperplane's residual (3e-17) is 2000 times the round-off bound
+    (64 eps x 6e-7 = 1e-20) and Newton takes a step; next to a bifurcation, where the bordered
+    matrix is nearly singular, such a step from round-off is a jump, and the location of the
+    clamped-free column's Euler load failed so (tests/test_scene_continuation.py)."""
+    system = C.System(residual=lambda U, lam: np.array([U[0] - (1 + lam), U[1] - (2 - lam)]),
+                      jacobian=lambda U, lam: sps.csc_matrix(np.eye(2)),
+                      d_lambda=lambda U, lam: np.array([-1.0, 1.0]))
+    metric = C.Metric.make(2)
+    lam0, lam_p = 0.1, 0.1 + 3e-7
+    X0 = np.array([1 + lam0, 2 - lam0, lam0])
+    Xp = np.array([1 + lam_p, 2 - lam_p, lam_p])
+    t = np.array([1.0, -1.0, 1.0])
+    c = metric.unit(t)
+    rhs = (lam_p - lam0) * metric.norm(t)
+    g = metric.dot(c, Xp - X0) - rhs
+    # the case is the one described: a residual of the hyperplane above the bound on X - X0
+    assert abs(g) > 64 * np.finfo(float).eps * (abs(rhs) + metric.norm(Xp - X0))
+    r = C.newton_arclength(system, X0, c, rhs, Xp, metric, tol=1e-12)
+    assert r.converged and r.iterations == 0
+    assert np.array_equal(np.concatenate([r.U, [r.lam]]), Xp)

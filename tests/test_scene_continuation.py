@@ -535,3 +535,36 @@ def test_a_start_that_does_not_solve_says_why_it_may_have_no_equilibrium():
     [why] = [w for w in branch.failure["warnings"] if "apart horizontally" in w]
     assert f"  WARNING (the start): {why}" in format_branch(branch).splitlines()
     assert branch.summary()["failure"]["warnings"] == branch.failure["warnings"]
+
+
+CANTILEVER_COLUMN = """\
+riser = { name = "cantilever_column" }
+segments = [{ length = 10.0, EA = 1.0e12, EI = 1.0e5, outer_diameter = 0.1, mass_per_length = 1.0e-6 }]
+environment = { medium = "air", gravity = 1e-9 }
+solver = { tol = 1e-8 }
+
+[ends]
+bottom = { x = 0.0, y = 0.0, z = 0.0, orientation = "clamped", phi_deg = 90.0 }
+top = { x = "free", y = "free", z = 0.0, orientation = "pinned", force = [0.0, -1233.7005501361698, 0.0] }
+"""
+
+
+def test_the_clamped_free_columns_euler_load_is_located_and_confirmed(tmp_path):
+    """A column clamped at its base and free at the top, from P_cr / 2 to 1.6 P_cr,
+    P_cr = pi^2 EI / (4 L^2) (Timoshenko & Gere, 2.7).  One trial point of the location lay
+    within 1e-9 P_cr of the bifurcation, where the predictor was already a solution to
+    round-off; the corrector judged the hyperplane's residual against the step's length, not
+    the point's size, took a Newton step from round-off through the nearly singular bordered
+    matrix and wandered: the event was an unconfirmed sign change ("the corrector did not
+    converge at a trial point").  The end value is the one that gave that trial point."""
+    path = tmp_path / "cantilever_column.toml"
+    path.write_text(CANTILEVER_COLUMN, encoding="utf-8")
+    code, out, err = _cli(["solve", path, "--continue", "ends.top.force.y", "--to", "-3947.8417604357437",
+                           "--steps", "20", "--json", "--no-plot", "--out", tmp_path / "out"])
+    assert code == 0, err
+    events = json.loads(out)["events"]
+    assert [e["kind"] for e in events] == ["bifurcation"], events
+    p_cr = math.pi ** 2 * 1.0e5 / (4 * 10.0 ** 2)
+    # Tolerance: the bracket plus 1e-9 P_cr for the discretisation, as for the pinned column
+    # above (measured: 5.4e-12 relative); the weight (g = 1e-9) moves the load by 3e-15 N.
+    assert abs(-events[0]["parameter"] - p_cr) <= events[0]["lam_tol"] + 1e-9 * p_cr

@@ -69,6 +69,18 @@ def _at_roundoff(F: np.ndarray, J, U: np.ndarray, scale: np.ndarray) -> bool:
     return bool(np.all(np.abs(F) <= ROUNDOFF_FACTOR * np.finfo(float).eps * size))
 
 
+def _border_at_roundoff(g: float, wc: np.ndarray, X: np.ndarray, rhs: float, scale: np.ndarray,
+                        lam_scale: float) -> bool:
+    """|g| <= ROUNDOFF_FACTOR * eps * (sum_i |W c|_i max(|X_i|, scale_i) + |rhs|): the hyperplane's
+    residual g = <c, X - X0>_W - rhs at round-off.  Judged, like a row of F, on the size of X
+    itself, not of X - X0: X carries its rounding, eps |X_i| per component (a predictor
+    interpolated between two points, or a Newton update), and that enters g whole however
+    short the step; near a bifurcation a step from such a point would be that round-off over
+    the bordered matrix's small singular value, a jump rather than a correction."""
+    size = float(np.abs(wc) @ np.maximum(np.abs(X), np.concatenate([scale, [lam_scale]]))) + abs(rhs)
+    return abs(g) <= ROUNDOFF_FACTOR * np.finfo(float).eps * size
+
+
 def newton_fixed(system: System, U0: np.ndarray, lam: float, metric: Metric, tol: float = 1e-10,
                  max_iter: int = 12) -> Correction:
     """Newton at fixed lam: J dU = -F until max|dU|/scale <= tol (see :func:`_converged`).
@@ -120,6 +132,7 @@ def newton_arclength(system: System, X0: np.ndarray, c: np.ndarray, rhs: float, 
     n = X.size - 1
     wc = metric.w * c
     scale = 1.0 / np.sqrt(metric.w[:n] * n)
+    lam_scale = 1.0 / math.sqrt(metric.w[n])
     previous = math.inf
     for it in range(1, max_iter + 1):
         U, lam = X[:n], X[n]
@@ -129,8 +142,7 @@ def newton_arclength(system: System, X0: np.ndarray, c: np.ndarray, rhs: float, 
         g = metric.dot(c, X - X0) - rhs
         J, Fl = system.jacobian(U, lam), system.f_lambda(U, lam)
         lu = sparse_lu(bordered_matrix(J, Fl, wc))
-        if _at_roundoff(F, J, U, scale) and abs(g) <= ROUNDOFF_FACTOR * np.finfo(float).eps * (
-                abs(rhs) + metric.norm(X - X0)):
+        if _at_roundoff(F, J, U, scale) and _border_at_roundoff(g, wc, X, rhs, scale, lam_scale):
             return Correction(U, lam, it - 1, True, lu)
         dX = lu.solve(-np.concatenate([F, [g]]))
         if not np.all(np.isfinite(dX)):
