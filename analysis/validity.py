@@ -20,7 +20,7 @@ import numpy as np
 from solvers.collocation import CollocationSolution, StaticStatus
 
 from .guess import TAUT_FRACTION, centreline_estimate
-from .loads import effective_weight
+from .loads import effective_weight, inner_area
 from .quantities import extreme, lateral_deflection, maximise, quantities
 from .plan_turn import Z_POINTING_DEG, chord_heading, closest_to_z
 from .scene import Scene
@@ -176,7 +176,37 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     out.extend(_seabed_warnings(sp, sol))
     if not sp.shape.cable:
         out.extend(_compression_warnings(sp, sol))
+    out.extend(_flow_flux_warnings(sp, sol))
     return out
+
+
+#: With both ends held in position, the internal flow's momentum flux rho_i c^2 A_i may be at most
+#: this fraction of the largest |T|.  The tension-strain law (C.19-C.21) drops it (rho_i c^2 <<
+#: p_i): where an end force sets the tension that only moves the stretch, by rho_i c^2 A_i / EA
+#: (a cantilever and a pipe free to slide at one end diverge and flutter at Paidoussis's speeds);
+#: where the ends hold the stretch it is an error of rho_i c^2 A_i in T itself, a wall tension that
+#: cancels the flow's destabilising term (a pinned-pinned pipe held at both ends was found stable
+#: at 1.3 x the divergence speed u = pi).  1 %: the small-strain limit's share.
+FLOW_FLUX_FRACTION = 0.01
+
+
+def _flow_flux_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """The momentum flux rho_i c^2 A_i of a riser held at both ends beyond FLOW_FLUX_FRACTION of the
+    largest |T| (App. C's neglect, :data:`FLOW_FLUX_FRACTION`)."""
+    scene = sp.scene
+    con = scene.contents
+    held = all(c is not None for end in (scene.top, scene.bottom) for c in end.position)
+    if con.flow_speed == 0.0 or con.density == 0.0 or not held:
+        return []
+    flux = max(con.density * con.flow_speed ** 2 * inner_area(seg) for seg in sp.scene.segments)
+    largest, least = extreme(sp, sol, "T"), extreme(sp, sol, "T", largest=False)
+    scale = max(abs(largest["value"]), abs(least["value"]))
+    if flux <= FLOW_FLUX_FRACTION * scale:
+        return []
+    return [f"the internal flow's momentum flux rho_i c^2 A_i = {flux:.4g} N, beside a largest |T| of {scale:.4g} N, "
+            f"with both ends held in position: the tension-strain law "
+            f"(C.19-C.21) drops it (rho_i c^2 << p_i), here an error in T itself: the tension, and the flow's "
+            f"buckling (divergence), are not the model's to give"]
 
 
 def seabed_breach(sp: SceneProblem, sol: CollocationSolution) -> dict | None:

@@ -501,3 +501,50 @@ def test_a_riser_sunk_deep_into_the_seabed_is_warned_of(stiffness, warned):
     if warned:
         depth = summary["touchdown"]["max_penetration"]
         assert f"sinks {depth:.4g} m into the seabed" in found[0] and "stiffness = 1 N/m^2" in found[0]
+
+
+#: A 3 m pinned-pinned pipe in air, weightless, water flowing at 67.4 m/s (half Paidoussis's divergence
+#: speed u = pi): the momentum flux rho_i c^2 A_i = 1000 x 67.4^2 x pi 0.044^2 / 4 = 6907 N.
+HELD_PIPE = """
+[riser]
+name = "held_pipe"
+[[segments]]
+length = 3.0
+EA = 1.0e10
+EI = 25200.0
+outer_diameter = 0.05
+inner_diameter = 0.044
+mass_per_length = 6.08
+[environment]
+medium = "air"
+gravity = 1e-06
+[ends.bottom]
+x = 0.0
+y = 0.0
+z = 0.0
+orientation = "pinned"
+[ends.top]
+x = {top_x}
+y = 0.0
+z = 0.0
+orientation = "pinned"
+{force}
+[contents]
+density = 1000.0
+flow_speed = {speed}
+free_surface_elevation = 0.0
+"""
+
+
+def test_a_flow_whose_momentum_flux_the_strain_law_drops_is_warned_of_when_both_ends_are_held():
+    """Held at both ends, the pipe's T is the stretch's, off by the dropped rho_i c^2 A_i = 6907 N beside
+    T = 0: warned.  Free to slide at the top (a force on the wall), T is the force's and the flux only
+    moves the stretch (by 7e-7): no warning; nor without flow."""
+    held = solve_scene(parse_scene(HELD_PIPE.format(top_x="3.0", force="", speed=67.4)))
+    flux = [w for w in held.summary["warnings"] if "momentum flux" in w]
+    assert len(flux) == 1 and "6907 N" in flux[0] and "C.19-C.21" in flux[0], held.summary["warnings"]
+    sliding = solve_scene(parse_scene(HELD_PIPE.format(top_x='"free"', force='force = [0.0, 0.0, 0.0]\nforce_on = "wall"',
+                                                       speed=67.4)))
+    assert sliding.result.success and not [w for w in sliding.summary["warnings"] if "momentum flux" in w], sliding.summary["warnings"]
+    still = solve_scene(parse_scene(HELD_PIPE.format(top_x="3.0", force="", speed=0.0)))
+    assert not [w for w in still.summary["warnings"] if "momentum flux" in w]
