@@ -519,15 +519,15 @@ mass_per_length = 6.08
 medium = "air"
 gravity = 1e-06
 [ends.bottom]
+orientation = "pinned"
 x = 0.0
 y = 0.0
 z = 0.0
-orientation = "pinned"
 [ends.top]
+orientation = "pinned"
 x = {top_x}
 y = 0.0
 z = 0.0
-orientation = "pinned"
 {force}
 [contents]
 density = 1000.0
