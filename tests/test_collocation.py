@@ -700,3 +700,54 @@ def test_a_moved_join_leaves_no_sliver_beside_it(join):
         assert np.all(h[:-1] >= SLIVER_FRACTION * h[1:]) and np.all(h[1:] >= SLIVER_FRACTION * h[:-1]), h
     assert len(below) + len(above) == len(mesh) + 1     # the join in both, the old join's point in neither
     assert below[-1] == above[0] == join
+
+
+def test_a_failed_adaptation_whose_estimate_does_not_fall_is_said_to_be_at_round_off():
+    """The heavy column's estimates (measured: 6.6e-8 on 21 nodes ... 1.63e-7 on 4242) are round-off; a
+    discretisation error falling with the mesh, or a mesh grown less than tenfold, is not."""
+    from solvers.collocation.driver import round_off_note
+
+    note = round_off_note([(21, 6.6e-8), (40, 9.7e-8), (440, 1.31e-7), (4242, 1.63e-7)])
+    assert "round-off" in note and "6.60e-08 on 21 nodes" in note and "tol = 1e-06" in note, note
+    assert round_off_note([(21, 1e-3), (200, 1e-6), (4000, 2e-8)]) == ""       # falling: not round-off
+    assert round_off_note([(21, 1e-7), (100, 1e-7)]) == ""                      # the mesh grew < 10x
+    assert round_off_note([(21, 6.6e-8)]) == ""
+
+
+HEAVY_COLUMN = """
+[riser]
+name = "heavy_column"
+[[segments]]
+length = 10.0
+EA = 1.0e12
+EI = 1.0e5
+outer_diameter = 0.1
+mass_per_length = 79.9
+[environment]
+medium = "air"
+[ends.bottom]
+phi_deg = 90.0
+orientation = "clamped"
+x = 0.0
+y = 0.0
+z = 0.0
+[ends.top]
+orientation = "pinned"
+x = "free"
+y = "free"
+z = 0.0
+[solver]
+tol = {tol}
+"""
+
+
+def test_a_column_near_its_critical_weight_fails_a_tight_tol_saying_it_is_round_off():
+    """At 0.9998 of Greenhill's critical weight (q L^3 / EI = 7.837) round-off is amplified ~1 / (1 - 0.9998):
+    tol 1e-8 fails at the mesh limit, saying so and what tol the mesh reaches; tol 1e-6 solves."""
+    import analysis
+
+    failed = analysis.solve_scene(analysis.parse_scene(HEAVY_COLUMN.format(tol=1e-8)))
+    assert failed.result.status == StaticStatus.MESH_LIMIT and "round-off" in failed.result.message, \
+        failed.result.message
+    solved = analysis.solve_scene(analysis.parse_scene(HEAVY_COLUMN.format(tol=1e-6)))
+    assert solved.result.success, solved.result.message

@@ -12,8 +12,9 @@ the mesh points is below tol.
 from __future__ import annotations
 
 import dataclasses
+import math
 import time
-from typing import Callable, NamedTuple
+from typing import Callable, NamedTuple, Sequence
 
 import numpy as np
 
@@ -55,6 +56,32 @@ STALL_NEAR = 100.0
 KINK_ORDER_GAP = 2.0
 #: Adaptation cycles before giving up (each cycle refines at least one interval).
 MAX_ADAPT_CYCLES = 60
+#: An adaptation that gives up is said to have met round-off when its error estimate on the last
+#: mesh is at least ROUND_OFF_KEPT x the smallest one seen on a mesh ROUND_OFF_GROWTH x smaller:
+#: a discretisation error falls by ~2^p per halving, so an estimate that stays (or grows, as
+#: n eps) while the mesh grows tenfold is round-off, amplified by an ill-conditioned problem
+#: (measured: a heavy column at 0.9998 of its critical weight, 6.6e-8 on 21 nodes, 1.6e-7 on 4242).
+ROUND_OFF_KEPT, ROUND_OFF_GROWTH = 0.5, 10.0
+
+
+def round_off_note(history: Sequence[tuple[int, float]]) -> str:
+    """A sentence for a failed adaptation whose estimate did not fall with the mesh, else "".
+
+    ``history``: (mesh points, error estimate) of every cycle, in order.  The suggested tol is the
+    power of ten above twice the smallest estimate: the mesh that gave it then meets it."""
+    if len(history) < 2:
+        return ""
+    n_last, last = history[-1]
+    earlier = [(n, e) for n, e in history[:-1] if ROUND_OFF_GROWTH * n <= n_last and np.isfinite(e) and e > 0]
+    if not earlier or not np.isfinite(last):
+        return ""
+    n_best, best = min(earlier, key=lambda item: item[1])
+    if last < ROUND_OFF_KEPT * best:
+        return ""
+    suggested = 10.0 ** math.ceil(math.log10(2.0 * best))
+    return (f"; the estimate did not fall as the mesh grew ({best:.2e} on {n_best} nodes, {last:.2e} on {n_last}): "
+            f"it is round-off, amplified by an ill-conditioned problem (a load near a critical one, EA far above "
+            f"|T|), not a discretisation error; tol = {suggested:g} is within reach")
 #: Uniform refinements tried when Newton fails on a (too coarse) mesh.
 MAX_NEWTON_RETRIES = 3
 #: Default number of intervals of the initial mesh, distributed over the segments.
@@ -320,6 +347,7 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
     total_newton, retries, kappa = 0, 0, None
     previous = None   # (meshes, indicators) of the last mesh: observed local orders
     previous_estimate, relax = None, 1.0
+    history: list[tuple[int, float]] = []     # (mesh points, error estimate) per cycle: round_off_note
 
     def finish(result: StaticResult) -> StaticResult:
         result.wall_time = time.perf_counter() - t0
@@ -382,15 +410,16 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         n_new = sum(len(x) for x in new_meshes) - len(new_meshes) + 1
         report("error", {"cycle": cycle, "error_estimate": estimate,
                          "n_refined": int(np.sum(indicators > threshold)), "n_nodes_next": n_new})
+        history.append((len(disc.mesh), estimate))
         if n_new > max_nodes:
             return finish(_make_result(
                 disc, outcome.U, StaticStatus.MESH_LIMIT,
                 f"mesh limit: the next mesh needs {n_new} > max_nodes = {max_nodes} nodes; "
-                f"error estimate {estimate:.2e} > tol {tol:g} on {len(disc.mesh)} nodes", total_newton,
-                outcome.scaled_residual, t0, indicators, estimate))
+                f"error estimate {estimate:.2e} > tol {tol:g} on {len(disc.mesh)} nodes" + round_off_note(history),
+                total_newton, outcome.scaled_residual, t0, indicators, estimate))
         guess_fn = _guess_function(disc.solution(outcome.U), N)
         previous = (meshes, indicators)
         meshes = new_meshes
     return finish(_make_result(disc, outcome.U, StaticStatus.MESH_LIMIT, f"mesh adaptation did not meet tol {tol:g} in "
-                               f"{MAX_ADAPT_CYCLES} cycles; error estimate {estimate:.2e}", total_newton,
-                               outcome.scaled_residual, t0, indicators, estimate))
+                               f"{MAX_ADAPT_CYCLES} cycles; error estimate {estimate:.2e}" + round_off_note(history),
+                               total_newton, outcome.scaled_residual, t0, indicators, estimate))
