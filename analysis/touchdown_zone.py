@@ -28,11 +28,13 @@ from .scene import Scene
 from .splash import insert_nodes
 
 #: The band's half-width per metre of the ends' largest excursion, by default: the example above
-#: travelled +-23 m for a 5 m excursion (4.6 per metre); 6 leaves a margin.
-TOUCHDOWN_BAND_PER_EXCURSION = 6.0
-#: Intervals across the band (2 W): 32, ~1.9 m on the example, the spacing the statics chose next
+#: travelled +-23 m for a 5 m excursion (4.6 per metre), the 3000 m SCR
+#: (``scenes/steel_catenary_riser_3000m.toml``, 8 m) 781.3 .. 879.7 m about its static 829.3 m
+#: (6.3 per metre: deeper, the touchdown travels further); 8 leaves a margin over both.
+TOUCHDOWN_BAND_PER_EXCURSION = 8.0
+#: Intervals across the band (2 W): 43, ~1.9 m on the example, the spacing the statics chose next
 #: to its static touchdown (1.4 .. 3.75 m) rather than the 5.6 .. 11 m beyond it.
-TOUCHDOWN_BAND_INTERVALS = 32
+TOUCHDOWN_BAND_INTERVALS = 43
 #: Times at which the ends' motions are sampled for their largest excursion over the run.
 EXCURSION_SAMPLES = 2001
 

@@ -30,7 +30,7 @@ def test_the_band_gets_its_spacing_and_the_mesh_outside_it_stays():
     assert refined.min() == 0.0 and touchdown_mesh(mesh, 990.0, 50.0).max() == 1000.0
 
 
-def test_the_default_band_is_six_times_the_vessels_largest_excursion():
+def test_the_default_band_is_eight_times_the_vessels_largest_excursion():
     scene = analysis.load_scene(VESSEL_MOTION)
     statics = analysis.solve_scene(scene)
     x0 = static_end_positions(statics)
@@ -42,9 +42,9 @@ def test_the_default_band_is_six_times_the_vessels_largest_excursion():
     setup = dynamic_setup(scene, statics, settings)
     lo, hi = setup.touchdown_band
     s_td = statics.summary["touchdown"]["s"]
-    assert (lo, hi) == pytest.approx((s_td - 30.0, s_td + 30.0), rel=1e-4)
+    assert (lo, hi) == pytest.approx((s_td - 40.0, s_td + 40.0), rel=1e-4)
     band = setup.mesh[(setup.mesh >= lo) & (setup.mesh <= hi)]
-    assert np.diff(band).max() <= 1.25 * 60.0 / TOUCHDOWN_BAND_INTERVALS * (1 + 1e-3)
+    assert np.diff(band).max() <= 1.25 * 80.0 / TOUCHDOWN_BAND_INTERVALS * (1 + 1e-3)
 
 
 def test_the_key_sets_the_band_and_zero_turns_it_off(tmp_path):
