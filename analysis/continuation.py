@@ -110,7 +110,7 @@ from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, bui
 from .plan_turn import turn_angle, turned_scene
 from .shape import StateRows, model_shape, three_d_ends
 from .statics import solve_scene
-from .validity import solution_warnings
+from .validity import solution_warnings, unreachable_warnings
 from .variant_choice import choose_features
 from .variant_modules import variant_module
 
@@ -897,8 +897,10 @@ def _follow(runner: _Runner, U, lam, finish) -> SceneBranch:
                               f"{exc.reason} (relative residual {exc.residual:.2e})", failure)
             runner.record(U, lam, extra, "switched")
             step = step_max
+    # an end value the riser spans only stretched beyond the small-strain model: say so, it is why
+    beyond = unreachable_warnings(runner.family.model_scene(req.to))
     return finish(BranchStatus.STEP_BUDGET, f"{BranchStatus.STEP_BUDGET.message} ({budget}) before {req.to:g}"
-                  + _budget_hint(runner, lam))
+                  + _budget_hint(runner, lam) + "".join(f"; at {runner.family.name} = {req.to:g}, {w}" for w in beyond))
 
 
 def _budget_hint(runner: _Runner, lam: float) -> str:

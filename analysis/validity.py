@@ -310,9 +310,9 @@ def failure_warnings(sp: SceneProblem, sol: CollocationSolution | None, status=N
     env = sp.scene.environment
     turned = _singularity_failure_warnings(sp.scene, status)
     if not env.in_water:
-        return _slack_vertical_cable(sp.scene) + _unreachable_warnings(sp.scene) + turned
+        return _slack_vertical_cable(sp.scene) + unreachable_warnings(sp.scene) + turned
     out = _slack_vertical_cable(sp.scene) + _weightless_slack_cable(sp.scene) + _folding_warnings(sp.scene) \
-        + _unreachable_warnings(sp.scene) + turned
+        + unreachable_warnings(sp.scene) + turned
     if sol is None:
         return out
     iy = StateRows(sp.module)["y"]
@@ -359,20 +359,22 @@ def _weightless_slack_cable(scene: Scene) -> list[str]:
             f"divide by T) have no solution; give it a weight, a current, a chord as long as it, or a small EI"]
 
 
-def _unreachable_warnings(scene: Scene) -> list[str]:
-    """Ends held farther apart horizontally than the riser is long (their x and z fixed; a top free in
-    y, under a tensioner's force, included): the riser spans them only stretched by at least D / L - 1,
-    and beyond STRAIN_LIMIT that is no equilibrium of the small-strain model (a vessel offset of 1300
-    instead of 13 m, say)."""
+def unreachable_warnings(scene: Scene) -> list[str]:
+    """Ends held farther apart than the riser is long (their x and z fixed, and then y too or not: a
+    top free in y, under a tensioner's force, is held apart horizontally): the riser spans them only
+    stretched by at least D / L - 1, and beyond STRAIN_LIMIT that is no equilibrium of the
+    small-strain model (a vessel offset of 1300 instead of 13 m, say)."""
     bottom, top = scene.bottom, scene.top
     if any(e.position[i] is None for e in (bottom, top) for i in (0, 2)):
         return []
-    span = math.hypot(top.position[0] - bottom.position[0], top.position[2] - bottom.position[2])
+    held = [i for i in range(3) if bottom.position[i] is not None and top.position[i] is not None]
+    span = math.sqrt(sum((top.position[i] - bottom.position[i]) ** 2 for i in held))
     stretch = span / scene.length - 1.0
     if stretch <= STRAIN_LIMIT:
         return []
     EA = min(seg.EA.low for seg in scene.segments)
-    return [f"the ends are held {span:.6g} m apart horizontally (ends.top x, z and vessel_offset), farther than "
+    how = "apart" if 1 in held else "apart horizontally"
+    return [f"the ends are held {span:.6g} m {how} (ends.top x, y, z and vessel_offset), farther than "
             f"the riser is long (L = {scene.length:g} m): it spans them only stretched by at least {stretch:.3g} "
             f"(T >= {stretch * EA:.3g} N on EA = {EA:.4g} N), beyond the small-strain model's {STRAIN_LIMIT:g} "
             f"(T = EA e, seed assumption 3); check the top's position and the vessel offset"]

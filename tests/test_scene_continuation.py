@@ -521,6 +521,16 @@ def test_a_branch_out_of_steps_says_where_it_stopped_and_what_reaches_further():
     assert 700.0 < last < 1200.0
     assert f"at ends.top.x = {last:.6g}: {len(branch.points) - 1} steps of " in branch.message
     assert "on average against 500 asked" in branch.message and "--steps" in branch.message and "\n" not in branch.message
+    assert "farther than the riser is long" not in branch.message       # 700 m is within reach
+
+
+def test_a_branch_out_of_steps_towards_ends_out_of_reach_says_so():
+    """The hang-off pushed out to x = 1700 m, 980 m up: its ends would be 1962 m apart, beside the 1800 m
+    riser (9 % of stretch, beyond the small-strain model): the out-of-steps message says so."""
+    scene = parse_scene((SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8"), "scr.toml")
+    branch = sc.run_continuation(scene, sc.Request("ends.top.x", 1700.0, steps=1))
+    assert branch.status == sc.BranchStatus.STEP_BUDGET, branch.message
+    assert "at ends.top.x = 1700, the ends are held 1962.24 m apart" in branch.message, branch.message
 
 
 def test_a_start_that_does_not_solve_says_why_it_may_have_no_equilibrium():
