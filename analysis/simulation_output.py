@@ -288,7 +288,8 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "max_curvature_per_m": ext.get("max_curvature"),
         "max_bending_moment_Nm": None if sim.scene.cable else ext.get("max_bending_moment"),
         "top_T_N": _range(sim, "top_T_N"), "bottom_T_N": _range(sim, "bottom_T_N"),
-        "extremes_sampled": "at the collocation points, at every accepted step and output time",
+        "extremes_sampled": ("in time at every accepted step and output time; in s on the collocation polynomial "
+                             "of the extreme's time (T, curvature, bending moment), between the points"),
         "output_points": int(len(sim.s)), "output_times": int(len(sim.times)),
         "timeseries_file": sim.info.get("timeseries_file"),
         "statistics": response_statistics(sim), "statistics_note": statistics_note(sim),
