@@ -535,30 +535,34 @@ def _planar_entries() -> list[LedgerEntry]:
     e = T / S.EA
     pr = {
         "T": (sp.Eq(d(T) - Qx * Oe - S.W * sp.sin(ph) + S.F_H_xi + S.Delta_xi, S.m * (d(vz, t) - we * vx)),
-              "corrected", "OCR slip: F_H^xi + Delta^xi printed for F_H^zeta + Delta^zeta (the zeta equation)."),
+              "corrected", "OCR slip: F_H^xi + Delta^xi printed for F_H^zeta + Delta^zeta (the zeta equation).",
+              sp.Eq(d(T) - Qx * Oe - S.W * sp.sin(ph) + S.F_H_zeta + S.Delta_zeta, S.m * (d(vz, t) - we * vx))),
         "Q_xi": (sp.Eq(d(Qx) + T * Oe - S.W * sp.cos(ph) + S.F_H_xi + S.Delta_xi,
                        S.m * (d(vx, t) + we * vz) + cor * we), "verified", "II.104 on the plane (theta = psi = 0)."),
         "Omega_eta": (sp.Eq(d((S.EI_eta - S.c ** 2 * S.Ji_eta) * Oe) + Qx + S.Theta_eta,
                             S.J_eta * d(we, t) + 2 * S.c * S.Ji_eta * d(Oe, t)),
                       "corrected", "The printed equation has no external moment; II.108 with a general M_H gives "
-                      "+ M_H^eta (the paper keeps only the torsional external moment). Uniform rigidity."),
+                      "+ M_H^eta (the paper keeps only the torsional external moment). Uniform rigidity.",
+                      sp.Eq(d((S.EI_eta - S.c ** 2 * S.Ji_eta) * Oe) + Qx + S.M_H_eta + S.Theta_eta,
+                            S.J_eta * d(we, t) + 2 * S.c * S.Ji_eta * d(Oe, t))),
         "phi": (sp.Eq(d(ph), Oe), "verified", "II.48 with theta = psi = 0."),
         "x": (sp.Eq(d(x), (1 + e) * sp.cos(ph)), "verified", "II.25 with theta = 0, e = T/EA."),
         "y": (sp.Eq(d(y), (1 + e) * sp.sin(ph)), "verified", "II.26 with theta = 0, e = T/EA."),
         "v_zeta": (sp.Eq(d(vz) - Oe * d(vx), d(T, t) / S.EA), "corrected",
                    "OCR slip or typo: v_s^xi printed for v^xi. II.45 on the plane gives v^zeta_s - Omega^eta v^xi "
-                   "= T_t/EA."),
+                   "= T_t/EA.", sp.Eq(d(vz) - Oe * vx, d(T, t) / S.EA)),
         "v_xi": (sp.Eq(d(vx) + Oe * d(vz), (1 + e) * we), "corrected",
                  "OCR slip or typo: v_s^zeta printed for v^zeta. II.46 on the plane gives v^xi_s + Omega^eta v^zeta "
-                 "= (1 + T/EA) omega^eta."),
+                 "= (1 + T/EA) omega^eta.", sp.Eq(d(vx) + Oe * vz, (1 + e) * we)),
         "omega_eta": (sp.Eq(d(we), d(Oe, t)), "verified", "II.56 on the plane."),
         "s_star": (sp.Eq(d(ss), 1 + e), "verified", "II.116."),
     }
     out = []
-    for n, (printed, status, note) in pr.items():
+    # Each corrected entry also carries its reading: the printed equation with the note's correction made.
+    for n, (printed, status, note, *reading) in pr.items():
         residual = rows[n].residual.subs({S.EI_eta_s: 0})
         out.append(LedgerEntry(SOURCES_2D[n], "II.17", f"planar equation for {n}", status,
-                               printed, sp.Eq(residual, 0), note))
+                               printed, sp.Eq(residual, 0), note, reading=reading[0] if reading else None))
     from .rotation import rotation_matrix
     C2 = rotation_matrix(S.phi, 0, 0)
     c12, c22, om = sp.symbols("c_12 c_22 omega_planar")

@@ -76,6 +76,11 @@ class LedgerEntry:
     limit : dict or None
         For ``approximation``: substitutions (small quantity -> 0) under which
         ``exact`` reduces to ``derived``.
+    reading : sympy relation or None
+        For ``corrected``: the printed equation with the correction the note names made,
+        typed apart from the derivation; it must agree with ``derived``.  Without it a
+        corrected entry only requires printed and derived to differ, and an edit of the
+        derivation that changes such an equation leaves its status standing.
     """
 
     eq: str
@@ -87,6 +92,7 @@ class LedgerEntry:
     note: str = ""
     exact: Any = None
     limit: dict | None = None
+    reading: Any = None
 
     def __post_init__(self):
         if self.status not in STATUSES:
@@ -95,6 +101,8 @@ class LedgerEntry:
             raise ValueError(f"ledger entry {self.eq}: status {self.status} needs a note saying why")
         if self.status == "approximation" and (self.exact is None or not self.limit):
             raise ValueError(f"ledger entry {self.eq}: an approximation needs `exact` and `limit`")
+        if self.reading is not None and self.status != "corrected":
+            raise ValueError(f"ledger entry {self.eq}: only a corrected entry has a corrected `reading`")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -104,6 +112,9 @@ class CheckResult:
     agree: bool
     method: str  # "symbolic" or "numeric"
     detail: str = ""
+    #: A corrected entry's reading against derived: None without a reading, else whether they agree.
+    reading_agrees: bool | None = None
+    reading_detail: str = ""
 
 
 # ----------------------------------------------------------------------------
@@ -219,6 +230,10 @@ def check_entry(e: LedgerEntry) -> CheckResult:
         res2 = compare(exact_lim, e.derived)
         if not res2.agree:
             return CheckResult(False, res2.method, "exact relation does not reduce to derived: " + res2.detail)
+    if e.reading is not None:
+        res3 = compare(e.reading, e.derived)
+        detail = res3.detail.replace("printed", "reading")  # the comparison names its first relation "printed"
+        return dataclasses.replace(res, reading_agrees=res3.agree, reading_detail=f"{res3.method}: {detail}")
     return res
 
 
@@ -237,6 +252,9 @@ def validate_entry(e: LedgerEntry) -> CheckResult:
             f"ledger entry {e.eq}: status {e.status!r} but printed and derived "
             f"{'agree' if res.agree else 'differ'} ({res.method}: {res.detail})"
         )
+    if res.reading_agrees is False:
+        raise AssertionError(f"ledger entry {e.eq}: the corrected reading and the derived form differ "
+                             f"({res.reading_detail})")
     return res
 
 
@@ -332,10 +350,61 @@ def to_latex(rel) -> str:
     return one(rel)
 
 
+def difference_terms(printed, derived) -> list:
+    """What differs between two relations: the residuals (lhs - rhs) printed - derived, component by
+    component, expanded (with trigonometric expansion), with the sign of ``derived`` that
+    leaves fewer terms (a relation may be written either way round).  Empty when they have
+    different shapes; all zero when they are equal (a proportional pair by another factor
+    still shows its difference)."""
+    a = [sp.sympify(r).doit() for r in _residuals(printed)]
+    b = [sp.sympify(r).doit() for r in _residuals(derived)]
+    if not a or len(a) != len(b):
+        return []
+    best = None
+    for sign in (1, -1):
+        d = [sp.expand(sp.expand_trig(x - sign * y)) for x, y in zip(a, b)]
+        ops = sum(sp.count_ops(x) for x in d)
+        if best is None or ops < best[0]:
+            best = (ops, d)
+    return best[1]
+
+
+def difference_latex(terms: list) -> str:
+    """LaTeX of :func:`difference_terms` (one expression, or a column for several components)."""
+    if not terms:
+        return ""
+    return to_latex(terms[0] if len(terms) == 1 else sp.ImmutableMatrix(terms))  # immutable: a Basic, its fields renamed
+
+
+def contradiction(rec: dict) -> str:
+    """The one-line reason a record's status is contradicted by its comparison, or ``""``.
+
+    A ``verified``, ``approximation`` or ``definition`` entry needs printed and derived to
+    agree, a ``corrected`` one needs them to differ and its corrected reading, where it has
+    one, to agree with derived (:func:`validate_entry` for a record)."""
+    expect_agree = rec["status"] in ("verified", "approximation", "definition")
+    if bool(rec.get("agree")) == expect_agree:
+        if rec.get("reading_agree") is False:
+            return (f"ledger entry {rec['eq']} ({rec['section']}): status 'corrected' but its corrected reading "
+                    f"and the derived form differ ({rec.get('reading_detail', '')}); reading - derived (lhs - rhs) "
+                    f"= {rec.get('reading_difference', '')}")
+        return ""
+    said = "agree" if rec.get("agree") else "differ"
+    what = f"; printed - derived (lhs - rhs) = {rec['difference']}" if rec.get("difference") else ""
+    return (f"ledger entry {rec['eq']} ({rec['section']}): status {rec['status']!r} but printed and derived "
+            f"{said} ({rec.get('check', '')}: {rec.get('check_detail', '')}){what}")
+
+
 def to_record(e: LedgerEntry) -> dict:
     """A JSON-ready record of one entry (keys: eq, section, title, status, printed,
-    derived, note, check, check_detail, exact)."""
+    derived, note, agree, check, check_detail, difference, exact, reading, reading_agree,
+    reading_detail, reading_difference).  ``difference`` is the LaTeX of printed - derived
+    (:func:`difference_terms`) where they disagree, else ``""``; ``reading_agree`` is None
+    without a corrected reading, else whether it agrees with derived (``reading_difference``
+    says how not)."""
     res = _check_cached(e.eq)
+    diff = "" if res.agree or e.printed is None else difference_latex(difference_terms(e.printed, e.derived))
+    off = "" if res.reading_agrees is not False else difference_latex(difference_terms(e.reading, e.derived))
     return {
         "eq": e.eq,
         "section": e.section,
@@ -348,6 +417,11 @@ def to_record(e: LedgerEntry) -> dict:
         "agree": bool(res.agree),
         "check": res.method,
         "check_detail": res.detail,
+        "difference": diff,
+        "reading": to_latex(e.reading) if e.reading is not None else "",
+        "reading_agree": res.reading_agrees,
+        "reading_detail": res.reading_detail,
+        "reading_difference": off,
     }
 
 

@@ -165,12 +165,14 @@ def ledger_entries() -> list[LedgerEntry]:
     derived94 = force_residual(a_sym, F_H, Delta, S.W)
     lhs_printed = body_rate(FORCE, s, OMEGA) - Wj * F_H + Delta
     rhs_printed = S.m * a_sym + 2 * S.c * S.rho_i * S.A_i * cross(OMEGA_T, ZETA_BODY)
+    # The printed equation with its '+' restored and W j read as the weight along j.
+    lhs_read = body_rate(FORCE, s, OMEGA) - S.W * gravity_direction_body() + F_H + Delta
     out.append(LedgerEntry(
         "II.94", "II.12", "reduced force equation", "corrected",
         sp.Eq(lhs_printed, rhs_printed), sp.Eq(derived94, sp.zeros(3, 1)),
         "OCR slip: printed 'F_s - W_j F_H + Delta'; the derivation (II.1 with II.74 and II.91-II.93) gives "
         "F_s - W j + F_H + Delta = m a + 2 c rho_i A_i omega x zeta (a '+' lost, the unit vector j "
-        "set as a subscript)."))
+        "set as a subscript).", reading=sp.Eq(lhs_read, rhs_printed)))
     dHsym = sp.Matrix(sp.symbols("dHC_zeta dHC_xi dHC_eta", real=True))
     derived96 = moment_residual(dHsym, M_H, Theta).subs({S.GI_p_s: 0, S.EI_xi_s: 0, S.EI_eta_s: 0})
     Msym = sp.Matrix([S.GI_p * S.Omega_zeta, S.EI_xi * S.Omega_xi, S.EI_eta * S.Omega_eta])
@@ -209,11 +211,17 @@ def ledger_entries() -> list[LedgerEntry]:
         "eta: Q^eta_s - T Omega^xi + Q^xi Omega^zeta - W c_32 + F_H^eta + Delta^eta = m a^eta "
         "- 2 c rho_i A_i omega^xi.",
     ]
+    # The same with the slips the notes name corrected (shear and tension without the stray s).
+    read_force = [
+        sp.Eq(d(S.T) - S.Q_xi * Oe + S.Q_eta * Ox - S.W * c12 + S.F_H_zeta + S.Delta_zeta, S.m * a_sym[0]),
+        sp.Eq(d(S.Q_xi) - S.Q_eta * Oz + S.T * Oe - S.W * c22 + S.F_H_xi + S.Delta_xi, S.m * a_sym[1] + cor * we),
+        sp.Eq(d(S.Q_eta) - S.T * Ox + S.Q_xi * Oz - S.W * c32 + S.F_H_eta + S.Delta_eta, S.m * a_sym[2] - cor * wx),
+    ]
     for k in range(3):
         printed = printed_force[k].subs(sub_c)
         out.append(LedgerEntry(
             f"II.{103 + k}", "II.13", f"force equation along {('zeta', 'xi', 'eta')[k]}", "corrected",
-            printed, sp.Eq(fr[k], 0), notes_force[k]))
+            printed, sp.Eq(fr[k], 0), notes_force[k], reading=read_force[k].subs(sub_c)))
 
     eff = effective_rigidities()
     GIe, EIxe, EIee = eff["GI_e"], eff["EI_e_xi"], eff["EI_e_eta"]
@@ -230,25 +238,28 @@ def ledger_entries() -> list[LedgerEntry]:
     rhs107 = (J[1] * d(wx, t) + (J[0] - J[2]) * we * wz
               + S.c * (Ji[1] * (2 * d(Ox, t) + Oz * we - Oe * wz) + (Ji[0] - Ji[2]) * (Oz * we + Oe * wz)))
     p107 = sp.Eq(d(EIxe * Ox) + (GIe - EIee) * Oz * Oe - d(S.Q_eta) + S.Theta_xi, rhs107)
+    read107 = sp.Eq(d(EIxe * Ox) + (GIe - EIee) * Oz * Oe - S.Q_eta + S.M_H_xi + S.Theta_xi, rhs107)
     out.append(LedgerEntry(
         "II.107", "II.13", "bending equation about xi", "corrected", p107, sp.Eq(mr[1], 0),
         "Printed '-Q_s^eta' is an OCR slip for -Q^eta (from zeta x F), and the printed equation has no "
         "external moment M_H^xi: the paper keeps only the torsional external moment (II.14, item 2). The "
-        "derivation from II.96 with a general M_H gives + M_H^xi; the code keeps it as a general load."))
+        "derivation from II.96 with a general M_H gives + M_H^xi; the code keeps it as a general load.",
+        reading=read107))
     rhs108 = (J[2] * d(we, t) + (J[1] - J[0]) * wz * wx
               + S.c * (Ji[2] * (2 * d(Oe, t) + Ox * wz - Oz * wx) + (Ji[1] - Ji[0]) * (Ox * wz + Oz * wx)))
     p108 = sp.Eq(d(EIee * Oe) - (GIe - EIxe) * Ox * Oz + d(S.Q_xi) + S.Theta_eta, rhs108)
+    read108 = sp.Eq(d(EIee * Oe) - (GIe - EIxe) * Ox * Oz + S.Q_xi + S.M_H_eta + S.Theta_eta, rhs108)
     out.append(LedgerEntry(
         "II.108", "II.13", "bending equation about eta", "corrected", p108, sp.Eq(mr[2], 0),
         "Printed '+Q_s^xi' is an OCR slip for +Q^xi, and, as in II.107, the external moment M_H^eta is "
-        "absent in the paper; the derivation from II.96 gives + M_H^eta."))
+        "absent in the paper; the derivation from II.96 gives + M_H^eta.", reading=read108))
     GIe_s, EIxe_s, EIee_s = sp.symbols("GI_e_p EI_e_xi EI_e_eta", real=True)
     out.append(LedgerEntry(
         "II.109", "II.13", "effective torsional rigidity", "corrected",
         sp.Eq(GIe_s, S.GI_p - S.c ** 2 * S.Ji_xi), sp.Eq(GIe_s, GIe),
         "Index error (OCR or paper): printed J_i^xixi; the torsion term of II.100, c^2 J_i^zetazeta "
         "Omega^zeta_s, joins (GI^p Omega^zeta)_s, so GI_e^p = GI^p - c^2 J_i^zetazeta (the nomenclature's "
-        "garbled entry also names J_i^zetazeta)."))
+        "garbled entry also names J_i^zetazeta).", reading=sp.Eq(GIe_s, S.GI_p - S.c ** 2 * S.Ji_zeta)))
     out.append(LedgerEntry(
         "II.110", "II.13", "effective bending rigidity about xi", "verified",
         sp.Eq(EIxe_s, S.EI_xi - S.c ** 2 * S.Ji_xi), sp.Eq(EIxe_s, EIxe),

@@ -228,17 +228,21 @@ def ledger_entries() -> list[LedgerEntry]:
                     "(angular velocity) instead of Omega; it repeats II.53b. Substituting II.48 in II.50a "
                     "gives psi_s = Omega^zeta + tan(theta)(Omega^xi sin(psi) + Omega^eta cos(psi)).")
             status = "corrected"
+            # the printed right-hand side read with Omega for omega
+            reading_b = sp.Eq(dps, tan_form)
         else:
             printed_b = tan_form
             note = "II.51 substituted in II.53a."
             status = "verified"
+            reading_b = None
         out.append(LedgerEntry(
             f"II.{first + 2}b", sec, f"psi_{var} from {name} alone", status,
-            sp.Eq(dps, printed_b), sp.Eq(dps, rates[2]), note))
+            sp.Eq(dps, printed_b), sp.Eq(dps, rates[2]), note, reading=reading_b))
         # The group number (cited as "(II.50)", "(II.53)" in the text): both forms together.
         out.append(LedgerEntry(
             f"II.{first + 2}", sec, f"psi_{var}: forms a and b together", status,
             (sp.Eq(dps, Oz + dph * sin(th)), sp.Eq(dps, printed_b)),
             (sp.Eq(dps, Oz + dph * sin(th)), sp.Eq(dps, rates[2])),
-            f"II.{first + 2}a verified; II.{first + 2}b {status}" + (": " + note if status == "corrected" else ".")))
+            f"II.{first + 2}a verified; II.{first + 2}b {status}" + (": " + note if status == "corrected" else "."),
+            reading=(sp.Eq(dps, Oz + dph * sin(th)), reading_b) if reading_b is not None else None))
     return out

@@ -416,6 +416,8 @@ def ledger_row(rec: dict) -> dict:
         "printed": render_math(rec.get("printed", "")),
         "derived": render_math(rec.get("derived", "")),
         "exact": render_math(rec.get("exact", "")),
+        "difference": render_math(rec.get("difference", "")),
+        "reading": render_math(rec.get("reading", "")),
         "note": rec.get("note", ""),
         "agree": bool(rec.get("agree")),
         "check": rec.get("check", ""),
@@ -430,7 +432,7 @@ def prepare_ledger(records: list[dict]) -> dict:
     ----------
     records : list of dict
         Ledger records (keys eq, section, title, status, printed, derived, exact,
-        note, agree, check, check_detail).
+        note, agree, check, check_detail, difference, reading).
 
     Returns
     -------
@@ -442,7 +444,7 @@ def prepare_ledger(records: list[dict]) -> dict:
 
     rows = [ledger_row(r) for r in records]
     counts = counts_by_status(records)
-    failures = sum(not row[k].ok for row in rows for k in ("printed", "derived", "exact"))
+    failures = sum(not row[k].ok for row in rows for k in ("printed", "derived", "exact", "difference", "reading"))
     return {
         "rows": rows,
         "counts": [(st, n, STATUS_MEANING.get(st, "")) for st, n in counts.items()],

@@ -45,6 +45,8 @@ KNOWN_ERRORS = (ValueError, KeyError, OSError)
 
 #: Widest note shown in the text table (the full note is in ``--json``).
 NOTE_WIDTH = 60
+#: Widest line of a contradicted ledger status on stderr (the difference in full is in ``--json``).
+CONTRADICTION_WIDTH = 400
 
 
 class UsageError(Exception):
@@ -118,7 +120,7 @@ def filter_records(records: list[dict], status: str | None = None,
     return out
 
 
-def format_table(records: list[dict], counts: dict[str, int]) -> str:
+def format_table(records: list[dict], counts: dict[str, int], contradicted: frozenset = frozenset()) -> str:
     """The ledger as an aligned plain-text table, with the counts by status last.
 
     Parameters
@@ -127,6 +129,8 @@ def format_table(records: list[dict], counts: dict[str, int]) -> str:
         Ledger records to show, one row each.
     counts : dict
         Status -> number of records (shown after the table).
+    contradicted : set of str
+        Equations whose status the comparison contradicts: ``CONTRADICTED`` after the status.
 
     Returns
     -------
@@ -135,8 +139,8 @@ def format_table(records: list[dict], counts: dict[str, int]) -> str:
     """
     header = ("eq", "section", "status", "check", "title", "note")
     rows = [
-        (r["eq"], r["section"], r["status"], r.get("check", ""), one_line(r["title"]),
-         shorten(r.get("note", ""), NOTE_WIDTH))
+        (r["eq"], r["section"], r["status"] + (" CONTRADICTED" if r["eq"] in contradicted else ""),
+         r.get("check", ""), one_line(r["title"]), shorten(r.get("note", ""), NOTE_WIDTH))
         for r in records
     ]
     widths = [max(len(row[i]) for row in [header, *rows]) for i in range(len(header))]
@@ -181,11 +185,16 @@ def cmd_ledger(args: argparse.Namespace, out: TextIO) -> int:
         sections = sorted({r["section"] for r in recs})
         raise ValueError(f"--section: no ledger entry in section {args.section!r}; "
                          f"sections are: {', '.join(sections)}")
+    # A status the comparison contradicts (an edit of the derivation changed a derived form)
+    # is refused: marked in the table, one line per entry on stderr, exit 1.
+    refused = {r["eq"]: msg for r in shown if (msg := ledger.contradiction(r))}
     if args.json:
         out.write(format_json(shown))
     else:
-        out.write(format_table(shown, ledger.counts_by_status(shown)))
-    return 0
+        out.write(format_table(shown, ledger.counts_by_status(shown), frozenset(refused)))
+    for msg in refused.values():
+        sys.stderr.write(f"{PROG}: error: {shorten(msg, CONTRADICTION_WIDTH)}\n")
+    return 1 if refused else 0
 
 
 def cmd_report(args: argparse.Namespace, out: TextIO) -> int:

@@ -107,6 +107,53 @@ def test_ledger_unknown_section_is_an_error(fake_ledger, capsys):
     assert "II.99" in _one_error_line(err)
 
 
+def test_ledger_record_says_what_a_correction_changes(fake_ledger, capsys):
+    # II.2 printed a = b - c, derived a = b + c.
+    assert cli.main(["ledger", "--json"]) == 0
+    by_eq = {r["eq"]: r for r in json.loads(capsys.readouterr().out)}
+    assert by_eq["II.2"]["difference"] == "2 c"  # residuals lhs - rhs: (a - b + c) - (a - b - c)
+    assert by_eq["II.1"]["difference"] == ""  # they agree: nothing differs
+
+
+def _edited_entries() -> list[LedgerEntry]:
+    """The fake ledger after an edit of the derivation: II.1 still says verified, but its derived
+    form lost a term; II.2, corrected, now agrees with the printed form; II.3's derived form is no
+    longer its corrected reading."""
+    a, b, c = sp.symbols("a b c", real=True)
+    theta = sp.Symbol("theta", real=True)
+    return [
+        LedgerEntry("II.1", "II.8", "a verified balance", "verified",
+                    sp.Eq(a, b + sp.sin(theta) + 2 * c), sp.Eq(a - b, sp.sin(theta) + 3 * c)),
+        LedgerEntry("II.2", "II.8", "a corrected sign", "corrected",
+                    sp.Eq(a, b - c), sp.Eq(a, b - c), "Sign of c: an OCR slip."),
+        # still differs from the printed form, but no longer from it by the correction the note names
+        LedgerEntry("II.3", "II.8", "a corrected sign, edited", "corrected",
+                    sp.Eq(a, b - c), sp.Eq(a, b + 2 * c), "Sign of c: an OCR slip.", reading=sp.Eq(a, b + c)),
+    ]
+
+
+def test_ledger_refuses_a_status_the_comparison_contradicts(install_fake_ledger, capsys):
+    install_fake_ledger(_edited_entries, FAKE_MODULE + "_edited")
+    assert cli.main(["ledger"]) == 1
+    out, err = capsys.readouterr()
+    rows = {ln.split()[0]: ln for ln in out.splitlines()[2:] if ln.strip() and ":" not in ln.split()[0]}
+    assert "verified CONTRADICTED" in rows["II.1"] and "corrected CONTRADICTED" in rows["II.2"]
+    assert "corrected CONTRADICTED" in rows["II.3"]
+    lines = err.splitlines()
+    assert len(lines) == 3 and "Traceback" not in err
+    assert lines[0].startswith("riser: error: ledger entry II.1 (II.8): status 'verified' but printed and derived "
+                               "differ (numeric:")
+    assert lines[0].endswith("; printed - derived (lhs - rhs) = c")  # the term the edit changed
+    assert lines[1].startswith("riser: error: ledger entry II.2 (II.8): status 'corrected' but printed and derived "
+                               "agree")
+    assert lines[2].startswith("riser: error: ledger entry II.3 (II.8): status 'corrected' but its corrected "
+                               "reading and the derived form differ")
+    assert lines[2].endswith("reading - derived (lhs - rhs) = c")
+    assert cli.main(["ledger", "--json", "--status", "verified"]) == 1
+    out, err = capsys.readouterr()
+    assert [r["eq"] for r in json.loads(out)] == ["II.1"] and len(err.splitlines()) == 1
+
+
 def test_ledger_bad_status_is_an_error(capsys):
     assert cli.main(["ledger", "--status", "approved"]) == 2
     assert "approved" in _one_error_line(capsys.readouterr().err)

@@ -1,10 +1,12 @@
 """The equation ledger as a whole: every numbered equation of the seed, each status earned."""
 from __future__ import annotations
 
+import dataclasses
 import re
 from pathlib import Path
 
 import pytest
+import sympy as sp
 
 from derivation import ledger
 
@@ -38,6 +40,28 @@ def test_every_range_of_the_issue_is_covered():
 @pytest.mark.parametrize("entry", ENTRIES, ids=[e.eq for e in ENTRIES])
 def test_status_is_what_the_comparison_says(entry):
     ledger.validate_entry(entry)
+
+
+def test_every_corrected_row_of_the_generated_systems_has_its_reading():
+    """A corrected entry without a reading only needs printed and derived to differ, so an edit of
+    the derivation that changes it goes unseen (doubling Delta^eta in II.94 left every status as it
+    was); the equations the generated systems are made of each carry the corrected reading."""
+    from derivation.first_order import SOURCES_2D, SOURCES_3D
+
+    rows = set(SOURCES_3D.values()) | set(SOURCES_2D.values()) | {"II.94", "II.50"}
+    missing = [e.eq for e in ENTRIES if e.eq in rows and e.status == "corrected" and e.reading is None]
+    assert not missing, missing
+
+
+def test_a_corrected_reading_that_the_derivation_no_longer_gives_is_refused():
+    a, b, c = sp.symbols("a b c", real=True)
+    entry = ledger.LedgerEntry("II.2", "II.8", "a sign", "corrected", sp.Eq(a, b - c), sp.Eq(a, b + 2 * c),
+                               "Sign of c.", reading=sp.Eq(a, b + c))
+    with pytest.raises(AssertionError, match="II.2: the corrected reading and the derived form differ"):
+        ledger.validate_entry(entry)
+    ledger.validate_entry(dataclasses.replace(entry, derived=sp.Eq(a, b + c)))
+    with pytest.raises(ValueError, match="only a corrected entry has a corrected `reading`"):
+        dataclasses.replace(entry, status="verified")
 
 
 def test_known_corrections_are_found():

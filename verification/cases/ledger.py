@@ -28,8 +28,9 @@ def status_agreement_case() -> list[Measurement]:
     it) and one of the number of inconsistent entries (reference 0)."""
     from derivation import ledger
     recs = ledger.records()
-    # "corrected" means printed and derived differ; every other status means they agree.
-    inconsistent = [r["eq"] for r in recs if bool(r["agree"]) != (r["status"] != "corrected")]
+    # "corrected" means printed and derived differ (and a corrected reading agrees with derived);
+    # every other status means they agree (derivation.ledger.contradiction).
+    inconsistent = [r["eq"] for r in recs if ledger.contradiction(r)]
     out = []
     for status, count in ledger.counts_by_status(recs).items():
         consistent = sum(1 for r in recs if r["status"] == status and r["eq"] not in inconsistent)
