@@ -69,7 +69,7 @@ from sympy.printing.precedence import PRECEDENCE
 from . import symbols as S
 from .banner import banner_text, content_hash, split_banner
 from .cache import cache_folder
-from .features import PRESETS, Features, variant_name
+from .features import PRESETS, Features, feature_words, variant_name
 from .variants import FirstOrderSystem
 
 GENERATOR_NAME = "derivation.codegen"
@@ -678,9 +678,17 @@ def generate_source(system: FirstOrderSystem) -> str:
 # deriving and writing one module
 # --------------------------------------------------------------------------- #
 def derive_system(features: Features, name: str) -> FirstOrderSystem:
-    """``derivation.first_order.build_system`` (imported late: it is the slow part)."""
+    """``derivation.first_order.build_system`` (imported late: it is the slow part).
+
+    A derivation that cannot be put in first-order form (an edit left a row without its own
+    s-derivative, a singular system) raises ValueError naming the variant and its features.
+    """
     from .first_order import build_system
-    return build_system(features, name)
+    try:
+        return build_system(features, name)
+    except ValueError as exc:
+        words = feature_words(features.as_dict())
+        raise ValueError(f"variant {name} ({words}): {' '.join(str(exc).split())}") from exc
 
 
 def write_text(path: Path, text: str) -> None:

@@ -11,6 +11,7 @@ variant and load its generated module without them.
 from __future__ import annotations
 
 import dataclasses
+import difflib
 import hashlib
 from typing import Any, Mapping
 
@@ -18,6 +19,10 @@ LOAD_MODELS = ("general", "strip", "seabed", "waves")
 #: Damping models of the dynamic variants (:mod:`derivation.damping`).
 DAMPING_MODELS = ("structural", "seabed")
 TENSION_STRAIN_LAWS = ("C.21", "C.20")
+
+
+class FeatureError(ValueError, TypeError):
+    """A feature set that does not exist: an unknown option, a wrong type or value (one line)."""
 
 
 @dataclasses.dataclass(frozen=True)
@@ -86,16 +91,32 @@ class Features:
     damping: tuple[str, ...] = ()
 
     def __post_init__(self):
+        for name in _FLAG_NAMES:
+            value = getattr(self, name)
+            # numpy's bool (a comparison of scene values) is a bool; stored as one, so that it hashes so
+            if not (isinstance(value, bool) or (getattr(getattr(value, "dtype", None), "kind", "") == "b"
+                                                and getattr(value, "ndim", 1) == 0)):
+                raise FeatureError(f"features.{name}: expected True or False, got {value!r}")
+            object.__setattr__(self, name, bool(value))
+        for name, allowed in (("loads", LOAD_MODELS), ("damping", DAMPING_MODELS)):
+            value = getattr(self, name)
+            if isinstance(value, list):  # a list of names is one: stored as a tuple (hashable)
+                value = tuple(value)
+                object.__setattr__(self, name, value)
+            if not isinstance(value, tuple):
+                shown = f"({value!r},)" if isinstance(value, str) else "a tuple"
+                raise FeatureError(f"features.{name}: expected a tuple of names from {allowed}, "
+                                   f"got {value!r} (write {shown})")
         for ld in self.loads:
             if ld not in LOAD_MODELS:
-                raise ValueError(f"features.loads: unknown load model {ld!r}; expected one of {LOAD_MODELS}")
+                raise FeatureError(f"features.loads: unknown load model {ld!r}; expected one of {LOAD_MODELS}")
         if "waves" in self.loads and "strip" not in self.loads:
-            raise ValueError("features.loads: \"waves\" needs \"strip\" (its diameter and coefficients)")
+            raise FeatureError("features.loads: \"waves\" needs \"strip\" (its diameter and coefficients)")
         for dm in self.damping:
             if dm not in DAMPING_MODELS:
-                raise ValueError(f"features.damping: unknown damping model {dm!r}; expected one of {DAMPING_MODELS}")
+                raise FeatureError(f"features.damping: unknown damping model {dm!r}; expected one of {DAMPING_MODELS}")
         if self.tension_strain not in TENSION_STRAIN_LAWS:
-            raise ValueError(
+            raise FeatureError(
                 f"features.tension_strain: {self.tension_strain!r}; expected one of {TENSION_STRAIN_LAWS}")
 
     def normalised(self) -> "Features":
@@ -127,6 +148,29 @@ class Features:
         """A short stable hash of the normalised features (names on-demand variants)."""
         txt = repr(sorted(self.as_dict().items()))
         return hashlib.sha256(txt.encode()).hexdigest()[:12]
+
+
+#: The true-or-false options of :class:`Features`.
+_FLAG_NAMES = tuple(f.name for f in dataclasses.fields(Features) if f.type in ("bool", bool))
+_OPTION_NAMES = tuple(f.name for f in dataclasses.fields(Features))
+_dataclass_init = Features.__init__
+
+
+def _checked_init(self, *args, **kwargs):
+    """The dataclass's ``__init__``, refusing an unknown option in one line (a misspelt
+    ``tension_strian=`` names the option it resembles)."""
+    unknown = [k for k in kwargs if k not in _OPTION_NAMES]
+    if unknown:
+        near = difflib.get_close_matches(unknown[0], _OPTION_NAMES, n=1)
+        hint = f" (did you mean {near[0]!r}?)" if near else ""
+        raise FeatureError(f"features: unknown option {unknown[0]!r}{hint}; expected some of {', '.join(_OPTION_NAMES)}")
+    if len(args) > len(_OPTION_NAMES):
+        raise FeatureError(f"features: {len(args)} positional values for the {len(_OPTION_NAMES)} options "
+                           f"{', '.join(_OPTION_NAMES)}")
+    _dataclass_init(self, *args, **kwargs)
+
+
+Features.__init__ = _checked_init
 
 
 #: The committed variants of ``generated/``: name -> features.

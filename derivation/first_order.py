@@ -342,7 +342,10 @@ def to_first_order(rows: list[RowEquation], features: Features) -> tuple[sp.Matr
         # Each row is linear in its own s-derivative: residual = coeff * ds + rest.
         d_own = ds[row.state]
         coeff = sp.factor_terms(r.diff(d_own))
-        if coeff == 0 or coeff.has(d_own):
+        if coeff == 0:
+            raise ValueError(f"row {row.state} ({row.source}) has no d{row.state}/ds term: the system cannot be "
+                             f"solved for w_s (singular in d{row.state}/ds)")
+        if coeff.has(d_own):
             raise ValueError(f"row {row.state} ({row.source}) is not linear in d{row.state}/ds")
         rest = r.subs(d_own, 0)
         others = [ds[n] for n in S.STATE_NAMES_3D if rest.has(ds[n])]

@@ -7,7 +7,9 @@ derived rotation matrix.  Output: ``generated/<preset>.py`` for every preset
 (the linear-wave kinematics, :func:`derivation.wave_codegen.generate_waves_source`) and
 ``generated/__init__.py``, the registry of the presets; or, with
 :func:`check_variants`, the list of problems of an existing tree (missing,
-stale, edited by hand, or not byte-identical to a fresh regeneration).
+stale, edited by hand, not byte-identical to a fresh regeneration, not derivable, or a
+module a fresh derivation does not write: a generated one of a removed preset, which
+``riser derive`` removes, or a hand-written file).
 ``riser derive [--check]`` is :func:`derive_main`.
 """
 from __future__ import annotations
@@ -76,27 +78,62 @@ def write_variants(out_dir: Path = Path("generated"), names: Iterable[str] | Non
         The files written, in the order written.
     """
     out_dir = Path(out_dir)
-    written = []
+    # Every module is derived before any is written: a derivation that fails (ValueError naming
+    # the variant) leaves the tree as it was, not half regenerated.
+    texts = []
     for name in _preset_names(names):
         system = derive_system(PRESETS[name], name)
-        path = out_dir / f"{name}.py"
-        write_text(path, generate_source(system))
-        written.append(path)
-        if log:
-            log(f"wrote {path} (derivation {system.signature()[:12]})")
+        texts.append((out_dir / f"{name}.py", generate_source(system), f"derivation {system.signature()[:12]}"))
     for module, parts_of, source_of, signature_of in _SINGLE_MODULES:
-        path = out_dir / f"{module}.py"
         parts = parts_of()
-        write_text(path, source_of(parts))
+        texts.append((out_dir / f"{module}.py", source_of(parts), f"derivation {signature_of(parts)[:12]}"))
+    texts.append((out_dir / "__init__.py", generate_registry(), f"registry of {len(PRESETS)} variants"))
+    written = []
+    for path, text, what in texts:
+        write_text(path, text)
         written.append(path)
         if log:
-            log(f"wrote {path} (derivation {signature_of(parts)[:12]})")
-    path = out_dir / "__init__.py"
-    write_text(path, generate_registry())
-    written.append(path)
-    if log:
-        log(f"wrote {path} (registry of {len(PRESETS)} variants)")
+            log(f"wrote {path} ({what})")
+    for path in stale_modules(out_dir):
+        path.unlink()
+        if log:
+            log(f"removed {path} (a generated module that no preset of derivation.features.PRESETS writes)")
     return written
+
+
+def expected_files() -> set[str]:
+    """The file names a fresh derivation writes into ``generated/``."""
+    return ({f"{name}.py" for name in PRESETS} | {f"{module}.py" for module, *_ in _SINGLE_MODULES}
+            | {"__init__.py"})
+
+
+def stale_modules(out_dir: Path) -> list[Path]:
+    """Generated modules in ``out_dir`` that a fresh derivation does not write (a preset removed
+    or renamed): files with a generated-file banner only, so that nothing hand-written is touched."""
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        return []
+    expected = expected_files()
+    return [path for path in sorted(out_dir.glob("*.py"))
+            if path.name not in expected and split_banner(path.read_text(encoding="utf-8"))[0] is not None]
+
+
+def extra_problems(out_dir: Path) -> list[str]:
+    """The modules of ``out_dir`` that a fresh derivation does not write, one problem each."""
+    out_dir = Path(out_dir)
+    if not out_dir.is_dir():
+        return []
+    expected = expected_files()
+    problems = []
+    for path in sorted(out_dir.glob("*.py")):
+        if path.name in expected:
+            continue
+        generated = split_banner(path.read_text(encoding="utf-8"))[0] is not None
+        problems.append(f"{path.stem}: {path.name} is not written by a fresh derivation ("
+                        + ("a generated module of a preset removed or renamed? `riser derive` removes it)"
+                           if generated else "no generated-file banner: remove it by hand; generated/ holds "
+                                             "only what `riser derive` writes)"))
+    return problems
 
 
 def file_problems(label: str, path: Path, fresh_text: str, fresh_hash: str) -> list[str]:
@@ -121,7 +158,10 @@ def file_problems(label: str, path: Path, fresh_text: str, fresh_hash: str) -> l
 
 def check_module(out_dir: Path, name: str) -> list[str]:
     """The problems of ``out_dir/<name>.py`` (``name`` a preset) against a fresh derivation."""
-    system = derive_system(PRESETS[name], name)
+    try:
+        system = derive_system(PRESETS[name], name)
+    except ValueError as exc:  # the derivation cannot be put in first-order form: say so, check the rest
+        return [f"{name}: cannot be derived: {exc}"]
     return file_problems(name, Path(out_dir) / f"{name}.py", generate_source(system),
                           system.signature())
 
@@ -168,7 +208,8 @@ def check_variants(out_dir: Path = Path("generated"), names: Iterable[str] | Non
     problems = []
     for name in _preset_names(names):
         problems += check_module(out_dir, name)
-    return problems + check_rotation(out_dir) + check_waves(out_dir) + check_registry(out_dir)
+    return (problems + check_rotation(out_dir) + check_waves(out_dir) + check_registry(out_dir)
+            + extra_problems(out_dir))
 
 
 def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
@@ -189,7 +230,7 @@ def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
     start = time.perf_counter()
     if not check:
         written = write_variants(out_dir, log=print)
-        print(f"derived {len(written) - 3} variants, the rotation and wave modules into {out_dir} in "
+        print(f"derived {len(written) - 1 - len(_SINGLE_MODULES)} variants, the rotation and wave modules into {out_dir} in "
               f"{time.perf_counter() - start:.1f} s")
         return 0
     problems: list[str] = []
@@ -202,11 +243,16 @@ def derive_main(check: bool = False, out_dir: Path = Path("generated")) -> int:
         found = check_one(out_dir)
         print(f"checked {out_dir / label}: " + ("ok" if not found else "; ".join(found)))
         problems += found
+    for found in extra_problems(out_dir):
+        print(f"checked {out_dir}: {found}")
+        problems.append(found)
     elapsed = time.perf_counter() - start
     if problems:
         bad = sorted({msg.split(":", 1)[0] for msg in problems})
-        print(f"check FAILED in {elapsed:.1f} s: {len(problems)} problem(s) in {', '.join(bad)}; "
-              f"regenerate with `riser derive`")
+        underivable = sorted({msg.split(":", 1)[0] for msg in problems if ": cannot be derived: " in msg})
+        todo = (f"fix the derivation of {', '.join(underivable)}, then regenerate with `riser derive`"
+                if underivable else "regenerate with `riser derive`")
+        print(f"check FAILED in {elapsed:.1f} s: {len(problems)} problem(s) in {', '.join(bad)}; {todo}")
         return 1
     print(f"check ok: {len(PRESETS)} variants, the rotation and wave modules and the registry are up to date "
           f"({elapsed:.1f} s)")

@@ -583,3 +583,46 @@ def test_state_index_is_the_order_of_states():
     for name in PRESETS:
         module = importlib.import_module(f"generated.{name}")
         assert module.STATE_INDEX == {state: i for i, state in enumerate(module.STATES)}
+
+
+def test_a_module_no_preset_writes_is_reported_and_removed(tmp_path, capsys):
+    # A preset removed or renamed in PRESETS leaves its generated module behind: the check names
+    # it, `riser derive` removes it, and a hand-written file is named but never removed.
+    tree = tmp_path / "generated"
+    shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("__pycache__"))
+    shutil.copy(tree / "static3d.py", tree / "static4d.py")
+    (tree / "notes.py").write_text("x = 1\n", encoding="utf-8")
+    problems = generated_tree.check_variants(tree)
+    assert [p_.split(":", 1)[0] for p_ in problems] == ["notes", "static4d"], problems
+    assert "removes it" in problems[1] and "by hand" in problems[0]
+    assert generated_tree.derive_main(check=True, out_dir=tree) == 1
+    assert "static4d" in capsys.readouterr().out.splitlines()[-1]
+    generated_tree.write_variants(tree)
+    assert not (tree / "static4d.py").exists() and (tree / "notes.py").exists()
+    assert generated_tree.check_variants(tree) == [generated_tree.extra_problems(tree)[0]]
+
+
+def test_a_derivation_that_cannot_be_put_in_first_order_form_is_named(tmp_path, monkeypatch, capsys):
+    # An edit that leaves a row without its own s-derivative (a singular system): the check says
+    # which variants cannot be derived and checks the rest; `riser derive` writes nothing.
+    tree = tmp_path / "generated"
+    shutil.copytree(GENERATED, tree, ignore=shutil.ignore_patterns("__pycache__"))
+    before = {p_.name: p_.read_bytes() for p_ in tree.glob("*.py")}
+    from derivation import first_order
+
+    real = first_order.build_system
+
+    def singular_when_dynamic(features, name=None):
+        if features.dynamic:
+            raise ValueError("row T (II.103) has no dT/ds term")
+        return real(features, name)
+
+    monkeypatch.setattr(first_order, "build_system", singular_when_dynamic)
+    assert generated_tree.derive_main(check=True, out_dir=tree) == 1
+    lines = capsys.readouterr().out.splitlines()
+    assert "static2d.py: ok" in lines[0] and "dynamic2d: cannot be derived: variant dynamic2d (planar dynamic rod" in lines[2]
+    assert "fix the derivation of dynamic2d, dynamic3d" in lines[-1]
+    with pytest.raises(ValueError, match=r"^variant dynamic2d \(planar dynamic rod.*\): row T \(II.103\) has no dT/ds"):
+        generated_tree.write_variants(tree)
+    assert {p_.name: p_.read_bytes() for p_ in tree.glob("*.py")} == before  # static2d, static3d not rewritten
+

@@ -7,10 +7,11 @@ import sympy as sp
 
 from derivation import symbols as S
 from derivation.first_order import (
-    PLANAR_ZERO_LOADS, PLANAR_ZERO_STATES, build_system, field_equations, kept_states, preset, to_first_order,
+    PLANAR_ZERO_LOADS, PLANAR_ZERO_STATES, RowEquation, build_system, field_equations, kept_states, preset,
+    to_first_order,
     reduce_fields,
 )
-from derivation.features import PRESETS, Features
+from derivation.features import PRESETS, FeatureError, Features, variant_name
 
 W_ = S.STATE_SYMBOLS
 T, Qx, Qe = W_["T"], W_["Q_xi"], W_["Q_eta"]
@@ -166,6 +167,38 @@ def test_a_non_explicit_row_is_refused():
               if r.state == "T" else r for r in rows]
     with pytest.raises(ValueError, match="row T"):
         to_first_order(broken, f)
+
+
+def test_a_row_without_its_own_derivative_is_refused_as_singular():
+    """An edit that drops T_s from the T row: said to be singular in dT/ds, not 'not linear'."""
+    row = RowEquation("T", S.FIELDS["Q_xi"] * S.FIELDS["Omega_eta"] - S.W, "II.121")
+    with pytest.raises(ValueError, match=r"row T \(II.121\) has no dT/ds term: the system cannot be solved for w_s"):
+        to_first_order([row], Features(planar=True))
+
+
+@pytest.mark.parametrize("options, message", [
+    (dict(tension_strian="C.20"), "unknown option 'tension_strian' (did you mean 'tension_strain'?)"),
+    (dict(lods=("strip",)), "unknown option 'lods' (did you mean 'loads'?)"),
+    (dict(loads="strip"), "features.loads: expected a tuple of names from ('general', 'strip', 'seabed', 'waves'), "
+                          "got 'strip' (write ('strip',))"),
+    (dict(damping="structural"), "features.damping: expected a tuple of names"),
+    (dict(planar="yes"), "features.planar: expected True or False, got 'yes'"),
+    (dict(bending=0), "features.bending: expected True or False, got 0"),
+    (dict(loads=("strp",)), "features.loads: unknown load model 'strp'"),
+    (dict(tension_strain="C20"), "features.tension_strain: 'C20'"),
+])
+def test_a_feature_set_that_does_not_exist_is_one_line(options, message):
+    # A ValueError (the command line prints it in one line) that is also the TypeError Python
+    # raises for an unknown keyword.
+    with pytest.raises(FeatureError) as err:
+        Features(**options)
+    assert isinstance(err.value, ValueError) and isinstance(err.value, TypeError)
+    assert message in str(err.value) and "\n" not in str(err.value)
+
+
+def test_features_given_as_a_list_or_numpy_bool_are_the_preset():
+    assert Features(planar=np.bool_(True), loads=["general"]) == PRESETS["static2d"]
+    assert variant_name(Features(planar=np.bool_(True), loads=["general"])) == "static2d"
 
 
 @pytest.mark.parametrize("name", sorted(PRESETS))
