@@ -388,6 +388,11 @@ def _modes_about(scene: Scene, static: SceneSolution, n_modes: int, degree: int 
     elif degree is None and history and not history[-1]["max_rel_change"] <= rtol:
         status, message = ModesStatus.NOT_RESOLVED, (f"eigenvalues not resolved to rtol = {rtol:g}: they change by "
                               f"{history[-1]['max_rel_change']:.2e} from degree {n} to {history[-1]['check_degree']}")
+    elif degree is not None and history and not history[-1]["max_rel_change"] <= rtol:
+        # The degree the caller fixed: its modes are what was asked for, but not to rtol, and said so.
+        message += (f" (at the fixed degree {n} not resolved to rtol = {rtol:g}: the eigenvalues change by "
+                    f"{history[-1]['max_rel_change']:.2e} to degree {history[-1]['check_degree']}; "
+                    f"raise the degree, or leave it to the adaptive choice)")
     return SceneModes(status=status, message=message, scene=scene, static=static, problem=problem, result=res,
                       modes=modes, verdict=verdict, info=info, _columns=cols)
 
@@ -703,18 +708,23 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
         kind = b if b != "stable" else a
         lo, hi = float(values[i]), float(values[i + 1])
         lam_hi, sol_hi = lams[i + 1], sols[i + 1]
+        stopped = ""
         while abs(hi - lo) > xtol:
             mid = 0.5 * (lo + hi)
             lam, mid_sol = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise, **at)
             if lam is None:
+                stopped = (f"bisection stopped at {key} = {mid:.10g}: "
+                           + ("the statics failed there" if mid_sol is None else "no eigen-solution there"))
                 break
             if md.classify(lam, growth_rtol=model_growth_rtol(mid_sol)).verdict == b:
                 hi, lam_hi, sol_hi = mid, lam, mid_sol
             else:
                 lo = mid
         crit = md.classify(lam_hi, growth_rtol=model_growth_rtol(sol_hi)).critical
+        # Located to xtol, or, when the bisection stopped short, only to half its bracket.
         thresholds.append({"kind": kind, "from": a, "to": b, "value": 0.5 * (lo + hi), "bracket": [lo, hi],
-                           "tolerance": xtol, "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
+                           "tolerance": xtol if not stopped else 0.5 * abs(hi - lo), "stopped": stopped,
+                           "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
         report("threshold", thresholds[-1])
     return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
                       unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted)

@@ -37,6 +37,10 @@ import analysis
 
 from .cli import wrote_line
 
+#: Values of ``--vary``'s key without ``--steps``.
+DEFAULT_STEPS = 11
+
+
 def add_parser(sub) -> None:
     """Register ``riser modes`` on the subparsers ``sub``."""
     from .cli import positive_float, positive_int
@@ -62,7 +66,8 @@ def add_parser(sub) -> None:
                         "contents.overpressure, environment.current.speed, ends.top.force.y")
     p.add_argument("--from", dest="start", type=float, default=None, metavar="A", help="first value of KEY")
     p.add_argument("--to", dest="stop", type=float, default=None, metavar="B", help="last value of KEY")
-    p.add_argument("--steps", type=positive_int, default=11, metavar="N", help="values of KEY (default 11)")
+    p.add_argument("--steps", type=positive_int, default=None, metavar="N",
+                   help=f"values of KEY (default {DEFAULT_STEPS})")
     p.add_argument("--xtol", type=positive_float, default=None, metavar="X",
                    help="tolerance of the thresholds in KEY's units (default 1e-6 |B - A|)")
     p.set_defaults(func=cmd_modes)
@@ -102,6 +107,12 @@ def _check_vary(args) -> None:
     given = [args.start is not None, args.stop is not None]
     if args.vary is None and any(given):
         raise ValueError("--from/--to: need --vary KEY")
+    # --steps and --xtol only shape the root loci: without --vary they would be ignored silently
+    alone = [name for name, value in (("--steps", args.steps), ("--xtol", args.xtol)) if value is not None]
+    if args.vary is None and alone:
+        raise ValueError(f"{'/'.join(alone)}: need --vary KEY (they shape the root loci only)")
+    if args.steps is None:
+        args.steps = DEFAULT_STEPS
     if args.vary is not None and not all(given):
         raise ValueError(f"--vary {args.vary}: need both --from A and --to B")
     if args.vary is not None and args.start == args.stop:
@@ -150,6 +161,7 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
             for th in trace.thresholds:
                 out.write(f"{th['kind']} threshold ({th['from']} -> {th['to']}): {trace.key} = {th['value']:.10g} "
                           f"+- {th['tolerance']:.2g} (bracket {th['bracket'][0]:.10g} .. {th['bracket'][1]:.10g}); "
-                          f"critical lambda = {th['eigenvalue_re']:.4e} + {th['eigenvalue_im']:.6e} i 1/s\n")
+                          f"critical lambda = {th['eigenvalue_re']:.4e} + {th['eigenvalue_im']:.6e} i 1/s"
+                          + (f"; WARNING: not located to --xtol, {th['stopped']}" if th.get("stopped") else "") + "\n")
         out.write(wrote_line(written, replaced))
     return 0 if result.success else 1

@@ -230,12 +230,46 @@ def test_cli_root_loci_line_counts_the_values_it_lists(tmp_path, capsys):
     (["--vary", "bogus", "--from", "0", "--to", "1"], "--vary: key path 'bogus': unknown key 'bogus'"),
     (["--vary", "flow_speed", "--from", "0", "--to", "1"], "unknown key 'flow_speed'"),
     (["--n", "0"], "expected a positive integer"),
+    # root-loci options without --vary were ignored without a word
+    (["--steps", "5"], "--steps: need --vary KEY"),
+    (["--xtol", "0.1"], "--xtol: need --vary KEY"),
 ])
 def test_cli_modes_bad_input_is_one_line(argv, needle, capsys, tmp_path):
     code = cli.main(["modes", str(SCENES / "euler_column.toml"), "--out", str(tmp_path)] + argv)
     err = capsys.readouterr().err
     assert code == 2
     assert needle in err and err.count("\n") == 1
+
+
+def test_modes_at_a_fixed_degree_that_does_not_resolve_them_say_so(taut_tube):
+    """At a degree the caller fixes, the modes are those of that degree; when they change by more
+    than rtol to the check degree the message says they are not resolved (it said "4 modes at
+    degree 4 per segment", the first period of the steel catenary 20.78 s against 28.95 s)."""
+    sc = parse_scene(TAUT_TUBE, "taut_tube.toml")
+    coarse = sm.scene_modes(sc, n_modes=4, degree=4, static=taut_tube.static)
+    assert coarse.status == sm.ModesStatus.SOLVED
+    assert "at the fixed degree 4 not resolved to rtol = 1e-06: the eigenvalues change by" in coarse.message
+    fine = sm.scene_modes(sc, n_modes=4, degree=40, static=taut_tube.static)
+    assert "not resolved" not in fine.message, fine.message
+
+
+def test_a_threshold_whose_bisection_stops_short_says_so(monkeypatch):
+    """A value inside the bracket without eigenvalues (its statics failed) ends the bisection: the
+    threshold is then known to half the bracket, not to xtol, and the record says why."""
+    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+    stable, flutter = np.array([-1.0 + 5.0j, -1.0 - 5.0j]), np.array([1.0 + 5.0j, 1.0 - 5.0j])
+
+    def eigen_at(scene, features, path, value, *args, **kwargs):
+        if value in (0.0, 100.0):
+            return (stable if value == 0.0 else flutter), None
+        return None, None  # the statics fail inside the bracket
+
+    monkeypatch.setattr(sm, "_eigen_at", eigen_at)
+    tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 100.0, steps=2, n_modes=1, degree=8, xtol=0.01)
+    (th,) = tr.thresholds
+    assert th["kind"] == "flutter" and th["bracket"] == [0.0, 100.0]
+    assert th["tolerance"] == 50.0 and th["stopped"] == ("bisection stopped at contents.flow_speed = 50: "
+                                                          "the statics failed there")
 
 
 def test_cli_modes_missing_scene(capsys):
