@@ -614,6 +614,44 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         return None, sol
 
 
+def _relative_growth(lam: np.ndarray) -> float:
+    """The largest growth Re lambda / |lambda| of the computed eigenvalues (the scale of
+    :func:`solvers.modes.classify`); negative when every mode decays."""
+    lam = np.asarray(lam, dtype=complex)
+    lam = lam[np.isfinite(lam)]
+    if lam.size == 0:
+        return math.nan
+    scale = np.maximum(np.abs(lam), md.SCALE_FLOOR * np.abs(lam).max())
+    return float(np.max(lam.real / scale))
+
+
+def _neutral_point(eigen: Callable[[float], np.ndarray | None], damped: float, growing: float, xtol: float,
+                   key: str) -> dict:
+    """Where the largest growth crosses zero between a value where every mode decays (``damped``)
+    and one that flutters (``growing``), by bisection on its sign to ``xtol``:
+    {"value", "bracket", "tolerance", "stopped", "eigenvalue_re", "eigenvalue_im"} (``stopped``: why a value
+    without eigenvalues ended it; the eigenvalue of largest growth at the bracket's growing end, NaN when
+    the bisection never reached one)."""
+    lo, hi = damped, growing
+    stopped = ""
+    crit = complex(math.nan, math.nan)
+    while abs(hi - lo) > xtol:
+        mid = 0.5 * (lo + hi)
+        lam = eigen(mid)
+        if lam is None or not math.isfinite(_relative_growth(lam)):
+            stopped = f"bisection stopped at {key} = {mid:.10g}: no eigenvalues there"
+            break
+        if _relative_growth(lam) > 0.0:
+            hi = mid
+            lam = np.asarray(lam, dtype=complex)[np.isfinite(lam)]
+            crit = complex(lam[int(np.argmax(lam.real / np.abs(lam)))])
+        else:
+            lo = mid
+    return {"value": 0.5 * (lo + hi), "bracket": sorted([lo, hi]),
+            "tolerance": xtol if not stopped else 0.5 * abs(hi - lo), "stopped": stopped,
+            "eigenvalue_re": crit.real, "eigenvalue_im": crit.imag}
+
+
 def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: float) -> tuple[Features, bool]:
     """One model for the whole trace: the base scene's features with the terms the scene at ``start`` or
     ``stop`` also needs (:func:`analysis.continuation.merged_features`: e.g. the internal-flow terms, whose
@@ -721,10 +759,20 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
             else:
                 lo = mid
         crit = md.classify(lam_hi, growth_rtol=model_growth_rtol(sol_hi)).critical
+        neutral = None
+        if kind == "flutter" and "stable" in (a, b) and not stopped:
+            j = i if a == "stable" else i + 1
+            # the verdict's change is where the growth exceeds the model's accuracy; from a clearly
+            # damped side the growth crosses zero smoothly, at the neutral point, before that
+            if _relative_growth(lams[j]) < -model_growth_rtol(sols[j]):
+                neutral = _neutral_point(lambda v: _eigen_at(scene, features, path, v, degree, k, sigma, sols[j],
+                                                             linearise, **at)[0],
+                                         float(values[j]), hi if a == "stable" else lo, xtol, key)
         # Located to xtol, or, when the bisection stopped short, only to half its bracket.
         thresholds.append({"kind": kind, "from": a, "to": b, "value": 0.5 * (lo + hi), "bracket": [lo, hi],
                            "tolerance": xtol if not stopped else 0.5 * abs(hi - lo), "stopped": stopped,
-                           "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
+                           "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag),
+                           "neutral": neutral})
         report("threshold", thresholds[-1])
     return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
                       unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted)

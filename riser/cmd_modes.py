@@ -163,5 +163,11 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
                           f"+- {th['tolerance']:.2g} (bracket {th['bracket'][0]:.10g} .. {th['bracket'][1]:.10g}); "
                           f"critical lambda = {th['eigenvalue_re']:.4e} + {th['eigenvalue_im']:.6e} i 1/s"
                           + (f"; WARNING: not located to --xtol, {th['stopped']}" if th.get("stopped") else "") + "\n")
+                neutral = th.get("neutral")
+                if neutral:
+                    out.write(f"  neutral point (the growth Re lambda crosses zero): {trace.key} = "
+                              f"{neutral['value']:.10g} +- {neutral['tolerance']:.2g} (bracket {neutral['bracket'][0]:.10g}"
+                              f" .. {neutral['bracket'][1]:.10g})"
+                              + (f"; WARNING: {neutral['stopped']}" if neutral["stopped"] else "") + "\n")
         out.write(wrote_line(written, replaced))
     return 0 if result.success else 1

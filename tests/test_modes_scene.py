@@ -272,6 +272,26 @@ def test_a_threshold_whose_bisection_stops_short_says_so(monkeypatch):
                                                           "the statics failed there")
 
 
+def test_a_flutter_threshold_from_a_damped_side_gives_its_neutral_point(monkeypatch):
+    """The verdict changes where the growth exceeds the model's accuracy (model_growth_rtol); from a
+    clearly damped side the growth crosses zero first, at the neutral point, which the threshold also
+    gives (the cantilever pipe's flutter was located at 356.857 m/s, 0.21 m/s above Re lambda = 0)."""
+    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+
+    def eigen_at(scene, features, path, value, *args, **kwargs):
+        lam = (value - 50.0) * 1e-3 + 5.0j  # growth Re/|lambda| = (v - 50) 2e-4: zero at 50
+        return np.array([lam, lam.conjugate()]), None
+
+    monkeypatch.setattr(sm, "_eigen_at", eigen_at)
+    monkeypatch.setattr(sm, "model_growth_rtol", lambda static: 5e-3)  # growth counted from v = 75
+    tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 200.0, steps=2, n_modes=1, degree=8, xtol=0.01)
+    (th,) = tr.thresholds
+    # xtol: both bisections stop within 0.01 of their crossing
+    assert th["kind"] == "flutter" and abs(th["value"] - 75.0) < 0.01
+    assert abs(th["neutral"]["value"] - 50.0) < 0.01 and th["neutral"]["stopped"] == ""
+    assert th["neutral"]["bracket"][0] <= 50.0 <= th["neutral"]["bracket"][1]
+
+
 def test_cli_modes_missing_scene(capsys):
     assert cli.main(["modes", "no/such/scene.toml"]) == 2
     assert "no such scene file" in capsys.readouterr().err

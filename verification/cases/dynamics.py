@@ -621,13 +621,16 @@ def cantilever_scene_case() -> list[Measurement]:
     M = scene.contents.density * analysis.inner_area(seg)
     m_total = float(seg.mass_per_length.at(0.0)) + M
     beta = M / m_total
-    c_cr = th[0]["value"]
+    # G&P's u_cr is the neutral point (Re lambda = 0); the verdict's change lies above it by the
+    # growth the model's accuracy leaves uncounted (analysis.modes.model_growth_rtol)
+    at = th[0]["neutral"] if th[0].get("neutral") else th[0]
+    c_cr = at["value"]
     u = c_cr * L * math.sqrt(M / EI)
     gp = next(c for c in ref.cantilever_flutter(beta, u_max=14.0, n_modes=6, du=0.05, h0=0.2) if c.destabilising)
-    omega = th[0]["eigenvalue_im"] * L ** 2 * math.sqrt(m_total / EI)
+    omega = abs(at["eigenvalue_im"]) * L ** 2 * math.sqrt(m_total / EI)
     cmd = f"riser modes {path} --vary contents.flow_speed --from 0 --to 400 --steps 17 --xtol 0.01"
     return [Measurement(value=u, reference=gp.u, metric="u_cr of the scene", variant="scene",
-                        details={"beta": beta, "c_cr_m_s": c_cr, "bracket_m_s": th[0]["bracket"],
+                        details={"beta": beta, "c_cr_m_s": c_cr, "bracket_m_s": at["bracket"],
                                  "omega_cr": omega, "omega_cr_reference": gp.omega, "source": GP,
                                  "departures": "gravity sag (tip 20 mm, 0.66 % of L), EI_e = EI - c^2 J_i "
                                                "(c^2 J_i / EI = 9e-4 at c_cr), rotary inertia J/(m L^2) ~ 3e-5, "
