@@ -20,7 +20,7 @@ from types import ModuleType
 
 from derivation import source_fingerprint
 from derivation.banner import content_hash, split_banner
-from derivation.cache import cache_folder
+from derivation.cache import cache_folder, variant_module_name
 from derivation.features import PRESETS, Features, variant_name
 
 from .jsonio import to_json
@@ -61,7 +61,7 @@ def _cached_variant(features: Features, fingerprint: str) -> ModuleType | None:
     fields, body = split_banner(path.read_text(encoding="utf-8"))
     if fields is None or fields["content-hash"] != content_hash(body):
         return None
-    module_name = f"riser_variant_{fields['derivation-hash'][:16]}"
+    module_name = variant_module_name(path)
     if module_name in sys.modules:
         return sys.modules[module_name]
     spec = importlib.util.spec_from_file_location(module_name, path)

@@ -35,3 +35,9 @@ def cache_root() -> Path:
 def cache_folder(kind: str) -> Path:
     """``cache_root() / kind`` (``"variants"``, ``"ledger"``), not created here."""
     return cache_root() / kind
+
+
+def variant_module_name(path: Path) -> str:
+    """The module name an on-demand variant's file ``path`` is imported as (``riser_<file stem>``):
+    one name per file, so that a regenerated file is never served by the module of an older one."""
+    return f"riser_{Path(path).stem}"

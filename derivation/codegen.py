@@ -52,6 +52,7 @@ cache directory keyed by its derivation hash and imports it.
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import importlib
 import importlib.util
 import keyword
@@ -68,7 +69,7 @@ from sympy.printing.precedence import PRECEDENCE
 
 from . import symbols as S
 from .banner import banner_text, content_hash, split_banner
-from .cache import cache_folder
+from .cache import cache_folder, variant_module_name
 from .features import PRESETS, Features, feature_words, variant_name
 from .variants import FirstOrderSystem
 
@@ -725,9 +726,23 @@ def _import_file(module_name: str, path: Path):
     return module
 
 
+def generator_fingerprint(root: Path | None = None) -> str:
+    """sha256 of what turns a derived system into text: the generator's name and version, this
+    module, the banner module and the templates (of ``root``, default this package).  Part of an
+    on-demand variant's file name, so that an edit of the generator (a template's line) regenerates
+    the cached variants as ``riser derive --check`` flags the committed ones."""
+    root = Path(__file__).resolve().parent if root is None else Path(root)
+    digest = hashlib.sha256(f"{GENERATOR_NAME} {GENERATOR_VERSION}".encode())
+    for path in [root / "codegen.py", root / "banner.py", *sorted((root / "templates").glob("*.j2"))]:
+        digest.update(path.name.encode())
+        digest.update(path.read_bytes())
+    return digest.hexdigest()
+
+
 def load_variant(features: Features, directory: Path | None = None):
     """The generated module for ``features``: a preset from ``generated/``, other
-    feature sets generated on first use into a cache keyed by derivation hash.
+    feature sets generated on first use into a cache keyed by derivation hash and
+    :func:`generator_fingerprint`.
 
     Parameters
     ----------
@@ -751,8 +766,8 @@ def load_variant(features: Features, directory: Path | None = None):
     directory = Path(directory) if directory is not None else cache_dir()
     system = derive_system(key, name)
     signature = system.signature()
-    path = directory / f"{name}_{signature[:16]}.py"
-    module_name = f"riser_variant_{signature[:16]}"
+    path = directory / f"{name}_{signature[:16]}_{generator_fingerprint()[:8]}.py"
+    module_name = variant_module_name(path)
     fields, body = split_banner(path.read_text(encoding="utf-8")) if path.exists() else (None, "")
     usable = (fields is not None and fields["derivation-hash"] == signature
               and fields["content-hash"] == content_hash(body)
