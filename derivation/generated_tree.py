@@ -88,17 +88,19 @@ def write_variants(out_dir: Path = Path("generated"), names: Iterable[str] | Non
         parts = parts_of()
         texts.append((out_dir / f"{module}.py", source_of(parts), f"derivation {signature_of(parts)[:12]}"))
     texts.append((out_dir / "__init__.py", generate_registry(), f"registry of {len(PRESETS)} variants"))
-    written = []
-    for path, text, what in texts:
+    # Written, then said: a log that fails (stdout closed, `riser derive | head`) cannot leave the
+    # tree half written.
+    for path, text, _ in texts:
         write_text(path, text)
-        written.append(path)
-        if log:
-            log(f"wrote {path} ({what})")
-    for path in stale_modules(out_dir):
+    removed = stale_modules(out_dir)
+    for path in removed:
         path.unlink()
-        if log:
+    if log:
+        for path, _, what in texts:
+            log(f"wrote {path} ({what})")
+        for path in removed:
             log(f"removed {path} (a generated module that no preset of derivation.features.PRESETS writes)")
-    return written
+    return [path for path, _, _ in texts]
 
 
 def expected_files() -> set[str]:

@@ -25,6 +25,7 @@ and argument errors stay instant.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
 import sys
 import time
@@ -376,6 +377,13 @@ def _run(argv: Sequence[str] | None, out: TextIO, err: TextIO) -> int:
     except UsageError as exc:
         err.write(one_line(str(exc)) + "\n")
         return 2
+    except BrokenPipeError:
+        # The reader of the output went away (`riser ledger | head`): not an error of the command.
+        # Later writes (the interpreter's last flush) go nowhere instead of failing again.
+        if out is sys.stdout:
+            with contextlib.suppress(OSError, ValueError):
+                os.dup2(os.open(os.devnull, os.O_WRONLY), sys.stdout.fileno())
+        return 141  # 128 + SIGPIPE, as a shell reports a command its pipe closed on
     except KNOWN_ERRORS as exc:
         if os.environ.get("RISER_DEBUG"):
             raise  # a developer chasing a library error wants the traceback

@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import importlib.util
+import io
 import json
 import subprocess
 import sys
@@ -152,6 +153,20 @@ def test_ledger_refuses_a_status_the_comparison_contradicts(install_fake_ledger,
     assert cli.main(["ledger", "--json", "--status", "verified"]) == 1
     out, err = capsys.readouterr()
     assert [r["eq"] for r in json.loads(out)] == ["II.1"] and len(err.splitlines()) == 1
+
+
+class _ClosedPipe(io.StringIO):
+    """An output whose reader went away (``riser ledger | head``)."""
+
+    def write(self, text):
+        raise BrokenPipeError(32, "Broken pipe")
+
+
+def test_a_closed_output_pipe_is_not_an_error(fake_ledger):
+    # it printed "riser: error: [Errno 32] Broken pipe" and exited 2
+    err = io.StringIO()
+    assert cli.run(["ledger"], _ClosedPipe(), err) == 141
+    assert err.getvalue() == ""
 
 
 def test_ledger_bad_status_is_an_error(capsys):

@@ -631,6 +631,18 @@ def test_a_module_no_preset_writes_is_reported_and_removed(tmp_path, capsys):
     assert generated_tree.check_variants(tree) == [generated_tree.extra_problems(tree)[0]]
 
 
+def test_a_log_that_fails_does_not_leave_the_tree_half_written(tmp_path):
+    # `riser derive | head -3`: the closed pipe failed the third "wrote" line, before the later
+    # modules were written
+    def closed_pipe(line):
+        raise BrokenPipeError(32, "Broken pipe")
+
+    tree = tmp_path / "generated"
+    with pytest.raises(BrokenPipeError):
+        generated_tree.write_variants(tree, log=closed_pipe)
+    assert generated_tree.check_variants(tree) == []
+
+
 def test_a_derivation_that_cannot_be_put_in_first_order_form_is_named(tmp_path, monkeypatch, capsys):
     # An edit that leaves a row without its own s-derivative (a singular system): the check says
     # which variants cannot be derived and checks the rest; `riser derive` writes nothing.
