@@ -24,7 +24,7 @@ import sympy as sp
 from .banner import content_hash, split_banner
 from .codegen import (GENERATOR_NAME, GENERATOR_VERSION, template_environment, normalise_text, add_banner,
                       derive_system, generate_source, write_text)
-from .features import PRESETS
+from .features import PRESETS, feature_words
 from .rotation_codegen import MODULE_NAME, generate_rotation_source, rotation_parts, rotation_signature
 from .wave_codegen import MODULE_NAME as WAVES_MODULE, generate_waves_source, wave_parts, waves_signature
 
@@ -55,6 +55,14 @@ def _preset_names(names: Iterable[str] | None) -> list[str]:
     unknown = sorted(set(chosen) - set(PRESETS))
     if unknown:
         raise ValueError(f"unknown variant(s) {unknown}; expected some of {sorted(PRESETS)}")
+    # Two presets of one model: a scene needing it would get the first (variant_name), the other
+    # module would be generated and never used.
+    seen: dict = {}
+    for name in PRESETS:
+        first = seen.setdefault(PRESETS[name].normalised(), name)
+        if first != name:
+            raise ValueError(f"derivation.features.PRESETS: {first!r} and {name!r} are one model "
+                             f"({feature_words(PRESETS[name].as_dict())}); expected one preset per model")
     return chosen
 
 

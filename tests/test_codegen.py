@@ -631,6 +631,14 @@ def test_a_module_no_preset_writes_is_reported_and_removed(tmp_path, capsys):
     assert generated_tree.check_variants(tree) == [generated_tree.extra_problems(tree)[0]]
 
 
+def test_two_presets_of_one_model_are_refused(monkeypatch):
+    # the second one's module was generated but never used: a scene gets the first (variant_name)
+    monkeypatch.setitem(PRESETS, "planar_statics", Features(planar=True, rotary_inertia=False))
+    with pytest.raises(ValueError, match="PRESETS: 'static2d' and 'planar_statics' are one model "
+                                         r"\(planar static rod"):
+        generated_tree.check_variants(Path("unused"))
+
+
 def test_a_log_that_fails_does_not_leave_the_tree_half_written(tmp_path):
     # `riser derive | head -3`: the closed pipe failed the third "wrote" line, before the later
     # modules were written
