@@ -614,6 +614,25 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         return None, sol
 
 
+def _threshold_resolution(sol: SceneSolution | None, crit: complex, degree: int, k: int, sigma: complex,
+                          linearise: dict, rtol: float) -> tuple[float, str]:
+    """(relative change of the critical eigenvalue ``crit`` from ``degree`` to 1.5 ``degree`` about the
+    static state ``sol``, a warning when it exceeds ``rtol`` or cannot be had, else ``""``)."""
+    if sol is None:
+        return math.nan, ""
+    check = degree + max(degree // 2, 2)
+    try:
+        problem, _ = linear_problem(sol, **linearise)
+        fine = md.solve_modes(problem, n=min(check, MAX_DEGREE), k=k, sigma=sigma).eigenvalues
+    except (ValueError, ArpackError) as exc:
+        return math.nan, f"no eigenvalues at degree {check} to estimate its error ({_one_line(exc)})"
+    error = _match_error(complex(crit), np.asarray(fine))
+    if not error <= rtol:
+        return error, (f"the critical eigenvalue changes by {error:.2e} from degree {degree} to {check}: "
+                       f"not resolved to rtol = {rtol:g}")
+    return error, ""
+
+
 def _relative_growth(lam: np.ndarray) -> float:
     """The largest growth Re lambda / |lambda| of the computed eigenvalues (the scale of
     :func:`solvers.modes.classify`); negative when every mode decays."""
@@ -686,7 +705,7 @@ def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: f
 def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,
                 degree: int = 48, sigma: complex = 0.0, xtol: float | None = None,
                 progress: Callable[[str, dict], None] | None = None, out_of_plane: bool = False,
-                undamped: bool = False) -> SceneTrace:
+                undamped: bool = False, rtol: float = 1e-6) -> SceneTrace:
     """Eigenvalues along the scene value ``key`` from start to stop, and the thresholds found between the steps.
 
     ``key`` is a key path of the scene (:mod:`analysis.keypaths`: ``contents.flow_speed``,
@@ -699,7 +718,9 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     flutter threshold, located by bisection on the verdict to ``xtol`` (default
     1e-6 |stop - start|).  ``out_of_plane`` and ``undamped`` choose the linear problem
     as for :func:`scene_modes`; a value whose linear problem or eigen-solution fails is
-    "failed", like one whose statics fail.
+    "failed", like one whose statics fail.  Every value is solved at ``degree``; at each
+    threshold the critical eigenvalue is solved again at 1.5 ``degree`` (its ``error_estimate``,
+    and ``resolution``, a warning when it changes by more than ``rtol``).
 
     Returns
     -------
@@ -768,11 +789,12 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
                 neutral = _neutral_point(lambda v: _eigen_at(scene, features, path, v, degree, k, sigma, sols[j],
                                                              linearise, **at)[0],
                                          float(values[j]), hi if a == "stable" else lo, xtol, key)
+        error, resolution = _threshold_resolution(sol_hi, crit, degree, k, sigma, linearise, rtol)
         # Located to xtol, or, when the bisection stopped short, only to half its bracket.
         thresholds.append({"kind": kind, "from": a, "to": b, "value": 0.5 * (lo + hi), "bracket": [lo, hi],
                            "tolerance": xtol if not stopped else 0.5 * abs(hi - lo), "stopped": stopped,
                            "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag),
-                           "neutral": neutral})
+                           "neutral": neutral, "error_estimate": error, "resolution": resolution})
         report("threshold", thresholds[-1])
     return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
                       unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted)

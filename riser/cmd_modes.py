@@ -137,7 +137,8 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
     if args.vary is not None:
         trace = analysis.trace_scene(scene, args.vary, args.start, args.stop, steps=args.steps,
                                      n_modes=min(args.n, 6), degree=result.info.get("degree") or 48,
-                                     xtol=args.xtol, progress=progress, out_of_plane=args.out_of_plane)
+                                     xtol=args.xtol, progress=progress, out_of_plane=args.out_of_plane,
+                                     rtol=args.rtol)
     out_dir = args.out if args.out is not None else Path("results") / scene.name
     replaced = analysis.stale_files(out_dir)
     written = analysis.write_modes(result, out_dir, trace)
@@ -162,7 +163,8 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
                 out.write(f"{th['kind']} threshold ({th['from']} -> {th['to']}): {trace.key} = {th['value']:.10g} "
                           f"+- {th['tolerance']:.2g} (bracket {th['bracket'][0]:.10g} .. {th['bracket'][1]:.10g}); "
                           f"critical lambda = {th['eigenvalue_re']:.4e} + {th['eigenvalue_im']:.6e} i 1/s"
-                          + (f"; WARNING: not located to --xtol, {th['stopped']}" if th.get("stopped") else "") + "\n")
+                          + (f"; WARNING: not located to --xtol, {th['stopped']}" if th.get("stopped") else "")
+                          + (f"; WARNING: {th['resolution']}" if th.get("resolution") else "") + "\n")
                 neutral = th.get("neutral")
                 if neutral:
                     out.write(f"  neutral point (the growth Re lambda crosses zero): {trace.key} = "

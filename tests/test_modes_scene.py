@@ -292,6 +292,21 @@ def test_a_flutter_threshold_from_a_damped_side_gives_its_neutral_point(monkeypa
     assert th["neutral"]["bracket"][0] <= 50.0 <= th["neutral"]["bracket"][1]
 
 
+def test_a_threshold_at_a_degree_that_does_not_resolve_it_says_so():
+    """The root loci are solved at one degree; a threshold's critical eigenvalue solved again at 1.5 x
+    that degree gives its error (the cantilever's flutter at degree 8: 356.93 m/s, a 2.9e-3 change,
+    reported as located to +- 0.01 without a word)."""
+    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+    coarse = sm.trace_scene(sc, "contents.flow_speed", 350.0, 375.0, steps=2, n_modes=4, degree=8, xtol=0.1)
+    (th,) = coarse.thresholds
+    assert th["error_estimate"] > 1e-4 and th["resolution"].startswith("the critical eigenvalue changes by")
+    assert "from degree 8 to 12: not resolved to rtol = 1e-06" in th["resolution"]
+    fine = sm.trace_scene(sc, "contents.flow_speed", 350.0, 375.0, steps=2, n_modes=4, degree=24, xtol=0.1)
+    (th,) = fine.thresholds
+    # 1e-6: the default rtol of riser modes; degree 24 resolves this single smooth segment to ~5e-7
+    assert th["error_estimate"] <= 1e-6 and th["resolution"] == ""
+
+
 def test_cli_modes_missing_scene(capsys):
     assert cli.main(["modes", "no/such/scene.toml"]) == 2
     assert "no such scene file" in capsys.readouterr().err
