@@ -388,6 +388,11 @@ def _modes_about(scene: Scene, static: SceneSolution, n_modes: int, degree: int 
     elif degree is None and history and not history[-1]["max_rel_change"] <= rtol:
         status, message = ModesStatus.NOT_RESOLVED, (f"eigenvalues not resolved to rtol = {rtol:g}: they change by "
                               f"{history[-1]['max_rel_change']:.2e} from degree {n} to {history[-1]['check_degree']}")
+    elif degree is not None and history and not history[-1]["max_rel_change"] <= rtol:
+        # The degree the caller fixed: its modes are what was asked for, but not to rtol, and said so.
+        message += (f" (at the fixed degree {n} not resolved to rtol = {rtol:g}: the eigenvalues change by "
+                    f"{history[-1]['max_rel_change']:.2e} to degree {history[-1]['check_degree']}; "
+                    f"raise the degree, or leave it to the adaptive choice)")
     return SceneModes(status=status, message=message, scene=scene, static=static, problem=problem, result=res,
                       modes=modes, verdict=verdict, info=info, _columns=cols)
 
@@ -609,6 +614,63 @@ def _eigen_at(scene: Scene, features, path: KeyPath, value: float, degree: int, 
         return None, sol
 
 
+def _threshold_resolution(sol: SceneSolution | None, crit: complex, degree: int, k: int, sigma: complex,
+                          linearise: dict, rtol: float) -> tuple[float, str]:
+    """(relative change of the critical eigenvalue ``crit`` from ``degree`` to 1.5 ``degree`` about the
+    static state ``sol``, a warning when it exceeds ``rtol`` or cannot be had, else ``""``)."""
+    if sol is None:
+        return math.nan, ""
+    check = degree + max(degree // 2, 2)
+    try:
+        problem, _ = linear_problem(sol, **linearise)
+        fine = md.solve_modes(problem, n=min(check, MAX_DEGREE), k=k, sigma=sigma).eigenvalues
+    except (ValueError, ArpackError) as exc:
+        return math.nan, f"no eigenvalues at degree {check} to estimate its error ({_one_line(exc)})"
+    error = _match_error(complex(crit), np.asarray(fine))
+    if not error <= rtol:
+        return error, (f"the critical eigenvalue changes by {error:.2e} from degree {degree} to {check}: "
+                       f"not resolved to rtol = {rtol:g}")
+    return error, ""
+
+
+def _relative_growth(lam: np.ndarray) -> float:
+    """The largest growth Re lambda / |lambda| of the computed eigenvalues (the scale of
+    :func:`solvers.modes.classify`); negative when every mode decays."""
+    lam = np.asarray(lam, dtype=complex)
+    lam = lam[np.isfinite(lam)]
+    if lam.size == 0:
+        return math.nan
+    scale = np.maximum(np.abs(lam), md.SCALE_FLOOR * np.abs(lam).max())
+    return float(np.max(lam.real / scale))
+
+
+def _neutral_point(eigen: Callable[[float], np.ndarray | None], damped: float, growing: float, xtol: float,
+                   key: str) -> dict:
+    """Where the largest growth crosses zero between a value where every mode decays (``damped``)
+    and one that flutters (``growing``), by bisection on its sign to ``xtol``:
+    {"value", "bracket", "tolerance", "stopped", "eigenvalue_re", "eigenvalue_im"} (``stopped``: why a value
+    without eigenvalues ended it; the eigenvalue of largest growth at the bracket's growing end, NaN when
+    the bisection never reached one)."""
+    lo, hi = damped, growing
+    stopped = ""
+    crit = complex(math.nan, math.nan)
+    while abs(hi - lo) > xtol:
+        mid = 0.5 * (lo + hi)
+        lam = eigen(mid)
+        if lam is None or not math.isfinite(_relative_growth(lam)):
+            stopped = f"bisection stopped at {key} = {mid:.10g}: no eigenvalues there"
+            break
+        if _relative_growth(lam) > 0.0:
+            hi = mid
+            lam = np.asarray(lam, dtype=complex)[np.isfinite(lam)]
+            crit = complex(lam[int(np.argmax(lam.real / np.abs(lam)))])
+        else:
+            lo = mid
+    return {"value": 0.5 * (lo + hi), "bracket": sorted([lo, hi]),
+            "tolerance": xtol if not stopped else 0.5 * abs(hi - lo), "stopped": stopped,
+            "eigenvalue_re": crit.real, "eigenvalue_im": crit.imag}
+
+
 def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: float) -> tuple[Features, bool]:
     """One model for the whole trace: the base scene's features with the terms the scene at ``start`` or
     ``stop`` also needs (:func:`analysis.continuation.merged_features`: e.g. the internal-flow terms, whose
@@ -643,7 +705,7 @@ def _trace_features(scene: Scene, path: KeyPath, key: str, start: float, stop: f
 def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 11, n_modes: int = 6,
                 degree: int = 48, sigma: complex = 0.0, xtol: float | None = None,
                 progress: Callable[[str, dict], None] | None = None, out_of_plane: bool = False,
-                undamped: bool = False) -> SceneTrace:
+                undamped: bool = False, rtol: float = 1e-6) -> SceneTrace:
     """Eigenvalues along the scene value ``key`` from start to stop, and the thresholds found between the steps.
 
     ``key`` is a key path of the scene (:mod:`analysis.keypaths`: ``contents.flow_speed``,
@@ -656,7 +718,9 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     flutter threshold, located by bisection on the verdict to ``xtol`` (default
     1e-6 |stop - start|).  ``out_of_plane`` and ``undamped`` choose the linear problem
     as for :func:`scene_modes`; a value whose linear problem or eigen-solution fails is
-    "failed", like one whose statics fail.
+    "failed", like one whose statics fail.  Every value is solved at ``degree``; at each
+    threshold the critical eigenvalue is solved again at 1.5 ``degree`` (its ``error_estimate``,
+    and ``resolution``, a warning when it changes by more than ``rtol``).
 
     Returns
     -------
@@ -703,18 +767,34 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
         kind = b if b != "stable" else a
         lo, hi = float(values[i]), float(values[i + 1])
         lam_hi, sol_hi = lams[i + 1], sols[i + 1]
+        stopped = ""
         while abs(hi - lo) > xtol:
             mid = 0.5 * (lo + hi)
             lam, mid_sol = _eigen_at(scene, features, path, mid, degree, k, sigma, sols[i], linearise, **at)
             if lam is None:
+                stopped = (f"bisection stopped at {key} = {mid:.10g}: "
+                           + ("the statics failed there" if mid_sol is None else "no eigen-solution there"))
                 break
             if md.classify(lam, growth_rtol=model_growth_rtol(mid_sol)).verdict == b:
                 hi, lam_hi, sol_hi = mid, lam, mid_sol
             else:
                 lo = mid
         crit = md.classify(lam_hi, growth_rtol=model_growth_rtol(sol_hi)).critical
+        neutral = None
+        if kind == "flutter" and "stable" in (a, b) and not stopped:
+            j = i if a == "stable" else i + 1
+            # the verdict's change is where the growth exceeds the model's accuracy; from a clearly
+            # damped side the growth crosses zero smoothly, at the neutral point, before that
+            if _relative_growth(lams[j]) < -model_growth_rtol(sols[j]):
+                neutral = _neutral_point(lambda v: _eigen_at(scene, features, path, v, degree, k, sigma, sols[j],
+                                                             linearise, **at)[0],
+                                         float(values[j]), hi if a == "stable" else lo, xtol, key)
+        error, resolution = _threshold_resolution(sol_hi, crit, degree, k, sigma, linearise, rtol)
+        # Located to xtol, or, when the bisection stopped short, only to half its bracket.
         thresholds.append({"kind": kind, "from": a, "to": b, "value": 0.5 * (lo + hi), "bracket": [lo, hi],
-                           "tolerance": xtol, "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag)})
+                           "tolerance": xtol if not stopped else 0.5 * abs(hi - lo), "stopped": stopped,
+                           "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag),
+                           "neutral": neutral, "error_estimate": error, "resolution": resolution})
         report("threshold", thresholds[-1])
     return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
                       unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted)

@@ -230,12 +230,81 @@ def test_cli_root_loci_line_counts_the_values_it_lists(tmp_path, capsys):
     (["--vary", "bogus", "--from", "0", "--to", "1"], "--vary: key path 'bogus': unknown key 'bogus'"),
     (["--vary", "flow_speed", "--from", "0", "--to", "1"], "unknown key 'flow_speed'"),
     (["--n", "0"], "expected a positive integer"),
+    # root-loci options without --vary were ignored without a word
+    (["--steps", "5"], "--steps: need --vary KEY"),
+    (["--xtol", "0.1"], "--xtol: need --vary KEY"),
 ])
 def test_cli_modes_bad_input_is_one_line(argv, needle, capsys, tmp_path):
     code = cli.main(["modes", str(SCENES / "euler_column.toml"), "--out", str(tmp_path)] + argv)
     err = capsys.readouterr().err
     assert code == 2
     assert needle in err and err.count("\n") == 1
+
+
+def test_modes_at_a_fixed_degree_that_does_not_resolve_them_say_so(taut_tube):
+    """At a degree the caller fixes, the modes are those of that degree; when they change by more
+    than rtol to the check degree the message says they are not resolved (it said "4 modes at
+    degree 4 per segment", the first period of the steel catenary 20.78 s against 28.95 s)."""
+    sc = parse_scene(TAUT_TUBE, "taut_tube.toml")
+    coarse = sm.scene_modes(sc, n_modes=4, degree=4, static=taut_tube.static)
+    assert coarse.status == sm.ModesStatus.SOLVED
+    assert "at the fixed degree 4 not resolved to rtol = 1e-06: the eigenvalues change by" in coarse.message
+    fine = sm.scene_modes(sc, n_modes=4, degree=40, static=taut_tube.static)
+    assert "not resolved" not in fine.message, fine.message
+
+
+def test_a_threshold_whose_bisection_stops_short_says_so(monkeypatch):
+    """A value inside the bracket without eigenvalues (its statics failed) ends the bisection: the
+    threshold is then known to half the bracket, not to xtol, and the record says why."""
+    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+    stable, flutter = np.array([-1.0 + 5.0j, -1.0 - 5.0j]), np.array([1.0 + 5.0j, 1.0 - 5.0j])
+
+    def eigen_at(scene, features, path, value, *args, **kwargs):
+        if value in (0.0, 100.0):
+            return (stable if value == 0.0 else flutter), None
+        return None, None  # the statics fail inside the bracket
+
+    monkeypatch.setattr(sm, "_eigen_at", eigen_at)
+    tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 100.0, steps=2, n_modes=1, degree=8, xtol=0.01)
+    (th,) = tr.thresholds
+    assert th["kind"] == "flutter" and th["bracket"] == [0.0, 100.0]
+    assert th["tolerance"] == 50.0 and th["stopped"] == ("bisection stopped at contents.flow_speed = 50: "
+                                                          "the statics failed there")
+
+
+def test_a_flutter_threshold_from_a_damped_side_gives_its_neutral_point(monkeypatch):
+    """The verdict changes where the growth exceeds the model's accuracy (model_growth_rtol); from a
+    clearly damped side the growth crosses zero first, at the neutral point, which the threshold also
+    gives (the cantilever pipe's flutter was located at 356.857 m/s, 0.21 m/s above Re lambda = 0)."""
+    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+
+    def eigen_at(scene, features, path, value, *args, **kwargs):
+        lam = (value - 50.0) * 1e-3 + 5.0j  # growth Re/|lambda| = (v - 50) 2e-4: zero at 50
+        return np.array([lam, lam.conjugate()]), None
+
+    monkeypatch.setattr(sm, "_eigen_at", eigen_at)
+    monkeypatch.setattr(sm, "model_growth_rtol", lambda static: 5e-3)  # growth counted from v = 75
+    tr = sm.trace_scene(sc, "contents.flow_speed", 0.0, 200.0, steps=2, n_modes=1, degree=8, xtol=0.01)
+    (th,) = tr.thresholds
+    # xtol: both bisections stop within 0.01 of their crossing
+    assert th["kind"] == "flutter" and abs(th["value"] - 75.0) < 0.01
+    assert abs(th["neutral"]["value"] - 50.0) < 0.01 and th["neutral"]["stopped"] == ""
+    assert th["neutral"]["bracket"][0] <= 50.0 <= th["neutral"]["bracket"][1]
+
+
+def test_a_threshold_at_a_degree_that_does_not_resolve_it_says_so():
+    """The root loci are solved at one degree; a threshold's critical eigenvalue solved again at 1.5 x
+    that degree gives its error (the cantilever's flutter at degree 8: 356.93 m/s, a 2.9e-3 change,
+    reported as located to +- 0.01 without a word)."""
+    sc = load_scene(SCENES / "cantilever_pipe_conveying_fluid.toml")
+    coarse = sm.trace_scene(sc, "contents.flow_speed", 350.0, 375.0, steps=2, n_modes=4, degree=8, xtol=0.1)
+    (th,) = coarse.thresholds
+    assert th["error_estimate"] > 1e-4 and th["resolution"].startswith("the critical eigenvalue changes by")
+    assert "from degree 8 to 12: not resolved to rtol = 1e-06" in th["resolution"]
+    fine = sm.trace_scene(sc, "contents.flow_speed", 350.0, 375.0, steps=2, n_modes=4, degree=24, xtol=0.1)
+    (th,) = fine.thresholds
+    # 1e-6: the default rtol of riser modes; degree 24 resolves this single smooth segment to ~5e-7
+    assert th["error_estimate"] <= 1e-6 and th["resolution"] == ""
 
 
 def test_cli_modes_missing_scene(capsys):
