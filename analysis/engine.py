@@ -36,6 +36,22 @@ def connect(address: str):
                          f"({one_line(exc)})") from None
 
 
+def local_cluster(workers: int, processes: bool = True):
+    """A ``distributed.LocalCluster`` of ``workers`` single-threaded workers, with no dashboard.
+
+    One thread per worker: the computations are NumPy-bound and hold the GIL between calls.  The
+    scheduler serves HTTP even without a dashboard, by default on port 8787; here on a free port of
+    the loopback interface, so that a second cluster on the machine (another sweep, a dashboard) does
+    not make distributed warn that the port is taken.  ``silence_logs`` ERROR: the cluster's own
+    shutdown notices (a busy worker killed at close) are not the user's business; a case's failure
+    is its row.
+    """
+    from distributed import LocalCluster
+
+    return LocalCluster(n_workers=workers, threads_per_worker=1, processes=processes, dashboard_address=None,
+                        scheduler_kwargs={"dashboard_address": "127.0.0.1:0"}, silence_logs=logging.ERROR)
+
+
 def dask_map(func: Callable[[Any], Any], items: Sequence, keys: Sequence[str],
              on_result: Callable[[Any, Any, BaseException | None], None], *, scheduler: str | None = None,
              workers: int | None = None, client=None) -> str:
@@ -64,19 +80,14 @@ def dask_map(func: Callable[[Any], Any], items: Sequence, keys: Sequence[str],
     str
         Where they ran: the scheduler's address, or ``LocalCluster (N workers)``.
     """
-    from distributed import Client, LocalCluster, as_completed
+    from distributed import Client, as_completed
 
     own_cluster = own_client = None
     if client is None:
         if scheduler is not None:
             client = own_client = connect(scheduler)
         else:
-            n = workers or os.cpu_count() or 1
-            # one thread per worker process: the computations are NumPy-bound and hold the GIL between calls
-            # silence_logs ERROR: the cluster's own shutdown notices (a busy worker killed at close) are not the
-            # user's business; a case's failure is its row
-            own_cluster = LocalCluster(n_workers=n, threads_per_worker=1, processes=True, dashboard_address=None,
-                                       silence_logs=logging.ERROR)
+            own_cluster = local_cluster(workers or os.cpu_count() or 1)
             client = own_client = Client(own_cluster)
     workers = len(client.scheduler_info()["workers"])
     where = scheduler or f"LocalCluster ({workers} worker{'' if workers == 1 else 's'})"

@@ -29,8 +29,6 @@ Run: ``riser bench sweep``.
 """
 from __future__ import annotations
 
-import logging
-
 import dataclasses
 import tempfile
 import time
@@ -84,13 +82,12 @@ def measure() -> list[dict]:
 def _warm_cluster(sweep, first, out_dir: Path, workers: int) -> list[dict]:
     """Runs without and with continuation on a cluster started beforehand whose workers have each
     solved one case (model loaded)."""
-    from distributed import Client, LocalCluster
+    from distributed import Client
 
+    from analysis.engine import local_cluster
     from analysis.sweep import run_case
 
-    with LocalCluster(n_workers=workers, threads_per_worker=1, processes=True, dashboard_address=None,
-                      silence_logs=logging.ERROR) as cluster, \
-            Client(cluster) as client:
+    with local_cluster(workers) as cluster, Client(cluster) as client:
         names = list(client.scheduler_info()["workers"])
         client.gather([client.submit(run_case, first, workers=[w], pure=False) for w in names])
         return [_timed(_with(sweep, False), out_dir / "warm0", f"warm cluster ({workers})", workers, client=client),
