@@ -414,6 +414,9 @@ def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
                      f"{spectra['overlap_fraction']:.0%} overlap, {spectra['segments']} "
                      f"segment{'s' if spectra['segments'] != 1 else ''}, resolution "
                      f"{spectra['resolution_Hz']:.3g} Hz")
+        top = spectra.get("top_T")
+        if top is not None:
+            lines.append(f"    top tension: m0 = {top['m0_N2']:.4g} N^2, peak at {top['peak_Hz']:.4g} Hz")
         eta, target = spectra.get("hangoff_eta"), spectra.get("target")
         if eta is not None and target is not None:
             lines.append(f"    hang-off elevation: m0 = {eta['m0_m2']:.4g} m^2 (the {target['kind']} sea's "

@@ -101,6 +101,15 @@ def test_the_spectra_file_is_welchs_of_the_written_series(regular):
     assert stated["note"] in analysis.format_simulation_summary(analysis.simulation_summary(sim))
 
 
+def test_the_printed_summary_gives_each_spectrums_m0_and_peak(regular):
+    sim, _ = regular
+    summary = analysis.simulation_summary(sim)
+    top, eta = summary["spectra"]["top_T"], summary["spectra"]["hangoff_eta"]
+    text = analysis.format_simulation_summary(summary)
+    assert f"top tension: m0 = {top['m0_N2']:.4g} N^2, peak at {top['peak_Hz']:.4g} Hz" in text
+    assert f"hang-off elevation: m0 = {eta['m0_m2']:.4g} m^2" in text
+
+
 def test_a_window_that_holds_the_slowest_period_has_no_note():
     from analysis.response_statistics import short_window_note
 
