@@ -13,7 +13,7 @@
   settings of :func:`welch_settings`: Hann windows of 2 n / (K + 1) samples for K =
   :data:`WELCH_SEGMENTS` half-overlapping segments over the window's n samples, lengthened to
   hold :data:`PERIODS_PER_SEGMENT` of the scene's slowest period (the wave's T or T_p, the end
-  motions' slowest harmonic) where the window allows (at least :data:`MIN_SEGMENT_SAMPLES`, at
+  motions' slowest harmonic, a time series' strongest component) where the window allows (at least :data:`MIN_SEGMENT_SAMPLES`, at
   most n: a short run gets one segment, a Hann periodogram), each segment's mean removed; with the target
   spectrum of the sea: JONSWAP in Hz, S_f(f) = 2 pi S(2 pi f) over the components' band (zero
   outside it, where no component is), or a regular wave's line, variance H^2/8 at 1/T;
@@ -46,6 +46,9 @@ WELCH_SEGMENTS = 7
 PERIODS_PER_SEGMENT = 8
 #: The shortest Welch segment (samples): below it the window leaves a handful of bins.
 MIN_SEGMENT_SAMPLES = 16
+#: The most equally spaced samples a time-series column is resampled on to find its strongest period
+#: (a 3 h record at 0.01 s is 1.08e6 rows; 2^20 keeps its FFT well under a second).
+SERIES_PERIOD_SAMPLES = 2 ** 20
 #: Fewer window samples than this: no spectra (nothing to resolve).
 MIN_SPECTRUM_SAMPLES = 8
 #: An output time within this fraction of the output interval of t_0 counts as at t_0 (the output
@@ -64,9 +67,30 @@ def response_window(times: np.ndarray, interval: float, start: float) -> np.ndar
     return chosen[np.abs(steps - np.round(steps)) < 1e-6]
 
 
+def series_period(times, values) -> float | None:
+    """The period (s) of the strongest component of one time-series column, ``values`` at ``times``
+    (increasing, s): the peak of the periodogram of the column interpolated linearly onto equal steps
+    of the rows' median spacing, its mean removed (at most :data:`SERIES_PERIOD_SAMPLES` of them); None
+    for a column that does not move.  A series carries no period of its own: this is the one a
+    spectrum must resolve, as T_p is a sea's (a single excursion's is the record's length)."""
+    times = np.asarray(times, dtype=float)
+    values = np.asarray(values, dtype=float)
+    span = float(times[-1] - times[0]) if times.size > 1 else 0.0
+    if span <= 0.0:
+        return None
+    n = min(SERIES_PERIOD_SAMPLES, int(round(span / float(np.median(np.diff(times))))) + 1)
+    step = span / (n - 1)
+    sampled = np.interp(times[0] + step * np.arange(n), times, values)
+    amplitude = np.abs(np.fft.rfft(sampled - sampled.mean()))
+    if amplitude.size < 2 or not np.max(amplitude[1:]) > 0.0:
+        return None
+    return n * step / (1 + int(np.argmax(amplitude[1:])))
+
+
 def slowest_period(scene) -> float | None:
     """The scene's slowest period (s): the regular wave's T or the sea's T_p, the end motions'
-    slowest harmonic; None when none is given."""
+    slowest harmonic and the period of each time-series column's strongest component
+    (:func:`series_period`); None when none is given."""
     from .motions import motion_spec
 
     periods = []
@@ -77,6 +101,8 @@ def slowest_period(scene) -> float | None:
         spec = motion_spec(scene, end)
         if spec is not None and spec.slowest_period is not None:
             periods.append(spec.slowest_period)
+        if spec is not None:
+            periods += [series_period(spec.series_times, column) for _, column in spec.series]
     periods = [p for p in periods if p is not None and math.isfinite(p) and p > 0.0]
     return max(periods) if periods else None
 

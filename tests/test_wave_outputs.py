@@ -300,3 +300,26 @@ def test_the_touchdown_and_curvature_readers_share_one_polynomial_per_output():
     at(0.5, w2, v)                                       # another state, even at the same time: afresh
     at(0.6, w2, v)
     assert calls == [0.5, 0.5, 0.6]
+
+
+def test_a_motion_time_series_gives_the_spectra_its_period(tmp_path):
+    """A 10 s surge given as a time series: the spectra's segments hold its period as they do a
+    harmonic's, and a window shorter than it is said; the segments were 2n/8 samples long whatever
+    the motion (3.7 s for a 15 s run of a 10 s series: nothing at its 0.1 Hz, and no note)."""
+    from analysis.response_statistics import series_period, short_window_note
+
+    t = np.arange(0.0, 20.0 + 1e-9, 0.125)
+    surge = 3.0 * np.sin(2.0 * np.pi * t / 10.0)
+    rows = "\n".join(f"{a:.17g},{b:.17g},0.0" for a, b in zip(t, surge))
+    (tmp_path / "series.csv").write_text("t,surge,heave\n" + rows + "\n", encoding="utf-8")
+    text = SMALL.format(top_y="80.0", top_extra="") + '\n[dynamics.top_motion]\ntime_series = "series.csv"\n'
+    scene = analysis.parse_scene(text, str(tmp_path / "small.toml"))
+    # two whole periods on the record: the periodogram's peak is its second bin, whose period is the
+    # DFT's record length over 2: its 161 samples 0.125 s apart span 161 x 0.125 = 20.125 s (one
+    # step more than the rows' 20 s); round-off only
+    assert slowest_period(scene) == pytest.approx(161 * 0.125 / 2.0, rel=1e-12)
+    assert series_period(t, np.zeros_like(t)) is None          # a column that does not move
+    settings = welch_settings(151, 0.1, slowest_period(scene))  # 15 s of outputs at 0.1 s
+    assert settings["segment_samples"] == 151 and short_window_note(settings, 10.0) is None
+    assert "shorter than the scene's slowest period (10 s)" in short_window_note(welch_settings(51, 0.1, 10.0),
+                                                                                  10.0)
