@@ -171,8 +171,8 @@ def response_statistics(sim) -> dict | None:
     chosen, start = found
     times = sim.times[chosen]
     out = {"start_s": float(times[0]), "end_s": float(times[-1]), "samples": int(chosen.size),
-           "excluded": f"the start-up transient before t = {start:g} s (the longest ramp of the waves and the "
-                       f"end motions)", "std": "population standard deviation (ddof = 0) of the output samples"}
+           "excluded": (f"the start-up transient before t = {start:g} s (the longest ramp of the waves and the "
+                        f"end motions)" if start > 0.0 else "nothing: no wave or end motion ramps in"), "std": "population standard deviation (ddof = 0) of the output samples"}
     for channel, (key, _) in STATISTICS.items():
         series = sim.record.channels.get(channel)
         if series is not None:

@@ -400,8 +400,9 @@ def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
     """The post-ramp statistics and the spectra's settings as lines of the printed summary."""
     if not stats:
         return []
-    lines = [f"  from t = {stats['start_s']:.4g} s to {stats['end_s']:.4g} s ({stats['samples']} outputs; the ramp "
-             f"left out):", f"    {'':<28}" + "".join(f"{k:>12}" for k in ("mean", "std", "min", "max"))]
+    left_out = "the ramp left out" if stats["start_s"] > 0.0 else "nothing ramps in"
+    lines = [f"  from t = {stats['start_s']:.4g} s to {stats['end_s']:.4g} s ({stats['samples']} outputs; {left_out}):",
+             f"    {'':<28}" + "".join(f"{k:>12}" for k in ("mean", "std", "min", "max"))]
     for key, label, unit, scale in _STATISTICS_LINES:
         e = stats.get(key)
         if e is None:

@@ -323,3 +323,17 @@ def test_a_motion_time_series_gives_the_spectra_its_period(tmp_path):
     assert settings["segment_samples"] == 151 and short_window_note(settings, 10.0) is None
     assert "shorter than the scene's slowest period (10 s)" in short_window_note(welch_settings(51, 0.1, 10.0),
                                                                                   10.0)
+
+
+def test_statistics_of_a_run_with_nothing_ramped_say_so(tmp_path):
+    """A motion without a ramp (a time series from rest): the window starts at t = 0 and the summary
+    says that nothing was left out, not that "the ramp" was."""
+    (tmp_path / "series.csv").write_text("t,surge\n0,0\n1,0.05\n2,0\n", encoding="utf-8")
+    text = (SMALL.format(top_y="80.0", top_extra="") + '\n[dynamics]\nduration = 1.5\noutput_interval = 0.1\n'
+            '[dynamics.top_motion]\ntime_series = "series.csv"\n')
+    sim = analysis.simulate_scene(analysis.parse_scene(text, str(tmp_path / "small.toml")))
+    assert sim.success, sim.message
+    summary = analysis.simulation_summary(sim)
+    assert summary["statistics"]["start_s"] == 0.0 and summary["statistics"]["excluded"].startswith("nothing")
+    text = analysis.format_simulation_summary(summary)
+    assert "(16 outputs; nothing ramps in)" in text and "the ramp left out" not in text
