@@ -406,6 +406,7 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
         if any(v.path.text == path.text for v in vary):
             raise where.error(f"{at}.key", f"{show(table['key'])} is varied twice")
         values, spacing = _values(table, at, where)
+        _check_new_table(base, path, values[0], f"{at}.key", where)
         vary.append(Vary(table["key"], path, values, spacing))
     if root["combine"] == "zip":
         sizes = {len(v.values) for v in vary}
@@ -420,6 +421,33 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
         return sweep
     given = root["out_of_plane"]
     return dataclasses.replace(sweep, out_of_plane=_mixed_planarity(sweep) if given is None else bool(given))
+
+
+def _check_new_table(base: Scene, path: KeyPath, value: float, at: str, where: Where) -> None:
+    """A varied key in a table the base scene does not have (``environment.waves.direction_deg`` of a
+    scene without waves) makes that table with the key alone: when that is no scene for a reason
+    other than the varied value (the table's required keys are missing), every case would be the
+    same invalid row, so the sweep file is refused, naming the key.  A value the scene rejects
+    stays a row of its own (scenes/SWEEPS.md)."""
+    node: Any = base.raw
+    made = []
+    for step in path.steps[:-1]:
+        made.append(f"[{step}]" if isinstance(step, int) else f".{step}" if made else str(step))
+        try:
+            node = node[step]
+        except (KeyError, IndexError, TypeError):
+            break
+    else:
+        return
+    try:
+        case_scene(base.raw, base.path, (path,), (value,))
+    except SceneError as exc:
+        reason = str(exc).removeprefix(f"{base.path}: ")
+        if not reason.startswith(path.text):
+            table = "".join(made)
+            raise where.error(at, f"key path {path.text!r}: the base scene has no {table}, and {table} with "
+                              f"{path.text.removeprefix(table + '.')} alone is not valid ({reason}); expected a base "
+                              f"scene, or a patch, that has {table}") from None
 
 
 def _mixed_planarity(sweep: Sweep) -> bool:

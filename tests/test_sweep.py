@@ -145,6 +145,13 @@ def test_the_files_load_with_pandas(tmp_path):
     (lambda t: "modes = 2\n" + t, "modes: only with analysis = \"modes\""),
     (lambda t: "analysis = \"modes\"\nmodes = 2\n" + t.replace('"touchdown_s_m"', '"mode3_period_s"'),
      "outputs: unknown output \"mode3_period_s\""),
+    # a key in a table the base scene lacks, which that key alone does not make: every case would be
+    # the same invalid row
+    (lambda t: t.replace("ends.top.x", "environment.waves.direction_deg"),
+     "vary[0].key: key path 'environment.waves.direction_deg': the base scene has no environment.waves, and "
+     "environment.waves with direction_deg alone is not valid (environment.waves.height: missing"),
+    (lambda t: t.replace("ends.top.x", "segments[0].buoyancy.coverage"),
+     "vary[0].key: key path 'segments[0].buoyancy.coverage': the base scene has no segments[0].buoyancy"),
 ])
 def test_a_bad_sweep_file_is_one_line_naming_the_key(tmp_path, change, fragment):
     path = write(tmp_path, change(sweep_text()))
@@ -152,6 +159,15 @@ def test_a_bad_sweep_file_is_one_line_naming_the_key(tmp_path, change, fragment)
         load_sweep(path)
     message = str(caught.value)
     assert "\n" not in message and message.startswith(str(path)) and fragment in message, message
+
+
+def test_a_key_whose_table_the_base_scene_lacks_is_varied_when_it_alone_makes_one(tmp_path):
+    """A [dynamics] table is made by any one of its keys; a value the scene rejects there (a tol
+    beyond 1, the first value: the one tried) stays that case's row, the sweep file is not refused."""
+    assert "[dynamics]" not in SCR.read_text(encoding="utf-8")
+    sweep = load_sweep(write(tmp_path, sweep_text().replace("ends.top.x", "dynamics.tol")
+                             .replace("[1180.0, 1220.0]", "[2.0, 1e-4]")))
+    assert sweep.keys == ("dynamics.tol", "environment.current.speed")
 
 
 def test_riser_sweep_bad_file_exit_2_one_line(tmp_path):
