@@ -737,15 +737,16 @@ def _check_principal_axes(segments: Sequence[SegmentSpec], where: Where) -> None
                           f"psi would jump at the join, which the model does not carry; use one angle")
 
 
-def read_scene_text(path: str | Path) -> str:
-    """The text of a scene file; a missing, unreadable or non-UTF-8 file is a one-line SceneError.  A leading
+def read_scene_text(path: str | Path, kind: str = "scene") -> str:
+    """The text of a scene file (or of another ``kind`` of TOML file, ``"sweep"``: the word of the
+    messages); a missing, unreadable or non-UTF-8 file is a one-line SceneError.  A leading
     byte-order mark (Windows editors write one) is skipped, as in a motion's CSV: TOML does not allow it."""
     label = str(path)
     p = Path(path)
     if p.is_dir():
-        raise SceneError(f"{label}: a directory, not a scene file (give the .toml file in it)")
+        raise SceneError(f"{label}: a directory, not a {kind} file (give the .toml file in it)")
     if not p.is_file():
-        raise SceneError(f"{label}: no such scene file")
+        raise SceneError(f"{label}: no such {kind} file")
     try:
         data = p.read_bytes()
     except OSError as exc:

@@ -472,7 +472,7 @@ def _mixed_planarity(sweep: Sweep) -> bool:
 
 def load_sweep(path: str | Path) -> Sweep:
     """Read and validate a sweep file (``scenes/SWEEPS.md``); a problem is a one-line SceneError."""
-    text = read_scene_text(path)
+    text = read_scene_text(path, "sweep")
     raw = parse_raw(text, str(path))
     if "base" not in raw and "segments" in raw:
         raise SceneError(f"{path}: a scene file, not a sweep file (a sweep names its scene in `base` and what "

@@ -262,6 +262,10 @@ def test_a_scene_file_given_as_a_sweep_and_a_directory_given_as_a_scene_say_what
         load_sweep(SCENES / "steel_catenary_riser.toml")
     with pytest.raises(SceneError, match="a directory, not a scene file"):
         load_scene(tmp_path)
+    with pytest.raises(SceneError, match="no such sweep file"):
+        load_sweep(tmp_path / "nowhere.toml")
+    with pytest.raises(SceneError, match="a directory, not a sweep file"):
+        load_sweep(tmp_path)
 
 
 def test_the_sweep_format_documents_every_key():
