@@ -1,4 +1,4 @@
-"""``riser sweep SWEEP.toml [--scheduler ADDRESS] [--workers N] [--out DIR] [--json] [--no-plot]``.
+"""``riser sweep SWEEP.toml [--scheduler ADDRESS] [--workers N | --jobs N] [--out DIR] [--json] [--no-plot]``.
 
 Every case of a sweep file (``scenes/SWEEPS.md``) run on Dask (:func:`analysis.run_sweep`):
 a LocalCluster of ``--workers`` processes on this machine by default, or the
@@ -33,8 +33,10 @@ def add_parser(sub) -> None:
     p.add_argument("--scheduler", default=None, metavar="ADDRESS",
                    help="address of a running dask.distributed scheduler, e.g. tcp://10.0.0.5:8786 "
                         "(default: a local cluster on this machine)")
-    p.add_argument("--workers", type=positive_int, default=None, metavar="N",
-                   help="worker processes of the local cluster (default: the machine's cores)")
+    # --jobs / -j as riser verify names its worker processes
+    p.add_argument("--workers", "--jobs", "-j", dest="workers", type=positive_int, default=None, metavar="N",
+                   help="worker processes of the local cluster (default: the machine's cores; --jobs and -j as "
+                        "in riser verify)")
     p.add_argument("--out", type=Path, default=None, metavar="DIR",
                    help="where to write the table, plots and page, and keep the case cache "
                         "(default: results/<sweep name>/)")

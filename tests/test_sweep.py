@@ -187,6 +187,16 @@ def test_the_example_sweeps_are_valid():
     assert (motion.analysis, motion.duration, len(motion.cases())) == ("simulate", 30.0, 3)
 
 
+def test_riser_sweep_takes_the_worker_count_as_riser_verify_does():
+    """--jobs and -j, riser verify's names, are --workers: `riser sweep S --jobs 2` was an
+    "unrecognized arguments" error."""
+    parser = cli.build_parser()
+    for flag in ("--workers", "--jobs", "-j"):
+        assert parser.parse_args(["sweep", "s.toml", flag, "2"]).workers == 2, flag
+    with pytest.raises(cli.UsageError, match="--workers/--jobs/-j: expected a positive integer"):
+        parser.parse_args(["sweep", "s.toml", "--jobs", "0"])
+
+
 def test_riser_sweep_without_a_scheduler_is_one_line(tmp_path, monkeypatch):
     from analysis import engine
 
