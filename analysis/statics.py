@@ -136,7 +136,11 @@ def solve_scene(scene: Scene, tol: float | None = None, progress: Callable[[str,
     neighbour = neighbour_guess(sp, start) if start is not None else None
     if neighbour is not None:
         continued, guess, mesh = neighbour
-        result = counted(solve_static(continued.problem, guess, tol=tol, initial_mesh=mesh, **opts))
+        # no retries on finer meshes: the neighbour's mesh is adapted to a shape like this one, so a
+        # Newton failure there is the neighbour's distance, which refining does not cure (from a hang-off
+        # 200 m away the steel catenary's retries took 4 s on up to 1153 nodes, the scene's guess 0.07 s)
+        result = counted(solve_static(continued.problem, guess, tol=tol, initial_mesh=mesh, newton_retries=0,
+                                      **opts))
         report("neighbour", {"status": result.status, "message": result.message})
         if result.success:
             sp = continued

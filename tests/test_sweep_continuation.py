@@ -45,6 +45,38 @@ def assert_same_to_tolerance(a: pd.DataFrame, b: pd.DataFrame, columns) -> None:
         assert np.nanmax(np.abs(x - y)) <= rtol * scale, (name, np.nanmax(np.abs(x - y)) / scale)
 
 
+def from_neighbour(tmp_path, scene_name: str, neighbour: float, case: float):
+    """The scene ``scene_name`` with the hang-off ``ends.top.x`` at ``case`` (m), solved from its
+    solution with the hang-off at ``neighbour`` and from scratch: (continued, scratch, stages), the
+    stages the continued solve reported, (stage, info) each."""
+    sweep = load_sweep(write(tmp_path, f'''base = "{SCENES / scene_name}"
+[[vary]]
+key = "ends.top.x"
+values = [{neighbour!r}, {case!r}]
+'''))
+    paths = tuple(v.path for v in sweep.vary)
+    before = solve_scene(case_scene(sweep.base.raw, sweep.base.path, paths, (neighbour,)))
+    scene = case_scene(sweep.base.raw, sweep.base.path, paths, (case,))
+    stages = []
+    continued = solve_scene(scene, start=before, progress=lambda stage, info: stages.append((stage, info)))
+    return continued, solve_scene(scene), stages
+
+
+def test_a_neighbour_newton_does_not_solve_from_is_left_on_its_own_mesh(tmp_path):
+    """The steel catenary with the hang-off at 1200 m from its neighbour at 1000 m (a coarse sweep):
+    Newton fails from there, and the solve goes on from the scene's guess after that one mesh.  It
+    retried on meshes refined twice, thrice and four times over (145 to 1153 nodes: 4 s, against
+    0.07 s from the guess), as if the neighbour's adapted mesh were a coarse first one."""
+    continued, scratch, reported = from_neighbour(tmp_path, "steel_catenary_riser.toml", 1000.0, 1200.0)
+    stages = [stage for stage, _ in reported]
+    first = stages.index("neighbour")
+    assert stages[:first].count("mesh") == 1 and stages[first + 1:].count("neighbour") == 0
+    assert continued.result.success and scratch.result.success
+    # after the neighbour's failure the solve is the one from the scene's guess: the same, exactly
+    np.testing.assert_array_equal(continued.result.mesh, scratch.result.mesh)
+    assert continued.summary["ends"] == scratch.summary["ends"]
+
+
 def test_the_chains_follow_the_fastest_key_and_depend_on_the_file_only(tmp_path):
     grid = load_sweep(write(tmp_path, sweep_text("[0.0, 0.25, 0.5, 0.75, 1.0]", "chain = 3")))
     # runs of 5 along the speed, each cut into ceil(5 / 3) = 2 chains of nearly equal length
@@ -61,17 +93,8 @@ def test_a_scene_started_from_its_neighbour_is_the_same_solution_in_fewer_iterat
 
     From the scene's guess Newton needs over a hundred iterations on the adapted meshes
     (measured: 118); from the neighbour about ten."""
-    sweep = load_sweep(write(tmp_path, f'''base = "{SCENES / 'lazy_wave.toml'}"
-[[vary]]
-key = "ends.top.x"
-values = [1590.0, 1620.0]
-'''))
-    paths = tuple(v.path for v in sweep.vary)
-    before = solve_scene(case_scene(sweep.base.raw, sweep.base.path, paths, (1590.0,)))
-    scene = case_scene(sweep.base.raw, sweep.base.path, paths, (1620.0,))
-    stages = []
-    continued = solve_scene(scene, start=before, progress=lambda stage, info: stages.append((stage, info)))
-    scratch = solve_scene(scene)
+    continued, scratch, stages = from_neighbour(tmp_path, "lazy_wave.toml", 1590.0, 1620.0)
+    scene = continued.setup.scene
     assert [info["status"] for stage, info in stages if stage == "neighbour"] == [0]   # solved from the neighbour
     assert continued.summary["newton_iterations"] < scratch.summary["newton_iterations"]
     s = np.linspace(0.0, scene.length, 37)

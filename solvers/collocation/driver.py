@@ -293,7 +293,7 @@ def _plan_mesh(disc, outcome, meshes, indicators, local, threshold, orders, esti
 @quiet_floating_point
 def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 6, max_nodes: int = 20000,
                  max_newton: int = 30, progress: Callable[[str, dict], None] | None = None,
-                 initial_mesh=None, adapt: bool = True) -> StaticResult:
+                 initial_mesh=None, adapt: bool = True, newton_retries: int = MAX_NEWTON_RETRIES) -> StaticResult:
     """Solve the static boundary-value problem to a relative tolerance.
 
     Parameters
@@ -326,6 +326,11 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
     adapt : bool
         False: solve on ``initial_mesh`` only (verification by refinement
         studies); the error estimate is still computed and reported.
+    newton_retries : int
+        When Newton fails on the first mesh, at most this many retries from the
+        guess on a mesh refined uniformly twice (a coarse first mesh may not
+        resolve the guess's boundary layers); 0: fail at once (a guess from a
+        solution on its own adapted mesh, whose failure a finer mesh does not cure).
 
     Returns
     -------
@@ -365,7 +370,7 @@ def solve_static(problem: StaticProblem, guess, tol: float = 1e-8, order: int = 
         outcome = newton(disc, U0, xtol, max_newton, report, kappa=kappa)
         total_newton += outcome.niter
         kappa = outcome.kappa if outcome.kappa is not None else kappa
-        if outcome.status == StaticStatus.NEWTON_FAILED and cycle == retries and retries < MAX_NEWTON_RETRIES \
+        if outcome.status == StaticStatus.NEWTON_FAILED and cycle == retries and retries < newton_retries \
                 and 2 * len(disc.mesh) <= max_nodes:
             # Newton failed on the first mesh tried: it may be too coarse for the
             # guess (unresolved boundary layers); retry from the guess on a finer one.
