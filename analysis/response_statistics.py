@@ -188,6 +188,11 @@ def statistics_note(sim) -> str | None:
     chosen, start = found
     if chosen.size >= MIN_STATISTICS_SAMPLES:
         return None
+    if not chosen.size:
+        # nothing after the ramp: no output interval helps, only a run past it
+        return (f"no statistics: the run ends at t = {sim.times[-1]:g} s, before the ramp does (t = {start:g} s); "
+                f"a run of at least {start + (MIN_STATISTICS_SAMPLES - 1) * sim.settings.output_interval:g} s "
+                f"gives them ({MIN_STATISTICS_SAMPLES} outputs after the ramp)")
     return (f"no statistics: {chosen.size} output(s) after the ramp ends at t = {start:g} s, fewer than "
             f"{MIN_STATISTICS_SAMPLES}; a longer run or a shorter output interval gives them")
 

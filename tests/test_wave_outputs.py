@@ -337,3 +337,20 @@ def test_statistics_of_a_run_with_nothing_ramped_say_so(tmp_path):
     assert summary["statistics"]["start_s"] == 0.0 and summary["statistics"]["excluded"].startswith("nothing")
     text = analysis.format_simulation_summary(summary)
     assert "(16 outputs; nothing ramps in)" in text and "the ramp left out" not in text
+
+
+def test_a_run_that_ends_inside_its_ramp_says_how_long_a_run_gives_statistics():
+    """1 s of a 2 s ramp at 0.1 s outputs: no output follows the ramp, which a shorter output
+    interval (the advice for a few outputs past it) does not change: the note gives the run that
+    has MIN_STATISTICS_SAMPLES outputs from the ramp's end on, 2 + 9 x 0.1 = 2.9 s."""
+    from analysis.response_statistics import MIN_STATISTICS_SAMPLES, statistics_note
+    from examples import top_motion
+
+    text = SMALL.format(top_y="80.0", top_extra="") + top_motion(1.0, 0.1, 2.0, ("surge", 0.5, 4.0))
+    sim = analysis.simulate_scene(analysis.parse_scene(text, "small.toml"))
+    assert sim.success, sim.message
+    assert MIN_STATISTICS_SAMPLES == 10
+    note = statistics_note(sim)
+    assert note == ("no statistics: the run ends at t = 1 s, before the ramp does (t = 2 s); a run of at least "
+                    "2.9 s gives them (10 outputs after the ramp)")
+    assert note in analysis.format_simulation_summary(analysis.simulation_summary(sim))
