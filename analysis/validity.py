@@ -410,11 +410,18 @@ def _folding_warnings(scene: Scene, solved: bool = False) -> list[str]:
         return []
     reach = math.hypot(top.position[0] - bottom.position[0], top.position[2] - bottom.position[2]) \
         + (top.position[1] - env.y_seabed)
-    if scene.length <= reach:
+    if scene.length < reach:
         return []
+    verdict = ("so the compressed solution found is no equilibrium of a cable" if solved
+               else "which has no equilibrium this solver finds")
+    if scene.length == reach:
+        # the longest shape in tension, lying straight and hanging straight down, takes it all up,
+        # with H = 0 and a right-angle corner at the seabed
+        return [f"the riser (L = {scene.length:g} m) is exactly as long as its ends' horizontal distance plus the "
+                f"top's height above the seabed: only lying straight on the seabed and hanging straight down, "
+                f"with no horizontal tension and a corner at the seabed, does it take up its length, {verdict}; "
+                f"move the ends apart or shorten the riser"]
     return [f"the riser (L = {scene.length:g} m) is longer than its ends' horizontal distance plus the top's "
             f"height above the seabed ({reach:.6g} m): lying on the seabed and hanging straight down it still "
-            f"has {scene.length - reach:.6g} m to fold on the seabed, in compression, "
-            + ("so the compressed solution found is no equilibrium of a cable"
-               if solved else "which has no equilibrium this solver finds")
-            + "; move the ends apart or shorten the riser"]
+            f"has {scene.length - reach:.6g} m to fold on the seabed, in compression, {verdict}; move the ends "
+            f"apart or shorten the riser"]

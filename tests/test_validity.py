@@ -313,6 +313,19 @@ def test_a_riser_too_long_to_lie_and_hang_is_said_to_fold(x, folds):
     assert [("has 220 m to fold" in w) for w in found] == ([True] if folds else [])
 
 
+def test_a_riser_exactly_as_long_as_lying_and_hanging_is_said_to_have_no_equilibrium():
+    """The 1800 m SCR with its hang-off 820 m from the anchor and 980 m up: 820 + 980 = 1800, it
+    only takes up its length lying and hanging straight, with a corner at the seabed (the solve
+    fails: Newton does not converge); the explanation was given only to a riser longer than that."""
+    from analysis import parse_scene
+    from analysis.setup import build_problem
+    from analysis.validity import failure_warnings
+
+    sp = build_problem(parse_scene(_scr(**{"x = 1200.0": "x = 820.0"}), "scr.toml"))
+    found = [w for w in failure_warnings(sp, None) if "exactly as long as its ends' horizontal distance" in w]
+    assert len(found) == 1 and "a corner at the seabed" in found[0] and "\n" not in found[0]
+
+
 #: A chain 300 m long between an anchor and a fairlead 150 m away and 90 m up: 60 m too long to lie
 #: and hang.  Its straight-line guess is compressed, so the cable's T passes through zero.
 FOLDED_CHAIN = """
