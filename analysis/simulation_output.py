@@ -401,8 +401,9 @@ def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
     """The post-ramp statistics and the spectra's settings as lines of the printed summary."""
     if not stats:
         return []
-    lines = [f"  from t = {stats['start_s']:.4g} s to {stats['end_s']:.4g} s ({stats['samples']} outputs; the ramp "
-             f"left out):", f"    {'':<28}" + "".join(f"{k:>12}" for k in ("mean", "std", "min", "max"))]
+    left_out = "the ramp left out" if stats["start_s"] > 0.0 else "nothing ramps in"
+    lines = [f"  from t = {stats['start_s']:.4g} s to {stats['end_s']:.4g} s ({stats['samples']} outputs; {left_out}):",
+             f"    {'':<28}" + "".join(f"{k:>12}" for k in ("mean", "std", "min", "max"))]
     for key, label, unit, scale in _STATISTICS_LINES:
         e = stats.get(key)
         if e is None:
@@ -415,6 +416,9 @@ def _statistics_lines(stats: dict | None, spectra: dict | None) -> list[str]:
                      f"{spectra['overlap_fraction']:.0%} overlap, {spectra['segments']} "
                      f"segment{'s' if spectra['segments'] != 1 else ''}, resolution "
                      f"{spectra['resolution_Hz']:.3g} Hz")
+        top = spectra.get("top_T")
+        if top is not None:
+            lines.append(f"    top tension: m0 = {top['m0_N2']:.4g} N^2, peak at {top['peak_Hz']:.4g} Hz")
         eta, target = spectra.get("hangoff_eta"), spectra.get("target")
         if eta is not None and target is not None:
             lines.append(f"    hang-off elevation: m0 = {eta['m0_m2']:.4g} m^2 (the {target['kind']} sea's "

@@ -101,6 +101,15 @@ def test_the_spectra_file_is_welchs_of_the_written_series(regular):
     assert stated["note"] in analysis.format_simulation_summary(analysis.simulation_summary(sim))
 
 
+def test_the_printed_summary_gives_each_spectrums_m0_and_peak(regular):
+    sim, _ = regular
+    summary = analysis.simulation_summary(sim)
+    top, eta = summary["spectra"]["top_T"], summary["spectra"]["hangoff_eta"]
+    text = analysis.format_simulation_summary(summary)
+    assert f"top tension: m0 = {top['m0_N2']:.4g} N^2, peak at {top['peak_Hz']:.4g} Hz" in text
+    assert f"hang-off elevation: m0 = {eta['m0_m2']:.4g} m^2" in text
+
+
 def test_a_window_that_holds_the_slowest_period_has_no_note():
     from analysis.response_statistics import short_window_note
 
@@ -291,3 +300,57 @@ def test_the_touchdown_and_curvature_readers_share_one_polynomial_per_output():
     at(0.5, w2, v)                                       # another state, even at the same time: afresh
     at(0.6, w2, v)
     assert calls == [0.5, 0.5, 0.6]
+
+
+def test_a_motion_time_series_gives_the_spectra_its_period(tmp_path):
+    """A 10 s surge given as a time series: the spectra's segments hold its period as they do a
+    harmonic's, and a window shorter than it is said; the segments were 2n/8 samples long whatever
+    the motion (3.7 s for a 15 s run of a 10 s series: nothing at its 0.1 Hz, and no note)."""
+    from analysis.response_statistics import series_period, short_window_note
+
+    t = np.arange(0.0, 20.0 + 1e-9, 0.125)
+    surge = 3.0 * np.sin(2.0 * np.pi * t / 10.0)
+    rows = "\n".join(f"{a:.17g},{b:.17g},0.0" for a, b in zip(t, surge))
+    (tmp_path / "series.csv").write_text("t,surge,heave\n" + rows + "\n", encoding="utf-8")
+    text = SMALL.format(top_y="80.0", top_extra="") + '\n[dynamics.top_motion]\ntime_series = "series.csv"\n'
+    scene = analysis.parse_scene(text, str(tmp_path / "small.toml"))
+    # two whole periods on the record: the periodogram's peak is its second bin, whose period is the
+    # DFT's record length over 2: its 161 samples 0.125 s apart span 161 x 0.125 = 20.125 s (one
+    # step more than the rows' 20 s); round-off only
+    assert slowest_period(scene) == pytest.approx(161 * 0.125 / 2.0, rel=1e-12)
+    assert series_period(t, np.zeros_like(t)) is None          # a column that does not move
+    settings = welch_settings(151, 0.1, slowest_period(scene))  # 15 s of outputs at 0.1 s
+    assert settings["segment_samples"] == 151 and short_window_note(settings, 10.0) is None
+    assert "shorter than the scene's slowest period (10 s)" in short_window_note(welch_settings(51, 0.1, 10.0),
+                                                                                  10.0)
+
+
+def test_statistics_of_a_run_with_nothing_ramped_say_so(tmp_path):
+    """A motion without a ramp (a time series from rest): the window starts at t = 0 and the summary
+    says that nothing was left out, not that "the ramp" was."""
+    (tmp_path / "series.csv").write_text("t,surge\n0,0\n1,0.05\n2,0\n", encoding="utf-8")
+    text = (SMALL.format(top_y="80.0", top_extra="") + '\n[dynamics]\nduration = 1.5\noutput_interval = 0.1\n'
+            '[dynamics.top_motion]\ntime_series = "series.csv"\n')
+    sim = analysis.simulate_scene(analysis.parse_scene(text, str(tmp_path / "small.toml")))
+    assert sim.success, sim.message
+    summary = analysis.simulation_summary(sim)
+    assert summary["statistics"]["start_s"] == 0.0 and summary["statistics"]["excluded"].startswith("nothing")
+    text = analysis.format_simulation_summary(summary)
+    assert "(16 outputs; nothing ramps in)" in text and "the ramp left out" not in text
+
+
+def test_a_run_that_ends_inside_its_ramp_says_how_long_a_run_gives_statistics():
+    """1 s of a 2 s ramp at 0.1 s outputs: no output follows the ramp, which a shorter output
+    interval (the advice for a few outputs past it) does not change: the note gives the run that
+    has MIN_STATISTICS_SAMPLES outputs from the ramp's end on, 2 + 9 x 0.1 = 2.9 s."""
+    from analysis.response_statistics import MIN_STATISTICS_SAMPLES, statistics_note
+    from examples import top_motion
+
+    text = SMALL.format(top_y="80.0", top_extra="") + top_motion(1.0, 0.1, 2.0, ("surge", 0.5, 4.0))
+    sim = analysis.simulate_scene(analysis.parse_scene(text, "small.toml"))
+    assert sim.success, sim.message
+    assert MIN_STATISTICS_SAMPLES == 10
+    note = statistics_note(sim)
+    assert note == ("no statistics: the run ends at t = 1 s, before the ramp does (t = 2 s); a run of at least "
+                    "2.9 s gives them (10 outputs after the ramp)")
+    assert note in analysis.format_simulation_summary(analysis.simulation_summary(sim))
