@@ -141,11 +141,18 @@ def write_sweep(run: SweepRun, out_dir: str | Path, plot: bool = True) -> list[P
     return written + plots + [page]
 
 
+def _count(n: int, noun: str) -> str:
+    """``n`` and ``noun``, plural unless n is 1: "1 case", "3 cases"."""
+    return f"{n} {noun}" if n == 1 else f"{n} {noun}s"
+
+
 def format_sweep(run: SweepRun) -> str:
     """The printed summary: cases, counts by status, where they ran, computed vs cached, wall time."""
     counts = run.counts()
-    lines = [f"sweep {run.sweep.name}: {len(run.rows)} cases ({', '.join(f'{counts[s]} {s}' for s in STATUSES)})",
-             f"ran on {run.where}: {run.computed} computed, {len(run.rows) - run.computed} from the cache, "
+    ran = "nothing to run (every case from the cache)" if run.where.startswith("nowhere") else f"ran on {run.where}"
+    lines = [f"sweep {run.sweep.name}: {_count(len(run.rows), 'case')} "
+             f"({', '.join(f'{counts[s]} {s}' for s in STATUSES)})",
+             f"{ran}: {run.computed} computed, {len(run.rows) - run.computed} from the cache, "
              f"{run.wall_time_s:.1f} s ({_chains(run)})"]
     if run.sweep.out_of_plane:
         lines.append("modes: planar cases' from the 3-D linear problem (in-plane and out-of-plane modes, "
@@ -171,4 +178,4 @@ def _chains(run: SweepRun) -> str:
     """How the cases were grouped: the chains of neighbour continuation, or one task each."""
     if not run.sweep.continuation:
         return "no neighbour continuation: one task a case"
-    return f"neighbour continuation in {len(run.sweep.chains())} chains"
+    return f"neighbour continuation in {_count(len(run.sweep.chains()), 'chain')}"

@@ -177,3 +177,22 @@ def test_a_failed_case_keeps_what_its_summary_says_of_why(tmp_path):
     assert list(table["status"]) == ["ok", "failed"], table["reason"].tolist()
     assert table["warnings"][0] == ""
     assert "to fold on the seabed" in table["warnings"][1] and "\n" not in table["warnings"][1]
+
+
+def test_the_summary_counts_in_words_a_user_reads():
+    """One case and one chain are singular ("1 case", "1 chain"), and a run whose every case came from
+    the cache says it had nothing to run, not that it "ran on nowhere"."""
+    from types import SimpleNamespace
+
+    from analysis.sweep_output import _chains, _count
+
+    assert (_count(1, "case"), _count(0, "case"), _count(3, "chain")) == ("1 case", "0 cases", "3 chains")
+    one_chain = SimpleNamespace(sweep=SimpleNamespace(continuation=True, chains=lambda: [[0, 1]]))
+    assert _chains(one_chain) == "neighbour continuation in 1 chain"
+    from analysis.sweep_output import STATUSES, format_sweep
+
+    cached = SimpleNamespace(sweep=SimpleNamespace(name="s", continuation=False, out_of_plane=False),
+                             rows=[{"case": 0, "status": "ok"}], where="nowhere (every case from the cache)",
+                             computed=0, wall_time_s=0.1, counts=lambda: {k: int(k == "ok") for k in STATUSES})
+    first, second = format_sweep(cached).splitlines()
+    assert first.startswith("sweep s: 1 case (") and second.startswith("nothing to run (every case from the cache)")
