@@ -35,7 +35,7 @@ from typing import TextIO
 
 import analysis
 
-from .cli import wrote_line
+from .cli import output_folder, wrote_line
 
 #: Values of ``--vary``'s key without ``--steps``.
 DEFAULT_STEPS = 11
@@ -130,6 +130,8 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
         sys.stderr.write(analysis.sweep_base_note(sweep, "riser modes") + "\n")
     if args.vary is not None:
         analysis.vary_path(scene, args.vary, args.start, args.stop)  # a bad key or value: one line, no work
+    # a file in the folder's place is one line naming --out before any work, not "File exists" after it
+    out_dir = output_folder(args.out if args.out is not None else Path("results") / scene.name)
     progress = None if args.json else _Progress(sys.stderr)
     result = analysis.scene_modes(scene, n_modes=args.n, degree=args.degree, rtol=args.rtol, progress=progress,
                                   undamped=args.undamped, out_of_plane=args.out_of_plane)
@@ -139,7 +141,10 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
                                      n_modes=min(args.n, 6), degree=result.info.get("degree") or 48,
                                      xtol=args.xtol, progress=progress, out_of_plane=args.out_of_plane,
                                      rtol=args.rtol)
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
+    if args.out_of_plane and result.static is not None and not result.static.setup.shape.planar:
+        # the statics (as solved, turned or not) are 3-D: their modes are the 3-D model's already
+        sys.stderr.write("riser: note: --out-of-plane changes nothing here: the scene's statics are 3-D, "
+                         "and so are its modes\n")
     replaced = analysis.stale_files(out_dir)
     written = analysis.write_modes(result, out_dir, trace)
     if args.json:

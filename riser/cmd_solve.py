@@ -22,7 +22,7 @@ from typing import TextIO
 
 import analysis
 
-from .cli import STARTED, wrote_line
+from .cli import STARTED, output_folder, wrote_line
 
 
 def add_parser(sub) -> None:
@@ -167,6 +167,8 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
                                    args.monitor, True if args.switch_branch else None)
     if request is not None:
         return _solve_continuation(args, out, scene, request)
+    # a file in the folder's place is one line naming --out before any work, not "File exists" after it
+    out_dir = output_folder(args.out if args.out is not None else Path("results") / scene.name)
     progress = None if args.json else SolveProgress(sys.stderr)
     if progress is not None:
         progress.line(f"scene {scene.name}: building the model (an on-demand variant is derived once, then cached)")
@@ -176,7 +178,6 @@ def cmd_solve(args: argparse.Namespace, out: TextIO) -> int:
     clock.add("summary (continuous extremes, warnings)", solution.timings["summary"])
     clock.lap(None)
     setup = solution.setup
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
     replaced = analysis.stale_files(out_dir)
     files: dict = {}
     written = analysis.write_outputs(solution, out_dir, plot=False if args.no_plot else None, timings=files)
@@ -235,13 +236,13 @@ def _solve_continuation(args: argparse.Namespace, out: TextIO, scene, request) -
     stopped short (what was computed is written), 2 for a bad key path or value.
     """
     analysis.prepare_continuation(scene, request)   # a bad key path or value: one line, before any progress
+    out_dir = output_folder(args.out if args.out is not None else Path("results") / scene.name)
     progress = None if args.json else SolveProgress(sys.stderr)
     if progress is not None:
         progress.parameter = request.parameter      # echoed as the user wrote it, not canonical
         progress.line(f"scene {scene.name}: continuation in {request.parameter} to {request.to:g} "
                       f"({request.method}); building the model")
     branch = analysis.run_continuation(scene, request, tol=args.tol, progress=progress)
-    out_dir = args.out if args.out is not None else Path("results") / scene.name
     replaced = analysis.stale_files(out_dir)
     written = analysis.write_branch(branch, out_dir, plot=not args.no_plot)
     if args.json:

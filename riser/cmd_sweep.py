@@ -21,7 +21,7 @@ from typing import TextIO
 
 import analysis
 
-from .cli import wrote_line
+from .cli import output_folder, wrote_line
 
 
 def add_parser(sub) -> None:
@@ -70,7 +70,7 @@ def cmd_sweep(args: argparse.Namespace, out: TextIO) -> int:
     if args.scheduler is not None and args.workers is not None:
         raise ValueError("--workers: the workers of a --scheduler are the cluster's; give one or the other")
     sweep = analysis.load_sweep(args.sweep)
-    out_dir = args.out if args.out is not None else Path("results") / sweep.name
+    out_dir = output_folder(args.out if args.out is not None else Path("results") / sweep.name)
     replaced = sorted(p for p in Path(out_dir).glob("sweep*.*") if p.is_file())   # an earlier run's files
     bar = None if args.json else _Bar(len(sweep.cases()), sys.stderr)
     try:

@@ -264,3 +264,25 @@ def test_an_out_directory_that_is_a_file_is_one_line(tmp_path, capsys):
     taken.write_text("", encoding="utf-8")
     assert cli.main(["simulate", str(scene), "--duration", "0.01", "--out", str(taken), "--no-plot"]) == 2
     assert _one_error_line(capsys.readouterr().err) == f"riser: error: --out {taken}: expected a folder, got a file"
+
+
+@pytest.mark.parametrize("argv", [
+    ["solve", "scenes/euler_column.toml"],
+    ["solve", "scenes/euler_column.toml", "--continue", "ends.top.force.y", "--to", "-1"],
+    ["modes", "scenes/euler_column.toml", "--n", "1"],
+    ["sweep", "scenes/sweeps/lazy_wave_density_offset.toml"],
+])
+def test_an_out_that_is_a_file_is_one_line_naming_out_before_any_work(argv, capsys, tmp_path):
+    """A file where the --out folder should be: exit 2 and one line naming --out, as `riser simulate`
+    gives it (solve printed the file system's "File exists" after solving, sweep "cases: Not a
+    directory")."""
+    from examples import SCENES
+
+    taken = tmp_path / "afile"
+    taken.write_text("x", encoding="utf-8")
+    argv = [str(SCENES.parent / a) if a.startswith("scenes/") else a for a in argv]
+    code = cli.main(argv + ["--out", str(taken)])
+    captured = capsys.readouterr()
+    assert code == 2 and captured.err.strip() == f"riser: error: --out {taken}: expected a folder, got a file", \
+        captured.err
+    assert captured.out == ""

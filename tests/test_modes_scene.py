@@ -241,6 +241,22 @@ def test_cli_modes_bad_input_is_one_line(argv, needle, capsys, tmp_path):
     assert needle in err and err.count("\n") == 1
 
 
+def test_cli_modes_out_of_plane_on_3d_statics_says_it_changes_nothing(capsys, tmp_path):
+    """--out-of-plane adds the out-of-plane modes of planar statics; on 3-D statics (the SCR in a
+    current across its plane) it changes nothing, and says so, where it said nothing."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8").replace(
+        "[environment.seabed]", "[environment.current]\ndirection_deg = 90.0\nprofile = [[0.0, 0.5], [1000.0, 0.1]]\n\n"
+        "[environment.seabed]", 1)
+    path = tmp_path / "scr_cross.toml"
+    path.write_text(text, encoding="utf-8")
+    code = cli.main(["modes", str(path), "--n", "1", "--out-of-plane", "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err
+    assert code == 0 and "--out-of-plane changes nothing here: the scene's statics are 3-D" in err, err
+    code = cli.main(["modes", str(SCENES / "steel_catenary_riser.toml"), "--n", "1", "--out-of-plane", "--out",
+                     str(tmp_path / "planar")])
+    assert code == 0 and "changes nothing" not in capsys.readouterr().err
+
+
 def test_modes_at_a_fixed_degree_that_does_not_resolve_them_say_so(taut_tube):
     """At a degree the caller fixes, the modes are those of that degree; when they change by more
     than rtol to the check degree the message says they are not resolved (it said "4 modes at
