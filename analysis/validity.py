@@ -198,7 +198,7 @@ def _flow_flux_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]
     held = all(c is not None for end in (scene.top, scene.bottom) for c in end.position)
     if con.flow_speed == 0.0 or con.density == 0.0 or not held:
         return []
-    flux = max(con.density * con.flow_speed ** 2 * inner_area(seg) for seg in sp.scene.segments)
+    flux = max(con.density * con.flow_speed ** 2 * inner_area(seg) for seg in scene.segments)
     largest, least = extreme(sp, sol, "T"), extreme(sp, sol, "T", largest=False)
     scale = max(abs(largest["value"]), abs(least["value"]))
     if flux <= FLOW_FLUX_FRACTION * scale:
@@ -373,8 +373,8 @@ def unreachable_warnings(scene: Scene) -> list[str]:
     if stretch <= STRAIN_LIMIT:
         return []
     EA = min(seg.EA.low for seg in scene.segments)
-    how = "apart" if 1 in held else "apart horizontally"
-    return [f"the ends are held {span:.6g} m {how} (ends.top x, y, z and vessel_offset), farther than "
+    how, keys = ("apart", "x, y, z") if 1 in held else ("apart horizontally", "x, z")
+    return [f"the ends are held {span:.6g} m {how} (ends.top {keys} and vessel_offset), farther than "
             f"the riser is long (L = {scene.length:g} m): it spans them only stretched by at least {stretch:.3g} "
             f"(T >= {stretch * EA:.3g} N on EA = {EA:.4g} N), beyond the small-strain model's {STRAIN_LIMIT:g} "
             f"(T = EA e, seed assumption 3); check the top's position and the vessel offset"]
