@@ -669,8 +669,11 @@ def _dynamics(raw: dict | None, label: str, where: Where, top_offset: tuple = (0
         raise where.error("dynamics.order", f"expected an even integer >= 4 (Lobatto IIIA: 4, 6, 8), got {raw['order']}")
     if not 0.0 <= raw["rho_inf"] <= 1.0:
         raise where.error("dynamics.rho_inf", f"expected a number in [0, 1], got {show(raw['rho_inf'])}")
+    if raw["dt"] is not None and raw["dt_max"] is not None and raw["dt"] > raw["dt_max"]:
+        raise where.error("dynamics.dt", f"expected at most dynamics.dt_max = {show(raw['dt_max'])} s (the longest "
+                                         f"step), got {show(raw['dt'])}")
     return DynamicsSpec(duration=raw["duration"], tol=raw["tol"], rho_inf=raw["rho_inf"],
-                        output_interval=raw["output_interval"], dt=raw["dt"], order=raw["order"],
+                        output_interval=raw["output_interval"], dt=raw["dt"], dt_max=raw["dt_max"], order=raw["order"],
                         max_interval=raw["max_interval"], max_steps=raw["max_steps"],
                         curvature_at=tuple(raw["curvature_at"]), touchdown_band=raw["touchdown_band"],
                         top_motion=_motion(raw["top_motion"], label, "dynamics.top_motion", where, top_offset),

@@ -410,8 +410,9 @@ class DynamicsSpec:
 
     Attributes
     ----------
-    duration, output_interval, dt : float or None
-        s; None: the defaults of :func:`analysis.simulation.simulation_settings`.
+    duration, output_interval, dt, dt_max : float or None
+        s; None: the defaults of :func:`analysis.simulation.simulation_settings` (``dt`` the first
+        step, ``dt_max`` the longest).
     tol : float
         Local time-error tolerance (relative to each state's scale).
     rho_inf : float
@@ -435,6 +436,7 @@ class DynamicsSpec:
     rho_inf: float = 0.5
     output_interval: float | None = None
     dt: float | None = None
+    dt_max: float | None = None
     order: int = 4
     max_interval: float | None = None
     max_steps: int = 1_000_000

@@ -321,6 +321,8 @@ DYNAMICS_KEYS = (
     _k("output_interval", "number", "s", None, "positive",
        "time between written states (default: duration / 500)"),
     _k("dt", "number", "s", None, "positive", "first time step (default: output_interval / 4)"),
+    _k("dt_max", "number", "s", None, "positive",
+       "longest time step (default: a twentieth of the scene's shortest time scale; none when nothing moves)"),
     _k("order", "integer", "1", 4, "positive", "collocation order in s of the dynamic solve (even: 4, 6, 8)"),
     _k("max_interval", "number", "m", None, "positive",
        "longest mesh interval of the dynamic solve: the statics' longer intervals are cut into equal ones "
@@ -328,7 +330,7 @@ DYNAMICS_KEYS = (
     _k("max_steps", "integer", "1", 1_000_000, "positive", "largest number of time steps"),
     _k("curvature_at", "numbers", "m", (), doc="arc lengths s at which curvature histories are written"),
     _k("touchdown_band", "number", "m", None, "nonnegative",
-       "half-width of the band of short intervals about the static touchdown (default: 6 x the ends' "
+       "half-width of the band of short intervals about the static touchdown (default: 8 x the ends' "
        "largest excursion; 0: none)"),
     _k("top_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the top end"),
     _k("bottom_motion", "table", keys=MOTION_KEYS, doc="prescribed motion of the bottom end"),

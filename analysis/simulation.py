@@ -85,6 +85,16 @@ DEFAULT_MAX_INTERVAL_FRACTION = 1.0 / 50.0
 #: 1 .. 0, schemes.error_constant) is 2e-5 .. 8e-5 of the motion's amplitude, below the default
 #: tol 1e-4.
 FIRST_STEP_FRACTION = 1.0 / 100.0
+#: The default longest step is this fraction of the scene's shortest time scale.  The error
+#: estimate reads the rates of the steps behind it, so it cannot see a motion about to begin: a
+#: step that grew while the ramp was still flat jumps the ramp's onset, and its error is found
+#: after the riser has been struck.  Measured on the 1800 m line of ``riser bench dynamics`` (5 m
+#: surge at 10 s ramped over 10 s, 20 s simulated, order 4), the top tension's RMS difference from
+#: a tol 1e-5 run over 10 .. 20 s, over its amplitude: at tol 1e-2 the steps grew to 1.17 s at
+#: t ~ 3 s, the axial modes then rang and held the steps at 6 ms (578 steps, 6.7e-2); capped at a
+#: tenth of the 10 s the same (468 steps, 5.8e-2); at a twentieth 80 steps, 8.7e-3; at a fortieth
+#: 106 steps, 5.2e-3.  At tol 1e-3 and 1e-4 the run never took a step that long: unchanged.
+MAX_STEP_FRACTION = 1.0 / 20.0
 #: A time series' start is a jump when its speed at t = 0 exceeds this fraction of its peak speed at
 #: its rows: the natural spline's end slope is its own, not the data's (measured 4e-5 m/s at the start
 #: of a series at rest whose peak is 0.063 m/s: 6e-4 of it), while a series started mid-motion
@@ -123,6 +133,8 @@ class SimulationSettings:
     rho_inf: float
     order: int
     max_steps: int
+    #: The longest time step (s; None: no limit, nothing moves; :func:`default_max_step`).
+    dt_max: float | None = None
     #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is; the scene's
     #: default DEFAULT_MAX_INTERVAL_FRACTION of its length).
     max_interval: float | None = None
@@ -150,8 +162,9 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
                          f"longer output_interval or a shorter duration")
     dt = spec.dt or default_first_step(scene, interval)
     longest = spec.max_interval if spec.max_interval is not None else DEFAULT_MAX_INTERVAL_FRACTION * scene.length
+    dt_max = spec.dt_max if spec.dt_max is not None else default_max_step(scene)
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
-                              spec.max_steps, float(longest))
+                              spec.max_steps, None if dt_max is None else float(dt_max), float(longest))
 
 
 def shortest_time_scale(scene: Scene) -> float | None:
@@ -181,6 +194,13 @@ def default_first_step(scene: Scene, output_interval: float) -> float:
     dt = output_interval / 4.0
     scale = shortest_time_scale(scene)
     return dt if scale is None else min(dt, FIRST_STEP_FRACTION * scale)
+
+
+def default_max_step(scene: Scene) -> float | None:
+    """The longest time step when the scene gives no ``dt_max`` (s): :data:`MAX_STEP_FRACTION` of the
+    scene's shortest time scale (:func:`shortest_time_scale`); None (no limit) when nothing moves."""
+    scale = shortest_time_scale(scene)
+    return None if scale is None else MAX_STEP_FRACTION * scale
 
 
 # --------------------------------------------------------------------------- loads
@@ -1098,7 +1118,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     guard = CableCompressionStop(recorder, disc_s) if scene.cable else None
     try:
         result = integrate(setup.problem, setup.mesh, setup.w0, settings.duration, order=settings.order,
-                           rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt,
+                           rho_inf=settings.rho_inf, tol=settings.tol, dt=settings.dt, dt_max=settings.dt_max,
                            output_times=output_times(settings), observer=recorder.output,
                            step_observer=guard or recorder.step, max_steps=settings.max_steps, progress=progress,
                            settle=setup.at_rest, error_floor=setup.error_floor, keep_history=keep)

@@ -552,3 +552,29 @@ def test_a_clamped_end_turned_without_a_ramp_is_a_warning_before_the_run():
     assert len(jumps) == 1 and "1.57 deg/s" in jumps[0] and "dynamics.top_motion.ramp" in jumps[0], jumps
     ramped = analysis.parse_scene(CLAMPED_PITCH.format(ramp=4.0))
     assert not [w for w in setup_warnings(ramped, analysis.solve_scene(ramped), 1.0) if "jump" in w]
+
+
+def test_the_longest_step_is_a_twentieth_of_the_scenes_shortest_time_scale_by_default():
+    """The SCR surging at 8 s after a 4 s ramp, at tol 1e-2: the error estimate alone let the steps
+    grow to 0.55 s (measured), over the ramp's onset it cannot see coming; by default they stop at
+    4 s / 20 = 0.2 s, and a given dt_max takes their place."""
+    from analysis.simulation import MAX_STEP_FRACTION, simulation_settings
+
+    loose = SURGE.format(duration=8.0).replace("output_interval = 0.1", "output_interval = 0.1\ntol = 1e-2")
+    scene = _scene(loose)
+    assert simulation_settings(scene).dt_max == pytest.approx(MAX_STEP_FRACTION * 4.0, rel=1e-15)
+    capped = analysis.simulate_scene(scene)
+    assert capped.success, capped.message
+    assert capped.result.dt_largest <= 0.2 * (1 + 1e-12)
+    free = analysis.simulate_scene(_scene(loose.replace("tol = 1e-2", "tol = 1e-2\ndt_max = 100.0")))
+    assert free.success, free.message
+    assert free.result.dt_largest > 0.4, "the cap did not bind: this scene no longer tests it"
+    # nothing moves: no time scale, no cap
+    assert simulation_settings(_scene("[dynamics]\nduration = 2.0\n")).dt_max is None
+
+
+def test_a_first_step_longer_than_the_longest_is_refused():
+    with pytest.raises(analysis.SceneError) as err:
+        _scene("\n[dynamics]\ndt = 0.5\ndt_max = 0.1\n")
+    assert "dynamics.dt: expected at most dynamics.dt_max = 0.1 s" in str(err.value)
+    assert "\n" not in str(err.value)
