@@ -34,6 +34,19 @@ R = I + [theta]_x + O(theta^2) with theta = (roll, yaw, pitch) along (x, y, z),
 so X - X0 = u + theta x (X0 - X_ref) to first order, whatever the order: the
 linear RAO convention.  Positive pitch turns +x towards +y, positive roll +y
 towards +z, positive yaw +z towards +x.
+
+A vessel's motion (:mod:`analysis.raos`) is given in its own axes, turned by its heading h about
+the vertical (``MotionSpec.heading``): the bow e1 = H x = (cos h, 0, sin h), e2 = y, e3 = H z =
+(-sin h, 0, cos h), H = R_y(-h).  Its translation is H u and its rotation the same product about
+the vessel's axes,
+
+    R = H R_y(yaw) R_z(pitch) R_x(roll) H^T = R_e2(yaw) R_e3(pitch) R_e1(roll),
+
+applied to the arm in the order roll (about the bow e1), then pitch (about e3), then yaw (about
+the vertical): the exact finite rotation of the hull, whatever the heading and the angles.  (A
+rotation vector (roll, pitch) turned by h into scene-axes angles would compose R_y R_z R_x of
+those: a different rotation, apart at second order in the angles.)  The Euler angles of the
+vessel's body are only composed, never turned as a vector.
 """
 from __future__ import annotations
 
@@ -57,6 +70,27 @@ TRANSLATION_DOFS = ("surge", "heave", "sway")
 ROTATION_AXIS = {"roll": 0, "yaw": 1, "pitch": 2}
 #: R = R(first) R(second) R(third) (module docstring): yaw, then pitch, then roll, as a vessel's.
 ROTATION_ORDER = ("yaw", "pitch", "roll")
+#: The dofs along or about each axis (0, 1, 2) of the motion's axes.
+DOFS_OF_AXIS = {"translation": TRANSLATION_DOFS, "rotation": ("roll", "yaw", "pitch")}
+#: |cos|, |sin| of a heading within this of 0 or 1 are taken as exactly that: the rounding of pi/2,
+#: pi, ... in radians (sin(pi) = 1.2e-16), which would otherwise give a vessel heading along x a
+#: sway of 1e-16 times its surge and turn a planar scene 3-D.
+AXIS_SNAP = 4.0 * np.finfo(float).eps
+
+
+def _snapped(v: float) -> float:
+    for exact in (0.0, 1.0, -1.0):
+        if abs(v - exact) <= AXIS_SNAP:
+            return exact
+    return v
+
+
+def heading_axes(heading: float) -> np.ndarray:
+    """H = R_y(-heading) (3, 3), its columns the axes e1, e2, e3 of a motion given at ``heading`` (rad, from x
+    towards z; module docstring): e1 = (cos h, 0, sin h), e2 = y, e3 = (-sin h, 0, cos h); cos and sin
+    within :data:`AXIS_SNAP` of 0 or +-1 taken as exactly that."""
+    c, s = _snapped(math.cos(heading)), _snapped(math.sin(heading))
+    return np.array([[c, 0.0, -s], [0.0, 1.0, 0.0], [s, 0.0, c]])
 
 
 def axis_rotation(axis: int, angle: float) -> np.ndarray:
@@ -142,8 +176,28 @@ class EndMotion:
     spec: MotionSpec
 
     @property
+    def _axes(self) -> np.ndarray | None:
+        """H (:func:`heading_axes`) of a motion given in a vessel's axes; None in the scene's."""
+        if not self.spec.heading:
+            return None
+        axes = self.__dict__.get("_heading_axes")
+        if axes is None:
+            axes = self.__dict__["_heading_axes"] = heading_axes(self.spec.heading)
+        return axes
+
+    @property
     def dofs(self) -> tuple[str, ...]:
-        return self.spec.dofs
+        """The dofs that move, in the scene's axes: of a vessel's dof along (or about) e_a, each scene
+        axis e_a has a part along."""
+        H = self._axes
+        if H is None:
+            return self.spec.dofs
+        moved = set()
+        for dof in self.spec.dofs:
+            names = DOFS_OF_AXIS["rotation" if dof in ROTATION_AXIS else "translation"]
+            a = names.index(dof)
+            moved |= {names[i] for i in range(3) if H[i, a] != 0.0}
+        return tuple(sorted(moved))
 
     def _series(self, dof: str):
         spline = self.__dict__.get("_splines", {}).get(dof)
@@ -181,14 +235,34 @@ class EndMotion:
             rate += float(spline(tc, 1)) if inside else 0.0
         return value, rate
 
-    def value(self, dof: str, t: float) -> float:
-        """The displacement in ``dof`` at time t (m or rad)."""
+    def _own(self, dof: str, t: float) -> float:
+        """The displacement in ``dof`` of the motion's own axes (``spec.heading``) at time t (m or rad)."""
         return ramp(t, self.spec.ramp) * self._unramped(dof, t)[0]
+
+    def _own_rate(self, dof: str, t: float) -> float:
+        """d :meth:`_own` / dt (m/s or rad/s)."""
+        value, rate = self._unramped(dof, t)
+        return ramp(t, self.spec.ramp) * rate + ramp_rate(t, self.spec.ramp) * value
+
+    def _in_scene_axes(self, dof: str, t: float, part) -> float:
+        """Component ``dof`` in the scene's axes of the vector of the motion's own dofs of its kind
+        (``part`` :meth:`_own` or :meth:`_own_rate`) turned by H."""
+        H = self._axes
+        if H is None:
+            return part(dof, t)
+        names = DOFS_OF_AXIS["rotation" if dof in ROTATION_AXIS else "translation"]
+        i = names.index(dof)
+        return float(sum(H[i, a] * part(own, t) for a, own in enumerate(names) if H[i, a] != 0.0))
+
+    def value(self, dof: str, t: float) -> float:
+        """The displacement in ``dof`` (scene axes) at time t (m or rad).  A rotation's is its rotation
+        vector's component: exact for a rotation about one scene axis (the pitch of a planar scene),
+        first order otherwise; :meth:`rotation` composes the rotations exactly."""
+        return self._in_scene_axes(dof, t, self._own)
 
     def rate(self, dof: str, t: float) -> float:
         """d value / dt at time t (m/s or rad/s)."""
-        value, rate = self._unramped(dof, t)
-        return ramp(t, self.spec.ramp) * rate + ramp_rate(t, self.spec.ramp) * value
+        return self._in_scene_axes(dof, t, self._own_rate)
 
     @property
     def rotations(self) -> tuple[str, ...]:
@@ -202,15 +276,24 @@ class EndMotion:
         return np.asarray(x0, dtype=float) - np.asarray(self.spec.reference_point, dtype=float)
 
     def _angles(self, t: float) -> tuple[dict[str, float], dict[str, float]]:
-        return ({d: self.value(d, t) for d in self.rotations}, {d: self.rate(d, t) for d in self.rotations})
+        """({dof: angle}, {dof: rate}) of the rotations in the motion's own axes (rad, rad/s)."""
+        own = [d for d in self.spec.dofs if d in ROTATION_AXIS]
+        return ({d: self._own(d, t) for d in own}, {d: self._own_rate(d, t) for d in own})
+
+    def _to_scene(self, M: np.ndarray) -> np.ndarray:
+        """H M H^T of a matrix M in the motion's own axes (module docstring): M in the scene's."""
+        H = self._axes
+        return M if H is None else H @ M @ H.T
 
     def rotation(self, t: float) -> np.ndarray:
-        """R(t) (:func:`vessel_rotation`), shape (3, 3)."""
-        return vessel_rotation(self._angles(t)[0])
+        """R(t) in the scene's axes (:func:`vessel_rotation` of the own axes' angles, turned by H: exact),
+        shape (3, 3)."""
+        return self._to_scene(vessel_rotation(self._angles(t)[0]))
 
     def angular_velocity(self, t: float) -> np.ndarray:
         """Omega(t) in inertial components (rad/s, shape (3,); :func:`angular_velocity`)."""
-        return angular_velocity(*self._angles(t))
+        omega = angular_velocity(*self._angles(t))
+        return omega if self._axes is None else self._axes @ omega
 
     def position(self, t: float, x0: np.ndarray) -> np.ndarray:
         """X(t) = X_ref + u + R (X0 - X_ref) = X0 + u + (R - I)(X0 - X_ref) (m, shape (3,))."""
@@ -223,7 +306,7 @@ class EndMotion:
         u_t = np.array([self.rate(d, t) for d in TRANSLATION_DOFS])
         if not self.rotations:
             return u_t
-        return u_t + vessel_rotation_rate(*self._angles(t)) @ self.arm(x0)
+        return u_t + self._to_scene(vessel_rotation_rate(*self._angles(t))) @ self.arm(x0)
 
     def moved_components(self, x0: np.ndarray) -> tuple[str, ...]:
         """The position components ("x", "y", "z") of an end statically at ``x0`` that the motion moves.

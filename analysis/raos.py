@@ -43,14 +43,14 @@ The table's dofs are in the vessel's axes: the bow e1 = (cos psi, 0, sin psi), u
 e3 = e1 x e2 = (-sin psi, 0, cos psi), psi = ``vessel.heading_deg`` from x towards z (the sense
 of the waves' ``direction_deg``), so beta_i = b_i - psi; at psi = 0 they are the scene's x, y, z.
 Surge, heave, sway translate along e1, e2, e3; roll, yaw, pitch turn about e1, e2, e3 with the
-signs of :mod:`analysis.motions` (positive pitch turns the bow up).  Into the scene's axes, the
-complex amplitudes c_j = |RAO_j| a_i e^{i(phi_j - theta_i)} of one component are turned as
-vectors by psi about y: x = cos psi c_e1 - sin psi c_e3, z = sin psi c_e1 + cos psi c_e3 for the
-translations, and the same for the rotation vector (roll, pitch), yaw unchanged.  That is exact
-for the translations; for the rotations it is the first-order (linear RAO) rotation vector:
-:class:`analysis.motions.EndMotion` composes R_y(yaw) R_z(pitch) R_x(roll) of the scene-axes
-angles, which differs from the vessel-axes rotation turned by psi by O(angle^2), the order linear
-RAOs neglect (at psi = 0 the two are the same product).
+signs of :mod:`analysis.motions` (positive pitch turns the bow up).  The harmonics stay in the
+vessel's axes (``MotionSpec.heading`` = psi), and :class:`analysis.motions.EndMotion` turns them
+into the scene's where it evaluates them: the translation H u and the rotation
+R = H R_y(yaw) R_z(pitch) R_x(roll) H^T = R_e2(yaw) R_e3(pitch) R_e1(roll), H = R_y(-psi) (columns
+e1, e2, e3), the exact finite rotation of the hull at any heading.  (The rotation vector
+(roll, pitch) turned by psi into scene-axes angles, as this module did before, composed another
+rotation, O(angle^2) off: on an SCR's hang-off 28 m from the RAO origin, rolling and pitching
+2.2 deg in a sea 45 deg off the bow, 8 mm of a scene turned 30 deg from its unturned twin.)
 """
 from __future__ import annotations
 
@@ -281,40 +281,8 @@ def read_rao_table(file: str | Path, key: str, where: Where) -> RaoTable:
 
 
 # --------------------------------------------------------------------------- the vessel's motion
-#: Vessel-axes dof -> its (e1, e3) pair partner and how the pair turns into the scene's axes by psi:
-#: scene first-of-pair = cos psi e1 - sin psi e3, scene second = sin psi e1 + cos psi e3.
-_PAIRS = (("surge", "sway"), ("roll", "pitch"))
-
-
-#: |cos|, |sin| of the heading within this of 0 or 1 are taken as exactly that: the rounding of pi/2,
-#: pi, ... in radians (sin(pi) = 1.2e-16), which would otherwise give a vessel heading along x a
-#: sway of 1e-16 times its surge and turn a planar scene 3-D.
-AXIS_SNAP = 4.0 * np.finfo(float).eps
-
-
-def _snapped(v: float) -> float:
-    for exact in (0.0, 1.0, -1.0):
-        if abs(v - exact) <= AXIS_SNAP:
-            return exact
-    return v
-
-
-def scene_axes(vessel_amplitudes: dict[str, np.ndarray], heading: float) -> dict[str, np.ndarray]:
-    """Complex amplitudes {dof: (N,)} of the vessel-axes dofs turned into the scene's axes by the
-    vessel heading psi (rad) about y (module docstring, "Axes"): translations and the rotation
-    vector alike; heave and yaw, along y, unchanged."""
-    c, s = _snapped(math.cos(heading)), _snapped(math.sin(heading))
-    zero = np.zeros_like(next(iter(vessel_amplitudes.values())))
-    out = {d: vessel_amplitudes.get(d, zero) for d in ("heave", "yaw")}
-    for first, second in _PAIRS:
-        e1, e3 = vessel_amplitudes.get(first, zero), vessel_amplitudes.get(second, zero)
-        out[first] = c * e1 - s * e3
-        out[second] = s * e1 + c * e3
-    return out
-
-
 def vessel_harmonics(table: RaoTable, components, origin, heading: float) -> tuple[Harmonic, ...]:
-    """The harmonics of the vessel's six dofs (scene axes) in the sea of ``components``
+    """The harmonics of the vessel's six dofs (its own axes, module docstring) in the sea of ``components``
     (:class:`analysis.waves.WaveComponents`, N of them), the RAOs read at each component's frequency
     and relative heading beta_i = b_i - ``heading`` (module docstring): per component and dof one
     :class:`analysis.scene.Harmonic` amplitude |c| sin(omega t + arg c + pi/2), i.e.
@@ -326,11 +294,12 @@ def vessel_harmonics(table: RaoTable, components, origin, heading: float) -> tup
     beta = np.array([table.covers_heading(math.degrees(bi - heading)) for bi in b], dtype=float)
     raos = table.interpolate(omega, beta)
     vessel = {dof: amp * a * np.exp(1j * (ph - theta)) for dof, (amp, ph) in raos.items()}
-    scene = scene_axes(vessel, heading)
     harmonics = []
     for i in range(omega.size):
         for dof in MOTION_DOFS:
-            c = scene[dof][i]
+            if dof not in vessel:
+                continue
+            c = vessel[dof][i]
             if abs(c) > 0.0:
                 harmonics.append(Harmonic(dof, float(abs(c)), 2.0 * math.pi / float(omega[i]),
                                           float(np.angle(c)) + 0.5 * math.pi))
@@ -338,7 +307,8 @@ def vessel_harmonics(table: RaoTable, components, origin, heading: float) -> tup
 
 
 def vessel_motion_spec(table: RaoTable, components, origin, heading: float, ramp: float) -> MotionSpec:
-    """The :class:`analysis.scene.MotionSpec` of the vessel's rigid-body motion: :func:`vessel_harmonics`,
-    the rotations about the RAO origin ``origin`` (m, (3,)), times the ramp (s)."""
+    """The :class:`analysis.scene.MotionSpec` of the vessel's rigid-body motion: :func:`vessel_harmonics`
+    in the vessel's axes (``heading``, rad), the rotations about the RAO origin ``origin`` (m, (3,)),
+    times the ramp (s)."""
     return MotionSpec(harmonics=vessel_harmonics(table, components, origin, heading), ramp=ramp,
-                      source=table.source, reference_point=tuple(float(v) for v in origin))
+                      source=table.source, reference_point=tuple(float(v) for v in origin), heading=float(heading))

@@ -379,6 +379,11 @@ class MotionSpec:
     reference_point : tuple of 3 float or None
         The point (m, inertial x, y, z; a top's vessel offset included) about which the
         rotations act; None: the end's own position (rotations then do not translate it).
+    heading : float
+        The axes the dofs are given in (rad): turned by ``heading`` about the vertical from x towards
+        z, a vessel's axes (surge along its bow (cos h, 0, sin h), heave along y, sway along
+        (-sin h, 0, cos h), roll, yaw, pitch about them; :class:`analysis.motions.EndMotion` turns
+        them into the scene's exactly); 0: the scene's axes, as a prescribed motion's.
     """
 
     harmonics: tuple = ()
@@ -387,10 +392,11 @@ class MotionSpec:
     ramp: float = 0.0
     source: str = ""
     reference_point: tuple | None = None
+    heading: float = 0.0
 
     @property
     def dofs(self) -> tuple[str, ...]:
-        """The dofs that move (amplitude > 0 or a series column)."""
+        """The dofs that move (amplitude > 0 or a series column), in the axes of ``heading``."""
         names = {h.dof for h in self.harmonics if h.amplitude > 0.0} | {dof for dof, _ in self.series}
         return tuple(sorted(names))
 

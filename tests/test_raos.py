@@ -183,27 +183,127 @@ def test_pure_rotation_turns_the_hang_off_about_the_origin(tmp_path, dof, axis):
 
 
 def test_heading_turns_the_vessel_axes(tmp_path):
-    """At heading 60 deg a surge along the bow moves along (cos 60, 0, sin 60) exactly; a pitch about the
-    bow-x-up axis e3 matches Rodrigues about e3 to second order in the angle (the linear RAO convention)."""
+    """At heading 60 deg a surge along the bow moves along (cos 60, 0, sin 60) exactly, and a pitch turns
+    the hang-off about the bow-x-up axis e3 exactly (Rodrigues about e3), not by the linear RAO motion."""
     psi = math.radians(60.0)
     bow, e3 = np.array([math.cos(psi), 0.0, math.sin(psi)]), np.array([-math.sin(psi), 0.0, math.cos(psi)])
     waves = "height = 6.0\nperiod = 10.0\ndirection_deg = 30.0\nphase_deg = 40.0"
     surge = scene_with(tmp_path, table_text({"surge": (0.5, 0.0)}), waves, "heading_deg = 60.0")
-    pitch = scene_with(tmp_path, table_text({"pitch": (0.1, 0.0)}), waves, "heading_deg = 60.0")
+    pitch = scene_with(tmp_path, table_text({"pitch": (2.0, 0.0)}), waves, "heading_deg = 60.0")
     x0 = np.array(surge.top.position, dtype=float)
     origin = np.array([1180.0, 1000.0, 15.0])
     for t in TIMES:
         eta = eta_at(1180.0, 15.0, t)
         moved = analysis.end_motion(surge, "top").position(t, x0)
         assert np.max(np.abs(moved - (x0 + 0.5 * eta * bow))) < 1e-12 * 1200.0
-        angle = math.radians(0.1) * eta
+        angle = math.radians(2.0) * eta
         exact = origin + rodrigues(e3, angle) @ (x0 - origin)
         moved = analysis.end_motion(pitch, "top").position(t, x0)
-        # R_z(a cos psi) R_x(-a sin psi) - R_e3(a) = O(a^2): within a^2 |X0 - X_o|
-        assert np.max(np.abs(moved - exact)) < angle ** 2 * np.linalg.norm(x0 - origin) + 1e-12 * 1200.0
-        # and the linear RAO motion theta e3 x (X0 - X_o) to the same order
-        linear = x0 + angle * np.cross(e3, x0 - origin)
-        assert np.max(np.abs(moved - linear)) < angle ** 2 * np.linalg.norm(x0 - origin) + 1e-12 * 1200.0
+        # round-off of the 3x3 products on a 1200 m position
+        assert np.max(np.abs(moved - exact)) < 1e-12 * 1200.0
+
+
+def _rolling_and_pitching(rao: str, heading_deg: float, folder: Path, tol: float = 1e-5) -> "analysis.Scene":
+    """The small catenary (tests/examples.py SMALL) hung from a vessel whose RAO table is ``rao``, 10 m inboard
+    of and 15 m below the RAO origin, in a 2 m / 6 s regular wave 45 deg off its bow (ramped over 2 s), 3 s
+    of dynamics at ``tol``; all of it turned ``heading_deg`` about the vertical (the hang-off, the RAO
+    origin, the vessel's heading and the waves' direction), from x towards z."""
+    from examples import SMALL
+
+    b = math.radians(heading_deg)
+    turn = lambda x, z: (x * math.cos(b) - z * math.sin(b), x * math.sin(b) + z * math.cos(b))  # noqa: E731
+    (hx, hz), (ox, oz) = turn(80.0, 0.0), turn(90.0, 0.0)
+    (folder / "rao.csv").write_text(rao, encoding="utf-8")
+    text = SMALL.format(top_y="80.0", top_extra="").replace("x = 80.0\ny = 80.0\nz = 0.0", f"x = {hx!r}\ny = 80.0\nz = {hz!r}")
+    text += (f"\n[environment.waves]\nheight = 2.0\nperiod = 6.0\nramp = 2.0\ndirection_deg = {45.0 + heading_deg!r}\n"
+             f"[vessel]\nrao_file = \"rao.csv\"\nrao_origin = [{ox!r}, 95.0, {oz!r}]\nheading_deg = {heading_deg!r}\n"
+             f"[dynamics]\nduration = 3.0\noutput_interval = 0.05\ntol = {tol!r}\n")
+    return analysis.parse_scene(text, str(folder / f"vessel_{heading_deg:g}.toml"))
+
+
+#: Surge, heave, roll and pitch (m/m, deg/m; lead in deg): the roll and the pitch 5 deg in the 2 m wave, a
+#: quarter period apart, so that both turn the hull at once.
+ROLL_AND_PITCH = table_text({"surge": (0.3, 90.0), "heave": (0.2, 0.0), "roll": (5.0, 30.0), "pitch": (5.0, 100.0)})
+
+
+def _plan_turn(b_deg: float) -> np.ndarray:
+    """The rotation (3, 3) that turns a scene b_deg about the vertical, from x towards z: R_y(-b)."""
+    b = math.radians(b_deg)
+    return np.array([[math.cos(b), 0.0, -math.sin(b)], [0.0, 1.0, 0.0], [math.sin(b), 0.0, math.cos(b)]])
+
+
+def test_a_vessel_turned_about_the_vertical_moves_its_hang_off_as_unturned(tmp_path):
+    """The vessel rolling and pitching 5 deg in waves 45 deg off its bow, and the same scene turned 30 deg about
+    the vertical: the hang-off's prescribed position, velocity, and the hull's rotation and angular velocity
+    are the unturned ones turned, to round-off (the vessel's rotation composed exactly in its own axes;
+    its rotation vector turned into scene-axes angles was 22 mm off at this 18 m arm)."""
+    plain = _rolling_and_pitching(ROLL_AND_PITCH, 0.0, tmp_path)
+    turned = _rolling_and_pitching(ROLL_AND_PITCH, 30.0, tmp_path)
+    Q = _plan_turn(30.0)
+    mp, mt = analysis.end_motion(plain, "top"), analysis.end_motion(turned, "top")
+    xp, xt = np.array(plain.top.position, dtype=float), np.array(turned.top.position, dtype=float)
+    assert np.abs(Q @ xp - xt).max() < 1e-13 * 80.0
+    for t in np.linspace(0.0, 12.0, 49):
+        # round-off of the harmonics' sums and of the 3x3 products on an 80 m position, 2 m/s speeds, unit R
+        assert np.abs(Q @ mp.position(t, xp) - mt.position(t, xt)).max() < 1e-12 * 80.0
+        assert np.abs(Q @ mp.velocity(t, xp) - mt.velocity(t, xt)).max() < 1e-12 * 2.0
+        assert np.abs(Q @ mp.rotation(t) @ Q.T - mt.rotation(t)).max() < 1e-14
+        assert np.abs(Q @ mp.angular_velocity(t) - mt.angular_velocity(t)).max() < 1e-14
+
+
+def test_large_vessel_rotations_turn_the_hang_off_by_the_exact_rotation_of_its_arm(tmp_path):
+    """A vessel heading 30 deg rolling and pitching 10 deg at once (and yawing 4 deg) in a 2 m wave: the hang-off
+    is at X_o + R_e2(yaw) R_e3(pitch) R_e1(roll) (X0 - X_o), by Rodrigues about the vessel's own axes, roll
+    applied first (scenes/README.md, [vessel]); the linearised X0 + theta x (X0 - X_o) is decimetres off
+    there.  Its velocity is the derivative of that position."""
+    heading = 30.0
+    leads = {"roll": 30.0, "pitch": 75.0, "yaw": -20.0}
+    sizes = {"roll": 5.0, "pitch": 5.0, "yaw": 2.0}   # deg/m in the 2 m wave: 10, 10 and 4 deg
+    scene = _rolling_and_pitching(table_text({d: (sizes[d], leads[d]) for d in leads}), heading, tmp_path)
+    motion = analysis.end_motion(scene, "top")
+    x0 = np.array(scene.top.position, dtype=float)
+    origin = np.array(scene.vessel.origin, dtype=float)
+    arm = x0 - origin
+    e1, e2, e3 = _plan_turn(heading).T
+    w = 2.0 * math.pi / 6.0
+    largest = 0.0
+    for t in np.linspace(2.0, 8.0, 25):   # after the 2 s ramp
+        angle = {d: math.radians(sizes[d]) * eta_at(origin[0], origin[2], t + math.radians(leads[d]) / w, H=2.0,
+                                                      T=6.0, direction=45.0 + heading, phase=0.0, depth=200.0)
+                 for d in leads}
+        exact = origin + rodrigues(e2, angle["yaw"]) @ rodrigues(e3, angle["pitch"]) @ rodrigues(e1, angle["roll"]) @ arm
+        moved = motion.position(t, x0)
+        # round-off of the 3x3 products on an 80 m position
+        assert np.abs(moved - exact).max() < 1e-12 * 80.0, (t, moved - exact)
+        linear = x0 + np.cross(angle["roll"] * e1 + angle["yaw"] * e2 + angle["pitch"] * e3, arm)
+        largest = max(largest, float(np.abs(linear - exact).max()))
+        # a central difference: its truncation h^2 |X_ttt| / 6 ~ 1e-9 m/s, its round-off 1e-13 m / h ~ 1e-9 m/s
+        h = 1e-4
+        difference = (motion.position(t + h, x0) - motion.position(t - h, x0)) / (2.0 * h)
+        assert np.abs(motion.velocity(t, x0) - difference).max() < 1e-7
+    # the linearised motion is 0.098 m off at its worst (10 deg twice on an 18 m arm, a^2 |arm| / 2 = 0.27 m
+    # in one rotation): the exact check above tells the two apart by eight orders
+    assert largest > 0.05, largest
+
+
+@pytest.mark.slow
+def test_a_vessel_turned_about_the_vertical_gives_the_unturned_runs_tensions(tmp_path):
+    """`riser simulate` of the rolling and pitching vessel and of the same scene turned 30 deg about the vertical
+    (both 3-D, with the wave loads): the end tensions and the hang-off's path agree to the solver's accuracy."""
+    plain = analysis.simulate_scene(_rolling_and_pitching(ROLL_AND_PITCH, 0.0, tmp_path), keep=False)
+    turned = analysis.simulate_scene(_rolling_and_pitching(ROLL_AND_PITCH, 30.0, tmp_path), keep=False)
+    assert plain.success and turned.success, (plain.message, turned.message)
+    a, b = plain.record.channels, turned.record.channels
+    # The runs' own time error at tol 1e-5: each is 53 N (unturned) and 55 N (turned) off its tol 1e-6 twin in
+    # the top tension (its range 19.3 kN), the turned run taking other steps (851 against 983); the turn may not
+    # add more than that.  Measured 3.5 N apart in the top tension, 4.1 N in the bottom one (0.6 N at tol 1e-6);
+    # with the vessel's rotation vector turned into scene-axes angles, 135 N and 87 N.
+    assert np.abs(a["top_T_N"] - b["top_T_N"]).max() < 55.0
+    assert np.abs(a["bottom_T_N"] - b["bottom_T_N"]).max() < 55.0
+    # The top's velocity is prescribed and its position integrated: 1.2e-5 m apart measured at tol 1e-5 (22 mm
+    # before); 1e-4 m is the bound of test_simulate_moves_the_top_with_the_vessel_in_the_waves's drift.
+    back = _plan_turn(30.0).T @ np.vstack([b[f"top_{c}_m"] for c in "xyz"])
+    assert np.abs(np.vstack([a[f"top_{c}_m"] for c in "xyz"]) - back).max() < 1e-4
 
 
 IRREGULAR = "spectrum = \"jonswap\"\nHs = 4.0\nTp = 10.0\nseed = {seed}\ncomponents = 40\ndirection_deg = 20.0"
