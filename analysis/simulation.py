@@ -136,7 +136,7 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     if duration is None:
         specs = [m for m in (motion_spec(scene, "top"), motion_spec(scene, "bottom")) if m is not None]
         # a time series is the motion's record: the run covers it (beyond its last row it is held,
-        # and a series that still moves there would shock the riser)
+        # and a run past a series that still moves there is refused: check_series_cover_run)
         ends = [m.series_times[-1] for m in specs if m.series_times and m.series_times[-1] > 0.0]
         periods = [m.slowest_period for m in specs if m.slowest_period is not None]
         duration = (max(ends) if ends else DEFAULT_PERIODS * max(periods) if periods else DEFAULT_DURATION)
@@ -1034,6 +1034,71 @@ def start_offsets(scene, statics) -> list[dict]:
     return out
 
 
+def series_edge_jumps(scene: Scene, x0: dict, t_end: float) -> list[dict]:
+    """Where a time-series motion does not cover the run from 0 to ``t_end`` (s) and still moves its end
+    there: {"which", "edge" ("ends" or "starts"), "t" (s, the row's time), "speed" (m/s), "spin" (rad/s)} each.
+
+    Outside its rows a series is held at its first or last row (:mod:`analysis.motions`), so where the
+    run passes its last row (or starts before its first) while the series still moves the end, the
+    prescribed velocity v = C X_t (II.29), and a clamped end's angular velocity, jump to (from) zero
+    there.  The jump is the difference of the one-sided rates at the row's time (the held side one ulp
+    outside it), judged as :func:`start_offsets` judges a series' start: against
+    SERIES_START_FRACTION of the series' peak rates at its rows (a series that comes to rest keeps
+    its natural spline's own end slope), at least 1e-9 of the riser's length per second and 1e-9
+    rad/s.  ``x0`` maps "bottom"/"top" to the end's static position (3,), m."""
+    out = []
+    small = 1e-9 * scene.length
+    for which in ("bottom", "top"):
+        spec = scene.dynamics.motion(which)
+        if spec is None or not spec.series_times:
+            continue
+        motion = end_motion(scene, which)
+        clamped = (scene.top if which == "top" else scene.bottom).orientation == "clamped" and bool(motion.rotations)
+        rows = spec.series_times
+        speed = lambda t, m=motion, x=x0[which]: float(np.linalg.norm(m.velocity(t, x)))  # noqa: E731
+        slow = max(small, SERIES_START_FRACTION * max(speed(r) for r in rows))
+        slow_spin = max(1e-9, SERIES_START_FRACTION * max(float(np.linalg.norm(motion.angular_velocity(r)))
+                                                           for r in rows))
+        first, last = rows[0], rows[-1]
+        for t, held, edge in ((last, math.nextafter(last, math.inf), "ends"),
+                              (first, math.nextafter(first, -math.inf), "starts")):
+            if (edge == "ends" and not last < t_end) or (edge == "starts" and not 0.0 < first < t_end):
+                continue
+            jump = float(np.linalg.norm(motion.velocity(t, x0[which]) - motion.velocity(held, x0[which])))
+            spin = float(np.linalg.norm(motion.angular_velocity(t) - motion.angular_velocity(held))) if clamped else 0.0
+            if jump > slow or spin > slow_spin:
+                out.append({"which": which, "edge": edge, "t": float(t), "speed": jump if jump > slow else 0.0,
+                            "spin": spin if spin > slow_spin else 0.0})
+    return out
+
+
+def check_series_cover_run(scene: Scene, statics: SceneSolution, t_end: float) -> None:
+    """A SceneError, one line naming the motion's ``time_series``, when a series ends inside the run of
+    ``t_end`` seconds (or starts after its start) while it still moves its end (:func:`series_edge_jumps`),
+    with ``statics`` the scene's solved static state.  Held at its row from there, the end's velocity
+    would jump: a shock that the time steps follow only at nanoseconds, its tension peaks set by the
+    step, not by the riser (measured on a 120 m catenary whose 0.5 m surge series ended at 2 s at
+    0.785 m/s, run for 3 s: 99142 steps down to 3e-9 s, 2 min of wall time for the last second,
+    top tensions of -29 .. 23 MN about a static 34 kN).  The run is refused before it starts."""
+    if statics.setup.scene.plan_turn and not scene.plan_turn:
+        scene = turned_scene(scene, statics.setup.scene.plan_turn)   # the axes the static positions are in
+    for j in series_edge_jumps(scene, static_end_positions(statics), t_end):
+        which, t = j["which"], j["t"]
+        rates = " and ".join(([f"{j['speed']:.3g} m/s"] if j["speed"] else [])
+                             + ([f"{math.degrees(j['spin']):.3g} deg/s"] if j["spin"] else []))
+        if j["edge"] == "ends":
+            where, held, give = (f"end at t = {t:g} s, inside the run (0 .. {t_end:g} s)", "its last row after it",
+                                 f"rows up to t = {t_end:g} s that come to rest at their end, or a duration of at "
+                                 f"most {t:g} s (dynamics.duration, --duration)")
+        else:
+            where, held, give = (f"start at t = {t:g} s, after the run does (0 s)", "its first row before it",
+                                 "rows from t = 0")
+        raise SceneError(f"{scene.path}: dynamics.{which}_motion.time_series: its rows {where}, while they still "
+                         f"move the {which} end ({rates}): held at {held}, the end's velocity would jump there by "
+                         f"that, a shock the time steps follow only at nanoseconds (tension peaks set by the step, "
+                         f"not by the riser); give {give}")
+
+
 def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSolution | None = None,
                    progress: Callable[[float, int, int], None] | None = None, keep: bool = True,
                    stream_to: str | Path | None = None) -> SceneSimulation:
@@ -1072,6 +1137,7 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
     if not statics.result.success:
         return SceneSimulation(scene, statics, None, None, settings, None, None, None, {"variant": None},
                                time.perf_counter() - started)
+    check_series_cover_run(scene, statics, settings.duration)
     setup = dynamic_setup(scene, statics, settings)
     module = setup.module
     info = {"variant": module.NAME, "static_variant": statics.setup.variant, "planar": setup.planar,

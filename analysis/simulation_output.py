@@ -34,8 +34,8 @@ from .response_statistics import plot_spectra, response_spectra, response_statis
     statistics_note, write_spectra
 from .touchdown_zone import band_warning, end_excursion
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
-from .simulation import FIRST_STEP_FRACTION, SceneSimulation, check_end_motions, prescribed_end_position, \
-    shortest_time_scale, start_offsets, static_end_positions
+from .simulation import FIRST_STEP_FRACTION, SceneSimulation, check_end_motions, check_series_cover_run, \
+    prescribed_end_position, shortest_time_scale, start_offsets, static_end_positions
 
 #: A cable whose least tension falls below this fraction of its largest is slack: the curvature
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
@@ -119,9 +119,6 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
     if getattr(sim, "settings", None) is not None:
         out += ramp_warnings(sim.scene, sim.settings.duration)
     out += unused_band_warnings(sim.scene, getattr(sim, "statics", None))
-    if getattr(sim, "statics", None) is not None:
-        # the run asked for (a run that stopped at the jump is the one that most needs to hear of it)
-        out += series_end_jumps(sim.scene, static_end_positions(sim.statics), sim.settings.duration)
     if rec is not None and "touchdown_s_m" in rec.channels and sim.info.get("touchdown_band_m") is not None:
         left = band_warning(rec.channels["touchdown_s_m"], tuple(sim.info["touchdown_band_m"]))
         if left is not None:
@@ -207,51 +204,18 @@ def start_jumps(sim: SceneSimulation) -> list[str]:
 
 
 def setup_warnings(scene, statics, duration: float) -> list[str]:
-    """The warnings known before a run (the start, a given first step, a ramp or a series shorter
-    than the run, a time series file of gigabytes), for a front end to show before integrating: a
-    shock's run can take minutes.  A motion an end cannot take is the run's SceneError, raised here
-    first (:func:`analysis.simulation.check_end_motions`), so that no warning precedes it."""
+    """The warnings known before a run (the start, a given first step, a ramp longer than the run, a
+    time series file of gigabytes), for a front end to show before integrating: a shock's run can
+    take minutes.  A motion an end cannot take, and a time series that stops inside the run while it
+    still moves its end, are the run's SceneError, raised here first
+    (:func:`analysis.simulation.check_end_motions`, :func:`analysis.simulation.check_series_cover_run`),
+    so that no warning precedes them."""
     # a motion the run refuses is its one error line, not the last of these warnings
     check_end_motions(scene, static_end_positions(statics))
+    check_series_cover_run(scene, statics, duration)
     sim = SimpleNamespace(scene=scene, statics=statics)
     return (start_jumps(sim) + given_step_warnings(scene) + ramp_warnings(scene, duration)
-            + unused_band_warnings(scene, statics)
-            + series_end_jumps(scene, static_end_positions(statics), duration)
-            + output_size_warnings(scene, statics, duration))
-
-
-def series_end_jumps(scene, x0: dict, t_end: float) -> list[str]:
-    """Warnings for a time-series motion that does not cover the run from 0 to ``t_end`` (s).
-
-    Outside its rows a series is held at its first or last row (``analysis.motions``), so where
-    the run passes its last row (or starts before its first) while the series still moves the end,
-    the prescribed velocity v = C X_t (II.29) jumps to (from) zero there: the riser is struck as
-    by an unramped start (steps down to ~1e-9 s, tension peaks set by the step, not by the
-    riser).  ``x0`` maps "bottom"/"top" to the end's static position (3,), m.  The jump is the
-    difference of the one-sided velocities at the row's time (the held side one ulp outside it),
-    judged against 1e-9 of the riser's length per second, as :func:`start_jumps` judges a start."""
-    out = []
-    small = 1e-9 * scene.length
-    for which in ("bottom", "top"):
-        spec = scene.dynamics.motion(which)
-        if spec is None or not spec.series_times:
-            continue
-        motion = end_motion(scene, which)
-        first, last = spec.series_times[0], spec.series_times[-1]
-        # (the row's time, the time one ulp on the held side, words), only where the run passes it
-        edges = [(last, math.nextafter(last, math.inf), "ends"), (first, math.nextafter(first, -math.inf), "starts")]
-        for t, held, words in edges:
-            if (words == "ends" and not last < t_end) or (words == "starts" and not 0.0 < first < t_end):
-                continue
-            jump = float(np.linalg.norm(motion.velocity(t, x0[which]) - motion.velocity(held, x0[which])))
-            if jump > small:
-                out.append(f"dynamics.{which}_motion.time_series {words} at t = {t:g} s, inside the run (0 .. "
-                           f"{t_end:g} s): the motion is held at its {'last' if words == 'ends' else 'first'} "
-                           f"row {'after' if words == 'ends' else 'before'} it, so the {which} end's velocity "
-                           f"jumps by {jump:.3g} m/s there: a shock sets off along the riser (short steps, "
-                           f"spurious peaks of tension); give rows over the whole run, coming to rest at "
-                           f"their ends")
-    return out
+            + unused_band_warnings(scene, statics) + output_size_warnings(scene, statics, duration))
 
 
 def _axial_rigidity(sim: SceneSimulation, s: float) -> float:

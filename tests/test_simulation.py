@@ -329,15 +329,12 @@ def test_the_dynamic_mesh_is_the_statics_one_capped_by_max_interval():
     assert np.abs(T - T[0]).max() / np.abs(T[0]).max() < 1e-8
 
 
-def test_a_time_series_that_ends_before_the_run_is_a_warning(tmp_path):
+def test_a_time_series_that_ends_before_the_run_while_moving_is_found(tmp_path):
     """Outside its rows a time series is held at its first or last row, so a series that stops
-    while it still moves the end makes the prescribed velocity jump to zero there: the same shock
-    as an unramped start (measured: a 0.01 m / 1 s heave series ending at 1 s on a 140 m riser, run
-    for 1.5 s, took 92470 steps down to 1.5e-9 s and printed top tension peaks of +-12 MN where
-    m c dv = sqrt(EA m) x 0.0628 m/s is 20 kN).  Here a 3 m / 10 s surge series ends at 10 s at
-    its largest rate, 2 pi x 3 / 10 = 1.885 m/s: warned, naming the key, with the time and the
-    jump; a run that ends inside the series is not."""
-    from analysis.simulation_output import series_end_jumps
+    while it still moves the end makes the prescribed velocity jump to zero there.  Here a 3 m / 10 s
+    surge series ends at 10 s at its largest rate, 2 pi x 3 / 10 = 1.885 m/s: found, with the time and
+    the jump; a run that ends inside the series is not."""
+    from analysis.simulation import series_edge_jumps
 
     t = np.linspace(0.0, 10.0, 201)
     rows = "\n".join(f"{a:.6f},{3.0 * math.sin(2 * math.pi * a / 10.0):.12f}" for a in t)
@@ -345,25 +342,83 @@ def test_a_time_series_that_ends_before_the_run_is_a_warning(tmp_path):
     scene = _scene('\n[dynamics]\n[dynamics.top_motion]\nramp = 2.0\ntime_series = "surge.csv"\n',
                    str(tmp_path / "s.toml"))
     x0 = {"bottom": np.zeros(3), "top": np.array([1200.0, 980.0, 0.0])}
-    jumps = series_end_jumps(scene, x0, 12.0)
-    assert len(jumps) == 1 and "dynamics.top_motion.time_series" in jumps[0] and "t = 10 s" in jumps[0]
-    assert "1.88 m/s" in jumps[0] and "\n" not in jumps[0]
-    assert series_end_jumps(scene, x0, 10.0) == [] and series_end_jumps(scene, x0, 6.0) == []
+    (jump,) = series_edge_jumps(scene, x0, 12.0)
+    assert (jump["which"], jump["edge"], jump["t"], jump["spin"]) == ("top", "ends", 10.0, 0.0)
+    # the spline's slope at its last row against the closed form's 1.885 m/s: the rows' spacing of 0.05 s
+    assert jump["speed"] == pytest.approx(2.0 * math.pi * 3.0 / 10.0, rel=1e-3)
+    assert series_edge_jumps(scene, x0, 10.0) == [] and series_edge_jumps(scene, x0, 6.0) == []
 
 
-def test_a_time_series_that_starts_after_the_run_does_is_a_warning(tmp_path):
+def test_a_time_series_that_starts_after_the_run_does_is_found(tmp_path):
     """Before its first row the series is held too: a series from t = 1 s that moves the end there at
     3 x 2 pi / 10 = 1.885 m/s makes the velocity jump at 1 s."""
-    from analysis.simulation_output import series_end_jumps
+    from analysis.simulation import series_edge_jumps
 
     t = np.linspace(1.0, 11.0, 201)
     rows = "\n".join(f"{a:.6f},{3.0 * math.sin(2 * math.pi * (a - 1.0) / 10.0):.12f}" for a in t)
     (tmp_path / "late.csv").write_text("t,surge\n" + rows + "\n", encoding="utf-8")
     scene = _scene('\n[dynamics]\n[dynamics.top_motion]\ntime_series = "late.csv"\n', str(tmp_path / "s.toml"))
     x0 = {"bottom": np.zeros(3), "top": np.array([1200.0, 980.0, 0.0])}
-    jumps = series_end_jumps(scene, x0, 5.0)
-    assert len(jumps) == 1 and "starts at t = 1 s" in jumps[0] and "1.88 m/s" in jumps[0]
-    assert series_end_jumps(scene, x0, 0.5) == []
+    (jump,) = series_edge_jumps(scene, x0, 5.0)
+    assert (jump["edge"], jump["t"]) == ("starts", 1.0)
+    assert jump["speed"] == pytest.approx(2.0 * math.pi * 3.0 / 10.0, rel=1e-3)   # the 0.05 s rows' spline
+    assert series_edge_jumps(scene, x0, 0.5) == []
+
+
+def _cut_series(tmp_path, at_rest: bool) -> str:
+    """The small catenary (tests/examples.py SMALL) surged by a time series of rows every 0.05 s up to
+    2 s, ramped in over 1 s, run for 3 s: a 0.5 m / 4 s surge cut at 2 s mid-swing (moving at 0.785 m/s),
+    or (``at_rest``) a 0.1 m bump 0.1 sin^4(pi t / 2) that comes to rest at 2 s, its velocity and
+    acceleration zero there.  The scene's path."""
+    t = np.linspace(0.0, 2.0, 41)
+    u = 0.1 * np.sin(np.pi * t / 2.0) ** 4 if at_rest else 0.5 * np.sin(2.0 * np.pi * t / 4.0 - np.pi)
+    (tmp_path / "surge.csv").write_text("t,surge\n" + "\n".join(f"{a:.6f},{b:.12f}" for a, b in zip(t, u)) + "\n",
+                                        encoding="utf-8")
+    path = tmp_path / "cut.toml"
+    path.write_text(SMALL.format(top_y="80.0", top_extra="") + '\n[dynamics]\nduration = 3.0\noutput_interval = 0.05\n'
+                    '[dynamics.top_motion]\nramp = 1.0\ntime_series = "surge.csv"\n', encoding="utf-8")
+    return str(path)
+
+
+def test_a_run_past_the_end_of_a_moving_time_series_is_refused_before_it_starts(tmp_path, capsys):
+    """The series cut at 2 s mid-swing and a run of 3 s: held at its last row, the top's velocity would jump
+    by 0.785 m/s at 2 s (measured before this was refused: 99142 steps down to 3e-9 s, 2 min of wall time,
+    top tensions of -29 .. 23 MN about a static 34 kN).  `riser simulate` says so in one line naming the key,
+    the time, the jump and what to give, exit 2, and integrates nothing; a run of 2 s is the series' own."""
+    from riser import cli
+
+    path = _cut_series(tmp_path, at_rest=False)
+    with pytest.raises(SceneError) as err:
+        analysis.simulate_scene(analysis.load_scene(path))
+    message = str(err.value)
+    assert "\n" not in message and "dynamics.top_motion.time_series: its rows end at t = 2 s, inside the run " \
+                                   "(0 .. 3 s), while they still move the top end (0.785 m/s)" in message
+    assert "give rows up to t = 3 s that come to rest at their end, or a duration of at most 2 s" in message
+    assert cli.main(["simulate", path, "--out", str(tmp_path / "out"), "--no-plot"]) == 2
+    err_lines = capsys.readouterr().err.strip().splitlines()
+    assert err_lines == [f"riser: error: {message}"]
+    assert not (tmp_path / "out" / "timeseries.nc").exists()
+    short = analysis.simulate_scene(analysis.load_scene(path), duration=2.0, keep=False)
+    assert short.success, short.message
+
+
+def test_a_time_series_that_comes_to_rest_is_held_after_it_without_a_shock(tmp_path):
+    """The bump that comes to rest at its last row (2 s): its natural spline keeps an end slope of its own
+    (4.4e-5 m/s, 1.7e-4 of its 0.25 m/s peak; 370 times the 1e-9 L per second a start is judged by when it
+    is not a series), not a jump, and the run of 3 s holds the top at its last row without a shock, in a
+    step count of the series' own (measured 263 steps; the cut series' run took 99142)."""
+    from analysis.simulation import series_edge_jumps
+
+    scene = analysis.load_scene(_cut_series(tmp_path, at_rest=True))
+    assert series_edge_jumps(scene, {"bottom": np.zeros(3), "top": np.array([80.0, 80.0, 0.0])}, 3.0) == []
+    sim = analysis.simulate_scene(scene, keep=False)
+    assert sim.success, sim.message
+    # a shock takes tens of thousands of steps (above); 1000 is four times the measured count
+    assert sim.result.steps < 1000, sim.result.steps
+    held = sim.record.channels["top_x_m"][sim.times >= 2.0]
+    # at its static x plus the last row's 0 m; the top's position is the integral of its prescribed velocity
+    # (zero after 2 s): its drift, measured 7e-6 m at the default tol, within the 1e-4 m of the vessel's runs
+    assert np.abs(held - 80.0).max() < 1e-4
 
 
 def test_curvature_channels_beyond_the_riser_are_refused():
