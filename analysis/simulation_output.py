@@ -296,6 +296,8 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "spectra": spectra_summary(response_spectra(sim)),
     })
     drift = top_position_drift(sim)
+    # the run starts from the static state: where that leaves the model's validity, so does the run
+    out["static_warnings"] = list(sim.statics.summary.get("warnings") or ())
     out["warnings"] = simulation_warnings(sim)
     waves = sim.scene.environment.waves
     if waves is not None and not waves.loads_on_riser:
@@ -386,6 +388,7 @@ def format_simulation_summary(summary: dict) -> str:
     lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
     if summary.get("statistics_note"):
         lines.append(f"  {summary['statistics_note']}")
+    lines.extend(f"  warning (static state): {w}" for w in summary.get("static_warnings", ()))
     for w in summary.get("warnings", []):
         lines.append(f"  warning: {w}")
     return "\n".join(lines) + "\n"

@@ -106,8 +106,8 @@ def solve_case(task: CaseTask, start=None) -> tuple[dict, Any]:
     (dict, SceneSolution or None)
         The row -- ``case``, ``key``, the output columns (NaN when not computed),
         ``status`` (one of :data:`STATUSES`), ``reason`` ("" when ok), ``warnings`` (the
-        solved static state's validity warnings, :mod:`analysis.validity`, and with ``"modes"`` an
-        unstable verdict; of a failed solve, what its summary says of why; joined by "; "; "" without), ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
+        solved static state's validity warnings, :mod:`analysis.validity`, with ``"modes"`` an
+        unstable verdict, with ``"simulate"`` the run's warnings; of a failed solve, what its summary says of why; joined by "; "; "" without), ``wall_time_s``, ``worker`` -- and the case's static solution when it solved
         (the next case of a chain starts from it), else None.  A failure or an
         exception is a status and a reason, never raised.
     """
@@ -165,7 +165,8 @@ def _analyse(scene, task: CaseTask, start) -> tuple[dict, str, Any, str]:
         modes_failure, verdict = _modes(scene, task.n_modes, solution, values, task.out_of_plane)
         failure, warnings = _join(failure, modes_failure), _join(warnings, verdict)
     elif task.analysis == "simulate":
-        failure = _join(failure, _simulate(scene, task.duration, solution, values))
+        run_failure, run_warnings = _simulate(scene, task.duration, solution, values)
+        failure, warnings = _join(failure, run_failure), _join(warnings, run_warnings)
     return values, failure, solution, warnings
 
 
@@ -188,9 +189,10 @@ def _modes(scene, n_modes: int, solution, values: dict, out_of_plane: bool) -> t
     return "", ("" if modes.verdict == "stable" else f"modes: verdict {modes.verdict} (the static state is unstable)")
 
 
-def _simulate(scene, duration: float | None, solution, values: dict) -> str:
+def _simulate(scene, duration: float | None, solution, values: dict) -> tuple[str, str]:
     """The time-domain run from the static solution (as ``riser simulate``) into ``values``
-    (:data:`analysis.sweep_file.SIMULATE_OUTPUTS`, from its summary); the reason it failed or "".
+    (:data:`analysis.sweep_file.SIMULATE_OUTPUTS`, from its summary); (the reason it failed or "",
+    the run's warnings as ``riser simulate`` gives them, each "simulate: ...", joined by "; ", or "").
 
     A run that stops early keeps nothing of its extremes (they would be those of a shorter
     run); its row is failed with the integrator's message."""
@@ -198,9 +200,10 @@ def _simulate(scene, duration: float | None, solution, values: dict) -> str:
     from .simulation_output import simulation_summary
 
     sim = simulate_scene(scene, duration=duration, statics=solution, keep=False)
-    if not sim.success:
-        return f"simulate: {sim.message}"
     summary = simulation_summary(sim)
+    warnings = _join(*(f"simulate: {w}" for w in summary.get("warnings", ())))
+    if not sim.success:
+        return f"simulate: {sim.message}", warnings
     for name in ("max_T", "min_T"):
         extreme = summary[f"{name}_N"]
         values.update({f"sim_{name}_N": extreme["value"], f"sim_{name}_s_m": extreme["s_m"],
@@ -212,7 +215,7 @@ def _simulate(scene, duration: float | None, solution, values: dict) -> str:
         series = summary[f"{end}_T_N"] or {}
         values.update({f"sim_{end}_T_{stat}_N": series.get(stat, math.nan) for stat in ("max", "min", "mean", "std")})
     values["sim_t_reached_s"], values["sim_steps"] = summary["t_reached_s"], summary["steps"]
-    return ""
+    return "", warnings
 
 
 def point_values(solution, points: tuple, quantities: tuple, touchdown_s: float | None) -> tuple[dict, str]:

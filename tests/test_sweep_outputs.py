@@ -196,3 +196,14 @@ def test_the_summary_counts_in_words_a_user_reads():
                              computed=0, wall_time_s=0.1, counts=lambda: {k: int(k == "ok") for k in STATUSES})
     first, second = format_sweep(cached).splitlines()
     assert first.startswith("sweep s: 1 case (") and second.startswith("nothing to run (every case from the cache)")
+
+
+def test_a_simulate_sweeps_rows_carry_the_runs_warnings(tmp_path):
+    """A 1 s run of a motion ramped in over 20 s: riser simulate warns that the ramp is longer than
+    the run, and so does each row, as ``simulate: <warning>``, beside the static state's (none)."""
+    sweep = load_sweep(write(tmp_path, simulate_sweep()))
+    table = sweep_table(run_sweep(sweep, tmp_path / "out", serial=True))
+    scene = case_scene(sweep.base.raw, sweep.base.path, tuple(v.path for v in sweep.vary), (1190.0,))
+    summary = simulation_summary(simulate_scene(scene, duration=1.0, keep=False))
+    assert any("longer than the run" in w for w in summary["warnings"]) and summary["static_warnings"] == []
+    assert table["warnings"][0] == "; ".join(f"simulate: {w}" for w in summary["warnings"])
