@@ -99,7 +99,8 @@ def _range(sim: SceneSimulation, channel: str) -> dict | None:
 
 
 def simulation_warnings(sim: SceneSimulation) -> list[str]:
-    """Model-validity warnings of a run: compression of a cable, strain beyond small strain."""
+    """Model-validity warnings of a run: compression of a cable, strain (axial, and the outer fibre's
+    bending strain) beyond small strain."""
     out = []
     rec = sim.record
     low = rec.extremes.get("min_T") if rec is not None else None
@@ -132,7 +133,33 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
         worst = float(np.max(np.maximum(np.abs(rec.envelope_max["T"]), np.abs(rec.envelope_min["T"])) / EA))
         if worst > STRAIN_LIMIT:
             out.append(f"strain reaches {worst:.3g} (> {STRAIN_LIMIT:g}, the small-strain model of T = EA e)")
+    out += _bending_strain_warnings(sim)
     return out
+
+
+def _bending_strain_warnings(sim: SceneSimulation) -> list[str]:
+    """The outer fibre's bending strain kappa D_o / 2 beyond STRAIN_LIMIT anywhere in the run, as the
+    statics warn of it (:func:`analysis.validity.solution_warnings`: seed assumption 3 holds for the
+    fibres as for the axis): at the run's largest curvature (read on the collocation polynomial) and
+    along the curvature's envelope at the output points (a thicker segment may bend less and strain
+    more).  None for a cable, which has no bending strain."""
+    rec = sim.record
+    bent = rec.extremes.get("max_curvature") if rec is not None else None
+    if sim.scene.cable or bent is None:
+        return []
+    candidates = [(bent["value"] * _outer_diameter(sim, bent["s_m"]) / 2.0, bent["s_m"], bent["value"],
+                   f"t = {bent['t_s']:.4g} s")]
+    if "curvature" in rec.envelope_max:
+        fibre = rec.envelope_max["curvature"] * np.array([_outer_diameter(sim, s) for s in rec.s]) / 2.0
+        i = int(np.argmax(fibre))
+        candidates.append((float(fibre[i]), float(rec.s[i]), float(rec.envelope_max["curvature"][i]),
+                           "its largest over the run"))
+    worst, s_at, kappa, when = max(candidates, key=lambda c: c[0])
+    if worst <= STRAIN_LIMIT:
+        return []
+    return [f"the bending strain kappa D_o/2 of the outer fibre reaches {worst:.3g} at s = {s_at:.6g} m "
+            f"({when}; curvature {kappa:.4g} rad/m), beyond the small-strain model's {STRAIN_LIMIT:g} (seed "
+            f"assumption 3); a steel pipe yields near 0.002"]
 
 
 def given_step_warnings(scene) -> list[str]:
@@ -254,11 +281,20 @@ def series_end_jumps(scene, x0: dict, t_end: float) -> list[str]:
     return out
 
 
-def _axial_rigidity(sim: SceneSimulation, s: float) -> float:
+def _segment_value(sim: SceneSimulation, s: float, name: str) -> float:
+    """The taper ``name`` (``EA``, ``outer_diameter``) of the segment at arc length s (m)."""
     for seg in sim.scene.segments:
         if seg.s0 <= s <= seg.s1:
-            return float(seg.EA.at((s - seg.s0) / seg.length))
-    return float(sim.scene.segments[-1].EA.at(1.0))
+            return float(getattr(seg, name).at((s - seg.s0) / seg.length))
+    return float(getattr(sim.scene.segments[-1], name).at(1.0))
+
+
+def _axial_rigidity(sim: SceneSimulation, s: float) -> float:
+    return _segment_value(sim, s, "EA")
+
+
+def _outer_diameter(sim: SceneSimulation, s: float) -> float:
+    return _segment_value(sim, s, "outer_diameter")
 
 
 def simulation_summary(sim: SceneSimulation) -> dict:
