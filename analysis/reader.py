@@ -25,8 +25,8 @@ from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec,
                     Linear, MotionSpec, OutputSpec, Scene, SectionPart, SegmentSpec, SolverSpec, Vessel)
 from .raos import read_rao_table, vessel_motion_spec
 from .waves import read_waves, wave_components
-from .schema import (CONTENTS_KEYS, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, MOTION_DOFS, OUTPUT_KEYS, REQUIRED,
-                     ROOT_KEYS, SOLVER_KEYS, Key)
+from .schema import (CONTENTS_KEYS, DIAMETER_LIMIT_M, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, MOTION_DOFS,
+                     OUTPUT_KEYS, REQUIRED, ROOT_KEYS, SOLVER_KEYS, Key)
 from .sections import section_properties
 
 
@@ -72,6 +72,9 @@ def _number(value, key: Key, path: str, where: Where) -> float:
         raise where.error(path, f"expected {expected}, got {show(value)}")
     if not _rule_ok(key.rule, value):
         raise where.error(path, f"expected {expected}, got {show(value)}")
+    if key.name.endswith("diameter") and abs(value) > DIAMETER_LIMIT_M:
+        raise where.error(path, f"expected a diameter of at most {DIAMETER_LIMIT_M:g} m (beyond any riser or "
+                                f"pipe: a diameter in millimetres?), got {show(value)}")
     return _within_limit(value, key.unit, path, where)
 
 

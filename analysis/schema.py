@@ -44,6 +44,11 @@ MAGNITUDE_LIMITS = {
     # an angle of a thousand turns: an end twisted that far is beyond any riser's torsion
     "deg": 3.6e5,
 }
+#: The largest diameter (m) a key ending in ``diameter`` may have: beyond any riser, pipe or buoyancy
+#: module (the largest offshore tubulars, monopiles, reach about 11 m), so that a diameter given in
+#: millimetres (273 for a 10.75 in pipe) is refused naming the key; the length limit of
+#: MAGNITUDE_LIMITS lets it through, and a 273 m "pipe" only shows as a strain far beyond the model's.
+DIAMETER_LIMIT_M = 20.0
 
 
 @dataclasses.dataclass(frozen=True)
