@@ -887,6 +887,9 @@ class DynamicSetup:
     touchdown_band : (float, float) or None
         (lo, hi) of s (m) over which the mesh has the touchdown's short intervals
         (:mod:`analysis.touchdown_zone`); None without a touchdown or a band.
+    unbanded : bool
+        A static touchdown without a band by default (no end moves), which the sea may move over the
+        mesh (:func:`analysis.touchdown_zone.unbanded_travel_warning`).
     """
 
     scene: Scene
@@ -901,6 +904,7 @@ class DynamicSetup:
     quantities_setup: object
     discretisation: StepDiscretization
     touchdown_band: tuple | None = None
+    unbanded: bool = False
 
     def quantities(self, w: np.ndarray, v: np.ndarray | None = None, t: float = 0.0) -> dict[str, np.ndarray]:
         """Engineering quantities (:func:`analysis.quantities.quantities`) of the states w (N, P) with
@@ -989,9 +993,11 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
                                      end_positions=x0)
+    unbanded = (band is None and scene.dynamics.touchdown_band is None and touchdown is not None
+                and touchdown.get("s") is not None)
     return DynamicSetup(static.scene, statics, problem, module, mesh, w0, at_rest, floor, planar,
                         dataclasses.replace(sp, module=module, shape=static.shape),
-                        StepDiscretization(problem, mesh, settings.order), band)
+                        StepDiscretization(problem, mesh, settings.order), band, unbanded)
 
 
 def output_times(settings: SimulationSettings) -> np.ndarray:
@@ -1079,7 +1085,9 @@ def simulate_scene(scene: Scene, duration: float | None = None, statics: SceneSo
             "segments": [seg.name for seg in setup.problem.segments],
             "top_velocity_prescribed": fixed_ends(setup.scene, module) == ["a", "b"],
             "settings": dataclasses.asdict(settings), "mesh_intervals": int(len(setup.mesh) - 1),
-            "touchdown_band_m": None if setup.touchdown_band is None else list(setup.touchdown_band)}
+            "touchdown_band_m": None if setup.touchdown_band is None else list(setup.touchdown_band),
+            # the mesh a touchdown moved by the sea alone travels over (analysis.touchdown_zone)
+            "unbanded_mesh_m": [float(x) for x in setup.mesh] if setup.unbanded else None}
     disc_s = setup.discretisation.s
     polynomial = polynomial_at(setup.discretisation)      # one per output, for both readers
     # the sea surface over the points' positions in the scene's axes, as the recorder has them

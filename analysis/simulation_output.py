@@ -32,7 +32,7 @@ from .motions import end_motion, motion_spec, ramp
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, \
     statistics_note, write_spectra
-from .touchdown_zone import band_warning, end_excursion
+from .touchdown_zone import band_warning, end_excursion, unbanded_travel_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import FIRST_STEP_FRACTION, SceneSimulation, check_end_motions, prescribed_end_position, \
     shortest_time_scale, start_offsets, static_end_positions
@@ -125,6 +125,12 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
         out += series_end_jumps(sim.scene, static_end_positions(sim.statics), sim.settings.duration)
     if rec is not None and "touchdown_s_m" in rec.channels and sim.info.get("touchdown_band_m") is not None:
         left = band_warning(rec.channels["touchdown_s_m"], tuple(sim.info["touchdown_band_m"]))
+        if left is not None:
+            out.append(left)
+    if rec is not None and "touchdown_s_m" in rec.channels and sim.info.get("unbanded_mesh_m") is not None:
+        left = unbanded_travel_warning(rec.channels["touchdown_s_m"], np.array(sim.info["unbanded_mesh_m"]),
+                                       float(sim.statics.summary["touchdown"]["s"]),
+                                       "the waves" if sim.scene.environment.waves is not None else "the run")
         if left is not None:
             out.append(left)
     if rec is not None and "T" in rec.envelope_max:

@@ -93,3 +93,47 @@ def band_warning(touchdown_s: np.ndarray, band: tuple[float, float] | None) -> s
     return (f"the touchdown travelled over s = {lo:.1f} .. {hi:.1f} m, beyond the mesh's touchdown band "
             f"{band[0]:.1f} .. {band[1]:.1f} m: there the touchdown curvature carries the coarser mesh's "
             f"error; widen dynamics.touchdown_band (m)")
+
+
+
+#: The band a warning suggests for a touchdown that travelled with none, in multiples of its largest
+#: distance from the static touchdown: measured on a 260 m SCR in 100 m of water, its ends still, in a
+#: 10 m / 11 s wave (the touchdown travelled -1.5 .. +1.5 m), against order 8 with a band of +-5 m, the
+#: touchdown curvature was 4.4e-2 of its range off without a band, 3.3e-3 with +-3.4 m (2.2x the
+#: travel), 2.1e-3 with +-5 m, and 4.2e-2 with +-27 m (its intervals 1.26 m, no finer than the
+#: statics' there): a band a little wider than the travel, not a wide one.
+SUGGESTED_BAND_PER_TRAVEL = 2.0
+#: A touchdown that moved less than this fraction of the riser's length has not travelled: its
+#: position is found to 1e-12 L on a state that a run at rest keeps to round-off, and the statics' own
+#: positions are good to their tolerance's share, 1e-6 L by default (validity's seabed margin, 1e-5 L).
+TRAVEL_FLOOR_FRACTION = 1e-5
+
+
+def unbanded_travel_warning(touchdown_s: np.ndarray, mesh: np.ndarray, s_static: float,
+                            moved_by: str = "the waves") -> str | None:
+    """A warning when a run whose default touchdown band is empty (no end moves: 8 x an excursion of 0)
+    saw its touchdown (m, shape (K,), NaN while nothing touches down) travel, moved by the sea, over
+    intervals of the run's ``mesh`` (m, (m + 1,)) coarser than those of the band it would need:
+    :data:`SUGGESTED_BAND_PER_TRAVEL` times its largest distance from the static touchdown ``s_static``
+    (m), cut into :data:`TOUCHDOWN_BAND_INTERVALS` (within the 1.25 spacings :func:`touchdown_mesh`
+    allows); ``moved_by`` says what moved it.  None when it stayed within :data:`TRAVEL_FLOOR_FRACTION` of the length, or the mesh was fine
+    enough where it went."""
+    mesh = np.asarray(mesh, dtype=float)
+    s = np.asarray(touchdown_s, dtype=float)
+    s = s[np.isfinite(s)]
+    if not s.size:
+        return None
+    travel = float(np.max(np.abs(s - s_static)))
+    if travel <= TRAVEL_FLOOR_FRACTION * (mesh[-1] - mesh[0]):
+        return None
+    half_width = SUGGESTED_BAND_PER_TRAVEL * travel
+    spacing = 2.0 * half_width / TOUCHDOWN_BAND_INTERVALS
+    over = (mesh[1:] > s.min()) & (mesh[:-1] < s.max())
+    coarsest = float(np.max(np.diff(mesh)[over]))
+    if coarsest <= 1.25 * spacing:
+        return None
+    return (f"the touchdown travelled over s = {s.min():.2f} .. {s.max():.2f} m (static {s_static:.2f} m) with no "
+            f"touchdown band (the default, {TOUCHDOWN_BAND_PER_EXCURSION:g} x the ends' largest excursion, is 0: "
+            f"no end moves; {moved_by} moved it), over mesh intervals up to {coarsest:.3g} m: there the touchdown "
+            f"curvature carries the coarser mesh's error; give dynamics.touchdown_band (m), e.g. "
+            f"{float(f'{half_width:.2g}'):g}")
