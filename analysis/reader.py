@@ -79,7 +79,7 @@ def _number(value, key: Key, path: str, where: Where) -> float:
 
 
 def _integer(value, key: Key, path: str, where: Where) -> int:
-    expected = "a positive integer" if key.rule == "positive" else "an integer"
+    expected = {"positive": "a positive integer", "nonnegative": "an integer >= 0"}.get(key.rule, "an integer")
     if not isinstance(value, int) or isinstance(value, bool) or not _rule_ok(key.rule, value):
         raise where.error(path, f"expected {expected}, got {show(value)}")
     return int(value)

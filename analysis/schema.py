@@ -176,7 +176,8 @@ WAVES_KEYS = (
     _k("Tp", "number", "s", None, "positive", "irregular sea: peak period"),
     _k("gamma", "number", "1", None, "", "irregular sea: JONSWAP peak enhancement factor, in [1, 7]"),
     _k("spreading", "number", "1", None, "positive", "irregular sea: exponent s of the cos-2s spreading"),
-    _k("seed", "integer", "1", None, "", "irregular sea: seed of the random phases, frequencies, directions"),
+    # NumPy's default_rng takes seeds >= 0 only
+    _k("seed", "integer", "1", None, "nonnegative", "irregular sea: seed of the random phases, frequencies, directions"),
     _k("components", "integer", "1", None, "positive", "irregular sea: number of components"),
     _k("band", "vector2", "rad/s", None, doc="irregular sea: [omega_lo, omega_hi] the components cover"),
     _k("stretching", "choice", default="wheeler", choices=("wheeler", "vertical"),

@@ -73,6 +73,11 @@ DEFAULT_COMPONENTS = 200
 DEFAULT_BAND = (0.5, 3.0)
 #: Miche's breaking limit H/L <= MICHE tanh(k h).
 MICHE = 0.142
+#: The most components an irregular sea may have: each is a term at every node each Newton iteration
+#: of ``riser simulate``, and each of its arrays 8 bytes a component.  A sea of 1e5 components is
+#: already 30 times what a 3-hour record needs not to repeat (d omega < 2 pi / 3 h: ~3400 components
+#: over the default band at T_p = 8 s); 1e8 (a typo's) would not fit in memory beside its kinematics.
+MAX_COMPONENTS = 100_000
 #: Gauss-Legendre points per bin (on each side of omega_p) for a component's m0_i: JONSWAP is
 #: smooth there (200 bins over the band: d omega / (sigma omega_p) < 0.2), where 8 points integrate
 #: to 1e-9 of the bin's moment or better (tests, against adaptive quadrature on 40 coarser bins).
@@ -189,6 +194,10 @@ def read_waves(raw: dict, depth: float, gravity: float, where: Where) -> Waves:
                       ("seed", "an integer: the same seed gives the same sea")):
         if raw[name] is None:
             raise where.error(f"environment.waves.{name}", f"missing ({doc})")
+    if raw["components"] is not None and raw["components"] > MAX_COMPONENTS:
+        raise where.error("environment.waves.components", f"expected at most {MAX_COMPONENTS} components (each is "
+                                                          f"a term at every node each Newton iteration), got "
+                                                          f"{raw['components']}")
     gamma = DEFAULT_GAMMA if raw["gamma"] is None else raw["gamma"]
     if not GAMMA_RANGE[0] <= gamma <= GAMMA_RANGE[1]:
         raise where.error("environment.waves.gamma", f"expected a number in [1, 7] (JONSWAP's range, "

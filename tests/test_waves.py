@@ -255,6 +255,11 @@ def test_regular_and_irregular_seas_are_read():
     ('spectrum = "jonswap"\nHs = 12.0\nTp = 6.0\nseed = 1', "environment.waves.Hs", "Miche"),
     ("height = 2.0\nperiod = -8.0", "environment.waves.period", "positive"),
     ('height = 2.0\nperiod = 8.0\nstretching = "wheel"', "environment.waves.stretching", "wheeler"),
+    # NumPy's default_rng refuses a negative seed, in words naming no key
+    ('spectrum = "jonswap"\nHs = 4.0\nTp = 10.0\nseed = -1', "environment.waves.seed", "an integer >= 0, got -1"),
+    # a typo's hundred million components would not fit in memory with their kinematics
+    ('spectrum = "jonswap"\nHs = 4.0\nTp = 10.0\nseed = 1\ncomponents = 100000000', "environment.waves.components",
+     "at most 100000"),
 ])
 def test_bad_waves_are_one_line_errors_naming_the_key(waves, key, words):
     with pytest.raises(analysis.SceneError) as err:
