@@ -340,8 +340,19 @@ class FrozenSystem:
             raise SceneError(self.last_error)
         return d.jacobian(U)
 
+    def d_lambda(self, U: np.ndarray, lam: float) -> np.ndarray:
+        """dF/dlambda: central differences (the driver's step, 1e-6 max(1, |lambda|)), one-sided where
+        the scene is invalid on one side: a value at the edge of its range (``contents.density`` or a
+        damping from 0, whose negative is refused) has the derivative into its range, not NaN."""
+        h = 1e-6 * max(1.0, abs(lam))
+        up, down = self.residual(U, lam + h), self.residual(U, lam - h)
+        if np.all(np.isfinite(up)) and np.all(np.isfinite(down)):
+            return (up - down) / (2.0 * h)
+        here = self.residual(U, lam)
+        return (up - here) / h if np.all(np.isfinite(up)) else (here - down) / h
+
     def system(self) -> cont.System:
-        return cont.System(residual=self.residual, jacobian=self.jacobian)
+        return cont.System(residual=self.residual, jacobian=self.jacobian, d_lambda=self.d_lambda)
 
 
 def step_outputs(sp: SceneProblem, sol, points: int) -> tuple[dict, dict]:

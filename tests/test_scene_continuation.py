@@ -578,3 +578,19 @@ def test_the_clamped_free_columns_euler_load_is_located_and_confirmed(tmp_path):
     # Tolerance: the bracket plus 1e-9 P_cr for the discretisation, as for the pinned column
     # above (measured: 5.4e-12 relative); the weight (g = 1e-9) moves the load by 3e-15 N.
     assert abs(-events[0]["parameter"] - p_cr) <= events[0]["lam_tol"] + 1e-9 * p_cr
+
+
+@pytest.mark.parametrize("method", ["arclength", "natural"])
+def test_a_value_continued_from_the_edge_of_its_range_has_its_derivative_into_the_range(method):
+    """contents.density from 0 (an empty riser filled): the scene at -1e-6 kg/m^3 is invalid, so the
+    central difference of F in the density was NaN and the bordered matrix singular (a traceback).  The
+    branch reaches 800 kg/m^3 with the bottom tension of the scene solved there."""
+    from examples import SMALL
+
+    text = SMALL.format(top_y=80.0, top_extra="")
+    scene = parse_scene(text, "small.toml")
+    branch = sc.run_continuation(scene, sc.Request("contents.density", 800.0, start=0.0, steps=2, method=method))
+    assert branch.success, branch.message
+    direct = solve_scene(parse_scene(text + "\n[contents]\ndensity = 800.0\n", "full.toml"))
+    # both at the solver's tolerance 1e-6 of the tension's scale
+    assert branch.points[-1].outputs["bottom_T_N"] == pytest.approx(direct.summary["ends"]["bottom"]["T_N"], rel=1e-6)
