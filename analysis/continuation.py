@@ -99,7 +99,7 @@ from solvers.status import MessageStatus
 from .boundary import boundary_conditions
 from .continuation_request import Request, given_name, request_for  # noqa: F401 (request_for: re-exported)
 from .grid import guess_grid
-from .keypaths import KeyPath, resolve_key_path
+from .keypaths import KeyPath, resolve_key_path, unread_by
 from .loads import current_speed
 from .messages import SceneError
 from .quantities import extreme, from_vertical_deg, lateral_deflection, profiles, touchdown
@@ -736,6 +736,9 @@ def prepare_continuation(scene: Scene, request: Request) -> tuple[SceneFamily, f
     raw, label = scene.raw, scene.path
     path = resolve_key_path(raw, request.parameter, label)
     name = given_name(request.parameter)
+    unread = unread_by(path, "statics")
+    if unread is not None:
+        raise SceneError(f"{label}: --continue {name}: {unread}")
     start = request.start if request.start is not None else path.value(raw)
     if start is None:
         raise SceneError(f"{label}: --continue {name}: the scene gives no value to start from; "

@@ -105,6 +105,34 @@ class KeyPath:
         return out
 
 
+
+#: Values that only a time-domain run reads, by the first steps of their key path, and why: the statics
+#: and the modes are about the still, mean-level sea (scenes/README.md, ``[environment.waves]``).
+_RUN_ONLY = ((("environment", "waves"), "the sea state: the statics and modes use the mean water level"),
+             (("vessel",), "the vessel's RAO motions"),
+             (("dynamics",), "the time-domain run's settings and end motions"))
+#: ... and the dynamic properties, which the modes read and the statics do not.
+_DYNAMIC_ONLY = ((("segments", None, "C_a"), "the added mass"),
+                 (("segments", None, "damping"), "the structural damping"),
+                 (("environment", "seabed", "damping"), "the seabed's damping"))
+
+
+def unread_by(path: KeyPath, analysis: str) -> str | None:
+    """Why ``analysis`` (``"statics"`` -- a solve, a continuation -- or ``"modes"``) does not read the value
+    at ``path``, or None when it does: following such a value changes nothing (every point the same),
+    so ``riser solve --continue``, ``riser modes --vary`` and a sweep of that analysis refuse it."""
+    def starts(prefix: tuple) -> bool:
+        return len(path.steps) >= len(prefix) and all(p is None or p == s for p, s in zip(prefix, path.steps))
+
+    tables = [(_RUN_ONLY, "riser simulate")] + ([(_DYNAMIC_ONLY, "riser simulate and riser modes")]
+                                                if analysis == "statics" else [])
+    for table, readers in tables:
+        for prefix, what in table:
+            if starts(prefix):
+                return (f"{what}, read only by {readers}, not by the {analysis}: every point would be the same")
+    return None
+
+
 def _path_tokens(text: str, fail: Callable[[str], SceneError]) -> list[tuple[str, list[str]]]:
     """``a.b[0][1].c`` -> [("a", []), ("b", ["0", "1"]), ("c", [])]; brackets may hold names."""
     tokens: list[tuple[str, list[str]]] = []

@@ -53,7 +53,7 @@ from solvers import modes as md
 from solvers.status import MessageStatus
 
 from .continuation import merged_features
-from .keypaths import KeyPath
+from .keypaths import KeyPath, unread_by
 from .linearise import POSITIONS, linear_problem
 from .messages import SceneError
 from .plan_turn import user_vectors, working_scene
@@ -542,8 +542,10 @@ class SceneTrace:
     lifted: bool = False
 
 
-def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
-    """The key path ``key`` of ``scene`` for ``--vary``, with the scene checked at ``start`` and ``stop``.
+def vary_path(scene: Scene, key: str, start: float, stop: float, analysis: str | None = None) -> KeyPath:
+    """The key path ``key`` of ``scene`` for ``--vary``, with the scene checked at ``start`` and ``stop``;
+    with ``analysis`` (``"modes"``: the root loci) a value that analysis does not read is refused
+    (:func:`analysis.keypaths.unread_by`).
 
     Raises
     ------
@@ -552,6 +554,9 @@ def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
         does not accept one of the two values.
     """
     path = key_path(scene, key, origin="--vary")
+    unread = unread_by(path, analysis) if analysis is not None else None
+    if unread is not None:
+        raise SceneError(f"{scene.path}: --vary {key}: {unread}")
     for which, value in (("--from", start), ("--to", stop)):
         try:
             scene_with_value(scene, path, value)
@@ -734,7 +739,7 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
     """
     if steps < 2:
         raise ValueError(f"--steps: expected an integer >= 2, got {steps}")
-    path = vary_path(scene, key, start, stop)
+    path = vary_path(scene, key, start, stop, "modes")
     scene = working_scene(scene)         # turned (analysis.plan_turn) when it runs nearer z: every value so
     key = " ".join(str(key).split())     # echoed as the user wrote it: path.text would say vessel_offset[1] for .z
     report = progress or (lambda stage, info: None)

@@ -20,7 +20,7 @@ from typing import Any, Mapping
 
 import numpy as np
 
-from .keypaths import KeyPath, resolve_key_path
+from .keypaths import KeyPath, resolve_key_path, unread_by
 from .messages import SceneError, Where, did_you_mean, show
 from .reader import _read_table, parse_raw, read_scene_text, scene_from_raw
 from .scene import Scene
@@ -407,6 +407,9 @@ def sweep_from_raw(raw: Mapping[str, Any], label: str = "sweep.toml") -> Sweep:
             raise where.error(f"{at}.key", f"{show(table['key'])} is varied twice")
         values, spacing = _values(table, at, where)
         _check_new_table(base, path, values[0], f"{at}.key", where)
+        unread = unread_by(path, root["analysis"]) if root["analysis"] != "simulate" else None
+        if unread is not None:
+            raise where.error(f"{at}.key", f"{show(table['key'])}: {unread} (analysis = \"simulate\" reads it)")
         vary.append(Vary(table["key"], path, values, spacing))
     if root["combine"] == "zip":
         sizes = {len(v.values) for v in vary}

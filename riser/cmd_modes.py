@@ -129,7 +129,7 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
     if sweep is not None:
         sys.stderr.write(analysis.sweep_base_note(sweep, "riser modes") + "\n")
     if args.vary is not None:
-        analysis.vary_path(scene, args.vary, args.start, args.stop)  # a bad key or value: one line, no work
+        analysis.vary_path(scene, args.vary, args.start, args.stop, "modes")  # a bad key or value: one line, no work
     # a file in the folder's place is one line naming --out before any work, not "File exists" after it
     out_dir = output_folder(args.out if args.out is not None else Path("results") / scene.name)
     progress = None if args.json else _Progress(sys.stderr)

@@ -7,12 +7,15 @@ start two worker processes (a few seconds each, to import the analysis).
 from __future__ import annotations
 
 import io
+import re
 
 import pandas as pd
 import pytest
 
 from analysis import SceneError, format_sweep, load_sweep, run_sweep, sweep_table, write_sweep
-from analysis import statics
+from analysis import continuation, statics
+from analysis.modes import vary_path
+from analysis.reader import load_scene
 from examples import SCENES
 from sweep_files import computed, scr_sweep, write
 from riser import cli
@@ -163,11 +166,40 @@ def test_a_bad_sweep_file_is_one_line_naming_the_key(tmp_path, change, fragment)
 
 def test_a_key_whose_table_the_base_scene_lacks_is_varied_when_it_alone_makes_one(tmp_path):
     """A [dynamics] table is made by any one of its keys; a value the scene rejects there (a tol
-    beyond 1, the first value: the one tried) stays that case's row, the sweep file is not refused."""
+    beyond 1, the first value: the one tried) stays that case's row, the sweep file is not refused
+    (a simulate sweep's: the statics read no [dynamics] key)."""
     assert "[dynamics]" not in SCR.read_text(encoding="utf-8")
-    sweep = load_sweep(write(tmp_path, sweep_text().replace("ends.top.x", "dynamics.tol")
+    sweep = load_sweep(write(tmp_path, sweep_text(extra='analysis = "simulate"').replace("ends.top.x", "dynamics.tol")
                              .replace("[1180.0, 1220.0]", "[2.0, 1e-4]")))
     assert sweep.keys == ("dynamics.tol", "environment.current.speed")
+
+
+@pytest.mark.parametrize("key, analysis, words", [
+    ("environment.waves.height", "statics", "the sea state: the statics and modes use the mean water level, read only "
+                                            "by riser simulate, not by the statics: every point would be the same"),
+    ("environment.waves.period", "modes", "read only by riser simulate, not by the modes"),
+    ("segments[0].C_a", "statics", "the added mass, read only by riser simulate and riser modes, not by the statics"),
+    ("dynamics.tol", "modes", "the time-domain run's settings and end motions, read only by riser simulate"),
+])
+def test_a_key_the_analysis_does_not_read_is_refused_in_a_sweep_a_continuation_and_a_vary(tmp_path, key, analysis,
+                                                                                         words):
+    """Waves (the statics and modes are about the mean level), the added mass (the statics'), the run's
+    settings: every case, point or root locus would be the same one; a simulate sweep reads them all."""
+    waves = "[environment.waves]\nheight = 2.0\nperiod = 10.0\n"
+    base = tmp_path / "scr.toml"
+    base.write_text(SCR.read_text(encoding="utf-8") + waves + "[dynamics]\nduration = 1.0\n", encoding="utf-8")
+    modes = 'analysis = "modes"\n' if analysis == "modes" else ""
+    text = (f'base = "scr.toml"\n{modes}outputs = ["top_T_N"]\n[[vary]]\nkey = "{key}"\nvalues = [0.5, 1.0]\n')
+    with pytest.raises(SceneError) as caught:
+        load_sweep(write(tmp_path, text))
+    assert str(caught.value).startswith(f"{tmp_path / 'sweep.toml'}: vary[0].key: \"{key}\": ") and words in str(caught.value)
+    assert load_sweep(write(tmp_path, 'analysis = "simulate"\n' + text.replace(modes, ""))).keys == (key,)
+    scene = load_scene(base)
+    with pytest.raises(SceneError, match=f"--(continue|vary) {re.escape(key)}: .*{re.escape(words)}"):
+        if analysis == "statics":
+            continuation.prepare_continuation(scene, continuation.Request(key, 1.0, start=0.5))
+        else:
+            vary_path(scene, key, 0.5, 1.0, "modes")
 
 
 def test_riser_sweep_bad_file_exit_2_one_line(tmp_path):
