@@ -71,12 +71,36 @@ def scene_warnings(scene: Scene) -> list[str]:
     out = z_pointing_warnings(scene)
     if not env.in_water:
         return out
-    limit = max(ABOVE_SURFACE_WARN_M, ABOVE_SURFACE_WARN_FRACTION * env.water_depth)
     for end in scene.ends:
         y = end.position[1]
-        if y is not None and y - env.h_w > limit:
-            out.append(f"the {end.which} end is {y - env.h_w:.6g} m above the sea surface (h_w = {env.h_w:g} m, "
-                       f"water_depth = {env.water_depth:g} m): is the water depth in metres?")
+        if y is not None:
+            out.extend(_above_surface(scene, end.which, y, ""))
+    return out
+
+
+def _above_surface(scene: Scene, which: str, y: float, how: str) -> list[str]:
+    """An end at elevation y (m) more than max(ABOVE_SURFACE_WARN_M, ABOVE_SURFACE_WARN_FRACTION x the
+    depth) above the sea surface: a water depth in km?  ``how``: words after "end" (a free end's)."""
+    env = scene.environment
+    limit = max(ABOVE_SURFACE_WARN_M, ABOVE_SURFACE_WARN_FRACTION * env.water_depth)
+    if y - env.h_w <= limit:
+        return []
+    return [f"the {which} end{how} is {y - env.h_w:.6g} m above the sea surface (h_w = {env.h_w:g} m, "
+            f"water_depth = {env.water_depth:g} m): is the water depth in metres?"]
+
+
+def _free_end_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """An end free in y (a tensioner's top) that the solution holds far above the sea surface, as
+    :func:`scene_warnings` says of a fixed one."""
+    scene = sp.scene
+    if not scene.environment.in_water:
+        return []
+    iy = StateRows(sp.module)["y"]
+    out = []
+    for end, s in ((scene.bottom, 0.0), (scene.top, scene.length)):
+        if end.position[1] is None:
+            y = float(np.asarray(sol(np.array([s])), dtype=float)[iy][0])
+            out.extend(_above_surface(scene, end.which, y, " (free in y)"))
     return out
 
 
@@ -173,6 +197,7 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
             out.append(f"the tangent comes within |cos theta| = {-closest:.2e} of the Euler-angle singularity at "
                        f"s = {s_at:.6g} m (II.48, II.50 divide by cos theta): turn the x-z axes")
     out.extend(_current_warnings(sp, sol))
+    out.extend(_free_end_warnings(sp, sol))
     out.extend(_seabed_warnings(sp, sol))
     if not sp.shape.cable:
         out.extend(_compression_warnings(sp, sol))

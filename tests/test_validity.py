@@ -47,6 +47,24 @@ z = 10.00001
 orientation = "pinned"
 """
 
+#: A 52 m tensioned pipe whose top is free in y (a tensioner's force) in 0.05 m of water: a water depth
+#: given in km; the top rests 51.9 m above the sea surface.
+FREE_TOP_IN_SHALLOW = """
+riser = { name = "free_top" }
+[[segments]]
+length = 52.0
+EA = 3.0e9
+EI = 2.0e7
+outer_diameter = 0.273
+inner_diameter = 0.23
+mass_per_length = 120.0
+[environment]
+water_depth = 0.05
+[ends]
+bottom = { x = 0.0, y = 0.0, z = 0.0, orientation = "pinned" }
+top = { x = 2.0, y = "free", z = 0.0, force = [0.0, 3.0e5, 0.0], orientation = "pinned" }
+"""
+
 
 def _scr(**replace) -> str:
     text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
@@ -70,7 +88,9 @@ def _solve(tmp_path: Path, text: str) -> dict:
     (_scr(**{"length = 1800.0 ": "length = 1.8 "}), "the strain T/EA reaches 8"),
     (_scr(**{"water_depth = 1000.0 ": "water_depth = 1.5 "}), "the top end is 978.5 m above the sea surface"),
     (PUSHED_CABLE, "the cable (EI = 0) is in compression: T = -5980"),
-], ids=["stretched_40_percent", "unit_slip_in_length", "water_depth_in_km", "cable_in_compression"])
+    (FREE_TOP_IN_SHALLOW, "the top end (free in y) is 51.9161 m above the sea surface (h_w = 0.05 m"),
+], ids=["stretched_40_percent", "unit_slip_in_length", "water_depth_in_km", "cable_in_compression",
+        "water_depth_in_km_under_a_free_top"])
 def test_outside_the_model_is_a_warning_in_the_summary_and_the_json(tmp_path, text, needle):
     summary = _solve(tmp_path, text)
     assert summary["success"]
@@ -79,6 +99,12 @@ def test_outside_the_model_is_a_warning_in_the_summary_and_the_json(tmp_path, te
     scene = tmp_path / "scene.toml"
     assert cli.run(["solve", str(scene), "--out", str(tmp_path / "out")], printed, io.StringIO()) == 0
     assert "WARNING: " in printed.getvalue() and needle in printed.getvalue()
+
+
+def test_a_free_top_a_few_metres_above_the_surface_is_not_warned_of(tmp_path):
+    """The same pipe in 50 m of water: its top 1.97 m above the surface, as a TTR's tensioner is."""
+    summary = _solve(tmp_path, FREE_TOP_IN_SHALLOW.replace("water_depth = 0.05", "water_depth = 50.0"))
+    assert summary["ends"]["top"]["below_surface_m"] == pytest.approx(-1.966, abs=1e-3) and summary["warnings"] == []
 
 
 def test_a_rod_along_z_is_solved_turned_and_its_singularity_is_warned_of_when_it_is_not(tmp_path):
