@@ -333,6 +333,8 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "extremes_sampled": ("in time at every accepted step and output time; in s on the collocation polynomial "
                              "of the extreme's time (T, curvature, bending moment), between the points"),
         "output_points": int(len(sim.s)), "output_times": int(len(sim.times)),
+        # the s (m) over which the mesh has the moving touchdown's short intervals, or None
+        "touchdown_band_m": sim.info.get("touchdown_band_m"),
         "timeseries_file": sim.info.get("timeseries_file"),
         "statistics": response_statistics(sim), "statistics_note": statistics_note(sim),
         "spectra": spectra_summary(response_spectra(sim)),

@@ -6,6 +6,7 @@ import io
 import json
 
 import numpy as np
+import pytest
 
 import analysis
 from riser.cli import run
@@ -97,6 +98,10 @@ def test_a_touchdown_the_waves_move_with_no_band_is_a_warning_and_a_band_that_ho
     banded = SHALLOW_SCR_IN_WAVES.replace("output_interval = 0.1", "output_interval = 0.1\ntouchdown_band = 2.5")
     summary = analysis.simulation_summary(analysis.simulate_scene(analysis.parse_scene(banded, "b.toml"), keep=False))
     assert not any("touchdown" in w for w in summary["warnings"])
+    # the band the run used is in its JSON: s_td +- 2.5 m about the static touchdown (135.99 m); its width
+    # to round-off of s_td +- 2.5 (1e-12), its start to the 0.01 m the static touchdown is quoted to here
+    lo, hi = summary["touchdown_band_m"]
+    assert hi - lo == pytest.approx(5.0, rel=1e-12) and lo == pytest.approx(133.49, abs=0.01)
 
 
 def test_a_touchdown_that_stays_or_crosses_only_fine_intervals_is_not_warned_of():
