@@ -156,9 +156,12 @@ def _check_breaking(height: float, period: float, depth: float, gravity: float, 
                     where: Where) -> None:
     limit, k, wavelength = miche_height(period, depth, gravity)
     if height > limit:
+        # a wave higher than the water is deep: more likely a depth in km than a height in error
+        slip = (f"; the wave is higher than the water is deep: is environment.water_depth = {depth:g} in metres?"
+                if height > depth else "")
         raise where.error(key, f"the wave breaks: {what} H/L = {height / wavelength:.4g} is above the Miche "
                                f"limit 0.142 tanh(k h) = {limit / wavelength:.4g} (L = {wavelength:.4g} m at "
-                               f"T = {period:g} s in {depth:g} m: H at most {limit:.4g} m)")
+                               f"T = {period:g} s in {depth:g} m: H at most {limit:.4g} m){slip}")
 
 
 def _refuse(raw: dict, names, why: str, where: Where) -> None:

@@ -252,6 +252,7 @@ def test_regular_and_irregular_seas_are_read():
     ('spectrum = "jonswap"\nHs = 4.0\nTp = 10.0\nseed = 1\nband = [1.0, 2.0]', "environment.waves.band", "omega_p"),
     ('spectrum = "pm"\nHs = 4.0\nTp = 10.0\nseed = 1', "environment.waves.spectrum", "jonswap"),
     ("height = 25.0\nperiod = 10.0", "environment.waves.height", "Miche"),
+
     ('spectrum = "jonswap"\nHs = 12.0\nTp = 6.0\nseed = 1', "environment.waves.Hs", "Miche"),
     ("height = 2.0\nperiod = -8.0", "environment.waves.period", "positive"),
     ('height = 2.0\nperiod = 8.0\nstretching = "wheel"', "environment.waves.stretching", "wheeler"),
@@ -266,6 +267,18 @@ def test_bad_waves_are_one_line_errors_naming_the_key(waves, key, words):
         analysis.parse_scene(_scene(waves), "w.toml")
     message = str(err.value)
     assert "\n" not in message and f"w.toml: {key}:" in message and words in message
+
+
+def test_a_wave_higher_than_the_water_is_deep_asks_after_the_depths_unit():
+    """In 1.5 m of water (a depth in km) a 6 m wave breaks; a 25 m wave in 100 m does too, the depth
+    above suspicion."""
+    with pytest.raises(analysis.SceneError) as err:
+        analysis.parse_scene(_scene("height = 6.0\nperiod = 10.0", depth=1.5), "w.toml")
+    assert str(err.value).endswith("; the wave is higher than the water is deep: is environment.water_depth = 1.5 "
+                                   "in metres?") and "w.toml: environment.waves.height: the wave breaks" in str(err.value)
+    with pytest.raises(analysis.SceneError) as err:
+        analysis.parse_scene(_scene("height = 25.0\nperiod = 10.0"), "w.toml")
+    assert "Miche" in str(err.value) and "in metres" not in str(err.value)
 
 
 def test_waves_are_refused_in_air():
