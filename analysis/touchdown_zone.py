@@ -95,13 +95,15 @@ def band_warning(touchdown_s: np.ndarray, band: tuple[float, float] | None) -> s
             f"error; widen dynamics.touchdown_band (m)")
 
 
-
 #: The band a warning suggests for a touchdown that travelled with none, in multiples of its largest
 #: distance from the static touchdown: measured on a 260 m SCR in 100 m of water, its ends still, in a
 #: 10 m / 11 s wave (the touchdown travelled -1.5 .. +1.5 m), against order 8 with a band of +-5 m, the
 #: touchdown curvature was 4.4e-2 of its range off without a band, 3.3e-3 with +-3.4 m (2.2x the
 #: travel), 2.1e-3 with +-5 m, and 4.2e-2 with +-27 m (its intervals 1.26 m, no finer than the
-#: statics' there): a band a little wider than the travel, not a wide one.
+#: statics' there): a band a little wider than the travel, not a wide one.  (The 1800 m SCR of
+#: ``scenes/steel_catenary_riser.toml`` in 1000 m, still, in a 12 m / 14 s wave: its touchdown travelled
+#: -1.5 .. +1.3 m over the statics' 1.4 m intervals, its curvature 0.25 of its range off without a band
+#: against order 8 with +-3.1 m, 0.077 at the default order 4 with that band.)
 SUGGESTED_BAND_PER_TRAVEL = 2.0
 #: A touchdown that moved less than this fraction of the riser's length has not travelled: its
 #: position is found to 1e-12 L on a state that a run at rest keeps to round-off, and the statics' own
@@ -116,8 +118,8 @@ def unbanded_travel_warning(touchdown_s: np.ndarray, mesh: np.ndarray, s_static:
     intervals of the run's ``mesh`` (m, (m + 1,)) coarser than those of the band it would need:
     :data:`SUGGESTED_BAND_PER_TRAVEL` times its largest distance from the static touchdown ``s_static``
     (m), cut into :data:`TOUCHDOWN_BAND_INTERVALS` (within the 1.25 spacings :func:`touchdown_mesh`
-    allows); ``moved_by`` says what moved it.  None when it stayed within :data:`TRAVEL_FLOOR_FRACTION` of the length, or the mesh was fine
-    enough where it went."""
+    allows); ``moved_by`` says what moved it.  None when it stayed within :data:`TRAVEL_FLOOR_FRACTION` of
+    the length, or the mesh was fine enough where it went."""
     mesh = np.asarray(mesh, dtype=float)
     s = np.asarray(touchdown_s, dtype=float)
     s = s[np.isfinite(s)]
