@@ -26,7 +26,7 @@ from .scene import (Buoyancy, ContinuationSpec, Contents, Current, DynamicsSpec,
 from .raos import read_rao_table, vessel_motion_spec
 from .waves import read_waves, wave_components
 from .schema import (CONTENTS_KEYS, DIAMETER_LIMIT_M, ENVIRONMENT_KEYS, FREE, MAGNITUDE_LIMITS, MOTION_DOFS,
-                     OUTPUT_KEYS, REQUIRED, ROOT_KEYS, SOLVER_KEYS, Key)
+                     OUTPUT_KEYS, REQUIRED, ROOT_KEYS, SOLVER_KEYS, WATER_DENSITY_RANGE, Key)
 from .sections import section_properties
 
 
@@ -327,6 +327,11 @@ def _environment(raw: dict | None, where: Where) -> Environment:
         for name in ("water_depth", "current", "seabed", "waves"):
             if raw[name] is not None:
                 raise where.error(f"environment.{name}", "not used in air (medium = \"air\"); remove it")
+    low, high = WATER_DENSITY_RANGE
+    if water and not low <= raw["water_density"] <= high:
+        raise where.error("environment.water_density", f"expected a density of water in [{low:g}, {high:g}] kg/m^3 "
+                                                       f"(sea water 1025; a density in t/m^3?), got "
+                                                       f"{show(raw['water_density'])}")
     if water and raw["bottom_height_above_seabed"] >= raw["water_depth"]:
         raise where.error("environment.bottom_height_above_seabed",
                           f"expected less than water_depth = {raw['water_depth']:g} m, "

@@ -49,6 +49,10 @@ MAGNITUDE_LIMITS = {
 #: millimetres (273 for a 10.75 in pipe) is refused naming the key; the length limit of
 #: MAGNITUDE_LIMITS lets it through, and a 273 m "pipe" only shows as a strain far beyond the model's.
 DIAMETER_LIMIT_M = 20.0
+#: The range of ``environment.water_density`` (kg/m^3): fresh water 1000, sea water 1020-1030, the
+#: densest brines (the Dead Sea, seabed brine pools) about 1300; a density in t/m^3 or g/cm^3 (1.025)
+#: is refused naming the key rather than leaving a riser that weighs as in air.
+WATER_DENSITY_RANGE = (900.0, 1300.0)
 
 
 @dataclasses.dataclass(frozen=True)
