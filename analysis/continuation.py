@@ -99,7 +99,7 @@ from solvers.status import MessageStatus
 from .boundary import boundary_conditions
 from .continuation_request import Request, given_name, request_for  # noqa: F401 (request_for: re-exported)
 from .grid import guess_grid
-from .keypaths import KeyPath, resolve_key_path
+from .keypaths import KeyPath, resolve_key_path, unread_by
 from .loads import current_speed
 from .messages import SceneError
 from .quantities import extreme, from_vertical_deg, lateral_deflection, profiles, touchdown
@@ -340,8 +340,19 @@ class FrozenSystem:
             raise SceneError(self.last_error)
         return d.jacobian(U)
 
+    def d_lambda(self, U: np.ndarray, lam: float) -> np.ndarray:
+        """dF/dlambda: central differences (the driver's step, 1e-6 max(1, |lambda|)), one-sided where
+        the scene is invalid on one side: a value at the edge of its range (``contents.density`` or a
+        damping from 0, whose negative is refused) has the derivative into its range, not NaN."""
+        h = 1e-6 * max(1.0, abs(lam))
+        up, down = self.residual(U, lam + h), self.residual(U, lam - h)
+        if np.all(np.isfinite(up)) and np.all(np.isfinite(down)):
+            return (up - down) / (2.0 * h)
+        here = self.residual(U, lam)
+        return (up - here) / h if np.all(np.isfinite(up)) else (here - down) / h
+
     def system(self) -> cont.System:
-        return cont.System(residual=self.residual, jacobian=self.jacobian)
+        return cont.System(residual=self.residual, jacobian=self.jacobian, d_lambda=self.d_lambda)
 
 
 def step_outputs(sp: SceneProblem, sol, points: int) -> tuple[dict, dict]:
@@ -725,6 +736,9 @@ def prepare_continuation(scene: Scene, request: Request) -> tuple[SceneFamily, f
     raw, label = scene.raw, scene.path
     path = resolve_key_path(raw, request.parameter, label)
     name = given_name(request.parameter)
+    unread = unread_by(path, "statics")
+    if unread is not None:
+        raise SceneError(f"{label}: --continue {name}: {unread}")
     start = request.start if request.start is not None else path.value(raw)
     if start is None:
         raise SceneError(f"{label}: --continue {name}: the scene gives no value to start from; "

@@ -44,6 +44,15 @@ MAGNITUDE_LIMITS = {
     # an angle of a thousand turns: an end twisted that far is beyond any riser's torsion
     "deg": 3.6e5,
 }
+#: The largest diameter (m) a key ending in ``diameter`` may have: beyond any riser, pipe or buoyancy
+#: module (the largest offshore tubulars, monopiles, reach about 11 m), so that a diameter given in
+#: millimetres (273 for a 10.75 in pipe) is refused naming the key; the length limit of
+#: MAGNITUDE_LIMITS lets it through, and a 273 m "pipe" only shows as a strain far beyond the model's.
+DIAMETER_LIMIT_M = 20.0
+#: The range of ``environment.water_density`` (kg/m^3): fresh water 1000, sea water 1020-1030, the
+#: densest brines (the Dead Sea, seabed brine pools) about 1300; a density in t/m^3 or g/cm^3 (1.025)
+#: is refused naming the key rather than leaving a riser that weighs as in air.
+WATER_DENSITY_RANGE = (900.0, 1300.0)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -171,7 +180,8 @@ WAVES_KEYS = (
     _k("Tp", "number", "s", None, "positive", "irregular sea: peak period"),
     _k("gamma", "number", "1", None, "", "irregular sea: JONSWAP peak enhancement factor, in [1, 7]"),
     _k("spreading", "number", "1", None, "positive", "irregular sea: exponent s of the cos-2s spreading"),
-    _k("seed", "integer", "1", None, "", "irregular sea: seed of the random phases, frequencies, directions"),
+    # NumPy's default_rng takes seeds >= 0 only
+    _k("seed", "integer", "1", None, "nonnegative", "irregular sea: seed of the random phases, frequencies, directions"),
     _k("components", "integer", "1", None, "positive", "irregular sea: number of components"),
     _k("band", "vector2", "rad/s", None, doc="irregular sea: [omega_lo, omega_hi] the components cover"),
     _k("stretching", "choice", default="wheeler", choices=("wheeler", "vertical"),

@@ -32,7 +32,7 @@ from .motions import end_motion, motion_spec, ramp
 from .output import write_columns, write_json
 from .response_statistics import plot_spectra, response_spectra, response_statistics, spectra_summary, \
     statistics_note, write_spectra
-from .touchdown_zone import band_warning, end_excursion
+from .touchdown_zone import band_warning, end_excursion, unbanded_travel_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import FIRST_STEP_FRACTION, SceneSimulation, check_end_motions, check_series_cover_run, \
     prescribed_end_position, shortest_time_scale, start_offsets, static_end_positions
@@ -99,7 +99,8 @@ def _range(sim: SceneSimulation, channel: str) -> dict | None:
 
 
 def simulation_warnings(sim: SceneSimulation) -> list[str]:
-    """Model-validity warnings of a run: compression of a cable, strain beyond small strain."""
+    """Model-validity warnings of a run: compression of a cable, strain (axial, and the outer fibre's
+    bending strain) beyond small strain."""
     out = []
     rec = sim.record
     low = rec.extremes.get("min_T") if rec is not None else None
@@ -123,13 +124,45 @@ def simulation_warnings(sim: SceneSimulation) -> list[str]:
         left = band_warning(rec.channels["touchdown_s_m"], tuple(sim.info["touchdown_band_m"]))
         if left is not None:
             out.append(left)
+    if rec is not None and "touchdown_s_m" in rec.channels and sim.info.get("unbanded_mesh_m") is not None:
+        left = unbanded_travel_warning(rec.channels["touchdown_s_m"], np.array(sim.info["unbanded_mesh_m"]),
+                                       float(sim.statics.summary["touchdown"]["s"]),
+                                       "the waves" if sim.scene.environment.waves is not None else "the run")
+        if left is not None:
+            out.append(left)
     if rec is not None and "T" in rec.envelope_max:
 
         EA = np.array([_axial_rigidity(sim, s) for s in rec.s])
         worst = float(np.max(np.maximum(np.abs(rec.envelope_max["T"]), np.abs(rec.envelope_min["T"])) / EA))
         if worst > STRAIN_LIMIT:
             out.append(f"strain reaches {worst:.3g} (> {STRAIN_LIMIT:g}, the small-strain model of T = EA e)")
+    out += _bending_strain_warnings(sim)
     return out
+
+
+def _bending_strain_warnings(sim: SceneSimulation) -> list[str]:
+    """The outer fibre's bending strain kappa D_o / 2 beyond STRAIN_LIMIT anywhere in the run, as the
+    statics warn of it (:func:`analysis.validity.solution_warnings`: seed assumption 3 holds for the
+    fibres as for the axis): at the run's largest curvature (read on the collocation polynomial) and
+    along the curvature's envelope at the output points (a thicker segment may bend less and strain
+    more).  None for a cable, which has no bending strain."""
+    rec = sim.record
+    bent = rec.extremes.get("max_curvature") if rec is not None else None
+    if sim.scene.cable or bent is None:
+        return []
+    candidates = [(bent["value"] * _outer_diameter(sim, bent["s_m"]) / 2.0, bent["s_m"], bent["value"],
+                   f"t = {bent['t_s']:.4g} s")]
+    if "curvature" in rec.envelope_max:
+        fibre = rec.envelope_max["curvature"] * np.array([_outer_diameter(sim, s) for s in rec.s]) / 2.0
+        i = int(np.argmax(fibre))
+        candidates.append((float(fibre[i]), float(rec.s[i]), float(rec.envelope_max["curvature"][i]),
+                           "its largest over the run"))
+    worst, s_at, kappa, when = max(candidates, key=lambda c: c[0])
+    if worst <= STRAIN_LIMIT:
+        return []
+    return [f"the bending strain kappa D_o/2 of the outer fibre reaches {worst:.3g} at s = {s_at:.6g} m "
+            f"({when}; curvature {kappa:.4g} rad/m), beyond the small-strain model's {STRAIN_LIMIT:g} (seed "
+            f"assumption 3); a steel pipe yields near 0.002"]
 
 
 def given_step_warnings(scene) -> list[str]:
@@ -218,11 +251,20 @@ def setup_warnings(scene, statics, duration: float) -> list[str]:
             + unused_band_warnings(scene, statics) + output_size_warnings(scene, statics, duration))
 
 
-def _axial_rigidity(sim: SceneSimulation, s: float) -> float:
+def _segment_value(sim: SceneSimulation, s: float, name: str) -> float:
+    """The taper ``name`` (``EA``, ``outer_diameter``) of the segment at arc length s (m)."""
     for seg in sim.scene.segments:
         if seg.s0 <= s <= seg.s1:
-            return float(seg.EA.at((s - seg.s0) / seg.length))
-    return float(sim.scene.segments[-1].EA.at(1.0))
+            return float(getattr(seg, name).at((s - seg.s0) / seg.length))
+    return float(getattr(sim.scene.segments[-1], name).at(1.0))
+
+
+def _axial_rigidity(sim: SceneSimulation, s: float) -> float:
+    return _segment_value(sim, s, "EA")
+
+
+def _outer_diameter(sim: SceneSimulation, s: float) -> float:
+    return _segment_value(sim, s, "outer_diameter")
 
 
 def simulation_summary(sim: SceneSimulation) -> dict:
@@ -255,11 +297,15 @@ def simulation_summary(sim: SceneSimulation) -> dict:
         "extremes_sampled": ("in time at every accepted step and output time; in s on the collocation polynomial "
                              "of the extreme's time (T, curvature, bending moment), between the points"),
         "output_points": int(len(sim.s)), "output_times": int(len(sim.times)),
+        # the s (m) over which the mesh has the moving touchdown's short intervals, or None
+        "touchdown_band_m": sim.info.get("touchdown_band_m"),
         "timeseries_file": sim.info.get("timeseries_file"),
         "statistics": response_statistics(sim), "statistics_note": statistics_note(sim),
         "spectra": spectra_summary(response_spectra(sim)),
     })
     drift = top_position_drift(sim)
+    # the run starts from the static state: where that leaves the model's validity, so does the run
+    out["static_warnings"] = list(sim.statics.summary.get("warnings") or ())
     out["warnings"] = simulation_warnings(sim)
     waves = sim.scene.environment.waves
     if waves is not None and not waves.loads_on_riser:
@@ -350,6 +396,7 @@ def format_simulation_summary(summary: dict) -> str:
     lines.extend(_statistics_lines(summary.get("statistics"), summary.get("spectra")))
     if summary.get("statistics_note"):
         lines.append(f"  {summary['statistics_note']}")
+    lines.extend(f"  warning (static state): {w}" for w in summary.get("static_warnings", ()))
     for w in summary.get("warnings", []):
         lines.append(f"  warning: {w}")
     return "\n".join(lines) + "\n"
