@@ -366,6 +366,35 @@ def _current(raw: dict, water_depth: float, where: Where) -> Current:
                    speeds=tuple(v for _, v in pairs))
 
 
+#: The atmosphere's pressure (Pa) above which contents.overpressure is counted (App. C: "an internal
+#: overpressure, p, above the atmospheric"): the absolute internal pressure is
+#: ATMOSPHERIC_PRESSURE + p + p_i', p_i' = rho_i g (h_i - y) below h_i and 0 above (II.7).
+ATMOSPHERIC_PRESSURE = 101325.0
+
+
+def _check_above_vacuum(raw: dict, h_i: float, top_y: float | None, env: Environment, bores: set,
+                        where: Where) -> None:
+    """Refuse an overpressure whose absolute internal pressure is below vacuum at a fixed end.
+
+    Whatever shape the riser takes it passes through its fixed ends: the bottom (the origin, y = 0)
+    and a top with a fixed y.  At the higher of them the absolute internal pressure is
+    ATMOSPHERIC_PRESSURE + p + rho_i g max(h_i - y, 0); below zero no fluid holds it (a suction of
+    2e5 Pa gave an effective tension of +p A_i, a pipe pulled taut by a pressure no pipe can hold).
+    """
+    p = raw["overpressure"]
+    if p >= -ATMOSPHERIC_PRESSURE or bores == {0.0}:
+        return
+    y = max(0.0, top_y) if top_y is not None else 0.0
+    absolute = ATMOSPHERIC_PRESSURE + p + raw["density"] * env.gravity * max(h_i - y, 0.0)
+    if absolute >= 0.0:
+        return
+    least = p - absolute
+    where_ = "the top end" if top_y is not None and top_y > 0.0 else "the bottom end"
+    raise where.error("contents.overpressure", f"expected at least {least:.6g} Pa: the absolute internal pressure "
+                                               f"{ATMOSPHERIC_PRESSURE:g} + p + rho_i g (h_i - y) at {where_} "
+                                               f"(y = {y:g} m) would be {absolute:.6g} Pa, below vacuum; got {p:g}")
+
+
 def _contents(raw: dict | None, segments: Sequence[SegmentSpec], top_y: float | None, env: Environment,
               where: Where) -> Contents:
     raw = raw if raw is not None else _read_table({}, CONTENTS_KEYS, "contents", where)
@@ -382,6 +411,7 @@ def _contents(raw: dict | None, segments: Sequence[SegmentSpec], top_y: float | 
     if h_i is None:
         # Full to the top when the top elevation is known, else to the sea surface.
         h_i = top_y if top_y is not None else env.h_w
+    _check_above_vacuum(raw, h_i, top_y, env, bores, where)
     return Contents(density=raw["density"], flow_speed=raw["flow_speed"], overpressure=raw["overpressure"],
                     free_surface_elevation=h_i)
 

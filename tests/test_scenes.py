@@ -1280,3 +1280,28 @@ def test_a_toml_date_where_a_number_belongs_is_shown_as_written():
     assert "length = 10.0" in text
     with pytest.raises(SceneError, match=r"segments\[0\]\.length: expected a positive number \(m\), got 1979-05-27$"):
         parse_scene(text.replace("length = 10.0", "length = 1979-05-27", 1), "date.toml")
+
+
+def _column_with_contents(contents: str, top_y: str = "\"free\"") -> str:
+    """The Euler column with a [contents] table and its top's y (free: only the bottom's y is known)."""
+    held = {} if top_y == "\"free\"" else {"force = [0.0, -36223.0, 0.0]": ""}
+    return _scene_text(**{"[environment]": f"[contents]\n{contents}\n\n[environment]",
+                          "[ends.top]\nx = 0.0\ny = \"free\"": f"[ends.top]\nx = 0.0\ny = {top_y}"}, **held)
+
+
+def test_an_overpressure_below_vacuum_at_a_fixed_end_is_refused_naming_the_key():
+    # one pascal below vacuum (the absolute pressure at the bottom, no head) is refused; at vacuum it is not
+    with pytest.raises(SceneError, match=r"contents\.overpressure: expected at least -101325 Pa: .* at the bottom "
+                                         r"end \(y = 0 m\) would be -1 Pa, below vacuum; got -101326"):
+        parse_scene(_column_with_contents("overpressure = -101326.0"), "scene.toml")
+    assert parse_scene(_column_with_contents("overpressure = -101325.0"), "scene.toml").contents.overpressure \
+        == -101325.0
+
+
+def test_a_suction_held_up_by_the_contents_head_is_not_refused():
+    # water to 20 m above a top fixed at 10 m: the head there, 1000 g 10 = 98067 Pa, keeps -1.9 bar gauge
+    # above vacuum (the absolute pressure 101325 - 190000 + 98067 = 9392 Pa); 10 m lower the same is refused
+    held = "density = 1000.0\noverpressure = -1.9e5\nfree_surface_elevation = 20.0"
+    assert parse_scene(_column_with_contents(held, "10.0"), "scene.toml").contents.overpressure == -1.9e5
+    with pytest.raises(SceneError, match=r"at the top end \(y = 10 m\) would be -88675 Pa"):
+        parse_scene(_column_with_contents(held.replace("20.0", "10.0"), "10.0"), "scene.toml")
