@@ -297,7 +297,7 @@ def _segment(raw: dict, index: int, s0: float, env: Environment, where: Where) -
                        buoyancy=buoyancy, hydrodynamic_diameter=D_h, C_Dn=raw["C_Dn"], C_Dt=raw["C_Dt"],
                        C_a=raw["C_a"], section=parts,
                        damping_translational=damping["translational"], damping_rotational=damping["rotational"],
-                       inertia_diameter=D_m)
+                       inertia_diameter=D_m, poisson_ratio=poisson)
 
 
 def _mass_per_length(raw: dict, path: str, props, env: Environment, where: Where) -> Linear:

@@ -101,6 +101,8 @@ class SegmentSpec:
     damping_rotational: float = 0.0     # N*s: Theta = -c omega (II.2)
     #: The diameter of the added mass and the water's inertia (m); None: the hydrodynamic diameter's.
     inertia_diameter: Linear | None = None
+    #: The segment's Poisson ratio (``poisson_ratio``): App. C's C.20 beside the model's C.21 (nu = 1/2).
+    poisson_ratio: float = 0.5
 
     @property
     def added_mass_diameter(self) -> Linear:

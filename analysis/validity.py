@@ -177,6 +177,7 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     if not sp.shape.cable:
         out.extend(_compression_warnings(sp, sol))
     out.extend(_flow_flux_warnings(sp, sol))
+    out.extend(_poisson_warnings(sp, sol))
     return out
 
 
@@ -207,6 +208,65 @@ def _flow_flux_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]
             f"with both ends held in position: the tension-strain law "
             f"(C.19-C.21) drops it (rho_i c^2 << p_i), here an error in T itself: the tension, and the flow's "
             f"buckling (divergence), are not the model's to give"]
+
+
+#: With both ends held in position, the tension C.20 would add, (1 - 2 nu)(p_o A_o - p_i A_i) (nu the
+#: segments' ``poisson_ratio``; C.21, the model's law, takes nu = 1/2), may change T by at most this
+#: fraction of the largest |T|.  1 %: the small-strain limit's share, as for the flow's flux.
+POISSON_FRACTION = 0.01
+#: Samples along s of the held riser's pressure term and stretch (the term to L / 2000).
+POISSON_SAMPLES = 2001
+
+
+def _poisson_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
+    """A riser held at both ends whose T the pressures' Poisson term of C.20 would change (POISSON_FRACTION).
+
+    C.20 (App. C) is T = EA e + (1 - 2 nu)(p_o A_o - p_i A_i); the model's C.21 drops the second term
+    (nu = 1/2, the seed's choice).  Where an end force sets T that only moves the stretch; where both
+    ends are held, the stretch is held and T itself changes: on a straight riser by the term's mean
+    along s weighted by 1/EA (integral of e = (T - term)/EA fixed by the ends), so that a straight
+    pinned-pinned steel pipe (nu = 0.3) held at both ends goes into compression 0.4 p A_i under an
+    overpressure p, and buckles at 0.4 p A_i = pi^2 EI / L^2, where the model has T unchanged and the
+    pipe stable at any p.  A sagging riser takes a change of length in its sag more than in its
+    stretch: the term's share of T is that of the stretch's compliance L/EA in the compliance
+    L/EA + 2 Delta/T_mean of a shallow cable (Delta = s*(L) - chord, d Delta / dT = -2 Delta / T of
+    the parabola, Irvine ch. 2), nearly nothing on a catenary riser.
+    """
+    scene = sp.scene
+    held = all(c is not None for end in (scene.top, scene.bottom) for c in end.position)
+    if not held or all(seg.poisson_ratio == 0.5 for seg in scene.segments):
+        return []
+    env, con = scene.environment, scene.contents
+    s = np.linspace(0.0, scene.length, POISSON_SAMPLES)
+    q = quantities(sp, np.asarray(sol(s), dtype=float), s)
+    y, T = np.asarray(q["y"], dtype=float), np.asarray(q["T"], dtype=float)
+    term, compliance = np.empty_like(s), np.empty_like(s)
+    for seg in scene.segments:
+        on = (s >= seg.s0) & (s <= seg.s1)
+        f = (s[on] - seg.s0) / seg.length
+        p_o = env.water_density * env.gravity * np.maximum(env.h_w - y[on], 0.0) if env.in_water else 0.0
+        p_i = con.overpressure + con.density * env.gravity * np.maximum(con.free_surface_elevation - y[on], 0.0)
+        A_o = np.pi * np.asarray(seg.outer_diameter.at(f), dtype=float) ** 2 / 4.0
+        term[on] = (1.0 - 2.0 * seg.poisson_ratio) * (p_o * A_o - p_i * inner_area(seg))
+        compliance[on] = 1.0 / np.asarray(seg.EA.at(f), dtype=float)
+    shift = float(np.trapezoid(term * compliance, s) / np.trapezoid(compliance, s))
+    ends = [np.asarray(v, dtype=float) for v in (q["x"][[0, -1]], y[[0, -1]],
+                                                   q["z"][[0, -1]] if "z" in q else np.zeros(2))]
+    chord = float(np.sqrt(sum((v[1] - v[0]) ** 2 for v in ends)))
+    sag = max(float(q["s_star"][-1]) - chord, 0.0)
+    stretch = float(np.trapezoid(compliance, s))
+    mean_T = float(np.mean(np.abs(T)))
+    share = stretch / (stretch + 2.0 * sag / mean_T) if mean_T > 0.0 else (1.0 if sag == 0.0 else 0.0)
+    scale = float(np.max(np.abs(T)))
+    if abs(shift) * share <= POISSON_FRACTION * scale:
+        return []
+    nus = sorted({seg.poisson_ratio for seg in scene.segments})
+    return [f"both ends are held in position and poisson_ratio = {', '.join(f'{v:g}' for v in nus)}: C.20's pressure term "
+            f"(1 - 2 nu)(p_o A_o - p_i A_i), which the model's T = EA e (C.21, nu = 1/2) drops, would change the "
+            f"effective tension by of the order of {shift * share:.4g} N (the term's mean along s, {shift:.4g} N, times "
+            f"{share:.3g}, the stretch's share of the riser's compliance), beside a largest |T| of {scale:.4g} N: the held riser's tension, "
+            f"and its pressure buckling (at (1 - 2 nu) p A_i = pi^2 EI / L^2 for a straight pinned pipe), are not "
+            f"the model's to give"]
 
 
 def seabed_breach(sp: SceneProblem, sol: CollocationSolution) -> dict | None:

@@ -561,3 +561,37 @@ def test_a_flow_whose_momentum_flux_the_strain_law_drops_is_warned_of_when_both_
     assert sliding.result.success and not [w for w in sliding.summary["warnings"] if "momentum flux" in w], sliding.summary["warnings"]
     still = solve_scene(parse_scene(HELD_PIPE.format(top_x="3.0", force="", speed=0.0)))
     assert not [w for w in still.summary["warnings"] if "momentum flux" in w]
+
+
+#: The same pipe without flow, its water under an overpressure of 5 MPa: C.20's term on a steel pipe
+#: (nu = 0.3) is (1 - 2 nu)(0 - p A_i) = -0.4 x 5e6 x pi 0.044^2 / 4 = -3041 N along the whole pipe.
+PRESSED_PIPE = HELD_PIPE.replace("flow_speed = {speed}", "overpressure = 5.0e6").replace(
+    "mass_per_length = 6.08", "mass_per_length = 6.08\n{poisson}")
+
+
+def _poisson_warnings_of(**fmt) -> list[str]:
+    solved = solve_scene(parse_scene(PRESSED_PIPE.format(**fmt)))
+    assert solved.result.success, solved.summary["message"]
+    return [w for w in solved.summary["warnings"] if "C.20's pressure term" in w]
+
+
+def test_a_pressure_whose_poisson_term_the_strain_law_drops_is_warned_of_when_both_ends_are_held():
+    """Held at both ends, the straight pipe's T is its stretch's: C.20 would put it in compression by
+    0.4 p A_i = 3041 N (its whole term: the stretch's share of the compliance is 1 on a straight pipe),
+    which C.21 drops (T = 0 here): warned, with the value to its four digits.  With poisson_ratio = 0.5
+    (C.21 exact), or free to slide at the top (T is then the end force's), no warning."""
+    found = _poisson_warnings_of(top_x="3.0", force="", poisson="")
+    assert len(found) == 1 and "by of the order of -3041 N" in found[0] and "poisson_ratio = 0.3" in found[0], found
+    assert not _poisson_warnings_of(top_x="3.0", force="", poisson="poisson_ratio = 0.5")
+    assert not _poisson_warnings_of(top_x='"free"', force='force = [0.0, 0.0, 0.0]\nforce_on = "wall"', poisson="")
+
+
+def test_a_sagging_riser_held_at_both_ends_takes_the_poisson_term_in_its_sag():
+    """The steel catenary with its 800 kg/m^3 oil at 20 MPa: C.20's term is -2.6e5 N along s, but a
+    change of length goes into the sag (the stretch's share of the compliance is 6e-4: -166 N beside
+    1.29 MN): no warning."""
+    text = (SCENES / "steel_catenary_riser.toml").read_text(encoding="utf-8")
+    assert "density = 800.0 " in text and "overpressure = 0.0 " in text
+    summary = solve_scene(parse_scene(text.replace("overpressure = 0.0 ", "overpressure = 2.0e7 "), "scr.toml")).summary
+    assert summary["success"], summary["message"]
+    assert not [w for w in summary["warnings"] if "C.20's pressure term" in w], summary["warnings"]
