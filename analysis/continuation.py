@@ -59,7 +59,8 @@ Between steps
 The metric
 ----------
 The driver measures steps (arclength, the predictor's distance, the tangent's
-turn) in the states scaled by :func:`continuation_scales` and weighted by each
+turn) in the states scaled by :func:`continuation_scales` (the forces' floor raised by
+:func:`range_force_scales` where the parameter is a load growing from nothing) and weighted by each
 collocation point's share of the riser (:func:`point_scales`): an L2 norm along
 s, not a mean over the points.  Why: the adapted mesh crowds its points into
 the boundary layers (the touchdown), and with every point weighted alike a
@@ -384,6 +385,39 @@ def continuation_scales(disc, U: np.ndarray, length: float) -> np.ndarray:
     return np.array([max(s, floor.get(u, 0.0)) for s, u in zip(scale, units)])
 
 
+def range_force_scales(state_scale: np.ndarray, disc, system: cont.System, U: np.ndarray, lam: float,
+                       metric: cont.Metric, span: float, length: float) -> np.ndarray:
+    """The state scales (N,) with the force floor of :func:`continuation_scales` raised to the change
+    of the force states over the range ``span`` that the start's rate dU/dlam predicts.
+
+    The start's forces are the floor's measure unless the parameter is itself a load growing from
+    nothing: a weightless pipe whose overpressure goes from 0 to 8 MPa, free to slide at a wall-force
+    end (T = -p A_i), starts at T ~ 0.1 N, where an arclength step of 1/steps moved T by a few newtons
+    (803 Pa a step, 180 steps reached 0.145 MPa of 8).  Each force state's rate is its L2 mean along
+    s (the metric's weights, :func:`point_scales`); the largest, times the range, floors the forces
+    (times L the moments).  A start at a fold (dlam/d(arclength) = 0) has no rate: the scales stay.
+    """
+    tangent = cont.tangent(system, U, lam, metric)
+    if not abs(tangent[-1]) > 0.0:
+        return state_scale
+    rate = (tangent[:-1] / tangent[-1]).reshape(-1, len(state_scale))
+    q = _point_shares(disc)
+    mean_rate = np.sqrt((q[:, None] * rate ** 2).sum(axis=0) / q.sum())
+    forces = [i for i, u in enumerate(disc.units) if u == "N"]
+    if not forces:
+        return state_scale
+    change = span * float(max(mean_rate[i] for i in forces))
+    floor = {"N": change, "N*m": change * length}
+    return np.array([max(s, floor.get(u, 0.0)) for s, u in zip(state_scale, disc.units)])
+
+
+def _point_shares(disc) -> np.ndarray:
+    """q (P,): the share of the riser (m) that each collocation point's quadrature weight covers."""
+    q = np.zeros(disc.n_points)
+    np.add.at(q, disc.interval_points, disc.h[:, None] * disc.tableau.b[None, :])
+    return q
+
+
 def point_scales(state_scale: np.ndarray, disc) -> np.ndarray:
     """The scale (n,) of every unknown: its state's scale (N,) over sqrt(q_p / mean q), q_p the share of
     the riser (m) that point p's quadrature weight covers.
@@ -396,8 +430,7 @@ def point_scales(state_scale: np.ndarray, disc) -> np.ndarray:
     default collocation tolerance (1e-6) every point is held to by its error
     estimate.
     """
-    q = np.zeros(disc.n_points)
-    np.add.at(q, disc.interval_points, disc.h[:, None] * disc.tableau.b[None, :])
+    q = _point_shares(disc)
     return (np.asarray(state_scale, dtype=float)[None, :] * np.sqrt(q.mean() / q)[:, None]).ravel()
 
 
@@ -584,6 +617,10 @@ class _Runner:
         self.system = self.system_holder.system()
         if not hasattr(self, "state_scale"):
             self.state_scale = continuation_scales(disc, U, self.family.scene(lam).length)
+            self.scale = point_scales(self.state_scale, disc)
+            self.metric = cont.Metric.make(disc.n, self.scale, self.range)
+            self.state_scale = range_force_scales(self.state_scale, disc, self.system, U, lam, self.metric,
+                                                  self.range, self.family.scene(lam).length)
         self.scale = point_scales(self.state_scale, disc)
         self.metric = cont.Metric.make(disc.n, self.scale, self.range)
 

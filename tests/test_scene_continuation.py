@@ -578,3 +578,28 @@ def test_the_clamped_free_columns_euler_load_is_located_and_confirmed(tmp_path):
     # Tolerance: the bracket plus 1e-9 P_cr for the discretisation, as for the pinned column
     # above (measured: 5.4e-12 relative); the weight (g = 1e-9) moves the load by 3e-15 N.
     assert abs(-events[0]["parameter"] - p_cr) <= events[0]["lam_tol"] + 1e-9 * p_cr
+
+
+def test_an_overpressure_growing_from_nothing_takes_the_steps_asked_and_buckles_the_sliding_pipe(weightless):
+    """The weightless column free to slide at its top on a wall-force end (force_on = "wall", no
+    force): T = -p A_i, so the pipe buckles when p A_i reaches P_cr (internal pressure acts as a
+    compression of the effective tension), p_cr = P_cr / (pi 0.09^2 / 4) = 5.4226 MPa.  From p = 0
+    the start's forces (T ~ 0) measured the steps: 803 Pa each, 180 steps reached 0.145 MPa of the
+    8 MPa asked.  Floored by the change the start's rate predicts over the range, the 16 steps asked
+    take about 16 (2x bounds the halvings around the bifurcation)."""
+    text = weightless.read_text(encoding="utf-8")
+    old = 'force = [0.0, -36223.0, 0.0]'
+    assert old in text and "[contents]" not in text
+    scene = parse_scene(text.replace(old, 'force_on = "wall"').replace("[environment]", "[contents]\noverpressure = 0.0\n\n[environment]"),
+                        "sliding_pipe.toml")
+    steps = 16
+    branch = sc.run_continuation(scene, sc.Request("contents.overpressure", 8.0e6, steps=steps,
+                                                   monitor="lateral_deflection_m"))
+    assert branch.success, branch.message
+    assert len(branch.points) <= 2 * steps + 1, len(branch.points)
+    bifurcations = [e for e in branch.events if e["kind"] == "bifurcation"]
+    assert len(bifurcations) == 1, branch.events
+    p_cr = P_CR / (math.pi * 0.09 ** 2 / 4.0)
+    # Tolerance: the located bracket plus the critical load's discretisation error, bounded by 1e-9
+    # relative as for the column in ends.top.force.y (the same mesh and order; g = 1e-9 adds 2e-15)
+    assert abs(bifurcations[0]["parameter"] - p_cr) <= bifurcations[0]["lam_tol"] + 1e-9 * p_cr
