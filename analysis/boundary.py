@@ -16,7 +16,7 @@ from generated.rotation import rotation_partials
 from solvers.problem import BoundaryCondition, fix_state
 
 from .ends import ConditionSpec, end_conditions
-from .loads import end_section, pressure_offset, pressure_offset_slope
+from .loads import end_section, wall_end_offset, wall_end_offset_slope
 from .scene import Scene
 from .shape import ModelShape, StateRows, in_plane_rigidity, principal_psi
 
@@ -31,7 +31,8 @@ def _force_condition(scene: Scene, module, cond: ConditionSpec) -> BoundaryCondi
 
     At the top F(L) = F_applied; at the bottom F(0) = -F_applied (F(s) is the
     force of the part beyond s on the part before it).  With ``force_on =
-    "wall"`` the tangential part uses the wall tension P = T - (T - P) (II.91.2).
+    "wall"`` the tangential part uses the wall tension P = T - (T - P) (II.91.2) with the water's
+    pressure on the wall's open end, P + p_o (A_o - A_i) (:func:`analysis.loads.wall_end_offset`).
     """
     idx = StateRows(module)
     end = cond.end
@@ -50,10 +51,10 @@ def _force_condition(scene: Scene, module, cond: ConditionSpec) -> BoundaryCondi
         grad = np.zeros(idx.n)
         if wall:
             y = idx.value(w, "y")
-            offset = float(pressure_offset(scene, seg, f, y))
+            offset = float(wall_end_offset(scene, seg, f, y))
             body = body - np.array([offset, 0.0, 0.0])
             if idx["y"] is not None:
-                grad[idx["y"]] = -pressure_offset_slope(scene, seg, f, y) * C[0, i]
+                grad[idx["y"]] = -wall_end_offset_slope(scene, seg, f, y) * C[0, i]
         value = float(C[:, i] @ body)
         for n, row in (("T", 0), ("Q_xi", 1), ("Q_eta", 2)):
             if idx[n] is not None:

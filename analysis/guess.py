@@ -18,7 +18,7 @@ import numpy as np
 from solvers import catenary, roots
 
 from .grid import along, cumulative, guess_grid
-from .loads import effective_weight, pressure_offset
+from .loads import effective_weight, wall_end_offset
 from .scene import Scene
 
 
@@ -92,7 +92,7 @@ def _tension_along_line(scene: Scene, s: np.ndarray, t: np.ndarray, chord: float
         T_top = float(np.dot(top.force, t))
         if top.force_on == "wall":
             seg = scene.segments[-1]
-            T_top += float(pressure_offset(scene, seg, 1.0, chord * t[1]))
+            T_top += float(wall_end_offset(scene, seg, 1.0, chord * t[1]))
         return T_top - climb[-1] + climb, "top force"
     if any(p is None for p in bottom.position):
         T_bottom = -float(np.dot(bottom.force, t))

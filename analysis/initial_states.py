@@ -18,7 +18,7 @@ from solvers.problem import StaticProblem
 
 from .grid import along, cumulative
 from .guess import CentrelineEstimate
-from .loads import end_section, pressure_offset
+from .loads import end_section, wall_end_offset
 from .scene import Scene
 from .shape import StateRows, in_plane_rigidity, model_shape, principal_psi
 
@@ -134,7 +134,7 @@ def _straight_forces_and_moments(scene: Scene, problem: StaticProblem, s, w, par
         body = _body_components(w, idx, force_end.force, i) * (1.0 if force_end.which == "top" else -1.0)
         if force_end.force_on == "wall":
             seg, f = end_section(scene, force_end.which)
-            body[0] += float(pressure_offset(scene, seg, f, w[idx["y"], i]))
+            body[0] += float(wall_end_offset(scene, seg, f, w[idx["y"], i]))
         for row, value in zip(("T", "Q_xi", "Q_eta"), body):
             ref[row] = (i, float(value))
     else:

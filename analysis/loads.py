@@ -72,6 +72,29 @@ def pressure_offset_slope(scene: Scene, seg: SegmentSpec, f, y) -> float:
     return float(d_po * outer_area(seg, f) - d_pi * inner_area(seg))
 
 
+def wall_end_offset(scene: Scene, seg: SegmentSpec, f, y):
+    """T - (P + p_o (A_o - A_i)) (N) at a ``force_on = "wall"`` end at elevation ``y``.
+
+    The end of the wall is an annulus A_o - A_i open to the water around it, which presses it with
+    p_o: the wall tension there is the applied force's less p_o (A_o - A_i), so that T = F_t +
+    :func:`pressure_offset` - p_o (A_o - A_i) = F_t + (p_o - p_i' - p - rho_i c^2) A_i.  An open end
+    under water, its contents at the sea's pressure (flooded, or discharging into it) and no force:
+    T = -rho_i c^2 A_i, as in air.  (Without the annulus's pressure a flooded pipe standing in 1000 m
+    of water, its open top free, had T = p_o (A_o - A_i) = +14.8 kN there instead of 0.)
+    """
+    env = scene.environment
+    y = np.asarray(y, dtype=float)
+    p_o = env.water_density * env.gravity * np.maximum(env.h_w - y, 0.0) if env.in_water else 0.0 * y
+    return pressure_offset(scene, seg, f, y) - p_o * (outer_area(seg, f) - inner_area(seg))
+
+
+def wall_end_offset_slope(scene: Scene, seg: SegmentSpec, f, y) -> float:
+    """d/dy (N/m) of :func:`wall_end_offset` (for the analytic end-condition Jacobian)."""
+    env = scene.environment
+    d_po = -env.water_density * env.gravity if (env.in_water and y < env.h_w) else 0.0
+    return pressure_offset_slope(scene, seg, f, y) - float(d_po * (outer_area(seg, f) - inner_area(seg)))
+
+
 def end_section(scene: Scene, end_which: str) -> tuple[SegmentSpec, float]:
     """(segment at the end, fraction along it) for 'bottom' or 'top'."""
     return (scene.segments[0], 0.0) if end_which == "bottom" else (scene.segments[-1], 1.0)

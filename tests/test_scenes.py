@@ -631,7 +631,11 @@ def test_omega_from_angles_matches_the_derivation():
 @pytest.mark.parametrize("name", ["greenhill_twisted_rod", "cantilever_pipe_conveying_fluid",
                                   "top_tensioned_sheared_current"])
 def test_force_and_moment_conditions_have_the_jacobian_of_their_residual(name):
-    scene = load_scene(SCENES / f"{name}.toml")
+    _check_condition_jacobians(load_scene(SCENES / f"{name}.toml"))
+
+
+def _check_condition_jacobians(scene) -> None:
+    """Every end condition's analytic Jacobian against central differences about a perturbed guess."""
     setup = build_problem(scene)
     s, w = setup.guess
     rng = np.random.default_rng(7)
@@ -1305,3 +1309,45 @@ def test_a_suction_held_up_by_the_contents_head_is_not_refused():
     assert parse_scene(_column_with_contents(held, "10.0"), "scene.toml").contents.overpressure == -1.9e5
     with pytest.raises(SceneError, match=r"at the top end \(y = 10 m\) would be -88675 Pa"):
         parse_scene(_column_with_contents(held.replace("20.0", "10.0"), "10.0"), "scene.toml")
+
+
+#: A flooded steel pipe standing 10 m tall in 1000 m of water, pinned at the seabed, its top open and
+#: free (a wall-force end with no force), the sea water inside it to the surface: physically its
+#: effective tension is 0 at the open top (the water presses the wall's open end, the annulus
+#: A_o - A_i, with p_o: P = -p_o (A_o - A_i) there) and -w L at the seabed, w its submerged weight.
+FLOODED_PIPE = """
+[riser]
+name = "flooded_pipe"
+[[segments]]
+length = 10.0
+EA = 3.089e8
+EI = 3.4953e5
+outer_diameter = 0.1
+inner_diameter = 0.09
+mass_per_length = 11.71
+[contents]
+density = 1025.0
+free_surface_elevation = 1000.0
+[environment]
+water_depth = 1000.0
+[ends]
+bottom = { x = 0.0, y = 0.0, z = 0.0, orientation = "pinned" }
+top = { x = 0.0, y = "free", z = 0.0, force_on = "wall", orientation = "pinned" }
+"""
+
+
+def test_an_open_wall_force_end_under_water_takes_the_waters_pressure_on_its_annulus():
+    """The flooded pipe's T: 0 at its open top and -w L = -998.4 N at the seabed (w = (11.71 - 1025 A_wall) g);
+    P at the top -p_o A_wall = -14.85 kN.  Without the annulus's pressure T was +14.85 kN at the top."""
+    scene = parse_scene(FLOODED_PIPE, "flooded.toml")
+    solved = solve_scene(scene)
+    assert solved.result.success, solved.summary["message"]
+    g, A_wall = 9.80665, math.pi * (0.1 ** 2 - 0.09 ** 2) / 4.0
+    w = (11.71 - 1025.0 * A_wall) * g
+    p_top = 1025.0 * g * 990.0
+    top, bottom = solved.summary["ends"]["top"], solved.summary["ends"]["bottom"]
+    # a straight vertical pipe: T and P exact but for the stretch's 1e-6 shift of the top's depth
+    # (1e-2 m of water on A_wall: 0.15 N) and the solver's tolerance; 1 N bounds both
+    assert abs(top["T_N"]) <= 1.0 and bottom["T_N"] == pytest.approx(-w * 10.0, abs=1.0)
+    assert top["P_N"] == pytest.approx(-p_top * A_wall, abs=1.0)
+    _check_condition_jacobians(scene)
