@@ -111,7 +111,7 @@ from .setup import (CURRENT_RTOL, MAX_REFRESHES, SURFACE_STOL, SceneProblem, bui
 from .plan_turn import turn_angle, turned_scene
 from .shape import StateRows, model_shape, three_d_ends
 from .statics import solve_scene
-from .validity import solution_warnings, unreachable_warnings
+from .validity import solution_warnings, unreachable_warnings, warnings_by_kind
 from .variant_choice import choose_features
 from .variant_modules import variant_module
 
@@ -549,15 +549,8 @@ class SceneBranch:
         """Each kind of validity warning along the branch once: ``warning`` (its text at the first point
         that has it), ``parameter`` (that point's value), ``points`` (how many points have it).  A kind
         is a warning's text up to its first number (the numbers change from point to point)."""
-        found: dict[str, dict] = {}
-        for p in self.points:
-            for text in p.warnings:
-                kind = text[:next((i for i, c in enumerate(text) if c.isdigit()), len(text))]
-                if kind in found:
-                    found[kind]["points"] += 1
-                else:
-                    found[kind] = {"warning": text, "parameter": p.parameter, "points": 1}
-        return list(found.values())
+        return [{"warning": w["warning"], "parameter": w["value"], "points": w["count"]}
+                for w in warnings_by_kind((p.parameter, p.warnings) for p in self.points)]
 
     def summary(self) -> dict:
         """JSON-ready summary of the branch (what ``--json`` prints)."""

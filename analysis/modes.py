@@ -63,6 +63,7 @@ from .scene import Scene, require_scene
 from .setup import build_problem
 from .shape import model_shape
 from .statics import SceneSolution, solve_scene
+from .validity import warnings_by_kind
 from .variant_choice import choose_features
 
 
@@ -530,6 +531,11 @@ class SceneTrace:
         The modes are the 3-D ones (in-plane and out-of-plane) at every value.
     lifted : bool
         The statics are planar at some values and 3-D at others, and the modes 3-D at all.
+    static_warnings : list of dict
+        The static states' validity warnings along the values, each kind once
+        (:func:`analysis.validity.warnings_by_kind`: ``warning``, ``value``, ``count``): a verdict
+        about a static state outside the model's validity is said to be so at every value, not
+        only at the scene's own.
     """
 
     key: str
@@ -540,6 +546,7 @@ class SceneTrace:
     unit: str = ""
     out_of_plane: bool = False
     lifted: bool = False
+    static_warnings: list = dataclasses.field(default_factory=list)
 
 
 def vary_path(scene: Scene, key: str, start: float, stop: float) -> KeyPath:
@@ -796,5 +803,8 @@ def trace_scene(scene: Scene, key: str, start: float, stop: float, steps: int = 
                            "eigenvalue_re": float(crit.real), "eigenvalue_im": float(crit.imag),
                            "neutral": neutral, "error_estimate": error, "resolution": resolution})
         report("threshold", thresholds[-1])
+    along = warnings_by_kind((float(v), list(sol.summary.get("warnings", ())))
+                             for v, sol in zip(values, sols) if sol is not None)
     return SceneTrace(key=key, values=values, eigenvalues=np.array(lams), verdicts=verdicts, thresholds=thresholds,
-                      unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted)
+                      unit=path.unit, out_of_plane=bool(linearise["out_of_plane"]), lifted=lifted,
+                      static_warnings=along)

@@ -290,7 +290,8 @@ def modes_document(result: SceneModes, trace: SceneTrace | None = None) -> dict:
         out["trace"] = {"key": trace.key, "values": [float(v) for v in trace.values], "verdicts": trace.verdicts,
                         "eigenvalues_re": [[float(z.real) for z in row] for row in trace.eigenvalues],
                         "eigenvalues_im": [[float(z.imag) for z in row] for row in trace.eigenvalues],
-                        "thresholds": trace.thresholds, "out_of_plane": trace.out_of_plane, "lifted": trace.lifted}
+                        "thresholds": trace.thresholds, "out_of_plane": trace.out_of_plane, "lifted": trace.lifted,
+                        "static_warnings": trace.static_warnings}
     return out
 
 

@@ -269,6 +269,22 @@ def _poisson_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
             f"the model's to give"]
 
 
+def warnings_by_kind(along) -> list[dict]:
+    """Each kind of warning along a range of values once: ``warning`` (its text at the first value that
+    has it), ``value`` (that value), ``count`` (how many values have it).  ``along``: pairs (value, list
+    of warnings).  A kind is a warning's text up to its first number (the numbers change from value to
+    value)."""
+    found: dict[str, dict] = {}
+    for value, texts in along:
+        for text in texts:
+            kind = text[:next((i for i, c in enumerate(text) if c.isdigit()), len(text))]
+            if kind in found:
+                found[kind]["count"] += 1
+            else:
+                found[kind] = {"warning": text, "value": value, "count": 1}
+    return list(found.values())
+
+
 def seabed_breach(sp: SceneProblem, sol: CollocationSolution) -> dict | None:
     """Where the solution lies deepest below the seabed (:func:`analysis.quantities.extreme` of y), when
     the model has no seabed load there and the breach exceeds SEABED_BREACH_FRACTION of L; else None."""

@@ -162,6 +162,9 @@ def cmd_modes(args: argparse.Namespace, out: TextIO) -> int:
             if trace.lifted:
                 out.write("root loci: the statics are planar at some values and 3-D at others: the modes are the "
                           "3-D ones (in-plane and out-of-plane) at every value\n")
+            for w in trace.static_warnings:
+                out.write(f"WARNING (static state from {trace.key} = {w['value']:.6g}, {w['count']} of "
+                          f"{len(trace.values)} values): {w['warning']}\n")
             if not trace.thresholds:
                 out.write("no change of stability in the range\n")
             for th in trace.thresholds:

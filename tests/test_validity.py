@@ -595,3 +595,23 @@ def test_a_sagging_riser_held_at_both_ends_takes_the_poisson_term_in_its_sag():
     summary = solve_scene(parse_scene(text.replace("overpressure = 0.0 ", "overpressure = 2.0e7 "), "scr.toml")).summary
     assert summary["success"], summary["message"]
     assert not [w for w in summary["warnings"] if "C.20's pressure term" in w], summary["warnings"]
+
+
+def test_root_loci_say_the_static_states_warnings_along_the_range(tmp_path):
+    """`riser modes --vary contents.flow_speed` on the held pipe from c = 0, where its statics are within
+    the model: at 50 and 100 m/s the dropped flux (3801 N and 15206 N beside T = 0) leaves the held
+    pipe's divergence outside the model, which `riser modes` at those speeds says; along the range the
+    verdicts ("stable") came with no word of it.  Now each kind of warning once, from the first value."""
+    path = tmp_path / "held_pipe.toml"
+    path.write_text(HELD_PIPE.format(top_x="3.0", force="", speed=0.0), encoding="utf-8")
+    argv = ["modes", str(path), "--vary", "contents.flow_speed", "--from", "0", "--to", "100", "--steps", "3",
+            "--n", "2", "--out", str(tmp_path / "o")]
+    out, err = io.StringIO(), io.StringIO()
+    assert cli.run(argv + ["--json"], out, err) == 0, err.getvalue()
+    along = json.loads(out.getvalue())["trace"]["static_warnings"]
+    assert [(w["value"], w["count"]) for w in along] == [(50.0, 2)], along
+    assert "momentum flux rho_i c^2 A_i = 3801 N" in along[0]["warning"]
+    out = io.StringIO()
+    assert cli.run(argv, out, io.StringIO()) == 0
+    assert "WARNING (static state from contents.flow_speed = 50, 2 of 3 values): the internal flow's momentum flux" \
+        in out.getvalue()
