@@ -58,7 +58,7 @@ def format_summary(summary_: Mapping[str, Any], shape_label: str = "") -> str:
     lines.append(f"  {stats}{extra}")
     if d.get("plan_turn_deg"):
         lines.append(turn_note(d["plan_turn_deg"]))
-    lines.append(f"  {'end':<8}{'T':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
+    lines.append(f"  {'end':<8}{'T (eff.)':>13}{'P (wall)':>13}{'phi (deg)':>12}{'theta (deg)':>13}"
                  f"{'from vertical (deg)':>21}   position (m)")
     for which in ("bottom", "top"):
         e = d["ends"][which]

@@ -1351,3 +1351,21 @@ def test_an_open_wall_force_end_under_water_takes_the_waters_pressure_on_its_ann
     assert abs(top["T_N"]) <= 1.0 and bottom["T_N"] == pytest.approx(-w * 10.0, abs=1.0)
     assert top["P_N"] == pytest.approx(-p_top * A_wall, abs=1.0)
     _check_condition_jacobians(scene)
+
+
+def test_the_printed_end_tensions_say_which_tension_they_are():
+    """The ends' table heads its tensions as the effective T and the wall's P: the example TTR, its oil
+    (800 kg/m^3) at 2 MPa above its head, where the two differ by (p_i' + p) A_i - p_o A_o (II.91.2:
+    at its bottom, 1200 m down, P is 0.21 MN below T)."""
+    from analysis import format_summary
+    from analysis.summaries import si
+
+    text = (SCENES / "top_tensioned_sheared_current.toml").read_text(encoding="utf-8")
+    summary = solve_scene(parse_scene(text, "ttr.toml")).summary
+    lines = format_summary(summary).splitlines()
+    head = next(ln for ln in lines if ln.strip().startswith("end "))
+    assert head.split()[1:4] == ["T", "(eff.)", "P"] and "P (wall)" in head
+    bottom = summary["ends"]["bottom"]
+    assert bottom["T_N"] - bottom["P_N"] > 1e5          # the two are told apart by more than round-off
+    row = next(ln for ln in lines if ln.strip().startswith("bottom "))
+    assert row.split()[1:5] == [*si(bottom["T_N"], "N").split(), *si(bottom["P_N"], "N").split()]
