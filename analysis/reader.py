@@ -401,6 +401,10 @@ def _contents(raw: dict | None, segments: Sequence[SegmentSpec], top_y: float | 
     bores = {seg.inner_diameter for seg in segments}
     if raw["density"] > 0 and bores == {0.0}:
         raise where.error("contents.density", "no segment has an inner_diameter: there is nowhere for contents")
+    if raw["overpressure"] != 0 and bores == {0.0}:
+        # A_i = 0 everywhere: the pressure would act on nothing, ignored without a word (a forgotten bore)
+        raise where.error("contents.overpressure", "no segment has an inner_diameter: there is nowhere for an "
+                                                   "internal pressure to act")
     if raw["flow_speed"] != 0:
         if raw["density"] == 0:
             raise where.error("contents.flow_speed", "flow needs contents: give contents.density > 0")
