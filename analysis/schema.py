@@ -324,7 +324,8 @@ DYNAMICS_KEYS = (
     _k("order", "integer", "1", 4, "positive", "collocation order in s of the dynamic solve (even: 4, 6, 8)"),
     _k("max_interval", "number", "m", None, "positive",
        "longest mesh interval of the dynamic solve: the statics' longer intervals are cut into equal ones "
-       "(default: L / 50, the riser's length over 50)"),
+       "(default: L / 50, the riser's length over 50, and in the suspended span 1/24 of the transverse "
+       "wavelength at the shortest time scale)"),
     _k("max_steps", "integer", "1", 1_000_000, "positive", "largest number of time steps"),
     _k("curvature_at", "numbers", "m", (), doc="arc lengths s at which curvature histories are written"),
     _k("touchdown_band", "number", "m", None, "nonnegative",

@@ -63,6 +63,7 @@ from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
 from .touchdown_zone import band_half_width, touchdown_mesh
+from .wave_mesh import WAVE_INTERVALS, wave_mesh
 from .touchdown_series import extreme_reader, point_curvature_reader, polynomial_at, touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
@@ -126,6 +127,10 @@ class SimulationSettings:
     #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is; the scene's
     #: default DEFAULT_MAX_INTERVAL_FRACTION of its length).
     max_interval: float | None = None
+    #: Intervals per transverse wavelength at the shortest time scale, at least, in the suspended
+    #: span (:mod:`analysis.wave_mesh`): WAVE_INTERVALS when the scene gives no max_interval, None
+    #: (no such cut) when it gives one or when max_interval is None.
+    wave_intervals: float | None = None
 
 
 def simulation_settings(scene: Scene, duration: float | None = None) -> SimulationSettings:
@@ -151,7 +156,7 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     dt = spec.dt or default_first_step(scene, interval)
     longest = spec.max_interval if spec.max_interval is not None else DEFAULT_MAX_INTERVAL_FRACTION * scene.length
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
-                              spec.max_steps, float(longest))
+                              spec.max_steps, float(longest), WAVE_INTERVALS if spec.max_interval is None else None)
 
 
 def shortest_time_scale(scene: Scene) -> float | None:
@@ -871,8 +876,11 @@ class DynamicSetup:
     problem : DynamicProblem
     module : generated dynamic variant
     mesh : ndarray, shape (m + 1,)
-        The statics' mesh, with the touchdown band's nodes (:func:`analysis.touchdown_zone.
-        touchdown_mesh`) and, with wave loads, the splash zone's (:func:`analysis.splash.splash_mesh`).
+        The statics' mesh cut to ``max_interval`` and, by default, the suspended span's intervals to
+        1 / WAVE_INTERVALS of the transverse wavelength at the shortest time scale
+        (:func:`analysis.wave_mesh.wave_mesh`), with the touchdown band's nodes
+        (:func:`analysis.touchdown_zone.touchdown_mesh`) and, with wave loads, the splash zone's
+        (:func:`analysis.splash.splash_mesh`).
     w0 : callable s (M,) -> (N, M)
         The static state in the dynamic variant's states (velocities zero).
     at_rest : list of TimeBoundaryCondition
@@ -968,6 +976,12 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
                                  end_positions=x0)
     # the statics' mesh, cut to dynamics.max_interval (dynamic_mesh)
     mesh = dynamic_mesh(statics.result.mesh, settings.max_interval)
+    w0 = md.static_to_dynamic(static.module, module, static.sol)
+    period = shortest_time_scale(scene)
+    if settings.max_interval is not None and settings.wave_intervals and period is not None:
+        # the suspended span's intervals short beside its transverse wavelength (analysis.wave_mesh)
+        capped = StepDiscretization(DynamicProblem(module, segments, bcs), mesh, settings.order)
+        mesh = wave_mesh(capped, w0(capped.s), period, planar, settings.wave_intervals)
     # short intervals over the band the touchdown travels (analysis.touchdown_zone)
     band = None
     touchdown = (statics.summary or {}).get("touchdown")
@@ -985,7 +999,6 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     else:
         load_function = current_loads(scene, module, sides)
     problem = DynamicProblem(module, segments, bcs, loads=load_function)
-    w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
                                      end_positions=x0)

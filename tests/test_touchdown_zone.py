@@ -2,6 +2,8 @@
 the ends' excursion, the scene key, and the warning when the touchdown leaves it."""
 from __future__ import annotations
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -52,7 +54,8 @@ def test_the_key_sets_the_band_and_zero_turns_it_off(tmp_path):
     for width, expected in (("12.5", 12.5), ("0.0", None)):
         scene = analysis.parse_scene(text.format(w=width), str(tmp_path / "s.toml"))
         statics = analysis.solve_scene(scene)
-        setup = dynamic_setup(scene, statics, simulation_settings(scene))
+        # without the suspended span's wave cut (analysis.wave_mesh): the band alone adds its nodes
+        setup = dynamic_setup(scene, statics, dataclasses.replace(simulation_settings(scene), wave_intervals=None))
         if expected is None:
             capped = dynamic_mesh(statics.result.mesh, simulation_settings(scene).max_interval)
             assert setup.touchdown_band is None and np.array_equal(setup.mesh, capped)
