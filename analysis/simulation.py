@@ -1145,13 +1145,17 @@ class CableCompressionStop:
     slack under heave: the steps then fell to 1e-8 s before Newton gave up, and the last
     accepted states carried curvatures of 2.7e3 .. 4.7e5 1/m, printed as the run's extremes).
     Stopped at the first compressed step, the run keeps what is a cable's and says where and
-    when it went slack.
+    when it went slack, with the tension there at rest and the mesh to check before the model: on
+    a chain-wire-chain leg a top chain on too few intervals fed an oscillation that took the
+    grounded chain, at 19 kN at rest, into compression (:mod:`analysis.wave_mesh`).
     """
 
     def __init__(self, recorder, s: np.ndarray):
         self._recorder, self._s = recorder, np.asarray(s, dtype=float)
         #: (t (s), T (N), s (m)) of the first compressed step, or None.
         self.found: tuple[float, float, float] | None = None
+        #: The static tension (N) at that point, or None (no static state recorded).
+        self.at_rest: float | None = None
 
     def __call__(self, t: float, w: np.ndarray, v: np.ndarray) -> bool:
         q = self._recorder.quantities_at(t, w, v)
@@ -1159,15 +1163,20 @@ class CableCompressionStop:
         j = int(np.argmin(T))
         if T[j] < 0.0 and self.found is None:
             self.found = (float(t), float(T[j]), float(self._s[j]))
+            static = self._recorder.static.get("T")
+            self.at_rest = None if static is None else float(np.asarray(static)[j])
         self._recorder.track_step(t, q, w, v, only=("T",) if self.found is not None else None)
         return self.found is not None
 
     def message(self) -> str:
         """Why the run stopped (one line)."""
         t, T, s = self.found
-        return (f"stopped at t = {t:.6g} s: the cable went into compression (T = {T:.4g} N at s = {s:.2f} m); a "
-                f"cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0): give it "
-                f"bending stiffness (EI > 0) to follow it through")
+        rest = "" if self.at_rest is None else f", {self.at_rest:.4g} N at rest"
+        return (f"stopped at t = {t:.6g} s: the cable went into compression (T = {T:.4g} N at s = {s:.2f} m{rest}); "
+                f"a cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0): give it "
+                f"bending stiffness (EI > 0) to follow it through, once a finer mesh in s (dynamics.max_interval, "
+                f"dynamics.order) stops there too (a motion the mesh under-resolves can feed a tension oscillation "
+                f"that shorter steps damp less: analysis/wave_mesh.py)")
 
 
 def _file_attributes(scene: Scene, info: dict) -> dict:

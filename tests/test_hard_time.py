@@ -227,6 +227,8 @@ def test_a_cable_run_stops_at_its_first_compressed_step_and_says_where():
     sim = simulate_scene(analysis.parse_scene(SLACKENING_LINE, "polyester_line.toml"))
     assert not sim.success and sim.result.status == simulation.DynamicStatus.STOPPED, sim.message
     assert "the cable went into compression" in sim.message and "\n" not in sim.message, sim.message
+    # the tension there at rest, and the mesh to check before the model (analysis/wave_mesh.py)
+    assert " N at rest)" in sim.message and "dynamics.max_interval" in sim.message, sim.message
     low = sim.record.extremes["min_T"]
     assert low["value"] < 0.0 and f"t = {sim.result.t_reached:.6g} s" in sim.message
     assert low["t_s"] == pytest.approx(sim.result.t_reached)   # the compressed step is the last
