@@ -981,7 +981,7 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     if settings.max_interval is not None and settings.wave_intervals and period is not None:
         # the suspended span's intervals short beside its transverse wavelength (analysis.wave_mesh)
         capped = StepDiscretization(DynamicProblem(module, segments, bcs), mesh, settings.order)
-        mesh = wave_mesh(capped, w0(capped.s), period, planar, settings.wave_intervals)
+        mesh = wave_mesh(capped, w0(capped.s), period, settings.wave_intervals)
     # short intervals over the band the touchdown travels (analysis.touchdown_zone)
     band = None
     touchdown = (statics.summary or {}).get("touchdown")

@@ -34,9 +34,11 @@ shortest_time_scale`), from the static state:
     (m + m_a) omega^2 - k_s = T k^2 + EI k^4,    omega = 2 pi / P,
 
 m_a the added mass, T the effective tension, EI the bending stiffness, k_s the seabed
-stiffness where the static riser presses into the seabed in a planar run (the seabed holds
-its normal motion there: at 12 s, 43 N/m^2 of inertia beside 1e5, no wave).  Where no k > 0
-solves it (a cable at T <= 0, a span held by the seabed) nothing is cut.  A string's k bounds
+stiffness where the static riser presses into the seabed (the seabed holds its normal motion
+there: at 12 s, 43 N/m^2 of inertia beside 1e5, no wave).  Where no k > 0 solves it (a cable at
+T <= 0, a span held by the seabed) nothing is cut.  The seabed counts in a 3-D run too, although
+it holds only the vertical motion there, so that a scene's mesh is the same whether it runs
+planar or in 3-D (``invariance.time.planar_vs_3d`` compares the two).  A string's k bounds
 a rod's from above (bending lengthens the wave), so the rod's cut is no finer than the cable's.
 """
 from __future__ import annotations
@@ -78,18 +80,16 @@ def transverse_wavelength(T, mass, EI, seabed, period: float) -> np.ndarray:
         return np.where(k2 > 0.0, 2.0 * math.pi / np.sqrt(np.maximum(k2, 0.0)), np.inf)
 
 
-def wave_mesh(disc, w0: np.ndarray, period: float, planar: bool,
-              intervals_per_wavelength: float = WAVE_INTERVALS) -> np.ndarray:
+def wave_mesh(disc, w0: np.ndarray, period: float, intervals_per_wavelength: float = WAVE_INTERVALS) -> np.ndarray:
     """The mesh of ``disc`` (a :class:`~solvers.dynamics.StepDiscretization` on the capped mesh) with
     every interval longer than lambda / ``intervals_per_wavelength`` at any of its points cut into
     equal ones (its points kept), lambda from :func:`transverse_wavelength` at the static states
-    w0 (N, P) at the points of ``disc`` and ``period`` (s); ``planar``: the seabed's stiffness
-    holds the motion where the static riser presses into it (in 3-D the lateral motion there is
-    free).  Shape (m' + 1,)."""
+    w0 (N, P) at the points of ``disc`` and ``period`` (s), the seabed's stiffness where the static
+    riser presses into it (see the module docstring).  Shape (m' + 1,)."""
     st = disc.module.STATE_INDEX
     p = disc.params_at(w0)
     seabed = 0.0
-    if planar and "k_seabed" in p:
+    if "k_seabed" in p:
         seabed = np.where(w0[st["y"]] < np.asarray(p["y_seabed"], dtype=float), p["k_seabed"], 0.0)
     mass = np.asarray(p["m"], dtype=float) + added_mass(p)
     wavelength = transverse_wavelength(w0[st["T"]], mass, _bending(p), seabed, period)
