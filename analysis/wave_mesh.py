@@ -6,8 +6,8 @@ heavy segment in large motion can then be left with a few long intervals: the to
 chain-wire-chain mooring leg (``tests/examples.py`` ``CHAIN_WIRE_CHAIN``, fairlead 1500 m out,
 5 m surge at 12 s ramped over 12 s) had 4 intervals of 25 m over its 100 m, an 11th to a 17th
 of its transverse wavelength at 12 s (279 m at its foot's static 85.7 kN, 431 m at the
-fairlead's 203.8 kN).  The collocation of the moving chain on intervals that coarse is not
-energy-conserving: it fed a tension oscillation of 6.67 Hz over the whole line (an axial
+fairlead's 203.8 kN).  The collocation of the moving chain on intervals that coarse fed a
+tension oscillation of 6.67 Hz over the whole line (an axial
 standing wave, its antinode at the fairlead) that grew after the ramp until the grounded chain
 went into compression, although the tension of the converged run never falls below 17 kN (the
 model is well posed there).  Measured (order 4, rho_inf 0.5, the default mesh):
@@ -24,7 +24,14 @@ model is well posed there).  Measured (order 4, rho_inf 0.5, the default mesh):
 * the top chain's intervals cut to 12.5 m (8 intervals) made the tol 1e-5 run complete its 48 s
   (5373 steps); the grounded chain's 33 m intervals cut to 15 m changed nothing (the seabed
   contact is not the cause); order 6 on the same mesh, or ``max_interval = 15.0`` everywhere,
-  completed too (the latter: top tension 197.9 .. 210.5 kN, as tol 1e-4 gives).
+  completed too (the latter: top tension 197.9 .. 210.5 kN, as tol 1e-4 gives);
+* on this module's mesh (153 intervals in all, 137 before) the tol 1e-5 run completes in 4334
+  steps, top tension 197.9 .. 210.4 kN; at tol 1e-7 it still grows, more slowly: it stopped in
+  compression at 29.6 s (T = -3.985 N at s = 220.17 m); with 48 intervals per wavelength (176)
+  it completed, its steps still shrinking as the oscillation grew (1.3e-3 s at 10 s, 1.9e-4 s
+  at 46 s).  The cut shrinks the growth, it does not remove it: its cause lies in the
+  collocation in s of the moving cable (it goes with the intervals, not with the step), a
+  known limit.
 
 So the dynamic run's mesh (:func:`analysis.simulation.dynamic_setup`) gets, where the riser is
 suspended, intervals of at most 1 / :data:`WAVE_INTERVALS` of the transverse wavelength
