@@ -21,9 +21,10 @@ model is well posed there).  Measured (order 4, rho_inf 0.5, the default mesh):
   surging at 2.6 m/s) one 0.005 s step amplifies a 6.668 Hz mode by 1.0021 (indicative only:
   on the refined mesh below the same frozen linearisation still amplifies a 12.7 Hz mode by
   1.0010, and that run did not grow);
-* not the cable's EI = 0 (ill-posed at T <= 0 only): with EI = 1e3 N m^2 in every segment, on
-  max_interval = 34.0 (L / 50, no cut) at tol 1e-5, the rod ran the 48 s, but in 32576 steps, its top tension
-  197.1 .. 213.5 kN (the cut mesh below: 4334 steps, 197.9 .. 210.4 kN);
+* not the cable's EI = 0 (ill-posed at T <= 0 only): with EI = 1e3 N m^2 in every segment and
+  max_interval = 34.0 (L / 50, no cut), at tol 1e-5 the rod ran the 48 s, but in 32576 steps,
+  its top tension 197.1 .. 213.5 kN (the cable on the cut mesh below: 4334 steps,
+  197.9 .. 210.4 kN);
 * the top chain's intervals cut to 12.5 m (8 intervals) made the tol 1e-5 run complete its 48 s
   (5373 steps); the grounded chain's 33 m intervals cut to 15 m changed nothing (the seabed
   contact is not the cause); order 6 on the same mesh, or ``max_interval = 15.0`` everywhere,
