@@ -33,7 +33,8 @@ model is well posed there).  Measured (order 4, rho_inf 0.5, the default mesh):
   steps, top tension 197.9 .. 210.4 kN; at tol 1e-7 it still grows, more slowly: it stopped in
   compression at 29.6 s (T = -3.985 N at s = 220.17 m); with 48 intervals per wavelength (176)
   it completed, its steps still shrinking as the oscillation grew (1.3e-3 s at 10 s, 1.9e-4 s
-  at 46 s).  The cut shrinks the growth, it does not remove it: its cause lies in the
+  at 46 s); with ``max_interval = 15.0`` everywhere the steps fell to 5e-8 s by 40.4 s, the top
+  tension then in 184 .. 218 kN.  The cut shrinks the growth, it does not remove it: its cause lies in the
   collocation in s of the moving cable (it goes with the intervals, not with the step), a
   known limit.
 
