@@ -63,6 +63,7 @@ from .statics import SceneSolution, solve_scene
 from .variant_choice import choose_damping
 from .timeseries_file import TimeSeriesFile
 from .touchdown_zone import band_half_width, touchdown_mesh
+from .wave_mesh import WAVE_INTERVALS, wave_mesh
 from .touchdown_series import extreme_reader, point_curvature_reader, polynomial_at, touchdown_reader
 
 #: Default number of written states over the run when [dynamics] gives no output_interval.
@@ -138,6 +139,10 @@ class SimulationSettings:
     #: The longest interval of the dynamic mesh (m; None: the statics' mesh as it is; the scene's
     #: default DEFAULT_MAX_INTERVAL_FRACTION of its length).
     max_interval: float | None = None
+    #: Intervals per transverse wavelength at the shortest time scale, at least, in the suspended
+    #: span (:mod:`analysis.wave_mesh`): WAVE_INTERVALS when the scene gives no max_interval, None
+    #: (no such cut) when it gives one or when max_interval is None.
+    wave_intervals: float | None = None
 
 
 def simulation_settings(scene: Scene, duration: float | None = None) -> SimulationSettings:
@@ -164,7 +169,8 @@ def simulation_settings(scene: Scene, duration: float | None = None) -> Simulati
     longest = spec.max_interval if spec.max_interval is not None else DEFAULT_MAX_INTERVAL_FRACTION * scene.length
     dt_max = spec.dt_max if spec.dt_max is not None else default_max_step(scene)
     return SimulationSettings(float(duration), float(interval), float(dt), spec.tol, spec.rho_inf, spec.order,
-                              spec.max_steps, None if dt_max is None else float(dt_max), float(longest))
+                              spec.max_steps, None if dt_max is None else float(dt_max), float(longest),
+                              WAVE_INTERVALS if spec.max_interval is None else None)
 
 
 def shortest_time_scale(scene: Scene) -> float | None:
@@ -891,8 +897,11 @@ class DynamicSetup:
     problem : DynamicProblem
     module : generated dynamic variant
     mesh : ndarray, shape (m + 1,)
-        The statics' mesh, with the touchdown band's nodes (:func:`analysis.touchdown_zone.
-        touchdown_mesh`) and, with wave loads, the splash zone's (:func:`analysis.splash.splash_mesh`).
+        The statics' mesh cut to ``max_interval`` and, by default, the suspended span's intervals to
+        1 / WAVE_INTERVALS of the transverse wavelength at the shortest time scale
+        (:func:`analysis.wave_mesh.wave_mesh`), with the touchdown band's nodes
+        (:func:`analysis.touchdown_zone.touchdown_mesh`) and, with wave loads, the splash zone's
+        (:func:`analysis.splash.splash_mesh`).
     w0 : callable s (M,) -> (N, M)
         The static state in the dynamic variant's states (velocities zero).
     at_rest : list of TimeBoundaryCondition
@@ -992,6 +1001,12 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
                                  end_positions=x0)
     # the statics' mesh, cut to dynamics.max_interval (dynamic_mesh)
     mesh = dynamic_mesh(statics.result.mesh, settings.max_interval)
+    w0 = md.static_to_dynamic(static.module, module, static.sol)
+    period = shortest_time_scale(scene)
+    if settings.max_interval is not None and settings.wave_intervals and period is not None:
+        # the suspended span's intervals short beside its transverse wavelength (analysis.wave_mesh)
+        capped = StepDiscretization(DynamicProblem(module, segments, bcs), mesh, settings.order)
+        mesh = wave_mesh(capped, w0(capped.s), period, settings.wave_intervals)
     # short intervals over the band the touchdown travels (analysis.touchdown_zone)
     band = None
     touchdown = (statics.summary or {}).get("touchdown")
@@ -1009,7 +1024,6 @@ def dynamic_setup(scene: Scene, statics: SceneSolution, settings: SimulationSett
     else:
         load_function = current_loads(scene, module, sides)
     problem = DynamicProblem(module, segments, bcs, loads=load_function)
-    w0 = md.static_to_dynamic(static.module, module, static.sol)
     floor = error_floors(module, w0, scene.length, motion_time_scale(scene, settings))
     at_rest = dynamic_end_conditions(static.scene, static.module, module, static.shape, planar, at_rest=True,
                                      end_positions=x0)
@@ -1226,13 +1240,17 @@ class CableCompressionStop:
     slack under heave: the steps then fell to 1e-8 s before Newton gave up, and the last
     accepted states carried curvatures of 2.7e3 .. 4.7e5 1/m, printed as the run's extremes).
     Stopped at the first compressed step, the run keeps what is a cable's and says where and
-    when it went slack.
+    when it went slack, with the tension there at rest and the mesh to check before the model: on
+    a chain-wire-chain leg a top chain on too few intervals fed an oscillation that took the
+    grounded chain, at 19 kN at rest, into compression (:mod:`analysis.wave_mesh`).
     """
 
     def __init__(self, recorder, s: np.ndarray):
         self._recorder, self._s = recorder, np.asarray(s, dtype=float)
         #: (t (s), T (N), s (m)) of the first compressed step, or None.
         self.found: tuple[float, float, float] | None = None
+        #: The static tension (N) at that point, or None (no static state recorded).
+        self.at_rest: float | None = None
 
     def __call__(self, t: float, w: np.ndarray, v: np.ndarray) -> bool:
         q = self._recorder.quantities_at(t, w, v)
@@ -1240,15 +1258,20 @@ class CableCompressionStop:
         j = int(np.argmin(T))
         if T[j] < 0.0 and self.found is None:
             self.found = (float(t), float(T[j]), float(self._s[j]))
+            static = self._recorder.static.get("T")
+            self.at_rest = None if static is None else float(np.asarray(static)[j])
         self._recorder.track_step(t, q, w, v, only=("T",) if self.found is not None else None)
         return self.found is not None
 
     def message(self) -> str:
         """Why the run stopped (one line)."""
         t, T, s = self.found
-        return (f"stopped at t = {t:.6g} s: the cable went into compression (T = {T:.4g} N at s = {s:.2f} m); a "
-                f"cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0): give it "
-                f"bending stiffness (EI > 0) to follow it through")
+        rest = "" if self.at_rest is None else f", {self.at_rest:.4g} N at rest"
+        return (f"stopped at t = {t:.6g} s: the cable went into compression (T = {T:.4g} N at s = {s:.2f} m{rest}); "
+                f"a cable carries no compression and its equations divide by T (II.104, II.105 with Q = 0): give it "
+                f"bending stiffness (EI > 0) to follow it through, once a finer mesh in s (dynamics.max_interval, "
+                f"dynamics.order) stops there too (a motion the mesh under-resolves can feed a tension oscillation "
+                f"that shorter steps damp less: analysis/wave_mesh.py)")
 
 
 def _file_attributes(scene: Scene, info: dict) -> dict:
