@@ -323,6 +323,7 @@ MOTION_KEYS = (
 
 DYNAMICS_KEYS = (
     _k("duration", "number", "s", None, "positive", "simulated time (default: `riser simulate --duration`, "
+                                                    "else the last row of a motion's time series, "
                                                     "else 10 periods of the slowest motion, else 60 s)"),
     _k("tol", "number", "1", 1e-4, "tolerance",
        "local time-error tolerance per step, relative to each state's scale along the riser"),
