@@ -69,7 +69,7 @@ GAMMA_RANGE = (1.0, 7.0)
 DEFAULT_COMPONENTS = 200
 #: The default band in multiples of the peak frequency: below 0.5 omega_p JONSWAP holds
 #: exp(-1.25 * 16) ~ 2e-9 of its peak's factor; above 3 omega_p lies (5/4)(1/3)^4 = 1.5 % of m0
-#: (the omega^-5 tail), which :meth:`WaveComponents.describe` states as the band's share.
+#: at gamma = 1 (the omega^-5 tail; 1.0 % at the default gamma = 3.3, 0.7 % at 7), which :meth:`WaveComponents.describe` states as the band's share.
 DEFAULT_BAND = (0.5, 3.0)
 #: Miche's breaking limit H/L <= MICHE tanh(k h).
 MICHE = 0.142
