@@ -71,6 +71,8 @@ class Drawn:
     error : str or None
     dropped : int
         Points left out of a log axis (<= 0) or not finite.
+    shows : str
+        What the figure plots, for its caption (:func:`shows`).
     """
 
     title: str
@@ -78,6 +80,21 @@ class Drawn:
     uri: str | None
     error: str | None = None
     dropped: int = 0
+    shows: str = ""
+
+
+def shows(spec: Mapping) -> str:
+    """What a validated spec plots, in words for a caption: "F [N] against t [s]; dashed black:
+    closed form" -- its axes, and which series are drawn as references, so that a caption says
+    what is drawn even when the title names only the case."""
+    if not (spec["x_label"] or spec["y_label"]):
+        return ""
+    text = f"{spec['y_label'] or 'y'} against {spec['x_label'] or 'x'}"
+    refs = [s["label"] for s in spec["series"] if s["role"] == "reference"]
+    if refs:
+        style = "black points" if spec["kind"] == "scatter" else "dashed black"
+        text += f"; {style}: {'; '.join(refs)}"
+    return text
 
 
 def _floats(values: Any, where: str) -> list[float]:
@@ -239,7 +256,9 @@ def _draw(spec: Mapping) -> Drawn:
     title = str(spec.get("title", "")) if isinstance(spec, Mapping) else ""
     command = str(spec.get("command", "")) if isinstance(spec, Mapping) else ""
     try:
+        what = shows(validate(spec))
         png, dropped = figure_png(spec)
     except SpecError as exc:
         return Drawn(title, command, None, str(exc))
-    return Drawn(title, command, "data:image/png;base64," + base64.b64encode(png).decode("ascii"), None, dropped)
+    return Drawn(title, command, "data:image/png;base64," + base64.b64encode(png).decode("ascii"), None, dropped,
+                 what)

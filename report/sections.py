@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import itertools
 import json
 import math
@@ -85,9 +86,20 @@ def mark(passed: bool | None) -> str:
 
 
 def anchor(record) -> str:
-    """A stable HTML id for a record."""
+    """A stable HTML id for a record, unique on the page.
+
+    Records of one case may share variant and metric (a stability map's u_cr at
+    each beta, a speed target per problem), so the id ends in a digest of what the
+    record says (value, reference, tolerance, details but for when it was made and
+    its figures): the same record keeps its id from run to run while its numbers
+    stay, and two records that differ in anything shown get two ids.
+    """
     raw = f"rec-{record.case}-{record.variant}-{record.metric}"
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", raw)
+    said = {k: v for k, v in record.details.items() if k not in ("recorded_at", "figures")}
+    text = json.dumps([record.value, record.reference, record.tolerance, record.passed, said],
+                      sort_keys=True, default=str)
+    digest = hashlib.sha1(text.encode("utf-8")).hexdigest()[:8]
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", raw) + "-" + digest
 
 
 def claim(record) -> str:
@@ -190,21 +202,51 @@ def difference(record) -> str:
     return f"v - ref = {fmt(v - ref, 2)}"
 
 
+#: What a table's units cell says for a dimensionless number (a record's units "").
+DIMENSIONLESS = "-"
+
+
+def pace(record) -> str:
+    """A speed-up in words, than what: "5.53x slower than MoorDyn ..." for one below 1 (said the
+    way round a reader weighs it), "17.4x faster than ..." above; "" for any other record."""
+    v = record.value
+    if not (record.metric.startswith("speedup_") and isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+        return ""
+    peer = str(record.details.get("versus") or "the peer")
+    return f"{fmt(1.0 / v, 3)}x slower than {peer}" if v < 1.0 else f"{fmt(v, 3)}x faster than {peer}"
+
+
+def target_text(record) -> str:
+    """A one-sided claim with its reference's number in it: "at least 10", "at most 3 + 0.5"."""
+    sense = record.details.get("sense")
+    words = {"at_least": ("at least", "-"), "at_most": ("at most", "+")}.get(sense)
+    if words is None or record.reference is None:
+        return claim(record)
+    if record.reference == 0.0 and record.tolerance:  # "at most 1e-08", not "at most 0 + 1e-08"
+        return f"{words[0]} {'-' if words[1] == '-' else ''}{fmt(record.tolerance, 3)}"
+    tol = f" {words[1]} {fmt(record.tolerance, 3)}" if record.tolerance else ""
+    return f"{words[0]} {fmt(record.reference)}{tol}"
+
+
 def record_row(record) -> dict:
     """The row of one record in a table."""
     d = record.details
+    judged = record.passed is not None
+    why = str(d.get("tolerance_reason") or "") if judged else ""
     return {"case": record.case, "variant": record.variant, "variant_words": record_variant_words(record),
             "metric": record.metric,
             "value": fmt(record.value), "reference": fmt(record.reference), "tolerance": fmt(record.tolerance, 3),
-            "difference": difference(record),
-            "claim": claim(record), "units": record.units, "mark": mark(record.passed),
+            "difference": difference(record), "pace": pace(record), "target": target_text(record),
+            "claim": claim(record), "units": record.units, "units_shown": record.units or DIMENSIONLESS,
+            "mark": mark(record.passed),
             "wall_time": fmt(record.wall_time, 3), "command": str(d.get("command", "")),
             # An exception's message (the runner's FAIL records); "error" is also a number or
             # a list in other conventions (hard cases, convergence studies), not shown here.
             "error": d["error"] if isinstance(d.get("error"), str) else "", "anchor": anchor(record),
             "area": record.area, "recorded_at": str(d.get("recorded_at", "")),
-            # why the tolerance is that number, for a judged record (a data record claims nothing)
-            "why": str(d.get("tolerance_reason") or "") if record.passed is not None else ""}
+            # why the tolerance is that number, for a judged record (a data record claims nothing);
+            # a judged record that does not say why is marked so, not left blank
+            "why": why, "why_missing": judged and not why}
 
 
 def _with_command(spec, record):
@@ -507,6 +549,23 @@ def _solver_role(solver: str, details: Mapping) -> str:
     return "reference" if any(p in solver for p in PEER_SOLVERS) else "computed"
 
 
+def _column_labels(record) -> tuple[str, str]:
+    """The heads of a work-precision table's error and time columns, from the axes of the
+    record's own diagram (drawn from the same points): the time axis's label (a time-domain
+    study's is wall time per simulated second) and the error axis's unit; without a diagram,
+    "error" and wall time in seconds."""
+    for spec in record.details.get("figures") or []:
+        if not isinstance(spec, Mapping):
+            continue
+        labels = [str(spec.get("x_label") or ""), str(spec.get("y_label") or "")]
+        timed = [lab for lab in labels if "time" in lab]
+        if len(timed) == 1:
+            (other,) = [lab for lab in labels if lab is not timed[0]]
+            unit = re.search(r"(\[[^\]]*\])\s*$", other)
+            return (f"error {unit.group(1)}" if unit else "error"), timed[0]
+    return "error", "wall time [s]"
+
+
 def work_precision(records: Sequence) -> list[dict]:
     """One diagram per problem: the records' own figures when they carry some (each
     distinct spec once), else time against error assembled from the points, a
@@ -526,6 +585,10 @@ def work_precision(records: Sequence) -> list[dict]:
                            "role": _solver_role(solver, r.details)})
             tables.append({"solver": solver, "error_metric": str(r.details.get("error_metric", "")),
                            "command": str(r.details.get("command", "")),
+                           # what the columns hold when they are not a tolerance and a node count
+                           # (a peer's step and segment count)
+                           "note": str(r.details.get("points_note") or ""),
+                           "error_label": _column_labels(r)[0], "time_label": _column_labels(r)[1],
                            "points": [{"tol": fmt(p.get("tol"), 3), "error": fmt(p.get("error"), 3),
                                        "time_s": fmt(p.get("time_s"), 3), "nodes": fmt(p.get("nodes")),
                                        "success": fmt(bool(p.get("success", True)))} for p in pts]})
@@ -560,11 +623,7 @@ def target_row(record) -> dict:
     """The row of a judged one-sided speed record: :func:`record_row` with what it is measured
     on (``about``) and how (``how``: the record's ``how``, else its tolerance's reason)."""
     d = record.details
-    v = record.value
-    # a speed-up below 1 is a slow-down: said the way round a reader weighs it
-    slower = (f"{fmt(1.0 / v, 3)}x slower than the peer"
-              if record.metric.startswith("speedup_") and isinstance(v, float) and 0.0 < v < 1.0 else "")
-    return {**record_row(record), "about": target_about(d), "slower": slower,
+    return {**record_row(record), "about": target_about(d),
             "how": str(d.get("how") or d.get("tolerance_reason") or "")}
 
 
@@ -573,6 +632,11 @@ def prepare_speed(records: Sequence) -> dict:
     those not met listed by name above the table (a target not met is a FAIL record)."""
     wp = work_precision(records)
     targets = [target_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
+    judged = [r for r in records if r.details.get("sense") in ("at_least", "at_most")]
+    for study in wp:
+        # the speed ratios read off this diagram, said under it
+        study["targets"] = [row for r, row in zip(judged, targets)
+                            if r.details.get("problem") is not None and str(r.details["problem"]) == study["problem"]]
     rest = [r for r in records if r.metric != "work_precision" and r.details.get("sense") not in ("at_least", "at_most")]
     return {"work_precision": wp, "targets": targets, "targets_met": sum(t["mark"] == "ok" for t in targets),
             "targets_not_met": [t for t in targets if t["mark"] == "FAIL"],
@@ -598,12 +662,17 @@ def prepare_hard(records: Sequence) -> dict:
                      "err_metric": str(d.get("error_metric") or ""),
                      "reference": str(d.get("case_reference") or "")})
     rows.sort(key=lambda row: (row["group"], row["case"]))
+    # A reason every judged solve shares is said once above the matrix, not on each row.
+    reasons = {row["why"] for row in rows if row["mark"] != "data"}
+    why = reasons.pop() if len(reasons) == 1 else ""
+    if why:
+        rows = [{**row, "why": ""} for row in rows]
     groups: dict[str, dict] = {}
     for row in rows:
         g = groups.setdefault(row["group"], {"group": row["group"], "converged": 0, "total": 0})
         g["total"] += 1
         g["converged"] += bool(row["converged"])
-    return {"rows": rows, "groups": list(groups.values()), "others": group_by_case(others),
+    return {"rows": rows, "why": why, "groups": list(groups.values()), "others": group_by_case(others),
             "counts": counts(records), "n": len(records)}
 
 

@@ -406,8 +406,9 @@ def test_a_speed_target_of_another_area_is_in_the_speed_section_and_said_not_met
     assert inv["sections"] == ["limits", "variants"]
     speed = _render("speed", [r for r in recs if S.section_of(r) == "speed"])
     assert "1 of 2 targets met; not met:" in speed
-    assert "speedup_vs_moordyn_at_100_segments</a> (0.0268 against &gt;= ref with ref = 10: 37.3x slower than the peer)" \
-        in speed
+    # the shortfall said plainly: the value, the target with its number, how much slower, than what
+    assert ("speedup_vs_moordyn_at_100_segments</a> = 0.0268, where the target is at least 10 "
+            "(37.3x slower than MoorDyn, 100 segments)") in speed
     assert "catenary line in surge; against MoorDyn, 100 segments" in speed  # what each target is measured on
     assert "planar riser; tol 1e-08; order 8" in speed
     assert "time read off each curve at MoorDyn&#39;s error, same run" in speed
@@ -504,3 +505,114 @@ def test_the_dashboard_names_the_registered_cases_without_a_record():
     html = str(B.render_section(B.environment(), B.SECTIONS["dashboard"], B.RecordSet(recs, meta, None))["html"])
     assert "1 of the 2 registered cases have no record here" in html and "speed.statics.work_precision" in html
     assert "Every judged record passed (of the cases that were run)." in html
+
+
+# --------------------------------------------------------------------------- #
+# read as the report's reader reads it                                        #
+# --------------------------------------------------------------------------- #
+def test_no_html_id_is_on_the_page_twice_and_the_dashboard_links_to_the_rows(page):
+    ids = re.findall(r' id="([^"]*)"', page)
+    assert [i for i in set(ids) if ids.count(i) > 1] == []
+    # the dashboard's failures are copies of rows of their sections: they link there
+    dash = _section(page, "dashboard")
+    failing = [r for r in records() if r.passed is False]
+    for r in failing:
+        assert f'<a href="#{S.anchor(r)}">{r.case}</a>' in dash
+        assert f'id="{S.anchor(r)}"' not in dash and ids.count(S.anchor(r)) == 1
+
+
+def test_records_sharing_case_variant_and_metric_have_their_own_anchors():
+    # a stability map's u_cr at each beta (one variant), a speed target per problem
+    a, b = (rec("dynamics.cantilever_flutter", "dynamics", u, u, True, variant="dynamic2d", metric="u_cr", beta=beta)
+            for u, beta in ((5.6, 0.1), (7.0, 0.3)))
+    assert S.anchor(a) != S.anchor(b)
+    again = rec("dynamics.cantilever_flutter", "dynamics", 5.6, 5.6, True, variant="dynamic2d", metric="u_cr",
+                beta=0.1, recorded_at="2026-12-14T09:00:00Z")
+    assert S.anchor(again) == S.anchor(a)  # made again later, the same record keeps its id
+
+
+def test_a_dimensionless_number_says_so_in_the_units_column():
+    ratio = rec("limits.x", "limits", 1e-9, 0.0, True, metric="max_rel_diff", tolerance=1e-8)
+    force = rec("limits.x", "limits", 3.0, 3.0, True, metric="end T", tolerance=1e-3, units="N")
+    assert [S.record_row(r)["units_shown"] for r in (ratio, force)] == ["-", "N"]
+    html = _render("limits", [ratio, force])
+    assert "<td>-</td><td><span class=\"mark mark-ok\">ok</span>" in html
+    assert "<td>N</td><td><span class=\"mark mark-ok\">ok</span>" in html
+
+
+def test_a_judged_record_without_a_tolerance_reason_is_marked_and_a_data_record_is_not():
+    reasoned = rec("hard.time.x", "hard", 1e-4, 0.0, True, metric="drift", tolerance=1e-3, sense="at_most",
+                   tolerance_reason="tol^(2/3) of the run's largest |T|")
+    silent = rec("hard.time.x", "hard", 2e-4, 0.0, True, metric="drift order 8", tolerance=1e-3, sense="at_most")
+    data = rec("hard.time.x", "hard", 3.0, None, None, metric="steps", sense="info")
+    rows = [S.record_row(r) for r in (reasoned, silent, data)]
+    assert [row["why_missing"] for row in rows] == [False, True, False]
+    html = _render("hard", [reasoned, silent, data])
+    assert html.count("tolerance: the record gives no reason for it") == 1
+    assert "tolerance: tol^(2/3) of the run&#39;s largest |T|" in html
+
+
+def test_the_hard_matrix_says_why_its_tolerance_is_that_number():
+    reason = "converged is 1 or 0 (solver status 0 or not): an exact comparison with the right outcome"
+    solves = [rec(f"hard.boundary_layer.{k}", "hard", 1.0, 1.0, True, metric="converged", group="boundary layer",
+                  converged=True, status=0, error=3e-9, time_s=1.2, reason="converged", tolerance_reason=reason)
+              for k in ("1e-4", "1e-6")]
+    data = S.prepare_hard(solves)
+    assert data["why"] == reason and [row["why"] for row in data["rows"]] == ["", ""]  # said once
+    assert _render("hard", solves).count("<strong>Tolerance:</strong> converged is 1 or 0") == 1
+
+
+def _moordyn_study():
+    """A time-domain work-precision study against a peer, and its speed target not met (as
+    dynamics.moordyn.fairlead_tension records them)."""
+    spec = {"title": "work-precision, catenary line", "x_label": "wall time per simulated second [s/s]",
+            "y_label": "fairlead-tension error / amplitude [-]", "log_x": True, "log_y": True, "kind": "line",
+            "series": [{"label": "project", "x": [0.1, 0.5], "y": [1e-2, 1e-4], "role": "computed"},
+                       {"label": "MoorDyn v2", "x": [0.003, 0.06], "y": [2e-2, 1e-4], "role": "reference"}],
+            "command": "riser bench dynamics"}
+    common = dict(problem="catenary line in surge", figures=[spec], command="riser bench dynamics")
+    return [
+        rec("dynamics.moordyn.fairlead_tension", "dynamics", 1e-4, None, None, variant="dynamic cable",
+            metric="work_precision", sense="info", solver="riser simulate", error_metric="RMS / amplitude",
+            points=[{"tol": 1e-2, "error": 1e-2, "time_s": 0.1, "nodes": 249, "success": True}], **common),
+        rec("dynamics.moordyn.fairlead_tension", "dynamics", 1e-4, None, None, variant="MoorDyn",
+            metric="work_precision", sense="info", solver="MoorDyn v2", role="reference", error_metric="RMS / amplitude",
+            points_note="tol is MoorDyn's step dt [s], nodes its segment count",
+            points=[{"tol": 2.5e-3, "error": 2e-2, "time_s": 0.003, "nodes": 25, "success": True}], **common),
+        rec("dynamics.moordyn.fairlead_tension", "dynamics", 0.0414, 10.0, False, variant="dynamic cable",
+            metric="speedup_vs_moordyn_at_100_segments", sense="at_least", versus="MoorDyn v2, 100 segments",
+            tolerance_reason="a target", **common),
+    ]
+
+
+def test_the_work_precision_diagram_states_its_speed_ratio_and_its_tables_their_units():
+    recs = _moordyn_study()
+    speed = _render("speed", recs)
+    # under the diagram: the ratio, how much slower than which peer, the target, not met
+    assert ("speedup_vs_moordyn_at_100_segments</a> = 0.0414: 24.2x slower than MoorDyn v2, 100 segments. "
+            "Target: at least 10; not met.") in speed
+    # the points' columns say what they hold: the study's time axis, the error's unit, the peer's tol
+    assert "<th>error [-]</th><th>wall time per simulated second [s/s]</th>" in speed
+    assert "tol is MoorDyn&#39;s step dt [s], nodes its segment count" in speed
+    # and the dashboard's failure row says the slow-down too
+    dash = str(B.render_section(B.environment(), B.SECTIONS["dashboard"], B.RecordSet(recs, {}, None))["html"])
+    assert "24.2x slower than MoorDyn v2, 100 segments" in dash
+
+
+def test_a_figure_caption_says_what_is_plotted_and_which_lines_are_references():
+    spec = line_spec("inertia, intermediate depth, wheeler", "t [s]", "F [N]", log=False)
+    drawn = F.draw(spec)
+    assert drawn.shows == "F [N] against t [s]; dashed black: slope 4"
+    html = _render("waves", [rec("waves.morison.x", "waves", 1e-6, 0.0, True, tolerance=1e-3, figures=[spec])])
+    assert '<div class="shows">F [N] against t [s]; dashed black: slope 4</div>' in html
+
+
+def test_a_speed_up_is_said_in_words_and_a_bound_about_zero_without_its_zero():
+    fast = rec("speed.statics.x", "speed", 17.3963, 10.0, True, metric="speedup_vs_solve_bvp_at_1e-08",
+               sense="at_least", versus="scipy solve_bvp")
+    slow = rec("speed.statics.x", "speed", 0.25, 10.0, False, metric="speedup_vs_solve_bvp_at_1e-08",
+               sense="at_least")
+    bound = rec("speed.modes.x", "speed", 5e-10, 0.0, True, metric="error", sense="at_most", tolerance=1e-8)
+    assert [S.pace(r) for r in (fast, slow, bound)] == ["17.4x faster than scipy solve_bvp",
+                                                          "4x slower than the peer", ""]
+    assert [S.target_text(r) for r in (fast, bound)] == ["at least 10", "at most 1e-08"]
