@@ -697,5 +697,6 @@ def prepare_variants(records: Sequence) -> dict:
                      "terms_off": _as_list(d.get("terms_off")), "solve_time": fmt(d.get("solve_time_s"), 3),
                      "full_variant": str(d.get("full_variant", "")), "full_time": fmt(d.get("full_time_s"), 3),
                      "speedup": fmt(d.get("speedup"), 3), "warnings": _as_list(d.get("warnings")),
+                     "note": str(d.get("note") or ""),  # e.g. why there is nothing to compare
                      "figures": draw_figures(r)})
     return {"rows": rows, "counts": counts(records), "n": len(records)}

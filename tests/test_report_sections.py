@@ -616,3 +616,18 @@ def test_a_speed_up_is_said_in_words_and_a_bound_about_zero_without_its_zero():
     assert [S.pace(r) for r in (fast, slow, bound)] == ["17.4x faster than scipy solve_bvp",
                                                           "4x slower than the peer", ""]
     assert [S.target_text(r) for r in (fast, bound)] == ["at least 10", "at most 1e-08"]
+
+
+def test_a_scene_that_needs_the_full_model_says_so_and_claims_no_tolerance():
+    r = rec("invariance.variants.chinese_lantern", "invariance", 1.0, None, None, variant="scene", sense="info",
+            metric="chosen_is_full_3d", tolerance=1e-5, scene="chinese_lantern",
+            full_variant="variant_x", note="the scene needs the full 3-D model: nothing to compare")
+    html = _render("variants", [r])
+    assert "1 (data (not judged)): the scene needs the full 3-D model: nothing to compare" in html
+    assert "tolerance 1e-05" not in html  # a data record claims nothing
+
+
+def test_the_variants_case_says_yes_when_the_chosen_model_is_the_full_one():
+    from verification.cases import invariance
+    (m,) = invariance.compare_scene(invariance.ROOT / "scenes" / "greenhill_twisted_rod.toml")
+    assert (m.metric, m.value, m.reference) == ("chosen_is_full_3d", 1.0, None)

@@ -166,7 +166,8 @@ def compare_scene(path: str | Path) -> list[Measurement]:
                "explain": f"riser solve {Path(path).relative_to(ROOT) if Path(path).is_relative_to(ROOT) else path} --explain"}
     full = full_features(features)
     if full == features.normalised():
-        return [Measurement(value=0.0, reference=None, sense="info", metric="chosen_is_full_3d",
+        # 1: yes, the chosen model is the full 3-D one (a data record: there is nothing to compare)
+        return [Measurement(value=1.0, reference=None, sense="info", metric="chosen_is_full_3d",
                             details={**details, "full_variant": name, "full_features": features.as_dict(),
                                      "full_time_s": wall, "speedup": 1.0,
                                      "note": "the scene needs the full 3-D model: nothing to compare"})]
