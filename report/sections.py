@@ -310,6 +310,14 @@ def words_once(rows: list[dict]) -> list[dict]:
     return out
 
 
+def shared_reason(rows: list[dict]) -> tuple[str, list[dict]]:
+    """A tolerance reason every judged row shares, said once above the rows rather than on
+    each, and the rows without it; ("", rows) when the judged rows give different reasons."""
+    reasons = {row["why"] for row in rows if row["mark"] != "data"}
+    why = reasons.pop() if len(reasons) == 1 else ""
+    return why, ([{**row, "why": ""} for row in rows] if why else rows)
+
+
 def group_by_case(records: Sequence) -> list[dict]:
     """Records grouped by case (first-seen order): name, rows, figures, counts, command."""
     groups: dict[str, list] = {}
@@ -320,11 +328,7 @@ def group_by_case(records: Sequence) -> list[dict]:
         figs = distinct_figures(rs)
         figs.extend(parameter_curves(rs))
         rows = words_once([record_row(r) for r in rs])
-        # A reason every judged record shares is said once for the case, not on each row.
-        reasons = {row["why"] for row in rows if row["mark"] != "data"}
-        why = reasons.pop() if len(reasons) == 1 else ""
-        if why:
-            rows = [{**row, "why": ""} for row in rows]
+        why, rows = shared_reason(rows)
         out.append({"case": name, "rows": rows, "figures": figs, "why": why,
                     "reference": str(rs[0].details.get("case_reference") or ""),
                     "counts": counts(rs),
@@ -518,6 +522,7 @@ def stability_map(records: Sequence) -> dict:
     rows = [{**record_row(r), "beta": fmt(r.details.get("beta")), "omega_cr": fmt(r.details.get("omega_cr")),
              "omega_cr_reference": fmt(r.details.get("omega_cr_reference")),
              "source": str(r.details.get("source", ""))} for r in pts]
+    why, rows = shared_reason(rows)
     figure = None
     if pts:
         ref = [r for r in pts if r.reference is not None]
@@ -534,7 +539,7 @@ def stability_map(records: Sequence) -> dict:
                          "command": str(pts[0].details.get("command", "riser verify --area dynamics"))})
     # The records' own figures (e.g. every crossing, the S-shaped parts) come after the map.
     own = distinct_figures(pts)
-    return {"rows": rows, "figure": figure, "figures": own}
+    return {"rows": rows, "why": why, "figure": figure, "figures": own}
 
 
 def prepare_dynamics(records: Sequence) -> dict:
@@ -662,11 +667,7 @@ def prepare_hard(records: Sequence) -> dict:
                      "err_metric": str(d.get("error_metric") or ""),
                      "reference": str(d.get("case_reference") or "")})
     rows.sort(key=lambda row: (row["group"], row["case"]))
-    # A reason every judged solve shares is said once above the matrix, not on each row.
-    reasons = {row["why"] for row in rows if row["mark"] != "data"}
-    why = reasons.pop() if len(reasons) == 1 else ""
-    if why:
-        rows = [{**row, "why": ""} for row in rows]
+    why, rows = shared_reason(rows)
     groups: dict[str, dict] = {}
     for row in rows:
         g = groups.setdefault(row["group"], {"group": row["group"], "converged": 0, "total": 0})

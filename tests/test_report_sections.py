@@ -631,3 +631,15 @@ def test_the_variants_case_says_yes_when_the_chosen_model_is_the_full_one():
     from verification.cases import invariance
     (m,) = invariance.compare_scene(invariance.ROOT / "scenes" / "greenhill_twisted_rod.toml")
     assert (m.metric, m.value, m.reference) == ("chosen_is_full_3d", 1.0, None)
+
+
+def test_the_stability_map_says_why_its_tolerance_is_that_number():
+    reason = "0.5 % of u_cr: the rounding of the published table"
+    pts = [rec("dynamics.cantilever_flutter", "dynamics", u, u, True, variant="dynamic2d", metric="u_cr",
+               tolerance=0.005, beta=b, tolerance_reason=reason) for b, u in ((0.1, 4.75), (0.2, 5.59))]
+    silent = rec("dynamics.cantilever_flutter", "dynamics", 6.2, 6.2, True, variant="dynamic2d", metric="u_cr",
+                 tolerance=0.005, beta=0.25)
+    assert S.stability_map(pts)["why"] == reason
+    assert _render("dynamics", pts).count(f"<strong>Tolerance:</strong> {reason}") == 1
+    mixed = _render("dynamics", [*pts, silent])  # not shared: each row says its own, or that it gives none
+    assert mixed.count(f"tolerance: {reason}") == 2 and "the record gives no reason for it" in mixed
