@@ -252,3 +252,22 @@ def test_the_compression_stop_records_every_step_and_stops_only_below_zero():
     assert [guard(t, None, None) for t in (0.0, 1.0, 2.0, 3.0)] == [False, False, True, True]
     assert seen == [(0.0, None), (1.0, None), (2.0, ("T",)), (3.0, ("T",))] and guard.found == (2.0, -2.0, 10.0)
     assert "T = -2 N at s = 10.00 m" in guard.message()
+
+
+def test_every_judged_record_of_the_heave_snap_case_says_why_its_tolerance_is_that_number(monkeypatch):
+    """The case's records from stand-in summaries (no run): the order-8 drift, judged against its
+    own tolerance, had no reason (the report showed a blank)."""
+    from verification import registry
+    from verification.cases import hard_time
+
+    summary = {"success": True, "message": "", "steps": 10, "rejected_steps": 0, "min_T_N": 1.0, "max_T_N": 2.0,
+               "max_curvature_per_m": 0.01, "wall_time_per_simulated_s": 1.0, "warnings": [],
+               "top_position_drift_m": 5e-3}
+    monkeypatch.setattr(hard_time, "_summary", lambda text, label: dict(summary))
+    (case,) = [c for c in registry.cases(area="hard") if c.name == "hard.time.heave_snap"]
+    records = case.run()
+    judged = [r for r in records if r.passed is not None]
+    assert {r.metric for r in judged} >= {"completed", "top_position_drift_order_8_m"}
+    assert [r.metric for r in judged if not r.details.get("tolerance_reason")] == []
+    (drift,) = [r for r in judged if r.metric == "top_position_drift_order_8_m"]
+    assert drift.details["tolerance_reason"].startswith("1 cm, a thousandth of the 10 m heave")

@@ -343,3 +343,37 @@ def test_clamped_free_elastica_shape_is_half_the_pinned_column_of_twice_the_leng
         assert along[1] == pytest.approx(state.chord_ratio, abs=1e-12)         # tip height 2E/K - 1
     with pytest.raises(ValueError, match="support 'fixed-fixed'"):
         ref.elastica_shape(np.array([0.0]), 1.5, "fixed-fixed")
+
+
+def _reason_texts():
+    """(file, line, text) of every tolerance_reason written in the case modules: a keyword
+    argument or a dict entry, plain or f-string (the literal parts) or a concatenation."""
+    import ast
+    from pathlib import Path
+
+    def texts(node):
+        if isinstance(node, ast.Constant) and isinstance(node.value, str):
+            yield node.value
+        elif isinstance(node, ast.JoinedStr):
+            yield "".join(v.value if isinstance(v, ast.Constant) else "{}" for v in node.values)
+        elif isinstance(node, ast.BinOp):
+            yield from texts(node.left)
+            yield from texts(node.right)
+
+    for path in sorted((Path(rec.ROOT) / "verification" / "cases").glob("*.py")):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            values = ([node.value] if isinstance(node, ast.keyword) and node.arg == "tolerance_reason" else
+                      [v for k, v in zip(node.keys, node.values) if isinstance(k, ast.Constant)
+                       and k.value == "tolerance_reason"] if isinstance(node, ast.Dict) else [])
+            for v in values:
+                for t in texts(v):
+                    yield path.name, v.lineno, t
+
+
+def test_a_tolerance_reason_starts_with_its_number_not_the_name_of_a_constant():
+    # the report shows the reason beside the number: "TIPPING_ERROR_FACTOR x E" or
+    # "verification.cases.dynamics_moordyn.DIFFERENCE_200: ..." names code the reader cannot see
+    found = list(_reason_texts())
+    assert len(found) > 50  # the scan reads the cases' reasons (106 of them when this was written)
+    named = [(f, line, t[:60]) for f, line, t in found if re.match(r"\s*[\w.]*\b[A-Z][A-Z0-9]*_[A-Z0-9_]+\b", t)]
+    assert named == []

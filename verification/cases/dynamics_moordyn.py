@@ -198,11 +198,10 @@ def dynamics_measurements(data: dict) -> list[Measurement]:
                            sense="at_most", tolerance=DIFFERENCE_200,
                            metric="periodic fairlead-tension difference / amplitude",
                            details={**common, "segments": c["segments"][-1], "physics_checks": data["physics_checks"],
-                                    "tolerance_reason": "verification.cases.dynamics_moordyn.DIFFERENCE_200: "
-                                                        "MoorDyn's measured 200-segment difference (3.4e-4) + "
-                                                        "the reference's resolution in t and s (4.1e-4, "
-                                                        "3.0e-4), doubled: at the resolution differences are "
-                                                        "not ordered",
+                                    "tolerance_reason": f"{DIFFERENCE_200:g}: MoorDyn's 200-segment difference "
+                                                        "(3.4e-4) + the reference's resolution in t and s "
+                                                        "(4.1e-4, 3.0e-4), as measured when the bound was set, "
+                                                        "doubled: at the resolution differences are not ordered",
                                     "figures": [figure]}))
     return out
 

@@ -69,6 +69,10 @@ SLACK_HEAVE = (15.0, 6.0, 6.0, 10.0)
 #: to show in the tensions; measured 4.1 cm at order 4, 1.2 cm at order 6, 0.58 cm at order 8 on
 #: the statics' mesh (it does not change with the time tolerance: 1e-4 and 1e-5 give the same).
 SNAP_DRIFT_TOL = 1e-2
+SNAP_DRIFT_REASON = (f"{SNAP_DRIFT_TOL * 100:g} cm, a thousandth of the 10 m heave, where the drift (the spatial "
+                     "error of the top's position) starts to show in the tensions; measured when it was set: 4.1 cm at "
+                     "order 4, 1.2 cm at order 6, 0.58 cm at order 8 on the statics' mesh, the same at time "
+                     "tolerance 1e-4 and 1e-5")
 
 
 def _motion(dof: str, amplitude: float, period: float, ramp: float, duration: float,
@@ -127,7 +131,8 @@ def heave_snap_case() -> list[Measurement]:
                                    sense="info", details=details))
         else:
             out.append(Measurement(value=drift, reference=0.0, metric=f"top_position_drift_order_{order}_m",
-                                   tolerance=SNAP_DRIFT_TOL, units="m", details=details))
+                                   tolerance=SNAP_DRIFT_TOL, units="m",
+                                   details=dict(details, tolerance_reason=SNAP_DRIFT_REASON)))
     return out
 
 
@@ -279,7 +284,7 @@ def three_hours_case() -> list[Measurement]:
         growth = end_rss - marks["first_hour"]["peak_rss_bytes"]
         out.append(Measurement(value=float(growth), reference=0.0, metric="peak_rss_growth_after_first_hour",
                                units="B", tolerance=float(THREE_HOURS_RSS_GROWTH), sense="at_most",
-                               details=dict(details, tolerance_reason="THREE_HOURS_RSS_GROWTH: the channels' "
+                               details=dict(details, tolerance_reason=f"{THREE_HOURS_RSS_GROWTH / 2 ** 20:g} MiB: the channels' "
                                             "8 B per output time, allocator and HDF5 jitter; a kept run grows 15x more")))
     expected = output_times(simulation_settings(scene))[:len(sim.times)]
     whole = file_times.size == len(sim.times) and np.array_equal(file_times, expected)
@@ -386,13 +391,13 @@ def euler_tipping_case() -> list[Measurement]:
     E = float(np.max(np.abs(T2 - finer.record.channels["top_T_N"])))
     out.append(Measurement(value=float(np.max(np.abs(T3 - T2[:n]))), reference=0.0, metric="top_tension_vs_planar",
                            units="N", tolerance=TIPPING_ERROR_FACTOR * E, sense="at_most",
-                           details=dict(details, error_estimate_N=E, tolerance_reason="TIPPING_ERROR_FACTOR x E, "
+                           details=dict(details, error_estimate_N=E, tolerance_reason=f"{TIPPING_ERROR_FACTOR:g} x E, "
                                         "E = max_t |T(tol) - T(tol/10)| of the planar twin")))
     phi_E = float(np.max(np.abs(np.radians(planar.history["phi_deg"]) - np.radians(finer.history["phi_deg"]))))
     cos_theta = np.abs(np.cos(np.radians(turned.history["theta_deg"])))
     out.append(Measurement(value=float(np.max(np.abs(cos_theta - sin_phi))), reference=0.0,
                            metric="tangent_vs_planar", tolerance=TIPPING_ERROR_FACTOR * phi_E, sense="at_most",
-                           details=dict(details, error_estimate_rad=phi_E, tolerance_reason="TIPPING_ERROR_FACTOR x "
+                           details=dict(details, error_estimate_rad=phi_E, tolerance_reason=f"{TIPPING_ERROR_FACTOR:g} x "
                                         "E_phi (|d|sin phi|| <= |d phi|), E_phi = max |phi(tol) - phi(tol/10)| of "
                                         "the planar twin")))
     return out
