@@ -684,6 +684,20 @@ def _register_record_sections() -> None:
 _register_record_sections()
 
 
+def _dynamics_load(rs: RecordSet) -> dict:
+    sections = _sections()
+    return {"records": rs.for_section("dynamics"), "orders": sections.dynamic_orders(rs.for_section("mms")),
+            # the work-precision studies of the dynamics area (against MoorDyn), shown in the speed section
+            "studies": [wp for wp in sections.work_precision(rs.for_section("speed")) if wp["area"] == "dynamics"]}
+
+
+# The dynamics section also names what the time-domain solver's verification shows in the mms and
+# speed sections (its observed orders, its work-precision against a peer), linking there.
+register_section(dataclasses.replace(
+    SECTIONS["dynamics"], load=_dynamics_load,
+    prepare=lambda d: _sections().prepare_dynamics(d["records"], d["orders"], d["studies"])))
+
+
 __all__ = [
     "Math", "RecordSet", "Section", "SECTIONS", "build_report", "load_records", "figure_data_uri",
     "png_data_uri", "prepare_ledger", "register_section", "render_math",

@@ -542,10 +542,25 @@ def stability_map(records: Sequence) -> dict:
     return {"rows": rows, "why": why, "figure": figure, "figures": own}
 
 
-def prepare_dynamics(records: Sequence) -> dict:
+#: Case-name prefix of the manufactured solutions of the time-domain solver (in time and in s).
+DYNAMIC_MMS_PREFIX = "mms.dynamic"
+
+
+def dynamic_orders(records: Iterable) -> list:
+    """The observed orders of the time-domain solver's manufactured solutions (the mms area's
+    records the dynamics section also names)."""
+    return [r for r in records if r.metric == "observed_order" and r.case.startswith(DYNAMIC_MMS_PREFIX)]
+
+
+def prepare_dynamics(records: Sequence, orders: Sequence = (), studies: Sequence = ()) -> dict:
+    """The stability map, then the cases; beside them what the time-domain solver's verification
+    shows elsewhere: its manufactured-solution ``orders`` (rows of the mms section, linked) and
+    the work-precision ``studies`` of the speed section against a peer (names, linked)."""
     smap = stability_map(records)
     rest = [r for r in records if r.metric != "u_cr"]
-    return {"stability": smap, "groups": group_by_case(rest), "counts": counts(records), "n": len(records)}
+    order_rows = [{**record_row(r), "expected": fmt(r.details.get("expected_order", r.reference))} for r in orders]
+    return {"stability": smap, "groups": group_by_case(rest), "counts": counts(records), "n": len(records),
+            "orders": order_rows, "studies": list(studies)}
 
 
 def _solver_role(solver: str, details: Mapping) -> str:
@@ -607,6 +622,8 @@ def work_precision(records: Sequence) -> list[dict]:
         # The model the study solves (a hashed variant, in words), said once for the problem.
         models = dict.fromkeys((r.variant, record_variant_words(r)) for r in rs)
         out.append({"problem": problem, "figures": figures, "solvers": tables,
+                    "anchor": re.sub(r"[^A-Za-z0-9_.-]+", "_", f"wp-{problem}"),
+                    "area": rs[0].area,
                     "models": [{"variant": v, "words": w} for v, w in models if w]})
     return out
 

@@ -643,3 +643,20 @@ def test_the_stability_map_says_why_its_tolerance_is_that_number():
     assert _render("dynamics", pts).count(f"<strong>Tolerance:</strong> {reason}") == 1
     mixed = _render("dynamics", [*pts, silent])  # not shared: each row says its own, or that it gives none
     assert mixed.count(f"tolerance: {reason}") == 2 and "the record gives no reason for it" in mixed
+
+
+def test_the_dynamics_section_names_the_time_domain_solvers_orders_and_its_work_precision():
+    order = rec("mms.dynamic2d-time.clamped-loaded", "mms", 2.0013, 2.0, True, metric="observed_order",
+                variant="dynamic2d-time/clamped-loaded/rho_inf 0.5", tolerance=0.1, expected_order=2,
+                dt=[0.1, 0.05, 0.025, 0.0125, 0.00625])
+    static = rec("mms.static2d.clamped-loaded", "mms", 4.004, 4.0, True, metric="observed_order", tolerance=0.1)
+    recs = [order, static, *_moordyn_study()]
+    rs = B.RecordSet(recs, {}, None)
+    dyn = str(B.render_section(B.environment(), B.SECTIONS["dynamics"], rs)["html"])
+    # the orders in time and space, linked to their rows in the mms section (no id repeated)
+    assert f'<a href="#{S.anchor(order)}">mms.dynamic2d-time.clamped-loaded</a>' in dyn
+    assert "2.0013" in dyn and "mms.static2d" not in dyn and f'id="{S.anchor(order)}"' not in dyn
+    # the work-precision against the peer, linked to its diagram in the speed section
+    speed = str(B.render_section(B.environment(), B.SECTIONS["speed"], rs)["html"])
+    (anchor,) = re.findall(r'<div class="case-group" id="(wp-[^"]*)"', speed)
+    assert f'<a href="#{anchor}">catenary line in surge</a>' in dyn
