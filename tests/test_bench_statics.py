@@ -216,3 +216,16 @@ def test_speed_cases_are_registered_and_not_quick():
     assert {"speed.statics.work_precision", "speed.statics.static3d_vs_static2d"} <= set(names)
     assert not names["speed.statics.work_precision"].quick
     assert not names["speed.statics.static3d_vs_static2d"].quick
+
+
+def test_a_speed_target_says_what_it_asks_in_its_reason():
+    # "a target: met or not met" alone did not say against what, at which error, by how much
+    ms = cs.work_precision_measurements(_fake_benchmark())
+    (target,) = [m for m in ms if m.metric.startswith("speedup_vs_solve_bvp_at_")]
+    assert target.details["tolerance_reason"] == ("a target: met or not met (solve_static at least 10x faster "
+                                                  "than scipy solve_bvp at the relative curvature error 1e-08, "
+                                                  "the same run)")
+    out = {"tol": 1e-8, "order": 8, "planar_s": 0.01, "three_d_s": 0.025, "ratio": 2.5, "planar_nodes": 50,
+           "three_d_nodes": 50, "max_rel_diff": 1e-16, "both_converged": True, "repeats": 10}
+    (m,) = cs.variants_measurements([out])
+    assert "the 3-D variant at most 3x the planar one's time" in m.details["tolerance_reason"]

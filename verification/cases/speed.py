@@ -45,8 +45,12 @@ from . import dynamics_moordyn as dm
 
 STATICS_COMMAND = "riser bench statics"
 VARIANTS_COMMAND = "riser bench variants"
-#: The target of the timing records: met or not met, no slack.
+#: The target of the timing records: met or not met, no slack; each says what it asks.
 TARGET_REASON = "a target: met or not met"
+STATICS_TARGET_REASON = (f"{TARGET_REASON} (solve_static at least {bs.TARGET_SPEEDUP:g}x faster than {bs.BVP} at "
+                         f"the relative curvature error {bs.TARGET_ERROR:g}, the same run)")
+VARIANTS_TARGET_REASON = (f"{TARGET_REASON} (the 3-D variant at most {bv.TARGET_RATIO:g}x the planar one's time on "
+                          "the same planar problem)")
 
 
 def work_precision_figure(scene: str, runs: dict) -> dict:
@@ -107,7 +111,7 @@ def work_precision_measurements(data: dict) -> list[Measurement]:
                      "time_to_target_s": sc["time_to_target"],
                      "how": "time to the target error read off each work-precision curve (log time "
                             "interpolated in log error between the runs that bracket it), same run",
-                     "tolerance_reason": TARGET_REASON, **features,
+                     "tolerance_reason": STATICS_TARGET_REASON, **features,
                      "command": STATICS_COMMAND, "figures": [figure]}))
     return out
 
@@ -140,7 +144,7 @@ def variants_measurements(outs: Sequence[dict]) -> list[Measurement]:
                                  "three_d_nodes": o["three_d_nodes"], "max_rel_diff": o["max_rel_diff"],
                                  "both_converged": o["both_converged"],
                                  "timing": f"best of {o['repeats']} interleaved runs",
-                                 "tolerance_reason": TARGET_REASON,
+                                 "tolerance_reason": VARIANTS_TARGET_REASON,
                                  "command": VARIANTS_COMMAND})
             for o in outs]
 
