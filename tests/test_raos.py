@@ -437,3 +437,11 @@ def test_the_vessel_grows_with_the_waves_by_default(tmp_path):
     assert own.vessel.ramp == pytest.approx(4.0)
     assert scene_with(tmp_path, rao, REGULAR, ramp=0.0).vessel.ramp == 0.0
     assert analysis.end_motion(default, "top").value("heave", 0.0) == 0.0
+
+
+def test_the_rao_cases_figure_names_its_series_in_words():
+    # the legend said "EndMotion.position", the name of a method, to a reader of the report
+    from verification.cases import waves_rao
+    (m,) = waves_rao._rigid_body("heave", "regular")
+    labels = [s["label"] for s in m.details["figures"][0]["series"]]
+    assert labels == ["project (the vessel RAO moving the hang-off)", "rigid-body formula"]

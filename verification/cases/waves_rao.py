@@ -73,7 +73,7 @@ def _rigid_body(dof: str, sea: str) -> list[Measurement]:
     figure = {"kind": "line", "title": f"hang-off, pure {dof} RAO, {sea} sea (the first {FIGURE_SPAN:g} s of "
                                        f"{TIMES[-1]:g} s compared)", "x_label": "t [s]",
               "y_label": "|X - X0| [m]", "series": [
-                  {"label": "EndMotion.position", "x": TIMES[shown].tolist(),
+                  {"label": "project (the vessel RAO moving the hang-off)", "x": TIMES[shown].tolist(),
                    "y": np.linalg.norm(computed - x0, axis=1)[shown].tolist(), "role": "computed"},
                   {"label": "rigid-body formula", "x": TIMES[shown].tolist(),
                    "y": np.linalg.norm(expected - x0, axis=1)[shown].tolist(), "role": "reference"}]}
