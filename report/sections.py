@@ -329,7 +329,9 @@ def group_by_case(records: Sequence) -> list[dict]:
         figs.extend(parameter_curves(rs))
         rows = words_once([record_row(r) for r in rs])
         why, rows = shared_reason(rows)
-        out.append({"case": name, "rows": rows, "figures": figs, "why": why,
+        # the validity warnings its solutions printed, beside the case as on the dashboard
+        warnings = list(dict.fromkeys(t for r in rs for t in record_warnings(r.details)))
+        out.append({"case": name, "rows": rows, "figures": figs, "why": why, "warnings": warnings,
                     "reference": str(rs[0].details.get("case_reference") or ""),
                     "counts": counts(rs),
                     "command": str(rs[0].details.get("command", "")), "area": rs[0].area,

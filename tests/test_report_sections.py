@@ -660,3 +660,15 @@ def test_the_dynamics_section_names_the_time_domain_solvers_orders_and_its_work_
     speed = str(B.render_section(B.environment(), B.SECTIONS["speed"], rs)["html"])
     (anchor,) = re.findall(r'<div class="case-group" id="(wp-[^"]*)"', speed)
     assert f'<a href="#{anchor}">catenary line in surge</a>' in dyn
+
+
+def test_a_cases_validity_warnings_are_shown_beside_the_case_too():
+    band = "the touchdown travelled over s = 781.3 .. 879.7 m, beyond the mesh's touchdown band"
+    recs = [rec("hard.time.riser_3000m", "hard", 2.8e-4, 0.0, True, metric="drift", sense="at_most", tolerance=2e-3,
+                tolerance_reason="tol^(2/3)", warnings=[band]),
+            rec("hard.time.riser_3000m", "hard", 1.0, 1.0, True, metric="completed", tolerance_reason="1 or 0",
+                warnings=[band])]
+    (group,) = S.group_by_case(recs)
+    assert group["warnings"] == [band]  # once for the case
+    html = _render("hard", recs)
+    assert html.count(band.replace("'", "&#39;")) == 1 and "Outside the model's validity:" in html
