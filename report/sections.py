@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import hashlib
 import itertools
 import json
 import math
@@ -85,9 +86,20 @@ def mark(passed: bool | None) -> str:
 
 
 def anchor(record) -> str:
-    """A stable HTML id for a record."""
+    """A stable HTML id for a record, unique on the page.
+
+    Records of one case may share variant and metric (a stability map's u_cr at
+    each beta, a speed target per problem), so the id ends in a digest of what the
+    record says (value, reference, tolerance, details but for when it was made and
+    its figures): the same record keeps its id from run to run while its numbers
+    stay, and two records that differ in anything shown get two ids.
+    """
     raw = f"rec-{record.case}-{record.variant}-{record.metric}"
-    return re.sub(r"[^A-Za-z0-9_.-]+", "_", raw)
+    said = {k: v for k, v in record.details.items() if k not in ("recorded_at", "figures")}
+    text = json.dumps([record.value, record.reference, record.tolerance, record.passed, said],
+                      sort_keys=True, default=str)
+    digest = hashlib.sha1(text.encode("utf-8")).hexdigest()[:8]
+    return re.sub(r"[^A-Za-z0-9_.-]+", "_", raw) + "-" + digest
 
 
 def claim(record) -> str:
@@ -190,21 +202,51 @@ def difference(record) -> str:
     return f"v - ref = {fmt(v - ref, 2)}"
 
 
+#: What a table's units cell says for a dimensionless number (a record's units "").
+DIMENSIONLESS = "-"
+
+
+def pace(record) -> str:
+    """A speed-up in words, than what: "5.53x slower than MoorDyn ..." for one below 1 (said the
+    way round a reader weighs it), "17.4x faster than ..." above; "" for any other record."""
+    v = record.value
+    if not (record.metric.startswith("speedup_") and isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0):
+        return ""
+    peer = str(record.details.get("versus") or "the peer")
+    return f"{fmt(1.0 / v, 3)}x slower than {peer}" if v < 1.0 else f"{fmt(v, 3)}x faster than {peer}"
+
+
+def target_text(record) -> str:
+    """A one-sided claim with its reference's number in it: "at least 10", "at most 3 + 0.5"."""
+    sense = record.details.get("sense")
+    words = {"at_least": ("at least", "-"), "at_most": ("at most", "+")}.get(sense)
+    if words is None or record.reference is None:
+        return claim(record)
+    if record.reference == 0.0 and record.tolerance:  # "at most 1e-08", not "at most 0 + 1e-08"
+        return f"{words[0]} {'-' if words[1] == '-' else ''}{fmt(record.tolerance, 3)}"
+    tol = f" {words[1]} {fmt(record.tolerance, 3)}" if record.tolerance else ""
+    return f"{words[0]} {fmt(record.reference)}{tol}"
+
+
 def record_row(record) -> dict:
     """The row of one record in a table."""
     d = record.details
+    judged = record.passed is not None
+    why = str(d.get("tolerance_reason") or "") if judged else ""
     return {"case": record.case, "variant": record.variant, "variant_words": record_variant_words(record),
             "metric": record.metric,
             "value": fmt(record.value), "reference": fmt(record.reference), "tolerance": fmt(record.tolerance, 3),
-            "difference": difference(record),
-            "claim": claim(record), "units": record.units, "mark": mark(record.passed),
+            "difference": difference(record), "pace": pace(record), "target": target_text(record),
+            "claim": claim(record), "units": record.units, "units_shown": record.units or DIMENSIONLESS,
+            "mark": mark(record.passed),
             "wall_time": fmt(record.wall_time, 3), "command": str(d.get("command", "")),
             # An exception's message (the runner's FAIL records); "error" is also a number or
             # a list in other conventions (hard cases, convergence studies), not shown here.
             "error": d["error"] if isinstance(d.get("error"), str) else "", "anchor": anchor(record),
             "area": record.area, "recorded_at": str(d.get("recorded_at", "")),
-            # why the tolerance is that number, for a judged record (a data record claims nothing)
-            "why": str(d.get("tolerance_reason") or "") if record.passed is not None else ""}
+            # why the tolerance is that number, for a judged record (a data record claims nothing);
+            # a judged record that does not say why is marked so, not left blank
+            "why": why, "why_missing": judged and not why}
 
 
 def _with_command(spec, record):
@@ -268,6 +310,14 @@ def words_once(rows: list[dict]) -> list[dict]:
     return out
 
 
+def shared_reason(rows: list[dict]) -> tuple[str, list[dict]]:
+    """A tolerance reason every judged row shares, said once above the rows rather than on
+    each, and the rows without it; ("", rows) when the judged rows give different reasons."""
+    reasons = {row["why"] for row in rows if row["mark"] != "data"}
+    why = reasons.pop() if len(reasons) == 1 else ""
+    return why, ([{**row, "why": ""} for row in rows] if why else rows)
+
+
 def group_by_case(records: Sequence) -> list[dict]:
     """Records grouped by case (first-seen order): name, rows, figures, counts, command."""
     groups: dict[str, list] = {}
@@ -278,12 +328,10 @@ def group_by_case(records: Sequence) -> list[dict]:
         figs = distinct_figures(rs)
         figs.extend(parameter_curves(rs))
         rows = words_once([record_row(r) for r in rs])
-        # A reason every judged record shares is said once for the case, not on each row.
-        reasons = {row["why"] for row in rows if row["mark"] != "data"}
-        why = reasons.pop() if len(reasons) == 1 else ""
-        if why:
-            rows = [{**row, "why": ""} for row in rows]
-        out.append({"case": name, "rows": rows, "figures": figs, "why": why,
+        why, rows = shared_reason(rows)
+        # the validity warnings its solutions printed, beside the case as on the dashboard
+        warnings = list(dict.fromkeys(t for r in rs for t in record_warnings(r.details)))
+        out.append({"case": name, "rows": rows, "figures": figs, "why": why, "warnings": warnings,
                     "reference": str(rs[0].details.get("case_reference") or ""),
                     "counts": counts(rs),
                     "command": str(rs[0].details.get("command", "")), "area": rs[0].area,
@@ -476,6 +524,7 @@ def stability_map(records: Sequence) -> dict:
     rows = [{**record_row(r), "beta": fmt(r.details.get("beta")), "omega_cr": fmt(r.details.get("omega_cr")),
              "omega_cr_reference": fmt(r.details.get("omega_cr_reference")),
              "source": str(r.details.get("source", ""))} for r in pts]
+    why, rows = shared_reason(rows)
     figure = None
     if pts:
         ref = [r for r in pts if r.reference is not None]
@@ -492,19 +541,51 @@ def stability_map(records: Sequence) -> dict:
                          "command": str(pts[0].details.get("command", "riser verify --area dynamics"))})
     # The records' own figures (e.g. every crossing, the S-shaped parts) come after the map.
     own = distinct_figures(pts)
-    return {"rows": rows, "figure": figure, "figures": own}
+    return {"rows": rows, "why": why, "figure": figure, "figures": own}
 
 
-def prepare_dynamics(records: Sequence) -> dict:
+#: Case-name prefix of the manufactured solutions of the time-domain solver (in time and in s).
+DYNAMIC_MMS_PREFIX = "mms.dynamic"
+
+
+def dynamic_orders(records: Iterable) -> list:
+    """The observed orders of the time-domain solver's manufactured solutions (the mms area's
+    records the dynamics section also names)."""
+    return [r for r in records if r.metric == "observed_order" and r.case.startswith(DYNAMIC_MMS_PREFIX)]
+
+
+def prepare_dynamics(records: Sequence, orders: Sequence = (), studies: Sequence = ()) -> dict:
+    """The stability map, then the cases; beside them what the time-domain solver's verification
+    shows elsewhere: its manufactured-solution ``orders`` (rows of the mms section, linked) and
+    the work-precision ``studies`` of the speed section against a peer (names, linked)."""
     smap = stability_map(records)
     rest = [r for r in records if r.metric != "u_cr"]
-    return {"stability": smap, "groups": group_by_case(rest), "counts": counts(records), "n": len(records)}
+    order_rows = [{**record_row(r), "expected": fmt(r.details.get("expected_order", r.reference))} for r in orders]
+    return {"stability": smap, "groups": group_by_case(rest), "counts": counts(records), "n": len(records),
+            "orders": order_rows, "studies": list(studies)}
 
 
 def _solver_role(solver: str, details: Mapping) -> str:
     if details.get("role") in F.ROLES:
         return details["role"]
     return "reference" if any(p in solver for p in PEER_SOLVERS) else "computed"
+
+
+def _column_labels(record) -> tuple[str, str]:
+    """The heads of a work-precision table's error and time columns, from the axes of the
+    record's own diagram (drawn from the same points): the time axis's label (a time-domain
+    study's is wall time per simulated second) and the error axis's unit; without a diagram,
+    "error" and wall time in seconds."""
+    for spec in record.details.get("figures") or []:
+        if not isinstance(spec, Mapping):
+            continue
+        labels = [str(spec.get("x_label") or ""), str(spec.get("y_label") or "")]
+        timed = [lab for lab in labels if "time" in lab]
+        if len(timed) == 1:
+            (other,) = [lab for lab in labels if lab is not timed[0]]
+            unit = re.search(r"(\[[^\]]*\])\s*$", other)
+            return (f"error {unit.group(1)}" if unit else "error"), timed[0]
+    return "error", "wall time [s]"
 
 
 def work_precision(records: Sequence) -> list[dict]:
@@ -526,6 +607,10 @@ def work_precision(records: Sequence) -> list[dict]:
                            "role": _solver_role(solver, r.details)})
             tables.append({"solver": solver, "error_metric": str(r.details.get("error_metric", "")),
                            "command": str(r.details.get("command", "")),
+                           # what the columns hold when they are not a tolerance and a node count
+                           # (a peer's step and segment count)
+                           "note": str(r.details.get("points_note") or ""),
+                           "error_label": _column_labels(r)[0], "time_label": _column_labels(r)[1],
                            "points": [{"tol": fmt(p.get("tol"), 3), "error": fmt(p.get("error"), 3),
                                        "time_s": fmt(p.get("time_s"), 3), "nodes": fmt(p.get("nodes")),
                                        "success": fmt(bool(p.get("success", True)))} for p in pts]})
@@ -539,6 +624,8 @@ def work_precision(records: Sequence) -> list[dict]:
         # The model the study solves (a hashed variant, in words), said once for the problem.
         models = dict.fromkeys((r.variant, record_variant_words(r)) for r in rs)
         out.append({"problem": problem, "figures": figures, "solvers": tables,
+                    "anchor": re.sub(r"[^A-Za-z0-9_.-]+", "_", f"wp-{problem}"),
+                    "area": rs[0].area,
                     "models": [{"variant": v, "words": w} for v, w in models if w]})
     return out
 
@@ -560,11 +647,7 @@ def target_row(record) -> dict:
     """The row of a judged one-sided speed record: :func:`record_row` with what it is measured
     on (``about``) and how (``how``: the record's ``how``, else its tolerance's reason)."""
     d = record.details
-    v = record.value
-    # a speed-up below 1 is a slow-down: said the way round a reader weighs it
-    slower = (f"{fmt(1.0 / v, 3)}x slower than the peer"
-              if record.metric.startswith("speedup_") and isinstance(v, float) and 0.0 < v < 1.0 else "")
-    return {**record_row(record), "about": target_about(d), "slower": slower,
+    return {**record_row(record), "about": target_about(d),
             "how": str(d.get("how") or d.get("tolerance_reason") or "")}
 
 
@@ -573,6 +656,11 @@ def prepare_speed(records: Sequence) -> dict:
     those not met listed by name above the table (a target not met is a FAIL record)."""
     wp = work_precision(records)
     targets = [target_row(r) for r in records if r.details.get("sense") in ("at_least", "at_most")]
+    judged = [r for r in records if r.details.get("sense") in ("at_least", "at_most")]
+    for study in wp:
+        # the speed ratios read off this diagram, said under it
+        study["targets"] = [row for r, row in zip(judged, targets)
+                            if r.details.get("problem") is not None and str(r.details["problem"]) == study["problem"]]
     rest = [r for r in records if r.metric != "work_precision" and r.details.get("sense") not in ("at_least", "at_most")]
     return {"work_precision": wp, "targets": targets, "targets_met": sum(t["mark"] == "ok" for t in targets),
             "targets_not_met": [t for t in targets if t["mark"] == "FAIL"],
@@ -598,12 +686,13 @@ def prepare_hard(records: Sequence) -> dict:
                      "err_metric": str(d.get("error_metric") or ""),
                      "reference": str(d.get("case_reference") or "")})
     rows.sort(key=lambda row: (row["group"], row["case"]))
+    why, rows = shared_reason(rows)
     groups: dict[str, dict] = {}
     for row in rows:
         g = groups.setdefault(row["group"], {"group": row["group"], "converged": 0, "total": 0})
         g["total"] += 1
         g["converged"] += bool(row["converged"])
-    return {"rows": rows, "groups": list(groups.values()), "others": group_by_case(others),
+    return {"rows": rows, "why": why, "groups": list(groups.values()), "others": group_by_case(others),
             "counts": counts(records), "n": len(records)}
 
 
@@ -628,5 +717,6 @@ def prepare_variants(records: Sequence) -> dict:
                      "terms_off": _as_list(d.get("terms_off")), "solve_time": fmt(d.get("solve_time_s"), 3),
                      "full_variant": str(d.get("full_variant", "")), "full_time": fmt(d.get("full_time_s"), 3),
                      "speedup": fmt(d.get("speedup"), 3), "warnings": _as_list(d.get("warnings")),
+                     "note": str(d.get("note") or ""),  # e.g. why there is nothing to compare
                      "figures": draw_figures(r)})
     return {"rows": rows, "counts": counts(records), "n": len(records)}
