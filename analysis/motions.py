@@ -235,6 +235,16 @@ class EndMotion:
             rate += float(spline(tc, 1)) if inside else 0.0
         return value, rate
 
+    def _unramped_values(self, dof: str, times: np.ndarray) -> np.ndarray:
+        """:meth:`_unramped`'s value at each of ``times`` (shape (n,)), in one vectorised evaluation
+        (the same sums, term by term, as the scalar one)."""
+        amplitude, omega, phase = self._harmonics(dof)
+        value = np.sum(amplitude * np.sin(omega[None, :] * times[:, None] + phase), axis=1)
+        if self.spec.column(dof) is not None:
+            series_times = self.spec.series_times
+            value = value + self._series(dof)(np.clip(times, series_times[0], series_times[-1]))
+        return value
+
     def _own(self, dof: str, t: float) -> float:
         """The displacement in ``dof`` of the motion's own axes (``spec.heading``) at time t (m or rad)."""
         return ramp(t, self.spec.ramp) * self._unramped(dof, t)[0]
@@ -298,8 +308,29 @@ class EndMotion:
     def position(self, t: float, x0: np.ndarray) -> np.ndarray:
         """X(t) = X_ref + u + R (X0 - X_ref) = X0 + u + (R - I)(X0 - X_ref) (m, shape (3,))."""
         u = np.array([self.value(d, t) for d in TRANSLATION_DOFS])
+        if not self.rotations:     # R = I: (R - I)(X0 - X_ref) is zero
+            return np.asarray(x0, dtype=float) + u
         arm = self.arm(x0)
         return np.asarray(x0, dtype=float) + u + (self.rotation(t) - np.eye(3)) @ arm
+
+    def positions(self, times: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        """:meth:`position` at each of ``times`` (s, shape (n,)): shape (n, 3).  The translations are
+        evaluated for all times at once (what sampling a run's motion costs: a Python call per time
+        and dof otherwise); the rotations, composed per time, at :meth:`position`'s own cost."""
+        times = np.asarray(times, dtype=float)
+        if self.rotations:
+            return np.array([self.position(float(t), x0) for t in times])
+        ramps = np.array([ramp(float(t), self.spec.ramp) for t in times])
+        own = {d: ramps * self._unramped_values(d, times) for d in TRANSLATION_DOFS}
+        H = self._axes
+        columns = []
+        for i, dof in enumerate(TRANSLATION_DOFS):
+            if H is None:
+                columns.append(own[dof])
+            else:      # :meth:`_in_scene_axes`, the same sum in the same order
+                columns.append(sum((H[i, a] * own[d] for a, d in enumerate(TRANSLATION_DOFS) if H[i, a] != 0.0),
+                                   np.zeros(len(times))))
+        return np.asarray(x0, dtype=float)[None, :] + np.column_stack(columns)
 
     def velocity(self, t: float, x0: np.ndarray) -> np.ndarray:
         """dX/dt = u' + R' (X0 - X_ref) (m/s, shape (3,))."""

@@ -293,6 +293,9 @@ class TurnedMotion:
     def position(self, t: float, x0: np.ndarray) -> np.ndarray:
         return self._R @ self.motion.position(t, self._R.T @ np.asarray(x0, dtype=float))
 
+    def positions(self, times: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        return np.array([self.position(float(t), x0) for t in np.asarray(times, dtype=float)])
+
     def velocity(self, t: float, x0: np.ndarray) -> np.ndarray:
         return self._R @ self.motion.velocity(t, self._R.T @ np.asarray(x0, dtype=float))
 

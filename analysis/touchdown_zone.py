@@ -50,7 +50,7 @@ def end_excursion(scene: Scene, positions: dict[str, np.ndarray], duration: floa
         if motion is None:
             continue
         x0 = np.asarray(positions[which], dtype=float)
-        moved = np.array([motion.position(float(t), x0) for t in times]) - x0
+        moved = motion.positions(times, x0) - x0
         largest = max(largest, float(np.max(np.linalg.norm(moved, axis=1))))
     return largest
 

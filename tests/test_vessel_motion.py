@@ -261,3 +261,23 @@ def test_a_tensioner_held_top_follows_the_surging_vessel_and_keeps_its_vertical_
     # the tensioner's force is the top's vertical effective force; T t_y leaves out the pinned top's
     # shear (EI times the curvature's slope, ~1e-5 of T here): measured within 7e-5 of 2e5 N
     assert np.abs(vertical - 2.0e5).max() < 1e-3 * 2.0e5, f"{vertical.min():.6g} .. {vertical.max():.6g} N"
+
+
+@pytest.mark.parametrize("heading, dofs", [(0.0, ("surge", "heave")), (0.7, ("surge", "sway", "heave")),
+                                           (0.7, ("surge", "pitch"))])
+def test_positions_over_an_array_of_times_are_position_at_each(heading, dofs):
+    """EndMotion.positions (the vectorised sampling of a run's excursion) gives position(t) at
+    every time: bit for bit where only translations move (the same sums, term by term), and with
+    rotations, which it composes per time, the same calls."""
+    from analysis.motions import EndMotion
+    from analysis.scene import Harmonic, MotionSpec
+
+    harmonics = tuple(Harmonic(dof=d, amplitude=1.0 + 0.3 * k, period=7.0 + k, phase=0.4 * k)
+                      for k, d in enumerate(dofs)) + (Harmonic(dof=dofs[0], amplitude=0.2, period=3.1, phase=1.0),)
+    series_times = (1.0, 4.0, 9.0, 15.0)
+    spec = MotionSpec(harmonics=harmonics, series_times=series_times, series=(("heave", (0.0, 0.5, -0.2, 0.1)),),
+                      ramp=5.0, reference_point=(70.0, 95.0, 0.0), heading=heading)
+    motion = EndMotion(spec)
+    times = np.linspace(0.0, 20.0, 401)            # before, across and after the ramp and the series
+    expected = np.array([motion.position(float(t), TOP) for t in times])
+    assert np.array_equal(motion.positions(times, TOP), expected)
