@@ -453,7 +453,8 @@ def velocity_conditions(module, end: str, velocity: Callable[[float], np.ndarray
     @_per_end_state
     def residuals(w, t):
         C = _rotation(*_angles(w, st))
-        return [float(w[st[vname]] - C[i, :dim] @ target(w, t)) for i, vname in enumerate(velocities)]
+        u = target(w, t)
+        return [float(w[st[vname]] - C[i, :dim] @ u) for i, vname in enumerate(velocities)]
 
     @_per_end_state
     def gradients(w, t):

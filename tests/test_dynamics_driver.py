@@ -177,3 +177,16 @@ def test_the_settle_accepts_a_newton_stop_only_at_round_off():
     assert _at_round_off(outcome(StaticStatus.NEWTON_FAILED, 6.6e-17))
     assert not _at_round_off(outcome(StaticStatus.NEWTON_FAILED, 10 * SETTLE_ROUND_OFF))
     assert not _at_round_off(outcome(StaticStatus.SINGULAR_JACOBIAN, 1e-17))
+
+
+def test_the_time_errors_unit_floor_from_precomputed_groups_is_the_same():
+    """group_floor with the unit groups computed once (the time loop's every step) raises each scale
+    to a hundredth of its unit's largest, exactly as it does from the units themselves."""
+    from solvers.dynamics.driver import group_floor, unit_groups
+
+    units = ["m", "m", "rad", "N", "m", "rad", "N"]
+    scale = np.array([3.0, 1e-9, 0.2, 5e4, 7.0, 1e-12, 1.0])
+    from_groups = group_floor(scale, None, groups=unit_groups(units))
+    assert np.array_equal(from_groups, group_floor(scale, units))
+    # each state at least a hundredth of its unit's largest: 0.07 m, 2e-3 rad, 500 N
+    assert np.array_equal(from_groups, [3.0, 0.07, 0.2, 5e4, 7.0, 2e-3, 500.0])

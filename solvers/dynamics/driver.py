@@ -62,12 +62,18 @@ CHORD_MAX_ITER, CHORD_CONTRACTION = 6, 0.3
 TIME_ERROR_GROUP_FLOOR = 1e-2
 
 
-def group_floor(scale: np.ndarray, units: Sequence[str], fraction: float = TIME_ERROR_GROUP_FLOOR) -> np.ndarray:
-    """``scale`` (N,) raised to ``fraction`` of the largest scale among the states of the same unit."""
+def unit_groups(units: Sequence[str]) -> list[np.ndarray]:
+    """The rows (indices into ``units``) of each unit's states, one array per distinct unit."""
     units = np.asarray(units, dtype=object)
+    return [np.flatnonzero(units == u) for u in sorted(set(units.tolist()))]
+
+
+def group_floor(scale: np.ndarray, units: Sequence[str] | None, fraction: float = TIME_ERROR_GROUP_FLOOR,
+                groups: Sequence[np.ndarray] | None = None) -> np.ndarray:
+    """``scale`` (N,) raised to ``fraction`` of the largest scale among the states of the same unit;
+    ``groups``: :func:`unit_groups` of ``units``, when the caller has them (the time loop, every step)."""
     out = np.array(scale, dtype=float)
-    for u in set(units.tolist()):
-        rows = np.flatnonzero(units == u)
+    for rows in (unit_groups(units) if groups is None else groups):
         out[rows] = np.maximum(out[rows], fraction * float(np.max(scale[rows])))
     return out
 
@@ -370,6 +376,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
     running_scale = disc.state_scale(disc.pack(w_n))
     if error_floor is not None:
         running_scale = np.maximum(running_scale, np.asarray(error_floor, dtype=float))
+    groups = unit_groups(disc.units)
     t, steps, rejected, iterations, chord_steps = t0, 0, 0, 0, 0
     factorization = None      # (kappa, LU) of the last Newton solve: the chord iterations' matrix
     v_prev, dt_prev = None, None
@@ -402,10 +409,11 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
             continue
         w_next, v_next = advanced
         error = None
+        scale_next = disc.state_scale(disc.pack(w_next))
         if adaptive:
             est = time_error(v_prev, v_n, v_next, dt_prev or h, h, constant)
             if est is not None:
-                scale = group_floor(np.maximum(running_scale, disc.state_scale(disc.pack(w_next))), disc.units)
+                scale = group_floor(np.maximum(running_scale, scale_next), None, groups=groups)
                 ratio = np.where(disc.differential[:, None], est / scale[:, None], 0.0)
                 worst = np.unravel_index(int(np.argmax(ratio)), ratio.shape)
                 error = float(ratio[worst]) / tol
@@ -414,7 +422,7 @@ def integrate(problem: DynamicProblem, mesh, w0, t_end: float, v0=None, t0: floa
                     dt = max(h * max(MIN_FACTOR, SAFETY * error ** (-1.0 / 3.0)), dt_min)
                     continue
         # accepted
-        running_scale = np.maximum(running_scale, disc.state_scale(disc.pack(w_next)))
+        running_scale = np.maximum(running_scale, scale_next)
         if outputs is not None:
             while next_out < len(outputs) and outputs[next_out] <= t + h * (1 + 1e-12):
                 tau = outputs[next_out]
