@@ -72,6 +72,9 @@ ROTATION_AXIS = {"roll": 0, "yaw": 1, "pitch": 2}
 ROTATION_ORDER = ("yaw", "pitch", "roll")
 #: The dofs along or about each axis (0, 1, 2) of the motion's axes.
 DOFS_OF_AXIS = {"translation": TRANSLATION_DOFS, "rotation": ("roll", "yaw", "pitch")}
+#: (dof, time) pairs of an end motion's unramped values kept (:meth:`EndMotion._unramped`): the six
+#: dofs at the two times a step's end conditions read (t_n+af for the rates, t_n+1 for the positions).
+UNRAMPED_MEMO = 12
 #: |cos|, |sin| of a heading within this of 0 or 1 are taken as exactly that: the rounding of pi/2,
 #: pi, ... in radians (sin(pi) = 1.2e-16), which would otherwise give a vessel heading along x a
 #: sway of 1e-16 times its surge and turn a planar scene 3-D.
@@ -221,7 +224,20 @@ class EndMotion:
         return arrays
 
     def _unramped(self, dof: str, t: float) -> tuple[float, float]:
-        """(value, rate) of the harmonics plus the series at t, before the ramp."""
+        """(value, rate) of the harmonics plus the series at t, before the ramp; kept for the last
+        few times: a vessel's dof in its own axes enters each scene axis it has a part along
+        (:meth:`_in_scene_axes`), and a step's end condition reads its position and velocity there."""
+        memo = self.__dict__.setdefault("_unramped_memo", {})
+        key = (dof, t)
+        out = memo.get(key)
+        if out is None:
+            if len(memo) >= UNRAMPED_MEMO:
+                memo.clear()
+            out = memo[key] = self._unramped_at(dof, t)
+        return out
+
+    def _unramped_at(self, dof: str, t: float) -> tuple[float, float]:
+        """:meth:`_unramped`, computed."""
         amplitude, omega, phase = self._harmonics(dof)
         argument = omega * t + phase
         value = float(np.sum(amplitude * np.sin(argument)))

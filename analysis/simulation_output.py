@@ -35,7 +35,7 @@ from .response_statistics import plot_spectra, response_spectra, response_statis
 from .touchdown_zone import band_warning, end_excursion, unbanded_travel_warning
 from .validity import EULER_COS_WARN, STRAIN_LIMIT
 from .simulation import FIRST_STEP_FRACTION, SceneSimulation, check_end_motions, check_series_cover_run, \
-    prescribed_end_position, shortest_time_scale, start_offsets, static_end_positions
+    shortest_time_scale, start_offsets, static_end_positions
 
 #: A cable whose least tension falls below this fraction of its largest is slack: the curvature
 #: of its equations is a force over T, amplified a thousandfold there, and the step size the
@@ -347,7 +347,10 @@ def top_position_drift(sim: SceneSimulation) -> float | None:
     if not sim.info.get("top_velocity_prescribed") or not len(sim.times):
         return None
     x0 = static_end_positions(sim.statics)["top"]
-    wanted = np.array([prescribed_end_position(sim.scene, "top", x0)(float(t)) for t in sim.times])
+    motion = end_motion(sim.scene, "top")       # X(t) as prescribed_end_position has it, at all times at once
+    times = np.asarray(sim.times, dtype=float)
+    base = np.array(x0, dtype=float)
+    wanted = np.tile(base, (len(times), 1)) if motion is None else motion.positions(times, base)
     # the channels are in the scene's axes; the model's positions and conditions in its own (plan_turn)
     b = sim.scene.plan_turn
     wanted = user_vectors(wanted.T, b).T

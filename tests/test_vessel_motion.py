@@ -281,3 +281,20 @@ def test_positions_over_an_array_of_times_are_position_at_each(heading, dofs):
     times = np.linspace(0.0, 20.0, 401)            # before, across and after the ramp and the series
     expected = np.array([motion.position(float(t), TOP) for t in times])
     assert np.array_equal(motion.positions(times, TOP), expected)
+
+
+def test_the_unramped_values_kept_per_time_are_the_computed_ones_and_stay_few():
+    """EndMotion._unramped keeps the last (dof, t) values (a step reads each several times): what it
+    returns, times revisited in any order, is what _unramped_at computes, and it keeps at most
+    UNRAMPED_MEMO of them."""
+    from analysis.motions import UNRAMPED_MEMO, EndMotion
+    from analysis.scene import Harmonic, MotionSpec
+
+    motion = EndMotion(MotionSpec(harmonics=(Harmonic(dof="surge", amplitude=2.0, period=9.0, phase=0.3),
+                                             Harmonic(dof="heave", amplitude=1.0, period=6.0, phase=0.0)),
+                                  ramp=3.0, heading=0.4))
+    times = [0.5, 1.25, 0.5, 7.0, 1.25, 30.0] * 5
+    for t in times:
+        for dof in ("surge", "heave", "sway"):
+            assert motion._unramped(dof, t) == motion._unramped_at(dof, t)
+    assert len(motion.__dict__["_unramped_memo"]) <= UNRAMPED_MEMO
