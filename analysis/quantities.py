@@ -133,17 +133,7 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
         out["torque"] = GI * get("Omega_zeta")
         out["shear"] = np.hypot(get("Q_xi"), get("Q_eta"))
     else:
-        # The cable: curvature |zeta_s| = sqrt(theta_s^2 + cos^2(theta) phi_s^2) from the rhs rows.
-        if slopes is not None:
-            f = np.asarray(slopes, dtype=float)
-        elif piece is None:
-            f = module.rhs(s, w, problem_params(sp.problem, scene, s))
-        else:
-            f = module.rhs(s, w, segment_values(sp.problem.segments[piece], s, module.PARAMS,
-                                                getattr(module, "PARAM_DEFAULTS", {})))
-        phi_s = f[idx["phi"]]
-        theta_s = f[idx["theta"]] if idx["theta"] is not None else 0.0
-        out["curvature"] = np.sqrt(theta_s ** 2 + (np.cos(get("theta")) * phi_s) ** 2)
+        out["curvature"] = _cable_curvature(sp, w, s, piece, slopes, idx)
         out["bending_moment"] = np.zeros_like(s)
         out["torque"] = np.zeros_like(s)
         out["shear"] = np.zeros_like(s)
@@ -153,6 +143,34 @@ def quantities(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None
     if scene.plan_turn:
         _in_scene_axes(out, get, scene.plan_turn, idx["psi"] is not None)
     return out
+
+
+def _cable_curvature(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None,
+                     slopes: np.ndarray | None, idx: StateRows) -> np.ndarray:
+    """A cable's curvature |zeta_s| = sqrt(theta_s^2 + cos^2(theta) phi_s^2) (M,) from the rhs rows
+    (or the given ``slopes``), as :func:`quantities` has it."""
+    module = sp.module
+    if slopes is not None:
+        f = np.asarray(slopes, dtype=float)
+    elif piece is None:
+        f = module.rhs(s, w, problem_params(sp.problem, sp.scene, s))
+    else:
+        f = module.rhs(s, w, segment_values(sp.problem.segments[piece], s, module.PARAMS,
+                                            getattr(module, "PARAM_DEFAULTS", {})))
+    phi_s = f[idx["phi"]]
+    theta_s = f[idx["theta"]] if idx["theta"] is not None else 0.0
+    theta = w[idx["theta"]] if idx["theta"] is not None else np.zeros_like(s)
+    return np.sqrt(theta_s ** 2 + (np.cos(theta) * phi_s) ** 2)
+
+
+def curvature(sp: SceneProblem, w: np.ndarray, s: np.ndarray, piece: int | None = None,
+              slopes: np.ndarray | None = None) -> np.ndarray:
+    """``quantities(sp, w, s, piece, slopes)["curvature"]`` (rad/m, (M,)) alone, the same values: what
+    a time series reads at its points and touchdown every output, without the other quantities."""
+    idx = StateRows(sp.module)
+    if idx["Omega_eta"] is not None:
+        return np.hypot(w[idx["Omega_xi"]] if idx["Omega_xi"] is not None else np.zeros_like(s), w[idx["Omega_eta"]])
+    return _cable_curvature(sp, w, np.asarray(s, dtype=float), piece, slopes, idx)
 
 
 def _in_scene_axes(out: dict, get, turn: float, has_psi: bool) -> None:

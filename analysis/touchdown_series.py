@@ -18,7 +18,7 @@ import numpy as np
 
 from solvers.collocation.tableau import lagrange_basis
 
-from .quantities import maximise, quantities, touchdown_location
+from .quantities import curvature, maximise, quantities, touchdown_location
 
 #: The recording's channels of the touchdown (channels.csv): its arc length and its curvature.
 TOUCHDOWN_S, TOUCHDOWN_CURVATURE = "touchdown_s_m", "touchdown_curvature_per_m"
@@ -56,7 +56,7 @@ def _curvature_on(sp, sol, piece: int, at: np.ndarray, cable: bool) -> np.ndarra
     |(Omega_xi, Omega_eta)| of u(s) for a rod, |zeta_s| from the slope u'(s) for a cable."""
     u = np.asarray(sol.on_segment(piece, at), dtype=float)
     slopes = polynomial_slope(sol, piece, at) if cable else None
-    return np.asarray(quantities(sp, u, at, piece, slopes=slopes)["curvature"], dtype=float)
+    return np.asarray(curvature(sp, u, at, piece, slopes=slopes), dtype=float)
 
 
 def extreme_reader(setup, polynomial=None) -> Callable[[str, float, np.ndarray, np.ndarray, bool],

@@ -128,3 +128,25 @@ def test_the_end_angles_are_given_between_minus_and_plus_180_deg():
     # the hang-off points up and back towards -x: 1.5 deg from the vertical
     assert solution.summary["ends"]["top"]["phi_deg"] == pytest.approx(
         90.0 + solution.summary["ends"]["top"]["from_vertical_deg"], abs=1e-9)
+
+
+@pytest.mark.parametrize("scene", ["steel_catenary_riser", "cable"])
+def test_the_curvature_alone_is_that_of_the_quantities(solved_scene, scene):
+    """quantities.curvature (what the time series read at their points and the touchdown every
+    output) is quantities(...)["curvature"] bit for bit: a rod's |(Omega_xi, Omega_eta)|, a cable's
+    from its rhs rows, on each piece, on the riser (piece None) and from given slopes."""
+    if scene == "cable":
+        from verification.bench import dynamics as bench_dynamics
+        solution = bench_dynamics.statics()    # the catenary cable of the dynamics benchmark (EI = 0)
+    else:
+        solution = solved_scene(scene)
+    sp, sol = solution.setup, solution.result.sol
+    for piece in [None, *range(sol.n_segments)]:
+        a, b = (0.0, sp.scene.length) if piece is None else sol.segment_bounds(piece)
+        s = np.linspace(a, b, 57)
+        w = np.asarray(sol(s) if piece is None else sol.on_segment(piece, s))
+        assert np.array_equal(quantities.curvature(sp, w, s, piece),
+                              quantities.quantities(sp, w, s, piece)["curvature"])
+        slopes = np.cos(w)            # any slopes: a cable's curvature reads them in place of its rhs
+        assert np.array_equal(quantities.curvature(sp, w, s, piece, slopes),
+                              quantities.quantities(sp, w, s, piece, slopes=slopes)["curvature"])
