@@ -15,8 +15,9 @@ import numpy as np
 #: Quantities written besides the states, with their units.
 QUANTITY_UNITS = {"T": "N", "P": "N", "curvature": "rad/m", "bending_moment": "N*m", "strain": "1"}
 #: Output times held in memory before they are written as one slab (bounded memory: at most
-#: :data:`BUFFER_BYTES` of them): netCDF4 costs ~0.1 ms a variable per write, ~2.7 ms an output time
-#: one time at a time for the SCR's 20 variables (measured: 15 % of its time loop), a slab the same.
+#: :data:`BUFFER_BYTES` of them): netCDF4 costs ~0.2 ms a variable per write, whatever its size
+#: (measured on the SCR with vessel motion, 16 variables on 429 points: 0.67 s for 201 output times
+#: written one at a time, 15 % of its time loop under cProfile; 0.03 s in slabs).
 BUFFER_TIMES = 64
 BUFFER_BYTES = 8_000_000
 #: Their descriptions (the variables' long_name; a state among them keeps its generated one).
