@@ -72,6 +72,9 @@ ROTATION_AXIS = {"roll": 0, "yaw": 1, "pitch": 2}
 ROTATION_ORDER = ("yaw", "pitch", "roll")
 #: The dofs along or about each axis (0, 1, 2) of the motion's axes.
 DOFS_OF_AXIS = {"translation": TRANSLATION_DOFS, "rotation": ("roll", "yaw", "pitch")}
+#: (dof, time) pairs of an end motion's unramped values kept (:meth:`EndMotion._unramped`): the six
+#: dofs at the two times a step's end conditions read (t_n+af for the rates, t_n+1 for the positions).
+UNRAMPED_MEMO = 12
 #: |cos|, |sin| of a heading within this of 0 or 1 are taken as exactly that: the rounding of pi/2,
 #: pi, ... in radians (sin(pi) = 1.2e-16), which would otherwise give a vessel heading along x a
 #: sway of 1e-16 times its surge and turn a planar scene 3-D.
@@ -221,7 +224,20 @@ class EndMotion:
         return arrays
 
     def _unramped(self, dof: str, t: float) -> tuple[float, float]:
-        """(value, rate) of the harmonics plus the series at t, before the ramp."""
+        """(value, rate) of the harmonics plus the series at t, before the ramp; kept for the last
+        few times: a vessel's dof in its own axes enters each scene axis it has a part along
+        (:meth:`_in_scene_axes`), and a step's end condition reads its position and velocity there."""
+        memo = self.__dict__.setdefault("_unramped_memo", {})
+        key = (dof, t)
+        out = memo.get(key)
+        if out is None:
+            if len(memo) >= UNRAMPED_MEMO:
+                memo.clear()
+            out = memo[key] = self._unramped_at(dof, t)
+        return out
+
+    def _unramped_at(self, dof: str, t: float) -> tuple[float, float]:
+        """:meth:`_unramped`, computed."""
         amplitude, omega, phase = self._harmonics(dof)
         argument = omega * t + phase
         value = float(np.sum(amplitude * np.sin(argument)))
@@ -234,6 +250,16 @@ class EndMotion:
             value += float(spline(tc))
             rate += float(spline(tc, 1)) if inside else 0.0
         return value, rate
+
+    def _unramped_values(self, dof: str, times: np.ndarray) -> np.ndarray:
+        """:meth:`_unramped`'s value at each of ``times`` (shape (n,)), in one vectorised evaluation
+        (the same sums, term by term, as the scalar one)."""
+        amplitude, omega, phase = self._harmonics(dof)
+        value = np.sum(amplitude * np.sin(omega[None, :] * times[:, None] + phase), axis=1)
+        if self.spec.column(dof) is not None:
+            series_times = self.spec.series_times
+            value = value + self._series(dof)(np.clip(times, series_times[0], series_times[-1]))
+        return value
 
     def _own(self, dof: str, t: float) -> float:
         """The displacement in ``dof`` of the motion's own axes (``spec.heading``) at time t (m or rad)."""
@@ -298,8 +324,29 @@ class EndMotion:
     def position(self, t: float, x0: np.ndarray) -> np.ndarray:
         """X(t) = X_ref + u + R (X0 - X_ref) = X0 + u + (R - I)(X0 - X_ref) (m, shape (3,))."""
         u = np.array([self.value(d, t) for d in TRANSLATION_DOFS])
+        if not self.rotations:     # R = I: (R - I)(X0 - X_ref) is zero
+            return np.asarray(x0, dtype=float) + u
         arm = self.arm(x0)
         return np.asarray(x0, dtype=float) + u + (self.rotation(t) - np.eye(3)) @ arm
+
+    def positions(self, times: np.ndarray, x0: np.ndarray) -> np.ndarray:
+        """:meth:`position` at each of ``times`` (s, shape (n,)): shape (n, 3).  The translations are
+        evaluated for all times at once (what sampling a run's motion costs: a Python call per time
+        and dof otherwise); the rotations, composed per time, at :meth:`position`'s own cost."""
+        times = np.asarray(times, dtype=float)
+        if self.rotations:
+            return np.array([self.position(float(t), x0) for t in times])
+        ramps = np.array([ramp(float(t), self.spec.ramp) for t in times])
+        own = {d: ramps * self._unramped_values(d, times) for d in TRANSLATION_DOFS}
+        H = self._axes
+        columns = []
+        for i, dof in enumerate(TRANSLATION_DOFS):
+            if H is None:
+                columns.append(own[dof])
+            else:      # :meth:`_in_scene_axes`, the same sum in the same order
+                columns.append(sum((H[i, a] * own[d] for a, d in enumerate(TRANSLATION_DOFS) if H[i, a] != 0.0),
+                                   np.zeros(len(times))))
+        return np.asarray(x0, dtype=float)[None, :] + np.column_stack(columns)
 
     def velocity(self, t: float, x0: np.ndarray) -> np.ndarray:
         """dX/dt = u' + R' (X0 - X_ref) (m/s, shape (3,))."""
