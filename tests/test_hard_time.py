@@ -244,6 +244,8 @@ def test_the_compression_stop_records_every_step_and_stops_only_below_zero():
     seen = []
 
     class Recorder:
+        static = {"T": np.array([6.0, 4.0, 3.5])}
+
         def quantities_at(self, t, w, v):
             return {"T": np.array([5.0, 1e-9, 3.0]) if t < 2 else np.array([5.0, -2.0, 3.0])}
 
@@ -253,7 +255,7 @@ def test_the_compression_stop_records_every_step_and_stops_only_below_zero():
     guard = simulation.CableCompressionStop(Recorder(), np.array([0.0, 10.0, 20.0]))
     assert [guard(t, None, None) for t in (0.0, 1.0, 2.0, 3.0)] == [False, False, True, True]
     assert seen == [(0.0, None), (1.0, None), (2.0, ("T",)), (3.0, ("T",))] and guard.found == (2.0, -2.0, 10.0)
-    assert "T = -2 N at s = 10.00 m" in guard.message()
+    assert "T = -2 N at s = 10.00 m, 4 N at rest" in guard.message()
 
 
 def test_every_judged_record_of_the_heave_snap_case_says_why_its_tolerance_is_that_number(monkeypatch):
