@@ -427,9 +427,9 @@ def centrifugal_ablation_case() -> list[Measurement]:
                                            f"{th.value:.10g} with it) the gyroscopic pipe stays neutrally stable",
                                  "max_growth": float(res.stability.growth),
                                  "lowest_frequency": float(w1),
-                                 "tolerance_reason": "a verdict (solvers.modes.classify: Re lambda above "
-                                                     "GROWTH_RTOL |lambda| = 1e-8 |lambda| is growth; a "
-                                                     "conservative spectrum leaves the axis by rounding only)",
+                                 "tolerance_reason": "a verdict: an eigenvalue whose real part is above 1e-8 "
+                                                     "|lambda| is growth; a conservative spectrum leaves the "
+                                                     "imaginary axis by rounding only",
                                  "command": verify_command("dynamics.ablation.centrifugal")})]
 
 

@@ -156,9 +156,10 @@ def quarter_turn_case() -> list[Measurement]:
 
 def register_cases() -> None:
     """The time-domain invariance cases (called by :func:`verification.cases.invariance.register_cases`)."""
-    reason = (f"{ERROR_FACTOR:g} x the time error estimate of the planar run (module docstring): the two runs "
-              "carry their own time-integration errors; the value of each record's tolerance and its "
-              "estimate are in the details")
+    reason = (f"{ERROR_FACTOR:g} x E, E = max_t |T(tol) - T(tol/10)| of the planar run: under local error "
+              "control the global error scales as tol^(2/3), so a run at tol is ~1.27 E off; the two runs' "
+              "errors add, and the other run (3-D or turned) is allowed 1.5x the planar one's: 1.27 x 2 x 1.5 "
+              "~ 4; the value of each record's tolerance and its estimate are in the details")
     register(Case(
         name="invariance.time.planar_vs_3d", area="invariance", variant="scene",
         reference="the planar model's top tension history equals the 3-D model's on a planar motion (the 3-D "

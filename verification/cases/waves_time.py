@@ -221,7 +221,7 @@ def register_cases() -> None:
     for part, tolerance, reason in (
             ("inertia", 2e-3,
              "the time integrator's error at tol = 1e-5: measured 3.2e-4 of the amplitude, falling with the "
-             "tolerance (3.2e-3 at 1e-4, 6.1e-5 at 1e-6; module docstring); the load model's own errors are far "
+             "tolerance (3.2e-3 at 1e-4, 6.1e-5 at 1e-6, as measured when the bound was set); the load model's own errors are far "
              "below (the stretch T/EA ~ 1e-7, the column's inertia and velocity ~1e-9 of the load); 2e-3 is 6x "
              "the measured error, while a missing Froude-Krylov term would be 50 %"),
             ("drag", 1e-2,
