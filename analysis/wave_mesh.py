@@ -59,6 +59,8 @@ import math
 
 import numpy as np
 
+from solvers.collocation import cap_intervals
+
 from .energy import added_mass
 
 #: Intervals per transverse wavelength at the shortest time scale, at least: on the mooring leg
@@ -107,8 +109,4 @@ def wave_mesh(disc, w0: np.ndarray, period: float, intervals_per_wavelength: flo
     wavelength = transverse_wavelength(w0[st["T"]], mass, _bending(p), seabed, period)
     longest = np.min(wavelength[disc.interval_points], axis=1) / float(intervals_per_wavelength)   # (m,)
     mesh = np.append(disc.interval_left, disc.interval_left[-1] + disc.h[-1])
-    pieces = np.where(np.isfinite(longest), np.ceil(disc.h / np.where(np.isfinite(longest), longest, 1.0)
-                                                    * (1.0 - 1e-12)), 1.0).astype(int)
-    pieces = np.maximum(pieces, 1)
-    parts = [a + (b - a) * np.arange(k) / k for a, b, k in zip(mesh[:-1], mesh[1:], pieces)]
-    return np.append(np.concatenate(parts), mesh[-1])
+    return cap_intervals(mesh, longest)

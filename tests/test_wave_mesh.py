@@ -84,3 +84,15 @@ def test_the_surged_mooring_leg_runs_at_a_tight_tolerance(leg):
     assert 197.0e3 < np.min(top) and np.max(top) < 211.5e3
     # the grounded chain held its tension (static 19.0 kN; it fell to -178 N in the failed run)
     assert np.min(sim.history["T"]) > 15.0e3
+
+
+def test_a_cap_per_interval_cuts_each_interval_by_its_own_and_inf_leaves_it():
+    from solvers.collocation import cap_intervals
+
+    mesh = np.array([0.0, 10.0, 30.0, 31.0])
+    # 10 m by 4 m: 3 pieces; 20 m uncapped; 1 m by 0.25 m: 4 pieces; every point kept
+    out = cap_intervals(mesh, np.array([4.0, np.inf, 0.25]))
+    assert np.allclose(np.diff(out), [10 / 3] * 3 + [20.0] + [0.25] * 4, rtol=0, atol=1e-12)
+    assert set(mesh) <= set(out)
+    with pytest.raises(ValueError, match="one per interval"):
+        cap_intervals(mesh, np.array([4.0, 1.0]))

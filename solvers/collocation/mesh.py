@@ -91,19 +91,23 @@ def split_uniformly(meshes: Sequence[np.ndarray], pieces: int = 2) -> list[np.nd
     return out
 
 
-def cap_intervals(mesh: np.ndarray, max_interval: float) -> np.ndarray:
+def cap_intervals(mesh: np.ndarray, max_interval) -> np.ndarray:
     """The mesh (m + 1,) with every interval longer than ``max_interval`` cut into equal ones: (m' + 1,).
 
-    Every point of ``mesh`` is kept (segment joins, the surface crossing), an interval of
-    length h becomes ceil(h / max_interval) intervals; shorter ones are left as they are.
+    ``max_interval`` is one length for every interval or one per interval, shape (m,) (inf: that
+    interval is not cut).  Every point of ``mesh`` is kept (segment joins, the surface crossing),
+    an interval of length h becomes ceil(h / max_interval) intervals; shorter ones are left as
+    they are.
     """
     mesh = np.asarray(mesh, dtype=float)
     if mesh.ndim != 1 or mesh.size < 2 or np.any(np.diff(mesh) <= 0):
         raise ValueError(f"mesh: expected a strictly increasing 1-D array of >= 2 points, got {mesh!r}")
-    if not max_interval > 0.0:
-        raise ValueError(f"max_interval: expected a positive length, got {max_interval!r}")
+    longest = np.asarray(max_interval, dtype=float)
+    if longest.ndim not in (0, 1) or (longest.ndim == 1 and longest.shape != (mesh.size - 1,)) \
+            or not np.all(longest > 0.0):
+        raise ValueError(f"max_interval: expected a positive length, or one per interval, got {max_interval!r}")
     h = np.diff(mesh)
-    pieces = np.maximum(1, np.ceil(h / max_interval * (1.0 - 1e-12)).astype(int))
+    pieces = np.maximum(1, np.ceil(h / longest * (1.0 - 1e-12)).astype(int))
     parts = [a + (b - a) * np.arange(k) / k for a, b, k in zip(mesh[:-1], mesh[1:], pieces)]
     return np.append(np.concatenate(parts), mesh[-1])
 
