@@ -51,16 +51,28 @@ def effective_weight(scene: Scene, seg: SegmentSpec, f, submerged: bool = True):
     return W_R + W_i + W_b - B_b - B_star
 
 
+def external_pressure(scene: Scene, y) -> np.ndarray:
+    """p_o = rho_w g (h_w - y) (Pa) below the sea surface, 0 above it and out of water (II.6), at elevations y."""
+    env = scene.environment
+    y = np.asarray(y, dtype=float)
+    return env.water_density * env.gravity * np.maximum(env.h_w - y, 0.0) if env.in_water else 0.0 * y
+
+
+def contents_head(scene: Scene, y) -> np.ndarray:
+    """p_i' = rho_i g (h_i - y) (Pa) below the contents' free surface, 0 above it (II.7), at elevations y."""
+    con = scene.contents
+    return con.density * scene.environment.gravity * np.maximum(con.free_surface_elevation - np.asarray(y, dtype=float), 0.0)
+
+
 def pressure_offset(scene: Scene, seg: SegmentSpec, f, y):
     """T - P = p_o A_o - (p_i' + p + rho_i c^2) A_i (N) at elevation ``y`` (II.91.2).
 
     p_o = rho_w g (h_w - y) below the sea surface and 0 above it (II.6);
     p_i' = rho_i g (h_i - y) below the contents' free surface, 0 above (II.7).
     """
-    env, con = scene.environment, scene.contents
+    con = scene.contents
     y = np.asarray(y, dtype=float)
-    p_o = env.water_density * env.gravity * np.maximum(env.h_w - y, 0.0) if env.in_water else 0.0 * y
-    p_i = con.density * env.gravity * np.maximum(con.free_surface_elevation - y, 0.0)
+    p_o, p_i = external_pressure(scene, y), contents_head(scene, y)
     return p_o * outer_area(seg, f) - (p_i + con.overpressure + con.density * con.flow_speed ** 2) * inner_area(seg)
 
 
@@ -82,10 +94,8 @@ def wall_end_offset(scene: Scene, seg: SegmentSpec, f, y):
     T = -rho_i c^2 A_i, as in air.  (Without the annulus's pressure a flooded pipe standing in 1000 m
     of water, its open top free, had T = p_o (A_o - A_i) = +14.8 kN there instead of 0.)
     """
-    env = scene.environment
     y = np.asarray(y, dtype=float)
-    p_o = env.water_density * env.gravity * np.maximum(env.h_w - y, 0.0) if env.in_water else 0.0 * y
-    return pressure_offset(scene, seg, f, y) - p_o * (outer_area(seg, f) - inner_area(seg))
+    return pressure_offset(scene, seg, f, y) - external_pressure(scene, y) * (outer_area(seg, f) - inner_area(seg))
 
 
 def wall_end_offset_slope(scene: Scene, seg: SegmentSpec, f, y) -> float:

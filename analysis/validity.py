@@ -20,7 +20,7 @@ import numpy as np
 from solvers.collocation import CollocationSolution, StaticStatus
 
 from .guess import TAUT_FRACTION, centreline_estimate
-from .loads import effective_weight, inner_area
+from .loads import contents_head, effective_weight, external_pressure, inner_area, outer_area
 from .quantities import extreme, lateral_deflection, maximise, quantities
 from .plan_turn import Z_POINTING_DEG, chord_heading, closest_to_z
 from .scene import Scene
@@ -216,13 +216,17 @@ def solution_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
 FLOW_FLUX_FRACTION = 0.01
 
 
+def _both_ends_held(scene: Scene) -> bool:
+    """Every position component of both ends is fixed (the riser's length is held between them)."""
+    return all(c is not None for end in (scene.top, scene.bottom) for c in end.position)
+
+
 def _flow_flux_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     """The momentum flux rho_i c^2 A_i of a riser held at both ends beyond FLOW_FLUX_FRACTION of the
     largest |T| (App. C's neglect, :data:`FLOW_FLUX_FRACTION`)."""
     scene = sp.scene
     con = scene.contents
-    held = all(c is not None for end in (scene.top, scene.bottom) for c in end.position)
-    if con.flow_speed == 0.0 or con.density == 0.0 or not held:
+    if con.flow_speed == 0.0 or con.density == 0.0 or not _both_ends_held(scene):
         return []
     flux = max(con.density * con.flow_speed ** 2 * inner_area(seg) for seg in scene.segments)
     largest, least = extreme(sp, sol, "T"), extreme(sp, sol, "T", largest=False)
@@ -258,10 +262,9 @@ def _poisson_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     the parabola, Irvine ch. 2), nearly nothing on a catenary riser.
     """
     scene = sp.scene
-    held = all(c is not None for end in (scene.top, scene.bottom) for c in end.position)
-    if not held or all(seg.poisson_ratio == 0.5 for seg in scene.segments):
+    if not _both_ends_held(scene) or all(seg.poisson_ratio == 0.5 for seg in scene.segments):
         return []
-    env, con = scene.environment, scene.contents
+    con = scene.contents
     s = np.linspace(0.0, scene.length, POISSON_SAMPLES)
     q = quantities(sp, np.asarray(sol(s), dtype=float), s)
     y, T = np.asarray(q["y"], dtype=float), np.asarray(q["T"], dtype=float)
@@ -269,10 +272,8 @@ def _poisson_warnings(sp: SceneProblem, sol: CollocationSolution) -> list[str]:
     for seg in scene.segments:
         on = (s >= seg.s0) & (s <= seg.s1)
         f = (s[on] - seg.s0) / seg.length
-        p_o = env.water_density * env.gravity * np.maximum(env.h_w - y[on], 0.0) if env.in_water else 0.0
-        p_i = con.overpressure + con.density * env.gravity * np.maximum(con.free_surface_elevation - y[on], 0.0)
-        A_o = np.pi * np.asarray(seg.outer_diameter.at(f), dtype=float) ** 2 / 4.0
-        term[on] = (1.0 - 2.0 * seg.poisson_ratio) * (p_o * A_o - p_i * inner_area(seg))
+        p_o, p_i = external_pressure(scene, y[on]), con.overpressure + contents_head(scene, y[on])
+        term[on] = (1.0 - 2.0 * seg.poisson_ratio) * (p_o * outer_area(seg, f) - p_i * inner_area(seg))
         compliance[on] = 1.0 / np.asarray(seg.EA.at(f), dtype=float)
     shift = float(np.trapezoid(term * compliance, s) / np.trapezoid(compliance, s))
     ends = [np.asarray(v, dtype=float) for v in (q["x"][[0, -1]], y[[0, -1]],
